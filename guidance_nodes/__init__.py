@@ -1,0 +1,1 @@
+"""Wearable guidance graph: algorithms (plain numpy modules here) and their ROS 2 nodes (``nodes/``)."""

@@ -1,0 +1,1 @@
+"""guidance-launch: supervised live graph, bag replay and recording, and the demo."""

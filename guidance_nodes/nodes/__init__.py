@@ -1,0 +1,1 @@
+"""rclpy nodes: each module wires parameters, topics and diagnostics around an algorithm."""

@@ -1,0 +1,1 @@
+"""Rig simulator: scenes, sensors and bag writing for the regression bags."""

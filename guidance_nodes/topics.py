@@ -1,0 +1,35 @@
+"""Topic names and frame ids fixed by the interface contract."""
+
+DEPTH_FRAME = 'camera_depth_optical_frame'
+FISHEYE_FRAME = 'fisheye_optical_frame'
+FOOTPRINT_FRAME = 'user_footprint'
+
+DEPTH_IMAGE = '/depth/image_raw'
+DEPTH_INFO = '/depth/camera_info'
+FISHEYE_IMAGE = '/fisheye/image_raw'
+FISHEYE_COMPRESSED = '/fisheye/image_raw/compressed'
+FISHEYE_INFO = '/fisheye/camera_info'
+
+FLOOR_PLANE = '/floor/plane'
+FLOOR_DEPTH_MASK = '/floor/depth_mask'
+FLOOR_POINTS = '/floor/points'
+OBSTACLE_POINTS = '/obstacles/points'
+FLOOR_EXPANDED_MASK = '/floor/expanded_mask'
+FREE_SPACE_SCAN = '/free_space/scan'
+FREE_SPACE_GRID = '/free_space/grid'
+DOOR_POSES = '/doors/poses'
+DOOR_MARKERS = '/doors/markers'
+GUIDANCE_SECTORS = '/guidance/sectors'
+GUIDANCE_COMMAND = '/guidance/command'
+GUIDANCE_OVERLAY = '/guidance/overlay'
+DIAGNOSTICS = '/diagnostics'
+
+TRUTH_FLOOR_MASK = '/ground_truth/fisheye_floor_mask'
+TRUTH_DOORS = '/ground_truth/doors'
+TRUTH_SECTORS = '/ground_truth/sectors'
+
+INPUT_TOPICS = (DEPTH_IMAGE, DEPTH_INFO, FISHEYE_IMAGE, FISHEYE_COMPRESSED, FISHEYE_INFO)
+OUTPUT_TOPICS = (FLOOR_PLANE, FLOOR_DEPTH_MASK, FLOOR_POINTS, OBSTACLE_POINTS, FLOOR_EXPANDED_MASK,
+                 FREE_SPACE_SCAN, FREE_SPACE_GRID, DOOR_POSES, DOOR_MARKERS, GUIDANCE_SECTORS,
+                 GUIDANCE_COMMAND, GUIDANCE_OVERLAY)
+TRUTH_TOPICS = (TRUTH_FLOOR_MASK, TRUTH_DOORS, TRUTH_SECTORS)
