@@ -1,1 +1,36 @@
-"""Conversions between numpy arrays and ROS 2 messages, for rclpy and rosbags message objects alike."""
+"""Conversions between numpy arrays and ROS 2 messages, for rclpy and rosbags message objects alike.
+
+Reading is duck-typed (rclpy's array.array fields and rosbags' numpy fields both work, without
+copies where the layout allows; results that view a message are read-only). Writing takes
+``types=RCLPY`` (default, rclpy classes) or ``types=ROSBAGS`` (rosbags dataclasses of the Jazzy
+type store, ready for ``ROSBAGS.typestore.serialize_cdr``). Malformed messages raise MessageError.
+"""
+from msg_adapters.camera_info import camera_info_from_rig
+from msg_adapters.compressed import (bgr_to_compressed, colour_image_to_bgr, compressed_format,
+                                     compressed_to_bgr)
+from msg_adapters.errors import MessageError
+from msg_adapters.factories import RCLPY, ROSBAGS, MessageTypes
+from msg_adapters.image import (ENCODINGS, array_to_image, depth_to_metres, image_to_array,
+                                image_to_bgr)
+from msg_adapters.laser_scan import ranges_to_scan, scan_angles, scan_to_ranges
+from msg_adapters.occupancy_grid import grid_to_occupancy, occupancy_to_grid
+from msg_adapters.point_cloud import cloud_field, cloud_records, cloud_to_points, points_to_cloud
+from msg_adapters.poses import pose_array_to_matrices, poses_to_pose_array
+from msg_adapters.stamps import header_to_ns, make_header, ns_to_stamp, stamp_to_ns
+from msg_adapters.transform import (check_matrix, matrix_to_pose, matrix_to_transform,
+                                    pose_to_matrix, quaternion_to_rotation,
+                                    rotation_to_quaternion, transform_to_matrix)
+
+__all__ = [
+    'MessageError', 'MessageTypes', 'RCLPY', 'ROSBAGS',
+    'stamp_to_ns', 'ns_to_stamp', 'make_header', 'header_to_ns',
+    'ENCODINGS', 'image_to_array', 'array_to_image', 'depth_to_metres', 'image_to_bgr',
+    'colour_image_to_bgr', 'compressed_to_bgr', 'bgr_to_compressed', 'compressed_format',
+    'points_to_cloud', 'cloud_to_points', 'cloud_field', 'cloud_records',
+    'camera_info_from_rig',
+    'matrix_to_transform', 'transform_to_matrix', 'matrix_to_pose', 'pose_to_matrix',
+    'rotation_to_quaternion', 'quaternion_to_rotation', 'check_matrix',
+    'grid_to_occupancy', 'occupancy_to_grid',
+    'ranges_to_scan', 'scan_to_ranges', 'scan_angles',
+    'poses_to_pose_array', 'pose_array_to_matrices',
+]

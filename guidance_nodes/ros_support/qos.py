@@ -1,0 +1,14 @@
+"""QoS profiles of the graph."""
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# Camera and processing streams: reliable (lockstep replay must not lose a frame), short queue.
+STREAM_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                        depth=5, durability=DurabilityPolicy.VOLATILE)
+
+# Latched like map_server: a subscriber that joins late gets the last message (grid, camera_info).
+LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                         depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# /diagnostics, as the diagnostic_updater publishes it.
+DIAGNOSTICS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                             depth=10, durability=DurabilityPolicy.VOLATILE)

@@ -1,0 +1,107 @@
+"""run_node: rclpy.init, spin until Ctrl-C / SIGTERM / external shutdown, clean up (Jazzy API).
+
+A GuidanceError or MessageError raised while the node is being built (a bad rig file, a bad
+parameter), or a command line rcl refuses (a malformed --params-file), becomes one error line
+and exit code 1, without a traceback. Such an error escaping a
+callback later is logged (and counted on the node's `health`, when it has one) and spinning goes
+on: bad input must never end a node.
+"""
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+from typing import Callable, Sequence
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from guidance_nodes.errors import GuidanceError
+from msg_adapters import MessageError
+
+SPIN_TIMEOUT_S = 0.1   # how soon a stop request is noticed when no callback is due
+EXPECTED_ERRORS = (GuidanceError, MessageError)
+
+
+class _StopRequest:
+    """Set by SIGINT / SIGTERM; a second SIGINT while stopping raises KeyboardInterrupt."""
+
+    def __init__(self) -> None:
+        self.event = threading.Event()
+        self.signal_name = ''
+
+    def __call__(self, signum: int, _frame: object) -> None:
+        if self.event.is_set() and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        self.signal_name = signal.Signals(signum).name
+        self.event.set()
+
+
+def _install(stop: _StopRequest) -> dict[int, object]:
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            previous[signum] = signal.signal(signum, stop)
+    return previous
+
+
+def _restore(previous: dict[int, object]) -> None:
+    for signum, handler in previous.items():
+        signal.signal(signum, handler)
+
+
+def _logger_name(node_class: Callable[..., Node]) -> str:
+    return getattr(node_class, 'NODE_NAME', None) or getattr(node_class, '__name__', 'node')
+
+
+def _spin(node: Node, stop: _StopRequest) -> None:
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while not stop.event.is_set() and rclpy.ok():
+            try:
+                executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
+            except EXPECTED_ERRORS as err:
+                node.get_logger().error(f'{type(err).__name__}: {err}')
+                health = getattr(node, 'health', None)
+                if health is not None and hasattr(health, 'reject'):
+                    health.reject(str(err))
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+
+
+def run_node(node_class: Callable[..., Node], args: Sequence[str] | None = None) -> int:
+    """Build node_class() and spin it; returns the process exit code (0 clean, 1 start-up error)."""
+    try:
+        rclpy.init(args=list(args) if args is not None else None,
+                   signal_handler_options=SignalHandlerOptions.NO)
+    except _rclpy.RCLError as err:   # e.g. a malformed --params-file: rcl names file and line
+        print(f'[ERROR] [{_logger_name(node_class)}]: cannot start: {err}', file=sys.stderr)
+        return 1
+    stop = _StopRequest()
+    previous = _install(stop)
+    node = None
+    try:
+        try:
+            node = node_class()
+        except EXPECTED_ERRORS as err:
+            rclpy.logging.get_logger(_logger_name(node_class)).error(
+                f'cannot start: {err}')
+            return 1
+        _spin(node, stop)
+        if stop.signal_name:
+            node.get_logger().info(f'{stop.signal_name} received, shutting down')
+        return 0
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 0
+    finally:
+        _restore(previous)
+        if node is not None:
+            try:
+                node.destroy_node()
+            except Exception as err:   # never hide the real exit reason behind a teardown error
+                print(f'error while destroying the node: {err}', file=sys.stderr)
+        rclpy.try_shutdown()

@@ -1,0 +1,105 @@
+"""Approximate-time pairing of two stamped streams: a bounded cache searched by stamp (no rclpy).
+
+A node keeps the messages of one stream in a StampCache and, for each message of the other
+stream, asks for the exact stamp first and else the nearest one within the tolerance
+(INTERFACE.md: hardware-synchronised captures share a stamp; unpaired ones must still pair).
+"""
+from __future__ import annotations
+
+import bisect
+from typing import Generic, Iterator, TypeVar
+
+T = TypeVar('T')
+
+
+class StampCache(Generic[T]):
+    """Up to `capacity` items keyed by integer stamp_ns, oldest stamp evicted first.
+
+    `dropped` counts items that left without being taken: evicted by capacity or discarded as
+    older than a given stamp. Putting an item at a stamp already held replaces it (not dropped).
+    """
+
+    def __init__(self, tolerance_ns: int, capacity: int) -> None:
+        if tolerance_ns < 0:
+            raise ValueError(f'tolerance_ns must be >= 0, got {tolerance_ns}')
+        if capacity < 1:
+            raise ValueError(f'capacity must be >= 1, got {capacity}')
+        self.tolerance_ns = int(tolerance_ns)
+        self.capacity = int(capacity)
+        self.dropped = 0
+        self._stamps: list[int] = []       # sorted
+        self._items: dict[int, T] = {}
+
+    def __len__(self) -> int:
+        return len(self._stamps)
+
+    def __contains__(self, stamp_ns: object) -> bool:
+        return stamp_ns in self._items
+
+    def __iter__(self) -> Iterator[tuple[int, T]]:
+        """(stamp_ns, item) in stamp order."""
+        return ((s, self._items[s]) for s in list(self._stamps))
+
+    def put(self, stamp_ns: int, item: T) -> None:
+        """Store item at stamp_ns; evicts the oldest stamp when over capacity."""
+        stamp_ns = int(stamp_ns)
+        if stamp_ns not in self._items:
+            bisect.insort(self._stamps, stamp_ns)
+        self._items[stamp_ns] = item
+        while len(self._stamps) > self.capacity:
+            del self._items[self._stamps.pop(0)]
+            self.dropped += 1
+
+    def nearest(self, stamp_ns: int) -> tuple[int, T] | None:
+        """(stamp, item) held at stamp_ns, else the nearest within tolerance (earlier on a tie)."""
+        stamp_ns = int(stamp_ns)
+        if stamp_ns in self._items:
+            return stamp_ns, self._items[stamp_ns]
+        i = bisect.bisect_left(self._stamps, stamp_ns)
+        candidates = [s for s in self._stamps[max(i - 1, 0):i + 1]
+                      if abs(s - stamp_ns) <= self.tolerance_ns]
+        if not candidates:
+            return None
+        best = min(candidates, key=lambda s: (abs(s - stamp_ns), s))
+        return best, self._items[best]
+
+    def pop_exact(self, stamp_ns: int) -> T | None:
+        """Remove and return the item at exactly stamp_ns, None when there is none."""
+        stamp_ns = int(stamp_ns)
+        if stamp_ns not in self._items:
+            return None
+        self._stamps.pop(bisect.bisect_left(self._stamps, stamp_ns))
+        return self._items.pop(stamp_ns)
+
+    def pop_nearest(self, stamp_ns: int) -> tuple[int, T] | None:
+        """nearest(stamp_ns), removed from the cache."""
+        found = self.nearest(stamp_ns)
+        if found is not None:
+            self.pop_exact(found[0])
+        return found
+
+    def discard_older(self, stamp_ns: int) -> int:
+        """Drop items stamped before stamp_ns - tolerance_ns (they can no longer pair); count them."""
+        cut = bisect.bisect_left(self._stamps, int(stamp_ns) - self.tolerance_ns)
+        for s in self._stamps[:cut]:
+            del self._items[s]
+        del self._stamps[:cut]
+        self.dropped += cut
+        return cut
+
+    def latest(self) -> tuple[int, T] | None:
+        """(stamp, item) with the largest stamp, None when empty."""
+        return (self._stamps[-1], self._items[self._stamps[-1]]) if self._stamps else None
+
+    def clear(self) -> None:
+        """Forget every item (not counted as dropped)."""
+        self._stamps.clear()
+        self._items.clear()
+
+
+def seconds_to_ns(seconds: float) -> int:
+    """A tolerance parameter in seconds (pair_tolerance_s) as integer nanoseconds."""
+    return int(round(float(seconds) * 1e9))
+
+
+__all__ = ['StampCache', 'seconds_to_ns']

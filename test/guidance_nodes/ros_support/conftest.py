@@ -1,0 +1,14 @@
+"""Fixtures of the ros_support tests."""
+from __future__ import annotations
+
+import pytest
+import rclpy
+
+
+@pytest.fixture
+def context():
+    """A fresh rclpy context (so tests never share global rclpy state)."""
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)

@@ -1,0 +1,128 @@
+"""NodeHealth: a real node publishes its health on /diagnostics; counters, levels, throttling."""
+from __future__ import annotations
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+
+from guidance_nodes.ros_support.diagnostics import LOG_THROTTLE_S, NodeHealth
+from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
+from ros_support_helpers import spin_until, start_peer, stop
+
+REJECT_REASON = 'depth image 320x240 does not match the rig (640x480)'
+
+
+def values_of(status) -> dict:
+    return {kv.key: kv.value for kv in status.values}
+
+
+def test_peer_publishes_health(context):
+    listener = Node('diagnostics_listener', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(listener)
+    statuses = []
+    listener.create_subscription(DiagnosticArray, '/diagnostics',
+                                 lambda m: statuses.extend(m.status), DIAGNOSTICS_QOS)
+    proc = start_peer()
+    try:
+        assert spin_until(executor, lambda: sum(s.name == 'runner_peer: peer' for s in statuses) >= 8,
+                          timeout_s=25), f'no diagnostics from the peer: {proc.stderr.read1() if proc.poll() is not None else ""}'
+    finally:
+        stop(proc)
+        executor.shutdown()
+        listener.destroy_node()
+    mine = [s for s in statuses if s.name == 'runner_peer: peer']
+    last = mine[-1]
+    kv = values_of(last)
+    assert last.hardware_id == 'runner_peer'
+    assert last.level == DiagnosticStatus.WARN                     # every third frame rejected
+    assert REJECT_REASON in last.message and kv['last_rejection'] == REJECT_REASON
+    assert set(kv) >= {'rate_hz', 'latency_ms', 'frames_in', 'frames_out', 'rejected', 'last_rejection'}
+    assert float(kv['latency_ms']) == pytest.approx(12.0)
+    assert 5.0 < float(kv['rate_hz']) < 30.0                      # 20 Hz nominal, on a loaded machine
+    frames_in = [int(values_of(s)['frames_in']) for s in mine]
+    assert frames_in == sorted(frames_in) and frames_in[-1] > frames_in[0]
+    f_in, f_out, rejected = (int(kv[k]) for k in ('frames_in', 'frames_out', 'rejected'))
+    assert f_in == f_out + rejected and rejected >= 1
+
+
+class FakeClock:
+    def __init__(self) -> None:
+        self.now = 1000.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+class Recorder:
+    def __init__(self) -> None:
+        self.warnings: list[str] = []
+
+    def warning(self, text: str) -> None:
+        self.warnings.append(text)
+
+    warn = warning
+
+    def info(self, text: str) -> None:
+        pass
+
+
+@pytest.fixture
+def health(context):
+    node = Node('health_unit', context=context)
+    recorder = Recorder()
+    node.get_logger = lambda: recorder
+    clock = FakeClock()
+    health = NodeHealth(node, 'stage', period_s=1.0, clock=clock)
+    yield health, clock, recorder
+    health.destroy()
+    node.destroy_node()
+
+
+def test_rate_latency_and_levels(health):
+    h, clock, _ = health
+    s = h.status()
+    assert s.level == DiagnosticStatus.OK and values_of(s)['latency_ms'] == 'n/a'
+    for i in range(50):                       # 10 Hz for 5 s
+        clock.now += 0.1
+        h.frame_in()
+        h.frame_out(0.001 * (i % 5 + 1))      # 1..5 ms, median 3 ms
+    kv = values_of(h.status())
+    assert float(kv['rate_hz']) == pytest.approx(10.0, rel=0.05)
+    assert float(kv['latency_ms']) == pytest.approx(3.0)
+    assert (kv['frames_in'], kv['frames_out'], kv['rejected']) == ('50', '50', '0')
+    h.reject('bad encoding yuv422')
+    s = h.status()
+    assert s.level == DiagnosticStatus.WARN and 'bad encoding yuv422' in s.message
+    clock.now += h.warn_hold_s + 0.1          # no more bad frames: back to OK, reason kept
+    s = h.status()
+    assert s.level == DiagnosticStatus.OK and values_of(s)['last_rejection'] == 'bad encoding yuv422'
+    h.set_status('error', 'camera unplugged')
+    s = h.status()
+    assert s.level == DiagnosticStatus.ERROR and s.message == 'camera unplugged'
+    clock.now += 10                           # input stopped: rate falls to zero
+    assert h.rate_hz() == 0.0
+    with pytest.raises(ValueError):
+        h.set_status('fine', 'x')
+
+
+def test_rejections_are_logged_throttled(health):
+    h, clock, recorder = health
+    for _ in range(100):                      # a flood of bad frames within a second
+        clock.now += 0.01
+        h.reject('data has 10 bytes, expected 20')
+    h.reject('other reason')
+    assert recorder.warnings == ['rejected input: data has 10 bytes, expected 20',
+                                 'rejected input: other reason']
+    clock.now += LOG_THROTTLE_S
+    h.reject('data has 10 bytes, expected 20')
+    assert recorder.warnings[-1] == 'rejected input: data has 10 bytes, expected 20 (99 more since last report)'
+    assert h.rejected == 102
+
+
+def test_set_value_shown(health):
+    h, _, _ = health
+    h.set_value('plane_height_m', 1.31)
+    assert values_of(h.status())['plane_height_m'] == '1.31'
+    assert h.status().name == 'health_unit: stage' and h.status().hardware_id == 'health_unit'

@@ -1,0 +1,100 @@
+"""declare_parameters: defaults, overrides from a --params-file YAML, types, descriptors."""
+from __future__ import annotations
+
+import pytest
+import rclpy
+import yaml
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from guidance_nodes.errors import GuidanceError
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+
+SPECS = (
+    ParamSpec('pair_tolerance_s', 0.04, 'largest stamp difference that still pairs, seconds'),
+    ParamSpec('rig_file', '', 'rig.yaml path; empty = the default rig'),
+    ParamSpec('queue_depth', 5, 'subscription queue'),
+    ParamSpec('publish_points', True, 'publish /floor/points'),
+    ParamSpec('bearings_deg', [-90.0, 90.0], 'scan range'),
+    ParamSpec('grid.resolution_m', 0.05, 'cell size, metres'),
+    ParamSpec('frame_id', 'user_footprint', 'output frame', read_only=True),
+)
+
+
+def node_with(tmp_path, overrides: dict | None, name: str = 'param_test_node'):
+    args = []
+    if overrides is not None:
+        path = tmp_path / 'params.yaml'
+        path.write_text(yaml.safe_dump({name: {'ros__parameters': overrides}}))
+        args = ['--ros-args', '--params-file', str(path)]
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=args)
+    return ctx, Node(name, context=ctx)
+
+
+@pytest.fixture
+def made(tmp_path):
+    created = []
+
+    def make(overrides=None):
+        ctx, node = node_with(tmp_path, overrides)
+        created.append((ctx, node))
+        return node
+    yield make
+    for ctx, node in created:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+def test_defaults_and_descriptors(made):
+    node = made()
+    p = declare_parameters(node, SPECS)
+    assert (p.pair_tolerance_s, p.rig_file, p.queue_depth, p.publish_points) == (0.04, '', 5, True)
+    assert p.bearings_deg == [-90.0, 90.0] and p.grid_resolution_m == 0.05
+    assert node.describe_parameter('pair_tolerance_s').description.startswith('largest stamp')
+    assert node.describe_parameter('frame_id').read_only
+
+
+def test_params_file_overrides(made):
+    node = made({'pair_tolerance_s': 0.02, 'rig_file': '/tmp/rig.yaml', 'queue_depth': 9,
+                 'publish_points': False, 'bearings_deg': [-45, 45], 'grid': {'resolution_m': 0.025},
+                 'frame_id': 'map'})
+    p = declare_parameters(node, SPECS)
+    assert p.pair_tolerance_s == 0.02 and p.rig_file == '/tmp/rig.yaml' and p.queue_depth == 9
+    assert p.publish_points is False and p.grid_resolution_m == 0.025 and p.frame_id == 'map'
+    # integers in YAML for float parameters are accepted as floats
+    assert p.bearings_deg == [-45.0, 45.0] and all(type(v) is float for v in p.bearings_deg)
+
+
+def test_integer_for_float_becomes_float(made):
+    node = made({'pair_tolerance_s': 1})
+    p = declare_parameters(node, SPECS)
+    assert p.pair_tolerance_s == 1.0 and type(p.pair_tolerance_s) is float
+    assert node.get_parameter('pair_tolerance_s').type_ == Parameter.Type.DOUBLE
+
+
+@pytest.mark.parametrize('overrides, message', [
+    ({'pair_tolerance_s': 'soon'}, "parameter pair_tolerance_s must be a number, got 'soon'"),
+    ({'queue_depth': 2.5}, 'parameter queue_depth must be an integer, got 2.5'),
+    ({'publish_points': 1}, 'parameter publish_points must be a boolean, got 1'),
+    ({'bearings_deg': ['a', 'b']}, 'parameter bearings_deg must be a list of numbers'),
+])
+def test_wrong_types_refused(made, overrides, message):
+    node = made(overrides)
+    with pytest.raises(GuidanceError, match=message):
+        declare_parameters(node, SPECS)
+
+
+def test_runtime_changes_checked(made):
+    node = made()
+    declare_parameters(node, SPECS)
+    bad = node.set_parameters([Parameter('queue_depth', value='many')])[0]
+    assert not bad.successful and 'queue_depth must be an integer' in bad.reason
+    ok = node.set_parameters([Parameter('pair_tolerance_s', value=0.1)])[0]
+    assert ok.successful and node.get_parameter('pair_tolerance_s').value == 0.1
+    assert not node.set_parameters([Parameter('frame_id', value='map')])[0].successful
+
+
+def test_untyped_default_refused(made):
+    with pytest.raises(ValueError, match='empty list'):
+        declare_parameters(made(), (ParamSpec('names', [], 'no type'),))

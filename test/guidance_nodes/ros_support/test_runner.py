@@ -1,0 +1,96 @@
+"""run_node in a real process: params file, SIGTERM / SIGINT shut down cleanly, start-up errors."""
+from __future__ import annotations
+
+import json
+import signal
+import time
+
+import pytest
+import yaml
+
+from ros_support_helpers import start_peer, stop
+
+
+def read_params(proc, timeout_s: float = 20.0) -> dict:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if line.startswith('PARAMS '):
+            return json.loads(line[len('PARAMS '):])
+        if not line and proc.poll() is not None:
+            break
+    raise AssertionError(f'the peer printed no parameters (exit {proc.poll()}): {proc.stderr.read()}')
+
+
+def test_params_file_and_sigterm(tmp_path):
+    params = tmp_path / 'runner_peer.yaml'
+    params.write_text(yaml.safe_dump({'runner_peer': {'ros__parameters': {
+        'label': 'from the yaml file', 'thresholds': [2, 3], 'max_count': 11, 'period_s': 1}}}))
+    proc = start_peer('--params-file', str(params), '-p', 'frame_id:=cli_frame')
+    try:
+        got = read_params(proc)
+        assert got['label'] == 'from the yaml file' and got['max_count'] == 11
+        assert got['thresholds'] == [2.0, 3.0] and got['period_s'] == 1.0
+        assert got['frame_id'] == 'cli_frame' and got['latency_s'] == 0.012   # default kept
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGTERM)
+        rc = proc.wait(timeout=10)
+        assert rc == 0 and time.monotonic() - t0 < 5
+        err = proc.stderr.read()
+        assert 'SIGTERM received, shutting down' in err and 'Traceback' not in err
+    finally:
+        stop(proc)
+
+
+def test_sigint_is_clean():
+    proc = start_peer()
+    try:
+        read_params(proc)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=10) == 0
+        err = proc.stderr.read()
+        assert 'SIGINT received' in err and 'Traceback' not in err and 'KeyboardInterrupt' not in err
+    finally:
+        stop(proc)
+
+
+@pytest.mark.parametrize('ros_args, message', [
+    (('-p', 'fail_at_start:=true'), 'cannot start: the rig file /nonexistent/rig.yaml cannot be read'),
+    (('-p', 'period_s:=fast'), "cannot start: parameter period_s must be a number, got 'fast'"),
+])
+def test_startup_error_is_one_line_and_exit_1(ros_args, message):
+    proc = start_peer(*ros_args)
+    try:
+        rc = proc.wait(timeout=20)
+        err = proc.stderr.read()
+        lines = [line for line in err.splitlines() if line.strip()]
+        assert rc == 1
+        assert len(lines) == 1 and message in lines[0] and '[ERROR]' in lines[0], err
+    finally:
+        stop(proc)
+
+
+def test_malformed_params_file_is_one_line(tmp_path):
+    params = tmp_path / 'bad.yaml'
+    params.write_text('runner_peer:\n  ros__parameters:\n    thresholds: [1, 2.5]\n')  # mixed types: rcl refuses
+    proc = start_peer('--params-file', str(params))
+    try:
+        assert proc.wait(timeout=20) == 1
+        err = proc.stderr.read()
+        assert 'cannot start' in err and 'Traceback' not in err, err
+    finally:
+        stop(proc)
+
+
+def test_error_escaping_a_callback_does_not_end_the_node():
+    proc = start_peer('-p', 'raise_in_callback:=true')
+    try:
+        read_params(proc)
+        time.sleep(1.5)
+        assert proc.poll() is None, proc.stderr.read()      # still running
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=10) == 0
+        err = proc.stderr.read()
+        assert 'MessageError: image 5x4 bgr8: data has 59 bytes' in err and 'Traceback' not in err
+    finally:
+        stop(proc)

@@ -1,0 +1,35 @@
+"""Fixtures of the msg_adapters tests: both message-type namespaces and real CDR round trips."""
+from __future__ import annotations
+
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+
+from msg_adapters import RCLPY, ROSBAGS
+
+
+def wire_roundtrip(msg, types):
+    """msg serialised to CDR and read back by the same library (what a subscriber/bag reader sees)."""
+    if types is RCLPY:
+        return deserialize_message(serialize_message(msg), type(msg))
+    store = ROSBAGS.typestore
+    return store.deserialize_cdr(store.serialize_cdr(msg, msg.__msgtype__), msg.__msgtype__)
+
+
+def cross_roundtrip(msg, types):
+    """msg serialised by one library, deserialised by the other (live topic -> bag and back)."""
+    if types is RCLPY:
+        name = type(msg).__module__.split('.')[0] + '/msg/' + type(msg).__name__
+        return ROSBAGS.typestore.deserialize_cdr(serialize_message(msg), name)
+    data = bytes(ROSBAGS.typestore.serialize_cdr(msg, msg.__msgtype__))
+    return deserialize_message(data, RCLPY.cls(msg.__msgtype__))
+
+
+@pytest.fixture(params=[RCLPY, ROSBAGS], ids=['rclpy', 'rosbags'])
+def types(request):
+    return request.param
+
+
+@pytest.fixture(params=['wire', 'cross'])
+def transport(request):
+    """How a written message reaches the reader: same-library CDR, or the other library's."""
+    return wire_roundtrip if request.param == 'wire' else cross_roundtrip
