@@ -1,0 +1,300 @@
+"""Free space in user_footprint from the expanded floor: an occupancy grid and a free-space scan.
+
+Every grid cell is a point on the floor plane; the fisheye pixel that sees it tells what is
+there. Casting each floor pixel's ray onto the plane (forward) leaves holes far away, where
+one pixel covers many cells; looking up, for each cell, the pixel its centre projects to
+(backward) gives the same answer where pixels are dense and no holes where they are sparse.
+The projection goes through a (theta, phi) -> pixel table built once per camera model from
+the model's own ``project``, so any model (equidistant, ocam) costs the same per frame.
+
+Labels: a cell seen as floor is free (0). A cell seen through a non-floor pixel is hidden
+behind whatever that pixel shows (every floor point is below the horizon, so such a pixel
+shows something standing on the floor nearer to the camera): the non-floor cells next to free
+cells are where the floor stops, the base of the wall or obstacle, and become occupied (100);
+the rest of the shadow stays unknown (-1), as does everything outside the field of view.
+Depth obstacle points, projected vertically onto the floor, are occupied over anything else.
+The wearer's own legs hide the floor right around their feet from the chest-worn fisheye; cells
+whose line of sight crosses a box standing for the legs (FreeSpaceOptions.wearer_*) are floor
+the wearer stands on, and count as free when any floor is seen at all.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from guidance_nodes.camera_models import CameraModel
+from guidance_nodes.errors import GuidanceError
+from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+
+FREE = 0
+OCCUPIED = 100
+UNKNOWN = -1
+
+SCAN_ANGLE_MIN_DEG = -90.0
+SCAN_ANGLE_INCREMENT_DEG = 1.0
+SCAN_BEAMS = 181
+SCAN_RANGE_MAX_M = 20.0
+
+_TABLE_THETA_STEPS = 512
+_TABLE_PHI_STEPS = 1024
+_RIM_ROWS = 2    # ~0.35 deg of a 91 deg half field of view
+
+
+@dataclass(frozen=True)
+class GridSpec:
+    """Extent and resolution of the grid in user_footprint (rows along +y, columns along +x)."""
+
+    resolution_m: float = 0.05
+    x_behind_m: float = 2.0
+    x_ahead_m: float = 20.5
+    y_side_m: float = 20.5   # to each side
+
+    def __post_init__(self) -> None:
+        if not (self.resolution_m > 0 and math.isfinite(self.resolution_m)):
+            raise GuidanceError(f'grid resolution_m must be a positive number, got {self.resolution_m}')
+        if self.x_behind_m < 0 or self.x_ahead_m <= 0 or self.y_side_m <= 0:
+            raise GuidanceError(f'grid extent must be x_behind_m >= 0, x_ahead_m > 0, y_side_m > 0, '
+                                f'got {self.x_behind_m}, {self.x_ahead_m}, {self.y_side_m}')
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (int(round(2 * self.y_side_m / self.resolution_m)),
+                int(round((self.x_behind_m + self.x_ahead_m) / self.resolution_m)))
+
+    @property
+    def origin_xy(self) -> tuple[float, float]:
+        """Outer corner of cell (0, 0), as OccupancyGrid.info.origin."""
+        return (-self.x_behind_m, -self.y_side_m)
+
+    def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """x of each column (W,) and y of each row (H,), metres."""
+        rows, cols = self.shape
+        ox, oy = self.origin_xy
+        return (ox + (np.arange(cols) + 0.5) * self.resolution_m,
+                oy + (np.arange(rows) + 0.5) * self.resolution_m)
+
+    def cell_of(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rows, cols, inside) of points (N, 2) in user_footprint."""
+        ox, oy = self.origin_xy
+        cols = np.floor((xy[:, 0] - ox) / self.resolution_m)
+        rows = np.floor((xy[:, 1] - oy) / self.resolution_m)
+        h, w = self.shape
+        inside = (cols >= 0) & (cols < w) & (rows >= 0) & (rows < h)
+        return rows.astype(np.int64), cols.astype(np.int64), inside
+
+
+@dataclass(frozen=True)
+class FreeSpaceOptions:
+    floor_threshold: int = 128            # mask value at or above which a pixel is floor
+    obstacle_min_height_m: float = 0.05   # depth points lower than this are floor noise
+    obstacle_max_height_m: float = 2.2    # higher than this a walking person passes under
+    obstacle_inflate_cells: int = 1       # grow depth obstacle cells (sparse or voxelised points)
+    scan_start_m: float = 0.3             # where the wearer stands; the scan starts beyond it
+    # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
+    # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
+    wearer_x_m: tuple[float, float] = (-0.5, 0.15)
+    wearer_half_width_m: float = 0.22
+    wearer_top_m: float = 0.9             # 0 turns the wearer's zone off
+
+
+@dataclass(frozen=True)
+class FreeSpaceResult:
+    cells: np.ndarray     # (H, W) int8: 0 free, 100 occupied, -1 unknown
+    scan_m: np.ndarray    # (181,) float32 free distance per bearing -90..90 deg
+    reason: str = ''      # why the grid is degenerate ('' when floor was seen)
+
+    @property
+    def ok(self) -> bool:
+        return not self.reason
+
+
+@dataclass(frozen=True)
+class _DirectionTable:
+    """Pixel (u, v) and validity for off-axis angle theta (rows) and azimuth phi (columns)."""
+
+    table: np.ndarray         # (T, P + 1, 3) float32: u, v, valid (1.0 / 0.0)
+    theta_scale: float        # table row per radian
+    phi_scale: float          # table column per radian
+
+
+@functools.lru_cache(maxsize=4)
+def _direction_table(model: CameraModel) -> _DirectionTable:
+    """Sample model.project on a (theta, phi) lattice once; bilinear lookups are then exact to ~0.01 px."""
+    theta_max = model.max_angle_rad
+    theta = np.linspace(0.0, theta_max, _TABLE_THETA_STEPS)
+    phi = np.linspace(-math.pi, math.pi, _TABLE_PHI_STEPS + 1)
+    T, P = np.meshgrid(theta, phi, indexing='ij')
+    dirs = np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1).reshape(-1, 3)
+    uv, valid = model.project(dirs)
+    table = np.zeros((len(theta), len(phi), 3), dtype=np.float32)
+    table[..., 0] = np.where(valid, uv[:, 0], 0.0).reshape(T.shape)
+    table[..., 1] = np.where(valid, uv[:, 1], 0.0).reshape(T.shape)
+    table[..., 2] = valid.reshape(T.shape)
+    # The last rows are the rim of the field of view: leave them out, so that no interpolated
+    # cell (between table rows or between looked-up cells) is claimed beyond the rim.
+    table[-_RIM_ROWS:, :, 2] = 0.0
+    table.setflags(write=False)
+    return _DirectionTable(table=table, theta_scale=(len(theta) - 1) / theta_max,
+                           phi_scale=_TABLE_PHI_STEPS / (2 * math.pi))
+
+
+def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
+                spec: GridSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Fisheye pixel (u, v) that sees each cell centre on the floor, and whether it is in view.
+
+    The cell -> pixel map is smooth, so it is looked up on every second cell and bilinearly
+    interpolated in between (0.3-0.5 px from the exact projection within 10 m, 4x less work).
+    """
+    rows, cols = spec.shape
+    (ox, oy), step = spec.origin_xy, 2 * spec.resolution_m
+    x = ox + step * (np.arange((cols + 1) // 2) + 0.5)      # centres of 2x2 blocks of cells
+    y = oy + step * (np.arange((rows + 1) // 2) + 0.5)
+    u, v, valid = _lookup_pixels(model, T_fisheye_footprint, x, y)
+    # With scale 2, cv2.resize puts coarse centre i at fine coordinate 2 i + 0.5: the cell centres.
+    fine = cv2.resize(cv2.merge([u, v, valid]), None, fx=2, fy=2, interpolation=cv2.INTER_LINEAR)[:rows, :cols]
+    u, v, valid = cv2.split(fine)
+    # Cells near the edge of the view interpolate with invalid entries: unknown.
+    return u, v, valid > 0.999
+
+
+def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.ndarray,
+                   y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(u, v, validity as 0/1 float32) of floor points (x[col], y[row]), through the (theta, phi) table."""
+    R = T_fisheye_footprint[:3, :3].astype(np.float32)
+    t = T_fisheye_footprint[:3, 3].astype(np.float32)
+    x32, y32 = x.astype(np.float32), y.astype(np.float32)
+    # Floor points (x, y, 0) in the fisheye frame, separably: rows carry y, columns carry x.
+    X = np.add.outer(y32 * R[0, 1] + t[0], x32 * R[0, 0])
+    Y = np.add.outer(y32 * R[1, 1] + t[1], x32 * R[1, 0])
+    Z = np.add.outer(y32 * R[2, 1] + t[2], x32 * R[2, 0])
+    lut = _direction_table(model)
+    map_rows = np.arctan2(np.sqrt(X * X + Y * Y), Z)
+    map_rows *= np.float32(lut.theta_scale)
+    map_cols = np.arctan2(Y, X)
+    map_cols += np.float32(math.pi)
+    map_cols *= np.float32(lut.phi_scale)
+    looked_up = cv2.remap(lut.table, map_cols, map_rows, cv2.INTER_LINEAR,
+                          borderMode=cv2.BORDER_CONSTANT, borderValue=(0.0, 0.0, 0.0))
+    return cv2.split(looked_up)
+
+
+def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptions) -> np.ndarray:
+    """Cells whose line of sight from the camera (camera_fp, user_footprint) crosses the wearer's box."""
+    hidden = np.zeros(spec.shape, dtype=bool)
+    top = options.wearer_top_m
+    if top <= 0 or camera_fp[2] <= top:
+        return hidden
+    (x0, x1), half = options.wearer_x_m, options.wearer_half_width_m
+    # Nothing beyond where a ray over the box's farthest top corner meets the floor is hidden.
+    corner = max(math.hypot(x - camera_fp[0], y - camera_fp[1]) for x in (x0, x1) for y in (-half, half))
+    reach = corner * camera_fp[2] / (camera_fp[2] - top)
+    x, y = spec.cell_centres()
+    cols = np.flatnonzero(np.abs(x - camera_fp[0]) <= reach)
+    rows = np.flatnonzero(np.abs(y - camera_fp[1]) <= reach)
+    if not len(cols) or not len(rows):
+        return hidden
+    X, Y = np.meshgrid(x[cols], y[rows])
+    # Slab test on the segment camera -> cell, t in [0, 1]; z is in the box below its top.
+    t_lo = np.full(X.shape, (camera_fp[2] - top) / camera_fp[2])
+    t_hi = np.ones(X.shape)
+    for p, o, lo, hi in ((X, camera_fp[0], x0, x1), (Y, camera_fp[1], -half, half)):
+        d = p - o
+        with np.errstate(divide='ignore', invalid='ignore'):
+            ta, tb = (lo - o) / d, (hi - o) / d
+        inside_slab = (o >= lo) & (o <= hi)
+        t_lo = np.maximum(t_lo, np.where(d == 0, np.where(inside_slab, 0.0, np.inf), np.minimum(ta, tb)))
+        t_hi = np.minimum(t_hi, np.where(d == 0, np.where(inside_slab, 1.0, -np.inf), np.maximum(ta, tb)))
+    hidden[rows[0]:rows[-1] + 1, cols[0]:cols[-1] + 1] = t_lo <= t_hi
+    return hidden
+
+
+def prepare_tables(model: CameraModel, spec: GridSpec, *, options: FreeSpaceOptions = FreeSpaceOptions()) -> None:
+    """Build the per-model and per-grid lookup tables now (a node does this at start-up, not on frame 1)."""
+    _direction_table(model)
+    _scan_table(spec, float(options.scan_start_m), float(SCAN_RANGE_MAX_M))
+
+
+def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fisheye_depth: np.ndarray,
+                       model: CameraModel, obstacle_points: np.ndarray | None, spec: GridSpec, *,
+                       options: FreeSpaceOptions = FreeSpaceOptions()) -> FreeSpaceResult:
+    """The occupancy grid and scan of one capture; degenerate (all unknown, scan 0) with a reason."""
+    shape = spec.shape
+    unknown = np.full(shape, UNKNOWN, dtype=np.int8)
+    if plane is None:
+        return FreeSpaceResult(unknown, np.zeros(SCAN_BEAMS, np.float32), 'no floor plane')
+    mask = np.asarray(floor_mask)
+    if mask.shape != (model.height, model.width):
+        return FreeSpaceResult(unknown, np.zeros(SCAN_BEAMS, np.float32),
+                               f'expanded mask is {mask.shape[1::-1]} pixels, the fisheye is '
+                               f'{model.width}x{model.height}')
+    T_depth_footprint = footprint_transform(plane)
+    T_fisheye_footprint = np.asarray(T_fisheye_depth, float) @ T_depth_footprint
+    u, v, in_view = cell_pixels(model, T_fisheye_footprint, spec)
+    mask8 = mask if mask.dtype == np.uint8 else np.clip(mask, 0, 255).astype(np.uint8)
+    seen = cv2.remap(mask8, u, v, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    free = in_view & (seen >= options.floor_threshold)
+    not_floor = in_view & ~free
+    if free.any():   # the floor the wearer's legs hide is the floor seen around them
+        hidden = wearer_shadow(spec, invert_transform(T_fisheye_footprint)[:3, 3], options) & not_floor
+        free |= hidden
+        not_floor &= ~hidden
+    near_free = cv2.dilate(free.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    cells = unknown
+    cells[free] = FREE
+    cells[not_floor & near_free] = OCCUPIED
+    _mark_depth_obstacles(cells, obstacle_points, invert_transform(T_depth_footprint), spec, options)
+    if not free.any():
+        return FreeSpaceResult(cells, np.zeros(SCAN_BEAMS, np.float32), 'no floor seen in the expanded mask')
+    return FreeSpaceResult(cells, free_space_scan(cells, spec, start_m=options.scan_start_m))
+
+
+def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
+                          T_footprint_depth: np.ndarray, spec: GridSpec, options: FreeSpaceOptions) -> None:
+    """Set the cells below obstacle points (depth frame) to OCCUPIED, in place on our own grid."""
+    if obstacle_points is None or len(obstacle_points) == 0:
+        return
+    p = transform_points(T_footprint_depth, np.asarray(obstacle_points, float).reshape(-1, 3))
+    keep = np.isfinite(p).all(axis=1) & (p[:, 2] >= options.obstacle_min_height_m) \
+        & (p[:, 2] <= options.obstacle_max_height_m)
+    rows, cols, inside = spec.cell_of(p[keep, :2])
+    hit = np.zeros(cells.shape, dtype=np.uint8)
+    hit[rows[inside], cols[inside]] = 1
+    if options.obstacle_inflate_cells > 0:
+        k = 2 * options.obstacle_inflate_cells + 1
+        hit = cv2.dilate(hit, np.ones((k, k), np.uint8))
+    cells[hit.astype(bool)] = OCCUPIED
+
+
+@dataclass(frozen=True)
+class _ScanTable:
+    flat_index: np.ndarray   # (181, S) int32 into the padded grid; outside the grid -> a blocked cell
+    range_m: np.ndarray      # (S,) float32 distance of each sample
+
+
+@functools.lru_cache(maxsize=8)
+def _scan_table(spec: GridSpec, start_m: float, range_max_m: float) -> _ScanTable:
+    """Samples every quarter cell along each bearing's thin ray, as padded-grid cell indices."""
+    step = spec.resolution_m / 4
+    r = np.arange(start_m, range_max_m + step / 2, step)
+    b = np.radians(SCAN_ANGLE_MIN_DEG + SCAN_ANGLE_INCREMENT_DEG * np.arange(SCAN_BEAMS))
+    xy = np.stack([np.outer(np.cos(b), r), np.outer(np.sin(b), r)], axis=-1).reshape(-1, 2)
+    rows, cols, inside = spec.cell_of(xy)
+    width = spec.shape[1] + 2
+    flat = np.where(inside, (rows + 1) * width + cols + 1, 0).reshape(SCAN_BEAMS, len(r))
+    flat = np.concatenate([flat, np.zeros((SCAN_BEAMS, 1), flat.dtype)], axis=1)   # always blocked
+    ranges = np.append(r, range_max_m).astype(np.float32)
+    return _ScanTable(flat.astype(np.int32), ranges)
+
+
+def free_space_scan(cells: np.ndarray, spec: GridSpec, *, start_m: float = 0.3,
+                    range_max_m: float = SCAN_RANGE_MAX_M) -> np.ndarray:
+    """Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not free."""
+    table = _scan_table(spec, float(start_m), float(range_max_m))
+    blocked = np.ones((cells.shape[0] + 2, cells.shape[1] + 2), dtype=bool)
+    blocked[1:-1, 1:-1] = cells != FREE
+    hit = blocked.ravel()[table.flat_index]
+    return np.minimum(table.range_m[np.argmax(hit, axis=1)], np.float32(range_max_m))

@@ -1,0 +1,154 @@
+"""free_space: /floor/expanded_mask + /floor/plane + /obstacles/points -> /free_space/grid, /free_space/scan.
+
+Every expanded mask yields one grid (latched, as map_server) and one scan stamped by it. The
+plane and the obstacle points are paired by stamp (exact, else nearest within
+pair_tolerance_s); a mask with floor waits up to input_wait_s for them, then goes without.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import fields
+
+import numpy as np
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import OccupancyGrid
+from rclpy.node import Node
+from sensor_msgs.msg import Image, LaserScan, PointCloud2
+
+from guidance_nodes import paths, topics
+from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.floor_frame import plane_from_footprint
+from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
+                                       FreeSpaceOptions, GridSpec, compute_free_space,
+                                       prepare_tables)
+from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.qos import LATCHED_QOS, STREAM_QOS
+from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
+                          ranges_to_scan, stamp_to_ns, transform_to_matrix)
+
+PARAMS = (
+    ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
+    ParamSpec('pair_tolerance_s', 0.04, 'plane / obstacles pair with a mask stamped within this'),
+    ParamSpec('input_wait_s', 1.0, 'how long a mask with floor waits for its plane and obstacles'),
+    ParamSpec('grid.resolution_m', 0.05, 'cell size (the contract wants 0.05 or finer)'),
+    ParamSpec('grid.x_behind_m', 2.0, 'grid extent behind the user'),
+    ParamSpec('grid.x_ahead_m', 20.5, 'grid extent ahead (>= 15; 20.5 lets sectors reach max)'),
+    ParamSpec('grid.y_side_m', 20.5, 'grid extent to each side (>= 10)'),
+    ParamSpec('floor_threshold', 128, 'mask value at or above which a pixel is floor'),
+    ParamSpec('obstacle_min_height_m', 0.05, 'depth points lower than this are not obstacles'),
+    ParamSpec('obstacle_max_height_m', 2.2, 'depth points higher than this are not obstacles'),
+    ParamSpec('obstacle_inflate_cells', 1, 'grow depth obstacle cells by this many cells'),
+    ParamSpec('scan_start_m', 0.3, 'the scan starts beyond where the wearer stands'),
+    ParamSpec('wearer_x_m', [-0.5, 0.15], "the wearer's legs: a box from x0 to x1 (user_footprint) ..."),
+    ParamSpec('wearer_half_width_m', 0.22, '... this wide to each side ...'),
+    ParamSpec('wearer_top_m', 0.9, '... and this high; floor it hides counts as free (0: off)'),
+)
+_OPTIONS = tuple(f.name for f in fields(FreeSpaceOptions))
+
+
+class FreeSpaceNode(Node):
+    NODE_NAME = 'free_space'
+
+    def __init__(self) -> None:
+        super().__init__(self.NODE_NAME)
+        self.p = p = declare_parameters(self, PARAMS)
+        self.rig = load_rig(p.rig_file or paths.default_rig_file())
+        self.model = fisheye_model(self.rig.fisheye)
+        self.spec = GridSpec(p.grid_resolution_m, p.grid_x_behind_m, p.grid_x_ahead_m, p.grid_y_side_m)
+        self.options = FreeSpaceOptions(**{name: _tuple(getattr(p, name)) for name in _OPTIONS})
+        self.health = NodeHealth(self, 'free space')
+        if self.spec.resolution_m > 0.05 or p.grid_x_ahead_m < 15 or p.grid_y_side_m < 10:
+            self.health.set_status('warn', 'grid smaller or coarser than the contract (0.05 m, 15 m, 10 m)')
+        tolerance = seconds_to_ns(p.pair_tolerance_s)
+        self.planes = StampCache(tolerance, capacity=30)
+        self.obstacles = StampCache(tolerance, capacity=30)
+        self.pending: list[tuple[int, np.ndarray | None, float]] = []   # (stamp, mask, arrival)
+        self.grid_pub = self.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED_QOS)
+        self.scan_pub = self.create_publisher(LaserScan, topics.FREE_SPACE_SCAN, STREAM_QOS)
+        self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
+        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
+        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, STREAM_QOS)
+        self.create_timer(0.02, self._flush)
+        # Build the cell -> pixel and scan tables now rather than on the first frame.
+        prepare_tables(self.model, self.spec, options=self.options)
+
+    def _on_plane(self, msg: TransformStamped) -> None:
+        try:
+            self.planes.put(stamp_to_ns(msg.header.stamp), plane_from_footprint(transform_to_matrix(msg)))
+        except (MessageError, ValueError) as err:
+            self.health.reject(f'bad /floor/plane: {err}')
+        self._flush()
+
+    def _on_obstacles(self, msg: PointCloud2) -> None:
+        try:
+            self.obstacles.put(stamp_to_ns(msg.header.stamp), cloud_to_points(msg))
+        except MessageError as err:
+            self.health.reject(f'bad /obstacles/points: {err}')
+        self._flush()
+
+    def _on_mask(self, msg: Image) -> None:
+        self.health.frame_in()
+        stamp = stamp_to_ns(msg.header.stamp)
+        try:
+            mask = image_to_array(msg)
+            if mask.ndim != 2 or mask.shape != (self.model.height, self.model.width):
+                raise MessageError(f'expanded mask must be mono8 of the fisheye size '
+                                   f'{self.model.width}x{self.model.height}, got {msg.width}x{msg.height} '
+                                   f'{msg.encoding}')
+        except MessageError as err:
+            self.health.reject(f'bad /floor/expanded_mask: {err}')
+            mask = None     # still answer this stamp, with an all-unknown grid
+        self.pending.append((stamp, mask, time.monotonic()))
+        self._flush()
+
+    def _flush(self) -> None:
+        """Process every pending mask whose inputs are in, or whose wait is over."""
+        now = time.monotonic()
+        still = []
+        for stamp, mask, arrived in self.pending:
+            plane = self.planes.nearest(stamp)
+            obstacles = self.obstacles.nearest(stamp)
+            has_floor = mask is not None and bool(mask.any())
+            ready = not has_floor or (plane is not None and obstacles is not None)
+            if ready or now - arrived >= self.p.input_wait_s:
+                if not ready:
+                    self.health.reject(f'mask {stamp} waited {self.p.input_wait_s} s for its plane '
+                                       f'({plane is not None}) and obstacles ({obstacles is not None})')
+                self._publish(stamp, mask, _item(plane), _item(obstacles), arrived)
+            else:
+                still.append((stamp, mask, arrived))
+        self.pending = still
+
+    def _publish(self, stamp: int, mask, plane, obstacle_points, arrived: float) -> None:
+        mask = np.zeros((self.model.height, self.model.width), np.uint8) if mask is None else mask
+        result = compute_free_space(mask, plane, self.rig.T_fisheye_depth, self.model, obstacle_points,
+                                    self.spec, options=self.options)
+        header = make_header(stamp, topics.FOOTPRINT_FRAME)
+        self.grid_pub.publish(grid_to_occupancy(result.cells, self.spec.resolution_m, self.spec.origin_xy, header))
+        self.scan_pub.publish(ranges_to_scan(result.scan_m, math.radians(SCAN_ANGLE_MIN_DEG),
+                                             math.radians(SCAN_ANGLE_INCREMENT_DEG), SCAN_RANGE_MAX_M, header))
+        self.health.set_value('last_grid', result.reason or 'floor seen')
+        self.health.frame_out(time.monotonic() - arrived)
+
+
+def _tuple(value):
+    return tuple(value) if isinstance(value, list) else value
+
+
+def _item(found: tuple[int, object] | None) -> object | None:
+    """The item of a StampCache.nearest answer."""
+    return None if found is None else found[1]
+
+
+def main(args=None) -> int:
+    return run_node(FreeSpaceNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,130 @@
+"""overlay: fisheye image + expanded mask + plane + doors + sectors -> /guidance/overlay (bgr8).
+
+Inputs are cached by stamp; the picture of a capture is drawn when its /guidance/sectors
+(the last stage) and its image are in, with the doors of that stamp if they come within
+doors_wait_s of the sectors.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from geometry_msgs.msg import PoseArray, TransformStamped
+from rclpy.node import Node
+from sensor_msgs.msg import CompressedImage, Image, LaserScan
+from std_msgs.msg import String
+
+from guidance_nodes import paths, topics
+from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.floor_frame import plane_from_footprint
+from guidance_nodes.overlay import OverlayOptions, render_overlay
+from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
+                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns, transform_to_matrix)
+
+PARAMS = (
+    ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
+    ParamSpec('pair_tolerance_s', 0.04, 'inputs pair with a capture stamped within this'),
+    ParamSpec('doors_wait_s', 0.3, 'how long a capture waits for its doors before it is drawn without'),
+    ParamSpec('image_wait_s', 2.0, 'how long sectors wait for their fisheye image before the capture is dropped'),
+    ParamSpec('cache_frames', 20, 'captures of each input kept while waiting for their sectors'),
+)
+
+
+class OverlayNode(Node):
+    NODE_NAME = 'overlay'
+
+    def __init__(self) -> None:
+        super().__init__(self.NODE_NAME)
+        self.p = p = declare_parameters(self, PARAMS)
+        self.rig = load_rig(p.rig_file or paths.default_rig_file())
+        self.model = fisheye_model(self.rig.fisheye)
+        self.options = OverlayOptions()
+        self.health = NodeHealth(self, 'overlay')
+        tol, n = seconds_to_ns(p.pair_tolerance_s), p.cache_frames
+        self.images, self.masks, self.planes = StampCache(tol, n), StampCache(tol, n), StampCache(tol, n)
+        self.doors = StampCache(tol, n)
+        self.waiting: dict[int, tuple[LaserScan, float]] = {}   # stamp -> (sectors, arrival)
+        self.command = ''
+        self.pub = self.create_publisher(Image, topics.GUIDANCE_OVERLAY, STREAM_QOS)
+        sub = self.create_subscription
+        sub(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
+        sub(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
+        sub(Image, topics.FLOOR_EXPANDED_MASK, lambda m: self._keep(self.masks, m), STREAM_QOS)
+        sub(TransformStamped, topics.FLOOR_PLANE, lambda m: self._keep(self.planes, m), STREAM_QOS)
+        sub(PoseArray, topics.DOOR_POSES, self._on_doors, STREAM_QOS)
+        sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, STREAM_QOS)
+        sub(String, topics.GUIDANCE_COMMAND, lambda m: setattr(self, 'command', m.data), STREAM_QOS)
+        self.create_timer(0.05, self._flush)
+
+    def _keep(self, cache: StampCache, msg) -> None:
+        """Cache the raw message (decoded only if drawn)."""
+        cache.put(stamp_to_ns(msg.header.stamp), msg)
+
+    def _on_image(self, msg) -> None:
+        self._keep(self.images, msg)
+        self._flush()
+
+    def _on_doors(self, msg: PoseArray) -> None:
+        self._keep(self.doors, msg)
+        self._flush()
+
+    def _on_sectors(self, msg: LaserScan) -> None:
+        self.health.frame_in()
+        self.waiting[stamp_to_ns(msg.header.stamp)] = (msg, time.monotonic())
+        self._flush()
+
+    def _flush(self) -> None:
+        """Draw each waiting capture once its image is in and its doors are in or overdue."""
+        now = time.monotonic()
+        for stamp, (sectors, arrived) in list(self.waiting.items()):
+            has_image = self.images.nearest(stamp) is not None
+            doors_done = self.doors.nearest(stamp) is not None or now - arrived >= self.p.doors_wait_s
+            if has_image and doors_done:
+                del self.waiting[stamp]
+                self._draw(stamp, sectors)
+            elif not has_image and now - arrived >= self.p.image_wait_s:
+                del self.waiting[stamp]
+                self.health.reject(f'no fisheye image came for capture {stamp}; not drawn')
+
+    def _take(self, cache: StampCache, stamp: int, decode, default):
+        """decode() of the cached message nearest to stamp; default when none or malformed."""
+        found = cache.nearest(stamp)
+        return default if found is None else self._take_msg(found[1], decode, default)
+
+    def _take_msg(self, msg, decode, default=None):
+        try:
+            return decode(msg)
+        except (MessageError, ValueError) as err:
+            self.health.reject(f'drawing without a malformed {type(msg).__name__}: {err}')
+            return default
+
+    def _draw(self, stamp: int, sectors: LaserScan) -> None:
+        started = time.monotonic()
+        image = self.images.nearest(stamp)
+        try:
+            bgr = colour_image_to_bgr(image[1])
+        except MessageError as err:
+            self.health.reject(f'bad fisheye image for capture {stamp}: {err}')
+            return
+        picture = render_overlay(
+            bgr, self.model, self.rig.T_fisheye_depth,
+            floor_mask=self._take(self.masks, stamp, image_to_array, None),
+            plane=self._take(self.planes, stamp, lambda m: plane_from_footprint(transform_to_matrix(m)), None),
+            sector_distances_m=self._take_msg(sectors, scan_to_ranges), command=self.command,
+            door_poses_fp=list(self._take(self.doors, stamp, pose_array_to_matrices, ())), options=self.options)
+        self.pub.publish(array_to_image(picture, 'bgr8', make_header(image[0], self.rig.fisheye.frame_id)))
+        self.health.frame_out(time.monotonic() - started)
+
+
+def main(args=None) -> int:
+    return run_node(OverlayNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,81 @@
+"""The overlay picture: floor tint, horizon, sectors, doors and the command where they belong."""
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from guidance_nodes import paths
+from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.floor_frame import FloorPlane, footprint_transform, transform_points
+from guidance_nodes.overlay import DOOR_BGR, HORIZON_BGR, horizon_mask, render_overlay
+from guidance_nodes.rig import load_rig
+
+RIG = load_rig(paths.default_rig_file())
+MODEL = fisheye_model(RIG.fisheye)
+PITCH = math.radians(45)
+PLANE = FloorPlane(np.array([0.0, -math.cos(PITCH), -math.sin(PITCH)]), 1.3)
+T_FISHEYE_FOOTPRINT = RIG.T_fisheye_depth @ footprint_transform(PLANE)
+
+
+def pixel_of(x: float, y: float, z: float = 0.0) -> tuple[int, int]:
+    uv, valid = MODEL.project(transform_points(T_FISHEYE_FOOTPRINT, np.array([[x, y, z]])))
+    assert valid[0]
+    return int(round(uv[0, 0])), int(round(uv[0, 1]))
+
+
+def scene() -> tuple[np.ndarray, np.ndarray]:
+    """A grey room: floor (darker) in the lower part of the image, its mask."""
+    image = np.full((MODEL.height, MODEL.width, 3), (150, 160, 170), np.uint8)
+    mask = np.zeros((MODEL.height, MODEL.width), np.uint8)
+    u0, v0 = pixel_of(4.0, 0.0)
+    mask[v0:, :] = 255
+    image[mask > 0] = (80, 80, 80)
+    return image, mask
+
+
+def test_horizon_is_where_rays_are_parallel_to_the_floor():
+    n_fisheye = RIG.T_fisheye_depth[:3, :3] @ PLANE.normal
+    horizon = horizon_mask(MODEL, n_fisheye)
+    rays, _valid = MODEL.pixel_rays()
+    assert horizon.sum() > 500
+    assert np.abs(rays[horizon] @ n_fisheye).max() < 0.01
+    # With the axis 45 deg down, the horizon straight ahead is 45 deg above the image centre.
+    col = horizon[:, int(MODEL.width // 2)]
+    assert abs(np.flatnonzero(col).mean() - (479.5 - 330 * math.radians(45))) < 2
+
+
+def test_overlay_draws_every_layer_and_leaves_the_input_alone():
+    image, mask = scene()
+    before = image.copy()
+    door = np.eye(4)
+    door[:3, 3] = (6.0, 0.0, 0.0)
+    sectors = [1.5, 4.0, 12.0, 2.5, 0.8]        # Right .. Left
+    out = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
+                         sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
+    cv2.imwrite('/tmp/overlay_test.png', out)
+    np.testing.assert_array_equal(image, before)
+    assert out.shape == image.shape and out.dtype == np.uint8
+    # Floor tinted green: a floor pixel away from the drawings has more green than the input.
+    u, v = 40, MODEL.height - 20
+    assert int(out[v, u, 1]) - int(out[v, u, 2]) > int(image[v, u, 1]) - int(image[v, u, 2]) + 20
+    assert (np.all(out == HORIZON_BGR, axis=-1)).sum() > 500
+    # The door's opening edge, 1 m up its left jamb, is drawn in the door colour (within a few pixels).
+    du, dv = pixel_of(6.0, 0.45, 1.0)
+    patch = out[dv - 3:dv + 4, du - 3:du + 4]
+    assert np.any(np.all(patch == DOOR_BGR, axis=-1))
+    # The Front wedge reaches 12 m: its tint is on the floor 8 m ahead, not on the Left wedge 3 m out.
+    fu, fv = pixel_of(8.0, 0.0)
+    lu, lv = pixel_of(0.0, 3.0)
+    assert not np.array_equal(out[fv, fu], image[fv, fu])
+    assert np.array_equal(out[lv, lu], image[lv, lu]) or mask[lv, lu]
+
+
+def test_overlay_without_a_plane_still_shows_the_image_and_command():
+    image, mask = scene()
+    out = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=None,
+                         sector_distances_m=[0, 0, 0, 0, 0], command='Stop, Front 1')
+    assert out.shape == image.shape
+    assert not np.array_equal(out[:80], image[:80])          # the command banner
+    assert not np.any(np.all(out == HORIZON_BGR, axis=-1))   # no horizon without a plane
