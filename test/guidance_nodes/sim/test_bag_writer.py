@@ -1,0 +1,89 @@
+"""guidance-sim writes complete, reproducible rosbag2 folders and never overwrites one."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from rosbags.highlevel import AnyReader
+
+from guidance_nodes.paths import bags_dir, default_rig_file, shared_data_dir
+from guidance_nodes.rig import load_rig
+from guidance_nodes.sim import cli
+from guidance_nodes.sim.cases import get_case
+from guidance_nodes.sim.generate import FisheyeSample, generate
+
+
+def _raw_messages(bag: Path, limit_stamp_ns: int | None = None) -> list[tuple[str, int, bytes]]:
+    out = []
+    with AnyReader([bag]) as reader:
+        for conn, log_ns, raw in reader.messages():
+            if limit_stamp_ns is None or log_ns <= limit_stamp_ns:
+                out.append((conn.topic, log_ns, bytes(raw)))
+    return sorted(out)
+
+
+@pytest.mark.parametrize('case', ['door2_office_natural', 'clutter_office_unpaired'])
+def test_regenerating_the_first_frame_gives_the_bundled_bytes(tmp_path, case):
+    bundled = bags_dir() / case
+    if not (bundled / 'metadata.yaml').is_file():
+        pytest.skip(f'{bundled} is not generated')
+    code = cli.main(['generate', case, '--out', str(tmp_path), '--frames', '1', '--no-preview'])
+    assert code == 0
+    fresh = _raw_messages(tmp_path / case)
+    last = max(t for _topic, t, _raw in fresh)
+    old = _raw_messages(bundled, last)
+    assert [(a, b) for a, b, _ in fresh] == [(a, b) for a, b, _ in old]
+    for (topic, stamp, a), (_t, _s, b) in zip(fresh, old):
+        assert a == b, f'{topic} at {stamp} differs from the bundled bag'
+    assert (tmp_path / case / 'rig.yaml').is_file()
+    assert not any(p.name.startswith('.') for p in tmp_path.iterdir())   # no work folder left
+
+
+def test_an_existing_folder_is_never_overwritten(tmp_path):
+    target = tmp_path / 'door2_office_natural'
+    target.mkdir()
+    (target / 'keep.txt').write_text('recorded by a user')
+    env = dict(os.environ)
+    result = subprocess.run([sys.executable, '-m', 'guidance_nodes.sim.cli', 'generate', 'door2_office_natural',
+                             '--out', str(tmp_path), '--frames', '1'], capture_output=True, text=True, env=env,
+                            timeout=120)
+    assert result.returncode == 1
+    assert 'exists already' in result.stderr
+    assert (target / 'keep.txt').read_text() == 'recorded by a user'
+    assert sorted(p.name for p in target.iterdir()) == ['keep.txt']
+
+
+def test_list_names_every_case_and_usage_errors_exit_2(capsys):
+    assert cli.main(['list']) == 0
+    out = capsys.readouterr().out
+    for name in cli.CASES:
+        assert name in out
+    with pytest.raises(SystemExit) as err:
+        cli.main(['generate', '--out', '/tmp/x'])
+    assert err.value.code == 2
+    with pytest.raises(SystemExit) as err:
+        cli.main(['generate', 'no_such_case', '--out', '/tmp/x'])
+    assert err.value.code == 2
+
+
+def test_an_ocam_rig_renders_through_its_own_model(tmp_path):
+    calib = shared_data_dir() / 'ocam_corridor_komatsu' / 'calib_results_0.txt'
+    if not calib.is_file():
+        pytest.skip(f'no OCamCalib file at {calib} (shared real data absent)')
+    shutil.copy(calib, tmp_path / calib.name)
+    data = yaml.safe_load(default_rig_file().read_text())
+    data['fisheye'] = dict(frame_id='fisheye_optical_frame', width=1600, height=1600, fov_deg=185,
+                           model='ocam', ocam_file=calib.name)
+    (tmp_path / 'rig.yaml').write_text(yaml.safe_dump(data))
+    rig = load_rig(tmp_path / 'rig.yaml')
+    fish = [s for s in generate(get_case('door2_office_natural'), rig, frames=1) if isinstance(s, FisheyeSample)][0]
+    assert fish.bgr.shape == (1600, 1600, 3) and fish.floor_mask.shape == (1600, 1600)
+    assert fish.bgr[0, 0].max() == 0 and fish.bgr[800, 800].mean() > 20
+    assert 0.1 < (fish.floor_mask > 0).mean() < 0.6
+    assert len(fish.doors) >= 1 and np.all(fish.sectors_m > 0)

@@ -1,0 +1,83 @@
+"""Ground truth: walkable footprints, the true plane and footprint frame, sector distances."""
+import math
+
+import numpy as np
+import pytest
+
+from guidance_nodes.floor_frame import transform_points
+from guidance_nodes.sim import truth
+from guidance_nodes.sim.motion import Gait, Walk, rig_pose
+from guidance_nodes.sim.scene import Box, Cylinder, Lighting, Material, Scene
+
+M = Material('grey', (0.5, 0.5, 0.5))
+
+
+def _grid(free_fn, res=truth.GRID_RESOLUTION_M) -> truth.FreeGrid:
+    reach = truth.RANGE_CAP_M + 0.5
+    empty = truth.FreeGrid(np.zeros((int(round(2 * reach / res)) + 1, int(round((reach + 0.5) / res))), bool),
+                           res, (-0.5, -reach))
+    gx, gy = empty.cell_centres()
+    return truth.FreeGrid(free_fn(gx, gy), res, empty.origin_xy)
+
+
+def test_corridor_is_front_max_when_seen_that_far():
+    # A corridor 2.6 m wide, floor seen to 25 m: the wedge's walls do not shorten Front.
+    sectors = truth.sector_distances(_grid(lambda x, y: (np.abs(y) < 1.275) & (x < 25)))   # walls: cells at 1.3
+    right, front_right, front, front_left, left = sectors
+    assert front == pytest.approx(20.0)
+    # Left's best bearing is its edge, 54 deg: the strip's outer side meets the wall first.
+    edge = (1.3 - 0.35 * math.cos(math.radians(54))) / math.sin(math.radians(54))
+    assert left == pytest.approx(edge, abs=0.08) and right == pytest.approx(edge, abs=0.08)
+    assert front_left < 5 and front_right < 5
+
+
+def test_wall_across_and_where_the_wearer_stands():
+    # Free up to a wall 3 m ahead; a blocked disc of 0.25 m around the user does not count.
+    def free(x, y):
+        return (x < 3.0) & (np.hypot(x, y) > 0.25)
+    sectors = truth.sector_distances(_grid(free))
+    assert sectors[2] == pytest.approx(3.0, abs=0.06)
+    # Sideways, the walk runs into unseen cells at x < 0 only through the strip: those are ignored,
+    # so Left goes on until the wall's strip reaches the cells at x >= 3.
+    assert sectors[4] == pytest.approx(20.0)
+
+
+def test_bearing_strip_width_is_the_body():
+    # A post of 0.2 m at 4 m, 0.5 m left of the path: outside a 0.7 m strip (0.35 + 0.1 < 0.5).
+    def free(x, y):
+        return np.hypot(x - 4.0, y - 0.5) > 0.1
+    walk = truth.bearing_distances(_grid(free), np.array([0.0, 7.0]))
+    assert walk[0] == pytest.approx(20.0)
+    assert walk[1] == pytest.approx(math.hypot(4.0, 0.5) - 0.1, abs=0.1)
+
+
+def test_walkable_map_matches_the_exact_footprints():
+    solids = (Box((2.0, 0.5, 0.4), (0.4, 0.3, 0.4), 0.7, M, 'box'),
+              Box((1.0, -1.0, 0.75), (0.6, 0.4, 0.015), 0.0, M, 'table_top'),
+              Box((0.0, 0.0, 2.4), (1.0, 1.0, 0.1), 0.0, M, 'lamp'),        # above head height
+              Cylinder((3.0, -1.0), 0.25, 0.0, 1.7, M, 'person'))
+    scene = Scene('t', M, solids, Lighting((0.1, 0.1, 0.1), ()))
+    xy = np.random.default_rng(1).uniform(-1.5, 4.5, (200_000, 2))
+    exact = truth.walkable_xy(scene, xy)
+    np.testing.assert_array_equal(truth.WalkableMap(scene)(xy), exact)
+    assert exact.mean() < 0.98                       # the footprints are really there
+    assert truth.walkable_xy(scene, np.array([[0.0, 0.0]]))[0]   # under the lamp is walkable
+
+
+def test_footprint_frame_sits_under_the_rig_on_the_true_plane():
+    walk = Walk(((0.0, 0.0), (5.0, 2.0)))
+    pose = rig_pose(walk, Gait.random(np.random.default_rng(2)), 1.3)
+    T_depth_footprint, T_world_footprint = truth.footprint_in_world(pose.T_world_depth)
+    cam = pose.T_world_depth[:3, 3]
+    origin = T_world_footprint[:3, 3]
+    assert origin[2] == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_allclose(origin[:2], cam[:2], atol=1e-9)
+    np.testing.assert_allclose(T_world_footprint[:3, 2], [0, 0, 1], atol=1e-9)
+    # user_footprint x is the optical axis projected onto the floor
+    axis = pose.T_world_depth[:3, 2]
+    expected = np.array([axis[0], axis[1], 0]) / np.hypot(axis[0], axis[1])
+    np.testing.assert_allclose(T_world_footprint[:3, 0], expected, atol=1e-9)
+    plane = truth.true_plane(pose.T_world_depth)
+    assert plane.height_m == pytest.approx(cam[2], abs=1e-9)
+    floor_pt = transform_points(T_depth_footprint, np.array([[1.0, 0.5, 0.0]]))
+    assert plane.signed_distance(floor_pt)[0] == pytest.approx(0.0, abs=1e-9)
