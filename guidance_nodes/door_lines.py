@@ -1,0 +1,324 @@
+"""Vertical lines of the scene from the fisheye, found through a vertical-preserving view.
+
+The fisheye is resampled into a "cylindrical" view around the floor normal: each column is a
+bearing (azimuth) around the normal, each row an elevation angle above the horizontal. Every
+world-vertical line then is one image column, whatever the lens and the camera's pitch. The
+floor boundary of each column (where the expanded floor mask ends) gives the foot of a vertical
+line standing there, hence its position on the floor, and the span of rows a 2 m tall door post
+at that distance would cover; a line is a column whose horizontal colour gradient is strong over
+most of that span.
+
+Frames: the view frame has the axes of user_footprint (x forward, y left, z up along the floor
+normal) and its origin at the fisheye's optical centre.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from guidance_nodes.camera_models import CameraModel
+from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform
+
+
+@dataclass(frozen=True)
+class ViewSpec:
+    """Size and angular extent of the vertical-preserving view."""
+
+    width_px: int = 720
+    height_px: int = 480
+    azimuth_max_deg: float = 90.0      # columns span +azimuth_max (left) .. -azimuth_max (right)
+    elevation_min_deg: float = -70.0   # bottom row
+    elevation_max_deg: float = 50.0    # top row
+    coarse_step_px: int = 6            # the tables are projected every coarse_step_px and interpolated
+
+
+@dataclass(frozen=True, eq=False)
+class VerticalView:
+    """Geometry of one vertical-preserving view and its remap tables into the fisheye."""
+
+    spec: ViewSpec
+    T_footprint_fisheye: np.ndarray = field(repr=False)  # 4x4, fisheye points -> user_footprint
+    map_u: np.ndarray = field(repr=False)                # (H, W) float32 fisheye column per view pixel
+    map_v: np.ndarray = field(repr=False)
+    valid: np.ndarray = field(repr=False)                # (H, W) bool, view pixel inside the fisheye
+
+    @property
+    def camera_xy(self) -> np.ndarray:
+        return self.T_footprint_fisheye[:2, 3]
+
+    @property
+    def camera_height_m(self) -> float:
+        return float(self.T_footprint_fisheye[2, 3])
+
+    @property
+    def azimuth_step_rad(self) -> float:
+        return math.radians(2 * self.spec.azimuth_max_deg) / (self.spec.width_px - 1)
+
+    @property
+    def elevation_step_rad(self) -> float:
+        s = self.spec
+        return math.radians(s.elevation_max_deg - s.elevation_min_deg) / (s.height_px - 1)
+
+    def azimuth_of_col(self, col: np.ndarray) -> np.ndarray:
+        return math.radians(self.spec.azimuth_max_deg) - np.asarray(col, float) * self.azimuth_step_rad
+
+    def col_of_azimuth(self, azimuth_rad: np.ndarray) -> np.ndarray:
+        return (math.radians(self.spec.azimuth_max_deg) - np.asarray(azimuth_rad, float)) \
+            / self.azimuth_step_rad
+
+    def elevation_of_row(self, row: np.ndarray) -> np.ndarray:
+        return math.radians(self.spec.elevation_max_deg) - np.asarray(row, float) * self.elevation_step_rad
+
+    def row_of_elevation(self, elevation_rad: np.ndarray) -> np.ndarray:
+        return (math.radians(self.spec.elevation_max_deg) - np.asarray(elevation_rad, float)) \
+            / self.elevation_step_rad
+
+    def pixel_of_points(self, points_footprint: np.ndarray) -> np.ndarray:
+        """(col, row) float view coordinates of (..., 3) user_footprint points."""
+        rel = np.asarray(points_footprint, float) - self.T_footprint_fisheye[:3, 3]
+        azimuth = np.arctan2(rel[..., 1], rel[..., 0])
+        elevation = np.arctan2(rel[..., 2], np.hypot(rel[..., 0], rel[..., 1]))
+        return np.stack([self.col_of_azimuth(azimuth), self.row_of_elevation(elevation)], axis=-1)
+
+    def sample(self, image: np.ndarray, *, nearest: bool = False) -> np.ndarray:
+        """The fisheye image (or mask) resampled into this view; outside the fisheye is 0."""
+        interpolation = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
+        fixed, fraction = self._fixed_maps
+        return cv2.remap(image, fixed, fraction, interpolation, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+
+    @functools.cached_property
+    def _fixed_maps(self) -> tuple[np.ndarray, np.ndarray]:
+        """The tables in OpenCV's fixed-point form (remaps about twice as fast)."""
+        return cv2.convertMaps(self.map_u, self.map_v, cv2.CV_16SC2)
+
+    @functools.cached_property
+    def valid_u8(self) -> np.ndarray:
+        return self.valid.astype(np.uint8)
+
+    @functools.cached_property
+    def valid_integral(self) -> np.ndarray:
+        """cv2.integral of the validity mask (for counting seen pixels over row spans)."""
+        return cv2.integral(self.valid_u8)
+
+
+def view_transform(plane: FloorPlane, T_fisheye_depth: np.ndarray) -> np.ndarray:
+    """T_footprint_fisheye: fisheye-frame points into user_footprint for this floor plane."""
+    T_fisheye_footprint = np.asarray(T_fisheye_depth, float) @ footprint_transform(plane)
+    return invert_transform(T_fisheye_footprint)
+
+
+def _coarse_positions(full: int, coarse: int) -> np.ndarray:
+    """Where cv2.resize samples a coarse axis of `coarse` values when it makes `full` of them."""
+    return (np.arange(coarse) + 0.5) * full / coarse - 0.5
+
+
+def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
+               spec: ViewSpec = ViewSpec()) -> VerticalView:
+    """Project a coarse grid of view rays into the fisheye and interpolate it to full size.
+
+    The coarse rays sit where cv2.resize (bilinear) samples them, so that resizing the coarse
+    tables is exact bilinear interpolation between projected rays (much cheaper than remap).
+    """
+    step = max(1, int(spec.coarse_step_px))
+    n_cols = max(2, int(math.ceil(spec.width_px / step)))
+    n_rows = max(2, int(math.ceil(spec.height_px / step)))
+    probe = VerticalView(spec, T_footprint_fisheye, np.empty(0), np.empty(0), np.empty(0))
+    azimuth = probe.azimuth_of_col(_coarse_positions(spec.width_px, n_cols))[None, :]
+    elevation = probe.elevation_of_row(_coarse_positions(spec.height_px, n_rows))[:, None]
+    rays_view = np.stack(np.broadcast_arrays(np.cos(elevation) * np.cos(azimuth),
+                                             np.cos(elevation) * np.sin(azimuth),
+                                             np.sin(elevation)), axis=-1).reshape(-1, 3)
+    R_fisheye_view = T_footprint_fisheye[:3, :3].T
+    uv, ok = model.project(rays_view @ R_fisheye_view.T)
+    uv = np.where(ok[:, None], uv, -1e5).astype(np.float32)   # far outside: interpolation stays invalid
+    size = (spec.width_px, spec.height_px)
+    map_u = cv2.resize(uv[:, 0].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
+    map_v = cv2.resize(uv[:, 1].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
+    valid = (map_u >= 0) & (map_u <= model.width - 1) & (map_v >= 0) & (map_v <= model.height - 1)
+    map_u[~valid] = -1.0
+    map_v[~valid] = -1.0
+    for a in (map_u, map_v, valid):
+        a.setflags(write=False)
+    return VerticalView(spec, np.asarray(T_footprint_fisheye, float), map_u, map_v, valid)
+
+
+class ViewCache:
+    """Rebuilds the view only when the floor plane moved more than a tolerance."""
+
+    def __init__(self, *, spec: ViewSpec = ViewSpec(), max_tilt_deg: float = 0.5,
+                 max_height_change_m: float = 0.01) -> None:
+        self.spec = spec
+        self.max_tilt_deg = max_tilt_deg
+        self.max_height_change_m = max_height_change_m
+        self._key: tuple | None = None
+        self._view: VerticalView | None = None
+        self.builds = 0
+
+    def get(self, model: CameraModel, T_footprint_fisheye: np.ndarray) -> VerticalView:
+        key = (id(model), model.width, model.height)
+        view = self._view
+        if view is None or self._key != key or not self._close(view.T_footprint_fisheye, T_footprint_fisheye):
+            view = build_view(model, T_footprint_fisheye, spec=self.spec)
+            self._key, self._view = key, view
+            self.builds += 1
+        return view
+
+    def _close(self, T_a: np.ndarray, T_b: np.ndarray) -> bool:
+        R = T_a[:3, :3].T @ T_b[:3, :3]
+        angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
+        return angle <= self.max_tilt_deg and abs(T_a[2, 3] - T_b[2, 3]) <= self.max_height_change_m \
+            and np.linalg.norm(T_a[:2, 3] - T_b[:2, 3]) <= self.max_height_change_m
+
+
+@dataclass(frozen=True)
+class FloorBoundary:
+    """Per view column: the row where the floor seen from below ends, and its foot on the floor."""
+
+    row: np.ndarray          # (W,) float, the last floor row (NaN where no usable boundary)
+    distance_m: np.ndarray   # (W,) horizontal distance from the camera to the foot (NaN if none)
+    foot_xy: np.ndarray      # (W, 2) foot in user_footprint (NaN if none)
+
+
+def floor_boundary(view: VerticalView, floor_view: np.ndarray, *, close_px: int = 9,
+                   min_depression_deg: float = 1.0, max_distance_m: float = 10.0) -> FloorBoundary:
+    """Top of the floor run that starts at the lowest floor pixel of each column."""
+    floor = floor_view > 0
+    if close_px > 1:   # bridge small holes (markers, reflections) so a run does not stop early
+        kernel = np.ones((close_px, 1), np.uint8)
+        floor = cv2.morphologyEx(floor.astype(np.uint8), cv2.MORPH_CLOSE, kernel) > 0
+    h, w = floor.shape
+    rows = np.arange(h)[:, None]
+    any_floor = floor.any(axis=0)
+    lowest = np.where(any_floor, h - 1 - np.argmax(floor[::-1], axis=0), -1)
+    gap = ~floor & (rows < lowest[None, :])                      # non-floor above the lowest floor
+    above_gap = np.where(gap.any(axis=0), h - 1 - np.argmax(gap[::-1], axis=0), -1)
+    top = (above_gap + 1).astype(float)
+    top[~any_floor] = np.nan
+    # The boundary must lie inside the fisheye: the pixel above it must be a seen non-floor pixel.
+    seen_above = np.zeros(w, bool)
+    idx = np.nan_to_num(top, nan=0).astype(int)
+    has_above = np.isfinite(top) & (idx >= 1)
+    seen_above[has_above] = view.valid[idx[has_above] - 1, np.nonzero(has_above)[0]]
+    top[~seen_above] = np.nan
+    elevation = view.elevation_of_row(top)
+    depression = -elevation
+    with np.errstate(invalid='ignore', divide='ignore'):
+        distance = view.camera_height_m / np.tan(depression)
+    usable = np.isfinite(top) & (depression > math.radians(min_depression_deg)) & (distance <= max_distance_m)
+    top[~usable] = np.nan
+    distance = np.where(usable, distance, np.nan)
+    azimuth = view.azimuth_of_col(np.arange(w))
+    foot = view.camera_xy[None, :] + distance[:, None] * np.stack([np.cos(azimuth), np.sin(azimuth)], axis=1)
+    return FloorBoundary(row=top, distance_m=distance, foot_xy=foot)
+
+
+@dataclass(frozen=True)
+class VerticalLine:
+    """A world-vertical line: its view column, bearing, feet on the floor and edge support.
+
+    The floor boundary just left and just right of the line (in the view) may differ: a jamb
+    of a recessed door has the recess wall on one side and the door's bottom on the other, a
+    jamb of an open door the wall on one side and floor seen through the opening on the other.
+    """
+
+    col: int
+    azimuth_rad: float
+    distance_m: float       # nearest floor boundary close to the line (the span it was scored on)
+    distance_left_m: float  # median boundary distance just left of the line in the view (NaN: none)
+    distance_right_m: float
+    score: float            # share of the span's rows with a strong horizontal gradient
+
+    def foot_xy(self, camera_xy: np.ndarray, distance_m: float) -> np.ndarray:
+        """The line's foot at a given horizontal distance from the camera."""
+        return np.asarray(camera_xy) + distance_m * np.array([math.cos(self.azimuth_rad),
+                                                              math.sin(self.azimuth_rad)])
+
+
+@dataclass(frozen=True)
+class LineOptions:
+    gradient_min: float = 40.0          # Sobel-x magnitude (max over B, G, R) counted as an edge
+    span_low_m: float = 0.15            # the span checked for edge support, heights above the floor
+    span_high_m: float = 1.85
+    min_score: float = 0.7              # share of the span's rows with an edge
+    min_span_px: int = 12               # shorter spans (far away) are not trusted
+    foot_window_px: int = 4             # the foot of a line: the nearest floor boundary this close
+    min_separation_px: int = 3          # non-maximum suppression along the columns
+
+
+def edge_map(view_bgr: np.ndarray, *, gradient_min: float) -> np.ndarray:
+    """uint8 (H, W): 1 where the horizontal colour gradient is strong (a vertical edge)."""
+    magnitude = cv2.convertScaleAbs(cv2.Sobel(view_bgr, cv2.CV_16S, 1, 0, ksize=3))   # saturates at 255
+    if magnitude.ndim == 3:
+        b, g, r = cv2.split(magnitude)
+        magnitude = cv2.max(cv2.max(b, g), r)
+    _, edges = cv2.threshold(magnitude, float(gradient_min) - 0.5, 1, cv2.THRESH_BINARY)
+    return cv2.dilate(edges, np.ones((1, 3), np.uint8))   # one column of slack for a slight tilt
+
+
+def column_sums(integral: np.ndarray, row0: np.ndarray, row1: np.ndarray) -> np.ndarray:
+    """Per column c: sum of rows row0[c] .. row1[c] - 1 of the image whose cv2.integral is given."""
+    cols = np.arange(integral.shape[1] - 1)
+    at = lambda r: integral[r, cols + 1] - integral[r, cols]   # noqa: E731 (column c's running sum)
+    return at(row1) - at(row0)
+
+
+def nearest_foot(boundary: FloorBoundary, window_px: int) -> np.ndarray:
+    """Per column: the index of the nearest boundary foot within +-window (the wall side of a jamb)."""
+    w = len(boundary.distance_m)
+    dist = np.nan_to_num(boundary.distance_m, nan=np.inf)
+    offsets = np.arange(-window_px, window_px + 1)
+    cand = np.clip(np.arange(w)[:, None] + offsets[None, :], 0, w - 1)
+    best = cand[np.arange(w), np.argmin(dist[cand], axis=1)]
+    return best
+
+
+def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary, *,
+                   options: LineOptions = LineOptions()) -> tuple[list[VerticalLine], np.ndarray]:
+    """Columns with edge support over the span of a door post standing on the floor boundary."""
+    edges = cv2.bitwise_and(edge_map(view_bgr, gradient_min=options.gradient_min), view.valid_u8)
+    h, w = edges.shape
+    edge_sums = cv2.integral(edges)
+    foot_col = nearest_foot(boundary, options.foot_window_px)
+    distance = boundary.distance_m[foot_col]
+    cols = np.arange(w)
+    height = view.camera_height_m
+    with np.errstate(invalid='ignore'):
+        row_low = view.row_of_elevation(np.arctan2(options.span_low_m - height, distance))
+        row_high = view.row_of_elevation(np.arctan2(options.span_high_m - height, distance))
+    ok = np.isfinite(distance)
+    r0 = np.clip(np.nan_to_num(row_high, nan=0).round().astype(int), 0, h)
+    r1 = np.clip(np.nan_to_num(row_low, nan=0).round().astype(int) + 1, 0, h)
+    span = r1 - r0
+    support = column_sums(edge_sums, r0, r1)
+    seen = column_sums(view.valid_integral, r0, r1)
+    ok &= (span >= options.min_span_px) & (seen >= 0.9 * span)
+    score = np.where(ok, support / np.maximum(span, 1), 0.0)
+    lines = []
+    for c in _peaks(score, options.min_score, options.min_separation_px):
+        left = boundary.distance_m[max(0, c - 1 - options.foot_window_px):max(0, c - 1)]
+        right = boundary.distance_m[c + 2:c + 2 + options.foot_window_px]
+        lines.append(VerticalLine(col=int(c), azimuth_rad=float(view.azimuth_of_col(c)),
+                                  distance_m=float(distance[c]), distance_left_m=_median(left),
+                                  distance_right_m=_median(right), score=float(score[c])))
+    return lines, score
+
+
+def _median(values: np.ndarray) -> float:
+    finite = values[np.isfinite(values)]
+    return float(np.median(finite)) if len(finite) * 2 > len(values) else float('nan')
+
+
+def _peaks(score: np.ndarray, min_score: float, separation: int) -> np.ndarray:
+    """Columns that are the maximum of their +-separation neighbourhood and above min_score."""
+    kernel = np.ones(2 * separation + 1, np.float32)[None, :]
+    local_max = cv2.dilate(score.astype(np.float32)[None, :], kernel)[0]
+    peak = (score >= min_score) & (score >= local_max - 1e-9)
+    cols = np.nonzero(peak)[0]
+    # Plateaus: keep the first column of each run of equal maxima.
+    keep = np.ones(len(cols), bool)
+    keep[1:] = np.diff(cols) > separation
+    return cols[keep]

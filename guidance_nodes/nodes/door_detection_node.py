@@ -1,0 +1,144 @@
+"""door_detection: fisheye image + /floor/expanded_mask + /floor/plane -> /doors/poses, /doors/markers.
+
+Every expanded mask yields one PoseArray and one MarkerArray stamped by it (empty without
+doors). The mask carries the fisheye stamp (its image pairs exactly, else the nearest within
+pair_tolerance_s); the plane carries the depth stamp (nearest within pair_tolerance_s). A
+mask waits at most input_wait_s for them. Markers start with DELETEALL so stale doors vanish.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from geometry_msgs.msg import PoseArray, TransformStamped
+from rclpy.node import Node
+from sensor_msgs.msg import CompressedImage, Image
+from visualization_msgs.msg import MarkerArray
+
+from guidance_nodes import paths, topics
+from guidance_nodes.door_detection import DoorDetector, DoorOptions, door_options
+from guidance_nodes.floor_frame import plane_from_footprint
+from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header,
+                          poses_to_pose_array, stamp_to_ns, transform_to_matrix)
+from msg_adapters.factories import RCLPY
+from msg_adapters.transform import matrix_to_pose
+
+D = DoorOptions()
+PARAMS = (
+    ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
+    ParamSpec('pair_tolerance_s', 0.04, 'image and plane pair with a mask stamped within this'),
+    ParamSpec('input_wait_s', 0.5, 'how long a mask waits for its fisheye image and plane'),
+    ParamSpec('width_min_m', D.hypotheses.width_min_m, 'narrowest door (jamb feet apart)'),
+    ParamSpec('width_max_m', D.hypotheses.width_max_m, 'widest door'),
+    ParamSpec('max_distance_m', D.hypotheses.max_distance_m, 'jambs further than this are not paired'),
+    ParamSpec('door_height_min_m', D.verify.door_height_min_m, 'lowest top edge of a door'),
+    ParamSpec('door_height_max_m', D.verify.door_height_max_m, 'highest top edge of a door'),
+    ParamSpec('min_wall_contrast', D.verify.min_wall_contrast, 'CIE76 distance door <-> wall required'),
+    ParamSpec('line_min_score', D.lines.min_score, 'share of a jamb span with a vertical edge'),
+    ParamSpec('gradient_min', D.lines.gradient_min, 'Sobel magnitude counted as an edge'),
+    ParamSpec('door_thickness_m', D.door_thickness_m, 'thickness reported for a door (wall thickness)'),
+)
+
+
+class DoorDetectionNode(Node):
+    NODE_NAME = 'door_detection'
+
+    def __init__(self) -> None:
+        super().__init__(self.NODE_NAME)
+        self.p = p = declare_parameters(self, PARAMS)
+        self.rig = load_rig(p.rig_file or paths.default_rig_file())
+        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[3:]}))
+        self.health = NodeHealth(self, 'door detection')
+        tolerance = seconds_to_ns(p.pair_tolerance_s)
+        self.images, self.planes = StampCache(tolerance, capacity=10), StampCache(tolerance, capacity=30)
+        self.pending: list[tuple[int, object, float]] = []   # (stamp, mask or None, arrival)
+        self.poses_pub = self.create_publisher(PoseArray, topics.DOOR_POSES, STREAM_QOS)
+        self.markers_pub = self.create_publisher(MarkerArray, topics.DOOR_MARKERS, STREAM_QOS)
+        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
+        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
+        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
+        self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
+        self.create_timer(0.02, self._flush)
+
+    def _on_image(self, msg) -> None:
+        self.images.put(stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes
+        self._flush()
+
+    def _on_plane(self, msg: TransformStamped) -> None:
+        try:
+            self.planes.put(stamp_to_ns(msg.header.stamp), plane_from_footprint(transform_to_matrix(msg)))
+        except (MessageError, ValueError) as err:
+            self.health.reject(f'bad /floor/plane: {err}')
+        self._flush()
+
+    def _on_mask(self, msg: Image) -> None:
+        self.health.frame_in()
+        try:
+            mask = image_to_array(msg)
+            if mask.ndim != 2:
+                raise MessageError(f'expanded mask must be mono8, got shape {mask.shape}')
+        except MessageError as err:
+            self.health.reject(f'bad /floor/expanded_mask: {err}')
+            mask = None   # still answer this stamp, with no doors
+        self.pending.append((stamp_to_ns(msg.header.stamp), mask, time.monotonic()))
+        self.pending.sort(key=lambda item: item[0])
+        self._flush()
+
+    def _flush(self) -> None:
+        """Answer every pending mask whose image and plane are in, or whose wait is over."""
+        still = []
+        for stamp, mask, arrived in self.pending:
+            waited_out = time.monotonic() - arrived >= self.p.input_wait_s
+            image, plane = self.images.nearest(stamp), self.planes.nearest(stamp)
+            plane_settled = plane is not None and (plane[0] == stamp or self.planes.latest()[0] >= stamp)
+            if mask is not None and mask.any() and not (image and plane_settled) and not waited_out:
+                still.append((stamp, mask, arrived))
+                continue
+            self._answer(stamp, mask, image and image[1], plane and plane[1], arrived)
+        self.pending = still
+
+    def _answer(self, stamp: int, mask, image_msg, plane, arrived: float) -> None:
+        doors = []
+        if mask is not None and mask.any() and image_msg is None:
+            self.health.reject('no fisheye image for this mask\'s stamp')
+        elif mask is not None and mask.any():
+            try:
+                result = self.detector.detect(colour_image_to_bgr(image_msg), mask, plane, self.rig)
+            except MessageError as err:
+                self.health.reject(f'bad fisheye image: {err}')
+            else:
+                doors = result.doors
+                if result.bad_input:
+                    self.health.reject(result.reason)
+                self.health.set_value('last_result', result.reason or f'{len(doors)} door(s)')
+                self.health.set_value('detect_ms', f'{result.timings_ms.get("total", 0.0):.1f}')
+        header = make_header(stamp, topics.FOOTPRINT_FRAME)
+        self.poses_pub.publish(poses_to_pose_array([d.pose_matrix() for d in doors], header))
+        self.markers_pub.publish(door_markers(doors, header))
+        self.health.frame_out(time.monotonic() - arrived)
+
+
+def door_markers(doors, header, *, types=RCLPY):
+    """MarkerArray: DELETEALL, then one CUBE per door (pose at floor level, as the ground truth)."""
+    markers = [types.new('visualization_msgs/msg/Marker', header=header, ns='doors', id=0, action=3)]
+    for i, d in enumerate(doors):
+        markers.append(types.new(
+            'visualization_msgs/msg/Marker', header=header, ns='doors', id=i, type=1, action=0,
+            pose=matrix_to_pose(d.pose_matrix(), types=types),
+            scale=types.new('geometry_msgs/msg/Vector3', x=d.thickness_m, y=d.width_m, z=d.height_m),
+            color=types.new('std_msgs/msg/ColorRGBA', r=0.1, g=0.9, b=0.2, a=0.6)))
+    return types.new('visualization_msgs/msg/MarkerArray', markers=markers)
+
+
+def main(args=None) -> int:
+    return run_node(DoorDetectionNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,134 @@
+"""Door scores against ground truth (INTERFACE.md "Measures", the paper's Table III).
+
+A detection is true when its centre is within 0.3 m of a true door's centre and its yaw within
+20 deg; otherwise it is a false door. Yaw is compared as the axis through the door (modulo
+180 deg): both senses of the x axis point through the same opening.
+Hd = doors in hypotheses / doors in view, Dd = verified doors / doors in hypotheses, and false
+doors per frame. Poses are 4x4 matrices in user_footprint (x through the door).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+
+from guidance_nodes.topics import TRUTH_DOORS
+from msg_adapters import pose_to_matrix
+
+MAX_CENTRE_DISTANCE_M = 0.3
+MAX_YAW_DIFFERENCE_DEG = 20.0
+_CUBE = 1          # visualization_msgs/Marker.CUBE
+_DELETE_ALL = 3    # visualization_msgs/Marker.DELETEALL
+
+
+def _yaw(T: np.ndarray) -> float:
+    return math.atan2(T[1, 0], T[0, 0])
+
+
+def axis_difference_deg(yaw_a_rad: float, yaw_b_rad: float) -> float:
+    """Angle between two door axes, in [0, 90] deg (the sense of the axis does not matter)."""
+    d = math.degrees(yaw_a_rad - yaw_b_rad) % 180.0
+    return min(d, 180.0 - d)
+
+
+def is_match(detection: np.ndarray, truth: np.ndarray, *, max_distance_m: float = MAX_CENTRE_DISTANCE_M,
+             max_yaw_deg: float = MAX_YAW_DIFFERENCE_DEG) -> bool:
+    """Does a detected door pose (4x4) count as the true door pose (4x4)?"""
+    distance = math.hypot(detection[0, 3] - truth[0, 3], detection[1, 3] - truth[1, 3])
+    return distance <= max_distance_m and axis_difference_deg(_yaw(detection), _yaw(truth)) <= max_yaw_deg
+
+
+def match_table(detections: Sequence[np.ndarray], truths: Sequence[np.ndarray], **limits: float) -> np.ndarray:
+    """(len(detections), len(truths)) bool: which detection counts as which true door."""
+    table = np.zeros((len(detections), len(truths)), bool)
+    for i, d in enumerate(detections):
+        for j, t in enumerate(truths):
+            table[i, j] = is_match(np.asarray(d), np.asarray(t), **limits)
+    return table
+
+
+@dataclass(frozen=True)
+class FrameDoorScore:
+    """Counts of one frame."""
+
+    in_view: int           # true doors in view (the frame's ground truth)
+    in_hypotheses: int     # true doors matched by at least one hypothesis
+    verified: int          # true doors in hypotheses also matched by a verified detection
+    detections: int
+    false_doors: int       # detections matching no true door
+
+
+def score_frame(truths: Sequence[np.ndarray], hypotheses: Sequence[np.ndarray],
+                detections: Sequence[np.ndarray], **limits: float) -> FrameDoorScore:
+    """Score one frame's hypotheses and verified detections against its true doors (4x4 poses)."""
+    hyp = match_table(hypotheses, truths, **limits)
+    det = match_table(detections, truths, **limits)
+    in_hyp = hyp.any(axis=0) if len(hypotheses) else np.zeros(len(truths), bool)
+    found = det.any(axis=0) if len(detections) else np.zeros(len(truths), bool)
+    false_doors = int((~det.any(axis=1)).sum()) if len(truths) else len(detections)
+    return FrameDoorScore(in_view=len(truths), in_hypotheses=int(in_hyp.sum()),
+                          verified=int((in_hyp & found).sum()), detections=len(detections),
+                          false_doors=false_doors)
+
+
+@dataclass(frozen=True)
+class DoorScore:
+    """Totals over frames, with the paper's ratios (NaN where the denominator is 0)."""
+
+    frames: int
+    in_view: int
+    in_hypotheses: int
+    verified: int
+    detections: int
+    false_doors: int
+
+    @property
+    def hd(self) -> float:
+        return self.in_hypotheses / self.in_view if self.in_view else float('nan')
+
+    @property
+    def dd(self) -> float:
+        return self.verified / self.in_hypotheses if self.in_hypotheses else float('nan')
+
+    @property
+    def false_per_frame(self) -> float:
+        return self.false_doors / self.frames if self.frames else float('nan')
+
+
+def total(scores: Iterable[FrameDoorScore]) -> DoorScore:
+    scores = list(scores)
+    return DoorScore(frames=len(scores), in_view=sum(s.in_view for s in scores),
+                     in_hypotheses=sum(s.in_hypotheses for s in scores),
+                     verified=sum(s.verified for s in scores),
+                     detections=sum(s.detections for s in scores),
+                     false_doors=sum(s.false_doors for s in scores))
+
+
+def marker_poses(msg: Any) -> list[np.ndarray]:
+    """4x4 poses of the CUBE markers of a MarkerArray (rclpy or rosbags), after any DELETEALL."""
+    poses: list[np.ndarray] = []
+    for marker in msg.markers:
+        if marker.action == _DELETE_ALL:
+            poses = []
+        elif marker.type == _CUBE and marker.action == 0:
+            poses.append(pose_to_matrix(marker.pose))
+    return poses
+
+
+def read_truth_doors(bag: str | Path) -> dict[int, list[np.ndarray]]:
+    """stamp_ns -> true door poses (4x4, user_footprint) of every /ground_truth/doors message."""
+    from rosbags.highlevel import AnyReader   # only the scoring of bags needs rosbags
+
+    from msg_adapters import stamp_to_ns
+    doors: dict[int, list[np.ndarray]] = {}
+    with AnyReader([Path(bag)]) as reader:
+        connections = [c for c in reader.connections if c.topic == TRUTH_DOORS]
+        for conn, _t, raw in reader.messages(connections=connections):
+            msg = reader.deserialize(raw, conn.msgtype)
+            stamps = {stamp_to_ns(m.header.stamp) for m in msg.markers}
+            stamp = stamps.pop() if len(stamps) == 1 else _t   # an empty array: the bag's time
+            doors[stamp] = marker_poses(msg)
+    return doors

@@ -1,0 +1,211 @@
+"""door_detection as a real process over real DDS.
+
+The test process plays the fisheye driver, floor_plane and floor_expansion for synthetic
+captures of a room with a closed and an open door, and checks that every expanded mask is
+answered by one PoseArray and one MarkerArray stamped by it: the doors where they are, empty
+arrays for a mask without floor, a malformed mask or a mask whose image never comes (reported
+on /diagnostics), in whatever order the inputs arrive, raw or compressed.
+"""
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray, TransformStamped
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import CompressedImage, Image
+from visualization_msgs.msg import MarkerArray
+
+from guidance_nodes import paths, topics
+from guidance_nodes.floor_frame import footprint_transform
+from guidance_nodes.rig import save_rig
+from msg_adapters import (array_to_image, bgr_to_compressed, make_header, matrix_to_transform,
+                          pose_array_to_matrices, stamp_to_ns)
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import test_door_detection as synthetic  # noqa: E402  (the ray-cast room of the algorithm tests)
+
+RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
+STAMP0 = 1_700_000_500_000_000_000
+
+
+@pytest.fixture(scope='module')
+def room():
+    scene, truth = synthetic.doors_scene()
+    img, mask = synthetic.render(scene, synthetic.RIG, synthetic.PLANE)
+    return img, mask, truth
+
+
+class Harness:
+    """The node under test (a subprocess) and a feeder/watcher node in this process."""
+
+    def __init__(self, rig_file: Path) -> None:
+        exe = str(Path(sys.executable).parent / 'door_detection')
+        self.proc = subprocess.Popen(
+            [exe, '--ros-args', '--params-file', str(paths.config_dir() / 'door_detection.yaml'),
+             '-p', f'rig_file:={rig_file}', '-p', 'input_wait_s:=3.0'],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('door_detection_test_feeder', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        pub = self.node.create_publisher
+        self.pubs = {'image': pub(Image, topics.FISHEYE_IMAGE, RELIABLE),
+                     'compressed': pub(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
+                     'plane': pub(TransformStamped, topics.FLOOR_PLANE, RELIABLE),
+                     'mask': pub(Image, topics.FLOOR_EXPANDED_MASK, RELIABLE)}
+        self.poses: dict[int, PoseArray] = {}
+        self.markers: dict[int, MarkerArray] = {}
+        self.diagnostics: list = []
+        sub = self.node.create_subscription
+        sub(PoseArray, topics.DOOR_POSES, lambda m: self.poses.setdefault(stamp_to_ns(m.header.stamp), m), RELIABLE)
+        sub(MarkerArray, topics.DOOR_MARKERS, self._on_markers, RELIABLE)
+        sub(DiagnosticArray, topics.DIAGNOSTICS, self.diagnostics.append, RELIABLE)
+
+    def _on_markers(self, msg: MarkerArray) -> None:
+        self.markers.setdefault(stamp_to_ns(msg.markers[0].header.stamp), msg)
+
+    def spin_until(self, predicate, timeout_s: float = 30.0) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            assert self.proc.poll() is None, f'door_detection exited: {self.proc.stdout.read()}'
+            self.executor.spin_once(timeout_sec=0.05)
+        return predicate()
+
+    def wait_connected(self) -> None:
+        ok = self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values())
+                             and self.node.count_publishers(topics.DOOR_POSES) > 0
+                             and self.node.count_publishers(topics.DOOR_MARKERS) > 0, 60.0)
+        assert ok, f'door_detection did not come up'
+
+    def send(self, stamp_ns: int, *, image=None, mask=None, plane: bool = True, compressed: bool = False,
+             order: tuple[str, ...] = ('image', 'plane', 'mask')) -> None:
+        fisheye = make_header(stamp_ns, topics.FISHEYE_FRAME)
+        for what in order:
+            if what == 'image' and image is not None:
+                if compressed:
+                    self.pubs['compressed'].publish(bgr_to_compressed(image, fisheye, fmt='png'))
+                else:
+                    self.pubs['image'].publish(array_to_image(image, 'bgr8', fisheye))
+            elif what == 'plane' and plane:
+                T = footprint_transform(synthetic.PLANE)
+                self.pubs['plane'].publish(matrix_to_transform(T, make_header(stamp_ns, topics.DEPTH_FRAME),
+                                                               topics.FOOTPRINT_FRAME))
+            elif what == 'mask' and mask is not None:
+                self.pubs['mask'].publish(mask)
+
+    def answered(self, stamp_ns: int) -> bool:
+        return stamp_ns in self.poses and stamp_ns in self.markers
+
+    def rejections(self) -> list[str]:
+        out = []
+        for d in self.diagnostics:
+            for st in d.status:
+                values = {kv.key: kv.value for kv in st.values}
+                if st.name.startswith('door_detection') and values.get('last_rejection'):
+                    out.append(values['last_rejection'])
+        return out
+
+    def close(self) -> None:
+        self.proc.terminate()
+        try:
+            self.proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+@pytest.fixture(scope='module')
+def harness(tmp_path_factory):
+    rig_file = tmp_path_factory.mktemp('rig') / 'rig.yaml'
+    save_rig(synthetic.RIG, rig_file)
+    h = Harness(rig_file)
+    try:
+        h.wait_connected()
+        yield h
+    finally:
+        h.close()
+
+
+def _mask_msg(stamp_ns: int, mask: np.ndarray) -> Image:
+    return array_to_image(mask, 'mono8', make_header(stamp_ns, topics.FISHEYE_FRAME))
+
+
+def _check_doors(h: Harness, stamp_ns: int, truth) -> None:
+    poses = pose_array_to_matrices(h.poses[stamp_ns])
+    assert h.poses[stamp_ns].header.frame_id == topics.FOOTPRINT_FRAME
+    assert len(poses) == len(truth)
+    for xy, yaw in truth:
+        near = [T for T in poses if math.dist(T[:2, 3], xy) < 0.2]
+        assert near, f'no door near {xy}: {poses[:, :2, 3]}'
+        assert abs(math.atan2(near[0][1, 0], near[0][0, 0]) - yaw) < math.radians(6)
+        assert near[0][2, 3] == 0.0
+    markers = h.markers[stamp_ns].markers
+    assert markers[0].action == 3                                  # DELETEALL first
+    cubes = [m for m in markers[1:] if m.type == 1 and m.action == 0]
+    assert len(cubes) == len(truth)
+    for m in cubes:
+        assert m.header.frame_id == topics.FOOTPRINT_FRAME
+        assert m.scale.x == pytest.approx(0.12) and 0.7 < m.scale.y < 1.1 and 1.95 < m.scale.z < 2.15
+
+
+def test_doors_are_published_for_each_mask(harness, room):
+    img, mask, truth = room
+    harness.send(STAMP0, image=img, mask=_mask_msg(STAMP0, mask))
+    assert harness.spin_until(lambda: harness.answered(STAMP0)), 'no answer to a full capture'
+    _check_doors(harness, STAMP0, truth)
+
+
+def test_mask_before_its_image_and_plane_still_pairs(harness, room):
+    img, mask, truth = room
+    stamp = STAMP0 + 100_000_000
+    harness.send(stamp, image=img, mask=_mask_msg(stamp, mask), order=('mask', 'plane', 'image'))
+    assert harness.spin_until(lambda: harness.answered(stamp))
+    _check_doors(harness, stamp, truth)
+
+
+def test_compressed_fisheye_images_work(harness, room):
+    img, mask, truth = room
+    stamp = STAMP0 + 200_000_000
+    harness.send(stamp, image=img, mask=_mask_msg(stamp, mask), compressed=True)
+    assert harness.spin_until(lambda: harness.answered(stamp))
+    _check_doors(harness, stamp, truth)
+
+
+def test_no_floor_gives_empty_arrays_at_once(harness, room):
+    img, mask, _ = room
+    stamp = STAMP0 + 300_000_000
+    harness.send(stamp, mask=_mask_msg(stamp, np.zeros_like(mask)), plane=False)
+    assert harness.spin_until(lambda: harness.answered(stamp), 10.0)
+    assert len(harness.poses[stamp].poses) == 0
+    assert [m.action for m in harness.markers[stamp].markers] == [3]   # only DELETEALL: stale doors go
+
+
+def test_bad_inputs_are_answered_and_reported(harness, room):
+    img, mask, truth = room
+    bad = STAMP0 + 400_000_000
+    wrong = array_to_image(np.zeros((*mask.shape, 3), np.uint8), 'bgr8', make_header(bad, topics.FISHEYE_FRAME))
+    harness.send(bad, image=img, mask=wrong)
+    lonely = STAMP0 + 500_000_000                       # a mask with floor whose image never comes
+    harness.send(lonely, mask=_mask_msg(lonely, mask))
+    assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely), 20.0)
+    assert len(harness.poses[bad].poses) == 0 and len(harness.poses[lonely].poses) == 0
+    assert harness.spin_until(lambda: any('no fisheye image' in r for r in harness.rejections()), 10.0), \
+        harness.rejections()
+    after = STAMP0 + 600_000_000                        # and it keeps working
+    harness.send(after, image=img, mask=_mask_msg(after, mask))
+    assert harness.spin_until(lambda: harness.answered(after))
+    _check_doors(harness, after, truth)
