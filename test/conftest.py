@@ -28,3 +28,8 @@ os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 if 'GUIDANCE_TEST_DOMAIN_ID' not in os.environ:
     os.environ['GUIDANCE_TEST_DOMAIN_ID'] = str(_claim_domain_id())
 os.environ['ROS_DOMAIN_ID'] = os.environ['GUIDANCE_TEST_DOMAIN_ID']
+
+# The graph's Fast DDS profile, for nodes started by tests and for rclpy used inside tests.
+from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
+
+ensure_transport_profile()
