@@ -1,0 +1,21 @@
+# floor_expansion: fisheye image + /floor/plane + /floor/depth_mask -> /floor/expanded_mask
+floor_expansion:
+  ros__parameters:
+    rig_file: ''                      # empty: config/rig.yaml (replay passes the bag's rig.yaml)
+    pair_tolerance_s: 0.04
+    input_wait_s: 0.5
+    work_scale: 2
+    superpixels: 800
+    seeds_iterations: 1
+    similarity_min: 0.7
+    adaptive_slack: 0.08
+    neighbour_similarity_min: 0.8
+    value_ratio: 1.25
+    achromatic_value_bins: 8
+    watershed: true
+    watershed_contrast: 0.15
+    horizon_margin_deg: 1.0
+    obstacle_dilate_px: 2
+    body_radius_m: 0.12
+    body_offset_m: 0.18
+    max_area_distance_m: 20.0

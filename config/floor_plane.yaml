@@ -1,0 +1,24 @@
+# floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points
+floor_plane:
+  ros__parameters:
+    rig_file: ''                      # empty: config/rig.yaml (replay passes the bag's rig.yaml)
+    mount.pitch_deg: 45.0             # the chest mount looks about 45 deg down
+    mount.roll_deg: 0.0
+    mount.tolerance_deg: 25.0         # a wall ahead is 45 deg from the expected up: never the floor
+    mount.min_height_m: 0.8
+    mount.max_height_m: 2.0
+    ransac.stride_px: 4
+    ransac.hypotheses: 300
+    ransac.inlier_threshold_m: 0.03
+    ransac.min_inlier_points: 150
+    ransac.min_floor_area_m2: 0.15
+    mask_threshold_m: 0.03
+    mask_threshold_per_m2: 0.0025
+    obstacle_min_height_m: 0.05
+    obstacle_max_height_m: 2.0
+    cloud_stride_px: 2
+    tracker.max_jump_deg: 10.0
+    tracker.max_jump_m: 0.15
+    tracker.hold_s: 0.5               # the last good plane stands in for at most this long
+    tracker.smoothing: 0.6
+    tracker.confirm_frames: 3

@@ -1,0 +1,561 @@
+"""Stage 2: expand the depth camera's floor across the fisheye image by colour.
+
+The paper's method: the depth floor mask, cast onto the floor plane and projected into the
+fisheye, seeds a region growing over SEEDS superpixels; a superpixel joins when its
+Hue-Saturation histogram resembles the seed's reference histograms and it lies below the
+horizon (rays with v . n < 0) inside the image circle; the floor under obstacles (obstacle
+points dropped vertically onto the plane) is removed. Beyond the paper, for precision:
+- one reference per seed superpixel, from its seed pixels only (a floor of several colours
+  keeps them all; an obstacle's foot inside a seed superpixel does not become a floor colour),
+  and a required similarity learnt from how alike the seed's superpixels are;
+- greyish pixels go to brightness bins (a hue of a grey pixel is noise), and a superpixel's
+  brightness must lie in the seed's range (a dark bookcase of the floor's hue is not floor);
+- what lies above the horizon is certainly not floor: a superpixel that looks as much like
+  that as like the seed (grey tiles under white walls) is kept only where a marker watershed
+  (seed against above-the-horizon and seen obstacles) gives it to the seed, so the border
+  falls on the edge where floor meets wall;
+- obstacles seen by the depth camera are no floor, and neither is the wearer's own body.
+Everything runs on a downscaled copy of the image (work_scale) and is scaled back up.
+"""
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections import deque
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from guidance_nodes.camera_models import CameraModel, PinholeModel, depth_model, fisheye_model
+from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.floor_plane import floor_area_m2, solid_angles
+from guidance_nodes.rig import Rig
+
+
+@dataclass(frozen=True)
+class ExpansionOptions:
+    work_scale: int = 2                 # process the fisheye image at 1/work_scale
+    # SEEDS superpixels
+    superpixels: int = 800
+    seeds_levels: int = 3
+    seeds_prior: int = 2                # boundary smoothness, 0..5
+    seeds_histogram_bins: int = 5
+    seeds_iterations: int = 1
+    # colour histograms
+    hue_bins: int = 16
+    saturation_bins: int = 8
+    achromatic_value_bins: int = 8      # brightness bins for greyish pixels (0: plain H-S, as the paper)
+    achromatic_saturation_max: int = 40 # below this saturation (0..255) a pixel's hue is unstable
+    achromatic_value_min: int = 40      # ... and below this brightness
+    # seed
+    seed_stride_px: int = 3             # depth floor pixels used as the seed, every n-th
+    seed_min_fraction: float = 0.5      # share of a superpixel the seed must cover
+    max_references: int = 64
+    # region growing
+    similarity_min: float = 0.70        # Bhattacharyya coefficient to a reference histogram, at least
+    adaptive_slack: float = 0.08        # ... or as alike as the seed's superpixels are to each other, less this
+    similarity_cap: float = 0.92        # ... but never more than this
+    neighbour_similarity_min: float = 0.80  # or this close to the floor neighbour admitting it
+    neighbour_reference_min: float = 0.50   # while still this close to a reference
+    value_ratio: float = 1.25           # brightness (V) within the seed's range widened by this factor
+    neighbour_value_ratio: float = 1.12 # ... or this close to the floor neighbour admitting it
+    contrast_margin: float = -0.1       # similarity to the seed minus that to above the horizon (-1: off)
+    pixel_support_min: float = 0.002    # a floor pixel's colour bin holds this share of a reference
+    # where colour is ambiguous, the edge decides
+    watershed: bool = True              # keep what a seed-against-not-floor watershed gives the seed
+    watershed_contrast: float = 0.15    # ambiguous: similarity to the seed minus to above the horizon
+    watershed_blur_px: int = 2          # smooth first: thin grout lines must not beat the wall's edge
+    border_completion: bool = False     # refused superpixels on the floor's border give their floor pixels
+    border_similarity_min: float = 0.5  # ... when at least this close to a reference
+    # geometry
+    horizon_margin_deg: float = 1.0     # floor rays point at least this far below the horizon
+    below_horizon_fraction: float = 0.5 # share of a superpixel's pixels that must be below it
+    obstacle_dilate_px: int = 2         # at working resolution
+    body_radius_m: float = 0.12         # the wearer, a cylinder behind the rig that hides the floor (0: off)
+    body_offset_m: float = 0.18         # its axis this far behind the camera's foot point (front 6 cm)
+    max_area_distance_m: float = 20.0   # floor beyond this range is not counted in A1/A2
+
+
+@dataclass(frozen=True)
+class ExpansionResult:
+    mask: np.ndarray                    # (H, W) bool, fisheye pixels of expanded floor
+    reason: str = ''                    # why the mask is empty, when it is
+    a1_m2: float = 0.0                  # floor area from depth alone
+    a2_m2: float = 0.0                  # floor area after expansion
+    seed_superpixels: int = 0
+    floor_superpixels: int = 0
+    debug: dict = field(default_factory=dict, repr=False)   # working-resolution arrays for pictures
+    timings_ms: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def area_ratio(self) -> float:
+        """AR = A2 / A1 (0 when there is no depth floor)."""
+        return self.a2_m2 / self.a1_m2 if self.a1_m2 > 0 else 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class WorkingGrid:
+    """Rays, validity and solid angles of the downscaled fisheye pixel grid."""
+
+    scale: int
+    rays: np.ndarray        # (3, h, w) float32 unit rays, fisheye frame, one contiguous plane per axis
+    valid: np.ndarray       # (h, w) inside the image circle
+    omega: np.ndarray       # (h, w) solid angle of each working pixel (scale^2 pixels)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.valid.shape
+
+
+@functools.lru_cache(maxsize=8)
+def working_grid(model: CameraModel, scale: int) -> WorkingGrid:
+    """The working grid of a fisheye model: pixel (i, j) covers full pixels scale*i .. scale*i+scale-1."""
+    h, w = model.height // scale, model.width // scale
+    v, u = np.mgrid[0:h, 0:w]
+    centre = (scale - 1) / 2.0
+    uv = np.stack([u.ravel() * scale + centre, v.ravel() * scale + centre], axis=1).astype(np.float64)
+    rays, valid = model.unproject(uv)
+    rays = rays.reshape(h, w, 3).astype(np.float32)
+    valid = valid.reshape(h, w)
+    return WorkingGrid(scale=scale, rays=np.ascontiguousarray(rays.transpose(2, 0, 1)), valid=valid,
+                       omega=solid_angles(rays, valid))
+
+
+def ray_plane_cosines(grid: WorkingGrid, plane_fisheye: FloorPlane) -> np.ndarray:
+    """n . v of every working pixel's ray (negative: the ray points below the horizon); NaN outside."""
+    n = plane_fisheye.normal.astype(np.float32)
+    x, y, z = grid.rays
+    return x * n[0] + y * n[1] + z * n[2]
+
+
+def below_horizon(cos_n: np.ndarray, valid: np.ndarray, margin_deg: float) -> np.ndarray:
+    """Pixels whose ray points below the horizon by margin_deg (v . n < -sin(margin)), inside the circle."""
+    with np.errstate(invalid='ignore'):
+        return valid & (cos_n < -math.sin(math.radians(margin_deg)))
+
+
+def expanded_area_m2(mask: np.ndarray, cos_n: np.ndarray, omega: np.ndarray, height_m: float,
+                     max_distance_m: float) -> float:
+    """A2: floor area (m^2) of mask pixels, each ray cast onto the plane: d^2 omega / |n . v|^3."""
+    with np.errstate(divide='ignore', invalid='ignore'):
+        counted = mask & (cos_n < 0) & (height_m / -cos_n <= max_distance_m)
+    c = cos_n[counted].astype(np.float64)
+    return float(height_m ** 2 * np.sum(omega[counted] / -(c * c * c)))
+
+
+def _to_working_pixels(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid) -> np.ndarray:
+    """Working-grid (row, col) of fisheye-frame points that project into the image, (N, 2) int."""
+    uv, ok = model.project(points_fisheye)
+    uv = uv[ok]
+    h, w = grid.shape
+    col = np.clip(np.floor((uv[:, 0] + 0.5) / grid.scale).astype(np.int64), 0, w - 1)
+    row = np.clip(np.floor((uv[:, 1] + 0.5) / grid.scale).astype(np.int64), 0, h - 1)
+    return np.stack([row, col], axis=1)
+
+
+def depth_floor_points(depth_mask: np.ndarray, model: PinholeModel, plane: FloorPlane,
+                       stride_px: int) -> np.ndarray:
+    """3-D points (N, 3) of the depth floor mask's pixels, their rays cast onto the plane (depth frame)."""
+    mask = depth_mask[::stride_px, ::stride_px].astype(bool)
+    rows, cols = np.nonzero(mask)
+    x = (cols * stride_px - model.cx) / model.fx
+    y = (rows * stride_px - model.cy) / model.fy
+    rays = np.stack([x, y, np.ones_like(x)], axis=1)
+    cos_n = rays @ plane.normal
+    hit = cos_n < -1e-6
+    return rays[hit] * (plane.offset / -cos_n[hit])[:, None]
+
+
+def seed_mask(points_depth: np.ndarray, rig: Rig, model: CameraModel, grid: WorkingGrid) -> np.ndarray:
+    """Working-resolution mask of the fisheye pixels the depth floor points fall into."""
+    out = np.zeros(grid.shape, bool)
+    if len(points_depth):
+        rc = _to_working_pixels(transform_points(rig.T_fisheye_depth, points_depth), model, grid)
+        out[rc[:, 0], rc[:, 1]] = True
+        # Close the small gaps between projected points (they are sparser far away).
+        out = cv2.morphologyEx(out.view(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)).astype(bool)
+    return out
+
+
+def _rasterise(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid, dilate_px: int) -> np.ndarray:
+    out = np.zeros(grid.shape, np.uint8)
+    if len(points_fisheye):
+        rc = _to_working_pixels(points_fisheye, model, grid)
+        out[rc[:, 0], rc[:, 1]] = 1
+    if dilate_px > 0:
+        out = cv2.dilate(out, np.ones((2 * dilate_px + 1, 2 * dilate_px + 1), np.uint8))
+    return out.astype(bool)
+
+
+def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: Rig, model: CameraModel,
+                   grid: WorkingGrid, dilate_px: int) -> tuple[np.ndarray, np.ndarray]:
+    """Working pixels where obstacle points (depth frame, above the floor) are seen, and the floor under them.
+
+    The first: an obstacle is not floor, and the floor it hides from the fisheye (lower than
+    the depth camera) cannot seed. The second: the points dropped vertically onto the plane,
+    the floor under a table that is seen but not walkable (the paper's Discussion).
+    """
+    if obstacle_points is None or len(obstacle_points) == 0:
+        return np.zeros(grid.shape, bool), np.zeros(grid.shape, bool)
+    p = np.asarray(obstacle_points, dtype=np.float64)
+    p = p[np.all(np.isfinite(p), axis=1)]
+    feet = p - np.outer(plane.signed_distance(p), plane.normal)
+    seen = _rasterise(transform_points(rig.T_fisheye_depth, p), model, grid, dilate_px)
+    under = _rasterise(transform_points(rig.T_fisheye_depth, feet), model, grid, dilate_px)
+    return seen, under
+
+
+def wearer_body(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, *, radius_m: float, offset_m: float,
+                step: int = 4) -> np.ndarray:
+    """Working pixels that see the wearer: a vertical cylinder offset_m behind the camera's foot point.
+
+    The rig hangs on the chest, so rays going backwards and down meet the wearer's torso and
+    legs before the floor; their floor is hidden. Computed on every step-th working pixel
+    (the silhouette is coarse) and scaled back up.
+    """
+    if radius_m <= 0:
+        return np.zeros(grid.shape, bool)
+    R, o = T_footprint_fisheye[:3, :3], T_footprint_fisheye[:3, 3]
+    x, y, z = (r[::step, ::step] for r in grid.rays)
+    dx, dy, dz = (R[i, 0] * x + R[i, 1] * y + R[i, 2] * z for i in range(3))
+    ox, oy = o[0] + offset_m, o[1]   # cylinder axis through (-offset_m, 0)
+    # The camera sits on the wearer's chest: never inside the body, at most on its surface.
+    radius = min(radius_m, math.hypot(ox, oy) - 0.01)
+    a = dx * dx + dy * dy
+    b = 2.0 * (ox * dx + oy * dy)
+    c = ox * ox + oy * oy - radius * radius
+    with np.errstate(invalid='ignore', divide='ignore'):
+        t = (-b - np.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+        hit = (t > 0) & (o[2] + t * dz >= 0.0)
+    small = (hit & grid.valid[::step, ::step]).view(np.uint8)
+    h, w = grid.shape
+    return cv2.resize(small, (w, h), interpolation=cv2.INTER_NEAREST).astype(bool)
+
+
+class SuperpixelEngine:
+    """SEEDS superpixels for one image size (the OpenCV object is built once and reused)."""
+
+    def __init__(self, width: int, height: int, options: ExpansionOptions) -> None:
+        self.options = options
+        self._seeds = cv2.ximgproc.createSuperpixelSEEDS(
+            width, height, 3, options.superpixels, options.seeds_levels, options.seeds_prior,
+            options.seeds_histogram_bins, False)
+
+    def labels(self, image: np.ndarray) -> tuple[np.ndarray, int]:
+        """Labels (h, w) int32 and their count, for a 3-channel uint8 image of this engine's size."""
+        self._seeds.iterate(image, self.options.seeds_iterations)
+        return self._seeds.getLabels(), int(self._seeds.getNumberOfSuperpixels())
+
+
+@functools.lru_cache(maxsize=4)
+def _bin_tables(options: ExpansionOptions) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Lookup tables of hue bin, saturation bin, value bin and 'too grey for a hue' per 8-bit level."""
+    o = options
+    level = np.arange(256)
+    hue = np.minimum(level * o.hue_bins // 180, o.hue_bins - 1).astype(np.uint16) * o.saturation_bins
+    sat = (level * o.saturation_bins // 256).astype(np.uint16)
+    value = (o.hue_bins * o.saturation_bins + level * max(o.achromatic_value_bins, 1) // 256).astype(np.uint16)
+    grey = np.zeros(256, bool) if o.achromatic_value_bins == 0 else level < o.achromatic_saturation_max
+    return hue, sat, value, grey
+
+
+def colour_bins(hsv: np.ndarray, options: ExpansionOptions) -> tuple[np.ndarray, int]:
+    """Histogram bin (H, W) of every pixel, and the number of bins.
+
+    The paper's Hue-Saturation bins, for pixels whose hue means something; pixels with too
+    little saturation or light for a stable hue (grey floors, shadows) go into
+    achromatic_value_bins brightness bins instead of scattering over random hues.
+    """
+    o = options
+    hue, sat, value, grey_s = _bin_tables(o)
+    h, s, v = hsv[..., 0], hsv[..., 1], hsv[..., 2]
+    index = hue[h] + sat[s]
+    if o.achromatic_value_bins > 0:
+        grey = grey_s[s] | (v < o.achromatic_value_min)
+        index[grey] = value[v[grey]]
+    return index, o.hue_bins * o.saturation_bins + o.achromatic_value_bins
+
+
+def label_histograms(bins: np.ndarray, labels: np.ndarray, n_labels: int, n_bins: int) -> np.ndarray:
+    """Normalised histograms (L, n_bins) float32 of the pixels of every label, all at once."""
+    flat = labels.astype(np.int64).ravel() * n_bins + bins.ravel()
+    hist = np.bincount(flat, minlength=n_labels * n_bins).reshape(n_labels, n_bins).astype(np.float32)
+    hist /= np.maximum(hist.sum(axis=1, keepdims=True), 1.0)
+    return hist
+
+
+def adjacency(labels: np.ndarray, n_labels: int) -> tuple[np.ndarray, np.ndarray]:
+    """CSR adjacency of superpixels (4-neighbouring pixels with different labels): (starts, neighbours)."""
+    touching = np.zeros((n_labels, n_labels), bool)
+    for a, b in ((labels[:, :-1], labels[:, 1:]), (labels[:-1, :], labels[1:, :])):
+        differ = a != b
+        touching[a[differ], b[differ]] = True
+    touching |= touching.T
+    src, dst = np.nonzero(touching)
+    return np.searchsorted(src, np.arange(n_labels + 1)), dst
+
+
+def _touching(selected: np.ndarray, starts: np.ndarray, neighbours: np.ndarray) -> np.ndarray:
+    """Superpixels adjacent to a selected one (CSR adjacency)."""
+    src = np.repeat(np.arange(len(starts) - 1), np.diff(starts))
+    out = np.zeros(len(selected), bool)
+    out[neighbours[selected[src]]] = True
+    return out
+
+
+def _smooth(mask: np.ndarray) -> np.ndarray:
+    """A 3x3 majority vote: isolated pixels of a rare colour (noise) do not punch holes."""
+    return cv2.blur(mask.view(np.uint8), (3, 3)) * 9 >= 5 if mask.dtype == bool else mask
+
+
+def grow_region(starts: np.ndarray, neighbours: np.ndarray, seeds: np.ndarray, allowed: np.ndarray,
+                reference_similarity: np.ndarray, roots: np.ndarray, value: np.ndarray,
+                value_ok: np.ndarray, options: ExpansionOptions, *, similarity_min: float,
+                reference_min: float) -> np.ndarray:
+    """Seeded region growing over superpixels (a BFS over superpixels, not pixels).
+
+    A neighbour joins when allowed (below the horizon) and close to a reference histogram with a
+    brightness the seed has; or, less close to the references, very close in colour and
+    brightness to the floor superpixel that reaches it (so that a floor darkening slowly into
+    a shadow is followed step by step, but a dark bookcase of the floor's hue is not).
+    """
+    floor = seeds & allowed
+    queue = deque(np.flatnonzero(floor).tolist())
+    strong = (reference_similarity >= similarity_min) & value_ok
+    weak = reference_similarity >= reference_min
+    step = math.log(options.neighbour_value_ratio)
+    log_value = np.log(np.maximum(value, 1.0))
+    while queue:
+        i = queue.popleft()
+        for j in neighbours[starts[i]:starts[i + 1]]:
+            if floor[j] or not allowed[j] or not weak[j]:
+                continue
+            if strong[j] or (float(roots[i] @ roots[j]) >= options.neighbour_similarity_min
+                             and abs(log_value[j] - log_value[i]) <= step):
+                floor[j] = True
+                queue.append(j)
+    return floor
+
+
+@dataclass(frozen=True, eq=False)
+class Superpixels:
+    """One image's superpixels and what region growing needs of them."""
+
+    labels: np.ndarray       # (h, w) int32
+    count: int
+    area: np.ndarray         # (L,) pixels
+    bins: np.ndarray         # (h, w) colour bin of every pixel
+    n_bins: int
+    roots: np.ndarray        # (L, n_bins) square roots of the normalised colour histograms
+    value_image: np.ndarray  # (h, w) uint8 HSV value (brightness)
+    value: np.ndarray        # (L,) mean brightness
+    small: np.ndarray        # (h, w, 3) the working-resolution BGR image
+
+    def share(self, mask: np.ndarray) -> np.ndarray:
+        """Share of each superpixel's pixels inside mask (h, w) bool."""
+        return np.bincount(self.labels.ravel()[mask.ravel()], minlength=self.count) / self.area
+
+
+class FloorExpander:
+    """Stage 2 for one rig: fisheye image + plane + depth floor mask -> expanded floor mask."""
+
+    def __init__(self, rig: Rig, *, options: ExpansionOptions = ExpansionOptions()) -> None:
+        self.rig = rig
+        self.options = options
+        self.model = fisheye_model(rig.fisheye)
+        self.depth = depth_model(rig.depth)
+        self.grid = working_grid(self.model, options.work_scale)
+        h, w = self.grid.shape
+        self._engine = SuperpixelEngine(w, h, options)
+        self._full_valid = self.model.pixel_rays()[1]
+
+    def expand(self, bgr: np.ndarray, plane: FloorPlane | None, depth_mask: np.ndarray | None, *,
+               obstacle_points: np.ndarray | None = None) -> ExpansionResult:
+        """plane and obstacle_points are in the depth frame; depth_mask is the depth floor mask."""
+        full = (self.model.height, self.model.width)
+        empty = np.zeros(full, bool)
+        if bgr.shape[:2] != full or bgr.ndim != 3 or bgr.shape[2] != 3:
+            return ExpansionResult(mask=empty, reason=f'fisheye image is {bgr.shape}, the rig says '
+                                   f'{full[1]}x{full[0]} colour')
+        if plane is None:
+            return ExpansionResult(mask=empty, reason='no floor plane for this capture')
+        depth_shape = (self.depth.height, self.depth.width)
+        if depth_mask is None or depth_mask.shape != depth_shape:
+            got = None if depth_mask is None else depth_mask.shape
+            return ExpansionResult(mask=empty, reason=f'depth floor mask is {got}, the rig says {depth_shape}')
+        t0 = time.perf_counter()
+        a1 = floor_area_m2(depth_mask, self.depth, plane, max_distance_m=self.options.max_area_distance_m)
+        points = depth_floor_points(depth_mask, self.depth, plane, self.options.seed_stride_px)
+        seeds = seed_mask(points, self.rig, self.model, self.grid)
+        seen, under = obstacle_masks(obstacle_points, plane, self.rig, self.model, self.grid,
+                                     self.options.obstacle_dilate_px)
+        T_footprint_fisheye = invert_transform(self.rig.T_fisheye_depth @ footprint_transform(plane))
+        hidden = under | wearer_body(self.grid, T_footprint_fisheye, radius_m=self.options.body_radius_m,
+                                     offset_m=self.options.body_offset_m)
+        seeds &= ~(seen | hidden)
+        t1 = time.perf_counter()
+        result = self.grow(bgr, plane.transformed(self.rig.T_fisheye_depth), seeds, obstacles=seen, hidden=hidden)
+        timings = {'seed': (t1 - t0) * 1e3, **result.timings_ms}
+        return ExpansionResult(mask=result.mask, reason=result.reason, a1_m2=a1, a2_m2=result.a2_m2,
+                               seed_superpixels=result.seed_superpixels,
+                               floor_superpixels=result.floor_superpixels, debug=result.debug,
+                               timings_ms=timings)
+
+    def grow(self, bgr: np.ndarray, plane_fisheye: FloorPlane, seeds: np.ndarray, *,
+             obstacles: np.ndarray | None = None, hidden: np.ndarray | None = None) -> ExpansionResult:
+        """Grow the floor from a working-resolution seed mask; plane_fisheye in the fisheye frame.
+
+        obstacles: working pixels where obstacles are seen; hidden: pixels whose floor is not
+        walkable or not visible (under obstacles, the wearer).
+        """
+        o = self.options
+        t0 = time.perf_counter()
+        sp = self._superpixels(bgr)
+        t1 = time.perf_counter()
+        cos_n = ray_plane_cosines(self.grid, plane_fisheye)
+        horizon = below_horizon(cos_n, self.grid.valid, o.horizon_margin_deg)
+        not_floor = np.zeros(horizon.shape, bool)
+        for m in (obstacles, hidden):
+            if m is not None:
+                not_floor |= m
+        below = horizon & ~not_floor   # obstacles, their feet and the wearer are no floor, nor a way to it
+        allowed = sp.share(below) >= o.below_horizon_fraction
+        is_seed = (sp.share(seeds) >= o.seed_min_fraction) & allowed
+        if not np.any(is_seed):
+            return ExpansionResult(mask=np.zeros((self.model.height, self.model.width), bool),
+                                   reason='the depth floor covers no superpixel below the horizon',
+                                   timings_ms={'superpixels': (t1 - t0) * 1e3})
+        # References from the seed's own pixels only: a seed superpixel that straddles the foot
+        # of an obstacle must not make the obstacle's colour a floor colour.
+        picked = self._pick_references(is_seed, sp.area)
+        references = label_histograms(sp.bins[seeds], sp.labels[seeds], sp.count, sp.n_bins)[picked]
+        # einsum, not a matrix product: OpenBLAS's threaded gemm is several times slower here
+        # when the cores are busy.
+        cross = np.einsum('lb,rb->lr', sp.roots, np.sqrt(references))
+        similarity = cross.max(axis=1)
+        similarity_min = self._similarity_min(cross[picked])
+        seed_value = sp.value_image[seeds]
+        lo, hi = np.percentile(seed_value, [2, 98])
+        value_ok = (sp.value >= lo / o.value_ratio) & (sp.value <= hi * o.value_ratio)
+        # What lies above the horizon is certainly not floor (walls, doors, ceiling): a
+        # superpixel below it that looks more like those than like the seed is no floor.
+        surely_not = ~horizon if obstacles is None else ~horizon | obstacles
+        contrast = similarity - self._non_floor_similarity(sp, surely_not)
+        if o.contrast_margin > -1:
+            value_ok &= contrast >= o.contrast_margin
+        starts, neighbours = adjacency(sp.labels, sp.count)
+        t2 = time.perf_counter()
+        start = is_seed & (similarity >= similarity_min)
+        floor = grow_region(starts, neighbours, start, allowed, similarity, sp.roots, sp.value, value_ok, o,
+                            similarity_min=similarity_min,
+                            reference_min=o.neighbour_reference_min + similarity_min - o.similarity_min)
+        mask_small = floor[sp.labels] & below
+        colour_ok = _smooth(references.max(axis=0)[sp.bins] >= o.pixel_support_min)
+        if o.pixel_support_min > 0:
+            # Inside floor superpixels, drop pixels of colours no reference has (their borders).
+            mask_small &= colour_ok
+        if o.watershed:
+            # Where colour cannot tell floor from wall (the superpixel resembles what lies above
+            # the horizon nearly as much as the seed), the edge between them decides.
+            ambiguous = (contrast < o.watershed_contrast)[sp.labels]
+            basin = self._watershed(sp.small, seeds, horizon, obstacles)
+            mask_small &= ~ambiguous | basin
+            if o.border_completion:
+                # Superpixels straddling the floor's border were refused whole; the watershed
+                # draws that border to the pixel: take their floor-coloured pixels on its side.
+                border = _touching(floor, starts, neighbours) & allowed & ~floor \
+                    & (similarity >= o.border_similarity_min)
+                mask_small |= border[sp.labels] & basin & colour_ok & below
+        mask_small &= ~not_floor
+        t3 = time.perf_counter()
+        a2 = expanded_area_m2(mask_small, cos_n, self.grid.omega, plane_fisheye.offset, o.max_area_distance_m)
+        mask = self._upscale(mask_small)
+        t4 = time.perf_counter()
+        return ExpansionResult(
+            mask=mask, a2_m2=a2, seed_superpixels=int(start.sum()), floor_superpixels=int(floor.sum()),
+            debug={'labels': sp.labels, 'seeds': seeds, 'below': below, 'floor_small': mask_small,
+                   'similarity': similarity, 'obstacles': not_floor},
+            timings_ms={'superpixels': (t1 - t0) * 1e3, 'histograms': (t2 - t1) * 1e3,
+                        'grow': (t3 - t2) * 1e3, 'area_upscale': (t4 - t3) * 1e3})
+
+    def _superpixels(self, bgr: np.ndarray) -> 'Superpixels':
+        o = self.options
+        h, w = self.grid.shape
+        small = cv2.resize(bgr[:h * o.work_scale, :w * o.work_scale], (w, h), interpolation=cv2.INTER_AREA)
+        hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
+        lab = cv2.cvtColor(small, cv2.COLOR_BGR2Lab)
+        labels, count = self._engine.labels(lab)
+        bins, n_bins = colour_bins(hsv, o)
+        flat = labels.ravel()
+        area = np.maximum(np.bincount(flat, minlength=count), 1).astype(np.float32)
+        value_image = np.ascontiguousarray(hsv[..., 2])
+        value = np.bincount(flat, weights=value_image.ravel(), minlength=count) / area
+        roots = np.sqrt(label_histograms(bins, labels, count, n_bins))
+        return Superpixels(labels=labels, count=count, area=area, bins=bins, n_bins=n_bins, roots=roots,
+                           value_image=value_image, value=value, small=small)
+
+    def _watershed(self, small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray,
+                   obstacles: np.ndarray | None) -> np.ndarray:
+        """Pixels a marker-based watershed gives to the seed rather than to what is surely not floor.
+
+        Where floor and walls have the same colour (grey tiles, white paint), colour cannot tell
+        them apart, but the edge where they meet can: flooding the image's gradient from both
+        sides puts the border on the strongest edge between the depth seed and what lies above
+        the horizon or is a seen obstacle.
+        """
+        markers = np.zeros(seeds.shape, np.int32)
+        kernel = np.ones((3, 3), np.uint8)
+        # Above the horizon inside the image circle (outside it there is nothing to flood from:
+        # the circle's rim would otherwise eat the floor along it).
+        sure_not = self.grid.valid & ~horizon
+        if obstacles is not None:
+            sure_not |= obstacles
+        markers[cv2.erode(sure_not.view(np.uint8), kernel).astype(bool)] = 2
+        markers[~self.grid.valid] = 3   # outside the circle: a basin of its own, which decides nothing
+        markers[cv2.erode(seeds.view(np.uint8), kernel).astype(bool)] = 1
+        if self.options.watershed_blur_px > 0:
+            k = 2 * self.options.watershed_blur_px + 1
+            small = cv2.GaussianBlur(small, (k, k), 0)
+        return cv2.watershed(small, markers) != 2
+
+    def _non_floor_similarity(self, sp: 'Superpixels', surely_not: np.ndarray) -> np.ndarray:
+        """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor
+        (wholly above the horizon or on seen obstacles, inside the image circle)."""
+        negatives = np.flatnonzero((sp.share(surely_not & self.grid.valid) > 0.95))
+        if len(negatives) == 0:
+            return np.zeros(sp.count)
+        keep = np.linspace(0, len(negatives) - 1, min(len(negatives), self.options.max_references))
+        negatives = negatives[keep.astype(int)]
+        return np.einsum('lb,rb->lr', sp.roots, sp.roots[negatives]).max(axis=1)
+
+    def _similarity_min(self, seed_cross: np.ndarray) -> float:
+        """The similarity a superpixel needs, learnt from how alike the seed's superpixels are.
+
+        seed_cross (R, R): each reference superpixel against every reference histogram. A
+        uniform floor (its superpixels alike, as 0.95) asks as much of a candidate (less
+        adaptive_slack); a varied one (planks, grass) falls back to similarity_min.
+        """
+        o = self.options
+        if o.adaptive_slack <= 0 or len(seed_cross) < 3:
+            return o.similarity_min
+        others = seed_cross.copy()
+        np.fill_diagonal(others, -1.0)   # leave each one out
+        typical = float(np.percentile(others.max(axis=1), 10))
+        return float(np.clip(typical - o.adaptive_slack, o.similarity_min, o.similarity_cap))
+
+    def _pick_references(self, is_seed: np.ndarray, area: np.ndarray) -> np.ndarray:
+        """Seed superpixels whose histograms serve as references (the largest, up to max_references)."""
+        idx = np.flatnonzero(is_seed)
+        if len(idx) > self.options.max_references:
+            idx = idx[np.argsort(area[idx])[::-1][:self.options.max_references]]
+        return idx
+
+    def _upscale(self, mask_small: np.ndarray) -> np.ndarray:
+        full_h, full_w = self.model.height, self.model.width
+        up = cv2.resize(mask_small.view(np.uint8) * np.uint8(255), None, fx=self.options.work_scale,
+                        fy=self.options.work_scale, interpolation=cv2.INTER_LINEAR)
+        out = np.zeros((full_h, full_w), bool)
+        out[:up.shape[0], :up.shape[1]] = up[:full_h, :full_w] >= 128
+        return out & self._full_valid

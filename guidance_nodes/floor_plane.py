@@ -1,0 +1,464 @@
+"""Stage 1: the floor plane from a depth image, its inlier mask, floor and obstacle points.
+
+The floor is chosen by what a floor is, not by size alone: its normal lies near the up
+direction expected from the mount (a prior: camera pitch and roll), the camera is above it at
+a plausible height, and nothing solid lies below it. The last rule is what keeps a desk top
+(the floor is under it) or a plane slicing a wall (half the wall is under it) from winning
+over the real floor. Hypotheses come from a vectorised RANSAC over a strided subsample of the
+depth image; the winner is refined by least squares on its inliers. FloorTracker smooths the
+plane over frames and rejects implausible jumps.
+"""
+from __future__ import annotations
+
+import functools
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from guidance_nodes.camera_models import CameraModel, PinholeModel
+from guidance_nodes.floor_frame import FloorPlane
+
+
+@dataclass(frozen=True)
+class MountPrior:
+    """Where the floor is expected: the camera's pitch (down) and roll, and plausible heights."""
+
+    pitch_deg: float = 45.0        # optical axis below the horizontal
+    roll_deg: float = 0.0          # rotation of the camera about its optical axis
+    tolerance_deg: float = 25.0    # largest angle between the floor normal and the expected up
+    min_height_m: float = 0.8      # camera height above the floor
+    max_height_m: float = 2.0
+
+    def up_vector(self) -> np.ndarray:
+        """Expected up direction (unit) in the camera's optical frame (x right, y down, z forward)."""
+        p, r = math.radians(self.pitch_deg), math.radians(self.roll_deg)
+        level = np.array([0.0, -math.cos(p), -math.sin(p)])
+        # Roll turns the up vector about the optical axis (+z).
+        c, s = math.cos(r), math.sin(r)
+        return np.array([c * level[0] - s * level[1], s * level[0] + c * level[1], level[2]])
+
+
+@dataclass(frozen=True)
+class PlaneOptions:
+    """Tuning of the plane search and of the per-pixel classification."""
+
+    stride_px: int = 4                 # subsample of the depth image used for the search
+    hypotheses: int = 300              # RANSAC plane hypotheses per frame
+    finalists: int = 12                # best hypotheses re-scored on score_points points
+    sample_radius_px: int = 80         # the 2nd and 3rd point are drawn this close to the 1st
+    score_points: int = 3000           # points used to score the finalists
+    inlier_threshold_m: float = 0.03   # distance of a search inlier to its plane
+    below_margin_m: float = 0.10       # a point this far under a plane counts against it
+    below_weight: float = 2.0          # score = inliers - below_weight * points below
+    min_inlier_points: int = 150       # of the strided sample, for a plane to count as floor
+    min_floor_area_m2: float = 0.15    # and the floor area its inliers cover
+    refine_iterations: int = 2
+    mask_threshold_m: float = 0.03     # per-pixel floor test: |height| <= a + b z^2 (depth noise
+    mask_threshold_per_m2: float = 0.0025  # grows with the square of the range)
+    obstacle_min_height_m: float = 0.05
+    obstacle_max_height_m: float = 2.0
+    cloud_stride_px: int = 2           # subsample of the published floor and obstacle points
+    min_range_m: float = 0.5
+    max_range_m: float = 4.0
+
+
+@dataclass(frozen=True)
+class FloorResult:
+    """One depth frame's floor: plane is None (and reason says why) when there is no floor."""
+
+    plane: FloorPlane | None
+    reason: str
+    floor_mask: np.ndarray             # (H, W) bool, depth pixels on the plane
+    floor_points: np.ndarray           # (N, 3) float32, depth frame
+    obstacle_points: np.ndarray        # (M, 3) float32, depth frame
+    status: str = 'none'               # fresh | smoothed | held | relocked | none
+    timings_ms: dict[str, float] = field(default_factory=dict)
+
+
+def _empty_points() -> np.ndarray:
+    return np.zeros((0, 3), np.float32)
+
+
+def _no_floor(shape: tuple[int, int], reason: str, timings_ms: dict[str, float]) -> FloorResult:
+    return FloorResult(plane=None, reason=reason, floor_mask=np.zeros(shape, bool),
+                       floor_points=_empty_points(), obstacle_points=_empty_points(),
+                       timings_ms=timings_ms)
+
+
+@functools.lru_cache(maxsize=16)
+def _normalised_rays(model: PinholeModel, stride_px: int) -> tuple[np.ndarray, np.ndarray]:
+    """x/z and y/z (H', W') float32 of the strided pixel grid."""
+    u = (np.arange(0, model.width, stride_px, dtype=np.float32) - model.cx) / model.fx
+    v = (np.arange(0, model.height, stride_px, dtype=np.float32) - model.cy) / model.fy
+    return np.broadcast_to(u[None, :], (len(v), len(u))), np.broadcast_to(v[:, None], (len(v), len(u)))
+
+
+def _valid_range(z: np.ndarray, options: PlaneOptions) -> np.ndarray:
+    with np.errstate(invalid='ignore'):
+        return np.isfinite(z) & (z >= options.min_range_m) & (z <= options.max_range_m)
+
+
+def strided_points(depth_m: np.ndarray, model: PinholeModel, stride_px: int,
+                   options: PlaneOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Points (H', W', 3) of the strided grid and their validity (range limits applied)."""
+    z = depth_m[::stride_px, ::stride_px]
+    xn, yn = _normalised_rays(model, stride_px)
+    valid = _valid_range(z, options)
+    zf = np.where(valid, z, np.nan).astype(np.float32)
+    return np.stack([xn * zf, yn * zf, zf], axis=-1), valid
+
+
+def _hypotheses(grid: np.ndarray, valid: np.ndarray, options: PlaneOptions,
+                rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Plane hypotheses (normals (K, 3), offsets (K,)) from point triples drawn near each other."""
+    rows, cols = np.nonzero(valid)
+    k = options.hypotheses
+    first = rng.integers(0, len(rows), k)
+    radius = max(2, options.sample_radius_px // options.stride_px)
+    r = np.clip(rows[first, None] + rng.integers(-radius, radius + 1, (k, 2)), 0, valid.shape[0] - 1)
+    c = np.clip(cols[first, None] + rng.integers(-radius, radius + 1, (k, 2)), 0, valid.shape[1] - 1)
+    ok = valid[r[:, 0], c[:, 0]] & valid[r[:, 1], c[:, 1]]
+    p0 = grid[rows[first], cols[first]][ok].astype(np.float64)
+    p1 = grid[r[ok, 0], c[ok, 0]].astype(np.float64)
+    p2 = grid[r[ok, 1], c[ok, 1]].astype(np.float64)
+    normals = np.cross(p1 - p0, p2 - p0)
+    norm = np.linalg.norm(normals, axis=1)
+    keep = norm > 1e-6
+    normals = normals[keep] / norm[keep, None]
+    offsets = -np.einsum('ij,ij->i', normals, p0[keep])
+    flip = offsets < 0   # orient every normal towards the camera (the origin)
+    normals[flip] *= -1
+    offsets[flip] *= -1
+    return normals, offsets
+
+
+def _plausible(normals: np.ndarray, offsets: np.ndarray, prior: MountPrior) -> np.ndarray:
+    cos_tol = math.cos(math.radians(prior.tolerance_deg))
+    return (normals @ prior.up_vector() >= cos_tol) & (offsets >= prior.min_height_m) \
+        & (offsets <= prior.max_height_m)
+
+
+def _scores(points: np.ndarray, normals: np.ndarray, offsets: np.ndarray,
+            options: PlaneOptions) -> np.ndarray:
+    """Per hypothesis: inliers minus weighted points below the plane (a floor has none below)."""
+    # Broadcast rather than a matrix product: OpenBLAS's threaded gemm is ~100x slower than
+    # this on a small (K, 3) x (3, M) product when the cores are busy.
+    n = normals.astype(np.float32)
+    p = points.astype(np.float32, copy=False)
+    heights = n[:, 0:1] * p[:, 0] + n[:, 1:2] * p[:, 1] + n[:, 2:3] * p[:, 2]   # (K, M)
+    heights += offsets.astype(np.float32)[:, None]
+    inliers = np.count_nonzero(np.abs(heights) <= options.inlier_threshold_m, axis=1)
+    below = np.count_nonzero(heights < -options.below_margin_m, axis=1)
+    return (inliers - options.below_weight * below) / len(points)
+
+
+def _best_hypothesis(points: np.ndarray, normals: np.ndarray, offsets: np.ndarray,
+                     options: PlaneOptions, rng: np.random.Generator) -> int:
+    """Preemptive scoring: every hypothesis on a few points, the best few on many."""
+    few = points[rng.choice(len(points), min(len(points), options.score_points // 5), replace=False)]
+    top = np.argsort(_scores(few, normals, offsets, options))[::-1][:options.finalists]
+    many = points[rng.choice(len(points), min(len(points), options.score_points), replace=False)]
+    return int(top[np.argmax(_scores(many, normals[top], offsets[top], options))])
+
+
+def fit_plane_lsq(points: np.ndarray) -> FloorPlane | None:
+    """Least-squares plane through (N, 3) points (total least squares: the covariance's least axis)."""
+    if len(points) < 3:
+        return None
+    centre = points.mean(axis=0)
+    centred = points - centre
+    covariance = np.einsum('ni,nj->ij', centred, centred)   # no threaded gemm (see _scores)
+    eigenvalues, eigenvectors = np.linalg.eigh(covariance)
+    if eigenvalues[1] < 1e-12 * max(eigenvalues[2], 1e-300):   # collinear points define no plane
+        return None
+    n = eigenvectors[:, 0]
+    return FloorPlane.from_coefficients(*n, -float(n @ centre))
+
+
+def refine_plane(points: np.ndarray, plane: FloorPlane, *, threshold_m: float,
+                 iterations: int) -> FloorPlane:
+    """Re-fit the plane on its inliers a few times (each fit may gather more inliers)."""
+    limit = threshold_m
+    for _ in range(iterations):
+        residuals = np.abs(plane.signed_distance(points))
+        inliers = residuals <= limit
+        n_in = int(np.count_nonzero(inliers))
+        refit = fit_plane_lsq(points[inliers].astype(np.float64))
+        if refit is None:
+            break
+        plane = refit
+        # Tighten the band to the inliers' own spread (robust sigma from the MAD), so that
+        # a wall's foot or a rug's edge within threshold_m cannot tilt the plane.
+        spread = 1.4826 * np.median(np.abs(plane.signed_distance(points[inliers][::max(1, n_in // 4000)])))
+        limit = float(np.clip(3.0 * spread, 0.25 * threshold_m, threshold_m))
+    return plane
+
+
+def find_floor(depth_m: np.ndarray, model: PinholeModel, *, prior: MountPrior = MountPrior(),
+               options: PlaneOptions = PlaneOptions(),
+               rng: np.random.Generator | None = None) -> tuple[FloorPlane | None, str]:
+    """The floor plane of one depth frame, or None and the reason."""
+    rng = rng if rng is not None else np.random.default_rng(0)
+    grid, valid = strided_points(depth_m, model, options.stride_px, options)
+    n_valid = int(np.count_nonzero(valid))
+    if n_valid < options.min_inlier_points:
+        return None, f'too little valid depth ({n_valid} of {valid.size} sampled pixels)'
+    normals, offsets = _hypotheses(grid, valid, options, rng)
+    keep = _plausible(normals, offsets, prior)
+    if not np.any(keep):
+        return None, (f'no plane within {prior.tolerance_deg:g} deg of the expected up direction at '
+                      f'{prior.min_height_m:g}-{prior.max_height_m:g} m below the camera')
+    points = grid[valid]
+    best = _best_hypothesis(points, normals[keep], offsets[keep], options, rng)
+    plane = FloorPlane(normal=normals[keep][best], offset=float(offsets[keep][best]))
+    plane = refine_plane(points, plane, threshold_m=options.inlier_threshold_m,
+                         iterations=options.refine_iterations)
+    return _check_floor(points, plane, model, prior, options)
+
+
+def _check_floor(points: np.ndarray, plane: FloorPlane, model: PinholeModel, prior: MountPrior,
+                 options: PlaneOptions) -> tuple[FloorPlane | None, str]:
+    """Re-apply the floor rules to the refined plane; support is counted on the strided sample."""
+    if not _plausible(plane.normal[None], np.array([plane.offset]), prior)[0]:
+        tilt = math.degrees(math.acos(np.clip(plane.normal @ prior.up_vector(), -1, 1)))
+        return None, f'best plane is not a floor ({tilt:.0f} deg from up, {plane.offset:.2f} m below)'
+    heights = plane.signed_distance(points)
+    inliers = np.abs(heights) <= options.inlier_threshold_m
+    n_in = int(np.count_nonzero(inliers))
+    below = int(np.count_nonzero(heights < -options.below_margin_m))
+    if n_in - options.below_weight * below < options.min_inlier_points:
+        return None, f'best floor candidate has too little support ({n_in} inliers, {below} points below it)'
+    area = _points_area_m2(points[inliers], plane, model, options.stride_px)
+    if area < options.min_floor_area_m2:
+        return None, f'floor candidate covers only {area:.2f} m^2'
+    return plane, ''
+
+
+def check_floor(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
+                prior: MountPrior = MountPrior(), options: PlaneOptions = PlaneOptions()) -> str:
+    """'' when plane is still a floor in this depth frame (by the rules of find_floor), else why not."""
+    grid, valid = strided_points(depth_m, model, options.stride_px, options)
+    return _check_floor(grid[valid], plane, model, prior, options)[1]
+
+
+def _points_area_m2(points: np.ndarray, plane: FloorPlane, model: PinholeModel, stride_px: int) -> float:
+    """Floor area covered by strided inlier points: each stands for stride^2 pixels' footprint."""
+    z = points[:, 2].astype(np.float64)
+    rays = points / np.linalg.norm(points, axis=1, keepdims=True)
+    cos_axis = rays[:, 2]
+    cos_incidence = np.abs(rays @ plane.normal)
+    # Pixel solid angle cos^3/(fx fy); ground footprint = range^2 * solid angle / cos(incidence).
+    ranges = z / cos_axis
+    area = ranges ** 2 * cos_axis ** 3 / (model.fx * model.fy) / np.maximum(cos_incidence, 1e-3)
+    return float(area.sum() * stride_px * stride_px)
+
+
+def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
+                   options: PlaneOptions = PlaneOptions()) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Full-resolution floor mask (H, W) and the floor and obstacle points (strided), given a plane."""
+    n = plane.normal.astype(np.float32)
+    xn, yn = _normalised_rays(model, 1)
+    z = depth_m
+    valid = _valid_range(z, options)
+    with np.errstate(invalid='ignore'):
+        heights = z * (n[0] * xn + n[1] * yn + n[2]) + np.float32(plane.offset)
+        limit = options.mask_threshold_m + options.mask_threshold_per_m2 * z * z
+        floor_mask = valid & (np.abs(heights) <= limit)
+        s = options.cloud_stride_px
+        zs, hs, ms = z[::s, ::s], heights[::s, ::s], floor_mask[::s, ::s]
+        obstacle = valid[::s, ::s] & ~ms & (hs >= options.obstacle_min_height_m) \
+            & (hs <= options.obstacle_max_height_m)
+    xs, ys = xn[::s, ::s], yn[::s, ::s]
+    floor_points = _points_at(xs, ys, zs, ms)
+    obstacle_points = _points_at(xs, ys, zs, obstacle)
+    return floor_mask, floor_points, obstacle_points
+
+
+def _points_at(xn: np.ndarray, yn: np.ndarray, z: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    zm = z[mask].astype(np.float32)
+    return np.stack([xn[mask] * zm, yn[mask] * zm, zm], axis=1)
+
+
+def solid_angles(rays: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Solid angle (sr) of each cell of a grid of unit rays (H, W, 3); 0 where invalid.
+
+    From central differences of the rays along both grid axes, so a grid of every 2nd pixel
+    gives the solid angle of 2x2 pixels.
+    """
+    r = np.nan_to_num(rays.astype(np.float64))
+    omega = np.abs(np.einsum('hwc,hwc->hw', r, np.cross(np.gradient(r, axis=1), np.gradient(r, axis=0))))
+    omega[~valid] = 0.0
+    # Next to the image circle a neighbour's ray is missing: use the median of the interior.
+    border = valid & ~_interior(valid)
+    interior = valid & ~border
+    if np.any(border):
+        omega[border] = np.median(omega[interior]) if np.any(interior) else 0.0
+    return omega.astype(np.float32)
+
+
+@functools.lru_cache(maxsize=16)
+def pixel_solid_angles(model: CameraModel) -> np.ndarray:
+    """Solid angle (sr) of every pixel (H, W) float32 of a camera model, read-only, cached."""
+    rays, valid = model.pixel_rays()
+    out = solid_angles(rays, valid)
+    out.setflags(write=False)
+    return out
+
+
+def _interior(valid: np.ndarray) -> np.ndarray:
+    inner = valid.copy()
+    inner[1:, :] &= valid[:-1, :]
+    inner[:-1, :] &= valid[1:, :]
+    inner[:, 1:] &= valid[:, :-1]
+    inner[:, :-1] &= valid[:, 1:]
+    return inner
+
+
+def rays_ground_area_m2(rays: np.ndarray, omega: np.ndarray, plane: FloorPlane, *,
+                        max_distance_m: float = 20.0) -> float:
+    """Floor area (m^2) that rays (N, 3) of solid angles omega (N,) see, cast onto the plane.
+
+    plane is in the rays' camera frame. A ray's footprint is range^2 * omega / cos(incidence)
+    = d^2 * omega / |n . r|^3; rays that miss the floor or meet it further than max_distance_m
+    from the camera are not counted (their footprint grows without bound at the horizon).
+    """
+    r = np.asarray(rays, dtype=np.float64)
+    cos_n = r[:, 0] * plane.normal[0] + r[:, 1] * plane.normal[1] + r[:, 2] * plane.normal[2]
+    with np.errstate(divide='ignore', invalid='ignore'):
+        ranges = plane.offset / -cos_n
+        counted = (cos_n < 0) & (ranges <= max_distance_m)
+    cos_c = cos_n[counted]
+    return float(np.sum(omega[counted] * plane.offset ** 2 / -(cos_c * cos_c * cos_c)))
+
+
+def ground_area_m2(mask: np.ndarray, model: CameraModel, plane: FloorPlane, *,
+                   max_distance_m: float = 20.0) -> float:
+    """Floor area (m^2) seen by a camera model's mask pixels, rays cast onto the plane (camera frame)."""
+    rays, valid = model.pixel_rays()
+    sel = mask.astype(bool) & valid
+    return rays_ground_area_m2(rays[sel], pixel_solid_angles(model)[sel], plane,
+                               max_distance_m=max_distance_m)
+
+
+def floor_area_m2(floor_mask: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
+                  max_distance_m: float = 20.0, stride_px: int = 2) -> float:
+    """A1: the floor area (m^2) seen by the depth camera alone (the mask's rays cast onto the plane).
+
+    For a pinhole, with v = (x/z, y/z, 1), a pixel's footprint is d^2 / (fx fy |n . v|^3).
+    The footprint varies smoothly, so every stride_px-th pixel stands for stride_px^2 pixels.
+    """
+    rows, cols = np.nonzero(floor_mask[::stride_px, ::stride_px])
+    centre = (stride_px - 1) / 2.0   # of the stride_px^2 block each sample stands for
+    x = ((cols * stride_px + centre - model.cx) / model.fx).astype(np.float32)
+    y = ((rows * stride_px + centre - model.cy) / model.fy).astype(np.float32)
+    n = plane.normal.astype(np.float32)
+    cos_n = n[0] * x + n[1] * y + n[2]
+    with np.errstate(divide='ignore', invalid='ignore'):
+        near = -cos_n * max_distance_m >= plane.offset * np.sqrt(x * x + y * y + 1)
+        c = cos_n[(cos_n < 0) & near].astype(np.float64)
+    footprint = plane.offset ** 2 / (model.fx * model.fy) * stride_px * stride_px
+    return float(footprint * np.sum(-1.0 / (c * c * c)))
+
+
+def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    return math.degrees(math.acos(float(np.clip(a @ b, -1.0, 1.0))))
+
+
+class FloorTracker:
+    """Smooths the floor over frames and rejects implausible jumps; holds the last good plane briefly.
+
+    A candidate within max_jump_deg and max_jump_m of the tracked plane is blended in
+    (smoothing = weight of the new plane). A jump is refused while the tracked plane is younger
+    than hold_s, unless confirm_frames consecutive candidates agree on it (the wearer really
+    moved); after hold_s, the tracker re-locks on whatever it sees.
+    """
+
+    def __init__(self, *, max_jump_deg: float = 10.0, max_jump_m: float = 0.15, hold_s: float = 0.5,
+                 smoothing: float = 0.6, confirm_frames: int = 3) -> None:
+        self.max_jump_deg = max_jump_deg
+        self.max_jump_m = max_jump_m
+        self.hold_ns = int(hold_s * 1e9)
+        self.smoothing = smoothing
+        self.confirm_frames = confirm_frames
+        self._plane: FloorPlane | None = None
+        self._stamp_ns = 0
+        self._pending: list[FloorPlane] = []
+
+    @property
+    def plane(self) -> FloorPlane | None:
+        return self._plane
+
+    def reset(self) -> None:
+        self._plane, self._stamp_ns, self._pending = None, 0, []
+
+    def _close(self, a: FloorPlane, b: FloorPlane) -> bool:
+        return _angle_deg(a.normal, b.normal) <= self.max_jump_deg \
+            and abs(a.offset - b.offset) <= self.max_jump_m
+
+    def _lock(self, plane: FloorPlane, stamp_ns: int, status: str) -> tuple[FloorPlane, str]:
+        self._plane, self._stamp_ns, self._pending = plane, stamp_ns, []
+        return plane, status
+
+    def update(self, candidate: FloorPlane | None, stamp_ns: int) -> tuple[FloorPlane | None, str]:
+        """(plane to use, status): fresh, smoothed, held, relocked or none."""
+        if self._plane is not None and stamp_ns < self._stamp_ns:
+            self.reset()   # time went backwards (a bag started again)
+        age_ok = self._plane is not None and stamp_ns - self._stamp_ns <= self.hold_ns
+        if candidate is None:
+            return (self._plane, 'held') if age_ok else (None, 'none')
+        if self._plane is None:
+            return self._lock(candidate, stamp_ns, 'fresh')
+        if self._close(candidate, self._plane):
+            w = self.smoothing
+            n = w * candidate.normal + (1 - w) * self._plane.normal
+            n /= np.linalg.norm(n)
+            offset = w * candidate.offset + (1 - w) * self._plane.offset
+            return self._lock(FloorPlane(normal=n, offset=float(offset)), stamp_ns, 'smoothed')
+        if self._pending and not self._close(candidate, self._pending[-1]):
+            self._pending = []
+        self._pending.append(candidate)
+        if not age_ok or len(self._pending) >= self.confirm_frames:
+            return self._lock(candidate, stamp_ns, 'relocked')
+        return self._plane, 'held'
+
+
+class FloorEstimator:
+    """Stage 1 for a stream of depth frames: find, track and classify."""
+
+    def __init__(self, model: PinholeModel, *, prior: MountPrior = MountPrior(),
+                 options: PlaneOptions = PlaneOptions(), tracker: FloorTracker | None = None,
+                 seed: int = 0) -> None:
+        self.model = model
+        self.prior = prior
+        self.options = options
+        self.tracker = tracker if tracker is not None else FloorTracker()
+        self._rng = np.random.default_rng(seed)
+
+    def process(self, depth_m: np.ndarray, stamp_ns: int) -> FloorResult:
+        shape = (self.model.height, self.model.width)
+        if depth_m.shape != shape:
+            return _no_floor(depth_m.shape[:2], f'depth image is {depth_m.shape[1]}x{depth_m.shape[0]}, '
+                             f'the rig says {shape[1]}x{shape[0]}', {})
+        t0 = time.perf_counter()
+        candidate, reason = find_floor(depth_m, self.model, prior=self.prior, options=self.options,
+                                       rng=self._rng)
+        t1 = time.perf_counter()
+        plane, status = self.tracker.update(candidate, stamp_ns)
+        if plane is None:
+            return _no_floor(shape, reason, {'ransac': (t1 - t0) * 1e3})
+        if status == 'held':
+            # A held plane must still be a floor here: a wall facing the user crosses the old
+            # plane in a strip of "inliers", but half the wall lies below it.
+            why_not = check_floor(depth_m, self.model, plane, prior=self.prior, options=self.options)
+            if why_not:
+                return _no_floor(shape, f'{reason or "the new plane jumped"}; the held plane does not '
+                                 f'fit this frame ({why_not})', {'ransac': (t1 - t0) * 1e3})
+            reason = f'held the last plane: {reason or "the new plane jumped"}'
+        mask, floor_points, obstacle_points = classify_depth(depth_m, self.model, plane, options=self.options)
+        t2 = time.perf_counter()
+        timings = {'ransac': (t1 - t0) * 1e3, 'classify': (t2 - t1) * 1e3}
+        return FloorResult(plane=plane, reason=reason if status == 'held' else '', floor_mask=mask,
+                           floor_points=floor_points, obstacle_points=obstacle_points, status=status,
+                           timings_ms=timings)

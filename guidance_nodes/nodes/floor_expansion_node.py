@@ -1,0 +1,153 @@
+"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points) -> /floor/expanded_mask.
+
+Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
+zero without a plane. The depth outputs pair by stamp: exact, else the nearest within
+pair_tolerance_s once a later depth frame shows no closer one will come; a frame waits at most
+input_wait_s for them.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+from geometry_msgs.msg import TransformStamped
+from rclpy.node import Node
+from sensor_msgs.msg import CompressedImage, Image, PointCloud2
+
+from guidance_nodes import paths, topics
+from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander
+from guidance_nodes.floor_frame import plane_from_footprint
+from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr, image_to_array,
+                          make_header, stamp_to_ns, transform_to_matrix)
+
+DEFAULTS = ExpansionOptions()
+PARAMS = (
+    ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
+    ParamSpec('pair_tolerance_s', 0.04, 'depth outputs pair with a fisheye frame stamped within this'),
+    ParamSpec('input_wait_s', 0.5, 'how long a fisheye frame waits for its depth outputs'),
+    ParamSpec('work_scale', DEFAULTS.work_scale, 'process the fisheye image at 1/work_scale'),
+    ParamSpec('superpixels', DEFAULTS.superpixels, 'SEEDS superpixels asked for'),
+    ParamSpec('seeds_iterations', DEFAULTS.seeds_iterations, 'SEEDS iterations per frame'),
+    ParamSpec('similarity_min', DEFAULTS.similarity_min, 'Bhattacharyya coefficient to a seed histogram to join'),
+    ParamSpec('adaptive_slack', DEFAULTS.adaptive_slack, 'or as alike as seed superpixels are, less this'),
+    ParamSpec('neighbour_similarity_min', DEFAULTS.neighbour_similarity_min, 'or this close to the floor neighbour'),
+    ParamSpec('value_ratio', DEFAULTS.value_ratio, 'brightness within the seed range widened by this factor'),
+    ParamSpec('achromatic_value_bins', DEFAULTS.achromatic_value_bins, 'brightness bins for greyish pixels (0: H-S only)'),
+    ParamSpec('watershed', DEFAULTS.watershed, 'where colour is ambiguous, let a watershed find the floor edge'),
+    ParamSpec('watershed_contrast', DEFAULTS.watershed_contrast, 'ambiguous below this seed-vs-above-horizon contrast'),
+    ParamSpec('horizon_margin_deg', DEFAULTS.horizon_margin_deg, 'floor rays point at least this far below the horizon'),
+    ParamSpec('obstacle_dilate_px', DEFAULTS.obstacle_dilate_px, 'grow the floor removed under obstacles (working px)'),
+    ParamSpec('body_radius_m', DEFAULTS.body_radius_m, "the wearer's body behind the rig, a cylinder (0: off)"),
+    ParamSpec('body_offset_m', DEFAULTS.body_offset_m, "its axis this far behind the camera's foot point"),
+    ParamSpec('max_area_distance_m', DEFAULTS.max_area_distance_m, 'floor further than this is not counted in A1/A2'),
+)
+
+
+class FloorExpansionNode(Node):
+    NODE_NAME = 'floor_expansion'
+
+    def __init__(self) -> None:
+        super().__init__(self.NODE_NAME)
+        self.p = p = declare_parameters(self, PARAMS)
+        self.rig = load_rig(p.rig_file or paths.default_rig_file())
+        tuned = {spec.name: getattr(p, spec.name) for spec in PARAMS if hasattr(DEFAULTS, spec.name)}
+        options = ExpansionOptions(**tuned)
+        self.expander = FloorExpander(self.rig, options=options)
+        self.health = NodeHealth(self, 'floor expansion')
+        tolerance = seconds_to_ns(p.pair_tolerance_s)
+        self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=30) for _ in range(3))
+        self.pending: list[tuple[int, np.ndarray | None, float]] = []   # (stamp, bgr, arrival)
+        self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
+        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, STREAM_QOS)
+        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, STREAM_QOS)
+        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
+        self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, STREAM_QOS)
+        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, STREAM_QOS)
+        self.create_timer(0.02, self._flush)
+
+    def _on_plane(self, msg: TransformStamped) -> None:
+        self._store(self.planes, msg, '/floor/plane', lambda m: plane_from_footprint(transform_to_matrix(m)))
+
+    def _on_mask(self, msg: Image) -> None:
+        self._store(self.masks, msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)
+
+    def _on_obstacles(self, msg: PointCloud2) -> None:
+        self._store(self.obstacles, msg, '/obstacles/points', cloud_to_points)
+
+    def _store(self, cache: StampCache, msg, topic: str, decode) -> None:
+        try:
+            cache.put(stamp_to_ns(msg.header.stamp), decode(msg))
+        except (MessageError, ValueError) as err:
+            self.health.reject(f'bad {topic}: {err}')
+        self._flush()
+
+    def _on_fisheye(self, msg) -> None:
+        self.health.frame_in()
+        bgr = None
+        try:
+            bgr = colour_image_to_bgr(msg)
+            if bgr.shape[:2] != (self.rig.fisheye.height, self.rig.fisheye.width):
+                raise MessageError(f'fisheye image is {bgr.shape[1]}x{bgr.shape[0]}, the rig says '
+                                   f'{self.rig.fisheye.width}x{self.rig.fisheye.height}')
+        except MessageError as err:
+            self.health.reject(f'bad fisheye image: {err}')
+            bgr = None   # still answer this stamp, with an all-zero mask
+        self.pending.append((stamp_to_ns(msg.header.stamp), bgr, time.monotonic()))
+        self.pending.sort(key=lambda item: item[0])
+        self._flush()
+
+    def _flush(self) -> None:
+        """Answer every pending fisheye frame whose depth outputs are in, or whose wait is over."""
+        now = time.monotonic()
+        still = []
+        for stamp, bgr, arrived in self.pending:
+            inputs = self._inputs(stamp, waited_out=now - arrived >= self.p.input_wait_s or bgr is None)
+            if inputs is None:
+                still.append((stamp, bgr, arrived))
+            else:
+                self._publish(stamp, bgr, *inputs, arrived)
+        self.pending = still
+
+    def _inputs(self, stamp: int, *, waited_out: bool):
+        """(plane, depth mask, obstacles) for a fisheye stamp, None while still worth waiting for."""
+        found, latest = self.masks.nearest(stamp), self.masks.latest()
+        settled = found is not None and (found[0] == stamp or latest[0] >= stamp)
+        if not settled:
+            return (None, None, None) if waited_out else None
+        mask_stamp, mask = found
+        if not mask.any():
+            return None, mask, None
+        plane, obstacles = self.planes.nearest(mask_stamp), self.obstacles.nearest(mask_stamp)
+        if (plane is None or obstacles is None) and not waited_out:
+            return None
+        return (plane[1] if plane else None), mask, (obstacles[1] if obstacles else None)
+
+    def _publish(self, stamp: int, bgr, plane, depth_mask, obstacle_points, arrived: float) -> None:
+        shape = (self.rig.fisheye.height, self.rig.fisheye.width)
+        if bgr is None:
+            mask = np.zeros(shape, bool)
+        else:
+            result = self.expander.expand(bgr, plane, depth_mask, obstacle_points=obstacle_points)
+            mask = result.mask
+            self.health.set_value('last_result', result.reason or 'floor expanded')
+            self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')
+            self.health.set_value('a2_m2', f'{result.a2_m2:.2f}')
+            self.health.set_value('area_ratio', f'{result.area_ratio:.1f}')
+        header = make_header(stamp, topics.FISHEYE_FRAME)
+        self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
+        self.health.frame_out(time.monotonic() - arrived)
+
+
+def main(args=None) -> int:
+    return run_node(FloorExpansionNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,122 @@
+"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points.
+
+Every depth frame yields one mask and two clouds stamped by it (all zero / empty when there is
+no floor or the frame is bad); the plane is published, before them, only when the mask has
+inliers. Why there is no floor shows on /diagnostics.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+from geometry_msgs.msg import TransformStamped
+from rclpy.node import Node
+from sensor_msgs.msg import Image, PointCloud2
+
+from guidance_nodes import paths, topics
+from guidance_nodes.camera_models import depth_model
+from guidance_nodes.floor_frame import footprint_transform
+from guidance_nodes.floor_plane import FloorEstimator, FloorTracker, MountPrior, PlaneOptions
+from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.runner import run_node
+from msg_adapters import (MessageError, array_to_image, depth_to_metres, make_header, matrix_to_transform,
+                          points_to_cloud, stamp_to_ns)
+
+PARAMS = (
+    ParamSpec('rig_file', '', 'rig.yaml with the depth intrinsics (empty: config/rig.yaml)'),
+    ParamSpec('mount.pitch_deg', 45.0, 'expected pitch of the depth camera below the horizontal'),
+    ParamSpec('mount.roll_deg', 0.0, 'expected roll of the depth camera about its optical axis'),
+    ParamSpec('mount.tolerance_deg', 25.0, 'largest angle between the floor normal and the expected up'),
+    ParamSpec('mount.min_height_m', 0.8, 'lowest plausible camera height above the floor'),
+    ParamSpec('mount.max_height_m', 2.0, 'highest plausible camera height above the floor'),
+    ParamSpec('ransac.stride_px', 4, 'depth pixels sampled for the plane search, every n-th'),
+    ParamSpec('ransac.hypotheses', 300, 'RANSAC plane hypotheses per frame'),
+    ParamSpec('ransac.inlier_threshold_m', 0.03, 'distance of a search inlier to its plane'),
+    ParamSpec('ransac.min_inlier_points', 150, 'sampled inliers a floor needs'),
+    ParamSpec('ransac.min_floor_area_m2', 0.15, 'floor area a floor needs'),
+    ParamSpec('mask_threshold_m', 0.03, 'floor mask: |height| <= mask_threshold_m + per_m2 * z^2'),
+    ParamSpec('mask_threshold_per_m2', 0.0025, 'growth of the floor band with range (depth noise)'),
+    ParamSpec('obstacle_min_height_m', 0.05, 'obstacle points start this high above the floor'),
+    ParamSpec('obstacle_max_height_m', 2.0, 'and end this high (what blocks a walking person)'),
+    ParamSpec('cloud_stride_px', 2, 'published floor and obstacle points: every n-th pixel'),
+    ParamSpec('tracker.max_jump_deg', 10.0, 'a plane tilting more than this between frames is a jump'),
+    ParamSpec('tracker.max_jump_m', 0.15, 'a plane moving more than this between frames is a jump'),
+    ParamSpec('tracker.hold_s', 0.5, 'how long the last good plane may stand in for a missing one'),
+    ParamSpec('tracker.smoothing', 0.6, 'weight of the new plane when blending with the tracked one'),
+    ParamSpec('tracker.confirm_frames', 3, 'consecutive agreeing frames that confirm a jump'),
+)
+
+
+class FloorPlaneNode(Node):
+    NODE_NAME = 'floor_plane'
+
+    def __init__(self) -> None:
+        super().__init__(self.NODE_NAME)
+        p = declare_parameters(self, PARAMS)
+        self.rig = load_rig(p.rig_file or paths.default_rig_file())
+        d = self.rig.depth
+        prior = MountPrior(p.mount_pitch_deg, p.mount_roll_deg, p.mount_tolerance_deg,
+                           p.mount_min_height_m, p.mount_max_height_m)
+        options = PlaneOptions(
+            stride_px=p.ransac_stride_px, hypotheses=p.ransac_hypotheses,
+            inlier_threshold_m=p.ransac_inlier_threshold_m, min_inlier_points=p.ransac_min_inlier_points,
+            min_floor_area_m2=p.ransac_min_floor_area_m2, mask_threshold_m=p.mask_threshold_m,
+            mask_threshold_per_m2=p.mask_threshold_per_m2, obstacle_min_height_m=p.obstacle_min_height_m,
+            obstacle_max_height_m=p.obstacle_max_height_m, cloud_stride_px=p.cloud_stride_px,
+            min_range_m=d.min_range, max_range_m=d.max_range)
+        tracker = FloorTracker(max_jump_deg=p.tracker_max_jump_deg, max_jump_m=p.tracker_max_jump_m,
+                               hold_s=p.tracker_hold_s, smoothing=p.tracker_smoothing,
+                               confirm_frames=p.tracker_confirm_frames)
+        self.estimator = FloorEstimator(depth_model(d), prior=prior, options=options, tracker=tracker)
+        self.health = NodeHealth(self, 'floor plane')
+        self.plane_pub = self.create_publisher(TransformStamped, topics.FLOOR_PLANE, STREAM_QOS)
+        self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
+        self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
+        self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
+        self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, STREAM_QOS)
+
+    def _on_depth(self, msg: Image) -> None:
+        arrived = time.monotonic()
+        self.health.frame_in()
+        stamp = stamp_to_ns(msg.header.stamp)
+        shape = (self.rig.depth.height, self.rig.depth.width)
+        try:
+            depth_m = depth_to_metres(msg, self.rig.depth.depth_scale)
+            if depth_m.shape != shape:
+                raise MessageError(f'depth image is {msg.width}x{msg.height}, the rig says {shape[1]}x{shape[0]}')
+        except MessageError as err:
+            self.health.reject(f'bad /depth/image_raw: {err}')
+            empty = np.zeros((0, 3), np.float32)
+            self._publish(stamp, None, np.zeros(shape, bool), empty, empty, arrived)
+            return
+        result = self.estimator.process(depth_m, stamp)
+        if result.plane is None:
+            self.health.set_status('warn', f'no floor: {result.reason}')
+        else:
+            self.health.set_status('ok', 'floor found' if not result.reason else result.reason)
+            self.health.set_value('plane_height_m', f'{result.plane.height_m:.3f}')
+        self.health.set_value('plane_status', result.status)
+        self._publish(stamp, result.plane, result.floor_mask, result.floor_points, result.obstacle_points,
+                      arrived)
+
+    def _publish(self, stamp: int, plane, mask: np.ndarray, floor_points: np.ndarray,
+                 obstacle_points: np.ndarray, arrived: float) -> None:
+        header = make_header(stamp, topics.DEPTH_FRAME)
+        if plane is not None and mask.any():
+            self.plane_pub.publish(matrix_to_transform(footprint_transform(plane), header, topics.FOOTPRINT_FRAME))
+        self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
+        self.floor_pub.publish(points_to_cloud(floor_points, header))
+        self.obstacle_pub.publish(points_to_cloud(obstacle_points, header))
+        self.health.frame_out(time.monotonic() - arrived)
+
+
+def main(args=None) -> int:
+    return run_node(FloorPlaneNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

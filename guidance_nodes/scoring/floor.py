@@ -1,0 +1,121 @@
+"""Floor scores against /ground_truth/fisheye_floor_mask: P and R over fisheye pixels, A1, A2, AR.
+
+P = |expanded AND truth| / |expanded|, R = |expanded AND truth| / |truth| (INTERFACE.md).
+A case's P and R are the means over its frames, as the paper's Table IV reports per case;
+a frame with nothing expanded has no precision and is left out of the mean P (it still
+counts, with R = 0, in the mean R); a frame whose truth has no floor is left out of R.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from guidance_nodes.topics import TRUTH_FLOOR_MASK
+
+
+@dataclass(frozen=True)
+class FloorScore:
+    """One frame's (or, aggregated, one case's) floor scores."""
+
+    precision: float      # NaN when nothing was expanded
+    recall: float         # NaN when the truth has no floor
+    a1_m2: float = math.nan
+    a2_m2: float = math.nan
+    expanded_px: int = 0
+    truth_px: int = 0
+    correct_px: int = 0
+    frames: int = 1
+
+    @property
+    def area_ratio(self) -> float:
+        """AR = A2 / A1 (NaN without a depth floor)."""
+        return self.a2_m2 / self.a1_m2 if self.a1_m2 and self.a1_m2 > 0 else math.nan
+
+
+def as_mask(image: np.ndarray) -> np.ndarray:
+    """bool mask of a mono8 (255 = floor) or bool image."""
+    a = np.asarray(image)
+    return a if a.dtype == bool else a >= 128
+
+
+def score_frame(expanded: np.ndarray, truth: np.ndarray, *, a1_m2: float = math.nan,
+                a2_m2: float = math.nan) -> FloorScore:
+    """P and R of one expanded mask against its truth (both (H, W), mono8 or bool)."""
+    e, t = as_mask(expanded), as_mask(truth)
+    if e.shape != t.shape:
+        raise ValueError(f'expanded mask is {e.shape[1]}x{e.shape[0]}, the truth {t.shape[1]}x{t.shape[0]}')
+    n_e, n_t = int(np.count_nonzero(e)), int(np.count_nonzero(t))
+    n_c = int(np.count_nonzero(e & t))
+    return FloorScore(precision=n_c / n_e if n_e else math.nan, recall=n_c / n_t if n_t else math.nan,
+                      a1_m2=a1_m2, a2_m2=a2_m2, expanded_px=n_e, truth_px=n_t, correct_px=n_c)
+
+
+def _mean(values: list[float]) -> float:
+    finite = [v for v in values if not math.isnan(v)]
+    return float(np.mean(finite)) if finite else math.nan
+
+
+def aggregate(scores: list[FloorScore]) -> FloorScore:
+    """A case's score: means of the frames' P, R, A1 and A2; pixel counts summed."""
+    if not scores:
+        return FloorScore(precision=math.nan, recall=math.nan, frames=0)
+    return FloorScore(precision=_mean([s.precision for s in scores]),
+                      recall=_mean([s.recall for s in scores]),
+                      a1_m2=_mean([s.a1_m2 for s in scores]), a2_m2=_mean([s.a2_m2 for s in scores]),
+                      expanded_px=sum(s.expanded_px for s in scores), truth_px=sum(s.truth_px for s in scores),
+                      correct_px=sum(s.correct_px for s in scores), frames=len(scores))
+
+
+def read_truth_masks(bag: str | Path) -> dict[int, np.ndarray]:
+    """stamp_ns -> bool truth mask of every /ground_truth/fisheye_floor_mask message in a bag."""
+    from rosbags.highlevel import AnyReader   # only the scoring of bags needs rosbags
+
+    from msg_adapters import image_to_array, stamp_to_ns
+    masks: dict[int, np.ndarray] = {}
+    with AnyReader([Path(bag)]) as reader:
+        connections = [c for c in reader.connections if c.topic == TRUTH_FLOOR_MASK]
+        for conn, _t, raw in reader.messages(connections=connections):
+            msg = reader.deserialize(raw, conn.msgtype)
+            masks[stamp_to_ns(msg.header.stamp)] = as_mask(image_to_array(msg)).copy()
+    return masks
+
+
+@dataclass(frozen=True)
+class BagFloorScore:
+    case: FloorScore
+    frames: dict[int, FloorScore]     # by stamp
+    missing: list[int]                # truth stamps with no expanded mask
+
+
+def score_bag(bag: str | Path, expanded: dict[int, np.ndarray], *,
+              areas: dict[int, tuple[float, float]] | None = None,
+              truth: dict[int, np.ndarray] | None = None) -> BagFloorScore:
+    """Score expanded masks (by fisheye stamp) against a bag's truth; areas: stamp -> (A1, A2).
+
+    A truth frame without an expanded mask counts as nothing expanded (R = 0) and is listed
+    in `missing`; expanded masks without truth are ignored.
+    """
+    truth = read_truth_masks(bag) if truth is None else truth
+    if not truth:
+        raise ValueError(f'{bag} has no {TRUTH_FLOOR_MASK}')
+    frames, missing = {}, []
+    for stamp, t in sorted(truth.items()):
+        e = expanded.get(stamp)
+        if e is None:
+            missing.append(stamp)
+            e = np.zeros(t.shape, bool)
+        a1, a2 = (areas or {}).get(stamp, (math.nan, math.nan))
+        frames[stamp] = score_frame(e, t, a1_m2=a1, a2_m2=a2)
+    return BagFloorScore(case=aggregate(list(frames.values())), frames=frames, missing=missing)
+
+
+def table_row(name: str, score: FloorScore) -> str:
+    """One line of the paper's Table IV: case, P, R, A1, A2, AR."""
+    return (f'{name:28s} {score.precision:6.3f} {score.recall:6.3f} {score.a1_m2:7.3f} '
+            f'{score.a2_m2:8.3f} {score.area_ratio:7.3f}')
+
+
+TABLE_HEADER = f'{"case":28s} {"P":>6s} {"R":>6s} {"A1 m2":>7s} {"A2 m2":>8s} {"AR":>7s}'

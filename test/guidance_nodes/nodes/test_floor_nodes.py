@@ -1,0 +1,191 @@
+"""floor_plane and floor_expansion as real processes over real DDS, fed from a bundled bag.
+
+The test process replays the bag's depth and fisheye frames capture by capture (the next one
+after the expanded mask of the last came back), scores the expanded masks against the bag's
+/ground_truth/fisheye_floor_mask, checks the per-capture protocol, and that bad input is
+answered (all-zero outputs, a reason on /diagnostics) while the nodes keep running.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TransformStamped
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import CompressedImage, Image
+
+from guidance_nodes import paths, topics
+from guidance_nodes.scoring.floor import score_bag
+from msg_adapters import array_to_image, image_to_array, make_header, stamp_to_ns
+
+BAG = paths.bags_dir() / 'indoor1_natural'
+RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+NODES = ('floor_plane', 'floor_expansion')
+TYPES = {'/depth/image_raw': Image, '/fisheye/image_raw': Image, '/fisheye/image_raw/compressed': CompressedImage}
+
+needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(), reason=f'bundled bag {BAG} is absent')
+
+
+def read_captures(bag: Path) -> list[tuple[int, object, object]]:
+    """(stamp, depth Image, fisheye Image or CompressedImage) of every paired capture, as rclpy messages."""
+    from rosbags.highlevel import AnyReader
+    depth, fisheye = {}, {}
+    with AnyReader([bag]) as reader:
+        connections = [c for c in reader.connections if c.topic in TYPES]
+        for conn, _t, raw in reader.messages(connections=connections):
+            msg = deserialize_message(bytes(raw), TYPES[conn.topic])   # the bag holds CDR, as DDS does
+            (depth if conn.topic == topics.DEPTH_IMAGE else fisheye)[stamp_to_ns(msg.header.stamp)] = msg
+    return [(s, depth[s], fisheye[s]) for s in sorted(fisheye) if s in depth]
+
+
+class Graph:
+    """The two nodes under test (subprocesses) and a test node that feeds and watches them."""
+
+    def __init__(self, rig_file: Path) -> None:
+        bin_dir = Path(sys.executable).parent
+        self.procs = {name: subprocess.Popen(
+            [str(bin_dir / name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
+             '-p', f'rig_file:={rig_file}'],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ)) for name in NODES}
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('floor_nodes_test_feeder', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.pubs = {'depth': self.node.create_publisher(Image, topics.DEPTH_IMAGE, RELIABLE),
+                     'fisheye': self.node.create_publisher(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
+                     'raw': self.node.create_publisher(Image, topics.FISHEYE_IMAGE, RELIABLE)}
+        self.got: dict[str, list] = {k: [] for k in ('expanded', 'plane', 'depth_mask', 'diag')}
+        sub = self.node.create_subscription
+        sub(Image, topics.FLOOR_EXPANDED_MASK, self.got['expanded'].append, RELIABLE)
+        sub(TransformStamped, topics.FLOOR_PLANE, self.got['plane'].append, RELIABLE)
+        sub(Image, topics.FLOOR_DEPTH_MASK, self.got['depth_mask'].append, RELIABLE)
+        sub(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
+
+    def spin_until(self, predicate, timeout_s: float) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            for name, proc in self.procs.items():
+                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
+            self.executor.spin_once(timeout_sec=0.05)
+        return predicate()
+
+    def stamps(self, key: str) -> list[int]:
+        return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
+
+    def send(self, depth, fisheye) -> None:
+        self.pubs['depth'].publish(depth)
+        self.pubs['raw' if isinstance(fisheye, Image) else 'fisheye'].publish(fisheye)
+
+    def round_trip(self, stamp: int, depth, fisheye, timeout_s: float = 20.0) -> bool:
+        self.send(depth, fisheye)
+        return self.spin_until(lambda: stamp in self.stamps('expanded'), timeout_s)
+
+    def close(self) -> str:
+        logs = []
+        for name, proc in self.procs.items():
+            proc.terminate()
+            try:
+                out, _ = proc.communicate(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                out, _ = proc.communicate()
+            logs.append(f'--- {name} (exit {proc.returncode})\n{out}')
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+        return '\n'.join(logs)
+
+
+def _diagnostic_messages(graph: Graph, node_name: str) -> list[str]:
+    return [f'{s.message} {" ".join(kv.value for kv in s.values)}' for a in graph.got['diag'] for s in a.status
+            if s.hardware_id == node_name]
+
+
+def _restamped(msg, stamp: int):
+    msg.header.stamp = make_header(stamp, msg.header.frame_id).stamp
+    return msg
+
+
+@needs_bag
+def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
+    captures = read_captures(BAG)
+    assert len(captures) >= 5
+    graph = Graph(BAG / 'rig.yaml')
+    try:
+        ok = graph.spin_until(lambda: all(p.get_subscription_count() > 0 for p in graph.pubs.values())
+                              and graph.node.count_publishers(topics.FLOOR_EXPANDED_MASK) > 0, 60.0)
+        assert ok, 'the nodes under test did not come up'
+        # A writer may see a reader before the reader sees it: repeat the first capture until it
+        # makes the whole round trip; later captures go one at a time.
+        stamp0, depth0, fisheye0 = captures[0]
+        assert any(graph.round_trip(stamp0, depth0, fisheye0, 3.0) for _ in range(20)), 'no round trip'
+        for stamp, depth, fisheye in captures[1:]:
+            assert graph.round_trip(stamp, depth, fisheye), f'no expanded mask for capture {stamp}'
+
+        expanded = {stamp_to_ns(m.header.stamp): image_to_array(m) for m in graph.got['expanded']}
+        score = score_bag(BAG, expanded)
+        assert not score.missing
+        assert score.case.precision >= 0.97 and score.case.recall >= 0.93, score.case
+        # Per-capture protocol: one depth mask and one plane per depth frame, stamped by it.
+        later = [s for s, _d, _f in captures[1:]]
+        assert all(graph.stamps('depth_mask').count(s) == 1 for s in later)
+        assert all(graph.stamps('plane').count(s) == 1 for s in later)
+        plane = graph.got['plane'][-1]
+        assert (plane.header.frame_id, plane.child_frame_id) == (topics.DEPTH_FRAME, topics.FOOTPRINT_FRAME)
+        mask_msg = graph.got['expanded'][-1]
+        assert mask_msg.encoding == 'mono8' and mask_msg.header.frame_id == topics.FISHEYE_FRAME
+
+        # Bad input: a colour image on the depth topic and a half-size raw fisheye frame.
+        bad_stamp = captures[-1][0] + 1_000_000_000
+        bad_depth = array_to_image(np.zeros((480, 640, 3), np.uint8), 'rgb8', make_header(bad_stamp, topics.DEPTH_FRAME))
+        small = array_to_image(np.zeros((480, 640, 3), np.uint8), 'bgr8', make_header(bad_stamp, topics.FISHEYE_FRAME))
+        assert graph.round_trip(bad_stamp, bad_depth, small), 'bad input was not answered'
+        answer = next(m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == bad_stamp)
+        assert not image_to_array(answer).any() and bad_stamp not in graph.stamps('plane')
+        assert graph.spin_until(lambda: any('bad /depth/image_raw' in m for m in _diagnostic_messages(graph, 'floor_plane'))
+                                and any('bad fisheye image' in m for m in _diagnostic_messages(graph, 'floor_expansion')),
+                                10.0), 'no reason on /diagnostics'
+        # No floor in view (all depth invalid): no plane, empty masks, and why on /diagnostics.
+        blind_stamp = bad_stamp + 500_000_000
+        blind = array_to_image(np.zeros((480, 640), np.uint16), '16UC1', make_header(blind_stamp, topics.DEPTH_FRAME))
+        assert graph.round_trip(blind_stamp, blind, _restamped(captures[1][2], blind_stamp))
+        answer = next(m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == blind_stamp)
+        assert not image_to_array(answer).any() and blind_stamp not in graph.stamps('plane')
+        depth_mask = next(m for m in graph.got['depth_mask'] if stamp_to_ns(m.header.stamp) == blind_stamp)
+        assert not image_to_array(depth_mask).any()
+        assert graph.spin_until(lambda: any('no floor: too little valid depth' in m
+                                            for m in _diagnostic_messages(graph, 'floor_plane')), 10.0)
+        # ... and they keep running: a good capture still comes through.
+        stamp, depth, fisheye = captures[1]
+        again = blind_stamp + 1_000_000_000
+        assert graph.round_trip(again, _restamped(depth, again), _restamped(fisheye, again))
+        answer = next(m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == again)
+        assert image_to_array(answer).any()
+    finally:
+        logs = graph.close()
+    assert 'Traceback' not in logs, logs
+
+
+@pytest.mark.parametrize('node_name, module', [('floor_plane', 'guidance_nodes.nodes.floor_plane_node'),
+                                               ('floor_expansion', 'guidance_nodes.nodes.floor_expansion_node')])
+def test_config_file_holds_every_parameter_with_its_default(node_name, module):
+    import importlib
+
+    import yaml
+    specs = importlib.import_module(module).PARAMS
+    config = yaml.safe_load((paths.config_dir() / f'{node_name}.yaml').read_text())
+    values = config[node_name]['ros__parameters']
+    assert set(values) == {s.name for s in specs}
+    for spec in specs:
+        assert values[spec.name] == spec.default and type(values[spec.name]) is type(spec.default), spec.name

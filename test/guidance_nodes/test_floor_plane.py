@@ -1,0 +1,291 @@
+"""Stage 1 (floor plane from depth) on synthetic depth images and on real RGB-D frames."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from guidance_nodes.camera_models import PinholeModel
+from guidance_nodes.floor_frame import FloorPlane
+from guidance_nodes.floor_plane import (FloorEstimator, FloorTracker, MountPrior, PlaneOptions, classify_depth,
+                                        find_floor, floor_area_m2)
+from guidance_nodes.paths import shared_data_dir
+
+XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
+EVIDENCE = Path('/tmp/floor_evidence')
+
+
+def _rays(model: PinholeModel) -> np.ndarray:
+    v, u = np.mgrid[0:model.height, 0:model.width]
+    return np.stack([(u - model.cx) / model.fx, (v - model.cy) / model.fy, np.ones(u.shape)], axis=-1)
+
+
+def render_depth(*, pitch_deg=45.0, roll_deg=0.0, height_m=1.3, wall_m=None, table=None, floor=True,
+                 noise=0.0, model=XTION, seed=0) -> tuple[np.ndarray, np.ndarray]:
+    """Depth (float32 m, NaN = none) of a floor, optionally a wall ahead at wall_m (horizontal
+    distance) and a table top (height_m above the floor, (near, far) distances ahead); returns
+    (depth, the true up vector). noise: Kinect-like sigma = noise * z^2."""
+    up = MountPrior(pitch_deg=pitch_deg, roll_deg=roll_deg).up_vector()
+    forward = np.array([0.0, 0.0, 1.0]) - up[2] * up
+    forward /= np.linalg.norm(forward)
+    rays = _rays(model)
+    z = np.full(rays.shape[:2], np.inf)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        if floor:
+            c = rays @ up
+            z = np.minimum(z, np.where(c < 0, -height_m / c, np.inf))
+        if wall_m is not None:
+            c = rays @ forward
+            z = np.minimum(z, np.where(c > 0, wall_m / c, np.inf))
+        if table is not None:
+            top_m, (near, far) = table
+            c = rays @ up
+            t = np.where(c < 0, -(height_m - top_m) / c, np.inf)
+            ahead = t * (rays @ forward)
+            z = np.minimum(z, np.where((ahead >= near) & (ahead <= far), t, np.inf))
+    rng = np.random.default_rng(seed)
+    z = z + rng.normal(0.0, 1.0, z.shape) * noise * np.where(np.isfinite(z), z, 0) ** 2
+    z[~np.isfinite(z)] = np.nan
+    return z.astype(np.float32), up
+
+
+def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    return math.degrees(math.acos(float(np.clip(a @ b, -1, 1))))
+
+
+@pytest.mark.parametrize('pitch_deg, roll_deg, height_m', [(45, 0, 1.3), (30, 8, 1.1), (60, -5, 1.7), (40, 3, 0.9)])
+def test_plane_is_recovered_within_a_degree_and_a_centimetre(pitch_deg, roll_deg, height_m):
+    depth, up = render_depth(pitch_deg=pitch_deg, roll_deg=roll_deg, height_m=height_m, wall_m=2.5,
+                             noise=0.0025, seed=pitch_deg)
+    plane, reason = find_floor(depth, XTION, prior=MountPrior(pitch_deg=45, roll_deg=0))
+    assert plane is not None, reason
+    assert _angle_deg(plane.normal, up) < 1.0
+    assert abs(plane.offset - height_m) < 0.01
+
+
+def test_floor_wins_over_a_dominant_wall():
+    depth, up = render_depth(wall_m=0.9, noise=0.002)
+    plane, reason = find_floor(depth, XTION)
+    assert plane is not None, reason
+    mask, _floor, obstacles = classify_depth(depth, XTION, plane)
+    assert mask.mean() < 0.4           # the wall fills most of the view ...
+    assert _angle_deg(plane.normal, up) < 1.0 and abs(plane.offset - 1.3) < 0.01   # ... the floor is found
+    assert len(obstacles) > 10000       # and the wall comes out as obstacle points
+
+
+def test_floor_wins_over_a_larger_desk_top_because_nothing_lies_below_a_floor():
+    # A desk 0.75 m high fills most of the view (as in deplex_tum_fr3); the floor shows around it.
+    depth, up = render_depth(pitch_deg=50, height_m=1.5, table=(0.75, (0.5, 1.2)), noise=0.002)
+    floor_only, _ = render_depth(pitch_deg=50, height_m=1.5, noise=0.002)
+    desk = np.abs(depth - floor_only) > 0.1
+    prior = MountPrior(pitch_deg=50, min_height_m=0.7)
+    plane, reason = find_floor(depth, XTION, prior=prior)
+    assert plane is not None, reason
+    mask, _f, _o = classify_depth(depth, XTION, plane)
+    assert desk.mean() > mask.mean()                               # the desk is the larger plane ...
+    assert abs(plane.offset - 1.5) < 0.01 and _angle_deg(plane.normal, up) < 1.0   # ... the floor wins
+    # Without the rule (no penalty for points below a plane), the larger desk top wins.
+    naive, _ = find_floor(depth, XTION, prior=prior, options=PlaneOptions(below_weight=0.0))
+    assert naive is not None and abs(naive.offset - 0.75) < 0.02
+
+
+@pytest.mark.parametrize('case, why', [
+    (dict(floor=False, wall_m=0.8), 'expected up direction'),   # facing a wall, no floor at all
+    (dict(wall_m=0.55), ''),                                     # a sliver of floor at a wall
+    (dict(height_m=3.0), 'expected up direction'),               # a floor far too low to be walked on
+])
+def test_no_plane_when_there_is_no_floor(case, why):
+    depth, _up = render_depth(noise=0.002, **case)
+    plane, reason = find_floor(depth, XTION)
+    assert plane is None
+    assert reason and why in reason
+
+
+@pytest.mark.parametrize('fill', [np.nan, 0.0])
+def test_all_invalid_depth_gives_no_plane_and_says_why(fill):
+    depth = np.full((480, 640), fill, np.float32)
+    result = FloorEstimator(XTION).process(depth, stamp_ns=1)
+    assert result.plane is None and 'too little valid depth' in result.reason
+    assert result.floor_mask.shape == (480, 640) and not result.floor_mask.any()
+    assert result.floor_points.shape == (0, 3) and result.obstacle_points.shape == (0, 3)
+
+
+def test_wrong_size_is_refused_with_a_reason():
+    result = FloorEstimator(XTION).process(np.ones((240, 320), np.float32), stamp_ns=1)
+    assert result.plane is None and '320x240' in result.reason
+
+
+def test_inputs_are_not_modified():
+    depth, _ = render_depth(noise=0.002)
+    before = depth.copy()
+    FloorEstimator(XTION).process(depth, stamp_ns=1)
+    np.testing.assert_array_equal(np.nan_to_num(depth, nan=-1), np.nan_to_num(before, nan=-1))
+
+
+def test_obstacle_points_lie_between_the_heights_and_the_mask_excludes_them():
+    depth, up = render_depth(pitch_deg=50, height_m=1.5, table=(0.4, (0.9, 1.3)), noise=0.001)
+    plane, _ = find_floor(depth, XTION, prior=MountPrior(pitch_deg=50))
+    options = PlaneOptions()
+    mask, floor_points, obstacle_points = classify_depth(depth, XTION, plane, options=options)
+    heights = plane.signed_distance(obstacle_points)
+    assert len(obstacle_points) > 1000
+    assert heights.min() >= options.obstacle_min_height_m and heights.max() <= options.obstacle_max_height_m
+    assert np.all(np.abs(plane.signed_distance(floor_points)) < 0.05)
+    box_top = np.abs(depth - _table_depth(depth)) < 1e-6
+    assert not np.any(mask & box_top)
+
+
+def _table_depth(depth: np.ndarray) -> np.ndarray:
+    """Depth of the same scene without the table: pixels where they differ are the table's."""
+    floor_only, _ = render_depth(pitch_deg=50, height_m=1.5, noise=0.001)
+    return np.where(np.abs(floor_only - depth) > 0.02, depth, np.nan)
+
+
+def test_floor_area_a1_matches_the_footprint_of_the_view():
+    plane = FloorPlane(normal=MountPrior(pitch_deg=45).up_vector(), offset=1.3)
+    corners = np.array([[-0.5, -0.5], [639.5, -0.5], [639.5, 479.5], [-0.5, 479.5]])
+    rays = np.stack([(corners[:, 0] - 319.5) / 570.3, (corners[:, 1] - 239.5) / 570.3, np.ones(4)], axis=1)
+    pts = rays * (-1.3 / (rays @ plane.normal))[:, None]
+    polygon_area = np.linalg.norm(sum(np.cross(pts[i], pts[(i + 1) % 4]) for i in range(4))) / 2
+    assert floor_area_m2(np.ones((480, 640), bool), XTION, plane) == pytest.approx(polygon_area, rel=1e-3)
+    assert floor_area_m2(np.zeros((480, 640), bool), XTION, plane) == 0.0
+
+
+def _plane(tilt_deg: float = 0.0, offset: float = 1.3) -> FloorPlane:
+    return FloorPlane(normal=MountPrior(pitch_deg=45 + tilt_deg).up_vector(), offset=offset)
+
+
+def test_tracker_smooths_holds_and_relocks():
+    tracker = FloorTracker(max_jump_deg=10, max_jump_m=0.15, hold_s=0.5, smoothing=0.5, confirm_frames=3)
+    ms = 1_000_000
+    plane, status = tracker.update(_plane(), 0)
+    assert status == 'fresh'
+    plane, status = tracker.update(_plane(2.0, 1.32), 33 * ms)
+    assert status == 'smoothed' and 1.3 < plane.offset < 1.32    # blended, not replaced
+    jumped = _plane(30.0, 1.0)
+    plane, status = tracker.update(jumped, 66 * ms)
+    assert status == 'held' and plane.offset > 1.25                # a jump is refused ...
+    tracker.update(jumped, 99 * ms)
+    plane, status = tracker.update(jumped, 133 * ms)
+    assert status == 'relocked' and plane.offset == pytest.approx(1.0)   # ... until confirmed
+    plane, status = tracker.update(None, 200 * ms)
+    assert status == 'held'                                        # a missing plane is bridged ...
+    plane, status = tracker.update(None, 700 * ms)
+    assert plane is None and status == 'none'                      # ... for hold_s only
+
+
+def test_tracker_relocks_after_the_hold_and_resets_when_time_goes_back():
+    tracker = FloorTracker(hold_s=0.2, confirm_frames=10)
+    tracker.update(_plane(), 0)
+    _plane_out, status = tracker.update(_plane(25.0, 1.0), 500_000_000)
+    assert status == 'relocked'                                    # the old plane is too old to defend
+    _plane_out, status = tracker.update(_plane(), 100)
+    assert status == 'fresh'                                       # a bag started again
+
+
+def test_estimator_holds_a_plane_only_while_it_explains_the_depth():
+    estimator = FloorEstimator(XTION, tracker=FloorTracker(hold_s=1.0))
+    depth, _ = render_depth(noise=0.002)
+    assert estimator.process(depth, 0).status == 'fresh'
+    wall, _ = render_depth(floor=False, wall_m=0.8)
+    result = estimator.process(wall, 33_000_000)
+    assert result.plane is None and 'held plane does not fit' in result.reason
+    partial = depth.copy()
+    partial[:, 200:] = np.nan                                      # most depth lost, floor still there
+    result = estimator.process(partial, 66_000_000)
+    assert result.plane is not None and result.floor_mask[:, :200].mean() > 0.9
+
+
+# ----------------------------------------------------------------------------- real RGB-D frames
+
+REAL = shared_data_dir()
+needs_real = pytest.mark.skipif(not REAL.is_dir(), reason=f'real data folder {REAL} is absent')
+PRIMESENSE = PinholeModel(width=640, height=480, fx=525.0, fy=525.0, cx=319.5, cy=239.5)
+
+
+def _nyu_depth(path: Path) -> np.ndarray:
+    """NYU raw disparity: little-endian samples despite the PGM header (SOURCE.md)."""
+    data = path.read_bytes()
+    raw = np.frombuffer(data[len(data) - 640 * 480 * 2:], '<u2').reshape(480, 640).astype(np.float64)
+    with np.errstate(divide='ignore'):
+        depth = 351.3 / (1092.5 - raw)
+    depth[(depth <= 0) | (depth > 7)] = 0
+    return depth
+
+
+def _read(folder: str, name: str) -> np.ndarray:
+    image = cv2.imread(str(REAL / folder / name), cv2.IMREAD_UNCHANGED)
+    assert image is not None, f'cannot read {folder}/{name}'
+    return image
+
+
+def _sun_depth() -> np.ndarray:
+    v = _read('open3d_rgbd', 'SUN_depth.png').astype(np.uint16)
+    return ((v >> 3) | (v << 13)).astype(np.uint16) / 1000.0
+
+
+# name: (depth in metres, colour file or None, model, camera pitch for the prior, expected camera height)
+# Heights are this project's own estimates (no ground truth ships with these frames); pitch is
+# each frame's camera, not the rig's 45 deg. esanet has no intrinsics: Kinect v2-like ones are assumed.
+REAL_FRAMES = {
+    'tum': (lambda: _read('open3d_rgbd', 'TUM_depth.png') / 5000.0, ('open3d_rgbd', 'TUM_color.png'),
+            PRIMESENSE, 30, 1.80),
+    'sun': (_sun_depth, ('open3d_rgbd', 'SUN_color.jpg'), PRIMESENSE, 5, 1.12),
+    'nyu': (lambda: _nyu_depth(REAL / 'open3d_rgbd' / 'NYU_depth.pgm'), ('open3d_rgbd', 'NYU_color.ppm'),
+            PRIMESENSE, 15, 1.61),
+    'cape': (lambda: _read('cape_tunnel', 'depth_0.png') / 1000.0, ('cape_tunnel', 'rgb_0.png'),
+             PinholeModel(640, 480, 575.92685448804468, 576.40791601093247, 315.15026356388171,
+                          230.58580662101753), 20, 1.36),
+    'esanet': (lambda: _read('esanet_sample', 'sample_depth.png') / 10000.0, ('esanet_sample', 'sample_rgb.png'),
+               PinholeModel(512, 424, 365.0, 365.0, 255.5, 211.5), 20, 1.20),
+    'deplex': (lambda: _read('deplex_tum_fr3', '1341848230.910894.png') / 5000.0, None,
+               PinholeModel(640, 480, 535.4, 539.2, 320.1, 247.6), 30, 1.53),
+}
+
+
+def _evidence(name: str, depth: np.ndarray, colour, mask: np.ndarray, plane: FloorPlane) -> None:
+    EVIDENCE.mkdir(parents=True, exist_ok=True)
+    if colour is None:
+        grey = np.nan_to_num(np.clip(depth / 5.0 * 255, 0, 255)).astype(np.uint8)
+        image = cv2.applyColorMap(grey, cv2.COLORMAP_BONE)
+    else:
+        image = cv2.resize(_read(*colour)[..., :3], (depth.shape[1], depth.shape[0]))
+    image[mask] = (0.5 * image[mask] + (0, 127, 0)).astype(np.uint8)
+    pitch = math.degrees(math.asin(float(np.clip(-plane.normal[2], -1, 1))))
+    cv2.putText(image, f'{name}: floor {plane.offset:.2f} m below, pitch {pitch:.0f} deg', (8, 24),
+                cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 255), 2)
+    cv2.imwrite(str(EVIDENCE / f'plane_{name}.png'), image)
+
+
+@needs_real
+@pytest.mark.parametrize('name', sorted(REAL_FRAMES))
+def test_real_depth_frames_put_the_plane_on_the_floor(name):
+    load, colour, model, pitch_deg, height_m = REAL_FRAMES[name]
+    depth = load().astype(np.float32)
+    depth[depth <= 0] = np.nan
+    prior = MountPrior(pitch_deg=pitch_deg, tolerance_deg=25)
+    options = PlaneOptions(max_range_m=6.0)
+    plane, reason = find_floor(depth, model, prior=prior, options=options)
+    assert plane is not None, reason
+    mask, _floor, _obstacles = classify_depth(depth, model, plane, options=options)
+    _evidence(name, depth, colour, mask, plane)
+    assert abs(plane.offset - height_m) < 0.06, f'{name}: floor {plane.offset:.2f} m below the camera'
+    assert _angle_deg(plane.normal, prior.up_vector()) < 15
+    rows = np.nonzero(mask)[0]
+    assert mask.mean() > 0.08 and np.median(rows) > model.height * 0.5   # floor in the lower image
+
+
+@needs_real
+def test_real_desk_frame_is_not_taken_for_the_floor():
+    # deplex_tum_fr3: the desk top (about 0.83 m below the camera) is the largest horizontal plane.
+    load, _colour, model, pitch_deg, _height = REAL_FRAMES['deplex']
+    depth = load().astype(np.float32)
+    depth[depth <= 0] = np.nan
+    prior = MountPrior(pitch_deg=pitch_deg, min_height_m=0.7)
+    plane, _ = find_floor(depth, model, prior=prior, options=PlaneOptions(max_range_m=6.0))
+    naive, _ = find_floor(depth, model, prior=prior, options=PlaneOptions(max_range_m=6.0, below_weight=0.0))
+    assert plane.offset > 1.3
+    assert naive is not None and naive.offset < 1.0    # the desk, had nothing below it counted
