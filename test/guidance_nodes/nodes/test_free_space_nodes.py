@@ -1,0 +1,309 @@
+"""free_space, guidance, overlay and speech as real processes over real DDS.
+
+The test process plays the upstream nodes (plane, obstacles, expanded mask, fisheye image,
+doors) for a synthetic capture of a room, and checks what comes out: one grid and scan per
+mask stamped by it, the sectors and a spoken command, the overlay picture, a WAV file; and
+that bad input is reported on /diagnostics while the nodes keep answering.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+import wave
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PoseArray, TransformStamped
+from nav_msgs.msg import OccupancyGrid
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import CompressedImage, Image, LaserScan, PointCloud2
+from std_msgs.msg import String
+
+from guidance_nodes import paths, topics
+from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.rig import load_rig
+from msg_adapters import (array_to_image, bgr_to_compressed, image_to_array, make_header, matrix_to_transform,
+                          occupancy_to_grid, points_to_cloud, poses_to_pose_array, scan_to_ranges,
+                          stamp_to_ns)
+
+COMMAND = re.compile(r'\b(Left|Front-left|Front|Front-right|Right) (1|3|7|15|max)\b')
+RIG = load_rig(paths.default_rig_file())
+MODEL = fisheye_model(RIG.fisheye)
+PITCH = math.radians(45)
+PLANE = FloorPlane(np.array([0.0, -math.cos(PITCH), -math.sin(PITCH)]), 1.3)
+T_DEPTH_FOOTPRINT = footprint_transform(PLANE)
+RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+NODES = ('free_space', 'guidance', 'overlay', 'speech')
+# Generous waits: a late DDS repair (large messages on a loaded machine) must not change what is tested.
+NODE_ARGS = {'free_space': ('-p', 'input_wait_s:=3.0'),
+             'overlay': ('-p', 'doors_wait_s:=0.5', '-p', 'image_wait_s:=10.0')}
+S = 1_000_000_000
+
+
+def room_mask() -> np.ndarray:
+    """mono8 fisheye mask of a floor from 1 m behind to 6 m ahead, 2 m to each side (the rays cast onto the plane)."""
+    T_footprint_fisheye = invert_transform(RIG.T_fisheye_depth @ T_DEPTH_FOOTPRINT)
+    rays, valid = MODEL.pixel_rays()
+    d = rays.reshape(-1, 3).astype(np.float64) @ T_footprint_fisheye[:3, :3].T
+    o = T_footprint_fisheye[:3, 3]
+    down = valid.ravel() & (d[:, 2] < -1e-6)
+    t = -o[2] / np.where(down, d[:, 2], -1.0)
+    x, y = o[0] + t * d[:, 0], o[1] + t * d[:, 1]
+    floor = down & (x > -1.0) & (x < 6.0) & (np.abs(y) < 2.0)
+    return np.where(floor, 255, 0).astype(np.uint8).reshape(MODEL.height, MODEL.width)
+
+
+def entry_point(name: str) -> str:
+    return str(Path(sys.executable).parent / name)
+
+
+class Graph:
+    """The four nodes under test (subprocesses) and a test node that feeds and watches them."""
+
+    def __init__(self, wav_dir: Path) -> None:
+        self.wav_dir = wav_dir
+        self.procs = {name: subprocess.Popen(
+            [entry_point(name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
+             *NODE_ARGS.get(name, ()), *(['-p', f'wav_dir:={wav_dir}'] if name == 'speech' else [])],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+            for name in NODES}
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('free_space_test_feeder', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        pub = self.node.create_publisher
+        self.pubs = {
+            'plane': pub(TransformStamped, topics.FLOOR_PLANE, RELIABLE),
+            'obstacles': pub(PointCloud2, topics.OBSTACLE_POINTS, RELIABLE),
+            'mask': pub(Image, topics.FLOOR_EXPANDED_MASK, RELIABLE),
+            'image': pub(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
+            'doors': pub(PoseArray, topics.DOOR_POSES, RELIABLE),
+        }
+        self.got: dict[str, list] = {k: [] for k in ('grid', 'scan', 'sectors', 'command', 'overlay', 'diag')}
+        sub = self.node.create_subscription
+        sub(OccupancyGrid, topics.FREE_SPACE_GRID, self.got['grid'].append, LATCHED)
+        sub(LaserScan, topics.FREE_SPACE_SCAN, self.got['scan'].append, RELIABLE)
+        sub(LaserScan, topics.GUIDANCE_SECTORS, self.got['sectors'].append, RELIABLE)
+        sub(String, topics.GUIDANCE_COMMAND, self.got['command'].append, RELIABLE)
+        sub(Image, topics.GUIDANCE_OVERLAY, self.got['overlay'].append, RELIABLE)
+        sub(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
+
+    def spin_until(self, predicate, timeout_s: float = 30.0) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            for name, proc in self.procs.items():
+                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
+            self.executor.spin_once(timeout_sec=0.05)
+        return predicate()
+
+    def wait_connected(self) -> None:
+        ok = self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values())
+                             and self.node.count_publishers(topics.GUIDANCE_OVERLAY) > 0
+                             and self.node.count_publishers(topics.GUIDANCE_SECTORS) > 0, 60.0)
+        assert ok, 'the nodes under test did not come up'
+        # A writer can see a reader before the reader sees the writer, and a volatile reader loses
+        # what came before: warm up with captures until one makes the whole round trip.
+        for i in range(1, 30):
+            self.capture(i * S, mask=room_mask())
+            if self.spin_until(lambda: i * S in self.stamps('overlay'), 3.0):
+                break
+        else:
+            raise AssertionError(f'no capture made the round trip: {self.last_diagnostics()}')
+        for received in self.got.values():
+            received.clear()
+
+    def capture(self, stamp_ns: int, *, mask: np.ndarray, plane: bool = True, doors: bool = True) -> None:
+        """One capture as the upstream nodes send it: plane and obstacles first, then mask, doors."""
+        depth_header = make_header(stamp_ns, topics.DEPTH_FRAME)
+        fisheye_header = make_header(stamp_ns, topics.FISHEYE_FRAME)
+        image = np.full((MODEL.height, MODEL.width, 3), (150, 160, 170), np.uint8)
+        self.pubs['image'].publish(bgr_to_compressed(image, fisheye_header))   # as a camera sends it: small
+        if plane:
+            self.pubs['plane'].publish(matrix_to_transform(T_DEPTH_FOOTPRINT, depth_header, topics.FOOTPRINT_FRAME))
+        # A post 0.5 m high at (2, 1) in user_footprint, sent in the depth frame.
+        post = np.array([[2.0, 1.0, h] for h in (0.2, 0.35, 0.5)])
+        self.pubs['obstacles'].publish(points_to_cloud(transform_points(T_DEPTH_FOOTPRINT, post), depth_header))
+        self.pubs['mask'].publish(array_to_image(mask, 'mono8', fisheye_header))
+        if doors:
+            door = np.eye(4)
+            door[:3, 3] = (5.0, 0.0, 0.0)
+            self.pubs['doors'].publish(poses_to_pose_array([door], make_header(stamp_ns, topics.FOOTPRINT_FRAME)))
+
+    def last_diagnostics(self) -> dict[str, str]:
+        """Each node's last status message and values, for failure messages."""
+        last = {}
+        for d in self.got['diag']:
+            for st in d.status:
+                last[st.name] = f'{st.message} ' + ' '.join(f'{kv.key}={kv.value}' for kv in st.values)
+        return last
+
+    def stamps(self, key: str) -> list[int]:
+        return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
+
+    def close(self) -> dict[str, str]:
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        logs = {}
+        for name, proc in self.procs.items():
+            proc.terminate()
+            try:
+                logs[name] = proc.communicate(timeout=15)[0]
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                logs[name] = proc.communicate()[0]
+        return logs
+
+
+@pytest.fixture(scope='module')
+def graph(tmp_path_factory):
+    g = Graph(tmp_path_factory.mktemp('wav'))
+    try:
+        g.wait_connected()
+        yield g
+    finally:
+        logs = g.close()
+        for name, code in ((n, p.returncode) for n, p in g.procs.items()):
+            assert code in (0, -15), f'{name} ended with {code}: {logs[name][-2000:]}'
+
+
+def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
+    stamp = 100 * S
+    graph.capture(stamp, mask=room_mask())
+    assert graph.spin_until(lambda: stamp in graph.stamps('overlay') and graph.got['command']), \
+        f"outputs: { {k: len(v) for k, v in graph.got.items()} }; {graph.last_diagnostics()}"
+    grid = next(m for m in graph.got['grid'] if stamp_to_ns(m.header.stamp) == stamp)
+    cells, resolution_m, origin_xy = occupancy_to_grid(grid)
+    assert grid.header.frame_id == 'user_footprint' and resolution_m <= 0.05 + 1e-9   # float32 in the message
+    assert origin_xy[0] + cells.shape[1] * resolution_m >= 15 and origin_xy[1] <= -10
+    x0, y0 = origin_xy
+    col = lambda x: int((x - x0) / resolution_m)
+    row = lambda y: int((y - y0) / resolution_m)
+    assert cells[row(0.0), col(1.0)] == 0 and cells[row(1.5), col(5.0)] == 0, graph.last_diagnostics()
+    assert cells[row(1.0), col(2.0)] == 100, graph.last_diagnostics()                # the depth obstacle
+    # Where the floor ends (6 m, give or take a pixel's footprint there) is occupied; beyond, unknown.
+    assert 100 in cells[row(0.0), col(5.9):col(6.15)] and cells[row(0.0), col(9.0)] == -1
+    scan = next(m for m in graph.got['scan'] if stamp_to_ns(m.header.stamp) == stamp)
+    assert len(scan.ranges) == 181 and scan.header.frame_id == 'user_footprint'
+    assert math.isclose(scan.angle_min, -math.pi / 2, abs_tol=1e-6) and math.isclose(scan.angle_max, math.pi / 2, abs_tol=1e-6)
+    sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
+    assert len(sectors.ranges) == 5 and sectors.header.frame_id == 'user_footprint'
+    assert math.isclose(sectors.angle_min, math.radians(-72), abs_tol=1e-6)
+    assert math.isclose(sectors.angle_increment, math.radians(36), abs_tol=1e-6)
+    assert all(0 <= r <= 20 for r in scan_to_ranges(sectors))
+    assert COMMAND.search(graph.got['command'][-1].data), graph.got['command'][-1].data
+    overlay = next(m for m in graph.got['overlay'] if stamp_to_ns(m.header.stamp) == stamp)
+    assert overlay.encoding == 'bgr8' and (overlay.width, overlay.height) == (MODEL.width, MODEL.height)
+    picture = image_to_array(overlay)
+    assert picture.std() > 5                                                      # drawn on, not blank
+    assert graph.spin_until(lambda: list(graph.wav_dir.glob('*.wav')), 20.0), 'no WAV file written'
+    wav = sorted(graph.wav_dir.glob('*.wav'))[0]
+    assert graph.spin_until(lambda: _wav_seconds(wav) > 0.3, 10.0)
+
+
+def _wav_seconds(path: Path) -> float:
+    try:
+        with wave.open(str(path)) as w:
+            return w.getnframes() / w.getframerate()
+    except (EOFError, wave.Error):
+        return 0.0   # still being written
+
+
+def test_every_mask_is_answered_even_without_floor_or_plane(graph):
+    stamps = [200 * S, 201 * S]
+    graph.capture(stamps[0], mask=np.zeros((MODEL.height, MODEL.width), np.uint8), plane=False)
+    graph.capture(stamps[1], mask=room_mask(), plane=False, doors=False)      # the plane never comes
+    assert graph.spin_until(lambda: set(stamps) <= set(graph.stamps('sectors'))
+                            and set(stamps) <= set(graph.stamps('overlay')), 30.0)
+    for stamp in stamps:
+        grid = next(m for m in graph.got['grid'] if stamp_to_ns(m.header.stamp) == stamp)
+        cells, _res, _origin = occupancy_to_grid(grid)
+        assert (cells == -1).all()
+        sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
+        assert all(r < 0.1 for r in scan_to_ranges(sectors))     # the first strip cell is already unknown
+    assert graph.stamps('scan').count(stamps[0]) == 1 and graph.stamps('grid').count(stamps[1]) == 1
+
+
+def test_a_malformed_mask_is_reported_and_the_node_keeps_going(graph):
+    bad, good = 300 * S, 301 * S
+    graph.capture(bad, mask=np.zeros((10, 10), np.uint8))
+    graph.capture(good, mask=room_mask())
+    assert graph.spin_until(lambda: {bad, good} <= set(graph.stamps('sectors')), 30.0)
+    cells, _res, _origin = occupancy_to_grid(next(m for m in graph.got['grid'] if stamp_to_ns(m.header.stamp) == good))
+    assert (cells == 0).sum() > 1000, graph.last_diagnostics()
+
+    def reported() -> bool:
+        return any(s.name.startswith('free_space') and 'expanded mask' in ''.join(kv.value for kv in s.values)
+                   for d in graph.got['diag'] for s in d.status)
+    assert graph.spin_until(reported, 10.0), 'the bad mask was not reported on /diagnostics'
+
+
+def test_guidance_answers_a_malformed_grid_with_zeros_and_says_why(graph):
+    stamp = 400 * S
+    grid = OccupancyGrid()
+    grid.header = make_header(stamp, 'user_footprint')
+    grid.info.resolution, grid.info.width, grid.info.height = 0.05, 10, 10
+    grid.data = [0] * 50                                       # half the cells are missing
+    pub = graph.node.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED)
+    try:
+        assert graph.spin_until(lambda: graph.node.count_subscribers(topics.FREE_SPACE_GRID) >= 2, 20.0)
+        pub.publish(grid)
+        assert graph.spin_until(lambda: stamp in graph.stamps('sectors'), 20.0)
+        sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
+        assert list(scan_to_ranges(sectors)) == [0.0] * 5       # nothing is known to be free
+
+        def reported() -> bool:
+            return any(s.name.startswith('guidance') and 'bad /free_space/grid' in s.message
+                       for d in graph.got['diag'] for s in d.status)
+        assert graph.spin_until(reported, 10.0), graph.last_diagnostics()
+    finally:
+        graph.node.destroy_publisher(pub)
+
+
+def test_speech_without_espeak_says_so_once_and_stays_up():
+    # Its own name: the speech node of the module's graph may still be running.
+    proc = subprocess.Popen([entry_point('speech'), '--ros-args', '-r', '__node:=speech_without_espeak',
+                             '-p', 'executable:=no-such-espeak-ng'],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node('speech_probe', context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        pub = node.create_publisher(String, topics.GUIDANCE_COMMAND, RELIABLE)
+        diags: list = []
+        node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diags.append, RELIABLE)
+
+        def status():
+            found = [s for d in diags for s in d.status if s.name.startswith('speech_without_espeak')]
+            return found[-1] if found else None
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not (pub.get_subscription_count() and status() is not None):
+            executor.spin_once(timeout_sec=0.05)
+        for text in ('Front 7', 'Left 3', 'Right max'):
+            pub.publish(String(data=text))
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        st = status()
+        assert st is not None and proc.poll() is None
+        assert st.level == DiagnosticStatus.WARN and 'no-such-espeak-ng is not installed' in st.message
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+        proc.terminate()
+        log = proc.communicate(timeout=15)[0]
+    assert log.count('not installed') == 1, log

@@ -1,0 +1,317 @@
+"""A planner that joins late gets the latched /free_space/grid and plans through a doorway.
+
+The planner is this file run as a script, in its own process: it subscribes (reliable +
+transient local, as to map_server) only after free_space has published, receives the grid
+that was sent before it existed, and searches a path (8-connected breadth-first) from the
+wearer to the floor beyond a door; the test checks the path crosses the door's plane inside
+its opening. Two scenes: a synthetic room with a doorway (free_space alone, fed by the test),
+and the bundled door bag (floor_plane on its depth frame; as expanded mask the bag's true
+floor mask, so the test is about free space and planning, not about floor expansion).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+QOS_DEPTH = 1
+S = 1_000_000_000
+
+
+# ----------------------------------------------------------------------------- the planner
+
+def wavefront(free: np.ndarray, start: tuple[int, int], goal: np.ndarray) -> list[tuple[int, int]]:
+    """Shortest 8-connected path of free cells from start to any goal cell; [] when none."""
+    import cv2
+    dist = np.full(free.shape, -1, np.int32)
+    dist[start] = 0
+    frontier = np.zeros(free.shape, np.uint8)
+    frontier[start] = 1
+    kernel = np.ones((3, 3), np.uint8)
+    for step in range(1, free.size):
+        grown = cv2.dilate(frontier, kernel).astype(bool) & free & (dist < 0)
+        if not grown.any():
+            return []
+        dist[grown] = step
+        frontier = grown.astype(np.uint8)
+        reached = np.argwhere(grown & goal)
+        if len(reached):
+            break
+    path = [tuple(reached[0])]
+    while dist[path[-1]] > 0:   # walk back down the distances
+        r, c = path[-1]
+        window = dist[max(r - 1, 0):r + 2, max(c - 1, 0):c + 2]
+        dr, dc = np.argwhere(window == dist[r, c] - 1)[0]
+        path.append((max(r - 1, 0) + int(dr), max(c - 1, 0) + int(dc)))
+    return path[::-1]
+
+
+def plan_through_door(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
+                      door: tuple[float, float, float, float]) -> dict:
+    """From the free cell nearest the wearer to the floor 0.5 m beyond the door (door = x, y, yaw, width)."""
+    dx, dy, yaw, width = door
+    rows, cols = cells.shape
+    x = origin_xy[0] + (np.arange(cols) + 0.5) * resolution_m
+    y = origin_xy[1] + (np.arange(rows) + 0.5) * resolution_m
+    X, Y = np.meshgrid(x, y)
+    along = (X - dx) * math.cos(yaw) + (Y - dy) * math.sin(yaw)        # through the door
+    across = -(X - dx) * math.sin(yaw) + (Y - dy) * math.cos(yaw)
+    free = cells == 0
+    if not free.any():
+        return {'found': False, 'reason': 'no free cell'}
+    start = np.unravel_index(np.argmin(np.where(free, np.hypot(X - 0.5, Y), np.inf)), free.shape)
+    path = wavefront(free, start, free & (along > 0.5) & (np.abs(across) < 3.0))
+    if not path:
+        return {'found': False, 'reason': 'no path', 'free_cells': int(free.sum())}
+    a = np.array([along[p] for p in path])
+    k = int(np.flatnonzero((a[:-1] <= 0) & (a[1:] > 0))[0])   # the step through the door's plane
+    return {'found': True, 'length_m': len(path) * resolution_m, 'cross_offset_m': float(across[path[k + 1]]),
+            'start_xy': [float(X[start]), float(Y[start])],
+            'all_free': bool(all(free[p] for p in path))}
+
+
+def planner_main(argv: list[str]) -> int:
+    """Join the graph, take the latched grid, plan, print one JSON line."""
+    import rclpy
+    from nav_msgs.msg import OccupancyGrid
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    from msg_adapters import occupancy_to_grid, stamp_to_ns
+    parser = argparse.ArgumentParser()
+    parser.add_argument('--door', type=float, nargs=4, required=True, metavar=('X', 'Y', 'YAW', 'WIDTH'))
+    parser.add_argument('--timeout', type=float, default=30.0)
+    args = parser.parse_args(argv)
+    rclpy.init()
+    try:
+        node = rclpy.create_node('late_planner')
+        got = []
+        qos = QoSProfile(depth=QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        node.create_subscription(OccupancyGrid, '/free_space/grid', got.append, qos)
+        deadline = time.monotonic() + args.timeout
+        while not got and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        if not got:
+            print(json.dumps({'found': False, 'reason': 'no latched grid'}))
+            return 2
+        cells, resolution_m, origin_xy = occupancy_to_grid(got[-1])
+        result = plan_through_door(np.array(cells), resolution_m, origin_xy, tuple(args.door))
+        result['grid_stamp_ns'] = stamp_to_ns(got[-1].header.stamp)
+        print(json.dumps(result))
+        return 0 if result['found'] else 1
+    finally:
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    sys.exit(planner_main(sys.argv[1:]))
+
+
+# ----------------------------------------------------------------------------- the tests
+
+import pytest  # noqa: E402  (the planner above runs without pytest)
+
+
+def run_planner(door: tuple[float, float, float, float]) -> dict:
+    proc = subprocess.run([sys.executable, __file__, '--door', *(str(v) for v in door)],
+                          capture_output=True, text=True, timeout=90, env=dict(os.environ))
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith('{')]
+    assert lines, f'the planner printed no result (exit {proc.returncode}): {proc.stdout}\n{proc.stderr[-2000:]}'
+    return json.loads(lines[-1])
+
+
+class Feeder:
+    """Nodes under test as subprocesses, and a test node that publishes inputs and watches outputs."""
+
+    def __init__(self, nodes: dict[str, list[str]]) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        self.procs = {name: subprocess.Popen([str(Path(sys.executable).parent / name), '--ros-args', *args],
+                                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                             env=dict(os.environ))
+                      for name, args in nodes.items()}
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('planner_test_feeder', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout_s: float) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and not predicate():
+            for name, proc in self.procs.items():
+                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
+            self.executor.spin_once(timeout_sec=0.05)
+        return predicate()
+
+    def send_until(self, send, predicate, *, tries: int = 20, wait_s: float = 3.0) -> None:
+        """Send again until the answer comes (a reader may miss what came before it matched)."""
+        for _ in range(tries):
+            send()
+            if self.spin_until(predicate, wait_s):
+                return
+        raise AssertionError('no answer from the nodes under test')
+
+    def close(self) -> None:
+        import rclpy
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        for proc in self.procs.values():
+            proc.terminate()
+            try:
+                proc.communicate(timeout=15)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.communicate()
+
+
+def _stamps(messages: list) -> set[int]:
+    from msg_adapters import stamp_to_ns
+    return {stamp_to_ns(m.header.stamp) for m in messages}
+
+
+def _floor_grid_stamps(grids: list) -> set[int]:
+    """Stamps of grids with free cells (a grid made while the plane was still on its way has none)."""
+    from msg_adapters import occupancy_to_grid
+    return {s for s, g in zip(_stamps(grids), grids) if (np.asarray(occupancy_to_grid(g)[0]) == 0).any()}
+
+
+def _watch_grids(feeder: 'Feeder') -> list:
+    from nav_msgs.msg import OccupancyGrid
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    grids: list = []
+    feeder.node.create_subscription(OccupancyGrid, '/free_space/grid', grids.append,
+                                    QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
+    return grids
+
+
+def test_a_late_planner_finds_the_doorway_of_a_synthetic_room():
+    from geometry_msgs.msg import TransformStamped
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import Image, PointCloud2
+
+    from guidance_nodes import paths, topics
+    from guidance_nodes.camera_models import fisheye_model
+    from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform
+    from guidance_nodes.rig import load_rig
+    from msg_adapters import array_to_image, make_header, matrix_to_transform, points_to_cloud
+
+    rig = load_rig(paths.default_rig_file())
+    model = fisheye_model(rig.fisheye)
+    pitch = math.radians(45)
+    T_depth_footprint = footprint_transform(FloorPlane(np.array([0.0, -math.cos(pitch), -math.sin(pitch)]), 1.3))
+    # A room 4 m deep and 5 m wide; a wall at x = 4 with a 0.9 m doorway; a hall beyond it,
+    # seen only through the doorway (a ray reaching floor beyond x = 4 must pass the opening).
+    T = invert_transform(rig.T_fisheye_depth @ T_depth_footprint)
+    rays, valid = model.pixel_rays()
+    d = rays.reshape(-1, 3).astype(np.float64) @ T[:3, :3].T
+    down = valid.ravel() & (d[:, 2] < -1e-6)
+    t = -T[2, 3] / np.where(down, d[:, 2], -1.0)
+    x, y = T[0, 3] + t * d[:, 0], T[1, 3] + t * d[:, 1]
+    y_at_wall = T[1, 3] + (4.0 - T[0, 3]) / np.where(np.abs(d[:, 0]) > 1e-9, d[:, 0], 1e-9) * d[:, 1]
+    room = (x > -1.0) & (x < 4.0) & (np.abs(y) < 2.5)
+    hall = (x >= 4.0) & (x < 9.0) & (np.abs(y) < 3.0) & (np.abs(y_at_wall) < 0.45)
+    mask = np.where(down & (room | hall), 255, 0).astype(np.uint8).reshape(model.height, model.width)
+
+    feeder = Feeder({'free_space': []})
+    try:
+        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        pubs = {name: feeder.node.create_publisher(cls, topic, reliable) for name, cls, topic in (
+            ('plane', TransformStamped, topics.FLOOR_PLANE), ('obstacles', PointCloud2, topics.OBSTACLE_POINTS),
+            ('mask', Image, topics.FLOOR_EXPANDED_MASK))}
+        grids = _watch_grids(feeder)
+        stamp = 50 * S
+
+        def send() -> None:
+            header = make_header(stamp, topics.DEPTH_FRAME)
+            pubs['plane'].publish(matrix_to_transform(T_depth_footprint, header, topics.FOOTPRINT_FRAME))
+            pubs['obstacles'].publish(points_to_cloud(np.zeros((0, 3)), header))
+            pubs['mask'].publish(array_to_image(mask, 'mono8', make_header(stamp, topics.FISHEYE_FRAME)))
+        assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in pubs.values()), 60.0)
+        feeder.send_until(send, lambda: stamp in _floor_grid_stamps(grids))
+        result = run_planner((4.0, 0.0, 0.0, 0.9))        # the doorway's centre, x through it, width
+    finally:
+        feeder.close()
+    assert result['found'], result
+    assert result['grid_stamp_ns'] == stamp
+    assert result['all_free'] and abs(result['cross_offset_m']) < 0.45, result
+    assert 4.0 < result['length_m'] < 8.0
+
+
+DOOR_BAG = 'door1_corridor_natural'
+
+
+def _bag_capture(bag: Path) -> dict:
+    """The last capture of the bag that has an open door: depth, true mask, the door's pose."""
+    from rosbags.highlevel import AnyReader
+
+    from msg_adapters import image_to_array, stamp_to_ns
+    depth, masks, doors = {}, {}, {}
+    with AnyReader([bag]) as reader:
+        for conn, _t, raw in reader.messages():
+            if conn.topic not in ('/depth/image_raw', '/ground_truth/fisheye_floor_mask', '/ground_truth/doors'):
+                continue
+            msg = reader.deserialize(raw, conn.msgtype)
+            if conn.topic == '/ground_truth/doors':
+                for marker in msg.markers:
+                    if marker.ns == 'door_open':
+                        q, p = marker.pose.orientation, marker.pose.position
+                        doors[stamp_to_ns(marker.header.stamp)] = (p.x, p.y, 2 * math.atan2(q.z, q.w), marker.scale.y)
+            else:
+                store = depth if conn.topic == '/depth/image_raw' else masks
+                store[stamp_to_ns(msg.header.stamp)] = (np.array(image_to_array(msg)), msg.encoding)
+    stamp = max(s for s in doors if s in depth and s in masks)
+    return {'stamp': stamp, 'depth': depth[stamp], 'mask': masks[stamp][0], 'door': doors[stamp]}
+
+
+def test_a_late_planner_finds_the_open_door_of_the_door_bag():
+    from guidance_nodes import paths, topics
+    bag = paths.bags_dir() / DOOR_BAG
+    if not (bag / 'metadata.yaml').is_file():
+        pytest.skip(f'the bundled door bag {bag} is not there')
+    from geometry_msgs.msg import TransformStamped
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import CameraInfo, Image
+
+    from guidance_nodes.rig import load_rig
+    from msg_adapters import array_to_image, camera_info_from_rig, make_header
+
+    capture = _bag_capture(bag)
+    rig = load_rig(bag / 'rig.yaml')
+    rig_arg = ['-p', f'rig_file:={bag / "rig.yaml"}']
+    feeder = Feeder({'floor_plane': rig_arg, 'free_space': rig_arg})
+    try:
+        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        pubs = {name: feeder.node.create_publisher(cls, topic, reliable) for name, cls, topic in (
+            ('depth', Image, topics.DEPTH_IMAGE), ('info', CameraInfo, topics.DEPTH_INFO),
+            ('mask', Image, topics.FLOOR_EXPANDED_MASK))}
+        planes: list = []
+        feeder.node.create_subscription(TransformStamped, topics.FLOOR_PLANE, planes.append, reliable)
+        grids = _watch_grids(feeder)
+        stamp = capture['stamp']
+        depth_header = make_header(stamp, rig.depth.frame_id)
+
+        def send_depth() -> None:
+            pubs['depth'].publish(array_to_image(capture['depth'][0], capture['depth'][1], depth_header))
+            pubs['info'].publish(camera_info_from_rig(rig.depth, depth_header))
+
+        def send_mask() -> None:
+            pubs['mask'].publish(array_to_image(capture['mask'], 'mono8', make_header(stamp, rig.fisheye.frame_id)))
+        listened = (pubs['depth'], pubs['mask'])   # camera_info is sent as a driver does; nobody needs it
+        assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in listened), 60.0)
+        feeder.send_until(send_depth, lambda: stamp in _stamps(planes))    # floor_plane found the floor
+        feeder.send_until(send_mask, lambda: stamp in _floor_grid_stamps(grids))   # free_space answered
+        result = run_planner(capture['door'])
+    finally:
+        feeder.close()
+    assert result['found'], result
+    assert result['grid_stamp_ns'] == stamp
+    half_width = capture['door'][3] / 2
+    assert result['all_free'] and abs(result['cross_offset_m']) < half_width, result
