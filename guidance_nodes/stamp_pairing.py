@@ -17,15 +17,19 @@ class StampCache(Generic[T]):
 
     `dropped` counts items that left without being taken: evicted by capacity or discarded as
     older than a given stamp. Putting an item at a stamp already held replaces it (not dropped).
+    A stamp more than `rewind_ns` older than the newest held means time went back (the next bag
+    of a replay, a clock reset): the cache forgets everything first, as the old items would
+    otherwise outlive every new one.
     """
 
-    def __init__(self, tolerance_ns: int, capacity: int) -> None:
+    def __init__(self, tolerance_ns: int, capacity: int, *, rewind_ns: int = 1_000_000_000) -> None:
         if tolerance_ns < 0:
             raise ValueError(f'tolerance_ns must be >= 0, got {tolerance_ns}')
         if capacity < 1:
             raise ValueError(f'capacity must be >= 1, got {capacity}')
         self.tolerance_ns = int(tolerance_ns)
         self.capacity = int(capacity)
+        self.rewind_ns = int(rewind_ns)
         self.dropped = 0
         self._stamps: list[int] = []       # sorted
         self._items: dict[int, T] = {}
@@ -43,6 +47,9 @@ class StampCache(Generic[T]):
     def put(self, stamp_ns: int, item: T) -> None:
         """Store item at stamp_ns; evicts the oldest stamp when over capacity."""
         stamp_ns = int(stamp_ns)
+        if self._stamps and stamp_ns < self._stamps[-1] - self.rewind_ns:
+            self.dropped += len(self._stamps)
+            self.clear()
         if stamp_ns not in self._items:
             bisect.insort(self._stamps, stamp_ns)
         self._items[stamp_ns] = item

@@ -81,3 +81,14 @@ def test_arguments_checked_and_seconds():
     with pytest.raises(ValueError):
         StampCache(1, 0)
     assert seconds_to_ns(0.04) == 40 * MS
+
+
+def test_time_going_back_resets_the_cache():
+    cache = StampCache(tolerance_ns=10, capacity=3)
+    for stamp in (5_000_000_000, 5_100_000_000, 5_200_000_000):
+        cache.put(stamp, stamp)
+    cache.put(1_000_000_000, 'next bag')   # more than rewind_ns (1 s) back
+    assert list(cache) == [(1_000_000_000, 'next bag')]
+    assert cache.dropped == 3
+    cache.put(900_000_000, 'slightly older')   # within rewind_ns: kept in order
+    assert len(cache) == 2

@@ -1,0 +1,54 @@
+"""Run one node module's main(): `python -m guidance_nodes.launcher.node_main MODULE [--ros-args ...]`.
+
+The launcher starts every node through this, so a node module works whether or not it has an
+`if __name__ == '__main__'` block, from the venv and from a colcon install alike. The exit status
+is main()'s return value; a module that cannot be imported or has no main() exits 1 saying why.
+Started by the launcher (GUIDANCE_LAUNCHER_PID set), the node gets SIGTERM when the launcher dies,
+even by SIGKILL, so no node is ever left running without its supervisor (Linux prctl).
+"""
+from __future__ import annotations
+
+import ctypes
+import importlib
+import os
+import signal
+import sys
+
+LAUNCHER_PID_ENV = 'GUIDANCE_LAUNCHER_PID'
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_launcher() -> None:
+    """SIGTERM to us when the launcher that started us dies; at once if it is already gone."""
+    launcher = os.environ.get(LAUNCHER_PID_ENV)
+    if not launcher or not sys.platform.startswith('linux'):
+        return
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != int(launcher):   # it died before prctl took effect
+        os.kill(os.getpid(), signal.SIGTERM)
+
+
+def main() -> int:
+    if len(sys.argv) < 2:
+        print('usage: python -m guidance_nodes.launcher.node_main MODULE [--ros-args ...]', file=sys.stderr)
+        return 2
+    module_name = sys.argv.pop(1)   # the node sees only its own arguments
+    die_with_launcher()
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as err:
+        print(f'cannot import node module {module_name}: {err}', file=sys.stderr)
+        return 1
+    entry = getattr(module, 'main', None)
+    if not callable(entry):
+        print(f'node module {module_name} has no main()', file=sys.stderr)
+        return 1
+    code = entry()
+    return code if isinstance(code, int) else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,277 @@
+"""Publish a bag's captures into a running graph and watch /guidance/sectors answer them.
+
+The Player lives on one rclpy node of the launcher. It publishes the serialized bag messages as
+they are (Publisher.publish(bytes)), at the recorded timing divided by a rate (with /clock) or in
+lockstep (the next capture only once /guidance/sectors carried the previous capture's stamp, or
+after a timeout that counts it as dropped). It also taps the output topics for a recorder.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Iterable
+
+from guidance_nodes import topics
+from guidance_nodes.errors import GuidanceError
+from guidance_nodes.launcher.bag_source import BagMessage, BagSource, header_stamp_ns
+from guidance_nodes.launcher.progress import ProgressBar, ReplayStats
+from guidance_nodes.launcher.record import message_class, recording_qos
+
+_WAIT_S = 0.05
+
+
+class ReplayError(GuidanceError):
+    """The graph did not come up, or the replay cannot go on."""
+
+
+class _Answers:
+    """Receive times of /guidance/sectors stamps, waited on by the replay loop."""
+
+    def __init__(self):
+        self._cond = threading.Condition()
+        self._times: dict[int, float] = {}
+
+    def add(self, stamp_ns: int) -> None:
+        with self._cond:
+            self._times.setdefault(stamp_ns, time.perf_counter())
+            self._cond.notify_all()
+
+    def wait_for(self, stamp_ns: int, timeout_s: float, stop: threading.Event) -> float | None:
+        deadline = time.perf_counter() + timeout_s
+        with self._cond:
+            while stamp_ns not in self._times:
+                left = deadline - time.perf_counter()
+                if left <= 0 or stop.is_set():
+                    return None
+                self._cond.wait(min(left, _WAIT_S * 2))
+            return self._times[stamp_ns]
+
+    def get(self, stamp_ns: int) -> float | None:
+        with self._cond:
+            return self._times.get(stamp_ns)
+
+    def __len__(self) -> int:
+        with self._cond:
+            return len(self._times)
+
+    def clear(self) -> None:
+        with self._cond:
+            self._times.clear()
+
+
+class _SimClock:
+    """Publishes /clock at 50 Hz, advancing at `rate` times wall time from the first stamp, so the
+    nodes' timers keep running between frames and after the last one (as rosbag2 play does)."""
+
+    PERIOD_S = 0.02
+
+    def __init__(self, publish: Callable[[int], None], rate: float):
+        self._publish, self._rate = publish, rate
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    def start(self, first_stamp_ns: int, start_s: float) -> None:
+        def run() -> None:
+            while not self._stop.wait(self.PERIOD_S):
+                self._publish(first_stamp_ns + int((time.perf_counter() - start_s) * self._rate * 1e9))
+        self._thread = threading.Thread(target=run, name='sim-clock', daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join()
+
+
+class Player:
+    """Publishers for the input topics, a /guidance/sectors watch and taps of the output topics."""
+
+    def __init__(self, node, *, input_types: dict[str, str], tap_types: dict[str, str] | None = None):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
+        self.node = node
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.publishers = {topic: node.create_publisher(message_class(msgtype), topic, qos)
+                           for topic, msgtype in input_types.items()}
+        self._clock_pub = node.create_publisher(Clock, '/clock', 10)
+        self._clock_type, self._clock_lock, self._clock_ns = Clock, threading.Lock(), 0
+        self.answers = _Answers()
+        self._sectors = node.create_subscription(
+            message_class('sensor_msgs/msg/LaserScan'), topics.GUIDANCE_SECTORS, self._on_sectors,
+            recording_qos(), raw=True)
+        self.sink = None       # an object with write(topic, data), e.g. a BagRecorder
+        self._taps = [node.create_subscription(message_class(msgtype), topic, self._tap(topic), recording_qos(), raw=True)
+                      for topic, msgtype in (tap_types or {}).items()]
+        self.tapped = 0
+
+    # -- graph readiness --------------------------------------------------------------------
+    def wait_ready(self, *, node_names: Iterable[str], input_topics: Iterable[str], fisheye_topic: str,
+                   check: Callable[[], None], stop: threading.Event, timeout_s: float,
+                   need_sectors: bool, settle_s: float = 1.0,
+                   mark_up: Callable[[set[str]], None] = lambda _names: None) -> None:
+        """Until every graph node is up and our publishers and taps matched the graph; ReplayError on timeout."""
+        deadline = time.monotonic() + timeout_s
+        wanted = set(node_names)
+        stable_since, last = None, None
+        while not stop.is_set():
+            check()
+            missing = sorted(wanted - set(self.node.get_node_names()))
+            state = self._match_state(input_topics)
+            matched = all(mine == graph for mine, graph in state.values())
+            ok = (not missing and matched and state.get(fisheye_topic, (0, 0))[0] >= 1
+                  and (not need_sectors or self._sectors.get_publisher_count() >= 1))
+            now = time.monotonic()
+            if ok and state == last:
+                stable_since = stable_since or now
+                if now - stable_since >= settle_s:
+                    mark_up(wanted)   # only now: a node that fails in its constructor was briefly 'seen'
+                    return
+            else:
+                stable_since = None
+            last = state
+            if now > deadline:
+                why = (f'nodes not up: {", ".join(missing)}' if missing else
+                       f'{fisheye_topic} has no subscriber' if state.get(fisheye_topic, (0, 0))[0] < 1 else
+                       'nothing publishes /guidance/sectors' if need_sectors and self._sectors.get_publisher_count() < 1
+                       else f'topics still connecting: {state}')
+                raise ReplayError(f'the graph did not come up within {timeout_s:.0f} s ({why})')
+            time.sleep(_WAIT_S * 2)
+
+    def _match_state(self, input_topics: Iterable[str]) -> dict[str, tuple[int, int]]:
+        """{topic: (matched by us, present in the graph)} for inputs (subscribers) and taps (publishers)."""
+        state = {t: (self.publishers[t].get_subscription_count(), self.node.count_subscribers(t))
+                 for t in input_topics}
+        for tap in self._taps:
+            state[tap.topic_name] = (tap.get_publisher_count(), self.node.count_publishers(tap.topic_name))
+        return state
+
+    # -- playing ------------------------------------------------------------------------------
+    def play(self, source: BagSource, *, lockstep: bool, rate: float, answer_timeout_s: float,
+             stop: threading.Event, check: Callable[[], None], max_captures: int | None = None,
+             pair_tolerance_s: float = 0.04, progress: bool = True) -> ReplayStats:
+        """Replay one bag; returns what was answered and dropped. BagError if the bag breaks midway."""
+        self.answers.clear()
+        self._clock_ns = 0     # a new bag may start earlier than the last one ended
+        stats = ReplayStats(bag=source.path.name, started_unix_s=time.time())
+        total = min(source.fisheye_count, max_captures) if max_captures else source.fisheye_count
+        bar = ProgressBar(total, label=source.path.name) if progress else None
+        sent: list[tuple[int, float]] = []        # (fisheye stamp, publish time) in rate mode
+        start_s = time.perf_counter()
+        first_stamp_ns: int | None = None
+        clock = None if lockstep else _SimClock(self._publish_clock, rate)
+        try:
+            for capture in source.captures(pair_tolerance_s=pair_tolerance_s, max_captures=max_captures):
+                if stop.is_set():
+                    stats.interrupted = True
+                    break
+                check()
+                sent_s = None     # when the capture's first message went out: latencies count from there
+                for msg in capture.messages:
+                    if clock is not None:
+                        if first_stamp_ns is None:
+                            first_stamp_ns = msg.stamp_ns
+                            clock.start(first_stamp_ns, start_s)
+                        if not self._sleep_until(start_s + (msg.stamp_ns - first_stamp_ns) / 1e9 / rate, stop):
+                            break
+                        self._publish_clock(msg.stamp_ns)   # exactly the stamp, so it is never 'in the future'
+                    now_s = time.perf_counter()
+                    sent_s = sent_s or now_s
+                    stats.sent_s.setdefault(msg.stamp_ns, now_s)
+                    self._publish(msg)
+                if not capture.has_fisheye or stop.is_set():
+                    continue
+                stats.captures_in += 1
+                if lockstep:
+                    got = self.answers.wait_for(capture.stamp_ns, answer_timeout_s, stop)
+                    self._count(stats, capture.stamp_ns, sent_s, got, answer_timeout_s)
+                else:
+                    sent.append((capture.stamp_ns, sent_s))
+                    stats.answered = len(self.answers)   # for the progress bar; counted exactly at the end
+                stats.wall_s = time.perf_counter() - start_s
+                if bar:
+                    bar.update(stats)
+            if not lockstep:
+                self._collect(stats, sent, answer_timeout_s, stop)
+        finally:
+            if clock is not None:
+                clock.stop()
+            stats.wall_s = time.perf_counter() - start_s
+            stats.ended_unix_s = time.time()
+            if bar:
+                bar.update(stats)
+                bar.finish()
+        return stats
+
+    def flush(self, *, quiet_s: float = 0.5, max_s: float = 5.0) -> None:
+        """Wait until the outputs (not /diagnostics) have been quiet for quiet_s: the last ones arrived."""
+        deadline = time.monotonic() + max_s
+        last, since = self.tapped, time.monotonic()
+        while time.monotonic() < deadline:
+            time.sleep(_WAIT_S)
+            if self.tapped != last:
+                last, since = self.tapped, time.monotonic()
+            elif time.monotonic() - since >= quiet_s:
+                return
+
+    def close(self) -> None:
+        for sub in (self._sectors, *self._taps):
+            self.node.destroy_subscription(sub)
+
+    # -- internals ----------------------------------------------------------------------------
+    def _publish(self, msg: BagMessage) -> None:
+        self.publishers[msg.topic].publish(msg.data)
+
+    def _publish_clock(self, stamp_ns: int) -> None:
+        """/clock, never going back (the frame loop and the 50 Hz clock thread both publish)."""
+        with self._clock_lock:
+            self._clock_ns = max(self._clock_ns, stamp_ns)
+            msg = self._clock_type()
+            msg.clock.sec, msg.clock.nanosec = divmod(self._clock_ns, 1_000_000_000)
+            self._clock_pub.publish(msg)
+
+    def _on_sectors(self, data: bytes) -> None:
+        try:
+            self.answers.add(header_stamp_ns(data))
+        except ValueError:
+            pass
+
+    def _tap(self, topic: str):
+        periodic = topic == topics.DIAGNOSTICS     # comes every second whatever happens: not an answer
+
+        def on_message(data: bytes) -> None:
+            if not periodic:
+                self.tapped += 1
+            sink = self.sink
+            if sink is not None:
+                try:
+                    sink.write(topic, data)
+                except Exception as err:   # never let a recording problem stop the executor
+                    self.node.get_logger().error(f'recording {topic}: {err}', throttle_duration_sec=5.0)
+        return on_message
+
+    @staticmethod
+    def _count(stats: ReplayStats, stamp_ns: int, sent_s: float, got_s: float | None, timeout_s: float) -> None:
+        if got_s is not None and got_s - sent_s <= timeout_s:
+            stats.answered += 1
+            stats.latencies_s.append(max(0.0, got_s - sent_s))
+        else:
+            stats.dropped += 1
+            stats.dropped_stamps_ns.append(stamp_ns)
+
+    def _collect(self, stats: ReplayStats, sent: list[tuple[int, float]], timeout_s: float,
+                 stop: threading.Event) -> None:
+        """Rate mode: wait for the last answers, then count every capture answered or dropped."""
+        if sent:
+            self.answers.wait_for(sent[-1][0], max(0.0, sent[-1][1] + timeout_s - time.perf_counter()), stop)
+        stats.answered = 0
+        for stamp_ns, sent_s in sent:
+            self._count(stats, stamp_ns, sent_s, self.answers.get(stamp_ns), timeout_s)
+
+    @staticmethod
+    def _sleep_until(target_s: float, stop: threading.Event) -> bool:
+        while not stop.is_set():
+            left = target_s - time.perf_counter()
+            if left <= 0:
+                return True
+            time.sleep(min(left, _WAIT_S))
+        return False

@@ -1,0 +1,227 @@
+"""Replay bags through the supervised processing graph, optionally recording its outputs.
+
+    stats = run_replay([ReplayJob(bag, record=out_bag)], ReplayOptions(lockstep=True))
+
+Everything that can be checked is checked before a process starts: every bag opens and has the
+input topics (BagError), every record folder is new (RecordError), every rig file loads (RigError),
+every override names a node (OverrideError). Bags sharing one rig are replayed one after the other,
+in time order, through one start of the graph (nodes start once, which is what makes the demo and
+the regression suite fast); time never goes back for a running graph, so a bag that overlaps
+another in time, or has another rig, gets a graph of its own. Not in lockstep, the nodes run with
+use_sim_time and the player publishes /clock.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from guidance_nodes import paths
+from guidance_nodes.launcher.bag_source import BagSource
+from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, graph_commands
+from guidance_nodes.launcher.player import Player, ReplayError
+from guidance_nodes.launcher.progress import ReplayStats
+from guidance_nodes.launcher.record import (DIAGNOSTICS_TYPES, OUTPUT_TYPES, BagRecorder, RecordError,
+                                            check_new_bag_path)
+from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
+from guidance_nodes.rig import load_rig
+
+__all__ = ['ReplayJob', 'ReplayOptions', 'ReplayHooks', 'ReplayError', 'run_replay', 'resolve_rig']
+
+
+@dataclass(frozen=True)
+class ReplayJob:
+    bag: Path
+    record: Path | None = None          # a new rosbag2 folder for the outputs
+
+
+@dataclass(frozen=True)
+class ReplayOptions:
+    rate: float = 1.0
+    lockstep: bool = False
+    rig: Path | None = None                       # instead of each bag's rig.yaml
+    overrides: tuple[str, ...] = ()               # 'node.name:=value'
+    answer_timeout_s: float = 5.0                 # a capture without sectors by then is dropped
+    ready_timeout_s: float = 120.0                # for the graph to come up
+    max_captures: int | None = None               # per bag
+    pair_tolerance_s: float = 0.04
+    record_diagnostics: bool = True
+    nodes: tuple[NodeSpec, ...] = PROCESSING_NODES
+    env: dict[str, str] | None = None             # for the nodes (default: ours)
+    echo_nodes: bool = False                      # node output on stderr (else only in log_dir)
+    log_dir: Path | None = None
+    progress: bool = True
+    tap_outputs: bool = False                     # subscribe to the outputs even when not recording
+    startup_s: float | None = None                # a node that dies before it is seen in the graph, or
+                                                  # within this (default ready_timeout_s), cannot start
+    say: Callable[[str], None] = field(default=lambda text: print(f'[guidance-launch] {text}', file=sys.stderr))
+
+
+@dataclass
+class ReplayHooks:
+    """Observers of a replay (for benchmarks), called in the replay's thread."""
+
+    before_bag: Callable[[Supervisor, BagSource], None] | None = None   # graph up, bag about to start
+    after_bag: Callable[[Supervisor, ReplayStats], None] | None = None
+    sink: object | None = None      # write(topic, data) for each output message of a job not recording
+
+
+def resolve_rig(source: BagSource, rig: Path | None) -> Path:
+    """--rig, else the bag's rig.yaml, else the default rig; loaded once to fail early (RigError)."""
+    path = Path(rig) if rig else source.rig_file or paths.default_rig_file()
+    load_rig(path)
+    return path.resolve()
+
+
+def default_log_dir() -> Path:
+    base = Path(os.environ.get('ROS_LOG_DIR') or Path.home() / '.ros' / 'log')
+    return base / time.strftime('guidance-launch-%Y%m%d-%H%M%S') / str(os.getpid())
+
+
+def run_replay(jobs: list[ReplayJob], options: ReplayOptions, *, stop: threading.Event | None = None,
+               hooks: ReplayHooks | None = None) -> list[ReplayStats]:
+    """Replay every job's bag (in order); raises GuidanceError subclasses with a clear message."""
+    stop = stop or threading.Event()
+    sources = [BagSource(job.bag) for job in jobs]
+    _check_record_paths(jobs)
+    rigs = [resolve_rig(source, options.rig) for source in sources]
+    for source in sources:
+        if options.rig is None and source.rig_file is None:
+            options.say(f'{source.path} has no rig.yaml: using the default rig {paths.default_rig_file()}')
+    graph_commands(options.nodes, rig_file=rigs[0], overrides=options.overrides)   # OverrideError early
+    log_dir = options.log_dir or default_log_dir()
+    options.say(f'node logs: {log_dir}')
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+    context = rclpy.Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    results: list[ReplayStats | None] = [None] * len(jobs)
+    spinner = None
+    try:
+        node = rclpy.create_node('guidance_replay', context=context)
+        # one thread: rclpy's multi-threaded executor can leave a ready subscription untaken while its
+        # callback group is busy, until some other message arrives (seen as /floor/plane arriving late)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        spinner = threading.Thread(target=executor.spin, name='replay-executor', daemon=True)
+        spinner.start()
+        input_types = {t: s.topics[t] for s in sources for t in s.input_topics}
+        taps = player_taps(options) if options.tap_outputs or any(job.record for job in jobs) else None
+        player = Player(node, input_types=input_types, tap_types=taps)
+        try:
+            for rig, indices in plan_graphs(rigs, sources):
+                _run_group(player, [jobs[i] for i in indices], [sources[i] for i in indices], rig,
+                           options, log_dir, stop, results, indices, hooks or ReplayHooks())
+                if stop.is_set():
+                    break
+        finally:
+            executor.shutdown(timeout_sec=2.0)
+            node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
+        if spinner is not None:
+            spinner.join(timeout=5.0)   # no thread left in rclpy when the interpreter exits (it would abort)
+    return [r for r in results if r is not None]
+
+
+def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], rig: Path,
+               options: ReplayOptions, log_dir: Path, stop: threading.Event,
+               results: list, indices: list[int], hooks: ReplayHooks) -> None:
+    """Start the graph for one rig, replay its bags one after the other, stop the graph."""
+    commands = graph_commands(options.nodes, rig_file=rig, use_sim_time=not options.lockstep,
+                              overrides=options.overrides)
+    supervisor = Supervisor([ChildSpec(name, argv) for name, argv in commands.items()], env=options.env,
+                            startup_s=options.startup_s or options.ready_timeout_s, echo=options.echo_nodes,
+                            log_dir=log_dir, stop_timeout_s=4.5)
+    supervisor.start()
+    try:
+        options.say(f'starting {len(commands)} nodes with rig {rig}')
+        for n, (job, source, index) in enumerate(zip(jobs, sources, indices)):
+            def wait_ready(settle_s: float, source=source) -> None:
+                player.wait_ready(node_names=commands, input_topics=source.input_topics,
+                                  fisheye_topic=source.fisheye_topic, check=supervisor.check, stop=stop,
+                                  timeout_s=options.ready_timeout_s, need_sectors=True,
+                                  mark_up=supervisor.mark_up, settle_s=settle_s)
+            wait_ready(1.0 if n == 0 else 0.2)
+            restarts = [sum(supervisor.restarts.values())]
+
+            def check() -> None:
+                """Before each capture: fail on a start failure; after a restart, wait for the node again."""
+                supervisor.check()
+                if options.lockstep and sum(supervisor.restarts.values()) != restarts[0]:
+                    options.say('a node restarted: waiting for the graph before the next capture')
+                    wait_ready(0.5)
+                    restarts[0] = sum(supervisor.restarts.values())
+
+            recorder = BagRecorder(job.record, player_taps(options), rig_file=rig) if job.record else None
+            player.sink = recorder if recorder is not None else hooks.sink
+            if hooks.before_bag:
+                hooks.before_bag(supervisor, source)
+            try:
+                stats = player.play(source, lockstep=options.lockstep, rate=options.rate,
+                                    answer_timeout_s=options.answer_timeout_s, stop=stop,
+                                    check=check, max_captures=options.max_captures,
+                                    pair_tolerance_s=options.pair_tolerance_s, progress=options.progress)
+                if not stop.is_set():
+                    player.flush()
+            finally:
+                player.sink = None
+                if recorder is not None:
+                    stats_recorded = recorder.close()
+            if recorder is not None:
+                stats.recorded = stats_recorded
+            stats.restarts = dict(supervisor.restarts)
+            results[index] = stats
+            if hooks.after_bag:
+                hooks.after_bag(supervisor, stats)
+            if stop.is_set():
+                break
+    finally:
+        supervisor.stop()
+
+
+def player_taps(options: ReplayOptions) -> dict[str, str]:
+    return {**OUTPUT_TYPES, **(DIAGNOSTICS_TYPES if options.record_diagnostics else {})}
+
+
+def _check_record_paths(jobs: list[ReplayJob]) -> None:
+    seen: set[Path] = set()
+    for job in jobs:
+        if job.record is None:
+            continue
+        path = check_new_bag_path(job.record).resolve()
+        if path in seen:
+            raise RecordError(f'{job.record} is given twice as an output bag')
+        seen.add(path)
+
+
+def plan_graphs(rigs: list[Path], sources: list) -> list[tuple[Path, list[int]]]:
+    """[(rig, job indices in replay order)], one entry per start of the graph.
+
+    Jobs share a graph when their rig files have the same content and their bags follow each other
+    in time (each starts after the previous one ended), so stamps only move forward for the nodes.
+    """
+    by_rig: dict[bytes, tuple[Path, list[int]]] = {}
+    for i, rig in enumerate(rigs):
+        by_rig.setdefault(rig.read_bytes(), (rig, []))[1].append(i)
+    plan = []
+    for rig, indices in by_rig.values():
+        chains: list[list[int]] = []
+        for i in sorted(indices, key=lambda j: (sources[j].start_ns, j)):
+            chain = next((c for c in chains if sources[c[-1]].end_ns < sources[i].start_ns), None)
+            if chain is None:
+                chains.append([i])
+            else:
+                chain.append(i)
+        plan += [(rig, chain) for chain in chains]
+    return plan
+
+
+if __name__ == '__main__':   # pragma: no cover - the command line is guidance_nodes.launcher.cli
+    sys.exit('use: guidance-launch replay BAG')

@@ -1,0 +1,64 @@
+"""The demo's short Markdown report: per-case scores, timing, pictures and the spoken commands."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from guidance_nodes.launcher.evaluate import CaseEvaluation
+from guidance_nodes.launcher.progress import ReplayStats
+
+
+@dataclass
+class CaseReport:
+    evaluation: CaseEvaluation
+    stats: ReplayStats
+    overlays: list[Path] = field(default_factory=list)   # relative to the report
+    grid: Path | None = None
+    wavs: list[Path] = field(default_factory=list)
+    thumbnails: list = field(default_factory=list)       # small BGR copies of the overlays, for the sheet
+
+
+def _fmt(value: float | None, digits: int = 3) -> str:
+    return 'n/a' if value is None or (isinstance(value, float) and math.isnan(value)) else f'{value:.{digits}f}'
+
+
+def _doors(ev: CaseEvaluation) -> str:
+    if ev.doors is not None:
+        found = f'{ev.doors.in_hypotheses} of {ev.doors.in_view} in view found' if ev.doors.in_view else 'none in view'
+        return f'{found}, {ev.false_doors} false'
+    return f'{ev.doors_detected} detections, score n/a'
+
+
+def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list[str]) -> None:
+    lines = [f'# {title}', '', *notes, '',
+             '| case | captures | answered | dropped | P | R | AR | sectors | doors | captures/s | latency median ms |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |']
+    for c in cases:
+        ev, st = c.evaluation, c.stats
+        p = getattr(ev.floor, 'precision', None)
+        r = getattr(ev.floor, 'recall', None)
+        lines.append(f'| {ev.case} | {st.captures_in} | {st.answered} | {st.dropped} | {_fmt(p)} | {_fmt(r)} | '
+                     f'{_fmt(ev.area_ratio, 2)} | {_fmt(ev.sector_share, 2)} | {_doors(ev)} | '
+                     f'{st.captures_per_s:.1f} | {_fmt(st.latency_ms("median"), 0)} |')
+    lines += ['', 'P, R: floor precision and recall over fisheye pixels against the simulated truth; '
+              'AR = A2 / A1 (floor area after expansion over floor area from depth alone); sectors: share of '
+              'sectors whose spoken distance bin equals the truth\'s; latency: capture published to its '
+              '/guidance/sectors.', '', '![contact sheet](contact_sheet.png)', '']
+    for c in cases:
+        ev = c.evaluation
+        lines += [f'## {ev.case}', '']
+        for what, why in ev.notes.items():
+            lines.append(f'- {what}: n/a or partial - {why}')
+        if ev.notes:
+            lines.append('')
+        lines += [f'![{ev.case} overlay]({p.as_posix()})' for p in c.overlays]
+        if c.grid is not None:
+            lines += ['', f'Free-space grid of the capture with the most free floor (white free, black occupied, grey unknown, '
+                      f'green the sectors\' free distances, red the user):', '',
+                      f'![{ev.case} free space]({c.grid.as_posix()})']
+        spoken = ', '.join(f'"{t}"' for t in ev.commands) or '(nothing spoken)'
+        lines += ['', f'Spoken: {spoken}', '']
+        if c.wavs:
+            lines += ['Sound: ' + ', '.join(f'[{w.name}]({w.as_posix()})' for w in c.wavs), '']
+    path.write_text('\n'.join(lines) + '\n', encoding='utf-8')

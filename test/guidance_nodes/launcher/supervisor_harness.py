@@ -1,0 +1,47 @@
+"""Test-only launcher: supervises three awkward children until SIGTERM/SIGINT, then stops them.
+
+Children: a plain sleeper, one that ignores SIGINT and SIGTERM (only SIGKILL ends it), and one
+that forks a grandchild into its process group. Prints {name: pid} as JSON once all run.
+"""
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import threading
+import time
+
+from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
+
+PY = sys.executable
+CHILDREN = [
+    ChildSpec('sleeper', [PY, '-c', 'import time; time.sleep(120)']),
+    ChildSpec('stubborn', [PY, '-c', 'import signal, time\n'
+                           'signal.signal(signal.SIGINT, signal.SIG_IGN)\n'
+                           'signal.signal(signal.SIGTERM, signal.SIG_IGN)\n'
+                           'print("ignoring signals", flush=True)\n'
+                           'time.sleep(120)']),
+    ChildSpec('forker', [PY, '-c', 'import subprocess, sys, time\n'
+                         'subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"])\n'
+                         'time.sleep(120)']),
+]
+
+
+def main() -> int:
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    signal.signal(signal.SIGINT, lambda *_: stop.set())
+    sup = Supervisor(CHILDREN, startup_s=0.5, echo=False)
+    sup.start()
+    try:
+        time.sleep(1.0)      # the forker's grandchild exists by then
+        print(json.dumps(sup.pids()), flush=True)
+        while not stop.wait(0.1):
+            sup.check()
+    finally:
+        sup.stop()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

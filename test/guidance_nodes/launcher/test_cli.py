@@ -1,0 +1,113 @@
+"""guidance-launch with the real nodes: live (drivers replaying a bag), replay, signals, start failures."""
+from __future__ import annotations
+
+import importlib.util
+import signal
+import subprocess
+import time
+
+import pytest
+from rosbags.highlevel import AnyReader
+
+from guidance_nodes.launcher.graph import ALL_NODES
+from launcher_fixtures import child_env, descendants, launcher_cmd, process_gone, write_tiny_bag
+
+MISSING = [spec.name for spec in ALL_NODES if importlib.util.find_spec(spec.module) is None]
+pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {", ".join(MISSING)}')
+
+
+def _start(*args: str) -> subprocess.Popen:
+    return subprocess.Popen(launcher_cmd(*args), env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def _wait_for_line(stream, needle: str, timeout_s: float) -> list[str]:
+    """Lines read until one contains needle (the launcher writes to this pipe line by line)."""
+    lines, deadline = [], time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        line = stream.readline()
+        if not line:
+            break
+        lines.append(line)
+        if needle in line:
+            return lines
+    raise AssertionError(f'no {needle!r} within {timeout_s} s:\n' + ''.join(lines[-30:]))
+
+
+def _stop_and_check(proc: subprocess.Popen, sig: int) -> tuple[int, float, str]:
+    """Send sig; (exit code, seconds to exit, the rest of stderr); every descendant must be gone."""
+    family = descendants(proc.pid)
+    assert len(family) >= 7, family
+    started = time.monotonic()
+    proc.send_signal(sig)
+    try:
+        _out, err = proc.communicate(timeout=15)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    took_s = time.monotonic() - started
+    deadline = time.monotonic() + 1.0
+    while not all(process_gone(p) for p in family) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert [p for p in family if not process_gone(p)] == []
+    return proc.returncode, took_s, err
+
+
+def test_ctrl_c_during_a_replay_stops_every_node_within_5_s(tmp_path):
+    write_tiny_bag(tmp_path / 'bag', frames=20)
+    proc = _start('replay', str(tmp_path / 'bag'), '--rate', '0.05', '--param', 'speech.enabled:=false')
+    _wait_for_line(proc.stderr, 'captures', timeout_s=90)    # the first capture went out: the graph is up
+    code, took_s, err = _stop_and_check(proc, signal.SIGINT)
+    assert took_s < 5.0, err
+    assert code == 130 and 'interrupted' in err
+
+
+def test_live_runs_the_drivers_records_the_inputs_and_stops_on_sigterm(tmp_path):
+    write_tiny_bag(tmp_path / 'bag', frames=6)
+    bag = tmp_path / 'bag'
+    proc = _start('live', '--record', str(tmp_path / 'inputs'), '--param', f'depth_bridge.replay_bag:={bag}',
+                  '--param', f'fisheye_driver.replay_bag:={bag}', '--param', 'speech.enabled:=false')
+    _wait_for_line(proc.stderr, 'Ctrl-C stops', timeout_s=60)
+    time.sleep(6.0)   # the drivers start and replay their bag
+    code, took_s, err = _stop_and_check(proc, signal.SIGTERM)
+    assert code == 0 and took_s < 5.0, err
+    assert (tmp_path / 'inputs' / 'rig.yaml').is_file()
+    with AnyReader([tmp_path / 'inputs']) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts['/depth/image_raw'] > 0, counts
+    assert counts['/fisheye/image_raw'] + counts['/fisheye/image_raw/compressed'] > 0, counts
+
+
+def test_live_exits_non_zero_naming_the_driver_that_cannot_start(tmp_path):
+    write_tiny_bag(tmp_path / 'bag', frames=2)
+    result = subprocess.run(launcher_cmd('live', '--param', f'depth_bridge.replay_bag:={tmp_path / "bag"}',
+                                         '--param', 'fisheye_driver.device:=/dev/no_such_video_device'),
+                            env=child_env(), capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    last = result.stderr.strip().splitlines()[-1]
+    assert 'fisheye_driver could not start' in last and '/dev/no_such_video_device' in last
+
+
+def test_replay_exits_non_zero_when_a_node_cannot_start(tmp_path):
+    write_tiny_bag(tmp_path / 'bag', frames=2)
+    result = subprocess.run(launcher_cmd('replay', str(tmp_path / 'bag'), '--lockstep',
+                                         '--param', 'floor_plane.rig_file:=/no/such/rig.yaml'),
+                            env=child_env(), capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    last = result.stderr.strip().splitlines()[-1]
+    assert 'floor_plane could not start' in last and '/no/such/rig.yaml' in last
+
+
+def test_nodes_do_not_outlive_a_killed_launcher(tmp_path):
+    """Even SIGKILL, which the launcher cannot handle, leaves no node behind (they get SIGTERM)."""
+    write_tiny_bag(tmp_path / 'bag', frames=20)
+    proc = _start('replay', str(tmp_path / 'bag'), '--rate', '0.05', '--param', 'speech.enabled:=false')
+    _wait_for_line(proc.stderr, 'captures', timeout_s=90)
+    family = descendants(proc.pid)
+    assert len(family) >= 7
+    proc.kill()
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 8.0     # the nodes' own SIGTERM handling: a clean rclpy shutdown
+    while not all(process_gone(p) for p in family) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert [p for p in family if not process_gone(p)] == []

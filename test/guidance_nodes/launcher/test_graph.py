@@ -1,0 +1,62 @@
+"""The graph's command lines: node name, config file, rig, sim time, the user's overrides."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from guidance_nodes import paths
+from guidance_nodes.launcher.graph import (ALL_NODES, NODE_MAIN, PROCESSING_NODES, NodeSpec, OverrideError,
+                                           graph_commands, node_command, parse_overrides, select_nodes)
+from launcher_fixtures import child_env
+
+
+def test_a_node_command_names_the_node_its_config_the_rig_and_overrides_last(tmp_path):
+    (tmp_path / 'guidance.yaml').write_text('guidance:\n  ros__parameters: {repeat_s: 4.0}\n')
+    spec = NodeSpec('guidance', 'guidance_nodes.nodes.guidance_node')
+    argv = node_command(spec, rig_file=Path('/r/rig.yaml'), use_sim_time=True, overrides=['repeat_s:=2.0'],
+                        config_dir=tmp_path)
+    assert argv[:4] == [sys.executable, '-m', NODE_MAIN, 'guidance_nodes.nodes.guidance_node']
+    assert argv[4:] == ['--ros-args', '-r', '__node:=guidance', '--params-file', str(tmp_path / 'guidance.yaml'),
+                        '-p', 'rig_file:=/r/rig.yaml', '-p', 'use_sim_time:=true', '-p', 'repeat_s:=2.0']
+    bare = node_command(NodeSpec('overlay', 'm'), rig_file=Path('/r.yaml'), config_dir=tmp_path)
+    assert '--params-file' not in bare and 'use_sim_time:=true' not in ' '.join(bare)
+
+
+def test_the_graph_uses_the_repository_config_files_and_routes_overrides_to_their_node():
+    commands = graph_commands(PROCESSING_NODES, rig_file=Path('/rig.yaml'),
+                              overrides=['guidance.repeat_s:=3', 'floor_plane.ransac.iterations:=50'])
+    assert list(commands) == [spec.name for spec in PROCESSING_NODES]
+    for name, argv in commands.items():
+        config = paths.config_dir() / f'{name}.yaml'
+        assert ('--params-file' in argv) == config.is_file()
+    assert commands['guidance'][-2:] == ['-p', 'repeat_s:=3']
+    assert commands['floor_plane'][-2:] == ['-p', 'ransac.iterations:=50']   # dotted parameter names survive
+    assert 'repeat_s:=3' not in commands['overlay']
+
+
+@pytest.mark.parametrize('text, message', [('guidance.repeat_s=3', 'NODE.NAME:=VALUE'),
+                                           ('repeat_s:=3', 'NODE.NAME:=VALUE'),
+                                           ('nobody.x:=1', "no node 'nobody'"),
+                                           ('depth_bridge.x:=1', "no node 'depth_bridge'")])
+def test_malformed_overrides_are_refused(text, message):
+    with pytest.raises(OverrideError, match=message):
+        parse_overrides([text], nodes=PROCESSING_NODES)
+
+
+def test_live_has_the_drivers_and_skip_removes_a_node():
+    assert {'depth_bridge', 'fisheye_driver'} <= {spec.name for spec in ALL_NODES}
+    assert [s.name for s in select_nodes(PROCESSING_NODES, ['speech'])] == [s.name for s in PROCESSING_NODES[:-1]]
+    with pytest.raises(OverrideError, match='no such node'):
+        select_nodes(PROCESSING_NODES, ['nobody'])
+
+
+def test_node_main_runs_main_and_explains_a_module_without_one():
+    env = child_env()
+    ok = subprocess.run([sys.executable, '-m', NODE_MAIN, 'launcher_fixtures'], env=env, capture_output=True, text=True)
+    assert ok.returncode == 1 and 'has no main()' in ok.stderr
+    gone = subprocess.run([sys.executable, '-m', NODE_MAIN, 'no_such_module_here'], env=env, capture_output=True,
+                          text=True)
+    assert gone.returncode == 1 and 'cannot import node module no_such_module_here' in gone.stderr
