@@ -14,7 +14,11 @@ points dropped vertically onto the plane) is removed. Beyond the paper, for prec
   that as like the seed (grey tiles under white walls) is kept only where a marker watershed
   (seed against above-the-horizon and seen obstacles) gives it to the seed, so the border
   falls on the edge where floor meets wall;
-- obstacles seen by the depth camera are no floor, and neither is the wearer's own body.
+- obstacles seen by the depth camera are no floor, and neither is the wearer's own body; but
+  points barely over stage 1's height threshold (floor noise, a slightly tilted plane) are
+  ignored, as a band of them would cut the floor in two;
+- the watershed floods from the near grown floor too (not only from the depth seed), and a thin
+  band of floor-coloured pixels along the grown floor's border joins it (superpixel borders).
 Everything runs on a downscaled copy of the image (work_scale) and is scaled back up.
 """
 from __future__ import annotations
@@ -66,13 +70,22 @@ class ExpansionOptions:
     # where colour is ambiguous, the edge decides
     watershed: bool = True              # keep what a seed-against-not-floor watershed gives the seed
     watershed_contrast: float = 0.15    # ambiguous: similarity to the seed minus to above the horizon
+    # Grown floor this close to the wearer (m, along the floor) floods as floor too: the depth seed
+    # alone loses near floor behind a sunlit patch's strong edge to a weak floor-wall edge (0: off).
+    watershed_near_m: float = 0.85
     watershed_blur_px: int = 2          # smooth first: thin grout lines must not beat the wall's edge
     border_completion: bool = False     # refused superpixels on the floor's border give their floor pixels
     border_similarity_min: float = 0.5  # ... when at least this close to a reference
+    fill_holes: bool = False            # refused pockets wholly inside the floor, free of obstacles, join it
+                                        # (off: on the bags they are mostly small objects depth cannot see)
+    max_hole_fraction: float = 0.002    # ... up to this share of the working image each
+    border_band_px: int = 2             # floor-coloured pixels this close to the floor join it (0: off)
+    border_support_min: float = 0.02    # ... their colour bin holding this share of a reference
     # geometry
     horizon_margin_deg: float = 1.0     # floor rays point at least this far below the horizon
     below_horizon_fraction: float = 0.5 # share of a superpixel's pixels that must be below it
     obstacle_dilate_px: int = 2         # at working resolution
+    obstacle_min_height_m: float = 0.07 # obstacle points lower than this above the plane are ignored
     body_radius_m: float = 0.12         # the wearer, a cylinder behind the rig that hides the floor (0: off)
     body_offset_m: float = 0.18         # its axis this far behind the camera's foot point (front 6 cm)
     max_area_distance_m: float = 20.0   # floor beyond this range is not counted in A1/A2
@@ -136,6 +149,12 @@ def below_horizon(cos_n: np.ndarray, valid: np.ndarray, margin_deg: float) -> np
         return valid & (cos_n < -math.sin(math.radians(margin_deg)))
 
 
+def within_m(cos_n: np.ndarray, height_m: float, distance_m: float) -> np.ndarray:
+    """Pixels whose ray meets the floor at most distance_m (along the floor) from the camera's foot."""
+    with np.errstate(invalid='ignore'):
+        return -cos_n >= height_m / math.hypot(height_m, distance_m)
+
+
 def expanded_area_m2(mask: np.ndarray, cos_n: np.ndarray, omega: np.ndarray, height_m: float,
                      max_distance_m: float) -> float:
     """A2: floor area (m^2) of mask pixels, each ray cast onto the plane: d^2 omega / |n . v|^3."""
@@ -190,7 +209,7 @@ def _rasterise(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid
 
 
 def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: Rig, model: CameraModel,
-                   grid: WorkingGrid, dilate_px: int) -> tuple[np.ndarray, np.ndarray]:
+                   grid: WorkingGrid, dilate_px: int, *, min_height_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Working pixels where obstacle points (depth frame, above the floor) are seen, and the floor under them.
 
     The first: an obstacle is not floor, and the floor it hides from the fisheye (lower than
@@ -201,7 +220,13 @@ def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: R
         return np.zeros(grid.shape, bool), np.zeros(grid.shape, bool)
     p = np.asarray(obstacle_points, dtype=np.float64)
     p = p[np.all(np.isfinite(p), axis=1)]
-    feet = p - np.outer(plane.signed_distance(p), plane.normal)
+    height = plane.signed_distance(p)
+    if min_height_m > 0:
+        # Floor noise or a slightly tilted plane lifts far floor points just over stage 1's
+        # threshold: a band of such points would cut the floor in two.
+        keep = np.abs(height) >= min_height_m
+        p, height = p[keep], height[keep]
+    feet = p - np.outer(height, plane.normal)
     seen = _rasterise(transform_points(rig.T_fisheye_depth, p), model, grid, dilate_px)
     under = _rasterise(transform_points(rig.T_fisheye_depth, feet), model, grid, dilate_px)
     return seen, under
@@ -310,6 +335,31 @@ def _smooth(mask: np.ndarray) -> np.ndarray:
     return cv2.blur(mask.view(np.uint8), (3, 3)) * 9 >= 5 if mask.dtype == bool else mask
 
 
+def enclosed_holes(mask: np.ndarray, fillable: np.ndarray, *, max_fraction: float) -> np.ndarray:
+    """Pockets of not-mask wholly surrounded by mask, every pixel fillable, each small enough.
+
+    A pocket that touches the image's edge, holds a pixel that may not be floor (above the
+    horizon, outside the circle, an obstacle, the wearer) or is larger than max_fraction of the
+    image stays out: only refused patches inside the floor (a shadow, a sunlit tile) join.
+    """
+    if not np.any(mask):
+        return np.zeros(mask.shape, bool)
+    n, comp = cv2.connectedComponents((~mask).view(np.uint8), connectivity=4)
+    bad = np.zeros(n, bool)
+    bad[comp[~fillable & ~mask]] = True
+    for edge in (comp[0], comp[-1], comp[:, 0], comp[:, -1]):
+        bad[edge] = True
+    bad |= np.bincount(comp.ravel(), minlength=n) > max_fraction * mask.size
+    bad[comp[mask]] = True   # the label of mask pixels themselves
+    return ~bad[comp]
+
+
+def border_band(mask: np.ndarray, colour_ok: np.ndarray, band_px: int) -> np.ndarray:
+    """Pixels within band_px of mask whose colour a reference holds (superpixel borders)."""
+    k = np.ones((2 * band_px + 1, 2 * band_px + 1), np.uint8)
+    return cv2.dilate(mask.view(np.uint8), k).astype(bool) & colour_ok
+
+
 def grow_region(starts: np.ndarray, neighbours: np.ndarray, seeds: np.ndarray, allowed: np.ndarray,
                 reference_similarity: np.ndarray, roots: np.ndarray, value: np.ndarray,
                 value_ok: np.ndarray, options: ExpansionOptions, *, similarity_min: float,
@@ -390,7 +440,8 @@ class FloorExpander:
         points = depth_floor_points(depth_mask, self.depth, plane, self.options.seed_stride_px)
         seeds = seed_mask(points, self.rig, self.model, self.grid)
         seen, under = obstacle_masks(obstacle_points, plane, self.rig, self.model, self.grid,
-                                     self.options.obstacle_dilate_px)
+                                     self.options.obstacle_dilate_px,
+                                     min_height_m=self.options.obstacle_min_height_m)
         T_footprint_fisheye = invert_transform(self.rig.T_fisheye_depth @ footprint_transform(plane))
         hidden = under | wearer_body(self.grid, T_footprint_fisheye, radius_m=self.options.body_radius_m,
                                      offset_m=self.options.body_offset_m)
@@ -452,7 +503,10 @@ class FloorExpander:
                             similarity_min=similarity_min,
                             reference_min=o.neighbour_reference_min + similarity_min - o.similarity_min)
         mask_small = floor[sp.labels] & below
-        colour_ok = _smooth(references.max(axis=0)[sp.bins] >= o.pixel_support_min)
+        support = references.max(axis=0)[sp.bins]
+        colour_ok = _smooth(support >= o.pixel_support_min)
+        # A stricter per-pixel colour test for pixels of refused superpixels (their floor part).
+        colour_strict = _smooth(support >= o.border_support_min)
         if o.pixel_support_min > 0:
             # Inside floor superpixels, drop pixels of colours no reference has (their borders).
             mask_small &= colour_ok
@@ -460,15 +514,26 @@ class FloorExpander:
             # Where colour cannot tell floor from wall (the superpixel resembles what lies above
             # the horizon nearly as much as the seed), the edge between them decides.
             ambiguous = (contrast < o.watershed_contrast)[sp.labels]
-            basin = self._watershed(sp.small, seeds, horizon, obstacles)
+            flood = seeds
+            if o.watershed_near_m > 0:
+                flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
+            basin = self._watershed(sp.small, flood, horizon, obstacles)
             mask_small &= ~ambiguous | basin
             if o.border_completion:
                 # Superpixels straddling the floor's border were refused whole; the watershed
                 # draws that border to the pixel: take their floor-coloured pixels on its side.
                 border = _touching(floor, starts, neighbours) & allowed & ~floor \
                     & (similarity >= o.border_similarity_min)
-                mask_small |= border[sp.labels] & basin & colour_ok & below
+                mask_small |= border[sp.labels] & basin & colour_strict & below
         mask_small &= ~not_floor
+        if o.border_band_px > 0:
+            band_ok = colour_strict & below & ~not_floor
+            if o.watershed:
+                # Only next to colours that tell floor from wall, and on the watershed's floor side.
+                band_ok &= basin & ~ambiguous
+            mask_small |= border_band(mask_small, band_ok, o.border_band_px)
+        if o.fill_holes:
+            mask_small |= enclosed_holes(mask_small, below & ~not_floor, max_fraction=o.max_hole_fraction)
         t3 = time.perf_counter()
         a2 = expanded_area_m2(mask_small, cos_n, self.grid.omega, plane_fisheye.offset, o.max_area_distance_m)
         mask = self._upscale(mask_small)
@@ -476,7 +541,8 @@ class FloorExpander:
         return ExpansionResult(
             mask=mask, a2_m2=a2, seed_superpixels=int(start.sum()), floor_superpixels=int(floor.sum()),
             debug={'labels': sp.labels, 'seeds': seeds, 'below': below, 'floor_small': mask_small,
-                   'similarity': similarity, 'obstacles': not_floor},
+                   'similarity': similarity, 'obstacles': not_floor, 'contrast': contrast,
+                   'value_ok': value_ok, 'floor_superpixels': floor, 'similarity_min': similarity_min},
             timings_ms={'superpixels': (t1 - t0) * 1e3, 'histograms': (t2 - t1) * 1e3,
                         'grow': (t3 - t2) * 1e3, 'area_upscale': (t4 - t3) * 1e3})
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from guidance_nodes.camera_models import depth_model, fisheye_model
-from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, expanded_area_m2,
-                                            ray_plane_cosines, working_grid)
+from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, border_band, enclosed_holes,
+                                            expanded_area_m2, ray_plane_cosines, working_grid)
 from guidance_nodes.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.floor_plane import FloorEstimator, MountPrior, ground_area_m2
 from guidance_nodes.paths import default_rig_file, shared_data_dir
@@ -244,6 +244,71 @@ def test_a_two_coloured_floor_keeps_both_colours(rig):
                                        obstacle_points=stage1.obstacle_points)
     precision, recall = _precision_recall(result.mask, room2.truth)
     assert precision >= 0.97 and recall >= 0.93, (precision, recall)
+
+
+def test_a_band_of_floor_noise_just_over_the_obstacle_threshold_does_not_cut_the_floor(rig, room):
+    # Far floor points lifted 6 cm by depth noise or a slightly tilted plane become 'obstacles' in
+    # stage 1; a band of them across the room must not cut off the floor beyond it, while the
+    # box (0.5 m tall) stays out.
+    stage1 = _stage1(rig, room.depth_m)
+    up = np.sign(np.median(stage1.plane.signed_distance(stage1.obstacle_points))) * stage1.plane.normal
+    floor = stage1.floor_points[np.isfinite(stage1.floor_points).all(axis=1)]
+    ahead = floor[np.abs(np.linalg.norm(floor, axis=1) - 2.6) < 0.15]
+    assert len(ahead) > 200
+    band = ahead + 0.06 * up
+    obstacles = np.concatenate([stage1.obstacle_points, band]).astype(np.float32)
+    masks = {h: FloorExpander(rig, options=ExpansionOptions(obstacle_min_height_m=h)).expand(
+        room.bgr, stage1.plane, stage1.floor_mask, obstacle_points=obstacles).mask for h in (0.0, 0.07)}
+    kept = {h: np.count_nonzero(m & room.truth) / np.count_nonzero(room.truth) for h, m in masks.items()}
+    assert kept[0.07] >= 0.95 and kept[0.07] > kept[0.0] + 0.01, kept
+    precision, _ = _precision_recall(masks[0.07], room.truth)
+    assert precision >= 0.98
+
+
+def test_enclosed_holes_fill_only_free_pockets_inside_the_floor():
+    mask = np.zeros((60, 80), bool)
+    mask[10:50, 10:70] = True
+    mask[20:25, 20:25] = False      # a free pocket: joins
+    mask[20:25, 40:45] = False      # a pocket with an obstacle pixel: stays out
+    mask[40:50, 60:70] = False      # a notch open to the outside: stays out
+    mask[30:45, 15:35] = False      # a pocket larger than allowed: stays out
+    fillable = np.ones_like(mask)
+    fillable[22, 42] = False
+    holes = enclosed_holes(mask, fillable, max_fraction=0.01)
+    assert holes[20:25, 20:25].all()
+    assert not holes[20:25, 40:45].any() and not holes[40:50, 60:70].any() and not holes[30:45, 15:35].any()
+    assert not np.any(holes & mask)
+    assert not enclosed_holes(np.zeros_like(mask), fillable, max_fraction=0.01).any()
+
+
+def test_border_band_adds_only_floor_coloured_pixels_next_to_the_floor():
+    mask = np.zeros((40, 40), bool)
+    mask[10:30, 10:20] = True
+    colour_ok = np.zeros_like(mask)
+    colour_ok[:, 20:] = True        # right of the floor: floor-coloured
+    band = border_band(mask, colour_ok, 2)
+    assert band[10:30, 20:22].all() and not band[:, 22:].any()
+    assert not band[:, :10].any()   # left of it: another colour
+
+
+def test_a_sunlit_patch_on_a_grey_floor_between_grey_walls_stays_floor(rig):
+    # Grey floor, grey walls (colour cannot tell them apart, the watershed decides) and a bright
+    # sunlit patch on the near floor beside the wearer, whose strong edges the watershed meets.
+    scene = room_scene()
+    scene[0] = Rect(2, 0.0, (-50, -1.5, 0), (6, 1.5, 0), (150, 150, 150), floor=True)
+    scene[1] = Rect(1, 1.5, (-50, 1.5, 0), (6, 1.5, 3), (165, 165, 165))
+    scene[2] = Rect(1, -1.5, (-50, -1.5, 0), (6, -1.5, 3), (165, 165, 165))
+    scene.insert(1, Rect(2, 0.001, (0.1, 0.2, 0.001), (0.9, 1.5, 0.001), (240, 240, 240), floor=True))
+    lit = render(rig, scene)
+    stage1 = _stage1(rig, lit.depth_m)
+    patch = lit.truth & (lit.bgr.min(axis=2) > 215)
+    assert np.count_nonzero(patch) > 5000
+    for options in (ExpansionOptions(), ExpansionOptions(watershed_near_m=0.0, fill_holes=False, border_band_px=0)):
+        result = FloorExpander(rig, options=options).expand(lit.bgr, stage1.plane, stage1.floor_mask,
+                                                            obstacle_points=stage1.obstacle_points)
+        precision, recall = _precision_recall(result.mask, lit.truth)
+        assert precision >= 0.97 and recall >= 0.95, (options, precision, recall)
+        assert np.count_nonzero(result.mask & patch) >= 0.9 * np.count_nonzero(patch)
 
 
 # ----------------------------------------------------------------------------- a real fisheye
