@@ -19,3 +19,6 @@ floor_expansion:
     body_radius_m: 0.12
     body_offset_m: 0.18
     max_area_distance_m: 20.0
+    obstacle_min_height_m: 0.07
+    watershed_near_m: 0.85
+    border_band_px: 2

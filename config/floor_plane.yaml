@@ -20,5 +20,5 @@ floor_plane:
     tracker.max_jump_deg: 10.0
     tracker.max_jump_m: 0.15
     tracker.hold_s: 0.5               # the last good plane stands in for at most this long
-    tracker.smoothing: 0.6
+    tracker.smoothing_time_s: 0.03   # frames 33 ms apart blend 2:1; 0.3 s apart, the new one wins
     tracker.confirm_frames: 3

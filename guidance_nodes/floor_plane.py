@@ -369,18 +369,20 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
 class FloorTracker:
     """Smooths the floor over frames and rejects implausible jumps; holds the last good plane briefly.
 
-    A candidate within max_jump_deg and max_jump_m of the tracked plane is blended in
-    (smoothing = weight of the new plane). A jump is refused while the tracked plane is younger
+    A candidate within max_jump_deg and max_jump_m of the tracked plane is blended in with the
+    weight 1 - exp(-dt / smoothing_time_s) of the new plane: consecutive frames of a 30 Hz
+    sensor average out noise, while frames further apart (a slower stream, a dropped frame) are
+    taken nearly as they are, so the plane never lags the wearer's sway. A jump is refused while the tracked plane is younger
     than hold_s, unless confirm_frames consecutive candidates agree on it (the wearer really
     moved); after hold_s, the tracker re-locks on whatever it sees.
     """
 
     def __init__(self, *, max_jump_deg: float = 10.0, max_jump_m: float = 0.15, hold_s: float = 0.5,
-                 smoothing: float = 0.6, confirm_frames: int = 3) -> None:
+                 smoothing_time_s: float = 0.03, confirm_frames: int = 3) -> None:
         self.max_jump_deg = max_jump_deg
         self.max_jump_m = max_jump_m
         self.hold_ns = int(hold_s * 1e9)
-        self.smoothing = smoothing
+        self.smoothing_time_s = smoothing_time_s
         self.confirm_frames = confirm_frames
         self._plane: FloorPlane | None = None
         self._stamp_ns = 0
@@ -401,6 +403,11 @@ class FloorTracker:
         self._plane, self._stamp_ns, self._pending = plane, stamp_ns, []
         return plane, status
 
+    def _new_weight(self, dt_ns: int) -> float:
+        if self.smoothing_time_s <= 0:
+            return 1.0
+        return 1.0 - math.exp(-max(dt_ns, 0) / 1e9 / self.smoothing_time_s)
+
     def update(self, candidate: FloorPlane | None, stamp_ns: int) -> tuple[FloorPlane | None, str]:
         """(plane to use, status): fresh, smoothed, held, relocked or none."""
         if self._plane is not None and stamp_ns < self._stamp_ns:
@@ -411,7 +418,7 @@ class FloorTracker:
         if self._plane is None:
             return self._lock(candidate, stamp_ns, 'fresh')
         if self._close(candidate, self._plane):
-            w = self.smoothing
+            w = self._new_weight(stamp_ns - self._stamp_ns)
             n = w * candidate.normal + (1 - w) * self._plane.normal
             n /= np.linalg.norm(n)
             offset = w * candidate.offset + (1 - w) * self._plane.offset

@@ -47,6 +47,9 @@ PARAMS = (
     ParamSpec('body_radius_m', DEFAULTS.body_radius_m, "the wearer's body behind the rig, a cylinder (0: off)"),
     ParamSpec('body_offset_m', DEFAULTS.body_offset_m, "its axis this far behind the camera's foot point"),
     ParamSpec('max_area_distance_m', DEFAULTS.max_area_distance_m, 'floor further than this is not counted in A1/A2'),
+    ParamSpec('obstacle_min_height_m', DEFAULTS.obstacle_min_height_m, 'obstacle points lower than this are ignored'),
+    ParamSpec('watershed_near_m', DEFAULTS.watershed_near_m, 'the watershed also starts from grown floor this near'),
+    ParamSpec('border_band_px', DEFAULTS.border_band_px, 'floor-coloured band joined at the floor border (px)'),
 )
 
 

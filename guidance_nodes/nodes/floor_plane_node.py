@@ -46,7 +46,7 @@ PARAMS = (
     ParamSpec('tracker.max_jump_deg', 10.0, 'a plane tilting more than this between frames is a jump'),
     ParamSpec('tracker.max_jump_m', 0.15, 'a plane moving more than this between frames is a jump'),
     ParamSpec('tracker.hold_s', 0.5, 'how long the last good plane may stand in for a missing one'),
-    ParamSpec('tracker.smoothing', 0.6, 'weight of the new plane when blending with the tracked one'),
+    ParamSpec('tracker.smoothing_time_s', 0.03, 'time constant of the plane blending (0: no smoothing)'),
     ParamSpec('tracker.confirm_frames', 3, 'consecutive agreeing frames that confirm a jump'),
 )
 
@@ -69,7 +69,7 @@ class FloorPlaneNode(Node):
             obstacle_max_height_m=p.obstacle_max_height_m, cloud_stride_px=p.cloud_stride_px,
             min_range_m=d.min_range, max_range_m=d.max_range)
         tracker = FloorTracker(max_jump_deg=p.tracker_max_jump_deg, max_jump_m=p.tracker_max_jump_m,
-                               hold_s=p.tracker_hold_s, smoothing=p.tracker_smoothing,
+                               hold_s=p.tracker_hold_s, smoothing_time_s=p.tracker_smoothing_time_s,
                                confirm_frames=p.tracker_confirm_frames)
         self.estimator = FloorEstimator(depth_model(d), prior=prior, options=options, tracker=tracker)
         self.health = NodeHealth(self, 'floor plane')

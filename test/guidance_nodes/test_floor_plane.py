@@ -159,7 +159,7 @@ def _plane(tilt_deg: float = 0.0, offset: float = 1.3) -> FloorPlane:
 
 
 def test_tracker_smooths_holds_and_relocks():
-    tracker = FloorTracker(max_jump_deg=10, max_jump_m=0.15, hold_s=0.5, smoothing=0.5, confirm_frames=3)
+    tracker = FloorTracker(max_jump_deg=10, max_jump_m=0.15, hold_s=0.5, smoothing_time_s=0.03, confirm_frames=3)
     ms = 1_000_000
     plane, status = tracker.update(_plane(), 0)
     assert status == 'fresh'
@@ -175,6 +175,18 @@ def test_tracker_smooths_holds_and_relocks():
     assert status == 'held'                                        # a missing plane is bridged ...
     plane, status = tracker.update(None, 700 * ms)
     assert plane is None and status == 'none'                      # ... for hold_s only
+
+
+def test_tracker_blends_by_time_so_far_apart_frames_do_not_lag():
+    tracker = FloorTracker(smoothing_time_s=0.03)
+    tracker.update(_plane(), 0)
+    near, _ = tracker.update(_plane(3.0), 33_000_000)        # 33 ms later: blended
+    tracker.reset()
+    tracker.update(_plane(), 0)
+    far, _ = tracker.update(_plane(3.0), 333_000_000)        # 333 ms later: the new plane
+    target = _plane(3.0).normal
+    assert 0.5 < np.degrees(np.arccos(near.normal @ _plane().normal)) < 2.5
+    assert np.degrees(np.arccos(np.clip(far.normal @ target, -1, 1))) < 0.01
 
 
 def test_tracker_relocks_after_the_hold_and_resets_when_time_goes_back():
