@@ -17,7 +17,6 @@ from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import paths, topics
 from guidance_nodes.door_detection import DoorDetector, DoorOptions, door_options
-from guidance_nodes.floor_frame import plane_from_footprint
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
@@ -25,7 +24,7 @@ from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header,
-                          poses_to_pose_array, stamp_to_ns, transform_to_matrix)
+                          poses_to_pose_array, stamp_to_ns, transform_to_floor_plane)
 from msg_adapters.factories import RCLPY
 from msg_adapters.transform import matrix_to_pose
 
@@ -72,7 +71,7 @@ class DoorDetectionNode(Node):
 
     def _on_plane(self, msg: TransformStamped) -> None:
         try:
-            self.planes.put(stamp_to_ns(msg.header.stamp), plane_from_footprint(transform_to_matrix(msg)))
+            self.planes.put(stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
         except (MessageError, ValueError) as err:
             self.health.reject(f'bad /floor/plane: {err}')
         self._flush()

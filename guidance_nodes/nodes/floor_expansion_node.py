@@ -17,7 +17,6 @@ from sensor_msgs.msg import CompressedImage, Image, PointCloud2
 
 from guidance_nodes import paths, topics
 from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander
-from guidance_nodes.floor_frame import plane_from_footprint
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
@@ -25,7 +24,7 @@ from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr, image_to_array,
-                          make_header, stamp_to_ns, transform_to_matrix)
+                          make_header, stamp_to_ns, transform_to_floor_plane)
 
 DEFAULTS = ExpansionOptions()
 PARAMS = (
@@ -76,7 +75,7 @@ class FloorExpansionNode(Node):
         self.create_timer(0.02, self._flush)
 
     def _on_plane(self, msg: TransformStamped) -> None:
-        self._store(self.planes, msg, '/floor/plane', lambda m: plane_from_footprint(transform_to_matrix(m)))
+        self._store(self.planes, msg, '/floor/plane', transform_to_floor_plane)
 
     def _on_mask(self, msg: Image) -> None:
         self._store(self.masks, msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)

@@ -19,7 +19,6 @@ from sensor_msgs.msg import Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
 from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import plane_from_footprint
 from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
                                        FreeSpaceOptions, GridSpec, compute_free_space,
                                        prepare_tables)
@@ -30,7 +29,7 @@ from guidance_nodes.ros_support.qos import LATCHED_QOS, STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
-                          ranges_to_scan, stamp_to_ns, transform_to_matrix)
+                          ranges_to_scan, stamp_to_ns, transform_to_floor_plane)
 
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
@@ -80,7 +79,7 @@ class FreeSpaceNode(Node):
 
     def _on_plane(self, msg: TransformStamped) -> None:
         try:
-            self.planes.put(stamp_to_ns(msg.header.stamp), plane_from_footprint(transform_to_matrix(msg)))
+            self.planes.put(stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
         except (MessageError, ValueError) as err:
             self.health.reject(f'bad /floor/plane: {err}')
         self._flush()

@@ -16,7 +16,6 @@ from std_msgs.msg import String
 
 from guidance_nodes import paths, topics
 from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import plane_from_footprint
 from guidance_nodes.overlay import OverlayOptions, render_overlay
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
@@ -25,7 +24,7 @@ from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
-                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns, transform_to_matrix)
+                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns, transform_to_floor_plane)
 
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
@@ -115,7 +114,7 @@ class OverlayNode(Node):
         picture = render_overlay(
             bgr, self.model, self.rig.T_fisheye_depth,
             floor_mask=self._take(self.masks, stamp, image_to_array, None),
-            plane=self._take(self.planes, stamp, lambda m: plane_from_footprint(transform_to_matrix(m)), None),
+            plane=self._take(self.planes, stamp, transform_to_floor_plane, None),
             sector_distances_m=self._take_msg(sectors, scan_to_ranges), command=self.command,
             door_poses_fp=list(self._take(self.doors, stamp, pose_array_to_matrices, ())), options=self.options)
         self.pub.publish(array_to_image(picture, 'bgr8', make_header(image[0], self.rig.fisheye.frame_id)))
