@@ -1,6 +1,7 @@
 """The picture for a person: the fisheye image with floor, horizon, doors, sectors and command."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -24,6 +25,15 @@ class OverlayOptions:
     door_width_m: float = 0.9      # drawn opening when the pose alone is known
     door_height_m: float = 2.0
     label_range_m: tuple[float, float] = (0.8, 4.0)   # where along the wedge its label sits
+
+
+@functools.lru_cache(maxsize=4)
+def _solid(shape: tuple[int, ...], bgr: tuple[int, int, int]) -> np.ndarray:
+    """A read-only image of one colour (cached: built once per size, not per frame)."""
+    image = np.empty(shape, np.uint8)
+    image[:] = bgr
+    image.setflags(write=False)
+    return image
 
 
 def horizon_mask(model: CameraModel, normal_fisheye: np.ndarray) -> np.ndarray:
@@ -117,15 +127,15 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
         image = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
     if floor_mask is not None and floor_mask.shape == image.shape[:2]:
         tinted = cv2.addWeighted(image, 1 - options.floor_alpha,
-                                 np.full_like(image, FLOOR_BGR), options.floor_alpha, 0)
-        floor = floor_mask >= 128
-        image[floor] = tinted[floor]
+                                 _solid(image.shape, FLOOR_BGR), options.floor_alpha, 0)
+        # cv2.copyTo with a mask: several times faster than boolean indexing on 1280x960.
+        cv2.copyTo(tinted, (floor_mask >= 128).view(np.uint8), image)
     if plane is not None and image.shape[:2] == (model.height, model.width):
         T_fisheye_depth = np.asarray(T_fisheye_depth, float)
         T_fisheye_footprint = T_fisheye_depth @ footprint_transform(plane)
-        horizon = cv2.dilate(horizon_mask(model, T_fisheye_depth[:3, :3] @ plane.normal).astype(np.uint8),
-                             np.ones((3, 3), np.uint8)).astype(bool)
-        image[horizon] = HORIZON_BGR
+        horizon = cv2.dilate(horizon_mask(model, T_fisheye_depth[:3, :3] @ plane.normal).view(np.uint8),
+                             np.ones((3, 3), np.uint8))
+        cv2.copyTo(_solid(image.shape, HORIZON_BGR), horizon, image)
         if sector_distances_m is not None:
             draw_sectors(image, sector_distances_m, T_fisheye_footprint, model, options)
         draw_doors(image, door_poses_fp, T_fisheye_footprint, model, options)
