@@ -15,6 +15,9 @@ import signal
 import sys
 
 LAUNCHER_PID_ENV = 'GUIDANCE_LAUNCHER_PID'
+# One BLAS thread per node: the graph's parallelism is its processes, and OpenBLAS's threaded
+# small-matrix products slow down many-fold when the other nodes keep the cores busy.
+SINGLE_THREAD_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
 _PR_SET_PDEATHSIG = 1
 
 
@@ -37,6 +40,8 @@ def main() -> int:
         return 2
     module_name = sys.argv.pop(1)   # the node sees only its own arguments
     die_with_launcher()
+    for name in SINGLE_THREAD_ENV:   # before the node module imports numpy
+        os.environ.setdefault(name, '1')
     try:
         module = importlib.import_module(module_name)
     except ImportError as err:
