@@ -124,7 +124,10 @@ def test_spoken_sector_bins_match_the_truth(replayed):
     if not scored:
         pytest.skip('no bundled bag has /ground_truth/sectors')
     table = '\n'.join(f'{n}: {ev.sector_matches}/{ev.sector_total} = {ev.sector_share:.2f} '
-                      f'({len(ev.missing_answers)} captures unanswered)' for n, ev in scored.items())
+                      f'({len(ev.missing_answers)} captures unanswered), grid IoU {ev.grid_iou:.2f}'
+                      for n, ev in scored.items())
+    # Issue 5 asks for the grid's IoU with the true walkable floor per case: every case has one.
+    assert all(0 < ev.grid_iou <= 1 for ev in scored.values()), table
     matches = sum(ev.sector_matches for ev in scored.values())
     total = sum(ev.sector_total for ev in scored.values())
     assert total > 0, table

@@ -38,6 +38,7 @@ class CaseEvaluation:
     sector_matches: int = 0                  # sectors whose bin equals the truth's
     sector_total: int = 0                    # 5 per true frame (an unanswered frame: 5 misses)
     sector_score: object | None = None       # scoring.sectors.SectorScore over the paired frames
+    grid_iou: float = math.nan               # mean IoU of /free_space/grid's free cells with the true walkable floor
     doors: object | None = None              # scoring.doors result
     false_doors: int | None = None
     doors_detected: int = 0                  # door poses over all frames
@@ -72,7 +73,8 @@ def _module(name: str):
 
 
 EVALUATED_TOPICS = (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_DEPTH_MASK, topics.FLOOR_PLANE,
-                    topics.GUIDANCE_SECTORS, topics.GUIDANCE_COMMAND, topics.DOOR_POSES)
+                    topics.GUIDANCE_SECTORS, topics.GUIDANCE_COMMAND, topics.DOOR_POSES, topics.FREE_SPACE_GRID)
+TRUTH_FLOOR_PLANE = '/ground_truth/floor_plane'   # the simulator's extra truth (depth stamps)
 
 
 def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = None,
@@ -86,15 +88,42 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
     input_bag, output_bag = Path(input_bag), Path(output_bag)
     ev = CaseEvaluation(case=input_bag.name)
     ev.captures = BagSource(input_bag).fisheye_count
-    truth = read_messages(input_bag, topics.TRUTH_TOPICS)
+    truth = read_messages(input_bag, topics.TRUTH_TOPICS + (TRUTH_FLOOR_PLANE,))
     out = recorded if recorded is not None else read_messages(output_bag, EVALUATED_TOPICS)
     ev.commands = [m.data for m in out[topics.GUIDANCE_COMMAND]]
     rig = load_rig(rig_file or (output_bag / 'rig.yaml' if (output_bag / 'rig.yaml').is_file()
                                 else input_bag / 'rig.yaml'))
     _floor(ev, truth, out, rig)
     _sectors(ev, truth, out)
+    _grid_iou(ev, truth, out, rig)
     _doors(ev, truth, out)
     return ev
+
+
+def _grid_iou(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:
+    """Mean over frames of the IoU of the grid's free cells with the truth's walkable cells."""
+    from guidance_nodes.camera_models import fisheye_model
+    from guidance_nodes.free_space import GridSpec
+    from guidance_nodes.scoring.sectors import free_iou, true_free_cells
+    from msg_adapters import image_to_array, occupancy_to_grid, transform_to_floor_plane
+    grids = by_stamp(out.get(topics.FREE_SPACE_GRID, []))
+    masks = by_stamp(truth.get(topics.TRUTH_FLOOR_MASK, []))
+    planes = by_stamp(truth.get(TRUTH_FLOOR_PLANE, []))
+    if not (grids and masks and planes):
+        ev.notes['grid IoU'] = 'needs /free_space/grid and the truth floor mask and plane'
+        return
+    model, spec, ious = fisheye_model(rig.fisheye), GridSpec(), []
+    for stamp, grid in grids.items():
+        depth_stamp = nearest_stamp(sorted(planes), stamp, PAIR_TOLERANCE_NS)
+        if stamp not in masks or depth_stamp is None:
+            continue
+        truth_cells = true_free_cells(image_to_array(masks[stamp]),   # mono8, 255 = floor
+                                      transform_to_floor_plane(planes[depth_stamp]),
+                                      rig.T_fisheye_depth, model, spec)
+        cells, resolution_m, origin_xy = occupancy_to_grid(grid)
+        ious.append(free_iou(cells, resolution_m, origin_xy, truth_cells, spec.resolution_m, spec.origin_xy))
+    ious = [v for v in ious if not math.isnan(v)]
+    ev.grid_iou = float(np.mean(ious)) if ious else math.nan
 
 
 def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:

@@ -32,18 +32,19 @@ def _doors(ev: CaseEvaluation) -> str:
 
 def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list[str]) -> None:
     lines = [f'# {title}', '', *notes, '',
-             '| case | captures | answered | dropped | P | R | AR | sectors | doors | captures/s | latency median ms |',
-             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |']
+             '| case | captures | answered | dropped | P | R | AR | sectors | grid IoU | doors | captures/s | latency median ms |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |']
     for c in cases:
         ev, st = c.evaluation, c.stats
         p = getattr(ev.floor, 'precision', None)
         r = getattr(ev.floor, 'recall', None)
         lines.append(f'| {ev.case} | {st.captures_in} | {st.answered} | {st.dropped} | {_fmt(p)} | {_fmt(r)} | '
-                     f'{_fmt(ev.area_ratio, 2)} | {_fmt(ev.sector_share, 2)} | {_doors(ev)} | '
+                     f'{_fmt(ev.area_ratio, 2)} | {_fmt(ev.sector_share, 2)} | {_fmt(ev.grid_iou, 2)} | {_doors(ev)} | '
                      f'{st.captures_per_s:.1f} | {_fmt(st.latency_ms("median"), 0)} |')
     lines += ['', 'P, R: floor precision and recall over fisheye pixels against the simulated truth; '
               'AR = A2 / A1 (floor area after expansion over floor area from depth alone); sectors: share of '
-              'sectors whose spoken distance bin equals the truth\'s; latency: capture published to its '
+              'sectors whose spoken distance bin equals the truth\'s; grid IoU: free cells of /free_space/grid against '
+              'the true walkable floor seen by the fisheye; latency: capture published to its '
               '/guidance/sectors.', '', '![contact sheet](contact_sheet.png)', '']
     for c in cases:
         ev = c.evaluation
