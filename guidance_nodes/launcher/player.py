@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterable
 from guidance_nodes import topics
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.launcher.bag_source import BagMessage, BagSource, header_stamp_ns
-from guidance_nodes.launcher.progress import ProgressBar, ReplayStats
+from guidance_nodes.launcher.progress import RESEND_AFTER_S, ProgressBar, ReplayStats
 from guidance_nodes.launcher.record import message_class, recording_qos
 
 _WAIT_S = 0.05
@@ -182,7 +182,7 @@ class Player:
                     continue
                 stats.captures_in += 1
                 if lockstep:
-                    got = self.answers.wait_for(capture.stamp_ns, answer_timeout_s, stop)
+                    got = self._wait_or_resend(capture, stats, answer_timeout_s, stop)
                     self._count(stats, capture.stamp_ns, sent_s, got, answer_timeout_s)
                 else:
                     sent.append((capture.stamp_ns, sent_s))
@@ -201,6 +201,22 @@ class Player:
                 bar.update(stats)
                 bar.finish()
         return stats
+
+    def _wait_or_resend(self, capture, stats: ReplayStats, timeout_s: float,
+                        stop: threading.Event) -> float | None:
+        """Lockstep: the answer time of a capture, publishing it once more if it is slow to come.
+
+        A message can be lost while the graph's own connections (node to node) are still being
+        matched, just after a start or a node restart; one resend recovers it and is counted.
+        """
+        first_wait_s = min(RESEND_AFTER_S, timeout_s)
+        got = self.answers.wait_for(capture.stamp_ns, first_wait_s, stop)
+        if got is not None or stop.is_set() or timeout_s <= first_wait_s:
+            return got
+        stats.resent += 1
+        for msg in capture.messages:
+            self._publish(msg)
+        return self.answers.wait_for(capture.stamp_ns, timeout_s - first_wait_s, stop)
 
     def flush(self, *, quiet_s: float = 0.5, max_s: float = 5.0) -> None:
         """Wait until the outputs (not /diagnostics) have been quiet for quiet_s: the last ones arrived."""

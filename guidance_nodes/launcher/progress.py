@@ -9,6 +9,9 @@ from typing import TextIO
 import numpy as np
 
 
+RESEND_AFTER_S = 2.0   # lockstep: a capture still unanswered after this is published once more
+
+
 @dataclass
 class ReplayStats:
     """What one bag's replay did: captures in, answered by /guidance/sectors, dropped, timing."""
@@ -18,6 +21,7 @@ class ReplayStats:
     answered: int = 0
     dropped: int = 0
     dropped_stamps_ns: list[int] = field(default_factory=list)
+    resent: int = 0                                          # lockstep captures published a second time
     latencies_s: list[float] = field(default_factory=list)   # capture published -> its sectors
     wall_s: float = 0.0
     recorded: dict[str, int] | None = None                   # {topic: messages} when --record
@@ -45,6 +49,8 @@ def summary_text(stats: ReplayStats) -> str:
     if stats.latencies_s:
         lines.append(f'  capture -> /guidance/sectors latency: mean {stats.latency_ms("mean"):.0f} ms, '
                      f'median {stats.latency_ms("median"):.0f} ms, p95 {stats.latency_ms("p95"):.0f} ms')
+    if stats.resent:
+        lines.append(f'  {stats.resent} captures unanswered after {RESEND_AFTER_S:.0f} s were published once more')
     if stats.dropped:
         shown = ', '.join(f'{s / 1e9:.3f}' for s in stats.dropped_stamps_ns[:10])
         more = ' ...' if stats.dropped > 10 else ''
