@@ -150,7 +150,9 @@ def test_the_whole_live_graph_answers_the_drivers(tmp_path, walk):
         node = rclpy.create_node('live_test_listener')
         node.create_subscription(LaserScan, topics.GUIDANCE_SECTORS, lambda m: sectors.append(_stamp(m)), 10)
         deadline = time.monotonic() + 90
-        while len(sectors) < 3 and time.monotonic() < deadline and launcher.poll() is None:
+        # Run on past the first answers: the recorder joins the graph a moment after the drivers
+        # start, so the recording holds fewer captures than were answered.
+        while len(sectors) < 8 and time.monotonic() < deadline and launcher.poll() is None:
             rclpy.spin_once(node, timeout_sec=0.1)
         node.destroy_node()
     finally:
