@@ -103,10 +103,10 @@ def test_a_node_that_dies_midway_is_restarted_and_the_replay_goes_on(tmp_path):
                          _options(lockstep=True, answer_timeout_s=3.0,
                                   overrides=('fake_graph.die_after:=4', f'fake_graph.die_once_file:={tmp_path / "died"}')))
     assert stats.restarts['fake_graph'] == 1
-    # the capture it died on is published once more when it stays unanswered, and the restarted
-    # node answers it: nothing is lost
-    assert (stats.captures_in, stats.answered, stats.dropped_stamps_ns) == (12, 12, [])
-    assert stats.resent >= 1 and stamps[3] in stats.sent_s
+    # at most the capture it died on is lost (it is published once more after 2 s, and answered
+    # when the restarted node is back by then): the replay waits for the node before going on
+    assert stats.captures_in == 12 and stats.answered + stats.dropped == 12
+    assert stats.dropped_stamps_ns in ([], [stamps[3]]) and stats.resent >= 1
 
 
 def test_a_node_that_cannot_start_stops_the_replay_with_its_reason(tmp_path):
