@@ -1,21 +1,30 @@
-"""Door detection over the bundled door bags: ms per frame (medians) and the paper's Table III.
+"""Door detection over the bundled bags: the node's work per capture (ms, medians) and Table III.
 
-Usage: .venv/bin/python benchmarks/bench_doors.py [--floor truth|pipeline] [--repeat N]
+Usage: .venv/bin/python benchmarks/bench_doors.py [--floor truth|pipeline] [--floor-cache DIR]
+                                                  [--repeat N] [--threads N] [--profile N]
                                                   [--pictures DIR] [BAG ...]
 
-Per bag (case) it prints the median time per 1280x960 frame and per stage, and Hd (doors in
-hypotheses / doors in view), Dd (verified / in hypotheses) and false doors per frame, laid out
-as Table III (Two-line hypotheses; One-line hypotheses are not used: they could not be kept
-free of false doors). --floor picks the upstream inputs: 'truth' = the bag's true floor mask
-and plane (door detection alone), 'pipeline' = floor_plane on the depth image and
-floor_expansion on the fisheye (what the graph feeds it; slower to prepare, not timed).
-Times are wall-clock (ms/frame) and this process's CPU time (cpu ms, all its threads) per
-frame, medians; the machine is shared, so wall-clock includes waiting for a core.
+Per capture it does what the door_detection node does: take the CDR bytes of the fisheye image
+(/fisheye/image_raw/compressed, JPEG 1280x960), the floor mask and the plane as rclpy takes them
+off DDS (deserialize), decode them with msg_adapters, run DoorDetector, build the PoseArray and
+MarkerArray and serialize them (what publish does). It prints per bag the median CPU ms of the
+whole node work, wall ms of each stage, and Hd (doors in hypotheses / doors in view), Dd
+(verified / in hypotheses) and false doors per frame, laid out as Table III (Two-line hypotheses;
+One-line hypotheses are not used: they could not be kept free of false doors), then the medians
+over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
+plane (/ground_truth/fisheye_floor_mask, /ground_truth/floor_plane), 'pipeline' = floor_plane
+on the depth image and floor_expansion on the fisheye (what the graph feeds it; prepared once,
+not timed, and kept in --floor-cache so that runs compare on the same inputs). --threads sets
+cv2.setNumThreads (the nodes run OpenCV single-threaded: 1). --profile N prints the N hottest
+functions (cProfile, cumulative) of the node work. Times: the machine is shared with other
+processes, so wall-clock includes waiting for a core; CPU ms counts all of this process's threads.
 """
 from __future__ import annotations
 
 import argparse
+import cProfile
 import math
+import pstats
 import statistics
 import sys
 import time
@@ -30,151 +39,278 @@ sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.door_detection import DoorDetector, draw_view  # noqa: E402
-from guidance_nodes.floor_frame import FloorPlane, plane_from_footprint  # noqa: E402
+from guidance_nodes.floor_frame import FloorPlane  # noqa: E402
 from guidance_nodes.rig import Rig, load_rig  # noqa: E402
 from guidance_nodes.scoring.doors import DoorScore, read_truth_doors, score_frame, total  # noqa: E402
 
 TRUTH_PLANE = '/ground_truth/floor_plane'
+PAIR_TOLERANCE_NS = 40_000_000
 
 
 @dataclass
-class Frame:
+class Capture:
+    """One fisheye capture's inputs as the nodes receive them: CDR bytes and their rclpy type."""
+
     stamp_ns: int
-    bgr: np.ndarray
-    floor_mask: np.ndarray       # uint8, 255 = floor (truth or expanded)
-    plane: FloorPlane | None     # depth frame
-    truth: list[np.ndarray]      # true door poses in view
+    image: tuple[bytes, type]            # the fisheye image (CompressedImage or Image)
+    mask: bytes                          # sensor_msgs/Image mono8 floor mask (truth or expanded)
+    plane: bytes | None                  # geometry_msgs/TransformStamped depth -> user_footprint
+    truth: list[np.ndarray]              # true door poses in view (4x4)
+    sectors: bytes | None = None         # sensor_msgs/LaserScan /ground_truth/sectors (overlay)
 
 
-def _messages(bag: Path, wanted: set[str]):
+def bag_rig(bag: Path) -> Rig:
+    return load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file() else load_rig(paths.default_rig_file())
+
+
+def _raw_messages(bag: Path, wanted: set[str]):
+    """(topic, header stamp ns, CDR bytes, rosbags message) of the wanted topics, in bag order."""
     from rosbags.highlevel import AnyReader
     from msg_adapters import stamp_to_ns
     with AnyReader([bag]) as reader:
         conns = [c for c in reader.connections if c.topic in wanted]
         for conn, _t, raw in reader.messages(connections=conns):
             msg = reader.deserialize(raw, conn.msgtype)
-            yield conn.topic, stamp_to_ns(msg.header.stamp), msg
+            yield conn.topic, stamp_to_ns(msg.header.stamp), bytes(raw), msg
 
 
-def read_frames(bag: Path, rig: Rig, *, floor: str) -> list[Frame]:
-    """The bag's fisheye frames with a floor mask and plane from the truth or the pipeline."""
-    from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array, transform_to_matrix
-    images, masks, planes, depths = {}, {}, {}, {}
-    wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK, TRUTH_PLANE,
-              topics.DEPTH_IMAGE}
-    for topic, stamp, msg in _messages(bag, wanted):
-        if topic in (topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED):
-            images[stamp] = np.array(colour_image_to_bgr(msg))
-        elif topic == topics.TRUTH_FLOOR_MASK:
-            masks[stamp] = np.array(image_to_array(msg))
-        elif topic == TRUTH_PLANE:
-            planes[stamp] = plane_from_footprint(transform_to_matrix(msg))
-        elif floor == 'pipeline':
-            depths[stamp] = depth_to_metres(msg, rig.depth.depth_scale)
-    truth = read_truth_doors(bag)
-    if floor == 'pipeline':
-        masks, planes = _pipeline_floor(images, depths, rig)
-    frames = []
-    for stamp, bgr in sorted(images.items()):
-        plane = _nearest(planes, stamp)
-        mask = masks.get(stamp)
-        if mask is None:
-            mask = np.zeros(bgr.shape[:2], np.uint8)
-        frames.append(Frame(stamp, bgr, mask, plane, truth.get(stamp, [])))
-    return frames
-
-
-def _nearest(by_stamp: dict, stamp: int, tolerance_ns: int = 40_000_000):
+def _nearest(by_stamp: dict, stamp: int, tolerance_ns: int = PAIR_TOLERANCE_NS):
     if not by_stamp:
         return None
     best = min(by_stamp, key=lambda s: abs(s - stamp))
     return by_stamp[best] if abs(best - stamp) <= tolerance_ns else None
 
 
-def _pipeline_floor(images: dict, depths: dict, rig: Rig) -> tuple[dict, dict]:
-    """floor_plane + floor_expansion offline: expanded masks by fisheye stamp, planes by depth stamp."""
+def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None) -> list[Capture]:
+    """The bag's fisheye captures with their floor mask and plane from the truth or the pipeline."""
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import CompressedImage, Image
+    from msg_adapters import array_to_image, make_header
+    images, masks, planes, sectors, depths = {}, {}, {}, {}, {}
+    wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK, TRUTH_PLANE,
+              topics.TRUTH_SECTORS, topics.DEPTH_IMAGE}
+    for topic, stamp, raw, msg in _raw_messages(bag, wanted):
+        if topic == topics.FISHEYE_COMPRESSED:
+            images[stamp] = (raw, CompressedImage)
+        elif topic == topics.FISHEYE_IMAGE:
+            images[stamp] = (raw, Image)
+        elif topic == topics.TRUTH_FLOOR_MASK:
+            masks[stamp] = raw
+        elif topic == TRUTH_PLANE:
+            planes[stamp] = raw
+        elif topic == topics.TRUTH_SECTORS:
+            sectors[stamp] = raw
+        else:
+            depths[stamp] = msg
+    if floor == 'pipeline':
+        mask_arrays, planes = pipeline_floor(bag, rig, images, depths, floor_cache)
+        masks = {s: serialize_message(array_to_image(m, 'mono8', make_header(s, rig.fisheye.frame_id)))
+                 for s, m in mask_arrays.items()}
+    truth = read_truth_doors(bag)
+    out = []
+    for stamp, image in sorted(images.items()):
+        mask = masks.get(stamp)
+        if mask is None:   # the node gets an all-zero mask then (per-capture protocol)
+            mask = serialize_message(array_to_image(np.zeros((rig.fisheye.height, rig.fisheye.width), np.uint8),
+                                                    'mono8', make_header(stamp, rig.fisheye.frame_id)))
+        out.append(Capture(stamp, image, mask, _nearest(planes, stamp), truth.get(stamp, []),
+                           _nearest(sectors, stamp)))
+    return out
+
+
+def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path | None) -> tuple[dict, dict]:
+    """floor_plane + floor_expansion offline: expanded masks by fisheye stamp, /floor/plane CDR
+    bytes by depth stamp; read from / written to cache/<bag>.npz when a cache is given."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import CompressedImage, Image
     from guidance_nodes.camera_models import depth_model
     from guidance_nodes.floor_expansion import FloorExpander
+    from guidance_nodes.floor_frame import footprint_transform
     from guidance_nodes.floor_plane import classify_depth, find_floor
+    from msg_adapters import colour_image_to_bgr, depth_to_metres, make_header, matrix_to_transform
+    path = cache / f'{bag.name}.npz' if cache else None
+    if path is not None and path.is_file():
+        data = np.load(path)
+        masks = {int(k[5:]): data[k] for k in data.files if k.startswith('mask_')}
+        planes = {int(k[6:]): data[k].tobytes() for k in data.files if k.startswith('plane_')}
+        return masks, planes
     model = depth_model(rig.depth)
     expander = FloorExpander(rig)
-    planes, depth_masks, obstacles = {}, {}, {}
-    for stamp, depth_m in depths.items():
+    plane_objs, depth_masks, obstacles, planes = {}, {}, {}, {}
+    for stamp, msg in depths.items():
+        depth_m = depth_to_metres(msg, rig.depth.depth_scale)
         plane, _reason = find_floor(depth_m, model)
         if plane is not None:
-            planes[stamp] = plane
+            plane_objs[stamp] = plane
             depth_masks[stamp], _points, obstacles[stamp] = classify_depth(depth_m, model, plane)
+            header = make_header(stamp, rig.depth.frame_id)
+            planes[stamp] = serialize_message(matrix_to_transform(footprint_transform(plane), header,
+                                                                  topics.FOOTPRINT_FRAME))
     masks = {}
-    for stamp, bgr in images.items():
-        plane, depth_mask = _nearest(planes, stamp), _nearest(depth_masks, stamp)
-        result = expander.expand(bgr, plane, depth_mask, obstacle_points=_nearest(obstacles, stamp))
+    for stamp, (raw, cls) in images.items():
+        bgr = colour_image_to_bgr(deserialize_message(raw, cls))
+        result = expander.expand(bgr, _nearest(plane_objs, stamp), _nearest(depth_masks, stamp),
+                                 obstacle_points=_nearest(obstacles, stamp))
         masks[stamp] = result.mask.view(np.uint8) * np.uint8(255)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, **{f'mask_{s}': m for s, m in masks.items()},
+                            **{f'plane_{s}': np.frombuffer(b, np.uint8) for s, b in planes.items()})
     return masks, planes
 
 
-def bench_bag(bag: Path, *, floor: str, repeat: int, pictures: Path | None) -> tuple[DoorScore, dict]:
-    rig = load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file() else load_rig(paths.default_rig_file())
-    frames = read_frames(bag, rig, floor=floor)
-    detector = DoorDetector()
-    scores, times, cpu_times, stages = [], [], [], {}
-    for k, f in enumerate(frames):
-        for _ in range(repeat):
-            t0, c0 = time.perf_counter(), time.process_time()
-            result = detector.detect(f.bgr, f.floor_mask, f.plane, rig)
-            times.append((time.perf_counter() - t0) * 1e3)
-            cpu_times.append((time.process_time() - c0) * 1e3)
+class DoorNodeWork:
+    """What the door_detection node does per capture, stage by stage (see its _on_* and _answer)."""
+
+    def __init__(self) -> None:
+        from geometry_msgs.msg import TransformStamped
+        from sensor_msgs.msg import Image
+        self.detector = DoorDetector()
+        self._types = (Image, TransformStamped)
+
+    def run(self, capture: Capture, rig: Rig, stages: dict[str, float]):
+        from rclpy.serialization import deserialize_message, serialize_message
+        from guidance_nodes.nodes.door_detection_node import door_markers
+        from msg_adapters import (colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,
+                                  transform_to_floor_plane)
+        image_cls, plane_cls = self._types
+        t = time.perf_counter()
+        image_msg = deserialize_message(*capture.image)
+        mask_msg = deserialize_message(capture.mask, image_cls)
+        plane_msg = deserialize_message(capture.plane, plane_cls) if capture.plane else None
+        t = _lap(stages, 'receive', t)
+        plane: FloorPlane | None = transform_to_floor_plane(plane_msg) if plane_msg else None
+        mask = image_to_array(mask_msg)
+        has_floor = bool(mask.any())
+        t = _lap(stages, 'mask+plane', t)
+        result = None
+        if has_floor:
+            bgr = colour_image_to_bgr(image_msg)
+            t = _lap(stages, 'decode', t)
+            result = self.detector.detect(bgr, mask, plane, rig)
             for name, ms in result.timings_ms.items():
-                stages.setdefault(name, []).append(ms)
-        scores.append(score_frame(f.truth, [d.pose_matrix() for d in result.candidates],
-                                  [d.pose_matrix() for d in result.doors]))
-        if pictures is not None and result.view_bgr is not None:
+                if name != 'total':
+                    stages[name] = stages.get(name, 0.0) + ms
+            t = _lap(stages, 'detect', t)
+        doors = result.doors if result else []
+        header = make_header(capture.stamp_ns, topics.FOOTPRINT_FRAME)
+        poses = poses_to_pose_array([d.pose_matrix() for d in doors], header)
+        markers = door_markers(doors, header)
+        t = _lap(stages, 'messages', t)
+        serialize_message(poses), serialize_message(markers)
+        _lap(stages, 'publish', t)
+        return result
+
+
+def _lap(stages: dict[str, float], name: str, t0: float) -> float:
+    now = time.perf_counter()
+    stages[name] = stages.get(name, 0.0) + (now - t0) * 1e3
+    return now
+
+
+STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'lines', 'hypotheses', 'verify', 'detect',
+               'messages', 'publish')
+
+
+def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path | None,
+              profiler: cProfile.Profile | None) -> tuple[DoorScore, list[float], list[float], list[dict]]:
+    rig = bag_rig(bag)
+    captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
+    work = DoorNodeWork()
+    scores, cpu_ms, wall_ms, stage_rows = [], [], [], []
+    for k, capture in enumerate(captures):
+        for _ in range(repeat):
+            stages: dict[str, float] = {}
+            if profiler:
+                profiler.enable()
+            t0, c0 = time.perf_counter(), time.process_time()
+            result = work.run(capture, rig, stages)
+            wall_ms.append((time.perf_counter() - t0) * 1e3)
+            cpu_ms.append((time.process_time() - c0) * 1e3)
+            if profiler:
+                profiler.disable()
+            stage_rows.append(stages)
+        candidates = result.candidates if result else []
+        doors = result.doors if result else []
+        scores.append(score_frame(capture.truth, [d.pose_matrix() for d in candidates],
+                                  [d.pose_matrix() for d in doors]))
+        if pictures is not None and result is not None and result.view_bgr is not None:
             cv2.imwrite(str(pictures / f'{bag.name}_{k:03d}.png'), draw_view(result))
-    timing = {'median_ms': statistics.median(times) if times else math.nan,
-              'cpu_ms': statistics.median(cpu_times) if cpu_times else math.nan,
-              **{name: statistics.median(v) for name, v in stages.items()}}
-    return total(scores), timing
+    return total(scores), cpu_ms, wall_ms, stage_rows
+
+
+def stage_medians(rows: list[dict]) -> dict[str, float]:
+    """Median ms of each stage over the captures (a stage a capture skipped counts as 0)."""
+    names = [n for n in STAGE_ORDER if any(n in r for r in rows)]
+    names += sorted({n for r in rows for n in r} - set(names))
+    return {n: statistics.median(r.get(n, 0.0) for r in rows) for n in names}
 
 
 def _pct(x: float) -> str:
     return '   -  ' if math.isnan(x) else f'{100 * x:6.1f}'
 
 
+def _sum_scores(scores: list[DoorScore]) -> DoorScore:
+    return DoorScore(frames=sum(x.frames for x in scores), in_view=sum(x.in_view for x in scores),
+                     in_hypotheses=sum(x.in_hypotheses for x in scores),
+                     verified=sum(x.verified for x in scores), detections=sum(x.detections for x in scores),
+                     false_doors=sum(x.false_doors for x in scores))
+
+
+def machine_load() -> str:
+    try:
+        return 'load average ' + ' '.join(Path('/proc/loadavg').read_text().split()[:3])
+    except OSError:
+        return 'load average unknown'
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('bags', nargs='*', type=Path, help='bag folders (default: bags/door*)')
+    parser.add_argument('bags', nargs='*', type=Path, help='bag folders (default: every bundled bag)')
     parser.add_argument('--floor', choices=('truth', 'pipeline'), default='truth')
-    parser.add_argument('--repeat', type=int, default=3, help='detections per frame for timing')
+    parser.add_argument('--floor-cache', type=Path, default=None,
+                        help='keep / reuse the pipeline floor here (DIR/<bag>.npz)')
+    parser.add_argument('--repeat', type=int, default=3, help='node runs per capture for timing')
+    parser.add_argument('--threads', type=int, default=1, help='cv2.setNumThreads (nodes: 1)')
+    parser.add_argument('--profile', type=int, default=0, help='print the N hottest functions')
     parser.add_argument('--pictures', type=Path, default=None, help='write the vertical views here')
     args = parser.parse_args(argv)
-    bags = args.bags or sorted(p for p in paths.bags_dir().glob('door*') if p.is_dir())
+    bags = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
     if not bags:
-        print(f'no door bags in {paths.bags_dir()}', file=sys.stderr)
+        print(f'no bags in {paths.bags_dir()}', file=sys.stderr)
         return 1
     if args.pictures:
         args.pictures.mkdir(parents=True, exist_ok=True)
-    print(f'door detection, floor inputs: {args.floor}; {args.repeat} runs per frame; '
-          'shared machine (other processes running)')
-    print(f'{"case":28s} {"frames":>6s} {"ms/frame":>8s} {"cpu ms":>6s} {"Hd %":>6s} {"Dd %":>6s} '
-          f'{"false/frame":>11s} {"doors in view":>13s}  stages (median wall ms)')
-    all_scores, all_times, all_cpu = [], [], []
+    cv2.setNumThreads(args.threads)
+    profiler = cProfile.Profile() if args.profile else None
+    print(f'door_detection node work per capture, floor inputs: {args.floor}; {args.repeat} runs per capture; '
+          f'cv2 threads {cv2.getNumThreads()}; shared machine ({machine_load()} at start)')
+    print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} {"Hd %":>6s} {"Dd %":>6s} '
+          f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  stages (median wall ms)')
+    scores, all_cpu, all_wall, all_stages = [], [], [], []
     for bag in bags:
-        score, timing = bench_bag(bag, floor=args.floor, repeat=args.repeat, pictures=args.pictures)
-        all_scores.append(score)
-        all_times.append(timing['median_ms'])
-        all_cpu.append(timing['cpu_ms'])
-        stages = ' '.join(f'{k} {v:.1f}' for k, v in timing.items() if k not in ('median_ms', 'cpu_ms', 'total'))
-        print(f'{bag.name:28s} {score.frames:6d} {timing["median_ms"]:8.1f} {timing["cpu_ms"]:6.1f} {_pct(score.hd)} '
-              f'{_pct(score.dd)} {score.false_per_frame:11.3f} {score.in_view:13d}  {stages}')
-    s = DoorScore(frames=sum(x.frames for x in all_scores), in_view=sum(x.in_view for x in all_scores),
-                  in_hypotheses=sum(x.in_hypotheses for x in all_scores),
-                  verified=sum(x.verified for x in all_scores),
-                  detections=sum(x.detections for x in all_scores),
-                  false_doors=sum(x.false_doors for x in all_scores))
-    print(f'{"Sigma":28s} {s.frames:6d} {statistics.median(all_times):8.1f} {statistics.median(all_cpu):6.1f} '
-          f'{_pct(s.hd)} {_pct(s.dd)} '
-          f'{s.false_per_frame:11.3f} {s.in_view:13d}')
+        score, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,
+                                                   repeat=args.repeat, pictures=args.pictures, profiler=profiler)
+        scores.append(score)
+        all_cpu += cpu_ms
+        all_wall += wall_ms
+        all_stages += stages
+        text = ' '.join(f'{k} {v:.1f}' for k, v in stage_medians(stages).items())
+        print(f'{bag.name:26s} {score.frames:6d} {statistics.median(cpu_ms):6.1f} {statistics.median(wall_ms):7.1f} '
+              f'{_pct(score.hd)} {_pct(score.dd)} {score.false_per_frame:11.3f} {score.in_view:7d} '
+              f'{score.in_hypotheses:6d} {score.verified:5d}  {text}')
+    s = _sum_scores(scores)
+    print(f'{"Sigma (all captures)":26s} {s.frames:6d} {statistics.median(all_cpu):6.1f} '
+          f'{statistics.median(all_wall):7.1f} {_pct(s.hd)} {_pct(s.dd)} {s.false_per_frame:11.3f} '
+          f'{s.in_view:7d} {s.in_hypotheses:6d} {s.verified:5d}  (false doors: {s.false_doors})')
+    print('stage medians over all captures (wall ms): '
+          + ' '.join(f'{k} {v:.2f}' for k, v in stage_medians(all_stages).items()))
+    print(f'bags with false doors: {[b.name for b, x in zip(bags, scores) if x.false_doors] or "none"}; '
+          f'{machine_load()} at end')
     print('(Table III of the paper, Two-line: 0.86-3.02 s per frame, Hd 56.67 %, Dd 86.67 %; '
           'One-line: not used here)')
+    if profiler:
+        pstats.Stats(profiler).sort_stats('cumulative').print_stats(args.profile)
     return 0
 
 

@@ -402,6 +402,7 @@ class Superpixels:
     value_image: np.ndarray  # (h, w) uint8 HSV value (brightness)
     value: np.ndarray        # (L,) mean brightness
     small: np.ndarray        # (h, w, 3) the working-resolution BGR image
+    prepare_ms: float = 0.0  # what computing all this took
 
     def share(self, mask: np.ndarray) -> np.ndarray:
         """Share of each superpixel's pixels inside mask (h, w) bool."""
@@ -421,14 +422,34 @@ class FloorExpander:
         self._engine = SuperpixelEngine(w, h, options)
         self._full_valid = self.model.pixel_rays()[1]
 
-    def expand(self, bgr: np.ndarray, plane: FloorPlane | None, depth_mask: np.ndarray | None, *,
-               obstacle_points: np.ndarray | None = None) -> ExpansionResult:
-        """plane and obstacle_points are in the depth frame; depth_mask is the depth floor mask."""
+    def image_problem(self, bgr: np.ndarray) -> str:
+        """Why bgr cannot be this rig's fisheye image ('' when it can)."""
+        full = (self.model.height, self.model.width)
+        if bgr.shape[:2] != full or bgr.ndim != 3 or bgr.shape[2] != 3:
+            return f'fisheye image is {bgr.shape}, the rig says {full[1]}x{full[0]} colour'
+        return ''
+
+    def prepare(self, bgr: np.ndarray) -> Superpixels:
+        """The half of expand() that needs only the image: superpixels and their colour histograms.
+
+        A node runs it as soon as the fisheye frame arrives, while the depth camera's floor of
+        the same capture is still being computed in another process.
+        """
+        problem = self.image_problem(bgr)
+        if problem:
+            raise ValueError(problem)
+        return self._superpixels(bgr)
+
+    def expand(self, image: np.ndarray | Superpixels, plane: FloorPlane | None, depth_mask: np.ndarray | None,
+               *, obstacle_points: np.ndarray | None = None) -> ExpansionResult:
+        """image: the fisheye BGR image, or what prepare() made of it; plane and obstacle_points are in
+        the depth frame; depth_mask is the depth floor mask."""
         full = (self.model.height, self.model.width)
         empty = np.zeros(full, bool)
-        if bgr.shape[:2] != full or bgr.ndim != 3 or bgr.shape[2] != 3:
-            return ExpansionResult(mask=empty, reason=f'fisheye image is {bgr.shape}, the rig says '
-                                   f'{full[1]}x{full[0]} colour')
+        if not isinstance(image, Superpixels):
+            problem = self.image_problem(image)
+            if problem:
+                return ExpansionResult(mask=empty, reason=problem)
         if plane is None:
             return ExpansionResult(mask=empty, reason='no floor plane for this capture')
         depth_shape = (self.depth.height, self.depth.width)
@@ -447,23 +468,23 @@ class FloorExpander:
                                      offset_m=self.options.body_offset_m)
         seeds &= ~(seen | hidden)
         t1 = time.perf_counter()
-        result = self.grow(bgr, plane.transformed(self.rig.T_fisheye_depth), seeds, obstacles=seen, hidden=hidden)
+        sp = image if isinstance(image, Superpixels) else self._superpixels(image)
+        result = self.grow(sp, plane.transformed(self.rig.T_fisheye_depth), seeds, obstacles=seen, hidden=hidden)
         timings = {'seed': (t1 - t0) * 1e3, **result.timings_ms}
         return ExpansionResult(mask=result.mask, reason=result.reason, a1_m2=a1, a2_m2=result.a2_m2,
                                seed_superpixels=result.seed_superpixels,
                                floor_superpixels=result.floor_superpixels, debug=result.debug,
                                timings_ms=timings)
 
-    def grow(self, bgr: np.ndarray, plane_fisheye: FloorPlane, seeds: np.ndarray, *,
+    def grow(self, sp: Superpixels, plane_fisheye: FloorPlane, seeds: np.ndarray, *,
              obstacles: np.ndarray | None = None, hidden: np.ndarray | None = None) -> ExpansionResult:
-        """Grow the floor from a working-resolution seed mask; plane_fisheye in the fisheye frame.
+        """Grow the floor from a working-resolution seed mask; sp from prepare(), plane_fisheye in the
+        fisheye frame.
 
         obstacles: working pixels where obstacles are seen; hidden: pixels whose floor is not
         walkable or not visible (under obstacles, the wearer).
         """
         o = self.options
-        t0 = time.perf_counter()
-        sp = self._superpixels(bgr)
         t1 = time.perf_counter()
         cos_n = ray_plane_cosines(self.grid, plane_fisheye)
         horizon = below_horizon(cos_n, self.grid.valid, o.horizon_margin_deg)
@@ -477,7 +498,7 @@ class FloorExpander:
         if not np.any(is_seed):
             return ExpansionResult(mask=np.zeros((self.model.height, self.model.width), bool),
                                    reason='the depth floor covers no superpixel below the horizon',
-                                   timings_ms={'superpixels': (t1 - t0) * 1e3})
+                                   timings_ms={'superpixels': sp.prepare_ms})
         # References from the seed's own pixels only: a seed superpixel that straddles the foot
         # of an obstacle must not make the obstacle's colour a floor colour.
         picked = self._pick_references(is_seed, sp.area)
@@ -543,11 +564,12 @@ class FloorExpander:
             debug={'labels': sp.labels, 'seeds': seeds, 'below': below, 'floor_small': mask_small,
                    'similarity': similarity, 'obstacles': not_floor, 'contrast': contrast,
                    'value_ok': value_ok, 'floor_superpixels': floor, 'similarity_min': similarity_min},
-            timings_ms={'superpixels': (t1 - t0) * 1e3, 'histograms': (t2 - t1) * 1e3,
+            timings_ms={'superpixels': sp.prepare_ms, 'histograms': (t2 - t1) * 1e3,
                         'grow': (t3 - t2) * 1e3, 'area_upscale': (t4 - t3) * 1e3})
 
-    def _superpixels(self, bgr: np.ndarray) -> 'Superpixels':
+    def _superpixels(self, bgr: np.ndarray) -> Superpixels:
         o = self.options
+        t0 = time.perf_counter()
         h, w = self.grid.shape
         small = cv2.resize(bgr[:h * o.work_scale, :w * o.work_scale], (w, h), interpolation=cv2.INTER_AREA)
         hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
@@ -560,7 +582,8 @@ class FloorExpander:
         value = np.bincount(flat, weights=value_image.ravel(), minlength=count) / area
         roots = np.sqrt(label_histograms(bins, labels, count, n_bins))
         return Superpixels(labels=labels, count=count, area=area, bins=bins, n_bins=n_bins, roots=roots,
-                           value_image=value_image, value=value, small=small)
+                           value_image=value_image, value=value, small=small,
+                           prepare_ms=(time.perf_counter() - t0) * 1e3)
 
     def _watershed(self, small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray,
                    obstacles: np.ndarray | None) -> np.ndarray:
@@ -586,7 +609,7 @@ class FloorExpander:
             small = cv2.GaussianBlur(small, (k, k), 0)
         return cv2.watershed(small, markers) != 2
 
-    def _non_floor_similarity(self, sp: 'Superpixels', surely_not: np.ndarray) -> np.ndarray:
+    def _non_floor_similarity(self, sp: Superpixels, surely_not: np.ndarray) -> np.ndarray:
         """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor
         (wholly above the horizon or on seen obstacles, inside the image circle)."""
         negatives = np.flatnonzero((sp.share(surely_not & self.grid.valid) > 0.95))

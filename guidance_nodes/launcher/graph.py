@@ -1,6 +1,6 @@
 """The node graph the launcher starts, and the command line of each node's process.
 
-Each node runs as `sys.executable -m guidance_nodes.launcher.node_main guidance_nodes.nodes.<module>`
+Each node runs as `sys.executable -m guidance_nodes.launcher.node_main [--nice N] guidance_nodes.nodes.<module>`
 (which calls the module's main(); works from the venv and from a colcon install alike) with `--ros-args -r __node:=<name> --params-file config/<name>.yaml
 -p rig_file:=<rig> [-p use_sim_time:=true]` and the user's overrides (`--param node.name:=value`).
 """
@@ -20,6 +20,7 @@ class NodeSpec:
 
     name: str
     module: str          # a module with main(): guidance_nodes.nodes.<name>[_node]
+    niceness: int = 0    # scheduling priority: higher yields the cores to the others
 
     @property
     def config_name(self) -> str:
@@ -28,13 +29,16 @@ class NodeSpec:
 
 NODE_MAIN = 'guidance_nodes.launcher.node_main'
 _NODES = 'guidance_nodes.nodes.'
+# The path from a capture to the spoken command (floor_plane -> floor_expansion -> free_space ->
+# guidance) runs first when the cores are busy; doors come a little later, the overlay (a
+# picture for a sighted helper) last.
 PROCESSING_NODES = (
     NodeSpec('floor_plane', _NODES + 'floor_plane_node'),
     NodeSpec('floor_expansion', _NODES + 'floor_expansion_node'),
-    NodeSpec('door_detection', _NODES + 'door_detection_node'),
+    NodeSpec('door_detection', _NODES + 'door_detection_node', niceness=3),
     NodeSpec('free_space', _NODES + 'free_space_node'),
     NodeSpec('guidance', _NODES + 'guidance_node'),
-    NodeSpec('overlay', _NODES + 'overlay_node'),
+    NodeSpec('overlay', _NODES + 'overlay_node', niceness=8),
     NodeSpec('speech', _NODES + 'speech_node'),
 )
 DRIVER_NODES = (
@@ -78,7 +82,8 @@ def node_command(spec: NodeSpec, *, rig_file: Path, use_sim_time: bool = False,
                  python: str = sys.executable) -> list[str]:
     """The argv that starts one node with its config file, the rig and the user's overrides."""
     config = (config_dir or paths.config_dir()) / spec.config_name
-    argv = [python, '-m', NODE_MAIN, spec.module, '--ros-args', '-r', f'__node:={spec.name}']
+    argv = [python, '-m', NODE_MAIN] + (['--nice', str(spec.niceness)] if spec.niceness else [])
+    argv += [spec.module, '--ros-args', '-r', f'__node:={spec.name}']
     if config.is_file():
         argv += ['--params-file', str(config)]
     argv += ['-p', f'rig_file:={rig_file}']

@@ -1,4 +1,4 @@
-"""Run one node module's main(): `python -m guidance_nodes.launcher.node_main MODULE [--ros-args ...]`.
+"""Run one node module's main(): `python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]`.
 
 The launcher starts every node through this, so a node module works whether or not it has an
 `if __name__ == '__main__'` block, from the venv and from a colcon install alike. The exit status
@@ -34,9 +34,29 @@ def die_with_launcher() -> None:
         os.kill(os.getpid(), signal.SIGTERM)
 
 
+USAGE = 'usage: python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]'
+
+
+def lower_priority(argv: list[str]) -> None:
+    """Take `--nice N` off the front of argv[1:] and lower this process's priority by N.
+
+    Before any thread starts: Linux keeps a niceness per thread, and new threads (rclpy's,
+    Fast DDS's) inherit the one of the thread that creates them.
+    """
+    if len(argv) > 2 and argv[1] == '--nice':
+        niceness = int(argv[2])
+        del argv[1:3]
+        os.nice(niceness)
+
+
 def main() -> int:
+    try:
+        lower_priority(sys.argv)
+    except ValueError:
+        print(USAGE, file=sys.stderr)
+        return 2
     if len(sys.argv) < 2:
-        print('usage: python -m guidance_nodes.launcher.node_main MODULE [--ros-args ...]', file=sys.stderr)
+        print(USAGE, file=sys.stderr)
         return 2
     module_name = sys.argv.pop(1)   # the node sees only its own arguments
     die_with_launcher()

@@ -1,9 +1,10 @@
 """floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points) -> /floor/expanded_mask.
 
 Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
-zero without a plane. The depth outputs pair by stamp: exact, else the nearest within
-pair_tolerance_s once a later depth frame shows no closer one will come; a frame waits at most
-input_wait_s for them.
+zero without a plane. Its superpixels are computed as soon as it arrives, while floor_plane is
+still working on the capture's depth frame. The depth outputs pair by stamp: exact, else the
+nearest within pair_tolerance_s once a later depth frame shows no closer one will come; a frame
+waits at most input_wait_s for them.
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander
+from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander, Superpixels
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
@@ -65,7 +66,7 @@ class FloorExpansionNode(Node):
         self.health = NodeHealth(self, 'floor expansion')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
         self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=30) for _ in range(3))
-        self.pending: list[tuple[int, np.ndarray | None, float]] = []   # (stamp, bgr, arrival)
+        self.pending: list[tuple[int, Superpixels | None, float]] = []   # (stamp, its superpixels, arrival)
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
         self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, STREAM_QOS)
         self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, STREAM_QOS)
@@ -92,16 +93,18 @@ class FloorExpansionNode(Node):
 
     def _on_fisheye(self, msg) -> None:
         self.health.frame_in()
-        bgr = None
+        arrived = time.monotonic()
+        prepared = None   # a bad image still gets an answer for its stamp: an all-zero mask
         try:
             bgr = colour_image_to_bgr(msg)
-            if bgr.shape[:2] != (self.rig.fisheye.height, self.rig.fisheye.width):
-                raise MessageError(f'fisheye image is {bgr.shape[1]}x{bgr.shape[0]}, the rig says '
-                                   f'{self.rig.fisheye.width}x{self.rig.fisheye.height}')
+            problem = self.expander.image_problem(bgr)
+            if problem:
+                self.health.reject(f'bad fisheye image: {problem}')
+            else:
+                prepared = self.expander.prepare(bgr)
         except MessageError as err:
             self.health.reject(f'bad fisheye image: {err}')
-            bgr = None   # still answer this stamp, with an all-zero mask
-        self.pending.append((stamp_to_ns(msg.header.stamp), bgr, time.monotonic()))
+        self.pending.append((stamp_to_ns(msg.header.stamp), prepared, arrived))
         self.pending.sort(key=lambda item: item[0])
         self._flush()
 
@@ -109,12 +112,12 @@ class FloorExpansionNode(Node):
         """Answer every pending fisheye frame whose depth outputs are in, or whose wait is over."""
         now = time.monotonic()
         still = []
-        for stamp, bgr, arrived in self.pending:
-            inputs = self._inputs(stamp, waited_out=now - arrived >= self.p.input_wait_s or bgr is None)
+        for stamp, prepared, arrived in self.pending:
+            inputs = self._inputs(stamp, waited_out=now - arrived >= self.p.input_wait_s or prepared is None)
             if inputs is None:
-                still.append((stamp, bgr, arrived))
+                still.append((stamp, prepared, arrived))
             else:
-                self._publish(stamp, bgr, *inputs, arrived)
+                self._publish(stamp, prepared, *inputs, arrived)
         self.pending = still
 
     def _inputs(self, stamp: int, *, waited_out: bool):
@@ -131,12 +134,12 @@ class FloorExpansionNode(Node):
             return None
         return (plane[1] if plane else None), mask, (obstacles[1] if obstacles else None)
 
-    def _publish(self, stamp: int, bgr, plane, depth_mask, obstacle_points, arrived: float) -> None:
+    def _publish(self, stamp: int, prepared, plane, depth_mask, obstacle_points, arrived: float) -> None:
         shape = (self.rig.fisheye.height, self.rig.fisheye.width)
-        if bgr is None:
+        if prepared is None:
             mask = np.zeros(shape, bool)
         else:
-            result = self.expander.expand(bgr, plane, depth_mask, obstacle_points=obstacle_points)
+            result = self.expander.expand(prepared, plane, depth_mask, obstacle_points=obstacle_points)
             mask = result.mask
             self.health.set_value('last_result', result.reason or 'floor expanded')
             self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')

@@ -166,6 +166,20 @@ def test_expansion_recovers_the_floor_of_a_rendered_room(rig, room, expander):
     assert result.a1_m2 > 1.0 and result.area_ratio > 2.0
 
 
+def test_prepared_superpixels_give_the_same_floor_as_the_image(rig, room, expander):
+    stage1 = _stage1(rig, room.depth_m)
+    prepared = expander.prepare(room.bgr)
+    from_image = expander.expand(room.bgr, stage1.plane, stage1.floor_mask, obstacle_points=stage1.obstacle_points)
+    from_prepared = expander.expand(prepared, stage1.plane, stage1.floor_mask, obstacle_points=stage1.obstacle_points)
+    assert np.array_equal(from_image.mask, from_prepared.mask) and from_prepared.mask.any()
+    assert from_prepared.timings_ms['superpixels'] == prepared.prepare_ms > 0
+
+
+def test_prepare_refuses_an_image_of_another_size(expander):
+    with pytest.raises(ValueError, match='the rig says'):
+        expander.prepare(np.zeros((480, 640, 3), np.uint8))
+
+
 def test_nothing_above_the_horizon_or_outside_the_image_circle(rig, room, expander):
     stage1 = _stage1(rig, room.depth_m)
     result = expander.expand(room.bgr, stage1.plane, stage1.floor_mask)

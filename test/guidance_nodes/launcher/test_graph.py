@@ -1,6 +1,7 @@
 """The graph's command lines: node name, config file, rig, sim time, the user's overrides."""
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -60,3 +61,24 @@ def test_node_main_runs_main_and_explains_a_module_without_one():
     gone = subprocess.run([sys.executable, '-m', NODE_MAIN, 'no_such_module_here'], env=env, capture_output=True,
                           text=True)
     assert gone.returncode == 1 and 'cannot import node module no_such_module_here' in gone.stderr
+
+
+def test_node_main_lowers_the_priority_of_the_node_and_its_threads():
+    env = child_env()
+    base = os.nice(0)
+    run = subprocess.run([sys.executable, '-m', NODE_MAIN, '--nice', '4', 'niceness_probe'], env=env,
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ['main', str(base + 4), 'thread', str(base + 4)]
+    bad = subprocess.run([sys.executable, '-m', NODE_MAIN, '--nice', 'lots', 'niceness_probe'], env=env,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and 'usage' in bad.stderr
+
+
+def test_side_branches_yield_the_cores_to_the_path_to_the_command():
+    by_name = {spec.name: spec for spec in PROCESSING_NODES}
+    for name in ('floor_plane', 'floor_expansion', 'free_space', 'guidance'):
+        assert by_name[name].niceness == 0
+        assert '--nice' not in node_command(by_name[name], rig_file=Path('rig.yaml'))
+    overlay = node_command(by_name['overlay'], rig_file=Path('rig.yaml'))
+    assert overlay[3:5] == ['--nice', str(by_name['overlay'].niceness)] and by_name['overlay'].niceness > 0
