@@ -11,7 +11,8 @@ free_space:
     floor_threshold: 128
     obstacle_min_height_m: 0.05
     obstacle_max_height_m: 2.2
-    obstacle_inflate_cells: 1
+    obstacle_inflate_cells: 0    # a safety margin around depth obstacles (0: the obstacle's own cells)
+    obstacle_gap_cells: 1        # join sparse far points into a solid outline without moving it
     scan_start_m: 0.3
     wearer_x_m: [-0.5, 0.15]     # the wearer's legs as a box in user_footprint: x range,
     wearer_half_width_m: 0.22    # half width and height; the floor they hide from the fisheye

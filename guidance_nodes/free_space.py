@@ -92,7 +92,8 @@ class FreeSpaceOptions:
     floor_threshold: int = 128            # mask value at or above which a pixel is floor
     obstacle_min_height_m: float = 0.05   # depth points lower than this are floor noise
     obstacle_max_height_m: float = 2.2    # higher than this a walking person passes under
-    obstacle_inflate_cells: int = 1       # grow depth obstacle cells (sparse or voxelised points)
+    obstacle_inflate_cells: int = 0       # grow depth obstacle cells outwards (a safety margin)
+    obstacle_gap_cells: int = 1           # close gaps up to this wide between obstacle cells
     scan_start_m: float = 0.3             # where the wearer stands; the scan starts beyond it
     # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
     # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
@@ -263,6 +264,11 @@ def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
     rows, cols, inside = spec.cell_of(p[keep, :2])
     hit = np.zeros(cells.shape, dtype=np.uint8)
     hit[rows[inside], cols[inside]] = 1
+    # Far away the points are sparser than the cells: closing joins them into a solid outline
+    # without moving a wall's edge, which an oblique strip would meet cell / sin(angle) sooner.
+    if options.obstacle_gap_cells > 0:
+        k = 2 * options.obstacle_gap_cells + 1
+        hit = cv2.morphologyEx(hit, cv2.MORPH_CLOSE, np.ones((k, k), np.uint8))
     if options.obstacle_inflate_cells > 0:
         k = 2 * options.obstacle_inflate_cells + 1
         hit = cv2.dilate(hit, np.ones((k, k), np.uint8))

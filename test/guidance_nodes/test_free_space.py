@@ -106,6 +106,22 @@ def test_depth_obstacle_points_are_occupied_over_the_floor():
     assert cells[(np.abs(X - 3.0) < 0.03) & (np.abs(Y + 1.0) < 0.03)][0] == FREE
 
 
+def test_sparse_wall_points_close_into_a_solid_wall_that_does_not_move():
+    open_floor = lambda x, y: (x > 0.4) & (x < 10.0) & (np.abs(y) < 5.0)
+    # A wall face at y = 1.0 (x 2..6 m) seen as points 0.09 m apart: gaps of one cell between them.
+    x = np.arange(2.0, 6.0, 0.09)
+    wall = np.array([[a, 1.0 + 0.01, h] for a in x for h in (0.2, 0.8)])
+    pts = transform_points(footprint_transform(PLANE), wall)
+    cells = run(render_mask(open_floor), obstacles=pts).cells
+    X, Y = cell_xy()
+    along = (X > 2.2) & (X < 5.8)
+    assert (cells[along & (np.abs(Y - 1.025) < 0.01)] == OCCUPIED).all()     # no gap a strip slips through
+    assert (cells[along & (np.abs(Y - 0.975) < 0.01)] == FREE).all()         # the floor up to the wall stays
+    inflated = run(render_mask(open_floor), obstacles=pts,
+                   options=FreeSpaceOptions(wearer_top_m=0.0, obstacle_inflate_cells=1)).cells
+    assert (inflated[along & (np.abs(Y - 0.975) < 0.01)] == OCCUPIED).all()  # a margin when asked for
+
+
 def legs_hide(hits_xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
     """Pixels whose ray passes one of two legs (cylinders r 0.07 m, 0.85 m high) before the floor."""
     hidden = np.zeros(hits_xy.shape[:2], bool)

@@ -133,8 +133,8 @@ class Graph:
         self.pubs['image'].publish(bgr_to_compressed(image, fisheye_header))   # as a camera sends it: small
         if plane:
             self.pubs['plane'].publish(matrix_to_transform(T_DEPTH_FOOTPRINT, depth_header, topics.FOOTPRINT_FRAME))
-        # A post 0.5 m high at (2, 1) in user_footprint, sent in the depth frame.
-        post = np.array([[2.0, 1.0, h] for h in (0.2, 0.35, 0.5)])
+        # A post 0.5 m high at (2, 1) in user_footprint (in the middle of a cell), sent in the depth frame.
+        post = np.array([[2.025, 1.025, h] for h in (0.2, 0.35, 0.5)])
         self.pubs['obstacles'].publish(points_to_cloud(transform_points(T_DEPTH_FOOTPRINT, post), depth_header))
         self.pubs['mask'].publish(array_to_image(mask, 'mono8', fisheye_header))
         if doors:
@@ -192,7 +192,7 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     col = lambda x: int((x - x0) / resolution_m)
     row = lambda y: int((y - y0) / resolution_m)
     assert cells[row(0.0), col(1.0)] == 0 and cells[row(1.5), col(5.0)] == 0, graph.last_diagnostics()
-    assert cells[row(1.0), col(2.0)] == 100, graph.last_diagnostics()                # the depth obstacle
+    assert cells[row(1.025), col(2.025)] == 100, graph.last_diagnostics()                # the depth obstacle
     # Where the floor ends (6 m, give or take a pixel's footprint there) is occupied; beyond, unknown.
     assert 100 in cells[row(0.0), col(5.9):col(6.15)] and cells[row(0.0), col(9.0)] == -1
     scan = next(m for m in graph.got['scan'] if stamp_to_ns(m.header.stamp) == stamp)
