@@ -177,21 +177,24 @@ def fit_plane_lsq(points: np.ndarray) -> FloorPlane | None:
     return FloorPlane.from_coefficients(*n, -float(n @ centre))
 
 
+_REFINE_POINTS = 6000   # points the refinement fits on at most (evenly strided)
+
+
 def refine_plane(points: np.ndarray, plane: FloorPlane, *, threshold_m: float,
                  iterations: int) -> FloorPlane:
     """Re-fit the plane on its inliers a few times (each fit may gather more inliers)."""
     limit = threshold_m
+    # A few thousand points fix a plane to well under a millimetre; more only cost time.
+    sample = points[::max(1, len(points) // _REFINE_POINTS)]
     for _ in range(iterations):
-        residuals = np.abs(plane.signed_distance(points))
-        inliers = residuals <= limit
-        n_in = int(np.count_nonzero(inliers))
-        refit = fit_plane_lsq(points[inliers].astype(np.float64))
+        inliers = sample[np.abs(plane.signed_distance(sample)) <= limit]
+        refit = fit_plane_lsq(inliers.astype(np.float64))
         if refit is None:
             break
         plane = refit
         # Tighten the band to the inliers' own spread (robust sigma from the MAD), so that
         # a wall's foot or a rug's edge within threshold_m cannot tilt the plane.
-        spread = 1.4826 * np.median(np.abs(plane.signed_distance(points[inliers][::max(1, n_in // 4000)])))
+        spread = 1.4826 * np.median(np.abs(plane.signed_distance(inliers)))
         limit = float(np.clip(3.0 * spread, 0.25 * threshold_m, threshold_m))
     return plane
 
