@@ -1,7 +1,7 @@
 """Door detection over the bundled bags: the node's work per capture (ms, medians) and Table III.
 
 Usage: .venv/bin/python benchmarks/bench_doors.py [--floor truth|pipeline] [--floor-cache DIR]
-                                                  [--repeat N] [--threads N] [--profile N]
+                                                  [--repeat N] [--threads N] [--profile N] [--reduction R]
                                                   [--pictures DIR] [BAG ...]
 
 Per capture it does what the door_detection node does: take the CDR bytes of the fisheye image
@@ -162,17 +162,17 @@ def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path 
 class DoorNodeWork:
     """What the door_detection node does per capture, stage by stage (see its _on_* and _answer)."""
 
-    def __init__(self) -> None:
+    def __init__(self, *, reduction: int = 2) -> None:
         from geometry_msgs.msg import TransformStamped
         from sensor_msgs.msg import Image
         self.detector = DoorDetector()
+        self.reduction = reduction
         self._types = (Image, TransformStamped)
 
     def run(self, capture: Capture, rig: Rig, stages: dict[str, float]):
         from rclpy.serialization import deserialize_message, serialize_message
-        from guidance_nodes.nodes.door_detection_node import door_markers
-        from msg_adapters import (colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,
-                                  transform_to_floor_plane)
+        from guidance_nodes.nodes.door_detection_node import door_markers, fisheye_bgr
+        from msg_adapters import image_to_array, make_header, poses_to_pose_array, transform_to_floor_plane
         image_cls, plane_cls = self._types
         t = time.perf_counter()
         image_msg = deserialize_message(*capture.image)
@@ -185,7 +185,7 @@ class DoorNodeWork:
         t = _lap(stages, 'mask+plane', t)
         result = None
         if has_floor:
-            bgr = colour_image_to_bgr(image_msg)
+            bgr = fisheye_bgr(image_msg, self.reduction)
             t = _lap(stages, 'decode', t)
             result = self.detector.detect(bgr, mask, plane, rig)
             for name, ms in result.timings_ms.items():
@@ -213,10 +213,11 @@ STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'lines', 'hypotheses',
 
 
 def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path | None,
-              profiler: cProfile.Profile | None) -> tuple[DoorScore, list[float], list[float], list[dict]]:
+              profiler: cProfile.Profile | None, reduction: int = 2
+              ) -> tuple[DoorScore, list[float], list[float], list[dict]]:
     rig = bag_rig(bag)
     captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
-    work = DoorNodeWork()
+    work = DoorNodeWork(reduction=reduction)
     scores, cpu_ms, wall_ms, stage_rows = [], [], [], []
     for k, capture in enumerate(captures):
         for _ in range(repeat):
@@ -274,6 +275,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--threads', type=int, default=1, help='cv2.setNumThreads (nodes: 1)')
     parser.add_argument('--profile', type=int, default=0, help='print the N hottest functions')
     parser.add_argument('--pictures', type=Path, default=None, help='write the vertical views here')
+    parser.add_argument('--reduction', type=int, default=2, choices=(1, 2, 4),
+                        help='JPEG decoded reduced by this (the node\'s image_reduction)')
     args = parser.parse_args(argv)
     bags = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
     if not bags:
@@ -284,13 +287,14 @@ def main(argv: list[str] | None = None) -> int:
     cv2.setNumThreads(args.threads)
     profiler = cProfile.Profile() if args.profile else None
     print(f'door_detection node work per capture, floor inputs: {args.floor}; {args.repeat} runs per capture; '
-          f'cv2 threads {cv2.getNumThreads()}; shared machine ({machine_load()} at start)')
+          f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; shared machine ({machine_load()} at start)')
     print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} {"Hd %":>6s} {"Dd %":>6s} '
           f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  stages (median wall ms)')
     scores, all_cpu, all_wall, all_stages = [], [], [], []
     for bag in bags:
         score, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,
-                                                   repeat=args.repeat, pictures=args.pictures, profiler=profiler)
+                                                   repeat=args.repeat, pictures=args.pictures, profiler=profiler,
+                                                   reduction=args.reduction)
         scores.append(score)
         all_cpu += cpu_ms
         all_wall += wall_ms

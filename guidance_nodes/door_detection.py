@@ -31,6 +31,9 @@ from guidance_nodes.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.rig import Rig
 
 
+REDUCTIONS = (1, 2, 4)   # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+
+
 @dataclass(frozen=True)
 class Door:
     """A verified door in user_footprint: centre of the opening at floor level, x through it."""
@@ -109,7 +112,8 @@ class DoorDetector:
 
     def detect(self, bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,
                rig: Rig) -> DoorResult:
-        """Doors in user_footprint of `plane` from the fisheye image and the expanded floor mask."""
+        """Doors in user_footprint of `plane` from the fisheye image (full size or reduced by one of
+        REDUCTIONS) and the expanded floor mask (full size)."""
         timings: dict[str, float] = {}
         t0 = time.perf_counter()
         model = fisheye_model(rig.fisheye)
@@ -123,15 +127,15 @@ class DoorDetector:
             return DoorResult(doors=[], reason=f'camera {T_now[2, 3]:.2f} m above the floor plane')
         view = self.cache.get(model, T_now)
         T_out_view = T_now @ invert_transform(view.T_footprint_fisheye)
-        view_bgr = view.sample(bgr)
         floor_view = view.sample(floor_mask, nearest=True)
-        timings['view'] = _ms(t0)
-        t = time.perf_counter()
         boundary = floor_boundary(view, floor_view)
-        result = DoorResult(doors=[], view=view, view_bgr=view_bgr, boundary=boundary, timings_ms=timings)
+        result = DoorResult(doors=[], view=view, boundary=boundary, timings_ms=timings)
         if not np.isfinite(boundary.distance_m).any():
             result.reason = 'no floor boundary in view'
             return result
+        result.view_bgr = view_bgr = view.sample(bgr, rows=rows_needed(view, boundary, self.options.verify))
+        timings['view'] = _ms(t0)
+        t = time.perf_counter()
         result.lines, _score = vertical_lines(view, view_bgr, boundary, options=self.options.lines)
         timings['lines'] = _ms(t)
         t = time.perf_counter()
@@ -145,21 +149,36 @@ class DoorDetector:
 
     def _verify_all(self, result: DoorResult, view: VerticalView, view_bgr: np.ndarray,
                     T_out_view: np.ndarray) -> None:
+        """Verify the on-wall hypotheses, best line pairs first; one that would stand where a door
+        is verified already is only a candidate (non-maximum suppression would drop it anyway)."""
         o = self.options
         on_wall = [h for h in result.hypotheses if h.on_wall]
         on_wall.sort(key=lambda h: -(h.first.score + h.second.score))
-        verified = []
+        verified: list[Door] = []
         for h in on_wall[:o.max_hypotheses]:
+            door = _hypothesis_door(h, T_out_view, height_m=o.verify.door_height_min_m,
+                                    thickness_m=o.door_thickness_m, score=0.0, kind='hypothesis')
+            if any(math.dist(door.centre_xyz, k.centre_xyz) <= o.nms_distance_m for k in verified):
+                result.candidates.append(door)
+                continue
             texture = wall_texture(view, view_bgr, h, options=o.verify)
             v = verify(texture, h.width_m, insets_m=jamb_insets(view, h, o.verify), options=o.verify)
             result.checked.append(h)
             result.verifications.append(v)
-            door = _hypothesis_door(h, T_out_view, height_m=v.height_m, thickness_m=o.door_thickness_m,
-                                    score=v.score, kind=v.kind or 'hypothesis')
+            door = replace(door, height_m=v.height_m, score=v.score, kind=v.kind or 'hypothesis')
             result.candidates.append(door)
             if v.ok:
                 verified.append(door)
         result.doors = suppress_duplicates(verified, o.nms_distance_m)
+
+
+def rows_needed(view: VerticalView, boundary: FloorBoundary, options: VerifyOptions,
+                margin_m: float = 0.3) -> int:
+    """How many of the view's top rows the colour stages read: down to the floor strip in front
+    of the nearest floor boundary (lines stand above the boundary, walls and doors too)."""
+    nearest_m = float(np.nanmin(boundary.distance_m)) - options.floor_strip_m[1] - margin_m
+    elevation = -math.atan2(view.camera_height_m, max(nearest_m, 0.05))
+    return int(math.ceil(float(view.row_of_elevation(elevation)))) + 3
 
 
 def _input_problem(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,
@@ -170,9 +189,11 @@ def _input_problem(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | 
         return 'no floor plane'
     if not np.all(np.isfinite(plane.normal)) or not math.isfinite(plane.offset):
         return 'floor plane is not finite'
-    if bgr is None or bgr.shape[:2] != size or bgr.ndim not in (2, 3) or (bgr.ndim == 3 and bgr.shape[2] != 3):
+    sizes = [(size[0] // r, size[1] // r) for r in REDUCTIONS if size[0] % r == 0 and size[1] % r == 0]
+    if bgr is None or bgr.shape[:2] not in sizes or bgr.ndim not in (2, 3) or (bgr.ndim == 3 and bgr.shape[2] != 3):
         shape = None if bgr is None else bgr.shape
-        return f'fisheye image has shape {shape}, the rig says {model.width}x{model.height} colour'
+        return f'fisheye image has shape {shape}, the rig says {model.width}x{model.height} colour ' \
+               f'(or reduced by {", ".join(map(str, REDUCTIONS[1:]))})'
     if floor_mask is None or floor_mask.shape != size:
         shape = None if floor_mask is None else floor_mask.shape
         return f'floor mask has shape {shape}, the rig says {model.width}x{model.height}'

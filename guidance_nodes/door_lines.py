@@ -13,9 +13,8 @@ normal) and its origin at the fisheye's optical centre.
 """
 from __future__ import annotations
 
-import functools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import cv2
 import numpy as np
@@ -45,6 +44,8 @@ class VerticalView:
     map_u: np.ndarray = field(repr=False)                # (H, W) float32 fisheye column per view pixel
     map_v: np.ndarray = field(repr=False)
     valid: np.ndarray = field(repr=False)                # (H, W) bool, view pixel inside the fisheye
+    source_size: tuple[int, int] = (0, 0)                # (width, height) of the fisheye the maps address
+    tables: dict = field(default_factory=dict, repr=False, compare=False)   # derived tables, built once
 
     @property
     def camera_xy(self) -> np.ndarray:
@@ -84,25 +85,81 @@ class VerticalView:
         elevation = np.arctan2(rel[..., 2], np.hypot(rel[..., 0], rel[..., 1]))
         return np.stack([self.col_of_azimuth(azimuth), self.row_of_elevation(elevation)], axis=-1)
 
-    def sample(self, image: np.ndarray, *, nearest: bool = False) -> np.ndarray:
-        """The fisheye image (or mask) resampled into this view; outside the fisheye is 0."""
-        interpolation = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
-        fixed, fraction = self._fixed_maps
-        return cv2.remap(image, fixed, fraction, interpolation, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    def sample(self, image: np.ndarray, *, nearest: bool = False, rows: int | None = None) -> np.ndarray:
+        """The fisheye image (or mask) resampled into this view; outside the fisheye is 0.
 
-    @functools.cached_property
-    def _fixed_maps(self) -> tuple[np.ndarray, np.ndarray]:
-        """The tables in OpenCV's fixed-point form (remaps about twice as fast)."""
-        return cv2.convertMaps(self.map_u, self.map_v, cv2.CV_16SC2)
+        The image may be the fisheye at full size or reduced by an integer factor (a JPEG decoded
+        with IMREAD_REDUCED_COLOR_2); `rows` computes only the view's top rows (the rest stay 0).
+        Nearest sampling rounds to the nearest pixel; bilinear uses fixed-point tables.
+        """
+        h, w = self.spec.height_px, self.spec.width_px
+        rows = h if rows is None else int(np.clip(rows, 0, h))
+        out = np.zeros((h, w) + image.shape[2:], image.dtype)
+        if rows == 0:
+            return out
+        reduction = self._reduction(image)
+        if nearest:
+            map_u, map_v = self._maps(reduction)
+            cv2.remap(image, map_u[:rows], map_v[:rows], cv2.INTER_NEAREST, dst=out[:rows],
+                      borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        else:
+            fixed, fraction = self._fixed_maps(reduction)
+            cv2.remap(image, fixed[:rows], fraction[:rows], cv2.INTER_LINEAR, dst=out[:rows],
+                      borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        return out
 
-    @functools.cached_property
+    def _reduction(self, image: np.ndarray) -> int:
+        """By how much the image is smaller than the fisheye the maps were built for (1, 2, 4 ...)."""
+        w, h = self.source_size
+        if w <= 0 or image.shape[1] == w:
+            return 1
+        factor = max(1, int(round(w / image.shape[1])))
+        if image.shape[1] * factor != w or image.shape[0] * factor != h:
+            raise ValueError(f'image {image.shape[1]}x{image.shape[0]} is not the fisheye {w}x{h} '
+                             'reduced by an integer factor')
+        return factor
+
+    def _maps(self, reduction: int) -> tuple[np.ndarray, np.ndarray]:
+        """Float tables into the fisheye reduced by `reduction` (pixel centres: full-size u is
+        reduced (u + 0.5) / r - 0.5; the -10 outside the fisheye stays outside)."""
+        if reduction == 1:
+            return self.map_u, self.map_v
+        key = ('float', reduction)
+        if key not in self.tables:
+            scale, shift = np.float32(1.0 / reduction), np.float32(0.5 / reduction - 0.5)
+            self.tables[key] = (self.map_u * scale + shift, self.map_v * scale + shift)
+        return self.tables[key]
+
+    def _fixed_maps(self, reduction: int) -> tuple[np.ndarray, np.ndarray]:
+        """The tables in OpenCV's fixed-point form (bilinear remaps about twice as fast)."""
+        key = ('fixed', reduction)
+        if key not in self.tables:
+            self.tables[key] = cv2.convertMaps(*self._maps(reduction), cv2.CV_16SC2)
+        return self.tables[key]
+
+    @property
     def valid_u8(self) -> np.ndarray:
-        return self.valid.astype(np.uint8)
+        if 'valid_u8' not in self.tables:
+            self.tables['valid_u8'] = self.valid.astype(np.uint8)
+        return self.tables['valid_u8']
 
-    @functools.cached_property
+    @property
     def valid_integral(self) -> np.ndarray:
         """cv2.integral of the validity mask (for counting seen pixels over row spans)."""
-        return cv2.integral(self.valid_u8)
+        if 'valid_integral' not in self.tables:
+            self.tables['valid_integral'] = cv2.integral(self.valid_u8)
+        return self.tables['valid_integral']
+
+    @property
+    def column_rays(self) -> np.ndarray:
+        """(W, 2) unit horizontal direction of each column in user_footprint."""
+        if 'column_rays' not in self.tables:
+            azimuth = self.azimuth_of_col(np.arange(self.spec.width_px))
+            self.tables['column_rays'] = np.stack([np.cos(azimuth), np.sin(azimuth)], axis=1)
+        return self.tables['column_rays']
+
+
+OUTSIDE_PX = np.float32(-10.0)   # table value of view pixels outside the fisheye
 
 
 def view_transform(plane: FloorPlane, T_fisheye_depth: np.ndarray) -> np.ndarray:
@@ -139,39 +196,44 @@ def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
     map_u = cv2.resize(uv[:, 0].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
     map_v = cv2.resize(uv[:, 1].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
     valid = (map_u >= 0) & (map_u <= model.width - 1) & (map_v >= 0) & (map_v <= model.height - 1)
-    map_u[~valid] = -1.0
-    map_v[~valid] = -1.0
+    outside = ~valid
+    np.copyto(map_u, OUTSIDE_PX, where=outside)   # samples nothing of the image, reduced or not
+    np.copyto(map_v, OUTSIDE_PX, where=outside)
     for a in (map_u, map_v, valid):
         a.setflags(write=False)
-    return VerticalView(spec, np.asarray(T_footprint_fisheye, float), map_u, map_v, valid)
+    return VerticalView(spec, np.asarray(T_footprint_fisheye, float), map_u, map_v, valid,
+                        source_size=(model.width, model.height))
 
 
 class ViewCache:
-    """Rebuilds the view only when the floor plane moved more than a tolerance."""
+    """Rebuilds the view's tables only when the floor plane tilted more than a tolerance."""
 
-    def __init__(self, *, spec: ViewSpec = ViewSpec(), max_tilt_deg: float = 0.5,
-                 max_height_change_m: float = 0.01) -> None:
+    def __init__(self, *, spec: ViewSpec = ViewSpec(), max_tilt_deg: float = 0.5) -> None:
         self.spec = spec
         self.max_tilt_deg = max_tilt_deg
-        self.max_height_change_m = max_height_change_m
         self._key: tuple | None = None
         self._view: VerticalView | None = None
         self.builds = 0
 
     def get(self, model: CameraModel, T_footprint_fisheye: np.ndarray) -> VerticalView:
+        """The view for this camera pose: the tables depend on its rotation only, so a pose that
+        turned less than max_tilt_deg reuses them with the cached rotation and the new position."""
         key = (id(model), model.width, model.height)
         view = self._view
         if view is None or self._key != key or not self._close(view.T_footprint_fisheye, T_footprint_fisheye):
             view = build_view(model, T_footprint_fisheye, spec=self.spec)
             self._key, self._view = key, view
             self.builds += 1
+        elif not np.array_equal(view.T_footprint_fisheye[:3, 3], T_footprint_fisheye[:3, 3]):
+            T = view.T_footprint_fisheye.copy()
+            T[:3, 3] = T_footprint_fisheye[:3, 3]
+            view = replace(view, T_footprint_fisheye=T)   # shares the tables
         return view
 
     def _close(self, T_a: np.ndarray, T_b: np.ndarray) -> bool:
         R = T_a[:3, :3].T @ T_b[:3, :3]
         angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
-        return angle <= self.max_tilt_deg and abs(T_a[2, 3] - T_b[2, 3]) <= self.max_height_change_m \
-            and np.linalg.norm(T_a[:2, 3] - T_b[:2, 3]) <= self.max_height_change_m
+        return angle <= self.max_tilt_deg
 
 
 @dataclass(frozen=True)
@@ -278,13 +340,13 @@ def nearest_foot(boundary: FloorBoundary, window_px: int) -> np.ndarray:
 
 def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary, *,
                    options: LineOptions = LineOptions()) -> tuple[list[VerticalLine], np.ndarray]:
-    """Columns with edge support over the span of a door post standing on the floor boundary."""
-    edges = cv2.bitwise_and(edge_map(view_bgr, gradient_min=options.gradient_min), view.valid_u8)
-    h, w = edges.shape
-    edge_sums = cv2.integral(edges)
+    """Columns with edge support over the span of a door post standing on the floor boundary.
+
+    Edges are computed only over the rows some column's span covers.
+    """
+    h, w = view_bgr.shape[:2]
     foot_col = nearest_foot(boundary, options.foot_window_px)
     distance = boundary.distance_m[foot_col]
-    cols = np.arange(w)
     height = view.camera_height_m
     with np.errstate(invalid='ignore'):
         row_low = view.row_of_elevation(np.arctan2(options.span_low_m - height, distance))
@@ -293,9 +355,13 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
     r0 = np.clip(np.nan_to_num(row_high, nan=0).round().astype(int), 0, h)
     r1 = np.clip(np.nan_to_num(row_low, nan=0).round().astype(int) + 1, 0, h)
     span = r1 - r0
-    support = column_sums(edge_sums, r0, r1)
     seen = column_sums(view.valid_integral, r0, r1)
     ok &= (span >= options.min_span_px) & (seen >= 0.9 * span)
+    if not ok.any():
+        return [], np.zeros(w)
+    top, bottom = int(r0[ok].min()), int(r1[ok].max())
+    support = column_sums(_edge_integral(view, view_bgr, top, bottom, options.gradient_min),
+                          np.clip(r0 - top, 0, bottom - top), np.clip(r1 - top, 0, bottom - top))
     score = np.where(ok, support / np.maximum(span, 1), 0.0)
     lines = []
     for c in _peaks(score, options.min_score, options.min_separation_px):
@@ -305,6 +371,16 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
                                   distance_m=float(distance[c]), distance_left_m=_median(left),
                                   distance_right_m=_median(right), score=float(score[c])))
     return lines, score
+
+
+def _edge_integral(view: VerticalView, view_bgr: np.ndarray, top: int, bottom: int,
+                   gradient_min: float) -> np.ndarray:
+    """cv2.integral of the seen edge map over view rows top .. bottom - 1 (exactly as over the whole
+    view: the crop keeps one row more on each side for the 3x3 Sobel)."""
+    h = view_bgr.shape[0]
+    lo, hi = max(top - 1, 0), min(bottom + 1, h)
+    edges = edge_map(view_bgr[lo:hi], gradient_min=gradient_min)[top - lo:top - lo + bottom - top]
+    return cv2.integral(cv2.bitwise_and(edges, view.valid_u8[top:bottom]))
 
 
 def _median(values: np.ndarray) -> float:

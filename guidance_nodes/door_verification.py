@@ -13,7 +13,6 @@ a region without a top edge at a door's height fail.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import cv2
@@ -75,22 +74,26 @@ class WallTexture:
 def wall_texture(view: VerticalView, view_bgr: np.ndarray, hypothesis: DoorHypothesis, *,
                  options: VerifyOptions = VerifyOptions()) -> WallTexture:
     """Resample the wall plane through the jambs, and the floor strip in front of it, from the
-    vertical view (no camera model needed: the view's geometry is analytic)."""
+    vertical view (no camera model needed: the view's geometry is analytic; on the vertical wall a
+    column is one bearing and one horizontal distance)."""
     step = options.texture_step_m
     s_m = np.arange(-options.margin_m, hypothesis.width_m + options.margin_m + 1e-9, step)
     z_m = np.arange(options.texture_top_m, -1e-9, -step)
     near, far = options.floor_strip_m
     depth = np.arange(near, far + 1e-9, step)
-    base = np.append(hypothesis.foot_a_xy, 0.0)
-    along = np.append(hypothesis.along_xy, 0.0)
-    towards = -np.append(hypothesis.normal_xy, 0.0)           # from the wall towards the wearer
-    wall = base + s_m[None, :, None] * along + z_m[:, None, None] * np.array([0.0, 0.0, 1.0])
-    floor = base + s_m[None, :, None] * along + depth[:, None, None] * towards
-    pix = view.pixel_of_points(np.concatenate([wall, floor], axis=0)).astype(np.float32)
-    bgr = cv2.remap(view_bgr, pix[..., 0].copy(), pix[..., 1].copy(), cv2.INTER_LINEAR,
-                    borderMode=cv2.BORDER_CONSTANT)
+    rel = hypothesis.foot_a_xy - view.camera_xy + s_m[:, None] * hypothesis.along_xy     # (S, 2)
+    towards = -hypothesis.normal_xy                             # from the wall towards the wearer
+    floor = rel[None, :, :] + depth[:, None, None] * towards    # (F, S, 2)
+    wall_cols = view.col_of_azimuth(np.arctan2(rel[:, 1], rel[:, 0]))
+    wall_rows = view.row_of_elevation(np.arctan2((z_m - view.camera_height_m)[:, None],
+                                                 np.hypot(rel[:, 0], rel[:, 1])[None, :]))
+    floor_cols = view.col_of_azimuth(np.arctan2(floor[..., 1], floor[..., 0]))
+    floor_rows = view.row_of_elevation(np.arctan2(-view.camera_height_m, np.hypot(floor[..., 0], floor[..., 1])))
+    map_u = np.concatenate([np.broadcast_to(wall_cols, wall_rows.shape), floor_cols]).astype(np.float32)
+    map_v = np.concatenate([wall_rows, floor_rows]).astype(np.float32)
+    bgr = cv2.remap(view_bgr, map_u, map_v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
     lab = cv2.cvtColor(bgr.astype(np.float32) * (1.0 / 255.0), cv2.COLOR_BGR2Lab)
-    cols, rows = np.rint(pix[:len(z_m), :, 0]).astype(int), np.rint(pix[:len(z_m), :, 1]).astype(int)
+    cols, rows = np.rint(map_u[:len(z_m)]).astype(int), np.rint(map_v[:len(z_m)]).astype(int)
     inside = (cols >= 0) & (cols < view.spec.width_px) & (rows >= 0) & (rows < view.spec.height_px)
     seen = np.zeros(inside.shape, bool)
     seen[inside] = view.valid[rows[inside], cols[inside]]
@@ -265,14 +268,21 @@ def _side_profiles(texture: WallTexture, width_m: float, height_m: float, o: Ver
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
         if cols.sum() < 3 or texture.seen[np.ix_(rows, cols)].mean() < 0.8:
             continue
-        lab = np.where(texture.seen[:, cols, None], texture.lab[:, cols], np.nan)
-        with warnings.catch_warnings():   # rows outside the fisheye are all NaN: filled below
-            warnings.simplefilter('ignore', RuntimeWarning)
-            profile = np.nanmedian(lab, axis=1)
-        profile = _fill_rows(profile)
+        profile = _fill_rows(_seen_row_medians(texture.lab[:, cols], texture.seen[:, cols]))
         band = max(1, int(round(o.top_band_m / o.texture_step_m)))
         out.append(cv2.blur(profile.astype(np.float32)[:, None, :], (1, band))[:, 0, :])
     return out
+
+
+def _seen_row_medians(lab: np.ndarray, seen: np.ndarray) -> np.ndarray:
+    """(Z, 3) median colour of each row's seen pixels (NaN for a row without any), as
+    np.nanmedian would give, by one sort: unseen pixels are NaN and sort last."""
+    values = np.sort(np.where(seen[..., None], lab, np.nan), axis=1)
+    count = seen.sum(axis=1)[:, None, None]                       # (Z, 1, 1)
+    last = values.shape[1] - 1
+    low = np.take_along_axis(values, np.clip((count - 1) // 2, 0, last), axis=1)[:, 0]
+    high = np.take_along_axis(values, np.clip(count // 2, 0, last), axis=1)[:, 0]
+    return np.where(count[:, 0] > 0, (low + high) / 2, np.nan)
 
 
 def _fill_rows(profile: np.ndarray) -> np.ndarray:

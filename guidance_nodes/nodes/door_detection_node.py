@@ -10,21 +10,24 @@ from __future__ import annotations
 import sys
 import time
 
+import cv2
+import numpy as np
 from geometry_msgs.msg import PoseArray, TransformStamped
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image
 from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import paths, topics
-from guidance_nodes.door_detection import DoorDetector, DoorOptions, door_options
+from guidance_nodes.door_detection import REDUCTIONS, DoorDetector, DoorOptions, door_options
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
-from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header,
+from msg_adapters import (MessageError, colour_image_to_bgr, compressed_format, image_to_array, make_header,
                           poses_to_pose_array, stamp_to_ns, transform_to_floor_plane)
+from msg_adapters._buffers import as_bytes
 from msg_adapters.factories import RCLPY
 from msg_adapters.transform import matrix_to_pose
 
@@ -33,6 +36,8 @@ PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'image and plane pair with a mask stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a mask waits for its fisheye image and plane'),
+    ParamSpec('image_reduction', 2, 'compressed fisheye images are decoded reduced by this (1, 2 or 4): '
+              'the vertical view does not need the full size'),
     ParamSpec('width_min_m', D.hypotheses.width_min_m, 'narrowest door (jamb feet apart)'),
     ParamSpec('width_max_m', D.hypotheses.width_max_m, 'widest door'),
     ParamSpec('max_distance_m', D.hypotheses.max_distance_m, 'jambs further than this are not paired'),
@@ -52,7 +57,9 @@ class DoorDetectionNode(Node):
         super().__init__(self.NODE_NAME)
         self.p = p = declare_parameters(self, PARAMS)
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
-        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[3:]}))
+        r, f = p.image_reduction, self.rig.fisheye
+        self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
+        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[4:]}))
         self.health = NodeHealth(self, 'door detection')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
         self.images, self.planes = StampCache(tolerance, capacity=10), StampCache(tolerance, capacity=30)
@@ -108,7 +115,8 @@ class DoorDetectionNode(Node):
             self.health.reject('no fisheye image for this mask\'s stamp')
         elif mask is not None and mask.any():
             try:
-                result = self.detector.detect(colour_image_to_bgr(image_msg), mask, plane, self.rig)
+                result = self.detector.detect(fisheye_bgr(image_msg, self.reduction), mask, plane,
+                                              self.rig)
             except MessageError as err:
                 self.health.reject(f'bad fisheye image: {err}')
             else:
@@ -121,6 +129,22 @@ class DoorDetectionNode(Node):
         self.poses_pub.publish(poses_to_pose_array([d.pose_matrix() for d in doors], header))
         self.markers_pub.publish(door_markers(doors, header))
         self.health.frame_out(time.monotonic() - arrived)
+
+
+_REDUCED_FLAGS = {2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4}
+
+
+def fisheye_bgr(msg, reduction: int = 1) -> np.ndarray:
+    """BGR of a fisheye Image (full size) or CompressedImage (decoded reduced by `reduction`: 1, 2, 4)."""
+    flag = _REDUCED_FLAGS.get(int(reduction))
+    if flag is None or not hasattr(msg, 'format') or hasattr(msg, 'encoding'):
+        return colour_image_to_bgr(msg)
+    fmt = compressed_format(msg.format)
+    data = as_bytes(msg.data)
+    bgr = cv2.imdecode(data, flag) if data.size else None
+    if bgr is None:
+        raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
+    return bgr
 
 
 def door_markers(doors, header, *, types=RCLPY):

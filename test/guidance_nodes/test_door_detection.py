@@ -366,7 +366,7 @@ def test_bundled_door_bags_have_no_false_door():
     from bench_doors import bench_bag   # the benchmark's own reading and scoring
     found = 0
     for bag in _door_bags():
-        score, _timing = bench_bag(bag, floor='truth', repeat=1, pictures=None)
+        score, *_timing = bench_bag(bag, floor='truth', floor_cache=None, repeat=1, pictures=None, profiler=None)
         assert score.false_doors == 0, f'{bag.name}: {score.false_doors} false doors in {score.frames} frames'
         found += score.verified
     assert found > 0
