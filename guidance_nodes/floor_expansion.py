@@ -54,7 +54,7 @@ class ExpansionOptions:
     achromatic_saturation_max: int = 40 # below this saturation (0..255) a pixel's hue is unstable
     achromatic_value_min: int = 40      # ... and below this brightness
     # seed
-    seed_stride_px: int = 3             # depth floor pixels used as the seed, every n-th
+    seed_stride_px: int = 8             # every n-th depth floor pixel, projected, bounds the seed's box
     seed_min_fraction: float = 0.5      # share of a superpixel the seed must cover
     max_references: int = 64
     # region growing
@@ -187,15 +187,50 @@ def depth_floor_points(depth_mask: np.ndarray, model: PinholeModel, plane: Floor
     return rays[hit] * (plane.offset / -cos_n[hit])[:, None]
 
 
-def seed_mask(points_depth: np.ndarray, rig: Rig, model: CameraModel, grid: WorkingGrid) -> np.ndarray:
-    """Working-resolution mask of the fisheye pixels the depth floor points fall into."""
+def seed_mask(depth_mask: np.ndarray, depth: PinholeModel, plane: FloorPlane, rig: Rig, model: CameraModel,
+              grid: WorkingGrid, *, coarse_stride_px: int = 8) -> np.ndarray:
+    """Working-resolution mask of the fisheye pixels whose floor point the depth camera sees as floor.
+
+    Each working pixel's ray is cast onto the plane and the point projected into the depth
+    image, where the depth floor mask is read (an inverse mapping: every pixel is decided once,
+    with no gaps between sparse forward-projected points far away). Only pixels in the box where
+    a coarse forward projection of the mask lands are computed.
+    """
     out = np.zeros(grid.shape, bool)
-    if len(points_depth):
-        rc = _to_working_pixels(transform_points(rig.T_fisheye_depth, points_depth), model, grid)
-        out[rc[:, 0], rc[:, 1]] = True
-        # Close the small gaps between projected points (they are sparser far away).
-        out = cv2.morphologyEx(out.view(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)).astype(bool)
-    return out
+    coarse = depth_floor_points(depth_mask, depth, plane, coarse_stride_px)
+    if len(coarse) == 0:
+        return out
+    rc = _to_working_pixels(transform_points(rig.T_fisheye_depth, coarse), model, grid)
+    if len(rc) == 0:
+        return out
+    # A coarse sample stands for coarse_stride_px depth pixels around it; a margin covers them.
+    margin = coarse_stride_px
+    h, w = grid.shape
+    r0, c0 = np.maximum(rc.min(axis=0) - margin, 0)
+    r1, c1 = np.minimum(rc.max(axis=0) + margin + 1, (h, w))
+    x, y, z = (r[r0:r1, c0:c1] for r in grid.rays)
+    plane_f = plane.transformed(rig.T_fisheye_depth)
+    n = plane_f.normal.astype(np.float32)
+    cos_n = x * n[0] + y * n[1] + z * n[2]
+    ok = grid.valid[r0:r1, c0:c1] & (cos_n < -1e-3)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        t = np.float32(plane_f.offset) / -cos_n
+    # p_depth = R^T (t v - t_fd): the floor point in the depth frame.
+    R = rig.T_fisheye_depth[:3, :3].astype(np.float32)
+    o = -(R.T @ rig.T_fisheye_depth[:3, 3]).astype(np.float32)
+    px = t * (R[0, 0] * x + R[1, 0] * y + R[2, 0] * z) + o[0]
+    py = t * (R[0, 1] * x + R[1, 1] * y + R[2, 1] * z) + o[1]
+    pz = t * (R[0, 2] * x + R[1, 2] * y + R[2, 2] * z) + o[2]
+    ok &= pz > 1e-3
+    with np.errstate(divide='ignore', invalid='ignore'):
+        u = np.rint(depth.fx * px / pz + depth.cx)
+        v = np.rint(depth.fy * py / pz + depth.cy)
+    ok &= (u >= 0) & (u <= depth.width - 1) & (v >= 0) & (v <= depth.height - 1)
+    hit = np.zeros(ok.shape, bool)
+    hit[ok] = depth_mask[v[ok].astype(np.intp), u[ok].astype(np.intp)] != 0
+    out[r0:r1, c0:c1] = hit
+    # Close the small gaps the depth mask's own noise leaves.
+    return cv2.morphologyEx(out.view(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)).astype(bool)
 
 
 def _rasterise(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid, dilate_px: int) -> np.ndarray:
@@ -275,32 +310,48 @@ class SuperpixelEngine:
 
 
 @functools.lru_cache(maxsize=4)
-def _bin_tables(options: ExpansionOptions) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Lookup tables of hue bin, saturation bin, value bin and 'too grey for a hue' per 8-bit level."""
+def _bin_tables(options: ExpansionOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Per 8-bit level, (256, 1, 3) uint8 lookup tables for cv2.LUT over an HSV image.
+
+    The first gives the chromatic bin's parts (hue bin * saturation_bins, saturation bin, 0); the
+    second, the achromatic bin (as a value-channel table) and 'too grey for a hue' flags (255)
+    from the saturation and from the value.
+    """
     o = options
     level = np.arange(256)
-    hue = np.minimum(level * o.hue_bins // 180, o.hue_bins - 1).astype(np.uint16) * o.saturation_bins
-    sat = (level * o.saturation_bins // 256).astype(np.uint16)
-    value = (o.hue_bins * o.saturation_bins + level * max(o.achromatic_value_bins, 1) // 256).astype(np.uint16)
-    grey = np.zeros(256, bool) if o.achromatic_value_bins == 0 else level < o.achromatic_saturation_max
-    return hue, sat, value, grey
+    hue = np.minimum(level * o.hue_bins // 180, o.hue_bins - 1) * o.saturation_bins
+    sat = level * o.saturation_bins // 256
+    value = o.hue_bins * o.saturation_bins + level * max(o.achromatic_value_bins, 1) // 256
+    on = o.achromatic_value_bins > 0
+    grey_s = (level < o.achromatic_saturation_max) & on
+    dark_v = (level < o.achromatic_value_min) & on
+    chroma = np.stack([hue, sat, np.zeros(256, int)], axis=1)
+    grey = np.stack([np.zeros(256, int), grey_s * 255, value], axis=1)
+    dark = np.stack([np.zeros(256, int), np.zeros(256, int), dark_v * 255], axis=1)
+    as_lut = lambda t: t.astype(np.uint8).reshape(256, 1, 3)   # noqa: E731
+    return as_lut(chroma), as_lut(grey), as_lut(dark)
 
 
 def colour_bins(hsv: np.ndarray, options: ExpansionOptions) -> tuple[np.ndarray, int]:
-    """Histogram bin (H, W) of every pixel, and the number of bins.
+    """Histogram bin (H, W) uint8 of every pixel, and the number of bins (at most 256).
 
     The paper's Hue-Saturation bins, for pixels whose hue means something; pixels with too
     little saturation or light for a stable hue (grey floors, shadows) go into
     achromatic_value_bins brightness bins instead of scattering over random hues.
     """
     o = options
-    hue, sat, value, grey_s = _bin_tables(o)
-    h, s, v = hsv[..., 0], hsv[..., 1], hsv[..., 2]
-    index = hue[h] + sat[s]
+    n_bins = o.hue_bins * o.saturation_bins + o.achromatic_value_bins
+    if n_bins > 256:
+        raise ValueError(f'{n_bins} colour bins do not fit in 8 bits')
+    chroma, grey, dark = _bin_tables(o)
+    h_part, s_part, _ = cv2.split(cv2.LUT(hsv, chroma))
+    index = cv2.add(h_part, s_part)
     if o.achromatic_value_bins > 0:
-        grey = grey_s[s] | (v < o.achromatic_value_min)
-        index[grey] = value[v[grey]]
-    return index, o.hue_bins * o.saturation_bins + o.achromatic_value_bins
+        _, grey_s, value = cv2.split(cv2.LUT(hsv, grey))
+        dark_v = cv2.LUT(hsv[..., 2], dark[:, :, 2].copy())
+        flagged = cv2.bitwise_or(grey_s, dark_v)
+        cv2.copyTo(value, flagged, index)
+    return index, n_bins
 
 
 def label_histograms(bins: np.ndarray, labels: np.ndarray, n_labels: int, n_bins: int) -> np.ndarray:
@@ -458,14 +509,15 @@ class FloorExpander:
             return ExpansionResult(mask=empty, reason=f'depth floor mask is {got}, the rig says {depth_shape}')
         t0 = time.perf_counter()
         a1 = floor_area_m2(depth_mask, self.depth, plane, max_distance_m=self.options.max_area_distance_m)
-        points = depth_floor_points(depth_mask, self.depth, plane, self.options.seed_stride_px)
-        seeds = seed_mask(points, self.rig, self.model, self.grid)
+        seeds = seed_mask(depth_mask, self.depth, plane, self.rig, self.model, self.grid,
+                          coarse_stride_px=self.options.seed_stride_px)
         seen, under = obstacle_masks(obstacle_points, plane, self.rig, self.model, self.grid,
                                      self.options.obstacle_dilate_px,
                                      min_height_m=self.options.obstacle_min_height_m)
         T_footprint_fisheye = invert_transform(self.rig.T_fisheye_depth @ footprint_transform(plane))
-        hidden = under | wearer_body(self.grid, T_footprint_fisheye, radius_m=self.options.body_radius_m,
-                                     offset_m=self.options.body_offset_m)
+        body = wearer_body(self.grid, T_footprint_fisheye, radius_m=self.options.body_radius_m,
+                           offset_m=self.options.body_offset_m)
+        hidden = under | body
         seeds &= ~(seen | hidden)
         t1 = time.perf_counter()
         sp = image if isinstance(image, Superpixels) else self._superpixels(image)
