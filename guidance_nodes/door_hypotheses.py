@@ -69,14 +69,13 @@ class DoorHypothesis:
         return math.atan2(self.normal_xy[1], self.normal_xy[0])
 
 
-def _ray_line_distance(origin: np.ndarray, azimuth: np.ndarray, point: np.ndarray,
-                       direction: np.ndarray) -> np.ndarray:
-    """Distance along horizontal rays from origin at each azimuth to the line point + s direction."""
-    ray = np.stack([np.cos(azimuth), np.sin(azimuth)], axis=-1)
+def _rays_line_distance(origin: np.ndarray, rays: np.ndarray, point: np.ndarray,
+                        direction: np.ndarray) -> np.ndarray:
+    """Distance along horizontal unit rays (N, 2) from origin to the line point + s direction."""
     # origin + d ray = point + s direction  ->  d = cross(point - origin, direction) / cross(ray, direction)
-    rel = point - origin
-    num = rel[0] * direction[1] - rel[1] * direction[0]
-    den = ray[:, 0] * direction[1] - ray[:, 1] * direction[0]
+    dx, dy = float(direction[0]), float(direction[1])
+    num = (float(point[0]) - float(origin[0])) * dy - (float(point[1]) - float(origin[1])) * dx
+    den = rays[:, 0] * dy - rays[:, 1] * dx
     with np.errstate(divide='ignore', invalid='ignore'):
         d = num / den
     return np.where(d > 0, d, np.nan)
@@ -85,8 +84,9 @@ def _ray_line_distance(origin: np.ndarray, azimuth: np.ndarray, point: np.ndarra
 def _column_range(view: VerticalView, p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """View columns between the bearings of floor points p and q (inclusive)."""
     c = view.camera_xy
-    cols = (float(view.col_of_azimuth(math.atan2(p[1] - c[1], p[0] - c[0]))),
-            float(view.col_of_azimuth(math.atan2(q[1] - c[1], q[0] - c[0]))))
+    azimuth_max, step = math.radians(view.spec.azimuth_max_deg), view.azimuth_step_rad
+    cols = ((azimuth_max - math.atan2(p[1] - c[1], p[0] - c[0])) / step,
+            (azimuth_max - math.atan2(q[1] - c[1], q[0] - c[0])) / step)
     lo, hi = int(math.ceil(min(cols))), int(math.floor(max(cols)))
     lo, hi = max(lo, 0), min(hi, view.spec.width_px - 1)
     return np.arange(lo, hi + 1)
@@ -95,7 +95,7 @@ def _column_range(view: VerticalView, p: np.ndarray, q: np.ndarray) -> np.ndarra
 def _offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
              direction: np.ndarray, options: HypothesisOptions) -> tuple[np.ndarray, np.ndarray]:
     """Signed boundary offsets behind the wall line (m) and their tolerances, for the given columns."""
-    expected = _ray_line_distance(view.camera_xy, view.azimuth_of_col(cols), point, direction)
+    expected = _rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
     delta = boundary.distance_m[cols] - expected
     per_row = expected ** 2 / max(view.camera_height_m, 0.1) * view.elevation_step_rad
     tolerance = options.wall_tolerance_m + options.wall_tolerance_rows * per_row
@@ -126,7 +126,7 @@ def margin_verdict(delta: np.ndarray, tolerance: np.ndarray, along_m: np.ndarray
 def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, foot_b: np.ndarray,
                *, variant: str = 'inner', options: HypothesisOptions = HypothesisOptions()) -> str:
     """'' when the floor boundary says the two feet are jambs in one wall, else the reason."""
-    width = float(np.linalg.norm(foot_b - foot_a))
+    width = math.hypot(*(foot_b - foot_a))
     along = (foot_b - foot_a) / width
     margins = ((foot_a - options.margin_m * along, foot_a - 0.05 * along),
                (foot_b + 0.05 * along, foot_b + options.margin_m * along))
@@ -182,17 +182,20 @@ def fit_wall(points: np.ndarray, point: np.ndarray, direction: np.ndarray, toler
             return None
         point = near.mean(axis=0)
         centred = near - point
-        _values, vectors = np.linalg.eigh(centred.T @ centred)   # 2x2: the largest is the line
-        main = vectors[:, 1]
+        (sxx, sxy), (_syx, syy) = centred.T @ centred
+        angle = 0.5 * math.atan2(2 * sxy, sxx - syy)     # the 2x2 scatter's main axis: the line
+        main = np.array([math.cos(angle), math.sin(angle)])
         direction = main if main @ direction >= 0 else -main
     return point, direction
 
 
 def _ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray, direction: np.ndarray) -> np.ndarray | None:
-    d = _ray_line_distance(origin, np.array([azimuth]), point, direction)[0]
-    if not math.isfinite(d):
+    c, s = math.cos(azimuth), math.sin(azimuth)
+    den = c * direction[1] - s * direction[0]
+    d = ((point[0] - origin[0]) * direction[1] - (point[1] - origin[1]) * direction[0]) / den if den else math.nan
+    if not d > 0:
         return None
-    return origin + d * np.array([math.cos(azimuth), math.sin(azimuth)])
+    return origin + d * np.array([c, s])
 
 
 def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a: np.ndarray,
@@ -200,7 +203,7 @@ def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a
     """Columns whose floor boundary is the wall to fit: beside the jambs, and between them for
     'inner' pairs (a closed door's bottom is in the wall line; an open door's floor is not).
     The margins make the line long enough that a noisy boundary does not turn it."""
-    along = (b - a) / max(float(np.linalg.norm(b - a)), 1e-6)
+    along = (b - a) / max(math.hypot(*(b - a)), 1e-6)
     left_cols = _column_range(view, a - margin_m * along, a)
     right_cols = _column_range(view, b, b + margin_m * along)
     parts = [left_cols[left_cols < left.col - 1], right_cols[right_cols > right.col + 1]]
@@ -220,14 +223,16 @@ def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
     result = []
     camera = view.camera_xy
     near = [line for line in lines if line.distance_m <= options.max_distance_m]
+    rays = {id(line): (math.cos(line.azimuth_rad), math.sin(line.azimuth_rad)) for line in near}
     for i, first in enumerate(near):
         for second in near[i + 1:]:
             left, right = (first, second) if first.azimuth_rad > second.azimuth_rad else (second, first)
+            (cl, sl), (cr, sr) = rays[id(left)], rays[id(right)]
             for variant, d_left, d_right in _variants(left, right, options.wall_tolerance_m):
-                guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
-                guess_width = float(np.linalg.norm(guess_b - guess_a))
+                guess_width = math.hypot(d_right * cr - d_left * cl, d_right * sr - d_left * sl)
                 if not 0.5 * options.width_min_m <= guess_width <= 2 * options.width_max_m:
                     continue
+                guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
                 hypothesis = _fitted(view, boundary, left, right, guess_a, guess_b, variant, options)
                 if hypothesis is not None:
                     result.append(hypothesis)
@@ -240,7 +245,7 @@ def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, rig
     cols = _wall_columns(view, left, right, guess_a, guess_b, variant, options.margin_m)
     points = boundary.foot_xy[cols]
     points = points[np.isfinite(points[:, 0])]
-    direction = (guess_b - guess_a) / float(np.linalg.norm(guess_b - guess_a))
+    direction = (guess_b - guess_a) / math.hypot(*(guess_b - guess_a))
     wall = fit_wall(points, guess_a, direction, 2 * options.wall_tolerance_m)
     if wall is None:
         return None
@@ -248,10 +253,10 @@ def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, rig
     b = _ray_hit(view.camera_xy, right.azimuth_rad, *wall)
     if a is None or b is None:
         return None
-    width = float(np.linalg.norm(b - a))
+    width = math.hypot(*(b - a))
     if not options.width_min_m <= width <= options.width_max_m:
         return None
-    if max(np.linalg.norm(a - view.camera_xy), np.linalg.norm(b - view.camera_xy)) > options.max_distance_m:
+    if max(math.hypot(*(a - view.camera_xy)), math.hypot(*(b - view.camera_xy))) > options.max_distance_m:
         return None
     hypothesis = _hypothesis(view, boundary, left, right, a, b, width, variant, options)
     window = 2 + np.arange(options.jamb_window_px)
@@ -279,14 +284,14 @@ def _hypothesis(view: VerticalView, boundary: FloorBoundary, left: VerticalLine,
     along = (b - a) / width
     normal = np.array([-along[1], along[0]])
     centre = (a + b) / 2
-    view_dir = (centre - view.camera_xy) / max(np.linalg.norm(centre - view.camera_xy), 1e-9)
+    view_dir = (centre - view.camera_xy) / max(math.hypot(*(centre - view.camera_xy)), 1e-9)
     if normal @ view_dir < 0:   # through the door: away from the wearer
         normal = -normal
     cos_incidence = min(1.0, abs(float(normal @ view_dir)))
     incidence = math.degrees(math.acos(cos_incidence))
     # A jamb's bearing is known to about a column; along a wall seen obliquely that moves its
     # foot by distance * bearing error / cos(incidence).
-    distance = max(np.linalg.norm(a - view.camera_xy), np.linalg.norm(b - view.camera_xy))
+    distance = max(math.hypot(*(a - view.camera_xy)), math.hypot(*(b - view.camera_xy)))
     along_error = distance * options.bearing_error_px * view.azimuth_step_rad / max(cos_incidence, 1e-3)
     if incidence > options.max_incidence_deg:
         reason = f'wall seen at {incidence:.0f} deg incidence'

@@ -248,16 +248,15 @@ class FloorBoundary:
 def floor_boundary(view: VerticalView, floor_view: np.ndarray, *, close_px: int = 9,
                    min_depression_deg: float = 1.0, max_distance_m: float = 10.0) -> FloorBoundary:
     """Top of the floor run that starts at the lowest floor pixel of each column."""
-    floor = floor_view > 0
     if close_px > 1:   # bridge small holes (markers, reflections) so a run does not stop early
-        kernel = np.ones((close_px, 1), np.uint8)
-        floor = cv2.morphologyEx(floor.astype(np.uint8), cv2.MORPH_CLOSE, kernel) > 0
+        floor_view = cv2.morphologyEx(floor_view, cv2.MORPH_CLOSE, np.ones((close_px, 1), np.uint8))
+    floor = floor_view > 0
     h, w = floor.shape
-    rows = np.arange(h)[:, None]
-    any_floor = floor.any(axis=0)
-    lowest = np.where(any_floor, h - 1 - np.argmax(floor[::-1], axis=0), -1)
-    gap = ~floor & (rows < lowest[None, :])                      # non-floor above the lowest floor
-    above_gap = np.where(gap.any(axis=0), h - 1 - np.argmax(gap[::-1], axis=0), -1)
+    row1 = np.arange(1, h + 1, dtype=np.int16)[:, None]           # row index + 1 (0: none)
+    lowest = np.max(floor * row1, axis=0) - 1                     # lowest floor row, -1 if none
+    any_floor = lowest >= 0
+    gap = ~floor & (row1 <= lowest[None, :])                      # non-floor above the lowest floor
+    above_gap = np.max(gap * row1, axis=0) - 1
     top = (above_gap + 1).astype(float)
     top[~any_floor] = np.nan
     # The boundary must lie inside the fisheye: the pixel above it must be a seen non-floor pixel.
@@ -367,7 +366,7 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
     for c in _peaks(score, options.min_score, options.min_separation_px):
         left = boundary.distance_m[max(0, c - 1 - options.foot_window_px):max(0, c - 1)]
         right = boundary.distance_m[c + 2:c + 2 + options.foot_window_px]
-        lines.append(VerticalLine(col=int(c), azimuth_rad=float(view.azimuth_of_col(c)),
+        lines.append(VerticalLine(col=int(c), azimuth_rad=float(view.azimuth_of_col(_peak_centre(score, c))),
                                   distance_m=float(distance[c]), distance_left_m=_median(left),
                                   distance_right_m=_median(right), score=float(score[c])))
     return lines, score
@@ -381,6 +380,17 @@ def _edge_integral(view: VerticalView, view_bgr: np.ndarray, top: int, bottom: i
     lo, hi = max(top - 1, 0), min(bottom + 1, h)
     edges = edge_map(view_bgr[lo:hi], gradient_min=gradient_min)[top - lo:top - lo + bottom - top]
     return cv2.integral(cv2.bitwise_and(edges, view.valid_u8[top:bottom]))
+
+
+def _peak_centre(score: np.ndarray, col: int) -> float:
+    """Sub-column position of the line whose score peaks at col (the first column of a plateau):
+    the middle of the plateau (the edge map is dilated by a column each side)."""
+    end = col
+    while end + 1 < len(score) and score[end + 1] >= score[col] - 1e-9:
+        end += 1
+    lo, hi = max(col - 2, 0), min(end + 3, len(score))
+    weights = np.maximum(score[lo:hi] - 0.5 * score[col], 0.0)
+    return float(np.arange(lo, hi) @ weights / weights.sum())
 
 
 def _median(values: np.ndarray) -> float:

@@ -45,6 +45,7 @@ class VerifyOptions:
     min_wall_contrast: float = 8.0      # CIE76 distance door <-> wall above and at least one side
     min_top_step: float = 7.0           # CIE76 step of the rows' colour at the top edge
     top_band_m: float = 0.12            # bands compared above and below a candidate top edge
+    top_trim_m: float = 0.04            # ... the band below may start up to this lower (a frame's trim)
     min_top_edge_share: float = 0.7     # share of the door's columns with that step at the edge
     min_seen_share: float = 0.98        # of the door's pixels up to door_height_min_m in the fisheye
     min_above_seen_m: float = 0.08      # wall seen above the top edge (rows within the fisheye)
@@ -104,9 +105,10 @@ def _rows(z_m: np.ndarray, low: float, high: float) -> np.ndarray:
     return (z_m >= low) & (z_m <= high)
 
 
-def _median_colour(lab: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
-    values = lab[mask]
-    return np.median(values, axis=0) if len(values) >= 10 else None
+def _median_colour(lab: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
+    """Median colour of the rows' pixels (every column), None when fewer than 10."""
+    values = lab[rows].reshape(-1, 3)
+    return _fast_median(values, axis=0) if len(values) >= 10 else None
 
 
 def jamb_insets(view: VerticalView, hypothesis: DoorHypothesis, options: VerifyOptions) -> tuple[float, float]:
@@ -136,10 +138,10 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     inside = (s >= inset_a) & (s <= width_m - inset_b)
     if texture.seen[np.ix_(_rows(z, 0.0, o.door_height_min_m), inside)].mean() < o.min_seen_share:
         return Verification(False, 'door not entirely inside the fisheye')
-    colour = _median_colour(texture.lab, _region(texture, _rows(z, 0.4, 1.7), inside))
+    colour = _block_colour(texture, _rows(z, 0.4, 1.7), inside)
     if colour is None:
         return Verification(False, 'door region not seen')
-    profile = np.median(texture.lab[:, inside], axis=1)                  # (Z, 3) row colours
+    profile = _fast_median(texture.lab[:, inside], axis=1)                  # (Z, 3) row colours
     height = _top_edge(z, profile, texture.seen[:, inside].mean(axis=1) >= 0.9, o)
     if not o.door_height_min_m <= height <= o.door_height_max_m:
         return Verification(False, f'top edge at {height:.2f} m', height_m=height)
@@ -150,8 +152,8 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     above = _rows(z, height + 0.04, height + 0.25) & (texture.seen[:, inside].mean(axis=1) >= 0.8)
     if above.sum() * o.texture_step_m < o.min_above_seen_m:
         return Verification(False, 'wall above the door not seen', height_m=height)
-    top = np.median(profile[_rows(z, height - 0.25, height - 0.06)], axis=0)
-    above_colour = _median_colour(texture.lab, _region(texture, above, inside))
+    top = _fast_median(profile[_rows(z, height - 0.25, height - 0.06)], axis=0)
+    above_colour = _block_colour(texture, above, inside)
     above_contrast = float(np.linalg.norm(above_colour - top)) if above_colour is not None else 0.0
     if above_contrast < o.min_wall_contrast:
         return Verification(False, f'no colour change at the top edge (dE {above_contrast:.0f})', height_m=height)
@@ -160,7 +162,7 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
                             'doors, not a door)', height_m=height)
     sides = _side_profiles(texture, width_m, height, o)
     side_rows = _rows(z, 0.1, min(height, 1.8))
-    contrasts = [float(np.linalg.norm(np.median(p[side_rows], axis=0) - colour)) for p in sides]
+    contrasts = [float(np.linalg.norm(_fast_median(p[side_rows], axis=0) - colour)) for p in sides]
     if not contrasts:
         return Verification(False, 'no wall seen beside the jambs', height_m=height)
     if max(contrasts) < o.min_wall_contrast:
@@ -200,10 +202,8 @@ def _top_edge_share(texture: WallTexture, inside: np.ndarray, height_m: float, o
     z = texture.z_m
     edge = int(np.argmin(np.abs(z - height_m)))
     lab = texture.lab[:, inside]
-    upper = _median_colour(lab, _rows(z, height_m + 0.02, height_m + o.top_band_m)[:, None]
-                           & np.ones(lab.shape[1], bool))
-    lower = _median_colour(lab, _rows(z, height_m - o.top_band_m, height_m - 0.02)[:, None]
-                           & np.ones(lab.shape[1], bool))
+    upper = _median_colour(lab, _rows(z, height_m + 0.02, height_m + o.top_band_m))
+    lower = _median_colour(lab, _rows(z, height_m - o.top_band_m, height_m - 0.02))
     if upper is None or lower is None:
         return 0.0
     broad = float(np.linalg.norm(upper - lower))
@@ -223,10 +223,10 @@ def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float
     z, s = texture.z_m, texture.s_m
     below, above = _rows(z, height_m - 0.25, height_m - 0.08), _rows(z, height_m + 0.08, height_m + 0.25)
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
-        lower, upper = _region(texture, below, cols), _region(texture, above, cols)
-        if not lower.any() or not upper.any():
+        lower, upper = _block_colour(texture, below, cols), _block_colour(texture, above, cols)
+        if lower is None or upper is None:
             continue
-        step = np.linalg.norm(_median_colour(texture.lab, lower) - _median_colour(texture.lab, upper))
+        step = np.linalg.norm(lower - upper)
         if step < o.min_wall_contrast:
             return True
     return False
@@ -246,8 +246,8 @@ def _junction_contrast(texture: WallTexture, width_m: float, o: VerifyOptions) -
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
         if cols.sum() < 3 or not texture.seen[np.ix_(foot, cols)].all():
             continue
-        wall = np.median(texture.lab[np.ix_(foot, cols)].reshape(-1, 3), axis=0)
-        floor = np.median(texture.floor_lab[:, cols].reshape(-1, 3), axis=0)
+        wall = _fast_median(texture.lab[np.ix_(foot, cols)].reshape(-1, 3), axis=0)
+        floor = _fast_median(texture.floor_lab[:, cols].reshape(-1, 3), axis=0)
         steps.append(float(np.linalg.norm(wall - floor)))
     return min(steps) if steps else float('inf')
 
@@ -256,7 +256,7 @@ def _largest_step(profile: np.ndarray, band: int) -> float:
     """Largest colour distance between a band of rows and the band just below it."""
     if len(profile) < 2 * band:
         return 0.0
-    bands = np.median(np.lib.stride_tricks.sliding_window_view(profile, band, axis=0), axis=2)
+    bands = _fast_median(np.lib.stride_tricks.sliding_window_view(profile, band, axis=0), axis=2)
     return float(np.linalg.norm(bands[:-band] - bands[band:], axis=1).max())
 
 
@@ -268,10 +268,26 @@ def _side_profiles(texture: WallTexture, width_m: float, height_m: float, o: Ver
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
         if cols.sum() < 3 or texture.seen[np.ix_(rows, cols)].mean() < 0.8:
             continue
-        profile = _fill_rows(_seen_row_medians(texture.lab[:, cols], texture.seen[:, cols]))
+        seen = texture.seen[:, cols]
+        profile = _fast_median(texture.lab[:, cols], axis=1) if seen.all() \
+            else _fill_rows(_seen_row_medians(texture.lab[:, cols], seen))
         band = max(1, int(round(o.top_band_m / o.texture_step_m)))
         out.append(cv2.blur(profile.astype(np.float32)[:, None, :], (1, band))[:, 0, :])
     return out
+
+
+def _fast_median(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """np.median along an axis for NaN-free arrays, by np.partition (without np.median's overhead,
+    which dominates on the small arrays here)."""
+    a = np.asarray(values)
+    n = a.shape[axis]
+    if n == 0:
+        return np.median(a, axis=axis)
+    k = n // 2
+    if n % 2:
+        return np.take(np.partition(a, k, axis=axis), k, axis=axis)
+    part = np.partition(a, (k - 1, k), axis=axis)
+    return (np.take(part, k - 1, axis=axis) + np.take(part, k, axis=axis)) / 2
 
 
 def _seen_row_medians(lab: np.ndarray, seen: np.ndarray) -> np.ndarray:
@@ -295,14 +311,14 @@ def _fill_rows(profile: np.ndarray) -> np.ndarray:
     return profile[nearest]
 
 
-def _region(texture: WallTexture, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-    """Seen texture pixels of a rows x cols block (empty when less than 80% of it is seen)."""
-    mask = np.zeros(texture.seen.shape, bool)
-    mask[np.ix_(rows, cols)] = True
-    seen = mask & texture.seen
-    if mask.sum() < 10 or seen.sum() < 0.8 * mask.sum():
-        return np.zeros_like(mask)
-    return seen
+def _block_colour(texture: WallTexture, rows: np.ndarray, cols: np.ndarray) -> np.ndarray | None:
+    """Median colour of the seen pixels of a rows x cols block (None when it has fewer than 10
+    pixels, or less than 80% of it is seen, or fewer than 10 seen)."""
+    seen = texture.seen[np.ix_(rows, cols)]
+    if seen.size < 10 or seen.sum() < 0.8 * seen.size:
+        return None
+    values = texture.lab[np.ix_(rows, cols)][seen]
+    return _fast_median(values, axis=0) if len(values) >= 10 else None
 
 
 def _top_edge(z: np.ndarray, profile: np.ndarray, row_seen: np.ndarray, o: VerifyOptions) -> float:
@@ -314,13 +330,20 @@ def _top_edge(z: np.ndarray, profile: np.ndarray, row_seen: np.ndarray, o: Verif
     band = max(2, int(round(o.top_band_m / o.texture_step_m)))
     # bands[k] = median of rows k .. k + band - 1; for an edge between rows i and i + 1 the band
     # above ends at row i (index i - band + 1) and the band below starts at row i + 1.
-    bands = np.median(np.lib.stride_tricks.sliding_window_view(profile, band, axis=0), axis=2)
+    bands = _fast_median(np.lib.stride_tricks.sliding_window_view(profile, band, axis=0), axis=2)
     i = np.nonzero((z >= 1.6) & (z <= 2.5))[0]
     i = i[(i - band + 1 >= 0) & (i + 1 < len(bands))]
     seen_bands = np.lib.stride_tricks.sliding_window_view(row_seen, band).all(axis=1)
     i = i[seen_bands[i - band + 1] & seen_bands[i + 1]]   # never an edge against the image border
     if len(i) == 0:
         return float('nan')
-    step = np.linalg.norm(bands[i - band + 1] - bands[i + 1], axis=1)
+    above = bands[i - band + 1]
+    step = np.linalg.norm(above - bands[i + 1], axis=1)
+    for gap in range(1, int(round(o.top_trim_m / o.texture_step_m)) + 1):
+        # The band below may start a little lower: a frame's head trim or its groove between.
+        ok = (i + 1 + gap < len(bands))
+        ok[ok] &= seen_bands[i[ok] + 1 + gap]
+        below = bands[np.minimum(i + 1 + gap, len(bands) - 1)]
+        step = np.where(ok, np.maximum(step, np.linalg.norm(above - below, axis=1)), step)
     k = int(np.argmax(step))
     return float(z[i[k]] - o.texture_step_m / 2) if step[k] >= o.min_top_step else float('nan')
