@@ -8,10 +8,14 @@ floor_expansion:
     superpixels: 800
     seeds_iterations: 1
     similarity_min: 0.7
-    adaptive_slack: 0.08
+    adaptive_slack: 0.05
     neighbour_similarity_min: 0.8
     value_ratio: 1.25
     achromatic_value_bins: 8
+    achromatic_tint_bins: 4
+    achromatic_tint_saturation_min: 24
+    bin_smoothing: 0.15
+    neighbour_value_ratio: 1.08
     watershed: true
     watershed_contrast: 0.15
     horizon_margin_deg: 1.0

@@ -8,8 +8,12 @@ points dropped vertically onto the plane) is removed. Beyond the paper, for prec
 - one reference per seed superpixel, from its seed pixels only (a floor of several colours
   keeps them all; an obstacle's foot inside a seed superpixel does not become a floor colour),
   and a required similarity learnt from how alike the seed's superpixels are;
-- greyish pixels go to brightness bins (a hue of a grey pixel is noise), and a superpixel's
-  brightness must lie in the seed's range (a dark bookcase of the floor's hue is not floor);
+- greyish pixels go to brightness bins (a hue of a grey pixel is noise) split by a coarse tint
+  when they have some saturation (a bluish grey floor is not a beige wall of its brightness),
+  and a superpixel's brightness must lie in the seed's range (a dark bookcase of the floor's
+  hue is not floor);
+- histograms are compared after spreading a share of every bin to its neighbours, so a shadow
+  or a lamp shifting the floor's colour by a bin is not a different colour;
 - what lies above the horizon is certainly not floor: a superpixel that looks as much like
   that as like the seed (grey tiles under white walls) is kept only where a marker watershed
   (seed against above-the-horizon and seen obstacles) gives it to the seed, so the border
@@ -53,18 +57,23 @@ class ExpansionOptions:
     achromatic_value_bins: int = 8      # brightness bins for greyish pixels (0: plain H-S, as the paper)
     achromatic_saturation_max: int = 40 # below this saturation (0..255) a pixel's hue is unstable
     achromatic_value_min: int = 40      # ... and below this brightness
+    achromatic_tint_bins: int = 4       # greyish pixels with some saturation keep this coarse a hue (0: off)
+    achromatic_tint_saturation_min: int = 24   # ... the saturation (0..255) they need for it
+    sharp_contrast: bool = True         # compare with what is surely not floor unsmoothed
+    bin_smoothing: float = 0.15         # share of a bin's count spread to each neighbouring bin (0..0.33):
+                                        # a shadow shifts brightness and saturation by a bin or so
     # seed
     seed_stride_px: int = 8             # every n-th depth floor pixel, projected, bounds the seed's box
     seed_min_fraction: float = 0.5      # share of a superpixel the seed must cover
     max_references: int = 64
     # region growing
     similarity_min: float = 0.70        # Bhattacharyya coefficient to a reference histogram, at least
-    adaptive_slack: float = 0.08        # ... or as alike as the seed's superpixels are to each other, less this
+    adaptive_slack: float = 0.05        # ... or as alike as the seed's superpixels are to each other, less this
     similarity_cap: float = 0.92        # ... but never more than this
     neighbour_similarity_min: float = 0.80  # or this close to the floor neighbour admitting it
     neighbour_reference_min: float = 0.50   # while still this close to a reference
     value_ratio: float = 1.25           # brightness (V) within the seed's range widened by this factor
-    neighbour_value_ratio: float = 1.12 # ... or this close to the floor neighbour admitting it
+    neighbour_value_ratio: float = 1.08 # ... or this close to the floor neighbour admitting it
     contrast_margin: float = -0.1       # similarity to the seed minus that to above the horizon (-1: off)
     pixel_support_min: float = 0.002    # a floor pixel's colour bin holds this share of a reference
     # where colour is ambiguous, the edge decides
@@ -310,46 +319,57 @@ class SuperpixelEngine:
 
 
 @functools.lru_cache(maxsize=4)
-def _bin_tables(options: ExpansionOptions) -> tuple[np.ndarray, np.ndarray]:
+def _bin_tables(options: ExpansionOptions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per 8-bit level, (256, 1, 3) uint8 lookup tables for cv2.LUT over an HSV image.
 
-    The first gives the chromatic bin's parts (hue bin * saturation_bins, saturation bin, 0); the
-    second, the achromatic bin (as a value-channel table) and 'too grey for a hue' flags (255)
-    from the saturation and from the value.
+    chroma: the chromatic bin's parts (hue bin * saturation_bins, saturation bin, 0); grey: the
+    achromatic bin's parts (coarse tint + 1, 'too grey for a hue' flag 255, first bin of the
+    brightness level's tints); tinted: (0, 'tinted enough' flag 255, 'bright enough' flag 255).
     """
     o = options
     level = np.arange(256)
+    zero = np.zeros(256, int)
     hue = np.minimum(level * o.hue_bins // 180, o.hue_bins - 1) * o.saturation_bins
     sat = level * o.saturation_bins // 256
-    value = o.hue_bins * o.saturation_bins + level * max(o.achromatic_value_bins, 1) // 256
     on = o.achromatic_value_bins > 0
     grey_s = (level < o.achromatic_saturation_max) & on
-    dark_v = (level < o.achromatic_value_min) & on
-    chroma = np.stack([hue, sat, np.zeros(256, int)], axis=1)
-    grey = np.stack([np.zeros(256, int), grey_s * 255, value], axis=1)
-    dark = np.stack([np.zeros(256, int), np.zeros(256, int), dark_v * 255], axis=1)
-    as_lut = lambda t: t.astype(np.uint8).reshape(256, 1, 3)   # noqa: E731
-    return as_lut(chroma), as_lut(grey), as_lut(dark)
+    tints = 1 + o.achromatic_tint_bins
+    value = o.hue_bins * o.saturation_bins + (level * max(o.achromatic_value_bins, 1) // 256) * tints
+    tint = 1 + np.minimum(level * o.achromatic_tint_bins // 180, max(o.achromatic_tint_bins - 1, 0))
+    tinted_s = (level >= o.achromatic_tint_saturation_min) & (o.achromatic_tint_bins > 0)
+    light_v = level >= o.achromatic_value_min
+    as_lut = lambda *cols: np.stack(cols, axis=1).astype(np.uint8).reshape(256, 1, 3)   # noqa: E731
+    return (as_lut(hue, sat, zero), as_lut(tint * (o.achromatic_tint_bins > 0), grey_s * 255, value),
+            as_lut(zero, tinted_s * 255, light_v * 255))
+
+
+def n_colour_bins(options: ExpansionOptions) -> int:
+    """Hue-saturation bins, then achromatic_value_bins brightness levels of (1 + tint) bins each."""
+    o = options
+    return o.hue_bins * o.saturation_bins + o.achromatic_value_bins * (1 + o.achromatic_tint_bins)
 
 
 def colour_bins(hsv: np.ndarray, options: ExpansionOptions) -> tuple[np.ndarray, int]:
     """Histogram bin (H, W) uint8 of every pixel, and the number of bins (at most 256).
 
     The paper's Hue-Saturation bins, for pixels whose hue means something; pixels with too
-    little saturation or light for a stable hue (grey floors, shadows) go into
-    achromatic_value_bins brightness bins instead of scattering over random hues.
+    little saturation or light for a stable hue (grey floors, shadows) go into brightness bins
+    instead of scattering over random hues; those of them with some saturation keep a coarse
+    tint (a bluish grey floor is not a beige wall of the same brightness).
     """
     o = options
-    n_bins = o.hue_bins * o.saturation_bins + o.achromatic_value_bins
+    n_bins = n_colour_bins(o)
     if n_bins > 256:
         raise ValueError(f'{n_bins} colour bins do not fit in 8 bits')
-    chroma, grey, dark = _bin_tables(o)
+    chroma, grey, tinted = _bin_tables(o)
     h_part, s_part, _ = cv2.split(cv2.LUT(hsv, chroma))
     index = cv2.add(h_part, s_part)
     if o.achromatic_value_bins > 0:
-        _, grey_s, value = cv2.split(cv2.LUT(hsv, grey))
-        dark_v = cv2.LUT(hsv[..., 2], dark[:, :, 2].copy())
-        flagged = cv2.bitwise_or(grey_s, dark_v)
+        tint, grey_s, value = cv2.split(cv2.LUT(hsv, grey))
+        _, tinted_s, light_v = cv2.split(cv2.LUT(hsv, tinted))
+        flagged = cv2.bitwise_or(grey_s, cv2.bitwise_not(light_v))
+        if o.achromatic_tint_bins > 0:
+            value = cv2.add(value, cv2.bitwise_and(tint, cv2.bitwise_and(tinted_s, light_v)))
         cv2.copyTo(value, flagged, index)
     return index, n_bins
 
@@ -360,6 +380,38 @@ def label_histograms(bins: np.ndarray, labels: np.ndarray, n_labels: int, n_bins
     hist = np.bincount(flat, minlength=n_labels * n_bins).reshape(n_labels, n_bins).astype(np.float32)
     hist /= np.maximum(hist.sum(axis=1, keepdims=True), 1.0)
     return hist
+
+
+def smooth_histograms(hist: np.ndarray, options: ExpansionOptions) -> np.ndarray:
+    """Histograms (L, n_bins) with bin_smoothing of each bin's count spread to each neighbouring bin.
+
+    Neighbours along hue (circular), saturation and achromatic brightness: a shadow or a lamp
+    shifts a floor's colour by a bin or so, which a plain Bhattacharyya coefficient punishes as
+    much as a wholly different colour.
+    """
+    w = options.bin_smoothing
+    if w <= 0:
+        return hist
+    o = options
+    n_chroma = o.hue_bins * o.saturation_bins
+    chroma = hist[:, :n_chroma].reshape(-1, o.hue_bins, o.saturation_bins)
+    out_c = (1 - 2 * w) * chroma + w * (np.roll(chroma, 1, axis=1) + np.roll(chroma, -1, axis=1))
+    # Saturation and brightness do not wrap: the end bins keep what would spill over.
+    sat = out_c
+    out_c = (1 - 2 * w) * sat
+    out_c[:, :, 1:] += w * sat[:, :, :-1]
+    out_c[:, :, :-1] += w * sat[:, :, 1:]
+    out_c[:, :, 0] += w * sat[:, :, 0]
+    out_c[:, :, -1] += w * sat[:, :, -1]
+    grey = hist[:, n_chroma:].reshape(len(hist), max(o.achromatic_value_bins, 1), -1)
+    out_g = (1 - 2 * w) * grey
+    if o.achromatic_value_bins > 0:
+        out_g[:, 1:] += w * grey[:, :-1]
+        out_g[:, :-1] += w * grey[:, 1:]
+        out_g[:, 0] += w * grey[:, 0]
+        out_g[:, -1] += w * grey[:, -1]
+    out_g = out_g.reshape(len(hist), -1)
+    return np.concatenate([out_c.reshape(len(hist), -1), out_g], axis=1).astype(np.float32)
 
 
 def adjacency(labels: np.ndarray, n_labels: int) -> tuple[np.ndarray, np.ndarray]:
@@ -449,7 +501,8 @@ class Superpixels:
     area: np.ndarray         # (L,) pixels
     bins: np.ndarray         # (h, w) colour bin of every pixel
     n_bins: int
-    roots: np.ndarray        # (L, n_bins) square roots of the normalised colour histograms
+    roots: np.ndarray        # (L, n_bins) square roots of the normalised colour histograms, smoothed
+    sharp_roots: np.ndarray  # (L, n_bins) the same unsmoothed (to tell floor from what is surely not)
     value_image: np.ndarray  # (h, w) uint8 HSV value (brightness)
     value: np.ndarray        # (L,) mean brightness
     small: np.ndarray        # (h, w, 3) the working-resolution BGR image
@@ -557,7 +610,7 @@ class FloorExpander:
         references = label_histograms(sp.bins[seeds], sp.labels[seeds], sp.count, sp.n_bins)[picked]
         # einsum, not a matrix product: OpenBLAS's threaded gemm is several times slower here
         # when the cores are busy.
-        cross = np.einsum('lb,rb->lr', sp.roots, np.sqrt(references))
+        cross = np.einsum('lb,rb->lr', sp.roots, np.sqrt(smooth_histograms(references, o)))
         similarity = cross.max(axis=1)
         similarity_min = self._similarity_min(cross[picked])
         seed_value = sp.value_image[seeds]
@@ -590,7 +643,7 @@ class FloorExpander:
             flood = seeds
             if o.watershed_near_m > 0:
                 flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
-            basin = self._watershed(sp.small, flood, horizon, obstacles)
+            basin = self._watershed(self._blurred(sp.small), flood, horizon, obstacles)
             mask_small &= ~ambiguous | basin
             if o.border_completion:
                 # Superpixels straddling the floor's border were refused whole; the watershed
@@ -632,8 +685,11 @@ class FloorExpander:
         area = np.maximum(np.bincount(flat, minlength=count), 1).astype(np.float32)
         value_image = np.ascontiguousarray(hsv[..., 2])
         value = np.bincount(flat, weights=value_image.ravel(), minlength=count) / area
-        roots = np.sqrt(label_histograms(bins, labels, count, n_bins))
+        hist = label_histograms(bins, labels, count, n_bins)
+        roots = np.sqrt(smooth_histograms(hist, o))
+        sharp = roots if o.bin_smoothing <= 0 or not o.sharp_contrast else np.sqrt(hist)
         return Superpixels(labels=labels, count=count, area=area, bins=bins, n_bins=n_bins, roots=roots,
+                           sharp_roots=sharp,
                            value_image=value_image, value=value, small=small,
                            prepare_ms=(time.perf_counter() - t0) * 1e3)
 
@@ -656,10 +712,14 @@ class FloorExpander:
         markers[cv2.erode(sure_not.view(np.uint8), kernel).astype(bool)] = 2
         markers[~self.grid.valid] = 3   # outside the circle: a basin of its own, which decides nothing
         markers[cv2.erode(seeds.view(np.uint8), kernel).astype(bool)] = 1
-        if self.options.watershed_blur_px > 0:
-            k = 2 * self.options.watershed_blur_px + 1
-            small = cv2.GaussianBlur(small, (k, k), 0)
         return cv2.watershed(small, markers) != 2
+
+    def _blurred(self, small: np.ndarray) -> np.ndarray:
+        """The working image smoothed for edges: thin grout lines must not beat the wall's edge."""
+        if self.options.watershed_blur_px <= 0:
+            return small
+        k = 2 * self.options.watershed_blur_px + 1
+        return cv2.GaussianBlur(small, (k, k), 0)
 
     def _non_floor_similarity(self, sp: Superpixels, surely_not: np.ndarray) -> np.ndarray:
         """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor
@@ -669,7 +729,7 @@ class FloorExpander:
             return np.zeros(sp.count)
         keep = np.linspace(0, len(negatives) - 1, min(len(negatives), self.options.max_references))
         negatives = negatives[keep.astype(int)]
-        return np.einsum('lb,rb->lr', sp.roots, sp.roots[negatives]).max(axis=1)
+        return np.einsum('lb,rb->lr', sp.sharp_roots, sp.sharp_roots[negatives]).max(axis=1)
 
     def _similarity_min(self, seed_cross: np.ndarray) -> float:
         """The similarity a superpixel needs, learnt from how alike the seed's superpixels are.

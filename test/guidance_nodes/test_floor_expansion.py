@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from guidance_nodes.camera_models import depth_model, fisheye_model
-from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, border_band, enclosed_holes,
-                                            expanded_area_m2, ray_plane_cosines, working_grid)
+from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, border_band, colour_bins,
+                                            enclosed_holes, expanded_area_m2, label_histograms, n_colour_bins,
+                                            ray_plane_cosines, seed_mask, smooth_histograms, working_grid)
 from guidance_nodes.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.floor_plane import FloorEstimator, MountPrior, ground_area_m2
 from guidance_nodes.paths import default_rig_file, shared_data_dir
@@ -303,6 +304,61 @@ def test_border_band_adds_only_floor_coloured_pixels_next_to_the_floor():
     band = border_band(mask, colour_ok, 2)
     assert band[10:30, 20:22].all() and not band[:, 22:].any()
     assert not band[:, :10].any()   # left of it: another colour
+
+
+def _hsv_pixels(*hsv: tuple[int, int, int]) -> np.ndarray:
+    return np.array(hsv, np.uint8).reshape(1, -1, 3)
+
+
+def test_colour_bins_keep_hue_saturation_and_a_coarse_tint_for_greyish_pixels():
+    o = ExpansionOptions(hue_bins=16, saturation_bins=8, achromatic_value_bins=8, achromatic_tint_bins=4,
+                         achromatic_saturation_max=40, achromatic_tint_saturation_min=16, achromatic_value_min=40)
+    bins, n = colour_bins(_hsv_pixels((100, 200, 200), (100, 30, 120), (20, 30, 120), (20, 5, 120),
+                                      (100, 5, 120), (100, 200, 20), (100, 30, 200)), o)
+    b = bins.ravel().tolist()
+    assert n == n_colour_bins(o) == 128 + 8 * 5
+    assert b[0] == (100 * 16 // 180) * 8 + 200 * 8 // 256          # chromatic: hue-saturation bin
+    assert all(x >= 128 for x in b[1:])                              # the others are achromatic
+    assert b[1] != b[2]                                              # bluish and beige greys differ
+    assert b[3] == b[4] == 128 + (120 * 8 // 256) * 5                # plain greys: brightness alone
+    assert b[5] == 128                                               # too dark for a tint or a hue
+    assert b[6] != b[1] and (b[6] - 128) % 5 == (b[1] - 128) % 5     # same tint, brighter
+    plain, n_plain = colour_bins(_hsv_pixels((100, 30, 120), (20, 30, 120)), ExpansionOptions(achromatic_tint_bins=0))
+    assert n_plain == 136 and plain[0, 0] == plain[0, 1]             # without tints, as the paper's H-S + grey
+
+
+def test_smoothed_histograms_keep_their_mass_and_forgive_a_one_bin_shift():
+    o = ExpansionOptions(bin_smoothing=0.2)
+    n = n_colour_bins(o)
+    hist = np.zeros((3, n), np.float32)
+    hist[0, 128 + 3 * 5] = 1.0                 # a grey of brightness level 3
+    hist[1, 128 + 4 * 5] = 1.0                 # a shade brighter
+    hist[2, 5 * 8 + 3] = 1.0                   # a colour
+    smooth = smooth_histograms(hist, o)
+    assert np.allclose(smooth.sum(axis=1), 1.0) and np.all(smooth >= 0)
+    bhatta = np.sqrt(smooth) @ np.sqrt(smooth).T
+    assert 0.3 < bhatta[0, 1] < 0.9 and bhatta[0, 2] < 1e-6      # the shade is near; the colour is not
+    assert np.array_equal(smooth_histograms(hist, ExpansionOptions(bin_smoothing=0.0)), hist)
+
+
+def test_seed_mask_marks_the_fisheye_pixels_of_the_depth_floor(rig, room):
+    dm, fm = depth_model(rig.depth), fisheye_model(rig.fisheye)
+    points = dm.backproject(room.depth_m)
+    with np.errstate(invalid='ignore'):
+        depth_floor = np.abs(room.plane.signed_distance(points.reshape(-1, 3))).reshape(room.depth_m.shape) < 0.02
+    grid = working_grid(fm, 2)
+    seeds = seed_mask(depth_floor, dm, room.plane, rig, fm, grid)
+    # The forward way: every depth floor pixel's point projected into the fisheye.
+    p = points[depth_floor]
+    uv, ok = fm.project((rig.R @ p.T).T + rig.t)
+    rc = np.floor((uv[ok][:, ::-1] + 0.5) / 2).astype(int)
+    forward = np.zeros(grid.shape, bool)
+    forward[np.clip(rc[:, 0], 0, grid.shape[0] - 1), np.clip(rc[:, 1], 0, grid.shape[1] - 1)] = True
+    truth = cv2.resize(room.truth.view(np.uint8), grid.shape[::-1], interpolation=cv2.INTER_NEAREST).astype(bool)
+    assert seeds.sum() > 500
+    assert np.count_nonzero(seeds & forward) >= 0.95 * np.count_nonzero(forward)   # all of it ...
+    assert np.count_nonzero(seeds & truth) >= 0.98 * np.count_nonzero(seeds)       # ... and floor only
+    assert not seed_mask(np.zeros_like(depth_floor), dm, room.plane, rig, fm, grid).any()
 
 
 def test_a_sunlit_patch_on_a_grey_floor_between_grey_walls_stays_floor(rig):
