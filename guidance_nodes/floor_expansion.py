@@ -416,12 +416,17 @@ def smooth_histograms(hist: np.ndarray, options: ExpansionOptions) -> np.ndarray
 
 def adjacency(labels: np.ndarray, n_labels: int) -> tuple[np.ndarray, np.ndarray]:
     """CSR adjacency of superpixels (4-neighbouring pixels with different labels): (starts, neighbours)."""
-    touching = np.zeros((n_labels, n_labels), bool)
-    for a, b in ((labels[:, :-1], labels[:, 1:]), (labels[:-1, :], labels[1:, :])):
-        differ = a != b
-        touching[a[differ], b[differ]] = True
-    touching |= touching.T
-    src, dst = np.nonzero(touching)
+    flat = labels.ravel()
+    w = labels.shape[1]
+    right = np.flatnonzero(labels[:, :-1] != labels[:, 1:])
+    right += right // (w - 1)          # index of the left pixel in the whole image
+    down = np.flatnonzero(labels[:-1] != labels[1:])
+    a = np.concatenate([flat[right], flat[down]]).astype(np.int64)
+    b = np.concatenate([flat[right + 1], flat[down + w]]).astype(np.int64)
+    touching = np.zeros(n_labels * n_labels, bool)
+    touching[a * n_labels + b] = True
+    touching[b * n_labels + a] = True
+    src, dst = np.nonzero(touching.reshape(n_labels, n_labels))
     return np.searchsorted(src, np.arange(n_labels + 1)), dst
 
 
@@ -643,7 +648,7 @@ class FloorExpander:
             flood = seeds
             if o.watershed_near_m > 0:
                 flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
-            basin = self._watershed(self._blurred(sp.small), flood, horizon, obstacles)
+            basin = self._watershed(sp.small, flood, horizon, obstacles)
             mask_small &= ~ambiguous | basin
             if o.border_completion:
                 # Superpixels straddling the floor's border were refused whole; the watershed
@@ -712,7 +717,20 @@ class FloorExpander:
         markers[cv2.erode(sure_not.view(np.uint8), kernel).astype(bool)] = 2
         markers[~self.grid.valid] = 3   # outside the circle: a basin of its own, which decides nothing
         markers[cv2.erode(seeds.view(np.uint8), kernel).astype(bool)] = 1
-        return cv2.watershed(small, markers) != 2
+        # Only the unmarked pixels are flooded: cut the image to their box (with a margin for the
+        # blur and the gradient), which gives the same basins for much less work.
+        free = markers == 0
+        rows, cols = np.flatnonzero(free.any(axis=1)), np.flatnonzero(free.any(axis=0))
+        basin = markers != 2
+        if len(rows) == 0:
+            return basin
+        margin = 2 * max(self.options.watershed_blur_px, 0) + 2
+        h, w = free.shape
+        r0, r1 = max(rows[0] - margin, 0), min(rows[-1] + margin + 1, h)
+        c0, c1 = max(cols[0] - margin, 0), min(cols[-1] + margin + 1, w)
+        crop = np.ascontiguousarray(self._blurred(small[r0:r1, c0:c1]))
+        basin[r0:r1, c0:c1] = cv2.watershed(crop, markers[r0:r1, c0:c1].copy()) != 2
+        return basin
 
     def _blurred(self, small: np.ndarray) -> np.ndarray:
         """The working image smoothed for edges: thin grout lines must not beat the wall's edge."""
