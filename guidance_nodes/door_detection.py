@@ -24,7 +24,7 @@ import numpy as np
 from guidance_nodes.camera_models import CameraModel, fisheye_model
 from guidance_nodes.door_hypotheses import DoorHypothesis, HypothesisOptions, two_line_hypotheses
 from guidance_nodes.door_lines import (FloorBoundary, LineOptions, VerticalLine, VerticalView,
-                                       ViewCache, ViewSpec, floor_boundary, vertical_lines,
+                                       ViewCache, ViewSpec, edge_rows, floor_boundary, vertical_lines,
                                        view_transform)
 from guidance_nodes.door_verification import VerifyOptions, Verification, jamb_insets, verify, wall_texture
 from guidance_nodes.floor_frame import FloorPlane, invert_transform
@@ -79,7 +79,7 @@ class DoorResult:
     verifications: list[Verification] = field(default_factory=list)   # one per checked hypothesis
     candidates: list[Door] = field(default_factory=list)  # on-wall hypotheses as doors (for Hd)
     view: VerticalView | None = None
-    view_bgr: np.ndarray | None = None
+    view_bgr: np.ndarray | None = None               # the view's colour, over the rows the lines read
     boundary: FloorBoundary | None = None
     timings_ms: dict = field(default_factory=dict)
 
@@ -133,7 +133,7 @@ class DoorDetector:
         if not np.isfinite(boundary.distance_m).any():
             result.reason = 'no floor boundary in view'
             return result
-        result.view_bgr = view_bgr = view.sample(bgr, rows=rows_needed(view, boundary, self.options.verify))
+        result.view_bgr = view_bgr = view.sample(bgr, rows=edge_rows(view, boundary, self.options.lines))
         timings['view'] = _ms(t0)
         t = time.perf_counter()
         result.lines, _score = vertical_lines(view, view_bgr, boundary, options=self.options.lines)
@@ -142,12 +142,12 @@ class DoorDetector:
         result.hypotheses = two_line_hypotheses(view, boundary, result.lines, options=self.options.hypotheses)
         timings['hypotheses'] = _ms(t)
         t = time.perf_counter()
-        self._verify_all(result, view, view_bgr, T_out_view)
+        self._verify_all(result, view, bgr, T_out_view)
         timings['verify'] = _ms(t)
         timings['total'] = _ms(t0)
         return result
 
-    def _verify_all(self, result: DoorResult, view: VerticalView, view_bgr: np.ndarray,
+    def _verify_all(self, result: DoorResult, view: VerticalView, bgr: np.ndarray,
                     T_out_view: np.ndarray) -> None:
         """Verify the on-wall hypotheses, best line pairs first; one that would stand where a door
         is verified already is only a candidate (non-maximum suppression would drop it anyway)."""
@@ -161,7 +161,7 @@ class DoorDetector:
             if any(math.dist(door.centre_xyz, k.centre_xyz) <= o.nms_distance_m for k in verified):
                 result.candidates.append(door)
                 continue
-            texture = wall_texture(view, view_bgr, h, options=o.verify)
+            texture = wall_texture(view, bgr, h, options=o.verify)
             v = verify(texture, h.width_m, insets_m=jamb_insets(view, h, o.verify), options=o.verify)
             result.checked.append(h)
             result.verifications.append(v)
@@ -170,15 +170,6 @@ class DoorDetector:
             if v.ok:
                 verified.append(door)
         result.doors = suppress_duplicates(verified, o.nms_distance_m)
-
-
-def rows_needed(view: VerticalView, boundary: FloorBoundary, options: VerifyOptions,
-                margin_m: float = 0.3) -> int:
-    """How many of the view's top rows the colour stages read: down to the floor strip in front
-    of the nearest floor boundary (lines stand above the boundary, walls and doors too)."""
-    nearest_m = float(np.nanmin(boundary.distance_m)) - options.floor_strip_m[1] - margin_m
-    elevation = -math.atan2(view.camera_height_m, max(nearest_m, 0.05))
-    return int(math.ceil(float(view.row_of_elevation(elevation)))) + 3
 
 
 def _input_problem(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,

@@ -40,6 +40,8 @@ class HypothesisOptions:
     bearing_error_px: float = 1.5       # how well a jamb's column is known
     jamb_window_px: int = 4             # columns just outside a jamb checked for an occluder
     max_along_error_m: float = 0.1      # pairs placed less precisely than this are not doors
+    guess_slack: tuple[float, float] = (0.66, 1.6)   # pairs whose first guess of the width is outside
+    #   guess_slack x (width_min_m, width_max_m) are not fitted (the fit moves it by less than that)
 
 
 @dataclass(frozen=True)
@@ -83,13 +85,18 @@ def _rays_line_distance(origin: np.ndarray, rays: np.ndarray, point: np.ndarray,
 
 def _column_range(view: VerticalView, p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """View columns between the bearings of floor points p and q (inclusive)."""
+    lo, hi = _column_bounds(view, p, q)
+    return np.arange(lo, hi + 1)
+
+
+def _column_bounds(view: VerticalView, p: np.ndarray, q: np.ndarray) -> tuple[int, int]:
+    """First and last view column between the bearings of floor points p and q (hi < lo: none)."""
     c = view.camera_xy
     azimuth_max, step = math.radians(view.spec.azimuth_max_deg), view.azimuth_step_rad
     cols = ((azimuth_max - math.atan2(p[1] - c[1], p[0] - c[0])) / step,
             (azimuth_max - math.atan2(q[1] - c[1], q[0] - c[0])) / step)
     lo, hi = int(math.ceil(min(cols))), int(math.floor(max(cols)))
-    lo, hi = max(lo, 0), min(hi, view.spec.width_px - 1)
-    return np.arange(lo, hi + 1)
+    return max(lo, 0), min(hi, view.spec.width_px - 1)
 
 
 def _offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
@@ -204,9 +211,10 @@ def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a
     'inner' pairs (a closed door's bottom is in the wall line; an open door's floor is not).
     The margins make the line long enough that a noisy boundary does not turn it."""
     along = (b - a) / max(math.hypot(*(b - a)), 1e-6)
-    left_cols = _column_range(view, a - margin_m * along, a)
-    right_cols = _column_range(view, b, b + margin_m * along)
-    parts = [left_cols[left_cols < left.col - 1], right_cols[right_cols > right.col + 1]]
+    left_lo, left_hi = _column_bounds(view, a - margin_m * along, a)
+    right_lo, right_hi = _column_bounds(view, b, b + margin_m * along)
+    parts = [np.arange(left_lo, min(left_hi, left.col - 2) + 1),      # beside the jambs, not on them
+             np.arange(max(right_lo, right.col + 2), right_hi + 1)]
     if variant == 'inner':
         parts.append(np.arange(left.col + 2, right.col - 1))
     return np.concatenate(parts)
@@ -224,13 +232,14 @@ def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
     camera = view.camera_xy
     near = [line for line in lines if line.distance_m <= options.max_distance_m]
     rays = {id(line): (math.cos(line.azimuth_rad), math.sin(line.azimuth_rad)) for line in near}
+    low, high = options.guess_slack[0] * options.width_min_m, options.guess_slack[1] * options.width_max_m
     for i, first in enumerate(near):
         for second in near[i + 1:]:
             left, right = (first, second) if first.azimuth_rad > second.azimuth_rad else (second, first)
             (cl, sl), (cr, sr) = rays[id(left)], rays[id(right)]
             for variant, d_left, d_right in _variants(left, right, options.wall_tolerance_m):
                 guess_width = math.hypot(d_right * cr - d_left * cl, d_right * sr - d_left * sl)
-                if not 0.5 * options.width_min_m <= guess_width <= 2 * options.width_max_m:
+                if not low <= guess_width <= high:
                     continue
                 guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
                 hypothesis = _fitted(view, boundary, left, right, guess_a, guess_b, variant, options)

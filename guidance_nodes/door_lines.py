@@ -85,28 +85,39 @@ class VerticalView:
         elevation = np.arctan2(rel[..., 2], np.hypot(rel[..., 0], rel[..., 1]))
         return np.stack([self.col_of_azimuth(azimuth), self.row_of_elevation(elevation)], axis=-1)
 
-    def sample(self, image: np.ndarray, *, nearest: bool = False, rows: int | None = None) -> np.ndarray:
+    def sample(self, image: np.ndarray, *, nearest: bool = False,
+               rows: tuple[int, int] | None = None) -> np.ndarray:
         """The fisheye image (or mask) resampled into this view; outside the fisheye is 0.
 
         The image may be the fisheye at full size or reduced by an integer factor (a JPEG decoded
-        with IMREAD_REDUCED_COLOR_2); `rows` computes only the view's top rows (the rest stay 0).
-        Nearest sampling rounds to the nearest pixel; bilinear uses fixed-point tables.
+        with IMREAD_REDUCED_COLOR_2); `rows` = (first, stop) computes only those view rows (the
+        rest stay 0). Nearest sampling rounds to the nearest pixel; bilinear uses fixed-point tables.
         """
         h, w = self.spec.height_px, self.spec.width_px
-        rows = h if rows is None else int(np.clip(rows, 0, h))
+        first, stop = (0, h) if rows is None else (int(np.clip(rows[0], 0, h)), int(np.clip(rows[1], 0, h)))
         out = np.zeros((h, w) + image.shape[2:], image.dtype)
-        if rows == 0:
+        if stop <= first:
             return out
         reduction = self._reduction(image)
+        band = slice(first, stop)
         if nearest:
             map_u, map_v = self._maps(reduction)
-            cv2.remap(image, map_u[:rows], map_v[:rows], cv2.INTER_NEAREST, dst=out[:rows],
+            cv2.remap(image, map_u[band], map_v[band], cv2.INTER_NEAREST, dst=out[band],
                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         else:
             fixed, fraction = self._fixed_maps(reduction)
-            cv2.remap(image, fixed[:rows], fraction[:rows], cv2.INTER_LINEAR, dst=out[:rows],
+            cv2.remap(image, fixed[band], fraction[band], cv2.INTER_LINEAR, dst=out[band],
                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         return out
+
+    def sample_at(self, image: np.ndarray, cols: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """The fisheye image (full size or reduced) bilinearly sampled at float view coordinates
+        (any shape, float32): one interpolation from the fisheye, not two through the view."""
+        reduction = self._reduction(image)
+        map_u, map_v = self._maps(reduction)
+        u = cv2.remap(map_u, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-10.0)
+        v = cv2.remap(map_v, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-10.0)
+        return cv2.remap(image, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
     def _reduction(self, image: np.ndarray) -> int:
         """By how much the image is smaller than the fisheye the maps were built for (1, 2, 4 ...)."""
@@ -343,19 +354,9 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
 
     Edges are computed only over the rows some column's span covers.
     """
-    h, w = view_bgr.shape[:2]
-    foot_col = nearest_foot(boundary, options.foot_window_px)
-    distance = boundary.distance_m[foot_col]
-    height = view.camera_height_m
-    with np.errstate(invalid='ignore'):
-        row_low = view.row_of_elevation(np.arctan2(options.span_low_m - height, distance))
-        row_high = view.row_of_elevation(np.arctan2(options.span_high_m - height, distance))
-    ok = np.isfinite(distance)
-    r0 = np.clip(np.nan_to_num(row_high, nan=0).round().astype(int), 0, h)
-    r1 = np.clip(np.nan_to_num(row_low, nan=0).round().astype(int) + 1, 0, h)
+    w = view_bgr.shape[1]
+    distance, r0, r1, ok = line_spans(view, boundary, options)
     span = r1 - r0
-    seen = column_sums(view.valid_integral, r0, r1)
-    ok &= (span >= options.min_span_px) & (seen >= 0.9 * span)
     if not ok.any():
         return [], np.zeros(w)
     top, bottom = int(r0[ok].min()), int(r1[ok].max())
@@ -370,6 +371,33 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
                                   distance_m=float(distance[c]), distance_left_m=_median(left),
                                   distance_right_m=_median(right), score=float(score[c])))
     return lines, score
+
+
+def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions = LineOptions()
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per column: the foot distance, the view rows r0 .. r1 - 1 a door post standing there covers,
+    and whether the column can be scored (span long enough and seen)."""
+    h = view.spec.height_px
+    distance = boundary.distance_m[nearest_foot(boundary, options.foot_window_px)]
+    height = view.camera_height_m
+    with np.errstate(invalid='ignore'):
+        row_low = view.row_of_elevation(np.arctan2(options.span_low_m - height, distance))
+        row_high = view.row_of_elevation(np.arctan2(options.span_high_m - height, distance))
+    ok = np.isfinite(distance)
+    r0 = np.clip(np.nan_to_num(row_high, nan=0).round().astype(int), 0, h)
+    r1 = np.clip(np.nan_to_num(row_low, nan=0).round().astype(int) + 1, 0, h)
+    seen = column_sums(view.valid_integral, r0, r1)
+    ok &= (r1 - r0 >= options.min_span_px) & (seen >= 0.9 * (r1 - r0))
+    return distance, r0, r1, ok
+
+
+def edge_rows(view: VerticalView, boundary: FloorBoundary, options: LineOptions = LineOptions()
+              ) -> tuple[int, int]:
+    """(first, stop) view rows the line stage reads (its spans, a row more each side for the Sobel)."""
+    _distance, r0, r1, ok = line_spans(view, boundary, options)
+    if not ok.any():
+        return 0, 0
+    return max(int(r0[ok].min()) - 1, 0), min(int(r1[ok].max()) + 1, view.spec.height_px)
 
 
 def _edge_integral(view: VerticalView, view_bgr: np.ndarray, top: int, bottom: int,

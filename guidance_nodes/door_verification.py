@@ -72,11 +72,12 @@ class WallTexture:
     floor_lab: np.ndarray  # (F, S, 3) the floor in front of the wall (floor_strip_m), same columns
 
 
-def wall_texture(view: VerticalView, view_bgr: np.ndarray, hypothesis: DoorHypothesis, *,
+def wall_texture(view: VerticalView, fisheye_bgr: np.ndarray, hypothesis: DoorHypothesis, *,
                  options: VerifyOptions = VerifyOptions()) -> WallTexture:
     """Resample the wall plane through the jambs, and the floor strip in front of it, from the
-    vertical view (no camera model needed: the view's geometry is analytic; on the vertical wall a
-    column is one bearing and one horizontal distance)."""
+    fisheye image (full size or reduced) through the vertical view's tables (no camera model
+    needed: the view's geometry is analytic; on the vertical wall a column is one bearing and one
+    horizontal distance)."""
     step = options.texture_step_m
     s_m = np.arange(-options.margin_m, hypothesis.width_m + options.margin_m + 1e-9, step)
     z_m = np.arange(options.texture_top_m, -1e-9, -step)
@@ -92,7 +93,7 @@ def wall_texture(view: VerticalView, view_bgr: np.ndarray, hypothesis: DoorHypot
     floor_rows = view.row_of_elevation(np.arctan2(-view.camera_height_m, np.hypot(floor[..., 0], floor[..., 1])))
     map_u = np.concatenate([np.broadcast_to(wall_cols, wall_rows.shape), floor_cols]).astype(np.float32)
     map_v = np.concatenate([wall_rows, floor_rows]).astype(np.float32)
-    bgr = cv2.remap(view_bgr, map_u, map_v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+    bgr = view.sample_at(fisheye_bgr, map_u, map_v)
     lab = cv2.cvtColor(bgr.astype(np.float32) * (1.0 / 255.0), cv2.COLOR_BGR2Lab)
     cols, rows = np.rint(map_u[:len(z_m)]).astype(int), np.rint(map_v[:len(z_m)]).astype(int)
     inside = (cols >= 0) & (cols < view.spec.width_px) & (rows >= 0) & (rows < view.spec.height_px)
@@ -311,13 +312,24 @@ def _fill_rows(profile: np.ndarray) -> np.ndarray:
     return profile[nearest]
 
 
+def _span(mask: np.ndarray) -> slice | None:
+    """The slice of a boolean mask that is one run (the usual rows and columns), else None."""
+    idx = np.flatnonzero(mask)
+    if len(idx) == 0:
+        return slice(0, 0)
+    return slice(int(idx[0]), int(idx[-1]) + 1) if idx[-1] - idx[0] + 1 == len(idx) else None
+
+
 def _block_colour(texture: WallTexture, rows: np.ndarray, cols: np.ndarray) -> np.ndarray | None:
     """Median colour of the seen pixels of a rows x cols block (None when it has fewer than 10
     pixels, or less than 80% of it is seen, or fewer than 10 seen)."""
-    seen = texture.seen[np.ix_(rows, cols)]
+    r, c = _span(rows), _span(cols)
+    if not (isinstance(r, slice) and isinstance(c, slice)):
+        r, c = np.ix_(np.flatnonzero(rows), np.flatnonzero(cols))
+    seen = texture.seen[r, c]
     if seen.size < 10 or seen.sum() < 0.8 * seen.size:
         return None
-    values = texture.lab[np.ix_(rows, cols)][seen]
+    values = texture.lab[r, c][seen]
     return _fast_median(values, axis=0) if len(values) >= 10 else None
 
 
@@ -337,13 +349,13 @@ def _top_edge(z: np.ndarray, profile: np.ndarray, row_seen: np.ndarray, o: Verif
     i = i[seen_bands[i - band + 1] & seen_bands[i + 1]]   # never an edge against the image border
     if len(i) == 0:
         return float('nan')
-    above = bands[i - band + 1]
-    step = np.linalg.norm(above - bands[i + 1], axis=1)
-    for gap in range(1, int(round(o.top_trim_m / o.texture_step_m)) + 1):
-        # The band below may start a little lower: a frame's head trim or its groove between.
-        ok = (i + 1 + gap < len(bands))
-        ok[ok] &= seen_bands[i[ok] + 1 + gap]
-        below = bands[np.minimum(i + 1 + gap, len(bands) - 1)]
-        step = np.where(ok, np.maximum(step, np.linalg.norm(above - below, axis=1)), step)
+    # The band below may start a little lower: a frame's head trim or its groove between.
+    below = i[:, None] + 1 + np.arange(int(round(o.top_trim_m / o.texture_step_m)) + 1)[None, :]
+    usable = below < len(bands)
+    below = np.minimum(below, len(bands) - 1)
+    usable &= seen_bands[below]
+    usable[:, 0] = True
+    steps = np.linalg.norm(bands[i - band + 1][:, None, :] - bands[below], axis=2)
+    step = np.where(usable, steps, 0.0).max(axis=1)
     k = int(np.argmax(step))
     return float(z[i[k]] - o.texture_step_m / 2) if step[k] >= o.min_top_step else float('nan')
