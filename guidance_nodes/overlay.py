@@ -1,4 +1,9 @@
-"""The picture for a person: the fisheye image with floor, horizon, doors, sectors and command."""
+"""The picture for a person: the fisheye image with floor, horizon, doors, sectors and command.
+
+The picture may be the fisheye at any uniform scale (a JPEG decoded reduced, say at half size):
+everything is drawn at the picture's own size, projected with the full-size camera model and
+scaled, so a smaller picture costs proportionally less to draw and to publish.
+"""
 from __future__ import annotations
 
 import functools
@@ -47,19 +52,39 @@ def horizon_mask(model: CameraModel, normal_fisheye: np.ndarray) -> np.ndarray:
     return edge
 
 
+def horizon_points(model: CameraModel, normal_fisheye: np.ndarray, *, step_deg: float = 0.5
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Pixels (N, 2) and validity of the horizon: the rays perpendicular to the floor normal, a
+    great circle, in order around it (what horizon_mask marks, as a curve to draw)."""
+    n = np.asarray(normal_fisheye, float)
+    n = n / np.linalg.norm(n)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = np.cross(n, helper)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    phi = np.radians(np.arange(0.0, 360.0 + step_deg / 2, step_deg))
+    return model.project(np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
+
+
 def project_footprint(points_fp: np.ndarray, T_fisheye_footprint: np.ndarray,
-                      model: CameraModel) -> tuple[np.ndarray, np.ndarray]:
-    """Pixels (N, 2) and validity of user_footprint points."""
-    return model.project(transform_points(T_fisheye_footprint, points_fp))
+                      model: CameraModel, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Pixels (N, 2) of a picture `scale` times the fisheye's size, and validity, of user_footprint points."""
+    uv, valid = model.project(transform_points(T_fisheye_footprint, points_fp))
+    return _scaled(uv, scale), valid
 
 
-def _polyline(image: np.ndarray, uv: np.ndarray, valid: np.ndarray, colour, thickness: int) -> None:
+def _scaled(uv: np.ndarray, scale: float) -> np.ndarray:
+    """Full-size pixel coordinates in a picture scaled by `scale` (pixel centres at integers)."""
+    return uv if scale == 1.0 else (uv + 0.5) * scale - 0.5
+
+
+def _polyline(image: np.ndarray, uv: np.ndarray, valid: np.ndarray, colour, thickness: int,
+              line_type: int = cv2.LINE_AA) -> None:
     """Draw the valid runs of a projected polyline (a run breaks where a point leaves the view)."""
-    breaks = np.flatnonzero(~valid)
-    for run in np.split(np.arange(len(uv)), breaks):
-        run = run[valid[run]]
-        if len(run) >= 2:
-            cv2.polylines(image, [np.round(uv[run]).astype(np.int32)], False, colour, thickness, cv2.LINE_AA)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], np.asarray(valid, np.int8), [0]])))
+    curves = [np.round(uv[a:b]).astype(np.int32) for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+    if curves:
+        cv2.polylines(image, curves, False, colour, thickness, line_type)
 
 
 def _wedge_outline(lo_deg: float, hi_deg: float, r_near_m: float, r_far_m: float) -> np.ndarray:
@@ -75,45 +100,79 @@ def _wedge_outline(lo_deg: float, hi_deg: float, r_near_m: float, r_far_m: float
 
 
 def draw_sectors(image: np.ndarray, distances_m: Sequence[float], T_fisheye_footprint: np.ndarray,
-                 model: CameraModel, options: OverlayOptions) -> None:
+                 model: CameraModel, options: OverlayOptions, scale: float = 1.0) -> None:
     """Each sector as a wedge on the floor out to its free distance, coloured by bin, labelled."""
-    fill = image.copy()
+    outlines, labels = [], []
     for (lo, hi), d in zip(SECTOR_BOUNDS_DEG, distances_m):
-        colour = BIN_BGR[distance_bin(d)]
-        far = max(float(d), NEAR_EXCLUSION_M + 0.05)
-        uv, valid = project_footprint(_wedge_outline(lo, hi, NEAR_EXCLUSION_M, far), T_fisheye_footprint, model)
+        outlines.append(_wedge_outline(lo, hi, NEAR_EXCLUSION_M, max(float(d), NEAR_EXCLUSION_M + 0.05)))
+        r, b = float(np.clip(d * 0.5, *options.label_range_m)), np.radians((lo + hi) / 2)
+        labels.append([r * np.cos(b), r * np.sin(b), 0.0])
+    # One projection for every outline and label point (each call has a fixed cost).
+    uv_all, valid_all = project_footprint(np.concatenate(outlines + [np.array(labels)]), T_fisheye_footprint,
+                                          model, scale)
+    ends = np.cumsum([len(o) for o in outlines])
+    polygons = []
+    for (uv, valid), d in zip(zip(np.split(uv_all, ends)[:-1], np.split(valid_all, ends)[:-1]), distances_m):
         if valid.sum() >= 3:
-            cv2.fillPoly(fill, [np.round(uv[valid]).astype(np.int32)], colour, cv2.LINE_AA)
-            _polyline(image, uv, valid, colour, 2)
-    cv2.addWeighted(fill, options.sector_alpha, image, 1 - options.sector_alpha, 0, dst=image)
-    for (lo, hi), name, d in zip(SECTOR_BOUNDS_DEG, SECTOR_NAMES, distances_m):
-        r = float(np.clip(d * 0.5, *options.label_range_m))
-        b = np.radians((lo + hi) / 2)
-        uv, valid = project_footprint(np.array([[r * np.cos(b), r * np.sin(b), 0.0]]), T_fisheye_footprint, model)
-        if valid[0]:
-            _label(image, f'{name} {BIN_WORDS[distance_bin(d)]} ({d:.1f} m)', uv[0], BIN_BGR[distance_bin(d)], 0.6)
+            polygons.append((np.round(uv[valid]).astype(np.int32), uv, valid, BIN_BGR[distance_bin(d)]))
+    box = _bounding_box([p for p, *_ in polygons], image.shape)
+    if box is not None:   # blend only where the wedges are (the rest of the picture stays as it is)
+        x0, y0, x1, y1 = box
+        fill = image[y0:y1, x0:x1].copy()
+        for points, _uv, _valid, colour in polygons:
+            cv2.fillPoly(fill, [points - (x0, y0)], colour, cv2.LINE_AA)
+        for _points, uv, valid, colour in polygons:
+            _polyline(image, uv, valid, colour, _px(2, scale))
+        part = image[y0:y1, x0:x1]
+        cv2.addWeighted(fill, options.sector_alpha, part, 1 - options.sector_alpha, 0, dst=part)
+    label_uv, label_valid = uv_all[ends[-1]:], valid_all[ends[-1]:]
+    for name, d, uv, valid in zip(SECTOR_NAMES, distances_m, label_uv, label_valid):
+        if valid:
+            _label(image, f'{name} {BIN_WORDS[distance_bin(d)]} ({d:.1f} m)', uv, BIN_BGR[distance_bin(d)],
+                   _font(0.6, scale))
+
+
+def _bounding_box(polygons: list[np.ndarray], shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:
+    """(x0, y0, x1, y1) of the polygons inside the picture (a pixel of slack), None when outside."""
+    if not polygons:
+        return None
+    points = np.concatenate(polygons)
+    x0, y0 = np.maximum(points.min(axis=0) - 1, 0)
+    x1, y1 = np.minimum(points.max(axis=0) + 2, (shape[1], shape[0]))
+    return (int(x0), int(y0), int(x1), int(y1)) if x1 > x0 and y1 > y0 else None
+
+
+def _px(width_px: int, scale: float) -> int:
+    """A line width for a picture scaled by `scale` (never below one pixel)."""
+    return max(1, int(round(width_px * scale)))
+
+
+def _font(font_scale: float, scale: float) -> float:
+    """Text size for a scaled picture: smaller, but never below what stays legible."""
+    return max(0.4, font_scale * scale)
 
 
 def _label(image: np.ndarray, text: str, uv: np.ndarray, colour, scale: float) -> None:
     """Text centred on uv over a dark box, readable on any background."""
-    (w, h), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, 2)
+    thickness = 2 if scale >= 0.5 else 1
+    (w, h), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
     x, y = int(uv[0] - w / 2), int(uv[1] + h / 2)
     cv2.rectangle(image, (x - 3, y - h - 3), (x + w + 3, y + base + 1), (0, 0, 0), -1)
-    cv2.putText(image, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, scale, colour, 2, cv2.LINE_AA)
+    cv2.putText(image, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, scale, colour, thickness, cv2.LINE_AA)
 
 
 def draw_doors(image: np.ndarray, door_poses_fp: Sequence[np.ndarray], T_fisheye_footprint: np.ndarray,
-               model: CameraModel, options: OverlayOptions) -> None:
+               model: CameraModel, options: OverlayOptions, scale: float = 1.0) -> None:
     """Each door's opening (width x height, standing on the floor at its pose) as a curved box."""
     half, height = options.door_width_m / 2, options.door_height_m
     corners = np.array([[0, -half, 0], [0, -half, height], [0, half, height], [0, half, 0], [0, -half, 0]])
     s = np.linspace(0, 1, 25)[:, None]
     outline = np.concatenate([a + s * (b - a) for a, b in zip(corners[:-1], corners[1:])])
     for pose in door_poses_fp:
-        uv, valid = project_footprint(transform_points(pose, outline), T_fisheye_footprint, model)
-        _polyline(image, uv, valid, DOOR_BGR, 3)
+        uv, valid = project_footprint(transform_points(pose, outline), T_fisheye_footprint, model, scale)
+        _polyline(image, uv, valid, DOOR_BGR, _px(3, scale))
         if valid.any():
-            _label(image, 'door', uv[valid].mean(axis=0), DOOR_BGR, 0.6)
+            _label(image, 'door', uv[valid].mean(axis=0), DOOR_BGR, _font(0.6, scale))
 
 
 def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: np.ndarray, *,
@@ -121,26 +180,37 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
                    sector_distances_m: Sequence[float] | None = None,
                    door_poses_fp: Sequence[np.ndarray] = (), command: str = '',
                    options: OverlayOptions = OverlayOptions()) -> np.ndarray:
-    """A new bgr8 image: floor tinted, horizon, sectors and doors drawn (when the plane is known), command."""
+    """A new bgr8 image the size of image_bgr: floor tinted, horizon, sectors and doors drawn (when
+    the plane is known), command. image_bgr is the fisheye at full size or uniformly scaled; the
+    floor mask may be full size (it is resized to the picture)."""
     image = np.array(image_bgr, dtype=np.uint8, copy=True)
     if image.ndim == 2:
         image = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
-    if floor_mask is not None and floor_mask.shape == image.shape[:2]:
+    h, w = image.shape[:2]
+    scale = w / model.width
+    if floor_mask is not None and floor_mask.shape != (h, w) and _same_aspect(floor_mask.shape, (h, w)):
+        floor_mask = cv2.resize(floor_mask, (w, h), interpolation=cv2.INTER_NEAREST)
+    if floor_mask is not None and floor_mask.shape == (h, w):
         tinted = cv2.addWeighted(image, 1 - options.floor_alpha,
                                  _solid(image.shape, FLOOR_BGR), options.floor_alpha, 0)
         # cv2.copyTo with a mask: several times faster than boolean indexing on 1280x960.
         cv2.copyTo(tinted, (floor_mask >= 128).view(np.uint8), image)
-    if plane is not None and image.shape[:2] == (model.height, model.width):
+    if plane is not None and _same_aspect((model.height, model.width), (h, w)):
         T_fisheye_depth = np.asarray(T_fisheye_depth, float)
         T_fisheye_footprint = T_fisheye_depth @ footprint_transform(plane)
-        horizon = cv2.dilate(horizon_mask(model, T_fisheye_depth[:3, :3] @ plane.normal).view(np.uint8),
-                             np.ones((3, 3), np.uint8))
-        cv2.copyTo(_solid(image.shape, HORIZON_BGR), horizon, image)
+        uv, valid = horizon_points(model, T_fisheye_depth[:3, :3] @ plane.normal)
+        _polyline(image, _scaled(uv, scale), valid, HORIZON_BGR, _px(3, scale), cv2.LINE_8)
         if sector_distances_m is not None:
-            draw_sectors(image, sector_distances_m, T_fisheye_footprint, model, options)
-        draw_doors(image, door_poses_fp, T_fisheye_footprint, model, options)
+            draw_sectors(image, sector_distances_m, T_fisheye_footprint, model, options, scale)
+        draw_doors(image, door_poses_fp, T_fisheye_footprint, model, options, scale)
     elif plane is None:
-        _label(image, 'no floor plane', np.array([image.shape[1] / 2, image.shape[0] - 30]), (0, 0, 255), 0.8)
+        _label(image, 'no floor plane', np.array([w / 2, h - 30 * max(scale, 0.5)]), (0, 0, 255), _font(0.8, scale))
     if command:
-        _label(image, command, np.array([image.shape[1] / 2, 40]), (255, 255, 255), 1.2)
+        _label(image, command, np.array([w / 2, 40 * max(scale, 0.5)]), (255, 255, 255), _font(1.2, scale))
     return image
+
+
+def _same_aspect(shape_a: tuple[int, ...], shape_b: tuple[int, ...]) -> bool:
+    """Are two (H, W) sizes the same picture at two scales (within a pixel)?"""
+    (ha, wa), (hb, wb) = shape_a[:2], shape_b[:2]
+    return abs(ha * wb / wa - hb) <= 1.0

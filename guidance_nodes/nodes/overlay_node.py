@@ -2,19 +2,23 @@
 
 Inputs are cached by stamp; the picture of a capture is drawn when its /guidance/sectors
 (the last stage) and its image are in, with the doors of that stamp if they come within
-doors_wait_s of the sectors.
+doors_wait_s of the sectors. The picture is output_scale times the fisheye's size (a JPEG is
+decoded reduced to it), stamped by the fisheye image.
 """
 from __future__ import annotations
 
 import sys
 import time
 
+import cv2
+import numpy as np
 from geometry_msgs.msg import PoseArray, TransformStamped
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, LaserScan
 from std_msgs.msg import String
 
 from guidance_nodes import paths, topics
+from guidance_nodes.errors import GuidanceError
 from guidance_nodes.camera_models import fisheye_model
 from guidance_nodes.overlay import OverlayOptions, render_overlay
 from guidance_nodes.rig import load_rig
@@ -23,8 +27,10 @@ from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
-from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
-                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns, transform_to_floor_plane)
+from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, compressed_format, image_to_array,
+                          make_header, pose_array_to_matrices, scan_to_ranges, stamp_to_ns,
+                          transform_to_floor_plane)
+from msg_adapters._buffers import as_bytes
 
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
@@ -32,6 +38,7 @@ PARAMS = (
     ParamSpec('doors_wait_s', 0.3, 'how long a capture waits for its doors before it is drawn without'),
     ParamSpec('image_wait_s', 2.0, 'how long sectors wait for their fisheye image before the capture is dropped'),
     ParamSpec('cache_frames', 20, 'captures of each input kept while waiting for their sectors'),
+    ParamSpec('output_scale', 0.5, 'size of the picture relative to the fisheye image (0 < scale <= 1)'),
 )
 
 
@@ -44,6 +51,10 @@ class OverlayNode(Node):
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
         self.model = fisheye_model(self.rig.fisheye)
         self.options = OverlayOptions()
+        if not 0.0 < p.output_scale <= 1.0:
+            raise GuidanceError(f'output_scale must be in (0, 1], got {p.output_scale}')
+        self.size = picture_size(self.model.width, self.model.height, p.output_scale)
+        self.reduction = decode_reduction(self.model.width, self.model.height, self.size)
         self.health = NodeHealth(self, 'overlay')
         tol, n = seconds_to_ns(p.pair_tolerance_s), p.cache_frames
         self.images, self.masks, self.planes = StampCache(tol, n), StampCache(tol, n), StampCache(tol, n)
@@ -107,7 +118,7 @@ class OverlayNode(Node):
         started = time.monotonic()
         image = self.images.nearest(stamp)
         try:
-            bgr = colour_image_to_bgr(image[1])
+            bgr = picture_bgr(image[1], self.size, self.reduction)
         except MessageError as err:
             self.health.reject(f'bad fisheye image for capture {stamp}: {err}')
             return
@@ -119,6 +130,37 @@ class OverlayNode(Node):
             door_poses_fp=list(self._take(self.doors, stamp, pose_array_to_matrices, ())), options=self.options)
         self.pub.publish(array_to_image(picture, 'bgr8', make_header(image[0], self.rig.fisheye.frame_id)))
         self.health.frame_out(time.monotonic() - started)
+
+
+_REDUCED_FLAGS = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4,
+                  8: cv2.IMREAD_REDUCED_COLOR_8}
+
+
+def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
+    """(width, height) of the picture for a fisheye of this size at this scale."""
+    return max(1, int(round(width * scale))), max(1, int(round(height * scale)))
+
+
+def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
+    """The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
+    reduced by without going below the picture's size."""
+    return max(r for r in _REDUCED_FLAGS if width // r >= size[0] and height // r >= size[1])
+
+
+def picture_bgr(msg, size: tuple[int, int], reduction: int = 1) -> np.ndarray:
+    """The fisheye image at the picture's (width, height): a JPEG or PNG decoded reduced by
+    `reduction`, then resized (area) where it is still another size."""
+    if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
+        fmt = compressed_format(msg.format)
+        data = as_bytes(msg.data)
+        bgr = cv2.imdecode(data, _REDUCED_FLAGS[reduction]) if data.size else None
+        if bgr is None:
+            raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
+    else:
+        bgr = colour_image_to_bgr(msg)
+    if (bgr.shape[1], bgr.shape[0]) != size:
+        bgr = cv2.resize(bgr, size, interpolation=cv2.INTER_AREA)
+    return bgr
 
 
 def main(args=None) -> int:

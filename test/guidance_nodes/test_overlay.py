@@ -79,3 +79,28 @@ def test_overlay_without_a_plane_still_shows_the_image_and_command():
     assert out.shape == image.shape
     assert not np.array_equal(out[:80], image[:80])          # the command banner
     assert not np.any(np.all(out == HORIZON_BGR, axis=-1))   # no horizon without a plane
+
+
+def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it():
+    image, mask = scene()
+    door = np.eye(4)
+    door[:3, 3] = (6.0, 0.0, 0.0)
+    sectors = [1.5, 4.0, 12.0, 2.5, 0.8]
+    half = cv2.resize(image, (MODEL.width // 2, MODEL.height // 2), interpolation=cv2.INTER_AREA)
+    out = render_overlay(half, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,   # full-size mask
+                         sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
+    cv2.imwrite('/tmp/overlay_test_half.png', out)
+    assert out.shape == half.shape and out.dtype == np.uint8
+    u, v = 20, MODEL.height // 2 - 10                                   # floor tint
+    assert int(out[v, u, 1]) - int(out[v, u, 2]) > int(half[v, u, 1]) - int(half[v, u, 2]) + 20
+    assert (np.all(out == HORIZON_BGR, axis=-1)).sum() > 250
+    du, dv = pixel_of(6.0, 0.45, 1.0)                                   # the door's jamb, at half the pixels
+    du, dv = int(round((du + 0.5) / 2 - 0.5)), int(round((dv + 0.5) / 2 - 0.5))
+    patch = out[dv - 2:dv + 3, du - 2:du + 3].astype(int)             # (anti-aliased: near the colour)
+    assert np.any(np.abs(patch - DOOR_BGR).max(axis=-1) <= 60)
+    assert not np.any(np.abs(half[dv - 2:dv + 3, du - 2:du + 3].astype(int) - DOOR_BGR).max(axis=-1) <= 60)
+    n_fisheye = RIG.T_fisheye_depth[:3, :3] @ PLANE.normal                # horizon on the horizon pixels
+    rows, cols = np.nonzero(np.all(out == HORIZON_BGR, axis=-1))
+    full = horizon_mask(MODEL, n_fisheye)
+    near = cv2.dilate(full.astype(np.uint8), np.ones((7, 7), np.uint8))
+    assert near[np.clip(2 * rows, 0, MODEL.height - 1), np.clip(2 * cols, 0, MODEL.width - 1)].mean() > 0.95

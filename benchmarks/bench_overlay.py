@@ -1,0 +1,146 @@
+"""The overlay node's work per capture over the bundled bags: ms per stage and in total (medians).
+
+Usage: .venv/bin/python benchmarks/bench_overlay.py [--scale S ...] [--floor truth|pipeline]
+                                                    [--floor-cache DIR] [--threads N] [--repeat N]
+                                                    [--picture PNG] [BAG ...]
+
+Per capture it does what the overlay node does in _draw: take the CDR bytes of the fisheye image
+(/fisheye/image_raw/compressed, JPEG 1280x960), the floor mask, the plane, the doors (the bag's
+true doors as a PoseArray) and the sectors (/ground_truth/sectors) as rclpy takes them off DDS
+(deserialize), decode the image at the picture's size (reduced JPEG decoding), draw the picture
+and build and serialize the bgr8 Image (what publish does). It prints, per output scale, the
+median CPU ms of the whole work and the median wall ms of each stage over every capture of the
+bags (default: all bundled bags), and the load average (the machine is shared). --picture
+writes one picture per scale (the bag's middle capture) to look at.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / 'benchmarks'))
+
+from bench_doors import Capture, bag_rig, machine_load, read_captures  # noqa: E402
+from guidance_nodes import paths, topics  # noqa: E402
+from guidance_nodes.camera_models import fisheye_model  # noqa: E402
+from guidance_nodes.overlay import OverlayOptions, render_overlay  # noqa: E402
+from guidance_nodes.rig import Rig  # noqa: E402
+
+STAGES = ('receive', 'decode', 'inputs', 'render', 'publish')
+
+
+class OverlayNodeWork:
+    """What the overlay node does per capture (see its _draw), stage by stage."""
+
+    def __init__(self, rig: Rig, scale: float) -> None:
+        from guidance_nodes.nodes.overlay_node import decode_reduction, picture_size
+        self.rig = rig
+        self.model = fisheye_model(rig.fisheye)
+        self.size = picture_size(self.model.width, self.model.height, scale)
+        self.reduction = decode_reduction(self.model.width, self.model.height, self.size)
+        self.options = OverlayOptions()
+
+    def run(self, capture: Capture, doors: bytes, stages: dict[str, float]) -> np.ndarray:
+        from geometry_msgs.msg import PoseArray, TransformStamped
+        from rclpy.serialization import deserialize_message, serialize_message
+        from sensor_msgs.msg import Image, LaserScan
+        from guidance_nodes.nodes.overlay_node import picture_bgr
+        from msg_adapters import (array_to_image, image_to_array, make_header, pose_array_to_matrices,
+                                  scan_to_ranges, transform_to_floor_plane)
+        t = time.perf_counter()
+        image_msg = deserialize_message(*capture.image)
+        mask_msg = deserialize_message(capture.mask, Image)
+        plane_msg = deserialize_message(capture.plane, TransformStamped) if capture.plane else None
+        sectors_msg = deserialize_message(capture.sectors, LaserScan) if capture.sectors else None
+        doors_msg = deserialize_message(doors, PoseArray)
+        t = _lap(stages, 'receive', t)
+        bgr = picture_bgr(image_msg, self.size, self.reduction)
+        t = _lap(stages, 'decode', t)
+        mask = image_to_array(mask_msg)
+        plane = transform_to_floor_plane(plane_msg) if plane_msg else None
+        sectors = scan_to_ranges(sectors_msg) if sectors_msg else [20.0] * 5
+        door_poses = list(pose_array_to_matrices(doors_msg))
+        t = _lap(stages, 'inputs', t)
+        picture = render_overlay(bgr, self.model, self.rig.T_fisheye_depth, floor_mask=mask, plane=plane,
+                                 sector_distances_m=sectors, door_poses_fp=door_poses, command='Front 7',
+                                 options=self.options)
+        t = _lap(stages, 'render', t)
+        serialize_message(array_to_image(picture, 'bgr8', make_header(capture.stamp_ns, self.rig.fisheye.frame_id)))
+        _lap(stages, 'publish', t)
+        return picture
+
+
+def _lap(stages: dict[str, float], name: str, t0: float) -> float:
+    now = time.perf_counter()
+    stages[name] = stages.get(name, 0.0) + (now - t0) * 1e3
+    return now
+
+
+def doors_message(capture: Capture) -> bytes:
+    """The capture's true doors as the /doors/poses PoseArray CDR bytes."""
+    from rclpy.serialization import serialize_message
+    from msg_adapters import make_header, poses_to_pose_array
+    return serialize_message(poses_to_pose_array(list(capture.truth), make_header(capture.stamp_ns,
+                                                                                 topics.FOOTPRINT_FRAME)))
+
+
+def bench_scale(bags: list[tuple[Path, Rig, list[Capture]]], scale: float, *, repeat: int,
+                picture: Path | None) -> tuple[list[float], list[dict], tuple[int, int]]:
+    """CPU ms per capture and the stages' wall ms, over every capture of the bags."""
+    cpu_ms, rows, size = [], [], (0, 0)
+    for k, (bag, rig, captures) in enumerate(bags):
+        work = OverlayNodeWork(rig, scale)
+        size = work.size
+        for i, capture in enumerate(captures):
+            doors = doors_message(capture)
+            for _ in range(repeat):
+                stages: dict[str, float] = {}
+                c0 = time.process_time()
+                out = work.run(capture, doors, stages)
+                cpu_ms.append((time.process_time() - c0) * 1e3)
+                rows.append(stages)
+            if picture is not None and k == 0 and i == len(captures) // 2:
+                path = picture.with_name(f'{picture.stem}_{scale:g}{picture.suffix or ".png"}')
+                cv2.imwrite(str(path), out)
+    return cpu_ms, rows, size
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('bags', nargs='*', type=Path, help='bag folders (default: every bundled bag)')
+    parser.add_argument('--scale', type=float, nargs='+', default=[0.5, 1.0], help='output scales to time')
+    parser.add_argument('--floor', choices=('truth', 'pipeline'), default='truth')
+    parser.add_argument('--floor-cache', type=Path, default=None)
+    parser.add_argument('--threads', type=int, default=1, help='cv2.setNumThreads (nodes: 1)')
+    parser.add_argument('--repeat', type=int, default=1, help='node runs per capture')
+    parser.add_argument('--picture', type=Path, default=None, help='write one picture per scale (PNG)')
+    args = parser.parse_args(argv)
+    bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
+    cv2.setNumThreads(args.threads)
+    bags = []
+    for bag in bag_dirs:
+        rig = bag_rig(bag)
+        bags.append((bag, rig, read_captures(bag, rig, floor=args.floor, floor_cache=args.floor_cache)))
+    frames = sum(len(c) for *_x, c in bags) * args.repeat
+    print(f'overlay node work per capture over {len(bags)} bags, {frames} captures; cv2 threads '
+          f'{cv2.getNumThreads()}; shared machine ({machine_load()} at start)')
+    for scale in args.scale:
+        cpu_ms, rows, size = bench_scale(bags, scale, repeat=args.repeat, picture=args.picture)
+        stages = ' '.join(f'{n} {statistics.median(r.get(n, 0.0) for r in rows):.2f}' for n in STAGES)
+        total = statistics.median(sum(r.values()) for r in rows)
+        print(f'scale {scale:g} ({size[0]}x{size[1]}): cpu ms {statistics.median(cpu_ms):.2f} '
+              f'(wall total {total:.2f}); stages (median wall ms): {stages}')
+    print(f'{machine_load()} at end')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
