@@ -8,7 +8,8 @@ Per capture it does what the overlay node does in _draw: take the CDR bytes of t
 (/fisheye/image_raw/compressed, JPEG 1280x960), the floor mask, the plane, the doors (the bag's
 true doors as a PoseArray) and the sectors (/ground_truth/sectors) as rclpy takes them off DDS
 (deserialize), decode the image at the picture's size (reduced JPEG decoding), draw the picture
-and build and serialize the bgr8 Image (what publish does). It prints, per output scale, the
+and build and serialize the bgr8 Image (what publish does), with the node's malloc settings
+(keep_freed_image_memory). It prints, per output scale, the
 median CPU ms of the whole work and the median wall ms of each stage over every capture of the
 bags (default: all bundled bags), and the load average (the machine is shared). --picture
 writes one picture per scale (the bag's middle capture) to look at.
@@ -125,13 +126,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
     cv2.setNumThreads(args.threads)
+    from guidance_nodes.nodes.overlay_node import keep_freed_image_memory
+    kept = keep_freed_image_memory()   # as the node's main() does
     bags = []
     for bag in bag_dirs:
         rig = bag_rig(bag)
         bags.append((bag, rig, read_captures(bag, rig, floor=args.floor, floor_cache=args.floor_cache)))
     frames = sum(len(c) for *_x, c in bags) * args.repeat
     print(f'overlay node work per capture over {len(bags)} bags, {frames} captures; cv2 threads '
-          f'{cv2.getNumThreads()}; shared machine ({machine_load()} at start)')
+          f'{cv2.getNumThreads()}; freed memory kept: {kept}; shared machine ({machine_load()} at start)')
     for scale in args.scale:
         cpu_ms, rows, size = bench_scale(bags, scale, repeat=args.repeat, picture=args.picture)
         stages = ' '.join(f'{n} {statistics.median(r.get(n, 0.0) for r in rows):.2f}' for n in STAGES)
