@@ -382,6 +382,15 @@ def label_histograms(bins: np.ndarray, labels: np.ndarray, n_labels: int, n_bins
     return hist
 
 
+def similarities(roots_a: np.ndarray, roots_b: np.ndarray) -> np.ndarray:
+    """Bhattacharyya coefficients (A, B) between rows of square-rooted histograms.
+
+    A matrix product with the second operand contiguous: the nodes run with one BLAS thread,
+    where it takes a tenth of an einsum's time (a threaded gemm on busy cores may not).
+    """
+    return roots_a @ np.ascontiguousarray(roots_b.T)
+
+
 def smooth_histograms(hist: np.ndarray, options: ExpansionOptions) -> np.ndarray:
     """Histograms (L, n_bins) with bin_smoothing of each bin's count spread to each neighbouring bin.
 
@@ -515,7 +524,7 @@ class Superpixels:
 
     def share(self, mask: np.ndarray) -> np.ndarray:
         """Share of each superpixel's pixels inside mask (h, w) bool."""
-        return np.bincount(self.labels.ravel()[mask.ravel()], minlength=self.count) / self.area
+        return np.bincount(self.labels.ravel(), weights=mask.ravel().view(np.uint8), minlength=self.count) / self.area
 
 
 class FloorExpander:
@@ -612,13 +621,12 @@ class FloorExpander:
         # References from the seed's own pixels only: a seed superpixel that straddles the foot
         # of an obstacle must not make the obstacle's colour a floor colour.
         picked = self._pick_references(is_seed, sp.area)
-        references = label_histograms(sp.bins[seeds], sp.labels[seeds], sp.count, sp.n_bins)[picked]
-        # einsum, not a matrix product: OpenBLAS's threaded gemm is several times slower here
-        # when the cores are busy.
-        cross = np.einsum('lb,rb->lr', sp.roots, np.sqrt(smooth_histograms(references, o)))
+        at = np.flatnonzero(seeds)
+        references = label_histograms(sp.bins.ravel()[at], sp.labels.ravel()[at], sp.count, sp.n_bins)[picked]
+        cross = similarities(sp.roots, np.sqrt(smooth_histograms(references, o)))
         similarity = cross.max(axis=1)
         similarity_min = self._similarity_min(cross[picked])
-        seed_value = sp.value_image[seeds]
+        seed_value = sp.value_image.ravel()[at]
         lo, hi = np.percentile(seed_value, [2, 98])
         value_ok = (sp.value >= lo / o.value_ratio) & (sp.value <= hi * o.value_ratio)
         # What lies above the horizon is certainly not floor (walls, doors, ceiling): a
@@ -747,7 +755,7 @@ class FloorExpander:
             return np.zeros(sp.count)
         keep = np.linspace(0, len(negatives) - 1, min(len(negatives), self.options.max_references))
         negatives = negatives[keep.astype(int)]
-        return np.einsum('lb,rb->lr', sp.sharp_roots, sp.sharp_roots[negatives]).max(axis=1)
+        return similarities(sp.sharp_roots, sp.sharp_roots[negatives]).max(axis=1)
 
     def _similarity_min(self, seed_cross: np.ndarray) -> float:
         """The similarity a superpixel needs, learnt from how alike the seed's superpixels are.
