@@ -101,12 +101,12 @@ class VerticalView:
         reduction = self._reduction(image)
         band = slice(first, stop)
         if nearest:
-            map_u, map_v = self._maps(reduction)
-            cv2.remap(image, map_u[band], map_v[band], cv2.INTER_NEAREST, dst=out[band],
+            map_u, map_v = self._maps(reduction, band)
+            cv2.remap(image, map_u, map_v, cv2.INTER_NEAREST, dst=out[band],
                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        else:
-            fixed, fraction = self._fixed_maps(reduction)
-            cv2.remap(image, fixed[band], fraction[band], cv2.INTER_LINEAR, dst=out[band],
+        else:   # fixed-point tables: bilinear remaps about twice as fast
+            fixed, fraction = cv2.convertMaps(*self._maps(reduction, band), cv2.CV_16SC2)
+            cv2.remap(image, fixed, fraction, cv2.INTER_LINEAR, dst=out[band],
                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         return out
 
@@ -114,9 +114,10 @@ class VerticalView:
         """The fisheye image (full size or reduced) bilinearly sampled at float view coordinates
         (any shape, float32): one interpolation from the fisheye, not two through the view."""
         reduction = self._reduction(image)
-        map_u, map_v = self._maps(reduction)
-        u = cv2.remap(map_u, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-10.0)
-        v = cv2.remap(map_v, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-10.0)
+        outside = float(OUTSIDE_PX)
+        u = cv2.remap(self.map_u, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=outside)
+        v = cv2.remap(self.map_v, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=outside)
+        u, v = _reduced(u, reduction), _reduced(v, reduction)
         return cv2.remap(image, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
 
     def _reduction(self, image: np.ndarray) -> int:
@@ -130,23 +131,9 @@ class VerticalView:
                              'reduced by an integer factor')
         return factor
 
-    def _maps(self, reduction: int) -> tuple[np.ndarray, np.ndarray]:
-        """Float tables into the fisheye reduced by `reduction` (pixel centres: full-size u is
-        reduced (u + 0.5) / r - 0.5; the -10 outside the fisheye stays outside)."""
-        if reduction == 1:
-            return self.map_u, self.map_v
-        key = ('float', reduction)
-        if key not in self.tables:
-            scale, shift = np.float32(1.0 / reduction), np.float32(0.5 / reduction - 0.5)
-            self.tables[key] = (self.map_u * scale + shift, self.map_v * scale + shift)
-        return self.tables[key]
-
-    def _fixed_maps(self, reduction: int) -> tuple[np.ndarray, np.ndarray]:
-        """The tables in OpenCV's fixed-point form (bilinear remaps about twice as fast)."""
-        key = ('fixed', reduction)
-        if key not in self.tables:
-            self.tables[key] = cv2.convertMaps(*self._maps(reduction), cv2.CV_16SC2)
-        return self.tables[key]
+    def _maps(self, reduction: int, band: slice = slice(None)) -> tuple[np.ndarray, np.ndarray]:
+        """Float tables of some view rows into the fisheye reduced by `reduction`."""
+        return _reduced(self.map_u[band], reduction), _reduced(self.map_v[band], reduction)
 
     @property
     def valid_u8(self) -> np.ndarray:
@@ -171,6 +158,14 @@ class VerticalView:
 
 
 OUTSIDE_PX = np.float32(-10.0)   # table value of view pixels outside the fisheye
+
+
+def _reduced(coords: np.ndarray, reduction: int) -> np.ndarray:
+    """Full-size fisheye coordinates in the fisheye reduced by `reduction` (pixel centres: u is
+    (u + 0.5) / r - 0.5 there; OUTSIDE_PX stays outside)."""
+    if reduction == 1:
+        return coords
+    return coords * np.float32(1.0 / reduction) + np.float32(0.5 / reduction - 0.5)
 
 
 def view_transform(plane: FloorPlane, T_fisheye_depth: np.ndarray) -> np.ndarray:
