@@ -341,6 +341,32 @@ def test_the_view_is_reused_while_the_plane_holds_still(doors_render):
     assert det.cache.builds == 2
 
 
+def test_the_view_keeps_its_tables_when_only_the_height_changes(doors_render):
+    img, mask, _ = doors_render
+    det = DoorDetector()
+    first = det.detect(img, mask, PLANE, RIG)
+    lower = det.detect(img, mask, chest_plane(height_m=1.25), RIG)
+    assert det.cache.builds == 1
+    assert lower.view.map_u is first.view.map_u                   # the same tables ...
+    assert lower.view.camera_height_m == pytest.approx(first.view.camera_height_m - 0.05, abs=1e-6)
+
+
+def test_a_half_size_image_finds_the_same_doors(doors_render):
+    """The node decodes JPEGs at half size: the doors (and their heights) stay where they are."""
+    img, mask, truth = doors_render
+    half = cv2.resize(img, (img.shape[1] // 2, img.shape[0] // 2), interpolation=cv2.INTER_AREA)
+    full = DoorDetector().detect(img, mask, PLANE, RIG)
+    reduced = DoorDetector().detect(half, mask, PLANE, RIG)
+    assert reduced.reason == '' and len(reduced.doors) == len(full.doors) == len(truth)
+    for door in reduced.doors:
+        twin = min(full.doors, key=lambda d: math.dist(d.centre_xyz, door.centre_xyz))
+        assert math.dist(twin.centre_xyz, door.centre_xyz) < 0.05 and twin.kind == door.kind
+        assert door.height_m == pytest.approx(twin.height_m, abs=0.06)
+    odd = cv2.resize(img, (img.shape[1] // 2 + 1, img.shape[0] // 2), interpolation=cv2.INTER_AREA)
+    bad = DoorDetector().detect(odd, mask, PLANE, RIG)
+    assert bad.bad_input and bad.doors == [] and 'reduced' in bad.reason
+
+
 def test_options_from_node_parameters_change_the_result(doors_render):
     img, mask, _ = doors_render
     narrow = door_options(width_min_m=0.6, width_max_m=0.7, max_distance_m=6.0, door_height_min_m=1.9,
