@@ -205,7 +205,9 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     assert all(0 <= r <= 20 for r in scan_to_ranges(sectors))
     assert COMMAND.search(graph.got['command'][-1].data), graph.got['command'][-1].data
     overlay = next(m for m in graph.got['overlay'] if stamp_to_ns(m.header.stamp) == stamp)
-    assert overlay.encoding == 'bgr8' and (overlay.width, overlay.height) == (MODEL.width, MODEL.height)
+    # The picture may be scaled down (overlay's output_scale), never distorted or enlarged.
+    assert overlay.encoding == 'bgr8' and 160 <= overlay.width <= MODEL.width
+    assert abs(overlay.height / overlay.width - MODEL.height / MODEL.width) < 0.01
     picture = image_to_array(overlay)
     assert picture.std() > 5                                                      # drawn on, not blank
     assert graph.spin_until(lambda: list(graph.wav_dir.glob('*.wav')), 20.0), 'no WAV file written'
