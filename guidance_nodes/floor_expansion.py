@@ -447,6 +447,13 @@ def _touching(selected: np.ndarray, starts: np.ndarray, neighbours: np.ndarray) 
     return out
 
 
+def _per_bin(bins: np.ndarray, flags: np.ndarray) -> np.ndarray:
+    """flags (n_bins,) bool looked up for every pixel's colour bin (uint8 bins: one cv2.LUT)."""
+    table = np.zeros(256, np.uint8)
+    table[:len(flags)] = flags
+    return cv2.LUT(bins, table).view(bool)
+
+
 def _smooth(mask: np.ndarray) -> np.ndarray:
     """A 3x3 majority vote: isolated pixels of a rare colour (noise) do not punch holes."""
     return cv2.blur(mask.view(np.uint8), (3, 3)) * 9 >= 5 if mask.dtype == bool else mask
@@ -524,7 +531,7 @@ class Superpixels:
 
     def share(self, mask: np.ndarray) -> np.ndarray:
         """Share of each superpixel's pixels inside mask (h, w) bool."""
-        return np.bincount(self.labels.ravel(), weights=mask.ravel().view(np.uint8), minlength=self.count) / self.area
+        return np.bincount(self.labels.ravel()[mask.ravel()], minlength=self.count) / self.area
 
 
 class FloorExpander:
@@ -537,7 +544,10 @@ class FloorExpander:
         self.depth = depth_model(rig.depth)
         self.grid = working_grid(self.model, options.work_scale)
         h, w = self.grid.shape
-        self._engine = SuperpixelEngine(w, h, options)
+        # SEEDS runs over the columns the image circle spans (nothing outside it is floor).
+        cols = np.flatnonzero(self.grid.valid.any(axis=0))
+        self._columns = (int(cols[0]), int(cols[-1]) + 1) if len(cols) else (0, w)
+        self._engine = SuperpixelEngine(self._columns[1] - self._columns[0], h, options)
         self._full_valid = self.model.pixel_rays()[1]
 
     def image_problem(self, bgr: np.ndarray) -> str:
@@ -642,10 +652,10 @@ class FloorExpander:
                             similarity_min=similarity_min,
                             reference_min=o.neighbour_reference_min + similarity_min - o.similarity_min)
         mask_small = floor[sp.labels] & below
-        support = references.max(axis=0)[sp.bins]
-        colour_ok = _smooth(support >= o.pixel_support_min)
+        support = references.max(axis=0)
+        colour_ok = _smooth(_per_bin(sp.bins, support >= o.pixel_support_min))
         # A stricter per-pixel colour test for pixels of refused superpixels (their floor part).
-        colour_strict = _smooth(support >= o.border_support_min)
+        colour_strict = _smooth(_per_bin(sp.bins, support >= o.border_support_min))
         if o.pixel_support_min > 0:
             # Inside floor superpixels, drop pixels of colours no reference has (their borders).
             mask_small &= colour_ok
@@ -692,7 +702,10 @@ class FloorExpander:
         small = cv2.resize(bgr[:h * o.work_scale, :w * o.work_scale], (w, h), interpolation=cv2.INTER_AREA)
         hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
         lab = cv2.cvtColor(small, cv2.COLOR_BGR2Lab)
-        labels, count = self._engine.labels(lab)
+        c0, c1 = self._columns
+        labels, count = self._engine.labels(np.ascontiguousarray(lab[:, c0:c1]))
+        if (c0, c1) != (0, w):
+            labels = cv2.copyMakeBorder(labels, 0, 0, c0, w - c1, cv2.BORDER_REPLICATE)
         bins, n_bins = colour_bins(hsv, o)
         flat = labels.ravel()
         area = np.maximum(np.bincount(flat, minlength=count), 1).astype(np.float32)
