@@ -37,7 +37,7 @@ class HypothesisOptions:
     min_inside_on_wall: float = 0.8     # 'inner' pairs: share of the boundary between them on the line
     max_distance_m: float = 6.0         # jambs further than this are not paired
     max_incidence_deg: float = 75.0     # the wall seen too obliquely gives unreliable widths
-    bearing_error_px: float = 1.5       # how well a jamb's column is known
+    bearing_error_px: float = 1.0       # how well a jamb's column is known (sub-column bearings)
     jamb_window_px: int = 4             # columns just outside a jamb checked for an occluder
     max_along_error_m: float = 0.1      # pairs placed less precisely than this are not doors
     guess_slack: tuple[float, float] = (0.66, 1.6)   # pairs whose first guess of the width is outside

@@ -314,6 +314,7 @@ class LineOptions:
     min_span_px: int = 12               # shorter spans (far away) are not trusted
     foot_window_px: int = 4             # the foot of a line: the nearest floor boundary this close
     min_separation_px: int = 3          # non-maximum suppression along the columns
+    min_seen: float = 0.9               # share of a span inside the fisheye for it to be scored
 
 
 def edge_map(view_bgr: np.ndarray, *, gradient_min: float) -> np.ndarray:
@@ -382,7 +383,7 @@ def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions
     r0 = np.clip(np.nan_to_num(row_high, nan=0).round().astype(int), 0, h)
     r1 = np.clip(np.nan_to_num(row_low, nan=0).round().astype(int) + 1, 0, h)
     seen = column_sums(view.valid_integral, r0, r1)
-    ok &= (r1 - r0 >= options.min_span_px) & (seen >= 0.9 * (r1 - r0))
+    ok &= (r1 - r0 >= options.min_span_px) & (seen >= options.min_seen * (r1 - r0))
     return distance, r0, r1, ok
 
 

@@ -42,7 +42,9 @@ class VerifyOptions:
     wall_foot_m: tuple[float, float] = (0.02, 0.08)   # the wall's foot beside the door ...
     min_junction_contrast: float = 5.0  # ... must differ from the floor just in front of it (CIE76)
     floor_strip_m: tuple[float, float] = (0.02, 0.12)   # floor sampled this far in front of the wall
-    min_wall_contrast: float = 8.0      # CIE76 distance door <-> wall above and at least one side
+    min_wall_contrast: float = 8.0      # CIE76 distance door <-> wall at least on one side
+    above_contrast_share: float = 0.75  # ... and above its top edge this share of it (in bright
+    #   light the wall above and the door's top wash out alike; the top edge itself must still be sharp)
     min_top_step: float = 7.0           # CIE76 step of the rows' colour at the top edge
     top_band_m: float = 0.12            # bands compared above and below a candidate top edge
     top_trim_m: float = 0.04            # ... the band below may start up to this lower (a frame's trim)
@@ -156,7 +158,7 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     top = _fast_median(profile[_rows(z, height - 0.25, height - 0.06)], axis=0)
     above_colour = _block_colour(texture, above, inside)
     above_contrast = float(np.linalg.norm(above_colour - top)) if above_colour is not None else 0.0
-    if above_contrast < o.min_wall_contrast:
+    if above_contrast < o.above_contrast_share * o.min_wall_contrast:
         return Verification(False, f'no colour change at the top edge (dE {above_contrast:.0f})', height_m=height)
     if not _wall_continues_beside(texture, width_m, height, o):
         return Verification(False, 'nothing beside it runs on past its top edge (a wall between two '
