@@ -13,6 +13,7 @@ normal) and its origin at the fisheye's optical centre.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -179,6 +180,45 @@ def _coarse_positions(full: int, coarse: int) -> np.ndarray:
     return (np.arange(coarse) + 0.5) * full / coarse - 0.5
 
 
+RAY_TABLE_STEP_DEG = 0.2   # the angles a model's projection is tabulated at (see ray_table)
+FAR_OUTSIDE_PX = -1e5      # projection of a ray outside the image: interpolating with it stays outside
+
+
+@functools.lru_cache(maxsize=4)
+def ray_table(model: CameraModel) -> np.ndarray:
+    """float32 (T, P, 2) fisheye pixel of the ray theta = t * step off the optical axis, at
+    phi = p * step - pi around it (x right, y down), FAR_OUTSIDE_PX where not in the image.
+
+    The model's projection of a view's rays, every time the plane moves, costs more than the
+    rest of the view's tables; tabulated once per model at RAY_TABLE_STEP_DEG it is a bilinear
+    lookup (the projection is smooth: the lookup is within a thousandth of a pixel of it).
+    """
+    step = math.radians(RAY_TABLE_STEP_DEG)
+    theta = np.arange(0.0, model.max_angle_rad + 2 * step, step)
+    phi = np.arange(-math.pi, math.pi + 2 * step, step)      # a column past +pi: the seam interpolates
+    t, f = np.meshgrid(theta, phi, indexing='ij')
+    rays = np.stack([np.sin(t) * np.cos(f), np.sin(t) * np.sin(f), np.cos(t)], axis=-1).reshape(-1, 3)
+    uv, ok = model.project(rays)
+    table = np.where(ok[:, None], uv, FAR_OUTSIDE_PX).astype(np.float32).reshape(len(theta), len(phi), 2)
+    table.setflags(write=False)
+    return table
+
+
+def project_by_table(model: CameraModel, rays: np.ndarray) -> np.ndarray:
+    """float32 (N, 2) fisheye pixels of (N, 3) unit rays in the fisheye frame, looked up in the
+    model's ray_table (FAR_OUTSIDE_PX where not in the image)."""
+    table = ray_table(model)
+    step = math.radians(RAY_TABLE_STEP_DEG)
+    rays = np.asarray(rays, np.float64)
+    theta = np.arccos(np.clip(rays[:, 2], -1.0, 1.0))
+    phi = np.arctan2(rays[:, 1], rays[:, 0])
+    rows = (theta / step).astype(np.float32)[None, :]
+    cols = ((phi + math.pi) / step).astype(np.float32)[None, :]
+    uv = cv2.remap(table, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                   borderValue=(FAR_OUTSIDE_PX, FAR_OUTSIDE_PX))[0]
+    return uv
+
+
 def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
                spec: ViewSpec = ViewSpec()) -> VerticalView:
     """Project a coarse grid of view rays into the fisheye and interpolate it to full size.
@@ -196,8 +236,7 @@ def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
                                              np.cos(elevation) * np.sin(azimuth),
                                              np.sin(elevation)), axis=-1).reshape(-1, 3)
     R_fisheye_view = T_footprint_fisheye[:3, :3].T
-    uv, ok = model.project(rays_view @ R_fisheye_view.T)
-    uv = np.where(ok[:, None], uv, -1e5).astype(np.float32)   # far outside: interpolation stays invalid
+    uv = project_by_table(model, rays_view @ R_fisheye_view.T)   # far outside: interpolation stays invalid
     size = (spec.width_px, spec.height_px)
     map_u = cv2.resize(uv[:, 0].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
     map_v = cv2.resize(uv[:, 1].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
