@@ -24,8 +24,8 @@ import numpy as np
 from guidance_nodes.camera_models import CameraModel, fisheye_model
 from guidance_nodes.door_hypotheses import DoorHypothesis, HypothesisOptions, two_line_hypotheses
 from guidance_nodes.door_lines import (FloorBoundary, LineOptions, VerticalLine, VerticalView,
-                                       ViewCache, ViewSpec, edge_rows, floor_boundary, vertical_lines,
-                                       view_transform)
+                                       ViewCache, ViewSpec, edge_rows, floor_boundary, line_spans,
+                                       vertical_lines, view_transform)
 from guidance_nodes.door_verification import VerifyOptions, Verification, jamb_insets, verify, wall_texture
 from guidance_nodes.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.rig import Rig
@@ -127,16 +127,19 @@ class DoorDetector:
             return DoorResult(doors=[], reason=f'camera {T_now[2, 3]:.2f} m above the floor plane')
         view = self.cache.get(model, T_now)
         T_out_view = T_now @ invert_transform(view.T_footprint_fisheye)
-        floor_view = view.sample(floor_mask, nearest=True)
-        boundary = floor_boundary(view, floor_view)
+        # The floor lies below the horizon: rows above it are never a usable floor boundary.
+        horizon_row = max(int(math.floor(float(view.row_of_elevation(0.0)))) - 1, 0)
+        floor_view = view.sample(floor_mask, nearest=True, rows=(horizon_row, view.spec.height_px))
+        boundary = floor_boundary(view, floor_view, first_row=horizon_row)
         result = DoorResult(doors=[], view=view, boundary=boundary, timings_ms=timings)
         if not np.isfinite(boundary.distance_m).any():
             result.reason = 'no floor boundary in view'
             return result
-        result.view_bgr = view_bgr = view.sample(bgr, rows=edge_rows(view, boundary, self.options.lines))
+        spans = line_spans(view, boundary, self.options.lines)
+        result.view_bgr = view_bgr = view.sample(bgr, rows=edge_rows(view, spans))
         timings['view'] = _ms(t0)
         t = time.perf_counter()
-        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=self.options.lines)
+        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=self.options.lines, spans=spans)
         timings['lines'] = _ms(t)
         t = time.perf_counter()
         result.hypotheses = two_line_hypotheses(view, boundary, result.lines, options=self.options.hypotheses)

@@ -291,17 +291,21 @@ class FloorBoundary:
 
 
 def floor_boundary(view: VerticalView, floor_view: np.ndarray, *, close_px: int = 9,
-                   min_depression_deg: float = 1.0, max_distance_m: float = 10.0) -> FloorBoundary:
-    """Top of the floor run that starts at the lowest floor pixel of each column."""
+                   min_depression_deg: float = 1.0, max_distance_m: float = 10.0,
+                   first_row: int = 0) -> FloorBoundary:
+    """Top of the floor run that starts at the lowest floor pixel of each column (only rows from
+    first_row on are looked at: the rest of floor_view may be left unsampled)."""
+    below = floor_view[first_row:]
     if close_px > 1:   # bridge small holes (markers, reflections) so a run does not stop early
-        floor_view = cv2.morphologyEx(floor_view, cv2.MORPH_CLOSE, np.ones((close_px, 1), np.uint8))
-    floor = floor_view > 0
-    h, w = floor.shape
-    row1 = np.arange(1, h + 1, dtype=np.int16)[:, None]           # row index + 1 (0: none)
+        below = cv2.morphologyEx(below, cv2.MORPH_CLOSE, np.ones((close_px, 1), np.uint8))
+    floor = below > 0
+    h, w = floor_view.shape
+    row1 = np.arange(first_row + 1, h + 1, dtype=np.int16)[:, None]   # row index + 1 (0: none)
     lowest = np.max(floor * row1, axis=0) - 1                     # lowest floor row, -1 if none
     any_floor = lowest >= 0
     gap = ~floor & (row1 <= lowest[None, :])                      # non-floor above the lowest floor
     above_gap = np.max(gap * row1, axis=0) - 1
+    above_gap[any_floor & (above_gap < first_row)] = first_row - 1   # the run reaches first_row
     top = (above_gap + 1).astype(float)
     top[~any_floor] = np.nan
     # The boundary must lie inside the fisheye: the pixel above it must be a seen non-floor pixel.
@@ -383,14 +387,23 @@ def nearest_foot(boundary: FloorBoundary, window_px: int) -> np.ndarray:
     return best
 
 
+def nearest_foot_distance(boundary: FloorBoundary, window_px: int) -> np.ndarray:
+    """Per column: the distance of the nearest boundary foot within +-window (NaN if none), as
+    boundary.distance_m[nearest_foot(...)], by one minimum filter."""
+    dist = np.nan_to_num(boundary.distance_m, nan=np.inf).astype(np.float32)[None, :]
+    near = cv2.erode(dist, np.ones((1, 2 * window_px + 1), np.uint8), borderType=cv2.BORDER_REPLICATE)[0]
+    return np.where(np.isfinite(near), near, np.nan).astype(float)
+
+
 def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary, *,
-                   options: LineOptions = LineOptions()) -> tuple[list[VerticalLine], np.ndarray]:
+                   options: LineOptions = LineOptions(), spans: tuple | None = None
+                   ) -> tuple[list[VerticalLine], np.ndarray]:
     """Columns with edge support over the span of a door post standing on the floor boundary.
 
     Edges are computed only over the rows some column's span covers.
     """
     w = view_bgr.shape[1]
-    distance, r0, r1, ok = line_spans(view, boundary, options)
+    distance, r0, r1, ok = spans if spans is not None else line_spans(view, boundary, options)
     span = r1 - r0
     if not ok.any():
         return [], np.zeros(w)
@@ -413,7 +426,7 @@ def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions
     """Per column: the foot distance, the view rows r0 .. r1 - 1 a door post standing there covers,
     and whether the column can be scored (span long enough and seen)."""
     h = view.spec.height_px
-    distance = boundary.distance_m[nearest_foot(boundary, options.foot_window_px)]
+    distance = nearest_foot_distance(boundary, options.foot_window_px)
     height = view.camera_height_m
     with np.errstate(invalid='ignore'):
         row_low = view.row_of_elevation(np.arctan2(options.span_low_m - height, distance))
@@ -426,10 +439,10 @@ def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions
     return distance, r0, r1, ok
 
 
-def edge_rows(view: VerticalView, boundary: FloorBoundary, options: LineOptions = LineOptions()
-              ) -> tuple[int, int]:
-    """(first, stop) view rows the line stage reads (its spans, a row more each side for the Sobel)."""
-    _distance, r0, r1, ok = line_spans(view, boundary, options)
+def edge_rows(view: VerticalView, spans: tuple) -> tuple[int, int]:
+    """(first, stop) view rows the line stage reads for these line_spans (a row more each side for
+    the Sobel)."""
+    _distance, r0, r1, ok = spans
     if not ok.any():
         return 0, 0
     return max(int(r0[ok].min()) - 1, 0), min(int(r1[ok].max()) + 1, view.spec.height_px)

@@ -18,6 +18,8 @@ from sensor_msgs.msg import CompressedImage, Image
 from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import paths, topics
+from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.door_lines import ray_table
 from guidance_nodes.door_detection import REDUCTIONS, DoorDetector, DoorOptions, door_options
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
@@ -60,6 +62,7 @@ class DoorDetectionNode(Node):
         r, f = p.image_reduction, self.rig.fisheye
         self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
         self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[4:]}))
+        ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
         self.images, self.planes = StampCache(tolerance, capacity=10), StampCache(tolerance, capacity=30)
