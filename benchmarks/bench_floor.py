@@ -1,18 +1,22 @@
 #!/usr/bin/env python3
 """Benchmark and score the two floor stages over the bundled bags' frames.
 
-usage: bench_floor.py [--min-frames 50] [--bags DIR ...] [--no-open3d] [--pictures DIR]
+usage: bench_floor.py [--min-frames 50] [--bags DIR ...] [--no-open3d] [--pictures DIR] [--threads N]
 
 Runs stage 1 (floor_plane) on every depth frame and stage 2 (floor_expansion) on every fisheye
 frame paired with it (exact stamp, else nearest within 0.04 s), looping over the bags until at
 least --min-frames fisheye frames were timed. Prints per-stage medians (ms) and frames/s, the
 machine's load, the Open3D voxel-grid + segment_plane alternative for comparison, and the
-floor scores per case in the form of the paper's Table IV (from the first pass).
+floor scores per case in the form of the paper's Table IV (from the first pass). BLAS runs
+single-threaded, as the launcher runs the nodes; --threads sets OpenCV's threads (default: its own).
 """
 from __future__ import annotations
 
 import argparse
 import os
+
+for _name in ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS'):   # before numpy loads
+    os.environ.setdefault(_name, '1')
 import statistics
 import sys
 import time
@@ -143,7 +147,10 @@ def main() -> int:
     parser.add_argument('--no-open3d', action='store_true')
     parser.add_argument('--pictures', type=Path, help='write error pictures (green right, red false, '
                         'yellow missed) of two frames per case here')
+    parser.add_argument('--threads', type=int, help="cv2.setNumThreads (default: OpenCV's own)")
     args = parser.parse_args()
+    if args.threads is not None:
+        cv2.setNumThreads(args.threads)
     bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
     if not bag_dirs:
         print(f'no bags in {paths.bags_dir()}')
@@ -169,7 +176,8 @@ def main() -> int:
 
     print(f'{len(timings["floor_plane"])} depth frames, {len(timings["floor_expansion"])} fisheye frames '
           f'({passes} passes over {len(bags)} bags); {os.cpu_count()} cores, load average '
-          f'{load_before[0]:.2f} before, {load_after[0]:.2f} after (other work shares this machine)')
+          f'{load_before[0]:.2f} before, {load_after[0]:.2f} after (other work shares this machine); '
+          f'OpenCV threads {cv2.getNumThreads()}')
     print('wall-clock ms per frame; (cpu) = CPU time of this process, which the other work inflates less')
     print(f'{"stage":28s} {"median ms":>10s} {"p90 ms":>8s} {"frames/s":>9s}')
     for stage, values in timings.items():

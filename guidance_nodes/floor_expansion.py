@@ -98,6 +98,7 @@ class ExpansionOptions:
     body_radius_m: float = 0.12         # the wearer, a cylinder behind the rig that hides the floor (0: off)
     body_offset_m: float = 0.18         # its axis this far behind the camera's foot point (front 6 cm)
     max_area_distance_m: float = 20.0   # floor beyond this range is not counted in A1/A2
+    area_stride_px: int = 4             # A1 from every n-th depth pixel (its footprint varies smoothly)
 
 
 @dataclass(frozen=True)
@@ -319,28 +320,28 @@ class SuperpixelEngine:
 
 
 @functools.lru_cache(maxsize=4)
-def _bin_tables(options: ExpansionOptions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per 8-bit level, (256, 1, 3) uint8 lookup tables for cv2.LUT over an HSV image.
+def _bin_tables(options: ExpansionOptions) -> dict[str, np.ndarray]:
+    """Per 8-bit level, uint8 lookup tables for cv2.LUT over one HSV channel each.
 
-    chroma: the chromatic bin's parts (hue bin * saturation_bins, saturation bin, 0); grey: the
-    achromatic bin's parts (coarse tint + 1, 'too grey for a hue' flag 255, first bin of the
-    brightness level's tints); tinted: (0, 'tinted enough' flag 255, 'bright enough' flag 255).
+    hue / sat: the chromatic bin's parts (hue bin * saturation_bins, saturation bin); grey (of
+    the saturation) and dark (of the value): 255 where a pixel is too grey or dark for a hue;
+    value: the first achromatic bin of the brightness level; tint (of the hue) and tinted (of
+    the saturation, 255 where it is enough): the coarse tint added to it.
     """
     o = options
     level = np.arange(256)
-    zero = np.zeros(256, int)
-    hue = np.minimum(level * o.hue_bins // 180, o.hue_bins - 1) * o.saturation_bins
-    sat = level * o.saturation_bins // 256
     on = o.achromatic_value_bins > 0
-    grey_s = (level < o.achromatic_saturation_max) & on
-    tints = 1 + o.achromatic_tint_bins
-    value = o.hue_bins * o.saturation_bins + (level * max(o.achromatic_value_bins, 1) // 256) * tints
-    tint = 1 + np.minimum(level * o.achromatic_tint_bins // 180, max(o.achromatic_tint_bins - 1, 0))
-    tinted_s = (level >= o.achromatic_tint_saturation_min) & (o.achromatic_tint_bins > 0)
-    light_v = level >= o.achromatic_value_min
-    as_lut = lambda *cols: np.stack(cols, axis=1).astype(np.uint8).reshape(256, 1, 3)   # noqa: E731
-    return (as_lut(hue, sat, zero), as_lut(tint * (o.achromatic_tint_bins > 0), grey_s * 255, value),
-            as_lut(zero, tinted_s * 255, light_v * 255))
+    tints = o.achromatic_tint_bins
+    table = {
+        'hue': np.minimum(level * o.hue_bins // 180, o.hue_bins - 1) * o.saturation_bins,
+        'sat': level * o.saturation_bins // 256,
+        'grey': ((level < o.achromatic_saturation_max) & on) * 255,
+        'dark': ((level < o.achromatic_value_min) & on) * 255,
+        'value': o.hue_bins * o.saturation_bins + (level * max(o.achromatic_value_bins, 1) // 256) * (1 + tints),
+        'tint': (1 + np.minimum(level * tints // 180, max(tints - 1, 0))) * (tints > 0),
+        'tinted': ((level >= o.achromatic_tint_saturation_min) & (tints > 0)) * 255,
+    }
+    return {k: v.astype(np.uint8) for k, v in table.items()}
 
 
 def n_colour_bins(options: ExpansionOptions) -> int:
@@ -361,16 +362,16 @@ def colour_bins(hsv: np.ndarray, options: ExpansionOptions) -> tuple[np.ndarray,
     n_bins = n_colour_bins(o)
     if n_bins > 256:
         raise ValueError(f'{n_bins} colour bins do not fit in 8 bits')
-    chroma, grey, tinted = _bin_tables(o)
-    h_part, s_part, _ = cv2.split(cv2.LUT(hsv, chroma))
-    index = cv2.add(h_part, s_part)
+    t = _bin_tables(o)
+    h, sat, v = cv2.split(hsv)
+    index = cv2.add(cv2.LUT(h, t['hue']), cv2.LUT(sat, t['sat']))
     if o.achromatic_value_bins > 0:
-        tint, grey_s, value = cv2.split(cv2.LUT(hsv, grey))
-        _, tinted_s, light_v = cv2.split(cv2.LUT(hsv, tinted))
-        flagged = cv2.bitwise_or(grey_s, cv2.bitwise_not(light_v))
+        dark = cv2.LUT(v, t['dark'])
+        value = cv2.LUT(v, t['value'])
         if o.achromatic_tint_bins > 0:
-            value = cv2.add(value, cv2.bitwise_and(tint, cv2.bitwise_and(tinted_s, light_v)))
-        cv2.copyTo(value, flagged, index)
+            keeps_tint = cv2.bitwise_and(cv2.LUT(sat, t['tinted']), cv2.bitwise_not(dark))
+            value = cv2.add(value, cv2.bitwise_and(cv2.LUT(h, t['tint']), keeps_tint))
+        cv2.copyTo(value, cv2.bitwise_or(cv2.LUT(sat, t['grey']), dark), index)
     return index, n_bins
 
 
@@ -585,7 +586,8 @@ class FloorExpander:
             got = None if depth_mask is None else depth_mask.shape
             return ExpansionResult(mask=empty, reason=f'depth floor mask is {got}, the rig says {depth_shape}')
         t0 = time.perf_counter()
-        a1 = floor_area_m2(depth_mask, self.depth, plane, max_distance_m=self.options.max_area_distance_m)
+        a1 = floor_area_m2(depth_mask, self.depth, plane, max_distance_m=self.options.max_area_distance_m,
+                           stride_px=self.options.area_stride_px)
         seeds = seed_mask(depth_mask, self.depth, plane, self.rig, self.model, self.grid,
                           coarse_stride_px=self.options.seed_stride_px)
         seen, under = obstacle_masks(obstacle_points, plane, self.rig, self.model, self.grid,
@@ -701,9 +703,8 @@ class FloorExpander:
         h, w = self.grid.shape
         small = cv2.resize(bgr[:h * o.work_scale, :w * o.work_scale], (w, h), interpolation=cv2.INTER_AREA)
         hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
-        lab = cv2.cvtColor(small, cv2.COLOR_BGR2Lab)
         c0, c1 = self._columns
-        labels, count = self._engine.labels(np.ascontiguousarray(lab[:, c0:c1]))
+        labels, count = self._engine.labels(cv2.cvtColor(np.ascontiguousarray(small[:, c0:c1]), cv2.COLOR_BGR2Lab))
         if (c0, c1) != (0, w):
             labels = cv2.copyMakeBorder(labels, 0, 0, c0, w - c1, cv2.BORDER_REPLICATE)
         bins, n_bins = colour_bins(hsv, o)
