@@ -109,23 +109,28 @@ def _offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, poin
     return delta, tolerance
 
 
+def _share(flags: np.ndarray) -> float:
+    """Share of True in a boolean array (NaN when empty, as ndarray.mean)."""
+    return np.count_nonzero(flags) / flags.size if flags.size else float('nan')
+
+
 def margin_verdict(delta: np.ndarray, tolerance: np.ndarray, along_m: np.ndarray,
                    options: HypothesisOptions) -> str:
     """'wall', 'front' (a pillar or an open leaf before it), 'behind' (the pair protrudes),
     'unseen' or 'mixed' for one margin: boundary offsets behind the wall line (m), their
     tolerances and the boundary points' positions along the line (m from the jamb, outwards)."""
     seen = np.isfinite(delta)
-    if len(delta) < 2 or seen.mean() < options.min_margin_seen:
+    if len(delta) < 2 or _share(seen) < options.min_margin_seen:
         return 'unseen'
     d, tol, s = delta[seen], tolerance[seen], along_m[seen]
     on = np.abs(d) <= tol
     # The wall must continue along the margin: points bunched at the jamb are a corner seen edge-on.
     spread = float(np.ptp(s[on])) if on.any() else 0.0
-    if on.mean() >= options.min_margin_on_wall and spread >= 0.5 * (options.margin_m - 0.05):
+    if _share(on) >= options.min_margin_on_wall and spread >= 0.5 * (options.margin_m - 0.05):
         return 'wall'
-    if (d > tol).mean() >= options.min_margin_behind:
+    if _share(d > tol) >= options.min_margin_behind:
         return 'behind'
-    if (d <= tol).mean() >= options.min_margin_front and not on.all():
+    if _share(d <= tol) >= options.min_margin_front and not on.all():
         return 'front'
     return 'mixed'
 
@@ -154,12 +159,12 @@ def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, 
         return 'too narrow in the view'
     delta, tol = _offsets(view, boundary, inside, foot_a, along, options)
     seen = np.isfinite(delta)
-    if seen.mean() < options.min_inside_seen:
+    if _share(seen) < options.min_inside_seen:
         return 'floor boundary between the jambs not seen'
-    in_front = (delta[seen] < -tol[seen]).mean()
+    in_front = _share(delta[seen] < -tol[seen])
     if in_front > options.max_inside_in_front:
         return f'something in front of the wall between the jambs ({in_front:.0%})'
-    on_line = (np.abs(delta[seen]) <= tol[seen]).mean()
+    on_line = _share(np.abs(delta[seen]) <= tol[seen])
     if variant == 'inner' and on_line < options.min_inside_on_wall:
         # The line was fitted to this stretch: a closed door's bottom is straight (a corner is not).
         return f'floor boundary between the jambs is not straight ({on_line:.0%} on the line)'
@@ -187,7 +192,7 @@ def fit_wall(points: np.ndarray, point: np.ndarray, direction: np.ndarray, toler
         near = points[offset <= tolerance_m]
         if len(near) < min_points or len(near) < 0.5 * len(points):
             return None
-        point = near.mean(axis=0)
+        point = near.sum(axis=0) / len(near)
         centred = near - point
         (sxx, sxy), (_syx, syy) = centred.T @ centred
         angle = 0.5 * math.atan2(2 * sxy, sxx - syy)     # the 2x2 scatter's main axis: the line

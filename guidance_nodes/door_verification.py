@@ -89,18 +89,16 @@ def wall_texture(view: VerticalView, fisheye_bgr: np.ndarray, hypothesis: DoorHy
     towards = -hypothesis.normal_xy                             # from the wall towards the wearer
     floor = rel[None, :, :] + depth[:, None, None] * towards    # (F, S, 2)
     wall_cols = view.col_of_azimuth(np.arctan2(rel[:, 1], rel[:, 0]))
-    wall_rows = view.row_of_elevation(np.arctan2((z_m - view.camera_height_m)[:, None],
-                                                 np.hypot(rel[:, 0], rel[:, 1])[None, :]))
+    wall_rows = view.row_of_elevation(np.arctan2((z_m - view.camera_height_m).astype(np.float32)[:, None],
+                                                 np.hypot(rel[:, 0], rel[:, 1]).astype(np.float32)[None, :]))
     floor_cols = view.col_of_azimuth(np.arctan2(floor[..., 1], floor[..., 0]))
     floor_rows = view.row_of_elevation(np.arctan2(-view.camera_height_m, np.hypot(floor[..., 0], floor[..., 1])))
     map_u = np.concatenate([np.broadcast_to(wall_cols, wall_rows.shape), floor_cols]).astype(np.float32)
     map_v = np.concatenate([wall_rows, floor_rows]).astype(np.float32)
     bgr = view.sample_at(fisheye_bgr, map_u, map_v)
     lab = cv2.cvtColor(bgr.astype(np.float32) * (1.0 / 255.0), cv2.COLOR_BGR2Lab)
-    cols, rows = np.rint(map_u[:len(z_m)]).astype(int), np.rint(map_v[:len(z_m)]).astype(int)
-    inside = (cols >= 0) & (cols < view.spec.width_px) & (rows >= 0) & (rows < view.spec.height_px)
-    seen = np.zeros(inside.shape, bool)
-    seen[inside] = view.valid[rows[inside], cols[inside]]
+    seen = cv2.remap(view.valid_u8, map_u[:len(z_m)], map_v[:len(z_m)], cv2.INTER_NEAREST,
+                     borderMode=cv2.BORDER_CONSTANT, borderValue=0) > 0     # the nearest view pixel is seen
     return WallTexture(lab=lab[:len(z_m)], seen=seen, z_m=z_m, s_m=s_m, floor_lab=lab[len(z_m):])
 
 
@@ -139,7 +137,7 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     if width_m - inset_a - inset_b < 0.3:
         return Verification(False, 'too oblique to verify')
     inside = (s >= inset_a) & (s <= width_m - inset_b)
-    if texture.seen[np.ix_(_rows(z, 0.0, o.door_height_min_m), inside)].mean() < o.min_seen_share:
+    if texture.seen[_block(_rows(z, 0.0, o.door_height_min_m), inside)].mean() < o.min_seen_share:
         return Verification(False, 'door not entirely inside the fisheye')
     colour = _block_colour(texture, _rows(z, 0.4, 1.7), inside)
     if colour is None:
@@ -173,8 +171,9 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     if min(contrasts) < o.min_wall_contrast / 2:
         return Verification(False, 'door colour continues beside a jamb', height_m=height)
     body = _rows(z, o.body_bottom_m, height - o.body_top_gap_m)
-    spread = np.linalg.norm(texture.lab[np.ix_(body, inside)] - profile[body, None, :], axis=2)
-    uniform = float((spread <= o.colour_tolerance).mean(axis=1).min())
+    offset = texture.lab[_block(body, inside)] - profile[body, None, :]
+    spread_sq = np.einsum('ijk,ijk->ij', offset, offset)                 # squared CIE76 distances
+    uniform = float((spread_sq <= o.colour_tolerance ** 2).mean(axis=1).min())
     if uniform < o.min_row_share:
         return Verification(False, f'not one uniform region ({uniform:.0%} in its worst row)', height_m=height)
     distinct = np.max([np.linalg.norm(profile[body] - p[body], axis=1) for p in sides], axis=0)
@@ -247,9 +246,9 @@ def _junction_contrast(texture: WallTexture, width_m: float, o: VerifyOptions) -
     foot = _rows(z, o.wall_foot_m[0], o.wall_foot_m[1])
     steps = []
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
-        if cols.sum() < 3 or not texture.seen[np.ix_(foot, cols)].all():
+        if cols.sum() < 3 or not texture.seen[_block(foot, cols)].all():
             continue
-        wall = _fast_median(texture.lab[np.ix_(foot, cols)].reshape(-1, 3), axis=0)
+        wall = _fast_median(texture.lab[_block(foot, cols)].reshape(-1, 3), axis=0)
         floor = _fast_median(texture.floor_lab[:, cols].reshape(-1, 3), axis=0)
         steps.append(float(np.linalg.norm(wall - floor)))
     return min(steps) if steps else float('inf')
@@ -269,7 +268,7 @@ def _side_profiles(texture: WallTexture, width_m: float, height_m: float, o: Ver
     rows = _rows(z, 0.1, min(height_m, 1.8))
     out = []
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
-        if cols.sum() < 3 or texture.seen[np.ix_(rows, cols)].mean() < 0.8:
+        if cols.sum() < 3 or texture.seen[_block(rows, cols)].mean() < 0.8:
             continue
         seen = texture.seen[:, cols]
         profile = _fast_median(texture.lab[:, cols], axis=1) if seen.all() \
@@ -322,16 +321,21 @@ def _span(mask: np.ndarray) -> slice | None:
     return slice(int(idx[0]), int(idx[-1]) + 1) if idx[-1] - idx[0] + 1 == len(idx) else None
 
 
+def _block(rows: np.ndarray, cols: np.ndarray) -> tuple:
+    """Index of the rows x cols block of a (Z, S, ...) texture array for boolean row and column
+    masks: two slices (a view) when both are one run, as they usually are, else np.ix_."""
+    r, c = _span(rows), _span(cols)
+    return (r, c) if r is not None and c is not None else np.ix_(np.flatnonzero(rows), np.flatnonzero(cols))
+
+
 def _block_colour(texture: WallTexture, rows: np.ndarray, cols: np.ndarray) -> np.ndarray | None:
     """Median colour of the seen pixels of a rows x cols block (None when it has fewer than 10
     pixels, or less than 80% of it is seen, or fewer than 10 seen)."""
-    r, c = _span(rows), _span(cols)
-    if not (isinstance(r, slice) and isinstance(c, slice)):
-        r, c = np.ix_(np.flatnonzero(rows), np.flatnonzero(cols))
-    seen = texture.seen[r, c]
+    block = _block(rows, cols)
+    seen = texture.seen[block]
     if seen.size < 10 or seen.sum() < 0.8 * seen.size:
         return None
-    values = texture.lab[r, c][seen]
+    values = texture.lab[block][seen]
     return _fast_median(values, axis=0) if len(values) >= 10 else None
 
 
