@@ -195,7 +195,7 @@ class DoorNodeWork:
         doors = result.doors if result else []
         header = make_header(capture.stamp_ns, topics.FOOTPRINT_FRAME)
         poses = poses_to_pose_array([d.pose_matrix() for d in doors], header)
-        markers = door_markers(doors, header)
+        markers = door_markers(doors, header, poses=poses.poses)
         t = _lap(stages, 'messages', t)
         serialize_message(poses), serialize_message(markers)
         _lap(stages, 'publish', t)

@@ -143,14 +143,15 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     if colour is None:
         return Verification(False, 'door region not seen')
     profile = _fast_median(texture.lab[:, inside], axis=1)                  # (Z, 3) row colours
-    height = _top_edge(z, profile, texture.seen[:, inside].mean(axis=1) >= 0.9, o)
+    row_seen = np.count_nonzero(texture.seen[:, inside], axis=1) / np.count_nonzero(inside)
+    height = _top_edge(z, profile, row_seen >= 0.9, o)
     if not o.door_height_min_m <= height <= o.door_height_max_m:
         return Verification(False, f'top edge at {height:.2f} m', height_m=height)
     sharp = _top_edge_share(texture, inside, height, o)
     if sharp < o.min_top_edge_share:
         return Verification(False, f'top edge is not a sharp line across the door ({sharp:.0%} of its '
                             'columns)', height_m=height)
-    above = _rows(z, height + 0.04, height + 0.25) & (texture.seen[:, inside].mean(axis=1) >= 0.8)
+    above = _rows(z, height + 0.04, height + 0.25) & (row_seen >= 0.8)
     if above.sum() * o.texture_step_m < o.min_above_seen_m:
         return Verification(False, 'wall above the door not seen', height_m=height)
     top = _fast_median(profile[_rows(z, height - 0.25, height - 0.06)], axis=0)
@@ -173,7 +174,7 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     body = _rows(z, o.body_bottom_m, height - o.body_top_gap_m)
     offset = texture.lab[_block(body, inside)] - profile[body, None, :]
     spread_sq = np.einsum('ijk,ijk->ij', offset, offset)                 # squared CIE76 distances
-    uniform = float((spread_sq <= o.colour_tolerance ** 2).mean(axis=1).min())
+    uniform = float(np.count_nonzero(spread_sq <= o.colour_tolerance ** 2, axis=1).min() / spread_sq.shape[1])
     if uniform < o.min_row_share:
         return Verification(False, f'not one uniform region ({uniform:.0%} in its worst row)', height_m=height)
     distinct = np.max([np.linalg.norm(profile[body] - p[body], axis=1) for p in sides], axis=0)

@@ -129,8 +129,9 @@ class DoorDetectionNode(Node):
                 self.health.set_value('last_result', result.reason or f'{len(doors)} door(s)')
                 self.health.set_value('detect_ms', f'{result.timings_ms.get("total", 0.0):.1f}')
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
-        self.poses_pub.publish(poses_to_pose_array([d.pose_matrix() for d in doors], header))
-        self.markers_pub.publish(door_markers(doors, header))
+        poses = poses_to_pose_array([d.pose_matrix() for d in doors], header)
+        self.poses_pub.publish(poses)
+        self.markers_pub.publish(door_markers(doors, header, poses=poses.poses))
         self.health.frame_out(time.monotonic() - arrived)
 
 
@@ -150,13 +151,14 @@ def fisheye_bgr(msg, reduction: int = 1) -> np.ndarray:
     return bgr
 
 
-def door_markers(doors, header, *, types=RCLPY):
-    """MarkerArray: DELETEALL, then one CUBE per door (pose at floor level, as the ground truth)."""
+def door_markers(doors, header, *, types=RCLPY, poses=None):
+    """MarkerArray: DELETEALL, then one CUBE per door (pose at floor level, as the ground truth);
+    `poses` are the doors' Pose messages when already made (those of the PoseArray)."""
     markers = [types.new('visualization_msgs/msg/Marker', header=header, ns='doors', id=0, action=3)]
     for i, d in enumerate(doors):
         markers.append(types.new(
             'visualization_msgs/msg/Marker', header=header, ns='doors', id=i, type=1, action=0,
-            pose=matrix_to_pose(d.pose_matrix(), types=types),
+            pose=poses[i] if poses is not None else matrix_to_pose(d.pose_matrix(), types=types),
             scale=types.new('geometry_msgs/msg/Vector3', x=d.thickness_m, y=d.width_m, z=d.height_m),
             color=types.new('std_msgs/msg/ColorRGBA', r=0.1, g=0.9, b=0.2, a=0.6)))
     return types.new('visualization_msgs/msg/MarkerArray', markers=markers)
