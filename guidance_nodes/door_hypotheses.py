@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from guidance_nodes.door_lines import FloorBoundary, VerticalLine, VerticalView
+from guidance_nodes.door_lines import FloorBoundary, VerticalLine, VerticalView, small_median
 
 
 @dataclass(frozen=True)
@@ -289,7 +289,7 @@ def _occluding(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, po
     cols = cols[(cols >= 0) & (cols < view.spec.width_px)]
     delta, tolerance = _offsets(view, boundary, cols, point, direction, options)
     seen = np.isfinite(delta)
-    return bool(seen.sum() >= 2 and np.median(delta[seen] + tolerance[seen]) < 0)
+    return bool(seen.sum() >= 2 and small_median(delta[seen] + tolerance[seen]) < 0)
 
 
 def _hypothesis(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,

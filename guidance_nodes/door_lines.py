@@ -470,8 +470,16 @@ def _peak_centre(score: np.ndarray, col: int) -> float:
 
 
 def _median(values: np.ndarray) -> float:
+    """Median of the finite values when they are the majority, else NaN."""
     finite = values[np.isfinite(values)]
-    return float(np.median(finite)) if len(finite) * 2 > len(values) else float('nan')
+    return small_median(finite) if len(finite) * 2 > len(values) else float('nan')
+
+
+def small_median(values: np.ndarray) -> float:
+    """np.median of a short 1-D array of finite values, without np.median's overhead."""
+    v = sorted(values.tolist())
+    k = len(v) // 2
+    return float(v[k]) if len(v) % 2 else (v[k - 1] + v[k]) / 2
 
 
 def _peaks(score: np.ndarray, min_score: float, separation: int) -> np.ndarray:
