@@ -664,11 +664,17 @@ class FloorExpander:
         if o.watershed:
             # Where colour cannot tell floor from wall (the superpixel resembles what lies above
             # the horizon nearly as much as the seed), the edge between them decides.
-            ambiguous = (contrast < o.watershed_contrast)[sp.labels]
-            flood = seeds
-            if o.watershed_near_m > 0:
-                flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
-            basin = self._watershed(sp.small, flood, horizon, obstacles)
+            unsure = contrast < o.watershed_contrast
+            ambiguous = unsure[sp.labels]
+            if np.any(unsure & floor) or o.border_completion:
+                flood = seeds
+                if o.watershed_near_m > 0:
+                    flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
+                basin = self._watershed(sp.small, flood, horizon, obstacles)
+            else:
+                # No floor superpixel is ambiguous: nothing for the edge to decide (the border
+                # band below keeps to unambiguous colours anyway).
+                basin = np.ones(ambiguous.shape, bool)
             mask_small &= ~ambiguous | basin
             if o.border_completion:
                 # Superpixels straddling the floor's border were refused whole; the watershed
