@@ -152,16 +152,20 @@ class DoorDetector:
 
     def _verify_all(self, result: DoorResult, view: VerticalView, bgr: np.ndarray,
                     T_out_view: np.ndarray) -> None:
-        """Verify the on-wall hypotheses, best line pairs first; one that would stand where a door
-        is verified already is only a candidate (non-maximum suppression would drop it anyway)."""
+        """Verify the on-wall hypotheses, best line pairs first. One that would stand where a door is
+        verified already, or whose line pair failed on the top edge with the other feet (the wall
+        above the same columns, a few centimetres nearer or further), is only a candidate."""
         o = self.options
         on_wall = [h for h in result.hypotheses if h.on_wall]
         on_wall.sort(key=lambda h: -(h.first.score + h.second.score))
         verified: list[Door] = []
+        failed_at_top: set[tuple[int, int]] = set()
         for h in on_wall[:o.max_hypotheses]:
             door = _hypothesis_door(h, T_out_view, height_m=o.verify.door_height_min_m,
                                     thickness_m=o.door_thickness_m, score=0.0, kind='hypothesis')
-            if any(math.dist(door.centre_xyz, k.centre_xyz) <= o.nms_distance_m for k in verified):
+            pair = (h.first.col, h.second.col)
+            if pair in failed_at_top or any(math.dist(door.centre_xyz, k.centre_xyz) <= o.nms_distance_m
+                                            for k in verified):
                 result.candidates.append(door)
                 continue
             texture = wall_texture(view, bgr, h, options=o.verify)
@@ -172,6 +176,8 @@ class DoorDetector:
             result.candidates.append(door)
             if v.ok:
                 verified.append(door)
+            elif v.at_top_edge:
+                failed_at_top.add(pair)
         result.doors = suppress_duplicates(verified, o.nms_distance_m)
 
 

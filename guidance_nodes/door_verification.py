@@ -61,6 +61,7 @@ class Verification:
     height_m: float = float('nan')
     kind: str = ''
     score: float = 0.0
+    at_top_edge: bool = False    # failed on the top edge: the same with the jambs' feet a little moved
 
 
 @dataclass(frozen=True)
@@ -146,11 +147,11 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     row_seen = np.count_nonzero(texture.seen[:, inside], axis=1) / np.count_nonzero(inside)
     height = _top_edge(z, profile, row_seen >= 0.9, o)
     if not o.door_height_min_m <= height <= o.door_height_max_m:
-        return Verification(False, f'top edge at {height:.2f} m', height_m=height)
+        return Verification(False, f'top edge at {height:.2f} m', height_m=height, at_top_edge=True)
     sharp = _top_edge_share(texture, inside, height, o)
     if sharp < o.min_top_edge_share:
         return Verification(False, f'top edge is not a sharp line across the door ({sharp:.0%} of its '
-                            'columns)', height_m=height)
+                            'columns)', height_m=height, at_top_edge=True)
     above = _rows(z, height + 0.04, height + 0.25) & (row_seen >= 0.8)
     if above.sum() * o.texture_step_m < o.min_above_seen_m:
         return Verification(False, 'wall above the door not seen', height_m=height)
@@ -158,7 +159,8 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
     above_colour = _block_colour(texture, above, inside)
     above_contrast = float(np.linalg.norm(above_colour - top)) if above_colour is not None else 0.0
     if above_contrast < o.above_contrast_share * o.min_wall_contrast:
-        return Verification(False, f'no colour change at the top edge (dE {above_contrast:.0f})', height_m=height)
+        return Verification(False, f'no colour change at the top edge (dE {above_contrast:.0f})', height_m=height,
+                            at_top_edge=True)
     if not _wall_continues_beside(texture, width_m, height, o):
         return Verification(False, 'nothing beside it runs on past its top edge (a wall between two '
                             'doors, not a door)', height_m=height)
