@@ -97,10 +97,32 @@ def wall_texture(view: VerticalView, fisheye_bgr: np.ndarray, hypothesis: DoorHy
     map_u = np.concatenate([np.broadcast_to(wall_cols, wall_rows.shape), floor_cols]).astype(np.float32)
     map_v = np.concatenate([wall_rows, floor_rows]).astype(np.float32)
     bgr = view.sample_at(fisheye_bgr, map_u, map_v)
-    lab = cv2.cvtColor(bgr.astype(np.float32) * (1.0 / 255.0), cv2.COLOR_BGR2Lab)
+    lab = bgr_to_lab(bgr)
     seen = cv2.remap(view.valid_u8, map_u[:len(z_m)], map_v[:len(z_m)], cv2.INTER_NEAREST,
                      borderMode=cv2.BORDER_CONSTANT, borderValue=0) > 0     # the nearest view pixel is seen
     return WallTexture(lab=lab[:len(z_m)], seen=seen, z_m=z_m, s_m=s_m, floor_lab=lab[len(z_m):])
+
+
+_SRGB_LINEAR = np.where(np.arange(256) <= 10.31475, np.arange(256) / 255.0 / 12.92,
+                        ((np.arange(256) / 255.0 + 0.055) / 1.055) ** 2.4).astype(np.float32)
+# sRGB (D65) -> XYZ over the white point, as (B, G, R) columns: cv2.transform gives X, Y, Z.
+_BGR_TO_XYZ = (np.array([[0.412453, 0.357580, 0.180423], [0.212671, 0.715160, 0.072169],
+                         [0.019334, 0.119193, 0.950227]]) / np.array([[0.950456], [1.0], [1.088754]]))[:, ::-1]
+_BGR_TO_XYZ = _BGR_TO_XYZ.astype(np.float32)
+_LAB_EPSILON = 216.0 / 24389.0
+
+
+def bgr_to_lab(bgr: np.ndarray) -> np.ndarray:
+    """float32 CIE Lab (L 0..100) of a uint8 BGR image, as cv2.cvtColor of bgr / 255 to Lab
+    (within 0.35) but exact: the sRGB curve by a table of the 256 levels, the cube root by cv2.pow
+    (several times cheaper than OpenCV's float conversion on the small textures here)."""
+    xyz = cv2.transform(_SRGB_LINEAR[bgr], _BGR_TO_XYZ)
+    f = cv2.pow(xyz, 1.0 / 3.0)
+    low = xyz <= _LAB_EPSILON
+    if low.any():   # the linear part near black
+        f = np.where(low, xyz * np.float32(24389.0 / 27.0 / 116.0) + np.float32(16.0 / 116.0), f)
+    fx, fy, fz = cv2.split(f)
+    return cv2.merge([116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)])
 
 
 def _rows(z_m: np.ndarray, low: float, high: float) -> np.ndarray:
