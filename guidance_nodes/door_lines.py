@@ -180,43 +180,51 @@ def _coarse_positions(full: int, coarse: int) -> np.ndarray:
     return (np.arange(coarse) + 0.5) * full / coarse - 0.5
 
 
-RAY_TABLE_STEP_DEG = 0.2   # the angles a model's projection is tabulated at (see ray_table)
+RAY_TABLE_STEP = 0.003     # grid step of a model's projection table (stereographic units, ~0.17 deg at 90 deg)
 FAR_OUTSIDE_PX = -1e5      # projection of a ray outside the image: interpolating with it stays outside
+
+
+def _table_extent(model: CameraModel) -> float:
+    """Half the side of the stereographic square the table covers (the field of view and a margin)."""
+    return math.tan(min(model.max_angle_rad, math.radians(175.0)) / 2) + 4 * RAY_TABLE_STEP
 
 
 @functools.lru_cache(maxsize=4)
 def ray_table(model: CameraModel) -> np.ndarray:
-    """float32 (T, P, 2) fisheye pixel of the ray theta = t * step off the optical axis, at
-    phi = p * step - pi around it (x right, y down), FAR_OUTSIDE_PX where not in the image.
+    """float32 (N, N, 3): fisheye pixel (u, v) of the ray whose stereographic coordinates
+    (x, y) / (1 + z) are (col, row) * RAY_TABLE_STEP - extent, and 1 where it is in the image
+    (else 0, and u = v = FAR_OUTSIDE_PX).
 
     The model's projection of a view's rays, every time the plane moves, costs more than the
-    rest of the view's tables; tabulated once per model at RAY_TABLE_STEP_DEG it is a bilinear
-    lookup (the projection is smooth: the lookup is within a thousandth of a pixel of it).
+    rest of the view's tables; tabulated once per model it is a bilinear lookup without any
+    trigonometry (the projection is smooth: the lookup is within a few hundredths of a pixel).
     """
-    step = math.radians(RAY_TABLE_STEP_DEG)
-    theta = np.arange(0.0, model.max_angle_rad + 2 * step, step)
-    phi = np.arange(-math.pi, math.pi + 2 * step, step)      # a column past +pi: the seam interpolates
-    t, f = np.meshgrid(theta, phi, indexing='ij')
-    rays = np.stack([np.sin(t) * np.cos(f), np.sin(t) * np.sin(f), np.cos(t)], axis=-1).reshape(-1, 3)
+    extent = _table_extent(model)
+    grid = np.arange(-extent, extent + RAY_TABLE_STEP / 2, RAY_TABLE_STEP)
+    a, b = np.meshgrid(grid, grid)                       # a: x direction (columns), b: y (rows)
+    r2 = a * a + b * b
+    rays = np.stack([2 * a, 2 * b, 1 - r2], axis=-1).reshape(-1, 3) / (1 + r2).reshape(-1, 1)
     uv, ok = model.project(rays)
-    table = np.where(ok[:, None], uv, FAR_OUTSIDE_PX).astype(np.float32).reshape(len(theta), len(phi), 2)
+    table = np.concatenate([np.where(ok[:, None], uv, FAR_OUTSIDE_PX), ok[:, None]], axis=1)
+    table = table.astype(np.float32).reshape(len(grid), len(grid), 3)
     table.setflags(write=False)
     return table
 
 
 def project_by_table(model: CameraModel, rays: np.ndarray) -> np.ndarray:
     """float32 (N, 2) fisheye pixels of (N, 3) unit rays in the fisheye frame, looked up in the
-    model's ray_table (FAR_OUTSIDE_PX where not in the image)."""
+    model's ray_table (FAR_OUTSIDE_PX where not in the image or next to its edge)."""
     table = ray_table(model)
-    step = math.radians(RAY_TABLE_STEP_DEG)
+    extent = _table_extent(model)
     rays = np.asarray(rays, np.float64)
-    theta = np.arccos(np.clip(rays[:, 2], -1.0, 1.0))
-    phi = np.arctan2(rays[:, 1], rays[:, 0])
-    rows = (theta / step).astype(np.float32)[None, :]
-    cols = ((phi + math.pi) / step).astype(np.float32)[None, :]
-    uv = cv2.remap(table, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                   borderValue=(FAR_OUTSIDE_PX, FAR_OUTSIDE_PX))[0]
-    return uv
+    scale = 1.0 / (np.maximum(1.0 + rays[:, 2], 1e-6) * RAY_TABLE_STEP)   # behind the camera: far off the table
+    cols = np.clip(rays[:, 0] * scale + extent / RAY_TABLE_STEP, -10.0, len(table) + 10.0)
+    rows = np.clip(rays[:, 1] * scale + extent / RAY_TABLE_STEP, -10.0, len(table) + 10.0)
+    looked_up = cv2.remap(table, cols.astype(np.float32)[None, :], rows.astype(np.float32)[None, :],
+                          cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                          borderValue=(FAR_OUTSIDE_PX, FAR_OUTSIDE_PX, 0.0))[0]
+    inside = looked_up[:, 2] > 0.999           # all four table entries are in the image
+    return np.where(inside[:, None], looked_up[:, :2], np.float32(FAR_OUTSIDE_PX))
 
 
 def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
