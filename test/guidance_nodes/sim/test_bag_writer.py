@@ -1,6 +1,7 @@
 """guidance-sim writes complete, reproducible rosbag2 folders and never overwrites one."""
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import subprocess
@@ -12,6 +13,9 @@ import pytest
 import yaml
 from rosbags.highlevel import AnyReader
 
+from guidance_nodes import topics
+from msg_adapters import ROSBAGS, colour_image_to_bgr
+
 from guidance_nodes.paths import bags_dir, default_rig_file, shared_data_dir
 from guidance_nodes.rig import load_rig
 from guidance_nodes.sim import cli
@@ -19,28 +23,66 @@ from guidance_nodes.sim.cases import get_case
 from guidance_nodes.sim.generate import FisheyeSample, generate
 
 
-def _raw_messages(bag: Path, limit_stamp_ns: int | None = None) -> list[tuple[str, int, bytes]]:
+def _raw_messages(bag: Path, limit_stamp_ns: int | None = None) -> list[tuple[str, int, str, bytes]]:
     out = []
     with AnyReader([bag]) as reader:
         for conn, log_ns, raw in reader.messages():
             if limit_stamp_ns is None or log_ns <= limit_stamp_ns:
-                out.append((conn.topic, log_ns, bytes(raw)))
+                out.append((conn.topic, log_ns, conn.msgtype, bytes(raw)))
     return sorted(out)
 
 
+def _assert_same_picture(fresh: object, bundled: object, what: str) -> None:
+    """The same rendered JPEG picture, to within what JPEG makes of a rare one-level change."""
+    a, b = (colour_image_to_bgr(m).astype(np.int16) for m in (fresh, bundled))
+    assert a.shape == b.shape, f'{what}: {a.shape} != {b.shape}'
+    differ = np.abs(a - b)
+    assert differ.max() <= 4 and np.count_nonzero(differ) <= 1e-3 * differ.size, \
+        f'{what} differs from the bundled bag: max {differ.max()} levels on {np.count_nonzero(differ)} values'
+
+
+def _assert_same_fields(fresh: object, bundled: object, what: str) -> None:
+    """Field by field: numbers equal to float rounding, everything else exactly."""
+    if isinstance(fresh, np.ndarray):
+        assert fresh.shape == bundled.shape and np.allclose(fresh, bundled, rtol=1e-6, atol=1e-9), what
+    elif isinstance(fresh, float):
+        assert math.isclose(fresh, bundled, rel_tol=1e-6, abs_tol=1e-9), f'{what}: {fresh} != {bundled}'
+    elif isinstance(fresh, (list, tuple)):
+        assert len(fresh) == len(bundled), what
+        for i, (a, b) in enumerate(zip(fresh, bundled)):
+            _assert_same_fields(a, b, f'{what}[{i}]')
+    elif hasattr(fresh, '__dataclass_fields__'):
+        for name in fresh.__dataclass_fields__:
+            _assert_same_fields(getattr(fresh, name), getattr(bundled, name), f'{what}.{name}')
+    else:
+        assert fresh == bundled, f'{what}: {fresh!r} != {bundled!r}'
+
+
+def _assert_same_message(topic: str, msgtype: str, fresh: bytes, bundled: bytes, what: str) -> None:
+    """Bytes equal on the machine that made the bags. Elsewhere numpy's CPU-specific SIMD maths
+    may change the last bits of a float, or move a rare pixel by one level (other JPEG bytes)."""
+    if fresh == bundled:
+        return
+    a, b = (ROSBAGS.typestore.deserialize_cdr(raw, msgtype) for raw in (fresh, bundled))
+    if topic == topics.FISHEYE_COMPRESSED:
+        _assert_same_picture(a, b, what)
+    else:
+        _assert_same_fields(a, b, what)
+
+
 @pytest.mark.parametrize('case', ['door2_office_natural', 'clutter_office_unpaired'])
-def test_regenerating_the_first_frame_gives_the_bundled_bytes(tmp_path, case):
+def test_regenerating_the_first_frame_gives_the_bundled_messages(tmp_path, case):
     bundled = bags_dir() / case
     if not (bundled / 'metadata.yaml').is_file():
         pytest.skip(f'{bundled} is not generated')
     code = cli.main(['generate', case, '--out', str(tmp_path), '--frames', '1', '--no-preview'])
     assert code == 0
     fresh = _raw_messages(tmp_path / case)
-    last = max(t for _topic, t, _raw in fresh)
+    last = max(t for _topic, t, _type, _raw in fresh)
     old = _raw_messages(bundled, last)
-    assert [(a, b) for a, b, _ in fresh] == [(a, b) for a, b, _ in old]
-    for (topic, stamp, a), (_t, _s, b) in zip(fresh, old):
-        assert a == b, f'{topic} at {stamp} differs from the bundled bag'
+    assert [(a, b) for a, b, _, _ in fresh] == [(a, b) for a, b, _, _ in old]
+    for (topic, stamp, msgtype, a), (_t, _s, _m, b) in zip(fresh, old):
+        _assert_same_message(topic, msgtype, a, b, f'{topic} at {stamp}')
     assert (tmp_path / case / 'rig.yaml').is_file()
     assert not any(p.name.startswith('.') for p in tmp_path.iterdir())   # no work folder left
 
