@@ -287,7 +287,8 @@ def main(argv: list[str] | None = None) -> int:
     cv2.setNumThreads(args.threads)
     profiler = cProfile.Profile() if args.profile else None
     print(f'door_detection node work per capture, floor inputs: {args.floor}; {args.repeat} runs per capture; '
-          f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; shared machine ({machine_load()} at start)')
+          f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; '
+          f'shared machine ({machine_load()} at start)')
     print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} {"Hd %":>6s} {"Dd %":>6s} '
           f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  stages (median wall ms)')
     scores, all_cpu, all_wall, all_stages = [], [], [], []
