@@ -26,3 +26,6 @@ floor_expansion:
     obstacle_min_height_m: 0.07
     watershed_near_m: 0.85
     border_band_px: 2
+    border_completion: true
+    border_min_m: 2.0
+    border_cone_deg: 20.0

@@ -83,8 +83,10 @@ class ExpansionOptions:
     # alone loses near floor behind a sunlit patch's strong edge to a weak floor-wall edge (0: off).
     watershed_near_m: float = 0.85
     watershed_blur_px: int = 2          # smooth first: thin grout lines must not beat the wall's edge
-    border_completion: bool = False     # refused superpixels on the floor's border give their floor pixels
+    border_completion: bool = True      # refused superpixels on the floor's border give their floor pixels
     border_similarity_min: float = 0.5  # ... when at least this close to a reference
+    border_min_m: float = 2.0           # ... at least this far ahead (m, along the view direction; 0: anywhere)
+    border_cone_deg: float = 20.0       # ... within this bearing of the camera's view direction
     fill_holes: bool = False            # refused pockets wholly inside the floor, free of obstacles, join it
                                         # (off: on the bags they are mostly small objects depth cannot see)
     max_hole_fraction: float = 0.002    # ... up to this share of the working image each
@@ -681,7 +683,13 @@ class FloorExpander:
                 # draws that border to the pixel: take their floor-coloured pixels on its side.
                 border = _touching(floor, starts, neighbours) & allowed & ~floor \
                     & (similarity >= o.border_similarity_min)
-                mask_small |= border[sp.labels] & basin & colour_strict & below
+                add = border[sp.labels] & basin & colour_strict & below
+                if o.border_min_m > 0:
+                    # Far ahead only: there a superpixel spans floor and wall (the floor is a thin
+                    # sliver near the horizon); near and to the side, a whole refused superpixel
+                    # is mostly something else (a kerb, the floor behind the wearer).
+                    add &= self._ahead_m(cos_n, plane_fisheye, o.border_cone_deg) >= o.border_min_m
+                mask_small |= add
         mask_small &= ~not_floor
         if o.border_band_px > 0:
             band_ok = colour_strict & below & ~not_floor
@@ -766,6 +774,21 @@ class FloorExpander:
             return small
         k = 2 * self.options.watershed_blur_px + 1
         return cv2.GaussianBlur(small, (k, k), 0)
+
+    def _ahead_m(self, cos_n: np.ndarray, plane_fisheye: FloorPlane, cone_deg: float) -> np.ndarray:
+        """How far ahead (m, along the camera's view direction on the floor) each ray meets the floor;
+        -inf for rays above the horizon or more than cone_deg to the side of that direction."""
+        n = plane_fisheye.normal.astype(np.float32)
+        forward = np.array([0.0, 0.0, 1.0], np.float32) - n[2] * n
+        forward /= max(float(np.linalg.norm(forward)), 1e-6)
+        side = np.cross(n, forward)
+        x, y, z = self.grid.rays
+        along = x * forward[0] + y * forward[1] + z * forward[2]
+        across = x * side[0] + y * side[1] + z * side[2]
+        ok = (cos_n < 0) & (np.abs(across) <= along * np.float32(math.tan(math.radians(cone_deg))))
+        with np.errstate(divide='ignore', invalid='ignore'):
+            out = np.float32(plane_fisheye.offset) * along / -cos_n
+        return np.where(ok, out, -np.inf)
 
     def _non_floor_similarity(self, sp: Superpixels, surely_not: np.ndarray) -> np.ndarray:
         """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor

@@ -55,6 +55,10 @@ PARAMS = (
     ParamSpec('obstacle_min_height_m', DEFAULTS.obstacle_min_height_m, 'obstacle points lower than this are ignored'),
     ParamSpec('watershed_near_m', DEFAULTS.watershed_near_m, 'the watershed also starts from grown floor this near'),
     ParamSpec('border_band_px', DEFAULTS.border_band_px, 'floor-coloured band joined at the floor border (px)'),
+    ParamSpec('border_completion', DEFAULTS.border_completion,
+              "refused superpixels on the floor's border give their floor-coloured pixels (far ahead)"),
+    ParamSpec('border_min_m', DEFAULTS.border_min_m, '... at least this far ahead (m; 0: anywhere)'),
+    ParamSpec('border_cone_deg', DEFAULTS.border_cone_deg, "... within this bearing of the camera's view direction"),
 )
 
 

@@ -429,3 +429,15 @@ def _komatsu_evidence(bgr: np.ndarray, result) -> None:
     cv2.putText(image, f'A1 {result.a1_m2:.1f} m2  A2 {result.a2_m2:.1f} m2  AR {result.area_ratio:.1f}',
                 (40, 60), cv2.FONT_HERSHEY_SIMPLEX, 1.6, (0, 0, 255), 3)
     cv2.imwrite(str(EVIDENCE / 'expansion_komatsu.png'), cv2.resize(image, (800, 800), interpolation=cv2.INTER_AREA))
+
+
+def test_border_completion_keeps_to_the_far_floor_ahead(rig, room):
+    """Completing refused border superpixels far ahead adds no false floor to the rendered room."""
+    stage1 = _stage1(rig, room.depth_m)
+    masks = {}
+    for on in (False, True):
+        expander = FloorExpander(rig, options=ExpansionOptions(border_completion=on))
+        masks[on] = expander.expand(room.bgr, stage1.plane, stage1.floor_mask,
+                                    obstacle_points=stage1.obstacle_points).mask
+    precision, recall = _precision_recall(masks[True], room.truth)
+    assert precision >= 0.98 and recall >= _precision_recall(masks[False], room.truth)[1] - 0.01, (precision, recall)
