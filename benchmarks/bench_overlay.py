@@ -126,8 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
     cv2.setNumThreads(args.threads)
-    from guidance_nodes.nodes.overlay_node import keep_freed_image_memory
-    kept = keep_freed_image_memory()   # as the node's main() does
+    from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
+    kept = keep_freed_image_memory()   # as run_node does for every node
     bags = []
     for bag in bag_dirs:
         rig = bag_rig(bag)

@@ -7,8 +7,6 @@ decoded reduced to it), stamped by the fisheye image.
 """
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 import sys
 import time
 
@@ -165,24 +163,7 @@ def picture_bgr(msg, size: tuple[int, int], reduction: int = 1) -> np.ndarray:
     return bgr
 
 
-_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3   # glibc mallopt parameters
-
-
-def keep_freed_image_memory(*, mmap_threshold_bytes: int = 32 << 20, trim_threshold_bytes: int = 256 << 20) -> bool:
-    """Let glibc keep freed image buffers for the next frame instead of returning them to the
-    system: every full-size picture (3.7 MB per copy) is otherwise mapped afresh and its pages
-    faulted in again, which costs more than drawing it. False where mallopt is not available."""
-    name = ctypes.util.find_library('c')
-    try:
-        libc = ctypes.CDLL(name) if name else None
-        return bool(libc and libc.mallopt(_M_MMAP_THRESHOLD, mmap_threshold_bytes)
-                    and libc.mallopt(_M_TRIM_THRESHOLD, trim_threshold_bytes))
-    except (OSError, AttributeError):
-        return False
-
-
 def main(args=None) -> int:
-    keep_freed_image_memory()
     return run_node(OverlayNode, args)
 
 

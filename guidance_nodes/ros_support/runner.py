@@ -20,6 +20,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from guidance_nodes.errors import GuidanceError
+from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 from msg_adapters import MessageError
 
@@ -76,6 +77,7 @@ def _spin(node: Node, stop: _StopRequest) -> None:
 
 def run_node(node_class: Callable[..., Node], args: Sequence[str] | None = None) -> int:
     """Build node_class() and spin it; returns the process exit code (0 clean, 1 start-up error)."""
+    keep_freed_image_memory()   # every node handles camera-sized buffers each frame
     try:
         ensure_transport_profile()   # before rclpy.init: Fast DDS reads it at start
         rclpy.init(args=list(args) if args is not None else None,
