@@ -7,7 +7,8 @@ stream, asks for the exact stamp first and else the nearest one within the toler
 from __future__ import annotations
 
 import bisect
-from typing import Generic, Iterator, TypeVar
+from dataclasses import dataclass, field
+from typing import Callable, Generic, Iterator, Sequence, TypeVar
 
 T = TypeVar('T')
 
@@ -109,4 +110,27 @@ def seconds_to_ns(seconds: float) -> int:
     return int(round(float(seconds) * 1e9))
 
 
-__all__ = ['StampCache', 'seconds_to_ns']
+@dataclass(frozen=True)
+class Backlog(Generic[T]):
+    """What a side-branch node does with its pending captures now."""
+
+    newest: T | None                          # the newest ready one: answer it
+    skipped: list[T] = field(default_factory=list)   # ready or waiting, but older than newest: drop
+    waiting: list[T] = field(default_factory=list)   # not ready, newer than newest: keep
+
+
+def newest_ready(pending: Sequence[T], stamp_of: Callable[[T], int], is_ready: Callable[[T], bool]) -> Backlog[T]:
+    """Split pending captures (any order) so that only the newest ready one is answered.
+
+    A node off the critical path that fell behind answers the present and drops what is older
+    (a late answer is of no use and catching up keeps it behind); it never answers out of order.
+    """
+    ordered = sorted(pending, key=stamp_of)
+    ready_at = [i for i, item in enumerate(ordered) if is_ready(item)]
+    if not ready_at:
+        return Backlog(None, [], ordered)
+    last = ready_at[-1]
+    return Backlog(ordered[last], ordered[:last], ordered[last + 1:])
+
+
+__all__ = ['Backlog', 'StampCache', 'newest_ready', 'seconds_to_ns']

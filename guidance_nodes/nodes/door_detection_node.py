@@ -26,7 +26,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, colour_image_to_bgr, compressed_format, image_to_array, make_header,
                           poses_to_pose_array, stamp_to_ns, transform_to_floor_plane)
 from msg_adapters._buffers import as_bytes
@@ -67,6 +67,7 @@ class DoorDetectionNode(Node):
         tolerance = seconds_to_ns(p.pair_tolerance_s)
         self.images, self.planes = StampCache(tolerance, capacity=10), StampCache(tolerance, capacity=30)
         self.pending: list[tuple[int, object, float]] = []   # (stamp, mask or None, arrival)
+        self.skipped = 0   # ready masks not answered because a newer one was ready too
         self.poses_pub = self.create_publisher(PoseArray, topics.DOOR_POSES, STREAM_QOS)
         self.markers_pub = self.create_publisher(MarkerArray, topics.DOOR_MARKERS, STREAM_QOS)
         self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
@@ -96,21 +97,34 @@ class DoorDetectionNode(Node):
             self.health.reject(f'bad /floor/expanded_mask: {err}')
             mask = None   # still answer this stamp, with no doors
         self.pending.append((stamp_to_ns(msg.header.stamp), mask, time.monotonic()))
-        self.pending.sort(key=lambda item: item[0])
         self._flush()
 
     def _flush(self) -> None:
-        """Answer every pending mask whose image and plane are in, or whose wait is over."""
-        still = []
-        for stamp, mask, arrived in self.pending:
-            waited_out = time.monotonic() - arrived >= self.p.input_wait_s
-            image, plane = self.images.nearest(stamp), self.planes.nearest(stamp)
-            plane_settled = plane is not None and (plane[0] == stamp or self.planes.latest()[0] >= stamp)
-            if mask is not None and mask.any() and not (image and plane_settled) and not waited_out:
-                still.append((stamp, mask, arrived))
-                continue
-            self._answer(stamp, mask, image and image[1], plane and plane[1], arrived)
-        self.pending = still
+        """Answer the newest pending mask whose image and plane are in, or whose wait is over.
+
+        Older masks are skipped (counted on /diagnostics), not answered late: when the node falls
+        behind (it yields the cores to the critical path), a door of half a second ago is of no
+        use to the wearer, and catching up would keep it behind.
+        """
+        backlog = newest_ready(self.pending, stamp_of=lambda item: item[0], is_ready=self._ready)
+        self.pending = backlog.waiting
+        if backlog.newest is None:
+            return
+        if backlog.skipped:
+            self.skipped += len(backlog.skipped)
+            self.health.set_value('skipped_behind', str(self.skipped))
+        stamp, mask, arrived = backlog.newest
+        image, plane = self.images.nearest(stamp), self.planes.nearest(stamp)
+        self._answer(stamp, mask, image and image[1], plane and plane[1], arrived)
+
+    def _ready(self, item: tuple[int, object, float]) -> bool:
+        """A mask can be answered: no floor, its image and settled plane are in, or its wait is over."""
+        stamp, mask, arrived = item
+        if mask is None or not mask.any() or time.monotonic() - arrived >= self.p.input_wait_s:
+            return True
+        plane = self.planes.nearest(stamp)
+        plane_settled = plane is not None and (plane[0] == stamp or self.planes.latest()[0] >= stamp)
+        return self.images.nearest(stamp) is not None and plane_settled
 
     def _answer(self, stamp: int, mask, image_msg, plane, arrived: float) -> None:
         doors = []

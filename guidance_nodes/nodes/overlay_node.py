@@ -26,7 +26,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, compressed_format, image_to_array,
                           make_header, pose_array_to_matrices, scan_to_ranges, stamp_to_ns,
                           transform_to_floor_plane)
@@ -61,6 +61,7 @@ class OverlayNode(Node):
         self.doors = StampCache(tol, n)
         self.waiting: dict[int, tuple[LaserScan, float]] = {}   # stamp -> (sectors, arrival)
         self.command = ''
+        self.skipped = 0   # ready captures not drawn because a newer one was ready too
         self.pub = self.create_publisher(Image, topics.GUIDANCE_OVERLAY, STREAM_QOS)
         sub = self.create_subscription
         sub(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
@@ -90,17 +91,31 @@ class OverlayNode(Node):
         self._flush()
 
     def _flush(self) -> None:
-        """Draw each waiting capture once its image is in and its doors are in or overdue."""
+        """Draw the newest waiting capture whose image is in and whose doors are in or overdue.
+
+        Older captures are skipped (counted on /diagnostics), not drawn late: when the node falls
+        behind (it yields the cores to the critical path), a person watching wants the present.
+        """
         now = time.monotonic()
-        for stamp, (sectors, arrived) in list(self.waiting.items()):
-            has_image = self.images.nearest(stamp) is not None
-            doors_done = self.doors.nearest(stamp) is not None or now - arrived >= self.p.doors_wait_s
-            if has_image and doors_done:
-                del self.waiting[stamp]
-                self._draw(stamp, sectors)
-            elif not has_image and now - arrived >= self.p.image_wait_s:
+        for stamp, (_sectors, arrived) in list(self.waiting.items()):
+            if self.images.nearest(stamp) is None and now - arrived >= self.p.image_wait_s:
                 del self.waiting[stamp]
                 self.health.reject(f'no fisheye image came for capture {stamp}; not drawn')
+        backlog = newest_ready(list(self.waiting), stamp_of=int, is_ready=lambda stamp: self._ready(stamp, now))
+        if backlog.newest is None:
+            return
+        for stamp in backlog.skipped:
+            del self.waiting[stamp]
+        if backlog.skipped:
+            self.skipped += len(backlog.skipped)
+            self.health.set_value('skipped_behind', str(self.skipped))
+        self._draw(backlog.newest, self.waiting.pop(backlog.newest)[0])
+
+    def _ready(self, stamp: int, now: float) -> bool:
+        """Its image is in and its doors are in or overdue."""
+        arrived = self.waiting[stamp][1]
+        doors_done = self.doors.nearest(stamp) is not None or now - arrived >= self.p.doors_wait_s
+        return self.images.nearest(stamp) is not None and doors_done
 
     def _take(self, cache: StampCache, stamp: int, decode, default):
         """decode() of the cached message nearest to stamp; default when none or malformed."""

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
 
 MS = 1_000_000
 
@@ -92,3 +92,17 @@ def test_time_going_back_resets_the_cache():
     assert cache.dropped == 3
     cache.put(900_000_000, 'slightly older')   # within rewind_ns: kept in order
     assert len(cache) == 2
+
+
+def test_newest_ready_answers_the_present_and_drops_the_older():
+    pending = [(30, True), (10, True), (40, False), (20, False)]     # (stamp, ready), any order
+    backlog = newest_ready(pending, stamp_of=lambda p: p[0], is_ready=lambda p: p[1])
+    assert backlog.newest == (30, True)
+    assert backlog.skipped == [(10, True), (20, False)]                # older, ready or not
+    assert backlog.waiting == [(40, False)]
+    assert pending == [(30, True), (10, True), (40, False), (20, False)]   # input untouched
+
+
+def test_newest_ready_with_nothing_ready_keeps_everything_waiting():
+    backlog = newest_ready([(2, False), (1, False)], stamp_of=lambda p: p[0], is_ready=lambda p: p[1])
+    assert backlog.newest is None and backlog.skipped == [] and backlog.waiting == [(1, False), (2, False)]
