@@ -29,3 +29,7 @@ floor_expansion:
     border_completion: true
     border_min_m: 2.0
     border_cone_deg: 20.0
+    border_rings: 3
+    shadow_near_m: 1.5
+    shadow_chroma_max: 0.03
+    shadow_open_share: 0.15

@@ -87,11 +87,20 @@ class ExpansionOptions:
     border_similarity_min: float = 0.5  # ... when at least this close to a reference
     border_min_m: float = 2.0           # ... at least this far ahead (m, along the view direction; 0: anywhere)
     border_cone_deg: float = 20.0       # ... within this bearing of the camera's view direction
+    border_rings: int = 3               # ... ring after ring of superpixels (the next ring when ...)
+    border_pass_share: float = 0.5      # ... this share of a ring superpixel joined
     fill_holes: bool = False            # refused pockets wholly inside the floor, free of obstacles, join it
                                         # (off: on the bags they are mostly small objects depth cannot see)
     max_hole_fraction: float = 0.002    # ... up to this share of the working image each
     border_band_px: int = 2             # floor-coloured pixels this close to the floor join it (0: off)
     border_support_min: float = 0.02    # ... their colour bin holding this share of a reference
+    # The wearer's shadow (or a lamp's highlight) near the feet: a pocket of the floor's chromaticity,
+    # darker or brighter, enclosed by floor and the wearer, within this range (m; 0: off)
+    shadow_near_m: float = 1.5
+    shadow_value_ratio: tuple[float, float] = (0.4, 1.6)   # its brightness over the floor's
+    shadow_chroma_max: float = 0.03     # its chromaticity (b, g, r over their sum) this close to the floor's (L1)
+    shadow_max_fraction: float = 0.05   # up to this share of the working image each
+    shadow_open_share: float = 0.15     # at most this share of its border open (not floor nor the wearer)
     # geometry
     horizon_margin_deg: float = 1.0     # floor rays point at least this far below the horizon
     below_horizon_fraction: float = 0.5 # share of a superpixel's pixels that must be below it
@@ -481,6 +490,60 @@ def enclosed_holes(mask: np.ndarray, fillable: np.ndarray, *, max_fraction: floa
     return ~bad[comp]
 
 
+def _boundary_counts(comp: np.ndarray, n: int, open_: np.ndarray, closed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per component, how many of its pixels touch (4-neighbours) open_ pixels or the image edge,
+    and how many touch closed ones."""
+    cross = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+    inside = comp > 0
+    touch_open = cv2.dilate(open_.view(np.uint8), cross, borderType=cv2.BORDER_CONSTANT, borderValue=1).view(bool)
+    touch_closed = cv2.dilate(closed.view(np.uint8), cross, borderType=cv2.BORDER_CONSTANT, borderValue=0).view(bool)
+    return (np.bincount(comp[touch_open & inside], minlength=n),
+            np.bincount(comp[touch_closed & inside], minlength=n))
+
+
+def shadow_pockets(mask: np.ndarray, fillable: np.ndarray, hidden: np.ndarray | None, small: np.ndarray,
+                   cos_n: np.ndarray, height_m: float, options: ExpansionOptions) -> np.ndarray:
+    """Near pockets of not-mask (nearly) enclosed by mask and hidden pixels (the wearer), of the
+    floor's chromaticity at another brightness: the wearer's own shadow, a highlight on the floor.
+
+    Computed over the box of the pixels within shadow_near_m only; beyond it a pocket is open.
+    """
+    o = options
+    out = np.zeros(mask.shape, bool)
+    near = within_m(cos_n, height_m, o.shadow_near_m)
+    rows, cols = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
+    if len(rows) == 0:
+        return out
+    box = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
+    mask_b, near_b = mask[box], near[box]
+    closed = mask_b if hidden is None else mask_b | hidden[box]
+    fill = fillable[box] & near_b & ~mask_b
+    ref = mask_b & near_b
+    if not np.any(ref) or not np.any(fill):
+        return out
+    n, comp = cv2.connectedComponents(fill.view(np.uint8), connectivity=4)
+    open_px, closed_px = _boundary_counts(comp, n, ~fill & ~closed, closed)
+    size = np.bincount(comp.ravel(), minlength=n)
+    keep = (open_px <= o.shadow_open_share * (open_px + closed_px)) & (size <= o.shadow_max_fraction * mask.size)
+    keep[0] = False   # the mask and what may not be floor
+    if not np.any(keep):
+        return out
+    # Chromaticity and brightness of mean colours (b, g, r over their sum).
+    ref_bgr = np.array(cv2.mean(small[box], mask=ref.view(np.uint8))[:3])
+    sel = keep[comp]
+    labels = comp[sel]
+    bgr_sel = small[box][sel]
+    sums = np.stack([np.bincount(labels, weights=bgr_sel[:, k], minlength=n) for k in range(3)], axis=1)
+    total = np.maximum(sums.sum(axis=1), 1.0)
+    chroma = sums / total[:, None]
+    ref_chroma = ref_bgr / max(ref_bgr.sum(), 1.0)
+    ratio = total / np.maximum(np.bincount(labels, minlength=n), 1) / max(ref_bgr.sum(), 1.0)
+    lo, hi = o.shadow_value_ratio
+    keep &= (np.abs(chroma - ref_chroma).sum(axis=1) <= o.shadow_chroma_max) & (ratio >= lo) & (ratio <= hi)
+    out[box] = keep[comp]
+    return out
+
+
 def border_band(mask: np.ndarray, colour_ok: np.ndarray, band_px: int) -> np.ndarray:
     """Pixels within band_px of mask whose colour a reference holds (superpixel borders)."""
     k = np.ones((2 * band_px + 1, 2 * band_px + 1), np.uint8)
@@ -650,6 +713,7 @@ class FloorExpander:
         if o.contrast_margin > -1:
             value_ok &= contrast >= o.contrast_margin
         starts, neighbours = adjacency(sp.labels, sp.count)
+        axes = None   # the floor's view direction, when a step needs it
         t2 = time.perf_counter()
         start = is_seed & (similarity >= similarity_min)
         floor = grow_region(starts, neighbours, start, allowed, similarity, sp.roots, sp.value, value_ok, o,
@@ -681,15 +745,15 @@ class FloorExpander:
             if o.border_completion:
                 # Superpixels straddling the floor's border were refused whole; the watershed
                 # draws that border to the pixel: take their floor-coloured pixels on its side.
-                border = _touching(floor, starts, neighbours) & allowed & ~floor \
-                    & (similarity >= o.border_similarity_min)
-                add = border[sp.labels] & basin & colour_strict & below
+                border_ok = colour_strict & below & basin
                 if o.border_min_m > 0:
                     # Far ahead only: there a superpixel spans floor and wall (the floor is a thin
                     # sliver near the horizon); near and to the side, a whole refused superpixel
                     # is mostly something else (a kerb, the floor behind the wearer).
-                    add &= self._ahead_m(cos_n, plane_fisheye, o.border_cone_deg) >= o.border_min_m
-                mask_small |= add
+                    along, across = axes = axes or self._floor_axes(plane_fisheye)
+                    border_ok &= (cos_n < 0) & (along * np.float32(plane_fisheye.offset) >= o.border_min_m * -cos_n) \
+                        & (np.abs(across) <= along * np.float32(math.tan(math.radians(o.border_cone_deg))))
+                mask_small |= self._complete_border(sp, floor, starts, neighbours, allowed & (similarity >= o.border_similarity_min), border_ok)
         mask_small &= ~not_floor
         if o.border_band_px > 0:
             band_ok = colour_strict & below & ~not_floor
@@ -697,6 +761,12 @@ class FloorExpander:
                 # Only next to colours that tell floor from wall, and on the watershed's floor side.
                 band_ok &= basin & ~ambiguous
             mask_small |= border_band(mask_small, band_ok, o.border_band_px)
+        if o.shadow_near_m > 0:
+            along = (axes or self._floor_axes(plane_fisheye))[0]
+            # Ahead of the wearer's back (the floor behind is the wearer's or hidden by them).
+            ahead = along * np.float32(plane_fisheye.offset) > o.body_offset_m * cos_n
+            mask_small |= shadow_pockets(mask_small, below & ~not_floor & ahead, hidden, sp.small, cos_n,
+                                         plane_fisheye.offset, o)
         if o.fill_holes:
             mask_small |= enclosed_holes(mask_small, below & ~not_floor, max_fraction=o.max_hole_fraction)
         t3 = time.perf_counter()
@@ -705,7 +775,7 @@ class FloorExpander:
         t4 = time.perf_counter()
         return ExpansionResult(
             mask=mask, a2_m2=a2, seed_superpixels=int(start.sum()), floor_superpixels=int(floor.sum()),
-            debug={'labels': sp.labels, 'seeds': seeds, 'below': below, 'floor_small': mask_small,
+            debug={'labels': sp.labels, 'seeds': seeds, 'colour_strict': colour_strict, 'basin': basin if o.watershed else None, 'below': below, 'floor_small': mask_small,
                    'similarity': similarity, 'obstacles': not_floor, 'contrast': contrast,
                    'value_ok': value_ok, 'floor_superpixels': floor, 'similarity_min': similarity_min},
             timings_ms={'superpixels': sp.prepare_ms, 'histograms': (t2 - t1) * 1e3,
@@ -775,20 +845,32 @@ class FloorExpander:
         k = 2 * self.options.watershed_blur_px + 1
         return cv2.GaussianBlur(small, (k, k), 0)
 
-    def _ahead_m(self, cos_n: np.ndarray, plane_fisheye: FloorPlane, cone_deg: float) -> np.ndarray:
-        """How far ahead (m, along the camera's view direction on the floor) each ray meets the floor;
-        -inf for rays above the horizon or more than cone_deg to the side of that direction."""
+    def _complete_border(self, sp: Superpixels, floor: np.ndarray, starts: np.ndarray, neighbours: np.ndarray,
+                         candidate: np.ndarray, pixel_ok: np.ndarray) -> np.ndarray:
+        """Pixels (pixel_ok) of candidate superpixels on the floor's border, ring after ring: a ring
+        superpixel mostly taken (border_pass_share) lets the next ring be completed too."""
+        o = self.options
+        out = np.zeros(pixel_ok.shape, bool)
+        reached = floor.copy()
+        for _ in range(max(o.border_rings, 1)):
+            ring = _touching(reached, starts, neighbours) & candidate & ~reached
+            add = ring[sp.labels] & pixel_ok
+            out |= add
+            passed = ring & (sp.share(add) >= o.border_pass_share)
+            if not np.any(passed):
+                break
+            reached |= passed
+        return out
+
+    def _floor_axes(self, plane_fisheye: FloorPlane) -> tuple[np.ndarray, np.ndarray]:
+        """Each working ray's components along the camera's view direction laid on the floor and
+        across it (to the side): a ray meeting the floor at t = height / -(n . v) lands t * along ahead."""
         n = plane_fisheye.normal.astype(np.float32)
         forward = np.array([0.0, 0.0, 1.0], np.float32) - n[2] * n
         forward /= max(float(np.linalg.norm(forward)), 1e-6)
         side = np.cross(n, forward)
         x, y, z = self.grid.rays
-        along = x * forward[0] + y * forward[1] + z * forward[2]
-        across = x * side[0] + y * side[1] + z * side[2]
-        ok = (cos_n < 0) & (np.abs(across) <= along * np.float32(math.tan(math.radians(cone_deg))))
-        with np.errstate(divide='ignore', invalid='ignore'):
-            out = np.float32(plane_fisheye.offset) * along / -cos_n
-        return np.where(ok, out, -np.inf)
+        return (x * forward[0] + y * forward[1] + z * forward[2]), (x * side[0] + y * side[1] + z * side[2])
 
     def _non_floor_similarity(self, sp: Superpixels, surely_not: np.ndarray) -> np.ndarray:
         """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor

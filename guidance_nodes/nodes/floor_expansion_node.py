@@ -59,6 +59,11 @@ PARAMS = (
               "refused superpixels on the floor's border give their floor-coloured pixels (far ahead)"),
     ParamSpec('border_min_m', DEFAULTS.border_min_m, '... at least this far ahead (m; 0: anywhere)'),
     ParamSpec('border_cone_deg', DEFAULTS.border_cone_deg, "... within this bearing of the camera's view direction"),
+    ParamSpec('border_rings', DEFAULTS.border_rings, '... ring after ring of superpixels, at most this many'),
+    ParamSpec('shadow_near_m', DEFAULTS.shadow_near_m,
+              "the wearer's shadow: enclosed pockets of the floor's chromaticity this near join (m; 0: off)"),
+    ParamSpec('shadow_chroma_max', DEFAULTS.shadow_chroma_max, "... their chromaticity this close to the floor's (L1)"),
+    ParamSpec('shadow_open_share', DEFAULTS.shadow_open_share, '... at most this share of their border open'),
 )
 
 

@@ -12,7 +12,8 @@ import pytest
 from guidance_nodes.camera_models import depth_model, fisheye_model
 from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, border_band, colour_bins,
                                             enclosed_holes, expanded_area_m2, label_histograms, n_colour_bins,
-                                            ray_plane_cosines, seed_mask, smooth_histograms, working_grid)
+                                            ray_plane_cosines, seed_mask, shadow_pockets, smooth_histograms,
+                                            working_grid)
 from guidance_nodes.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.floor_plane import FloorEstimator, MountPrior, ground_area_m2
 from guidance_nodes.paths import default_rig_file, shared_data_dir
@@ -441,3 +442,33 @@ def test_border_completion_keeps_to_the_far_floor_ahead(rig, room):
                                     obstacle_points=stage1.obstacle_points).mask
     precision, recall = _precision_recall(masks[True], room.truth)
     assert precision >= 0.98 and recall >= _precision_recall(masks[False], room.truth)[1] - 0.01, (precision, recall)
+
+
+def test_shadow_pockets_fill_a_darker_pocket_of_the_floor_colour_enclosed_by_floor_and_wearer():
+    h, w = 60, 80
+    small = np.full((h, w, 3), (90, 120, 160), np.uint8)          # a beige floor
+    mask = np.ones((h, w), bool)
+    hidden = np.zeros((h, w), bool)
+    hidden[50:, 30:50] = True                                      # the wearer, at the bottom
+    mask[hidden] = False
+    shadow = np.zeros((h, w), bool)
+    shadow[35:50, 32:48] = True                                    # touching the wearer
+    small[shadow] = (63, 84, 112)                                  # 0.7 of the floor's brightness
+    box = np.zeros((h, w), bool)
+    box[10:20, 10:20] = True
+    small[box] = (160, 120, 90)                                    # a bluish object: another colour
+    wall = np.zeros((h, w), bool)
+    wall[:8, 55:70] = True
+    small[wall] = (63, 84, 112)                                    # floor-coloured, but open to the top
+    mask &= ~(shadow | box | wall)
+    cos_n = np.full((h, w), -0.9, np.float32)                      # everything near
+    fillable = ~hidden
+    options = ExpansionOptions()
+    filled = shadow_pockets(mask, fillable, hidden, small, cos_n, 1.2, options)
+    assert filled[shadow].all()
+    assert not filled[box].any() and not filled[wall].any() and not filled[mask].any()
+    far = np.full((h, w), -0.1, np.float32)                        # rays meeting the floor ~12 m away
+    assert not shadow_pockets(mask, fillable, hidden, small, far, 1.2, options).any()
+    inputs = (mask.copy(), small.copy())
+    shadow_pockets(mask, fillable, hidden, small, cos_n, 1.2, options)
+    assert np.array_equal(inputs[0], mask) and np.array_equal(inputs[1], small)
