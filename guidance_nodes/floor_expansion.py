@@ -502,37 +502,30 @@ def _boundary_counts(comp: np.ndarray, n: int, open_: np.ndarray, closed: np.nda
 
 
 def shadow_pockets(mask: np.ndarray, fillable: np.ndarray, hidden: np.ndarray | None, small: np.ndarray,
-                   cos_n: np.ndarray, height_m: float, options: ExpansionOptions) -> np.ndarray:
-    """Near pockets of not-mask (nearly) enclosed by mask and hidden pixels (the wearer), of the
-    floor's chromaticity at another brightness: the wearer's own shadow, a highlight on the floor.
-
-    Computed over the box of the pixels within shadow_near_m only; beyond it a pocket is open.
-    """
+                   options: ExpansionOptions, *, max_px: float) -> np.ndarray:
+    """Pockets (up to max_px pixels each) of not-mask fillable pixels (nearly) enclosed by mask and hidden pixels (the wearer),
+    of the floor's chromaticity at another brightness: the wearer's own shadow, a highlight on the
+    floor. The caller keeps fillable to the near floor (beyond it a pocket is open) and passes the
+    box of it; the floor's colour is that of the mask in it."""
     o = options
     out = np.zeros(mask.shape, bool)
-    near = within_m(cos_n, height_m, o.shadow_near_m)
-    rows, cols = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
-    if len(rows) == 0:
-        return out
-    box = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
-    mask_b, near_b = mask[box], near[box]
-    closed = mask_b if hidden is None else mask_b | hidden[box]
-    fill = fillable[box] & near_b & ~mask_b
-    ref = mask_b & near_b
+    closed = mask if hidden is None else mask | hidden
+    fill = fillable & ~mask
+    ref = mask
     if not np.any(ref) or not np.any(fill):
         return out
     n, comp = cv2.connectedComponents(fill.view(np.uint8), connectivity=4)
     open_px, closed_px = _boundary_counts(comp, n, ~fill & ~closed, closed)
     size = np.bincount(comp.ravel(), minlength=n)
-    keep = (open_px <= o.shadow_open_share * (open_px + closed_px)) & (size <= o.shadow_max_fraction * mask.size)
+    keep = (open_px <= o.shadow_open_share * (open_px + closed_px)) & (size <= max_px)
     keep[0] = False   # the mask and what may not be floor
     if not np.any(keep):
         return out
     # Chromaticity and brightness of mean colours (b, g, r over their sum).
-    ref_bgr = np.array(cv2.mean(small[box], mask=ref.view(np.uint8))[:3])
+    ref_bgr = np.array(cv2.mean(small, mask=ref.view(np.uint8))[:3])
     sel = keep[comp]
     labels = comp[sel]
-    bgr_sel = small[box][sel]
+    bgr_sel = small[sel]
     sums = np.stack([np.bincount(labels, weights=bgr_sel[:, k], minlength=n) for k in range(3)], axis=1)
     total = np.maximum(sums.sum(axis=1), 1.0)
     chroma = sums / total[:, None]
@@ -540,8 +533,7 @@ def shadow_pockets(mask: np.ndarray, fillable: np.ndarray, hidden: np.ndarray | 
     ratio = total / np.maximum(np.bincount(labels, minlength=n), 1) / max(ref_bgr.sum(), 1.0)
     lo, hi = o.shadow_value_ratio
     keep &= (np.abs(chroma - ref_chroma).sum(axis=1) <= o.shadow_chroma_max) & (ratio >= lo) & (ratio <= hi)
-    out[box] = keep[comp]
-    return out
+    return keep[comp]
 
 
 def border_band(mask: np.ndarray, colour_ok: np.ndarray, band_px: int) -> np.ndarray:
@@ -713,7 +705,6 @@ class FloorExpander:
         if o.contrast_margin > -1:
             value_ok &= contrast >= o.contrast_margin
         starts, neighbours = adjacency(sp.labels, sp.count)
-        axes = None   # the floor's view direction, when a step needs it
         t2 = time.perf_counter()
         start = is_seed & (similarity >= similarity_min)
         floor = grow_region(starts, neighbours, start, allowed, similarity, sp.roots, sp.value, value_ok, o,
@@ -732,7 +723,7 @@ class FloorExpander:
             # the horizon nearly as much as the seed), the edge between them decides.
             unsure = contrast < o.watershed_contrast
             ambiguous = unsure[sp.labels]
-            if np.any(unsure & floor) or o.border_completion:
+            if np.any(unsure & floor):
                 flood = seeds
                 if o.watershed_near_m > 0:
                     flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
@@ -745,15 +736,25 @@ class FloorExpander:
             if o.border_completion:
                 # Superpixels straddling the floor's border were refused whole; the watershed
                 # draws that border to the pixel: take their floor-coloured pixels on its side.
-                border_ok = colour_strict & below & basin
-                if o.border_min_m > 0:
-                    # Far ahead only: there a superpixel spans floor and wall (the floor is a thin
-                    # sliver near the horizon); near and to the side, a whole refused superpixel
-                    # is mostly something else (a kerb, the floor behind the wearer).
-                    along, across = axes = axes or self._floor_axes(plane_fisheye)
-                    border_ok &= (cos_n < 0) & (along * np.float32(plane_fisheye.offset) >= o.border_min_m * -cos_n) \
-                        & (np.abs(across) <= along * np.float32(math.tan(math.radians(o.border_cone_deg))))
-                mask_small |= self._complete_border(sp, floor, starts, neighbours, allowed & (similarity >= o.border_similarity_min), border_ok)
+                # Far ahead only (border_min_m, border_cone_deg): there a superpixel spans floor
+                # and wall (the floor is a thin sliver near the horizon); near and to the side, a
+                # whole refused superpixel is mostly something else (a kerb, the floor behind the
+                # wearer). Everything is computed over the box of that region only.
+                box = self._far_ahead_box(cos_n, plane_fisheye)
+                if box is not None:
+                    far_ahead = np.zeros(mask_small.shape, bool)
+                    far_ahead[box] = self._far_ahead(cos_n[box], plane_fisheye, box)
+                    if np.any(unsure & floor):
+                        side = basin
+                    else:
+                        # No watershed ran for the whole image: one over the box, from the grown floor.
+                        side = np.zeros(mask_small.shape, bool)
+                        side[box] = self._watershed(sp.small[box], mask_small[box], horizon[box],
+                                                    None if obstacles is None else obstacles[box], box=box)
+                    border_ok = colour_strict & below & side & far_ahead
+                    mask_small |= self._complete_border(sp, floor, starts, neighbours,
+                                                        allowed & (similarity >= o.border_similarity_min),
+                                                        border_ok)
         mask_small &= ~not_floor
         if o.border_band_px > 0:
             band_ok = colour_strict & below & ~not_floor
@@ -762,11 +763,16 @@ class FloorExpander:
                 band_ok &= basin & ~ambiguous
             mask_small |= border_band(mask_small, band_ok, o.border_band_px)
         if o.shadow_near_m > 0:
-            along = (axes or self._floor_axes(plane_fisheye))[0]
-            # Ahead of the wearer's back (the floor behind is the wearer's or hidden by them).
-            ahead = along * np.float32(plane_fisheye.offset) > o.body_offset_m * cos_n
-            mask_small |= shadow_pockets(mask_small, below & ~not_floor & ahead, hidden, sp.small, cos_n,
-                                         plane_fisheye.offset, o)
+            near = within_m(cos_n, plane_fisheye.offset, o.shadow_near_m)
+            rows, cols = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
+            if len(rows):
+                box = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
+                # Ahead of the wearer's back (the floor behind is the wearer's or hidden by them).
+                ahead = self._floor_axes(plane_fisheye, box)[0] * np.float32(plane_fisheye.offset) \
+                    > o.body_offset_m * cos_n[box]
+                fillable = (below & ~not_floor & near)[box] & ahead
+                mask_small[box] |= shadow_pockets(mask_small[box], fillable, None if hidden is None else hidden[box],
+                                                  sp.small[box], o, max_px=o.shadow_max_fraction * cos_n.size)
         if o.fill_holes:
             mask_small |= enclosed_holes(mask_small, below & ~not_floor, max_fraction=o.max_hole_fraction)
         t3 = time.perf_counter()
@@ -805,7 +811,7 @@ class FloorExpander:
                            prepare_ms=(time.perf_counter() - t0) * 1e3)
 
     def _watershed(self, small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray,
-                   obstacles: np.ndarray | None) -> np.ndarray:
+                   obstacles: np.ndarray | None, *, box: tuple[slice, slice] | None = None) -> np.ndarray:
         """Pixels a marker-based watershed gives to the seed rather than to what is surely not floor.
 
         Where floor and walls have the same colour (grey tiles, white paint), colour cannot tell
@@ -815,13 +821,14 @@ class FloorExpander:
         """
         markers = np.zeros(seeds.shape, np.int32)
         kernel = np.ones((3, 3), np.uint8)
+        valid = self.grid.valid if box is None else self.grid.valid[box]   # the arrays cover box only
         # Above the horizon inside the image circle (outside it there is nothing to flood from:
         # the circle's rim would otherwise eat the floor along it).
-        sure_not = self.grid.valid & ~horizon
+        sure_not = valid & ~horizon
         if obstacles is not None:
             sure_not |= obstacles
         markers[cv2.erode(sure_not.view(np.uint8), kernel).astype(bool)] = 2
-        markers[~self.grid.valid] = 3   # outside the circle: a basin of its own, which decides nothing
+        markers[~valid] = 3   # outside the circle: a basin of its own, which decides nothing
         markers[cv2.erode(seeds.view(np.uint8), kernel).astype(bool)] = 1
         # Only the unmarked pixels are flooded: cut the image to their box (with a margin for the
         # blur and the gradient), which gives the same basins for much less work.
@@ -862,15 +869,37 @@ class FloorExpander:
             reached |= passed
         return out
 
-    def _floor_axes(self, plane_fisheye: FloorPlane) -> tuple[np.ndarray, np.ndarray]:
-        """Each working ray's components along the camera's view direction laid on the floor and
-        across it (to the side): a ray meeting the floor at t = height / -(n . v) lands t * along ahead."""
+    def _floor_axes(self, plane_fisheye: FloorPlane, box: tuple[slice, slice] | None = None,
+                    step: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        """Each working ray's components (over box, every step-th pixel) along the camera's view
+        direction laid on the floor and across it (to the side): a ray meeting the floor at
+        t = height / -(n . v) lands t * along ahead."""
         n = plane_fisheye.normal.astype(np.float32)
         forward = np.array([0.0, 0.0, 1.0], np.float32) - n[2] * n
         forward /= max(float(np.linalg.norm(forward)), 1e-6)
         side = np.cross(n, forward)
-        x, y, z = self.grid.rays
+        box = box or (slice(None), slice(None))
+        x, y, z = (r[box][::step, ::step] for r in self.grid.rays)
         return (x * forward[0] + y * forward[1] + z * forward[2]), (x * side[0] + y * side[1] + z * side[2])
+
+    def _far_ahead(self, cos_n: np.ndarray, plane_fisheye: FloorPlane, box: tuple[slice, slice] | None = None,
+                   step: int = 1) -> np.ndarray:
+        """Rays (cos_n over box, every step-th) meeting the floor at least border_min_m ahead, within
+        border_cone_deg of the view direction."""
+        o = self.options
+        along, across = self._floor_axes(plane_fisheye, box, step)
+        return (cos_n < 0) & (along * np.float32(plane_fisheye.offset) >= o.border_min_m * -cos_n) \
+            & (np.abs(across) <= along * np.float32(math.tan(math.radians(o.border_cone_deg))))
+
+    def _far_ahead_box(self, cos_n: np.ndarray, plane_fisheye: FloorPlane, step: int = 4) -> tuple[slice, slice] | None:
+        """The box (working pixels) of the far-ahead region, found on every step-th pixel (None: empty)."""
+        coarse = self._far_ahead(cos_n[::step, ::step], plane_fisheye, step=step)
+        rows, cols = np.flatnonzero(coarse.any(axis=1)), np.flatnonzero(coarse.any(axis=0))
+        if len(rows) == 0:
+            return None
+        h, w = cos_n.shape
+        return (slice(max(rows[0] * step - step, 0), min(rows[-1] * step + 2 * step, h)),
+                slice(max(cols[0] * step - step, 0), min(cols[-1] * step + 2 * step, w)))
 
     def _non_floor_similarity(self, sp: Superpixels, surely_not: np.ndarray) -> np.ndarray:
         """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor

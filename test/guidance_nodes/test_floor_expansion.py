@@ -461,14 +461,14 @@ def test_shadow_pockets_fill_a_darker_pocket_of_the_floor_colour_enclosed_by_flo
     wall[:8, 55:70] = True
     small[wall] = (63, 84, 112)                                    # floor-coloured, but open to the top
     mask &= ~(shadow | box | wall)
-    cos_n = np.full((h, w), -0.9, np.float32)                      # everything near
     fillable = ~hidden
     options = ExpansionOptions()
-    filled = shadow_pockets(mask, fillable, hidden, small, cos_n, 1.2, options)
+    filled = shadow_pockets(mask, fillable, hidden, small, options, max_px=h * w)
     assert filled[shadow].all()
     assert not filled[box].any() and not filled[wall].any() and not filled[mask].any()
-    far = np.full((h, w), -0.1, np.float32)                        # rays meeting the floor ~12 m away
-    assert not shadow_pockets(mask, fillable, hidden, small, far, 1.2, options).any()
+    assert not shadow_pockets(mask, fillable, hidden, small, options, max_px=100).any()   # too large
+    open_bottom = fillable & ~(np.arange(h)[:, None] >= 45)        # the near floor ends above the wearer
+    assert not shadow_pockets(mask, open_bottom, None, small, options, max_px=h * w)[shadow].any()
     inputs = (mask.copy(), small.copy())
-    shadow_pockets(mask, fillable, hidden, small, cos_n, 1.2, options)
+    shadow_pockets(mask, fillable, hidden, small, options, max_px=h * w)
     assert np.array_equal(inputs[0], mask) and np.array_equal(inputs[1], small)
