@@ -6,3 +6,4 @@ overlay:
     doors_wait_s: 0.3
     cache_frames: 20
     output_scale: 0.5          # picture size / fisheye size (JPEG decoded reduced to it; 1.0: full size)
+    max_rate_hz: 7.5           # pictures per second of stamp time: every other capture at 15 Hz (0: all)

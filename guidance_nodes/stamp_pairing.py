@@ -133,4 +133,30 @@ def newest_ready(pending: Sequence[T], stamp_of: Callable[[T], int], is_ready: C
     return Backlog(ordered[last], ordered[:last], ordered[last + 1:])
 
 
-__all__ = ['Backlog', 'StampCache', 'newest_ready', 'seconds_to_ns']
+class StampThrottle:
+    """Admit at most max_rate_hz frames per second of stamp time (0: every frame).
+
+    By stamps, not by arrival, so a replay decides the same way at any speed. A frame is
+    admitted when it is at least 0.9 periods after the last admitted one (stamps jitter), or
+    when time went back (a new bag, a restarted driver).
+    """
+
+    _SLACK = 0.9
+
+    def __init__(self, max_rate_hz: float):
+        if not max_rate_hz >= 0:
+            raise ValueError(f'max_rate_hz must be >= 0, got {max_rate_hz}')
+        self.period_ns = int(1e9 / max_rate_hz) if max_rate_hz > 0 else 0
+        self._last_ns: int | None = None
+        self.skipped = 0
+
+    def admit(self, stamp_ns: int) -> bool:
+        last = self._last_ns
+        if last is None or stamp_ns < last or stamp_ns - last >= self._SLACK * self.period_ns:
+            self._last_ns = stamp_ns
+            return True
+        self.skipped += 1
+        return False
+
+
+__all__ = ['Backlog', 'StampCache', 'StampThrottle', 'newest_ready', 'seconds_to_ns']

@@ -26,7 +26,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, compressed_format, image_to_array,
                           make_header, pose_array_to_matrices, scan_to_ranges, stamp_to_ns,
                           transform_to_floor_plane)
@@ -39,6 +39,7 @@ PARAMS = (
     ParamSpec('image_wait_s', 2.0, 'how long sectors wait for their fisheye image before the capture is dropped'),
     ParamSpec('cache_frames', 20, 'captures of each input kept while waiting for their sectors'),
     ParamSpec('output_scale', 0.5, 'size of the picture relative to the fisheye image (0 < scale <= 1)'),
+    ParamSpec('max_rate_hz', 7.5, 'draw at most this many pictures per second of stamp time (0: every capture)'),
 )
 
 
@@ -56,6 +57,7 @@ class OverlayNode(Node):
         self.size = picture_size(self.model.width, self.model.height, p.output_scale)
         self.reduction = decode_reduction(self.model.width, self.model.height, self.size)
         self.health = NodeHealth(self, 'overlay')
+        self.throttle = StampThrottle(p.max_rate_hz)
         tol, n = seconds_to_ns(p.pair_tolerance_s), p.cache_frames
         self.images, self.masks, self.planes = StampCache(tol, n), StampCache(tol, n), StampCache(tol, n)
         self.doors = StampCache(tol, n)
@@ -109,7 +111,11 @@ class OverlayNode(Node):
         if backlog.skipped:
             self.skipped += len(backlog.skipped)
             self.health.set_value('skipped_behind', str(self.skipped))
-        self._draw(backlog.newest, self.waiting.pop(backlog.newest)[0])
+        sectors = self.waiting.pop(backlog.newest)[0]
+        if not self.throttle.admit(backlog.newest):
+            self.health.set_value('skipped_by_max_rate', str(self.throttle.skipped))
+            return
+        self._draw(backlog.newest, sectors)
 
     def _ready(self, stamp: int, now: float) -> bool:
         """Its image is in and its doors are in or overdue."""

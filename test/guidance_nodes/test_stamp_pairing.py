@@ -1,9 +1,10 @@
 """StampCache: exact first, else nearest within tolerance; bounded; drops counted."""
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
-from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
 
 MS = 1_000_000
 
@@ -106,3 +107,21 @@ def test_newest_ready_answers_the_present_and_drops_the_older():
 def test_newest_ready_with_nothing_ready_keeps_everything_waiting():
     backlog = newest_ready([(2, False), (1, False)], stamp_of=lambda p: p[0], is_ready=lambda p: p[1])
     assert backlog.newest is None and backlog.skipped == [] and backlog.waiting == [(1, False), (2, False)]
+
+
+def test_throttle_halves_a_30_hz_stream_to_15_hz_with_jittered_stamps():
+    rng = np.random.default_rng(1)
+    stamps = (np.arange(60) * 1e9 / 30 + rng.uniform(-2e6, 2e6, 60)).astype(np.int64)
+    throttle = StampThrottle(15.0)
+    admitted = [int(s) for s in stamps if throttle.admit(int(s))]
+    assert len(admitted) == 30 and throttle.skipped == 30
+    assert np.all(np.diff(admitted) > 55e6)                          # never two within a period
+
+
+def test_throttle_admits_every_frame_of_a_slower_stream_and_after_time_goes_back():
+    throttle = StampThrottle(15.0)
+    assert all(throttle.admit(i * 100_000_000) for i in range(10))    # 10 Hz: nothing skipped
+    assert throttle.admit(5)                                          # a new bag starts earlier
+    assert all(StampThrottle(0.0).admit(i) for i in range(5))         # 0: no limit
+    with pytest.raises(ValueError):
+        StampThrottle(-1.0)
