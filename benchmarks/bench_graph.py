@@ -37,6 +37,7 @@ sys.path.insert(0, str(ROOT))
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.launcher.bag_source import BagSource, header_stamp_ns  # noqa: E402
 from guidance_nodes.launcher.progress import ReplayStats  # noqa: E402
+from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
 from guidance_nodes.launcher.replay import ReplayHooks, ReplayJob, ReplayOptions, run_replay  # noqa: E402
 
 CLOCK_TICK_S = 1.0 / os.sysconf('SC_CLK_TCK')
@@ -232,6 +233,7 @@ def transport(rounds: int) -> None:
     from rclpy.serialization import serialize_message
 
     from msg_adapters import array_to_image, image_to_array, make_header
+    ensure_transport_profile()   # as every node and the launcher do (the echo child inherits it)
     echo = subprocess.Popen([sys.executable, __file__, '--echo'], start_new_session=True)
     rclpy.init()
     try:

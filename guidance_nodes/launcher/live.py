@@ -13,6 +13,7 @@ from guidance_nodes.launcher.graph import ALL_NODES, NodeSpec, graph_commands
 from guidance_nodes.launcher.record import INPUT_TYPES, BagRecorder, check_new_bag_path
 from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
 from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.transport import ensure_transport_profile
 
 
 def run_live(*, rig_file: Path, record: Path | None, overrides: tuple[str, ...], stop: threading.Event,
@@ -50,6 +51,7 @@ class _InputRecording:
         from rclpy.signals import SignalHandlerOptions
         self._rclpy = rclpy
         self._context = rclpy.Context()
+        ensure_transport_profile()   # the recorder takes every image: large shared-memory segments
         rclpy.init(context=self._context, signal_handler_options=SignalHandlerOptions.NO)
         self._node = rclpy.create_node('guidance_live_recorder', context=self._context)
         self.recorder = BagRecorder(path, INPUT_TYPES, rig_file=rig_file)

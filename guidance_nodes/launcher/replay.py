@@ -29,6 +29,7 @@ from guidance_nodes.launcher.record import (DIAGNOSTICS_TYPES, OUTPUT_TYPES, Bag
                                             check_new_bag_path)
 from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
 from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.transport import ensure_transport_profile
 
 __all__ = ['ReplayJob', 'ReplayOptions', 'ReplayHooks', 'ReplayError', 'run_replay', 'resolve_rig']
 
@@ -99,6 +100,7 @@ def run_replay(jobs: list[ReplayJob], options: ReplayOptions, *, stop: threading
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
+    ensure_transport_profile()   # our participant moves images too: large shared-memory segments
     context = rclpy.Context()
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     results: list[ReplayStats | None] = [None] * len(jobs)
