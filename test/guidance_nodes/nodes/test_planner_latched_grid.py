@@ -307,7 +307,8 @@ def test_a_late_planner_finds_the_open_door_of_the_door_bag():
         listened = (pubs['depth'], pubs['mask'])   # camera_info is sent as a driver does; nobody needs it
         assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in listened), 60.0)
         feeder.send_until(send_depth, lambda: stamp in _stamps(planes))    # floor_plane found the floor
-        feeder.send_until(send_mask, lambda: stamp in _floor_grid_stamps(grids))   # free_space answered
+        # free_space may have matched floor_plane after that plane went out: resend both.
+        feeder.send_until(lambda: (send_depth(), send_mask()), lambda: stamp in _floor_grid_stamps(grids))
         result = run_planner(capture['door'])
     finally:
         feeder.close()
