@@ -15,9 +15,11 @@ import signal
 import sys
 
 LAUNCHER_PID_ENV = 'GUIDANCE_LAUNCHER_PID'
-# One BLAS thread per node: the graph's parallelism is its processes, and OpenBLAS's threaded
-# small-matrix products slow down many-fold when the other nodes keep the cores busy.
-SINGLE_THREAD_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
+# One BLAS and one OpenCV thread per node: the graph's parallelism is its processes; OpenBLAS's
+# threaded small-matrix products slow down many-fold when the other nodes keep the cores busy,
+# and OpenCV's worker threads took a core from floor_plane while floor_expansion ran SEEDS
+# (lockstep 9.1 -> 9.4-10.4 captures/s, floor_expansion 44 -> 37 % of a core).
+SINGLE_THREAD_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS', 'OPENCV_FOR_THREADS_NUM')
 _PR_SET_PDEATHSIG = 1
 
 

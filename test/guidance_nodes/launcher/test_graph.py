@@ -75,6 +75,13 @@ def test_node_main_lowers_the_priority_of_the_node_and_its_threads():
     assert bad.returncode == 2 and 'usage' in bad.stderr
 
 
+def test_node_main_gives_each_node_one_opencv_and_one_blas_thread():
+    env = {k: v for k, v in child_env().items() if k not in ('OPENCV_FOR_THREADS_NUM', 'OPENBLAS_NUM_THREADS')}
+    run = subprocess.run([sys.executable, '-m', NODE_MAIN, 'threads_probe'], env=env, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ['opencv', '1', 'openblas', '1']
+
+
 def test_side_branches_yield_the_cores_to_the_path_to_the_command():
     by_name = {spec.name: spec for spec in PROCESSING_NODES}
     for name in ('floor_plane', 'floor_expansion', 'free_space', 'guidance'):
