@@ -40,6 +40,7 @@ sys.path.insert(0, str(ROOT))
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.door_detection import DoorDetector, draw_view  # noqa: E402
 from guidance_nodes.floor_frame import FloorPlane  # noqa: E402
+from guidance_nodes.launcher.evaluate import nearest_stamp  # noqa: E402
 from guidance_nodes.rig import Rig, load_rig  # noqa: E402
 from guidance_nodes.scoring.doors import DoorScore, read_truth_doors, score_frame, total  # noqa: E402
 
@@ -74,11 +75,10 @@ def _raw_messages(bag: Path, wanted: set[str]):
             yield conn.topic, stamp_to_ns(msg.header.stamp), bytes(raw), msg
 
 
-def _nearest(by_stamp: dict, stamp: int, tolerance_ns: int = PAIR_TOLERANCE_NS):
-    if not by_stamp:
-        return None
-    best = min(by_stamp, key=lambda s: abs(s - stamp))
-    return by_stamp[best] if abs(best - stamp) <= tolerance_ns else None
+def nearest_item(by_stamp: dict, stamp: int, tolerance_ns: int = PAIR_TOLERANCE_NS):
+    """The item stamped nearest to stamp within tolerance, else None."""
+    best = nearest_stamp(sorted(by_stamp), stamp, tolerance_ns)
+    return None if best is None else by_stamp[best]
 
 
 def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None) -> list[Capture]:
@@ -113,8 +113,8 @@ def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None =
         if mask is None:   # the node gets an all-zero mask then (per-capture protocol)
             mask = serialize_message(array_to_image(np.zeros((rig.fisheye.height, rig.fisheye.width), np.uint8),
                                                     'mono8', make_header(stamp, rig.fisheye.frame_id)))
-        out.append(Capture(stamp, image, mask, _nearest(planes, stamp), truth.get(stamp, []),
-                           _nearest(sectors, stamp)))
+        out.append(Capture(stamp, image, mask, nearest_item(planes, stamp), truth.get(stamp, []),
+                           nearest_item(sectors, stamp)))
     return out
 
 
@@ -149,8 +149,8 @@ def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path 
     masks = {}
     for stamp, (raw, cls) in images.items():
         bgr = colour_image_to_bgr(deserialize_message(raw, cls))
-        result = expander.expand(bgr, _nearest(plane_objs, stamp), _nearest(depth_masks, stamp),
-                                 obstacle_points=_nearest(obstacles, stamp))
+        result = expander.expand(bgr, nearest_item(plane_objs, stamp), nearest_item(depth_masks, stamp),
+                                 obstacle_points=nearest_item(obstacles, stamp))
         masks[stamp] = result.mask.view(np.uint8) * np.uint8(255)
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -178,31 +178,31 @@ class DoorNodeWork:
         image_msg = deserialize_message(*capture.image)
         mask_msg = deserialize_message(capture.mask, image_cls)
         plane_msg = deserialize_message(capture.plane, plane_cls) if capture.plane else None
-        t = _lap(stages, 'receive', t)
+        t = lap_ms(stages, 'receive', t)
         plane: FloorPlane | None = transform_to_floor_plane(plane_msg) if plane_msg else None
         mask = image_to_array(mask_msg)
         has_floor = bool(mask.any())
-        t = _lap(stages, 'mask+plane', t)
+        t = lap_ms(stages, 'mask+plane', t)
         result = None
         if has_floor:
             bgr = fisheye_bgr(image_msg, self.reduction)
-            t = _lap(stages, 'decode', t)
+            t = lap_ms(stages, 'decode', t)
             result = self.detector.detect(bgr, mask, plane, rig)
             for name, ms in result.timings_ms.items():
                 if name != 'total':
                     stages[name] = stages.get(name, 0.0) + ms
-            t = _lap(stages, 'detect', t)
+            t = lap_ms(stages, 'detect', t)
         doors = result.doors if result else []
         header = make_header(capture.stamp_ns, topics.FOOTPRINT_FRAME)
         poses = poses_to_pose_array([d.pose_matrix() for d in doors], header)
         markers = door_markers(doors, header, poses=poses.poses)
-        t = _lap(stages, 'messages', t)
+        t = lap_ms(stages, 'messages', t)
         serialize_message(poses), serialize_message(markers)
-        _lap(stages, 'publish', t)
+        lap_ms(stages, 'publish', t)
         return result
 
 
-def _lap(stages: dict[str, float], name: str, t0: float) -> float:
+def lap_ms(stages: dict[str, float], name: str, t0: float) -> float:
     now = time.perf_counter()
     stages[name] = stages.get(name, 0.0) + (now - t0) * 1e3
     return now

@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'benchmarks'))
 
-from bench_doors import Capture, bag_rig, machine_load, read_captures  # noqa: E402
+from bench_doors import Capture, bag_rig, lap_ms, machine_load, read_captures  # noqa: E402
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.camera_models import fisheye_model  # noqa: E402
 from guidance_nodes.overlay import OverlayOptions, render_overlay  # noqa: E402
@@ -62,27 +62,21 @@ class OverlayNodeWork:
         plane_msg = deserialize_message(capture.plane, TransformStamped) if capture.plane else None
         sectors_msg = deserialize_message(capture.sectors, LaserScan) if capture.sectors else None
         doors_msg = deserialize_message(doors, PoseArray)
-        t = _lap(stages, 'receive', t)
+        t = lap_ms(stages, 'receive', t)
         bgr = picture_bgr(image_msg, self.size, self.reduction)
-        t = _lap(stages, 'decode', t)
+        t = lap_ms(stages, 'decode', t)
         mask = image_to_array(mask_msg)
         plane = transform_to_floor_plane(plane_msg) if plane_msg else None
         sectors = scan_to_ranges(sectors_msg) if sectors_msg else [20.0] * 5
         door_poses = list(pose_array_to_matrices(doors_msg))
-        t = _lap(stages, 'inputs', t)
+        t = lap_ms(stages, 'inputs', t)
         picture = render_overlay(bgr, self.model, self.rig.T_fisheye_depth, floor_mask=mask, plane=plane,
                                  sector_distances_m=sectors, door_poses_fp=door_poses, command='Front 7',
                                  options=self.options)
-        t = _lap(stages, 'render', t)
+        t = lap_ms(stages, 'render', t)
         serialize_message(array_to_image(picture, 'bgr8', make_header(capture.stamp_ns, self.rig.fisheye.frame_id)))
-        _lap(stages, 'publish', t)
+        lap_ms(stages, 'publish', t)
         return picture
-
-
-def _lap(stages: dict[str, float], name: str, t0: float) -> float:
-    now = time.perf_counter()
-    stages[name] = stages.get(name, 0.0) + (now - t0) * 1e3
-    return now
 
 
 def doors_message(capture: Capture) -> bytes:

@@ -24,6 +24,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from rosbags.highlevel import AnyReader  # noqa: E402
 
+from bench_doors import nearest_item  # noqa: E402
+
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.floor_expansion import FloorExpander  # noqa: E402
@@ -64,13 +66,6 @@ def read_case(bag: Path) -> dict[str, dict[int, object]]:
     return out
 
 
-def _nearest(by_stamp: dict[int, object], stamp: int) -> object | None:
-    """The item stamped nearest to stamp (the true plane is stamped by depth frames)."""
-    if not by_stamp:
-        return None
-    return by_stamp[min(by_stamp, key=lambda s: abs(s - stamp))]
-
-
 def evaluate(bag: Path) -> tuple[dict[str, list[np.ndarray]], list[np.ndarray]]:
     """Per variant the (5,) bool 'bin matches' rows, and the pipeline's (5,) bin differences."""
     rig = load_rig(bag / 'rig.yaml')
@@ -92,7 +87,7 @@ def evaluate(bag: Path) -> tuple[dict[str, list[np.ndarray]], list[np.ndarray]]:
         true_bins = distance_bins(data['sectors'][stamp])
         expansion = expander.expand(data['bgr'][stamp], result.plane, result.floor_mask,
                                     obstacle_points=result.obstacle_points)
-        true_plane = _nearest(data['plane'], stamp)
+        true_plane = nearest_item(data['plane'], stamp)
         inputs = {'truth': (data['mask'][stamp], true_plane, None),
                   'plane': (data['mask'][stamp], result.plane, result.obstacle_points),
                   'pipeline': (as_mask(expansion.mask).astype(np.uint8) * 255, result.plane,
