@@ -29,7 +29,7 @@ from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 
 BAGS = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
-CHECK_CONTRACT = paths.source_root().parent / 'shared' / 'tools' / 'check_contract.py'
+CHECK_CONTRACT = paths.check_contract_tool()
 TOPICS_OF_NODE = {'floor_plane': ('/floor/plane', '/floor/depth_mask', '/floor/points', '/obstacles/points'),
                   'floor_expansion': ('/floor/expanded_mask',), 'free_space': ('/free_space/scan', '/free_space/grid'),
                   'guidance': ('/guidance/sectors', '/guidance/command'), 'door_detection': ('/doors/poses', '/doors/markers'),
@@ -79,6 +79,7 @@ def test_every_capture_is_answered_and_the_recording_meets_the_contract(replayed
     cases, missing = replayed
     in_bag, out_bag, stats, _ev = cases[bag.name]
     assert stats.captures_in > 0 and stats.dropped == 0, stats.dropped_stamps_ns
+    assert CHECK_CONTRACT.is_file(), f'no {CHECK_CONTRACT}: set {paths.SHARED_DIR_ENV} to the shared folder'
     result = subprocess.run([sys.executable, str(CHECK_CONTRACT), str(out_bag), '--inputs', str(in_bag)],
                             capture_output=True, text=True, timeout=120)
     problems = [line for line in result.stdout.splitlines() if not line.startswith('contract:')]
