@@ -152,7 +152,7 @@ def test_the_whole_live_graph_answers_the_drivers(tmp_path, walk):
         deadline = time.monotonic() + 90
         # Run on past the first answers: the recorder joins the graph a moment after the drivers
         # start, so the recording holds fewer captures than were answered.
-        while len(sectors) < 8 and time.monotonic() < deadline and launcher.poll() is None:
+        while len(sectors) < 20 and time.monotonic() < deadline and launcher.poll() is None:
             rclpy.spin_once(node, timeout_sec=0.1)
         node.destroy_node()
     finally:
