@@ -41,6 +41,7 @@ from guidance_nodes.ros_support.transport import ensure_transport_profile  # noq
 from guidance_nodes.launcher.replay import ReplayHooks, ReplayJob, ReplayOptions, run_replay  # noqa: E402
 
 CLOCK_TICK_S = 1.0 / os.sysconf('SC_CLK_TCK')
+LAUNCHER = '(replay, taps)'   # this process: the bag player and the subscriptions that time the outputs
 # node -> (its output topic, the topics whose latest arrival is its input; None = the capture itself)
 NODE_IO = {
     'floor_plane': (topics.FLOOR_DEPTH_MASK, (None,)),
@@ -100,11 +101,12 @@ class CpuMeter:
 
     def before(self, supervisor, _source) -> None:
         now = time.monotonic()
-        self.start = {name: (pid, cpu_seconds(pid) or 0.0, now) for name, pid in supervisor.pids().items()}
+        pids = {**supervisor.pids(), LAUNCHER: os.getpid()}
+        self.start = {name: (pid, cpu_seconds(pid) or 0.0, now) for name, pid in pids.items()}
 
     def after(self, supervisor, _stats) -> None:
         now = time.monotonic()
-        pids = supervisor.pids()
+        pids = {**supervisor.pids(), LAUNCHER: os.getpid()}
         for name, (pid, cpu0, t0) in self.start.items():
             cpu1 = cpu_seconds(pid) if pids.get(name) == pid else None
             self.share[name] = math.nan if cpu1 is None else 100.0 * (cpu1 - cpu0) / max(now - t0, 1e-9)
@@ -138,6 +140,7 @@ def print_nodes(sink: TimingSink, latencies: dict[str, tuple[list, list]], cpu: 
         own, total = (_median_ms(v) for v in latencies.get(name, ([], [])))
         diag = next((v for k, v in sink.diag_latency_ms.items() if name in k), math.nan)
         print(f'  {name:16s} {own:8.1f} {total:14.1f} {diag:15.1f} {cpu.share.get(name, math.nan):11.1f}')
+    print(f'  {"all processes":16s} {"":8s} {"":14s} {"":15s} {float(np.nansum(list(cpu.share.values()))):11.1f}')
 
 
 def summarise(label: str, stats: list[ReplayStats]) -> None:
@@ -156,6 +159,7 @@ def summarise(label: str, stats: list[ReplayStats]) -> None:
 def run_graph(label: str, jobs: list[ReplayJob], options: ReplayOptions) -> None:
     sink, cpu = TimingSink(), CpuMeter()
     cpu_all: dict[str, list[float]] = defaultdict(list)
+    outputs: dict[str, int] = defaultdict(int)    # topic -> captures it answered
     latencies: dict[str, tuple[list, list]] = defaultdict(lambda: ([], []))
 
     def before(supervisor, source) -> None:
@@ -164,6 +168,8 @@ def run_graph(label: str, jobs: list[ReplayJob], options: ReplayOptions) -> None
 
     def after(supervisor, stats) -> None:
         cpu.after(supervisor, stats)
+        for topic in {t for t, _ in NODE_IO.values()}:
+            outputs[topic] += sum(1 for stamp in sink.received.get(topic, {}) if stamp in stats.sent_s)
         for name, share in cpu.share.items():
             cpu_all[name].append(share)
         for name, (own, total) in node_latencies(sink.received, stats).items():
@@ -174,6 +180,7 @@ def run_graph(label: str, jobs: list[ReplayJob], options: ReplayOptions) -> None
     cpu.share = {name: float(np.nanmean(v)) if not all(math.isnan(x) for x in v) else math.nan
                  for name, v in cpu_all.items()}
     summarise(label, stats)
+    print('  captures answered per output: ' + ', '.join(f'{t} {n}' for t, n in sorted(outputs.items())))
     print_nodes(sink, latencies, cpu)
 
 

@@ -9,6 +9,7 @@ floor_plane:
     mount.max_height_m: 2.0
     ransac.stride_px: 4
     ransac.hypotheses: 300
+    ransac.search_every_n_frames: 3   # full search every 3rd frame; between, the tracked plane is re-fitted
     ransac.inlier_threshold_m: 0.03
     ransac.min_inlier_points: 150
     ransac.min_floor_area_m2: 0.15

@@ -55,6 +55,7 @@ class PlaneOptions:
     min_inlier_points: int = 150       # of the strided sample, for a plane to count as floor
     min_floor_area_m2: float = 0.15    # and the floor area its inliers cover
     refine_iterations: int = 2
+    search_every_n_frames: int = 3     # between full searches, re-fit the tracked plane (1: search every frame)
     mask_threshold_m: float = 0.03     # per-pixel floor test: |height| <= a + b z^2 (depth noise
     mask_threshold_per_m2: float = 0.0025  # grows with the square of the range)
     obstacle_min_height_m: float = 0.05
@@ -108,6 +109,11 @@ def strided_points(depth_m: np.ndarray, model: PinholeModel, stride_px: int,
     valid = _valid_range(z, options)
     zf = np.where(valid, z, np.nan).astype(np.float32)
     return np.stack([xn * zf, yn * zf, zf], axis=-1), valid
+
+
+def valid_points(grid: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """(N, 3) points of a (H', W', 3) grid where valid (np.compress: ~10x faster than grid[valid])."""
+    return np.compress(valid.ravel(), grid.reshape(-1, 3), axis=0)
 
 
 def _hypotheses(grid: np.ndarray, valid: np.ndarray, options: PlaneOptions,
@@ -213,11 +219,33 @@ def find_floor(depth_m: np.ndarray, model: PinholeModel, *, prior: MountPrior = 
     if not np.any(keep):
         return None, (f'no plane within {prior.tolerance_deg:g} deg of the expected up direction at '
                       f'{prior.min_height_m:g}-{prior.max_height_m:g} m below the camera')
-    points = grid[valid]
+    points = valid_points(grid, valid)
     best = _best_hypothesis(points, normals[keep], offsets[keep], options, rng)
     plane = FloorPlane(normal=normals[keep][best], offset=float(offsets[keep][best]))
     plane = refine_plane(points, plane, threshold_m=options.inlier_threshold_m,
                          iterations=options.refine_iterations)
+    return _check_floor(points, plane, model, prior, options)
+
+
+_TRACK_BAND_FACTOR = 3.0   # track_floor's first inlier band, in inlier_threshold_m
+
+
+def track_floor(depth_m: np.ndarray, model: PinholeModel, previous: FloorPlane, *,
+                prior: MountPrior = MountPrior(),
+                options: PlaneOptions = PlaneOptions()) -> tuple[FloorPlane | None, str]:
+    """The floor near a previous plane (its inliers re-fitted), checked as find_floor checks; no search.
+
+    Between two depth frames a walking wearer's floor moves by millimetres, so the previous plane's
+    inliers are this frame's floor: one refinement costs a third of a RANSAC search.
+    """
+    grid, valid = strided_points(depth_m, model, options.stride_px, options)
+    points = valid_points(grid, valid)
+    if len(points) < options.min_inlier_points:
+        return None, f'too little valid depth ({len(points)} of {valid.size} sampled pixels)'
+    # A wider first band catches a floor that moved by a few cm (a jolt); the refinement then
+    # tightens the band to the inliers' own spread.
+    plane = refine_plane(points, previous, threshold_m=_TRACK_BAND_FACTOR * options.inlier_threshold_m,
+                         iterations=options.refine_iterations + 1)
     return _check_floor(points, plane, model, prior, options)
 
 
@@ -243,19 +271,20 @@ def check_floor(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
                 prior: MountPrior = MountPrior(), options: PlaneOptions = PlaneOptions()) -> str:
     """'' when plane is still a floor in this depth frame (by the rules of find_floor), else why not."""
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
-    return _check_floor(grid[valid], plane, model, prior, options)[1]
+    return _check_floor(valid_points(grid, valid), plane, model, prior, options)[1]
 
 
 def _points_area_m2(points: np.ndarray, plane: FloorPlane, model: PinholeModel, stride_px: int) -> float:
     """Floor area covered by strided inlier points: each stands for stride^2 pixels' footprint."""
-    z = points[:, 2].astype(np.float64)
-    rays = points / np.linalg.norm(points, axis=1, keepdims=True)
-    cos_axis = rays[:, 2]
-    cos_incidence = np.abs(rays @ plane.normal)
-    # Pixel solid angle cos^3/(fx fy); ground footprint = range^2 * solid angle / cos(incidence).
-    ranges = z / cos_axis
-    area = ranges ** 2 * cos_axis ** 3 / (model.fx * model.fy) / np.maximum(cos_incidence, 1e-3)
-    return float(area.sum() * stride_px * stride_px)
+    # Pixel solid angle cos^3/(fx fy); ground footprint = range^2 * solid angle / cos(incidence),
+    # with cos = z / range and cos(incidence) = |p . n| / range: z^3 / (fx fy |p . n|).
+    p = points.astype(np.float32, copy=False)
+    n = plane.normal.astype(np.float32)
+    z = p[:, 2]
+    along_normal = np.abs(p[:, 0] * n[0] + p[:, 1] * n[1] + z * n[2])
+    ranges = np.sqrt(np.einsum('ij,ij->i', p, p))
+    area = z * z * z / np.maximum(along_normal, np.float32(1e-3) * ranges)
+    return float(np.sum(area, dtype=np.float64) / (model.fx * model.fy) * stride_px * stride_px)
 
 
 def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
@@ -434,6 +463,9 @@ class FloorTracker:
         return self._plane, 'held'
 
 
+_TRACK_GAP_NS = 200_000_000   # a re-fit follows only a plane of a frame this recent (else: search)
+
+
 class FloorEstimator:
     """Stage 1 for a stream of depth frames: find, track and classify."""
 
@@ -445,6 +477,22 @@ class FloorEstimator:
         self.options = options
         self.tracker = tracker if tracker is not None else FloorTracker()
         self._rng = np.random.default_rng(seed)
+        self._tracked_frames = 0      # frames since the last full search
+        self._last_stamp_ns: int | None = None
+
+    def _candidate(self, depth_m: np.ndarray, stamp_ns: int) -> tuple[FloorPlane | None, str]:
+        """This frame's floor: a re-fit of the tracked plane, or a full search every n-th frame,
+        after a gap in the stream and whenever the re-fit fails."""
+        previous, last = self.tracker.plane, self._last_stamp_ns
+        self._last_stamp_ns = stamp_ns
+        recent = last is not None and 0 <= stamp_ns - last <= _TRACK_GAP_NS
+        if previous is not None and recent and self._tracked_frames + 1 < self.options.search_every_n_frames:
+            plane, reason = track_floor(depth_m, self.model, previous, prior=self.prior, options=self.options)
+            if plane is not None:
+                self._tracked_frames += 1
+                return plane, reason
+        self._tracked_frames = 0
+        return find_floor(depth_m, self.model, prior=self.prior, options=self.options, rng=self._rng)
 
     def process(self, depth_m: np.ndarray, stamp_ns: int) -> FloorResult:
         shape = (self.model.height, self.model.width)
@@ -452,8 +500,7 @@ class FloorEstimator:
             return _no_floor(depth_m.shape[:2], f'depth image is {depth_m.shape[1]}x{depth_m.shape[0]}, '
                              f'the rig says {shape[1]}x{shape[0]}', {})
         t0 = time.perf_counter()
-        candidate, reason = find_floor(depth_m, self.model, prior=self.prior, options=self.options,
-                                       rng=self._rng)
+        candidate, reason = self._candidate(depth_m, stamp_ns)
         t1 = time.perf_counter()
         plane, status = self.tracker.update(candidate, stamp_ns)
         if plane is None:

@@ -60,10 +60,14 @@ class _Answers:
 
 
 class _SimClock:
-    """Publishes /clock at 50 Hz, advancing at `rate` times wall time from the first stamp, so the
-    nodes' timers keep running between frames and after the last one (as rosbag2 play does)."""
+    """Publishes /clock at 20 Hz, advancing at `rate` times wall time from the first stamp, so the
+    nodes' timers keep running between frames and after the last one (as rosbag2 play does).
 
-    PERIOD_S = 0.02
+    Every /clock message wakes every node (its TimeSource and timers): at 50 Hz plus one per input
+    message (~140 Hz with a 30 Hz depth camera) that cost the graph ~25 % of a core.
+    """
+
+    PERIOD_S = 0.05
 
     def __init__(self, publish: Callable[[int], None], rate: float):
         self._publish, self._rate = publish, rate
@@ -173,7 +177,7 @@ class Player:
                             clock.start(first_stamp_ns, start_s)
                         if not self._sleep_until(start_s + (msg.stamp_ns - first_stamp_ns) / 1e9 / rate, stop):
                             break
-                        self._publish_clock(msg.stamp_ns)   # exactly the stamp, so it is never 'in the future'
+                        self._catch_up_clock(msg.stamp_ns)
                     now_s = time.perf_counter()
                     sent_s = sent_s or now_s
                     stats.sent_s.setdefault(msg.stamp_ns, now_s)
@@ -237,8 +241,14 @@ class Player:
     def _publish(self, msg: BagMessage) -> None:
         self.publishers[msg.topic].publish(msg.data)
 
+    def _catch_up_clock(self, stamp_ns: int) -> None:
+        """/clock at stamp_ns when the clock thread lags it by more than its period (a busy machine):
+        a message is never further 'in the future' than that."""
+        if stamp_ns > self._clock_ns + int(_SimClock.PERIOD_S * 1e9):
+            self._publish_clock(stamp_ns)
+
     def _publish_clock(self, stamp_ns: int) -> None:
-        """/clock, never going back (the frame loop and the 50 Hz clock thread both publish)."""
+        """/clock, never going back (the frame loop and the clock thread both publish)."""
         with self._clock_lock:
             self._clock_ns = max(self._clock_ns, stamp_ns)
             msg = self._clock_type()

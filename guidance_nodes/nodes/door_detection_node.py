@@ -24,7 +24,7 @@ from guidance_nodes.door_detection import REDUCTIONS, DoorDetector, DoorOptions,
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, colour_image_to_bgr, compressed_format, image_to_array, make_header,
@@ -74,7 +74,7 @@ class DoorDetectionNode(Node):
         self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
         self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
-        self.create_timer(0.02, self._flush)
+        self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _on_image(self, msg) -> None:
         self.images.put(stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes

@@ -35,6 +35,7 @@ PARAMS = (
     ParamSpec('mount.max_height_m', 2.0, 'highest plausible camera height above the floor'),
     ParamSpec('ransac.stride_px', 4, 'depth pixels sampled for the plane search, every n-th'),
     ParamSpec('ransac.hypotheses', 300, 'RANSAC plane hypotheses per frame'),
+    ParamSpec('ransac.search_every_n_frames', 3, 'full search every n-th frame; between, re-fit the tracked plane'),
     ParamSpec('ransac.inlier_threshold_m', 0.03, 'distance of a search inlier to its plane'),
     ParamSpec('ransac.min_inlier_points', 150, 'sampled inliers a floor needs'),
     ParamSpec('ransac.min_floor_area_m2', 0.15, 'floor area a floor needs'),
@@ -63,6 +64,7 @@ class FloorPlaneNode(Node):
                            p.mount_min_height_m, p.mount_max_height_m)
         options = PlaneOptions(
             stride_px=p.ransac_stride_px, hypotheses=p.ransac_hypotheses,
+            search_every_n_frames=p.ransac_search_every_n_frames,
             inlier_threshold_m=p.ransac_inlier_threshold_m, min_inlier_points=p.ransac_min_inlier_points,
             min_floor_area_m2=p.ransac_min_floor_area_m2, mask_threshold_m=p.mask_threshold_m,
             mask_threshold_per_m2=p.mask_threshold_per_m2, obstacle_min_height_m=p.obstacle_min_height_m,

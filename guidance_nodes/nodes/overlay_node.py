@@ -24,7 +24,7 @@ from guidance_nodes.overlay import OverlayOptions, render_overlay
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, compressed_format, image_to_array,
@@ -73,7 +73,7 @@ class OverlayNode(Node):
         sub(PoseArray, topics.DOOR_POSES, self._on_doors, STREAM_QOS)
         sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, STREAM_QOS)
         sub(String, topics.GUIDANCE_COMMAND, lambda m: setattr(self, 'command', m.data), STREAM_QOS)
-        self.create_timer(0.05, self._flush)
+        self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _keep(self, cache: StampCache, msg) -> None:
         """Cache the raw message (decoded only if drawn)."""

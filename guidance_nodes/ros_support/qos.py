@@ -12,3 +12,8 @@ LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=History
 # /diagnostics, as the diagnostic_updater publishes it.
 DIAGNOSTICS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                              depth=10, durability=DurabilityPolicy.VOLATILE)
+
+# How often a pairing node looks for frames whose inputs did not come in time (input_wait_s,
+# 0.5 s by default). Every tick wakes the node's executor (~0.2 ms of Python): 50 Hz timers in
+# four nodes cost the graph several % of a core for no better answer.
+WAIT_CHECK_PERIOD_S = 0.1

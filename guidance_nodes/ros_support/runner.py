@@ -8,6 +8,7 @@ on: bad input must never end a node.
 """
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -59,8 +60,24 @@ def _logger_name(node_class: Callable[..., Node]) -> str:
     return getattr(node_class, 'NODE_NAME', None) or getattr(node_class, '__name__', 'node')
 
 
+def make_executor():
+    """Jazzy's EventsExecutor (rclpy >= 7.1.4; its dispatch is C++), else the SingleThreadedExecutor.
+
+    The SingleThreadedExecutor rebuilds its wait set in Python on every wake-up (~0.3 ms): with
+    five 15-30 Hz inputs a node spent 4-7 % of a core just being woken. GUIDANCE_EXECUTOR=single
+    picks the SingleThreadedExecutor.
+    """
+    if os.environ.get('GUIDANCE_EXECUTOR', 'events') != 'single':
+        try:
+            from rclpy.experimental import EventsExecutor
+            return EventsExecutor()
+        except ImportError:
+            pass
+    return SingleThreadedExecutor()
+
+
 def _spin(node: Node, stop: _StopRequest) -> None:
-    executor = SingleThreadedExecutor()
+    executor = make_executor()
     executor.add_node(node)
     try:
         while not stop.event.is_set() and rclpy.ok():

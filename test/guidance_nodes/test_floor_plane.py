@@ -10,8 +10,9 @@ import pytest
 
 from guidance_nodes.camera_models import PinholeModel
 from guidance_nodes.floor_frame import FloorPlane
+from guidance_nodes import floor_plane
 from guidance_nodes.floor_plane import (FloorEstimator, FloorTracker, MountPrior, PlaneOptions, classify_depth,
-                                        find_floor, floor_area_m2)
+                                        find_floor, floor_area_m2, track_floor)
 from guidance_nodes.paths import shared_data_dir
 
 XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
@@ -209,6 +210,36 @@ def test_estimator_holds_a_plane_only_while_it_explains_the_depth():
     partial[:, 200:] = np.nan                                      # most depth lost, floor still there
     result = estimator.process(partial, 66_000_000)
     assert result.plane is not None and result.floor_mask[:, :200].mean() > 0.9
+
+
+def test_tracking_refits_a_moved_floor_and_refuses_one_that_is_gone():
+    depth, up = render_depth(pitch_deg=47, roll_deg=2, height_m=1.32, wall_m=2.5, noise=0.0025)
+    moved = FloorPlane(normal=MountPrior(pitch_deg=45, roll_deg=0).up_vector(), offset=1.28)   # 2 deg, 4 cm off
+    plane, reason = track_floor(depth, XTION, moved)
+    assert plane is not None, reason
+    assert _angle_deg(plane.normal, up) < 0.5 and abs(plane.offset - 1.32) < 0.01
+    wall, _ = render_depth(floor=False, wall_m=0.8)
+    plane, reason = track_floor(wall, XTION, moved)
+    assert plane is None and ('not a floor' in reason or 'support' in reason)
+
+
+def test_estimator_searches_every_nth_frame_and_after_a_gap(monkeypatch):
+    searches = []
+    real_find = floor_plane.find_floor
+    monkeypatch.setattr(floor_plane, 'find_floor', lambda *a, **k: searches.append(1) or real_find(*a, **k))
+    depth, up = render_depth(noise=0.002)
+    estimator = FloorEstimator(XTION, options=PlaneOptions(search_every_n_frames=3))
+    period_ns = 33_333_333
+    for k in range(7):                                             # a 30 Hz stream
+        result = estimator.process(depth, k * period_ns)
+        assert result.plane is not None and _angle_deg(result.plane.normal, up) < 1.0
+    assert len(searches) == 3                                      # frames 0, 3 and 6
+    estimator.process(depth, 7 * period_ns + 300_000_000)          # a gap: no plane to follow
+    assert len(searches) == 4
+    every = FloorEstimator(XTION, options=PlaneOptions(search_every_n_frames=1))
+    for k in range(3):
+        every.process(depth, k * period_ns)
+    assert len(searches) == 7
 
 
 # ----------------------------------------------------------------------------- real RGB-D frames

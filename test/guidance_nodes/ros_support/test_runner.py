@@ -94,3 +94,20 @@ def test_error_escaping_a_callback_does_not_end_the_node():
         assert 'MessageError: image 5x4 bgr8: data has 59 bytes' in err and 'Traceback' not in err
     finally:
         stop(proc)
+
+
+def test_nodes_spin_on_the_events_executor_unless_told_otherwise(monkeypatch):
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from guidance_nodes.ros_support.runner import make_executor
+    rclpy.init()
+    try:
+        monkeypatch.delenv('GUIDANCE_EXECUTOR', raising=False)
+        executor = make_executor()
+        assert type(executor).__name__ == 'EventsExecutor'     # Jazzy's rclpy >= 7.1.4 has it
+        executor.shutdown()
+        monkeypatch.setenv('GUIDANCE_EXECUTOR', 'single')
+        assert isinstance(make_executor(), SingleThreadedExecutor)
+    finally:
+        rclpy.shutdown()
