@@ -17,7 +17,8 @@ floor_plane:
     mask_threshold_per_m2: 0.0025
     obstacle_min_height_m: 0.05
     obstacle_max_height_m: 2.0
-    cloud_stride_px: 2
+    cloud_stride_px: 2                # obstacle points: every 2nd pixel (free_space, floor_expansion)
+    floor_cloud_stride_px: 4          # floor points: every 4th pixel (for planners and recordings)
     tracker.max_jump_deg: 10.0
     tracker.max_jump_m: 0.15
     tracker.hold_s: 0.5               # the last good plane stands in for at most this long

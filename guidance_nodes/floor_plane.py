@@ -60,7 +60,8 @@ class PlaneOptions:
     mask_threshold_per_m2: float = 0.0025  # grows with the square of the range)
     obstacle_min_height_m: float = 0.05
     obstacle_max_height_m: float = 2.0
-    cloud_stride_px: int = 2           # subsample of the published floor and obstacle points
+    cloud_stride_px: int = 2           # subsample of the published obstacle points
+    floor_cloud_stride_px: int = 4     # and of the floor points (~18k a frame: nobody in the graph reads them)
     min_range_m: float = 0.5
     max_range_m: float = 4.0
 
@@ -299,12 +300,12 @@ def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, 
         limit = options.mask_threshold_m + options.mask_threshold_per_m2 * z * z
         floor_mask = valid & (np.abs(heights) <= limit)
         s = options.cloud_stride_px
-        zs, hs, ms = z[::s, ::s], heights[::s, ::s], floor_mask[::s, ::s]
+        hs, ms = heights[::s, ::s], floor_mask[::s, ::s]
         obstacle = valid[::s, ::s] & ~ms & (hs >= options.obstacle_min_height_m) \
             & (hs <= options.obstacle_max_height_m)
-    xs, ys = xn[::s, ::s], yn[::s, ::s]
-    floor_points = _points_at(xs, ys, zs, ms)
-    obstacle_points = _points_at(xs, ys, zs, obstacle)
+    obstacle_points = _points_at(xn[::s, ::s], yn[::s, ::s], z[::s, ::s], obstacle)
+    f = options.floor_cloud_stride_px
+    floor_points = _points_at(xn[::f, ::f], yn[::f, ::f], z[::f, ::f], floor_mask[::f, ::f])
     return floor_mask, floor_points, obstacle_points
 
 

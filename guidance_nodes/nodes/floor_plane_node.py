@@ -43,7 +43,8 @@ PARAMS = (
     ParamSpec('mask_threshold_per_m2', 0.0025, 'growth of the floor band with range (depth noise)'),
     ParamSpec('obstacle_min_height_m', 0.05, 'obstacle points start this high above the floor'),
     ParamSpec('obstacle_max_height_m', 2.0, 'and end this high (what blocks a walking person)'),
-    ParamSpec('cloud_stride_px', 2, 'published floor and obstacle points: every n-th pixel'),
+    ParamSpec('cloud_stride_px', 2, 'published obstacle points: every n-th pixel'),
+    ParamSpec('floor_cloud_stride_px', 4, 'published floor points: every n-th pixel'),
     ParamSpec('tracker.max_jump_deg', 10.0, 'a plane tilting more than this between frames is a jump'),
     ParamSpec('tracker.max_jump_m', 0.15, 'a plane moving more than this between frames is a jump'),
     ParamSpec('tracker.hold_s', 0.5, 'how long the last good plane may stand in for a missing one'),
@@ -69,6 +70,7 @@ class FloorPlaneNode(Node):
             min_floor_area_m2=p.ransac_min_floor_area_m2, mask_threshold_m=p.mask_threshold_m,
             mask_threshold_per_m2=p.mask_threshold_per_m2, obstacle_min_height_m=p.obstacle_min_height_m,
             obstacle_max_height_m=p.obstacle_max_height_m, cloud_stride_px=p.cloud_stride_px,
+            floor_cloud_stride_px=p.floor_cloud_stride_px,
             min_range_m=d.min_range, max_range_m=d.max_range)
         tracker = FloorTracker(max_jump_deg=p.tracker_max_jump_deg, max_jump_m=p.tracker_max_jump_m,
                                hold_s=p.tracker_hold_s, smoothing_time_s=p.tracker_smoothing_time_s,
@@ -111,7 +113,8 @@ class FloorPlaneNode(Node):
         if plane is not None and mask.any():
             self.plane_pub.publish(matrix_to_transform(footprint_transform(plane), header, topics.FOOTPRINT_FRAME))
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
-        self.floor_pub.publish(points_to_cloud(floor_points, header))
+        if self.floor_pub.get_subscription_count():   # no reader in the graph: build it only for one
+            self.floor_pub.publish(points_to_cloud(floor_points, header))
         self.obstacle_pub.publish(points_to_cloud(obstacle_points, header))
         self.health.frame_out(time.monotonic() - arrived)
 
