@@ -21,7 +21,7 @@ from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander, Supe
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
+from guidance_nodes.ros_support.qos import CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr, image_to_array,
@@ -82,11 +82,11 @@ class FloorExpansionNode(Node):
         self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=30) for _ in range(3))
         self.pending: list[tuple[int, Superpixels | None, float]] = []   # (stamp, its superpixels, arrival)
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, STREAM_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, STREAM_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
-        self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, STREAM_QOS)
-        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, STREAM_QOS)
+        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, CAPTURE_QOS)
+        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, CAPTURE_QOS)
+        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
+        self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
+        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _on_plane(self, msg: TransformStamped) -> None:

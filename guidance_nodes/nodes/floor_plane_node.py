@@ -21,7 +21,7 @@ from guidance_nodes.floor_plane import FloorEstimator, FloorTracker, MountPrior,
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.qos import CAPTURE_QOS, STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from msg_adapters import (MessageError, array_to_image, depth_to_metres, make_header, matrix_to_transform,
                           points_to_cloud, stamp_to_ns)
@@ -81,7 +81,7 @@ class FloorPlaneNode(Node):
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
         self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
         self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
-        self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, STREAM_QOS)
+        self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
 
     def _on_depth(self, msg: Image) -> None:
         arrived = time.monotonic()

@@ -25,7 +25,7 @@ from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import LATCHED_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
+from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
@@ -71,9 +71,9 @@ class FreeSpaceNode(Node):
         self.pending: list[tuple[int, np.ndarray | None, float]] = []   # (stamp, mask, arrival)
         self.grid_pub = self.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED_QOS)
         self.scan_pub = self.create_publisher(LaserScan, topics.FREE_SPACE_SCAN, STREAM_QOS)
-        self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
-        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, STREAM_QOS)
+        self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, CAPTURE_QOS)
+        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
+        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
         # Build the cell -> pixel and scan tables now rather than on the first frame.
         prepare_tables(self.model, self.spec, options=self.options)

@@ -5,6 +5,13 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 STREAM_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                         depth=5, durability=DurabilityPolicy.VOLATILE)
 
+# Inputs of the critical path (depth / fisheye -> floor_plane -> floor_expansion -> free_space): a
+# queue of 10 rides out a second of CPU contention at 15 Hz (the fisheye frame waits in DDS while
+# floor_expansion works on an earlier one) instead of losing captures at the reader; the side
+# branches keep STREAM_QOS and skip a backlog instead.
+CAPTURE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                         depth=10, durability=DurabilityPolicy.VOLATILE)
+
 # Latched like map_server: a subscriber that joins late gets the last message (grid, camera_info).
 LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
