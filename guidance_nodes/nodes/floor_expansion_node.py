@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import sys
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
 
 import numpy as np
 from geometry_msgs.msg import TransformStamped
@@ -67,6 +69,19 @@ PARAMS = (
 )
 
 
+@dataclass(frozen=True)
+class _Frame:
+    """A fisheye frame waiting for its depth outputs; its superpixels are being made meanwhile."""
+
+    stamp: int
+    arrived: float
+    made: Future                   # -> (Superpixels or None, why the image is bad)
+
+    def is_bad(self) -> bool:
+        """Known to be a bad image (answered at once, with an all-zero mask)."""
+        return self.made.done() and (self.made.exception() is not None or self.made.result()[0] is None)
+
+
 class FloorExpansionNode(Node):
     NODE_NAME = 'floor_expansion'
 
@@ -80,7 +95,14 @@ class FloorExpansionNode(Node):
         self.health = NodeHealth(self, 'floor expansion')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
         self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=30) for _ in range(3))
-        self.pending: list[tuple[int, Superpixels | None, float]] = []   # (stamp, its superpixels, arrival)
+        self.pending: list[_Frame] = []
+        # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
+        # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
+        # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
+        # work) the next frame's superpixels are made while this one's floor grows, on a second
+        # core when one is free; this thread only pairs the inputs.
+        self._superpixel_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='superpixels')
+        self._floor_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='floor')
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
         self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, CAPTURE_QOS)
         self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, CAPTURE_QOS)
@@ -107,31 +129,31 @@ class FloorExpansionNode(Node):
 
     def _on_fisheye(self, msg) -> None:
         self.health.frame_in()
-        arrived = time.monotonic()
-        prepared = None   # a bad image still gets an answer for its stamp: an all-zero mask
-        try:
-            bgr = colour_image_to_bgr(msg)
-            problem = self.expander.image_problem(bgr)
-            if problem:
-                self.health.reject(f'bad fisheye image: {problem}')
-            else:
-                prepared = self.expander.prepare(bgr)
-        except MessageError as err:
-            self.health.reject(f'bad fisheye image: {err}')
-        self.pending.append((stamp_to_ns(msg.header.stamp), prepared, arrived))
-        self.pending.sort(key=lambda item: item[0])
+        made = self._superpixel_worker.submit(self._superpixels, msg)
+        self.pending.append(_Frame(stamp_to_ns(msg.header.stamp), time.monotonic(), made))
+        self.pending.sort(key=lambda f: f.stamp)
         self._flush()
 
+    def _superpixels(self, msg) -> tuple[Superpixels | None, str]:
+        """On the worker thread (no ROS calls): the frame's superpixels, or None and why not."""
+        try:
+            bgr = colour_image_to_bgr(msg)
+        except MessageError as err:
+            return None, str(err)
+        problem = self.expander.image_problem(bgr)
+        return (None, problem) if problem else (self.expander.prepare(bgr), '')
+
     def _flush(self) -> None:
-        """Answer every pending fisheye frame whose depth outputs are in, or whose wait is over."""
+        """Hand every pending frame whose depth outputs are in, or whose wait is over, to the floor worker."""
         now = time.monotonic()
         still = []
-        for stamp, prepared, arrived in self.pending:
-            inputs = self._inputs(stamp, waited_out=now - arrived >= self.p.input_wait_s or prepared is None)
+        for frame in self.pending:
+            waited_out = now - frame.arrived >= self.p.input_wait_s or frame.is_bad()
+            inputs = self._inputs(frame.stamp, waited_out=waited_out)
             if inputs is None:
-                still.append((stamp, prepared, arrived))
+                still.append(frame)
             else:
-                self._publish(stamp, prepared, *inputs, arrived)
+                self._floor_worker.submit(self._answer, frame, *inputs)
         self.pending = still
 
     def _inputs(self, stamp: int, *, waited_out: bool):
@@ -148,6 +170,18 @@ class FloorExpansionNode(Node):
             return None
         return (plane[1] if plane else None), mask, (obstacles[1] if obstacles else None)
 
+    def _answer(self, frame: _Frame, plane, depth_mask, obstacle_points) -> None:
+        """On the floor worker: the frame's expanded mask, published (all zero for a bad image)."""
+        try:
+            prepared, problem = frame.made.result()   # waits for the superpixel worker
+            if problem:
+                self.health.reject(f'bad fisheye image: {problem}')
+            self._publish(frame.stamp, prepared, plane, depth_mask, obstacle_points, frame.arrived)
+        except Exception as err:   # a worker's error would otherwise vanish in its Future: say it, answer
+            self.get_logger().error(f'floor expansion failed for {frame.stamp}: {type(err).__name__}: {err}')
+            self.health.reject(f'floor expansion failed: {type(err).__name__}: {err}')
+            self._publish(frame.stamp, None, None, None, None, frame.arrived)
+
     def _publish(self, stamp: int, prepared, plane, depth_mask, obstacle_points, arrived: float) -> None:
         shape = (self.rig.fisheye.height, self.rig.fisheye.width)
         if prepared is None:
@@ -162,6 +196,11 @@ class FloorExpansionNode(Node):
         header = make_header(stamp, topics.FISHEYE_FRAME)
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
         self.health.frame_out(time.monotonic() - arrived)
+
+    def destroy_node(self) -> None:
+        for worker in (self._superpixel_worker, self._floor_worker):
+            worker.shutdown(wait=True, cancel_futures=True)
+        super().destroy_node()
 
 
 def main(args=None) -> int:
