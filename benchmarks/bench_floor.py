@@ -12,11 +12,10 @@ single-threaded, as the launcher runs the nodes; --threads sets OpenCV's threads
 """
 from __future__ import annotations
 
+import one_blas_thread  # noqa: F401  (first: before numpy loads)
+
 import argparse
 import os
-
-for _name in ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS'):   # before numpy loads
-    os.environ.setdefault(_name, '1')
 import statistics
 import sys
 import time

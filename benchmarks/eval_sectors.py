@@ -13,6 +13,8 @@ and, for the pipeline, how the wrong bins are off (too short / too long) per sec
 """
 from __future__ import annotations
 
+import one_blas_thread  # noqa: F401  (first: before numpy loads)
+
 import argparse
 import sys
 from collections import Counter, defaultdict

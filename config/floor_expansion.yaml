@@ -25,6 +25,8 @@ floor_expansion:
     max_area_distance_m: 20.0
     obstacle_min_height_m: 0.07
     watershed_near_m: 0.85
+    watershed_far_contrast: 0.06
+    watershed_far_max_m: 8.0
     border_band_px: 2
     border_completion: true
     border_min_m: 2.0
@@ -33,3 +35,5 @@ floor_expansion:
     shadow_near_m: 1.5
     shadow_chroma_max: 0.03
     shadow_open_share: 0.15
+    far_pockets: true
+    far_open_share: 0.4

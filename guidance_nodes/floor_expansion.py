@@ -22,7 +22,10 @@ points dropped vertically onto the plane) is removed. Beyond the paper, for prec
   points barely over stage 1's height threshold (floor noise, a slightly tilted plane) are
   ignored, as a band of them would cut the floor in two;
 - the watershed floods from the near grown floor too (not only from the depth seed), and a thin
-  band of floor-coloured pixels along the grown floor's border joins it (superpixel borders).
+  band of floor-coloured pixels along the grown floor's border joins it (superpixel borders);
+- a lamp's bright band across a corridor's floor stops the flood (its two edges beat a door's weak
+  foot): grown floor far ahead that the flood lost, unlike what lies above the horizon, floods again,
+  and the band itself (a pocket of the floor's chromaticity between floor) joins.
 Everything runs on a downscaled copy of the image (work_scale) and is scaled back up.
 """
 from __future__ import annotations
@@ -82,6 +85,15 @@ class ExpansionOptions:
     # Grown floor this close to the wearer (m, along the floor) floods as floor too: the depth seed
     # alone loses near floor behind a sunlit patch's strong edge to a weak floor-wall edge (0: off).
     watershed_near_m: float = 0.85
+    # A lamp's bright band across a corridor's floor hands the floor beyond it (flooded from a door's
+    # weak foot) to the walls: grown floor far ahead (border_min_m, border_cone_deg) that the flood
+    # lost floods again as floor when it tells the seed from what lies above the horizon this well
+    # at least, at a brightness this close to the seed's (-1: off).
+    watershed_far_contrast: float = 0.06
+    watershed_far_value_ratio: tuple[float, float] = (0.9, 1.3)   # its brightness over the seed's median
+    watershed_far_max_m: float = 8.0    # ... up to this far (m): further, superpixels span the floor and the wall
+    watershed_far_share: float = 0.95   # ... the share of its superpixel's pixels that must lie in that range
+    watershed_far_lost_share: float = 0.4   # ... and that the first flood lost (only lost floor floods again)
     watershed_blur_px: int = 2          # smooth first: thin grout lines must not beat the wall's edge
     border_completion: bool = True      # refused superpixels on the floor's border give their floor pixels
     border_similarity_min: float = 0.5  # ... when at least this close to a reference
@@ -101,6 +113,10 @@ class ExpansionOptions:
     shadow_chroma_max: float = 0.03     # its chromaticity (b, g, r over their sum) this close to the floor's (L1)
     shadow_max_fraction: float = 0.05   # up to this share of the working image each
     shadow_open_share: float = 0.15     # at most this share of its border open (not floor nor the wearer)
+    # A lamp's bright band across the floor far ahead (border_min_m, border_cone_deg): a pocket of the
+    # floor's chromaticity (the shadow_* limits) between floor, on the watershed's floor side.
+    far_pockets: bool = True
+    far_open_share: float = 0.4         # ... at most this share of its border open (it spans the corridor)
     # geometry
     horizon_margin_deg: float = 1.0     # floor rays point at least this far below the horizon
     below_horizon_fraction: float = 0.5 # share of a superpixel's pixels that must be below it
@@ -504,7 +520,7 @@ def _boundary_counts(comp: np.ndarray, n: int, open_: np.ndarray, closed: np.nda
 
 
 def shadow_pockets(mask: np.ndarray, fillable: np.ndarray, hidden: np.ndarray | None, small: np.ndarray,
-                   options: ExpansionOptions, *, max_px: float) -> np.ndarray:
+                   options: ExpansionOptions, *, max_px: float, open_share: float | None = None) -> np.ndarray:
     """Pockets (up to max_px pixels each) of not-mask fillable pixels (nearly) enclosed by mask and hidden pixels (the wearer),
     of the floor's chromaticity at another brightness: the wearer's own shadow, a highlight on the
     floor. The caller keeps fillable to the near floor (beyond it a pocket is open) and passes the
@@ -519,7 +535,8 @@ def shadow_pockets(mask: np.ndarray, fillable: np.ndarray, hidden: np.ndarray | 
     n, comp = cv2.connectedComponents(fill.view(np.uint8), connectivity=4)
     open_px, closed_px = _boundary_counts(comp, n, ~fill & ~closed, closed)
     size = np.bincount(comp.ravel(), minlength=n)
-    keep = (open_px <= o.shadow_open_share * (open_px + closed_px)) & (size <= max_px)
+    open_share = o.shadow_open_share if open_share is None else open_share
+    keep = (open_px <= open_share * (open_px + closed_px)) & (size <= max_px)
     keep[0] = False   # the mask and what may not be floor
     if not np.any(keep):
         return out
@@ -698,7 +715,7 @@ class FloorExpander:
         similarity = cross.max(axis=1)
         similarity_min = self._similarity_min(cross[picked])
         seed_value = sp.value_image.ravel()[at]
-        lo, hi = np.percentile(seed_value, [2, 98])
+        lo, seed_median, hi = np.percentile(seed_value, [2, 50, 98])
         value_ok = (sp.value >= lo / o.value_ratio) & (sp.value <= hi * o.value_ratio)
         # What lies above the horizon is certainly not floor (walls, doors, ceiling): a
         # superpixel below it that looks more like those than like the seed is no floor.
@@ -720,43 +737,55 @@ class FloorExpander:
         if o.pixel_support_min > 0:
             # Inside floor superpixels, drop pixels of colours no reference has (their borders).
             mask_small &= colour_ok
+        far_box, far_side = None, None
         if o.watershed:
             # Where colour cannot tell floor from wall (the superpixel resembles what lies above
             # the horizon nearly as much as the seed), the edge between them decides.
             unsure = contrast < o.watershed_contrast
             ambiguous = unsure[sp.labels]
+            # Far ahead (border_min_m, border_cone_deg), computed over the box of that region only.
+            far_ahead = None
+            if o.border_completion or o.far_pockets or o.watershed_far_contrast > -1:
+                far_box = self._far_ahead_box(cos_n, plane_fisheye)
+            if far_box is not None:
+                far_ahead = np.zeros(mask_small.shape, bool)
+                far_ahead[far_box] = self._far_ahead(cos_n[far_box], plane_fisheye, far_box)
             if np.any(unsure & floor):
                 flood = seeds
                 if o.watershed_near_m > 0:
                     flood = seeds | (mask_small & within_m(cos_n, plane_fisheye.offset, o.watershed_near_m))
                 basin = self._watershed(sp.small, flood, horizon, obstacles)
+                if o.watershed_far_contrast > -1 and far_ahead is not None:
+                    # Floor far ahead that the flood lost (beyond a lamp's bright band across the
+                    # floor, whose two edges are stronger than a door's weak foot): flood again,
+                    # from it too (markers in what was lost only, so no floor already won spreads).
+                    far = self._far_markers(sp, floor, contrast, seed_median, mask_small, basin, cos_n,
+                                            plane_fisheye, far_box, far_ahead)
+                    if np.any(far):
+                        basin = self._watershed(sp.small, flood | far, horizon, obstacles)
             else:
                 # No floor superpixel is ambiguous: nothing for the edge to decide (the border
                 # band below keeps to unambiguous colours anyway).
                 basin = np.ones(ambiguous.shape, bool)
             mask_small &= ~ambiguous | basin
-            if o.border_completion:
+            if far_ahead is not None:
+                if np.any(unsure & floor):
+                    side = basin
+                else:
+                    # No watershed ran for the whole image: one over the box, from the grown floor.
+                    side = np.zeros(mask_small.shape, bool)
+                    side[far_box] = self._watershed(sp.small[far_box], mask_small[far_box], horizon[far_box],
+                                                    None if obstacles is None else obstacles[far_box], box=far_box)
+                far_side = side & far_ahead
+            if o.border_completion and far_side is not None:
                 # Superpixels straddling the floor's border were refused whole; the watershed
                 # draws that border to the pixel: take their floor-coloured pixels on its side.
-                # Far ahead only (border_min_m, border_cone_deg): there a superpixel spans floor
-                # and wall (the floor is a thin sliver near the horizon); near and to the side, a
-                # whole refused superpixel is mostly something else (a kerb, the floor behind the
-                # wearer). Everything is computed over the box of that region only.
-                box = self._far_ahead_box(cos_n, plane_fisheye)
-                if box is not None:
-                    far_ahead = np.zeros(mask_small.shape, bool)
-                    far_ahead[box] = self._far_ahead(cos_n[box], plane_fisheye, box)
-                    if np.any(unsure & floor):
-                        side = basin
-                    else:
-                        # No watershed ran for the whole image: one over the box, from the grown floor.
-                        side = np.zeros(mask_small.shape, bool)
-                        side[box] = self._watershed(sp.small[box], mask_small[box], horizon[box],
-                                                    None if obstacles is None else obstacles[box], box=box)
-                    border_ok = colour_strict & below & side & far_ahead
-                    mask_small |= self._complete_border(sp, floor, starts, neighbours,
-                                                        allowed & (similarity >= o.border_similarity_min),
-                                                        border_ok)
+                # Far ahead only: there a superpixel spans floor and wall (the floor is a thin
+                # sliver near the horizon); near and to the side, a whole refused superpixel is
+                # mostly something else (a kerb, the floor behind the wearer).
+                mask_small |= self._complete_border(sp, floor, starts, neighbours,
+                                                    allowed & (similarity >= o.border_similarity_min),
+                                                    colour_strict & below & far_side)
         mask_small &= ~not_floor
         if o.border_band_px > 0:
             band_ok = colour_strict & below & ~not_floor
@@ -775,6 +804,14 @@ class FloorExpander:
                 fillable = (below & ~not_floor & near)[box] & ahead
                 mask_small[box] |= shadow_pockets(mask_small[box], fillable, None if hidden is None else hidden[box],
                                                   sp.small[box], o, max_px=o.shadow_max_fraction * cos_n.size)
+        if o.far_pockets and far_side is not None:
+            # A lamp's bright band across the floor far ahead: the floor's chromaticity, brighter,
+            # between the near floor and the floor beyond it, on the watershed's floor side.
+            box = far_box
+            fillable = (below & ~not_floor)[box] & far_side[box]
+            mask_small[box] |= shadow_pockets(mask_small[box], fillable, None if hidden is None else hidden[box],
+                                              sp.small[box], o, max_px=o.shadow_max_fraction * cos_n.size,
+                                              open_share=o.far_open_share)
         if o.fill_holes:
             mask_small |= enclosed_holes(mask_small, below & ~not_floor, max_fraction=o.max_hole_fraction)
         t3 = time.perf_counter()
@@ -846,6 +883,28 @@ class FloorExpander:
         crop = np.ascontiguousarray(self._blurred(small[r0:r1, c0:c1]))
         basin[r0:r1, c0:c1] = cv2.watershed(crop, markers[r0:r1, c0:c1].copy()) != 2
         return basin
+
+    def _far_markers(self, sp: Superpixels, floor: np.ndarray, contrast: np.ndarray, seed_value: float,
+                     mask_small: np.ndarray, basin: np.ndarray, cos_n: np.ndarray, plane_fisheye: FloorPlane,
+                     box: tuple[slice, slice], far_ahead: np.ndarray) -> np.ndarray:
+        """Markers of floor for a second flood: the grown floor (mask_small) of superpixels far ahead
+        (far_ahead, over box) up to watershed_far_max_m, unlike what lies above the horizon
+        (watershed_far_contrast), about as bright as the seed, that the first flood (basin) lost."""
+        o = self.options
+        out = np.zeros(mask_small.shape, bool)
+        lo, hi = o.watershed_far_value_ratio
+        sure = floor & (contrast >= o.watershed_far_contrast) & (sp.value >= lo * seed_value) \
+            & (sp.value <= hi * seed_value)
+        if not np.any(sure):
+            return out
+        labels, grown = sp.labels[box], mask_small[box]
+        region = far_ahead[box] & within_m(cos_n[box], plane_fisheye.offset, o.watershed_far_max_m)
+        # Whole superpixels only: one reaching past the region may hold the wall's foot.
+        sure &= np.bincount(labels[region], minlength=sp.count) >= o.watershed_far_share * sp.area
+        # ... and mostly lost: the rest of the floor keeps the first flood's borders.
+        sure &= np.bincount(labels[grown & ~basin[box]], minlength=sp.count) >= o.watershed_far_lost_share * sp.area
+        out[box] = sure[labels] & grown
+        return out
 
     def _blurred(self, small: np.ndarray) -> np.ndarray:
         """The working image smoothed for edges: thin grout lines must not beat the wall's edge."""

@@ -56,6 +56,9 @@ PARAMS = (
     ParamSpec('max_area_distance_m', DEFAULTS.max_area_distance_m, 'floor further than this is not counted in A1/A2'),
     ParamSpec('obstacle_min_height_m', DEFAULTS.obstacle_min_height_m, 'obstacle points lower than this are ignored'),
     ParamSpec('watershed_near_m', DEFAULTS.watershed_near_m, 'the watershed also starts from grown floor this near'),
+    ParamSpec('watershed_far_contrast', DEFAULTS.watershed_far_contrast,
+              '... and from grown floor far ahead this unlike what lies above the horizon (-1: off)'),
+    ParamSpec('watershed_far_max_m', DEFAULTS.watershed_far_max_m, '... up to this far (m)'),
     ParamSpec('border_band_px', DEFAULTS.border_band_px, 'floor-coloured band joined at the floor border (px)'),
     ParamSpec('border_completion', DEFAULTS.border_completion,
               "refused superpixels on the floor's border give their floor-coloured pixels (far ahead)"),
@@ -66,6 +69,9 @@ PARAMS = (
               "the wearer's shadow: enclosed pockets of the floor's chromaticity this near join (m; 0: off)"),
     ParamSpec('shadow_chroma_max', DEFAULTS.shadow_chroma_max, "... their chromaticity this close to the floor's (L1)"),
     ParamSpec('shadow_open_share', DEFAULTS.shadow_open_share, '... at most this share of their border open'),
+    ParamSpec('far_pockets', DEFAULTS.far_pockets,
+              "a lamp's bright band far ahead: pockets of the floor's chromaticity between floor join"),
+    ParamSpec('far_open_share', DEFAULTS.far_open_share, '... at most this share of their border open'),
 )
 
 
