@@ -2,7 +2,7 @@
 """Throughput and latency of the whole multi-process graph, and the cost of moving an image.
 
     .venv/bin/python benchmarks/bench_graph.py [--bags DIR] [--captures N] [--rate-captures N]
-                                               [--skip-lockstep] [--skip-rate] [--skip-transport]
+                                               [--skip-lockstep] [--skip-rate] [--skip-transport] [--tap-all]
 
 1. transport: a 1280x960 bgr8 Image sent to another process and back (median ms one way),
    as serialized bytes (what replay does) and as rclpy message objects (what a node does).
@@ -10,6 +10,8 @@
    latency median and p95; targets >= 10 captures/s and < 100 ms).
 3. rate: a bag restamped to 15 Hz (a bundled bag's captures looped) replayed at its recorded timing
    with /clock and use_sim_time: captures dropped (target: none) and latency.
+The replay subscribes to the topics that time the nodes (small ones where a node publishes one with
+its big output) unless --tap-all subscribes to every output, as replay --record does.
 For 2 and 3 also each node's latency from its input's arrival to its output (all measured in this
 process as receive times of the stamped topics) with the node's own /diagnostics median, and its
 CPU share (utime + stime from /proc/<pid>/stat over the run, % of one core).
@@ -42,16 +44,19 @@ from guidance_nodes.launcher.replay import ReplayHooks, ReplayJob, ReplayOptions
 
 CLOCK_TICK_S = 1.0 / os.sysconf('SC_CLK_TCK')
 LAUNCHER = '(replay, taps)'   # this process: the bag player and the subscriptions that time the outputs
-# node -> (its output topic, the topics whose latest arrival is its input; None = the capture itself)
+# node -> (its output topic, the topics whose latest arrival is its input; None = the capture itself).
+# Small topics stand for big ones published with them (floor_plane publishes its obstacle points
+# last, free_space its scan after the grid): the timing taps should not load the graph they time.
 NODE_IO = {
-    'floor_plane': (topics.FLOOR_DEPTH_MASK, (None,)),
-    'floor_expansion': (topics.FLOOR_EXPANDED_MASK, (None, topics.FLOOR_DEPTH_MASK, topics.FLOOR_PLANE)),
+    'floor_plane': (topics.OBSTACLE_POINTS, (None,)),
+    'floor_expansion': (topics.FLOOR_EXPANDED_MASK, (None, topics.OBSTACLE_POINTS, topics.FLOOR_PLANE)),
     'door_detection': (topics.DOOR_POSES, (None, topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE)),
-    'free_space': (topics.FREE_SPACE_GRID, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE, topics.OBSTACLE_POINTS)),
-    'guidance': (topics.GUIDANCE_SECTORS, (topics.FREE_SPACE_GRID,)),
+    'free_space': (topics.FREE_SPACE_SCAN, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE, topics.OBSTACLE_POINTS)),
+    'guidance': (topics.GUIDANCE_SECTORS, (topics.FREE_SPACE_SCAN,)),
     'overlay': (topics.GUIDANCE_OVERLAY, (None, topics.FLOOR_EXPANDED_MASK, topics.GUIDANCE_SECTORS,
                                           topics.DOOR_POSES)),
 }
+TAPPED = tuple(sorted({t for out, ins in NODE_IO.values() for t in (out, *ins) if t} | {topics.DIAGNOSTICS}))
 
 
 # -- measuring ------------------------------------------------------------------------------------
@@ -293,6 +298,8 @@ def main() -> int:
     parser.add_argument('--skip-lockstep', action='store_true')
     parser.add_argument('--skip-rate', action='store_true')
     parser.add_argument('--skip-transport', action='store_true')
+    parser.add_argument('--tap-all', action='store_true',
+                        help='subscribe to every output, as replay --record does (default: the timing topics)')
     args = parser.parse_args()
     if args.echo:
         return echo_main()
@@ -305,7 +312,7 @@ def main() -> int:
     if not bags:
         print(f'no bags in {args.bags}')
         return 1
-    common = dict(tap_outputs=True, record_diagnostics=True, progress=False, overrides=('speech.enabled:=false',),
+    common = dict(tap_outputs=args.tap_all, tap_topics=TAPPED, record_diagnostics=True, progress=False, overrides=('speech.enabled:=false',),
                   say=lambda _text: None)
     with tempfile.TemporaryDirectory(prefix='bench_graph_') as tmp:
         if not args.skip_lockstep:

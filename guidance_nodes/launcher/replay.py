@@ -57,6 +57,7 @@ class ReplayOptions:
     log_dir: Path | None = None
     progress: bool = True
     tap_outputs: bool = False                     # subscribe to the outputs even when not recording
+    tap_topics: tuple[str, ...] = ()              # ... or only to these (a light benchmark)
     startup_s: float | None = None                # a node that dies before it is seen in the graph, or
                                                   # within this (default ready_timeout_s), cannot start
     say: Callable[[str], None] = field(default=lambda text: print(f'[guidance-launch] {text}', file=sys.stderr))
@@ -114,7 +115,7 @@ def run_replay(jobs: list[ReplayJob], options: ReplayOptions, *, stop: threading
         spinner = threading.Thread(target=executor.spin, name='replay-executor', daemon=True)
         spinner.start()
         input_types = {t: s.topics[t] for s in sources for t in s.input_topics}
-        taps = player_taps(options) if options.tap_outputs or any(job.record for job in jobs) else None
+        taps = player_taps(options, recording=any(job.record for job in jobs))
         player = Player(node, input_types=input_types, tap_types=taps)
         try:
             for rig, indices in plan_graphs(rigs, sources):
@@ -161,7 +162,7 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
                     wait_ready(0.5)
                     restarts[0] = sum(supervisor.restarts.values())
 
-            recorder = BagRecorder(job.record, player_taps(options), rig_file=rig) if job.record else None
+            recorder = BagRecorder(job.record, player_taps(options, recording=True), rig_file=rig) if job.record else None
             player.sink = recorder if recorder is not None else hooks.sink
             if hooks.before_bag:
                 hooks.before_bag(supervisor, source)
@@ -188,8 +189,12 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
         supervisor.stop()
 
 
-def player_taps(options: ReplayOptions) -> dict[str, str]:
-    return {**OUTPUT_TYPES, **(DIAGNOSTICS_TYPES if options.record_diagnostics else {})}
+def player_taps(options: ReplayOptions, *, recording: bool) -> dict[str, str] | None:
+    """The topics the player subscribes to: every output when recording or tapping, else tap_topics."""
+    every = {**OUTPUT_TYPES, **(DIAGNOSTICS_TYPES if options.record_diagnostics else {})}
+    if recording or options.tap_outputs:
+        return every
+    return {t: every[t] for t in options.tap_topics if t in every} or None
 
 
 def _check_record_paths(jobs: list[ReplayJob]) -> None:
