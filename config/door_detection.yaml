@@ -6,6 +6,7 @@ door_detection:
     pair_tolerance_s: 0.04     # image / plane within this of the mask's stamp
     input_wait_s: 0.5          # a mask waits at most this for its image and plane
     image_reduction: 2         # JPEG fisheye decoded at 1/2 size (1: full, 4: quarter)
+    max_rate_hz: 7.5           # doors looked for in at most 7.5 captures per second of stamp time (0: all)
     width_min_m: 0.6           # jambs' feet apart (the paper's 0.6-1.4 m)
     width_max_m: 1.4
     max_distance_m: 6.0        # jambs further than this are not paired

@@ -26,7 +26,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, newest_ready, seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, colour_image_to_bgr, compressed_format, image_to_array, make_header,
                           poses_to_pose_array, stamp_to_ns, transform_to_floor_plane)
 from msg_adapters._buffers import as_bytes
@@ -40,6 +40,7 @@ PARAMS = (
     ParamSpec('input_wait_s', 0.5, 'how long a mask waits for its fisheye image and plane'),
     ParamSpec('image_reduction', 2, 'compressed fisheye images are decoded reduced by this (1, 2 or 4): '
               'the vertical view does not need the full size'),
+    ParamSpec('max_rate_hz', 7.5, 'look for doors in at most this many captures per second of stamp time (0: all)'),
     ParamSpec('width_min_m', D.hypotheses.width_min_m, 'narrowest door (jamb feet apart)'),
     ParamSpec('width_max_m', D.hypotheses.width_max_m, 'widest door'),
     ParamSpec('max_distance_m', D.hypotheses.max_distance_m, 'jambs further than this are not paired'),
@@ -50,6 +51,7 @@ PARAMS = (
     ParamSpec('gradient_min', D.lines.gradient_min, 'Sobel magnitude counted as an edge'),
     ParamSpec('door_thickness_m', D.door_thickness_m, 'thickness reported for a door (wall thickness)'),
 )
+N_NODE_PARAMS = 5   # the node's own; the rest tune the detector
 
 
 class DoorDetectionNode(Node):
@@ -61,13 +63,16 @@ class DoorDetectionNode(Node):
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
         r, f = p.image_reduction, self.rig.fisheye
         self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
-        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[4:]}))
+        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[N_NODE_PARAMS:]}))
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
         self.images, self.planes = StampCache(tolerance, capacity=10), StampCache(tolerance, capacity=30)
         self.pending: list[tuple[int, object, float]] = []   # (stamp, mask or None, arrival)
         self.skipped = 0   # ready masks not answered because a newer one was ready too
+        # A door does not move between frames 1/15 s apart: half the captures of a 15 Hz camera
+        # tell the wearer as much, for half the CPU (the critical path needs it at 15 Hz).
+        self.throttle = StampThrottle(p.max_rate_hz)
         self.poses_pub = self.create_publisher(PoseArray, topics.DOOR_POSES, STREAM_QOS)
         self.markers_pub = self.create_publisher(MarkerArray, topics.DOOR_MARKERS, STREAM_QOS)
         self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
@@ -114,6 +119,9 @@ class DoorDetectionNode(Node):
             self.skipped += len(backlog.skipped)
             self.health.set_value('skipped_behind', str(self.skipped))
         stamp, mask, arrived = backlog.newest
+        if not self.throttle.admit(stamp):
+            self.health.set_value('skipped_by_max_rate', str(self.throttle.skipped))
+            return
         image, plane = self.images.nearest(stamp), self.planes.nearest(stamp)
         self._answer(stamp, mask, image and image[1], plane and plane[1], arrived)
 

@@ -171,7 +171,7 @@ def test_doors_are_published_for_each_mask(harness, room):
 
 def test_mask_before_its_image_and_plane_still_pairs(harness, room):
     img, mask, truth = room
-    stamp = STAMP0 + 100_000_000
+    stamp = STAMP0 + 200_000_000
     harness.send(stamp, image=img, mask=_mask_msg(stamp, mask), order=('mask', 'plane', 'image'))
     assert harness.spin_until(lambda: harness.answered(stamp))
     _check_doors(harness, stamp, truth)
@@ -179,7 +179,7 @@ def test_mask_before_its_image_and_plane_still_pairs(harness, room):
 
 def test_compressed_fisheye_images_work(harness, room):
     img, mask, truth = room
-    stamp = STAMP0 + 200_000_000
+    stamp = STAMP0 + 400_000_000
     harness.send(stamp, image=img, mask=_mask_msg(stamp, mask), compressed=True)
     assert harness.spin_until(lambda: harness.answered(stamp))
     _check_doors(harness, stamp, truth)
@@ -187,7 +187,7 @@ def test_compressed_fisheye_images_work(harness, room):
 
 def test_no_floor_gives_empty_arrays_at_once(harness, room):
     img, mask, _ = room
-    stamp = STAMP0 + 300_000_000
+    stamp = STAMP0 + 600_000_000
     harness.send(stamp, mask=_mask_msg(stamp, np.zeros_like(mask)), plane=False)
     assert harness.spin_until(lambda: harness.answered(stamp), 10.0)
     assert len(harness.poses[stamp].poses) == 0
@@ -196,19 +196,35 @@ def test_no_floor_gives_empty_arrays_at_once(harness, room):
 
 def test_bad_inputs_are_answered_and_reported(harness, room):
     img, mask, truth = room
-    bad = STAMP0 + 400_000_000
+    bad = STAMP0 + 800_000_000
     wrong = array_to_image(np.zeros((*mask.shape, 3), np.uint8), 'bgr8', make_header(bad, topics.FISHEYE_FRAME))
     harness.send(bad, image=img, mask=wrong)
-    lonely = STAMP0 + 500_000_000                       # a mask with floor whose image never comes
+    lonely = STAMP0 + 1_000_000_000                     # a mask with floor whose image never comes
     harness.send(lonely, mask=_mask_msg(lonely, mask))
     assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely), 20.0)
     assert len(harness.poses[bad].poses) == 0 and len(harness.poses[lonely].poses) == 0
     assert harness.spin_until(lambda: any('no fisheye image' in r for r in harness.rejections()), 10.0), \
         harness.rejections()
-    after = STAMP0 + 600_000_000                        # and it keeps working
+    after = STAMP0 + 1_200_000_000                      # and it keeps working
     harness.send(after, image=img, mask=_mask_msg(after, mask))
     assert harness.spin_until(lambda: harness.answered(after))
     _check_doors(harness, after, truth)
+
+
+def test_at_most_max_rate_hz_captures_a_second_of_stamp_time(harness, room):
+    img, mask, truth = room
+    first = STAMP0 + 2_000_000_000
+    close = first + 66_000_000                          # the next capture of a 15 Hz camera: skipped
+    later = first + 134_000_000                         # a 7.5 Hz period on: answered
+    for stamp in (first, close, later):
+        harness.send(stamp, image=img, mask=_mask_msg(stamp, mask))
+        assert harness.spin_until(lambda: harness.answered(stamp), 10.0 if stamp != close else 3.0) == (stamp != close)
+    _check_doors(harness, later, truth)
+
+    def skipped() -> bool:
+        return any(kv.key == 'skipped_by_max_rate' and int(kv.value) >= 1
+                   for d in harness.diagnostics for st in d.status for kv in st.values)
+    assert harness.spin_until(skipped, 10.0)
 
 
 def test_fisheye_images_are_decoded_as_the_node_uses_them():
