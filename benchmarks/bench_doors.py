@@ -171,8 +171,9 @@ class DoorNodeWork:
 
     def run(self, capture: Capture, rig: Rig, stages: dict[str, float]):
         from rclpy.serialization import deserialize_message, serialize_message
-        from guidance_nodes.nodes.door_detection_node import door_markers, fisheye_bgr
-        from msg_adapters import image_to_array, make_header, poses_to_pose_array, transform_to_floor_plane
+        from guidance_nodes.nodes.door_detection_node import door_markers
+        from msg_adapters import (colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,
+                                  transform_to_floor_plane)
         image_cls, plane_cls = self._types
         t = time.perf_counter()
         image_msg = deserialize_message(*capture.image)
@@ -185,7 +186,7 @@ class DoorNodeWork:
         t = lap_ms(stages, 'mask+plane', t)
         result = None
         if has_floor:
-            bgr = fisheye_bgr(image_msg, self.reduction)
+            bgr = colour_image_to_bgr(image_msg, reduction=self.reduction)
             t = lap_ms(stages, 'decode', t)
             result = self.detector.detect(bgr, mask, plane, rig)
             for name, ms in result.timings_ms.items():

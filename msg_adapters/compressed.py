@@ -24,22 +24,31 @@ def compressed_format(fmt: str) -> str:
     raise MessageError(f'unsupported compressed image format {fmt!r} (supported: jpeg, png)')
 
 
-def compressed_to_bgr(msg: Any) -> np.ndarray:
-    """uint8 (H, W, 3) BGR of a jpeg or png CompressedImage."""
+# libjpeg scales while it decodes (its IDCT drops the high frequencies): a JPEG decoded at 1/2
+# takes 60 % of the time of a full decode and needs no resize (OpenCV resizes other formats).
+DECODE_FLAGS = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4,
+                8: cv2.IMREAD_REDUCED_COLOR_8}
+
+
+def compressed_to_bgr(msg: Any, *, reduction: int = 1) -> np.ndarray:
+    """uint8 (H, W, 3) BGR of a jpeg or png CompressedImage, decoded at 1/reduction (1, 2, 4, 8) size."""
     fmt = compressed_format(msg.format)
+    if reduction not in DECODE_FLAGS:
+        raise MessageError(f'reduction must be one of {", ".join(map(str, DECODE_FLAGS))}, got {reduction}')
     data = as_bytes(msg.data)
     if data.size == 0:
         raise MessageError(f'compressed {fmt} image has no data')
-    bgr = cv2.imdecode(data, cv2.IMREAD_COLOR)
+    bgr = cv2.imdecode(data, DECODE_FLAGS[reduction])
     if bgr is None:
         raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
     return bgr
 
 
-def colour_image_to_bgr(msg: Any) -> np.ndarray:
-    """uint8 (H, W, 3) BGR of an Image (bgr8, rgb8, mono8) or a CompressedImage (jpeg, png)."""
+def colour_image_to_bgr(msg: Any, *, reduction: int = 1) -> np.ndarray:
+    """uint8 (H, W, 3) BGR of an Image (bgr8, rgb8, mono8; full size) or a CompressedImage (jpeg,
+    png; decoded at 1/reduction size, see compressed_to_bgr)."""
     if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
-        return compressed_to_bgr(msg)
+        return compressed_to_bgr(msg, reduction=reduction)
     return image_to_bgr(msg)
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 import sys
 import time
 
-import cv2
 import numpy as np
 from geometry_msgs.msg import PoseArray, TransformStamped
 from rclpy.node import Node
@@ -27,9 +26,8 @@ from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
-from msg_adapters import (MessageError, colour_image_to_bgr, compressed_format, image_to_array, make_header,
-                          poses_to_pose_array, stamp_to_ns, transform_to_floor_plane)
-from msg_adapters._buffers import as_bytes
+from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,
+                          stamp_to_ns, transform_to_floor_plane)
 from msg_adapters.factories import RCLPY
 from msg_adapters.transform import matrix_to_pose
 
@@ -140,7 +138,7 @@ class DoorDetectionNode(Node):
             self.health.reject('no fisheye image for this mask\'s stamp')
         elif mask is not None and mask.any():
             try:
-                result = self.detector.detect(fisheye_bgr(image_msg, self.reduction), mask, plane,
+                result = self.detector.detect(colour_image_to_bgr(image_msg, reduction=self.reduction), mask, plane,
                                               self.rig)
             except MessageError as err:
                 self.health.reject(f'bad fisheye image: {err}')
@@ -155,22 +153,6 @@ class DoorDetectionNode(Node):
         self.poses_pub.publish(poses)
         self.markers_pub.publish(door_markers(doors, header, poses=poses.poses))
         self.health.frame_out(time.monotonic() - arrived)
-
-
-_REDUCED_FLAGS = {2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4}
-
-
-def fisheye_bgr(msg, reduction: int = 1) -> np.ndarray:
-    """BGR of a fisheye Image (full size) or CompressedImage (decoded reduced by `reduction`: 1, 2, 4)."""
-    flag = _REDUCED_FLAGS.get(int(reduction))
-    if flag is None or not hasattr(msg, 'format') or hasattr(msg, 'encoding'):
-        return colour_image_to_bgr(msg)
-    fmt = compressed_format(msg.format)
-    data = as_bytes(msg.data)
-    bgr = cv2.imdecode(data, flag) if data.size else None
-    if bgr is None:
-        raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
-    return bgr
 
 
 def door_markers(doors, header, *, types=RCLPY, poses=None):

@@ -23,7 +23,7 @@ from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander, Supe
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
+from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr, image_to_array,
@@ -100,7 +100,8 @@ class FloorExpansionNode(Node):
         self.expander = FloorExpander(self.rig, options=options)
         self.health = NodeHealth(self, 'floor expansion')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
-        self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=30) for _ in range(3))
+        self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
+                                                   for _ in range(3))
         self.pending: list[_Frame] = []
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
@@ -143,7 +144,7 @@ class FloorExpansionNode(Node):
     def _superpixels(self, msg) -> tuple[Superpixels | None, str]:
         """On the worker thread (no ROS calls): the frame's superpixels, or None and why not."""
         try:
-            bgr = colour_image_to_bgr(msg)
+            bgr = colour_image_to_bgr(msg)   # full size: decoded at 1/2, indoor4's precision fell 0.982 -> 0.976
         except MessageError as err:
             return None, str(err)
         problem = self.expander.image_problem(bgr)

@@ -25,7 +25,8 @@ from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
+from guidance_nodes.ros_support.qos import (CAPTURE_CACHE_FRAMES, CAPTURE_QOS, LATCHED_QOS, STREAM_QOS,
+                                             WAIT_CHECK_PERIOD_S)
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
@@ -66,8 +67,8 @@ class FreeSpaceNode(Node):
         if self.spec.resolution_m > 0.05 or p.grid_x_ahead_m < 15 or p.grid_y_side_m < 10:
             self.health.set_status('warn', 'grid smaller or coarser than the contract (0.05 m, 15 m, 10 m)')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
-        self.planes = StampCache(tolerance, capacity=30)
-        self.obstacles = StampCache(tolerance, capacity=30)
+        self.planes = StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
+        self.obstacles = StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
         self.pending: list[tuple[int, np.ndarray | None, float]] = []   # (stamp, mask, arrival)
         self.grid_pub = self.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED_QOS)
         self.scan_pub = self.create_publisher(LaserScan, topics.FREE_SPACE_SCAN, STREAM_QOS)

@@ -27,10 +27,9 @@ from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
-from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, compressed_format, image_to_array,
-                          make_header, pose_array_to_matrices, scan_to_ranges, stamp_to_ns,
-                          transform_to_floor_plane)
-from msg_adapters._buffers import as_bytes
+from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
+                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns, transform_to_floor_plane)
+from msg_adapters.compressed import DECODE_FLAGS
 
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
@@ -153,10 +152,6 @@ class OverlayNode(Node):
         self.health.frame_out(time.monotonic() - started)
 
 
-_REDUCED_FLAGS = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4,
-                  8: cv2.IMREAD_REDUCED_COLOR_8}
-
-
 def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
     """(width, height) of the picture for a fisheye of this size at this scale."""
     return max(1, int(round(width * scale))), max(1, int(round(height * scale)))
@@ -165,20 +160,13 @@ def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
 def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
     """The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
     reduced by without going below the picture's size."""
-    return max(r for r in _REDUCED_FLAGS if width // r >= size[0] and height // r >= size[1])
+    return max(r for r in DECODE_FLAGS if width // r >= size[0] and height // r >= size[1])
 
 
 def picture_bgr(msg, size: tuple[int, int], reduction: int = 1) -> np.ndarray:
     """The fisheye image at the picture's (width, height): a JPEG or PNG decoded reduced by
     `reduction`, then resized (area) where it is still another size."""
-    if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
-        fmt = compressed_format(msg.format)
-        data = as_bytes(msg.data)
-        bgr = cv2.imdecode(data, _REDUCED_FLAGS[reduction]) if data.size else None
-        if bgr is None:
-            raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
-    else:
-        bgr = colour_image_to_bgr(msg)
+    bgr = colour_image_to_bgr(msg, reduction=reduction)
     if (bgr.shape[1], bgr.shape[0]) != size:
         bgr = cv2.resize(bgr, size, interpolation=cv2.INTER_AREA)
     return bgr

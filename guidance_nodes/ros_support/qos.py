@@ -24,3 +24,7 @@ DIAGNOSTICS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=His
 # 0.5 s by default). Every tick wakes the node's executor (~0.2 ms of Python): 50 Hz timers in
 # four nodes cost the graph several % of a core for no better answer.
 WAIT_CHECK_PERIOD_S = 0.1
+
+# Depth outputs a critical-path node keeps for pairing: 3 s of a 30 Hz depth camera, so that a
+# fisheye frame answered late (a backlog) still finds its plane instead of waiting out.
+CAPTURE_CACHE_FRAMES = 90

@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from msg_adapters import MessageError, bgr_to_compressed, colour_image_to_bgr, make_header
+from msg_adapters import (MessageError, array_to_image, bgr_to_compressed, colour_image_to_bgr, compressed_to_bgr,
+                          make_header)
 
 
 def picture() -> np.ndarray:
@@ -49,3 +50,21 @@ def test_malformed(types):
         colour_image_to_bgr(msg)
     with pytest.raises(MessageError, match='uint8'):
         bgr_to_compressed(np.zeros((4, 4, 3), np.float32), make_header(0, 'f', types=types), types=types)
+
+
+def test_compressed_images_decode_reduced_and_raw_ones_at_full_size():
+    image = np.zeros((96, 128, 3), np.uint8)
+    image[:, 64:] = (30, 140, 220)
+    header = make_header(1_700_000_000_000_000_000, 'fisheye_optical_frame')
+    jpeg = bgr_to_compressed(image, header, quality=95)
+    assert colour_image_to_bgr(jpeg).shape == (96, 128, 3)
+    half = colour_image_to_bgr(jpeg, reduction=2)
+    assert half.shape == (48, 64, 3)
+    assert np.abs(half.astype(int) - image[::2, ::2]).max(axis=2)[:, [10, 50]].max() < 12   # away from the edge
+    assert compressed_to_bgr(bgr_to_compressed(image, header, fmt='png'), reduction=4).shape == (24, 32, 3)
+    assert colour_image_to_bgr(array_to_image(image, 'bgr8', header), reduction=2).shape == (96, 128, 3)
+    with pytest.raises(MessageError, match='reduction'):
+        compressed_to_bgr(jpeg, reduction=3)
+    jpeg.data = b'\x00' * 20
+    with pytest.raises(MessageError):
+        colour_image_to_bgr(jpeg, reduction=2)

@@ -225,21 +225,3 @@ def test_at_most_max_rate_hz_captures_a_second_of_stamp_time(harness, room):
         return any(kv.key == 'skipped_by_max_rate' and int(kv.value) >= 1
                    for d in harness.diagnostics for st in d.status for kv in st.values)
     assert harness.spin_until(skipped, 10.0)
-
-
-def test_fisheye_images_are_decoded_as_the_node_uses_them():
-    """Compressed images come reduced by image_reduction, raw ones at full size; bad data is a MessageError."""
-    from guidance_nodes.nodes.door_detection_node import fisheye_bgr
-    from msg_adapters import MessageError
-    image = np.zeros((96, 128, 3), np.uint8)
-    image[:, 64:] = (30, 140, 220)
-    header = make_header(STAMP0, 'fisheye_optical_frame')
-    jpeg = bgr_to_compressed(image, header, quality=95)
-    assert fisheye_bgr(jpeg, 1).shape == (96, 128, 3)
-    half = fisheye_bgr(jpeg, 2)
-    assert half.shape == (48, 64, 3)
-    assert np.abs(half.astype(int) - image[::2, ::2]).max(axis=2)[:, [10, 50]].max() < 12   # away from the edge
-    assert fisheye_bgr(array_to_image(image, 'bgr8', header), 2).shape == (96, 128, 3)
-    jpeg.data = b'\x00' * 20
-    with pytest.raises(MessageError):
-        fisheye_bgr(jpeg, 2)
