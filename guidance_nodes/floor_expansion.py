@@ -129,6 +129,18 @@ class ExpansionOptions:
 
 
 @dataclass(frozen=True)
+class DepthEvidence:
+    """What the depth camera tells stage 2, at working resolution (FloorExpander.depth_evidence)."""
+
+    plane: FloorPlane                   # depth frame
+    seeds: np.ndarray                   # (h, w) bool: the depth floor seen by the fisheye
+    seen: np.ndarray                    # (h, w) bool: obstacles seen
+    hidden: np.ndarray                  # (h, w) bool: floor under obstacles and the wearer's body
+    a1_m2: float                        # floor area from depth alone
+    seed_ms: float = 0.0
+
+
+@dataclass(frozen=True)
 class ExpansionResult:
     mask: np.ndarray                    # (H, W) bool, fisheye pixels of expanded floor
     reason: str = ''                    # why the mask is empty, when it is
@@ -649,18 +661,27 @@ class FloorExpander:
                *, obstacle_points: np.ndarray | None = None) -> ExpansionResult:
         """image: the fisheye BGR image, or what prepare() made of it; plane and obstacle_points are in
         the depth frame; depth_mask is the depth floor mask."""
-        full = (self.model.height, self.model.width)
-        empty = np.zeros(full, bool)
+        empty = np.zeros((self.model.height, self.model.width), bool)
         if not isinstance(image, Superpixels):
             problem = self.image_problem(image)
             if problem:
                 return ExpansionResult(mask=empty, reason=problem)
+        evidence = self.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
+        if isinstance(evidence, str):
+            return ExpansionResult(mask=empty, reason=evidence)
+        sp = image if isinstance(image, Superpixels) else self._superpixels(image)
+        return self.expand_from(sp, evidence)
+
+    def depth_evidence(self, plane: FloorPlane | None, depth_mask: np.ndarray | None, *,
+                       obstacle_points: np.ndarray | None = None) -> DepthEvidence | str:
+        """The half of expand() that needs only the depth outputs (plane, mask, obstacle points in the
+        depth frame), or why they are no use. A node computes it while the superpixels are made."""
         if plane is None:
-            return ExpansionResult(mask=empty, reason='no floor plane for this capture')
+            return 'no floor plane for this capture'
         depth_shape = (self.depth.height, self.depth.width)
         if depth_mask is None or depth_mask.shape != depth_shape:
             got = None if depth_mask is None else depth_mask.shape
-            return ExpansionResult(mask=empty, reason=f'depth floor mask is {got}, the rig says {depth_shape}')
+            return f'depth floor mask is {got}, the rig says {depth_shape}'
         t0 = time.perf_counter()
         a1 = floor_area_m2(depth_mask, self.depth, plane, max_distance_m=self.options.max_area_distance_m,
                            stride_px=self.options.area_stride_px)
@@ -674,14 +695,17 @@ class FloorExpander:
                            offset_m=self.options.body_offset_m)
         hidden = under | body
         seeds &= ~(seen | hidden)
-        t1 = time.perf_counter()
-        sp = image if isinstance(image, Superpixels) else self._superpixels(image)
-        result = self.grow(sp, plane.transformed(self.rig.T_fisheye_depth), seeds, obstacles=seen, hidden=hidden)
-        timings = {'seed': (t1 - t0) * 1e3, **result.timings_ms}
-        return ExpansionResult(mask=result.mask, reason=result.reason, a1_m2=a1, a2_m2=result.a2_m2,
-                               seed_superpixels=result.seed_superpixels,
+        return DepthEvidence(plane=plane, seeds=seeds, seen=seen, hidden=hidden, a1_m2=a1,
+                             seed_ms=(time.perf_counter() - t0) * 1e3)
+
+    def expand_from(self, sp: Superpixels, evidence: DepthEvidence) -> ExpansionResult:
+        """expand() from its two halves: prepare()'s superpixels and depth_evidence()."""
+        result = self.grow(sp, evidence.plane.transformed(self.rig.T_fisheye_depth), evidence.seeds,
+                           obstacles=evidence.seen, hidden=evidence.hidden)
+        return ExpansionResult(mask=result.mask, reason=result.reason, a1_m2=evidence.a1_m2,
+                               a2_m2=result.a2_m2, seed_superpixels=result.seed_superpixels,
                                floor_superpixels=result.floor_superpixels, debug=result.debug,
-                               timings_ms=timings)
+                               timings_ms={'seed': evidence.seed_ms, **result.timings_ms})
 
     def grow(self, sp: Superpixels, plane_fisheye: FloorPlane, seeds: np.ndarray, *,
              obstacles: np.ndarray | None = None, hidden: np.ndarray | None = None) -> ExpansionResult:

@@ -19,7 +19,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.floor_expansion import ExpansionOptions, FloorExpander, Superpixels
+from guidance_nodes.floor_expansion import ExpansionOptions, ExpansionResult, FloorExpander, Superpixels
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
@@ -178,24 +178,33 @@ class FloorExpansionNode(Node):
         return (plane[1] if plane else None), mask, (obstacles[1] if obstacles else None)
 
     def _answer(self, frame: _Frame, plane, depth_mask, obstacle_points) -> None:
-        """On the floor worker: the frame's expanded mask, published (all zero for a bad image)."""
+        """On the floor worker: the frame's expanded mask, published (all zero for a bad image).
+
+        The depth half of the work is done first, while the superpixel worker may still be on
+        this frame: in lockstep the depth outputs come before the superpixels are made.
+        """
         try:
+            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
             prepared, problem = frame.made.result()   # waits for the superpixel worker
             if problem:
                 self.health.reject(f'bad fisheye image: {problem}')
-            self._publish(frame.stamp, prepared, plane, depth_mask, obstacle_points, frame.arrived)
+            result = None
+            if prepared is not None:
+                result = ExpansionResult(mask=self._empty(), reason=evidence) if isinstance(evidence, str) \
+                    else self.expander.expand_from(prepared, evidence)
+            self._publish(frame.stamp, result, frame.arrived)
         except Exception as err:   # a worker's error would otherwise vanish in its Future: say it, answer
             self.get_logger().error(f'floor expansion failed for {frame.stamp}: {type(err).__name__}: {err}')
             self.health.reject(f'floor expansion failed: {type(err).__name__}: {err}')
-            self._publish(frame.stamp, None, None, None, None, frame.arrived)
+            self._publish(frame.stamp, None, frame.arrived)
 
-    def _publish(self, stamp: int, prepared, plane, depth_mask, obstacle_points, arrived: float) -> None:
-        shape = (self.rig.fisheye.height, self.rig.fisheye.width)
-        if prepared is None:
-            mask = np.zeros(shape, bool)
-        else:
-            result = self.expander.expand(prepared, plane, depth_mask, obstacle_points=obstacle_points)
-            mask = result.mask
+    def _empty(self) -> np.ndarray:
+        return np.zeros((self.rig.fisheye.height, self.rig.fisheye.width), bool)
+
+    def _publish(self, stamp: int, result: ExpansionResult | None, arrived: float) -> None:
+        """The mask of result (all zero without one), and its figures on /diagnostics."""
+        mask = self._empty() if result is None else result.mask
+        if result is not None:
             self.health.set_value('last_result', result.reason or 'floor expanded')
             self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')
             self.health.set_value('a2_m2', f'{result.a2_m2:.2f}')

@@ -177,6 +177,17 @@ def test_prepared_superpixels_give_the_same_floor_as_the_image(rig, room, expand
     assert from_prepared.timings_ms['superpixels'] == prepared.prepare_ms > 0
 
 
+def test_the_depth_half_and_the_image_half_give_the_floor_of_expand(rig, room, expander):
+    stage1 = _stage1(rig, room.depth_m)
+    whole = expander.expand(room.bgr, stage1.plane, stage1.floor_mask, obstacle_points=stage1.obstacle_points)
+    evidence = expander.depth_evidence(stage1.plane, stage1.floor_mask, obstacle_points=stage1.obstacle_points)
+    halves = expander.expand_from(expander.prepare(room.bgr), evidence)
+    assert np.array_equal(whole.mask, halves.mask) and halves.mask.any()
+    assert halves.a1_m2 == whole.a1_m2 > 0 and evidence.seeds.any() and halves.timings_ms['seed'] > 0
+    assert 'no floor plane' in expander.depth_evidence(None, stage1.floor_mask)
+    assert 'the rig says' in expander.depth_evidence(stage1.plane, stage1.floor_mask[:100])
+
+
 def test_prepare_refuses_an_image_of_another_size(expander):
     with pytest.raises(ValueError, match='the rig says'):
         expander.prepare(np.zeros((480, 640, 3), np.uint8))
