@@ -616,6 +616,8 @@ class Superpixels:
     value_image: np.ndarray  # (h, w) uint8 HSV value (brightness)
     value: np.ndarray        # (L,) mean brightness
     small: np.ndarray        # (h, w, 3) the working-resolution BGR image
+    starts: np.ndarray       # (L + 1,) CSR adjacency of the superpixels (see adjacency)
+    neighbours: np.ndarray
     prepare_ms: float = 0.0  # what computing all this took
 
     def share(self, mask: np.ndarray) -> np.ndarray:
@@ -747,7 +749,7 @@ class FloorExpander:
         contrast = similarity - self._non_floor_similarity(sp, surely_not)
         if o.contrast_margin > -1:
             value_ok &= contrast >= o.contrast_margin
-        starts, neighbours = adjacency(sp.labels, sp.count)
+        starts, neighbours = sp.starts, sp.neighbours
         t2 = time.perf_counter()
         start = is_seed & (similarity >= similarity_min)
         floor = grow_region(starts, neighbours, start, allowed, similarity, sp.roots, sp.value, value_ok, o,
@@ -868,7 +870,10 @@ class FloorExpander:
         hist = label_histograms(bins, labels, count, n_bins)
         roots = np.sqrt(smooth_histograms(hist, o))
         sharp = roots if o.bin_smoothing <= 0 or not o.sharp_contrast else np.sqrt(hist)
+        # The adjacency depends on the labels only: made here, before the depth outputs come.
+        starts, neighbours = adjacency(labels, count)
         return Superpixels(labels=labels, count=count, area=area, bins=bins, n_bins=n_bins, roots=roots,
+                           starts=starts, neighbours=neighbours,
                            sharp_roots=sharp,
                            value_image=value_image, value=value, small=small,
                            prepare_ms=(time.perf_counter() - t0) * 1e3)
