@@ -663,16 +663,19 @@ class FloorExpander:
                *, obstacle_points: np.ndarray | None = None) -> ExpansionResult:
         """image: the fisheye BGR image, or what prepare() made of it; plane and obstacle_points are in
         the depth frame; depth_mask is the depth floor mask."""
-        empty = np.zeros((self.model.height, self.model.width), bool)
         if not isinstance(image, Superpixels):
             problem = self.image_problem(image)
             if problem:
-                return ExpansionResult(mask=empty, reason=problem)
+                return self._no_floor(problem)
         evidence = self.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
         if isinstance(evidence, str):
-            return ExpansionResult(mask=empty, reason=evidence)
+            return self._no_floor(evidence)
         sp = image if isinstance(image, Superpixels) else self._superpixels(image)
         return self.expand_from(sp, evidence)
+
+    def _no_floor(self, reason: str) -> ExpansionResult:
+        """An all-zero mask and why."""
+        return ExpansionResult(mask=np.zeros((self.model.height, self.model.width), bool), reason=reason)
 
     def depth_evidence(self, plane: FloorPlane | None, depth_mask: np.ndarray | None, *,
                        obstacle_points: np.ndarray | None = None) -> DepthEvidence | str:
@@ -700,8 +703,10 @@ class FloorExpander:
         return DepthEvidence(plane=plane, seeds=seeds, seen=seen, hidden=hidden, a1_m2=a1,
                              seed_ms=(time.perf_counter() - t0) * 1e3)
 
-    def expand_from(self, sp: Superpixels, evidence: DepthEvidence) -> ExpansionResult:
-        """expand() from its two halves: prepare()'s superpixels and depth_evidence()."""
+    def expand_from(self, sp: Superpixels, evidence: DepthEvidence | str) -> ExpansionResult:
+        """expand() from its two halves: prepare()'s superpixels and depth_evidence() (or why there is none)."""
+        if isinstance(evidence, str):
+            return self._no_floor(evidence)
         result = self.grow(sp, evidence.plane.transformed(self.rig.T_fisheye_depth), evidence.seeds,
                            obstacles=evidence.seen, hidden=evidence.hidden)
         return ExpansionResult(mask=result.mask, reason=result.reason, a1_m2=evidence.a1_m2,

@@ -206,15 +206,23 @@ def refine_plane(points: np.ndarray, plane: FloorPlane, *, threshold_m: float,
     return plane
 
 
+def _too_little_depth(valid: np.ndarray, options: PlaneOptions) -> str:
+    """Why the sampled pixels cannot hold a floor ('' when they can)."""
+    n_valid = int(np.count_nonzero(valid))
+    if n_valid < options.min_inlier_points:
+        return f'too little valid depth ({n_valid} of {valid.size} sampled pixels)'
+    return ''
+
+
 def find_floor(depth_m: np.ndarray, model: PinholeModel, *, prior: MountPrior = MountPrior(),
                options: PlaneOptions = PlaneOptions(),
                rng: np.random.Generator | None = None) -> tuple[FloorPlane | None, str]:
     """The floor plane of one depth frame, or None and the reason."""
     rng = rng if rng is not None else np.random.default_rng(0)
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
-    n_valid = int(np.count_nonzero(valid))
-    if n_valid < options.min_inlier_points:
-        return None, f'too little valid depth ({n_valid} of {valid.size} sampled pixels)'
+    why = _too_little_depth(valid, options)
+    if why:
+        return None, why
     normals, offsets = _hypotheses(grid, valid, options, rng)
     keep = _plausible(normals, offsets, prior)
     if not np.any(keep):
@@ -240,9 +248,10 @@ def track_floor(depth_m: np.ndarray, model: PinholeModel, previous: FloorPlane, 
     inliers are this frame's floor: one refinement costs a third of a RANSAC search.
     """
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
+    why = _too_little_depth(valid, options)
+    if why:
+        return None, why
     points = valid_points(grid, valid)
-    if len(points) < options.min_inlier_points:
-        return None, f'too little valid depth ({len(points)} of {valid.size} sampled pixels)'
     # A wider first band catches a floor that moved by a few cm (a jolt); the refinement then
     # tightens the band to the inliers' own spread.
     plane = refine_plane(points, previous, threshold_m=_TRACK_BAND_FACTOR * options.inlier_threshold_m,

@@ -32,13 +32,15 @@ from msg_adapters.factories import RCLPY
 from msg_adapters.transform import matrix_to_pose
 
 D = DoorOptions()
-PARAMS = (
+NODE_PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'image and plane pair with a mask stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a mask waits for its fisheye image and plane'),
     ParamSpec('image_reduction', 2, 'compressed fisheye images are decoded reduced by this (1, 2 or 4): '
               'the vertical view does not need the full size'),
     ParamSpec('max_rate_hz', 7.5, 'look for doors in at most this many captures per second of stamp time (0: all)'),
+)
+DETECTOR_PARAMS = (   # door_options() takes these by name
     ParamSpec('width_min_m', D.hypotheses.width_min_m, 'narrowest door (jamb feet apart)'),
     ParamSpec('width_max_m', D.hypotheses.width_max_m, 'widest door'),
     ParamSpec('max_distance_m', D.hypotheses.max_distance_m, 'jambs further than this are not paired'),
@@ -49,7 +51,7 @@ PARAMS = (
     ParamSpec('gradient_min', D.lines.gradient_min, 'Sobel magnitude counted as an edge'),
     ParamSpec('door_thickness_m', D.door_thickness_m, 'thickness reported for a door (wall thickness)'),
 )
-N_NODE_PARAMS = 5   # the node's own; the rest tune the detector
+PARAMS = NODE_PARAMS + DETECTOR_PARAMS
 
 
 class DoorDetectionNode(Node):
@@ -61,7 +63,7 @@ class DoorDetectionNode(Node):
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
         r, f = p.image_reduction, self.rig.fisheye
         self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
-        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in PARAMS[N_NODE_PARAMS:]}))
+        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in DETECTOR_PARAMS}))
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
         tolerance = seconds_to_ns(p.pair_tolerance_s)

@@ -143,12 +143,10 @@ class FloorExpansionNode(Node):
 
     def _superpixels(self, msg) -> tuple[Superpixels | None, str]:
         """On the worker thread (no ROS calls): the frame's superpixels, or None and why not."""
-        try:
-            bgr = colour_image_to_bgr(msg)   # full size: decoded at 1/2, indoor4's precision fell 0.982 -> 0.976
-        except MessageError as err:
+        try:   # full size: decoded at 1/2, indoor4's precision fell 0.982 -> 0.976
+            return self.expander.prepare(colour_image_to_bgr(msg)), ''
+        except (MessageError, ValueError) as err:   # prepare() refuses an image of another size
             return None, str(err)
-        problem = self.expander.image_problem(bgr)
-        return (None, problem) if problem else (self.expander.prepare(bgr), '')
 
     def _flush(self) -> None:
         """Hand every pending frame whose depth outputs are in, or whose wait is over, to the floor worker."""
@@ -188,22 +186,16 @@ class FloorExpansionNode(Node):
             prepared, problem = frame.made.result()   # waits for the superpixel worker
             if problem:
                 self.health.reject(f'bad fisheye image: {problem}')
-            result = None
-            if prepared is not None:
-                result = ExpansionResult(mask=self._empty(), reason=evidence) if isinstance(evidence, str) \
-                    else self.expander.expand_from(prepared, evidence)
+            result = None if prepared is None else self.expander.expand_from(prepared, evidence)
             self._publish(frame.stamp, result, frame.arrived)
         except Exception as err:   # a worker's error would otherwise vanish in its Future: say it, answer
             self.get_logger().error(f'floor expansion failed for {frame.stamp}: {type(err).__name__}: {err}')
             self.health.reject(f'floor expansion failed: {type(err).__name__}: {err}')
             self._publish(frame.stamp, None, frame.arrived)
 
-    def _empty(self) -> np.ndarray:
-        return np.zeros((self.rig.fisheye.height, self.rig.fisheye.width), bool)
-
     def _publish(self, stamp: int, result: ExpansionResult | None, arrived: float) -> None:
         """The mask of result (all zero without one), and its figures on /diagnostics."""
-        mask = self._empty() if result is None else result.mask
+        mask = np.zeros((self.rig.fisheye.height, self.rig.fisheye.width), bool) if result is None else result.mask
         if result is not None:
             self.health.set_value('last_result', result.reason or 'floor expanded')
             self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')
