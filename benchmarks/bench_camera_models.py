@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from guidance_nodes.camera_models import EquidistantModel, OcamModel, PinholeModel, read_ocam_calib
+from guidance_nodes.geometry.camera_models import EquidistantModel, OcamModel, PinholeModel, read_ocam_calib
 from guidance_nodes.paths import shared_data_dir
 
 REPEATS = 20

@@ -39,7 +39,7 @@ sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.door_detection import DoorDetector, draw_view  # noqa: E402
-from guidance_nodes.floor_frame import FloorPlane  # noqa: E402
+from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
 from guidance_nodes.launcher.evaluate import nearest_stamp  # noqa: E402
 from guidance_nodes.rig import Rig, load_rig  # noqa: E402
 from guidance_nodes.scoring.doors import DoorScore, read_truth_doors, score_frame, total  # noqa: E402
@@ -123,9 +123,9 @@ def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path 
     bytes by depth stamp; read from / written to cache/<bag>.npz when a cache is given."""
     from rclpy.serialization import deserialize_message, serialize_message
     from sensor_msgs.msg import CompressedImage, Image
-    from guidance_nodes.camera_models import depth_model
+    from guidance_nodes.geometry.camera_models import depth_model
     from guidance_nodes.floor_expansion import FloorExpander
-    from guidance_nodes.floor_frame import footprint_transform
+    from guidance_nodes.geometry.floor_frame import footprint_transform
     from guidance_nodes.floor_plane import classify_depth, find_floor
     from msg_adapters import colour_image_to_bgr, depth_to_metres, make_header, matrix_to_transform
     path = cache / f'{bag.name}.npz' if cache else None
@@ -172,8 +172,8 @@ class DoorNodeWork:
     def run(self, capture: Capture, rig: Rig, stages: dict[str, float]):
         from rclpy.serialization import deserialize_message, serialize_message
         from guidance_nodes.nodes.door_detection_node import door_markers
-        from msg_adapters import (colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,
-                                  transform_to_floor_plane)
+        from msg_adapters import colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array
+        from guidance_nodes.plane_message import transform_to_floor_plane
         image_cls, plane_cls = self._types
         t = time.perf_counter()
         image_msg = deserialize_message(*capture.image)

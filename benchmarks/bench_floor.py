@@ -29,7 +29,7 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths, topics   # noqa: E402
-from guidance_nodes.camera_models import depth_model   # noqa: E402
+from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
 from guidance_nodes.floor_expansion import FloorExpander   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402

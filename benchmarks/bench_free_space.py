@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 from guidance_nodes import paths
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.free_space import GridSpec, compute_free_space, prepare_tables
 from guidance_nodes.rig import load_rig
 from guidance_nodes.sectors import sector_free_distances

@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT / 'benchmarks'))
 
 from bench_doors import Capture, bag_rig, lap_ms, machine_load, read_captures  # noqa: E402
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.camera_models import fisheye_model  # noqa: E402
+from guidance_nodes.geometry.camera_models import fisheye_model  # noqa: E402
 from guidance_nodes.overlay import OverlayOptions, render_overlay  # noqa: E402
 from guidance_nodes.rig import Rig  # noqa: E402
 
@@ -55,7 +55,8 @@ class OverlayNodeWork:
         from sensor_msgs.msg import Image, LaserScan
         from guidance_nodes.nodes.overlay_node import picture_bgr
         from msg_adapters import (array_to_image, image_to_array, make_header, pose_array_to_matrices,
-                                  scan_to_ranges, transform_to_floor_plane)
+                                  scan_to_ranges)
+        from guidance_nodes.plane_message import transform_to_floor_plane
         t = time.perf_counter()
         image_msg = deserialize_message(*capture.image)
         mask_msg = deserialize_message(capture.mask, Image)

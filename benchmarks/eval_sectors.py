@@ -29,7 +29,7 @@ from rosbags.highlevel import AnyReader  # noqa: E402
 from bench_doors import nearest_item  # noqa: E402
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.camera_models import depth_model, fisheye_model  # noqa: E402
+from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.floor_expansion import FloorExpander  # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator  # noqa: E402
 from guidance_nodes.free_space import GridSpec, compute_free_space  # noqa: E402
@@ -37,8 +37,8 @@ from guidance_nodes.rig import load_rig  # noqa: E402
 from guidance_nodes.scoring.floor import as_mask  # noqa: E402
 from guidance_nodes.sectors import SECTOR_NAMES, distance_bins, sector_free_distances  # noqa: E402
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns  # noqa: E402
-from msg_adapters import (colour_image_to_bgr, depth_to_metres, image_to_array, stamp_to_ns,  # noqa: E402
-                          transform_to_floor_plane)
+from guidance_nodes.plane_message import transform_to_floor_plane  # noqa: E402
+from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array, stamp_to_ns  # noqa: E402
 
 TRUTH_PLANE = '/ground_truth/floor_plane'
 PAIR_TOLERANCE_S = 0.04

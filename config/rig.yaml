@@ -27,3 +27,7 @@ fisheye:
 extrinsics:          # depth -> fisheye: p_fisheye = R * p_depth + t, metres
   R: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
   t: [0.0, -0.06, 0.0]
+mount:               # how the rig is worn: the floor stage's prior (optional in a rig file)
+  height_m: 1.3      # depth camera's optical centre above the floor
+  pitch_deg: 45.0    # depth optical axis below the horizontal (positive = looking down)
+  roll_deg: 0.0      # about the depth optical axis

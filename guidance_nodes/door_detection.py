@@ -21,13 +21,13 @@ from dataclasses import dataclass, field, replace
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel, fisheye_model
+from guidance_nodes.geometry.camera_models import CameraModel, fisheye_model
 from guidance_nodes.door_hypotheses import DoorHypothesis, HypothesisOptions, two_line_hypotheses
 from guidance_nodes.door_lines import (FloorBoundary, LineOptions, VerticalLine, VerticalView,
                                        ViewCache, ViewSpec, edge_rows, floor_boundary, line_spans,
                                        vertical_lines, view_transform)
 from guidance_nodes.door_verification import VerifyOptions, Verification, jamb_insets, verify, wall_texture
-from guidance_nodes.floor_frame import FloorPlane, invert_transform
+from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.rig import Rig
 
 

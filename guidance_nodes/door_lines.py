@@ -13,15 +13,15 @@ normal) and its origin at the fisheye's optical centre.
 """
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, field, replace
 
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
+from guidance_nodes.geometry.projection_table import project_by_table
 
 
 @dataclass(frozen=True)
@@ -178,53 +178,6 @@ def view_transform(plane: FloorPlane, T_fisheye_depth: np.ndarray) -> np.ndarray
 def _coarse_positions(full: int, coarse: int) -> np.ndarray:
     """Where cv2.resize samples a coarse axis of `coarse` values when it makes `full` of them."""
     return (np.arange(coarse) + 0.5) * full / coarse - 0.5
-
-
-RAY_TABLE_STEP = 0.003     # grid step of a model's projection table (stereographic units, ~0.17 deg at 90 deg)
-FAR_OUTSIDE_PX = -1e5      # projection of a ray outside the image: interpolating with it stays outside
-
-
-def _table_extent(model: CameraModel) -> float:
-    """Half the side of the stereographic square the table covers (the field of view and a margin)."""
-    return math.tan(min(model.max_angle_rad, math.radians(175.0)) / 2) + 4 * RAY_TABLE_STEP
-
-
-@functools.lru_cache(maxsize=4)
-def ray_table(model: CameraModel) -> np.ndarray:
-    """float32 (N, N, 3): fisheye pixel (u, v) of the ray whose stereographic coordinates
-    (x, y) / (1 + z) are (col, row) * RAY_TABLE_STEP - extent, and 1 where it is in the image
-    (else 0, and u = v = FAR_OUTSIDE_PX).
-
-    The model's projection of a view's rays, every time the plane moves, costs more than the
-    rest of the view's tables; tabulated once per model it is a bilinear lookup without any
-    trigonometry (the projection is smooth: the lookup is within a few hundredths of a pixel).
-    """
-    extent = _table_extent(model)
-    grid = np.arange(-extent, extent + RAY_TABLE_STEP / 2, RAY_TABLE_STEP)
-    a, b = np.meshgrid(grid, grid)                       # a: x direction (columns), b: y (rows)
-    r2 = a * a + b * b
-    rays = np.stack([2 * a, 2 * b, 1 - r2], axis=-1).reshape(-1, 3) / (1 + r2).reshape(-1, 1)
-    uv, ok = model.project(rays)
-    table = np.concatenate([np.where(ok[:, None], uv, FAR_OUTSIDE_PX), ok[:, None]], axis=1)
-    table = table.astype(np.float32).reshape(len(grid), len(grid), 3)
-    table.setflags(write=False)
-    return table
-
-
-def project_by_table(model: CameraModel, rays: np.ndarray) -> np.ndarray:
-    """float32 (N, 2) fisheye pixels of (N, 3) unit rays in the fisheye frame, looked up in the
-    model's ray_table (FAR_OUTSIDE_PX where not in the image or next to its edge)."""
-    table = ray_table(model)
-    extent = _table_extent(model)
-    rays = np.asarray(rays, np.float64)
-    scale = 1.0 / (np.maximum(1.0 + rays[:, 2], 1e-6) * RAY_TABLE_STEP)   # behind the camera: far off the table
-    cols = np.clip(rays[:, 0] * scale + extent / RAY_TABLE_STEP, -10.0, len(table) + 10.0)
-    rows = np.clip(rays[:, 1] * scale + extent / RAY_TABLE_STEP, -10.0, len(table) + 10.0)
-    looked_up = cv2.remap(table, cols.astype(np.float32)[None, :], rows.astype(np.float32)[None, :],
-                          cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                          borderValue=(FAR_OUTSIDE_PX, FAR_OUTSIDE_PX, 0.0))[0]
-    inside = looked_up[:, 2] > 0.999           # all four table entries are in the image
-    return np.where(inside[:, None], looked_up[:, :2], np.float32(FAR_OUTSIDE_PX))
 
 
 def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,

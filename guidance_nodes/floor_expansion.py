@@ -39,9 +39,9 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel, PinholeModel, depth_model, fisheye_model
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
-from guidance_nodes.floor_plane import floor_area_m2, solid_angles
+from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel, depth_model, fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2, solid_angles
 from guidance_nodes.rig import Rig
 
 
@@ -202,15 +202,6 @@ def within_m(cos_n: np.ndarray, height_m: float, distance_m: float) -> np.ndarra
     """Pixels whose ray meets the floor at most distance_m (along the floor) from the camera's foot."""
     with np.errstate(invalid='ignore'):
         return -cos_n >= height_m / math.hypot(height_m, distance_m)
-
-
-def expanded_area_m2(mask: np.ndarray, cos_n: np.ndarray, omega: np.ndarray, height_m: float,
-                     max_distance_m: float) -> float:
-    """A2: floor area (m^2) of mask pixels, each ray cast onto the plane: d^2 omega / |n . v|^3."""
-    with np.errstate(divide='ignore', invalid='ignore'):
-        counted = mask & (cos_n < 0) & (height_m / -cos_n <= max_distance_m)
-    c = cos_n[counted].astype(np.float64)
-    return float(height_m ** 2 * np.sum(omega[counted] / -(c * c * c)))
 
 
 def _to_working_pixels(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid) -> np.ndarray:
@@ -688,8 +679,8 @@ class FloorExpander:
             got = None if depth_mask is None else depth_mask.shape
             return f'depth floor mask is {got}, the rig says {depth_shape}'
         t0 = time.perf_counter()
-        a1 = floor_area_m2(depth_mask, self.depth, plane, max_distance_m=self.options.max_area_distance_m,
-                           stride_px=self.options.area_stride_px)
+        a1 = pinhole_floor_area_m2(depth_mask, self.depth, plane, max_range_m=self.options.max_area_distance_m,
+                                   stride_px=self.options.area_stride_px)
         seeds = seed_mask(depth_mask, self.depth, plane, self.rig, self.model, self.grid,
                           coarse_stride_px=self.options.seed_stride_px)
         seen, under = obstacle_masks(obstacle_points, plane, self.rig, self.model, self.grid,
@@ -846,7 +837,8 @@ class FloorExpander:
         if o.fill_holes:
             mask_small |= enclosed_holes(mask_small, below & ~not_floor, max_fraction=o.max_hole_fraction)
         t3 = time.perf_counter()
-        a2 = expanded_area_m2(mask_small, cos_n, self.grid.omega, plane_fisheye.offset, o.max_area_distance_m)
+        a2 = area_on_plane_m2(cos_n[mask_small], self.grid.omega[mask_small], plane_fisheye.offset,
+                              max_range_m=o.max_area_distance_m)
         mask = self._upscale(mask_small)
         t4 = time.perf_counter()
         return ExpansionResult(

@@ -17,8 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel, PinholeModel
-from guidance_nodes.floor_frame import FloorPlane
+from guidance_nodes.geometry.camera_models import PinholeModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.plane_area import points_floor_area_m2
 
 
 @dataclass(frozen=True)
@@ -271,7 +272,7 @@ def _check_floor(points: np.ndarray, plane: FloorPlane, model: PinholeModel, pri
     below = int(np.count_nonzero(heights < -options.below_margin_m))
     if n_in - options.below_weight * below < options.min_inlier_points:
         return None, f'best floor candidate has too little support ({n_in} inliers, {below} points below it)'
-    area = _points_area_m2(points[inliers], plane, model, options.stride_px)
+    area = points_floor_area_m2(points[inliers], model, plane, options.stride_px)
     if area < options.min_floor_area_m2:
         return None, f'floor candidate covers only {area:.2f} m^2'
     return plane, ''
@@ -282,19 +283,6 @@ def check_floor(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
     """'' when plane is still a floor in this depth frame (by the rules of find_floor), else why not."""
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
     return _check_floor(valid_points(grid, valid), plane, model, prior, options)[1]
-
-
-def _points_area_m2(points: np.ndarray, plane: FloorPlane, model: PinholeModel, stride_px: int) -> float:
-    """Floor area covered by strided inlier points: each stands for stride^2 pixels' footprint."""
-    # Pixel solid angle cos^3/(fx fy); ground footprint = range^2 * solid angle / cos(incidence),
-    # with cos = z / range and cos(incidence) = |p . n| / range: z^3 / (fx fy |p . n|).
-    p = points.astype(np.float32, copy=False)
-    n = plane.normal.astype(np.float32)
-    z = p[:, 2]
-    along_normal = np.abs(p[:, 0] * n[0] + p[:, 1] * n[1] + z * n[2])
-    ranges = np.sqrt(np.einsum('ij,ij->i', p, p))
-    area = z * z * z / np.maximum(along_normal, np.float32(1e-3) * ranges)
-    return float(np.sum(area, dtype=np.float64) / (model.fx * model.fy) * stride_px * stride_px)
 
 
 def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
@@ -321,87 +309,6 @@ def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, 
 def _points_at(xn: np.ndarray, yn: np.ndarray, z: np.ndarray, mask: np.ndarray) -> np.ndarray:
     zm = z[mask].astype(np.float32)
     return np.stack([xn[mask] * zm, yn[mask] * zm, zm], axis=1)
-
-
-def solid_angles(rays: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    """Solid angle (sr) of each cell of a grid of unit rays (H, W, 3); 0 where invalid.
-
-    From central differences of the rays along both grid axes, so a grid of every 2nd pixel
-    gives the solid angle of 2x2 pixels.
-    """
-    r = np.nan_to_num(rays.astype(np.float64))
-    omega = np.abs(np.einsum('hwc,hwc->hw', r, np.cross(np.gradient(r, axis=1), np.gradient(r, axis=0))))
-    omega[~valid] = 0.0
-    # Next to the image circle a neighbour's ray is missing: use the median of the interior.
-    border = valid & ~_interior(valid)
-    interior = valid & ~border
-    if np.any(border):
-        omega[border] = np.median(omega[interior]) if np.any(interior) else 0.0
-    return omega.astype(np.float32)
-
-
-@functools.lru_cache(maxsize=16)
-def pixel_solid_angles(model: CameraModel) -> np.ndarray:
-    """Solid angle (sr) of every pixel (H, W) float32 of a camera model, read-only, cached."""
-    rays, valid = model.pixel_rays()
-    out = solid_angles(rays, valid)
-    out.setflags(write=False)
-    return out
-
-
-def _interior(valid: np.ndarray) -> np.ndarray:
-    inner = valid.copy()
-    inner[1:, :] &= valid[:-1, :]
-    inner[:-1, :] &= valid[1:, :]
-    inner[:, 1:] &= valid[:, :-1]
-    inner[:, :-1] &= valid[:, 1:]
-    return inner
-
-
-def rays_ground_area_m2(rays: np.ndarray, omega: np.ndarray, plane: FloorPlane, *,
-                        max_distance_m: float = 20.0) -> float:
-    """Floor area (m^2) that rays (N, 3) of solid angles omega (N,) see, cast onto the plane.
-
-    plane is in the rays' camera frame. A ray's footprint is range^2 * omega / cos(incidence)
-    = d^2 * omega / |n . r|^3; rays that miss the floor or meet it further than max_distance_m
-    from the camera are not counted (their footprint grows without bound at the horizon).
-    """
-    r = np.asarray(rays, dtype=np.float64)
-    cos_n = r[:, 0] * plane.normal[0] + r[:, 1] * plane.normal[1] + r[:, 2] * plane.normal[2]
-    with np.errstate(divide='ignore', invalid='ignore'):
-        ranges = plane.offset / -cos_n
-        counted = (cos_n < 0) & (ranges <= max_distance_m)
-    cos_c = cos_n[counted]
-    return float(np.sum(omega[counted] * plane.offset ** 2 / -(cos_c * cos_c * cos_c)))
-
-
-def ground_area_m2(mask: np.ndarray, model: CameraModel, plane: FloorPlane, *,
-                   max_distance_m: float = 20.0) -> float:
-    """Floor area (m^2) seen by a camera model's mask pixels, rays cast onto the plane (camera frame)."""
-    rays, valid = model.pixel_rays()
-    sel = mask.astype(bool) & valid
-    return rays_ground_area_m2(rays[sel], pixel_solid_angles(model)[sel], plane,
-                               max_distance_m=max_distance_m)
-
-
-def floor_area_m2(floor_mask: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
-                  max_distance_m: float = 20.0, stride_px: int = 2) -> float:
-    """A1: the floor area (m^2) seen by the depth camera alone (the mask's rays cast onto the plane).
-
-    For a pinhole, with v = (x/z, y/z, 1), a pixel's footprint is d^2 / (fx fy |n . v|^3).
-    The footprint varies smoothly, so every stride_px-th pixel stands for stride_px^2 pixels.
-    """
-    rows, cols = np.nonzero(floor_mask[::stride_px, ::stride_px])
-    centre = (stride_px - 1) / 2.0   # of the stride_px^2 block each sample stands for
-    x = ((cols * stride_px + centre - model.cx) / model.fx).astype(np.float32)
-    y = ((rows * stride_px + centre - model.cy) / model.fy).astype(np.float32)
-    n = plane.normal.astype(np.float32)
-    cos_n = n[0] * x + n[1] * y + n[2]
-    with np.errstate(divide='ignore', invalid='ignore'):
-        near = -cos_n * max_distance_m >= plane.offset * np.sqrt(x * x + y * y + 1)
-        c = cos_n[(cos_n < 0) & near].astype(np.float64)
-    footprint = plane.offset ** 2 / (model.fx * model.fy) * stride_px * stride_px
-    return float(footprint * np.sum(-1.0 / (c * c * c)))
 
 
 def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:

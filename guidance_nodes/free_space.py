@@ -4,8 +4,8 @@ Every grid cell is a point on the floor plane; the fisheye pixel that sees it te
 there. Casting each floor pixel's ray onto the plane (forward) leaves holes far away, where
 one pixel covers many cells; looking up, for each cell, the pixel its centre projects to
 (backward) gives the same answer where pixels are dense and no holes where they are sparse.
-The projection goes through a (theta, phi) -> pixel table built once per camera model from
-the model's own ``project``, so any model (equidistant, ocam) costs the same per frame.
+The projection goes through the model's projection table (geometry.projection_table), built
+once from its own ``project``, so any model (equidistant, ocam) costs the same per frame.
 
 Labels: a cell seen as floor is free (0). A cell seen through a non-floor pixel is hidden
 behind whatever that pixel shows (every floor point is below the horizon, so such a pixel
@@ -26,9 +26,10 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel
+from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.projection_table import look_up, ray_table, table_coordinates
 
 FREE = 0
 OCCUPIED = 100
@@ -39,9 +40,6 @@ SCAN_ANGLE_INCREMENT_DEG = 1.0
 SCAN_BEAMS = 181
 SCAN_RANGE_MAX_M = 20.0
 
-_TABLE_THETA_STEPS = 512
-_TABLE_PHI_STEPS = 1024
-_RIM_ROWS = 2    # ~0.35 deg of a 91 deg half field of view
 
 
 @dataclass(frozen=True)
@@ -113,36 +111,6 @@ class FreeSpaceResult:
         return not self.reason
 
 
-@dataclass(frozen=True)
-class _DirectionTable:
-    """Pixel (u, v) and validity for off-axis angle theta (rows) and azimuth phi (columns)."""
-
-    table: np.ndarray         # (T, P + 1, 3) float32: u, v, valid (1.0 / 0.0)
-    theta_scale: float        # table row per radian
-    phi_scale: float          # table column per radian
-
-
-@functools.lru_cache(maxsize=4)
-def _direction_table(model: CameraModel) -> _DirectionTable:
-    """Sample model.project on a (theta, phi) lattice once; bilinear lookups are then exact to ~0.01 px."""
-    theta_max = model.max_angle_rad
-    theta = np.linspace(0.0, theta_max, _TABLE_THETA_STEPS)
-    phi = np.linspace(-math.pi, math.pi, _TABLE_PHI_STEPS + 1)
-    T, P = np.meshgrid(theta, phi, indexing='ij')
-    dirs = np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1).reshape(-1, 3)
-    uv, valid = model.project(dirs)
-    table = np.zeros((len(theta), len(phi), 3), dtype=np.float32)
-    table[..., 0] = np.where(valid, uv[:, 0], 0.0).reshape(T.shape)
-    table[..., 1] = np.where(valid, uv[:, 1], 0.0).reshape(T.shape)
-    table[..., 2] = valid.reshape(T.shape)
-    # The last rows are the rim of the field of view: leave them out, so that no interpolated
-    # cell (between table rows or between looked-up cells) is claimed beyond the rim.
-    table[-_RIM_ROWS:, :, 2] = 0.0
-    table.setflags(write=False)
-    return _DirectionTable(table=table, theta_scale=(len(theta) - 1) / theta_max,
-                           phi_scale=_TABLE_PHI_STEPS / (2 * math.pi))
-
-
 def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
                 spec: GridSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Fisheye pixel (u, v) that sees each cell centre on the floor, and whether it is in view.
@@ -164,7 +132,7 @@ def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
 
 def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.ndarray,
                    y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(u, v, validity as 0/1 float32) of floor points (x[col], y[row]), through the (theta, phi) table."""
+    """(u, v, validity as 0/1 float32) of floor points (x[col], y[row]), through the model's projection table."""
     R = T_fisheye_footprint[:3, :3].astype(np.float32)
     t = T_fisheye_footprint[:3, 3].astype(np.float32)
     x32, y32 = x.astype(np.float32), y.astype(np.float32)
@@ -172,15 +140,8 @@ def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.nd
     X = np.add.outer(y32 * R[0, 1] + t[0], x32 * R[0, 0])
     Y = np.add.outer(y32 * R[1, 1] + t[1], x32 * R[1, 0])
     Z = np.add.outer(y32 * R[2, 1] + t[2], x32 * R[2, 0])
-    lut = _direction_table(model)
-    map_rows = np.arctan2(np.sqrt(X * X + Y * Y), Z)
-    map_rows *= np.float32(lut.theta_scale)
-    map_cols = np.arctan2(Y, X)
-    map_cols += np.float32(math.pi)
-    map_cols *= np.float32(lut.phi_scale)
-    looked_up = cv2.remap(lut.table, map_cols, map_rows, cv2.INTER_LINEAR,
-                          borderMode=cv2.BORDER_CONSTANT, borderValue=(0.0, 0.0, 0.0))
-    return cv2.split(looked_up)
+    u, v, inside = look_up(model, *table_coordinates(model, X, Y, Z))
+    return u, v, inside.astype(np.float32)
 
 
 def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptions) -> np.ndarray:
@@ -215,7 +176,7 @@ def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptio
 
 def prepare_tables(model: CameraModel, spec: GridSpec, *, options: FreeSpaceOptions = FreeSpaceOptions()) -> None:
     """Build the per-model and per-grid lookup tables now (a node does this at start-up, not on frame 1)."""
-    _direction_table(model)
+    ray_table(model)
     _scan_table(spec, float(options.scan_start_m), float(SCAN_RANGE_MAX_M))
 
 

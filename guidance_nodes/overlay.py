@@ -13,8 +13,8 @@ from typing import Sequence
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, transform_points
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, transform_points
 from guidance_nodes.sectors import BIN_WORDS, NEAR_EXCLUSION_M, SECTOR_BOUNDS_DEG, SECTOR_NAMES, distance_bin
 
 FLOOR_BGR = (60, 200, 60)

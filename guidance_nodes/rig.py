@@ -1,4 +1,4 @@
-"""The rig file (rig.yaml): intrinsics of both cameras and the extrinsics between them.
+"""The rig file (rig.yaml): intrinsics of both cameras, the extrinsics between them, how it is worn.
 
 Loading validates every key of the interface contract; an error names the key, the value
 and the file, e.g. ``fisheye.fx must be a positive number, got -3 (bags/indoor1/rig.yaml)``.
@@ -52,12 +52,22 @@ class FisheyeIntrinsics:
 
 
 @dataclass(frozen=True)
+class Mount:
+    """How the rig is worn (the rig file's optional mount section): the floor stage's prior."""
+
+    height_m: float          # depth camera's optical centre above the floor
+    pitch_deg: float         # depth optical axis below the horizontal (positive: looking down)
+    roll_deg: float = 0.0    # about the depth optical axis
+
+
+@dataclass(frozen=True)
 class Rig:
     depth: DepthIntrinsics
     fisheye: FisheyeIntrinsics
     R: np.ndarray = field(repr=False)   # depth -> fisheye rotation, 3x3
     t: np.ndarray = field(repr=False)   # depth -> fisheye translation, metres
     source: Path | None = None
+    mount: Mount | None = None          # how it is worn, when the file says
 
     @property
     def T_fisheye_depth(self) -> np.ndarray:
@@ -176,6 +186,24 @@ def _extrinsics(v: _Validator, data: dict) -> tuple[np.ndarray, np.ndarray]:
     return u @ vt, t
 
 
+def _mount(v: _Validator, data: Any) -> Mount | None:
+    """The optional mount section: height 0.2-3 m, pitch -90..90 deg, roll -180..180 deg."""
+    if data is None:
+        return None
+    if not isinstance(data, dict):
+        raise v.fail('mount', 'must be a mapping with height_m, pitch_deg and roll_deg', data)
+    height = v.number(data, 'mount', 'height_m', positive=True)
+    if not 0.2 <= height <= 3.0:
+        raise v.fail('mount.height_m', 'must be between 0.2 and 3.0 (metres above the floor)', height)
+    pitch = v.number(data, 'mount', 'pitch_deg')
+    if not -90.0 <= pitch <= 90.0:
+        raise v.fail('mount.pitch_deg', 'must be between -90 and 90 (degrees below the horizontal)', pitch)
+    roll = v.number(data, 'mount', 'roll_deg', default=0.0)
+    if not -180.0 <= roll <= 180.0:
+        raise v.fail('mount.roll_deg', 'must be between -180 and 180 (degrees)', roll)
+    return Mount(height_m=height, pitch_deg=pitch, roll_deg=roll)
+
+
 def rig_from_dict(data: Any, *, source: str = '<dict>', base_dir: Path | None = None) -> Rig:
     """Validate a parsed rig mapping; base_dir resolves a relative ocam_file."""
     v = _Validator(source)
@@ -185,7 +213,7 @@ def rig_from_dict(data: Any, *, source: str = '<dict>', base_dir: Path | None = 
     depth = _depth(v, v.section(data, 'depth'))
     fisheye = _fisheye(v, v.section(data, 'fisheye'), base_dir or Path.cwd())
     R, t = _extrinsics(v, v.section(data, 'extrinsics'))
-    return Rig(depth=depth, fisheye=fisheye, R=R, t=t,
+    return Rig(depth=depth, fisheye=fisheye, R=R, t=t, mount=_mount(v, data.get('mount')),
                source=Path(source) if source != '<dict>' else None)
 
 
@@ -212,7 +240,7 @@ def rig_to_dict(rig: Rig, *, ocam_file_name: str | None = None) -> dict:
         fisheye['ocam_file'] = ocam_file_name or (f.ocam_file.name if f.ocam_file else '')
     else:
         fisheye.update(fx=f.fx, fy=f.fy, cx=f.cx, cy=f.cy, k=list(f.k))
-    return {
+    out = {
         'depth': dict(frame_id=d.frame_id, width=d.width, height=d.height, fx=d.fx, fy=d.fy,
                       cx=d.cx, cy=d.cy, depth_scale=d.depth_scale, min_range=d.min_range,
                       max_range=d.max_range),
@@ -220,6 +248,10 @@ def rig_to_dict(rig: Rig, *, ocam_file_name: str | None = None) -> dict:
         'extrinsics': {'R': [[float(x) for x in row] for row in rig.R],
                        't': [float(x) for x in rig.t]},
     }
+    if rig.mount is not None:
+        m = rig.mount
+        out['mount'] = dict(height_m=float(m.height_m), pitch_deg=float(m.pitch_deg), roll_deg=float(m.roll_deg))
+    return out
 
 
 def save_rig(rig: Rig, path: str | Path) -> Path:
@@ -237,3 +269,7 @@ def save_rig(rig: Rig, path: str | Path) -> Path:
 
 def with_extrinsics(rig: Rig, R: np.ndarray, t: np.ndarray) -> Rig:
     return replace(rig, R=np.asarray(R, float), t=np.asarray(t, float))
+
+
+def with_mount(rig: Rig, mount: Mount | None) -> Rig:
+    return replace(rig, mount=mount)

@@ -19,7 +19,7 @@ from msg_adapters.poses import pose_array_to_matrices, poses_to_pose_array
 from msg_adapters.stamps import header_to_ns, make_header, ns_to_stamp, stamp_to_ns
 from msg_adapters.transform import (check_matrix, matrix_to_pose, matrix_to_transform,
                                     pose_to_matrix, quaternion_to_rotation,
-                                    rotation_to_quaternion, transform_to_floor_plane,
+                                    rotation_to_quaternion,
                                     transform_to_matrix)
 
 __all__ = [
@@ -29,7 +29,7 @@ __all__ = [
     'colour_image_to_bgr', 'compressed_to_bgr', 'bgr_to_compressed', 'compressed_format',
     'points_to_cloud', 'cloud_to_points', 'cloud_field', 'cloud_records',
     'camera_info_from_rig',
-    'matrix_to_transform', 'transform_to_matrix', 'transform_to_floor_plane', 'matrix_to_pose', 'pose_to_matrix',
+    'matrix_to_transform', 'transform_to_matrix', 'matrix_to_pose', 'pose_to_matrix',
     'rotation_to_quaternion', 'quaternion_to_rotation', 'check_matrix',
     'grid_to_occupancy', 'occupancy_to_grid',
     'ranges_to_scan', 'scan_to_ranges', 'scan_angles',

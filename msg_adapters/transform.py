@@ -10,7 +10,6 @@ from typing import Any
 
 import numpy as np
 
-from guidance_nodes.floor_frame import FloorPlane, plane_from_footprint
 from msg_adapters.errors import MessageError
 from msg_adapters.factories import RCLPY, MessageTypes
 
@@ -88,14 +87,6 @@ def transform_to_matrix(msg: Any) -> np.ndarray:
     """4x4 of a TransformStamped or Transform (p_parent = T p_child)."""
     tf = getattr(msg, 'transform', msg)
     return _matrix(tf.translation, tf.rotation)
-
-
-def transform_to_floor_plane(msg: Any) -> FloorPlane:
-    """/floor/plane (depth -> user_footprint) as a FloorPlane; MessageError when it is not a floor."""
-    try:
-        return plane_from_footprint(transform_to_matrix(msg))
-    except ValueError as err:
-        raise MessageError(f'the transform is not a floor plane: {err}') from None
 
 
 def pose_to_matrix(pose: Any) -> np.ndarray:

@@ -13,8 +13,8 @@ from rosbags.highlevel import AnyReader
 
 import msg_adapters as ma
 from guidance_nodes import topics
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import invert_transform
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.paths import bags_dir, default_rig_file
 from guidance_nodes.rig import load_rig, rig_to_dict
 from guidance_nodes.sim import palette as P
@@ -72,7 +72,9 @@ def test_topics_types_encodings_and_stamps(bag, messages):
     msgs = messages(bag)
     assert msgs['__types__'] == TOPIC_TYPES
     rig = load_rig(bag / 'rig.yaml')
-    assert rig_to_dict(rig) == rig_to_dict(load_rig(default_rig_file()))
+    # The cameras and extrinsics are the default rig's (the mount, if a bag states one, may differ).
+    cameras = {k: v for k, v in rig_to_dict(rig).items() if k != 'mount'}
+    assert cameras == {k: v for k, v in rig_to_dict(load_rig(default_rig_file())).items() if k != 'mount'}
     preview = cv2.imread(str(bag / 'preview.png'))
     assert preview is not None and preview.shape[1] >= 1000
 

@@ -102,10 +102,11 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
 
 def _grid_iou(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:
     """Mean over frames of the IoU of the grid's free cells with the truth's walkable cells."""
-    from guidance_nodes.camera_models import fisheye_model
+    from guidance_nodes.geometry.camera_models import fisheye_model
     from guidance_nodes.free_space import GridSpec
     from guidance_nodes.scoring.sectors import free_iou, true_free_cells
-    from msg_adapters import image_to_array, occupancy_to_grid, transform_to_floor_plane
+    from msg_adapters import image_to_array, occupancy_to_grid
+    from guidance_nodes.plane_message import transform_to_floor_plane
     grids = by_stamp(out.get(topics.FREE_SPACE_GRID, []))
     masks = by_stamp(truth.get(topics.TRUTH_FLOOR_MASK, []))
     planes = by_stamp(truth.get(TRUTH_FLOOR_PLANE, []))
@@ -150,10 +151,10 @@ def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:
 
 def _areas(out: dict, expanded: dict[int, np.ndarray], rig) -> tuple[float, float]:
     """Mean A1 (depth floor) and mean A2 (expanded floor) in m^2 over frames with a plane."""
-    from guidance_nodes.camera_models import depth_model, fisheye_model
-    from guidance_nodes.floor_expansion import expanded_area_m2, ray_plane_cosines, working_grid
-    from guidance_nodes.floor_frame import plane_from_footprint
-    from guidance_nodes.floor_plane import floor_area_m2
+    from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
+    from guidance_nodes.floor_expansion import ray_plane_cosines, working_grid
+    from guidance_nodes.geometry.floor_frame import plane_from_footprint
+    from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2
     from msg_adapters import image_to_array, transform_to_matrix
     planes = {s: plane_from_footprint(transform_to_matrix(m)) for s, m in by_stamp(out[topics.FLOOR_PLANE]).items()}
     depth_masks = by_stamp(out[topics.FLOOR_DEPTH_MASK])
@@ -166,12 +167,12 @@ def _areas(out: dict, expanded: dict[int, np.ndarray], rig) -> tuple[float, floa
         if depth_stamp is None or depth_stamp not in depth_masks:
             continue
         plane = planes[depth_stamp]
-        a1.append(floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane,
-                                max_distance_m=MAX_AREA_DISTANCE_M))
+        a1.append(pinhole_floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane,
+                                        max_range_m=MAX_AREA_DISTANCE_M))
         small = cv2.resize(mask.view(np.uint8) * np.uint8(255), (w, h), interpolation=cv2.INTER_AREA) > 127
         plane_fisheye = plane.transformed(rig.T_fisheye_depth)
-        a2.append(expanded_area_m2(small, ray_plane_cosines(grid, plane_fisheye), grid.omega,
-                                   plane_fisheye.offset, MAX_AREA_DISTANCE_M))
+        a2.append(area_on_plane_m2(ray_plane_cosines(grid, plane_fisheye)[small], grid.omega[small],
+                                   plane_fisheye.offset, max_range_m=MAX_AREA_DISTANCE_M))
     return (float(np.mean(a1)), float(np.mean(a2))) if a1 else (math.nan, math.nan)
 
 

@@ -10,15 +10,14 @@ from __future__ import annotations
 import sys
 import time
 
-import numpy as np
 from geometry_msgs.msg import PoseArray, TransformStamped
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image
 from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import paths, topics
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.door_lines import ray_table
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.projection_table import ray_table
 from guidance_nodes.door_detection import REDUCTIONS, DoorDetector, DoorOptions, door_options
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
@@ -26,8 +25,9 @@ from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
-from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,
-                          stamp_to_ns, transform_to_floor_plane)
+from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header,
+                          poses_to_pose_array, stamp_to_ns)
+from guidance_nodes.plane_message import transform_to_floor_plane
 from msg_adapters.factories import RCLPY
 from msg_adapters.transform import matrix_to_pose
 

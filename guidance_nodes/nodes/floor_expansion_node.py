@@ -26,8 +26,9 @@ from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
-from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr, image_to_array,
-                          make_header, stamp_to_ns, transform_to_floor_plane)
+from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
+                          image_to_array, make_header, stamp_to_ns)
+from guidance_nodes.plane_message import transform_to_floor_plane
 
 DEFAULTS = ExpansionOptions()
 PARAMS = (

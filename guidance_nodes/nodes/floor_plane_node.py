@@ -15,15 +15,15 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.camera_models import depth_model
-from guidance_nodes.floor_frame import footprint_transform
+from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.floor_plane import FloorEstimator, FloorTracker, MountPrior, PlaneOptions
+from guidance_nodes.plane_message import floor_plane_to_transform
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_QOS, STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
-from msg_adapters import (MessageError, array_to_image, depth_to_metres, make_header, matrix_to_transform,
+from msg_adapters import (MessageError, array_to_image, depth_to_metres, make_header,
                           points_to_cloud, stamp_to_ns)
 
 PARAMS = (
@@ -111,7 +111,7 @@ class FloorPlaneNode(Node):
                  obstacle_points: np.ndarray, arrived: float) -> None:
         header = make_header(stamp, topics.DEPTH_FRAME)
         if plane is not None and mask.any():
-            self.plane_pub.publish(matrix_to_transform(footprint_transform(plane), header, topics.FOOTPRINT_FRAME))
+            self.plane_pub.publish(floor_plane_to_transform(plane, header, topics.FOOTPRINT_FRAME))
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
         if self.floor_pub.get_subscription_count():   # no reader in the graph: build it only for one
             self.floor_pub.publish(points_to_cloud(floor_points, header))

@@ -18,7 +18,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
                                        FreeSpaceOptions, GridSpec, compute_free_space,
                                        prepare_tables)
@@ -30,7 +30,8 @@ from guidance_nodes.ros_support.qos import (CAPTURE_CACHE_FRAMES, CAPTURE_QOS, L
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
-                          ranges_to_scan, stamp_to_ns, transform_to_floor_plane)
+                          ranges_to_scan, stamp_to_ns)
+from guidance_nodes.plane_message import transform_to_floor_plane
 
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),

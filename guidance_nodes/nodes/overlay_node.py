@@ -19,7 +19,7 @@ from std_msgs.msg import String
 
 from guidance_nodes import paths, topics
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.overlay import OverlayOptions, render_overlay
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
@@ -28,7 +28,8 @@ from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
-                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns, transform_to_floor_plane)
+                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns)
+from guidance_nodes.plane_message import transform_to_floor_plane
 from msg_adapters.compressed import DECODE_FLAGS
 
 PARAMS = (

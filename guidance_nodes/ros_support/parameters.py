@@ -1,4 +1,6 @@
-"""Node parameters declared once from a tuple of ParamSpec, overridable from config/<node>.yaml.
+"""Node parameters declared once, overridable from config/<node>.yaml: from ParamSpecs (node wiring:
+rig_file, tolerances) or from an algorithm's options dataclass (guidance_nodes.options), whose
+fields give every parameter its default, description and range.
 
 The type of each parameter is that of its default. An integer given for a float parameter (a
 YAML `range_max: 20`) is accepted and converted; any other type is refused with a GuidanceError
@@ -11,21 +13,31 @@ import types as pytypes
 from dataclasses import dataclass
 from typing import Any, Iterable
 
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from typing import Callable
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from guidance_nodes.errors import GuidanceError
+from guidance_nodes.options import Leaf, leaves, out_of_range, with_values
 
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One ROS parameter: name, default (which fixes its type), description, read_only."""
+    """One ROS parameter: name, default (which fixes its type), description, read_only, range."""
 
     name: str
     default: Any
     description: str
     read_only: bool = False
+    low: float | None = None      # the allowed range of a number, when it has one
+    high: float | None = None
+
+    def leaf(self) -> Leaf:
+        return Leaf(path=self.name, default=self.default, description=self.description, low=self.low,
+                    high=self.high, read_only=self.read_only)
 
 
 _SCALARS = ((bool, 'a boolean'), (int, 'an integer'), (float, 'a number'), (str, 'a string'))
@@ -57,17 +69,39 @@ def _coerce_scalar(value: Any, cls: type) -> Any:
 
 
 def coerce(spec: ParamSpec, value: Any) -> Any:
-    """value converted to the type of spec.default, or GuidanceError."""
+    """value converted to the type of spec.default and inside its range, or GuidanceError."""
     cls, is_list = _kind(spec.default)
     try:
         if is_list:
             if not isinstance(value, (list, tuple)) or isinstance(value, str):
                 raise TypeError
-            return [_coerce_scalar(v, cls) for v in value]
-        return _coerce_scalar(value, cls)
+            converted = [_coerce_scalar(v, cls) for v in value]
+        else:
+            converted = _coerce_scalar(value, cls)
     except TypeError:
         raise GuidanceError(f'parameter {spec.name} must be {_describe(cls, is_list)}, '
                             f'got {value!r}') from None
+    for item in (converted if is_list else [converted]):
+        problem = out_of_range(spec.leaf(), item)
+        if problem:
+            raise GuidanceError(f'parameter {problem}')
+    return converted
+
+
+def _range(spec: ParamSpec) -> dict[str, list]:
+    """The descriptor's range of a number parameter (so `ros2 param describe` shows it)."""
+    if spec.low is None and spec.high is None:
+        return {}
+    cls, _is_list = _kind(spec.default)
+    if cls is float:
+        return {'floating_point_range': [FloatingPointRange(
+            from_value=float(spec.low if spec.low is not None else -1e300),
+            to_value=float(spec.high if spec.high is not None else 1e300), step=0.0)]}
+    if cls is int:
+        return {'integer_range': [IntegerRange(
+            from_value=int(spec.low if spec.low is not None else -2 ** 63),
+            to_value=int(spec.high if spec.high is not None else 2 ** 63 - 1), step=1)]}
+    return {}
 
 
 def attribute_name(name: str) -> str:
@@ -82,8 +116,11 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> pytypes.Simple
     for spec in specs:
         _kind(spec.default)   # fail early on an untyped default
         descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
-                                         dynamic_typing=True)
-        declared = node.declare_parameter(spec.name, spec.default, descriptor).value
+                                         dynamic_typing=True, **_range(spec))
+        try:
+            declared = node.declare_parameter(spec.name, spec.default, descriptor).value
+        except InvalidParameterValueException as err:   # rcl checked the descriptor's range first
+            raise GuidanceError(f'parameter {spec.name} must lie in [{spec.low}, {spec.high}]: {err}') from None
         value = coerce(spec, declared)
         if value != declared or type(value) is not type(declared):
             # Keep the node's parameter of the declared type (e.g. 20 -> 20.0).
@@ -104,3 +141,34 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> pytypes.Simple
 
     node.add_on_set_parameters_callback(_check)
     return pytypes.SimpleNamespace(**values)
+
+
+def option_specs(options: Any, *, prefix: str = '', read_only: bool = False) -> tuple[ParamSpec, ...]:
+    """One ParamSpec per leaf of an options dataclass instance (tuples become lists), named prefix + path."""
+    return tuple(ParamSpec(f'{prefix}{leaf.path}', list(leaf.default) if isinstance(leaf.default, tuple)
+                           else leaf.default, leaf.description, read_only=read_only or leaf.read_only,
+                           low=leaf.low, high=leaf.high)
+                 for leaf in leaves(options))
+
+
+def declare_options(node: Node, options: Any, *, prefix: str = '',
+                    on_change: Callable[[Any], None] | None = None) -> Any:
+    """Declare an options dataclass as parameters; return the options with the node's values.
+
+    A later `ros2 param set` of one of them is checked (type and range) and, when on_change is
+    given, applied: on_change gets the new options after the change. Without on_change the
+    parameters are read-only, so a change cannot be accepted and then ignored.
+    """
+    specs = option_specs(options, prefix=prefix, read_only=on_change is None)
+    values = declare_parameters(node, specs)
+    paths = {spec.name: spec.name[len(prefix):] for spec in specs}
+    current = [with_values(options, {paths[s.name]: getattr(values, attribute_name(s.name)) for s in specs})]
+    if on_change is not None:
+        def _applied(params: list[Parameter]) -> None:
+            changed = {paths[p.name]: coerce(next(s for s in specs if s.name == p.name), p.value)
+                       for p in params if p.name in paths}
+            if changed:
+                current[0] = with_values(current[0], changed)
+                on_change(current[0])
+        node.add_post_set_parameters_callback(_applied)
+    return current[0]

@@ -5,8 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from guidance_nodes.camera_models import CameraModel
-from guidance_nodes.floor_frame import FloorPlane
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.free_space import GridSpec, compute_free_space
 from guidance_nodes.sectors import SECTOR_NAMES, distance_bins, free_cells
 

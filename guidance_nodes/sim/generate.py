@@ -6,8 +6,8 @@ from typing import Iterator
 
 import numpy as np
 
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import invert_transform
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.rig import Rig
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim import truth

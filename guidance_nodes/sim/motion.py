@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from guidance_nodes.floor_frame import invert_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.sim.scene import Cylinder, Material
 
 # Optical axes in the body frame: x_cam = -y_body, y_cam = -z_body, z_cam = x_body.

@@ -5,8 +5,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import invert_transform, transform_points
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import invert_transform, transform_points
 from guidance_nodes.rig import Rig
 from guidance_nodes.sim.generate import DepthSample, FisheyeSample
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from guidance_nodes.camera_models import depth_model, fisheye_model
+from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
 from guidance_nodes.rig import Rig
 from guidance_nodes.sim import raycast
 from guidance_nodes.sim.raycast import FLOOR, Hits

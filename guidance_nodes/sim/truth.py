@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.sim import raycast
 from guidance_nodes.sim.raycast import FLOOR, Hits
 from guidance_nodes.sim.scene import Box, Cylinder, Door, Scene

@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 from guidance_nodes import paths
-from guidance_nodes.camera_models import fisheye_model
+from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.door_detection import (DoorDetector, DoorOptions, detect_doors, draw_view,
                                            door_options)
 from guidance_nodes.door_lines import ViewSpec, build_view, floor_boundary, view_transform
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
 from guidance_nodes.rig import rig_from_dict
 
 PICTURES = Path('/tmp/doors')

@@ -9,13 +9,13 @@ import cv2
 import numpy as np
 import pytest
 
-from guidance_nodes.camera_models import depth_model, fisheye_model
+from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
 from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, border_band, colour_bins,
-                                            enclosed_holes, expanded_area_m2, label_histograms, n_colour_bins,
-                                            ray_plane_cosines, seed_mask, shadow_pockets, smooth_histograms,
+                                            enclosed_holes, label_histograms, n_colour_bins,
+                                            seed_mask, shadow_pockets, smooth_histograms,
                                             working_grid)
-from guidance_nodes.floor_frame import FloorPlane, invert_transform
-from guidance_nodes.floor_plane import FloorEstimator, MountPrior, ground_area_m2
+from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
+from guidance_nodes.floor_plane import FloorEstimator
 from guidance_nodes.paths import default_rig_file, shared_data_dir
 from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig, load_rig
 
@@ -217,23 +217,6 @@ def test_floor_under_obstacles_is_removed(rig, expander):
     assert np.count_nonzero(seen.mask & under) < 0.08 * np.count_nonzero(under)   # its edges may stay
     precision, recall = _precision_recall(seen.mask, scene.truth)
     assert precision > 0.98 and recall > 0.9, (precision, recall)
-
-
-def test_a2_of_a_disc_seen_from_straight_above(rig):
-    # The fisheye looking straight down from 1.3 m sees the floor disc of radius 3 m whole.
-    model = fisheye_model(rig.fisheye)
-    plane = FloorPlane(normal=np.array([0.0, 0.0, -1.0]), offset=1.3)
-    rays, valid = model.pixel_rays()
-    with np.errstate(invalid='ignore'):
-        ground_radius = 1.3 * np.hypot(rays[..., 0], rays[..., 1]) / rays[..., 2]
-    disc = valid & (rays[..., 2] > 0) & (ground_radius <= 3.0)
-    assert ground_area_m2(disc, model, plane) == pytest.approx(math.pi * 9.0, rel=0.01)
-    grid = working_grid(model, 2)
-    with np.errstate(invalid='ignore'):
-        small_radius = 1.3 * np.hypot(grid.rays[0], grid.rays[1]) / grid.rays[2]
-    small_disc = grid.valid & (grid.rays[2] > 0) & (small_radius <= 3.0)
-    area = expanded_area_m2(small_disc, ray_plane_cosines(grid, plane), grid.omega, 1.3, 20.0)
-    assert area == pytest.approx(math.pi * 9.0, rel=0.02)
 
 
 def test_bad_inputs_give_an_empty_mask_and_a_reason(rig, room, expander):

@@ -8,11 +8,11 @@ import cv2
 import numpy as np
 import pytest
 
-from guidance_nodes.camera_models import PinholeModel
-from guidance_nodes.floor_frame import FloorPlane
+from guidance_nodes.geometry.camera_models import PinholeModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes import floor_plane
 from guidance_nodes.floor_plane import (FloorEstimator, FloorTracker, MountPrior, PlaneOptions, classify_depth,
-                                        find_floor, floor_area_m2, track_floor)
+                                        find_floor, track_floor)
 from guidance_nodes.paths import shared_data_dir
 
 XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
@@ -143,16 +143,6 @@ def _table_depth(depth: np.ndarray) -> np.ndarray:
     """Depth of the same scene without the table: pixels where they differ are the table's."""
     floor_only, _ = render_depth(pitch_deg=50, height_m=1.5, noise=0.001)
     return np.where(np.abs(floor_only - depth) > 0.02, depth, np.nan)
-
-
-def test_floor_area_a1_matches_the_footprint_of_the_view():
-    plane = FloorPlane(normal=MountPrior(pitch_deg=45).up_vector(), offset=1.3)
-    corners = np.array([[-0.5, -0.5], [639.5, -0.5], [639.5, 479.5], [-0.5, 479.5]])
-    rays = np.stack([(corners[:, 0] - 319.5) / 570.3, (corners[:, 1] - 239.5) / 570.3, np.ones(4)], axis=1)
-    pts = rays * (-1.3 / (rays @ plane.normal))[:, None]
-    polygon_area = np.linalg.norm(sum(np.cross(pts[i], pts[(i + 1) % 4]) for i in range(4))) / 2
-    assert floor_area_m2(np.ones((480, 640), bool), XTION, plane) == pytest.approx(polygon_area, rel=1e-3)
-    assert floor_area_m2(np.zeros((480, 640), bool), XTION, plane) == 0.0
 
 
 def _plane(tilt_deg: float = 0.0, offset: float = 1.3) -> FloorPlane:

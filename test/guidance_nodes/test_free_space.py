@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from guidance_nodes import paths
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.free_space import (FREE, OCCUPIED, UNKNOWN, FreeSpaceOptions, GridSpec, cell_pixels, compute_free_space,
                                        free_space_scan)
 from guidance_nodes.rig import load_rig, rig_from_dict, rig_to_dict

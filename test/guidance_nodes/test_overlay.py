@@ -7,8 +7,8 @@ import cv2
 import numpy as np
 
 from guidance_nodes import paths
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, transform_points
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, transform_points
 from guidance_nodes.overlay import DOOR_BGR, HORIZON_BGR, horizon_mask, render_overlay
 from guidance_nodes.rig import load_rig
 

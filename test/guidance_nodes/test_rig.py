@@ -87,3 +87,24 @@ def test_ocam_rig_resolves_and_copies_its_calibration(tmp_path, rig_dict):
     rig_dict['fisheye']['ocam_file'] = 'missing.txt'
     with pytest.raises(RigError, match='fisheye.ocam_file must name an existing file'):
         rig_from_dict(rig_dict, source='mem', base_dir=tmp_path)
+
+
+def test_the_mount_section_is_optional_validated_and_saved(tmp_path, rig_dict):
+    rig = load_rig(default_rig_file())
+    assert (rig.mount.height_m, rig.mount.pitch_deg, rig.mount.roll_deg) == (1.3, 45.0, 0.0)
+    without = copy.deepcopy(rig_dict)
+    del without['mount']
+    assert rig_from_dict(without).mount is None
+    low = copy.deepcopy(rig_dict)
+    low['mount'] = {'height_m': 0.7, 'pitch_deg': 30}
+    mount = rig_from_dict(low).mount
+    assert (mount.height_m, mount.pitch_deg, mount.roll_deg) == (0.7, 30.0, 0.0)
+    back = load_rig(save_rig(rig_from_dict(low), tmp_path / 'rig.yaml'))
+    assert back.mount == mount
+    for bad, message in (({'height_m': 5.0, 'pitch_deg': 45}, 'mount.height_m'),
+                         ({'height_m': 1.3, 'pitch_deg': 120}, 'mount.pitch_deg'),
+                         ({'pitch_deg': 45}, 'mount.height_m is missing'), ('high', 'mount')):
+        broken = copy.deepcopy(rig_dict)
+        broken['mount'] = bad
+        with pytest.raises(RigError, match=message):
+            rig_from_dict(broken)

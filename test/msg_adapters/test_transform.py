@@ -83,17 +83,3 @@ def test_bad_matrices(types):
         bad = np.eye(4)
         bad[3, 0] = 1
         matrix_to_transform(bad, header, 'b', types=types)
-
-
-def test_transform_to_floor_plane_round_trips_and_rejects_a_non_floor():
-    from guidance_nodes.floor_frame import FloorPlane, footprint_transform
-    from msg_adapters import MessageError, make_header, matrix_to_transform, transform_to_floor_plane
-    plane = FloorPlane(normal=np.array([0.0, -np.cos(0.8), -np.sin(0.8)]), offset=1.3)
-    msg = matrix_to_transform(footprint_transform(plane), make_header(5, 'camera_depth_optical_frame'),
-                              'user_footprint')
-    back = transform_to_floor_plane(msg)
-    np.testing.assert_allclose(back.normal, plane.normal, atol=1e-9)
-    assert abs(back.offset - 1.3) < 1e-9
-    msg.transform.rotation.w = float('nan')
-    with pytest.raises(MessageError):
-        transform_to_floor_plane(msg)

@@ -26,7 +26,7 @@ from sensor_msgs.msg import CompressedImage, Image
 from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import paths, topics
-from guidance_nodes.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import footprint_transform
 from guidance_nodes.rig import save_rig
 from msg_adapters import (array_to_image, bgr_to_compressed, make_header, matrix_to_transform,
                           pose_array_to_matrices, stamp_to_ns)

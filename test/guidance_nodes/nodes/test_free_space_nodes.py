@@ -28,8 +28,8 @@ from sensor_msgs.msg import CompressedImage, Image, LaserScan, PointCloud2
 from std_msgs.msg import String
 
 from guidance_nodes import paths, topics
-from guidance_nodes.camera_models import fisheye_model
-from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.rig import load_rig
 from msg_adapters import (array_to_image, bgr_to_compressed, image_to_array, make_header, matrix_to_transform,
                           occupancy_to_grid, points_to_cloud, poses_to_pose_array, scan_to_ranges,

@@ -179,8 +179,9 @@ def _stamps(messages: list) -> set[int]:
 
 def _floor_grid_stamps(grids: list) -> set[int]:
     """Stamps of grids with free cells (a grid made while the plane was still on its way has none)."""
-    from msg_adapters import occupancy_to_grid
-    return {s for s, g in zip(_stamps(grids), grids) if (np.asarray(occupancy_to_grid(g)[0]) == 0).any()}
+    from msg_adapters import occupancy_to_grid, stamp_to_ns
+    # Per message: several grids of one stamp may come (the first made before its plane arrived).
+    return {stamp_to_ns(g.header.stamp) for g in grids if (np.asarray(occupancy_to_grid(g)[0]) == 0).any()}
 
 
 def _watch_grids(feeder: 'Feeder') -> list:
@@ -198,8 +199,8 @@ def test_a_late_planner_finds_the_doorway_of_a_synthetic_room():
     from sensor_msgs.msg import Image, PointCloud2
 
     from guidance_nodes import paths, topics
-    from guidance_nodes.camera_models import fisheye_model
-    from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform
+    from guidance_nodes.geometry.camera_models import fisheye_model
+    from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
     from guidance_nodes.rig import load_rig
     from msg_adapters import array_to_image, make_header, matrix_to_transform, points_to_cloud
 

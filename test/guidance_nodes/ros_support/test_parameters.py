@@ -1,6 +1,8 @@
 """declare_parameters: defaults, overrides from a --params-file YAML, types, descriptors."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import pytest
 import rclpy
 import yaml
@@ -8,7 +10,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.options import group, option
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 
 SPECS = (
     ParamSpec('pair_tolerance_s', 0.04, 'largest stamp difference that still pairs, seconds'),
@@ -98,3 +101,51 @@ def test_runtime_changes_checked(made):
 def test_untyped_default_refused(made):
     with pytest.raises(ValueError, match='empty list'):
         declare_parameters(made(), (ParamSpec('names', [], 'no type'),))
+
+
+@dataclass(frozen=True)
+class _Growing:
+    """Region growing."""
+
+    similarity_min: float = option(0.7, 'Bhattacharyya coefficient to a reference, at least', low=0.0, high=1.0)
+    rings: int = option(3, 'rings of superpixels', low=1, high=10)
+    value_ratio: tuple[float, float] = option((0.9, 1.3), 'brightness over the seed, low and high')
+
+
+@dataclass(frozen=True)
+class _Expansion:
+    work_scale: int = option(2, 'process at 1/work_scale', low=1, high=8)
+    growing: _Growing = group(_Growing)
+
+
+def test_options_become_parameters_with_descriptions_and_ranges(made):
+    node = made({'growing': {'similarity_min': 0.8, 'value_ratio': [0.8, 1.4]}})
+    options = declare_options(node, _Expansion())
+    assert options.growing.similarity_min == 0.8 and options.growing.value_ratio == (0.8, 1.4)
+    assert options.work_scale == 2 and options.growing.rings == 3
+    described = node.describe_parameter('growing.similarity_min')
+    assert described.description.startswith('Bhattacharyya')
+    assert (described.floating_point_range[0].from_value, described.floating_point_range[0].to_value) == (0.0, 1.0)
+    assert node.describe_parameter('growing.rings').integer_range[0].to_value == 10
+
+
+def test_an_option_out_of_its_range_is_refused_at_start_with_its_name(made):
+    node = made({'growing': {'rings': 0}})
+    with pytest.raises(GuidanceError, match=r'growing.rings must lie in \[1, 10\]'):
+        declare_options(node, _Expansion())
+
+
+def test_a_runtime_change_is_validated_and_applied(made):
+    node = made()
+    seen = []
+    declare_options(node, _Expansion(), on_change=seen.append)
+    assert not node.set_parameters([Parameter('growing.similarity_min', value=1.5)])[0].successful
+    assert node.set_parameters([Parameter('growing.similarity_min', value=0.9)])[0].successful
+    assert seen and seen[-1].growing.similarity_min == 0.9 and seen[-1].work_scale == 2
+
+
+def test_options_without_a_change_handler_are_read_only(made):
+    node = made()
+    declare_options(node, _Expansion(), prefix='expansion.')
+    assert node.describe_parameter('expansion.growing.rings').read_only
+    assert not node.set_parameters([Parameter('expansion.growing.rings', value=4)])[0].successful

@@ -42,8 +42,8 @@ def test_resampling_outside_the_truth_is_not_free():
 
 def test_the_true_free_cells_of_a_true_mask_score_iou_1_against_the_same_grid():
     from guidance_nodes import paths
-    from guidance_nodes.camera_models import fisheye_model
-    from guidance_nodes.floor_frame import FloorPlane, footprint_transform, invert_transform
+    from guidance_nodes.geometry.camera_models import fisheye_model
+    from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
     from guidance_nodes.free_space import GridSpec, compute_free_space
     from guidance_nodes.rig import load_rig
     from guidance_nodes.scoring.sectors import true_free_cells

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from guidance_nodes.camera_models import depth_model
+from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.paths import default_rig_file
 from guidance_nodes.rig import load_rig
 from guidance_nodes.sim.motion import Gait, Walk, fisheye_pose, rig_pose

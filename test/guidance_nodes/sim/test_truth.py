@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from guidance_nodes.floor_frame import transform_points
+from guidance_nodes.geometry.floor_frame import transform_points
 from guidance_nodes.sim import truth
 from guidance_nodes.sim.motion import Gait, Walk, rig_pose
 from guidance_nodes.sim.scene import Box, Cylinder, Lighting, Material, Scene

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from guidance_nodes.floor_frame import (FloorPlane, footprint_transform, invert_transform,
+from guidance_nodes.geometry.floor_frame import (FloorPlane, footprint_transform, invert_transform,
                                         plane_from_footprint, transform_points)
 
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from guidance_nodes.camera_models import (EquidistantModel, OcamModel, PinholeModel, fisheye_model,
+from guidance_nodes.geometry.camera_models import (EquidistantModel, OcamModel, PinholeModel, fisheye_model,
                                           depth_model, ocam_cam2world, ocam_world2cam, read_ocam_calib)
 from guidance_nodes.errors import CalibrationError
 from guidance_nodes.paths import default_rig_file, shared_data_dir

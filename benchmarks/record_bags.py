@@ -1,0 +1,35 @@
+"""Replay every bundled bag (or those named) in lockstep through the whole graph and record the outputs.
+
+    .venv/bin/python benchmarks/record_bags.py OUT_DIR [CASE ...]
+
+OUT_DIR must not exist; it gets one recorded output bag per case. Two such folders made from
+two versions of the code are compared with benchmarks/compare_recordings.py.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from guidance_nodes import paths
+from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('out', type=Path)
+    parser.add_argument('cases', nargs='*', help='bag folder names (default: every bundled bag)')
+    args = parser.parse_args(argv)
+    bags = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml')
+                  if not args.cases or p.parent.name in args.cases)
+    args.out.mkdir(parents=True)
+    jobs = [ReplayJob(bag, args.out / bag.name) for bag in bags]
+    options = ReplayOptions(lockstep=True, overrides=('speech.enabled:=false',), log_dir=args.out / 'logs',
+                            progress=False, answer_timeout_s=10.0)
+    for job, stats in zip(jobs, run_replay(jobs, options)):
+        print(f'{job.bag.name}: {stats.captures_in} captures, {stats.dropped} dropped')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
