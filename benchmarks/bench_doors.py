@@ -38,14 +38,13 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
+from guidance_nodes.bag_reading import messages  # noqa: E402
 from guidance_nodes.door_detection import DoorDetector, draw_view  # noqa: E402
 from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
-from guidance_nodes.launcher.evaluate import nearest_stamp  # noqa: E402
 from guidance_nodes.rig import Rig, load_rig  # noqa: E402
+from guidance_nodes.scoring.case import stamp_cache  # noqa: E402
 from guidance_nodes.scoring.doors import DoorScore, read_truth_doors, score_frame, total  # noqa: E402
-
-TRUTH_PLANE = '/ground_truth/floor_plane'
-PAIR_TOLERANCE_NS = 40_000_000
+from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE as TRUTH_PLANE  # noqa: E402
 
 
 @dataclass
@@ -64,21 +63,10 @@ def bag_rig(bag: Path) -> Rig:
     return load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file() else load_rig(paths.default_rig_file())
 
 
-def _raw_messages(bag: Path, wanted: set[str]):
-    """(topic, header stamp ns, CDR bytes, rosbags message) of the wanted topics, in bag order."""
-    from rosbags.highlevel import AnyReader
-    from msg_adapters import stamp_to_ns
-    with AnyReader([bag]) as reader:
-        conns = [c for c in reader.connections if c.topic in wanted]
-        for conn, _t, raw in reader.messages(connections=conns):
-            msg = reader.deserialize(raw, conn.msgtype)
-            yield conn.topic, stamp_to_ns(msg.header.stamp), bytes(raw), msg
-
-
-def nearest_item(by_stamp: dict, stamp: int, tolerance_ns: int = PAIR_TOLERANCE_NS):
-    """The item stamped nearest to stamp within tolerance, else None."""
-    best = nearest_stamp(sorted(by_stamp), stamp, tolerance_ns)
-    return None if best is None else by_stamp[best]
+def nearest_item(by_stamp: dict, stamp: int):
+    """The item stamped nearest to stamp within the scorer's pairing tolerance, else None."""
+    found = stamp_cache(by_stamp).nearest(stamp)
+    return None if found is None else found[1]
 
 
 def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None) -> list[Capture]:
@@ -89,7 +77,8 @@ def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None =
     images, masks, planes, sectors, depths = {}, {}, {}, {}, {}
     wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK, TRUTH_PLANE,
               topics.TRUTH_SECTORS, topics.DEPTH_IMAGE}
-    for topic, stamp, raw, msg in _raw_messages(bag, wanted):
+    for message in messages(bag, wanted):
+        topic, stamp, raw, msg = message.topic, message.stamp_ns, message.data, message.msg
         if topic == topics.FISHEYE_COMPRESSED:
             images[stamp] = (raw, CompressedImage)
         elif topic == topics.FISHEYE_IMAGE:

@@ -24,11 +24,11 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths, topics   # noqa: E402
+from guidance_nodes.bag_reading import bag_info, messages   # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
 from guidance_nodes.floor_expansion import FloorExpander   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
@@ -50,25 +50,19 @@ class BagFrames:
 
 
 def read_bag(bag: Path) -> BagFrames:
-    from rosbags.highlevel import AnyReader
-
-    from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array, stamp_to_ns
+    from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array
     rig = load_rig(bag / 'rig.yaml')
     depth, fisheye, truth = {}, {}, {}
     wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK}
-    with AnyReader([bag]) as reader:
-        connections = [c for c in reader.connections if c.topic in wanted]
-        for conn, _t, raw in reader.messages(connections=connections):
-            msg = reader.deserialize(raw, conn.msgtype)
-            stamp = stamp_to_ns(msg.header.stamp)
-            if conn.topic == topics.DEPTH_IMAGE:
-                depth[stamp] = depth_to_metres(msg, rig.depth.depth_scale)
-            elif conn.topic == topics.TRUTH_FLOOR_MASK:
-                truth[stamp] = as_mask(image_to_array(msg)).copy()
-            else:
-                fisheye[stamp] = colour_image_to_bgr(msg)
-    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    purpose = (meta.get('custom_data') or {}).get('guidance_sim.purpose', '')
+    for message in messages(bag, wanted):
+        msg, stamp = message.msg, message.stamp_ns
+        if message.topic == topics.DEPTH_IMAGE:
+            depth[stamp] = depth_to_metres(msg, rig.depth.depth_scale)
+        elif message.topic == topics.TRUTH_FLOOR_MASK:
+            truth[stamp] = as_mask(image_to_array(msg)).copy()
+        else:
+            fisheye[stamp] = colour_image_to_bgr(msg)
+    purpose = bag_info(bag).custom_data.get('guidance_sim.purpose', '')
     return BagFrames(bag.name, purpose, rig, depth, fisheye, truth)
 
 

@@ -37,7 +37,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.launcher.bag_source import BagSource, header_stamp_ns  # noqa: E402
+from guidance_nodes.bag_reading import header_stamp_ns  # noqa: E402
+from guidance_nodes.launcher.bag_source import BagSource  # noqa: E402
 from guidance_nodes.launcher.progress import ReplayStats  # noqa: E402
 from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
 from guidance_nodes.launcher.replay import ReplayHooks, ReplayJob, ReplayOptions, run_replay  # noqa: E402

@@ -16,34 +16,30 @@ from pathlib import Path
 import numpy as np
 
 from guidance_nodes import topics
-from guidance_nodes.launcher.evaluate import read_messages
-from msg_adapters import image_to_array, pose_array_to_matrices, stamp_to_ns
+from guidance_nodes.bag_reading import by_stamp, read_topics
+from msg_adapters import image_to_array, pose_array_to_matrices
 
 COMPARED = (topics.FLOOR_EXPANDED_MASK, topics.GUIDANCE_SECTORS, topics.DOOR_POSES, topics.GUIDANCE_COMMAND)
 
 
-def _by_stamp(messages: list) -> dict[int, object]:
-    return {stamp_to_ns(m.header.stamp): m for m in messages}
-
-
 def compare_case(before: Path, after: Path) -> list[str]:
     """Differences between two recordings of one case, one line each (empty: the same)."""
-    a, b = read_messages(before, COMPARED), read_messages(after, COMPARED)
+    a, b = read_topics(before, COMPARED), read_topics(after, COMPARED)
     lines = []
-    masks_a, masks_b = _by_stamp(a[topics.FLOOR_EXPANDED_MASK]), _by_stamp(b[topics.FLOOR_EXPANDED_MASK])
+    masks_a, masks_b = by_stamp(a[topics.FLOOR_EXPANDED_MASK]), by_stamp(b[topics.FLOOR_EXPANDED_MASK])
     if set(masks_a) != set(masks_b):
         lines.append(f'mask stamps differ: {len(masks_a)} vs {len(masks_b)}')
     for stamp in sorted(set(masks_a) & set(masks_b)):
         diff = int(np.count_nonzero((image_to_array(masks_a[stamp]) > 127) != (image_to_array(masks_b[stamp]) > 127)))
         if diff:
             lines.append(f'mask {stamp}: {diff} pixels differ')
-    sec_a, sec_b = _by_stamp(a[topics.GUIDANCE_SECTORS]), _by_stamp(b[topics.GUIDANCE_SECTORS])
+    sec_a, sec_b = by_stamp(a[topics.GUIDANCE_SECTORS]), by_stamp(b[topics.GUIDANCE_SECTORS])
     for stamp in sorted(set(sec_a) | set(sec_b)):
         ra = np.asarray(sec_a[stamp].ranges) if stamp in sec_a else None
         rb = np.asarray(sec_b[stamp].ranges) if stamp in sec_b else None
         if ra is None or rb is None or not np.allclose(ra, rb, atol=1e-4, equal_nan=True):
             lines.append(f'sectors {stamp}: {ra} vs {rb}')
-    doors_a, doors_b = _by_stamp(a[topics.DOOR_POSES]), _by_stamp(b[topics.DOOR_POSES])
+    doors_a, doors_b = by_stamp(a[topics.DOOR_POSES]), by_stamp(b[topics.DOOR_POSES])
     for stamp in sorted(set(doors_a) | set(doors_b)):
         pa = pose_array_to_matrices(doors_a[stamp]) if stamp in doors_a else None
         pb = pose_array_to_matrices(doors_b[stamp]) if stamp in doors_b else None
@@ -51,8 +47,8 @@ def compare_case(before: Path, after: Path) -> list[str]:
             np.allclose(x, y, atol=1e-4) for x, y in zip(pa, pb))
         if not same:
             lines.append(f'doors {stamp}: {0 if pa is None else len(pa)} vs {0 if pb is None else len(pb)} poses')
-    cmd_a = [m.data for m in a[topics.GUIDANCE_COMMAND]]
-    cmd_b = [m.data for m in b[topics.GUIDANCE_COMMAND]]
+    cmd_a = [m.msg.data for m in a[topics.GUIDANCE_COMMAND]]
+    cmd_b = [m.msg.data for m in b[topics.GUIDANCE_COMMAND]]
     if cmd_a != cmd_b:
         lines.append(f'commands: {cmd_a} vs {cmd_b}')
     return lines

@@ -24,11 +24,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from rosbags.highlevel import AnyReader  # noqa: E402
-
 from bench_doors import nearest_item  # noqa: E402
 
 from guidance_nodes import paths, topics  # noqa: E402
+from guidance_nodes.bag_reading import messages  # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.floor_expansion import FloorExpander  # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator  # noqa: E402
@@ -38,7 +37,7 @@ from guidance_nodes.scoring.floor import as_mask  # noqa: E402
 from guidance_nodes.sectors import SECTOR_NAMES, distance_bins, sector_free_distances  # noqa: E402
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns  # noqa: E402
 from guidance_nodes.plane_message import transform_to_floor_plane  # noqa: E402
-from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array, stamp_to_ns  # noqa: E402
+from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array  # noqa: E402
 
 TRUTH_PLANE = '/ground_truth/floor_plane'
 PAIR_TOLERANCE_S = 0.04
@@ -51,20 +50,18 @@ def read_case(bag: Path) -> dict[str, dict[int, object]]:
     out: dict[str, dict[int, object]] = defaultdict(dict)
     wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK,
               topics.TRUTH_SECTORS, TRUTH_PLANE}
-    with AnyReader([bag]) as reader:
-        for conn, _t, raw in reader.messages(connections=[c for c in reader.connections if c.topic in wanted]):
-            msg = reader.deserialize(raw, conn.msgtype)
-            stamp = stamp_to_ns(msg.header.stamp)
-            if conn.topic == topics.DEPTH_IMAGE:
-                out['depth'][stamp] = depth_to_metres(msg, rig.depth.depth_scale)
-            elif conn.topic == topics.TRUTH_FLOOR_MASK:
-                out['mask'][stamp] = as_mask(image_to_array(msg)).astype(np.uint8) * 255
-            elif conn.topic == topics.TRUTH_SECTORS:
-                out['sectors'][stamp] = np.asarray(msg.ranges, float)
-            elif conn.topic == TRUTH_PLANE:
-                out['plane'][stamp] = transform_to_floor_plane(msg)
-            else:
-                out['bgr'][stamp] = colour_image_to_bgr(msg)
+    for message in messages(bag, wanted):
+        msg, stamp = message.msg, message.stamp_ns
+        if message.topic == topics.DEPTH_IMAGE:
+            out['depth'][stamp] = depth_to_metres(msg, rig.depth.depth_scale)
+        elif message.topic == topics.TRUTH_FLOOR_MASK:
+            out['mask'][stamp] = as_mask(image_to_array(msg)).astype(np.uint8) * 255
+        elif message.topic == topics.TRUTH_SECTORS:
+            out['sectors'][stamp] = np.asarray(msg.ranges, float)
+        elif message.topic == TRUTH_PLANE:
+            out['plane'][stamp] = transform_to_floor_plane(msg)
+        else:
+            out['bgr'][stamp] = colour_image_to_bgr(msg)
     return out
 
 

@@ -9,10 +9,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-from rosbags.highlevel import AnyReader
 
 import msg_adapters as ma
 from guidance_nodes import topics
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import messages as bag_messages   # the module's `messages` is a fixture
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.paths import bags_dir, default_rig_file
@@ -31,11 +32,9 @@ PAIR_TOLERANCE_NS = 40_000_000
 
 def _read(bag: Path) -> dict[str, list]:
     out: dict[str, list] = {}
-    with AnyReader([bag]) as reader:
-        types = {c.topic: c.msgtype for c in reader.connections}
-        for conn, log_ns, raw in reader.messages():
-            out.setdefault(conn.topic, []).append((log_ns, reader.deserialize(raw, conn.msgtype)))
-    out['__types__'] = types
+    for message in bag_messages(bag):
+        out.setdefault(message.topic, []).append((message.log_ns, message.msg))
+    out['__types__'] = bag_info(bag).topics
     return out
 
 

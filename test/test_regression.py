@@ -24,7 +24,7 @@ import pytest
 import yaml
 
 from guidance_nodes import paths
-from guidance_nodes.launcher.evaluate import evaluate_case
+from guidance_nodes.scoring.case import evaluate_case
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 

@@ -14,12 +14,12 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import yaml
 
 from guidance_nodes import topics
+from guidance_nodes.bag_reading import BagError, bag_info, deserialise_cdr, messages
 from guidance_nodes.drivers.frame_check import MILLIMETRE_M
 from guidance_nodes.drivers.source import SourceUnavailable
 
@@ -27,20 +27,6 @@ CAMERA_TOPICS = {'depth': (topics.DEPTH_IMAGE,),
                  'fisheye': (topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED)}   # raw preferred
 _DEFAULT_GAP_NS = 100_000_000
 _MAX_SLEEP_S = 0.05   # sleep in slices so a stop request is never far away
-
-
-def _stamp_ns(data: bytes) -> int:
-    """Header stamp of a serialized message starting with std_msgs/Header (CDR)."""
-    order = 'little' if data[1] == 1 else 'big'
-    sec = int.from_bytes(data[4:8], order, signed=True)
-    return sec * 1_000_000_000 + int.from_bytes(data[8:12], order)
-
-
-def _open_reader(bag: Path):
-    from rosbags.highlevel import AnyReader
-    reader = AnyReader([bag])
-    reader.open()
-    return reader
 
 
 class BagFrameSource:
@@ -57,7 +43,7 @@ class BagFrameSource:
         self.period_ns = 0
         self._depth_scale = MILLIMETRE_M
         self._frames: Iterator[tuple[int, str, bytes]] | None = None
-        self._typestore: Any = None
+        self._opened = False
 
     # -- FrameSource -------------------------------------------------------------------------
     def open(self) -> None:
@@ -65,16 +51,13 @@ class BagFrameSource:
             raise SourceUnavailable(f'no bag {self.bag} to replay (not a rosbag2 folder with metadata.yaml)')
         try:
             self._scan()
-        except SourceUnavailable:
-            raise
-        except Exception as err:   # noqa: BLE001 - rosbags, sqlite3 and mcap raise many kinds
-            raise SourceUnavailable(f'cannot read the bag {self.bag}: {type(err).__name__}: {err}') from None
-        from rosbags.typesys import Stores, get_typestore
-        self._typestore = get_typestore(Stores.ROS2_JAZZY)
+        except BagError as err:
+            raise SourceUnavailable(f'cannot read the bag {self.bag}: {err}') from None
+        self._opened = True
         self._frames = None   # opened lazily in the reading thread (sqlite3 is per thread)
 
     def read(self) -> tuple[int, np.ndarray]:
-        if self._typestore is None:
+        if not self._opened:
             raise SourceUnavailable(f'{self.name} is not open')
         if self._frames is None:
             self._frames = self._schedule()
@@ -96,23 +79,16 @@ class BagFrameSource:
     # -- internals ---------------------------------------------------------------------------
     def _scan(self) -> None:
         """Pick the topic, and fix the loop schedule from the image stamps of both cameras."""
-        reader = _open_reader(self.bag)
-        try:
-            counts: dict[str, int] = {}
-            for conn in reader.connections:
-                counts[conn.topic] = counts.get(conn.topic, 0) + conn.msgcount
-            present = [t for t in CAMERA_TOPICS[self.camera] if counts.get(t, 0) > 0]
-            if not present:
-                raise SourceUnavailable(f'the bag {self.bag} has no {" or ".join(CAMERA_TOPICS[self.camera])} '
-                                        f'frames to replay')
-            self.topic = present[0]
-            image_topics = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED}
-            wanted = [c for c in reader.connections if c.topic in image_topics]
-            stamps = {t: [] for t in image_topics}
-            for conn, _log_ns, data in reader.messages(connections=wanted):
-                stamps[conn.topic].append(_stamp_ns(bytes(data[:12])))
-        finally:
-            reader.close()
+        counts = bag_info(self.bag).counts
+        present = [t for t in CAMERA_TOPICS[self.camera] if counts.get(t, 0) > 0]
+        if not present:
+            raise SourceUnavailable(f'the bag {self.bag} has no {" or ".join(CAMERA_TOPICS[self.camera])} '
+                                    f'frames to replay')
+        self.topic = present[0]
+        image_topics = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED}
+        stamps: dict[str, list[int]] = {t: [] for t in image_topics}
+        for message in messages(self.bag, image_topics, deserialise=False):
+            stamps[message.topic].append(message.stamp_ns)
         every = np.unique(np.concatenate([np.asarray(v, np.int64) for v in stamps.values() if v]))
         leading = max(stamps.values(), key=len)   # the busiest camera sets the gap after the last frame
         gaps = np.diff(np.unique(np.asarray(leading, np.int64)))
@@ -127,21 +103,16 @@ class BagFrameSource:
         loop = now_ns // self.period_ns
         skip_before_ns = now_ns - loop * self.period_ns   # this loop's frames already past
         while True:
-            reader = _open_reader(self.bag)
-            try:
-                wanted = [c for c in reader.connections if c.topic == self.topic]
-                for conn, _log_ns, data in reader.messages(connections=wanted):
-                    offset_ns = _stamp_ns(bytes(data[:12])) - self.first_ns
-                    if offset_ns < skip_before_ns:
-                        continue
-                    yield loop * self.period_ns + offset_ns, conn.msgtype, bytes(data)
-            finally:
-                reader.close()
+            for message in messages(self.bag, (self.topic,), deserialise=False):
+                offset_ns = message.stamp_ns - self.first_ns
+                if offset_ns < skip_before_ns:
+                    continue
+                yield loop * self.period_ns + offset_ns, message.msgtype, message.data
             loop, skip_before_ns = loop + 1, 0
 
     def _decode(self, msgtype: str, data: bytes) -> np.ndarray:
         from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array
-        msg = self._typestore.deserialize_cdr(data, msgtype)
+        msg = deserialise_cdr(data, msgtype)
         if self.camera == 'fisheye':
             return np.array(colour_image_to_bgr(msg))
         if msg.encoding in ('16UC1', 'mono16') and abs(self._depth_scale - MILLIMETRE_M) < 1e-12:

@@ -7,38 +7,24 @@
 A capture is one fisheye frame and every depth frame (and camera info) stamped up to the fisheye
 stamp plus the pairing tolerance, so a node pairing by nearest stamp finds its partner in the same
 capture. Frames after the last fisheye frame make one last capture without fisheye. Messages stay
-CDR bytes (no conversion); stamps are read from the serialized header. sqlite3 and mcap storage,
-compressed or not, are read through rosbags' AnyReader.
+CDR bytes (no conversion); stamps are read from the serialized header (guidance_nodes.bag_reading
+reads the bag).
 """
 from __future__ import annotations
 
-import contextlib
 import heapq
-import struct
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from guidance_nodes import topics
-from guidance_nodes.errors import GuidanceError
+from guidance_nodes.bag_reading import BagError, BagMessage, bag_info, messages
 
 DEPTH_TOPICS = (topics.DEPTH_IMAGE, topics.DEPTH_INFO)
 FISHEYE_IMAGE_TOPICS = (topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED)   # raw preferred
 _ORDER = {topics.DEPTH_INFO: 0, topics.FISHEYE_INFO: 0, topics.DEPTH_IMAGE: 1}   # fisheye image: 2
 _REORDER_WINDOW_NS = 500_000_000     # header stamps may lag log time this much
 _REORDER_MAX = 256                   # messages held back at most while sorting by stamp
-
-
-class BagError(GuidanceError):
-    """The bag cannot be replayed (missing, corrupt, or without the input topics)."""
-
-
-@dataclass(frozen=True)
-class BagMessage:
-    topic: str
-    msgtype: str
-    stamp_ns: int
-    data: bytes
 
 
 @dataclass
@@ -48,31 +34,15 @@ class Capture:
     has_fisheye: bool = False
 
 
-def header_stamp_ns(data: bytes) -> int:
-    """Stamp of a serialized message that starts with std_msgs/Header (CDR, either endianness)."""
-    if len(data) < 12:
-        raise ValueError('message too short for a header')
-    order = '<' if data[1] == 1 else '>'
-    sec, nanosec = struct.unpack_from(f'{order}iI', data, 4)
-    return sec * 1_000_000_000 + nanosec
-
-
 class BagSource:
     """A replayable bag: its input topics, its rig.yaml and its captures."""
 
     def __init__(self, path: Path | str):
         self.path = Path(path)
-        if not self.path.exists():
-            raise BagError(f'{self.path}: no such bag')
-        if self.path.is_dir() and not (self.path / 'metadata.yaml').is_file():
-            raise BagError(f'{self.path}: not a rosbag2 folder (no metadata.yaml)')
-        with self._reader() as reader:
-            self.topics = {c.topic: c.msgtype for c in reader.connections}
-            self.start_ns, self.end_ns = reader.start_time, reader.end_time   # log time of the first/last message
-            counts: dict[str, int] = {}
-            for c in reader.connections:
-                counts[c.topic] = counts.get(c.topic, 0) + c.msgcount
-        self.message_counts = counts
+        info = bag_info(self.path)
+        self.topics = info.topics
+        self.start_ns, self.end_ns = info.start_ns, info.end_ns   # log time of the first/last message
+        self.message_counts = counts = info.counts
         if topics.DEPTH_IMAGE not in self.topics:
             raise BagError(f'{self.path}: no {topics.DEPTH_IMAGE} in the bag '
                            f'(topics: {", ".join(sorted(self.topics)) or "none"})')
@@ -129,40 +99,14 @@ class BagSource:
         """The replayed topics in header-stamp order (log order sorted within a bounded window)."""
         heap: list[tuple[int, int, int, BagMessage]] = []
         offset_ns: int | None = None    # log time - stamp of the first message: absorbs clock bases
-        seq = 0
-        try:
-            with self._reader() as reader:
-                wanted = [c for c in reader.connections if c.topic in self.input_topics]
-                for conn, log_ns, data in reader.messages(connections=wanted):
-                    data = bytes(data)
-                    try:
-                        stamp_ns = header_stamp_ns(data)
-                    except (ValueError, struct.error):
-                        raise BagError(f'{self.path}: a {conn.topic} message has no readable header') from None
-                    offset_ns = log_ns - stamp_ns if offset_ns is None else offset_ns
-                    heapq.heappush(heap, (stamp_ns, _ORDER.get(conn.topic, 2), seq,
-                                          BagMessage(conn.topic, conn.msgtype, stamp_ns, data)))
-                    seq += 1
-                    horizon_ns = log_ns - offset_ns - _REORDER_WINDOW_NS
-                    while heap and (heap[0][0] < horizon_ns or len(heap) > _REORDER_MAX):
-                        yield heapq.heappop(heap)[3]
-        except BagError:
-            raise
-        except Exception as err:   # rosbags, sqlite3, mcap and zstd raise many kinds
-            raise BagError(f'{self.path}: cannot read the bag ({type(err).__name__}: {err})') from None
+        for seq, msg in enumerate(messages(self.path, self.input_topics, deserialise=False)):
+            offset_ns = msg.log_ns - msg.stamp_ns if offset_ns is None else offset_ns
+            heapq.heappush(heap, (msg.stamp_ns, _ORDER.get(msg.topic, 2), seq, msg))
+            horizon_ns = msg.log_ns - offset_ns - _REORDER_WINDOW_NS
+            while heap and (heap[0][0] < horizon_ns or len(heap) > _REORDER_MAX):
+                yield heapq.heappop(heap)[3]
         while heap:
             yield heapq.heappop(heap)[3]
 
-    @contextlib.contextmanager
-    def _reader(self):
-        """An open AnyReader; BagError instead of rosbags' own errors when it cannot be opened."""
-        from rosbags.highlevel import AnyReader
-        reader = AnyReader([self.path])
-        try:
-            reader.open()
-        except Exception as err:
-            raise BagError(f'{self.path}: cannot open the bag ({type(err).__name__}: {err})') from None
-        try:
-            yield reader
-        finally:
-            reader.close()
+
+__all__ = ['BagError', 'BagMessage', 'BagSource', 'Capture']

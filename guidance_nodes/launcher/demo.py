@@ -19,13 +19,15 @@ import cv2
 import numpy as np
 
 from guidance_nodes import paths, topics
+from guidance_nodes.bag_reading import read_topics
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec
-from guidance_nodes.launcher.evaluate import EVALUATED_TOPICS, evaluate_case, read_messages
 from guidance_nodes.launcher.pictures import contact_sheet, grid_picture, labelled, pick_evenly
 from guidance_nodes.launcher.progress import ReplayStats, summary_text
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.launcher.report import CaseReport, write_report
+from guidance_nodes.scoring.case import EVALUATED_TOPICS, evaluate_case
+from msg_adapters import image_to_array, occupancy_to_grid
 
 DEFAULT_MAX_FRAMES = 10
 OVERLAYS_PER_CASE = 4
@@ -95,23 +97,21 @@ def run_demo(*, out_parent: Path | None = None, max_frames: int | None = None, b
 
 
 def _case_report(job: ReplayJob, stats: ReplayStats, out: Path) -> CaseReport:
-    recorded = read_messages(job.record, (*EVALUATED_TOPICS, topics.GUIDANCE_OVERLAY, topics.FREE_SPACE_GRID))
+    recorded = read_topics(job.record, (*EVALUATED_TOPICS, topics.GUIDANCE_OVERLAY))
     evaluation = evaluate_case(job.bag, job.record, recorded=recorded)
     report = CaseReport(evaluation=evaluation, stats=stats)
     pictures = out / 'pictures'
     pictures.mkdir(exist_ok=True)
-    from msg_adapters import image_to_array, occupancy_to_grid, stamp_to_ns
-    for i, msg in enumerate(pick_evenly(recorded[topics.GUIDANCE_OVERLAY], OVERLAYS_PER_CASE)):
-        stamp_s = stamp_to_ns(msg.header.stamp) / 1e9
-        picture = labelled(image_to_array(msg), f'{evaluation.case}  t={stamp_s:.2f} s')
+    for i, message in enumerate(pick_evenly(recorded[topics.GUIDANCE_OVERLAY], OVERLAYS_PER_CASE)):
+        picture = labelled(image_to_array(message.msg), f'{evaluation.case}  t={message.stamp_ns / 1e9:.2f} s')
         rel = Path('pictures') / f'{evaluation.case}_overlay_{i}.png'
         _write_png(out / rel, picture)
         report.overlays.append(rel)
         report.thumbnails.append(cv2.resize(picture, (320, 240), interpolation=cv2.INTER_AREA))
-    grids = [(stamp_to_ns(m.header.stamp), occupancy_to_grid(m)) for m in recorded[topics.FREE_SPACE_GRID]]
+    grids = [(m.stamp_ns, occupancy_to_grid(m.msg)) for m in recorded[topics.FREE_SPACE_GRID]]
     if grids:   # the capture that saw the most free floor shows the most
         stamp, (cells, resolution_m, origin_xy) = max(grids, key=lambda g: int(np.count_nonzero(g[1][0] == 0)))
-        sectors = {stamp_to_ns(m.header.stamp): list(m.ranges) for m in recorded[topics.GUIDANCE_SECTORS]}
+        sectors = {m.stamp_ns: list(m.msg.ranges) for m in recorded[topics.GUIDANCE_SECTORS]}
         picture = grid_picture(cells, resolution_m, origin_xy, sectors_m=sectors.get(stamp))
         rel = Path('pictures') / f'{evaluation.case}_grid.png'
         _write_png(out / rel, labelled(picture, f'{evaluation.case}: free space at t={stamp / 1e9:.2f} s'))

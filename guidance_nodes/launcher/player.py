@@ -13,7 +13,8 @@ from collections.abc import Callable, Iterable
 
 from guidance_nodes import topics
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.launcher.bag_source import BagMessage, BagSource, header_stamp_ns
+from guidance_nodes.bag_reading import BagMessage, header_stamp_ns
+from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.progress import RESEND_AFTER_S, ProgressBar, ReplayStats
 from guidance_nodes.launcher.record import message_class, recording_qos
 

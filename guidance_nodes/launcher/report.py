@@ -5,8 +5,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from guidance_nodes.launcher.evaluate import CaseEvaluation
 from guidance_nodes.launcher.progress import ReplayStats
+from guidance_nodes.scoring.case import CaseEvaluation
 
 
 @dataclass

@@ -15,8 +15,9 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
+from guidance_nodes.bag_reading import messages
 from guidance_nodes.topics import TRUTH_DOORS
-from msg_adapters import pose_to_matrix
+from msg_adapters import pose_to_matrix, stamp_to_ns
 
 MAX_CENTRE_DISTANCE_M = 0.3
 MAX_YAW_DIFFERENCE_DEG = 20.0
@@ -118,17 +119,16 @@ def marker_poses(msg: Any) -> list[np.ndarray]:
     return poses
 
 
+def marker_stamp_ns(msg: Any) -> int | None:
+    """The one stamp of a MarkerArray's markers; None when it has none (empty) or several."""
+    stamps = {stamp_to_ns(m.header.stamp) for m in msg.markers}
+    return stamps.pop() if len(stamps) == 1 else None
+
+
 def read_truth_doors(bag: str | Path) -> dict[int, list[np.ndarray]]:
     """stamp_ns -> true door poses (4x4, user_footprint) of every /ground_truth/doors message."""
-    from rosbags.highlevel import AnyReader   # only the scoring of bags needs rosbags
-
-    from msg_adapters import stamp_to_ns
     doors: dict[int, list[np.ndarray]] = {}
-    with AnyReader([Path(bag)]) as reader:
-        connections = [c for c in reader.connections if c.topic == TRUTH_DOORS]
-        for conn, _t, raw in reader.messages(connections=connections):
-            msg = reader.deserialize(raw, conn.msgtype)
-            stamps = {stamp_to_ns(m.header.stamp) for m in msg.markers}
-            stamp = stamps.pop() if len(stamps) == 1 else _t   # an empty array: the bag's time
-            doors[stamp] = marker_poses(msg)
+    for message in messages(bag, (TRUTH_DOORS,)):
+        stamp = marker_stamp_ns(message.msg)
+        doors[message.stamp_ns if stamp is None else stamp] = marker_poses(message.msg)   # empty: the bag's time
     return doors

@@ -13,7 +13,21 @@ from pathlib import Path
 
 import numpy as np
 
+import cv2
+
+from guidance_nodes.bag_reading import messages
+from guidance_nodes.floor_expansion import ray_plane_cosines, working_grid
+from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2
 from guidance_nodes.topics import TRUTH_FLOOR_MASK
+from msg_adapters import image_to_array
+
+# How the measure counts areas (fixed here, whatever options the nodes run with): floor farther
+# than AREA_MAX_RANGE_M counts in neither A1 nor A2; A2 sums the expanded mask in blocks of
+# A2_BLOCK_PX x A2_BLOCK_PX pixels (a block is floor when most of it is).
+AREA_MAX_RANGE_M = 20.0
+A2_BLOCK_PX = 2
 
 
 @dataclass(frozen=True)
@@ -39,6 +53,20 @@ def as_mask(image: np.ndarray) -> np.ndarray:
     """bool mask of a mono8 (255 = floor) or bool image."""
     a = np.asarray(image)
     return a if a.dtype == bool else a >= 128
+
+
+def depth_floor_area_m2(depth_mask: np.ndarray, model: PinholeModel, plane: FloorPlane) -> float:
+    """A1: the floor area (m^2) of the depth camera's floor mask (bool), plane in the depth frame."""
+    return pinhole_floor_area_m2(depth_mask, model, plane, max_range_m=AREA_MAX_RANGE_M)
+
+
+def expanded_floor_area_m2(mask: np.ndarray, model: CameraModel, plane_fisheye: FloorPlane) -> float:
+    """A2: the floor area (m^2) of an expanded fisheye mask (bool), plane in the fisheye frame."""
+    grid = working_grid(model, A2_BLOCK_PX)
+    h, w = grid.shape
+    small = cv2.resize(mask.view(np.uint8) * np.uint8(255), (w, h), interpolation=cv2.INTER_AREA) > 127
+    return area_on_plane_m2(ray_plane_cosines(grid, plane_fisheye)[small], grid.omega[small],
+                            plane_fisheye.offset, max_range_m=AREA_MAX_RANGE_M)
 
 
 def score_frame(expanded: np.ndarray, truth: np.ndarray, *, a1_m2: float = math.nan,
@@ -71,16 +99,7 @@ def aggregate(scores: list[FloorScore]) -> FloorScore:
 
 def read_truth_masks(bag: str | Path) -> dict[int, np.ndarray]:
     """stamp_ns -> bool truth mask of every /ground_truth/fisheye_floor_mask message in a bag."""
-    from rosbags.highlevel import AnyReader   # only the scoring of bags needs rosbags
-
-    from msg_adapters import image_to_array, stamp_to_ns
-    masks: dict[int, np.ndarray] = {}
-    with AnyReader([Path(bag)]) as reader:
-        connections = [c for c in reader.connections if c.topic == TRUTH_FLOOR_MASK]
-        for conn, _t, raw in reader.messages(connections=connections):
-            msg = reader.deserialize(raw, conn.msgtype)
-            masks[stamp_to_ns(msg.header.stamp)] = as_mask(image_to_array(msg)).copy()
-    return masks
+    return {m.stamp_ns: as_mask(image_to_array(m.msg)).copy() for m in messages(bag, (TRUTH_FLOOR_MASK,))}
 
 
 @dataclass(frozen=True)

@@ -7,8 +7,8 @@ import subprocess
 import time
 
 import pytest
-from rosbags.highlevel import AnyReader
 
+from guidance_nodes.bag_reading import bag_info
 from guidance_nodes.launcher.graph import ALL_NODES
 from launcher_fixtures import child_env, descendants, launcher_cmd, process_gone, write_tiny_bag
 
@@ -72,8 +72,7 @@ def test_live_runs_the_drivers_records_the_inputs_and_stops_on_sigterm(tmp_path)
     code, took_s, err = _stop_and_check(proc, signal.SIGTERM)
     assert code == 0 and took_s < 5.0, err
     assert (tmp_path / 'inputs' / 'rig.yaml').is_file()
-    with AnyReader([tmp_path / 'inputs']) as reader:
-        counts = {c.topic: c.msgcount for c in reader.connections}
+    counts = bag_info(tmp_path / 'inputs').counts
     assert counts['/depth/image_raw'] > 0, counts
     assert counts['/fisheye/image_raw'] + counts['/fisheye/image_raw/compressed'] > 0, counts
 

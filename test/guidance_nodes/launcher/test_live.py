@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from guidance_nodes import paths, topics
+from guidance_nodes.bag_reading import messages
 from guidance_nodes.launcher.graph import DRIVER_NODES, PROCESSING_NODES
 from guidance_nodes.launcher.live import run_live
 from guidance_nodes.launcher.record import RecordError
@@ -48,11 +49,9 @@ def _replay_params(bag: Path) -> tuple[str, ...]:
 
 
 def _read_bag(path: Path) -> dict[str, list]:
-    from rosbags.highlevel import AnyReader
     out: dict[str, list] = {}
-    with AnyReader([path]) as reader:
-        for conn, _t, data in reader.messages():
-            out.setdefault(conn.topic, []).append(reader.deserialize(data, conn.msgtype))
+    for message in messages(path):
+        out.setdefault(message.topic, []).append(message.msg)
     return out
 
 

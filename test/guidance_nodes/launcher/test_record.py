@@ -9,9 +9,9 @@ import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rosbags.highlevel import AnyReader
 
 from guidance_nodes import paths
+from guidance_nodes.bag_reading import bag_info, messages
 from guidance_nodes.launcher.record import (INPUT_TYPES, OUTPUT_TYPES, BagRecorder, RecordError,
                                             check_new_bag_path)
 
@@ -73,12 +73,10 @@ def test_outputs_are_recorded_exactly_with_their_types_and_the_rig(tmp_path, ros
     assert counts['/guidance/sectors'] == 5 and counts['/floor/plane'] == 0
 
     assert (out / 'rig.yaml').read_bytes() == paths.default_rig_file().read_bytes()
-    with AnyReader([out]) as reader:
-        types = {c.topic: c.msgtype for c in reader.connections}
-        assert types == OUTPUT_TYPES           # every output has its connection, even when silent
-        msgs = {}
-        for conn, _t, raw in reader.messages():
-            msgs.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
+    assert bag_info(out).topics == OUTPUT_TYPES   # every output has its connection, even when silent
+    msgs = {}
+    for message in messages(out):
+        msgs.setdefault(message.topic, []).append(message.msg)
     scans = msgs['/guidance/sectors']
     assert [s.header.stamp.sec for s in scans] == [100, 101, 102, 103, 104]
     assert np.allclose(scans[3].ranges, [3.0, 1.0, 2.0, 3.0, 4.0]) and scans[3].header.frame_id == 'user_footprint'
@@ -111,6 +109,5 @@ def test_writes_from_many_threads_end_up_in_the_bag(tmp_path):
     for t in threads:
         t.join()
     assert recorder.close() == {'/guidance/command': 200}
-    with AnyReader([tmp_path / 'b']) as reader:
-        texts = [reader.deserialize(raw, c.msgtype).data for c, _t, raw in reader.messages()]
+    texts = [m.msg.data for m in messages(tmp_path / 'b')]
     assert texts == ['Left 3'] * 200

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin
 
-from guidance_nodes.launcher.bag_source import BagError, BagSource, header_stamp_ns
+from guidance_nodes.bag_reading import BagError, messages
+from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.graph import NodeSpec
 from guidance_nodes.launcher.player import Player
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
@@ -29,9 +29,7 @@ def _options(**kw) -> ReplayOptions:
 
 
 def _sectors_stamps(bag: Path) -> list[int]:
-    with AnyReader([bag]) as reader:
-        conns = [c for c in reader.connections if c.topic == '/guidance/sectors']
-        return [header_stamp_ns(bytes(raw)) for _c, _t, raw in reader.messages(connections=conns)]
+    return [m.stamp_ns for m in messages(bag, ('/guidance/sectors',), deserialise=False)]
 
 
 def test_captures_group_depth_within_tolerance_before_their_fisheye_frame(tmp_path):

@@ -24,6 +24,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import CompressedImage, Image
 
 from guidance_nodes import paths, topics
+from guidance_nodes.bag_reading import messages
 from guidance_nodes.scoring.floor import score_bag
 from msg_adapters import array_to_image, image_to_array, make_header, stamp_to_ns
 
@@ -37,13 +38,10 @@ needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(), reason=f'b
 
 def read_captures(bag: Path) -> list[tuple[int, object, object]]:
     """(stamp, depth Image, fisheye Image or CompressedImage) of every paired capture, as rclpy messages."""
-    from rosbags.highlevel import AnyReader
     depth, fisheye = {}, {}
-    with AnyReader([bag]) as reader:
-        connections = [c for c in reader.connections if c.topic in TYPES]
-        for conn, _t, raw in reader.messages(connections=connections):
-            msg = deserialize_message(bytes(raw), TYPES[conn.topic])   # the bag holds CDR, as DDS does
-            (depth if conn.topic == topics.DEPTH_IMAGE else fisheye)[stamp_to_ns(msg.header.stamp)] = msg
+    for message in messages(bag, TYPES, deserialise=False):
+        msg = deserialize_message(message.data, TYPES[message.topic])   # the bag holds CDR, as DDS does
+        (depth if message.topic == topics.DEPTH_IMAGE else fisheye)[message.stamp_ns] = msg
     return [(s, depth[s], fisheye[s]) for s in sorted(fisheye) if s in depth]
 
 

@@ -251,23 +251,19 @@ DOOR_BAG = 'door1_corridor_natural'
 
 def _bag_capture(bag: Path) -> dict:
     """The last capture of the bag that has an open door: depth, true mask, the door's pose."""
-    from rosbags.highlevel import AnyReader
-
+    from guidance_nodes.bag_reading import messages
     from msg_adapters import image_to_array, stamp_to_ns
     depth, masks, doors = {}, {}, {}
-    with AnyReader([bag]) as reader:
-        for conn, _t, raw in reader.messages():
-            if conn.topic not in ('/depth/image_raw', '/ground_truth/fisheye_floor_mask', '/ground_truth/doors'):
-                continue
-            msg = reader.deserialize(raw, conn.msgtype)
-            if conn.topic == '/ground_truth/doors':
-                for marker in msg.markers:
-                    if marker.ns == 'door_open':
-                        q, p = marker.pose.orientation, marker.pose.position
-                        doors[stamp_to_ns(marker.header.stamp)] = (p.x, p.y, 2 * math.atan2(q.z, q.w), marker.scale.y)
-            else:
-                store = depth if conn.topic == '/depth/image_raw' else masks
-                store[stamp_to_ns(msg.header.stamp)] = (np.array(image_to_array(msg)), msg.encoding)
+    for message in messages(bag, ('/depth/image_raw', '/ground_truth/fisheye_floor_mask', '/ground_truth/doors')):
+        msg = message.msg
+        if message.topic == '/ground_truth/doors':
+            for marker in msg.markers:
+                if marker.ns == 'door_open':
+                    q, p = marker.pose.orientation, marker.pose.position
+                    doors[stamp_to_ns(marker.header.stamp)] = (p.x, p.y, 2 * math.atan2(q.z, q.w), marker.scale.y)
+        else:
+            store = depth if message.topic == '/depth/image_raw' else masks
+            store[message.stamp_ns] = (np.array(image_to_array(msg)), msg.encoding)
     stamp = max(s for s in doors if s in depth and s in masks)
     return {'stamp': stamp, 'depth': depth[stamp], 'mask': masks[stamp][0], 'door': doors[stamp]}
 

@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from rosbags.highlevel import AnyReader
 
 from guidance_nodes import topics
+from guidance_nodes.bag_reading import messages
 from msg_adapters import ROSBAGS, colour_image_to_bgr
 
 from guidance_nodes.paths import bags_dir, default_rig_file, shared_data_dir
@@ -24,12 +24,8 @@ from guidance_nodes.sim.generate import FisheyeSample, generate
 
 
 def _raw_messages(bag: Path, limit_stamp_ns: int | None = None) -> list[tuple[str, int, str, bytes]]:
-    out = []
-    with AnyReader([bag]) as reader:
-        for conn, log_ns, raw in reader.messages():
-            if limit_stamp_ns is None or log_ns <= limit_stamp_ns:
-                out.append((conn.topic, log_ns, conn.msgtype, bytes(raw)))
-    return sorted(out)
+    return sorted((m.topic, m.log_ns, m.msgtype, m.data) for m in messages(bag, deserialise=False)
+                  if limit_stamp_ns is None or m.log_ns <= limit_stamp_ns)
 
 
 def _assert_same_picture(fresh: object, bundled: object, what: str) -> None:
@@ -101,16 +97,16 @@ def test_an_existing_folder_is_never_overwritten(tmp_path):
     assert sorted(p.name for p in target.iterdir()) == ['keep.txt']
 
 
-def test_list_names_every_case_and_usage_errors_exit_2(capsys):
+def test_list_names_every_case_and_usage_errors_exit_2(capsys, tmp_path):
     assert cli.main(['list']) == 0
     out = capsys.readouterr().out
     for name in cli.CASES:
         assert name in out
     with pytest.raises(SystemExit) as err:
-        cli.main(['generate', '--out', '/tmp/x'])
+        cli.main(['generate', '--out', str(tmp_path)])
     assert err.value.code == 2
     with pytest.raises(SystemExit) as err:
-        cli.main(['generate', 'no_such_case', '--out', '/tmp/x'])
+        cli.main(['generate', 'no_such_case', '--out', str(tmp_path)])
     assert err.value.code == 2
 
 

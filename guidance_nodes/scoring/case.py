@@ -1,0 +1,184 @@
+"""Score one case: a recorded replay (output bag) against the ground truth in its input bag.
+
+    evaluation = evaluate_case(input_bag, output_bag)   # CaseEvaluation; a score that cannot be made is n/a
+
+The demo's report, the regression test and the benchmarks all score through this. Floor P/R
+(scoring.floor) over /floor/expanded_mask; A1 and A2 from the recorded /floor/depth_mask,
+/floor/plane and expanded mask, AR = mean A2 / mean A1; sectors (scoring.sectors) over
+/guidance/sectors; the grid IoU of /free_space/grid with the true walkable cells; doors (scoring.doors) over /doors/poses.
+A score the bag has no truth for is NaN / None, and `notes` says why.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TypeVar
+
+import numpy as np
+
+from guidance_nodes import topics
+from guidance_nodes.bag_reading import BagMessage, bag_info, by_stamp, read_topics
+from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
+from guidance_nodes.geometry.floor_frame import plane_from_footprint
+from guidance_nodes.free_space import GridSpec
+from guidance_nodes.plane_message import transform_to_floor_plane
+from guidance_nodes.rig import Rig, load_rig
+from guidance_nodes.scoring import doors as door_scores
+from guidance_nodes.scoring import floor as floor_scores
+from guidance_nodes.scoring import sectors as sector_scores
+from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
+from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from msg_adapters import image_to_array, occupancy_to_grid, pose_array_to_matrices, transform_to_matrix
+
+# A depth output (plane, depth mask) belongs to the fisheye capture stamped within this of it:
+# the nodes' default pair_tolerance_s, fixed here so that the measure does not move with them.
+PAIR_TOLERANCE_S = 0.04
+EVALUATED_TOPICS = (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_DEPTH_MASK, topics.FLOOR_PLANE,
+                    topics.GUIDANCE_SECTORS, topics.GUIDANCE_COMMAND, topics.DOOR_POSES, topics.FREE_SPACE_GRID)
+T = TypeVar('T')
+
+
+@dataclass
+class CaseEvaluation:
+    case: str
+    captures: int = 0                        # fisheye frames in the input bag
+    floor: floor_scores.FloorScore | None = None
+    floor_frames: dict[int, floor_scores.FloorScore] = field(default_factory=dict)
+    area_ratio: float = math.nan             # mean A2 / mean A1
+    a1_m2: float = math.nan
+    a2_m2: float = math.nan
+    sector_share: float = math.nan           # bins equal to the truth's, over every true sector
+    sector_matches: int = 0                  # sectors whose bin equals the truth's
+    sector_total: int = 0                    # 5 per true frame (an unanswered frame: 5 misses)
+    sector_score: sector_scores.SectorScore | None = None   # over the paired frames
+    grid_iou: float = math.nan               # mean IoU of /free_space/grid's free cells with the walkable cells
+    grid_ious: dict[int, float] = field(default_factory=dict)   # by stamp
+    doors: door_scores.DoorScore | None = None
+    false_doors: int | None = None
+    doors_detected: int = 0                  # door poses over all frames
+    commands: list[str] = field(default_factory=list)
+    missing_answers: list[int] = field(default_factory=list)   # true stamps without /guidance/sectors
+    notes: dict[str, str] = field(default_factory=dict)        # score -> why it is n/a
+
+
+def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = None,
+                  recorded: Mapping[str, list[BagMessage]] | None = None) -> CaseEvaluation:
+    """Every score that can be computed for one case; the rest explained in notes.
+
+    recorded: the output bag's messages if already read (read_topics with EVALUATED_TOPICS at least).
+    """
+    input_bag, output_bag = Path(input_bag), Path(output_bag)
+    info = bag_info(input_bag)
+    ev = CaseEvaluation(case=input_bag.name)
+    ev.captures = info.count(topics.FISHEYE_IMAGE) or info.count(topics.FISHEYE_COMPRESSED)
+    truth = {t: by_stamp(m) for t, m in read_topics(input_bag, topics.TRUTH_TOPICS + (TRUTH_FLOOR_PLANE,)).items()}
+    out_messages = recorded if recorded is not None else read_topics(output_bag, EVALUATED_TOPICS)
+    out = {t: by_stamp(out_messages[t]) for t in EVALUATED_TOPICS}
+    ev.commands = [m.msg.data for m in out_messages[topics.GUIDANCE_COMMAND]]
+    rig = load_rig(rig_file or (output_bag / 'rig.yaml' if (output_bag / 'rig.yaml').is_file()
+                                else input_bag / 'rig.yaml'))
+    _floor(ev, truth, out, rig)
+    _sectors(ev, truth, out)
+    _grid_iou(ev, truth, out, rig)
+    _doors(ev, truth, out)
+    return ev
+
+
+def stamp_cache(items: Mapping[int, T]) -> StampCache[T]:
+    """items by stamp in a StampCache that finds the nearest within PAIR_TOLERANCE_S."""
+    cache: StampCache[T] = StampCache(seconds_to_ns(PAIR_TOLERANCE_S), capacity=len(items) + 1)
+    for stamp in sorted(items):
+        cache.put(stamp, items[stamp])
+    return cache
+
+
+def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig: Rig) -> None:
+    expanded = {s: image_to_array(m) > 127 for s, m in out[topics.FLOOR_EXPANDED_MASK].items()}
+    ev.a1_m2, ev.a2_m2 = _areas(out, expanded, rig)
+    ev.area_ratio = ev.a2_m2 / ev.a1_m2 if ev.a1_m2 > 0 else math.nan
+    truth_masks = {s: floor_scores.as_mask(image_to_array(m)) for s, m in truth[topics.TRUTH_FLOOR_MASK].items()}
+    if not truth_masks:
+        ev.notes['floor'] = f'no {topics.TRUTH_FLOOR_MASK} in the bag'
+        return
+    result = floor_scores.score_bag(None, expanded, truth=truth_masks)
+    ev.floor, ev.floor_frames = result.case, result.frames
+    if result.missing:
+        ev.notes['floor'] = f'{len(result.missing)} truth frames had no expanded mask (scored as R = 0)'
+
+
+def _areas(out: dict, expanded: dict[int, np.ndarray], rig: Rig) -> tuple[float, float]:
+    """Mean A1 (depth floor) and mean A2 (expanded floor) in m^2 over the captures with a plane."""
+    planes = stamp_cache({s: plane_from_footprint(transform_to_matrix(m)) for s, m in out[topics.FLOOR_PLANE].items()})
+    depth_masks = out[topics.FLOOR_DEPTH_MASK]
+    dmodel, fmodel = depth_model(rig.depth), fisheye_model(rig.fisheye)
+    a1, a2 = [], []
+    for stamp, mask in expanded.items():
+        found = planes.nearest(stamp)   # unpaired rigs: the nearest depth capture
+        if found is None or found[0] not in depth_masks:
+            continue
+        depth_stamp, plane = found
+        a1.append(floor_scores.depth_floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane))
+        a2.append(floor_scores.expanded_floor_area_m2(mask, fmodel, plane.transformed(rig.T_fisheye_depth)))
+    return (float(np.mean(a1)), float(np.mean(a2))) if a1 else (math.nan, math.nan)
+
+
+def _sectors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
+    true = {s: np.asarray(m.ranges, float) for s, m in truth[topics.TRUTH_SECTORS].items()}
+    got = {s: np.asarray(m.ranges, float) for s, m in out[topics.GUIDANCE_SECTORS].items()}
+    if not true:
+        ev.notes['sectors'] = f'no {topics.TRUTH_SECTORS} in the bag'
+        return
+    paired = sorted(set(true) & set(got))
+    ev.missing_answers = sorted(set(true) - set(got))
+    if paired:
+        ev.sector_score = sector_scores.sector_bin_agreement(np.array([got[s] for s in paired]),
+                                                             np.array([true[s] for s in paired]))
+        ev.sector_matches = ev.sector_score.matches
+    ev.sector_total = 5 * len(true)
+    ev.sector_share = ev.sector_matches / ev.sector_total
+
+
+def _grid_iou(ev: CaseEvaluation, truth: dict, out: dict, rig: Rig) -> None:
+    """Mean over frames of the IoU of the grid's free cells with the truth's walkable cells."""
+    grids, masks = out[topics.FREE_SPACE_GRID], truth[topics.TRUTH_FLOOR_MASK]
+    planes = stamp_cache(truth[TRUTH_FLOOR_PLANE])
+    if not (grids and masks and len(planes)):
+        ev.notes['grid IoU'] = 'needs /free_space/grid and the truth floor mask and plane'
+        return
+    model, spec = fisheye_model(rig.fisheye), GridSpec()
+    for stamp, grid in grids.items():
+        plane = planes.nearest(stamp)
+        if stamp not in masks or plane is None:
+            continue
+        truth_cells = sector_scores.true_free_cells(image_to_array(masks[stamp]),   # mono8, 255 = floor
+                                                    transform_to_floor_plane(plane[1]), rig.T_fisheye_depth,
+                                                    model, spec)
+        cells, resolution_m, origin_xy = occupancy_to_grid(grid)
+        ev.grid_ious[stamp] = sector_scores.free_iou(cells, resolution_m, origin_xy, truth_cells,
+                                                     spec.resolution_m, spec.origin_xy)
+    ious = [v for v in ev.grid_ious.values() if not math.isnan(v)]
+    ev.grid_iou = float(np.mean(ious)) if ious else math.nan
+
+
+def _doors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
+    """Detections on /doors/poses against /ground_truth/doors, frame by frame (by stamp).
+
+    Only verified detections are outputs, so they stand for the hypotheses too: Hd is then the
+    share of doors in view that were found, and Dd is 1 by construction (not reported).
+    """
+    detections = {s: list(pose_array_to_matrices(m)) for s, m in out[topics.DOOR_POSES].items()}
+    ev.doors_detected = sum(len(d) for d in detections.values())
+    if not truth[topics.TRUTH_DOORS]:
+        ev.notes['doors'] = f'no {topics.TRUTH_DOORS} in the bag'
+        return
+    true_doors = {}
+    for msg in truth[topics.TRUTH_DOORS].values():
+        stamp = door_scores.marker_stamp_ns(msg)
+        if stamp is not None:   # an empty array has no stamp of its own: left out
+            true_doors[stamp] = door_scores.marker_poses(msg)
+    frames = [door_scores.score_frame(true_doors.get(s, []), detections.get(s, []), detections.get(s, []))
+              for s in sorted(set(true_doors) | set(detections))]
+    ev.doors = door_scores.total(frames)
+    ev.false_doors = ev.doors.false_doors
