@@ -1,148 +1,180 @@
-"""The regression suite: every bundled bag through the whole multi-process graph, in lockstep.
+"""The regression suite: every bundled bag through the whole multi-process graph, in lockstep, scored.
 
-The graph starts once for the session (one process per node, as `guidance-launch replay`
-starts it) and replays bags/*/ one after the other with every output recorded to a new bag.
-Then, per bag: check_contract.py passes on the recording with --inputs; over the floor cases
-mean P >= 0.99 and mean R >= 0.95 with no case below P 0.97; the spoken distance bin equals
-/ground_truth/sectors for >= 90 % of sectors; no false door. A score whose module does not exist
-yet is xfail with the reason; the thresholds are never lowered.
+The graph starts once (one process per node, as `guidance-launch replay` starts it) and replays
+bags/*/ one after the other with every output recorded; guidance_nodes.scoring.case scores each
+recording. Asserted, failing below (nothing is skipped or expected to fail: a missing bag, node,
+truth or score is a failure):
+- per case, at the level measured (MEASURED) less a stated noise margin: floor P and R, the
+  share of spoken sector bins equal to the truth, the grid's IoU with the simulator's walkable
+  cells, and doors: no false door and the doors found (of those in view) together;
+- pooled, what README.md claims and the open issues' targets, whichever is higher (less the
+  margin for the README's figure): floor mean P, mean R and lowest case P over the floor cases,
+  the sector share over all cases, the doors found over all cases.
+When the README's figures or a target are raised, raise them here in the same commit.
 
-Two levels per score: the issue's target, and a regression guard at the level the graph has
-reached (measured 2026-12-12). Falling below a guard fails the suite; lying between guard and
-target is an expected failure (xfail) that names the measured value, so the gap stays visible
-in every run until the target is met.
+Margins: the critical path (floor, free space, sectors) is deterministic in lockstep (recordings
+of different runs compare equal), so its margins only absorb float noise: 0.005 on P and R,
+1 % on the sector share, 0.01 on the grid IoU. door_detection is a side branch that skips a
+capture when it falls behind under load: 1 door per case and 3 over all cases.
 """
 from __future__ import annotations
 
 import importlib.util
 import math
+import statistics
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-import yaml
 
 from guidance_nodes import paths
-from guidance_nodes.scoring.case import evaluate_case
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
+from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
 
 BAGS = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
 CHECK_CONTRACT = paths.check_contract_tool()
-TOPICS_OF_NODE = {'floor_plane': ('/floor/plane', '/floor/depth_mask', '/floor/points', '/obstacles/points'),
-                  'floor_expansion': ('/floor/expanded_mask',), 'free_space': ('/free_space/scan', '/free_space/grid'),
-                  'guidance': ('/guidance/sectors', '/guidance/command'), 'door_detection': ('/doors/poses', '/doors/markers'),
-                  'overlay': ('/guidance/overlay',), 'speech': ()}
-
-FLOOR_MEAN_P_MIN, FLOOR_MEAN_R_MIN, FLOOR_CASE_P_MIN = 0.99, 0.95, 0.97   # issue 4's targets
-SECTOR_SHARE_MIN = 0.90                                                    # issue 5's target
-# Regression guards: what the graph reaches now, less run-to-run spread (a few frames).
-GUARD_FLOOR_MEAN_P, GUARD_FLOOR_MEAN_R, GUARD_FLOOR_CASE_P = 0.985, 0.90, 0.96
-GUARD_SECTOR_SHARE = 0.72
-
-pytestmark = pytest.mark.skipif(not BAGS, reason=f'no bundled bags in {paths.bags_dir()}')
+SECTORS_PER_CASE = 50   # 10 captures x 5 sectors
 
 
-def _missing_modules() -> list[str]:
-    return [spec.name for spec in PROCESSING_NODES if importlib.util.find_spec(spec.module) is None]
+@dataclass(frozen=True)
+class Measured:
+    """A case's figures, measured on main 244aa4c (2026-12-21; lockstep, every capture answered)."""
+
+    precision: float
+    recall: float
+    sector_matches: int       # of SECTORS_PER_CASE
+    grid_iou: float           # against the simulator's walkable cells (scoring.sectors.WalkableTruth)
+    doors_found: int          # true doors in view matched by a detection, over the case's frames
+    doors_in_view: int
 
 
-def _purpose(bag: Path) -> str:
-    info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    return str((info.get('custom_data') or {}).get('guidance_sim.purpose', ''))
+MEASURED = {
+    'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
+    'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
+    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 8, 20),
+    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 2, 39),
+    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 4, 39),
+    'door5_bright_artificial': Measured(0.9960, 0.9340, 44, 0.656, 0, 30),
+    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 3, 9),
+    'indoor2_natural_bright': Measured(0.9938, 0.9519, 48, 0.876, 0, 0),
+    'indoor3_artificial': Measured(0.9978, 0.9608, 45, 0.587, 2, 19),
+    'indoor4_dim': Measured(0.9819, 0.9789, 47, 0.837, 0, 8),
+    'outdoor1_similar_colours': Measured(0.9798, 0.9102, 44, 0.563, 0, 0),
+    'outdoor2_irregular': Measured(0.9970, 0.9705, 50, 0.891, 0, 0),
+}
+# README.md "Where it stands" and the open issues' targets (issue 4: floor, issue 5: sectors).
+README_FLOOR_MEAN_P, README_FLOOR_MEAN_R, README_FLOOR_LOWEST_P = 0.990, 0.958, 0.980
+README_SECTOR_SHARE = 0.915
+TARGET_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_R, TARGET_FLOOR_LOWEST_P = 0.99, 0.95, 0.97
+TARGET_SECTOR_SHARE = 0.90
+P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN = 0.005, 0.01, 0.01
+DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 
 
 def is_floor_case(bag: Path) -> bool:
-    """A floor case of the paper's Table IV: named indoor*/outdoor* or its purpose is about the floor."""
-    return bag.name.startswith(('indoor', 'outdoor')) or _purpose(bag).lower().startswith(('indoor floor', 'outdoor'))
+    """A floor case of the paper's Table IV (README's floor figures): indoor* and outdoor*."""
+    return bag.name.startswith(('indoor', 'outdoor'))
+
+
+def least(readme: float, target: float, margin: float) -> float:
+    """What a pooled figure must reach: the README's figure less the margin, never below the target."""
+    return max(readme - margin, target)
+
+
+def door_floor(found_today: int, margin: int) -> int:
+    """Doors that must still be found: today's less the margin, but one at least where some are found."""
+    return max(found_today - margin, 1) if found_today else 0
 
 
 @pytest.fixture(scope='module')
-def replayed(tmp_path_factory):
+def replayed(tmp_path_factory) -> dict[str, tuple[Path, Path, object, CaseEvaluation]]:
     """{bag name: (input bag, recorded bag, ReplayStats, CaseEvaluation)} for every bundled bag."""
+    assert BAGS, f'no bundled bags in {paths.bags_dir()}'
+    assert sorted(b.name for b in BAGS) == sorted(MEASURED), 'a bag without measured figures (or figures without a bag)'
+    missing = [spec.module for spec in PROCESSING_NODES if importlib.util.find_spec(spec.module) is None]
+    assert not missing, f'node modules missing: {missing}'
     out = tmp_path_factory.mktemp('regression')
-    missing = _missing_modules()
-    nodes = tuple(spec for spec in PROCESSING_NODES if spec.name not in missing)
     jobs = [ReplayJob(bag, out / bag.name) for bag in BAGS]
-    options = ReplayOptions(lockstep=True, nodes=nodes, overrides=('speech.enabled:=false',),
+    options = ReplayOptions(lockstep=True, nodes=PROCESSING_NODES, overrides=('speech.enabled:=false',),
                             log_dir=out / 'logs', progress=False, answer_timeout_s=10.0,
                             say=lambda text: print(text, file=sys.stderr))
     results = run_replay(jobs, options)
     assert len(results) == len(jobs)
     return {job.bag.name: (job.bag, job.record, stats, evaluate_case(job.bag, job.record))
-            for job, stats in zip(jobs, results)}, missing
+            for job, stats in zip(jobs, results)}
+
+
+def _evaluation(replayed, bag: Path) -> CaseEvaluation:
+    return replayed[bag.name][3]
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
 def test_every_capture_is_answered_and_the_recording_meets_the_contract(replayed, bag):
-    cases, missing = replayed
-    in_bag, out_bag, stats, _ev = cases[bag.name]
-    assert stats.captures_in > 0 and stats.dropped == 0, stats.dropped_stamps_ns
+    in_bag, out_bag, stats, ev = replayed[bag.name]
+    assert stats.captures_in > 0 and ev.captures > 0 and stats.dropped == 0, stats.dropped_stamps_ns
     assert CHECK_CONTRACT.is_file(), f'no {CHECK_CONTRACT}: set {paths.SHARED_DIR_ENV} to the shared folder'
     result = subprocess.run([sys.executable, str(CHECK_CONTRACT), str(out_bag), '--inputs', str(in_bag)],
                             capture_output=True, text=True, timeout=120)
-    problems = [line for line in result.stdout.splitlines() if not line.startswith('contract:')]
-    owed = {topic for name in missing for topic in TOPICS_OF_NODE.get(name, ())}
-    real = [p for p in problems if p.split(':')[0] not in owed]
-    assert not real, result.stdout
-    if problems:
-        pytest.xfail(f'nodes {", ".join(missing)} do not exist yet: {"; ".join(problems)}')
-    assert result.returncode == 0, result.stdout
+    assert result.returncode == 0, result.stdout + result.stderr
 
 
-def _targets(scores: list[tuple[str, float, float, float]], table: str) -> None:
-    """(what, value, guard, target) each: fail below a guard; xfail short of a target; else pass."""
-    for what, value, guard, _target in scores:
-        assert value >= guard, f'{what} {value:.3f} fell below the regression guard {guard}\n{table}'
-    short = [f'{what} {value:.3f} < target {target}' for what, value, _g, target in scores if value < target]
-    if short:
-        pytest.xfail('above the regression guards but short of the targets: ' + '; '.join(short))
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_floor_precision_and_recall_of_each_case(replayed, bag):
+    ev, today = _evaluation(replayed, bag), MEASURED[bag.name]
+    assert ev.floor is not None, ev.notes
+    assert not ev.notes.get('floor'), ev.notes          # every truth frame had its expanded mask
+    assert ev.floor.precision >= today.precision - P_R_MARGIN, (ev.floor, today)
+    assert ev.floor.recall >= today.recall - P_R_MARGIN, (ev.floor, today)
 
 
 def test_floor_precision_and_recall_over_the_floor_cases(replayed):
-    cases, _missing = replayed
-    if importlib.util.find_spec('guidance_nodes.scoring.floor') is None:
-        pytest.xfail('guidance_nodes.scoring.floor does not exist yet')
-    floor = {name: ev.floor for name, (bag, _o, _s, ev) in cases.items() if is_floor_case(bag) and ev.floor}
-    if not floor:
-        pytest.skip('no floor case with /ground_truth/fisheye_floor_mask among the bundled bags')
-    table = '\n'.join(f'{n}: P {s.precision:.3f} R {s.recall:.3f}' for n, s in floor.items())
-    mean_p = sum(s.precision for s in floor.values()) / len(floor)
-    mean_r = sum(s.recall for s in floor.values()) / len(floor)
-    assert all(not math.isnan(s.precision) for s in floor.values()), table
-    print(table)
-    _targets([('lowest case P', min(s.precision for s in floor.values()), GUARD_FLOOR_CASE_P, FLOOR_CASE_P_MIN),
-              ('mean P', mean_p, GUARD_FLOOR_MEAN_P, FLOOR_MEAN_P_MIN),
-              ('mean R', mean_r, GUARD_FLOOR_MEAN_R, FLOOR_MEAN_R_MIN)], table)
+    floor = {b.name: _evaluation(replayed, b).floor for b in BAGS if is_floor_case(b)}
+    assert len(floor) == 6 and all(s is not None and not math.isnan(s.precision) for s in floor.values()), floor
+    table = '\n'.join(f'{n}: P {s.precision:.4f} R {s.recall:.4f}' for n, s in floor.items())
+    mean_p = statistics.mean(s.precision for s in floor.values())
+    mean_r = statistics.mean(s.recall for s in floor.values())
+    lowest_p = min(s.precision for s in floor.values())
+    assert mean_p >= least(README_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_P, P_R_MARGIN), f'mean P {mean_p:.4f}\n{table}'
+    assert mean_r >= least(README_FLOOR_MEAN_R, TARGET_FLOOR_MEAN_R, P_R_MARGIN), f'mean R {mean_r:.4f}\n{table}'
+    assert lowest_p >= least(README_FLOOR_LOWEST_P, TARGET_FLOOR_LOWEST_P, P_R_MARGIN), f'lowest P\n{table}'
 
 
-def test_spoken_sector_bins_match_the_truth(replayed):
-    cases, _missing = replayed
-    if importlib.util.find_spec('guidance_nodes.scoring.sectors') is None:
-        pytest.xfail('guidance_nodes.scoring.sectors does not exist yet')
-    scored = {name: ev for name, (_b, _o, _s, ev) in cases.items() if not math.isnan(ev.sector_share)}
-    if not scored:
-        pytest.skip('no bundled bag has /ground_truth/sectors')
-    table = '\n'.join(f'{n}: {ev.sector_matches}/{ev.sector_total} = {ev.sector_share:.2f} '
-                      f'({len(ev.missing_answers)} captures unanswered), grid IoU {ev.grid_iou:.2f}'
-                      for n, ev in scored.items())
-    # Issue 5 asks for the grid's IoU with the true walkable floor per case: every case has one.
-    assert all(0 < ev.grid_iou <= 1 for ev in scored.values()), table
-    matches = sum(ev.sector_matches for ev in scored.values())
-    total = sum(ev.sector_total for ev in scored.values())
-    assert total > 0, table
-    print(table)
-    _targets([('share of spoken sector bins equal to the truth', matches / total, GUARD_SECTOR_SHARE,
-               SECTOR_SHARE_MIN)], f'{matches}/{total}\n{table}')
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
+    ev, today = _evaluation(replayed, bag), MEASURED[bag.name]
+    assert ev.sector_total == SECTORS_PER_CASE and not ev.missing_answers, (ev.sector_total, ev.missing_answers)
+    assert ev.sector_share >= today.sector_matches / SECTORS_PER_CASE - SECTOR_MARGIN, \
+        f'{ev.sector_matches} of {ev.sector_total} sector bins equal to the truth, {today.sector_matches} measured'
+    assert ev.grid_iou >= today.grid_iou - IOU_MARGIN, (ev.grid_iou, today.grid_iou, ev.notes)
+    assert len(ev.grid_ious) == ev.captures, ev.grid_ious   # one grid per capture, each scored
 
 
-def test_no_false_doors(replayed):
-    cases, missing = replayed
-    if 'door_detection' in missing:
-        pytest.xfail('the door_detection node does not exist yet')
-    if importlib.util.find_spec('guidance_nodes.scoring.doors') is None:
-        pytest.xfail('guidance_nodes.scoring.doors does not exist yet')
-    false = {name: ev.false_doors for name, (_b, _o, _s, ev) in cases.items() if ev.false_doors is not None}
-    assert false, 'no case could be scored for doors: ' + str({n: ev.notes for n, (*_x, ev) in cases.items()})
-    assert sum(false.values()) == 0, false
+def test_spoken_sector_bins_over_all_cases(replayed):
+    evaluations = [_evaluation(replayed, b) for b in BAGS]
+    matches, total = sum(ev.sector_matches for ev in evaluations), sum(ev.sector_total for ev in evaluations)
+    assert total == SECTORS_PER_CASE * len(BAGS)
+    table = '\n'.join(f'{ev.case}: {ev.sector_matches}/{ev.sector_total}' for ev in evaluations)
+    assert matches / total >= least(README_SECTOR_SHARE, TARGET_SECTOR_SHARE, SECTOR_MARGIN), \
+        f'{matches}/{total} sector bins equal to the truth\n{table}'
+
+
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_no_false_door_and_the_doors_found_in_each_case(replayed, bag):
+    """Asserted together: 'no false door' alone would pass a detector that finds nothing."""
+    ev, today = _evaluation(replayed, bag), MEASURED[bag.name]
+    assert ev.doors is not None, ev.notes
+    assert ev.doors.in_view == today.doors_in_view, ev.doors     # the bag's truth, read as before
+    assert ev.false_doors == 0, ev.doors
+    assert ev.doors.verified >= door_floor(today.doors_found, DOOR_MARGIN_PER_CASE), \
+        f'{ev.doors.verified} of {ev.doors.in_view} doors in view found, {today.doors_found} measured'
+
+
+def test_doors_found_over_all_cases(replayed):
+    doors = [_evaluation(replayed, b).doors for b in BAGS]
+    found = sum(d.verified for d in doors)
+    assert sum(d.false_doors for d in doors) == 0
+    assert found >= door_floor(sum(m.doors_found for m in MEASURED.values()), DOOR_MARGIN_POOLED), \
+        {b.name: (d.verified, d.in_view) for b, d in zip(BAGS, doors)}

@@ -5,7 +5,8 @@
 The demo's report, the regression test and the benchmarks all score through this. Floor P/R
 (scoring.floor) over /floor/expanded_mask; A1 and A2 from the recorded /floor/depth_mask,
 /floor/plane and expanded mask, AR = mean A2 / mean A1; sectors (scoring.sectors) over
-/guidance/sectors; the grid IoU of /free_space/grid with the true walkable cells; doors (scoring.doors) over /doors/poses.
+/guidance/sectors; the grid IoU of /free_space/grid with the simulator's walkable cells (the
+case's scene rebuilt from the seed the input bag names); doors (scoring.doors) over /doors/poses.
 A score the bag has no truth for is NaN / None, and `notes` says why.
 """
 from __future__ import annotations
@@ -19,22 +20,20 @@ from typing import TypeVar
 import numpy as np
 
 from guidance_nodes import topics
-from guidance_nodes.bag_reading import BagMessage, bag_info, by_stamp, read_topics
+from guidance_nodes.bag_reading import BagInfo, BagMessage, bag_info, by_stamp, read_topics
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
 from guidance_nodes.geometry.floor_frame import plane_from_footprint
-from guidance_nodes.free_space import GridSpec
-from guidance_nodes.plane_message import transform_to_floor_plane
 from guidance_nodes.rig import Rig, load_rig
 from guidance_nodes.scoring import doors as door_scores
 from guidance_nodes.scoring import floor as floor_scores
 from guidance_nodes.scoring import sectors as sector_scores
-from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import image_to_array, occupancy_to_grid, pose_array_to_matrices, transform_to_matrix
 
 # A depth output (plane, depth mask) belongs to the fisheye capture stamped within this of it:
 # the nodes' default pair_tolerance_s, fixed here so that the measure does not move with them.
 PAIR_TOLERANCE_S = 0.04
+SIM_CASE_KEY = 'guidance_sim.case'     # metadata.yaml custom_data of a simulated bag
 EVALUATED_TOPICS = (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_DEPTH_MASK, topics.FLOOR_PLANE,
                     topics.GUIDANCE_SECTORS, topics.GUIDANCE_COMMAND, topics.DOOR_POSES, topics.FREE_SPACE_GRID)
 T = TypeVar('T')
@@ -73,7 +72,7 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
     info = bag_info(input_bag)
     ev = CaseEvaluation(case=input_bag.name)
     ev.captures = info.count(topics.FISHEYE_IMAGE) or info.count(topics.FISHEYE_COMPRESSED)
-    truth = {t: by_stamp(m) for t, m in read_topics(input_bag, topics.TRUTH_TOPICS + (TRUTH_FLOOR_PLANE,)).items()}
+    truth = {t: by_stamp(m) for t, m in read_topics(input_bag, topics.TRUTH_TOPICS).items()}
     out_messages = recorded if recorded is not None else read_topics(output_bag, EVALUATED_TOPICS)
     out = {t: by_stamp(out_messages[t]) for t in EVALUATED_TOPICS}
     ev.commands = [m.msg.data for m in out_messages[topics.GUIDANCE_COMMAND]]
@@ -81,7 +80,7 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
                                 else input_bag / 'rig.yaml'))
     _floor(ev, truth, out, rig)
     _sectors(ev, truth, out)
-    _grid_iou(ev, truth, out, rig)
+    _grid_iou(ev, info, out, rig)
     _doors(ev, truth, out)
     return ev
 
@@ -140,24 +139,18 @@ def _sectors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
     ev.sector_share = ev.sector_matches / ev.sector_total
 
 
-def _grid_iou(ev: CaseEvaluation, truth: dict, out: dict, rig: Rig) -> None:
-    """Mean over frames of the IoU of the grid's free cells with the truth's walkable cells."""
-    grids, masks = out[topics.FREE_SPACE_GRID], truth[topics.TRUTH_FLOOR_MASK]
-    planes = stamp_cache(truth[TRUTH_FLOOR_PLANE])
-    if not (grids and masks and len(planes)):
-        ev.notes['grid IoU'] = 'needs /free_space/grid and the truth floor mask and plane'
+def _grid_iou(ev: CaseEvaluation, info: BagInfo, out: dict, rig: Rig) -> None:
+    """Mean over the grids of their IoU with the walkable cells of the simulated scene."""
+    case = info.custom_data.get(SIM_CASE_KEY)
+    grids = out[topics.FREE_SPACE_GRID]
+    if not case or not grids:
+        ev.notes['grid IoU'] = (f'needs {topics.FREE_SPACE_GRID} and a simulated input bag '
+                                f'(custom_data {SIM_CASE_KEY})')
         return
-    model, spec = fisheye_model(rig.fisheye), GridSpec()
-    for stamp, grid in grids.items():
-        plane = planes.nearest(stamp)
-        if stamp not in masks or plane is None:
-            continue
-        truth_cells = sector_scores.true_free_cells(image_to_array(masks[stamp]),   # mono8, 255 = floor
-                                                    transform_to_floor_plane(plane[1]), rig.T_fisheye_depth,
-                                                    model, spec)
+    walkable = sector_scores.WalkableTruth(case, rig)
+    for stamp, grid in sorted(grids.items()):
         cells, resolution_m, origin_xy = occupancy_to_grid(grid)
-        ev.grid_ious[stamp] = sector_scores.free_iou(cells, resolution_m, origin_xy, truth_cells,
-                                                     spec.resolution_m, spec.origin_xy)
+        ev.grid_ious[stamp] = sector_scores.grid_iou(cells, resolution_m, origin_xy, walkable, stamp)
     ious = [v for v in ev.grid_ious.values() if not math.isnan(v)]
     ev.grid_iou = float(np.mean(ious)) if ious else math.nan
 

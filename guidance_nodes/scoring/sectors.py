@@ -1,14 +1,17 @@
-"""Sector and free-space scores against ground truth: bin agreement, and free-cell IoU."""
+"""Sector and free-space scores against ground truth: bin agreement, and free-cell IoU with the simulator's walkable cells."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from guidance_nodes.geometry.camera_models import CameraModel
-from guidance_nodes.geometry.floor_frame import FloorPlane
-from guidance_nodes.free_space import GridSpec, compute_free_space
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.rig import Rig
 from guidance_nodes.sectors import SECTOR_NAMES, distance_bins, free_cells
+from guidance_nodes.sim import truth
+from guidance_nodes.sim.cases import get_case
+from guidance_nodes.sim.generate import build_world
+from guidance_nodes.sim.motion import fisheye_pose
 
 
 @dataclass(frozen=True)
@@ -66,7 +69,27 @@ def free_iou(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, flo
     return int((free & truth).sum()) / union if union else float('nan')
 
 
-def true_free_cells(truth_mask: np.ndarray, truth_plane: FloorPlane, T_fisheye_depth: np.ndarray,
-                    model: CameraModel, spec: GridSpec) -> np.ndarray:
-    """The true walkable grid of a simulated frame: cells whose centre the true fisheye mask shows as floor."""
-    return compute_free_space(truth_mask, truth_plane, T_fisheye_depth, model, None, spec).cells == 0
+class WalkableTruth:
+    """The simulator's own walkable cells for the frames of one simulated case (its scene rebuilt from the seed)."""
+
+    def __init__(self, case_name: str, rig: Rig) -> None:
+        self.world = build_world(get_case(case_name))
+        self.walkable = truth.WalkableMap(self.world.scene)
+        self.rig, self.model = rig, fisheye_model(rig.fisheye)
+
+    def cells(self, stamp_ns: int, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        """(len(y_m), len(x_m)) bool: walkable floor in the fisheye's view at cell centres of user_footprint."""
+        pose = self.world.pose_at(stamp_ns)
+        _T_depth_footprint, T_world_footprint = truth.footprint_in_world(pose.T_world_depth)
+        T_world_fisheye = fisheye_pose(pose.T_world_depth, self.rig.T_fisheye_depth)
+        return truth.walkable_cells_in_view(self.world.scene, self.walkable, T_world_fisheye, T_world_footprint,
+                                            self.model, x_m, y_m)
+
+
+def grid_iou(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float], walkable: WalkableTruth,
+             stamp_ns: int) -> float:
+    """IoU of an OccupancyGrid's free cells with the simulator's walkable cells at the same cell centres."""
+    rows, cols = cells.shape
+    x_m = origin_xy[0] + (np.arange(cols) + 0.5) * resolution_m
+    y_m = origin_xy[1] + (np.arange(rows) + 0.5) * resolution_m
+    return free_iou(cells, resolution_m, origin_xy, walkable.cells(stamp_ns, x_m, y_m), resolution_m, origin_xy)

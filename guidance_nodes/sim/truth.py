@@ -9,6 +9,9 @@ Choices (the contract leaves them open):
   centre, seen by the fisheye, lands on a walkable-floor pixel of the true mask; everything
   else (walls, obstacles, floor the fisheye cannot see) is not free. The strip definition of
   the contract is then applied to that grid (sector_distances).
+- The walkable cells of a free-space grid (walkable_cells_in_view) come from the geometry alone:
+  the floor under a cell's centre is walkable, inside the fisheye's image, and nothing of the
+  scene lies on the line of sight to it (the wearer's own body aside, as for the sectors).
 - A door is in the truth of a frame when at least MIN_DOOR_VISIBLE of its opening is seen
   unoccluded in the fisheye and its centre is within MAX_DOOR_DISTANCE_M.
 """
@@ -128,6 +131,65 @@ def floor_behind_wearer(scene: Scene, hits: Hits, origin: np.ndarray, rays_world
     ok[floor] = walkable(behind.points[floor, :2])
     mask[pixels_vu[0][rows], pixels_vu[1][rows]] = np.where(ok, 255, 0).astype(np.uint8)
     return mask
+
+
+BLOCK_CELLS = 4   # walkable_cells_in_view proves whole blocks of this many cells a side hidden at once
+
+
+def walkable_cells_in_view(scene: Scene, walkable: WalkableMap, T_world_fisheye: np.ndarray,
+                           T_world_footprint: np.ndarray, model, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+    """(len(y_m), len(x_m)) bool: user_footprint cells (centres x_m, y_m) that are walkable floor in view.
+
+    scene without the wearer's body: floor only the body hides counts, as it does for the sectors.
+    A block of cells whose four corner points the same solid hides is hidden as a whole (the
+    solids are convex and stand on the floor); every other cell gets its own line of sight.
+    """
+    x_m, y_m = np.asarray(x_m, float), np.asarray(y_m, float)
+    origin = T_world_fisheye[:3, 3]
+    rows, cols = np.arange(len(y_m)), np.arange(len(x_m))
+    if not (len(x_m) and len(y_m)):
+        return np.zeros((len(y_m), len(x_m)), bool)
+    cr, cc = np.meshgrid(_block_corners(len(y_m)), _block_corners(len(x_m)), indexing='ij')
+    hider = _first_solid(scene, origin, _floor_points(scene, T_world_footprint, x_m[cc.ravel()], y_m[cr.ravel()]))
+    hider = hider.reshape(cr.shape)
+    hidden = (hider[:-1, :-1] > 0) & (hider[:-1, :-1] == hider[1:, :-1]) & (hider[:-1, :-1] == hider[:-1, 1:]) \
+        & (hider[:-1, :-1] == hider[1:, 1:])                       # (blocks down, blocks across)
+    block_r = np.minimum(rows // BLOCK_CELLS, hidden.shape[0] - 1)
+    block_c = np.minimum(cols // BLOCK_CELLS, hidden.shape[1] - 1)
+    todo_r, todo_c = np.nonzero(~hidden[block_r][:, block_c])
+    points = _floor_points(scene, T_world_footprint, x_m[todo_c], y_m[todo_r])
+    sight = points - origin
+    distance = np.linalg.norm(sight, axis=1)
+    # Stop short of the floor point itself (float32 rays), so only what lies before it counts.
+    seen = ~raycast.occluded(scene, origin, sight / distance[:, None], distance * 0.999 - 0.01)
+    seen[seen] = walkable(points[seen, :2])
+    uv, ok = model.project(transform_points(invert_transform(T_world_fisheye), points[seen]))
+    ok &= (uv[:, 0] >= -0.5) & (uv[:, 0] < model.width - 0.5) & (uv[:, 1] >= -0.5) & (uv[:, 1] < model.height - 0.5)
+    seen[seen] = ok
+    cells = np.zeros((len(y_m), len(x_m)), bool)
+    cells[todo_r[seen], todo_c[seen]] = True
+    return cells
+
+
+def _block_corners(n: int) -> np.ndarray:
+    """Cell indices of the block corners along an axis of n cells: 0, B, 2B, ..., n - 1 (two at least)."""
+    corners = np.minimum(np.arange(0, n + BLOCK_CELLS - 1, BLOCK_CELLS), n - 1)
+    return corners if len(corners) > 1 else np.array([0, 0])
+
+
+def _floor_points(scene: Scene, T_world_footprint: np.ndarray, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+    """World points (N, 3) of the floor under user_footprint points (x_m, y_m) (on the terrain, if any)."""
+    points = transform_points(T_world_footprint, np.stack([x_m, y_m, np.zeros(len(x_m))], axis=1))
+    if scene.height_field is not None:
+        points[:, 2] = scene.height_field.height(points[:, :2])
+    return points
+
+
+def _first_solid(scene: Scene, origin: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Index + 1 of the solid first hit on the way from origin to each point; 0 or less: none."""
+    sight = points - origin
+    distance = np.linalg.norm(sight, axis=1)
+    return raycast.cast(scene, origin, sight / distance[:, None], t_max=distance * 0.999 - 0.01).index
 
 
 def true_plane(T_world_depth: np.ndarray) -> FloorPlane:

@@ -40,28 +40,38 @@ def test_resampling_outside_the_truth_is_not_free():
     assert out.tolist() == [[False] * 4, [False, True, True, False], [False, True, True, False], [False] * 4]
 
 
-def test_the_true_free_cells_of_a_true_mask_score_iou_1_against_the_same_grid():
-    from guidance_nodes import paths
-    from guidance_nodes.geometry.camera_models import fisheye_model
-    from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
-    from guidance_nodes.free_space import GridSpec, compute_free_space
+@pytest.mark.parametrize('case, frame', [('clutter_office_unpaired', 0), ('door2_office_natural', 5)])
+def test_the_simulators_walkable_cells_are_the_floor_its_true_mask_shows(case, frame):
+    """Two truths made independently, from the scene's geometry (cells) and its rendering (the
+    bag's mask pixels), agree ahead of the wearer (behind, the wearer's body hides floor in the mask)."""
+    from guidance_nodes import paths, topics
+    from guidance_nodes.bag_reading import bag_info, messages
+    from guidance_nodes.free_space import GridSpec
+    from guidance_nodes.geometry.floor_frame import invert_transform, transform_points
     from guidance_nodes.rig import load_rig
-    from guidance_nodes.scoring.sectors import true_free_cells
-    rig = load_rig(paths.default_rig_file())
-    model = fisheye_model(rig.fisheye)
-    plane = FloorPlane(np.array([0.0, -math.cos(math.pi / 4), -math.sin(math.pi / 4)]), 1.3)
-    T = invert_transform(rig.T_fisheye_depth @ footprint_transform(plane))
-    rays, valid = model.pixel_rays()
-    d = rays.reshape(-1, 3).astype(np.float64) @ T[:3, :3].T
-    down = valid.ravel() & (d[:, 2] < -1e-6)
-    t = -T[2, 3] / np.where(down, d[:, 2], -1.0)
-    x, y = T[0, 3] + t * d[:, 0], T[1, 3] + t * d[:, 1]
-    mask = np.where(down & (x > -1) & (x < 5) & (np.abs(y) < 1.5), 255, 0).astype(np.uint8).reshape(960, 1280)
-    spec = GridSpec()
-    truth = true_free_cells(mask, plane, rig.T_fisheye_depth, model, spec)
-    X, Y = np.meshgrid(*spec.cell_centres())
-    assert truth[(X > 0.5) & (X < 4.8) & (np.abs(Y) < 1.3)].all() and not truth[X > 5.3].any()
-    cells = compute_free_space(mask, plane, rig.T_fisheye_depth, model, None, spec).cells
-    assert free_iou(cells, spec.resolution_m, spec.origin_xy, truth, spec.resolution_m, spec.origin_xy) == 1.0
-    half = np.where(X < 2.5, cells, -1).astype(np.int8)      # a grid that saw only the near half
-    assert 0.3 < free_iou(half, spec.resolution_m, spec.origin_xy, truth, spec.resolution_m, spec.origin_xy) < 0.7
+    from guidance_nodes.scoring.sectors import WalkableTruth
+    from guidance_nodes.sim import truth
+    from guidance_nodes.sim.motion import fisheye_pose
+    from msg_adapters import image_to_array
+    bag = paths.bags_dir() / case
+    rig = load_rig(bag / 'rig.yaml')
+    walkable = WalkableTruth(bag_info(bag).custom_data['guidance_sim.case'], rig)
+    message = list(messages(bag, (topics.TRUTH_FLOOR_MASK,)))[frame]
+    mask = image_to_array(message.msg) > 127
+    x, y = GridSpec().cell_centres()
+    cells = walkable.cells(message.stamp_ns, x, y)
+    X, Y = np.meshgrid(x, y)
+    pose = walkable.world.pose_at(message.stamp_ns)
+    T_fisheye_footprint = (invert_transform(fisheye_pose(pose.T_world_depth, rig.T_fisheye_depth))
+                           @ truth.footprint_in_world(pose.T_world_depth)[1])
+    uv, ok = walkable.model.project(transform_points(T_fisheye_footprint,
+                                                     np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], axis=1)))
+    u, v = (np.rint(np.nan_to_num(uv[:, k], nan=-1)).astype(int) for k in (0, 1))
+    ok &= (u >= 0) & (u < mask.shape[1]) & (v >= 0) & (v < mask.shape[0])
+    shown = np.zeros(X.size, bool)
+    shown[ok] = mask[v[ok], u[ok]]
+    ahead = X.ravel() > 0.3
+    cells, shown = cells.ravel()[ahead], shown[ahead]
+    assert cells.sum() > 5000
+    assert (cells & shown).sum() >= 0.98 * cells.sum()     # a walkable cell shows floor in the mask ...
+    assert (cells & shown).sum() >= 0.98 * shown.sum()     # ... and the mask's floor is walkable cells
