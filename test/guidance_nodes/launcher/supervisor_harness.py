@@ -12,6 +12,7 @@ import threading
 import time
 
 from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
+from launcher_fixtures import descendants
 
 PY = sys.executable
 CHILDREN = [
@@ -34,7 +35,10 @@ def main() -> int:
     sup = Supervisor(CHILDREN, startup_s=0.5, echo=False)
     sup.start()
     try:
-        time.sleep(1.0)      # the forker's grandchild exists by then
+        deadline = time.monotonic() + 30.0   # until every child runs and the forker's grandchild exists
+        while (len(sup.pids()) < len(CHILDREN) or not descendants(sup.pids().get('forker', 0))) \
+                and time.monotonic() < deadline:
+            time.sleep(0.02)
         print(json.dumps(sup.pids()), flush=True)
         while not stop.wait(0.1):
             sup.check()
