@@ -8,12 +8,20 @@ from pathlib import Path
 _LOCKS: list = []
 
 
+# Fast DDS on Linux: ids 0-101 are safe (ROS 2 Jazzy docs, "The ROS_DOMAIN_ID"; higher ones may
+# collide with ephemeral ports). 0 is everyone's default, so sessions take 1-101.
+FIRST_DOMAIN_ID, LAST_DOMAIN_ID = 1, 101
+# Shared by every test session on the machine (not an output): the lock that makes an id ours.
+LOCK_DIR = Path('/tmp')
+
+
 def _claim_domain_id() -> int:
-    """Lock a free ROS_DOMAIN_ID (1..200) for this session, so parallel sessions never cross."""
-    start = os.getpid() % 200
-    for i in range(200):
-        domain = 1 + (start + i) % 200
-        handle = open(Path('/tmp') / f'guidance_nodes_test_domain_{domain}.lock', 'w')
+    """Lock a free ROS_DOMAIN_ID (1..101) for this session, so parallel sessions never cross."""
+    count = LAST_DOMAIN_ID - FIRST_DOMAIN_ID + 1
+    start = os.getpid() % count
+    for i in range(count):
+        domain = FIRST_DOMAIN_ID + (start + i) % count
+        handle = open(LOCK_DIR / f'guidance_nodes_test_domain_{domain}.lock', 'w')
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
@@ -21,7 +29,7 @@ def _claim_domain_id() -> int:
             continue
         _LOCKS.append(handle)   # held until the session's process exits
         return domain
-    raise RuntimeError('no free ROS_DOMAIN_ID between 1 and 200')
+    raise RuntimeError(f'no free ROS_DOMAIN_ID between {FIRST_DOMAIN_ID} and {LAST_DOMAIN_ID}')
 
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

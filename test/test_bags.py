@@ -226,3 +226,10 @@ def test_truth_sectors_match_a_recomputation(bag, messages):
     # the bag's truth also counts floor hidden by the wearer's own body as free: never shorter
     assert np.all(stored >= recomputed - 1e-4)
     assert stored.max() > 1.0                         # somewhere to go in every case
+    # ... and it is what the scene's geometry alone gives (walkable floor in view, the body aside),
+    # within a few cells (the mask samples each cell at one pixel; far away a pixel covers cells).
+    x, y = grid.cell_centres()
+    cells = truth.walkable_cells_in_view(world.scene, truth.WalkableMap(world.scene), T_world_fisheye, T_world_fp,
+                                         fisheye_model(rig.fisheye), x[0], y[:, 0])
+    geometric = truth.sector_distances(truth.FreeGrid(cells, grid.resolution_m, grid.origin_xy))
+    np.testing.assert_allclose(stored, geometric, atol=0.25)

@@ -2,11 +2,12 @@
 
 The renders are ray-cast here from the camera models: a room of vertical rectangles (walls,
 doors with frame trims, a hole into a dark room, windows, patches, pictures) and boxes
-(wardrobes) on a floor. Pictures of the vertical view go to /tmp/doors/test_*.png.
+(wardrobes) on a floor. Pictures of the vertical view go to each test's tmp_path (test_*.png).
 """
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -22,7 +23,7 @@ from guidance_nodes.door_lines import ViewSpec, build_view, floor_boundary, view
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
 from guidance_nodes.rig import rig_from_dict
 
-PICTURES = Path('/tmp/doors')
+PICTURES = Path('.')   # each test's own tmp_path (the fixture below)
 WALL = (200, 212, 222)
 FLOOR = (110, 125, 140)
 DOOR = (50, 85, 140)
@@ -181,8 +182,12 @@ def doors_render():
     return img, mask, truth
 
 
+@pytest.fixture(autouse=True)
+def _pictures_in_tmp_path(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys.modules[__name__], 'PICTURES', tmp_path)
+
+
 def _save(name: str, result) -> None:
-    PICTURES.mkdir(parents=True, exist_ok=True)
     cv2.imwrite(str(PICTURES / f'test_{name}.png'), draw_view(result))
 
 
@@ -317,6 +322,7 @@ def test_a_leaky_floor_mask_gives_no_door(doors_render):
 
 def test_bad_inputs_give_a_reason_not_an_exception(doors_render):
     img, mask, _ = doors_render
+    img_before, mask_before = img.copy(), mask.copy()
     det = DoorDetector()
     assert 'no floor plane' in det.detect(img, mask, None, RIG).reason
     assert 'shape' in det.detect(img[:100], mask, PLANE, RIG).reason
@@ -328,7 +334,8 @@ def test_bad_inputs_give_a_reason_not_an_exception(doors_render):
     assert det.detect(img, mask, below, RIG).doors == []
     grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
     assert det.detect(grey, mask, PLANE, RIG).reason == ''     # mono8 is accepted
-    assert not img.flags.writeable or img.sum() > 0             # inputs untouched (smoke)
+    np.testing.assert_array_equal(img, img_before)              # inputs untouched
+    np.testing.assert_array_equal(mask, mask_before)
 
 
 def test_the_view_is_reused_while_the_plane_holds_still(doors_render):
@@ -348,7 +355,11 @@ def test_the_view_keeps_its_tables_when_only_the_height_changes(doors_render):
     lower = det.detect(img, mask, chest_plane(height_m=1.25), RIG)
     assert det.cache.builds == 1
     assert lower.view.map_u is first.view.map_u                   # the same tables ...
-    assert lower.view.camera_height_m == pytest.approx(first.view.camera_height_m - 0.05, abs=1e-6)
+    # ... for the fisheye's height in the scene: 6 cm below the depth camera along its optical y
+    # (make_rig's t), which is pitched 45 deg down.
+    drop_m = 0.06 * math.cos(math.radians(45))
+    assert first.view.camera_height_m == pytest.approx(1.3 - drop_m, abs=1e-6)
+    assert lower.view.camera_height_m == pytest.approx(1.25 - drop_m, abs=1e-6)
 
 
 def test_a_half_size_image_finds_the_same_doors(doors_render):
@@ -390,12 +401,20 @@ def test_bundled_door_bags_have_no_false_door():
     import sys
     sys.path.insert(0, str(paths.source_root() / 'benchmarks'))
     from bench_doors import bench_bag   # the benchmark's own reading and scoring
-    found = 0
+    # Measured 2026-12-21 (README: Hd 42.4 %, Dd 76.1 %): doors found (verified) per bag, of those in view.
+    measured = {'door1_corridor_natural': (12, 30), 'door2_office_natural': (10, 20), 'door3_hall_artificial': (14, 39),
+                'door4_dim_artificial': (11, 39), 'door5_bright_artificial': (4, 30)}
+    assert [b.name for b in _door_bags()] == sorted(measured)
+    in_view = in_hypotheses = verified = 0
     for bag in _door_bags():
         score, *_timing = bench_bag(bag, floor='truth', floor_cache=None, repeat=1, pictures=None, profiler=None)
         assert score.false_doors == 0, f'{bag.name}: {score.false_doors} false doors in {score.frames} frames'
-        found += score.verified
-    assert found > 0
+        found, seen = measured[bag.name]
+        assert score.in_view == seen and score.verified >= found, (bag.name, score)
+        in_view, in_hypotheses, verified = in_view + score.in_view, in_hypotheses + score.in_hypotheses, \
+            verified + score.verified
+    assert in_hypotheses / in_view >= 0.424 - 0.005 and verified / in_hypotheses >= 0.761 - 0.005, \
+        (in_view, in_hypotheses, verified)
 
 
 CORRIDOR = paths.shared_data_dir() / 'ocam_corridor_komatsu'

@@ -19,8 +19,6 @@ from guidance_nodes.floor_plane import FloorEstimator
 from guidance_nodes.paths import default_rig_file, shared_data_dir
 from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig, load_rig
 
-EVIDENCE = Path('/tmp/floor_evidence')
-
 
 # ----------------------------------------------------------------------------- a rendered room
 
@@ -399,14 +397,14 @@ def _komatsu_rig() -> Rig:
 
 
 @pytest.mark.skipif(not KOMATSU.is_dir(), reason=f'real data folder {KOMATSU} is absent')
-def test_real_fisheye_corridor_expands_over_the_floor_and_stops_at_doors():
+def test_real_fisheye_corridor_expands_over_the_floor_and_stops_at_doors(tmp_path):
     rig = _komatsu_rig()
     bgr = cv2.imread(str(KOMATSU / 'img0.jpg'))
     plane_fisheye = FloorPlane(normal=np.array([0.0, -1.0, 0.0]), offset=KOMATSU_HEIGHT_M)
     plane_depth = plane_fisheye.transformed(invert_transform(rig.T_fisheye_depth))
     seed = np.ones((480, 640), bool)   # the virtual depth camera sees only floor, 0.2-1.2 m ahead
     result = FloorExpander(rig).expand(bgr, plane_depth, seed)
-    _komatsu_evidence(bgr, result)
+    _komatsu_evidence(tmp_path, bgr, result)
     assert not result.reason
     floor_hits = [bool(result.mask[v, u]) for u, v in KOMATSU_FLOOR]
     wrong = [(u, v) for u, v in KOMATSU_NOT_FLOOR if result.mask[v, u]]
@@ -415,15 +413,14 @@ def test_real_fisheye_corridor_expands_over_the_floor_and_stops_at_doors():
     assert result.area_ratio > 5
 
 
-def _komatsu_evidence(bgr: np.ndarray, result) -> None:
-    EVIDENCE.mkdir(parents=True, exist_ok=True)
+def _komatsu_evidence(folder: Path, bgr: np.ndarray, result) -> None:
     image = bgr.copy()
     image[result.mask] = (0.55 * image[result.mask] + (0, 110, 0)).astype(np.uint8)
     for (u, v), colour in [(p, (0, 255, 0)) for p in KOMATSU_FLOOR] + [(p, (0, 0, 255)) for p in KOMATSU_NOT_FLOOR]:
         cv2.circle(image, (u, v), 12, colour, 4)
     cv2.putText(image, f'A1 {result.a1_m2:.1f} m2  A2 {result.a2_m2:.1f} m2  AR {result.area_ratio:.1f}',
                 (40, 60), cv2.FONT_HERSHEY_SIMPLEX, 1.6, (0, 0, 255), 3)
-    cv2.imwrite(str(EVIDENCE / 'expansion_komatsu.png'), cv2.resize(image, (800, 800), interpolation=cv2.INTER_AREA))
+    cv2.imwrite(str(folder / 'expansion_komatsu.png'), cv2.resize(image, (800, 800), interpolation=cv2.INTER_AREA))
 
 
 def test_border_completion_keeps_to_the_far_floor_ahead(rig, room):

@@ -16,7 +16,6 @@ from guidance_nodes.floor_plane import (FloorEstimator, FloorTracker, MountPrior
 from guidance_nodes.paths import shared_data_dir
 
 XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
-EVIDENCE = Path('/tmp/floor_evidence')
 
 
 def _rays(model: PinholeModel) -> np.ndarray:
@@ -260,27 +259,27 @@ def _sun_depth() -> np.ndarray:
     return ((v >> 3) | (v << 13)).astype(np.uint16) / 1000.0
 
 
-# name: (depth in metres, colour file or None, model, camera pitch for the prior, expected camera height)
-# Heights are this project's own estimates (no ground truth ships with these frames); pitch is
-# each frame's camera, not the rig's 45 deg. esanet has no intrinsics: Kinect v2-like ones are assumed.
+# name: (depth in metres, colour file or None, model, camera pitch for the prior). No ground truth
+# ships with these frames, so their camera heights are not pinned here (the simulated bags' are,
+# against their truth); pitch is each frame's camera, not the rig's 45 deg. esanet has no
+# intrinsics: Kinect v2-like ones are assumed.
 REAL_FRAMES = {
     'tum': (lambda: _read('open3d_rgbd', 'TUM_depth.png') / 5000.0, ('open3d_rgbd', 'TUM_color.png'),
-            PRIMESENSE, 30, 1.80),
-    'sun': (_sun_depth, ('open3d_rgbd', 'SUN_color.jpg'), PRIMESENSE, 5, 1.12),
+            PRIMESENSE, 30),
+    'sun': (_sun_depth, ('open3d_rgbd', 'SUN_color.jpg'), PRIMESENSE, 5),
     'nyu': (lambda: _nyu_depth(REAL / 'open3d_rgbd' / 'NYU_depth.pgm'), ('open3d_rgbd', 'NYU_color.ppm'),
-            PRIMESENSE, 15, 1.61),
+            PRIMESENSE, 15),
     'cape': (lambda: _read('cape_tunnel', 'depth_0.png') / 1000.0, ('cape_tunnel', 'rgb_0.png'),
              PinholeModel(640, 480, 575.92685448804468, 576.40791601093247, 315.15026356388171,
-                          230.58580662101753), 20, 1.36),
+                          230.58580662101753), 20),
     'esanet': (lambda: _read('esanet_sample', 'sample_depth.png') / 10000.0, ('esanet_sample', 'sample_rgb.png'),
-               PinholeModel(512, 424, 365.0, 365.0, 255.5, 211.5), 20, 1.20),
+               PinholeModel(512, 424, 365.0, 365.0, 255.5, 211.5), 20),
     'deplex': (lambda: _read('deplex_tum_fr3', '1341848230.910894.png') / 5000.0, None,
-               PinholeModel(640, 480, 535.4, 539.2, 320.1, 247.6), 30, 1.53),
+               PinholeModel(640, 480, 535.4, 539.2, 320.1, 247.6), 30),
 }
 
 
-def _evidence(name: str, depth: np.ndarray, colour, mask: np.ndarray, plane: FloorPlane) -> None:
-    EVIDENCE.mkdir(parents=True, exist_ok=True)
+def _evidence(folder: Path, name: str, depth: np.ndarray, colour, mask: np.ndarray, plane: FloorPlane) -> None:
     if colour is None:
         grey = np.nan_to_num(np.clip(depth / 5.0 * 255, 0, 255)).astype(np.uint8)
         image = cv2.applyColorMap(grey, cv2.COLORMAP_BONE)
@@ -290,13 +289,13 @@ def _evidence(name: str, depth: np.ndarray, colour, mask: np.ndarray, plane: Flo
     pitch = math.degrees(math.asin(float(np.clip(-plane.normal[2], -1, 1))))
     cv2.putText(image, f'{name}: floor {plane.offset:.2f} m below, pitch {pitch:.0f} deg', (8, 24),
                 cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 255), 2)
-    cv2.imwrite(str(EVIDENCE / f'plane_{name}.png'), image)
+    cv2.imwrite(str(folder / f'plane_{name}.png'), image)
 
 
 @needs_real
 @pytest.mark.parametrize('name', sorted(REAL_FRAMES))
-def test_real_depth_frames_put_the_plane_on_the_floor(name):
-    load, colour, model, pitch_deg, height_m = REAL_FRAMES[name]
+def test_real_depth_frames_put_the_plane_on_the_floor(name, tmp_path):
+    load, colour, model, pitch_deg = REAL_FRAMES[name]
     depth = load().astype(np.float32)
     depth[depth <= 0] = np.nan
     prior = MountPrior(pitch_deg=pitch_deg, tolerance_deg=25)
@@ -304,17 +303,48 @@ def test_real_depth_frames_put_the_plane_on_the_floor(name):
     plane, reason = find_floor(depth, model, prior=prior, options=options)
     assert plane is not None, reason
     mask, _floor, _obstacles = classify_depth(depth, model, plane, options=options)
-    _evidence(name, depth, colour, mask, plane)
-    assert abs(plane.offset - height_m) < 0.06, f'{name}: floor {plane.offset:.2f} m below the camera'
+    _evidence(tmp_path, name, depth, colour, mask, plane)
+    assert 0.5 < plane.offset < 2.2, f'{name}: floor {plane.offset:.2f} m below the camera'
     assert _angle_deg(plane.normal, prior.up_vector()) < 15
+    # The floor is the lowest surface in view: next to nothing lies under it (noise, a stray return).
+    points = model.backproject(depth).reshape(-1, 3)
+    below = plane.signed_distance(points[np.isfinite(points).all(axis=1)]) < -0.10
+    assert below.mean() < 0.05, f'{name}: {below.mean():.1%} of the depth lies more than 10 cm under the plane'
     rows = np.nonzero(mask)[0]
     assert mask.mean() > 0.08 and np.median(rows) > model.height * 0.5   # floor in the lower image
+
+
+def test_simulated_depth_frames_give_the_true_plane():
+    """Every depth frame of the bundled bags, as the node sees them: the simulator's true plane."""
+    from guidance_nodes import paths, topics
+    from guidance_nodes.bag_reading import messages
+    from guidance_nodes.geometry.camera_models import depth_model
+    from guidance_nodes.plane_message import transform_to_floor_plane
+    from guidance_nodes.rig import load_rig
+    from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
+    from msg_adapters import depth_to_metres
+    bags = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
+    assert len(bags) == 12
+    for bag in bags:
+        rig = load_rig(bag / 'rig.yaml')
+        truth = {m.stamp_ns: transform_to_floor_plane(m.msg) for m in messages(bag, (TRUTH_FLOOR_PLANE,))}
+        estimator = FloorEstimator(depth_model(rig.depth))
+        # Irregular terrain has no single plane: the truth is its mean level.
+        height_m, angle_deg = (0.03, 1.0) if bag.name == 'outdoor2_irregular' else (0.01, 0.5)
+        frames = list(messages(bag, (topics.DEPTH_IMAGE,)))
+        assert len(frames) >= 10 and all(m.stamp_ns in truth for m in frames)
+        for m in frames:
+            plane = estimator.process(depth_to_metres(m.msg, rig.depth.depth_scale), m.stamp_ns).plane
+            true = truth[m.stamp_ns]
+            assert plane is not None, f'{bag.name} {m.stamp_ns}: no plane'
+            assert abs(plane.offset - true.offset) < height_m, (bag.name, m.stamp_ns, plane.offset, true.offset)
+            assert _angle_deg(plane.normal, true.normal) < angle_deg, (bag.name, m.stamp_ns)
 
 
 @needs_real
 def test_real_desk_frame_is_not_taken_for_the_floor():
     # deplex_tum_fr3: the desk top (about 0.83 m below the camera) is the largest horizontal plane.
-    load, _colour, model, pitch_deg, _height = REAL_FRAMES['deplex']
+    load, _colour, model, pitch_deg = REAL_FRAMES['deplex']
     depth = load().astype(np.float32)
     depth[depth <= 0] = np.nan
     prior = MountPrior(pitch_deg=pitch_deg, min_height_m=0.7)

@@ -234,5 +234,5 @@ def test_grid_picture(tmp_path_factory):
     view[cells == FREE] = (255, 255, 255)
     view[cells == OCCUPIED] = (0, 0, 255)
     view = view.transpose(1, 0, 2)[::-1, ::-1]           # rows: +x upwards; columns: +y to the left
-    cv2.imwrite('/tmp/free_space_grid_test.png', view)
+    cv2.imwrite(str(tmp_path_factory.mktemp('grid') / 'free_space_grid_test.png'), view)
     assert (cells == FREE).sum() > 1000

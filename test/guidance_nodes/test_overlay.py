@@ -46,7 +46,7 @@ def test_horizon_is_where_rays_are_parallel_to_the_floor():
     assert abs(np.flatnonzero(col).mean() - (479.5 - 330 * math.radians(45))) < 2
 
 
-def test_overlay_draws_every_layer_and_leaves_the_input_alone():
+def test_overlay_draws_every_layer_and_leaves_the_input_alone(tmp_path):
     image, mask = scene()
     before = image.copy()
     door = np.eye(4)
@@ -54,7 +54,7 @@ def test_overlay_draws_every_layer_and_leaves_the_input_alone():
     sectors = [1.5, 4.0, 12.0, 2.5, 0.8]        # Right .. Left
     out = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
                          sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
-    cv2.imwrite('/tmp/overlay_test.png', out)
+    cv2.imwrite(str(tmp_path / 'overlay_test.png'), out)
     np.testing.assert_array_equal(image, before)
     assert out.shape == image.shape and out.dtype == np.uint8
     # Floor tinted green: a floor pixel away from the drawings has more green than the input.
@@ -65,11 +65,15 @@ def test_overlay_draws_every_layer_and_leaves_the_input_alone():
     du, dv = pixel_of(6.0, 0.45, 1.0)
     patch = out[dv - 3:dv + 4, du - 3:du + 4]
     assert np.any(np.all(patch == DOOR_BGR, axis=-1))
-    # The Front wedge reaches 12 m: its tint is on the floor 8 m ahead, not on the Left wedge 3 m out.
+    # The Front wedge reaches 12 m: its tint is on the floor 8 m ahead; the Left wedge (0.8 m) does not
+    # reach 3 m out. Against the same picture with no sector reaching anywhere (floor tint, door alike).
+    no_wedges = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
+                               sector_distances_m=[0.0] * 5, door_poses_fp=[door], command='Front 15')
     fu, fv = pixel_of(8.0, 0.0)
     lu, lv = pixel_of(0.0, 3.0)
-    assert not np.array_equal(out[fv, fu], image[fv, fu])
-    assert np.array_equal(out[lv, lu], image[lv, lu]) or mask[lv, lu]
+    assert mask[lv, lu]                                   # 3 m left is on the (tinted) floor
+    assert not np.array_equal(out[fv, fu], no_wedges[fv, fu])
+    assert np.array_equal(out[lv, lu], no_wedges[lv, lu])
 
 
 def test_overlay_without_a_plane_still_shows_the_image_and_command():
@@ -81,7 +85,7 @@ def test_overlay_without_a_plane_still_shows_the_image_and_command():
     assert not np.any(np.all(out == HORIZON_BGR, axis=-1))   # no horizon without a plane
 
 
-def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it():
+def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it(tmp_path):
     image, mask = scene()
     door = np.eye(4)
     door[:3, 3] = (6.0, 0.0, 0.0)
@@ -89,7 +93,7 @@ def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it():
     half = cv2.resize(image, (MODEL.width // 2, MODEL.height // 2), interpolation=cv2.INTER_AREA)
     out = render_overlay(half, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,   # full-size mask
                          sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
-    cv2.imwrite('/tmp/overlay_test_half.png', out)
+    cv2.imwrite(str(tmp_path / 'overlay_test_half.png'), out)
     assert out.shape == half.shape and out.dtype == np.uint8
     u, v = 20, MODEL.height // 2 - 10                                   # floor tint
     assert int(out[v, u, 1]) - int(out[v, u, 2]) > int(half[v, u, 1]) - int(half[v, u, 2]) + 20

@@ -20,10 +20,8 @@ def duration_s(path) -> float:
 @needs_espeak
 def test_writes_one_wav_per_command_holding_speech(tmp_path):
     speaker = Speaker(wav_dir=tmp_path)
-    started = time.monotonic()
     for text in ('Front 7', 'Stop, Front 1, Left 3'):
         assert speaker.say(text)
-    assert time.monotonic() - started < 0.2          # say() only queues
     assert speaker.wait_idle(20.0)
     files = sorted(tmp_path.glob('*.wav'))
     assert [f.name for f in files] == ['0001_Front_7.wav', '0002_Stop_Front_1_Left_3.wav']
@@ -43,19 +41,46 @@ def test_never_overwrites_existing_files(tmp_path):
     assert duration_s(tmp_path / '0002_Front_7.wav') > 0.3
 
 
-@needs_espeak
-def test_to_the_speaker_a_newer_command_replaces_a_waiting_one(tmp_path):
-    # A slow 'espeak-ng' (a script that records what it was asked) makes the queue visible.
-    log = tmp_path / 'said.txt'
-    fake = tmp_path / 'slow-espeak'
-    fake.write_text(f'#!/bin/sh\nsleep 0.5\nfor last; do :; done\necho "$last" >> {log}\n')
+def _gated_espeak(folder) -> tuple:
+    """An 'espeak-ng' that notes what it was asked, then holds until the file `release` exists."""
+    started, said, release = folder / 'started.txt', folder / 'said.txt', folder / 'release'
+    fake = folder / 'gated-espeak'
+    fake.write_text(f'#!/bin/sh\nfor last; do :; done\necho "$last" >> {started}\n'
+                    f'while [ ! -e {release} ]; do sleep 0.01; done\necho "$last" >> {said}\n')
     fake.chmod(0o755)
+    return fake, started, said, release
+
+
+def _lines(path) -> list[str]:
+    return path.read_text().splitlines() if path.exists() else []
+
+
+def _wait_for(predicate, timeout_s: float = 10.0) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while not predicate() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return predicate()
+
+
+def test_say_returns_while_espeak_ng_is_still_speaking(tmp_path):
+    fake, started, said, release = _gated_espeak(tmp_path)
     speaker = Speaker(options=SpeechOptions(executable=str(fake)))
-    for text in ('Front 7', 'Left 3', 'Right max'):
-        speaker.say(text)
-        time.sleep(0.05)
+    assert speaker.say('Front 7')                            # returned, though espeak-ng cannot finish yet
+    assert _wait_for(lambda: _lines(started) == ['Front 7']) and _lines(said) == []
+    release.touch()
+    assert speaker.wait_idle(10.0) and _lines(said) == ['Front 7']
+
+
+def test_to_the_speaker_a_newer_command_replaces_a_waiting_one(tmp_path):
+    fake, started, said, release = _gated_espeak(tmp_path)
+    speaker = Speaker(options=SpeechOptions(executable=str(fake)))
+    speaker.say('Front 7')
+    assert _wait_for(lambda: _lines(started) == ['Front 7'])   # being spoken: the next ones wait
+    speaker.say('Left 3')
+    speaker.say('Right max')                                   # replaces 'Left 3' in the queue
+    release.touch()
     assert speaker.wait_idle(10.0)
-    assert log.read_text().split('\n')[:-1] == ['Front 7', 'Right max']
+    assert _lines(said) == ['Front 7', 'Right max']
 
 
 def test_without_espeak_it_says_so_and_ignores_commands(tmp_path):

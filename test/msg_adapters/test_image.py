@@ -153,7 +153,7 @@ def test_wrong_array_for_encoding(types):
 def test_empty_image(types):
     msg = array_to_image(np.zeros((0, 0), np.uint16), '16UC1', make_header(0, 'c', types=types), types=types)
     assert image_to_array(msg).shape == (0, 0)
-    assert sys.byteorder == 'little' or msg.is_bigendian == 1
+    assert msg.is_bigendian == int(sys.byteorder == 'big')        # native uint16 samples
 
 
 def test_rclpy_messages_keep_default_setters():

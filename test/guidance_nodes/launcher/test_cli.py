@@ -34,23 +34,55 @@ def _wait_for_line(stream, needle: str, timeout_s: float) -> list[str]:
     raise AssertionError(f'no {needle!r} within {timeout_s} s:\n' + ''.join(lines[-30:]))
 
 
+def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: float) -> None:
+    """Until each group of topics has carried `count` images (any topic of the group)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import CompressedImage, Image
+    seen = [0] * len(alternatives)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node('cli_test_frames', context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        for i, group in enumerate(alternatives):
+            for topic in group:
+                kind = CompressedImage if topic.endswith('/compressed') else Image
+                node.create_subscription(kind, topic, lambda _m, i=i: seen.__setitem__(i, seen[i] + 1), qos,
+                                         raw=True)
+        deadline = time.monotonic() + timeout_s
+        while min(seen) < count and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+    assert min(seen) >= count, f'images seen per camera within {timeout_s} s: {seen}'
+
+
 def _stop_and_check(proc: subprocess.Popen, sig: int) -> tuple[int, float, str]:
-    """Send sig; (exit code, seconds to exit, the rest of stderr); every descendant must be gone."""
+    """Send sig; (exit code, seconds until every node was gone, the rest of stderr).
+
+    The launcher promises the nodes' end within 5 s (SIGINT, SIGTERM, then SIGKILL); closing a
+    recording after that is its own business, so the time is taken when the last node is gone.
+    """
     family = descendants(proc.pid)
     assert len(family) >= 7, family
     started = time.monotonic()
     proc.send_signal(sig)
+    deadline = started + 15.0   # init may take a moment to reap a reparented grandchild
+    while not all(process_gone(p) for p in family) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    nodes_gone_s = time.monotonic() - started
     try:
         _out, err = proc.communicate(timeout=15)
     finally:
         if proc.poll() is None:
             proc.kill()
-    took_s = time.monotonic() - started
-    deadline = time.monotonic() + 1.0
-    while not all(process_gone(p) for p in family) and time.monotonic() < deadline:
-        time.sleep(0.05)
     assert [p for p in family if not process_gone(p)] == []
-    return proc.returncode, took_s, err
+    return proc.returncode, nodes_gone_s, err
 
 
 def test_ctrl_c_during_a_replay_stops_every_node_within_5_s(tmp_path):
@@ -68,7 +100,8 @@ def test_live_runs_the_drivers_records_the_inputs_and_stops_on_sigterm(tmp_path)
     proc = _start('live', '--record', str(tmp_path / 'inputs'), '--param', f'depth_bridge.replay_bag:={bag}',
                   '--param', f'fisheye_driver.replay_bag:={bag}', '--param', 'speech.enabled:=false')
     _wait_for_line(proc.stderr, 'Ctrl-C stops', timeout_s=60)
-    time.sleep(6.0)   # the drivers start and replay their bag
+    _wait_for_frames(('/depth/image_raw',), ('/fisheye/image_raw', '/fisheye/image_raw/compressed'), count=5,
+                     timeout_s=60)   # the drivers started and replay their bag (the recorder listens too)
     code, took_s, err = _stop_and_check(proc, signal.SIGTERM)
     assert code == 0 and took_s < 5.0, err
     assert (tmp_path / 'inputs' / 'rig.yaml').is_file()

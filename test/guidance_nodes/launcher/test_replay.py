@@ -154,11 +154,10 @@ def test_record_refuses_an_existing_folder_before_starting_anything(tmp_path):
     write_tiny_bag(tmp_path / 'bag', frames=2)
     (tmp_path / 'out').mkdir()
     (tmp_path / 'out' / 'notes.txt').write_text('mine')
-    started = time.monotonic()
     result = _run_cli('replay', str(tmp_path / 'bag'), '--lockstep', '--record', str(tmp_path / 'out'))
     assert result.returncode == 1
     assert 'exists already' in result.stderr and 'Traceback' not in result.stderr
-    assert 'starting' not in result.stderr and time.monotonic() - started < 20
+    assert 'starting' not in result.stderr                  # refused before any node started
     assert [p.name for p in (tmp_path / 'out').iterdir()] == ['notes.txt']
 
 

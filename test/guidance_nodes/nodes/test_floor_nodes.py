@@ -7,6 +7,7 @@ answered (all-zero outputs, a reason on /diagnostics) while the nodes keep runni
 """
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -25,7 +26,9 @@ from sensor_msgs.msg import CompressedImage, Image
 
 from guidance_nodes import paths, topics
 from guidance_nodes.bag_reading import messages
+from guidance_nodes.plane_message import transform_to_floor_plane
 from guidance_nodes.scoring.floor import score_bag
+from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
 from msg_adapters import array_to_image, image_to_array, make_header, stamp_to_ns
 
 BAG = paths.bags_dir() / 'indoor1_natural'
@@ -134,13 +137,20 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         expanded = {stamp_to_ns(m.header.stamp): image_to_array(m) for m in graph.got['expanded']}
         score = score_bag(BAG, expanded)
         assert not score.missing
-        assert score.case.precision >= 0.97 and score.case.recall >= 0.93, score.case
+        # test_regression's figures for this bag (the same two nodes, the same captures), less 0.005.
+        assert score.case.precision >= 0.9858 and score.case.recall >= 0.9711, score.case
         # Per-capture protocol: one depth mask and one plane per depth frame, stamped by it.
         later = [s for s, _d, _f in captures[1:]]
         assert all(graph.stamps('depth_mask').count(s) == 1 for s in later)
         assert all(graph.stamps('plane').count(s) == 1 for s in later)
         plane = graph.got['plane'][-1]
         assert (plane.header.frame_id, plane.child_frame_id) == (topics.DEPTH_FRAME, topics.FOOTPRINT_FRAME)
+        # The planes that came over DDS are the simulator's true floor: height within 1 cm, tilt 0.5 deg.
+        truth = {m.stamp_ns: transform_to_floor_plane(m.msg) for m in messages(BAG, (TRUTH_FLOOR_PLANE,))}
+        for msg in graph.got['plane']:
+            got, true = transform_to_floor_plane(msg), truth[stamp_to_ns(msg.header.stamp)]
+            assert abs(got.offset - true.offset) < 0.01, (got.offset, true.offset)
+            assert math.degrees(math.acos(min(1.0, float(got.normal @ true.normal)))) < 0.5, (got, true)
         mask_msg = graph.got['expanded'][-1]
         assert mask_msg.encoding == 'mono8' and mask_msg.header.frame_id == topics.FISHEYE_FRAME
 

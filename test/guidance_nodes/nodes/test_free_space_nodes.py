@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import re
 import subprocess
 import sys
 import time
@@ -35,7 +34,6 @@ from msg_adapters import (array_to_image, bgr_to_compressed, image_to_array, mak
                           occupancy_to_grid, points_to_cloud, poses_to_pose_array, scan_to_ranges,
                           stamp_to_ns)
 
-COMMAND = re.compile(r'\b(Left|Front-left|Front|Front-right|Right) (1|3|7|15|max)\b')
 RIG = load_rig(paths.default_rig_file())
 MODEL = fisheye_model(RIG.fisheye)
 PITCH = math.radians(45)
@@ -61,6 +59,17 @@ def room_mask() -> np.ndarray:
     x, y = o[0] + t * d[:, 0], o[1] + t * d[:, 1]
     floor = down & (x > -1.0) & (x < 6.0) & (np.abs(y) < 2.0)
     return np.where(floor, 255, 0).astype(np.uint8).reshape(MODEL.height, MODEL.width)
+
+
+def room_sectors_m() -> np.ndarray:
+    """The room's true sector distances [Right .. Left], by the simulator's truth (not the graph's code)."""
+    from guidance_nodes.sim import truth
+    resolution_m, reach_m = truth.GRID_RESOLUTION_M, truth.RANGE_CAP_M + 0.5
+    shape = (int(round(2 * reach_m / resolution_m)) + 1, int(round((reach_m + 0.5) / resolution_m)))
+    x, y = truth.FreeGrid(np.zeros(shape, bool), resolution_m, (-0.5, -reach_m)).cell_centres()
+    post = (np.abs(x - 2.025) < 0.025) & (np.abs(y - 1.025) < 0.025)      # the obstacle's cell
+    free = (x > -1.0) & (x < 6.0) & (np.abs(y) < 2.0) & ~post
+    return truth.sector_distances(truth.FreeGrid(free, resolution_m, (-0.5, -reach_m)))
 
 
 def entry_point(name: str) -> str:
@@ -202,8 +211,11 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     assert len(sectors.ranges) == 5 and sectors.header.frame_id == 'user_footprint'
     assert math.isclose(sectors.angle_min, math.radians(-72), abs_tol=1e-6)
     assert math.isclose(sectors.angle_increment, math.radians(36), abs_tol=1e-6)
-    assert all(0 <= r <= 20 for r in scan_to_ranges(sectors))
-    assert COMMAND.search(graph.got['command'][-1].data), graph.got['command'][-1].data
+    # The room's geometry: Left and Right end at its side walls (2.2 m out at the wedges' edges),
+    # Front-right and Front at its end wall (5.4 and 6.1 m), Front-left at the post (2.96 m). Within
+    # two cells (the floor's edge in the mask is a pixel's footprint there).
+    np.testing.assert_allclose(scan_to_ranges(sectors), room_sectors_m(), atol=0.1)
+    assert graph.got['command'][-1].data == 'Front 7', graph.got['command'][-1].data   # the farthest way
     overlay = next(m for m in graph.got['overlay'] if stamp_to_ns(m.header.stamp) == stamp)
     # The picture may be scaled down (overlay's output_scale), never distorted or enlarged.
     assert overlay.encoding == 'bgr8' and 160 <= overlay.width <= MODEL.width
@@ -297,10 +309,14 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
             executor.spin_once(timeout_sec=0.05)
         for text in ('Front 7', 'Left 3', 'Right max'):
             pub.publish(String(data=text))
-        deadline = time.monotonic() + 5
-        while time.monotonic() < deadline:
+
+        def taken(st) -> int:
+            return int({kv.key: kv.value for kv in st.values}.get('frames_in', 0)) if st is not None else 0
+        deadline = time.monotonic() + 30        # until /diagnostics shows the three commands taken
+        while time.monotonic() < deadline and taken(status()) < 3:
             executor.spin_once(timeout_sec=0.05)
         st = status()
+        assert taken(st) == 3, st
         assert st is not None and proc.poll() is None
         assert st.level == DiagnosticStatus.WARN and 'no-such-espeak-ng is not installed' in st.message
         node.destroy_node()

@@ -74,7 +74,7 @@ def plan_through_door(cells: np.ndarray, resolution_m: float, origin_xy: tuple[f
     k = int(np.flatnonzero((a[:-1] <= 0) & (a[1:] > 0))[0])   # the step through the door's plane
     return {'found': True, 'length_m': len(path) * resolution_m, 'cross_offset_m': float(across[path[k + 1]]),
             'start_xy': [float(X[start]), float(Y[start])],
-            'all_free': bool(all(free[p] for p in path))}
+            'path_xy': [[float(X[p]), float(Y[p])] for p in path]}
 
 
 def planner_main(argv: list[str]) -> int:
@@ -242,7 +242,11 @@ def test_a_late_planner_finds_the_doorway_of_a_synthetic_room():
         feeder.close()
     assert result['found'], result
     assert result['grid_stamp_ns'] == stamp
-    assert result['all_free'] and abs(result['cross_offset_m']) < 0.45, result
+    # The path keeps to the room's floor and the hall's, and goes through the doorway.
+    x, y = np.array(result['path_xy']).T
+    on_floor = ((x > -1.0) & (x < 4.0) & (np.abs(y) < 2.5)) | ((x >= 4.0) & (x < 9.0) & (np.abs(y) < 3.0))
+    assert on_floor.all(), np.array(result['path_xy'])[~on_floor]
+    assert abs(result['cross_offset_m']) < 0.45, result
     assert 4.0 < result['length_m'] < 8.0
 
 
@@ -312,4 +316,23 @@ def test_a_late_planner_finds_the_open_door_of_the_door_bag():
     assert result['found'], result
     assert result['grid_stamp_ns'] == stamp
     half_width = capture['door'][3] / 2
-    assert result['all_free'] and abs(result['cross_offset_m']) < half_width, result
+    assert abs(result['cross_offset_m']) < half_width, result
+    # Every step of the path is on walkable floor of the simulated scene (within a cell and the plane's error).
+    walkable = _walkable_near(bag, stamp, np.array(result['path_xy']), 0.06)
+    assert walkable.all(), np.array(result['path_xy'])[~walkable]
+
+
+def _walkable_near(bag: Path, stamp_ns: int, xy_footprint: np.ndarray, slack_m: float) -> np.ndarray:
+    """Whether each user_footprint point is within slack_m of walkable floor of the bag's simulated scene."""
+    from guidance_nodes.bag_reading import bag_info
+    from guidance_nodes.geometry.floor_frame import transform_points
+    from guidance_nodes.sim import truth
+    from guidance_nodes.sim.cases import get_case
+    from guidance_nodes.sim.generate import build_world
+    world = build_world(get_case(bag_info(bag).custom_data['guidance_sim.case']))
+    _T, T_world_footprint = truth.footprint_in_world(world.pose_at(stamp_ns).T_world_depth)
+    xy = transform_points(T_world_footprint, np.column_stack([xy_footprint, np.zeros(len(xy_footprint))]))[:, :2]
+    near = np.zeros(len(xy), bool)
+    for dx, dy in [(0, 0)] + [(slack_m * math.cos(a), slack_m * math.sin(a)) for a in np.arange(8) * math.pi / 4]:
+        near |= truth.walkable_xy(world.scene, xy + [dx, dy])
+    return near

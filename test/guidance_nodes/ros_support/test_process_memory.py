@@ -44,4 +44,4 @@ def test_frames_after_the_first_reuse_the_freed_pictures():
 
 
 def test_it_says_whether_it_took_effect():
-    assert isinstance(keep_freed_image_memory(), bool)
+    assert keep_freed_image_memory() is (platform.libc_ver()[0] == 'glibc')   # mallopt exists in glibc only

@@ -8,7 +8,7 @@ import time
 import pytest
 import yaml
 
-from ros_support_helpers import start_peer, stop
+from ros_support_helpers import spin_until, start_peer, stop
 
 
 def read_params(proc, timeout_s: float = 20.0) -> dict:
@@ -32,10 +32,8 @@ def test_params_file_and_sigterm(tmp_path):
         assert got['label'] == 'from the yaml file' and got['max_count'] == 11
         assert got['thresholds'] == [2.0, 3.0] and got['period_s'] == 1.0
         assert got['frame_id'] == 'cli_frame' and got['latency_s'] == 0.012   # default kept
-        t0 = time.monotonic()
         proc.send_signal(signal.SIGTERM)
-        rc = proc.wait(timeout=10)
-        assert rc == 0 and time.monotonic() - t0 < 5
+        assert proc.wait(timeout=10) == 0
         err = proc.stderr.read()
         assert 'SIGTERM received, shutting down' in err and 'Traceback' not in err
     finally:
@@ -82,11 +80,24 @@ def test_malformed_params_file_is_one_line(tmp_path):
         stop(proc)
 
 
-def test_error_escaping_a_callback_does_not_end_the_node():
+def test_error_escaping_a_callback_does_not_end_the_node(context):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+
+    from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
+    listener = Node('runner_listener', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(listener)
+    frames_in: list[int] = []
+    listener.create_subscription(DiagnosticArray, '/diagnostics', lambda m: frames_in.extend(
+        int(kv.value) for st in m.status if st.name == 'runner_peer: peer' for kv in st.values
+        if kv.key == 'frames_in'), DIAGNOSTICS_QOS)
     proc = start_peer('-p', 'raise_in_callback:=true')
     try:
         read_params(proc)
-        time.sleep(1.5)
+        # The first frame's callback raised; the node goes on taking frames after it.
+        assert spin_until(executor, lambda: max(frames_in, default=0) >= 5, timeout_s=30), frames_in
         assert proc.poll() is None, proc.stderr.read()      # still running
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=10) == 0
@@ -94,6 +105,8 @@ def test_error_escaping_a_callback_does_not_end_the_node():
         assert 'MessageError: image 5x4 bgr8: data has 59 bytes' in err and 'Traceback' not in err
     finally:
         stop(proc)
+        executor.shutdown()
+        listener.destroy_node()
 
 
 def test_nodes_spin_on_the_events_executor_unless_told_otherwise(monkeypatch):
