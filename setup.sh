@@ -20,8 +20,9 @@ done
 say() { [ "$QUIET" = 1 ] || echo "setup: $*"; }
 fail() { echo "setup: FAILED: $*" >&2; exit 1; }
 
-# 1. Debian libraries: libusb for open3d, OpenNI2 for the depth bridge, espeak-ng for speech.
-DEBS=(libusb-1.0-0 libopenni2-0 libopenni2-dev espeak-ng)
+# 1. Debian libraries: libusb for open3d, OpenNI2 for the depth bridge, espeak-ng for speech,
+#    cmake and a C/C++ compiler to build tf2_msgs (step 3).
+DEBS=(libusb-1.0-0 libopenni2-0 libopenni2-dev espeak-ng cmake g++)
 missing=()
 for pkg in "${DEBS[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing+=("$pkg")
@@ -53,6 +54,12 @@ else
   echo "$HASH" > "$STAMP"
   say "venv ready: $VENV"
 fi
+
+# 3. ROS interfaces that have no wheel (tf2_msgs for /tf and /tf_static), built with the venv's
+#    rosidl generators; skipped when built already from the same sources.
+interfaces/build_interfaces.sh "$VENV"
+"$VENV/bin/python" -c 'from rclpy.serialization import serialize_message; from tf2_msgs.msg import TFMessage
+serialize_message(TFMessage())' || fail "tf2_msgs does not import or serialize in $VENV"
 
 if [ "$RUN_DEMO" = 1 ]; then
   say "running the demo: guidance-launch demo"

@@ -146,3 +146,19 @@ def test_no_false_doors(replayed):
     false = {name: ev.false_doors for name, (_b, _o, _s, ev) in cases.items() if ev.false_doors is not None}
     assert false, 'no case could be scored for doors: ' + str({n: ev.notes for n, (*_x, ev) in cases.items()})
     assert sum(false.values()) == 0, false
+
+
+def test_every_recording_carries_the_tf_tree(replayed):
+    """/tf_static once per recording (latched: also in the bags replayed after the first), /tf per plane."""
+    from rosbags.highlevel import AnyReader
+    cases, _missing = replayed
+    for name, (_in_bag, out_bag, _stats, _ev) in cases.items():
+        with AnyReader([out_bag]) as reader:
+            by_topic = {c.topic: c for c in reader.connections}
+            read = {topic: [reader.deserialize(raw, conn.msgtype) for _c, _t, raw in reader.messages(connections=[conn])]
+                    for topic, conn in by_topic.items() if topic in ('/tf', '/tf_static', '/floor/plane')}
+        static = [(t.header.frame_id, t.child_frame_id) for m in read.get('/tf_static', []) for t in m.transforms]
+        assert static == [('camera_depth_optical_frame', 'fisheye_optical_frame')], (name, static)
+        tf_stamps = sorted((t.header.stamp.sec, t.header.stamp.nanosec) for m in read['/tf'] for t in m.transforms)
+        plane_stamps = sorted((m.header.stamp.sec, m.header.stamp.nanosec) for m in read['/floor/plane'])
+        assert tf_stamps == plane_stamps, name

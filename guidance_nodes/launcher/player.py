@@ -15,7 +15,7 @@ from guidance_nodes import topics
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.launcher.bag_source import BagMessage, BagSource, header_stamp_ns
 from guidance_nodes.launcher.progress import RESEND_AFTER_S, ProgressBar, ReplayStats
-from guidance_nodes.launcher.record import message_class, recording_qos
+from guidance_nodes.launcher.record import LATCHED_TOPICS, message_class, recording_qos
 
 _WAIT_S = 0.05
 
@@ -103,10 +103,26 @@ class Player:
         self._sectors = node.create_subscription(
             message_class('sensor_msgs/msg/LaserScan'), topics.GUIDANCE_SECTORS, self._on_sectors,
             recording_qos(), raw=True)
-        self.sink = None       # an object with write(topic, data), e.g. a BagRecorder
-        self._taps = [node.create_subscription(message_class(msgtype), topic, self._tap(topic), recording_qos(), raw=True)
+        self._sink = None
+        self._latched: dict[str, bytes] = {}   # the last message of each latched topic (/tf_static)
+        self._sink_lock = threading.Lock()
+        self._taps = [node.create_subscription(message_class(msgtype), topic, self._tap(topic), recording_qos(topic),
+                                               raw=True)
                       for topic, msgtype in (tap_types or {}).items()]
         self.tapped = 0
+
+    @property
+    def sink(self):
+        """An object with write(topic, data), e.g. a BagRecorder, or None."""
+        return self._sink
+
+    @sink.setter
+    def sink(self, sink) -> None:
+        # A latched message came once, when the tap matched the graph: every new sink gets it too.
+        with self._sink_lock:
+            self._sink = sink
+            for topic, data in self._latched.items():
+                self._write(sink, topic, data)
 
     # -- graph readiness --------------------------------------------------------------------
     def wait_ready(self, *, node_names: Iterable[str], input_topics: Iterable[str], fisheye_topic: str,
@@ -263,17 +279,26 @@ class Player:
 
     def _tap(self, topic: str):
         periodic = topic == topics.DIAGNOSTICS     # comes every second whatever happens: not an answer
+        latched = topic in LATCHED_TOPICS          # comes once, not per capture: not an answer either
 
         def on_message(data: bytes) -> None:
+            if latched:
+                with self._sink_lock:
+                    self._latched[topic] = data
+                    self._write(self._sink, topic, data)
+                return
             if not periodic:
                 self.tapped += 1
-            sink = self.sink
-            if sink is not None:
-                try:
-                    sink.write(topic, data)
-                except Exception as err:   # never let a recording problem stop the executor
-                    self.node.get_logger().error(f'recording {topic}: {err}', throttle_duration_sec=5.0)
+            self._write(self._sink, topic, data)
         return on_message
+
+    def _write(self, sink, topic: str, data: bytes) -> None:
+        if sink is None:
+            return
+        try:
+            sink.write(topic, data)
+        except Exception as err:   # never let a recording problem stop the executor
+            self.node.get_logger().error(f'recording {topic}: {err}', throttle_duration_sec=5.0)
 
     @staticmethod
     def _count(stats: ReplayStats, stamp_ns: int, sent_s: float, got_s: float | None, timeout_s: float) -> None:

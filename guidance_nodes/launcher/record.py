@@ -11,6 +11,8 @@ Messages arrive serialized (`create_subscription(..., raw=True)`) and go straigh
 Writer with the Jazzy message definition of their type, so nothing is converted and nothing is lost.
 `OUTPUT_TYPES` (the contract's outputs) and `INPUT_TYPES` (the sensor inputs) are ready-made maps.
 Recorded log time is the wall-clock receive time; a nothing-recorded topic still gets its connection.
+Latched topics (/tf_static) are subscribed transient-local, so the one message sent before the
+recording began still arrives (as rosbag2 records /tf_static).
 One writer thread owns the bag, so callbacks only queue; close() writes what is queued, then returns.
 """
 from __future__ import annotations
@@ -41,7 +43,10 @@ OUTPUT_TYPES = {
     topics.GUIDANCE_SECTORS: 'sensor_msgs/msg/LaserScan',
     topics.GUIDANCE_COMMAND: 'std_msgs/msg/String',
     topics.GUIDANCE_OVERLAY: 'sensor_msgs/msg/Image',
+    topics.TF: 'tf2_msgs/msg/TFMessage',
+    topics.TF_STATIC: 'tf2_msgs/msg/TFMessage',
 }
+LATCHED_TOPICS = frozenset({topics.TF_STATIC})   # published once, transient local
 DIAGNOSTICS_TYPES = {topics.DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray'}
 INPUT_TYPES = {
     topics.DEPTH_IMAGE: 'sensor_msgs/msg/Image',
@@ -73,11 +78,13 @@ def message_class(msgtype: str) -> type:
     return getattr(importlib.import_module(f'{package}.msg'), name)
 
 
-def recording_qos():
-    """Reliable, volatile (matches volatile and transient-local publishers), deep enough for bursts."""
+def recording_qos(topic: str = ''):
+    """Reliable, deep enough for bursts; volatile (matches volatile and transient-local publishers)
+    except for a latched topic, whose last message is only delivered to a transient-local reader."""
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    durability = DurabilityPolicy.TRANSIENT_LOCAL if topic in LATCHED_TOPICS else DurabilityPolicy.VOLATILE
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
+                      durability=durability)
 
 
 class BagRecorder:
@@ -112,7 +119,7 @@ class BagRecorder:
         self._node = node
         for topic, msgtype in self._types.items():
             self._subscriptions.append(node.create_subscription(
-                message_class(msgtype), topic, self._writer_for(topic), recording_qos(), raw=True))
+                message_class(msgtype), topic, self._writer_for(topic), recording_qos(topic), raw=True))
 
     def matched(self) -> dict[str, int]:
         """{topic: publishers matched so far} (to wait until the graph's outputs are connected)."""

@@ -1,4 +1,7 @@
-"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points.
+"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points, /tf.
+
+It also holds the rig's tf tree: the extrinsics on /tf_static (latched, once at start) and, per
+capture with a floor, the /floor/plane transform on /tf too (guidance_nodes.tf_frames).
 
 Every depth frame yields one mask and two clouds stamped by it (all zero / empty when there is
 no floor or the frame is bad); the plane is published, before them, only when the mask has
@@ -13,6 +16,7 @@ import numpy as np
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
 from sensor_msgs.msg import Image, PointCloud2
+from tf2_msgs.msg import TFMessage
 
 from guidance_nodes import paths, topics
 from guidance_nodes.geometry.camera_models import depth_model
@@ -21,8 +25,9 @@ from guidance_nodes.plane_message import floor_plane_to_transform
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
-from guidance_nodes.ros_support.qos import CAPTURE_QOS, STREAM_QOS
+from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, TF_QOS
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.tf_frames import rig_static_transform, tf_message
 from msg_adapters import (MessageError, array_to_image, depth_to_metres, make_header,
                           points_to_cloud, stamp_to_ns)
 
@@ -81,6 +86,9 @@ class FloorPlaneNode(Node):
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
         self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
         self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
+        self.tf_pub = self.create_publisher(TFMessage, topics.TF, TF_QOS)
+        self.tf_static_pub = self.create_publisher(TFMessage, topics.TF_STATIC, LATCHED_QOS)
+        self.tf_static_pub.publish(tf_message([rig_static_transform(self.rig, self.get_clock().now().nanoseconds)]))
         self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
 
     def _on_depth(self, msg: Image) -> None:
@@ -111,7 +119,9 @@ class FloorPlaneNode(Node):
                  obstacle_points: np.ndarray, arrived: float) -> None:
         header = make_header(stamp, topics.DEPTH_FRAME)
         if plane is not None and mask.any():
-            self.plane_pub.publish(floor_plane_to_transform(plane, header, topics.FOOTPRINT_FRAME))
+            floor = floor_plane_to_transform(plane, header, topics.FOOTPRINT_FRAME)
+            self.plane_pub.publish(floor)
+            self.tf_pub.publish(tf_message([floor]))
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
         if self.floor_pub.get_subscription_count():   # no reader in the graph: build it only for one
             self.floor_pub.publish(points_to_cloud(floor_points, header))

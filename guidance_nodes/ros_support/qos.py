@@ -16,6 +16,11 @@ CAPTURE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=History
 LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
+# /tf, as tf2_ros's TransformBroadcaster offers it (/tf_static takes LATCHED_QOS, as its
+# StaticTransformBroadcaster does).
+TF_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                    depth=100, durability=DurabilityPolicy.VOLATILE)
+
 # /diagnostics, as the diagnostic_updater publishes it.
 DIAGNOSTICS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                              depth=10, durability=DurabilityPolicy.VOLATILE)
