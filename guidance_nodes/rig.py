@@ -15,7 +15,7 @@ import yaml
 
 from guidance_nodes.errors import RigError
 
-FISHEYE_MODELS = ('equidistant', 'ocam')
+FISHEYE_MODELS = ('equidistant', 'ocam', 'ds', 'omni')
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,8 @@ class DepthIntrinsics:
 
 @dataclass(frozen=True)
 class FisheyeIntrinsics:
-    """Fisheye camera; equidistant (fx..k) or ocam (ocam_file, resolved to an absolute path)."""
+    """Fisheye camera: equidistant (fx..k), ocam (ocam_file, resolved to an absolute path),
+    ds (double sphere: fx..cy, xi, alpha) or omni (unified / Mei: fx..cy, xi, radtan)."""
 
     frame_id: str
     width: int
@@ -49,6 +50,9 @@ class FisheyeIntrinsics:
     cy: float = 0.0
     k: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
     ocam_file: Path | None = None
+    xi: float = 0.0                  # ds and omni
+    alpha: float = 0.0               # ds
+    radtan: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)   # omni: k1, k2, p1, p2
 
 
 @dataclass(frozen=True)
@@ -120,6 +124,13 @@ class _Validator:
             raise self.fail(f'{section}.{key}', 'must be a non-empty string', value)
         return value
 
+    def four_numbers(self, data: dict, section: str, key: str, names: str) -> tuple[float, float, float, float]:
+        value = data.get(key, [0.0, 0.0, 0.0, 0.0])
+        if (not isinstance(value, list) or len(value) != 4
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in value)):
+            raise self.fail(f'{section}.{key}', f'must be a list of 4 numbers ({names})', value)
+        return tuple(float(x) for x in value)
+
     def matrix(self, data: dict, key: str, shape: tuple[int, ...]) -> np.ndarray:
         name = f'extrinsics.{key}'
         if key not in data:
@@ -166,14 +177,23 @@ def _fisheye(v: _Validator, data: dict, base_dir: Path) -> FisheyeIntrinsics:
         if not path.is_file():
             raise v.fail('fisheye.ocam_file', f'must name an existing file (looked for {path})', name)
         return FisheyeIntrinsics(**common, ocam_file=path)
-    k = data.get('k', [0.0, 0.0, 0.0, 0.0])
-    if (not isinstance(k, list) or len(k) != 4
-            or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in k)):
-        raise v.fail('fisheye.k', 'must be a list of 4 numbers (k1..k4)', k)
-    return FisheyeIntrinsics(**common, fx=v.number(data, s, 'fx', positive=True),
-                             fy=v.number(data, s, 'fy', positive=True),
-                             cx=v.number(data, s, 'cx'), cy=v.number(data, s, 'cy'),
-                             k=tuple(float(x) for x in k))
+    common.update(fx=v.number(data, s, 'fx', positive=True), fy=v.number(data, s, 'fy', positive=True),
+                  cx=v.number(data, s, 'cx'), cy=v.number(data, s, 'cy'))
+    if model == 'ds':
+        xi = v.number(data, s, 'xi')
+        alpha = v.number(data, s, 'alpha')
+        if not -1.0 <= xi <= 1.0:
+            raise v.fail('fisheye.xi', 'must be between -1 and 1 (double sphere)', xi)
+        if not 0.0 <= alpha < 1.0:
+            raise v.fail('fisheye.alpha', 'must be in [0, 1) (double sphere)', alpha)
+        return FisheyeIntrinsics(**common, xi=xi, alpha=alpha)
+    if model == 'omni':
+        xi = v.number(data, s, 'xi')
+        if xi < 0:
+            raise v.fail('fisheye.xi', 'must be 0 or more (unified model)', xi)
+        radtan = v.four_numbers(data, s, 'radtan', 'k1, k2, p1, p2')
+        return FisheyeIntrinsics(**common, xi=xi, radtan=radtan)
+    return FisheyeIntrinsics(**common, k=v.four_numbers(data, s, 'k', 'k1..k4'))
 
 
 def _extrinsics(v: _Validator, data: dict) -> tuple[np.ndarray, np.ndarray]:
@@ -239,7 +259,9 @@ def rig_to_dict(rig: Rig, *, ocam_file_name: str | None = None) -> dict:
     if f.model == 'ocam':
         fisheye['ocam_file'] = ocam_file_name or (f.ocam_file.name if f.ocam_file else '')
     else:
-        fisheye.update(fx=f.fx, fy=f.fy, cx=f.cx, cy=f.cy, k=list(f.k))
+        fisheye.update(fx=f.fx, fy=f.fy, cx=f.cx, cy=f.cy)
+        fisheye.update({'equidistant': dict(k=list(f.k)), 'ds': dict(xi=f.xi, alpha=f.alpha),
+                        'omni': dict(xi=f.xi, radtan=list(f.radtan))}[f.model])
     out = {
         'depth': dict(frame_id=d.frame_id, width=d.width, height=d.height, fx=d.fx, fy=d.fy,
                       cx=d.cx, cy=d.cy, depth_scale=d.depth_scale, min_range=d.min_range,

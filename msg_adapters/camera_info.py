@@ -6,6 +6,8 @@
   Kannala-Brandt), d = [k1, k2, k3, k4], k as above, r = I, p = [k | 0].
 - fisheye ocam: distortion_model 'ocam'; the model does not fit k/d, so d is empty and k and p
   are zeros (ROS's "uncalibrated" marker): the calibration is the rig file's ocam_file. r = I.
+- fisheye ds (double sphere): distortion_model 'ds', d = [xi, alpha]; omni (unified / Mei):
+  distortion_model 'omni', d = [xi, k1, k2, p1, p2]; k and p as for equidistant (fx, fy, cx, cy).
 """
 from __future__ import annotations
 
@@ -34,11 +36,16 @@ def camera_info_from_rig(intrinsics: Any, header: Any, *, types: MessageTypes = 
     elif model == 'equidistant':
         distortion, d = 'equidistant', np.array(intrinsics.k, dtype=np.float64)
         k, p = _pinhole(intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy)
+    elif model in ('ds', 'omni'):
+        distortion = model
+        d = np.array([intrinsics.xi, intrinsics.alpha] if model == 'ds' else [intrinsics.xi, *intrinsics.radtan],
+                     dtype=np.float64)
+        k, p = _pinhole(intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy)
     elif model == 'ocam':
         distortion, d = 'ocam', np.zeros(0)
         k, p = np.zeros(9), np.zeros(12)
     else:
-        raise MessageError(f'no CameraInfo for camera model {model!r} (known: equidistant, ocam)')
+        raise MessageError(f'no CameraInfo for camera model {model!r} (known: equidistant, ocam, ds, omni)')
     roi = types.new('sensor_msgs/msg/RegionOfInterest', x_offset=0, y_offset=0, height=0,
                     width=0, do_rectify=False)
     return types.new('sensor_msgs/msg/CameraInfo', header=header,

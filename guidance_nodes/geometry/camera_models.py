@@ -1,4 +1,5 @@
-"""Camera models of the rig: pinhole (depth), equidistant fisheye and OCamCalib (Scaramuzza).
+"""Camera models of the rig: pinhole (depth), equidistant fisheye and OCamCalib (Scaramuzza);
+the double sphere and unified (Mei) fisheye models are in sphere_models.
 
 Every model works on whole arrays: ``project`` maps (N, 3) points in the camera's optical
 frame (x right, y down, z forward) to (N, 2) pixels (u = column, v = row, pixel centres at
@@ -338,9 +339,16 @@ def depth_model(intrinsics: DepthIntrinsics) -> PinholeModel:
 
 
 @functools.lru_cache(maxsize=8)
-def fisheye_model(intrinsics: FisheyeIntrinsics) -> EquidistantModel | OcamModel:
+def fisheye_model(intrinsics: FisheyeIntrinsics) -> CameraModel:
     """The fisheye's model from the rig; one instance (and ray cache) per calibration."""
     i = intrinsics
+    if i.model in ('ds', 'omni'):
+        from guidance_nodes.geometry import sphere_models   # it builds on this module's CameraModel
+        if i.model == 'ds':
+            return sphere_models.DoubleSphereModel(width=i.width, height=i.height, fx=i.fx, fy=i.fy, cx=i.cx,
+                                                   cy=i.cy, xi=i.xi, alpha=i.alpha, fov_deg=i.fov_deg)
+        return sphere_models.UnifiedModel(width=i.width, height=i.height, fx=i.fx, fy=i.fy, cx=i.cx, cy=i.cy,
+                                          xi=i.xi, radtan=i.radtan, fov_deg=i.fov_deg)
     if i.model == 'ocam':
         if i.ocam_file is None:
             raise CalibrationError('fisheye.model is ocam but fisheye.ocam_file is not set')

@@ -34,7 +34,7 @@ def test_default_rig_is_the_contract_rig():
     ('fisheye', 'fx', -3, 'fisheye.fx must be a positive number, got -3'),
     ('depth', 'width', 0, 'depth.width must be a positive integer, got 0'),
     ('depth', 'cy', 'abc', "depth.cy must be a number, got 'abc'"),
-    ('fisheye', 'model', 'kb8', "fisheye.model must be one of equidistant, ocam, got 'kb8'"),
+    ('fisheye', 'model', 'kb8', "fisheye.model must be one of equidistant, ocam, ds, omni, got 'kb8'"),
     ('fisheye', 'k', [0.1, 0.2], 'fisheye.k must be a list of 4 numbers'),
     ('depth', 'max_range', 0.2, 'depth.max_range must be larger than depth.min_range'),
     ('extrinsics', 'R', [[1, 0, 0], [0, 2, 0], [0, 0, 1]], 'extrinsics.R must be a rotation'),
@@ -108,3 +108,31 @@ def test_the_mount_section_is_optional_validated_and_saved(tmp_path, rig_dict):
         broken['mount'] = bad
         with pytest.raises(RigError, match=message):
             rig_from_dict(broken)
+
+
+@pytest.mark.parametrize('extra, message', [
+    (dict(model='ds', xi=-0.1, alpha=1.2), 'fisheye.alpha must be in [0, 1) (double sphere), got 1.2'),
+    (dict(model='ds', xi=1.5, alpha=0.5), 'fisheye.xi must be between -1 and 1 (double sphere), got 1.5'),
+    (dict(model='ds', alpha=0.5), 'fisheye.xi is missing'),
+    (dict(model='omni', xi=-0.2), 'fisheye.xi must be 0 or more (unified model), got -0.2'),
+    (dict(model='omni', xi=0.9, radtan=[0.1]), 'fisheye.radtan must be a list of 4 numbers (k1, k2, p1, p2)'),
+])
+def test_double_sphere_and_omni_values_are_checked(rig_dict, extra, message):
+    rig_dict['fisheye'].update(extra)
+    with pytest.raises(RigError) as err:
+        rig_from_dict(rig_dict, source='x.yaml')
+    assert message in str(err.value)
+
+
+@pytest.mark.parametrize('extra', [dict(model='ds', xi=-0.02, alpha=0.56),
+                                   dict(model='omni', xi=0.8, radtan=[-0.3, 0.1, 0.0005, 0.0006]),
+                                   dict(model='omni', xi=1.2)])
+def test_double_sphere_and_omni_rigs_save_and_load(tmp_path, rig_dict, extra):
+    del rig_dict['fisheye']['k']
+    rig_dict['fisheye'].update(extra)
+    rig = rig_from_dict(rig_dict, source='x.yaml')
+    saved = yaml.safe_load(save_rig(rig, tmp_path / 'rig.yaml').read_text())
+    assert 'k' not in saved['fisheye'] and saved['fisheye']['model'] == extra['model']
+    again = load_rig(tmp_path / 'rig.yaml')
+    assert again.fisheye == rig.fisheye
+    assert again.fisheye.radtan == tuple(extra.get('radtan', [0.0] * 4))

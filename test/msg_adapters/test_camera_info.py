@@ -52,3 +52,14 @@ def test_fisheye_ocam(types, transport, rig):
 def test_unknown_model(rig):
     with pytest.raises(MessageError, match="camera model 'scaramuzza2'"):
         camera_info_from_rig(dataclasses.replace(rig.fisheye, model='scaramuzza2'), make_header(0, 'f'))
+
+
+@pytest.mark.parametrize('extra, d', [(dict(model='ds', xi=-0.02, alpha=0.56), [-0.02, 0.56]),
+                                      (dict(model='omni', xi=0.8, radtan=(-0.3, 0.1, 0.0005, 0.0006)),
+                                       [0.8, -0.3, 0.1, 0.0005, 0.0006])])
+def test_fisheye_double_sphere_and_omni(types, transport, rig, extra, d):
+    f = dataclasses.replace(rig.fisheye, **extra)
+    msg = transport(camera_info_from_rig(f, make_header(5, f.frame_id, types=types), types=types), types)
+    assert msg.distortion_model == extra['model']
+    np.testing.assert_allclose(list(msg.d), d)
+    np.testing.assert_allclose(list(msg.k), [f.fx, 0, f.cx, 0, f.fy, f.cy, 0, 0, 1])
