@@ -1,5 +1,6 @@
 """ament_python package: builds with colcon on ROS 2 Jazzy and installs with pip into a venv."""
 from glob import glob
+from pathlib import Path
 
 from setuptools import find_packages, setup
 
@@ -22,6 +23,14 @@ TOOLS = {
     'guidance-rig': 'guidance_nodes.rig_cli:main',
 }
 
+
+
+def share_tree(folder: str) -> list[tuple[str, list[str]]]:
+    """data_files entries that install every file under `folder` into share/<package>/<folder>."""
+    dirs = sorted({path.parent for path in Path(folder).rglob('*') if path.is_file()})
+    return [(f'share/{PACKAGE}/{d.as_posix()}', sorted(str(f) for f in d.iterdir() if f.is_file())) for d in dirs]
+
+
 setup(
     name=PACKAGE,
     version='0.1.0',
@@ -30,6 +39,8 @@ setup(
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
         (f'share/{PACKAGE}/config', glob('config/*.yaml') + glob('config/*.xml')),
+        (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
+        *share_tree('bags'),   # guidance-launch demo replays them from share/ in a colcon install
     ],
     # rclpy and the message packages come from the ROS install (colcon) or the
     # ros-jazzy-* wheels (pip); they are not listed here so colcon never pulls them from PyPI.

@@ -3,7 +3,9 @@
 One worker thread runs one espeak-ng process at a time. To the speaker, a newer command
 replaces one still waiting (an old direction is worse than none); into WAV files every
 command is kept, in order, each in a new file (existing files are never overwritten).
-Without espeak-ng the speaker says so once (``unavailable_reason``) and ignores commands.
+Without espeak-ng the speaker says so once (``unavailable_reason``) and ignores commands. Where
+espeak-ng is missing but its predecessor espeak is there (rosdep's `espeak` key installs it), that
+is used: it takes the same command line.
 """
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ from pathlib import Path
 from typing import Callable
 
 _MAX_WAV_BACKLOG = 100
+FALLBACK_EXECUTABLES = {'espeak-ng': 'espeak'}
 
 
 @dataclass(frozen=True)
@@ -45,7 +48,8 @@ class Speaker:
         self.options = options
         self.wav_dir = Path(wav_dir) if wav_dir else None
         self._on_done = on_done
-        self._path = shutil.which(options.executable)
+        fallback = FALLBACK_EXECUTABLES.get(options.executable)
+        self._path = shutil.which(options.executable) or (shutil.which(fallback) if fallback else None)
         self._queue: collections.deque[tuple[str, float]] = collections.deque()   # (text, queued at)
         self._cond = threading.Condition()
         self._busy = False

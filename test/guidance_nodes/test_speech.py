@@ -63,3 +63,15 @@ def test_without_espeak_it_says_so_and_ignores_commands(tmp_path):
     assert not speaker.available and 'no-such-espeak-ng' in speaker.unavailable_reason
     assert speaker.say('Front 7') is False
     assert not list(tmp_path.iterdir())
+
+
+def test_espeak_stands_in_for_a_missing_espeak_ng(tmp_path, monkeypatch):
+    """rosdep's key is `espeak` (espeak-ng has none): its program takes the same command line."""
+    bin_dir = tmp_path / 'bin'
+    bin_dir.mkdir()
+    (bin_dir / 'espeak').write_text('#!/bin/sh\nexit 0\n')
+    (bin_dir / 'espeak').chmod(0o755)
+    monkeypatch.setenv('PATH', str(bin_dir))
+    speaker = Speaker(options=SpeechOptions(executable='espeak-ng'))
+    assert speaker.available and speaker._path == str(bin_dir / 'espeak')
+    assert not Speaker(options=SpeechOptions(executable='espeak-ng-other')).available
