@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from guidance_nodes.geometry.camera_models import EquidistantModel, OcamModel, PinholeModel, read_ocam_calib
-from guidance_nodes.paths import shared_data_dir
+from guidance_nodes.paths import real_data
 
 REPEATS = 20
 
@@ -27,7 +27,7 @@ def _models():
                                                          cx=639.5, cy=479.5, k=(0, 0, 0, 0), fov_deg=182)
     yield 'equidistant 1280x960 (k!=0)', EquidistantModel(width=1280, height=960, fx=330, fy=330, cx=639.5,
                                                           cy=479.5, k=(0.02, -0.01, 0.003, -0.0004), fov_deg=182)
-    calib = shared_data_dir() / 'ocam_corridor_komatsu' / 'calib_results_0.txt'
+    calib = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     if calib.is_file():
         real = read_ocam_calib(calib)
         yield 'ocam 1600x1600 (real corridor)', OcamModel(calib=real, fov_deg=185)

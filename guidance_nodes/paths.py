@@ -1,18 +1,17 @@
-"""Where the package's config/ and bags/ folders are, in a source tree or a colcon install,
-and the project's shared folder (the contract's tools and the real test frames)."""
+"""Where the package's config/, bags/ and launch/ folders are, in a source tree or a colcon install
+(share/guidance_nodes/), and the optional shared folder (the contract's checker, more real frames)."""
 from __future__ import annotations
 
-import functools
 import os
-import subprocess
 from pathlib import Path
 
 PACKAGE = 'guidance_nodes'
 _SOURCE_ROOT = Path(__file__).resolve().parent.parent
+SHARED_DIR_ENV = 'GUIDANCE_SHARED_DIR'
 
 
 def _share_dir() -> Path | None:
-    """share/guidance_nodes of a colcon install, found through the ament resource index layout."""
+    """share/guidance_nodes of a colcon (or pip --prefix) install, beside its lib/ folder."""
     for prefix in (Path(__file__).resolve().parents[i] for i in range(3, 7)):
         share = prefix / 'share' / PACKAGE
         if (share / 'package.xml').is_file():
@@ -24,12 +23,17 @@ def source_root() -> Path:
     return _SOURCE_ROOT
 
 
-def config_dir() -> Path:
-    local = _SOURCE_ROOT / 'config'
+def _package_folder(name: str) -> Path:
+    """<source tree>/name when there is one, else share/guidance_nodes/name of the install."""
+    local = _SOURCE_ROOT / name
     if local.is_dir():
         return local
     share = _share_dir()
-    return share / 'config' if share else local
+    return share / name if share else local
+
+
+def config_dir() -> Path:
+    return _package_folder('config')
 
 
 def default_rig_file() -> Path:
@@ -37,43 +41,38 @@ def default_rig_file() -> Path:
 
 
 def bags_dir() -> Path:
-    local = _SOURCE_ROOT / 'bags'
-    if local.is_dir():
-        return local
-    share = _share_dir()
-    return share / 'bags' if share else local
+    return _package_folder('bags')
 
 
-SHARED_DIR_ENV = 'GUIDANCE_SHARED_DIR'
+def launch_dir() -> Path:
+    return _package_folder('launch')
 
 
 def shared_dir() -> Path:
-    """The shared folder: $GUIDANCE_SHARED_DIR, else ../shared beside this repository, else beside
-    the local repository this one was cloned from (a clean clone made in a temporary folder)."""
-    if os.environ.get(SHARED_DIR_ENV):
-        return Path(os.environ[SHARED_DIR_ENV])
-    beside = _SOURCE_ROOT.parent / 'shared'
-    if beside.is_dir():
-        return beside
-    origin = _local_origin()
-    return origin.parent / 'shared' if origin and (origin.parent / 'shared').is_dir() else beside
-
-
-@functools.lru_cache(maxsize=1)
-def _local_origin() -> Path | None:
-    """The remote 'origin' of this source tree when it is a folder on this machine."""
-    try:
-        url = subprocess.run(['git', '-C', str(_SOURCE_ROOT), 'config', '--get', 'remote.origin.url'],
-                             capture_output=True, text=True, timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-    path = Path(url.removeprefix('file://')) if url and '://' not in url.replace('file://', '') else None
-    return path.resolve() if path and path.is_dir() else None
+    """The shared folder: $GUIDANCE_SHARED_DIR, else ../shared beside this source tree. Only tests
+    and benchmarks use it, and they skip what needs it when it is absent (a clone on its own)."""
+    told = os.environ.get(SHARED_DIR_ENV)
+    return Path(told) if told else _SOURCE_ROOT.parent / 'shared'
 
 
 def shared_data_dir() -> Path:
-    """shared/data/real (real test frames; never copied into the repository)."""
+    """shared/data/real: the full set of real test frames."""
     return shared_dir() / 'data' / 'real'
+
+
+def real_data(name: str) -> Path:
+    """One set of real test frames: the repository's own copy (test/data/real/<name>, the sets whose
+    licences allow it, with their SOURCE.md), else the shared folder's."""
+    own = _SOURCE_ROOT / 'test' / 'data' / 'real' / name
+    return own if own.is_dir() else shared_data_dir() / name
+
+
+def real_data_sets() -> list[Path]:
+    """Every set of real test frames: the repository's own, then the shared folder's other ones."""
+    own_root = _SOURCE_ROOT / 'test' / 'data' / 'real'
+    own = sorted(p for p in own_root.iterdir() if p.is_dir()) if own_root.is_dir() else []
+    shared = sorted(p for p in shared_data_dir().iterdir() if p.is_dir()) if shared_data_dir().is_dir() else []
+    return own + [p for p in shared if p.name not in {o.name for o in own}]
 
 
 def check_contract_tool() -> Path:

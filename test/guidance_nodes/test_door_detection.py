@@ -398,7 +398,7 @@ def test_bundled_door_bags_have_no_false_door():
     assert found > 0
 
 
-CORRIDOR = paths.shared_data_dir() / 'ocam_corridor_komatsu'
+CORRIDOR = paths.real_data('ocam_corridor_komatsu')
 
 
 @pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')

@@ -16,7 +16,7 @@ from guidance_nodes.floor_expansion import (ExpansionOptions, FloorExpander, bor
                                             working_grid)
 from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.floor_plane import FloorEstimator
-from guidance_nodes.paths import default_rig_file, shared_data_dir
+from guidance_nodes.paths import default_rig_file, real_data
 from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig, load_rig
 
 EVIDENCE = Path('/tmp/floor_evidence')
@@ -378,7 +378,7 @@ def test_a_sunlit_patch_on_a_grey_floor_between_grey_walls_stays_floor(rig):
 
 # ----------------------------------------------------------------------------- a real fisheye
 
-KOMATSU = shared_data_dir() / 'ocam_corridor_komatsu'
+KOMATSU = real_data('ocam_corridor_komatsu')
 # The stated plane: the camera looks horizontally (horizon through the image centre) 0.6 m above
 # the floor (from the end door: 2.0 m tall, its foot 13.5 deg below and top 31.5 deg above the
 # horizon give h / (2 - h) = tan 13.5 / tan 31.5).

@@ -13,7 +13,7 @@ from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes import floor_plane
 from guidance_nodes.floor_plane import (FloorEstimator, FloorTracker, MountPrior, PlaneOptions, classify_depth,
                                         find_floor, track_floor)
-from guidance_nodes.paths import shared_data_dir
+from guidance_nodes.paths import real_data
 
 XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
 EVIDENCE = Path('/tmp/floor_evidence')
@@ -234,8 +234,8 @@ def test_estimator_searches_every_nth_frame_and_after_a_gap(monkeypatch):
 
 # ----------------------------------------------------------------------------- real RGB-D frames
 
-REAL = shared_data_dir()
-needs_real = pytest.mark.skipif(not REAL.is_dir(), reason=f'real data folder {REAL} is absent')
+needs_real = pytest.mark.skipif(not real_data('open3d_rgbd').is_dir(), reason='no real RGB-D frames '
+                                f"(test/data/real or {real_data('open3d_rgbd').parent})")
 PRIMESENSE = PinholeModel(width=640, height=480, fx=525.0, fy=525.0, cx=319.5, cy=239.5)
 
 
@@ -250,7 +250,7 @@ def _nyu_depth(path: Path) -> np.ndarray:
 
 
 def _read(folder: str, name: str) -> np.ndarray:
-    image = cv2.imread(str(REAL / folder / name), cv2.IMREAD_UNCHANGED)
+    image = cv2.imread(str(real_data(folder) / name), cv2.IMREAD_UNCHANGED)
     assert image is not None, f'cannot read {folder}/{name}'
     return image
 
@@ -267,7 +267,7 @@ REAL_FRAMES = {
     'tum': (lambda: _read('open3d_rgbd', 'TUM_depth.png') / 5000.0, ('open3d_rgbd', 'TUM_color.png'),
             PRIMESENSE, 30, 1.80),
     'sun': (_sun_depth, ('open3d_rgbd', 'SUN_color.jpg'), PRIMESENSE, 5, 1.12),
-    'nyu': (lambda: _nyu_depth(REAL / 'open3d_rgbd' / 'NYU_depth.pgm'), ('open3d_rgbd', 'NYU_color.ppm'),
+    'nyu': (lambda: _nyu_depth(real_data('open3d_rgbd') / 'NYU_depth.pgm'), ('open3d_rgbd', 'NYU_color.ppm'),
             PRIMESENSE, 15, 1.61),
     'cape': (lambda: _read('cape_tunnel', 'depth_0.png') / 1000.0, ('cape_tunnel', 'rgb_0.png'),
              PinholeModel(640, 480, 575.92685448804468, 576.40791601093247, 315.15026356388171,
@@ -281,7 +281,7 @@ REAL_FRAMES = {
 
 def _evidence(name: str, depth: np.ndarray, colour, mask: np.ndarray, plane: FloorPlane) -> None:
     EVIDENCE.mkdir(parents=True, exist_ok=True)
-    if colour is None:
+    if colour is None or not (real_data(colour[0]) / colour[1]).is_file():   # colour not kept in test/data
         grey = np.nan_to_num(np.clip(depth / 5.0 * 255, 0, 255)).astype(np.uint8)
         image = cv2.applyColorMap(grey, cv2.COLORMAP_BONE)
     else:

@@ -205,7 +205,7 @@ def test_the_cell_to_pixel_lookup_matches_the_equidistant_model():
 
 
 def test_the_cell_to_pixel_lookup_matches_an_ocam_model():
-    calib = paths.shared_data_dir() / 'ocam_corridor_komatsu'
+    calib = paths.real_data('ocam_corridor_komatsu')
     files = sorted(calib.glob('calib_results*.txt')) if calib.is_dir() else []
     if not files:
         pytest.skip(f'real OCamCalib data not found in {calib}')

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from guidance_nodes.errors import RigError
-from guidance_nodes.paths import default_rig_file, shared_data_dir
+from guidance_nodes.paths import default_rig_file, real_data
 from guidance_nodes.rig import load_rig, rig_from_dict, rig_to_dict, save_rig
 
 
@@ -75,7 +75,7 @@ def test_save_and_load_round_trip(tmp_path):
 
 
 def test_ocam_rig_resolves_and_copies_its_calibration(tmp_path, rig_dict):
-    calib = shared_data_dir() / 'ocam_corridor_komatsu' / 'calib_results_0.txt'
+    calib = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     if not calib.is_file():
         pytest.skip(f'real OCamCalib file not present: {calib}')
     rig_dict['fisheye'] = dict(frame_id='fisheye_optical_frame', width=1600, height=1600,

@@ -5,13 +5,12 @@ import cv2
 import numpy as np
 import pytest
 
-from guidance_nodes.paths import shared_data_dir
+from guidance_nodes.paths import real_data
 from msg_adapters import (array_to_image, colour_image_to_bgr, depth_to_metres, image_to_array,
                           make_header)
 
-DATA = shared_data_dir()
-FISHEYE_JPEG = DATA / 'ocam_corridor_komatsu' / 'img0.jpg'
-TUM_DEPTH = DATA / 'open3d_rgbd' / 'TUM_depth.png'
+FISHEYE_JPEG = real_data('ocam_corridor_komatsu') / 'img0.jpg'
+TUM_DEPTH = real_data('open3d_rgbd') / 'TUM_depth.png'
 
 
 @pytest.mark.skipif(not FISHEYE_JPEG.is_file(), reason=f'real fisheye frame absent ({FISHEYE_JPEG})')

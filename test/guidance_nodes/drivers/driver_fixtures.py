@@ -96,9 +96,8 @@ def colour_frames(count: int, *, seed: int, width: int = 1280, height: int = 960
 
 def real_frames() -> tuple[np.ndarray, np.ndarray] | None:
     """A real depth frame (mm, 640x480) and a real fisheye image cut to the rig's 1280x960."""
-    root = paths.shared_data_dir()
-    depth = cv2.imread(str(root / 'cape_tunnel' / 'depth_0.png'), cv2.IMREAD_UNCHANGED)
-    fisheye = cv2.imread(str(root / 'ocam_corridor_komatsu' / 'img0.jpg'), cv2.IMREAD_COLOR)
+    depth = cv2.imread(str(paths.real_data('cape_tunnel') / 'depth_0.png'), cv2.IMREAD_UNCHANGED)
+    fisheye = cv2.imread(str(paths.real_data('ocam_corridor_komatsu') / 'img0.jpg'), cv2.IMREAD_COLOR)
     if depth is None or fisheye is None:
         return None
     fisheye = cv2.resize(fisheye[200:1400], (1280, 960), interpolation=cv2.INTER_AREA)   # 4:3 band
@@ -116,7 +115,7 @@ def write_input_bag(path: Path, *, captures: int, fps: float, rig_file: Path | N
     from guidance_nodes.rig import load_rig
     frames = real_frames()
     if frames is None:
-        raise FileNotFoundError(f'real frames not found under {paths.shared_data_dir()}')
+        raise FileNotFoundError(f"real frames not found in {paths.real_data('cape_tunnel')} or {paths.real_data('ocam_corridor_komatsu')}")
     depth0, fisheye0 = frames
     rig_file = rig_file or paths.default_rig_file()
     rig = load_rig(rig_file)

@@ -9,11 +9,10 @@ import pytest
 from guidance_nodes.geometry.camera_models import (EquidistantModel, OcamModel, PinholeModel, fisheye_model,
                                           depth_model, ocam_cam2world, ocam_world2cam, read_ocam_calib)
 from guidance_nodes.errors import CalibrationError
-from guidance_nodes.paths import default_rig_file, shared_data_dir
+from guidance_nodes.paths import default_rig_file, real_data, real_data_sets
 from guidance_nodes.rig import load_rig
 
-REAL = shared_data_dir()
-OCAM_FILES = sorted(REAL.glob('*/calib_results*.txt')) if REAL.is_dir() else []
+OCAM_FILES = [f for folder in real_data_sets() for f in sorted(folder.glob('calib_results*.txt'))]
 
 
 def _rig_models():
@@ -40,7 +39,7 @@ def test_round_trip_over_the_whole_field_of_view(model):
     assert _round_trip_error(model) < 0.01
 
 
-@pytest.mark.skipif(not OCAM_FILES, reason='no real OCamCalib files in ../shared/data/real')
+@pytest.mark.skipif(not OCAM_FILES, reason='no real OCamCalib files (test/data/real, shared/data/real)')
 @pytest.mark.parametrize('path', OCAM_FILES, ids=[f.parent.name for f in OCAM_FILES])
 def test_ocam_round_trip_on_real_calibrations(path):
     model = OcamModel(calib=read_ocam_calib(path), fov_deg=185)
@@ -95,9 +94,9 @@ def test_pinhole_backproject_matches_unproject():
     assert np.isnan(points[0, 0]).all()
 
 
-@pytest.mark.skipif(not OCAM_FILES, reason='no real OCamCalib files in ../shared/data/real')
+@pytest.mark.skipif(not OCAM_FILES, reason='no real OCamCalib files (test/data/real, shared/data/real)')
 def test_ocam_matches_the_reference_formulas_on_a_real_file():
-    path = REAL / 'ocam_corridor_komatsu' / 'calib_results_0.txt'
+    path = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     calib = read_ocam_calib(path)
     assert calib.pol[0] == pytest.approx(-4.714441e+02) and len(calib.invpol) == 10
     assert (calib.xc, calib.yc, calib.height, calib.width) == (794.308657, 798.175741, 1600, 1600)

@@ -16,7 +16,7 @@ from rosbags.highlevel import AnyReader
 from guidance_nodes import topics
 from msg_adapters import ROSBAGS, colour_image_to_bgr
 
-from guidance_nodes.paths import bags_dir, default_rig_file, shared_data_dir
+from guidance_nodes.paths import bags_dir, default_rig_file, real_data
 from guidance_nodes.rig import load_rig
 from guidance_nodes.sim import cli
 from guidance_nodes.sim.cases import get_case
@@ -115,7 +115,7 @@ def test_list_names_every_case_and_usage_errors_exit_2(capsys):
 
 
 def test_an_ocam_rig_renders_through_its_own_model(tmp_path):
-    calib = shared_data_dir() / 'ocam_corridor_komatsu' / 'calib_results_0.txt'
+    calib = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     if not calib.is_file():
         pytest.skip(f'no OCamCalib file at {calib} (shared real data absent)')
     shutil.copy(calib, tmp_path / calib.name)
