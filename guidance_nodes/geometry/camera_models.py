@@ -84,7 +84,9 @@ def _mark_invalid(values: np.ndarray, valid: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class PinholeModel(CameraModel):
+class FocalModel(CameraModel):
+    """A model with focal lengths and a principal point in pixels (every one here but OCamCalib's)."""
+
     width: int
     height: int
     fx: float
@@ -92,6 +94,9 @@ class PinholeModel(CameraModel):
     cx: float
     cy: float
 
+
+@dataclass(frozen=True, eq=False)
+class PinholeModel(FocalModel):
     @property
     def max_angle_rad(self) -> float:
         corner = math.hypot(max(self.cx, self.width - self.cx) / self.fx,
@@ -133,15 +138,9 @@ class PinholeModel(CameraModel):
 
 
 @dataclass(frozen=True, eq=False)
-class EquidistantModel(CameraModel):
+class EquidistantModel(FocalModel):
     """Kannala-Brandt: theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8)."""
 
-    width: int
-    height: int
-    fx: float
-    fy: float
-    cx: float
-    cy: float
     k: tuple[float, float, float, float]
     fov_deg: float
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from guidance_nodes.geometry.camera_models import CameraModel, _as_pixels, _as_points, _mark_invalid
+from guidance_nodes.geometry.camera_models import FocalModel, _as_pixels, _as_points, _mark_invalid
 
 _NEWTON_STEPS = 20
 _CONVERGED = 1e-10   # normalised image coordinates: ~1e-7 px at a focal length of 1000 px
@@ -34,13 +34,7 @@ def _limit_rad(cos_limit: float) -> float:
 
 
 @dataclass(frozen=True, eq=False)
-class DoubleSphereModel(CameraModel):
-    width: int
-    height: int
-    fx: float
-    fy: float
-    cx: float
-    cy: float
+class DoubleSphereModel(FocalModel):
     xi: float
     alpha: float
     fov_deg: float
@@ -135,13 +129,7 @@ def _unfolded(m: np.ndarray, coeffs: tuple[float, float, float, float]) -> np.nd
 
 
 @dataclass(frozen=True, eq=False)
-class UnifiedModel(CameraModel):
-    width: int
-    height: int
-    fx: float
-    fy: float
-    cx: float
-    cy: float
+class UnifiedModel(FocalModel):
     xi: float
     radtan: tuple[float, float, float, float]
     fov_deg: float
