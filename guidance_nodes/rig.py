@@ -126,8 +126,9 @@ class _Validator:
 
     def four_numbers(self, data: dict, section: str, key: str, names: str) -> tuple[float, float, float, float]:
         value = data.get(key, [0.0, 0.0, 0.0, 0.0])
-        if (not isinstance(value, list) or len(value) != 4
-                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in value)):
+        numbers = isinstance(value, list) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in value)
+        if not numbers or len(value) != 4:
             raise self.fail(f'{section}.{key}', f'must be a list of 4 numbers ({names})', value)
         return tuple(float(x) for x in value)
 

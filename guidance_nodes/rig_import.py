@@ -140,7 +140,8 @@ def read_basalt_calibration(path: Path) -> list[CalibratedCamera]:
         data = json.loads(path.read_text())['value0']
         poses, intrinsics, sizes = data['T_imu_cam'], data['intrinsics'], data['resolution']
     except (OSError, ValueError, KeyError, TypeError) as err:
-        raise _fail(path, f'not a Basalt calibration.json (value0 with T_imu_cam, intrinsics, resolution): {err}') from None
+        raise _fail(path, 'not a Basalt calibration.json (value0 with T_imu_cam, intrinsics, resolution): '
+                          f'{err}') from None
     if not len(poses) == len(intrinsics) == len(sizes) or not poses:
         raise _fail(path, 'T_imu_cam, intrinsics and resolution must list the same cameras')
     cameras = []

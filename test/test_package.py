@@ -61,9 +61,11 @@ def _third_party_imports() -> set[str]:
 def test_what_the_code_imports_is_declared():
     exec_depends = _depends()['exec_depend']
     imports = _third_party_imports()
-    assert imports <= set(IMPORT_KEYS) | ROS_IMPORTS, f'imports without a rule here: {imports - set(IMPORT_KEYS) - ROS_IMPORTS}'
+    unruled = imports - set(IMPORT_KEYS) - ROS_IMPORTS
+    assert not unruled, f'imports without a rule here: {unruled}'
     missing = sorted(m for m in imports & ROS_IMPORTS if m not in exec_depends)
-    missing += sorted(IMPORT_KEYS[m] for m in imports & set(IMPORT_KEYS) if IMPORT_KEYS[m] and IMPORT_KEYS[m] not in exec_depends)
+    keys = {IMPORT_KEYS[m] for m in imports & set(IMPORT_KEYS) if IMPORT_KEYS[m]}
+    missing += sorted(keys - exec_depends)
     assert not missing, missing
     readme = (ROOT / 'README.md').read_text()
     assert all('pip install' in readme and m in readme for m, key in IMPORT_KEYS.items() if key is None)

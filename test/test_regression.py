@@ -157,7 +157,8 @@ def test_every_recording_carries_the_tf_tree(replayed):
     for name, (_in_bag, out_bag, _stats, _ev) in cases.items():
         with AnyReader([out_bag]) as reader:
             by_topic = {c.topic: c for c in reader.connections}
-            read = {topic: [reader.deserialize(raw, conn.msgtype) for _c, _t, raw in reader.messages(connections=[conn])]
+            read = {topic: [reader.deserialize(raw, conn.msgtype)
+                            for _c, _t, raw in reader.messages(connections=[conn])]
                     for topic, conn in by_topic.items() if topic in ('/tf', '/tf_static', '/floor/plane')}
         static = [(t.header.frame_id, t.child_frame_id) for m in read.get('/tf_static', []) for t in m.transforms]
         assert static == [('camera_depth_optical_frame', 'fisheye_optical_frame')], (name, static)

@@ -115,7 +115,8 @@ def write_input_bag(path: Path, *, captures: int, fps: float, rig_file: Path | N
     from guidance_nodes.rig import load_rig
     frames = real_frames()
     if frames is None:
-        raise FileNotFoundError(f"real frames not found in {paths.real_data('cape_tunnel')} or {paths.real_data('ocam_corridor_komatsu')}")
+        raise FileNotFoundError(f"real frames not found in {paths.real_data('cape_tunnel')} or "
+                                f"{paths.real_data('ocam_corridor_komatsu')}")
     depth0, fisheye0 = frames
     rig_file = rig_file or paths.default_rig_file()
     rig = load_rig(rig_file)

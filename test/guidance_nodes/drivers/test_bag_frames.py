@@ -11,7 +11,8 @@ from guidance_nodes.drivers.bag_frames import BagFrameSource
 from guidance_nodes.drivers.source import SourceUnavailable
 from driver_fixtures import real_frames, write_input_bag
 
-pytestmark = pytest.mark.skipif(real_frames() is None, reason=f"real frames missing in {paths.real_data('cape_tunnel')}")
+pytestmark = pytest.mark.skipif(real_frames() is None,
+                                reason=f"real frames missing in {paths.real_data('cape_tunnel')}")
 FPS = 20.0
 
 

@@ -29,7 +29,8 @@ from guidance_nodes.launcher.record import RecordError
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'drivers'))
 from driver_fixtures import Probe, real_frames, write_input_bag  # noqa: E402
 
-pytestmark = pytest.mark.skipif(real_frames() is None, reason=f"real frames missing in {paths.real_data('cape_tunnel')}")
+pytestmark = pytest.mark.skipif(real_frames() is None,
+                                reason=f"real frames missing in {paths.real_data('cape_tunnel')}")
 FPS = 5.0
 CAPTURES = 5
 

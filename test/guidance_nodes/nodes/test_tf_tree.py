@@ -128,7 +128,8 @@ def test_floor_plane_publishes_the_tf_tree_to_a_subscriber_over_dds():
         publishers = {topic: sorted(i.node_name for i in watcher.node.get_publishers_info_by_topic(topic))
                       for topic in topics.TF_TOPICS}
         assert publishers == {topics.TF_STATIC: ['floor_plane'], topics.TF: ['floor_plane']}
-        print(f'tf tree: {rig.depth.frame_id} -> {rig.fisheye.frame_id} on /tf_static by {publishers[topics.TF_STATIC]}; '
+        print(f'tf tree: {rig.depth.frame_id} -> {rig.fisheye.frame_id} on /tf_static by '
+              f'{publishers[topics.TF_STATIC]}; '
               f'{topics.DEPTH_FRAME} -> {topics.FOOTPRINT_FRAME} on /tf by {publishers[topics.TF]}, '
               f'{len(tf)} of {len(frames)} captures')
     finally:
