@@ -122,8 +122,9 @@ def messages(path: Path | str, topics: Iterable[str] | None = None, *,
         try:
             for conn, log_ns, raw in reader.messages(connections=connections):
                 data = raw if isinstance(raw, bytes) else bytes(raw)
-                yield BagMessage(conn.topic, conn.msgtype, _stamp(path, conn.topic, data, log_ns, stamped[conn.msgtype]),
-                                 data, log_ns, reader.deserialize(data, conn.msgtype) if deserialise else None)
+                stamp_ns = _stamp(path, conn.topic, data, log_ns, stamped[conn.msgtype])
+                yield BagMessage(conn.topic, conn.msgtype, stamp_ns, data, log_ns,
+                                 reader.deserialize(data, conn.msgtype) if deserialise else None)
         except BagError:
             raise
         except Exception as err:   # damage past the index shows only while reading

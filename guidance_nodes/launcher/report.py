@@ -44,8 +44,8 @@ def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list
     lines += ['', 'P, R: floor precision and recall over fisheye pixels against the simulated truth; '
               'AR = A2 / A1 (floor area after expansion over floor area from depth alone); sectors: share of '
               'sectors whose spoken distance bin equals the truth\'s; grid IoU: free cells of /free_space/grid against '
-              'the simulator\'s walkable cells in the fisheye\'s view (from the scene\'s geometry); latency: capture published to its '
-              '/guidance/sectors.', '', '![contact sheet](contact_sheet.png)', '']
+              'the simulator\'s walkable cells in the fisheye\'s view (from the scene\'s geometry); '
+              'latency: capture published to its /guidance/sectors.', '', '![contact sheet](contact_sheet.png)', '']
     for c in cases:
         ev = c.evaluation
         lines += [f'## {ev.case}', '']

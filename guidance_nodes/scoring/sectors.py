@@ -1,4 +1,4 @@
-"""Sector and free-space scores against ground truth: bin agreement, and free-cell IoU with the simulator's walkable cells."""
+"""Sector and grid scores against ground truth: bin agreement; free-cell IoU with the simulator's walkable cells."""
 from __future__ import annotations
 
 from dataclasses import dataclass

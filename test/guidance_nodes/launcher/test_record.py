@@ -65,7 +65,8 @@ def test_outputs_are_recorded_exactly_with_their_types_and_the_rig(tmp_path, ros
         grid.info.width, grid.info.height, grid.info.resolution = 4, 3, 0.05
         grid.data = [0, 100, -1, 0] * 3
         grid_pub.publish(grid)
-        time.sleep(0.02)   # keep-last-1 grid: one at a time, as the graph publishes it
+        # keep-last-1 grid: the next only once this one is recorded (the graph publishes one per capture)
+        assert _wait(lambda: recorder.counts['/free_space/grid'] == i + 1)
     cmd_pub.publish(String(data='Front 7'))
     assert _wait(lambda: recorder.counts['/guidance/sectors'] == 5 and recorder.counts['/guidance/command'] == 1
                  and recorder.counts['/free_space/grid'] == 5)
