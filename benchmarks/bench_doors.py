@@ -124,7 +124,7 @@ def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path 
     from rclpy.serialization import deserialize_message, serialize_message
     from sensor_msgs.msg import CompressedImage, Image
     from guidance_nodes.geometry.camera_models import depth_model
-    from guidance_nodes.floor_expansion import FloorExpander
+    from guidance_nodes.floor_expansion.expander import FloorExpander
     from guidance_nodes.geometry.floor_frame import footprint_transform
     from guidance_nodes.floor_plane import classify_depth, find_floor
     from msg_adapters import colour_image_to_bgr, depth_to_metres, make_header, matrix_to_transform

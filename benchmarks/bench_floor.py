@@ -30,7 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths, topics   # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
-from guidance_nodes.floor_expansion import FloorExpander   # noqa: E402
+from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402
 from guidance_nodes.scoring.floor import TABLE_HEADER, aggregate, as_mask, score_frame, table_row   # noqa: E402

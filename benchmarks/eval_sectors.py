@@ -30,7 +30,7 @@ from bench_doors import nearest_item  # noqa: E402
 
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
-from guidance_nodes.floor_expansion import FloorExpander  # noqa: E402
+from guidance_nodes.floor_expansion.expander import FloorExpander  # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator  # noqa: E402
 from guidance_nodes.free_space import GridSpec, compute_free_space  # noqa: E402
 from guidance_nodes.rig import load_rig  # noqa: E402

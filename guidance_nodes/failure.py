@@ -28,6 +28,7 @@ class Reason(Enum):
     BAD_DEPTH_MASK = 'bad_depth_mask'         # the depth floor mask does not fit the rig
     NO_SEED = 'no_seed'                       # the depth floor seeds nothing in the fisheye
     NO_FLOOR = 'no_floor'                     # no floor in the expanded mask
+    OPTIONS_CHANGED = 'options_changed'       # inputs prepared with options changed since (one frame)
     # doors
     CAMERA_HEIGHT = 'camera_height'           # the plane puts the camera at an implausible height
     NO_FLOOR_BOUNDARY = 'no_floor_boundary'   # no floor boundary in view

@@ -152,7 +152,7 @@ def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:
 def _areas(out: dict, expanded: dict[int, np.ndarray], rig) -> tuple[float, float]:
     """Mean A1 (depth floor) and mean A2 (expanded floor) in m^2 over frames with a plane."""
     from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
-    from guidance_nodes.floor_expansion import ray_plane_cosines, working_grid
+    from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines, working_grid
     from guidance_nodes.geometry.floor_frame import plane_from_footprint
     from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2
     from msg_adapters import image_to_array, transform_to_matrix

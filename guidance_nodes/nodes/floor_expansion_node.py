@@ -19,10 +19,12 @@ from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.floor_expansion import ExpansionOptions, ExpansionResult, FloorExpander, Superpixels
+from guidance_nodes.floor_expansion.expander import ExpansionResult, FloorExpander
+from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
+from guidance_nodes.floor_expansion.superpixels import Superpixels
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
@@ -30,49 +32,11 @@ from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_
                           image_to_array, make_header, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
 
-DEFAULTS = ExpansionOptions()
+# The node's own parameters; the expander's options are declared from ExpansionOptions (declare_options).
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'depth outputs pair with a fisheye frame stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a fisheye frame waits for its depth outputs'),
-    ParamSpec('work_scale', DEFAULTS.work_scale, 'process the fisheye image at 1/work_scale'),
-    ParamSpec('superpixels', DEFAULTS.superpixels, 'SEEDS superpixels asked for'),
-    ParamSpec('seeds_iterations', DEFAULTS.seeds_iterations, 'SEEDS iterations per frame'),
-    ParamSpec('similarity_min', DEFAULTS.similarity_min, 'Bhattacharyya coefficient to a seed histogram to join'),
-    ParamSpec('adaptive_slack', DEFAULTS.adaptive_slack, 'or as alike as seed superpixels are, less this'),
-    ParamSpec('neighbour_similarity_min', DEFAULTS.neighbour_similarity_min, 'or this close to the floor neighbour'),
-    ParamSpec('value_ratio', DEFAULTS.value_ratio, 'brightness within the seed range widened by this factor'),
-    ParamSpec('achromatic_value_bins', DEFAULTS.achromatic_value_bins, 'brightness bins for greyish pixels (0: H-S only)'),
-    ParamSpec('achromatic_tint_bins', DEFAULTS.achromatic_tint_bins, 'coarse hues kept by greyish pixels (0: off)'),
-    ParamSpec('achromatic_tint_saturation_min', DEFAULTS.achromatic_tint_saturation_min,
-              'saturation (0..255) a greyish pixel needs to keep its tint'),
-    ParamSpec('bin_smoothing', DEFAULTS.bin_smoothing, "share of a histogram bin's count spread to each neighbour"),
-    ParamSpec('neighbour_value_ratio', DEFAULTS.neighbour_value_ratio, 'or brightness this close to the floor neighbour'),
-    ParamSpec('watershed', DEFAULTS.watershed, 'where colour is ambiguous, let a watershed find the floor edge'),
-    ParamSpec('watershed_contrast', DEFAULTS.watershed_contrast, 'ambiguous below this seed-vs-above-horizon contrast'),
-    ParamSpec('horizon_margin_deg', DEFAULTS.horizon_margin_deg, 'floor rays point at least this far below the horizon'),
-    ParamSpec('obstacle_dilate_px', DEFAULTS.obstacle_dilate_px, 'grow the floor removed under obstacles (working px)'),
-    ParamSpec('body_radius_m', DEFAULTS.body_radius_m, "the wearer's body behind the rig, a cylinder (0: off)"),
-    ParamSpec('body_offset_m', DEFAULTS.body_offset_m, "its axis this far behind the camera's foot point"),
-    ParamSpec('max_area_distance_m', DEFAULTS.max_area_distance_m, 'floor further than this is not counted in A1/A2'),
-    ParamSpec('obstacle_min_height_m', DEFAULTS.obstacle_min_height_m, 'obstacle points lower than this are ignored'),
-    ParamSpec('watershed_near_m', DEFAULTS.watershed_near_m, 'the watershed also starts from grown floor this near'),
-    ParamSpec('watershed_far_contrast', DEFAULTS.watershed_far_contrast,
-              '... and from grown floor far ahead this unlike what lies above the horizon (-1: off)'),
-    ParamSpec('watershed_far_max_m', DEFAULTS.watershed_far_max_m, '... up to this far (m)'),
-    ParamSpec('border_band_px', DEFAULTS.border_band_px, 'floor-coloured band joined at the floor border (px)'),
-    ParamSpec('border_completion', DEFAULTS.border_completion,
-              "refused superpixels on the floor's border give their floor-coloured pixels (far ahead)"),
-    ParamSpec('border_min_m', DEFAULTS.border_min_m, '... at least this far ahead (m; 0: anywhere)'),
-    ParamSpec('border_cone_deg', DEFAULTS.border_cone_deg, "... within this bearing of the camera's view direction"),
-    ParamSpec('border_rings', DEFAULTS.border_rings, '... ring after ring of superpixels, at most this many'),
-    ParamSpec('shadow_near_m', DEFAULTS.shadow_near_m,
-              "the wearer's shadow: enclosed pockets of the floor's chromaticity this near join (m; 0: off)"),
-    ParamSpec('shadow_chroma_max', DEFAULTS.shadow_chroma_max, "... their chromaticity this close to the floor's (L1)"),
-    ParamSpec('shadow_open_share', DEFAULTS.shadow_open_share, '... at most this share of their border open'),
-    ParamSpec('far_pockets', DEFAULTS.far_pockets,
-              "a lamp's bright band far ahead: pockets of the floor's chromaticity between floor join"),
-    ParamSpec('far_open_share', DEFAULTS.far_open_share, '... at most this share of their border open'),
 )
 
 
@@ -96,8 +60,7 @@ class FloorExpansionNode(Node):
         super().__init__(self.NODE_NAME)
         self.p = p = declare_parameters(self, PARAMS)
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
-        tuned = {spec.name: getattr(p, spec.name) for spec in PARAMS if hasattr(DEFAULTS, spec.name)}
-        options = ExpansionOptions(**tuned)
+        options = declare_options(self, ExpansionOptions(), on_change=self._options_changed)
         self.expander = FloorExpander(self.rig, options=options)
         self.health = NodeHealth(self, 'floor expansion')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
@@ -118,6 +81,19 @@ class FloorExpansionNode(Node):
         self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
         self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
+
+    def _options_changed(self, options: ExpansionOptions) -> None:
+        """A runtime parameter change: a new expander, swapped in on the floor worker between two frames.
+
+        A frame whose superpixels the old expander made, answered by the new one, gets an all-zero
+        mask (Reason.OPTIONS_CHANGED) when the change was to the superpixels, colours or work scale.
+        """
+        expander = FloorExpander(self.rig, options=options)
+        self._floor_worker.submit(self._use_expander, expander)
+
+    def _use_expander(self, expander: FloorExpander) -> None:
+        self.expander = expander
+        self.get_logger().info('expansion options changed: new expander in use')
 
     def _on_plane(self, msg: TransformStamped) -> None:
         self._store(self.planes, msg, '/floor/plane', transform_to_floor_plane)

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from guidance_nodes.floor_expansion import ray_plane_cosines, working_grid
+from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines, working_grid
 from guidance_nodes.geometry.camera_models import PinholeModel, fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.plane_area import (area_on_plane_m2, model_floor_area_m2, pinhole_floor_area_m2,

@@ -1,0 +1,122 @@
+"""SEEDS superpixels of the working image, their colour histograms, brightness and adjacency."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from guidance_nodes.floor_expansion.colour_bins import colour_bins, label_histograms, smooth_histograms
+from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions, SuperpixelOptions
+from guidance_nodes.floor_expansion.working_grid import WorkingGrid
+
+
+@dataclass(frozen=True, eq=False)
+class Superpixels:
+    """One image's superpixels and what region growing needs of them."""
+
+    labels: np.ndarray       # (h, w) int32
+    count: int
+    area: np.ndarray         # (L,) pixels
+    bins: np.ndarray         # (h, w) colour bin of every pixel
+    n_bins: int
+    roots: np.ndarray        # (L, n_bins) square roots of the normalised colour histograms, smoothed
+    sharp_roots: np.ndarray  # (L, n_bins) the same unsmoothed (to tell floor from what is surely not)
+    value_image: np.ndarray  # (h, w) uint8 HSV value (brightness)
+    value: np.ndarray        # (L,) mean brightness
+    small: np.ndarray        # (h, w, 3) the working-resolution BGR image
+    starts: np.ndarray       # (L + 1,) CSR adjacency of the superpixels (see adjacency)
+    neighbours: np.ndarray
+    prepare_ms: float = 0.0  # what computing all this took
+    recipe: tuple = ()       # the options they were made with (superpixel_recipe)
+
+    def share(self, mask: np.ndarray) -> np.ndarray:
+        """Share of each superpixel's pixels inside mask (h, w) bool."""
+        return np.bincount(self.labels.ravel()[mask.ravel()], minlength=self.count) / self.area
+
+
+def superpixel_recipe(options: ExpansionOptions) -> tuple:
+    """The options superpixels depend on: those made with other ones do not fit this expander."""
+    return options.geometry.work_scale, options.superpixels, options.colour
+
+
+class SuperpixelEngine:
+    """SEEDS superpixels for one image size (the OpenCV object is built once and reused)."""
+
+    def __init__(self, width: int, height: int, options: SuperpixelOptions) -> None:
+        self.options = options
+        self._seeds = cv2.ximgproc.createSuperpixelSEEDS(
+            width, height, 3, options.count, options.levels, options.prior, options.histogram_bins, False)
+
+    def labels(self, image: np.ndarray) -> tuple[np.ndarray, int]:
+        """Labels (h, w) int32 and their count, for a 3-channel uint8 image of this engine's size."""
+        self._seeds.iterate(image, self.options.iterations)
+        return self._seeds.getLabels(), int(self._seeds.getNumberOfSuperpixels())
+
+
+def adjacency(labels: np.ndarray, n_labels: int) -> tuple[np.ndarray, np.ndarray]:
+    """CSR adjacency of superpixels (4-neighbouring pixels with different labels): (starts, neighbours)."""
+    flat = labels.ravel()
+    w = labels.shape[1]
+    right = np.flatnonzero(labels[:, :-1] != labels[:, 1:])
+    right += right // (w - 1)          # index of the left pixel in the whole image
+    down = np.flatnonzero(labels[:-1] != labels[1:])
+    a = np.concatenate([flat[right], flat[down]]).astype(np.int64)
+    b = np.concatenate([flat[right + 1], flat[down + w]]).astype(np.int64)
+    touching = np.zeros(n_labels * n_labels, bool)
+    touching[a * n_labels + b] = True
+    touching[b * n_labels + a] = True
+    src, dst = np.nonzero(touching.reshape(n_labels, n_labels))
+    return np.searchsorted(src, np.arange(n_labels + 1)), dst
+
+
+def touching(selected: np.ndarray, starts: np.ndarray, neighbours: np.ndarray) -> np.ndarray:
+    """Superpixels adjacent to a selected one (CSR adjacency)."""
+    src = np.repeat(np.arange(len(starts) - 1), np.diff(starts))
+    out = np.zeros(len(selected), bool)
+    out[neighbours[selected[src]]] = True
+    return out
+
+
+class SuperpixelMaker:
+    """Makes the Superpixels of one rig's fisheye images (prepare's work)."""
+
+    def __init__(self, grid: WorkingGrid, options: ExpansionOptions) -> None:
+        self.grid = grid
+        self.options = options
+        h, w = grid.shape
+        # SEEDS runs over the columns the image circle spans (nothing outside it is floor).
+        cols = np.flatnonzero(grid.valid.any(axis=0))
+        self._columns = (int(cols[0]), int(cols[-1]) + 1) if len(cols) else (0, w)
+        self._engine = SuperpixelEngine(self._columns[1] - self._columns[0], h, options.superpixels)
+
+    def make(self, bgr: np.ndarray) -> Superpixels:
+        """Superpixels of a full-size fisheye BGR image, computed at working resolution."""
+        o = self.options
+        scale = o.geometry.work_scale
+        t0 = time.perf_counter()
+        h, w = self.grid.shape
+        small = cv2.resize(bgr[:h * scale, :w * scale], (w, h), interpolation=cv2.INTER_AREA)
+        hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
+        c0, c1 = self._columns
+        labels, count = self._engine.labels(cv2.cvtColor(np.ascontiguousarray(small[:, c0:c1]), cv2.COLOR_BGR2Lab))
+        if (c0, c1) != (0, w):
+            labels = cv2.copyMakeBorder(labels, 0, 0, c0, w - c1, cv2.BORDER_REPLICATE)
+        bins, n_bins = colour_bins(hsv, o.colour)
+        flat = labels.ravel()
+        area = np.maximum(np.bincount(flat, minlength=count), 1).astype(np.float32)
+        value_image = np.ascontiguousarray(hsv[..., 2])
+        value = np.bincount(flat, weights=value_image.ravel(), minlength=count) / area
+        hist = label_histograms(bins, labels, count, n_bins)
+        roots = np.sqrt(smooth_histograms(hist, o.colour))
+        sharp = roots if o.colour.bin_smoothing <= 0 or not o.colour.sharp_contrast else np.sqrt(hist)
+        # The adjacency depends on the labels only: made here, before the depth outputs come.
+        starts, neighbours = adjacency(labels, count)
+        return Superpixels(labels=labels, count=count, area=area, bins=bins, n_bins=n_bins, roots=roots,
+                           starts=starts, neighbours=neighbours, sharp_roots=sharp, value_image=value_image,
+                           value=value, small=small, prepare_ms=(time.perf_counter() - t0) * 1e3,
+                           recipe=superpixel_recipe(o))
+
+
+__all__ = ['SuperpixelEngine', 'SuperpixelMaker', 'Superpixels', 'adjacency', 'superpixel_recipe', 'touching']
