@@ -12,7 +12,8 @@ from rclpy.parameter import Parameter
 
 from guidance_nodes import paths
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
-from guidance_nodes.nodes.floor_expansion_node import FloorExpansionNode
+from guidance_nodes.nodes.floor_expansion_node import PARAMS, FloorExpansionNode
+from guidance_nodes.options import leaves
 
 SWAP_TIMEOUT_S = 10.0
 
@@ -76,3 +77,13 @@ def test_a_value_from_a_params_file_reaches_the_expander(start_node):
     node = start_node({'watershed': {'enabled': False}, 'superpixels': {'count': 600}})
     assert node.expander.options.superpixels.count == 600
     assert 'watershed' not in _step_names(node) and 'not_floor' in _step_names(node)
+
+
+def test_the_config_file_holds_only_values_that_differ_from_the_defaults():
+    config = yaml.safe_load((paths.config_dir() / 'floor_expansion.yaml').read_text())
+    values = config['floor_expansion']['ros__parameters'] or {}
+    defaults = {leaf.path: leaf.default for leaf in leaves(ExpansionOptions())}
+    defaults.update({spec.name: spec.default for spec in PARAMS})
+    for name, value in values.items():
+        assert name in defaults, f'{name} is no parameter of floor_expansion'
+        assert value != defaults[name], f'{name}: {value} is the default'
