@@ -19,6 +19,7 @@ NODES = {
 TOOLS = {
     'guidance-launch': 'guidance_nodes.launcher.cli:main',
     'guidance-sim': 'guidance_nodes.sim.cli:main',
+    'guidance-calibrate': 'guidance_nodes.calibration.cli:main',
 }
 
 setup(

@@ -31,6 +31,10 @@ class Reason(Enum):
     # doors
     CAMERA_HEIGHT = 'camera_height'           # the plane puts the camera at an implausible height
     NO_FLOOR_BOUNDARY = 'no_floor_boundary'   # no floor boundary in view
+    # extrinsic calibration (guidance-calibrate)
+    TOO_FEW_LINES = 'too_few_lines'           # fewer line correspondences than a solution needs
+    DEGENERATE_LINES = 'degenerate_lines'     # the lines leave the rotation or translation undetermined
+    NO_CAPTURES = 'no_captures'               # no usable depth + fisheye pair in the bag
     # anything else a stage refuses
     INTERNAL = 'internal'
 

@@ -254,16 +254,30 @@ def rig_to_dict(rig: Rig, *, ocam_file_name: str | None = None) -> dict:
     return out
 
 
-def save_rig(rig: Rig, path: str | Path) -> Path:
-    """Write rig.yaml; an ocam calibration file is copied next to it so the folder stands alone."""
+def save_rig(rig: Rig, path: str | Path, *, exclusive: bool = False) -> Path:
+    """Write rig.yaml; an ocam calibration file is copied next to it so the folder stands alone.
+
+    exclusive: never write over an existing file (RigError instead, before anything is written);
+    an ocam file already there with the same bytes is used as it is.
+    """
     path = Path(path)
-    name = None
+    if exclusive and path.exists():
+        raise RigError(f'{path} exists already; not writing over it')
+    name, copy = None, None
     if rig.fisheye.model == 'ocam' and rig.fisheye.ocam_file is not None:
         name = rig.fisheye.ocam_file.name
         target = path.parent / name
         if target.resolve() != rig.fisheye.ocam_file.resolve():
-            target.write_bytes(rig.fisheye.ocam_file.read_bytes())
-    path.write_text(yaml.safe_dump(rig_to_dict(rig, ocam_file_name=name), sort_keys=False))
+            data = rig.fisheye.ocam_file.read_bytes()
+            if not (exclusive and target.exists()):
+                copy = (target, data)
+            elif target.read_bytes() != data:
+                raise RigError(f'{target} exists already with another calibration; not writing over it')
+    text = yaml.safe_dump(rig_to_dict(rig, ocam_file_name=name), sort_keys=False)
+    if copy is not None:
+        copy[0].write_bytes(copy[1])
+    with open(path, 'x' if exclusive else 'w') as handle:
+        handle.write(text)
     return path
 
 

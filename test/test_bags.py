@@ -16,10 +16,10 @@ from guidance_nodes import topics
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.paths import bags_dir, default_rig_file
-from guidance_nodes.rig import load_rig, rig_to_dict
+from guidance_nodes.rig import load_rig, rig_to_dict, with_extrinsics
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim import raycast, truth
-from guidance_nodes.sim.bag_writer import TOPIC_TYPES, TRUTH_FLOOR_PLANE
+from guidance_nodes.sim.bag_writer import TOPIC_TYPES, TRUTH_FLOOR_PLANE, rendered_extrinsics
 from guidance_nodes.sim.cases import CASES, get_case
 from guidance_nodes.sim.generate import build_world
 from guidance_nodes.sim.motion import fisheye_pose, wearer_body
@@ -50,6 +50,13 @@ def messages():
     return get
 
 
+def _rendered_rig(bag: Path):
+    """The bag's rig with the extrinsics it was rendered with (a calibration case's rig.yaml is off them)."""
+    rig = load_rig(bag / 'rig.yaml')
+    rendered = rendered_extrinsics(bag)
+    return rig if rendered is None else with_extrinsics(rig, *rendered)
+
+
 def _stamps(items) -> list[int]:
     return [ma.stamp_to_ns(m.header.stamp) for _t, m in items]
 
@@ -72,9 +79,19 @@ def test_topics_types_encodings_and_stamps(bag, messages):
     msgs = messages(bag)
     assert msgs['__types__'] == TOPIC_TYPES
     rig = load_rig(bag / 'rig.yaml')
+    default = load_rig(default_rig_file())
+    offset = get_case(bag.name).extrinsics_offset
+    if offset is not None:   # a calibration case: rendered with the default rig, rig.yaml off it
+        R, t = rendered_extrinsics(bag)
+        np.testing.assert_allclose(R, default.R, atol=1e-12)
+        np.testing.assert_allclose(t, default.t, atol=1e-12)
+        R_file, t_file = offset.apply(R, t)
+        np.testing.assert_allclose(rig.R, R_file, atol=1e-9)
+        np.testing.assert_allclose(rig.t, t_file, atol=1e-9)
+        rig = with_extrinsics(rig, R, t)
     # The cameras and extrinsics are the default rig's (the mount, if a bag states one, may differ).
     cameras = {k: v for k, v in rig_to_dict(rig).items() if k != 'mount'}
-    assert cameras == {k: v for k, v in rig_to_dict(load_rig(default_rig_file())).items() if k != 'mount'}
+    assert cameras == {k: v for k, v in rig_to_dict(default).items() if k != 'mount'}
     preview = cv2.imread(str(bag / 'preview.png'))
     assert preview is not None and preview.shape[1] >= 1000
 
@@ -133,7 +150,7 @@ def _world_and_frames(bag: Path, msgs: dict):
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
 def test_true_floor_and_plane_agree_with_the_scene(bag, messages):
     msgs = messages(bag)
-    rig = load_rig(bag / 'rig.yaml')
+    rig = _rendered_rig(bag)
     world, planes, stamps, picks = _world_and_frames(bag, msgs)
     model = fisheye_model(rig.fisheye)
     rays_cam, _valid = model.pixel_rays()
@@ -214,7 +231,7 @@ def test_true_doors_stand_on_the_floor_in_a_wall(bag, messages):
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
 def test_truth_sectors_match_a_recomputation(bag, messages):
     msgs = messages(bag)
-    rig = load_rig(bag / 'rig.yaml')
+    rig = _rendered_rig(bag)
     world, _planes, stamps, picks = _world_and_frames(bag, msgs)
     stamp_ns, i = stamps[-1], picks[-1]
     pose = world.pose_at(stamp_ns)

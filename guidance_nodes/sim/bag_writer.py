@@ -10,6 +10,7 @@ is always complete; an existing folder is never overwritten.
 """
 from __future__ import annotations
 
+import json
 import math
 import shutil
 from dataclasses import dataclass
@@ -17,6 +18,7 @@ from pathlib import Path
 from typing import Iterable
 
 import numpy as np
+import yaml
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
@@ -40,6 +42,24 @@ TOPIC_TYPES = {
     topics.TRUTH_SECTORS: 'sensor_msgs/msg/LaserScan',
     TRUTH_FLOOR_PLANE: 'geometry_msgs/msg/TransformStamped',
 }
+
+
+RENDERED_EXTRINSICS_KEY = 'guidance_sim.rendered_extrinsics'   # custom data: JSON {"R": 3x3, "t": 3}
+
+
+def rendered_extrinsics_data(rig: Rig) -> dict[str, str]:
+    """The custom data that records the extrinsics a bag was rendered with."""
+    return {RENDERED_EXTRINSICS_KEY: json.dumps({'R': rig.R.tolist(), 't': rig.t.tolist()})}
+
+
+def rendered_extrinsics(bag: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    """(R, t) a simulated bag was rendered with, when its metadata.yaml records them."""
+    info = yaml.safe_load((Path(bag) / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    text = (info.get('custom_data') or {}).get(RENDERED_EXTRINSICS_KEY)
+    if not text:
+        return None
+    data = json.loads(text)
+    return np.asarray(data['R'], float), np.asarray(data['t'], float)
 
 
 class BagExistsError(GuidanceError):
@@ -96,8 +116,12 @@ def _messages(sample: DepthSample | FisheyeSample, rig: Rig, *, jpeg_quality: in
 
 def write_bag(out: Path, samples: Iterable[DepthSample | FisheyeSample], rig: Rig, *,
               jpeg_quality: int = 85, custom_data: dict[str, str] | None = None,
-              on_sample=None) -> WriteSummary:
-    """Write samples (in stamp order) to the rosbag2 folder out, plus out/rig.yaml."""
+              on_sample=None, file_rig: Rig | None = None) -> WriteSummary:
+    """Write samples (in stamp order) to the rosbag2 folder out, plus out/rig.yaml.
+
+    file_rig: the rig written to rig.yaml when it is not the one the samples were rendered with
+    (a calibration case); its intrinsics must be rig's, which the camera infos carry.
+    """
     out = Path(out)
     if out.exists():
         raise BagExistsError(f'{out} exists already; not overwriting it (remove it or choose another --out)')
@@ -128,7 +152,7 @@ def write_bag(out: Path, samples: Iterable[DepthSample | FisheyeSample], rig: Ri
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
-    save_rig(rig, partial / 'rig.yaml')
+    save_rig(file_rig or rig, partial / 'rig.yaml')
     partial.rename(out)
     work.rmdir()
     return WriteSummary(out, counts[DepthSample], counts[FisheyeSample])

@@ -3,7 +3,8 @@
 Floor cases mirror the paper's Table IV (indoor: natural light of two intensities, strong
 artificial light, dim light; outdoor: floor and walls of similar colour, irregular terrain),
 door cases its Table III (doors 0.7-1.2 m wide, 2.0-2.1 m tall, closed and open, and
-door-like things that are not doors), plus a cluttered room for free space and sectors.
+door-like things that are not doors), plus a cluttered room for free space and sectors and a
+calibration case (a rig file whose extrinsics are off those it was rendered with).
 """
 from __future__ import annotations
 
@@ -11,13 +12,30 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
+import cv2
 import numpy as np
 
 from guidance_nodes.sim import palette as P
-from guidance_nodes.sim.layout import SceneBuilder
+from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
-from guidance_nodes.sim.scene import (Cylinder, DarkRegion, HeightField, Light, Lighting, Scene,
+from guidance_nodes.sim.scene import (Cylinder, DarkRegion, HeightField, Light, Lighting, Material, Scene,
                                       add_chair, add_person, add_table)
+
+
+@dataclass(frozen=True)
+class ExtrinsicsOffset:
+    """How far a case's rig.yaml is off the extrinsics it was rendered with: a rig to calibrate.
+
+    The written rig has R_file = exp([w]x) R and t_file = t + dt (w the rotation vector, fisheye frame).
+    """
+
+    rotation_deg: tuple[float, float, float]    # w, degrees
+    translation_m: tuple[float, float, float]   # dt, metres
+
+    def apply(self, R: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        w = np.radians(np.asarray(self.rotation_deg, float))
+        offset, _jacobian = cv2.Rodrigues(w)
+        return offset @ np.asarray(R, float), np.asarray(t, float) + np.asarray(self.translation_m, float)
 
 
 @dataclass(frozen=True)
@@ -30,6 +48,7 @@ class Case:
     rate_hz: float = 3.0          # paired frames; unpaired cases use 30 Hz depth / 15 Hz fisheye
     paired: bool = True
     jpeg_quality: int = 85
+    extrinsics_offset: ExtrinsicsOffset | None = None   # rig.yaml's extrinsics off the rendered ones
 
 
 def _lamp(x: float, y: float, z: float, intensity: float, colour=(0.85, 0.95, 1.0),
@@ -399,6 +418,44 @@ def _clutter_office(rng: np.random.Generator) -> tuple[Scene, Walk]:
     return b.build(), walk
 
 
+# ----------------------------------------------------------------------------- extrinsic calibration
+
+_CAL_FLOOR = Material('cal_floor', srgb(96, 104, 118), 'paint', contrast=0.04)
+_CAL_WALL_FRONT = Material('cal_wall_front', srgb(226, 218, 200), 'paint', contrast=0.03)
+_CAL_WALL_LEFT = Material('cal_wall_left', srgb(196, 112, 78), 'paint', contrast=0.03)
+_CAL_WALL_RIGHT = Material('cal_wall_right', srgb(150, 190, 150), 'paint', contrast=0.03)
+_CAL_BOXES = (Material('cal_box_blue', srgb(40, 70, 150), 'paint', contrast=0.03),
+              Material('cal_box_yellow', srgb(225, 190, 60), 'paint', contrast=0.03),
+              Material('cal_box_white', srgb(235, 235, 230), 'paint', contrast=0.02),
+              Material('cal_box_red', srgb(170, 45, 40), 'paint', contrast=0.03))
+
+
+def _calibration_room(rng: np.random.Generator) -> tuple[Scene, Walk]:
+    """A room for calibrating the rig: walls of three colours meeting the floor and each other,
+    painted boxes turned different ways (edges in many directions) a step or two ahead; the
+    wearer walks slowly towards a corner, with little sway."""
+    h = 2.6
+    light = Lighting(ambient_bgr=(0.38, 0.38, 0.38),
+                     lights=(_lamp(1.0, 0.4, h - 0.1, 0.9, colour=(0.95, 0.97, 1.0), falloff_m=3.0, shadows=False),
+                             _sun((0.3, -0.5, -0.8), 0.5, shadows=False)),
+                     exposure=1.0, noise_sigma=1.5)
+    b = SceneBuilder('calibration_room', floor=_CAL_FLOOR, lighting=light)
+    x0, x1, y0, y1 = -1.5, 2.35, -1.0, 1.5
+    b.wall((x1, y0), (x1, y1), material=_CAL_WALL_FRONT, height_m=h)
+    b.wall((x0, y1), (x1, y1), material=_CAL_WALL_LEFT, height_m=h)
+    b.wall((x0, y0), (x1, y0), material=_CAL_WALL_RIGHT, height_m=h)
+    b.wall((x0, y0), (x0, y1), material=_CAL_WALL_FRONT, height_m=h)
+    b.ceiling(x0, y0, x1, y1, z_m=h, material=P.CEILING)
+    blue, yellow, white, red = _CAL_BOXES
+    b.box((1.15, -0.25), (0.5, 0.35, 0.45), yaw_rad=math.radians(-40), material=red, kind='box')
+    b.box((1.45, 0.5), (0.45, 0.45, 0.55), yaw_rad=math.radians(25), material=blue, kind='box')
+    b.box((1.7, -0.6), (0.4, 0.55, 0.7), yaw_rad=math.radians(-15), material=yellow, kind='box')
+    b.box((2.0, 0.1), (0.3, 0.3, 1.1), yaw_rad=math.radians(10), material=white, kind='box')
+    walk = Walk(((-0.2, 0.1), (0.2, 0.0), (0.5, -0.15)), speed_mps=0.2, sway=0.5,
+                start_m=float(rng.uniform(0, 0.05)))
+    return b.build(), walk
+
+
 CASES: dict[str, Case] = {c.name: c for c in (
     Case('indoor1_natural', 'indoor floor, natural light (Table IV indoor 1): oak planks, beige walls, '
          'window light patches and shadows, a rug (walkable, another colour), a low table on legs',
@@ -435,6 +492,11 @@ CASES: dict[str, Case] = {c.name: c for c in (
     Case('clutter_office_unpaired', 'free space and sectors among obstacles: boxes, two tables on thin '
          'legs, chairs, a bin, people; depth 30 Hz and fisheye 15 Hz on separate clocks (pairing)',
          seed=301, build=_clutter_office, paired=False),
+    Case('calibration_room', 'extrinsic calibration (guidance-calibrate): walls of three colours and painted '
+         'boxes give straight edges in depth and fisheye; rig.yaml\'s extrinsics are 5 deg and 5 cm off those '
+         'it was rendered with (guidance_sim.rendered_extrinsics in metadata.yaml)', seed=401,
+         build=_calibration_room,
+         extrinsics_offset=ExtrinsicsOffset(rotation_deg=(3.0, -3.2, 2.4), translation_m=(0.03, 0.024, -0.032))),
 )}
 
 

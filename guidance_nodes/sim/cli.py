@@ -19,8 +19,8 @@ import cv2
 
 from guidance_nodes import paths
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.rig import load_rig
-from guidance_nodes.sim.bag_writer import write_bag
+from guidance_nodes.rig import load_rig, with_extrinsics
+from guidance_nodes.sim.bag_writer import rendered_extrinsics_data, write_bag
 from guidance_nodes.sim.cases import CASES, Case, get_case
 from guidance_nodes.sim.generate import DepthSample, FisheyeSample, case_stamps, generate
 from guidance_nodes.sim.preview import make_preview
@@ -62,9 +62,14 @@ def generate_case(case: Case, out_dir: Path, *, rig_file: Path, preview: bool = 
             keep['fish'] = sample
 
     target = out_dir / case.name
+    custom = {'guidance_sim.case': case.name, 'guidance_sim.seed': str(case.seed),
+              'guidance_sim.purpose': case.purpose}
+    file_rig = None
+    if case.extrinsics_offset is not None:   # a rig to calibrate: rig.yaml is off what was rendered
+        file_rig = with_extrinsics(rig, *case.extrinsics_offset.apply(rig.R, rig.t))
+        custom.update(rendered_extrinsics_data(rig))
     write_bag(target, generate(case, rig), rig, jpeg_quality=case.jpeg_quality, on_sample=on_sample,
-              custom_data={'guidance_sim.case': case.name, 'guidance_sim.seed': str(case.seed),
-                           'guidance_sim.purpose': case.purpose})
+              custom_data=custom, file_rig=file_rig)
     if preview and 'fish' in keep and 'depth' in keep:
         cv2.imwrite(str(target / 'preview.png'), make_preview(case.name, keep['fish'], keep['depth'], rig),
                     [cv2.IMWRITE_PNG_COMPRESSION, 9])

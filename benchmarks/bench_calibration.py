@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""Benchmark and score guidance-calibrate on the bundled calibration bag (or another simulated one).
+
+usage: bench_calibration.py [--bag DIR] [--starts N] [--runs N] [--replay OUT_DIR]
+
+Extracts the lines of every capture once (median ms per capture), then solves from the bag's own
+rig.yaml and from --starts more starting rigs 5 deg and 5 cm off the rendered extrinsics (random
+axes and directions), printing each start's error and the recovered error against the extrinsics
+the simulator rendered with (metadata.yaml), and the solver's time (median of --runs). --replay
+replays the bag in lockstep with the rendered, the starting and the recovered rig (OUT_DIR must
+not exist) and prints the floor scores (P, R) and sector agreement of each.
+"""
+from __future__ import annotations
+
+import one_blas_thread  # noqa: F401  (first: before numpy loads)
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from guidance_nodes import paths   # noqa: E402
+from guidance_nodes.calibration.captures import capture_count, paired_frames   # noqa: E402
+from guidance_nodes.calibration.mount import floor_prior   # noqa: E402
+from guidance_nodes.calibration.pipeline import calibrate_extrinsics, extract_capture   # noqa: E402
+from guidance_nodes.calibration.rotations import exp_so3, rotation_angle_deg   # noqa: E402
+from guidance_nodes.failure import Failure   # noqa: E402
+from guidance_nodes.rig import load_rig, save_rig, with_extrinsics   # noqa: E402
+from guidance_nodes.sim.bag_writer import rendered_extrinsics   # noqa: E402
+
+
+def _errors(R, t, R_true, t_true) -> str:
+    return f'{rotation_angle_deg(R, R_true):.3f} deg, {np.linalg.norm(t - t_true) * 1e3:.1f} mm'
+
+
+def _starts(R_true, t_true, count: int, rng: np.random.Generator):
+    """Starting extrinsics exactly 5 deg and 5 cm off the truth, in random directions."""
+    for _ in range(count):
+        axis = rng.normal(size=3)
+        shift = rng.normal(size=3)
+        yield (exp_so3(np.radians(5.0) * axis / np.linalg.norm(axis)) @ R_true,
+               t_true + 0.05 * shift / np.linalg.norm(shift))
+
+
+def _replay(bag: Path, rigs: dict[str, object], out: Path) -> None:
+    from guidance_nodes.launcher.evaluate import evaluate_case
+    from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
+    out.mkdir(parents=True)
+    for name, rig in rigs.items():
+        rig_file = save_rig(rig, out / f'{name}.yaml')
+        options = ReplayOptions(lockstep=True, rig=rig_file, overrides=('speech.enabled:=false',),
+                                log_dir=out / f'logs_{name}', progress=False, answer_timeout_s=10.0)
+        record = out / f'recorded_{name}'
+        run_replay([ReplayJob(bag, record)], options)
+        ev = evaluate_case(bag, record, rig_file=rig_file)
+        floor = ev.floor
+        print(f'replay with the {name} rig: floor P {floor.precision:.4f} R {floor.recall:.4f}, '
+              f'sectors {ev.sector_matches}/{ev.sector_total}, false doors {ev.false_doors}')
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--bag', type=Path, default=None)
+    parser.add_argument('--starts', type=int, default=8)
+    parser.add_argument('--runs', type=int, default=5)
+    parser.add_argument('--replay', type=Path, default=None)
+    args = parser.parse_args(argv)
+    bag = args.bag or next(p for p in sorted(paths.bags_dir().iterdir()) if 'calibration' in p.name)
+    rig = load_rig(bag / 'rig.yaml')
+    truth = rendered_extrinsics(bag)
+    if truth is None:
+        print(f'{bag} does not record the extrinsics it was rendered with', file=sys.stderr)
+        return 1
+    R_true, t_true = truth
+    source, _total = capture_count(bag)
+    captures, times = [], []
+    for frames in paired_frames(source, rig.depth.depth_scale):
+        t0 = time.perf_counter()
+        captures.append(extract_capture(frames, rig, floor_prior(rig.mount))[0])
+        times.append(time.perf_counter() - t0)
+    print(f'{bag.name}: {len(captures)} captures, lines {statistics.median(times) * 1e3:.0f} ms per capture (median)')
+    rng = np.random.default_rng(7)
+    starts = [(rig.R, rig.t)] + list(_starts(R_true, t_true, args.starts, rng))
+    worst = (0.0, 0.0)
+    recovered = None
+    for k, (R0, t0) in enumerate(starts):
+        result = calibrate_extrinsics(captures, R0, t0)
+        if isinstance(result, Failure):
+            print(f'start {k} ({_errors(R0, t0, R_true, t_true)} off): FAILED {result.message}')
+            worst = (np.inf, np.inf)
+            continue
+        s = result.solution
+        recovered = recovered or s
+        print(f'start {k} ({_errors(R0, t0, R_true, t_true)} off): recovered within {_errors(s.R, s.t, R_true, t_true)}, '
+              f'{s.n_inliers} inliers, solver {result.solve_s:.2f} s')
+        worst = (max(worst[0], rotation_angle_deg(s.R, R_true)), max(worst[1], np.linalg.norm(s.t - t_true) * 1e3))
+    print(f'worst over {len(starts)} starts: {worst[0]:.3f} deg, {worst[1]:.1f} mm')
+    solve = [calibrate_extrinsics(captures, rig.R, rig.t).solve_s for _ in range(args.runs)]
+    print(f'solver time (matching + solving, from the bag rig): median {statistics.median(solve):.3f} s '
+          f'over {args.runs} runs')
+    if args.replay is not None and recovered is not None:
+        _replay(bag, {'rendered': with_extrinsics(rig, R_true, t_true), 'start': rig,
+                      'recovered': with_extrinsics(rig, recovered.R, recovered.t)}, args.replay)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,76 @@
+"""The calibration from captures to extrinsics: lines per capture, matching rounds, the solver.
+
+    lines, floor = extract_capture(frames, rig, prior)           # per capture
+    result = calibrate_extrinsics([lines, ...], rig.R, rig.t)      # CalibrationResult | Failure
+
+The first round matches through the starting extrinsics with a wide gate; each further round
+matches again through the solver's last answer with a narrow gate and solves again.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from guidance_nodes.calibration.captures import Frames
+from guidance_nodes.calibration.depth_lines import DepthLineOptions, depth_lines
+from guidance_nodes.calibration.fisheye_lines import FisheyeLineOptions, fisheye_lines
+from guidance_nodes.calibration.matching import CaptureLines, Matches, MatchOptions, match_lines
+from guidance_nodes.calibration.mount import capture_floor
+from guidance_nodes.calibration.solver import ExtrinsicsSolution, SolverOptions, solve_extrinsics
+from guidance_nodes.failure import Failure
+from guidance_nodes.floor_plane import MountPrior
+from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.options import group, option
+from guidance_nodes.rig import Rig
+
+
+@dataclass(frozen=True)
+class CalibrationOptions:
+    """guidance-calibrate: line extraction, matching rounds and the solver."""
+
+    depth: DepthLineOptions = group(DepthLineOptions)
+    fisheye: FisheyeLineOptions = group(FisheyeLineOptions)
+    matching: MatchOptions = group(MatchOptions)
+    solver: SolverOptions = group(SolverOptions)
+    narrow_gate_deg: float = option(1.5, 'gate of the matching rounds after the first', low=0.05, high=45.0)
+    rounds: int = option(2, 'matching rounds after the first (wide) one', low=0, high=20)
+
+
+@dataclass(frozen=True)
+class CalibrationResult:
+    solution: ExtrinsicsSolution
+    matches: Matches              # the last round's candidates (solution.inliers index them)
+    solve_s: float                # matching and solving, all rounds (seconds)
+    rounds: int                   # matching rounds whose solution was kept
+
+
+def extract_capture(frames: Frames, rig: Rig, prior: MountPrior,
+                    options: CalibrationOptions = CalibrationOptions()) -> tuple[CaptureLines, FloorPlane | None]:
+    """One capture's depth lines, fisheye great circles and floor plane."""
+    lines, _planes = depth_lines(frames.depth_m, depth_model(rig.depth), options=options.depth)
+    circles = fisheye_lines(frames.bgr, fisheye_model(rig.fisheye), options=options.fisheye)
+    floor = capture_floor(frames.depth_m, depth_model(rig.depth), prior)
+    return CaptureLines(frames.stamp_ns, lines, circles), floor
+
+
+def calibrate_extrinsics(captures: list[CaptureLines], R0: np.ndarray, t0: np.ndarray,
+                         options: CalibrationOptions = CalibrationOptions()) -> CalibrationResult | Failure:
+    """Match (wide gate) and solve, then match (narrow gate) and solve again, `rounds` times."""
+    start = time.perf_counter()
+    R, t = np.asarray(R0, float), np.asarray(t0, float)
+    gate = options.matching
+    result: CalibrationResult | None = None
+    for done in range(1, 2 + options.rounds):
+        matches = match_lines(captures, R, t, gate)
+        attempt = solve_extrinsics(matches.correspondences, R, t, options=options.solver)
+        if isinstance(attempt, Failure):
+            if result is None:
+                return attempt
+            break   # keep the last answer: the narrow gate found too little
+        result = CalibrationResult(attempt, matches, 0.0, done)
+        R, t = attempt.R, attempt.t
+        gate = replace(gate, gate_deg=options.narrow_gate_deg)
+    return replace(result, solve_s=time.perf_counter() - start)

@@ -1,0 +1,409 @@
+"""The rig's extrinsics from line correspondences: the paper's equations (1) and (2), after Perez-Yus et al.
+
+A correspondence L_i = {p_i, v_i, n_i} is a point and the unit direction of a 3-D line in the depth
+frame and the unit normal, in the fisheye frame, of the plane through the fisheye's centre and that
+line. With the extrinsics (p_fisheye = R p_depth + t) the line lies in that plane:
+
+    (1)  n_i . R v_i = 0            the rotation alone: Gauss-Newton on SO(3), R <- exp([mu]x) R
+    (2)  n_i . (R p_i + t) = 0      then the translation: linear least squares in t, each equation
+                                    divided by |R p_i + t| as in the paper's eq. (2) (a sine, not metres)
+
+Wrong matches: RANSAC over minimal sets of three lines (drawn from distinct lines when a line has
+several candidate matches), then Cauchy-weighted Gauss-Newton on the inliers, re-selected a few times.
+The covariances come from the Gauss-Newton normal matrices scaled by the residuals' variance; that of
+t includes what R's uncertainty moves it by. Too few or degenerate lines (all parallel, planes that
+leave a translation free) are refused with a Failure that says why, never answered.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from guidance_nodes.calibration.rotations import exp_so3
+from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.options import option
+
+_MIN_SET = 3              # lines that fix R (3 dof) and t (3 dof)
+_MAX_STEP_RAD = 0.2       # a Gauss-Newton step is clipped to this (minimal sets can be ill-conditioned)
+_CONVERGED_RAD = 1e-10
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Robust estimation of the extrinsics from line correspondences."""
+
+    min_lines: int = option(6, 'fewest distinct lines an answer is given from (3 fix it, more check it)',
+                            low=3, high=1000)
+    hypotheses: int = option(400, 'RANSAC minimal sets of three lines tried', low=1, high=100000)
+    ransac_inlier_deg: float = option(1.0, 'residual angle (rotation and translation) of a RANSAC inlier',
+                                      low=0.01, high=20.0)
+    inlier_deg: float = option(0.5, 'residual angle of an inlier of the final solution, at least',
+                               low=0.01, high=20.0)
+    inlier_sigmas: float = option(3.0, 'final inliers lie within this many robust sigmas (or inlier_deg)',
+                                  low=1.0, high=10.0)
+    cauchy_scale_deg: float = option(0.25, 'residual sigma of correspondences that come without one (deg)',
+                                     low=0.001, high=10.0)
+    cauchy_sigmas: float = option(3.0, 'scale of the Cauchy loss, in residual sigmas', low=0.1, high=100.0)
+    min_spread_deg: float = option(8.0, 'lines whose directions all lie within this of one direction are '
+                                   'parallel (refused)', low=0.1, high=45.0)
+    min_conditioning: float = option(1e-4, 'smallest / largest eigenvalue of a normal matrix, at least',
+                                     low=0.0, high=1.0)
+    iterations: int = option(30, 'Gauss-Newton iterations at most', low=1, high=1000)
+    refinements: int = option(4, 'inlier re-selections after RANSAC', low=1, high=50)
+    seed: int = option(0, 'random generator seed of the RANSAC sampling', low=0)
+
+
+@dataclass(frozen=True)
+class LineCorrespondences:
+    """N line correspondences; groups (optional) marks candidates that are alternatives for one line."""
+
+    points: np.ndarray              # (N, 3) p_i, depth frame, metres
+    directions: np.ndarray          # (N, 3) v_i, unit, depth frame
+    normals: np.ndarray             # (N, 3) n_i, unit, fisheye frame
+    groups: np.ndarray | None = None   # (N,) int; at most one candidate of a group is a true match
+    rotation_sigma: np.ndarray | None = None     # (N,) rad: expected spread of the eq. (1) residual
+    translation_sigma: np.ndarray | None = None  # (N,) rad: of the eq. (2) residual (None: all alike)
+
+    @staticmethod
+    def of(points, directions, normals, groups=None, rotation_sigma=None,
+           translation_sigma=None) -> 'LineCorrespondences':
+        """Arrays as float64 (N, 3) with unit directions and normals."""
+        p = np.asarray(points, np.float64).reshape(-1, 3)
+        v = np.asarray(directions, np.float64).reshape(-1, 3)
+        n = np.asarray(normals, np.float64).reshape(-1, 3)
+        v = v / np.linalg.norm(v, axis=1, keepdims=True)
+        n = n / np.linalg.norm(n, axis=1, keepdims=True)
+        g = None if groups is None else np.asarray(groups, np.int64).reshape(-1)
+        rs = None if rotation_sigma is None else np.asarray(rotation_sigma, np.float64).reshape(-1)
+        ts = None if translation_sigma is None else np.asarray(translation_sigma, np.float64).reshape(-1)
+        return LineCorrespondences(p, v, n, g, rs, ts)
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def group_ids(self) -> np.ndarray:
+        """(N,) group of every correspondence (its own index without groups)."""
+        return np.arange(len(self)) if self.groups is None else self.groups
+
+    def subset(self, index: np.ndarray) -> 'LineCorrespondences':
+        def pick(a: np.ndarray | None) -> np.ndarray | None:
+            return None if a is None else a[index]
+        return LineCorrespondences(self.points[index], self.directions[index], self.normals[index],
+                                   pick(self.groups), pick(self.rotation_sigma), pick(self.translation_sigma))
+
+    def sigmas(self, default_rad: float) -> tuple[np.ndarray, np.ndarray]:
+        """(rotation, translation) residual sigmas (rad), default_rad where none are given."""
+        n = len(self)
+        rs = np.full(n, default_rad) if self.rotation_sigma is None else self.rotation_sigma
+        ts = np.full(n, default_rad) if self.translation_sigma is None else self.translation_sigma
+        return rs, ts
+
+
+@dataclass(frozen=True)
+class ExtrinsicsSolution:
+    """R, t and how well the lines support them (residuals of every correspondence given)."""
+
+    R: np.ndarray                          # (3, 3) depth -> fisheye
+    t: np.ndarray                          # (3,) metres
+    inliers: np.ndarray                    # (N,) bool, at most one per group
+    rotation_residuals_deg: np.ndarray     # (N,) asin(n . R v): the line's tilt out of its plane
+    translation_residuals_deg: np.ndarray  # (N,) asin(n . (R p + t) / |R p + t|), eq. (2)
+    translation_residuals_m: np.ndarray    # (N,) n . (R p + t): p's distance from the plane
+    rotation_covariance: np.ndarray        # (3, 3) rad^2, of the rotation vector mu (fisheye frame)
+    translation_covariance: np.ndarray     # (3, 3) m^2
+    iterations: int                        # Gauss-Newton steps of the last refinement
+
+    @property
+    def n_inliers(self) -> int:
+        return int(np.count_nonzero(self.inliers))
+
+    @property
+    def rotation_sigma_deg(self) -> np.ndarray:
+        return np.degrees(np.sqrt(np.diag(self.rotation_covariance)))
+
+    @property
+    def translation_sigma_m(self) -> np.ndarray:
+        return np.sqrt(np.diag(self.translation_covariance))
+
+    def rms(self, values: np.ndarray) -> float:
+        """RMS of per-correspondence values over the inliers."""
+        v = values[self.inliers]
+        return float(np.sqrt(np.mean(v * v))) if len(v) else math.nan
+
+
+# ----------------------------------------------------------------------------- residuals
+
+
+def residual_angles(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences) -> tuple[np.ndarray, np.ndarray]:
+    """(rotation, translation) residual angles in radians, eq. (1) and eq. (2), of every correspondence."""
+    rv = corr.directions @ R.T
+    rot = np.arcsin(np.clip(np.einsum('ij,ij->i', corr.normals, rv), -1.0, 1.0))
+    q = corr.points @ R.T + t
+    trans = np.einsum('ij,ij->i', corr.normals, q) / np.maximum(np.linalg.norm(q, axis=1), 1e-9)
+    return rot, np.arcsin(np.clip(trans, -1.0, 1.0))
+
+
+def gauss_newton_rotation(R: np.ndarray, directions: np.ndarray, normals: np.ndarray,
+                          weights: np.ndarray, iterations: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """Minimise sum w (n . exp(mu) R v)^2 over mu (eq. 1): (R, the normal matrix J^T W J, steps)."""
+    H = np.zeros((3, 3))
+    steps = 0
+    for steps in range(1, iterations + 1):
+        rv = directions @ R.T
+        r = np.einsum('ij,ij->i', normals, rv)
+        # d/dmu n . (mu x R v) = (R v x n) . mu
+        J = np.cross(rv, normals)
+        H = (J * weights[:, None]).T @ J
+        mu = -np.linalg.solve(H + 1e-12 * np.eye(3), (J * weights[:, None]).T @ r)
+        norm = float(np.linalg.norm(mu))
+        if norm > _MAX_STEP_RAD:
+            mu *= _MAX_STEP_RAD / norm
+        R = exp_so3(mu) @ R
+        if norm < _CONVERGED_RAD:
+            break
+    J = np.cross(directions @ R.T, normals)
+    return R, (J * weights[:, None]).T @ J, steps
+
+
+def translation_lsq(R: np.ndarray, points: np.ndarray, normals: np.ndarray, weights: np.ndarray,
+                    t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Solve n . t = -n . R p in least squares (eq. 2): (t, the normal matrix A^T W A).
+
+    Each equation is divided by |R p + t| (from the previous t) as the paper's eq. (2) is, so that a
+    far line weighs by its angle, not by its distance; two passes settle that weight.
+    """
+    rp = points @ R.T
+    b = -np.einsum('ij,ij->i', normals, rp)
+    N = np.zeros((3, 3))
+    for _ in range(2):
+        w = weights / np.maximum(np.einsum('ij,ij->i', rp + t, rp + t), 1e-6)
+        N = (normals * w[:, None]).T @ normals
+        t = np.linalg.solve(N + 1e-15 * np.eye(3), (normals * w[:, None]).T @ b)
+    return t, N
+
+
+# ----------------------------------------------------------------------------- degeneracy
+
+
+def _conditioning(M: np.ndarray) -> tuple[float, np.ndarray]:
+    """Smallest / largest eigenvalue of a symmetric 3x3 matrix and the weakest direction."""
+    values, vectors = np.linalg.eigh(M)
+    return float(values[0] / max(values[2], 1e-300)), vectors[:, 0]
+
+
+def degeneracy(corr: LineCorrespondences, R: np.ndarray, options: SolverOptions) -> Failure | None:
+    """Why these lines cannot fix the extrinsics (None when they can)."""
+    n_lines = len(np.unique(corr.group_ids()))
+    need = max(options.min_lines, _MIN_SET)
+    if n_lines < need:
+        return Failure(Reason.TOO_FEW_LINES, f'{n_lines} line correspondences; at least {need} are needed '
+                       '(look at more straight edges: wall corners, box edges, door jambs)')
+    v = corr.directions
+    values, vectors = np.linalg.eigh(v.T @ v)
+    spread_deg = math.degrees(math.asin(min(1.0, math.sqrt(max(values[0] + values[1], 0.0) / len(v)))))
+    if spread_deg < options.min_spread_deg:
+        axis = np.round(vectors[:, 2], 2).tolist()
+        return Failure(Reason.DEGENERATE_LINES,
+                       f'all {len(v)} lines are parallel (within {spread_deg:.1f} deg of direction {axis} in the '
+                       'depth frame): the rotation about that direction and the translation along it are '
+                       'undetermined; add lines of other directions')
+    J = np.cross(v @ R.T, corr.normals)
+    ratio, weak = _conditioning(J.T @ J)
+    if ratio < options.min_conditioning:
+        return Failure(Reason.DEGENERATE_LINES,
+                       f'the {len(v)} lines leave the rotation about {np.round(weak, 2).tolist()} (fisheye frame) '
+                       f'undetermined (conditioning {ratio:.1e})')
+    ratio, weak = _conditioning(corr.normals.T @ corr.normals)
+    if ratio < options.min_conditioning:
+        return Failure(Reason.DEGENERATE_LINES,
+                       f'the planes of the {len(v)} lines leave the translation along {np.round(weak, 2).tolist()} '
+                       f'(fisheye frame) undetermined (conditioning {ratio:.1e}); add lines at other places')
+    return None
+
+
+# ----------------------------------------------------------------------------- RANSAC
+
+
+def _group_layout(groups: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(order sorting candidates by group, start of each group in that order, size of each group)."""
+    order = np.argsort(groups, kind='stable')
+    _ids, starts, sizes = np.unique(groups[order], return_index=True, return_counts=True)
+    return order, starts, sizes
+
+
+def _minimal_sets(groups: np.ndarray, count: int, rng: np.random.Generator) -> np.ndarray:
+    """(count, 3) candidate indices, the three of a set from three distinct groups."""
+    order, starts, sizes = _group_layout(groups)
+    picked = np.argsort(rng.random((count, len(starts))), axis=1)[:, :_MIN_SET]
+    offset = np.floor(rng.random(picked.shape) * sizes[picked]).astype(np.int64)
+    return order[starts[picked] + offset]
+
+
+def _batched_hypotheses(R0: np.ndarray, corr: LineCorrespondences, sets: np.ndarray,
+                        iterations: int) -> tuple[np.ndarray, np.ndarray]:
+    """(K, 3, 3) rotations and (K, 3) translations solved exactly from each minimal set."""
+    v, n, p = corr.directions[sets], corr.normals[sets], corr.points[sets]
+    R = np.broadcast_to(R0, (len(sets), 3, 3)).copy()
+    eye = 1e-12 * np.eye(3)
+    for _ in range(iterations):
+        rv = np.einsum('kij,kmj->kmi', R, v)
+        r = np.einsum('kmi,kmi->km', n, rv)
+        J = np.cross(rv, n)
+        mu = -np.linalg.solve(np.einsum('kmi,kmj->kij', J, J) + eye, np.einsum('kmi,km->ki', J, r)[..., None])[..., 0]
+        norm = np.linalg.norm(mu, axis=1, keepdims=True)
+        mu *= np.minimum(1.0, _MAX_STEP_RAD / np.maximum(norm, 1e-300))
+        R = exp_so3(mu) @ R
+    b = -np.einsum('kmi,kmi->km', n, np.einsum('kij,kmj->kmi', R, p))
+    t = np.linalg.solve(np.einsum('kmi,kmj->kij', n, n) + eye, np.einsum('kmi,km->ki', n, b)[..., None])[..., 0]
+    return R, t
+
+
+def _set_costs(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, threshold_rad: float) -> np.ndarray:
+    """MSAC cost of each hypothesis: per group, min over its candidates of min((e / thr)^2, 1)."""
+    rv = np.einsum('kij,mj->kmi', R, corr.directions)
+    rot = np.einsum('mi,kmi->km', corr.normals, rv)
+    q = np.einsum('kij,mj->kmi', R, corr.points) + t[:, None, :]
+    trans = np.einsum('mi,kmi->km', corr.normals, q) / np.maximum(np.linalg.norm(q, axis=2), 1e-9)
+    e = np.minimum((np.maximum(np.abs(rot), np.abs(trans)) / math.sin(threshold_rad)) ** 2, 1.0)
+    order, starts, _sizes = _group_layout(corr.group_ids())
+    return np.minimum.reduceat(e[:, order], starts, axis=1).sum(axis=1)
+
+
+def ransac(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray | None,
+           options: SolverOptions) -> tuple[np.ndarray, np.ndarray]:
+    """The best (R, t) of minimal sets by MSAC cost; the start (R0, t0), when given, competes too."""
+    rng = np.random.default_rng(options.seed)
+    sets = _minimal_sets(corr.group_ids(), options.hypotheses, rng)
+    R, t = _batched_hypotheses(R0, corr, sets, iterations=8)
+    if t0 is not None:
+        R = np.concatenate([R0[None], R])
+        t = np.concatenate([np.asarray(t0, np.float64)[None], t])
+    finite = np.isfinite(t).all(axis=1) & np.isfinite(R).all(axis=(1, 2))
+    R, t = R[finite], t[finite]
+    if not len(R):
+        return R0, np.zeros(3)
+    threshold = math.radians(options.ransac_inlier_deg)
+    costs = np.concatenate([_set_costs(R[i:i + 128], t[i:i + 128], corr, threshold)
+                            for i in range(0, len(R), 128)])
+    best = int(np.argmin(costs))
+    return R[best], t[best]
+
+
+# ----------------------------------------------------------------------------- the solver
+
+
+def _select_inliers(rot: np.ndarray, trans: np.ndarray, groups: np.ndarray, threshold_rad: float) -> np.ndarray:
+    """Correspondences within the threshold, the best of each group only."""
+    e = np.maximum(np.abs(rot), np.abs(trans))
+    ok = e <= threshold_rad
+    keep = np.zeros(len(e), bool)
+    order = np.lexsort((e, groups))          # by group, then by residual
+    first = np.ones(len(order), bool)
+    first[1:] = groups[order][1:] != groups[order][:-1]
+    best = order[first]
+    keep[best[ok[best]]] = True
+    return keep
+
+
+def _cauchy(residuals_rad: np.ndarray, scale_rad: float) -> np.ndarray:
+    return 1.0 / (1.0 + (residuals_rad / scale_rad) ** 2)
+
+
+def _covariances(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot: np.ndarray,
+                 w_t: np.ndarray, H_rot: np.ndarray, N_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Covariances of mu and t: residual variance x inverse normal matrix; t also through R."""
+    dof = max(len(corr) - _MIN_SET, 1)
+    r_rot = np.einsum('ij,ij->i', corr.normals, corr.directions @ R.T)
+    cov_mu = float(np.sum(w_rot * r_rot ** 2) / dof) * np.linalg.inv(H_rot)
+    rp = corr.points @ R.T
+    dist2 = np.maximum(np.einsum('ij,ij->i', rp + t, rp + t), 1e-6)
+    w = w_t / dist2
+    r_t = np.einsum('ij,ij->i', corr.normals, rp + t)
+    N_inv = np.linalg.inv(N_t)
+    cov_t = float(np.sum(w * r_t ** 2) / dof) * N_inv
+    # b_i = -n_i . R p_i moves with mu by -(R p_i x n_i) . mu; t = N^-1 A^T W b follows it.
+    dt_dmu = N_inv @ ((corr.normals * w[:, None]).T @ -np.cross(rp, corr.normals))
+    return cov_mu, cov_t + dt_dmu @ cov_mu @ dt_dmu.T
+
+
+@dataclass(frozen=True)
+class _Fit:
+    """One weighted solve on a set of inliers: what the covariances are computed from."""
+
+    R: np.ndarray
+    t: np.ndarray
+    inliers: np.ndarray
+    w_rot: np.ndarray
+    w_t: np.ndarray
+    H_rot: np.ndarray
+    N_t: np.ndarray
+    steps: int
+
+
+def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.ndarray,
+         options: SolverOptions) -> _Fit:
+    """Cauchy-weighted Gauss-Newton for R (eq. 1), then weighted least squares for t (eq. 2)."""
+    scale = math.radians(options.cauchy_scale_deg)
+    sub = corr.subset(inliers)
+    s_rot, s_t = sub.sigmas(scale)
+    # Weights: 1 / sigma^2 of each residual, times the Cauchy loss's on the residual in sigmas.
+    rot, _trans = residual_angles(R, t, sub)
+    w_rot = _cauchy(rot / s_rot, options.cauchy_sigmas) / s_rot ** 2
+    R, H_rot, steps = gauss_newton_rotation(R, sub.directions, sub.normals, w_rot, options.iterations)
+    w_t = 1.0 / s_t ** 2
+    for _ in range(2):   # the Cauchy weights of t follow its own residuals
+        t, N_t = translation_lsq(R, sub.points, sub.normals, w_t, t)
+        w_t = _cauchy(residual_angles(R, t, sub)[1] / s_t, options.cauchy_sigmas) / s_t ** 2
+    return _Fit(R, t, inliers, w_rot, w_t, H_rot, N_t, steps)
+
+
+def _refine(corr: LineCorrespondences, R: np.ndarray, t: np.ndarray, options: SolverOptions) -> _Fit | None:
+    """Re-select inliers (tightening to the residuals' robust spread) and re-solve a few times."""
+    groups = corr.group_ids()
+    threshold = math.radians(options.ransac_inlier_deg)
+    fit = None
+    for _ in range(options.refinements + 1):
+        rot, trans = residual_angles(R, t, corr)
+        inliers = _select_inliers(rot, trans, groups, threshold)
+        if np.count_nonzero(inliers) < _MIN_SET:
+            return None
+        fit = _fit(corr, inliers, R, t, options)
+        R, t = fit.R, fit.t
+        rot, trans = residual_angles(R, t, corr.subset(inliers))
+        robust_sigma = 1.4826 * float(np.median(np.maximum(np.abs(rot), np.abs(trans))))
+        threshold = max(math.radians(options.inlier_deg), options.inlier_sigmas * robust_sigma)
+    return fit
+
+
+def solve_extrinsics(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray | None = None, *,
+                     options: SolverOptions = SolverOptions(), robust: bool = True) -> ExtrinsicsSolution | Failure:
+    """R and t from line correspondences, starting from R0 (and t0, which eq. (2) does not need).
+
+    robust=False trusts every correspondence (the best of each group) and skips RANSAC.
+    """
+    R0 = np.asarray(R0, np.float64)
+    refused = degeneracy(corr, R0, options)
+    if refused is not None:
+        return refused
+    if robust:
+        R, t = ransac(corr, R0, t0, options)
+    else:
+        R, t = R0, np.zeros(3) if t0 is None else np.asarray(t0, np.float64)
+        options = replace(options, ransac_inlier_deg=90.0, inlier_deg=90.0, cauchy_sigmas=1e9)
+    fit = _refine(corr, R, t, options)
+    if fit is None:
+        return Failure(Reason.TOO_FEW_LINES, f'no {_MIN_SET} of the {len(corr)} correspondences agree on one '
+                       'set of extrinsics (is the starting rig far off, or are the matches wrong?)')
+    refused = degeneracy(corr.subset(fit.inliers), fit.R, options)
+    if refused is not None:
+        dropped = len(np.unique(corr.group_ids())) - fit.inliers.sum()
+        return Failure(refused.code, f'with {dropped} lines left out as wrong matches: {refused.message}')
+    cov_mu, cov_t = _covariances(fit.R, fit.t, corr.subset(fit.inliers), fit.w_rot, fit.w_t, fit.H_rot, fit.N_t)
+    rot, trans = residual_angles(fit.R, fit.t, corr)
+    q = corr.points @ fit.R.T + fit.t
+    return ExtrinsicsSolution(R=fit.R, t=fit.t, inliers=fit.inliers, rotation_residuals_deg=np.degrees(rot),
+                              translation_residuals_deg=np.degrees(trans),
+                              translation_residuals_m=np.einsum('ij,ij->i', corr.normals, q),
+                              rotation_covariance=cov_mu, translation_covariance=cov_t, iterations=fit.steps)
