@@ -26,7 +26,8 @@ class DepthLineOptions:
 
     stride_px: int = option(2, 'work on every n-th pixel of the depth image', low=1, high=8)
     window_px: int = option(7, 'side of the (strided) window the normals are fitted over', low=3, high=31)
-    max_curvature: float = option(0.01, 'planar pixel: smallest / total eigenvalue of its window, at most',
+    max_curvature: float = option(0.04, 'planar pixel: smallest / total eigenvalue of its window, at most, '
+                                  'at 1.5 m (grows with the square of the range, as the depth noise does)',
                                   low=0.0, high=0.33)
     plane_threshold_m: float = option(0.012, 'distance of a plane inlier at 1 m (grows with the square '
                                       'of the range, as the depth noise does)', low=0.001, high=0.2)
@@ -173,7 +174,8 @@ def segment_planes(points: np.ndarray, valid: np.ndarray, options: DepthLineOpti
     rng = np.random.default_rng(options.seed)
     flat_p, flat_n, flat_z = points.reshape(-1, 3), normals.reshape(-1, 3), points[..., 2].reshape(-1)
     available = valid.reshape(-1).copy()
-    planar = (curvature <= options.max_curvature).reshape(-1)
+    z = np.maximum(points[..., 2], 1.5)
+    planar = (curvature <= options.max_curvature * (z / 1.5) ** 2).reshape(-1)
     segments: list[PlaneSegment] = []
     for _ in range(options.max_planes):
         seeds = np.flatnonzero(available & planar)

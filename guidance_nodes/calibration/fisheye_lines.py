@@ -34,7 +34,7 @@ class FisheyeLineOptions:
     canny_high: float = option(8.0, 'Canny hysteresis, high threshold: grey levels per pixel', low=0.1)
     coherence_min: float = option(0.6, 'gradient orientation coherence of an edge pixel, at least '
                                   '(corners and junctions have less)', low=0.0, high=1.0)
-    rim_px: int = option(8, 'edges this close to the rim of the image circle are dropped', low=0, high=100)
+    rim_px: int = option(4, 'edges this close to the rim of the image circle are dropped', low=0, high=100)
     min_pixels: int = option(40, 'edge pixels of a line, at least', low=5)
     min_arc_deg: float = option(5.0, 'angle a line spans, at least', low=0.5, high=180.0)
     max_residual_px: float = option(1.0, 'edge pixels lie this close to their great circle', low=0.05, high=10.0)
@@ -107,6 +107,8 @@ def edge_pixels(grey: np.ndarray, valid: np.ndarray, options: FisheyeLineOptions
     sizes = np.bincount(lab, minlength=count)
     keep = sizes[lab] >= options.min_pixels
     u, v, lab = u[keep], v[keep], lab[keep]
+    if not len(u):
+        return np.zeros((0, 2)), lab
     return _subpixel(np.hypot(gx, gy), gx, gy, u, v), lab
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from guidance_nodes.calibration.depth_lines import DepthLine
 from guidance_nodes.calibration.fisheye_lines import GreatCircle
-from guidance_nodes.calibration.solver import LineCorrespondences
+from guidance_nodes.calibration.correspondences import LineCorrespondences, expected_residual_sigmas
 from guidance_nodes.options import option
 
 
@@ -117,18 +117,8 @@ def match_lines(captures: list[CaptureLines], R: np.ndarray, t: np.ndarray,
 
 def residual_sigmas(lines: list[DepthLine], circles: list[GreatCircle], R: np.ndarray,
                     t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Expected spread (rad) of each pair's eq. (1) and eq. (2) residuals, from both lines' uncertainty.
-
-    The circle's normal moves n . R v and n . q (q the ray to the line's point) by its covariance
-    along those directions; the depth line moves them by its direction and position error, half of
-    which (one of two axes across the line) lies out of the plane.
-    """
-    rv = np.array([ln.direction for ln in lines]) @ R.T
-    q = np.array([ln.point for ln in lines]) @ R.T + t
-    dist = np.linalg.norm(q, axis=1)
-    qhat = q / dist[:, None]
-    cov = np.array([c.covariance for c in circles])
-    var_rot = np.einsum('ni,nij,nj->n', rv, cov, rv) + 0.5 * np.array([ln.direction_sigma_rad for ln in lines]) ** 2
-    var_t = np.einsum('ni,nij,nj->n', qhat, cov, qhat) \
-        + 0.5 * (np.array([ln.position_sigma_m for ln in lines]) / dist) ** 2
-    return np.sqrt(var_rot), np.sqrt(var_t)
+    """Expected spread (rad) of each pair's eq. (1) and eq. (2) residuals, from both lines' uncertainty."""
+    return expected_residual_sigmas(np.array([ln.point for ln in lines]), np.array([ln.direction for ln in lines]),
+                                    np.array([c.covariance for c in circles]),
+                                    np.array([ln.position_sigma_m for ln in lines]),
+                                    np.array([ln.direction_sigma_rad for ln in lines]), R, t)

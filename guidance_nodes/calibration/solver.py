@@ -10,8 +10,10 @@ line. With the extrinsics (p_fisheye = R p_depth + t) the line lies in that plan
 
 Wrong matches: RANSAC over minimal sets of three lines (drawn from distinct lines when a line has
 several candidate matches), then Cauchy-weighted Gauss-Newton on the inliers, re-selected a few times.
-The covariances come from the Gauss-Newton normal matrices scaled by the residuals' variance; that of
-t includes what R's uncertainty moves it by. Too few or degenerate lines (all parallel, planes that
+Last (SolverOptions.joint, on by default) one Gauss-Newton over R and t together on both equations:
+a short line fixes its plane's offset far better than its tilt, so eq. (2) pins R too. The
+covariances come from the Gauss-Newton normal matrix (6x6 of the joint step; else eq. (1)'s, and
+eq. (2)'s with what R's uncertainty moves t by), scaled by the residuals' variance. Too few or degenerate lines (all parallel, planes that
 leave a translation free) are refused with a Failure that says why, never answered.
 """
 from __future__ import annotations
@@ -21,12 +23,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from guidance_nodes.calibration.correspondences import LineCorrespondences, residual_angles
+from guidance_nodes.calibration.ransac import MIN_SET, ransac
 from guidance_nodes.calibration.rotations import exp_so3
 from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.options import option
 
-_MIN_SET = 3              # lines that fix R (3 dof) and t (3 dof)
-_MAX_STEP_RAD = 0.2       # a Gauss-Newton step is clipped to this (minimal sets can be ill-conditioned)
+_MAX_STEP_RAD = 0.2       # a Gauss-Newton step is clipped to this (a far start)
 _CONVERGED_RAD = 1e-10
 
 
@@ -52,53 +55,9 @@ class SolverOptions:
                                      low=0.0, high=1.0)
     iterations: int = option(30, 'Gauss-Newton iterations at most', low=1, high=1000)
     refinements: int = option(4, 'inlier re-selections after RANSAC', low=1, high=50)
+    joint: bool = option(True, 'after the two steps of the paper, refine R and t together on both equations '
+                         '(eq. (2) pins R as well; 3-5x smaller errors from short lines)')
     seed: int = option(0, 'random generator seed of the RANSAC sampling', low=0)
-
-
-@dataclass(frozen=True)
-class LineCorrespondences:
-    """N line correspondences; groups (optional) marks candidates that are alternatives for one line."""
-
-    points: np.ndarray              # (N, 3) p_i, depth frame, metres
-    directions: np.ndarray          # (N, 3) v_i, unit, depth frame
-    normals: np.ndarray             # (N, 3) n_i, unit, fisheye frame
-    groups: np.ndarray | None = None   # (N,) int; at most one candidate of a group is a true match
-    rotation_sigma: np.ndarray | None = None     # (N,) rad: expected spread of the eq. (1) residual
-    translation_sigma: np.ndarray | None = None  # (N,) rad: of the eq. (2) residual (None: all alike)
-
-    @staticmethod
-    def of(points, directions, normals, groups=None, rotation_sigma=None,
-           translation_sigma=None) -> 'LineCorrespondences':
-        """Arrays as float64 (N, 3) with unit directions and normals."""
-        p = np.asarray(points, np.float64).reshape(-1, 3)
-        v = np.asarray(directions, np.float64).reshape(-1, 3)
-        n = np.asarray(normals, np.float64).reshape(-1, 3)
-        v = v / np.linalg.norm(v, axis=1, keepdims=True)
-        n = n / np.linalg.norm(n, axis=1, keepdims=True)
-        g = None if groups is None else np.asarray(groups, np.int64).reshape(-1)
-        rs = None if rotation_sigma is None else np.asarray(rotation_sigma, np.float64).reshape(-1)
-        ts = None if translation_sigma is None else np.asarray(translation_sigma, np.float64).reshape(-1)
-        return LineCorrespondences(p, v, n, g, rs, ts)
-
-    def __len__(self) -> int:
-        return len(self.points)
-
-    def group_ids(self) -> np.ndarray:
-        """(N,) group of every correspondence (its own index without groups)."""
-        return np.arange(len(self)) if self.groups is None else self.groups
-
-    def subset(self, index: np.ndarray) -> 'LineCorrespondences':
-        def pick(a: np.ndarray | None) -> np.ndarray | None:
-            return None if a is None else a[index]
-        return LineCorrespondences(self.points[index], self.directions[index], self.normals[index],
-                                   pick(self.groups), pick(self.rotation_sigma), pick(self.translation_sigma))
-
-    def sigmas(self, default_rad: float) -> tuple[np.ndarray, np.ndarray]:
-        """(rotation, translation) residual sigmas (rad), default_rad where none are given."""
-        n = len(self)
-        rs = np.full(n, default_rad) if self.rotation_sigma is None else self.rotation_sigma
-        ts = np.full(n, default_rad) if self.translation_sigma is None else self.translation_sigma
-        return rs, ts
 
 
 @dataclass(frozen=True)
@@ -131,18 +90,6 @@ class ExtrinsicsSolution:
         """RMS of per-correspondence values over the inliers."""
         v = values[self.inliers]
         return float(np.sqrt(np.mean(v * v))) if len(v) else math.nan
-
-
-# ----------------------------------------------------------------------------- residuals
-
-
-def residual_angles(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences) -> tuple[np.ndarray, np.ndarray]:
-    """(rotation, translation) residual angles in radians, eq. (1) and eq. (2), of every correspondence."""
-    rv = corr.directions @ R.T
-    rot = np.arcsin(np.clip(np.einsum('ij,ij->i', corr.normals, rv), -1.0, 1.0))
-    q = corr.points @ R.T + t
-    trans = np.einsum('ij,ij->i', corr.normals, q) / np.maximum(np.linalg.norm(q, axis=1), 1e-9)
-    return rot, np.arcsin(np.clip(trans, -1.0, 1.0))
 
 
 def gauss_newton_rotation(R: np.ndarray, directions: np.ndarray, normals: np.ndarray,
@@ -196,7 +143,7 @@ def _conditioning(M: np.ndarray) -> tuple[float, np.ndarray]:
 def degeneracy(corr: LineCorrespondences, R: np.ndarray, options: SolverOptions) -> Failure | None:
     """Why these lines cannot fix the extrinsics (None when they can)."""
     n_lines = len(np.unique(corr.group_ids()))
-    need = max(options.min_lines, _MIN_SET)
+    need = max(options.min_lines, MIN_SET)
     if n_lines < need:
         return Failure(Reason.TOO_FEW_LINES, f'{n_lines} line correspondences; at least {need} are needed '
                        '(look at more straight edges: wall corners, box edges, door jambs)')
@@ -223,81 +170,17 @@ def degeneracy(corr: LineCorrespondences, R: np.ndarray, options: SolverOptions)
     return None
 
 
-# ----------------------------------------------------------------------------- RANSAC
-
-
-def _group_layout(groups: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(order sorting candidates by group, start of each group in that order, size of each group)."""
-    order = np.argsort(groups, kind='stable')
-    _ids, starts, sizes = np.unique(groups[order], return_index=True, return_counts=True)
-    return order, starts, sizes
-
-
-def _minimal_sets(groups: np.ndarray, count: int, rng: np.random.Generator) -> np.ndarray:
-    """(count, 3) candidate indices, the three of a set from three distinct groups."""
-    order, starts, sizes = _group_layout(groups)
-    picked = np.argsort(rng.random((count, len(starts))), axis=1)[:, :_MIN_SET]
-    offset = np.floor(rng.random(picked.shape) * sizes[picked]).astype(np.int64)
-    return order[starts[picked] + offset]
-
-
-def _batched_hypotheses(R0: np.ndarray, corr: LineCorrespondences, sets: np.ndarray,
-                        iterations: int) -> tuple[np.ndarray, np.ndarray]:
-    """(K, 3, 3) rotations and (K, 3) translations solved exactly from each minimal set."""
-    v, n, p = corr.directions[sets], corr.normals[sets], corr.points[sets]
-    R = np.broadcast_to(R0, (len(sets), 3, 3)).copy()
-    eye = 1e-12 * np.eye(3)
-    for _ in range(iterations):
-        rv = np.einsum('kij,kmj->kmi', R, v)
-        r = np.einsum('kmi,kmi->km', n, rv)
-        J = np.cross(rv, n)
-        mu = -np.linalg.solve(np.einsum('kmi,kmj->kij', J, J) + eye, np.einsum('kmi,km->ki', J, r)[..., None])[..., 0]
-        norm = np.linalg.norm(mu, axis=1, keepdims=True)
-        mu *= np.minimum(1.0, _MAX_STEP_RAD / np.maximum(norm, 1e-300))
-        R = exp_so3(mu) @ R
-    b = -np.einsum('kmi,kmi->km', n, np.einsum('kij,kmj->kmi', R, p))
-    t = np.linalg.solve(np.einsum('kmi,kmj->kij', n, n) + eye, np.einsum('kmi,km->ki', n, b)[..., None])[..., 0]
-    return R, t
-
-
-def _set_costs(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, threshold_rad: float) -> np.ndarray:
-    """MSAC cost of each hypothesis: per group, min over its candidates of min((e / thr)^2, 1)."""
-    rv = np.einsum('kij,mj->kmi', R, corr.directions)
-    rot = np.einsum('mi,kmi->km', corr.normals, rv)
-    q = np.einsum('kij,mj->kmi', R, corr.points) + t[:, None, :]
-    trans = np.einsum('mi,kmi->km', corr.normals, q) / np.maximum(np.linalg.norm(q, axis=2), 1e-9)
-    e = np.minimum((np.maximum(np.abs(rot), np.abs(trans)) / math.sin(threshold_rad)) ** 2, 1.0)
-    order, starts, _sizes = _group_layout(corr.group_ids())
-    return np.minimum.reduceat(e[:, order], starts, axis=1).sum(axis=1)
-
-
-def ransac(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray | None,
-           options: SolverOptions) -> tuple[np.ndarray, np.ndarray]:
-    """The best (R, t) of minimal sets by MSAC cost; the start (R0, t0), when given, competes too."""
-    rng = np.random.default_rng(options.seed)
-    sets = _minimal_sets(corr.group_ids(), options.hypotheses, rng)
-    R, t = _batched_hypotheses(R0, corr, sets, iterations=8)
-    if t0 is not None:
-        R = np.concatenate([R0[None], R])
-        t = np.concatenate([np.asarray(t0, np.float64)[None], t])
-    finite = np.isfinite(t).all(axis=1) & np.isfinite(R).all(axis=(1, 2))
-    R, t = R[finite], t[finite]
-    if not len(R):
-        return R0, np.zeros(3)
-    threshold = math.radians(options.ransac_inlier_deg)
-    costs = np.concatenate([_set_costs(R[i:i + 128], t[i:i + 128], corr, threshold)
-                            for i in range(0, len(R), 128)])
-    best = int(np.argmin(costs))
-    return R[best], t[best]
-
-
 # ----------------------------------------------------------------------------- the solver
 
 
-def _select_inliers(rot: np.ndarray, trans: np.ndarray, groups: np.ndarray, threshold_rad: float) -> np.ndarray:
-    """Correspondences within the threshold, the best of each group only."""
+def _select_inliers(rot: np.ndarray, trans: np.ndarray, groups: np.ndarray, threshold_rad: float,
+                    limits: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """Correspondences within the threshold (or their own limits, when larger), the best of each group."""
     e = np.maximum(np.abs(rot), np.abs(trans))
-    ok = e <= threshold_rad
+    if limits is None:
+        ok = e <= threshold_rad
+    else:
+        ok = (np.abs(rot) <= np.maximum(threshold_rad, limits[0])) & (np.abs(trans) <= np.maximum(threshold_rad, limits[1]))
     keep = np.zeros(len(e), bool)
     order = np.lexsort((e, groups))          # by group, then by residual
     first = np.ones(len(order), bool)
@@ -314,7 +197,7 @@ def _cauchy(residuals_rad: np.ndarray, scale_rad: float) -> np.ndarray:
 def _covariances(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot: np.ndarray,
                  w_t: np.ndarray, H_rot: np.ndarray, N_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Covariances of mu and t: residual variance x inverse normal matrix; t also through R."""
-    dof = max(len(corr) - _MIN_SET, 1)
+    dof = max(len(corr) - MIN_SET, 1)
     r_rot = np.einsum('ij,ij->i', corr.normals, corr.directions @ R.T)
     cov_mu = float(np.sum(w_rot * r_rot ** 2) / dof) * np.linalg.inv(H_rot)
     rp = corr.points @ R.T
@@ -328,23 +211,48 @@ def _covariances(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot:
     return cov_mu, cov_t + dt_dmu @ cov_mu @ dt_dmu.T
 
 
+def joint_gauss_newton(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot: np.ndarray,
+                       w_t: np.ndarray, iterations: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Minimise sum w_rot (n . R v)^2 + w_t (n . (R p + t) / |R p + t|)^2 over R and t together.
+
+    R <- exp([mu]x) R and t <- t + dt. Equation (2) depends on R as well: a line's plane offset is
+    measured far better than its tilt (a short arc fixes where the plane is, not how it turns), so
+    it pins R more than equation (1) alone can. Returns (R, t, the 6x6 normal matrix, steps).
+    """
+    H = np.eye(6)
+    steps = 0
+    for steps in range(1, iterations + 1):
+        rv, rp = corr.directions @ R.T, corr.points @ R.T
+        dist = np.maximum(np.linalg.norm(rp + t, axis=1), 1e-9)
+        r = np.concatenate([np.einsum('ij,ij->i', corr.normals, rv),
+                            np.einsum('ij,ij->i', corr.normals, rp + t) / dist])
+        J = np.concatenate([np.concatenate([np.cross(rv, corr.normals), np.zeros_like(rv)], axis=1),
+                            np.concatenate([np.cross(rp, corr.normals), corr.normals], axis=1) / dist[:, None]])
+        w = np.concatenate([w_rot, w_t])
+        H = (J * w[:, None]).T @ J
+        dx = -np.linalg.solve(H + 1e-12 * np.eye(6), (J * w[:, None]).T @ r)
+        R, t = exp_so3(dx[:3]) @ R, t + dx[3:]
+        if np.linalg.norm(dx[:3]) < _CONVERGED_RAD and np.linalg.norm(dx[3:]) < 1e-9:
+            break
+    return R, t, H, steps
+
+
 @dataclass(frozen=True)
 class _Fit:
-    """One weighted solve on a set of inliers: what the covariances are computed from."""
+    """One weighted solve on a set of inliers, with its covariances."""
 
     R: np.ndarray
     t: np.ndarray
     inliers: np.ndarray
-    w_rot: np.ndarray
-    w_t: np.ndarray
-    H_rot: np.ndarray
-    N_t: np.ndarray
+    rotation_covariance: np.ndarray
+    translation_covariance: np.ndarray
     steps: int
 
 
 def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.ndarray,
          options: SolverOptions) -> _Fit:
-    """Cauchy-weighted Gauss-Newton for R (eq. 1), then weighted least squares for t (eq. 2)."""
+    """Cauchy-weighted Gauss-Newton for R (eq. 1), weighted least squares for t (eq. 2), then
+    (options.joint) both together."""
     scale = math.radians(options.cauchy_scale_deg)
     sub = corr.subset(inliers)
     s_rot, s_t = sub.sigmas(scale)
@@ -356,18 +264,29 @@ def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.nd
     for _ in range(2):   # the Cauchy weights of t follow its own residuals
         t, N_t = translation_lsq(R, sub.points, sub.normals, w_t, t)
         w_t = _cauchy(residual_angles(R, t, sub)[1] / s_t, options.cauchy_sigmas) / s_t ** 2
-    return _Fit(R, t, inliers, w_rot, w_t, H_rot, N_t, steps)
+    if not options.joint:
+        cov_mu, cov_t = _covariances(R, t, sub, w_rot, w_t, H_rot, N_t)
+        return _Fit(R, t, inliers, cov_mu, cov_t, steps)
+    R, t, H, more = joint_gauss_newton(R, t, sub, w_rot, w_t, options.iterations)
+    rot, trans = residual_angles(R, t, sub)
+    variance = float(w_rot @ np.sin(rot) ** 2 + w_t @ np.sin(trans) ** 2) / max(2 * len(sub) - 6, 1)
+    cov = variance * np.linalg.inv(H)
+    return _Fit(R, t, inliers, cov[:3, :3], cov[3:, 3:], steps + more)
 
 
 def _refine(corr: LineCorrespondences, R: np.ndarray, t: np.ndarray, options: SolverOptions) -> _Fit | None:
     """Re-select inliers (tightening to the residuals' robust spread) and re-solve a few times."""
     groups = corr.group_ids()
     threshold = math.radians(options.ransac_inlier_deg)
+    # A line whose residuals are expected to be large (a short arc, a depth edge) may have them.
+    limits = None
+    if corr.rotation_sigma is not None and corr.translation_sigma is not None:
+        limits = (options.inlier_sigmas * corr.rotation_sigma, options.inlier_sigmas * corr.translation_sigma)
     fit = None
     for _ in range(options.refinements + 1):
         rot, trans = residual_angles(R, t, corr)
-        inliers = _select_inliers(rot, trans, groups, threshold)
-        if np.count_nonzero(inliers) < _MIN_SET:
+        inliers = _select_inliers(rot, trans, groups, threshold, limits)
+        if np.count_nonzero(inliers) < MIN_SET:
             return None
         fit = _fit(corr, inliers, R, t, options)
         R, t = fit.R, fit.t
@@ -388,22 +307,23 @@ def solve_extrinsics(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray |
     if refused is not None:
         return refused
     if robust:
-        R, t = ransac(corr, R0, t0, options)
+        R, t = ransac(corr, R0, t0, hypotheses=options.hypotheses,
+                      inlier_rad=math.radians(options.ransac_inlier_deg), seed=options.seed)
     else:
         R, t = R0, np.zeros(3) if t0 is None else np.asarray(t0, np.float64)
         options = replace(options, ransac_inlier_deg=90.0, inlier_deg=90.0, cauchy_sigmas=1e9)
     fit = _refine(corr, R, t, options)
     if fit is None:
-        return Failure(Reason.TOO_FEW_LINES, f'no {_MIN_SET} of the {len(corr)} correspondences agree on one '
+        return Failure(Reason.TOO_FEW_LINES, f'no {MIN_SET} of the {len(corr)} correspondences agree on one '
                        'set of extrinsics (is the starting rig far off, or are the matches wrong?)')
     refused = degeneracy(corr.subset(fit.inliers), fit.R, options)
     if refused is not None:
         dropped = len(np.unique(corr.group_ids())) - fit.inliers.sum()
         return Failure(refused.code, f'with {dropped} lines left out as wrong matches: {refused.message}')
-    cov_mu, cov_t = _covariances(fit.R, fit.t, corr.subset(fit.inliers), fit.w_rot, fit.w_t, fit.H_rot, fit.N_t)
     rot, trans = residual_angles(fit.R, fit.t, corr)
     q = corr.points @ fit.R.T + fit.t
     return ExtrinsicsSolution(R=fit.R, t=fit.t, inliers=fit.inliers, rotation_residuals_deg=np.degrees(rot),
                               translation_residuals_deg=np.degrees(trans),
                               translation_residuals_m=np.einsum('ij,ij->i', corr.normals, q),
-                              rotation_covariance=cov_mu, translation_covariance=cov_t, iterations=fit.steps)
+                              rotation_covariance=fit.rotation_covariance,
+                              translation_covariance=fit.translation_covariance, iterations=fit.steps)
