@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import numpy as np
-from calibration_fixtures import TRUE_R, TRUE_T, default_rig, seen_normals, start_off
+from calibration_fixtures import TRUE_R, TRUE_T, default_rig
 
 from guidance_nodes.calibration.depth_lines import DepthLine
 from guidance_nodes.calibration.fisheye_lines import GreatCircle, arc_angles
 from guidance_nodes.calibration.matching import CaptureLines, MatchOptions, match_lines, predicted_planes
+from guidance_nodes.calibration.synthetic import seen_normals, start_off
 from guidance_nodes.geometry.camera_models import fisheye_model
 
 

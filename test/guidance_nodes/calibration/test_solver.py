@@ -5,11 +5,12 @@ import math
 
 import numpy as np
 import pytest
-from calibration_fixtures import TRUE_R, TRUE_T, start_off, synthetic_correspondences
+from calibration_fixtures import TRUE_R, TRUE_T, synthetic_correspondences
 
 from guidance_nodes.calibration.correspondences import LineCorrespondences, residual_angles
 from guidance_nodes.calibration.rotations import exp_so3, log_so3, rotation_angle_deg
 from guidance_nodes.calibration.solver import ExtrinsicsSolution, SolverOptions, solve_extrinsics
+from guidance_nodes.calibration.synthetic import start_off
 from guidance_nodes.failure import Failure, Reason
 
 
