@@ -34,7 +34,7 @@ class Reason(Enum):
     # extrinsic calibration (guidance-calibrate)
     TOO_FEW_LINES = 'too_few_lines'           # fewer line correspondences than a solution needs
     DEGENERATE_LINES = 'degenerate_lines'     # the lines leave the rotation or translation undetermined
-    NO_CAPTURES = 'no_captures'               # no usable depth + fisheye pair in the bag
+    IMPLAUSIBLE_EXTRINSICS = 'implausible_extrinsics'   # lines agree only far from the start: wrong matches
     # anything else a stage refuses
     INTERNAL = 'internal'
 

@@ -131,6 +131,10 @@ def calibrate(args: argparse.Namespace, stream: TextIO) -> int:
     print(f'{PROG}: {args.bag}, starting from {start_file}', file=stream)
     options = CalibrationOptions()
     captures, floors = _extract(args.bag, rig, args.max_captures, options, sys.stderr)
+    if not captures:
+        print(f'{PROG}: no capture of {args.bag} has a depth and a fisheye frame together; nothing written',
+              file=sys.stderr)
+        return 1
     result = calibrate_extrinsics(captures, rig.R, rig.t, options)
     if isinstance(result, Failure):
         print(f'{PROG}: no calibration: {result.message}; nothing written', file=sys.stderr)

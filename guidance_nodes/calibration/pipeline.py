@@ -19,7 +19,8 @@ from guidance_nodes.calibration.fisheye_lines import FisheyeLineOptions, fisheye
 from guidance_nodes.calibration.matching import CaptureLines, Matches, MatchOptions, match_lines
 from guidance_nodes.calibration.mount import capture_floor
 from guidance_nodes.calibration.solver import ExtrinsicsSolution, SolverOptions, solve_extrinsics
-from guidance_nodes.failure import Failure
+from guidance_nodes.calibration.rotations import rotation_angle_deg
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.floor_plane import MountPrior
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
@@ -37,6 +38,9 @@ class CalibrationOptions:
     solver: SolverOptions = group(SolverOptions)
     narrow_gate_deg: float = option(1.5, 'gate of the matching rounds after the first', low=0.05, high=45.0)
     rounds: int = option(2, 'matching rounds after the first (wide) one', low=0, high=20)
+    max_shift_m: float = option(0.2, 'an answer whose translation moved more than this from the start is '
+                                'refused (the matching locked onto wrong lines: start closer)', low=0.01, high=10.0)
+    max_turn_deg: float = option(25.0, 'and one whose rotation turned more than this', low=0.1, high=180.0)
 
 
 @dataclass(frozen=True)
@@ -73,4 +77,19 @@ def calibrate_extrinsics(captures: list[CaptureLines], R0: np.ndarray, t0: np.nd
         result = CalibrationResult(attempt, matches, 0.0, done)
         R, t = attempt.R, attempt.t
         gate = replace(gate, gate_deg=options.narrow_gate_deg)
-    return replace(result, solve_s=time.perf_counter() - start)
+    refused = _implausible(result.solution, R0, t0, options)
+    return refused if refused is not None else replace(result, solve_s=time.perf_counter() - start)
+
+
+def _implausible(solution: ExtrinsicsSolution, R0: np.ndarray, t0: np.ndarray,
+                 options: CalibrationOptions) -> Failure | None:
+    """A Failure when the answer is too far from the start to be this rig's (wrong matches agreeing)."""
+    shift_m = float(np.linalg.norm(solution.t - np.asarray(t0, float)))
+    turn_deg = rotation_angle_deg(solution.R, np.asarray(R0, float))
+    if shift_m <= options.max_shift_m and turn_deg <= options.max_turn_deg:
+        return None
+    return Failure(Reason.IMPLAUSIBLE_EXTRINSICS,
+                   f'{solution.n_inliers} lines agree on extrinsics {shift_m * 1e3:.0f} mm and {turn_deg:.1f} deg from '
+                   f'the start, more than {options.max_shift_m * 1e3:.0f} mm or {options.max_turn_deg:g} deg: the start '
+                   f'is too far off for the matching (within about {options.matching.gate_deg:g} deg and 10 cm '
+                   'works); give a closer starting rig with --from')
