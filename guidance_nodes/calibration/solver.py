@@ -46,7 +46,7 @@ class SolverOptions:
                                low=0.01, high=20.0)
     inlier_sigmas: float = option(3.0, 'final inliers lie within this many robust sigmas (or inlier_deg)',
                                   low=1.0, high=10.0)
-    cauchy_scale_deg: float = option(0.25, 'residual sigma of correspondences that come without one (deg)',
+    default_sigma_deg: float = option(0.25, 'residual sigma (deg) of correspondences that come without one',
                                      low=0.001, high=10.0)
     cauchy_sigmas: float = option(3.0, 'scale of the Cauchy loss, in residual sigmas', low=0.1, high=100.0)
     min_spread_deg: float = option(8.0, 'lines whose directions all lie within this of one direction are '
@@ -253,7 +253,7 @@ def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.nd
          options: SolverOptions) -> _Fit:
     """Cauchy-weighted Gauss-Newton for R (eq. 1), weighted least squares for t (eq. 2), then
     (options.joint) both together."""
-    scale = math.radians(options.cauchy_scale_deg)
+    scale = math.radians(options.default_sigma_deg)
     sub = corr.subset(inliers)
     s_rot, s_t = sub.sigmas(scale)
     # Weights: 1 / sigma^2 of each residual, times the Cauchy loss's on the residual in sigmas.
