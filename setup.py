@@ -21,6 +21,7 @@ TOOLS = {
     'guidance-launch': 'guidance_nodes.launcher.cli:main',
     'guidance-sim': 'guidance_nodes.sim.cli:main',
     'guidance-rig': 'guidance_nodes.rig_cli:main',
+    'guidance-calibrate': 'guidance_nodes.calibration.cli:main',
 }
 
 

@@ -23,10 +23,11 @@ from guidance_nodes import topics
 from guidance_nodes.bag_reading import BagInfo, BagMessage, bag_info, by_stamp, read_topics
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
 from guidance_nodes.geometry.floor_frame import plane_from_footprint
-from guidance_nodes.rig import Rig, load_rig
+from guidance_nodes.rig import Rig, load_rig, with_extrinsics
 from guidance_nodes.scoring import doors as door_scores
 from guidance_nodes.scoring import floor as floor_scores
 from guidance_nodes.scoring import sectors as sector_scores
+from guidance_nodes.sim.bag_writer import rendered_extrinsics
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import image_to_array, occupancy_to_grid, pose_array_to_matrices, transform_to_matrix
 
@@ -80,9 +81,15 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
                                 else input_bag / 'rig.yaml'))
     _floor(ev, truth, out, rig)
     _sectors(ev, truth, out)
-    _grid_iou(ev, info, out, rig)
+    _grid_iou(ev, info, out, _rendered_rig(input_bag, rig))
     _doors(ev, truth, out)
     return ev
+
+
+def _rendered_rig(input_bag: Path, rig: Rig) -> Rig:
+    """The rig a simulated bag was rendered with (a calibration case's rig.yaml is off it on purpose)."""
+    rendered = rendered_extrinsics(input_bag)
+    return rig if rendered is None else with_extrinsics(rig, *rendered)
 
 
 def stamp_cache(items: Mapping[int, T]) -> StampCache[T]:
@@ -140,7 +147,7 @@ def _sectors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
 
 
 def _grid_iou(ev: CaseEvaluation, info: BagInfo, out: dict, rig: Rig) -> None:
-    """Mean over the grids of their IoU with the walkable cells of the simulated scene."""
+    """Mean over the grids of their IoU with the walkable cells of the simulated scene (rig: as rendered)."""
     case = info.custom_data.get(SIM_CASE_KEY)
     grids = out[topics.FREE_SPACE_GRID]
     if not case or not grids:

@@ -16,7 +16,7 @@ import numpy as np
 import cv2
 
 from guidance_nodes.bag_reading import messages
-from guidance_nodes.floor_expansion import ray_plane_cosines, working_grid
+from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines, working_grid
 from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2
