@@ -80,7 +80,7 @@ def synthetic(seeds: int) -> None:
 
 
 def _replay(bag: Path, rigs: dict[str, object], out: Path) -> None:
-    from guidance_nodes.launcher.evaluate import evaluate_case
+    from guidance_nodes.scoring.case import evaluate_case
     from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
     out.mkdir(parents=True)
     for name, rig in rigs.items():
