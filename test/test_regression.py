@@ -10,7 +10,8 @@ repository, is skipped where that folder is absent):
   cells, and doors: no false door and the doors found (of those in view) together;
 - pooled, what README.md claims and the open issues' targets, whichever is higher (less the
   margin for the README's figure): floor mean P, mean R and lowest case P over the floor cases,
-  the sector share over all cases, the doors found over all cases.
+  the sector share over the README's 12 cases (not the calibration input), the doors found over
+  all cases.
 When the README's figures or a target are raised, raise them here in the same commit.
 
 Margins: the critical path (floor, free space, sectors) is deterministic in lockstep (recordings
@@ -35,6 +36,7 @@ from guidance_nodes.bag_reading import read_topics
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
+from guidance_nodes.sim.bag_writer import rendered_extrinsics
 from msg_adapters import stamp_to_ns
 
 BAGS = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
@@ -44,7 +46,7 @@ SECTORS_PER_CASE = 50   # 10 captures x 5 sectors
 
 @dataclass(frozen=True)
 class Measured:
-    """A case's figures, measured on main 244aa4c (2026-12-21; lockstep, every capture answered)."""
+    """A case's figures, measured on main 28efe40 (2026-12-21; lockstep, every capture answered)."""
 
     precision: float
     recall: float
@@ -55,6 +57,7 @@ class Measured:
 
 
 MEASURED = {
+    'calibration_room': Measured(0.7615, 0.9489, 43, 0.710, 0, 0),     # rig.yaml off on purpose (below)
     'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
     'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
     'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 8, 20),
@@ -75,6 +78,15 @@ TARGET_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_R, TARGET_FLOOR_LOWEST_P = 0.99, 0.95, 0.
 TARGET_SECTOR_SHARE = 0.90
 P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN = 0.005, 0.01, 0.01
 DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
+
+
+def is_calibration_input(bag: Path) -> bool:
+    """A bag for guidance-calibrate: its rig.yaml is off the extrinsics it was rendered with, on purpose.
+
+    Replayed and asserted per case like every bag (it guards the graph on an uncalibrated rig), but
+    not one of the README's cases, so outside the pooled figures.
+    """
+    return rendered_extrinsics(bag) is not None
 
 
 def is_floor_case(bag: Path) -> bool:
@@ -158,9 +170,11 @@ def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
 
 
 def test_spoken_sector_bins_over_all_cases(replayed):
-    evaluations = [_evaluation(replayed, b) for b in BAGS]
+    cases = [b for b in BAGS if not is_calibration_input(b)]
+    assert len(cases) == 12                              # README: 549 of 600
+    evaluations = [_evaluation(replayed, b) for b in cases]
     matches, total = sum(ev.sector_matches for ev in evaluations), sum(ev.sector_total for ev in evaluations)
-    assert total == SECTORS_PER_CASE * len(BAGS)
+    assert total == SECTORS_PER_CASE * len(cases)
     table = '\n'.join(f'{ev.case}: {ev.sector_matches}/{ev.sector_total}' for ev in evaluations)
     assert matches / total >= least(README_SECTOR_SHARE, TARGET_SECTOR_SHARE, SECTOR_MARGIN), \
         f'{matches}/{total} sector bins equal to the truth\n{table}'

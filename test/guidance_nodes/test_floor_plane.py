@@ -324,7 +324,7 @@ def test_simulated_depth_frames_give_the_true_plane():
     from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
     from msg_adapters import depth_to_metres
     bags = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
-    assert len(bags) == 12
+    assert len(bags) >= 12
     for bag in bags:
         rig = load_rig(bag / 'rig.yaml')
         truth = {m.stamp_ns: transform_to_floor_plane(m.msg) for m in messages(bag, (TRUTH_FLOOR_PLANE,))}
