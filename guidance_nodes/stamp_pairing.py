@@ -1,16 +1,20 @@
-"""Approximate-time pairing of two stamped streams: a bounded cache searched by stamp (no rclpy).
+"""Approximate-time pairing of stamped streams: the per-capture rules of every pairing node (no rclpy).
 
-A node keeps the messages of one stream in a StampCache and, for each message of the other
-stream, asks for the exact stamp first and else the nearest one within the tolerance
-(INTERFACE.md: hardware-synchronised captures share a stamp; unpaired ones must still pair).
+A StampCache holds the messages of one stream, searched by stamp: exact first, else the nearest
+within the tolerance (INTERFACE.md: hardware-synchronised captures share a stamp; unpaired ones
+must still pair). CapturePairing holds a node's pending captures and one StampCache per input,
+and says which captures to answer now, with which inputs: every capture is answered once (or,
+in a side branch, skipped behind a newer one), after input_wait_s at the latest.
 """
 from __future__ import annotations
 
 import bisect
+import time
 from dataclasses import dataclass, field
-from typing import Callable, Generic, Iterator, Sequence, TypeVar
+from typing import Any, Callable, Generic, Iterable, Iterator, Mapping, Sequence, TypeVar
 
 T = TypeVar('T')
+C = TypeVar('C')
 
 
 class StampCache(Generic[T]):
@@ -159,4 +163,180 @@ class StampThrottle:
         return False
 
 
-__all__ = ['Backlog', 'StampCache', 'StampThrottle', 'newest_ready', 'seconds_to_ns']
+Match = tuple[int, Any]   # (stamp_ns, item) of an input paired with a capture
+Needs = Callable[[Any, Mapping[str, 'Match | None']], Iterable[str]]
+
+
+@dataclass(frozen=True)
+class Input:
+    """One input stream the captures pair with, and how a capture waits for it."""
+
+    name: str
+    capacity: int                 # messages kept (StampCache capacity)
+    settle: bool = False          # an inexact match counts once a later stamp shows no closer one will come
+    via: str | None = None        # paired at the stamp of this (earlier) input's match, not at the capture's
+    wait_s: float | None = None   # how long a capture waits for it (None: the pairing's input_wait_s)
+    required: bool = False        # a capture still without it when its wait is over is dropped, not answered
+
+
+@dataclass(frozen=True)
+class Pending(Generic[C]):
+    """A capture waiting for its inputs."""
+
+    stamp_ns: int
+    capture: C
+    arrived_s: float              # on the pairing's clock
+
+
+@dataclass(frozen=True)
+class Answer(Generic[C]):
+    """A capture to answer now and the inputs it pairs with."""
+
+    stamp_ns: int
+    capture: C
+    arrived_s: float
+    matches: Mapping[str, Match | None]
+    waited_out: bool = False        # answered because its wait was over, not because all came
+    missing: tuple[str, ...] = ()   # inputs it waited for in vain (answered without them)
+
+    def get(self, name: str) -> Any:
+        """The item of input `name` paired with this capture, None when there is none."""
+        found = self.matches[name]
+        return None if found is None else found[1]
+
+
+@dataclass(frozen=True)
+class Poll(Generic[C]):
+    """What a node does now: each capture leaves the pending ones in exactly one of these lists."""
+
+    answers: list[Answer[C]] = field(default_factory=list)     # answer these, in stamp order
+    skipped: list[Pending[C]] = field(default_factory=list)    # side branch: older than the newest ready
+    throttled: list[Answer[C]] = field(default_factory=list)   # over max_rate_hz: not answered
+    dropped: list[Pending[C]] = field(default_factory=list)    # a required input never came
+
+
+_DROPPED = 'dropped'
+
+
+class CapturePairing(Generic[C]):
+    """A node's pending captures and input caches: which captures to answer now, with what.
+
+    A capture waits for the inputs that `needs(capture, matches)` names (default: all) until each
+    is matched or its wait is over; then it is answered with what there is (Answer.waited_out,
+    and Answer.missing says what did not come), or dropped when a required input did not come. The critical path answers
+    every ready capture; a side branch (newest_only) answers only the newest ready one and skips
+    the older ones: a late answer is of no use and catching up would keep it behind. At most
+    max_rate_hz answers per second of stamp time are admitted (StampThrottle). After the wait a
+    settling input's unsettled match is taken (take_unsettled_after_wait=False: none). `clock`
+    gives monotonic seconds (a fake one in tests).
+    """
+
+    def __init__(self, inputs: Sequence[Input], *, tolerance_ns: int, input_wait_s: float,
+                 needs: Needs | None = None, newest_only: bool = False, max_rate_hz: float = 0.0,
+                 take_unsettled_after_wait: bool = True, clock: Callable[[], float] = time.monotonic) -> None:
+        names = [inp.name for inp in inputs]
+        if len(set(names)) != len(names):
+            raise ValueError(f'input names must differ, got {names}')
+        for i, inp in enumerate(inputs):
+            if inp.via is not None and inp.via not in names[:i]:
+                raise ValueError(f'input {inp.name} pairs via {inp.via!r}, which must be declared before it')
+        if not input_wait_s >= 0:
+            raise ValueError(f'input_wait_s must be >= 0, got {input_wait_s}')
+        self.inputs = tuple(inputs)
+        self.caches = {inp.name: StampCache(tolerance_ns, inp.capacity) for inp in inputs}
+        self.input_wait_s = float(input_wait_s)
+        self.newest_only = newest_only
+        self.throttle = StampThrottle(max_rate_hz)
+        self._by_name = {inp.name: inp for inp in inputs}
+        self._needs: Needs = needs or (lambda _capture, _matches: names)
+        self._take_unsettled = take_unsettled_after_wait
+        self._clock = clock
+        self._pending: list[Pending[C]] = []
+        self._counts = dict.fromkeys(('answered', 'answered_after_wait', 'skipped_behind',
+                                      'dropped_without_input'), 0)
+
+    def __len__(self) -> int:
+        """Captures pending."""
+        return len(self._pending)
+
+    def put(self, name: str, stamp_ns: int, item: Any) -> None:
+        """An input message of stream `name` (decoded as the node needs it)."""
+        self.caches[name].put(stamp_ns, item)
+
+    def add(self, stamp_ns: int, capture: C) -> None:
+        """A capture to answer; it arrives now (pending in stamp order, equal stamps in arrival order)."""
+        bisect.insort(self._pending, Pending(int(stamp_ns), capture, self._clock()), key=lambda p: p.stamp_ns)
+
+    def poll(self) -> Poll[C]:
+        """Take out of the pending captures those to answer, skip or drop now."""
+        now = self._clock()
+        decided = [(p, self._decide(p, now)) for p in self._pending]
+        dropped = [p for p, d in decided if d is _DROPPED]
+        live = [(p, d) for p, d in decided if d is not _DROPPED]
+        skipped: list[Pending[C]] = []
+        if self.newest_only:
+            backlog = newest_ready(live, stamp_of=lambda pd: pd[0].stamp_ns, is_ready=lambda pd: pd[1] is not None)
+            ready = [] if backlog.newest is None else [backlog.newest[1]]
+            skipped = [p for p, _ in backlog.skipped]
+            self._pending = [p for p, _ in backlog.waiting]
+        else:
+            ready = [d for _, d in live if d is not None]
+            self._pending = [p for p, d in live if d is None]
+        answers: list[Answer[C]] = []
+        throttled: list[Answer[C]] = []
+        for answer in ready:
+            (answers if self.throttle.admit(answer.stamp_ns) else throttled).append(answer)
+        self._counts['answered'] += len(answers)
+        self._counts['answered_after_wait'] += sum(a.waited_out for a in answers)
+        self._counts['skipped_behind'] += len(skipped)
+        self._counts['dropped_without_input'] += len(dropped)
+        return Poll(answers, skipped, throttled, dropped)
+
+    def counts(self) -> dict[str, int]:
+        """For /diagnostics: captures answered (of them after a wait), skipped behind a newer one,
+        dropped for want of a required input, skipped by max_rate_hz, and pending now."""
+        return {**self._counts, 'skipped_by_max_rate': self.throttle.skipped, 'pending': len(self._pending)}
+
+    def matches(self, stamp_ns: int, *, settled_only: bool = True) -> dict[str, Match | None]:
+        """Each input's match for a capture stamp: exact, else the nearest within tolerance; a
+        settling input's only once settled (unless settled_only is False); a `via` input at the
+        stamp of its key input's match."""
+        found: dict[str, Match | None] = {}
+        for inp in self.inputs:
+            key: int | None = int(stamp_ns)
+            if inp.via is not None:
+                key = None if found[inp.via] is None else found[inp.via][0]
+            match = None if key is None else self.caches[inp.name].nearest(key)
+            if match is not None and inp.settle and settled_only and not self._settled(inp.name, key, match[0]):
+                match = None
+            found[inp.name] = match
+        return found
+
+    def _settled(self, name: str, stamp_ns: int, match_ns: int) -> bool:
+        """No closer match can come: it is exact, or the stream already holds a stamp at or after
+        the capture's (a stream's messages arrive in stamp order)."""
+        return match_ns == stamp_ns or self.caches[name].latest()[0] >= stamp_ns
+
+    def _decide(self, pending: Pending[C], now: float) -> Answer[C] | str | None:
+        """Its Answer when it is to be answered now, None while it waits, _DROPPED."""
+        matches = self.matches(pending.stamp_ns)
+        late = [name for name in self._needs(pending.capture, matches) if matches[name] is None]
+        if not late:
+            return Answer(pending.stamp_ns, pending.capture, pending.arrived_s, matches)
+        overdue = {name for name in late if now - pending.arrived_s >= self._wait_s(name)}
+        if any(self._by_name[name].required for name in overdue):
+            return _DROPPED
+        if len(overdue) < len(late):
+            return None
+        if self._take_unsettled:
+            matches = self.matches(pending.stamp_ns, settled_only=False)
+        missing = tuple(name for name in late if matches[name] is None)
+        return Answer(pending.stamp_ns, pending.capture, pending.arrived_s, matches, True, missing)
+
+    def _wait_s(self, name: str) -> float:
+        wait_s = self._by_name[name].wait_s
+        return self.input_wait_s if wait_s is None else wait_s
+
+
+__all__ = ['Answer', 'Backlog', 'CapturePairing', 'Input', 'Match', 'Pending', 'Poll', 'StampCache',
+           'StampThrottle', 'newest_ready', 'seconds_to_ns']

@@ -24,7 +24,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
+from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header,
                           poses_to_pose_array, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
@@ -66,13 +66,14 @@ class DoorDetectionNode(Node):
         self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in DETECTOR_PARAMS}))
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
-        tolerance = seconds_to_ns(p.pair_tolerance_s)
-        self.images, self.planes = StampCache(tolerance, capacity=10), StampCache(tolerance, capacity=30)
-        self.pending: list[tuple[int, object, float]] = []   # (stamp, mask or None, arrival)
-        self.skipped = 0   # ready masks not answered because a newer one was ready too
-        # A door does not move between frames 1/15 s apart: half the captures of a 15 Hz camera
-        # tell the wearer as much, for half the CPU (the critical path needs it at 15 Hz).
-        self.throttle = StampThrottle(p.max_rate_hz)
+        # The newest ready mask is answered and older ones are skipped, not answered late: when
+        # the node falls behind (it yields the cores to the critical path), a door of half a second
+        # ago is of no use to the wearer, and catching up would keep it behind. A door does not
+        # move between frames 1/15 s apart: half the captures of a 15 Hz camera tell the wearer as
+        # much, for half the CPU (max_rate_hz; the critical path needs it at 15 Hz).
+        self.pairing: CapturePairing[object] = CapturePairing(
+            (Input('image', 10), Input('plane', 30, settle=True)), tolerance_ns=seconds_to_ns(p.pair_tolerance_s),
+            input_wait_s=p.input_wait_s, needs=_needs, newest_only=True, max_rate_hz=p.max_rate_hz)
         self.poses_pub = self.create_publisher(PoseArray, topics.DOOR_POSES, STREAM_QOS)
         self.markers_pub = self.create_publisher(MarkerArray, topics.DOOR_MARKERS, STREAM_QOS)
         self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
@@ -82,12 +83,12 @@ class DoorDetectionNode(Node):
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _on_image(self, msg) -> None:
-        self.images.put(stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes
+        self.pairing.put('image', stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes
         self._flush()
 
     def _on_plane(self, msg: TransformStamped) -> None:
         try:
-            self.planes.put(stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
+            self.pairing.put('plane', stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
         except (MessageError, ValueError) as err:
             self.health.reject(f'bad /floor/plane: {err}')
         self._flush()
@@ -101,40 +102,17 @@ class DoorDetectionNode(Node):
         except MessageError as err:
             self.health.reject(f'bad /floor/expanded_mask: {err}')
             mask = None   # still answer this stamp, with no doors
-        self.pending.append((stamp_to_ns(msg.header.stamp), mask, time.monotonic()))
+        self.pairing.add(stamp_to_ns(msg.header.stamp), mask)
         self._flush()
 
     def _flush(self) -> None:
-        """Answer the newest pending mask whose image and plane are in, or whose wait is over.
+        """Answer the newest pending mask whose image and plane are in, or whose wait is over."""
+        for answer in self.pairing.poll().answers:
+            self._answer(answer)
+        self.health.set_values(self.pairing.counts())
 
-        Older masks are skipped (counted on /diagnostics), not answered late: when the node falls
-        behind (it yields the cores to the critical path), a door of half a second ago is of no
-        use to the wearer, and catching up would keep it behind.
-        """
-        backlog = newest_ready(self.pending, stamp_of=lambda item: item[0], is_ready=self._ready)
-        self.pending = backlog.waiting
-        if backlog.newest is None:
-            return
-        if backlog.skipped:
-            self.skipped += len(backlog.skipped)
-            self.health.set_value('skipped_behind', str(self.skipped))
-        stamp, mask, arrived = backlog.newest
-        if not self.throttle.admit(stamp):
-            self.health.set_value('skipped_by_max_rate', str(self.throttle.skipped))
-            return
-        image, plane = self.images.nearest(stamp), self.planes.nearest(stamp)
-        self._answer(stamp, mask, image and image[1], plane and plane[1], arrived)
-
-    def _ready(self, item: tuple[int, object, float]) -> bool:
-        """A mask can be answered: no floor, its image and settled plane are in, or its wait is over."""
-        stamp, mask, arrived = item
-        if mask is None or not mask.any() or time.monotonic() - arrived >= self.p.input_wait_s:
-            return True
-        plane = self.planes.nearest(stamp)
-        plane_settled = plane is not None and (plane[0] == stamp or self.planes.latest()[0] >= stamp)
-        return self.images.nearest(stamp) is not None and plane_settled
-
-    def _answer(self, stamp: int, mask, image_msg, plane, arrived: float) -> None:
+    def _answer(self, answer: Answer[object]) -> None:
+        stamp, mask, image_msg, plane = answer.stamp_ns, answer.capture, answer.get('image'), answer.get('plane')
         doors = []
         if mask is not None and mask.any() and image_msg is None:
             self.health.reject('no fisheye image for this mask\'s stamp')
@@ -154,7 +132,12 @@ class DoorDetectionNode(Node):
         poses = poses_to_pose_array([d.pose_matrix() for d in doors], header)
         self.poses_pub.publish(poses)
         self.markers_pub.publish(door_markers(doors, header, poses=poses.poses))
-        self.health.frame_out(time.monotonic() - arrived)
+        self.health.frame_out(time.monotonic() - answer.arrived_s)
+
+
+def _needs(mask, _matches) -> tuple[str, ...]:
+    """A mask with floor waits for its image and its (settled) plane; one without floor for nothing."""
+    return () if mask is None or not mask.any() else ('image', 'plane')
 
 
 def door_markers(doors, header, *, types=RCLPY, poses=None):

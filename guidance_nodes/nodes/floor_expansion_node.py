@@ -25,7 +25,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
                           image_to_array, make_header, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
@@ -89,6 +89,15 @@ class _Frame:
         return self.made.done() and (self.made.exception() is not None or self.made.result()[0] is None)
 
 
+def _needs(frame: _Frame, matches) -> tuple[str, ...]:
+    """What a frame waits for: nothing when its image is bad, the mask, and the plane and the
+    obstacle points when the mask has floor."""
+    if frame.is_bad():
+        return ()
+    mask = matches['mask']
+    return ('mask',) if mask is None or not mask[1].any() else ('mask', 'plane', 'obstacles')
+
+
 class FloorExpansionNode(Node):
     NODE_NAME = 'floor_expansion'
 
@@ -100,10 +109,14 @@ class FloorExpansionNode(Node):
         options = ExpansionOptions(**tuned)
         self.expander = FloorExpander(self.rig, options=options)
         self.health = NodeHealth(self, 'floor expansion')
-        tolerance = seconds_to_ns(p.pair_tolerance_s)
-        self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
-                                                   for _ in range(3))
-        self.pending: list[_Frame] = []
+        # The depth outputs of one depth frame share its stamp: the mask pairs with the fisheye
+        # frame (settled), the plane and the obstacle points at the mask's stamp.
+        depth_outputs = (Input('mask', CAPTURE_CACHE_FRAMES, settle=True),
+                         Input('plane', CAPTURE_CACHE_FRAMES, via='mask'),
+                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
+        self.pairing: CapturePairing[_Frame] = CapturePairing(
+            depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
+            needs=_needs, take_unsettled_after_wait=False)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
@@ -120,17 +133,17 @@ class FloorExpansionNode(Node):
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _on_plane(self, msg: TransformStamped) -> None:
-        self._store(self.planes, msg, '/floor/plane', transform_to_floor_plane)
+        self._store('plane', msg, '/floor/plane', transform_to_floor_plane)
 
     def _on_mask(self, msg: Image) -> None:
-        self._store(self.masks, msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)
+        self._store('mask', msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
-        self._store(self.obstacles, msg, '/obstacles/points', cloud_to_points)
+        self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
 
-    def _store(self, cache: StampCache, msg, topic: str, decode) -> None:
+    def _store(self, name: str, msg, topic: str, decode) -> None:
         try:
-            cache.put(stamp_to_ns(msg.header.stamp), decode(msg))
+            self.pairing.put(name, stamp_to_ns(msg.header.stamp), decode(msg))
         except (MessageError, ValueError) as err:
             self.health.reject(f'bad {topic}: {err}')
         self._flush()
@@ -138,8 +151,8 @@ class FloorExpansionNode(Node):
     def _on_fisheye(self, msg) -> None:
         self.health.frame_in()
         made = self._superpixel_worker.submit(self._superpixels, msg)
-        self.pending.append(_Frame(stamp_to_ns(msg.header.stamp), time.monotonic(), made))
-        self.pending.sort(key=lambda f: f.stamp)
+        stamp = stamp_to_ns(msg.header.stamp)
+        self.pairing.add(stamp, _Frame(stamp, time.monotonic(), made))
         self._flush()
 
     def _superpixels(self, msg) -> tuple[Superpixels | None, str]:
@@ -151,37 +164,19 @@ class FloorExpansionNode(Node):
 
     def _flush(self) -> None:
         """Hand every pending frame whose depth outputs are in, or whose wait is over, to the floor worker."""
-        now = time.monotonic()
-        still = []
-        for frame in self.pending:
-            waited_out = now - frame.arrived >= self.p.input_wait_s or frame.is_bad()
-            inputs = self._inputs(frame.stamp, waited_out=waited_out)
-            if inputs is None:
-                still.append(frame)
-            else:
-                self._floor_worker.submit(self._answer, frame, *inputs)
-        self.pending = still
+        for answer in self.pairing.poll().answers:
+            self._floor_worker.submit(self._answer, answer)
+        self.health.set_values(self.pairing.counts())
 
-    def _inputs(self, stamp: int, *, waited_out: bool):
-        """(plane, depth mask, obstacles) for a fisheye stamp, None while still worth waiting for."""
-        found, latest = self.masks.nearest(stamp), self.masks.latest()
-        settled = found is not None and (found[0] == stamp or latest[0] >= stamp)
-        if not settled:
-            return (None, None, None) if waited_out else None
-        mask_stamp, mask = found
-        if not mask.any():
-            return None, mask, None
-        plane, obstacles = self.planes.nearest(mask_stamp), self.obstacles.nearest(mask_stamp)
-        if (plane is None or obstacles is None) and not waited_out:
-            return None
-        return (plane[1] if plane else None), mask, (obstacles[1] if obstacles else None)
-
-    def _answer(self, frame: _Frame, plane, depth_mask, obstacle_points) -> None:
+    def _answer(self, answer: Answer[_Frame]) -> None:
         """On the floor worker: the frame's expanded mask, published (all zero for a bad image).
 
         The depth half of the work is done first, while the superpixel worker may still be on
         this frame: in lockstep the depth outputs come before the superpixels are made.
         """
+        frame, depth_mask = answer.capture, answer.get('mask')
+        has_floor = depth_mask is not None and depth_mask.any()   # a mask without floor needs no plane
+        plane, obstacle_points = (answer.get('plane'), answer.get('obstacles')) if has_floor else (None, None)
         try:
             evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
             prepared, problem = frame.made.result()   # waits for the superpixel worker

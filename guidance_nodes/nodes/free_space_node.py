@@ -28,7 +28,7 @@ from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import (CAPTURE_CACHE_FRAMES, CAPTURE_QOS, LATCHED_QOS, STREAM_QOS,
                                              WAIT_CHECK_PERIOD_S)
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
                           ranges_to_scan, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
@@ -67,10 +67,9 @@ class FreeSpaceNode(Node):
         self.health = NodeHealth(self, 'free space')
         if self.spec.resolution_m > 0.05 or p.grid_x_ahead_m < 15 or p.grid_y_side_m < 10:
             self.health.set_status('warn', 'grid smaller or coarser than the contract (0.05 m, 15 m, 10 m)')
-        tolerance = seconds_to_ns(p.pair_tolerance_s)
-        self.planes = StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
-        self.obstacles = StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
-        self.pending: list[tuple[int, np.ndarray | None, float]] = []   # (stamp, mask, arrival)
+        self.pairing: CapturePairing[np.ndarray | None] = CapturePairing(
+            (Input('plane', CAPTURE_CACHE_FRAMES), Input('obstacles', CAPTURE_CACHE_FRAMES)),
+            tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s, needs=_needs)
         self.grid_pub = self.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED_QOS)
         self.scan_pub = self.create_publisher(LaserScan, topics.FREE_SPACE_SCAN, STREAM_QOS)
         self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, CAPTURE_QOS)
@@ -82,14 +81,14 @@ class FreeSpaceNode(Node):
 
     def _on_plane(self, msg: TransformStamped) -> None:
         try:
-            self.planes.put(stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
+            self.pairing.put('plane', stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
         except (MessageError, ValueError) as err:
             self.health.reject(f'bad /floor/plane: {err}')
         self._flush()
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
         try:
-            self.obstacles.put(stamp_to_ns(msg.header.stamp), cloud_to_points(msg))
+            self.pairing.put('obstacles', stamp_to_ns(msg.header.stamp), cloud_to_points(msg))
         except MessageError as err:
             self.health.reject(f'bad /obstacles/points: {err}')
         self._flush()
@@ -106,28 +105,22 @@ class FreeSpaceNode(Node):
         except MessageError as err:
             self.health.reject(f'bad /floor/expanded_mask: {err}')
             mask = None     # still answer this stamp, with an all-unknown grid
-        self.pending.append((stamp, mask, time.monotonic()))
+        self.pairing.add(stamp, mask)
         self._flush()
 
     def _flush(self) -> None:
         """Process every pending mask whose inputs are in, or whose wait is over."""
-        now = time.monotonic()
-        still = []
-        for stamp, mask, arrived in self.pending:
-            plane = self.planes.nearest(stamp)
-            obstacles = self.obstacles.nearest(stamp)
-            has_floor = mask is not None and bool(mask.any())
-            ready = not has_floor or (plane is not None and obstacles is not None)
-            if ready or now - arrived >= self.p.input_wait_s:
-                if not ready:
-                    self.health.reject(f'mask {stamp} waited {self.p.input_wait_s} s for its plane '
-                                       f'({plane is not None}) and obstacles ({obstacles is not None})')
-                self._publish(stamp, mask, _item(plane), _item(obstacles), arrived)
-            else:
-                still.append((stamp, mask, arrived))
-        self.pending = still
+        for answer in self.pairing.poll().answers:
+            if answer.waited_out:
+                plane, obstacles = (answer.matches[name] is not None for name in ('plane', 'obstacles'))
+                self.health.reject(f'mask {answer.stamp_ns} waited {self.p.input_wait_s} s for its plane '
+                                   f'({plane}) and obstacles ({obstacles})')
+            self._publish(answer)
+        self.health.set_values(self.pairing.counts())
 
-    def _publish(self, stamp: int, mask, plane, obstacle_points, arrived: float) -> None:
+    def _publish(self, answer: Answer[np.ndarray | None]) -> None:
+        stamp, mask, plane, obstacle_points = (answer.stamp_ns, answer.capture, answer.get('plane'),
+                                               answer.get('obstacles'))
         mask = np.zeros((self.model.height, self.model.width), np.uint8) if mask is None else mask
         result = compute_free_space(mask, plane, self.rig.T_fisheye_depth, self.model, obstacle_points,
                                     self.spec, options=self.options)
@@ -136,16 +129,16 @@ class FreeSpaceNode(Node):
         self.scan_pub.publish(ranges_to_scan(result.scan_m, math.radians(SCAN_ANGLE_MIN_DEG),
                                              math.radians(SCAN_ANGLE_INCREMENT_DEG), SCAN_RANGE_MAX_M, header))
         self.health.set_value('last_grid', result.reason or 'floor seen')
-        self.health.frame_out(time.monotonic() - arrived)
+        self.health.frame_out(time.monotonic() - answer.arrived_s)
 
 
 def _tuple(value):
     return tuple(value) if isinstance(value, list) else value
 
 
-def _item(found: tuple[int, object] | None) -> object | None:
-    """The item of a StampCache.nearest answer."""
-    return None if found is None else found[1]
+def _needs(mask: np.ndarray | None, _matches) -> tuple[str, ...]:
+    """A mask with floor waits for its plane and obstacle points; one without floor for nothing."""
+    return ('plane', 'obstacles') if mask is not None and mask.any() else ()
 
 
 def main(args=None) -> int:

@@ -26,7 +26,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
+from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
                           pose_array_to_matrices, scan_to_ranges, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
@@ -57,76 +57,57 @@ class OverlayNode(Node):
         self.size = picture_size(self.model.width, self.model.height, p.output_scale)
         self.reduction = decode_reduction(self.model.width, self.model.height, self.size)
         self.health = NodeHealth(self, 'overlay')
-        self.throttle = StampThrottle(p.max_rate_hz)
-        tol, n = seconds_to_ns(p.pair_tolerance_s), p.cache_frames
-        self.images, self.masks, self.planes = StampCache(tol, n), StampCache(tol, n), StampCache(tol, n)
-        self.doors = StampCache(tol, n)
-        self.waiting: dict[int, tuple[LaserScan, float]] = {}   # stamp -> (sectors, arrival)
+        # A capture is drawn when its sectors (the last stage) and its image are in, with its
+        # doors if they come within doors_wait_s; only the newest such, older ones are skipped (a
+        # person watching wants the present), at most max_rate_hz pictures per second of stamp time.
+        n = p.cache_frames
+        inputs = (Input('image', n, wait_s=p.image_wait_s, required=True), Input('doors', n, wait_s=p.doors_wait_s),
+                  Input('mask', n), Input('plane', n))
+        self.pairing: CapturePairing[LaserScan] = CapturePairing(
+            inputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.doors_wait_s,
+            needs=lambda _sectors, _matches: ('image', 'doors'), newest_only=True, max_rate_hz=p.max_rate_hz)
         self.command = ''
-        self.skipped = 0   # ready captures not drawn because a newer one was ready too
         self.pub = self.create_publisher(Image, topics.GUIDANCE_OVERLAY, STREAM_QOS)
         sub = self.create_subscription
         sub(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
         sub(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
-        sub(Image, topics.FLOOR_EXPANDED_MASK, lambda m: self._keep(self.masks, m), STREAM_QOS)
-        sub(TransformStamped, topics.FLOOR_PLANE, lambda m: self._keep(self.planes, m), STREAM_QOS)
+        sub(Image, topics.FLOOR_EXPANDED_MASK, lambda m: self._keep('mask', m), STREAM_QOS)
+        sub(TransformStamped, topics.FLOOR_PLANE, lambda m: self._keep('plane', m), STREAM_QOS)
         sub(PoseArray, topics.DOOR_POSES, self._on_doors, STREAM_QOS)
         sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, STREAM_QOS)
         sub(String, topics.GUIDANCE_COMMAND, lambda m: setattr(self, 'command', m.data), STREAM_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
-    def _keep(self, cache: StampCache, msg) -> None:
+    def _keep(self, name: str, msg) -> None:
         """Cache the raw message (decoded only if drawn)."""
-        cache.put(stamp_to_ns(msg.header.stamp), msg)
+        self.pairing.put(name, stamp_to_ns(msg.header.stamp), msg)
 
     def _on_image(self, msg) -> None:
-        self._keep(self.images, msg)
+        self._keep('image', msg)
         self._flush()
 
     def _on_doors(self, msg: PoseArray) -> None:
-        self._keep(self.doors, msg)
+        self._keep('doors', msg)
         self._flush()
 
     def _on_sectors(self, msg: LaserScan) -> None:
         self.health.frame_in()
-        self.waiting[stamp_to_ns(msg.header.stamp)] = (msg, time.monotonic())
+        self.pairing.add(stamp_to_ns(msg.header.stamp), msg)
         self._flush()
 
     def _flush(self) -> None:
-        """Draw the newest waiting capture whose image is in and whose doors are in or overdue.
+        """Draw the newest waiting capture whose image is in and whose doors are in or overdue."""
+        poll = self.pairing.poll()
+        for dropped in poll.dropped:
+            self.health.reject(f'no fisheye image came for capture {dropped.stamp_ns}; not drawn')
+        for answer in poll.answers:
+            self._draw(answer)
+        self.health.set_values(self.pairing.counts())
 
-        Older captures are skipped (counted on /diagnostics), not drawn late: when the node falls
-        behind (it yields the cores to the critical path), a person watching wants the present.
-        """
-        now = time.monotonic()
-        for stamp, (_sectors, arrived) in list(self.waiting.items()):
-            if self.images.nearest(stamp) is None and now - arrived >= self.p.image_wait_s:
-                del self.waiting[stamp]
-                self.health.reject(f'no fisheye image came for capture {stamp}; not drawn')
-        backlog = newest_ready(list(self.waiting), stamp_of=int, is_ready=lambda stamp: self._ready(stamp, now))
-        if backlog.newest is None:
-            return
-        for stamp in backlog.skipped:
-            del self.waiting[stamp]
-        if backlog.skipped:
-            self.skipped += len(backlog.skipped)
-            self.health.set_value('skipped_behind', str(self.skipped))
-        sectors = self.waiting.pop(backlog.newest)[0]
-        if not self.throttle.admit(backlog.newest):
-            self.health.set_value('skipped_by_max_rate', str(self.throttle.skipped))
-            return
-        self._draw(backlog.newest, sectors)
-
-    def _ready(self, stamp: int, now: float) -> bool:
-        """Its image is in and its doors are in or overdue."""
-        arrived = self.waiting[stamp][1]
-        doors_done = self.doors.nearest(stamp) is not None or now - arrived >= self.p.doors_wait_s
-        return self.images.nearest(stamp) is not None and doors_done
-
-    def _take(self, cache: StampCache, stamp: int, decode, default):
-        """decode() of the cached message nearest to stamp; default when none or malformed."""
-        found = cache.nearest(stamp)
-        return default if found is None else self._take_msg(found[1], decode, default)
+    def _take(self, answer: Answer[LaserScan], name: str, decode, default):
+        """decode() of the input message paired with the capture; default when none or malformed."""
+        msg = answer.get(name)
+        return default if msg is None else self._take_msg(msg, decode, default)
 
     def _take_msg(self, msg, decode, default=None):
         try:
@@ -135,21 +116,21 @@ class OverlayNode(Node):
             self.health.reject(f'drawing without a malformed {type(msg).__name__}: {err}')
             return default
 
-    def _draw(self, stamp: int, sectors: LaserScan) -> None:
+    def _draw(self, answer: Answer[LaserScan]) -> None:
         started = time.monotonic()
-        image = self.images.nearest(stamp)
+        image_stamp, image = answer.matches['image']
         try:
-            bgr = picture_bgr(image[1], self.size, self.reduction)
+            bgr = picture_bgr(image, self.size, self.reduction)
         except MessageError as err:
-            self.health.reject(f'bad fisheye image for capture {stamp}: {err}')
+            self.health.reject(f'bad fisheye image for capture {answer.stamp_ns}: {err}')
             return
         picture = render_overlay(
             bgr, self.model, self.rig.T_fisheye_depth,
-            floor_mask=self._take(self.masks, stamp, image_to_array, None),
-            plane=self._take(self.planes, stamp, transform_to_floor_plane, None),
-            sector_distances_m=self._take_msg(sectors, scan_to_ranges), command=self.command,
-            door_poses_fp=list(self._take(self.doors, stamp, pose_array_to_matrices, ())), options=self.options)
-        self.pub.publish(array_to_image(picture, 'bgr8', make_header(image[0], self.rig.fisheye.frame_id)))
+            floor_mask=self._take(answer, 'mask', image_to_array, None),
+            plane=self._take(answer, 'plane', transform_to_floor_plane, None),
+            sector_distances_m=self._take_msg(answer.capture, scan_to_ranges), command=self.command,
+            door_poses_fp=list(self._take(answer, 'doors', pose_array_to_matrices, ())), options=self.options)
+        self.pub.publish(array_to_image(picture, 'bgr8', make_header(image_stamp, self.rig.fisheye.frame_id)))
         self.health.frame_out(time.monotonic() - started)
 
 

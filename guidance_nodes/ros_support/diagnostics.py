@@ -99,6 +99,11 @@ class NodeHealth:
         with self._lock:
             self._values[str(key)] = str(value)
 
+    def set_values(self, values: dict[str, object]) -> None:
+        """Several extra KeyValues at once (e.g. a CapturePairing's counts)."""
+        with self._lock:
+            self._values.update((str(k), str(v)) for k, v in values.items())
+
     # -- reporting ------------------------------------------------------------------------
     def _trim(self, now: float) -> None:
         while self._in_times and now - self._in_times[0] > RATE_WINDOW_S:

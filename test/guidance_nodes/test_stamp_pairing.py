@@ -1,10 +1,11 @@
-"""StampCache: exact first, else nearest within tolerance; bounded; drops counted."""
+"""StampCache (exact first, else nearest within tolerance; bounded; drops counted) and CapturePairing."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
+from guidance_nodes.stamp_pairing import (CapturePairing, Input, StampCache, StampThrottle, newest_ready,
+                                          seconds_to_ns)
 
 MS = 1_000_000
 
@@ -125,3 +126,215 @@ def test_throttle_admits_every_frame_of_a_slower_stream_and_after_time_goes_back
     assert all(StampThrottle(0.0).admit(i) for i in range(5))         # 0: no limit
     with pytest.raises(ValueError):
         StampThrottle(-1.0)
+
+
+# -- CapturePairing: the per-capture rules, on a fake clock ----------------------------------------
+
+class FakeClock:
+    """Monotonic seconds that move only when told."""
+
+    def __init__(self) -> None:
+        self.now_s = 0.0
+
+    def __call__(self) -> float:
+        return self.now_s
+
+    def advance(self, seconds: float) -> None:
+        self.now_s = round(self.now_s + seconds, 9)   # 0.49 + 0.01 is 0.5, as a test means
+
+
+def depth_pairing(clock: FakeClock, **kwargs) -> CapturePairing:
+    """floor_expansion's inputs: a depth mask that settles, and a plane at the mask's stamp."""
+    inputs = (Input('mask', capacity=90, settle=True), Input('plane', capacity=90, via='mask'))
+    return CapturePairing(inputs, tolerance_ns=40 * MS, input_wait_s=0.5, clock=clock, **kwargs)
+
+
+def depth_frame(pairing: CapturePairing, stamp_ms: int) -> None:
+    """The mask and the plane of one depth frame ('m<ms>', 'p<ms>')."""
+    pairing.put('mask', stamp_ms * MS, f'm{stamp_ms}')
+    pairing.put('plane', stamp_ms * MS, f'p{stamp_ms}')
+
+
+def answered_stamps(poll) -> list[int]:
+    return [a.stamp_ns // MS for a in poll.answers]
+
+
+def test_lockstep_feeding_answers_every_capture_once_in_stamp_order():
+    # 15 Hz fisheye, 30 Hz depth with its own clock offset: every capture pairs inexactly.
+    clock, answers = FakeClock(), []
+    pairing = depth_pairing(clock)
+    depth_ms = [7 + 33 * i for i in range(62)]
+    fisheye_ms = [66 * i for i in range(1, 30)]
+    feed = sorted([(s, 'depth') for s in depth_ms] + [(s, 'fisheye') for s in fisheye_ms])
+    for stamp_ms, kind in feed:       # as a lockstep replay sends them: each message, then a look
+        clock.advance(0.01)
+        if kind == 'depth':
+            depth_frame(pairing, stamp_ms)
+        else:
+            pairing.add(stamp_ms * MS, f'frame{stamp_ms}')
+        answers += pairing.poll().answers
+    assert [a.stamp_ns // MS for a in answers] == fisheye_ms           # each once, in stamp order
+    for a in answers:                                                  # each with its nearest depth frame
+        nearest = min(depth_ms, key=lambda d: (abs(d - a.stamp_ns // MS), d))
+        assert a.get('mask') == f'm{nearest}' and a.get('plane') == f'p{nearest}' and not a.waited_out
+    assert len(pairing) == 0 and pairing.counts()['answered'] == len(fisheye_ms)
+
+
+def test_exact_stamps_pair_at_once_whatever_comes_first():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    depth_frame(pairing, 100)
+    pairing.add(100 * MS, 'f100')                                      # inputs first
+    assert [a.get('plane') for a in pairing.poll().answers] == ['p100']
+    pairing.add(200 * MS, 'f200')                                      # capture first
+    assert pairing.poll().answers == []
+    depth_frame(pairing, 200)
+    (answer,) = pairing.poll().answers
+    assert (answer.capture, answer.get('mask'), answer.matches['mask'][0]) == ('f200', 'm200', 200 * MS)
+
+
+def test_an_inexact_match_waits_until_settled():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    pairing.add(100 * MS, 'f100')
+    depth_frame(pairing, 80)                     # before the capture: a closer one may still come
+    assert pairing.poll().answers == []
+    depth_frame(pairing, 113)                    # after it, and closer: the one to take
+    (answer,) = pairing.poll().answers
+    assert answer.get('mask') == 'm113' and answer.get('plane') == 'p113'
+
+
+def test_an_inexact_match_after_the_capture_is_settled_at_once():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    pairing.add(100 * MS, 'f100')
+    depth_frame(pairing, 120)
+    assert [a.get('mask') for a in pairing.poll().answers] == ['m120']
+
+
+def test_a_settling_input_that_stays_unsettled_waits_the_wait_out():
+    clock = FakeClock()
+    pairing = depth_pairing(clock, take_unsettled_after_wait=False)
+    pairing.add(100 * MS, 'f100')
+    depth_frame(pairing, 75)
+    clock.advance(0.49)
+    assert pairing.poll().answers == []
+    clock.advance(0.01)
+    (answer,) = pairing.poll().answers
+    assert answer.waited_out and answer.missing == ('mask', 'plane')
+    assert answer.get('mask') is None and answer.get('plane') is None
+    assert pairing.counts()['answered_after_wait'] == 1
+
+
+def test_after_the_wait_an_unsettled_match_is_taken():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    pairing.add(100 * MS, 'f100')
+    depth_frame(pairing, 75)
+    clock.advance(0.5)
+    (answer,) = pairing.poll().answers
+    assert answer.waited_out and answer.missing == () and answer.get('mask') == 'm75' and answer.get('plane') == 'p75'
+
+
+def test_a_capture_whose_inputs_never_come_is_answered_after_the_wait_with_what_there_is():
+    clock = FakeClock()
+    pairing = CapturePairing((Input('plane', 30), Input('obstacles', 30)), tolerance_ns=40 * MS,
+                             input_wait_s=1.0, clock=clock)
+    pairing.put('plane', 100 * MS, 'p100')
+    pairing.add(100 * MS, 'mask100')
+    clock.advance(0.999)
+    assert pairing.poll().answers == [] and len(pairing) == 1
+    clock.advance(0.001)
+    (answer,) = pairing.poll().answers
+    assert answer.waited_out and answer.missing == ('obstacles',)
+    assert answer.get('plane') == 'p100' and answer.get('obstacles') is None
+    assert len(pairing) == 0 and pairing.poll().answers == []          # answered once only
+
+
+def test_needs_lets_a_capture_go_without_some_inputs():
+    clock = FakeClock()
+    no_floor = lambda capture, _matches: () if capture == 'empty' else ('plane',)   # noqa: E731
+    pairing = CapturePairing((Input('plane', 30),), tolerance_ns=40 * MS, input_wait_s=1.0, needs=no_floor,
+                             clock=clock)
+    pairing.add(100 * MS, 'floor')
+    pairing.add(200 * MS, 'empty')
+    poll = pairing.poll()
+    assert [a.capture for a in poll.answers] == ['empty'] and len(pairing) == 1   # a later one does not wait
+    pairing.put('plane', 110 * MS, 'p110')
+    assert [a.get('plane') for a in pairing.poll().answers] == ['p110']
+
+
+def test_a_via_input_pairs_at_its_key_inputs_stamp():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    pairing.put('mask', 130 * MS, 'm130')
+    pairing.put('plane', 100 * MS, 'p100')       # nearer the capture, but not of its depth frame
+    pairing.put('plane', 130 * MS, 'p130')
+    pairing.add(110 * MS, 'f110')
+    (answer,) = pairing.poll().answers
+    assert answer.get('plane') == 'p130'
+
+
+def side_branch(clock: FakeClock, **kwargs) -> CapturePairing:
+    """The overlay's inputs: an image it cannot draw without, doors it waits for a little."""
+    inputs = (Input('image', 20, wait_s=2.0, required=True), Input('doors', 20, wait_s=0.3), Input('mask', 20))
+    return CapturePairing(inputs, tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True, clock=clock,
+                          needs=lambda _capture, _matches: ('image', 'doors'), **kwargs)
+
+
+def test_side_branch_answers_the_newest_ready_and_skips_the_backlog():
+    clock = FakeClock()
+    pairing = side_branch(clock)
+    for stamp in (100, 166, 233, 300):
+        pairing.add(stamp * MS, f'sectors{stamp}')
+    for stamp in (100, 166, 233):
+        pairing.put('image', stamp * MS, f'image{stamp}')
+        pairing.put('doors', stamp * MS, f'doors{stamp}')
+    poll = pairing.poll()
+    assert answered_stamps(poll) == [233]
+    assert [p.stamp_ns // MS for p in poll.skipped] == [100, 166]       # older: never answered late
+    assert len(pairing) == 1                                           # 300 still waits for its inputs
+    assert pairing.counts()['skipped_behind'] == 2
+    assert poll.answers[0].get('mask') is None                         # an input it does not wait for
+
+
+def test_side_branch_goes_without_what_it_need_not_wait_for_and_drops_without_what_it_must_have():
+    clock = FakeClock()
+    pairing = side_branch(clock)
+    pairing.add(100 * MS, 's100')
+    pairing.put('image', 100 * MS, 'i100')
+    pairing.put('mask', 100 * MS, 'm100')
+    pairing.add(500 * MS, 's500')                # its image never comes
+    clock.advance(0.3)
+    poll = pairing.poll()
+    assert answered_stamps(poll) == [100] and poll.answers[0].missing == ('doors',)
+    assert poll.answers[0].get('mask') == 'm100'
+    clock.advance(1.7)
+    poll = pairing.poll()
+    assert poll.answers == [] and [p.capture for p in poll.dropped] == ['s500']
+    assert pairing.counts()['dropped_without_input'] == 1 and len(pairing) == 0
+
+
+def test_the_throttle_admits_at_most_max_rate_hz_of_stamp_time():
+    clock = FakeClock()
+    pairing = CapturePairing((Input('image', 10),), tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True,
+                             max_rate_hz=7.5, clock=clock)
+    answered, throttled = [], []
+    for i in range(30):                          # a 15 Hz camera, every capture ready at once
+        stamp = i * 66_666_667
+        pairing.put('image', stamp, i)
+        pairing.add(stamp, i)
+        poll = pairing.poll()
+        answered += [a.capture for a in poll.answers]
+        throttled += [a.capture for a in poll.throttled]
+    assert answered == list(range(0, 30, 2)) and throttled == list(range(1, 30, 2))
+    assert pairing.counts()['skipped_by_max_rate'] == 15 and pairing.counts()['answered'] == 15
+
+
+def test_pairing_arguments_checked():
+    with pytest.raises(ValueError):
+        CapturePairing((Input('a', 3), Input('a', 3)), tolerance_ns=0, input_wait_s=0.5)
+    with pytest.raises(ValueError):
+        CapturePairing((Input('plane', 3, via='mask'), Input('mask', 3)), tolerance_ns=0, input_wait_s=0.5)
+    with pytest.raises(ValueError):
+        CapturePairing((Input('a', 3),), tolerance_ns=0, input_wait_s=-1.0)
