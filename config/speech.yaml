@@ -1,8 +1,6 @@
 # speech: /guidance/command -> espeak-ng
+# Only values that differ from the defaults belong here. The defaults, ranges and descriptions
+# are those of guidance_nodes/speech.py (SpeechOptions) and of the node module's
+# wiring parameters; `ros2 param describe /speech NAME` shows them.
 speech:
-  ros__parameters:
-    enabled: true
-    wav_dir: ''                  # set to a folder to write one WAV per command instead of speaking
-    executable: espeak-ng
-    voice: ''
-    words_per_minute: 0          # 0: espeak-ng's default
+  ros__parameters: {}

@@ -6,65 +6,21 @@ a plausible height, and nothing solid lies below it. The last rule is what keeps
 (the floor is under it) or a plane slicing a wall (half the wall is under it) from winning
 over the real floor. Hypotheses come from a vectorised RANSAC over a strided subsample of the
 depth image; the winner is refined by least squares on its inliers. FloorTracker smooths the
-plane over frames and rejects implausible jumps.
+plane over frames and rejects implausible jumps. The options are in floor_plane_options.
 """
 from __future__ import annotations
 
 import functools
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from guidance_nodes.floor_plane_options import FloorOptions, MountPrior, PlaneOptions, TrackerOptions
 from guidance_nodes.geometry.camera_models import PinholeModel
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.plane_area import points_floor_area_m2
-
-
-@dataclass(frozen=True)
-class MountPrior:
-    """Where the floor is expected: the camera's pitch (down) and roll, and plausible heights."""
-
-    pitch_deg: float = 45.0        # optical axis below the horizontal
-    roll_deg: float = 0.0          # rotation of the camera about its optical axis
-    tolerance_deg: float = 25.0    # largest angle between the floor normal and the expected up
-    min_height_m: float = 0.8      # camera height above the floor
-    max_height_m: float = 2.0
-
-    def up_vector(self) -> np.ndarray:
-        """Expected up direction (unit) in the camera's optical frame (x right, y down, z forward)."""
-        p, r = math.radians(self.pitch_deg), math.radians(self.roll_deg)
-        level = np.array([0.0, -math.cos(p), -math.sin(p)])
-        # Roll turns the up vector about the optical axis (+z).
-        c, s = math.cos(r), math.sin(r)
-        return np.array([c * level[0] - s * level[1], s * level[0] + c * level[1], level[2]])
-
-
-@dataclass(frozen=True)
-class PlaneOptions:
-    """Tuning of the plane search and of the per-pixel classification."""
-
-    stride_px: int = 4                 # subsample of the depth image used for the search
-    hypotheses: int = 300              # RANSAC plane hypotheses per frame
-    finalists: int = 12                # best hypotheses re-scored on score_points points
-    sample_radius_px: int = 80         # the 2nd and 3rd point are drawn this close to the 1st
-    score_points: int = 3000           # points used to score the finalists
-    inlier_threshold_m: float = 0.03   # distance of a search inlier to its plane
-    below_margin_m: float = 0.10       # a point this far under a plane counts against it
-    below_weight: float = 2.0          # score = inliers - below_weight * points below
-    min_inlier_points: int = 150       # of the strided sample, for a plane to count as floor
-    min_floor_area_m2: float = 0.15    # and the floor area its inliers cover
-    refine_iterations: int = 2
-    search_every_n_frames: int = 3     # between full searches, re-fit the tracked plane (1: search every frame)
-    mask_threshold_m: float = 0.03     # per-pixel floor test: |height| <= a + b z^2 (depth noise
-    mask_threshold_per_m2: float = 0.0025  # grows with the square of the range)
-    obstacle_min_height_m: float = 0.05
-    obstacle_max_height_m: float = 2.0
-    cloud_stride_px: int = 2           # subsample of the published obstacle points
-    floor_cloud_stride_px: int = 4     # and of the floor points (~18k a frame: nobody in the graph reads them)
-    min_range_m: float = 0.5
-    max_range_m: float = 4.0
 
 
 @dataclass(frozen=True)
@@ -326,13 +282,10 @@ class FloorTracker:
     moved); after hold_s, the tracker re-locks on whatever it sees.
     """
 
-    def __init__(self, *, max_jump_deg: float = 10.0, max_jump_m: float = 0.15, hold_s: float = 0.5,
-                 smoothing_time_s: float = 0.03, confirm_frames: int = 3) -> None:
-        self.max_jump_deg = max_jump_deg
-        self.max_jump_m = max_jump_m
-        self.hold_ns = int(hold_s * 1e9)
-        self.smoothing_time_s = smoothing_time_s
-        self.confirm_frames = confirm_frames
+    def __init__(self, options: TrackerOptions = TrackerOptions(), **changes) -> None:
+        """options, with any field given by name changed (FloorTracker(hold_s=1.0))."""
+        self.options = replace(options, **changes)
+        self.hold_ns = int(self.options.hold_s * 1e9)
         self._plane: FloorPlane | None = None
         self._stamp_ns = 0
         self._pending: list[FloorPlane] = []
@@ -345,17 +298,17 @@ class FloorTracker:
         self._plane, self._stamp_ns, self._pending = None, 0, []
 
     def _close(self, a: FloorPlane, b: FloorPlane) -> bool:
-        return _angle_deg(a.normal, b.normal) <= self.max_jump_deg \
-            and abs(a.offset - b.offset) <= self.max_jump_m
+        return _angle_deg(a.normal, b.normal) <= self.options.max_jump_deg \
+            and abs(a.offset - b.offset) <= self.options.max_jump_m
 
     def _lock(self, plane: FloorPlane, stamp_ns: int, status: str) -> tuple[FloorPlane, str]:
         self._plane, self._stamp_ns, self._pending = plane, stamp_ns, []
         return plane, status
 
     def _new_weight(self, dt_ns: int) -> float:
-        if self.smoothing_time_s <= 0:
+        if self.options.smoothing_time_s <= 0:
             return 1.0
-        return 1.0 - math.exp(-max(dt_ns, 0) / 1e9 / self.smoothing_time_s)
+        return 1.0 - math.exp(-max(dt_ns, 0) / 1e9 / self.options.smoothing_time_s)
 
     def update(self, candidate: FloorPlane | None, stamp_ns: int) -> tuple[FloorPlane | None, str]:
         """(plane to use, status): fresh, smoothed, held, relocked or none."""
@@ -375,7 +328,7 @@ class FloorTracker:
         if self._pending and not self._close(candidate, self._pending[-1]):
             self._pending = []
         self._pending.append(candidate)
-        if not age_ok or len(self._pending) >= self.confirm_frames:
+        if not age_ok or len(self._pending) >= self.options.confirm_frames:
             return self._lock(candidate, stamp_ns, 'relocked')
         return self._plane, 'held'
 
@@ -396,6 +349,12 @@ class FloorEstimator:
         self._rng = np.random.default_rng(seed)
         self._tracked_frames = 0      # frames since the last full search
         self._last_stamp_ns: int | None = None
+
+    @classmethod
+    def from_options(cls, model: PinholeModel, options: FloorOptions, *, seed: int = 0) -> FloorEstimator:
+        """An estimator tuned by all of stage 1's options."""
+        return cls(model, prior=options.mount, options=options.plane, tracker=FloorTracker(options.tracker),
+                   seed=seed)
 
     def _candidate(self, depth_m: np.ndarray, stamp_ns: int) -> tuple[FloorPlane | None, str]:
         """This frame's floor: a re-fit of the tracked plane, or a full search every n-th frame,

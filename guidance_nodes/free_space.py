@@ -30,6 +30,7 @@ from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.geometry.projection_table import look_up, ray_table, table_coordinates
+from guidance_nodes.options import option
 
 FREE = 0
 OCCUPIED = 100
@@ -46,10 +47,11 @@ SCAN_RANGE_MAX_M = 20.0
 class GridSpec:
     """Extent and resolution of the grid in user_footprint (rows along +y, columns along +x)."""
 
-    resolution_m: float = 0.05
-    x_behind_m: float = 2.0
-    x_ahead_m: float = 20.5
-    y_side_m: float = 20.5   # to each side
+    resolution_m: float = option(0.05, 'cell size (m; the contract wants 0.05 or finer)', low=0.005, high=1.0)
+    x_behind_m: float = option(2.0, 'grid extent behind the user (m)', low=0.0, high=100.0)
+    x_ahead_m: float = option(20.5, 'grid extent ahead (m; >= 15, 20.5 lets sectors reach max)', low=0.1,
+                              high=100.0)
+    y_side_m: float = option(20.5, 'grid extent to each side (m; >= 10)', low=0.1, high=100.0)
 
     def __post_init__(self) -> None:
         if not (self.resolution_m > 0 and math.isfinite(self.resolution_m)):
@@ -87,17 +89,31 @@ class GridSpec:
 
 @dataclass(frozen=True)
 class FreeSpaceOptions:
-    floor_threshold: int = 128            # mask value at or above which a pixel is floor
-    obstacle_min_height_m: float = 0.05   # depth points lower than this are floor noise
-    obstacle_max_height_m: float = 2.2    # higher than this a walking person passes under
-    obstacle_inflate_cells: int = 0       # grow depth obstacle cells outwards (a safety margin)
-    obstacle_gap_cells: int = 1           # close gaps up to this wide between obstacle cells
-    scan_start_m: float = 0.3             # where the wearer stands; the scan starts beyond it
+    """How the expanded floor and the depth obstacles become cells and a scan."""
+
+    floor_threshold: int = option(128, 'mask value at or above which a pixel is floor', low=1, high=255)
+    obstacle_min_height_m: float = option(0.05, 'depth points lower than this are not obstacles (floor noise; m)',
+                                          low=0.0, high=3.0)
+    obstacle_max_height_m: float = option(2.2, 'depth points higher than this are not obstacles (a walking '
+                                               'person passes under; m)', low=0.0, high=5.0)
+    obstacle_inflate_cells: int = option(0, 'grow depth obstacle cells by this many cells (a safety margin)',
+                                         low=0, high=50)
+    obstacle_gap_cells: int = option(1, 'close gaps up to this many cells between obstacle cells', low=0, high=50)
+    scan_start_m: float = option(0.3, 'the scan starts beyond where the wearer stands (m)', low=0.0, high=20.0)
     # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
     # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
-    wearer_x_m: tuple[float, float] = (-0.5, 0.15)
-    wearer_half_width_m: float = 0.22
-    wearer_top_m: float = 0.9             # 0 turns the wearer's zone off
+    wearer_x_m: tuple[float, float] = option((-0.5, 0.15), "the wearer's legs: a box from x0 to x1 "
+                                                           '(user_footprint; m) ...', low=-5.0, high=5.0)
+    wearer_half_width_m: float = option(0.22, '... this wide to each side (m) ...', low=0.0, high=2.0)
+    wearer_top_m: float = option(0.9, '... and this high; floor it hides counts as free (m; 0: off)',
+                                 low=0.0, high=3.0)
+
+    def __post_init__(self) -> None:
+        if len(self.wearer_x_m) != 2 or self.wearer_x_m[0] > self.wearer_x_m[1]:
+            raise GuidanceError(f'wearer_x_m must be [x0, x1] with x0 <= x1, got {list(self.wearer_x_m)}')
+        if self.obstacle_min_height_m > self.obstacle_max_height_m:
+            raise GuidanceError(f'obstacle_min_height_m ({self.obstacle_min_height_m}) must not exceed '
+                                f'obstacle_max_height_m ({self.obstacle_max_height_m})')
 
 
 @dataclass(frozen=True)

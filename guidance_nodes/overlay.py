@@ -15,7 +15,10 @@ import numpy as np
 
 from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, transform_points
+from guidance_nodes.options import option
 from guidance_nodes.sectors import BIN_WORDS, NEAR_EXCLUSION_M, SECTOR_BOUNDS_DEG, SECTOR_NAMES, distance_bin
+from msg_adapters import colour_image_to_bgr
+from msg_adapters.compressed import DECODE_FLAGS
 
 FLOOR_BGR = (60, 200, 60)
 HORIZON_BGR = (255, 255, 0)
@@ -25,11 +28,15 @@ BIN_BGR = ((0, 0, 255), (0, 140, 255), (0, 220, 255), (80, 255, 160), (0, 200, 0
 
 @dataclass(frozen=True)
 class OverlayOptions:
-    floor_alpha: float = 0.35
-    sector_alpha: float = 0.25
-    door_width_m: float = 0.9      # drawn opening when the pose alone is known
-    door_height_m: float = 2.0
-    label_range_m: tuple[float, float] = (0.8, 4.0)   # where along the wedge its label sits
+    """How the picture is drawn."""
+
+    floor_alpha: float = option(0.35, 'opacity of the floor tint', low=0.0, high=1.0)
+    sector_alpha: float = option(0.25, 'opacity of the sector wedges', low=0.0, high=1.0)
+    door_width_m: float = option(0.9, 'width of the opening drawn for a door (its pose alone is known; m)',
+                                 low=0.1, high=5.0)
+    door_height_m: float = option(2.0, 'height of the opening drawn for a door (m)', low=0.1, high=5.0)
+    label_range_m: tuple[float, float] = option((0.8, 4.0), "where along its wedge a sector's label sits "
+                                                            '(from, to; m)', low=0.0, high=20.0)
 
 
 @functools.lru_cache(maxsize=4)
@@ -214,3 +221,23 @@ def _same_aspect(shape_a: tuple[int, ...], shape_b: tuple[int, ...]) -> bool:
     """Are two (H, W) sizes the same picture at two scales (within a pixel)?"""
     (ha, wa), (hb, wb) = shape_a[:2], shape_b[:2]
     return abs(ha * wb / wa - hb) <= 1.0
+
+
+def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
+    """(width, height) of the picture for a fisheye of this size at this scale."""
+    return max(1, int(round(width * scale))), max(1, int(round(height * scale)))
+
+
+def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
+    """The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
+    reduced by without going below the picture's size."""
+    return max(r for r in DECODE_FLAGS if width // r >= size[0] and height // r >= size[1])
+
+
+def picture_bgr(msg, size: tuple[int, int], reduction: int = 1) -> np.ndarray:
+    """The fisheye image at the picture's (width, height): a JPEG or PNG decoded reduced by
+    `reduction`, then resized (area) where it is still another size."""
+    bgr = colour_image_to_bgr(msg, reduction=reduction)
+    if (bgr.shape[1], bgr.shape[0]) != size:
+        bgr = cv2.resize(bgr, size, interpolation=cv2.INTER_AREA)
+    return bgr

@@ -17,15 +17,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from guidance_nodes.options import option
+
 _MAX_WAV_BACKLOG = 100
 
 
 @dataclass(frozen=True)
 class SpeechOptions:
-    executable: str = 'espeak-ng'
-    voice: str = ''               # espeak-ng -v; '' = its default
-    words_per_minute: int = 0     # espeak-ng -s; 0 = its default
-    timeout_s: float = 20.0       # an utterance that takes longer is killed
+    """How espeak-ng is run."""
+
+    executable: str = option('espeak-ng', 'the espeak-ng program (a name on PATH or a path)')
+    voice: str = option('', "espeak-ng voice (-v); empty: its default")
+    words_per_minute: int = option(0, 'espeak-ng speed (-s); 0: its default', low=0, high=1000)
+    timeout_s: float = option(20.0, 'an utterance that takes longer is killed (s)', low=0.1, high=600.0)
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from guidance_nodes.options import option
 from guidance_nodes.sectors import BIN_EDGES_M, BIN_WORDS, FRONT_INDEX, SECTOR_NAMES, distance_bins
 
 BLOCKED_BIN = 0                              # '1': within 1 m
@@ -25,9 +26,14 @@ _PREFERENCE = (FRONT_INDEX, 3, 1, 4, 0)      # Front, Front-left, Front-right, L
 
 @dataclass(frozen=True)
 class VoiceOptions:
-    bin_hysteresis_m: float = 0.1      # how far past a bin edge a distance must go to change bin
-    repeat_interval_s: float = 3.0     # say the same command again after this long
-    front_preference_bins: int = 1     # Front wins when within this many bins of the best
+    """When a command changes and when it is said again."""
+
+    bin_hysteresis_m: float = option(0.1, 'a distance must pass a bin edge by this much to change the spoken '
+                                          'bin (m)', low=0.0, high=5.0)
+    repeat_interval_s: float = option(3.0, 'the same command is said again after this long (s of capture time)',
+                                      low=0.0, high=3600.0)
+    front_preference_bins: int = option(1, 'Front is spoken when within this many bins of the best sector',
+                                        low=0, high=10)
 
 
 def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: float) -> int:

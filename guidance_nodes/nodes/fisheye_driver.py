@@ -2,7 +2,8 @@
 
 A capture thread reads the camera and publishes each frame with a CameraInfo from the rig file
 carrying the same host-clock stamp. A missing camera, library or SDK at start-up ends the node
-with one line; a camera lost while running is retried.
+with one line; a camera lost while running is retried. Parameters (read-only): rig_file and
+FisheyeDriverOptions.
 """
 from __future__ import annotations
 
@@ -14,36 +15,17 @@ from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
 from guidance_nodes import paths, topics
-from guidance_nodes.drivers import CaptureLoop, DriverError, FrameSource, ReconnectPolicy, frame_mismatch
-from guidance_nodes.drivers.bag_frames import BagFrameSource
+from guidance_nodes.drivers import CaptureLoop, FrameSource, frame_mismatch
+from guidance_nodes.drivers.driver_options import FisheyeDriverOptions
 from guidance_nodes.drivers.reporting import DriverReporter
-from guidance_nodes.drivers.ueye_source import UEyeSource
-from guidance_nodes.drivers.v4l2_source import V4L2Source
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from msg_adapters import array_to_image, bgr_to_compressed, camera_info_from_rig, make_header
 
-PARAMS = (
-    ParamSpec('rig_file', '', 'rig.yaml whose fisheye intrinsics fix the frame size and CameraInfo '
-                              '(empty: config/rig.yaml)'),
-    ParamSpec('source', 'v4l2', 'camera interface: v4l2 (OpenCV CAP_V4L2) or ueye (pyueye + IDS SDK)'),
-    ParamSpec('replay_bag', '', 'a rosbag2 folder whose fisheye images replace the camera, looped '
-                                '(to run live without cameras)'),
-    ParamSpec('device', '/dev/video0', 'V4L2 device path (a /dev/v4l/by-id/... link survives replugging) or index'),
-    ParamSpec('camera_id', 0, 'uEye camera id (0: the first camera found)'),
-    ParamSpec('fps', 15.0, 'frames per second asked of the camera'),
-    ParamSpec('exposure_us', 0.0, 'exposure time in microseconds; 0: automatic exposure'),
-    ParamSpec('fourcc', 'MJPG', 'V4L2 pixel format asked for first (empty: the camera default)'),
-    ParamSpec('binning', 2, 'uEye sensor binning (2: the UI-3580CP 2560x1920 sensor gives 1280x960)'),
-    ParamSpec('compressed', False, 'publish /fisheye/image_raw/compressed (jpeg) instead of /fisheye/image_raw'),
-    ParamSpec('jpeg_quality', 90, 'JPEG quality of the compressed topic (0-100)'),
-    ParamSpec('read_timeout_s', 2.0, 'a camera that sends no frame for this long counts as lost'),
-    ParamSpec('reconnect_initial_s', 0.5, 'first wait before reopening a lost camera'),
-    ParamSpec('reconnect_max_s', 5.0, 'longest wait between attempts (the wait doubles up to it)'),
-)
+PARAMS = (RIG_FILE,)   # node wiring; the rest are options (declare_options)
 
 
 class FisheyeDriver(Node):
@@ -51,32 +33,20 @@ class FisheyeDriver(Node):
 
     def __init__(self, *, source: FrameSource | None = None) -> None:
         super().__init__(self.NODE_NAME)
-        self.p = declare_parameters(self, PARAMS)
-        self.rig = load_rig(self.p.rig_file or paths.default_rig_file())
+        self.rig = load_rig(declare_parameters(self, PARAMS).rig_file or paths.default_rig_file())
+        self.options = declare_options(self, FisheyeDriverOptions())
         self.health = NodeHealth(self, 'fisheye')
         self.report = DriverReporter(self.health, self.get_logger())
-        self.source = source or self._make_source()
+        self.source = source or self.options.make_source(self.rig.fisheye)
         self.source.open()   # a DriverError here ends the node with one line (run_node)
-        topic, kind = ((topics.FISHEYE_COMPRESSED, CompressedImage) if self.p.compressed
+        topic, kind = ((topics.FISHEYE_COMPRESSED, CompressedImage) if self.options.compressed
                        else (topics.FISHEYE_IMAGE, Image))
         self.image_pub = self.create_publisher(kind, topic, STREAM_QOS)
         self.info_pub = self.create_publisher(CameraInfo, topics.FISHEYE_INFO, STREAM_QOS)
         self.report.opened(self.source)
-        policy = ReconnectPolicy(initial_delay_s=self.p.reconnect_initial_s, max_delay_s=self.p.reconnect_max_s)
         self.capture = CaptureLoop(self.source, on_frame=self._publish, on_status=self.report.capture_status,
-                                   policy=policy, name='fisheye-capture')
+                                   policy=self.options.reconnect_policy(), name='fisheye-capture')
         self.capture.start()
-
-    def _make_source(self) -> FrameSource:
-        size = dict(width=self.rig.fisheye.width, height=self.rig.fisheye.height, fps=self.p.fps,
-                    exposure_us=self.p.exposure_us, read_timeout_s=self.p.read_timeout_s)
-        if self.p.replay_bag:
-            return BagFrameSource(self.p.replay_bag, camera='fisheye')
-        if self.p.source == 'v4l2':
-            return V4L2Source(device=self.p.device, fourcc=self.p.fourcc, **size)
-        if self.p.source == 'ueye':
-            return UEyeSource(camera_id=self.p.camera_id, binning=self.p.binning, **size)
-        raise DriverError(f'parameter source must be v4l2 or ueye, got {self.p.source!r}')
 
     def _publish(self, stamp_ns: int, bgr: np.ndarray) -> None:
         self.health.frame_in()
@@ -87,7 +57,7 @@ class FisheyeDriver(Node):
             self.report.mismatch(reason)
             return
         header = make_header(stamp_ns, fisheye.frame_id)
-        self.image_pub.publish(bgr_to_compressed(bgr, header, quality=self.p.jpeg_quality) if self.p.compressed
+        self.image_pub.publish(bgr_to_compressed(bgr, header, quality=self.options.jpeg_quality) if self.options.compressed
                                else array_to_image(bgr, 'bgr8', header))
         self.info_pub.publish(camera_info_from_rig(fisheye, header))
         self.report.published((time.time_ns() - stamp_ns) * 1e-9)

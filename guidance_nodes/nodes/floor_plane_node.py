@@ -2,7 +2,8 @@
 
 Every depth frame yields one mask and two clouds stamped by it (all zero / empty when there is
 no floor or the frame is bad); the plane is published, before them, only when the mask has
-inliers. Why there is no floor shows on /diagnostics.
+inliers. Why there is no floor shows on /diagnostics. Parameters: rig_file and FloorOptions
+(mount.*, plane.*, tracker.*; a change rebuilds the estimator).
 """
 from __future__ import annotations
 
@@ -15,42 +16,19 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.floor_plane import FloorEstimator
+from guidance_nodes.floor_plane_options import RIG_RANGES, FloorOptions, PlaneOptions
 from guidance_nodes.geometry.camera_models import depth_model
-from guidance_nodes.floor_plane import FloorEstimator, FloorTracker, MountPrior, PlaneOptions
 from guidance_nodes.plane_message import floor_plane_to_transform
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_QOS, STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
-from msg_adapters import (MessageError, array_to_image, depth_to_metres, make_header,
-                          points_to_cloud, stamp_to_ns)
+from msg_adapters import MessageError, array_to_image, depth_to_metres, make_header, points_to_cloud, stamp_to_ns
 
-PARAMS = (
-    ParamSpec('rig_file', '', 'rig.yaml with the depth intrinsics (empty: config/rig.yaml)'),
-    ParamSpec('mount.pitch_deg', 45.0, 'expected pitch of the depth camera below the horizontal'),
-    ParamSpec('mount.roll_deg', 0.0, 'expected roll of the depth camera about its optical axis'),
-    ParamSpec('mount.tolerance_deg', 25.0, 'largest angle between the floor normal and the expected up'),
-    ParamSpec('mount.min_height_m', 0.8, 'lowest plausible camera height above the floor'),
-    ParamSpec('mount.max_height_m', 2.0, 'highest plausible camera height above the floor'),
-    ParamSpec('ransac.stride_px', 4, 'depth pixels sampled for the plane search, every n-th'),
-    ParamSpec('ransac.hypotheses', 300, 'RANSAC plane hypotheses per frame'),
-    ParamSpec('ransac.search_every_n_frames', 3, 'full search every n-th frame; between, re-fit the tracked plane'),
-    ParamSpec('ransac.inlier_threshold_m', 0.03, 'distance of a search inlier to its plane'),
-    ParamSpec('ransac.min_inlier_points', 150, 'sampled inliers a floor needs'),
-    ParamSpec('ransac.min_floor_area_m2', 0.15, 'floor area a floor needs'),
-    ParamSpec('mask_threshold_m', 0.03, 'floor mask: |height| <= mask_threshold_m + per_m2 * z^2'),
-    ParamSpec('mask_threshold_per_m2', 0.0025, 'growth of the floor band with range (depth noise)'),
-    ParamSpec('obstacle_min_height_m', 0.05, 'obstacle points start this high above the floor'),
-    ParamSpec('obstacle_max_height_m', 2.0, 'and end this high (what blocks a walking person)'),
-    ParamSpec('cloud_stride_px', 2, 'published obstacle points: every n-th pixel'),
-    ParamSpec('floor_cloud_stride_px', 4, 'published floor points: every n-th pixel'),
-    ParamSpec('tracker.max_jump_deg', 10.0, 'a plane tilting more than this between frames is a jump'),
-    ParamSpec('tracker.max_jump_m', 0.15, 'a plane moving more than this between frames is a jump'),
-    ParamSpec('tracker.hold_s', 0.5, 'how long the last good plane may stand in for a missing one'),
-    ParamSpec('tracker.smoothing_time_s', 0.03, 'time constant of the plane blending (0: no smoothing)'),
-    ParamSpec('tracker.confirm_frames', 3, 'consecutive agreeing frames that confirm a jump'),
-)
+
+PARAMS = (RIG_FILE,)   # node wiring; the rest are options (declare_options)
 
 
 class FloorPlaneNode(Node):
@@ -58,30 +36,19 @@ class FloorPlaneNode(Node):
 
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
-        p = declare_parameters(self, PARAMS)
-        self.rig = load_rig(p.rig_file or paths.default_rig_file())
-        d = self.rig.depth
-        prior = MountPrior(p.mount_pitch_deg, p.mount_roll_deg, p.mount_tolerance_deg,
-                           p.mount_min_height_m, p.mount_max_height_m)
-        options = PlaneOptions(
-            stride_px=p.ransac_stride_px, hypotheses=p.ransac_hypotheses,
-            search_every_n_frames=p.ransac_search_every_n_frames,
-            inlier_threshold_m=p.ransac_inlier_threshold_m, min_inlier_points=p.ransac_min_inlier_points,
-            min_floor_area_m2=p.ransac_min_floor_area_m2, mask_threshold_m=p.mask_threshold_m,
-            mask_threshold_per_m2=p.mask_threshold_per_m2, obstacle_min_height_m=p.obstacle_min_height_m,
-            obstacle_max_height_m=p.obstacle_max_height_m, cloud_stride_px=p.cloud_stride_px,
-            floor_cloud_stride_px=p.floor_cloud_stride_px,
-            min_range_m=d.min_range, max_range_m=d.max_range)
-        tracker = FloorTracker(max_jump_deg=p.tracker_max_jump_deg, max_jump_m=p.tracker_max_jump_m,
-                               hold_s=p.tracker_hold_s, smoothing_time_s=p.tracker_smoothing_time_s,
-                               confirm_frames=p.tracker_confirm_frames)
-        self.estimator = FloorEstimator(depth_model(d), prior=prior, options=options, tracker=tracker)
+        self.rig = load_rig(declare_parameters(self, PARAMS).rig_file or paths.default_rig_file())
+        self.model = depth_model(self.rig.depth)
+        in_range = PlaneOptions(min_range_m=self.rig.depth.min_range, max_range_m=self.rig.depth.max_range)
+        self._use(declare_options(self, FloorOptions(plane=in_range), on_change=self._use, exclude=RIG_RANGES))
         self.health = NodeHealth(self, 'floor plane')
         self.plane_pub = self.create_publisher(TransformStamped, topics.FLOOR_PLANE, STREAM_QOS)
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
         self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
         self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
         self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
+
+    def _use(self, options: FloorOptions) -> None:
+        self.estimator = FloorEstimator.from_options(self.model, options)
 
     def _on_depth(self, msg: Image) -> None:
         arrived = time.monotonic()

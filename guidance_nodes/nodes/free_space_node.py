@@ -3,13 +3,14 @@
 Every expanded mask yields one grid (latched, as map_server) and one scan stamped by it. The
 plane and the obstacle points are paired by stamp (exact, else nearest within
 pair_tolerance_s); a mask with floor waits up to input_wait_s for them, then goes without.
+Parameters: wiring (read-only) and GridSpec (grid.*) and FreeSpaceOptions (a change applies
+from the next mask).
 """
 from __future__ import annotations
 
 import math
 import sys
 import time
-from dataclasses import fields
 
 import numpy as np
 from geometry_msgs.msg import TransformStamped
@@ -18,40 +19,24 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
-                                       FreeSpaceOptions, GridSpec, compute_free_space,
-                                       prepare_tables)
+                                       FreeSpaceOptions, GridSpec, compute_free_space, prepare_tables)
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.plane_message import transform_to_floor_plane
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import (PAIR_TOLERANCE, RIG_FILE, ParamSpec, declare_options,
+                                                   declare_parameters)
 from guidance_nodes.ros_support.qos import (CAPTURE_CACHE_FRAMES, CAPTURE_QOS, LATCHED_QOS, STREAM_QOS,
                                              WAIT_CHECK_PERIOD_S)
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, cloud_to_points, grid_to_occupancy, image_to_array, make_header,
                           ranges_to_scan, stamp_to_ns)
-from guidance_nodes.plane_message import transform_to_floor_plane
 
-PARAMS = (
-    ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
-    ParamSpec('pair_tolerance_s', 0.04, 'plane / obstacles pair with a mask stamped within this'),
-    ParamSpec('input_wait_s', 1.0, 'how long a mask with floor waits for its plane and obstacles'),
-    ParamSpec('grid.resolution_m', 0.05, 'cell size (the contract wants 0.05 or finer)'),
-    ParamSpec('grid.x_behind_m', 2.0, 'grid extent behind the user'),
-    ParamSpec('grid.x_ahead_m', 20.5, 'grid extent ahead (>= 15; 20.5 lets sectors reach max)'),
-    ParamSpec('grid.y_side_m', 20.5, 'grid extent to each side (>= 10)'),
-    ParamSpec('floor_threshold', 128, 'mask value at or above which a pixel is floor'),
-    ParamSpec('obstacle_min_height_m', 0.05, 'depth points lower than this are not obstacles'),
-    ParamSpec('obstacle_max_height_m', 2.2, 'depth points higher than this are not obstacles'),
-    ParamSpec('obstacle_inflate_cells', 0, 'grow depth obstacle cells by this many cells (a margin)'),
-    ParamSpec('obstacle_gap_cells', 1, 'close gaps up to this many cells between obstacle cells'),
-    ParamSpec('scan_start_m', 0.3, 'the scan starts beyond where the wearer stands'),
-    ParamSpec('wearer_x_m', [-0.5, 0.15], "the wearer's legs: a box from x0 to x1 (user_footprint) ..."),
-    ParamSpec('wearer_half_width_m', 0.22, '... this wide to each side ...'),
-    ParamSpec('wearer_top_m', 0.9, '... and this high; floor it hides counts as free (0: off)'),
-)
-_OPTIONS = tuple(f.name for f in fields(FreeSpaceOptions))
+PARAMS = (RIG_FILE, PAIR_TOLERANCE,
+          ParamSpec('input_wait_s', 1.0, 'how long a mask with floor waits for its plane and obstacles (s)',
+                    read_only=True, low=0.0, high=10.0))
 
 
 class FreeSpaceNode(Node):
@@ -62,11 +47,11 @@ class FreeSpaceNode(Node):
         self.p = p = declare_parameters(self, PARAMS)
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
         self.model = fisheye_model(self.rig.fisheye)
-        self.spec = GridSpec(p.grid_resolution_m, p.grid_x_behind_m, p.grid_x_ahead_m, p.grid_y_side_m)
-        self.options = FreeSpaceOptions(**{name: _tuple(getattr(p, name)) for name in _OPTIONS})
         self.health = NodeHealth(self, 'free space')
-        if self.spec.resolution_m > 0.05 or p.grid_x_ahead_m < 15 or p.grid_y_side_m < 10:
-            self.health.set_status('warn', 'grid smaller or coarser than the contract (0.05 m, 15 m, 10 m)')
+        self.spec = declare_options(self, GridSpec(), prefix='grid.', on_change=self._use_grid)
+        self.options = declare_options(self, FreeSpaceOptions(), on_change=self._use_options)
+        self._outside = False   # the grid is outside the contract's
+        self._use_grid(self.spec)
         self.pairing: CapturePairing[np.ndarray | None] = CapturePairing(
             (Input('plane', CAPTURE_CACHE_FRAMES), Input('obstacles', CAPTURE_CACHE_FRAMES)),
             tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s, needs=_needs)
@@ -76,8 +61,20 @@ class FreeSpaceNode(Node):
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
         self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
-        # Build the cell -> pixel and scan tables now rather than on the first frame.
-        prepare_tables(self.model, self.spec, options=self.options)
+
+    def _use_grid(self, spec: GridSpec) -> None:
+        self.spec = spec
+        outside = spec.resolution_m > 0.05 or spec.x_ahead_m < 15 or spec.y_side_m < 10
+        if outside:
+            self.health.set_status('warn', 'grid smaller or coarser than the contract (0.05 m, 15 m, 10 m)')
+        elif self._outside:   # a runtime change made it good again
+            self.health.set_status('ok', 'grid as the contract wants')
+        self._outside = outside
+        prepare_tables(self.model, spec, options=self.options)   # now rather than on the next frame
+
+    def _use_options(self, options: FreeSpaceOptions) -> None:
+        self.options = options
+        prepare_tables(self.model, self.spec, options=options)
 
     def _on_plane(self, msg: TransformStamped) -> None:
         try:
@@ -130,10 +127,6 @@ class FreeSpaceNode(Node):
                                              math.radians(SCAN_ANGLE_INCREMENT_DEG), SCAN_RANGE_MAX_M, header))
         self.health.set_value('last_grid', result.reason or 'floor seen')
         self.health.frame_out(time.monotonic() - answer.arrived_s)
-
-
-def _tuple(value):
-    return tuple(value) if isinstance(value, list) else value
 
 
 def _needs(mask: np.ndarray | None, _matches) -> tuple[str, ...]:

@@ -1,7 +1,8 @@
 """guidance: /free_space/grid -> /guidance/sectors (5-beam LaserScan) and /guidance/command (String).
 
 Every grid yields one sectors scan stamped by it (a malformed grid gives all zeros: nothing
-is known to be free). The command is published when it changes or is due again.
+is known to be free). The command is published when it changes or is due again. Parameters:
+VoiceOptions (a change starts a new commander: the next grid's command is said at once).
 """
 from __future__ import annotations
 
@@ -19,19 +20,13 @@ from std_msgs.msg import String
 from guidance_nodes import topics
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import declare_options
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.sectors import (RANGE_MAX_M, SECTOR_ANGLE_INCREMENT_DEG, SECTOR_ANGLE_MIN_DEG,
                                     SECTOR_NAMES, sector_free_distances)
 from guidance_nodes.voice_command import VoiceCommander, VoiceOptions
 from msg_adapters import MessageError, make_header, occupancy_to_grid, ranges_to_scan, stamp_to_ns
-
-PARAMS = (
-    ParamSpec('bin_hysteresis_m', 0.1, 'a distance must pass a bin edge by this much to change the spoken bin'),
-    ParamSpec('repeat_interval_s', 3.0, 'the same command is published again after this long (capture time)'),
-    ParamSpec('front_preference_bins', 1, 'Front is spoken when within this many bins of the best sector'),
-)
 
 # The grid is latched by its publisher; take it the same way (a late start still gets the last
 # grid) but keep a few, so that no grid of a burst goes unanswered.
@@ -44,9 +39,7 @@ class GuidanceNode(Node):
 
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
-        self.p = p = declare_parameters(self, PARAMS)
-        self.commander = VoiceCommander(options=VoiceOptions(p.bin_hysteresis_m, p.repeat_interval_s,
-                                                             p.front_preference_bins))
+        self._use(declare_options(self, VoiceOptions(), on_change=self._use))
         self.health = NodeHealth(self, 'sectors')
         self.sectors_pub = self.create_publisher(LaserScan, topics.GUIDANCE_SECTORS, STREAM_QOS)
         self.command_pub = self.create_publisher(String, topics.GUIDANCE_COMMAND, STREAM_QOS)
@@ -54,6 +47,9 @@ class GuidanceNode(Node):
         # Build the strip tables of the default grid now, not on the first frame (~0.3 s).
         spec = GridSpec()
         sector_free_distances(np.zeros(spec.shape, np.int8), spec.resolution_m, spec.origin_xy)
+
+    def _use(self, options: VoiceOptions) -> None:
+        self.commander = VoiceCommander(options=options)
 
     def _on_grid(self, msg: OccupancyGrid) -> None:
         started = time.monotonic()

@@ -3,43 +3,45 @@
 Inputs are cached by stamp; the picture of a capture is drawn when its /guidance/sectors
 (the last stage) and its image are in, with the doors of that stamp if they come within
 doors_wait_s of the sectors. The picture is output_scale times the fisheye's size (a JPEG is
-decoded reduced to it), stamped by the fisheye image.
+decoded reduced to it), stamped by the fisheye image. Parameters: wiring (read-only) and
+OverlayOptions (a change applies from the next picture).
 """
 from __future__ import annotations
 
 import sys
 import time
 
-import cv2
-import numpy as np
 from geometry_msgs.msg import PoseArray, TransformStamped
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, LaserScan
 from std_msgs.msg import String
 
 from guidance_nodes import paths, topics
-from guidance_nodes.errors import GuidanceError
 from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.overlay import OverlayOptions, render_overlay
+from guidance_nodes.overlay import OverlayOptions, decode_reduction, picture_bgr, picture_size, render_overlay
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import (PAIR_TOLERANCE, RIG_FILE, ParamSpec, declare_options,
+                                                   declare_parameters)
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
-from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, image_to_array, make_header,
-                          pose_array_to_matrices, scan_to_ranges, stamp_to_ns)
+from msg_adapters import (MessageError, array_to_image, image_to_array, make_header, pose_array_to_matrices,
+                          scan_to_ranges, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
-from msg_adapters.compressed import DECODE_FLAGS
 
 PARAMS = (
-    ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
-    ParamSpec('pair_tolerance_s', 0.04, 'inputs pair with a capture stamped within this'),
-    ParamSpec('doors_wait_s', 0.3, 'how long a capture waits for its doors before it is drawn without'),
-    ParamSpec('image_wait_s', 2.0, 'how long sectors wait for their fisheye image before the capture is dropped'),
-    ParamSpec('cache_frames', 20, 'captures of each input kept while waiting for their sectors'),
-    ParamSpec('output_scale', 0.5, 'size of the picture relative to the fisheye image (0 < scale <= 1)'),
-    ParamSpec('max_rate_hz', 7.5, 'draw at most this many pictures per second of stamp time (0: every capture)'),
+    RIG_FILE, PAIR_TOLERANCE,
+    ParamSpec('doors_wait_s', 0.3, 'how long a capture waits for its doors before it is drawn without (s)',
+              read_only=True, low=0.0, high=10.0),
+    ParamSpec('image_wait_s', 2.0, 'how long sectors wait for their fisheye image before the capture is '
+              'dropped (s)', read_only=True, low=0.0, high=60.0),
+    ParamSpec('cache_frames', 20, 'captures of each input kept while waiting for their sectors',
+              read_only=True, low=1, high=1000),
+    ParamSpec('output_scale', 0.5, 'size of the picture relative to the fisheye image', read_only=True,
+              low=0.01, high=1.0),
+    ParamSpec('max_rate_hz', 7.5, 'draw at most this many pictures per second of stamp time (0: every capture)',
+              read_only=True, low=0.0, high=1000.0),
 )
 
 
@@ -51,9 +53,7 @@ class OverlayNode(Node):
         self.p = p = declare_parameters(self, PARAMS)
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
         self.model = fisheye_model(self.rig.fisheye)
-        self.options = OverlayOptions()
-        if not 0.0 < p.output_scale <= 1.0:
-            raise GuidanceError(f'output_scale must be in (0, 1], got {p.output_scale}')
+        self.options = declare_options(self, OverlayOptions(), on_change=self._use)
         self.size = picture_size(self.model.width, self.model.height, p.output_scale)
         self.reduction = decode_reduction(self.model.width, self.model.height, self.size)
         self.health = NodeHealth(self, 'overlay')
@@ -77,6 +77,9 @@ class OverlayNode(Node):
         sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, STREAM_QOS)
         sub(String, topics.GUIDANCE_COMMAND, lambda m: setattr(self, 'command', m.data), STREAM_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
+
+    def _use(self, options: OverlayOptions) -> None:
+        self.options = options
 
     def _keep(self, name: str, msg) -> None:
         """Cache the raw message (decoded only if drawn)."""
@@ -132,26 +135,6 @@ class OverlayNode(Node):
             door_poses_fp=list(self._take(answer, 'doors', pose_array_to_matrices, ())), options=self.options)
         self.pub.publish(array_to_image(picture, 'bgr8', make_header(image_stamp, self.rig.fisheye.frame_id)))
         self.health.frame_out(time.monotonic() - started)
-
-
-def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
-    """(width, height) of the picture for a fisheye of this size at this scale."""
-    return max(1, int(round(width * scale))), max(1, int(round(height * scale)))
-
-
-def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
-    """The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
-    reduced by without going below the picture's size."""
-    return max(r for r in DECODE_FLAGS if width // r >= size[0] and height // r >= size[1])
-
-
-def picture_bgr(msg, size: tuple[int, int], reduction: int = 1) -> np.ndarray:
-    """The fisheye image at the picture's (width, height): a JPEG or PNG decoded reduced by
-    `reduction`, then resized (area) where it is still another size."""
-    bgr = colour_image_to_bgr(msg, reduction=reduction)
-    if (bgr.shape[1], bgr.shape[0]) != size:
-        bgr = cv2.resize(bgr, size, interpolation=cv2.INTER_AREA)
-    return bgr
 
 
 def main(args=None) -> int:

@@ -1,7 +1,8 @@
 """speech: /guidance/command -> espeak-ng (the speaker, or one WAV file per command in wav_dir).
 
 Speaking runs in a worker thread: the subscription callback only queues the text. Without
-espeak-ng the node says so once (log and /diagnostics) and stays up.
+espeak-ng the node says so once (log and /diagnostics) and stays up. Parameters: enabled and
+wav_dir (read-only) and SpeechOptions (a change starts a new speaker).
 """
 from __future__ import annotations
 
@@ -13,17 +14,15 @@ from std_msgs.msg import String
 
 from guidance_nodes import topics
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.speech import Speaker, SpeechOptions, Utterance
 
 PARAMS = (
-    ParamSpec('enabled', True, 'speak the commands at all'),
-    ParamSpec('wav_dir', '', 'when set, write one WAV file per command into this folder instead of speaking'),
-    ParamSpec('executable', 'espeak-ng', 'the espeak-ng program'),
-    ParamSpec('voice', '', 'espeak-ng voice (-v); empty: its default'),
-    ParamSpec('words_per_minute', 0, 'espeak-ng speed (-s); 0: its default'),
+    ParamSpec('enabled', True, 'speak the commands at all', read_only=True),
+    ParamSpec('wav_dir', '', 'when set, write one WAV file per command into this folder instead of speaking',
+              read_only=True),
 )
 
 
@@ -32,21 +31,26 @@ class SpeechNode(Node):
 
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
-        self.p = p = declare_parameters(self, PARAMS)
+        self.p = declare_parameters(self, PARAMS)
         self.health = NodeHealth(self, 'speech')
         self.done: collections.deque[Utterance] = collections.deque()   # filled by the speech thread
-        self.speaker = Speaker(wav_dir=p.wav_dir or None, on_done=self.done.append,
-                               options=SpeechOptions(p.executable, p.voice, p.words_per_minute))
-        if not p.enabled:
+        self.speaker: Speaker | None = None
+        self._use(declare_options(self, SpeechOptions(), on_change=self._use))
+        self.create_subscription(String, topics.GUIDANCE_COMMAND, self._on_command, STREAM_QOS)
+        self.create_timer(0.2, self._report)
+
+    def _use(self, options: SpeechOptions) -> None:
+        if self.speaker is not None:
+            self.speaker.close()
+        self.speaker = Speaker(wav_dir=self.p.wav_dir or None, on_done=self.done.append, options=options)
+        if not self.p.enabled:
             self.health.set_status('ok', 'speech disabled by parameter')
         elif not self.speaker.available:
             self.get_logger().warning(self.speaker.unavailable_reason)
             self.health.set_status('warn', self.speaker.unavailable_reason)
         else:
-            target = f'WAV files in {p.wav_dir}' if p.wav_dir else 'the speaker'
+            target = f'WAV files in {self.p.wav_dir}' if self.p.wav_dir else 'the speaker'
             self.health.set_status('ok', f'speaking to {target}')
-        self.create_subscription(String, topics.GUIDANCE_COMMAND, self._on_command, STREAM_QOS)
-        self.create_timer(0.2, self._report)
 
     def _on_command(self, msg: String) -> None:
         self.health.frame_in()

@@ -9,11 +9,10 @@ clear line), and later `ros2 param set` calls of the wrong type are rejected.
 """
 from __future__ import annotations
 
+import array
 import types as pytypes
 from dataclasses import dataclass
-from typing import Any, Iterable
-
-from typing import Callable
+from typing import Any, Callable, Iterable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException
@@ -38,6 +37,13 @@ class ParamSpec:
     def leaf(self) -> Leaf:
         return Leaf(path=self.name, default=self.default, description=self.description, low=self.low,
                     high=self.high, read_only=self.read_only)
+
+
+# Node wiring shared by several nodes; read-only: the node is built with them.
+RIG_FILE = ParamSpec('rig_file', '', 'the rig file (rig.yaml: cameras, extrinsics; empty: config/rig.yaml)',
+                     read_only=True)
+PAIR_TOLERANCE = ParamSpec('pair_tolerance_s', 0.04, 'inputs pair with a capture stamped within this (s)',
+                           read_only=True, low=0.0, high=1.0)
 
 
 _SCALARS = ((bool, 'a boolean'), (int, 'an integer'), (float, 'a number'), (str, 'a string'))
@@ -73,7 +79,7 @@ def coerce(spec: ParamSpec, value: Any) -> Any:
     cls, is_list = _kind(spec.default)
     try:
         if is_list:
-            if not isinstance(value, (list, tuple)) or isinstance(value, str):
+            if not isinstance(value, (list, tuple, array.array)):   # the parameter service gives array.array
                 raise TypeError
             converted = [_coerce_scalar(v, cls) for v in value]
         else:
@@ -143,32 +149,54 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> pytypes.Simple
     return pytypes.SimpleNamespace(**values)
 
 
-def option_specs(options: Any, *, prefix: str = '', read_only: bool = False) -> tuple[ParamSpec, ...]:
-    """One ParamSpec per leaf of an options dataclass instance (tuples become lists), named prefix + path."""
+def option_specs(options: Any, *, prefix: str = '', read_only: bool = False,
+                 exclude: Iterable[str] = ()) -> tuple[ParamSpec, ...]:
+    """One ParamSpec per leaf of an options dataclass instance (tuples become lists), named prefix +
+    path; leaves whose path is in exclude (values a node takes from elsewhere, e.g. the rig) are not."""
+    skipped = set(exclude)
     return tuple(ParamSpec(f'{prefix}{leaf.path}', list(leaf.default) if isinstance(leaf.default, tuple)
                            else leaf.default, leaf.description, read_only=read_only or leaf.read_only,
                            low=leaf.low, high=leaf.high)
-                 for leaf in leaves(options))
+                 for leaf in leaves(options) if leaf.path not in skipped)
 
 
 def declare_options(node: Node, options: Any, *, prefix: str = '',
-                    on_change: Callable[[Any], None] | None = None) -> Any:
+                    on_change: Callable[[Any], None] | None = None, exclude: Iterable[str] = ()) -> Any:
     """Declare an options dataclass as parameters; return the options with the node's values.
 
-    A later `ros2 param set` of one of them is checked (type and range) and, when on_change is
-    given, applied: on_change gets the new options after the change. Without on_change the
-    parameters are read-only, so a change cannot be accepted and then ignored.
+    A later `ros2 param set` of one of them is checked (type, range, and the options' own checks:
+    the new options are built, so a dataclass __post_init__ may refuse the combination) and, when
+    on_change is given, applied: on_change gets the new options after the change. Without
+    on_change the parameters are read-only, so a change cannot be accepted and then ignored.
+    Leaves named in exclude are not declared and keep the value they have in `options`.
     """
-    specs = option_specs(options, prefix=prefix, read_only=on_change is None)
+    specs = option_specs(options, prefix=prefix, read_only=on_change is None, exclude=exclude)
     values = declare_parameters(node, specs)
+    by_name = {spec.name: spec for spec in specs}
     paths = {spec.name: spec.name[len(prefix):] for spec in specs}
-    current = [with_values(options, {paths[s.name]: getattr(values, attribute_name(s.name)) for s in specs})]
-    if on_change is not None:
-        def _applied(params: list[Parameter]) -> None:
-            changed = {paths[p.name]: coerce(next(s for s in specs if s.name == p.name), p.value)
-                       for p in params if p.name in paths}
-            if changed:
-                current[0] = with_values(current[0], changed)
-                on_change(current[0])
-        node.add_post_set_parameters_callback(_applied)
+    try:
+        current = [with_values(options, {paths[s.name]: getattr(values, attribute_name(s.name)) for s in specs})]
+    except (GuidanceError, ValueError) as err:   # the options' own checks refused the combination
+        raise GuidanceError(f'parameters of {type(options).__name__}: {err}') from None
+    if on_change is None:
+        return current[0]
+
+    def _changed(params: list[Parameter]) -> dict[str, Any]:
+        return {paths[p.name]: coerce(by_name[p.name], p.value) for p in params if p.name in paths}
+
+    def _check(params: list[Parameter]) -> SetParametersResult:
+        try:
+            with_values(current[0], _changed(params))
+        except (GuidanceError, ValueError) as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        return SetParametersResult(successful=True)
+
+    def _applied(params: list[Parameter]) -> None:
+        changed = _changed(params)
+        if changed:
+            current[0] = with_values(current[0], changed)
+            on_change(current[0])
+
+    node.add_on_set_parameters_callback(_check)
+    node.add_post_set_parameters_callback(_applied)
     return current[0]

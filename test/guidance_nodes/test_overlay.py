@@ -1,16 +1,19 @@
-"""The overlay picture: floor tint, horizon, sectors, doors and the command where they belong."""
+"""The overlay picture: floor, horizon, sectors, doors and command where they belong; its size and decoding."""
 from __future__ import annotations
 
 import math
 
 import cv2
 import numpy as np
+import pytest
 
 from guidance_nodes import paths
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, transform_points
-from guidance_nodes.overlay import DOOR_BGR, HORIZON_BGR, horizon_mask, render_overlay
+from guidance_nodes.overlay import (DOOR_BGR, HORIZON_BGR, decode_reduction, horizon_mask, picture_bgr,
+                                    picture_size, render_overlay)
 from guidance_nodes.rig import load_rig
+from msg_adapters import MessageError, array_to_image, bgr_to_compressed, make_header
 
 RIG = load_rig(paths.default_rig_file())
 MODEL = fisheye_model(RIG.fisheye)
@@ -104,3 +107,39 @@ def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it():
     full = horizon_mask(MODEL, n_fisheye)
     near = cv2.dilate(full.astype(np.uint8), np.ones((7, 7), np.uint8))
     assert near[np.clip(2 * rows, 0, MODEL.height - 1), np.clip(2 * cols, 0, MODEL.width - 1)].mean() > 0.95
+
+
+def _fisheye(width: int = 1280, height: int = 960) -> np.ndarray:
+    """A picture with structure at every scale (gradients and a bright disc)."""
+    v, u = np.mgrid[0:height, 0:width]
+    image = np.stack([u * 255 // width, v * 255 // height, (u + v) % 256], axis=-1).astype(np.uint8)
+    cv2.circle(image, (width // 3, height // 2), height // 5, (255, 255, 255), -1)
+    return image
+
+
+def test_picture_size_and_decode_reduction_follow_the_scale():
+    assert picture_size(1280, 960, 0.5) == (640, 480)
+    assert picture_size(1280, 960, 1.0) == (1280, 960)
+    assert decode_reduction(1280, 960, (640, 480)) == 2
+    assert decode_reduction(1280, 960, (1280, 960)) == 1
+    assert decode_reduction(1280, 960, (320, 240)) == 4
+    assert decode_reduction(1280, 960, (500, 375)) == 2      # never decoded below the picture's size
+
+
+@pytest.mark.parametrize('scale', [0.5, 0.4, 1.0])
+def test_compressed_and_raw_images_come_at_the_picture_size(scale):
+    image = _fisheye()
+    header = make_header(5, 'fisheye_optical_frame')
+    size = picture_size(1280, 960, scale)
+    expected = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+    for msg in (bgr_to_compressed(image, header, quality=95), array_to_image(image, 'bgr8', header)):
+        out = picture_bgr(msg, size, decode_reduction(1280, 960, size))
+        assert (out.shape[1], out.shape[0]) == size and out.dtype == np.uint8
+        assert np.abs(out.astype(int) - expected).mean() < 4      # the same picture, JPEG or not
+
+
+def test_undecodable_data_is_a_message_error():
+    msg = bgr_to_compressed(_fisheye(64, 48), make_header(5, 'f'))
+    msg.data = b'not a jpeg'
+    with pytest.raises(MessageError):
+        picture_bgr(msg, (32, 24), 2)

@@ -177,8 +177,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
     assert 'Traceback' not in logs, logs
 
 
-@pytest.mark.parametrize('node_name, module', [('floor_plane', 'guidance_nodes.nodes.floor_plane_node'),
-                                               ('floor_expansion', 'guidance_nodes.nodes.floor_expansion_node')])
+@pytest.mark.parametrize('node_name, module', [('floor_expansion', 'guidance_nodes.nodes.floor_expansion_node')])
 def test_config_file_holds_every_parameter_with_its_default(node_name, module):
     import importlib
 

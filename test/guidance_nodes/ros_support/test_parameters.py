@@ -1,6 +1,7 @@
-"""declare_parameters: defaults, overrides from a --params-file YAML, types, descriptors."""
+"""declare_parameters, declare_options: defaults, --params-file overrides, types, descriptors, checks."""
 from __future__ import annotations
 
+import array
 from dataclasses import dataclass
 
 import pytest
@@ -149,3 +150,44 @@ def test_options_without_a_change_handler_are_read_only(made):
     declare_options(node, _Expansion(), prefix='expansion.')
     assert node.describe_parameter('expansion.growing.rings').read_only
     assert not node.set_parameters([Parameter('expansion.growing.rings', value=4)])[0].successful
+
+
+@dataclass(frozen=True)
+class _Band:
+    low_m: float = option(0.5, 'lower edge', low=0.0, high=10.0)
+    high_m: float = option(4.0, 'upper edge', low=0.0, high=10.0)
+    edges_m: tuple[float, float] = option((1.0, 2.0), 'two edges')
+
+    def __post_init__(self) -> None:
+        if self.low_m > self.high_m:
+            raise GuidanceError(f'low_m ({self.low_m}) must not exceed high_m ({self.high_m})')
+
+
+def test_excluded_leaves_are_not_parameters_and_keep_their_value(made):
+    node = made()
+    options = declare_options(node, _Band(high_m=6.0), exclude=('high_m',))
+    assert options.high_m == 6.0 and not node.has_parameter('high_m') and node.has_parameter('low_m')
+
+
+def test_a_change_the_options_own_checks_refuse_is_refused_and_not_applied(made):
+    node = made()
+    seen = []
+    declare_options(node, _Band(), on_change=seen.append)
+    refused = node.set_parameters([Parameter('low_m', value=5.0)])[0]
+    assert not refused.successful and 'must not exceed' in refused.reason
+    assert node.get_parameter('low_m').value == 0.5 and seen == []
+
+
+def test_a_combination_the_options_refuse_ends_the_start_with_one_error(made):
+    node = made({'low_m': 5.0})
+    with pytest.raises(GuidanceError, match='must not exceed'):
+        declare_options(node, _Band())
+
+
+def test_a_list_from_the_parameter_service_is_taken(made):
+    node = made()
+    seen = []
+    declare_options(node, _Band(), on_change=seen.append)
+    # The parameter service hands list values over as array.array, not list.
+    assert node.set_parameters([Parameter('edges_m', value=array.array('d', [1.5, 2.5]))])[0].successful
+    assert seen[-1].edges_m == (1.5, 2.5)

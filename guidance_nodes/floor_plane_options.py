@@ -1,0 +1,109 @@
+"""Options of stage 1 (floor_plane): the mount prior, the plane search and classification, the tracker.
+
+The one source of their defaults, descriptions and ranges (guidance_nodes.options); the
+floor_plane node declares them as its parameters `mount.*`, `plane.*` and `tracker.*`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from guidance_nodes.errors import GuidanceError
+from guidance_nodes.options import group, option
+
+
+@dataclass(frozen=True)
+class MountPrior:
+    """Where the floor is expected: the camera's pitch (down) and roll, and plausible heights."""
+
+    pitch_deg: float = option(45.0, 'expected pitch of the depth optical axis below the horizontal (deg)',
+                              low=-90.0, high=90.0)
+    roll_deg: float = option(0.0, 'expected roll of the depth camera about its optical axis (deg)',
+                             low=-180.0, high=180.0)
+    tolerance_deg: float = option(25.0, 'largest angle between the floor normal and the expected up (deg)',
+                                  low=0.0, high=90.0)
+    min_height_m: float = option(0.8, 'lowest plausible camera height above the floor (m)', low=0.0, high=5.0)
+    max_height_m: float = option(2.0, 'highest plausible camera height above the floor (m)', low=0.0, high=5.0)
+
+    def __post_init__(self) -> None:
+        if self.min_height_m > self.max_height_m:
+            raise GuidanceError(f'mount min_height_m ({self.min_height_m}) must not exceed max_height_m '
+                                f'({self.max_height_m})')
+
+    def up_vector(self) -> np.ndarray:
+        """Expected up direction (unit) in the camera's optical frame (x right, y down, z forward)."""
+        p, r = math.radians(self.pitch_deg), math.radians(self.roll_deg)
+        level = np.array([0.0, -math.cos(p), -math.sin(p)])
+        # Roll turns the up vector about the optical axis (+z).
+        c, s = math.cos(r), math.sin(r)
+        return np.array([c * level[0] - s * level[1], s * level[0] + c * level[1], level[2]])
+
+
+@dataclass(frozen=True)
+class PlaneOptions:
+    """Tuning of the plane search (RANSAC) and of the per-pixel classification."""
+
+    stride_px: int = option(4, 'depth pixels sampled for the plane search: every n-th', low=1, high=32)
+    hypotheses: int = option(300, 'RANSAC plane hypotheses per frame', low=1, high=10000)
+    finalists: int = option(12, 'best hypotheses re-scored on score_points points', low=1, high=1000)
+    sample_radius_px: int = option(80, "a hypothesis' 2nd and 3rd point are drawn this close to its 1st (px)",
+                                   low=1, high=1000)
+    score_points: int = option(3000, 'points the finalists are scored on', low=10, high=100000)
+    inlier_threshold_m: float = option(0.03, 'distance of a search inlier to its plane (m)', low=0.001, high=0.5)
+    below_margin_m: float = option(0.10, 'a point this far under a plane counts against it (m)', low=0.0, high=2.0)
+    below_weight: float = option(2.0, 'score = inliers - below_weight * points below the plane', low=0.0,
+                                 high=100.0)
+    min_inlier_points: int = option(150, 'sampled inliers a floor needs', low=3, high=100000)
+    min_floor_area_m2: float = option(0.15, 'floor area its inliers must cover (m^2)', low=0.0, high=100.0)
+    refine_iterations: int = option(2, 'least-squares re-fits of the winner on its inliers', low=0, high=20)
+    search_every_n_frames: int = option(3, 'full search every n-th frame; between, the tracked plane is '
+                                           're-fitted (1: search every frame)', low=1, high=100)
+    # The per-pixel floor test |height| <= a + b z^2: depth noise grows with the square of the range.
+    mask_threshold_m: float = option(0.03, 'floor mask: |height| <= mask_threshold_m + mask_threshold_per_m2 '
+                                           '* z^2 (m)', low=0.0, high=0.5)
+    mask_threshold_per_m2: float = option(0.0025, '... the growth of that band with the range z (1/m)',
+                                          low=0.0, high=0.1)
+    obstacle_min_height_m: float = option(0.05, 'obstacle points start this high above the floor (m)',
+                                          low=0.0, high=3.0)
+    obstacle_max_height_m: float = option(2.0, '... and end this high: what blocks a walking person (m)',
+                                          low=0.0, high=5.0)
+    cloud_stride_px: int = option(2, 'published obstacle points: every n-th pixel', low=1, high=32)
+    floor_cloud_stride_px: int = option(4, 'published floor points: every n-th pixel (~18k a frame; nothing '
+                                           'in the graph reads them)', low=1, high=32)
+    min_range_m: float = option(0.5, "depth nearer than this is invalid (the node takes the rig's "
+                                     'depth.min_range)', low=0.0)
+    max_range_m: float = option(4.0, "depth further than this is invalid (the node takes the rig's "
+                                     'depth.max_range)', low=0.0)
+
+
+RIG_RANGES = ('plane.min_range_m', 'plane.max_range_m')   # FloorOptions leaves taken from the rig
+
+
+@dataclass(frozen=True)
+class TrackerOptions:
+    """Smoothing of the plane over frames and the rejection of implausible jumps."""
+
+    max_jump_deg: float = option(10.0, 'a plane tilting more than this between frames is a jump (deg)',
+                                 low=0.0, high=90.0)
+    max_jump_m: float = option(0.15, 'a plane moving more than this between frames is a jump (m)',
+                               low=0.0, high=5.0)
+    hold_s: float = option(0.5, 'how long the last good plane may stand in for a missing one (s)',
+                           low=0.0, high=60.0)
+    smoothing_time_s: float = option(0.03, 'time constant of the plane blending: frames 33 ms apart blend '
+                                           '2:1, 0.3 s apart the new one wins (s; 0: no smoothing)',
+                                     low=0.0, high=10.0)
+    confirm_frames: int = option(3, 'consecutive agreeing frames that confirm a jump', low=1, high=100)
+
+
+@dataclass(frozen=True)
+class FloorOptions:
+    """Everything stage 1 is tuned by."""
+
+    mount: MountPrior = group(MountPrior)
+    plane: PlaneOptions = group(PlaneOptions)
+    tracker: TrackerOptions = group(TrackerOptions)
+
+
+__all__ = ['FloorOptions', 'MountPrior', 'PlaneOptions', 'RIG_RANGES', 'TrackerOptions']
