@@ -103,6 +103,12 @@ class StampCache(Generic[T]):
         """(stamp, item) with the largest stamp, None when empty."""
         return (self._stamps[-1], self._items[self._stamps[-1]]) if self._stamps else None
 
+    def period_ns(self, intervals: int = 4) -> int | None:
+        """The stream's frame period: the shortest of the last few intervals between held stamps
+        (a dropped frame lengthens one, never shortens it); None with fewer than two stamps."""
+        recent = self._stamps[-intervals - 1:]
+        return min(b - a for a, b in zip(recent, recent[1:])) if len(recent) > 1 else None
+
     def clear(self) -> None:
         """Forget every item (not counted as dropped)."""
         self._stamps.clear()
@@ -174,7 +180,7 @@ class Input:
     name: str
     capacity: int                 # messages kept (StampCache capacity)
     settle: bool = False          # an inexact match counts once a later stamp shows no closer one will come
-    via: str | None = None        # paired at the stamp of this (earlier) input's match, not at the capture's
+    via: str | None = None        # paired at exactly the stamp of this (earlier) input's match, not the capture's
     wait_s: float | None = None   # how long a capture waits for it (None: the pairing's input_wait_s)
     required: bool = False        # a capture still without it when its wait is over is dropped, not answered
 
@@ -216,6 +222,7 @@ class Poll(Generic[C]):
 
 
 _DROPPED = 'dropped'
+_NEXT_FRAME_SLACK = 0.9   # a stream's next frame may come up to 10 % of a period early (jitter)
 
 
 class CapturePairing(Generic[C]):
@@ -227,13 +234,12 @@ class CapturePairing(Generic[C]):
     every ready capture; a side branch (newest_only) answers only the newest ready one and skips
     the older ones: a late answer is of no use and catching up would keep it behind. At most
     max_rate_hz answers per second of stamp time are admitted (StampThrottle). After the wait a
-    settling input's unsettled match is taken (take_unsettled_after_wait=False: none). `clock`
-    gives monotonic seconds (a fake one in tests).
+    settling input's unsettled match is taken. `clock` gives monotonic seconds (a fake one in tests).
     """
 
     def __init__(self, inputs: Sequence[Input], *, tolerance_ns: int, input_wait_s: float,
                  needs: Needs | None = None, newest_only: bool = False, max_rate_hz: float = 0.0,
-                 take_unsettled_after_wait: bool = True, clock: Callable[[], float] = time.monotonic) -> None:
+                 clock: Callable[[], float] = time.monotonic) -> None:
         names = [inp.name for inp in inputs]
         if len(set(names)) != len(names):
             raise ValueError(f'input names must differ, got {names}')
@@ -249,7 +255,6 @@ class CapturePairing(Generic[C]):
         self.throttle = StampThrottle(max_rate_hz)
         self._by_name = {inp.name: inp for inp in inputs}
         self._needs: Needs = needs or (lambda _capture, _matches: names)
-        self._take_unsettled = take_unsettled_after_wait
         self._clock = clock
         self._pending: list[Pending[C]] = []
         self._counts = dict.fromkeys(('answered', 'answered_after_wait', 'skipped_behind',
@@ -299,23 +304,34 @@ class CapturePairing(Generic[C]):
 
     def matches(self, stamp_ns: int, *, settled_only: bool = True) -> dict[str, Match | None]:
         """Each input's match for a capture stamp: exact, else the nearest within tolerance; a
-        settling input's only once settled (unless settled_only is False); a `via` input at the
-        stamp of its key input's match."""
+        settling input's only once settled (unless settled_only is False); a `via` input's at
+        exactly the stamp of its key input's match (the outputs of one depth frame share its stamp:
+        the nearest would be the previous frame's while this frame's is still on its way)."""
         found: dict[str, Match | None] = {}
         for inp in self.inputs:
-            key: int | None = int(stamp_ns)
+            cache = self.caches[inp.name]
             if inp.via is not None:
-                key = None if found[inp.via] is None else found[inp.via][0]
-            match = None if key is None else self.caches[inp.name].nearest(key)
-            if match is not None and inp.settle and settled_only and not self._settled(inp.name, key, match[0]):
+                key = found[inp.via]
+                found[inp.name] = None if key is None or key[0] not in cache else cache.nearest(key[0])
+                continue
+            match = cache.nearest(stamp_ns)
+            if match is not None and inp.settle and settled_only and not self._settled(inp.name, stamp_ns, match[0]):
                 match = None
             found[inp.name] = match
         return found
 
     def _settled(self, name: str, stamp_ns: int, match_ns: int) -> bool:
-        """No closer match can come: it is exact, or the stream already holds a stamp at or after
-        the capture's (a stream's messages arrive in stamp order)."""
-        return match_ns == stamp_ns or self.caches[name].latest()[0] >= stamp_ns
+        """No closer match can come (a stream's messages arrive in stamp order): it is exact; or the
+        stream already holds a stamp at or after the capture's; or its next frame, due a period
+        after its newest, would be further from the capture than the match. The last rule makes
+        an earlier match as good as a later one: without it a depth frame 20-35 ms before its
+        fisheye frame waited for a later one that might never come (issue 16, point 6)."""
+        cache = self.caches[name]
+        latest = cache.latest()[0]
+        if match_ns == stamp_ns or latest >= stamp_ns:
+            return True
+        period = cache.period_ns()
+        return period is not None and latest + _NEXT_FRAME_SLACK * period - stamp_ns > stamp_ns - match_ns
 
     def _decide(self, pending: Pending[C], now: float) -> Answer[C] | str | None:
         """Its Answer when it is to be answered now, None while it waits, _DROPPED."""
@@ -328,8 +344,7 @@ class CapturePairing(Generic[C]):
             return _DROPPED
         if len(overdue) < len(late):
             return None
-        if self._take_unsettled:
-            matches = self.matches(pending.stamp_ns, settled_only=False)
+        matches = self.matches(pending.stamp_ns, settled_only=False)
         missing = tuple(name for name in late if matches[name] is None)
         return Answer(pending.stamp_ns, pending.capture, pending.arrived_s, matches, True, missing)
 

@@ -116,7 +116,7 @@ class FloorExpansionNode(Node):
                          Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
         self.pairing: CapturePairing[_Frame] = CapturePairing(
             depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
-            needs=_needs, take_unsettled_after_wait=False)
+            needs=_needs)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of

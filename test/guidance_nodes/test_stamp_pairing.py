@@ -212,28 +212,61 @@ def test_an_inexact_match_after_the_capture_is_settled_at_once():
     assert [a.get('mask') for a in pairing.poll().answers] == ['m120']
 
 
-def test_a_settling_input_that_stays_unsettled_waits_the_wait_out():
+def test_a_lone_earlier_match_is_taken_when_the_wait_is_over():
     clock = FakeClock()
-    pairing = depth_pairing(clock, take_unsettled_after_wait=False)
+    pairing = depth_pairing(clock)
     pairing.add(100 * MS, 'f100')
-    depth_frame(pairing, 75)
+    depth_frame(pairing, 75)                     # no period known yet: a closer one might come
     clock.advance(0.49)
     assert pairing.poll().answers == []
     clock.advance(0.01)
     (answer,) = pairing.poll().answers
-    assert answer.waited_out and answer.missing == ('mask', 'plane')
-    assert answer.get('mask') is None and answer.get('plane') is None
+    assert answer.waited_out and answer.missing == () and answer.get('mask') == 'm75' and answer.get('plane') == 'p75'
     assert pairing.counts()['answered_after_wait'] == 1
 
 
-def test_after_the_wait_an_unsettled_match_is_taken():
+@pytest.mark.parametrize('offset_ms, at_once', [(-20, True), (-25, True), (-29, True), (-35, False),
+                                               (20, True), (25, True), (30, True)])
+def test_a_depth_frame_before_its_fisheye_frame_pairs_as_one_after_it_does(offset_ms, at_once):
+    # issue 16, point 6: 15 Hz captures whose depth frames are offset_ms off, and no depth frame
+    # after the last one. Its depth frame pairs: before it, at once when the next depth frame (due
+    # 67 ms later) would be further away, else when the wait is over; never "no floor".
     clock = FakeClock()
     pairing = depth_pairing(clock)
-    pairing.add(100 * MS, 'f100')
-    depth_frame(pairing, 75)
-    clock.advance(0.5)
-    (answer,) = pairing.poll().answers
-    assert answer.waited_out and answer.missing == () and answer.get('mask') == 'm75' and answer.get('plane') == 'p75'
+    answers = []
+    for i in range(4):
+        stamp_ms = 1000 + 67 * i
+        if offset_ms < 0:
+            depth_frame(pairing, stamp_ms + offset_ms)
+            pairing.add(stamp_ms * MS, f'f{i}')
+        else:
+            pairing.add(stamp_ms * MS, f'f{i}')
+            depth_frame(pairing, stamp_ms + offset_ms)
+        answers += pairing.poll().answers
+    if not at_once:
+        assert [a.capture for a in answers] == ['f0', 'f1', 'f2']     # the last one waits
+        clock.advance(0.5)
+        answers += pairing.poll().answers
+    last = answers[-1]
+    assert [a.capture for a in answers] == ['f0', 'f1', 'f2', 'f3']
+    assert last.get('mask') == f'm{1201 + offset_ms}' and last.get('plane') == f'p{1201 + offset_ms}'
+    assert last.waited_out == (not at_once)
+
+
+def test_an_earlier_match_still_waits_when_the_next_frame_may_be_closer():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    for stamp_ms in (34, 67):                    # 30 Hz depth: the next frame is due at 100
+        depth_frame(pairing, stamp_ms)
+    pairing.add(85 * MS, 'f85')                  # 67 is 18 ms before, 100 would be 15 ms after
+    assert pairing.poll().answers == []
+    depth_frame(pairing, 100)
+    assert [a.get('mask') for a in pairing.poll().answers] == ['m100']
+
+
+def test_the_stream_period_is_its_shortest_recent_interval():
+    assert filled([]).period_ns() is None and filled([5]).period_ns() is None
+    assert filled([0, 33, 99, 132]).period_ns() == 33 * MS        # a dropped frame does not lengthen it
 
 
 def test_a_capture_whose_inputs_never_come_is_answered_after_the_wait_with_what_there_is():
@@ -273,6 +306,17 @@ def test_a_via_input_pairs_at_its_key_inputs_stamp():
     pairing.add(110 * MS, 'f110')
     (answer,) = pairing.poll().answers
     assert answer.get('plane') == 'p130'
+
+
+def test_a_via_input_waits_for_its_own_frame_not_the_previous_one():
+    clock = FakeClock()
+    pairing = depth_pairing(clock)
+    depth_frame(pairing, 67)
+    pairing.put('mask', 100 * MS, 'm100')        # its plane is still on its way; p67 is within tolerance
+    pairing.add(110 * MS, 'f110')
+    assert pairing.poll().answers == []
+    pairing.put('plane', 100 * MS, 'p100')
+    assert [a.get('plane') for a in pairing.poll().answers] == ['p100']
 
 
 def side_branch(clock: FakeClock, **kwargs) -> CapturePairing:
