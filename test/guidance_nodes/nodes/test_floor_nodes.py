@@ -177,14 +177,5 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
     assert 'Traceback' not in logs, logs
 
 
-@pytest.mark.parametrize('node_name, module', [('floor_expansion', 'guidance_nodes.nodes.floor_expansion_node')])
-def test_config_file_holds_every_parameter_with_its_default(node_name, module):
-    import importlib
-
-    import yaml
-    specs = importlib.import_module(module).PARAMS
-    config = yaml.safe_load((paths.config_dir() / f'{node_name}.yaml').read_text())
-    values = config[node_name]['ros__parameters']
-    assert set(values) == {s.name for s in specs}
-    for spec in specs:
-        assert values[spec.name] == spec.default and type(values[spec.name]) is type(spec.default), spec.name
+# The config files hold only values that differ from the defaults: floor_expansion's is checked in
+# test_expansion_options.py, floor_plane's (and the other nodes') in test_node_parameters.py.
