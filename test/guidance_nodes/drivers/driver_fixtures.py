@@ -145,11 +145,12 @@ class Probe:
     """driver_probe.py in its own process: subscribes, records, writes a pickle when done."""
 
     def __init__(self, tmp: Path, *, image_topic: str, info_topic: str, node: str, expect_images: int,
-                 timeout_s: float, compressed: bool = False, linger_s: float = 0.5) -> None:
+                 timeout_s: float, compressed: bool = False, linger_s: float = 0.5, until_rejected: int = 0) -> None:
         self.out, self.ready = tmp / 'probe.pkl', tmp / 'probe.ready'
         argv = [sys.executable, str(PROBE), '--out', str(self.out), '--ready', str(self.ready),
                 '--image-topic', image_topic, '--info-topic', info_topic, '--node', node,
-                '--expect', str(expect_images), '--timeout', str(timeout_s), '--linger', str(linger_s)]
+                '--expect', str(expect_images), '--timeout', str(timeout_s), '--linger', str(linger_s),
+                '--until-rejected', str(until_rejected)]
         if compressed:
             argv.append('--compressed')
         self.process = subprocess.Popen(argv, env=dict(os.environ), stdout=subprocess.PIPE,

@@ -4,7 +4,8 @@
         --info-topic /depth/camera_info --node depth_bridge --expect 8 --timeout 30
 
 Touches --ready once the image and info publishers are matched, collects until --expect images
-arrived (then --linger seconds more for diagnostics) or --timeout, and pickles what it got.
+arrived (then --linger seconds more for diagnostics; with --until-rejected N, until an ERROR
+status counts N rejected frames) or --timeout, and pickles what it got.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ def main() -> int:
     parser.add_argument('--expect', type=int, required=True)
     parser.add_argument('--timeout', type=float, required=True)
     parser.add_argument('--linger', type=float, default=0.5)
+    parser.add_argument('--until-rejected', type=int, default=0)
     parser.add_argument('--compressed', action='store_true')
     args = parser.parse_args()
     got = {'images': [], 'infos': [], 'diagnostics': []}
@@ -75,7 +77,11 @@ def main() -> int:
                 ready = True
             if ready and done_at is None and len(got['images']) >= args.expect:
                 done_at = time.monotonic()
-            if done_at is not None and time.monotonic() - done_at >= args.linger:
+            if args.until_rejected:
+                if done_at is not None and any(d['level'] == 2 and int(d['values'].get('rejected', 0))
+                                               >= args.until_rejected for d in got['diagnostics']):
+                    break
+            elif done_at is not None and time.monotonic() - done_at >= args.linger:
                 break
     finally:
         with open(args.out, 'wb') as handle:

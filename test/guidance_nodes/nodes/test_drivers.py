@@ -202,7 +202,7 @@ def test_depth_bridge_streams_real_openni2_frames(tmp_path):
 def test_depth_bridge_reports_a_device_that_does_not_fit_the_rig(tmp_path):
     """The same 320x240 device against the default 640x480 rig: no images, an ERROR saying why."""
     probe = Probe(tmp_path, image_topic=topics.DEPTH_IMAGE, info_topic=topics.DEPTH_INFO,
-                  node='depth_bridge', expect_images=0, timeout_s=40, linger_s=2.5)
+                  node='depth_bridge', expect_images=0, timeout_s=60, until_rejected=10)   # until it says why
     node = subprocess.Popen([_entry_point('depth_bridge'), '--ros-args', '-p', 'uri:=Dummy'],
                             env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
