@@ -38,7 +38,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.door_detection import DoorDetector, draw_view  # noqa: E402
+from guidance_nodes.doors.detector import DoorDetector  # noqa: E402
+from guidance_nodes.doors.picture import draw_view  # noqa: E402
 from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
 from guidance_nodes.launcher.evaluate import nearest_stamp  # noqa: E402
 from guidance_nodes.rig import Rig, load_rig  # noqa: E402

@@ -29,6 +29,8 @@ class Reason(Enum):
     NO_SEED = 'no_seed'                       # the depth floor seeds nothing in the fisheye
     NO_FLOOR = 'no_floor'                     # no floor in the expanded mask
     # doors
+    BAD_PLANE = 'bad_plane'                   # a floor plane that is not finite
+    BAD_FLOOR_MASK = 'bad_floor_mask'         # the expanded floor mask does not fit the rig
     CAMERA_HEIGHT = 'camera_height'           # the plane puts the camera at an implausible height
     NO_FLOOR_BOUNDARY = 'no_floor_boundary'   # no floor boundary in view
     # anything else a stage refuses

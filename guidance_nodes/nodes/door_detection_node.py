@@ -18,10 +18,11 @@ from visualization_msgs.msg import MarkerArray
 from guidance_nodes import paths, topics
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.projection_table import ray_table
-from guidance_nodes.door_detection import REDUCTIONS, DoorDetector, DoorOptions, door_options
+from guidance_nodes.doors.detector import REDUCTIONS, DoorDetector
+from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import StampCache, StampThrottle, newest_ready, seconds_to_ns
@@ -31,8 +32,7 @@ from guidance_nodes.plane_message import transform_to_floor_plane
 from msg_adapters.factories import RCLPY
 from msg_adapters.transform import matrix_to_pose
 
-D = DoorOptions()
-NODE_PARAMS = (
+NODE_PARAMS = (   # the detector's own parameters are DoorOptions (declared by declare_options)
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'image and plane pair with a mask stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a mask waits for its fisheye image and plane'),
@@ -40,18 +40,6 @@ NODE_PARAMS = (
               'the vertical view does not need the full size'),
     ParamSpec('max_rate_hz', 7.5, 'look for doors in at most this many captures per second of stamp time (0: all)'),
 )
-DETECTOR_PARAMS = (   # door_options() takes these by name
-    ParamSpec('width_min_m', D.hypotheses.width_min_m, 'narrowest door (jamb feet apart)'),
-    ParamSpec('width_max_m', D.hypotheses.width_max_m, 'widest door'),
-    ParamSpec('max_distance_m', D.hypotheses.max_distance_m, 'jambs further than this are not paired'),
-    ParamSpec('door_height_min_m', D.verify.door_height_min_m, 'lowest top edge of a door'),
-    ParamSpec('door_height_max_m', D.verify.door_height_max_m, 'highest top edge of a door'),
-    ParamSpec('min_wall_contrast', D.verify.min_wall_contrast, 'CIE76 distance door <-> wall required'),
-    ParamSpec('line_min_score', D.lines.min_score, 'share of a jamb span with a vertical edge'),
-    ParamSpec('gradient_min', D.lines.gradient_min, 'Sobel magnitude counted as an edge'),
-    ParamSpec('door_thickness_m', D.door_thickness_m, 'thickness reported for a door (wall thickness)'),
-)
-PARAMS = NODE_PARAMS + DETECTOR_PARAMS
 
 
 class DoorDetectionNode(Node):
@@ -59,11 +47,11 @@ class DoorDetectionNode(Node):
 
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
-        self.p = p = declare_parameters(self, PARAMS)
+        self.p = p = declare_parameters(self, NODE_PARAMS)
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
         r, f = p.image_reduction, self.rig.fisheye
         self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
-        self.detector = DoorDetector(options=door_options(**{s.name: getattr(p, s.name) for s in DETECTOR_PARAMS}))
+        self.detector = DoorDetector(options=declare_options(self, DoorOptions(), on_change=self._on_options))
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
         tolerance = seconds_to_ns(p.pair_tolerance_s)
@@ -80,6 +68,11 @@ class DoorDetectionNode(Node):
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
         self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
+
+    def _on_options(self, options: DoorOptions) -> None:
+        """A validated runtime change of a detector parameter: the next capture uses a new detector
+        (callbacks run one at a time, so never during a detection)."""
+        self.detector = DoorDetector(options=options)
 
     def _on_image(self, msg) -> None:
         self.images.put(stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes

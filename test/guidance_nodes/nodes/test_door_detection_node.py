@@ -31,8 +31,8 @@ from guidance_nodes.rig import save_rig
 from msg_adapters import (array_to_image, bgr_to_compressed, make_header, matrix_to_transform,
                           pose_array_to_matrices, stamp_to_ns)
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import test_door_detection as synthetic  # noqa: E402  (the ray-cast room of the algorithm tests)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
+import door_scenes as synthetic  # noqa: E402  (the ray-cast room of the algorithm tests)
 
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
 STAMP0 = 1_700_000_500_000_000_000

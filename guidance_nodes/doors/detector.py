@@ -1,12 +1,13 @@
-"""Door detection: vertical lines -> Two-line hypotheses -> verification -> doors in user_footprint.
+"""Door detection for one frame: vertical lines -> Two-line hypotheses -> verification -> doors.
 
-Stages (the paper's "Door detection", made fast):
-1. door_lines: the fisheye is resampled into a vertical-preserving view built from the floor
-   plane; the expanded floor mask's boundary gives each column's foot on the floor; a vertical
-   line is a column with edge support over the span a door post standing there would cover.
-2. door_hypotheses: pairs of lines 0.6-1.4 m apart whose feet lie on one straight wall (a
-   wardrobe stands out of the wall, a cabinet's edge hides it: rejected there).
-3. door_verification: the wall between and beside the jambs, resampled fronto-parallel, must
+Stages (the paper's "Door detection", made fast), each a module of this package:
+1. vertical_view, floor_boundary, lines: the fisheye is resampled into a vertical-preserving view
+   built from the floor plane; the expanded floor mask's boundary gives each column's foot on
+   the floor; a vertical line is a column with edge support over the span a door post standing
+   there would cover.
+2. hypotheses, wall_check: pairs of lines 0.6-1.4 m apart whose feet lie on one straight wall (a
+   wardrobe stands out of the wall, a cabinet's edge hides it: refused there).
+3. texture, verification: the wall between and beside the jambs, resampled fronto-parallel, must
    hold a region of one colour from the floor to a top edge at a door's height.
 One-line hypotheses (one jamb and a region to one side) are not made: they could not be kept
 free of false doors. Everything is restrictive on purpose: a false door sends a blind user
@@ -21,17 +22,22 @@ from dataclasses import dataclass, field, replace
 import cv2
 import numpy as np
 
+from guidance_nodes.doors.floor_boundary import FloorBoundary, floor_boundary
+from guidance_nodes.doors.hypotheses import DoorHypothesis, two_line_hypotheses
+from guidance_nodes.doors.lines import VerticalLine, edge_rows, line_spans, vertical_lines
+from guidance_nodes.doors.options import DoorOptions
+from guidance_nodes.doors.texture import wall_texture
+from guidance_nodes.doors.verification import Verification, jamb_insets, verify
+from guidance_nodes.doors.vertical_view import VerticalView, ViewCache, view_transform
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.geometry.camera_models import CameraModel, fisheye_model
-from guidance_nodes.door_hypotheses import DoorHypothesis, HypothesisOptions, two_line_hypotheses
-from guidance_nodes.door_lines import (FloorBoundary, LineOptions, VerticalLine, VerticalView,
-                                       ViewCache, ViewSpec, edge_rows, floor_boundary, line_spans,
-                                       vertical_lines, view_transform)
-from guidance_nodes.door_verification import VerifyOptions, Verification, jamb_insets, verify, wall_texture
 from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.rig import Rig
 
-
-REDUCTIONS = (1, 2, 4)   # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+REDUCTIONS = (1, 2, 4)     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+HORIZON_MARGIN_ROWS = 1    # the floor boundary is looked for from this many rows above the horizon
+# Failures that are inputs which do not fit the rig (the node reports them as rejected input).
+INPUT_FAILURES = frozenset({Reason.NO_PLANE, Reason.BAD_PLANE, Reason.BAD_IMAGE, Reason.BAD_FLOOR_MASK})
 
 
 @dataclass(frozen=True)
@@ -55,24 +61,12 @@ class Door:
         return T
 
 
-@dataclass(frozen=True)
-class DoorOptions:
-    view: ViewSpec = ViewSpec()
-    lines: LineOptions = LineOptions()
-    hypotheses: HypothesisOptions = HypothesisOptions()
-    verify: VerifyOptions = VerifyOptions()
-    door_thickness_m: float = 0.12         # reported thickness; the centre sits mid-wall
-    nms_distance_m: float = 0.4          # verified doors closer than this: keep the best
-    max_hypotheses: int = 60             # verification budget per frame (best line pairs first)
-
-
 @dataclass
 class DoorResult:
     """Doors found in one frame, with what led to them (for scoring, pictures and diagnostics)."""
 
     doors: list[Door]
-    reason: str = ''                                  # why there can be no doors ('' when ran)
-    bad_input: bool = False                           # reason is an input that does not fit the rig
+    failure: Failure | None = None                    # why there can be no doors (None when it ran)
     lines: list[VerticalLine] = field(default_factory=list)
     hypotheses: list[DoorHypothesis] = field(default_factory=list)
     checked: list[DoorHypothesis] = field(default_factory=list)        # on-wall, in verification order
@@ -82,6 +76,16 @@ class DoorResult:
     view_bgr: np.ndarray | None = None               # the view's colour, over the rows the lines read
     boundary: FloorBoundary | None = None
     timings_ms: dict = field(default_factory=dict)
+
+    @property
+    def reason(self) -> str:
+        """The failure's message ('' when it ran)."""
+        return self.failure.message if self.failure else ''
+
+    @property
+    def bad_input(self) -> bool:
+        """The failure is an input that does not fit the rig."""
+        return self.failure is not None and self.failure.code in INPUT_FAILURES
 
 
 def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: float, thickness_m: float,
@@ -114,35 +118,37 @@ class DoorDetector:
                rig: Rig) -> DoorResult:
         """Doors in user_footprint of `plane` from the fisheye image (full size or reduced by one of
         REDUCTIONS) and the expanded floor mask (full size)."""
+        o = self.options
         timings: dict[str, float] = {}
         t0 = time.perf_counter()
         model = fisheye_model(rig.fisheye)
-        problem = _input_problem(bgr, floor_mask, plane, model)
-        if problem:
-            return DoorResult(doors=[], reason=problem, bad_input=problem != 'no floor in the expanded mask')
+        failure = input_failure(bgr, floor_mask, plane, model)
+        if failure is not None:
+            return DoorResult(doors=[], failure=failure)
         if bgr.ndim == 2:
             bgr = cv2.cvtColor(bgr, cv2.COLOR_GRAY2BGR)
         T_now = view_transform(plane, rig.T_fisheye_depth)
-        if T_now[2, 3] <= 0.05:
-            return DoorResult(doors=[], reason=f'camera {T_now[2, 3]:.2f} m above the floor plane')
+        if T_now[2, 3] <= o.min_camera_height_m:
+            return DoorResult(doors=[], failure=Failure(Reason.CAMERA_HEIGHT,
+                                                        f'camera {T_now[2, 3]:.2f} m above the floor plane'))
         view = self.cache.get(model, T_now)
         T_out_view = T_now @ invert_transform(view.T_footprint_fisheye)
         # The floor lies below the horizon: rows above it are never a usable floor boundary.
-        horizon_row = max(int(math.floor(float(view.row_of_elevation(0.0)))) - 1, 0)
+        horizon_row = max(int(math.floor(float(view.row_of_elevation(0.0)))) - HORIZON_MARGIN_ROWS, 0)
         floor_view = view.sample(floor_mask, nearest=True, rows=(horizon_row, view.spec.height_px))
-        boundary = floor_boundary(view, floor_view, first_row=horizon_row)
+        boundary = floor_boundary(view, floor_view, options=o.boundary, first_row=horizon_row)
         result = DoorResult(doors=[], view=view, boundary=boundary, timings_ms=timings)
         if not np.isfinite(boundary.distance_m).any():
-            result.reason = 'no floor boundary in view'
+            result.failure = Failure(Reason.NO_FLOOR_BOUNDARY, 'no floor boundary in view')
             return result
-        spans = line_spans(view, boundary, self.options.lines)
+        spans = line_spans(view, boundary, o.lines)
         result.view_bgr = view_bgr = view.sample(bgr, rows=edge_rows(view, spans))
         timings['view'] = _ms(t0)
         t = time.perf_counter()
-        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=self.options.lines, spans=spans)
+        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=o.lines, spans=spans)
         timings['lines'] = _ms(t)
         t = time.perf_counter()
-        result.hypotheses = two_line_hypotheses(view, boundary, result.lines, options=self.options.hypotheses)
+        result.hypotheses = two_line_hypotheses(view, boundary, result.lines, options=o.hypotheses)
         timings['hypotheses'] = _ms(t)
         t = time.perf_counter()
         self._verify_all(result, view, bgr, T_out_view)
@@ -181,68 +187,28 @@ class DoorDetector:
         result.doors = suppress_duplicates(verified, o.nms_distance_m)
 
 
-def _input_problem(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,
-                   model: CameraModel) -> str:
-    """'' when the inputs fit the rig, else what is wrong with them."""
+def input_failure(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,
+                  model: CameraModel) -> Failure | None:
+    """None when the inputs fit the rig, else what is wrong with them."""
     size = (model.height, model.width)
     if plane is None:
-        return 'no floor plane'
+        return Failure(Reason.NO_PLANE, 'no floor plane')
     if not np.all(np.isfinite(plane.normal)) or not math.isfinite(plane.offset):
-        return 'floor plane is not finite'
+        return Failure(Reason.BAD_PLANE, 'floor plane is not finite')
     sizes = [(size[0] // r, size[1] // r) for r in REDUCTIONS if size[0] % r == 0 and size[1] % r == 0]
     if bgr is None or bgr.shape[:2] not in sizes or bgr.ndim not in (2, 3) or (bgr.ndim == 3 and bgr.shape[2] != 3):
         shape = None if bgr is None else bgr.shape
-        return f'fisheye image has shape {shape}, the rig says {model.width}x{model.height} colour ' \
-               f'(or reduced by {", ".join(map(str, REDUCTIONS[1:]))})'
+        return Failure(Reason.BAD_IMAGE, f'fisheye image has shape {shape}, the rig says {model.width}x'
+                       f'{model.height} colour (or reduced by {", ".join(map(str, REDUCTIONS[1:]))})')
     if floor_mask is None or floor_mask.shape != size:
         shape = None if floor_mask is None else floor_mask.shape
-        return f'floor mask has shape {shape}, the rig says {model.width}x{model.height}'
+        return Failure(Reason.BAD_FLOOR_MASK, f'floor mask has shape {shape}, the rig says {model.width}x{model.height}')
     if bgr.dtype != np.uint8 or floor_mask.dtype != np.uint8:
-        return 'fisheye image and floor mask must be 8-bit'
+        return Failure(Reason.BAD_IMAGE, 'fisheye image and floor mask must be 8-bit')
     if not floor_mask.any():
-        return 'no floor in the expanded mask'
-    return ''
+        return Failure(Reason.NO_FLOOR, 'no floor in the expanded mask')
+    return None
 
 
 def _ms(t0: float) -> float:
     return (time.perf_counter() - t0) * 1000.0
-
-
-def detect_doors(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None, rig: Rig, *,
-                 options: DoorOptions = DoorOptions()) -> DoorResult:
-    """One-shot detection (builds the view each call; use DoorDetector for a stream)."""
-    return DoorDetector(options=options).detect(bgr, floor_mask, plane, rig)
-
-
-def door_options(*, width_min_m: float, width_max_m: float, max_distance_m: float,
-                 door_height_min_m: float, door_height_max_m: float, min_wall_contrast: float,
-                 line_min_score: float, gradient_min: float, door_thickness_m: float) -> DoorOptions:
-    """DoorOptions from the flat parameter names a node exposes (the rest stay at defaults)."""
-    d = DoorOptions()
-    return replace(
-        d, door_thickness_m=door_thickness_m,
-        lines=replace(d.lines, min_score=line_min_score, gradient_min=gradient_min),
-        hypotheses=replace(d.hypotheses, width_min_m=width_min_m, width_max_m=width_max_m,
-                           max_distance_m=max_distance_m),
-        verify=replace(d.verify, door_height_min_m=door_height_min_m, door_height_max_m=door_height_max_m,
-                       min_wall_contrast=min_wall_contrast))
-
-
-def draw_view(result: DoorResult) -> np.ndarray:
-    """The vertical view with floor boundary (red), lines (magenta), hypotheses and doors, for people."""
-    if result.view_bgr is None:
-        return np.zeros((10, 10, 3), np.uint8)
-    view, out = result.view, result.view_bgr.copy()
-    b = result.boundary
-    cols = np.nonzero(np.isfinite(b.row))[0]
-    out[b.row[cols].astype(int), cols] = (0, 0, 255)
-    for line in result.lines:
-        cv2.line(out, (line.col, 0), (line.col, out.shape[0] - 1), (255, 0, 255), 1)
-    for h, v in zip(result.checked, result.verifications):
-        colour = (0, 255, 0) if v.ok else (0, 200, 255)
-        height = v.height_m if math.isfinite(v.height_m) else 2.0
-        corners = [np.append(h.foot_a_xy, 0.0), np.append(h.foot_b_xy, 0.0),
-                   np.append(h.foot_b_xy, height), np.append(h.foot_a_xy, height)]
-        pix = view.pixel_of_points(np.array(corners))
-        cv2.polylines(out, [np.round(pix).astype(np.int32)], True, colour, 2 if v.ok else 1)
-    return out

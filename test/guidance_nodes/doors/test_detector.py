@@ -1,0 +1,262 @@
+"""DoorDetector on synthetic fisheye renders (door_scenes.py), the bundled door bags and the real
+OCam corridor. The vertical views drawn go to the session's `pictures` folder.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene, doors_scene,
+                         render, save_picture, turned)
+from guidance_nodes import paths
+from guidance_nodes.doors.detector import DoorDetector
+from guidance_nodes.doors.options import DoorOptions
+from guidance_nodes.doors.vertical_view import ViewSpec, build_view, view_transform
+from guidance_nodes.failure import Reason
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.options import with_values
+from guidance_nodes.rig import rig_from_dict
+
+
+# ------------------------------------------------------------------ detection
+
+def _yaw_error_deg(a: float, b: float) -> float:
+    d = math.degrees(a - b) % 360
+    return min(d, 360 - d)
+
+
+def test_closed_and_open_doors_are_found_where_they_are(doors_render, pictures):
+    img, mask, truth = doors_render
+    result = DoorDetector().detect(img, mask, PLANE, RIG)
+    save_picture(pictures, 'doors', result)
+    assert result.reason == ''
+    assert len(result.doors) == 2, [(d.centre_xyz, d.kind) for d in result.doors]
+    for (xy, yaw) in truth:
+        near = [d for d in result.doors if math.dist(d.centre_xyz[:2], xy) < 0.15]
+        assert len(near) == 1, f'no door at {xy}: {[d.centre_xyz for d in result.doors]}'
+        door = near[0]
+        assert _yaw_error_deg(door.yaw_rad, yaw) < 5
+        assert door.width_m == pytest.approx(0.9, abs=0.15)
+        assert door.height_m == pytest.approx(2.05, abs=0.08)
+        assert door.centre_xyz[2] == 0.0
+    kinds = {round(d.centre_xyz[0]): d.kind for d in result.doors}
+    assert kinds == {3: 'panel', 1: 'dark'}
+
+
+def test_window_with_a_sill_is_not_a_door(doors_render):
+    img, mask, _ = doors_render
+    result = DoorDetector().detect(img, mask, PLANE, RIG)
+    assert not [d for d in result.doors if d.centre_xyz[1] < -0.3]
+
+
+def test_distractors_give_no_door(pictures):
+    img, mask = render(distractors_scene(), RIG, PLANE, seed=1)
+    result = DoorDetector().detect(img, mask, PLANE, RIG)
+    save_picture(pictures, 'distractors', result)
+    assert result.doors == [], [(d.centre_xyz, d.width_m, d.height_m) for d in result.doors]
+    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them
+    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2 and h.centre_xy[0] < 2.7]
+    assert wardrobe and not any(h.on_wall for h in wardrobe)
+
+
+def test_door_seen_from_an_angle_and_a_tilted_rig(pictures):
+    """The room turned 35 deg (the door off to the right) and the rig rolled 4 deg."""
+    scene, truth = doors_scene()
+    yaw = math.radians(-35)
+    roll = math.radians(4)
+    Rz = np.array([[math.cos(roll), -math.sin(roll), 0], [math.sin(roll), math.cos(roll), 0], [0, 0, 1]])
+    plane = FloorPlane(normal=Rz @ PLANE.normal, offset=1.3)   # rolled about the optical axis
+    img, mask = render(turned(scene, yaw), RIG, plane, seed=2)
+    result = DoorDetector().detect(img, mask, plane, RIG)
+    save_picture(pictures, 'turned', result)
+    c, s = math.cos(yaw), math.sin(yaw)
+    expected = [((c * x - s * y, s * x + c * y), door_yaw + yaw) for (x, y), door_yaw in truth]
+    centres = [d.centre_xyz[:2] for d in result.doors]
+    front = [d for d in result.doors if math.dist(d.centre_xyz[:2], expected[0][0]) < 0.2]
+    assert front and _yaw_error_deg(front[0].yaw_rad, expected[0][1]) < 6, centres
+    assert all(min(math.dist(c, e) for e, _ in expected) < 0.3 for c in centres), centres
+
+
+def test_wall_between_two_doors_is_not_a_door(pictures):
+    """A two-tone wall (its colour changes at 2.05 m) between two doors 0.9 m apart: the stretch
+    between them has 'jambs', a colour of its own and a 'top edge' at a door's height."""
+    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)), ((3.0, -2.5), (-1.0, -2.5))])
+    s.rects.append(Rect((3.0, 5.0), (3.0, -5.0), 2.05, 2.6, (150, 170, 110)))     # upper band of the wall
+    s.rects.append(Rect((3.0, 1.5), (3.0, 0.6), 0.0, 2.05, DOOR))
+    s.rects.append(Rect((3.0, -0.3), (3.0, -1.2), 0.0, 2.05, (40, 40, 150)))
+    img, mask = render(s, RIG, PLANE, seed=3)
+    result = DoorDetector().detect(img, mask, PLANE, RIG)
+    save_picture(pictures, 'between_doors', result)
+    assert not [d for d in result.doors if abs(d.centre_xyz[1] - 0.15) < 0.3], \
+        [(d.centre_xyz, d.width_m) for d in result.doors]
+
+
+@pytest.mark.parametrize('change', ['eroded', 'dilated'])
+def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
+    """The floor mask 10 px short of the walls or 10 px up them: the doors found (if any) are
+    still where they are, never displaced (the wall line must meet the floor-wall junction)."""
+    img, mask, truth = doors_render
+    kernel = np.ones((11, 11), np.uint8)       # 5 px at 640x480 = 10 px at the rig's 1280x960
+    changed = cv2.erode(mask, kernel) if change == 'eroded' else cv2.dilate(mask, kernel)
+    result = DoorDetector().detect(img, changed, PLANE, RIG)
+    save_picture(pictures, f'mask_{change}', result)
+    for d in result.doors:
+        assert min(math.dist(d.centre_xyz[:2], xy) for xy, _ in truth) < 0.3, d
+
+
+def test_a_leaky_floor_mask_gives_no_door(doors_render):
+    """Floor that climbs the walls (as a poor expansion does) leaves no wall line: no door."""
+    img, mask, _ = doors_render
+    model = fisheye_model(RIG.fisheye)
+    rays, valid = model.pixel_rays()
+    T = view_transform(PLANE, RIG.T_fisheye_depth)
+    below_horizon = ((rays.reshape(-1, 3) @ T[:3, :3].T)[:, 2] < -0.02).reshape(mask.shape) & valid
+    leaky = np.where(below_horizon, 255, 0).astype(np.uint8)
+    assert DoorDetector().detect(img, leaky, PLANE, RIG).doors == []
+
+
+def test_bad_inputs_give_a_reason_not_an_exception(doors_render):
+    img, mask, _ = doors_render
+    det = DoorDetector()
+    img_before, mask_before = img.copy(), mask.copy()
+    assert 'no floor plane' in det.detect(img, mask, None, RIG).reason
+    assert 'shape' in det.detect(img[:100], mask, PLANE, RIG).reason
+    assert 'shape' in det.detect(img, mask[:, :10], PLANE, RIG).reason
+    assert 'no floor' in det.detect(img, np.zeros_like(mask), PLANE, RIG).reason
+    nan_plane = FloorPlane(normal=np.array([np.nan, 0, 1.0]), offset=1.3)
+    assert det.detect(img, mask, nan_plane, RIG).reason
+    below = FloorPlane(normal=PLANE.normal, offset=0.0)
+    assert det.detect(img, mask, below, RIG).doors == []
+    grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
+    assert det.detect(grey, mask, PLANE, RIG).reason == ''     # mono8 is accepted
+    assert np.array_equal(img, img_before) and np.array_equal(mask, mask_before)   # inputs untouched
+
+
+def test_failures_carry_a_code_and_only_misfit_inputs_are_bad_input(doors_render):
+    """The node reports bad_input as rejected input: a missing or broken plane and images of the wrong
+    size are; a mask without floor, a camera below the plane and no boundary in view are not."""
+    img, mask, _ = doors_render
+    det = DoorDetector()
+    cases = [(det.detect(img, mask, None, RIG), Reason.NO_PLANE, True),
+             (det.detect(img, mask, FloorPlane(normal=np.array([np.nan, 0, 1.0]), offset=1.3), RIG),
+              Reason.BAD_PLANE, True),
+             (det.detect(img[:100], mask, PLANE, RIG), Reason.BAD_IMAGE, True),
+             (det.detect(img, mask[:, :10], PLANE, RIG), Reason.BAD_FLOOR_MASK, True),
+             (det.detect(img.astype(np.uint16), mask, PLANE, RIG), Reason.BAD_IMAGE, True),
+             (det.detect(img, np.zeros_like(mask), PLANE, RIG), Reason.NO_FLOOR, False),
+             (det.detect(img, mask, FloorPlane(normal=PLANE.normal, offset=0.0), RIG), Reason.CAMERA_HEIGHT, False)]
+    for result, code, bad in cases:
+        assert result.failure.code is code and result.bad_input is bad and result.doors == [], result.failure
+    top = np.zeros_like(mask)
+    top[:40] = 255                              # floor only above the horizon: no boundary below it
+    result = det.detect(img, top, PLANE, RIG)
+    assert result.failure.code is Reason.NO_FLOOR_BOUNDARY and not result.bad_input
+    assert det.detect(img, mask, PLANE, RIG).failure is None
+
+
+def test_the_view_is_reused_while_the_plane_holds_still(doors_render):
+    img, mask, _ = doors_render
+    det = DoorDetector()
+    det.detect(img, mask, PLANE, RIG)
+    det.detect(img, mask, PLANE, RIG)
+    assert det.cache.builds == 1
+    det.detect(img, mask, chest_plane(pitch_deg=47.0), RIG)
+    assert det.cache.builds == 2
+
+
+def test_the_view_keeps_its_tables_when_only_the_height_changes(doors_render):
+    img, mask, _ = doors_render
+    det = DoorDetector()
+    first = det.detect(img, mask, PLANE, RIG)
+    lower = det.detect(img, mask, chest_plane(height_m=1.25), RIG)
+    assert det.cache.builds == 1
+    assert lower.view.map_u is first.view.map_u                   # the same tables ...
+    assert lower.view.camera_height_m == pytest.approx(first.view.camera_height_m - 0.05, abs=1e-6)
+
+
+def test_a_half_size_image_finds_the_same_doors(doors_render):
+    """The node decodes JPEGs at half size: the doors (and their heights) stay where they are."""
+    img, mask, truth = doors_render
+    half = cv2.resize(img, (img.shape[1] // 2, img.shape[0] // 2), interpolation=cv2.INTER_AREA)
+    full = DoorDetector().detect(img, mask, PLANE, RIG)
+    reduced = DoorDetector().detect(half, mask, PLANE, RIG)
+    assert reduced.reason == '' and len(reduced.doors) == len(full.doors) == len(truth)
+    for door in reduced.doors:
+        twin = min(full.doors, key=lambda d: math.dist(d.centre_xyz, door.centre_xyz))
+        assert math.dist(twin.centre_xyz, door.centre_xyz) < 0.05 and twin.kind == door.kind
+        assert door.height_m == pytest.approx(twin.height_m, abs=0.06)
+    odd = cv2.resize(img, (img.shape[1] // 2 + 1, img.shape[0] // 2), interpolation=cv2.INTER_AREA)
+    bad = DoorDetector().detect(odd, mask, PLANE, RIG)
+    assert bad.bad_input and bad.doors == [] and 'reduced' in bad.reason
+
+
+def test_options_from_node_parameters_change_the_result(doors_render):
+    img, mask, _ = doors_render
+    # the node's parameters are the options' paths (declare_options)
+    narrow = with_values(DoorOptions(), {'hypotheses.width_max_m': 0.7, 'door_thickness_m': 0.05})
+    assert DoorDetector(options=narrow).detect(img, mask, PLANE, RIG).doors == []   # 0.9 m doors are too wide
+    result = DoorDetector(options=replace(narrow, hypotheses=replace(narrow.hypotheses, width_max_m=1.4))).detect(
+        img, mask, PLANE, RIG)
+    assert result.doors and all(d.thickness_m == 0.05 for d in result.doors)
+
+
+# ------------------------------------------------------------------ bundled bags, real corridor
+
+def _door_bags() -> list[Path]:
+    return sorted(p for p in paths.bags_dir().glob('door*') if (p / 'metadata.yaml').is_file())
+
+
+@pytest.mark.skipif(not _door_bags(), reason='no bundled door bags (bags/door*) yet')
+def test_bundled_door_bags_have_no_false_door():
+    """With the bags' true floor and plane: no false door in any frame, and doors are found."""
+    import sys
+    sys.path.insert(0, str(paths.source_root() / 'benchmarks'))
+    from bench_doors import bench_bag   # the benchmark's own reading and scoring
+    found = 0
+    for bag in _door_bags():
+        score, *_timing = bench_bag(bag, floor='truth', floor_cache=None, repeat=1, pictures=None, profiler=None)
+        assert score.false_doors == 0, f'{bag.name}: {score.false_doors} false doors in {score.frames} frames'
+        found += score.verified
+    assert found > 0
+
+
+CORRIDOR = paths.shared_data_dir() / 'ocam_corridor_komatsu'
+
+
+@pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
+def test_real_corridor_jambs_are_vertical_lines(pictures):
+    """The real 185 deg OCam corridor: in the vertical view the door jambs are strong columns.
+
+    Plane assumed: camera 0.85 m above the floor, pitched 4 deg down and rolled -0.5 deg (found
+    by making the jambs vertical). With a floor mask that floods every ray below the horizon
+    (no wall line at all) nothing may be verified.
+    """
+    rig = rig_from_dict({'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5),
+                         'fisheye': dict(width=1600, height=1600, fov_deg=185, model='ocam',
+                                         ocam_file='calib_results_0.txt'),
+                         'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, 0.0, 0.0])}, base_dir=CORRIDOR)
+    p, r = math.radians(4.0), math.radians(-0.5)
+    Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
+    plane = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=0.85)
+    img = cv2.imread(str(CORRIDOR / 'img0.jpg'))
+    model = fisheye_model(rig.fisheye)
+    T = view_transform(plane, rig.T_fisheye_depth)
+    view = build_view(model, T, spec=ViewSpec())
+    grey = cv2.cvtColor(view.sample(img), cv2.COLOR_BGR2GRAY)
+    gx = np.abs(cv2.Sobel(grey, cv2.CV_32F, 1, 0))
+    band = gx[100:260]                     # the doors' height in the view
+    strength = band.mean(axis=0)
+    # the jambs of the green door (cols ~312 and ~398) stand out of the wall around them
+    for col in (312, 398):
+        assert strength[col - 3:col + 4].max() > 4 * np.median(strength[col - 40:col + 40])
+    rays, valid = model.pixel_rays()
+    flood = (((rays.reshape(-1, 3) @ T[:3, :3].T)[:, 2] < -0.02).reshape(valid.shape) & valid)
+    result = DoorDetector().detect(img, np.where(flood, 255, 0).astype(np.uint8), plane, rig)
+    save_picture(pictures, 'corridor_flooded', result)
+    assert result.doors == []

@@ -1,0 +1,117 @@
+"""Two-line hypotheses on floor plans (floor_plans.py): which line pairs become hypotheses, where
+their feet are, and the checks that drop a pair before the wall check (each refuses a pair that
+would otherwise be a hypothesis on the wall).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import guidance_nodes.doors.hypotheses as hypotheses
+from floor_plans import jamb, plan_boundary, plan_view, wall
+from guidance_nodes.doors.floor_boundary import FloorBoundary
+from guidance_nodes.doors.hypotheses import fit_wall, two_line_hypotheses
+from guidance_nodes.doors.options import HypothesisOptions
+
+VIEW = plan_view()
+LEFT, RIGHT = (3.0, 0.45), (3.0, -0.45)
+
+
+def _pairs(boundary: FloorBoundary, lines, options: HypothesisOptions = HypothesisOptions()):
+    return two_line_hypotheses(VIEW, boundary, lines, options=options)
+
+
+def test_a_closed_door_is_one_hypothesis_with_its_feet_on_the_wall():
+    lines = [jamb(VIEW, LEFT), jamb(VIEW, RIGHT), jamb(VIEW, (3.0, 2.5))]   # the third is 2 m away: no pair
+    [h] = _pairs(plan_boundary(VIEW, [wall(3.0)]), lines)
+    assert h.on_wall and h.variant == 'inner'
+    assert h.first.azimuth_rad > h.second.azimuth_rad                       # first: left in the view
+    assert np.allclose(h.foot_a_xy, LEFT, atol=0.005) and np.allclose(h.foot_b_xy, RIGHT, atol=0.005)
+    assert h.width_m == pytest.approx(0.9, abs=0.005)
+    assert np.allclose(h.normal_xy, (1.0, 0.0), atol=1e-3)                 # through the door, away from us
+    assert h.yaw_rad == pytest.approx(0.0, abs=1e-3)
+    assert np.allclose(h.centre_xy, (3.0, 0.0), atol=0.005)
+
+
+def test_the_feet_are_where_the_bearings_meet_the_fitted_wall():
+    """The lines' own foot distances are 8 cm off (a noisy boundary at the jamb): the feet still
+    land on the wall line fitted beside and between them."""
+    lines = [jamb(VIEW, LEFT, left_m=3.11, right_m=3.11), jamb(VIEW, RIGHT, left_m=3.11, right_m=3.11)]
+    [h] = _pairs(plan_boundary(VIEW, [wall(3.0)]), lines)
+    assert h.foot_a_xy[0] == pytest.approx(3.0, abs=0.005) and h.width_m == pytest.approx(0.9, abs=0.005)
+
+
+@pytest.mark.parametrize('half_width_m', [0.25, 0.775])
+def test_pairs_narrower_or_wider_than_a_door_are_none(half_width_m):
+    """0.5 m and 1.55 m apart: near enough a door's width to be fitted, but outside 0.6-1.4 m."""
+    lines = [jamb(VIEW, (3.0, half_width_m)), jamb(VIEW, (3.0, -half_width_m))]
+    assert _pairs(plan_boundary(VIEW, [wall(3.0)]), lines) == []
+
+
+def test_lines_further_than_max_distance_are_not_paired():
+    """A door 5.5 m away whose lines' feet were measured at 6.5 m (beyond max_distance_m 6)."""
+    lines = [jamb(VIEW, (5.5, 0.45), distance_m=6.5), jamb(VIEW, (5.5, -0.45), distance_m=6.5)]
+    assert _pairs(plan_boundary(VIEW, [wall(5.5)]), lines) == []
+
+
+def test_feet_further_than_max_distance_are_no_hypothesis():
+    """The lines' feet measured at 5.9 m, but the wall they stand in is 6.2 m away."""
+    lines = [jamb(VIEW, (6.2, 0.45), distance_m=5.9), jamb(VIEW, (6.2, -0.45), distance_m=5.9)]
+    assert _pairs(plan_boundary(VIEW, [wall(6.2)]), lines) == []
+
+
+def test_pairs_far_from_a_door_width_at_first_guess_are_not_fitted(monkeypatch):
+    """The fit (the costly part) only runs for pairs whose first guess is near a door's width."""
+    calls = []
+
+    def counting_fit(*args, **kwargs):
+        calls.append(args)
+        return fit_wall(*args, **kwargs)
+
+    monkeypatch.setattr(hypotheses, 'fit_wall', counting_fit)
+    boundary = plan_boundary(VIEW, [wall(3.0)])
+    assert _pairs(boundary, [jamb(VIEW, (3.0, 1.5)), jamb(VIEW, (3.0, -1.5))]) == []    # 3 m apart
+    assert calls == []
+    assert len(_pairs(boundary, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)])) == 1 and len(calls) == 1
+
+
+def test_no_wall_line_in_a_ragged_boundary():
+    """The boundary scatters +-0.4 m around the wall: less than half of it is near any line."""
+    straight = plan_boundary(VIEW, [wall(3.0)])
+    distance = straight.distance_m + np.random.default_rng(0).uniform(-0.4, 0.4, straight.distance_m.shape)
+    ragged = FloorBoundary(row=straight.row, distance_m=distance, foot_xy=distance[:, None] * VIEW.column_rays)
+    assert _pairs(ragged, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)]) == []
+
+
+def test_no_wall_line_through_a_handful_of_points():
+    """Only four columns between the jambs have a boundary: too few to fit a wall to."""
+    straight = plan_boundary(VIEW, [wall(3.0)])
+    keep = np.zeros(len(straight.distance_m), bool)
+    centre = int(round(float(VIEW.col_of_azimuth(0.0))))
+    keep[centre - 2:centre + 2] = True
+    sparse = replace(straight, distance_m=np.where(keep, straight.distance_m, np.nan),
+                     foot_xy=np.where(keep[:, None], straight.foot_xy, np.nan))
+    assert _pairs(sparse, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)]) == []
+
+
+def test_fit_wall_finds_the_line_among_outliers():
+    rng = np.random.default_rng(1)
+    s = np.linspace(-1.0, 1.0, 40)
+    points = np.stack([3.0 + 0.1 * s + rng.normal(0, 0.005, 40), s], axis=1)   # a wall slightly turned
+    points[::7] += (0.5, 0.0)                                                   # outliers behind it
+    point, direction = fit_wall(points, np.array([3.0, 0.0]), np.array([0.0, 1.0]), 0.12)
+    assert abs(direction[1]) == pytest.approx(1 / math.hypot(1, 0.1), abs=0.01) and direction[1] > 0
+    assert point[0] == pytest.approx(3.0, abs=0.01)
+    assert fit_wall(points[:4], np.array([3.0, 0.0]), np.array([0.0, 1.0]), 0.12) is None   # too few
+
+
+def test_an_open_door_gives_both_foot_variants():
+    """Floor behind the opening: 'inner' feet (behind) and 'outer' feet (the wall beside) differ."""
+    back_m = math.hypot(4.5, 0.45)
+    boundary = plan_boundary(VIEW, [wall(3.0, -4, -0.45), wall(3.0, 0.45, 4), wall(4.5)])
+    found = _pairs(boundary, [jamb(VIEW, LEFT, right_m=back_m), jamb(VIEW, RIGHT, left_m=back_m)])
+    assert sorted(h.variant for h in found) == ['inner', 'outer']
+    assert [h.variant for h in found if h.on_wall] == ['outer']
