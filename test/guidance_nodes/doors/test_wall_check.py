@@ -70,6 +70,8 @@ def test_a_margin_behind_or_in_front_of_the_line():
     along, tol = np.linspace(0.05, 0.3, 20), np.full(20, 0.06)
     assert margin_verdict(np.full(20, 0.5), tol, along, O) is Margin.BEHIND
     assert margin_verdict(np.full(20, -0.5), tol, along, O) is Margin.FRONT
+    # every other column on the line, along all of the margin: not enough of it for a wall
+    assert margin_verdict(np.where(np.arange(20) % 2, 0.5, 0.0), tol, along, O) is Margin.BEHIND
 
 
 # ------------------------------------------------------------------ pairs on floor plans
