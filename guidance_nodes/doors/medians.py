@@ -3,12 +3,18 @@ from __future__ import annotations
 
 import numpy as np
 
+SHORT_1D = 16   # a 1-D array up to this long: a sorted list (~0.6 us) beats np.partition (~5 us)
 
-def fast_median(values: np.ndarray, axis: int = 0) -> np.ndarray:
-    """np.median along an axis of a NaN-free array, by np.partition (np.median's own overhead
-    dominates on the small arrays here); a 1-D array gives a numpy scalar."""
+
+def fast_median(values: np.ndarray, axis: int = 0) -> np.ndarray | float:
+    """np.median along an axis of a NaN-free array (np.median's own overhead dominates on the small
+    arrays here): a short 1-D array gives a float, by sorting a list; otherwise np.partition."""
     a = np.asarray(values)
     n = a.shape[axis]
+    if a.ndim == 1 and 0 < n <= SHORT_1D:
+        v = sorted(a.tolist())
+        k = n // 2
+        return float(v[k]) if n % 2 else (v[k - 1] + v[k]) / 2
     if n == 0:
         return np.median(a, axis=axis)
     k = n // 2
