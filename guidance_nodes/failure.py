@@ -28,11 +28,16 @@ class Reason(Enum):
     BAD_DEPTH_MASK = 'bad_depth_mask'         # the depth floor mask does not fit the rig
     NO_SEED = 'no_seed'                       # the depth floor seeds nothing in the fisheye
     NO_FLOOR = 'no_floor'                     # no floor in the expanded mask
+    OPTIONS_CHANGED = 'options_changed'       # inputs prepared with options changed since (one frame)
     # doors
     BAD_PLANE = 'bad_plane'                   # a floor plane that is not finite
     BAD_FLOOR_MASK = 'bad_floor_mask'         # the expanded floor mask does not fit the rig
     CAMERA_HEIGHT = 'camera_height'           # the plane puts the camera at an implausible height
     NO_FLOOR_BOUNDARY = 'no_floor_boundary'   # no floor boundary in view
+    # extrinsic calibration (guidance-calibrate)
+    TOO_FEW_LINES = 'too_few_lines'           # fewer line correspondences than a solution needs
+    DEGENERATE_LINES = 'degenerate_lines'     # the lines leave the rotation or translation undetermined
+    IMPLAUSIBLE_EXTRINSICS = 'implausible_extrinsics'   # lines agree only far from the start: wrong matches
     # anything else a stage refuses
     INTERNAL = 'internal'
 

@@ -3,7 +3,9 @@
 One worker thread runs one espeak-ng process at a time. To the speaker, a newer command
 replaces one still waiting (an old direction is worse than none); into WAV files every
 command is kept, in order, each in a new file (existing files are never overwritten).
-Without espeak-ng the speaker says so once (``unavailable_reason``) and ignores commands.
+Without espeak-ng the speaker says so once (``unavailable_reason``) and ignores commands. Where
+espeak-ng is missing but its predecessor espeak is there (rosdep's `espeak` key installs it), that
+is used: it takes the same command line.
 """
 from __future__ import annotations
 
@@ -17,15 +19,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from guidance_nodes.options import option
+
 _MAX_WAV_BACKLOG = 100
+FALLBACK_EXECUTABLES = {'espeak-ng': 'espeak'}
 
 
 @dataclass(frozen=True)
 class SpeechOptions:
-    executable: str = 'espeak-ng'
-    voice: str = ''               # espeak-ng -v; '' = its default
-    words_per_minute: int = 0     # espeak-ng -s; 0 = its default
-    timeout_s: float = 20.0       # an utterance that takes longer is killed
+    """How espeak-ng is run."""
+
+    executable: str = option('espeak-ng', 'the espeak-ng program (a name on PATH or a path)')
+    voice: str = option('', "espeak-ng voice (-v); empty: its default")
+    words_per_minute: int = option(0, 'espeak-ng speed (-s); 0: its default', low=0, high=1000)
+    timeout_s: float = option(20.0, 'an utterance that takes longer is killed (s)', low=0.1, high=600.0)
 
 
 @dataclass(frozen=True)
@@ -45,7 +52,8 @@ class Speaker:
         self.options = options
         self.wav_dir = Path(wav_dir) if wav_dir else None
         self._on_done = on_done
-        self._path = shutil.which(options.executable)
+        fallback = FALLBACK_EXECUTABLES.get(options.executable)
+        self._path = shutil.which(options.executable) or (shutil.which(fallback) if fallback else None)
         self._queue: collections.deque[tuple[str, float]] = collections.deque()   # (text, queued at)
         self._cond = threading.Condition()
         self._busy = False

@@ -2,9 +2,9 @@
 
 Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
 zero without a plane. Its superpixels are computed as soon as it arrives, while floor_plane is
-still working on the capture's depth frame. The depth outputs pair by stamp: exact, else the
-nearest within pair_tolerance_s once a later depth frame shows no closer one will come; a frame
-waits at most input_wait_s for them.
+still working on the capture's depth frame. The depth outputs pair by stamp (CapturePairing):
+exact, else the nearest within pair_tolerance_s once no closer one can come; a frame waits at
+most input_wait_s for them.
 """
 from __future__ import annotations
 
@@ -19,60 +19,24 @@ from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, PointCloud2
 
 from guidance_nodes import paths, topics
-from guidance_nodes.floor_expansion import ExpansionOptions, ExpansionResult, FloorExpander, Superpixels
+from guidance_nodes.floor_expansion.expander import ExpansionResult, FloorExpander
+from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
+from guidance_nodes.floor_expansion.superpixels import Superpixels
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters
+from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
+from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
                           image_to_array, make_header, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
 
-DEFAULTS = ExpansionOptions()
+# The node's own parameters; the expander's options are declared from ExpansionOptions (declare_options).
 PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'depth outputs pair with a fisheye frame stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a fisheye frame waits for its depth outputs'),
-    ParamSpec('work_scale', DEFAULTS.work_scale, 'process the fisheye image at 1/work_scale'),
-    ParamSpec('superpixels', DEFAULTS.superpixels, 'SEEDS superpixels asked for'),
-    ParamSpec('seeds_iterations', DEFAULTS.seeds_iterations, 'SEEDS iterations per frame'),
-    ParamSpec('similarity_min', DEFAULTS.similarity_min, 'Bhattacharyya coefficient to a seed histogram to join'),
-    ParamSpec('adaptive_slack', DEFAULTS.adaptive_slack, 'or as alike as seed superpixels are, less this'),
-    ParamSpec('neighbour_similarity_min', DEFAULTS.neighbour_similarity_min, 'or this close to the floor neighbour'),
-    ParamSpec('value_ratio', DEFAULTS.value_ratio, 'brightness within the seed range widened by this factor'),
-    ParamSpec('achromatic_value_bins', DEFAULTS.achromatic_value_bins, 'brightness bins for greyish pixels (0: H-S only)'),
-    ParamSpec('achromatic_tint_bins', DEFAULTS.achromatic_tint_bins, 'coarse hues kept by greyish pixels (0: off)'),
-    ParamSpec('achromatic_tint_saturation_min', DEFAULTS.achromatic_tint_saturation_min,
-              'saturation (0..255) a greyish pixel needs to keep its tint'),
-    ParamSpec('bin_smoothing', DEFAULTS.bin_smoothing, "share of a histogram bin's count spread to each neighbour"),
-    ParamSpec('neighbour_value_ratio', DEFAULTS.neighbour_value_ratio, 'or brightness this close to the floor neighbour'),
-    ParamSpec('watershed', DEFAULTS.watershed, 'where colour is ambiguous, let a watershed find the floor edge'),
-    ParamSpec('watershed_contrast', DEFAULTS.watershed_contrast, 'ambiguous below this seed-vs-above-horizon contrast'),
-    ParamSpec('horizon_margin_deg', DEFAULTS.horizon_margin_deg, 'floor rays point at least this far below the horizon'),
-    ParamSpec('obstacle_dilate_px', DEFAULTS.obstacle_dilate_px, 'grow the floor removed under obstacles (working px)'),
-    ParamSpec('body_radius_m', DEFAULTS.body_radius_m, "the wearer's body behind the rig, a cylinder (0: off)"),
-    ParamSpec('body_offset_m', DEFAULTS.body_offset_m, "its axis this far behind the camera's foot point"),
-    ParamSpec('max_area_distance_m', DEFAULTS.max_area_distance_m, 'floor further than this is not counted in A1/A2'),
-    ParamSpec('obstacle_min_height_m', DEFAULTS.obstacle_min_height_m, 'obstacle points lower than this are ignored'),
-    ParamSpec('watershed_near_m', DEFAULTS.watershed_near_m, 'the watershed also starts from grown floor this near'),
-    ParamSpec('watershed_far_contrast', DEFAULTS.watershed_far_contrast,
-              '... and from grown floor far ahead this unlike what lies above the horizon (-1: off)'),
-    ParamSpec('watershed_far_max_m', DEFAULTS.watershed_far_max_m, '... up to this far (m)'),
-    ParamSpec('border_band_px', DEFAULTS.border_band_px, 'floor-coloured band joined at the floor border (px)'),
-    ParamSpec('border_completion', DEFAULTS.border_completion,
-              "refused superpixels on the floor's border give their floor-coloured pixels (far ahead)"),
-    ParamSpec('border_min_m', DEFAULTS.border_min_m, '... at least this far ahead (m; 0: anywhere)'),
-    ParamSpec('border_cone_deg', DEFAULTS.border_cone_deg, "... within this bearing of the camera's view direction"),
-    ParamSpec('border_rings', DEFAULTS.border_rings, '... ring after ring of superpixels, at most this many'),
-    ParamSpec('shadow_near_m', DEFAULTS.shadow_near_m,
-              "the wearer's shadow: enclosed pockets of the floor's chromaticity this near join (m; 0: off)"),
-    ParamSpec('shadow_chroma_max', DEFAULTS.shadow_chroma_max, "... their chromaticity this close to the floor's (L1)"),
-    ParamSpec('shadow_open_share', DEFAULTS.shadow_open_share, '... at most this share of their border open'),
-    ParamSpec('far_pockets', DEFAULTS.far_pockets,
-              "a lamp's bright band far ahead: pockets of the floor's chromaticity between floor join"),
-    ParamSpec('far_open_share', DEFAULTS.far_open_share, '... at most this share of their border open'),
 )
 
 
@@ -89,6 +53,15 @@ class _Frame:
         return self.made.done() and (self.made.exception() is not None or self.made.result()[0] is None)
 
 
+def _needs(frame: _Frame, matches) -> tuple[str, ...]:
+    """What a frame waits for: nothing when its image is bad, the mask, and the plane and the
+    obstacle points when the mask has floor."""
+    if frame.is_bad():
+        return ()
+    mask = matches['mask']
+    return ('mask',) if mask is None or not mask[1].any() else ('mask', 'plane', 'obstacles')
+
+
 class FloorExpansionNode(Node):
     NODE_NAME = 'floor_expansion'
 
@@ -96,14 +69,17 @@ class FloorExpansionNode(Node):
         super().__init__(self.NODE_NAME)
         self.p = p = declare_parameters(self, PARAMS)
         self.rig = load_rig(p.rig_file or paths.default_rig_file())
-        tuned = {spec.name: getattr(p, spec.name) for spec in PARAMS if hasattr(DEFAULTS, spec.name)}
-        options = ExpansionOptions(**tuned)
+        options = declare_options(self, ExpansionOptions(), on_change=self._options_changed)
         self.expander = FloorExpander(self.rig, options=options)
         self.health = NodeHealth(self, 'floor expansion')
-        tolerance = seconds_to_ns(p.pair_tolerance_s)
-        self.masks, self.planes, self.obstacles = (StampCache(tolerance, capacity=CAPTURE_CACHE_FRAMES)
-                                                   for _ in range(3))
-        self.pending: list[_Frame] = []
+        # The depth outputs of one depth frame share its stamp: the mask pairs with the fisheye
+        # frame (settled), the plane and the obstacle points at the mask's stamp.
+        depth_outputs = (Input('mask', CAPTURE_CACHE_FRAMES, settle=True),
+                         Input('plane', CAPTURE_CACHE_FRAMES, via='mask'),
+                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
+        self.pairing: CapturePairing[_Frame] = CapturePairing(
+            depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
+            needs=_needs)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
@@ -119,18 +95,31 @@ class FloorExpansionNode(Node):
         self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
+    def _options_changed(self, options: ExpansionOptions) -> None:
+        """A runtime parameter change: a new expander, swapped in on the floor worker between two frames.
+
+        A frame whose superpixels the old expander made, answered by the new one, gets an all-zero
+        mask (Reason.OPTIONS_CHANGED) when the change was to the superpixels, colours or work scale.
+        """
+        expander = FloorExpander(self.rig, options=options)
+        self._floor_worker.submit(self._use_expander, expander)
+
+    def _use_expander(self, expander: FloorExpander) -> None:
+        self.expander = expander
+        self.get_logger().info('expansion options changed: new expander in use')
+
     def _on_plane(self, msg: TransformStamped) -> None:
-        self._store(self.planes, msg, '/floor/plane', transform_to_floor_plane)
+        self._store('plane', msg, '/floor/plane', transform_to_floor_plane)
 
     def _on_mask(self, msg: Image) -> None:
-        self._store(self.masks, msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)
+        self._store('mask', msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
-        self._store(self.obstacles, msg, '/obstacles/points', cloud_to_points)
+        self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
 
-    def _store(self, cache: StampCache, msg, topic: str, decode) -> None:
+    def _store(self, name: str, msg, topic: str, decode) -> None:
         try:
-            cache.put(stamp_to_ns(msg.header.stamp), decode(msg))
+            self.pairing.put(name, stamp_to_ns(msg.header.stamp), decode(msg))
         except (MessageError, ValueError) as err:
             self.health.reject(f'bad {topic}: {err}')
         self._flush()
@@ -138,8 +127,8 @@ class FloorExpansionNode(Node):
     def _on_fisheye(self, msg) -> None:
         self.health.frame_in()
         made = self._superpixel_worker.submit(self._superpixels, msg)
-        self.pending.append(_Frame(stamp_to_ns(msg.header.stamp), time.monotonic(), made))
-        self.pending.sort(key=lambda f: f.stamp)
+        stamp = stamp_to_ns(msg.header.stamp)
+        self.pairing.add(stamp, _Frame(stamp, time.monotonic(), made))
         self._flush()
 
     def _superpixels(self, msg) -> tuple[Superpixels | None, str]:
@@ -151,37 +140,19 @@ class FloorExpansionNode(Node):
 
     def _flush(self) -> None:
         """Hand every pending frame whose depth outputs are in, or whose wait is over, to the floor worker."""
-        now = time.monotonic()
-        still = []
-        for frame in self.pending:
-            waited_out = now - frame.arrived >= self.p.input_wait_s or frame.is_bad()
-            inputs = self._inputs(frame.stamp, waited_out=waited_out)
-            if inputs is None:
-                still.append(frame)
-            else:
-                self._floor_worker.submit(self._answer, frame, *inputs)
-        self.pending = still
+        for answer in self.pairing.poll().answers:
+            self._floor_worker.submit(self._answer, answer)
+        self.health.set_values(self.pairing.counts())
 
-    def _inputs(self, stamp: int, *, waited_out: bool):
-        """(plane, depth mask, obstacles) for a fisheye stamp, None while still worth waiting for."""
-        found, latest = self.masks.nearest(stamp), self.masks.latest()
-        settled = found is not None and (found[0] == stamp or latest[0] >= stamp)
-        if not settled:
-            return (None, None, None) if waited_out else None
-        mask_stamp, mask = found
-        if not mask.any():
-            return None, mask, None
-        plane, obstacles = self.planes.nearest(mask_stamp), self.obstacles.nearest(mask_stamp)
-        if (plane is None or obstacles is None) and not waited_out:
-            return None
-        return (plane[1] if plane else None), mask, (obstacles[1] if obstacles else None)
-
-    def _answer(self, frame: _Frame, plane, depth_mask, obstacle_points) -> None:
+    def _answer(self, answer: Answer[_Frame]) -> None:
         """On the floor worker: the frame's expanded mask, published (all zero for a bad image).
 
         The depth half of the work is done first, while the superpixel worker may still be on
         this frame: in lockstep the depth outputs come before the superpixels are made.
         """
+        frame, depth_mask = answer.capture, answer.get('mask')
+        has_floor = depth_mask is not None and depth_mask.any()   # a mask without floor needs no plane
+        plane, obstacle_points = (answer.get('plane'), answer.get('obstacles')) if has_floor else (None, None)
         try:
             evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
             prepared, problem = frame.made.result()   # waits for the superpixel worker
