@@ -13,6 +13,7 @@ from pathlib import Path
 
 from guidance_nodes import paths
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
+from guidance_nodes.ros_support.dds_isolation import isolate_dds
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -20,6 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('out', type=Path)
     parser.add_argument('cases', nargs='*', help='bag folder names (default: every bundled bag)')
     args = parser.parse_args(argv)
+    isolate_dds()   # another graph on this machine must not answer for ours
     bags = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml')
                   if not args.cases or p.parent.name in args.cases)
     args.out.mkdir(parents=True)
