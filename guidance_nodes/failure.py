@@ -30,6 +30,8 @@ class Reason(Enum):
     NO_FLOOR = 'no_floor'                     # no floor in the expanded mask
     OPTIONS_CHANGED = 'options_changed'       # inputs prepared with options changed since (one frame)
     # doors
+    BAD_PLANE = 'bad_plane'                   # a floor plane that is not finite
+    BAD_FLOOR_MASK = 'bad_floor_mask'         # the expanded floor mask does not fit the rig
     CAMERA_HEIGHT = 'camera_height'           # the plane puts the camera at an implausible height
     NO_FLOOR_BOUNDARY = 'no_floor_boundary'   # no floor boundary in view
     # extrinsic calibration (guidance-calibrate)
