@@ -37,15 +37,9 @@ FRAMES = 6
 
 
 def depth_frames(bag: Path, count: int) -> list[Image]:
-    from rosbags.highlevel import AnyReader
-    frames = []
-    with AnyReader([bag]) as reader:
-        connections = [c for c in reader.connections if c.topic == topics.DEPTH_IMAGE]
-        for conn, _t, raw in reader.messages(connections=connections):
-            frames.append(deserialize_message(bytes(raw), Image))
-            if len(frames) == count:
-                break
-    return frames
+    from guidance_nodes.bag_reading import messages
+    frames = [deserialize_message(m.data, Image) for m in messages(bag, (topics.DEPTH_IMAGE,), deserialise=False)]
+    return frames[:count]
 
 
 class TfWatcher:
