@@ -40,7 +40,11 @@ SCAN_ANGLE_MIN_DEG = -90.0
 SCAN_ANGLE_INCREMENT_DEG = 1.0
 SCAN_BEAMS = 181
 SCAN_RANGE_MAX_M = 20.0
-
+# REP 117 intensities: a ray that ends at an occupied cell (an obstacle, or the base of what stands
+# where the seen floor stops) is a hit; one that ends where the floor is no longer seen (unknown)
+# is not, nor is a ray free to range_max (+inf) or one with no floor seen on it at all (NaN).
+SCAN_HIT_INTENSITY = 1.0
+SCAN_NO_HIT_INTENSITY = 0.0
 
 
 @dataclass(frozen=True)
@@ -99,7 +103,8 @@ class FreeSpaceOptions:
     obstacle_inflate_cells: int = option(0, 'grow depth obstacle cells by this many cells (a safety margin)',
                                          low=0, high=50)
     obstacle_gap_cells: int = option(1, 'close gaps up to this many cells between obstacle cells', low=0, high=50)
-    scan_start_m: float = option(0.3, 'the scan starts beyond where the wearer stands (m)', low=0.0, high=20.0)
+    scan_start_m: float = option(0.3, "the scan starts beyond where the wearer stands: its range_min (m)",
+                                 low=0.0, high=20.0)
     # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
     # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
     wearer_x_m: tuple[float, float] = option((-0.5, 0.15), "the wearer's legs: a box from x0 to x1 "
@@ -117,9 +122,22 @@ class FreeSpaceOptions:
 
 
 @dataclass(frozen=True)
+class FreeSpaceScan:
+    """The free distance per bearing -90..90 deg as REP 117 has it, with its intensities."""
+
+    ranges_m: np.ndarray      # (181,) float32: metres, +inf free to range_max, NaN nothing seen
+    intensities: np.ndarray   # (181,) float32: SCAN_HIT_INTENSITY where the ray ends at an occupied cell
+
+
+def no_information_scan() -> FreeSpaceScan:
+    """The scan of a capture without floor information: every range NaN (REP 117: no measurement)."""
+    return FreeSpaceScan(np.full(SCAN_BEAMS, np.nan, np.float32), np.zeros(SCAN_BEAMS, np.float32))
+
+
+@dataclass(frozen=True)
 class FreeSpaceResult:
     cells: np.ndarray     # (H, W) int8: 0 free, 100 occupied, -1 unknown
-    scan_m: np.ndarray    # (181,) float32 free distance per bearing -90..90 deg
+    scan: FreeSpaceScan   # free distance per bearing -90..90 deg
     reason: str = ''      # why the grid is degenerate ('' when floor was seen)
 
     @property
@@ -199,14 +217,14 @@ def prepare_tables(model: CameraModel, spec: GridSpec, *, options: FreeSpaceOpti
 def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fisheye_depth: np.ndarray,
                        model: CameraModel, obstacle_points: np.ndarray | None, spec: GridSpec, *,
                        options: FreeSpaceOptions = FreeSpaceOptions()) -> FreeSpaceResult:
-    """The occupancy grid and scan of one capture; degenerate (all unknown, scan 0) with a reason."""
+    """The occupancy grid and scan of one capture; degenerate (all unknown, scan NaN) with a reason."""
     shape = spec.shape
     unknown = np.full(shape, UNKNOWN, dtype=np.int8)
     if plane is None:
-        return FreeSpaceResult(unknown, np.zeros(SCAN_BEAMS, np.float32), 'no floor plane')
+        return FreeSpaceResult(unknown, no_information_scan(), 'no floor plane')
     mask = np.asarray(floor_mask)
     if mask.shape != (model.height, model.width):
-        return FreeSpaceResult(unknown, np.zeros(SCAN_BEAMS, np.float32),
+        return FreeSpaceResult(unknown, no_information_scan(),
                                f'expanded mask is {mask.shape[1::-1]} pixels, the fisheye is '
                                f'{model.width}x{model.height}')
     T_depth_footprint = footprint_transform(plane)
@@ -225,8 +243,8 @@ def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fishe
     cells[free] = FREE
     cells[not_floor & near_free] = OCCUPIED
     _mark_depth_obstacles(cells, obstacle_points, invert_transform(T_depth_footprint), spec, options)
-    if not free.any():
-        return FreeSpaceResult(cells, np.zeros(SCAN_BEAMS, np.float32), 'no floor seen in the expanded mask')
+    if not free.any():   # depth obstacles alone say nothing about where the wearer can walk
+        return FreeSpaceResult(cells, no_information_scan(), 'no floor seen in the expanded mask')
     return FreeSpaceResult(cells, free_space_scan(cells, spec, start_m=options.scan_start_m))
 
 
@@ -274,10 +292,23 @@ def _scan_table(spec: GridSpec, start_m: float, range_max_m: float) -> _ScanTabl
 
 
 def free_space_scan(cells: np.ndarray, spec: GridSpec, *, start_m: float = 0.3,
-                    range_max_m: float = SCAN_RANGE_MAX_M) -> np.ndarray:
-    """Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not free."""
+                    range_max_m: float = SCAN_RANGE_MAX_M) -> FreeSpaceScan:
+    """Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not free.
+
+    REP 117: that cell's distance, intensity 1 when it is occupied and 0 when unknown (the floor is
+    no longer seen there; so is everything outside the grid); +inf for a ray free to range_max; NaN
+    for a ray whose first cell is unknown already (no floor seen on it: no measurement).
+    """
     table = _scan_table(spec, float(start_m), float(range_max_m))
-    blocked = np.ones((cells.shape[0] + 2, cells.shape[1] + 2), dtype=bool)
-    blocked[1:-1, 1:-1] = cells != FREE
-    hit = blocked.ravel()[table.flat_index]
-    return np.minimum(table.range_m[np.argmax(hit, axis=1)], np.float32(range_max_m))
+    padded = np.full((cells.shape[0] + 2, cells.shape[1] + 2), UNKNOWN, dtype=np.int8)
+    padded[1:-1, 1:-1] = cells
+    values = padded.ravel()[table.flat_index]       # (181, S + 1); the last column: past range_max
+    first = np.argmax(values != FREE, axis=1)
+    end = values[np.arange(SCAN_BEAMS), first]
+    free_to_max = first == table.flat_index.shape[1] - 1
+    occupied = (end == OCCUPIED) & ~free_to_max
+    ranges = np.minimum(table.range_m[first], np.float32(range_max_m))
+    ranges[free_to_max] = np.inf
+    ranges[(first == 0) & ~occupied] = np.nan
+    intensities = np.where(occupied, SCAN_HIT_INTENSITY, SCAN_NO_HIT_INTENSITY).astype(np.float32)
+    return FreeSpaceScan(ranges.astype(np.float32), intensities)

@@ -11,6 +11,10 @@ distance is the smallest along-ray coordinate ``p . (cos b, sin b)`` of a cell t
 among the cells whose centre lies in the strip ``|p . (-sin b, cos b)| <= 0.35 m`` on the ray's
 side (along >= 0), with x >= 0 and |p| > 0.3 m; capped at 20 m. A sector's free distance is the
 largest walkable distance over its bearings in 1 deg steps, edges included.
+
+A bearing whose nearest strip cell is already not free has walkable distance 0: no floor is seen
+to walk on there (that cell's along-ray coordinate, a few centimetres beside the feet, would
+read as a distance). So a grid without a free cell gives 0 in every sector: "no floor".
 """
 from __future__ import annotations
 
@@ -136,6 +140,8 @@ def walkable_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[
     hit = blocked.ravel()[table.flat_index]          # (181, L); the last column is always True
     first = np.argmax(hit, axis=1)
     distances = table.along_m[np.arange(len(first)), first].astype(np.float64)
+    # Blocked at the strip's nearest cell (ties included): no strip cell free, no floor seen.
+    distances[distances <= table.along_m[:, 0]] = 0.0
     return np.minimum(distances, range_max_m)
 
 

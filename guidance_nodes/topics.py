@@ -1,5 +1,14 @@
-"""Topic names and frame ids fixed by the interface contract."""
+"""Topic names and frame ids fixed by the interface contract.
 
+The names here are absolute, as bags, the recorder, the player and the contract checker see them
+in the root namespace. Nodes take them through relative(): a relative name resolves to the same
+name in the root namespace, and a node started with `-r __ns:=/rig` or a remapping rule moves it.
+/tf, /tf_static and /diagnostics stay absolute in the nodes too, as tf2_ros and
+diagnostic_updater have them: one tf tree and one diagnostics stream per robot, which
+`-r /tf:=tf` puts under a namespace when a user wants that.
+"""
+
+# The rig file's default frame ids (nodes stamp with the rig's rig.depth.frame_id, rig.fisheye.frame_id).
 DEPTH_FRAME = 'camera_depth_optical_frame'
 FISHEYE_FRAME = 'fisheye_optical_frame'
 FOOTPRINT_FRAME = 'user_footprint'
@@ -36,3 +45,8 @@ OUTPUT_TOPICS = (FLOOR_PLANE, FLOOR_DEPTH_MASK, FLOOR_POINTS, OBSTACLE_POINTS, F
                  GUIDANCE_COMMAND, GUIDANCE_OVERLAY)
 TF_TOPICS = (TF_STATIC, TF)   # the tf tree (floor_plane publishes both)
 TRUTH_TOPICS = (TRUTH_FLOOR_MASK, TRUTH_DOORS, TRUTH_SECTORS)
+
+
+def relative(topic: str) -> str:
+    """The name a node uses for a contract topic: relative, so its namespace and remappings apply."""
+    return topic.lstrip('/')

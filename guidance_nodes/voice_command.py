@@ -2,7 +2,10 @@
 
 The command names the freest sector in the contract's words, preferring Front when it is
 within one bin of the best (walking straight on is what a person expects). When Front is
-blocked within 1 m the command starts with 'Stop, Front 1' and then names the best way.
+blocked within 1 m the command starts with 'Stop, Front 1' and then names the best way. When no
+sector has any floor seen (every distance 0: no floor evidence at all, e.g. no floor in depth or a
+fisheye frame that carries no usable image), guidance does not know where to go and says so,
+NO_FLOOR_COMMAND, never a free direction.
 Two kinds of hysteresis keep it calm between frames:
 - a sector's bin moves only when its distance is past the bin edge by more than
   ``bin_hysteresis_m`` (a distance wobbling around 3.0 m does not flip '3'/'7' every frame);
@@ -20,6 +23,10 @@ from guidance_nodes.options import option
 from guidance_nodes.sectors import BIN_EDGES_M, BIN_WORDS, FRONT_INDEX, SECTOR_NAMES, distance_bins
 
 BLOCKED_BIN = 0                              # '1': within 1 m
+# No floor seen in any sector. It starts as the wall-ahead command does (the wearer stops at the
+# same first words) and says why; its 'Front 1' is true (nothing is known free ahead) and keeps
+# the contract's '<direction> <bin>' form that a command carries.
+NO_FLOOR_COMMAND = 'Stop, Front 1, no floor seen'
 # Order of preference among sectors of equal bin: straight on first, then the gentler turns.
 _PREFERENCE = (FRONT_INDEX, 3, 1, 4, 0)      # Front, Front-left, Front-right, Left, Right
 
@@ -95,7 +102,7 @@ class VoiceCommander:
         self._bins = bins.tolist()
         self._sector = choose_sector(bins, current=self._sector,
                                      front_preference_bins=self.options.front_preference_bins)
-        text = command_text(bins, self._sector)
+        text = command_text(bins, self._sector) if d.any() else NO_FLOOR_COMMAND
         changed = text != self._text
         self._text = text
         if changed or self._due(stamp_ns):

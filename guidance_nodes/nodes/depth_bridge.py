@@ -39,8 +39,8 @@ class DepthBridge(Node):
         self.report = DriverReporter(self.health, self.get_logger())
         self.source = source or self.options.make_source(self.rig.depth)
         self.source.open()   # a DriverError here ends the node with one line (run_node)
-        self.image_pub = self.create_publisher(Image, topics.DEPTH_IMAGE, STREAM_QOS)
-        self.info_pub = self.create_publisher(CameraInfo, topics.DEPTH_INFO, STREAM_QOS)
+        self.image_pub = self.create_publisher(Image, topics.relative(topics.DEPTH_IMAGE), STREAM_QOS)
+        self.info_pub = self.create_publisher(CameraInfo, topics.relative(topics.DEPTH_INFO), STREAM_QOS)
         self.report.opened(self.source)
         self.capture = CaptureLoop(self.source, on_frame=self._publish, on_status=self.report.capture_status,
                                    policy=self.options.reconnect_policy(), name='depth-capture')

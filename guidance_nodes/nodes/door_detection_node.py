@@ -25,6 +25,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, colour_image_to_bgr, image_to_array, make_header,
                           poses_to_pose_array, stamp_to_ns)
@@ -62,12 +63,14 @@ class DoorDetectionNode(Node):
         self.pairing: CapturePairing[object] = CapturePairing(
             (Input('image', 10), Input('plane', 30, settle=True)), tolerance_ns=seconds_to_ns(p.pair_tolerance_s),
             input_wait_s=p.input_wait_s, needs=_needs, newest_only=True, max_rate_hz=p.max_rate_hz)
-        self.poses_pub = self.create_publisher(PoseArray, topics.DOOR_POSES, STREAM_QOS)
-        self.markers_pub = self.create_publisher(MarkerArray, topics.DOOR_MARKERS, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
-        self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
+        rel = topics.relative
+        self.poses_pub = self.create_publisher(PoseArray, rel(topics.DOOR_POSES), STREAM_QOS)
+        self.markers_pub = self.create_publisher(MarkerArray, rel(topics.DOOR_MARKERS), STREAM_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort camera publishers alike
+        self.inputs.subscribe(Image, rel(topics.FISHEYE_IMAGE), self._on_image, depth=STREAM_QOS.depth)
+        self.inputs.subscribe(CompressedImage, rel(topics.FISHEYE_COMPRESSED), self._on_image, depth=STREAM_QOS.depth)
+        self.create_subscription(TransformStamped, rel(topics.FLOOR_PLANE), self._on_plane, STREAM_QOS)
+        self.create_subscription(Image, rel(topics.FLOOR_EXPANDED_MASK), self._on_mask, STREAM_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _on_options(self, options: DoorOptions) -> None:

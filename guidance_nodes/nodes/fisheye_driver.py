@@ -41,8 +41,8 @@ class FisheyeDriver(Node):
         self.source.open()   # a DriverError here ends the node with one line (run_node)
         topic, kind = ((topics.FISHEYE_COMPRESSED, CompressedImage) if self.options.compressed
                        else (topics.FISHEYE_IMAGE, Image))
-        self.image_pub = self.create_publisher(kind, topic, STREAM_QOS)
-        self.info_pub = self.create_publisher(CameraInfo, topics.FISHEYE_INFO, STREAM_QOS)
+        self.image_pub = self.create_publisher(kind, topics.relative(topic), STREAM_QOS)
+        self.info_pub = self.create_publisher(CameraInfo, topics.relative(topics.FISHEYE_INFO), STREAM_QOS)
         self.report.opened(self.source)
         self.capture = CaptureLoop(self.source, on_frame=self._publish, on_status=self.report.capture_status,
                                    policy=self.options.reconnect_policy(), name='fisheye-capture')

@@ -27,6 +27,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
                           image_to_array, make_header, stamp_to_ns)
@@ -87,12 +88,15 @@ class FloorExpansionNode(Node):
         # core when one is free; this thread only pairs the inputs.
         self._superpixel_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='superpixels')
         self._floor_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='floor')
-        self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, CAPTURE_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, CAPTURE_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
-        self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
-        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
+        rel = topics.relative
+        self.mask_pub = self.create_publisher(Image, rel(topics.FLOOR_EXPANDED_MASK), STREAM_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort camera publishers alike
+        self.inputs.subscribe(Image, rel(topics.FISHEYE_IMAGE), self._on_fisheye, depth=CAPTURE_QOS.depth)
+        self.inputs.subscribe(CompressedImage, rel(topics.FISHEYE_COMPRESSED), self._on_fisheye,
+                              depth=CAPTURE_QOS.depth)
+        self.create_subscription(TransformStamped, rel(topics.FLOOR_PLANE), self._on_plane, CAPTURE_QOS)
+        self.create_subscription(Image, rel(topics.FLOOR_DEPTH_MASK), self._on_mask, CAPTURE_QOS)
+        self.create_subscription(PointCloud2, rel(topics.OBSTACLE_POINTS), self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _options_changed(self, options: ExpansionOptions) -> None:
@@ -173,7 +177,7 @@ class FloorExpansionNode(Node):
             self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')
             self.health.set_value('a2_m2', f'{result.a2_m2:.2f}')
             self.health.set_value('area_ratio', f'{result.area_ratio:.1f}')
-        header = make_header(stamp, topics.FISHEYE_FRAME)
+        header = make_header(stamp, self.rig.fisheye.frame_id)
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
         self.health.frame_out(time.monotonic() - arrived)
 

@@ -28,6 +28,7 @@ from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, TF_QOS
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.tf_frames import rig_static_transform, tf_message
 from msg_adapters import MessageError, array_to_image, depth_to_metres, make_header, points_to_cloud, stamp_to_ns
@@ -46,14 +47,16 @@ class FloorPlaneNode(Node):
         in_range = PlaneOptions(min_range_m=self.rig.depth.min_range, max_range_m=self.rig.depth.max_range)
         self._use(declare_options(self, FloorOptions(plane=in_range), on_change=self._use, exclude=RIG_RANGES))
         self.health = NodeHealth(self, 'floor plane')
-        self.plane_pub = self.create_publisher(TransformStamped, topics.FLOOR_PLANE, STREAM_QOS)
-        self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
-        self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
-        self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
+        rel = topics.relative
+        self.plane_pub = self.create_publisher(TransformStamped, rel(topics.FLOOR_PLANE), STREAM_QOS)
+        self.mask_pub = self.create_publisher(Image, rel(topics.FLOOR_DEPTH_MASK), STREAM_QOS)
+        self.floor_pub = self.create_publisher(PointCloud2, rel(topics.FLOOR_POINTS), STREAM_QOS)
+        self.obstacle_pub = self.create_publisher(PointCloud2, rel(topics.OBSTACLE_POINTS), STREAM_QOS)
         self.tf_pub = self.create_publisher(TFMessage, topics.TF, TF_QOS)
         self.tf_static_pub = self.create_publisher(TFMessage, topics.TF_STATIC, LATCHED_QOS)
         self.tf_static_pub.publish(tf_message([rig_static_transform(self.rig, self.get_clock().now().nanoseconds)]))
-        self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort depth publishers alike
+        self.inputs.subscribe(Image, rel(topics.DEPTH_IMAGE), self._on_depth, depth=CAPTURE_QOS.depth)
 
     def _use(self, options: FloorOptions) -> None:
         self.estimator = FloorEstimator.from_options(self.model, options)
@@ -84,7 +87,7 @@ class FloorPlaneNode(Node):
 
     def _publish(self, stamp: int, plane, mask: np.ndarray, floor_points: np.ndarray,
                  obstacle_points: np.ndarray, arrived: float) -> None:
-        header = make_header(stamp, topics.DEPTH_FRAME)
+        header = make_header(stamp, self.rig.depth.frame_id)
         if plane is not None and mask.any():
             floor = floor_plane_to_transform(plane, header, topics.FOOTPRINT_FRAME)
             self.plane_pub.publish(floor)

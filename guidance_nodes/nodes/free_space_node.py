@@ -55,11 +55,12 @@ class FreeSpaceNode(Node):
         self.pairing: CapturePairing[np.ndarray | None] = CapturePairing(
             (Input('plane', CAPTURE_CACHE_FRAMES), Input('obstacles', CAPTURE_CACHE_FRAMES)),
             tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s, needs=_needs)
-        self.grid_pub = self.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED_QOS)
-        self.scan_pub = self.create_publisher(LaserScan, topics.FREE_SPACE_SCAN, STREAM_QOS)
-        self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, CAPTURE_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
-        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
+        rel = topics.relative
+        self.grid_pub = self.create_publisher(OccupancyGrid, rel(topics.FREE_SPACE_GRID), LATCHED_QOS)
+        self.scan_pub = self.create_publisher(LaserScan, rel(topics.FREE_SPACE_SCAN), STREAM_QOS)
+        self.create_subscription(Image, rel(topics.FLOOR_EXPANDED_MASK), self._on_mask, CAPTURE_QOS)
+        self.create_subscription(TransformStamped, rel(topics.FLOOR_PLANE), self._on_plane, CAPTURE_QOS)
+        self.create_subscription(PointCloud2, rel(topics.OBSTACLE_POINTS), self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _use_grid(self, spec: GridSpec) -> None:
@@ -123,8 +124,11 @@ class FreeSpaceNode(Node):
                                     self.spec, options=self.options)
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
         self.grid_pub.publish(grid_to_occupancy(result.cells, self.spec.resolution_m, self.spec.origin_xy, header))
-        self.scan_pub.publish(ranges_to_scan(result.scan_m, math.radians(SCAN_ANGLE_MIN_DEG),
-                                             math.radians(SCAN_ANGLE_INCREMENT_DEG), SCAN_RANGE_MAX_M, header))
+        # REP 117 (free_space.free_space_scan): range_min is the wearer's own place.
+        self.scan_pub.publish(ranges_to_scan(result.scan.ranges_m, math.radians(SCAN_ANGLE_MIN_DEG),
+                                             math.radians(SCAN_ANGLE_INCREMENT_DEG), SCAN_RANGE_MAX_M, header,
+                                             range_min=self.options.scan_start_m,
+                                             intensities=result.scan.intensities))
         self.health.set_value('last_grid', result.reason or 'floor seen')
         self.health.frame_out(time.monotonic() - answer.arrived_s)
 

@@ -1,7 +1,8 @@
 """guidance: /free_space/grid -> /guidance/sectors (5-beam LaserScan) and /guidance/command (String).
 
-Every grid yields one sectors scan stamped by it (a malformed grid gives all zeros: nothing
-is known to be free). The command is published when it changes or is due again. Parameters:
+Every grid yields one sectors scan stamped by it (a grid without floor, or a malformed one,
+gives all zeros: nothing is known to be free, and the command says no floor is seen). The
+command is published when it changes or is due again. Parameters:
 VoiceOptions (a change starts a new commander: the next grid's command is said at once).
 """
 from __future__ import annotations
@@ -41,9 +42,10 @@ class GuidanceNode(Node):
         super().__init__(self.NODE_NAME)
         self._use(declare_options(self, VoiceOptions(), on_change=self._use))
         self.health = NodeHealth(self, 'sectors')
-        self.sectors_pub = self.create_publisher(LaserScan, topics.GUIDANCE_SECTORS, STREAM_QOS)
-        self.command_pub = self.create_publisher(String, topics.GUIDANCE_COMMAND, STREAM_QOS)
-        self.create_subscription(OccupancyGrid, topics.FREE_SPACE_GRID, self._on_grid, GRID_QOS)
+        rel = topics.relative
+        self.sectors_pub = self.create_publisher(LaserScan, rel(topics.GUIDANCE_SECTORS), STREAM_QOS)
+        self.command_pub = self.create_publisher(String, rel(topics.GUIDANCE_COMMAND), STREAM_QOS)
+        self.create_subscription(OccupancyGrid, rel(topics.FREE_SPACE_GRID), self._on_grid, GRID_QOS)
         # Build the strip tables of the default grid now, not on the first frame (~0.3 s).
         spec = GridSpec()
         sector_free_distances(np.zeros(spec.shape, np.int8), spec.resolution_m, spec.origin_xy)
@@ -67,11 +69,10 @@ class GuidanceNode(Node):
         ranges = np.zeros(len(SECTOR_NAMES)) if distances is None else distances
         self.sectors_pub.publish(ranges_to_scan(ranges, math.radians(SECTOR_ANGLE_MIN_DEG),
                                                 math.radians(SECTOR_ANGLE_INCREMENT_DEG), RANGE_MAX_M, header))
-        if distances is not None:
-            command = self.commander.update(distances, stamp)
-            if command is not None:
-                self.command_pub.publish(String(data=command))
-            self.health.set_value('command', self.commander.current)
+        command = self.commander.update(ranges, stamp)   # a bad grid shows no floor: 'no floor seen'
+        if command is not None:
+            self.command_pub.publish(String(data=command))
+        self.health.set_value('command', self.commander.current)
         self.health.frame_out(time.monotonic() - started)
 
 

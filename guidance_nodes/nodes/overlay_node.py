@@ -25,6 +25,7 @@ from guidance_nodes.ros_support.parameters import (PAIR_TOLERANCE, RIG_FILE, Par
                                                    declare_parameters)
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, image_to_array, make_header, pose_array_to_matrices,
                           scan_to_ranges, stamp_to_ns)
@@ -67,15 +68,17 @@ class OverlayNode(Node):
             inputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.doors_wait_s,
             needs=lambda _sectors, _matches: ('image', 'doors'), newest_only=True, max_rate_hz=p.max_rate_hz)
         self.command = ''
-        self.pub = self.create_publisher(Image, topics.GUIDANCE_OVERLAY, STREAM_QOS)
+        rel = topics.relative
+        self.pub = self.create_publisher(Image, rel(topics.GUIDANCE_OVERLAY), STREAM_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort camera publishers alike
+        self.inputs.subscribe(Image, rel(topics.FISHEYE_IMAGE), self._on_image, depth=STREAM_QOS.depth)
+        self.inputs.subscribe(CompressedImage, rel(topics.FISHEYE_COMPRESSED), self._on_image, depth=STREAM_QOS.depth)
         sub = self.create_subscription
-        sub(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
-        sub(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
-        sub(Image, topics.FLOOR_EXPANDED_MASK, lambda m: self._keep('mask', m), STREAM_QOS)
-        sub(TransformStamped, topics.FLOOR_PLANE, lambda m: self._keep('plane', m), STREAM_QOS)
-        sub(PoseArray, topics.DOOR_POSES, self._on_doors, STREAM_QOS)
-        sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, STREAM_QOS)
-        sub(String, topics.GUIDANCE_COMMAND, lambda m: setattr(self, 'command', m.data), STREAM_QOS)
+        sub(Image, rel(topics.FLOOR_EXPANDED_MASK), lambda m: self._keep('mask', m), STREAM_QOS)
+        sub(TransformStamped, rel(topics.FLOOR_PLANE), lambda m: self._keep('plane', m), STREAM_QOS)
+        sub(PoseArray, rel(topics.DOOR_POSES), self._on_doors, STREAM_QOS)
+        sub(LaserScan, rel(topics.GUIDANCE_SECTORS), self._on_sectors, STREAM_QOS)
+        sub(String, rel(topics.GUIDANCE_COMMAND), lambda m: setattr(self, 'command', m.data), STREAM_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _use(self, options: OverlayOptions) -> None:

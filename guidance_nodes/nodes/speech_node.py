@@ -36,7 +36,7 @@ class SpeechNode(Node):
         self.done: collections.deque[Utterance] = collections.deque()   # filled by the speech thread
         self.speaker: Speaker | None = None
         self._use(declare_options(self, SpeechOptions(), on_change=self._use))
-        self.create_subscription(String, topics.GUIDANCE_COMMAND, self._on_command, STREAM_QOS)
+        self.create_subscription(String, topics.relative(topics.GUIDANCE_COMMAND), self._on_command, STREAM_QOS)
         self.create_timer(0.2, self._report)
 
     def _use(self, options: SpeechOptions) -> None:

@@ -10,8 +10,8 @@ import pytest
 from guidance_nodes import paths
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
-from guidance_nodes.free_space import (FREE, OCCUPIED, UNKNOWN, FreeSpaceOptions, GridSpec, cell_pixels, compute_free_space,
-                                       free_space_scan)
+from guidance_nodes.free_space import (FREE, OCCUPIED, SCAN_HIT_INTENSITY, SCAN_NO_HIT_INTENSITY, UNKNOWN,
+                                       FreeSpaceOptions, GridSpec, cell_pixels, compute_free_space, free_space_scan)
 from guidance_nodes.rig import load_rig, rig_from_dict, rig_to_dict
 from guidance_nodes.sectors import bin_word, sector_free_distances
 
@@ -160,22 +160,81 @@ def test_floor_hidden_by_the_wearers_legs_counts_as_free():
 def test_scan_is_the_thin_free_distance_per_bearing():
     room = lambda x, y: (x > -0.5) & (x < 6.0) & (np.abs(y) < 3.0)
     result = run(render_mask(room))
-    scan = result.scan_m
-    assert scan.shape == (181,) and scan.dtype == np.float32
+    scan = result.scan.ranges_m
+    assert scan.shape == (181,) and scan.dtype == np.float32 and result.scan.intensities.shape == (181,)
     assert scan[90] == pytest.approx(6.0, abs=0.1)                                  # straight on
     assert scan[90 + 45] == pytest.approx(3.0 / math.sin(math.radians(45)), abs=0.15)   # 45 deg left
     assert scan[0] == pytest.approx(3.0, abs=0.1)                                   # 90 deg right
-    np.testing.assert_array_equal(scan, free_space_scan(result.cells, SPEC))
+    # Every ray ends at the room's walls, where the seen floor stops: occupied, a hit (REP 117).
+    assert (result.scan.intensities == SCAN_HIT_INTENSITY).all()
+    scan_again = free_space_scan(result.cells, SPEC)
+    np.testing.assert_array_equal(scan, scan_again.ranges_m)
+    np.testing.assert_array_equal(result.scan.intensities, scan_again.intensities)
 
 
-def test_degenerate_inputs_give_an_all_unknown_grid_with_a_reason():
+def test_a_scan_ray_free_to_range_max_is_inf():
+    result = run(render_mask(lambda x, y: np.ones(x.shape, bool)))    # floor as far as the grid goes
+    assert np.isposinf(result.scan.ranges_m).all(), result.scan.ranges_m
+    assert (result.scan.intensities == SCAN_NO_HIT_INTENSITY).all()
+
+
+def test_a_scan_ray_that_ends_where_the_floor_is_no_longer_seen_has_intensity_0():
+    data = rig_to_dict(RIG)
+    data['fisheye']['fov_deg'] = 120.0                      # the floor beside the wearer leaves the view
+    narrow = rig_from_dict(data)
+    model = fisheye_model(narrow.fisheye)
+    result = compute_free_space(np.full((model.height, model.width), 255, np.uint8), PLANE, narrow.T_fisheye_depth,
+                                model, None, SPEC, options=NO_WEARER)
+    ranges, intensities = result.scan.ranges_m, result.scan.intensities
+    assert np.isposinf(ranges[80:101]).all()               # straight on: seen all the way
+    side = np.r_[0:30, 151:181]
+    assert np.isfinite(ranges[side]).all() and (ranges[side] < 20).all()
+    assert (intensities[side] == SCAN_NO_HIT_INTENSITY).all()    # unknown, not an obstacle
+    # ... and it ends exactly where the grid's free cells end along the ray.
+    X, Y = cell_xy()
+    b = math.radians(-90.0)
+    on_ray = (np.abs(-X * math.sin(b) + Y * math.cos(b)) < SPEC.resolution_m / 2) & (X * math.cos(b) + Y * math.sin(b) > 0.3)
+    along = (X * math.cos(b) + Y * math.sin(b))[on_ray & (result.cells != FREE)]
+    assert ranges[0] == pytest.approx(along.min(), abs=2 * SPEC.resolution_m)
+
+
+def _grid(value_of) -> np.ndarray:
+    """A grid of SPEC whose cell values are value_of(x, y) (arrays of cell centres)."""
+    X, Y = cell_xy()
+    return value_of(X, Y).astype(np.int8)
+
+
+@pytest.mark.parametrize('end, want_range, want_intensity', [
+    (OCCUPIED, 2.0, SCAN_HIT_INTENSITY),        # a ray that ends at an occupied cell: a hit at its distance
+    (UNKNOWN, 2.0, SCAN_NO_HIT_INTENSITY),      # one that ends where the floor is no longer seen
+])
+def test_scan_of_a_hand_made_grid_tells_a_hit_from_unknown(end, want_range, want_intensity):
+    cells = _grid(lambda x, y: np.where(np.hypot(x, y) < 2.0, FREE, end))
+    scan = free_space_scan(cells, SPEC)
+    np.testing.assert_allclose(scan.ranges_m, want_range, atol=SPEC.resolution_m)
+    assert (scan.intensities == want_intensity).all()
+
+
+def test_scan_rays_with_nothing_seen_are_nan_and_an_obstacle_at_the_feet_is_range_min():
+    # Unknown from the start on the right half, an obstacle at the wearer's edge on the left half.
+    cells = _grid(lambda x, y: np.where(y < 0, UNKNOWN, OCCUPIED))
+    scan = free_space_scan(cells, SPEC, start_m=0.3)
+    assert np.isnan(scan.ranges_m[:85]).all() and (scan.intensities[:85] == SCAN_NO_HIT_INTENSITY).all()
+    np.testing.assert_allclose(scan.ranges_m[95:], 0.3)
+    assert (scan.intensities[95:] == SCAN_HIT_INTENSITY).all()
+
+
+def test_degenerate_inputs_give_an_all_unknown_grid_and_a_nan_scan_with_a_reason():
     no_plane = run(np.full((MODEL.height, MODEL.width), 255, np.uint8), plane=None)
     assert not no_plane.ok and 'plane' in no_plane.reason
-    assert (no_plane.cells == UNKNOWN).all() and not no_plane.scan_m.any()
-    no_floor = run(np.zeros((MODEL.height, MODEL.width), np.uint8))
-    assert not no_floor.ok and not (no_floor.cells == FREE).any() and not no_floor.scan_m.any()
+    assert (no_plane.cells == UNKNOWN).all()
+    no_floor = run(np.zeros((MODEL.height, MODEL.width), np.uint8), obstacles=np.array([[0.0, 0.5, 2.0]]))
+    assert not no_floor.ok and not (no_floor.cells == FREE).any()
     wrong_size = run(np.zeros((480, 640), np.uint8))
     assert not wrong_size.ok and '1280x960' in wrong_size.reason
+    for result in (no_plane, no_floor, wrong_size):     # REP 117: no floor information, no measurement
+        assert np.isnan(result.scan.ranges_m).all() and result.scan.ranges_m.shape == (181,)
+        assert (result.scan.intensities == 0).all()
 
 
 def test_inputs_are_not_modified():

@@ -110,6 +110,8 @@ def reference_sectors(cells: np.ndarray, spec: GridSpec) -> np.ndarray:
         strip = (np.abs(lateral) <= 0.35) & (along >= 0) & (X >= 0) & (np.hypot(X, Y) > 0.3) & (along <= 20)
         blocked = strip & ~free
         walk[b_deg] = min(20.0, along[blocked].min()) if blocked.any() else 20.0
+        if blocked.any() and along[blocked].min() <= along[strip].min():   # no strip cell free: no floor
+            walk[b_deg] = 0.0
     return np.array([max(walk[b] for b in range(lo, hi + 1)) for lo, hi in SECTOR_BOUNDS_DEG])
 
 
@@ -134,3 +136,21 @@ def test_walkable_distances_has_one_value_per_degree_and_leaves_input_alone():
     assert walk.shape == (181,)
     assert walk[90] == pytest.approx(20.0) and walk[0] < 1.4     # straight on and 90 deg right
     np.testing.assert_array_equal(cells, before)
+
+
+def test_no_floor_seen_is_0_in_every_sector():
+    for no_floor in (np.full(SPEC.shape, -1, np.int8), np.full(SPEC.shape, 100, np.int8)):
+        np.testing.assert_array_equal(sectors(no_floor), np.zeros(5))
+
+
+def test_a_bearing_blocked_at_its_nearest_strip_cell_walks_0():
+    X, Y = centres()
+    cells = np.full(X.shape, -1, np.int8)
+    cells[(Y > 0.0) & (np.hypot(X, Y) < 3.0)] = 0               # floor seen on the left only
+    walk = walkable_distances(cells, SPEC.resolution_m, SPEC.origin_xy)
+    assert walk[0] == 0                                          # 90 deg right: nothing seen in its strip
+    assert walk[180] == pytest.approx(3.0, abs=0.06)             # 90 deg left: to the floor's end
+    assert 0 < walk[10] < 0.15                                   # a strip edge on the floor: a few cm
+    cells[Y < 0.25] = -1                                         # no strip of Right or Left reaches it now
+    d = sectors(cells)
+    assert d[SECTOR_NAMES.index('Right')] == 0 and d[LEFT] == 0 and d.max() > 0

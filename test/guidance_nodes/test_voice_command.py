@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-from guidance_nodes.voice_command import VoiceCommander, VoiceOptions
+from guidance_nodes.voice_command import NO_FLOOR_COMMAND, VoiceCommander, VoiceOptions
 
 # check_contract.py's pattern for /guidance/command.
 CONTRACT = re.compile(r'\b(Left|Front-left|Front|Front-right|Right) (1|3|7|15|max)\b')
@@ -45,6 +45,19 @@ def test_blocked_all_round_is_just_stop():
     said = VoiceCommander().update(sectors(*[0.6] * 5), 0)
     assert said == 'Stop, Front 1'
     assert CONTRACT.search(said)
+
+
+def test_no_floor_seen_anywhere_says_so_never_a_free_direction():
+    v = VoiceCommander()
+    said = v.update(sectors(0.0, 0.0, 0.0, 0.0, 0.0), 0)        # no floor evidence at all
+    assert said == NO_FLOOR_COMMAND == 'Stop, Front 1, no floor seen'
+    assert CONTRACT.search(said) and said.startswith('Stop, Front 1')
+    assert v.update(sectors(0.0, 0.0, 0.0, 0.0, 0.0), S // 10) is None          # not repeated before due
+    assert v.update(sectors(0.0, 0.0, 0.0, 0.0, 0.0), 4 * S) == NO_FLOOR_COMMAND   # but when due
+    # Floor seen, if only 0.2 m of it: that is a wall ahead, not 'no floor'.
+    assert VoiceCommander().update(sectors(0.0, 0.0, 0.2, 0.0, 0.0), 0) == 'Stop, Front 1'
+    # As soon as floor is seen again, the way is named again.
+    assert v.update(sectors(front=6.0), 5 * S) == 'Front 7'
 
 
 def test_changes_as_soon_as_the_distance_changes_bin():

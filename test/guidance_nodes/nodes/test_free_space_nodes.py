@@ -29,7 +29,8 @@ from std_msgs.msg import String
 from guidance_nodes import paths, topics
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
-from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import load_rig, rig_from_dict, rig_to_dict, save_rig
+from guidance_nodes.voice_command import NO_FLOOR_COMMAND
 from msg_adapters import (array_to_image, bgr_to_compressed, image_to_array, make_header, matrix_to_transform,
                           occupancy_to_grid, points_to_cloud, poses_to_pose_array, scan_to_ranges,
                           stamp_to_ns)
@@ -207,6 +208,9 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     scan = next(m for m in graph.got['scan'] if stamp_to_ns(m.header.stamp) == stamp)
     assert len(scan.ranges) == 181 and scan.header.frame_id == 'user_footprint'
     assert math.isclose(scan.angle_min, -math.pi / 2, abs_tol=1e-6) and math.isclose(scan.angle_max, math.pi / 2, abs_tol=1e-6)
+    # REP 117: range_min is the wearer's own place; straight on, the ray ends at the room's end wall (a hit).
+    assert math.isclose(scan.range_min, 0.3, abs_tol=1e-6) and scan.range_max == 20.0
+    assert scan.ranges[90] == pytest.approx(6.0, abs=0.15) and scan.intensities[90] == 1.0
     sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
     assert len(sectors.ranges) == 5 and sectors.header.frame_id == 'user_footprint'
     assert math.isclose(sectors.angle_min, math.radians(-72), abs_tol=1e-6)
@@ -246,8 +250,13 @@ def test_every_mask_is_answered_even_without_floor_or_plane(graph):
         cells, _res, _origin = occupancy_to_grid(grid)
         assert (cells == -1).all()
         sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
-        assert all(r < 0.1 for r in scan_to_ranges(sectors))     # the first strip cell is already unknown
+        assert list(scan_to_ranges(sectors)) == [0.0] * 5       # no floor: 0 in every sector
+        scan = next(m for m in graph.got['scan'] if stamp_to_ns(m.header.stamp) == stamp)
+        assert np.isnan(scan_to_ranges(scan)).all()             # REP 117: no floor information, no measurement
     assert graph.stamps('scan').count(stamps[0]) == 1 and graph.stamps('grid').count(stamps[1]) == 1
+    # Guidance does not know where to go, and says so (never a free direction).
+    assert graph.spin_until(lambda: graph.got['command'] and graph.got['command'][-1].data == NO_FLOOR_COMMAND, 10.0), \
+        [m.data for m in graph.got['command']]
 
 
 def test_a_malformed_mask_is_reported_and_the_node_keeps_going(graph):
@@ -325,3 +334,48 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
         proc.terminate()
         log = proc.communicate(timeout=15)[0]
     assert log.count('not installed') == 1, log
+
+
+def test_free_space_scan_over_dds_follows_rep_117_in_each_case(tmp_path):
+    """free_space on a rig whose fisheye sees 120 deg (the floor beside the wearer leaves its view), in a
+    namespace of its own: the module's graph (its free_space on the default rig) is still running."""
+    from node_feeder import NodeFeeder
+    data = rig_to_dict(RIG)
+    data['fisheye']['fov_deg'] = 120.0
+    rig_file = save_rig(rig_from_dict(data), tmp_path / 'rig.yaml')
+    ns = '/narrow_view'
+    inputs = {'plane': (TransformStamped, ns + topics.FLOOR_PLANE, RELIABLE),
+              'obstacles': (PointCloud2, ns + topics.OBSTACLE_POINTS, RELIABLE),
+              'mask': (Image, ns + topics.FLOOR_EXPANDED_MASK, RELIABLE)}
+    feeder = NodeFeeder({'free_space': [*NODE_ARGS['free_space'], '-r', f'__ns:={ns}']}, rig_file=rig_file,
+                        inputs=inputs, outputs={'scan': (LaserScan, ns + topics.FREE_SPACE_SCAN, RELIABLE)})
+
+    def capture(stamp: int, mask: np.ndarray) -> dict:
+        depth, fisheye = make_header(stamp, topics.DEPTH_FRAME), make_header(stamp, topics.FISHEYE_FRAME)
+        return {'plane': matrix_to_transform(T_DEPTH_FOOTPRINT, depth, topics.FOOTPRINT_FRAME),
+                'obstacles': points_to_cloud(np.zeros((0, 3), np.float32), depth),
+                'mask': array_to_image(mask, 'mono8', fisheye)}
+
+    cases = {'walls': room_mask(), 'floor everywhere': np.full((MODEL.height, MODEL.width), 255, np.uint8),
+             'no floor': np.zeros((MODEL.height, MODEL.width), np.uint8)}
+    try:
+        feeder.warm_up(S, capture(S, cases['no floor']), answer='scan')
+        scans = {}
+        for i, (name, mask) in enumerate(cases.items(), start=2):
+            assert feeder.round_trip(i * S, capture(i * S, mask), answer='scan'), name
+            scans[name] = next(m for m in feeder.got['scan'] if stamp_to_ns(m.header.stamp) == i * S)
+    finally:
+        feeder.close()
+    for scan in scans.values():
+        assert math.isclose(scan.range_min, 0.3, abs_tol=1e-6) and scan.range_max == 20.0
+    ranges = {name: np.asarray(scan.ranges) for name, scan in scans.items()}
+    intensities = {name: np.asarray(scan.intensities) for name, scan in scans.items()}
+    # A ray that ends at an occupied cell (the base of the room's end wall): its distance, intensity 1.
+    assert ranges['walls'][90] == pytest.approx(6.0, abs=0.15) and intensities['walls'][90] == 1.0
+    # Free to range_max: +inf. One that ends where the floor leaves the view (unknown): its distance, intensity 0.
+    assert np.isposinf(ranges['floor everywhere'][80:101]).all()
+    side = ranges['floor everywhere'][:20]
+    assert np.isfinite(side).all() and (0.3 <= side).all() and (side < 20).all()
+    assert (intensities['floor everywhere'][:20] == 0).all()
+    # No floor information at all: every range NaN.
+    assert np.isnan(ranges['no floor']).all() and ranges['no floor'].size == 181
