@@ -41,6 +41,7 @@ from guidance_nodes.bag_reading import header_stamp_ns  # noqa: E402
 from guidance_nodes.launcher.bag_source import BagSource  # noqa: E402
 from guidance_nodes.launcher.progress import ReplayStats  # noqa: E402
 from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
+from guidance_nodes.ros_support.dds_isolation import isolate_dds  # noqa: E402
 from guidance_nodes.launcher.replay import ReplayHooks, ReplayJob, ReplayOptions, run_replay  # noqa: E402
 
 CLOCK_TICK_S = 1.0 / os.sysconf('SC_CLK_TCK')
@@ -304,7 +305,7 @@ def main() -> int:
     args = parser.parse_args()
     if args.echo:
         return echo_main()
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    isolate_dds()   # localhost and a domain id of our own: another graph on this machine must not answer
     print(f'machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at start '
           '(shared with other work: figures are of this run)')
     if not args.skip_transport:
