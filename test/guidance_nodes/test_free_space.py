@@ -192,9 +192,9 @@ def test_a_scan_ray_that_ends_where_the_floor_is_no_longer_seen_has_intensity_0(
     assert (intensities[side] == SCAN_NO_HIT_INTENSITY).all()    # unknown, not an obstacle
     # ... and it ends exactly where the grid's free cells end along the ray.
     X, Y = cell_xy()
-    b = math.radians(-90.0)
-    on_ray = (np.abs(-X * math.sin(b) + Y * math.cos(b)) < SPEC.resolution_m / 2) & (X * math.cos(b) + Y * math.sin(b) > 0.3)
-    along = (X * math.cos(b) + Y * math.sin(b))[on_ray & (result.cells != FREE)]
+    along_ray, beside_ray = -Y, X                              # bearing -90 deg: along -y
+    on_ray = (np.abs(beside_ray) < SPEC.resolution_m / 2) & (along_ray > 0.3)
+    along = along_ray[on_ray & (result.cells != FREE)]
     assert ranges[0] == pytest.approx(along.min(), abs=2 * SPEC.resolution_m)
 
 

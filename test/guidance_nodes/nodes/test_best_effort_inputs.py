@@ -42,7 +42,7 @@ def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
 
         def reported() -> bool:
             values = feeder.last_diagnostics()
-            return all(f'input {topic}' in values.get(status, {}) and 'publishers: 1' in values[status][f'input {topic}']
+            return all('publishers: 1' in values.get(status, {}).get(f'input {topic}', '')
                        for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
                                              ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)))
         assert feeder.spin_until(reported, 15.0), feeder.last_diagnostics()
