@@ -1,5 +1,8 @@
 """Test-only: graph nodes as processes with extra ROS arguments, fed a bundled bag's captures over DDS.
 
+NodeProcesses (the processes, a test node of its own context, spin_until, close) is what the node
+tests' feeders share; NodeFeeder adds publishers and subscriptions given as tables:
+
     feeder = NodeFeeder({'floor_plane': ['-r', '__ns:=/rig']}, rig_file=..., inputs={...}, outputs={...})
     feeder.warm_up(first_capture, answer='mask')   # repeat the first capture until it comes back
     feeder.round_trip(capture, answer='mask')       # one capture, wait for its answer
@@ -55,29 +58,27 @@ def bag_captures(bag: Path = BAG, *, raw_fisheye: bool = False) -> list[Capture]
     return out
 
 
-class NodeFeeder:
-    """The nodes under test (subprocesses) and a test node that publishes their inputs and watches outputs."""
+def node_argv(name: str, *extra: str) -> list[str]:
+    """The command line of a node's entry point with its config file and extra ROS arguments."""
+    return [str(Path(sys.executable).parent / name), '--ros-args', '--params-file',
+            str(paths.config_dir() / f'{name}.yaml'), *extra]
 
-    def __init__(self, nodes: dict[str, list[str]], *, rig_file: Path, inputs: dict[str, tuple],
-                 outputs: dict[str, tuple]) -> None:
-        bin_dir = Path(sys.executable).parent
-        self.procs = {name: subprocess.Popen(
-            [str(bin_dir / name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
-             '-p', f'rig_file:={rig_file}', *extra],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-            for name, extra in nodes.items()}
+
+class NodeProcesses:
+    """Nodes under test as subprocesses, and a test node (a context of its own) that talks to them."""
+
+    def __init__(self, argvs: dict[str, list[str]], *, test_node: str) -> None:
+        self.procs = {name: subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                             env=dict(os.environ)) for name, argv in argvs.items()}
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
-        self.node = rclpy.create_node('node_feeder', context=self.context)
+        self.node = rclpy.create_node(test_node, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
-        self.pubs = {key: self.node.create_publisher(cls, topic, qos) for key, (cls, topic, qos) in inputs.items()}
-        self.got: dict[str, list] = {key: [] for key in (*outputs, 'diag')}
-        for key, (cls, topic, qos) in outputs.items():
-            self.node.create_subscription(cls, topic, self.got[key].append, qos)
-        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
+        self.got: dict[str, list] = {}
 
     def spin_until(self, predicate, timeout_s: float) -> bool:
+        """Spin the test node until predicate() holds or timeout_s passed; a node that exited fails."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if predicate():
@@ -89,6 +90,34 @@ class NodeFeeder:
 
     def stamps(self, key: str) -> list[int]:
         return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
+
+    def close(self) -> dict[str, str]:
+        """Stop the nodes; their output by name."""
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        logs = {}
+        for name, proc in self.procs.items():
+            proc.terminate()
+            try:
+                logs[name] = proc.communicate(timeout=15)[0]
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                logs[name] = proc.communicate()[0]
+        return logs
+
+
+class NodeFeeder(NodeProcesses):
+    """Publishes the nodes' inputs and collects their outputs and /diagnostics."""
+
+    def __init__(self, nodes: dict[str, list[str]], *, rig_file: Path, inputs: dict[str, tuple],
+                 outputs: dict[str, tuple]) -> None:
+        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}', *extra) for name, extra in nodes.items()},
+                         test_node='node_feeder')
+        self.pubs = {key: self.node.create_publisher(cls, topic, qos) for key, (cls, topic, qos) in inputs.items()}
+        self.got = {key: [] for key in (*outputs, 'diag')}
+        for key, (cls, topic, qos) in outputs.items():
+            self.node.create_subscription(cls, topic, self.got[key].append, qos)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
 
     def wait_connected(self, timeout_s: float = 60.0) -> None:
         assert self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values()), timeout_s), \
@@ -118,17 +147,3 @@ class NodeFeeder:
 
     def logs_so_far(self) -> str:
         return ', '.join(f'{name}: {"running" if p.poll() is None else p.returncode}' for name, p in self.procs.items())
-
-    def close(self) -> dict[str, str]:
-        """Stop the nodes; their output by name."""
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-        logs = {}
-        for name, proc in self.procs.items():
-            proc.terminate()
-            try:
-                logs[name] = proc.communicate(timeout=15)[0]
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                logs[name] = proc.communicate()[0]
-        return logs

@@ -8,18 +8,12 @@ answered (all-zero outputs, a reason on /diagnostics) while the nodes keep runni
 from __future__ import annotations
 
 import math
-import os
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TransformStamped
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import CompressedImage, Image
@@ -30,6 +24,7 @@ from guidance_nodes.plane_message import transform_to_floor_plane
 from guidance_nodes.scoring.floor import score_bag
 from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
 from msg_adapters import array_to_image, image_to_array, make_header, stamp_to_ns
+from node_feeder import NodeProcesses, node_argv
 
 BAG = paths.bags_dir() / 'indoor1_natural'
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
@@ -48,20 +43,12 @@ def read_captures(bag: Path) -> list[tuple[int, object, object]]:
     return [(s, depth[s], fisheye[s]) for s in sorted(fisheye) if s in depth]
 
 
-class Graph:
+class Graph(NodeProcesses):
     """The two nodes under test (subprocesses) and a test node that feeds and watches them."""
 
     def __init__(self, rig_file: Path) -> None:
-        bin_dir = Path(sys.executable).parent
-        self.procs = {name: subprocess.Popen(
-            [str(bin_dir / name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
-             '-p', f'rig_file:={rig_file}'],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ)) for name in NODES}
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('floor_nodes_test_feeder', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}') for name in NODES},
+                         test_node='floor_nodes_test_feeder')
         self.pubs = {'depth': self.node.create_publisher(Image, topics.DEPTH_IMAGE, RELIABLE),
                      'fisheye': self.node.create_publisher(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
                      'raw': self.node.create_publisher(Image, topics.FISHEYE_IMAGE, RELIABLE)}
@@ -72,19 +59,6 @@ class Graph:
         sub(Image, topics.FLOOR_DEPTH_MASK, self.got['depth_mask'].append, RELIABLE)
         sub(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
 
-    def spin_until(self, predicate, timeout_s: float) -> bool:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if predicate():
-                return True
-            for name, proc in self.procs.items():
-                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
-            self.executor.spin_once(timeout_sec=0.05)
-        return predicate()
-
-    def stamps(self, key: str) -> list[int]:
-        return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
-
     def send(self, depth, fisheye) -> None:
         self.pubs['depth'].publish(depth)
         self.pubs['raw' if isinstance(fisheye, Image) else 'fisheye'].publish(fisheye)
@@ -94,18 +68,9 @@ class Graph:
         return self.spin_until(lambda: stamp in self.stamps('expanded'), timeout_s)
 
     def close(self) -> str:
-        logs = []
-        for name, proc in self.procs.items():
-            proc.terminate()
-            try:
-                out, _ = proc.communicate(timeout=10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                out, _ = proc.communicate()
-            logs.append(f'--- {name} (exit {proc.returncode})\n{out}')
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-        return '\n'.join(logs)
+        """Stop the nodes; their output with their exit codes."""
+        logs = super().close()
+        return '\n'.join(f'--- {name} (exit {proc.returncode})\n{logs[name]}' for name, proc in self.procs.items())
 
 
 def _diagnostic_messages(graph: Graph, node_name: str) -> list[str]:

@@ -34,6 +34,7 @@ from guidance_nodes.voice_command import NO_FLOOR_COMMAND
 from msg_adapters import (array_to_image, bgr_to_compressed, image_to_array, make_header, matrix_to_transform,
                           occupancy_to_grid, points_to_cloud, poses_to_pose_array, scan_to_ranges,
                           stamp_to_ns)
+from node_feeder import NodeFeeder, NodeProcesses, node_argv
 
 RIG = load_rig(paths.default_rig_file())
 MODEL = fisheye_model(RIG.fisheye)
@@ -77,21 +78,14 @@ def entry_point(name: str) -> str:
     return str(Path(sys.executable).parent / name)
 
 
-class Graph:
+class Graph(NodeProcesses):
     """The four nodes under test (subprocesses) and a test node that feeds and watches them."""
 
     def __init__(self, wav_dir: Path) -> None:
+        super().__init__({name: node_argv(name, *NODE_ARGS.get(name, ()),
+                                          *(['-p', f'wav_dir:={wav_dir}'] if name == 'speech' else []))
+                          for name in NODES}, test_node='free_space_test_feeder')
         self.wav_dir = wav_dir
-        self.procs = {name: subprocess.Popen(
-            [entry_point(name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
-             *NODE_ARGS.get(name, ()), *(['-p', f'wav_dir:={wav_dir}'] if name == 'speech' else [])],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-            for name in NODES}
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('free_space_test_feeder', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
         pub = self.node.create_publisher
         self.pubs = {
             'plane': pub(TransformStamped, topics.FLOOR_PLANE, RELIABLE),
@@ -110,14 +104,7 @@ class Graph:
         sub(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
 
     def spin_until(self, predicate, timeout_s: float = 30.0) -> bool:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if predicate():
-                return True
-            for name, proc in self.procs.items():
-                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
-            self.executor.spin_once(timeout_sec=0.05)
-        return predicate()
+        return super().spin_until(predicate, timeout_s)
 
     def wait_connected(self) -> None:
         ok = self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values())
@@ -159,22 +146,6 @@ class Graph:
             for st in d.status:
                 last[st.name] = f'{st.message} ' + ' '.join(f'{kv.key}={kv.value}' for kv in st.values)
         return last
-
-    def stamps(self, key: str) -> list[int]:
-        return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
-
-    def close(self) -> dict[str, str]:
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-        logs = {}
-        for name, proc in self.procs.items():
-            proc.terminate()
-            try:
-                logs[name] = proc.communicate(timeout=15)[0]
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                logs[name] = proc.communicate()[0]
-        return logs
 
 
 @pytest.fixture(scope='module')
@@ -296,9 +267,12 @@ def test_guidance_answers_a_malformed_grid_with_zeros_and_says_why(graph):
 
 
 def test_speech_without_espeak_says_so_once_and_stays_up():
-    # Its own name: the speech node of the module's graph may still be running.
+    # Its own name and namespace: the speech and overlay nodes of the module's graph may still be
+    # running, and the probe's publisher must count this node's subscription only (a count of theirs
+    # let the probe publish before this node had matched it: lost, 1 run in 3).
+    ns = '/speech_probe'
     proc = subprocess.Popen([entry_point('speech'), '--ros-args', '-r', '__node:=speech_without_espeak',
-                             '-p', 'executable:=no-such-espeak-ng'],
+                             '-r', f'__ns:={ns}', '-p', 'executable:=no-such-espeak-ng'],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
     context = rclpy.Context()
     rclpy.init(context=context)
@@ -306,7 +280,7 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
         node = rclpy.create_node('speech_probe', context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
-        pub = node.create_publisher(String, topics.GUIDANCE_COMMAND, RELIABLE)
+        pub = node.create_publisher(String, ns + topics.GUIDANCE_COMMAND, RELIABLE)
         diags: list = []
         node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diags.append, RELIABLE)
 
@@ -339,7 +313,6 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
 def test_free_space_scan_over_dds_follows_rep_117_in_each_case(tmp_path):
     """free_space on a rig whose fisheye sees 120 deg (the floor beside the wearer leaves its view), in a
     namespace of its own: the module's graph (its free_space on the default rig) is still running."""
-    from node_feeder import NodeFeeder
     data = rig_to_dict(RIG)
     data['fisheye']['fov_deg'] = 120.0
     rig_file = save_rig(rig_from_dict(data), tmp_path / 'rig.yaml')
