@@ -14,7 +14,9 @@ The replay subscribes to the topics that time the nodes (small ones where a node
 its big output) unless --tap-all subscribes to every output, as replay --record does.
 For 2 and 3 also each node's latency from its input's arrival to its output (all measured in this
 process as receive times of the stamped topics) with the node's own /diagnostics median, and its
-CPU share (utime + stime from /proc/<pid>/stat over the run, % of one core).
+CPU share (utime + stime from /proc/<pid>/stat over the run, % of one core), and the input frames
+its callbacks took over the graph's life (frames_in of its last /diagnostics): a sensor input that
+lost frames in transport shows fewer than were sent.
 The machine may be shared with other work: the figures say what it did during this run.
 """
 from __future__ import annotations
@@ -68,6 +70,7 @@ class TimingSink:
     def __init__(self):
         self.received: dict[str, dict[int, float]] = defaultdict(dict)
         self.diag_latency_ms: dict[str, float] = {}
+        self.frames_in: dict[str, int] = {}     # node -> input frames its callbacks took (its /diagnostics)
 
     def reset(self) -> None:
         """A new bag: its stamps may repeat another bag's."""
@@ -87,6 +90,7 @@ class TimingSink:
             values = {kv.key: kv.value for kv in status.values}
             try:
                 self.diag_latency_ms[status.hardware_id or status.name] = float(values['latency_ms'])
+                self.frames_in[status.hardware_id or status.name] = int(values['frames_in'])
             except (KeyError, ValueError):
                 pass
 
@@ -142,11 +146,13 @@ def _median_ms(values: list[float]) -> float:
 
 
 def print_nodes(sink: TimingSink, latencies: dict[str, tuple[list, list]], cpu: CpuMeter) -> None:
-    print(f'  {"node":16s} {"own ms":>8s} {"from input ms":>14s} {"diagnostics ms":>15s} {"CPU % core":>11s}')
+    print(f'  {"node":16s} {"own ms":>8s} {"from input ms":>14s} {"diagnostics ms":>15s} {"CPU % core":>11s} '
+          f'{"frames in":>10s}')
     for name in sorted(set(cpu.share) | set(latencies)):
         own, total = (_median_ms(v) for v in latencies.get(name, ([], [])))
         diag = next((v for k, v in sink.diag_latency_ms.items() if name in k), math.nan)
-        print(f'  {name:16s} {own:8.1f} {total:14.1f} {diag:15.1f} {cpu.share.get(name, math.nan):11.1f}')
+        taken = next((str(v) for k, v in sink.frames_in.items() if name in k), '-')
+        print(f'  {name:16s} {own:8.1f} {total:14.1f} {diag:15.1f} {cpu.share.get(name, math.nan):11.1f} {taken:>10s}')
     print(f'  {"all processes":16s} {"":8s} {"":14s} {"":15s} {float(np.nansum(list(cpu.share.values()))):11.1f}')
 
 
