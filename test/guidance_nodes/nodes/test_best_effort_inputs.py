@@ -59,14 +59,15 @@ def test_best_effort_depth_and_fisheye_publishers_are_answered_as_reliable_ones_
     stamps = [c.stamp_ns for c in captures[1:]]
     for key in OUTPUTS:   # every capture answered once per output
         assert sorted(best_effort[key]) == stamps, key
-    assert diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}'] == \
-        'best-effort subscription; publishers: 1 best-effort'
-    assert diag['floor_expansion: floor expansion'][f'input {topics.FISHEYE_IMAGE}'] == \
-        'best-effort subscription; publishers: 1 best-effort'
+    # 'publishers: 1 best-effort' (and a reliable one too while the discovery of an earlier test's
+    # process that was killed, not stopped, has not expired yet: its lease runs 20 s).
+    for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
+                          ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)):
+        said = diag[status][f'input {topic}']
+        assert said.startswith('best-effort subscription; publishers: ') and '1 best-effort' in said, said
     assert sum(int(m.any()) for m in best_effort['expanded'].values()) == len(stamps)   # floor in each
     reliable, diag = _feed(RELIABLE, captures)
-    assert diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}'] == \
-        'best-effort subscription; publishers: 1 reliable'
+    assert '1 reliable' in diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}']
     for key in OUTPUTS:   # the same answers, whichever QoS the frames came with
         for stamp in stamps:
             np.testing.assert_array_equal(best_effort[key][stamp], reliable[key][stamp], err_msg=f'{key} {stamp}')
