@@ -21,7 +21,7 @@ from guidance_nodes.drivers.reporting import DriverReporter
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.qos import CAPTURE_QOS
 from guidance_nodes.ros_support.runner import run_node
 from msg_adapters import array_to_image, camera_info_from_rig, make_header
 
@@ -39,8 +39,8 @@ class DepthBridge(Node):
         self.report = DriverReporter(self.health, self.get_logger())
         self.source = source or self.options.make_source(self.rig.depth)
         self.source.open()   # a DriverError here ends the node with one line (run_node)
-        self.image_pub = self.create_publisher(Image, topics.DEPTH_IMAGE, STREAM_QOS)
-        self.info_pub = self.create_publisher(CameraInfo, topics.DEPTH_INFO, STREAM_QOS)
+        self.image_pub = self.create_publisher(Image, topics.DEPTH_IMAGE, CAPTURE_QOS)
+        self.info_pub = self.create_publisher(CameraInfo, topics.DEPTH_INFO, CAPTURE_QOS)
         self.report.opened(self.source)
         self.capture = CaptureLoop(self.source, on_frame=self._publish, on_status=self.report.capture_status,
                                    policy=self.options.reconnect_policy(), name='depth-capture')

@@ -21,7 +21,7 @@ from guidance_nodes.drivers.reporting import DriverReporter
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.qos import CAPTURE_QOS
 from guidance_nodes.ros_support.runner import run_node
 from msg_adapters import array_to_image, bgr_to_compressed, camera_info_from_rig, make_header
 
@@ -41,8 +41,8 @@ class FisheyeDriver(Node):
         self.source.open()   # a DriverError here ends the node with one line (run_node)
         topic, kind = ((topics.FISHEYE_COMPRESSED, CompressedImage) if self.options.compressed
                        else (topics.FISHEYE_IMAGE, Image))
-        self.image_pub = self.create_publisher(kind, topic, STREAM_QOS)
-        self.info_pub = self.create_publisher(CameraInfo, topics.FISHEYE_INFO, STREAM_QOS)
+        self.image_pub = self.create_publisher(kind, topic, CAPTURE_QOS)
+        self.info_pub = self.create_publisher(CameraInfo, topics.FISHEYE_INFO, CAPTURE_QOS)
         self.report.opened(self.source)
         self.capture = CaptureLoop(self.source, on_frame=self._publish, on_status=self.report.capture_status,
                                    policy=self.options.reconnect_policy(), name='fisheye-capture')

@@ -8,7 +8,9 @@ STREAM_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryP
 # Inputs of the critical path (depth / fisheye -> floor_plane -> floor_expansion -> free_space): a
 # queue of 10 rides out a second of CPU contention at 15 Hz (the fisheye frame waits in DDS while
 # floor_expansion works on an earlier one) instead of losing captures at the reader; the side
-# branches keep STREAM_QOS and skip a backlog instead.
+# branches keep STREAM_QOS and skip a backlog instead. The drivers publish with it too: a reliable
+# writer keeping only 5 drops what a momentarily slow reader has not yet acknowledged (a consumer
+# process at load 14 got 3 of 7 depth frames).
 CAPTURE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          depth=10, durability=DurabilityPolicy.VOLATILE)
 
