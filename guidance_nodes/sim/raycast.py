@@ -269,12 +269,18 @@ def _floor_hit(scene: Scene, rays: _Rays, t_limit: np.ndarray):
     """Distances to the floor (inf where missed), and the floor's normal at the hits."""
     oz = rays.o[2]
     dz = rays.d[2]
+    n = rays.n
+    if scene.ground_steps is not None:   # treads and risers instead of the plane
+        t, normal = scene.ground_steps.hit(rays.o, rays.d)
+        t = np.broadcast_to(t, (n,)).copy()
+        normal = np.broadcast_to(normal, (n, 3)).copy()
+        t[t > np.float32(scene.max_distance_m)] = np.inf
+        return t, normal
     down = dz < -1e-6
     with np.errstate(divide='ignore', invalid='ignore'):
         t = np.where(down, -oz / np.where(down, dz, np.float32(-1)), np.float32(np.inf)).astype(np.float32)
     t[t <= _EPS_M] = np.inf
     t[t > np.float32(scene.max_distance_m)] = np.inf
-    n = rays.n
     normal = np.zeros((n, 3), np.float32)
     normal[:, 2] = 1
     hf = scene.height_field

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from guidance_nodes.sim.ground_steps import GroundSteps
+
 # A solid whose lowest point is below this height blocks a walking person: the floor under
 # its footprint is not walkable (a table top at 0.75 m does, a ceiling lamp at 2.3 m does not).
 BLOCKING_BELOW_M = 1.9
@@ -265,6 +267,8 @@ class Scene:
     outdoor: bool = False
     max_distance_m: float = 60.0  # floor and sky beyond this are not rendered
     depth_speckle: float = 0.003  # share of random structured-light dropouts
+    ground_steps: GroundSteps | None = None   # the ground steps down beyond an edge (ground_steps.py)
+    depth_reach_m: float = 0.0    # depth returns up to this are kept past the rig's max_range (0: cut there)
 
     def blocking_solids(self) -> tuple[Solid, ...]:
         """Solids low enough to block a walker: their footprints are not walkable floor."""

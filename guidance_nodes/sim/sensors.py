@@ -370,7 +370,9 @@ def render_depth(scene: Scene, T_world_depth: np.ndarray, rig: Rig, *,
     with np.errstate(divide='ignore', invalid='ignore'):
         z_meas = f * b / disparity_q
     drop = drop_img | _edge_dropouts(z_true, rng)
-    drop |= ~np.isfinite(z_meas) | (z_meas < intr.min_range) | (z_meas > intr.max_range)
+    # An Xtion returns depth past the rig's max_range (where the floor stage stops trusting it);
+    # a scene with depth_reach_m keeps those returns, as the drop cases do.
+    drop |= ~np.isfinite(z_meas) | (z_meas < intr.min_range) | (z_meas > max(intr.max_range, scene.depth_reach_m))
     units = np.where(drop, 0, np.rint(z_meas / intr.depth_scale))
     depth_units = np.clip(units, 0, 65535).astype(np.uint16)
     return DepthFrame(depth_units=depth_units, z_true_m=z_true, hits=hits, pixels_vu=(vv, uu))

@@ -2,7 +2,9 @@
 
 Choices (the contract leaves them open):
 - Walkable floor = a fisheye pixel whose ray first hits the floor at a point outside the
-  footprint of every solid low enough to block a walker (under a table is not walkable).
+  footprint of every solid low enough to block a walker (under a table is not walkable), and
+  on the wearer's level: where the ground steps down (Scene.ground_steps: a dock, a kerb,
+  stairs going down) everything from the first edge on is not walkable from here.
 - The true plane is the world's z = 0 (the mean level of irregular terrain) in the depth frame;
   user_footprint is floor_frame.footprint_transform of it.
 - Sectors are what a perfect perception would report: a user_footprint cell is free when its
@@ -51,7 +53,14 @@ def walkable_xy(scene: Scene, xy: np.ndarray) -> np.ndarray:
         elif isinstance(s, Cylinder):
             d = xy - np.asarray(s.centre_xy, np.float32)
             free &= (d * d).sum(axis=1) > s.radius_m ** 2
-    return free
+    return free & ~_below_the_edge(scene, xy)
+
+
+def _below_the_edge(scene: Scene, xy: np.ndarray) -> np.ndarray:
+    """True where the ground has stepped down (ground_steps): lower ground is not walkable from z = 0."""
+    if scene.ground_steps is None:
+        return np.zeros(len(xy), bool)
+    return scene.ground_steps.beyond(xy)
 
 
 class WalkableMap:
@@ -101,7 +110,7 @@ class WalkableMap:
         near[ok] = self.edge[i[ok], j[ok]]
         if near.any():
             free[near] = walkable_xy(self.scene, xy[near])
-        return free
+        return free & ~_below_the_edge(self.scene, xy)
 
 
 def floor_mask(scene: Scene, hits: Hits, pixels_vu: tuple[np.ndarray, np.ndarray],
@@ -182,6 +191,8 @@ def _floor_points(scene: Scene, T_world_footprint: np.ndarray, x_m: np.ndarray, 
     points = transform_points(T_world_footprint, np.stack([x_m, y_m, np.zeros(len(x_m))], axis=1))
     if scene.height_field is not None:
         points[:, 2] = scene.height_field.height(points[:, :2])
+    if scene.ground_steps is not None:
+        points[:, 2] = scene.ground_steps.height(points[:, :2])
     return points
 
 
