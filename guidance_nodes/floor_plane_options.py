@@ -1,7 +1,7 @@
-"""Options of stage 1 (floor_plane): the mount prior, the plane search and classification, the tracker.
+"""Options of stage 1 (floor_plane): the mount prior, the plane search and classification, the tracker, drops.
 
 The one source of their defaults, descriptions and ranges (guidance_nodes.options); the
-floor_plane node declares them as its parameters `mount.*`, `plane.*` and `tracker.*`.
+floor_plane node declares them as its parameters `mount.*`, `plane.*`, `tracker.*` and `drops.*`.
 """
 from __future__ import annotations
 
@@ -98,12 +98,37 @@ class TrackerOptions:
 
 
 @dataclass(frozen=True)
+class DropOptions:
+    """Where the floor drops away (floor_drops.find_drops): returns below the plane past an edge."""
+
+    enabled: bool = option(True, 'look for drop edges (stairs down, kerbs, platform edges) in depth')
+    stride_px: int = option(4, 'depth pixels looked at: every n-th', low=1, high=32)
+    below_min_m: float = option(0.08, 'a return this far below the floor plane (plus below_per_m2 * z^2) '
+                                      'is a view past an edge (m)', low=0.01, high=2.0)
+    below_per_m2: float = option(0.004, '... the growth of that margin with the depth z (1/m)', low=0.0, high=0.1)
+    reach_m: float = option(8.0, "returns up to this depth count as evidence, past the rig's max_range: a ray "
+                                 'that went on far past where the floor would be (m)', low=0.5, high=50.0)
+    min_returns: int = option(3, 'returns from below that make an edge in one bearing bin (0.5 deg)', low=1,
+                              high=1000)
+    min_width_deg: float = option(2.0, 'an edge must span this many degrees of bearing', low=0.5, high=90.0)
+    floor_band_m: float = option(0.05, 'floor inliers (for where the floor ends) lie this close to the plane (m)',
+                                 low=0.005, high=0.5)
+    gap_m: float = option(0.3, 'the edge is the last floor inlier before the first crossing, at most this '
+                               'much nearer (m)', low=0.0, high=5.0)
+    line_rms_m: float = option(0.06, 'a seen edge this straight (RMS off its line) is extended along it (m)',
+                               low=0.0, high=1.0)
+    extend_max_m: float = option(20.0, 'the extended edge reaches this far at most (m; 0: not extended)',
+                                 low=0.0, high=100.0)
+
+
+@dataclass(frozen=True)
 class FloorOptions:
     """Everything stage 1 is tuned by."""
 
     mount: MountPrior = group(MountPrior)
     plane: PlaneOptions = group(PlaneOptions)
     tracker: TrackerOptions = group(TrackerOptions)
+    drops: DropOptions = group(DropOptions)
 
 
-__all__ = ['FloorOptions', 'MountPrior', 'PlaneOptions', 'RIG_RANGES', 'TrackerOptions']
+__all__ = ['DropOptions', 'FloorOptions', 'MountPrior', 'PlaneOptions', 'RIG_RANGES', 'TrackerOptions']

@@ -16,6 +16,8 @@ Depth obstacle points, projected vertically onto the floor, are occupied over an
 The wearer's own legs hide the floor right around their feet from the chest-worn fisheye; cells
 whose line of sight crosses a box standing for the legs (FreeSpaceOptions.wearer_*) are floor
 the wearer stands on, and count as free when any floor is seen at all.
+Where the floor drops away (floor_drops.DropEdge: stairs down, a kerb, a platform edge) the first
+cells past the edge are occupied, as a wall's foot, and nothing beyond it is free (unknown).
 """
 from __future__ import annotations
 
@@ -28,6 +30,7 @@ import numpy as np
 
 from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.errors import GuidanceError
+from guidance_nodes.floor_drops import DropEdge
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.geometry.projection_table import look_up, ray_table, table_coordinates
 from guidance_nodes.options import option
@@ -198,8 +201,11 @@ def prepare_tables(model: CameraModel, spec: GridSpec, *, options: FreeSpaceOpti
 
 def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fisheye_depth: np.ndarray,
                        model: CameraModel, obstacle_points: np.ndarray | None, spec: GridSpec, *,
-                       options: FreeSpaceOptions = FreeSpaceOptions()) -> FreeSpaceResult:
-    """The occupancy grid and scan of one capture; degenerate (all unknown, scan 0) with a reason."""
+                       options: FreeSpaceOptions = FreeSpaceOptions(),
+                       drops: DropEdge | None = None) -> FreeSpaceResult:
+    """The occupancy grid and scan of one capture; degenerate (all unknown, scan 0) with a reason.
+
+    drops: where the floor drops away (user_footprint of this plane): occupied along it, not free past it."""
     shape = spec.shape
     unknown = np.full(shape, UNKNOWN, dtype=np.int8)
     if plane is None:
@@ -225,6 +231,7 @@ def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fishe
     cells[free] = FREE
     cells[not_floor & near_free] = OCCUPIED
     _mark_depth_obstacles(cells, obstacle_points, invert_transform(T_depth_footprint), spec, options)
+    _mark_drop_edge(cells, drops, spec)
     if not free.any():
         return FreeSpaceResult(cells, np.zeros(SCAN_BEAMS, np.float32), 'no floor seen in the expanded mask')
     return FreeSpaceResult(cells, free_space_scan(cells, spec, start_m=options.scan_start_m))
@@ -250,6 +257,25 @@ def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
         k = 2 * options.obstacle_inflate_cells + 1
         hit = cv2.dilate(hit, np.ones((k, k), np.uint8))
     cells[hit.astype(bool)] = OCCUPIED
+
+
+@functools.lru_cache(maxsize=4)
+def _cell_centres_xy(spec: GridSpec) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) of every cell centre, (H, W) float32 each."""
+    x, y = spec.cell_centres()
+    gx, gy = np.meshgrid(x.astype(np.float32), y.astype(np.float32))
+    return gx, gy
+
+
+def _mark_drop_edge(cells: np.ndarray, drops: DropEdge | None, spec: GridSpec) -> None:
+    """In place on our own grid: cells past a drop edge are not free; the first ones past it are occupied."""
+    if drops is None or not drops.any:
+        return
+    past = drops.beyond(*_cell_centres_xy(spec))
+    # The edge itself: past cells next to cells before it (a wall's foot; the scan's ray ends there).
+    edge = past & cv2.dilate((~past).view(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    cells[past & (cells == FREE)] = UNKNOWN
+    cells[edge] = OCCUPIED
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,8 @@ FLOOR_DEPTH_MASK = '/floor/depth_mask'
 FLOOR_POINTS = '/floor/points'
 OBSTACLE_POINTS = '/obstacles/points'
 FLOOR_EXPANDED_MASK = '/floor/expanded_mask'
+# Internal (not in the contract): where the floor drops away, floor_plane -> floor_expansion, free_space.
+FLOOR_DROPS = '/floor/drops'
 FREE_SPACE_SCAN = '/free_space/scan'
 FREE_SPACE_GRID = '/free_space/grid'
 DOOR_POSES = '/doors/poses'

@@ -1,4 +1,8 @@
-"""What the depth camera tells stage 2, on the working grid: the seed, obstacles, the hidden floor, A1."""
+"""What the depth camera tells stage 2, on the working grid: the seed, obstacles, the hidden floor, A1.
+
+The hidden floor includes what lies past a drop edge (floor_drops: stairs down, a kerb, a platform
+edge): the fisheye sees the lower level in the floor's colour, but it is not floor from here.
+"""
 from __future__ import annotations
 
 import math
@@ -9,6 +13,7 @@ import cv2
 import numpy as np
 
 from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.floor_drops import DropEdge
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
 from guidance_nodes.floor_expansion.working_grid import WorkingGrid, to_working_pixels
 from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel
@@ -35,7 +40,7 @@ class DepthEvidence:
     plane: FloorPlane                   # depth frame
     seeds: np.ndarray                   # (h, w) bool: the depth floor seen by the fisheye
     seen: np.ndarray                    # (h, w) bool: obstacles seen
-    hidden: np.ndarray                  # (h, w) bool: floor under obstacles and the wearer's body
+    hidden: np.ndarray                  # (h, w) bool: floor under obstacles, the wearer's body, past a drop
     a1_m2: float                        # floor area from depth alone
     seed_ms: float = 0.0
 
@@ -162,11 +167,31 @@ def wearer_body(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, *, radius_m:
     return cv2.resize(small, (w, h), interpolation=cv2.INTER_NEAREST).astype(bool)
 
 
+def past_drop(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, drops: DropEdge | None) -> np.ndarray:
+    """Working pixels whose ray meets the floor plane at or past a drop edge (user_footprint bearings).
+
+    The ray goes over the edge and on to the lower level, which is not walkable from here; a pixel
+    that sees something standing before the edge is cut too, and it is no floor anyway.
+    """
+    out = np.zeros(grid.shape, bool)
+    if drops is None or not drops.any:
+        return out
+    R, o = T_footprint_fisheye[:3, :3].astype(np.float32), T_footprint_fisheye[:3, 3].astype(np.float32)
+    x, y, z = grid.rays
+    dz = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z          # the ray's vertical component in user_footprint
+    down = grid.valid & (dz < -GRAZING_COS)
+    t = o[2] / -dz[down]
+    fx = o[0] + t * (R[0, 0] * x[down] + R[0, 1] * y[down] + R[0, 2] * z[down])
+    fy = o[1] + t * (R[1, 0] * x[down] + R[1, 1] * y[down] + R[1, 2] * z[down])
+    out[down] = drops.beyond(fx, fy)
+    return out
+
+
 def depth_evidence(plane: FloorPlane | None, depth_mask: np.ndarray | None, obstacle_points: np.ndarray | None,
                    *, rig: Rig, depth: PinholeModel, model: CameraModel, grid: WorkingGrid,
-                   options: ExpansionOptions) -> DepthEvidence | Failure:
-    """The depth outputs (plane, floor mask, obstacle points; depth frame) on the working grid, or why
-    they are no use."""
+                   options: ExpansionOptions, drops: DropEdge | None = None) -> DepthEvidence | Failure:
+    """The depth outputs (plane, floor mask, obstacle points; depth frame; the drop edge) on the working
+    grid, or why they are no use."""
     if plane is None:
         return Failure(Reason.NO_PLANE, 'no floor plane for this capture')
     depth_shape = (depth.height, depth.width)
@@ -182,10 +207,11 @@ def depth_evidence(plane: FloorPlane | None, depth_mask: np.ndarray | None, obst
                                  min_height_m=nf.obstacle_min_height_m)
     T_footprint_fisheye = invert_transform(rig.T_fisheye_depth @ footprint_transform(plane))
     body = wearer_body(grid, T_footprint_fisheye, radius_m=nf.body_radius_m, offset_m=nf.body_offset_m)
-    hidden = under | body
+    hidden = under | body | past_drop(grid, T_footprint_fisheye, drops)
     seeds &= ~(seen | hidden)
     return DepthEvidence(plane=plane, seeds=seeds, seen=seen, hidden=hidden, a1_m2=a1,
                          seed_ms=(time.perf_counter() - t0) * 1e3)
 
 
-__all__ = ['DepthEvidence', 'depth_evidence', 'depth_floor_points', 'obstacle_masks', 'seed_mask', 'wearer_body']
+__all__ = ['DepthEvidence', 'depth_evidence', 'depth_floor_points', 'obstacle_masks', 'past_drop', 'seed_mask',
+           'wearer_body']

@@ -14,6 +14,7 @@ from typing import Callable
 import numpy as np
 
 from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.floor_drops import DropEdge
 from guidance_nodes.floor_expansion.border_band import join_border_band
 from guidance_nodes.floor_expansion.border_completion import complete_far_border
 from guidance_nodes.floor_expansion.depth_evidence import DepthEvidence, depth_evidence
@@ -101,20 +102,21 @@ class FloorExpander:
         return self._maker.make(bgr)
 
     def depth_evidence(self, plane: FloorPlane | None, depth_mask: np.ndarray | None, *,
-                       obstacle_points: np.ndarray | None = None) -> DepthEvidence | Failure:
-        """The depth half of expand() (plane, mask, obstacle points in the depth frame), or why they
-        are no use. A node computes it while the superpixels are made."""
+                       obstacle_points: np.ndarray | None = None,
+                       drops: DropEdge | None = None) -> DepthEvidence | Failure:
+        """The depth half of expand() (plane, mask, obstacle points in the depth frame, the drop edge), or
+        why they are no use. A node computes it while the superpixels are made."""
         return depth_evidence(plane, depth_mask, obstacle_points, rig=self.rig, depth=self.depth, model=self.model,
-                              grid=self.grid, options=self.options)
+                              grid=self.grid, options=self.options, drops=drops)
 
     def expand(self, image: np.ndarray | Superpixels, plane: FloorPlane | None, depth_mask: np.ndarray | None,
-               *, obstacle_points: np.ndarray | None = None) -> ExpansionResult:
+               *, obstacle_points: np.ndarray | None = None, drops: DropEdge | None = None) -> ExpansionResult:
         """image: the fisheye BGR image or prepare()'s superpixels of it; plane and obstacle_points in the
-        depth frame; depth_mask the depth floor mask."""
+        depth frame; depth_mask the depth floor mask; drops where the floor drops away (nothing past it grows)."""
         failure = None if isinstance(image, Superpixels) else self._image_failure(image)
         if failure:
             return self._no_floor(failure)
-        evidence = self.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
+        evidence = self.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points, drops=drops)
         if isinstance(evidence, Failure):
             return self._no_floor(evidence)
         return self.expand_from(image if isinstance(image, Superpixels) else self._maker.make(image), evidence)

@@ -36,6 +36,7 @@ OUTPUT_TYPES = {
     topics.FLOOR_POINTS: 'sensor_msgs/msg/PointCloud2',
     topics.OBSTACLE_POINTS: 'sensor_msgs/msg/PointCloud2',
     topics.FLOOR_EXPANDED_MASK: 'sensor_msgs/msg/Image',
+    topics.FLOOR_DROPS: 'sensor_msgs/msg/LaserScan',   # internal, recorded for replays and scoring
     topics.FREE_SPACE_SCAN: 'sensor_msgs/msg/LaserScan',
     topics.FREE_SPACE_GRID: 'nav_msgs/msg/OccupancyGrid',
     topics.DOOR_POSES: 'geometry_msgs/msg/PoseArray',

@@ -1,10 +1,12 @@
-"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points) -> /floor/expanded_mask.
+"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points, /floor/drops)
+-> /floor/expanded_mask.
 
 Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
 zero without a plane. Its superpixels are computed as soon as it arrives, while floor_plane is
 still working on the capture's depth frame. The depth outputs pair by stamp (CapturePairing):
 exact, else the nearest within pair_tolerance_s once no closer one can come; a frame waits at
-most input_wait_s for them.
+most input_wait_s for them. /floor/drops (internal, floor_plane's drop edge) is waited for while
+something publishes it: nothing past a drop edge is grown.
 """
 from __future__ import annotations
 
@@ -16,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
-from sensor_msgs.msg import CompressedImage, Image, PointCloud2
+from sensor_msgs.msg import CompressedImage, Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.drop_message import scan_to_drops
 from guidance_nodes.floor_expansion.expander import ExpansionResult, FloorExpander
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
 from guidance_nodes.floor_expansion.superpixels import Superpixels
@@ -76,10 +79,11 @@ class FloorExpansionNode(Node):
         # frame (settled), the plane and the obstacle points at the mask's stamp.
         depth_outputs = (Input('mask', CAPTURE_CACHE_FRAMES, settle=True),
                          Input('plane', CAPTURE_CACHE_FRAMES, via='mask'),
-                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
+                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'),
+                         Input('drops', CAPTURE_CACHE_FRAMES, via='mask'))
         self.pairing: CapturePairing[_Frame] = CapturePairing(
             depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
-            needs=_needs)
+            needs=self._needs)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
@@ -93,6 +97,7 @@ class FloorExpansionNode(Node):
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
         self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
         self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
+        self.create_subscription(LaserScan, topics.FLOOR_DROPS, self._on_drops, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _options_changed(self, options: ExpansionOptions) -> None:
@@ -116,6 +121,14 @@ class FloorExpansionNode(Node):
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
         self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
+
+    def _on_drops(self, msg: LaserScan) -> None:
+        self._store('drops', msg, '/floor/drops', scan_to_drops)
+
+    def _needs(self, frame: _Frame, matches) -> tuple[str, ...]:
+        """_needs, and the drop edge of a mask with floor while something publishes /floor/drops."""
+        needed = _needs(frame, matches)
+        return needed + ('drops',) if 'plane' in needed and self.count_publishers(topics.FLOOR_DROPS) else needed
 
     def _store(self, name: str, msg, topic: str, decode) -> None:
         try:
@@ -153,8 +166,9 @@ class FloorExpansionNode(Node):
         frame, depth_mask = answer.capture, answer.get('mask')
         has_floor = depth_mask is not None and depth_mask.any()   # a mask without floor needs no plane
         plane, obstacle_points = (answer.get('plane'), answer.get('obstacles')) if has_floor else (None, None)
+        drops = answer.get('drops') if has_floor else None
         try:
-            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
+            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points, drops=drops)
             prepared, problem = frame.made.result()   # waits for the superpixel worker
             if problem:
                 self.health.reject(f'bad fisheye image: {problem}')

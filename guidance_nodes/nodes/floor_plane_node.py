@@ -1,4 +1,5 @@
-"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points, /tf.
+"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points, /tf,
+/floor/drops (internal: where the floor drops away, floor_drops).
 
 It also holds the rig's tf tree: the extrinsics on /tf_static (latched, once at start) and, per
 capture with a floor, the /floor/plane transform on /tf too (guidance_nodes.tf_frames).
@@ -6,7 +7,7 @@ capture with a floor, the /floor/plane transform on /tf too (guidance_nodes.tf_f
 Every depth frame yields one mask and two clouds stamped by it (all zero / empty when there is
 no floor or the frame is bad); the plane is published, before them, only when the mask has
 inliers. Why there is no floor shows on /diagnostics. Parameters: rig_file and FloorOptions
-(mount.*, plane.*, tracker.*; a change rebuilds the estimator).
+(mount.*, plane.*, tracker.*, drops.*; a change rebuilds the estimator).
 """
 from __future__ import annotations
 
@@ -16,10 +17,12 @@ import time
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
-from sensor_msgs.msg import Image, PointCloud2
+from sensor_msgs.msg import Image, LaserScan, PointCloud2
 from tf2_msgs.msg import TFMessage
 
 from guidance_nodes import paths, topics
+from guidance_nodes.drop_message import drops_to_scan
+from guidance_nodes.floor_drops import DropEdge, find_drops
 from guidance_nodes.floor_plane import FloorEstimator
 from guidance_nodes.floor_plane_options import RIG_RANGES, FloorOptions, PlaneOptions
 from guidance_nodes.geometry.camera_models import depth_model
@@ -50,6 +53,7 @@ class FloorPlaneNode(Node):
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
         self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
         self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
+        self.drops_pub = self.create_publisher(LaserScan, topics.FLOOR_DROPS, STREAM_QOS)
         self.tf_pub = self.create_publisher(TFMessage, topics.TF, TF_QOS)
         self.tf_static_pub = self.create_publisher(TFMessage, topics.TF_STATIC, LATCHED_QOS)
         self.tf_static_pub.publish(tf_message([rig_static_transform(self.rig, self.get_clock().now().nanoseconds)]))
@@ -57,6 +61,17 @@ class FloorPlaneNode(Node):
 
     def _use(self, options: FloorOptions) -> None:
         self.estimator = FloorEstimator.from_options(self.model, options)
+        self.drop_options = options.drops
+
+    def _drops(self, depth_m: np.ndarray, plane) -> DropEdge | None:
+        """Where the floor drops away under this frame's plane (None without a plane)."""
+        if plane is None:
+            return None
+        edge = find_drops(depth_m, self.model, plane, options=self.drop_options,
+                          min_range_m=self.rig.depth.min_range, max_range_m=self.rig.depth.max_range)
+        self.health.set_value('drop_ahead_m', f'{float(edge.ranges_m[edge.seen].min()):.2f}' if edge.seen.any()
+                              else 'none')
+        return edge
 
     def _on_depth(self, msg: Image) -> None:
         arrived = time.monotonic()
@@ -70,7 +85,7 @@ class FloorPlaneNode(Node):
         except MessageError as err:
             self.health.reject(f'bad /depth/image_raw: {err}')
             empty = np.zeros((0, 3), np.float32)
-            self._publish(stamp, None, np.zeros(shape, bool), empty, empty, arrived)
+            self._publish(stamp, None, np.zeros(shape, bool), empty, empty, None, arrived)
             return
         result = self.estimator.process(depth_m, stamp)
         if result.plane is None:
@@ -79,11 +94,12 @@ class FloorPlaneNode(Node):
             self.health.set_status('ok', 'floor found' if not result.reason else result.reason)
             self.health.set_value('plane_height_m', f'{result.plane.height_m:.3f}')
         self.health.set_value('plane_status', result.status)
+        drops = self._drops(depth_m, result.plane if result.floor_mask.any() else None)
         self._publish(stamp, result.plane, result.floor_mask, result.floor_points, result.obstacle_points,
-                      arrived)
+                      drops, arrived)
 
     def _publish(self, stamp: int, plane, mask: np.ndarray, floor_points: np.ndarray,
-                 obstacle_points: np.ndarray, arrived: float) -> None:
+                 obstacle_points: np.ndarray, drops: DropEdge | None, arrived: float) -> None:
         header = make_header(stamp, topics.DEPTH_FRAME)
         if plane is not None and mask.any():
             floor = floor_plane_to_transform(plane, header, topics.FOOTPRINT_FRAME)
@@ -93,6 +109,7 @@ class FloorPlaneNode(Node):
         if self.floor_pub.get_subscription_count():   # no reader in the graph: build it only for one
             self.floor_pub.publish(points_to_cloud(floor_points, header))
         self.obstacle_pub.publish(points_to_cloud(obstacle_points, header))
+        self.drops_pub.publish(drops_to_scan(drops, stamp))
         self.health.frame_out(time.monotonic() - arrived)
 
 

@@ -1,8 +1,10 @@
-"""free_space: /floor/expanded_mask + /floor/plane + /obstacles/points -> /free_space/grid, /free_space/scan.
+"""free_space: /floor/expanded_mask + /floor/plane + /obstacles/points (+ /floor/drops) -> /free_space/grid,
+/free_space/scan.
 
 Every expanded mask yields one grid (latched, as map_server) and one scan stamped by it. The
 plane and the obstacle points are paired by stamp (exact, else nearest within
-pair_tolerance_s); a mask with floor waits up to input_wait_s for them, then goes without.
+pair_tolerance_s); a mask with floor waits up to input_wait_s for them, then goes without. The
+drop edge (internal /floor/drops, at the plane's stamp) is waited for while something publishes it.
 Parameters: wiring (read-only) and GridSpec (grid.*) and FreeSpaceOptions (a change applies
 from the next mask).
 """
@@ -19,6 +21,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.drop_message import scan_to_drops
 from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
                                        FreeSpaceOptions, GridSpec, compute_free_space, prepare_tables)
 from guidance_nodes.geometry.camera_models import fisheye_model
@@ -53,11 +56,13 @@ class FreeSpaceNode(Node):
         self._outside = False   # the grid is outside the contract's
         self._use_grid(self.spec)
         self.pairing: CapturePairing[np.ndarray | None] = CapturePairing(
-            (Input('plane', CAPTURE_CACHE_FRAMES), Input('obstacles', CAPTURE_CACHE_FRAMES)),
-            tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s, needs=_needs)
+            (Input('plane', CAPTURE_CACHE_FRAMES), Input('obstacles', CAPTURE_CACHE_FRAMES),
+             Input('drops', CAPTURE_CACHE_FRAMES, via='plane')),
+            tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s, needs=self._needs)
         self.grid_pub = self.create_publisher(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED_QOS)
         self.scan_pub = self.create_publisher(LaserScan, topics.FREE_SPACE_SCAN, STREAM_QOS)
         self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, CAPTURE_QOS)
+        self.create_subscription(LaserScan, topics.FLOOR_DROPS, self._on_drops, CAPTURE_QOS)
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
         self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
@@ -90,6 +95,19 @@ class FreeSpaceNode(Node):
             self.health.reject(f'bad /obstacles/points: {err}')
         self._flush()
 
+    def _on_drops(self, msg: LaserScan) -> None:
+        """floor_plane's drop edge (internal /floor/drops): the grid is occupied along it, unknown past it."""
+        try:
+            self.pairing.put('drops', stamp_to_ns(msg.header.stamp), scan_to_drops(msg))
+        except MessageError as err:
+            self.health.reject(f'bad /floor/drops: {err}')
+        self._flush()
+
+    def _needs(self, mask: np.ndarray | None, matches) -> tuple[str, ...]:
+        """_needs, and the drop edge of a mask with floor while something publishes /floor/drops."""
+        needed = _needs(mask, matches)
+        return needed + ('drops',) if needed and self.count_publishers(topics.FLOOR_DROPS) else needed
+
     def _on_mask(self, msg: Image) -> None:
         self.health.frame_in()
         stamp = stamp_to_ns(msg.header.stamp)
@@ -120,7 +138,7 @@ class FreeSpaceNode(Node):
                                                answer.get('obstacles'))
         mask = np.zeros((self.model.height, self.model.width), np.uint8) if mask is None else mask
         result = compute_free_space(mask, plane, self.rig.T_fisheye_depth, self.model, obstacle_points,
-                                    self.spec, options=self.options)
+                                    self.spec, options=self.options, drops=answer.get('drops'))
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
         self.grid_pub.publish(grid_to_occupancy(result.cells, self.spec.resolution_m, self.spec.origin_xy, header))
         self.scan_pub.publish(ranges_to_scan(result.scan_m, math.radians(SCAN_ANGLE_MIN_DEG),

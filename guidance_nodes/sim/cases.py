@@ -498,9 +498,9 @@ CASES: dict[str, Case] = {c.name: c for c in (
          'it was rendered with (guidance_sim.rendered_extrinsics in metadata.yaml)', seed=401,
          build=_calibration_room,
          extrinsics_offset=ExtrinsicsOffset(rotation_deg=(3.0, -3.2, 2.4), translation_m=(0.03, 0.024, -0.032))),
-    Case('drop1_loading_dock', 'a drop: a loading dock ending 2.3-3.2 m ahead in a 0.8 m drop to a yard of the same '
+    Case('drop1_loading_dock', 'a drop: a loading dock ending 2.1-2.8 m ahead in a 0.8 m drop to a yard of the same '
          'concrete, no railing (issue 16, point 10)', seed=501, build=drop_cases.loading_dock),
-    Case('drop2_stairs_down', 'a drop: stairs going down 2.5-3.4 m ahead in a hall of the same tiles, between '
+    Case('drop2_stairs_down', 'a drop: stairs going down 2.2-3.0 m ahead in a hall of the same tiles, between '
          'the stairwell\'s walls', seed=502, build=drop_cases.stairs_down),
     Case('drop3_kerb', 'a drop: a 0.15 m kerb to a road of the same paving, met 30 deg off its normal',
          seed=503, build=drop_cases.kerb),

@@ -1,6 +1,6 @@
 """Cases where the floor drops away ahead (issue 16, point 10), registered in sim.cases.CASES.
 
-Each floor ends 2.3-3.4 m ahead of the wearer in an edge to lower ground of the same colour, with
+Each floor ends 2.1-3.3 m ahead of the wearer in an edge to lower ground of the same colour, with
 no railing: a loading dock (0.8 m down to a yard of the same concrete), stairs going down (0.17 m
 risers between the walls of a stairwell), a kerb (0.15 m down to a road of the same paving, met at
 an angle). The ground is Scene.ground_steps; the truth takes everything from the first edge on as
@@ -67,7 +67,7 @@ def loading_dock(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b.add([Cylinder((11.0 + dx, -4.5 + dy), 0.5, -0.8, 0.3, P.CHAIR_BLACK, 'wheel')
            for dx in (-2.5, 2.5) for dy in (-1.0, 1.0)])
     b.wall((22.0, -15.0), (22.0, 15.0), material=P.STONE_WALL, height_m=2.0, thickness_m=0.3)
-    return b.build(), walk_to_edge((3.2, 2.3), lateral_m=float(rng.uniform(-0.2, 0.2)))
+    return b.build(), walk_to_edge((2.8, 2.1), lateral_m=float(rng.uniform(-0.2, 0.2)))
 
 
 def stairs_down(rng: np.random.Generator) -> tuple[Scene, Walk]:
@@ -87,7 +87,7 @@ def stairs_down(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b.ceiling(-6.0, -1.3, 0.0, 1.3, z_m=h, material=P.CEILING)
     b.ceiling(0.0, -1.3, 8.5, 1.3, z_m=h + 0.4, material=P.CEILING)
     b.box((-3.0, 1.0), (0.5, 0.4, 0.45), material=P.BENCH_WOOD, kind='bench')
-    return b.build(), walk_to_edge((3.4, 2.5), lateral_m=float(rng.uniform(-0.15, 0.15)))
+    return b.build(), walk_to_edge((3.0, 2.2), lateral_m=float(rng.uniform(-0.15, 0.15)))
 
 
 def kerb(rng: np.random.Generator) -> tuple[Scene, Walk]:
