@@ -31,6 +31,7 @@ from guidance_nodes import paths, topics   # noqa: E402
 from guidance_nodes.bag_reading import bag_info, messages   # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
+from guidance_nodes.floor_drops import DropEdge, find_drops   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402
 from guidance_nodes.scoring.floor import TABLE_HEADER, aggregate, as_mask, score_frame, table_row   # noqa: E402
@@ -82,9 +83,10 @@ def error_picture(bgr: np.ndarray, mask: np.ndarray, truth: np.ndarray) -> np.nd
 def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | None,
              pictures: Path | None = None) -> None:
     """One pass over a bag: stage 1 on every depth frame, stage 2 on every fisheye frame."""
-    estimator = FloorEstimator(depth_model(frames.rig.depth))
+    model = depth_model(frames.rig.depth)
+    estimator = FloorEstimator(model)
     expander = FloorExpander(frames.rig)
-    results = StampCache[FloorResult](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
+    results = StampCache[tuple[FloorResult, DropEdge]](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
     events = sorted([(s, 0) for s in frames.depth] + [(s, 1) for s in frames.fisheye])
     for stamp, kind in events:
         if kind == 0:
@@ -94,14 +96,18 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
             timings['floor_plane (cpu)'].append((time.process_time() - c0) * 1e3)
             for stage, ms in result.timings_ms.items():
                 timings[f'  plane.{stage}'].append(ms)
-            results.put(stamp, result)
+            t0 = time.perf_counter()   # the drop edge: the floor_plane node runs it after the estimator
+            drops = find_drops(frames.depth[stamp], model, result.plane, min_range_m=frames.rig.depth.min_range,
+                               max_range_m=frames.rig.depth.max_range)
+            timings['  plane.drops'].append((time.perf_counter() - t0) * 1e3)
+            results.put(stamp, (result, drops))
             continue
         found = results.nearest(stamp)
-        result = found[1] if found else None
+        result, drops = found[1] if found else (None, None)
         t0, c0 = time.perf_counter(), time.process_time()
         expansion = expander.expand(frames.fisheye[stamp], result.plane if result else None,
                                     result.floor_mask if result else None,
-                                    obstacle_points=result.obstacle_points if result else None)
+                                    obstacle_points=result.obstacle_points if result else None, drops=drops)
         timings['floor_expansion'].append((time.perf_counter() - t0) * 1e3)
         timings['floor_expansion (cpu)'].append((time.process_time() - c0) * 1e3)
         for stage, ms in expansion.timings_ms.items():

@@ -14,11 +14,15 @@ from guidance_nodes.sim.generate import build_world
 from guidance_nodes.sim.motion import fisheye_pose
 
 
+OVERCLAIM_M = 0.5   # a sector this much farther than the truth (and a bin farther) claims free space falsely
+
+
 @dataclass(frozen=True)
 class SectorScore:
     matches: int                          # sectors whose bin equals the truth's
     total: int                            # sectors compared (5 per paired frame)
     per_sector: dict[str, float]          # share of matches by sector name
+    overclaimed: int = 0                  # sectors spoken a bin farther than the truth and > OVERCLAIM_M past it
 
     @property
     def share(self) -> float:
@@ -35,7 +39,10 @@ def sector_bin_agreement(predicted_m: np.ndarray, truth_m: np.ndarray) -> Sector
     same = distance_bins(pred) == distance_bins(true)
     per_sector = {name: float(same[:, i].mean()) if len(same) else float('nan')
                   for i, name in enumerate(SECTOR_NAMES)}
-    return SectorScore(matches=int(same.sum()), total=int(same.size), per_sector=per_sector)
+    # False-free: free space claimed where there is none (past a wall, over a drop), not a near miss.
+    over = (distance_bins(pred) > distance_bins(true)) & (pred > true + OVERCLAIM_M)
+    return SectorScore(matches=int(same.sum()), total=int(same.size), per_sector=per_sector,
+                       overclaimed=int(over.sum()))
 
 
 def resample_free(truth_cells: np.ndarray, truth_resolution_m: float, truth_origin_xy: tuple[float, float],

@@ -1,0 +1,43 @@
+"""Free space stops at a drop edge: the edge is occupied, nothing past it is free, the sectors end there."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from guidance_nodes.floor_drops import BEARINGS, DropEdge
+from guidance_nodes.free_space import FREE, OCCUPIED, compute_free_space
+from guidance_nodes.sectors import sector_free_distances
+from test_free_space import MODEL, PLANE, RIG, SPEC, cell_xy, render_mask
+
+
+def dock_edge(ahead_m: float) -> DropEdge:
+    """A straight edge across the way, ahead_m ahead (the line x = ahead_m of user_footprint)."""
+    b = np.radians(np.linspace(-90.0, 90.0, BEARINGS))
+    with np.errstate(divide='ignore'):
+        r = np.where(np.cos(b) > 1e-3, ahead_m / np.cos(b), np.inf).astype(np.float32)
+    return DropEdge(r, np.abs(b) < math.radians(30))
+
+
+def _free_space(drops: DropEdge | None):
+    mask = render_mask(lambda x, y: (x > -2.0) & (x < 12.0) & (np.abs(y) < 6.0))   # floor seen to 12 m
+    return compute_free_space(mask, PLANE, RIG.T_fisheye_depth, MODEL, None, SPEC, drops=drops)
+
+
+def test_the_grid_and_scan_stop_at_the_edge():
+    result = _free_space(dock_edge(2.5))
+    x, y = cell_xy()
+    assert not np.any((result.cells == FREE) & (x >= 2.55) & (np.abs(y) < 3)), 'free cells past the edge'
+    edge = (np.abs(x - 2.525) < 0.03) & (np.abs(y) < 3)
+    assert np.all(result.cells[edge] == OCCUPIED)
+    assert result.scan_m[90] == pytest.approx(2.5, abs=0.06)          # bearing 0
+    sectors = sector_free_distances(result.cells, SPEC.resolution_m, SPEC.origin_xy)
+    assert sectors[2] < 2.8                                            # Front: the edge, not max
+
+
+def test_without_a_drop_the_same_floor_is_free_far_ahead():
+    """The same mask without the edge: Front goes on (the test above would fail without the drop)."""
+    result = _free_space(None)
+    assert result.scan_m[90] > 10.0
+    assert np.array_equal(_free_space(DropEdge.none()).cells, result.cells)
