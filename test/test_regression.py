@@ -7,7 +7,8 @@ score is a failure; only the contract checker, which lives in the shared folder 
 repository, is skipped where that folder is absent):
 - per case, at the level measured (MEASURED) less a stated noise margin: floor P and R, the
   share of spoken sector bins equal to the truth, the grid's IoU with the simulator's walkable
-  cells, and doors: no false door and the doors found (of those in view) together;
+  cells, and doors: no false door and the doors found (of those in view) together; in the drop
+  cases (stairs down, a kerb, a dock) no sector free over the drop;
 - pooled, what README.md claims and the open issues' targets, whichever is higher (less the
   margin for the README's figure): floor mean P, mean R and lowest case P over the floor cases,
   the sector share over the README's 12 cases (not the calibration input), the doors found over
@@ -58,6 +59,11 @@ class Measured:
 
 MEASURED = {
     'calibration_room': Measured(0.7615, 0.9489, 43, 0.710, 0, 0),     # rig.yaml off on purpose (below)
+    # The drops (issue 16, point 10), measured on drops16 (2026-12-21); with the drop edge off they were
+    # P 0.7619 / 0.9588 / 0.8250, 5 / 39 / 17 sectors and 32 / 9 / 33 sectors claimed free over the drop.
+    'drop1_loading_dock': Measured(0.9984, 0.8390, 30, 0.599, 0, 0),
+    'drop2_stairs_down': Measured(0.9971, 0.9432, 47, 0.870, 0, 0),
+    'drop3_kerb': Measured(0.9932, 0.9561, 37, 0.804, 0, 0),
     'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
     'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
     'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 8, 20),
@@ -87,6 +93,12 @@ def is_calibration_input(bag: Path) -> bool:
     not one of the README's cases, so outside the pooled figures.
     """
     return rendered_extrinsics(bag) is not None
+
+
+def is_drop_case(bag: Path) -> bool:
+    """A case where the floor drops away ahead (sim.drop_cases): asserted per case, outside the README's pooled
+    figures (its 12 cases)."""
+    return bag.name.startswith('drop')
 
 
 def is_floor_case(bag: Path) -> bool:
@@ -170,7 +182,7 @@ def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
 
 
 def test_spoken_sector_bins_over_all_cases(replayed):
-    cases = [b for b in BAGS if not is_calibration_input(b)]
+    cases = [b for b in BAGS if not is_calibration_input(b) and not is_drop_case(b)]
     assert len(cases) == 12                              # README: 549 of 600
     evaluations = [_evaluation(replayed, b) for b in cases]
     matches, total = sum(ev.sector_matches for ev in evaluations), sum(ev.sector_total for ev in evaluations)
@@ -178,6 +190,14 @@ def test_spoken_sector_bins_over_all_cases(replayed):
     table = '\n'.join(f'{ev.case}: {ev.sector_matches}/{ev.sector_total}' for ev in evaluations)
     assert matches / total >= least(README_SECTOR_SHARE, TARGET_SECTOR_SHARE, SECTOR_MARGIN), \
         f'{matches}/{total} sector bins equal to the truth\n{table}'
+
+
+@pytest.mark.parametrize('bag', [b for b in BAGS if is_drop_case(b)], ids=lambda b: b.name)
+def test_no_sector_is_free_over_a_drop(replayed, bag):
+    """No sector spoken a bin farther than the truth and 0.5 m past it: over the edge (issue 16, point 10)."""
+    ev = _evaluation(replayed, bag)
+    assert ev.sector_score is not None and ev.sector_score.total == SECTORS_PER_CASE, ev.notes
+    assert ev.sector_score.overclaimed == 0, (ev.sector_score, ev.commands)
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])

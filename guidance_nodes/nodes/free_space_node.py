@@ -82,25 +82,20 @@ class FreeSpaceNode(Node):
         prepare_tables(self.model, self.spec, options=options)
 
     def _on_plane(self, msg: TransformStamped) -> None:
-        try:
-            self.pairing.put('plane', stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
-        except (MessageError, ValueError) as err:
-            self.health.reject(f'bad /floor/plane: {err}')
-        self._flush()
+        self._store('plane', msg, '/floor/plane', transform_to_floor_plane)
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
-        try:
-            self.pairing.put('obstacles', stamp_to_ns(msg.header.stamp), cloud_to_points(msg))
-        except MessageError as err:
-            self.health.reject(f'bad /obstacles/points: {err}')
-        self._flush()
+        self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
 
     def _on_drops(self, msg: LaserScan) -> None:
         """floor_plane's drop edge (internal /floor/drops): the grid is occupied along it, unknown past it."""
+        self._store('drops', msg, '/floor/drops', scan_to_drops)
+
+    def _store(self, name: str, msg, topic: str, decode) -> None:
         try:
-            self.pairing.put('drops', stamp_to_ns(msg.header.stamp), scan_to_drops(msg))
-        except MessageError as err:
-            self.health.reject(f'bad /floor/drops: {err}')
+            self.pairing.put(name, stamp_to_ns(msg.header.stamp), decode(msg))
+        except (MessageError, ValueError) as err:
+            self.health.reject(f'bad {topic}: {err}')
         self._flush()
 
     def _needs(self, mask: np.ndarray | None, matches) -> tuple[str, ...]:
