@@ -59,15 +59,16 @@ class DropEdge:
     def beyond(self, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
         """Whether floor points (x, y) of user_footprint lie at or beyond the edge (arrays of one shape)."""
         x, y = np.asarray(x_m, np.float32), np.asarray(y_m, np.float32)
-        bins = bearing_bins(x, y)
-        inside = (bins >= 0) & (x >= 0)
-        edge = self.ranges_m[np.where(inside, bins, 0)]
-        return inside & (np.hypot(x, y) >= edge)
+        return self.beyond_polar(np.hypot(x, y), np.where(x >= 0, bearing_bins(x, y), -1))
+
+    def beyond_polar(self, r_m: np.ndarray, bins: np.ndarray) -> np.ndarray:
+        """beyond() of points given by distance and bearing bin (-1: not ahead), for fixed grids."""
+        return (bins >= 0) & (r_m >= self.ranges_m[np.maximum(bins, 0)])
 
 
 def bearing_bins(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Bin index of each point's bearing (-1 outside -90..90 deg)."""
-    b = np.degrees(np.arctan2(y, x))
+    b = np.nan_to_num(np.degrees(np.arctan2(y, x)), nan=2 * abs(BEARING_MIN_DEG))   # NaN: out of range
     bins = np.rint((b - BEARING_MIN_DEG) / BEARING_STEP_DEG).astype(np.int64)
     return np.where((bins >= 0) & (bins < BEARINGS), bins, -1)
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.floor_drops import DropEdge
+from guidance_nodes.floor_drops import DropEdge, bearing_bins
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.geometry.projection_table import look_up, ray_table, table_coordinates
 from guidance_nodes.options import option
@@ -260,18 +260,18 @@ def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
 
 
 @functools.lru_cache(maxsize=4)
-def _cell_centres_xy(spec: GridSpec) -> tuple[np.ndarray, np.ndarray]:
-    """(x, y) of every cell centre, (H, W) float32 each."""
+def _cell_polar(spec: GridSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Distance (H, W) float32 and bearing bin (floor_drops.bearing_bins; -1 behind) of every cell centre."""
     x, y = spec.cell_centres()
     gx, gy = np.meshgrid(x.astype(np.float32), y.astype(np.float32))
-    return gx, gy
+    return np.hypot(gx, gy), np.where(gx >= 0, bearing_bins(gx, gy), -1)
 
 
 def _mark_drop_edge(cells: np.ndarray, drops: DropEdge | None, spec: GridSpec) -> None:
     """In place on our own grid: cells past a drop edge are not free; the first ones past it are occupied."""
     if drops is None or not drops.any:
         return
-    past = drops.beyond(*_cell_centres_xy(spec))
+    past = drops.beyond_polar(*_cell_polar(spec))
     # The edge itself: past cells next to cells before it (a wall's foot; the scan's ray ends there).
     edge = past & cv2.dilate((~past).view(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     cells[past & (cells == FREE)] = UNKNOWN

@@ -61,9 +61,9 @@ MEASURED = {
     'calibration_room': Measured(0.7615, 0.9489, 43, 0.710, 0, 0),     # rig.yaml off on purpose (below)
     # The drops (issue 16, point 10), measured on drops16 (2026-12-21); with the drop edge off they were
     # P 0.7619 / 0.9588 / 0.8250, 5 / 39 / 17 sectors and 32 / 9 / 33 sectors claimed free over the drop.
-    'drop1_loading_dock': Measured(0.9984, 0.8390, 30, 0.599, 0, 0),
-    'drop2_stairs_down': Measured(0.9971, 0.9432, 47, 0.870, 0, 0),
-    'drop3_kerb': Measured(0.9932, 0.9561, 37, 0.804, 0, 0),
+    'drop1_loading_dock': Measured(0.9985, 0.8365, 28, 0.590, 0, 0),
+    'drop2_stairs_down': Measured(0.9971, 0.9416, 47, 0.865, 0, 0),
+    'drop3_kerb': Measured(0.9932, 0.9536, 37, 0.795, 0, 0),
     'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
     'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
     'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 8, 20),

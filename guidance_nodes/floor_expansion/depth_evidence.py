@@ -31,6 +31,8 @@ MIN_DEPTH_M = 1e-3
 BODY_CLEARANCE_M = 0.01
 # The wearer's silhouette is coarse: computed on every 4th working pixel and scaled up.
 BODY_STEP_PX = 4
+# Where the floor drops away: computed on every 2nd working pixel and scaled up.
+DROP_STEP_PX = 2
 
 
 @dataclass(frozen=True)
@@ -173,18 +175,20 @@ def past_drop(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, drops: DropEdg
     The ray goes over the edge and on to the lower level, which is not walkable from here; a pixel
     that sees something standing before the edge is cut too, and it is no floor anyway.
     """
-    out = np.zeros(grid.shape, bool)
     if drops is None or not drops.any:
-        return out
+        return np.zeros(grid.shape, bool)
     R, o = T_footprint_fisheye[:3, :3].astype(np.float32), T_footprint_fisheye[:3, 3].astype(np.float32)
-    x, y, z = grid.rays
+    # Every DROP_STEP_PX-th working pixel, scaled back up: the edge lands within a working pixel.
+    x, y, z = (r[::DROP_STEP_PX, ::DROP_STEP_PX] for r in grid.rays)
     dz = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z          # the ray's vertical component in user_footprint
-    down = grid.valid & (dz < -GRAZING_COS)
-    t = o[2] / -dz[down]
-    fx = o[0] + t * (R[0, 0] * x[down] + R[0, 1] * y[down] + R[0, 2] * z[down])
-    fy = o[1] + t * (R[1, 0] * x[down] + R[1, 1] * y[down] + R[1, 2] * z[down])
-    out[down] = drops.beyond(fx, fy)
-    return out
+    down = grid.valid[::DROP_STEP_PX, ::DROP_STEP_PX] & (dz < -GRAZING_COS)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        t = np.where(down, o[2] / -dz, np.float32(0))
+    fx = o[0] + t * (R[0, 0] * x + R[0, 1] * y + R[0, 2] * z)
+    fy = o[1] + t * (R[1, 0] * x + R[1, 1] * y + R[1, 2] * z)
+    small = (down & drops.beyond(fx, fy)).view(np.uint8)
+    h, w = grid.shape
+    return cv2.resize(small, (w, h), interpolation=cv2.INTER_NEAREST).astype(bool)
 
 
 def depth_evidence(plane: FloorPlane | None, depth_mask: np.ndarray | None, obstacle_points: np.ndarray | None,

@@ -32,7 +32,10 @@ def test_past_drop_is_every_pixel_whose_floor_point_lies_beyond_the_edge(rig):
     t = T[2, 3] / -np.where(down, z, -1.0)
     r = np.hypot(T[0, 3] + t * x, T[1, 3] + t * y)
     ahead = down & (T[0, 3] + t * x > 0)
-    assert np.all(past[ahead & (r > 2.6)]) and not np.any(past[ahead & (r < 2.4)])
+    # Decided on every 2nd working pixel (DROP_STEP_PX), each deciding its 2x2 block.
+    exact = ahead & (r >= 2.5)
+    assert np.array_equal(past[::2, ::2], exact[::2, ::2])
+    assert np.array_equal(past, np.repeat(np.repeat(past[::2, ::2], 2, axis=0), 2, axis=1)[:past.shape[0], :past.shape[1]])
     assert not past_drop(grid, T, DropEdge.none()).any() and not past_drop(grid, T, None).any()
 
 
