@@ -219,7 +219,6 @@ def _door_bags() -> list[Path]:
     return sorted(p for p in paths.bags_dir().glob('door*') if (p / 'metadata.yaml').is_file())
 
 
-@pytest.mark.skipif(not _door_bags(), reason='no bundled door bags (bags/door*) yet')
 def test_bundled_door_bags_have_no_false_door():
     """With the bags' true floor and plane: no false door in any frame, and doors are found."""
     import sys

@@ -6,14 +6,17 @@ import signal
 import subprocess
 import time
 
-import pytest
 
 from guidance_nodes.bag_reading import bag_info
 from guidance_nodes.launcher.graph import ALL_NODES
 from launcher_fixtures import child_env, descendants, launcher_cmd, process_gone, write_tiny_bag
 
-MISSING = [spec.name for spec in ALL_NODES if importlib.util.find_spec(spec.module) is None]
-pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {", ".join(MISSING)}')
+
+
+def test_every_node_of_the_graph_has_its_module():
+    """A node module the graph names but that does not exist is a failure, not a reason to skip."""
+    missing = [spec.name for spec in ALL_NODES if importlib.util.find_spec(spec.module) is None]
+    assert not missing, f'node modules missing: {", ".join(missing)}'
 
 
 def _start(*args: str) -> subprocess.Popen:

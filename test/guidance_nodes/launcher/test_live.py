@@ -8,7 +8,6 @@ processing graph, /guidance/sectors answers the drivers' captures.
 """
 from __future__ import annotations
 
-import importlib.util
 import os
 import re
 import signal
@@ -23,7 +22,7 @@ import pytest
 
 from guidance_nodes import paths, topics
 from guidance_nodes.bag_reading import messages
-from guidance_nodes.launcher.graph import DRIVER_NODES, PROCESSING_NODES
+from guidance_nodes.launcher.graph import DRIVER_NODES
 from guidance_nodes.launcher.live import run_live
 from guidance_nodes.launcher.record import RecordError
 
@@ -127,12 +126,6 @@ def test_live_never_overwrites_a_recording(tmp_path, walk):
     assert [p.name for p in existing.iterdir()] == ['keep.txt']
 
 
-def _missing_processing_nodes() -> list[str]:
-    return [s.name for s in PROCESSING_NODES if importlib.util.find_spec(s.module) is None]
-
-
-@pytest.mark.skipif(bool(_missing_processing_nodes()), reason=f'processing nodes not written yet: '
-                                                               f'{", ".join(_missing_processing_nodes())}')
 def test_the_whole_live_graph_answers_the_drivers(tmp_path, walk):
     """`guidance-launch live` as a user starts it: sectors answer the drivers; the recording replays."""
     import rclpy
