@@ -72,7 +72,7 @@ def _indoor1_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b = SceneBuilder('indoor1_natural', floor=P.OAK_PLANKS, lighting=light)
     x0, x1, y0, y1, h = -1.5, 7.5, -2.6, 2.6, 2.6
     left = b.wall((x0, y1), (x1, y1), material=P.BEIGE_PAINT, height_m=h)
-    right = b.wall((x0, y0), (x1, y0), material=P.BEIGE_PAINT, height_m=h)
+    b.wall((x0, y0), (x1, y0), material=P.BEIGE_PAINT, height_m=h)
     front = b.wall((x1, y0), (x1, y1), material=P.BEIGE_PAINT, height_m=h)
     b.wall((x0, y0), (x0, y1), material=P.BEIGE_PAINT, height_m=h)
     b.ceiling(x0, y0, x1, y1, z_m=h, material=P.CEILING)
@@ -194,7 +194,7 @@ def _indoor4_dim(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b = SceneBuilder('indoor4_dim', floor=P.GREY_CARPET, lighting=light)
     x0, x1, y0, y1 = -1.5, 7.0, -2.4, 2.4
     left = b.wall((x0, y1), (x1, y1), material=P.LIGHT_GREY_PAINT, height_m=h)
-    right = b.wall((x0, y0), (x1, y0), material=P.LIGHT_GREY_PAINT, height_m=h)
+    b.wall((x0, y0), (x1, y0), material=P.LIGHT_GREY_PAINT, height_m=h)
     front = b.wall((x1, y0), (x1, y1), material=P.LIGHT_GREY_PAINT, height_m=h)
     b.wall((x0, y0), (x0, y1), material=P.LIGHT_GREY_PAINT, height_m=h)
     b.ceiling(x0, y0, x1, y1, z_m=h, material=P.CEILING)

@@ -121,24 +121,34 @@ def albedo(material: Material, uv: np.ndarray, footprint_m: np.ndarray) -> np.nd
         seams = np.maximum(_lines(u, s, 0.01, fp), _lines(v, s, 0.01, fp))
         return _mix(base * tone[:, None], np.broadcast_to(second, base.shape), 0.5 * seams)
     if kind == 'gravel':
-        stones = value_noise(u, v, 0.015, 0.015, seed) * _fade(fp, 0.015)
-        mix = np.clip((stones - 0.35) * 2.5, 0, 1)
-        col = _mix(base, np.broadcast_to(second, base.shape), mix * _fade(fp, 0.015)
-                   + 0.5 * (1 - _fade(fp, 0.015)))
-        return col * (1 + c * fbm(u, v, fp, scale_m=0.8, octaves=4, seed=seed + 9))[:, None]
-    if kind == 'terrain':   # gravel and dirt with patches of grass (second colour)
-        patches = value_noise(u, v, 1.3, 1.3, seed) + 0.3 * fbm(u, v, fp, scale_m=0.25, octaves=3, seed=seed + 2)
-        grass = np.clip((patches - 0.55) * 5, 0, 1)
-        blades = fbm(u, v, fp, scale_m=0.03, octaves=2, seed=seed + 4)
-        stones = fbm(u, v, fp, scale_m=0.02, octaves=2, seed=seed + 6)
-        ground = base * (1 + c * (stones + 0.5 * fbm(u, v, fp, scale_m=0.7, octaves=3, seed=seed + 8)))[:, None]
-        green = second[None, :] * (1 + 2 * c * blades)[:, None]
-        return _mix(ground, green, grass)
+        return _gravel(u, v, fp, base, second, c, seed)
+    if kind == 'terrain':
+        return _terrain(u, v, fp, base, second, c, seed)
     if kind == 'picture':   # a framed print: blotches of a few colours
         cells = value_noise(u, v, 0.12, 0.12, seed)
         hue = np.stack([value_noise(u, v, 0.2, 0.2, seed + k) for k in range(3)], axis=1)
         return np.clip(0.15 + 0.8 * hue * (0.6 + 0.6 * cells)[:, None], 0, 1).astype(np.float32)
     raise ValueError(f'unknown texture {kind!r} of material {material.name}')
+
+
+def _gravel(u, v, fp, base: np.ndarray, second: np.ndarray, c, seed: int) -> np.ndarray:
+    """Stones of the second colour on the base, fading to their mean where a pixel covers many."""
+    stones = value_noise(u, v, 0.015, 0.015, seed) * _fade(fp, 0.015)
+    mix = np.clip((stones - 0.35) * 2.5, 0, 1)
+    col = _mix(base, np.broadcast_to(second, base.shape), mix * _fade(fp, 0.015)
+               + 0.5 * (1 - _fade(fp, 0.015)))
+    return col * (1 + c * fbm(u, v, fp, scale_m=0.8, octaves=4, seed=seed + 9))[:, None]
+
+
+def _terrain(u, v, fp, base: np.ndarray, second: np.ndarray, c, seed: int) -> np.ndarray:
+    """Gravel and dirt with patches of grass (the second colour)."""
+    patches = value_noise(u, v, 1.3, 1.3, seed) + 0.3 * fbm(u, v, fp, scale_m=0.25, octaves=3, seed=seed + 2)
+    grass = np.clip((patches - 0.55) * 5, 0, 1)
+    blades = fbm(u, v, fp, scale_m=0.03, octaves=2, seed=seed + 4)
+    stones = fbm(u, v, fp, scale_m=0.02, octaves=2, seed=seed + 6)
+    ground = base * (1 + c * (stones + 0.5 * fbm(u, v, fp, scale_m=0.7, octaves=3, seed=seed + 8)))[:, None]
+    green = second[None, :] * (1 + 2 * c * blades)[:, None]
+    return _mix(ground, green, grass)
 
 
 TEXTURES = ('plain', 'glass', 'sky', 'paint', 'tiles', 'planks', 'wood', 'carpet', 'fabric',
