@@ -9,6 +9,9 @@ Two kinds of hysteresis keep it calm between frames:
 - among sectors of equal bin the one already spoken stays.
 A command is published when its text changes (at once, no delay) or when ``repeat_interval_s``
 has passed since it was last published. Time is the capture stamp, never the wall clock.
+Door announcements (door_announcer.py) go out between these commands without changing them: a
+way blocked within 1 m is said before a door (``say_again``), and the sector command is neither
+repeated nor reset because a door was said.
 """
 from __future__ import annotations
 
@@ -34,6 +37,8 @@ class VoiceOptions:
                                       low=0.0, high=3600.0)
     front_preference_bins: int = option(1, 'Front is spoken when within this many bins of the best sector',
                                         low=0, high=10)
+    door_distance_m: float = option(7.0, 'a confirmed door is announced once, when first within this (m; its '
+                                    'distance bin with bin_hysteresis_m, as the sectors\')', low=0.0, high=20.0)
 
 
 def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: float) -> int:
@@ -102,6 +107,17 @@ class VoiceCommander:
             self._last_said_ns = stamp_ns
             return text
         return None
+
+    @property
+    def blocked(self) -> bool:
+        """The current command says a way is blocked within 1 m ('Stop, Front 1', ...)."""
+        return self._bins is not None and self._bins[FRONT_INDEX] == BLOCKED_BIN
+
+    def say_again(self, stamp_ns: int) -> str | None:
+        """The current command, said again now (before a door announcement), or None before the first."""
+        if self._text is not None:
+            self._last_said_ns = stamp_ns
+        return self._text
 
     def _due(self, stamp_ns: int) -> bool:
         if self._last_said_ns is None or stamp_ns < self._last_said_ns:   # first, or replay restarted

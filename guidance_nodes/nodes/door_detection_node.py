@@ -3,7 +3,10 @@
 Every expanded mask yields one PoseArray and one MarkerArray stamped by it (empty without
 doors). The mask carries the fisheye stamp (its image pairs exactly, else the nearest within
 pair_tolerance_s); the plane carries the depth stamp (nearest within pair_tolerance_s). A
-mask waits at most input_wait_s for them. Markers start with DELETEALL so stale doors vanish.
+mask waits at most input_wait_s for them. The detector's doors go through the DoorTracker
+(parameters tracker.*): only confirmed doors are published, each where this capture measured
+it, and each marker's id is its track's id (the same while the door is tracked, never reused:
+the guidance node announces a door once by it). Markers start with DELETEALL so stale doors vanish.
 """
 from __future__ import annotations
 
@@ -20,6 +23,7 @@ from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.projection_table import ray_table
 from guidance_nodes.doors.detector import REDUCTIONS, DoorDetector
 from guidance_nodes.doors.options import DoorOptions
+from guidance_nodes.doors.tracker import DoorTracker, TrackerOptions
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
@@ -52,6 +56,8 @@ class DoorDetectionNode(Node):
         r, f = p.image_reduction, self.rig.fisheye
         self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
         self.detector = DoorDetector(options=declare_options(self, DoorOptions(), on_change=self._on_options))
+        self.tracker = DoorTracker(options=declare_options(self, TrackerOptions(), prefix='tracker.',
+                                                           on_change=self._on_tracker_options))
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
         # The newest ready mask is answered and older ones are skipped, not answered late: when
@@ -74,6 +80,10 @@ class DoorDetectionNode(Node):
         """A validated runtime change of a detector parameter: the next capture uses a new detector
         (callbacks run one at a time, so never during a detection)."""
         self.detector = DoorDetector(options=options)
+
+    def _on_tracker_options(self, options: TrackerOptions) -> None:
+        """A validated runtime change of a tracker parameter: the tracks so far are kept."""
+        self.tracker.options = options
 
     def _on_image(self, msg) -> None:
         self.pairing.put('image', stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes
@@ -106,7 +116,7 @@ class DoorDetectionNode(Node):
 
     def _answer(self, answer: Answer[object]) -> None:
         stamp, mask, image_msg, plane = answer.stamp_ns, answer.capture, answer.get('image'), answer.get('plane')
-        doors = []
+        result = None
         if mask is not None and mask.any() and image_msg is None:
             self.health.reject('no fisheye image for this mask\'s stamp')
         elif mask is not None and mask.any():
@@ -116,15 +126,17 @@ class DoorDetectionNode(Node):
             except MessageError as err:
                 self.health.reject(f'bad fisheye image: {err}')
             else:
-                doors = result.doors
                 if result.bad_input:
                     self.health.reject(result.reason)
-                self.health.set_value('last_result', result.reason or f'{len(doors)} door(s)')
+                self.health.set_value('last_result', result.reason or f'{len(result.doors)} door(s) verified')
                 self.health.set_value('detect_ms', f'{result.timings_ms.get("total", 0.0):.1f}')
+        tracked = self.tracker.update(stamp, result)
+        self.health.set_values(self.tracker.diagnostics())
+        doors = [t.door for t in tracked]
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
         poses = poses_to_pose_array([d.pose_matrix() for d in doors], header)
         self.poses_pub.publish(poses)
-        self.markers_pub.publish(door_markers(doors, header, poses=poses.poses))
+        self.markers_pub.publish(door_markers(doors, header, poses=poses.poses, ids=[t.track_id for t in tracked]))
         self.health.frame_out(time.monotonic() - answer.arrived_s)
 
 
@@ -133,13 +145,15 @@ def _needs(mask, _matches) -> tuple[str, ...]:
     return () if mask is None or not mask.any() else ('image', 'plane')
 
 
-def door_markers(doors, header, *, types=RCLPY, poses=None):
+def door_markers(doors, header, *, types=RCLPY, poses=None, ids=None):
     """MarkerArray: DELETEALL, then one CUBE per door (pose at floor level, as the ground truth);
-    `poses` are the doors' Pose messages when already made (those of the PoseArray)."""
+    `poses` are the doors' Pose messages when already made (those of the PoseArray), `ids` the
+    doors' track ids (default: their index)."""
     markers = [types.new('visualization_msgs/msg/Marker', header=header, ns='doors', id=0, action=3)]
     for i, d in enumerate(doors):
         markers.append(types.new(
-            'visualization_msgs/msg/Marker', header=header, ns='doors', id=i, type=1, action=0,
+            'visualization_msgs/msg/Marker', header=header, ns='doors', id=i if ids is None else int(ids[i]), type=1,
+            action=0,
             pose=poses[i] if poses is not None else matrix_to_pose(d.pose_matrix(), types=types),
             scale=types.new('geometry_msgs/msg/Vector3', x=d.thickness_m, y=d.width_m, z=d.height_m),
             color=types.new('std_msgs/msg/ColorRGBA', r=0.1, g=0.9, b=0.2, a=0.6)))

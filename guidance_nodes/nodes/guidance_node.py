@@ -1,8 +1,16 @@
-"""guidance: /free_space/grid -> /guidance/sectors (5-beam LaserScan) and /guidance/command (String).
+"""guidance: /free_space/grid (+ /doors/markers) -> /guidance/sectors (5-beam LaserScan) and /guidance/command.
 
 Every grid yields one sectors scan stamped by it (a malformed grid gives all zeros: nothing
 is known to be free). The command is published when it changes or is due again. Parameters:
 VoiceOptions (a change starts a new commander: the next grid's command is said at once).
+
+Doors: the newest /doors/markers message (confirmed doors, each marker id a track id) is used
+once, at the next grid: a door newly within 7 m is announced once after that grid's command,
+and after a command about a way blocked within 1 m (door_announcer.spoken_commands). The doors
+are not paired with the grid by stamp: door_detection is a side branch that answers at most
+7.5 captures a second and skips captures when behind, so waiting for its answer would hold
+up the sectors (the critical path) and find none for half the captures of a 15 Hz camera; the
+door is said one capture later at most. Doors older than DOORS_MAX_AGE_S are not announced.
 """
 from __future__ import annotations
 
@@ -16,8 +24,10 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import topics
+from guidance_nodes.door_announcer import DoorAnnouncer, DoorSighting, spoken_commands
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import declare_options
@@ -26,12 +36,14 @@ from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.sectors import (RANGE_MAX_M, SECTOR_ANGLE_INCREMENT_DEG, SECTOR_ANGLE_MIN_DEG,
                                     SECTOR_NAMES, sector_free_distances)
 from guidance_nodes.voice_command import VoiceCommander, VoiceOptions
-from msg_adapters import MessageError, make_header, occupancy_to_grid, ranges_to_scan, stamp_to_ns
+from msg_adapters import MessageError, make_header, occupancy_to_grid, pose_to_matrix, ranges_to_scan, stamp_to_ns
 
 # The grid is latched by its publisher; take it the same way (a late start still gets the last
 # grid) but keep a few, so that no grid of a burst goes unanswered.
 GRID_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                       depth=5, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+DOORS_MAX_AGE_S = 1.0     # doors of a capture this much older (or newer) than the grid are not announced
+_CUBE, _ADD = 1, 0        # visualization_msgs/Marker type and action
 
 
 class GuidanceNode(Node):
@@ -44,12 +56,21 @@ class GuidanceNode(Node):
         self.sectors_pub = self.create_publisher(LaserScan, topics.GUIDANCE_SECTORS, STREAM_QOS)
         self.command_pub = self.create_publisher(String, topics.GUIDANCE_COMMAND, STREAM_QOS)
         self.create_subscription(OccupancyGrid, topics.FREE_SPACE_GRID, self._on_grid, GRID_QOS)
+        self.create_subscription(MarkerArray, topics.DOOR_MARKERS, self._on_doors, STREAM_QOS)
+        self._doors: tuple[int, list[DoorSighting]] | None = None   # the newest doors not yet used, by stamp
         # Build the strip tables of the default grid now, not on the first frame (~0.3 s).
         spec = GridSpec()
         sector_free_distances(np.zeros(spec.shape, np.int8), spec.resolution_m, spec.origin_xy)
 
     def _use(self, options: VoiceOptions) -> None:
         self.commander = VoiceCommander(options=options)
+        self.announcer = DoorAnnouncer(options=options)
+
+    def _on_doors(self, msg: MarkerArray) -> None:
+        try:
+            self._doors = door_sightings(msg)
+        except (MessageError, ValueError) as err:
+            self.health.reject(f'bad /doors/markers: {err}')
 
     def _on_grid(self, msg: OccupancyGrid) -> None:
         started = time.monotonic()
@@ -68,11 +89,34 @@ class GuidanceNode(Node):
         self.sectors_pub.publish(ranges_to_scan(ranges, math.radians(SECTOR_ANGLE_MIN_DEG),
                                                 math.radians(SECTOR_ANGLE_INCREMENT_DEG), RANGE_MAX_M, header))
         if distances is not None:
-            command = self.commander.update(distances, stamp)
-            if command is not None:
-                self.command_pub.publish(String(data=command))
+            for text in spoken_commands(self.commander, self.announcer, distances, self._fresh_doors(stamp), stamp):
+                self.command_pub.publish(String(data=text))
             self.health.set_value('command', self.commander.current)
         self.health.frame_out(time.monotonic() - started)
+
+
+    def _fresh_doors(self, stamp_ns: int) -> list[DoorSighting]:
+        """The newest doors, once, when their capture is within DOORS_MAX_AGE_S of the grid's."""
+        doors, self._doors = self._doors, None
+        if doors is None or abs(doors[0] - stamp_ns) > DOORS_MAX_AGE_S * 1e9:
+            return []
+        return doors[1]
+
+
+def door_sightings(msg) -> tuple[int, list[DoorSighting]]:
+    """(stamp_ns, doors) of a /doors/markers MarkerArray: its CUBEs after the last DELETEALL."""
+    doors: list[DoorSighting] = []
+    stamp = None
+    for marker in msg.markers:
+        stamp = stamp_to_ns(marker.header.stamp)
+        if marker.action == 3:          # DELETEALL
+            doors = []
+        elif marker.type == _CUBE and marker.action == _ADD:
+            T = pose_to_matrix(marker.pose)
+            doors.append(DoorSighting(int(marker.id), float(T[0, 3]), float(T[1, 3])))
+    if stamp is None:
+        raise ValueError('no markers (door_detection always sends a DELETEALL first)')
+    return stamp, doors
 
 
 def main(args=None) -> int:

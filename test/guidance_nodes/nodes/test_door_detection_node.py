@@ -2,9 +2,10 @@
 
 The test process plays the fisheye driver, floor_plane and floor_expansion for synthetic
 captures of a room with a closed and an open door, and checks that every expanded mask is
-answered by one PoseArray and one MarkerArray stamped by it: the doors where they are, empty
-arrays for a mask without floor, a malformed mask or a mask whose image never comes (reported
-on /diagnostics), in whatever order the inputs arrive, raw or compressed.
+answered by one PoseArray and one MarkerArray stamped by it: the doors where they are once
+verified in two captures (the tracker), each marker's id the same from capture to capture,
+empty arrays for a mask without floor, a malformed mask or a mask whose image never comes
+(reported on /diagnostics), in whatever order the inputs arrive, raw or compressed.
 """
 from __future__ import annotations
 
@@ -36,6 +37,7 @@ import door_scenes as synthetic  # noqa: E402  (the ray-cast room of the algorit
 
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
 STAMP0 = 1_700_000_500_000_000_000
+PRIME_NS = 150_000_000       # one capture before (the node answers at most 7.5 captures a second)
 
 
 @pytest.fixture(scope='module')
@@ -162,16 +164,34 @@ def _check_doors(h: Harness, stamp_ns: int, truth) -> None:
         assert m.scale.x == pytest.approx(0.12) and 0.7 < m.scale.y < 1.1 and 1.95 < m.scale.z < 2.15
 
 
-def test_doors_are_published_for_each_mask(harness, room):
+def _prime(h: Harness, stamp_ns: int, img, mask) -> None:
+    """A capture of the room PRIME_NS before stamp_ns, answered: the doors are confirmed by the next one."""
+    before = stamp_ns - PRIME_NS
+    h.send(before, image=img, mask=_mask_msg(before, mask))
+    assert h.spin_until(lambda: h.answered(before)), 'no answer to a full capture'
+
+
+def _ids(h: Harness, stamp_ns: int) -> list[int]:
+    return sorted(m.id for m in h.markers[stamp_ns].markers[1:])
+
+
+def test_a_door_verified_in_consecutive_captures_is_published(harness, room):
     img, mask, truth = room
-    harness.send(STAMP0, image=img, mask=_mask_msg(STAMP0, mask))
-    assert harness.spin_until(lambda: harness.answered(STAMP0)), 'no answer to a full capture'
-    _check_doors(harness, STAMP0, truth)
+    stamps = [STAMP0 + k * PRIME_NS for k in range(3)]
+    for stamp in stamps:
+        harness.send(stamp, image=img, mask=_mask_msg(stamp, mask))
+        assert harness.spin_until(lambda: harness.answered(stamp)), 'no answer to a full capture'
+    assert len(harness.poses[stamps[0]].poses) == 0              # seen once: not confirmed yet
+    assert [m.action for m in harness.markers[stamps[0]].markers] == [3]
+    for stamp in stamps[1:]:
+        _check_doors(harness, stamp, truth)
+    assert _ids(harness, stamps[1]) == _ids(harness, stamps[2]) and len(set(_ids(harness, stamps[1]))) == 2
 
 
 def test_mask_before_its_image_and_plane_still_pairs(harness, room):
     img, mask, truth = room
-    stamp = STAMP0 + 200_000_000
+    stamp = STAMP0 + 1_000_000_000
+    _prime(harness, stamp, img, mask)
     harness.send(stamp, image=img, mask=_mask_msg(stamp, mask), order=('mask', 'plane', 'image'))
     assert harness.spin_until(lambda: harness.answered(stamp))
     _check_doors(harness, stamp, truth)
@@ -179,7 +199,8 @@ def test_mask_before_its_image_and_plane_still_pairs(harness, room):
 
 def test_compressed_fisheye_images_work(harness, room):
     img, mask, truth = room
-    stamp = STAMP0 + 400_000_000
+    stamp = STAMP0 + 2_000_000_000
+    _prime(harness, stamp, img, mask)
     harness.send(stamp, image=img, mask=_mask_msg(stamp, mask), compressed=True)
     assert harness.spin_until(lambda: harness.answered(stamp))
     _check_doors(harness, stamp, truth)
@@ -187,7 +208,7 @@ def test_compressed_fisheye_images_work(harness, room):
 
 def test_no_floor_gives_empty_arrays_at_once(harness, room):
     img, mask, _ = room
-    stamp = STAMP0 + 600_000_000
+    stamp = STAMP0 + 3_000_000_000
     harness.send(stamp, mask=_mask_msg(stamp, np.zeros_like(mask)), plane=False)
     assert harness.spin_until(lambda: harness.answered(stamp), 10.0)
     assert len(harness.poses[stamp].poses) == 0
@@ -196,16 +217,17 @@ def test_no_floor_gives_empty_arrays_at_once(harness, room):
 
 def test_bad_inputs_are_answered_and_reported(harness, room):
     img, mask, truth = room
-    bad = STAMP0 + 800_000_000
+    bad = STAMP0 + 4_000_000_000
     wrong = array_to_image(np.zeros((*mask.shape, 3), np.uint8), 'bgr8', make_header(bad, topics.FISHEYE_FRAME))
     harness.send(bad, image=img, mask=wrong)
-    lonely = STAMP0 + 1_000_000_000                     # a mask with floor whose image never comes
+    lonely = bad + 200_000_000                          # a mask with floor whose image never comes
     harness.send(lonely, mask=_mask_msg(lonely, mask))
     assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely), 20.0)
     assert len(harness.poses[bad].poses) == 0 and len(harness.poses[lonely].poses) == 0
     assert harness.spin_until(lambda: any('no fisheye image' in r for r in harness.rejections()), 10.0), \
         harness.rejections()
-    after = STAMP0 + 1_200_000_000                      # and it keeps working
+    after = lonely + 2 * PRIME_NS                       # and it keeps working
+    _prime(harness, after, img, mask)
     harness.send(after, image=img, mask=_mask_msg(after, mask))
     assert harness.spin_until(lambda: harness.answered(after))
     _check_doors(harness, after, truth)
@@ -213,7 +235,8 @@ def test_bad_inputs_are_answered_and_reported(harness, room):
 
 def test_at_most_max_rate_hz_captures_a_second_of_stamp_time(harness, room):
     img, mask, truth = room
-    first = STAMP0 + 2_000_000_000
+    first = STAMP0 + 6_000_000_000
+    _prime(harness, first, img, mask)
     close = first + 66_000_000                          # the next capture of a 15 Hz camera: skipped
     later = first + 134_000_000                         # a 7.5 Hz period on: answered
     for stamp in (first, close, later):
