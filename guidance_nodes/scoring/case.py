@@ -58,6 +58,7 @@ class CaseEvaluation:
     doors: door_scores.DoorScore | None = None
     false_doors: int | None = None
     doors_detected: int = 0                  # door poses over all frames
+    door_delays: list[door_scores.DoorDelay] = field(default_factory=list)   # per true door: captures to found
     commands: list[str] = field(default_factory=list)
     missing_answers: list[int] = field(default_factory=list)   # true stamps without /guidance/sectors
     notes: dict[str, str] = field(default_factory=dict)        # score -> why it is n/a
@@ -182,3 +183,6 @@ def _doors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
               for s in sorted(set(true_doors) | set(detections))]
     ev.doors = door_scores.total(frames)
     ev.false_doors = ev.doors.false_doors
+    captures = sorted(set(truth[topics.TRUTH_FLOOR_MASK]) | set(true_doors) | set(detections))   # every capture
+    ev.door_delays = door_scores.confirmation_delays(captures, [true_doors.get(s, []) for s in captures],
+                                                     [detections.get(s, []) for s in captures])

@@ -132,3 +132,62 @@ def read_truth_doors(bag: str | Path) -> dict[int, list[np.ndarray]]:
         stamp = marker_stamp_ns(message.msg)
         doors[message.stamp_ns if stamp is None else stamp] = marker_poses(message.msg)   # empty: the bag's time
     return doors
+
+
+# ---------------------------------------------------------------- confirmation delay
+
+TRUTH_STEP_M = 1.2            # a true door moves at most this between two captures it is in view in
+TRUTH_GAP_CAPTURES = 3        # ... and is the same door when out of view for fewer captures than this
+
+
+@dataclass(frozen=True)
+class DoorDelay:
+    """One true door over a case: when it was first in view and first found (a detection matched it)."""
+
+    first_in_view: int               # capture index (of the case's captures, in stamp order)
+    first_found: int | None          # None: never found
+    in_view: int                     # captures it was in view in
+    first_in_view_ns: int
+    first_found_ns: int | None
+
+    @property
+    def captures(self) -> int | None:
+        """Captures from first in view to first found (0: found in the first capture it was in view)."""
+        return None if self.first_found is None else self.first_found - self.first_in_view
+
+    @property
+    def seconds(self) -> float | None:
+        return None if self.first_found_ns is None else (self.first_found_ns - self.first_in_view_ns) / 1e9
+
+
+def true_door_tracks(truth: Sequence[Sequence[np.ndarray]]) -> list[list[tuple[int, int]]]:
+    """The true doors of consecutive captures followed as the wearer walks: per door, its
+    (capture index, index in that capture's truth) in order. The truth has no identities; a door
+    continues the nearest door of a recent capture within TRUTH_STEP_M (and 20 deg of axis)."""
+    tracks: list[list[tuple[int, int]]] = []
+    for k, poses in enumerate(truth):
+        open_tracks = [t for t in tracks if k - t[-1][0] < TRUTH_GAP_CAPTURES]
+        pairs = sorted((math.hypot(*(p[:2, 3] - truth[t[-1][0]][t[-1][1]][:2, 3])), id(t), j, t)
+                       for t in open_tracks for j, p in enumerate(poses)
+                       if axis_difference_deg(_yaw(p), _yaw(truth[t[-1][0]][t[-1][1]])) <= MAX_YAW_DIFFERENCE_DEG)
+        used_tracks, used_doors = set(), set()
+        for distance, key, j, track in pairs:
+            if distance <= TRUTH_STEP_M and key not in used_tracks and j not in used_doors:
+                used_tracks.add(key)
+                used_doors.add(j)
+                track.append((k, j))
+        tracks += [[(k, j)] for j in range(len(poses)) if j not in used_doors]
+    return tracks
+
+
+def confirmation_delays(stamps: Sequence[int], truth: Sequence[Sequence[np.ndarray]],
+                        detections: Sequence[Sequence[np.ndarray]]) -> list[DoorDelay]:
+    """Per true door of a case (captures in stamp order: their stamps, true and detected poses), how
+    many captures passed from its first in view to its first found."""
+    delays = []
+    for track in true_door_tracks(truth):
+        found = [k for k, j in track if any(is_match(d, truth[k][j]) for d in detections[k])]
+        first = track[0][0]
+        delays.append(DoorDelay(first, found[0] if found else None, len(track), int(stamps[first]),
+                                int(stamps[found[0]]) if found else None))
+    return delays

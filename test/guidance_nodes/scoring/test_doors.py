@@ -9,8 +9,8 @@ import pytest
 from rosbags.rosbag2 import Writer
 
 from guidance_nodes import topics
-from guidance_nodes.scoring.doors import (axis_difference_deg, is_match, marker_poses, read_truth_doors,
-                                          score_frame, total)
+from guidance_nodes.scoring.doors import (axis_difference_deg, confirmation_delays, is_match, marker_poses,
+                                          read_truth_doors, score_frame, total, true_door_tracks)
 from msg_adapters import ROSBAGS, make_header, matrix_to_pose
 
 
@@ -83,3 +83,25 @@ def test_read_truth_doors_from_a_bag(tmp_path: Path):
     assert sorted(doors) == [1_700_000_000_000_000_000, 1_700_000_000_100_000_000]
     assert [len(v) for _, v in sorted(doors.items())] == [1, 2]
     assert doors[1_700_000_000_100_000_000][1][:2, 3] == pytest.approx([4.0, -1.1])
+
+
+def test_true_doors_are_followed_over_captures_as_the_wearer_walks():
+    # Two doors on opposite walls and one further along the left, approached 0.35 m per capture.
+    truth = [[pose(3.0 - 0.35 * k, 1.2, 90), pose(4.0 - 0.35 * k, -1.2, -90), pose(6.0 - 0.35 * k, 1.2, 90)]
+             for k in range(5)]
+    truth[2] = truth[2][1:]                                # the first one hidden for a capture
+    tracks = true_door_tracks(truth)
+    assert len(tracks) == 3
+    assert sorted(len(t) for t in tracks) == [4, 5, 5]
+
+
+def test_confirmation_delay_counts_captures_from_first_in_view_to_first_found():
+    stamps = [k * 333_333_333 for k in range(5)]
+    truth = [[pose(4.0 - 0.35 * k, 1.2, 90)] for k in range(5)]
+    detections = [[], [], [pose(4.0 - 0.7 + 0.05, 1.2, 92)], [], []]
+    (delay,) = confirmation_delays(stamps, truth, detections)
+    assert (delay.first_in_view, delay.first_found, delay.captures, delay.in_view) == (0, 2, 2, 5)
+    assert delay.seconds == pytest.approx(0.667, abs=0.001)
+    far = [[], [], [pose(4.0 - 0.7 + 0.5, 1.2, 90)], [], []]           # 0.5 m off: not found
+    (never,) = confirmation_delays(stamps, truth, far)
+    assert never.first_found is None and never.captures is None
