@@ -9,9 +9,8 @@ Per capture it does what the door_detection node does: take the CDR bytes of the
 off DDS (deserialize), decode them with msg_adapters, run DoorDetector, build the PoseArray and
 MarkerArray and serialize them (what publish does). It prints per bag the median CPU ms of the
 whole node work, wall ms of each stage, and Hd (doors in hypotheses / doors in view), Dd
-(verified / in hypotheses) and false doors per frame, laid out as Table III (Two-line hypotheses;
-One-line hypotheses are not used: they could not be kept free of false doors), then the medians
-over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
+(verified / in hypotheses) and false doors per frame, laid out as Table III (over every hypothesis,
+and per hypothesis kind: scoring/door_table.py), then the medians over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
 plane (/ground_truth/fisheye_floor_mask, /ground_truth/floor_plane), 'pipeline' = floor_plane
 on the depth image and floor_expansion on the fisheye (what the graph feeds it; prepared once,
 not timed, and kept in --floor-cache so that runs compare on the same inputs). --threads sets
@@ -28,7 +27,6 @@ import pstats
 import statistics
 import sys
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
@@ -38,115 +36,13 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.bag_reading import messages  # noqa: E402
 from guidance_nodes.doors.detector import DoorDetector  # noqa: E402
 from guidance_nodes.doors.picture import draw_view  # noqa: E402
 from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
-from guidance_nodes.rig import Rig, load_rig  # noqa: E402
-from guidance_nodes.scoring.case import stamp_cache  # noqa: E402
-from guidance_nodes.scoring.doors import DoorScore, read_truth_doors, score_frame, total  # noqa: E402
-from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE as TRUTH_PLANE  # noqa: E402
-
-
-@dataclass
-class Capture:
-    """One fisheye capture's inputs as the nodes receive them: CDR bytes and their rclpy type."""
-
-    stamp_ns: int
-    image: tuple[bytes, type]            # the fisheye image (CompressedImage or Image)
-    mask: bytes                          # sensor_msgs/Image mono8 floor mask (truth or expanded)
-    plane: bytes | None                  # geometry_msgs/TransformStamped depth -> user_footprint
-    truth: list[np.ndarray]              # true door poses in view (4x4)
-    sectors: bytes | None = None         # sensor_msgs/LaserScan /ground_truth/sectors (overlay)
-
-
-def bag_rig(bag: Path) -> Rig:
-    return load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file() else load_rig(paths.default_rig_file())
-
-
-def nearest_item(by_stamp: dict, stamp: int):
-    """The item stamped nearest to stamp within the scorer's pairing tolerance, else None."""
-    found = stamp_cache(by_stamp).nearest(stamp)
-    return None if found is None else found[1]
-
-
-def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None) -> list[Capture]:
-    """The bag's fisheye captures with their floor mask and plane from the truth or the pipeline."""
-    from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import CompressedImage, Image
-    from msg_adapters import array_to_image, make_header
-    images, masks, planes, sectors, depths = {}, {}, {}, {}, {}
-    wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK, TRUTH_PLANE,
-              topics.TRUTH_SECTORS, topics.DEPTH_IMAGE}
-    for message in messages(bag, wanted):
-        topic, stamp, raw, msg = message.topic, message.stamp_ns, message.data, message.msg
-        if topic == topics.FISHEYE_COMPRESSED:
-            images[stamp] = (raw, CompressedImage)
-        elif topic == topics.FISHEYE_IMAGE:
-            images[stamp] = (raw, Image)
-        elif topic == topics.TRUTH_FLOOR_MASK:
-            masks[stamp] = raw
-        elif topic == TRUTH_PLANE:
-            planes[stamp] = raw
-        elif topic == topics.TRUTH_SECTORS:
-            sectors[stamp] = raw
-        else:
-            depths[stamp] = msg
-    if floor == 'pipeline':
-        mask_arrays, planes = pipeline_floor(bag, rig, images, depths, floor_cache)
-        masks = {s: serialize_message(array_to_image(m, 'mono8', make_header(s, rig.fisheye.frame_id)))
-                 for s, m in mask_arrays.items()}
-    truth = read_truth_doors(bag)
-    out = []
-    for stamp, image in sorted(images.items()):
-        mask = masks.get(stamp)
-        if mask is None:   # the node gets an all-zero mask then (per-capture protocol)
-            mask = serialize_message(array_to_image(np.zeros((rig.fisheye.height, rig.fisheye.width), np.uint8),
-                                                    'mono8', make_header(stamp, rig.fisheye.frame_id)))
-        out.append(Capture(stamp, image, mask, nearest_item(planes, stamp), truth.get(stamp, []),
-                           nearest_item(sectors, stamp)))
-    return out
-
-
-def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path | None) -> tuple[dict, dict]:
-    """floor_plane + floor_expansion offline: expanded masks by fisheye stamp, /floor/plane CDR
-    bytes by depth stamp; read from / written to cache/<bag>.npz when a cache is given."""
-    from rclpy.serialization import deserialize_message, serialize_message
-    from sensor_msgs.msg import CompressedImage, Image
-    from guidance_nodes.geometry.camera_models import depth_model
-    from guidance_nodes.floor_expansion.expander import FloorExpander
-    from guidance_nodes.geometry.floor_frame import footprint_transform
-    from guidance_nodes.floor_plane import classify_depth, find_floor
-    from msg_adapters import colour_image_to_bgr, depth_to_metres, make_header, matrix_to_transform
-    path = cache / f'{bag.name}.npz' if cache else None
-    if path is not None and path.is_file():
-        data = np.load(path)
-        masks = {int(k[5:]): data[k] for k in data.files if k.startswith('mask_')}
-        planes = {int(k[6:]): data[k].tobytes() for k in data.files if k.startswith('plane_')}
-        return masks, planes
-    model = depth_model(rig.depth)
-    expander = FloorExpander(rig)
-    plane_objs, depth_masks, obstacles, planes = {}, {}, {}, {}
-    for stamp, msg in depths.items():
-        depth_m = depth_to_metres(msg, rig.depth.depth_scale)
-        plane, _reason = find_floor(depth_m, model)
-        if plane is not None:
-            plane_objs[stamp] = plane
-            depth_masks[stamp], _points, obstacles[stamp] = classify_depth(depth_m, model, plane)
-            header = make_header(stamp, rig.depth.frame_id)
-            planes[stamp] = serialize_message(matrix_to_transform(footprint_transform(plane), header,
-                                                                  topics.FOOTPRINT_FRAME))
-    masks = {}
-    for stamp, (raw, cls) in images.items():
-        bgr = colour_image_to_bgr(deserialize_message(raw, cls))
-        result = expander.expand(bgr, nearest_item(plane_objs, stamp), nearest_item(depth_masks, stamp),
-                                 obstacle_points=nearest_item(obstacles, stamp))
-        masks[stamp] = result.mask.view(np.uint8) * np.uint8(255)
-    if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path, **{f'mask_{s}': m for s, m in masks.items()},
-                            **{f'plane_{s}': np.frombuffer(b, np.uint8) for s, b in planes.items()})
-    return masks, planes
+from guidance_nodes.rig import Rig  # noqa: E402
+from guidance_nodes.scoring.door_captures import Capture, bag_rig, read_captures  # noqa: E402
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, kind_scores  # noqa: E402
+from guidance_nodes.scoring.doors import DoorScore, score_frame, total  # noqa: E402
 
 
 class DoorNodeWork:
@@ -205,11 +101,11 @@ STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'lines', 'hypotheses',
 
 def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path | None,
               profiler: cProfile.Profile | None, reduction: int = 2
-              ) -> tuple[DoorScore, list[float], list[float], list[dict]]:
+              ) -> tuple[DoorScore, dict[str, DoorScore], list[float], list[float], list[dict]]:
     rig = bag_rig(bag)
     captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
     work = DoorNodeWork(reduction=reduction)
-    scores, cpu_ms, wall_ms, stage_rows = [], [], [], []
+    scores, kinds, cpu_ms, wall_ms, stage_rows = [], [], [], [], []
     for k, capture in enumerate(captures):
         for _ in range(repeat):
             stages: dict[str, float] = {}
@@ -226,9 +122,10 @@ def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, p
         doors = result.doors if result else []
         scores.append(score_frame(capture.truth, [d.pose_matrix() for d in candidates],
                                   [d.pose_matrix() for d in doors]))
+        kinds.append(kind_scores(capture.truth, result))
         if pictures is not None and result is not None and result.view_bgr is not None:
             cv2.imwrite(str(pictures / f'{bag.name}_{k:03d}.png'), draw_view(result))
-    return total(scores), cpu_ms, wall_ms, stage_rows
+    return total(scores), {k: total(f[k] for f in kinds) for k in HYPOTHESIS_KINDS}, cpu_ms, wall_ms, stage_rows
 
 
 def stage_medians(rows: list[dict]) -> dict[str, float]:
@@ -281,17 +178,18 @@ def main(argv: list[str] | None = None) -> int:
           f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; '
           f'shared machine ({machine_load()} at start)')
     print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} {"Hd %":>6s} {"Dd %":>6s} '
-          f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  stages (median wall ms)')
+          f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  Hd/Dd % per kind; stages (median wall ms)')
     scores, all_cpu, all_wall, all_stages = [], [], [], []
     for bag in bags:
-        score, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,
+        score, by_kind, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,
                                                    repeat=args.repeat, pictures=args.pictures, profiler=profiler,
                                                    reduction=args.reduction)
         scores.append(score)
         all_cpu += cpu_ms
         all_wall += wall_ms
         all_stages += stages
-        text = ' '.join(f'{k} {v:.1f}' for k, v in stage_medians(stages).items())
+        text = ' '.join(f'{k} {_pct(v.hd).strip()}/{_pct(v.dd).strip()}' for k, v in by_kind.items()) + '; ' + \
+            ' '.join(f'{k} {v:.1f}' for k, v in stage_medians(stages).items())
         print(f'{bag.name:26s} {score.frames:6d} {statistics.median(cpu_ms):6.1f} {statistics.median(wall_ms):7.1f} '
               f'{_pct(score.hd)} {_pct(score.dd)} {score.false_per_frame:11.3f} {score.in_view:7d} '
               f'{score.in_hypotheses:6d} {score.verified:5d}  {text}')
@@ -303,8 +201,7 @@ def main(argv: list[str] | None = None) -> int:
           + ' '.join(f'{k} {v:.2f}' for k, v in stage_medians(all_stages).items()))
     print(f'bags with false doors: {[b.name for b, x in zip(bags, scores) if x.false_doors] or "none"}; '
           f'{machine_load()} at end')
-    print('(Table III of the paper, Two-line: 0.86-3.02 s per frame, Hd 56.67 %, Dd 86.67 %; '
-          'One-line: not used here)')
+    print('(Table III of the paper, Two-line: 0.86-3.02 s per frame, Hd 56.67 %, Dd 86.67 %)')
     if profiler:
         pstats.Stats(profiler).sort_stats('cumulative').print_stats(args.profile)
     return 0

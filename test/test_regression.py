@@ -36,6 +36,7 @@ from guidance_nodes.bag_reading import read_topics
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, recorded_door_table
 from guidance_nodes.sim.bag_writer import rendered_extrinsics
 from msg_adapters import stamp_to_ns
 
@@ -52,7 +53,8 @@ class Measured:
     recall: float
     sector_matches: int       # of SECTORS_PER_CASE
     grid_iou: float           # against the simulator's walkable cells (scoring.sectors.WalkableTruth)
-    doors_found: int          # true doors in view matched by a detection, over the case's frames
+    doors_found: int          # true doors in view matched by a published (confirmed) door, over the case's
+                              # frames; with the door tracker (tracker12, 2026-12-22): 19 -> 14 of 194
     doors_in_view: int
 
 
@@ -60,11 +62,11 @@ MEASURED = {
     'calibration_room': Measured(0.7615, 0.9489, 43, 0.710, 0, 0),     # rig.yaml off on purpose (below)
     'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
     'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
-    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 8, 20),
-    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 2, 39),
-    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 4, 39),
+    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 7, 20),
+    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 0, 39),
+    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 3, 39),
     'door5_bright_artificial': Measured(0.9960, 0.9340, 44, 0.656, 0, 30),
-    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 3, 9),
+    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 2, 9),
     'indoor2_natural_bright': Measured(0.9938, 0.9519, 48, 0.876, 0, 0),
     'indoor3_artificial': Measured(0.9978, 0.9608, 45, 0.587, 2, 19),
     'indoor4_dim': Measured(0.9819, 0.9789, 47, 0.837, 0, 8),
@@ -197,6 +199,22 @@ def test_doors_found_over_all_cases(replayed):
     assert sum(d.false_doors for d in doors) == 0
     assert found >= door_floor(sum(m.doors_found for m in MEASURED.values()), DOOR_MARGIN_POOLED), \
         {b.name: (d.verified, d.in_view) for b, d in zip(BAGS, doors)}
+
+
+DOOR_BAGS = [b for b in BAGS if MEASURED[b.name].doors_in_view]
+
+
+@pytest.mark.parametrize('bag', DOOR_BAGS, ids=[b.name for b in DOOR_BAGS])
+def test_table_iii_of_each_case_with_doors(replayed, bag):
+    """The demo's Table III: the detector offline on the floor the graph made agrees with what the
+    graph published (only where it had hypotheses), and every true door has its delay."""
+    in_bag, out_bag, _stats, ev = replayed[bag.name]
+    table = recorded_door_table(in_bag, out_bag)
+    assert table.captures == ev.captures and all(table.kinds[k].in_view == ev.doors.in_view for k in HYPOTHESIS_KINDS)
+    assert ev.doors.verified <= sum(table.kinds[k].in_hypotheses for k in HYPOTHESIS_KINDS), (table.kinds, ev.doors)
+    published = [d for d in ev.door_delays if d.first_found is not None]
+    assert ev.door_delays and all(0 <= d.captures and d.first_found < ev.captures for d in published)
+    assert bool(published) == bool(ev.doors.verified)
 
 
 def test_every_recording_carries_the_tf_tree(replayed):

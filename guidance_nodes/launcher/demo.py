@@ -27,6 +27,7 @@ from guidance_nodes.launcher.progress import ReplayStats, summary_text
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.launcher.report import CaseReport, write_report
 from guidance_nodes.scoring.case import EVALUATED_TOPICS, evaluate_case
+from guidance_nodes.scoring.door_table import recorded_door_table
 from msg_adapters import image_to_array, occupancy_to_grid
 
 DEFAULT_MAX_FRAMES = 10
@@ -100,6 +101,8 @@ def _case_report(job: ReplayJob, stats: ReplayStats, out: Path) -> CaseReport:
     recorded = read_topics(job.record, (*EVALUATED_TOPICS, topics.GUIDANCE_OVERLAY))
     evaluation = evaluate_case(job.bag, job.record, recorded=recorded)
     report = CaseReport(evaluation=evaluation, stats=stats)
+    if evaluation.doors is not None and evaluation.doors.in_view:
+        report.door_table = recorded_door_table(job.bag, job.record)
     pictures = out / 'pictures'
     pictures.mkdir(exist_ok=True)
     for i, message in enumerate(pick_evenly(recorded[topics.GUIDANCE_OVERLAY], OVERLAYS_PER_CASE)):

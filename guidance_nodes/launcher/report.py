@@ -7,6 +7,7 @@ from pathlib import Path
 
 from guidance_nodes.launcher.progress import ReplayStats
 from guidance_nodes.scoring.case import CaseEvaluation
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, DoorTable
 
 
 @dataclass
@@ -17,6 +18,7 @@ class CaseReport:
     grid: Path | None = None
     wavs: list[Path] = field(default_factory=list)
     thumbnails: list = field(default_factory=list)       # small BGR copies of the overlays, for the sheet
+    door_table: DoorTable | None = None                 # the detector offline on the case (Table III)
 
 
 def _fmt(value: float | None, digits: int = 3) -> str:
@@ -28,6 +30,38 @@ def _doors(ev: CaseEvaluation) -> str:
         found = f'{ev.doors.in_hypotheses} of {ev.doors.in_view} in view found' if ev.doors.in_view else 'none in view'
         return f'{found}, {ev.false_doors} false'
     return f'{ev.doors_detected} detections, score n/a'
+
+
+def _share(part: int, whole: int) -> str:
+    return f'{100 * part / whole:.1f} % ({part}/{whole})' if whole else 'n/a'
+
+
+def _delays(ev: CaseEvaluation) -> str:
+    """Per true door: captures from its first in view to its first published ('never')."""
+    if not ev.door_delays:
+        return 'n/a'
+    words = ['never' if d.captures is None else f'{d.captures} ({d.seconds:.2f} s)' for d in ev.door_delays]
+    return ', '.join(words)
+
+
+def table_iii_lines(ev: CaseEvaluation, table: DoorTable | None) -> list[str]:
+    """The case's Table III in Markdown: the detector offline per hypothesis kind (its CPU time per
+    capture, Hd, Dd, on the floor this replay made), then the whole graph (found / in view and false
+    doors per capture as published, and the confirmation delay of each true door)."""
+    if ev.doors is None or not ev.doors.in_view:
+        return []
+    lines = ['| hypotheses | time (ms per capture) | Hd | Dd | found / in view | false '
+             '| confirmation delay (captures from first in view to first published, per door) |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | --- |']
+    for i, kind in enumerate(HYPOTHESIS_KINDS if table is not None else ()):
+        score = table.kinds[kind]
+        time_ms = _fmt(table.detect_ms, 1) if i == 0 else '(the same pass)'
+        lines.append(f'| {kind} | {time_ms} | {_share(score.in_hypotheses, score.in_view)} | '
+                     f'{_share(score.verified, score.in_hypotheses)} | | | |')
+    lines.append(f'| whole graph (tracked, published) | | | | {_share(ev.doors.verified, ev.doors.in_view)} | '
+                 f'{ev.false_doors} | {_delays(ev)} |')
+    return [f'Table III: doors of {ev.case} ({ev.doors.frames} captures; time, Hd, Dd: the detector offline '
+            'on the captures with the floor this replay made; the rest: /doors/poses as recorded):', '', *lines, '']
 
 
 def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list[str]) -> None:
@@ -53,6 +87,7 @@ def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list
             lines.append(f'- {what}: n/a or partial - {why}')
         if ev.notes:
             lines.append('')
+        lines += table_iii_lines(ev, c.door_table)
         lines += [f'![{ev.case} overlay]({p.as_posix()})' for p in c.overlays]
         if c.grid is not None:
             lines += ['', f'Free-space grid of the capture with the most free floor (white free, black occupied, grey unknown, '
