@@ -143,11 +143,11 @@ class TrackerCounts:
 class DoorTracker:
     """Stateful: feed it every answered capture in stamp order; it says which doors to publish."""
 
-    def __init__(self, *, options: TrackerOptions = TrackerOptions()) -> None:
+    def __init__(self, *, options: TrackerOptions = TrackerOptions(), first_id: int = 1) -> None:
         self.options = options
         self.counts = TrackerCounts()
         self._tracks: list[_Track] = []
-        self._next_id = 1            # never reused, also across resets (ids name doors to listeners)
+        self._next_id = int(first_id)   # never reused, also across resets (ids name doors to listeners)
         self._last_stamp_ns: int | None = None
 
     @property

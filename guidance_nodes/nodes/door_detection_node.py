@@ -56,8 +56,11 @@ class DoorDetectionNode(Node):
         r, f = p.image_reduction, self.rig.fisheye
         self.reduction = r if r in REDUCTIONS and f.width % r == 0 and f.height % r == 0 else 1
         self.detector = DoorDetector(options=declare_options(self, DoorOptions(), on_change=self._on_options))
+        # Ids from the start time in ms: a restarted node does not reuse the ids its predecessor
+        # published (the guidance node announces each id once); they stay within a marker's int32.
         self.tracker = DoorTracker(options=declare_options(self, TrackerOptions(), prefix='tracker.',
-                                                           on_change=self._on_tracker_options))
+                                                           on_change=self._on_tracker_options),
+                                   first_id=time.time_ns() // 1_000_000 % 1_000_000_000 + 1)
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
         # The newest ready mask is answered and older ones are skipped, not answered late: when

@@ -207,3 +207,8 @@ def test_the_result_is_not_modified():
 def test_options_refuse_confirmation_without_a_window():
     with pytest.raises(GuidanceError):
         TrackerOptions(confirm_captures=2, confirm_window_s=0.0)
+
+
+def test_ids_start_where_told():
+    published = _walk(3.0, [True, True], tracker=DoorTracker(first_id=1_000_000))
+    assert published[1][0].track_id == 1_000_000
