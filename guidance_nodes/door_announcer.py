@@ -20,6 +20,12 @@ from guidance_nodes.sectors import BIN_WORDS, SECTOR_BOUNDS_DEG, SECTOR_NAMES, d
 from guidance_nodes.voice_command import VoiceCommander, VoiceOptions, hysteresis_bin
 
 FORGET_S = 10.0      # an id not seen for this long is forgotten (a restarted door node counts afresh)
+ANNOUNCEMENT_PREFIX = 'Door '
+
+
+def is_announcement(text: str) -> bool:
+    """A door announcement, not a sector command."""
+    return text.startswith(ANNOUNCEMENT_PREFIX)
 
 
 @dataclass(frozen=True)
@@ -76,7 +82,7 @@ class DoorAnnouncer:
                     or b > limit_bin:
                 continue
             self._announced.add(door.track_id)
-            due.append(f'Door {SECTOR_NAMES[sector]} {BIN_WORDS[b]}')
+            due.append(f'{ANNOUNCEMENT_PREFIX}{SECTOR_NAMES[sector]} {BIN_WORDS[b]}')
         self._forget(stamp_ns)
         return due
 

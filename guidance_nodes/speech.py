@@ -1,8 +1,10 @@
 """espeak-ng, never blocking the caller: to the speaker, or one WAV file per utterance.
 
 One worker thread runs one espeak-ng process at a time. To the speaker, a newer command
-replaces one still waiting (an old direction is worse than none); into WAV files every
-command is kept, in order, each in a new file (existing files are never overwritten).
+replaces one still waiting, in its place (an old direction is worse than none), but a door
+announcement (`Door ...`, said once) neither replaces nor is replaced: the way first, then the
+door, as the guidance node publishes them. Into WAV files every command is kept, in order, each in
+a new file (existing files are never overwritten).
 Without espeak-ng the speaker says so once (``unavailable_reason``) and ignores commands. Where
 espeak-ng is missing but its predecessor espeak is there (rosdep's `espeak` key installs it), that
 is used: it takes the same command line.
@@ -19,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from guidance_nodes.door_announcer import is_announcement
 from guidance_nodes.options import option
 
 _MAX_WAV_BACKLOG = 100
@@ -42,6 +45,23 @@ class Utterance:
     returncode: int
     error: str = ''
     latency_s: float = 0.0        # from say() to the end of espeak-ng
+
+
+def _newest_command_in_place(queue: collections.deque, item: tuple[str, float]) -> collections.deque:
+    """The speaker's queue with item added: a command takes the place of the waiting commands (the
+    first of them), announcements stay, and an announcement is added at the end."""
+    if is_announcement(item[0]):
+        return collections.deque([*queue, item])
+    out, placed = collections.deque(), False
+    for waiting in queue:
+        if is_announcement(waiting[0]):
+            out.append(waiting)
+        elif not placed:
+            out.append(item)
+            placed = True
+    if not placed:
+        out.append(item)
+    return out
 
 
 class Speaker:
@@ -78,10 +98,11 @@ class Speaker:
             self.wav_dir.mkdir(parents=True, exist_ok=True)
         with self._cond:
             if self.wav_dir is None:
-                self._queue.clear()          # the speaker only ever says the newest command
-            elif len(self._queue) >= _MAX_WAV_BACKLOG:
-                self._queue.popleft()
-            self._queue.append((text, time.monotonic()))
+                self._queue = _newest_command_in_place(self._queue, (text, time.monotonic()))
+            else:
+                if len(self._queue) >= _MAX_WAV_BACKLOG:
+                    self._queue.popleft()
+                self._queue.append((text, time.monotonic()))
             self._ensure_worker()
             self._cond.notify()
         return True

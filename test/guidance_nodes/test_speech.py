@@ -100,3 +100,16 @@ def test_espeak_stands_in_for_a_missing_espeak_ng(tmp_path, monkeypatch):
     speaker = Speaker(options=SpeechOptions(executable='espeak-ng'))
     assert speaker.available and speaker._path == str(bin_dir / 'espeak')
     assert not Speaker(options=SpeechOptions(executable='espeak-ng-other')).available
+
+
+def test_to_the_speaker_a_door_announcement_is_never_dropped_nor_drops_the_way(tmp_path):
+    fake, started, said, release = _gated_espeak(tmp_path)
+    speaker = Speaker(options=SpeechOptions(executable=str(fake)))
+    speaker.say('Front 7')
+    assert _wait_for(lambda: _lines(started) == ['Front 7'])   # being spoken: the next ones wait
+    speaker.say('Stop, Front 1, Left 3')
+    speaker.say('Door Left 3')                                 # does not replace the blocked way
+    speaker.say('Stop, Front 1, Right 3')                      # replaces the way in its place, not the door
+    release.touch()
+    assert speaker.wait_idle(10.0)
+    assert _lines(said) == ['Front 7', 'Stop, Front 1, Right 3', 'Door Left 3']
