@@ -10,8 +10,9 @@ off DDS (deserialize), decode them with msg_adapters, run DoorDetector, build th
 MarkerArray and serialize them (what publish does). It prints per bag the median CPU ms of the
 whole node work, wall ms of each stage, and Hd (doors in hypotheses / doors in view), Dd
 (verified / in hypotheses) and false doors per frame, laid out as Table III (over every hypothesis,
-and per hypothesis kind: scoring/door_table.py), then the medians over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
-plane (/ground_truth/fisheye_floor_mask, /ground_truth/floor_plane), 'pipeline' = floor_plane
+and per hypothesis kind: scoring/door_table.py), then the medians over all captures. --floor picks
+the upstream inputs: 'truth' = the bag's true floor mask and plane
+(/ground_truth/fisheye_floor_mask, /ground_truth/floor_plane), 'pipeline' = floor_plane
 on the depth image and floor_expansion on the fisheye (what the graph feeds it; prepared once,
 not timed, and kept in --floor-cache so that runs compare on the same inputs). --threads sets
 cv2.setNumThreads (the nodes run OpenCV single-threaded: 1). --profile N prints the N hottest
@@ -178,7 +179,8 @@ def main(argv: list[str] | None = None) -> int:
           f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; '
           f'shared machine ({machine_load()} at start)')
     print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} {"Hd %":>6s} {"Dd %":>6s} '
-          f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  Hd/Dd % per kind; stages (median wall ms)')
+          f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  '
+          'Hd/Dd % per kind; stages (median wall ms)')
     scores, all_cpu, all_wall, all_stages = [], [], [], []
     for bag in bags:
         score, by_kind, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,

@@ -110,7 +110,8 @@ def summary(name: str, values: list[tuple[float, float]]) -> str:
     false = np.mean((v[:, 0] > MAX_CENTRE_DISTANCE_M) | (v[:, 1] > MAX_YAW_DIFFERENCE_DEG))
     m, d = v[:, 0], v[:, 1]
     return (f'  {name:20s} {np.median(m):6.3f} {np.percentile(m, 95):6.3f} {m.max():6.3f} m   '
-            f'{np.median(d):5.2f} {np.percentile(d, 95):5.2f} {d.max():5.2f} deg   beyond {100 * false:5.1f} %  (n={len(v)})')
+            f'{np.median(d):5.2f} {np.percentile(d, 95):5.2f} {d.max():5.2f} deg   '
+            f'beyond {100 * false:5.1f} %  (n={len(v)})')
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -128,8 +128,9 @@ def main(argv: list[str] | None = None) -> int:
 
 def _print(rate: float, t: dict) -> None:
     delays = t['delays'] or [math.nan]
-    print(f'{rate:g} Hz: found before {t["found before"]}/{t["in view"]} ({100 * t["found before"] / t["in view"]:.1f} %), '
-          f'after {t["found after"]} ({100 * t["found after"] / t["in view"]:.1f} %); false before {t["false before"]}, '
+    share = {k: 100 * t[k] / t['in view'] for k in ('found before', 'found after')}
+    print(f'{rate:g} Hz: found before {t["found before"]}/{t["in view"]} ({share["found before"]:.1f} %), '
+          f'after {t["found after"]} ({share["found after"]:.1f} %); false before {t["false before"]}, '
           f'after {t["false after"]}; doors published {t["doors published"]}/{t["doors"]}, extra ids {t["extra ids"]}, '
           f'swaps {t["swaps"]}; delay median {statistics.median(delays):.0f} max {max(delays):.0f} captures '
           f'({statistics.median(delays) / rate:.2f} / {max(delays) / rate:.2f} s)')

@@ -51,7 +51,7 @@ class Door:
     thickness_m: float
     score: float
     kind: str = 'panel'      # 'panel' (a region of one colour) or 'dark' (an open door or a dark panel)
-    hypothesis: str = 'two-line'   # the hypothesis kind it came from (the paper's Table III): 'two-line', 'one-line'
+    hypothesis: str = 'two-line'   # the hypothesis kind it came from (Table III): 'two-line' or 'one-line'
 
     def pose_matrix(self) -> np.ndarray:
         """4x4 pose in user_footprint (x axis through the door, z up)."""

@@ -5,9 +5,10 @@ There is no odometry: a door moves in user_footprint as the wearer walks and tur
 with a [value, rate] state and white-noise acceleration (the discrete model, Bar-Shalom's
 DWNA): the prediction follows the door's apparent motion, and the gain weighs it against the
 measurement by the time that passed, so one set of options serves a 3 Hz bag and a 15 Hz
-camera. With the defaults the prediction is trusted little after 1/3 s (the published pose is
-within a few centimetres of the measurement) and much after 1/15 s (jitter of the detector is
-smoothed). Immutable states: every function returns a new one.
+camera. With the defaults the prediction is worth little after 1/3 s (the estimate moves nearly all
+the way to the measurement, 97 %) and about as much as the measurement after 1/15 s (the detector's
+scatter is smoothed by a third; benchmarks/eval_door_motion.py). Immutable states: every function
+returns a new one.
 """
 from __future__ import annotations
 

@@ -9,8 +9,9 @@ capture's stamp (pose_filter: constant velocity in user_footprint, over time, no
 the door must lie within a gate around the prediction in position, yaw and width. The gate is
 the detector's error plus a multiple of the prediction's uncertainty, so it follows time, not
 capture counts: 1 m (its cap) after a 3 Hz capture (the wearer walks 0.35 m and sways), 0.7 m
-after a 7.5 Hz one and 0.55 m after a 15 Hz one (0.07 m). A door outside every gate may still reacquire the nearest unmeasured track
-within reacquire_distance_m (its smoothing starts again there). A track is confirmed once
+after a 7.5 Hz one and 0.55 m after a 15 Hz one (0.07 m). A door outside every gate may still
+reacquire the nearest unmeasured track within reacquire_distance_m (its smoothing starts again
+there). A track is confirmed once
 verified in confirm_captures captures within confirm_window_s, and forgotten when not verified
 for drop_after_s. Its id never changes and is never reused: listeners announce a door once.
 

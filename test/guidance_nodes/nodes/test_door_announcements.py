@@ -95,8 +95,9 @@ class Pair:
     def capture(self, stamp_ns: int, img: np.ndarray, mask: np.ndarray, grid: np.ndarray) -> None:
         fisheye = make_header(stamp_ns, topics.FISHEYE_FRAME)
         self.pubs['image'].publish(array_to_image(img, 'bgr8', fisheye))
-        self.pubs['plane'].publish(matrix_to_transform(footprint_transform(synthetic.PLANE),
-                                                       make_header(stamp_ns, topics.DEPTH_FRAME), topics.FOOTPRINT_FRAME))
+        depth = make_header(stamp_ns, topics.DEPTH_FRAME)
+        T = footprint_transform(synthetic.PLANE)
+        self.pubs['plane'].publish(matrix_to_transform(T, depth, topics.FOOTPRINT_FRAME))
         self.pubs['mask'].publish(array_to_image(mask, 'mono8', fisheye))
         spec = GridSpec()
         self.pubs['grid'].publish(grid_to_occupancy(grid, spec.resolution_m, spec.origin_xy,
