@@ -123,6 +123,19 @@ def pair(tmp_path_factory):
         assert p.spin_until(lambda: all(x.get_subscription_count() > 0 for x in p.pubs.values())
                             and p.node.count_publishers(topics.GUIDANCE_COMMAND) > 0
                             and p.node.count_publishers(topics.DOOR_MARKERS) > 0, 60.0), 'nodes did not come up'
+        # A writer can see a reader before the reader sees it (and a volatile reader loses what came
+        # before): warm up with captures without floor under a free grid until one makes the round trip.
+        free = np.zeros(GridSpec().shape, np.int8)
+        blank = np.zeros((synthetic.RIG.fisheye.height, synthetic.RIG.fisheye.width), np.uint8)
+        image = np.zeros((*blank.shape, 3), np.uint8)
+        for i in range(1, 30):
+            stamp = STAMP0 - 10_000_000_000 + i * PERIOD_NS
+            p.capture(stamp, image, blank, free)
+            if p.spin_until(lambda: stamp in p.markers and stamp in p.sectors and p.commands, 3.0):
+                break
+        else:
+            raise AssertionError('no capture made the round trip')
+        p.commands.clear()
         yield p
     finally:
         p.close()
