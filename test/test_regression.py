@@ -7,7 +7,8 @@ score is a failure; only the contract checker, which lives in the shared folder 
 repository, is skipped where that folder is absent):
 - per case, at the level measured (MEASURED) less a stated noise margin: floor P and R, the
   share of spoken sector bins equal to the truth, the grid's IoU with the simulator's walkable
-  cells, and doors: no false door and the doors found (of those in view) together;
+  cells, and doors: no false door and the doors found (of those in view) together; in the drop
+  cases (stairs down, a kerb, a dock) no sector free over the drop;
 - pooled, what README.md claims and the open issues' targets, whichever is higher (less the
   margin for the README's figure): floor mean P, mean R and lowest case P over the floor cases,
   the sector share over the README's 12 cases (not the calibration input), the doors found over
@@ -36,6 +37,7 @@ from guidance_nodes.bag_reading import read_topics
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, recorded_door_table
 from guidance_nodes.sim.bag_writer import rendered_extrinsics
 from msg_adapters import stamp_to_ns
 
@@ -52,19 +54,25 @@ class Measured:
     recall: float
     sector_matches: int       # of SECTORS_PER_CASE
     grid_iou: float           # against the simulator's walkable cells (scoring.sectors.WalkableTruth)
-    doors_found: int          # true doors in view matched by a detection, over the case's frames
+    doors_found: int          # true doors in view matched by a published (confirmed) door, over the case's
+                              # frames; with the door tracker (tracker12, 2026-12-22): 19 -> 14 of 194
     doors_in_view: int
 
 
 MEASURED = {
     'calibration_room': Measured(0.7615, 0.9489, 43, 0.710, 0, 0),     # rig.yaml off on purpose (below)
+    # The drops (issue 16, point 10), measured on drops16 (2026-12-21); with the drop edge off they were
+    # P 0.7619 / 0.9588 / 0.8250, 5 / 39 / 17 sectors and 32 / 9 / 33 sectors claimed free over the drop.
+    'drop1_loading_dock': Measured(0.9985, 0.8365, 28, 0.590, 0, 0),
+    'drop2_stairs_down': Measured(0.9971, 0.9416, 47, 0.865, 0, 0),
+    'drop3_kerb': Measured(0.9932, 0.9536, 37, 0.795, 0, 0),
     'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
     'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
-    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 8, 20),
-    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 2, 39),
-    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 4, 39),
+    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 7, 20),
+    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 0, 39),
+    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 3, 39),
     'door5_bright_artificial': Measured(0.9960, 0.9340, 44, 0.656, 0, 30),
-    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 3, 9),
+    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 2, 9),
     'indoor2_natural_bright': Measured(0.9938, 0.9519, 48, 0.876, 0, 0),
     'indoor3_artificial': Measured(0.9978, 0.9608, 45, 0.587, 2, 19),
     'indoor4_dim': Measured(0.9819, 0.9789, 47, 0.837, 0, 8),
@@ -87,6 +95,12 @@ def is_calibration_input(bag: Path) -> bool:
     not one of the README's cases, so outside the pooled figures.
     """
     return rendered_extrinsics(bag) is not None
+
+
+def is_drop_case(bag: Path) -> bool:
+    """A case where the floor drops away ahead (sim.drop_cases): asserted per case, outside the README's pooled
+    figures (its 12 cases)."""
+    return bag.name.startswith('drop')
 
 
 def is_floor_case(bag: Path) -> bool:
@@ -170,7 +184,7 @@ def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
 
 
 def test_spoken_sector_bins_over_all_cases(replayed):
-    cases = [b for b in BAGS if not is_calibration_input(b)]
+    cases = [b for b in BAGS if not is_calibration_input(b) and not is_drop_case(b)]
     assert len(cases) == 12                              # README: 549 of 600
     evaluations = [_evaluation(replayed, b) for b in cases]
     matches, total = sum(ev.sector_matches for ev in evaluations), sum(ev.sector_total for ev in evaluations)
@@ -178,6 +192,14 @@ def test_spoken_sector_bins_over_all_cases(replayed):
     table = '\n'.join(f'{ev.case}: {ev.sector_matches}/{ev.sector_total}' for ev in evaluations)
     assert matches / total >= least(README_SECTOR_SHARE, TARGET_SECTOR_SHARE, SECTOR_MARGIN), \
         f'{matches}/{total} sector bins equal to the truth\n{table}'
+
+
+@pytest.mark.parametrize('bag', [b for b in BAGS if is_drop_case(b)], ids=lambda b: b.name)
+def test_no_sector_is_free_over_a_drop(replayed, bag):
+    """No sector spoken a bin farther than the truth and 0.5 m past it: over the edge (issue 16, point 10)."""
+    ev = _evaluation(replayed, bag)
+    assert ev.sector_score is not None and ev.sector_score.total == SECTORS_PER_CASE, ev.notes
+    assert ev.sector_score.overclaimed == 0, (ev.sector_score, ev.commands)
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
@@ -197,6 +219,22 @@ def test_doors_found_over_all_cases(replayed):
     assert sum(d.false_doors for d in doors) == 0
     assert found >= door_floor(sum(m.doors_found for m in MEASURED.values()), DOOR_MARGIN_POOLED), \
         {b.name: (d.verified, d.in_view) for b, d in zip(BAGS, doors)}
+
+
+DOOR_BAGS = [b for b in BAGS if MEASURED[b.name].doors_in_view]
+
+
+@pytest.mark.parametrize('bag', DOOR_BAGS, ids=[b.name for b in DOOR_BAGS])
+def test_table_iii_of_each_case_with_doors(replayed, bag):
+    """The demo's Table III: the detector offline on the floor the graph made agrees with what the
+    graph published (only where it had hypotheses), and every true door has its delay."""
+    in_bag, out_bag, _stats, ev = replayed[bag.name]
+    table = recorded_door_table(in_bag, out_bag)
+    assert table.captures == ev.captures and all(table.kinds[k].in_view == ev.doors.in_view for k in HYPOTHESIS_KINDS)
+    assert ev.doors.verified <= sum(table.kinds[k].in_hypotheses for k in HYPOTHESIS_KINDS), (table.kinds, ev.doors)
+    published = [d for d in ev.door_delays if d.first_found is not None]
+    assert ev.door_delays and all(0 <= d.captures and d.first_found < ev.captures for d in published)
+    assert bool(published) == bool(ev.doors.verified)
 
 
 def test_every_recording_carries_the_tf_tree(replayed):

@@ -6,7 +6,7 @@ from rclpy.expand_topic_name import expand_topic_name
 
 from guidance_nodes import topics
 
-NODE_TOPICS = (*topics.INPUT_TOPICS, *topics.OUTPUT_TOPICS)
+NODE_TOPICS = (*topics.INPUT_TOPICS, *topics.OUTPUT_TOPICS, topics.FLOOR_DROPS)
 
 
 @pytest.mark.parametrize('topic', NODE_TOPICS)
