@@ -31,7 +31,8 @@ def test_the_grid_and_scan_stop_at_the_edge():
     assert not np.any((result.cells == FREE) & (x >= 2.55) & (np.abs(y) < 3)), 'free cells past the edge'
     edge = (np.abs(x - 2.525) < 0.03) & (np.abs(y) < 3)
     assert np.all(result.cells[edge] == OCCUPIED)
-    assert result.scan_m[90] == pytest.approx(2.5, abs=0.06)          # bearing 0
+    assert result.scan.ranges_m[90] == pytest.approx(2.5, abs=0.06)   # bearing 0
+    assert result.scan.intensities[90] == 1.0                          # the edge is a hit (occupied)
     sectors = sector_free_distances(result.cells, SPEC.resolution_m, SPEC.origin_xy)
     assert sectors[2] < 2.8                                            # Front: the edge, not max
 
@@ -39,5 +40,5 @@ def test_the_grid_and_scan_stop_at_the_edge():
 def test_without_a_drop_the_same_floor_is_free_far_ahead():
     """The same mask without the edge: Front goes on (the test above would fail without the drop)."""
     result = _free_space(None)
-    assert result.scan_m[90] > 10.0
+    assert result.scan.ranges_m[90] > 10.0
     assert np.array_equal(_free_space(DropEdge.none()).cells, result.cells)

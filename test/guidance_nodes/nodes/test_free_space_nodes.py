@@ -29,10 +29,12 @@ from std_msgs.msg import String
 from guidance_nodes import paths, topics
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
-from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import load_rig, rig_from_dict, rig_to_dict, save_rig
+from guidance_nodes.voice_command import NO_FLOOR_COMMAND
 from msg_adapters import (array_to_image, bgr_to_compressed, image_to_array, make_header, matrix_to_transform,
                           occupancy_to_grid, points_to_cloud, poses_to_pose_array, scan_to_ranges,
                           stamp_to_ns)
+from node_feeder import NodeFeeder, NodeProcesses, node_argv
 
 RIG = load_rig(paths.default_rig_file())
 MODEL = fisheye_model(RIG.fisheye)
@@ -76,21 +78,14 @@ def entry_point(name: str) -> str:
     return str(Path(sys.executable).parent / name)
 
 
-class Graph:
+class Graph(NodeProcesses):
     """The four nodes under test (subprocesses) and a test node that feeds and watches them."""
 
     def __init__(self, wav_dir: Path) -> None:
+        super().__init__({name: node_argv(name, *NODE_ARGS.get(name, ()),
+                                          *(['-p', f'wav_dir:={wav_dir}'] if name == 'speech' else []))
+                          for name in NODES}, test_node='free_space_test_feeder')
         self.wav_dir = wav_dir
-        self.procs = {name: subprocess.Popen(
-            [entry_point(name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
-             *NODE_ARGS.get(name, ()), *(['-p', f'wav_dir:={wav_dir}'] if name == 'speech' else [])],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-            for name in NODES}
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('free_space_test_feeder', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
         pub = self.node.create_publisher
         self.pubs = {
             'plane': pub(TransformStamped, topics.FLOOR_PLANE, RELIABLE),
@@ -109,14 +104,7 @@ class Graph:
         sub(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
 
     def spin_until(self, predicate, timeout_s: float = 30.0) -> bool:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if predicate():
-                return True
-            for name, proc in self.procs.items():
-                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
-            self.executor.spin_once(timeout_sec=0.05)
-        return predicate()
+        return super().spin_until(predicate, timeout_s)
 
     def wait_connected(self) -> None:
         ok = self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values())
@@ -159,22 +147,6 @@ class Graph:
                 last[st.name] = f'{st.message} ' + ' '.join(f'{kv.key}={kv.value}' for kv in st.values)
         return last
 
-    def stamps(self, key: str) -> list[int]:
-        return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
-
-    def close(self) -> dict[str, str]:
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-        logs = {}
-        for name, proc in self.procs.items():
-            proc.terminate()
-            try:
-                logs[name] = proc.communicate(timeout=15)[0]
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                logs[name] = proc.communicate()[0]
-        return logs
-
 
 @pytest.fixture(scope='module')
 def graph(tmp_path_factory):
@@ -207,6 +179,9 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     scan = next(m for m in graph.got['scan'] if stamp_to_ns(m.header.stamp) == stamp)
     assert len(scan.ranges) == 181 and scan.header.frame_id == 'user_footprint'
     assert math.isclose(scan.angle_min, -math.pi / 2, abs_tol=1e-6) and math.isclose(scan.angle_max, math.pi / 2, abs_tol=1e-6)
+    # REP 117: range_min is the wearer's own place; straight on, the ray ends at the room's end wall (a hit).
+    assert math.isclose(scan.range_min, 0.3, abs_tol=1e-6) and scan.range_max == 20.0
+    assert scan.ranges[90] == pytest.approx(6.0, abs=0.15) and scan.intensities[90] == 1.0
     sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
     assert len(sectors.ranges) == 5 and sectors.header.frame_id == 'user_footprint'
     assert math.isclose(sectors.angle_min, math.radians(-72), abs_tol=1e-6)
@@ -246,8 +221,13 @@ def test_every_mask_is_answered_even_without_floor_or_plane(graph):
         cells, _res, _origin = occupancy_to_grid(grid)
         assert (cells == -1).all()
         sectors = next(m for m in graph.got['sectors'] if stamp_to_ns(m.header.stamp) == stamp)
-        assert all(r < 0.1 for r in scan_to_ranges(sectors))     # the first strip cell is already unknown
+        assert list(scan_to_ranges(sectors)) == [0.0] * 5       # no floor: 0 in every sector
+        scan = next(m for m in graph.got['scan'] if stamp_to_ns(m.header.stamp) == stamp)
+        assert np.isnan(scan_to_ranges(scan)).all()             # REP 117: no floor information, no measurement
     assert graph.stamps('scan').count(stamps[0]) == 1 and graph.stamps('grid').count(stamps[1]) == 1
+    # Guidance does not know where to go, and says so (never a free direction).
+    assert graph.spin_until(lambda: graph.got['command'] and graph.got['command'][-1].data == NO_FLOOR_COMMAND, 10.0), \
+        [m.data for m in graph.got['command']]
 
 
 def test_a_malformed_mask_is_reported_and_the_node_keeps_going(graph):
@@ -287,9 +267,12 @@ def test_guidance_answers_a_malformed_grid_with_zeros_and_says_why(graph):
 
 
 def test_speech_without_espeak_says_so_once_and_stays_up():
-    # Its own name: the speech node of the module's graph may still be running.
+    # Its own name and namespace: the speech and overlay nodes of the module's graph may still be
+    # running, and the probe's publisher must count this node's subscription only (a count of theirs
+    # let the probe publish before this node had matched it: lost, 1 run in 3).
+    ns = '/speech_probe'
     proc = subprocess.Popen([entry_point('speech'), '--ros-args', '-r', '__node:=speech_without_espeak',
-                             '-p', 'executable:=no-such-espeak-ng'],
+                             '-r', f'__ns:={ns}', '-p', 'executable:=no-such-espeak-ng'],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
     context = rclpy.Context()
     rclpy.init(context=context)
@@ -297,7 +280,7 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
         node = rclpy.create_node('speech_probe', context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
-        pub = node.create_publisher(String, topics.GUIDANCE_COMMAND, RELIABLE)
+        pub = node.create_publisher(String, ns + topics.GUIDANCE_COMMAND, RELIABLE)
         diags: list = []
         node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diags.append, RELIABLE)
 
@@ -325,3 +308,47 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
         proc.terminate()
         log = proc.communicate(timeout=15)[0]
     assert log.count('not installed') == 1, log
+
+
+def test_free_space_scan_over_dds_follows_rep_117_in_each_case(tmp_path):
+    """free_space on a rig whose fisheye sees 120 deg (the floor beside the wearer leaves its view), in a
+    namespace of its own: the module's graph (its free_space on the default rig) is still running."""
+    data = rig_to_dict(RIG)
+    data['fisheye']['fov_deg'] = 120.0
+    rig_file = save_rig(rig_from_dict(data), tmp_path / 'rig.yaml')
+    ns = '/narrow_view'
+    inputs = {'plane': (TransformStamped, ns + topics.FLOOR_PLANE, RELIABLE),
+              'obstacles': (PointCloud2, ns + topics.OBSTACLE_POINTS, RELIABLE),
+              'mask': (Image, ns + topics.FLOOR_EXPANDED_MASK, RELIABLE)}
+    feeder = NodeFeeder({'free_space': [*NODE_ARGS['free_space'], '-r', f'__ns:={ns}']}, rig_file=rig_file,
+                        inputs=inputs, outputs={'scan': (LaserScan, ns + topics.FREE_SPACE_SCAN, RELIABLE)})
+
+    def capture(stamp: int, mask: np.ndarray) -> dict:
+        depth, fisheye = make_header(stamp, topics.DEPTH_FRAME), make_header(stamp, topics.FISHEYE_FRAME)
+        return {'plane': matrix_to_transform(T_DEPTH_FOOTPRINT, depth, topics.FOOTPRINT_FRAME),
+                'obstacles': points_to_cloud(np.zeros((0, 3), np.float32), depth),
+                'mask': array_to_image(mask, 'mono8', fisheye)}
+
+    cases = {'walls': room_mask(), 'floor everywhere': np.full((MODEL.height, MODEL.width), 255, np.uint8),
+             'no floor': np.zeros((MODEL.height, MODEL.width), np.uint8)}
+    try:
+        feeder.warm_up(S, capture(S, cases['no floor']), answer='scan')
+        scans = {}
+        for i, (name, mask) in enumerate(cases.items(), start=2):
+            assert feeder.round_trip(i * S, capture(i * S, mask), answer='scan'), name
+            scans[name] = next(m for m in feeder.got['scan'] if stamp_to_ns(m.header.stamp) == i * S)
+    finally:
+        feeder.close()
+    for scan in scans.values():
+        assert math.isclose(scan.range_min, 0.3, abs_tol=1e-6) and scan.range_max == 20.0
+    ranges = {name: np.asarray(scan.ranges) for name, scan in scans.items()}
+    intensities = {name: np.asarray(scan.intensities) for name, scan in scans.items()}
+    # A ray that ends at an occupied cell (the base of the room's end wall): its distance, intensity 1.
+    assert ranges['walls'][90] == pytest.approx(6.0, abs=0.15) and intensities['walls'][90] == 1.0
+    # Free to range_max: +inf. One that ends where the floor leaves the view (unknown): its distance, intensity 0.
+    assert np.isposinf(ranges['floor everywhere'][80:101]).all()
+    side = ranges['floor everywhere'][:20]
+    assert np.isfinite(side).all() and (0.3 <= side).all() and (side < 20).all()
+    assert (intensities['floor everywhere'][:20] == 0).all()
+    # No floor information at all: every range NaN.
+    assert np.isnan(ranges['no floor']).all() and ranges['no floor'].size == 181
