@@ -43,11 +43,17 @@ def read_captures(bag: Path) -> list[tuple[int, object, object]]:
     return [(s, depth[s], fisheye[s]) for s in sorted(fisheye) if s in depth]
 
 
+def _wait_args(name: str) -> list[str]:
+    """The expansion waits for its plane as long as a loaded machine may need (a lockstep replay
+    never goes without it; at load 6 on 2 cores floor_plane took over the default 0.5 s)."""
+    return ['-p', 'input_wait_s:=10.0'] if name == 'floor_expansion' else []
+
+
 class Graph(NodeProcesses):
     """The two nodes under test (subprocesses) and a test node that feeds and watches them."""
 
     def __init__(self, rig_file: Path) -> None:
-        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}') for name in NODES},
+        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}', *_wait_args(name)) for name in NODES},
                          test_node='floor_nodes_test_feeder')
         self.pubs = {'depth': self.node.create_publisher(Image, topics.DEPTH_IMAGE, RELIABLE),
                      'fisheye': self.node.create_publisher(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
