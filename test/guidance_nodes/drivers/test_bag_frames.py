@@ -53,8 +53,12 @@ def test_both_cameras_replay_the_bag_exactly_with_shared_stamps(bag):
         assert stamps == sorted(stamps) and len(set(stamps)) == 9
     assert got_depth[0][1].dtype == np.uint16 and got_fisheye[0][1].shape == (960, 1280, 3)
     # Run in parallel, the two cameras emit the same captures with the same stamps (a synced rig).
-    shared = {s for s, _ in got_depth} & {s for s, _ in got_fisheye}
-    assert len(shared) >= 7
+    # Under load one thread may start a few frames late: within the span both ran, every stamp of
+    # one camera is a stamp of the other (a load of 12 once left 5 of 9 in common).
+    depth_stamps, fisheye_stamps = {s for s, _ in got_depth}, {s for s, _ in got_fisheye}
+    start, end = max(min(depth_stamps), min(fisheye_stamps)), min(max(depth_stamps), max(fisheye_stamps))
+    both = [{s for s in stamps if start <= s <= end} for stamps in (depth_stamps, fisheye_stamps)]
+    assert both[0] == both[1] and len(both[0]) >= 3, (sorted(depth_stamps), sorted(fisheye_stamps))
 
 
 def test_missing_bag_and_missing_topic_are_named(tmp_path, bag):
