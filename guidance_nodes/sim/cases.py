@@ -19,8 +19,8 @@ from guidance_nodes.sim import drop_cases
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
-from guidance_nodes.sim.scene import (Cylinder, DarkRegion, HeightField, Light, Lighting, Material, Scene,
-                                      add_chair, add_person, add_table)
+from guidance_nodes.sim.room_parts import add_chair, add_person, add_table
+from guidance_nodes.sim.scene import Cylinder, DarkRegion, HeightField, Light, Lighting, Material, Scene
 
 
 @dataclass(frozen=True)

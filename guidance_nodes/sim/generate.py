@@ -14,7 +14,8 @@ from guidance_nodes.sim import truth
 from guidance_nodes.sim.cases import Case
 from guidance_nodes.sim.motion import Gait, RigPose, Walk, fisheye_pose, rig_pose, wearer_body
 from guidance_nodes.sim.scene import Scene
-from guidance_nodes.sim.sensors import render_depth, render_fisheye
+from guidance_nodes.sim.depth_sensor import render_depth
+from guidance_nodes.sim.sensors import render_fisheye
 
 BASE_STAMP_NS = 1_700_000_000_000_000_000
 UNPAIRED_DEPTH_HZ = 30.0

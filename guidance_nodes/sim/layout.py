@@ -5,8 +5,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from guidance_nodes.sim import scene as sc
-from guidance_nodes.sim.scene import Box, Door, FloorDecal, Lighting, Material, Opening, Scene, Solid
+from guidance_nodes.sim import room_parts
+from guidance_nodes.sim.room_parts import Opening
+from guidance_nodes.sim.scene import Box, Door, FloorDecal, Lighting, Material, Scene, Solid
 
 
 def srgb(r: float, g: float, b: float) -> tuple[float, float, float]:
@@ -46,7 +47,7 @@ class SceneBuilder:
              panel: Material, frame: Material, handle: Material | None = None,
              room_side: float = 1.0, leaf_open_deg: float = 80.0) -> None:
         w = self.walls[wall]
-        opening, boxes, door = sc.add_door(w.start, w.end, along_m=along_m, width_m=width_m,
+        opening, boxes, door = room_parts.add_door(w.start, w.end, along_m=along_m, width_m=width_m,
                                            height_m=height_m, state=state, panel=panel, frame=frame,
                                            wall_thickness_m=w.thickness_m, handle=handle,
                                            room_side=room_side, leaf_open_deg=leaf_open_deg)
@@ -57,7 +58,7 @@ class SceneBuilder:
     def window(self, wall: int, along_m: float, width_m: float, sill_m: float, top_m: float, *,
                frame: Material, pane: Material) -> None:
         w = self.walls[wall]
-        opening, boxes = sc.add_window(w.start, w.end, along_m=along_m, width_m=width_m,
+        opening, boxes = room_parts.add_window(w.start, w.end, along_m=along_m, width_m=width_m,
                                        sill_m=sill_m, top_m=top_m, frame=frame, pane=pane,
                                        wall_thickness_m=w.thickness_m)
         w.openings.append(opening)
@@ -70,7 +71,7 @@ class SceneBuilder:
     def on_wall(self, wall: int, along_m: float, width_m: float, z0: float, z1: float, *,
                 depth_m: float, material: Material, kind: str, side: float = 1.0) -> None:
         w = self.walls[wall]
-        self.solids.append(sc.on_wall(w.start, w.end, along_m=along_m, width_m=width_m, z0=z0, z1=z1,
+        self.solids.append(room_parts.on_wall(w.start, w.end, along_m=along_m, width_m=width_m, z0=z0, z1=z1,
                                       depth_m=depth_m, material=material, kind=kind, side=side,
                                       wall_thickness_m=w.thickness_m))
 
@@ -95,7 +96,7 @@ class SceneBuilder:
     def build(self) -> Scene:
         solids: list[Solid] = []
         for w in self.walls:
-            solids.extend(sc.wall_with_openings(w.start, w.end, material=w.material, height_m=w.height_m,
+            solids.extend(room_parts.wall_with_openings(w.start, w.end, material=w.material, height_m=w.height_m,
                                                 thickness_m=w.thickness_m, openings=tuple(w.openings)))
         return Scene(name=self.name, floor_material=self.floor, solids=tuple(solids + self.solids),
                      lighting=self.lighting, doors=tuple(self.doors), decals=tuple(self.decals),

@@ -13,7 +13,7 @@ from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.sim.motion import Gait, Walk, rig_pose
 from guidance_nodes.sim.scene import Box, Light, Lighting, Material, Scene
-from guidance_nodes.sim.sensors import render_depth
+from guidance_nodes.sim.depth_sensor import render_depth
 
 PAINT = Material('paint', (0.5, 0.5, 0.5), 'paint')
 LIGHT = Lighting((0.4, 0.4, 0.4), (Light('point', (1, 1, 1), 1.0, position=(1.0, 0.0, 2.5)),))

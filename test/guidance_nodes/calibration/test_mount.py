@@ -13,7 +13,7 @@ from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.rig import Mount
 from guidance_nodes.sim.motion import Gait, Walk, rig_pose
 from guidance_nodes.sim.scene import Light, Lighting, Material, Scene
-from guidance_nodes.sim.sensors import render_depth
+from guidance_nodes.sim.depth_sensor import render_depth
 
 
 @pytest.mark.parametrize('pitch, roll', [(45.0, 0.0), (30.0, 5.0), (60.0, -8.0), (10.0, 20.0)])

@@ -1,0 +1,22 @@
+"""Small scenes and the rig for the simulated sensors' tests."""
+import numpy as np
+import pytest
+
+from guidance_nodes.paths import default_rig_file
+from guidance_nodes.rig import load_rig
+from guidance_nodes.sim.motion import Gait, Walk, rig_pose
+from guidance_nodes.sim.scene import Light, Lighting, Material
+
+GREY = Material('grey', (0.4, 0.4, 0.4), 'paint')
+BLACK = Material('black', (0.02, 0.02, 0.02), 'plain', ir_albedo=0.02)
+LIGHT = Lighting((0.3, 0.3, 0.3), (Light('point', (1, 1, 1), 1.0, position=(2.0, 0.0, 2.5)),))
+
+
+@pytest.fixture(scope='module')
+def rig():
+    return load_rig(default_rig_file())
+
+
+def walk_pose():
+    """The rig 1.3 m up, pitched 45 deg, at the start of a straight walk along x."""
+    return rig_pose(Walk(((0.0, 0.0), (5.0, 0.0)), sway=0.0), Gait.random(np.random.default_rng(0)), 0.0)
