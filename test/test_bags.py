@@ -61,17 +61,17 @@ def _stamps(items) -> list[int]:
     return [ma.stamp_to_ns(m.header.stamp) for _t, m in items]
 
 
-def test_every_case_is_bundled_and_bags_fit_in_50_mb():
+def test_every_case_is_bundled_and_bags_fit_in_80_mb():
     names = {b.name for b in BAGS}
     assert names == set(CASES), f'bags/ differs from the case list: {sorted(names ^ set(CASES))}'
     assert sum(1 for n in names if n.startswith('indoor')) >= 4
     assert sum(1 for n in names if n.startswith('outdoor')) >= 2
-    assert sum(1 for n in names if n.startswith('door')) >= 5
+    assert sum(1 for n in names if n.startswith('door')) >= 8
     assert any(n.startswith('clutter') for n in names)
     total = sum(f.stat().st_size for f in bags_dir().rglob('*') if f.is_file())
-    assert total <= 50 * 1024 * 1024, f'bags/ holds {total / 1e6:.1f} MB'
+    assert total <= 80 * 1024 * 1024, f'bags/ holds {total / 1e6:.1f} MB'
     du = subprocess.run(['du', '-sm', str(bags_dir())], capture_output=True, text=True, check=True)
-    assert int(du.stdout.split()[0]) <= 50
+    assert int(du.stdout.split()[0]) <= 80
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
@@ -206,7 +206,7 @@ def test_true_doors_stand_on_the_floor_in_a_wall(bag, messages):
             stamp = ma.stamp_to_ns(marker.header.stamp)
             assert marker.type == 1 and marker.header.frame_id == topics.FOOTPRINT_FRAME
             thickness, width, height = marker.scale.x, marker.scale.y, marker.scale.z
-            assert 0.7 - 1e-6 <= width <= 1.2 + 1e-6 and 2.0 - 1e-6 <= height <= 2.1 + 1e-6
+            assert 0.7 - 1e-6 <= width <= 1.8 + 1e-6 and 2.0 - 1e-6 <= height <= 2.1 + 1e-6   # double doors to 1.8 m
             T_fp_door = ma.pose_to_matrix(marker.pose)
             assert abs(T_fp_door[2, 3]) < 1e-6 and T_fp_door[2, 2] == pytest.approx(1.0)
             _Td, T_world_fp = truth.footprint_in_world(world.pose_at(stamp).T_world_depth)

@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from guidance_nodes.sim import palette as P
+from guidance_nodes.sim.door_cases import door_cases
 from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
 from guidance_nodes.sim.scene import (Cylinder, DarkRegion, HeightField, Light, Lighting, Material, Scene,
@@ -498,6 +499,8 @@ CASES: dict[str, Case] = {c.name: c for c in (
          build=_calibration_room,
          extrinsics_offset=ExtrinsicsOffset(rotation_deg=(3.0, -3.2, 2.4), translation_m=(0.03, 0.024, -0.032))),
 )}
+
+CASES.update({c.name: c for c in door_cases()})   # issue 12's door cases (door_cases.py)
 
 
 def get_case(name: str) -> Case:
