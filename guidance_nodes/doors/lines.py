@@ -147,8 +147,9 @@ def _side_distance(values: np.ndarray) -> float:
 def _peaks(score: np.ndarray, min_score: float, separation: int) -> np.ndarray:
     """Columns that are the maximum of their +-separation neighbourhood and above min_score."""
     kernel = np.ones(2 * separation + 1, np.float32)[None, :]
-    local_max = cv2.dilate(score.astype(np.float32)[None, :], kernel)[0]
-    peak = (score >= min_score) & (score >= local_max - SCORE_TIE)
+    score32 = score.astype(np.float32)   # compared in the dilation's precision (a float64 peak rounds up)
+    local_max = cv2.dilate(score32[None, :], kernel)[0]
+    peak = (score >= min_score) & (score32 >= local_max - SCORE_TIE)
     cols = np.nonzero(peak)[0]
     # Plateaus: keep the first column of each run of equal maxima.
     keep = np.ones(len(cols), bool)

@@ -53,3 +53,14 @@ def test_edges_are_read_only_over_the_spans(scene):
     first, stop = edge_rows(view, spans)
     _distance, r0, r1, ok = spans
     assert ok.any() and first == r0[ok].min() - 1 and stop == r1[ok].max() + 1
+
+
+def test_a_peak_whose_score_rounds_up_in_float32_is_still_a_peak():
+    """Scores are shares (e.g. 18/19) in float64; the neighbourhood maximum is taken in float32,
+    where 18/19 rounds up: the peak must not be lost to that (it lost about a jamb in ten)."""
+    from guidance_nodes.doors.lines import _peaks
+    share = 18 / 19
+    assert float(np.float32(share)) > share + 1e-9          # the case that was lost
+    score = np.zeros(40)
+    score[20:22] = share
+    assert list(_peaks(score, 0.7, 3)) == [20]
