@@ -28,6 +28,7 @@ from guidance_nodes.doors.lines import VerticalLine, edge_rows, line_spans, vert
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.doors.texture import wall_texture
 from guidance_nodes.doors.verification import Verification, jamb_insets, verify
+from guidance_nodes.doors.wall_foot import colour_rows, wall_foot
 from guidance_nodes.doors.vertical_view import VerticalView, ViewCache, view_transform
 from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.geometry.camera_models import CameraModel, fisheye_model
@@ -74,7 +75,9 @@ class DoorResult:
     candidates: list[Door] = field(default_factory=list)  # on-wall hypotheses as doors (for Hd)
     view: VerticalView | None = None
     view_bgr: np.ndarray | None = None               # the view's colour, over the rows the lines read
-    boundary: FloorBoundary | None = None
+    boundary: FloorBoundary | None = None            # the wall's foot (wall_foot: refined from the image)
+    mask_boundary: FloorBoundary | None = None       # where the expanded floor mask ends
+    walls: tuple = ()                                # wall_foot.WallLine: straight walls along the boundary
     timings_ms: dict = field(default_factory=dict)
 
     @property
@@ -141,14 +144,26 @@ class DoorDetector:
         if not np.isfinite(boundary.distance_m).any():
             result.failure = Failure(Reason.NO_FLOOR_BOUNDARY, 'no floor boundary in view')
             return result
-        spans = line_spans(view, boundary, o.lines)
-        result.view_bgr = view_bgr = view.sample(bgr, rows=edge_rows(view, spans))
+        # The mask's boundary spans every row the refined one can (its feet are nearer or the same).
+        rows = _union(edge_rows(view, line_spans(view, boundary, o.lines)), colour_rows(view, boundary, o.wall_foot))
+        view_bgr = view.sample(bgr, rows=rows)
         timings['view'] = _ms(t0)
         t = time.perf_counter()
-        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=o.lines, spans=spans)
+        foot = wall_foot(view, view_bgr, boundary, options=o.wall_foot, boundary_options=o.boundary)
+        result.mask_boundary, result.boundary, result.walls = boundary, foot.boundary, foot.walls
+        boundary = foot.boundary
+        timings['wall_foot'] = _ms(t)
+        t = time.perf_counter()
+        spans = line_spans(view, boundary, o.lines)
+        wall_spans = line_spans(view, boundary, o.lines, distance_m=foot.wall_distance_m) if foot.walls else None
+        view_bgr = _with_rows(view, bgr, view_bgr, rows, edge_rows(view, spans, *([wall_spans] if foot.walls else [])))
+        result.view_bgr = view_bgr
+        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=o.lines, spans=spans,
+                                              wall_spans=wall_spans)
         timings['lines'] = _ms(t)
         t = time.perf_counter()
-        result.hypotheses = two_line_hypotheses(view, boundary, result.lines, options=o.hypotheses)
+        result.hypotheses = two_line_hypotheses(view, boundary, result.lines, options=o.hypotheses,
+                                                walls=result.walls)
         timings['hypotheses'] = _ms(t)
         t = time.perf_counter()
         self._verify_all(result, view, bgr, T_out_view)
@@ -185,6 +200,22 @@ class DoorDetector:
             elif v.at_top_edge:
                 failed_at_top.add(pair)
         result.doors = suppress_duplicates(verified, o.nms_distance_m)
+
+
+def _union(a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int]:
+    """The smallest (first, stop) row range holding both (an empty one counts for nothing)."""
+    ranges = [r for r in (a, b) if r[1] > r[0]]
+    return (min(r[0] for r in ranges), max(r[1] for r in ranges)) if ranges else (0, 0)
+
+
+def _with_rows(view: VerticalView, bgr: np.ndarray, view_bgr: np.ndarray, have: tuple[int, int],
+               need: tuple[int, int]) -> np.ndarray:
+    """view_bgr (sampled over rows `have`) with the rows of `need` it lacks sampled too."""
+    first, stop = _union(have, need)
+    if (first, stop) == tuple(have) or need[1] <= need[0]:
+        return view_bgr
+    out = view.sample(bgr, rows=(first, stop))
+    return out
 
 
 def input_failure(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,

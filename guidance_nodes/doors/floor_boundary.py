@@ -48,17 +48,28 @@ def floor_boundary(view: VerticalView, floor_view: np.ndarray, *,
     has_above = np.isfinite(top) & (idx >= 1)
     seen_above[has_above] = view.valid[idx[has_above] - 1, np.nonzero(has_above)[0]]
     top[~seen_above] = np.nan
-    elevation = view.elevation_of_row(top)
-    depression = -elevation
+    return boundary_at_rows(view, top, options)
+
+
+def boundary_at_rows(view: VerticalView, rows: np.ndarray, options: BoundaryOptions = BoundaryOptions()
+                     ) -> FloorBoundary:
+    """The boundary whose last floor row of each column is `rows` (NaN: none): rows too near the
+    horizon or too far away are left out."""
+    top = np.array(rows, float)
+    depression = -view.elevation_of_row(top)
     with np.errstate(invalid='ignore', divide='ignore'):
         distance = view.camera_height_m / np.tan(depression)
     usable = np.isfinite(top) & (depression > math.radians(options.min_depression_deg)) \
         & (distance <= options.max_distance_m)
     top[~usable] = np.nan
     distance = np.where(usable, distance, np.nan)
-    azimuth = view.azimuth_of_col(np.arange(w))
-    foot = view.camera_xy[None, :] + distance[:, None] * np.stack([np.cos(azimuth), np.sin(azimuth)], axis=1)
+    foot = view.camera_xy[None, :] + distance[:, None] * view.column_rays
     return FloorBoundary(row=top, distance_m=distance, foot_xy=foot)
+
+
+def row_of_distance(view: VerticalView, distance_m: np.ndarray) -> np.ndarray:
+    """Float view row of the floor at a horizontal distance (NaN stays NaN)."""
+    return view.row_of_elevation(-np.arctan2(view.camera_height_m, distance_m))
 
 
 def nearest_foot_distance(boundary: FloorBoundary, window_px: int) -> np.ndarray:

@@ -52,12 +52,14 @@ class DoorHypothesis:
 
 
 def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list[VerticalLine], *,
-                        options: HypothesisOptions = HypothesisOptions()) -> list[DoorHypothesis]:
+                        options: HypothesisOptions = HypothesisOptions(), walls: tuple = ()) -> list[DoorHypothesis]:
     """Every pair of lines a door's width apart (per foot variant), with the wall check's verdict.
 
     The jambs' feet are where their bearings meet the wall line fitted to the floor boundary
     (between the jambs, or beside them for an open door): at oblique views this is far more
-    accurate than each jamb's own boundary distance.
+    accurate than each jamb's own boundary distance. Where straight walls were fitted along the
+    boundary (wall_foot.WallLine, `walls`), one covering both jambs is preferred to the local fit:
+    its support is longer, and near a corner the local fit turns towards the other wall.
     """
     result = []
     camera = view.camera_xy
@@ -73,7 +75,7 @@ def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
                 if not low <= guess_width <= high:
                     continue
                 guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
-                hypothesis = _fitted(view, boundary, left, right, guess_a, guess_b, variant, options)
+                hypothesis = _fitted(view, boundary, left, right, guess_a, guess_b, variant, options, walls)
                 if hypothesis is not None:
                     result.append(hypothesis)
     return result
@@ -139,18 +141,32 @@ def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a
 
 def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,
             guess_a: np.ndarray, guess_b: np.ndarray, variant: str,
-            options: HypothesisOptions) -> DoorHypothesis | None:
-    """The pair's hypothesis on the wall line fitted near the first guess of its feet (None: no
-    such line, or the feet it gives are not a door's width apart or too far)."""
+            options: HypothesisOptions, walls: tuple = ()) -> DoorHypothesis | None:
+    """The pair's hypothesis on the wall line fitted near the first guess of its feet, or on a
+    fitted wall covering both jambs (the first such line on which the pair stands in the wall);
+    None when no line gives feet a door's width apart and near enough."""
     o = options
     cols = _wall_columns(view, left, right, guess_a, guess_b, variant, o)
     points = boundary.foot_xy[cols]
     points = points[np.isfinite(points[:, 0])]
     direction = (guess_b - guess_a) / math.hypot(*(guess_b - guess_a))
-    wall = fit_wall(points, guess_a, direction, o.fit_tolerance_scale * o.wall_tolerance_m,
-                    iterations=o.fit_iterations, min_points=o.fit_min_points, min_share=o.fit_min_share)
-    if wall is None:
-        return None
+    local = fit_wall(points, guess_a, direction, o.fit_tolerance_scale * o.wall_tolerance_m,
+                     iterations=o.fit_iterations, min_points=o.fit_min_points, min_share=o.fit_min_share)
+    covering = [(w.point_xy, w.direction_xy) for w in walls
+                if w.first_col <= left.col - o.wall_cover_px and right.col + o.wall_cover_px <= w.last_col]
+    first = None
+    for line in covering + ([local] if local is not None else []):
+        hypothesis = _on_line(view, boundary, left, right, line, variant, o)
+        if hypothesis is not None and hypothesis.on_wall:
+            return hypothesis
+        first = first or hypothesis
+    return first
+
+
+def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,
+             wall: tuple[np.ndarray, np.ndarray], variant: str, o: HypothesisOptions) -> DoorHypothesis | None:
+    """The pair with its feet where its bearings meet the wall line, and the wall check's verdict
+    (None: no feet a door's width apart within max_distance_m)."""
     a = _ray_hit(view.camera_xy, left.azimuth_rad, *wall)
     b = _ray_hit(view.camera_xy, right.azimuth_rad, *wall)
     if a is None or b is None:

@@ -64,21 +64,28 @@ def column_sums(integral: np.ndarray, row0: np.ndarray, row1: np.ndarray) -> np.
 
 
 def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary, *,
-                   options: LineOptions = LineOptions(), spans: tuple | None = None
-                   ) -> tuple[list[VerticalLine], np.ndarray]:
-    """Columns with edge support over the span of a door post standing on the floor boundary.
+                   options: LineOptions = LineOptions(), spans: tuple | None = None,
+                   wall_spans: tuple | None = None) -> tuple[list[VerticalLine], np.ndarray]:
+    """Columns with edge support over the span of a door post standing on the floor boundary (or,
+    with wall_spans, on the wall fitted behind it, whichever gives the column more support).
 
     Edges are computed only over the rows some column's span covers.
     """
     w = view_bgr.shape[1]
-    distance, r0, r1, ok = spans if spans is not None else line_spans(view, boundary, options)
-    span = r1 - r0
-    if not ok.any():
+    candidates = [spans if spans is not None else line_spans(view, boundary, options)]
+    if wall_spans is not None:
+        candidates.append(wall_spans)
+    if not any(c[3].any() for c in candidates):
         return [], np.zeros(w)
-    top, bottom = int(r0[ok].min()), int(r1[ok].max())
-    support = column_sums(_edge_integral(view, view_bgr, top, bottom, options.gradient_min),
-                          np.clip(r0 - top, 0, bottom - top), np.clip(r1 - top, 0, bottom - top))
-    score = np.where(ok, support / np.maximum(span, 1), 0.0)
+    top = min(int(c[1][c[3]].min()) for c in candidates if c[3].any())
+    bottom = max(int(c[2][c[3]].max()) for c in candidates if c[3].any())
+    integral = _edge_integral(view, view_bgr, top, bottom, options.gradient_min)
+    score, distance = np.zeros(w), np.full(w, np.nan)
+    for d, r0, r1, ok in candidates:
+        support = column_sums(integral, np.clip(r0 - top, 0, bottom - top), np.clip(r1 - top, 0, bottom - top))
+        this = np.where(ok, support / np.maximum(r1 - r0, 1), 0.0)
+        better = this > score
+        score, distance = np.where(better, this, score), np.where(better, d, distance)
     lines = []
     window, half = options.foot_window_px, LINE_HALF_WIDTH_COLS
     for c in _peaks(score, options.min_score, options.min_separation_px):
@@ -90,12 +97,13 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
     return lines, score
 
 
-def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions = LineOptions()
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Per column: the foot distance, the view rows r0 .. r1 - 1 a door post standing there covers,
-    and whether the column can be scored (span long enough and seen)."""
+def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions = LineOptions(), *,
+               distance_m: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per column: the foot distance (the nearest boundary foot close by, or distance_m when given),
+    the view rows r0 .. r1 - 1 a door post standing there covers, and whether the column can be
+    scored (span long enough and seen)."""
     h = view.spec.height_px
-    distance = nearest_foot_distance(boundary, options.foot_window_px)
+    distance = nearest_foot_distance(boundary, options.foot_window_px) if distance_m is None else distance_m
     height = view.camera_height_m
     with np.errstate(invalid='ignore'):
         row_low = view.row_of_elevation(np.arctan2(options.span_low_m - height, distance))
@@ -108,13 +116,14 @@ def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions
     return distance, r0, r1, ok
 
 
-def edge_rows(view: VerticalView, spans: tuple) -> tuple[int, int]:
+def edge_rows(view: VerticalView, *spans: tuple) -> tuple[int, int]:
     """(first, stop) view rows the line stage reads for these line_spans (a row more each side for
     the Sobel)."""
-    _distance, r0, r1, ok = spans
-    if not ok.any():
+    ok = [s for s in spans if s[3].any()]
+    if not ok:
         return 0, 0
-    return max(int(r0[ok].min()) - 1, 0), min(int(r1[ok].max()) + 1, view.spec.height_px)
+    return (max(min(int(s[1][s[3]].min()) for s in ok) - 1, 0),
+            min(max(int(s[2][s[3]].max()) for s in ok) + 1, view.spec.height_px))
 
 
 def _edge_integral(view: VerticalView, view_bgr: np.ndarray, top: int, bottom: int,

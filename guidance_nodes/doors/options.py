@@ -38,6 +38,33 @@ class BoundaryOptions:
 
 
 @dataclass(frozen=True)
+class WallFootOptions:
+    """The wall's foot from the image: the floor boundary carried up to the floor-wall junction, and
+    straight walls fitted along it."""
+
+    enabled: bool = option(True, "carry the mask's boundary up to the junction the image shows")
+    max_gain_m: float = option(3.0, "the junction is looked for up to this much beyond the mask's boundary",
+                               low=0.0, high=20.0)
+    floor_rows: int = option(6, "the floor's colour: the rows just below the mask's boundary", low=1, high=50)
+    floor_tolerance: float = option(24.0, "a pixel within this of the floor's colour (8-bit BGR, largest channel "
+                                    "difference) is still floor", low=0.0, high=255.0)
+    gap_rows: int = option(3, 'runs of other colour this short (grout, a mark on the floor; an odd count is '
+                           'taken as the next even one) do not end the floor', low=0, high=50)
+    agree_cols: int = option(2, 'a column moves only when it moves like the columns this close (median)',
+                             low=1, high=10)
+    agree_rows: int = option(2, '... within this many rows', low=0, high=100)
+    fit_walls: bool = option(True, 'fit straight walls along the boundary (their distance bridges obstacles)')
+    max_walls: int = option(6, 'walls fitted per frame at most', low=0, high=50)
+    min_wall_columns: int = option(24, 'a wall needs this many boundary columns near its line', low=2, high=2000)
+    ransac_iterations: int = option(64, 'line samples per wall', low=1, high=10000)
+    wall_tolerance_m: float = option(0.05, 'a boundary foot within this of the line is on it', low=0.0, high=1.0)
+    wall_tolerance_rows: float = option(1.5, "plus this many view rows' worth of distance (far walls)",
+                                        low=0.0, high=50.0)
+    bridge_m: float = option(2.0, "gaps in a wall's support up to this long (along the wall) are spanned",
+                             low=0.0, high=20.0)
+
+
+@dataclass(frozen=True)
 class LineOptions:
     """World-vertical lines: view columns with edge support over a door post's span."""
 
@@ -100,6 +127,8 @@ class HypothesisOptions:
     jamb_window_px: int = option(4, 'columns just outside a jamb checked for an occluder', low=0, high=50)
     max_along_error_m: float = option(0.1, 'pairs placed less precisely than this along the wall are not doors',
                                       low=0.0, high=5.0)
+    wall_cover_px: int = option(6, 'a wall fitted along the boundary places a pair when it covers this many '
+                                'columns beyond both jambs', low=0, high=200)
 
 
 @dataclass(frozen=True)
@@ -194,6 +223,7 @@ class DoorOptions:
 
     view: ViewSpec = group(ViewSpec)
     boundary: BoundaryOptions = group(BoundaryOptions)
+    wall_foot: WallFootOptions = group(WallFootOptions)
     lines: LineOptions = group(LineOptions)
     hypotheses: HypothesisOptions = group(HypothesisOptions)
     verify: VerifyOptions = group(VerifyOptions)
@@ -205,4 +235,4 @@ class DoorOptions:
                                         low=0.0, high=3.0)
 
 
-__all__ = ['BoundaryOptions', 'DoorOptions', 'HypothesisOptions', 'LineOptions', 'VerifyOptions', 'ViewSpec']
+__all__ = ['BoundaryOptions', 'DoorOptions', 'HypothesisOptions', 'LineOptions', 'VerifyOptions', 'ViewSpec', 'WallFootOptions']

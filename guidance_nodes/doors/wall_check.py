@@ -54,7 +54,7 @@ class Margin(Enum):
 Refused = tuple[Rejection, str]   # the check that refused a pair and why, in words
 
 
-def _rays_line_distance(origin: np.ndarray, rays: np.ndarray, point: np.ndarray,
+def rays_line_distance(origin: np.ndarray, rays: np.ndarray, point: np.ndarray,
                         direction: np.ndarray) -> np.ndarray:
     """Distance along horizontal unit rays (N, 2) from origin to the line point + s direction."""
     # origin + d ray = point + s direction  ->  d = cross(point - origin, direction) / cross(ray, direction)
@@ -85,7 +85,7 @@ def column_bounds(view: VerticalView, p: np.ndarray, q: np.ndarray) -> tuple[int
 def _offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
              direction: np.ndarray, options: HypothesisOptions) -> tuple[np.ndarray, np.ndarray]:
     """Signed boundary offsets behind the wall line (m) and their tolerances, for the given columns."""
-    expected = _rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
+    expected = rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
     delta = boundary.distance_m[cols] - expected
     per_row = expected ** 2 / max(view.camera_height_m, MIN_HEIGHT_M) * view.elevation_step_rad
     tolerance = options.wall_tolerance_m + options.wall_tolerance_rows * per_row

@@ -60,8 +60,9 @@ def test_distractors_give_no_door(pictures):
     result = DoorDetector().detect(img, mask, PLANE, RIG)
     save_picture(pictures, 'distractors', result)
     assert result.doors == [], [(d.centre_xyz, d.width_m, d.height_m) for d in result.doors]
-    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them
-    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2 and h.centre_xy[0] < 2.7]
+    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them (on
+    # the wardrobe's front or on the wall behind it)
+    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2 and h.centre_xy[0] < 3.1]
     assert wardrobe and not any(h.on_wall for h in wardrobe)
 
 
@@ -108,6 +109,36 @@ def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
     save_picture(pictures, f'mask_{change}', result)
     for d in result.doors:
         assert min(math.dist(d.centre_xyz[:2], xy) for xy, _ in truth) < 0.3, d
+
+
+def _floor_short_of_the_walls(mask: np.ndarray, short_m: float) -> np.ndarray:
+    """The mask without the floor within short_m of the front wall (x = 3) and the left wall (y = 2.5)."""
+    model = fisheye_model(RIG.fisheye)
+    rays, _valid = model.pixel_rays()
+    T = view_transform(PLANE, RIG.T_fisheye_depth)
+    d = rays.reshape(-1, 3) @ T[:3, :3].T
+    with np.errstate(divide='ignore', invalid='ignore'):
+        t = -T[2, 3] / d[:, 2]
+    x, y = T[0, 3] + t * d[:, 0], T[1, 3] + t * d[:, 1]
+    near_wall = ((x > 3.0 - short_m) | (y > 2.5 - short_m)).reshape(mask.shape)
+    return np.where(near_wall, 0, mask).astype(np.uint8)
+
+
+@pytest.mark.parametrize('short_m', [0.4, 1.2])
+def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(doors_render, short_m, pictures):
+    """The expanded floor stops 0.4 m or 1.2 m short of the walls: the wall's foot comes from the
+    image (the floor's colour up to the junction), and both doors are found where they are; with
+    the boundary of the mask alone (wall_foot off) neither is."""
+    img, mask, truth = doors_render
+    short = _floor_short_of_the_walls(mask, short_m)
+    result = DoorDetector().detect(img, short, PLANE, RIG)
+    save_picture(pictures, f'floor_short_{short_m}', result)
+    assert len(result.doors) == 2, [d.centre_xyz for d in result.doors]
+    for xy, yaw in truth:
+        assert any(math.dist(d.centre_xyz[:2], xy) < 0.15 and _yaw_error_deg(d.yaw_rad, yaw) < 5
+                   for d in result.doors), (xy, [d.centre_xyz for d in result.doors])
+    mask_only = with_values(DoorOptions(), {'wall_foot.enabled': False, 'wall_foot.fit_walls': False})
+    assert DoorDetector(options=mask_only).detect(img, short, PLANE, RIG).doors == []
 
 
 def test_a_leaky_floor_mask_gives_no_door(doors_render):

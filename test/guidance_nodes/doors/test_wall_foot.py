@@ -1,0 +1,99 @@
+"""The wall's foot from the image: the boundary carried up to the floor-wall junction on hand-made
+and rendered views, and straight walls fitted along it across a gap."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from door_scenes import PLANE, RIG
+from floor_plans import plan_boundary, plan_view, wall
+from guidance_nodes.doors.floor_boundary import floor_boundary
+from guidance_nodes.doors.options import WallFootOptions
+from guidance_nodes.doors.vertical_view import build_view, view_transform
+from guidance_nodes.doors.wall_foot import fit_walls, refine_boundary, wall_distances, wall_foot
+from guidance_nodes.geometry.camera_models import fisheye_model
+
+FLOOR_BGR, WALL_BGR = (110, 125, 140), (200, 212, 222)
+JUNCTION_ROW, MASK_ROW = 380, 410
+
+
+@pytest.fixture(scope='module')
+def view():
+    return build_view(fisheye_model(RIG.fisheye), view_transform(PLANE, RIG.T_fisheye_depth))
+
+
+def _scene(view, *, wall_bgr=WALL_BGR):
+    """A view whose floor meets the wall at JUNCTION_ROW, and a mask that stops at MASK_ROW."""
+    h, w = view.spec.height_px, view.spec.width_px
+    bgr = np.empty((h, w, 3), np.uint8)
+    bgr[:] = wall_bgr
+    bgr[JUNCTION_ROW:] = FLOOR_BGR
+    bgr += np.random.default_rng(0).integers(0, 4, bgr.shape, dtype=np.uint8)   # a little noise
+    mask = np.zeros((h, w), np.uint8)
+    mask[MASK_ROW:] = 255
+    return bgr, floor_boundary(view, mask)
+
+
+def test_the_boundary_climbs_to_the_junction_the_image_shows(view):
+    bgr, boundary = _scene(view)
+    refined, moved = refine_boundary(view, bgr, boundary)
+    col = view.spec.width_px // 2
+    assert boundary.row[col] == MASK_ROW and refined.row[col] == JUNCTION_ROW and moved[col]
+    assert refined.distance_m[col] > boundary.distance_m[col] + 0.25
+    assert np.isfinite(refined.foot_xy[col]).all()
+
+
+def test_short_interruptions_are_bridged_and_lone_columns_do_not_move(view):
+    bgr, boundary = _scene(view)
+    bgr[395:397] = (60, 60, 60)                 # a grout line two rows tall across the floor
+    bgr[JUNCTION_ROW - 60:JUNCTION_ROW, 300] = FLOOR_BGR   # a floor-coloured stripe up the wall in one column
+    refined, moved = refine_boundary(view, bgr, boundary)
+    assert refined.row[200] == JUNCTION_ROW                 # the grout line did not stop it
+    assert refined.row[300] == MASK_ROW and not moved[300]   # the lone column moved unlike its neighbours: kept
+    coarse = refine_boundary(view, bgr, boundary, options=WallFootOptions(gap_rows=0))[0]
+    assert coarse.row[200] == 397                           # without bridging it stops at the grout
+    assert moved[200]
+
+
+def test_a_wall_of_the_floor_colour_keeps_the_mask_boundary(view):
+    bgr, boundary = _scene(view, wall_bgr=FLOOR_BGR)
+    refined, moved = refine_boundary(view, bgr, boundary)
+    assert not moved.any() and np.array_equal(refined.row, boundary.row, equal_nan=True)
+
+
+def test_disabled_it_is_the_mask_boundary(view):
+    bgr, boundary = _scene(view)
+    foot = wall_foot(view, bgr, boundary, options=WallFootOptions(enabled=False, fit_walls=False))
+    assert foot.boundary is boundary and foot.walls == () and np.isnan(foot.wall_distance_m).all()
+
+
+def test_a_wall_is_fitted_across_the_gap_a_box_leaves():
+    plan = plan_view()
+    box = ((2.4, 0.4), (2.4, -0.4))                     # a box's front 0.6 m before the wall
+    boundary = plan_boundary(plan, [wall(3.0), box])
+    walls = fit_walls(plan, boundary)
+    assert walls, 'no wall'
+    front = walls[0]
+    assert abs(front.direction_xy[0]) < 0.01             # along y: the wall at x = 3
+    col = int(round(float(plan.col_of_azimuth(0.0))))      # straight ahead: behind the box
+    assert boundary.distance_m[col] == pytest.approx(2.4, abs=0.01)
+    distance = wall_distances(plan, walls)
+    assert distance[col] == pytest.approx(3.0, abs=0.02)
+    side = int(round(float(plan.col_of_azimuth(math.atan2(-3.5, 3.0)))))
+    assert distance[side] == pytest.approx(math.hypot(3.0, 3.5), rel=0.01)
+
+
+def test_walls_end_where_their_support_ends():
+    """A wall along y = 2 (left) and one at x = 3 ahead, meeting in a corner: two walls, each
+    covering only its own columns."""
+    plan = plan_view()
+    boundary = plan_boundary(plan, [((3.0, 2.0), (3.0, -4.0)), ((-1.0, 2.0), (3.0, 2.0))])
+    walls = fit_walls(plan, boundary)
+    assert len(walls) >= 2
+    directions = sorted(abs(w.direction_xy[0]) for w in walls[:2])
+    assert directions[0] < 0.02 and directions[1] > 0.98
+    corner_col = float(plan.col_of_azimuth(math.atan2(2.0, 3.0)))
+    ahead = [w for w in walls[:2] if abs(w.direction_xy[0]) < 0.02][0]
+    assert ahead.first_col >= corner_col - 6
