@@ -39,6 +39,8 @@ sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.doors.detector import DoorDetector  # noqa: E402
+from guidance_nodes.doors.options import DoorOptions  # noqa: E402
+from guidance_nodes.options import with_values  # noqa: E402
 from guidance_nodes.doors.picture import draw_view  # noqa: E402
 from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
 from guidance_nodes.launcher.evaluate import nearest_stamp  # noqa: E402
@@ -163,10 +165,10 @@ def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path 
 class DoorNodeWork:
     """What the door_detection node does per capture, stage by stage (see its _on_* and _answer)."""
 
-    def __init__(self, *, reduction: int = 2) -> None:
+    def __init__(self, *, reduction: int = 2, options: DoorOptions = DoorOptions()) -> None:
         from geometry_msgs.msg import TransformStamped
         from sensor_msgs.msg import Image
-        self.detector = DoorDetector()
+        self.detector = DoorDetector(options=options)
         self.reduction = reduction
         self._types = (Image, TransformStamped)
 
@@ -215,11 +217,11 @@ STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'lines', 'hypotheses',
 
 
 def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path | None,
-              profiler: cProfile.Profile | None, reduction: int = 2
+              profiler: cProfile.Profile | None, reduction: int = 2, options: DoorOptions = DoorOptions()
               ) -> tuple[DoorScore, list[float], list[float], list[dict]]:
     rig = bag_rig(bag)
     captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
-    work = DoorNodeWork(reduction=reduction)
+    work = DoorNodeWork(reduction=reduction, options=options)
     scores, cpu_ms, wall_ms, stage_rows = [], [], [], []
     for k, capture in enumerate(captures):
         for _ in range(repeat):
@@ -260,6 +262,16 @@ def _sum_scores(scores: list[DoorScore]) -> DoorScore:
                      false_doors=sum(x.false_doors for x in scores))
 
 
+def _value(text: str):
+    """An option value from the command line: a number, a boolean, a tuple of numbers or the text."""
+    import ast
+    try:
+        value = ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+    return tuple(value) if isinstance(value, list) else value
+
+
 def machine_load() -> str:
     try:
         return 'load average ' + ' '.join(Path('/proc/loadavg').read_text().split()[:3])
@@ -279,7 +291,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--pictures', type=Path, default=None, help='write the vertical views here')
     parser.add_argument('--reduction', type=int, default=2, choices=(1, 2, 4),
                         help='JPEG decoded reduced by this (the node\'s image_reduction)')
+    parser.add_argument('--set', action='append', default=[], metavar='PATH=VALUE',
+                        help='a detector option changed (e.g. hypotheses.width_max_m=1.6), as the node\'s parameter')
     args = parser.parse_args(argv)
+    options = with_values(DoorOptions(), {k: _value(v) for k, v in (item.split('=', 1) for item in args.set)})
     bags = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
     if not bags:
         print(f'no bags in {paths.bags_dir()}', file=sys.stderr)
@@ -297,7 +312,7 @@ def main(argv: list[str] | None = None) -> int:
     for bag in bags:
         score, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,
                                                    repeat=args.repeat, pictures=args.pictures, profiler=profiler,
-                                                   reduction=args.reduction)
+                                                   reduction=args.reduction, options=options)
         scores.append(score)
         all_cpu += cpu_ms
         all_wall += wall_ms

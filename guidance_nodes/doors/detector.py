@@ -9,9 +9,10 @@ Stages (the paper's "Door detection", made fast), each a module of this package:
    wardrobe stands out of the wall, a cabinet's edge hides it: refused there).
 3. texture, verification: the wall between and beside the jambs, resampled fronto-parallel, must
    hold a region of one colour from the floor to a top edge at a door's height.
-One-line hypotheses (one jamb and a region to one side) are not made: they could not be kept
-free of false doors. Everything is restrictive on purpose: a false door sends a blind user
-into a wall.
+4. one_line, one_line_verify: every line not explained by a verified door gives One-line
+   hypotheses (the door on either side of it along its wall), verified by the region's extent,
+   the Two-line checks over what is seen, its cross-ratio height, floor contact and aspect ratio.
+Everything is restrictive on purpose: a false door sends a blind user into a wall.
 """
 from __future__ import annotations
 
@@ -25,7 +26,9 @@ import numpy as np
 from guidance_nodes.doors.floor_boundary import FloorBoundary, floor_boundary
 from guidance_nodes.doors.hypotheses import DoorHypothesis, two_line_hypotheses
 from guidance_nodes.doors.lines import VerticalLine, edge_rows, line_spans, vertical_lines
-from guidance_nodes.doors.options import DoorOptions
+from guidance_nodes.doors.one_line import OneLineHypothesis, one_line_hypotheses
+from guidance_nodes.doors.one_line_verify import OneLineVerification, verify_one_line
+from guidance_nodes.doors.options import DoorOptions, OneLineOptions
 from guidance_nodes.doors.texture import wall_texture
 from guidance_nodes.doors.verification import Verification, jamb_insets, verify
 from guidance_nodes.doors.wall_foot import colour_rows, wall_foot
@@ -35,7 +38,9 @@ from guidance_nodes.geometry.camera_models import CameraModel, fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.rig import Rig
 
-REDUCTIONS = (1, 2, 4)     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+TWO_LINE, ONE_LINE = 'two_line', 'one_line'   # the kinds of hypothesis (the paper's Table III)
+REDUCTIONS = (1, 2, 4)
+JAMB_MATCH_PX = 2          # a line this close to a verified door's jamb column is that jamb     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
 HORIZON_MARGIN_ROWS = 1    # the floor boundary is looked for from this many rows above the horizon
 # Failures that are inputs which do not fit the rig (the node reports them as rejected input).
 INPUT_FAILURES = frozenset({Reason.NO_PLANE, Reason.BAD_PLANE, Reason.BAD_IMAGE, Reason.BAD_FLOOR_MASK})
@@ -52,6 +57,8 @@ class Door:
     thickness_m: float
     score: float
     kind: str = 'panel'      # 'panel' (a region of one colour) or 'dark' (an open door or a dark panel)
+    source: str = TWO_LINE   # the hypothesis it was verified as: TWO_LINE or ONE_LINE
+    columns: tuple[float, float] = (0.0, 0.0)   # the vertical view's columns it spans (one opening each)
 
     def pose_matrix(self) -> np.ndarray:
         """4x4 pose in user_footprint (x axis through the door, z up)."""
@@ -72,7 +79,10 @@ class DoorResult:
     hypotheses: list[DoorHypothesis] = field(default_factory=list)
     checked: list[DoorHypothesis] = field(default_factory=list)        # on-wall, in verification order
     verifications: list[Verification] = field(default_factory=list)   # one per checked hypothesis
-    candidates: list[Door] = field(default_factory=list)  # on-wall hypotheses as doors (for Hd)
+    candidates: list[Door] = field(default_factory=list)  # on-wall hypotheses as doors (for Hd), both kinds
+    one_line: list[OneLineHypothesis] = field(default_factory=list)
+    one_line_checked: list[OneLineHypothesis] = field(default_factory=list)
+    one_line_verifications: list[OneLineVerification] = field(default_factory=list)
     view: VerticalView | None = None
     view_bgr: np.ndarray | None = None               # the view's colour, over the rows the lines read
     boundary: FloorBoundary | None = None            # the wall's foot (wall_foot: refined from the image)
@@ -91,21 +101,61 @@ class DoorResult:
         return self.failure is not None and self.failure.code in INPUT_FAILURES
 
 
+def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarray, *, width_m: float,
+             height_m: float, thickness_m: float, score: float, kind: str, source: str,
+             columns: tuple[float, float]) -> Door:
+    """A door whose opening's centre at the wall face is centre_xy (view footprint) as a Door in the
+    output footprint (centre moved into the wall's middle)."""
+    centre = centre_xy + normal_xy * thickness_m / 2
+    p = T_out_view[:3, :3] @ np.array([centre[0], centre[1], 0.0]) + T_out_view[:3, 3]
+    n = T_out_view[:3, :3] @ np.array([normal_xy[0], normal_xy[1], 0.0])
+    return Door(centre_xyz=(float(p[0]), float(p[1]), 0.0), yaw_rad=math.atan2(n[1], n[0]), width_m=width_m,
+                height_m=height_m, thickness_m=thickness_m, score=score, kind=kind, source=source,
+                columns=columns)
+
+
 def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: float, thickness_m: float,
                      score: float, kind: str) -> Door:
-    """The hypothesis as a Door in the output footprint (centre moved into the wall's middle)."""
-    centre = h.centre_xy + h.normal_xy * thickness_m / 2
-    p = T_out_view[:3, :3] @ np.array([centre[0], centre[1], 0.0]) + T_out_view[:3, 3]
-    n = T_out_view[:3, :3] @ np.array([h.normal_xy[0], h.normal_xy[1], 0.0])
-    return Door(centre_xyz=(float(p[0]), float(p[1]), 0.0), yaw_rad=math.atan2(n[1], n[0]),
-                width_m=h.width_m, height_m=height_m, thickness_m=thickness_m, score=score, kind=kind)
+    """The Two-line hypothesis as a Door in the output footprint."""
+    return _door_at(h.centre_xy, h.normal_xy, T_out_view, width_m=h.width_m, height_m=height_m,
+                    thickness_m=thickness_m, score=score, kind=kind, source=TWO_LINE,
+                    columns=(float(h.first.col), float(h.second.col)))
 
 
-def suppress_duplicates(doors: list[Door], distance_m: float) -> list[Door]:
-    """Keep the best-scoring door of each group whose centres are within distance_m."""
+def one_line_width(h: OneLineHypothesis, v: OneLineVerification | None, options: OneLineOptions) -> float:
+    """The door's width: measured when its far end was seen, else assumed (at least as seen)."""
+    if v is not None and v.measured:
+        return v.width_m
+    seen = v.width_m if v is not None and math.isfinite(v.width_m) else 0.0
+    return max(seen, options.assumed_width_m)
+
+
+def _one_line_door(h: OneLineHypothesis, v: OneLineVerification | None, T_out_view: np.ndarray,
+                   options: DoorOptions, view: VerticalView) -> Door:
+    """The One-line hypothesis as a Door (its centre half its width along the wall from the jamb)."""
+    width = one_line_width(h, v, options.one_line)
+    height = v.height_m if v is not None and math.isfinite(v.height_m) else options.verify.door_height_min_m
+    far = view.pixel_of_points(np.append(h.foot_xy + h.along_xy * width, 0.0))[0]
+    return _door_at(h.foot_xy + h.along_xy * width / 2, h.normal_xy, T_out_view, width_m=width, height_m=height,
+                    thickness_m=options.door_thickness_m, score=v.score if v is not None else 0.0,
+                    kind=(v.kind or 'hypothesis') if v is not None else 'hypothesis', source=ONE_LINE,
+                    columns=(float(h.line.col), float(far)))
+
+
+def column_overlap(a: Door, b: Door) -> float:
+    """Share of the narrower door's view columns that the other door spans too."""
+    (a0, a1), (b0, b1) = sorted(a.columns), sorted(b.columns)
+    shared = min(a1, b1) - max(a0, b0)
+    return max(shared, 0.0) / max(min(a1 - a0, b1 - b0), 1.0)
+
+
+def suppress_duplicates(doors: list[Door], distance_m: float, max_overlap: float = 1.0) -> list[Door]:
+    """Keep the best-scoring door of each group whose centres are within distance_m or whose view
+    columns overlap by more than max_overlap (one opening seen on two walls is one door)."""
     kept: list[Door] = []
     for door in sorted(doors, key=lambda d: -d.score):
-        if all(math.dist(door.centre_xyz, k.centre_xyz) > distance_m for k in kept):
+        if all(math.dist(door.centre_xyz, k.centre_xyz) > distance_m and column_overlap(door, k) <= max_overlap
+               for k in kept):
             kept.append(door)
     return kept
 
@@ -166,13 +216,46 @@ class DoorDetector:
                                                 walls=result.walls)
         timings['hypotheses'] = _ms(t)
         t = time.perf_counter()
-        self._verify_all(result, view, bgr, T_out_view)
+        verified = self._verify_all(result, view, bgr, T_out_view)
         timings['verify'] = _ms(t)
+        if o.one_line.enabled:
+            t = time.perf_counter()
+            result.one_line = one_line_hypotheses(view, boundary, result.lines, walls=result.walls,
+                                                  options=o.hypotheses, one_line=o.one_line)
+            verified += self._verify_one_line(result, view, bgr, T_out_view, verified)
+            timings['one_line'] = _ms(t)
+        result.doors = suppress_duplicates(verified, o.nms_distance_m, o.max_column_overlap)
         timings['total'] = _ms(t0)
         return result
 
+    def _verify_one_line(self, result: DoorResult, view: VerticalView, bgr: np.ndarray, T_out_view: np.ndarray,
+                         verified: list[Door]) -> list[Door]:
+        """Verify the on-wall One-line hypotheses, best lines first; the jambs of verified doors give
+        none, and one that would stand where a door is verified already is only a candidate.
+        Returns the doors verified."""
+        o = self.options
+        on_wall = sorted((h for h in result.one_line if h.on_wall), key=lambda h: -h.line.score)
+        found: list[Door] = []
+        jambs = [c for k in verified for c in k.columns]
+        on_wall = [h for h in on_wall if min((abs(h.line.col - c) for c in jambs), default=np.inf) > JAMB_MATCH_PX]
+        for h in on_wall[:o.one_line.max_hypotheses]:
+            guess = _one_line_door(h, None, T_out_view, o, view)
+            if any(math.dist(guess.centre_xyz, k.centre_xyz) <= o.nms_distance_m
+                   or column_overlap(guess, k) > o.max_column_overlap for k in verified + found):
+                result.candidates.append(guess)
+                continue
+            v = verify_one_line(view, bgr, result.boundary, h, verify_options=o.verify, one_line=o.one_line,
+                                hypothesis_options=o.hypotheses)
+            result.one_line_checked.append(h)
+            result.one_line_verifications.append(v)
+            door = _one_line_door(h, v, T_out_view, o, view)
+            result.candidates.append(door)
+            if v.ok:
+                found.append(door)
+        return found
+
     def _verify_all(self, result: DoorResult, view: VerticalView, bgr: np.ndarray,
-                    T_out_view: np.ndarray) -> None:
+                    T_out_view: np.ndarray) -> list[Door]:
         """Verify the on-wall hypotheses, best line pairs first. One that would stand where a door is
         verified already, or whose line pair failed on the top edge with the other feet (the wall
         above the same columns, a few centimetres nearer or further), is only a candidate."""
@@ -199,7 +282,7 @@ class DoorDetector:
                 verified.append(door)
             elif v.at_top_edge:
                 failed_at_top.add(pair)
-        result.doors = suppress_duplicates(verified, o.nms_distance_m)
+        return verified
 
 
 def _union(a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int]:

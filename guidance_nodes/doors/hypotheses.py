@@ -113,7 +113,7 @@ def fit_wall(points: np.ndarray, point: np.ndarray, direction: np.ndarray, toler
     return point, direction
 
 
-def _ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray, direction: np.ndarray) -> np.ndarray | None:
+def ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray, direction: np.ndarray) -> np.ndarray | None:
     """Where the horizontal ray from origin at azimuth meets the line point + s direction (None: never)."""
     c, s = math.cos(azimuth), math.sin(azimuth)
     den = c * direction[1] - s * direction[0]
@@ -167,8 +167,8 @@ def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, ri
              wall: tuple[np.ndarray, np.ndarray], variant: str, o: HypothesisOptions) -> DoorHypothesis | None:
     """The pair with its feet where its bearings meet the wall line, and the wall check's verdict
     (None: no feet a door's width apart within max_distance_m)."""
-    a = _ray_hit(view.camera_xy, left.azimuth_rad, *wall)
-    b = _ray_hit(view.camera_xy, right.azimuth_rad, *wall)
+    a = ray_hit(view.camera_xy, left.azimuth_rad, *wall)
+    b = ray_hit(view.camera_xy, right.azimuth_rad, *wall)
     if a is None or b is None:
         return None
     width = math.hypot(*(b - a))

@@ -87,7 +87,8 @@ class HypothesisOptions:
 
     width_min_m: float = option(0.6, "narrowest door (jambs' feet apart)", low=0.0, high=5.0)
     width_max_m: float = option(1.4, 'widest door', low=0.0, high=5.0)
-    max_distance_m: float = option(6.0, 'jambs further than this are not paired', low=0.0, high=50.0)
+    max_distance_m: float = option(7.5, 'jambs further than this are no hypotheses (doors are counted to 8 m)',
+                                   low=0.0, high=50.0)
     guess_slack: tuple[float, float] = option(
         (0.66, 1.6), "pairs whose first guess of the width is outside guess_slack x (width_min_m, width_max_m) "
         'are not fitted (the fit moves it by less than that)', low=0.0, high=10.0)
@@ -129,6 +130,43 @@ class HypothesisOptions:
                                       low=0.0, high=5.0)
     wall_cover_px: int = option(6, 'a wall fitted along the boundary places a pair when it covers this many '
                                 'columns beyond both jambs', low=0, high=200)
+
+
+@dataclass(frozen=True)
+class OneLineOptions:
+    """One-line hypotheses (one jamb and a region to one side) and their verification."""
+
+    enabled: bool = option(True, 'make and verify One-line hypotheses')
+    max_hypotheses: int = option(24, 'One-line hypotheses verified per frame at most (best lines first)',
+                                 low=0, high=1000)
+    assumed_width_m: float = option(0.9, "a door's width when its far end is not seen (its centre is placed "
+                                    'that far along the wall, or as far as its region is seen)', low=0.3, high=2.0)
+    max_unknown_width_m: float = option(1.1, 'a region whose far end is not seen is seen at most this wide (it is '
+                                        'placed assumed_width_m wide)', low=0.3, high=3.0)
+    reach_m: float = option(1.4, 'the region is looked for this far along the wall from the jamb',
+                            low=0.3, high=3.0)
+    inset_m: float = option(0.08, 'left out beside the jamb (its frame) when the region is measured',
+                            low=0.0, high=0.5)
+    check_m: float = option(0.45, 'the floor boundary in the door is checked this far from the jamb',
+                            low=0.1, high=2.0)
+    corner_gap_m: float = option(0.25, 'a jamb against a corner: the other wall meets this one within this',
+                                 low=0.0, high=1.0)
+    seed_m: float = option(0.2, "the region's colour: this much of the wall past the inset", low=0.04, high=1.0)
+    end_run_m: float = option(0.06, 'the region ends where this much of the wall in a row is not its colour',
+                              low=0.02, high=0.5)
+    min_visible_m: float = option(0.35, 'the region is seen at least this wide', low=0.05, high=2.0)
+    cross_ratio_tolerance_m: float = option(0.12, 'the cross-ratio height at the jamb (from its foot in the image) '
+                                            'and the height measured on the wall agree within this',
+                                            low=0.0, high=1.0)
+    floor_contact_m: float = option(0.06, "the region's lowest rows are at most this far above the floor",
+                                    low=0.0, high=1.0)
+    contact_share: float = option(0.6, '... a row counts when this share of its region columns has its colour',
+                                  low=0.0, high=1.0)
+    aspect: tuple[float, float] = option((1.4, 6.5), "height / width of the region's oriented bounding box",
+                                         low=0.5, high=20.0)
+    max_tilt_deg: float = option(8.0, 'the oriented bounding box stands upright within this', low=0.0, high=45.0)
+    score_factor: float = option(0.9, 'One-line doors score this share of their verification (Two-line first)',
+                                 low=0.0, high=1.0)
 
 
 @dataclass(frozen=True)
@@ -227,12 +265,16 @@ class DoorOptions:
     lines: LineOptions = group(LineOptions)
     hypotheses: HypothesisOptions = group(HypothesisOptions)
     verify: VerifyOptions = group(VerifyOptions)
+    one_line: OneLineOptions = group(OneLineOptions)
     door_thickness_m: float = option(0.12, 'thickness reported for a door (wall thickness); the centre sits '
                                      'mid-wall', low=0.0, high=1.0)
     nms_distance_m: float = option(0.4, 'verified doors closer than this: keep the best', low=0.0, high=5.0)
+    max_column_overlap: float = option(0.25, 'verified doors sharing more than this share of their view columns: '
+                                       'keep the best (one opening seen on two walls)', low=0.0, high=1.0)
     max_hypotheses: int = option(60, 'verification budget per frame (best line pairs first)', low=0, high=10000)
     min_camera_height_m: float = option(0.05, 'a plane that puts the camera lower gives no doors',
                                         low=0.0, high=3.0)
 
 
-__all__ = ['BoundaryOptions', 'DoorOptions', 'HypothesisOptions', 'LineOptions', 'VerifyOptions', 'ViewSpec', 'WallFootOptions']
+__all__ = ['BoundaryOptions', 'DoorOptions', 'HypothesisOptions', 'LineOptions', 'OneLineOptions', 'VerifyOptions',
+           'ViewSpec', 'WallFootOptions']

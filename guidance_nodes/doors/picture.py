@@ -6,12 +6,15 @@ import math
 import cv2
 import numpy as np
 
-from guidance_nodes.doors.detector import DoorResult
+from guidance_nodes.doors.detector import DoorResult, one_line_width
+from guidance_nodes.doors.options import OneLineOptions
 
 BOUNDARY_BGR = (0, 0, 255)      # the floor boundary
 LINE_BGR = (255, 0, 255)        # vertical lines
 DOOR_BGR = (0, 255, 0)          # verified hypotheses
 REFUSED_BGR = (0, 200, 255)     # hypotheses verification refused
+ONE_LINE_BGR = (255, 200, 0)    # verified One-line hypotheses
+ONE_LINE_OPTIONS = OneLineOptions()
 UNKNOWN_HEIGHT_M = 2.0          # drawn height of a hypothesis without a top edge
 
 
@@ -26,10 +29,17 @@ def draw_view(result: DoorResult) -> np.ndarray:
     for line in result.lines:
         cv2.line(out, (line.col, 0), (line.col, out.shape[0] - 1), LINE_BGR, 1)
     for h, v in zip(result.checked, result.verifications):
-        colour = DOOR_BGR if v.ok else REFUSED_BGR
-        height = v.height_m if math.isfinite(v.height_m) else UNKNOWN_HEIGHT_M
-        corners = [np.append(h.foot_a_xy, 0.0), np.append(h.foot_b_xy, 0.0),
-                   np.append(h.foot_b_xy, height), np.append(h.foot_a_xy, height)]
-        pix = view.pixel_of_points(np.array(corners))
-        cv2.polylines(out, [np.round(pix).astype(np.int32)], True, colour, 2 if v.ok else 1)
+        _quad(out, view, h.foot_a_xy, h.foot_b_xy, v.height_m, DOOR_BGR if v.ok else REFUSED_BGR, v.ok)
+    for h, v in zip(result.one_line_checked, result.one_line_verifications):
+        if v.ok:   # One-line doors: from the jamb as far as their width
+            width = one_line_width(h, v, ONE_LINE_OPTIONS)
+            _quad(out, view, h.foot_xy, h.foot_xy + width * h.along_xy, v.height_m, ONE_LINE_BGR, True)
     return out
+
+
+def _quad(out: np.ndarray, view, a: np.ndarray, b: np.ndarray, height_m: float, colour, bold: bool) -> None:
+    """A door's outline on the wall between floor points a and b, height_m tall."""
+    height = height_m if math.isfinite(height_m) else UNKNOWN_HEIGHT_M
+    corners = [np.append(a, 0.0), np.append(b, 0.0), np.append(b, height), np.append(a, height)]
+    pix = view.pixel_of_points(np.array(corners))
+    cv2.polylines(out, [np.round(pix).astype(np.int32)], True, colour, 2 if bold else 1)

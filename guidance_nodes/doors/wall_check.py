@@ -82,7 +82,7 @@ def column_bounds(view: VerticalView, p: np.ndarray, q: np.ndarray) -> tuple[int
     return max(lo, 0), min(hi, view.spec.width_px - 1)
 
 
-def _offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
+def boundary_offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
              direction: np.ndarray, options: HypothesisOptions) -> tuple[np.ndarray, np.ndarray]:
     """Signed boundary offsets behind the wall line (m) and their tolerances, for the given columns."""
     expected = rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
@@ -92,7 +92,7 @@ def _offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, poin
     return delta, tolerance
 
 
-def _share(flags: np.ndarray) -> float:
+def share(flags: np.ndarray) -> float:
     """Share of True in a boolean array (NaN when empty, as ndarray.mean)."""
     return np.count_nonzero(flags) / flags.size if flags.size else float('nan')
 
@@ -102,18 +102,18 @@ def margin_verdict(delta: np.ndarray, tolerance: np.ndarray, along_m: np.ndarray
     """What one margin's boundary does: offsets behind the wall line (m), their tolerances and the
     boundary points' positions along the line (m from the jamb, outwards)."""
     seen = np.isfinite(delta)
-    if len(delta) < MIN_COLUMNS or _share(seen) < options.min_margin_seen:
+    if len(delta) < MIN_COLUMNS or share(seen) < options.min_margin_seen:
         return Margin.UNSEEN
     d, tol, s = delta[seen], tolerance[seen], along_m[seen]
     on = np.abs(d) <= tol
     # The wall must continue along the margin: points bunched at the jamb are a corner seen edge-on.
     spread = float(np.ptp(s[on])) if on.any() else 0.0
-    if _share(on) >= options.min_margin_on_wall and \
+    if share(on) >= options.min_margin_on_wall and \
             spread >= options.min_margin_spread * (options.margin_m - options.margin_gap_m):
         return Margin.WALL
-    if _share(d > tol) >= options.min_margin_behind:
+    if share(d > tol) >= options.min_margin_behind:
         return Margin.BEHIND
-    if _share(d <= tol) >= options.min_margin_front and not on.all():
+    if share(d <= tol) >= options.min_margin_front and not on.all():
         return Margin.FRONT
     return Margin.MIXED
 
@@ -129,7 +129,7 @@ def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, 
     verdicts = []
     for side, (p, q) in zip(('left', 'right'), margins):
         cols = column_range(view, p, q)
-        delta, tol = _offsets(view, boundary, cols, foot_a, along, o)
+        delta, tol = boundary_offsets(view, boundary, cols, foot_a, along, o)
         jamb = foot_a if side == 'left' else foot_b
         outwards = -along if side == 'left' else along
         verdict = margin_verdict(delta, tol, (boundary.foot_xy[cols] - jamb) @ outwards, o)
@@ -144,14 +144,14 @@ def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, 
     inside = column_range(view, foot_a + inset, foot_b - inset)
     if len(inside) < MIN_COLUMNS:
         return Rejection.TOO_NARROW, 'too narrow in the view'
-    delta, tol = _offsets(view, boundary, inside, foot_a, along, o)
+    delta, tol = boundary_offsets(view, boundary, inside, foot_a, along, o)
     seen = np.isfinite(delta)
-    if _share(seen) < o.min_inside_seen:
+    if share(seen) < o.min_inside_seen:
         return Rejection.INSIDE_UNSEEN, 'floor boundary between the jambs not seen'
-    in_front = _share(delta[seen] < -tol[seen])
+    in_front = share(delta[seen] < -tol[seen])
     if in_front > o.max_inside_in_front:
         return Rejection.IN_FRONT, f'something in front of the wall between the jambs ({in_front:.0%})'
-    on_line = _share(np.abs(delta[seen]) <= tol[seen])
+    on_line = share(np.abs(delta[seen]) <= tol[seen])
     if variant == 'inner' and on_line < o.min_inside_on_wall:
         # The line was fitted to this stretch: a closed door's bottom is straight (a corner is not).
         return Rejection.NOT_STRAIGHT, f'floor boundary between the jambs is not straight ({on_line:.0%} on the line)'
@@ -163,7 +163,7 @@ def occluding(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, poi
     """Is the floor just outside a jamb in front of the wall line? Then the line is the edge
     of an object standing before the wall (a cabinet hiding part of it), not a jamb in it."""
     cols = cols[(cols >= 0) & (cols < view.spec.width_px)]
-    delta, tolerance = _offsets(view, boundary, cols, point, direction, options)
+    delta, tolerance = boundary_offsets(view, boundary, cols, point, direction, options)
     seen = np.isfinite(delta)
     return bool(seen.sum() >= MIN_COLUMNS and fast_median(delta[seen] + tolerance[seen]) < 0)
 

@@ -100,8 +100,12 @@ def refine_boundary(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBou
     gain = np.where(moved, np.nan_to_num(boundary.row) - junction, 0).clip(0, 255).astype(np.uint8)
     # The junction is a continuous curve: a column that moved unlike its neighbours is noise.
     typical = cv2.medianBlur(gain[None, :], 2 * options.agree_cols + 1)[0].astype(int)
-    moved &= np.abs(gain.astype(int) - typical) <= options.agree_rows
+    unlike = np.abs(gain.astype(int) - typical) > options.agree_rows
+    moved &= ~unlike
     new_rows = np.where(moved, junction, boundary.row)
+    # Left behind where its neighbours moved up: the junction there is not known (a reflection, a
+    # mark), and the mask's boundary would say something stands in front of the wall.
+    new_rows = np.where(finite & unlike & (typical > options.agree_rows), np.nan, new_rows)
     return boundary_at_rows(view, new_rows, boundary_options), moved
 
 

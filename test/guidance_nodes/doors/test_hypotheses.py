@@ -52,15 +52,15 @@ def test_pairs_narrower_or_wider_than_a_door_are_none(half_width_m):
 
 
 def test_lines_further_than_max_distance_are_not_paired():
-    """A door 5.5 m away whose lines' feet were measured at 6.5 m (beyond max_distance_m 6)."""
-    lines = [jamb(VIEW, (5.5, 0.45), distance_m=6.5), jamb(VIEW, (5.5, -0.45), distance_m=6.5)]
-    assert _pairs(plan_boundary(VIEW, [wall(5.5)]), lines) == []
+    """A door 7 m away whose lines' feet were measured at 8 m (beyond max_distance_m 7.5)."""
+    lines = [jamb(VIEW, (7.0, 0.45), distance_m=8.0), jamb(VIEW, (7.0, -0.45), distance_m=8.0)]
+    assert _pairs(plan_boundary(VIEW, [wall(7.0)]), lines) == []
 
 
 def test_feet_further_than_max_distance_are_no_hypothesis():
-    """The lines' feet measured at 5.9 m, but the wall they stand in is 6.2 m away."""
-    lines = [jamb(VIEW, (6.2, 0.45), distance_m=5.9), jamb(VIEW, (6.2, -0.45), distance_m=5.9)]
-    assert _pairs(plan_boundary(VIEW, [wall(6.2)]), lines) == []
+    """The lines' feet measured at 7.3 m, but the wall they stand in is 7.7 m away."""
+    lines = [jamb(VIEW, (7.7, 0.45), distance_m=7.3), jamb(VIEW, (7.7, -0.45), distance_m=7.3)]
+    assert _pairs(plan_boundary(VIEW, [wall(7.7)]), lines) == []
 
 
 def test_pairs_far_from_a_door_width_at_first_guess_are_not_fitted(monkeypatch):

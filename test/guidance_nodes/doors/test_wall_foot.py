@@ -51,7 +51,7 @@ def test_short_interruptions_are_bridged_and_lone_columns_do_not_move(view):
     bgr[JUNCTION_ROW - 60:JUNCTION_ROW, 300] = FLOOR_BGR   # a floor-coloured stripe up the wall in one column
     refined, moved = refine_boundary(view, bgr, boundary)
     assert refined.row[200] == JUNCTION_ROW                 # the grout line did not stop it
-    assert refined.row[300] == MASK_ROW and not moved[300]   # the lone column moved unlike its neighbours: kept
+    assert np.isnan(refined.row[300]) and not moved[300]    # the lone column moved unlike its neighbours: unknown
     coarse = refine_boundary(view, bgr, boundary, options=WallFootOptions(gap_rows=0))[0]
     assert coarse.row[200] == 397                           # without bridging it stops at the grout
     assert moved[200]
