@@ -84,10 +84,11 @@ def _outer_columns(view: VerticalView, line: VerticalLine, side: str, distance_m
 
 def _wall_lines(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str, walls: tuple,
                 options: HypothesisOptions) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Wall lines the jamb may stand on: fitted walls covering it, then a line fitted to the
-    boundary on its outer side."""
+    """Wall lines the jamb may stand on: fitted walls covering it and the door's side beyond it (the
+    outer side may be a corner), then a line fitted to the boundary on its outer side."""
     cover = options.wall_cover_px
-    out = [(w.point_xy, w.direction_xy) for w in walls if w.first_col + cover <= line.col <= w.last_col - cover]
+    lo, hi = (line.col - cover, line.col) if side == LEFT else (line.col, line.col + cover)
+    out = [(w.point_xy, w.direction_xy) for w in walls if w.first_col <= lo and hi <= w.last_col]
     outer = line.distance_right_m if side == LEFT else line.distance_left_m
     if math.isfinite(outer):
         points = boundary.foot_xy[_outer_columns(view, line, side, outer, options)]

@@ -15,7 +15,8 @@ aspect ratio and stands upright.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+from typing import Callable
 from enum import Enum
 
 import cv2
@@ -34,6 +35,8 @@ from guidance_nodes.doors.wall_check import boundary_offsets, column_range
 EDGE, UNSEEN, OCCLUDED, REACH = 'edge', 'unseen', 'occluded', 'reach'   # how the region ends
 MIN_SEEN_ROWS = 0.9        # a texture column counts as seen when this share of its body rows is
 FOOT_COLUMNS = 4           # the jamb's foot row: the boundary this many columns outside it (median)
+COARSE_STEPS = 2           # the region's extent is first measured on a texture this many steps coarser
+ROW_COLOUR_SCALE = 2.0     # a row belongs to the region when its colour is within this many colour_tolerance
 
 
 class OneLineCheck(Enum):
@@ -65,30 +68,70 @@ def _refused(check, reason: str, **found) -> OneLineVerification:
     return OneLineVerification(False, reason, check=check, **found)
 
 
+@dataclass(frozen=True)
+class JambGeometry:
+    """What verify_region needs of the jamb besides the texture: its foot's distance, the camera's
+    height, the elevation where the image shows its foot (the cross ratio's A), whether the floor
+    just past a region's end stands in front of the wall (an occluder, not a jamb) and whether the
+    jamb stands against a corner."""
+
+    distance_m: float
+    camera_height_m: float
+    foot_elevation_rad: float
+    occluded_at: Callable[[float], bool] = field(default=lambda _width_m: False)
+    corner: bool = False     # beside the jamb the wall turns: its foot there is not on this wall's line
+
+
 def verify_one_line(view: VerticalView, fisheye_bgr: np.ndarray, boundary: FloorBoundary,
                     hypothesis: OneLineHypothesis, *, verify_options: VerifyOptions = VerifyOptions(),
                     one_line: OneLineOptions = OneLineOptions(),
                     hypothesis_options: HypothesisOptions = HypothesisOptions()) -> OneLineVerification:
     """Is there a door beside the jamb, on its side? (One-line verification.)"""
     o = one_line
-    reach = max(o.reach_m, hypothesis_options.width_max_m + o.end_run_m + o.inset_m)
-    texture = wall_texture(view, fisheye_bgr, hypothesis.pair(reach), options=verify_options)
+    pair = hypothesis.pair(reach_m(o, hypothesis_options))
+    # The region's extent first, on a coarse texture: a hypothesis that ends there costs a quarter.
+    coarse = replace(verify_options, texture_step_m=verify_options.texture_step_m * COARSE_STEPS)
+    width, end = region_extent(wall_texture(view, fisheye_bgr, pair, options=coarse), coarse, o)
+    if width < o.min_visible_m - coarse.texture_step_m or end == REACH:
+        return _refused(OneLineCheck.REGION_WIDTH, f'region beside the jamb {width:.2f} m wide ({end})',
+                        width_m=width, end=end)
+    jamb = JambGeometry(distance_m=float(np.hypot(*(hypothesis.foot_xy - view.camera_xy))),
+                        camera_height_m=view.camera_height_m,
+                        foot_elevation_rad=jamb_foot_elevation(view, boundary, hypothesis),
+                        occluded_at=lambda w: _occluded_at(view, boundary, hypothesis, w, hypothesis_options),
+                        corner=hypothesis.corner)
+    return verify_region(wall_texture(view, fisheye_bgr, pair, options=verify_options), jamb,
+                         verify_options=verify_options, one_line=o, hypothesis_options=hypothesis_options)
+
+
+def reach_m(one_line: OneLineOptions, hypothesis_options: HypothesisOptions) -> float:
+    """How far along the wall from the jamb the region is looked for (past the widest door)."""
+    return max(one_line.reach_m, hypothesis_options.width_max_m + one_line.end_run_m + one_line.inset_m)
+
+
+def verify_region(texture: WallTexture, jamb: JambGeometry, *, verify_options: VerifyOptions = VerifyOptions(),
+                  one_line: OneLineOptions = OneLineOptions(),
+                  hypothesis_options: HypothesisOptions = HypothesisOptions()) -> OneLineVerification:
+    """The One-line checks on the wall's texture (s = 0 at the jamb, growing into the door)."""
+    o, h = one_line, hypothesis_options
     width, end = region_extent(texture, verify_options, o)
-    end = OCCLUDED if end == EDGE and _occluded_at(view, boundary, hypothesis, width, hypothesis_options) else end
+    end = OCCLUDED if end == EDGE and jamb.occluded_at(width) else end
     found = dict(width_m=width, end=end)
-    h = hypothesis_options
     too_wide = width > (h.width_max_m if end == EDGE else o.max_unknown_width_m)
-    if width < o.min_visible_m or end == REACH or too_wide or (end == EDGE and width < h.width_min_m):
-        # A region that runs on past the widest door is wider than one; one whose end is not seen
-        # is placed assumed_width_m wide, so it must not be seen much wider than a single door.
+    if width < o.min_visible_m or too_wide or (end == EDGE and width < h.width_min_m):
+        # A region that runs on past the widest door (REACH) is wider than one; one whose end is not
+        # seen is placed assumed_width_m wide, so it must not be seen much wider than a single door.
         return _refused(OneLineCheck.REGION_WIDTH, f'region beside the jamb {width:.2f} m wide ({end})', **found)
     if end != EDGE:   # only the wall beyond the near jamb is 'beside' the door
         texture = replace(texture, seen=texture.seen & (texture.s_m <= width)[None, :])
+    if jamb.corner:   # past a corner the wall's foot is the other wall's: no floor-wall junction on this line
+        foot = rows_between(texture.z_m, 0.0, verify_options.wall_foot_m[1])
+        texture = replace(texture, seen=texture.seen & ~(foot[:, None] & (texture.s_m < 0)[None, :]))
     v = verify(texture, width, insets_m=(o.inset_m, 0.0 if end != EDGE else o.inset_m), options=verify_options)
     found.update(height_m=v.height_m, kind=v.kind)
     if not v.ok:
         return _refused(v.check, v.reason, **found)
-    refused = _paper_checks(view, boundary, hypothesis, texture, width, v.height_m, verify_options, o)
+    refused = _paper_checks(texture, jamb, width, v.height_m, verify_options, o)
     if refused is not None:
         return _refused(*refused, **found)
     return OneLineVerification(True, '', width_m=width, end=end, height_m=v.height_m, kind=v.kind,
@@ -124,7 +167,8 @@ def region_extent(texture: WallTexture, verify_options: VerifyOptions, one_line:
     if not unlike.any():
         return float(s[-1]), REACH
     k = start + int(np.argmax(unlike))
-    return float(s[k]), (UNSEEN if not seen[k:k + run].any() else EDGE)
+    # the region's edge lies between its last column and the first that is not its colour
+    return float(s[k]) - step / 2, (UNSEEN if not seen[k:k + run].any() else EDGE)
 
 
 def _occluded_at(view: VerticalView, boundary: FloorBoundary, hypothesis: OneLineHypothesis, width_m: float,
@@ -150,13 +194,13 @@ def jamb_foot_elevation(view: VerticalView, boundary: FloorBoundary, hypothesis:
     return float(view.elevation_of_row(float(np.median(rows)))) if len(rows) else float('nan')
 
 
-def _paper_checks(view: VerticalView, boundary: FloorBoundary, hypothesis: OneLineHypothesis, texture: WallTexture,
-                  width_m: float, height_m: float, verify_options: VerifyOptions, o: OneLineOptions):
+def _paper_checks(texture: WallTexture, jamb: JambGeometry, width_m: float, height_m: float,
+                  verify_options: VerifyOptions, o: OneLineOptions):
     """The cross-ratio height, the floor contact and the oriented box's aspect ratio: None when
     they pass, else (check, reason)."""
-    d = float(np.hypot(*(hypothesis.foot_xy - view.camera_xy)))
-    top = math.atan2(height_m - view.camera_height_m, d)            # the top edge's elevation at the jamb
-    cr = cross_ratio_height(jamb_foot_elevation(view, boundary, hypothesis), top, view.camera_height_m)
+    top = math.atan2(height_m - jamb.camera_height_m, jamb.distance_m)   # the top edge's elevation at the jamb
+    cr = cross_ratio_height(jamb.foot_elevation_rad, top, jamb.camera_height_m) \
+        if math.isfinite(jamb.foot_elevation_rad) else math.nan
     low, high = verify_options.door_height_min_m, verify_options.door_height_max_m
     if not (low - o.cross_ratio_tolerance_m <= cr <= high + o.cross_ratio_tolerance_m) \
             or abs(cr - height_m) > o.cross_ratio_tolerance_m:
@@ -173,13 +217,16 @@ def _paper_checks(view: VerticalView, boundary: FloorBoundary, hypothesis: OneLi
 
 def region_mask(texture: WallTexture, width_m: float, height_m: float, verify_options: VerifyOptions,
                 o: OneLineOptions) -> np.ndarray:
-    """(Z, S) bool: the pixels between the jamb's inset and width_m, below height_m, within
-    colour_tolerance of their row's colour there: the region (its largest connected part)."""
+    """(Z, S) bool: the region, the largest connected part of the pixels between the jamb's inset
+    and width_m, below height_m, near their row's colour there in rows whose colour is near the
+    region's (light may change it from the floor up, a kick plate or a sill is another)."""
     cols = (texture.s_m >= o.inset_m) & (texture.s_m <= width_m)
     rows = texture.z_m <= height_m
     profile = fast_median(texture.lab[:, cols], axis=1)                     # (Z, 3) each row's colour
+    colour = fast_median(profile[rows_between(texture.z_m, *verify_options.colour_rows_m)], axis=0)
+    door_rows = np.linalg.norm(profile - colour, axis=1) <= ROW_COLOUR_SCALE * verify_options.colour_tolerance
     near = np.linalg.norm(texture.lab - profile[:, None, :], axis=2) <= verify_options.colour_tolerance
-    mask = (near & texture.seen & rows[:, None] & cols[None, :]).astype(np.uint8)
+    mask = (near & texture.seen & (rows & door_rows)[:, None] & cols[None, :]).astype(np.uint8)
     count, labels, stats, _centroids = cv2.connectedComponentsWithStats(mask, connectivity=4)
     if count <= 1:
         return np.zeros(mask.shape, bool)
@@ -210,5 +257,6 @@ def box_shape(texture: WallTexture, mask: np.ndarray) -> tuple[float, float]:
     return lengths[upright] / max(lengths[1 - upright], 1e-6), tilt
 
 
-__all__ = ['EDGE', 'OCCLUDED', 'OneLineCheck', 'OneLineVerification', 'REACH', 'UNSEEN', 'box_shape',
-           'floor_gap_m', 'jamb_foot_elevation', 'region_extent', 'region_mask', 'verify_one_line']
+__all__ = ['EDGE', 'JambGeometry', 'OCCLUDED', 'OneLineCheck', 'OneLineVerification', 'REACH', 'UNSEEN', 'box_shape',
+           'floor_gap_m', 'jamb_foot_elevation', 'reach_m', 'region_extent', 'region_mask', 'verify_one_line',
+           'verify_region']

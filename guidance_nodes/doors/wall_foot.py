@@ -122,7 +122,21 @@ def fit_walls(view: VerticalView, boundary: FloorBoundary, *, options: WallFootO
         wall, used = found
         walls.append(wall)
         cols = cols[~np.isin(cols, used)]
-    return tuple(walls)
+    return tuple(_extended(view, boundary, w, options) for w in walls)
+
+
+def _extended(view: VerticalView, boundary: FloorBoundary, wall: WallLine, options: WallFootOptions) -> WallLine:
+    """The wall's columns carried on over neighbouring boundary feet near its line, those an earlier
+    wall took included (near a corner a column's foot is near both walls)."""
+    finite = np.isfinite(boundary.distance_m)
+    offsets = np.abs((boundary.foot_xy - wall.point_xy) @ np.array([-wall.direction_xy[1], wall.direction_xy[0]]))
+    near = finite & (offsets <= _tolerance(view, np.nan_to_num(boundary.distance_m), options))
+    first, last = wall.first_col, wall.last_col
+    while first > 0 and near[first - 1]:
+        first -= 1
+    while last < len(near) - 1 and near[last + 1]:
+        last += 1
+    return WallLine(wall.point_xy, wall.direction_xy, first, last, wall.inliers)
 
 
 def _tolerance(view: VerticalView, distance_m: np.ndarray, options: WallFootOptions) -> np.ndarray:

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene, doors_scene,
-                         render, save_picture, turned)
+                         framed_door, render, save_picture, turned)
 from guidance_nodes import paths
-from guidance_nodes.doors.detector import DoorDetector
+from guidance_nodes.doors.detector import ONE_LINE, DoorDetector
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.doors.vertical_view import ViewSpec, build_view, view_transform
 from guidance_nodes.failure import Reason
@@ -139,6 +139,23 @@ def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(door
                    for d in result.doors), (xy, [d.centre_xyz for d in result.doors])
     mask_only = with_values(DoorOptions(), {'wall_foot.enabled': False, 'wall_foot.fit_walls': False})
     assert DoorDetector(options=mask_only).detect(img, short, PLANE, RIG).doors == []
+
+
+def test_a_door_against_a_corner_with_its_other_jamb_hidden_is_found_by_one_line(pictures):
+    """A door in the front wall with its left jamb 10 cm from the room's corner and its right jamb
+    behind a person-sized box: no pair of jambs, but the One-line hypothesis at the corner is a door."""
+    s = Scene(walls=[((3.0, 1.0), (3.0, -5.0)), ((-1.0, 1.0), (3.0, 1.0)), ((3.0, -2.5), (-1.0, -2.5))])
+    framed_door(s, (3.0, 0.9), (3.0, 0.0))
+    s.boxes.append(([(2.4, -0.25), (2.7, -0.25), (2.7, 0.05), (2.4, 0.05)], 1.8, (40, 40, 160)))
+    img, mask = render(s, RIG, PLANE, seed=4)
+    result = DoorDetector().detect(img, mask, PLANE, RIG)
+    save_picture(pictures, 'corner_one_line', result)
+    [door] = result.doors
+    assert door.source == ONE_LINE and math.dist(door.centre_xyz[:2], (3.06, 0.45)) < 0.1
+    assert _yaw_error_deg(door.yaw_rad, 0.0) < 5 and door.height_m == pytest.approx(2.05, abs=0.1)
+    assert any(h.corner for h in result.one_line_checked)
+    no_one_line = with_values(DoorOptions(), {'one_line.enabled': False})
+    assert DoorDetector(options=no_one_line).detect(img, mask, PLANE, RIG).doors == []
 
 
 def test_a_leaky_floor_mask_gives_no_door(doors_render):
