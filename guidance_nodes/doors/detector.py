@@ -40,7 +40,9 @@ from guidance_nodes.rig import Rig
 
 TWO_LINE, ONE_LINE = 'two_line', 'one_line'   # the kinds of hypothesis (the paper's Table III)
 REDUCTIONS = (1, 2, 4)
-JAMB_MATCH_PX = 2          # a line this close to a verified door's jamb column is that jamb     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+JAMB_MATCH_PX = 2          # a line this close to a verified door's jamb column is that jamb
+SCREENED_PER_VERIFIED = 3  # One-line hypotheses screened (coarse texture) per one verified in full, at most
+TOP_EDGE_DEPTH_M = 0.25    # a pair failed on the top edge fails again on wall lines within this depth     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
 HORIZON_MARGIN_ROWS = 1    # the floor boundary is looked for from this many rows above the horizon
 # Failures that are inputs which do not fit the rig (the node reports them as rejected input).
 INPUT_FAILURES = frozenset({Reason.NO_PLANE, Reason.BAD_PLANE, Reason.BAD_IMAGE, Reason.BAD_FLOOR_MASK})
@@ -238,7 +240,10 @@ class DoorDetector:
         found: list[Door] = []
         jambs = [c for k in verified for c in k.columns]
         on_wall = [h for h in on_wall if min((abs(h.line.col - c) for c in jambs), default=np.inf) > JAMB_MATCH_PX]
-        for h in on_wall[:o.one_line.max_hypotheses]:
+        full = 0
+        for h in on_wall[:SCREENED_PER_VERIFIED * o.one_line.max_hypotheses]:
+            if full >= o.one_line.max_hypotheses:
+                break
             guess = _one_line_door(h, None, T_out_view, o, view)
             if any(math.dist(guess.centre_xyz, k.centre_xyz) <= o.nms_distance_m
                    or column_overlap(guess, k) > o.max_column_overlap for k in verified + found):
@@ -248,6 +253,7 @@ class DoorDetector:
                                 hypothesis_options=o.hypotheses)
             result.one_line_checked.append(h)
             result.one_line_verifications.append(v)
+            full += not v.screened
             door = _one_line_door(h, v, T_out_view, o, view)
             result.candidates.append(door)
             if v.ok:
@@ -263,11 +269,13 @@ class DoorDetector:
         on_wall = [h for h in result.hypotheses if h.on_wall]
         on_wall.sort(key=lambda h: -(h.first.score + h.second.score))
         verified: list[Door] = []
-        failed_at_top: set[tuple[int, int]] = set()
+        failed_at_top: set[tuple[int, int, int]] = set()
         for h in on_wall[:o.max_hypotheses]:
             door = _hypothesis_door(h, T_out_view, height_m=o.verify.door_height_min_m,
                                     thickness_m=o.door_thickness_m, score=0.0, kind='hypothesis')
-            pair = (h.first.col, h.second.col)
+            # the same columns on a wall line a few centimetres nearer or further: the same top edge
+            depth = int(round(float(np.hypot(*(h.centre_xy - view.camera_xy))) / TOP_EDGE_DEPTH_M))
+            pair = (h.first.col, h.second.col, depth)
             if pair in failed_at_top or any(math.dist(door.centre_xyz, k.centre_xyz) <= o.nms_distance_m
                                             for k in verified):
                 result.candidates.append(door)

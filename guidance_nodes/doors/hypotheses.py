@@ -20,6 +20,9 @@ from guidance_nodes.doors.wall_check import (Rejection, check_view_of_wall, chec
                                              occluding, wall_normal)
 
 
+DISTINCT_FEET_M = 0.15   # a pair's hypotheses on two wall lines are two when their centres are this far apart
+
+
 @dataclass(frozen=True)
 class DoorHypothesis:
     """A pair of jambs on one wall; positions in user_footprint of the view's plane (z = 0)."""
@@ -75,9 +78,7 @@ def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
                 if not low <= guess_width <= high:
                     continue
                 guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
-                hypothesis = _fitted(view, boundary, left, right, guess_a, guess_b, variant, options, walls)
-                if hypothesis is not None:
-                    result.append(hypothesis)
+                result += _fitted(view, boundary, left, right, guess_a, guess_b, variant, options, walls)
     return result
 
 
@@ -141,10 +142,11 @@ def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a
 
 def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,
             guess_a: np.ndarray, guess_b: np.ndarray, variant: str,
-            options: HypothesisOptions, walls: tuple = ()) -> DoorHypothesis | None:
-    """The pair's hypothesis on the wall line fitted near the first guess of its feet, or on a
-    fitted wall covering both jambs (the first such line on which the pair stands in the wall);
-    None when no line gives feet a door's width apart and near enough."""
+            options: HypothesisOptions, walls: tuple = ()) -> list[DoorHypothesis]:
+    """The pair's hypotheses on the fitted walls covering both jambs and on the wall line fitted
+    near the first guess of its feet: each on which it stands in the wall (feet apart by more
+    than DISTINCT_FEET_M: an alcove's back wall behind the corridor's line is another door), else
+    the first one refused; none when no line gives feet a door's width apart and near enough."""
     o = options
     cols = _wall_columns(view, left, right, guess_a, guess_b, variant, o)
     points = boundary.foot_xy[cols]
@@ -154,13 +156,16 @@ def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, rig
                      iterations=o.fit_iterations, min_points=o.fit_min_points, min_share=o.fit_min_share)
     covering = [(w.point_xy, w.direction_xy) for w in walls
                 if w.first_col <= left.col - o.wall_cover_px and right.col + o.wall_cover_px <= w.last_col]
-    first = None
+    refused, on_wall = [], []
     for line in covering + ([local] if local is not None else []):
-        hypothesis = _on_line(view, boundary, left, right, line, variant, o)
-        if hypothesis is not None and hypothesis.on_wall:
-            return hypothesis
-        first = first or hypothesis
-    return first
+        h = _on_line(view, boundary, left, right, line, variant, o)
+        if h is None:
+            continue
+        if not h.on_wall:
+            refused.append(h)
+        elif all(np.hypot(*(h.centre_xy - k.centre_xy)) > DISTINCT_FEET_M for k in on_wall):
+            on_wall.append(h)
+    return on_wall or refused[:1]
 
 
 def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,

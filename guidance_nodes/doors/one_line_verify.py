@@ -58,6 +58,7 @@ class OneLineVerification:
     height_m: float = float('nan')
     kind: str = ''
     score: float = 0.0
+    screened: bool = False            # refused on the coarse texture (a quarter of the work)
 
     @property
     def measured(self) -> bool:
@@ -94,7 +95,7 @@ def verify_one_line(view: VerticalView, fisheye_bgr: np.ndarray, boundary: Floor
     width, end = region_extent(wall_texture(view, fisheye_bgr, pair, options=coarse), coarse, o)
     if width < o.min_visible_m - coarse.texture_step_m or end == REACH:
         return _refused(OneLineCheck.REGION_WIDTH, f'region beside the jamb {width:.2f} m wide ({end})',
-                        width_m=width, end=end)
+                        width_m=width, end=end, screened=True)
     jamb = JambGeometry(distance_m=float(np.hypot(*(hypothesis.foot_xy - view.camera_xy))),
                         camera_height_m=view.camera_height_m,
                         foot_elevation_rad=jamb_foot_elevation(view, boundary, hypothesis),

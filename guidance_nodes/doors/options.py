@@ -137,7 +137,8 @@ class OneLineOptions:
     """One-line hypotheses (one jamb and a region to one side) and their verification."""
 
     enabled: bool = option(True, 'make and verify One-line hypotheses')
-    max_hypotheses: int = option(12, 'One-line hypotheses verified per frame at most (best lines first)',
+    max_hypotheses: int = option(12, 'One-line hypotheses verified in full per frame at most (best lines first; '
+                                 'three times as many are screened on a coarse texture)',
                                  low=0, high=1000)
     assumed_width_m: float = option(0.9, "a door's width when its far end is not seen (its centre is placed "
                                     'that far along the wall, or as far as its region is seen)', low=0.3, high=2.0)

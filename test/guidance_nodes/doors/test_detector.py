@@ -308,3 +308,50 @@ def test_real_corridor_jambs_are_vertical_lines(pictures):
     result = DoorDetector().detect(img, np.where(flood, 255, 0).astype(np.uint8), plane, rig)
     save_picture(pictures, 'corridor_flooded', result)
     assert result.doors == []
+
+
+# The corridor's doors in the vertical view of the plane below (columns of their jambs, looked at):
+# the brown door on the left, the green door at the back of the alcove, the grey door with the
+# vent, the tall brown door on the right.
+CORRIDOR_DOORS_COLS = {'brown left': (153, 240), 'green (alcove)': (341, 400), 'grey, vent': (453, 525),
+                       'brown right': (537, 582)}
+CORRIDOR_HEIGHT_M = 0.77     # the camera above the floor (the green door is 2.05 m tall by the cross ratio)
+
+
+def _corridor_rig_and_plane():
+    """The OCam fisheye with a virtual depth camera pitched 50 deg down (the seed's source, as in
+    test_expander), and the floor 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5 deg."""
+    from guidance_nodes.geometry.floor_frame import invert_transform
+    from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig
+    depth = DepthIntrinsics('camera_depth_optical_frame', 640, 480, 570.3, 570.3, 319.5, 239.5, 0.001, 0.5, 4.0)
+    fisheye = FisheyeIntrinsics('fisheye_optical_frame', 1600, 1600, 185.0, 'ocam',
+                                ocam_file=CORRIDOR / 'calib_results_0.txt')
+    a = math.radians(50.0)
+    R = np.array([[1, 0, 0], [0, math.cos(a), math.sin(a)], [0, -math.sin(a), math.cos(a)]])
+    rig = Rig(depth=depth, fisheye=fisheye, R=R, t=np.zeros(3))
+    p, r = math.radians(4.0), math.radians(-0.5)
+    Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
+    plane_fisheye = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=CORRIDOR_HEIGHT_M)
+    return rig, plane_fisheye.transformed(invert_transform(rig.T_fisheye_depth))
+
+
+@pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
+def test_real_corridor_with_its_expanded_floor_has_no_false_door(pictures):
+    """The real corridor through the floor stage (plane and a virtual depth seed, as a mount would
+    give) and the door detector: the jambs of the four near doors are vertical lines, and every door
+    it reports is one of them (none is: see DESIGN.md's door section for where it fails)."""
+    from guidance_nodes.floor_expansion.expander import FloorExpander
+    rig, plane = _corridor_rig_and_plane()
+    img = cv2.imread(str(CORRIDOR / 'img0.jpg'))
+    floor = FloorExpander(rig).expand(img, plane, np.ones((480, 640), bool))
+    assert not floor.reason
+    result = DoorDetector().detect(img, floor.mask.view(np.uint8) * np.uint8(255), plane, rig)
+    save_picture(pictures, 'corridor_komatsu', result)
+    assert result.failure is None
+    cols = [line.col for line in result.lines]
+    jambs = [c for span in CORRIDOR_DOORS_COLS.values() for c in span]
+    near = [j for j in jambs if min(abs(c - j) for c in cols) <= 4]
+    assert len(near) >= 7, (cols, jambs)
+    for door in result.doors:       # a door found must be one of the four
+        col = door.columns[0] + door.columns[1]
+        assert any(2 * lo - 8 <= col <= 2 * hi + 8 for lo, hi in CORRIDOR_DOORS_COLS.values()), door
