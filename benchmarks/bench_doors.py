@@ -7,11 +7,11 @@ Usage: .venv/bin/python benchmarks/bench_doors.py [--floor truth|pipeline] [--fl
 Per capture it does what the door_detection node does: take the CDR bytes of the fisheye image
 (/fisheye/image_raw/compressed, JPEG 1280x960), the floor mask and the plane as rclpy takes them
 off DDS (deserialize), decode them with msg_adapters, run DoorDetector, build the PoseArray and
-MarkerArray and serialize them (what publish does). It prints per bag the median CPU ms of the
-whole node work, wall ms of each stage, and Hd (doors in hypotheses / doors in view), Dd
-(verified / in hypotheses) and false doors per frame, laid out as Table III (Two-line hypotheses;
-One-line hypotheses are not used: they could not be kept free of false doors), then the medians
-over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
+MarkerArray and serialize them (what publish does). It prints per bag, laid out as Table III,
+the median CPU ms of the whole node work, and for each hypothesis kind (Two-line, One-line) its
+median wall ms, Hd (doors in its hypotheses / doors in view) and Dd (doors it verified / doors in
+its hypotheses); then the doors found over the doors in view (a door counts per capture), the
+false doors and the median wall ms of each stage; then the same over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
 plane (/ground_truth/fisheye_floor_mask, /ground_truth/floor_plane), 'pipeline' = floor_plane
 on the depth image and floor_expansion on the fisheye (what the graph feeds it; prepared once,
 not timed, and kept in --floor-cache so that runs compare on the same inputs). --threads sets
@@ -38,7 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.doors.detector import DoorDetector  # noqa: E402
+from guidance_nodes.doors.detector import ONE_LINE, TWO_LINE, DoorDetector  # noqa: E402
 from guidance_nodes.doors.options import DoorOptions  # noqa: E402
 from guidance_nodes.options import with_values  # noqa: E402
 from guidance_nodes.doors.picture import draw_view  # noqa: E402
@@ -212,17 +212,33 @@ def lap_ms(stages: dict[str, float], name: str, t0: float) -> float:
     return now
 
 
-STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'lines', 'hypotheses', 'verify', 'detect',
-               'messages', 'publish')
+STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'wall_foot', 'lines', 'hypotheses', 'verify', 'one_line',
+               'detect', 'messages', 'publish')
+KINDS = (TWO_LINE, ONE_LINE)
+KIND_STAGES = {TWO_LINE: ('hypotheses', 'verify'), ONE_LINE: ('one_line',)}   # the stages of each kind's time
+
+
+@dataclass
+class BagBench:
+    """One bag's door scores (all doors, and per hypothesis kind) and its timings."""
+
+    score: DoorScore
+    kinds: dict[str, DoorScore]      # TWO_LINE / ONE_LINE: Hd and Dd within that kind
+    cpu_ms: list[float]
+    wall_ms: list[float]
+    stages: list[dict]
+
+    def __iter__(self):   # (score, cpu_ms, wall_ms, stages), as callers unpack it
+        return iter((self.score, self.cpu_ms, self.wall_ms, self.stages))
 
 
 def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path | None,
               profiler: cProfile.Profile | None, reduction: int = 2, options: DoorOptions = DoorOptions()
-              ) -> tuple[DoorScore, list[float], list[float], list[dict]]:
+              ) -> BagBench:
     rig = bag_rig(bag)
     captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
     work = DoorNodeWork(reduction=reduction, options=options)
-    scores, cpu_ms, wall_ms, stage_rows = [], [], [], []
+    scores, kinds, cpu_ms, wall_ms, stage_rows = [], {k: [] for k in KINDS}, [], [], []
     for k, capture in enumerate(captures):
         for _ in range(repeat):
             stages: dict[str, float] = {}
@@ -239,9 +255,12 @@ def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, p
         doors = result.doors if result else []
         scores.append(score_frame(capture.truth, [d.pose_matrix() for d in candidates],
                                   [d.pose_matrix() for d in doors]))
+        for kind in KINDS:   # each kind on its own: its hypotheses, and the doors it verified
+            kinds[kind].append(score_frame(capture.truth, [d.pose_matrix() for d in candidates if d.source == kind],
+                                           [d.pose_matrix() for d in doors if d.source == kind]))
         if pictures is not None and result is not None and result.view_bgr is not None:
             cv2.imwrite(str(pictures / f'{bag.name}_{k:03d}.png'), draw_view(result))
-    return total(scores), cpu_ms, wall_ms, stage_rows
+    return BagBench(total(scores), {k: total(v) for k, v in kinds.items()}, cpu_ms, wall_ms, stage_rows)
 
 
 def stage_medians(rows: list[dict]) -> dict[str, float]:
@@ -253,6 +272,21 @@ def stage_medians(rows: list[dict]) -> dict[str, float]:
 
 def _pct(x: float) -> str:
     return '   -  ' if math.isnan(x) else f'{100 * x:6.1f}'
+
+
+def _kind_ms(stages: list[dict], kind: str) -> float:
+    """Median wall ms of a hypothesis kind's stages over the captures."""
+    return statistics.median(sum(r.get(n, 0.0) for n in KIND_STAGES[kind]) for r in stages) if stages else math.nan
+
+
+def _row(name: str, score: DoorScore, kinds: dict[str, DoorScore], cpu_ms: list[float], wall_ms: list[float],
+         stages: list[dict]) -> str:
+    """One line of the table: times, Hd and Dd of each kind, doors found over doors in view, false doors."""
+    cells = ' | '.join(f'{_kind_ms(stages, k):5.1f} {_pct(kinds[k].hd)} {_pct(kinds[k].dd)}' for k in KINDS)
+    found = f'{score.verified} / {score.in_view}' + (f' ({100 * score.verified / score.in_view:3.0f} %)'
+                                                     if score.in_view else '       ')
+    return (f'{name:26s} {score.frames:6d} {statistics.median(cpu_ms):6.1f} {statistics.median(wall_ms):7.1f} | '
+            f'{cells} | {found:>17s} {score.false_doors:5d}')
 
 
 def _sum_scores(scores: list[DoorScore]) -> DoorScore:
@@ -288,6 +322,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--repeat', type=int, default=3, help='node runs per capture for timing')
     parser.add_argument('--threads', type=int, default=1, help='cv2.setNumThreads (nodes: 1)')
     parser.add_argument('--profile', type=int, default=0, help='print the N hottest functions')
+    parser.add_argument('--profile-sort', default='cumulative', choices=('cumulative', 'tottime'),
+                        help='order of the profile')
     parser.add_argument('--pictures', type=Path, default=None, help='write the vertical views here')
     parser.add_argument('--reduction', type=int, default=2, choices=(1, 2, 4),
                         help='JPEG decoded reduced by this (the node\'s image_reduction)')
@@ -306,33 +342,28 @@ def main(argv: list[str] | None = None) -> int:
     print(f'door_detection node work per capture, floor inputs: {args.floor}; {args.repeat} runs per capture; '
           f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; '
           f'shared machine ({machine_load()} at start)')
-    print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} {"Hd %":>6s} {"Dd %":>6s} '
-          f'{"false/frame":>11s} {"in view":>7s} {"in hyp":>6s} {"verif":>5s}  stages (median wall ms)')
-    scores, all_cpu, all_wall, all_stages = [], [], [], []
+    print(f'{"":26s} {"":6s} {"":6s} {"":7s} |  Two-line hypotheses |  One-line hypotheses |')
+    print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} | {"ms":>5s} {"Hd %":>6s} {"Dd %":>6s} '
+          f'| {"ms":>5s} {"Hd %":>6s} {"Dd %":>6s} | {"found / in view":>17s} {"false":>5s}  stages (median wall ms)')
+    benches = []
     for bag in bags:
-        score, cpu_ms, wall_ms, stages = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache,
-                                                   repeat=args.repeat, pictures=args.pictures, profiler=profiler,
-                                                   reduction=args.reduction, options=options)
-        scores.append(score)
-        all_cpu += cpu_ms
-        all_wall += wall_ms
-        all_stages += stages
-        text = ' '.join(f'{k} {v:.1f}' for k, v in stage_medians(stages).items())
-        print(f'{bag.name:26s} {score.frames:6d} {statistics.median(cpu_ms):6.1f} {statistics.median(wall_ms):7.1f} '
-              f'{_pct(score.hd)} {_pct(score.dd)} {score.false_per_frame:11.3f} {score.in_view:7d} '
-              f'{score.in_hypotheses:6d} {score.verified:5d}  {text}')
-    s = _sum_scores(scores)
-    print(f'{"Sigma (all captures)":26s} {s.frames:6d} {statistics.median(all_cpu):6.1f} '
-          f'{statistics.median(all_wall):7.1f} {_pct(s.hd)} {_pct(s.dd)} {s.false_per_frame:11.3f} '
-          f'{s.in_view:7d} {s.in_hypotheses:6d} {s.verified:5d}  (false doors: {s.false_doors})')
+        b = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache, repeat=args.repeat, pictures=args.pictures,
+                      profiler=profiler, reduction=args.reduction, options=options)
+        benches.append(b)
+        print(_row(bag.name, b.score, b.kinds, b.cpu_ms, b.wall_ms, b.stages)
+              + '  ' + ' '.join(f'{k} {v:.1f}' for k, v in stage_medians(b.stages).items()))
+    s = _sum_scores([b.score for b in benches])
+    kinds = {k: _sum_scores([b.kinds[k] for b in benches]) for k in KINDS}
+    every = lambda name: [x for b in benches for x in getattr(b, name)]   # noqa: E731
+    print(_row('Sigma (all captures)', s, kinds, every('cpu_ms'), every('wall_ms'), every('stages')))
     print('stage medians over all captures (wall ms): '
-          + ' '.join(f'{k} {v:.2f}' for k, v in stage_medians(all_stages).items()))
-    print(f'bags with false doors: {[b.name for b, x in zip(bags, scores) if x.false_doors] or "none"}; '
+          + ' '.join(f'{k} {v:.2f}' for k, v in stage_medians(every('stages')).items()))
+    print(f'bags with false doors: {[b.name for b, x in zip(bags, benches) if x.score.false_doors] or "none"}; '
           f'{machine_load()} at end')
-    print('(Table III of the paper, Two-line: 0.86-3.02 s per frame, Hd 56.67 %, Dd 86.67 %; '
-          'One-line: not used here)')
+    print('(Table III of the paper, Sigma: Two-line 2.07 s per frame, Hd 56.67 %, Dd 86.67 %; '
+          'One-line 6.90 s, Hd 95 %, Dd 45 %)')
     if profiler:
-        pstats.Stats(profiler).sort_stats('cumulative').print_stats(args.profile)
+        pstats.Stats(profiler).sort_stats(args.profile_sort).print_stats(args.profile)
     return 0
 
 

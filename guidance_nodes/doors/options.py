@@ -137,7 +137,7 @@ class OneLineOptions:
     """One-line hypotheses (one jamb and a region to one side) and their verification."""
 
     enabled: bool = option(True, 'make and verify One-line hypotheses')
-    max_hypotheses: int = option(12, 'One-line hypotheses verified in full per frame at most (best lines first; '
+    max_hypotheses: int = option(8, 'One-line hypotheses verified in full per frame at most (best lines first; '
                                  'three times as many are screened on a coarse texture)',
                                  low=0, high=1000)
     assumed_width_m: float = option(0.9, "a door's width when its far end is not seen (its centre is placed "
@@ -272,7 +272,8 @@ class DoorOptions:
     nms_distance_m: float = option(0.4, 'verified doors closer than this: keep the best', low=0.0, high=5.0)
     max_column_overlap: float = option(0.25, 'verified doors sharing more than this share of their view columns: '
                                        'keep the best (one opening seen on two walls)', low=0.0, high=1.0)
-    max_hypotheses: int = option(60, 'verification budget per frame (best line pairs first)', low=0, high=10000)
+    max_hypotheses: int = option(24, 'Two-line verifications per frame at most (best line pairs first)', low=0,
+                                 high=10000)
     min_camera_height_m: float = option(0.05, 'a plane that puts the camera lower gives no doors',
                                         low=0.0, high=3.0)
 
