@@ -4,7 +4,8 @@ The graph starts once for the session (one process per node, as `guidance-launch
 starts it) and replays bags/*/ one after the other with every output recorded to a new bag.
 Then, per bag: check_contract.py passes on the recording with --inputs; over the floor cases
 mean P >= 0.99 and mean R >= 0.95 with no case below P 0.97; the spoken distance bin equals
-/ground_truth/sectors for >= 90 % of sectors; no false door. A score whose module does not exist
+/ground_truth/sectors for >= 90 % of sectors; no false door; over the door cases >= 80 % of the
+in-view doors found, >= 60 % in every door case. A score whose module does not exist
 yet is xfail with the reason; the thresholds are never lowered.
 
 Two levels per score: the issue's target, and a regression guard at the level the graph has
@@ -37,9 +38,12 @@ TOPICS_OF_NODE = {'floor_plane': ('/floor/plane', '/floor/depth_mask', '/floor/p
 
 FLOOR_MEAN_P_MIN, FLOOR_MEAN_R_MIN, FLOOR_CASE_P_MIN = 0.99, 0.95, 0.97   # issue 4's targets
 SECTOR_SHARE_MIN = 0.90                                                    # issue 5's target
+DOORS_POOLED_MIN, DOORS_CASE_MIN = 0.80, 0.60   # issue 12's targets: in-view doors found (per capture)
 # Regression guards: what the graph reaches now, less run-to-run spread (a few frames).
 GUARD_FLOOR_MEAN_P, GUARD_FLOOR_MEAN_R, GUARD_FLOOR_CASE_P = 0.985, 0.90, 0.96
 GUARD_SECTOR_SHARE = 0.72
+# Doors found over the door cases (issue 12, measured 2026-12-18: 29-31 % pooled, lowest case door6 0 %).
+GUARD_DOORS_POOLED, GUARD_DOORS_CASE = 0.26, 0.0
 
 pytestmark = pytest.mark.skipif(not BAGS, reason=f'no bundled bags in {paths.bags_dir()}')
 
@@ -148,6 +152,30 @@ def test_no_false_doors(replayed):
     false = {name: ev.false_doors for name, (_b, _o, _s, ev) in cases.items() if ev.false_doors is not None}
     assert false, 'no case could be scored for doors: ' + str({n: ev.notes for n, (*_x, ev) in cases.items()})
     assert sum(false.values()) == 0, false
+
+
+def is_door_case(bag: Path) -> bool:
+    """A door case of the paper's Table III and issue 12 (named door*)."""
+    return bag.name.startswith('door')
+
+
+def test_in_view_doors_are_found_over_the_door_cases(replayed):
+    """Issue 12: at least 80 % of the in-view doors found over the door cases pooled, 60 % in every
+    door case; a door counts per capture, as the scorer does (and no false door: test_no_false_doors)."""
+    cases, missing = replayed
+    if 'door_detection' in missing:
+        pytest.xfail('the door_detection node does not exist yet')
+    scores = {name: ev.doors for name, (bag, _o, _s, ev) in cases.items()
+              if is_door_case(bag) and ev.doors is not None and ev.doors.in_view}
+    if not scores:
+        pytest.skip('no door case with doors in view among the bundled bags')
+    table = '\n'.join(f'{n}: {d.verified} / {d.in_view} = {d.verified / d.in_view:.2f}' for n, d in scores.items())
+    found, in_view = sum(d.verified for d in scores.values()), sum(d.in_view for d in scores.values())
+    lowest = min(d.verified / d.in_view for d in scores.values())
+    print(table)
+    _targets([('in-view doors found, door cases pooled', found / in_view, GUARD_DOORS_POOLED, DOORS_POOLED_MIN),
+              ('in-view doors found, lowest door case', lowest, GUARD_DOORS_CASE, DOORS_CASE_MIN)],
+             f'{found}/{in_view}\n{table}')
 
 
 def test_every_recording_carries_the_tf_tree(replayed):
