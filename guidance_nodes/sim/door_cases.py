@@ -61,6 +61,16 @@ def _room(b: SceneBuilder, x0: float, y0: float, x1: float, y1: float, *, materi
     return left, right, front, back
 
 
+def _side_room(b: SceneBuilder, x0: float, x1: float, y_wall: float, y_far: float, *, material: Material,
+               height_m: float) -> None:
+    """A room beside a corridor behind its wall at y_wall (walls at x0, x1 and y_far, and a ceiling),
+    seen through an open door."""
+    b.wall((x0, y_wall), (x0, y_far), material=material, height_m=height_m)
+    b.wall((x0, y_far), (x1, y_far), material=material, height_m=height_m)
+    b.wall((x1, y_far), (x1, y_wall), material=material, height_m=height_m)
+    b.ceiling(x0, min(y_wall, y_far), x1, max(y_wall, y_far), z_m=height_m, material=P.CEILING)
+
+
 def _face(b: SceneBuilder, wall: int, along_m: float, side: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """A point on a wall's face (side +1: left of its start->end line), its along and normal
     directions and the wall's yaw."""
@@ -148,10 +158,7 @@ def _door7_people_chairs(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b = SceneBuilder('door7_people_chairs', floor=P.GREY_TILES, lighting=light)
     left, right, _front, _back = _room(b, -1.5, -1.25, 12.0, 1.25, material=WARM_WHITE_PAINT, height_m=h)
     # the lit room behind the open door on the right
-    b.wall((5.8, -1.25), (5.8, -4.5), material=P.WHITE_PAINT, height_m=h)
-    b.wall((5.8, -4.5), (9.5, -4.5), material=P.WHITE_PAINT, height_m=h)
-    b.wall((9.5, -4.5), (9.5, -1.25), material=P.WHITE_PAINT, height_m=h)
-    b.ceiling(5.8, -4.5, 9.5, -1.25, z_m=h, material=P.CEILING)
+    _side_room(b, 5.8, 9.5, -1.25, -4.5, material=P.WHITE_PAINT, height_m=h)
     b.box((8.4, -3.8), (1.2, 0.6, 0.75), material=P.TABLE_WHITE, kind='desk')
     b.door(right, _x(2.0), 0.9, 2.05, CLOSED, panel=DOOR_GREEN, frame=P.FRAME_WHITE, handle=P.HANDLE)
     b.add(add_person((2.6, -0.85), height_m=1.75, clothes=P.SHIRT_RED, trousers=P.JEANS, skin=P.SKIN,
@@ -202,10 +209,7 @@ def _door9_corners(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b = SceneBuilder('door9_corners', floor=P.OAK_PLANKS, lighting=light)
     left, right, front, _back = _room(b, -1.5, -2.4, 4.8, 2.4, material=SAGE_PAINT, height_m=h)
     # the dark room behind the open door in the right wall, by the front-right corner
-    b.wall((2.0, -2.4), (2.0, -6.0), material=P.LIGHT_GREY_PAINT, height_m=h)
-    b.wall((2.0, -6.0), (4.8, -6.0), material=P.LIGHT_GREY_PAINT, height_m=h)
-    b.wall((4.8, -6.0), (4.8, -2.4), material=P.LIGHT_GREY_PAINT, height_m=h)
-    b.ceiling(2.0, -6.0, 4.8, -2.4, z_m=h, material=P.CEILING)
+    _side_room(b, 2.0, 4.8, -2.4, -6.0, material=P.LIGHT_GREY_PAINT, height_m=h)
     # y 1.3 .. 2.2: its trim 2 cm from the left wall's face (y 2.34)
     b.door(front, 3.7, 0.9, 2.05, CLOSED, panel=DOOR_WALNUT, frame=P.FRAME_WHITE, handle=P.HANDLE)
     # x 3.7 .. 4.6: its trim 8 cm from the front wall's face (x 4.74)
@@ -226,10 +230,7 @@ def _door10_near_far(rng: np.random.Generator) -> tuple[Scene, Walk]:
                      exposure=1.3, noise_sigma=2.5, dark_regions=(DarkRegion(4.3, 1.06, 8.0, 4.5, 0.1),))
     b = SceneBuilder('door10_near_far', floor=P.GREY_CARPET, lighting=light)
     left, right, front, _back = _room(b, -1.5, -1.0, 8.0, 1.0, material=P.WHITE_PAINT, height_m=h)
-    b.wall((4.3, 1.0), (4.3, 4.5), material=P.LIGHT_GREY_PAINT, height_m=h)
-    b.wall((4.3, 4.5), (8.0, 4.5), material=P.LIGHT_GREY_PAINT, height_m=h)
-    b.wall((8.0, 4.5), (8.0, 1.0), material=P.LIGHT_GREY_PAINT, height_m=h)
-    b.ceiling(4.3, 1.0, 8.0, 4.5, z_m=h, material=P.CEILING)
+    _side_room(b, 4.3, 8.0, 1.0, 4.5, material=P.LIGHT_GREY_PAINT, height_m=h)
     b.door(right, _x(0.7), 0.9, 2.05, CLOSED, panel=DOOR_WALNUT, frame=P.FRAME_WHITE, handle=P.HANDLE)
     b.door(left, _x(1.4), 0.8, 2.0, CLOSED, panel=P.DOOR_GREY_BLUE, frame=P.FRAME_STEEL, handle=P.HANDLE)
     b.door(left, _x(4.7), 0.9, 2.05, OPEN, panel=DOOR_WALNUT, frame=P.FRAME_WHITE, room_side=1.0)
