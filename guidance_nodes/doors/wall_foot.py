@@ -79,14 +79,15 @@ def refine_boundary(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBou
     w = view.spec.width_px
     if stop - first <= options.floor_rows:
         return boundary, np.zeros(w, bool)
-    band = view_bgr[first:stop].astype(np.int16)
+    band = view_bgr[first:stop]
     finite = np.isfinite(boundary.row)
     row_b = np.where(finite, boundary.row, first).astype(int) - first          # band row of the boundary
     ref_rows = np.clip(row_b[:, None] + np.arange(options.floor_rows)[None, :], 0, stop - first - 1)
     cols = np.arange(w)
-    reference = fast_median(band[ref_rows, cols[:, None]], axis=1)             # (W, 3) the floor below
-    difference = np.abs(band - reference[None, :, :].astype(np.int16)).max(axis=2)
-    floorlike = (difference <= options.floor_tolerance).astype(np.uint8)
+    reference = np.empty_like(band)                                           # the floor just below, per column
+    reference[:] = fast_median(band[ref_rows, cols[:, None]].astype(np.int16), axis=1).astype(np.uint8)[None]
+    b, g, r = cv2.split(cv2.absdiff(band, reference))                         # (the largest channel's difference)
+    floorlike = (cv2.max(cv2.max(b, g), r) <= options.floor_tolerance).astype(np.uint8)
     if options.gap_rows > 0:   # bridge short interruptions (grout, a mark) of the floor's colour
         size = options.gap_rows + 1 + options.gap_rows % 2    # odd: an even kernel shifts the closing
         floorlike = cv2.morphologyEx(floorlike, cv2.MORPH_CLOSE, np.ones((size, 1), np.uint8))
