@@ -10,8 +10,9 @@ off DDS (deserialize), decode them with msg_adapters, run DoorDetector, build th
 MarkerArray and serialize them (what publish does). It prints per bag, laid out as Table III,
 the median CPU ms of the whole node work, and for each hypothesis kind (Two-line, One-line) its
 median wall ms, Hd (doors in its hypotheses / doors in view) and Dd (doors it verified / doors in
-its hypotheses); then the doors found over the doors in view (a door counts per capture), the
-false doors and the median wall ms of each stage; then the same over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
+its hypotheses; scoring/door_table.py's kind_scores); then the doors found over the doors in view
+(a door counts per capture), the false doors and the median wall ms of each stage; then the same
+over all captures. --floor picks the upstream inputs: 'truth' = the bag's true floor mask and
 plane (/ground_truth/fisheye_floor_mask, /ground_truth/floor_plane), 'pipeline' = floor_plane
 on the depth image and floor_expansion on the fisheye (what the graph feeds it; prepared once,
 not timed, and kept in --floor-cache so that runs compare on the same inputs). --threads sets
@@ -32,7 +33,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -43,123 +43,10 @@ from guidance_nodes.doors.options import DoorOptions  # noqa: E402
 from guidance_nodes.options import with_values  # noqa: E402
 from guidance_nodes.doors.picture import draw_view  # noqa: E402
 from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
-from guidance_nodes.launcher.evaluate import nearest_stamp  # noqa: E402
-from guidance_nodes.rig import Rig, load_rig  # noqa: E402
-from guidance_nodes.scoring.doors import DoorScore, read_truth_doors, score_frame, total  # noqa: E402
-
-TRUTH_PLANE = '/ground_truth/floor_plane'
-PAIR_TOLERANCE_NS = 40_000_000
-
-
-@dataclass
-class Capture:
-    """One fisheye capture's inputs as the nodes receive them: CDR bytes and their rclpy type."""
-
-    stamp_ns: int
-    image: tuple[bytes, type]            # the fisheye image (CompressedImage or Image)
-    mask: bytes                          # sensor_msgs/Image mono8 floor mask (truth or expanded)
-    plane: bytes | None                  # geometry_msgs/TransformStamped depth -> user_footprint
-    truth: list[np.ndarray]              # true door poses in view (4x4)
-    sectors: bytes | None = None         # sensor_msgs/LaserScan /ground_truth/sectors (overlay)
-
-
-def bag_rig(bag: Path) -> Rig:
-    return load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file() else load_rig(paths.default_rig_file())
-
-
-def _raw_messages(bag: Path, wanted: set[str]):
-    """(topic, header stamp ns, CDR bytes, rosbags message) of the wanted topics, in bag order."""
-    from rosbags.highlevel import AnyReader
-    from msg_adapters import stamp_to_ns
-    with AnyReader([bag]) as reader:
-        conns = [c for c in reader.connections if c.topic in wanted]
-        for conn, _t, raw in reader.messages(connections=conns):
-            msg = reader.deserialize(raw, conn.msgtype)
-            yield conn.topic, stamp_to_ns(msg.header.stamp), bytes(raw), msg
-
-
-def nearest_item(by_stamp: dict, stamp: int, tolerance_ns: int = PAIR_TOLERANCE_NS):
-    """The item stamped nearest to stamp within tolerance, else None."""
-    best = nearest_stamp(sorted(by_stamp), stamp, tolerance_ns)
-    return None if best is None else by_stamp[best]
-
-
-def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None) -> list[Capture]:
-    """The bag's fisheye captures with their floor mask and plane from the truth or the pipeline."""
-    from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import CompressedImage, Image
-    from msg_adapters import array_to_image, make_header
-    images, masks, planes, sectors, depths = {}, {}, {}, {}, {}
-    wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK, TRUTH_PLANE,
-              topics.TRUTH_SECTORS, topics.DEPTH_IMAGE}
-    for topic, stamp, raw, msg in _raw_messages(bag, wanted):
-        if topic == topics.FISHEYE_COMPRESSED:
-            images[stamp] = (raw, CompressedImage)
-        elif topic == topics.FISHEYE_IMAGE:
-            images[stamp] = (raw, Image)
-        elif topic == topics.TRUTH_FLOOR_MASK:
-            masks[stamp] = raw
-        elif topic == TRUTH_PLANE:
-            planes[stamp] = raw
-        elif topic == topics.TRUTH_SECTORS:
-            sectors[stamp] = raw
-        else:
-            depths[stamp] = msg
-    if floor == 'pipeline':
-        mask_arrays, planes = pipeline_floor(bag, rig, images, depths, floor_cache)
-        masks = {s: serialize_message(array_to_image(m, 'mono8', make_header(s, rig.fisheye.frame_id)))
-                 for s, m in mask_arrays.items()}
-    truth = read_truth_doors(bag)
-    out = []
-    for stamp, image in sorted(images.items()):
-        mask = masks.get(stamp)
-        if mask is None:   # the node gets an all-zero mask then (per-capture protocol)
-            mask = serialize_message(array_to_image(np.zeros((rig.fisheye.height, rig.fisheye.width), np.uint8),
-                                                    'mono8', make_header(stamp, rig.fisheye.frame_id)))
-        out.append(Capture(stamp, image, mask, nearest_item(planes, stamp), truth.get(stamp, []),
-                           nearest_item(sectors, stamp)))
-    return out
-
-
-def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path | None) -> tuple[dict, dict]:
-    """floor_plane + floor_expansion offline: expanded masks by fisheye stamp, /floor/plane CDR
-    bytes by depth stamp; read from / written to cache/<bag>.npz when a cache is given."""
-    from rclpy.serialization import deserialize_message, serialize_message
-    from sensor_msgs.msg import CompressedImage, Image
-    from guidance_nodes.geometry.camera_models import depth_model
-    from guidance_nodes.floor_expansion.expander import FloorExpander
-    from guidance_nodes.geometry.floor_frame import footprint_transform
-    from guidance_nodes.floor_plane import classify_depth, find_floor
-    from msg_adapters import colour_image_to_bgr, depth_to_metres, make_header, matrix_to_transform
-    path = cache / f'{bag.name}.npz' if cache else None
-    if path is not None and path.is_file():
-        data = np.load(path)
-        masks = {int(k[5:]): data[k] for k in data.files if k.startswith('mask_')}
-        planes = {int(k[6:]): data[k].tobytes() for k in data.files if k.startswith('plane_')}
-        return masks, planes
-    model = depth_model(rig.depth)
-    expander = FloorExpander(rig)
-    plane_objs, depth_masks, obstacles, planes = {}, {}, {}, {}
-    for stamp, msg in depths.items():
-        depth_m = depth_to_metres(msg, rig.depth.depth_scale)
-        plane, _reason = find_floor(depth_m, model)
-        if plane is not None:
-            plane_objs[stamp] = plane
-            depth_masks[stamp], _points, obstacles[stamp] = classify_depth(depth_m, model, plane)
-            header = make_header(stamp, rig.depth.frame_id)
-            planes[stamp] = serialize_message(matrix_to_transform(footprint_transform(plane), header,
-                                                                  topics.FOOTPRINT_FRAME))
-    masks = {}
-    for stamp, (raw, cls) in images.items():
-        bgr = colour_image_to_bgr(deserialize_message(raw, cls))
-        result = expander.expand(bgr, nearest_item(plane_objs, stamp), nearest_item(depth_masks, stamp),
-                                 obstacle_points=nearest_item(obstacles, stamp))
-        masks[stamp] = result.mask.view(np.uint8) * np.uint8(255)
-    if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path, **{f'mask_{s}': m for s, m in masks.items()},
-                            **{f'plane_{s}': np.frombuffer(b, np.uint8) for s, b in planes.items()})
-    return masks, planes
+from guidance_nodes.rig import Rig  # noqa: E402
+from guidance_nodes.scoring.door_captures import Capture, bag_rig, read_captures  # noqa: E402
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, kind_scores  # noqa: E402
+from guidance_nodes.scoring.doors import DoorScore, score_frame, total  # noqa: E402
 
 
 class DoorNodeWork:
@@ -214,7 +101,7 @@ def lap_ms(stages: dict[str, float], name: str, t0: float) -> float:
 
 STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'wall_foot', 'lines', 'hypotheses', 'verify', 'one_line',
                'detect', 'messages', 'publish')
-KINDS = (TWO_LINE, ONE_LINE)
+KINDS = HYPOTHESIS_KINDS   # (TWO_LINE, ONE_LINE)
 KIND_STAGES = {TWO_LINE: ('hypotheses', 'verify'), ONE_LINE: ('one_line',)}   # the stages of each kind's time
 
 
@@ -238,7 +125,7 @@ def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, p
     rig = bag_rig(bag)
     captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
     work = DoorNodeWork(reduction=reduction, options=options)
-    scores, kinds, cpu_ms, wall_ms, stage_rows = [], {k: [] for k in KINDS}, [], [], []
+    scores, kinds, cpu_ms, wall_ms, stage_rows = [], [], [], [], []
     for k, capture in enumerate(captures):
         for _ in range(repeat):
             stages: dict[str, float] = {}
@@ -255,12 +142,10 @@ def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, p
         doors = result.doors if result else []
         scores.append(score_frame(capture.truth, [d.pose_matrix() for d in candidates],
                                   [d.pose_matrix() for d in doors]))
-        for kind in KINDS:   # each kind on its own: its hypotheses, and the doors it verified
-            kinds[kind].append(score_frame(capture.truth, [d.pose_matrix() for d in candidates if d.source == kind],
-                                           [d.pose_matrix() for d in doors if d.source == kind]))
+        kinds.append(kind_scores(capture.truth, result))   # each kind on its own: its hypotheses, its doors
         if pictures is not None and result is not None and result.view_bgr is not None:
             cv2.imwrite(str(pictures / f'{bag.name}_{k:03d}.png'), draw_view(result))
-    return BagBench(total(scores), {k: total(v) for k, v in kinds.items()}, cpu_ms, wall_ms, stage_rows)
+    return BagBench(total(scores), {k: total(f[k] for f in kinds) for k in KINDS}, cpu_ms, wall_ms, stage_rows)
 
 
 def stage_medians(rows: list[dict]) -> dict[str, float]:

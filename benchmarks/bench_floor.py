@@ -24,13 +24,14 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths, topics   # noqa: E402
+from guidance_nodes.bag_reading import bag_info, messages   # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
+from guidance_nodes.floor_drops import DropEdge, find_drops   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402
 from guidance_nodes.scoring.floor import TABLE_HEADER, aggregate, as_mask, score_frame, table_row   # noqa: E402
@@ -50,25 +51,19 @@ class BagFrames:
 
 
 def read_bag(bag: Path) -> BagFrames:
-    from rosbags.highlevel import AnyReader
-
-    from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array, stamp_to_ns
+    from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array
     rig = load_rig(bag / 'rig.yaml')
     depth, fisheye, truth = {}, {}, {}
     wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK}
-    with AnyReader([bag]) as reader:
-        connections = [c for c in reader.connections if c.topic in wanted]
-        for conn, _t, raw in reader.messages(connections=connections):
-            msg = reader.deserialize(raw, conn.msgtype)
-            stamp = stamp_to_ns(msg.header.stamp)
-            if conn.topic == topics.DEPTH_IMAGE:
-                depth[stamp] = depth_to_metres(msg, rig.depth.depth_scale)
-            elif conn.topic == topics.TRUTH_FLOOR_MASK:
-                truth[stamp] = as_mask(image_to_array(msg)).copy()
-            else:
-                fisheye[stamp] = colour_image_to_bgr(msg)
-    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    purpose = (meta.get('custom_data') or {}).get('guidance_sim.purpose', '')
+    for message in messages(bag, wanted):
+        msg, stamp = message.msg, message.stamp_ns
+        if message.topic == topics.DEPTH_IMAGE:
+            depth[stamp] = depth_to_metres(msg, rig.depth.depth_scale)
+        elif message.topic == topics.TRUTH_FLOOR_MASK:
+            truth[stamp] = as_mask(image_to_array(msg)).copy()
+        else:
+            fisheye[stamp] = colour_image_to_bgr(msg)
+    purpose = bag_info(bag).custom_data.get('guidance_sim.purpose', '')
     return BagFrames(bag.name, purpose, rig, depth, fisheye, truth)
 
 
@@ -88,9 +83,10 @@ def error_picture(bgr: np.ndarray, mask: np.ndarray, truth: np.ndarray) -> np.nd
 def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | None,
              pictures: Path | None = None) -> None:
     """One pass over a bag: stage 1 on every depth frame, stage 2 on every fisheye frame."""
-    estimator = FloorEstimator(depth_model(frames.rig.depth))
+    model = depth_model(frames.rig.depth)
+    estimator = FloorEstimator(model)
     expander = FloorExpander(frames.rig)
-    results = StampCache[FloorResult](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
+    results = StampCache[tuple[FloorResult, DropEdge]](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
     events = sorted([(s, 0) for s in frames.depth] + [(s, 1) for s in frames.fisheye])
     for stamp, kind in events:
         if kind == 0:
@@ -100,14 +96,18 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
             timings['floor_plane (cpu)'].append((time.process_time() - c0) * 1e3)
             for stage, ms in result.timings_ms.items():
                 timings[f'  plane.{stage}'].append(ms)
-            results.put(stamp, result)
+            t0 = time.perf_counter()   # the drop edge: the floor_plane node runs it after the estimator
+            drops = find_drops(frames.depth[stamp], model, result.plane, min_range_m=frames.rig.depth.min_range,
+                               max_range_m=frames.rig.depth.max_range)
+            timings['  plane.drops'].append((time.perf_counter() - t0) * 1e3)
+            results.put(stamp, (result, drops))
             continue
         found = results.nearest(stamp)
-        result = found[1] if found else None
+        result, drops = found[1] if found else (None, None)
         t0, c0 = time.perf_counter(), time.process_time()
         expansion = expander.expand(frames.fisheye[stamp], result.plane if result else None,
                                     result.floor_mask if result else None,
-                                    obstacle_points=result.obstacle_points if result else None)
+                                    obstacle_points=result.obstacle_points if result else None, drops=drops)
         timings['floor_expansion'].append((time.perf_counter() - t0) * 1e3)
         timings['floor_expansion (cpu)'].append((time.process_time() - c0) * 1e3)
         for stage, ms in expansion.timings_ms.items():

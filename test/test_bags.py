@@ -9,10 +9,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-from rosbags.highlevel import AnyReader
 
 import msg_adapters as ma
 from guidance_nodes import topics
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import messages as bag_messages   # the module's `messages` is a fixture
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.paths import bags_dir, default_rig_file
@@ -31,11 +32,9 @@ PAIR_TOLERANCE_NS = 40_000_000
 
 def _read(bag: Path) -> dict[str, list]:
     out: dict[str, list] = {}
-    with AnyReader([bag]) as reader:
-        types = {c.topic: c.msgtype for c in reader.connections}
-        for conn, log_ns, raw in reader.messages():
-            out.setdefault(conn.topic, []).append((log_ns, reader.deserialize(raw, conn.msgtype)))
-    out['__types__'] = types
+    for message in bag_messages(bag):
+        out.setdefault(message.topic, []).append((message.log_ns, message.msg))
+    out['__types__'] = bag_info(bag).topics
     return out
 
 
@@ -244,3 +243,10 @@ def test_truth_sectors_match_a_recomputation(bag, messages):
     # the bag's truth also counts floor hidden by the wearer's own body as free: never shorter
     assert np.all(stored >= recomputed - 1e-4)
     assert stored.max() > 1.0                         # somewhere to go in every case
+    # ... and it is what the scene's geometry alone gives (walkable floor in view, the body aside),
+    # within a few cells (the mask samples each cell at one pixel; far away a pixel covers cells).
+    x, y = grid.cell_centres()
+    cells = truth.walkable_cells_in_view(world.scene, truth.WalkableMap(world.scene), T_world_fisheye, T_world_fp,
+                                         fisheye_model(rig.fisheye), x[0], y[:, 0])
+    geometric = truth.sector_distances(truth.FreeGrid(cells, grid.resolution_m, grid.origin_xy))
+    np.testing.assert_allclose(stored, geometric, atol=0.25)

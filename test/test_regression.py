@@ -1,195 +1,285 @@
-"""The regression suite: every bundled bag through the whole multi-process graph, in lockstep.
+"""The regression suite: every bundled bag through the whole multi-process graph, in lockstep, scored.
 
-The graph starts once for the session (one process per node, as `guidance-launch replay`
-starts it) and replays bags/*/ one after the other with every output recorded to a new bag.
-Then, per bag: check_contract.py passes on the recording with --inputs; over the floor cases
-mean P >= 0.99 and mean R >= 0.95 with no case below P 0.97; the spoken distance bin equals
-/ground_truth/sectors for >= 90 % of sectors; no false door; over the door cases >= 80 % of the
-in-view doors found, >= 60 % in every door case. A score whose module does not exist
-yet is xfail with the reason; the thresholds are never lowered.
+The graph starts once (one process per node, as `guidance-launch replay` starts it) and replays
+bags/*/ one after the other with every output recorded; guidance_nodes.scoring.case scores each
+recording. Asserted, failing below (nothing is expected to fail, and a missing bag, node, truth or
+score is a failure; only the contract checker, which lives in the shared folder outside this
+repository, is skipped where that folder is absent):
+- per case, at the level measured (MEASURED) less a stated noise margin: floor P and R, the
+  share of spoken sector bins equal to the truth, the grid's IoU with the simulator's walkable
+  cells, and doors: no false door and the doors found (of those in view) together; in the drop
+  cases (stairs down, a kerb, a dock) no sector free over the drop;
+- pooled, what README.md claims and the open issues' targets, whichever is higher (less the
+  margin for the README's figure): floor mean P, mean R and lowest case P over the floor cases,
+  the sector share over the README's 12 cases (not the calibration input, the drops or issue 12's
+  door6..door10), the doors found over all cases and over the door cases door1..door10 (issue 12).
+When the README's figures or a target are raised, raise them here in the same commit.
 
-Two levels per score: the issue's target, and a regression guard at the level the graph has
-reached (measured 2026-12-12). Falling below a guard fails the suite; lying between guard and
-target is an expected failure (xfail) that names the measured value, so the gap stays visible
-in every run until the target is met.
+Margins: the critical path (floor, free space, sectors) is deterministic in lockstep (recordings
+of different runs compare equal), so its margins only absorb float noise: 0.005 on P and R,
+1 % on the sector share, 0.01 on the grid IoU. door_detection is a side branch that skips a
+capture when it falls behind under load: 1 door per case and 3 over all cases.
 """
 from __future__ import annotations
 
 import importlib.util
 import math
+import statistics
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-import yaml
 
 from guidance_nodes import paths
-from guidance_nodes.launcher.evaluate import evaluate_case
+from guidance_nodes.bag_reading import read_topics
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
+from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, recorded_door_table
+from guidance_nodes.sim.bag_writer import rendered_extrinsics
+from guidance_nodes.sim.door_cases import door_cases
+from msg_adapters import stamp_to_ns
 
 BAGS = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
 CHECK_CONTRACT = paths.check_contract_tool()
-TOPICS_OF_NODE = {'floor_plane': ('/floor/plane', '/floor/depth_mask', '/floor/points', '/obstacles/points'),
-                  'floor_expansion': ('/floor/expanded_mask',), 'free_space': ('/free_space/scan', '/free_space/grid'),
-                  'guidance': ('/guidance/sectors', '/guidance/command'), 'door_detection': ('/doors/poses', '/doors/markers'),
-                  'overlay': ('/guidance/overlay',), 'speech': ()}
-
-FLOOR_MEAN_P_MIN, FLOOR_MEAN_R_MIN, FLOOR_CASE_P_MIN = 0.99, 0.95, 0.97   # issue 4's targets
-SECTOR_SHARE_MIN = 0.90                                                    # issue 5's target
-DOORS_POOLED_MIN, DOORS_CASE_MIN = 0.80, 0.60   # issue 12's targets: in-view doors found (per capture)
-# Regression guards: what the graph reaches now, less run-to-run spread (a few frames).
-GUARD_FLOOR_MEAN_P, GUARD_FLOOR_MEAN_R, GUARD_FLOOR_CASE_P = 0.985, 0.90, 0.96
-GUARD_SECTOR_SHARE = 0.72
-# Doors found over the door cases (issue 12, measured 2026-12-18: 29-31 % pooled, lowest case door6 0 %).
-GUARD_DOORS_POOLED, GUARD_DOORS_CASE = 0.26, 0.0
-
-pytestmark = pytest.mark.skipif(not BAGS, reason=f'no bundled bags in {paths.bags_dir()}')
+SECTORS_PER_CASE = 50   # 10 captures x 5 sectors
 
 
-def _missing_modules() -> list[str]:
-    return [spec.name for spec in PROCESSING_NODES if importlib.util.find_spec(spec.module) is None]
+@dataclass(frozen=True)
+class Measured:
+    """A case's figures, measured on main 28efe40 (2026-12-21; lockstep, every capture answered)."""
+
+    precision: float
+    recall: float
+    sector_matches: int       # of SECTORS_PER_CASE
+    grid_iou: float           # against the simulator's walkable cells (scoring.sectors.WalkableTruth)
+    doors_found: int          # true doors in view matched by a published (confirmed) door, over the case's
+                              # frames; with the door tracker (tracker12, 2026-12-22): 19 -> 14 of 194
+    doors_in_view: int
 
 
-def _purpose(bag: Path) -> str:
-    info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    return str((info.get('custom_data') or {}).get('guidance_sim.purpose', ''))
+MEASURED = {
+    'calibration_room': Measured(0.7615, 0.9489, 43, 0.710, 0, 0),     # rig.yaml off on purpose (below)
+    # The drops (issue 16, point 10), measured on drops16 (2026-12-21); with the drop edge off they were
+    # P 0.7619 / 0.9588 / 0.8250, 5 / 39 / 17 sectors and 32 / 9 / 33 sectors claimed free over the drop.
+    'drop1_loading_dock': Measured(0.9985, 0.8365, 28, 0.590, 0, 0),
+    'drop2_stairs_down': Measured(0.9971, 0.9416, 47, 0.865, 0, 0),
+    'drop3_kerb': Measured(0.9932, 0.9536, 37, 0.795, 0, 0),
+    'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
+    # Doors: issue 12's detector (wall_foot, One-line) with the tracker, measured on doors12 merged with
+    # citizen17 (2026-12-21, /work/rec/wt-doors12-merged); main's detector found 0/7/0/3/0 in door1..5.
+    'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 10, 30),
+    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 17, 20),
+    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 15, 39),
+    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 16, 39),
+    'door5_bright_artificial': Measured(0.9960, 0.9340, 44, 0.656, 6, 30),
+    # issue 12's doors people meet (sim/door_cases.py), outside the README's 12 pooled cases
+    'door6_double_lobby': Measured(0.9900, 0.8883, 33, 0.755, 0, 30),
+    'door7_people_chairs': Measured(0.9598, 0.9478, 38, 0.424, 4, 28),
+    'door8_architraves': Measured(0.9960, 0.9709, 49, 0.906, 9, 30),
+    'door9_corners': Measured(0.9980, 0.9686, 48, 0.897, 18, 28),
+    'door10_near_far': Measured(0.9928, 0.9385, 47, 0.872, 11, 35),
+    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 5, 9),
+    'indoor2_natural_bright': Measured(0.9938, 0.9519, 48, 0.876, 0, 0),
+    'indoor3_artificial': Measured(0.9978, 0.9608, 45, 0.587, 9, 19),
+    'indoor4_dim': Measured(0.9819, 0.9789, 47, 0.837, 0, 8),
+    'outdoor1_similar_colours': Measured(0.9798, 0.9102, 44, 0.563, 0, 0),
+    'outdoor2_irregular': Measured(0.9970, 0.9705, 50, 0.891, 0, 0),
+}
+# README.md "Where it stands" and the open issues' targets (issue 4: floor, issue 5: sectors).
+README_FLOOR_MEAN_P, README_FLOOR_MEAN_R, README_FLOOR_LOWEST_P = 0.990, 0.958, 0.980
+README_SECTOR_SHARE = 0.915
+TARGET_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_R, TARGET_FLOOR_LOWEST_P = 0.99, 0.95, 0.97
+TARGET_SECTOR_SHARE = 0.90
+P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN = 0.005, 0.01, 0.01
+DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
+NEW_DOOR_CASES = frozenset(c.name for c in door_cases())
+# issue 12's targets over the door cases, not met yet (34.3 % pooled, lowest case door6 0 %): the door
+# figures are asserted where they stand (MEASURED), and the pooled door-case figure with them.
+TARGET_DOORS_POOLED, TARGET_DOORS_CASE = 0.80, 0.60
+
+
+def is_calibration_input(bag: Path) -> bool:
+    """A bag for guidance-calibrate: its rig.yaml is off the extrinsics it was rendered with, on purpose.
+
+    Replayed and asserted per case like every bag (it guards the graph on an uncalibrated rig), but
+    not one of the README's cases, so outside the pooled figures.
+    """
+    return rendered_extrinsics(bag) is not None
+
+
+def is_drop_case(bag: Path) -> bool:
+    """A case where the floor drops away ahead (sim.drop_cases): asserted per case, outside the README's pooled
+    figures (its 12 cases)."""
+    return bag.name.startswith('drop')
+
+
+def is_new_door_case(bag: Path) -> bool:
+    """One of issue 12's door cases (sim.door_cases: door6..door10): asserted per case and with the door
+    cases, outside the README's pooled floor and sector figures (its 12 cases)."""
+    return bag.name in NEW_DOOR_CASES
+
+
+def is_door_case(bag: Path) -> bool:
+    """A door case of the paper's Table III and issue 12 (door1..door10)."""
+    return bag.name.startswith('door')
 
 
 def is_floor_case(bag: Path) -> bool:
-    """A floor case of the paper's Table IV: named indoor*/outdoor* or its purpose is about the floor."""
-    return bag.name.startswith(('indoor', 'outdoor')) or _purpose(bag).lower().startswith(('indoor floor', 'outdoor'))
+    """A floor case of the paper's Table IV (README's floor figures): indoor* and outdoor*."""
+    return bag.name.startswith(('indoor', 'outdoor'))
+
+
+def least(readme: float, target: float, margin: float) -> float:
+    """What a pooled figure must reach: the README's figure less the margin, never below the target."""
+    return max(readme - margin, target)
+
+
+def door_floor(found_today: int, margin: int) -> int:
+    """Doors that must still be found: today's less the margin, but one at least where some are found."""
+    return max(found_today - margin, 1) if found_today else 0
 
 
 @pytest.fixture(scope='module')
-def replayed(tmp_path_factory):
+def replayed(tmp_path_factory) -> dict[str, tuple[Path, Path, object, CaseEvaluation]]:
     """{bag name: (input bag, recorded bag, ReplayStats, CaseEvaluation)} for every bundled bag."""
+    assert BAGS, f'no bundled bags in {paths.bags_dir()}'
+    assert sorted(b.name for b in BAGS) == sorted(MEASURED), 'a bag without measured figures (or figures without a bag)'
+    missing = [spec.module for spec in PROCESSING_NODES if importlib.util.find_spec(spec.module) is None]
+    assert not missing, f'node modules missing: {missing}'
     out = tmp_path_factory.mktemp('regression')
-    missing = _missing_modules()
-    nodes = tuple(spec for spec in PROCESSING_NODES if spec.name not in missing)
     jobs = [ReplayJob(bag, out / bag.name) for bag in BAGS]
-    options = ReplayOptions(lockstep=True, nodes=nodes, overrides=('speech.enabled:=false',),
+    options = ReplayOptions(lockstep=True, nodes=PROCESSING_NODES, overrides=('speech.enabled:=false',),
                             log_dir=out / 'logs', progress=False, answer_timeout_s=10.0,
                             say=lambda text: print(text, file=sys.stderr))
     results = run_replay(jobs, options)
     assert len(results) == len(jobs)
     return {job.bag.name: (job.bag, job.record, stats, evaluate_case(job.bag, job.record))
-            for job, stats in zip(jobs, results)}, missing
+            for job, stats in zip(jobs, results)}
+
+
+def _evaluation(replayed, bag: Path) -> CaseEvaluation:
+    return replayed[bag.name][3]
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
 def test_every_capture_is_answered_and_the_recording_meets_the_contract(replayed, bag):
-    cases, missing = replayed
-    in_bag, out_bag, stats, _ev = cases[bag.name]
-    assert stats.captures_in > 0 and stats.dropped == 0, stats.dropped_stamps_ns
-    if not CHECK_CONTRACT.is_file():
+    in_bag, out_bag, stats, ev = replayed[bag.name]
+    assert stats.captures_in > 0 and ev.captures > 0 and stats.dropped == 0, stats.dropped_stamps_ns
+    if not CHECK_CONTRACT.is_file():   # outside this repository: a clone on its own has no checker
         pytest.skip(f'the contract checker {CHECK_CONTRACT} is absent: the shared folder is not beside this '
                     f'clone (set {paths.SHARED_DIR_ENV} to it); every capture was answered')
     result = subprocess.run([sys.executable, str(CHECK_CONTRACT), str(out_bag), '--inputs', str(in_bag)],
                             capture_output=True, text=True, timeout=120)
-    problems = [line for line in result.stdout.splitlines() if not line.startswith('contract:')]
-    owed = {topic for name in missing for topic in TOPICS_OF_NODE.get(name, ())}
-    real = [p for p in problems if p.split(':')[0] not in owed]
-    assert not real, result.stdout
-    if problems:
-        pytest.xfail(f'nodes {", ".join(missing)} do not exist yet: {"; ".join(problems)}')
-    assert result.returncode == 0, result.stdout
+    assert result.returncode == 0, result.stdout + result.stderr
 
 
-def _targets(scores: list[tuple[str, float, float, float]], table: str) -> None:
-    """(what, value, guard, target) each: fail below a guard; xfail short of a target; else pass."""
-    for what, value, guard, _target in scores:
-        assert value >= guard, f'{what} {value:.3f} fell below the regression guard {guard}\n{table}'
-    short = [f'{what} {value:.3f} < target {target}' for what, value, _g, target in scores if value < target]
-    if short:
-        pytest.xfail('above the regression guards but short of the targets: ' + '; '.join(short))
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_floor_precision_and_recall_of_each_case(replayed, bag):
+    ev, today = _evaluation(replayed, bag), MEASURED[bag.name]
+    assert ev.floor is not None, ev.notes
+    assert not ev.notes.get('floor'), ev.notes          # every truth frame had its expanded mask
+    assert ev.floor.precision >= today.precision - P_R_MARGIN, (ev.floor, today)
+    assert ev.floor.recall >= today.recall - P_R_MARGIN, (ev.floor, today)
 
 
 def test_floor_precision_and_recall_over_the_floor_cases(replayed):
-    cases, _missing = replayed
-    if importlib.util.find_spec('guidance_nodes.scoring.floor') is None:
-        pytest.xfail('guidance_nodes.scoring.floor does not exist yet')
-    floor = {name: ev.floor for name, (bag, _o, _s, ev) in cases.items() if is_floor_case(bag) and ev.floor}
-    if not floor:
-        pytest.skip('no floor case with /ground_truth/fisheye_floor_mask among the bundled bags')
-    table = '\n'.join(f'{n}: P {s.precision:.3f} R {s.recall:.3f}' for n, s in floor.items())
-    mean_p = sum(s.precision for s in floor.values()) / len(floor)
-    mean_r = sum(s.recall for s in floor.values()) / len(floor)
-    assert all(not math.isnan(s.precision) for s in floor.values()), table
-    print(table)
-    _targets([('lowest case P', min(s.precision for s in floor.values()), GUARD_FLOOR_CASE_P, FLOOR_CASE_P_MIN),
-              ('mean P', mean_p, GUARD_FLOOR_MEAN_P, FLOOR_MEAN_P_MIN),
-              ('mean R', mean_r, GUARD_FLOOR_MEAN_R, FLOOR_MEAN_R_MIN)], table)
+    floor = {b.name: _evaluation(replayed, b).floor for b in BAGS if is_floor_case(b)}
+    assert len(floor) == 6 and all(s is not None and not math.isnan(s.precision) for s in floor.values()), floor
+    table = '\n'.join(f'{n}: P {s.precision:.4f} R {s.recall:.4f}' for n, s in floor.items())
+    mean_p = statistics.mean(s.precision for s in floor.values())
+    mean_r = statistics.mean(s.recall for s in floor.values())
+    lowest_p = min(s.precision for s in floor.values())
+    assert mean_p >= least(README_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_P, P_R_MARGIN), f'mean P {mean_p:.4f}\n{table}'
+    assert mean_r >= least(README_FLOOR_MEAN_R, TARGET_FLOOR_MEAN_R, P_R_MARGIN), f'mean R {mean_r:.4f}\n{table}'
+    assert lowest_p >= least(README_FLOOR_LOWEST_P, TARGET_FLOOR_LOWEST_P, P_R_MARGIN), f'lowest P\n{table}'
 
 
-def test_spoken_sector_bins_match_the_truth(replayed):
-    cases, _missing = replayed
-    if importlib.util.find_spec('guidance_nodes.scoring.sectors') is None:
-        pytest.xfail('guidance_nodes.scoring.sectors does not exist yet')
-    scored = {name: ev for name, (_b, _o, _s, ev) in cases.items() if not math.isnan(ev.sector_share)}
-    if not scored:
-        pytest.skip('no bundled bag has /ground_truth/sectors')
-    table = '\n'.join(f'{n}: {ev.sector_matches}/{ev.sector_total} = {ev.sector_share:.2f} '
-                      f'({len(ev.missing_answers)} captures unanswered), grid IoU {ev.grid_iou:.2f}'
-                      for n, ev in scored.items())
-    # Issue 5 asks for the grid's IoU with the true walkable floor per case: every case has one.
-    assert all(0 < ev.grid_iou <= 1 for ev in scored.values()), table
-    matches = sum(ev.sector_matches for ev in scored.values())
-    total = sum(ev.sector_total for ev in scored.values())
-    assert total > 0, table
-    print(table)
-    _targets([('share of spoken sector bins equal to the truth', matches / total, GUARD_SECTOR_SHARE,
-               SECTOR_SHARE_MIN)], f'{matches}/{total}\n{table}')
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
+    ev, today = _evaluation(replayed, bag), MEASURED[bag.name]
+    assert ev.sector_total == SECTORS_PER_CASE and not ev.missing_answers, (ev.sector_total, ev.missing_answers)
+    assert ev.sector_share >= today.sector_matches / SECTORS_PER_CASE - SECTOR_MARGIN, \
+        f'{ev.sector_matches} of {ev.sector_total} sector bins equal to the truth, {today.sector_matches} measured'
+    assert ev.grid_iou >= today.grid_iou - IOU_MARGIN, (ev.grid_iou, today.grid_iou, ev.notes)
+    assert len(ev.grid_ious) == ev.captures, ev.grid_ious   # one grid per capture, each scored
 
 
-def test_no_false_doors(replayed):
-    cases, missing = replayed
-    if 'door_detection' in missing:
-        pytest.xfail('the door_detection node does not exist yet')
-    if importlib.util.find_spec('guidance_nodes.scoring.doors') is None:
-        pytest.xfail('guidance_nodes.scoring.doors does not exist yet')
-    false = {name: ev.false_doors for name, (_b, _o, _s, ev) in cases.items() if ev.false_doors is not None}
-    assert false, 'no case could be scored for doors: ' + str({n: ev.notes for n, (*_x, ev) in cases.items()})
-    assert sum(false.values()) == 0, false
+def test_spoken_sector_bins_over_all_cases(replayed):
+    cases = [b for b in BAGS if not is_calibration_input(b) and not is_drop_case(b) and not is_new_door_case(b)]
+    assert len(cases) == 12                              # README: 549 of 600
+    evaluations = [_evaluation(replayed, b) for b in cases]
+    matches, total = sum(ev.sector_matches for ev in evaluations), sum(ev.sector_total for ev in evaluations)
+    assert total == SECTORS_PER_CASE * len(cases)
+    table = '\n'.join(f'{ev.case}: {ev.sector_matches}/{ev.sector_total}' for ev in evaluations)
+    assert matches / total >= least(README_SECTOR_SHARE, TARGET_SECTOR_SHARE, SECTOR_MARGIN), \
+        f'{matches}/{total} sector bins equal to the truth\n{table}'
 
 
-def is_door_case(bag: Path) -> bool:
-    """A door case of the paper's Table III and issue 12 (named door*)."""
-    return bag.name.startswith('door')
+@pytest.mark.parametrize('bag', [b for b in BAGS if is_drop_case(b)], ids=lambda b: b.name)
+def test_no_sector_is_free_over_a_drop(replayed, bag):
+    """No sector spoken a bin farther than the truth and 0.5 m past it: over the edge (issue 16, point 10)."""
+    ev = _evaluation(replayed, bag)
+    assert ev.sector_score is not None and ev.sector_score.total == SECTORS_PER_CASE, ev.notes
+    assert ev.sector_score.overclaimed == 0, (ev.sector_score, ev.commands)
 
 
-def test_in_view_doors_are_found_over_the_door_cases(replayed):
-    """Issue 12: at least 80 % of the in-view doors found over the door cases pooled, 60 % in every
-    door case; a door counts per capture, as the scorer does (and no false door: test_no_false_doors)."""
-    cases, missing = replayed
-    if 'door_detection' in missing:
-        pytest.xfail('the door_detection node does not exist yet')
-    scores = {name: ev.doors for name, (bag, _o, _s, ev) in cases.items()
-              if is_door_case(bag) and ev.doors is not None and ev.doors.in_view}
-    if not scores:
-        pytest.skip('no door case with doors in view among the bundled bags')
-    table = '\n'.join(f'{n}: {d.verified} / {d.in_view} = {d.verified / d.in_view:.2f}' for n, d in scores.items())
-    found, in_view = sum(d.verified for d in scores.values()), sum(d.in_view for d in scores.values())
-    lowest = min(d.verified / d.in_view for d in scores.values())
-    print(table)
-    _targets([('in-view doors found, door cases pooled', found / in_view, GUARD_DOORS_POOLED, DOORS_POOLED_MIN),
-              ('in-view doors found, lowest door case', lowest, GUARD_DOORS_CASE, DOORS_CASE_MIN)],
-             f'{found}/{in_view}\n{table}')
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_no_false_door_and_the_doors_found_in_each_case(replayed, bag):
+    """Asserted together: 'no false door' alone would pass a detector that finds nothing."""
+    ev, today = _evaluation(replayed, bag), MEASURED[bag.name]
+    assert ev.doors is not None, ev.notes
+    assert ev.doors.in_view == today.doors_in_view, ev.doors     # the bag's truth, read as before
+    assert ev.false_doors == 0, ev.doors
+    assert ev.doors.verified >= door_floor(today.doors_found, DOOR_MARGIN_PER_CASE), \
+        f'{ev.doors.verified} of {ev.doors.in_view} doors in view found, {today.doors_found} measured'
+
+
+def test_doors_found_over_all_cases(replayed):
+    doors = [_evaluation(replayed, b).doors for b in BAGS]
+    found = sum(d.verified for d in doors)
+    assert sum(d.false_doors for d in doors) == 0
+    assert found >= door_floor(sum(m.doors_found for m in MEASURED.values()), DOOR_MARGIN_POOLED), \
+        {b.name: (d.verified, d.in_view) for b, d in zip(BAGS, doors)}
+
+
+
+def test_doors_found_over_the_door_cases(replayed):
+    """Issue 12's pooled figure over door1..door10 (a door counts per capture, as the scorer does), with
+    no false door: asserted at today's figure less the pooled margin (the targets, 80 % pooled and
+    60 % per case, are not met: TARGET_DOORS_*)."""
+    cases = [b for b in BAGS if is_door_case(b)]
+    assert len(cases) == 10
+    doors = {b.name: _evaluation(replayed, b).doors for b in cases}
+    table = {n: (d.verified, d.in_view, d.false_doors) for n, d in doors.items()}
+    assert sum(d.false_doors for d in doors.values()) == 0, table
+    assert sum(d.in_view for d in doors.values()) == sum(MEASURED[b.name].doors_in_view for b in cases) == 309
+    assert sum(d.verified for d in doors.values()) >= door_floor(
+        sum(MEASURED[b.name].doors_found for b in cases), DOOR_MARGIN_POOLED), table
+
+DOOR_BAGS = [b for b in BAGS if MEASURED[b.name].doors_in_view]
+
+
+@pytest.mark.parametrize('bag', DOOR_BAGS, ids=[b.name for b in DOOR_BAGS])
+def test_table_iii_of_each_case_with_doors(replayed, bag):
+    """The demo's Table III: the detector offline on the floor the graph made agrees with what the
+    graph published (only where it had hypotheses), and every true door has its delay."""
+    in_bag, out_bag, _stats, ev = replayed[bag.name]
+    table = recorded_door_table(in_bag, out_bag)
+    assert table.captures == ev.captures and all(table.kinds[k].in_view == ev.doors.in_view for k in HYPOTHESIS_KINDS)
+    assert ev.doors.verified <= sum(table.kinds[k].in_hypotheses for k in HYPOTHESIS_KINDS), (table.kinds, ev.doors)
+    published = [d for d in ev.door_delays if d.first_found is not None]
+    assert ev.door_delays and all(0 <= d.captures and d.first_found < ev.captures for d in published)
+    assert bool(published) == bool(ev.doors.verified)
 
 
 def test_every_recording_carries_the_tf_tree(replayed):
     """/tf_static once per recording (latched: also in the bags replayed after the first), /tf per plane."""
-    from rosbags.highlevel import AnyReader
-    cases, _missing = replayed
-    for name, (_in_bag, out_bag, _stats, _ev) in cases.items():
-        with AnyReader([out_bag]) as reader:
-            by_topic = {c.topic: c for c in reader.connections}
-            read = {topic: [reader.deserialize(raw, conn.msgtype)
-                            for _c, _t, raw in reader.messages(connections=[conn])]
-                    for topic, conn in by_topic.items() if topic in ('/tf', '/tf_static', '/floor/plane')}
-        static = [(t.header.frame_id, t.child_frame_id) for m in read.get('/tf_static', []) for t in m.transforms]
+    for name, (_in_bag, out_bag, _stats, _ev) in replayed.items():
+        read = read_topics(out_bag, ('/tf', '/tf_static', '/floor/plane'))
+        static = [(t.header.frame_id, t.child_frame_id) for m in read['/tf_static'] for t in m.msg.transforms]
         assert static == [('camera_depth_optical_frame', 'fisheye_optical_frame')], (name, static)
-        tf_stamps = sorted((t.header.stamp.sec, t.header.stamp.nanosec) for m in read['/tf'] for t in m.transforms)
-        plane_stamps = sorted((m.header.stamp.sec, m.header.stamp.nanosec) for m in read['/floor/plane'])
-        assert tf_stamps == plane_stamps, name
+        tf_stamps = sorted(stamp_to_ns(t.header.stamp) for m in read['/tf'] for t in m.msg.transforms)
+        assert tf_stamps == sorted(m.stamp_ns for m in read['/floor/plane']), name

@@ -38,11 +38,11 @@ from guidance_nodes.geometry.camera_models import CameraModel, fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.rig import Rig
 
-TWO_LINE, ONE_LINE = 'two_line', 'one_line'   # the kinds of hypothesis (the paper's Table III)
-REDUCTIONS = (1, 2, 4)
+TWO_LINE, ONE_LINE = 'two-line', 'one-line'   # the kinds of hypothesis (Door.hypothesis, the paper's Table III)
+REDUCTIONS = (1, 2, 4)     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
 JAMB_MATCH_PX = 2          # a line this close to a verified door's jamb column is that jamb
 SCREENED_PER_VERIFIED = 3  # One-line hypotheses screened (coarse texture) per one verified in full, at most
-TOP_EDGE_DEPTH_M = 0.25    # a pair failed on the top edge fails again on wall lines within this depth     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+TOP_EDGE_DEPTH_M = 0.25    # a pair failed on the top edge fails again on wall lines within this depth
 HORIZON_MARGIN_ROWS = 1    # the floor boundary is looked for from this many rows above the horizon
 # Failures that are inputs which do not fit the rig (the node reports them as rejected input).
 INPUT_FAILURES = frozenset({Reason.NO_PLANE, Reason.BAD_PLANE, Reason.BAD_IMAGE, Reason.BAD_FLOOR_MASK})
@@ -59,7 +59,7 @@ class Door:
     thickness_m: float
     score: float
     kind: str = 'panel'      # 'panel' (a region of one colour) or 'dark' (an open door or a dark panel)
-    source: str = TWO_LINE   # the hypothesis it was verified as: TWO_LINE or ONE_LINE
+    hypothesis: str = 'two-line'   # the hypothesis kind it came from (Table III): TWO_LINE or ONE_LINE
     columns: tuple[float, float] = (0.0, 0.0)   # the vertical view's columns it spans (one opening each)
 
     def pose_matrix(self) -> np.ndarray:
@@ -104,7 +104,7 @@ class DoorResult:
 
 
 def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarray, *, width_m: float,
-             height_m: float, thickness_m: float, score: float, kind: str, source: str,
+             height_m: float, thickness_m: float, score: float, kind: str, hypothesis: str,
              columns: tuple[float, float]) -> Door:
     """A door whose opening's centre at the wall face is centre_xy (view footprint) as a Door in the
     output footprint (centre moved into the wall's middle)."""
@@ -112,7 +112,7 @@ def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarra
     p = T_out_view[:3, :3] @ np.array([centre[0], centre[1], 0.0]) + T_out_view[:3, 3]
     n = T_out_view[:3, :3] @ np.array([normal_xy[0], normal_xy[1], 0.0])
     return Door(centre_xyz=(float(p[0]), float(p[1]), 0.0), yaw_rad=math.atan2(n[1], n[0]), width_m=width_m,
-                height_m=height_m, thickness_m=thickness_m, score=score, kind=kind, source=source,
+                height_m=height_m, thickness_m=thickness_m, score=score, kind=kind, hypothesis=hypothesis,
                 columns=columns)
 
 
@@ -120,7 +120,7 @@ def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: flo
                      score: float, kind: str) -> Door:
     """The Two-line hypothesis as a Door in the output footprint."""
     return _door_at(h.centre_xy, h.normal_xy, T_out_view, width_m=h.width_m, height_m=height_m,
-                    thickness_m=thickness_m, score=score, kind=kind, source=TWO_LINE,
+                    thickness_m=thickness_m, score=score, kind=kind, hypothesis=TWO_LINE,
                     columns=(float(h.first.col), float(h.second.col)))
 
 
@@ -140,7 +140,7 @@ def _one_line_door(h: OneLineHypothesis, v: OneLineVerification | None, T_out_vi
     far = view.pixel_of_points(np.append(h.foot_xy + h.along_xy * width, 0.0))[0]
     return _door_at(h.foot_xy + h.along_xy * width / 2, h.normal_xy, T_out_view, width_m=width, height_m=height,
                     thickness_m=options.door_thickness_m, score=v.score if v is not None else 0.0,
-                    kind=(v.kind or 'hypothesis') if v is not None else 'hypothesis', source=ONE_LINE,
+                    kind=(v.kind or 'hypothesis') if v is not None else 'hypothesis', hypothesis=ONE_LINE,
                     columns=(float(h.line.col), float(far)))
 
 

@@ -1,10 +1,12 @@
-"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points) -> /floor/expanded_mask.
+"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points, /floor/drops)
+-> /floor/expanded_mask.
 
 Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
 zero without a plane. Its superpixels are computed as soon as it arrives, while floor_plane is
 still working on the capture's depth frame. The depth outputs pair by stamp (CapturePairing):
 exact, else the nearest within pair_tolerance_s once no closer one can come; a frame waits at
-most input_wait_s for them.
+most input_wait_s for them. /floor/drops (internal, floor_plane's drop edge) is waited for while
+something publishes it: nothing past a drop edge is grown.
 """
 from __future__ import annotations
 
@@ -16,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
-from sensor_msgs.msg import CompressedImage, Image, PointCloud2
+from sensor_msgs.msg import CompressedImage, Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.drop_message import scan_to_drops
 from guidance_nodes.floor_expansion.expander import ExpansionResult, FloorExpander
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
 from guidance_nodes.floor_expansion.superpixels import Superpixels
@@ -27,6 +30,7 @@ from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
                           image_to_array, make_header, stamp_to_ns)
@@ -76,10 +80,11 @@ class FloorExpansionNode(Node):
         # frame (settled), the plane and the obstacle points at the mask's stamp.
         depth_outputs = (Input('mask', CAPTURE_CACHE_FRAMES, settle=True),
                          Input('plane', CAPTURE_CACHE_FRAMES, via='mask'),
-                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
+                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'),
+                         Input('drops', CAPTURE_CACHE_FRAMES, via='mask'))
         self.pairing: CapturePairing[_Frame] = CapturePairing(
             depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
-            needs=_needs)
+            needs=self._needs)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
@@ -87,12 +92,16 @@ class FloorExpansionNode(Node):
         # core when one is free; this thread only pairs the inputs.
         self._superpixel_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='superpixels')
         self._floor_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='floor')
-        self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, CAPTURE_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, CAPTURE_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
-        self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
-        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
+        rel = topics.relative
+        self.mask_pub = self.create_publisher(Image, rel(topics.FLOOR_EXPANDED_MASK), STREAM_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort camera publishers alike
+        self.inputs.subscribe(Image, rel(topics.FISHEYE_IMAGE), self._on_fisheye, depth=CAPTURE_QOS.depth)
+        self.inputs.subscribe(CompressedImage, rel(topics.FISHEYE_COMPRESSED), self._on_fisheye,
+                              depth=CAPTURE_QOS.depth)
+        self.create_subscription(TransformStamped, rel(topics.FLOOR_PLANE), self._on_plane, CAPTURE_QOS)
+        self.create_subscription(Image, rel(topics.FLOOR_DEPTH_MASK), self._on_mask, CAPTURE_QOS)
+        self.create_subscription(PointCloud2, rel(topics.OBSTACLE_POINTS), self._on_obstacles, CAPTURE_QOS)
+        self.create_subscription(LaserScan, rel(topics.FLOOR_DROPS), self._on_drops, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _options_changed(self, options: ExpansionOptions) -> None:
@@ -116,6 +125,14 @@ class FloorExpansionNode(Node):
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
         self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
+
+    def _on_drops(self, msg: LaserScan) -> None:
+        self._store('drops', msg, '/floor/drops', scan_to_drops)
+
+    def _needs(self, frame: _Frame, matches) -> tuple[str, ...]:
+        """_needs, and the drop edge of a mask with floor while something publishes /floor/drops."""
+        needed = _needs(frame, matches)
+        return needed + ('drops',) if 'plane' in needed and self.count_publishers(topics.FLOOR_DROPS) else needed
 
     def _store(self, name: str, msg, topic: str, decode) -> None:
         try:
@@ -153,8 +170,9 @@ class FloorExpansionNode(Node):
         frame, depth_mask = answer.capture, answer.get('mask')
         has_floor = depth_mask is not None and depth_mask.any()   # a mask without floor needs no plane
         plane, obstacle_points = (answer.get('plane'), answer.get('obstacles')) if has_floor else (None, None)
+        drops = answer.get('drops') if has_floor else None
         try:
-            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
+            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points, drops=drops)
             prepared, problem = frame.made.result()   # waits for the superpixel worker
             if problem:
                 self.health.reject(f'bad fisheye image: {problem}')
@@ -173,7 +191,7 @@ class FloorExpansionNode(Node):
             self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')
             self.health.set_value('a2_m2', f'{result.a2_m2:.2f}')
             self.health.set_value('area_ratio', f'{result.area_ratio:.1f}')
-        header = make_header(stamp, topics.FISHEYE_FRAME)
+        header = make_header(stamp, self.rig.fisheye.frame_id)
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
         self.health.frame_out(time.monotonic() - arrived)
 

@@ -151,7 +151,7 @@ def test_a_door_against_a_corner_with_its_other_jamb_hidden_is_found_by_one_line
     result = DoorDetector().detect(img, mask, PLANE, RIG)
     save_picture(pictures, 'corner_one_line', result)
     [door] = result.doors
-    assert door.source == ONE_LINE and math.dist(door.centre_xyz[:2], (3.06, 0.45)) < 0.1
+    assert door.hypothesis == ONE_LINE and math.dist(door.centre_xyz[:2], (3.06, 0.45)) < 0.1
     assert _yaw_error_deg(door.yaw_rad, 0.0) < 5 and door.height_m == pytest.approx(2.05, abs=0.1)
     assert any(h.corner for h in result.one_line_checked)
     no_one_line = with_values(DoorOptions(), {'one_line.enabled': False})
@@ -190,6 +190,7 @@ def test_failures_carry_a_code_and_only_misfit_inputs_are_bad_input(doors_render
     """The node reports bad_input as rejected input: a missing or broken plane and images of the wrong
     size are; a mask without floor, a camera below the plane and no boundary in view are not."""
     img, mask, _ = doors_render
+    img_before, mask_before = img.copy(), mask.copy()
     det = DoorDetector()
     cases = [(det.detect(img, mask, None, RIG), Reason.NO_PLANE, True),
              (det.detect(img, mask, FloorPlane(normal=np.array([np.nan, 0, 1.0]), offset=1.3), RIG),
@@ -206,6 +207,8 @@ def test_failures_carry_a_code_and_only_misfit_inputs_are_bad_input(doors_render
     result = det.detect(img, top, PLANE, RIG)
     assert result.failure.code is Reason.NO_FLOOR_BOUNDARY and not result.bad_input
     assert det.detect(img, mask, PLANE, RIG).failure is None
+    np.testing.assert_array_equal(img, img_before)              # inputs untouched
+    np.testing.assert_array_equal(mask, mask_before)
 
 
 def test_the_view_is_reused_while_the_plane_holds_still(doors_render):
@@ -225,7 +228,11 @@ def test_the_view_keeps_its_tables_when_only_the_height_changes(doors_render):
     lower = det.detect(img, mask, chest_plane(height_m=1.25), RIG)
     assert det.cache.builds == 1
     assert lower.view.map_u is first.view.map_u                   # the same tables ...
-    assert lower.view.camera_height_m == pytest.approx(first.view.camera_height_m - 0.05, abs=1e-6)
+    # ... for the fisheye's height in the scene: 6 cm below the depth camera along its optical y
+    # (make_rig's t), which is pitched 45 deg down.
+    drop_m = 0.06 * math.cos(math.radians(45))
+    assert first.view.camera_height_m == pytest.approx(1.3 - drop_m, abs=1e-6)
+    assert lower.view.camera_height_m == pytest.approx(1.25 - drop_m, abs=1e-6)
 
 
 def test_a_half_size_image_finds_the_same_doors(doors_render):
@@ -260,18 +267,28 @@ def _door_bags() -> list[Path]:
     return sorted(p for p in paths.bags_dir().glob('door*') if (p / 'metadata.yaml').is_file())
 
 
-@pytest.mark.skipif(not _door_bags(), reason='no bundled door bags (bags/door*) yet')
 def test_bundled_door_bags_have_no_false_door():
     """With the bags' true floor and plane: no false door in any frame, and doors are found."""
     import sys
     sys.path.insert(0, str(paths.source_root() / 'benchmarks'))
     from bench_doors import bench_bag   # the benchmark's own reading and scoring
-    found = 0
+    # Measured 2026-12-21 on doors12 (issue 12: wall_foot, One-line; both kinds pooled over door1..door10:
+    # Hd 67.6 % = 209 / 309, Dd 52.2 % = 109 / 209): doors found (verified) per bag, of those in view.
+    measured = {'door1_corridor_natural': (14, 30), 'door2_office_natural': (19, 20), 'door3_hall_artificial': (15, 39),
+                'door4_dim_artificial': (12, 39), 'door5_bright_artificial': (5, 30), 'door6_double_lobby': (0, 30),
+                'door7_people_chairs': (4, 28), 'door8_architraves': (10, 30), 'door9_corners': (16, 28),
+                'door10_near_far': (14, 35)}
+    assert [b.name for b in _door_bags()] == sorted(measured)
+    in_view = in_hypotheses = verified = 0
     for bag in _door_bags():
         score, *_timing = bench_bag(bag, floor='truth', floor_cache=None, repeat=1, pictures=None, profiler=None)
         assert score.false_doors == 0, f'{bag.name}: {score.false_doors} false doors in {score.frames} frames'
-        found += score.verified
-    assert found > 0
+        found, seen = measured[bag.name]
+        assert score.in_view == seen and score.verified >= found, (bag.name, score)
+        in_view, in_hypotheses, verified = in_view + score.in_view, in_hypotheses + score.in_hypotheses, \
+            verified + score.verified
+    assert in_hypotheses / in_view >= 0.676 - 0.005 and verified / in_hypotheses >= 0.522 - 0.005, \
+        (in_view, in_hypotheses, verified)
 
 
 CORRIDOR = paths.real_data('ocam_corridor_komatsu')

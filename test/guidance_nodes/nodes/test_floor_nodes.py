@@ -7,25 +7,24 @@ answered (all-zero outputs, a reason on /diagnostics) while the nodes keep runni
 """
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-import time
+import math
 from pathlib import Path
 
 import numpy as np
 import pytest
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TransformStamped
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import CompressedImage, Image
 
 from guidance_nodes import paths, topics
+from guidance_nodes.bag_reading import messages
+from guidance_nodes.plane_message import transform_to_floor_plane
 from guidance_nodes.scoring.floor import score_bag
+from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
 from msg_adapters import array_to_image, image_to_array, make_header, stamp_to_ns
+from node_feeder import NodeProcesses, node_argv
 
 BAG = paths.bags_dir() / 'indoor1_natural'
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
@@ -37,30 +36,19 @@ needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(), reason=f'b
 
 def read_captures(bag: Path) -> list[tuple[int, object, object]]:
     """(stamp, depth Image, fisheye Image or CompressedImage) of every paired capture, as rclpy messages."""
-    from rosbags.highlevel import AnyReader
     depth, fisheye = {}, {}
-    with AnyReader([bag]) as reader:
-        connections = [c for c in reader.connections if c.topic in TYPES]
-        for conn, _t, raw in reader.messages(connections=connections):
-            msg = deserialize_message(bytes(raw), TYPES[conn.topic])   # the bag holds CDR, as DDS does
-            (depth if conn.topic == topics.DEPTH_IMAGE else fisheye)[stamp_to_ns(msg.header.stamp)] = msg
+    for message in messages(bag, TYPES, deserialise=False):
+        msg = deserialize_message(message.data, TYPES[message.topic])   # the bag holds CDR, as DDS does
+        (depth if message.topic == topics.DEPTH_IMAGE else fisheye)[message.stamp_ns] = msg
     return [(s, depth[s], fisheye[s]) for s in sorted(fisheye) if s in depth]
 
 
-class Graph:
+class Graph(NodeProcesses):
     """The two nodes under test (subprocesses) and a test node that feeds and watches them."""
 
     def __init__(self, rig_file: Path) -> None:
-        bin_dir = Path(sys.executable).parent
-        self.procs = {name: subprocess.Popen(
-            [str(bin_dir / name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'),
-             '-p', f'rig_file:={rig_file}'],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ)) for name in NODES}
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('floor_nodes_test_feeder', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}') for name in NODES},
+                         test_node='floor_nodes_test_feeder')
         self.pubs = {'depth': self.node.create_publisher(Image, topics.DEPTH_IMAGE, RELIABLE),
                      'fisheye': self.node.create_publisher(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
                      'raw': self.node.create_publisher(Image, topics.FISHEYE_IMAGE, RELIABLE)}
@@ -71,19 +59,6 @@ class Graph:
         sub(Image, topics.FLOOR_DEPTH_MASK, self.got['depth_mask'].append, RELIABLE)
         sub(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
 
-    def spin_until(self, predicate, timeout_s: float) -> bool:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if predicate():
-                return True
-            for name, proc in self.procs.items():
-                assert proc.poll() is None, f'{name} exited: {proc.stdout.read()}'
-            self.executor.spin_once(timeout_sec=0.05)
-        return predicate()
-
-    def stamps(self, key: str) -> list[int]:
-        return [stamp_to_ns(m.header.stamp) for m in self.got[key]]
-
     def send(self, depth, fisheye) -> None:
         self.pubs['depth'].publish(depth)
         self.pubs['raw' if isinstance(fisheye, Image) else 'fisheye'].publish(fisheye)
@@ -93,18 +68,9 @@ class Graph:
         return self.spin_until(lambda: stamp in self.stamps('expanded'), timeout_s)
 
     def close(self) -> str:
-        logs = []
-        for name, proc in self.procs.items():
-            proc.terminate()
-            try:
-                out, _ = proc.communicate(timeout=10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                out, _ = proc.communicate()
-            logs.append(f'--- {name} (exit {proc.returncode})\n{out}')
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-        return '\n'.join(logs)
+        """Stop the nodes; their output with their exit codes."""
+        logs = super().close()
+        return '\n'.join(f'--- {name} (exit {proc.returncode})\n{logs[name]}' for name, proc in self.procs.items())
 
 
 def _diagnostic_messages(graph: Graph, node_name: str) -> list[str]:
@@ -136,13 +102,20 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         expanded = {stamp_to_ns(m.header.stamp): image_to_array(m) for m in graph.got['expanded']}
         score = score_bag(BAG, expanded)
         assert not score.missing
-        assert score.case.precision >= 0.97 and score.case.recall >= 0.93, score.case
+        # test_regression's figures for this bag (the same two nodes, the same captures), less 0.005.
+        assert score.case.precision >= 0.9858 and score.case.recall >= 0.9711, score.case
         # Per-capture protocol: one depth mask and one plane per depth frame, stamped by it.
         later = [s for s, _d, _f in captures[1:]]
         assert all(graph.stamps('depth_mask').count(s) == 1 for s in later)
         assert all(graph.stamps('plane').count(s) == 1 for s in later)
         plane = graph.got['plane'][-1]
         assert (plane.header.frame_id, plane.child_frame_id) == (topics.DEPTH_FRAME, topics.FOOTPRINT_FRAME)
+        # The planes that came over DDS are the simulator's true floor: height within 1 cm, tilt 0.5 deg.
+        truth = {m.stamp_ns: transform_to_floor_plane(m.msg) for m in messages(BAG, (TRUTH_FLOOR_PLANE,))}
+        for msg in graph.got['plane']:
+            got, true = transform_to_floor_plane(msg), truth[stamp_to_ns(msg.header.stamp)]
+            assert abs(got.offset - true.offset) < 0.01, (got.offset, true.offset)
+            assert math.degrees(math.acos(min(1.0, float(got.normal @ true.normal)))) < 0.5, (got, true)
         mask_msg = graph.got['expanded'][-1]
         assert mask_msg.encoding == 'mono8' and mask_msg.header.frame_id == topics.FISHEYE_FRAME
 
