@@ -24,7 +24,7 @@ from guidance_nodes import paths
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, graph_commands
 from guidance_nodes.launcher.player import Player, ReplayError
-from guidance_nodes.launcher.progress import ReplayStats
+from guidance_nodes.launcher.progress import RESEND_AFTER_S, ReplayStats
 from guidance_nodes.launcher.record import (DIAGNOSTICS_TYPES, OUTPUT_TYPES, BagRecorder, RecordError,
                                             check_new_bag_path)
 from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
@@ -32,6 +32,21 @@ from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 
 __all__ = ['ReplayJob', 'ReplayOptions', 'ReplayHooks', 'ReplayError', 'run_replay', 'resolve_rig']
+
+
+# Lockstep: how long a pairing node waits for a capture's inputs. Nothing else is in flight, so the
+# node waits for them (answering as soon as they are in) until shortly before the player would publish
+# the capture again; live, 0.5-1 s keeps the graph at the camera's rate. Under load (a slow first frame
+# of floor_plane, 2 shared cores) an input came 20-40 ms after floor_expansion's 0.5 s, and the
+# capture was answered without floor ('no floor seen'): 2 of 3 regression runs lost one capture so.
+LOCKSTEP_INPUT_WAIT_S = 0.75 * RESEND_AFTER_S
+LOCKSTEP_WAITING_NODES = ('floor_expansion', 'free_space')   # on the critical path (door_detection is a side branch)
+
+
+def lockstep_overrides(nodes: tuple[NodeSpec, ...]) -> tuple[str, ...]:
+    """The input waits of lockstep replay for those of `nodes` that pair inputs (before the user's overrides)."""
+    names = {spec.name for spec in nodes}
+    return tuple(f'{name}.input_wait_s:={LOCKSTEP_INPUT_WAIT_S}' for name in LOCKSTEP_WAITING_NODES if name in names)
 
 
 @dataclass(frozen=True)
@@ -137,8 +152,9 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
                options: ReplayOptions, log_dir: Path, stop: threading.Event,
                results: list, indices: list[int], hooks: ReplayHooks) -> None:
     """Start the graph for one rig, replay its bags one after the other, stop the graph."""
+    overrides = (lockstep_overrides(options.nodes) if options.lockstep else ()) + tuple(options.overrides)
     commands = graph_commands(options.nodes, rig_file=rig, use_sim_time=not options.lockstep,
-                              overrides=options.overrides)
+                              overrides=overrides)   # the user's last: they win
     supervisor = Supervisor([ChildSpec(name, argv) for name, argv in commands.items()], env=options.env,
                             startup_s=options.startup_s or options.ready_timeout_s, echo=options.echo_nodes,
                             log_dir=log_dir, stop_timeout_s=4.5)

@@ -204,3 +204,19 @@ def test_bags_share_a_graph_in_time_order_and_overlapping_ones_get_their_own(tmp
     sources = [span(50, 60), span(10, 20), span(15, 30), span(30, 40), span(0, 5)]
     plan = plan_graphs([rig_a, rig_a, rig_a, rig_a, rig_b], sources)
     assert plan == [(rig_a, [1, 3, 0]), (rig_a, [2]), (rig_b, [4])]
+
+
+def test_lockstep_waits_for_inputs_until_shortly_before_a_resend_and_the_user_overrides_win():
+    from guidance_nodes.launcher.graph import PROCESSING_NODES, graph_commands
+    from guidance_nodes.launcher.progress import RESEND_AFTER_S
+    from guidance_nodes.launcher.replay import LOCKSTEP_INPUT_WAIT_S, lockstep_overrides
+    assert 0.5 < LOCKSTEP_INPUT_WAIT_S < RESEND_AFTER_S          # longer than live, answered before a resend
+    waits = lockstep_overrides(PROCESSING_NODES)
+    assert waits == (f'floor_expansion.input_wait_s:={LOCKSTEP_INPUT_WAIT_S}',
+                     f'free_space.input_wait_s:={LOCKSTEP_INPUT_WAIT_S}')
+    without_free_space = tuple(spec for spec in PROCESSING_NODES if spec.name != 'free_space')
+    assert lockstep_overrides(without_free_space) == waits[:1]
+    argv = graph_commands(PROCESSING_NODES, rig_file=Path('rig.yaml'),
+                          overrides=waits + ('floor_expansion.input_wait_s:=0.2',))['floor_expansion']
+    assigned = [argv[i + 1] for i, a in enumerate(argv) if a == '-p' and argv[i + 1].startswith('input_wait_s')]
+    assert assigned == [f'input_wait_s:={LOCKSTEP_INPUT_WAIT_S}', 'input_wait_s:=0.2']   # ROS takes the last
