@@ -46,7 +46,7 @@ from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
 from guidance_nodes.rig import Rig  # noqa: E402
 from guidance_nodes.scoring.door_captures import Capture, bag_rig, read_captures  # noqa: E402
 from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, kind_scores  # noqa: E402
-from guidance_nodes.scoring.doors import DoorScore, score_frame, total  # noqa: E402
+from guidance_nodes.scoring.doors import DoorScore, pool, score_frame, total  # noqa: E402
 
 
 class DoorNodeWork:
@@ -174,13 +174,6 @@ def _row(name: str, score: DoorScore, kinds: dict[str, DoorScore], cpu_ms: list[
             f'{cells} | {found:>17s} {score.false_doors:5d}')
 
 
-def _sum_scores(scores: list[DoorScore]) -> DoorScore:
-    return DoorScore(frames=sum(x.frames for x in scores), in_view=sum(x.in_view for x in scores),
-                     in_hypotheses=sum(x.in_hypotheses for x in scores),
-                     verified=sum(x.verified for x in scores), detections=sum(x.detections for x in scores),
-                     false_doors=sum(x.false_doors for x in scores))
-
-
 def _value(text: str):
     """An option value from the command line: a number, a boolean, a tuple of numbers or the text."""
     import ast
@@ -237,8 +230,8 @@ def main(argv: list[str] | None = None) -> int:
         benches.append(b)
         print(_row(bag.name, b.score, b.kinds, b.cpu_ms, b.wall_ms, b.stages)
               + '  ' + ' '.join(f'{k} {v:.1f}' for k, v in stage_medians(b.stages).items()))
-    s = _sum_scores([b.score for b in benches])
-    kinds = {k: _sum_scores([b.kinds[k] for b in benches]) for k in KINDS}
+    s = pool([b.score for b in benches])
+    kinds = {k: pool([b.kinds[k] for b in benches]) for k in KINDS}
     every = lambda name: [x for b in benches for x in getattr(b, name)]   # noqa: E731
     print(_row('Sigma (all captures)', s, kinds, every('cpu_ms'), every('wall_ms'), every('stages')))
     print('stage medians over all captures (wall ms): '

@@ -108,6 +108,14 @@ def total(scores: Iterable[FrameDoorScore]) -> DoorScore:
                      false_doors=sum(s.false_doors for s in scores))
 
 
+def pool(scores: Iterable[DoorScore]) -> DoorScore:
+    """Totals of several cases' totals."""
+    scores = list(scores)
+    return DoorScore(frames=sum(s.frames for s in scores), in_view=sum(s.in_view for s in scores),
+                     in_hypotheses=sum(s.in_hypotheses for s in scores), verified=sum(s.verified for s in scores),
+                     detections=sum(s.detections for s in scores), false_doors=sum(s.false_doors for s in scores))
+
+
 def marker_poses(msg: Any) -> list[np.ndarray]:
     """4x4 poses of the CUBE markers of a MarkerArray (rclpy or rosbags), after any DELETEALL."""
     poses: list[np.ndarray] = []

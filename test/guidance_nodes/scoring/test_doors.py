@@ -105,3 +105,12 @@ def test_confirmation_delay_counts_captures_from_first_in_view_to_first_found():
     far = [[], [], [pose(4.0 - 0.7 + 0.5, 1.2, 90)], [], []]           # 0.5 m off: not found
     (never,) = confirmation_delays(stamps, truth, far)
     assert never.first_found is None and never.captures is None
+
+
+def test_pooled_totals_add_every_count_and_keep_the_ratios_of_the_sums():
+    from guidance_nodes.scoring.doors import DoorScore, pool
+    a, b = DoorScore(10, 20, 14, 12, 13, 1), DoorScore(5, 10, 2, 1, 1, 0)
+    pooled = pool([a, b])
+    assert pooled == DoorScore(15, 30, 16, 13, 14, 1)
+    assert pooled.hd == 16 / 30 and pooled.dd == 13 / 16
+    assert pool([]).frames == 0 and math.isnan(pool([]).hd)
