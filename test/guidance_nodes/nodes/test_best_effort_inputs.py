@@ -7,6 +7,8 @@ every capture is answered, with the same masks, and /diagnostics says which publ
 """
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 import pytest
 from rclpy.qos import qos_profile_sensor_data
@@ -26,8 +28,23 @@ def _masks(feeder: NodeFeeder, key: str, stamps: list[int]) -> dict[int, np.ndar
             if stamp_to_ns(m.header.stamp) in stamps}
 
 
-def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
-    """The masks answered to captures[1:] published with qos, and the last /diagnostics values."""
+def _publishers(said: str) -> str:
+    """'1 reliable, 1 best-effort' of 'best-effort subscription; publishers: 1 reliable, 1 best-effort'."""
+    head, _sep, listed = said.partition('publishers: ')
+    return listed if head == 'best-effort subscription; ' else ''
+
+
+def only_reliable(said: str) -> bool:
+    return 'reliable' in _publishers(said) and 'best-effort' not in _publishers(said)
+
+
+def one_best_effort(said: str) -> bool:
+    return '1 best-effort' in _publishers(said)
+
+
+def _feed(qos, captures, reports: Callable[[str], bool]) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
+    """The masks answered to captures[1:] published with qos, and the last /diagnostics values once both
+    nodes' inputs report publishers as `reports` accepts."""
     inputs = {'depth': (Image, topics.DEPTH_IMAGE, qos), 'fisheye': (Image, topics.FISHEYE_IMAGE, qos)}
     feeder = NodeFeeder({'floor_plane': [], 'floor_expansion': []}, rig_file=BAG / 'rig.yaml', inputs=inputs,
                         outputs=OUTPUTS)
@@ -42,7 +59,7 @@ def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
 
         def reported() -> bool:
             values = feeder.last_diagnostics()
-            return all('publishers: 1' in values.get(status, {}).get(f'input {topic}', '')
+            return all(reports(values.get(status, {}).get(f'input {topic}', ''))
                        for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
                                              ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)))
         assert feeder.spin_until(reported, 15.0), feeder.last_diagnostics()
@@ -55,7 +72,7 @@ def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
 def test_best_effort_depth_and_fisheye_publishers_are_answered_as_reliable_ones_are():
     captures = bag_captures(raw_fisheye=True)
     assert len(captures) >= 6
-    best_effort, diag = _feed(qos_profile_sensor_data, captures)
+    best_effort, diag = _feed(qos_profile_sensor_data, captures, one_best_effort)
     stamps = [c.stamp_ns for c in captures[1:]]
     for key in OUTPUTS:   # every capture answered once per output
         assert sorted(best_effort[key]) == stamps, key
@@ -63,11 +80,12 @@ def test_best_effort_depth_and_fisheye_publishers_are_answered_as_reliable_ones_
     # process that was killed, not stopped, has not expired yet: its lease runs 20 s).
     for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
                           ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)):
-        said = diag[status][f'input {topic}']
-        assert said.startswith('best-effort subscription; publishers: ') and '1 best-effort' in said, said
+        assert one_best_effort(diag[status][f'input {topic}']), diag[status]
     assert sum(int(m.any()) for m in best_effort['expanded'].values()) == len(stamps)   # floor in each
-    reliable, diag = _feed(RELIABLE, captures)
-    assert '1 reliable' in diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}']
+    # Reliable: this feeder's publisher, and any reliable one an earlier test's killed process left in
+    # discovery for its 20 s lease ('publishers: 2 reliable' in one full-suite run): no best-effort one.
+    reliable, diag = _feed(RELIABLE, captures, only_reliable)
+    assert only_reliable(diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}'])
     for key in OUTPUTS:   # the same answers, whichever QoS the frames came with
         for stamp in stamps:
             np.testing.assert_array_equal(best_effort[key][stamp], reliable[key][stamp], err_msg=f'{key} {stamp}')
