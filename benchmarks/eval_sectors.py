@@ -24,7 +24,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bench_doors import nearest_item  # noqa: E402
+from guidance_nodes.scoring.door_captures import nearest_item  # noqa: E402
 
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.bag_reading import messages  # noqa: E402
