@@ -11,8 +11,8 @@ repository, is skipped where that folder is absent):
   cases (stairs down, a kerb, a dock) no sector free over the drop;
 - pooled, what README.md claims and the open issues' targets, whichever is higher (less the
   margin for the README's figure): floor mean P, mean R and lowest case P over the floor cases,
-  the sector share over the README's 12 cases (not the calibration input), the doors found over
-  all cases.
+  the sector share over the README's 12 cases (not the calibration input, the drops or issue 12's
+  door6..door10), the doors found over all cases and over the door cases door1..door10 (issue 12).
 When the README's figures or a target are raised, raise them here in the same commit.
 
 Margins: the critical path (floor, free space, sectors) is deterministic in lockstep (recordings
@@ -39,6 +39,7 @@ from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
 from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, recorded_door_table
 from guidance_nodes.sim.bag_writer import rendered_extrinsics
+from guidance_nodes.sim.door_cases import door_cases
 from msg_adapters import stamp_to_ns
 
 BAGS = sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
@@ -67,14 +68,22 @@ MEASURED = {
     'drop2_stairs_down': Measured(0.9971, 0.9416, 47, 0.865, 0, 0),
     'drop3_kerb': Measured(0.9932, 0.9536, 37, 0.795, 0, 0),
     'clutter_office_unpaired': Measured(0.9747, 0.9187, 49, 0.598, 0, 0),
-    'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 0, 30),
-    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 7, 20),
-    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 0, 39),
-    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 3, 39),
-    'door5_bright_artificial': Measured(0.9960, 0.9340, 44, 0.656, 0, 30),
-    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 2, 9),
+    # Doors: issue 12's detector (wall_foot, One-line) with the tracker, measured on doors12 merged with
+    # citizen17 (2026-12-21, /work/rec/wt-doors12-merged); main's detector found 0/7/0/3/0 in door1..5.
+    'door1_corridor_natural': Measured(0.9797, 0.9643, 45, 0.813, 10, 30),
+    'door2_office_natural': Measured(0.9642, 0.9560, 42, 0.627, 17, 20),
+    'door3_hall_artificial': Measured(0.9869, 0.9393, 47, 0.641, 15, 39),
+    'door4_dim_artificial': Measured(0.9836, 0.9376, 42, 0.825, 16, 39),
+    'door5_bright_artificial': Measured(0.9960, 0.9340, 44, 0.656, 6, 30),
+    # issue 12's doors people meet (sim/door_cases.py), outside the README's 12 pooled cases
+    'door6_double_lobby': Measured(0.9900, 0.8883, 33, 0.755, 0, 30),
+    'door7_people_chairs': Measured(0.9598, 0.9478, 38, 0.424, 4, 28),
+    'door8_architraves': Measured(0.9960, 0.9709, 49, 0.906, 9, 30),
+    'door9_corners': Measured(0.9980, 0.9686, 48, 0.897, 18, 28),
+    'door10_near_far': Measured(0.9928, 0.9385, 47, 0.872, 11, 35),
+    'indoor1_natural': Measured(0.9908, 0.9761, 46, 0.817, 5, 9),
     'indoor2_natural_bright': Measured(0.9938, 0.9519, 48, 0.876, 0, 0),
-    'indoor3_artificial': Measured(0.9978, 0.9608, 45, 0.587, 2, 19),
+    'indoor3_artificial': Measured(0.9978, 0.9608, 45, 0.587, 9, 19),
     'indoor4_dim': Measured(0.9819, 0.9789, 47, 0.837, 0, 8),
     'outdoor1_similar_colours': Measured(0.9798, 0.9102, 44, 0.563, 0, 0),
     'outdoor2_irregular': Measured(0.9970, 0.9705, 50, 0.891, 0, 0),
@@ -86,6 +95,10 @@ TARGET_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_R, TARGET_FLOOR_LOWEST_P = 0.99, 0.95, 0.
 TARGET_SECTOR_SHARE = 0.90
 P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN = 0.005, 0.01, 0.01
 DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
+NEW_DOOR_CASES = frozenset(c.name for c in door_cases())
+# issue 12's targets over the door cases, not met yet (34.3 % pooled, lowest case door6 0 %): the door
+# figures are asserted where they stand (MEASURED), and the pooled door-case figure with them.
+TARGET_DOORS_POOLED, TARGET_DOORS_CASE = 0.80, 0.60
 
 
 def is_calibration_input(bag: Path) -> bool:
@@ -101,6 +114,17 @@ def is_drop_case(bag: Path) -> bool:
     """A case where the floor drops away ahead (sim.drop_cases): asserted per case, outside the README's pooled
     figures (its 12 cases)."""
     return bag.name.startswith('drop')
+
+
+def is_new_door_case(bag: Path) -> bool:
+    """One of issue 12's door cases (sim.door_cases: door6..door10): asserted per case and with the door
+    cases, outside the README's pooled floor and sector figures (its 12 cases)."""
+    return bag.name in NEW_DOOR_CASES
+
+
+def is_door_case(bag: Path) -> bool:
+    """A door case of the paper's Table III and issue 12 (door1..door10)."""
+    return bag.name.startswith('door')
 
 
 def is_floor_case(bag: Path) -> bool:
@@ -184,7 +208,7 @@ def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
 
 
 def test_spoken_sector_bins_over_all_cases(replayed):
-    cases = [b for b in BAGS if not is_calibration_input(b) and not is_drop_case(b)]
+    cases = [b for b in BAGS if not is_calibration_input(b) and not is_drop_case(b) and not is_new_door_case(b)]
     assert len(cases) == 12                              # README: 549 of 600
     evaluations = [_evaluation(replayed, b) for b in cases]
     matches, total = sum(ev.sector_matches for ev in evaluations), sum(ev.sector_total for ev in evaluations)
@@ -220,6 +244,20 @@ def test_doors_found_over_all_cases(replayed):
     assert found >= door_floor(sum(m.doors_found for m in MEASURED.values()), DOOR_MARGIN_POOLED), \
         {b.name: (d.verified, d.in_view) for b, d in zip(BAGS, doors)}
 
+
+
+def test_doors_found_over_the_door_cases(replayed):
+    """Issue 12's pooled figure over door1..door10 (a door counts per capture, as the scorer does), with
+    no false door: asserted at today's figure less the pooled margin (the targets, 80 % pooled and
+    60 % per case, are not met: TARGET_DOORS_*)."""
+    cases = [b for b in BAGS if is_door_case(b)]
+    assert len(cases) == 10
+    doors = {b.name: _evaluation(replayed, b).doors for b in cases}
+    table = {n: (d.verified, d.in_view, d.false_doors) for n, d in doors.items()}
+    assert sum(d.false_doors for d in doors.values()) == 0, table
+    assert sum(d.in_view for d in doors.values()) == sum(MEASURED[b.name].doors_in_view for b in cases) == 309
+    assert sum(d.verified for d in doors.values()) >= door_floor(
+        sum(MEASURED[b.name].doors_found for b in cases), DOOR_MARGIN_POOLED), table
 
 DOOR_BAGS = [b for b in BAGS if MEASURED[b.name].doors_in_view]
 

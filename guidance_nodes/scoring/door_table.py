@@ -20,13 +20,13 @@ from typing import Sequence
 
 import numpy as np
 
-from guidance_nodes.doors.detector import DoorDetector, DoorResult
+from guidance_nodes.doors.detector import ONE_LINE, TWO_LINE, DoorDetector, DoorResult
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.rig import Rig
 from guidance_nodes.scoring.door_captures import Capture, bag_rig, read_captures
 from guidance_nodes.scoring.doors import DoorScore, FrameDoorScore, score_frame, total
 
-HYPOTHESIS_KINDS = ('two-line', 'one-line')   # the paper's Table III columns
+HYPOTHESIS_KINDS = (TWO_LINE, ONE_LINE)   # the paper's Table III columns ('two-line', 'one-line')
 NODE_IMAGE_REDUCTION = 2                      # door_detection's image_reduction default
 
 

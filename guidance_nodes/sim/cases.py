@@ -17,6 +17,7 @@ import numpy as np
 
 from guidance_nodes.sim import drop_cases
 from guidance_nodes.sim import palette as P
+from guidance_nodes.sim.door_cases import door_cases
 from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
 from guidance_nodes.sim.room_parts import add_chair, add_person, add_table
@@ -505,6 +506,8 @@ CASES: dict[str, Case] = {c.name: c for c in (
     Case('drop3_kerb', 'a drop: a 0.15 m kerb to a road of the same paving, met 30 deg off its normal',
          seed=503, build=drop_cases.kerb),
 )}
+
+CASES.update({c.name: c for c in door_cases()})   # issue 12's door cases (door_cases.py)
 
 
 def get_case(name: str) -> Case:

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene, doors_scene,
-                         render, save_picture, turned)
+                         framed_door, render, save_picture, turned)
 from guidance_nodes import paths
-from guidance_nodes.doors.detector import DoorDetector
+from guidance_nodes.doors.detector import ONE_LINE, DoorDetector
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.doors.vertical_view import ViewSpec, build_view, view_transform
 from guidance_nodes.failure import Reason
@@ -60,8 +60,9 @@ def test_distractors_give_no_door(pictures):
     result = DoorDetector().detect(img, mask, PLANE, RIG)
     save_picture(pictures, 'distractors', result)
     assert result.doors == [], [(d.centre_xyz, d.width_m, d.height_m) for d in result.doors]
-    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them
-    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2 and h.centre_xy[0] < 2.7]
+    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them (on
+    # the wardrobe's front or on the wall behind it)
+    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2 and h.centre_xy[0] < 3.1]
     assert wardrobe and not any(h.on_wall for h in wardrobe)
 
 
@@ -108,6 +109,53 @@ def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
     save_picture(pictures, f'mask_{change}', result)
     for d in result.doors:
         assert min(math.dist(d.centre_xyz[:2], xy) for xy, _ in truth) < 0.3, d
+
+
+def _floor_short_of_the_walls(mask: np.ndarray, short_m: float) -> np.ndarray:
+    """The mask without the floor within short_m of the front wall (x = 3) and the left wall (y = 2.5)."""
+    model = fisheye_model(RIG.fisheye)
+    rays, _valid = model.pixel_rays()
+    T = view_transform(PLANE, RIG.T_fisheye_depth)
+    d = rays.reshape(-1, 3) @ T[:3, :3].T
+    with np.errstate(divide='ignore', invalid='ignore'):
+        t = -T[2, 3] / d[:, 2]
+    x, y = T[0, 3] + t * d[:, 0], T[1, 3] + t * d[:, 1]
+    near_wall = ((x > 3.0 - short_m) | (y > 2.5 - short_m)).reshape(mask.shape)
+    return np.where(near_wall, 0, mask).astype(np.uint8)
+
+
+@pytest.mark.parametrize('short_m', [0.4, 1.2])
+def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(doors_render, short_m, pictures):
+    """The expanded floor stops 0.4 m or 1.2 m short of the walls: the wall's foot comes from the
+    image (the floor's colour up to the junction), and both doors are found where they are; with
+    the boundary of the mask alone (wall_foot off) neither is."""
+    img, mask, truth = doors_render
+    short = _floor_short_of_the_walls(mask, short_m)
+    result = DoorDetector().detect(img, short, PLANE, RIG)
+    save_picture(pictures, f'floor_short_{short_m}', result)
+    assert len(result.doors) == 2, [d.centre_xyz for d in result.doors]
+    for xy, yaw in truth:
+        assert any(math.dist(d.centre_xyz[:2], xy) < 0.15 and _yaw_error_deg(d.yaw_rad, yaw) < 5
+                   for d in result.doors), (xy, [d.centre_xyz for d in result.doors])
+    mask_only = with_values(DoorOptions(), {'wall_foot.enabled': False, 'wall_foot.fit_walls': False})
+    assert DoorDetector(options=mask_only).detect(img, short, PLANE, RIG).doors == []
+
+
+def test_a_door_against_a_corner_with_its_other_jamb_hidden_is_found_by_one_line(pictures):
+    """A door in the front wall with its left jamb 10 cm from the room's corner and its right jamb
+    behind a person-sized box: no pair of jambs, but the One-line hypothesis at the corner is a door."""
+    s = Scene(walls=[((3.0, 1.0), (3.0, -5.0)), ((-1.0, 1.0), (3.0, 1.0)), ((3.0, -2.5), (-1.0, -2.5))])
+    framed_door(s, (3.0, 0.9), (3.0, 0.0))
+    s.boxes.append(([(2.4, -0.25), (2.7, -0.25), (2.7, 0.05), (2.4, 0.05)], 1.8, (40, 40, 160)))
+    img, mask = render(s, RIG, PLANE, seed=4)
+    result = DoorDetector().detect(img, mask, PLANE, RIG)
+    save_picture(pictures, 'corner_one_line', result)
+    [door] = result.doors
+    assert door.hypothesis == ONE_LINE and math.dist(door.centre_xyz[:2], (3.06, 0.45)) < 0.1
+    assert _yaw_error_deg(door.yaw_rad, 0.0) < 5 and door.height_m == pytest.approx(2.05, abs=0.1)
+    assert any(h.corner for h in result.one_line_checked)
+    no_one_line = with_values(DoorOptions(), {'one_line.enabled': False})
+    assert DoorDetector(options=no_one_line).detect(img, mask, PLANE, RIG).doors == []
 
 
 def test_a_leaky_floor_mask_gives_no_door(doors_render):
@@ -224,9 +272,12 @@ def test_bundled_door_bags_have_no_false_door():
     import sys
     sys.path.insert(0, str(paths.source_root() / 'benchmarks'))
     from bench_doors import bench_bag   # the benchmark's own reading and scoring
-    # Measured 2026-12-21 (README: Hd 42.4 %, Dd 76.1 %): doors found (verified) per bag, of those in view.
-    measured = {'door1_corridor_natural': (12, 30), 'door2_office_natural': (10, 20), 'door3_hall_artificial': (14, 39),
-                'door4_dim_artificial': (11, 39), 'door5_bright_artificial': (4, 30)}
+    # Measured 2026-12-21 on doors12 (issue 12: wall_foot, One-line; both kinds pooled over door1..door10:
+    # Hd 67.6 % = 209 / 309, Dd 52.2 % = 109 / 209): doors found (verified) per bag, of those in view.
+    measured = {'door1_corridor_natural': (14, 30), 'door2_office_natural': (19, 20), 'door3_hall_artificial': (15, 39),
+                'door4_dim_artificial': (12, 39), 'door5_bright_artificial': (5, 30), 'door6_double_lobby': (0, 30),
+                'door7_people_chairs': (4, 28), 'door8_architraves': (10, 30), 'door9_corners': (16, 28),
+                'door10_near_far': (14, 35)}
     assert [b.name for b in _door_bags()] == sorted(measured)
     in_view = in_hypotheses = verified = 0
     for bag in _door_bags():
@@ -236,7 +287,7 @@ def test_bundled_door_bags_have_no_false_door():
         assert score.in_view == seen and score.verified >= found, (bag.name, score)
         in_view, in_hypotheses, verified = in_view + score.in_view, in_hypotheses + score.in_hypotheses, \
             verified + score.verified
-    assert in_hypotheses / in_view >= 0.424 - 0.005 and verified / in_hypotheses >= 0.761 - 0.005, \
+    assert in_hypotheses / in_view >= 0.676 - 0.005 and verified / in_hypotheses >= 0.522 - 0.005, \
         (in_view, in_hypotheses, verified)
 
 
@@ -274,3 +325,50 @@ def test_real_corridor_jambs_are_vertical_lines(pictures):
     result = DoorDetector().detect(img, np.where(flood, 255, 0).astype(np.uint8), plane, rig)
     save_picture(pictures, 'corridor_flooded', result)
     assert result.doors == []
+
+
+# The corridor's doors in the vertical view of the plane below (columns of their jambs, looked at):
+# the brown door on the left, the green door at the back of the alcove, the grey door with the
+# vent, the tall brown door on the right.
+CORRIDOR_DOORS_COLS = {'brown left': (153, 240), 'green (alcove)': (341, 400), 'grey, vent': (453, 525),
+                       'brown right': (537, 582)}
+CORRIDOR_HEIGHT_M = 0.77     # the camera above the floor (the green door is 2.05 m tall by the cross ratio)
+
+
+def _corridor_rig_and_plane():
+    """The OCam fisheye with a virtual depth camera pitched 50 deg down (the seed's source, as in
+    test_expander), and the floor 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5 deg."""
+    from guidance_nodes.geometry.floor_frame import invert_transform
+    from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig
+    depth = DepthIntrinsics('camera_depth_optical_frame', 640, 480, 570.3, 570.3, 319.5, 239.5, 0.001, 0.5, 4.0)
+    fisheye = FisheyeIntrinsics('fisheye_optical_frame', 1600, 1600, 185.0, 'ocam',
+                                ocam_file=CORRIDOR / 'calib_results_0.txt')
+    a = math.radians(50.0)
+    R = np.array([[1, 0, 0], [0, math.cos(a), math.sin(a)], [0, -math.sin(a), math.cos(a)]])
+    rig = Rig(depth=depth, fisheye=fisheye, R=R, t=np.zeros(3))
+    p, r = math.radians(4.0), math.radians(-0.5)
+    Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
+    plane_fisheye = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=CORRIDOR_HEIGHT_M)
+    return rig, plane_fisheye.transformed(invert_transform(rig.T_fisheye_depth))
+
+
+@pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
+def test_real_corridor_with_its_expanded_floor_has_no_false_door(pictures):
+    """The real corridor through the floor stage (plane and a virtual depth seed, as a mount would
+    give) and the door detector: the jambs of the four near doors are vertical lines, and every door
+    it reports is one of them (none is: see DESIGN.md's door section for where it fails)."""
+    from guidance_nodes.floor_expansion.expander import FloorExpander
+    rig, plane = _corridor_rig_and_plane()
+    img = cv2.imread(str(CORRIDOR / 'img0.jpg'))
+    floor = FloorExpander(rig).expand(img, plane, np.ones((480, 640), bool))
+    assert not floor.reason
+    result = DoorDetector().detect(img, floor.mask.view(np.uint8) * np.uint8(255), plane, rig)
+    save_picture(pictures, 'corridor_komatsu', result)
+    assert result.failure is None
+    cols = [line.col for line in result.lines]
+    jambs = [c for span in CORRIDOR_DOORS_COLS.values() for c in span]
+    near = [j for j in jambs if min(abs(c - j) for c in cols) <= 4]
+    assert len(near) >= 7, (cols, jambs)
+    for door in result.doors:       # a door found must be one of the four
+        col = door.columns[0] + door.columns[1]
+        assert any(2 * lo - 8 <= col <= 2 * hi + 8 for lo, hi in CORRIDOR_DOORS_COLS.values()), door
