@@ -18,8 +18,8 @@ import numpy as np
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
-from guidance_nodes.sim.scene import (Box, DarkRegion, Light, Lighting, Material, Scene, add_chair,
-                                      add_person, wall_point)
+from guidance_nodes.sim.room_parts import add_chair, add_person, wall_point
+from guidance_nodes.sim.scene import Box, DarkRegion, Light, Lighting, Material, Scene
 
 # Materials of these cases only (palette.py holds the shared ones).
 DOOR_BEIGE = Material('door_beige', srgb(200, 184, 156), 'paint', contrast=0.03, specular=0.15)  # dE ~10 on beige
