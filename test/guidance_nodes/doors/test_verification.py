@@ -98,6 +98,28 @@ def test_top_edge_below_a_door_height():
     assert v.height_m < O.door_height_min_m
 
 
+
+def test_top_edge_above_a_door_height():
+    """A door-coloured region 2.4 m tall (a wall patch up to a bulkhead): its top edge is too high."""
+    v = _verify(Wall(top_m=2.4))
+    assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
+    assert v.height_m > O.door_height_max_m
+
+
+def test_a_step_weaker_than_min_top_step_is_no_top_edge():
+    """The wall above the door differs from its top by dE 6.5 (< min_top_step 7): no top edge,
+    although the step is sharp, at a door's height, and enough for the wall-above check."""
+    v = _verify(Wall().paint((51.5, 10.0, 30.0), TOP_M + 0.01, 2.6, 0.0, WIDTH_M))
+    assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and math.isnan(v.height_m)
+
+
+def test_the_image_border_above_is_no_top_edge():
+    """Above 2.4 m the wall is outside the fisheye (black there): that far stronger step is no top
+    edge, the door's own at 2.05 m is."""
+    everywhere = (-O.margin_m, WIDTH_M + O.margin_m)
+    v = _verify(Wall().paint((0.0, 0.0, 0.0), 2.41, 2.6, *everywhere).hide(2.41, 2.6, *everywhere))
+    assert v.ok and 2.0 <= v.height_m <= 2.2
+
 def test_top_edge_must_be_sharp():
     """The door's colour fades into the wall's over 0.3 m (shading): the bands step at a door's
     height, but no pair of rows two apart does."""
@@ -127,6 +149,13 @@ def test_the_wall_beside_must_run_on_past_the_top_edge():
     """A two-tone wall changing colour at 2.05 m on both sides: a stretch between two doors."""
     _refused_by(Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M + 0.3), Check.WALL_ENDS_AT_TOP)
 
+
+
+def test_a_side_not_seen_past_the_top_edge_does_not_run_on():
+    """The same two-tone wall with the left side outside the fisheye above 2 m: the right side
+    ends at the top edge and the left says nothing, so nothing is seen running on."""
+    wall = Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M + 0.3).hide(2.0, 2.6, -0.3, -0.01)
+    _refused_by(wall, Check.WALL_ENDS_AT_TOP)
 
 def test_no_wall_seen_beside_the_jambs():
     """The wall beside both jambs is outside the fisheye below 1.5 m (seen only near the top)."""
@@ -159,6 +188,13 @@ def test_floor_wall_junction_must_show():
     """The floor in front of the wall has the wall's colour (the line is not the floor-wall junction)."""
     _refused_by(Wall(floor=WALL), Check.NO_JUNCTION)
 
+
+
+def test_floor_wall_junction_must_show_on_both_sides():
+    """Only in front of the right side has the floor the wall's colour (the mask ends short there)."""
+    wall = Wall()
+    wall.floor[:, wall.s >= WIDTH_M + O.margin_gap_m] = WALL
+    _refused_by(wall, Check.NO_JUNCTION)
 
 def test_no_colour_jump_inside_a_panel():
     """A panel with another colour below 0.3 m (a window's sill, a low cabinet): a jump of colour."""

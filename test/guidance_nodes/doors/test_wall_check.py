@@ -145,9 +145,13 @@ def test_a_closed_door_bottom_must_be_straight():
     _refused_by(Rejection.NOT_STRAIGHT, plan, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)], variant='inner')
 
 
-def test_a_jamb_that_is_the_edge_of_something_in_front_of_the_wall():
-    """A cabinet 0.5 m before the wall ends exactly on the left jamb's bearing: that 'jamb' is its
-    edge, hiding the wall behind it."""
+@pytest.mark.parametrize('side', ['left', 'right'])
+def test_a_jamb_that_is_the_edge_of_something_in_front_of_the_wall(side):
+    """A cabinet 0.5 m before the wall ends exactly on one jamb's bearing: that 'jamb' is its
+    edge, hiding the wall behind it (either jamb: each is checked)."""
     cabinet_m = 2.5 / math.cos(math.atan2(0.45, 3.0))
-    _refused_by(Rejection.OCCLUDING_JAMB, [wall(3.0), wall(2.5, 0.375, 1.5)],
-                [jamb(VIEW, LEFT, left_m=cabinet_m), jamb(VIEW, RIGHT)], variant='inner')
+    if side == 'left':
+        plan, lines = [wall(3.0), wall(2.5, 0.375, 1.5)], [jamb(VIEW, LEFT, left_m=cabinet_m), jamb(VIEW, RIGHT)]
+    else:
+        plan, lines = [wall(3.0), wall(2.5, -1.5, -0.375)], [jamb(VIEW, LEFT), jamb(VIEW, RIGHT, right_m=cabinet_m)]
+    _refused_by(Rejection.OCCLUDING_JAMB, plan, lines, variant='inner')

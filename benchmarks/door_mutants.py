@@ -1,0 +1,327 @@
+"""Mutation run of the door checks: does a door test fail when one check is removed?
+
+Each mutant below names a module of guidance_nodes/doors/, an exact snippet of it and the
+replacement that removes or disables ONE check of the door pipeline (a refusal made to pass, a
+threshold made vacuous). For each mutant the repository's tracked files are copied to a
+temporary folder (the worktree is never touched), the mutant is applied there and the door tests
+run from the copy; a mutant is killed when at least one test fails (or errors, or the run times
+out). The baseline (no mutant) runs first and must pass.
+
+    PYTHONPATH=$PWD /work/main/.venv/bin/python benchmarks/door_mutants.py           # every mutant
+    ... benchmarks/door_mutants.py --list                                            # the table
+    ... benchmarks/door_mutants.py --only verify.same_as_wall --only wall.in_front   # some of them
+
+A snippet found other than exactly once in its module is refused (the table no longer fits the
+code): the run stops before it starts. Prints one row per mutant (killed, by which tests) and
+which mutants each test kills.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = 'guidance_nodes/doors'
+# The door tests (unit tests of every stage, the detector on rendered rooms and the bundled door
+# bags, the door scoring); not the whole-graph tests.
+TEST_PATHS = ('test/guidance_nodes/doors', 'test/guidance_nodes/scoring/test_doors.py',
+              'test/guidance_nodes/scoring/test_door_table.py')
+TIMEOUT_S = 600.0
+
+
+@dataclass(frozen=True)
+class Mutant:
+    id: str
+    module: str        # file name under guidance_nodes/doors/
+    removes: str       # the check it removes, in words
+    old: str           # exact source snippet (found exactly once in the module)
+    new: str           # its replacement
+
+
+def _off(module: str, id_: str, removes: str, condition: str) -> Mutant:
+    """The mutant that makes the `if <condition>:` line (one refusal) never true."""
+    indent = condition[:len(condition) - len(condition.lstrip())]
+    return Mutant(id_, module, removes, f'{condition}:', f'{indent}if False:')
+
+
+V, H, W, T = 'verification.py', 'hypotheses.py', 'wall_check.py', 'tracker.py'
+MUTANTS: tuple[Mutant, ...] = (
+    # -- verification.py: the region between the jambs
+    _off(V, 'verify.too_oblique', 'TOO_OBLIQUE: door between the insets narrower than min_visible_width_m',
+         '    if width_m - inset_a - inset_b < o.min_visible_width_m'),
+    _off(V, 'verify.outside_fisheye', 'OUTSIDE_FISHEYE: door below door_height_min_m not all in the image (min_seen_share)',
+         '    if texture.seen[block(rows_between(z, 0.0, o.door_height_min_m), inside)].mean() < o.min_seen_share'),
+    # -- the top edge
+    Mutant('verify.top_height_min', V, 'TOP_EDGE_HEIGHT, lower bound: top edge below door_height_min_m',
+           '    if not o.door_height_min_m <= height <= o.door_height_max_m:',
+           '    if not height <= o.door_height_max_m:'),
+    Mutant('verify.top_height_max', V, 'TOP_EDGE_HEIGHT, upper bound: top edge above door_height_max_m',
+           '    if not o.door_height_min_m <= height <= o.door_height_max_m:',
+           '    if not o.door_height_min_m <= height:'),
+    Mutant('verify.min_top_step', V, 'min_top_step: any step of the row profile is a top edge',
+           "if step[k] >= o.min_top_step else float('nan')", "if step[k] >= 0.0 else float('nan')"),
+    Mutant('verify.top_not_at_border', V, 'top edge never against the image border (both bands seen)',
+           '    i = i[seen_bands[i - band + 1] & seen_bands[i + 1]]   # never an edge against the image border',
+           '    pass'),
+    _off(V, 'verify.top_sharp', 'TOP_EDGE_NOT_SHARP: sharp top edge (min_top_edge_share of the columns)',
+         '    if sharp < o.min_top_edge_share'),
+    Mutant('verify.top_step_share', V, 'top_edge_step_share: a column steps sharply with any step at all',
+           'return float((best >= o.top_edge_step_share * broad).mean())', 'return float((best >= 0.0).mean())'),
+    _off(V, 'verify.above_unseen', 'ABOVE_UNSEEN: wall above the top edge seen (min_above_seen_m)',
+         '    if above.sum() * o.texture_step_m < o.min_above_seen_m'),
+    _off(V, 'verify.change_at_top', 'NO_CHANGE_AT_TOP: wall above of another colour than the door top',
+         '    if above_contrast < o.above_contrast_share * o.min_wall_contrast'),
+    # -- the wall beside
+    _off(V, 'verify.wall_continues', 'WALL_ENDS_AT_TOP: wall beside runs on past the top edge',
+         '    if not _wall_continues_beside(texture, width_m, height_m, o)'),
+    Mutant('verify.wall_continues_unseen', V, 'WALL_ENDS_AT_TOP: a side not seen past the top edge counts as running on',
+           '        if lower is None or upper is None:\n            continue',
+           '        if lower is None or upper is None:\n            return True'),
+    _off(V, 'verify.same_as_wall', 'SAME_AS_WALL: door differs from the wall beside it (min_wall_contrast)',
+         '    if max(contrasts) < o.min_wall_contrast'),
+    _off(V, 'verify.continues_beside_jamb', 'CONTINUES_BESIDE_JAMB: jamb colour continuation (weaker side)',
+         '    if min(contrasts) < o.min_side_contrast_share * o.min_wall_contrast'),
+    Mutant('verify.min_side_seen', V, 'min_side_seen: a side mostly outside the fisheye is still compared',
+           '        if cols.sum() < o.min_side_columns or texture.seen[block(rows, cols)].mean() < o.min_side_seen:',
+           '        if cols.sum() < o.min_side_columns:'),
+    # -- the body
+    _off(V, 'verify.uniform', 'NOT_UNIFORM: uniform region, every row one colour (min_row_share)',
+         '    if uniform < o.min_row_share'),
+    Mutant('verify.uniform_worst_row', V, 'NOT_UNIFORM judged on the best row instead of the worst',
+           'axis=1).min() / spread_sq.shape[1])', 'axis=1).max() / spread_sq.shape[1])'),
+    _off(V, 'verify.to_floor', 'NOT_TO_FLOOR: region unlike the wall in min_distinct_rows of its rows',
+         '    if distinct_share < o.min_distinct_rows'),
+    _off(V, 'verify.junction', 'NO_JUNCTION: floor-wall junction at the wall line (min_junction_contrast)',
+         '    if junction < o.min_junction_contrast'),
+    Mutant('verify.junction_weaker_side', V, 'NO_JUNCTION judged on the stronger side instead of the weaker',
+           "    return min(steps) if steps else float('inf')", "    return max(steps) if steps else float('inf')"),
+    _off(V, 'verify.colour_jump', 'COLOUR_JUMP: colour jump at a sill inside a panel (max_body_step)',
+         "    if kind == 'panel' and jump > o.max_body_step"),
+    # -- hypotheses.py: which line pairs become hypotheses
+    Mutant('hyp.line_distance', H, 'max_distance_m: lines measured further away are not paired',
+           '    near = [line for line in lines if line.distance_m <= options.max_distance_m]',
+           '    near = list(lines)'),
+    Mutant('hyp.width_min', H, 'width_min_m: feet narrower than a door',
+           '    if not o.width_min_m <= width <= o.width_max_m:', '    if not width <= o.width_max_m:'),
+    Mutant('hyp.width_max', H, 'width_max_m: feet wider than a door',
+           '    if not o.width_min_m <= width <= o.width_max_m:', '    if not o.width_min_m <= width:'),
+    _off(H, 'hyp.feet_distance', 'max_distance_m: feet on the fitted wall further away',
+         '    if max(math.hypot(*(a - view.camera_xy)), math.hypot(*(b - view.camera_xy))) > o.max_distance_m'),
+    Mutant('hyp.fit_min_points', H, 'fit_min_points: a wall line through a handful of points',
+           '        if len(near) < min_points or len(near) < min_share * len(points):',
+           '        if len(near) < min_share * len(points):'),
+    Mutant('hyp.fit_min_share', H, 'fit_min_share: a wall line through a ragged boundary',
+           '        if len(near) < min_points or len(near) < min_share * len(points):',
+           '        if len(near) < min_points:'),
+    Mutant('hyp.occluding', H, 'OCCLUDING_JAMB: occluding line (either jamb the edge of something in front)',
+           '        if side:\n            refused = Rejection.OCCLUDING_JAMB',
+           '        if False:\n            refused = Rejection.OCCLUDING_JAMB'),
+    Mutant('hyp.occluding_right', H, 'OCCLUDING_JAMB for the right jamb (left only checked)',
+           "        side = occluding(view, boundary, left.col - window, *wall, o) and 'left' \\\n"
+           "            or occluding(view, boundary, right.col + window, *wall, o) and 'right'",
+           "        side = occluding(view, boundary, left.col - window, *wall, o) and 'left'"),
+    Mutant('hyp.occluding_left', H, 'OCCLUDING_JAMB for the left jamb (right only checked)',
+           "        side = occluding(view, boundary, left.col - window, *wall, o) and 'left' \\\n"
+           "            or occluding(view, boundary, right.col + window, *wall, o) and 'right'",
+           "        side = occluding(view, boundary, right.col + window, *wall, o) and 'right'"),
+    # -- wall_check.py: one margin's verdict
+    Mutant('wall.margin_seen', W, 'min_margin_seen: a margin mostly without boundary is judged',
+           '    if len(delta) < MIN_COLUMNS or _share(seen) < options.min_margin_seen:',
+           '    if len(delta) < MIN_COLUMNS:'),
+    Mutant('wall.margin_on_wall', W, 'min_margin_on_wall: share of a margin on the wall line',
+           '    if _share(on) >= options.min_margin_on_wall and \\', '    if _share(on) >= 0.0 and \\'),
+    Mutant('wall.margin_spread', W, 'min_margin_spread: on-wall points bunched at the jamb (a corner)',
+           '            spread >= options.min_margin_spread * (options.margin_m - options.margin_gap_m):',
+           '            spread >= 0.0:'),
+    _off(W, 'wall.margin_behind_verdict', 'min_margin_behind: a margin behind the line is BEHIND',
+         '    if _share(d > tol) >= options.min_margin_behind'),
+    # -- the pair's wall check
+    _off(W, 'wall.incidence', 'INCIDENCE: wall seen too obliquely (max_incidence_deg)',
+         '    if incidence > options.max_incidence_deg'),
+    _off(W, 'wall.along_error', 'ALONG_ERROR: position along the wall too uncertain (max_along_error_m)',
+         '    if along_error > options.max_along_error_m'),
+    _off(W, 'wall.margin_behind', 'MARGIN_BEHIND: a margin behind the wall line (wardrobe)',
+         '        if verdict is Margin.BEHIND'),
+    _off(W, 'wall.margin_off', 'MARGIN_OFF: a margin neither on, behind nor in front',
+         '        if verdict is Margin.MIXED'),
+    _off(W, 'wall.no_wall_beside', 'NO_WALL_BESIDE: no margin on the wall line',
+         '    if Margin.WALL not in verdicts'),
+    _off(W, 'wall.too_narrow', 'TOO_NARROW: fewer than MIN_COLUMNS view columns between the jambs',
+         '    if len(inside) < MIN_COLUMNS'),
+    _off(W, 'wall.inside_unseen', 'INSIDE_UNSEEN: boundary between the jambs seen (min_inside_seen)',
+         '    if _share(seen) < o.min_inside_seen'),
+    _off(W, 'wall.in_front', 'IN_FRONT: something in front of the wall between the jambs',
+         '    if in_front > o.max_inside_in_front'),
+    _off(W, 'wall.not_straight', "NOT_STRAIGHT: a closed door's bottom on the line (min_inside_on_wall)",
+         "    if variant == 'inner' and on_line < o.min_inside_on_wall"),
+    # -- tracker.py: the confirmation rule
+    Mutant('track.confirm_captures', T, 'confirm_captures: published from its first verification',
+           'len(track.hits_ns) >= self.options.confirm_captures:', 'len(track.hits_ns) >= 1:'),
+    Mutant('track.confirm_window', T, 'confirm_window_s: verifications any time apart confirm',
+           '        track.hits_ns = [s for s in track.hits_ns if s >= stamp_ns - window_ns] or track.hits_ns[-1:]',
+           '        track.hits_ns = list(track.hits_ns)'),
+    Mutant('track.publish_confirmed', T, 'only confirmed tracks are published',
+           '            if track.confirmed_ns is None:\n                continue',
+           '            if False:\n                continue'),
+    Mutant('track.hypotheses_confirm', T, 'hypotheses neither confirm nor keep a door (they count as verifications)',
+           'self._measure(track, predicted[track.track_id], door, stamp_ns, verified=False)',
+           'self._measure(track, predicted[track.track_id], door, stamp_ns, verified=True)'),
+)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    status: str              # 'passed', 'killed' or 'timeout'
+    failed: tuple[str, ...]  # the tests that failed or errored (file::test)
+    seconds: float
+
+
+def refused_mutants(root: Path, mutants: tuple[Mutant, ...]) -> list[str]:
+    """Why mutants do not fit the code (snippet found other than once, no change, duplicate id)."""
+    out, ids = [], set()
+    for m in mutants:
+        count = (root / PACKAGE / m.module).read_text().count(m.old)
+        if count != 1:
+            out.append(f'{m.id}: snippet found {count} times in {m.module}')
+        if m.old == m.new:
+            out.append(f'{m.id}: replacement equals the snippet')
+        if m.id in ids:
+            out.append(f'{m.id}: duplicate id')
+        ids.add(m.id)
+    return out
+
+
+def copy_tracked(root: Path, dest: Path) -> None:
+    """Copy the repository's tracked files (as they are in the worktree) to dest."""
+    listed = subprocess.run(['git', '-C', str(root), 'ls-files', '-z'], check=True, capture_output=True).stdout
+    for name in filter(None, listed.decode().split('\0')):
+        src = root / name
+        if not src.is_file():          # deleted in the worktree, or a submodule
+            continue
+        target = dest / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, target)
+
+
+def apply(mutant: Mutant, copy: Path) -> None:
+    """Write the mutant into the copy's module (a new file: the copy shares nothing with the worktree)."""
+    path = copy / PACKAGE / mutant.module
+    text = path.read_text()
+    if text.count(mutant.old) != 1:
+        raise SystemExit(f'{mutant.id}: snippet not found exactly once in {path}')
+    path.unlink()
+    path.write_text(text.replace(mutant.old, mutant.new))
+
+
+def _failed_tests(report: Path) -> tuple[str, ...]:
+    """file::test of every test case with a failure or an error in a JUnit XML report."""
+    if not report.exists():
+        return ()
+    out = []
+    for case in ET.parse(report).getroot().iter('testcase'):
+        if case.find('failure') is not None or case.find('error') is not None:
+            module = case.get('classname', '').split('.')[-1]
+            out.append(f"{module}::{case.get('name', '')}")
+    return tuple(dict.fromkeys(out))
+
+
+def run_tests(copy: Path, python: str, timeout_s: float) -> Outcome:
+    """The door tests run from the copy, with the copy first on the path; every failing test."""
+    report = copy / 'mutant_report.xml'
+    cmd = [python, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:randomly', '--no-header', '-rN',
+           f'--junitxml={report}', *TEST_PATHS]
+    env = dict(os.environ, PYTHONPATH=str(copy), PYTHONDONTWRITEBYTECODE='1')
+    t0 = time.monotonic()
+    proc = subprocess.Popen(cmd, cwd=copy, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    try:
+        output, _ = proc.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)     # pytest and whatever it started, nothing else
+        proc.communicate()
+        return Outcome('timeout', ('(timeout)',), time.monotonic() - t0)
+    seconds = time.monotonic() - t0
+    failed = _failed_tests(report)
+    if proc.returncode == 0:
+        return Outcome('passed', (), seconds)
+    if not failed:                              # collection or usage error: show why
+        failed = (f'(pytest exit {proc.returncode}: {output.decode(errors="replace").strip()[-300:]})',)
+    return Outcome('killed', failed, seconds)
+
+
+def run_one(root: Path, mutant: Mutant | None, python: str, timeout_s: float) -> Outcome:
+    """Copy, mutate (None: the baseline), test, remove the copy."""
+    with tempfile.TemporaryDirectory(prefix='door_mutant_') as tmp:
+        copy = Path(tmp) / 'repo'
+        copy_tracked(root, copy)
+        if mutant is not None:
+            apply(mutant, copy)
+        return run_tests(copy, python, timeout_s)
+
+
+def print_table(results: list[tuple[Mutant, Outcome]]) -> None:
+    print('\n| mutant | module | removes | killed | killed by |')
+    print('|---|---|---|---|---|')
+    for m, r in results:
+        killed = 'yes' if r.status != 'passed' else '**no**'
+        print(f"| {m.id} | {m.module} | {m.removes} | {killed} | {', '.join(r.failed) or '-'} |")
+    by_test: dict[str, list[str]] = {}
+    for m, r in results:
+        for test in r.failed:
+            by_test.setdefault(test, []).append(m.id)
+    print('\n| test | mutants it kills |')
+    print('|---|---|')
+    for test in sorted(by_test, key=lambda t: (-len(by_test[t]), t)):
+        print(f"| {test} | {len(by_test[test])}: {', '.join(by_test[test])} |")
+    killed = sum(r.status != 'passed' for _m, r in results)
+    survivors = [m.id for m, r in results if r.status == 'passed']
+    print(f'\n{len(results)} mutants, {killed} killed, {len(survivors)} survived'
+          + (f': {", ".join(survivors)}' if survivors else ''))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--list', action='store_true', help='list the mutants and exit')
+    parser.add_argument('--only', action='append', default=[], metavar='ID', help='run this mutant (repeatable)')
+    parser.add_argument('--timeout', type=float, default=TIMEOUT_S, help='seconds per test run')
+    parser.add_argument('--python', default=sys.executable, help='the interpreter that runs pytest')
+    args = parser.parse_args(argv)
+    refused = refused_mutants(ROOT, MUTANTS)
+    if refused:
+        print('refused mutants (the table no longer fits the code):\n  ' + '\n  '.join(refused), file=sys.stderr)
+        return 2
+    if args.list:
+        for m in MUTANTS:
+            print(f'{m.id:32s} {m.module:16s} {m.removes}')
+        return 0
+    unknown = set(args.only) - {m.id for m in MUTANTS}
+    if unknown:
+        print(f'unknown mutant ids: {", ".join(sorted(unknown))}', file=sys.stderr)
+        return 2
+    chosen = [m for m in MUTANTS if not args.only or m.id in args.only]
+    baseline = run_one(ROOT, None, args.python, args.timeout)
+    print(f'baseline: {baseline.status} in {baseline.seconds:.0f} s', flush=True)
+    if baseline.status != 'passed':
+        print('the door tests fail without a mutant: ' + ', '.join(baseline.failed), file=sys.stderr)
+        return 1
+    results = []
+    for k, m in enumerate(chosen, 1):
+        outcome = run_one(ROOT, m, args.python, args.timeout)
+        results.append((m, outcome))
+        print(f'[{k}/{len(chosen)}] {m.id}: {outcome.status} in {outcome.seconds:.0f} s'
+              f"{' by ' + ', '.join(outcome.failed) if outcome.failed else ''}", flush=True)
+    print_table(results)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
