@@ -58,7 +58,8 @@ MUTANTS: tuple[Mutant, ...] = (
     # -- verification.py: the region between the jambs
     _off(V, 'verify.too_oblique', 'TOO_OBLIQUE: door between the insets narrower than min_visible_width_m',
          '    if width_m - inset_a - inset_b < o.min_visible_width_m'),
-    _off(V, 'verify.outside_fisheye', 'OUTSIDE_FISHEYE: door below door_height_min_m not all in the image (min_seen_share)',
+    _off(V, 'verify.outside_fisheye', 'OUTSIDE_FISHEYE: door below door_height_min_m not all in the image '
+         '(min_seen_share)',
          '    if texture.seen[block(rows_between(z, 0.0, o.door_height_min_m), inside)].mean() < o.min_seen_share'),
     # -- the top edge
     Mutant('verify.top_height_min', V, 'TOP_EDGE_HEIGHT, lower bound: top edge below door_height_min_m',
@@ -83,7 +84,8 @@ MUTANTS: tuple[Mutant, ...] = (
     # -- the wall beside
     _off(V, 'verify.wall_continues', 'WALL_ENDS_AT_TOP: wall beside runs on past the top edge',
          '    if not _wall_continues_beside(texture, width_m, height_m, o)'),
-    Mutant('verify.wall_continues_unseen', V, 'WALL_ENDS_AT_TOP: a side not seen past the top edge counts as running on',
+    Mutant('verify.wall_continues_unseen', V, 'WALL_ENDS_AT_TOP: a side not seen past the top edge '
+           'counts as running on',
            '        if lower is None or upper is None:\n            continue',
            '        if lower is None or upper is None:\n            return True'),
     _off(V, 'verify.same_as_wall', 'SAME_AS_WALL: door differs from the wall beside it (min_wall_contrast)',
