@@ -20,6 +20,14 @@ class Reason(Enum):
     BAD_DEPTH = 'bad_depth'                   # a depth image of the wrong size or encoding
     TOO_LITTLE_DEPTH = 'too_little_depth'     # too few valid returns to find a floor
     BAD_MESSAGE = 'bad_message'               # a malformed message (MessageError)
+    BAD_CAMERA_INFO = 'bad_camera_info'       # camera_info that does not fit the rig (size, intrinsics, NaN)
+    STAMP_ZERO = 'stamp_zero'                 # a header stamp of 0: no time at all
+    STAMP_NEGATIVE = 'stamp_negative'         # a header stamp before 1970
+    STAMP_DUPLICATE = 'stamp_duplicate'       # the stamp of the stream's previous frame again
+    STAMP_OUT_OF_ORDER = 'stamp_out_of_order' # older than the stream's previous frame
+    STAMP_AHEAD = 'stamp_ahead'               # far ahead of the node's clock (a wrong clock, a bad header)
+    INPUT_LATE = 'input_late'                 # answered without an input that did not come in time
+    NO_IMAGE = 'no_image'                     # a capture whose fisheye image never came (or was refused)
     # floor plane
     NO_FLOOR_PLANE = 'no_floor_plane'         # no plane that is a floor (none found, or refused)
     FLOOR_HELD = 'floor_held'                 # the tracked plane held over a frame without a floor

@@ -234,10 +234,12 @@ def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
     return max(r for r in DECODE_FLAGS if width // r >= size[0] and height // r >= size[1])
 
 
-def picture_bgr(msg, size: tuple[int, int], reduction: int = 1) -> np.ndarray:
+def picture_bgr(msg, size: tuple[int, int], reduction: int = 1, *,
+                full_size: tuple[int, int] | None = None) -> np.ndarray:
     """The fisheye image at the picture's (width, height): a JPEG or PNG decoded reduced by
-    `reduction`, then resized (area) where it is still another size."""
-    bgr = colour_image_to_bgr(msg, reduction=reduction)
+    `reduction`, then resized (area) where it is still another size. With full_size (the rig's
+    width, height), an image of another size is refused (MessageError) before it is decoded."""
+    bgr = colour_image_to_bgr(msg, reduction=reduction, expected_size=full_size)
     if (bgr.shape[1], bgr.shape[0]) != size:
         bgr = cv2.resize(bgr, size, interpolation=cv2.INTER_AREA)
     return bgr

@@ -234,12 +234,14 @@ class CapturePairing(Generic[C]):
     every ready capture; a side branch (newest_only) answers only the newest ready one and skips
     the older ones: a late answer is of no use and catching up would keep it behind. At most
     max_rate_hz answers per second of stamp time are admitted (StampThrottle). After the wait a
-    settling input's unsettled match is taken. `clock` gives monotonic seconds (a fake one in tests).
+    settling input's unsettled match is taken. At most max_pending captures wait (None: no bound):
+    beyond that the oldest is dropped (`dropped_overflow`; a flood must not pile up captures).
+    `clock` gives monotonic seconds (a fake one in tests).
     """
 
     def __init__(self, inputs: Sequence[Input], *, tolerance_ns: int, input_wait_s: float,
                  needs: Needs | None = None, newest_only: bool = False, max_rate_hz: float = 0.0,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+                 max_pending: int | None = None, clock: Callable[[], float] = time.monotonic) -> None:
         names = [inp.name for inp in inputs]
         if len(set(names)) != len(names):
             raise ValueError(f'input names must differ, got {names}')
@@ -252,13 +254,14 @@ class CapturePairing(Generic[C]):
         self.caches = {inp.name: StampCache(tolerance_ns, inp.capacity) for inp in inputs}
         self.input_wait_s = float(input_wait_s)
         self.newest_only = newest_only
+        self.max_pending = max_pending
         self.throttle = StampThrottle(max_rate_hz)
         self._by_name = {inp.name: inp for inp in inputs}
         self._needs: Needs = needs or (lambda _capture, _matches: names)
         self._clock = clock
         self._pending: list[Pending[C]] = []
         self._counts = dict.fromkeys(('answered', 'answered_after_wait', 'skipped_behind',
-                                      'dropped_without_input'), 0)
+                                      'dropped_without_input', 'dropped_overflow'), 0)
 
     def __len__(self) -> int:
         """Captures pending."""
@@ -268,9 +271,24 @@ class CapturePairing(Generic[C]):
         """An input message of stream `name` (decoded as the node needs it)."""
         self.caches[name].put(stamp_ns, item)
 
-    def add(self, stamp_ns: int, capture: C) -> None:
-        """A capture to answer; it arrives now (pending in stamp order, equal stamps in arrival order)."""
+    def add(self, stamp_ns: int, capture: C) -> list[Pending[C]]:
+        """A capture to answer; it arrives now (pending in stamp order, equal stamps in arrival order).
+        Returns the pending captures dropped to keep at most max_pending (the oldest by arrival)."""
         bisect.insort(self._pending, Pending(int(stamp_ns), capture, self._clock()), key=lambda p: p.stamp_ns)
+        overflow: list[Pending[C]] = []
+        while self.max_pending is not None and len(self._pending) > self.max_pending:
+            oldest = min(range(len(self._pending)), key=lambda i: self._pending[i].arrived_s)
+            overflow.append(self._pending.pop(oldest))
+        self._counts['dropped_overflow'] += len(overflow)
+        return overflow
+
+    def discard(self, stamp_ns: int, capture: C) -> bool:
+        """Forget a pending capture (its node dropped it); False when it is not pending."""
+        for i, pending in enumerate(self._pending):
+            if pending.stamp_ns == stamp_ns and pending.capture is capture:
+                del self._pending[i]
+                return True
+        return False
 
     def poll(self) -> Poll[C]:
         """Take out of the pending captures those to answer, skip or drop now."""
@@ -299,7 +317,7 @@ class CapturePairing(Generic[C]):
 
     def counts(self) -> dict[str, int]:
         """For /diagnostics: captures answered (of them after a wait), skipped behind a newer one,
-        dropped for want of a required input, skipped by max_rate_hz, and pending now."""
+        dropped for want of a required input or over max_pending, skipped by max_rate_hz, and pending now."""
         return {**self._counts, 'skipped_by_max_rate': self.throttle.skipped, 'pending': len(self._pending)}
 
     def matches(self, stamp_ns: int, *, settled_only: bool = True) -> dict[str, Match | None]:

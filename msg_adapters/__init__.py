@@ -7,7 +7,7 @@ type store, ready for ``ROSBAGS.typestore.serialize_cdr``). Malformed messages r
 """
 from msg_adapters.camera_info import camera_info_from_rig
 from msg_adapters.compressed import (bgr_to_compressed, colour_image_to_bgr, compressed_format,
-                                     compressed_to_bgr)
+                                     compressed_to_bgr, declared_size)
 from msg_adapters.errors import MessageError
 from msg_adapters.factories import RCLPY, ROSBAGS, MessageTypes
 from msg_adapters.image import (ENCODINGS, array_to_image, depth_to_metres, image_to_array,
@@ -27,6 +27,7 @@ __all__ = [
     'stamp_to_ns', 'ns_to_stamp', 'make_header', 'header_to_ns',
     'ENCODINGS', 'image_to_array', 'array_to_image', 'depth_to_metres', 'image_to_bgr',
     'colour_image_to_bgr', 'compressed_to_bgr', 'bgr_to_compressed', 'compressed_format',
+    'declared_size',
     'points_to_cloud', 'cloud_to_points', 'cloud_field', 'cloud_records',
     'camera_info_from_rig',
     'matrix_to_transform', 'transform_to_matrix', 'matrix_to_pose', 'pose_to_matrix',

@@ -1,4 +1,10 @@
-"""sensor_msgs/CompressedImage (jpeg, png) <-> BGR arrays, and one reader for colour images."""
+"""sensor_msgs/CompressedImage (jpeg, png) <-> BGR arrays, and one reader for colour images.
+
+Given the size the image must have (`expected_size`, the rig's), the readers refuse an image of
+another size before decoding it: a 691-byte JPEG may declare 30000x30000 px, and decoding it
+would allocate gigabytes (issue 16). The size a JPEG or PNG declares is read from its header
+(`declared_size`) without decoding anything.
+"""
 from __future__ import annotations
 
 from typing import Any
@@ -24,31 +30,84 @@ def compressed_format(fmt: str) -> str:
     raise MessageError(f'unsupported compressed image format {fmt!r} (supported: jpeg, png)')
 
 
+_PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
+# JPEG frame headers (SOF0..SOF15 without DHT C4, JPG C8, DAC CC) carry the image's size.
+_JPEG_SOF = frozenset(range(0xC0, 0xD0)) - {0xC4, 0xC8, 0xCC}
+_JPEG_STANDALONE = frozenset({0x01, *range(0xD0, 0xD8)})   # markers without a length
+
+
+def _jpeg_size(data: bytes) -> tuple[int, int]:
+    """(width, height) from a JPEG's frame header (SOFn), walking its marker segments."""
+    i, n = 2, len(data)
+    while i + 3 < n:
+        if data[i] != 0xFF:
+            raise MessageError(f'JPEG data broken at byte {i} (no marker before the frame header)')
+        marker = data[i + 1]
+        if marker == 0xFF:            # fill byte
+            i += 1
+            continue
+        if marker in _JPEG_STANDALONE:
+            i += 2
+            continue
+        if marker in (0xD9, 0xDA):    # end of image, start of scan: no frame header came
+            break
+        length = int.from_bytes(data[i + 2:i + 4], 'big')
+        if marker in _JPEG_SOF:
+            if i + 9 > n or length < 8:
+                break
+            return int.from_bytes(data[i + 7:i + 9], 'big'), int.from_bytes(data[i + 5:i + 7], 'big')
+        i += 2 + length
+    raise MessageError('JPEG data has no frame header (no image size)')
+
+
+def declared_size(data: bytes | np.ndarray, fmt: str) -> tuple[int, int]:
+    """(width, height) a JPEG or PNG declares in its header, nothing decoded (MessageError if unreadable)."""
+    data = data if isinstance(data, bytes) else bytes(memoryview(np.ascontiguousarray(data)).cast('B'))
+    if fmt == 'png':
+        if data[:8] != _PNG_SIGNATURE or data[12:16] != b'IHDR' or len(data) < 24:
+            raise MessageError('PNG data has no IHDR header (no image size)')
+        return int.from_bytes(data[16:20], 'big'), int.from_bytes(data[20:24], 'big')
+    if data[:2] != b'\xff\xd8':
+        raise MessageError('JPEG data does not start with a JPEG marker (FF D8)')
+    return _jpeg_size(data)
+
+
+def _check_size(width: int, height: int, expected_size: tuple[int, int] | None, what: str) -> None:
+    if expected_size is not None and (int(width), int(height)) != tuple(expected_size):
+        raise MessageError(f'{what} is {width}x{height} px, the rig says {expected_size[0]}x{expected_size[1]}: '
+                           f'not decoded')
+
+
 # libjpeg scales while it decodes (its IDCT drops the high frequencies): a JPEG decoded at 1/2
 # takes 60 % of the time of a full decode and needs no resize (OpenCV resizes other formats).
 DECODE_FLAGS = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4,
                 8: cv2.IMREAD_REDUCED_COLOR_8}
 
 
-def compressed_to_bgr(msg: Any, *, reduction: int = 1) -> np.ndarray:
-    """uint8 (H, W, 3) BGR of a jpeg or png CompressedImage, decoded at 1/reduction (1, 2, 4, 8) size."""
+def compressed_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int] | None = None) -> np.ndarray:
+    """uint8 (H, W, 3) BGR of a jpeg or png CompressedImage, decoded at 1/reduction (1, 2, 4, 8) size;
+    with expected_size (width, height), one whose header declares another size is not decoded."""
     fmt = compressed_format(msg.format)
     if reduction not in DECODE_FLAGS:
         raise MessageError(f'reduction must be one of {", ".join(map(str, DECODE_FLAGS))}, got {reduction}')
     data = as_bytes(msg.data)
     if data.size == 0:
         raise MessageError(f'compressed {fmt} image has no data')
+    if expected_size is not None:
+        _check_size(*declared_size(data, fmt), expected_size, f'compressed {fmt} image (by its header)')
     bgr = cv2.imdecode(data, DECODE_FLAGS[reduction])
     if bgr is None:
         raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
     return bgr
 
 
-def colour_image_to_bgr(msg: Any, *, reduction: int = 1) -> np.ndarray:
+def colour_image_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int] | None = None) -> np.ndarray:
     """uint8 (H, W, 3) BGR of an Image (bgr8, rgb8, mono8; full size) or a CompressedImage (jpeg,
-    png; decoded at 1/reduction size, see compressed_to_bgr)."""
+    png; decoded at 1/reduction size, see compressed_to_bgr). With expected_size (width, height:
+    the rig's), an image of another size is refused (MessageError) before it is converted or decoded."""
     if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
-        return compressed_to_bgr(msg, reduction=reduction)
+        return compressed_to_bgr(msg, reduction=reduction, expected_size=expected_size)
+    _check_size(msg.width, msg.height, expected_size, f'image ({msg.encoding})')
     return image_to_bgr(msg)
 
 

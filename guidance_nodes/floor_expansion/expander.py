@@ -30,6 +30,7 @@ from guidance_nodes.floor_expansion.working_grid import upscale, working_grid
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.plane_area import area_on_plane_m2
+from guidance_nodes.image_check import ImageCheck, UnusableImage
 from guidance_nodes.rig import Rig
 
 
@@ -91,13 +92,15 @@ class FloorExpander:
         self.steps = tuple(step for step in STEPS if step.is_on(options))
         self._maker = SuperpixelMaker(self.grid, options)
         self._full_valid = self.model.pixel_rays()[1]
+        self._image_check = ImageCheck(self._full_valid, options.image_check)
 
     def prepare(self, bgr: np.ndarray) -> Superpixels:
-        """The image half of expand(): superpixels and their colour histograms (ValueError: not this
-        rig's fisheye image). A node runs it as the frame arrives, while the depth floor is computed."""
+        """The image half of expand(): superpixels and their colour histograms (UnusableImage, a
+        ValueError with its Failure: not this rig's fisheye image, or no picture). A node runs it as
+        the frame arrives, while the depth floor is computed."""
         failure = self._image_failure(bgr)
         if failure:
-            raise ValueError(failure.message)
+            raise UnusableImage(failure)
         return self._maker.make(bgr)
 
     def depth_evidence(self, plane: FloorPlane | None, depth_mask: np.ndarray | None, *,
@@ -154,7 +157,7 @@ class FloorExpander:
         full = (self.model.height, self.model.width)
         if bgr.shape[:2] != full or bgr.ndim != 3 or bgr.shape[2] != 3:
             return Failure(Reason.BAD_IMAGE, f'fisheye image is {bgr.shape}, the rig says {full[1]}x{full[0]} colour')
-        return None
+        return self._image_check.check(bgr)   # a frame with no picture expands nothing (issue 16)
 
     def _no_floor(self, failure: Failure, **figures) -> ExpansionResult:
         """An all-zero mask and why."""

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from guidance_nodes.image_check import ImageCheckOptions
 from guidance_nodes.options import group, option
 
 
@@ -207,6 +208,7 @@ class AreaOptions:
 class ExpansionOptions:
     """Stage 2's options, one group per step."""
 
+    image_check: ImageCheckOptions = group(ImageCheckOptions)
     geometry: GeometryOptions = group(GeometryOptions)
     superpixels: SuperpixelOptions = group(SuperpixelOptions)
     colour: ColourOptions = group(ColourOptions)

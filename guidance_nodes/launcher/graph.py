@@ -21,6 +21,8 @@ class NodeSpec:
     name: str
     module: str          # a module with main(): guidance_nodes.nodes.<name>[_node]
     niceness: int = 0    # scheduling priority: higher yields the cores to the others
+    critical: bool = True   # on the path to the spoken command; False: a side branch that cannot
+                            # start is left out (said), never stopping the graph
 
     @property
     def config_name(self) -> str:
@@ -35,11 +37,11 @@ _NODES = 'guidance_nodes.nodes.'
 PROCESSING_NODES = (
     NodeSpec('floor_plane', _NODES + 'floor_plane_node'),
     NodeSpec('floor_expansion', _NODES + 'floor_expansion_node'),
-    NodeSpec('door_detection', _NODES + 'door_detection_node', niceness=3),
+    NodeSpec('door_detection', _NODES + 'door_detection_node', niceness=3, critical=False),
     NodeSpec('free_space', _NODES + 'free_space_node'),
     NodeSpec('guidance', _NODES + 'guidance_node'),
-    NodeSpec('overlay', _NODES + 'overlay_node', niceness=8),
-    NodeSpec('speech', _NODES + 'speech_node'),
+    NodeSpec('overlay', _NODES + 'overlay_node', niceness=8, critical=False),
+    NodeSpec('speech', _NODES + 'speech_node', critical=False),
 )
 DRIVER_NODES = (
     NodeSpec('depth_bridge', _NODES + 'depth_bridge'),
@@ -92,6 +94,13 @@ def node_command(spec: NodeSpec, *, rig_file: Path, use_sim_time: bool = False,
     for assignment in overrides:   # last: a user's value wins over the config file
         argv += ['-p', assignment]
     return argv
+
+
+def child_specs(nodes: tuple[NodeSpec, ...], commands: dict[str, list[str]]) -> list:
+    """Supervisor ChildSpecs of graph_commands' argv, each critical as its NodeSpec says."""
+    from guidance_nodes.launcher.supervisor import ChildSpec
+    critical = {spec.name: spec.critical for spec in nodes}
+    return [ChildSpec(name, argv, critical=critical.get(name, True)) for name, argv in commands.items()]
 
 
 def graph_commands(nodes: tuple[NodeSpec, ...], *, rig_file: Path, use_sim_time: bool = False,

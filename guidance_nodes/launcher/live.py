@@ -9,9 +9,9 @@ import threading
 from collections.abc import Callable
 from pathlib import Path
 
-from guidance_nodes.launcher.graph import ALL_NODES, NodeSpec, graph_commands
+from guidance_nodes.launcher.graph import ALL_NODES, NodeSpec, child_specs, graph_commands
 from guidance_nodes.launcher.record import INPUT_TYPES, BagRecorder, check_new_bag_path
-from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
+from guidance_nodes.launcher.supervisor import Supervisor
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 
@@ -28,7 +28,7 @@ def run_live(*, rig_file: Path, record: Path | None, overrides: tuple[str, ...],
     if record is not None:
         check_new_bag_path(record)
     commands = graph_commands(nodes, rig_file=rig_file.resolve(), overrides=overrides)
-    supervisor = Supervisor([ChildSpec(name, argv) for name, argv in commands.items()],
+    supervisor = Supervisor(child_specs(nodes, commands),
                             echo=echo_nodes, log_dir=log_dir, stop_timeout_s=4.5, startup_s=startup_s)
     recording = _InputRecording(record, rig_file) if record is not None else None
     supervisor.start()

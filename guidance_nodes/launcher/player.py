@@ -129,13 +129,15 @@ class Player:
     def wait_ready(self, *, node_names: Iterable[str], input_topics: Iterable[str], fisheye_topic: str,
                    check: Callable[[], None], stop: threading.Event, timeout_s: float,
                    need_sectors: bool, settle_s: float = 1.0,
-                   mark_up: Callable[[set[str]], None] = lambda _names: None) -> None:
-        """Until every graph node is up and our publishers and taps matched the graph; ReplayError on timeout."""
+                   mark_up: Callable[[set[str]], None] = lambda _names: None,
+                   unavailable: Callable[[], Iterable[str]] = lambda: ()) -> None:
+        """Until every graph node is up (but side branches that could not start, `unavailable`) and
+        our publishers and taps matched the graph; ReplayError on timeout."""
         deadline = time.monotonic() + timeout_s
-        wanted = set(node_names)
         stable_since, last = None, None
         while not stop.is_set():
             check()
+            wanted = set(node_names) - set(unavailable())
             missing = sorted(wanted - set(self.node.get_node_names()))
             state = self._match_state(input_topics)
             matched = all(mine == graph for mine, graph in state.values())

@@ -22,12 +22,12 @@ from pathlib import Path
 
 from guidance_nodes import paths
 from guidance_nodes.launcher.bag_source import BagSource
-from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, graph_commands
+from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, child_specs, graph_commands
 from guidance_nodes.launcher.player import Player, ReplayError
 from guidance_nodes.launcher.progress import ReplayStats
 from guidance_nodes.launcher.record import (DIAGNOSTICS_TYPES, OUTPUT_TYPES, BagRecorder, RecordError,
                                             check_new_bag_path)
-from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
+from guidance_nodes.launcher.supervisor import Supervisor
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 
@@ -139,7 +139,7 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
     """Start the graph for one rig, replay its bags one after the other, stop the graph."""
     commands = graph_commands(options.nodes, rig_file=rig, use_sim_time=not options.lockstep,
                               overrides=options.overrides)
-    supervisor = Supervisor([ChildSpec(name, argv) for name, argv in commands.items()], env=options.env,
+    supervisor = Supervisor(child_specs(options.nodes, commands), env=options.env,
                             startup_s=options.startup_s or options.ready_timeout_s, echo=options.echo_nodes,
                             log_dir=log_dir, stop_timeout_s=4.5)
     supervisor.start()
@@ -150,7 +150,8 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
                 player.wait_ready(node_names=commands, input_topics=source.input_topics,
                                   fisheye_topic=source.fisheye_topic, check=supervisor.check, stop=stop,
                                   timeout_s=options.ready_timeout_s, need_sectors=True,
-                                  mark_up=supervisor.mark_up, settle_s=settle_s)
+                                  mark_up=supervisor.mark_up, settle_s=settle_s,
+                                  unavailable=lambda: supervisor.unavailable)
             wait_ready(1.0 if n == 0 else 0.2)
             restarts = [sum(supervisor.restarts.values())]
 

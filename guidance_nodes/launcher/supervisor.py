@@ -6,10 +6,14 @@
     ...                          # sup.failure / sup.restarts / sup.pids() while running
     sup.stop()                   # SIGINT, then SIGTERM, then SIGKILL to each group; within 5 s
 
-A child that exits (with any code) within `startup_s` of its first start, before anyone called
-mark_up(name) for it, "cannot start": `failure` names it with its last output line. A child that dies later is restarted after
-a delay that doubles from `backoff_initial_s` up to `backoff_max_s` (reset once it ran `stable_s`);
-each death is logged with its exit code and the last lines of its output.
+A child is up once it says so on the pipe it inherits (launcher.readiness: run_node does once
+the node is built) or once mark_up(name) is called for it. A child that exits (with any code)
+within `startup_s` of its first start before it is up "cannot start": a critical one is the
+`failure` (its last output line says why; the caller stops the graph), a side branch
+(ChildSpec.critical False: doors, overlay, speech) is only said and left out (`unavailable`):
+it must never take the critical path down with it. A child that dies after it was up, whenever
+that is, is restarted after a delay that doubles from `backoff_initial_s` up to `backoff_max_s`
+(reset once it ran `stable_s`); each death is logged with its exit code and its last lines.
 """
 from __future__ import annotations
 
@@ -25,6 +29,7 @@ from pathlib import Path
 from typing import Callable, TextIO
 
 from guidance_nodes.errors import GuidanceError
+from guidance_nodes.launcher.readiness import READY_FD_ENV
 
 _POLL_S = 0.05
 
@@ -33,6 +38,7 @@ _POLL_S = 0.05
 class ChildSpec:
     name: str
     argv: list[str]
+    critical: bool = True      # False: a side branch, whose start failure does not stop the others
 
 
 class StartupFailure(GuidanceError):
@@ -54,6 +60,7 @@ class _Child:
     finished: bool = False               # could not start: never restarted
     tail: collections.deque = field(default_factory=lambda: collections.deque(maxlen=20))
     reader: threading.Thread | None = None
+    ready_fd: int | None = None          # read end of the child's readiness pipe
 
 
 def _stderr_log(line: str) -> None:
@@ -82,6 +89,7 @@ class Supervisor:
         self.failed = threading.Event()
         self.restarts: dict[str, int] = {name: 0 for name in self._children}
         self.deaths: list[tuple[str, int]] = []   # (name, exit code) of every unexpected exit
+        self.unavailable: dict[str, str] = {}     # side branches that could not start -> why
 
     # -- public ------------------------------------------------------------------------------
     def start(self) -> None:
@@ -155,13 +163,21 @@ class Supervisor:
     # -- internals ---------------------------------------------------------------------------
     def _spawn(self, child: _Child) -> None:
         child.tail.clear()
+        self._close_ready(child)
+        read_end, write_end = os.pipe()
+        os.set_blocking(read_end, False)
         try:
             child.process = subprocess.Popen(
-                child.spec.argv, env=self._env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                stderr=subprocess.STDOUT, start_new_session=True)   # own session = own process group
+                child.spec.argv, env={**self._env, READY_FD_ENV: str(write_end)}, stdin=subprocess.DEVNULL,
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True,   # own process group
+                pass_fds=(write_end,))
         except OSError as err:
-            self._set_failure(StartupFailure(child.spec.name, 127, f'cannot execute {child.spec.argv[0]}: {err}'))
+            os.close(read_end)
+            self._start_failed(child, StartupFailure(child.spec.name, 127, f'cannot execute {child.spec.argv[0]}: {err}'))
             return
+        finally:
+            os.close(write_end)
+        child.ready_fd = read_end
         child.started_s = time.monotonic()
         child.restart_at_s = None
         child.reader = threading.Thread(target=self._read_output, args=(child, child.process),
@@ -194,7 +210,28 @@ class Supervisor:
                 for child in self._children.values():
                     self._supervise(child)
 
+    def _poll_ready(self, child: _Child) -> None:
+        """Has the child said it is up (or closed its pipe)?"""
+        if child.ready_fd is None:
+            return
+        try:
+            said = os.read(child.ready_fd, 64)
+        except BlockingIOError:
+            return
+        except OSError:
+            said = b''
+        if said:
+            child.first_run = False
+        self._close_ready(child)
+
+    @staticmethod
+    def _close_ready(child: _Child) -> None:
+        if child.ready_fd is not None:
+            os.close(child.ready_fd)
+            child.ready_fd = None
+
     def _supervise(self, child: _Child) -> None:
+        self._poll_ready(child)
         now = time.monotonic()
         if child.restart_at_s is not None:
             if now >= child.restart_at_s:
@@ -212,8 +249,8 @@ class Supervisor:
         reason = _last_words(child.tail)
         if child.first_run and ran_s < self.startup_s:   # even exit 0: a node is meant to keep running
             child.finished = True
-            self._set_failure(StartupFailure(child.spec.name, code, reason if reason != '(no output)' else
-                                             f'exited with code {code} at start-up, saying nothing'))
+            self._start_failed(child, StartupFailure(child.spec.name, code, reason if reason != '(no output)' else
+                                                     f'exited with code {code} at start-up, saying nothing'))
             return
         child.first_run = False
         child.consecutive_failures = 0 if ran_s >= self.stable_s else child.consecutive_failures + 1
@@ -223,6 +260,15 @@ class Supervisor:
         self._log(f'node {child.spec.name} died (exit code {code}) after {ran_s:.1f} s; '
                   f'restart in {delay_s:.1f} s; last output: {last}')
         child.restart_at_s = now + delay_s
+
+    def _start_failed(self, child: _Child, failure: StartupFailure) -> None:
+        """A critical child that cannot start fails the graph; a side branch is left out, said once."""
+        child.finished = True
+        if child.spec.critical:
+            self._set_failure(failure)
+        else:
+            self.unavailable[child.spec.name] = failure.reason
+            self._log(f'{failure}; the graph goes on without it')
 
     def _set_failure(self, failure: StartupFailure) -> None:
         if self.failure is None:

@@ -16,12 +16,14 @@ from sensor_msgs.msg import CompressedImage, Image
 from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import paths, topics
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.projection_table import ray_table
 from guidance_nodes.doors.detector import REDUCTIONS, DoorDetector
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.input_guard import InputGuard
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
@@ -54,6 +56,7 @@ class DoorDetectionNode(Node):
         self.detector = DoorDetector(options=declare_options(self, DoorOptions(), on_change=self._on_options))
         ray_table(fisheye_model(self.rig.fisheye))   # built now, not on the first capture
         self.health = NodeHealth(self, 'door detection')
+        self.guard = InputGuard(self, self.health)
         # The newest ready mask is answered and older ones are skipped, not answered late: when
         # the node falls behind (it yields the cores to the critical path), a door of half a second
         # ago is of no use to the wearer, and catching up would keep it behind. A door does not
@@ -64,8 +67,10 @@ class DoorDetectionNode(Node):
             input_wait_s=p.input_wait_s, needs=_needs, newest_only=True, max_rate_hz=p.max_rate_hz)
         self.poses_pub = self.create_publisher(PoseArray, topics.DOOR_POSES, STREAM_QOS)
         self.markers_pub = self.create_publisher(MarkerArray, topics.DOOR_MARKERS, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
+        self.create_subscription(Image, topics.FISHEYE_IMAGE, lambda m: self._on_image(m, topics.FISHEYE_IMAGE),
+                                 STREAM_QOS)
+        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED,
+                                 lambda m: self._on_image(m, topics.FISHEYE_COMPRESSED), STREAM_QOS)
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, STREAM_QOS)
         self.create_subscription(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, STREAM_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
@@ -75,15 +80,16 @@ class DoorDetectionNode(Node):
         (callbacks run one at a time, so never during a detection)."""
         self.detector = DoorDetector(options=options)
 
-    def _on_image(self, msg) -> None:
-        self.pairing.put('image', stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes
+    def _on_image(self, msg, topic: str) -> None:
+        if self.guard.stamp_ok(topic, msg):   # a duplicate stamp must not replace the capture's image
+            self.pairing.put('image', stamp_to_ns(msg.header.stamp), msg)   # decoded only when its mask comes
         self._flush()
 
     def _on_plane(self, msg: TransformStamped) -> None:
         try:
             self.pairing.put('plane', stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
         except (MessageError, ValueError) as err:
-            self.health.reject(f'bad /floor/plane: {err}')
+            self.health.reject(Failure(Reason.BAD_PLANE, str(err)), topic=topics.FLOOR_PLANE)
         self._flush()
 
     def _on_mask(self, msg: Image) -> None:
@@ -93,7 +99,7 @@ class DoorDetectionNode(Node):
             if mask.ndim != 2:
                 raise MessageError(f'expanded mask must be mono8, got shape {mask.shape}')
         except MessageError as err:
-            self.health.reject(f'bad /floor/expanded_mask: {err}')
+            self.health.reject(Failure(Reason.BAD_FLOOR_MASK, str(err)), topic=topics.FLOOR_EXPANDED_MASK)
             mask = None   # still answer this stamp, with no doors
         self.pairing.add(stamp_to_ns(msg.header.stamp), mask)
         self._flush()
@@ -108,17 +114,18 @@ class DoorDetectionNode(Node):
         stamp, mask, image_msg, plane = answer.stamp_ns, answer.capture, answer.get('image'), answer.get('plane')
         doors = []
         if mask is not None and mask.any() and image_msg is None:
-            self.health.reject('no fisheye image for this mask\'s stamp')
+            self.health.reject(Failure(Reason.NO_IMAGE, f'no fisheye image for the mask of {stamp}'))
         elif mask is not None and mask.any():
             try:
-                result = self.detector.detect(colour_image_to_bgr(image_msg, reduction=self.reduction), mask, plane,
-                                              self.rig)
+                bgr = colour_image_to_bgr(image_msg, reduction=self.reduction,
+                                          expected_size=(self.rig.fisheye.width, self.rig.fisheye.height))
+                result = self.detector.detect(bgr, mask, plane, self.rig)
             except MessageError as err:
-                self.health.reject(f'bad fisheye image: {err}')
+                self.health.reject(Failure(Reason.BAD_IMAGE, str(err)))
             else:
                 doors = result.doors
                 if result.bad_input:
-                    self.health.reject(result.reason)
+                    self.health.reject(result.failure if result.failure is not None else result.reason)
                 self.health.set_value('last_result', result.reason or f'{len(doors)} door(s)')
                 self.health.set_value('detect_ms', f'{result.timings_ms.get("total", 0.0):.1f}')
         header = make_header(stamp, topics.FOOTPRINT_FRAME)

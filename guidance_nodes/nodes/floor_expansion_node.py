@@ -1,16 +1,21 @@
 """floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points) -> /floor/expanded_mask.
 
 Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
-zero without a plane. Its superpixels are computed as soon as it arrives, while floor_plane is
-still working on the capture's depth frame. The depth outputs pair by stamp (CapturePairing):
-exact, else the nearest within pair_tolerance_s once no closer one can come; a frame waits at
-most input_wait_s for them.
+zero without a plane or without a usable picture (image_check: flat, saturated, noise, decode
+garbage; said on /diagnostics). Its superpixels are computed as soon as it arrives, while
+floor_plane is still working on the capture's depth frame. The depth outputs pair by stamp
+(CapturePairing): exact, else the nearest within pair_tolerance_s once no closer one can come; a
+frame waits at most input_wait_s for them. Frames with a bad stamp are refused (stamp_check).
+
+Fed faster than it works (a flood), the node keeps up by dropping the oldest frames: at most
+max_queued_frames wait for each worker and max_pending_frames for their depth outputs; drops are
+counted on /diagnostics (dropped_overload), so latency and memory stay bounded.
 """
 from __future__ import annotations
 
 import sys
 import time
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import CancelledError, Future
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,15 +24,19 @@ from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.floor_expansion.expander import ExpansionResult, FloorExpander
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
 from guidance_nodes.floor_expansion.superpixels import Superpixels
+from guidance_nodes.image_check import UnusableImage
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.input_guard import InputGuard
 from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
+from guidance_nodes.work_queue import DropOldestWorker
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
                           image_to_array, make_header, stamp_to_ns)
 from guidance_nodes.plane_message import transform_to_floor_plane
@@ -37,6 +46,10 @@ PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'depth outputs pair with a fisheye frame stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a fisheye frame waits for its depth outputs'),
+    ParamSpec('max_queued_frames', 3, 'frames waiting for each worker at most; beyond, the oldest is dropped',
+              read_only=True, low=1, high=100),
+    ParamSpec('max_pending_frames', 10, 'frames waiting for their depth outputs at most; beyond, the oldest is '
+              'dropped', read_only=True, low=1, high=1000),
 )
 
 
@@ -46,11 +59,13 @@ class _Frame:
 
     stamp: int
     arrived: float
-    made: Future                   # -> (Superpixels or None, why the image is bad)
+    topic: str
+    made: Future                   # -> (Superpixels or None, the Failure that says why not)
 
     def is_bad(self) -> bool:
-        """Known to be a bad image (answered at once, with an all-zero mask)."""
-        return self.made.done() and (self.made.exception() is not None or self.made.result()[0] is None)
+        """Known to be a bad image (answered at once, with an all-zero mask) or dropped."""
+        made = self.made
+        return made.done() and (made.cancelled() or made.exception() is not None or made.result()[0] is None)
 
 
 def _needs(frame: _Frame, matches) -> tuple[str, ...]:
@@ -79,17 +94,24 @@ class FloorExpansionNode(Node):
                          Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
         self.pairing: CapturePairing[_Frame] = CapturePairing(
             depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
-            needs=_needs)
+            needs=_needs, max_pending=p.max_pending_frames)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
         # work) the next frame's superpixels are made while this one's floor grows, on a second
-        # core when one is free; this thread only pairs the inputs.
-        self._superpixel_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='superpixels')
-        self._floor_worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='floor')
+        # core when one is free; this thread only pairs the inputs. Each worker's queue is
+        # bounded (the oldest waiting frame is dropped): a flood must not queue every frame.
+        self._superpixel_worker: DropOldestWorker[_Frame] = DropOldestWorker(p.max_queued_frames, name='superpixels')
+        self._floor_worker: DropOldestWorker[int] = DropOldestWorker(p.max_queued_frames, name='floor')
+        self._overflow = 0
+        self._size = (self.rig.fisheye.width, self.rig.fisheye.height)
+        self.guard = InputGuard(self, self.health)
+        self.guard.watch_camera_info(topics.FISHEYE_INFO, self.rig.fisheye)
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, self._on_fisheye, CAPTURE_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_fisheye, CAPTURE_QOS)
+        self.create_subscription(Image, topics.FISHEYE_IMAGE, lambda m: self._on_fisheye(m, topics.FISHEYE_IMAGE),
+                                 CAPTURE_QOS)
+        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED,
+                                 lambda m: self._on_fisheye(m, topics.FISHEYE_COMPRESSED), CAPTURE_QOS)
         self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
         self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
         self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
@@ -102,7 +124,7 @@ class FloorExpansionNode(Node):
         mask (Reason.OPTIONS_CHANGED) when the change was to the superpixels, colours or work scale.
         """
         expander = FloorExpander(self.rig, options=options)
-        self._floor_worker.submit(self._use_expander, expander)
+        self._floor_worker.submit(-1, self._use_expander, expander, droppable=False)
 
     def _use_expander(self, expander: FloorExpander) -> None:
         self.expander = expander
@@ -121,28 +143,42 @@ class FloorExpansionNode(Node):
         try:
             self.pairing.put(name, stamp_to_ns(msg.header.stamp), decode(msg))
         except (MessageError, ValueError) as err:
-            self.health.reject(f'bad {topic}: {err}')
+            self.health.reject(Failure(Reason.BAD_MESSAGE, str(err)), topic=topic)
         self._flush()
 
-    def _on_fisheye(self, msg) -> None:
+    def _on_fisheye(self, msg, topic: str) -> None:
         self.health.frame_in()
-        made = self._superpixel_worker.submit(self._superpixels, msg)
+        if not self.guard.stamp_ok(topic, msg):   # refused (said on /diagnostics): no answer
+            return
         stamp = stamp_to_ns(msg.header.stamp)
-        self.pairing.add(stamp, _Frame(stamp, time.monotonic(), made))
+        made = Future()   # the superpixel worker's job sets it; a dropped job cancels it
+        frame = _Frame(stamp, time.monotonic(), topic, made)
+        job, dropped = self._superpixel_worker.submit(frame, self._superpixels, msg)
+        job.add_done_callback(lambda done: _pass_on(done, made))
+        for old in dropped:        # the oldest frames waiting for superpixels: not answered
+            old.made.cancel()
+            self.pairing.discard(old.stamp, old)
+        for old in self.pairing.add(stamp, frame):   # too many frames waiting for depth outputs
+            old.capture.made.cancel()
+            self._overflow += 1
         self._flush()
 
-    def _superpixels(self, msg) -> tuple[Superpixels | None, str]:
+    def _superpixels(self, msg) -> tuple[Superpixels | None, Failure | None]:
         """On the worker thread (no ROS calls): the frame's superpixels, or None and why not."""
         try:   # full size: decoded at 1/2, indoor4's precision fell 0.982 -> 0.976
-            return self.expander.prepare(colour_image_to_bgr(msg)), ''
-        except (MessageError, ValueError) as err:   # prepare() refuses an image of another size
-            return None, str(err)
+            return self.expander.prepare(colour_image_to_bgr(msg, expected_size=self._size)), None
+        except UnusableImage as err:   # another size, or no picture (image_check)
+            return None, err.failure
+        except (MessageError, ValueError) as err:   # never decoded: another size by its header, broken data
+            return None, Failure(Reason.BAD_IMAGE, str(err))
 
     def _flush(self) -> None:
         """Hand every pending frame whose depth outputs are in, or whose wait is over, to the floor worker."""
         for answer in self.pairing.poll().answers:
-            self._floor_worker.submit(self._answer, answer)
+            self._floor_worker.submit(answer.stamp_ns, self._answer, answer)
         self.health.set_values(self.pairing.counts())
+        self.health.set_value('dropped_overload', self._superpixel_worker.dropped + self._floor_worker.dropped
+                              + self._overflow)
 
     def _answer(self, answer: Answer[_Frame]) -> None:
         """On the floor worker: the frame's expanded mask, published (all zero for a bad image).
@@ -155,14 +191,17 @@ class FloorExpansionNode(Node):
         plane, obstacle_points = (answer.get('plane'), answer.get('obstacles')) if has_floor else (None, None)
         try:
             evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
-            prepared, problem = frame.made.result()   # waits for the superpixel worker
-            if problem:
-                self.health.reject(f'bad fisheye image: {problem}')
+            try:
+                prepared, problem = frame.made.result()   # waits for the superpixel worker
+            except CancelledError:   # dropped while waiting for the superpixel worker (a flood)
+                return
+            if problem is not None:
+                self.health.reject(problem, topic=frame.topic)
             result = None if prepared is None else self.expander.expand_from(prepared, evidence)
             self._publish(frame.stamp, result, frame.arrived)
         except Exception as err:   # a worker's error would otherwise vanish in its Future: say it, answer
             self.get_logger().error(f'floor expansion failed for {frame.stamp}: {type(err).__name__}: {err}')
-            self.health.reject(f'floor expansion failed: {type(err).__name__}: {err}')
+            self.health.reject(Failure(Reason.INTERNAL, f'floor expansion failed: {type(err).__name__}: {err}'))
             self._publish(frame.stamp, None, frame.arrived)
 
     def _publish(self, stamp: int, result: ExpansionResult | None, arrived: float) -> None:
@@ -179,8 +218,20 @@ class FloorExpansionNode(Node):
 
     def destroy_node(self) -> None:
         for worker in (self._superpixel_worker, self._floor_worker):
-            worker.shutdown(wait=True, cancel_futures=True)
+            worker.shutdown(wait=True)
         super().destroy_node()
+
+
+def _pass_on(job: Future, made: Future) -> None:
+    """The superpixel job's outcome into the frame's own future (which a drop may have cancelled)."""
+    if job.cancelled():
+        made.cancel()
+    elif made.set_running_or_notify_cancel():
+        error = job.exception()
+        if error is None:
+            made.set_result(job.result())
+        else:
+            made.set_exception(error)
 
 
 def main(args=None) -> int:

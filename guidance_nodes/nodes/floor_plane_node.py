@@ -5,7 +5,9 @@ capture with a floor, the /floor/plane transform on /tf too (guidance_nodes.tf_f
 
 Every depth frame yields one mask and two clouds stamped by it (all zero / empty when there is
 no floor or the frame is bad); the plane is published, before them, only when the mask has
-inliers. Why there is no floor shows on /diagnostics. Parameters: rig_file and FloorOptions
+inliers. Why there is no floor shows on /diagnostics. A frame whose stamp is zero, negative,
+duplicated, out of order or far ahead is refused (nothing published for it), and /depth/camera_info
+is compared with the rig; both are said on /diagnostics. Parameters: rig_file and FloorOptions
 (mount.*, plane.*, tracker.*; a change rebuilds the estimator).
 """
 from __future__ import annotations
@@ -20,12 +22,14 @@ from sensor_msgs.msg import Image, PointCloud2
 from tf2_msgs.msg import TFMessage
 
 from guidance_nodes import paths, topics
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.floor_plane import FloorEstimator
 from guidance_nodes.floor_plane_options import RIG_RANGES, FloorOptions, PlaneOptions
 from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.plane_message import floor_plane_to_transform
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.input_guard import InputGuard
 from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, TF_QOS
 from guidance_nodes.ros_support.runner import run_node
@@ -46,6 +50,8 @@ class FloorPlaneNode(Node):
         in_range = PlaneOptions(min_range_m=self.rig.depth.min_range, max_range_m=self.rig.depth.max_range)
         self._use(declare_options(self, FloorOptions(plane=in_range), on_change=self._use, exclude=RIG_RANGES))
         self.health = NodeHealth(self, 'floor plane')
+        self.guard = InputGuard(self, self.health)
+        self.guard.watch_camera_info(topics.DEPTH_INFO, self.rig.depth)
         self.plane_pub = self.create_publisher(TransformStamped, topics.FLOOR_PLANE, STREAM_QOS)
         self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
         self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
@@ -61,6 +67,8 @@ class FloorPlaneNode(Node):
     def _on_depth(self, msg: Image) -> None:
         arrived = time.monotonic()
         self.health.frame_in()
+        if not self.guard.stamp_ok(topics.DEPTH_IMAGE, msg):   # said on /diagnostics; nothing published
+            return
         stamp = stamp_to_ns(msg.header.stamp)
         shape = (self.rig.depth.height, self.rig.depth.width)
         try:
@@ -68,7 +76,7 @@ class FloorPlaneNode(Node):
             if depth_m.shape != shape:
                 raise MessageError(f'depth image is {msg.width}x{msg.height}, the rig says {shape[1]}x{shape[0]}')
         except MessageError as err:
-            self.health.reject(f'bad /depth/image_raw: {err}')
+            self.health.reject(Failure(Reason.BAD_DEPTH, str(err)), topic=topics.DEPTH_IMAGE)
             empty = np.zeros((0, 3), np.float32)
             self._publish(stamp, None, np.zeros(shape, bool), empty, empty, arrived)
             return

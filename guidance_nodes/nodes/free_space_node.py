@@ -19,6 +19,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
                                        FreeSpaceOptions, GridSpec, compute_free_space, prepare_tables)
 from guidance_nodes.geometry.camera_models import fisheye_model
@@ -80,14 +81,14 @@ class FreeSpaceNode(Node):
         try:
             self.pairing.put('plane', stamp_to_ns(msg.header.stamp), transform_to_floor_plane(msg))
         except (MessageError, ValueError) as err:
-            self.health.reject(f'bad /floor/plane: {err}')
+            self.health.reject(Failure(Reason.BAD_PLANE, str(err)), topic=topics.FLOOR_PLANE)
         self._flush()
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
         try:
             self.pairing.put('obstacles', stamp_to_ns(msg.header.stamp), cloud_to_points(msg))
         except MessageError as err:
-            self.health.reject(f'bad /obstacles/points: {err}')
+            self.health.reject(Failure(Reason.BAD_MESSAGE, str(err)), topic=topics.OBSTACLE_POINTS)
         self._flush()
 
     def _on_mask(self, msg: Image) -> None:
@@ -100,7 +101,7 @@ class FreeSpaceNode(Node):
                                    f'{self.model.width}x{self.model.height}, got {msg.width}x{msg.height} '
                                    f'{msg.encoding}')
         except MessageError as err:
-            self.health.reject(f'bad /floor/expanded_mask: {err}')
+            self.health.reject(Failure(Reason.BAD_FLOOR_MASK, str(err)), topic=topics.FLOOR_EXPANDED_MASK)
             mask = None     # still answer this stamp, with an all-unknown grid
         self.pairing.add(stamp, mask)
         self._flush()
@@ -110,8 +111,8 @@ class FreeSpaceNode(Node):
         for answer in self.pairing.poll().answers:
             if answer.waited_out:
                 plane, obstacles = (answer.matches[name] is not None for name in ('plane', 'obstacles'))
-                self.health.reject(f'mask {answer.stamp_ns} waited {self.p.input_wait_s} s for its plane '
-                                   f'({plane}) and obstacles ({obstacles})')
+                self.health.reject(Failure(Reason.INPUT_LATE, f'mask {answer.stamp_ns} waited {self.p.input_wait_s} s '
+                                           f'for its plane ({plane}) and obstacles ({obstacles})'))
             self._publish(answer)
         self.health.set_values(self.pairing.counts())
 

@@ -18,6 +18,7 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
 
 from guidance_nodes import topics
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import declare_options
@@ -61,7 +62,7 @@ class GuidanceNode(Node):
             cells, resolution_m, origin_xy = occupancy_to_grid(msg)
             distances = sector_free_distances(cells, resolution_m, origin_xy)
         except MessageError as err:
-            self.health.reject(f'bad /free_space/grid: {err}')
+            self.health.reject(Failure(Reason.BAD_MESSAGE, str(err)), topic=topics.FREE_SPACE_GRID)
             distances = None
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
         ranges = np.zeros(len(SECTOR_NAMES)) if distances is None else distances

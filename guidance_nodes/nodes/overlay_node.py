@@ -17,10 +17,12 @@ from sensor_msgs.msg import CompressedImage, Image, LaserScan
 from std_msgs.msg import String
 
 from guidance_nodes import paths, topics
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.overlay import OverlayOptions, decode_reduction, picture_bgr, picture_size, render_overlay
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.input_guard import InputGuard
 from guidance_nodes.ros_support.parameters import (PAIR_TOLERANCE, RIG_FILE, ParamSpec, declare_options,
                                                    declare_parameters)
 from guidance_nodes.ros_support.qos import STREAM_QOS, WAIT_CHECK_PERIOD_S
@@ -57,6 +59,7 @@ class OverlayNode(Node):
         self.size = picture_size(self.model.width, self.model.height, p.output_scale)
         self.reduction = decode_reduction(self.model.width, self.model.height, self.size)
         self.health = NodeHealth(self, 'overlay')
+        self.guard = InputGuard(self, self.health)
         # A capture is drawn when its sectors (the last stage) and its image are in, with its
         # doors if they come within doors_wait_s; only the newest such, older ones are skipped (a
         # person watching wants the present), at most max_rate_hz pictures per second of stamp time.
@@ -69,8 +72,9 @@ class OverlayNode(Node):
         self.command = ''
         self.pub = self.create_publisher(Image, topics.GUIDANCE_OVERLAY, STREAM_QOS)
         sub = self.create_subscription
-        sub(Image, topics.FISHEYE_IMAGE, self._on_image, STREAM_QOS)
-        sub(CompressedImage, topics.FISHEYE_COMPRESSED, self._on_image, STREAM_QOS)
+        sub(Image, topics.FISHEYE_IMAGE, lambda m: self._on_image(m, topics.FISHEYE_IMAGE), STREAM_QOS)
+        sub(CompressedImage, topics.FISHEYE_COMPRESSED, lambda m: self._on_image(m, topics.FISHEYE_COMPRESSED),
+            STREAM_QOS)
         sub(Image, topics.FLOOR_EXPANDED_MASK, lambda m: self._keep('mask', m), STREAM_QOS)
         sub(TransformStamped, topics.FLOOR_PLANE, lambda m: self._keep('plane', m), STREAM_QOS)
         sub(PoseArray, topics.DOOR_POSES, self._on_doors, STREAM_QOS)
@@ -85,8 +89,9 @@ class OverlayNode(Node):
         """Cache the raw message (decoded only if drawn)."""
         self.pairing.put(name, stamp_to_ns(msg.header.stamp), msg)
 
-    def _on_image(self, msg) -> None:
-        self._keep('image', msg)
+    def _on_image(self, msg, topic: str) -> None:
+        if self.guard.stamp_ok(topic, msg):   # a duplicate stamp must not replace the capture's image
+            self._keep('image', msg)
         self._flush()
 
     def _on_doors(self, msg: PoseArray) -> None:
@@ -102,7 +107,8 @@ class OverlayNode(Node):
         """Draw the newest waiting capture whose image is in and whose doors are in or overdue."""
         poll = self.pairing.poll()
         for dropped in poll.dropped:
-            self.health.reject(f'no fisheye image came for capture {dropped.stamp_ns}; not drawn')
+            self.health.reject(Failure(Reason.NO_IMAGE, f'no fisheye image came for capture {dropped.stamp_ns}; '
+                                       'not drawn'))
         for answer in poll.answers:
             self._draw(answer)
         self.health.set_values(self.pairing.counts())
@@ -116,17 +122,23 @@ class OverlayNode(Node):
         try:
             return decode(msg)
         except (MessageError, ValueError) as err:
-            self.health.reject(f'drawing without a malformed {type(msg).__name__}: {err}')
+            self.health.reject(Failure(Reason.BAD_MESSAGE, f'drawing without a malformed {type(msg).__name__}: {err}'))
             return default
 
     def _draw(self, answer: Answer[LaserScan]) -> None:
+        """The picture of one capture; whatever goes wrong is said and the node goes on (a side branch)."""
+        try:
+            self._draw_picture(answer)
+        except MessageError as err:
+            self.health.reject(Failure(Reason.BAD_IMAGE, f'fisheye image of capture {answer.stamp_ns}: {err}'))
+        except Exception as err:   # noqa: BLE001 - an overlay that dies on one frame helps nobody
+            self.health.reject(Failure(Reason.INTERNAL, f'drawing capture {answer.stamp_ns} failed: '
+                                       f'{type(err).__name__}: {err}'))
+
+    def _draw_picture(self, answer: Answer[LaserScan]) -> None:
         started = time.monotonic()
         image_stamp, image = answer.matches['image']
-        try:
-            bgr = picture_bgr(image, self.size, self.reduction)
-        except MessageError as err:
-            self.health.reject(f'bad fisheye image for capture {answer.stamp_ns}: {err}')
-            return
+        bgr = picture_bgr(image, self.size, self.reduction, full_size=(self.model.width, self.model.height))
         picture = render_overlay(
             bgr, self.model, self.rig.T_fisheye_depth,
             floor_mask=self._take(answer, 'mask', image_to_array, None),

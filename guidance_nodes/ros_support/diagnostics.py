@@ -3,10 +3,16 @@
 One DiagnosticStatus per NodeHealth, named '<node name>: <name>', hardware_id the node name,
 published every period_s. Level is the worse of the level set with set_status and WARN while
 input was rejected within the last `warn_hold_s` (so a burst of bad frames shows, then clears).
+
+Rejections are counted per kind: the topic and the reason's code (a failure.Reason, or for a
+plain text its words with the figures taken out), one KeyValue each, `rejected: <topic>: <code>`
+= `<count>: <last message>` (REJECTED_PREFIX; the replay summary reads them). The log is
+throttled per kind too, so messages that carry a stamp or a figure are still throttled.
 """
 from __future__ import annotations
 
 import collections
+import re
 import statistics
 import threading
 import time
@@ -15,6 +21,7 @@ from typing import Callable
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
 from guidance_nodes.topics import DIAGNOSTICS
 
@@ -23,7 +30,41 @@ _LEVEL_BYTES = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticS
                 3: DiagnosticStatus.STALE}
 LATENCY_WINDOW = 100        # frames over which latency_ms is a median
 RATE_WINDOW_S = 5.0         # rate_hz counts frames of the last few seconds
-LOG_THROTTLE_S = 5.0        # a given rejection reason is logged at most once per this
+LOG_THROTTLE_S = 5.0        # a given kind of rejection (topic and code) is logged at most once per this
+REJECTED_PREFIX = 'rejected: '   # KeyValue 'rejected: <topic>: <code>' = '<count>: <last message>'
+_FIGURES = re.compile(r'[-+]?\d[\d.:e+-]*')
+
+
+def rejection_kind(reason: str | Failure, code: Reason | str | None = None) -> str:
+    """The code a rejection is counted and throttled by: the given one, a Failure's, else the text
+    without its figures ('frame 1234 is 3 ms late' and 'frame 1240 is 5 ms late' are one kind)."""
+    if code is None and isinstance(reason, Failure):
+        code = reason.code
+    if isinstance(code, Reason):
+        return code.value
+    if code:
+        return str(code)
+    return _FIGURES.sub('#', str(reason)).strip()
+
+
+def rejection_key(topic: str, kind: str) -> str:
+    """The KeyValue key of one kind of rejection on /diagnostics."""
+    return f'{REJECTED_PREFIX}{topic or "-"}: {kind}'
+
+
+def parse_rejections(values: dict[str, str]) -> dict[tuple[str, str], tuple[int, str]]:
+    """{(topic, code): (count, last message)} from a status's KeyValues (the inverse of the above)."""
+    out = {}
+    for key, value in values.items():
+        if not key.startswith(REJECTED_PREFIX):
+            continue
+        topic, _, kind = key[len(REJECTED_PREFIX):].partition(': ')
+        count, _, text = value.partition(': ')
+        try:
+            out[(topic, kind)] = (int(count), text)
+        except ValueError:
+            continue
+    return out
 
 
 class NodeHealth:
@@ -45,7 +86,8 @@ class NodeHealth:
         self.rejected = 0
         self.last_rejection = ''
         self._last_rejection_time: float | None = None
-        self._logged: dict[str, tuple[float, int]] = {}   # reason -> (last logged, suppressed)
+        self._logged: dict[str, tuple[float, int]] = {}   # kind key -> (last logged, suppressed)
+        self._by_kind: dict[str, tuple[int, str]] = {}    # kind key -> (count, last message)
         self._level = 0
         self._message = 'starting'
         self._values: dict[str, str] = {}
@@ -69,20 +111,23 @@ class NodeHealth:
             if self._message == 'starting':
                 self._message = 'running'
 
-    def reject(self, reason: str) -> None:
-        """An input frame was refused: counted, shown as the last reason, logged throttled."""
+    def reject(self, reason: str | Failure, *, code: Reason | str | None = None, topic: str = '') -> None:
+        """An input was refused: counted per kind (topic and code, see rejection_kind), shown as the
+        last reason, logged at most once per LOG_THROTTLE_S per kind."""
         now = self._clock()
-        reason = str(reason)
+        text = f'bad {topic}: {reason}' if topic else str(reason)
+        key = rejection_key(topic, rejection_kind(reason, code))
         with self._lock:
             self.rejected += 1
-            self.last_rejection = reason
+            self.last_rejection = text
             self._last_rejection_time = now
-            last, suppressed = self._logged.get(reason, (None, 0))
+            self._by_kind[key] = (self._by_kind.get(key, (0, ''))[0] + 1, str(reason))
+            last, suppressed = self._logged.get(key, (None, 0))
             due = last is None or now - last >= LOG_THROTTLE_S
-            self._logged[reason] = (now, 0) if due else (last, suppressed + 1)
+            self._logged[key] = (now, 0) if due else (last, suppressed + 1)
         if due:
             more = f' ({suppressed} more since last report)' if suppressed else ''
-            self._node.get_logger().warning(f'rejected input: {reason}{more}')
+            self._node.get_logger().warning(f'rejected input: {text}{more}')
 
     def set_status(self, level: str, message: str) -> None:
         """Base level ('ok' | 'warn' | 'error') and message, e.g. ('error', 'camera unplugged')."""
@@ -137,7 +182,7 @@ class NodeHealth:
                       'latency_ms': 'n/a' if latency is None else f'{latency:.1f}',
                       'frames_in': str(self.frames_in), 'frames_out': str(self.frames_out),
                       'rejected': str(self.rejected), 'last_rejection': self.last_rejection,
-                      **self._values}
+                      **{key: f'{n}: {text}' for key, (n, text) in self._by_kind.items()}, **self._values}
         node_name = self._node.get_name()
         return DiagnosticStatus(level=_LEVEL_BYTES[level], name=f'{node_name}: {self.name}',
                                 message=message, hardware_id=node_name,

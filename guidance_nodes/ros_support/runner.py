@@ -2,9 +2,10 @@
 
 A GuidanceError or MessageError raised while the node is being built (a bad rig file, a bad
 parameter), or a command line rcl refuses (a malformed --params-file), becomes one error line
-and exit code 1, without a traceback. Such an error escaping a
-callback later is logged (and counted on the node's `health`, when it has one) and spinning goes
-on: bad input must never end a node.
+and exit code 1, without a traceback. Any error escaping a callback later is logged (and
+counted on the node's `health`, when it has one: an unexpected one as Reason.INTERNAL, with its
+type) and spinning goes on: one bad frame must never end a node (an OpenCV error on a 0x0 image
+used to kill the overlay, issue 16).
 """
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from guidance_nodes.errors import GuidanceError
+from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.launcher.readiness import notify_ready
 from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 from msg_adapters import MessageError
@@ -84,12 +87,21 @@ def _spin(node: Node, stop: _StopRequest) -> None:
             try:
                 executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
             except EXPECTED_ERRORS as err:
-                node.get_logger().error(f'{type(err).__name__}: {err}')
-                health = getattr(node, 'health', None)
-                if health is not None and hasattr(health, 'reject'):
-                    health.reject(str(err))
+                _callback_failed(node, str(err), f'{type(err).__name__}: {err}')
+            except (KeyboardInterrupt, ExternalShutdownException):
+                raise
+            except Exception as err:   # noqa: BLE001 - a bug on one frame: say it, take the next
+                text = f'{type(err).__name__} in a callback: {err}'
+                _callback_failed(node, Failure(Reason.INTERNAL, text), text)
     finally:
         executor.shutdown(timeout_sec=1.0)
+
+
+def _callback_failed(node: Node, reason: str | Failure, log_text: str) -> None:
+    node.get_logger().error(log_text, throttle_duration_sec=5.0)
+    health = getattr(node, 'health', None)
+    if health is not None and hasattr(health, 'reject'):
+        health.reject(reason)
 
 
 def run_node(node_class: Callable[..., Node], args: Sequence[str] | None = None) -> int:
@@ -112,6 +124,7 @@ def run_node(node_class: Callable[..., Node], args: Sequence[str] | None = None)
             rclpy.logging.get_logger(_logger_name(node_class)).error(
                 f'cannot start: {err}')
             return 1
+        notify_ready()   # built: from now on an exit is a crash, restarted, not a start failure
         _spin(node, stop)
         if stop.signal_name:
             node.get_logger().info(f'{stop.signal_name} received, shutting down')

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from msg_adapters import (MessageError, array_to_image, bgr_to_compressed, colour_image_to_bgr, compressed_to_bgr,
-                          make_header)
+                          declared_size, make_header)
 
 
 def picture() -> np.ndarray:
@@ -68,3 +68,38 @@ def test_compressed_images_decode_reduced_and_raw_ones_at_full_size():
     jpeg.data = b'\x00' * 20
     with pytest.raises(MessageError):
         colour_image_to_bgr(jpeg, reduction=2)
+
+
+def _claiming(width: int, height: int) -> bytes:
+    """A tiny real JPEG whose frame header claims width x height (as a hostile sender makes it)."""
+    data = bytearray(bgr_to_compressed(picture(), make_header(1, 'f')).data)
+    sof = data.find(b'\xff\xc0')
+    data[sof + 5:sof + 9] = height.to_bytes(2, 'big') + width.to_bytes(2, 'big')
+    return bytes(data)
+
+
+def test_the_declared_size_is_read_from_the_header_without_decoding(types):
+    assert declared_size(_claiming(30000, 30000), 'jpeg') == (30000, 30000)
+    for fmt in ('jpeg', 'png'):
+        msg = bgr_to_compressed(picture(), make_header(1, 'f', types=types), fmt=fmt, types=types)
+        assert declared_size(np.asarray(msg.data, np.uint8), fmt) == (64, 48)
+    for bad, fmt in ((b'\xff\xd8\xff\xd9', 'jpeg'), (b'not a jpeg', 'jpeg'), (b'\x89PNG\r\n\x1a\n', 'png')):
+        with pytest.raises(MessageError, match='no|does not start'):
+            declared_size(bad, fmt)
+
+
+def test_an_image_of_another_size_than_expected_is_never_decoded(types, monkeypatch):
+    import cv2
+    decodes = []
+    real_imdecode = cv2.imdecode
+    monkeypatch.setattr(cv2, 'imdecode', lambda *a: decodes.append(1) or real_imdecode(*a))
+    huge = types.new('sensor_msgs/msg/CompressedImage', header=make_header(1, 'f', types=types), format='jpeg',
+                     data=types.sequence(np.frombuffer(_claiming(30000, 30000), np.uint8), np.uint8))
+    with pytest.raises(MessageError, match='30000x30000 px, the rig says 64x48: not decoded'):
+        colour_image_to_bgr(huge, expected_size=(64, 48))
+    assert not decodes
+    empty = array_to_image(np.zeros((0, 0, 3), np.uint8), 'bgr8', make_header(1, 'f', types=types), types=types)
+    with pytest.raises(MessageError, match='0x0 px, the rig says 64x48'):
+        colour_image_to_bgr(empty, expected_size=(64, 48))
+    good = bgr_to_compressed(picture(), make_header(1, 'f', types=types), types=types)
+    assert colour_image_to_bgr(good, expected_size=(64, 48), reduction=2).shape == (24, 32, 3)

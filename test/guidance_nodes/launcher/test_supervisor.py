@@ -66,6 +66,50 @@ def test_a_missing_executable_is_a_start_failure():
         sup.stop()
 
 
+READY_THEN_DIE = ('import sys, time\nfrom guidance_nodes.launcher.readiness import notify_ready\n'
+                  'notify_ready()\ntime.sleep(0.3)\nprint("cv2.error: !ssize.empty()", file=sys.stderr, flush=True)\n'
+                  'sys.exit(1)')
+
+
+def test_a_node_that_started_and_died_in_its_first_seconds_is_restarted_not_a_start_failure():
+    """issue 16: a bad frame 2 s after start used to be taken for 'cannot start' and ended the graph."""
+    logs: list[str] = []
+    early = ChildSpec('overlay_like', [PY, '-c', READY_THEN_DIE])
+    critical = ChildSpec('floor_like', [PY, '-c', READY_THEN_DIE])
+    sup = Supervisor([early, critical], env=child_env(), startup_s=30.0, backoff_initial_s=0.1, backoff_max_s=0.2,
+                     echo=False, log=logs.append)
+    sup.start()
+    try:
+        deadline = time.monotonic() + 20
+        while min(sup.restarts.values()) < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        sup.stop()
+    assert sup.failure is None, logs
+    assert min(sup.restarts.values()) >= 2, logs
+    assert any('node floor_like died (exit code 1)' in line and '!ssize.empty()' in line for line in logs)
+
+
+def test_a_side_branch_that_cannot_start_is_left_out_and_the_graph_goes_on():
+    logs: list[str] = []
+    side = ChildSpec('overlay', [PY, '-c', 'import sys\nprint("cannot start: bad parameter", file=sys.stderr)\n'
+                                 'sys.exit(1)'], critical=False)
+    core = ChildSpec('floor_plane', [PY, '-c', 'import time; time.sleep(60)'])
+    sup = Supervisor([side, core], startup_s=10.0, echo=False, log=logs.append)
+    sup.start()
+    try:
+        deadline = time.monotonic() + 10
+        while 'overlay' not in sup.unavailable and time.monotonic() < deadline:
+            time.sleep(0.05)
+        sup.check()                               # no StartupFailure: the critical path runs on
+        assert 'floor_plane' in sup.pids()
+    finally:
+        sup.stop()
+    assert sup.failure is None and sup.unavailable == {'overlay': 'cannot start: bad parameter'}
+    assert any('node overlay could not start' in line and 'goes on without it' in line for line in logs)
+    assert sup.restarts == {'overlay': 0, 'floor_plane': 0}
+
+
 @pytest.mark.parametrize('sig', [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_stops_every_child_within_5_s_with_no_orphans(sig):
     harness = subprocess.Popen([PY, '-m', 'supervisor_harness'], env=child_env(), stdout=subprocess.PIPE,

@@ -39,7 +39,7 @@ def start_node(tmp_path):
 
 def _swapped(node: FloorExpansionNode) -> None:
     """Wait until the floor worker ran everything queued before (the expander's swap among it)."""
-    node._floor_worker.submit(lambda: None).result(timeout=SWAP_TIMEOUT_S)
+    node._floor_worker.submit(None, lambda: None, droppable=False)[0].result(timeout=SWAP_TIMEOUT_S)
 
 
 def _step_names(node: FloorExpansionNode) -> list[str]:

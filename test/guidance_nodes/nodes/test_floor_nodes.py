@@ -162,7 +162,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         answer = next(m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == bad_stamp)
         assert not image_to_array(answer).any() and bad_stamp not in graph.stamps('plane')
         assert graph.spin_until(lambda: any('bad /depth/image_raw' in m for m in _diagnostic_messages(graph, 'floor_plane'))
-                                and any('bad fisheye image' in m for m in _diagnostic_messages(graph, 'floor_expansion')),
+                                and any('bad /fisheye/image_raw' in m for m in _diagnostic_messages(graph, 'floor_expansion')),
                                 10.0), 'no reason on /diagnostics'
         # No floor in view (all depth invalid): no plane, empty masks, and why on /diagnostics.
         blind_stamp = bad_stamp + 500_000_000

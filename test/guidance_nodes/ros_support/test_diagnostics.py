@@ -126,3 +126,22 @@ def test_set_value_shown(health):
     h.set_value('plane_height_m', 1.31)
     assert values_of(h.status())['plane_height_m'] == '1.31'
     assert h.status().name == 'health_unit: stage' and h.status().hardware_id == 'health_unit'
+
+
+def test_rejections_are_throttled_and_counted_by_kind_not_text(health):
+    from guidance_nodes.failure import Failure, Reason
+    from guidance_nodes.ros_support.diagnostics import parse_rejections
+    h, clock, recorder = health
+    for i in range(200):                      # a 20 s flood at 10 Hz, every reason with its own stamp
+        clock.now += 0.1
+        h.reject(Failure(Reason.NO_IMAGE, f'no fisheye image came for capture {1700000000 + i}; not drawn'))
+        h.reject(f'mask {1700000000 + i} waited 1.0 s for its plane')        # no code: its words are the kind
+    h.reject(Failure(Reason.STAMP_ZERO, 'frame stamped 0 (no time): not used'), topic='/depth/image_raw')
+    logged = [w for w in recorder.warnings if 'no fisheye image came' in w]
+    assert len(logged) == 4 and '(49 more since last report)' in logged[-1]   # every 5 s, not 200 times
+    assert len([w for w in recorder.warnings if 'waited' in w]) == 4
+    assert recorder.warnings[-1] == 'rejected input: bad /depth/image_raw: frame stamped 0 (no time): not used'
+    counts = parse_rejections(values_of(h.status()))
+    assert counts[('-', 'no_image')][0] == 200 and counts[('/depth/image_raw', 'stamp_zero')][0] == 1
+    assert counts[('-', 'mask # waited # s for its plane')][0] == 200
+    assert h.rejected == 401
