@@ -23,7 +23,6 @@ import argparse
 import math
 import os
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
@@ -37,7 +36,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.bag_reading import header_stamp_ns  # noqa: E402
+from guidance_nodes.bag_reading import header_stamp_ns, with_header_stamp  # noqa: E402
 from guidance_nodes.launcher.bag_source import BagSource  # noqa: E402
 from guidance_nodes.launcher.progress import ReplayStats  # noqa: E402
 from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
@@ -208,10 +207,7 @@ def restamped_bag(source_bag: Path, out: Path, *, rate_hz: float, captures: int)
         new_stamp = start_ns + k * period_ns
         for msg in capture.messages:
             stamp = new_stamp + (msg.stamp_ns - capture.stamp_ns)
-            data = bytearray(msg.data)
-            sec, nanosec = divmod(stamp, 1_000_000_000)
-            struct.pack_into('<iI' if data[1] == 1 else '>iI', data, 4, sec, nanosec)
-            writer.write(conns[msg.topic], stamp, bytes(data))
+            writer.write(conns[msg.topic], stamp, with_header_stamp(msg.data, stamp))
     writer.close()
     if source.rig_file:
         shutil.copyfile(source.rig_file, out / 'rig.yaml')

@@ -8,7 +8,8 @@ A capture is one fisheye frame and every depth frame (and camera info) stamped u
 stamp plus the pairing tolerance, so a node pairing by nearest stamp finds its partner in the same
 capture. Frames after the last fisheye frame make one last capture without fisheye. Messages stay
 CDR bytes (no conversion); stamps are read from the serialized header (guidance_nodes.bag_reading
-reads the bag).
+reads the bag). A damaged bag replays as far as it can be read: `damage` says what was wrong
+(set when the bag is opened or while its messages are read).
 """
 from __future__ import annotations
 
@@ -39,7 +40,8 @@ class BagSource:
 
     def __init__(self, path: Path | str):
         self.path = Path(path)
-        info = bag_info(self.path)
+        self.damage = ''
+        info = bag_info(self.path, on_damage=self._damaged)
         self.topics = info.topics
         self.start_ns, self.end_ns = info.start_ns, info.end_ns   # log time of the first/last message
         self.message_counts = counts = info.counts
@@ -56,6 +58,9 @@ class BagSource:
                                   if t in self.topics)
         rig = self.path / 'rig.yaml' if self.path.is_dir() else self.path.parent / 'rig.yaml'
         self.rig_file: Path | None = rig if rig.is_file() else None
+
+    def _damaged(self, why: str) -> None:
+        self.damage = why if not self.damage or why in self.damage else f'{self.damage}; {why}'
 
     @property
     def fisheye_count(self) -> int:
@@ -99,7 +104,7 @@ class BagSource:
         """The replayed topics in header-stamp order (log order sorted within a bounded window)."""
         heap: list[tuple[int, int, int, BagMessage]] = []
         offset_ns: int | None = None    # log time - stamp of the first message: absorbs clock bases
-        for seq, msg in enumerate(messages(self.path, self.input_topics, deserialise=False)):
+        for seq, msg in enumerate(messages(self.path, self.input_topics, deserialise=False, on_damage=self._damaged)):
             offset_ns = msg.log_ns - msg.stamp_ns if offset_ns is None else offset_ns
             heapq.heappush(heap, (msg.stamp_ns, _ORDER.get(msg.topic, 2), seq, msg))
             horizon_ns = msg.log_ns - offset_ns - _REORDER_WINDOW_NS

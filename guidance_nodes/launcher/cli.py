@@ -1,4 +1,4 @@
-"""guidance-launch: command line entry point (live, replay, demo).
+"""guidance-launch: command line entry point (live, replay, demo, reindex).
 
 Every node runs in its own process with its parameters from config/<node>.yaml; `--param
 NODE.NAME:=VALUE` (repeatable) overrides one. Ctrl-C or SIGTERM stops every node within 5 s.
@@ -65,6 +65,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help='at most N captures per bag (default 10: the demo then takes a minute or two)')
     demo.add_argument('--bags', type=Path, help='folder of bags (default: the bundled bags/)')
     _add_common(demo)
+    reindex = sub.add_parser('reindex', help='rebuild the metadata.yaml of a recording cut off before it was finished')
+    reindex.add_argument('bag', type=Path)
     return parser
 
 
@@ -119,11 +121,17 @@ def _demo(args, stop: threading.Event) -> int:
     return 130 if stop.is_set() else 0
 
 
+def _reindex(args, _stop: threading.Event) -> int:
+    from guidance_nodes.launcher.reindex import reindex
+    print(reindex(args.bag).summary(), file=sys.stderr, flush=True)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     stop = _install_stop_handlers()
     try:
-        return {'live': _live, 'replay': _replay, 'demo': _demo}[args.command](args, stop)
+        return {'live': _live, 'replay': _replay, 'demo': _demo, 'reindex': _reindex}[args.command](args, stop)
     except GuidanceError as err:
         print(f'guidance-launch {args.command}: error: {err}', file=sys.stderr, flush=True)
         return 1

@@ -17,6 +17,7 @@ from guidance_nodes.bag_reading import BagMessage, header_stamp_ns
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.progress import RESEND_AFTER_S, ProgressBar, ReplayStats
 from guidance_nodes.launcher.record import LATCHED_TOPICS, message_class, recording_qos
+from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, rejections_since
 
 _WAIT_S = 0.05
 
@@ -101,6 +102,7 @@ class Player:
         self._clock_pub = node.create_publisher(Clock, '/clock', 10)
         self._clock_type, self._clock_lock, self._clock_ns = Clock, threading.Lock(), 0
         self.answers = _Answers()
+        self.diagnostics = DiagnosticsWatch(node)   # what the nodes rejected, per bag (the summary)
         self._sectors = node.create_subscription(
             message_class('sensor_msgs/msg/LaserScan'), topics.GUIDANCE_SECTORS, self._on_sectors,
             recording_qos(), raw=True)
@@ -176,6 +178,7 @@ class Player:
         self.answers.clear()
         self._clock_ns = 0     # a new bag may start earlier than the last one ended
         stats = ReplayStats(bag=source.path.name, started_unix_s=time.time())
+        rejected_before = self.diagnostics.rejections()
         total = min(source.fisheye_count, max_captures) if max_captures else source.fisheye_count
         bar = ProgressBar(total, label=source.path.name) if progress else None
         sent: list[tuple[int, float]] = []        # (fisheye stamp, publish time) in rate mode
@@ -220,10 +223,20 @@ class Player:
                 clock.stop()
             stats.wall_s = time.perf_counter() - start_s
             stats.ended_unix_s = time.time()
+            stats.damage = source.damage
             if bar:
                 bar.update(stats)
                 bar.finish()
+        stats.rejected = self._rejected_since(rejected_before, lockstep, stop)
         return stats
+
+    def _rejected_since(self, before: dict, lockstep: bool, stop: threading.Event) -> dict:
+        """What the nodes rejected while the bag played: their /diagnostics once a round came after
+        its end (nodes publish every second; in sim time the round is stamped by the bag's clock)."""
+        if not stop.is_set():
+            since = time.time_ns() if lockstep else self._clock_ns
+            self.diagnostics.wait_fresh(since, timeout_s=2.5)
+        return rejections_since(before, self.diagnostics.rejections())
 
     def _wait_or_resend(self, capture, stats: ReplayStats, timeout_s: float,
                         stop: threading.Event) -> float | None:

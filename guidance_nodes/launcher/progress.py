@@ -30,6 +30,9 @@ class ReplayStats:
     sent_s: dict[int, float] = field(default_factory=dict)   # stamp -> perf_counter when first published
     started_unix_s: float = 0.0                              # wall clock, to match files written meanwhile
     ended_unix_s: float = 0.0
+    rejected: dict[tuple[str, str, str], tuple[int, str]] = field(default_factory=dict)   # (node, topic, code) ->
+                                                             # (inputs rejected, the last reason), from /diagnostics
+    damage: str = ''                                         # the bag is damaged: where reading stopped and why
 
     @property
     def captures_per_s(self) -> float:
@@ -60,6 +63,14 @@ def summary_text(stats: ReplayStats) -> str:
         silent = [t for t, n in stats.recorded.items() if n == 0]
         lines.append(f'  recorded {total} messages on {len(stats.recorded) - len(silent)} topics'
                      + (f'; nothing on {", ".join(silent)}' if silent else ''))
+    if stats.rejected:
+        total = sum(count for count, _text in stats.rejected.values())
+        lines.append(f'  REJECTED {total} inputs (by node, topic and reason):')
+        for (node, topic, code), (count, text) in sorted(stats.rejected.items()):
+            where = f'{node} {topic}' if topic != '-' else node
+            lines.append(f'    {where}: {code} x {count} (last: {text})')
+    if stats.damage:
+        lines.append(f'  DAMAGED BAG: {stats.damage}')
     restarted = {name: n for name, n in stats.restarts.items() if n}
     if restarted:
         lines.append('  node restarts: ' + ', '.join(f'{name} {n}' for name, n in restarted.items()))

@@ -14,6 +14,9 @@ Recorded log time is the wall-clock receive time; a nothing-recorded topic still
 Latched topics (/tf_static) are subscribed transient-local, so the one message sent before the
 recording began still arrives (as rosbag2 records /tf_static).
 One writer thread owns the bag, so callbacks only queue; close() writes what is queued, then returns.
+The database is committed at least every COMMIT_EVERY_S: a recorder killed with SIGKILL (or a power
+cut) loses at most the last second; `guidance-launch reindex OUT_BAG` then writes the metadata.yaml
+that close() would have written (launcher/reindex.py).
 """
 from __future__ import annotations
 
@@ -56,6 +59,7 @@ INPUT_TYPES = {
     topics.FISHEYE_INFO: 'sensor_msgs/msg/CameraInfo',
 }
 _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+COMMIT_EVERY_S = 1.0   # a crash loses at most this much of the recording
 
 
 class RecordError(GuidanceError):
@@ -85,6 +89,14 @@ def recording_qos(topic: str = ''):
     durability = DurabilityPolicy.TRANSIENT_LOCAL if topic in LATCHED_TOPICS else DurabilityPolicy.VOLATILE
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
                       durability=durability)
+
+
+def _commit(writer: Writer) -> None:
+    """Make what was written so far durable. rosbags' sqlite3 writer commits only when it closes
+    (its `storage.conn`, a sqlite3 connection: rosbags 0.11); an mcap writer has nothing to commit."""
+    conn = getattr(writer.storage, 'conn', None)
+    if conn is not None:
+        conn.commit()
 
 
 class BagRecorder:
@@ -159,10 +171,22 @@ class BagRecorder:
             opened.put(f'{type(err).__name__}: {err}')
             return
         opened.put(None)
+        uncommitted, committed_at = 0, time.monotonic()
         try:
-            while (item := self._queue.get()) is not None:
-                topic, timestamp_ns, data = item
-                writer.write(connections[topic], timestamp_ns, data)
+            while True:
+                try:
+                    item = self._queue.get(timeout=COMMIT_EVERY_S / 2)
+                except queue.Empty:
+                    item = ()
+                if item is None:
+                    break
+                if item:
+                    topic, timestamp_ns, data = item
+                    writer.write(connections[topic], timestamp_ns, data)
+                    uncommitted += 1
+                if uncommitted and time.monotonic() - committed_at >= COMMIT_EVERY_S:
+                    _commit(writer)
+                    uncommitted, committed_at = 0, time.monotonic()
         except Exception as err:   # a full disk: keep what was written, say why
             self.error = f'recording stopped: {type(err).__name__}: {err}'
         finally:

@@ -92,6 +92,8 @@ def run_replay(jobs: list[ReplayJob], options: ReplayOptions, *, stop: threading
     _check_record_paths(jobs)
     rigs = [resolve_rig(source, options.rig) for source in sources]
     for source in sources:
+        if source.damage:
+            options.say(f'WARNING: {source.path} is damaged; replaying what can be read: {source.damage}')
         if options.rig is None and source.rig_file is None:
             options.say(f'{source.path} has no rig.yaml: using the default rig {paths.default_rig_file()}')
     graph_commands(options.nodes, rig_file=rigs[0], overrides=options.overrides)   # OverrideError early

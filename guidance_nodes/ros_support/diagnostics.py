@@ -202,3 +202,65 @@ class NodeHealth:
         """Stop the timer and the publisher."""
         self._node.destroy_timer(self._timer)
         self._node.destroy_publisher(self._publisher)
+
+
+class DiagnosticsWatch:
+    """The latest /diagnostics of every node as a listener on `node` receives them (any thread).
+
+    `rejections()` gives each node's rejected inputs by topic and code; `wait_fresh()` waits for a
+    round of /diagnostics stamped after a moment (nodes publish every period_s), so that counts
+    read then include everything rejected before it.
+    """
+
+    def __init__(self, node: Node) -> None:
+        self._cond = threading.Condition()
+        self._values: dict[str, dict[str, dict[str, str]]] = {}   # node -> status name -> KeyValues
+        self._stamps: dict[str, int] = {}                          # node -> stamp of its latest array
+        self._subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS, self._on_array, DIAGNOSTICS_QOS)
+
+    def _on_array(self, msg: DiagnosticArray) -> None:
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        with self._cond:
+            for status in msg.status:
+                self._values.setdefault(status.hardware_id, {})[status.name] = {kv.key: kv.value for kv in status.values}
+                self._stamps[status.hardware_id] = stamp
+            self._cond.notify_all()
+
+    def nodes(self) -> set[str]:
+        with self._cond:
+            return set(self._values)
+
+    def values(self) -> dict[str, dict[str, str]]:
+        """{node: its latest KeyValues, every status of it merged}."""
+        with self._cond:
+            return {node: {k: v for status in statuses.values() for k, v in status.items()}
+                    for node, statuses in self._values.items()}
+
+    def rejections(self) -> dict[tuple[str, str, str], tuple[int, str]]:
+        """{(node, topic, code): (inputs rejected so far, the last message)}."""
+        return {(node, topic, code): counted for node, values in self.values().items()
+                for (topic, code), counted in parse_rejections(values).items()}
+
+    def wait_fresh(self, since_ns: int, *, names: set[str] | None = None, timeout_s: float = 3.0) -> bool:
+        """Until every node (of names, else every node seen) sent /diagnostics stamped at or after since_ns."""
+        deadline = time.monotonic() + timeout_s
+        with self._cond:
+            while True:
+                wanted = set(self._values) if names is None else set(names)
+                if all(self._stamps.get(n, 0) >= since_ns for n in wanted):
+                    return True
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._cond.wait(min(left, 0.1))
+
+
+def rejections_since(before: dict, after: dict) -> dict[tuple[str, str, str], tuple[int, str]]:
+    """The rejections counted between two DiagnosticsWatch.rejections() (a node restarted: all of after)."""
+    out = {}
+    for key, (count, text) in after.items():
+        earlier = before.get(key, (0, ''))[0]
+        new = count - earlier if count >= earlier else count
+        if new > 0:
+            out[key] = (new, text)
+    return out
