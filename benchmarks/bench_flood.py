@@ -42,6 +42,22 @@ class Phase:
     name: str
     rate_hz: float
     sent: dict[int, float] = field(default_factory=dict)   # stamp -> perf_counter at publish
+    cpu_s: dict[str, float] = field(default_factory=dict)  # node -> CPU seconds used during the phase
+    wall_s: float = 0.0
+
+
+def cpu_seconds(pids: dict[str, int]) -> dict[str, float]:
+    """utime + stime of each process so far (/proc/<pid>/stat)."""
+    import os
+    tick = os.sysconf('SC_CLK_TCK')
+    out = {}
+    for name, pid in pids.items():
+        try:
+            fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        out[name] = (int(fields[11]) + int(fields[12])) / tick
+    return out
 
 
 def raw_captures(captures: list) -> list:
@@ -66,7 +82,10 @@ def raw_captures(captures: list) -> list:
 
 def play(probe: GraphProbe, captures: list, phase: Phase, seconds: float) -> None:
     """Publish captures in a loop at phase.rate_hz for `seconds`, stamped with wall-clock time."""
+    import os
     period_s = 1.0 / phase.rate_hz
+    pids = {**probe.pids(), '(our publisher)': os.getpid()}
+    cpu_before = cpu_seconds(pids)
     start = time.perf_counter()
     k = 0
     while (now := time.perf_counter()) - start < seconds:
@@ -77,12 +96,17 @@ def play(probe: GraphProbe, captures: list, phase: Phase, seconds: float) -> Non
         phase.sent[stamp] = time.perf_counter()
         probe.publish_capture(captures[k % len(captures)], stamp)
         k += 1
+    phase.wall_s = time.perf_counter() - start
+    cpu_after = cpu_seconds(pids)
+    phase.cpu_s = {name: cpu_after[name] - cpu_before[name] for name in cpu_after if name in cpu_before}
 
 
 FLOOR_SEEN_M = 0.5   # a sector further than this: the answer saw floor (a 'no floor' answer is ~0.05 m)
 
 
 def report(probe: GraphProbe, phase: Phase) -> None:
+    probe.fresh_diagnostics(timeout_s=2.0)
+    own = {name: values.get('latency_ms') for name, values in probe.values().items()}
     probe.wait_for(lambda: False, 2.0)   # the last answers come in
     latencies = [1e3 * (probe.sector_times[s] - t) for s, t in phase.sent.items() if s in probe.sector_times]
     with_floor = sum(max(probe.sector_ranges[s]) > FLOOR_SEEN_M for s in phase.sent if s in probe.sector_ranges)
@@ -91,6 +115,16 @@ def report(probe: GraphProbe, phase: Phase) -> None:
         line += (f', latency median {statistics.median(latencies):.0f} ms, p95 {np.percentile(latencies, 95):.0f} ms, '
                  f'max {max(latencies):.0f} ms; {with_floor} with floor')
     print(line, flush=True)
+    print(' ' * 24 + 'each node, arrival -> output (median of its last 100, ms): '
+          + ', '.join(f'{name} {ms}' for name, ms in sorted(own.items())), flush=True)
+    print(' ' * 24 + 'CPU, % of one core: ' + ', '.join(f'{name} {100 * cpu / phase.wall_s:.0f}'
+                                                       for name, cpu in sorted(phase.cpu_s.items())), flush=True)
+    values = probe.values()
+    keys = ('answered', 'answered_after_wait', 'dropped_overload', 'dropped_overflow', 'last_result', 'last_grid',
+            'plane_status')
+    for name in ('floor_plane', 'floor_expansion', 'free_space'):
+        print(' ' * 24 + f'{name}: ' + ', '.join(f'{k} {values.get(name, {}).get(k)}' for k in keys
+                                                  if k in values.get(name, {})), flush=True)
 
 
 def warnings_logged(log_dir: Path) -> dict[str, int]:
@@ -107,6 +141,8 @@ def main() -> int:
     parser.add_argument('--before-s', type=float, default=20.0)
     parser.add_argument('--flood-s', type=float, default=25.0)
     parser.add_argument('--after-s', type=float, default=15.0)
+    parser.add_argument('--param', action='append', default=[], metavar='NODE.NAME:=VALUE',
+                        help='override a node parameter (repeatable), e.g. floor_expansion.max_queued_frames:=1')
     args = parser.parse_args()
     source = BagSource(args.bag)
     captures = [c for c in source.captures() if c.has_fisheye]
@@ -114,7 +150,7 @@ def main() -> int:
         captures = raw_captures(captures)
     log_dir = Path(tempfile.mkdtemp(prefix='bench_flood_'))
     print(f'{args.bag.name}: {len(captures)} captures, fisheye {"bgr8" if args.raw else "JPEG"}; node logs {log_dir}')
-    with GraphProbe(source.rig_file or paths.default_rig_file(), log_dir=log_dir) as probe:
+    with GraphProbe(source.rig_file or paths.default_rig_file(), log_dir=log_dir, overrides=args.param) as probe:
         probe.wait_ready()
         stamp = time.time_ns()
         while probe.sectors(stamp, timeout_s=0.1) is None:      # the graph answers: warmed up
@@ -127,10 +163,10 @@ def main() -> int:
         report(probe, phases[0])
         base_rss, base_warnings = probe.peak_rss_mb(), warnings_logged(log_dir)
         play(probe, captures, phases[1], args.flood_s)
+        report(probe, phases[1])
         flood_rss = probe.peak_rss_mb()
         play(probe, captures, phases[2], args.after_s)
-        for phase in phases[1:]:
-            report(probe, phase)
+        report(probe, phases[2])
         end_rss, warnings = probe.peak_rss_mb(), warnings_logged(log_dir)
         probe.fresh_diagnostics(timeout_s=3.0)
         values = probe.values()

@@ -147,7 +147,8 @@ def _salvage_info(path: Path, err: BagError, on_damage: OnDamage | None) -> BagI
         return None
     salvage = scan_mcap(mcap)
     if not salvage.message_count:
-        return None
+        raise BagError(f'{err}; its mcap file holds no complete message'
+                       + (f' ({salvage.damage})' if salvage.damage else '')) from None
     types = {t.name: t.msgtype for t in salvage.topics.values()}
     counts: dict[str, int] = {}
     for topic_id, n in salvage.counts.items():

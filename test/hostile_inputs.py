@@ -67,3 +67,83 @@ def unusable_frames(bgr: np.ndarray, rng: np.random.Generator) -> Iterator[tuple
 
 
 __all__ = ['GARBAGE_FLIPS', 'damaged_jpeg', 'decoded', 'unusable_frames']
+
+
+# -- messages: what a hostile publisher sends the graph (rclpy messages) -------------------------------
+def _header(stamp_ns: int, frame_id: str):
+    from msg_adapters import make_header
+    return make_header(stamp_ns, frame_id)
+
+
+def _compressed(data: bytes, stamp_ns: int, fmt: str = 'jpeg'):
+    from sensor_msgs.msg import CompressedImage
+    return CompressedImage(header=_header(stamp_ns, 'fisheye_optical_frame'), format=fmt, data=data)
+
+
+def _raw(bgr: np.ndarray, stamp_ns: int, encoding: str = 'bgr8'):
+    from msg_adapters import array_to_image
+    return array_to_image(bgr, encoding, _header(stamp_ns, 'fisheye_optical_frame'))
+
+
+def claiming_jpeg(width: int, height: int) -> bytes:
+    """A 700-byte JPEG whose frame header claims width x height pixels."""
+    data = bytearray(cv2.imencode('.jpg', np.full((16, 16, 3), 90, np.uint8))[1].tobytes())
+    sof = data.find(b'\xff\xc0')
+    data[sof + 5:sof + 9] = height.to_bytes(2, 'big') + width.to_bytes(2, 'big')
+    return bytes(data)
+
+
+def unusable_messages(bgr: np.ndarray, rng: np.random.Generator) -> Iterator[tuple[str, str, object]]:
+    """(kind, topic, message factory stamp -> msg) of fisheye frames without a picture: JPEG garbage
+    as the compressed frame it is, the others as raw bgr8 frames."""
+    from guidance_nodes import topics
+    for kind, frame in unusable_frames(bgr, rng):
+        if kind.startswith('jpeg with'):
+            jpeg = damaged_jpeg(bgr, flips=int(kind.split()[2]), rng=rng)
+            yield kind, topics.FISHEYE_COMPRESSED, lambda stamp, jpeg=jpeg: _compressed(jpeg, stamp)
+        else:
+            yield kind, topics.FISHEYE_IMAGE, lambda stamp, frame=frame: _raw(frame, stamp)
+
+
+def misfit_fisheye_messages(rig_size: tuple[int, int], rng: np.random.Generator) -> Iterator[tuple[str, str, object]]:
+    """(kind, topic, factory) of fisheye frames that are not the rig's image: 0x0, half size, a JPEG
+    claiming 30000x30000, bytes that are no JPEG, a PNG of another size."""
+    from guidance_nodes import topics
+    width, height = rig_size
+    yield '0x0 image', topics.FISHEYE_IMAGE, lambda s: _raw(np.zeros((0, 0, 3), np.uint8), s)
+    yield 'half-size image', topics.FISHEYE_IMAGE, lambda s: _raw(np.zeros((height // 2, width // 2, 3), np.uint8), s)
+    yield 'jpeg claiming 30000x30000', topics.FISHEYE_COMPRESSED, lambda s: _compressed(claiming_jpeg(30000, 30000), s)
+    junk = rng.integers(0, 256, 5000, dtype=np.uint8).tobytes()
+    yield 'bytes that are no jpeg', topics.FISHEYE_COMPRESSED, lambda s: _compressed(b'\xff\xd8' + junk, s)
+    png = cv2.imencode('.png', np.zeros((64, 64, 3), np.uint8))[1].tobytes()
+    yield 'png of 64x64', topics.FISHEYE_COMPRESSED, lambda s: _compressed(png, s, 'png')
+
+
+def misfit_depth_messages(rig_size: tuple[int, int]) -> Iterator[tuple[str, object]]:
+    """(kind, factory stamp -> Image) of depth frames that are not the rig's: 0x0, a quarter size, colour."""
+    from msg_adapters import array_to_image
+    width, height = rig_size
+
+    def depth(array, encoding):
+        return lambda s: array_to_image(array, encoding, _header(s, 'camera_depth_optical_frame'))
+    yield '0x0 depth', depth(np.zeros((0, 0), np.uint16), '16UC1')
+    yield 'quarter-size depth', depth(np.full((height // 2, width // 2), 1500, np.uint16), '16UC1')
+    yield 'colour on the depth topic', depth(np.zeros((height, width, 3), np.uint8), 'rgb8')
+
+
+def misfit_camera_infos(intrinsics) -> Iterator[tuple[str, object]]:
+    """(kind, factory stamp -> CameraInfo) of camera_info that does not fit the rig."""
+    from msg_adapters import camera_info_from_rig
+
+    def info(**changes):
+        def make(stamp):
+            msg = camera_info_from_rig(intrinsics, _header(stamp, intrinsics.frame_id))
+            for name, value in changes.items():
+                setattr(msg, name, value)
+            return msg
+        return make
+    k = list(camera_info_from_rig(intrinsics, _header(1, 'x')).k)
+    d = list(camera_info_from_rig(intrinsics, _header(1, 'x')).d)
+    yield 'wrong size', info(width=intrinsics.width // 2, height=intrinsics.height // 2)
+    yield 'negative fx', info(k=[-abs(k[0]) - 1.0] + k[1:])
+    yield 'nan distortion', info(d=[float('nan')] * max(1, len(d)))

@@ -60,7 +60,24 @@ class BagSource:
         self.rig_file: Path | None = rig if rig.is_file() else None
 
     def _damaged(self, why: str) -> None:
-        self.damage = why if not self.damage or why in self.damage else f'{self.damage}; {why}'
+        """What bag_reading said about the damage; its reading says again what opening the bag said."""
+        cause = why.split(';')[0]
+        self.damage = why if not self.damage or self.damage.startswith(cause) else f'{self.damage}; {why}'
+
+    def image_sizes(self) -> dict[str, tuple[int, int]]:
+        """{image topic: (width, height) of its first frame} (a compressed one by its header)."""
+        from msg_adapters import compressed_format, declared_size
+        sizes: dict[str, tuple[int, int]] = {}
+        for topic in (topics.DEPTH_IMAGE, self.fisheye_topic):
+            for message in messages(self.path, (topic,), on_damage=lambda _why: None):
+                msg = message.msg
+                try:
+                    sizes[topic] = (declared_size(bytes(msg.data), compressed_format(msg.format))
+                                    if hasattr(msg, 'format') else (int(msg.width), int(msg.height)))
+                except Exception:   # noqa: BLE001 - a frame that cannot be sized is said by the node
+                    pass
+                break
+        return sizes
 
     @property
     def fisheye_count(self) -> int:

@@ -119,6 +119,21 @@ class GraphProbe:
         wanted = set(names or self.node_names) - set(self.supervisor.unavailable)
         return self.diagnostics.wait_fresh(time.time_ns(), names=wanted, timeout_s=timeout_s)
 
+    def wait_connected(self, name: str, *, timeout_s: float = 30.0) -> bool:
+        """Until node `name` reports (its /diagnostics 'subscribers') every subscriber of its output
+        topics matched: after a restart, its first outputs would otherwise be lost on the way."""
+        def connected() -> bool:
+            listed = self.diagnostics.values().get(name, {}).get('subscribers')
+            if listed is None:
+                return False
+            pairs = [item.rpartition('=') for item in listed.split()]
+            return all(int(n) >= self.node.count_subscribers(topic) for topic, _eq, n in pairs)
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if self.fresh_diagnostics([name], timeout_s=max(0.1, deadline - time.monotonic())) and connected():
+                return True
+        return False
+
     # -- publishing --------------------------------------------------------------------------
     def publish(self, topic: str, msg: Any) -> None:
         """One input message (an rclpy message, or its CDR bytes)."""

@@ -10,6 +10,7 @@ import numpy as np
 
 
 RESEND_AFTER_S = 2.0   # lockstep: a capture still unanswered after this is published once more
+LAST_CHARS = 160       # of a rejection's last message in the summary
 
 
 @dataclass
@@ -68,7 +69,8 @@ def summary_text(stats: ReplayStats) -> str:
         lines.append(f'  REJECTED {total} inputs (by node, topic and reason):')
         for (node, topic, code), (count, text) in sorted(stats.rejected.items()):
             where = f'{node} {topic}' if topic != '-' else node
-            lines.append(f'    {where}: {code} x {count} (last: {text})')
+            last = ' '.join(text.split())[:LAST_CHARS]
+            lines.append(f'    {where}: {code} x {count} (last: {last})')
     if stats.damage:
         lines.append(f'  DAMAGED BAG: {stats.damage}')
     restarted = {name: n for name, n in stats.restarts.items() if n}

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from guidance_nodes import paths
+from guidance_nodes import paths, topics
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, child_specs, graph_commands
 from guidance_nodes.launcher.player import Player, ReplayError
@@ -79,6 +79,16 @@ def resolve_rig(source: BagSource, rig: Path | None) -> Path:
     return path.resolve()
 
 
+def size_mismatches(source: BagSource, rig_file: Path) -> list[str]:
+    """Why the bag's images will not fit the rig (the nodes then refuse every frame: said before it starts)."""
+    rig = load_rig(rig_file)
+    wanted = {topics.DEPTH_IMAGE: (rig.depth.width, rig.depth.height),
+              source.fisheye_topic: (rig.fisheye.width, rig.fisheye.height)}
+    return [f'{source.path}: its {topic} frames are {w}x{h}, the rig {rig_file} says {wanted[topic][0]}x'
+            f'{wanted[topic][1]}: every one will be refused' for topic, (w, h) in source.image_sizes().items()
+            if (w, h) != wanted[topic]]
+
+
 def default_log_dir() -> Path:
     base = Path(os.environ.get('ROS_LOG_DIR') or Path.home() / '.ros' / 'log')
     return base / time.strftime('guidance-launch-%Y%m%d-%H%M%S') / str(os.getpid())
@@ -91,6 +101,9 @@ def run_replay(jobs: list[ReplayJob], options: ReplayOptions, *, stop: threading
     sources = [BagSource(job.bag) for job in jobs]
     _check_record_paths(jobs)
     rigs = [resolve_rig(source, options.rig) for source in sources]
+    for source, rig in zip(sources, rigs):
+        for warning in size_mismatches(source, rig):
+            options.say(f'WARNING: {warning}')
     for source in sources:
         if source.damage:
             options.say(f'WARNING: {source.path} is damaged; replaying what can be read: {source.damage}')

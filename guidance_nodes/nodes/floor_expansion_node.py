@@ -9,7 +9,8 @@ frame waits at most input_wait_s for them. Frames with a bad stamp are refused (
 
 Fed faster than it works (a flood), the node keeps up by dropping the oldest frames: at most
 max_queued_frames wait for each worker and max_pending_frames for their depth outputs; drops are
-counted on /diagnostics (dropped_overload), so latency and memory stay bounded.
+counted on /diagnostics (dropped_overload), so latency and memory stay bounded. Before that, like
+floor_plane, it takes at most max_rate_hz frames per second of stamp time (skipped_over_rate).
 """
 from __future__ import annotations
 
@@ -32,9 +33,10 @@ from guidance_nodes.image_check import UnusableImage
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.input_guard import InputGuard
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
+from guidance_nodes.ros_support.parameters import CAPTURE_MAX_RATE, ParamSpec, declare_options, declare_parameters
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.flood_throttle import FloodThrottle
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from guidance_nodes.work_queue import DropOldestWorker
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
@@ -46,7 +48,8 @@ PARAMS = (
     ParamSpec('rig_file', '', 'rig.yaml with the fisheye model and extrinsics (empty: config/rig.yaml)'),
     ParamSpec('pair_tolerance_s', 0.04, 'depth outputs pair with a fisheye frame stamped within this'),
     ParamSpec('input_wait_s', 0.5, 'how long a fisheye frame waits for its depth outputs'),
-    ParamSpec('max_queued_frames', 3, 'frames waiting for each worker at most; beyond, the oldest is dropped',
+    CAPTURE_MAX_RATE,
+    ParamSpec('max_queued_frames', 2, 'frames waiting for each worker at most; beyond, the oldest is dropped',
               read_only=True, low=1, high=100),
     ParamSpec('max_pending_frames', 10, 'frames waiting for their depth outputs at most; beyond, the oldest is '
               'dropped', read_only=True, low=1, high=1000),
@@ -104,6 +107,7 @@ class FloorExpansionNode(Node):
         self._superpixel_worker: DropOldestWorker[_Frame] = DropOldestWorker(p.max_queued_frames, name='superpixels')
         self._floor_worker: DropOldestWorker[int] = DropOldestWorker(p.max_queued_frames, name='floor')
         self._overflow = 0
+        self.throttle = FloodThrottle(p.max_rate_hz)   # the same frames as floor_plane's (by stamp)
         self._size = (self.rig.fisheye.width, self.rig.fisheye.height)
         self.guard = InputGuard(self, self.health)
         self.guard.watch_camera_info(topics.FISHEYE_INFO, self.rig.fisheye)
@@ -151,6 +155,9 @@ class FloorExpansionNode(Node):
         if not self.guard.stamp_ok(topic, msg):   # refused (said on /diagnostics): no answer
             return
         stamp = stamp_to_ns(msg.header.stamp)
+        if not self.throttle.admit(stamp):   # a flood: thinned to max_rate_hz by stamps, counted
+            self.health.set_value('skipped_over_rate', self.throttle.skipped)
+            return
         made = Future()   # the superpixel worker's job sets it; a dropped job cancels it
         frame = _Frame(stamp, time.monotonic(), topic, made)
         job, dropped = self._superpixel_worker.submit(frame, self._superpixels, msg)

@@ -7,7 +7,9 @@ Every depth frame yields one mask and two clouds stamped by it (all zero / empty
 no floor or the frame is bad); the plane is published, before them, only when the mask has
 inliers. Why there is no floor shows on /diagnostics. A frame whose stamp is zero, negative,
 duplicated, out of order or far ahead is refused (nothing published for it), and /depth/camera_info
-is compared with the rig; both are said on /diagnostics. Parameters: rig_file and FloorOptions
+is compared with the rig; both are said on /diagnostics. Frames are taken from DDS at once and
+processed by one worker thread that keeps at most max_queued_frames waiting (the oldest dropped,
+dropped_overload): in a flood the reader's queue never fills with frames processed seconds late. Parameters: rig_file and FloorOptions
 (mount.*, plane.*, tracker.*; a change rebuilds the estimator).
 """
 from __future__ import annotations
@@ -30,14 +32,21 @@ from guidance_nodes.plane_message import floor_plane_to_transform
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.input_guard import InputGuard
-from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
+from guidance_nodes.ros_support.parameters import (CAPTURE_MAX_RATE, RIG_FILE, ParamSpec, declare_options,
+                                                   declare_parameters)
 from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, TF_QOS
 from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.flood_throttle import FloodThrottle
 from guidance_nodes.tf_frames import rig_static_transform, tf_message
+from guidance_nodes.work_queue import DropOldestWorker
 from msg_adapters import MessageError, array_to_image, depth_to_metres, make_header, points_to_cloud, stamp_to_ns
 
 
-PARAMS = (RIG_FILE,)   # node wiring; the rest are options (declare_options)
+PARAMS = (   # node wiring; the rest are options (declare_options)
+    RIG_FILE, CAPTURE_MAX_RATE,
+    ParamSpec('max_queued_frames', 2, 'depth frames waiting for the worker at most; beyond, the oldest is dropped',
+              read_only=True, low=1, high=100),
+)
 
 
 class FloorPlaneNode(Node):
@@ -45,10 +54,13 @@ class FloorPlaneNode(Node):
 
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
-        self.rig = load_rig(declare_parameters(self, PARAMS).rig_file or paths.default_rig_file())
+        self.p = p = declare_parameters(self, PARAMS)
+        self.rig = load_rig(p.rig_file or paths.default_rig_file())
+        self.throttle = FloodThrottle(p.max_rate_hz)
+        self._worker: DropOldestWorker[int] = DropOldestWorker(p.max_queued_frames, name='floor_plane')
         self.model = depth_model(self.rig.depth)
         in_range = PlaneOptions(min_range_m=self.rig.depth.min_range, max_range_m=self.rig.depth.max_range)
-        self._use(declare_options(self, FloorOptions(plane=in_range), on_change=self._use, exclude=RIG_RANGES))
+        self._use_now(declare_options(self, FloorOptions(plane=in_range), on_change=self._use, exclude=RIG_RANGES))
         self.health = NodeHealth(self, 'floor plane')
         self.guard = InputGuard(self, self.health)
         self.guard.watch_camera_info(topics.DEPTH_INFO, self.rig.depth)
@@ -62,6 +74,10 @@ class FloorPlaneNode(Node):
         self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
 
     def _use(self, options: FloorOptions) -> None:
+        """A runtime change: the new estimator is swapped in on the worker, between two frames."""
+        self._worker.submit(-1, self._use_now, options, droppable=False)
+
+    def _use_now(self, options: FloorOptions) -> None:
         self.estimator = FloorEstimator.from_options(self.model, options)
 
     def _on_depth(self, msg: Image) -> None:
@@ -70,6 +86,23 @@ class FloorPlaneNode(Node):
         if not self.guard.stamp_ok(topics.DEPTH_IMAGE, msg):   # said on /diagnostics; nothing published
             return
         stamp = stamp_to_ns(msg.header.stamp)
+        if not self.throttle.admit(stamp):   # a flood: thinned to max_rate_hz by stamps, counted
+            self.health.set_value('skipped_over_rate', self.throttle.skipped)
+            return
+        _job, dropped = self._worker.submit(stamp, self._process, msg, stamp, arrived)
+        if dropped:
+            self.health.set_value('dropped_overload', self._worker.dropped)
+
+    def _process(self, msg: Image, stamp: int, arrived: float) -> None:
+        """On the worker thread: one depth frame's outputs."""
+        try:
+            self._process_frame(msg, stamp, arrived)
+        except Exception as err:   # noqa: BLE001 - it would vanish in the job's Future: say it, go on
+            self.get_logger().error(f'depth frame {stamp} failed: {type(err).__name__}: {err}',
+                                    throttle_duration_sec=5.0)
+            self.health.reject(Failure(Reason.INTERNAL, f'depth frame failed: {type(err).__name__}: {err}'))
+
+    def _process_frame(self, msg: Image, stamp: int, arrived: float) -> None:
         shape = (self.rig.depth.height, self.rig.depth.width)
         try:
             depth_m = depth_to_metres(msg, self.rig.depth.depth_scale)
@@ -102,6 +135,10 @@ class FloorPlaneNode(Node):
             self.floor_pub.publish(points_to_cloud(floor_points, header))
         self.obstacle_pub.publish(points_to_cloud(obstacle_points, header))
         self.health.frame_out(time.monotonic() - arrived)
+
+    def destroy_node(self) -> None:
+        self._worker.shutdown(wait=True)
+        super().destroy_node()
 
 
 def main(args=None) -> int:

@@ -8,6 +8,8 @@ Rejections are counted per kind: the topic and the reason's code (a failure.Reas
 plain text its words with the figures taken out), one KeyValue each, `rejected: <topic>: <code>`
 = `<count>: <last message>` (REJECTED_PREFIX; the replay summary reads them). The log is
 throttled per kind too, so messages that carry a stamp or a figure are still throttled.
+`subscribers` lists the node's output topics with the subscriptions each has matched
+('/floor/plane=4 /floor/depth_mask=1'): after a restart, whether the graph is connected to it again.
 """
 from __future__ import annotations
 
@@ -32,6 +34,8 @@ LATENCY_WINDOW = 100        # frames over which latency_ms is a median
 RATE_WINDOW_S = 5.0         # rate_hz counts frames of the last few seconds
 LOG_THROTTLE_S = 5.0        # a given kind of rejection (topic and code) is logged at most once per this
 REJECTED_PREFIX = 'rejected: '   # KeyValue 'rejected: <topic>: <code>' = '<count>: <last message>'
+KIND_CHARS = 80                  # a kind made of a message's words: its first line, at most this long
+_OWN_TOPICS = frozenset({DIAGNOSTICS, '/parameter_events', '/rosout'})
 _FIGURES = re.compile(r'[-+]?\d[\d.:e+-]*')
 
 
@@ -44,7 +48,8 @@ def rejection_kind(reason: str | Failure, code: Reason | str | None = None) -> s
         return code.value
     if code:
         return str(code)
-    return _FIGURES.sub('#', str(reason)).strip()
+    first_line = str(reason).strip().splitlines()[0] if str(reason).strip() else ''
+    return _FIGURES.sub('#', first_line)[:KIND_CHARS].strip()
 
 
 def rejection_key(topic: str, kind: str) -> str:
@@ -183,6 +188,8 @@ class NodeHealth:
                       'frames_in': str(self.frames_in), 'frames_out': str(self.frames_out),
                       'rejected': str(self.rejected), 'last_rejection': self.last_rejection,
                       **{key: f'{n}: {text}' for key, (n, text) in self._by_kind.items()}, **self._values}
+        values['subscribers'] = ' '.join(f'{p.topic_name}={p.get_subscription_count()}' for p in self._node.publishers
+                                         if p.topic_name not in _OWN_TOPICS)
         node_name = self._node.get_name()
         return DiagnosticStatus(level=_LEVEL_BYTES[level], name=f'{node_name}: {self.name}',
                                 message=message, hardware_id=node_name,

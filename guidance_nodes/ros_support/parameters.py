@@ -44,6 +44,12 @@ RIG_FILE = ParamSpec('rig_file', '', 'the rig file (rig.yaml: cameras, extrinsic
                      read_only=True)
 PAIR_TOLERANCE = ParamSpec('pair_tolerance_s', 0.04, 'inputs pair with a capture stamped within this (s)',
                            read_only=True, low=0.0, high=1.0)
+# The critical path's entry nodes (floor_plane, floor_expansion) thin a stream that comes faster than
+# this (a flood: a driver gone wrong, a hostile publisher) by stamps, the same frames in both nodes,
+# so the depth and fisheye halves of a capture go on together (flood_throttle.FloodThrottle).
+CAPTURE_MAX_RATE = ParamSpec('max_rate_hz', 40.0, 'a stream faster than this (frames per second of stamp time) '
+                             'is thinned to it; skipped frames are counted as skipped_over_rate (0: never)',
+                             read_only=True, low=0.0, high=10000.0)
 
 
 _SCALARS = ((bool, 'a boolean'), (int, 'an integer'), (float, 'a number'), (str, 'a string'))

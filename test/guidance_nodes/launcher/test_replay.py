@@ -59,13 +59,15 @@ def test_compressed_and_mcap_bags_read_the_same_as_a_plain_one(tmp_path, storage
         [[(m.topic, m.stamp_ns, m.data) for m in c.messages] for c in plain.captures()]
 
 
-def test_a_bag_broken_midway_is_a_bag_error(tmp_path):
-    write_tiny_bag(tmp_path / 'bag', frames=3, storage=StoragePlugin.MCAP)
+def test_a_bag_broken_midway_replays_its_readable_part_and_says_so(tmp_path):
+    stamps = write_tiny_bag(tmp_path / 'bag', frames=3, storage=StoragePlugin.MCAP)
     [mcap] = list((tmp_path / 'bag').glob('*.mcap'))
     data = mcap.read_bytes()
-    mcap.write_bytes(data[:len(data) // 2])   # cut in the middle of the chunks
-    with pytest.raises(BagError, match='cannot'):
-        list(BagSource(tmp_path / 'bag').captures())
+    mcap.write_bytes(data[:len(data) * 4 // 5])   # cut in the second chunk
+    source = BagSource(tmp_path / 'bag')
+    captures = [c.stamp_ns for c in source.captures() if c.has_fisheye]
+    assert captures == stamps[:len(captures)] and len(captures) < 3
+    assert 'cannot open the bag' in source.damage and 'record by record' in source.damage
 
 
 def test_lockstep_replay_answers_every_capture_and_records_stamped_outputs(tmp_path):
