@@ -190,6 +190,7 @@ def _send_refused_inputs(graph: GraphProbe, capture, stamp: int, offset: int, la
 def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(graph, captures, clock, no_floor, pass_a):
     _restart_floor_plane(graph, captures, clock)
     before, deaths = graph.rejections(), len(graph.supervisor.deaths)
+    shed_before = _shed(graph)
     rng = np.random.default_rng(16)
     sent: Counter = Counter()
     worst: list[float] = []
@@ -201,6 +202,11 @@ def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(grap
             worst += _attack_gap(graph, capture, stamp, rng, sent, no_floor)
     graph.fresh_diagnostics()
     got = _new_rejections(graph, before)
+    # The misfit depth frames come three at once: floor_plane's bounded queue may drop one (counted).
+    shed = _shed(graph) - shed_before
+    depth_key = ('floor_plane', topics.DEPTH_IMAGE, 'bad_depth')
+    assert sent[depth_key] - shed <= got.get(depth_key, 0) <= sent[depth_key], (got, shed)
+    got[depth_key] = sent[depth_key]
     assert {key: got.get(key, 0) for key in sent} == dict(sent)
     assert len(graph.supervisor.deaths) == deaths, graph.log      # no crash
     by_code: Counter = Counter()
@@ -251,9 +257,13 @@ def test_every_killed_node_is_restarted_and_the_graph_answers_again(graph, captu
     TABLE['recovery after SIGKILL (s, captures lost)'] = {n: (round(s, 1), lost) for n, (s, lost) in recovery.items()}
 
 
+FLOOD_EXCESS_M = 0.3    # a flood's answer claiming more than pass A for the same capture: false free space
+
+
 def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(graph, captures, clock, pass_a):
-    """15 Hz, then 75 Hz pairs, then 15 Hz: latency of what is answered, memory, and no free space
-    the same capture did not have in pass A (the flood's answers are its captures, restamped)."""
+    """15 Hz, then 75 Hz pairs, then 15 Hz, each capture's content for a third of a second (the bag's
+    3 Hz walk): latency of what is answered, memory, and no free space the same capture did not
+    have in pass A (lockstep)."""
     content: dict[int, int] = {}                     # stamp -> index of the capture sent
 
     def play(rate_hz: float, seconds: float) -> dict[int, float]:
@@ -263,7 +273,7 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(grap
             if now < start + k * period:
                 time.sleep(start + k * period - now)
             stamp = clock.take(int(S / rate_hz))
-            sent[stamp], content[stamp] = time.perf_counter(), k % len(captures)
+            sent[stamp], content[stamp] = time.perf_counter(), int(k * period * 3) % len(captures)
             graph.publish_capture(captures[content[stamp]], stamp)
             k += 1
         graph.wait_for(lambda: False, 2.0)
@@ -271,34 +281,37 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(grap
 
     def latencies(sent: dict[int, float]) -> list[float]:
         return [graph.sector_times[s] - t for s, t in sent.items() if s in graph.sector_times]
+
+    def excess(sent: dict[int, float]) -> list[float]:
+        return [max(a - b for a, b in zip(graph.sector_ranges[s], pass_a[content[s]][0]))
+                for s in sent if s in graph.sector_ranges]
     deaths = len(graph.supervisor.deaths)
-    normal_sent = play(15.0, 5.0)
+    phases = {'15 Hz': play(15.0, 5.0)}
     rss_before = graph.peak_rss_mb()
-    flood_sent = play(75.0, 8.0)
+    phases['75 Hz'] = play(75.0, 8.0)
     rss_after = graph.peak_rss_mb()
-    after_sent = play(15.0, 5.0)
-    normal, flood, after = (latencies(x) for x in (normal_sent, flood_sent, after_sent))
+    phases['15 Hz after'] = play(15.0, 5.0)
+    lat = {name: latencies(sent) for name, sent in phases.items()}
     assert len(graph.supervisor.deaths) == deaths, graph.log[-3:]
-    assert normal and flood and after, (len(normal), len(flood), len(after))
-    p95 = {name: float(np.percentile(x, 95)) for name, x in (('normal', normal), ('flood', flood), ('after', after))}
-    assert p95['flood'] <= 2.0 * p95['normal'] + 0.5, p95        # what a flood's reception costs, no backlog
-    assert p95['after'] <= 2.0 * p95['normal'] + 0.3, p95        # not behind once it ends
-    assert len(after) >= 0.6 * len(normal), (len(after), len(normal))
+    assert all(lat.values()), {name: len(x) for name, x in lat.items()}
+    p95 = {name: float(np.percentile(x, 95)) for name, x in lat.items()}
+    assert p95['75 Hz'] <= 2.0 * p95['15 Hz'] + 0.5, p95        # what a flood's reception costs, no backlog
+    assert p95['15 Hz after'] <= 2.0 * p95['15 Hz'] + 0.3, p95  # not behind once it ends
+    assert len(lat['15 Hz after']) >= 0.6 * len(lat['15 Hz']), {name: len(x) for name, x in lat.items()}
     ratios = {name: rss_after[name] / rss_before[name] for name in rss_before}
     assert all(r <= 1.5 for r in ratios.values()), ratios
-    excess = [max(a - b for a, b in zip(graph.sector_ranges[s], pass_a[content[s]][0]))
-              for s in (*flood_sent, *after_sent) if s in graph.sector_ranges]
-    assert max(excess) <= 0.5, sorted(excess)[-5:]               # no free space pass A did not see
+    over = {name: max(excess(sent)) for name, sent in phases.items()}
+    assert all(x <= FLOOD_EXCESS_M for x in over.values()), over
     graph.fresh_diagnostics(['floor_expansion', 'floor_plane'])
     values = graph.values()
     assert int(values['floor_plane'].get('skipped_over_rate', 0)) > 0
     TABLE['flood latency median/p95 (ms): 15 Hz, 75 Hz, after'] = [
-        (round(1e3 * statistics.median(x)), round(1e3 * float(np.percentile(x, 95)))) for x in (normal, flood, after)]
-    TABLE['flood: answered / sent (15 Hz, 75 Hz, after)'] = [
-        f'{len(x)} / {len(y)}' for x, y in ((normal, normal_sent), (flood, flood_sent), (after, after_sent))]
+        (round(1e3 * statistics.median(x)), round(1e3 * float(np.percentile(x, 95)))) for x in lat.values()]
+    TABLE['flood: answered / sent (15 Hz, 75 Hz, after)'] = [f'{len(lat[n])} / {len(phases[n])}' for n in phases]
     TABLE['flood: thinned, dropped by floor_expansion'] = (values['floor_expansion'].get('skipped_over_rate'),
                                                           values['floor_expansion'].get('dropped_overload'))
-    TABLE['flood: largest sector over pass A (m)'] = round(max(excess), 3)
+    TABLE['largest sector over pass A for the same capture (m): 15 Hz, 75 Hz, after'] = [
+        round(x, 3) for x in over.values()]
     TABLE['peak RSS MB before -> after flood'] = {n: f'{rss_before[n]:.0f} -> {rss_after[n]:.0f}' for n in ratios}
 
 
