@@ -101,7 +101,7 @@ def play(probe: GraphProbe, captures: list, phase: Phase, seconds: float) -> Non
     phase.cpu_s = {name: cpu_after[name] - cpu_before[name] for name in cpu_after if name in cpu_before}
 
 
-FLOOR_SEEN_M = 0.5   # a sector further than this: the answer saw floor (a 'no floor' answer is ~0.05 m)
+FLOOR_SEEN_M = 0.0   # a sector further than this: the answer saw floor (a 'no floor' answer is 0 in every sector)
 
 
 def report(probe: GraphProbe, phase: Phase) -> None:

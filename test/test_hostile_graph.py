@@ -7,7 +7,7 @@ killed and restarted, so that its RANSAC starts afresh); pass B: the same captur
 killed again) with every kind of bad input many times between them. Asserted: no node dies;
 every bad input is reported on /diagnostics by topic and reason, exactly as many as were sent;
 each good capture is answered exactly as in pass A (sectors, expanded mask); a capture whose
-image is bad is answered no better than one without floor. Then every node is killed in turn
+image is bad is answered as one without floor (every sector 0, every scan range NaN). Then every node is killed in turn
 (restarted, the graph answers again) and the graph is flooded at 5x the camera rate (latency and
 memory bounded). tests_report() prints the issue's table with the figures of this run.
 """
@@ -72,10 +72,19 @@ def clock():
     return Clock()
 
 
+def _answered(graph: GraphProbe, stamp: int) -> bool:
+    """Its sectors, expanded mask and scan came (called under the probe's lock)."""
+    return stamp in graph.sector_ranges and stamp in graph.masks and stamp in graph.scans
+
+
 def _answer(graph: GraphProbe, stamp: int) -> tuple[tuple[float, ...], bytes]:
-    assert graph.wait_for(lambda: stamp in graph.sector_ranges and stamp in graph.masks, ANSWER_S), \
-        f'capture {stamp} unanswered; {graph.log[-3:]}'
+    assert graph.wait_for(lambda: _answered(graph, stamp), ANSWER_S), f'capture {stamp} unanswered; {graph.log[-3:]}'
     return graph.sector_ranges[stamp], graph.masks[stamp]
+
+
+def _says_no_floor(graph: GraphProbe, stamp: int) -> bool:
+    """The answer of a capture without floor: every sector 0, every scan range NaN (REP 117)."""
+    return all(s == 0.0 for s in graph.sector_ranges[stamp]) and all(np.isnan(graph.scans[stamp]))
 
 
 def _no_floor_capture(graph: GraphProbe, capture, stamp: int, timeout_s: float = ANSWER_S):
@@ -84,7 +93,7 @@ def _no_floor_capture(graph: GraphProbe, capture, stamp: int, timeout_s: float =
                            make_header(stamp, topics.DEPTH_FRAME))
     graph.publish(topics.DEPTH_IMAGE, zeros)
     graph.publish(topics.FISHEYE_COMPRESSED, _fisheye_of(capture, stamp))
-    return graph.wait_for(lambda: stamp in graph.sector_ranges and stamp in graph.masks, timeout_s)
+    return graph.wait_for(lambda: _answered(graph, stamp), timeout_s)
 
 
 def _restart_floor_plane(graph: GraphProbe, captures, clock) -> None:
@@ -111,7 +120,7 @@ def no_floor(graph, captures, clock):
     stamp = clock.take()
     assert _no_floor_capture(graph, captures[0], stamp)
     sectors, mask = _answer(graph, stamp)
-    assert max(sectors) < 0.3 and not any(mask), sectors
+    assert _says_no_floor(graph, stamp) and not any(mask), (sectors, graph.scans[stamp][:5])
     return sectors
 
 
@@ -155,7 +164,7 @@ def _attack_gap(graph: GraphProbe, capture, stamp: int, rng, sent: Counter, no_f
             last_compressed = bad if topic == topics.FISHEYE_COMPRESSED else last_compressed
             sectors, mask = _answer(graph, bad)
             assert not any(mask), _kind
-            assert all(s <= n + 1e-3 for s, n in zip(sectors, no_floor)), (_kind, sectors, no_floor)
+            assert _says_no_floor(graph, bad), (_kind, sectors, graph.scans[bad][:5])
             worst.append(max(sectors))
     _send_refused_inputs(graph, capture, stamp, offset, last_compressed, sent)
     return worst

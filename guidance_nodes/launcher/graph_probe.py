@@ -4,13 +4,14 @@
         probe.wait_ready()
         probe.publish(topics.DEPTH_IMAGE, depth_msg)  # rclpy messages or CDR bytes
         sectors = probe.sectors(stamp_ns, timeout_s=5)   # /guidance/sectors of that capture, or None
+        probe.scans[stamp_ns]                         # /free_space/scan's ranges of that capture
         probe.rejections()                            # {(node, topic, code): count} from /diagnostics
         probe.peak_rss_mb()                           # {node: VmHWM of its process}
 
 Like `guidance-launch live` with the drivers skipped and a publisher of our own (issue 16): the
 nodes run on wall-clock time, each its own process, supervised (restarted when killed). One rclpy
 node of ours publishes the inputs (reliable, as a bag player) and listens to the sectors, the
-commands, /diagnostics and, when asked (`masks=True`), the expanded masks.
+scan, the commands, /diagnostics and, when asked (`masks=True`), the expanded masks.
 """
 from __future__ import annotations
 
@@ -51,6 +52,7 @@ class GraphProbe:
         self._arrived = threading.Condition(self._lock)
         self.sector_times: dict[int, float] = {}      # stamp -> perf_counter when its sectors came
         self.sector_ranges: dict[int, tuple[float, ...]] = {}
+        self.scans: dict[int, tuple[float, ...]] = {}  # stamp -> /free_space/scan's ranges
         self.masks: dict[int, bytes] = {}             # stamp -> the expanded mask's pixels (masks=True)
         self.commands: list[tuple[float, str]] = []
         self.diagnostics = DiagnosticsWatch(self.node)
@@ -68,6 +70,7 @@ class GraphProbe:
         from std_msgs.msg import String
         sub = self.node.create_subscription
         sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, _reliable(100))
+        sub(LaserScan, topics.FREE_SPACE_SCAN, self._on_scan, _reliable(100))
         sub(String, topics.GUIDANCE_COMMAND, lambda m: self.commands.append((time.perf_counter(), m.data)),
             _reliable(100))
         if masks:
@@ -80,6 +83,12 @@ class GraphProbe:
         with self._arrived:
             self.sector_times.setdefault(stamp, time.perf_counter())
             self.sector_ranges.setdefault(stamp, tuple(float(r) for r in scan_to_ranges(msg)))
+            self._arrived.notify_all()
+
+    def _on_scan(self, msg) -> None:
+        from msg_adapters import stamp_to_ns
+        with self._arrived:
+            self.scans.setdefault(stamp_to_ns(msg.header.stamp), tuple(float(r) for r in msg.ranges))
             self._arrived.notify_all()
 
     def _on_mask(self, msg) -> None:

@@ -1,4 +1,5 @@
-"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points) -> /floor/expanded_mask.
+"""floor_expansion: fisheye image + /floor/plane + /floor/depth_mask (+ /obstacles/points, /floor/drops)
+-> /floor/expanded_mask.
 
 Every fisheye frame (raw or compressed, whichever arrives) yields one mask stamped by it, all
 zero without a plane or without a usable picture (image_check: flat, saturated, noise, decode
@@ -11,6 +12,8 @@ Fed faster than it works (a flood), the node keeps up by dropping the oldest fra
 max_queued_frames wait for each worker and max_pending_frames for their depth outputs; drops are
 counted on /diagnostics (dropped_overload), so latency and memory stay bounded. Before that, like
 floor_plane, it takes at most max_rate_hz frames per second of stamp time (skipped_over_rate).
+/floor/drops (internal, floor_plane's drop edge) is waited for while something publishes it:
+nothing past a drop edge is grown.
 """
 from __future__ import annotations
 
@@ -22,9 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
-from sensor_msgs.msg import CompressedImage, Image, PointCloud2
+from sensor_msgs.msg import CompressedImage, Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
+from guidance_nodes.drop_message import scan_to_drops
 from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.floor_expansion.expander import ExpansionResult, FloorExpander
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
@@ -37,6 +41,7 @@ from guidance_nodes.ros_support.parameters import CAPTURE_MAX_RATE, ParamSpec, d
 from guidance_nodes.ros_support.qos import CAPTURE_CACHE_FRAMES, CAPTURE_QOS, STREAM_QOS, WAIT_CHECK_PERIOD_S
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.flood_throttle import FloodThrottle
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.stamp_pairing import Answer, CapturePairing, Input, seconds_to_ns
 from guidance_nodes.work_queue import DropOldestWorker
 from msg_adapters import (MessageError, array_to_image, cloud_to_points, colour_image_to_bgr,
@@ -94,10 +99,11 @@ class FloorExpansionNode(Node):
         # frame (settled), the plane and the obstacle points at the mask's stamp.
         depth_outputs = (Input('mask', CAPTURE_CACHE_FRAMES, settle=True),
                          Input('plane', CAPTURE_CACHE_FRAMES, via='mask'),
-                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'))
+                         Input('obstacles', CAPTURE_CACHE_FRAMES, via='mask'),
+                         Input('drops', CAPTURE_CACHE_FRAMES, via='mask'))
         self.pairing: CapturePairing[_Frame] = CapturePairing(
             depth_outputs, tolerance_ns=seconds_to_ns(p.pair_tolerance_s), input_wait_s=p.input_wait_s,
-            needs=_needs, max_pending=p.max_pending_frames)
+            needs=self._needs, max_pending=p.max_pending_frames)
         # A pipeline of two worker threads: one makes each frame's superpixels as it arrives,
         # the other grows and publishes the floor of frames whose depth outputs are in. Decoding,
         # SEEDS and the watershed run in OpenCV without the GIL, so at 15 Hz (~3/4 of a core of
@@ -111,14 +117,16 @@ class FloorExpansionNode(Node):
         self._size = (self.rig.fisheye.width, self.rig.fisheye.height)
         self.guard = InputGuard(self, self.health)
         self.guard.watch_camera_info(topics.FISHEYE_INFO, self.rig.fisheye)
-        self.mask_pub = self.create_publisher(Image, topics.FLOOR_EXPANDED_MASK, STREAM_QOS)
-        self.create_subscription(Image, topics.FISHEYE_IMAGE, lambda m: self._on_fisheye(m, topics.FISHEYE_IMAGE),
-                                 CAPTURE_QOS)
-        self.create_subscription(CompressedImage, topics.FISHEYE_COMPRESSED,
-                                 lambda m: self._on_fisheye(m, topics.FISHEYE_COMPRESSED), CAPTURE_QOS)
-        self.create_subscription(TransformStamped, topics.FLOOR_PLANE, self._on_plane, CAPTURE_QOS)
-        self.create_subscription(Image, topics.FLOOR_DEPTH_MASK, self._on_mask, CAPTURE_QOS)
-        self.create_subscription(PointCloud2, topics.OBSTACLE_POINTS, self._on_obstacles, CAPTURE_QOS)
+        rel = topics.relative
+        self.mask_pub = self.create_publisher(Image, rel(topics.FLOOR_EXPANDED_MASK), STREAM_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort camera publishers alike
+        for msg_type, topic in ((Image, topics.FISHEYE_IMAGE), (CompressedImage, topics.FISHEYE_COMPRESSED)):
+            self.inputs.subscribe(msg_type, rel(topic), lambda m, topic=topic: self._on_fisheye(m, topic),
+                                  depth=CAPTURE_QOS.depth)
+        self.create_subscription(TransformStamped, rel(topics.FLOOR_PLANE), self._on_plane, CAPTURE_QOS)
+        self.create_subscription(Image, rel(topics.FLOOR_DEPTH_MASK), self._on_mask, CAPTURE_QOS)
+        self.create_subscription(PointCloud2, rel(topics.OBSTACLE_POINTS), self._on_obstacles, CAPTURE_QOS)
+        self.create_subscription(LaserScan, rel(topics.FLOOR_DROPS), self._on_drops, CAPTURE_QOS)
         self.create_timer(WAIT_CHECK_PERIOD_S, self._flush)
 
     def _options_changed(self, options: ExpansionOptions) -> None:
@@ -135,13 +143,21 @@ class FloorExpansionNode(Node):
         self.get_logger().info('expansion options changed: new expander in use')
 
     def _on_plane(self, msg: TransformStamped) -> None:
-        self._store('plane', msg, '/floor/plane', transform_to_floor_plane)
+        self._store('plane', msg, topics.FLOOR_PLANE, transform_to_floor_plane)
 
     def _on_mask(self, msg: Image) -> None:
-        self._store('mask', msg, '/floor/depth_mask', lambda m: image_to_array(m) > 127)
+        self._store('mask', msg, topics.FLOOR_DEPTH_MASK, lambda m: image_to_array(m) > 127)
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
-        self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
+        self._store('obstacles', msg, topics.OBSTACLE_POINTS, cloud_to_points)
+
+    def _on_drops(self, msg: LaserScan) -> None:
+        self._store('drops', msg, topics.FLOOR_DROPS, scan_to_drops)
+
+    def _needs(self, frame: _Frame, matches) -> tuple[str, ...]:
+        """_needs, and the drop edge of a mask with floor while something publishes /floor/drops."""
+        needed = _needs(frame, matches)
+        return needed + ('drops',) if 'plane' in needed and self.count_publishers(topics.relative(topics.FLOOR_DROPS)) else needed
 
     def _store(self, name: str, msg, topic: str, decode) -> None:
         try:
@@ -196,8 +212,9 @@ class FloorExpansionNode(Node):
         frame, depth_mask = answer.capture, answer.get('mask')
         has_floor = depth_mask is not None and depth_mask.any()   # a mask without floor needs no plane
         plane, obstacle_points = (answer.get('plane'), answer.get('obstacles')) if has_floor else (None, None)
+        drops = answer.get('drops') if has_floor else None
         try:
-            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points)
+            evidence = self.expander.depth_evidence(plane, depth_mask, obstacle_points=obstacle_points, drops=drops)
             try:
                 prepared, problem = frame.made.result()   # waits for the superpixel worker
             except CancelledError:   # dropped while waiting for the superpixel worker (a flood)
@@ -219,7 +236,7 @@ class FloorExpansionNode(Node):
             self.health.set_value('a1_m2', f'{result.a1_m2:.2f}')
             self.health.set_value('a2_m2', f'{result.a2_m2:.2f}')
             self.health.set_value('area_ratio', f'{result.area_ratio:.1f}')
-        header = make_header(stamp, topics.FISHEYE_FRAME)
+        header = make_header(stamp, self.rig.fisheye.frame_id)
         self.mask_pub.publish(array_to_image(mask.view(np.uint8) * np.uint8(255), 'mono8', header))
         self.health.frame_out(time.monotonic() - arrived)
 

@@ -1,4 +1,5 @@
-"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points, /tf.
+"""floor_plane: /depth/image_raw -> /floor/plane, /floor/depth_mask, /floor/points, /obstacles/points, /tf,
+/floor/drops (internal: where the floor drops away, floor_drops).
 
 It also holds the rig's tf tree: the extrinsics on /tf_static (latched, once at start) and, per
 capture with a floor, the /floor/plane transform on /tf too (guidance_nodes.tf_frames).
@@ -6,11 +7,11 @@ capture with a floor, the /floor/plane transform on /tf too (guidance_nodes.tf_f
 Every depth frame yields one mask and two clouds stamped by it (all zero / empty when there is
 no floor or the frame is bad); the plane is published, before them, only when the mask has
 inliers. Why there is no floor shows on /diagnostics. A frame whose stamp is zero, negative,
-duplicated, out of order or far ahead is refused (nothing published for it), and /depth/camera_info
+duplicated, out of order or far ahead is refused (nothing published for it), and depth/camera_info
 is compared with the rig; both are said on /diagnostics. Frames are taken from DDS at once and
 processed by one worker thread that keeps at most max_queued_frames waiting (the oldest dropped,
-dropped_overload): in a flood the reader's queue never fills with frames processed seconds late. Parameters: rig_file and FloorOptions
-(mount.*, plane.*, tracker.*; a change rebuilds the estimator).
+dropped_overload): in a flood the reader's queue never fills with frames processed seconds late.
+Parameters: rig_file and FloorOptions (mount.*, plane.*, tracker.*, drops.*; a change rebuilds the estimator).
 """
 from __future__ import annotations
 
@@ -20,11 +21,13 @@ import time
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from rclpy.node import Node
-from sensor_msgs.msg import Image, PointCloud2
+from sensor_msgs.msg import Image, LaserScan, PointCloud2
 from tf2_msgs.msg import TFMessage
 
 from guidance_nodes import paths, topics
+from guidance_nodes.drop_message import drops_to_scan
 from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.floor_drops import DropEdge, find_drops
 from guidance_nodes.floor_plane import FloorEstimator
 from guidance_nodes.floor_plane_options import RIG_RANGES, FloorOptions, PlaneOptions
 from guidance_nodes.geometry.camera_models import depth_model
@@ -35,6 +38,7 @@ from guidance_nodes.ros_support.input_guard import InputGuard
 from guidance_nodes.ros_support.parameters import (CAPTURE_MAX_RATE, RIG_FILE, ParamSpec, declare_options,
                                                    declare_parameters)
 from guidance_nodes.ros_support.qos import CAPTURE_QOS, LATCHED_QOS, STREAM_QOS, TF_QOS
+from guidance_nodes.ros_support.sensor_inputs import SensorInputs
 from guidance_nodes.ros_support.runner import run_node
 from guidance_nodes.flood_throttle import FloodThrottle
 from guidance_nodes.tf_frames import rig_static_transform, tf_message
@@ -64,14 +68,17 @@ class FloorPlaneNode(Node):
         self.health = NodeHealth(self, 'floor plane')
         self.guard = InputGuard(self, self.health)
         self.guard.watch_camera_info(topics.DEPTH_INFO, self.rig.depth)
-        self.plane_pub = self.create_publisher(TransformStamped, topics.FLOOR_PLANE, STREAM_QOS)
-        self.mask_pub = self.create_publisher(Image, topics.FLOOR_DEPTH_MASK, STREAM_QOS)
-        self.floor_pub = self.create_publisher(PointCloud2, topics.FLOOR_POINTS, STREAM_QOS)
-        self.obstacle_pub = self.create_publisher(PointCloud2, topics.OBSTACLE_POINTS, STREAM_QOS)
+        rel = topics.relative
+        self.plane_pub = self.create_publisher(TransformStamped, rel(topics.FLOOR_PLANE), STREAM_QOS)
+        self.mask_pub = self.create_publisher(Image, rel(topics.FLOOR_DEPTH_MASK), STREAM_QOS)
+        self.floor_pub = self.create_publisher(PointCloud2, rel(topics.FLOOR_POINTS), STREAM_QOS)
+        self.obstacle_pub = self.create_publisher(PointCloud2, rel(topics.OBSTACLE_POINTS), STREAM_QOS)
+        self.drops_pub = self.create_publisher(LaserScan, rel(topics.FLOOR_DROPS), STREAM_QOS)
         self.tf_pub = self.create_publisher(TFMessage, topics.TF, TF_QOS)
         self.tf_static_pub = self.create_publisher(TFMessage, topics.TF_STATIC, LATCHED_QOS)
         self.tf_static_pub.publish(tf_message([rig_static_transform(self.rig, self.get_clock().now().nanoseconds)]))
-        self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
+        self.inputs = SensorInputs(self, self.health)   # reliable and best-effort depth publishers alike
+        self.inputs.subscribe(Image, rel(topics.DEPTH_IMAGE), self._on_depth, depth=CAPTURE_QOS.depth)
 
     def _use(self, options: FloorOptions) -> None:
         """A runtime change: the new estimator is swapped in on the worker, between two frames."""
@@ -79,6 +86,17 @@ class FloorPlaneNode(Node):
 
     def _use_now(self, options: FloorOptions) -> None:
         self.estimator = FloorEstimator.from_options(self.model, options)
+        self.drop_options = options.drops
+
+    def _drops(self, depth_m: np.ndarray, plane) -> DropEdge | None:
+        """Where the floor drops away under this frame's plane (None without a plane)."""
+        if plane is None:
+            return None
+        edge = find_drops(depth_m, self.model, plane, options=self.drop_options,
+                          min_range_m=self.rig.depth.min_range, max_range_m=self.rig.depth.max_range)
+        self.health.set_value('drop_ahead_m', f'{float(edge.ranges_m[edge.seen].min()):.2f}' if edge.seen.any()
+                              else 'none')
+        return edge
 
     def _on_depth(self, msg: Image) -> None:
         arrived = time.monotonic()
@@ -111,7 +129,7 @@ class FloorPlaneNode(Node):
         except MessageError as err:
             self.health.reject(Failure(Reason.BAD_DEPTH, str(err)), topic=topics.DEPTH_IMAGE)
             empty = np.zeros((0, 3), np.float32)
-            self._publish(stamp, None, np.zeros(shape, bool), empty, empty, arrived)
+            self._publish(stamp, None, np.zeros(shape, bool), empty, empty, None, arrived)
             return
         result = self.estimator.process(depth_m, stamp)
         if result.plane is None:
@@ -120,12 +138,13 @@ class FloorPlaneNode(Node):
             self.health.set_status('ok', 'floor found' if not result.reason else result.reason)
             self.health.set_value('plane_height_m', f'{result.plane.height_m:.3f}')
         self.health.set_value('plane_status', result.status)
+        drops = self._drops(depth_m, result.plane if result.floor_mask.any() else None)
         self._publish(stamp, result.plane, result.floor_mask, result.floor_points, result.obstacle_points,
-                      arrived)
+                      drops, arrived)
 
     def _publish(self, stamp: int, plane, mask: np.ndarray, floor_points: np.ndarray,
-                 obstacle_points: np.ndarray, arrived: float) -> None:
-        header = make_header(stamp, topics.DEPTH_FRAME)
+                 obstacle_points: np.ndarray, drops: DropEdge | None, arrived: float) -> None:
+        header = make_header(stamp, self.rig.depth.frame_id)
         if plane is not None and mask.any():
             floor = floor_plane_to_transform(plane, header, topics.FOOTPRINT_FRAME)
             self.plane_pub.publish(floor)
@@ -134,6 +153,7 @@ class FloorPlaneNode(Node):
         if self.floor_pub.get_subscription_count():   # no reader in the graph: build it only for one
             self.floor_pub.publish(points_to_cloud(floor_points, header))
         self.obstacle_pub.publish(points_to_cloud(obstacle_points, header))
+        self.drops_pub.publish(drops_to_scan(drops, stamp))
         self.health.frame_out(time.monotonic() - arrived)
 
     def destroy_node(self) -> None:

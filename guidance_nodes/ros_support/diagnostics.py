@@ -8,6 +8,8 @@ Rejections are counted per kind: the topic and the reason's code (a failure.Reas
 plain text its words with the figures taken out), one KeyValue each, `rejected: <topic>: <code>`
 = `<count>: <last message>` (REJECTED_PREFIX; the replay summary reads them). The log is
 throttled per kind too, so messages that carry a stamp or a figure are still throttled.
+A rejection's topic is given by its contract name and shown as the node resolves it (its
+namespace and remappings applied: '/robot1/depth/image_raw').
 `subscribers` lists the node's output topics with the subscriptions each has matched
 ('/floor/plane=4 /floor/depth_mask=1'): after a restart, whether the graph is connected to it again.
 """
@@ -25,7 +27,7 @@ from rclpy.node import Node
 
 from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
-from guidance_nodes.topics import DIAGNOSTICS
+from guidance_nodes.topics import DIAGNOSTICS, relative
 
 LEVELS = {'ok': 0, 'warn': 1, 'error': 2, 'stale': 3}
 _LEVEL_BYTES = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR,
@@ -96,6 +98,7 @@ class NodeHealth:
         self._level = 0
         self._message = 'starting'
         self._values: dict[str, str] = {}
+        self._topic_names: dict[str, str] = {}            # contract name -> as the node resolves it
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS, DIAGNOSTICS_QOS)
         self._timer = node.create_timer(self.period_s, self.publish)
 
@@ -120,6 +123,7 @@ class NodeHealth:
         """An input was refused: counted per kind (topic and code, see rejection_kind), shown as the
         last reason, logged at most once per LOG_THROTTLE_S per kind."""
         now = self._clock()
+        topic = self._resolved(topic)
         text = f'bad {topic}: {reason}' if topic else str(reason)
         key = rejection_key(topic, rejection_kind(reason, code))
         with self._lock:
@@ -133,6 +137,17 @@ class NodeHealth:
         if due:
             more = f' ({suppressed} more since last report)' if suppressed else ''
             self._node.get_logger().warning(f'rejected input: {text}{more}')
+
+    def _resolved(self, topic: str) -> str:
+        """The node's name for a contract topic (the nodes subscribe by relative names)."""
+        if not topic or topic in self._topic_names:
+            return self._topic_names.get(topic, topic)
+        try:
+            name = self._node.resolve_topic_name(relative(topic))
+        except Exception:   # noqa: BLE001 - a node without a handle (a test's stand-in): the name as given
+            name = topic
+        self._topic_names[topic] = name
+        return name
 
     def set_status(self, level: str, message: str) -> None:
         """Base level ('ok' | 'warn' | 'error') and message, e.g. ('error', 'camera unplugged')."""

@@ -18,6 +18,8 @@ from sensor_msgs.msg import CameraInfo
 from guidance_nodes.camera_info_check import CameraInfoCheck
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.sensor_inputs import sensor_qos
+from guidance_nodes.topics import relative
 from guidance_nodes.stamp_check import StampCheck
 from msg_adapters import stamp_to_ns
 
@@ -41,7 +43,8 @@ class InputGuard:
         return failure is None
 
     def watch_camera_info(self, topic: str, intrinsics: Any) -> None:
-        """Subscribe to topic's CameraInfo and say every one that does not fit the rig's intrinsics."""
+        """Subscribe to topic's CameraInfo (relative, best effort: like the images, from reliable and
+        best-effort drivers alike) and say every one that does not fit the rig's intrinsics."""
         check = CameraInfoCheck(intrinsics)
         self._infos.append(check)
 
@@ -49,7 +52,7 @@ class InputGuard:
             failure = check.check(msg)
             if failure is not None:
                 self._health.reject(failure, topic=topic)
-        self._node.create_subscription(CameraInfo, topic, on_info, STREAM_QOS)
+        self._node.create_subscription(CameraInfo, relative(topic), on_info, sensor_qos(STREAM_QOS.depth))
 
 
 __all__ = ['InputGuard']

@@ -145,3 +145,21 @@ def test_rejections_are_throttled_and_counted_by_kind_not_text(health):
     assert counts[('-', 'no_image')][0] == 200 and counts[('/depth/image_raw', 'stamp_zero')][0] == 1
     assert counts[('-', 'mask # waited # s for its plane')][0] == 200
     assert h.rejected == 401
+
+
+def test_a_rejection_names_its_topic_as_the_node_resolves_it(context):
+    """The nodes subscribe by relative names: in a namespace, or remapped, the topic said is the real one."""
+    from guidance_nodes.failure import Failure, Reason
+    from guidance_nodes.ros_support.diagnostics import parse_rejections
+    node = Node('health_ns', namespace='robot1', context=context,
+                cli_args=['--ros-args', '-r', 'fisheye/image_raw/compressed:=camera/jpeg'])
+    health = NodeHealth(node, 'stage')
+    try:
+        health.reject(Failure(Reason.BAD_DEPTH, 'depth image is 320x240'), topic='/depth/image_raw')
+        health.reject(Failure(Reason.STAMP_ZERO, 'stamped 0'), topic='/fisheye/image_raw/compressed')
+        counts = parse_rejections(values_of(health.status()))
+        assert set(counts) == {('/robot1/depth/image_raw', 'bad_depth'), ('/robot1/camera/jpeg', 'stamp_zero')}
+        assert health.last_rejection == 'bad /robot1/camera/jpeg: stamped 0'
+    finally:
+        health.destroy()
+        node.destroy_node()
