@@ -75,15 +75,11 @@ def _channel(view: memoryview, schemas: dict[int, str]) -> tuple[int, Topic]:
 
 
 def _decompress(data: bytes, compression: str, size: int) -> bytes:
-    if compression == '':
-        return data
-    if compression == 'zstd':
-        try:
-            from compression import zstd        # Python >= 3.14
-        except ImportError:
-            from backports import zstd          # rosbags' own dependency
-        return zstd.decompress(data)[:size]
-    raise ValueError(f'chunk compression {compression!r} cannot be read here')
+    """A chunk's records, by rosbags' own decompressors ('', lz4, zstd: what rosbags can write)."""
+    from rosbags.rosbag2.storage_mcap import DECOMPRESSORS
+    if compression not in DECOMPRESSORS:
+        raise ValueError(f'chunk compression {compression!r} cannot be read here')
+    return bytes(DECOMPRESSORS[compression](data, size))[:size]
 
 
 def _records(data: memoryview) -> Iterator[tuple[int, memoryview]]:

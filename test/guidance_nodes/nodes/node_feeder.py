@@ -18,7 +18,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -115,8 +115,8 @@ class NodeFeeder(NodeProcesses):
                          test_node='node_feeder')
         self.pubs = {key: self.node.create_publisher(cls, topic, qos) for key, (cls, topic, qos) in inputs.items()}
         self.got = {key: [] for key in (*outputs, 'diag')}
-        for key, (cls, topic, qos) in outputs.items():
-            self.node.create_subscription(cls, topic, self.got[key].append, qos)
+        self.subs = {key: self.node.create_subscription(cls, topic, self.got[key].append, qos)
+                     for key, (cls, topic, qos) in outputs.items()}
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
 
     def wait_connected(self, timeout_s: float = 60.0) -> None:
@@ -131,9 +131,13 @@ class NodeFeeder(NodeProcesses):
         self.send(capture)
         return self.spin_until(lambda: stamp_ns in self.stamps(answer), timeout_s)
 
-    def warm_up(self, stamp_ns: int, capture: dict[str, Any], *, answer: str) -> None:
-        """A writer may see a reader before the reader sees it: repeat until one makes the round trip."""
+    def warm_up(self, stamp_ns: int, capture: dict[str, Any], *, answer: str, matched: Iterable[str] = ()) -> None:
+        """A writer may see a reader before the reader sees it: repeat until one makes the round trip.
+        The outputs named in `matched` are waited for too, until our reader matched their writer (an
+        output the round trip does not wait for would lose what comes before that)."""
         self.wait_connected()
+        assert self.spin_until(lambda: all(self.subs[key].get_publisher_count() > 0 for key in matched), 60.0), \
+            {key: self.subs[key].get_publisher_count() for key in matched}
         assert any(self.round_trip(stamp_ns, capture, answer=answer, timeout_s=3.0) for _ in range(20)), \
             f'no round trip: {self.last_diagnostics()}'
 

@@ -62,7 +62,8 @@ def test_no_floor_in_depth_gives_nan_scan_zero_sectors_and_says_no_floor_seen():
     said = {}
     try:
         first = good[0]
-        feeder.warm_up(first.stamp_ns, {'depth': first.depth, 'fisheye': first.fisheye}, answer='sectors')
+        feeder.warm_up(first.stamp_ns, {'depth': first.depth, 'fisheye': first.fisheye}, answer='sectors',
+                       matched=('scan',))
         assert feeder.spin_until(lambda: commands, 5.0), 'no command for the first capture'
         for stamp, depth, fisheye, _floor in plan:
             before = len(commands)

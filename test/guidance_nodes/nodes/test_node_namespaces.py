@@ -53,7 +53,8 @@ def feeder(tmp_path_factory):
     try:
         captures = bag_captures()[:4]
         first = captures[0]
-        f.warm_up(first.stamp_ns, {'depth': first.depth, 'fisheye': first.fisheye}, answer=f'sectors{NAMESPACE}')
+        f.warm_up(first.stamp_ns, {'depth': first.depth, 'fisheye': first.fisheye}, answer=f'sectors{NAMESPACE}',
+                  matched=[f'{key}{NAMESPACE}' for key in OUTPUTS])
         for c in captures[1:]:
             assert f.round_trip(c.stamp_ns, {'depth': c.depth, 'fisheye': c.fisheye}, answer=f'sectors{NAMESPACE}'), \
                 f'capture {c.stamp_ns} unanswered: {f.last_diagnostics()}'
