@@ -7,9 +7,11 @@ every capture is answered, with the same masks, and /diagnostics says which publ
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import Image
 
 from guidance_nodes import topics
@@ -40,9 +42,13 @@ def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
         stamps = [c.stamp_ns for c in captures[1:]]
         masks = {key: _masks(feeder, key, stamps) for key in OUTPUTS}
 
+        # Our publishers listed (besides, for their 20 s lease, those of an earlier test's killed
+        # process: '2 reliable' once in a full-suite run).
+        kind = 'best-effort' if qos.reliability == ReliabilityPolicy.BEST_EFFORT else 'reliable'
+
         def reported() -> bool:
             values = feeder.last_diagnostics()
-            return all('publishers: 1' in values.get(status, {}).get(f'input {topic}', '')
+            return all(re.search(rf'publishers: (.*, )?\d+ {kind}', values.get(status, {}).get(f'input {topic}', ''))
                        for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
                                              ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)))
         assert feeder.spin_until(reported, 15.0), feeder.last_diagnostics()
@@ -67,7 +73,7 @@ def test_best_effort_depth_and_fisheye_publishers_are_answered_as_reliable_ones_
         assert said.startswith('best-effort subscription; publishers: ') and '1 best-effort' in said, said
     assert sum(int(m.any()) for m in best_effort['expanded'].values()) == len(stamps)   # floor in each
     reliable, diag = _feed(RELIABLE, captures)
-    assert '1 reliable' in diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}']
+    assert re.search(r'publishers: \d+ reliable', diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}'])
     for key in OUTPUTS:   # the same answers, whichever QoS the frames came with
         for stamp in stamps:
             np.testing.assert_array_equal(best_effort[key][stamp], reliable[key][stamp], err_msg=f'{key} {stamp}')

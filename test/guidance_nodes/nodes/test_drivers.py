@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -44,7 +45,11 @@ def _run_node(node_class, source: ScriptedSource, probe: Probe, *, params: tuple
         spinner = threading.Thread(target=executor.spin, daemon=True)
         spinner.start()
         try:
-            probe.wait_ready()
+            probe.wait_ready()   # the probe's readers matched the node's writers ...
+            deadline = time.monotonic() + 30.0   # ... and the writers the readers: a writer sends to matched readers only
+            while not (node.image_pub.get_subscription_count() and node.info_pub.get_subscription_count()):
+                assert time.monotonic() < deadline, 'the node\'s publishers never matched the probe'
+                time.sleep(0.05)
             source.go()
             probe.process.wait(timeout=60)
             assert node.capture.running, 'the capture thread must survive the outage'

@@ -78,6 +78,20 @@ def _diagnostic_messages(graph: Graph, node_name: str) -> list[str]:
             if s.hardware_id == node_name]
 
 
+def _floor_plane_matched(graph: Graph) -> bool:
+    """floor_plane's outputs matched their readers (its /diagnostics 'subscribers'): the test's mask and
+    plane readers and floor_expansion's four. Only then is the first capture sent: with stamp checks
+    a repeated capture is refused as a duplicate, so a mask lost before the match is not sent again."""
+    wanted = {topics.FLOOR_DEPTH_MASK: 2, topics.FLOOR_PLANE: 2, topics.OBSTACLE_POINTS: 1, topics.FLOOR_DROPS: 1}
+    for array in reversed(graph.got['diag']):
+        for status in array.status:
+            if status.hardware_id == 'floor_plane':
+                said = {kv.key: kv.value for kv in status.values}.get('subscribers', '')
+                counts = dict(item.rsplit('=', 1) for item in said.split())
+                return all(int(counts.get(topic, 0)) >= n for topic, n in wanted.items())
+    return False
+
+
 def _restamped(msg, stamp: int):
     msg.header.stamp = make_header(stamp, msg.header.frame_id).stamp
     return msg
@@ -92,6 +106,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         ok = graph.spin_until(lambda: all(p.get_subscription_count() > 0 for p in graph.pubs.values())
                               and graph.node.count_publishers(topics.FLOOR_EXPANDED_MASK) > 0, 60.0)
         assert ok, 'the nodes under test did not come up'
+        assert graph.spin_until(lambda: _floor_plane_matched(graph), 60.0), 'floor_plane\'s outputs are not matched'
         # A writer may see a reader before the reader sees it: repeat the first capture until it
         # makes the whole round trip; later captures go one at a time.
         stamp0, depth0, fisheye0 = captures[0]
