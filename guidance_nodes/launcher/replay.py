@@ -20,14 +20,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from guidance_nodes import paths
+from guidance_nodes import paths, topics
 from guidance_nodes.launcher.bag_source import BagSource
-from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, graph_commands
+from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, child_specs, graph_commands
 from guidance_nodes.launcher.player import Player, ReplayError
 from guidance_nodes.launcher.progress import RESEND_AFTER_S, ReplayStats
 from guidance_nodes.launcher.record import (DIAGNOSTICS_TYPES, OUTPUT_TYPES, BagRecorder, RecordError,
                                             check_new_bag_path)
-from guidance_nodes.launcher.supervisor import ChildSpec, Supervisor
+from guidance_nodes.launcher.supervisor import Supervisor
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 
@@ -94,6 +94,16 @@ def resolve_rig(source: BagSource, rig: Path | None) -> Path:
     return path.resolve()
 
 
+def size_mismatches(source: BagSource, rig_file: Path) -> list[str]:
+    """Why the bag's images will not fit the rig (the nodes then refuse every frame: said before it starts)."""
+    rig = load_rig(rig_file)
+    wanted = {topics.DEPTH_IMAGE: (rig.depth.width, rig.depth.height),
+              source.fisheye_topic: (rig.fisheye.width, rig.fisheye.height)}
+    return [f'{source.path}: its {topic} frames are {w}x{h}, the rig {rig_file} says {wanted[topic][0]}x'
+            f'{wanted[topic][1]}: every one will be refused' for topic, (w, h) in source.image_sizes().items()
+            if (w, h) != wanted[topic]]
+
+
 def default_log_dir() -> Path:
     base = Path(os.environ.get('ROS_LOG_DIR') or Path.home() / '.ros' / 'log')
     return base / time.strftime('guidance-launch-%Y%m%d-%H%M%S') / str(os.getpid())
@@ -106,7 +116,12 @@ def run_replay(jobs: list[ReplayJob], options: ReplayOptions, *, stop: threading
     sources = [BagSource(job.bag) for job in jobs]
     _check_record_paths(jobs)
     rigs = [resolve_rig(source, options.rig) for source in sources]
+    for source, rig in zip(sources, rigs):
+        for warning in size_mismatches(source, rig):
+            options.say(f'WARNING: {warning}')
     for source in sources:
+        if source.damage:
+            options.say(f'WARNING: {source.path} is damaged; replaying what can be read: {source.damage}')
         if options.rig is None and source.rig_file is None:
             options.say(f'{source.path} has no rig.yaml: using the default rig {paths.default_rig_file()}')
     graph_commands(options.nodes, rig_file=rigs[0], overrides=options.overrides)   # OverrideError early
@@ -155,7 +170,7 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
     overrides = (lockstep_overrides(options.nodes) if options.lockstep else ()) + tuple(options.overrides)
     commands = graph_commands(options.nodes, rig_file=rig, use_sim_time=not options.lockstep,
                               overrides=overrides)   # the user's last: they win
-    supervisor = Supervisor([ChildSpec(name, argv) for name, argv in commands.items()], env=options.env,
+    supervisor = Supervisor(child_specs(options.nodes, commands), env=options.env,
                             startup_s=options.startup_s or options.ready_timeout_s, echo=options.echo_nodes,
                             log_dir=log_dir, stop_timeout_s=4.5)
     supervisor.start()
@@ -166,7 +181,8 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
                 player.wait_ready(node_names=commands, input_topics=source.input_topics,
                                   fisheye_topic=source.fisheye_topic, check=supervisor.check, stop=stop,
                                   timeout_s=options.ready_timeout_s, need_sectors=True,
-                                  mark_up=supervisor.mark_up, settle_s=settle_s)
+                                  mark_up=supervisor.mark_up, settle_s=settle_s,
+                                  unavailable=lambda: supervisor.unavailable)
             wait_ready(1.0 if n == 0 else 0.2)
             restarts = [sum(supervisor.restarts.values())]
 

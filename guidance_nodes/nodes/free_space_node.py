@@ -22,6 +22,7 @@ from sensor_msgs.msg import Image, LaserScan, PointCloud2
 
 from guidance_nodes import paths, topics
 from guidance_nodes.drop_message import scan_to_drops
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.free_space import (SCAN_ANGLE_INCREMENT_DEG, SCAN_ANGLE_MIN_DEG, SCAN_RANGE_MAX_M,
                                        FreeSpaceOptions, GridSpec, compute_free_space, prepare_tables)
 from guidance_nodes.geometry.camera_models import fisheye_model
@@ -83,26 +84,26 @@ class FreeSpaceNode(Node):
         prepare_tables(self.model, self.spec, options=options)
 
     def _on_plane(self, msg: TransformStamped) -> None:
-        self._store('plane', msg, '/floor/plane', transform_to_floor_plane)
+        self._store('plane', msg, topics.FLOOR_PLANE, transform_to_floor_plane, Reason.BAD_PLANE)
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
-        self._store('obstacles', msg, '/obstacles/points', cloud_to_points)
+        self._store('obstacles', msg, topics.OBSTACLE_POINTS, cloud_to_points)
 
     def _on_drops(self, msg: LaserScan) -> None:
         """floor_plane's drop edge (internal /floor/drops): the grid is occupied along it, unknown past it."""
-        self._store('drops', msg, '/floor/drops', scan_to_drops)
+        self._store('drops', msg, topics.FLOOR_DROPS, scan_to_drops)
 
-    def _store(self, name: str, msg, topic: str, decode) -> None:
+    def _store(self, name: str, msg, topic: str, decode, reason: Reason = Reason.BAD_MESSAGE) -> None:
         try:
             self.pairing.put(name, stamp_to_ns(msg.header.stamp), decode(msg))
         except (MessageError, ValueError) as err:
-            self.health.reject(f'bad {topic}: {err}')
+            self.health.reject(Failure(reason, str(err)), topic=topic)
         self._flush()
 
     def _needs(self, mask: np.ndarray | None, matches) -> tuple[str, ...]:
         """_needs, and the drop edge of a mask with floor while something publishes /floor/drops."""
         needed = _needs(mask, matches)
-        return needed + ('drops',) if needed and self.count_publishers(topics.FLOOR_DROPS) else needed
+        return needed + ('drops',) if needed and self.count_publishers(topics.relative(topics.FLOOR_DROPS)) else needed
 
     def _on_mask(self, msg: Image) -> None:
         self.health.frame_in()
@@ -114,7 +115,7 @@ class FreeSpaceNode(Node):
                                    f'{self.model.width}x{self.model.height}, got {msg.width}x{msg.height} '
                                    f'{msg.encoding}')
         except MessageError as err:
-            self.health.reject(f'bad /floor/expanded_mask: {err}')
+            self.health.reject(Failure(Reason.BAD_FLOOR_MASK, str(err)), topic=topics.FLOOR_EXPANDED_MASK)
             mask = None     # still answer this stamp, with an all-unknown grid
         self.pairing.add(stamp, mask)
         self._flush()
@@ -124,8 +125,8 @@ class FreeSpaceNode(Node):
         for answer in self.pairing.poll().answers:
             if answer.waited_out:
                 plane, obstacles = (answer.matches[name] is not None for name in ('plane', 'obstacles'))
-                self.health.reject(f'mask {answer.stamp_ns} waited {self.p.input_wait_s} s for its plane '
-                                   f'({plane}) and obstacles ({obstacles})')
+                self.health.reject(Failure(Reason.INPUT_LATE, f'mask {answer.stamp_ns} waited {self.p.input_wait_s} s '
+                                           f'for its plane ({plane}) and obstacles ({obstacles})'))
             self._publish(answer)
         self.health.set_values(self.pairing.counts())
 

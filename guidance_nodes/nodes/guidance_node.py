@@ -29,6 +29,7 @@ from visualization_msgs.msg import MarkerArray
 
 from guidance_nodes import topics
 from guidance_nodes.door_announcer import DoorAnnouncer, DoorSighting, spoken_commands
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import declare_options
@@ -72,7 +73,7 @@ class GuidanceNode(Node):
         try:
             self._doors = door_sightings(msg)
         except (MessageError, ValueError) as err:
-            self.health.reject(f'bad /doors/markers: {err}')
+            self.health.reject(Failure(Reason.BAD_MESSAGE, str(err)), topic=topics.DOOR_MARKERS)
 
     def _on_grid(self, msg: OccupancyGrid) -> None:
         started = time.monotonic()
@@ -84,7 +85,7 @@ class GuidanceNode(Node):
             cells, resolution_m, origin_xy = occupancy_to_grid(msg)
             distances = sector_free_distances(cells, resolution_m, origin_xy)
         except MessageError as err:
-            self.health.reject(f'bad /free_space/grid: {err}')
+            self.health.reject(Failure(Reason.BAD_MESSAGE, str(err)), topic=topics.FREE_SPACE_GRID)
             distances = None
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
         ranges = np.zeros(len(SECTOR_NAMES)) if distances is None else distances

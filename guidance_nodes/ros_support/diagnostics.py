@@ -3,10 +3,20 @@
 One DiagnosticStatus per NodeHealth, named '<node name>: <name>', hardware_id the node name,
 published every period_s. Level is the worse of the level set with set_status and WARN while
 input was rejected within the last `warn_hold_s` (so a burst of bad frames shows, then clears).
+
+Rejections are counted per kind: the topic and the reason's code (a failure.Reason, or for a
+plain text its words with the figures taken out), one KeyValue each, `rejected: <topic>: <code>`
+= `<count>: <last message>` (REJECTED_PREFIX; the replay summary reads them). The log is
+throttled per kind too, so messages that carry a stamp or a figure are still throttled.
+A rejection's topic is given by its contract name and shown as the node resolves it (its
+namespace and remappings applied: '/robot1/depth/image_raw').
+`subscribers` lists the node's output topics with the subscriptions each has matched
+('/floor/plane=4 /floor/depth_mask=1'): after a restart, whether the graph is connected to it again.
 """
 from __future__ import annotations
 
 import collections
+import re
 import statistics
 import threading
 import time
@@ -15,15 +25,53 @@ from typing import Callable
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
+from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
-from guidance_nodes.topics import DIAGNOSTICS
+from guidance_nodes.topics import DIAGNOSTICS, relative
 
 LEVELS = {'ok': 0, 'warn': 1, 'error': 2, 'stale': 3}
 _LEVEL_BYTES = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR,
                 3: DiagnosticStatus.STALE}
 LATENCY_WINDOW = 100        # frames over which latency_ms is a median
 RATE_WINDOW_S = 5.0         # rate_hz counts frames of the last few seconds
-LOG_THROTTLE_S = 5.0        # a given rejection reason is logged at most once per this
+LOG_THROTTLE_S = 5.0        # a given kind of rejection (topic and code) is logged at most once per this
+REJECTED_PREFIX = 'rejected: '   # KeyValue 'rejected: <topic>: <code>' = '<count>: <last message>'
+KIND_CHARS = 80                  # a kind made of a message's words: its first line, at most this long
+_OWN_TOPICS = frozenset({DIAGNOSTICS, '/parameter_events', '/rosout'})
+_FIGURES = re.compile(r'[-+]?\d[\d.:e+-]*')
+
+
+def rejection_kind(reason: str | Failure, code: Reason | str | None = None) -> str:
+    """The code a rejection is counted and throttled by: the given one, a Failure's, else the text
+    without its figures ('frame 1234 is 3 ms late' and 'frame 1240 is 5 ms late' are one kind)."""
+    if code is None and isinstance(reason, Failure):
+        code = reason.code
+    if isinstance(code, Reason):
+        return code.value
+    if code:
+        return str(code)
+    first_line = str(reason).strip().splitlines()[0] if str(reason).strip() else ''
+    return _FIGURES.sub('#', first_line)[:KIND_CHARS].strip()
+
+
+def rejection_key(topic: str, kind: str) -> str:
+    """The KeyValue key of one kind of rejection on /diagnostics."""
+    return f'{REJECTED_PREFIX}{topic or "-"}: {kind}'
+
+
+def parse_rejections(values: dict[str, str]) -> dict[tuple[str, str], tuple[int, str]]:
+    """{(topic, code): (count, last message)} from a status's KeyValues (the inverse of the above)."""
+    out = {}
+    for key, value in values.items():
+        if not key.startswith(REJECTED_PREFIX):
+            continue
+        topic, _, kind = key[len(REJECTED_PREFIX):].partition(': ')
+        count, _, text = value.partition(': ')
+        try:
+            out[(topic, kind)] = (int(count), text)
+        except ValueError:
+            continue
+    return out
 
 
 class NodeHealth:
@@ -45,10 +93,12 @@ class NodeHealth:
         self.rejected = 0
         self.last_rejection = ''
         self._last_rejection_time: float | None = None
-        self._logged: dict[str, tuple[float, int]] = {}   # reason -> (last logged, suppressed)
+        self._logged: dict[str, tuple[float, int]] = {}   # kind key -> (last logged, suppressed)
+        self._by_kind: dict[str, tuple[int, str]] = {}    # kind key -> (count, last message)
         self._level = 0
         self._message = 'starting'
         self._values: dict[str, str] = {}
+        self._topic_names: dict[str, str] = {}            # contract name -> as the node resolves it
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS, DIAGNOSTICS_QOS)
         self._timer = node.create_timer(self.period_s, self.publish)
 
@@ -69,20 +119,35 @@ class NodeHealth:
             if self._message == 'starting':
                 self._message = 'running'
 
-    def reject(self, reason: str) -> None:
-        """An input frame was refused: counted, shown as the last reason, logged throttled."""
+    def reject(self, reason: str | Failure, *, code: Reason | str | None = None, topic: str = '') -> None:
+        """An input was refused: counted per kind (topic and code, see rejection_kind), shown as the
+        last reason, logged at most once per LOG_THROTTLE_S per kind."""
         now = self._clock()
-        reason = str(reason)
+        topic = self._resolved(topic)
+        text = f'bad {topic}: {reason}' if topic else str(reason)
+        key = rejection_key(topic, rejection_kind(reason, code))
         with self._lock:
             self.rejected += 1
-            self.last_rejection = reason
+            self.last_rejection = text
             self._last_rejection_time = now
-            last, suppressed = self._logged.get(reason, (None, 0))
+            self._by_kind[key] = (self._by_kind.get(key, (0, ''))[0] + 1, str(reason))
+            last, suppressed = self._logged.get(key, (None, 0))
             due = last is None or now - last >= LOG_THROTTLE_S
-            self._logged[reason] = (now, 0) if due else (last, suppressed + 1)
+            self._logged[key] = (now, 0) if due else (last, suppressed + 1)
         if due:
             more = f' ({suppressed} more since last report)' if suppressed else ''
-            self._node.get_logger().warning(f'rejected input: {reason}{more}')
+            self._node.get_logger().warning(f'rejected input: {text}{more}')
+
+    def _resolved(self, topic: str) -> str:
+        """The node's name for a contract topic (the nodes subscribe by relative names)."""
+        if not topic or topic in self._topic_names:
+            return self._topic_names.get(topic, topic)
+        try:
+            name = self._node.resolve_topic_name(relative(topic))
+        except Exception:   # noqa: BLE001 - a node without a handle (a test's stand-in): the name as given
+            name = topic
+        self._topic_names[topic] = name
+        return name
 
     def set_status(self, level: str, message: str) -> None:
         """Base level ('ok' | 'warn' | 'error') and message, e.g. ('error', 'camera unplugged')."""
@@ -137,7 +202,9 @@ class NodeHealth:
                       'latency_ms': 'n/a' if latency is None else f'{latency:.1f}',
                       'frames_in': str(self.frames_in), 'frames_out': str(self.frames_out),
                       'rejected': str(self.rejected), 'last_rejection': self.last_rejection,
-                      **self._values}
+                      **{key: f'{n}: {text}' for key, (n, text) in self._by_kind.items()}, **self._values}
+        values['subscribers'] = ' '.join(f'{p.topic_name}={p.get_subscription_count()}' for p in self._node.publishers
+                                         if p.topic_name not in _OWN_TOPICS)
         node_name = self._node.get_name()
         return DiagnosticStatus(level=_LEVEL_BYTES[level], name=f'{node_name}: {self.name}',
                                 message=message, hardware_id=node_name,
@@ -157,3 +224,65 @@ class NodeHealth:
         """Stop the timer and the publisher."""
         self._node.destroy_timer(self._timer)
         self._node.destroy_publisher(self._publisher)
+
+
+class DiagnosticsWatch:
+    """The latest /diagnostics of every node as a listener on `node` receives them (any thread).
+
+    `rejections()` gives each node's rejected inputs by topic and code; `wait_fresh()` waits for a
+    round of /diagnostics stamped after a moment (nodes publish every period_s), so that counts
+    read then include everything rejected before it.
+    """
+
+    def __init__(self, node: Node) -> None:
+        self._cond = threading.Condition()
+        self._values: dict[str, dict[str, dict[str, str]]] = {}   # node -> status name -> KeyValues
+        self._stamps: dict[str, int] = {}                          # node -> stamp of its latest array
+        self._subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS, self._on_array, DIAGNOSTICS_QOS)
+
+    def _on_array(self, msg: DiagnosticArray) -> None:
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        with self._cond:
+            for status in msg.status:
+                self._values.setdefault(status.hardware_id, {})[status.name] = {kv.key: kv.value for kv in status.values}
+                self._stamps[status.hardware_id] = stamp
+            self._cond.notify_all()
+
+    def nodes(self) -> set[str]:
+        with self._cond:
+            return set(self._values)
+
+    def values(self) -> dict[str, dict[str, str]]:
+        """{node: its latest KeyValues, every status of it merged}."""
+        with self._cond:
+            return {node: {k: v for status in statuses.values() for k, v in status.items()}
+                    for node, statuses in self._values.items()}
+
+    def rejections(self) -> dict[tuple[str, str, str], tuple[int, str]]:
+        """{(node, topic, code): (inputs rejected so far, the last message)}."""
+        return {(node, topic, code): counted for node, values in self.values().items()
+                for (topic, code), counted in parse_rejections(values).items()}
+
+    def wait_fresh(self, since_ns: int, *, names: set[str] | None = None, timeout_s: float = 3.0) -> bool:
+        """Until every node (of names, else every node seen) sent /diagnostics stamped at or after since_ns."""
+        deadline = time.monotonic() + timeout_s
+        with self._cond:
+            while True:
+                wanted = set(self._values) if names is None else set(names)
+                if all(self._stamps.get(n, 0) >= since_ns for n in wanted):
+                    return True
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._cond.wait(min(left, 0.1))
+
+
+def rejections_since(before: dict, after: dict) -> dict[tuple[str, str, str], tuple[int, str]]:
+    """The rejections counted between two DiagnosticsWatch.rejections() (a node restarted: all of after)."""
+    out = {}
+    for key, (count, text) in after.items():
+        earlier = before.get(key, (0, ''))[0]
+        new = count - earlier if count >= earlier else count
+        if new > 0:
+            out[key] = (new, text)
+    return out

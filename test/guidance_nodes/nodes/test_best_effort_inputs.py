@@ -46,7 +46,9 @@ def _feed(qos, captures, reports: Callable[[str], bool]) -> tuple[dict[str, dict
     """The masks answered to captures[1:] published with qos, and the last /diagnostics values once both
     nodes' inputs report publishers as `reports` accepts."""
     inputs = {'depth': (Image, topics.DEPTH_IMAGE, qos), 'fisheye': (Image, topics.FISHEYE_IMAGE, qos)}
-    feeder = NodeFeeder({'floor_plane': [], 'floor_expansion': []}, rig_file=BAG / 'rig.yaml', inputs=inputs,
+    # The expansion waits for its depth outputs as long as a loaded machine needs (at load 8 the
+    # default 0.5 s once ran out: a capture answered without floor).
+    feeder = NodeFeeder({'floor_plane': [], 'floor_expansion': ['-p', 'input_wait_s:=10.0']}, rig_file=BAG / 'rig.yaml', inputs=inputs,
                         outputs=OUTPUTS)
     try:
         first = captures[0]

@@ -84,6 +84,20 @@ def _diagnostic_messages(graph: Graph, node_name: str) -> list[str]:
             if s.hardware_id == node_name]
 
 
+def _floor_plane_matched(graph: Graph) -> bool:
+    """floor_plane's outputs matched their readers (its /diagnostics 'subscribers'): the test's mask and
+    plane readers and floor_expansion's four. Only then is the first capture sent: with stamp checks
+    a repeated capture is refused as a duplicate, so a mask lost before the match is not sent again."""
+    wanted = {topics.FLOOR_DEPTH_MASK: 2, topics.FLOOR_PLANE: 2, topics.OBSTACLE_POINTS: 1, topics.FLOOR_DROPS: 1}
+    for array in reversed(graph.got['diag']):
+        for status in array.status:
+            if status.hardware_id == 'floor_plane':
+                said = {kv.key: kv.value for kv in status.values}.get('subscribers', '')
+                counts = dict(item.rsplit('=', 1) for item in said.split())
+                return all(int(counts.get(topic, 0)) >= n for topic, n in wanted.items())
+    return False
+
+
 def _restamped(msg, stamp: int):
     msg.header.stamp = make_header(stamp, msg.header.frame_id).stamp
     return msg
@@ -98,6 +112,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         ok = graph.spin_until(lambda: all(p.get_subscription_count() > 0 for p in graph.pubs.values())
                               and graph.node.count_publishers(topics.FLOOR_EXPANDED_MASK) > 0, 60.0)
         assert ok, 'the nodes under test did not come up'
+        assert graph.spin_until(lambda: _floor_plane_matched(graph), 60.0), 'floor_plane\'s outputs are not matched'
         # A writer may see a reader before the reader sees it: repeat the first capture until it
         # makes the whole round trip; later captures go one at a time.
         stamp0, depth0, fisheye0 = captures[0]
@@ -133,7 +148,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         answer = next(m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == bad_stamp)
         assert not image_to_array(answer).any() and bad_stamp not in graph.stamps('plane')
         assert graph.spin_until(lambda: any('bad /depth/image_raw' in m for m in _diagnostic_messages(graph, 'floor_plane'))
-                                and any('bad fisheye image' in m for m in _diagnostic_messages(graph, 'floor_expansion')),
+                                and any('bad /fisheye/image_raw' in m for m in _diagnostic_messages(graph, 'floor_expansion')),
                                 10.0), 'no reason on /diagnostics'
         # No floor in view (all depth invalid): no plane, empty masks, and why on /diagnostics.
         blind_stamp = bad_stamp + 500_000_000
