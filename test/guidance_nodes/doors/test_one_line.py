@@ -97,3 +97,53 @@ def test_a_wall_seen_too_obliquely():
 @pytest.mark.parametrize('distance_m', [7.8])
 def test_jambs_beyond_max_distance_give_none(distance_m):
     assert _hypotheses([wall(distance_m)], jamb(VIEW, (distance_m, 0.45))) == []
+
+
+def test_a_jamb_measured_beyond_max_distance_gives_none():
+    """The line stage measured the jamb 8 m away (beyond max_distance_m) although a wall at 3 m
+    meets its bearing: the line's own distance refuses it."""
+    assert _hypotheses([wall(3.0)], jamb(VIEW, JAMB, distance_m=8.0)) == []
+
+
+def test_a_foot_beyond_max_distance_gives_none():
+    """The line measured at 3 m, but the only wall its bearing meets is 7.8 m away: no foot there."""
+    assert _hypotheses([wall(7.8)], jamb(VIEW, (7.8, 0.45), distance_m=3.0)) == []
+
+
+def test_only_walls_covering_the_jamb_place_its_foot():
+    """A room 2.4 m wide, a jamb at (3, 0.9) on its far wall and a box's front at x = 2.5 just
+    inside the door (fitted as a short wall of its own, which does not reach the jamb's bearing).
+    The door side is refused IN_FRONT and the other side has no wall beside it, both with the foot
+    on the far wall; neither the side wall's line nor the box's may carry the jamb's foot (on the
+    box's line the box's own front would be a wall beside a door)."""
+    room = [((0.0, 1.2), (3.0, 1.2)), ((3.0, 1.2), (3.0, -1.2)), ((3.0, -1.2), (0.0, -1.2)), ((2.5, 0.8), (2.5, 0.5))]
+    line = jamb(VIEW, (3.0, 0.9))
+    for side, rejection in ((RIGHT, Rejection.IN_FRONT), (LEFT, Rejection.NO_WALL_BESIDE)):
+        h = _side(room, line, side)
+        assert h.rejection is rejection, (side, h.reason)
+        assert np.allclose(h.foot_xy, (3.0, 0.9), atol=0.01), (side, h.foot_xy)
+
+
+TAN_20_DEG = math.tan(math.radians(20.0))
+NOT_CORNERS = {
+    # a passage beside the jamb, its far wall at 6 m; a wall along y = 1 turns 90 deg at x = 1 only
+    # (its line meets this wall at the jamb, but the wall does not reach the jamb's outer side)
+    'side_wall_elsewhere': ([((3.0, 0.95), (3.0, -4.0)), ((6.0, 4.0), (6.0, 0.95)), ((-1.0, 1.0), (1.0, 1.0))],
+                            (3.0, 0.9), {}),
+    # a corridor beside the jamb: its side wall meets this wall 0.6 m beyond the jamb (past corner_gap_m)
+    'corridor': ([((3.0, 0.6), (3.0, -4.0)), ((3.0, 1.2), (8.0, 1.2))], (3.0, 0.6), {}),
+    # the wall beside the jamb turns back by 20 deg only (less than a corner's turn); no depth
+    # beside the jamb, so only the fitted walls give it a wall line
+    'turn_20_deg': ([((1.5, 0.45), (1.5, -4.0)), ((1.5, 0.48), (1.5 + 3.0 * TAN_20_DEG, 3.48))],
+                    (1.5, 0.45), {'left_m': float('nan')}),
+}
+
+
+@pytest.mark.parametrize('case', sorted(NOT_CORNERS))
+def test_a_wall_beside_the_jamb_that_is_no_corner(case):
+    """Off the wall line beside the jamb (behind it or unseen) and no corner there: another fitted
+    wall is a corner only when it covers the outer side, turns by a corner's angle and meets this
+    wall within corner_gap_m of the jamb."""
+    segments, xy, kwargs = NOT_CORNERS[case]
+    h = _side(segments, jamb(VIEW, xy, **kwargs), RIGHT)
+    assert h.rejection is Rejection.NO_WALL_BESIDE and not h.corner, (h.reason, h.corner)

@@ -14,7 +14,7 @@ from guidance_nodes.doors.one_line_verify import (EDGE, OCCLUDED, UNSEEN, JambGe
                                                   verify_region)
 from guidance_nodes.doors.options import HypothesisOptions, OneLineOptions
 from guidance_nodes.doors.verification import Check
-from wall_textures import DARK, O, WALL, Wall
+from wall_textures import DARK, FLOOR, O, WALL, Wall
 
 ONE = OneLineOptions()
 REACH_M = reach_m(ONE, HypothesisOptions())
@@ -56,15 +56,28 @@ def test_a_door_behind_an_occluder_passes_with_its_width_unknown():
     assert v.ok and v.end == OCCLUDED and not v.measured and v.width_m == pytest.approx(0.5, abs=0.05)
 
 
+def test_what_stands_past_an_occluded_region_is_no_wall_beside_it():
+    """The person before the door (from 0.5 m on, 1.75 m tall) wears shoes and trousers of the
+    floor's colour up to 0.3 m: there is no floor-wall junction where they stand, but they are not
+    the wall beside the door; the junction is judged on the wall beyond the near jamb only."""
+    wall = _wall().paint((60.0, 40.0, 20.0), 0.0, 1.75, 0.5, 1.3).paint(FLOOR, 0.0, 0.3, 0.5, 1.3)
+    v = _verify(wall, replace(JAMB, occluded_at=lambda _w: True))
+    assert v.ok and v.end == OCCLUDED and v.width_m == pytest.approx(0.5, abs=0.05), (v.check, v.reason)
+
+
 def test_a_dark_opening_beside_a_jamb_passes_as_dark():
     assert _verify(_wall(door=DARK)).kind == 'dark'
 
 
-@pytest.mark.parametrize('case', ['narrow', 'short_of_a_door', 'wider_than_reach', 'unseen_too_wide'])
+@pytest.mark.parametrize('case', ['narrow', 'short_of_a_door', 'wider_than_a_door', 'wider_than_reach',
+                                  'unseen_too_wide'])
 def test_the_region_must_have_a_door_width(case):
-    """0.25 m seen; a measured 0.5 m (less than width_min_m); door colour all along the reach; or
-    1.3 m seen with its end out of the image (it could not be placed)."""
-    if case == 'narrow':
+    """0.25 m seen; a measured 0.5 m (less than width_min_m); a measured 1.5 m (more than
+    width_max_m, its far jamb seen within the reach); door colour all along the reach; or 1.3 m
+    seen with its end out of the image (it could not be placed)."""
+    if case == 'wider_than_a_door':
+        wall = _wall(width_m=1.5)
+    elif case == 'narrow':
         wall = _wall().hide(0.0, 2.6, 0.25, REACH_M + O.margin_m)
     elif case == 'short_of_a_door':
         wall = _wall(width_m=0.5)
@@ -105,9 +118,18 @@ def test_the_region_must_reach_the_floor():
     assert v.kind == 'dark'
 
 
+def test_the_region_must_reach_the_floor_over_most_of_its_width():
+    """A dark opening with a bin standing in it: its lowest 0.1 m is of a third colour over 40 % of
+    the width, so the lowest rows hold the region in 56 % of its columns (under contact_share);
+    with the uniformity check relaxed (it would refuse that row first) the floor contact refuses it."""
+    wall = _wall(door=DARK).paint((70.0, -20.0, -20.0), 0.0, 0.1, 0.9 * 0.6, 0.9)
+    _refused_by(wall, OneLineCheck.FLOOR_CONTACT, verify_options=replace(O, min_row_share=0.0))
+
+
 def test_the_oriented_box_must_have_a_door_aspect():
     """(Only binding with a narrower aspect range: a full door is 2.3 times as tall as wide.)"""
     _refused_by(_wall(), OneLineCheck.ASPECT, one_line=replace(ONE, aspect=(3.0, 6.5)))
+    _refused_by(_wall(), OneLineCheck.ASPECT, one_line=replace(ONE, aspect=(1.4, 2.0)))   # too tall for it
     _refused_by(_wall(), OneLineCheck.ASPECT, one_line=replace(ONE, max_tilt_deg=-1.0))
 
 

@@ -3,6 +3,7 @@ and rendered views, and straight walls fitted along it across a gap."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -97,3 +98,35 @@ def test_walls_end_where_their_support_ends():
     corner_col = float(plan.col_of_azimuth(math.atan2(2.0, 3.0)))
     ahead = [w for w in walls[:2] if abs(w.direction_xy[0]) < 0.02][0]
     assert ahead.first_col >= corner_col - 6
+
+
+def test_the_image_circle_is_no_junction(view):
+    """The image circle cuts the floor at row 395 in columns 100..299 (a camera tilted down): the
+    floor's colour ends there because the view does, so those columns keep the mask's boundary."""
+    bgr, boundary = _scene(view, wall_bgr=FLOOR_BGR)
+    valid = view.valid.copy()
+    valid[:395, 100:300] = False
+    bgr[~valid] = 0                                    # the view's pixels outside the fisheye
+    refined, moved = refine_boundary(replace(view, valid=valid, tables={}), bgr, boundary)
+    assert not moved[100:300].any() and (refined.row[100:300] == MASK_ROW).all()
+
+
+def test_a_wall_is_not_fitted_across_a_gap_longer_than_bridge_m():
+    """The wall at x = 3 has a 3 m opening in its middle (nothing behind it in the plan): two walls,
+    neither covering the opening's columns."""
+    plan = plan_view()
+    boundary = plan_boundary(plan, [((3.0, -4.0), (3.0, -1.5)), ((3.0, 1.5), (3.0, 4.0))])
+    walls = fit_walls(plan, boundary)
+    assert len(walls) == 2 and all(abs(w.direction_xy[0]) < 0.01 for w in walls)
+    ahead = int(round(float(plan.col_of_azimuth(0.0))))
+    assert not any(w.first_col <= ahead <= w.last_col for w in walls)
+    assert np.isnan(wall_distances(plan, walls)[ahead])
+
+
+def test_short_stretches_make_no_wall():
+    """Three 0.45 m stubs on one line 6 m away, 2.55 m apart (46 boundary columns on the line in
+    all, each stretch fewer than min_wall_columns): no wall."""
+    plan = plan_view()
+    boundary = plan_boundary(plan, [((6.0, y0), (6.0, y0 + 0.45)) for y0 in (-3.2, -0.2, 2.8)])
+    assert np.isfinite(boundary.distance_m).sum() >= WallFootOptions().min_wall_columns
+    assert fit_walls(plan, boundary) == ()
