@@ -16,7 +16,7 @@ from guidance_nodes import topics
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.paths import bags_dir, default_rig_file
-from guidance_nodes.rig import load_rig, rig_to_dict, with_extrinsics
+from guidance_nodes.rig import Mount, load_rig, rig_to_dict, with_extrinsics
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim import raycast, truth
 from guidance_nodes.sim.bag_writer import TOPIC_TYPES, TRUTH_FLOOR_PLANE, rendered_extrinsics
@@ -61,17 +61,21 @@ def _stamps(items) -> list[int]:
     return [ma.stamp_to_ns(m.header.stamp) for _t, m in items]
 
 
-def test_every_case_is_bundled_and_bags_fit_in_50_mb():
+# Issue 13 added seven floor cases unlike the Table IV ones (3 MB each): 80 MB holds them and a few more.
+BAGS_LIMIT_MB = 80
+
+
+def test_every_case_is_bundled_and_bags_fit_in_80_mb():
     names = {b.name for b in BAGS}
     assert names == set(CASES), f'bags/ differs from the case list: {sorted(names ^ set(CASES))}'
-    assert sum(1 for n in names if n.startswith('indoor')) >= 4
+    assert sum(1 for n in names if n.startswith('indoor')) >= 11
     assert sum(1 for n in names if n.startswith('outdoor')) >= 2
     assert sum(1 for n in names if n.startswith('door')) >= 5
     assert any(n.startswith('clutter') for n in names)
     total = sum(f.stat().st_size for f in bags_dir().rglob('*') if f.is_file())
-    assert total <= 50 * 1024 * 1024, f'bags/ holds {total / 1e6:.1f} MB'
+    assert total <= BAGS_LIMIT_MB * 1024 * 1024, f'bags/ holds {total / 1e6:.1f} MB'
     du = subprocess.run(['du', '-sm', str(bags_dir())], capture_output=True, text=True, check=True)
-    assert int(du.stdout.split()[0]) <= 50
+    assert int(du.stdout.split()[0]) <= BAGS_LIMIT_MB
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
@@ -92,6 +96,9 @@ def test_topics_types_encodings_and_stamps(bag, messages):
     # The cameras and extrinsics are the default rig's (the mount, if a bag states one, may differ).
     cameras = {k: v for k, v in rig_to_dict(rig).items() if k != 'mount'}
     assert cameras == {k: v for k, v in rig_to_dict(default).items() if k != 'mount'}
+    # The mount is how the case wore the rig (its walk's nominal height and pitch): floor_plane's prior.
+    walk = build_world(get_case(bag.name)).walk
+    assert rig.mount == Mount(height_m=walk.height_m, pitch_deg=walk.pitch_deg, roll_deg=0.0)
     preview = cv2.imread(str(bag / 'preview.png'))
     assert preview is not None and preview.shape[1] >= 1000
 

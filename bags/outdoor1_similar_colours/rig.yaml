@@ -39,3 +39,7 @@ extrinsics:
   - 0.0
   - -0.06
   - 0.0
+mount:
+  height_m: 1.3
+  pitch_deg: 45.0
+  roll_deg: 0.0

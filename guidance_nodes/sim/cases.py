@@ -9,56 +9,19 @@ calibration case (a rig file whose extrinsics are off those it was rendered with
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Callable
 
-import cv2
 import numpy as np
 
 from guidance_nodes.sim import palette as P
+from guidance_nodes.sim.case_spec import Case, ExtrinsicsOffset
+from guidance_nodes.sim.case_spec import lamp as _lamp
+from guidance_nodes.sim.case_spec import lamp_panel as _lamp_panel
+from guidance_nodes.sim.case_spec import sun as _sun
+from guidance_nodes.sim.floor_cases import FLOOR_CASES
 from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
-from guidance_nodes.sim.scene import (Cylinder, DarkRegion, HeightField, Light, Lighting, Material, Scene,
-                                      add_chair, add_person, add_table)
-
-
-@dataclass(frozen=True)
-class ExtrinsicsOffset:
-    """How far a case's rig.yaml is off the extrinsics it was rendered with: a rig to calibrate.
-
-    The written rig has R_file = exp([w]x) R and t_file = t + dt (w the rotation vector, fisheye frame).
-    """
-
-    rotation_deg: tuple[float, float, float]    # w, degrees
-    translation_m: tuple[float, float, float]   # dt, metres
-
-    def apply(self, R: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        w = np.radians(np.asarray(self.rotation_deg, float))
-        offset, _jacobian = cv2.Rodrigues(w)
-        return offset @ np.asarray(R, float), np.asarray(t, float) + np.asarray(self.translation_m, float)
-
-
-@dataclass(frozen=True)
-class Case:
-    name: str
-    purpose: str                  # what the case is meant to test
-    seed: int
-    build: Callable[[np.random.Generator], tuple[Scene, Walk]]
-    frames: int = 10
-    rate_hz: float = 3.0          # paired frames; unpaired cases use 30 Hz depth / 15 Hz fisheye
-    paired: bool = True
-    jpeg_quality: int = 85
-    extrinsics_offset: ExtrinsicsOffset | None = None   # rig.yaml's extrinsics off the rendered ones
-
-
-def _lamp(x: float, y: float, z: float, intensity: float, colour=(0.85, 0.95, 1.0),
-          falloff_m: float = 2.2, shadows: bool = True) -> Light:
-    return Light('point', colour, intensity, position=(x, y, z), falloff_m=falloff_m, shadows=shadows)
-
-
-def _sun(direction, intensity: float, colour=(0.95, 0.98, 1.0), shadows: bool = True) -> Light:
-    d = np.asarray(direction, float)
-    return Light('directional', colour, intensity, direction=tuple(d / np.linalg.norm(d)), shadows=shadows)
+from guidance_nodes.sim.scene import (Cylinder, DarkRegion, HeightField, Lighting, Material, Scene, add_chair,
+                                      add_person, add_table)
 
 
 # ----------------------------------------------------------------------------- indoor floors
@@ -127,11 +90,6 @@ def _door1_corridor_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     walk = Walk(((0.0, -0.1), (3.0, 0.1), (6.0, 0.0)), speed_mps=1.0, start_m=float(rng.uniform(0, 0.3)))
     return b.build(), walk
 
-
-
-def _lamp_panel(b: SceneBuilder, x: float, y: float, z_ceiling: float, *, size=(0.6, 0.6)) -> None:
-    """A lamp's visible panel just under the ceiling (self-lit; the light itself is a point)."""
-    b.box((x, y), (size[0], size[1], 0.02), material=P.LAMP_PANEL, kind='lamp', z0=z_ceiling - 0.02)
 
 
 def _indoor2_natural_bright(rng: np.random.Generator) -> tuple[Scene, Walk]:
@@ -497,7 +455,7 @@ CASES: dict[str, Case] = {c.name: c for c in (
          'it was rendered with (guidance_sim.rendered_extrinsics in metadata.yaml)', seed=401,
          build=_calibration_room,
          extrinsics_offset=ExtrinsicsOffset(rotation_deg=(3.0, -3.2, 2.4), translation_m=(0.03, 0.024, -0.032))),
-)}
+) + FLOOR_CASES}
 
 
 def get_case(name: str) -> Case:

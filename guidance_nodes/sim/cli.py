@@ -19,10 +19,10 @@ import cv2
 
 from guidance_nodes import paths
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.rig import load_rig, with_extrinsics
+from guidance_nodes.rig import Mount, load_rig, with_extrinsics, with_mount
 from guidance_nodes.sim.bag_writer import rendered_extrinsics_data, write_bag
 from guidance_nodes.sim.cases import CASES, Case, get_case
-from guidance_nodes.sim.generate import DepthSample, FisheyeSample, case_stamps, generate
+from guidance_nodes.sim.generate import DepthSample, FisheyeSample, build_world, case_stamps, generate
 from guidance_nodes.sim.preview import make_preview
 
 
@@ -49,6 +49,9 @@ def generate_case(case: Case, out_dir: Path, *, rig_file: Path, preview: bool = 
                   stream=sys.stderr) -> Path:
     """Write out_dir/<case>/ and return it."""
     rig = load_rig(rig_file)
+    walk = build_world(case).walk
+    # The bag's rig.yaml states how the rig was worn (its nominal height and pitch; the gait sways about them).
+    rig = with_mount(rig, Mount(height_m=walk.height_m, pitch_deg=walk.pitch_deg, roll_deg=0.0))
     depth_stamps, fish_stamps = case_stamps(case)
     progress = Progress(case.name, len(depth_stamps) + len(fish_stamps), stream=stream)
     keep: dict[str, object] = {}

@@ -95,3 +95,16 @@ SOFA_DARK = Material('sofa_dark', srgb(60, 56, 54), 'fabric', contrast=0.12, ir_
 BOULDER = Material('boulder', srgb(128, 124, 118), 'concrete', scale_m=0.3, contrast=0.3,
                    second_bgr=srgb(90, 88, 84))
 PLINTH_DARK = Material('plinth_dark', srgb(50, 40, 34), 'plain', ir_albedo=0.15)
+
+# The floor cases of floor_cases.py
+CHECKER_TILES = Material('checker_tiles', srgb(226, 224, 216), 'checker', scale_m=0.4, contrast=0.05,
+                         second_bgr=srgb(36, 36, 40), specular=0.15, shininess=50)
+DARK_CARPET = Material('dark_carpet', srgb(66, 50, 46), 'carpet', contrast=0.2, ir_albedo=0.24)
+DARK_GRANITE = Material('dark_granite', srgb(104, 100, 98), 'concrete', scale_m=0.8, contrast=0.1,
+                        second_bgr=srgb(80, 76, 74), specular=0.7, shininess=80, reflectivity=0.3)
+RUG_BORDER = Material('rug_border', srgb(40, 52, 96), 'carpet', contrast=0.15)
+RUG_FIELD = Material('rug_field', srgb(172, 120, 84), 'carpet', contrast=0.25)
+PALE_LINOLEUM = Material('pale_linoleum', srgb(196, 196, 190), 'paint', contrast=0.04, specular=0.2, shininess=40)
+BEIGE_FLOOR = Material('beige_floor', srgb(214, 200, 176), 'concrete', scale_m=0.9, contrast=0.05,
+                       second_bgr=srgb(200, 186, 164))
+TAUPE_PAINT = Material('taupe_paint', srgb(150, 140, 128), 'paint', contrast=0.05)

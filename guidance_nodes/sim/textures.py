@@ -73,6 +73,14 @@ def _lines(coord: np.ndarray, period_m: float, width_m: float, footprint_m: np.n
     return sharp * (1 - blend) + mean * blend
 
 
+def _square_wave(coord: np.ndarray, cell_m: float, footprint_m: np.ndarray) -> np.ndarray:
+    """+1 / -1 on alternate cells cell_m wide (edges at odd multiples of cell_m / 2), anti-aliased:
+    linear across one pixel's footprint at an edge."""
+    phase = coord / np.float32(2 * cell_m)
+    tri = 4 * np.abs(phase - np.floor(phase) - np.float32(0.5)) - 1     # +1 mid-cell, 0 at edges
+    return np.clip(tri * np.float32(cell_m) / (2 * np.maximum(footprint_m, np.float32(1e-4))), -1, 1)
+
+
 def _mix(base: np.ndarray, other: np.ndarray, w: np.ndarray) -> np.ndarray:
     return base * (1 - w)[:, None] + other * w[:, None]
 
@@ -99,6 +107,14 @@ def albedo(material: Material, uv: np.ndarray, footprint_m: np.ndarray) -> np.nd
         tone = 1 + c * (1.2 * per_tile + 0.8 * fbm(u, v, fp, scale_m=0.08, octaves=4, seed=seed))
         grout = np.maximum(_lines(u, s, 0.006, fp), _lines(v, s, 0.006, fp))
         return _mix(base * tone[:, None], np.broadcast_to(second, base.shape), grout)
+    if kind == 'checker':   # squares of the two colours alternating, grout between (a chequered floor)
+        cells = _square_wave(u, s, fp) * _square_wave(v, s, fp) * _fade(fp, s)
+        ti, tj = np.floor(u / np.float32(s)), np.floor(v / np.float32(s))
+        per_tile = _hash(ti.astype(np.int64), tj.astype(np.int64), seed) - 0.5
+        tone = 1 + c * (per_tile + 0.6 * fbm(u, v, fp, scale_m=0.08, octaves=3, seed=seed))
+        squares = _mix(base, np.broadcast_to(second, base.shape), 0.5 - 0.5 * cells) * tone[:, None]
+        grout = np.maximum(_lines(u - 0.5 * s, s, 0.004, fp), _lines(v - 0.5 * s, s, 0.004, fp))
+        return _mix(squares, np.broadcast_to(0.5 * (base + second), base.shape), grout)
     if kind == 'planks':
         row = np.floor(v / np.float32(s))
         shift = _hash(row.astype(np.int64), np.zeros_like(row, np.int64), seed) * 1.5
@@ -141,5 +157,5 @@ def albedo(material: Material, uv: np.ndarray, footprint_m: np.ndarray) -> np.nd
     raise ValueError(f'unknown texture {kind!r} of material {material.name}')
 
 
-TEXTURES = ('plain', 'glass', 'sky', 'paint', 'tiles', 'planks', 'wood', 'carpet', 'fabric',
+TEXTURES = ('plain', 'glass', 'sky', 'paint', 'tiles', 'checker', 'planks', 'wood', 'carpet', 'fabric',
             'concrete', 'gravel', 'terrain', 'picture')
