@@ -32,6 +32,7 @@ from guidance_nodes import paths, topics   # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
+from guidance_nodes.floor_plane_options import FloorOptions   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402
 from guidance_nodes.scoring.floor import TABLE_HEADER, aggregate, as_mask, score_frame, table_row   # noqa: E402
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns   # noqa: E402
@@ -88,7 +89,7 @@ def error_picture(bgr: np.ndarray, mask: np.ndarray, truth: np.ndarray) -> np.nd
 def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | None,
              pictures: Path | None = None) -> None:
     """One pass over a bag: stage 1 on every depth frame, stage 2 on every fisheye frame."""
-    estimator = FloorEstimator(depth_model(frames.rig.depth))
+    estimator = FloorEstimator.from_options(depth_model(frames.rig.depth), FloorOptions(), mount=frames.rig.mount)
     expander = FloorExpander(frames.rig)
     results = StampCache[FloorResult](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
     events = sorted([(s, 0) for s in frames.depth] + [(s, 1) for s in frames.fisheye])

@@ -32,6 +32,7 @@ from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander  # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator  # noqa: E402
+from guidance_nodes.floor_plane_options import FloorOptions  # noqa: E402
 from guidance_nodes.free_space import GridSpec, compute_free_space  # noqa: E402
 from guidance_nodes.rig import load_rig  # noqa: E402
 from guidance_nodes.scoring.floor import as_mask  # noqa: E402
@@ -73,7 +74,8 @@ def evaluate(bag: Path) -> tuple[dict[str, list[np.ndarray]], list[np.ndarray]]:
     rig = load_rig(bag / 'rig.yaml')
     model, spec = fisheye_model(rig.fisheye), GridSpec()
     data = read_case(bag)
-    estimator, expander = FloorEstimator(depth_model(rig.depth)), FloorExpander(rig)
+    estimator = FloorEstimator.from_options(depth_model(rig.depth), FloorOptions(), mount=rig.mount)
+    expander = FloorExpander(rig)
     stage1 = StampCache(seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
     matches: dict[str, list[np.ndarray]] = defaultdict(list)
     differences = []

@@ -21,6 +21,7 @@ from guidance_nodes.floor_plane_options import FloorOptions, MountPrior, PlaneOp
 from guidance_nodes.geometry.camera_models import PinholeModel
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.plane_area import points_floor_area_m2
+from guidance_nodes.rig import Mount
 
 
 @dataclass(frozen=True)
@@ -351,10 +352,11 @@ class FloorEstimator:
         self._last_stamp_ns: int | None = None
 
     @classmethod
-    def from_options(cls, model: PinholeModel, options: FloorOptions, *, seed: int = 0) -> FloorEstimator:
-        """An estimator tuned by all of stage 1's options."""
-        return cls(model, prior=options.mount, options=options.plane, tracker=FloorTracker(options.tracker),
-                   seed=seed)
+    def from_options(cls, model: PinholeModel, options: FloorOptions, *, mount: Mount | None = None,
+                     seed: int = 0) -> FloorEstimator:
+        """An estimator tuned by all of stage 1's options, for a rig worn as mount says (the rig file's)."""
+        return cls(model, prior=options.mount.for_mount(mount), options=options.plane,
+                   tracker=FloorTracker(options.tracker), seed=seed)
 
     def _candidate(self, depth_m: np.ndarray, stamp_ns: int) -> tuple[FloorPlane | None, str]:
         """This frame's floor: a re-fit of the tracked plane, or a full search every n-th frame,

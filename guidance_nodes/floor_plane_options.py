@@ -6,17 +6,23 @@ floor_plane node declares them as its parameters `mount.*`, `plane.*` and `track
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.options import group, option
+from guidance_nodes.rig import Mount
 
 
 @dataclass(frozen=True)
 class MountPrior:
-    """Where the floor is expected: the camera's pitch (down) and roll, and plausible heights."""
+    """Where the floor is expected: the camera's pitch (down) and roll, and plausible heights.
+
+    These are the prior without a stated mount: any wear from a wheelchair to a tall adult (a
+    camera 0.5-2.0 m up). A rig file's mount section narrows it (for_mount): its pitch and roll,
+    and heights within height_margin_m of its height.
+    """
 
     pitch_deg: float = option(45.0, 'expected pitch of the depth optical axis below the horizontal (deg)',
                               low=-90.0, high=90.0)
@@ -24,13 +30,25 @@ class MountPrior:
                              low=-180.0, high=180.0)
     tolerance_deg: float = option(25.0, 'largest angle between the floor normal and the expected up (deg)',
                                   low=0.0, high=90.0)
-    min_height_m: float = option(0.8, 'lowest plausible camera height above the floor (m)', low=0.0, high=5.0)
+    min_height_m: float = option(0.5, 'lowest plausible camera height above the floor (m)', low=0.0, high=5.0)
     max_height_m: float = option(2.0, 'highest plausible camera height above the floor (m)', low=0.0, high=5.0)
+    from_rig: bool = option(True, "take pitch, roll and height from the rig file's mount section when it has "
+                                  'one (then pitch_deg, roll_deg, min/max_height_m apply only without it)')
+    height_margin_m: float = option(0.4, "... plausible heights within this of the mount's (m): sway, a wearer "
+                                         'who sits down', low=0.0, high=3.0)
 
     def __post_init__(self) -> None:
         if self.min_height_m > self.max_height_m:
             raise GuidanceError(f'mount min_height_m ({self.min_height_m}) must not exceed max_height_m '
                                 f'({self.max_height_m})')
+
+    def for_mount(self, mount: Mount | None) -> MountPrior:
+        """The prior for a rig worn as its mount says (this one without a mount, or with from_rig off)."""
+        if mount is None or not self.from_rig:
+            return self
+        return replace(self, pitch_deg=mount.pitch_deg, roll_deg=mount.roll_deg,
+                       min_height_m=max(mount.height_m - self.height_margin_m, 0.0),
+                       max_height_m=mount.height_m + self.height_margin_m)
 
     def up_vector(self) -> np.ndarray:
         """Expected up direction (unit) in the camera's optical frame (x right, y down, z forward)."""

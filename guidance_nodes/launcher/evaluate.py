@@ -34,6 +34,8 @@ class CaseEvaluation:
     area_ratio: float = math.nan             # mean A2 / mean A1
     a1_m2: float = math.nan
     a2_m2: float = math.nan
+    a2_truth_m2: float = math.nan            # mean true visible floor area (truth mask on the true plane)
+    a2_share: float = math.nan               # A2 over the true A2, summed over the truth frames (none: 0)
     sector_share: float = math.nan           # bins equal to the truth's, over every true sector
     sector_matches: int = 0                  # sectors whose bin equals the truth's
     sector_total: int = 0                    # 5 per true frame (an unanswered frame: 5 misses)
@@ -132,8 +134,10 @@ def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:
     floor = _module('guidance_nodes.scoring.floor')
     expanded = {s: image_to_array(m) > 127 for s, m in by_stamp(out[topics.FLOOR_EXPANDED_MASK]).items()}
     try:
-        ev.a1_m2, ev.a2_m2 = _areas(out, expanded, rig)
+        areas = _areas(out, expanded, rig)
+        ev.a1_m2, ev.a2_m2 = _mean_areas(areas)
         ev.area_ratio = ev.a2_m2 / ev.a1_m2 if ev.a1_m2 > 0 else math.nan
+        _truth_areas(ev, truth, areas, rig)
     except ImportError as err:
         ev.notes['AR'] = f'area functions missing ({err})'
     if floor is None:
@@ -149,31 +153,68 @@ def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig) -> None:
         ev.notes['floor'] = f'{len(result.missing)} truth frames had no expanded mask (scored as R = 0)'
 
 
-def _areas(out: dict, expanded: dict[int, np.ndarray], rig) -> tuple[float, float]:
-    """Mean A1 (depth floor) and mean A2 (expanded floor) in m^2 over frames with a plane."""
-    from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
-    from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines, working_grid
+def _areas(out: dict, expanded: dict[int, np.ndarray], rig) -> dict[int, tuple[float, float]]:
+    """{fisheye stamp: (A1 depth floor, A2 expanded floor) in m^2} over the frames with a plane."""
+    from guidance_nodes.geometry.camera_models import depth_model
     from guidance_nodes.geometry.floor_frame import plane_from_footprint
-    from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2
+    from guidance_nodes.geometry.plane_area import pinhole_floor_area_m2
     from msg_adapters import image_to_array, transform_to_matrix
     planes = {s: plane_from_footprint(transform_to_matrix(m)) for s, m in by_stamp(out[topics.FLOOR_PLANE]).items()}
     depth_masks = by_stamp(out[topics.FLOOR_DEPTH_MASK])
-    dmodel, fmodel = depth_model(rig.depth), fisheye_model(rig.fisheye)
-    grid = working_grid(fmodel, AREA_SCALE)
-    h, w = grid.shape
-    a1, a2 = [], []
+    dmodel = depth_model(rig.depth)
+    areas = {}
     for stamp, mask in expanded.items():
         depth_stamp = nearest_stamp(sorted(planes), stamp, PAIR_TOLERANCE_NS)   # unpaired rigs: nearest
         if depth_stamp is None or depth_stamp not in depth_masks:
             continue
         plane = planes[depth_stamp]
-        a1.append(pinhole_floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane,
-                                        max_range_m=MAX_AREA_DISTANCE_M))
-        small = cv2.resize(mask.view(np.uint8) * np.uint8(255), (w, h), interpolation=cv2.INTER_AREA) > 127
-        plane_fisheye = plane.transformed(rig.T_fisheye_depth)
-        a2.append(area_on_plane_m2(ray_plane_cosines(grid, plane_fisheye)[small], grid.omega[small],
-                                   plane_fisheye.offset, max_range_m=MAX_AREA_DISTANCE_M))
-    return (float(np.mean(a1)), float(np.mean(a2))) if a1 else (math.nan, math.nan)
+        a1 = pinhole_floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane,
+                                   max_range_m=MAX_AREA_DISTANCE_M)
+        areas[stamp] = (a1, fisheye_floor_area_m2(mask, plane, rig))
+    return areas
+
+
+def fisheye_floor_area_m2(mask: np.ndarray, plane, rig) -> float:
+    """The floor area (m^2, up to MAX_AREA_DISTANCE_M) a full-size fisheye mask covers on a depth-frame plane."""
+    from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines, working_grid
+    from guidance_nodes.geometry.camera_models import fisheye_model
+    from guidance_nodes.geometry.plane_area import area_on_plane_m2
+    grid = working_grid(fisheye_model(rig.fisheye), AREA_SCALE)
+    h, w = grid.shape
+    small = cv2.resize(mask.view(np.uint8) * np.uint8(255), (w, h), interpolation=cv2.INTER_AREA) > 127
+    plane_fisheye = plane.transformed(rig.T_fisheye_depth)
+    return area_on_plane_m2(ray_plane_cosines(grid, plane_fisheye)[small], grid.omega[small],
+                            plane_fisheye.offset, max_range_m=MAX_AREA_DISTANCE_M)
+
+
+def _mean_areas(areas: dict[int, tuple[float, float]]) -> tuple[float, float]:
+    """Mean A1 and mean A2 over the frames with a plane (NaN, NaN without any)."""
+    if not areas:
+        return math.nan, math.nan
+    a1, a2 = zip(*areas.values())
+    return float(np.mean(a1)), float(np.mean(a2))
+
+
+def _truth_areas(ev: CaseEvaluation, truth: dict, areas: dict[int, tuple[float, float]], rig) -> None:
+    """The true visible floor area (the truth mask on the true plane) and A2's share of it over the
+    truth frames (a frame without a plane or mask has A2 = 0)."""
+    from guidance_nodes.plane_message import transform_to_floor_plane
+    from msg_adapters import image_to_array
+    masks = by_stamp(truth.get(topics.TRUTH_FLOOR_MASK, []))
+    planes = by_stamp(truth.get(TRUTH_FLOOR_PLANE, []))
+    true_a2, got_a2 = [], []
+    for stamp, message in masks.items():
+        depth_stamp = nearest_stamp(sorted(planes), stamp, PAIR_TOLERANCE_NS)
+        if depth_stamp is None:
+            continue
+        true_a2.append(fisheye_floor_area_m2(image_to_array(message) > 127,
+                                             transform_to_floor_plane(planes[depth_stamp]), rig))
+        got_a2.append(areas.get(stamp, (0.0, 0.0))[1])
+    if not true_a2:
+        ev.notes['true A2'] = 'needs the truth floor mask and plane'
+        return
+    ev.a2_truth_m2 = float(np.mean(true_a2))
+    ev.a2_share = float(np.sum(got_a2) / np.sum(true_a2)) if np.sum(true_a2) > 0 else math.nan
 
 
 def nearest_stamp(stamps: list[int], stamp: int, tolerance_ns: int) -> int | None:

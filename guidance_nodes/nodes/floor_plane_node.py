@@ -56,7 +56,7 @@ class FloorPlaneNode(Node):
         self.create_subscription(Image, topics.DEPTH_IMAGE, self._on_depth, CAPTURE_QOS)
 
     def _use(self, options: FloorOptions) -> None:
-        self.estimator = FloorEstimator.from_options(self.model, options)
+        self.estimator = FloorEstimator.from_options(self.model, options, mount=self.rig.mount)
 
     def _on_depth(self, msg: Image) -> None:
         arrived = time.monotonic()

@@ -13,6 +13,8 @@ from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes import floor_plane
 from guidance_nodes.floor_plane import (FloorEstimator, FloorTracker, MountPrior, PlaneOptions, classify_depth,
                                         find_floor, track_floor)
+from guidance_nodes.floor_plane_options import FloorOptions
+from guidance_nodes.rig import Mount
 from guidance_nodes.paths import real_data
 
 XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
@@ -91,6 +93,52 @@ def test_floor_wins_over_a_larger_desk_top_because_nothing_lies_below_a_floor():
     # Without the rule (no penalty for points below a plane), the larger desk top wins.
     naive, _ = find_floor(depth, XTION, prior=prior, options=PlaneOptions(below_weight=0.0))
     assert naive is not None and abs(naive.offset - 0.75) < 0.02
+
+
+@pytest.mark.parametrize('height_m, pitch_deg', [(0.6, 40.0), (1.8, 55.0)])
+@pytest.mark.parametrize('stated', [True, False], ids=['mount', 'no_mount'])
+def test_the_floor_is_found_for_a_rig_worn_low_or_high_with_or_without_its_mount(height_m, pitch_deg, stated):
+    depth, up = render_depth(pitch_deg=pitch_deg, roll_deg=2.0, height_m=height_m, wall_m=2.5, noise=0.0025)
+    mount = Mount(height_m=height_m, pitch_deg=pitch_deg, roll_deg=2.0) if stated else None
+    estimator = FloorEstimator.from_options(XTION, FloorOptions(), mount=mount)
+    result = estimator.process(depth, stamp_ns=1)
+    assert result.plane is not None, result.reason
+    assert _angle_deg(result.plane.normal, up) < 1.0 and abs(result.plane.offset - height_m) < 0.01
+    assert result.floor_mask.mean() > 0.3
+
+
+def test_a_stated_mount_narrows_the_prior_and_without_it_any_wear_from_0_5_to_2_m_is_looked_for():
+    open_prior = FloorOptions().mount
+    assert (open_prior.min_height_m, open_prior.max_height_m) == (0.5, 2.0)
+    assert open_prior.for_mount(None) is open_prior
+    prior = open_prior.for_mount(Mount(height_m=0.7, pitch_deg=30.0, roll_deg=-3.0))
+    assert (prior.pitch_deg, prior.roll_deg) == (30.0, -3.0)
+    assert prior.min_height_m == pytest.approx(0.3) and prior.max_height_m == pytest.approx(1.1)
+    off = MountPrior(from_rig=False)
+    assert off.for_mount(Mount(height_m=0.7, pitch_deg=30.0)) is off
+
+
+@pytest.mark.parametrize('stated', [True, False], ids=['mount', 'no_mount'])
+def test_a_desk_top_0_7_m_below_a_camera_at_1_5_m_still_loses_to_the_floor(stated):
+    # The desk top (0.8 m high) fills more of the view than the floor around it, and it lies within
+    # the open prior's heights (0.7 m below the camera): the floor wins because nothing lies below it.
+    depth, up = render_depth(pitch_deg=50, height_m=1.5, table=(0.8, (0.5, 1.2)), noise=0.002)
+    floor_only, _ = render_depth(pitch_deg=50, height_m=1.5, noise=0.002)
+    desk = np.abs(depth - floor_only) > 0.1
+    mount = Mount(height_m=1.5, pitch_deg=50.0) if stated else None
+    result = FloorEstimator.from_options(XTION, FloorOptions(), mount=mount).process(depth, stamp_ns=1)
+    assert result.plane is not None, result.reason
+    assert desk.mean() > result.floor_mask.mean()
+    assert abs(result.plane.offset - 1.5) < 0.01 and _angle_deg(result.plane.normal, up) < 1.0
+    assert not np.any(result.floor_mask & desk)
+
+
+def test_a_bed_is_no_floor_for_a_low_rig_without_a_mount():
+    # A bed 0.5 m high, 0.4 m below a wheelchair user's rig (0.9 m): within the open prior, it still loses.
+    depth, up = render_depth(pitch_deg=35, height_m=0.9, table=(0.5, (0.8, 2.6)), wall_m=3.2, noise=0.002)
+    result = FloorEstimator.from_options(XTION, FloorOptions()).process(depth, stamp_ns=1)
+    assert result.plane is not None, result.reason
+    assert abs(result.plane.offset - 0.9) < 0.01 and _angle_deg(result.plane.normal, up) < 1.0
 
 
 @pytest.mark.parametrize('case, why', [

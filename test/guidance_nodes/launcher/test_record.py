@@ -12,6 +12,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 
 from guidance_nodes import paths
+from guidance_nodes.rig import load_rig
 from guidance_nodes.launcher.record import (INPUT_TYPES, OUTPUT_TYPES, BagRecorder, RecordError,
                                             check_new_bag_path)
 
@@ -73,6 +74,8 @@ def test_outputs_are_recorded_exactly_with_their_types_and_the_rig(tmp_path, ros
     assert counts['/guidance/sectors'] == 5 and counts['/floor/plane'] == 0
 
     assert (out / 'rig.yaml').read_bytes() == paths.default_rig_file().read_bytes()
+    # ... so the recording states how the rig was worn: replayed, floor_plane takes that mount as its prior.
+    assert load_rig(out / 'rig.yaml').mount == load_rig(paths.default_rig_file()).mount is not None
     with AnyReader([out]) as reader:
         types = {c.topic: c.msgtype for c in reader.connections}
         assert types == OUTPUT_TYPES           # every output has its connection, even when silent
