@@ -52,7 +52,8 @@ def main(argv: list[str] | None = None) -> int:
         p = np.array([x[1] for x in floor])
         r = np.array([x[2] for x in floor])
         share = np.array([x[3] for x in floor])
-        print(f'floor cases {len(floor)}: mean P {np.nanmean(p):.3f} R {np.nanmean(r):.3f}; lowest P {np.nanmin(p):.3f} '
+        print(f'floor cases {len(floor)}: mean P {np.nanmean(p):.3f} R {np.nanmean(r):.3f}; '
+              f'lowest P {np.nanmin(p):.3f} '
               f'({floor[int(np.nanargmin(p))][0]}), lowest R {np.nanmin(r):.3f} ({floor[int(np.nanargmin(r))][0]}), '
               f'lowest A2/A2true {np.nanmin(share):.2f} ({floor[int(np.nanargmin(share))][0]})')
     if total:

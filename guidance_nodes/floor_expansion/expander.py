@@ -16,6 +16,7 @@ import numpy as np
 from guidance_nodes.failure import Failure, Reason
 from guidance_nodes.floor_expansion.border_band import join_border_band
 from guidance_nodes.floor_expansion.border_completion import complete_far_border
+from guidance_nodes.floor_expansion.claimed_floor import flood_claims, join_claimed
 from guidance_nodes.floor_expansion.depth_evidence import DepthEvidence, depth_evidence
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
 from guidance_nodes.floor_expansion.far_pockets import fill_far_pockets
@@ -44,6 +45,7 @@ class PipelineStep:
 
 # The refinements after region growing, in this order (DESIGN.md, "Floor expansion pipeline").
 STEPS = (
+    PipelineStep('flood', lambda o: o.flood.enabled, join_claimed),
     PipelineStep('watershed', lambda o: o.watershed.enabled, keep_floor_side),
     PipelineStep('border_completion', lambda o: o.watershed.enabled and o.border_completion.enabled,
                  complete_far_border),
@@ -135,6 +137,9 @@ class FloorExpander:
         t2 = time.perf_counter()
         floor, mask = grow(sp, context.colour, context.allowed, context.below, self.options.growing)
         context = dataclasses.replace(context, floor=floor)
+        if self.options.flood.enabled:
+            # Both sides flood the superpixel graph: the floor follows its gradual change to the rim.
+            context = dataclasses.replace(context, claims=flood_claims(context))
         if self.options.watershed.enabled:
             # The edge's verdict where colour is ambiguous: the steps after keep to its floor side.
             context = dataclasses.replace(context, sides=floor_sides(mask, context))

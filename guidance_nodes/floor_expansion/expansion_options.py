@@ -83,6 +83,28 @@ class GrowingOptions:
 
 
 @dataclass(frozen=True)
+class FloodOptions:
+    """The floor and what is surely not floor compete for every superpixel by the smallest largest step
+    (superpixel_flood): the floor follows its gradual change toward the rim, the step at a wall decides."""
+
+    enabled: bool = option(True, 'flood the superpixel graph from both sides; what the floor claims joins')
+    similarity_step: float = option(0.80, "a gradual step: neighbours' histograms this alike at least",
+                                    low=0.0, high=1.0)
+    value_step: float = option(1.08, '... and their brightness within this ratio', low=1.0, high=10.0)
+    falloff: bool = option(True, "take the floor's smooth fall-off toward the rim (vignetting, light) out of "
+                           'the brightness steps, fitted to the grown floor')
+    chroma_max: float = option(0.04, "what the floor reaches keeps the chromaticity (b, g, r over their sum) of "
+                               "a reference superpixel this closely (L1): light and vignetting change brightness, "
+                               "not colour", low=0.0, high=2.0)
+    max_floor_step: float = option(1.0, 'the floor takes steps up to this many gradual steps', low=0.0,
+                                   high=100.0)
+    marker_contrast: float = option(0.15, 'grown floor this much more like the seed than like what lies above '
+                                    'the horizon floods as floor too', low=-1.0, high=1.0)
+    marker_margin: float = option(0.5, "what the floor reaches by this many gradual steps less than the other "
+                                  "side marks floor for the watershed", low=0.0, high=100.0)
+
+
+@dataclass(frozen=True)
 class WatershedOptions:
     """Where colour is ambiguous (floor as alike to the walls as to the seed), the edge decides."""
 
@@ -213,6 +235,7 @@ class ExpansionOptions:
     seed: SeedOptions = group(SeedOptions)
     not_floor: NotFloorOptions = group(NotFloorOptions)
     growing: GrowingOptions = group(GrowingOptions)
+    flood: FloodOptions = group(FloodOptions)
     watershed: WatershedOptions = group(WatershedOptions)
     far_ahead: FarAheadOptions = group(FarAheadOptions)
     far_markers: FarMarkerOptions = group(FarMarkerOptions)
@@ -226,6 +249,6 @@ class ExpansionOptions:
 
 
 __all__ = ['AreaOptions', 'BorderBandOptions', 'BorderCompletionOptions', 'ColourOptions', 'ExpansionOptions',
-           'FarAheadOptions', 'FarMarkerOptions', 'FarPocketOptions', 'GeometryOptions', 'GrowingOptions',
-           'HoleOptions', 'NotFloorOptions', 'PocketOptions', 'SeedOptions', 'ShadowPocketOptions',
+           'FarAheadOptions', 'FarMarkerOptions', 'FarPocketOptions', 'FloodOptions', 'GeometryOptions',
+           'GrowingOptions', 'HoleOptions', 'NotFloorOptions', 'PocketOptions', 'SeedOptions', 'ShadowPocketOptions',
            'SuperpixelOptions', 'WatershedOptions']

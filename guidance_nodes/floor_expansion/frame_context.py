@@ -13,6 +13,7 @@ import numpy as np
 from guidance_nodes.floor_expansion.colour_model import ColourModel, colour_model
 from guidance_nodes.floor_expansion.depth_evidence import DepthEvidence
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
+from guidance_nodes.floor_expansion.superpixel_flood import Claims
 from guidance_nodes.floor_expansion.superpixels import Superpixels
 from guidance_nodes.floor_expansion.working_grid import (Box, WorkingGrid, below_horizon, far_ahead, far_ahead_box,
                                                          ray_plane_cosines)
@@ -47,6 +48,7 @@ class FrameContext:
     far_box: Box | None = None         # the box of the far-ahead region (when a step needs it)
     far_ahead: np.ndarray | None = None   # (h, w) floor at least far_ahead.min_m ahead, in its cone
     floor: np.ndarray | None = None    # (L,) superpixels region growing took (set once it ran)
+    claims: Claims | None = None       # the superpixel flood's verdict (set once it ran; None: it is off)
     sides: Sides | None = None         # the watershed's verdict (set once it ran; None: it is off)
 
 
@@ -69,7 +71,7 @@ def frame_context(sp: Superpixels, evidence: DepthEvidence, rig: Rig, grid: Work
     horizon = below_horizon(cos_n, grid.valid, o.geometry.horizon_margin_deg)
     not_floor = evidence.seen | evidence.hidden
     below = horizon & ~not_floor   # obstacles, their feet and the wearer are no floor, nor a way to it
-    allowed = sp.share(below) >= o.geometry.below_horizon_fraction
+    allowed = sp.share(below) >= o.geometry.below_horizon_fraction   # shares of the pixels inside the circle
     colour = colour_model(sp, evidence.seeds, allowed, horizon, evidence.seen, grid.valid, o)
     if colour is None:
         return None

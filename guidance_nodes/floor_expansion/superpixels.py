@@ -12,19 +12,25 @@ from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions, S
 from guidance_nodes.floor_expansion.working_grid import WorkingGrid
 
 
+# Working pixels at the image circle's rim left out of the superpixels' descriptors.
+RIM_PX = 2
+
+
 @dataclass(frozen=True, eq=False)
 class Superpixels:
     """One image's superpixels and what region growing needs of them."""
 
     labels: np.ndarray       # (h, w) int32
     count: int
-    area: np.ndarray         # (L,) pixels
+    area: np.ndarray         # (L,) pixels inside the image circle (at least 1)
     bins: np.ndarray         # (h, w) colour bin of every pixel
     n_bins: int
     roots: np.ndarray        # (L, n_bins) square roots of the normalised colour histograms, smoothed
     sharp_roots: np.ndarray  # (L, n_bins) the same unsmoothed (to tell floor from what is surely not)
     value_image: np.ndarray  # (h, w) uint8 HSV value (brightness)
     value: np.ndarray        # (L,) mean brightness
+    chroma: np.ndarray       # (L, 3) chromaticity: mean b, g, r over their sum (brightness left out)
+    off_axis2: np.ndarray    # (L,) mean squared angle of its rays off the optical axis (rad^2)
     small: np.ndarray        # (h, w, 3) the working-resolution BGR image
     starts: np.ndarray       # (L + 1,) CSR adjacency of the superpixels (see adjacency)
     neighbours: np.ndarray
@@ -32,7 +38,7 @@ class Superpixels:
     recipe: tuple = ()       # the options they were made with (superpixel_recipe)
 
     def share(self, mask: np.ndarray) -> np.ndarray:
-        """Share of each superpixel's pixels inside mask (h, w) bool."""
+        """Share of each superpixel's pixels (inside the image circle) in mask (h, w) bool, itself inside it."""
         return np.bincount(self.labels.ravel()[mask.ravel()], minlength=self.count) / self.area
 
 
@@ -79,6 +85,14 @@ def touching(selected: np.ndarray, starts: np.ndarray, neighbours: np.ndarray) -
     return out
 
 
+def mean_chromaticity(small: np.ndarray, flat_labels: np.ndarray, count: int) -> np.ndarray:
+    """(count, 3) each label's mean b, g, r over their sum (equal thirds for a black one)."""
+    sums = np.stack([np.bincount(flat_labels, weights=small[..., k].ravel(), minlength=count) for k in range(3)],
+                    axis=1)
+    total = sums.sum(axis=1, keepdims=True)
+    return np.where(total > 0, sums / np.maximum(total, 1e-9), 1.0 / 3.0)
+
+
 class SuperpixelMaker:
     """Makes the Superpixels of one rig's fisheye images (prepare's work)."""
 
@@ -90,6 +104,13 @@ class SuperpixelMaker:
         cols = np.flatnonzero(grid.valid.any(axis=0))
         self._columns = (int(cols[0]), int(cols[-1]) + 1) if len(cols) else (0, w)
         self._engine = SuperpixelEngine(self._columns[1] - self._columns[0], h, options.superpixels)
+        # The circle's outermost pixels are blurred with the black outside it (downscaling, the lens):
+        # they are left out of the descriptors too.
+        rim = cv2.erode(grid.valid.view(np.uint8), np.ones((2 * RIM_PX + 1, 2 * RIM_PX + 1), np.uint8))
+        self._outside = ~rim.view(bool).ravel()
+        with np.errstate(invalid='ignore'):
+            off_axis = np.arccos(np.clip(grid.rays[2], -1.0, 1.0))
+        self._off_axis2 = np.where(grid.valid, off_axis * off_axis, 0.0).ravel()
 
     def make(self, bgr: np.ndarray) -> Superpixels:
         """Superpixels of a full-size fisheye BGR image, computed at working resolution."""
@@ -104,19 +125,26 @@ class SuperpixelMaker:
         if (c0, c1) != (0, w):
             labels = cv2.copyMakeBorder(labels, 0, 0, c0, w - c1, cv2.BORDER_REPLICATE)
         bins, n_bins = colour_bins(hsv, o.colour)
-        flat = labels.ravel()
-        area = np.maximum(np.bincount(flat, minlength=count), 1).astype(np.float32)
+        # A superpixel on the rim of the image circle is described by its pixels inside the circle
+        # only (those outside are black, no colour of the scene): label `count` collects them.
+        flat = labels.ravel().copy()
+        flat[self._outside] = count
+        area = np.maximum(np.bincount(flat, minlength=count + 1)[:count], 1).astype(np.float32)
         value_image = np.ascontiguousarray(hsv[..., 2])
-        value = np.bincount(flat, weights=value_image.ravel(), minlength=count) / area
-        hist = label_histograms(bins, labels, count, n_bins)
+        value = np.bincount(flat, weights=value_image.ravel(), minlength=count + 1)[:count] / area
+        chroma = mean_chromaticity(small, flat, count + 1)[:count]
+        off_axis2 = np.bincount(flat, weights=self._off_axis2, minlength=count + 1)[:count] / area
+        hist = label_histograms(bins, flat, count + 1, n_bins)[:count]
         roots = np.sqrt(smooth_histograms(hist, o.colour))
         sharp = roots if o.colour.bin_smoothing <= 0 or not o.colour.sharp_contrast else np.sqrt(hist)
         # The adjacency depends on the labels only: made here, before the depth outputs come.
         starts, neighbours = adjacency(labels, count)
         return Superpixels(labels=labels, count=count, area=area, bins=bins, n_bins=n_bins, roots=roots,
                            starts=starts, neighbours=neighbours, sharp_roots=sharp, value_image=value_image,
-                           value=value, small=small, prepare_ms=(time.perf_counter() - t0) * 1e3,
+                           value=value, chroma=chroma, off_axis2=off_axis2, small=small,
+                           prepare_ms=(time.perf_counter() - t0) * 1e3,
                            recipe=superpixel_recipe(o))
 
 
-__all__ = ['SuperpixelEngine', 'SuperpixelMaker', 'Superpixels', 'adjacency', 'superpixel_recipe', 'touching']
+__all__ = ['SuperpixelEngine', 'SuperpixelMaker', 'Superpixels', 'adjacency', 'mean_chromaticity', 'superpixel_recipe',
+           'touching']

@@ -12,6 +12,7 @@ import numpy as np
 
 from guidance_nodes.floor_expansion.far_markers import far_markers
 from guidance_nodes.floor_expansion.frame_context import FrameContext, Sides
+from guidance_nodes.floor_expansion.superpixels import touching
 from guidance_nodes.floor_expansion.working_grid import within_m
 
 # Marker labels of the flood.
@@ -61,6 +62,20 @@ def _flood(context: FrameContext, floor_markers: np.ndarray) -> np.ndarray:
                             c.options.watershed.blur_px)
 
 
+def claimed_markers(context: FrameContext) -> np.ndarray:
+    """Pixel markers of floor from the superpixel flood: the superpixels the floor's side reached by a
+    clearly smaller largest step than the other side (flood.marker_margin), but for those that touch
+    the other side's, whose pixels the edge decides. Where the two sides are nearly tied (floor and
+    wall alike in the same light), the pixel flood decides as it did without them."""
+    c = context
+    sp, claims = c.superpixels, c.claims
+    if claims is None:
+        return np.zeros(sp.labels.shape, bool)
+    sure = claims.floor & (claims.margin() >= c.options.flood.marker_margin)
+    meeting = touching(claims.not_floor, sp.starts, sp.neighbours)
+    return (sure & ~meeting)[sp.labels]
+
+
 def _box_flood(mask: np.ndarray, context: FrameContext) -> np.ndarray:
     """The watershed over the far-ahead box only, from the grown floor in it."""
     c, box = context, context.far_box
@@ -76,9 +91,12 @@ def floor_sides(mask: np.ndarray, context: FrameContext) -> Sides:
     c, o = context, context.options
     unsure = c.colour.contrast < o.watershed.contrast
     ambiguous = unsure[c.superpixels.labels]
-    decides = bool(np.any(unsure & c.floor))
+    taken = c.floor if c.claims is None else c.floor | c.claims.floor
+    decides = bool(np.any(unsure & taken))
     if decides:
-        flood = c.evidence.seeds
+        # The superpixel flood's verdict marks both sides up to where they meet: a pixel flood from
+        # the seed alone, far from the rim, loses the floor there to walls that look alike.
+        flood = claimed_markers(c) | c.evidence.seeds
         if o.watershed.near_m > 0:
             # The depth seed alone loses near floor behind a sunlit patch's strong edge to a weak
             # floor-wall edge: the near grown floor floods as floor too.

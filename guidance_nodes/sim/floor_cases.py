@@ -37,8 +37,8 @@ def _wide_room(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """A 12 x 11 m hall of grey tiles under white walls, two lamps: the floor fills the fisheye's
     periphery at both sides, darkening toward the rim (vignetting and the lamps' falloff)."""
     h = 3.0
-    light = Lighting(ambient_bgr=(0.45, 0.44, 0.42), lights=(lamp(3.0, 0.0, h - 0.1, 1.2), lamp(6.0, 3.0, h - 0.1, 1.0)),
-                     exposure=1.0, noise_sigma=2.0)
+    lamps = (lamp(3.0, 0.0, h - 0.1, 1.2), lamp(6.0, 3.0, h - 0.1, 1.0))
+    light = Lighting(ambient_bgr=(0.45, 0.44, 0.42), lights=lamps, exposure=1.0, noise_sigma=2.0)
     b = SceneBuilder('indoor5_wide_room', floor=P.GREY_TILES, lighting=light)
     _left, _right, front, _back = _room(b, -2.0, -5.5, 10.0, 5.5, h, P.WHITE_PAINT)
     for x, y in ((3.0, 0.0), (6.0, 3.0)):

@@ -150,7 +150,7 @@ def test_the_steps_run_in_the_order_design_md_gives_each_switched_by_its_group(r
     documented = _design_steps()
     assert [name for name, _ in documented] == [step.name for step in STEPS]
     assert [step.name for step in FloorExpander(rig).steps] == \
-        ['watershed', 'border_completion', 'not_floor', 'border_band', 'shadow_pockets', 'far_pockets']
+        ['flood', 'watershed', 'border_completion', 'not_floor', 'border_band', 'shadow_pockets', 'far_pockets']
     known = {leaf.path for leaf in leaves(ExpansionOptions())}
     for name, line in documented:
         # Every option DESIGN.md names exists ...
@@ -166,7 +166,7 @@ def test_the_steps_run_in_the_order_design_md_gives_each_switched_by_its_group(r
         assert (name in [s.name for s in flipped.steps]) != default, name
         assert 'not_floor' in [s.name for s in flipped.steps]
     no_watershed = FloorExpander(rig, options=with_values(ExpansionOptions(), {'watershed.enabled': False}))
-    assert [s.name for s in no_watershed.steps] == ['not_floor', 'border_band', 'shadow_pockets']
+    assert [s.name for s in no_watershed.steps] == ['flood', 'not_floor', 'border_band', 'shadow_pockets']
 
 
 def test_a_two_coloured_floor_keeps_both_colours(rig):

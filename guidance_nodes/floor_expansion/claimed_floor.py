@@ -1,0 +1,42 @@
+"""Step: the superpixels the floor's side of the superpixel flood claims join the floor.
+
+The flood (superpixel_flood) starts the floor's side from the seed and from grown floor that
+looks unlike the walls (flood.marker_contrast); what it claims beyond the grown floor is floor
+that changed gradually from it (toward the rim, into a shadow). Its pixels join where floor may
+be (below the horizon, no obstacle, not the wearer); the watershed then draws the border inside
+the superpixels where the floor's side meets the other (watershed.py: the claims are its markers).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from guidance_nodes.floor_expansion.frame_context import FrameContext
+from guidance_nodes.floor_expansion.superpixel_flood import Claims, superpixel_claims
+
+
+def flood_claims(context: FrameContext) -> Claims:
+    """The superpixel flood of a frame, after region growing (context.floor)."""
+    c, o = context, context.options
+    sure_floor = c.floor & (c.colour.contrast >= o.flood.marker_contrast)
+    surely_not = (c.grid.valid & ~c.horizon) | c.not_floor
+    return superpixel_claims(c.superpixels, start=c.colour.start, sure_floor=sure_floor, grown=c.floor,
+                             surely_not=surely_not, allowed=c.allowed, options=o.flood)
+
+
+def reached_floor(context: FrameContext) -> np.ndarray:
+    """(L,) superpixels the floor's side reaches by gradual steps that keep a reference's chromaticity."""
+    c = context
+    sp = c.superpixels
+    references = sp.chroma[c.colour.is_seed]
+    distance = np.abs(sp.chroma[:, None, :] - references[None, :, :]).sum(axis=2).min(axis=1)
+    return np.isfinite(c.claims.floor_step) & (distance <= c.options.flood.chroma_max)
+
+
+def join_claimed(mask: np.ndarray, context: FrameContext) -> np.ndarray:
+    """Step: the mask with the pixels of the superpixels the floor's side reached, where floor may be
+    (the watershed keeps those that look like the walls to the floor's side of the edge)."""
+    c = context
+    return mask | (reached_floor(c)[c.superpixels.labels] & c.below)
+
+
+__all__ = ['flood_claims', 'join_claimed']
