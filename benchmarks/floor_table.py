@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from guidance_nodes import paths
-from guidance_nodes.launcher.evaluate import evaluate_case
+from guidance_nodes.scoring.case import evaluate_case
 from guidance_nodes.sectors import SECTOR_NAMES
 
 
