@@ -19,6 +19,8 @@ from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
 from guidance_nodes.options import leaves, with_values
 from guidance_nodes.paths import real_data
 from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig
+from guidance_nodes.scoring.labels import label_mask, load_labels, self_agreement
+from guidance_nodes.scoring.labels import precision_recall as score_labels
 
 DESIGN = Path(__file__).resolve().parents[3] / 'DESIGN.md'
 
@@ -185,10 +187,17 @@ def test_a_two_coloured_floor_keeps_both_colours(rig):
 # ----------------------------------------------------------------------------- a real fisheye
 
 KOMATSU = real_data('ocam_corridor_komatsu')
-# The stated plane: the camera looks horizontally (horizon through the image centre) 0.6 m above
-# the floor (from the end door: 2.0 m tall, its foot 13.5 deg below and top 31.5 deg above the
-# horizon give h / (2 - h) = tan 13.5 / tan 31.5).
+# The stated plane: the camera looks horizontally (the corridor's vanishing point lies 0.3 deg above
+# the image centre) 0.6 m above the floor: through the calibrated model, the end door's foot is 14.3
+# deg below and its top 32.3 deg above the horizon, so h / H = 0.287 (the grey door's edges: 0.274,
+# 0.276), 0.55-0.60 m for doors 2.0-2.1 m tall (0.77 m would need doors 2.7-2.8 m tall). The height
+# scales A1 and A2 only; the expanded mask is the same at 0.6 and 0.77 m.
 KOMATSU_HEIGHT_M = 0.6
+KOMATSU_LABELS = Path(__file__).resolve().parents[2] / 'data' / 'floor_labels' / 'ocam_corridor_komatsu.yaml'
+# Measured on the hand-labelled floor (inside the model's 185 deg circle): P 0.9730, R 0.8732 (main
+# before the superpixel flood: P 0.9828, R 0.6634). The labels' own uncertainty, 6 px: the mask
+# eroded by it keeps R 0.98 of itself, dilated P 0.98.
+KOMATSU_P_MIN, KOMATSU_R_MIN = 0.970, 0.870
 # Hand-picked pixels (u, v) of the 1600x1600 image.
 KOMATSU_FLOOR = [(800, 1100), (600, 1250), (1000, 1250), (760, 960), (1150, 1150), (400, 1150), (1300, 1000)]
 KOMATSU_NOT_FLOOR = [(780, 700), (1050, 720), (460, 700), (200, 800), (800, 300), (1420, 700)]
@@ -219,6 +228,23 @@ def test_real_fisheye_corridor_expands_over_the_floor_and_stops_at_doors(tmp_pat
     assert sum(floor_hits) >= len(KOMATSU_FLOOR) - 1, floor_hits
     assert not wrong, f'doors or walls taken for floor at {wrong}'
     assert result.area_ratio > 5
+
+
+@pytest.mark.skipif(not KOMATSU.is_dir(), reason=f'real data folder {KOMATSU} is absent')
+def test_real_fisheye_corridor_scores_against_its_hand_made_floor_labels(tmp_path):
+    rig = _komatsu_rig()
+    bgr = cv2.imread(str(KOMATSU / 'img0.jpg'))
+    labels = load_labels(KOMATSU_LABELS)
+    truth = label_mask(labels, bgr.shape[:2])
+    inside = fisheye_model(rig.fisheye).pixel_rays()[1]      # the expansion sees the 185 deg circle only
+    r_eroded, p_dilated = self_agreement(truth, labels.uncertainty_px, inside)
+    assert r_eroded >= 0.97 and p_dilated >= 0.97            # the labels' uncertainty allows this much
+    for height_m in (KOMATSU_HEIGHT_M, 0.77):
+        plane_fisheye = FloorPlane(normal=np.array([0.0, -1.0, 0.0]), offset=height_m)
+        plane_depth = plane_fisheye.transformed(invert_transform(rig.T_fisheye_depth))
+        result = FloorExpander(rig).expand(bgr, plane_depth, np.ones((480, 640), bool))
+        precision, recall = score_labels(result.mask, truth, inside)
+        assert precision >= KOMATSU_P_MIN and recall >= KOMATSU_R_MIN, (height_m, precision, recall)
 
 
 def _komatsu_evidence(bgr: np.ndarray, result, folder: Path) -> None:
