@@ -23,20 +23,39 @@ def flood_claims(context: FrameContext) -> Claims:
                              surely_not=surely_not, allowed=c.allowed, options=o.flood)
 
 
+def _nearest_reference_chroma(context: FrameContext) -> tuple[np.ndarray, np.ndarray]:
+    """(L,) L1 distance of each superpixel's chromaticity to the nearest seed superpixel's, and (L, 3) that one."""
+    sp = context.superpixels
+    references = sp.chroma[context.colour.is_seed]
+    distance = np.abs(sp.chroma[:, None, :] - references[None, :, :]).sum(axis=2)
+    nearest = distance.argmin(axis=1)
+    return distance[np.arange(sp.count), nearest], references[nearest]
+
+
 def reached_floor(context: FrameContext) -> np.ndarray:
     """(L,) superpixels the floor's side reaches by gradual steps that keep a reference's chromaticity."""
     c = context
-    sp = c.superpixels
-    references = sp.chroma[c.colour.is_seed]
-    distance = np.abs(sp.chroma[:, None, :] - references[None, :, :]).sum(axis=2).min(axis=1)
-    return np.isfinite(c.claims.floor_step) & (distance <= c.options.flood.chroma_max)
+    return np.isfinite(c.claims.floor_step) & (_nearest_reference_chroma(c)[0] <= c.options.flood.chroma_max)
 
 
 def join_claimed(mask: np.ndarray, context: FrameContext) -> np.ndarray:
-    """Step: the mask with the pixels of the superpixels the floor's side reached, where floor may be
-    (the watershed keeps those that look like the walls to the floor's side of the edge)."""
+    """Step: the mask with the pixels of the superpixels the floor's side reached, where floor may be, on
+    the watershed's floor side, and of their reference's chromaticity: a reached superpixel where the
+    floor meets a wall or a thing holds some of that, of another colour or across the edge."""
     c = context
-    return mask | (reached_floor(c)[c.superpixels.labels] & c.below)
+    sp = c.superpixels
+    distance, chroma = _nearest_reference_chroma(c)
+    reached = np.isfinite(c.claims.floor_step) & (distance <= c.options.flood.chroma_max)
+    joined = reached[sp.labels] & c.below & ~mask
+    if c.sides is not None:
+        joined &= c.sides.basin
+    rows, cols = np.nonzero(joined)
+    pixels = sp.small[rows, cols].astype(np.float32)
+    pixel_chroma = pixels / np.maximum(pixels.sum(axis=1, keepdims=True), 1.0)
+    near = np.abs(pixel_chroma - chroma[sp.labels[rows, cols]]).sum(axis=1) <= c.options.flood.pixel_chroma_max
+    out = mask.copy()
+    out[rows[near], cols[near]] = True
+    return out
 
 
 __all__ = ['flood_claims', 'join_claimed']

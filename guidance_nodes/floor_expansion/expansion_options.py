@@ -91,6 +91,8 @@ class FloodOptions:
     similarity_step: float = option(0.80, "a gradual step: neighbours' histograms this alike at least",
                                     low=0.0, high=1.0)
     value_step: float = option(1.08, '... and their brightness within this ratio', low=1.0, high=10.0)
+    pixel_chroma_max: float = option(0.06, "... and their pixels that of the superpixel's nearest reference "
+                                     '(L1; a pixel is noisier than a mean)', low=0.0, high=2.0)
     falloff: bool = option(True, "take the floor's smooth fall-off toward the rim (vignetting, light) out of "
                            'the brightness steps, fitted to the grown floor')
     chroma_max: float = option(0.04, "what the floor reaches keeps the chromaticity (b, g, r over their sum) of "

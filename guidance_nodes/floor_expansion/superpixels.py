@@ -14,6 +14,8 @@ from guidance_nodes.floor_expansion.working_grid import WorkingGrid
 
 # Working pixels at the image circle's rim left out of the superpixels' descriptors.
 RIM_PX = 2
+# Means that need no more (chromaticity, the angle off the axis) are taken on every n-th pixel and row.
+MEAN_STEP_PX = 2
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,9 +88,12 @@ def touching(selected: np.ndarray, starts: np.ndarray, neighbours: np.ndarray) -
 
 
 def mean_chromaticity(small: np.ndarray, flat_labels: np.ndarray, count: int) -> np.ndarray:
-    """(count, 3) each label's mean b, g, r over their sum (equal thirds for a black one)."""
-    sums = np.stack([np.bincount(flat_labels, weights=small[..., k].ravel(), minlength=count) for k in range(3)],
-                    axis=1)
+    """(count, 3) each label's mean b, g, r over their sum (equal thirds for a black or empty one), from
+    every other pixel of every other row (a mean over a superpixel's ~100 of them: a quarter of the work)."""
+    h, w = small.shape[:2]
+    labels = flat_labels.reshape(h, w)[::MEAN_STEP_PX, ::MEAN_STEP_PX].ravel()
+    pixels = small[::MEAN_STEP_PX, ::MEAN_STEP_PX].reshape(-1, 3)
+    sums = np.stack([np.bincount(labels, weights=pixels[:, k], minlength=count) for k in range(3)], axis=1)
     total = sums.sum(axis=1, keepdims=True)
     return np.where(total > 0, sums / np.maximum(total, 1e-9), 1.0 / 3.0)
 
@@ -110,7 +115,7 @@ class SuperpixelMaker:
         self._outside = ~rim.view(bool).ravel()
         with np.errstate(invalid='ignore'):
             off_axis = np.arccos(np.clip(grid.rays[2], -1.0, 1.0))
-        self._off_axis2 = np.where(grid.valid, off_axis * off_axis, 0.0).ravel()
+        self._off_axis2 = np.where(grid.valid, off_axis * off_axis, 0.0)[::MEAN_STEP_PX, ::MEAN_STEP_PX].ravel()
 
     def make(self, bgr: np.ndarray) -> Superpixels:
         """Superpixels of a full-size fisheye BGR image, computed at working resolution."""
@@ -133,7 +138,9 @@ class SuperpixelMaker:
         value_image = np.ascontiguousarray(hsv[..., 2])
         value = np.bincount(flat, weights=value_image.ravel(), minlength=count + 1)[:count] / area
         chroma = mean_chromaticity(small, flat, count + 1)[:count]
-        off_axis2 = np.bincount(flat, weights=self._off_axis2, minlength=count + 1)[:count] / area
+        sampled = flat.reshape(h, w)[::MEAN_STEP_PX, ::MEAN_STEP_PX].ravel()
+        off_axis2 = (np.bincount(sampled, weights=self._off_axis2, minlength=count + 1)[:count]
+                     / np.maximum(np.bincount(sampled, minlength=count + 1)[:count], 1))
         hist = label_histograms(bins, flat, count + 1, n_bins)[:count]
         roots = np.sqrt(smooth_histograms(hist, o.colour))
         sharp = roots if o.colour.bin_smoothing <= 0 or not o.colour.sharp_contrast else np.sqrt(hist)
