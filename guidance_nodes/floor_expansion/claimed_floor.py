@@ -8,10 +8,13 @@ the superpixels where the floor's side meets the other (watershed.py: the claims
 """
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from guidance_nodes.floor_expansion.frame_context import FrameContext
 from guidance_nodes.floor_expansion.superpixel_flood import Claims, superpixel_claims
+
+CHROMA_BLUR_PX = 5
 
 
 def flood_claims(context: FrameContext) -> Claims:
@@ -50,7 +53,8 @@ def join_claimed(mask: np.ndarray, context: FrameContext) -> np.ndarray:
     if c.sides is not None:
         joined &= c.sides.basin
     rows, cols = np.nonzero(joined)
-    pixels = sp.small[rows, cols].astype(np.float32)
+    # A dark pixel's chromaticity is mostly noise: that of its 5 x 5 neighbourhood is tested.
+    pixels = cv2.blur(sp.small, (CHROMA_BLUR_PX, CHROMA_BLUR_PX))[rows, cols].astype(np.float32)
     pixel_chroma = pixels / np.maximum(pixels.sum(axis=1, keepdims=True), 1.0)
     near = np.abs(pixel_chroma - chroma[sp.labels[rows, cols]]).sum(axis=1) <= c.options.flood.pixel_chroma_max
     out = mask.copy()
