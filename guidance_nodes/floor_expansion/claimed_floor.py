@@ -49,6 +49,12 @@ def join_claimed(mask: np.ndarray, context: FrameContext) -> np.ndarray:
     sp = c.superpixels
     distance, chroma = _nearest_reference_chroma(c)
     reached = np.isfinite(c.claims.floor_step) & (distance <= c.options.flood.chroma_max)
+    # One that looks like the walls (unsure) joins wherever the floor reaches it, and the watershed's edge
+    # decides its pixels (for a grown one: those its colour test refused, dimmed toward the rim); one that
+    # looks like the seed more than like the walls, and was not grown, joins only where the floor reaches
+    # it by a smaller step than the other side (no watershed looks at it); a grown one keeps its own test.
+    unsure = c.colour.contrast < c.options.watershed.contrast
+    reached &= unsure | (c.claims.floor & ~c.floor)
     joined = reached[sp.labels] & c.below & ~mask
     if c.sides is not None:
         joined &= c.sides.basin

@@ -91,7 +91,7 @@ def floor_sides(mask: np.ndarray, context: FrameContext) -> Sides:
     c, o = context, context.options
     unsure = c.colour.contrast < o.watershed.contrast
     ambiguous = unsure[c.superpixels.labels]
-    taken = c.floor if c.claims is None else c.floor | c.claims.floor
+    taken = c.floor if c.claims is None else c.floor | np.isfinite(c.claims.floor_step)   # what may join
     decides = bool(np.any(unsure & taken))
     if decides:
         # The superpixel flood's verdict marks both sides up to where they meet: a pixel flood from

@@ -194,7 +194,7 @@ KOMATSU = real_data('ocam_corridor_komatsu')
 # scales A1 and A2 only; the expanded mask is the same at 0.6 and 0.77 m.
 KOMATSU_HEIGHT_M = 0.6
 KOMATSU_LABELS = Path(__file__).resolve().parents[2] / 'data' / 'floor_labels' / 'ocam_corridor_komatsu.yaml'
-# Measured on the hand-labelled floor (inside the model's 185 deg circle): P 0.9739, R 0.8731 (main
+# Measured on the hand-labelled floor (inside the model's 185 deg circle): P 0.9738, R 0.8732 (main
 # before the superpixel flood: P 0.9828, R 0.6634). The labels' own uncertainty, 6 px: the mask
 # eroded by it keeps R 0.98 of itself, dilated P 0.98.
 KOMATSU_P_MIN, KOMATSU_R_MIN = 0.970, 0.870
