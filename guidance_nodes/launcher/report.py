@@ -32,17 +32,20 @@ def _doors(ev: CaseEvaluation) -> str:
 
 def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list[str]) -> None:
     lines = [f'# {title}', '', *notes, '',
-             '| case | captures | answered | dropped | P | R | AR | sectors | grid IoU | doors | captures/s | latency median ms |',
-             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |']
+             '| case | captures | answered | dropped | P | R | A1 m2 | A2 m2 | AR | A2 / true | sectors | grid IoU | doors '
+             '| captures/s | latency median ms |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |']
     for c in cases:
         ev, st = c.evaluation, c.stats
         p = getattr(ev.floor, 'precision', None)
         r = getattr(ev.floor, 'recall', None)
         lines.append(f'| {ev.case} | {st.captures_in} | {st.answered} | {st.dropped} | {_fmt(p)} | {_fmt(r)} | '
-                     f'{_fmt(ev.area_ratio, 2)} | {_fmt(ev.sector_share, 2)} | {_fmt(ev.grid_iou, 2)} | {_doors(ev)} | '
+                     f'{_fmt(ev.a1_m2, 2)} | {_fmt(ev.a2_m2, 1)} | {_fmt(ev.area_ratio, 2)} | {_fmt(ev.a2_share, 2)} | '
+                     f'{_fmt(ev.sector_share, 2)} | {_fmt(ev.grid_iou, 2)} | {_doors(ev)} | '
                      f'{st.captures_per_s:.1f} | {_fmt(st.latency_ms("median"), 0)} |')
     lines += ['', 'P, R: floor precision and recall over fisheye pixels against the simulated truth; '
-              'AR = A2 / A1 (floor area after expansion over floor area from depth alone); sectors: share of '
+              'A1, A2: floor area from depth alone and after expansion (the paper\'s Table IV), AR = A2 / A1; '
+              'A2 / true: A2 over the true visible floor area (the truth mask on the true plane); sectors: share of '
               'sectors whose spoken distance bin equals the truth\'s; grid IoU: free cells of /free_space/grid against '
               'the simulator\'s walkable cells in the fisheye\'s view (from the scene\'s geometry); '
               'latency: capture published to its /guidance/sectors.', '', '![contact sheet](contact_sheet.png)', '']
