@@ -76,7 +76,7 @@ MEASURED = {
     # Issue 13's floor cases, unlike the Table IV ones (sim/floor_cases.py).
     'indoor5_wide_room': Measured(0.9950, 0.9877, 47, 0.900, 0, 4, 1.03),
     'indoor6_dark_carpet': Measured(0.9864, 0.9631, 31, 0.712, 1, 10, 0.99),
-    'indoor7_polished_hall': Measured(0.9723, 0.8684, 34, 0.573, 0, 2, 1.22),
+    'indoor7_polished_hall': Measured(0.9762, 0.8661, 31, 0.605, 0, 2, 1.13),
     'indoor8_checker_tiles': Measured(0.9762, 0.8038, 42, 0.604, 0, 8, 0.78),
     'indoor9_rug_on_wood': Measured(0.9871, 0.9841, 40, 0.724, 0, 6, 1.21),
     'indoor10_sun_stripes': Measured(0.9455, 0.8405, 21, 0.562, 0, 0, 1.06),
@@ -93,8 +93,8 @@ TARGET_FLOOR_MEAN_P, TARGET_FLOOR_MEAN_R, TARGET_FLOOR_LOWEST_P = 0.99, 0.95, 0.
 TARGET_SECTOR_SHARE = 0.90
 # Issue 13 over all 13 floor cases (targets: mean P 0.99, mean R 0.95, every case P 0.97 / R 0.90, A2 0.9
 # of the true visible floor, sectors 90 % pooled and 80 % each), measured: not met yet, asserted as measured.
-ALL_FLOOR_MEAN_P, ALL_FLOOR_MEAN_R = 0.9833, 0.9339
-ALL_SECTORS = {'Right': 0.826, 'Front-right': 0.758, 'Front': 0.884, 'Front-left': 0.879, 'Left': 0.816}
+ALL_FLOOR_MEAN_P, ALL_FLOOR_MEAN_R = 0.9834, 0.9339
+ALL_SECTORS = {'Right': 0.826, 'Front-right': 0.747, 'Front': 0.879, 'Front-left': 0.879, 'Left': 0.816}
 P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN, A2_MARGIN = 0.005, 0.01, 0.01, 0.02
 DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 

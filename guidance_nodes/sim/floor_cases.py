@@ -89,7 +89,7 @@ def _polished_hall(rng: np.random.Generator) -> tuple[Scene, Walk]:
         lamp_panel(b, x, y, h, size=(1.0, 0.4))
     b.door(front, 3.0, 1.4, 2.2, 'closed', panel=P.DOOR_DARK_WOOD, frame=P.FRAME_STEEL, handle=P.HANDLE)
     b.box((4.0, -3.5 + 0.1 + 0.25), (1.8, 0.5, 0.45), material=P.BENCH_WOOD, kind='bench')
-    b.on_wall(right, 7.0, 1.6, 0.0, 1.0, depth_m=0.6, material=P.TABLE_WHITE, kind='reception_desk', side=1)
+    b.on_wall(right, 7.4, 1.6, 0.0, 1.0, depth_m=0.5, material=P.TABLE_WHITE, kind='reception_desk', side=1)
     b.add(add_person((7.5, 1.0), height_m=1.7, clothes=P.SHIRT_RED, trousers=P.JEANS, skin=P.SKIN))
     walk = Walk(((-0.8, 0.2), (3.0, 0.0), (6.0, -0.3)), speed_mps=1.1, height_m=1.65, pitch_deg=50.0,
                 start_m=_start(rng))
