@@ -196,8 +196,10 @@ KOMATSU_HEIGHT_M = 0.6
 KOMATSU_LABELS = Path(__file__).resolve().parents[2] / 'data' / 'floor_labels' / 'ocam_corridor_komatsu.yaml'
 # Measured on the hand-labelled floor (inside the model's 185 deg circle): P 0.9738, R 0.8732 (main
 # before the superpixel flood: P 0.9828, R 0.6634). The labels' own uncertainty, 6 px: the mask
-# eroded by it keeps R 0.98 of itself, dilated P 0.98.
-KOMATSU_P_MIN, KOMATSU_R_MIN = 0.970, 0.870
+# eroded by it keeps R 0.98 of itself, dilated P 0.98. The floors are the measured values less a margin
+# of 0.003 (about 2300 of the 0.77 M labelled pixels: SLIC's and the watershed's ties, not a change).
+KOMATSU_P_MEASURED, KOMATSU_R_MEASURED, KOMATSU_MARGIN = 0.9738, 0.8732, 0.003
+KOMATSU_P_MIN, KOMATSU_R_MIN = KOMATSU_P_MEASURED - KOMATSU_MARGIN, KOMATSU_R_MEASURED - KOMATSU_MARGIN
 # Hand-picked pixels (u, v) of the 1600x1600 image.
 KOMATSU_FLOOR = [(800, 1100), (600, 1250), (1000, 1250), (760, 960), (1150, 1150), (400, 1150), (1300, 1000)]
 KOMATSU_NOT_FLOOR = [(780, 700), (1050, 720), (460, 700), (200, 800), (800, 300), (1420, 700)]
