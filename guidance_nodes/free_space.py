@@ -16,6 +16,8 @@ Depth obstacle points, projected vertically onto the floor, are occupied over an
 The wearer's own legs hide the floor right around their feet from the chest-worn fisheye; cells
 whose line of sight crosses a box standing for the legs (FreeSpaceOptions.wearer_*) are floor
 the wearer stands on, and count as free when any floor is seen at all.
+Where the floor drops away (floor_drops.DropEdge: stairs down, a kerb, a platform edge) the first
+cells past the edge are occupied, as a wall's foot, and nothing beyond it is free (unknown).
 """
 from __future__ import annotations
 
@@ -28,6 +30,7 @@ import numpy as np
 
 from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.errors import GuidanceError
+from guidance_nodes.floor_drops import DropEdge, bearing_bins
 from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
 from guidance_nodes.geometry.projection_table import look_up, ray_table, table_coordinates
 from guidance_nodes.options import option
@@ -40,7 +43,11 @@ SCAN_ANGLE_MIN_DEG = -90.0
 SCAN_ANGLE_INCREMENT_DEG = 1.0
 SCAN_BEAMS = 181
 SCAN_RANGE_MAX_M = 20.0
-
+# REP 117 intensities: a ray that ends at an occupied cell (an obstacle, or the base of what stands
+# where the seen floor stops) is a hit; one that ends where the floor is no longer seen (unknown)
+# is not, nor is a ray free to range_max (+inf) or one with no floor seen on it at all (NaN).
+SCAN_HIT_INTENSITY = 1.0
+SCAN_NO_HIT_INTENSITY = 0.0
 
 
 @dataclass(frozen=True)
@@ -99,7 +106,8 @@ class FreeSpaceOptions:
     obstacle_inflate_cells: int = option(0, 'grow depth obstacle cells by this many cells (a safety margin)',
                                          low=0, high=50)
     obstacle_gap_cells: int = option(1, 'close gaps up to this many cells between obstacle cells', low=0, high=50)
-    scan_start_m: float = option(0.3, 'the scan starts beyond where the wearer stands (m)', low=0.0, high=20.0)
+    scan_start_m: float = option(0.3, "the scan starts beyond where the wearer stands: its range_min (m)",
+                                 low=0.0, high=20.0)
     # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
     # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
     wearer_x_m: tuple[float, float] = option((-0.5, 0.15), "the wearer's legs: a box from x0 to x1 "
@@ -117,9 +125,22 @@ class FreeSpaceOptions:
 
 
 @dataclass(frozen=True)
+class FreeSpaceScan:
+    """The free distance per bearing -90..90 deg as REP 117 has it, with its intensities."""
+
+    ranges_m: np.ndarray      # (181,) float32: metres, +inf free to range_max, NaN nothing seen
+    intensities: np.ndarray   # (181,) float32: SCAN_HIT_INTENSITY where the ray ends at an occupied cell
+
+
+def no_information_scan() -> FreeSpaceScan:
+    """The scan of a capture without floor information: every range NaN (REP 117: no measurement)."""
+    return FreeSpaceScan(np.full(SCAN_BEAMS, np.nan, np.float32), np.zeros(SCAN_BEAMS, np.float32))
+
+
+@dataclass(frozen=True)
 class FreeSpaceResult:
     cells: np.ndarray     # (H, W) int8: 0 free, 100 occupied, -1 unknown
-    scan_m: np.ndarray    # (181,) float32 free distance per bearing -90..90 deg
+    scan: FreeSpaceScan   # free distance per bearing -90..90 deg
     reason: str = ''      # why the grid is degenerate ('' when floor was seen)
 
     @property
@@ -198,15 +219,18 @@ def prepare_tables(model: CameraModel, spec: GridSpec, *, options: FreeSpaceOpti
 
 def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fisheye_depth: np.ndarray,
                        model: CameraModel, obstacle_points: np.ndarray | None, spec: GridSpec, *,
-                       options: FreeSpaceOptions = FreeSpaceOptions()) -> FreeSpaceResult:
-    """The occupancy grid and scan of one capture; degenerate (all unknown, scan 0) with a reason."""
+                       options: FreeSpaceOptions = FreeSpaceOptions(),
+                       drops: DropEdge | None = None) -> FreeSpaceResult:
+    """The occupancy grid and scan of one capture; degenerate (all unknown, scan NaN) with a reason.
+
+    drops: where the floor drops away (user_footprint of this plane): occupied along it, not free past it."""
     shape = spec.shape
     unknown = np.full(shape, UNKNOWN, dtype=np.int8)
     if plane is None:
-        return FreeSpaceResult(unknown, np.zeros(SCAN_BEAMS, np.float32), 'no floor plane')
+        return FreeSpaceResult(unknown, no_information_scan(), 'no floor plane')
     mask = np.asarray(floor_mask)
     if mask.shape != (model.height, model.width):
-        return FreeSpaceResult(unknown, np.zeros(SCAN_BEAMS, np.float32),
+        return FreeSpaceResult(unknown, no_information_scan(),
                                f'expanded mask is {mask.shape[1::-1]} pixels, the fisheye is '
                                f'{model.width}x{model.height}')
     T_depth_footprint = footprint_transform(plane)
@@ -225,8 +249,9 @@ def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fishe
     cells[free] = FREE
     cells[not_floor & near_free] = OCCUPIED
     _mark_depth_obstacles(cells, obstacle_points, invert_transform(T_depth_footprint), spec, options)
-    if not free.any():
-        return FreeSpaceResult(cells, np.zeros(SCAN_BEAMS, np.float32), 'no floor seen in the expanded mask')
+    _mark_drop_edge(cells, drops, spec)
+    if not free.any():   # depth obstacles alone say nothing about where the wearer can walk
+        return FreeSpaceResult(cells, no_information_scan(), 'no floor seen in the expanded mask')
     return FreeSpaceResult(cells, free_space_scan(cells, spec, start_m=options.scan_start_m))
 
 
@@ -252,6 +277,25 @@ def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
     cells[hit.astype(bool)] = OCCUPIED
 
 
+@functools.lru_cache(maxsize=4)
+def _cell_polar(spec: GridSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Distance (H, W) float32 and bearing bin (floor_drops.bearing_bins; -1 behind) of every cell centre."""
+    x, y = spec.cell_centres()
+    gx, gy = np.meshgrid(x.astype(np.float32), y.astype(np.float32))
+    return np.hypot(gx, gy), np.where(gx >= 0, bearing_bins(gx, gy), -1)
+
+
+def _mark_drop_edge(cells: np.ndarray, drops: DropEdge | None, spec: GridSpec) -> None:
+    """In place on our own grid: cells past a drop edge are not free; the first ones past it are occupied."""
+    if drops is None or not drops.any:
+        return
+    past = drops.beyond_polar(*_cell_polar(spec))
+    # The edge itself: past cells next to cells before it (a wall's foot; the scan's ray ends there).
+    edge = past & cv2.dilate((~past).view(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    cells[past & (cells == FREE)] = UNKNOWN
+    cells[edge] = OCCUPIED
+
+
 @dataclass(frozen=True)
 class _ScanTable:
     flat_index: np.ndarray   # (181, S) int32 into the padded grid; outside the grid -> a blocked cell
@@ -274,10 +318,23 @@ def _scan_table(spec: GridSpec, start_m: float, range_max_m: float) -> _ScanTabl
 
 
 def free_space_scan(cells: np.ndarray, spec: GridSpec, *, start_m: float = 0.3,
-                    range_max_m: float = SCAN_RANGE_MAX_M) -> np.ndarray:
-    """Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not free."""
+                    range_max_m: float = SCAN_RANGE_MAX_M) -> FreeSpaceScan:
+    """Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not free.
+
+    REP 117: that cell's distance, intensity 1 when it is occupied and 0 when unknown (the floor is
+    no longer seen there; so is everything outside the grid); +inf for a ray free to range_max; NaN
+    for a ray whose first cell is unknown already (no floor seen on it: no measurement).
+    """
     table = _scan_table(spec, float(start_m), float(range_max_m))
-    blocked = np.ones((cells.shape[0] + 2, cells.shape[1] + 2), dtype=bool)
-    blocked[1:-1, 1:-1] = cells != FREE
-    hit = blocked.ravel()[table.flat_index]
-    return np.minimum(table.range_m[np.argmax(hit, axis=1)], np.float32(range_max_m))
+    padded = np.full((cells.shape[0] + 2, cells.shape[1] + 2), UNKNOWN, dtype=np.int8)
+    padded[1:-1, 1:-1] = cells
+    values = padded.ravel()[table.flat_index]       # (181, S + 1); the last column: past range_max
+    first = np.argmax(values != FREE, axis=1)
+    end = values[np.arange(SCAN_BEAMS), first]
+    free_to_max = first == table.flat_index.shape[1] - 1
+    occupied = (end == OCCUPIED) & ~free_to_max
+    ranges = np.minimum(table.range_m[first], np.float32(range_max_m))
+    ranges[free_to_max] = np.inf
+    ranges[(first == 0) & ~occupied] = np.nan
+    intensities = np.where(occupied, SCAN_HIT_INTENSITY, SCAN_NO_HIT_INTENSITY).astype(np.float32)
+    return FreeSpaceScan(ranges.astype(np.float32), intensities)

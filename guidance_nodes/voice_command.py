@@ -2,13 +2,19 @@
 
 The command names the freest sector in the contract's words, preferring Front when it is
 within one bin of the best (walking straight on is what a person expects). When Front is
-blocked within 1 m the command starts with 'Stop, Front 1' and then names the best way.
+blocked within 1 m the command starts with 'Stop, Front 1' and then names the best way. When no
+sector has any floor seen (every distance 0: no floor evidence at all, e.g. no floor in depth or a
+fisheye frame that carries no usable image), guidance does not know where to go and says so,
+NO_FLOOR_COMMAND, never a free direction.
 Two kinds of hysteresis keep it calm between frames:
 - a sector's bin moves only when its distance is past the bin edge by more than
   ``bin_hysteresis_m`` (a distance wobbling around 3.0 m does not flip '3'/'7' every frame);
 - among sectors of equal bin the one already spoken stays.
 A command is published when its text changes (at once, no delay) or when ``repeat_interval_s``
 has passed since it was last published. Time is the capture stamp, never the wall clock.
+Door announcements (door_announcer.py) go out between these commands without changing them: a
+way blocked within 1 m is said before a door (``say_again``), and the sector command is neither
+repeated nor reset because a door was said.
 """
 from __future__ import annotations
 
@@ -20,6 +26,10 @@ from guidance_nodes.options import option
 from guidance_nodes.sectors import BIN_EDGES_M, BIN_WORDS, FRONT_INDEX, SECTOR_NAMES, distance_bins
 
 BLOCKED_BIN = 0                              # '1': within 1 m
+# No floor seen in any sector. It starts as the wall-ahead command does (the wearer stops at the
+# same first words) and says why; its 'Front 1' is true (nothing is known free ahead) and keeps
+# the contract's '<direction> <bin>' form that a command carries.
+NO_FLOOR_COMMAND = 'Stop, Front 1, no floor seen'
 # Order of preference among sectors of equal bin: straight on first, then the gentler turns.
 _PREFERENCE = (FRONT_INDEX, 3, 1, 4, 0)      # Front, Front-left, Front-right, Left, Right
 
@@ -34,6 +44,8 @@ class VoiceOptions:
                                       low=0.0, high=3600.0)
     front_preference_bins: int = option(1, 'Front is spoken when within this many bins of the best sector',
                                         low=0, high=10)
+    door_distance_m: float = option(7.0, 'a confirmed door is announced once, when first within this (m; its '
+                                    'distance bin with bin_hysteresis_m, as the sectors\')', low=0.0, high=20.0)
 
 
 def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: float) -> int:
@@ -95,13 +107,24 @@ class VoiceCommander:
         self._bins = bins.tolist()
         self._sector = choose_sector(bins, current=self._sector,
                                      front_preference_bins=self.options.front_preference_bins)
-        text = command_text(bins, self._sector)
+        text = command_text(bins, self._sector) if d.any() else NO_FLOOR_COMMAND
         changed = text != self._text
         self._text = text
         if changed or self._due(stamp_ns):
             self._last_said_ns = stamp_ns
             return text
         return None
+
+    @property
+    def blocked(self) -> bool:
+        """The current command says a way is blocked within 1 m ('Stop, Front 1', ...)."""
+        return self._bins is not None and self._bins[FRONT_INDEX] == BLOCKED_BIN
+
+    def say_again(self, stamp_ns: int) -> str | None:
+        """The current command, said again now (before a door announcement), or None before the first."""
+        if self._text is not None:
+            self._last_said_ns = stamp_ns
+        return self._text
 
     def _due(self, stamp_ns: int) -> bool:
         if self._last_said_ns is None or stamp_ns < self._last_said_ns:   # first, or replay restarted

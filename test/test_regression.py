@@ -7,7 +7,8 @@ score is a failure; only the contract checker, which lives in the shared folder 
 repository, is skipped where that folder is absent):
 - per case, at the level measured (MEASURED) less a stated noise margin: floor P and R, the
   share of spoken sector bins equal to the truth, the grid's IoU with the simulator's walkable
-  cells, and doors: no false door and the doors found (of those in view) together;
+  cells, and doors: no false door and the doors found (of those in view) together; in the drop
+  cases (stairs down, a kerb, a dock) no sector free over the drop;
 - pooled, what README.md claims and the open issues' targets, whichever is higher (less the
   margin for the README's figure): floor mean P (the README's figure: issue 4's 0.99 is 0.0008
   short since the superpixel flood), mean R and lowest case P over the six Table IV cases, the
@@ -38,6 +39,7 @@ from guidance_nodes.bag_reading import read_topics
 from guidance_nodes.launcher.graph import PROCESSING_NODES
 from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
 from guidance_nodes.scoring.case import CaseEvaluation, evaluate_case
+from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, recorded_door_table
 from guidance_nodes.sim.bag_writer import rendered_extrinsics
 from msg_adapters import stamp_to_ns
 
@@ -54,20 +56,28 @@ class Measured:
     recall: float
     sector_matches: int       # of SECTORS_PER_CASE
     grid_iou: float           # against the simulator's walkable cells (scoring.sectors.WalkableTruth)
-    doors_found: int          # true doors in view matched by a detection, over the case's frames
+    doors_found: int          # true doors in view matched by a published (confirmed) door, over the case's
+                              # frames; with the door tracker (tracker12, 2026-12-22): 19 -> 14 of the 194 in the cases before issue 13
     doors_in_view: int
     a2_share: float           # A2 over the true visible floor area (scoring.case), summed over the captures
 
 
 MEASURED = {
     'calibration_room': Measured(0.7580, 0.9485, 42, 0.705, 0, 0, 1.20),   # rig.yaml off on purpose (below)
+    # The drops (issue 16, point 10), measured on drops16 (2026-12-21) P 0.9985 / 0.9971 / 0.9932, R 0.8365 /
+    # 0.9416 / 0.9536, 28 / 47 / 37 sectors; with the superpixel flood (merge of citizen17 into floor13) as
+    # below. With the drop edge off they were P 0.7619 / 0.9588 / 0.8250, 5 / 39 / 17 sectors and 32 / 9 / 33
+    # sectors claimed free over the drop.
+    'drop1_loading_dock': Measured(0.9985, 0.8948, 32, 0.654, 0, 0, 0.65),
+    'drop2_stairs_down': Measured(0.9903, 0.9537, 47, 0.754, 0, 0, 1.51),
+    'drop3_kerb': Measured(0.9919, 0.9681, 37, 0.797, 0, 0, 0.97),
     'clutter_office_unpaired': Measured(0.9808, 0.9588, 50, 0.688, 0, 0, 0.95),
     'door1_corridor_natural': Measured(0.9757, 0.9649, 45, 0.779, 0, 30, 1.12),
-    'door2_office_natural': Measured(0.9669, 0.9588, 42, 0.631, 8, 20, 1.32),
-    'door3_hall_artificial': Measured(0.9817, 0.9607, 48, 0.647, 2, 39, 1.25),
-    'door4_dim_artificial': Measured(0.9816, 0.9439, 41, 0.774, 4, 39, 0.88),
+    'door2_office_natural': Measured(0.9669, 0.9588, 42, 0.631, 7, 20, 1.32),
+    'door3_hall_artificial': Measured(0.9817, 0.9607, 48, 0.647, 0, 39, 1.25),
+    'door4_dim_artificial': Measured(0.9816, 0.9439, 41, 0.774, 3, 39, 0.88),
     'door5_bright_artificial': Measured(0.9917, 0.9425, 45, 0.673, 0, 30, 0.75),
-    'indoor1_natural': Measured(0.9911, 0.9753, 46, 0.817, 3, 9, 1.03),
+    'indoor1_natural': Measured(0.9911, 0.9753, 46, 0.817, 2, 9, 1.03),
     'indoor2_natural_bright': Measured(0.9916, 0.9686, 49, 0.860, 0, 0, 1.06),
     'indoor3_artificial': Measured(0.9977, 0.9624, 45, 0.585, 2, 19, 0.61),
     'indoor4_dim': Measured(0.9777, 0.9817, 45, 0.825, 0, 8, 1.09),
@@ -75,7 +85,7 @@ MEASURED = {
     'outdoor2_irregular': Measured(0.9968, 0.9804, 50, 0.934, 0, 0, 0.98),
     # Issue 13's floor cases, unlike the Table IV ones (sim/floor_cases.py).
     'indoor5_wide_room': Measured(0.9950, 0.9877, 47, 0.900, 0, 4, 1.03),
-    'indoor6_dark_carpet': Measured(0.9864, 0.9631, 31, 0.712, 1, 10, 0.99),
+    'indoor6_dark_carpet': Measured(0.9864, 0.9631, 31, 0.712, 0, 10, 0.99),
     'indoor7_polished_hall': Measured(0.9762, 0.8661, 31, 0.605, 0, 2, 1.13),
     'indoor8_checker_tiles': Measured(0.9762, 0.8038, 42, 0.604, 0, 8, 0.78),
     'indoor9_rug_on_wood': Measured(0.9871, 0.9841, 40, 0.724, 0, 6, 1.21),
@@ -94,7 +104,9 @@ TARGET_SECTOR_SHARE = 0.90
 # Issue 13 over all 13 floor cases (targets: mean P 0.99, mean R 0.95, every case P 0.97 / R 0.90, A2 0.9
 # of the true visible floor, sectors 90 % pooled and 80 % each), measured: not met yet, asserted as measured.
 ALL_FLOOR_MEAN_P, ALL_FLOOR_MEAN_R = 0.9834, 0.9339
-ALL_SECTORS = {'Right': 0.826, 'Front-right': 0.747, 'Front': 0.879, 'Front-left': 0.879, 'Left': 0.816}
+# Each sector over every case but the calibration input (22: the drops too; over the 19 before them: R 0.826
+# FR 0.747 F 0.879 FL 0.879 L 0.816).
+ALL_SECTORS = {'Right': 0.823, 'Front-right': 0.736, 'Front': 0.886, 'Front-left': 0.886, 'Left': 0.777}
 P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN, A2_MARGIN = 0.005, 0.01, 0.01, 0.02
 DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 
@@ -109,6 +121,12 @@ def is_calibration_input(bag: Path) -> bool:
     not one of the README's cases, so outside the pooled figures.
     """
     return rendered_extrinsics(bag) is not None
+
+
+def is_drop_case(bag: Path) -> bool:
+    """A case where the floor drops away ahead (sim.drop_cases): asserted per case, outside the README's pooled
+    figures (its 12 cases)."""
+    return bag.name.startswith('drop')
 
 
 def is_floor_case(bag: Path) -> bool:
@@ -205,7 +223,7 @@ def test_spoken_sector_bins_and_grid_of_each_case(replayed, bag):
 
 
 def test_spoken_sector_bins_over_all_cases(replayed):
-    readme_cases = [b for b in BAGS if not is_calibration_input(b) and b.name in MEASURED
+    readme_cases = [b for b in BAGS if not is_calibration_input(b) and not is_drop_case(b)
                     and not b.name.startswith(ISSUE_13_CASES)]
     assert len(readme_cases) == 12                       # README: 550 of 600
     evaluations = [_evaluation(replayed, b) for b in readme_cases]
@@ -219,10 +237,18 @@ def test_spoken_sector_bins_over_all_cases(replayed):
 def test_each_spoken_sector_over_all_cases(replayed):
     """Issue 13: every sector on its own (Left ... Right), so a lost periphery cannot hide in the mean."""
     evaluations = [_evaluation(replayed, b) for b in BAGS if not is_calibration_input(b)]
-    assert len(evaluations) == 19
+    assert len(evaluations) == 22
     for sector, measured in ALL_SECTORS.items():
         share = statistics.mean(ev.sector_score.per_sector[sector] for ev in evaluations)
         assert share >= measured - SECTOR_MARGIN, (sector, share, measured)
+
+
+@pytest.mark.parametrize('bag', [b for b in BAGS if is_drop_case(b)], ids=lambda b: b.name)
+def test_no_sector_is_free_over_a_drop(replayed, bag):
+    """No sector spoken a bin farther than the truth and 0.5 m past it: over the edge (issue 16, point 10)."""
+    ev = _evaluation(replayed, bag)
+    assert ev.sector_score is not None and ev.sector_score.total == SECTORS_PER_CASE, ev.notes
+    assert ev.sector_score.overclaimed == 0, (ev.sector_score, ev.commands)
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
@@ -242,6 +268,22 @@ def test_doors_found_over_all_cases(replayed):
     assert sum(d.false_doors for d in doors) == 0
     assert found >= door_floor(sum(m.doors_found for m in MEASURED.values()), DOOR_MARGIN_POOLED), \
         {b.name: (d.verified, d.in_view) for b, d in zip(BAGS, doors)}
+
+
+DOOR_BAGS = [b for b in BAGS if MEASURED[b.name].doors_in_view]
+
+
+@pytest.mark.parametrize('bag', DOOR_BAGS, ids=[b.name for b in DOOR_BAGS])
+def test_table_iii_of_each_case_with_doors(replayed, bag):
+    """The demo's Table III: the detector offline on the floor the graph made agrees with what the
+    graph published (only where it had hypotheses), and every true door has its delay."""
+    in_bag, out_bag, _stats, ev = replayed[bag.name]
+    table = recorded_door_table(in_bag, out_bag)
+    assert table.captures == ev.captures and all(table.kinds[k].in_view == ev.doors.in_view for k in HYPOTHESIS_KINDS)
+    assert ev.doors.verified <= sum(table.kinds[k].in_hypotheses for k in HYPOTHESIS_KINDS), (table.kinds, ev.doors)
+    published = [d for d in ev.door_delays if d.first_found is not None]
+    assert ev.door_delays and all(0 <= d.captures and d.first_found < ev.captures for d in published)
+    assert bool(published) == bool(ev.doors.verified)
 
 
 def test_every_recording_carries_the_tf_tree(replayed):

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from guidance_nodes.sim import drop_cases
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim.case_spec import Case, ExtrinsicsOffset
 from guidance_nodes.sim.case_spec import lamp as _lamp
@@ -34,7 +35,7 @@ def _indoor1_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b = SceneBuilder('indoor1_natural', floor=P.OAK_PLANKS, lighting=light)
     x0, x1, y0, y1, h = -1.5, 7.5, -2.6, 2.6, 2.6
     left = b.wall((x0, y1), (x1, y1), material=P.BEIGE_PAINT, height_m=h)
-    right = b.wall((x0, y0), (x1, y0), material=P.BEIGE_PAINT, height_m=h)
+    b.wall((x0, y0), (x1, y0), material=P.BEIGE_PAINT, height_m=h)
     front = b.wall((x1, y0), (x1, y1), material=P.BEIGE_PAINT, height_m=h)
     b.wall((x0, y0), (x0, y1), material=P.BEIGE_PAINT, height_m=h)
     b.ceiling(x0, y0, x1, y1, z_m=h, material=P.CEILING)
@@ -151,7 +152,7 @@ def _indoor4_dim(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b = SceneBuilder('indoor4_dim', floor=P.GREY_CARPET, lighting=light)
     x0, x1, y0, y1 = -1.5, 7.0, -2.4, 2.4
     left = b.wall((x0, y1), (x1, y1), material=P.LIGHT_GREY_PAINT, height_m=h)
-    right = b.wall((x0, y0), (x1, y0), material=P.LIGHT_GREY_PAINT, height_m=h)
+    b.wall((x0, y0), (x1, y0), material=P.LIGHT_GREY_PAINT, height_m=h)
     front = b.wall((x1, y0), (x1, y1), material=P.LIGHT_GREY_PAINT, height_m=h)
     b.wall((x0, y0), (x0, y1), material=P.LIGHT_GREY_PAINT, height_m=h)
     b.ceiling(x0, y0, x1, y1, z_m=h, material=P.CEILING)
@@ -455,6 +456,12 @@ CASES: dict[str, Case] = {c.name: c for c in (
          'it was rendered with (guidance_sim.rendered_extrinsics in metadata.yaml)', seed=401,
          build=_calibration_room,
          extrinsics_offset=ExtrinsicsOffset(rotation_deg=(3.0, -3.2, 2.4), translation_m=(0.03, 0.024, -0.032))),
+    Case('drop1_loading_dock', 'a drop: a loading dock ending 2.1-2.8 m ahead in a 0.8 m drop to a yard of the same '
+         'concrete, no railing (issue 16, point 10)', seed=501, build=drop_cases.loading_dock),
+    Case('drop2_stairs_down', 'a drop: stairs going down 2.2-3.0 m ahead in a hall of the same tiles, between '
+         'the stairwell\'s walls', seed=502, build=drop_cases.stairs_down),
+    Case('drop3_kerb', 'a drop: a 0.15 m kerb to a road of the same paving, met 30 deg off its normal',
+         seed=503, build=drop_cases.kerb),
 ) + FLOOR_CASES}
 
 
