@@ -28,6 +28,17 @@ CHILDREN = [
 ]
 
 
+def ignores_int_and_term(pid: int) -> bool:
+    """Whether process pid ignores SIGINT and SIGTERM (Linux: the SigIgn mask in /proc/<pid>/status)."""
+    try:
+        with open(f'/proc/{pid}/status') as status:
+            ignored = next(int(line.split()[1], 16) for line in status if line.startswith('SigIgn:'))
+    except (OSError, StopIteration, ValueError):
+        return False
+    wanted = (1 << (signal.SIGINT - 1)) | (1 << (signal.SIGTERM - 1))
+    return ignored & wanted == wanted
+
+
 def main() -> int:
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
@@ -35,9 +46,11 @@ def main() -> int:
     sup = Supervisor(CHILDREN, startup_s=0.5, echo=False)
     sup.start()
     try:
-        deadline = time.monotonic() + 30.0   # until every child runs and the forker's grandchild exists
-        while (len(sup.pids()) < len(CHILDREN) or not descendants(sup.pids().get('forker', 0))) \
-                and time.monotonic() < deadline:
+        # Until every child runs, the forker's grandchild exists and the stubborn one ignores the signals (a
+        # loaded machine may take a second to start Python: a signal before that would end it).
+        deadline = time.monotonic() + 30.0
+        while (len(sup.pids()) < len(CHILDREN) or not descendants(sup.pids().get('forker', 0))
+               or not ignores_int_and_term(sup.pids().get('stubborn', 0))) and time.monotonic() < deadline:
             time.sleep(0.02)
         print(json.dumps(sup.pids()), flush=True)
         while not stop.wait(0.1):

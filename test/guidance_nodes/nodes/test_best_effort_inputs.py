@@ -19,6 +19,12 @@ from node_feeder import BAG, RELIABLE, NodeFeeder, bag_captures
 needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(), reason=f'bundled bag {BAG} is absent')
 OUTPUTS = {'depth_mask': (Image, topics.FLOOR_DEPTH_MASK, RELIABLE),
            'expanded': (Image, topics.FLOOR_EXPANDED_MASK, RELIABLE)}
+CHECKED = (('floor_plane: floor plane', topics.DEPTH_IMAGE), ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE))
+# A publisher of a process an earlier test killed (test_supervisor signals the drivers) stays in discovery
+# until its lease runs out (20 s): the nodes are watched until they report the feeder's publisher alone,
+# at most this long.
+LINGERING_LEASE_WAIT_S = 30.0
+SAMPLING_APART_SHARE = 1e-4   # of a mask's pixels, between two runs of the same captures
 
 
 def _masks(feeder: NodeFeeder, key: str, stamps: list[int]) -> dict[int, np.ndarray]:
@@ -26,26 +32,43 @@ def _masks(feeder: NodeFeeder, key: str, stamps: list[int]) -> dict[int, np.ndar
             if stamp_to_ns(m.header.stamp) in stamps}
 
 
-def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
-    """The masks answered to captures[1:] published with qos, and the last /diagnostics values."""
+def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: bool = False) -> bool:
+    """Depth first, a new floor mask of it back, then the fisheye frame and a new expanded mask (with floor, if
+    asked) back: floor_expansion answers a frame whose depth outputs are not in within its input_wait_s
+    (0.5 s) without floor, and under load floor_plane can take longer than that."""
+    def answers(key: str) -> list:
+        return [m for m in feeder.got[key] if stamp_to_ns(m.header.stamp) == capture.stamp_ns]
+    masks_before, expanded_before = len(answers('depth_mask')), len(answers('expanded'))
+    feeder.send({'depth': capture.depth})
+    if not feeder.spin_until(lambda: len(answers('depth_mask')) > masks_before, timeout_s):
+        return False
+    feeder.send({'fisheye': capture.fisheye})
+    return feeder.spin_until(lambda: any(not floor or image_to_array(m).any()
+                                         for m in answers('expanded')[expanded_before:]), timeout_s)
+
+
+def _feed(qos, captures, alone: str) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
+    """The masks answered to captures[1:] published with qos, and the last /diagnostics values once the
+    checked inputs say `alone` (the feeder's publisher, no other)."""
     inputs = {'depth': (Image, topics.DEPTH_IMAGE, qos), 'fisheye': (Image, topics.FISHEYE_IMAGE, qos)}
     feeder = NodeFeeder({'floor_plane': [], 'floor_expansion': []}, rig_file=BAG / 'rig.yaml', inputs=inputs,
                         outputs=OUTPUTS)
     try:
+        # Warm up until an answer holds floor (floor_plane's writer matched by floor_expansion too).
         first = captures[0]
-        feeder.warm_up(first.stamp_ns, {'depth': first.depth, 'fisheye': first.fisheye}, answer='expanded')
+        feeder.wait_connected()
+        assert any(_round_trip(feeder, first, timeout_s=3.0, floor=True) for _ in range(20)), \
+            f'no answer with floor: {feeder.last_diagnostics()}'
         for c in captures[1:]:
-            assert feeder.round_trip(c.stamp_ns, {'depth': c.depth, 'fisheye': c.fisheye}, answer='expanded'), \
-                f'capture {c.stamp_ns} unanswered: {feeder.last_diagnostics()}'
+            assert _round_trip(feeder, c), f'capture {c.stamp_ns} unanswered: {feeder.last_diagnostics()}'
         stamps = [c.stamp_ns for c in captures[1:]]
         masks = {key: _masks(feeder, key, stamps) for key in OUTPUTS}
 
         def reported() -> bool:
             values = feeder.last_diagnostics()
-            return all('publishers: 1' in values.get(status, {}).get(f'input {topic}', '')
-                       for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
-                                             ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)))
-        assert feeder.spin_until(reported, 15.0), feeder.last_diagnostics()
+            return all(values.get(status, {}).get(f'input {topic}') == alone for status, topic in CHECKED)
+        assert feeder.spin_until(reported, LINGERING_LEASE_WAIT_S), \
+            {status: feeder.last_diagnostics().get(status, {}).get(f'input {topic}') for status, topic in CHECKED}
         return masks, feeder.last_diagnostics()
     finally:
         feeder.close()
@@ -55,19 +78,19 @@ def _feed(qos, captures) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
 def test_best_effort_depth_and_fisheye_publishers_are_answered_as_reliable_ones_are():
     captures = bag_captures(raw_fisheye=True)
     assert len(captures) >= 6
-    best_effort, diag = _feed(qos_profile_sensor_data, captures)
+    # Each input says which publishers it matched: the best-effort feeder's, then the reliable one's.
+    best_effort, _diag = _feed(qos_profile_sensor_data, captures, 'best-effort subscription; publishers: 1 best-effort')
     stamps = [c.stamp_ns for c in captures[1:]]
     for key in OUTPUTS:   # every capture answered once per output
         assert sorted(best_effort[key]) == stamps, key
-    # 'publishers: 1 best-effort' (and a reliable one too while the discovery of an earlier test's
-    # process that was killed, not stopped, has not expired yet: its lease runs 20 s).
-    for status, topic in (('floor_plane: floor plane', topics.DEPTH_IMAGE),
-                          ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE)):
-        said = diag[status][f'input {topic}']
-        assert said.startswith('best-effort subscription; publishers: ') and '1 best-effort' in said, said
     assert sum(int(m.any()) for m in best_effort['expanded'].values()) == len(stamps)   # floor in each
-    reliable, diag = _feed(RELIABLE, captures)
-    assert '1 reliable' in diag['floor_plane: floor plane'][f'input {topics.DEPTH_IMAGE}']
-    for key in OUTPUTS:   # the same answers, whichever QoS the frames came with
+    reliable, _diag = _feed(RELIABLE, captures, 'best-effort subscription; publishers: 1 reliable')
+    assert sum(int(m.any()) for m in reliable['expanded'].values()) == len(stamps)
+    # The same answers, whichever QoS the frames came with, up to RANSAC's draws: floor_plane's random
+    # generator advances with every frame, and the warm-up repeats the first capture until one makes the
+    # round trip (more often under load), so the two runs sample differently (one run in two under load:
+    # 1 of 307200 depth mask pixels apart).
+    for key in OUTPUTS:
         for stamp in stamps:
-            np.testing.assert_array_equal(best_effort[key][stamp], reliable[key][stamp], err_msg=f'{key} {stamp}')
+            apart = np.count_nonzero(best_effort[key][stamp] != reliable[key][stamp])
+            assert apart <= SAMPLING_APART_SHARE * best_effort[key][stamp].size, (key, stamp, apart)
