@@ -20,9 +20,9 @@ needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(), reason=f'b
 OUTPUTS = {'depth_mask': (Image, topics.FLOOR_DEPTH_MASK, RELIABLE),
            'expanded': (Image, topics.FLOOR_EXPANDED_MASK, RELIABLE)}
 CHECKED = (('floor_plane: floor plane', topics.DEPTH_IMAGE), ('floor_expansion: floor expansion', topics.FISHEYE_IMAGE))
-# A publisher of a process an earlier test killed (test_supervisor signals the drivers) stays in discovery
-# until its lease runs out (20 s): the nodes are watched until they report the feeder's publisher alone,
-# at most this long.
+# A publisher of a process an earlier test killed stays in discovery until its lease runs out (20 s; in a
+# loaded full suite '1 reliable, 1 best-effort' was still said after 30 s): the reports are waited for until
+# they name the feeder's publisher, others may be listed beside it.
 LINGERING_LEASE_WAIT_S = 30.0
 SAMPLING_APART_SHARE = 1e-4   # of a mask's pixels, between two runs of the same captures
 
@@ -47,9 +47,9 @@ def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: boo
                                          for m in answers('expanded')[expanded_before:]), timeout_s)
 
 
-def _feed(qos, captures, alone: str) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
-    """The masks answered to captures[1:] published with qos, and the last /diagnostics values once the
-    checked inputs say `alone` (the feeder's publisher, no other)."""
+def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
+    """The masks answered to captures[1:] published with qos, and the last /diagnostics values once
+    alone(text) holds for the checked inputs' reports (the feeder's publisher is among those matched)."""
     inputs = {'depth': (Image, topics.DEPTH_IMAGE, qos), 'fisheye': (Image, topics.FISHEYE_IMAGE, qos)}
     feeder = NodeFeeder({'floor_plane': [], 'floor_expansion': []}, rig_file=BAG / 'rig.yaml', inputs=inputs,
                         outputs=OUTPUTS)
@@ -66,7 +66,7 @@ def _feed(qos, captures, alone: str) -> tuple[dict[str, dict[int, np.ndarray]], 
 
         def reported() -> bool:
             values = feeder.last_diagnostics()
-            return all(values.get(status, {}).get(f'input {topic}') == alone for status, topic in CHECKED)
+            return all(alone(values.get(status, {}).get(f'input {topic}', '')) for status, topic in CHECKED)
         assert feeder.spin_until(reported, LINGERING_LEASE_WAIT_S), \
             {status: feeder.last_diagnostics().get(status, {}).get(f'input {topic}') for status, topic in CHECKED}
         return masks, feeder.last_diagnostics()
@@ -79,12 +79,14 @@ def test_best_effort_depth_and_fisheye_publishers_are_answered_as_reliable_ones_
     captures = bag_captures(raw_fisheye=True)
     assert len(captures) >= 6
     # Each input says which publishers it matched: the best-effort feeder's, then the reliable one's.
-    best_effort, _diag = _feed(qos_profile_sensor_data, captures, 'best-effort subscription; publishers: 1 best-effort')
+    best_effort, _diag = _feed(qos_profile_sensor_data, captures, lambda said: said.startswith(
+        'best-effort subscription; publishers: ') and said.endswith(' 1 best-effort'))
     stamps = [c.stamp_ns for c in captures[1:]]
     for key in OUTPUTS:   # every capture answered once per output
         assert sorted(best_effort[key]) == stamps, key
     assert sum(int(m.any()) for m in best_effort['expanded'].values()) == len(stamps)   # floor in each
-    reliable, _diag = _feed(RELIABLE, captures, 'best-effort subscription; publishers: 1 reliable')
+    reliable, _diag = _feed(RELIABLE, captures, lambda said: said.startswith(
+        'best-effort subscription; publishers: ') and said.endswith(' reliable'))   # the best-effort one gone
     assert sum(int(m.any()) for m in reliable['expanded'].values()) == len(stamps)
     # The same answers, whichever QoS the frames came with, up to RANSAC's draws: floor_plane's random
     # generator advances with every frame, and the warm-up repeats the first capture until one makes the

@@ -67,6 +67,17 @@ class Graph(NodeProcesses):
         self.send(depth, fisheye)
         return self.spin_until(lambda: stamp in self.stamps('expanded'), timeout_s)
 
+    def depth_first_round_trip(self, stamp: int, depth, fisheye, timeout_s: float = 20.0) -> bool:
+        """The depth frame, a new depth mask of it back, then the fisheye frame and a new expanded mask:
+        floor_expansion answers a frame whose depth outputs are not in within input_wait_s (0.5 s) without
+        floor, and a loaded machine (load 12 in the full suite) can keep floor_plane longer than that."""
+        masks, answers = self.stamps('depth_mask').count(stamp), self.stamps('expanded').count(stamp)
+        self.pubs['depth'].publish(depth)
+        if not self.spin_until(lambda: self.stamps('depth_mask').count(stamp) > masks, timeout_s):
+            return False
+        self.pubs['raw' if isinstance(fisheye, Image) else 'fisheye'].publish(fisheye)
+        return self.spin_until(lambda: self.stamps('expanded').count(stamp) > answers, timeout_s)
+
     def close(self) -> str:
         """Stop the nodes; their output with their exit codes."""
         logs = super().close()
@@ -95,9 +106,13 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         # A writer may see a reader before the reader sees it: repeat the first capture until it
         # makes the whole round trip; later captures go one at a time.
         stamp0, depth0, fisheye0 = captures[0]
-        assert any(graph.round_trip(stamp0, depth0, fisheye0, 3.0) for _ in range(20)), 'no round trip'
+
+        def answered_with_floor() -> bool:   # floor_plane's writer matched by floor_expansion too
+            return graph.depth_first_round_trip(stamp0, depth0, fisheye0, 3.0) and \
+                image_to_array([m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == stamp0][-1]).any()
+        assert any(answered_with_floor() for _ in range(20)), 'no round trip with floor'
         for stamp, depth, fisheye in captures[1:]:
-            assert graph.round_trip(stamp, depth, fisheye), f'no expanded mask for capture {stamp}'
+            assert graph.depth_first_round_trip(stamp, depth, fisheye), f'no expanded mask for capture {stamp}'
 
         expanded = {stamp_to_ns(m.header.stamp): image_to_array(m) for m in graph.got['expanded']}
         score = score_bag(BAG, expanded)
