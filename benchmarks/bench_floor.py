@@ -33,6 +33,7 @@ from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
 from guidance_nodes.floor_drops import DropEdge, find_drops   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
+from guidance_nodes.floor_plane_options import FloorOptions   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402
 from guidance_nodes.scoring.floor import TABLE_HEADER, aggregate, as_mask, score_frame, table_row   # noqa: E402
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns   # noqa: E402
@@ -84,7 +85,7 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
              pictures: Path | None = None) -> None:
     """One pass over a bag: stage 1 on every depth frame, stage 2 on every fisheye frame."""
     model = depth_model(frames.rig.depth)
-    estimator = FloorEstimator(model)
+    estimator = FloorEstimator.from_options(model, FloorOptions(), mount=frames.rig.mount)
     expander = FloorExpander(frames.rig)
     results = StampCache[tuple[FloorResult, DropEdge]](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
     events = sorted([(s, 0) for s in frames.depth] + [(s, 1) for s in frames.fisheye])

@@ -85,7 +85,7 @@ class FloorPlaneNode(Node):
         self._worker.submit(-1, self._use_now, options, droppable=False)
 
     def _use_now(self, options: FloorOptions) -> None:
-        self.estimator = FloorEstimator.from_options(self.model, options)
+        self.estimator = FloorEstimator.from_options(self.model, options, mount=self.rig.mount)
         self.drop_options = options.drops
 
     def _drops(self, depth_m: np.ndarray, plane) -> DropEdge | None:

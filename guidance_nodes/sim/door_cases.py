@@ -7,7 +7,7 @@ and to a lit room; and things that must not become doors: floor-length windows w
 the bottom, the gap between two tall cabinets, wardrobes, cupboards, windows with a sill,
 paintings and door-coloured wall patches.
 
-`door_cases()` builds the Case list (cases.py imports this module after its Case exists).
+`door_cases()` builds the Case list that cases.py registers.
 """
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from guidance_nodes.sim import palette as P
+from guidance_nodes.sim.case_spec import Case
 from guidance_nodes.sim.layout import SceneBuilder, srgb
 from guidance_nodes.sim.motion import Walk
 from guidance_nodes.sim.room_parts import add_chair, add_person, wall_point
@@ -243,8 +244,7 @@ def _door10_near_far(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 
 def door_cases() -> tuple:
-    """The Cases of this module (cases.Case is imported here: cases.py registers these)."""
-    from guidance_nodes.sim.cases import Case
+    """The Cases of this module (cases.py registers them)."""
     return (
         Case('door6_double_lobby', 'doors (issue 12): double doors of 1.8 m ahead and 1.6 m seen at 45-70 deg, '
              'a single door; a floor-length window with a frame at its foot, a wardrobe, a picture',
