@@ -114,6 +114,11 @@ def fit_wall(points: np.ndarray, point: np.ndarray, direction: np.ndarray, toler
     return point, direction
 
 
+def _parallel(a: np.ndarray, b: np.ndarray, max_deg: float) -> bool:
+    """Whether two unit directions are within max_deg of parallel (either sense)."""
+    return abs(float(a[0] * b[1] - a[1] * b[0])) <= math.sin(math.radians(max_deg))
+
+
 def ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray, direction: np.ndarray) -> np.ndarray | None:
     """Where the horizontal ray from origin at azimuth meets the line point + s direction (None: never)."""
     c, s = math.cos(azimuth), math.sin(azimuth)
@@ -156,6 +161,10 @@ def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, rig
                      iterations=o.fit_iterations, min_points=o.fit_min_points, min_share=o.fit_min_share)
     covering = [(w.point_xy, w.direction_xy) for w in walls
                 if w.first_col <= left.col - o.wall_cover_px and right.col + o.wall_cover_px <= w.last_col]
+    if local is not None and covering and not any(_parallel(local[1], d, o.local_parallel_deg) for _p, d in covering):
+        # The wall fitted along the whole boundary says where this wall runs; a short line fitted at
+        # the feet that crosses it (a corner, a reveal, the floor entering the opening) is no wall.
+        local = None
     refused, on_wall = [], []
     for line in covering + ([local] if local is not None else []):
         h = _on_line(view, boundary, left, right, line, variant, o)

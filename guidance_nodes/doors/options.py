@@ -130,6 +130,10 @@ class HypothesisOptions:
                                       low=0.0, high=5.0)
     wall_cover_px: int = option(6, 'a wall fitted along the boundary places a pair when it covers this many '
                                 'columns beyond both jambs', low=0, high=200)
+    local_parallel_deg: float = option(10.0, "a line fitted near the pair's feet places it beside a covering wall "
+                                       'only when within this of parallel to it (a recess\'s back wall is '
+                                       'parallel; a line across the wall is a chord of its boundary)',
+                                       low=0.0, high=90.0)
 
 
 @dataclass(frozen=True)

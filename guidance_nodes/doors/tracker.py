@@ -21,7 +21,10 @@ capture (a pose > 0.3 m or > 20 deg off is a false door, the costliest error):
   measurement);
 - not verified, but an unverified hypothesis of this capture (a pair of jambs on the wall, the
   verification failed) lies within hypothesis_distance_m plus the sigmas of its prediction
-  (hypotheses_continue): the pose measured by that hypothesis, a measurement of this capture;
+  (hypotheses_continue): the pose measured by that hypothesis, a measurement of this capture.
+  Only a Two-line hypothesis measures both jambs; an unverified One-line one is a jamb and a guess
+  of the side and width (one_line_continue, off by default: a guess on the wrong side of a jamb
+  continued door3's track 0.7 m off, a guess on a tilted wall fit indoor6's 21 deg off);
 - neither: nothing (coast_max_s 0). The track is kept, and the door comes back under its id. A
   prediction is no measurement: with the detector's scatter (0.05 m, 2 deg) the filter's pose
   one missed capture ahead is a false door in 27 % of cases at 3 Hz and 1.6 % at 7.5 Hz (max
@@ -34,7 +37,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from guidance_nodes.doors import pose_filter
-from guidance_nodes.doors.detector import Door, DoorResult
+from guidance_nodes.doors.detector import TWO_LINE, Door, DoorResult
 from guidance_nodes.doors.pose_filter import NS_PER_S, FilterOptions, PoseState
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.options import group, option
@@ -42,6 +45,7 @@ from guidance_nodes.options import group, option
 VERIFIED = 'verified'        # evidence of a published door in this capture
 HYPOTHESIS = 'hypothesis'
 PREDICTED = 'predicted'
+JAMB_SAME_PX = 2.0           # One-line hypotheses whose jamb columns are this close stand at one jamb
 YAW_COST_M_PER_RAD = 1.0     # association cost of a yaw difference (20 deg ~ 0.35 m)
 
 
@@ -81,8 +85,14 @@ class TrackerOptions:
     coast_max_s: float = option(0.0, 'a confirmed door not measured in a capture is published at its predicted '
                                 'pose while its last measurement is at most this old (s; 0: never)',
                                 low=0.0, high=5.0)
-    hypotheses_continue: bool = option(True, 'an unverified hypothesis of this capture within the gate measures a '
-                                       'confirmed door (it is published there)')
+    hypotheses_continue: bool = option(True, 'an unverified Two-line hypothesis of this capture within the gate '
+                                       'measures a confirmed door (it is published there)')
+    one_line_continue: bool = option(True, '... and so does an unverified One-line hypothesis (its side of the '
+                                     'jamb and its width are guesses until verified: a guess on the wrong side '
+                                     'is a door 0.7 m off)')
+    guess_max_age_s: float = option(0.5, '... and only a door measured at most this long ago (s; one 3 Hz '
+                                    'capture: after longer the prediction is no anchor for a guess)',
+                                    low=0.0, high=10.0)
     max_offset_m: float = option(0.15, "the published centre is at most this far from this capture's measurement "
                                  '(m): a larger correction starts the smoothing again at the measurement',
                                  low=0.0, high=5.0)
@@ -121,6 +131,7 @@ class _Track:
     width_sum_m: float
     height_sum_m: float
     confirmed_ns: int | None = None
+    hypothesis_door: Door | None = None   # the unverified hypothesis that measured it last, if it did
 
     @property
     def last_verified_ns(self) -> int:
@@ -235,16 +246,48 @@ class DoorTracker:
         if not waiting:
             return {}
         # Hypotheses standing where a verified door of this capture is are that door, not another.
+        # An unverified One-line hypothesis measured only its jamb: where the door is beside it (the
+        # side, the width) is what verification decides, so by default it continues nothing.
         hypotheses = [c for c in result.candidates
-                      if all(math.dist(c.centre_xyz, d.centre_xyz) > self.options.gate.hypothesis_distance_m
-                             for d in result.doors)]
+                      if (c.hypothesis == TWO_LINE or self.options.one_line_continue)
+                      and all(math.dist(c.centre_xyz, d.centre_xyz) > self.options.gate.hypothesis_distance_m
+                              for d in result.doors)]
         out = {}
         for track, door in self._associate(predicted, hypotheses, self.options.gate.hypothesis_distance_m,
                                            tracks=waiting):
+            if door.hypothesis != TWO_LINE and not self._guess_continues(track, predicted[track.track_id], door,
+                                                                         hypotheses, stamp_ns):
+                continue
             self._measure(track, predicted[track.track_id], door, stamp_ns, verified=False)
             self.counts.hypothesis_measurements += 1
             out[track.track_id] = HYPOTHESIS
         return out
+
+    def _guess_continues(self, track: _Track, predicted: PoseState, door: Door, hypotheses: list[Door],
+                         stamp_ns: int) -> bool:
+        """Whether an unverified One-line hypothesis (a jamb, the side and width guessed) may measure the
+        track: only close after its last measurement (door8's first capture, 1 s after a door of the
+        bag before: a guess 1 m off the lagging prediction), and when the prediction rests on another
+        unverified hypothesis only when the jamb's other side is not in the gate as well."""
+        if stamp_ns - track.last_measured_ns > int(round(self.options.guess_max_age_s * NS_PER_S)):
+            return False
+        return track.last_measured_ns == track.last_verified_ns or not self._side_undecided(predicted, door,
+                                                                                              hypotheses)
+
+    def _side_undecided(self, predicted: PoseState, door: Door, hypotheses: list[Door]) -> bool:
+        """Whether a One-line hypothesis's twin, the door on the other side of the same jamb, lies in the
+        track's gate too: which side the door is on is then not measured (door3: the guess on the
+        wrong side was nearer a lagging prediction, 0.7 m off the door)."""
+        gate_m, gate_rad = self._gate(predicted, self.options.gate.hypothesis_distance_m)
+        for other in hypotheses:
+            if (other is door or other.hypothesis == TWO_LINE
+                    or abs(other.columns[0] - door.columns[0]) > JAMB_SAME_PX
+                    or math.dist(other.centre_xyz[:2], door.centre_xyz[:2]) <= self.options.gate.hypothesis_distance_m):
+                continue
+            dx, dy, dyaw = pose_filter.innovation(predicted, other.centre_xyz[0], other.centre_xyz[1], other.yaw_rad)
+            if math.hypot(dx, dy) <= gate_m and abs(dyaw) <= gate_rad:
+                return True
+        return False
 
     # -- track life -------------------------------------------------------------------------------
 
@@ -270,6 +313,7 @@ class DoorTracker:
             self.counts.restarts += 1
         track.state = state
         track.last_measured_ns = stamp_ns
+        track.hypothesis_door = None if verified else door
         if verified:
             track.hits_ns.append(stamp_ns)
             track.verifications += 1
@@ -305,7 +349,13 @@ class DoorTracker:
                     continue
                 evidence, state = PREDICTED, predicted[track.track_id]
                 self.counts.predicted += 1
-            out.append(TrackedDoor(track.track_id, self._door_at(track, state), evidence, track.first_seen_ns,
+            door = self._door_at(track, state)
+            if evidence == HYPOTHESIS and track.hypothesis_door is not None:
+                # As measured: a hypothesis is no verified door to smooth; the filter's trend carried
+                # indoor6's One-line yaw 2 deg further off than the hypothesis itself.
+                h = track.hypothesis_door
+                door = replace(door, centre_xyz=(h.centre_xyz[0], h.centre_xyz[1], 0.0), yaw_rad=h.yaw_rad)
+            out.append(TrackedDoor(track.track_id, door, evidence, track.first_seen_ns,
                                    track.confirmed_ns, track.confirmed_ns == stamp_ns))
         self.counts.tentative = sum(t.confirmed_ns is None for t in self._tracks)
         self.counts.confirmed = len(self._tracks) - self.counts.tentative

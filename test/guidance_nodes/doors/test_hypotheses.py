@@ -15,6 +15,7 @@ from floor_plans import jamb, plan_boundary, plan_view, wall
 from guidance_nodes.doors.floor_boundary import FloorBoundary
 from guidance_nodes.doors.hypotheses import fit_wall, two_line_hypotheses
 from guidance_nodes.doors.options import HypothesisOptions
+from guidance_nodes.doors.wall_foot import WallLine
 
 VIEW = plan_view()
 LEFT, RIGHT = (3.0, 0.45), (3.0, -0.45)
@@ -115,3 +116,19 @@ def test_an_open_door_gives_both_foot_variants():
     found = _pairs(boundary, [jamb(VIEW, LEFT, right_m=back_m), jamb(VIEW, RIGHT, left_m=back_m)])
     assert sorted(h.variant for h in found) == ['inner', 'outer']
     assert [h.variant for h in found if h.on_wall] == ['outer']
+
+
+def test_a_line_at_the_feet_across_the_fitted_wall_places_no_pair():
+    """The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x = 3
+    m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is."""
+    tilt = math.radians(20.0)
+    a, b = (3.0 - 1.5 * math.sin(tilt), 1.5 * math.cos(tilt)), (3.0 + 1.5 * math.sin(tilt), -1.5 * math.cos(tilt))
+    boundary = plan_boundary(VIEW, [(a, b)])
+    lines = [jamb(VIEW, (3.0 - 0.45 * math.sin(tilt), 0.45 * math.cos(tilt))),
+             jamb(VIEW, (3.0 + 0.45 * math.sin(tilt), -0.45 * math.cos(tilt)))]
+    alone = [h for h in _pairs(boundary, lines) if h.on_wall]
+    assert alone and all(abs(h.yaw_rad) == pytest.approx(tilt, abs=0.02) for h in alone)
+    covering = WallLine(point_xy=np.array([3.0, 0.0]), direction_xy=np.array([0.0, 1.0]), first_col=0,
+                        last_col=VIEW.spec.width_px - 1, inliers=400)
+    placed = two_line_hypotheses(VIEW, boundary, lines, walls=(covering,))
+    assert not any(h.on_wall and abs(h.yaw_rad) > math.radians(10.0) for h in placed)

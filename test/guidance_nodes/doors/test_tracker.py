@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import copy
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from guidance_nodes.doors.detector import Door, DoorResult
+from guidance_nodes.doors.detector import ONE_LINE, TWO_LINE, Door, DoorResult
 from guidance_nodes.doors.tracker import HYPOTHESIS, PREDICTED, VERIFIED, DoorTracker, TrackerOptions
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.options import with_values
@@ -171,6 +172,46 @@ def test_an_unverified_hypothesis_continues_a_confirmed_door():
     assert len(published) == 1 and published[0].evidence == HYPOTHESIS
     assert math.dist(published[0].door.centre_xyz, near.centre_xyz) < 0.05
     assert published[0].door.kind == 'panel'             # what was verified, not the hypothesis
+
+
+def _guess(x: float, jamb_col: float, y: float = 1.2, yaw: float = LEFT_YAW) -> Door:
+    """An unverified One-line hypothesis: a jamb at a view column and a door guessed beside it."""
+    return replace(_door(x, y, yaw, kind='hypothesis'), hypothesis=ONE_LINE, columns=(jamb_col, jamb_col + 40.0))
+
+
+def test_a_hypothesis_is_published_as_measured_not_smoothed():
+    tracker = DoorTracker()
+    for k, yaw in enumerate((LEFT_YAW, LEFT_YAW - 0.12)):     # the yaw turns: the filter's trend
+        tracker.update(T0 + k * NS // 3, DoorResult(doors=[_door(4.0 - 0.35 * k, yaw=yaw)]))
+    guess = _guess(4.0 - 0.7, 100.0, yaw=LEFT_YAW - 0.2)
+    published = tracker.update(T0 + 2 * NS // 3, DoorResult(doors=[], candidates=[guess]))
+    assert len(published) == 1 and published[0].evidence == HYPOTHESIS
+    assert published[0].door.centre_xyz == guess.centre_xyz and published[0].door.yaw_rad == guess.yaw_rad
+
+
+def test_a_one_line_guess_long_after_the_last_measurement_continues_nothing():
+    tracker = DoorTracker()
+    _walk(3.0, [True, True], step_m=0.3, tracker=tracker)
+    stamp = T0 + NS // 3 + NS                                   # 1 s later (another walk, door8 after door4)
+    published = tracker.update(stamp, DoorResult(doors=[], candidates=[_guess(3.7 - 0.9, 100.0)]))
+    assert published == []
+    two_line = replace(_guess(3.7 - 0.9, 100.0), hypothesis=TWO_LINE)
+    tracker = DoorTracker()
+    _walk(3.0, [True, True], step_m=0.3, tracker=tracker)
+    assert len(tracker.update(stamp, DoorResult(doors=[], candidates=[two_line]))) == 1   # two jambs measured
+
+
+def test_a_guess_whose_jamb_has_both_sides_in_the_gate_does_not_chain_hypotheses():
+    tracker = DoorTracker()
+    _walk(3.0, [True, True], step_m=0.3, tracker=tracker)
+    # measured by a Two-line hypothesis, not verified: the next prediction rests on it
+    hypothesis = replace(_door(3.4, kind='hypothesis'), hypothesis=TWO_LINE)
+    assert tracker.update(T0 + 2 * NS // 3, DoorResult(doors=[], candidates=[hypothesis]))[0].evidence == HYPOTHESIS
+    wrong, right = _guess(3.1 + 0.45, 100.0), _guess(3.1 - 0.45, 101.0)   # the two sides of one jamb
+    assert tracker.update(T0 + NS, DoorResult(doors=[], candidates=[wrong, right])) == []
+    tracker = DoorTracker()
+    _walk(3.0, [True, True, True], step_m=0.3, tracker=tracker)   # verified last: the prediction decides
+    assert len(tracker.update(T0 + NS, DoorResult(doors=[], candidates=[wrong, right]))) == 1
 
 
 def test_hypotheses_neither_confirm_nor_keep_a_door():
