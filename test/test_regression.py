@@ -52,7 +52,8 @@ SECTORS_PER_CASE = 50   # 10 captures x 5 sectors
 
 @dataclass(frozen=True)
 class Measured:
-    """A case's figures, measured on floor13 d645f79+ (2026-12-22; lockstep, every capture answered)."""
+    """A case's figures, measured on floor13 d645f79+ (2026-12-22; lockstep, every capture answered); the
+    doors on merge13 (floor13 + doors12, false doors mended; /work/rec/wt-merge13-3, 2026-12-21)."""
 
     precision: float
     recall: float
@@ -65,7 +66,10 @@ class Measured:
 
 
 MEASURED = {
-    'calibration_room': Measured(0.7580, 0.9485, 37, 0.629, 0, 0, 1.20),   # rig.yaml off on purpose (below)
+    # rig.yaml off on purpose (below). 42 sectors / IoU 0.705 in /work/rec/wt-merge13-1 and -3; 37 / 0.629 kept,
+    # as measured in merged1, where the graph's first capture was answered before its depth mask ('no floor
+    # seen'; the same race hit indoor8's first capture in -1 and indoor1's in -3: R 0.7231 and 0.8779 there).
+    'calibration_room': Measured(0.7580, 0.9485, 37, 0.629, 0, 0, 1.20),
     # The drops (issue 16, point 10), measured on drops16 (2026-12-21) P 0.9985 / 0.9971 / 0.9932, R 0.8365 /
     # 0.9416 / 0.9536, 28 / 47 / 37 sectors; with the superpixel flood (merge of citizen17 into floor13) as
     # below. With the drop edge off they were P 0.7619 / 0.9588 / 0.8250, 5 / 39 / 17 sectors and 32 / 9 / 33
@@ -75,12 +79,12 @@ MEASURED = {
     'drop3_kerb': Measured(0.9919, 0.9681, 37, 0.797, 0, 0, 0.97),
     'clutter_office_unpaired': Measured(0.9808, 0.9588, 50, 0.688, 0, 0, 0.95),
     'door1_corridor_natural': Measured(0.9757, 0.9649, 45, 0.779, 10, 30, 1.12),
-    'door2_office_natural': Measured(0.9669, 0.9588, 42, 0.631, 16, 20, 1.32),
+    'door2_office_natural': Measured(0.9669, 0.9588, 42, 0.631, 17, 20, 1.32),
     'door3_hall_artificial': Measured(0.9817, 0.9607, 48, 0.647, 14, 39, 1.25),
     'door4_dim_artificial': Measured(0.9816, 0.9439, 41, 0.774, 16, 39, 0.88),
     'door5_bright_artificial': Measured(0.9917, 0.9425, 45, 0.673, 5, 30, 0.75),
     # issue 12's doors people meet (sim/door_cases.py), outside the README's 12 pooled cases
-    'door6_double_lobby': Measured(0.9867, 0.9544, 38, 0.797, 1, 30, 0.95),
+    'door6_double_lobby': Measured(0.9867, 0.9544, 38, 0.797, 0, 30, 0.95),
     'door7_people_chairs': Measured(0.9547, 0.9489, 38, 0.403, 4, 28, 1.00),
     'door8_architraves': Measured(0.9959, 0.9711, 49, 0.906, 9, 30, 0.96),
     'door9_corners': Measured(0.9908, 0.9690, 48, 0.874, 18, 28, 1.00),
@@ -93,7 +97,7 @@ MEASURED = {
     'outdoor2_irregular': Measured(0.9968, 0.9804, 50, 0.934, 0, 0, 0.98),
     # Issue 13's floor cases, unlike the Table IV ones (sim/floor_cases.py).
     'indoor5_wide_room': Measured(0.9950, 0.9877, 47, 0.900, 1, 4, 1.03),
-    'indoor6_dark_carpet': Measured(0.9864, 0.9631, 31, 0.712, 5, 10, 0.99),
+    'indoor6_dark_carpet': Measured(0.9864, 0.9631, 31, 0.712, 6, 10, 0.99),
     'indoor7_polished_hall': Measured(0.9762, 0.8661, 31, 0.605, 0, 2, 1.13),
     'indoor8_checker_tiles': Measured(0.9762, 0.8038, 42, 0.604, 0, 8, 0.78),
     'indoor9_rug_on_wood': Measured(0.9871, 0.9841, 40, 0.724, 4, 6, 1.21),
@@ -121,7 +125,7 @@ DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 
 ISSUE_13_CASES = ('indoor5', 'indoor6', 'indoor7', 'indoor8', 'indoor9', 'indoor10', 'indoor11')
 NEW_DOOR_CASES = frozenset(c.name for c in door_cases())
-# issue 12's targets over the door cases, not met yet (34.3 % pooled, lowest case door6 0 %): the door
+# issue 12's targets over the door cases, not met yet (104 / 309, 33.7 % pooled, lowest case door6 0 %): the door
 # figures are asserted where they stand (MEASURED), and the pooled door-case figure with them.
 TARGET_DOORS_POOLED, TARGET_DOORS_CASE = 0.80, 0.60
 

@@ -267,17 +267,17 @@ class DoorTracker:
                          stamp_ns: int) -> bool:
         """Whether an unverified One-line hypothesis (a jamb, the side and width guessed) may measure the
         track: only close after its last measurement (door8's first capture, 1 s after a door of the
-        bag before: a guess 1 m off the lagging prediction), and when the prediction rests on another
-        unverified hypothesis only when the jamb's other side is not in the gate as well."""
+        bag before: a guess 1 m off the lagging prediction), and only when the guess on the jamb's
+        other side is not about as near the prediction."""
         if stamp_ns - track.last_measured_ns > int(round(self.options.guess_max_age_s * NS_PER_S)):
             return False
-        return track.last_measured_ns == track.last_verified_ns or not self._side_undecided(predicted, door,
-                                                                                              hypotheses)
+        return not self._side_undecided(predicted, door, hypotheses)
 
     def _side_undecided(self, predicted: PoseState, door: Door, hypotheses: list[Door]) -> bool:
         """Whether a One-line hypothesis's twin, the door on the other side of the same jamb, lies in the
-        track's gate too: which side the door is on is then not measured (door3: the guess on the
-        wrong side was nearer a lagging prediction, 0.7 m off the door)."""
+        track's gate too, at most hypothesis_distance_m further from the prediction: which side the
+        door is on is then not measured (door3: the guess on the wrong side won on yaw over its twin
+        0.04 m nearer a lagging prediction, 0.72 m off the door)."""
         gate_m, gate_rad = self._gate(predicted, self.options.gate.hypothesis_distance_m)
         for other in hypotheses:
             if (other is door or other.hypothesis == TWO_LINE
@@ -285,7 +285,11 @@ class DoorTracker:
                     or math.dist(other.centre_xyz[:2], door.centre_xyz[:2]) <= self.options.gate.hypothesis_distance_m):
                 continue
             dx, dy, dyaw = pose_filter.innovation(predicted, other.centre_xyz[0], other.centre_xyz[1], other.yaw_rad)
-            if math.hypot(dx, dy) <= gate_m and abs(dyaw) <= gate_rad:
+            near_m = math.hypot(*pose_filter.innovation(predicted, door.centre_xyz[0], door.centre_xyz[1],
+                                                        door.yaw_rad)[:2])
+            # The twin decides nothing when clearly further (by a hypothesis's own error) than the guess.
+            if (math.hypot(dx, dy) <= min(gate_m, near_m + self.options.gate.hypothesis_distance_m)
+                    and abs(dyaw) <= gate_rad):
                 return True
         return False
 

@@ -201,17 +201,16 @@ def test_a_one_line_guess_long_after_the_last_measurement_continues_nothing():
     assert len(tracker.update(stamp, DoorResult(doors=[], candidates=[two_line]))) == 1   # two jambs measured
 
 
-def test_a_guess_whose_jamb_has_both_sides_in_the_gate_does_not_chain_hypotheses():
+def test_a_guess_whose_jamb_has_both_sides_about_as_near_measures_nothing():
     tracker = DoorTracker()
-    _walk(3.0, [True, True], step_m=0.3, tracker=tracker)
-    # measured by a Two-line hypothesis, not verified: the next prediction rests on it
-    hypothesis = replace(_door(3.4, kind='hypothesis'), hypothesis=TWO_LINE)
-    assert tracker.update(T0 + 2 * NS // 3, DoorResult(doors=[], candidates=[hypothesis]))[0].evidence == HYPOTHESIS
-    wrong, right = _guess(3.1 + 0.45, 100.0), _guess(3.1 - 0.45, 101.0)   # the two sides of one jamb
+    _walk(3.0, [True, True, True], step_m=0.3, tracker=tracker)   # predicted at 3.1 m
+    wrong, right = _guess(3.1 + 0.4, 100.0), _guess(3.1 - 0.5, 101.0)   # the two sides of one jamb
     assert tracker.update(T0 + NS, DoorResult(doors=[], candidates=[wrong, right])) == []
     tracker = DoorTracker()
-    _walk(3.0, [True, True, True], step_m=0.3, tracker=tracker)   # verified last: the prediction decides
-    assert len(tracker.update(T0 + NS, DoorResult(doors=[], candidates=[wrong, right]))) == 1
+    _walk(3.0, [True, True, True], step_m=0.3, tracker=tracker)
+    near, twin = _guess(3.1 + 0.05, 100.0), _guess(3.1 - 0.85, 101.0)   # the twin 0.8 m further: the prediction decides
+    [published] = tracker.update(T0 + NS, DoorResult(doors=[], candidates=[near, twin]))
+    assert published.evidence == HYPOTHESIS and published.door.centre_xyz == near.centre_xyz
 
 
 def test_hypotheses_neither_confirm_nor_keep_a_door():
