@@ -116,9 +116,11 @@ TARGET_SECTOR_SHARE = 0.90
 # Issue 13 over all 13 floor cases (targets: mean P 0.99, mean R 0.95, every case P 0.97 / R 0.90, A2 0.9
 # of the true visible floor, sectors 90 % pooled and 80 % each), measured: not met yet, asserted as measured.
 ALL_FLOOR_MEAN_P, ALL_FLOOR_MEAN_R = 0.9834, 0.9339
-# Each sector over every case but the calibration input (22: the drops too; over the 19 before them: R 0.826
-# FR 0.747 F 0.879 FL 0.879 L 0.816).
-ALL_SECTORS = {'Right': 0.823, 'Front-right': 0.736, 'Front': 0.886, 'Front-left': 0.886, 'Left': 0.777}
+# Each sector over every case but the calibration input (27 on this merge of doors12 (door6..door10) and
+# floor13; over the 22 asserted before: R 0.823 FR 0.736 F 0.886 FL 0.886 L 0.777; over the 19 before the drops: R 0.826
+# FR 0.747 F 0.879 FL 0.879 L 0.816). The lower of /work/rec/wt-merge13-1 and -3 (each had one graph's first
+# capture answered without floor).
+ALL_SECTORS = {'Right': 0.852, 'Front-right': 0.759, 'Front': 0.852, 'Front-left': 0.889, 'Left': 0.793}
 P_R_MARGIN, SECTOR_MARGIN, IOU_MARGIN, A2_MARGIN = 0.005, 0.01, 0.01, 0.02
 DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 
@@ -264,7 +266,7 @@ def test_spoken_sector_bins_over_all_cases(replayed):
 def test_each_spoken_sector_over_all_cases(replayed):
     """Issue 13: every sector on its own (Left ... Right), so a lost periphery cannot hide in the mean."""
     evaluations = [_evaluation(replayed, b) for b in BAGS if not is_calibration_input(b)]
-    assert len(evaluations) == 22
+    assert len(evaluations) == 27
     for sector, measured in ALL_SECTORS.items():
         share = statistics.mean(ev.sector_score.per_sector[sector] for ev in evaluations)
         assert share >= measured - SECTOR_MARGIN, (sector, share, measured)
