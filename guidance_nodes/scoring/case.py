@@ -4,7 +4,8 @@
 
 The demo's report, the regression test and the benchmarks all score through this. Floor P/R
 (scoring.floor) over /floor/expanded_mask; A1 and A2 from the recorded /floor/depth_mask,
-/floor/plane and expanded mask, AR = mean A2 / mean A1; sectors (scoring.sectors) over
+/floor/plane and expanded mask, AR = mean A2 / mean A1; the true visible floor area (the truth
+mask on the simulator's true plane, /ground_truth/floor_plane) and A2's share of it; sectors (scoring.sectors) over
 /guidance/sectors; the grid IoU of /free_space/grid with the simulator's walkable cells (the
 case's scene rebuilt from the seed the input bag names); doors (scoring.doors) over /doors/poses.
 A score the bag has no truth for is NaN / None, and `notes` says why.
@@ -27,7 +28,7 @@ from guidance_nodes.rig import Rig, load_rig, with_extrinsics
 from guidance_nodes.scoring import doors as door_scores
 from guidance_nodes.scoring import floor as floor_scores
 from guidance_nodes.scoring import sectors as sector_scores
-from guidance_nodes.sim.bag_writer import rendered_extrinsics
+from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE, rendered_extrinsics
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns
 from msg_adapters import image_to_array, occupancy_to_grid, pose_array_to_matrices, transform_to_matrix
 
@@ -49,6 +50,8 @@ class CaseEvaluation:
     area_ratio: float = math.nan             # mean A2 / mean A1
     a1_m2: float = math.nan
     a2_m2: float = math.nan
+    a2_truth_m2: float = math.nan            # mean true visible floor area (truth mask on the true plane)
+    a2_share: float = math.nan               # A2 over the true A2, summed over the truth captures (none: A2 0)
     sector_share: float = math.nan           # bins equal to the truth's, over every true sector
     sector_matches: int = 0                  # sectors whose bin equals the truth's
     sector_total: int = 0                    # 5 per true frame (an unanswered frame: 5 misses)
@@ -74,13 +77,13 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
     info = bag_info(input_bag)
     ev = CaseEvaluation(case=input_bag.name)
     ev.captures = info.count(topics.FISHEYE_IMAGE) or info.count(topics.FISHEYE_COMPRESSED)
-    truth = {t: by_stamp(m) for t, m in read_topics(input_bag, topics.TRUTH_TOPICS).items()}
+    truth = {t: by_stamp(m) for t, m in read_topics(input_bag, topics.TRUTH_TOPICS + (TRUTH_FLOOR_PLANE,)).items()}
     out_messages = recorded if recorded is not None else read_topics(output_bag, EVALUATED_TOPICS)
     out = {t: by_stamp(out_messages[t]) for t in EVALUATED_TOPICS}
     ev.commands = [m.msg.data for m in out_messages[topics.GUIDANCE_COMMAND]]
     rig = load_rig(rig_file or (output_bag / 'rig.yaml' if (output_bag / 'rig.yaml').is_file()
                                 else input_bag / 'rig.yaml'))
-    _floor(ev, truth, out, rig)
+    _floor(ev, truth, out, rig, _rendered_rig(input_bag, rig))
     _sectors(ev, truth, out)
     _grid_iou(ev, info, out, _rendered_rig(input_bag, rig))
     _doors(ev, truth, out)
@@ -101,34 +104,65 @@ def stamp_cache(items: Mapping[int, T]) -> StampCache[T]:
     return cache
 
 
-def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig: Rig) -> None:
+def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig: Rig, rendered: Rig) -> None:
     expanded = {s: image_to_array(m) > 127 for s, m in out[topics.FLOOR_EXPANDED_MASK].items()}
-    ev.a1_m2, ev.a2_m2 = _areas(out, expanded, rig)
+    areas = _areas(out, expanded, rig)
+    ev.a1_m2, ev.a2_m2 = _mean_areas(areas)
     ev.area_ratio = ev.a2_m2 / ev.a1_m2 if ev.a1_m2 > 0 else math.nan
     truth_masks = {s: floor_scores.as_mask(image_to_array(m)) for s, m in truth[topics.TRUTH_FLOOR_MASK].items()}
     if not truth_masks:
         ev.notes['floor'] = f'no {topics.TRUTH_FLOOR_MASK} in the bag'
         return
+    _truth_area(ev, truth_masks, truth[TRUTH_FLOOR_PLANE], areas, rendered)
     result = floor_scores.score_bag(None, expanded, truth=truth_masks)
     ev.floor, ev.floor_frames = result.case, result.frames
     if result.missing:
         ev.notes['floor'] = f'{len(result.missing)} truth frames had no expanded mask (scored as R = 0)'
 
 
-def _areas(out: dict, expanded: dict[int, np.ndarray], rig: Rig) -> tuple[float, float]:
-    """Mean A1 (depth floor) and mean A2 (expanded floor) in m^2 over the captures with a plane."""
+def _areas(out: dict, expanded: dict[int, np.ndarray], rig: Rig) -> dict[int, tuple[float, float]]:
+    """{fisheye stamp: (A1 depth floor, A2 expanded floor) in m^2} over the captures with a plane."""
     planes = stamp_cache({s: plane_from_footprint(transform_to_matrix(m)) for s, m in out[topics.FLOOR_PLANE].items()})
     depth_masks = out[topics.FLOOR_DEPTH_MASK]
     dmodel, fmodel = depth_model(rig.depth), fisheye_model(rig.fisheye)
-    a1, a2 = [], []
+    areas = {}
     for stamp, mask in expanded.items():
         found = planes.nearest(stamp)   # unpaired rigs: the nearest depth capture
         if found is None or found[0] not in depth_masks:
             continue
         depth_stamp, plane = found
-        a1.append(floor_scores.depth_floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane))
-        a2.append(floor_scores.expanded_floor_area_m2(mask, fmodel, plane.transformed(rig.T_fisheye_depth)))
-    return (float(np.mean(a1)), float(np.mean(a2))) if a1 else (math.nan, math.nan)
+        areas[stamp] = (floor_scores.depth_floor_area_m2(image_to_array(depth_masks[depth_stamp]) > 127, dmodel, plane),
+                        floor_scores.expanded_floor_area_m2(mask, fmodel, plane.transformed(rig.T_fisheye_depth)))
+    return areas
+
+
+def _mean_areas(areas: dict[int, tuple[float, float]]) -> tuple[float, float]:
+    """Mean A1 and mean A2 over the captures with a plane (NaN, NaN without any)."""
+    if not areas:
+        return math.nan, math.nan
+    a1, a2 = zip(*areas.values())
+    return float(np.mean(a1)), float(np.mean(a2))
+
+
+def _truth_area(ev: CaseEvaluation, truth_masks: dict[int, np.ndarray], true_planes: dict, areas: dict,
+                rendered: Rig) -> None:
+    """The true visible floor area of each truth capture (its mask on the true plane, rig as rendered) and
+    A2's share of it over them (a capture without a plane counts A2 = 0)."""
+    planes = stamp_cache({s: plane_from_footprint(transform_to_matrix(m)) for s, m in true_planes.items()})
+    fmodel = fisheye_model(rendered.fisheye)
+    true_a2, got_a2 = [], []
+    for stamp, mask in truth_masks.items():
+        found = planes.nearest(stamp)
+        if found is None:
+            continue
+        plane_fisheye = found[1].transformed(rendered.T_fisheye_depth)
+        true_a2.append(floor_scores.expanded_floor_area_m2(mask, fmodel, plane_fisheye))
+        got_a2.append(areas.get(stamp, (0.0, 0.0))[1])
+    if not true_a2:
+        ev.notes['true A2'] = f'no {TRUTH_FLOOR_PLANE} in the bag'
+        return
+    ev.a2_truth_m2 = float(np.mean(true_a2))
+    ev.a2_share = float(np.sum(got_a2) / np.sum(true_a2)) if np.sum(true_a2) > 0 else math.nan
 
 
 def _sectors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
