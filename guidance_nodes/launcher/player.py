@@ -20,6 +20,8 @@ from guidance_nodes.launcher.record import LATCHED_TOPICS, message_class, record
 from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, rejections_since
 
 _WAIT_S = 0.05
+CONNECT_WAIT_S = 5.0        # how long wait_ready waits for the nodes' outputs to match the graph's readers
+_NOT_GRAPH_TOPICS = ('/rosout', '/parameter_events', '/diagnostics')
 
 
 class ReplayError(GuidanceError):
@@ -136,7 +138,7 @@ class Player:
         """Until every graph node is up (but side branches that could not start, `unavailable`) and
         our publishers and taps matched the graph; ReplayError on timeout."""
         deadline = time.monotonic() + timeout_s
-        stable_since, last = None, None
+        stable_since, last, ready_since = None, None, None
         while not stop.is_set():
             check()
             wanted = set(node_names) - set(unavailable())
@@ -146,6 +148,12 @@ class Player:
             ok = (not missing and matched and state.get(fisheye_topic, (0, 0))[0] >= 1
                   and (not need_sectors or self._sectors.get_publisher_count() >= 1))
             now = time.monotonic()
+            # And the nodes' own outputs matched the graph's readers (a first capture's depth mask
+            # published before floor_expansion matched it is lost: 'no floor seen', its resend then
+            # refused as a duplicate stamp); not forever: a killed process's reader can linger.
+            waited = ok and ready_since is not None and now - ready_since > CONNECT_WAIT_S
+            ready_since = (ready_since or now) if ok else None
+            ok = ok and (waited or self._outputs_matched(wanted))
             if ok and state == last:
                 stable_since = stable_since or now
                 if now - stable_since >= settle_s:
@@ -161,6 +169,19 @@ class Player:
                        else f'topics still connecting: {state}')
                 raise ReplayError(f'the graph did not come up within {timeout_s:.0f} s ({why})')
             time.sleep(_WAIT_S * 2)
+
+    def _outputs_matched(self, names: set[str]) -> bool:
+        """Every node's outputs (its /diagnostics 'subscribers') matched as many readers as the graph has."""
+        values = self.diagnostics.values()
+        for name in names:
+            said = values.get(name, {}).get('subscribers')
+            if said is None:
+                return False
+            for item in said.split():
+                topic, _sep, count = item.rpartition('=')
+                if not topic.startswith(_NOT_GRAPH_TOPICS) and int(count) < self.node.count_subscribers(topic):
+                    return False
+        return True
 
     def _match_state(self, input_topics: Iterable[str]) -> dict[str, tuple[int, int]]:
         """{topic: (matched by us, present in the graph)} for inputs (subscribers) and taps (publishers)."""
