@@ -64,7 +64,8 @@ def test_every_bundled_frame_is_a_picture_dimmed_too(bag):
 
 def test_every_real_frame_is_a_picture_dimmed_and_recompressed_too():
     pictures = _real_pictures()
-    assert len(pictures) >= 6, pictures
+    # The repository's own real frames (2) in a clone that stands alone; with the shared sets, all 6+.
+    assert len(pictures) >= (6 if paths.shared_data_dir().is_dir() else 2), pictures
     for path in pictures:
         bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
         check = ImageCheck()   # their lenses' circles are not known: the whole frame
