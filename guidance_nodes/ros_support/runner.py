@@ -29,6 +29,7 @@ from guidance_nodes.ros_support.transport import ensure_transport_profile
 from msg_adapters import MessageError
 
 SPIN_TIMEOUT_S = 0.1   # how soon a stop request is noticed when no callback is due
+STOP_GRACE_S = 5.0     # after a stop signal, the process exits at the latest this much later
 EXPECTED_ERRORS = (GuidanceError, MessageError)
 
 
@@ -43,7 +44,19 @@ class _StopRequest:
         if self.event.is_set() and signum == signal.SIGINT:
             raise KeyboardInterrupt
         self.signal_name = signal.Signals(signum).name
+        if not self.event.is_set():
+            # A node told to stop must stop: an orphan whose rclpy teardown deadlocked (seen twice
+            # in 6 loaded runs of test_cli's kill test: sleeping on a futex for minutes) exits anyway.
+            watchdog = threading.Timer(STOP_GRACE_S, _exit_after_grace, args=(self.signal_name,))
+            watchdog.daemon = True
+            watchdog.start()
         self.event.set()
+
+
+def _exit_after_grace(signal_name: str) -> None:
+    print(f'still running {STOP_GRACE_S:.0f} s after {signal_name}: exiting without the rest of the teardown',
+          file=sys.stderr, flush=True)
+    os._exit(0)
 
 
 def _install(stop: _StopRequest) -> dict[int, object]:
