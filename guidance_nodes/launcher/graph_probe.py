@@ -25,7 +25,7 @@ from guidance_nodes import topics
 from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, child_specs, graph_commands
 from guidance_nodes.launcher.record import INPUT_TYPES, message_class
 from guidance_nodes.launcher.supervisor import Supervisor
-from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch
+from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, outputs_matched
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 
 class GraphProbe:
@@ -132,11 +132,7 @@ class GraphProbe:
         """Until node `name` reports (its /diagnostics 'subscribers') every subscriber of its output
         topics matched: after a restart, its first outputs would otherwise be lost on the way."""
         def connected() -> bool:
-            listed = self.diagnostics.values().get(name, {}).get('subscribers')
-            if listed is None:
-                return False
-            pairs = [item.rpartition('=') for item in listed.split()]
-            return all(int(n) >= self.node.count_subscribers(topic) for topic, _eq, n in pairs)
+            return outputs_matched(self.diagnostics.values().get(name, {}), self.node.count_subscribers)
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if self.fresh_diagnostics([name], timeout_s=max(0.1, deadline - time.monotonic())) and connected():

@@ -17,7 +17,7 @@ from guidance_nodes.bag_reading import BagMessage, header_stamp_ns
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.progress import RESEND_AFTER_S, ProgressBar, ReplayStats
 from guidance_nodes.launcher.record import LATCHED_TOPICS, message_class, recording_qos
-from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, rejections_since
+from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, outputs_matched, rejections_since
 
 _WAIT_S = 0.05
 CONNECT_WAIT_S = 5.0        # how long wait_ready waits for the nodes' outputs to match the graph's readers
@@ -173,15 +173,8 @@ class Player:
     def _outputs_matched(self, names: set[str]) -> bool:
         """Every node's outputs (its /diagnostics 'subscribers') matched as many readers as the graph has."""
         values = self.diagnostics.values()
-        for name in names:
-            said = values.get(name, {}).get('subscribers')
-            if said is None:
-                return False
-            for item in said.split():
-                topic, _sep, count = item.rpartition('=')
-                if not topic.startswith(_NOT_GRAPH_TOPICS) and int(count) < self.node.count_subscribers(topic):
-                    return False
-        return True
+        return all(outputs_matched(values.get(name, {}), self.node.count_subscribers, ignore=_NOT_GRAPH_TOPICS)
+                   for name in names)
 
     def _match_state(self, input_topics: Iterable[str]) -> dict[str, tuple[int, int]]:
         """{topic: (matched by us, present in the graph)} for inputs (subscribers) and taps (publishers)."""

@@ -59,6 +59,18 @@ def rejection_key(topic: str, kind: str) -> str:
     return f'{REJECTED_PREFIX}{topic or "-"}: {kind}'
 
 
+def outputs_matched(values: dict[str, str], graph_count: Callable[[str], int], *,
+                    ignore: tuple[str, ...] = ()) -> bool:
+    """A node's KeyValues say (its 'subscribers') that each output matched at least graph_count(topic)
+    readers; topics starting with one of `ignore` are not checked. No 'subscribers' yet: False."""
+    listed = values.get('subscribers')
+    if listed is None:
+        return False
+    pairs = [item.rpartition('=') for item in listed.split()]
+    return all(int(n) >= graph_count(topic) for topic, _eq, n in pairs
+               if not (ignore and topic.startswith(ignore)))
+
+
 def parse_rejections(values: dict[str, str]) -> dict[tuple[str, str], tuple[int, str]]:
     """{(topic, code): (count, last message)} from a status's KeyValues (the inverse of the above)."""
     out = {}

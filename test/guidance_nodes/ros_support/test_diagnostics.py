@@ -163,3 +163,14 @@ def test_a_rejection_names_its_topic_as_the_node_resolves_it(context):
     finally:
         health.destroy()
         node.destroy_node()
+
+
+def test_outputs_matched_compares_each_output_with_the_graphs_readers():
+    from guidance_nodes.ros_support.diagnostics import outputs_matched
+    graph = {'/floor/plane': 2, '/rosout': 3}
+    count = lambda topic: graph.get(topic, 0)   # noqa: E731
+    assert outputs_matched({'subscribers': '/floor/plane=2 /tf=0'}, count)
+    assert not outputs_matched({'subscribers': '/floor/plane=1'}, count)
+    assert not outputs_matched({}, count)                                   # not reported yet
+    assert not outputs_matched({'subscribers': '/rosout=0'}, count)
+    assert outputs_matched({'subscribers': '/rosout=0'}, count, ignore=('/rosout',))
