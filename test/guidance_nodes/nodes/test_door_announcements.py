@@ -59,7 +59,7 @@ class Pair:
         self.procs = [subprocess.Popen(
             [str(bin_dir / name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'), *args],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-            for name, args in (('door_detection', ('-p', f'rig_file:={rig_file}', '-p', 'input_wait_s:=3.0')),
+            for name, args in (('door_detection', ('-p', f'rig_file:={rig_file}', '-p', 'input_wait_s:=10.0')),
                                ('guidance', ()))]
         self.context = rclpy.Context()
         rclpy.init(context=self.context)

@@ -38,6 +38,10 @@ import door_scenes as synthetic  # noqa: E402  (the ray-cast room of the algorit
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
 STAMP0 = 1_700_000_500_000_000_000
 PRIME_NS = 150_000_000       # one capture before (the node answers at most 7.5 captures a second)
+# A reliable sample whose fragment is lost is repaired at Fast DDS's next heartbeat (3 s by
+# default): a loaded CI machine delivered a first image after its mask had waited 3 s, so the
+# capture went without doors and the next one was not confirmed. The wait is no speed claim here.
+INPUT_WAIT_S = 10.0
 
 
 @pytest.fixture(scope='module')
@@ -54,7 +58,7 @@ class Harness:
         exe = str(Path(sys.executable).parent / 'door_detection')
         self.proc = subprocess.Popen(
             [exe, '--ros-args', '--params-file', str(paths.config_dir() / 'door_detection.yaml'),
-             '-p', f'rig_file:={rig_file}', '-p', 'input_wait_s:=3.0'],
+             '-p', f'rig_file:={rig_file}', '-p', f'input_wait_s:={INPUT_WAIT_S}'],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
@@ -149,7 +153,7 @@ def _mask_msg(stamp_ns: int, mask: np.ndarray) -> Image:
 def _check_doors(h: Harness, stamp_ns: int, truth) -> None:
     poses = pose_array_to_matrices(h.poses[stamp_ns])
     assert h.poses[stamp_ns].header.frame_id == topics.FOOTPRINT_FRAME
-    assert len(poses) == len(truth)
+    assert len(poses) == len(truth), f'rejections so far: {h.rejections()}'
     for xy, yaw in truth:
         near = [T for T in poses if math.dist(T[:2, 3], xy) < 0.2]
         assert near, f'no door near {xy}: {poses[:, :2, 3]}'
@@ -222,7 +226,7 @@ def test_bad_inputs_are_answered_and_reported(harness, room):
     harness.send(bad, image=img, mask=wrong)
     lonely = bad + 200_000_000                          # a mask with floor whose image never comes
     harness.send(lonely, mask=_mask_msg(lonely, mask))
-    assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely), 20.0)
+    assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely), INPUT_WAIT_S + 20.0)
     assert len(harness.poses[bad].poses) == 0 and len(harness.poses[lonely].poses) == 0
     assert harness.spin_until(lambda: any('no fisheye image' in r for r in harness.rejections()), 10.0), \
         harness.rejections()
