@@ -1,9 +1,13 @@
-"""Medians of msg_adapters conversions (ms) for the graph's big messages, rclpy and rosbags.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Medians of msg_adapters conversions (ms) for the graph's big messages, rclpy and rosbags.
 
     .venv/bin/python benchmarks/bench_adapters.py [--reps 50]
 
-Also times the naive ways the adapters avoid (bytes through Image's constructor, which copies
-twice more; a memoryview, checked element by element), so the fast path's gain is visible. The machine may be shared: read the figures as indicative.
+Also times the naive ways the adapters avoid (bytes through Image's constructor, which copies twice
+more; a memoryview, checked element by element), so the fast path's gain is visible. The machine
+may be shared: read the figures as indicative.
 """
 from __future__ import annotations
 
@@ -13,11 +17,17 @@ import statistics
 import time
 from typing import Callable
 
+from msg_adapters import array_to_image
+from msg_adapters import cloud_field
+from msg_adapters import cloud_to_points
+from msg_adapters import depth_to_metres
+from msg_adapters import image_to_array
+from msg_adapters import make_header
+from msg_adapters import points_to_cloud
+from msg_adapters import RCLPY
+from msg_adapters import ROSBAGS
 import numpy as np
 from rclpy.serialization import serialize_message
-
-from msg_adapters import (RCLPY, ROSBAGS, array_to_image, cloud_field, cloud_to_points,
-                          depth_to_metres, image_to_array, make_header, points_to_cloud)
 
 
 def median_ms(fn: Callable[[], object], reps: int) -> float:
@@ -46,14 +56,16 @@ def bench_images(reps: int) -> None:
             msg = array_to_image(arr, encoding, header, types=types)
             row(f'{types.name}: array_to_image', median_ms(
                 lambda: array_to_image(arr, encoding, header, types=types), reps), arr.nbytes)
-            row(f'{types.name}: image_to_array (view)', median_ms(lambda: image_to_array(msg), reps))
+            row(f'{types.name}: image_to_array (view)', median_ms(lambda: image_to_array(msg),
+                                                                  reps))
             row(f'{types.name}: image_to_array + copy', median_ms(
                 lambda: np.array(image_to_array(msg)), reps), arr.nbytes)
         if encoding == '16UC1':
             msg = array_to_image(arr, encoding, make_header(1, 'd'))
             row('rclpy: depth_to_metres', median_ms(lambda: depth_to_metres(msg, 0.001), reps))
         msg = array_to_image(arr, encoding, make_header(1, 'frame'))
-        row('rclpy: serialize_message (for reference)', median_ms(lambda: serialize_message(msg), reps))
+        row('rclpy: serialize_message (for reference)', median_ms(lambda: serialize_message(msg),
+                                                                  reps))
         from sensor_msgs.msg import Image
         height, width = arr.shape[:2]
         step = arr.nbytes // height
@@ -62,7 +74,8 @@ def bench_images(reps: int) -> None:
                           data=array.array('B', arr.tobytes())), reps))
         slow = Image()
         row('naive: msg.data = memoryview(arr)', median_ms(
-            lambda: setattr(slow, 'data', memoryview(arr.reshape(-1).view(np.uint8))), min(reps, 5)))
+            lambda: setattr(slow, 'data', memoryview(arr.reshape(-1).view(np.uint8))),
+            min(reps, 5)))
 
 
 def bench_cloud(reps: int) -> None:

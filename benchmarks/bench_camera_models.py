@@ -1,13 +1,17 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Time to unproject a whole image grid and project it back, per camera model (medians)."""
 from __future__ import annotations
 
 import statistics
 import time
 
-import numpy as np
-
-from guidance_nodes.geometry.camera_models import EquidistantModel, OcamModel, PinholeModel, read_ocam_calib
+from guidance_nodes.geometry.camera_models import EquidistantModel
+from guidance_nodes.geometry.camera_models import OcamModel
+from guidance_nodes.geometry.camera_models import PinholeModel
+from guidance_nodes.geometry.camera_models import read_ocam_calib
 from guidance_nodes.paths import real_data
+import numpy as np
 
 REPEATS = 20
 
@@ -22,11 +26,16 @@ def _median_ms(fn) -> float:
 
 
 def _models():
-    yield 'pinhole 640x480', PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5)
+    yield 'pinhole 640x480', PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5,
+                                          cy=239.5)
     yield 'equidistant 1280x960 (k=0)', EquidistantModel(width=1280, height=960, fx=330, fy=330,
-                                                         cx=639.5, cy=479.5, k=(0, 0, 0, 0), fov_deg=182)
-    yield 'equidistant 1280x960 (k!=0)', EquidistantModel(width=1280, height=960, fx=330, fy=330, cx=639.5,
-                                                          cy=479.5, k=(0.02, -0.01, 0.003, -0.0004), fov_deg=182)
+                                                         cx=639.5, cy=479.5, k=(0, 0, 0, 0),
+                                                         fov_deg=182)
+    yield 'equidistant 1280x960 (k!=0)', EquidistantModel(width=1280, height=960, fx=330, fy=330,
+                                                          cx=639.5,
+                                                          cy=479.5,
+                                                          k=(0.02, -0.01, 0.003, -0.0004),
+                                                          fov_deg=182)
     calib = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     if calib.is_file():
         real = read_ocam_calib(calib)
@@ -47,7 +56,9 @@ def main() -> None:
         back, _ = model.project(rays[valid])
         err = float(np.max(np.abs(back - grid[valid])))
         print(f'{name:36s} {unproject_ms:18.1f} {project_ms:16.1f} {err:11.2e}')
-    print(f'(medians of {REPEATS}; pixel_rays() caches the grid once per calibration, so nodes pay this once)')
+    print(
+        f'(medians of {REPEATS}; pixel_rays() caches the grid once per calibration, so nodes pay'
+        ' this once)')
 
 
 if __name__ == '__main__':

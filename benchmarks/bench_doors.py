@@ -1,4 +1,7 @@
-"""Door detection over the bundled bags: the node's work per capture (ms, medians) and Table III.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Door detection over the bundled bags: the node's work per capture (ms, medians) and Table III.
 
 Usage: .venv/bin/python benchmarks/bench_doors.py [--floor truth|pipeline] [--floor-cache DIR]
                                                   [--repeat N] [--threads N] [--profile N] [--reduction R]
@@ -20,6 +23,7 @@ cv2.setNumThreads (the nodes run OpenCV single-threaded: 1). --profile N prints 
 functions (cProfile, cumulative) of the node work. Times: the machine is shared with other
 processes, so wall-clock includes waiting for a core; CPU ms counts all of this process's threads.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -50,7 +54,9 @@ from guidance_nodes.scoring.doors import DoorScore, pool, score_frame, total  # 
 
 
 class DoorNodeWork:
-    """What the door_detection node does per capture, stage by stage (see its _on_* and _answer)."""
+    """
+    What the door_detection node does per capture, stage by stage (see its _on_* and _answer).
+    """
 
     def __init__(self, *, reduction: int = 2, options: DoorOptions = DoorOptions()) -> None:
         from geometry_msgs.msg import TransformStamped
@@ -62,7 +68,8 @@ class DoorNodeWork:
     def run(self, capture: Capture, rig: Rig, stages: dict[str, float]):
         from rclpy.serialization import deserialize_message, serialize_message
         from guidance_nodes.nodes.door_detection_node import door_markers
-        from msg_adapters import colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array
+        from msg_adapters import (
+            colour_image_to_bgr, image_to_array, make_header, poses_to_pose_array,)
         from guidance_nodes.plane_message import transform_to_floor_plane
         image_cls, plane_cls = self._types
         t = time.perf_counter()
@@ -99,10 +106,12 @@ def lap_ms(stages: dict[str, float], name: str, t0: float) -> float:
     return now
 
 
-STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'wall_foot', 'lines', 'hypotheses', 'verify', 'one_line',
+STAGE_ORDER = ('receive', 'mask+plane', 'decode', 'view', 'wall_foot', 'lines', 'hypotheses',
+               'verify', 'one_line',
                'detect', 'messages', 'publish')
 KINDS = HYPOTHESIS_KINDS   # (TWO_LINE, ONE_LINE)
-KIND_STAGES = {TWO_LINE: ('hypotheses', 'verify'), ONE_LINE: ('one_line',)}   # the stages of each kind's time
+# the stages of each kind's time
+KIND_STAGES = {TWO_LINE: ('hypotheses', 'verify'), ONE_LINE: ('one_line',)}
 
 
 @dataclass
@@ -119,8 +128,10 @@ class BagBench:
         return iter((self.score, self.cpu_ms, self.wall_ms, self.stages))
 
 
-def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path | None,
-              profiler: cProfile.Profile | None, reduction: int = 2, options: DoorOptions = DoorOptions()
+def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, pictures: Path
+              | None,
+              profiler: cProfile.Profile | None, reduction: int = 2,
+              options: DoorOptions = DoorOptions()
               ) -> BagBench:
     rig = bag_rig(bag)
     captures = read_captures(bag, rig, floor=floor, floor_cache=floor_cache)
@@ -142,10 +153,12 @@ def bench_bag(bag: Path, *, floor: str, floor_cache: Path | None, repeat: int, p
         doors = result.doors if result else []
         scores.append(score_frame(capture.truth, [d.pose_matrix() for d in candidates],
                                   [d.pose_matrix() for d in doors]))
-        kinds.append(kind_scores(capture.truth, result))   # each kind on its own: its hypotheses, its doors
+        # each kind on its own: its hypotheses, its doors
+        kinds.append(kind_scores(capture.truth, result))
         if pictures is not None and result is not None and result.view_bgr is not None:
             cv2.imwrite(str(pictures / f'{bag.name}_{k:03d}.png'), draw_view(result))
-    return BagBench(total(scores), {k: total(f[k] for f in kinds) for k in KINDS}, cpu_ms, wall_ms, stage_rows)
+    return BagBench(total(scores), {k: total(f[k] for f in kinds) for k in KINDS}, cpu_ms, wall_ms,
+                    stage_rows)
 
 
 def stage_medians(rows: list[dict]) -> dict[str, float]:
@@ -161,21 +174,32 @@ def _pct(x: float) -> str:
 
 def _kind_ms(stages: list[dict], kind: str) -> float:
     """Median wall ms of a hypothesis kind's stages over the captures."""
-    return statistics.median(sum(r.get(n, 0.0) for n in KIND_STAGES[kind]) for r in stages) if stages else math.nan
+    return statistics.median(sum(r.get(n, 0.0) for n in KIND_STAGES[kind])
+                             for r in stages) if stages else math.nan
 
 
-def _row(name: str, score: DoorScore, kinds: dict[str, DoorScore], cpu_ms: list[float], wall_ms: list[float],
+def _row(name: str, score: DoorScore, kinds: dict[str, DoorScore], cpu_ms: list[float],
+         wall_ms: list[float],
          stages: list[dict]) -> str:
-    """One line of the table: times, Hd and Dd of each kind, doors found over doors in view, false doors."""
-    cells = ' | '.join(f'{_kind_ms(stages, k):5.1f} {_pct(kinds[k].hd)} {_pct(kinds[k].dd)}' for k in KINDS)
-    found = f'{score.verified} / {score.in_view}' + (f' ({100 * score.verified / score.in_view:3.0f} %)'
-                                                     if score.in_view else '       ')
-    return (f'{name:26s} {score.frames:6d} {statistics.median(cpu_ms):6.1f} {statistics.median(wall_ms):7.1f} | '
-            f'{cells} | {found:>17s} {score.false_doors:5d}')
+    """
+    One line of the table.
+
+    Times, Hd and Dd of each kind, doors found over doors in view, false doors.
+    """
+    cells = ' | '.join(f'{_kind_ms(stages, k):5.1f} {_pct(kinds[k].hd)} {_pct(kinds[k].dd)}'
+                       for k in KINDS)
+    found = f'{score.verified} / {score.in_view}' + (
+        f' ({100 * score.verified / score.in_view:3.0f} %)' if score.in_view else '       '
+    )
+    return (
+        f'{name:26s} {score.frames:6d} {statistics.median(cpu_ms):6.1f}'
+        f' {statistics.median(wall_ms):7.1f} | {cells} | {found:>17s} {score.false_doors:5d}')
 
 
 def _value(text: str):
-    """An option value from the command line: a number, a boolean, a tuple of numbers or the text."""
+    """
+    An option value from the command line: a number, a boolean, a tuple of numbers or the text.
+    """
     import ast
     try:
         value = ast.literal_eval(text)
@@ -193,7 +217,8 @@ def machine_load() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('bags', nargs='*', type=Path, help='bag folders (default: every bundled bag)')
+    parser.add_argument('bags', nargs='*', type=Path,
+                        help='bag folders (default: every bundled bag)')
     parser.add_argument('--floor', choices=('truth', 'pipeline'), default='truth')
     parser.add_argument('--floor-cache', type=Path, default=None,
                         help='keep / reuse the pipeline floor here (DIR/<bag>.npz)')
@@ -202,14 +227,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--profile', type=int, default=0, help='print the N hottest functions')
     parser.add_argument('--profile-sort', default='cumulative', choices=('cumulative', 'tottime'),
                         help='order of the profile')
-    parser.add_argument('--pictures', type=Path, default=None, help='write the vertical views here')
+    parser.add_argument('--pictures', type=Path, default=None,
+                        help='write the vertical views here')
     parser.add_argument('--reduction', type=int, default=2, choices=(1, 2, 4),
                         help='JPEG decoded reduced by this (the node\'s image_reduction)')
-    parser.add_argument('--set', action='append', default=[], metavar='PATH=VALUE',
-                        help='a detector option changed (e.g. hypotheses.width_max_m=1.6), as the node\'s parameter')
+    parser.add_argument(
+        '--set',
+        action='append',
+        default=[],
+        metavar='PATH=VALUE',
+        help=(
+            'a detector option changed (e.g. hypotheses.width_max_m=1.6), as the node\'s parameter'
+        ),
+    )
     args = parser.parse_args(argv)
-    options = with_values(DoorOptions(), {k: _value(v) for k, v in (item.split('=', 1) for item in args.set)})
-    bags = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
+    options = with_values(DoorOptions(), {k: _value(v) for k, v in (item.split('=', 1)
+                                                                    for item in args.set)})
+    bags = args.bags or sorted(p for p in paths.bags_dir().iterdir()
+                               if (p / 'metadata.yaml').is_file())
     if not bags:
         print(f'no bags in {paths.bags_dir()}', file=sys.stderr)
         return 1
@@ -217,15 +252,19 @@ def main(argv: list[str] | None = None) -> int:
         args.pictures.mkdir(parents=True, exist_ok=True)
     cv2.setNumThreads(args.threads)
     profiler = cProfile.Profile() if args.profile else None
-    print(f'door_detection node work per capture, floor inputs: {args.floor}; {args.repeat} runs per capture; '
-          f'image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; '
-          f'shared machine ({machine_load()} at start)')
+    print(
+        f'door_detection node work per capture, floor inputs: {args.floor}; {args.repeat} runs per'
+        f' capture; image reduction {args.reduction}; cv2 threads {cv2.getNumThreads()}; shared'
+        f' machine ({machine_load()} at start)')
     print(f'{"":26s} {"":6s} {"":6s} {"":7s} |  Two-line hypotheses |  One-line hypotheses |')
-    print(f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} | {"ms":>5s} {"Hd %":>6s} {"Dd %":>6s} '
-          f'| {"ms":>5s} {"Hd %":>6s} {"Dd %":>6s} | {"found / in view":>17s} {"false":>5s}  stages (median wall ms)')
+    print(
+        f'{"case":26s} {"frames":>6s} {"cpu ms":>6s} {"wall ms":>7s} | {"ms":>5s} {"Hd %":>6s}'
+        f' {"Dd %":>6s} | {"ms":>5s} {"Hd %":>6s} {"Dd %":>6s} | {"found / in view":>17s}'
+        f' {"false":>5s}  stages (median wall ms)')
     benches = []
     for bag in bags:
-        b = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache, repeat=args.repeat, pictures=args.pictures,
+        b = bench_bag(bag, floor=args.floor, floor_cache=args.floor_cache, repeat=args.repeat,
+                      pictures=args.pictures,
                       profiler=profiler, reduction=args.reduction, options=options)
         benches.append(b)
         print(_row(bag.name, b.score, b.kinds, b.cpu_ms, b.wall_ms, b.stages)
@@ -233,11 +272,14 @@ def main(argv: list[str] | None = None) -> int:
     s = pool([b.score for b in benches])
     kinds = {k: pool([b.kinds[k] for b in benches]) for k in KINDS}
     every = lambda name: [x for b in benches for x in getattr(b, name)]   # noqa: E731
-    print(_row('Sigma (all captures)', s, kinds, every('cpu_ms'), every('wall_ms'), every('stages')))
+    print(_row('Sigma (all captures)', s, kinds, every('cpu_ms'), every('wall_ms'),
+               every('stages')))
     print('stage medians over all captures (wall ms): '
           + ' '.join(f'{k} {v:.2f}' for k, v in stage_medians(every('stages')).items()))
-    print(f'bags with false doors: {[b.name for b, x in zip(bags, benches) if x.score.false_doors] or "none"}; '
-          f'{machine_load()} at end')
+    print(
+        'bags with false doors:'
+        f' {[b.name for b, x in zip(bags, benches) if x.score.false_doors] or "none"};'
+        f' {machine_load()} at end')
     print('(Table III of the paper, Sigma: Two-line 2.07 s per frame, Hd 56.67 %, Dd 86.67 %; '
           'One-line 6.90 s, Hd 95 %, Dd 45 %)')
     if profiler:

@@ -1,5 +1,10 @@
 #!/usr/bin/env python3
-"""A flood at 5x the camera rate: latency of what is answered and peak memory of every node (issue 16, point 4).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A flood at 5x the camera rate.
+
+Latency of what is answered and peak memory of every node (issue 16, point 4).
 
     .venv/bin/python benchmarks/bench_flood.py [--bag bags/indoor1_natural] [--raw] [--rate-hz 15]
                                                [--factor 5] [--before-s 20] [--flood-s 25] [--after-s 15]
@@ -13,6 +18,7 @@ median / p95 / max, answers with floor; per node: peak RSS (VmHWM) after the cam
 and after the flood, and their ratio (target <= 1.5); floor_expansion's dropped_overload and the
 warnings each node logged.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -42,7 +48,8 @@ class Phase:
     name: str
     rate_hz: float
     sent: dict[int, float] = field(default_factory=dict)   # stamp -> perf_counter at publish
-    cpu_s: dict[str, float] = field(default_factory=dict)  # node -> CPU seconds used during the phase
+    # node -> CPU seconds used during the phase
+    cpu_s: dict[str, float] = field(default_factory=dict)
     wall_s: float = 0.0
 
 
@@ -74,7 +81,8 @@ def raw_captures(captures: list) -> list:
                 compressed = deserialise_cdr(m.data, m.msgtype)
                 image = array_to_image(np.array(colour_image_to_bgr(compressed)), 'bgr8',
                                        make_header(m.stamp_ns, compressed.header.frame_id))
-                m = BagMessage(topics.FISHEYE_IMAGE, 'sensor_msgs/msg/Image', m.stamp_ns, serialize_message(image))
+                m = BagMessage(topics.FISHEYE_IMAGE, 'sensor_msgs/msg/Image', m.stamp_ns,
+                               serialize_message(image))
             messages.append(m)
         out.append(replace(capture, messages=messages))
     return out
@@ -98,29 +106,40 @@ def play(probe: GraphProbe, captures: list, phase: Phase, seconds: float) -> Non
         k += 1
     phase.wall_s = time.perf_counter() - start
     cpu_after = cpu_seconds(pids)
-    phase.cpu_s = {name: cpu_after[name] - cpu_before[name] for name in cpu_after if name in cpu_before}
+    phase.cpu_s = {name: cpu_after[name] - cpu_before[name] for name in cpu_after
+                   if name in cpu_before}
 
 
-FLOOR_SEEN_M = 0.0   # a sector further than this: the answer saw floor (a 'no floor' answer is 0 in every sector)
+# a sector further than this: the answer saw floor (a 'no floor' answer is 0 in every sector)
+FLOOR_SEEN_M = 0.0
 
 
 def report(probe: GraphProbe, phase: Phase) -> None:
     probe.fresh_diagnostics(timeout_s=2.0)
     own = {name: values.get('latency_ms') for name, values in probe.values().items()}
     probe.wait_for(lambda: False, 2.0)   # the last answers come in
-    latencies = [1e3 * (probe.sector_times[s] - t) for s, t in phase.sent.items() if s in probe.sector_times]
-    with_floor = sum(max(probe.sector_ranges[s]) > FLOOR_SEEN_M for s in phase.sent if s in probe.sector_ranges)
-    line = f'{phase.name:>22}: {len(phase.sent)} sent at {phase.rate_hz:.0f} Hz, {len(latencies)} answered'
+    latencies = [1e3 * (probe.sector_times[s] - t) for s,
+                 t in phase.sent.items() if s in probe.sector_times]
+    with_floor = sum(max(probe.sector_ranges[s]) > FLOOR_SEEN_M for s in phase.sent
+                     if s in probe.sector_ranges)
+    line = (
+        f'{phase.name:>22}: {len(phase.sent)} sent at {phase.rate_hz:.0f} Hz, {len(latencies)}'
+        ' answered')
     if latencies:
-        line += (f', latency median {statistics.median(latencies):.0f} ms, p95 {np.percentile(latencies, 95):.0f} ms, '
-                 f'max {max(latencies):.0f} ms; {with_floor} with floor')
+        line += (
+            f', latency median {statistics.median(latencies):.0f} ms, p95'
+            f' {np.percentile(latencies, 95):.0f} ms, max {max(latencies):.0f} ms; {with_floor}'
+            ' with floor')
     print(line, flush=True)
     print(' ' * 24 + 'each node, arrival -> output (median of its last 100, ms): '
           + ', '.join(f'{name} {ms}' for name, ms in sorted(own.items())), flush=True)
     print(' ' * 24 + 'CPU, % of one core: ' + ', '.join(f'{name} {100 * cpu / phase.wall_s:.0f}'
-                                                       for name, cpu in sorted(phase.cpu_s.items())), flush=True)
+                                                       for name,
+                                                       cpu in sorted(phase.cpu_s.items())),
+                                                       flush=True)
     values = probe.values()
-    keys = ('answered', 'answered_after_wait', 'dropped_overload', 'dropped_overflow', 'last_result', 'last_grid',
+    keys = ('answered', 'answered_after_wait', 'dropped_overload', 'dropped_overflow',
+            'last_result', 'last_grid',
             'plane_status')
     for name in ('floor_plane', 'floor_expansion', 'free_space'):
         print(' ' * 24 + f'{name}: ' + ', '.join(f'{k} {values.get(name, {}).get(k)}' for k in keys
@@ -141,23 +160,28 @@ def main() -> int:
     parser.add_argument('--before-s', type=float, default=20.0)
     parser.add_argument('--flood-s', type=float, default=25.0)
     parser.add_argument('--after-s', type=float, default=15.0)
-    parser.add_argument('--param', action='append', default=[], metavar='NODE.NAME:=VALUE',
-                        help='override a node parameter (repeatable), e.g. floor_expansion.max_queued_frames:=1')
+    parser.add_argument(
+        '--param', action='append', default=[], metavar='NODE.NAME:=VALUE',
+        help='override a node parameter (repeatable), e.g. floor_expansion.max_queued_frames:=1')
     args = parser.parse_args()
     source = BagSource(args.bag)
     captures = [c for c in source.captures() if c.has_fisheye]
     if args.raw:
         captures = raw_captures(captures)
     log_dir = Path(tempfile.mkdtemp(prefix='bench_flood_'))
-    print(f'{args.bag.name}: {len(captures)} captures, fisheye {"bgr8" if args.raw else "JPEG"}; node logs {log_dir}')
-    with GraphProbe(source.rig_file or paths.default_rig_file(), log_dir=log_dir, overrides=args.param) as probe:
+    print(
+        f'{args.bag.name}: {len(captures)} captures, fisheye {"bgr8" if args.raw else "JPEG"};'
+        f' node logs {log_dir}')
+    with GraphProbe(source.rig_file or paths.default_rig_file(), log_dir=log_dir,
+                    overrides=args.param) as probe:
         probe.wait_ready()
         stamp = time.time_ns()
         while probe.sectors(stamp, timeout_s=0.1) is None:      # the graph answers: warmed up
             stamp = time.time_ns()
             probe.publish_capture(captures[0], stamp)
             probe.wait_for(lambda: stamp in probe.sector_ranges, 2.0)
-        phases = [Phase('at the camera rate', args.rate_hz), Phase(f'flood x{args.factor:g}', args.rate_hz * args.factor),
+        phases = [Phase('at the camera rate', args.rate_hz), Phase(f'flood x{args.factor:g}',
+                                                                   args.rate_hz * args.factor),
                   Phase('after the flood', args.rate_hz)]
         play(probe, captures, phases[0], args.before_s)
         report(probe, phases[0])
@@ -170,15 +194,21 @@ def main() -> int:
         end_rss, warnings = probe.peak_rss_mb(), warnings_logged(log_dir)
         probe.fresh_diagnostics(timeout_s=3.0)
         values = probe.values()
-        print(f'{"node":>16} {"peak RSS MB: rate":>18} {"flood":>7} {"ratio":>6} {"now":>7}  warnings logged (flood+after)')
+        print(
+            f'{"node":>16} {"peak RSS MB: rate":>18} {"flood":>7} {"ratio":>6} {"now":>7} '
+            ' warnings logged (flood+after)')
         now = probe.rss_mb()
         for name in sorted(base_rss):
             ratio = max(flood_rss.get(name, 0.0), end_rss.get(name, 0.0)) / base_rss[name]
-            print(f'{name:>16} {base_rss[name]:18.0f} {flood_rss.get(name, float("nan")):7.0f} {ratio:6.2f} '
-                  f'{now.get(name, float("nan")):7.0f}  {warnings.get(name, 0) - base_warnings.get(name, 0)}')
+            print(
+                f'{name:>16} {base_rss[name]:18.0f} {flood_rss.get(name, float("nan")):7.0f}'
+                f' {ratio:6.2f} {now.get(name, float("nan")):7.0f} '
+                f' {warnings.get(name, 0) - base_warnings.get(name, 0)}')
         expansion = values.get('floor_expansion', {})
-        print(f'floor_expansion dropped_overload {expansion.get("dropped_overload")}, '
-              f'dropped_overflow {expansion.get("dropped_overflow")}; restarts {probe.supervisor.restarts}')
+        print(
+            f'floor_expansion dropped_overload {expansion.get("dropped_overload")},'
+            f' dropped_overflow {expansion.get("dropped_overflow")}; restarts'
+            f' {probe.supervisor.restarts}')
     return 0
 
 

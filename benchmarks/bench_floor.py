@@ -1,14 +1,19 @@
 #!/usr/bin/env python3
-"""Benchmark and score the two floor stages over the bundled bags' frames.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Benchmark and score the two floor stages over the bundled bags' frames.
 
-usage: bench_floor.py [--min-frames 50] [--bags DIR ...] [--no-open3d] [--pictures DIR] [--threads N]
+usage: bench_floor.py [--min-frames 50] [--bags DIR ...] [--no-open3d] [--pictures DIR] [--threads
+N]
 
 Runs stage 1 (floor_plane) on every depth frame and stage 2 (floor_expansion) on every fisheye
 frame paired with it (exact stamp, else nearest within 0.04 s), looping over the bags until at
 least --min-frames fisheye frames were timed. Prints per-stage medians (ms) and frames/s, the
-machine's load, the Open3D voxel-grid + segment_plane alternative for comparison, and the
-floor scores per case in the form of the paper's Table IV (from the first pass). BLAS runs
-single-threaded, as the launcher runs the nodes; --threads sets OpenCV's threads (default: its own).
+machine's load, the Open3D voxel-grid + segment_plane alternative for comparison, and the floor
+scores per case in the form of the paper's Table IV (from the first pass). BLAS runs
+single-threaded, as the launcher runs the nodes; --threads sets OpenCV's threads (default: its
+own).
 """
 from __future__ import annotations
 
@@ -35,7 +40,13 @@ from guidance_nodes.floor_drops import DropEdge, find_drops   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
 from guidance_nodes.floor_plane_options import FloorOptions   # noqa: E402
 from guidance_nodes.rig import Rig, load_rig   # noqa: E402
-from guidance_nodes.scoring.floor import TABLE_HEADER, aggregate, as_mask, score_frame, table_row   # noqa: E402
+from guidance_nodes.scoring.floor import (
+    TABLE_HEADER,
+    aggregate,
+    as_mask,
+    score_frame,
+    table_row,
+)  # noqa: E402
 from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns   # noqa: E402
 
 PAIR_TOLERANCE_S = 0.04
@@ -55,7 +66,8 @@ def read_bag(bag: Path) -> BagFrames:
     from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array
     rig = load_rig(bag / 'rig.yaml')
     depth, fisheye, truth = {}, {}, {}
-    wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK}
+    wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED,
+              topics.TRUTH_FLOOR_MASK}
     for message in messages(bag, wanted):
         msg, stamp = message.msg, message.stamp_ns
         if message.topic == topics.DEPTH_IMAGE:
@@ -76,7 +88,8 @@ def is_floor_case(frames: BagFrames) -> bool:
 def error_picture(bgr: np.ndarray, mask: np.ndarray, truth: np.ndarray) -> np.ndarray:
     """Half-size picture: correct floor green, false floor red, missed floor yellow."""
     out = bgr.copy()
-    for sel, colour in ((mask & truth, (0, 160, 0)), (mask & ~truth, (0, 0, 230)), (~mask & truth, (0, 220, 220))):
+    for sel, colour in ((mask & truth, (0, 160, 0)), (mask & ~truth, (0, 0, 230)),
+                        (~mask & truth, (0, 220, 220))):
         out[sel] = (0.45 * out[sel] + 0.55 * np.array(colour)).astype(np.uint8)
     return cv2.resize(out, None, fx=0.5, fy=0.5, interpolation=cv2.INTER_AREA)
 
@@ -87,7 +100,8 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
     model = depth_model(frames.rig.depth)
     estimator = FloorEstimator.from_options(model, FloorOptions(), mount=frames.rig.mount)
     expander = FloorExpander(frames.rig)
-    results = StampCache[tuple[FloorResult, DropEdge]](seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
+    results = StampCache[tuple[FloorResult, DropEdge]](seconds_to_ns(PAIR_TOLERANCE_S),
+                                                       capacity=64)
     events = sorted([(s, 0) for s in frames.depth] + [(s, 1) for s in frames.fisheye])
     for stamp, kind in events:
         if kind == 0:
@@ -97,8 +111,10 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
             timings['floor_plane (cpu)'].append((time.process_time() - c0) * 1e3)
             for stage, ms in result.timings_ms.items():
                 timings[f'  plane.{stage}'].append(ms)
-            t0 = time.perf_counter()   # the drop edge: the floor_plane node runs it after the estimator
-            drops = find_drops(frames.depth[stamp], model, result.plane, min_range_m=frames.rig.depth.min_range,
+            # the drop edge: the floor_plane node runs it after the estimator
+            t0 = time.perf_counter()
+            drops = find_drops(frames.depth[stamp], model, result.plane,
+                               min_range_m=frames.rig.depth.min_range,
                                max_range_m=frames.rig.depth.max_range)
             timings['  plane.drops'].append((time.perf_counter() - t0) * 1e3)
             results.put(stamp, (result, drops))
@@ -108,7 +124,8 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
         t0, c0 = time.perf_counter(), time.process_time()
         expansion = expander.expand(frames.fisheye[stamp], result.plane if result else None,
                                     result.floor_mask if result else None,
-                                    obstacle_points=result.obstacle_points if result else None, drops=drops)
+                                    obstacle_points=result.obstacle_points if result else None,
+                                    drops=drops)
         timings['floor_expansion'].append((time.perf_counter() - t0) * 1e3)
         timings['floor_expansion (cpu)'].append((time.process_time() - c0) * 1e3)
         for stage, ms in expansion.timings_ms.items():
@@ -118,11 +135,16 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
                                       a2_m2=expansion.a2_m2))
             if pictures is not None and len(scores) in (1, 5):
                 cv2.imwrite(str(pictures / f'{frames.name}_{len(scores)}.png'),
-                            error_picture(frames.fisheye[stamp], expansion.mask, frames.truth[stamp]))
+                            error_picture(frames.fisheye[stamp], expansion.mask,
+                                          frames.truth[stamp]))
 
 
 def open3d_plane_ms(frames: list[BagFrames], *, voxel_m: float = 0.05) -> list[float]:
-    """The Open3D way of stage 1's search, for comparison: voxel grid + segment_plane (no floor rules)."""
+    """
+    The Open3D way of stage 1's search, for comparison.
+
+    Voxel grid + segment_plane (no floor rules).
+    """
     try:
         import open3d as o3d
     except ImportError:
@@ -134,7 +156,9 @@ def open3d_plane_ms(frames: list[BagFrames], *, voxel_m: float = 0.05) -> list[f
             t0 = time.perf_counter()
             points = model.backproject(depth).reshape(-1, 3)
             points = points[np.isfinite(points[:, 2])].astype(np.float64)
-            cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points)).voxel_down_sample(voxel_m)
+            cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points)).voxel_down_sample(
+                voxel_m
+            )
             cloud.segment_plane(distance_threshold=0.03, ransac_n=3, num_iterations=300)
             out.append((time.perf_counter() - t0) * 1e3)
     return out
@@ -145,19 +169,22 @@ def main() -> int:
     parser.add_argument('--min-frames', type=int, default=50)
     parser.add_argument('--bags', type=Path, nargs='*')
     parser.add_argument('--no-open3d', action='store_true')
-    parser.add_argument('--pictures', type=Path, help='write error pictures (green right, red false, '
+    parser.add_argument('--pictures', type=Path,
+                        help='write error pictures (green right, red false, '
                         'yellow missed) of two frames per case here')
     parser.add_argument('--threads', type=int, help="cv2.setNumThreads (default: OpenCV's own)")
     args = parser.parse_args()
     if args.threads is not None:
         cv2.setNumThreads(args.threads)
-    bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
+    bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir()
+                                   if (p / 'metadata.yaml').is_file())
     if not bag_dirs:
         print(f'no bags in {paths.bags_dir()}')
         return 1
     load_before = os.getloadavg()
     bags = [read_bag(b) for b in bag_dirs]
-    timings: dict[str, list[float]] = {'floor_plane': [], 'floor_plane (cpu)': [], 'floor_expansion': [],
+    timings: dict[str, list[float]] = {'floor_plane': [], 'floor_plane (cpu)': [],
+                                       'floor_expansion': [],
                                        'floor_expansion (cpu)': []}
     timings = _defaulting(timings)
     per_case = {}
@@ -174,11 +201,14 @@ def main() -> int:
     o3d_ms = [] if args.no_open3d else open3d_plane_ms(bags)
     load_after = os.getloadavg()
 
-    print(f'{len(timings["floor_plane"])} depth frames, {len(timings["floor_expansion"])} fisheye frames '
-          f'({passes} passes over {len(bags)} bags); {os.cpu_count()} cores, load average '
-          f'{load_before[0]:.2f} before, {load_after[0]:.2f} after (other work shares this machine); '
-          f'OpenCV threads {cv2.getNumThreads()}')
-    print('wall-clock ms per frame; (cpu) = CPU time of this process, which the other work inflates less')
+    print(
+        f'{len(timings["floor_plane"])} depth frames, {len(timings["floor_expansion"])} fisheye'
+        f' frames ({passes} passes over {len(bags)} bags); {os.cpu_count()} cores, load average'
+        f' {load_before[0]:.2f} before, {load_after[0]:.2f} after (other work shares this'
+        f' machine); OpenCV threads {cv2.getNumThreads()}')
+    print(
+        'wall-clock ms per frame; (cpu) = CPU time of this process, which the other work inflates'
+        ' less')
     print(f'{"stage":28s} {"median ms":>10s} {"p90 ms":>8s} {"frames/s":>9s}')
     for stage, values in timings.items():
         med = statistics.median(values)
@@ -189,14 +219,18 @@ def main() -> int:
         print(f'{"open3d voxel+segment_plane":28s} {statistics.median(o3d_ms):10.1f} '
               f'{float(np.percentile(o3d_ms, 90)):8.1f}   (search only, without the floor rules)')
     print()
-    print('Floor extraction per case (the paper\'s Table IV form; means over the frames of a case)')
+    print(
+        'Floor extraction per case (the paper\'s Table IV form; means over the frames of a case)'
+    )
     print(TABLE_HEADER)
     for name, (score, _floor) in per_case.items():
         print(table_row(name, score))
     floor = [s for s, is_floor in per_case.values() if is_floor]
     if floor:
-        print(f'floor cases: {len(floor)}, mean P {np.mean([s.precision for s in floor]):.3f}, '
-              f'mean R {np.mean([s.recall for s in floor]):.3f}, lowest P {min(s.precision for s in floor):.3f}')
+        print(
+            f'floor cases: {len(floor)}, mean P {np.mean([s.precision for s in floor]):.3f}, mean'
+            f' R {np.mean([s.recall for s in floor]):.3f}, lowest P'
+            f' {min(s.precision for s in floor):.3f}')
     return 0
 
 

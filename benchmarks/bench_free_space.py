@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Free-space grid, scan and sectors: per-stage medians over many frames.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Free-space grid, scan and sectors: per-stage medians over many frames.
 
 usage: .venv/bin/python benchmarks/bench_free_space.py [--frames N] [--rig FILE]
 
@@ -15,15 +18,19 @@ import os
 import statistics
 import time
 
-import numpy as np
-
 from guidance_nodes import paths
+from guidance_nodes.free_space import compute_free_space
+from guidance_nodes.free_space import GridSpec
+from guidance_nodes.free_space import prepare_tables
 from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
-from guidance_nodes.free_space import GridSpec, compute_free_space, prepare_tables
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.geometry.floor_frame import transform_points
 from guidance_nodes.rig import load_rig
 from guidance_nodes.sectors import sector_free_distances
 from guidance_nodes.voice_command import VoiceCommander
+import numpy as np
 
 
 def plane_at(k: int) -> FloorPlane:
@@ -56,12 +63,15 @@ def main() -> int:
     started = time.perf_counter()
     prepare_tables(model, spec)
     sector_free_distances(np.zeros(spec.shape, np.int8), spec.resolution_m, spec.origin_xy)
-    print(f'start-up tables: {(time.perf_counter() - started) * 1e3:.0f} ms (once per model and grid)')
+    print(
+        f'start-up tables: {(time.perf_counter() - started) * 1e3:.0f} ms (once per model and'
+        ' grid)')
     inputs = []
     rng = np.random.default_rng(1)
     for k in range(args.frames):   # inputs prepared outside the timed loop
         plane = plane_at(k)
-        obstacles_fp = np.column_stack([rng.uniform(1, 3, 3000), rng.uniform(-1, 1, 3000), rng.uniform(0.1, 1, 3000)])
+        obstacles_fp = np.column_stack([rng.uniform(1, 3, 3000), rng.uniform(-1, 1, 3000),
+                                        rng.uniform(0.1, 1, 3000)])
         inputs.append((floor_mask(rig, model, plane, 6.0 + 8.0 * (k % 10) / 10), plane,
                        transform_points(footprint_transform(plane), obstacles_fp)))
     commander = VoiceCommander()
@@ -77,10 +87,12 @@ def main() -> int:
         commander.update(distances, k * 33_000_000)
         t3 = time.perf_counter()
         cpu_ms.append((time.process_time() - c0) * 1e3)
-        for name, dt in (('grid + scan', t1 - t0), ('sectors', t2 - t1), ('voice', t3 - t2), ('total', t3 - t0)):
+        for name, dt in (('grid + scan', t1 - t0), ('sectors', t2 - t1), ('voice', t3 - t2),
+                         ('total', t3 - t0)):
             times[name].append(dt * 1e3)
-    print(f'{args.frames} frames, grid {spec.shape[1]}x{spec.shape[0]} cells at {spec.resolution_m} m, '
-          f'fisheye {model.width}x{model.height}')
+    print(
+        f'{args.frames} frames, grid {spec.shape[1]}x{spec.shape[0]} cells at {spec.resolution_m}'
+        f' m, fisheye {model.width}x{model.height}')
     for name, ms in times.items():
         p90 = sorted(ms)[int(0.9 * (len(ms) - 1))]
         print(f'  {name:12s} median {statistics.median(ms):6.2f} ms   p90 {p90:6.2f} ms')

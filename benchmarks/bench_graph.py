@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""Throughput and latency of the whole multi-process graph, and the cost of moving an image.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Throughput and latency of the whole multi-process graph, and the cost of moving an image.
 
     .venv/bin/python benchmarks/bench_graph.py [--bags DIR] [--captures N] [--rate-captures N]
                                                [--skip-lockstep] [--skip-rate] [--skip-transport] [--tap-all]
 
 1. transport: a 1280x960 bgr8 Image sent to another process and back (median ms one way),
    as serialized bytes (what replay does) and as rclpy message objects (what a node does).
-2. lockstep: every bundled bag through the graph in lockstep (captures/s; capture -> /guidance/sectors
-   latency median and p95; targets >= 10 captures/s and < 100 ms).
+2. lockstep: every bundled bag through the graph in lockstep (captures/s; capture ->
+   /guidance/sectors latency median and p95; targets >= 10 captures/s and < 100 ms).
 3. rate: a bag restamped to 15 Hz (a bundled bag's captures looped) replayed at its recorded timing
    with /clock and use_sim_time: captures dropped (target: none) and latency.
 The replay subscribes to the topics that time the nodes (small ones where a node publishes one with
@@ -19,6 +22,7 @@ its callbacks took over the graph's life (frames_in of its last /diagnostics): a
 lost frames in transport shows fewer than were sent.
 The machine may be shared with other work: the figures say what it did during this run.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -43,33 +47,48 @@ from guidance_nodes.launcher.bag_source import BagSource  # noqa: E402
 from guidance_nodes.launcher.progress import ReplayStats  # noqa: E402
 from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
 from guidance_nodes.ros_support.dds_isolation import isolate_dds  # noqa: E402
-from guidance_nodes.launcher.replay import ReplayHooks, ReplayJob, ReplayOptions, run_replay  # noqa: E402
+from guidance_nodes.launcher.replay import (
+    ReplayHooks,
+    ReplayJob,
+    ReplayOptions,
+    run_replay,
+)  # noqa: E402
 
 CLOCK_TICK_S = 1.0 / os.sysconf('SC_CLK_TCK')
-LAUNCHER = '(replay, taps)'   # this process: the bag player and the subscriptions that time the outputs
-# node -> (its output topic, the topics whose latest arrival is its input; None = the capture itself).
-# Small topics stand for big ones published with them (floor_plane publishes its obstacle points
-# last, free_space its scan after the grid): the timing taps should not load the graph they time.
+# this process: the bag player and the subscriptions that time the outputs
+LAUNCHER = '(replay, taps)'
+# node -> (its output topic, the topics whose latest arrival is its input; None = the capture
+# itself). Small topics stand for big ones published with them (floor_plane publishes its obstacle
+# points last, free_space its scan after the grid): the timing taps should not load the graph they
+# time.
 NODE_IO = {
     'floor_plane': (topics.OBSTACLE_POINTS, (None,)),
-    'floor_expansion': (topics.FLOOR_EXPANDED_MASK, (None, topics.OBSTACLE_POINTS, topics.FLOOR_PLANE)),
+    'floor_expansion': (topics.FLOOR_EXPANDED_MASK, (None, topics.OBSTACLE_POINTS,
+                                                     topics.FLOOR_PLANE)),
     'door_detection': (topics.DOOR_POSES, (None, topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE)),
-    'free_space': (topics.FREE_SPACE_SCAN, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE, topics.OBSTACLE_POINTS)),
+    'free_space': (topics.FREE_SPACE_SCAN, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE,
+                                            topics.OBSTACLE_POINTS)),
     'guidance': (topics.GUIDANCE_SECTORS, (topics.FREE_SPACE_SCAN,)),
-    'overlay': (topics.GUIDANCE_OVERLAY, (None, topics.FLOOR_EXPANDED_MASK, topics.GUIDANCE_SECTORS,
+    'overlay': (topics.GUIDANCE_OVERLAY, (None, topics.FLOOR_EXPANDED_MASK,
+                                          topics.GUIDANCE_SECTORS,
                                           topics.DOOR_POSES)),
 }
-TAPPED = tuple(sorted({t for out, ins in NODE_IO.values() for t in (out, *ins) if t} | {topics.DIAGNOSTICS}))
+TAPPED = tuple(sorted({t for out, ins in NODE_IO.values() for t in (out, *ins) if t}
+                      | {topics.DIAGNOSTICS}))
 
 
 # -- measuring ------------------------------------------------------------------------------------
 class TimingSink:
-    """Receive time of every stamped output (by topic and stamp) and each node's /diagnostics latency."""
+    """
+    Receive time of every stamped output (by topic and stamp) and each node's /diagnostics
+    latency.
+    """
 
     def __init__(self):
         self.received: dict[str, dict[int, float]] = defaultdict(dict)
         self.diag_latency_ms: dict[str, float] = {}
-        self.frames_in: dict[str, int] = {}     # node -> input frames its callbacks took (its /diagnostics)
+        # node -> input frames its callbacks took (its /diagnostics)
+        self.frames_in: dict[str, int] = {}
 
     def reset(self) -> None:
         """A new bag: its stamps may repeat another bag's."""
@@ -88,7 +107,8 @@ class TimingSink:
         for status in deserialize_message(data, DiagnosticArray).status:
             values = {kv.key: kv.value for kv in status.values}
             try:
-                self.diag_latency_ms[status.hardware_id or status.name] = float(values['latency_ms'])
+                self.diag_latency_ms[status.hardware_id
+                                     or status.name] = float(values['latency_ms'])
                 self.frames_in[status.hardware_id or status.name] = int(values['frames_in'])
             except (KeyError, ValueError):
                 pass
@@ -119,10 +139,12 @@ class CpuMeter:
         pids = {**supervisor.pids(), LAUNCHER: os.getpid()}
         for name, (pid, cpu0, t0) in self.start.items():
             cpu1 = cpu_seconds(pid) if pids.get(name) == pid else None
-            self.share[name] = math.nan if cpu1 is None else 100.0 * (cpu1 - cpu0) / max(now - t0, 1e-9)
+            self.share[name] = math.nan if cpu1 is None else 100.0 * (cpu1
+                                                                      - cpu0) / max(now - t0, 1e-9)
 
 
-def node_latencies(received: dict[str, dict[int, float]], stats: ReplayStats) -> dict[str, tuple[list, list]]:
+def node_latencies(received: dict[str, dict[int, float]],
+                   stats: ReplayStats) -> dict[str, tuple[list, list]]:
     """{node: (own latencies s, input published -> output latencies s)} over one bag's captures."""
     sent = stats.sent_s
     out = {}
@@ -131,7 +153,8 @@ def node_latencies(received: dict[str, dict[int, float]], stats: ReplayStats) ->
         for stamp, t_out in received.get(topic, {}).items():
             if stamp not in sent:
                 continue
-            arrivals = [sent[stamp] if i is None else received.get(i, {}).get(stamp) for i in inputs]
+            arrivals = [sent[stamp] if i is None else received.get(i,
+                                                                   {}).get(stamp) for i in inputs]
             arrivals = [a for a in arrivals if a is not None and a <= t_out]
             if arrivals:
                 own.append(t_out - max(arrivals))
@@ -145,27 +168,35 @@ def _median_ms(values: list[float]) -> float:
 
 
 def print_nodes(sink: TimingSink, latencies: dict[str, tuple[list, list]], cpu: CpuMeter) -> None:
-    print(f'  {"node":16s} {"own ms":>8s} {"from input ms":>14s} {"diagnostics ms":>15s} {"CPU % core":>11s} '
-          f'{"frames in":>10s}')
+    print(
+        f'  {"node":16s} {"own ms":>8s} {"from input ms":>14s} {"diagnostics ms":>15s}'
+        f' {"CPU % core":>11s} {"frames in":>10s}')
     for name in sorted(set(cpu.share) | set(latencies)):
         own, total = (_median_ms(v) for v in latencies.get(name, ([], [])))
         diag = next((v for k, v in sink.diag_latency_ms.items() if name in k), math.nan)
         taken = next((str(v) for k, v in sink.frames_in.items() if name in k), '-')
-        print(f'  {name:16s} {own:8.1f} {total:14.1f} {diag:15.1f} {cpu.share.get(name, math.nan):11.1f} {taken:>10s}')
-    print(f'  {"all processes":16s} {"":8s} {"":14s} {"":15s} {float(np.nansum(list(cpu.share.values()))):11.1f}')
+        print(
+            f'  {name:16s} {own:8.1f} {total:14.1f} {diag:15.1f}'
+            f' {cpu.share.get(name, math.nan):11.1f} {taken:>10s}')
+    print(
+        f'  {"all processes":16s} {"":8s} {"":14s} {"":15s}'
+        f' {float(np.nansum(list(cpu.share.values()))):11.1f}')
 
 
 def summarise(label: str, stats: list[ReplayStats]) -> None:
-    latencies = np.concatenate([np.asarray(s.latencies_s) for s in stats]) * 1e3 if stats else np.array([])
+    latencies = (
+        np.concatenate([np.asarray(s.latencies_s) for s in stats]) * 1e3 if stats else np.array([])
+    )
     answered = sum(s.answered for s in stats)
     wall = sum(s.wall_s for s in stats)
     captures = sum(s.captures_in for s in stats)
     dropped = sum(s.dropped for s in stats)
     med = float(np.median(latencies)) if latencies.size else math.nan
     p95 = float(np.percentile(latencies, 95)) if latencies.size else math.nan
-    print(f'{label}: {captures} captures, {answered} answered, {dropped} dropped, '
-          f'{answered / wall if wall else 0:.2f} captures/s; capture -> /guidance/sectors median {med:.0f} ms, '
-          f'p95 {p95:.0f} ms')
+    print(
+        f'{label}: {captures} captures, {answered} answered, {dropped} dropped,'
+        f' {answered / wall if wall else 0:.2f} captures/s; capture -> /guidance/sectors median'
+        f' {med:.0f} ms, p95 {p95:.0f} ms')
 
 
 def run_graph(label: str, jobs: list[ReplayJob], options: ReplayOptions) -> None:
@@ -181,24 +212,31 @@ def run_graph(label: str, jobs: list[ReplayJob], options: ReplayOptions) -> None
     def after(supervisor, stats) -> None:
         cpu.after(supervisor, stats)
         for topic in {t for t, _ in NODE_IO.values()}:
-            outputs[topic] += sum(1 for stamp in sink.received.get(topic, {}) if stamp in stats.sent_s)
+            outputs[topic] += sum(1 for stamp in sink.received.get(topic, {})
+                                  if stamp in stats.sent_s)
         for name, share in cpu.share.items():
             cpu_all[name].append(share)
         for name, (own, total) in node_latencies(sink.received, stats).items():
             latencies[name][0].extend(own)
             latencies[name][1].extend(total)
 
-    stats = run_replay(jobs, options, hooks=ReplayHooks(before_bag=before, after_bag=after, sink=sink))
+    stats = run_replay(jobs, options, hooks=ReplayHooks(before_bag=before, after_bag=after,
+                                                        sink=sink))
     cpu.share = {name: float(np.nanmean(v)) if not all(math.isnan(x) for x in v) else math.nan
                  for name, v in cpu_all.items()}
     summarise(label, stats)
-    print('  captures answered per output: ' + ', '.join(f'{t} {n}' for t, n in sorted(outputs.items())))
+    print('  captures answered per output: ' + ', '.join(f'{t} {n}' for t,
+                                                         n in sorted(outputs.items())))
     print_nodes(sink, latencies, cpu)
 
 
-# -- a 15 Hz bag ------------------------------------------------------------------------------------
+# -- a 15 Hz bag
+# ------------------------------------------------------------------------------------
 def restamped_bag(source_bag: Path, out: Path, *, rate_hz: float, captures: int) -> Path:
-    """The source's captures looped to `captures` captures at rate_hz (stamps rewritten in the CDR)."""
+    """
+    The source's captures looped to `captures` captures at rate_hz (stamps rewritten in the
+    CDR).
+    """
     from rosbags.rosbag2 import Writer
     from rosbags.typesys import Stores, get_typestore
     typestore = get_typestore(Stores.ROS2_JAZZY)
@@ -206,7 +244,8 @@ def restamped_bag(source_bag: Path, out: Path, *, rate_hz: float, captures: int)
     originals = [c for c in source.captures() if c.has_fisheye]
     writer = Writer(out, version=9)
     writer.open()
-    conns = {t: writer.add_connection(t, source.topics[t], typestore=typestore) for t in source.input_topics}
+    conns = {t: writer.add_connection(t, source.topics[t], typestore=typestore)
+             for t in source.input_topics}
     period_ns = int(round(1e9 / rate_hz))
     start_ns = originals[0].stamp_ns
     for k in range(captures):
@@ -221,7 +260,8 @@ def restamped_bag(source_bag: Path, out: Path, *, rate_hz: float, captures: int)
     return out
 
 
-# -- transport --------------------------------------------------------------------------------------
+# -- transport
+# --------------------------------------------------------------------------------------
 def echo_main() -> int:
     """Child process: send every /bench/ping back on /bench/pong (raw and object modes)."""
     import rclpy
@@ -259,18 +299,22 @@ def transport(rounds: int) -> None:
         got: list = []
         pubs = {m: node.create_publisher(Image, f'/bench/ping_{m}', qos) for m in ('raw', 'obj')}
         node.create_subscription(Image, '/bench/pong_raw', got.append, qos, raw=True)
-        node.create_subscription(Image, '/bench/pong_obj', lambda m: got.append(image_to_array(m)), qos)
+        node.create_subscription(Image, '/bench/pong_obj', lambda m: got.append(image_to_array(m)),
+                                 qos)
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not (all(p.get_subscription_count() for p in pubs.values())
+        while time.monotonic() < deadline and not (all(p.get_subscription_count()
+                                                       for p in pubs.values())
                                                     and node.count_publishers('/bench/pong_obj')):
             rclpy.spin_once(node, timeout_sec=0.05)
         time.sleep(0.5)
         bgr = np.random.default_rng(0).integers(0, 255, (960, 1280, 3), dtype=np.uint8)
         msg = array_to_image(bgr, 'bgr8', make_header(1, 'fisheye_optical_frame'))
         payloads = {'raw': serialize_message(msg), 'obj': msg}
-        print(f'transport of a 1280x960 bgr8 image ({bgr.nbytes / 1e6:.1f} MB) to another process and back, '
-              f'{rounds} rounds:')
-        for mode, label in (('raw', 'serialized bytes (replay)'), ('obj', 'rclpy message objects (nodes)')):
+        print(
+            f'transport of a 1280x960 bgr8 image ({bgr.nbytes / 1e6:.1f} MB) to another process'
+            f' and back, {rounds} rounds:')
+        for mode, label in (('raw', 'serialized bytes (replay)'),
+                            ('obj', 'rclpy message objects (nodes)')):
             rtts = []
             for _ in range(rounds):
                 got.clear()
@@ -282,8 +326,10 @@ def transport(rounds: int) -> None:
                 if got:
                     rtts.append(time.perf_counter() - t0)
             if rtts:
-                print(f'  {label:32s}: one way median {500 * np.median(rtts):.1f} ms '
-                      f'(round trip median {1e3 * np.median(rtts):.1f} ms, p95 {1e3 * np.percentile(rtts, 95):.1f} ms)')
+                print(
+                    f'  {label:32s}: one way median {500 * np.median(rtts):.1f} ms (round trip'
+                    f' median {1e3 * np.median(rtts):.1f} ms, p95'
+                    f' {1e3 * np.percentile(rtts, 95):.1f} ms)')
             else:
                 print(f'  {label:32s}: no answer')
     finally:
@@ -296,18 +342,22 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--echo', action='store_true', help=argparse.SUPPRESS)
     parser.add_argument('--bags', type=Path, default=paths.bags_dir())
-    parser.add_argument('--captures', type=int, default=None, help='per bag in lockstep (default: all)')
-    parser.add_argument('--rate-captures', type=int, default=60, help='captures of the 15 Hz bag (default 60)')
+    parser.add_argument('--captures', type=int, default=None,
+                        help='per bag in lockstep (default: all)')
+    parser.add_argument('--rate-captures', type=int, default=60,
+                        help='captures of the 15 Hz bag (default 60)')
     parser.add_argument('--rounds', type=int, default=40, help='transport rounds (default 40)')
     parser.add_argument('--skip-lockstep', action='store_true')
     parser.add_argument('--skip-rate', action='store_true')
     parser.add_argument('--skip-transport', action='store_true')
-    parser.add_argument('--tap-all', action='store_true',
-                        help='subscribe to every output, as replay --record does (default: the timing topics)')
+    parser.add_argument(
+        '--tap-all', action='store_true',
+        help='subscribe to every output, as replay --record does (default: the timing topics)')
     args = parser.parse_args()
     if args.echo:
         return echo_main()
-    isolate_dds()   # localhost and a domain id of our own: another graph on this machine must not answer
+    # localhost and a domain id of our own: another graph on this machine must not answer
+    isolate_dds()
     print(f'machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at start '
           '(shared with other work: figures are of this run)')
     if not args.skip_transport:
@@ -316,17 +366,22 @@ def main() -> int:
     if not bags:
         print(f'no bags in {args.bags}')
         return 1
-    common = dict(tap_outputs=args.tap_all, tap_topics=TAPPED, record_diagnostics=True, progress=False, overrides=('speech.enabled:=false',),
+    common = dict(tap_outputs=args.tap_all, tap_topics=TAPPED, record_diagnostics=True,
+                  progress=False, overrides=('speech.enabled:=false',),
                   say=lambda _text: None)
     with tempfile.TemporaryDirectory(prefix='bench_graph_') as tmp:
         if not args.skip_lockstep:
             run_graph(f'lockstep over {len(bags)} bags', [ReplayJob(b) for b in bags],
-                      ReplayOptions(lockstep=True, max_captures=args.captures, log_dir=Path(tmp) / 'logs_lockstep',
+                      ReplayOptions(lockstep=True, max_captures=args.captures,
+                                    log_dir=Path(tmp) / 'logs_lockstep',
                                     **common))
         if not args.skip_rate:
-            bag = restamped_bag(bags[0], Path(tmp) / 'at_15hz', rate_hz=15.0, captures=args.rate_captures)
-            run_graph(f'{bags[0].name} looped to {args.rate_captures} captures at 15 Hz, recorded timing',
-                      [ReplayJob(bag)], ReplayOptions(rate=1.0, log_dir=Path(tmp) / 'logs_rate', **common))
+            bag = restamped_bag(bags[0], Path(tmp) / 'at_15hz', rate_hz=15.0,
+                                captures=args.rate_captures)
+            run_graph(
+                f'{bags[0].name} looped to {args.rate_captures} captures at 15 Hz, recorded'
+                ' timing', [ReplayJob(bag)],
+                ReplayOptions(rate=1.0, log_dir=Path(tmp) / 'logs_rate', **common))
     print(f'load average {os.getloadavg()[0]:.1f} at the end')
     return 0
 

@@ -1,4 +1,7 @@
-"""The overlay node's work per capture over the bundled bags: ms per stage and in total (medians).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The overlay node's work per capture over the bundled bags: ms per stage and in total (medians).
 
 Usage: .venv/bin/python benchmarks/bench_overlay.py [--scale S ...] [--floor truth|pipeline]
                                                     [--floor-cache DIR] [--threads N] [--repeat N]
@@ -54,7 +57,8 @@ class OverlayNodeWork:
         from rclpy.serialization import deserialize_message, serialize_message
         from sensor_msgs.msg import Image, LaserScan
         from guidance_nodes.nodes.overlay_node import picture_bgr
-        from msg_adapters import (array_to_image, image_to_array, make_header, pose_array_to_matrices,
+        from msg_adapters import (array_to_image, image_to_array, make_header,
+                                  pose_array_to_matrices,
                                   scan_to_ranges)
         from guidance_nodes.plane_message import transform_to_floor_plane
         t = time.perf_counter()
@@ -71,11 +75,14 @@ class OverlayNodeWork:
         sectors = scan_to_ranges(sectors_msg) if sectors_msg else [20.0] * 5
         door_poses = list(pose_array_to_matrices(doors_msg))
         t = lap_ms(stages, 'inputs', t)
-        picture = render_overlay(bgr, self.model, self.rig.T_fisheye_depth, floor_mask=mask, plane=plane,
-                                 sector_distances_m=sectors, door_poses_fp=door_poses, command='Front 7',
+        picture = render_overlay(bgr, self.model, self.rig.T_fisheye_depth, floor_mask=mask,
+                                 plane=plane,
+                                 sector_distances_m=sectors, door_poses_fp=door_poses,
+                                 command='Front 7',
                                  options=self.options)
         t = lap_ms(stages, 'render', t)
-        serialize_message(array_to_image(picture, 'bgr8', make_header(capture.stamp_ns, self.rig.fisheye.frame_id)))
+        serialize_message(array_to_image(picture, 'bgr8', make_header(capture.stamp_ns,
+                                                                      self.rig.fisheye.frame_id)))
         lap_ms(stages, 'publish', t)
         return picture
 
@@ -84,8 +91,12 @@ def doors_message(capture: Capture) -> bytes:
     """The capture's true doors as the /doors/poses PoseArray CDR bytes."""
     from rclpy.serialization import serialize_message
     from msg_adapters import make_header, poses_to_pose_array
-    return serialize_message(poses_to_pose_array(list(capture.truth), make_header(capture.stamp_ns,
-                                                                                 topics.FOOTPRINT_FRAME)))
+
+    return serialize_message(
+        poses_to_pose_array(
+            list(capture.truth), make_header(capture.stamp_ns, topics.FOOTPRINT_FRAME)
+        )
+    )
 
 
 def bench_scale(bags: list[tuple[Path, Rig, list[Capture]]], scale: float, *, repeat: int,
@@ -111,28 +122,36 @@ def bench_scale(bags: list[tuple[Path, Rig, list[Capture]]], scale: float, *, re
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('bags', nargs='*', type=Path, help='bag folders (default: every bundled bag)')
-    parser.add_argument('--scale', type=float, nargs='+', default=[0.5, 1.0], help='output scales to time')
+    parser.add_argument('bags', nargs='*', type=Path,
+                        help='bag folders (default: every bundled bag)')
+    parser.add_argument('--scale', type=float, nargs='+', default=[0.5, 1.0],
+                        help='output scales to time')
     parser.add_argument('--floor', choices=('truth', 'pipeline'), default='truth')
     parser.add_argument('--floor-cache', type=Path, default=None)
     parser.add_argument('--threads', type=int, default=1, help='cv2.setNumThreads (nodes: 1)')
     parser.add_argument('--repeat', type=int, default=1, help='node runs per capture')
-    parser.add_argument('--picture', type=Path, default=None, help='write one picture per scale (PNG)')
+    parser.add_argument('--picture', type=Path, default=None,
+                        help='write one picture per scale (PNG)')
     args = parser.parse_args(argv)
-    bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
+    bag_dirs = args.bags or sorted(p for p in paths.bags_dir().iterdir()
+                                   if (p / 'metadata.yaml').is_file())
     cv2.setNumThreads(args.threads)
     from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
     kept = keep_freed_image_memory()   # as run_node does for every node
     bags = []
     for bag in bag_dirs:
         rig = bag_rig(bag)
-        bags.append((bag, rig, read_captures(bag, rig, floor=args.floor, floor_cache=args.floor_cache)))
+        bags.append((bag, rig, read_captures(bag, rig, floor=args.floor,
+                                             floor_cache=args.floor_cache)))
     frames = sum(len(c) for *_x, c in bags) * args.repeat
-    print(f'overlay node work per capture over {len(bags)} bags, {frames} captures; cv2 threads '
-          f'{cv2.getNumThreads()}; freed memory kept: {kept}; shared machine ({machine_load()} at start)')
+    print(
+        f'overlay node work per capture over {len(bags)} bags, {frames} captures; cv2 threads'
+        f' {cv2.getNumThreads()}; freed memory kept: {kept}; shared machine ({machine_load()} at'
+        ' start)')
     for scale in args.scale:
         cpu_ms, rows, size = bench_scale(bags, scale, repeat=args.repeat, picture=args.picture)
-        stages = ' '.join(f'{n} {statistics.median(r.get(n, 0.0) for r in rows):.2f}' for n in STAGES)
+        stages = ' '.join(f'{n} {statistics.median(r.get(n, 0.0) for r in rows):.2f}'
+                          for n in STAGES)
         total = statistics.median(sum(r.values()) for r in rows)
         print(f'scale {scale:g} ({size[0]}x{size[1]}): cpu ms {statistics.median(cpu_ms):.2f} '
               f'(wall total {total:.2f}); stages (median wall ms): {stages}')

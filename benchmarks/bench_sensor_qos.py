@@ -1,16 +1,20 @@
 #!/usr/bin/env python3
-"""Frames lost between processes by the sensor inputs' best-effort subscription, against a reliable one.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Frames lost between processes by the sensor inputs' best-effort subscription, against a reliable
+one.
 
     .venv/bin/python benchmarks/bench_sensor_qos.py [--frames N] [--rate HZ] [--depth-rate HZ]
 
-A child process subscribes as the graph's nodes do (ros_support.sensor_inputs.sensor_qos: best effort,
-keep last 10; and, for comparison, reliable keep last 10, what the inputs were before) to a 1280x960
-bgr8 fisheye stream and a 640x480 16UC1 depth stream, and counts what its callbacks take. This process
-publishes them at the camera rates, first reliable (the drivers here, the bag player), then best
-effort (a third-party driver's SensorDataQoS). Printed per pairing: frames taken of frames sent, how
-many of the lost ones were sent in the stream's first second (a best-effort writer that matched the
-reader before the reader matched it: discovery, not transport), and the median one-way latency. The
-machine may be shared with other work: the figures are of this run.
+A child process subscribes as the graph's nodes do (ros_support.sensor_inputs.sensor_qos: best
+effort, keep last 10; and, for comparison, reliable keep last 10, what the inputs were before) to a
+1280x960 bgr8 fisheye stream and a 640x480 16UC1 depth stream, and counts what its callbacks take.
+This process publishes them at the camera rates, first reliable (the drivers here, the bag player),
+then best effort (a third-party driver's SensorDataQoS). Printed per pairing: frames taken of
+frames sent, how many of the lost ones were sent in the stream's first second (a best-effort writer
+that matched the reader before the reader matched it: discovery, not transport), and the median
+one-way latency. The machine may be shared with other work: the figures are of this run.
 """
 from __future__ import annotations
 
@@ -38,12 +42,17 @@ SUBSCRIBERS = ('best_effort', 'reliable')
 def _qos(kind: str):
     from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
     from guidance_nodes.ros_support.sensor_inputs import sensor_qos
-    return {'best_effort': sensor_qos(10), 'reliable': QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
+    return {'best_effort': sensor_qos(10),
+            'reliable': QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
             'sensor_data': qos_profile_sensor_data}[kind]
 
 
 def child_main() -> int:
-    """Subscribe to every stream with both subscriber kinds; at stdin's EOF print what was taken (JSON)."""
+    """
+    Subscribe to every stream with both subscriber kinds.
+
+    At stdin's EOF print what was taken (JSON).
+    """
     import rclpy
     from sensor_msgs.msg import Image
     from msg_adapters import stamp_to_ns
@@ -54,7 +63,8 @@ def child_main() -> int:
         for kind in SUBSCRIBERS:
             key = f'{stream}/{kind}'
             taken[key] = []
-            node.create_subscription(Image, f'/bench_qos/{stream}', lambda m, k=key: taken[k].append(
+            node.create_subscription(Image, f'/bench_qos/{stream}', lambda m,
+                                     k=key: taken[k].append(
                 (stamp_to_ns(m.header.stamp), time.time())), _qos(kind))
     done = threading.Event()    # the parent closes our stdin when it has sent everything
     threading.Thread(target=lambda: (sys.stdin.read(), done.set()), daemon=True).start()
@@ -66,14 +76,22 @@ def child_main() -> int:
     return 0
 
 
-def publish(node, executor, publisher_kind: str, frames: int, rates: dict[str, float]) -> dict[str, dict[int, float]]:
-    """Publish `frames` fisheye frames (and depth frames at its rate); {stream: {stamp: wall time sent}}."""
+def publish(node, executor, publisher_kind: str, frames: int,
+            rates: dict[str, float]) -> dict[str, dict[int, float]]:
+    """
+    Publish `frames` fisheye frames (and depth frames at its rate).
+
+    {stream: {stamp: wall time sent}}.
+    """
     from sensor_msgs.msg import Image
     from msg_adapters import array_to_image, make_header
-    pubs = {s: node.create_publisher(Image, f'/bench_qos/{s}', _qos(publisher_kind)) for s in STREAMS}
-    readers = len(SUBSCRIBERS) if publisher_kind == 'reliable' else 1   # a reliable reader refuses best effort
+    pubs = {s: node.create_publisher(Image, f'/bench_qos/{s}', _qos(publisher_kind))
+            for s in STREAMS}
+    # a reliable reader refuses best effort
+    readers = len(SUBSCRIBERS) if publisher_kind == 'reliable' else 1
     deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and any(p.get_subscription_count() < readers for p in pubs.values()):
+    while time.monotonic() < deadline and any(p.get_subscription_count() < readers
+                                              for p in pubs.values()):
         executor.spin_once(timeout_sec=0.05)
     rng = np.random.default_rng(0)
     images = {s: rng.integers(0, 255, shape).astype(np.uint8 if enc == 'bgr8' else np.uint16)
@@ -88,7 +106,8 @@ def publish(node, executor, publisher_kind: str, frames: int, rates: dict[str, f
         for s, due in next_due.items():
             if now >= due:
                 stamp = base_ns + int((due - start) * 1e9)
-                pubs[s].publish(array_to_image(images[s], STREAMS[s][1], make_header(stamp, 'bench')))
+                pubs[s].publish(array_to_image(images[s], STREAMS[s][1],
+                                               make_header(stamp, 'bench')))
                 sent[s][stamp] = time.time()
                 next_due[s] = due + 1.0 / rates[s]
         executor.spin_once(timeout_sec=max(0.0, min(next_due.values()) - time.monotonic()))
@@ -103,9 +122,11 @@ def publish(node, executor, publisher_kind: str, frames: int, rates: dict[str, f
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--child', action='store_true', help=argparse.SUPPRESS)
-    parser.add_argument('--frames', type=int, default=300, help='fisheye frames per publisher kind (default 300)')
+    parser.add_argument('--frames', type=int, default=300,
+                        help='fisheye frames per publisher kind (default 300)')
     parser.add_argument('--rate', type=float, default=15.0, help='fisheye rate (Hz, default 15)')
-    parser.add_argument('--depth-rate', type=float, default=30.0, help='depth rate (Hz, default 30)')
+    parser.add_argument('--depth-rate', type=float, default=30.0,
+                        help='depth rate (Hz, default 30)')
     args = parser.parse_args()
     if args.child:
         return child_main()
@@ -116,14 +137,16 @@ def main() -> int:
     from rclpy.executors import SingleThreadedExecutor
     results = {}
     for publisher_kind in ('reliable', 'sensor_data'):
-        child = subprocess.Popen([sys.executable, __file__, '--child'], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+        child = subprocess.Popen([sys.executable, __file__, '--child'], stdin=subprocess.PIPE,
+                                 stdout=subprocess.PIPE,
                                  text=True, env=dict(os.environ))
         assert child.stdout.readline().strip() == 'ready'
         rclpy.init()
         node = rclpy.create_node('bench_sensor_qos_source')
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        sent = publish(node, executor, publisher_kind, args.frames, {'fisheye': args.rate, 'depth': args.depth_rate})
+        sent = publish(node, executor, publisher_kind, args.frames, {'fisheye': args.rate,
+                                                                     'depth': args.depth_rate})
         node.destroy_node()
         rclpy.try_shutdown()
         child.stdin.close()
@@ -136,11 +159,14 @@ def main() -> int:
             latency = [t - sent[stream][s] for s, t in got if s in sent[stream]]
             stamps = sorted(sent[stream])
             lost = sorted(set(stamps) - {s for s, _ in got})
-            early = sum(1 for s in lost if s - stamps[0] < 1e9)   # still matching when the stream began
-            results[(publisher_kind, stream, kind)] = (len(stamps) - len(lost), len(stamps), early,
-                                                       1e3 * float(np.median(latency)) if latency else float('nan'))
-    print(f'{"publisher":12s} {"stream":8s} {"subscription":13s} {"taken / sent":>13s} {"lost in 1st s":>14s} '
-          f'{"median ms":>10s}')
+            # still matching when the stream began
+            early = sum(1 for s in lost if s - stamps[0] < 1e9)
+            results[publisher_kind, stream, kind] = (
+                len(stamps) - len(lost), len(stamps), early,
+                1e3 * float(np.median(latency)) if latency else float('nan'),)
+    print(
+        f'{"publisher":12s} {"stream":8s} {"subscription":13s} {"taken / sent":>13s}'
+        f' {"lost in 1st s":>14s} {"median ms":>10s}')
     for (pub, stream, kind), (got, sent_n, early, med) in results.items():
         print(f'{pub:12s} {stream:8s} {kind:13s} {got:>6d} / {sent_n:<5d} {early:14d} {med:10.1f}')
     print(f'load average {os.getloadavg()[0]:.1f} at the end')

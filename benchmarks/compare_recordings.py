@@ -1,4 +1,8 @@
-"""Compare two recorded replays (output bags) of the same inputs, topic by topic and stamp by stamp.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Compare two recorded replays (output bags) of the same inputs, topic by topic and stamp by
+stamp.
 
     .venv/bin/python benchmarks/compare_recordings.py BEFORE_DIR AFTER_DIR
 
@@ -10,27 +14,35 @@ are not the same. Exit status 0 when every compared output is equal, 1 otherwise
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
-
-import numpy as np
+import sys
 
 from guidance_nodes import topics
-from guidance_nodes.bag_reading import by_stamp, read_topics
-from msg_adapters import image_to_array, pose_array_to_matrices
+from guidance_nodes.bag_reading import by_stamp
+from guidance_nodes.bag_reading import read_topics
+from msg_adapters import image_to_array
+from msg_adapters import pose_array_to_matrices
+import numpy as np
 
-COMPARED = (topics.FLOOR_EXPANDED_MASK, topics.GUIDANCE_SECTORS, topics.DOOR_POSES, topics.GUIDANCE_COMMAND)
+COMPARED = (topics.FLOOR_EXPANDED_MASK, topics.GUIDANCE_SECTORS, topics.DOOR_POSES,
+            topics.GUIDANCE_COMMAND)
 
 
 def compare_case(before: Path, after: Path) -> list[str]:
     """Differences between two recordings of one case, one line each (empty: the same)."""
     a, b = read_topics(before, COMPARED), read_topics(after, COMPARED)
     lines = []
-    masks_a, masks_b = by_stamp(a[topics.FLOOR_EXPANDED_MASK]), by_stamp(b[topics.FLOOR_EXPANDED_MASK])
+    masks_a, masks_b = by_stamp(a[topics.FLOOR_EXPANDED_MASK]), by_stamp(
+        b[topics.FLOOR_EXPANDED_MASK]
+    )
     if set(masks_a) != set(masks_b):
         lines.append(f'mask stamps differ: {len(masks_a)} vs {len(masks_b)}')
     for stamp in sorted(set(masks_a) & set(masks_b)):
-        diff = int(np.count_nonzero((image_to_array(masks_a[stamp]) > 127) != (image_to_array(masks_b[stamp]) > 127)))
+        diff = int(
+            np.count_nonzero(
+                (image_to_array(masks_a[stamp]) > 127) != (image_to_array(masks_b[stamp]) > 127)
+            )
+        )
         if diff:
             lines.append(f'mask {stamp}: {diff} pixels differ')
     sec_a, sec_b = by_stamp(a[topics.GUIDANCE_SECTORS]), by_stamp(b[topics.GUIDANCE_SECTORS])
@@ -46,7 +58,9 @@ def compare_case(before: Path, after: Path) -> list[str]:
         same = pa is not None and pb is not None and len(pa) == len(pb) and all(
             np.allclose(x, y, atol=1e-4) for x, y in zip(pa, pb))
         if not same:
-            lines.append(f'doors {stamp}: {0 if pa is None else len(pa)} vs {0 if pb is None else len(pb)} poses')
+            lines.append(
+                f'doors {stamp}: {0 if pa is None else len(pa)} vs {0 if pb is None else len(pb)}'
+                ' poses')
     cmd_a = [m.msg.data for m in a[topics.GUIDANCE_COMMAND]]
     cmd_b = [m.msg.data for m in b[topics.GUIDANCE_COMMAND]]
     if cmd_a != cmd_b:

@@ -1,11 +1,16 @@
-"""Mutation run of the door checks: does a door test fail when one check is removed?
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Mutation run of the door checks.
 
-Each mutant of the table (door_mutant_table.py) names a module of guidance_nodes/doors/, an exact snippet of it and the
-replacement that removes or disables ONE check of the door pipeline (a refusal made to pass, a
-threshold made vacuous). For each mutant the repository's tracked files are copied to a
-temporary folder (the worktree is never touched), the mutant is applied there and the door tests
-run from the copy; a mutant is killed when at least one test fails (or errors, or the run times
-out). The baseline (no mutant) runs first and must pass.
+Does a door test fail when one check is removed?
+
+Each mutant of the table (door_mutant_table.py) names a module of guidance_nodes/doors/, an exact
+snippet of it and the replacement that removes or disables ONE check of the door pipeline (a
+refusal made to pass, a threshold made vacuous). For each mutant the repository's tracked files are
+copied to a temporary folder (the worktree is never touched), the mutant is applied there and the
+door tests run from the copy; a mutant is killed when at least one test fails (or errors, or the
+run times out). The baseline (no mutant) runs first and must pass.
 
     PYTHONPATH=$PWD /work/main/.venv/bin/python benchmarks/door_mutants.py           # every mutant
     ... benchmarks/door_mutants.py --list                                            # the table
@@ -18,7 +23,9 @@ which mutants each test kills.
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
 import os
+from pathlib import Path
 import shutil
 import signal
 import subprocess
@@ -26,10 +33,9 @@ import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
-from pathlib import Path
 
-from door_mutant_table import MUTANTS, Mutant   # the table, beside this script
+from door_mutant_table import Mutant  # the table, beside this script
+from door_mutant_table import MUTANTS
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = 'guidance_nodes/doors'
@@ -65,7 +71,8 @@ def refused_mutants(root: Path, mutants: tuple[Mutant, ...]) -> list[str]:
 
 def copy_tracked(root: Path, dest: Path) -> None:
     """Copy the repository's tracked files (as they are in the worktree) to dest."""
-    listed = subprocess.run(['git', '-C', str(root), 'ls-files', '-z'], check=True, capture_output=True).stdout
+    listed = subprocess.run(['git', '-C', str(root), 'ls-files', '-z'], check=True,
+                            capture_output=True).stdout
     for name in filter(None, listed.decode().split('\0')):
         src = root / name
         if not src.is_file():          # deleted in the worktree, or a submodule
@@ -76,7 +83,11 @@ def copy_tracked(root: Path, dest: Path) -> None:
 
 
 def apply(mutant: Mutant, copy: Path) -> None:
-    """Write the mutant into the copy's module (a new file: the copy shares nothing with the worktree)."""
+    """
+    Write the mutant into the copy's module (a new file.
+
+    The copy shares nothing with the worktree).
+    """
     path = copy / PACKAGE / mutant.module
     text = path.read_text()
     if text.count(mutant.old) != 1:
@@ -100,11 +111,13 @@ def _failed_tests(report: Path) -> tuple[str, ...]:
 def run_tests(copy: Path, python: str, timeout_s: float) -> Outcome:
     """The door tests run from the copy, with the copy first on the path; every failing test."""
     report = copy / 'mutant_report.xml'
-    cmd = [python, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:randomly', '--no-header', '-rN',
+    cmd = [python, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:randomly',
+           '--no-header', '-rN',
            f'--junitxml={report}', *TEST_PATHS]
     env = dict(os.environ, PYTHONPATH=str(copy), PYTHONDONTWRITEBYTECODE='1')
     t0 = time.monotonic()
-    proc = subprocess.Popen(cmd, cwd=copy, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+    proc = subprocess.Popen(cmd, cwd=copy, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT,
                             start_new_session=True)
     try:
         output, _ = proc.communicate(timeout=timeout_s)
@@ -117,7 +130,9 @@ def run_tests(copy: Path, python: str, timeout_s: float) -> Outcome:
     if proc.returncode == 0:
         return Outcome('passed', (), seconds)
     if not failed:                              # collection or usage error: show why
-        failed = (f'(pytest exit {proc.returncode}: {output.decode(errors="replace").strip()[-300:]})',)
+        failed = (
+            f'(pytest exit {proc.returncode}: {output.decode(errors="replace").strip()[-300:]})',
+        )
     return Outcome('killed', failed, seconds)
 
 
@@ -154,13 +169,16 @@ def print_table(results: list[tuple[Mutant, Outcome]]) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--list', action='store_true', help='list the mutants and exit')
-    parser.add_argument('--only', action='append', default=[], metavar='ID', help='run this mutant (repeatable)')
+    parser.add_argument('--only', action='append', default=[], metavar='ID',
+                        help='run this mutant (repeatable)')
     parser.add_argument('--timeout', type=float, default=TIMEOUT_S, help='seconds per test run')
-    parser.add_argument('--python', default=sys.executable, help='the interpreter that runs pytest')
+    parser.add_argument('--python', default=sys.executable,
+                        help='the interpreter that runs pytest')
     args = parser.parse_args(argv)
     refused = refused_mutants(ROOT, MUTANTS)
     if refused:
-        print('refused mutants (the table no longer fits the code):\n  ' + '\n  '.join(refused), file=sys.stderr)
+        print('refused mutants (the table no longer fits the code):\n  ' + '\n  '.join(refused),
+              file=sys.stderr)
         return 2
     if args.list:
         for m in MUTANTS:
@@ -174,7 +192,8 @@ def main(argv: list[str] | None = None) -> int:
     baseline = run_one(ROOT, None, args.python, args.timeout)
     print(f'baseline: {baseline.status} in {baseline.seconds:.0f} s', flush=True)
     if baseline.status != 'passed':
-        print('the door tests fail without a mutant: ' + ', '.join(baseline.failed), file=sys.stderr)
+        print('the door tests fail without a mutant: ' + ', '.join(baseline.failed),
+              file=sys.stderr)
         return 1
     results = []
     for k, m in enumerate(chosen, 1):

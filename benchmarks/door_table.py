@@ -1,4 +1,7 @@
-"""Table III per case (the demo report's, for a closing note) from a recorded replay of the bags.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Table III per case (the demo report's, for a closing note) from a recorded replay of the bags.
 
 Usage: .venv/bin/python benchmarks/door_table.py REC_DIR [--bags DIR] [CASE ...]
 
@@ -26,11 +29,14 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('recordings', type=Path)
     parser.add_argument('cases', nargs='*')
-    parser.add_argument('--bags', type=Path, default=None, help='the input bags (default: the bundled bags/)')
+    parser.add_argument('--bags', type=Path, default=None,
+                        help='the input bags (default: the bundled bags/)')
     args = parser.parse_args(argv)
     bags = sorted(p.parent for p in (args.bags or paths.bags_dir()).glob('*/metadata.yaml')
-                  if (args.recordings / p.parent.name).is_dir() and (not args.cases or p.parent.name in args.cases))
-    pooled = {'found': 0, 'in view': 0, 'false': 0, 'doors': 0, 'published doors': 0, 'announcements': 0}
+                  if (args.recordings / p.parent.name).is_dir()
+                  and (not args.cases or p.parent.name in args.cases))
+    pooled = {'found': 0, 'in view': 0, 'false': 0, 'doors': 0, 'published doors': 0,
+              'announcements': 0}
     kinds = {k: [0, 0, 0] for k in HYPOTHESIS_KINDS}
     for bag in bags:
         ev = evaluate_case(bag, args.recordings / bag.name)
@@ -39,7 +45,9 @@ def main(argv: list[str] | None = None) -> int:
         table = recorded_door_table(bag, args.recordings / bag.name)
         print('\n'.join(table_iii_lines(ev, table)))
         said = [c for c in ev.commands if c.startswith('Door')]
-        print(f'Door commands: {len(said)} {said}{" (repeated)" if len(set(said)) < len(said) else ""}\n')
+        print(
+            f'Door commands: {len(said)}'
+            f' {said}{" (repeated)" if len(set(said)) < len(said) else ""}\n')
         pooled['found'] += ev.doors.verified
         pooled['in view'] += ev.doors.in_view
         pooled['false'] += ev.false_doors
@@ -48,7 +56,8 @@ def main(argv: list[str] | None = None) -> int:
         pooled['announcements'] += len(said)
         for k in HYPOTHESIS_KINDS:
             s = table.kinds[k]
-            kinds[k] = [kinds[k][0] + s.in_view, kinds[k][1] + s.in_hypotheses, kinds[k][2] + s.verified]
+            kinds[k] = [kinds[k][0] + s.in_view, kinds[k][1] + s.in_hypotheses, kinds[k][2]
+                        + s.verified]
     print(f'pooled: {pooled}; per kind (in view, in hypotheses, verified): {kinds}')
     return 0
 

@@ -1,8 +1,12 @@
-"""How far doors move in user_footprint between captures, and how well a pose held or predicted
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+How far doors move in user_footprint between captures, and how well a pose held or predicted
 over missed captures stays within the door measure (0.3 m, 20 deg): the figures behind the door
 tracker's coast_max_s and its smoothing (guidance_nodes/doors/tracker.py, pose_filter.py).
 
-Usage: .venv/bin/python benchmarks/eval_door_motion.py [--rates 3 7.5 15] [--noise-m 0.05] [--noise-deg 2]
+Usage: .venv/bin/python benchmarks/eval_door_motion.py [--rates 3 7.5 15] [--noise-m 0.05]
+[--noise-deg 2]
 
 There is no odometry: a door's pose in user_footprint changes as the wearer walks and sways. The
 simulated door cases (guidance_nodes/sim/cases.py: their scene, walk and gait, rebuilt from the
@@ -30,7 +34,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from guidance_nodes.doors import pose_filter  # noqa: E402
 from guidance_nodes.doors.pose_filter import FilterOptions  # noqa: E402
 from guidance_nodes.geometry.floor_frame import invert_transform, transform_points  # noqa: E402
-from guidance_nodes.scoring.doors import MAX_CENTRE_DISTANCE_M, MAX_YAW_DIFFERENCE_DEG  # noqa: E402
+from guidance_nodes.scoring.doors import (
+    MAX_CENTRE_DISTANCE_M,
+    MAX_YAW_DIFFERENCE_DEG,
+)  # noqa: E402
 from guidance_nodes.sim.cases import CASES  # noqa: E402
 from guidance_nodes.sim.generate import build_world, case_stamps  # noqa: E402
 from guidance_nodes.sim.truth import MAX_DOOR_DISTANCE_M, footprint_in_world  # noqa: E402
@@ -39,8 +46,12 @@ HALF_FOV_RAD = math.radians(91.0)
 
 
 def door_tracks(case, rate_hz: float) -> list[np.ndarray]:
-    """Per door of the case: (T, 3) x, y, yaw in user_footprint at rate_hz over the case's walk,
-    NaN where the door is out of reach (beyond 8 m or behind the fisheye's field of view)."""
+    """
+    Per door of the case.
+
+    (T, 3) x, y, yaw in user_footprint at rate_hz over the case's walk, NaN where the door is out
+    of reach (beyond 8 m or behind the fisheye's field of view).
+    """
     world = build_world(case)
     stamps, _ = case_stamps(case)
     count = int((stamps[-1] - stamps[0]) * 1e-9 * rate_hz) + 1
@@ -51,15 +62,19 @@ def door_tracks(case, rate_hz: float) -> list[np.ndarray]:
         T = invert_transform(T_world_footprint)
         for i, door in enumerate(world.scene.doors):
             c = transform_points(T, np.array([[door.centre_xy[0], door.centre_xy[1], 0.0]]))[0]
-            n = T[:3, :3] @ np.array([math.cos(door.normal_yaw_rad), math.sin(door.normal_yaw_rad), 0.0])
+            n = T[:3, :3] @ np.array([math.cos(door.normal_yaw_rad), math.sin(door.normal_yaw_rad),
+                                      0.0])
             n = -n if n[:2] @ c[:2] < 0 else n          # x through the door, away from the wearer
-            if math.hypot(c[0], c[1]) <= MAX_DOOR_DISTANCE_M and abs(math.atan2(c[1], c[0])) <= HALF_FOV_RAD:
+            if (
+                math.hypot(c[0], c[1]) <= MAX_DOOR_DISTANCE_M
+                and abs(math.atan2(c[1], c[0])) <= HALF_FOV_RAD):
                 poses[i, k] = (c[0], c[1], math.atan2(n[1], n[0]))
     return [p for p in poses]
 
 
 def _errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
-    return math.hypot(a[0] - b[0], a[1] - b[1]), abs(math.degrees(pose_filter.wrap_angle(a[2] - b[2])))
+    return math.hypot(a[0] - b[0], a[1]
+                      - b[1]), abs(math.degrees(pose_filter.wrap_angle(a[2] - b[2])))
 
 
 def prediction_errors(track: np.ndarray, out: dict[str, list]) -> None:
@@ -78,7 +93,8 @@ def prediction_errors(track: np.ndarray, out: dict[str, list]) -> None:
             out.setdefault(f'cv {m}', []).append(_errors(track[k], track[last] + m * d))
 
 
-def filter_errors(track: np.ndarray, rate_hz: float, rng: np.random.Generator, noise: tuple[float, float],
+def filter_errors(track: np.ndarray, rate_hz: float, rng: np.random.Generator,
+                  noise: tuple[float, float],
                   options: FilterOptions, out: dict[str, list]) -> None:
     """The pose filter on noisy measurements of one door: published and predicted errors."""
     state = None
@@ -102,7 +118,8 @@ def filter_errors(track: np.ndarray, rate_hz: float, rng: np.random.Generator, n
             continue
         state = pose_filter.update(pose_filter.predict(state, stamp, options), x, y, yaw, options)
         if k >= 3:
-            out.setdefault('filter, published', []).append(_errors(truth, np.array([*state.xy, state.yaw_rad])))
+            out.setdefault('filter, published',
+                           []).append(_errors(truth, np.array([*state.xy, state.yaw_rad])))
 
 
 def summary(name: str, values: list[tuple[float, float]]) -> str:
@@ -121,14 +138,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--noise-deg', type=float, default=2.0)
     args = parser.parse_args(argv)
     cases = [c for c in CASES.values() if build_world(c).scene.doors]
-    print(f'{len(cases)} simulated cases with doors; per rate: median p95 max of the centre (m) and the yaw (deg)')
+    print(
+        f'{len(cases)} simulated cases with doors; per rate: median p95 max of the centre (m) and'
+        ' the yaw (deg)')
     for rate in args.rates:
         out: dict[str, list] = {}
         rng = np.random.default_rng(12)
         for case in cases:
             for track in door_tracks(case, rate):
                 prediction_errors(track, out)
-                filter_errors(track, rate, rng, (args.noise_m, args.noise_deg), FilterOptions(), out)
+                filter_errors(track, rate, rng, (args.noise_m, args.noise_deg), FilterOptions(),
+                              out)
         print(f'{rate:g} Hz ({1 / rate:.3f} s between captures)')
         for name, values in out.items():
             print(summary(name, values))

@@ -1,7 +1,13 @@
-"""The door tracker on simulated detections at several capture rates: what it publishes, how often a
-door gets a second id (a second announcement), how long confirmation takes, and false doors.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The door tracker on simulated detections at several capture rates.
 
-Usage: .venv/bin/python benchmarks/eval_door_tracker.py [--rates 3 7.5 15] [--detect 0.7] [--flash 0.05]
+What it publishes, how often a door gets a second id (a second announcement), how long confirmation
+takes, and false doors.
+
+Usage: .venv/bin/python benchmarks/eval_door_tracker.py [--rates 3 7.5 15] [--detect 0.7] [--flash
+0.05]
                                                         [--noise-m 0.05] [--noise-deg 2] [--runs 5] [KEY=VALUE ...]
 
 The true door poses come from the simulated door cases' walks (eval_door_motion.door_tracks, in
@@ -14,6 +20,7 @@ and after the tracker, false doors published, ids per true door that was publish
 each extra id is a second announcement), true doors sharing one id (a swap), and the confirmation
 delay from the first capture in view to the first published (median / max, captures and seconds).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -40,13 +47,19 @@ FLASH_RANGE_M = 6.0
 
 
 def _door(x: float, y: float, yaw: float, width_m: float = 0.9) -> Door:
-    return Door(centre_xyz=(x, y, 0.0), yaw_rad=yaw, width_m=width_m, height_m=2.05, thickness_m=0.12, score=1.0)
+    return Door(centre_xyz=(x, y, 0.0), yaw_rad=yaw, width_m=width_m, height_m=2.05,
+                thickness_m=0.12, score=1.0)
 
 
-def simulated_captures(tracks: list[np.ndarray], rng: np.random.Generator, *, detect: float, flash: float,
+def simulated_captures(tracks: list[np.ndarray], rng: np.random.Generator, *, detect: float,
+                       flash: float,
                        noise: tuple[float, float]) -> list[tuple[list[np.ndarray], list[Door]]]:
-    """Per capture: the true doors in view (x, y, yaw, key: which door) and the verified doors the
-    detector gives; tracks are (T, 4) per door, NaN where out of view."""
+    """
+    Per capture.
+
+    The true doors in view (x, y, yaw, key: which door) and the verified doors the detector gives;
+    tracks are (T, 4) per door, NaN where out of view.
+    """
     out = []
     for k in range(len(tracks[0]) if tracks else 0):
         truth = [t[k] for t in tracks if not np.isnan(t[k]).any()]
@@ -55,7 +68,8 @@ def simulated_captures(tracks: list[np.ndarray], rng: np.random.Generator, *, de
                  for p in truth if rng.random() < detect]
         if rng.random() < flash:
             r, bearing = rng.uniform(1.0, FLASH_RANGE_M), rng.uniform(-1.5, 1.5)
-            doors.append(_door(r * math.cos(bearing), r * math.sin(bearing), rng.uniform(-math.pi, math.pi)))
+            doors.append(_door(r * math.cos(bearing), r * math.sin(bearing),
+                               rng.uniform(-math.pi, math.pi)))
         out.append((truth, doors))
     return out
 
@@ -75,8 +89,10 @@ def run_case(captures, rate_hz: float, options: TrackerOptions, totals: dict) ->
         for key in keys:
             first_in_view.setdefault(key, k)
         totals['in view'] += len(truth)
-        totals['found before'] += sum(any(is_match(d.pose_matrix(), t) for d in doors) for t in truths)
-        totals['found after'] += sum(any(is_match(p.door.pose_matrix(), t) for p in published) for t in truths)
+        totals['found before'] += sum(any(is_match(d.pose_matrix(), t) for d in doors)
+                                      for t in truths)
+        totals['found after'] += sum(any(is_match(p.door.pose_matrix(), t) for p in published)
+                                     for t in truths)
         for p in published:
             hits = [key for key, t in zip(keys, truths) if is_match(p.door.pose_matrix(), t)]
             totals['false after'] += not hits
@@ -84,7 +100,8 @@ def run_case(captures, rate_hz: float, options: TrackerOptions, totals: dict) ->
                 first_published.setdefault(key, k)
                 ids_of[key].add(p.track_id)
                 doors_of[p.track_id].add(key)
-        totals['false before'] += sum(not any(is_match(d.pose_matrix(), t) for t in truths) for d in doors)
+        totals['false before'] += sum(not any(is_match(d.pose_matrix(), t) for t in truths)
+                                      for d in doors)
     for key, k in first_published.items():
         totals['delays'].append(k - first_in_view[key])
     totals['doors'] += len(first_in_view)
@@ -110,14 +127,17 @@ def main(argv: list[str] | None = None) -> int:
         values[key] = value.lower() == 'true' if kinds[key] is bool else kinds[key](value)
     options = with_values(TrackerOptions(), values)
     cases = [c for c in CASES.values() if build_world(c).scene.doors]
-    print(f'{len(cases)} simulated cases x {args.runs} runs; verified with p {args.detect}, flash p {args.flash}, '
-          f'noise {args.noise_m} m / {args.noise_deg} deg; options {values or "defaults"}')
+    print(
+        f'{len(cases)} simulated cases x {args.runs} runs; verified with p {args.detect}, flash p'
+        f' {args.flash}, noise {args.noise_m} m / {args.noise_deg} deg; options'
+        f' {values or "defaults"}')
     for rate in args.rates:
         totals: dict = defaultdict(int, delays=[])
         for run in range(args.runs):
             rng = np.random.default_rng([run, int(rate * 10)])
             for case_index, case in enumerate(cases):
-                tracks = [np.column_stack([t, np.where(np.isnan(t[:, 0]), np.nan, 1000 * case_index + i)])
+                tracks = [np.column_stack([t, np.where(np.isnan(t[:, 0]), np.nan, 1000 * case_index
+                                                       + i)])
                           for i, t in enumerate(door_tracks(case, rate))]
                 captures = simulated_captures(tracks, rng, detect=args.detect, flash=args.flash,
                                               noise=(args.noise_m, args.noise_deg))
@@ -129,11 +149,13 @@ def main(argv: list[str] | None = None) -> int:
 def _print(rate: float, t: dict) -> None:
     delays = t['delays'] or [math.nan]
     share = {k: 100 * t[k] / t['in view'] for k in ('found before', 'found after')}
-    print(f'{rate:g} Hz: found before {t["found before"]}/{t["in view"]} ({share["found before"]:.1f} %), '
-          f'after {t["found after"]} ({share["found after"]:.1f} %); false before {t["false before"]}, '
-          f'after {t["false after"]}; doors published {t["doors published"]}/{t["doors"]}, extra ids {t["extra ids"]}, '
-          f'swaps {t["swaps"]}; delay median {statistics.median(delays):.0f} max {max(delays):.0f} captures '
-          f'({statistics.median(delays) / rate:.2f} / {max(delays) / rate:.2f} s)')
+    print(
+        f'{rate:g} Hz: found before {t["found before"]}/{t["in view"]}'
+        f' ({share["found before"]:.1f} %), after {t["found after"]} ({share["found after"]:.1f}'
+        f' %); false before {t["false before"]}, after {t["false after"]}; doors published'
+        f' {t["doors published"]}/{t["doors"]}, extra ids {t["extra ids"]}, swaps {t["swaps"]};'
+        f' delay median {statistics.median(delays):.0f} max {max(delays):.0f} captures'
+        f' ({statistics.median(delays) / rate:.2f} / {max(delays) / rate:.2f} s)')
 
 
 if __name__ == '__main__':

@@ -1,13 +1,18 @@
 #!/usr/bin/env python3
-"""Fit great circles on a real fisheye picture, print how far its edge pixels lie from them, draw them.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Fit great circles on a real fisheye picture, print how far its edge pixels lie from them, draw
+them.
 
 usage: eval_fisheye_lines.py IMAGE --ocam CALIB_RESULTS.txt [--fov 185] --out PICTURE.png
 
-Uses guidance-calibrate's fisheye line extraction with the OCamCalib model (camera_models.OcamModel).
-Prints the number of lines, their lengths (arc, degrees) and the image distance (pixels) of every edge
-pixel from its fitted circle drawn back through the model (median, 95th percentile, largest) and the
-extraction time. The picture shows each circle as a coloured arc between its two ends, with the whole
-image beside a 3x crop of its centre. PICTURE.png must not exist.
+Uses guidance-calibrate's fisheye line extraction with the OCamCalib model
+(camera_models.OcamModel). Prints the number of lines, their lengths (arc, degrees) and the image
+distance (pixels) of every edge pixel from its fitted circle drawn back through the model (median,
+95th percentile, largest) and the extraction time. The picture shows each circle as a coloured arc
+between its two ends, with the whole image beside a 3x crop of its centre. PICTURE.png must not
+exist.
 """
 from __future__ import annotations
 
@@ -21,13 +26,20 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from guidance_nodes.calibration.fisheye_lines import circle_polyline, distance_px, fisheye_lines   # noqa: E402
+from guidance_nodes.calibration.fisheye_lines import (
+    circle_polyline,
+    distance_px,
+    fisheye_lines,
+)  # noqa: E402
 from guidance_nodes.geometry.camera_models import fisheye_model, read_ocam_calib   # noqa: E402
 from guidance_nodes.rig import FisheyeIntrinsics   # noqa: E402
 
 
 def draw(bgr: np.ndarray, circles, model) -> np.ndarray:
-    """The picture with every circle drawn (anti-aliased, 1/4-pixel precision), and a 3x crop of the centre."""
+    """
+    The picture with every circle drawn (anti-aliased, 1/4-pixel precision), and a 3x crop of
+    the centre.
+    """
     out = bgr.copy()
     rng = np.random.default_rng(1)
     for circle in circles:
@@ -35,7 +47,8 @@ def draw(bgr: np.ndarray, circles, model) -> np.ndarray:
         uv = circle_polyline(circle.normal, start, end, model)
         uv = uv[np.isfinite(uv).all(axis=1)]
         colour = tuple(int(c) for c in rng.integers(40, 256, 3))
-        cv2.polylines(out, [np.round(uv * 4).astype(np.int32)], False, colour, 2, cv2.LINE_AA, shift=2)
+        cv2.polylines(out, [np.round(uv * 4).astype(np.int32)], False, colour, 2, cv2.LINE_AA,
+                      shift=2)
     h, w = out.shape[:2]
     crop = out[h // 2 - h // 8:h // 2 + h // 8, w // 2 - w // 8:w // 2 + w // 8]
     crop = cv2.resize(crop, (h, h), interpolation=cv2.INTER_NEAREST)
@@ -53,7 +66,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f'{args.out} exists already; not writing over it', file=sys.stderr)
         return 1
     calib = read_ocam_calib(args.ocam)
-    model = fisheye_model(FisheyeIntrinsics('fisheye_optical_frame', calib.width, calib.height, args.fov, 'ocam',
+    model = fisheye_model(FisheyeIntrinsics('fisheye_optical_frame', calib.width, calib.height,
+                                            args.fov, 'ocam',
                                             ocam_file=args.ocam.resolve()))
     bgr = cv2.imread(str(args.image))
     if bgr is None:
@@ -65,10 +79,13 @@ def main(argv: list[str] | None = None) -> int:
     elapsed = time.perf_counter() - start
     d = np.concatenate([distance_px(c, model) for c in circles]) if circles else np.array([np.nan])
     arcs = np.array([c.arc_deg for c in circles]) if circles else np.array([np.nan])
-    print(f'{args.image.name}: {len(circles)} lines in {elapsed:.2f} s, arcs {np.nanmedian(arcs):.1f} deg median '
-          f'({np.nanmax(arcs):.1f} longest), {sum(len(c.rays) for c in circles)} edge pixels')
-    print(f'edge pixels from their fitted circle: median {np.nanmedian(d):.2f} px, 95th percentile '
-          f'{np.nanpercentile(d, 95):.2f} px, largest {np.nanmax(d):.2f} px')
+    print(
+        f'{args.image.name}: {len(circles)} lines in {elapsed:.2f} s, arcs'
+        f' {np.nanmedian(arcs):.1f} deg median ({np.nanmax(arcs):.1f} longest),'
+        f' {sum(len(c.rays) for c in circles)} edge pixels')
+    print(
+        f'edge pixels from their fitted circle: median {np.nanmedian(d):.2f} px, 95th percentile '
+        f'{np.nanpercentile(d, 95):.2f} px, largest {np.nanmax(d):.2f} px')
     args.out.parent.mkdir(parents=True, exist_ok=True)
     cv2.imwrite(str(args.out), draw(bgr, circles, model))
     print(f'wrote {args.out}')

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
-"""Where the sector errors come from: the same captures scored with truer and truer inputs.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where the sector errors come from: the same captures scored with truer and truer inputs.
 
-usage: .venv/bin/python benchmarks/eval_sectors.py [BAG ...]   (default: every bundled bag with sector truth)
+usage: .venv/bin/python benchmarks/eval_sectors.py [BAG ...]   (default: every bundled bag with
+sector truth)
 
 Per case, the share of sectors whose distance bin equals /ground_truth/sectors when the grid is
 built (free_space.compute_free_space, then sectors.sector_free_distances, as the graph does) from
@@ -46,10 +50,13 @@ VARIANTS = ('truth', 'plane', 'pipeline')
 
 
 def read_case(bag: Path) -> dict[str, dict[int, object]]:
-    """Topic -> stamp -> decoded message content (depth metres, BGR, masks, planes, sector ranges)."""
+    """
+    Topic -> stamp -> decoded message content (depth metres, BGR, masks, planes, sector ranges).
+    """
     rig = load_rig(bag / 'rig.yaml')
     out: dict[str, dict[int, object]] = defaultdict(dict)
-    wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK,
+    wanted = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED,
+              topics.TRUTH_FLOOR_MASK,
               topics.TRUTH_SECTORS, TRUTH_PLANE}
     for message in messages(bag, wanted):
         msg, stamp = message.msg, message.stamp_ns
@@ -71,7 +78,8 @@ def evaluate(bag: Path) -> tuple[dict[str, list[np.ndarray]], list[np.ndarray]]:
     rig = load_rig(bag / 'rig.yaml')
     model, spec = fisheye_model(rig.fisheye), GridSpec()
     data = read_case(bag)
-    estimator = FloorEstimator.from_options(depth_model(rig.depth), FloorOptions(), mount=rig.mount)
+    estimator = FloorEstimator.from_options(depth_model(rig.depth), FloorOptions(),
+                                            mount=rig.mount)
     expander = FloorExpander(rig)
     stage1 = StampCache(seconds_to_ns(PAIR_TOLERANCE_S), capacity=64)
     matches: dict[str, list[np.ndarray]] = defaultdict(list)
@@ -95,7 +103,8 @@ def evaluate(bag: Path) -> tuple[dict[str, list[np.ndarray]], list[np.ndarray]]:
                                result.obstacle_points)}
         for name, (mask, plane, obstacles) in inputs.items():
             grid = compute_free_space(mask, plane, rig.T_fisheye_depth, model, obstacles, spec)
-            bins = distance_bins(sector_free_distances(grid.cells, spec.resolution_m, spec.origin_xy))
+            bins = distance_bins(sector_free_distances(grid.cells, spec.resolution_m,
+                                                       spec.origin_xy))
             matches[name].append(bins == true_bins)
             if name == 'pipeline':
                 differences.append(bins - true_bins)
@@ -107,7 +116,8 @@ def main() -> int:
     parser.add_argument('bags', nargs='*', type=Path)
     args = parser.parse_args()
     bags = args.bags or sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))
-    print(f'{"case":26s} frames ' + ' '.join(f'{v:>8s}' for v in VARIANTS) + '   pipeline misses by sector')
+    print(f'{"case":26s} frames ' + ' '.join(f'{v:>8s}' for v in VARIANTS)
+          + '   pipeline misses by sector')
     totals: dict[str, list[np.ndarray]] = defaultdict(list)
     all_diffs = []
     for bag in bags:
@@ -121,7 +131,8 @@ def main() -> int:
                           for i, n in enumerate(SECTOR_NAMES))
         print(f'{bag.name:26s} {len(diffs):6d} '
               + ' '.join(f'{np.mean(matches[v]):8.3f}' for v in VARIANTS) + f'   {misses}')
-    print(f'{"all":26s} {len(all_diffs):6d} ' + ' '.join(f'{np.mean(totals[v]):8.3f}' for v in VARIANTS))
+    print(f'{"all":26s} {len(all_diffs):6d} ' + ' '.join(f'{np.mean(totals[v]):8.3f}'
+                                                         for v in VARIANTS))
     off = Counter(int(d) for row in all_diffs for d in row if d)
     print('pipeline bins off by (predicted - true, in bins): '
           + ', '.join(f'{k:+d}: {off[k]}' for k in sorted(off)))

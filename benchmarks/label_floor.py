@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Draw hand-made floor polygons on their real image, to check them by eye while labelling.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Draw hand-made floor polygons on their real image, to check them by eye while labelling.
 
 usage: label_floor.py LABELS.yaml --out PICTURE.png [--crop U0 V0 U1 V1] [--scale S] [--enhance]
 
@@ -47,7 +50,8 @@ def picture(bgr: np.ndarray, labels, *, crop=None, scale: float = 1.0) -> np.nda
         cv2.polylines(out, [pts], True, colour, 1)
         for k, (x, y) in enumerate(pts):
             cv2.circle(out, (int(x), int(y)), 3, colour, -1)
-            cv2.putText(out, f'{polygon.name[:1]}{k}', (int(x) + 4, int(y) - 4), cv2.FONT_HERSHEY_PLAIN, 0.9, colour, 1)
+            cv2.putText(out, f'{polygon.name[:1]}{k}', (int(x) + 4, int(y) - 4),
+                        cv2.FONT_HERSHEY_PLAIN, 0.9, colour, 1)
     for u in range((u0 // GRID_PX + 1) * GRID_PX, u1, GRID_PX):
         x = int((u - u0) * scale)
         cv2.line(out, (x, 0), (x, 6), (255, 255, 0), 1)

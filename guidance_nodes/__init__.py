@@ -1,1 +1,7 @@
-"""Wearable guidance graph: algorithms (plain numpy modules here) and their ROS 2 nodes (``nodes/``)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Wearable guidance graph.
+
+Algorithms (plain numpy modules here) and their ROS 2 nodes (``nodes/``).
+"""

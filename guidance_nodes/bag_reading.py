@@ -1,9 +1,15 @@
-"""Read rosbag2 folders: the one place that opens a bag (rosbags' AnyReader, sqlite3 or mcap, compressed or not).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Read rosbag2 folders.
+
+The one place that opens a bag (rosbags' AnyReader, sqlite3 or mcap, compressed or not).
 
     info = bag_info(path)                          # topics, types, counts, times, custom_data
     for m in messages(path, (topics.DEPTH_IMAGE,)):    # BagMessage, in the bag's (log time) order
         m.topic, m.msgtype, m.stamp_ns, m.log_ns, m.data, m.msg
-    by_topic = read_topics(path, wanted)           # {topic: [BagMessage, ...]} for every wanted topic
+    by_topic = read_topics(path,
+                           wanted)           # {topic: [BagMessage, ...]} for every wanted topic
 
 Every message comes with its header stamp (`stamp_ns`; the log time for a type without a
 std_msgs/Header first) and its CDR bytes (`data`); `msg` is the deserialised message (rosbags
@@ -19,24 +25,26 @@ without metadata.yaml (its recorder was killed) needs `guidance-launch reindex B
 """
 from __future__ import annotations
 
-import contextlib
-import functools
-import struct
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass, field
+import contextlib
+from dataclasses import dataclass
+from dataclasses import field
+import functools
 from pathlib import Path
+import struct
 from typing import Any
 
-import yaml
-
 from guidance_nodes.errors import GuidanceError
+import yaml
 
 HEADER_TYPE = 'std_msgs/msg/Header'
 OnDamage = Callable[[str], None]
 
 
 class BagError(GuidanceError):
-    """The bag cannot be read: missing, not a rosbag2 folder, corrupt, or without what is needed."""
+    """
+    The bag cannot be read: missing, not a rosbag2 folder, corrupt, or without what is needed.
+    """
 
 
 @dataclass(frozen=True)
@@ -46,7 +54,8 @@ class BagMessage:
     stamp_ns: int                 # header stamp (log time when the type has no header)
     data: bytes                   # CDR, as it travels over DDS
     log_ns: int = 0               # the bag's receive time
-    msg: Any = field(default=None, compare=False)   # deserialised (rosbags type), None when not asked for
+    # deserialised (rosbags type), None when not asked for
+    msg: Any = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -56,7 +65,8 @@ class BagInfo:
     counts: dict[str, int]        # topic -> messages
     start_ns: int                 # log time of the first message
     end_ns: int                   # just after the log time of the last one
-    custom_data: dict[str, str]   # metadata.yaml's custom_data (the simulator names its case there)
+    # metadata.yaml's custom_data (the simulator names its case there)
+    custom_data: dict[str, str]
 
     def count(self, topic: str) -> int:
         return self.counts.get(topic, 0)
@@ -72,7 +82,9 @@ def header_stamp_ns(data: bytes) -> int:
 
 
 def with_header_stamp(data: bytes, stamp_ns: int) -> bytes:
-    """A serialized message that starts with std_msgs/Header, restamped (CDR, either endianness)."""
+    """
+    A serialized message that starts with std_msgs/Header, restamped (CDR, either endianness).
+    """
     out = bytearray(data)
     sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
     struct.pack_into('<iI' if out[1] == 1 else '>iI', out, 4, sec, nanosec)
@@ -84,20 +96,24 @@ def _check_folder(path: Path) -> None:
         raise BagError(f'{path}: no such bag')
     if path.is_dir() and not (path / 'metadata.yaml').is_file():
         storage = sorted(p.name for p in path.glob('*') if p.suffix in ('.db3', '.mcap'))
-        hint = (f'; it holds {", ".join(storage)}: a recording cut off before it was finished? '
-                f'`guidance-launch reindex {path}` rebuilds metadata.yaml from it') if storage else ''
+        hint = (
+            f'; it holds {", ".join(storage)}: a recording cut off before it was finished? '
+            f'`guidance-launch reindex {path}` rebuilds metadata.yaml from it' if storage else '')
         raise BagError(f'{path}: not a rosbag2 folder (no metadata.yaml){hint}')
 
 
 def _mcap_file(path: Path) -> Path | None:
     """The bag's one mcap file, for reading it without rosbags' index (None: not an mcap bag)."""
-    found = sorted(path.glob('*.mcap')) if path.is_dir() else ([path] if path.suffix == '.mcap' else [])
+    found = sorted(path.glob('*.mcap')) if path.is_dir() else ([path] if path.suffix == '.mcap'
+                                                               else [])
     return found[0] if len(found) == 1 else None
 
 
 def _open_reader(path: Path) -> Any:
-    """An opened rosbags AnyReader of the bag (close it); BagError instead of rosbags' own errors."""
-    from rosbags.highlevel import AnyReader   # only reading bags needs rosbags
+    """
+    An opened rosbags AnyReader of the bag (close it); BagError instead of rosbags' own errors.
+    """
+    from rosbags.highlevel import AnyReader  # only reading bags needs rosbags
     _check_folder(path)
     reader = AnyReader([path])
     try:
@@ -118,8 +134,11 @@ def open_bag(path: Path | str):
 
 
 def bag_info(path: Path | str, *, on_damage: OnDamage | None = None) -> BagInfo:
-    """What the bag holds, from its index (no message is read); a damaged mcap bag (with on_damage):
-    what its readable part holds (scanned)."""
+    """
+    What the bag holds, from its index (no message is read).
+
+    A damaged mcap bag (with on_damage): what its readable part holds (scanned).
+    """
     path = Path(path)
     try:
         reader = _open_reader(path)
@@ -140,7 +159,10 @@ def bag_info(path: Path | str, *, on_damage: OnDamage | None = None) -> BagInfo:
 
 
 def _salvage_info(path: Path, err: BagError, on_damage: OnDamage | None) -> BagInfo | None:
-    """BagInfo of a damaged mcap bag's readable part (None when it is not one, or nothing is readable)."""
+    """
+    BagInfo of a damaged mcap bag's readable part (None when it is not one, or nothing is
+    readable).
+    """
     from guidance_nodes.bag_salvage import scan_mcap
     mcap = _mcap_file(path) if on_damage is not None and path.exists() else None
     if mcap is None:
@@ -153,8 +175,9 @@ def _salvage_info(path: Path, err: BagError, on_damage: OnDamage | None) -> BagI
     counts: dict[str, int] = {}
     for topic_id, n in salvage.counts.items():
         counts[salvage.topics[topic_id].name] = counts.get(salvage.topics[topic_id].name, 0) + n
-    on_damage(f'{err}; reading its mcap file record by record: {salvage.message_count} messages readable'
-              + (f', then {salvage.damage}' if salvage.damage else ''))
+    on_damage(
+        f'{err}; reading its mcap file record by record: {salvage.message_count} messages readable'
+        + (f', then {salvage.damage}' if salvage.damage else ''))
     return BagInfo(path, types, counts, salvage.start_ns, salvage.end_ns + 1, _custom_data(path))
 
 
@@ -169,8 +192,11 @@ def _custom_data(path: Path) -> dict[str, str]:
 
 def messages(path: Path | str, topics: Iterable[str] | None = None, *,
              deserialise: bool = True, on_damage: OnDamage | None = None) -> Iterator[BagMessage]:
-    """The messages of the given topics (every topic when None), in the bag's order; with on_damage,
-    those of a damaged bag's readable part (see the module's text)."""
+    """
+    The messages of the given topics (every topic when None), in the bag's order.
+
+    With on_damage, those of a damaged bag's readable part (see the module's text).
+    """
     path = Path(path)
     wanted = None if topics is None else set(topics)
     try:
@@ -185,14 +211,16 @@ def messages(path: Path | str, topics: Iterable[str] | None = None, *,
         connections = [c for c in reader.connections if wanted is None or c.topic in wanted]
         if not connections:   # rosbags reads every topic when given no connection
             return
-        stamped = {c.msgtype: _starts_with_header(reader.typestore, c.msgtype) for c in connections}
+        stamped = {c.msgtype: _starts_with_header(reader.typestore, c.msgtype)
+                   for c in connections}
         read = 0
         try:
             for conn, log_ns, raw in reader.messages(connections=connections):
                 data = raw if isinstance(raw, bytes) else bytes(raw)
                 stamp_ns = _stamp(path, conn.topic, data, log_ns, stamped[conn.msgtype])
                 message = BagMessage(conn.topic, conn.msgtype, stamp_ns, data, log_ns,
-                                     reader.deserialize(data, conn.msgtype) if deserialise else None)
+                                     reader.deserialize(data,
+                                                        conn.msgtype) if deserialise else None)
                 read += 1
                 yield message
         except BagError:
@@ -206,16 +234,20 @@ def messages(path: Path | str, topics: Iterable[str] | None = None, *,
         reader.close()
 
 
-def _salvaged_messages(path: Path, mcap: Path, wanted: set[str] | None, deserialise: bool, on_damage: OnDamage,
+def _salvaged_messages(path: Path, mcap: Path, wanted: set[str] | None, deserialise: bool,
+                       on_damage: OnDamage,
                        err: BagError) -> Iterator[BagMessage]:
     """The readable messages of an mcap file rosbags cannot open, in file order."""
-    from guidance_nodes.bag_salvage import Salvage, read_mcap
+    from guidance_nodes.bag_salvage import read_mcap
+    from guidance_nodes.bag_salvage import Salvage
     salvage = Salvage('mcap', mcap)
     for topic, log_ns, data in read_mcap(mcap, salvage):
         if wanted is not None and topic.name not in wanted:
             continue
         try:
-            stamp_ns = header_stamp_ns(data) if _jazzy_starts_with_header(topic.msgtype) else log_ns
+            stamp_ns = (
+                header_stamp_ns(data) if _jazzy_starts_with_header(topic.msgtype) else log_ns
+            )
             msg = deserialise_cdr(data, topic.msgtype) if deserialise else None
         except Exception as bad:   # noqa: BLE001 - a garbled record: the readable part ends here
             salvage.damage = f'a {topic.name} message cannot be read ({type(bad).__name__}: {bad})'
@@ -239,7 +271,8 @@ def _starts_with_header(typestore: Any, msgtype: str) -> bool:
     return bool(fields) and fields[0][1][1] == HEADER_TYPE
 
 
-def read_topics(path: Path | str, topics: Iterable[str], *, deserialise: bool = True) -> dict[str, list[BagMessage]]:
+def read_topics(path: Path | str, topics: Iterable[str], *,
+                deserialise: bool = True) -> dict[str, list[BagMessage]]:
     """{topic: [BagMessage, ...]} in bag order, with an (empty) list for every wanted topic."""
     wanted = tuple(topics)
     out: dict[str, list[BagMessage]] = {t: [] for t in wanted}
@@ -263,7 +296,8 @@ def _jazzy_starts_with_header(msgtype: str) -> bool:
 
 @functools.lru_cache(maxsize=1)
 def _jazzy_typestore() -> Any:
-    from rosbags.typesys import Stores, get_typestore
+    from rosbags.typesys import get_typestore
+    from rosbags.typesys import Stores
     return get_typestore(Stores.ROS2_JAZZY)
 
 
@@ -272,5 +306,6 @@ def deserialise_cdr(data: bytes, msgtype: str) -> Any:
     return _jazzy_typestore().deserialize_cdr(data, msgtype)
 
 
-__all__ = ['BagError', 'BagInfo', 'BagMessage', 'bag_info', 'by_stamp', 'deserialise_cdr', 'header_stamp_ns',
+__all__ = ['BagError', 'BagInfo', 'BagMessage', 'bag_info', 'by_stamp', 'deserialise_cdr',
+           'header_stamp_ns',
            'messages', 'open_bag', 'read_topics', 'with_header_stamp']

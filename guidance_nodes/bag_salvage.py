@@ -1,4 +1,7 @@
-"""What a damaged or cut-off rosbag2 folder still holds, read without rosbags' index (no rclpy).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+What a damaged or cut-off rosbag2 folder still holds, read without rosbags' index (no rclpy).
 
 - An mcap file that ends early (a copy cut short, a recorder killed before it wrote the summary
   and footer) cannot be opened by rosbags; `read_mcap` reads its records from the start, chunk
@@ -11,11 +14,12 @@
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
+from dataclasses import dataclass
+from dataclasses import field
+from pathlib import Path
 import sqlite3
 import struct
-from collections.abc import Iterator
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import BinaryIO
 
 MCAP_MAGIC = b'\x89MCAP0\r\n'
@@ -44,7 +48,8 @@ class Salvage:
     start_ns: int | None = None
     end_ns: int | None = None
     damage: str = ''                               # '' when the file was read to its end
-    recovered: bool = False                        # sqlite3: the writer was killed within a transaction
+    # sqlite3: the writer was killed within a transaction
+    recovered: bool = False
 
     def count(self, topic_id: int, log_ns: int) -> None:
         self.counts[topic_id] = self.counts.get(topic_id, 0) + 1
@@ -71,7 +76,8 @@ def _channel(view: memoryview, schemas: dict[int, str]) -> tuple[int, Topic]:
     while at < end:
         key, at = _string(view, at)
         metadata[key], at = _string(view, at)
-    return channel_id, Topic(topic, schemas.get(schema_id, ''), metadata.get('offered_qos_profiles', ''))
+    return channel_id, Topic(topic, schemas.get(schema_id, ''),
+                             metadata.get('offered_qos_profiles', ''))
 
 
 def _decompress(data: bytes, compression: str, size: int) -> bytes:
@@ -101,7 +107,11 @@ class _McapScan:
         self.schemas: dict[int, str] = {}
 
     def messages(self, bio: BinaryIO) -> Iterator[tuple[int, int, bytes]]:
-        """(channel id, log time, data) of every readable message; salvage.damage says why it stopped."""
+        """
+        (channel id, log time, data) of every readable message.
+
+        salvage.damage says why it stopped.
+        """
         if bio.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
             self.salvage.damage = 'not an mcap file (no magic at its start)'
             return
@@ -109,7 +119,9 @@ class _McapScan:
             offset = bio.tell()
             head = bio.read(_RECORD_HEADER.size)
             if not head:
-                self.salvage.damage = f'the file ends at byte {offset} without its summary and footer'
+                self.salvage.damage = (
+                    f'the file ends at byte {offset} without its summary and footer'
+                )
                 return
             if len(head) < _RECORD_HEADER.size:
                 self.salvage.damage = f'the file ends inside a record header at byte {offset}'
@@ -149,7 +161,10 @@ class _McapScan:
 
 
 def read_mcap(path: Path, salvage: Salvage | None = None) -> Iterator[tuple[Topic, int, bytes]]:
-    """(topic, log time ns, CDR data) of every message up to the damage (salvage.damage says where)."""
+    """
+    (topic, log time ns, CDR data) of every message up to the damage (salvage.damage says
+    where).
+    """
     salvage = salvage if salvage is not None else Salvage('mcap', path)
     scan = _McapScan(path, salvage)
     with open(path, 'rb') as bio:
@@ -169,24 +184,34 @@ def scan_mcap(path: Path) -> Salvage:
 
 # -- sqlite3 ----------------------------------------------------------------------------------
 def scan_sqlite(path: Path, *, recover: bool) -> Salvage:
-    """Topics and counts of a rosbag2 sqlite3 database. With recover, a hot journal (a writer killed
-    within a transaction) is rolled back first, as sqlite does for any client that opens the file;
-    without it the database is opened read-only and a hot journal is an error."""
+    """
+    Topics and counts of a rosbag2 sqlite3 database.
+
+    With recover, a hot journal (a writer killed within a transaction) is rolled back first, as
+    sqlite does for any client that opens the file; without it the database is opened read-only and
+    a hot journal is an error.
+    """
     journal = path.with_name(path.name + '-journal')
-    salvage = Salvage('sqlite3', path, recovered=recover and journal.is_file() and journal.stat().st_size > 0)
+    salvage = Salvage('sqlite3', path, recovered=recover and journal.is_file()
+                      and journal.stat().st_size > 0)
     uri = f'file:{path}' + ('' if recover else '?mode=ro')
     try:
         conn = sqlite3.connect(uri, uri=True)
         try:
             columns = {row[1] for row in conn.execute('PRAGMA table_info(topics)')}
             hashed = 'type_description_hash' in columns
-            query = 'SELECT id, name, type, offered_qos_profiles' + (', type_description_hash' if hashed else '')
+            query = 'SELECT id, name, type, offered_qos_profiles' + (', type_description_hash'
+                                                                     if hashed else '')
             for row in conn.execute(query + ' FROM topics'):
-                salvage.topics[row[0]] = Topic(row[1], row[2], row[3] or '', row[4] if hashed else '')
+                salvage.topics[row[0]] = Topic(row[1], row[2], row[3] or '', row[4] if hashed
+                                               else '')
             for topic_id, n, first, last in conn.execute(
-                    'SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages GROUP BY topic_id'):
+                'SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages GROUP BY'
+                ' topic_id'):
                 salvage.counts[topic_id] = n
-                salvage.start_ns = first if salvage.start_ns is None else min(salvage.start_ns, first)
+                salvage.start_ns = (
+                    first if salvage.start_ns is None else min(salvage.start_ns, first)
+                )
                 salvage.end_ns = last if salvage.end_ns is None else max(salvage.end_ns, last)
         finally:
             conn.close()
@@ -197,7 +222,10 @@ def scan_sqlite(path: Path, *, recover: bool) -> Salvage:
 
 # -- metadata.yaml ----------------------------------------------------------------------------
 def metadata(salvage: Salvage, *, custom_data: dict[str, str] | None = None) -> dict:
-    """The rosbag2 metadata.yaml (version 9) of what the salvage found, as a dict for yaml.safe_dump."""
+    """
+    The rosbag2 metadata.yaml (version 9) of what the salvage found, as a dict for
+    yaml.safe_dump.
+    """
     start = salvage.start_ns or 0
     duration = 0 if salvage.end_ns is None else salvage.end_ns - start
     count = salvage.message_count
@@ -210,7 +238,8 @@ def metadata(salvage: Salvage, *, custom_data: dict[str, str] | None = None) -> 
         'message_count': count,
         'topics_with_message_count': [
             {'topic_metadata': {'name': t.name, 'type': t.msgtype, 'serialization_format': 'cdr',
-                                'offered_qos_profiles': t.qos, 'type_description_hash': t.type_hash},
+                                'offered_qos_profiles': t.qos,
+                                'type_description_hash': t.type_hash},
              'message_count': salvage.counts.get(topic_id, 0)}
             for topic_id, t in sorted(salvage.topics.items())],
         'compression_format': '',

@@ -1,4 +1,9 @@
-"""Does a camera_info message fit the rig file? (no rclpy)
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Does a camera_info message fit the rig file?
+
+(no rclpy)
 
 The rig file is the one source of calibration: the nodes compute with it, never with camera_info.
 A camera_info that disagrees (another size, a negative or NaN focal length, NaN distortion, other
@@ -9,10 +14,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
+from msg_adapters import camera_info_from_rig
+from msg_adapters import make_header
 import numpy as np
-
-from guidance_nodes.failure import Failure, Reason
-from msg_adapters import camera_info_from_rig, make_header
 
 K_RTOL = 1e-3        # focal lengths and centre: 0.1 % (a rig file rounded to 0.1 px passes) ...
 K_ATOL_PX = 0.5      # ... or half a pixel
@@ -20,7 +26,7 @@ D_ATOL = 1e-4        # distortion coefficients
 
 
 class CameraInfoCheck:
-    """Compares camera_info messages with one camera of the rig (rig.depth or rig.fisheye)."""
+    """Compare camera_info messages with one camera of the rig (rig.depth or rig.fisheye)."""
 
     def __init__(self, intrinsics: Any) -> None:
         expected = camera_info_from_rig(intrinsics, make_header(0, ''))
@@ -48,7 +54,9 @@ class CameraInfoCheck:
         if self.k[0] > 0 and not (k[0] > 0 and k[4] > 0):
             return f'focal lengths fx {k[0]:g}, fy {k[4]:g} (must be positive)'
         if str(msg.distortion_model) != self.distortion_model:
-            return f'distortion model {msg.distortion_model!r}, the rig says {self.distortion_model!r}'
+            return (
+                f'distortion model {msg.distortion_model!r}, the rig says'
+                f' {self.distortion_model!r}')
         if not np.allclose(k, self.k, rtol=K_RTOL, atol=K_ATOL_PX):
             return (f'fx fy cx cy {k[0]:g} {k[4]:g} {k[2]:g} {k[5]:g}, the rig says '
                     f'{self.k[0]:g} {self.k[4]:g} {self.k[2]:g} {self.k[5]:g}')

@@ -1,4 +1,9 @@
-"""Confirmed doors -> 'Door <sector> <bin>' (e.g. 'Door Front-right 3'), each door once (pure, no rclpy).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Confirmed doors -> 'Door <sector> <bin>' (e.g.
+
+'Door Front-right 3'), each door once (pure, no rclpy).
 
 The door_detection node publishes only confirmed doors, each marker with its track's id, which
 stays the same while the door is tracked and is never reused. A door is announced once, the
@@ -10,16 +15,21 @@ blocked within 1 m is said before any door.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from typing import Sequence
 
+from guidance_nodes.sectors import BIN_WORDS
+from guidance_nodes.sectors import distance_bin
+from guidance_nodes.sectors import SECTOR_BOUNDS_DEG
+from guidance_nodes.sectors import SECTOR_NAMES
+from guidance_nodes.voice_command import hysteresis_bin
+from guidance_nodes.voice_command import VoiceCommander
+from guidance_nodes.voice_command import VoiceOptions
 import numpy as np
 
-from guidance_nodes.sectors import BIN_WORDS, SECTOR_BOUNDS_DEG, SECTOR_NAMES, distance_bin
-from guidance_nodes.voice_command import VoiceCommander, VoiceOptions, hysteresis_bin
-
-FORGET_S = 10.0      # an id not seen for this long is forgotten (a restarted door node counts afresh)
+# an id not seen for this long is forgotten (a restarted door node counts afresh)
+FORGET_S = 10.0
 ANNOUNCEMENT_PREFIX = 'Door '
 
 
@@ -46,7 +56,9 @@ class DoorSighting:
 
 
 def sector_of(bearing_deg: float) -> int | None:
-    """Index into SECTOR_NAMES of the sector holding the bearing (edges to the first), None behind."""
+    """
+    Index into SECTOR_NAMES of the sector holding the bearing (edges to the first), None behind.
+    """
     for i, (low, high) in enumerate(SECTOR_BOUNDS_DEG):
         if low <= bearing_deg <= high:
             return i
@@ -68,18 +80,22 @@ class DoorAnnouncer:
 
     def update(self, doors: Sequence[DoorSighting], stamp_ns: int) -> list[str]:
         """The announcements due for these doors (nearest first); each id is announced once."""
-        if self._last_stamp_ns is not None and stamp_ns < self._last_stamp_ns - int(FORGET_S * 1e9):
+        if self._last_stamp_ns is not None and stamp_ns < self._last_stamp_ns - int(
+            FORGET_S * 1e9
+        ):
             self._reset()                        # time went far back: a new replay
         self._last_stamp_ns = stamp_ns
         limit_bin = distance_bin(self.options.door_distance_m)
         due = []
         for door in sorted(doors, key=lambda d: d.distance_m):
             self._seen_ns[door.track_id] = stamp_ns
-            b = hysteresis_bin(door.distance_m, self._bins.get(door.track_id), self.options.bin_hysteresis_m)
+            b = hysteresis_bin(door.distance_m, self._bins.get(door.track_id),
+                               self.options.bin_hysteresis_m)
             self._bins[door.track_id] = b
             sector = sector_of(door.bearing_deg)
-            if door.track_id in self._announced or sector is None or door.distance_m > self.options.door_distance_m \
-                    or b > limit_bin:
+            if (
+                door.track_id in self._announced or sector is None
+                or door.distance_m > self.options.door_distance_m or b > limit_bin):
                 continue
             self._announced.add(door.track_id)
             due.append(f'{ANNOUNCEMENT_PREFIX}{SECTOR_NAMES[sector]} {BIN_WORDS[b]}')
@@ -96,8 +112,12 @@ class DoorAnnouncer:
 
 def spoken_commands(commander: VoiceCommander, announcer: DoorAnnouncer, distances_m: np.ndarray,
                     doors: Sequence[DoorSighting], stamp_ns: int) -> list[str]:
-    """What to publish for one capture, in order: the sector command when due, then the doors; a
-    way blocked within 1 m is said first even when its command is not due again yet."""
+    """
+    What to publish for one capture, in order.
+
+    The sector command when due, then the doors; a way blocked within 1 m is said first even when
+    its command is not due again yet.
+    """
     command = commander.update(distances_m, stamp_ns)
     announcements = announcer.update(doors, stamp_ns)
     if announcements and command is None and commander.blocked:

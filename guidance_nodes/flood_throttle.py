@@ -1,4 +1,7 @@
-"""Thin a stream that comes far faster than a camera can, by stamps alone (no rclpy).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Thin a stream that comes far faster than a camera can, by stamps alone (no rclpy).
 
 A flood (a driver gone wrong, a hostile publisher at 5x the camera rate) would keep floor_plane
 busy with frames floor_expansion cannot follow: every depth frame is processed late, and a fisheye
@@ -30,15 +33,16 @@ class FloodThrottle:
         self._last_slot: int | None = None
 
     def flooding(self) -> bool:
-        """Did the stream come faster than max_rate_hz over the last window?"""
+        """Did the stream come faster than max_rate_hz over the last window?."""
         return self.slot_ns > 0 and len(self._seen) > self.max_frames
 
     def admit(self, stamp_ns: int) -> bool:
-        """Keep this frame? (False: skipped, counted.)"""
+        """Keep this frame? (False: skipped, counted.)."""
         if self.slot_ns == 0:
             return True
         self._seen.append(stamp_ns)
-        while self._seen and (self._seen[0] <= stamp_ns - self.window_ns or self._seen[0] > stamp_ns):
+        while self._seen and (self._seen[0] <= stamp_ns - self.window_ns
+                              or self._seen[0] > stamp_ns):
             self._seen.popleft()       # out of the window (or from before time went back)
         slot = stamp_ns // self.slot_ns
         if self.flooding() and slot == self._last_slot:

@@ -1,4 +1,7 @@
-"""Stage 1: the floor plane from a depth image, its inlier mask, floor and obstacle points.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Stage 1: the floor plane from a depth image, its inlier mask, floor and obstacle points.
 
 The floor is chosen by what a floor is, not by size alone: its normal lies near the up
 direction expected from the mount (a prior: camera pitch and roll), the camera is above it at
@@ -10,18 +13,22 @@ plane over frames and rejects implausible jumps. The options are in floor_plane_
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
+from dataclasses import replace
 import functools
 import math
 import time
-from dataclasses import dataclass, field, replace
 
-import numpy as np
-
-from guidance_nodes.floor_plane_options import FloorOptions, MountPrior, PlaneOptions, TrackerOptions
+from guidance_nodes.floor_plane_options import FloorOptions
+from guidance_nodes.floor_plane_options import MountPrior
+from guidance_nodes.floor_plane_options import PlaneOptions
+from guidance_nodes.floor_plane_options import TrackerOptions
 from guidance_nodes.geometry.camera_models import PinholeModel
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.plane_area import points_floor_area_m2
 from guidance_nodes.rig import Mount
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -52,7 +59,8 @@ def _normalised_rays(model: PinholeModel, stride_px: int) -> tuple[np.ndarray, n
     """x/z and y/z (H', W') float32 of the strided pixel grid."""
     u = (np.arange(0, model.width, stride_px, dtype=np.float32) - model.cx) / model.fx
     v = (np.arange(0, model.height, stride_px, dtype=np.float32) - model.cy) / model.fy
-    return np.broadcast_to(u[None, :], (len(v), len(u))), np.broadcast_to(v[:, None], (len(v), len(u)))
+    return np.broadcast_to(u[None, :], (len(v),
+                                        len(u))), np.broadcast_to(v[:, None], (len(v), len(u)))
 
 
 def _valid_range(z: np.ndarray, options: PlaneOptions) -> np.ndarray:
@@ -71,7 +79,9 @@ def strided_points(depth_m: np.ndarray, model: PinholeModel, stride_px: int,
 
 
 def valid_points(grid: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    """(N, 3) points of a (H', W', 3) grid where valid (np.compress: ~10x faster than grid[valid])."""
+    """
+    (N, 3) points of a (H', W', 3) grid where valid (np.compress: ~10x faster than grid[valid]).
+    """
     return np.compress(valid.ravel(), grid.reshape(-1, 3), axis=0)
 
 
@@ -82,8 +92,10 @@ def _hypotheses(grid: np.ndarray, valid: np.ndarray, options: PlaneOptions,
     k = options.hypotheses
     first = rng.integers(0, len(rows), k)
     radius = max(2, options.sample_radius_px // options.stride_px)
-    r = np.clip(rows[first, None] + rng.integers(-radius, radius + 1, (k, 2)), 0, valid.shape[0] - 1)
-    c = np.clip(cols[first, None] + rng.integers(-radius, radius + 1, (k, 2)), 0, valid.shape[1] - 1)
+    r = np.clip(rows[first, None] + rng.integers(-radius, radius + 1, (k, 2)), 0, valid.shape[0]
+                - 1)
+    c = np.clip(cols[first, None] + rng.integers(-radius, radius + 1, (k, 2)), 0, valid.shape[1]
+                - 1)
     ok = valid[r[:, 0], c[:, 0]] & valid[r[:, 1], c[:, 1]]
     p0 = grid[rows[first], cols[first]][ok].astype(np.float64)
     p1 = grid[r[ok, 0], c[ok, 0]].astype(np.float64)
@@ -122,14 +134,19 @@ def _scores(points: np.ndarray, normals: np.ndarray, offsets: np.ndarray,
 def _best_hypothesis(points: np.ndarray, normals: np.ndarray, offsets: np.ndarray,
                      options: PlaneOptions, rng: np.random.Generator) -> int:
     """Preemptive scoring: every hypothesis on a few points, the best few on many."""
-    few = points[rng.choice(len(points), min(len(points), options.score_points // 5), replace=False)]
+    few = points[rng.choice(len(points), min(len(points), options.score_points // 5),
+                            replace=False)]
     top = np.argsort(_scores(few, normals, offsets, options))[::-1][:options.finalists]
     many = points[rng.choice(len(points), min(len(points), options.score_points), replace=False)]
     return int(top[np.argmax(_scores(many, normals[top], offsets[top], options))])
 
 
 def fit_plane_lsq(points: np.ndarray) -> FloorPlane | None:
-    """Least-squares plane through (N, 3) points (total least squares: the covariance's least axis)."""
+    """
+    Least-squares plane through (N, 3) points (total least squares.
+
+    The covariance's least axis).
+    """
     if len(points) < 3:
         return None
     centre = points.mean(axis=0)
@@ -184,8 +201,12 @@ def find_floor(depth_m: np.ndarray, model: PinholeModel, *, prior: MountPrior = 
     normals, offsets = _hypotheses(grid, valid, options, rng)
     keep = _plausible(normals, offsets, prior)
     if not np.any(keep):
-        return None, (f'no plane within {prior.tolerance_deg:g} deg of the expected up direction at '
-                      f'{prior.min_height_m:g}-{prior.max_height_m:g} m below the camera')
+        return (
+            None,
+            (
+                f'no plane within {prior.tolerance_deg:g} deg of the expected up direction at '
+                f'{prior.min_height_m:g}-{prior.max_height_m:g} m below the camera'),
+        )
     points = valid_points(grid, valid)
     best = _best_hypothesis(points, normals[keep], offsets[keep], options, rng)
     plane = FloorPlane(normal=normals[keep][best], offset=float(offsets[keep][best]))
@@ -200,7 +221,10 @@ _TRACK_BAND_FACTOR = 3.0   # track_floor's first inlier band, in inlier_threshol
 def track_floor(depth_m: np.ndarray, model: PinholeModel, previous: FloorPlane, *,
                 prior: MountPrior = MountPrior(),
                 options: PlaneOptions = PlaneOptions()) -> tuple[FloorPlane | None, str]:
-    """The floor near a previous plane (its inliers re-fitted), checked as find_floor checks; no search.
+    """
+    The floor near a previous plane (its inliers re-fitted), checked as find_floor checks.
+
+    No search.
 
     Between two depth frames a walking wearer's floor moves by millimetres, so the previous plane's
     inliers are this frame's floor: one refinement costs a third of a RANSAC search.
@@ -212,7 +236,8 @@ def track_floor(depth_m: np.ndarray, model: PinholeModel, previous: FloorPlane, 
     points = valid_points(grid, valid)
     # A wider first band catches a floor that moved by a few cm (a jolt); the refinement then
     # tightens the band to the inliers' own spread.
-    plane = refine_plane(points, previous, threshold_m=_TRACK_BAND_FACTOR * options.inlier_threshold_m,
+    plane = refine_plane(points, previous, threshold_m=_TRACK_BAND_FACTOR
+                         * options.inlier_threshold_m,
                          iterations=options.refine_iterations + 1)
     return _check_floor(points, plane, model, prior, options)
 
@@ -222,13 +247,20 @@ def _check_floor(points: np.ndarray, plane: FloorPlane, model: PinholeModel, pri
     """Re-apply the floor rules to the refined plane; support is counted on the strided sample."""
     if not _plausible(plane.normal[None], np.array([plane.offset]), prior)[0]:
         tilt = math.degrees(math.acos(np.clip(plane.normal @ prior.up_vector(), -1, 1)))
-        return None, f'best plane is not a floor ({tilt:.0f} deg from up, {plane.offset:.2f} m below)'
+        return (
+            None,
+            f'best plane is not a floor ({tilt:.0f} deg from up, {plane.offset:.2f} m below)',)
     heights = plane.signed_distance(points)
     inliers = np.abs(heights) <= options.inlier_threshold_m
     n_in = int(np.count_nonzero(inliers))
     below = int(np.count_nonzero(heights < -options.below_margin_m))
     if n_in - options.below_weight * below < options.min_inlier_points:
-        return None, f'best floor candidate has too little support ({n_in} inliers, {below} points below it)'
+        return (
+            None,
+            (
+                f'best floor candidate has too little support ({n_in} inliers, {below} points'
+                ' below it)'),
+        )
     area = points_floor_area_m2(points[inliers], model, plane, options.stride_px)
     if area < options.min_floor_area_m2:
         return None, f'floor candidate covers only {area:.2f} m^2'
@@ -237,14 +269,21 @@ def _check_floor(points: np.ndarray, plane: FloorPlane, model: PinholeModel, pri
 
 def check_floor(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
                 prior: MountPrior = MountPrior(), options: PlaneOptions = PlaneOptions()) -> str:
-    """'' when plane is still a floor in this depth frame (by the rules of find_floor), else why not."""
+    """
+    '' when plane is still a floor in this depth frame (by the rules of find_floor), else why
+    not.
+    """
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
     return _check_floor(valid_points(grid, valid), plane, model, prior, options)[1]
 
 
 def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
-                   options: PlaneOptions = PlaneOptions()) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Full-resolution floor mask (H, W) and the floor and obstacle points (strided), given a plane."""
+                   options: PlaneOptions = PlaneOptions()) -> tuple[np.ndarray, np.ndarray,
+                                                                    np.ndarray]:
+    """
+    Full-resolution floor mask (H, W) and the floor and obstacle points (strided), given a
+    plane.
+    """
     n = plane.normal.astype(np.float32)
     xn, yn = _normalised_rays(model, 1)
     z = depth_m
@@ -273,14 +312,17 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
 
 
 class FloorTracker:
-    """Smooths the floor over frames and rejects implausible jumps; holds the last good plane briefly.
+    """
+    Smooth the floor over frames and rejects implausible jumps.
+
+    Holds the last good plane briefly.
 
     A candidate within max_jump_deg and max_jump_m of the tracked plane is blended in with the
-    weight 1 - exp(-dt / smoothing_time_s) of the new plane: consecutive frames of a 30 Hz
-    sensor average out noise, while frames further apart (a slower stream, a dropped frame) are
-    taken nearly as they are, so the plane never lags the wearer's sway. A jump is refused while the tracked plane is younger
-    than hold_s, unless confirm_frames consecutive candidates agree on it (the wearer really
-    moved); after hold_s, the tracker re-locks on whatever it sees.
+    weight 1 - exp(-dt / smoothing_time_s) of the new plane: consecutive frames of a 30 Hz sensor
+    average out noise, while frames further apart (a slower stream, a dropped frame) are taken
+    nearly as they are, so the plane never lags the wearer's sway. A jump is refused while the
+    tracked plane is younger than hold_s, unless confirm_frames consecutive candidates agree on it
+    (the wearer really moved); after hold_s, the tracker re-locks on whatever it sees.
     """
 
     def __init__(self, options: TrackerOptions = TrackerOptions(), **changes) -> None:
@@ -352,30 +394,43 @@ class FloorEstimator:
         self._last_stamp_ns: int | None = None
 
     @classmethod
-    def from_options(cls, model: PinholeModel, options: FloorOptions, *, mount: Mount | None = None,
+    def from_options(cls, model: PinholeModel, options: FloorOptions, *, mount: Mount
+                     | None = None,
                      seed: int = 0) -> FloorEstimator:
-        """An estimator tuned by all of stage 1's options, for a rig worn as mount says (the rig file's)."""
+        """
+        An estimator tuned by all of stage 1's options, for a rig worn as mount says (the rig
+        file's).
+        """
         return cls(model, prior=options.mount.for_mount(mount), options=options.plane,
                    tracker=FloorTracker(options.tracker), seed=seed)
 
     def _candidate(self, depth_m: np.ndarray, stamp_ns: int) -> tuple[FloorPlane | None, str]:
-        """This frame's floor: a re-fit of the tracked plane, or a full search every n-th frame,
-        after a gap in the stream and whenever the re-fit fails."""
+        """
+        This frame's floor.
+
+        A re-fit of the tracked plane, or a full search every n-th frame, after a gap in the stream
+        and whenever the re-fit fails.
+        """
         previous, last = self.tracker.plane, self._last_stamp_ns
         self._last_stamp_ns = stamp_ns
         recent = last is not None and 0 <= stamp_ns - last <= _TRACK_GAP_NS
-        if previous is not None and recent and self._tracked_frames + 1 < self.options.search_every_n_frames:
-            plane, reason = track_floor(depth_m, self.model, previous, prior=self.prior, options=self.options)
+        if (
+            previous is not None and recent
+            and self._tracked_frames + 1 < self.options.search_every_n_frames):
+            plane, reason = track_floor(depth_m, self.model, previous, prior=self.prior,
+                                        options=self.options)
             if plane is not None:
                 self._tracked_frames += 1
                 return plane, reason
         self._tracked_frames = 0
-        return find_floor(depth_m, self.model, prior=self.prior, options=self.options, rng=self._rng)
+        return find_floor(depth_m, self.model, prior=self.prior, options=self.options,
+                          rng=self._rng)
 
     def process(self, depth_m: np.ndarray, stamp_ns: int) -> FloorResult:
         shape = (self.model.height, self.model.width)
         if depth_m.shape != shape:
-            return _no_floor(depth_m.shape[:2], f'depth image is {depth_m.shape[1]}x{depth_m.shape[0]}, '
+            return _no_floor(depth_m.shape[:2],
+                             f'depth image is {depth_m.shape[1]}x{depth_m.shape[0]}, '
                              f'the rig says {shape[1]}x{shape[0]}', {})
         t0 = time.perf_counter()
         candidate, reason = self._candidate(depth_m, stamp_ns)
@@ -386,14 +441,18 @@ class FloorEstimator:
         if status == 'held':
             # A held plane must still be a floor here: a wall facing the user crosses the old
             # plane in a strip of "inliers", but half the wall lies below it.
-            why_not = check_floor(depth_m, self.model, plane, prior=self.prior, options=self.options)
+            why_not = check_floor(depth_m, self.model, plane, prior=self.prior,
+                                  options=self.options)
             if why_not:
-                return _no_floor(shape, f'{reason or "the new plane jumped"}; the held plane does not '
+                return _no_floor(shape,
+                                 f'{reason or "the new plane jumped"}; the held plane does not '
                                  f'fit this frame ({why_not})', {'ransac': (t1 - t0) * 1e3})
             reason = f'held the last plane: {reason or "the new plane jumped"}'
-        mask, floor_points, obstacle_points = classify_depth(depth_m, self.model, plane, options=self.options)
+        mask, floor_points, obstacle_points = classify_depth(depth_m, self.model, plane,
+                                                             options=self.options)
         t2 = time.perf_counter()
         timings = {'ransac': (t1 - t0) * 1e3, 'classify': (t2 - t1) * 1e3}
         return FloorResult(plane=plane, reason=reason if status == 'held' else '', floor_mask=mask,
-                           floor_points=floor_points, obstacle_points=obstacle_points, status=status,
+                           floor_points=floor_points, obstacle_points=obstacle_points,
+                           status=status,
                            timings_ms=timings)

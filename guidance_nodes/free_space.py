@@ -1,4 +1,7 @@
-"""Free space in user_footprint from the expanded floor: an occupancy grid and a free-space scan.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Free space in user_footprint from the expanded floor: an occupancy grid and a free-space scan.
 
 Every grid cell is a point on the floor plane; the fisheye pixel that sees it tells what is
 there. Casting each floor pixel's ray onto the plane (forward) leaves holes far away, where
@@ -21,19 +24,24 @@ cells past the edge are occupied, as a wall's foot, and nothing beyond it is fre
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import functools
 import math
-from dataclasses import dataclass
 
 import cv2
-import numpy as np
-
-from guidance_nodes.geometry.camera_models import CameraModel
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.floor_drops import DropEdge, bearing_bins
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
-from guidance_nodes.geometry.projection_table import look_up, ray_table, table_coordinates
+from guidance_nodes.floor_drops import bearing_bins
+from guidance_nodes.floor_drops import DropEdge
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.geometry.floor_frame import transform_points
+from guidance_nodes.geometry.projection_table import look_up
+from guidance_nodes.geometry.projection_table import ray_table
+from guidance_nodes.geometry.projection_table import table_coordinates
 from guidance_nodes.options import option
+import numpy as np
 
 FREE = 0
 OCCUPIED = 100
@@ -54,18 +62,23 @@ SCAN_NO_HIT_INTENSITY = 0.0
 class GridSpec:
     """Extent and resolution of the grid in user_footprint (rows along +y, columns along +x)."""
 
-    resolution_m: float = option(0.05, 'cell size (m; the contract wants 0.05 or finer)', low=0.005, high=1.0)
+    resolution_m: float = option(0.05, 'cell size (m; the contract wants 0.05 or finer)',
+                                 low=0.005, high=1.0)
     x_behind_m: float = option(2.0, 'grid extent behind the user (m)', low=0.0, high=100.0)
-    x_ahead_m: float = option(20.5, 'grid extent ahead (m; >= 15, 20.5 lets sectors reach max)', low=0.1,
+    x_ahead_m: float = option(20.5, 'grid extent ahead (m; >= 15, 20.5 lets sectors reach max)',
+                              low=0.1,
                               high=100.0)
     y_side_m: float = option(20.5, 'grid extent to each side (m; >= 10)', low=0.1, high=100.0)
 
     def __post_init__(self) -> None:
         if not (self.resolution_m > 0 and math.isfinite(self.resolution_m)):
-            raise GuidanceError(f'grid resolution_m must be a positive number, got {self.resolution_m}')
+            raise GuidanceError(
+                f'grid resolution_m must be a positive number, got {self.resolution_m}'
+            )
         if self.x_behind_m < 0 or self.x_ahead_m <= 0 or self.y_side_m <= 0:
-            raise GuidanceError(f'grid extent must be x_behind_m >= 0, x_ahead_m > 0, y_side_m > 0, '
-                                f'got {self.x_behind_m}, {self.x_ahead_m}, {self.y_side_m}')
+            raise GuidanceError(
+                'grid extent must be x_behind_m >= 0, x_ahead_m > 0, y_side_m > 0, '
+                f'got {self.x_behind_m}, {self.x_ahead_m}, {self.y_side_m}')
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -98,30 +111,43 @@ class GridSpec:
 class FreeSpaceOptions:
     """How the expanded floor and the depth obstacles become cells and a scan."""
 
-    floor_threshold: int = option(128, 'mask value at or above which a pixel is floor', low=1, high=255)
-    obstacle_min_height_m: float = option(0.05, 'depth points lower than this are not obstacles (floor noise; m)',
-                                          low=0.0, high=3.0)
-    obstacle_max_height_m: float = option(2.2, 'depth points higher than this are not obstacles (a walking '
-                                               'person passes under; m)', low=0.0, high=5.0)
-    obstacle_inflate_cells: int = option(0, 'grow depth obstacle cells by this many cells (a safety margin)',
-                                         low=0, high=50)
-    obstacle_gap_cells: int = option(1, 'close gaps up to this many cells between obstacle cells', low=0, high=50)
-    scan_start_m: float = option(0.3, "the scan starts beyond where the wearer stands: its range_min (m)",
-                                 low=0.0, high=20.0)
+    floor_threshold: int = option(128, 'mask value at or above which a pixel is floor', low=1,
+                                  high=255)
+    obstacle_min_height_m: float = option(
+        0.05, 'depth points lower than this are not obstacles (floor noise; m)', low=0.0, high=3.0
+    )
+    obstacle_max_height_m: float = option(
+        2.2, 'depth points higher than this are not obstacles (a walking person passes under; m)',
+        low=0.0, high=5.0)
+    obstacle_inflate_cells: int = option(
+        0, 'grow depth obstacle cells by this many cells (a safety margin)', low=0, high=50
+    )
+    obstacle_gap_cells: int = option(1, 'close gaps up to this many cells between obstacle cells',
+                                     low=0, high=50)
+    scan_start_m: float = option(
+        0.3, "the scan starts beyond where the wearer stands: its range_min (m)", low=0.0,
+        high=20.0)
     # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
     # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
-    wearer_x_m: tuple[float, float] = option((-0.5, 0.15), "the wearer's legs: a box from x0 to x1 "
-                                                           '(user_footprint; m) ...', low=-5.0, high=5.0)
-    wearer_half_width_m: float = option(0.22, '... this wide to each side (m) ...', low=0.0, high=2.0)
-    wearer_top_m: float = option(0.9, '... and this high; floor it hides counts as free (m; 0: off)',
+    wearer_x_m: tuple[float, float] = option((-0.5, 0.15),
+                                             "the wearer's legs: a box from x0 to x1 "
+                                                           '(user_footprint; m) ...', low=-5.0,
+                                                           high=5.0)
+    wearer_half_width_m: float = option(0.22, '... this wide to each side (m) ...', low=0.0,
+                                        high=2.0)
+    wearer_top_m: float = option(0.9,
+                                 '... and this high; floor it hides counts as free (m; 0: off)',
                                  low=0.0, high=3.0)
 
     def __post_init__(self) -> None:
         if len(self.wearer_x_m) != 2 or self.wearer_x_m[0] > self.wearer_x_m[1]:
-            raise GuidanceError(f'wearer_x_m must be [x0, x1] with x0 <= x1, got {list(self.wearer_x_m)}')
+            raise GuidanceError(
+                f'wearer_x_m must be [x0, x1] with x0 <= x1, got {list(self.wearer_x_m)}'
+            )
         if self.obstacle_min_height_m > self.obstacle_max_height_m:
-            raise GuidanceError(f'obstacle_min_height_m ({self.obstacle_min_height_m}) must not exceed '
-                                f'obstacle_max_height_m ({self.obstacle_max_height_m})')
+            raise GuidanceError(
+                f'obstacle_min_height_m ({self.obstacle_min_height_m}) must not exceed '
+                f'obstacle_max_height_m ({self.obstacle_max_height_m})')
 
 
 @dataclass(frozen=True)
@@ -129,11 +155,14 @@ class FreeSpaceScan:
     """The free distance per bearing -90..90 deg as REP 117 has it, with its intensities."""
 
     ranges_m: np.ndarray      # (181,) float32: metres, +inf free to range_max, NaN nothing seen
-    intensities: np.ndarray   # (181,) float32: SCAN_HIT_INTENSITY where the ray ends at an occupied cell
+    # (181,) float32: SCAN_HIT_INTENSITY where the ray ends at an occupied cell
+    intensities: np.ndarray
 
 
 def no_information_scan() -> FreeSpaceScan:
-    """The scan of a capture without floor information: every range NaN (REP 117: no measurement)."""
+    """
+    The scan of a capture without floor information: every range NaN (REP 117: no measurement).
+    """
     return FreeSpaceScan(np.full(SCAN_BEAMS, np.nan, np.float32), np.zeros(SCAN_BEAMS, np.float32))
 
 
@@ -150,7 +179,8 @@ class FreeSpaceResult:
 
 def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
                 spec: GridSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Fisheye pixel (u, v) that sees each cell centre on the floor, and whether it is in view.
+    """
+    Fisheye pixel (u, v) that sees each cell centre on the floor, and whether it is in view.
 
     The cell -> pixel map is smooth, so it is looked up on every second cell and bilinearly
     interpolated in between (0.3-0.5 px from the exact projection within 10 m, 4x less work).
@@ -161,7 +191,8 @@ def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
     y = oy + step * (np.arange((rows + 1) // 2) + 0.5)
     u, v, valid = _lookup_pixels(model, T_fisheye_footprint, x, y)
     # With scale 2, cv2.resize puts coarse centre i at fine coordinate 2 i + 0.5: the cell centres.
-    fine = cv2.resize(cv2.merge([u, v, valid]), None, fx=2, fy=2, interpolation=cv2.INTER_LINEAR)[:rows, :cols]
+    fine = cv2.resize(cv2.merge([u, v, valid]), None, fx=2, fy=2,
+                      interpolation=cv2.INTER_LINEAR)[:rows, :cols]
     u, v, valid = cv2.split(fine)
     # Cells near the edge of the view interpolate with invalid entries: unknown.
     return u, v, valid > 0.999
@@ -169,7 +200,10 @@ def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
 
 def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.ndarray,
                    y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(u, v, validity as 0/1 float32) of floor points (x[col], y[row]), through the model's projection table."""
+    """
+    (u, v, validity as 0/1 float32) of floor points (x[col], y[row]), through the model's
+    projection table.
+    """
     R = T_fisheye_footprint[:3, :3].astype(np.float32)
     t = T_fisheye_footprint[:3, 3].astype(np.float32)
     x32, y32 = x.astype(np.float32), y.astype(np.float32)
@@ -182,14 +216,18 @@ def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.nd
 
 
 def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptions) -> np.ndarray:
-    """Cells whose line of sight from the camera (camera_fp, user_footprint) crosses the wearer's box."""
+    """
+    Cells whose line of sight from the camera (camera_fp, user_footprint) crosses the wearer's
+    box.
+    """
     hidden = np.zeros(spec.shape, dtype=bool)
     top = options.wearer_top_m
     if top <= 0 or camera_fp[2] <= top:
         return hidden
     (x0, x1), half = options.wearer_x_m, options.wearer_half_width_m
     # Nothing beyond where a ray over the box's farthest top corner meets the floor is hidden.
-    corner = max(math.hypot(x - camera_fp[0], y - camera_fp[1]) for x in (x0, x1) for y in (-half, half))
+    corner = max(math.hypot(x - camera_fp[0], y - camera_fp[1]) for x in (x0, x1)
+                 for y in (-half, half))
     reach = corner * camera_fp[2] / (camera_fp[2] - top)
     x, y = spec.cell_centres()
     cols = np.flatnonzero(np.abs(x - camera_fp[0]) <= reach)
@@ -205,25 +243,37 @@ def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptio
         with np.errstate(divide='ignore', invalid='ignore'):
             ta, tb = (lo - o) / d, (hi - o) / d
         inside_slab = (o >= lo) & (o <= hi)
-        t_lo = np.maximum(t_lo, np.where(d == 0, np.where(inside_slab, 0.0, np.inf), np.minimum(ta, tb)))
-        t_hi = np.minimum(t_hi, np.where(d == 0, np.where(inside_slab, 1.0, -np.inf), np.maximum(ta, tb)))
+        t_lo = np.maximum(t_lo, np.where(d == 0, np.where(inside_slab, 0.0, np.inf),
+                                         np.minimum(ta, tb)))
+        t_hi = np.minimum(t_hi, np.where(d == 0, np.where(inside_slab, 1.0, -np.inf),
+                                         np.maximum(ta, tb)))
     hidden[rows[0]:rows[-1] + 1, cols[0]:cols[-1] + 1] = t_lo <= t_hi
     return hidden
 
 
-def prepare_tables(model: CameraModel, spec: GridSpec, *, options: FreeSpaceOptions = FreeSpaceOptions()) -> None:
-    """Build the per-model and per-grid lookup tables now (a node does this at start-up, not on frame 1)."""
+def prepare_tables(model: CameraModel, spec: GridSpec, *,
+                   options: FreeSpaceOptions = FreeSpaceOptions()) -> None:
+    """
+    Build the per-model and per-grid lookup tables now (a node does this at start-up, not on
+    frame 1).
+    """
     ray_table(model)
     _scan_table(spec, float(options.scan_start_m), float(SCAN_RANGE_MAX_M))
 
 
-def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fisheye_depth: np.ndarray,
+def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None,
+                       T_fisheye_depth: np.ndarray,
                        model: CameraModel, obstacle_points: np.ndarray | None, spec: GridSpec, *,
                        options: FreeSpaceOptions = FreeSpaceOptions(),
                        drops: DropEdge | None = None) -> FreeSpaceResult:
-    """The occupancy grid and scan of one capture; degenerate (all unknown, scan NaN) with a reason.
+    """
+    The occupancy grid and scan of one capture.
 
-    drops: where the floor drops away (user_footprint of this plane): occupied along it, not free past it."""
+    Degenerate (all unknown, scan NaN) with a reason.
+
+    drops: where the floor drops away (user_footprint of this plane): occupied along it, not free
+    past it.
+    """
     shape = spec.shape
     unknown = np.full(shape, UNKNOWN, dtype=np.int8)
     if plane is None:
@@ -241,14 +291,16 @@ def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fishe
     free = in_view & (seen >= options.floor_threshold)
     not_floor = in_view & ~free
     if free.any():   # the floor the wearer's legs hide is the floor seen around them
-        hidden = wearer_shadow(spec, invert_transform(T_fisheye_footprint)[:3, 3], options) & not_floor
+        hidden = wearer_shadow(spec, invert_transform(T_fisheye_footprint)[:3, 3],
+                               options) & not_floor
         free |= hidden
         not_floor &= ~hidden
     near_free = cv2.dilate(free.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     cells = unknown
     cells[free] = FREE
     cells[not_floor & near_free] = OCCUPIED
-    _mark_depth_obstacles(cells, obstacle_points, invert_transform(T_depth_footprint), spec, options)
+    _mark_depth_obstacles(cells, obstacle_points, invert_transform(T_depth_footprint), spec,
+                          options)
     _mark_drop_edge(cells, drops, spec)
     if not free.any():   # depth obstacles alone say nothing about where the wearer can walk
         return FreeSpaceResult(cells, no_information_scan(), 'no floor seen in the expanded mask')
@@ -256,7 +308,8 @@ def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None, T_fishe
 
 
 def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
-                          T_footprint_depth: np.ndarray, spec: GridSpec, options: FreeSpaceOptions) -> None:
+                          T_footprint_depth: np.ndarray, spec: GridSpec,
+                          options: FreeSpaceOptions) -> None:
     """Set the cells below obstacle points (depth frame) to OCCUPIED, in place on our own grid."""
     if obstacle_points is None or len(obstacle_points) == 0:
         return
@@ -279,18 +332,27 @@ def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
 
 @functools.lru_cache(maxsize=4)
 def _cell_polar(spec: GridSpec) -> tuple[np.ndarray, np.ndarray]:
-    """Distance (H, W) float32 and bearing bin (floor_drops.bearing_bins; -1 behind) of every cell centre."""
+    """
+    Distance (H, W) float32 and bearing bin (floor_drops.bearing_bins.
+
+    -1 behind) of every cell centre.
+    """
     x, y = spec.cell_centres()
     gx, gy = np.meshgrid(x.astype(np.float32), y.astype(np.float32))
     return np.hypot(gx, gy), np.where(gx >= 0, bearing_bins(gx, gy), -1)
 
 
 def _mark_drop_edge(cells: np.ndarray, drops: DropEdge | None, spec: GridSpec) -> None:
-    """In place on our own grid: cells past a drop edge are not free; the first ones past it are occupied."""
+    """
+    In place on our own grid.
+
+    Cells past a drop edge are not free; the first ones past it are occupied.
+    """
     if drops is None or not drops.any:
         return
     past = drops.beyond_polar(*_cell_polar(spec))
-    # The edge itself: past cells next to cells before it (a wall's foot; the scan's ray ends there).
+    # The edge itself: past cells next to cells before it (a wall's foot; the scan's ray ends
+    # there).
     edge = past & cv2.dilate((~past).view(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     cells[past & (cells == FREE)] = UNKNOWN
     cells[edge] = OCCUPIED
@@ -298,13 +360,14 @@ def _mark_drop_edge(cells: np.ndarray, drops: DropEdge | None, spec: GridSpec) -
 
 @dataclass(frozen=True)
 class _ScanTable:
-    flat_index: np.ndarray   # (181, S) int32 into the padded grid; outside the grid -> a blocked cell
+    # (181, S) int32 into the padded grid; outside the grid -> a blocked cell
+    flat_index: np.ndarray
     range_m: np.ndarray      # (S,) float32 distance of each sample
 
 
 @functools.lru_cache(maxsize=8)
 def _scan_table(spec: GridSpec, start_m: float, range_max_m: float) -> _ScanTable:
-    """Samples every quarter cell along each bearing's thin ray, as padded-grid cell indices."""
+    """Sample every quarter cell along each bearing's thin ray, as padded-grid cell indices."""
     step = spec.resolution_m / 4
     r = np.arange(start_m, range_max_m + step / 2, step)
     b = np.radians(SCAN_ANGLE_MIN_DEG + SCAN_ANGLE_INCREMENT_DEG * np.arange(SCAN_BEAMS))
@@ -319,7 +382,9 @@ def _scan_table(spec: GridSpec, start_m: float, range_max_m: float) -> _ScanTabl
 
 def free_space_scan(cells: np.ndarray, spec: GridSpec, *, start_m: float = 0.3,
                     range_max_m: float = SCAN_RANGE_MAX_M) -> FreeSpaceScan:
-    """Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not free.
+    """
+    Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not
+    free.
 
     REP 117: that cell's distance, intensity 1 when it is occupied and 0 when unknown (the floor is
     no longer seen there; so is everything outside the grid); +inf for a ray free to range_max; NaN

@@ -1,4 +1,9 @@
-"""Is a fisheye frame a picture at all? Cheap checks on the image itself, before any floor is grown.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Is a fisheye frame a picture at all?
+
+Cheap checks on the image itself, before any floor is grown.
 
 A black, saturated or grey frame, i.i.d. noise or a JPEG decoded from damaged data has no colour
 that tells floor from wall: region growing then covers whatever the seed touches, and the sectors
@@ -26,40 +31,57 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import cv2
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
+from guidance_nodes.options import option
 import numpy as np
 
-from guidance_nodes.failure import Failure, Reason
-from guidance_nodes.options import option
-
-REDUCTION = 8          # the 1/8 copy: averaging 64 pixels removes sensor noise, never a picture's structure
+# the 1/8 copy: averaging 64 pixels removes sensor noise, never a picture's structure
+REDUCTION = 8
 SAMPLE_STEP = 4        # every 4th pixel for the per-pixel shares
 LINE_STEP = 8          # every 8th row and column for the block edges
 BLOCK_PX = 8           # JPEG's DCT blocks
-OUTSIDE_MARGIN = 0.03  # of the image's shorter side: flare and a slightly-off calibration near the circle
-MIN_OUTSIDE_SHARE = 0.02   # of the image: less than this beyond the circle and the outside check is off
+# of the image's shorter side: flare and a slightly-off calibration near the circle
+OUTSIDE_MARGIN = 0.03
+# of the image: less than this beyond the circle and the outside check is off
+MIN_OUTSIDE_SHARE = 0.02
 
 
 @dataclass(frozen=True)
 class ImageCheckOptions:
-    """Refuse fisheye frames that carry no usable picture (flat, saturated, noise, decode garbage)."""
+    """
+    Refuse fisheye frames that carry no usable picture (flat, saturated, noise, decode garbage).
+    """
 
-    enabled: bool = option(True, 'refuse fisheye frames that carry no picture (expand nothing, say why)')
-    min_spread: float = option(8.0, 'grey levels between the 1st and 99th percentile of the 1/8 image, at least',
-                               low=0.0, high=255.0)
-    dark_level: int = option(10, 'a pixel whose brightest channel is at most this is black', low=0, high=255)
-    saturated_level: int = option(250, 'a pixel whose darkest channel is at least this is saturated',
+    enabled: bool = option(True,
+                           'refuse fisheye frames that carry no picture (expand nothing, say why)')
+    min_spread: float = option(
+        8.0, 'grey levels between the 1st and 99th percentile of the 1/8 image, at least', low=0.0,
+        high=255.0)
+    dark_level: int = option(10, 'a pixel whose brightest channel is at most this is black', low=0,
+                             high=255)
+    saturated_level: int = option(250,
+                                  'a pixel whose darkest channel is at least this is saturated',
                                   low=0, high=255)
-    max_dead_share: float = option(0.95, 'share of the image circle black or saturated, at most', low=0.0, high=1.0)
-    min_correlation: float = option(0.5, "correlation of the 1/8 image's neighbouring cells, at least (noise ~0)",
-                                    low=-1.0, high=1.0)
-    max_flat_share: float = option(0.3, "share of the circle in one flat fill (one grey level, flat), at most",
+    max_dead_share: float = option(0.95, 'share of the image circle black or saturated, at most',
                                    low=0.0, high=1.0)
-    outside_lit_level: int = option(24, 'outside the lens circle a pixel whose brightest channel exceeds this is lit', low=0, high=255)
-    max_outside_lit_share: float = option(0.05, 'share of the sensor outside the lens circle lit, at most',
-                                          low=0.0, high=1.0)
-    outside_dark_frames: int = option(3, 'frames with the outside of the lens circle dark before that is checked '
-                                      '(a lens that sees further lights it always)', low=0, high=1000)
-    max_block_ratio: float = option(4.0, 'steps across 8-px block edges / steps inside blocks, at most',
+    min_correlation: float = option(
+        0.5, "correlation of the 1/8 image's neighbouring cells, at least (noise ~0)", low=-1.0,
+        high=1.0)
+    max_flat_share: float = option(
+        0.3, "share of the circle in one flat fill (one grey level, flat), at most", low=0.0,
+        high=1.0)
+    outside_lit_level: int = option(
+        24, 'outside the lens circle a pixel whose brightest channel exceeds this is lit', low=0,
+        high=255)
+    max_outside_lit_share: float = option(
+        0.05, 'share of the sensor outside the lens circle lit, at most', low=0.0, high=1.0
+    )
+    outside_dark_frames: int = option(
+        3, 'frames with the outside of the lens circle dark before that is checked '
+        '(a lens that sees further lights it always)', low=0, high=1000)
+    max_block_ratio: float = option(4.0,
+                                    'steps across 8-px block edges / steps inside blocks, at most',
                                     low=1.0, high=100.0)
 
 
@@ -76,7 +98,9 @@ class ImageFigures:
 
 
 class UnusableImage(ValueError):
-    """prepare() refuses the frame: `failure` says why (its code is BAD_IMAGE or UNUSABLE_IMAGE)."""
+    """
+    prepare() refuses the frame: `failure` says why (its code is BAD_IMAGE or UNUSABLE_IMAGE).
+    """
 
     def __init__(self, failure: Failure) -> None:
         super().__init__(failure.message)
@@ -89,19 +113,28 @@ def _masks(valid: np.ndarray) -> dict[str, np.ndarray]:
     small = (w // REDUCTION, h // REDUCTION)
     reduced = cv2.resize(valid.view(np.uint8), small, interpolation=cv2.INTER_AREA) == 1
     margin = max(1, int(round(OUTSIDE_MARGIN * min(h, w))))
-    outside = cv2.erode((~valid).view(np.uint8), np.ones((2 * margin + 1, 2 * margin + 1), np.uint8),
+    outside = cv2.erode((~valid).view(np.uint8), np.ones((2 * margin + 1, 2 * margin + 1),
+                                                         np.uint8),
                         borderType=cv2.BORDER_REPLICATE).astype(bool)
     s = SAMPLE_STEP
     # (almost) nothing beyond the circle: no outside check
-    outside = outside[::s, ::s] if outside.mean() >= MIN_OUTSIDE_SHARE else np.zeros_like(valid[::s, ::s])
+    outside = (
+        outside[::s, ::s] if outside.mean() >= MIN_OUTSIDE_SHARE
+        else np.zeros_like(valid[::s, ::s]))
     return {'reduced': reduced, 'sampled': valid[::s, ::s], 'flat': valid[:-1:s, :-1:s],
-            'lines': (_line_pairs(valid[:, ::LINE_STEP]), _line_pairs(valid[::LINE_STEP].T)), 'outside': outside}
+            'lines': (_line_pairs(valid[:, ::LINE_STEP]), _line_pairs(valid[::LINE_STEP].T)),
+            'outside': outside}
 
 
 class ImageCheck:
-    """The checks for frames of one size; `valid` is the lens's image circle (None: the whole frame)."""
+    """
+    The checks for frames of one size.
 
-    def __init__(self, valid: np.ndarray | None = None, options: ImageCheckOptions = ImageCheckOptions()) -> None:
+    `valid` is the lens's image circle (None: the whole frame).
+    """
+
+    def __init__(self, valid: np.ndarray | None = None,
+                 options: ImageCheckOptions = ImageCheckOptions()) -> None:
         self.options = options
         self._valid = None if valid is None else np.asarray(valid, bool)
         self._cache: dict[tuple[int, int], dict[str, np.ndarray]] = {}
@@ -109,7 +142,9 @@ class ImageCheck:
 
     def _masks_for(self, shape: tuple[int, int]) -> dict[str, np.ndarray]:
         if shape not in self._cache:
-            valid = self._valid if self._valid is not None and self._valid.shape == shape else np.ones(shape, bool)
+            valid = (
+                self._valid if self._valid is not None and self._valid.shape == shape
+                else np.ones(shape, bool))
             self._cache[shape] = _masks(valid)
         return self._cache[shape]
 
@@ -117,49 +152,71 @@ class ImageCheck:
         """Every figure of the checks (uint8 (H, W, 3) BGR, at least 16 x 16 pixels)."""
         masks = self._masks_for(bgr.shape[:2])
         grey = cv2.cvtColor(np.ascontiguousarray(bgr), cv2.COLOR_BGR2GRAY)
-        reduced = cv2.resize(grey, masks['reduced'].shape[::-1], interpolation=cv2.INTER_AREA).astype(np.float32)
+        reduced = cv2.resize(grey, masks['reduced'].shape[::-1],
+                             interpolation=cv2.INTER_AREA).astype(np.float32)
         o = self.options
         brightest, dead = _brightest_and_dead(bgr, o.dark_level, o.saturated_level)
         outside = masks['outside']
         outside_lit = _share(brightest > o.outside_lit_level, outside) if outside.any() else None
-        return ImageFigures(spread=_spread(reduced[masks['reduced']]), dead_share=_share(dead, masks['sampled']),
+        return ImageFigures(spread=_spread(reduced[masks['reduced']]),
+                            dead_share=_share(dead, masks['sampled']),
                             correlation=_neighbour_correlation(reduced, masks['reduced']),
-                            flat_share=_flat_share(grey, dead, masks['flat']), outside_lit_share=outside_lit,
+                            flat_share=_flat_share(grey, dead, masks['flat']),
+                            outside_lit_share=outside_lit,
                             block_ratio=_block_ratio(grey, masks['lines']))
 
     def check(self, bgr: np.ndarray) -> Failure | None:
-        """Why bgr carries no usable picture; None when it does (or the check is off). A refused
-        frame leaves the check as it was."""
+        """
+        Why bgr carries no usable picture.
+
+        None when it does (or the check is off). A refused frame leaves the check as it was.
+        """
         if not self.options.enabled:
             return None
         f, o = self.figures(bgr), self.options
         outside_checked = self.dark_outside_frames >= o.outside_dark_frames
         why = ''
         if f.spread < o.min_spread:
-            why = f'flat (grey levels spread over {f.spread:.0f}, a picture has at least {o.min_spread:.0f})'
+            why = (
+                f'flat (grey levels spread over {f.spread:.0f}, a picture has at least'
+                f' {o.min_spread:.0f})')
         elif f.dead_share > o.max_dead_share:
             why = f'{100 * f.dead_share:.0f} % of the image circle is black or saturated'
         elif f.correlation < o.min_correlation:
             why = (f'noise (neighbouring cells correlate {f.correlation:.2f}, a picture at least '
                    f'{o.min_correlation:.2f})')
         elif f.flat_share > o.max_flat_share:
-            why = f'decode garbage: {100 * f.flat_share:.0f} % of the image circle is one flat fill'
-        elif outside_checked and f.outside_lit_share is not None and f.outside_lit_share > o.max_outside_lit_share:
-            why = (f'decode garbage: {100 * f.outside_lit_share:.0f} % of the sensor outside the lens circle is lit '
-                   f'(or the rig\'s fisheye calibration does not fit this lens)')
+            why = (
+                f'decode garbage: {100 * f.flat_share:.0f} % of the image circle is one flat fill'
+            )
+        elif (
+            outside_checked and f.outside_lit_share is not None
+            and f.outside_lit_share > o.max_outside_lit_share):
+            why = (
+                f'decode garbage: {100 * f.outside_lit_share:.0f} % of the sensor outside the lens'
+                ' circle is lit (or the rig\'s fisheye calibration does not fit this lens)')
         elif f.block_ratio > o.max_block_ratio:
-            why = f'decode garbage: steps at 8-pixel block edges {f.block_ratio:.1f} x those inside blocks'
+            why = (
+                f'decode garbage: steps at 8-pixel block edges {f.block_ratio:.1f} x those inside'
+                ' blocks')
         if why:
             return Failure(Reason.UNUSABLE_IMAGE, f'fisheye image carries no picture: {why}')
         if f.outside_lit_share is not None and f.outside_lit_share <= o.max_outside_lit_share:
-            self.dark_outside_frames += 1   # a picture with the outside dark: this lens keeps it dark
+            # a picture with the outside dark: this lens keeps it dark
+            self.dark_outside_frames += 1
         return None
 
 
-def _brightest_and_dead(bgr: np.ndarray, dark_level: int, saturated_level: int) -> tuple[np.ndarray, np.ndarray]:
-    """Every SAMPLE_STEP-th pixel: its brightest channel, and whether it is black (brightest channel
-    dark) or saturated (darkest channel saturated)."""
-    b, g, r = cv2.split(np.ascontiguousarray(bgr[::SAMPLE_STEP, ::SAMPLE_STEP]))   # numpy's max over 3 channels: 30x slower
+def _brightest_and_dead(bgr: np.ndarray, dark_level: int,
+                        saturated_level: int) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Every SAMPLE_STEP-th pixel.
+
+    Its brightest channel, and whether it is black (brightest channel dark) or saturated (darkest
+    channel saturated).
+    """
+    # numpy's max over 3 channels: 30x slower
+    b, g, r = cv2.split(np.ascontiguousarray(bgr[::SAMPLE_STEP, ::SAMPLE_STEP]))
     brightest = cv2.max(cv2.max(b, g), r)
     return brightest, (brightest <= dark_level) | (cv2.min(cv2.min(b, g), r) >= saturated_level)
 
@@ -178,7 +235,9 @@ def _spread(values: np.ndarray) -> float:
 
 
 def _neighbour_correlation(image: np.ndarray, mask: np.ndarray) -> float:
-    """The lower Pearson correlation of horizontally and of vertically adjacent cells inside mask."""
+    """
+    The lower Pearson correlation of horizontally and of vertically adjacent cells inside mask.
+    """
     pairs = ((image[:, :-1], image[:, 1:], mask[:, :-1] & mask[:, 1:]),
              (image[:-1], image[1:], mask[:-1] & mask[1:]))
     values = []
@@ -194,9 +253,13 @@ def _neighbour_correlation(image: np.ndarray, mask: np.ndarray) -> float:
 
 
 def _flat_share(grey: np.ndarray, dead: np.ndarray, mask: np.ndarray) -> float:
-    """Share of the circle's sampled pixels in the largest flat fill: equal to their right and
-    lower neighbours, neither black nor saturated, and of the one grey level most such pixels have
-    (a smooth picture JPEG-compressed hard has flat blocks too, but of many levels)."""
+    """
+    Share of the circle's sampled pixels in the largest flat fill.
+
+    Equal to their right and lower neighbours, neither black nor saturated, and of the one grey
+    level most such pixels have (a smooth picture JPEG-compressed hard has flat blocks too, but of
+    many levels).
+    """
     s = SAMPLE_STEP
     centre = grey[:-1:s, :-1:s]
     right = grey[:-1:s, 1::s][:, :centre.shape[1]]
@@ -209,19 +272,27 @@ def _flat_share(grey: np.ndarray, dead: np.ndarray, mask: np.ndarray) -> float:
 
 
 def _line_pairs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For sampled lines along axis 0: which neighbour pairs lie in the circle (uint8), whether each
-    step crosses a block edge, and how many pairs each step position has."""
+    """
+    For sampled lines along axis 0.
+
+    Which neighbour pairs lie in the circle (uint8), whether each step crosses a block edge, and
+    how many pairs each step position has.
+    """
     inside = (mask[1:] & mask[:-1]).astype(np.uint8)
     edge = (np.arange(inside.shape[0]) % BLOCK_PX) == BLOCK_PX - 1
     return inside, edge, inside.sum(axis=1)
 
 
 def _block_ratio(grey: np.ndarray, line_pairs: tuple) -> float:
-    """Mean level step across 8-pixel block edges over the mean step inside blocks (sampled lines)."""
+    """
+    Mean level step across 8-pixel block edges over the mean step inside blocks (sampled lines).
+    """
     ratios = []
-    for lines, (inside, edge, counts) in zip((grey[:, ::LINE_STEP], grey[::LINE_STEP].T), line_pairs):
+    for lines, (inside, edge, counts) in zip((grey[:, ::LINE_STEP], grey[::LINE_STEP].T),
+                                             line_pairs):
         steps = cv2.absdiff(lines[1:], lines[:-1])
-        sums = (steps * inside).sum(axis=1, dtype=np.int64)   # per step position, inside the circle
+        # per step position, inside the circle
+        sums = (steps * inside).sum(axis=1, dtype=np.int64)
         n_edge, n_within = counts[edge].sum(), counts[~edge].sum()
         if n_edge == 0 or n_within == 0:
             continue

@@ -1,8 +1,14 @@
-"""Options of an algorithm as frozen dataclasses: the one source of defaults, descriptions and ranges.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Options of an algorithm as frozen dataclasses.
+
+The one source of defaults, descriptions and ranges.
 
     @dataclass(frozen=True)
     class GrowingOptions:
-        similarity_min: float = option(0.70, 'Bhattacharyya coefficient to a reference, at least', low=0.0, high=1.0)
+        similarity_min: float = option(0.70, 'Bhattacharyya coefficient to a reference, at least',
+                                       low=0.0, high=1.0)
 
     @dataclass(frozen=True)
     class ExpansionOptions:
@@ -27,13 +33,15 @@ READ_ONLY = 'read_only'
 def option(default: Any, description: str, *, low: float | None = None, high: float | None = None,
            read_only: bool = False) -> Any:
     """A dataclass field with its description and, for numbers, the allowed range [low, high]."""
-    return dataclasses.field(default=default, metadata={DESCRIPTION: description, LOW: low, HIGH: high,
+    return dataclasses.field(default=default, metadata={DESCRIPTION: description, LOW: low,
+                                                        HIGH: high,
                                                         READ_ONLY: read_only})
 
 
 def group(cls: type) -> Any:
     """A dataclass field holding a nested group of options (its own defaults)."""
-    return dataclasses.field(default_factory=cls, metadata={DESCRIPTION: (cls.__doc__ or '').strip()})
+    return dataclasses.field(default_factory=cls,
+                             metadata={DESCRIPTION: (cls.__doc__ or '').strip()})
 
 
 @dataclass(frozen=True)
@@ -58,12 +66,16 @@ def leaves(options: Any, prefix: str = '') -> Iterator[Leaf]:
         else:
             meta = f.metadata
             yield Leaf(path=path, default=value, description=meta.get(DESCRIPTION, ''),
-                       low=meta.get(LOW), high=meta.get(HIGH), read_only=bool(meta.get(READ_ONLY, False)))
+                       low=meta.get(LOW), high=meta.get(HIGH),
+                       read_only=bool(meta.get(READ_ONLY, False)))
 
 
 def with_values(options: Any, values: dict[str, Any]) -> Any:
-    """A copy of options with leaves replaced by dotted path ({'growing.similarity_min': 0.7});
-    lists become tuples where the default is a tuple. KeyError for a path that is no leaf."""
+    """
+    A copy of options with leaves replaced by dotted path ({'growing.similarity_min'.
+
+    0.7}); lists become tuples where the default is a tuple. KeyError for a path that is no leaf.
+    """
     known = {leaf.path: leaf for leaf in leaves(options)}
     unknown = sorted(set(values) - set(known))
     if unknown:

@@ -1,4 +1,7 @@
-"""The picture for a person: the fisheye image with floor, horizon, doors, sectors and command.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The picture for a person: the fisheye image with floor, horizon, doors, sectors and command.
 
 The picture may be the fisheye at any uniform scale (a JPEG decoded reduced, say at half size):
 everything is drawn at the picture's own size, projected with the full-size camera model and
@@ -6,24 +9,30 @@ scaled, so a smaller picture costs proportionally less to draw and to publish.
 """
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
+import functools
 from typing import Sequence
 
 import cv2
-import numpy as np
-
 from guidance_nodes.geometry.camera_models import CameraModel
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, transform_points
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import transform_points
 from guidance_nodes.options import option
-from guidance_nodes.sectors import BIN_WORDS, NEAR_EXCLUSION_M, SECTOR_BOUNDS_DEG, SECTOR_NAMES, distance_bin
+from guidance_nodes.sectors import BIN_WORDS
+from guidance_nodes.sectors import distance_bin
+from guidance_nodes.sectors import NEAR_EXCLUSION_M
+from guidance_nodes.sectors import SECTOR_BOUNDS_DEG
+from guidance_nodes.sectors import SECTOR_NAMES
 from msg_adapters import colour_image_to_bgr
 from msg_adapters.compressed import DECODE_FLAGS
+import numpy as np
 
 FLOOR_BGR = (60, 200, 60)
 HORIZON_BGR = (255, 255, 0)
 DOOR_BGR = (255, 0, 255)
-BIN_BGR = ((0, 0, 255), (0, 140, 255), (0, 220, 255), (80, 255, 160), (0, 200, 0))   # by bin 1..max
+# by bin 1..max
+BIN_BGR = ((0, 0, 255), (0, 140, 255), (0, 220, 255), (80, 255, 160), (0, 200, 0))
 
 
 @dataclass(frozen=True)
@@ -32,10 +41,13 @@ class OverlayOptions:
 
     floor_alpha: float = option(0.35, 'opacity of the floor tint', low=0.0, high=1.0)
     sector_alpha: float = option(0.25, 'opacity of the sector wedges', low=0.0, high=1.0)
-    door_width_m: float = option(0.9, 'width of the opening drawn for a door (its pose alone is known; m)',
-                                 low=0.1, high=5.0)
-    door_height_m: float = option(2.0, 'height of the opening drawn for a door (m)', low=0.1, high=5.0)
-    label_range_m: tuple[float, float] = option((0.8, 4.0), "where along its wedge a sector's label sits "
+    door_width_m: float = option(
+        0.9, 'width of the opening drawn for a door (its pose alone is known; m)', low=0.1,
+        high=5.0)
+    door_height_m: float = option(2.0, 'height of the opening drawn for a door (m)', low=0.1,
+                                  high=5.0)
+    label_range_m: tuple[float, float] = option((0.8, 4.0),
+                                                "where along its wedge a sector's label sits "
                                                             '(from, to; m)', low=0.0, high=20.0)
 
 
@@ -61,8 +73,12 @@ def horizon_mask(model: CameraModel, normal_fisheye: np.ndarray) -> np.ndarray:
 
 def horizon_points(model: CameraModel, normal_fisheye: np.ndarray, *, step_deg: float = 0.5
                    ) -> tuple[np.ndarray, np.ndarray]:
-    """Pixels (N, 2) and validity of the horizon: the rays perpendicular to the floor normal, a
-    great circle, in order around it (what horizon_mask marks, as a curve to draw)."""
+    """
+    Pixels (N, 2) and validity of the horizon.
+
+    The rays perpendicular to the floor normal, a great circle, in order around it (what
+    horizon_mask marks, as a curve to draw).
+    """
     n = np.asarray(normal_fisheye, float)
     n = n / np.linalg.norm(n)
     helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
@@ -75,7 +91,10 @@ def horizon_points(model: CameraModel, normal_fisheye: np.ndarray, *, step_deg: 
 
 def project_footprint(points_fp: np.ndarray, T_fisheye_footprint: np.ndarray,
                       model: CameraModel, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Pixels (N, 2) of a picture `scale` times the fisheye's size, and validity, of user_footprint points."""
+    """
+    Pixels (N, 2) of a picture `scale` times the fisheye's size, and validity, of user_footprint
+    points.
+    """
     uv, valid = model.project(transform_points(T_fisheye_footprint, points_fp))
     return _scaled(uv, scale), valid
 
@@ -89,7 +108,8 @@ def _polyline(image: np.ndarray, uv: np.ndarray, valid: np.ndarray, colour, thic
               line_type: int = cv2.LINE_AA) -> None:
     """Draw the valid runs of a projected polyline (a run breaks where a point leaves the view)."""
     edges = np.flatnonzero(np.diff(np.concatenate([[0], np.asarray(valid, np.int8), [0]])))
-    curves = [np.round(uv[a:b]).astype(np.int32) for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+    curves = [np.round(uv[a:b]).astype(np.int32) for a, b in zip(edges[::2], edges[1::2]) if b
+              - a >= 2]
     if curves:
         cv2.polylines(image, curves, False, colour, thickness, line_type)
 
@@ -111,19 +131,24 @@ def draw_sectors(image: np.ndarray, distances_m: Sequence[float], T_fisheye_foot
     """Each sector as a wedge on the floor out to its free distance, coloured by bin, labelled."""
     outlines, labels = [], []
     for (lo, hi), d in zip(SECTOR_BOUNDS_DEG, distances_m):
-        outlines.append(_wedge_outline(lo, hi, NEAR_EXCLUSION_M, max(float(d), NEAR_EXCLUSION_M + 0.05)))
+        outlines.append(_wedge_outline(lo, hi, NEAR_EXCLUSION_M, max(float(d), NEAR_EXCLUSION_M
+                                                                     + 0.05)))
         r, b = float(np.clip(d * 0.5, *options.label_range_m)), np.radians((lo + hi) / 2)
         labels.append([r * np.cos(b), r * np.sin(b), 0.0])
     # One projection for every outline and label point (each call has a fixed cost).
-    uv_all, valid_all = project_footprint(np.concatenate(outlines + [np.array(labels)]), T_fisheye_footprint,
+    uv_all, valid_all = project_footprint(np.concatenate(outlines + [np.array(labels)]),
+                                          T_fisheye_footprint,
                                           model, scale)
     ends = np.cumsum([len(o) for o in outlines])
     polygons = []
-    for (uv, valid), d in zip(zip(np.split(uv_all, ends)[:-1], np.split(valid_all, ends)[:-1]), distances_m):
+    for (uv, valid), d in zip(zip(np.split(uv_all, ends)[:-1], np.split(valid_all, ends)[:-1]),
+                              distances_m):
         if valid.sum() >= 3:
-            polygons.append((np.round(uv[valid]).astype(np.int32), uv, valid, BIN_BGR[distance_bin(d)]))
+            polygons.append((np.round(uv[valid]).astype(np.int32), uv, valid,
+                             BIN_BGR[distance_bin(d)]))
     box = _bounding_box([p for p, *_ in polygons], image.shape)
-    if box is not None:   # blend only where the wedges are (the rest of the picture stays as it is)
+    # blend only where the wedges are (the rest of the picture stays as it is)
+    if box is not None:
         x0, y0, x1, y1 = box
         fill = image[y0:y1, x0:x1].copy()
         for points, _uv, _valid, colour in polygons:
@@ -135,12 +160,16 @@ def draw_sectors(image: np.ndarray, distances_m: Sequence[float], T_fisheye_foot
     label_uv, label_valid = uv_all[ends[-1]:], valid_all[ends[-1]:]
     for name, d, uv, valid in zip(SECTOR_NAMES, distances_m, label_uv, label_valid):
         if valid:
-            _label(image, f'{name} {BIN_WORDS[distance_bin(d)]} ({d:.1f} m)', uv, BIN_BGR[distance_bin(d)],
+            _label(image, f'{name} {BIN_WORDS[distance_bin(d)]} ({d:.1f} m)', uv,
+                   BIN_BGR[distance_bin(d)],
                    _font(0.6, scale))
 
 
-def _bounding_box(polygons: list[np.ndarray], shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:
-    """(x0, y0, x1, y1) of the polygons inside the picture (a pixel of slack), None when outside."""
+def _bounding_box(polygons: list[np.ndarray],
+                  shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:
+    """
+    (x0, y0, x1, y1) of the polygons inside the picture (a pixel of slack), None when outside.
+    """
     if not polygons:
         return None
     points = np.concatenate(polygons)
@@ -165,18 +194,22 @@ def _label(image: np.ndarray, text: str, uv: np.ndarray, colour, scale: float) -
     (w, h), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
     x, y = int(uv[0] - w / 2), int(uv[1] + h / 2)
     cv2.rectangle(image, (x - 3, y - h - 3), (x + w + 3, y + base + 1), (0, 0, 0), -1)
-    cv2.putText(image, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, scale, colour, thickness, cv2.LINE_AA)
+    cv2.putText(image, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, scale, colour, thickness,
+                cv2.LINE_AA)
 
 
-def draw_doors(image: np.ndarray, door_poses_fp: Sequence[np.ndarray], T_fisheye_footprint: np.ndarray,
+def draw_doors(image: np.ndarray, door_poses_fp: Sequence[np.ndarray],
+               T_fisheye_footprint: np.ndarray,
                model: CameraModel, options: OverlayOptions, scale: float = 1.0) -> None:
     """Each door's opening (width x height, standing on the floor at its pose) as a curved box."""
     half, height = options.door_width_m / 2, options.door_height_m
-    corners = np.array([[0, -half, 0], [0, -half, height], [0, half, height], [0, half, 0], [0, -half, 0]])
+    corners = np.array([[0, -half, 0], [0, -half, height], [0, half, height], [0, half, 0],
+                        [0, -half, 0]])
     s = np.linspace(0, 1, 25)[:, None]
     outline = np.concatenate([a + s * (b - a) for a, b in zip(corners[:-1], corners[1:])])
     for pose in door_poses_fp:
-        uv, valid = project_footprint(transform_points(pose, outline), T_fisheye_footprint, model, scale)
+        uv, valid = project_footprint(transform_points(pose, outline), T_fisheye_footprint, model,
+                                      scale)
         _polyline(image, uv, valid, DOOR_BGR, _px(3, scale))
         if valid.any():
             _label(image, 'door', uv[valid].mean(axis=0), DOOR_BGR, _font(0.6, scale))
@@ -187,15 +220,21 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
                    sector_distances_m: Sequence[float] | None = None,
                    door_poses_fp: Sequence[np.ndarray] = (), command: str = '',
                    options: OverlayOptions = OverlayOptions()) -> np.ndarray:
-    """A new bgr8 image the size of image_bgr: floor tinted, horizon, sectors and doors drawn (when
-    the plane is known), command. image_bgr is the fisheye at full size or uniformly scaled; the
-    floor mask may be full size (it is resized to the picture)."""
+    """
+    A new bgr8 image the size of image_bgr.
+
+    Floor tinted, horizon, sectors and doors drawn (when the plane is known), command. image_bgr is
+    the fisheye at full size or uniformly scaled; the floor mask may be full size (it is resized to
+    the picture).
+    """
     image = np.array(image_bgr, dtype=np.uint8, copy=True)
     if image.ndim == 2:
         image = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
     h, w = image.shape[:2]
     scale = w / model.width
-    if floor_mask is not None and floor_mask.shape != (h, w) and _same_aspect(floor_mask.shape, (h, w)):
+    if (
+        floor_mask is not None and floor_mask.shape != (h, w)
+        and _same_aspect(floor_mask.shape, (h, w))):
         floor_mask = cv2.resize(floor_mask, (w, h), interpolation=cv2.INTER_NEAREST)
     if floor_mask is not None and floor_mask.shape == (h, w):
         tinted = cv2.addWeighted(image, 1 - options.floor_alpha,
@@ -211,14 +250,16 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
             draw_sectors(image, sector_distances_m, T_fisheye_footprint, model, options, scale)
         draw_doors(image, door_poses_fp, T_fisheye_footprint, model, options, scale)
     elif plane is None:
-        _label(image, 'no floor plane', np.array([w / 2, h - 30 * max(scale, 0.5)]), (0, 0, 255), _font(0.8, scale))
+        _label(image, 'no floor plane', np.array([w / 2, h - 30 * max(scale, 0.5)]), (0, 0, 255),
+               _font(0.8, scale))
     if command:
-        _label(image, command, np.array([w / 2, 40 * max(scale, 0.5)]), (255, 255, 255), _font(1.2, scale))
+        _label(image, command, np.array([w / 2, 40 * max(scale, 0.5)]), (255, 255, 255),
+               _font(1.2, scale))
     return image
 
 
 def _same_aspect(shape_a: tuple[int, ...], shape_b: tuple[int, ...]) -> bool:
-    """Are two (H, W) sizes the same picture at two scales (within a pixel)?"""
+    """Are two (H, W) sizes the same picture at two scales (within a pixel)?."""
     (ha, wa), (hb, wb) = shape_a[:2], shape_b[:2]
     return abs(ha * wb / wa - hb) <= 1.0
 
@@ -229,16 +270,22 @@ def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
 
 
 def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
-    """The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
-    reduced by without going below the picture's size."""
+    """
+    The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
+    reduced by without going below the picture's size.
+    """
     return max(r for r in DECODE_FLAGS if width // r >= size[0] and height // r >= size[1])
 
 
 def picture_bgr(msg, size: tuple[int, int], reduction: int = 1, *,
                 full_size: tuple[int, int] | None = None) -> np.ndarray:
-    """The fisheye image at the picture's (width, height): a JPEG or PNG decoded reduced by
-    `reduction`, then resized (area) where it is still another size. With full_size (the rig's
-    width, height), an image of another size is refused (MessageError) before it is decoded."""
+    """
+    The fisheye image at the picture's (width, height).
+
+    A JPEG or PNG decoded reduced by `reduction`, then resized (area) where it is still another
+    size. With full_size (the rig's width, height), an image of another size is refused
+    (MessageError) before it is decoded.
+    """
     bgr = colour_image_to_bgr(msg, reduction=reduction, expected_size=full_size)
     if (bgr.shape[1], bgr.shape[0]) != size:
         bgr = cv2.resize(bgr, size, interpolation=cv2.INTER_AREA)

@@ -1,5 +1,9 @@
-"""Where the package's config/, bags/ and launch/ folders are, in a source tree or a colcon install
-(share/guidance_nodes/), and the optional shared folder (the contract's checker, more real frames)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where the package's config/, bags/ and launch/ folders are, in a source tree or a colcon install
+(share/guidance_nodes/), and the optional shared folder (the contract's checker, more real frames).
+"""
 from __future__ import annotations
 
 import os
@@ -49,8 +53,12 @@ def launch_dir() -> Path:
 
 
 def shared_dir() -> Path:
-    """The shared folder: $GUIDANCE_SHARED_DIR, else ../shared beside this source tree. Only tests
-    and benchmarks use it, and they skip what needs it when it is absent (a clone on its own)."""
+    """
+    The shared folder.
+
+    $GUIDANCE_SHARED_DIR, else ../shared beside this source tree. Only tests and benchmarks use it,
+    and they skip what needs it when it is absent (a clone on its own).
+    """
     told = os.environ.get(SHARED_DIR_ENV)
     return Path(told) if told else _SOURCE_ROOT.parent / 'shared'
 
@@ -61,8 +69,12 @@ def shared_data_dir() -> Path:
 
 
 def real_data(name: str) -> Path:
-    """One set of real test frames: the repository's own copy (test/data/real/<name>, the sets whose
-    licences allow it, with their SOURCE.md), else the shared folder's."""
+    """
+    One set of real test frames.
+
+    The repository's own copy (test/data/real/<name>, the sets whose licences allow it, with their
+    SOURCE.md), else the shared folder's.
+    """
     own = _SOURCE_ROOT / 'test' / 'data' / 'real' / name
     return own if own.is_dir() else shared_data_dir() / name
 
@@ -71,7 +83,8 @@ def real_data_sets() -> list[Path]:
     """Every set of real test frames: the repository's own, then the shared folder's other ones."""
     own_root = _SOURCE_ROOT / 'test' / 'data' / 'real'
     own = sorted(p for p in own_root.iterdir() if p.is_dir()) if own_root.is_dir() else []
-    shared = sorted(p for p in shared_data_dir().iterdir() if p.is_dir()) if shared_data_dir().is_dir() else []
+    shared = sorted(p for p in shared_data_dir().iterdir()
+                    if p.is_dir()) if shared_data_dir().is_dir() else []
     return own + [p for p in shared if p.name not in {o.name for o in own}]
 
 

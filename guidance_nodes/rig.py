@@ -1,19 +1,25 @@
-"""The rig file (rig.yaml): intrinsics of both cameras, the extrinsics between them, how it is worn.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The rig file (rig.yaml).
+
+Intrinsics of both cameras, the extrinsics between them, how it is worn.
 
 Loading validates every key of the interface contract; an error names the key, the value
 and the file, e.g. ``fisheye.fx must be a positive number, got -3 (bags/indoor1/rig.yaml)``.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
+from dataclasses import replace
 import math
-from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from guidance_nodes.errors import RigError
 import numpy as np
 import yaml
-
-from guidance_nodes.errors import RigError
 
 FISHEYE_MODELS = ('equidistant', 'ocam', 'ds', 'omni')
 
@@ -36,8 +42,12 @@ class DepthIntrinsics:
 
 @dataclass(frozen=True)
 class FisheyeIntrinsics:
-    """Fisheye camera: equidistant (fx..k), ocam (ocam_file, resolved to an absolute path),
-    ds (double sphere: fx..cy, xi, alpha) or omni (unified / Mei: fx..cy, xi, radtan)."""
+    """
+    Fisheye camera.
+
+    Equidistant (fx..k), ocam (ocam_file, resolved to an absolute path), ds (double sphere: fx..cy,
+    xi, alpha) or omni (unified / Mei: fx..cy, xi, radtan).
+    """
 
     frame_id: str
     width: int
@@ -83,7 +93,7 @@ class Rig:
 
 
 class _Validator:
-    """Reads typed values out of the YAML mapping, naming key, value and file on error."""
+    """Read typed values out of the YAML mapping, naming key, value and file on error."""
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -105,8 +115,10 @@ class _Validator:
                 return default
             raise RigError(f'{name} is missing ({self.source})')
         value = data[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise self.fail(name, 'must be a positive number' if positive else 'must be a number', value)
+        if isinstance(value, bool) or not isinstance(value, (int,
+                                                             float)) or not math.isfinite(value):
+            raise self.fail(name, 'must be a positive number' if positive else 'must be a number',
+                            value)
         if positive and value <= 0:
             raise self.fail(name, 'must be a positive number', value)
         return float(value)
@@ -124,10 +136,12 @@ class _Validator:
             raise self.fail(f'{section}.{key}', 'must be a non-empty string', value)
         return value
 
-    def four_numbers(self, data: dict, section: str, key: str, names: str) -> tuple[float, float, float, float]:
+    def four_numbers(self, data: dict, section: str, key: str,
+                     names: str) -> tuple[float, float, float, float]:
         value = data.get(key, [0.0, 0.0, 0.0, 0.0])
         numbers = isinstance(value, list) and all(
-            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in value)
+            isinstance(x, (int, float)) and not isinstance(x, bool)
+            and math.isfinite(x) for x in value)
         if not numbers or len(value) != 4:
             raise self.fail(f'{section}.{key}', f'must be a list of 4 numbers ({names})', value)
         return tuple(float(x) for x in value)
@@ -176,9 +190,11 @@ def _fisheye(v: _Validator, data: dict, base_dir: Path) -> FisheyeIntrinsics:
         name = v.text(data, s, 'ocam_file', '')
         path = (base_dir / name).resolve()
         if not path.is_file():
-            raise v.fail('fisheye.ocam_file', f'must name an existing file (looked for {path})', name)
+            raise v.fail('fisheye.ocam_file', f'must name an existing file (looked for {path})',
+                         name)
         return FisheyeIntrinsics(**common, ocam_file=path)
-    common.update(fx=v.number(data, s, 'fx', positive=True), fy=v.number(data, s, 'fy', positive=True),
+    common.update(fx=v.number(data, s, 'fx', positive=True),
+                  fy=v.number(data, s, 'fy', positive=True),
                   cx=v.number(data, s, 'cx'), cy=v.number(data, s, 'cy'))
     if model == 'ds':
         xi = v.number(data, s, 'xi')
@@ -215,10 +231,12 @@ def _mount(v: _Validator, data: Any) -> Mount | None:
         raise v.fail('mount', 'must be a mapping with height_m, pitch_deg and roll_deg', data)
     height = v.number(data, 'mount', 'height_m', positive=True)
     if not 0.2 <= height <= 3.0:
-        raise v.fail('mount.height_m', 'must be between 0.2 and 3.0 (metres above the floor)', height)
+        raise v.fail('mount.height_m', 'must be between 0.2 and 3.0 (metres above the floor)',
+                     height)
     pitch = v.number(data, 'mount', 'pitch_deg')
     if not -90.0 <= pitch <= 90.0:
-        raise v.fail('mount.pitch_deg', 'must be between -90 and 90 (degrees below the horizontal)', pitch)
+        raise v.fail('mount.pitch_deg',
+                     'must be between -90 and 90 (degrees below the horizontal)', pitch)
     roll = v.number(data, 'mount', 'roll_deg', default=0.0)
     if not -180.0 <= roll <= 180.0:
         raise v.fail('mount.roll_deg', 'must be between -180 and 180 (degrees)', roll)
@@ -273,12 +291,14 @@ def rig_to_dict(rig: Rig, *, ocam_file_name: str | None = None) -> dict:
     }
     if rig.mount is not None:
         m = rig.mount
-        out['mount'] = dict(height_m=float(m.height_m), pitch_deg=float(m.pitch_deg), roll_deg=float(m.roll_deg))
+        out['mount'] = dict(height_m=float(m.height_m), pitch_deg=float(m.pitch_deg),
+                            roll_deg=float(m.roll_deg))
     return out
 
 
 def save_rig(rig: Rig, path: str | Path, *, exclusive: bool = False) -> Path:
-    """Write rig.yaml; an ocam calibration file is copied next to it so the folder stands alone.
+    """
+    Write rig.yaml; an ocam calibration file is copied next to it so the folder stands alone.
 
     exclusive: never write over an existing file (RigError instead, before anything is written);
     an ocam file already there with the same bytes is used as it is.
@@ -295,7 +315,9 @@ def save_rig(rig: Rig, path: str | Path, *, exclusive: bool = False) -> Path:
             if not (exclusive and target.exists()):
                 copy = (target, data)
             elif target.read_bytes() != data:
-                raise RigError(f'{target} exists already with another calibration; not writing over it')
+                raise RigError(
+                    f'{target} exists already with another calibration; not writing over it'
+                )
     text = yaml.safe_dump(rig_to_dict(rig, ocam_file_name=name), sort_keys=False)
     if copy is not None:
         copy[0].write_bytes(copy[1])

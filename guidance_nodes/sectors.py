@@ -1,4 +1,7 @@
-"""The contract's five sectors and their walkable free distance, from an occupancy grid.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The contract's five sectors and their walkable free distance, from an occupancy grid.
 
 Grid layout (as msg_adapters.grid_to_occupancy): ``cells`` is (H, W), rows along +y, columns
 along +x of user_footprint; cell (r, c) has its centre at
@@ -18,9 +21,9 @@ read as a distance). So a grid without a free cell gives 0 in every sector: "no 
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -66,7 +69,8 @@ class _StripTable:
 @functools.lru_cache(maxsize=8)
 def _strip_table(shape: tuple[int, int], resolution_m: float, origin_xy: tuple[float, float],
                  strip_width_m: float, near_exclusion_m: float, range_max_m: float) -> _StripTable:
-    """Strip cells of every bearing, computed once per grid geometry.
+    """
+    Strip cells of every bearing, computed once per grid geometry.
 
     The grid is padded by one ring of cells that are never free (the unknown outside), so a
     strip that leaves the grid is blocked where it leaves.
@@ -131,7 +135,8 @@ def walkable_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[
                        range_max_m: float = RANGE_MAX_M) -> np.ndarray:
     """Walkable distance (m) of each bearing in BEARINGS_DEG (-90..90 deg, 181 values)."""
     free = free_cells(cells)
-    # Rounded to the micrometre: a float32 resolution from a message (0.0500000007) is the same grid.
+    # Rounded to the micrometre: a float32 resolution from a message (0.0500000007) is the same
+    # grid.
     table = _strip_table(free.shape, round(float(resolution_m), 6),
                          (round(float(origin_xy[0]), 6), round(float(origin_xy[1]), 6)),
                          float(strip_width_m), float(near_exclusion_m), float(range_max_m))
@@ -145,7 +150,8 @@ def walkable_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[
     return np.minimum(distances, range_max_m)
 
 
-def sector_free_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float], *,
+def sector_free_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
+                          *,
                           strip_width_m: float = STRIP_WIDTH_M,
                           near_exclusion_m: float = NEAR_EXCLUSION_M,
                           range_max_m: float = RANGE_MAX_M) -> np.ndarray:

@@ -1,4 +1,7 @@
-"""espeak-ng, never blocking the caller: to the speaker, or one WAV file per utterance.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+espeak-ng, never blocking the caller: to the speaker, or one WAV file per utterance.
 
 One worker thread runs one espeak-ng process at a time. To the speaker, a newer command
 replaces one still waiting, in its place (an old direction is worse than none), but a door
@@ -12,13 +15,13 @@ is used: it takes the same command line.
 from __future__ import annotations
 
 import collections
+from dataclasses import dataclass
+from pathlib import Path
 import re
 import shutil
 import subprocess
 import threading
 import time
-from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable
 
 from guidance_nodes.door_announcer import is_announcement
@@ -35,7 +38,8 @@ class SpeechOptions:
     executable: str = option('espeak-ng', 'the espeak-ng program (a name on PATH or a path)')
     voice: str = option('', "espeak-ng voice (-v); empty: its default")
     words_per_minute: int = option(0, 'espeak-ng speed (-s); 0: its default', low=0, high=1000)
-    timeout_s: float = option(20.0, 'an utterance that takes longer is killed (s)', low=0.1, high=600.0)
+    timeout_s: float = option(20.0, 'an utterance that takes longer is killed (s)', low=0.1,
+                              high=600.0)
 
 
 @dataclass(frozen=True)
@@ -47,9 +51,14 @@ class Utterance:
     latency_s: float = 0.0        # from say() to the end of espeak-ng
 
 
-def _newest_command_in_place(queue: collections.deque, item: tuple[str, float]) -> collections.deque:
-    """The speaker's queue with item added: a command takes the place of the waiting commands (the
-    first of them), announcements stay, and an announcement is added at the end."""
+def _newest_command_in_place(queue: collections.deque, item: tuple[str,
+                                                                   float]) -> collections.deque:
+    """
+    The speaker's queue with item added.
+
+    A command takes the place of the waiting commands (the first of them), announcements stay, and
+    an announcement is added at the end.
+    """
     if is_announcement(item[0]):
         return collections.deque([*queue, item])
     out, placed = collections.deque(), False
@@ -67,14 +76,17 @@ def _newest_command_in_place(queue: collections.deque, item: tuple[str, float]) 
 class Speaker:
     """Queue text for espeak-ng; ``say`` returns at once. ``on_done`` is called from the worker."""
 
-    def __init__(self, *, wav_dir: str | Path | None = None, options: SpeechOptions = SpeechOptions(),
+    def __init__(self, *, wav_dir: str | Path | None = None,
+                 options: SpeechOptions = SpeechOptions(),
                  on_done: Callable[[Utterance], None] | None = None) -> None:
         self.options = options
         self.wav_dir = Path(wav_dir) if wav_dir else None
         self._on_done = on_done
         fallback = FALLBACK_EXECUTABLES.get(options.executable)
-        self._path = shutil.which(options.executable) or (shutil.which(fallback) if fallback else None)
-        self._queue: collections.deque[tuple[str, float]] = collections.deque()   # (text, queued at)
+        self._path = shutil.which(options.executable) or (shutil.which(fallback) if fallback
+                                                          else None)
+        # (text, queued at)
+        self._queue: collections.deque[tuple[str, float]] = collections.deque()
         self._cond = threading.Condition()
         self._busy = False
         self._closed = False
@@ -88,10 +100,14 @@ class Speaker:
 
     @property
     def unavailable_reason(self) -> str:
-        return '' if self._path else f'{self.options.executable} is not installed (not on PATH); speech is off'
+        return (
+            '' if self._path
+            else f'{self.options.executable} is not installed (not on PATH); speech is off')
 
     def say(self, text: str) -> bool:
-        """Queue text; False (and nothing queued) when espeak-ng is missing or the text is empty."""
+        """
+        Queue text; False (and nothing queued) when espeak-ng is missing or the text is empty.
+        """
         if not self.available or not text.strip() or self._closed:
             return False
         if self.wav_dir is not None:
@@ -110,7 +126,8 @@ class Speaker:
     def wait_idle(self, timeout_s: float = 10.0) -> bool:
         """Block until nothing is queued or running (for tests and shutdown); False on timeout."""
         with self._cond:
-            return self._cond.wait_for(lambda: not self._queue and not self._busy, timeout=timeout_s)
+            return self._cond.wait_for(lambda: not self._queue and not self._busy,
+                                       timeout=timeout_s)
 
     def close(self) -> None:
         with self._cond:
@@ -150,10 +167,12 @@ class Speaker:
             cmd += ['-w', str(wav_path)]
         cmd += ['--', text]
         try:
-            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=self.options.timeout_s)
+            proc = subprocess.run(cmd, capture_output=True, text=True,
+                                  timeout=self.options.timeout_s)
         except (OSError, subprocess.TimeoutExpired) as err:
             return Utterance(text, wav_path, -1, str(err), time.monotonic() - queued_s)
-        return Utterance(text, wav_path, proc.returncode, proc.stderr.strip()[-300:], time.monotonic() - queued_s)
+        return Utterance(text, wav_path, proc.returncode, proc.stderr.strip()[-300:],
+                         time.monotonic() - queued_s)
 
     def _next_wav_path(self, text: str) -> Path:
         """A new file name: NNNN_<words>.wav, skipping names that exist."""

@@ -1,4 +1,9 @@
-"""Header stamps a node must not take: zero, negative, duplicated, out of order, far ahead (no rclpy).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Header stamps a node must not take.
+
+Zero, negative, duplicated, out of order, far ahead (no rclpy).
 
 Every output carries its input's stamp and captures pair by stamp, so a frame stamped 0, one
 stamped before the last frame of its stream or a year ahead would pair with nothing or with the
@@ -11,7 +16,8 @@ with another clock, a new recording) is taken again after `restart_frames` such 
 """
 from __future__ import annotations
 
-from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 
 NS_PER_S = 1_000_000_000
 DAY_S = 86_400.0
@@ -22,7 +28,11 @@ def _seconds(ns: int) -> str:
 
 
 class StampCheck:
-    """The stamps of one input stream (e.g. /fisheye/image_raw) as a node receives them; messages name no topic."""
+    """
+    The stamps of one input stream (e.g.
+
+    /fisheye/image_raw) as a node receives them; messages name no topic.
+    """
 
     def __init__(self, *, max_ahead_s: float = DAY_S, restart_frames: int = 5) -> None:
         self.max_ahead_ns = int(max_ahead_s * NS_PER_S)
@@ -31,8 +41,11 @@ class StampCheck:
         self._behind: list[int] = []           # consecutive stamps refused as older, in order
 
     def check(self, stamp_ns: int, now_ns: int | None = None) -> Failure | None:
-        """None when the frame stamped stamp_ns may be taken (then it is the stream's newest);
-        now_ns is the node's clock (None or 0: unknown, e.g. sim time before /clock)."""
+        """
+        None when the frame stamped stamp_ns may be taken (then it is the stream's newest).
+
+        now_ns is the node's clock (None or 0: unknown, e.g. sim time before /clock).
+        """
         stamp_ns = int(stamp_ns)
         if stamp_ns == 0:
             return Failure(Reason.STAMP_ZERO, f'frame stamped 0 (no time): not used')
@@ -55,7 +68,7 @@ class StampCheck:
         return None
 
     def _restarted(self, stamp_ns: int) -> bool:
-        """Has the stream gone on from an earlier time for restart_frames frames in a row?"""
+        """Has the stream gone on from an earlier time for restart_frames frames in a row?."""
         if self._behind and stamp_ns <= self._behind[-1]:
             self._behind.clear()
         self._behind.append(stamp_ns)

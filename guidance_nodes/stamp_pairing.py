@@ -1,4 +1,9 @@
-"""Approximate-time pairing of stamped streams: the per-capture rules of every pairing node (no rclpy).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Approximate-time pairing of stamped streams.
+
+The per-capture rules of every pairing node (no rclpy).
 
 A StampCache holds the messages of one stream, searched by stamp: exact first, else the nearest
 within the tolerance (INTERFACE.md: hardware-synchronised captures share a stamp; unpaired ones
@@ -9,8 +14,9 @@ in a side branch, skipped behind a newer one), after input_wait_s at the latest.
 from __future__ import annotations
 
 import bisect
+from dataclasses import dataclass
+from dataclasses import field
 import time
-from dataclasses import dataclass, field
 from typing import Any, Callable, Generic, Iterable, Iterator, Mapping, Sequence, TypeVar
 
 T = TypeVar('T')
@@ -18,7 +24,8 @@ C = TypeVar('C')
 
 
 class StampCache(Generic[T]):
-    """Up to `capacity` items keyed by integer stamp_ns, oldest stamp evicted first.
+    """
+    Up to `capacity` items keyed by integer stamp_ns, oldest stamp evicted first.
 
     `dropped` counts items that left without being taken: evicted by capacity or discarded as
     older than a given stamp. Putting an item at a stamp already held replaces it (not dropped).
@@ -27,7 +34,8 @@ class StampCache(Generic[T]):
     otherwise outlive every new one.
     """
 
-    def __init__(self, tolerance_ns: int, capacity: int, *, rewind_ns: int = 1_000_000_000) -> None:
+    def __init__(self, tolerance_ns: int, capacity: int, *,
+                 rewind_ns: int = 1_000_000_000) -> None:
         if tolerance_ns < 0:
             raise ValueError(f'tolerance_ns must be >= 0, got {tolerance_ns}')
         if capacity < 1:
@@ -91,7 +99,9 @@ class StampCache(Generic[T]):
         return found
 
     def discard_older(self, stamp_ns: int) -> int:
-        """Drop items stamped before stamp_ns - tolerance_ns (they can no longer pair); count them."""
+        """
+        Drop items stamped before stamp_ns - tolerance_ns (they can no longer pair); count them.
+        """
         cut = bisect.bisect_left(self._stamps, int(stamp_ns) - self.tolerance_ns)
         for s in self._stamps[:cut]:
             del self._items[s]
@@ -104,8 +114,12 @@ class StampCache(Generic[T]):
         return (self._stamps[-1], self._items[self._stamps[-1]]) if self._stamps else None
 
     def period_ns(self, intervals: int = 4) -> int | None:
-        """The stream's frame period: the shortest of the last few intervals between held stamps
-        (a dropped frame lengthens one, never shortens it); None with fewer than two stamps."""
+        """
+        The stream's frame period.
+
+        The shortest of the last few intervals between held stamps (a dropped frame lengthens one,
+        never shortens it); None with fewer than two stamps.
+        """
         recent = self._stamps[-intervals - 1:]
         return min(b - a for a, b in zip(recent, recent[1:])) if len(recent) > 1 else None
 
@@ -125,12 +139,15 @@ class Backlog(Generic[T]):
     """What a side-branch node does with its pending captures now."""
 
     newest: T | None                          # the newest ready one: answer it
-    skipped: list[T] = field(default_factory=list)   # ready or waiting, but older than newest: drop
+    # ready or waiting, but older than newest: drop
+    skipped: list[T] = field(default_factory=list)
     waiting: list[T] = field(default_factory=list)   # not ready, newer than newest: keep
 
 
-def newest_ready(pending: Sequence[T], stamp_of: Callable[[T], int], is_ready: Callable[[T], bool]) -> Backlog[T]:
-    """Split pending captures (any order) so that only the newest ready one is answered.
+def newest_ready(pending: Sequence[T], stamp_of: Callable[[T], int],
+                 is_ready: Callable[[T], bool]) -> Backlog[T]:
+    """
+    Split pending captures (any order) so that only the newest ready one is answered.
 
     A node off the critical path that fell behind answers the present and drops what is older
     (a late answer is of no use and catching up keeps it behind); it never answers out of order.
@@ -144,7 +161,8 @@ def newest_ready(pending: Sequence[T], stamp_of: Callable[[T], int], is_ready: C
 
 
 class StampThrottle:
-    """Admit at most max_rate_hz frames per second of stamp time (0: every frame).
+    """
+    Admit at most max_rate_hz frames per second of stamp time (0: every frame).
 
     By stamps, not by arrival, so a replay decides the same way at any speed. A frame is
     admitted when it is at least 0.9 periods after the last admitted one (stamps jitter), or
@@ -179,10 +197,14 @@ class Input:
 
     name: str
     capacity: int                 # messages kept (StampCache capacity)
-    settle: bool = False          # an inexact match counts once a later stamp shows no closer one will come
-    via: str | None = None        # paired at exactly the stamp of this (earlier) input's match, not the capture's
-    wait_s: float | None = None   # how long a capture waits for it (None: the pairing's input_wait_s)
-    required: bool = False        # a capture still without it when its wait is over is dropped, not answered
+    # an inexact match counts once a later stamp shows no closer one will come
+    settle: bool = False
+    # paired at exactly the stamp of this (earlier) input's match, not the capture's
+    via: str | None = None
+    # how long a capture waits for it (None: the pairing's input_wait_s)
+    wait_s: float | None = None
+    # a capture still without it when its wait is over is dropped, not answered
+    required: bool = False
 
 
 @dataclass(frozen=True)
@@ -216,7 +238,8 @@ class Poll(Generic[C]):
     """What a node does now: each capture leaves the pending ones in exactly one of these lists."""
 
     answers: list[Answer[C]] = field(default_factory=list)     # answer these, in stamp order
-    skipped: list[Pending[C]] = field(default_factory=list)    # side branch: older than the newest ready
+    # side branch: older than the newest ready
+    skipped: list[Pending[C]] = field(default_factory=list)
     throttled: list[Answer[C]] = field(default_factory=list)   # over max_rate_hz: not answered
     dropped: list[Pending[C]] = field(default_factory=list)    # a required input never came
 
@@ -226,14 +249,16 @@ _NEXT_FRAME_SLACK = 0.9   # a stream's next frame may come up to 10 % of a perio
 
 
 class CapturePairing(Generic[C]):
-    """A node's pending captures and input caches: which captures to answer now, with what.
+    """
+    A node's pending captures and input caches: which captures to answer now, with what.
 
     A capture waits for the inputs that `needs(capture, matches)` names (default: all) until each
-    is matched or its wait is over; then it is answered with what there is (Answer.waited_out,
-    and Answer.missing says what did not come), or dropped when a required input did not come. The critical path answers
-    every ready capture; a side branch (newest_only) answers only the newest ready one and skips
-    the older ones: a late answer is of no use and catching up would keep it behind. At most
-    max_rate_hz answers per second of stamp time are admitted (StampThrottle). After the wait a
+    is matched or its wait is over; then it is answered with what there is (Answer.waited_out, and
+    Answer.missing says what did not come), or dropped when a required input did not come. The
+    critical path answers every ready capture; a side branch (newest_only) answers only the newest
+    ready one and skips the older ones: a late answer is of no use and catching up would keep it
+    behind. At most max_rate_hz answers per second of stamp time are admitted (StampThrottle).
+    After the wait a
     settling input's unsettled match is taken. At most max_pending captures wait (None: no bound):
     beyond that the oldest is dropped (`dropped_overflow`; a flood must not pile up captures).
     `clock` gives monotonic seconds (a fake one in tests).
@@ -241,13 +266,16 @@ class CapturePairing(Generic[C]):
 
     def __init__(self, inputs: Sequence[Input], *, tolerance_ns: int, input_wait_s: float,
                  needs: Needs | None = None, newest_only: bool = False, max_rate_hz: float = 0.0,
-                 max_pending: int | None = None, clock: Callable[[], float] = time.monotonic) -> None:
+                 max_pending: int | None = None, clock: Callable[[],
+                                                                 float] = time.monotonic) -> None:
         names = [inp.name for inp in inputs]
         if len(set(names)) != len(names):
             raise ValueError(f'input names must differ, got {names}')
         for i, inp in enumerate(inputs):
             if inp.via is not None and inp.via not in names[:i]:
-                raise ValueError(f'input {inp.name} pairs via {inp.via!r}, which must be declared before it')
+                raise ValueError(
+                    f'input {inp.name} pairs via {inp.via!r}, which must be declared before it'
+                )
         if not input_wait_s >= 0:
             raise ValueError(f'input_wait_s must be >= 0, got {input_wait_s}')
         self.inputs = tuple(inputs)
@@ -272,9 +300,14 @@ class CapturePairing(Generic[C]):
         self.caches[name].put(stamp_ns, item)
 
     def add(self, stamp_ns: int, capture: C) -> list[Pending[C]]:
-        """A capture to answer; it arrives now (pending in stamp order, equal stamps in arrival order).
-        Returns the pending captures dropped to keep at most max_pending (the oldest by arrival)."""
-        bisect.insort(self._pending, Pending(int(stamp_ns), capture, self._clock()), key=lambda p: p.stamp_ns)
+        """
+        A capture to answer.
+
+        It arrives now (pending in stamp order, equal stamps in arrival order). Returns the pending
+        captures dropped to keep at most max_pending (the oldest by arrival).
+        """
+        bisect.insort(self._pending, Pending(int(stamp_ns), capture, self._clock()),
+                      key=lambda p: p.stamp_ns)
         overflow: list[Pending[C]] = []
         while self.max_pending is not None and len(self._pending) > self.max_pending:
             oldest = min(range(len(self._pending)), key=lambda i: self._pending[i].arrived_s)
@@ -298,7 +331,8 @@ class CapturePairing(Generic[C]):
         live = [(p, d) for p, d in decided if d is not _DROPPED]
         skipped: list[Pending[C]] = []
         if self.newest_only:
-            backlog = newest_ready(live, stamp_of=lambda pd: pd[0].stamp_ns, is_ready=lambda pd: pd[1] is not None)
+            backlog = newest_ready(live, stamp_of=lambda pd: pd[0].stamp_ns,
+                                   is_ready=lambda pd: pd[1] is not None)
             ready = [] if backlog.newest is None else [backlog.newest[1]]
             skipped = [p for p, _ in backlog.skipped]
             self._pending = [p for p, _ in backlog.waiting]
@@ -316,40 +350,58 @@ class CapturePairing(Generic[C]):
         return Poll(answers, skipped, throttled, dropped)
 
     def counts(self) -> dict[str, int]:
-        """For /diagnostics: captures answered (of them after a wait), skipped behind a newer one,
-        dropped for want of a required input or over max_pending, skipped by max_rate_hz, and pending now."""
-        return {**self._counts, 'skipped_by_max_rate': self.throttle.skipped, 'pending': len(self._pending)}
+        """
+        For /diagnostics.
+
+        Captures answered (of them after a wait), skipped behind a newer one, dropped for want of a
+        required input or over max_pending, skipped by max_rate_hz, and pending now.
+        """
+        return {**self._counts, 'skipped_by_max_rate': self.throttle.skipped,
+                'pending': len(self._pending)}
 
     def matches(self, stamp_ns: int, *, settled_only: bool = True) -> dict[str, Match | None]:
-        """Each input's match for a capture stamp: exact, else the nearest within tolerance; a
-        settling input's only once settled (unless settled_only is False); a `via` input's at
-        exactly the stamp of its key input's match (the outputs of one depth frame share its stamp:
-        the nearest would be the previous frame's while this frame's is still on its way)."""
+        """
+        Each input's match for a capture stamp.
+
+        Exact, else the nearest within tolerance; a settling input's only once settled (unless
+        settled_only is False); a `via` input's at exactly the stamp of its key input's match (the
+        outputs of one depth frame share its stamp: the nearest would be the previous frame's while
+        this frame's is still on its way).
+        """
         found: dict[str, Match | None] = {}
         for inp in self.inputs:
             cache = self.caches[inp.name]
             if inp.via is not None:
                 key = found[inp.via]
-                found[inp.name] = None if key is None or key[0] not in cache else cache.nearest(key[0])
+                found[inp.name] = (
+                    None if key is None or key[0] not in cache else cache.nearest(key[0])
+                )
                 continue
             match = cache.nearest(stamp_ns)
-            if match is not None and inp.settle and settled_only and not self._settled(inp.name, stamp_ns, match[0]):
+            if (
+                match is not None and inp.settle and settled_only
+                and not self._settled(inp.name, stamp_ns, match[0])):
                 match = None
             found[inp.name] = match
         return found
 
     def _settled(self, name: str, stamp_ns: int, match_ns: int) -> bool:
-        """No closer match can come (a stream's messages arrive in stamp order): it is exact; or the
-        stream already holds a stamp at or after the capture's; or its next frame, due a period
-        after its newest, would be further from the capture than the match. The last rule makes
-        an earlier match as good as a later one: without it a depth frame 20-35 ms before its
-        fisheye frame waited for a later one that might never come (issue 16, point 6)."""
+        """
+        No closer match can come (a stream's messages arrive in stamp order).
+
+        It is exact; or the stream already holds a stamp at or after the capture's; or its next
+        frame, due a period after its newest, would be further from the capture than the match. The
+        last rule makes an earlier match as good as a later one: without it a depth frame 20-35 ms
+        before its fisheye frame waited for a later one that might never come (issue 16, point 6).
+        """
         cache = self.caches[name]
         latest = cache.latest()[0]
         if match_ns == stamp_ns or latest >= stamp_ns:
             return True
         period = cache.period_ns()
-        return period is not None and latest + _NEXT_FRAME_SLACK * period - stamp_ns > stamp_ns - match_ns
+        return (
+            period is not None
+            and latest + _NEXT_FRAME_SLACK * period - stamp_ns > stamp_ns - match_ns)
 
     def _decide(self, pending: Pending[C], now: float) -> Answer[C] | str | None:
         """Its Answer when it is to be answered now, None while it waits, _DROPPED."""
@@ -371,5 +423,6 @@ class CapturePairing(Generic[C]):
         return self.input_wait_s if wait_s is None else wait_s
 
 
-__all__ = ['Answer', 'Backlog', 'CapturePairing', 'Input', 'Match', 'Pending', 'Poll', 'StampCache',
+__all__ = ['Answer', 'Backlog', 'CapturePairing', 'Input', 'Match', 'Pending', 'Poll',
+           'StampCache',
            'StampThrottle', 'newest_ready', 'seconds_to_ns']

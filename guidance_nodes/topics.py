@@ -1,4 +1,7 @@
-"""Topic names and frame ids fixed by the interface contract.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Topic names and frame ids fixed by the interface contract.
 
 The names here are absolute, as bags, the recorder, the player and the contract checker see them
 in the root namespace. Nodes take them through relative(): a relative name resolves to the same
@@ -8,7 +11,8 @@ diagnostic_updater have them: one tf tree and one diagnostics stream per robot, 
 `-r /tf:=tf` puts under a namespace when a user wants that.
 """
 
-# The rig file's default frame ids (nodes stamp with the rig's rig.depth.frame_id, rig.fisheye.frame_id).
+# The rig file's default frame ids (nodes stamp with the rig's rig.depth.frame_id,
+# rig.fisheye.frame_id).
 DEPTH_FRAME = 'camera_depth_optical_frame'
 FISHEYE_FRAME = 'fisheye_optical_frame'
 FOOTPRINT_FRAME = 'user_footprint'
@@ -24,7 +28,8 @@ FLOOR_DEPTH_MASK = '/floor/depth_mask'
 FLOOR_POINTS = '/floor/points'
 OBSTACLE_POINTS = '/obstacles/points'
 FLOOR_EXPANDED_MASK = '/floor/expanded_mask'
-# Internal (not in the contract): where the floor drops away, floor_plane -> floor_expansion, free_space.
+# Internal (not in the contract): where the floor drops away, floor_plane -> floor_expansion,
+# free_space.
 FLOOR_DROPS = '/floor/drops'
 FREE_SPACE_SCAN = '/free_space/scan'
 FREE_SPACE_GRID = '/free_space/grid'
@@ -50,5 +55,7 @@ TRUTH_TOPICS = (TRUTH_FLOOR_MASK, TRUTH_DOORS, TRUTH_SECTORS)
 
 
 def relative(topic: str) -> str:
-    """The name a node uses for a contract topic: relative, so its namespace and remappings apply."""
+    """
+    The name a node uses for a contract topic: relative, so its namespace and remappings apply.
+    """
     return topic.lstrip('/')

@@ -1,4 +1,7 @@
-"""Sector distances -> the spoken command ('Front 7', 'Stop, Front 1, Left 3'), with hysteresis.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Sector distances -> the spoken command ('Front 7', 'Stop, Front 1, Left 3'), with hysteresis.
 
 The command names the freest sector in the contract's words, preferring Front when it is
 within one bin of the best (walking straight on is what a person expects). When Front is
@@ -20,10 +23,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from guidance_nodes.options import option
-from guidance_nodes.sectors import BIN_EDGES_M, BIN_WORDS, FRONT_INDEX, SECTOR_NAMES, distance_bins
+from guidance_nodes.sectors import BIN_EDGES_M
+from guidance_nodes.sectors import BIN_WORDS
+from guidance_nodes.sectors import distance_bins
+from guidance_nodes.sectors import FRONT_INDEX
+from guidance_nodes.sectors import SECTOR_NAMES
+import numpy as np
 
 BLOCKED_BIN = 0                              # '1': within 1 m
 # No floor seen in any sector. It starts as the wall-ahead command does (the wearer stops at the
@@ -38,14 +44,18 @@ _PREFERENCE = (FRONT_INDEX, 3, 1, 4, 0)      # Front, Front-left, Front-right, L
 class VoiceOptions:
     """When a command changes and when it is said again."""
 
-    bin_hysteresis_m: float = option(0.1, 'a distance must pass a bin edge by this much to change the spoken '
-                                          'bin (m)', low=0.0, high=5.0)
-    repeat_interval_s: float = option(3.0, 'the same command is said again after this long (s of capture time)',
-                                      low=0.0, high=3600.0)
-    front_preference_bins: int = option(1, 'Front is spoken when within this many bins of the best sector',
-                                        low=0, high=10)
-    door_distance_m: float = option(7.0, 'a confirmed door is announced once, when first within this (m; its '
-                                    'distance bin with bin_hysteresis_m, as the sectors\')', low=0.0, high=20.0)
+    bin_hysteresis_m: float = option(
+        0.1, 'a distance must pass a bin edge by this much to change the spoken bin (m)', low=0.0,
+        high=5.0)
+    repeat_interval_s: float = option(
+        3.0, 'the same command is said again after this long (s of capture time)', low=0.0,
+        high=3600.0)
+    front_preference_bins: int = option(
+        1, 'Front is spoken when within this many bins of the best sector', low=0, high=10
+    )
+    door_distance_m: float = option(
+        7.0, 'a confirmed door is announced once, when first within this (m; its '
+        'distance bin with bin_hysteresis_m, as the sectors\')', low=0.0, high=20.0)
 
 
 def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: float) -> int:
@@ -61,7 +71,9 @@ def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: fl
 
 
 def choose_sector(bins: np.ndarray, *, current: int | None, front_preference_bins: int) -> int:
-    """Index of the sector to speak: Front if unblocked and near the best, else the best (sticky)."""
+    """
+    Index of the sector to speak: Front if unblocked and near the best, else the best (sticky).
+    """
     best = int(bins.max())
     front_blocked = int(bins[FRONT_INDEX]) == BLOCKED_BIN
     if best == BLOCKED_BIN:                 # blocked all round: 'Stop, Front 1' says it all
@@ -83,7 +95,9 @@ def command_text(bins: np.ndarray, sector: int) -> str:
 
 
 class VoiceCommander:
-    """Stateful: feed it each frame's five sector distances; it says what to publish, if anything."""
+    """
+    Stateful: feed it each frame's five sector distances; it says what to publish, if anything.
+    """
 
     def __init__(self, *, options: VoiceOptions = VoiceOptions()) -> None:
         self.options = options
@@ -103,7 +117,8 @@ class VoiceCommander:
         if d.shape != (len(SECTOR_NAMES),) or not np.all(np.isfinite(d)):
             raise ValueError(f'expected 5 finite sector distances, got {d.tolist()}')
         previous = self._bins or [None] * len(d)
-        bins = np.array([hysteresis_bin(x, p, self.options.bin_hysteresis_m) for x, p in zip(d, previous)])
+        bins = np.array([hysteresis_bin(x, p, self.options.bin_hysteresis_m) for x,
+                         p in zip(d, previous)])
         self._bins = bins.tolist()
         self._sector = choose_sector(bins, current=self._sector,
                                      front_preference_bins=self.options.front_preference_bins)
@@ -121,12 +136,16 @@ class VoiceCommander:
         return self._bins is not None and self._bins[FRONT_INDEX] == BLOCKED_BIN
 
     def say_again(self, stamp_ns: int) -> str | None:
-        """The current command, said again now (before a door announcement), or None before the first."""
+        """
+        The current command, said again now (before a door announcement), or None before the
+        first.
+        """
         if self._text is not None:
             self._last_said_ns = stamp_ns
         return self._text
 
     def _due(self, stamp_ns: int) -> bool:
-        if self._last_said_ns is None or stamp_ns < self._last_said_ns:   # first, or replay restarted
+        # first, or replay restarted
+        if self._last_said_ns is None or stamp_ns < self._last_said_ns:
             return True
         return stamp_ns - self._last_said_ns >= self.options.repeat_interval_s * 1e9

@@ -1,4 +1,9 @@
-"""A worker thread whose queue is bounded: when it is full, the oldest job not yet started is dropped.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A worker thread whose queue is bounded.
+
+When it is full, the oldest job not yet started is dropped.
 
 A ThreadPoolExecutor queues without bound: fed faster than it works (a flood at 5x the camera
 rate), every frame waits, latency grows by the second and each waiting image holds its megabytes
@@ -10,8 +15,9 @@ droppable=False (a new algorithm object to swap in) is never dropped and does no
 from __future__ import annotations
 
 import collections
+from concurrent.futures import Future
+from concurrent.futures import ThreadPoolExecutor
 import threading
-from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any, Callable, Generic, Hashable, TypeVar
 
 K = TypeVar('K', bound=Hashable)
@@ -26,10 +32,12 @@ class DropOldestWorker(Generic[K]):
         self.capacity = int(capacity)
         self.dropped = 0
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=name)
-        self._waiting: collections.deque[tuple[K, Future]] = collections.deque()   # droppable jobs only
+        # droppable jobs only
+        self._waiting: collections.deque[tuple[K, Future]] = collections.deque()
         self._lock = threading.Lock()
 
-    def submit(self, key: K, fn: Callable[..., Any], *args: Any, droppable: bool = True) -> tuple[Future, list[K]]:
+    def submit(self, key: K, fn: Callable[..., Any], *args: Any,
+               droppable: bool = True) -> tuple[Future, list[K]]:
         """Queue fn(*args); returns its Future and the keys of the jobs dropped to make room."""
         dropped: list[K] = []
         with self._lock:

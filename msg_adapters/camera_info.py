@@ -1,4 +1,7 @@
-"""sensor_msgs/CameraInfo of the rig's intrinsics (the drivers publish these).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+sensor_msgs/CameraInfo of the rig's intrinsics (the drivers publish these).
 
 - depth (DepthIntrinsics): distortion_model 'plumb_bob', d = five zeros (the rig's depth
   camera is an undistorted pinhole), k = [fx 0 cx; 0 fy cy; 0 0 1], r = I, p = [k | 0].
@@ -13,10 +16,10 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
+import numpy as np
 
 _IDENTITY = np.eye(3).reshape(-1)
 
@@ -38,14 +41,17 @@ def camera_info_from_rig(intrinsics: Any, header: Any, *, types: MessageTypes = 
         k, p = _pinhole(intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy)
     elif model in ('ds', 'omni'):
         distortion = model
-        d = np.array([intrinsics.xi, intrinsics.alpha] if model == 'ds' else [intrinsics.xi, *intrinsics.radtan],
+        d = np.array([intrinsics.xi, intrinsics.alpha] if model == 'ds'
+                     else [intrinsics.xi, *intrinsics.radtan],
                      dtype=np.float64)
         k, p = _pinhole(intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy)
     elif model == 'ocam':
         distortion, d = 'ocam', np.zeros(0)
         k, p = np.zeros(9), np.zeros(12)
     else:
-        raise MessageError(f'no CameraInfo for camera model {model!r} (known: equidistant, ocam, ds, omni)')
+        raise MessageError(
+            f'no CameraInfo for camera model {model!r} (known: equidistant, ocam, ds, omni)'
+        )
     roi = types.new('sensor_msgs/msg/RegionOfInterest', x_offset=0, y_offset=0, height=0,
                     width=0, do_rectify=False)
     return types.new('sensor_msgs/msg/CameraInfo', header=header,

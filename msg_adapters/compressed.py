@@ -1,4 +1,7 @@
-"""sensor_msgs/CompressedImage (jpeg, png) <-> BGR arrays, and one reader for colour images.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+sensor_msgs/CompressedImage (jpeg, png) <-> BGR arrays, and one reader for colour images.
 
 Given the size the image must have (`expected_size`, the rig's), the readers refuse an image of
 another size before decoding it: a 691-byte JPEG may declare 30000x30000 px, and decoding it
@@ -10,19 +13,21 @@ from __future__ import annotations
 from typing import Any
 
 import cv2
-import numpy as np
-
 from msg_adapters._buffers import as_bytes
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
 from msg_adapters.image import image_to_bgr
+import numpy as np
 
 FORMATS = ('jpeg', 'png')
 _EXTENSIONS = {'jpeg': '.jpg', 'png': '.png'}
 
 
 def compressed_format(fmt: str) -> str:
-    """'jpeg' or 'png' of a CompressedImage.format ('jpeg', 'png', 'bgr8; jpeg compressed bgr8')."""
+    """
+    'jpeg' or 'png' of a CompressedImage.format ('jpeg', 'png', 'bgr8; jpeg compressed bgr8').
+    """
     text = str(fmt).lower()
     for name, aliases in (('jpeg', ('jpeg', 'jpg')), ('png', ('png',))):
         if any(alias in text for alias in aliases):
@@ -55,14 +60,19 @@ def _jpeg_size(data: bytes) -> tuple[int, int]:
         if marker in _JPEG_SOF:
             if i + 9 > n or length < 8:
                 break
-            return int.from_bytes(data[i + 7:i + 9], 'big'), int.from_bytes(data[i + 5:i + 7], 'big')
+            return int.from_bytes(data[i + 7:i + 9],
+                                  'big'), int.from_bytes(data[i + 5:i + 7], 'big')
         i += 2 + length
     raise MessageError('JPEG data has no frame header (no image size)')
 
 
 def declared_size(data: bytes | np.ndarray, fmt: str) -> tuple[int, int]:
-    """(width, height) a JPEG or PNG declares in its header, nothing decoded (MessageError if unreadable)."""
-    data = data if isinstance(data, bytes) else bytes(memoryview(np.ascontiguousarray(data)).cast('B'))
+    """
+    (width, height) a JPEG or PNG declares in its header, nothing decoded (MessageError if
+    unreadable).
+    """
+    data = data if isinstance(data,
+                              bytes) else bytes(memoryview(np.ascontiguousarray(data)).cast('B'))
     if fmt == 'png':
         if data[:8] != _PNG_SIGNATURE or data[12:16] != b'IHDR' or len(data) < 24:
             raise MessageError('PNG data has no IHDR header (no image size)')
@@ -74,8 +84,9 @@ def declared_size(data: bytes | np.ndarray, fmt: str) -> tuple[int, int]:
 
 def _check_size(width: int, height: int, expected_size: tuple[int, int] | None, what: str) -> None:
     if expected_size is not None and (int(width), int(height)) != tuple(expected_size):
-        raise MessageError(f'{what} is {width}x{height} px, the rig says {expected_size[0]}x{expected_size[1]}: '
-                           f'not decoded')
+        raise MessageError(
+            f'{what} is {width}x{height} px, the rig says {expected_size[0]}x{expected_size[1]}: '
+            'not decoded')
 
 
 # libjpeg scales while it decodes (its IDCT drops the high frequencies): a JPEG decoded at 1/2
@@ -84,27 +95,39 @@ DECODE_FLAGS = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREA
                 8: cv2.IMREAD_REDUCED_COLOR_8}
 
 
-def compressed_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int] | None = None) -> np.ndarray:
-    """uint8 (H, W, 3) BGR of a jpeg or png CompressedImage, decoded at 1/reduction (1, 2, 4, 8) size;
-    with expected_size (width, height), one whose header declares another size is not decoded."""
+def compressed_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int]
+                      | None = None) -> np.ndarray:
+    """
+    uint8 (H, W, 3) BGR of a jpeg or png CompressedImage, decoded at 1/reduction (1, 2, 4, 8)
+    size; with expected_size (width, height), one whose header declares another size is not
+    decoded.
+    """
     fmt = compressed_format(msg.format)
     if reduction not in DECODE_FLAGS:
-        raise MessageError(f'reduction must be one of {", ".join(map(str, DECODE_FLAGS))}, got {reduction}')
+        raise MessageError(
+            f'reduction must be one of {", ".join(map(str, DECODE_FLAGS))}, got {reduction}'
+        )
     data = as_bytes(msg.data)
     if data.size == 0:
         raise MessageError(f'compressed {fmt} image has no data')
     if expected_size is not None:
-        _check_size(*declared_size(data, fmt), expected_size, f'compressed {fmt} image (by its header)')
+        _check_size(*declared_size(data, fmt), expected_size,
+                    f'compressed {fmt} image (by its header)')
     bgr = cv2.imdecode(data, DECODE_FLAGS[reduction])
     if bgr is None:
         raise MessageError(f'cannot decode {data.size} bytes of compressed {fmt} data')
     return bgr
 
 
-def colour_image_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int] | None = None) -> np.ndarray:
-    """uint8 (H, W, 3) BGR of an Image (bgr8, rgb8, mono8; full size) or a CompressedImage (jpeg,
-    png; decoded at 1/reduction size, see compressed_to_bgr). With expected_size (width, height:
-    the rig's), an image of another size is refused (MessageError) before it is converted or decoded."""
+def colour_image_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int]
+                        | None = None) -> np.ndarray:
+    """
+    uint8 (H, W, 3) BGR of an Image (bgr8, rgb8, mono8.
+
+    Full size) or a CompressedImage (jpeg, png; decoded at 1/reduction size, see
+    compressed_to_bgr). With expected_size (width, height: the rig's), an image of another size is
+    refused (MessageError) before it is converted or decoded.
+    """
     if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
         return compressed_to_bgr(msg, reduction=reduction, expected_size=expected_size)
     _check_size(msg.width, msg.height, expected_size, f'image ({msg.encoding})')

@@ -1,4 +1,9 @@
-"""Message classes for writing: rclpy's generated classes (RCLPY) or rosbags' dataclasses (ROSBAGS).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Message classes for writing.
+
+rclpy's generated classes (RCLPY) or rosbags' dataclasses (ROSBAGS).
 
 Both namespaces offer the same small interface, so every adapter writes through it:
 ``new(msgtype, **fields)`` builds a message (fields left out get their ROS defaults),
@@ -10,8 +15,8 @@ Both namespaces offer the same small interface, so every adapter writes through 
 from __future__ import annotations
 
 import array
-import importlib
 from functools import lru_cache
+import importlib
 from typing import Any
 
 import numpy as np
@@ -63,7 +68,8 @@ class RclpyTypes(MessageTypes):
         return _rclpy_class(msgtype)
 
     def new(self, msgtype: str, **fields: Any) -> Any:
-        """A message with these fields, each set through its checked setter.
+        """
+        A message with these fields, each set through its checked setter.
 
         Not through the constructor: Jazzy's generated __init__ copies a sequence argument
         (array.array('B', data)), and with field checks off (the default) every setter copies
@@ -79,7 +85,10 @@ class RclpyTypes(MessageTypes):
         return msg
 
     def sequence(self, values: Any, dtype: Any) -> array.array:
-        """array.array filled in one memcpy: rclpy's setter takes it as is, serialisation memcpys it.
+        """
+        array.array filled in one memcpy.
+
+        rclpy's setter takes it as is, serialisation memcpys it.
 
         (A numpy array or memoryview goes through rclpy's per-element check: ~100x slower.)
         """
@@ -101,7 +110,8 @@ class RosbagsTypes(MessageTypes):
     def typestore(self) -> Any:
         """The rosbags Typestore (Stores.ROS2_JAZZY), e.g. for serialize_cdr."""
         if self._store is None:
-            from rosbags.typesys import Stores, get_typestore
+            from rosbags.typesys import get_typestore
+            from rosbags.typesys import Stores
             self._store = get_typestore(Stores.ROS2_JAZZY)
         return self._store
 
@@ -127,7 +137,8 @@ class RosbagsTypes(MessageTypes):
         if kind == Nodetype.BASE:
             base = spec[0]
             return '' if base in ('string', 'wstring') else (False if base == 'bool' else
-                                                            (0.0 if base.startswith('float') else 0))
+                                                            (0.0 if base.startswith('float')
+                                                             else 0))
         if kind == Nodetype.NAME:
             return self.new(spec)
         inner, size = spec
@@ -137,7 +148,8 @@ class RosbagsTypes(MessageTypes):
         return [self._default(inner) for _ in range(size if kind == Nodetype.ARRAY else 0)]
 
     def sequence(self, values: Any, dtype: Any) -> np.ndarray:
-        """A 1-D numpy array; no copy when values already is a contiguous array of that dtype.
+        """
+        A 1-D numpy array; no copy when values already is a contiguous array of that dtype.
 
         The message then shares memory with values: write it (serialize_cdr) before changing them.
         """

@@ -1,4 +1,7 @@
-"""sensor_msgs/Image <-> numpy, for every encoding the graph uses (REP 118 for depth).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+sensor_msgs/Image <-> numpy, for every encoding the graph uses (REP 118 for depth).
 
 Reading returns a read-only view of the message's buffer when the layout allows (no copy for
 unpadded or padded rows of a native-endian image); big-endian multi-byte images are converted.
@@ -10,11 +13,11 @@ import sys
 from typing import Any, NamedTuple
 
 import cv2
-import numpy as np
-
 from msg_adapters._buffers import as_bytes
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
+import numpy as np
 
 
 class Encoding(NamedTuple):
@@ -28,8 +31,7 @@ ENCODINGS: dict[str, Encoding] = {
     '8UC3': Encoding(np.dtype(np.uint8), 3),
     'bgra8': Encoding(np.dtype(np.uint8), 4), 'rgba8': Encoding(np.dtype(np.uint8), 4),
     'mono16': Encoding(np.dtype(np.uint16), 1), '16UC1': Encoding(np.dtype(np.uint16), 1),
-    '32FC1': Encoding(np.dtype(np.float32), 1),
-}
+    '32FC1': Encoding(np.dtype(np.float32), 1)}
 _NATIVE_BIG = sys.byteorder == 'big'
 
 
@@ -93,7 +95,8 @@ def _check_array(array: np.ndarray, encoding: str, enc: Encoding) -> np.ndarray:
 
 def array_to_image(array: np.ndarray, encoding: str, header: Any, *,
                    types: MessageTypes = RCLPY) -> Any:
-    """Image of an (H, W) / (H, W, C) array of the encoding's dtype (byte order of the array kept).
+    """
+    Image of an (H, W) / (H, W, C) array of the encoding's dtype (byte order of the array kept).
 
     RCLPY: one memcpy into an array.array (the message owns its data). ROSBAGS: no copy for a
     contiguous array; the message's data then views the array, so serialise it before changing
@@ -106,11 +109,13 @@ def array_to_image(array: np.ndarray, encoding: str, header: Any, *,
     step = width * enc.channels * enc.dtype.itemsize
     return types.new('sensor_msgs/msg/Image', header=header, height=height, width=width,
                      encoding=encoding, is_bigendian=int(big and enc.dtype.itemsize > 1),
-                     step=step, data=types.sequence(np.ascontiguousarray(arr).view(np.uint8), np.uint8))
+                     step=step, data=types.sequence(np.ascontiguousarray(arr).view(np.uint8),
+                                                    np.uint8))
 
 
 def depth_to_metres(msg: Any, depth_scale: float) -> np.ndarray:
-    """float32 (H, W) metres of a depth Image; NaN where there is no return.
+    """
+    float32 (H, W) metres of a depth Image; NaN where there is no return.
 
     16UC1 / mono16: units of depth_scale, 0 = no return. 32FC1: metres; NaN, inf and <= 0 are
     no return (REP 118).

@@ -1,4 +1,7 @@
-"""sensor_msgs/LaserScan <-> float32 ranges.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+sensor_msgs/LaserScan <-> float32 ranges.
 
 Bearing i is angle_min + i * angle_increment (counter-clockwise, radians); angle_max is the
 last bearing. time_increment and scan_time are 0 (the scans here are computed, not swept).
@@ -8,11 +11,11 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
 from msg_adapters._buffers import as_array
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
+import numpy as np
 
 
 def ranges_to_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, range_max: float,

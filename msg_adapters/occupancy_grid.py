@@ -1,4 +1,7 @@
-"""nav_msgs/OccupancyGrid <-> int8 cells.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+nav_msgs/OccupancyGrid <-> int8 cells.
 
 Convention (INTERFACE.md, as map_server): cells[row, col], row index along +y, column along +x
 of the grid's frame; origin = pose of cell (0, 0)'s outer corner (unrotated here); data
@@ -9,12 +12,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
 from msg_adapters._buffers import as_array
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
 from msg_adapters.stamps import stamp_to_ns
+import numpy as np
 
 
 def grid_to_occupancy(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
@@ -25,16 +28,21 @@ def grid_to_occupancy(cells: np.ndarray, resolution_m: float, origin_xy: tuple[f
         raise MessageError(f'occupancy cells must be an (H, W) integer array, got '
                            f'{arr.dtype.name} {arr.shape}')
     if arr.size and (int(arr.min()) < -1 or int(arr.max()) > 100):
-        raise MessageError(f'occupancy cells must lie in -1..100, got {int(arr.min())}..{int(arr.max())}')
+        raise MessageError(
+            f'occupancy cells must lie in -1..100, got {int(arr.min())}..{int(arr.max())}'
+        )
     if not (math.isfinite(resolution_m) and resolution_m > 0):
-        raise MessageError(f'grid resolution must be a positive number of metres, got {resolution_m}')
+        raise MessageError(
+            f'grid resolution must be a positive number of metres, got {resolution_m}'
+        )
     ox, oy = (float(v) for v in origin_xy)
     if not (math.isfinite(ox) and math.isfinite(oy)):
         raise MessageError(f'grid origin must be finite, got ({ox}, {oy})')
     height, width = arr.shape
     origin = types.new('geometry_msgs/msg/Pose',
                        position=types.new('geometry_msgs/msg/Point', x=ox, y=oy, z=0.0),
-                       orientation=types.new('geometry_msgs/msg/Quaternion', x=0.0, y=0.0, z=0.0, w=1.0))
+                       orientation=types.new('geometry_msgs/msg/Quaternion', x=0.0, y=0.0, z=0.0,
+                                             w=1.0))
     info = types.new('nav_msgs/msg/MapMetaData', map_load_time=header.stamp,
                      resolution=float(resolution_m), width=width, height=height, origin=origin)
     return types.new('nav_msgs/msg/OccupancyGrid', header=header, info=info,
@@ -51,7 +59,9 @@ def occupancy_to_grid(msg: Any) -> tuple[np.ndarray, float, tuple[float, float]]
                            f'expected {width * height}')
     resolution_m = float(info.resolution)
     if not (math.isfinite(resolution_m) and resolution_m > 0):
-        raise MessageError(f'occupancy grid {width}x{height}: resolution {resolution_m} is not positive')
+        raise MessageError(
+            f'occupancy grid {width}x{height}: resolution {resolution_m} is not positive'
+        )
     q = info.origin.orientation
     if abs(q.x) > 1e-6 or abs(q.y) > 1e-6 or abs(q.z) > 1e-6:
         raise MessageError(f'occupancy grid {width}x{height}: rotated origins are not supported '

@@ -1,4 +1,7 @@
-"""sensor_msgs/PointCloud2 <-> (N, 3) float32 points and named per-point fields.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+sensor_msgs/PointCloud2 <-> (N, 3) float32 points and named per-point fields.
 
 Written clouds are packed (no padding), unorganised (height 1) for (N, 3) points or organised
 for (H, W, 3). Reading handles any field layout, padding in point_step and row_step, either
@@ -9,11 +12,11 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-import numpy as np
-
 from msg_adapters._buffers import as_bytes
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
+import numpy as np
 
 # sensor_msgs/PointField datatypes
 INT8, UINT8, INT16, UINT16, INT32, UINT32, FLOAT32, FLOAT64 = range(1, 9)
@@ -23,7 +26,8 @@ _CODES = {np.dtype(v): k for k, v in _DATATYPES.items()}
 _XYZ = ('x', 'y', 'z')
 
 
-def _field_arrays(fields: dict[str, np.ndarray] | None, lead: tuple[int, ...]) -> list[tuple[str, np.ndarray]]:
+def _field_arrays(fields: dict[str, np.ndarray] | None,
+                  lead: tuple[int, ...]) -> list[tuple[str, np.ndarray]]:
     out = []
     for name, values in (fields or {}).items():
         arr = np.asarray(values)
@@ -39,7 +43,8 @@ def _field_arrays(fields: dict[str, np.ndarray] | None, lead: tuple[int, ...]) -
     return out
 
 
-def points_to_cloud(points: np.ndarray, header: Any, *, fields: dict[str, np.ndarray] | None = None,
+def points_to_cloud(points: np.ndarray, header: Any, *, fields: dict[str, np.ndarray]
+                    | None = None,
                     types: MessageTypes = RCLPY) -> Any:
     """PointCloud2 of (N, 3) points (or organised (H, W, 3)), x y z float32 plus extra fields."""
     pts = np.asarray(points)
@@ -63,7 +68,8 @@ def points_to_cloud(points: np.ndarray, header: Any, *, fields: dict[str, np.nda
             packed[name] = pts[..., i]
         for name, arr in extras:
             packed[name] = arr
-    point_fields = [types.new('sensor_msgs/msg/PointField', name=name, offset=dtype.fields[name][1],
+    point_fields = [types.new('sensor_msgs/msg/PointField', name=name,
+                              offset=dtype.fields[name][1],
                               datatype=_CODES[dtype.fields[name][0].base.newbyteorder('=')],
                               count=count)
                     for name, count in zip(names, counts)]

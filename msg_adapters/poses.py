@@ -1,15 +1,19 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """geometry_msgs/PoseArray <-> a stack of 4x4 matrices."""
 from __future__ import annotations
 
 from typing import Any, Iterable
 
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
+from msg_adapters.transform import matrix_to_pose
+from msg_adapters.transform import pose_to_matrix
 import numpy as np
 
-from msg_adapters.factories import RCLPY, MessageTypes
-from msg_adapters.transform import matrix_to_pose, pose_to_matrix
 
-
-def poses_to_pose_array(poses: Iterable[np.ndarray], header: Any, *, types: MessageTypes = RCLPY) -> Any:
+def poses_to_pose_array(poses: Iterable[np.ndarray], header: Any, *,
+                        types: MessageTypes = RCLPY) -> Any:
     """PoseArray of 4x4 matrices (an empty list gives an empty array)."""
     return types.new('geometry_msgs/msg/PoseArray', header=header,
                      poses=[matrix_to_pose(T, types=types) for T in poses])

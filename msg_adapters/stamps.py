@@ -1,9 +1,12 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """builtin_interfaces/Time <-> integer nanoseconds, and std_msgs/Header."""
 from __future__ import annotations
 
 from typing import Any
 
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
 
 NS_PER_S = 1_000_000_000
 

@@ -1,4 +1,7 @@
-"""4x4 homogeneous matrices <-> geometry_msgs Transform(Stamped), Pose and quaternions.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+4x4 homogeneous matrices <-> geometry_msgs Transform(Stamped), Pose and quaternions.
 
 Quaternions are (x, y, z, w) as in ROS. A transform message with NaN/inf values or a quaternion
 whose norm is not 1 (beyond 1e-3) is malformed (MessageError); near-unit ones are normalised.
@@ -8,10 +11,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
 from msg_adapters.errors import MessageError
-from msg_adapters.factories import RCLPY, MessageTypes
+from msg_adapters.factories import MessageTypes
+from msg_adapters.factories import RCLPY
+import numpy as np
 
 QUATERNION_NORM_TOLERANCE = 1e-3
 ROTATION_TOLERANCE = 1e-4
@@ -55,7 +58,9 @@ def check_matrix(T: np.ndarray) -> np.ndarray:
     if not np.all(np.isfinite(M)):
         raise MessageError('a transform matrix has NaN or infinite entries')
     if not np.allclose(M[3], [0, 0, 0, 1]):
-        raise MessageError(f'a transform matrix must end in the row [0 0 0 1], got {M[3].tolist()}')
+        raise MessageError(
+            f'a transform matrix must end in the row [0 0 0 1], got {M[3].tolist()}'
+        )
     R = M[:3, :3]
     if not np.allclose(R.T @ R, np.eye(3), atol=ROTATION_TOLERANCE) or np.linalg.det(R) < 0:
         raise MessageError('a transform matrix has a 3x3 part that is not a rotation '
@@ -116,5 +121,6 @@ def matrix_to_pose(T: np.ndarray, *, types: MessageTypes = RCLPY) -> Any:
     """geometry_msgs Pose of a 4x4."""
     M = check_matrix(T)
     x, y, z = (float(v) for v in M[:3, 3])
-    return types.new('geometry_msgs/msg/Pose', position=types.new('geometry_msgs/msg/Point', x=x, y=y, z=z),
+    return types.new('geometry_msgs/msg/Pose', position=types.new('geometry_msgs/msg/Point', x=x,
+                                                                  y=y, z=z),
                      orientation=_quaternion_msg(M[:3, :3], types))

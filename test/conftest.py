@@ -1,4 +1,7 @@
-"""Test session set-up: isolate DDS traffic (localhost discovery, a domain id of our own).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test session set-up: isolate DDS traffic (localhost discovery, a domain id of our own).
 
 The id (1..101, Jazzy's safe range on Linux) is locked through ros_support.dds_isolation, the
 same locks benchmarks and recordings take, so a test session never shares a domain with them.

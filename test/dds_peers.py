@@ -1,4 +1,7 @@
-"""Test-only peers of test_dds_exchange.py: two nodes, each its own process, exchanging over DDS.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test-only peers of test_dds_exchange.py: two nodes, each its own process, exchanging over DDS.
 
     python dds_peers.py send --seed N             publish the payload until the receiver acks it
     python dds_peers.py receive --seed N --out F  take one of each message, save the arrays to F (.npz)
@@ -8,6 +11,7 @@ point cloud with an intensity field, all random so that any corruption shows. Bo
 through msg_adapters with rclpy messages; the sender waits for discovery by polling
 subscription counts. Exit codes: 0 done, 2 timed out (a message says which step).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,7 +29,8 @@ from sensor_msgs.msg import Image, PointCloud2  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
 from guidance_nodes.ros_support.qos import STREAM_QOS  # noqa: E402
-from msg_adapters import (array_to_image, cloud_field, cloud_to_points, image_to_array,  # noqa: E402
+from msg_adapters import (array_to_image, cloud_field, cloud_to_points, image_to_array,
+                          # noqa: E402
                           make_header, points_to_cloud, stamp_to_ns)
 
 COLOUR_TOPIC, DEPTH_TOPIC, CLOUD_TOPIC, ACK_TOPIC = (
@@ -51,9 +56,12 @@ def send(seed: int) -> int:
             CLOUD_TOPIC: node.create_publisher(PointCloud2, CLOUD_TOPIC, STREAM_QOS)}
     acked = []
     node.create_subscription(String, ACK_TOPIC, lambda m: acked.append(m.data), STREAM_QOS)
-    messages = {COLOUR_TOPIC: array_to_image(data['colour'], 'bgr8', make_header(STAMP_NS, 'fisheye_optical_frame')),
-                DEPTH_TOPIC: array_to_image(data['depth'], '16UC1', make_header(STAMP_NS, 'camera_depth_optical_frame')),
-                CLOUD_TOPIC: points_to_cloud(data['points'], make_header(STAMP_NS, 'camera_depth_optical_frame'),
+    messages = {COLOUR_TOPIC: array_to_image(data['colour'], 'bgr8',
+                                             make_header(STAMP_NS, 'fisheye_optical_frame')),
+                DEPTH_TOPIC: array_to_image(data['depth'], '16UC1',
+                                            make_header(STAMP_NS, 'camera_depth_optical_frame')),
+                CLOUD_TOPIC: points_to_cloud(data['points'],
+                                             make_header(STAMP_NS, 'camera_depth_optical_frame'),
                                              fields={'intensity': data['intensity']})}
     deadline = time.monotonic() + TIMEOUT_S
     while any(p.get_subscription_count() == 0 for p in pubs.values()):   # discovery
@@ -91,7 +99,8 @@ def receive(out: Path) -> int:
     colour, depth, cloud = got[COLOUR_TOPIC], got[DEPTH_TOPIC], got[CLOUD_TOPIC]
     np.savez(out, colour=image_to_array(colour), depth=image_to_array(depth),
              points=cloud_to_points(cloud), intensity=cloud_field(cloud, 'intensity'),
-             stamps=np.array([stamp_to_ns(m.header.stamp) for m in (colour, depth, cloud)], np.int64),
+             stamps=np.array([stamp_to_ns(m.header.stamp) for m in (colour, depth, cloud)],
+                             np.int64),
              frames=np.array([m.header.frame_id for m in (colour, depth, cloud)]),
              encodings=np.array([colour.encoding, depth.encoding]))
     # Acknowledge until the sender has seen it: it exits then, and its subscription goes away.

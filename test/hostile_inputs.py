@@ -1,8 +1,14 @@
-"""Test-only: fisheye frames that carry no picture, as a hostile user or a broken camera sends them.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test-only.
+
+Fisheye frames that carry no picture, as a hostile user or a broken camera sends them.
 
     for kind, bgr in unusable_frames(good_bgr, rng):   # each kind of issue 16, point 1
         ...
-    jpeg = damaged_jpeg(good_bgr, flips=300, rng=rng)  # JPEG bytes with bits flipped in the scan data
+    jpeg = damaged_jpeg(good_bgr, flips=300,
+                        rng=rng)  # JPEG bytes with bits flipped in the scan data
 
 Every kind here is refused by image_check on every bundled bag frame (test_image_check.py): black
 and white frames, a lens cap and a blinding light with sensor noise, flat grey, i.i.d. noise
@@ -54,9 +60,11 @@ def unusable_frames(bgr: np.ndarray, rng: np.random.Generator) -> Iterator[tuple
     yield 'grey', np.full(shape, 128, np.uint8)
     yield 'noise', rng.integers(0, 256, shape, dtype=np.uint8)
     yield 'gaussian noise', np.clip(128 + rng.normal(0, 40, shape), 0, 255).astype(np.uint8)
-    yield 'grey noise', cv2.cvtColor(rng.integers(0, 256, shape[:2], dtype=np.uint8), cv2.COLOR_GRAY2BGR)
+    yield 'grey noise', cv2.cvtColor(rng.integers(0, 256, shape[:2], dtype=np.uint8),
+                                     cv2.COLOR_GRAY2BGR)
     noise = rng.integers(0, 256, shape, dtype=np.uint8)
-    yield 'jpeg of noise', cv2.imdecode(cv2.imencode('.jpg', noise, [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])[1], 1)
+    yield 'jpeg of noise', cv2.imdecode(cv2.imencode('.jpg', noise, [cv2.IMWRITE_JPEG_QUALITY,
+                                                                     JPEG_QUALITY])[1], 1)
     yield 'xor-ed bytes', bgr ^ rng.integers(0, 256, shape, dtype=np.uint8)
     flipped = bgr.copy().reshape(-1)
     where = rng.integers(0, flipped.size, flipped.size // 2)
@@ -69,7 +77,8 @@ def unusable_frames(bgr: np.ndarray, rng: np.random.Generator) -> Iterator[tuple
 __all__ = ['GARBAGE_FLIPS', 'damaged_jpeg', 'decoded', 'unusable_frames']
 
 
-# -- messages: what a hostile publisher sends the graph (rclpy messages) -------------------------------
+# -- messages: what a hostile publisher sends the graph (rclpy messages)
+# -------------------------------
 def _header(stamp_ns: int, frame_id: str):
     from msg_adapters import make_header
     return make_header(stamp_ns, frame_id)
@@ -77,7 +86,8 @@ def _header(stamp_ns: int, frame_id: str):
 
 def _compressed(data: bytes, stamp_ns: int, fmt: str = 'jpeg'):
     from sensor_msgs.msg import CompressedImage
-    return CompressedImage(header=_header(stamp_ns, 'fisheye_optical_frame'), format=fmt, data=data)
+    return CompressedImage(header=_header(stamp_ns, 'fisheye_optical_frame'), format=fmt,
+                           data=data)
 
 
 def _raw(bgr: np.ndarray, stamp_ns: int, encoding: str = 'bgr8'):
@@ -93,34 +103,54 @@ def claiming_jpeg(width: int, height: int) -> bytes:
     return bytes(data)
 
 
-def unusable_messages(bgr: np.ndarray, rng: np.random.Generator) -> Iterator[tuple[str, str, object]]:
-    """(kind, topic, message factory stamp -> msg) of fisheye frames without a picture: JPEG garbage
-    as the compressed frame it is, the others as raw bgr8 frames."""
+def unusable_messages(bgr: np.ndarray,
+                      rng: np.random.Generator) -> Iterator[tuple[str, str, object]]:
+    """
+    (kind, topic, message factory stamp -> msg) of fisheye frames without a picture.
+
+    JPEG garbage as the compressed frame it is, the others as raw bgr8 frames.
+    """
     from guidance_nodes import topics
     for kind, frame in unusable_frames(bgr, rng):
         if kind.startswith('jpeg with'):
             jpeg = damaged_jpeg(bgr, flips=int(kind.split()[2]), rng=rng)
-            yield kind, topics.FISHEYE_COMPRESSED, lambda stamp, jpeg=jpeg: _compressed(jpeg, stamp)
+            yield (
+                kind, topics.FISHEYE_COMPRESSED, lambda stamp, jpeg=jpeg: _compressed(jpeg, stamp),
+            )
         else:
             yield kind, topics.FISHEYE_IMAGE, lambda stamp, frame=frame: _raw(frame, stamp)
 
 
-def misfit_fisheye_messages(rig_size: tuple[int, int], rng: np.random.Generator) -> Iterator[tuple[str, str, object]]:
-    """(kind, topic, factory) of fisheye frames that are not the rig's image: 0x0, half size, a JPEG
-    claiming 30000x30000, bytes that are no JPEG, a PNG of another size."""
+def misfit_fisheye_messages(rig_size: tuple[int, int],
+                            rng: np.random.Generator) -> Iterator[tuple[str, str, object]]:
+    """
+    (kind, topic, factory) of fisheye frames that are not the rig's image.
+
+    0x0, half size, a JPEG claiming 30000x30000, bytes that are no JPEG, a PNG of another size.
+    """
     from guidance_nodes import topics
     width, height = rig_size
     yield '0x0 image', topics.FISHEYE_IMAGE, lambda s: _raw(np.zeros((0, 0, 3), np.uint8), s)
-    yield 'half-size image', topics.FISHEYE_IMAGE, lambda s: _raw(np.zeros((height // 2, width // 2, 3), np.uint8), s)
-    yield 'jpeg claiming 30000x30000', topics.FISHEYE_COMPRESSED, lambda s: _compressed(claiming_jpeg(30000, 30000), s)
+    yield (
+        'half-size image', topics.FISHEYE_IMAGE,
+        lambda s: _raw(np.zeros((height // 2, width // 2, 3), np.uint8), s),)
+    yield (
+        'jpeg claiming 30000x30000', topics.FISHEYE_COMPRESSED,
+        lambda s: _compressed(claiming_jpeg(30000, 30000), s),)
     junk = rng.integers(0, 256, 5000, dtype=np.uint8).tobytes()
-    yield 'bytes that are no jpeg', topics.FISHEYE_COMPRESSED, lambda s: _compressed(b'\xff\xd8' + junk, s)
+    yield (
+        'bytes that are no jpeg', topics.FISHEYE_COMPRESSED,
+        lambda s: _compressed(b'\xff\xd8' + junk, s),)
     png = cv2.imencode('.png', np.zeros((64, 64, 3), np.uint8))[1].tobytes()
     yield 'png of 64x64', topics.FISHEYE_COMPRESSED, lambda s: _compressed(png, s, 'png')
 
 
 def misfit_depth_messages(rig_size: tuple[int, int]) -> Iterator[tuple[str, object]]:
-    """(kind, factory stamp -> Image) of depth frames that are not the rig's: 0x0, a quarter size, colour."""
+    """
+    (kind, factory stamp -> Image) of depth frames that are not the rig's.
+
+    0x0, a quarter size, colour.
+    """
     from msg_adapters import array_to_image
     width, height = rig_size
 

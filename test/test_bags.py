@@ -1,32 +1,48 @@
-"""The bundled regression bags: contract topics, types, encodings and stamps, and ground truth
-that agrees with the geometry it was rendered from."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The bundled regression bags.
+
+Contract topics, types, encodings and stamps, and ground truth that agrees with the geometry it was
+rendered from.
+"""
 from __future__ import annotations
 
 import math
-import subprocess
 from pathlib import Path
+import subprocess
 
 import cv2
+from guidance_nodes import topics
+# the module's `messages` is a fixture
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import messages as bag_messages
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.paths import bags_dir
+from guidance_nodes.paths import default_rig_file
+from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import Mount
+from guidance_nodes.rig import rig_to_dict
+from guidance_nodes.rig import with_extrinsics
+from guidance_nodes.sim import palette as P
+from guidance_nodes.sim import raycast
+from guidance_nodes.sim import truth
+from guidance_nodes.sim.bag_writer import rendered_extrinsics
+from guidance_nodes.sim.bag_writer import TOPIC_TYPES
+from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
+from guidance_nodes.sim.cases import CASES
+from guidance_nodes.sim.cases import get_case
+from guidance_nodes.sim.generate import build_world
+from guidance_nodes.sim.motion import fisheye_pose
+from guidance_nodes.sim.motion import wearer_body
+from guidance_nodes.sim.scene import Box
+import msg_adapters as ma
 import numpy as np
 import pytest
 
-import msg_adapters as ma
-from guidance_nodes import topics
-from guidance_nodes.bag_reading import bag_info
-from guidance_nodes.bag_reading import messages as bag_messages   # the module's `messages` is a fixture
-from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.geometry.floor_frame import invert_transform
-from guidance_nodes.paths import bags_dir, default_rig_file
-from guidance_nodes.rig import Mount, load_rig, rig_to_dict, with_extrinsics
-from guidance_nodes.sim import palette as P
-from guidance_nodes.sim import raycast, truth
-from guidance_nodes.sim.bag_writer import TOPIC_TYPES, TRUTH_FLOOR_PLANE, rendered_extrinsics
-from guidance_nodes.sim.cases import CASES, get_case
-from guidance_nodes.sim.generate import build_world
-from guidance_nodes.sim.motion import fisheye_pose, wearer_body
-from guidance_nodes.sim.scene import Box
-
-BAGS = sorted(p for p in bags_dir().iterdir() if (p / 'metadata.yaml').is_file()) if bags_dir().is_dir() else []
+BAGS = sorted(p for p in bags_dir().iterdir()
+              if (p / 'metadata.yaml').is_file()) if bags_dir().is_dir() else []
 PAIR_TOLERANCE_NS = 40_000_000
 
 
@@ -50,7 +66,10 @@ def messages():
 
 
 def _rendered_rig(bag: Path):
-    """The bag's rig with the extrinsics it was rendered with (a calibration case's rig.yaml is off them)."""
+    """
+    The bag's rig with the extrinsics it was rendered with (a calibration case's rig.yaml is off
+    them).
+    """
     rig = load_rig(bag / 'rig.yaml')
     rendered = rendered_extrinsics(bag)
     return rig if rendered is None else with_extrinsics(rig, *rendered)
@@ -60,7 +79,8 @@ def _stamps(items) -> list[int]:
     return [ma.stamp_to_ns(m.header.stamp) for _t, m in items]
 
 
-# Issue 13 added seven floor cases unlike the Table IV ones (3 MB each): 80 MB holds them and a few more.
+# Issue 13 added seven floor cases unlike the Table IV ones (3 MB each): 80 MB holds them and a few
+# more.
 BAGS_LIMIT_MB = 80
 
 
@@ -92,10 +112,12 @@ def test_topics_types_encodings_and_stamps(bag, messages):
         np.testing.assert_allclose(rig.R, R_file, atol=1e-9)
         np.testing.assert_allclose(rig.t, t_file, atol=1e-9)
         rig = with_extrinsics(rig, R, t)
-    # The cameras and extrinsics are the default rig's (the mount, if a bag states one, may differ).
+    # The cameras and extrinsics are the default rig's (the mount, if a bag states one, may
+    # differ).
     cameras = {k: v for k, v in rig_to_dict(rig).items() if k != 'mount'}
     assert cameras == {k: v for k, v in rig_to_dict(default).items() if k != 'mount'}
-    # The mount is how the case wore the rig (its walk's nominal height and pitch): floor_plane's prior.
+    # The mount is how the case wore the rig (its walk's nominal height and pitch): floor_plane's
+    # prior.
     walk = build_world(get_case(bag.name)).walk
     assert rig.mount == Mount(height_m=walk.height_m, pitch_deg=walk.pitch_deg, roll_deg=0.0)
     preview = cv2.imread(str(bag / 'preview.png'))
@@ -104,7 +126,8 @@ def test_topics_types_encodings_and_stamps(bag, messages):
     depth, fish = msgs[topics.DEPTH_IMAGE], msgs[topics.FISHEYE_COMPRESSED]
     assert 8 <= len(fish) <= 12
     for log_ns, m in depth:
-        assert (m.encoding, m.header.frame_id, m.width, m.height) == ('16UC1', rig.depth.frame_id, 640, 480)
+        assert (m.encoding, m.header.frame_id, m.width, m.height) == ('16UC1', rig.depth.frame_id,
+                                                                      640, 480)
         assert log_ns == ma.stamp_to_ns(m.header.stamp)
     for _t, m in fish:
         assert m.format == 'jpeg' and m.header.frame_id == rig.fisheye.frame_id
@@ -117,7 +140,9 @@ def test_topics_types_encodings_and_stamps(bag, messages):
 
     info_d = [m for _t, m in msgs[topics.DEPTH_INFO]]
     info_f = [m for _t, m in msgs[topics.FISHEYE_INFO]]
-    assert info_d[0].distortion_model == 'plumb_bob' and info_f[0].distortion_model == 'equidistant'
+    assert (
+        info_d[0].distortion_model == 'plumb_bob' and info_f[0].distortion_model == 'equidistant'
+    )
     assert _stamps(msgs[topics.DEPTH_INFO]) == _stamps(depth)
     assert _stamps(msgs[topics.FISHEYE_INFO]) == _stamps(fish)
     assert _stamps(msgs[TRUTH_FLOOR_PLANE]) == _stamps(depth)
@@ -140,14 +165,17 @@ def test_topics_types_encodings_and_stamps(bag, messages):
     for _t, scan in msgs[topics.TRUTH_SECTORS]:
         r = ma.scan_to_ranges(scan)
         assert scan.header.frame_id == topics.FOOTPRINT_FRAME and r.shape == (5,)
-        assert scan.angle_min == pytest.approx(-math.radians(72)) and scan.angle_increment == pytest.approx(math.radians(36))
+        assert scan.angle_min == pytest.approx(
+            -math.radians(72)
+        ) and scan.angle_increment == pytest.approx(math.radians(36))
         assert np.all((r >= 0) & (r <= 20)) and scan.range_max == 20
 
 
 def _world_and_frames(bag: Path, msgs: dict):
     case = get_case(bag.name)
     world = build_world(case)
-    depth_planes = {ma.stamp_to_ns(m.header.stamp): ma.transform_to_matrix(m) for _t, m in msgs[TRUTH_FLOOR_PLANE]}
+    depth_planes = {ma.stamp_to_ns(m.header.stamp): ma.transform_to_matrix(m) for _t,
+                    m in msgs[TRUTH_FLOOR_PLANE]}
     fish = msgs[topics.FISHEYE_COMPRESSED]
     picks = sorted({0, len(fish) // 2})
     return world, depth_planes, [ma.stamp_to_ns(fish[i][1].header.stamp) for i in picks], picks
@@ -176,10 +204,12 @@ def test_true_floor_and_plane_agree_with_the_scene(bag, messages):
         t_plane = -origin[2] / rays[:, 2]
         assert (t_plane > 0).all()
         on_plane = origin + t_plane[:, None] * rays
-        scene = world.scene.with_solids(wearer_body(pose, trousers=P.WEARER_TROUSERS, shirt=P.WEARER_SHIRT))
+        scene = world.scene.with_solids(wearer_body(pose, trousers=P.WEARER_TROUSERS,
+                                                    shirt=P.WEARER_SHIRT))
         hits = raycast.cast(scene, origin, rays.astype(np.float32))
         assert (hits.index == raycast.FLOOR).all(), 'a true floor pixel does not see the floor'
-        assert walkable(hits.points[:, :2]).all(), 'a true floor pixel sees floor under an obstacle'
+        assert walkable(hits.points[:,
+                                    :2]).all(), 'a true floor pixel sees floor under an obstacle'
         if world.scene.height_field is None:
             gap = np.linalg.norm(hits.points - on_plane, axis=1)
             assert gap.max() < 0.01, f'plane and floor differ by {gap.max():.3f} m'
@@ -202,7 +232,8 @@ def _inside_a_wall(scene, point) -> bool:
     return False
 
 
-@pytest.mark.parametrize('bag', [b for b in BAGS if b.name.startswith('door')], ids=lambda b: b.name)
+@pytest.mark.parametrize('bag', [b for b in BAGS if b.name.startswith('door')],
+                         ids=lambda b: b.name)
 def test_true_doors_stand_on_the_floor_in_a_wall(bag, messages):
     msgs = messages(bag)
     world, planes, _stamps, _picks = _world_and_frames(bag, msgs)
@@ -212,7 +243,8 @@ def test_true_doors_stand_on_the_floor_in_a_wall(bag, messages):
             stamp = ma.stamp_to_ns(marker.header.stamp)
             assert marker.type == 1 and marker.header.frame_id == topics.FOOTPRINT_FRAME
             thickness, width, height = marker.scale.x, marker.scale.y, marker.scale.z
-            assert 0.7 - 1e-6 <= width <= 1.8 + 1e-6 and 2.0 - 1e-6 <= height <= 2.1 + 1e-6   # double doors to 1.8 m
+            # double doors to 1.8 m
+            assert 0.7 - 1e-6 <= width <= 1.8 + 1e-6 and 2.0 - 1e-6 <= height <= 2.1 + 1e-6
             T_fp_door = ma.pose_to_matrix(marker.pose)
             assert abs(T_fp_door[2, 3]) < 1e-6 and T_fp_door[2, 2] == pytest.approx(1.0)
             _Td, T_world_fp = truth.footprint_in_world(world.pose_at(stamp).T_world_depth)
@@ -223,11 +255,14 @@ def test_true_doors_stand_on_the_floor_in_a_wall(bag, messages):
             match = [d for d in world.scene.doors if math.dist(d.centre_xy, centre[:2]) < 0.01]
             assert len(match) == 1 and abs(centre[2]) < 1e-6
             door = match[0]
-            assert abs(abs(math.cos(door.normal_yaw_rad - math.atan2(through[1], through[0]))) - 1) < 1e-6
+            assert abs(abs(math.cos(door.normal_yaw_rad - math.atan2(through[1], through[0])))
+                       - 1) < 1e-6
             for side in (-1, 1):   # wall (or its frame) beside both jambs, at hand height
-                assert _inside_a_wall(world.scene, centre + along * side * (0.5 * width + 0.08) + [0, 0, 1.0])
+                assert _inside_a_wall(world.scene, centre + along * side * (0.5 * width + 0.08)
+                                      + [0, 0, 1.0])
             assert _inside_a_wall(world.scene, centre + [0, 0, height + 0.1])        # lintel above
-            assert not _inside_a_wall(world.scene, centre + [0, 0, 1.0])            # open(ing) in it
+            # open(ing) in it
+            assert not _inside_a_wall(world.scene, centre + [0, 0, 1.0])
             # and the door is in front of the wearer, as the truth orients it
             assert T_fp_door[:2, 3] @ T_fp_door[:2, 0] > 0
             seen += 1
@@ -244,7 +279,8 @@ def test_truth_sectors_match_a_recomputation(bag, messages):
     T_world_fisheye = fisheye_pose(pose.T_world_depth, rig.T_fisheye_depth)
     _Td, T_world_fp = truth.footprint_in_world(pose.T_world_depth)
     mask = ma.image_to_array(msgs[topics.TRUTH_FLOOR_MASK][i][1])
-    grid = truth.free_grid(mask, fisheye_model(rig.fisheye), invert_transform(T_world_fisheye) @ T_world_fp)
+    grid = truth.free_grid(mask, fisheye_model(rig.fisheye),
+                           invert_transform(T_world_fisheye) @ T_world_fp)
     recomputed = truth.sector_distances(grid)
     stored = ma.scan_to_ranges(msgs[topics.TRUTH_SECTORS][i][1])
     # the bag's truth also counts floor hidden by the wearer's own body as free: never shorter
@@ -253,7 +289,8 @@ def test_truth_sectors_match_a_recomputation(bag, messages):
     # ... and it is what the scene's geometry alone gives (walkable floor in view, the body aside),
     # within a few cells (the mask samples each cell at one pixel; far away a pixel covers cells).
     x, y = grid.cell_centres()
-    cells = truth.walkable_cells_in_view(world.scene, truth.WalkableMap(world.scene), T_world_fisheye, T_world_fp,
+    cells = truth.walkable_cells_in_view(world.scene, truth.WalkableMap(world.scene),
+                                         T_world_fisheye, T_world_fp,
                                          fisheye_model(rig.fisheye), x[0], y[:, 0])
     geometric = truth.sector_distances(truth.FreeGrid(cells, grid.resolution_m, grid.origin_xy))
     np.testing.assert_allclose(stored, geometric, atol=0.25)

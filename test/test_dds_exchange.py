@@ -1,15 +1,18 @@
-"""Two nodes in separate processes exchange an Image (bgr8, 16UC1) and a PointCloud2 over DDS
-through msg_adapters; the arrays arrive bit-exact."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Two nodes in separate processes exchange an Image (bgr8, 16UC1) and a PointCloud2 over DDS
+through msg_adapters; the arrays arrive bit-exact.
+"""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
-from pathlib import Path
-
-import numpy as np
 
 import dds_peers
+import numpy as np
 
 PEERS = Path(__file__).with_name('dds_peers.py')
 
@@ -17,7 +20,8 @@ PEERS = Path(__file__).with_name('dds_peers.py')
 def run_pair(tmp_path: Path, seed: int) -> Path:
     out = tmp_path / 'received.npz'
     env = dict(os.environ)
-    receiver = subprocess.Popen([sys.executable, str(PEERS), 'receive', '--seed', str(seed), '--out', str(out)],
+    receiver = subprocess.Popen([sys.executable, str(PEERS), 'receive', '--seed', str(seed),
+                                 '--out', str(out)],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     sender = subprocess.Popen([sys.executable, str(PEERS), 'send', '--seed', str(seed)],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)

@@ -1,33 +1,43 @@
-"""The real multi-process graph attacked as a hostile user would (issue 16): one start for every attack.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The real multi-process graph attacked as a hostile user would (issue 16).
+
+One start for every attack.
 
 The processing nodes run as `guidance-launch live` runs them (drivers skipped, a publisher of our
 own: launcher.graph_probe), fed with indoor1_natural's captures restamped 1 s apart. First the
-answer to a capture without floor, then pass A: the ten captures alone (after floor_plane is
-killed and restarted, so that its RANSAC starts afresh); pass B: the same captures (floor_plane
-killed again) with every kind of bad input many times between them. Asserted: no node dies;
-every bad input is reported on /diagnostics by topic and reason, exactly as many as were sent;
-each good capture is answered exactly as in pass A (sectors, expanded mask); a capture whose
-image is bad is answered as one without floor (every sector 0, every scan range NaN). Then every node is killed in turn
-(restarted, the graph answers again) and the graph is flooded at 5x the camera rate (latency and
-memory bounded). tests_report() prints the issue's table with the figures of this run.
+answer to a capture without floor, then pass A: the ten captures alone (after floor_plane is killed
+and restarted, so that its RANSAC starts afresh); pass B: the same captures (floor_plane killed
+again) with every kind of bad input many times between them. Asserted: no node dies; every bad
+input is reported on /diagnostics by topic and reason, exactly as many as were sent; each good
+capture is answered exactly as in pass A (sectors, expanded mask); a capture whose image is bad is
+answered as one without floor (every sector 0, every scan range NaN). Then every node is killed in
+turn (restarted, the graph answers again) and the graph is flooded at 5x the camera rate (latency
+and memory bounded). tests_report() prints the issue's table with the figures of this run.
 """
 from __future__ import annotations
 
+from collections import Counter
 import os
 import signal
 import statistics
 import time
-from collections import Counter
 
-import numpy as np
-import pytest
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.graph_probe import GraphProbe
 from guidance_nodes.rig import load_rig
-from hostile_inputs import misfit_camera_infos, misfit_depth_messages, misfit_fisheye_messages, unusable_messages
-from msg_adapters import array_to_image, colour_image_to_bgr, make_header
+from hostile_inputs import misfit_camera_infos
+from hostile_inputs import misfit_depth_messages
+from hostile_inputs import misfit_fisheye_messages
+from hostile_inputs import unusable_messages
+from msg_adapters import array_to_image
+from msg_adapters import colour_image_to_bgr
+from msg_adapters import make_header
+import numpy as np
+import pytest
 
 BAG = paths.bags_dir() / 'indoor1_natural'
 RIG = load_rig(BAG / 'rig.yaml')
@@ -78,7 +88,8 @@ def _answered(graph: GraphProbe, stamp: int) -> bool:
 
 
 def _answer(graph: GraphProbe, stamp: int) -> tuple[tuple[float, ...], bytes]:
-    assert graph.wait_for(lambda: _answered(graph, stamp), ANSWER_S), f'capture {stamp} unanswered; {graph.log[-3:]}'
+    assert graph.wait_for(lambda: _answered(graph, stamp),
+                          ANSWER_S), f'capture {stamp} unanswered; {graph.log[-3:]}'
     return graph.sector_ranges[stamp], graph.masks[stamp]
 
 
@@ -88,7 +99,11 @@ def _says_no_floor(graph: GraphProbe, stamp: int) -> bool:
 
 
 def _no_floor_capture(graph: GraphProbe, capture, stamp: int, timeout_s: float = ANSWER_S):
-    """A capture whose depth is all zero (no floor: floor_plane's RANSAC and tracker are not touched)."""
+    """
+    A capture whose depth is all zero (no floor.
+
+    floor_plane's RANSAC and tracker are not touched).
+    """
     zeros = array_to_image(np.zeros((RIG.depth.height, RIG.depth.width), np.uint16), '16UC1',
                            make_header(stamp, topics.DEPTH_FRAME))
     graph.publish(topics.DEPTH_IMAGE, zeros)
@@ -97,25 +112,35 @@ def _no_floor_capture(graph: GraphProbe, capture, stamp: int, timeout_s: float =
 
 
 def _restart_floor_plane(graph: GraphProbe, captures, clock) -> None:
-    """SIGKILL floor_plane (its RANSAC starts afresh) and wait until the graph answers through it again,
-    with captures without floor, which leave its state as it is."""
+    """
+    SIGKILL floor_plane (its RANSAC starts afresh) and wait until the graph answers through it
+    again, with captures without floor, which leave its state as it is.
+    """
     pid, restarts = graph.pids()['floor_plane'], graph.supervisor.restarts['floor_plane']
     os.kill(pid, signal.SIGKILL)
-    assert graph.wait_for(lambda: graph.supervisor.restarts['floor_plane'] > restarts, 30.0), graph.log[-3:]
+    assert graph.wait_for(lambda: graph.supervisor.restarts['floor_plane'] > restarts,
+                          30.0), graph.log[-3:]
     graph.wait_ready()
-    assert graph.wait_connected('floor_plane'), f'floor_plane\'s outputs are not matched: {graph.values()}'
+    assert graph.wait_connected(
+        'floor_plane'
+    ), f'floor_plane\'s outputs are not matched: {graph.values()}'
     deadline = time.monotonic() + 60.0
     while not _no_floor_capture(graph, captures[0], clock.take(), timeout_s=2.0):
-        assert time.monotonic() < deadline, f'no answer after floor_plane restarted: {graph.log[-3:]}'
+        assert (
+            time.monotonic() < deadline
+        ), f'no answer after floor_plane restarted: {graph.log[-3:]}'
 
 
 @pytest.fixture(scope='module')
 def no_floor(graph, captures, clock):
-    """The sectors of a capture whose depth sees no floor (all zero), and the warm-up before (the first
-    messages after a start can be lost while the nodes' own connections are being matched)."""
+    """
+    The sectors of a capture whose depth sees no floor (all zero), and the warm-up before (the
+    first messages after a start can be lost while the nodes' own connections are being matched).
+    """
     deadline = time.monotonic() + 90.0
-    while not graph.wait_for(lambda: stamp in graph.sector_ranges,
-                             2.0) if graph.publish_capture(captures[0], stamp := clock.take()) is None else True:
+    while (
+        not graph.wait_for(lambda: stamp in graph.sector_ranges, 2.0)
+        if graph.publish_capture(captures[0], stamp := clock.take()) is None else True):
         assert time.monotonic() < deadline, f'the graph never answered: {graph.log[-3:]}'
     stamp = clock.take()
     assert _no_floor_capture(graph, captures[0], stamp)
@@ -125,9 +150,9 @@ def no_floor(graph, captures, clock):
 
 
 def _fisheye_of(capture, stamp: int):
+    from guidance_nodes.bag_reading import with_header_stamp
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import CompressedImage
-    from guidance_nodes.bag_reading import with_header_stamp
     message = next(m for m in capture.messages if m.topic == topics.FISHEYE_COMPRESSED)
     return deserialize_message(with_header_stamp(message.data, stamp), CompressedImage)
 
@@ -147,17 +172,23 @@ def pass_a(graph, captures, clock, no_floor):
 
 
 def _new_rejections(graph: GraphProbe, before: dict) -> dict:
-    return {key: n - before.get(key, 0) for key, n in graph.rejections().items() if n > before.get(key, 0)}
+    return {key: n - before.get(key, 0) for key, n in graph.rejections().items()
+            if n > before.get(key, 0)}
 
 
-def _attack_gap(graph: GraphProbe, capture, stamp: int, rng, sent: Counter, no_floor) -> list[float]:
-    """Every kind of bad input after the good capture stamped `stamp`; the worst answers' sectors."""
+def _attack_gap(graph: GraphProbe, capture, stamp: int, rng, sent: Counter,
+                no_floor) -> list[float]:
+    """
+    Every kind of bad input after the good capture stamped `stamp`; the worst answers' sectors.
+    """
     bgr = np.array(colour_image_to_bgr(_fisheye_of(capture, stamp)))
     worst, offset, last_compressed = [], 5, stamp
     rig_size = (RIG.fisheye.width, RIG.fisheye.height)
-    for code, attacks in (('unusable_image', unusable_messages(bgr, rng)), ('bad_image', misfit_fisheye_messages(rig_size, rng))):
+    for code, attacks in (('unusable_image', unusable_messages(bgr, rng)),
+                          ('bad_image', misfit_fisheye_messages(rig_size, rng))):
         for _kind, topic, make in attacks:
-            bad = stamp + offset * MS          # pairs with this capture's depth outputs (within 40 ms)
+            # pairs with this capture's depth outputs (within 40 ms)
+            bad = stamp + offset * MS
             offset += 1
             graph.publish(topic, make(bad))
             sent[('floor_expansion', topic, code)] += 1
@@ -175,14 +206,16 @@ def _send_refused_inputs(graph: GraphProbe, capture, stamp: int, offset: int, la
     """Inputs no node answers: bad stamps, depth frames and camera_info that do not fit the rig."""
     from guidance_nodes.bag_reading import with_header_stamp
     depth = next(m for m in capture.messages if m.topic == topics.DEPTH_IMAGE)
-    bad_stamps = {'stamp_zero': 0, 'stamp_negative': -5 * S, 'stamp_out_of_order': stamp - 300 * MS,
+    bad_stamps = {'stamp_zero': 0, 'stamp_negative': -5 * S, 'stamp_out_of_order': stamp - 300
+                  * MS,
                   'stamp_ahead': time.time_ns() + 730 * 86_400 * S}
     for code, bad in bad_stamps.items():
         graph.publish(topics.DEPTH_IMAGE, with_header_stamp(depth.data, bad))
         graph.publish(topics.FISHEYE_COMPRESSED, _fisheye_of(capture, bad))
         sent[('floor_plane', topics.DEPTH_IMAGE, code)] += 1
         sent[('floor_expansion', topics.FISHEYE_COMPRESSED, code)] += 1
-    graph.publish(topics.DEPTH_IMAGE, with_header_stamp(depth.data, stamp))             # the capture's own stamp
+    # the capture's own stamp
+    graph.publish(topics.DEPTH_IMAGE, with_header_stamp(depth.data, stamp))
     graph.publish(topics.FISHEYE_COMPRESSED, _fisheye_of(capture, last_compressed))
     sent[('floor_plane', topics.DEPTH_IMAGE, 'stamp_duplicate')] += 1
     sent[('floor_expansion', topics.FISHEYE_COMPRESSED, 'stamp_duplicate')] += 1
@@ -196,7 +229,9 @@ def _send_refused_inputs(graph: GraphProbe, capture, stamp: int, offset: int, la
             sent[(node, topic, 'bad_camera_info')] += 1
 
 
-def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(graph, captures, clock, no_floor, pass_a):
+def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(
+    graph, captures, clock, no_floor, pass_a
+):
     _restart_floor_plane(graph, captures, clock)
     before, deaths = graph.rejections(), len(graph.supervisor.deaths)
     shed_before = _shed(graph)
@@ -211,7 +246,8 @@ def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(grap
             worst += _attack_gap(graph, capture, stamp, rng, sent, no_floor)
     graph.fresh_diagnostics()
     got = _new_rejections(graph, before)
-    # The misfit depth frames come three at once: floor_plane's bounded queue may drop one (counted).
+    # The misfit depth frames come three at once: floor_plane's bounded queue may drop one
+    # (counted).
     shed = _shed(graph) - shed_before
     depth_key = ('floor_plane', topics.DEPTH_IMAGE, 'bad_depth')
     assert sent[depth_key] - shed <= got.get(depth_key, 0) <= sent[depth_key], (got, shed)
@@ -227,15 +263,23 @@ def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(grap
 
 
 def _shed(graph: GraphProbe) -> int:
-    """Frames the critical path dropped under load so far (floor_plane's and floor_expansion's queues)."""
+    """
+    Frames the critical path dropped under load so far (floor_plane's and floor_expansion's
+    queues).
+    """
     graph.fresh_diagnostics(['floor_plane', 'floor_expansion'])
     values = graph.values()
-    return sum(int(values.get(n, {}).get('dropped_overload', 0)) for n in ('floor_plane', 'floor_expansion'))
+    return sum(int(values.get(n, {}).get('dropped_overload', 0))
+               for n in ('floor_plane', 'floor_expansion'))
 
 
 def _answered_after_kill(graph: GraphProbe, captures, clock, name: str) -> tuple[float, int]:
-    """Kill `name`; publish a capture every 0.25 s until it was restarted and a capture after that is
-    answered: (seconds from the kill to that answer, captures sent meanwhile never answered)."""
+    """
+    Kill `name`.
+
+    Publish a capture every 0.25 s until it was restarted and a capture after that is answered:
+    (seconds from the kill to that answer, captures sent meanwhile never answered).
+    """
     pid, restarts = graph.pids()[name], graph.supervisor.restarts[name]
     killed = time.monotonic()
     os.kill(pid, signal.SIGKILL)
@@ -251,9 +295,11 @@ def _answered_after_kill(graph: GraphProbe, captures, clock, name: str) -> tuple
     raise AssertionError(f'no answer 60 s after {name} was killed: {graph.log[-3:]}')
 
 
-def test_every_killed_node_is_restarted_and_the_graph_answers_again(graph, captures, clock, pass_a):
+def test_every_killed_node_is_restarted_and_the_graph_answers_again(graph, captures, clock,
+                                                                    pass_a):
     recovery, shed = {}, {}
-    for name in ('floor_expansion', 'free_space', 'guidance', 'floor_plane', 'door_detection', 'overlay', 'speech'):
+    for name in ('floor_expansion', 'free_space', 'guidance', 'floor_plane', 'door_detection',
+                 'overlay', 'speech'):
         before = _shed(graph)
         recovery[name] = _answered_after_kill(graph, captures, clock, name)
         assert graph.fresh_diagnostics([name], timeout_s=30.0), f'{name} did not come back'
@@ -262,17 +308,24 @@ def test_every_killed_node_is_restarted_and_the_graph_answers_again(graph, captu
     assert all(graph.supervisor.restarts[name] >= 1 for name in recovery)
     # The critical path never waits for a side branch: a capture lost while one is down was one the
     # bounded queues shed while the restarting process took the CPU, and was counted.
-    assert all(recovery[name][1] <= shed[name] for name in ('door_detection', 'overlay', 'speech')), (recovery, shed)
-    TABLE['recovery after SIGKILL (s, captures lost)'] = {n: (round(s, 1), lost) for n, (s, lost) in recovery.items()}
+    assert all(recovery[name][1] <= shed[name] for name in ('door_detection', 'overlay',
+                                                            'speech')), (recovery, shed)
+    TABLE['recovery after SIGKILL (s, captures lost)'] = {n: (round(s, 1), lost) for n,
+                                                          (s, lost) in recovery.items()}
 
 
-FLOOD_EXCESS_M = 0.3    # a flood's answer claiming more than pass A for the same capture: false free space
+# a flood's answer claiming more than pass A for the same capture: false free space
+FLOOD_EXCESS_M = 0.3
 
 
-def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(graph, captures, clock, pass_a):
-    """15 Hz, then 75 Hz pairs, then 15 Hz, each capture's content for a third of a second (the bag's
-    3 Hz walk): latency of what is answered, memory, and no free space the same capture did not
-    have in pass A (lockstep)."""
+def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(
+    graph, captures, clock, pass_a
+):
+    """
+    15 Hz, then 75 Hz pairs, then 15 Hz, each capture's content for a third of a second (the
+    bag's 3 Hz walk): latency of what is answered, memory, and no free space the same capture did
+    not have in pass A (lockstep).
+    """
     content: dict[int, int] = {}                     # stamp -> index of the capture sent
 
     def play(rate_hz: float, seconds: float) -> dict[int, float]:
@@ -304,14 +357,17 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(grap
     assert len(graph.supervisor.deaths) == deaths, graph.log[-3:]
     assert all(lat.values()), {name: len(x) for name, x in lat.items()}
     p95 = {name: float(np.percentile(x, 95)) for name, x in lat.items()}
-    assert p95['75 Hz'] <= 2.0 * p95['15 Hz'] + 0.5, p95        # what a flood's reception costs, no backlog
+    # what a flood's reception costs, no backlog
+    assert p95['75 Hz'] <= 2.0 * p95['15 Hz'] + 0.5, p95
     # Not behind once it ends: the second half of the phase after the flood is answered as fast as
     # before it (its first half may still drain what the flood left in flight; under a loaded full
     # suite that once took the whole phase's p95 to 2.0 s against 0.59 s before).
-    after = [graph.sector_times[s] - t for s, t in sorted(phases['15 Hz after'].items())[len(phases['15 Hz after']) // 2:]
+    after = [graph.sector_times[s] - t for s,
+             t in sorted(phases['15 Hz after'].items())[len(phases['15 Hz after']) // 2:]
              if s in graph.sector_times]
     assert after and float(np.median(after)) <= 2.0 * p95['15 Hz'] + 0.3, (p95, after)
-    assert len(lat['15 Hz after']) >= 0.6 * len(lat['15 Hz']), {name: len(x) for name, x in lat.items()}
+    assert len(lat['15 Hz after']) >= 0.6 * len(lat['15 Hz']), {name: len(x) for name,
+                                                                x in lat.items()}
     ratios = {name: rss_after[name] / rss_before[name] for name in rss_before}
     assert all(r <= 1.5 for r in ratios.values()), ratios
     over = {name: max(excess(sent)) for name, sent in phases.items()}
@@ -320,18 +376,24 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(grap
     values = graph.values()
     assert int(values['floor_plane'].get('skipped_over_rate', 0)) > 0
     TABLE['flood latency median/p95 (ms): 15 Hz, 75 Hz, after'] = [
-        (round(1e3 * statistics.median(x)), round(1e3 * float(np.percentile(x, 95)))) for x in lat.values()]
-    TABLE['flood: answered / sent (15 Hz, 75 Hz, after)'] = [f'{len(lat[n])} / {len(phases[n])}' for n in phases]
-    TABLE['flood: thinned, dropped by floor_expansion'] = (values['floor_expansion'].get('skipped_over_rate'),
-                                                          values['floor_expansion'].get('dropped_overload'))
+        (round(1e3 * statistics.median(x)),
+         round(1e3 * float(np.percentile(x, 95)))) for x in lat.values()]
+    TABLE['flood: answered / sent (15 Hz, 75 Hz, after)'] = [
+        f'{len(lat[n])} / {len(phases[n])}' for n in phases
+    ]
+    TABLE['flood: thinned, dropped by floor_expansion'] = (
+        values['floor_expansion'].get('skipped_over_rate'),
+        values['floor_expansion'].get('dropped_overload'),)
     TABLE['largest sector over pass A for the same capture (m): 15 Hz, 75 Hz, after'] = [
         round(x, 3) for x in over.values()]
-    TABLE['peak RSS MB before -> after flood'] = {n: f'{rss_before[n]:.0f} -> {rss_after[n]:.0f}' for n in ratios}
+    TABLE['peak RSS MB before -> after flood'] = {n: f'{rss_before[n]:.0f} -> {rss_after[n]:.0f}'
+                                                  for n in ratios}
 
 
 def test_zz_report(graph):
     """The issue's table for this run (pytest -s shows it)."""
-    TABLE['node deaths not by our SIGKILL'] = sum(code != -signal.SIGKILL for _name, code in graph.supervisor.deaths)
+    TABLE['node deaths not by our SIGKILL'] = sum(code != -signal.SIGKILL for _name,
+                                                  code in graph.supervisor.deaths)
     for key, value in TABLE.items():
         print(f'{key}: {value}')
     assert TABLE['node deaths not by our SIGKILL'] == 0

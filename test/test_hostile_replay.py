@@ -1,4 +1,8 @@
-"""`guidance-launch replay` of a damaged bag with a rig that does not fit it, as a user runs it (issue 16).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+`guidance-launch replay` of a damaged bag with a rig that does not fit it, as a user runs it
+(issue 16).
 
 The bag is indoor1_natural with its mcap file cut off (a copy cut short: no summary, no footer)
 and a rig.yaml whose depth camera is 320x240 while the bag's depth images are 640x480. The whole
@@ -35,16 +39,21 @@ def _damaged_copy(tmp_path: Path) -> Path:
     return bag
 
 
-def test_a_damaged_bag_with_a_misfit_rig_replays_what_is_readable_and_says_what_was_rejected(tmp_path):
+def test_a_damaged_bag_with_a_misfit_rig_replays_what_is_readable_and_says_what_was_rejected(
+    tmp_path,
+):
     bag = _damaged_copy(tmp_path)
     readable = [c for c in BagSource(bag).captures() if c.has_fisheye]
     assert 3 <= len(readable) < 10
-    result = subprocess.run(launcher_cmd('replay', str(bag), '--lockstep', '--param', 'speech.enabled:=false'),
+    result = subprocess.run(launcher_cmd('replay', str(bag), '--lockstep', '--param',
+                                         'speech.enabled:=false'),
                             capture_output=True, text=True, timeout=600, env=child_env())
     err = result.stderr
     assert result.returncode == 0 and 'Traceback' not in err, err[-3000:]
     assert f'WARNING: {bag} is damaged; replaying what can be read' in err
-    assert f'WARNING: {bag}: its /depth/image_raw frames are 640x480, the rig {bag / "rig.yaml"} says 320x240' in err
+    assert (
+        f'WARNING: {bag}: its /depth/image_raw frames are 640x480, the rig {bag / "rig.yaml"} says'
+        ' 320x240' in err)
     assert f'{len(readable)} captures in, {len(readable)} answered, 0 dropped' in err, err[-3000:]
     assert 'DAMAGED BAG:' in err and 'the file ends inside a record' in err
     depth_frames = sum(m.topic == '/depth/image_raw' for c in readable for m in c.messages)

@@ -1,12 +1,18 @@
-"""The package is honest for colcon, rosdep and pip: manifest, rosdep keys, install layout, scripts."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The package is honest for colcon, rosdep and pip.
+
+Manifest, rosdep keys, install layout, scripts.
+"""
 from __future__ import annotations
 
 import ast
+from pathlib import Path
 import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import yaml
 
@@ -17,7 +23,8 @@ ROSDEP_KEYS = yaml.safe_load((ROOT / 'test' / 'data' / 'rosdep_keys.yaml').read_
 IMPORT_KEYS = {'numpy': 'python3-numpy', 'cv2': 'python3-opencv', 'yaml': 'python3-yaml',
                'rosbags': 'python3-rosbags-pip', 'primesense': None}
 ROS_IMPORTS = {'rclpy', 'rcl_interfaces', 'std_msgs', 'sensor_msgs', 'geometry_msgs', 'nav_msgs',
-               'visualization_msgs', 'diagnostic_msgs', 'rosgraph_msgs', 'tf2_msgs', 'launch', 'launch_ros'}
+               'visualization_msgs', 'diagnostic_msgs', 'rosgraph_msgs', 'tf2_msgs', 'launch',
+               'launch_ros'}
 
 
 def _manifest() -> ET.Element:
@@ -25,7 +32,8 @@ def _manifest() -> ET.Element:
 
 
 def _depends() -> dict[str, set[str]]:
-    tags = ('depend', 'build_depend', 'exec_depend', 'test_depend', 'buildtool_depend', 'build_export_depend')
+    tags = ('depend', 'build_depend', 'exec_depend', 'test_depend', 'buildtool_depend',
+            'build_export_depend')
     return {tag: {e.text.strip() for e in _manifest().iter(tag)} for tag in tags}
 
 
@@ -39,8 +47,11 @@ def test_package_xml_format_3_ament_python():
 def test_every_depend_is_a_rosdep_key_of_the_checked_snapshot():
     keys = ROSDEP_KEYS['keys']
     assert len(ROSDEP_KEYS['rosdistro_commit']) == 40
-    unknown = {tag: sorted(names - set(keys)) for tag, names in _depends().items() if names - set(keys)}
-    assert not unknown, f'not rosdep keys in rosdistro {ROSDEP_KEYS["rosdistro_commit"]}: {unknown}'
+    unknown = {tag: sorted(names - set(keys)) for tag, names in _depends().items() if names
+               - set(keys)}
+    assert (
+        not unknown
+    ), f'not rosdep keys in rosdistro {ROSDEP_KEYS["rosdistro_commit"]}: {unknown}'
     # the ones that broke `rosdep install` before, and open3d (a benchmark's, not the package's)
     declared = set().union(*_depends().values())
     assert not declared & {'espeak-ng', 'libopenni2-0', 'python3-open3d-pip'}
@@ -68,7 +79,8 @@ def test_what_the_code_imports_is_declared():
     missing += sorted(keys - exec_depends)
     assert not missing, missing
     readme = (ROOT / 'README.md').read_text()
-    assert all('pip install' in readme and m in readme for m, key in IMPORT_KEYS.items() if key is None)
+    assert all('pip install' in readme and m in readme for m, key in IMPORT_KEYS.items()
+               if key is None)
 
 
 def test_colcon_layout_files_exist():
@@ -76,31 +88,52 @@ def test_colcon_layout_files_exist():
     cfg = (ROOT / 'setup.cfg').read_text()
     assert 'script_dir=$base/lib/guidance_nodes' in cfg
     assert 'install_scripts=$base/lib/guidance_nodes' in cfg
-    assert (ROOT / 'interfaces' / 'COLCON_IGNORE').is_file(), 'colcon must not build our tf2_msgs over the distro one'
+    assert (
+        ROOT / 'interfaces' / 'COLCON_IGNORE'
+    ).is_file(), 'colcon must not build our tf2_msgs over the distro one'
 
 
 def test_the_install_has_what_the_commands_need_and_paths_finds_it(tmp_path):
-    """share/guidance_nodes/ of an install holds config/, launch/ and every bag; the installed
-    package (no source tree beside it) finds them there, as `guidance-launch demo` does."""
+    """
+    share/guidance_nodes/ of an install holds config/, launch/ and every bag.
+
+    The installed package (no source tree beside it) finds them there, as `guidance-launch demo`
+    does.
+    """
     prefix = tmp_path / 'install'
-    run = subprocess.run([sys.executable, 'setup.py', '-q', 'install_data', '--install-dir', str(prefix)],
+    run = subprocess.run([sys.executable, 'setup.py', '-q', 'install_data', '--install-dir',
+                          str(prefix)],
                          cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     share = prefix / 'share' / 'guidance_nodes'
-    assert (share / 'package.xml').is_file() and (share / 'launch' / 'guidance.launch.py').is_file()
-    assert sorted(p.name for p in (share / 'config').iterdir()) == sorted(p.name for p in (ROOT / 'config').iterdir())
+    assert (share / 'package.xml').is_file() and (
+        share / 'launch' / 'guidance.launch.py'
+    ).is_file()
+    assert sorted(p.name for p in (share / 'config').iterdir()) == sorted(
+        p.name for p in (ROOT / 'config').iterdir()
+    )
     bags = sorted(p.relative_to(ROOT / 'bags') for p in (ROOT / 'bags').rglob('*') if p.is_file())
-    assert bags and sorted(p.relative_to(share / 'bags') for p in (share / 'bags').rglob('*') if p.is_file()) == bags
-    site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' / 'site-packages'
+    assert bags and sorted(p.relative_to(share / 'bags') for p in (share / 'bags').rglob('*')
+                           if p.is_file()) == bags
+    site = (
+        prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}'
+        / 'site-packages')
     for package in ('guidance_nodes', 'msg_adapters'):
-        shutil.copytree(ROOT / package, site / package, ignore=shutil.ignore_patterns('__pycache__'))
-    probe = ('from guidance_nodes import paths; from guidance_nodes.launcher.demo import bundled_bags; '
-             'print(paths.config_dir(), paths.bags_dir(), paths.launch_dir(), len(bundled_bags()), sep="\\n")')
-    out = subprocess.run([sys.executable, '-c', probe], cwd=tmp_path, capture_output=True, text=True, timeout=120,
-                         env={'PATH': '/usr/bin:/bin', 'PYTHONPATH': str(site), 'HOME': str(tmp_path)})
+        shutil.copytree(ROOT / package, site / package,
+                        ignore=shutil.ignore_patterns('__pycache__'))
+    probe = (
+        'from guidance_nodes import paths; from guidance_nodes.launcher.demo import bundled_bags;'
+        ' print(paths.config_dir(), paths.bags_dir(), paths.launch_dir(), len(bundled_bags()),'
+        ' sep="\\n")')
+    out = subprocess.run([sys.executable, '-c', probe], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=120,
+                         env={'PATH': '/usr/bin:/bin', 'PYTHONPATH': str(site),
+                              'HOME': str(tmp_path)})
     assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == [str(share / 'config'), str(share / 'bags'), str(share / 'launch'),
-                                  str(len({b.parts[0] for b in bags if b.name == 'metadata.yaml'}))]
+    assert out.stdout.split() == [str(share / 'config'), str(share / 'bags'),
+                                  str(share / 'launch'),
+                                  str(len({b.parts[0] for b in bags
+                                           if b.name == 'metadata.yaml'}))]
 
 
 def test_guidance_launch_help_exits_zero():

@@ -1,7 +1,11 @@
-"""Depth and fisheye frames of a bag, paired by stamp, decoded for the calibration.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Depth and fisheye frames of a bag, paired by stamp, decoded for the calibration.
 
-Built on launcher.bag_source.BagSource (its captures: one fisheye frame with the depth frames stamped
-within the pairing tolerance); a long bag is thinned to at most max_captures spread over its length.
+Built on launcher.bag_source.BagSource (its captures: one fisheye frame with the depth frames
+stamped within the pairing tolerance); a long bag is thinned to at most max_captures spread over
+its length.
 """
 from __future__ import annotations
 
@@ -9,11 +13,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-import msg_adapters as ma
 from guidance_nodes import topics
-from guidance_nodes.launcher.bag_source import FISHEYE_IMAGE_TOPICS, BagSource
+from guidance_nodes.launcher.bag_source import BagSource
+from guidance_nodes.launcher.bag_source import FISHEYE_IMAGE_TOPICS
+import msg_adapters as ma
+import numpy as np
 
 
 @dataclass(frozen=True)

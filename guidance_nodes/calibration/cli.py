@@ -1,13 +1,16 @@
-"""guidance-calibrate: the rig's extrinsics from a bag of straight edges, and how it is worn.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+guidance-calibrate: the rig's extrinsics from a bag of straight edges, and how it is worn.
 
   guidance-calibrate BAG --out RIG.yaml [--from RIG.yaml] [--max-captures N]
 
 Reads the bag's depth and fisheye captures (the rig looking at a scene with strong straight edges:
-wall corners, box edges, door jambs), finds lines in both cameras, matches them through the starting
-extrinsics (--from, else the bag's rig.yaml, else config/rig.yaml), solves the paper's equations
-(1) and (2), measures the mount from the floor, and writes a new rig file. It prints a progress bar,
-the residuals and the change against the starting extrinsics. It never writes over its input or
-any existing file.
+wall corners, box edges, door jambs), finds lines in both cameras, matches them through the
+starting extrinsics (--from, else the bag's rig.yaml, else config/rig.yaml), solves the paper's
+equations (1) and (2), measures the mount from the floor, and writes a new rig file. It prints a
+progress bar, the residuals and the change against the starting extrinsics. It never writes over
+its input or any existing file.
 
 Exit status: 0 written; 1 an error (an existing --out, an unreadable bag or rig, lines too few or
 degenerate: nothing is written); 2 usage.
@@ -15,21 +18,30 @@ degenerate: nothing is written); 2 usage.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
 from typing import TextIO
 
-import numpy as np
-
 from guidance_nodes import paths
-from guidance_nodes.calibration.captures import capture_count, paired_frames
-from guidance_nodes.calibration.mount import MountEstimate, estimate_mount, floor_prior
-from guidance_nodes.calibration.pipeline import CalibrationOptions, CalibrationResult, calibrate_extrinsics, extract_capture
+from guidance_nodes.calibration.captures import capture_count
+from guidance_nodes.calibration.captures import paired_frames
+from guidance_nodes.calibration.mount import estimate_mount
+from guidance_nodes.calibration.mount import floor_prior
+from guidance_nodes.calibration.mount import MountEstimate
+from guidance_nodes.calibration.pipeline import calibrate_extrinsics
+from guidance_nodes.calibration.pipeline import CalibrationOptions
+from guidance_nodes.calibration.pipeline import CalibrationResult
+from guidance_nodes.calibration.pipeline import extract_capture
 from guidance_nodes.calibration.rotations import log_so3
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.failure import Failure
-from guidance_nodes.rig import Rig, load_rig, save_rig, with_extrinsics, with_mount
+from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import Rig
+from guidance_nodes.rig import save_rig
+from guidance_nodes.rig import with_extrinsics
+from guidance_nodes.rig import with_mount
+import numpy as np
 
 PROG = 'guidance-calibrate'
 
@@ -86,24 +98,42 @@ def _spread(counts: list[int]) -> str:
     return f'{min(counts)}-{max(counts)} (median {int(np.median(counts))})' if counts else 'none'
 
 
-def report(result: CalibrationResult, start: Rig, mount: MountEstimate | Failure, captures) -> list[str]:
-    """The lines printed after a calibration: lines, matches, residuals, uncertainty, change, mount."""
+def report(result: CalibrationResult, start: Rig, mount: MountEstimate | Failure,
+           captures) -> list[str]:
+    """
+    The lines printed after a calibration.
+
+    Lines, matches, residuals, uncertainty, change, mount.
+    """
     s = result.solution
     groups = len(np.unique(result.matches.correspondences.group_ids()))
     change_deg = np.degrees(log_so3(s.R @ start.R.T))
     dt_mm = (s.t - start.t) * 1e3
     lines = [
-        f'lines per capture: depth {_spread([len(c.depth) for c in captures])}, '
-        f'fisheye {_spread([len(c.circles) for c in captures])}',
-        f'matched: {groups} depth lines, {s.n_inliers} inliers ({groups - s.n_inliers} left out as wrong matches)',
-        f'residuals (inliers, RMS): rotation eq. (1) {s.rms(s.rotation_residuals_deg):.3f} deg; translation eq. (2) '
-        f'{s.rms(s.translation_residuals_deg):.3f} deg = {s.rms(s.translation_residuals_m) * 1e3:.1f} mm',
-        'uncertainty (1 sigma): rotation ' + ' '.join(f'{a} {v:.3f}' for a, v in zip('xyz', s.rotation_sigma_deg))
-        + ' deg; translation ' + ' '.join(f'{a} {v:.1f}' for a, v in zip('xyz', s.translation_sigma_m * 1e3)) + ' mm',
-        f'change against the start: rotation {np.linalg.norm(change_deg):.2f} deg (about fisheye x y z: '
-        + ' '.join(f'{v:+.2f}' for v in change_deg) + f'), translation {np.linalg.norm(dt_mm):.1f} mm (x y z: '
-        + ' '.join(f'{v:+.1f}' for v in dt_mm) + ')',
-        f'mount: {mount.describe()}' if isinstance(mount, MountEstimate) else f'mount: not measured ({mount.message})',
+        (
+            f'lines per capture: depth {_spread([len(c.depth) for c in captures])}, '
+            f'fisheye {_spread([len(c.circles) for c in captures])}'),
+        (
+            f'matched: {groups} depth lines, {s.n_inliers} inliers ({groups - s.n_inliers} left'
+            ' out as wrong matches)'),
+        (
+            f'residuals (inliers, RMS): rotation eq. (1) {s.rms(s.rotation_residuals_deg):.3f}'
+            f' deg; translation eq. (2) {s.rms(s.translation_residuals_deg):.3f} deg ='
+            f' {s.rms(s.translation_residuals_m) * 1e3:.1f} mm'),
+        'uncertainty (1 sigma): rotation '
+        + ' '.join(f'{a} {v:.3f}' for a, v in zip('xyz', s.rotation_sigma_deg))
+        + ' deg; translation '
+        + ' '.join(f'{a} {v:.1f}' for a, v in zip('xyz', s.translation_sigma_m * 1e3))
+        + ' mm',
+        f'change against the start: rotation {np.linalg.norm(change_deg):.2f} deg (about fisheye x'
+        ' y z: '
+        + ' '.join(f'{v:+.2f}' for v in change_deg)
+        + f'), translation {np.linalg.norm(dt_mm):.1f} mm (x y z: '
+        + ' '.join(f'{v:+.1f}' for v in dt_mm)
+        + ')',
+        (
+            f'mount: {mount.describe()}' if isinstance(mount, MountEstimate)
+            else f'mount: not measured ({mount.message})'),
         f'solver: {result.solve_s:.2f} s (matching and solving, {result.rounds} rounds)',
     ]
     return lines
@@ -111,11 +141,15 @@ def report(result: CalibrationResult, start: Rig, mount: MountEstimate | Failure
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    parser.add_argument('bag', type=Path, help='rosbag2 folder of the rig looking at straight edges')
-    parser.add_argument('--out', type=Path, required=True, help='the new rig file (must not exist)')
-    parser.add_argument('--from', dest='start', type=Path, default=None,
-                        help="starting rig file (default: the bag's rig.yaml, else config/rig.yaml)")
-    parser.add_argument('--max-captures', type=int, default=40, help='captures used at most, spread over the bag')
+    parser.add_argument('bag', type=Path,
+                        help='rosbag2 folder of the rig looking at straight edges')
+    parser.add_argument('--out', type=Path, required=True,
+                        help='the new rig file (must not exist)')
+    parser.add_argument(
+        '--from', dest='start', type=Path, default=None,
+        help="starting rig file (default: the bag's rig.yaml, else config/rig.yaml)")
+    parser.add_argument('--max-captures', type=int, default=40,
+                        help='captures used at most, spread over the bag')
     return parser
 
 
@@ -132,8 +166,9 @@ def calibrate(args: argparse.Namespace, stream: TextIO) -> int:
     options = CalibrationOptions()
     captures, floors = _extract(args.bag, rig, args.max_captures, options, sys.stderr)
     if not captures:
-        print(f'{PROG}: no capture of {args.bag} has a depth and a fisheye frame together; nothing written',
-              file=sys.stderr)
+        print(
+            f'{PROG}: no capture of {args.bag} has a depth and a fisheye frame together; nothing'
+            ' written', file=sys.stderr)
         return 1
     result = calibrate_extrinsics(captures, rig.R, rig.t, options)
     if isinstance(result, Failure):
@@ -146,7 +181,8 @@ def calibrate(args: argparse.Namespace, stream: TextIO) -> int:
     if isinstance(mount, MountEstimate):
         new = with_mount(new, mount.mount)
     save_rig(new, args.out, exclusive=True)
-    print(f'wrote {args.out}; replay with it: guidance-launch replay {args.bag} --rig {args.out}', file=stream)
+    print(f'wrote {args.out}; replay with it: guidance-launch replay {args.bag} --rig {args.out}',
+          file=stream)
     return 0
 
 

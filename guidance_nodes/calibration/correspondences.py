@@ -1,4 +1,9 @@
-"""Line correspondences L_i = {p_i, v_i, n_i} and their residuals in the paper's equations (1) and (2)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Line correspondences L_i = {p_i, v_i, n_i} and their residuals in the paper's equations (1) and
+(2).
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -8,14 +13,20 @@ import numpy as np
 
 @dataclass(frozen=True)
 class LineCorrespondences:
-    """N line correspondences; groups (optional) marks candidates that are alternatives for one line."""
+    """
+    N line correspondences.
+
+    Groups (optional) marks candidates that are alternatives for one line.
+    """
 
     points: np.ndarray              # (N, 3) p_i, depth frame, metres
     directions: np.ndarray          # (N, 3) v_i, unit, depth frame
     normals: np.ndarray             # (N, 3) n_i, unit, fisheye frame
     groups: np.ndarray | None = None   # (N,) int; at most one candidate of a group is a true match
-    rotation_sigma: np.ndarray | None = None     # (N,) rad: expected spread of the eq. (1) residual
-    translation_sigma: np.ndarray | None = None  # (N,) rad: of the eq. (2) residual (None: all alike)
+    # (N,) rad: expected spread of the eq. (1) residual
+    rotation_sigma: np.ndarray | None = None
+    # (N,) rad: of the eq. (2) residual (None: all alike)
+    translation_sigma: np.ndarray | None = None
 
     @staticmethod
     def of(points, directions, normals, groups=None, rotation_sigma=None,
@@ -28,7 +39,8 @@ class LineCorrespondences:
         n = n / np.linalg.norm(n, axis=1, keepdims=True)
         g = None if groups is None else np.asarray(groups, np.int64).reshape(-1)
         rs = None if rotation_sigma is None else np.asarray(rotation_sigma, np.float64).reshape(-1)
-        ts = None if translation_sigma is None else np.asarray(translation_sigma, np.float64).reshape(-1)
+        ts = None if translation_sigma is None else np.asarray(translation_sigma,
+                                                               np.float64).reshape(-1)
         return LineCorrespondences(p, v, n, g, rs, ts)
 
     def __len__(self) -> int:
@@ -42,7 +54,8 @@ class LineCorrespondences:
         def pick(a: np.ndarray | None) -> np.ndarray | None:
             return None if a is None else a[index]
         return LineCorrespondences(self.points[index], self.directions[index], self.normals[index],
-                                   pick(self.groups), pick(self.rotation_sigma), pick(self.translation_sigma))
+                                   pick(self.groups), pick(self.rotation_sigma),
+                                   pick(self.translation_sigma))
 
     def sigmas(self, default_rad: float) -> tuple[np.ndarray, np.ndarray]:
         """(rotation, translation) residual sigmas (rad), default_rad where none are given."""
@@ -52,8 +65,13 @@ class LineCorrespondences:
         return rs, ts
 
 
-def residual_angles(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences) -> tuple[np.ndarray, np.ndarray]:
-    """(rotation, translation) residual angles in radians, eq. (1) and eq. (2), of every correspondence."""
+def residual_angles(R: np.ndarray, t: np.ndarray,
+                    corr: LineCorrespondences) -> tuple[np.ndarray, np.ndarray]:
+    """
+    (rotation, translation) residual angles in radians, eq.
+
+    (1) and eq. (2), of every correspondence.
+    """
     rv = corr.directions @ R.T
     rot = np.arcsin(np.clip(np.einsum('ij,ij->i', corr.normals, rv), -1.0, 1.0))
     q = corr.points @ R.T + t
@@ -61,10 +79,13 @@ def residual_angles(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences) -> 
     return rot, np.arcsin(np.clip(trans, -1.0, 1.0))
 
 
-def expected_residual_sigmas(points: np.ndarray, directions: np.ndarray, normal_covariances: np.ndarray,
-                             position_sigma_m: np.ndarray, direction_sigma_rad: np.ndarray, R: np.ndarray,
+def expected_residual_sigmas(points: np.ndarray, directions: np.ndarray,
+                             normal_covariances: np.ndarray,
+                             position_sigma_m: np.ndarray, direction_sigma_rad: np.ndarray,
+                             R: np.ndarray,
                              t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Expected spread (rad) of eq. (1) and eq. (2) residuals, from both measurements' uncertainty.
+    """
+    Expected spread (rad) of eq. (1) and eq. (2) residuals, from both measurements' uncertainty.
 
     The fisheye normal's covariance (N, 3, 3) moves n . R v and n . q (q the unit ray to the line's
     point) along those directions; the depth line's direction and position errors move them by the
@@ -74,6 +95,8 @@ def expected_residual_sigmas(points: np.ndarray, directions: np.ndarray, normal_
     q = points @ R.T + t
     dist = np.linalg.norm(q, axis=1)
     qhat = q / dist[:, None]
-    var_rot = np.einsum('ni,nij,nj->n', rv, normal_covariances, rv) + 0.5 * np.asarray(direction_sigma_rad) ** 2
-    var_t = np.einsum('ni,nij,nj->n', qhat, normal_covariances, qhat) + 0.5 * (np.asarray(position_sigma_m) / dist) ** 2
+    var_rot = np.einsum('ni,nij,nj->n', rv, normal_covariances,
+                        rv) + 0.5 * np.asarray(direction_sigma_rad) ** 2
+    var_t = np.einsum('ni,nij,nj->n', qhat, normal_covariances,
+                      qhat) + 0.5 * (np.asarray(position_sigma_m) / dist) ** 2
     return np.sqrt(var_rot), np.sqrt(var_t)

@@ -1,4 +1,7 @@
-"""3-D lines from one depth image: intersections of fitted planes, and straight depth edges.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+3-D lines from one depth image: intersections of fitted planes, and straight depth edges.
 
 Planes: per-pixel normals from the local covariance of the points (box filters over the organised
 cloud), then planes one after another by 1-point RANSAC (a pixel's point and normal are a plane
@@ -11,13 +14,12 @@ behind it). Lines are (point, unit direction) in the depth frame, with their ext
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import cv2
-import numpy as np
-
 from guidance_nodes.options import option
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -25,24 +27,33 @@ class DepthLineOptions:
     """Plane segmentation and line extraction on a depth image."""
 
     stride_px: int = option(2, 'work on every n-th pixel of the depth image', low=1, high=8)
-    window_px: int = option(7, 'side of the (strided) window the normals are fitted over', low=3, high=31)
-    max_curvature: float = option(0.04, 'planar pixel: smallest / total eigenvalue of its window, at most, '
-                                  'at 1.5 m (grows with the square of the range, as the depth noise does)',
-                                  low=0.0, high=0.33)
-    plane_threshold_m: float = option(0.012, 'distance of a plane inlier at 1 m (grows with the square '
-                                      'of the range, as the depth noise does)', low=0.001, high=0.2)
-    normal_tolerance_deg: float = option(20.0, 'angle between an inlier\'s normal and its plane\'s, at most',
-                                         low=1.0, high=90.0)
+    window_px: int = option(7, 'side of the (strided) window the normals are fitted over', low=3,
+                            high=31)
+    max_curvature: float = option(
+        0.04, 'planar pixel: smallest / total eigenvalue of its window, at most, '
+        'at 1.5 m (grows with the square of the range, as the depth noise does)', low=0.0,
+        high=0.33)
+    plane_threshold_m: float = option(0.012,
+                                      'distance of a plane inlier at 1 m (grows with the square '
+                                      'of the range, as the depth noise does)', low=0.001,
+                                      high=0.2)
+    normal_tolerance_deg: float = option(
+        20.0, 'angle between an inlier\'s normal and its plane\'s, at most', low=1.0, high=90.0
+    )
     min_plane_points: int = option(250, 'strided pixels of a plane, at least', low=10)
     max_planes: int = option(12, 'planes per image at most', low=1, high=64)
     hypotheses: int = option(150, 'RANSAC hypotheses per plane', low=1, high=10000)
-    min_angle_deg: float = option(30.0, 'two planes meet in a line when their normals are this far apart',
-                                  low=5.0, high=90.0)
-    band_m: float = option(0.04, 'points this close to the intersection line support it', low=0.005, high=0.3)
+    min_angle_deg: float = option(
+        30.0, 'two planes meet in a line when their normals are this far apart', low=5.0, high=90.0
+    )
+    band_m: float = option(0.04, 'points this close to the intersection line support it',
+                           low=0.005, high=0.3)
     min_length_m: float = option(0.25, 'length of a line, at least', low=0.02, high=5.0)
     min_support: int = option(12, 'supporting points of each plane, at least', low=2)
-    jump_m: float = option(0.08, 'a depth edge is a jump of at least this (and 5 % of the range)', low=0.01)
-    max_edge_rms_m: float = option(0.008, 'depth-edge points lie this close to their line (RMS)', low=0.001)
+    jump_m: float = option(0.08, 'a depth edge is a jump of at least this (and 5 % of the range)',
+                           low=0.01)
+    max_edge_rms_m: float = option(0.008, 'depth-edge points lie this close to their line (RMS)',
+                                   low=0.001)
     min_range_m: float = option(0.5, 'nearest valid depth', low=0.0)
     max_range_m: float = option(4.0, 'farthest valid depth', low=0.1)
     seed: int = option(0, 'RANSAC seed', low=0)
@@ -82,8 +93,12 @@ class PlaneSegment:
     offset_sigma_m: float    # at the centre
 
 
-def strided_cloud(depth_m: np.ndarray, model, options: DepthLineOptions) -> tuple[np.ndarray, np.ndarray]:
-    """Points (H', W', 3) float64 of every stride-th pixel and their validity (range limits applied)."""
+def strided_cloud(depth_m: np.ndarray, model,
+                  options: DepthLineOptions) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Points (H', W', 3) float64 of every stride-th pixel and their validity (range limits
+    applied).
+    """
     s = options.stride_px
     points = model.backproject(depth_m)[::s, ::s].astype(np.float64)
     z = points[..., 2]
@@ -92,8 +107,11 @@ def strided_cloud(depth_m: np.ndarray, model, options: DepthLineOptions) -> tupl
     return np.where(valid[..., None], points, 0.0), valid
 
 
-def local_normals(points: np.ndarray, valid: np.ndarray, window_px: int) -> tuple[np.ndarray, np.ndarray]:
-    """Normals (H', W', 3) towards the camera and curvature (H', W') from each window's covariance."""
+def local_normals(points: np.ndarray, valid: np.ndarray,
+                  window_px: int) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Normals (H', W', 3) towards the camera and curvature (H', W') from each window's covariance.
+    """
     k = (window_px, window_px)
     m = valid.astype(np.float64)
 
@@ -118,7 +136,11 @@ def local_normals(points: np.ndarray, valid: np.ndarray, window_px: int) -> tupl
 
 
 def _plane_fit(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, np.ndarray]:
-    """Total least squares: (normal towards the camera, offset, centre, scatter eigenvalues ascending)."""
+    """
+    Total least squares.
+
+    (normal towards the camera, offset, centre, scatter eigenvalues ascending).
+    """
     centre = points.mean(axis=0)
     values, vectors = np.linalg.eigh((points - centre).T @ (points - centre))
     n = vectors[:, 0]
@@ -146,10 +168,13 @@ def _hypothesis(flat_p, flat_n, flat_z, seeds, pool, options, rng) -> tuple[np.n
 
 
 def _refit(points: np.ndarray, mask: np.ndarray, n: np.ndarray, d: float) -> PlaneSegment | None:
-    """Least squares on the segment's inner points (its rim mixes in the neighbours' points),
-    tightened to 3 robust sigmas; with the fit's uncertainty. None for a sliver, not a face."""
+    """
+    Least squares on the segment's inner points (its rim mixes in the neighbours' points),
+    tightened to 3 robust sigmas; with the fit's uncertainty. None for a sliver, not a face.
+    """
     inner = cv2.erode(mask.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
-    if inner.sum() < max(30, 0.2 * mask.sum()):   # a strip a few pixels wide: flying pixels at an edge
+    # a strip a few pixels wide: flying pixels at an edge
+    if inner.sum() < max(30, 0.2 * mask.sum()):
         return None
     pts = points[inner]
     for _ in range(2):
@@ -168,11 +193,13 @@ def _refit(points: np.ndarray, mask: np.ndarray, n: np.ndarray, d: float) -> Pla
     return PlaneSegment(n, d, mask, points[mask], centre, cov, sigma / math.sqrt(keep.sum()))
 
 
-def segment_planes(points: np.ndarray, valid: np.ndarray, options: DepthLineOptions) -> list[PlaneSegment]:
+def segment_planes(points: np.ndarray, valid: np.ndarray,
+                   options: DepthLineOptions) -> list[PlaneSegment]:
     """Planes one after another (largest first) by 1-point RANSAC on points with their normals."""
     normals, curvature = local_normals(points, valid, options.window_px)
     rng = np.random.default_rng(options.seed)
-    flat_p, flat_n, flat_z = points.reshape(-1, 3), normals.reshape(-1, 3), points[..., 2].reshape(-1)
+    flat_p, flat_n, flat_z = points.reshape(-1, 3), normals.reshape(-1,
+                                                                    3), points[..., 2].reshape(-1)
     available = valid.reshape(-1).copy()
     z = np.maximum(points[..., 2], 1.5)
     planar = (curvature <= options.max_curvature * (z / 1.5) ** 2).reshape(-1)
@@ -205,7 +232,8 @@ def segment_planes(points: np.ndarray, valid: np.ndarray, options: DepthLineOpti
 
 def _large_parts(mask: np.ndarray, min_pixels: int) -> np.ndarray:
     """The connected parts of a mask with at least min_pixels pixels."""
-    count, labels, stats, _c = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    count, labels, stats, _c = cv2.connectedComponentsWithStats(mask.astype(np.uint8),
+                                                                connectivity=8)
     big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= min_pixels)
     big = big[big > 0]
     return np.isin(labels, big)
@@ -219,7 +247,8 @@ def _support(points: np.ndarray, p0: np.ndarray, v: np.ndarray, band_m: float) -
     return s[off <= band_m]
 
 
-def intersection_line(a: PlaneSegment, b: PlaneSegment, options: DepthLineOptions) -> DepthLine | None:
+def intersection_line(a: PlaneSegment, b: PlaneSegment,
+                      options: DepthLineOptions) -> DepthLine | None:
     """The line where two planes meet, when both reach it over a common stretch."""
     cos = abs(float(a.normal @ b.normal))
     if cos > math.cos(math.radians(options.min_angle_deg)):
@@ -259,7 +288,8 @@ def _line_sigmas(a: PlaneSegment, b: PlaneSegment, point: np.ndarray) -> tuple[f
             max(math.sqrt((var_na + var_nb) / sin2), _PLANE_LINE_DIRECTION_SIGMA_RAD))
 
 
-def depth_edge_mask(points: np.ndarray, valid: np.ndarray, options: DepthLineOptions) -> np.ndarray:
+def depth_edge_mask(points: np.ndarray, valid: np.ndarray,
+                    options: DepthLineOptions) -> np.ndarray:
     """Pixels (strided grid) on the near side of a depth jump within two pixels."""
     z = np.where(valid, points[..., 2], 0.0).astype(np.float32)
     farther = cv2.dilate(z, np.ones((5, 5), np.uint8))
@@ -267,7 +297,9 @@ def depth_edge_mask(points: np.ndarray, valid: np.ndarray, options: DepthLineOpt
 
 
 def fit_line_3d(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(centre, unit direction, perpendicular distances) of the least-squares line through points."""
+    """
+    (centre, unit direction, perpendicular distances) of the least-squares line through points.
+    """
     centre = points.mean(axis=0)
     _values, vectors = np.linalg.eigh((points - centre).T @ (points - centre))
     v = vectors[:, 2]
@@ -275,7 +307,8 @@ def fit_line_3d(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return centre, v, np.linalg.norm(rel - np.outer(rel @ v, v), axis=1)
 
 
-def edge_lines(points: np.ndarray, valid: np.ndarray, focal_px: float, options: DepthLineOptions) -> list[DepthLine]:
+def edge_lines(points: np.ndarray, valid: np.ndarray, focal_px: float,
+               options: DepthLineOptions) -> list[DepthLine]:
     """Straight occluding edges: Hough segments of the near-side edge pixels, fitted in 3-D."""
     edges = depth_edge_mask(points, valid, options)
     segments = cv2.HoughLinesP(edges.astype(np.uint8) * 255, 1, math.radians(1.0), 12,
@@ -301,7 +334,9 @@ def edge_lines(points: np.ndarray, valid: np.ndarray, focal_px: float, options: 
         s = (p - centre) @ v
         extent = float(s.max() - s.min()) if len(s) else 0.0
         rms = float(np.sqrt(np.mean(off ** 2))) if len(p) else math.inf
-        if len(p) >= options.min_support and rms <= options.max_edge_rms_m and extent >= options.min_length_m:
+        if (
+            len(p) >= options.min_support and rms <= options.max_edge_rms_m
+            and extent >= options.min_length_m):
             # An edge pixel lies up to a (strided) pixel inside the occluding edge.
             pitch_m = options.stride_px * float(centre[2]) / focal_px
             sigma = max(rms / math.sqrt(len(p)), 0.5 * pitch_m)
@@ -310,8 +345,12 @@ def edge_lines(points: np.ndarray, valid: np.ndarray, focal_px: float, options: 
     return out
 
 
-def same_line(a: DepthLine, b: DepthLine, *, angle_deg: float = 5.0, distance_m: float = 0.03) -> bool:
-    """Two lines within angle_deg of each other whose middles lie within distance_m of the other line."""
+def same_line(a: DepthLine, b: DepthLine, *, angle_deg: float = 5.0,
+              distance_m: float = 0.03) -> bool:
+    """
+    Two lines within angle_deg of each other whose middles lie within distance_m of the other
+    line.
+    """
     if abs(float(a.direction @ b.direction)) < math.cos(math.radians(angle_deg)):
         return False
     rel = b.point - a.point
@@ -329,7 +368,10 @@ def _distinct(lines: list[DepthLine]) -> list[DepthLine]:
 
 def depth_lines(depth_m: np.ndarray, model, *, options: DepthLineOptions = DepthLineOptions(),
                 with_edges: bool = True) -> tuple[list[DepthLine], list[PlaneSegment]]:
-    """The 3-D lines of one depth image (plane intersections first, then depth edges) and its planes."""
+    """
+    The 3-D lines of one depth image (plane intersections first, then depth edges) and its
+    planes.
+    """
     points, valid = strided_cloud(depth_m, model, options)
     planes = segment_planes(points, valid, options)
     lines = [line for i, a in enumerate(planes) for b in planes[i + 1:]

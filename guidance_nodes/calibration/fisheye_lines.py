@@ -1,4 +1,7 @@
-"""Straight lines in a fisheye image as great circles: edge pixels lifted to rays, circles fitted.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Straight lines in a fisheye image as great circles: edge pixels lifted to rays, circles fitted.
 
 A 3-D line and the fisheye's centre span a plane; its image is the set of rays r with n . r = 0 (a
 great circle of the unit sphere), whatever the lens does to it on the sensor. So: Canny edges with
@@ -11,13 +14,12 @@ of the solver.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import cv2
-import numpy as np
-
 from guidance_nodes.options import option
+import numpy as np
 
 _MAX_CIRCLES_PER_CHAIN = 6
 _CHAIN_HYPOTHESES = 48
@@ -29,17 +31,23 @@ class FisheyeLineOptions:
     """Edge detection and great-circle fitting on the fisheye image."""
 
     blur_sigma_px: float = option(1.0, 'Gaussian blur before the gradients', low=0.0, high=5.0)
-    canny_low: float = option(3.0, 'Canny hysteresis, low threshold: grey levels per pixel (blurred image)',
-                              low=0.1)
-    canny_high: float = option(8.0, 'Canny hysteresis, high threshold: grey levels per pixel', low=0.1)
+    canny_low: float = option(
+        3.0, 'Canny hysteresis, low threshold: grey levels per pixel (blurred image)', low=0.1
+    )
+    canny_high: float = option(8.0, 'Canny hysteresis, high threshold: grey levels per pixel',
+                               low=0.1)
     coherence_min: float = option(0.6, 'gradient orientation coherence of an edge pixel, at least '
                                   '(corners and junctions have less)', low=0.0, high=1.0)
-    rim_px: int = option(4, 'edges this close to the rim of the image circle are dropped', low=0, high=100)
+    rim_px: int = option(4, 'edges this close to the rim of the image circle are dropped', low=0,
+                         high=100)
     min_pixels: int = option(40, 'edge pixels of a line, at least', low=5)
     min_arc_deg: float = option(5.0, 'angle a line spans, at least', low=0.5, high=180.0)
-    max_residual_px: float = option(1.0, 'edge pixels lie this close to their great circle', low=0.05, high=10.0)
-    max_gap_px: float = option(6.0, 'a line is cut where its pixels leave a larger gap', low=1.0, high=100.0)
-    merge_deg: float = option(0.3, 'circles whose planes are this close are one line', low=0.0, high=5.0)
+    max_residual_px: float = option(1.0, 'edge pixels lie this close to their great circle',
+                                    low=0.05, high=10.0)
+    max_gap_px: float = option(6.0, 'a line is cut where its pixels leave a larger gap', low=1.0,
+                               high=100.0)
+    merge_deg: float = option(0.3, 'circles whose planes are this close are one line', low=0.0,
+                              high=5.0)
 
 
 @dataclass(frozen=True)
@@ -61,14 +69,20 @@ class GreatCircle:
 
 
 def fit_great_circle(rays: np.ndarray) -> np.ndarray:
-    """Unit normal n minimising sum (n . r)^2 over unit rays (N, 3): the plane through the centre."""
+    """
+    Unit normal n minimising sum (n . r)^2 over unit rays (N, 3): the plane through the centre.
+    """
     _values, vectors = np.linalg.eigh(rays.T @ rays)
     return vectors[:, 0]
 
 
 def normal_covariance(normal: np.ndarray, rays: np.ndarray, floor_rad: float) -> np.ndarray:
-    """Covariance (3, 3) of a fitted circle's normal: residual variance x inverse of the rays'
-    scatter in the circle's plane. A short arc leaves its tilt about the arc's middle loose."""
+    """
+    Covariance (3, 3) of a fitted circle's normal.
+
+    Residual variance x inverse of the rays' scatter in the circle's plane. A short arc leaves its
+    tilt about the arc's middle loose.
+    """
     e = rays @ normal
     variance = max(float(e @ e) / max(len(e) - 2, 1), floor_rad ** 2)
     P = np.eye(3) - np.outer(normal, normal)
@@ -85,12 +99,15 @@ def arc_angles(normal: np.ndarray, rays: np.ndarray) -> np.ndarray:
 
 
 def pixels_per_radian(model) -> float:
-    """The model's image scale near its optical axis (pixels per radian), for thresholds in pixels."""
+    """
+    The model's image scale near its optical axis (pixels per radian), for thresholds in pixels.
+    """
     uv, valid = model.project(np.array([[0.0, 0.0, 1.0], [math.sin(0.05), 0.0, math.cos(0.05)]]))
     return float(np.linalg.norm(uv[1] - uv[0]) / 0.05) if valid.all() else 300.0
 
 
-def edge_pixels(grey: np.ndarray, valid: np.ndarray, options: FisheyeLineOptions) -> tuple[np.ndarray, np.ndarray]:
+def edge_pixels(grey: np.ndarray, valid: np.ndarray,
+                options: FisheyeLineOptions) -> tuple[np.ndarray, np.ndarray]:
     """Sub-pixel (u, v) of coherent Canny edge pixels (N, 2) and their chain labels (N,)."""
     image = grey.astype(np.float32)
     if options.blur_sigma_px > 0:
@@ -98,8 +115,10 @@ def edge_pixels(grey: np.ndarray, valid: np.ndarray, options: FisheyeLineOptions
     gx = cv2.Sobel(image, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(image, cv2.CV_32F, 0, 1, ksize=3)
     edges = cv2.Canny(np.rint(gx).astype(np.int16), np.rint(gy).astype(np.int16),
-                      options.canny_low * 8, options.canny_high * 8, L2gradient=True) > 0   # Sobel gain 8
-    inside = cv2.erode(valid.astype(np.uint8), np.ones((3, 3), np.uint8), iterations=max(1, options.rim_px)) > 0
+                      # Sobel gain 8
+                      options.canny_low * 8, options.canny_high * 8, L2gradient=True) > 0
+    inside = cv2.erode(valid.astype(np.uint8), np.ones((3, 3), np.uint8),
+                       iterations=max(1, options.rim_px)) > 0
     edges &= inside & (_coherence(gx, gy) >= options.coherence_min)
     count, labels = cv2.connectedComponents(edges.astype(np.uint8), connectivity=8)
     v, u = np.nonzero(edges)
@@ -113,14 +132,17 @@ def edge_pixels(grey: np.ndarray, valid: np.ndarray, options: FisheyeLineOptions
 
 
 def _coherence(gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
-    """((l1 - l2) / (l1 + l2))^2 of the structure tensor: 1 along a straight edge, low at corners."""
+    """
+    ((l1 - l2) / (l1 + l2))^2 of the structure tensor: 1 along a straight edge, low at corners.
+    """
     jxx = cv2.GaussianBlur(gx * gx, (0, 0), 1.5)
     jyy = cv2.GaussianBlur(gy * gy, (0, 0), 1.5)
     jxy = cv2.GaussianBlur(gx * gy, (0, 0), 1.5)
     return ((jxx - jyy) ** 2 + 4 * jxy ** 2) / np.maximum((jxx + jyy) ** 2, 1e-6)
 
 
-def _subpixel(mag: np.ndarray, gx: np.ndarray, gy: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+def _subpixel(mag: np.ndarray, gx: np.ndarray, gy: np.ndarray, u: np.ndarray,
+              v: np.ndarray) -> np.ndarray:
     """Edge positions moved along the gradient to the parabola vertex of its magnitude."""
     g = np.stack([gx[v, u], gy[v, u]], axis=1)
     d = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-6)
@@ -133,7 +155,9 @@ def _subpixel(mag: np.ndarray, gx: np.ndarray, gy: np.ndarray, u: np.ndarray, v:
 
     m0, minus, plus = mag[v, u], sample(uv - d), sample(uv + d)
     curvature = minus - 2 * m0 + plus
-    offset = np.where(curvature < -1e-6, 0.5 * (minus - plus) / np.where(curvature < -1e-6, curvature, -1.0), 0.0)
+    offset = np.where(curvature < -1e-6, 0.5 * (minus
+                                                - plus) / np.where(curvature < -1e-6, curvature,
+                                                                   -1.0), 0.0)
     return uv.astype(np.float64) + np.clip(offset, -0.5, 0.5)[:, None] * d
 
 
@@ -168,9 +192,11 @@ class _Fitter:
         if arc < self.min_arc:
             return None
         rms = float(np.sqrt(np.mean(e * e))) * self.scale
-        return GreatCircle(n, pixels, rays, rms, math.degrees(arc), normal_covariance(n, rays, self.floor))
+        return GreatCircle(n, pixels, rays, rms, math.degrees(arc),
+                           normal_covariance(n, rays, self.floor))
 
-    def chain(self, pixels: np.ndarray, rays: np.ndarray, rng: np.random.Generator) -> list[GreatCircle]:
+    def chain(self, pixels: np.ndarray, rays: np.ndarray,
+              rng: np.random.Generator) -> list[GreatCircle]:
         """Circles in one chain of edge pixels: whole, or found one by one with RANSAC."""
         whole = self.segment(pixels, rays)
         if whole is not None:
@@ -190,7 +216,9 @@ class _Fitter:
         return out
 
     def _best_run(self, rays: np.ndarray, rng: np.random.Generator) -> np.ndarray | None:
-        """Indices of the longest contiguous run of inliers of the best of a few two-ray circles."""
+        """
+        Indices of the longest contiguous run of inliers of the best of a few two-ray circles.
+        """
         i = rng.integers(0, len(rays), _CHAIN_HYPOTHESES)
         j = np.clip(i + rng.integers(-40, 41, _CHAIN_HYPOTHESES), 0, len(rays) - 1)
         normals = np.cross(rays[i], rays[j])
@@ -212,7 +240,10 @@ class _Fitter:
         return inl[best] if len(best) >= self.options.min_pixels else None
 
     def merge(self, circles: list[GreatCircle]) -> list[GreatCircle]:
-        """Join circles that lie on one plane through the centre (a line broken by a gap or junction)."""
+        """
+        Join circles that lie on one plane through the centre (a line broken by a gap or
+        junction).
+        """
         circles = sorted(circles, key=lambda c: -len(c.rays))
         cos_merge = math.cos(math.radians(self.options.merge_deg))
         out: list[GreatCircle] = []
@@ -220,7 +251,8 @@ class _Fitter:
             for k, kept in enumerate(out):
                 if abs(float(c.normal @ kept.normal)) < cos_merge:
                     continue
-                joined = self.segment(np.concatenate([kept.pixels, c.pixels]), np.concatenate([kept.rays, c.rays]))
+                joined = self.segment(np.concatenate([kept.pixels, c.pixels]),
+                                      np.concatenate([kept.rays, c.rays]))
                 if joined is not None:
                     out[k] = joined
                     break
@@ -235,7 +267,9 @@ def fisheye_lines(bgr: np.ndarray, model, *, options: FisheyeLineOptions = Fishe
     grey = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY) if bgr.ndim == 3 else bgr
     _rays, valid = model.pixel_rays()
     if grey.shape != valid.shape:
-        raise ValueError(f'image is {grey.shape[1]}x{grey.shape[0]}, the model {valid.shape[1]}x{valid.shape[0]}')
+        raise ValueError(
+            f'image is {grey.shape[1]}x{grey.shape[0]}, the model'
+            f' {valid.shape[1]}x{valid.shape[0]}')
     pixels, labels = edge_pixels(grey, valid, options)
     rays, ok = model.unproject(pixels)
     pixels, rays, labels = pixels[ok], rays[ok], labels[ok]
@@ -251,7 +285,10 @@ def fisheye_lines(bgr: np.ndarray, model, *, options: FisheyeLineOptions = Fishe
 
 
 def distance_px(circle: GreatCircle, model) -> np.ndarray:
-    """Image distance (pixels) of each of the circle's edge pixels from the circle drawn through the model."""
+    """
+    Image distance (pixels) of each of the circle's edge pixels from the circle drawn through
+    the model.
+    """
     on_circle = circle.rays - np.outer(circle.rays @ circle.normal, circle.normal)
     on_circle /= np.linalg.norm(on_circle, axis=1, keepdims=True)
     uv, valid = model.project(on_circle)
@@ -261,7 +298,9 @@ def distance_px(circle: GreatCircle, model) -> np.ndarray:
 
 def circle_polyline(normal: np.ndarray, start: np.ndarray, end: np.ndarray, model, *,
                     step_deg: float = 0.25) -> np.ndarray:
-    """Pixels (K, 2) of the arc of a great circle between two rays, for drawing (NaN where unseen)."""
+    """
+    Pixels (K, 2) of the arc of a great circle between two rays, for drawing (NaN where unseen).
+    """
     e1 = start - (start @ normal) * normal
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(normal, e1)

@@ -1,4 +1,7 @@
-"""Which fisheye line is which depth line: predicted through the current extrinsics, gated.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Which fisheye line is which depth line: predicted through the current extrinsics, gated.
 
 A depth line (p, v) seen from the fisheye through (R, t) lies in the plane of normal
 (R p + t) x (R v); its seen part spans the arc between the rays to its two ends. A great circle of
@@ -9,24 +12,26 @@ With the solver's answer the lines are matched again, with a narrow gate.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
-import numpy as np
-
+from guidance_nodes.calibration.correspondences import expected_residual_sigmas
+from guidance_nodes.calibration.correspondences import LineCorrespondences
 from guidance_nodes.calibration.depth_lines import DepthLine
 from guidance_nodes.calibration.fisheye_lines import GreatCircle
-from guidance_nodes.calibration.correspondences import LineCorrespondences, expected_residual_sigmas
 from guidance_nodes.options import option
+import numpy as np
 
 
 @dataclass(frozen=True)
 class MatchOptions:
     """The gate between a depth line's predicted plane and a fisheye great circle."""
 
-    gate_deg: float = option(10.0, 'angle between the predicted and the seen plane, at most', low=0.1, high=45.0)
-    min_overlap: float = option(0.3, 'share of the shorter arc the two arcs have in common (the predicted '
-                                'one widened by the gate), at least', low=0.0, high=1.0)
+    gate_deg: float = option(10.0, 'angle between the predicted and the seen plane, at most',
+                             low=0.1, high=45.0)
+    min_overlap: float = option(
+        0.3, 'share of the shorter arc the two arcs have in common (the predicted '
+        'one widened by the gate), at least', low=0.0, high=1.0)
 
 
 @dataclass(frozen=True)
@@ -63,7 +68,9 @@ def _arc(normal: np.ndarray, e1: np.ndarray, rays: np.ndarray) -> np.ndarray:
 
 
 def _overlap(circle: GreatCircle, ends: np.ndarray, margin_rad: float) -> float:
-    """Share of the shorter of the two arcs that they have in common (the predicted arc widened)."""
+    """
+    Share of the shorter of the two arcs that they have in common (the predicted arc widened).
+    """
     n = circle.normal
     a, b = circle.ends
     e1 = a - (a @ n) * n
@@ -77,7 +84,8 @@ def _overlap(circle: GreatCircle, ends: np.ndarray, margin_rad: float) -> float:
     return max(0.0, hi - lo) / shorter
 
 
-def match_capture(lines: CaptureLines, R: np.ndarray, t: np.ndarray, options: MatchOptions) -> list[tuple[int, int]]:
+def match_capture(lines: CaptureLines, R: np.ndarray, t: np.ndarray,
+                  options: MatchOptions) -> list[tuple[int, int]]:
     """(depth line, circle) index pairs of one capture that pass the gate."""
     if not lines.depth or not lines.circles:
         return []
@@ -112,13 +120,19 @@ def match_lines(captures: list[CaptureLines], R: np.ndarray, t: np.ndarray,
     groups = offsets[cap] + di
     s_rot, s_t = residual_sigmas([captures[k].depth[i] for k, i in zip(cap, di)],
                                  [captures[k].circles[j] for k, j in zip(cap, ci)], R, t)
-    return Matches(LineCorrespondences.of(points, directions, normals, groups, s_rot, s_t), cap, di, ci)
+    return Matches(LineCorrespondences.of(points, directions, normals, groups, s_rot, s_t), cap,
+                   di, ci)
 
 
 def residual_sigmas(lines: list[DepthLine], circles: list[GreatCircle], R: np.ndarray,
                     t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Expected spread (rad) of each pair's eq. (1) and eq. (2) residuals, from both lines' uncertainty."""
-    return expected_residual_sigmas(np.array([ln.point for ln in lines]), np.array([ln.direction for ln in lines]),
+    """
+    Expected spread (rad) of each pair's eq.
+
+    (1) and eq. (2) residuals, from both lines' uncertainty.
+    """
+    return expected_residual_sigmas(np.array([ln.point for ln in lines]),
+                                    np.array([ln.direction for ln in lines]),
                                     np.array([c.covariance for c in circles]),
                                     np.array([ln.position_sigma_m for ln in lines]),
                                     np.array([ln.direction_sigma_rad for ln in lines]), R, t)

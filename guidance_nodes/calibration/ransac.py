@@ -1,4 +1,7 @@
-"""RANSAC over minimal sets of three line correspondences, vectorised over the hypotheses.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+RANSAC over minimal sets of three line correspondences, vectorised over the hypotheses.
 
 Three lines fix R (each gives one equation (1)) and then t (one equation (2) each). A set is drawn
 from three distinct groups (a depth line's candidate matches are a group: at most one of them is
@@ -9,17 +12,18 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from guidance_nodes.calibration.correspondences import LineCorrespondences
 from guidance_nodes.calibration.rotations import exp_so3
+import numpy as np
 
 MIN_SET = 3              # lines that fix R (3 dof) and t (3 dof)
 _MAX_STEP_RAD = 0.2      # a minimal set can be ill-conditioned: its Gauss-Newton steps are clipped
 
 
 def _group_layout(groups: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(order sorting candidates by group, start of each group in that order, size of each group)."""
+    """
+    (order sorting candidates by group, start of each group in that order, size of each group).
+    """
     order = np.argsort(groups, kind='stable')
     _ids, starts, sizes = np.unique(groups[order], return_index=True, return_counts=True)
     return order, starts, sizes
@@ -43,16 +47,19 @@ def _batched_hypotheses(R0: np.ndarray, corr: LineCorrespondences, sets: np.ndar
         rv = np.einsum('kij,kmj->kmi', R, v)
         r = np.einsum('kmi,kmi->km', n, rv)
         J = np.cross(rv, n)
-        mu = -np.linalg.solve(np.einsum('kmi,kmj->kij', J, J) + eye, np.einsum('kmi,km->ki', J, r)[..., None])[..., 0]
+        mu = -np.linalg.solve(np.einsum('kmi,kmj->kij', J, J) + eye,
+                              np.einsum('kmi,km->ki', J, r)[..., None])[..., 0]
         norm = np.linalg.norm(mu, axis=1, keepdims=True)
         mu *= np.minimum(1.0, _MAX_STEP_RAD / np.maximum(norm, 1e-300))
         R = exp_so3(mu) @ R
     b = -np.einsum('kmi,kmi->km', n, np.einsum('kij,kmj->kmi', R, p))
-    t = np.linalg.solve(np.einsum('kmi,kmj->kij', n, n) + eye, np.einsum('kmi,km->ki', n, b)[..., None])[..., 0]
+    t = np.linalg.solve(np.einsum('kmi,kmj->kij', n, n) + eye,
+                        np.einsum('kmi,km->ki', n, b)[..., None])[..., 0]
     return R, t
 
 
-def _set_costs(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, threshold_rad: float) -> np.ndarray:
+def _set_costs(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences,
+               threshold_rad: float) -> np.ndarray:
     """MSAC cost of each hypothesis: per group, min over its candidates of min((e / thr)^2, 1)."""
     rv = np.einsum('kij,mj->kmi', R, corr.directions)
     rot = np.einsum('mi,kmi->km', corr.normals, rv)
@@ -65,7 +72,9 @@ def _set_costs(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, threshol
 
 def ransac(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray | None, *, hypotheses: int,
            inlier_rad: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """The best (R, t) of minimal sets by MSAC cost; the start (R0, t0), when given, competes too."""
+    """
+    The best (R, t) of minimal sets by MSAC cost; the start (R0, t0), when given, competes too.
+    """
     rng = np.random.default_rng(seed)
     sets = _minimal_sets(corr.group_ids(), hypotheses, rng)
     R, t = _batched_hypotheses(R0, corr, sets, iterations=8)

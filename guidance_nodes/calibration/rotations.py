@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Rotations as the solver updates them: the exponential map of so(3) and its inverse (batched)."""
 from __future__ import annotations
 

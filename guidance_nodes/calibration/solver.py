@@ -1,4 +1,9 @@
-"""The rig's extrinsics from line correspondences: the paper's equations (1) and (2), after Perez-Yus et al.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The rig's extrinsics from line correspondences.
+
+The paper's equations (1) and (2), after Perez-Yus et al.
 
 A correspondence L_i = {p_i, v_i, n_i} is a point and the unit direction of a 3-D line in the depth
 frame and the unit normal, in the fisheye frame, of the plane through the fisheye's centre and that
@@ -9,25 +14,31 @@ line. With the extrinsics (p_fisheye = R p_depth + t) the line lies in that plan
                                     divided by |R p_i + t| as in the paper's eq. (2) (a sine, not metres)
 
 Wrong matches: RANSAC over minimal sets of three lines (drawn from distinct lines when a line has
-several candidate matches), then Cauchy-weighted Gauss-Newton on the inliers, re-selected a few times.
+several candidate matches), then Cauchy-weighted Gauss-Newton on the inliers, re-selected a few
+times.
 Last (SolverOptions.joint, on by default) one Gauss-Newton over R and t together on both equations:
 a short line fixes its plane's offset far better than its tilt, so eq. (2) pins R too. The
 covariances come from the Gauss-Newton normal matrix (6x6 of the joint step; else eq. (1)'s, and
-eq. (2)'s with what R's uncertainty moves t by), scaled by the residuals' variance. Too few or degenerate lines (all parallel, planes that
-leave a translation free) are refused with a Failure that says why, never answered.
+eq. (2)'s with what R's uncertainty moves t by), scaled by the residuals' variance. Too few or
+degenerate lines (all parallel, planes that leave a translation free) are refused with a Failure
+that says why, never answered.
 """
+
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import replace
 import math
-from dataclasses import dataclass, replace
 
-import numpy as np
-
-from guidance_nodes.calibration.correspondences import LineCorrespondences, residual_angles
-from guidance_nodes.calibration.ransac import MIN_SET, ransac
+from guidance_nodes.calibration.correspondences import LineCorrespondences
+from guidance_nodes.calibration.correspondences import residual_angles
+from guidance_nodes.calibration.ransac import MIN_SET
+from guidance_nodes.calibration.ransac import ransac
 from guidance_nodes.calibration.rotations import exp_so3
-from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 from guidance_nodes.options import option
+import numpy as np
 
 _MAX_STEP_RAD = 0.2       # a Gauss-Newton step is clipped to this (a far start)
 _CONVERGED_RAD = 1e-10
@@ -37,26 +48,34 @@ _CONVERGED_RAD = 1e-10
 class SolverOptions:
     """Robust estimation of the extrinsics from line correspondences."""
 
-    min_lines: int = option(6, 'fewest distinct lines an answer is given from (3 fix it, more check it)',
-                            low=3, high=1000)
+    min_lines: int = option(
+        6, 'fewest distinct lines an answer is given from (3 fix it, more check it)', low=3,
+        high=1000)
     hypotheses: int = option(400, 'RANSAC minimal sets of three lines tried', low=1, high=100000)
-    ransac_inlier_deg: float = option(1.0, 'residual angle (rotation and translation) of a RANSAC inlier',
-                                      low=0.01, high=20.0)
+    ransac_inlier_deg: float = option(
+        1.0, 'residual angle (rotation and translation) of a RANSAC inlier', low=0.01, high=20.0
+    )
     inlier_deg: float = option(0.5, 'residual angle of an inlier of the final solution, at least',
                                low=0.01, high=20.0)
-    inlier_sigmas: float = option(3.0, 'final inliers lie within this many robust sigmas (or inlier_deg)',
-                                  low=1.0, high=10.0)
-    default_sigma_deg: float = option(0.25, 'residual sigma (deg) of correspondences that come without one',
-                                     low=0.001, high=10.0)
-    cauchy_sigmas: float = option(3.0, 'scale of the Cauchy loss, in residual sigmas', low=0.1, high=100.0)
-    min_spread_deg: float = option(8.0, 'lines whose directions all lie within this of one direction are '
-                                   'parallel (refused)', low=0.1, high=45.0)
-    min_conditioning: float = option(1e-4, 'smallest / largest eigenvalue of a normal matrix, at least',
+    inlier_sigmas: float = option(
+        3.0, 'final inliers lie within this many robust sigmas (or inlier_deg)', low=1.0, high=10.0
+    )
+    default_sigma_deg: float = option(
+        0.25, 'residual sigma (deg) of correspondences that come without one', low=0.001, high=10.0
+    )
+    cauchy_sigmas: float = option(3.0, 'scale of the Cauchy loss, in residual sigmas', low=0.1,
+                                  high=100.0)
+    min_spread_deg: float = option(
+        8.0, 'lines whose directions all lie within this of one direction are parallel (refused)',
+        low=0.1, high=45.0)
+    min_conditioning: float = option(1e-4,
+                                     'smallest / largest eigenvalue of a normal matrix, at least',
                                      low=0.0, high=1.0)
     iterations: int = option(30, 'Gauss-Newton iterations at most', low=1, high=1000)
     refinements: int = option(4, 'inlier re-selections after RANSAC', low=1, high=50)
-    joint: bool = option(True, 'after the two steps of the paper, refine R and t together on both equations '
-                         '(eq. (2) pins R as well; 3-5x smaller errors from short lines)')
+    joint: bool = option(
+        True, 'after the two steps of the paper, refine R and t together on both equations '
+        '(eq. (2) pins R as well; 3-5x smaller errors from short lines)')
     seed: int = option(0, 'random generator seed of the RANSAC sampling', low=0)
 
 
@@ -70,7 +89,8 @@ class ExtrinsicsSolution:
     rotation_residuals_deg: np.ndarray     # (N,) asin(n . R v): the line's tilt out of its plane
     translation_residuals_deg: np.ndarray  # (N,) asin(n . (R p + t) / |R p + t|), eq. (2)
     translation_residuals_m: np.ndarray    # (N,) n . (R p + t): p's distance from the plane
-    rotation_covariance: np.ndarray        # (3, 3) rad^2, of the rotation vector mu (fisheye frame)
+    # (3, 3) rad^2, of the rotation vector mu (fisheye frame)
+    rotation_covariance: np.ndarray
     translation_covariance: np.ndarray     # (3, 3) m^2
     iterations: int                        # Gauss-Newton steps of the last refinement
 
@@ -93,8 +113,11 @@ class ExtrinsicsSolution:
 
 
 def gauss_newton_rotation(R: np.ndarray, directions: np.ndarray, normals: np.ndarray,
-                          weights: np.ndarray, iterations: int) -> tuple[np.ndarray, np.ndarray, int]:
-    """Minimise sum w (n . exp(mu) R v)^2 over mu (eq. 1): (R, the normal matrix J^T W J, steps)."""
+                          weights: np.ndarray,
+                          iterations: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """
+    Minimise sum w (n . exp(mu) R v)^2 over mu (eq. 1): (R, the normal matrix J^T W J, steps).
+    """
     H = np.zeros((3, 3))
     steps = 0
     for steps in range(1, iterations + 1):
@@ -116,10 +139,11 @@ def gauss_newton_rotation(R: np.ndarray, directions: np.ndarray, normals: np.nda
 
 def translation_lsq(R: np.ndarray, points: np.ndarray, normals: np.ndarray, weights: np.ndarray,
                     t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Solve n . t = -n . R p in least squares (eq. 2): (t, the normal matrix A^T W A).
+    """
+    Solve n . t = -n . R p in least squares (eq. 2): (t, the normal matrix A^T W A).
 
-    Each equation is divided by |R p + t| (from the previous t) as the paper's eq. (2) is, so that a
-    far line weighs by its angle, not by its distance; two passes settle that weight.
+    Each equation is divided by |R p + t| (from the previous t) as the paper's eq. (2) is, so that
+    a far line weighs by its angle, not by its distance; two passes settle that weight.
     """
     rp = points @ R.T
     b = -np.einsum('ij,ij->i', normals, rp)
@@ -145,28 +169,34 @@ def degeneracy(corr: LineCorrespondences, R: np.ndarray, options: SolverOptions)
     n_lines = len(np.unique(corr.group_ids()))
     need = max(options.min_lines, MIN_SET)
     if n_lines < need:
-        return Failure(Reason.TOO_FEW_LINES, f'{n_lines} line correspondences; at least {need} are needed '
+        return Failure(Reason.TOO_FEW_LINES,
+                       f'{n_lines} line correspondences; at least {need} are needed '
                        '(look at more straight edges: wall corners, box edges, door jambs)')
     v = corr.directions
     values, vectors = np.linalg.eigh(v.T @ v)
-    spread_deg = math.degrees(math.asin(min(1.0, math.sqrt(max(values[0] + values[1], 0.0) / len(v)))))
+    spread_deg = math.degrees(math.asin(min(1.0, math.sqrt(max(values[0] + values[1],
+                                                               0.0) / len(v)))))
     if spread_deg < options.min_spread_deg:
         axis = np.round(vectors[:, 2], 2).tolist()
-        return Failure(Reason.DEGENERATE_LINES,
-                       f'all {len(v)} lines are parallel (within {spread_deg:.1f} deg of direction {axis} in the '
-                       'depth frame): the rotation about that direction and the translation along it are '
-                       'undetermined; add lines of other directions')
+        return Failure(
+            Reason.DEGENERATE_LINES,
+            f'all {len(v)} lines are parallel (within {spread_deg:.1f} deg of direction {axis} in'
+            ' the depth frame): the rotation about that direction and the translation along it'
+            ' are undetermined; add lines of other directions')
     J = np.cross(v @ R.T, corr.normals)
     ratio, weak = _conditioning(J.T @ J)
     if ratio < options.min_conditioning:
-        return Failure(Reason.DEGENERATE_LINES,
-                       f'the {len(v)} lines leave the rotation about {np.round(weak, 2).tolist()} (fisheye frame) '
-                       f'undetermined (conditioning {ratio:.1e})')
+        return Failure(
+            Reason.DEGENERATE_LINES,
+            f'the {len(v)} lines leave the rotation about {np.round(weak, 2).tolist()} (fisheye'
+            f' frame) undetermined (conditioning {ratio:.1e})')
     ratio, weak = _conditioning(corr.normals.T @ corr.normals)
     if ratio < options.min_conditioning:
-        return Failure(Reason.DEGENERATE_LINES,
-                       f'the planes of the {len(v)} lines leave the translation along {np.round(weak, 2).tolist()} '
-                       f'(fisheye frame) undetermined (conditioning {ratio:.1e}); add lines at other places')
+        return Failure(
+            Reason.DEGENERATE_LINES,
+            f'the planes of the {len(v)} lines leave the translation along'
+            f' {np.round(weak, 2).tolist()} (fisheye frame) undetermined (conditioning'
+            f' {ratio:.1e}); add lines at other places')
     return None
 
 
@@ -175,12 +205,17 @@ def degeneracy(corr: LineCorrespondences, R: np.ndarray, options: SolverOptions)
 
 def _select_inliers(rot: np.ndarray, trans: np.ndarray, groups: np.ndarray, threshold_rad: float,
                     limits: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
-    """Correspondences within the threshold (or their own limits, when larger), the best of each group."""
+    """
+    Correspondences within the threshold (or their own limits, when larger), the best of each
+    group.
+    """
     e = np.maximum(np.abs(rot), np.abs(trans))
     if limits is None:
         ok = e <= threshold_rad
     else:
-        ok = (np.abs(rot) <= np.maximum(threshold_rad, limits[0])) & (np.abs(trans) <= np.maximum(threshold_rad, limits[1]))
+        ok = (np.abs(rot) <= np.maximum(threshold_rad, limits[0])) & (
+            np.abs(trans) <= np.maximum(threshold_rad, limits[1])
+        )
     keep = np.zeros(len(e), bool)
     order = np.lexsort((e, groups))          # by group, then by residual
     first = np.ones(len(order), bool)
@@ -195,7 +230,8 @@ def _cauchy(residuals_rad: np.ndarray, scale_rad: float) -> np.ndarray:
 
 
 def _covariances(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot: np.ndarray,
-                 w_t: np.ndarray, H_rot: np.ndarray, N_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                 w_t: np.ndarray, H_rot: np.ndarray,
+                 N_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Covariances of mu and t: residual variance x inverse normal matrix; t also through R."""
     dof = max(len(corr) - MIN_SET, 1)
     r_rot = np.einsum('ij,ij->i', corr.normals, corr.directions @ R.T)
@@ -212,8 +248,10 @@ def _covariances(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot:
 
 
 def joint_gauss_newton(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, w_rot: np.ndarray,
-                       w_t: np.ndarray, iterations: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """Minimise sum w_rot (n . R v)^2 + w_t (n . (R p + t) / |R p + t|)^2 over R and t together.
+                       w_t: np.ndarray, iterations: int) -> tuple[np.ndarray, np.ndarray,
+                                                                  np.ndarray, int]:
+    """
+    Minimise sum w_rot (n . R v)^2 + w_t (n . (R p + t) / |R p + t|)^2 over R and t together.
 
     R <- exp([mu]x) R and t <- t + dt. Equation (2) depends on R as well: a line's plane offset is
     measured far better than its tilt (a short arc fixes where the plane is, not how it turns), so
@@ -226,8 +264,10 @@ def joint_gauss_newton(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences, 
         dist = np.maximum(np.linalg.norm(rp + t, axis=1), 1e-9)
         r = np.concatenate([np.einsum('ij,ij->i', corr.normals, rv),
                             np.einsum('ij,ij->i', corr.normals, rp + t) / dist])
-        J = np.concatenate([np.concatenate([np.cross(rv, corr.normals), np.zeros_like(rv)], axis=1),
-                            np.concatenate([np.cross(rp, corr.normals), corr.normals], axis=1) / dist[:, None]])
+        J = np.concatenate([np.concatenate([np.cross(rv, corr.normals), np.zeros_like(rv)],
+                                           axis=1),
+                            np.concatenate([np.cross(rp, corr.normals), corr.normals],
+                                           axis=1) / dist[:, None]])
         w = np.concatenate([w_rot, w_t])
         H = (J * w[:, None]).T @ J
         dx = -np.linalg.solve(H + 1e-12 * np.eye(6), (J * w[:, None]).T @ r)
@@ -251,15 +291,19 @@ class _Fit:
 
 def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.ndarray,
          options: SolverOptions) -> _Fit:
-    """Cauchy-weighted Gauss-Newton for R (eq. 1), weighted least squares for t (eq. 2), then
-    (options.joint) both together."""
+    """
+    Cauchy-weighted Gauss-Newton for R (eq.
+
+    1), weighted least squares for t (eq. 2), then (options.joint) both together.
+    """
     scale = math.radians(options.default_sigma_deg)
     sub = corr.subset(inliers)
     s_rot, s_t = sub.sigmas(scale)
     # Weights: 1 / sigma^2 of each residual, times the Cauchy loss's on the residual in sigmas.
     rot, _trans = residual_angles(R, t, sub)
     w_rot = _cauchy(rot / s_rot, options.cauchy_sigmas) / s_rot ** 2
-    R, H_rot, steps = gauss_newton_rotation(R, sub.directions, sub.normals, w_rot, options.iterations)
+    R, H_rot, steps = gauss_newton_rotation(R, sub.directions, sub.normals, w_rot,
+                                            options.iterations)
     w_t = 1.0 / s_t ** 2
     for _ in range(2):   # the Cauchy weights of t follow its own residuals
         t, N_t = translation_lsq(R, sub.points, sub.normals, w_t, t)
@@ -269,19 +313,22 @@ def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.nd
         return _Fit(R, t, inliers, cov_mu, cov_t, steps)
     R, t, H, more = joint_gauss_newton(R, t, sub, w_rot, w_t, options.iterations)
     rot, trans = residual_angles(R, t, sub)
-    variance = float(w_rot @ np.sin(rot) ** 2 + w_t @ np.sin(trans) ** 2) / max(2 * len(sub) - 6, 1)
+    variance = float(w_rot @ np.sin(rot) ** 2
+                     + w_t @ np.sin(trans) ** 2) / max(2 * len(sub) - 6, 1)
     cov = variance * np.linalg.inv(H)
     return _Fit(R, t, inliers, cov[:3, :3], cov[3:, 3:], steps + more)
 
 
-def _refine(corr: LineCorrespondences, R: np.ndarray, t: np.ndarray, options: SolverOptions) -> _Fit | None:
+def _refine(corr: LineCorrespondences, R: np.ndarray, t: np.ndarray,
+            options: SolverOptions) -> _Fit | None:
     """Re-select inliers (tightening to the residuals' robust spread) and re-solve a few times."""
     groups = corr.group_ids()
     threshold = math.radians(options.ransac_inlier_deg)
     # A line whose residuals are expected to be large (a short arc, a depth edge) may have them.
     limits = None
     if corr.rotation_sigma is not None and corr.translation_sigma is not None:
-        limits = (options.inlier_sigmas * corr.rotation_sigma, options.inlier_sigmas * corr.translation_sigma)
+        limits = (options.inlier_sigmas * corr.rotation_sigma, options.inlier_sigmas
+                  * corr.translation_sigma)
     fit = None
     for _ in range(options.refinements + 1):
         rot, trans = residual_angles(R, t, corr)
@@ -297,8 +344,10 @@ def _refine(corr: LineCorrespondences, R: np.ndarray, t: np.ndarray, options: So
 
 
 def solve_extrinsics(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray | None = None, *,
-                     options: SolverOptions = SolverOptions(), robust: bool = True) -> ExtrinsicsSolution | Failure:
-    """R and t from line correspondences, starting from R0 (and t0, which eq. (2) does not need).
+                     options: SolverOptions = SolverOptions(),
+                     robust: bool = True) -> ExtrinsicsSolution | Failure:
+    """
+    R and t from line correspondences, starting from R0 (and t0, which eq. (2) does not need).
 
     robust=False trusts every correspondence (the best of each group) and skips RANSAC.
     """
@@ -314,16 +363,20 @@ def solve_extrinsics(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray |
         options = replace(options, ransac_inlier_deg=90.0, inlier_deg=90.0, cauchy_sigmas=1e9)
     fit = _refine(corr, R, t, options)
     if fit is None:
-        return Failure(Reason.TOO_FEW_LINES, f'no {MIN_SET} of the {len(corr)} correspondences agree on one '
-                       'set of extrinsics (is the starting rig far off, or are the matches wrong?)')
+        return Failure(
+            Reason.TOO_FEW_LINES, f'no {MIN_SET} of the {len(corr)} correspondences agree on one '
+            'set of extrinsics (is the starting rig far off, or are the matches wrong?)')
     refused = degeneracy(corr.subset(fit.inliers), fit.R, options)
     if refused is not None:
         dropped = len(np.unique(corr.group_ids())) - fit.inliers.sum()
-        return Failure(refused.code, f'with {dropped} lines left out as wrong matches: {refused.message}')
+        return Failure(refused.code,
+                       f'with {dropped} lines left out as wrong matches: {refused.message}')
     rot, trans = residual_angles(fit.R, fit.t, corr)
     q = corr.points @ fit.R.T + fit.t
-    return ExtrinsicsSolution(R=fit.R, t=fit.t, inliers=fit.inliers, rotation_residuals_deg=np.degrees(rot),
+    return ExtrinsicsSolution(R=fit.R, t=fit.t, inliers=fit.inliers,
+                              rotation_residuals_deg=np.degrees(rot),
                               translation_residuals_deg=np.degrees(trans),
                               translation_residuals_m=np.einsum('ij,ij->i', corr.normals, q),
                               rotation_covariance=fit.rotation_covariance,
-                              translation_covariance=fit.translation_covariance, iterations=fit.steps)
+                              translation_covariance=fit.translation_covariance,
+                              iterations=fit.steps)

@@ -1,4 +1,7 @@
-"""The height of a point on a vertical line from its image, by the paper's cross ratio.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The height of a point on a vertical line from its image, by the paper's cross ratio.
 
 Along a world-vertical line the image points A (its foot on the floor), B (where it crosses the
 horizon: the camera's height), C (the point measured) and D (the vertical vanishing point) have
@@ -17,17 +20,23 @@ import math
 
 
 def cross_ratio(t_a: float, t_b: float, t_c: float, t_d: float = math.inf) -> float:
-    """(AC * BD) / (AD * BC) of four points on a line given by a projective coordinate (t_d = inf:
-    D at infinity, where the ratio is AC / BC)."""
+    """
+    (AC * BD) / (AD * BC) of four points on a line given by a projective coordinate (t_d = inf.
+
+    D at infinity, where the ratio is AC / BC).
+    """
     if math.isinf(t_d):
         return (t_c - t_a) / (t_c - t_b)
     return ((t_c - t_a) * (t_d - t_b)) / ((t_d - t_a) * (t_c - t_b))
 
 
-def cross_ratio_height(foot_elevation_rad: float, top_elevation_rad: float, camera_height_m: float) -> float:
-    """Height above the floor of the point at top_elevation_rad on the vertical line whose foot is
+def cross_ratio_height(foot_elevation_rad: float, top_elevation_rad: float,
+                       camera_height_m: float) -> float:
+    """
+    Height above the floor of the point at top_elevation_rad on the vertical line whose foot is
     seen at foot_elevation_rad (below the horizon), the camera camera_height_m above the floor;
-    NaN when the points cannot be a foot and a point above it."""
+    NaN when the points cannot be a foot and a point above it.
+    """
     t_a, t_b, t_c = math.tan(foot_elevation_rad), 0.0, math.tan(top_elevation_rad)
     if not t_a < 0 or not t_c > t_a:
         return math.nan

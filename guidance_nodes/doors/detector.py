@@ -1,4 +1,7 @@
-"""Door detection for one frame: vertical lines -> Two-line hypotheses -> verification -> doors.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Door detection for one frame: vertical lines -> Two-line hypotheses -> verification -> doors.
 
 Stages (the paper's "Door detection", made fast), each a module of this package:
 1. vertical_view, floor_boundary, lines: the fisheye is resampled into a vertical-preserving view
@@ -16,36 +19,58 @@ Everything is restrictive on purpose: a false door sends a blind user into a wal
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
+from dataclasses import replace
 import math
 import time
-from dataclasses import dataclass, field, replace
 
 import cv2
+from guidance_nodes.doors.floor_boundary import floor_boundary
+from guidance_nodes.doors.floor_boundary import FloorBoundary
+from guidance_nodes.doors.hypotheses import DoorHypothesis
+from guidance_nodes.doors.hypotheses import two_line_hypotheses
+from guidance_nodes.doors.lines import edge_rows
+from guidance_nodes.doors.lines import line_spans
+from guidance_nodes.doors.lines import vertical_lines
+from guidance_nodes.doors.lines import VerticalLine
+from guidance_nodes.doors.one_line import one_line_hypotheses
+from guidance_nodes.doors.one_line import OneLineHypothesis
+from guidance_nodes.doors.one_line_verify import OneLineVerification
+from guidance_nodes.doors.one_line_verify import verify_one_line
+from guidance_nodes.doors.options import DoorOptions
+from guidance_nodes.doors.options import OneLineOptions
+from guidance_nodes.doors.texture import wall_texture
+from guidance_nodes.doors.verification import jamb_insets
+from guidance_nodes.doors.verification import Verification
+from guidance_nodes.doors.verification import verify
+from guidance_nodes.doors.vertical_view import VerticalView
+from guidance_nodes.doors.vertical_view import view_transform
+from guidance_nodes.doors.vertical_view import ViewCache
+from guidance_nodes.doors.wall_foot import colour_rows
+from guidance_nodes.doors.wall_foot import wall_foot
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.rig import Rig
 import numpy as np
 
-from guidance_nodes.doors.floor_boundary import FloorBoundary, floor_boundary
-from guidance_nodes.doors.hypotheses import DoorHypothesis, two_line_hypotheses
-from guidance_nodes.doors.lines import VerticalLine, edge_rows, line_spans, vertical_lines
-from guidance_nodes.doors.one_line import OneLineHypothesis, one_line_hypotheses
-from guidance_nodes.doors.one_line_verify import OneLineVerification, verify_one_line
-from guidance_nodes.doors.options import DoorOptions, OneLineOptions
-from guidance_nodes.doors.texture import wall_texture
-from guidance_nodes.doors.verification import Verification, jamb_insets, verify
-from guidance_nodes.doors.wall_foot import colour_rows, wall_foot
-from guidance_nodes.doors.vertical_view import VerticalView, ViewCache, view_transform
-from guidance_nodes.failure import Failure, Reason
-from guidance_nodes.geometry.camera_models import CameraModel, fisheye_model
-from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
-from guidance_nodes.rig import Rig
-
-TWO_LINE, ONE_LINE = 'two-line', 'one-line'   # the kinds of hypothesis (Door.hypothesis, the paper's Table III)
-REDUCTIONS = (1, 2, 4)     # the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+# the kinds of hypothesis (Door.hypothesis, the paper's Table III)
+TWO_LINE, ONE_LINE = 'two-line', 'one-line'
+# the fisheye image may come reduced by these (JPEG decoded at 1/2 or 1/4)
+REDUCTIONS = (1, 2, 4)
 JAMB_MATCH_PX = 2          # a line this close to a verified door's jamb column is that jamb
-SCREENED_PER_VERIFIED = 3  # One-line hypotheses screened (coarse texture) per one verified in full, at most
-TOP_EDGE_DEPTH_M = 0.25    # a pair failed on the top edge fails again on wall lines within this depth
+# One-line hypotheses screened (coarse texture) per one verified in full, at most
+SCREENED_PER_VERIFIED = 3
+# a pair failed on the top edge fails again on wall lines within this depth
+TOP_EDGE_DEPTH_M = 0.25
 HORIZON_MARGIN_ROWS = 1    # the floor boundary is looked for from this many rows above the horizon
 # Failures that are inputs which do not fit the rig (the node reports them as rejected input).
-INPUT_FAILURES = frozenset({Reason.NO_PLANE, Reason.BAD_PLANE, Reason.BAD_IMAGE, Reason.BAD_FLOOR_MASK})
+INPUT_FAILURES = frozenset({Reason.NO_PLANE, Reason.BAD_PLANE, Reason.BAD_IMAGE,
+                            Reason.BAD_FLOOR_MASK})
 
 
 @dataclass(frozen=True)
@@ -58,9 +83,12 @@ class Door:
     height_m: float
     thickness_m: float
     score: float
-    kind: str = 'panel'      # 'panel' (a region of one colour) or 'dark' (an open door or a dark panel)
-    hypothesis: str = 'two-line'   # the hypothesis kind it came from (Table III): TWO_LINE or ONE_LINE
-    columns: tuple[float, float] = (0.0, 0.0)   # the vertical view's columns it spans (one opening each)
+    # 'panel' (a region of one colour) or 'dark' (an open door or a dark panel)
+    kind: str = 'panel'
+    # the hypothesis kind it came from (Table III): TWO_LINE or ONE_LINE
+    hypothesis: str = 'two-line'
+    # the vertical view's columns it spans (one opening each)
+    columns: tuple[float, float] = (0.0, 0.0)
 
     def pose_matrix(self) -> np.ndarray:
         """4x4 pose in user_footprint (x axis through the door, z up)."""
@@ -76,20 +104,26 @@ class DoorResult:
     """Doors found in one frame, with what led to them (for scoring, pictures and diagnostics)."""
 
     doors: list[Door]
-    failure: Failure | None = None                    # why there can be no doors (None when it ran)
+    # why there can be no doors (None when it ran)
+    failure: Failure | None = None
     lines: list[VerticalLine] = field(default_factory=list)
     hypotheses: list[DoorHypothesis] = field(default_factory=list)
-    checked: list[DoorHypothesis] = field(default_factory=list)        # on-wall, in verification order
+    # on-wall, in verification order
+    checked: list[DoorHypothesis] = field(default_factory=list)
     verifications: list[Verification] = field(default_factory=list)   # one per checked hypothesis
-    candidates: list[Door] = field(default_factory=list)  # on-wall hypotheses as doors (for Hd), both kinds
+    # on-wall hypotheses as doors (for Hd), both kinds
+    candidates: list[Door] = field(default_factory=list)
     one_line: list[OneLineHypothesis] = field(default_factory=list)
     one_line_checked: list[OneLineHypothesis] = field(default_factory=list)
     one_line_verifications: list[OneLineVerification] = field(default_factory=list)
     view: VerticalView | None = None
-    view_bgr: np.ndarray | None = None               # the view's colour, over the rows the lines read
-    boundary: FloorBoundary | None = None            # the wall's foot (wall_foot: refined from the image)
+    # the view's colour, over the rows the lines read
+    view_bgr: np.ndarray | None = None
+    # the wall's foot (wall_foot: refined from the image)
+    boundary: FloorBoundary | None = None
     mask_boundary: FloorBoundary | None = None       # where the expanded floor mask ends
-    walls: tuple = ()                                # wall_foot.WallLine: straight walls along the boundary
+    # wall_foot.WallLine: straight walls along the boundary
+    walls: tuple = ()
     timings_ms: dict = field(default_factory=dict)
 
     @property
@@ -103,20 +137,26 @@ class DoorResult:
         return self.failure is not None and self.failure.code in INPUT_FAILURES
 
 
-def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarray, *, width_m: float,
+def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarray, *,
+             width_m: float,
              height_m: float, thickness_m: float, score: float, kind: str, hypothesis: str,
              columns: tuple[float, float]) -> Door:
-    """A door whose opening's centre at the wall face is centre_xy (view footprint) as a Door in the
-    output footprint (centre moved into the wall's middle)."""
+    """
+    A door whose opening's centre at the wall face is centre_xy (view footprint) as a Door in
+    the output footprint (centre moved into the wall's middle).
+    """
     centre = centre_xy + normal_xy * thickness_m / 2
     p = T_out_view[:3, :3] @ np.array([centre[0], centre[1], 0.0]) + T_out_view[:3, 3]
     n = T_out_view[:3, :3] @ np.array([normal_xy[0], normal_xy[1], 0.0])
-    return Door(centre_xyz=(float(p[0]), float(p[1]), 0.0), yaw_rad=math.atan2(n[1], n[0]), width_m=width_m,
-                height_m=height_m, thickness_m=thickness_m, score=score, kind=kind, hypothesis=hypothesis,
+    return Door(centre_xyz=(float(p[0]), float(p[1]), 0.0), yaw_rad=math.atan2(n[1], n[0]),
+                width_m=width_m,
+                height_m=height_m, thickness_m=thickness_m, score=score, kind=kind,
+                hypothesis=hypothesis,
                 columns=columns)
 
 
-def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: float, thickness_m: float,
+def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: float,
+                     thickness_m: float,
                      score: float, kind: str) -> Door:
     """The Two-line hypothesis as a Door in the output footprint."""
     return _door_at(h.centre_xy, h.normal_xy, T_out_view, width_m=h.width_m, height_m=height_m,
@@ -124,7 +164,8 @@ def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: flo
                     columns=(float(h.first.col), float(h.second.col)))
 
 
-def one_line_width(h: OneLineHypothesis, v: OneLineVerification | None, options: OneLineOptions) -> float:
+def one_line_width(h: OneLineHypothesis, v: OneLineVerification | None,
+                   options: OneLineOptions) -> float:
     """The door's width: measured when its far end was seen, else assumed (at least as seen)."""
     if v is not None and v.measured:
         return v.width_m
@@ -134,13 +175,19 @@ def one_line_width(h: OneLineHypothesis, v: OneLineVerification | None, options:
 
 def _one_line_door(h: OneLineHypothesis, v: OneLineVerification | None, T_out_view: np.ndarray,
                    options: DoorOptions, view: VerticalView) -> Door:
-    """The One-line hypothesis as a Door (its centre half its width along the wall from the jamb)."""
+    """
+    The One-line hypothesis as a Door (its centre half its width along the wall from the jamb).
+    """
     width = one_line_width(h, v, options.one_line)
-    height = v.height_m if v is not None and math.isfinite(v.height_m) else options.verify.door_height_min_m
+    height = (
+        v.height_m if v is not None and math.isfinite(v.height_m)
+        else options.verify.door_height_min_m)
     far = view.pixel_of_points(np.append(h.foot_xy + h.along_xy * width, 0.0))[0]
-    return _door_at(h.foot_xy + h.along_xy * width / 2, h.normal_xy, T_out_view, width_m=width, height_m=height,
+    return _door_at(h.foot_xy + h.along_xy * width / 2, h.normal_xy, T_out_view, width_m=width,
+                    height_m=height,
                     thickness_m=options.door_thickness_m, score=v.score if v is not None else 0.0,
-                    kind=(v.kind or 'hypothesis') if v is not None else 'hypothesis', hypothesis=ONE_LINE,
+                    kind=(v.kind or 'hypothesis') if v is not None else 'hypothesis',
+                    hypothesis=ONE_LINE,
                     columns=(float(h.line.col), float(far)))
 
 
@@ -151,19 +198,27 @@ def column_overlap(a: Door, b: Door) -> float:
     return max(shared, 0.0) / max(min(a1 - a0, b1 - b0), 1.0)
 
 
-def suppress_duplicates(doors: list[Door], distance_m: float, max_overlap: float = 1.0) -> list[Door]:
-    """Keep the best-scoring door of each group whose centres are within distance_m or whose view
-    columns overlap by more than max_overlap (one opening seen on two walls is one door)."""
+def suppress_duplicates(doors: list[Door], distance_m: float,
+                        max_overlap: float = 1.0) -> list[Door]:
+    """
+    Keep the best-scoring door of each group whose centres are within distance_m or whose view
+    columns overlap by more than max_overlap (one opening seen on two walls is one door).
+    """
     kept: list[Door] = []
     for door in sorted(doors, key=lambda d: -d.score):
-        if all(math.dist(door.centre_xyz, k.centre_xyz) > distance_m and column_overlap(door, k) <= max_overlap
+        if all(math.dist(door.centre_xyz, k.centre_xyz) > distance_m
+               and column_overlap(door, k) <= max_overlap
                for k in kept):
             kept.append(door)
     return kept
 
 
 class DoorDetector:
-    """Door detection for one rig; keeps the vertical view between frames (rebuilt on plane change)."""
+    """
+    Door detection for one rig.
+
+    Keeps the vertical view between frames (rebuilt on plane change).
+    """
 
     def __init__(self, *, options: DoorOptions = DoorOptions()) -> None:
         self.options = options
@@ -171,8 +226,10 @@ class DoorDetector:
 
     def detect(self, bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,
                rig: Rig) -> DoorResult:
-        """Doors in user_footprint of `plane` from the fisheye image (full size or reduced by one of
-        REDUCTIONS) and the expanded floor mask (full size)."""
+        """
+        Doors in user_footprint of `plane` from the fisheye image (full size or reduced by one
+        of REDUCTIONS) and the expanded floor mask (full size).
+        """
         o = self.options
         timings: dict[str, float] = {}
         t0 = time.perf_counter()
@@ -184,33 +241,45 @@ class DoorDetector:
             bgr = cv2.cvtColor(bgr, cv2.COLOR_GRAY2BGR)
         T_now = view_transform(plane, rig.T_fisheye_depth)
         if T_now[2, 3] <= o.min_camera_height_m:
-            return DoorResult(doors=[], failure=Failure(Reason.CAMERA_HEIGHT,
-                                                        f'camera {T_now[2, 3]:.2f} m above the floor plane'))
+            return DoorResult(
+                doors=[],
+                failure=Failure(
+                    Reason.CAMERA_HEIGHT, f'camera {T_now[2, 3]:.2f} m above the floor plane'
+                ),
+            )
         view = self.cache.get(model, T_now)
         T_out_view = T_now @ invert_transform(view.T_footprint_fisheye)
         # The floor lies below the horizon: rows above it are never a usable floor boundary.
-        horizon_row = max(int(math.floor(float(view.row_of_elevation(0.0)))) - HORIZON_MARGIN_ROWS, 0)
+        horizon_row = max(int(math.floor(float(view.row_of_elevation(0.0)))) - HORIZON_MARGIN_ROWS,
+                          0)
         floor_view = view.sample(floor_mask, nearest=True, rows=(horizon_row, view.spec.height_px))
         boundary = floor_boundary(view, floor_view, options=o.boundary, first_row=horizon_row)
         result = DoorResult(doors=[], view=view, boundary=boundary, timings_ms=timings)
         if not np.isfinite(boundary.distance_m).any():
             result.failure = Failure(Reason.NO_FLOOR_BOUNDARY, 'no floor boundary in view')
             return result
-        # The mask's boundary spans every row the refined one can (its feet are nearer or the same).
-        rows = _union(edge_rows(view, line_spans(view, boundary, o.lines)), colour_rows(view, boundary, o.wall_foot))
+        # The mask's boundary spans every row the refined one can (its feet are nearer or the
+        # same).
+        rows = _union(edge_rows(view, line_spans(view, boundary, o.lines)),
+                      colour_rows(view, boundary, o.wall_foot))
         view_bgr = view.sample(bgr, rows=rows)
         timings['view'] = _ms(t0)
         t = time.perf_counter()
-        foot = wall_foot(view, view_bgr, boundary, options=o.wall_foot, boundary_options=o.boundary)
+        foot = wall_foot(view, view_bgr, boundary, options=o.wall_foot,
+                         boundary_options=o.boundary)
         result.mask_boundary, result.boundary, result.walls = boundary, foot.boundary, foot.walls
         boundary = foot.boundary
         timings['wall_foot'] = _ms(t)
         t = time.perf_counter()
         spans = line_spans(view, boundary, o.lines)
-        wall_spans = line_spans(view, boundary, o.lines, distance_m=foot.wall_distance_m) if foot.walls else None
-        view_bgr = _with_rows(view, bgr, view_bgr, rows, edge_rows(view, spans, *([wall_spans] if foot.walls else [])))
+        wall_spans = line_spans(view, boundary, o.lines,
+                                distance_m=foot.wall_distance_m) if foot.walls else None
+        view_bgr = _with_rows(view, bgr, view_bgr, rows, edge_rows(view, spans,
+                                                                   *([wall_spans] if foot.walls
+                                                                     else [])))
         result.view_bgr = view_bgr
-        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=o.lines, spans=spans,
+        result.lines, _score = vertical_lines(view, view_bgr, boundary, options=o.lines,
+                                              spans=spans,
                                               wall_spans=wall_spans)
         timings['lines'] = _ms(t)
         t = time.perf_counter()
@@ -230,16 +299,21 @@ class DoorDetector:
         timings['total'] = _ms(t0)
         return result
 
-    def _verify_one_line(self, result: DoorResult, view: VerticalView, bgr: np.ndarray, T_out_view: np.ndarray,
+    def _verify_one_line(self, result: DoorResult, view: VerticalView, bgr: np.ndarray,
+                         T_out_view: np.ndarray,
                          verified: list[Door]) -> list[Door]:
-        """Verify the on-wall One-line hypotheses, best lines first; the jambs of verified doors give
-        none, and one that would stand where a door is verified already is only a candidate.
-        Returns the doors verified."""
+        """
+        Verify the on-wall One-line hypotheses, best lines first.
+
+        The jambs of verified doors give none, and one that would stand where a door is verified
+        already is only a candidate. Returns the doors verified.
+        """
         o = self.options
         on_wall = sorted((h for h in result.one_line if h.on_wall), key=lambda h: -h.line.score)
         found: list[Door] = []
         jambs = [c for k in verified for c in k.columns]
-        on_wall = [h for h in on_wall if min((abs(h.line.col - c) for c in jambs), default=np.inf) > JAMB_MATCH_PX]
+        on_wall = [h for h in on_wall if min((abs(h.line.col - c) for c in jambs),
+                                             default=np.inf) > JAMB_MATCH_PX]
         full = 0
         for h in on_wall[:SCREENED_PER_VERIFIED * o.one_line.max_hypotheses]:
             if full >= o.one_line.max_hypotheses:
@@ -249,7 +323,8 @@ class DoorDetector:
                    or column_overlap(guess, k) > o.max_column_overlap for k in verified + found):
                 result.candidates.append(guess)
                 continue
-            v = verify_one_line(view, bgr, result.boundary, h, verify_options=o.verify, one_line=o.one_line,
+            v = verify_one_line(view, bgr, result.boundary, h, verify_options=o.verify,
+                                one_line=o.one_line,
                                 hypothesis_options=o.hypotheses)
             result.one_line_checked.append(h)
             result.one_line_verifications.append(v)
@@ -262,9 +337,13 @@ class DoorDetector:
 
     def _verify_all(self, result: DoorResult, view: VerticalView, bgr: np.ndarray,
                     T_out_view: np.ndarray) -> list[Door]:
-        """Verify the on-wall hypotheses, best line pairs first. One that would stand where a door is
-        verified already, or whose line pair failed on the top edge with the other feet (the wall
-        above the same columns, a few centimetres nearer or further), is only a candidate."""
+        """
+        Verify the on-wall hypotheses, best line pairs first.
+
+        One that would stand where a door is verified already, or whose line pair failed on the top
+        edge with the other feet (the wall above the same columns, a few centimetres nearer or
+        further), is only a candidate.
+        """
         o = self.options
         on_wall = [h for h in result.hypotheses if h.on_wall]
         on_wall.sort(key=lambda h: -(h.first.score + h.second.score))
@@ -273,15 +352,18 @@ class DoorDetector:
         for h in on_wall[:o.max_hypotheses]:
             door = _hypothesis_door(h, T_out_view, height_m=o.verify.door_height_min_m,
                                     thickness_m=o.door_thickness_m, score=0.0, kind='hypothesis')
-            # the same columns on a wall line a few centimetres nearer or further: the same top edge
+            # the same columns on a wall line a few centimetres nearer or further: the same top
+            # edge
             depth = int(round(float(np.hypot(*(h.centre_xy - view.camera_xy))) / TOP_EDGE_DEPTH_M))
             pair = (h.first.col, h.second.col, depth)
-            if pair in failed_at_top or any(math.dist(door.centre_xyz, k.centre_xyz) <= o.nms_distance_m
+            if pair in failed_at_top or any(math.dist(door.centre_xyz,
+                                                      k.centre_xyz) <= o.nms_distance_m
                                             for k in verified):
                 result.candidates.append(door)
                 continue
             texture = wall_texture(view, bgr, h, options=o.verify)
-            v = verify(texture, h.width_m, insets_m=jamb_insets(view, h, o.verify), options=o.verify)
+            v = verify(texture, h.width_m, insets_m=jamb_insets(view, h, o.verify),
+                       options=o.verify)
             result.checked.append(h)
             result.verifications.append(v)
             door = replace(door, height_m=v.height_m, score=v.score, kind=v.kind or 'hypothesis')
@@ -317,14 +399,19 @@ def input_failure(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | N
         return Failure(Reason.NO_PLANE, 'no floor plane')
     if not np.all(np.isfinite(plane.normal)) or not math.isfinite(plane.offset):
         return Failure(Reason.BAD_PLANE, 'floor plane is not finite')
-    sizes = [(size[0] // r, size[1] // r) for r in REDUCTIONS if size[0] % r == 0 and size[1] % r == 0]
-    if bgr is None or bgr.shape[:2] not in sizes or bgr.ndim not in (2, 3) or (bgr.ndim == 3 and bgr.shape[2] != 3):
+    sizes = [(size[0] // r, size[1] // r) for r in REDUCTIONS if size[0] % r == 0
+             and size[1] % r == 0]
+    if (
+        bgr is None or bgr.shape[:2] not in sizes or bgr.ndim not in (2, 3)
+        or (bgr.ndim == 3 and bgr.shape[2] != 3)):
         shape = None if bgr is None else bgr.shape
-        return Failure(Reason.BAD_IMAGE, f'fisheye image has shape {shape}, the rig says {model.width}x'
-                       f'{model.height} colour (or reduced by {", ".join(map(str, REDUCTIONS[1:]))})')
+        return Failure(
+            Reason.BAD_IMAGE, f'fisheye image has shape {shape}, the rig says {model.width}x'
+            f'{model.height} colour (or reduced by {", ".join(map(str, REDUCTIONS[1:]))})')
     if floor_mask is None or floor_mask.shape != size:
         shape = None if floor_mask is None else floor_mask.shape
-        return Failure(Reason.BAD_FLOOR_MASK, f'floor mask has shape {shape}, the rig says {model.width}x{model.height}')
+        return Failure(Reason.BAD_FLOOR_MASK,
+                       f'floor mask has shape {shape}, the rig says {model.width}x{model.height}')
     if bgr.dtype != np.uint8 or floor_mask.dtype != np.uint8:
         return Failure(Reason.BAD_IMAGE, 'fisheye image and floor mask must be 8-bit')
     if not floor_mask.any():

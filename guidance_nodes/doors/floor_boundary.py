@@ -1,4 +1,7 @@
-"""The floor boundary of the vertical view: per column, where the floor seen from below ends.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floor boundary of the vertical view: per column, where the floor seen from below ends.
 
 The boundary row of a column is the foot of whatever stands there (a wall, a jamb, a box); with
 the camera's height above the floor its elevation gives the foot's horizontal distance, hence its
@@ -6,14 +9,13 @@ position on the floor (user_footprint axes).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import cv2
-import numpy as np
-
 from guidance_nodes.doors.options import BoundaryOptions
 from guidance_nodes.doors.vertical_view import VerticalView
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -26,18 +28,23 @@ class FloorBoundary:
 
 
 def floor_boundary(view: VerticalView, floor_view: np.ndarray, *,
-                   options: BoundaryOptions = BoundaryOptions(), first_row: int = 0) -> FloorBoundary:
-    """Top of the floor run that starts at the lowest floor pixel of each column (only rows from
-    first_row on are looked at: the rest of floor_view may be left unsampled)."""
+                   options: BoundaryOptions = BoundaryOptions(),
+                   first_row: int = 0) -> FloorBoundary:
+    """
+    Top of the floor run that starts at the lowest floor pixel of each column (only rows from
+    first_row on are looked at: the rest of floor_view may be left unsampled).
+    """
     below = floor_view[first_row:]
-    if options.close_px > 1:   # bridge small holes (markers, reflections) so a run does not stop early
+    # bridge small holes (markers, reflections) so a run does not stop early
+    if options.close_px > 1:
         below = cv2.morphologyEx(below, cv2.MORPH_CLOSE, np.ones((options.close_px, 1), np.uint8))
     floor = below > 0
     h, w = floor_view.shape
     row1 = np.arange(first_row + 1, h + 1, dtype=np.int16)[:, None]   # row index + 1 (0: none)
     lowest = np.max(floor * row1, axis=0) - 1                     # lowest floor row, -1 if none
     any_floor = lowest >= 0
-    gap = ~floor & (row1 <= lowest[None, :])                      # non-floor above the lowest floor
+    # non-floor above the lowest floor
+    gap = ~floor & (row1 <= lowest[None, :])
     above_gap = np.max(gap * row1, axis=0) - 1
     above_gap[any_floor & (above_gap < first_row)] = first_row - 1   # the run reaches first_row
     top = (above_gap + 1).astype(float)
@@ -51,10 +58,14 @@ def floor_boundary(view: VerticalView, floor_view: np.ndarray, *,
     return boundary_at_rows(view, top, options)
 
 
-def boundary_at_rows(view: VerticalView, rows: np.ndarray, options: BoundaryOptions = BoundaryOptions()
+def boundary_at_rows(view: VerticalView, rows: np.ndarray,
+                     options: BoundaryOptions = BoundaryOptions()
                      ) -> FloorBoundary:
-    """The boundary whose last floor row of each column is `rows` (NaN: none): rows too near the
-    horizon or too far away are left out."""
+    """
+    The boundary whose last floor row of each column is `rows` (NaN.
+
+    None): rows too near the horizon or too far away are left out.
+    """
     top = np.array(rows, float)
     depression = -view.elevation_of_row(top)
     with np.errstate(invalid='ignore', divide='ignore'):
@@ -73,8 +84,13 @@ def row_of_distance(view: VerticalView, distance_m: np.ndarray) -> np.ndarray:
 
 
 def nearest_foot_distance(boundary: FloorBoundary, window_px: int) -> np.ndarray:
-    """Per column: the distance of the nearest boundary foot within +-window columns (NaN if none),
-    by one minimum filter."""
+    """
+    Per column.
+
+    The distance of the nearest boundary foot within +-window columns (NaN if none), by one minimum
+    filter.
+    """
     dist = np.nan_to_num(boundary.distance_m, nan=np.inf).astype(np.float32)[None, :]
-    near = cv2.erode(dist, np.ones((1, 2 * window_px + 1), np.uint8), borderType=cv2.BORDER_REPLICATE)[0]
+    near = cv2.erode(dist, np.ones((1, 2 * window_px + 1), np.uint8),
+                     borderType=cv2.BORDER_REPLICATE)[0]
     return np.where(np.isfinite(near), near, np.nan).astype(float)

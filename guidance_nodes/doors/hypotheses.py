@@ -1,4 +1,7 @@
-"""Two-line door hypotheses: pairs of vertical lines whose feet lie on one straight wall.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Two-line door hypotheses: pairs of vertical lines whose feet lie on one straight wall.
 
 Two lines a door's width apart on the floor (0.6 to 1.4 m) may be the jambs of a door. Their
 feet are where their bearings meet the wall line fitted to the floor boundary beside the jambs
@@ -7,20 +10,23 @@ wall. Every pair is kept with the check's verdict (on_wall, or the rejection and
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-
-import numpy as np
+import math
 
 from guidance_nodes.doors.floor_boundary import FloorBoundary
 from guidance_nodes.doors.lines import VerticalLine
 from guidance_nodes.doors.options import HypothesisOptions
 from guidance_nodes.doors.vertical_view import VerticalView
-from guidance_nodes.doors.wall_check import (Rejection, check_view_of_wall, check_wall, column_bounds,
-                                             occluding, wall_normal)
+from guidance_nodes.doors.wall_check import check_view_of_wall
+from guidance_nodes.doors.wall_check import check_wall
+from guidance_nodes.doors.wall_check import column_bounds
+from guidance_nodes.doors.wall_check import occluding
+from guidance_nodes.doors.wall_check import Rejection
+from guidance_nodes.doors.wall_check import wall_normal
+import numpy as np
 
-
-DISTINCT_FEET_M = 0.15   # a pair's hypotheses on two wall lines are two when their centres are this far apart
+# a pair's hypotheses on two wall lines are two when their centres are this far apart
+DISTINCT_FEET_M = 0.15
 
 
 @dataclass(frozen=True)
@@ -55,8 +61,10 @@ class DoorHypothesis:
 
 
 def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list[VerticalLine], *,
-                        options: HypothesisOptions = HypothesisOptions(), walls: tuple = ()) -> list[DoorHypothesis]:
-    """Every pair of lines a door's width apart (per foot variant), with the wall check's verdict.
+                        options: HypothesisOptions = HypothesisOptions(),
+                        walls: tuple = ()) -> list[DoorHypothesis]:
+    """
+    Every pair of lines a door's width apart (per foot variant), with the wall check's verdict.
 
     The jambs' feet are where their bearings meet the wall line fitted to the floor boundary
     (between the jambs, or beside them for an open door): at oblique views this is far more
@@ -68,28 +76,38 @@ def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
     camera = view.camera_xy
     near = [line for line in lines if line.distance_m <= options.max_distance_m]
     rays = {id(line): (math.cos(line.azimuth_rad), math.sin(line.azimuth_rad)) for line in near}
-    low, high = options.guess_slack[0] * options.width_min_m, options.guess_slack[1] * options.width_max_m
+    low, high = (
+        options.guess_slack[0] * options.width_min_m, options.guess_slack[1] * options.width_max_m,
+    )
     for i, first in enumerate(near):
         for second in near[i + 1:]:
-            left, right = (first, second) if first.azimuth_rad > second.azimuth_rad else (second, first)
+            left, right = (first,
+                           second) if first.azimuth_rad > second.azimuth_rad else (second, first)
             (cl, sl), (cr, sr) = rays[id(left)], rays[id(right)]
             for variant, d_left, d_right in _variants(left, right, options.wall_tolerance_m):
                 guess_width = math.hypot(d_right * cr - d_left * cl, d_right * sr - d_left * sl)
                 if not low <= guess_width <= high:
                     continue
                 guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
-                result += _fitted(view, boundary, left, right, guess_a, guess_b, variant, options, walls)
+                result += _fitted(view, boundary, left, right, guess_a, guess_b, variant, options,
+                                  walls)
     return result
 
 
-def _variants(left: VerticalLine, right: VerticalLine, tolerance_m: float) -> list[tuple[str, float, float]]:
-    """Foot distances to start from: 'inner' (the boundary between the jambs: a closed or
-    recessed door) and 'outer' (beside them: the wall of an open door) when they differ."""
+def _variants(left: VerticalLine, right: VerticalLine,
+              tolerance_m: float) -> list[tuple[str, float, float]]:
+    """
+    Foot distances to start from.
+
+    'inner' (the boundary between the jambs: a closed or recessed door) and 'outer' (beside them:
+    the wall of an open door) when they differ.
+    """
     inner = (left.distance_right_m, right.distance_left_m)
     outer = (left.distance_left_m, right.distance_right_m)
     out = [('inner',) + inner] if all(map(math.isfinite, inner)) else []
     if all(map(math.isfinite, outer)) and not (
-            out and abs(outer[0] - inner[0]) <= tolerance_m and abs(outer[1] - inner[1]) <= tolerance_m):
+            out and abs(outer[0] - inner[0]) <= tolerance_m and abs(outer[1]
+                                                                    - inner[1]) <= tolerance_m):
         out.append(('outer',) + outer)
     return out
 
@@ -97,8 +115,10 @@ def _variants(left: VerticalLine, right: VerticalLine, tolerance_m: float) -> li
 def fit_wall(points: np.ndarray, point: np.ndarray, direction: np.ndarray, tolerance_m: float,
              *, iterations: int = 2, min_points: int = 5, min_share: float = 0.5
              ) -> tuple[np.ndarray, np.ndarray] | None:
-    """Line (point, unit direction) through the floor points near a first guess (total least
-    squares); None when fewer than min_points, or less than min_share of them, are near it."""
+    """
+    Line (point, unit direction) through the floor points near a first guess (total least
+    squares); None when fewer than min_points, or less than min_share of them, are near it.
+    """
     for _ in range(iterations):
         rel = points - point
         offset = np.abs(rel[:, 0] * direction[1] - rel[:, 1] * direction[0])
@@ -119,11 +139,17 @@ def _parallel(a: np.ndarray, b: np.ndarray, max_deg: float) -> bool:
     return abs(float(a[0] * b[1] - a[1] * b[0])) <= math.sin(math.radians(max_deg))
 
 
-def ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray, direction: np.ndarray) -> np.ndarray | None:
-    """Where the horizontal ray from origin at azimuth meets the line point + s direction (None: never)."""
+def ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray,
+            direction: np.ndarray) -> np.ndarray | None:
+    """
+    Where the horizontal ray from origin at azimuth meets the line point + s direction (None.
+
+    Never).
+    """
     c, s = math.cos(azimuth), math.sin(azimuth)
     den = c * direction[1] - s * direction[0]
-    d = ((point[0] - origin[0]) * direction[1] - (point[1] - origin[1]) * direction[0]) / den if den else math.nan
+    d = ((point[0] - origin[0]) * direction[1] - (point[1] - origin[1])
+         * direction[0]) / den if den else math.nan
     if not d > 0:
         return None
     return origin + d * np.array([c, s])
@@ -131,14 +157,19 @@ def ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray, direction: np
 
 def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a: np.ndarray,
                   b: np.ndarray, variant: str, options: HypothesisOptions) -> np.ndarray:
-    """Columns whose floor boundary is the wall to fit: beside the jambs, and between them for
-    'inner' pairs (a closed door's bottom is in the wall line; an open door's floor is not).
-    The margins make the line long enough that a noisy boundary does not turn it."""
+    """
+    Columns whose floor boundary is the wall to fit.
+
+    Beside the jambs, and between them for 'inner' pairs (a closed door's bottom is in the wall
+    line; an open door's floor is not). The margins make the line long enough that a noisy boundary
+    does not turn it.
+    """
     along = (b - a) / max(math.hypot(*(b - a)), 1e-6)
     clear = options.jamb_clearance_px
     left_lo, left_hi = column_bounds(view, a - options.margin_m * along, a)
     right_lo, right_hi = column_bounds(view, b, b + options.margin_m * along)
-    parts = [np.arange(left_lo, min(left_hi, left.col - clear) + 1),      # beside the jambs, not on them
+    # beside the jambs, not on them
+    parts = [np.arange(left_lo, min(left_hi, left.col - clear) + 1),
              np.arange(max(right_lo, right.col + clear), right_hi + 1)]
     if variant == 'inner':
         parts.append(np.arange(left.col + clear, right.col - clear + 1))
@@ -148,22 +179,28 @@ def _wall_columns(view: VerticalView, left: VerticalLine, right: VerticalLine, a
 def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,
             guess_a: np.ndarray, guess_b: np.ndarray, variant: str,
             options: HypothesisOptions, walls: tuple = ()) -> list[DoorHypothesis]:
-    """The pair's hypotheses on the fitted walls covering both jambs and on the wall line fitted
+    """
+    The pair's hypotheses on the fitted walls covering both jambs and on the wall line fitted
     near the first guess of its feet: each on which it stands in the wall (feet apart by more
     than DISTINCT_FEET_M: an alcove's back wall behind the corridor's line is another door), else
-    the first one refused; none when no line gives feet a door's width apart and near enough."""
+    the first one refused; none when no line gives feet a door's width apart and near enough.
+    """
     o = options
     cols = _wall_columns(view, left, right, guess_a, guess_b, variant, o)
     points = boundary.foot_xy[cols]
     points = points[np.isfinite(points[:, 0])]
     direction = (guess_b - guess_a) / math.hypot(*(guess_b - guess_a))
     local = fit_wall(points, guess_a, direction, o.fit_tolerance_scale * o.wall_tolerance_m,
-                     iterations=o.fit_iterations, min_points=o.fit_min_points, min_share=o.fit_min_share)
+                     iterations=o.fit_iterations, min_points=o.fit_min_points,
+                     min_share=o.fit_min_share)
     covering = [(w.point_xy, w.direction_xy) for w in walls
-                if w.first_col <= left.col - o.wall_cover_px and right.col + o.wall_cover_px <= w.last_col]
-    if local is not None and covering and not any(_parallel(local[1], d, o.local_parallel_deg) for _p, d in covering):
-        # The wall fitted along the whole boundary says where this wall runs; a short line fitted at
-        # the feet that crosses it (a corner, a reveal, the floor entering the opening) is no wall.
+                if w.first_col <= left.col - o.wall_cover_px and right.col
+                + o.wall_cover_px <= w.last_col]
+    if local is not None and covering and not any(_parallel(local[1], d, o.local_parallel_deg)
+                                                  for _p, d in covering):
+        # The wall fitted along the whole boundary says where this wall runs; a short line fitted
+        # at the feet that crosses it (a corner, a reveal, the floor entering the opening) is no
+        # wall.
         local = None
     refused, on_wall = [], []
     for line in covering + ([local] if local is not None else []):
@@ -178,9 +215,12 @@ def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, rig
 
 
 def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, right: VerticalLine,
-             wall: tuple[np.ndarray, np.ndarray], variant: str, o: HypothesisOptions) -> DoorHypothesis | None:
-    """The pair with its feet where its bearings meet the wall line, and the wall check's verdict
-    (None: no feet a door's width apart within max_distance_m)."""
+             wall: tuple[np.ndarray, np.ndarray], variant: str,
+             o: HypothesisOptions) -> DoorHypothesis | None:
+    """
+    The pair with its feet where its bearings meet the wall line, and the wall check's verdict
+    (None: no feet a door's width apart within max_distance_m).
+    """
     a = ray_hit(view.camera_xy, left.azimuth_rad, *wall)
     b = ray_hit(view.camera_xy, right.azimuth_rad, *wall)
     if a is None or b is None:
@@ -188,17 +228,22 @@ def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, ri
     width = math.hypot(*(b - a))
     if not o.width_min_m <= width <= o.width_max_m:
         return None
-    if max(math.hypot(*(a - view.camera_xy)), math.hypot(*(b - view.camera_xy))) > o.max_distance_m:
+    if max(math.hypot(*(a - view.camera_xy)), math.hypot(*(b
+                                                           - view.camera_xy))) > o.max_distance_m:
         return None
     normal = wall_normal(view, a, b)
-    refused = check_view_of_wall(view, a, b, normal, o) or check_wall(view, boundary, a, b, variant=variant,
+    refused = check_view_of_wall(view, a, b, normal, o) or check_wall(view, boundary, a, b,
+                                                                      variant=variant,
                                                                        options=o)
     if refused is None:
         window = o.jamb_clearance_px + np.arange(o.jamb_window_px)
         side = occluding(view, boundary, left.col - window, *wall, o) and 'left' \
             or occluding(view, boundary, right.col + window, *wall, o) and 'right'
         if side:
-            refused = Rejection.OCCLUDING_JAMB, f'{side} jamb is the edge of something in front of the wall'
+            refused = (
+                Rejection.OCCLUDING_JAMB,
+                f'{side} jamb is the edge of something in front of the wall',)
     rejection, reason = refused or (None, '')
-    return DoorHypothesis(first=left, second=right, foot_a_xy=a, foot_b_xy=b, width_m=width, normal_xy=normal,
+    return DoorHypothesis(first=left, second=right, foot_a_xy=a, foot_b_xy=b, width_m=width,
+                          normal_xy=normal,
                           rejection=rejection, reason=reason, variant=variant)

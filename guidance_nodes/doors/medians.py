@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The median the door stages take of small arrays, without np.median's overhead."""
 from __future__ import annotations
 
@@ -7,8 +9,10 @@ SHORT_1D = 16   # a 1-D array up to this long: a sorted list (~0.6 us) beats np.
 
 
 def fast_median(values: np.ndarray, axis: int = 0) -> np.ndarray | float:
-    """np.median along an axis of a NaN-free array (np.median's own overhead dominates on the small
-    arrays here): a short 1-D array gives a float, by sorting a list; otherwise np.partition."""
+    """
+    np.median along an axis of a NaN-free array (np.median's own overhead dominates on the small
+    arrays here): a short 1-D array gives a float, by sorting a list; otherwise np.partition.
+    """
     a = np.asarray(values)
     n = a.shape[axis]
     if a.ndim == 1 and 0 < n <= SHORT_1D:

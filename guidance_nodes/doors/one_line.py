@@ -1,4 +1,7 @@
-"""One-line door hypotheses (the paper's): a single jamb and a region to one side of it.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+One-line door hypotheses (the paper's): a single jamb and a region to one side of it.
 
 A door seen obliquely, half hidden by a person or a chair, cut by the image border, or with one
 jamb against a room's corner shows one jamb line only. Each line gives two hypotheses, the door
@@ -14,18 +17,27 @@ Verification (one_line_verify.py) then measures the region along the wall.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-
-import numpy as np
+import math
 
 from guidance_nodes.doors.floor_boundary import FloorBoundary
-from guidance_nodes.doors.hypotheses import DoorHypothesis, ray_hit, fit_wall
+from guidance_nodes.doors.hypotheses import DoorHypothesis
+from guidance_nodes.doors.hypotheses import fit_wall
+from guidance_nodes.doors.hypotheses import ray_hit
 from guidance_nodes.doors.lines import VerticalLine
-from guidance_nodes.doors.options import HypothesisOptions, OneLineOptions
+from guidance_nodes.doors.options import HypothesisOptions
+from guidance_nodes.doors.options import OneLineOptions
 from guidance_nodes.doors.vertical_view import VerticalView
-from guidance_nodes.doors.wall_check import (Margin, Rejection, boundary_offsets, check_view_of_wall, column_range,
-                                             margin_verdict, occluding, share, wall_normal)
+from guidance_nodes.doors.wall_check import boundary_offsets
+from guidance_nodes.doors.wall_check import check_view_of_wall
+from guidance_nodes.doors.wall_check import column_range
+from guidance_nodes.doors.wall_check import Margin
+from guidance_nodes.doors.wall_check import margin_verdict
+from guidance_nodes.doors.wall_check import occluding
+from guidance_nodes.doors.wall_check import Rejection
+from guidance_nodes.doors.wall_check import share
+from guidance_nodes.doors.wall_check import wall_normal
+import numpy as np
 
 LEFT, RIGHT = 'left', 'right'
 MIN_CORNER_DEG = 30.0      # a wall beside that turns by at least this is a corner
@@ -49,11 +61,14 @@ class OneLineHypothesis:
         return self.rejection is None
 
     def pair(self, reach_m: float) -> DoorHypothesis:
-        """The wall from the jamb to reach_m into the door, shaped as a Two-line hypothesis (for
-        wall_texture: s = 0 at the jamb, growing into the door)."""
+        """
+        The wall from the jamb to reach_m into the door, shaped as a Two-line hypothesis (for
+        wall_texture: s = 0 at the jamb, growing into the door).
+        """
         return DoorHypothesis(first=self.line, second=self.line, foot_a_xy=self.foot_xy,
                               foot_b_xy=self.foot_xy + reach_m * self.along_xy, width_m=reach_m,
-                              normal_xy=self.normal_xy, rejection=self.rejection, reason=self.reason,
+                              normal_xy=self.normal_xy, rejection=self.rejection,
+                              reason=self.reason,
                               variant='one_line')
 
 
@@ -82,10 +97,15 @@ def _outer_columns(view: VerticalView, line: VerticalLine, side: str, distance_m
     return cols[(cols >= 0) & (cols < view.spec.width_px)]
 
 
-def _wall_lines(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str, walls: tuple,
+def _wall_lines(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str,
+                walls: tuple,
                 options: HypothesisOptions) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Wall lines the jamb may stand on: fitted walls covering it and the door's side beyond it (the
-    outer side may be a corner), then a line fitted to the boundary on its outer side."""
+    """
+    Wall lines the jamb may stand on.
+
+    Fitted walls covering it and the door's side beyond it (the outer side may be a corner), then a
+    line fitted to the boundary on its outer side.
+    """
     cover = options.wall_cover_px
     lo, hi = (line.col - cover, line.col) if side == LEFT else (line.col, line.col + cover)
     out = [(w.point_xy, w.direction_xy) for w in walls if w.first_col <= lo and hi <= w.last_col]
@@ -98,17 +118,21 @@ def _wall_lines(view: VerticalView, boundary: FloorBoundary, line: VerticalLine,
             if np.hypot(*span) > 1e-6:
                 local = fit_wall(points, points.mean(axis=0), span / np.hypot(*span),
                                  options.fit_tolerance_scale * options.wall_tolerance_m,
-                                 iterations=options.fit_iterations, min_points=options.fit_min_points,
+                                 iterations=options.fit_iterations,
+                                 min_points=options.fit_min_points,
                                  min_share=options.fit_min_share)
                 if local is not None:
                     out.append(local)
     return out
 
 
-def _hypothesis(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str, walls: tuple,
+def _hypothesis(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str,
+                walls: tuple,
                 options: HypothesisOptions, one_line: OneLineOptions) -> OneLineHypothesis | None:
-    """The jamb's hypothesis on the first wall line on which it stands in the wall (else the first
-    one tried, refused; None when no wall line meets its bearing)."""
+    """
+    The jamb's hypothesis on the first wall line on which it stands in the wall (else the first
+    one tried, refused; None when no wall line meets its bearing).
+    """
     first = None
     for point, direction in _wall_lines(view, boundary, line, side, walls, options):
         foot = ray_hit(view.camera_xy, line.azimuth_rad, point, direction)
@@ -116,7 +140,8 @@ def _hypothesis(view: VerticalView, boundary: FloorBoundary, line: VerticalLine,
             continue
         along = _into_door(view, foot, direction, side)
         normal = wall_normal(view, foot, foot + along)
-        rejection, reason, corner = _check(view, boundary, line, side, foot, along, normal, walls, options, one_line)
+        rejection, reason, corner = _check(view, boundary, line, side, foot, along, normal, walls,
+                                           options, one_line)
         h = OneLineHypothesis(line=line, side=side, foot_xy=foot, along_xy=along, normal_xy=normal,
                               rejection=rejection, reason=reason, corner=corner)
         if h.on_wall:
@@ -125,14 +150,21 @@ def _hypothesis(view: VerticalView, boundary: FloorBoundary, line: VerticalLine,
     return first
 
 
-def _into_door(view: VerticalView, foot: np.ndarray, direction: np.ndarray, side: str) -> np.ndarray:
-    """The wall's direction from the foot towards the door's side in the view (left: larger azimuth)."""
+def _into_door(view: VerticalView, foot: np.ndarray, direction: np.ndarray,
+               side: str) -> np.ndarray:
+    """
+    The wall's direction from the foot towards the door's side in the view (left.
+
+    Larger azimuth).
+    """
     rel = foot - view.camera_xy
-    turns_left = float(rel[0] * direction[1] - rel[1] * direction[0]) > 0   # moving along it raises azimuth
+    # moving along it raises azimuth
+    turns_left = float(rel[0] * direction[1] - rel[1] * direction[0]) > 0
     return np.asarray(direction, float) * (1.0 if turns_left == (side == LEFT) else -1.0)
 
 
-def _check(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str, foot: np.ndarray,
+def _check(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side: str,
+           foot: np.ndarray,
            along: np.ndarray, normal: np.ndarray, walls: tuple, options: HypothesisOptions,
            one_line: OneLineOptions) -> tuple[Rejection | None, str, bool]:
     """The one-line wall check: (rejection or None, why, whether the wall beside is a corner)."""
@@ -150,21 +182,30 @@ def _check(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side
     delta, tol = boundary_offsets(view, boundary, inside, foot, along, o)
     seen = np.isfinite(delta)
     if len(inside) < 2 or share(seen) < o.min_inside_seen:
-        return Rejection.INSIDE_UNSEEN, 'floor boundary beside the jamb, in the door, not seen', corner
+        return (
+            Rejection.INSIDE_UNSEEN, 'floor boundary beside the jamb, in the door, not seen',
+            corner,)
     in_front = share(delta[seen] < -tol[seen])
     if in_front > o.max_inside_in_front:
-        return Rejection.IN_FRONT, f'something in front of the wall beside the jamb ({in_front:.0%})', corner
+        return (
+            Rejection.IN_FRONT, f'something in front of the wall beside the jamb ({in_front:.0%})',
+            corner,)
     window = o.jamb_clearance_px + np.arange(o.jamb_window_px)
     cols = line.col + window if side == LEFT else line.col - window
     if not corner and occluding(view, boundary, cols, foot, along, o):
-        return Rejection.OCCLUDING_JAMB, 'the jamb is the edge of something in front of the wall', corner
+        return (
+            Rejection.OCCLUDING_JAMB, 'the jamb is the edge of something in front of the wall',
+            corner,)
     return None, '', corner
 
 
-def _is_corner(view: VerticalView, foot: np.ndarray, along: np.ndarray, outer: np.ndarray, walls: tuple,
+def _is_corner(view: VerticalView, foot: np.ndarray, along: np.ndarray, outer: np.ndarray,
+               walls: tuple,
                one_line: OneLineOptions) -> bool:
-    """Does another fitted wall cover the outer side and meet this wall within corner_gap_m of the
-    foot, turned by at least MIN_CORNER_DEG (a jamb against a room's corner)?"""
+    """
+    Does another fitted wall cover the outer side and meet this wall within corner_gap_m of the
+    foot, turned by at least MIN_CORNER_DEG (a jamb against a room's corner)?
+    """
     if len(outer) == 0:
         return False
     mid = int(outer[len(outer) // 2])

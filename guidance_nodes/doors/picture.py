@@ -1,13 +1,15 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The vertical view of a door detection with what it found drawn on it, for people."""
 from __future__ import annotations
 
 import math
 
 import cv2
-import numpy as np
-
-from guidance_nodes.doors.detector import DoorResult, one_line_width
+from guidance_nodes.doors.detector import DoorResult
+from guidance_nodes.doors.detector import one_line_width
 from guidance_nodes.doors.options import OneLineOptions
+import numpy as np
 
 BOUNDARY_BGR = (0, 0, 255)      # the floor boundary
 LINE_BGR = (255, 0, 255)        # vertical lines
@@ -29,15 +31,18 @@ def draw_view(result: DoorResult) -> np.ndarray:
     for line in result.lines:
         cv2.line(out, (line.col, 0), (line.col, out.shape[0] - 1), LINE_BGR, 1)
     for h, v in zip(result.checked, result.verifications):
-        _quad(out, view, h.foot_a_xy, h.foot_b_xy, v.height_m, DOOR_BGR if v.ok else REFUSED_BGR, v.ok)
+        _quad(out, view, h.foot_a_xy, h.foot_b_xy, v.height_m, DOOR_BGR if v.ok else REFUSED_BGR,
+              v.ok)
     for h, v in zip(result.one_line_checked, result.one_line_verifications):
         if v.ok:   # One-line doors: from the jamb as far as their width
             width = one_line_width(h, v, ONE_LINE_OPTIONS)
-            _quad(out, view, h.foot_xy, h.foot_xy + width * h.along_xy, v.height_m, ONE_LINE_BGR, True)
+            _quad(out, view, h.foot_xy, h.foot_xy + width * h.along_xy, v.height_m, ONE_LINE_BGR,
+                  True)
     return out
 
 
-def _quad(out: np.ndarray, view, a: np.ndarray, b: np.ndarray, height_m: float, colour, bold: bool) -> None:
+def _quad(out: np.ndarray, view, a: np.ndarray, b: np.ndarray, height_m: float, colour,
+          bold: bool) -> None:
     """A door's outline on the wall between floor points a and b, height_m tall."""
     height = height_m if math.isfinite(height_m) else UNKNOWN_HEIGHT_M
     corners = [np.append(a, 0.0), np.append(b, 0.0), np.append(b, height), np.append(a, height)]

@@ -1,4 +1,9 @@
-"""A door's pose over captures: a constant-velocity filter of (x, y, yaw) in user_footprint, in time.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A door's pose over captures.
+
+A constant-velocity filter of (x, y, yaw) in user_footprint, in time.
 
 There is no odometry: a door moves in user_footprint as the wearer walks and turns (about
 0.35 m between 3 Hz captures, 0.07 m at 15 Hz). Each of x, y and yaw is filtered on its own
@@ -12,12 +17,11 @@ returns a new one.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-
-import numpy as np
+import math
 
 from guidance_nodes.options import option
+import numpy as np
 
 NS_PER_S = 1_000_000_000
 AXES = 3                   # x, y (m) and yaw (rad)
@@ -28,21 +32,31 @@ YAW = 2
 class FilterOptions:
     """How a tracked door's pose is smoothed: a constant-velocity filter over stamp time."""
 
-    measurement_sigma_m: float = option(0.06, "the detector's error of a door's centre (m; median 0.08 m on the "
-                                        "bundled bags with the graph's own floor)", low=0.001, high=2.0)
-    measurement_sigma_deg: float = option(3.0, "the detector's error of a door's yaw (deg)", low=0.01, high=45.0)
-    acceleration_sigma_mps2: float = option(4.5, "how fast a door's apparent velocity in user_footprint changes "
-                                            "(the wearer's gait and turns; m/s^2): larger follows faster and "
-                                            'smooths less', low=0.01, high=100.0)
-    yaw_acceleration_sigma_dps2: float = option(50.0, "the same for the door's yaw (deg/s^2)", low=0.1, high=5000.0)
-    initial_speed_sigma_mps: float = option(1.5, "a new door's unknown apparent speed (m/s): walking and turning",
-                                            low=0.01, high=20.0)
-    initial_yaw_rate_sigma_dps: float = option(15.0, "a new door's unknown yaw rate (deg/s)", low=0.01, high=720.0)
+    measurement_sigma_m: float = option(
+        0.06, "the detector's error of a door's centre (m; median 0.08 m on the "
+        "bundled bags with the graph's own floor)", low=0.001, high=2.0)
+    measurement_sigma_deg: float = option(3.0, "the detector's error of a door's yaw (deg)",
+                                          low=0.01, high=45.0)
+    acceleration_sigma_mps2: float = option(
+        4.5, "how fast a door's apparent velocity in user_footprint changes "
+        "(the wearer's gait and turns; m/s^2): larger follows faster and " "smooths less",
+        low=0.01, high=100.0)
+    yaw_acceleration_sigma_dps2: float = option(50.0, "the same for the door's yaw (deg/s^2)",
+                                                low=0.1, high=5000.0)
+    initial_speed_sigma_mps: float = option(
+        1.5, "a new door's unknown apparent speed (m/s): walking and turning", low=0.01, high=20.0
+    )
+    initial_yaw_rate_sigma_dps: float = option(15.0, "a new door's unknown yaw rate (deg/s)",
+                                               low=0.01, high=720.0)
 
 
 @dataclass(frozen=True)
 class PoseState:
-    """The filter's belief at stamp_ns: mean (3, 2) [x, y, yaw] x [value, rate per s], cov (3, 2, 2)."""
+    """
+    The filter's belief at stamp_ns.
+
+    Mean (3, 2) [x, y, yaw] x [value, rate per s], cov (3, 2, 2).
+    """
 
     stamp_ns: int
     mean: np.ndarray
@@ -67,13 +81,17 @@ def wrap_angle(angle_rad: float) -> float:
 
 
 def _measurement_variances(options: FilterOptions) -> np.ndarray:
-    return np.array([options.measurement_sigma_m ** 2] * 2 + [math.radians(options.measurement_sigma_deg) ** 2])
+    return np.array([options.measurement_sigma_m ** 2] * 2
+                    + [math.radians(options.measurement_sigma_deg) ** 2])
 
 
-def start(stamp_ns: int, x_m: float, y_m: float, yaw_rad: float, options: FilterOptions) -> PoseState:
+def start(stamp_ns: int, x_m: float, y_m: float, yaw_rad: float,
+          options: FilterOptions) -> PoseState:
     """A new door measured at (x, y, yaw): its rate unknown."""
     mean = np.array([[x_m, 0.0], [y_m, 0.0], [wrap_angle(yaw_rad), 0.0]])
-    rates = [options.initial_speed_sigma_mps ** 2] * 2 + [math.radians(options.initial_yaw_rate_sigma_dps) ** 2]
+    rates = [options.initial_speed_sigma_mps**2] * 2 + [
+        math.radians(options.initial_yaw_rate_sigma_dps) ** 2
+    ]
     cov = np.zeros((AXES, 2, 2))
     cov[:, 0, 0] = _measurement_variances(options)
     cov[:, 1, 1] = rates
@@ -99,7 +117,8 @@ def innovation(predicted: PoseState, x_m: float, y_m: float, yaw_rad: float) -> 
                      wrap_angle(yaw_rad - predicted.mean[YAW, 0])])
 
 
-def update(predicted: PoseState, x_m: float, y_m: float, yaw_rad: float, options: FilterOptions) -> PoseState:
+def update(predicted: PoseState, x_m: float, y_m: float, yaw_rad: float,
+           options: FilterOptions) -> PoseState:
     """The predicted belief corrected by a measurement at its stamp."""
     residual = innovation(predicted, x_m, y_m, yaw_rad)
     variance = predicted.cov[:, 0, 0] + _measurement_variances(options)      # (3,)

@@ -1,4 +1,7 @@
-"""Doors across captures: associate, confirm, smooth, drop (pure, no rclpy; stamps in integer ns).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Doors across captures: associate, confirm, smooth, drop (pure, no rclpy; stamps in integer ns).
 
     tracker = DoorTracker(options=TrackerOptions())
     published = tracker.update(stamp_ns, result)      # result: DoorResult of this capture, or None
@@ -33,70 +36,102 @@ capture (a pose > 0.3 m or > 20 deg off is a false door, the costliest error):
 """
 from __future__ import annotations
 
+from dataclasses import asdict
+from dataclasses import dataclass
+from dataclasses import replace
 import math
-from dataclasses import asdict, dataclass, replace
 
 from guidance_nodes.doors import pose_filter
-from guidance_nodes.doors.detector import TWO_LINE, Door, DoorResult
-from guidance_nodes.doors.pose_filter import NS_PER_S, FilterOptions, PoseState
+from guidance_nodes.doors.detector import Door
+from guidance_nodes.doors.detector import DoorResult
+from guidance_nodes.doors.detector import TWO_LINE
+from guidance_nodes.doors.pose_filter import FilterOptions
+from guidance_nodes.doors.pose_filter import NS_PER_S
+from guidance_nodes.doors.pose_filter import PoseState
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.options import group, option
+from guidance_nodes.options import group
+from guidance_nodes.options import option
 
 VERIFIED = 'verified'        # evidence of a published door in this capture
 HYPOTHESIS = 'hypothesis'
 PREDICTED = 'predicted'
-JAMB_SAME_PX = 2.0           # One-line hypotheses whose jamb columns are this close stand at one jamb
+# One-line hypotheses whose jamb columns are this close stand at one jamb
+JAMB_SAME_PX = 2.0
 YAW_COST_M_PER_RAD = 1.0     # association cost of a yaw difference (20 deg ~ 0.35 m)
 
 
 @dataclass(frozen=True)
 class GateOptions:
-    """Which door of a capture continues which track: near its predicted pose in user_footprint. The
-    gate is the detector's own error plus a multiple of the prediction's uncertainty, which grows
-    with the time since the track was last measured (pose_filter): wide after 1/3 s, narrow after 1/15 s."""
+    """
+    Which door of a capture continues which track.
 
-    distance_m: float = option(0.3, "a door continues a track when its centre is within this of the track's "
-                               'predicted centre (m) ...', low=0.0, high=5.0)
-    sigmas: float = option(2.5, "... plus this many standard deviations of the prediction's centre (and yaw)",
-                           low=0.0, high=10.0)
-    max_distance_m: float = option(1.0, 'the gate is never wider than this (m): doors along a wall are further '
-                                   'apart', low=0.0, high=10.0)
-    yaw_deg: float = option(15.0, 'and its yaw within this of the predicted yaw (deg), plus the sigmas',
+    Near its predicted pose in user_footprint. The gate is the detector's own error plus a multiple
+    of the prediction's uncertainty, which grows with the time since the track was last measured
+    (pose_filter): wide after 1/3 s, narrow after 1/15 s.
+    """
+
+    distance_m: float = option(
+        0.3, "a door continues a track when its centre is within this of the track's "
+        "predicted centre (m) ...", low=0.0, high=5.0)
+    sigmas: float = option(
+        2.5, "... plus this many standard deviations of the prediction's centre (and yaw)",
+        low=0.0, high=10.0)
+    max_distance_m: float = option(
+        1.0, 'the gate is never wider than this (m): doors along a wall are further apart',
+        low=0.0, high=10.0)
+    yaw_deg: float = option(15.0,
+                            'and its yaw within this of the predicted yaw (deg), plus the sigmas',
                             low=0.0, high=180.0)
-    max_yaw_deg: float = option(25.0, 'the yaw gate is never wider than this (deg)', low=0.0, high=180.0)
+    max_yaw_deg: float = option(25.0, 'the yaw gate is never wider than this (deg)', low=0.0,
+                                high=180.0)
     width_m: float = option(0.3, "and its width within this of the track's (m)", low=0.0, high=5.0)
-    reacquire_distance_m: float = option(1.2, 'a door outside every gate still continues the nearest track not '
-                                         'measured in this capture within this of its prediction (m), with the '
-                                         'gate\'s yaw and width; its filter starts again at the door (after a missed '
-                                         '3 Hz capture a door can be 1.4 m off its prediction)', low=0.0, high=10.0)
-    hypothesis_distance_m: float = option(0.25, 'an unverified hypothesis measures a confirmed door only within '
-                                          'this of its predicted centre (m), plus the sigmas', low=0.0, high=5.0)
+    reacquire_distance_m: float = option(
+        1.2, 'a door outside every gate still continues the nearest track not '
+        'measured in this capture within this of its prediction (m), with the '
+        'gate\'s yaw and width; its filter starts again at the door (after a missed '
+        '3 Hz capture a door can be 1.4 m off its prediction)', low=0.0, high=10.0)
+    hypothesis_distance_m: float = option(
+        0.25, 'an unverified hypothesis measures a confirmed door only within '
+        'this of its predicted centre (m), plus the sigmas', low=0.0, high=5.0)
 
 
 @dataclass(frozen=True)
 class TrackerOptions:
-    """Doors over captures: association, confirmation, smoothing, coasting and dropping (stamp time)."""
+    """
+    Doors over captures.
 
-    enabled: bool = option(True, 'track doors over captures (false: publish every verified door of a capture '
-                           'at once, with a new id each time)')
-    confirm_captures: int = option(2, 'a door is published once verified in this many captures ...', low=1, high=50)
-    confirm_window_s: float = option(1.5, '... within this long (s of stamp time)', low=0.0, high=60.0)
-    drop_after_s: float = option(1.2, 'a door not verified for this long is forgotten (s)', low=0.0, high=60.0)
-    coast_max_s: float = option(0.0, 'a confirmed door not measured in a capture is published at its predicted '
-                                'pose while its last measurement is at most this old (s; 0: never)',
-                                low=0.0, high=5.0)
-    hypotheses_continue: bool = option(True, 'an unverified Two-line hypothesis of this capture within the gate '
-                                       'measures a confirmed door (it is published there)')
-    one_line_continue: bool = option(True, '... and so does an unverified One-line hypothesis (its side of the '
-                                     'jamb and its width are guesses until verified: a guess on the wrong side '
-                                     'is a door 0.7 m off)')
-    guess_max_age_s: float = option(0.5, '... and only a door measured at most this long ago (s; one 3 Hz '
-                                    'capture: after longer the prediction is no anchor for a guess)',
-                                    low=0.0, high=10.0)
-    max_offset_m: float = option(0.15, "the published centre is at most this far from this capture's measurement "
-                                 '(m): a larger correction starts the smoothing again at the measurement',
-                                 low=0.0, high=5.0)
-    max_offset_deg: float = option(8.0, '... and the yaw at most this far (deg)', low=0.0, high=180.0)
+    Association, confirmation, smoothing, coasting and dropping (stamp time).
+    """
+
+    enabled: bool = option(
+        True, 'track doors over captures (false: publish every verified door of a capture '
+        'at once, with a new id each time)')
+    confirm_captures: int = option(2,
+                                   'a door is published once verified in this many captures ...',
+                                   low=1, high=50)
+    confirm_window_s: float = option(1.5, '... within this long (s of stamp time)', low=0.0,
+                                     high=60.0)
+    drop_after_s: float = option(1.2, 'a door not verified for this long is forgotten (s)',
+                                 low=0.0, high=60.0)
+    coast_max_s: float = option(
+        0.0, 'a confirmed door not measured in a capture is published at its predicted '
+        'pose while its last measurement is at most this old (s; 0: never)', low=0.0, high=5.0)
+    hypotheses_continue: bool = option(
+        True, 'an unverified Two-line hypothesis of this capture within the gate '
+        'measures a confirmed door (it is published there)')
+    one_line_continue: bool = option(
+        True, '... and so does an unverified One-line hypothesis (its side of the '
+        'jamb and its width are guesses until verified: a guess on the wrong side '
+        'is a door 0.7 m off)')
+    guess_max_age_s: float = option(
+        0.5, '... and only a door measured at most this long ago (s; one 3 Hz '
+        'capture: after longer the prediction is no anchor for a guess)', low=0.0, high=10.0)
+    max_offset_m: float = option(
+        0.15, "the published centre is at most this far from this capture's measurement "
+        "(m): a larger correction starts the smoothing again at the measurement", low=0.0, high=5.0
+    )
+    max_offset_deg: float = option(8.0, '... and the yaw at most this far (deg)', low=0.0,
+                                   high=180.0)
     gate: GateOptions = group(GateOptions)
     smoothing: FilterOptions = group(FilterOptions)
 
@@ -125,13 +160,15 @@ class _Track:
     state: PoseState
     door: Door                   # the latest verified door (kind, score, height)
     first_seen_ns: int
-    hits_ns: list[int]           # stamps of the captures that verified it within the window, oldest first
+    # stamps of the captures that verified it within the window, oldest first
+    hits_ns: list[int]
     last_measured_ns: int        # verified, or continued by a hypothesis
     verifications: int           # all of them (the mean width and height are over these)
     width_sum_m: float
     height_sum_m: float
     confirmed_ns: int | None = None
-    hypothesis_door: Door | None = None   # the unverified hypothesis that measured it last, if it did
+    # the unverified hypothesis that measured it last, if it did
+    hypothesis_door: Door | None = None
 
     @property
     def last_verified_ns(self) -> int:
@@ -159,7 +196,8 @@ class DoorTracker:
         self.options = options
         self.counts = TrackerCounts()
         self._tracks: list[_Track] = []
-        self._next_id = int(first_id)   # never reused, also across resets (ids name doors to listeners)
+        # never reused, also across resets (ids name doors to listeners)
+        self._next_id = int(first_id)
         self._last_stamp_ns: int | None = None
 
     @property
@@ -171,17 +209,21 @@ class DoorTracker:
         return {f'tracks_{k}': v for k, v in asdict(self.counts).items()}
 
     def update(self, stamp_ns: int, result: DoorResult | None) -> list[TrackedDoor]:
-        """The doors to publish for the capture at stamp_ns; result None: the detector did not run."""
+        """
+        The doors to publish for the capture at stamp_ns; result None: the detector did not run.
+        """
         stamp_ns = int(stamp_ns)
         if self._last_stamp_ns is not None and stamp_ns < self._last_stamp_ns:
-            self._tracks = []        # time went back (the next bag, a replay restarted): a new walk
+            # time went back (the next bag, a replay restarted): a new walk
+            self._tracks = []
             self.counts.resets += 1
         self._last_stamp_ns = stamp_ns
         verified = list(result.doors) if result is not None else []
         if not self.options.enabled:
             return [self._untracked(stamp_ns, door) for door in verified]
         self._drop_stale(stamp_ns)
-        predicted = {t.track_id: pose_filter.predict(t.state, stamp_ns, self.options.smoothing) for t in self._tracks}
+        predicted = {t.track_id: pose_filter.predict(t.state, stamp_ns, self.options.smoothing)
+                     for t in self._tracks}
         pairs = self._associate(predicted, verified, self.options.gate.distance_m)
         measured: dict[int, str] = {}
         for track, door in pairs:
@@ -190,9 +232,11 @@ class DoorTracker:
         matched = {id(door) for _track, door in pairs}
         left = [door for door in verified if id(door) not in matched]
         waiting = [t for t in self._tracks if t.track_id not in measured]
-        for track, door in self._associate(predicted, left, self.options.gate.reacquire_distance_m, tracks=waiting,
+        for track, door in self._associate(predicted, left, self.options.gate.reacquire_distance_m,
+                                           tracks=waiting,
                                            reacquire=True):
-            self._measure(track, None, door, stamp_ns, verified=True)   # its filter starts again at the door
+            # its filter starts again at the door
+            self._measure(track, None, door, stamp_ns, verified=True)
             measured[track.track_id] = VERIFIED
             matched.add(id(door))
         for door in verified:
@@ -213,22 +257,29 @@ class DoorTracker:
                 min(math.radians(g.yaw_deg) + g.sigmas * syaw, math.radians(g.max_yaw_deg)))
 
     def _associate(self, predicted: dict[int, PoseState], doors: list[Door], distance_m: float, *,
-                   tracks: list[_Track] | None = None, reacquire: bool = False) -> list[tuple[_Track, Door]]:
-        """Greedy nearest pairs of tracks and doors inside the gates (nearest by centre distance plus
-        YAW_COST_M_PER_RAD of yaw difference, so that an uncertain track's wide gate does not win).
-        reacquire: a fixed gate of distance_m around the prediction or the last pose, the nearer."""
+                   tracks: list[_Track] | None = None,
+                   reacquire: bool = False) -> list[tuple[_Track, Door]]:
+        """
+        Greedy nearest pairs of tracks and doors inside the gates (nearest by centre distance
+        plus YAW_COST_M_PER_RAD of yaw difference, so that an uncertain track's wide gate does not
+        win). reacquire: a fixed gate of distance_m around the prediction or the last pose, the
+        nearer.
+        """
         options = self.options.gate
         costs = []
         for track in self._tracks if tracks is None else tracks:
-            guesses = (predicted[track.track_id], track.state) if reacquire else (predicted[track.track_id],)
+            guesses = (predicted[track.track_id],
+                       track.state) if reacquire else (predicted[track.track_id],)
             gate_m, gate_rad = ((distance_m, math.radians(options.max_yaw_deg)) if reacquire
                                 else self._gate(guesses[0], distance_m))
             width_m = track.width_sum_m / track.verifications
             for k, door in enumerate(doors):
                 x, y, _z = door.centre_xyz
                 distance, dyaw = min((math.hypot(dx, dy), abs(dyaw)) for dx, dy, dyaw in
-                                     (pose_filter.innovation(g, x, y, door.yaw_rad) for g in guesses))
-                if distance <= gate_m and dyaw <= gate_rad and abs(door.width_m - width_m) <= options.width_m:
+                                     (pose_filter.innovation(g, x, y, door.yaw_rad)
+                                      for g in guesses))
+                if distance <= gate_m and dyaw <= gate_rad and abs(door.width_m
+                                                                   - width_m) <= options.width_m:
                     costs.append((distance + YAW_COST_M_PER_RAD * dyaw, track.track_id, k))
         pairs, used_tracks, used_doors = [], set(), set()
         by_id = {t.track_id: t for t in self._tracks}
@@ -239,55 +290,71 @@ class DoorTracker:
                 pairs.append((by_id[track_id], doors[k]))
         return pairs
 
-    def _continue_with_hypotheses(self, stamp_ns: int, predicted: dict[int, PoseState], measured: dict[int, str],
+    def _continue_with_hypotheses(self, stamp_ns: int, predicted: dict[int, PoseState],
+                                  measured: dict[int, str],
                                   result: DoorResult) -> dict[int, str]:
-        """Confirmed tracks not verified now, measured by an unverified hypothesis of this capture."""
-        waiting = [t for t in self._tracks if t.confirmed_ns is not None and t.track_id not in measured]
+        """
+        Confirmed tracks not verified now, measured by an unverified hypothesis of this capture.
+        """
+        waiting = [t for t in self._tracks if t.confirmed_ns is not None
+                   and t.track_id not in measured]
         if not waiting:
             return {}
         # Hypotheses standing where a verified door of this capture is are that door, not another.
-        # An unverified One-line hypothesis measured only its jamb: where the door is beside it (the
-        # side, the width) is what verification decides, so by default it continues nothing.
+        # An unverified One-line hypothesis measured only its jamb: where the door is beside it
+        # (the side, the width) is what verification decides, so by default it continues nothing.
         hypotheses = [c for c in result.candidates
                       if (c.hypothesis == TWO_LINE or self.options.one_line_continue)
-                      and all(math.dist(c.centre_xyz, d.centre_xyz) > self.options.gate.hypothesis_distance_m
+                      and all(math.dist(c.centre_xyz,
+                                        d.centre_xyz) > self.options.gate.hypothesis_distance_m
                               for d in result.doors)]
         out = {}
-        for track, door in self._associate(predicted, hypotheses, self.options.gate.hypothesis_distance_m,
+        for track, door in self._associate(predicted, hypotheses,
+                                           self.options.gate.hypothesis_distance_m,
                                            tracks=waiting):
-            if door.hypothesis != TWO_LINE and not self._guess_continues(track, predicted[track.track_id], door,
-                                                                         hypotheses, stamp_ns):
+            if door.hypothesis != TWO_LINE and not self._guess_continues(
+                track, predicted[track.track_id], door, hypotheses, stamp_ns
+            ):
                 continue
             self._measure(track, predicted[track.track_id], door, stamp_ns, verified=False)
             self.counts.hypothesis_measurements += 1
             out[track.track_id] = HYPOTHESIS
         return out
 
-    def _guess_continues(self, track: _Track, predicted: PoseState, door: Door, hypotheses: list[Door],
+    def _guess_continues(self, track: _Track, predicted: PoseState, door: Door,
+                         hypotheses: list[Door],
                          stamp_ns: int) -> bool:
-        """Whether an unverified One-line hypothesis (a jamb, the side and width guessed) may measure the
-        track: only close after its last measurement (door8's first capture, 1 s after a door of the
-        bag before: a guess 1 m off the lagging prediction), and only when the guess on the jamb's
-        other side is not about as near the prediction."""
+        """
+        Whether an unverified One-line hypothesis (a jamb, the side and width guessed) may
+        measure the track: only close after its last measurement (door8's first capture, 1 s after
+        a door of the bag before: a guess 1 m off the lagging prediction), and only when the guess
+        on the jamb's other side is not about as near the prediction.
+        """
         if stamp_ns - track.last_measured_ns > int(round(self.options.guess_max_age_s * NS_PER_S)):
             return False
         return not self._side_undecided(predicted, door, hypotheses)
 
     def _side_undecided(self, predicted: PoseState, door: Door, hypotheses: list[Door]) -> bool:
-        """Whether a One-line hypothesis's twin, the door on the other side of the same jamb, lies in the
-        track's gate too, at most hypothesis_distance_m further from the prediction: which side the
-        door is on is then not measured (door3: the guess on the wrong side won on yaw over its twin
-        0.04 m nearer a lagging prediction, 0.72 m off the door)."""
+        """
+        Whether a One-line hypothesis's twin, the door on the other side of the same jamb, lies
+        in the track's gate too, at most hypothesis_distance_m further from the prediction: which
+        side the door is on is then not measured (door3: the guess on the wrong side won on yaw
+        over its twin 0.04 m nearer a lagging prediction, 0.72 m off the door).
+        """
         gate_m, gate_rad = self._gate(predicted, self.options.gate.hypothesis_distance_m)
         for other in hypotheses:
             if (other is door or other.hypothesis == TWO_LINE
                     or abs(other.columns[0] - door.columns[0]) > JAMB_SAME_PX
-                    or math.dist(other.centre_xyz[:2], door.centre_xyz[:2]) <= self.options.gate.hypothesis_distance_m):
+                    or math.dist(other.centre_xyz[:2],
+                                 door.centre_xyz[:2]) <= self.options.gate.hypothesis_distance_m):
                 continue
-            dx, dy, dyaw = pose_filter.innovation(predicted, other.centre_xyz[0], other.centre_xyz[1], other.yaw_rad)
-            near_m = math.hypot(*pose_filter.innovation(predicted, door.centre_xyz[0], door.centre_xyz[1],
+            dx, dy, dyaw = pose_filter.innovation(predicted, other.centre_xyz[0],
+                                                  other.centre_xyz[1], other.yaw_rad)
+            near_m = math.hypot(*pose_filter.innovation(predicted, door.centre_xyz[0],
+                                                        door.centre_xyz[1],
                                                         door.yaw_rad)[:2])
-            # The twin decides nothing when clearly further (by a hypothesis's own error) than the guess.
+            # The twin decides nothing when clearly further (by a hypothesis's own error) than the
+            # guess.
             if (math.hypot(dx, dy) <= min(gate_m, near_m + self.options.gate.hypothesis_distance_m)
                     and abs(dyaw) <= gate_rad):
                 return True
@@ -298,21 +365,28 @@ class DoorTracker:
     def _new_track(self, stamp_ns: int, door: Door) -> _Track:
         x, y, _z = door.centre_xyz
         state = pose_filter.start(stamp_ns, x, y, door.yaw_rad, self.options.smoothing)
-        track = _Track(self._next_id, state, door, stamp_ns, [stamp_ns], stamp_ns, 1, door.width_m, door.height_m)
+        track = _Track(self._next_id, state, door, stamp_ns, [stamp_ns], stamp_ns, 1, door.width_m,
+                       door.height_m)
         self._next_id += 1
         self._confirm(track, stamp_ns)
         return track
 
     def _measure(self, track: _Track, predicted: PoseState | None, door: Door, stamp_ns: int, *,
                  verified: bool) -> None:
-        """The track measured by a door of this capture (predicted None: the filter starts at it)."""
+        """
+        The track measured by a door of this capture (predicted None: the filter starts at it).
+        """
         x, y, _z = door.centre_xyz
         options = self.options.smoothing
-        state = pose_filter.start(stamp_ns, x, y, door.yaw_rad, options) if predicted is None else \
+        state = pose_filter.start(stamp_ns, x, y, door.yaw_rad,
+                                  options) if predicted is None else \
             pose_filter.update(predicted, x, y, door.yaw_rad, options)
         dx, dy, dyaw = pose_filter.innovation(state, x, y, door.yaw_rad)
-        if math.hypot(dx, dy) > self.options.max_offset_m or abs(dyaw) > math.radians(self.options.max_offset_deg):
-            # Smoothing may not move a door away from where this capture saw it: the prediction was wrong.
+        if math.hypot(dx, dy) > self.options.max_offset_m or abs(dyaw) > math.radians(
+            self.options.max_offset_deg
+        ):
+            # Smoothing may not move a door away from where this capture saw it: the prediction was
+            # wrong.
             state = pose_filter.start(stamp_ns, x, y, door.yaw_rad, options)
             self.counts.restarts += 1
         track.state = state
@@ -328,7 +402,8 @@ class DoorTracker:
 
     def _confirm(self, track: _Track, stamp_ns: int) -> None:
         window_ns = int(round(self.options.confirm_window_s * NS_PER_S))
-        track.hits_ns = [s for s in track.hits_ns if s >= stamp_ns - window_ns] or track.hits_ns[-1:]
+        track.hits_ns = [s for s in track.hits_ns if s >= stamp_ns
+                         - window_ns] or track.hits_ns[-1:]
         if track.confirmed_ns is None and len(track.hits_ns) >= self.options.confirm_captures:
             track.confirmed_ns = stamp_ns
 
@@ -340,7 +415,8 @@ class DoorTracker:
 
     # -- output -----------------------------------------------------------------------------------
 
-    def _publish(self, stamp_ns: int, predicted: dict[int, PoseState], measured: dict[int, str]) -> list[TrackedDoor]:
+    def _publish(self, stamp_ns: int, predicted: dict[int, PoseState],
+                 measured: dict[int, str]) -> list[TrackedDoor]:
         coast_ns = int(round(self.options.coast_max_s * NS_PER_S))
         out = []
         for track in self._tracks:
@@ -355,10 +431,11 @@ class DoorTracker:
                 self.counts.predicted += 1
             door = self._door_at(track, state)
             if evidence == HYPOTHESIS and track.hypothesis_door is not None:
-                # As measured: a hypothesis is no verified door to smooth; the filter's trend carried
-                # indoor6's One-line yaw 2 deg further off than the hypothesis itself.
+                # As measured: a hypothesis is no verified door to smooth; the filter's trend
+                # carried indoor6's One-line yaw 2 deg further off than the hypothesis itself.
                 h = track.hypothesis_door
-                door = replace(door, centre_xyz=(h.centre_xyz[0], h.centre_xyz[1], 0.0), yaw_rad=h.yaw_rad)
+                door = replace(door, centre_xyz=(h.centre_xyz[0], h.centre_xyz[1], 0.0),
+                               yaw_rad=h.yaw_rad)
             out.append(TrackedDoor(track.track_id, door, evidence, track.first_seen_ns,
                                    track.confirmed_ns, track.confirmed_ns == stamp_ns))
         self.counts.tentative = sum(t.confirmed_ns is None for t in self._tracks)

@@ -1,4 +1,7 @@
-"""Verification of a Two-line hypothesis on the wall's texture (the paper's cross-ratio and
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Verification of a Two-line hypothesis on the wall's texture (the paper's cross-ratio and
 distance-to-floor tests, and its uniform colour region).
 
 A door is a region between the jambs that is one colour in every row (a panel, or dark for an
@@ -11,19 +14,23 @@ verify() runs the checks in order (each a Check); the first that fails says why.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from enum import Enum
+import math
 
 import cv2
-import numpy as np
-
 from guidance_nodes.doors.hypotheses import DoorHypothesis
 from guidance_nodes.doors.medians import fast_median
 from guidance_nodes.doors.options import VerifyOptions
-from guidance_nodes.doors.texture import (WallTexture, block, block_colour, fill_rows, median_colour,
-                                          rows_between, seen_row_medians)
+from guidance_nodes.doors.texture import block
+from guidance_nodes.doors.texture import block_colour
+from guidance_nodes.doors.texture import fill_rows
+from guidance_nodes.doors.texture import median_colour
+from guidance_nodes.doors.texture import rows_between
+from guidance_nodes.doors.texture import seen_row_medians
+from guidance_nodes.doors.texture import WallTexture
 from guidance_nodes.doors.vertical_view import VerticalView
+import numpy as np
 
 MIN_BAND_ROWS = 2   # bands of rows compared for colour steps are at least this tall
 
@@ -31,7 +38,8 @@ MIN_BAND_ROWS = 2   # bands of rows compared for colour steps are at least this 
 class Check(Enum):
     """The verification checks, in the order verify() runs them."""
 
-    TOO_OBLIQUE = 'too_oblique'                 # the door between the insets is too narrow in the texture
+    # the door between the insets is too narrow in the texture
+    TOO_OBLIQUE = 'too_oblique'
     OUTSIDE_FISHEYE = 'outside_fisheye'         # the door is not entirely inside the fisheye
     REGION_UNSEEN = 'region_unseen'             # no colour of the region
     TOP_EDGE_HEIGHT = 'top_edge_height'         # no top edge at a door's height
@@ -55,7 +63,8 @@ class Verification:
     height_m: float = float('nan')
     kind: str = ''
     score: float = 0.0
-    at_top_edge: bool = False    # failed on the top edge: the same with the jambs' feet a little moved
+    # failed on the top edge: the same with the jambs' feet a little moved
+    at_top_edge: bool = False
     check: Check | None = None   # the check that failed (None when ok)
 
 
@@ -79,19 +88,31 @@ class _Top:
     above_contrast: float   # colour distance between the wall above and the door's top
 
 
-def jamb_insets(view: VerticalView, hypothesis: DoorHypothesis, options: VerifyOptions) -> tuple[float, float]:
-    """Insets (m) inside the first and second jamb: seen obliquely, the far jamb's reveal (the
-    wall's thickness inside the opening) covers reveal_depth_m * tan(incidence) of the door."""
+def jamb_insets(view: VerticalView, hypothesis: DoorHypothesis,
+                options: VerifyOptions) -> tuple[float, float]:
+    """
+    Insets (m) inside the first and second jamb.
+
+    Seen obliquely, the far jamb's reveal (the wall's thickness inside the opening) covers
+    reveal_depth_m * tan(incidence) of the door.
+    """
     centre = hypothesis.centre_xy - view.camera_xy
-    cos_incidence = abs(float(hypothesis.normal_xy @ centre)) / max(float(np.linalg.norm(centre)), 1e-9)
+    cos_incidence = abs(float(hypothesis.normal_xy @ centre)) / max(float(np.linalg.norm(centre)),
+                                                                    1e-9)
     reveal = options.reveal_depth_m * math.tan(math.acos(min(1.0, cos_incidence)))
-    far_a = np.linalg.norm(hypothesis.foot_a_xy - view.camera_xy) > np.linalg.norm(hypothesis.foot_b_xy - view.camera_xy)
-    return (options.inset_m + reveal, options.inset_m) if far_a else (options.inset_m, options.inset_m + reveal)
+    far_a = np.linalg.norm(hypothesis.foot_a_xy
+                           - view.camera_xy) > np.linalg.norm(hypothesis.foot_b_xy
+                                                              - view.camera_xy)
+    return (options.inset_m + reveal, options.inset_m) if far_a else (options.inset_m,
+                                                                      options.inset_m + reveal)
 
 
 def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float] | None = None,
            options: VerifyOptions = VerifyOptions()) -> Verification:
-    """Is the wall texture a door between s = 0 and s = width_m? (Two-line verification.)
+    """
+    Is the wall texture a door between s = 0 and s = width_m?
+
+    (Two-line verification.)
 
     Works on row profiles (each row's median colour between the jambs), so that a door lit
     from above, brighter at the top than at the bottom, is still one region: every row must be
@@ -114,19 +135,23 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
         return body
     uniform, distinct_share, kind = body
     contrast = min(top.above_contrast, max(contrasts))
-    score = (uniform + distinct_share + min(1.0, contrast / (o.score_contrast_scale * o.min_wall_contrast))) / 3
+    score = (uniform + distinct_share + min(1.0, contrast / (o.score_contrast_scale
+                                                             * o.min_wall_contrast))) / 3
     return Verification(True, '', height_m=top.height_m, kind=kind, score=float(score))
 
 
 def _region(texture: WallTexture, width_m: float, insets_m: tuple[float, float],
             o: VerifyOptions) -> _Region | Verification:
-    """The region between the jambs: wide enough, inside the fisheye, its colour and row profile."""
+    """
+    The region between the jambs: wide enough, inside the fisheye, its colour and row profile.
+    """
     z, s = texture.z_m, texture.s_m
     inset_a, inset_b = insets_m
     if width_m - inset_a - inset_b < o.min_visible_width_m:
         return _refused(Check.TOO_OBLIQUE, 'too oblique to verify')
     inside = (s >= inset_a) & (s <= width_m - inset_b)
-    if texture.seen[block(rows_between(z, 0.0, o.door_height_min_m), inside)].mean() < o.min_seen_share:
+    if texture.seen[block(rows_between(z, 0.0, o.door_height_min_m),
+                          inside)].mean() < o.min_seen_share:
         return _refused(Check.OUTSIDE_FISHEYE, 'door not entirely inside the fisheye')
     colour = block_colour(texture, rows_between(z, *o.colour_rows_m), inside)
     if colour is None:
@@ -137,100 +162,136 @@ def _region(texture: WallTexture, width_m: float, insets_m: tuple[float, float],
 
 
 def _top(texture: WallTexture, region: _Region, o: VerifyOptions) -> _Top | Verification:
-    """The top edge: at a door's height, a sharp line across the door, the wall seen above it and
-    of another colour than the door's top."""
+    """
+    The top edge.
+
+    At a door's height, a sharp line across the door, the wall seen above it and of another colour
+    than the door's top.
+    """
     z = texture.z_m
     height = _top_edge(z, region.profile, region.row_seen >= o.min_row_seen, o)
     if not o.door_height_min_m <= height <= o.door_height_max_m:
-        return _refused(Check.TOP_EDGE_HEIGHT, f'top edge at {height:.2f} m', height_m=height, at_top_edge=True)
+        return _refused(Check.TOP_EDGE_HEIGHT, f'top edge at {height:.2f} m', height_m=height,
+                        at_top_edge=True)
     sharp = _top_edge_share(texture, region.inside, height, o)
     if sharp < o.min_top_edge_share:
-        return _refused(Check.TOP_EDGE_NOT_SHARP, f'top edge is not a sharp line across the door ({sharp:.0%} of '
+        return _refused(Check.TOP_EDGE_NOT_SHARP,
+                        f'top edge is not a sharp line across the door ({sharp:.0%} of '
                         'its columns)', height_m=height, at_top_edge=True)
     above = rows_between(z, height + o.above_rows_m[0], height + o.above_rows_m[1]) \
         & (region.row_seen >= o.min_above_row_seen)
     if above.sum() * o.texture_step_m < o.min_above_seen_m:
         return _refused(Check.ABOVE_UNSEEN, 'wall above the door not seen', height_m=height)
-    top = fast_median(region.profile[rows_between(z, height - o.top_rows_m[1], height - o.top_rows_m[0])], axis=0)
+    top = fast_median(region.profile[rows_between(z, height - o.top_rows_m[1], height
+                                                  - o.top_rows_m[0])], axis=0)
     above_colour = block_colour(texture, above, region.inside)
     above_contrast = float(np.linalg.norm(above_colour - top)) if above_colour is not None else 0.0
     if above_contrast < o.above_contrast_share * o.min_wall_contrast:
-        return _refused(Check.NO_CHANGE_AT_TOP, f'no colour change at the top edge (dE {above_contrast:.0f})',
+        return _refused(Check.NO_CHANGE_AT_TOP,
+                        f'no colour change at the top edge (dE {above_contrast:.0f})',
                         height_m=height, at_top_edge=True)
     return _Top(height, above_contrast)
 
 
 def _beside(texture: WallTexture, width_m: float, region: _Region, height_m: float,
             o: VerifyOptions) -> tuple[list[np.ndarray], list[float]] | Verification:
-    """The wall beside the jambs: it runs on past the top edge, and the door differs from it (on
-    one side at least, and not too little on the other). Its row profiles and contrasts."""
+    """
+    The wall beside the jambs.
+
+    It runs on past the top edge, and the door differs from it (on one side at least, and not too
+    little on the other). Its row profiles and contrasts.
+    """
     if not _wall_continues_beside(texture, width_m, height_m, o):
-        return _refused(Check.WALL_ENDS_AT_TOP, 'nothing beside it runs on past its top edge (a wall between two '
+        return _refused(Check.WALL_ENDS_AT_TOP,
+                        'nothing beside it runs on past its top edge (a wall between two '
                         'doors, not a door)', height_m=height_m)
     sides = _side_profiles(texture, width_m, height_m, o)
     side_rows = rows_between(texture.z_m, o.side_rows_m[0], min(height_m, o.side_rows_m[1]))
-    contrasts = [float(np.linalg.norm(fast_median(p[side_rows], axis=0) - region.colour)) for p in sides]
+    contrasts = [float(np.linalg.norm(fast_median(p[side_rows], axis=0)
+                                      - region.colour)) for p in sides]
     if not contrasts:
         return _refused(Check.NO_WALL_BESIDE, 'no wall seen beside the jambs', height_m=height_m)
     if max(contrasts) < o.min_wall_contrast:
         return _refused(Check.SAME_AS_WALL, 'same colour as the wall beside it', height_m=height_m)
     if min(contrasts) < o.min_side_contrast_share * o.min_wall_contrast:
-        return _refused(Check.CONTINUES_BESIDE_JAMB, 'door colour continues beside a jamb', height_m=height_m)
+        return _refused(Check.CONTINUES_BESIDE_JAMB, 'door colour continues beside a jamb',
+                        height_m=height_m)
     return sides, contrasts
 
 
-def _body(texture: WallTexture, width_m: float, region: _Region, height_m: float, sides: list[np.ndarray],
+def _body(texture: WallTexture, width_m: float, region: _Region, height_m: float,
+          sides: list[np.ndarray],
           o: VerifyOptions) -> tuple[float, float, str] | Verification:
-    """The region from the floor to below the top edge: one colour per row, unlike the wall's in
-    (nearly) every row, a floor-wall junction at the wall line, and no jump of colour (a sill)
-    inside a panel. Its uniform share, distinct share and kind ('dark' or 'panel')."""
+    """
+    The region from the floor to below the top edge.
+
+    One colour per row, unlike the wall's in (nearly) every row, a floor-wall junction at the wall
+    line, and no jump of colour (a sill) inside a panel. Its uniform share, distinct share and kind
+    ('dark' or 'panel').
+    """
     z, profile = texture.z_m, region.profile
     body = rows_between(z, o.body_bottom_m, height_m - o.body_top_gap_m)
     offset = texture.lab[block(body, region.inside)] - profile[body, None, :]
     spread_sq = np.einsum('ijk,ijk->ij', offset, offset)                 # squared CIE76 distances
-    uniform = float(np.count_nonzero(spread_sq <= o.colour_tolerance ** 2, axis=1).min() / spread_sq.shape[1])
+    uniform = float(np.count_nonzero(spread_sq <= o.colour_tolerance ** 2,
+                                     axis=1).min() / spread_sq.shape[1])
     if uniform < o.min_row_share:
-        return _refused(Check.NOT_UNIFORM, f'not one uniform region ({uniform:.0%} in its worst row)',
+        return _refused(Check.NOT_UNIFORM,
+                        f'not one uniform region ({uniform:.0%} in its worst row)',
                         height_m=height_m)
     distinct = np.max([np.linalg.norm(profile[body] - p[body], axis=1) for p in sides], axis=0)
     distinct_share = float((distinct >= o.min_row_contrast_share * o.min_wall_contrast).mean())
     if distinct_share < o.min_distinct_rows:
-        return _refused(Check.NOT_TO_FLOOR, f'region is wall-coloured in {1 - distinct_share:.0%} of its rows '
+        return _refused(Check.NOT_TO_FLOOR,
+                        f'region is wall-coloured in {1 - distinct_share:.0%} of its rows '
                         '(does not reach the floor)', height_m=height_m)
     junction = _junction_contrast(texture, width_m, o)
     if junction < o.min_junction_contrast:
-        return _refused(Check.NO_JUNCTION, f'no floor-wall junction at the wall line (dE {junction:.0f}): the '
+        return _refused(Check.NO_JUNCTION,
+                        f'no floor-wall junction at the wall line (dE {junction:.0f}): the '
                         'floor mask ends before or beyond the wall', height_m=height_m)
     kind = 'dark' if region.colour[0] <= o.dark_lightness_max else 'panel'
-    jump = _largest_step(profile[body], max(MIN_BAND_ROWS, int(round(o.body_band_m / o.texture_step_m))))
+    jump = _largest_step(profile[body], max(MIN_BAND_ROWS,
+                                            int(round(o.body_band_m / o.texture_step_m))))
     if kind == 'panel' and jump > o.max_body_step:
         # A light gradient changes little from band to band; a sill or floor below is a jump.
         # (A dark opening may show the room beyond: not one colour, but no wall either.)
-        return _refused(Check.COLOUR_JUMP, f'colour jumps by dE {jump:.0f} inside the region', height_m=height_m)
+        return _refused(Check.COLOUR_JUMP, f'colour jumps by dE {jump:.0f} inside the region',
+                        height_m=height_m)
     return uniform, distinct_share, kind
 
 
-def _top_edge_share(texture: WallTexture, inside: np.ndarray, height_m: float, o: VerifyOptions) -> float:
-    """Share of the door's columns with a sharp step at the top edge: across top_edge_rows_apart
-    rows (near the edge found) at least top_edge_step_share of the step between the broad bands.
-    A door's top is a sharp horizontal line across it; shading on a wall changes slowly."""
+def _top_edge_share(texture: WallTexture, inside: np.ndarray, height_m: float,
+                    o: VerifyOptions) -> float:
+    """
+    Share of the door's columns with a sharp step at the top edge.
+
+    Across top_edge_rows_apart rows (near the edge found) at least top_edge_step_share of the step
+    between the broad bands. A door's top is a sharp horizontal line across it; shading on a wall
+    changes slowly.
+    """
     z = texture.z_m
     edge = int(np.argmin(np.abs(z - height_m)))
     lab = texture.lab[:, inside]
-    upper = median_colour(lab, rows_between(z, height_m + o.top_edge_gap_m, height_m + o.top_band_m))
-    lower = median_colour(lab, rows_between(z, height_m - o.top_band_m, height_m - o.top_edge_gap_m))
+    upper = median_colour(lab, rows_between(z, height_m + o.top_edge_gap_m, height_m
+                                            + o.top_band_m))
+    lower = median_colour(lab, rows_between(z, height_m - o.top_band_m, height_m
+                                            - o.top_edge_gap_m))
     if upper is None or lower is None:
         return 0.0
     broad = float(np.linalg.norm(upper - lower))
     best = np.zeros(lab.shape[1])
     apart, near = o.top_edge_rows_apart, o.top_edge_search_rows
-    for r in range(max(edge - near, 0), min(edge + near, len(z) - apart)):   # rows r (above) and r + apart
+    # rows r (above) and r + apart
+    for r in range(max(edge - near, 0), min(edge + near, len(z) - apart)):
         best = np.maximum(best, np.linalg.norm(lab[r] - lab[r + apart], axis=1))
     return float((best >= o.top_edge_step_share * broad).mean())
 
 
-def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float, o: VerifyOptions) -> bool:
-    """Does the wall beside the door (on at least one side) run on past the top edge's height?
+def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float,
+                           o: VerifyOptions) -> bool:
+    """
+    Does the wall beside the door (on at least one side) run on past the top edge's height?
 
     A door's top edge is a lintel in a wall that continues beside it; a stretch of wall between
     two doors also shows a 'top edge' at a door's height (their tops, a ceiling line) but
@@ -238,7 +299,8 @@ def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float
     """
     z, s = texture.z_m, texture.s_m
     near, far = o.beside_rows_m
-    below, above = rows_between(z, height_m - far, height_m - near), rows_between(z, height_m + near, height_m + far)
+    below, above = rows_between(z, height_m - far, height_m
+                                - near), rows_between(z, height_m + near, height_m + far)
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
         lower, upper = block_colour(texture, below, cols), block_colour(texture, above, cols)
         if lower is None or upper is None:
@@ -250,7 +312,8 @@ def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float
 
 
 def _junction_contrast(texture: WallTexture, width_m: float, o: VerifyOptions) -> float:
-    """Colour step between the wall's foot beside the door and the floor just in front of it,
+    """
+    Colour step between the wall's foot beside the door and the floor just in front of it,
     the weaker side (inf when no side is seen).
 
     At the true wall line the floor meets the wall there. A line placed in front of the wall
@@ -277,13 +340,17 @@ def _largest_step(profile: np.ndarray, band: int) -> float:
     return float(np.linalg.norm(bands[:-band] - bands[band:], axis=1).max())
 
 
-def _side_profiles(texture: WallTexture, width_m: float, height_m: float, o: VerifyOptions) -> list[np.ndarray]:
-    """Row colours (Z, 3) of the wall left and right of the jambs (those seen), smoothed over rows."""
+def _side_profiles(texture: WallTexture, width_m: float, height_m: float,
+                   o: VerifyOptions) -> list[np.ndarray]:
+    """
+    Row colours (Z, 3) of the wall left and right of the jambs (those seen), smoothed over rows.
+    """
     z, s = texture.z_m, texture.s_m
     rows = rows_between(z, o.side_rows_m[0], min(height_m, o.side_rows_m[1]))
     out = []
     for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
-        if cols.sum() < o.min_side_columns or texture.seen[block(rows, cols)].mean() < o.min_side_seen:
+        if cols.sum() < o.min_side_columns or texture.seen[block(rows,
+                                                                 cols)].mean() < o.min_side_seen:
             continue
         seen = texture.seen[:, cols]
         profile = fast_median(texture.lab[:, cols], axis=1) if seen.all() \
@@ -294,8 +361,10 @@ def _side_profiles(texture: WallTexture, width_m: float, height_m: float, o: Ver
 
 
 def _top_edge(z: np.ndarray, profile: np.ndarray, row_seen: np.ndarray, o: VerifyOptions) -> float:
-    """Height of the strongest colour step of the row profile within top_edge_search_m (NaN: none
-    of at least min_top_step).
+    """
+    Height of the strongest colour step of the row profile within top_edge_search_m (NaN.
+
+    None of at least min_top_step).
 
     A step of bands (each top_band_m tall) rather than a threshold on single rows, so that light
     gradients, signs and vents on a real door do not end it early.

@@ -1,4 +1,7 @@
-"""The vertical-preserving view: the fisheye resampled so that world-vertical lines are columns.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The vertical-preserving view: the fisheye resampled so that world-vertical lines are columns.
 
 The fisheye is resampled into a "cylindrical" view around the floor normal: each column is a
 bearing (azimuth) around the normal, each row an elevation angle above the horizontal. Every
@@ -10,16 +13,19 @@ normal) and its origin at the fisheye's optical centre.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
+from dataclasses import replace
 import math
-from dataclasses import dataclass, field, replace
 
 import cv2
-import numpy as np
-
 from guidance_nodes.doors.options import ViewSpec
 from guidance_nodes.geometry.camera_models import CameraModel
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.geometry.projection_table import project_by_table
+import numpy as np
 
 
 @dataclass(frozen=True, eq=False)
@@ -28,11 +34,15 @@ class VerticalView:
 
     spec: ViewSpec
     T_footprint_fisheye: np.ndarray = field(repr=False)  # 4x4, fisheye points -> user_footprint
-    map_u: np.ndarray = field(repr=False)                # (H, W) float32 fisheye column per view pixel
+    # (H, W) float32 fisheye column per view pixel
+    map_u: np.ndarray = field(repr=False)
     map_v: np.ndarray = field(repr=False)
-    valid: np.ndarray = field(repr=False)                # (H, W) bool, view pixel inside the fisheye
-    source_size: tuple[int, int] = (0, 0)                # (width, height) of the fisheye the maps address
-    tables: dict = field(default_factory=dict, repr=False, compare=False)   # derived tables, built once
+    # (H, W) bool, view pixel inside the fisheye
+    valid: np.ndarray = field(repr=False)
+    # (width, height) of the fisheye the maps address
+    source_size: tuple[int, int] = (0, 0)
+    # derived tables, built once
+    tables: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def camera_xy(self) -> np.ndarray:
@@ -52,14 +62,17 @@ class VerticalView:
         return math.radians(s.elevation_max_deg - s.elevation_min_deg) / (s.height_px - 1)
 
     def azimuth_of_col(self, col: np.ndarray) -> np.ndarray:
-        return math.radians(self.spec.azimuth_max_deg) - np.asarray(col, float) * self.azimuth_step_rad
+        return math.radians(self.spec.azimuth_max_deg) - np.asarray(col,
+                                                                    float) * self.azimuth_step_rad
 
     def col_of_azimuth(self, azimuth_rad: np.ndarray) -> np.ndarray:
         return (math.radians(self.spec.azimuth_max_deg) - np.asarray(azimuth_rad, float)) \
             / self.azimuth_step_rad
 
     def elevation_of_row(self, row: np.ndarray) -> np.ndarray:
-        return math.radians(self.spec.elevation_max_deg) - np.asarray(row, float) * self.elevation_step_rad
+        return (
+            math.radians(self.spec.elevation_max_deg)
+            - np.asarray(row, float) * self.elevation_step_rad)
 
     def row_of_elevation(self, elevation_rad: np.ndarray) -> np.ndarray:
         return (math.radians(self.spec.elevation_max_deg) - np.asarray(elevation_rad, float)) \
@@ -74,14 +87,17 @@ class VerticalView:
 
     def sample(self, image: np.ndarray, *, nearest: bool = False,
                rows: tuple[int, int] | None = None) -> np.ndarray:
-        """The fisheye image (or mask) resampled into this view; outside the fisheye is 0.
+        """
+        The fisheye image (or mask) resampled into this view; outside the fisheye is 0.
 
         The image may be the fisheye at full size or reduced by an integer factor (a JPEG decoded
         with IMREAD_REDUCED_COLOR_2); `rows` = (first, stop) computes only those view rows (the
-        rest stay 0). Nearest sampling rounds to the nearest pixel; bilinear uses fixed-point tables.
+        rest stay 0). Nearest sampling rounds to the nearest pixel; bilinear uses fixed-point
+        tables.
         """
         h, w = self.spec.height_px, self.spec.width_px
-        first, stop = (0, h) if rows is None else (int(np.clip(rows[0], 0, h)), int(np.clip(rows[1], 0, h)))
+        first, stop = (0, h) if rows is None else (int(np.clip(rows[0], 0, h)),
+                                                   int(np.clip(rows[1], 0, h)))
         out = np.zeros((h, w) + image.shape[2:], image.dtype)
         if stop <= first:
             return out
@@ -98,17 +114,24 @@ class VerticalView:
         return out
 
     def sample_at(self, image: np.ndarray, cols: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """The fisheye image (full size or reduced) bilinearly sampled at float view coordinates
-        (any shape, float32): one interpolation from the fisheye, not two through the view."""
+        """
+        The fisheye image (full size or reduced) bilinearly sampled at float view coordinates
+        (any shape, float32): one interpolation from the fisheye, not two through the view.
+        """
         reduction = self._reduction(image)
         outside = float(OUTSIDE_PX)
-        u = cv2.remap(self.map_u, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=outside)
-        v = cv2.remap(self.map_v, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=outside)
+        u = cv2.remap(self.map_u, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                      borderValue=outside)
+        v = cv2.remap(self.map_v, cols, rows, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                      borderValue=outside)
         u, v = _reduced(u, reduction), _reduced(v, reduction)
-        return cv2.remap(image, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        return cv2.remap(image, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                         borderValue=0)
 
     def _reduction(self, image: np.ndarray) -> int:
-        """By how much the image is smaller than the fisheye the maps were built for (1, 2, 4 ...)."""
+        """
+        By how much the image is smaller than the fisheye the maps were built for (1, 2, 4 ...).
+        """
         w, h = self.source_size
         if w <= 0 or image.shape[1] == w:
             return 1
@@ -148,8 +171,11 @@ OUTSIDE_PX = np.float32(-10.0)   # table value of view pixels outside the fishey
 
 
 def _reduced(coords: np.ndarray, reduction: int) -> np.ndarray:
-    """Full-size fisheye coordinates in the fisheye reduced by `reduction` (pixel centres: u is
-    (u + 0.5) / r - 0.5 there; OUTSIDE_PX stays outside)."""
+    """
+    Full-size fisheye coordinates in the fisheye reduced by `reduction` (pixel centres.
+
+    U is (u + 0.5) / r - 0.5 there; OUTSIDE_PX stays outside).
+    """
     if reduction == 1:
         return coords
     return coords * np.float32(1.0 / reduction) + np.float32(0.5 / reduction - 0.5)
@@ -168,7 +194,8 @@ def _coarse_positions(full: int, coarse: int) -> np.ndarray:
 
 def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
                spec: ViewSpec = ViewSpec()) -> VerticalView:
-    """Project a coarse grid of view rays into the fisheye and interpolate it to full size.
+    """
+    Project a coarse grid of view rays into the fisheye and interpolate it to full size.
 
     The coarse rays sit where cv2.resize (bilinear) samples them, so that resizing the coarse
     tables is exact bilinear interpolation between projected rays (much cheaper than remap).
@@ -183,7 +210,8 @@ def build_view(model: CameraModel, T_footprint_fisheye: np.ndarray, *,
                                              np.cos(elevation) * np.sin(azimuth),
                                              np.sin(elevation)), axis=-1).reshape(-1, 3)
     R_fisheye_view = T_footprint_fisheye[:3, :3].T
-    uv = project_by_table(model, rays_view @ R_fisheye_view.T)   # far outside: interpolation stays invalid
+    # far outside: interpolation stays invalid
+    uv = project_by_table(model, rays_view @ R_fisheye_view.T)
     size = (spec.width_px, spec.height_px)
     map_u = cv2.resize(uv[:, 0].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
     map_v = cv2.resize(uv[:, 1].reshape(n_rows, n_cols), size, interpolation=cv2.INTER_LINEAR)
@@ -207,11 +235,16 @@ class ViewCache:
         self.builds = 0
 
     def get(self, model: CameraModel, T_footprint_fisheye: np.ndarray) -> VerticalView:
-        """The view for this camera pose: the tables depend on its rotation only, so a pose that
-        turned less than spec.rebuild_tilt_deg reuses them with the cached rotation and the new position."""
+        """
+        The view for this camera pose.
+
+        The tables depend on its rotation only, so a pose that turned less than
+        spec.rebuild_tilt_deg reuses them with the cached rotation and the new position.
+        """
         key = (id(model), model.width, model.height)
         view = self._view
-        if view is None or self._key != key or not self._close(view.T_footprint_fisheye, T_footprint_fisheye):
+        if view is None or self._key != key or not self._close(view.T_footprint_fisheye,
+                                                               T_footprint_fisheye):
             view = build_view(model, T_footprint_fisheye, spec=self.spec)
             self._key, self._view = key, view
             self.builds += 1

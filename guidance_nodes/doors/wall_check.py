@@ -1,4 +1,9 @@
-"""The wall check of a Two-line pair: does the floor boundary say its jambs stand in one wall?
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The wall check of a Two-line pair.
+
+Does the floor boundary say its jambs stand in one wall?
 
 Beside the pair (the margins) the boundary must continue along the line through the two feet,
 and between them it must run along that line (a closed door) or behind it (floor seen through an
@@ -12,18 +17,18 @@ max_along_error_m.
 """
 from __future__ import annotations
 
-import math
 from enum import Enum
-
-import numpy as np
+import math
 
 from guidance_nodes.doors.floor_boundary import FloorBoundary
 from guidance_nodes.doors.medians import fast_median
 from guidance_nodes.doors.options import HypothesisOptions
 from guidance_nodes.doors.vertical_view import VerticalView
+import numpy as np
 
 MIN_COLUMNS = 2           # a stretch of boundary of fewer view columns tells nothing
-MIN_HEIGHT_M = 0.1        # the per-row tolerance is that of a camera at least this high (no division by 0)
+# the per-row tolerance is that of a camera at least this high (no division by 0)
+MIN_HEIGHT_M = 0.1
 
 
 class Rejection(Enum):
@@ -32,13 +37,15 @@ class Rejection(Enum):
     INCIDENCE = 'incidence'                   # the wall seen too obliquely
     ALONG_ERROR = 'along_error'               # its place along the wall is too uncertain
     MARGIN_BEHIND = 'margin_behind'           # a margin behind the wall line: the pair protrudes
-    MARGIN_OFF = 'margin_off'                 # a margin neither on, behind nor in front of the line
+    # a margin neither on, behind nor in front of the line
+    MARGIN_OFF = 'margin_off'
     NO_WALL_BESIDE = 'no_wall_beside'         # no margin on the wall line
     TOO_NARROW = 'too_narrow'                 # too few view columns between the jambs
     INSIDE_UNSEEN = 'inside_unseen'           # the boundary between the jambs not seen
     IN_FRONT = 'in_front'                     # something in front of the wall between the jambs
     NOT_STRAIGHT = 'not_straight'             # a closed door's bottom that is not on the line
-    OCCLUDING_JAMB = 'occluding_jamb'         # a jamb that is the edge of something before the wall
+    # a jamb that is the edge of something before the wall
+    OCCLUDING_JAMB = 'occluding_jamb'
 
 
 class Margin(Enum):
@@ -57,7 +64,8 @@ Refused = tuple[Rejection, str]   # the check that refused a pair and why, in wo
 def rays_line_distance(origin: np.ndarray, rays: np.ndarray, point: np.ndarray,
                         direction: np.ndarray) -> np.ndarray:
     """Distance along horizontal unit rays (N, 2) from origin to the line point + s direction."""
-    # origin + d ray = point + s direction  ->  d = cross(point - origin, direction) / cross(ray, direction)
+    # origin + d ray = point + s direction  ->  d = cross(point - origin, direction) / cross(ray,
+    # direction)
     dx, dy = float(direction[0]), float(direction[1])
     num = (float(point[0]) - float(origin[0])) * dy - (float(point[1]) - float(origin[1])) * dx
     den = rays[:, 0] * dy - rays[:, 1] * dx
@@ -82,9 +90,13 @@ def column_bounds(view: VerticalView, p: np.ndarray, q: np.ndarray) -> tuple[int
     return max(lo, 0), min(hi, view.spec.width_px - 1)
 
 
-def boundary_offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
+def boundary_offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray,
+                     point: np.ndarray,
              direction: np.ndarray, options: HypothesisOptions) -> tuple[np.ndarray, np.ndarray]:
-    """Signed boundary offsets behind the wall line (m) and their tolerances, for the given columns."""
+    """
+    Signed boundary offsets behind the wall line (m) and their tolerances, for the given
+    columns.
+    """
     expected = rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
     delta = boundary.distance_m[cols] - expected
     per_row = expected ** 2 / max(view.camera_height_m, MIN_HEIGHT_M) * view.elevation_step_rad
@@ -99,14 +111,19 @@ def share(flags: np.ndarray) -> float:
 
 def margin_verdict(delta: np.ndarray, tolerance: np.ndarray, along_m: np.ndarray,
                    options: HypothesisOptions) -> Margin:
-    """What one margin's boundary does: offsets behind the wall line (m), their tolerances and the
-    boundary points' positions along the line (m from the jamb, outwards)."""
+    """
+    What one margin's boundary does.
+
+    Offsets behind the wall line (m), their tolerances and the boundary points' positions along the
+    line (m from the jamb, outwards).
+    """
     seen = np.isfinite(delta)
     if len(delta) < MIN_COLUMNS or share(seen) < options.min_margin_seen:
         return Margin.UNSEEN
     d, tol, s = delta[seen], tolerance[seen], along_m[seen]
     on = np.abs(d) <= tol
-    # The wall must continue along the margin: points bunched at the jamb are a corner seen edge-on.
+    # The wall must continue along the margin: points bunched at the jamb are a corner seen
+    # edge-on.
     spread = float(np.ptp(s[on])) if on.any() else 0.0
     if share(on) >= options.min_margin_on_wall and \
             spread >= options.min_margin_spread * (options.margin_m - options.margin_gap_m):
@@ -119,7 +136,8 @@ def margin_verdict(delta: np.ndarray, tolerance: np.ndarray, along_m: np.ndarray
 
 
 def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, foot_b: np.ndarray,
-               *, variant: str = 'inner', options: HypothesisOptions = HypothesisOptions()) -> Refused | None:
+               *, variant: str = 'inner',
+               options: HypothesisOptions = HypothesisOptions()) -> Refused | None:
     """None when the floor boundary says the two feet are jambs in one wall, else why not."""
     o = options
     width = math.hypot(*(foot_b - foot_a))
@@ -138,7 +156,8 @@ def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, 
         if verdict is Margin.MIXED:
             return Rejection.MARGIN_OFF, f'{side} margin off the wall line (protrudes)'
         verdicts.append(verdict)
-    if Margin.WALL not in verdicts:   # (two margins in front: a recess's reveal looks like that too)
+    # (two margins in front: a recess's reveal looks like that too)
+    if Margin.WALL not in verdicts:
         return Rejection.NO_WALL_BESIDE, 'no wall seen beside the jambs'
     inset = o.inside_inset * width * along
     inside = column_range(view, foot_a + inset, foot_b - inset)
@@ -150,18 +169,27 @@ def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, 
         return Rejection.INSIDE_UNSEEN, 'floor boundary between the jambs not seen'
     in_front = share(delta[seen] < -tol[seen])
     if in_front > o.max_inside_in_front:
-        return Rejection.IN_FRONT, f'something in front of the wall between the jambs ({in_front:.0%})'
+        return (
+            Rejection.IN_FRONT,
+            f'something in front of the wall between the jambs ({in_front:.0%})',)
     on_line = share(np.abs(delta[seen]) <= tol[seen])
     if variant == 'inner' and on_line < o.min_inside_on_wall:
-        # The line was fitted to this stretch: a closed door's bottom is straight (a corner is not).
-        return Rejection.NOT_STRAIGHT, f'floor boundary between the jambs is not straight ({on_line:.0%} on the line)'
+        # The line was fitted to this stretch: a closed door's bottom is straight (a corner is
+        # not).
+        return (
+            Rejection.NOT_STRAIGHT,
+            f'floor boundary between the jambs is not straight ({on_line:.0%} on the line)',)
     return None
 
 
 def occluding(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
               direction: np.ndarray, options: HypothesisOptions) -> bool:
-    """Is the floor just outside a jamb in front of the wall line? Then the line is the edge
-    of an object standing before the wall (a cabinet hiding part of it), not a jamb in it."""
+    """
+    Is the floor just outside a jamb in front of the wall line?
+
+    Then the line is the edge of an object standing before the wall (a cabinet hiding part of it),
+    not a jamb in it.
+    """
     cols = cols[(cols >= 0) & (cols < view.spec.width_px)]
     delta, tolerance = boundary_offsets(view, boundary, cols, point, direction, options)
     seen = np.isfinite(delta)
@@ -187,7 +215,9 @@ def check_view_of_wall(view: VerticalView, a: np.ndarray, b: np.ndarray, normal:
     # A jamb's bearing is known to about a column; along a wall seen obliquely that moves its
     # foot by distance * bearing error / cos(incidence).
     distance = max(math.hypot(*(a - view.camera_xy)), math.hypot(*(b - view.camera_xy)))
-    along_error = distance * options.bearing_error_px * view.azimuth_step_rad / max(cos_incidence, 1e-3)
+    along_error = (
+        distance * options.bearing_error_px * view.azimuth_step_rad / max(cos_incidence, 1e-3)
+    )
     if incidence > options.max_incidence_deg:
         return Rejection.INCIDENCE, f'wall seen at {incidence:.0f} deg incidence'
     if along_error > options.max_along_error_m:

@@ -1,5 +1,10 @@
-"""The wall's foot from the image: the floor boundary carried up to the floor-wall junction, and
-the straight walls fitted along it (across the gaps a person or a box leaves).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The wall's foot from the image.
+
+The floor boundary carried up to the floor-wall junction, and the straight walls fitted along it
+(across the gaps a person or a box leaves).
 
 The expanded floor mask often stops short of the wall's foot (a shadow, a colour change near
 the wall, the expansion's own caution): its boundary then says the wall is nearer than it is,
@@ -20,21 +25,25 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import cv2
-import numpy as np
-
-from guidance_nodes.doors.floor_boundary import FloorBoundary, boundary_at_rows, row_of_distance
+from guidance_nodes.doors.floor_boundary import boundary_at_rows
+from guidance_nodes.doors.floor_boundary import FloorBoundary
+from guidance_nodes.doors.floor_boundary import row_of_distance
 from guidance_nodes.doors.hypotheses import fit_wall
 from guidance_nodes.doors.medians import fast_median
-from guidance_nodes.doors.options import BoundaryOptions, WallFootOptions
+from guidance_nodes.doors.options import BoundaryOptions
+from guidance_nodes.doors.options import WallFootOptions
 from guidance_nodes.doors.vertical_view import VerticalView
 from guidance_nodes.doors.wall_check import rays_line_distance
+import numpy as np
 
 MIN_HEIGHT_M = 0.1     # the per-row tolerance is that of a camera at least this high
 
 
 @dataclass(frozen=True)
 class WallLine:
-    """A straight wall at floor level (user_footprint of the view) and the view columns it covers."""
+    """
+    A straight wall at floor level (user_footprint of the view) and the view columns it covers.
+    """
 
     point_xy: np.ndarray
     direction_xy: np.ndarray
@@ -50,12 +59,17 @@ class WallFoot:
     boundary: FloorBoundary
     extended: np.ndarray          # (W,) bool: the junction was found above the mask's boundary
     walls: tuple[WallLine, ...]
-    wall_distance_m: np.ndarray   # (W,) along each column's bearing to the wall covering it (NaN: none)
+    # (W,) along each column's bearing to the wall covering it (NaN: none)
+    wall_distance_m: np.ndarray
 
 
-def colour_rows(view: VerticalView, boundary: FloorBoundary, options: WallFootOptions) -> tuple[int, int]:
-    """(first, stop) view rows refine_boundary reads: from its highest search limit down to the
-    floor's reference rows below the lowest boundary."""
+def colour_rows(view: VerticalView, boundary: FloorBoundary,
+                options: WallFootOptions) -> tuple[int, int]:
+    """
+    (first, stop) view rows refine_boundary reads.
+
+    From its highest search limit down to the floor's reference rows below the lowest boundary.
+    """
     finite = np.isfinite(boundary.row)
     if not finite.any():
         return 0, 0
@@ -65,36 +79,52 @@ def colour_rows(view: VerticalView, boundary: FloorBoundary, options: WallFootOp
     return max(first, 0), min(stop, view.spec.height_px)
 
 
-def _search_limit(view: VerticalView, boundary: FloorBoundary, options: WallFootOptions) -> np.ndarray:
+def _search_limit(view: VerticalView, boundary: FloorBoundary,
+                  options: WallFootOptions) -> np.ndarray:
     """Per column the highest row the junction may be at: max_gain_m beyond the mask's boundary."""
     return row_of_distance(view, boundary.distance_m + options.max_gain_m)
 
 
-def refine_boundary(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary, *,
-                    options: WallFootOptions = WallFootOptions(),
-                    boundary_options: BoundaryOptions = BoundaryOptions()) -> tuple[FloorBoundary, np.ndarray]:
-    """The boundary carried up each column to where the view's colour leaves the floor's colour
-    for good (view_bgr must hold colour_rows); and which columns moved."""
+def refine_boundary(
+    view: VerticalView,
+    view_bgr: np.ndarray,
+    boundary: FloorBoundary,
+    *,
+    options: WallFootOptions = WallFootOptions(),
+    boundary_options: BoundaryOptions = BoundaryOptions(),
+) -> tuple[FloorBoundary, np.ndarray]:
+    """
+    The boundary carried up each column to where the view's colour leaves the floor's colour
+    for good (view_bgr must hold colour_rows); and which columns moved.
+    """
     first, stop = colour_rows(view, boundary, options)
     w = view.spec.width_px
     if stop - first <= options.floor_rows:
         return boundary, np.zeros(w, bool)
     band = view_bgr[first:stop]
     finite = np.isfinite(boundary.row)
-    row_b = np.where(finite, boundary.row, first).astype(int) - first          # band row of the boundary
-    ref_rows = np.clip(row_b[:, None] + np.arange(options.floor_rows)[None, :], 0, stop - first - 1)
+    # band row of the boundary
+    row_b = np.where(finite, boundary.row, first).astype(int) - first
+    ref_rows = np.clip(row_b[:, None] + np.arange(options.floor_rows)[None, :], 0, stop - first
+                       - 1)
     cols = np.arange(w)
-    reference = np.empty_like(band)                                           # the floor just below, per column
-    reference[:] = fast_median(band[ref_rows, cols[:, None]].astype(np.int16), axis=1).astype(np.uint8)[None]
-    b, g, r = cv2.split(cv2.absdiff(band, reference))                         # (the largest channel's difference)
+    # the floor just below, per column
+    reference = np.empty_like(band)
+    reference[:] = fast_median(band[ref_rows, cols[:, None]].astype(np.int16),
+                               axis=1).astype(np.uint8)[None]
+    # (the largest channel's difference)
+    b, g, r = cv2.split(cv2.absdiff(band, reference))
     floorlike = (cv2.max(cv2.max(b, g), r) <= options.floor_tolerance).astype(np.uint8)
     if options.gap_rows > 0:   # bridge short interruptions (grout, a mark) of the floor's colour
-        size = options.gap_rows + 1 + options.gap_rows % 2    # odd: an even kernel shifts the closing
+        # odd: an even kernel shifts the closing
+        size = options.gap_rows + 1 + options.gap_rows % 2
         floorlike = cv2.morphologyEx(floorlike, cv2.MORPH_CLOSE, np.ones((size, 1), np.uint8))
     rows = np.arange(stop - first)[:, None]
     gap = (floorlike == 0) & (rows < row_b[None, :])
-    above = np.where(gap.any(axis=0), (gap * (rows + 1)).max(axis=0) - 1, -1)  # nearest non-floor row above
-    junction = above + 1 + first                                             # the new last floor row
+    # nearest non-floor row above
+    above = np.where(gap.any(axis=0), (gap * (rows + 1)).max(axis=0) - 1, -1)
+    # the new last floor row
+    junction = above + 1 + first
     limit = _search_limit(view, boundary, options)
     moved = finite & (junction < boundary.row) & (junction >= np.nan_to_num(limit, nan=np.inf)) \
         & view.valid[np.clip(junction - 1, 0, None), cols]
@@ -110,10 +140,12 @@ def refine_boundary(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBou
     return boundary_at_rows(view, new_rows, boundary_options), moved
 
 
-def fit_walls(view: VerticalView, boundary: FloorBoundary, *, options: WallFootOptions = WallFootOptions(),
+def fit_walls(view: VerticalView, boundary: FloorBoundary, *,
+              options: WallFootOptions = WallFootOptions(),
               rng: np.random.Generator | None = None) -> tuple[WallLine, ...]:
     """Straight walls along the boundary, largest first (sequential RANSAC, then a refit)."""
-    rng = rng if rng is not None else np.random.default_rng(0)   # the same walls for the same boundary
+    # the same walls for the same boundary
+    rng = rng if rng is not None else np.random.default_rng(0)
     cols = np.flatnonzero(np.isfinite(boundary.distance_m))
     walls: list[WallLine] = []
     while len(walls) < options.max_walls and len(cols) >= options.min_wall_columns:
@@ -126,11 +158,15 @@ def fit_walls(view: VerticalView, boundary: FloorBoundary, *, options: WallFootO
     return tuple(_extended(view, boundary, w, options) for w in walls)
 
 
-def _extended(view: VerticalView, boundary: FloorBoundary, wall: WallLine, options: WallFootOptions) -> WallLine:
-    """The wall's columns carried on over neighbouring boundary feet near its line, those an earlier
-    wall took included (near a corner a column's foot is near both walls)."""
+def _extended(view: VerticalView, boundary: FloorBoundary, wall: WallLine,
+              options: WallFootOptions) -> WallLine:
+    """
+    The wall's columns carried on over neighbouring boundary feet near its line, those an
+    earlier wall took included (near a corner a column's foot is near both walls).
+    """
     finite = np.isfinite(boundary.distance_m)
-    offsets = np.abs((boundary.foot_xy - wall.point_xy) @ np.array([-wall.direction_xy[1], wall.direction_xy[0]]))
+    offsets = np.abs((boundary.foot_xy - wall.point_xy) @ np.array([-wall.direction_xy[1],
+                                                                    wall.direction_xy[0]]))
     near = finite & (offsets <= _tolerance(view, np.nan_to_num(boundary.distance_m), options))
     first, last = wall.first_col, wall.last_col
     while first > 0 and near[first - 1]:
@@ -146,19 +182,24 @@ def _tolerance(view: VerticalView, distance_m: np.ndarray, options: WallFootOpti
     return options.wall_tolerance_m + options.wall_tolerance_rows * per_row
 
 
-def _best_wall(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, options: WallFootOptions,
+def _best_wall(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray,
+               options: WallFootOptions,
                rng: np.random.Generator) -> tuple[WallLine, np.ndarray] | None:
-    """The wall with the most boundary feet near it (one contiguous stretch of columns), and the
-    columns it used; None when no line has min_wall_columns."""
+    """
+    The wall with the most boundary feet near it (one contiguous stretch of columns), and the
+    columns it used; None when no line has min_wall_columns.
+    """
     points = boundary.foot_xy[cols]
     tolerance = _tolerance(view, boundary.distance_m[cols], options)
     n = options.ransac_iterations
     i = rng.integers(0, len(cols), n)
-    j = np.clip(i + rng.integers(options.min_wall_columns // 2, 4 * options.min_wall_columns, n), 0, len(cols) - 1)
+    j = np.clip(i + rng.integers(options.min_wall_columns // 2, 4 * options.min_wall_columns, n),
+                0, len(cols) - 1)
     d = points[j] - points[i]
     length = np.hypot(d[:, 0], d[:, 1])
     normal = np.stack([-d[:, 1], d[:, 0]], axis=1) / np.maximum(length, 1e-9)[:, None]
-    offset = np.abs(np.einsum('nk,mk->nm', normal, points) - np.einsum('nk,nk->n', normal, points[i])[:, None])
+    offset = np.abs(np.einsum('nk,mk->nm', normal, points)
+                    - np.einsum('nk,nk->n', normal, points[i])[:, None])
     inlier = (offset <= tolerance[None, :]) & (length[:, None] > 1e-6)
     best = int(np.argmax(inlier.sum(axis=1)))
     if inlier[best].sum() < options.min_wall_columns:
@@ -172,9 +213,13 @@ def _best_wall(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, op
     return _stretch(view, cols, points, offsets <= tolerance, point, direction, options)
 
 
-def _stretch(view: VerticalView, cols: np.ndarray, points: np.ndarray, near: np.ndarray, point: np.ndarray,
-             direction: np.ndarray, options: WallFootOptions) -> tuple[WallLine, np.ndarray] | None:
-    """The longest run of the wall's near columns whose gaps along the wall are at most bridge_m."""
+def _stretch(view: VerticalView, cols: np.ndarray, points: np.ndarray, near: np.ndarray,
+             point: np.ndarray,
+             direction: np.ndarray,
+             options: WallFootOptions) -> tuple[WallLine, np.ndarray] | None:
+    """
+    The longest run of the wall's near columns whose gaps along the wall are at most bridge_m.
+    """
     idx = np.flatnonzero(near)
     if len(idx) < options.min_wall_columns:
         return None
@@ -193,12 +238,16 @@ def _stretch(view: VerticalView, cols: np.ndarray, points: np.ndarray, near: np.
 
 
 def wall_distances(view: VerticalView, walls: tuple[WallLine, ...]) -> np.ndarray:
-    """Per view column the distance along its bearing to the furthest wall that covers it (NaN:
-    none): behind a box or a person that is the wall (the boundary itself gives the nearer one)."""
+    """
+    Per view column the distance along its bearing to the furthest wall that covers it (NaN.
+
+    None): behind a box or a person that is the wall (the boundary itself gives the nearer one).
+    """
     out = np.full(view.spec.width_px, np.nan)
     for wall in walls:
         cols = np.arange(wall.first_col, wall.last_col + 1)
-        d = rays_line_distance(view.camera_xy, view.column_rays[cols], wall.point_xy, wall.direction_xy)
+        d = rays_line_distance(view.camera_xy, view.column_rays[cols], wall.point_xy,
+                               wall.direction_xy)
         out[cols] = np.fmax(out[cols], d)
     return out
 
@@ -213,4 +262,5 @@ def wall_foot(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary,
     else:
         refined, moved = boundary, np.zeros(view.spec.width_px, bool)
     walls = fit_walls(view, refined, options=options) if options.fit_walls else ()
-    return WallFoot(boundary=refined, extended=moved, walls=walls, wall_distance_m=wall_distances(view, walls))
+    return WallFoot(boundary=refined, extended=moved, walls=walls,
+                    wall_distance_m=wall_distances(view, walls))

@@ -1,4 +1,7 @@
-"""A FrameSource that replays one camera of a rosbag2 folder in place of the hardware.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A FrameSource that replays one camera of a rosbag2 folder in place of the hardware.
 
 With it, `guidance-launch live` runs end to end on a machine without cameras: the drivers read
 a recorded walk instead of a device (parameter replay_bag) and everything downstream is live.
@@ -11,17 +14,19 @@ the bag (a hardware-synchronised capture) therefore share it again, across proce
 """
 from __future__ import annotations
 
-import time
 from collections.abc import Iterator
 from pathlib import Path
-
-import numpy as np
-import yaml
+import time
 
 from guidance_nodes import topics
-from guidance_nodes.bag_reading import BagError, bag_info, deserialise_cdr, messages
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import BagError
+from guidance_nodes.bag_reading import deserialise_cdr
+from guidance_nodes.bag_reading import messages
 from guidance_nodes.drivers.frame_check import MILLIMETRE_M
 from guidance_nodes.drivers.source import SourceUnavailable
+import numpy as np
+import yaml
 
 CAMERA_TOPICS = {'depth': (topics.DEPTH_IMAGE,),
                  'fisheye': (topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED)}   # raw preferred
@@ -48,7 +53,9 @@ class BagFrameSource:
     # -- FrameSource -------------------------------------------------------------------------
     def open(self) -> None:
         if not (self.bag / 'metadata.yaml').is_file():
-            raise SourceUnavailable(f'no bag {self.bag} to replay (not a rosbag2 folder with metadata.yaml)')
+            raise SourceUnavailable(
+                f'no bag {self.bag} to replay (not a rosbag2 folder with metadata.yaml)'
+            )
         try:
             self._scan()
         except BagError as err:
@@ -67,7 +74,9 @@ class BagFrameSource:
             raise SourceUnavailable(f'{self.name}: the bag has no frames left') from None
         except Exception as err:   # noqa: BLE001 - a bag that breaks while being read
             self._frames = None
-            raise SourceUnavailable(f'{self.name}: reading failed: {type(err).__name__}: {err}') from None
+            raise SourceUnavailable(
+                f'{self.name}: reading failed: {type(err).__name__}: {err}'
+            ) from None
         _sleep_until(due_ns)
         return due_ns, self._decode(msgtype, data)
 
@@ -82,15 +91,17 @@ class BagFrameSource:
         counts = bag_info(self.bag).counts
         present = [t for t in CAMERA_TOPICS[self.camera] if counts.get(t, 0) > 0]
         if not present:
-            raise SourceUnavailable(f'the bag {self.bag} has no {" or ".join(CAMERA_TOPICS[self.camera])} '
-                                    f'frames to replay')
+            raise SourceUnavailable(
+                f'the bag {self.bag} has no {" or ".join(CAMERA_TOPICS[self.camera])} '
+                'frames to replay')
         self.topic = present[0]
         image_topics = {topics.DEPTH_IMAGE, topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED}
         stamps: dict[str, list[int]] = {t: [] for t in image_topics}
         for message in messages(self.bag, image_topics, deserialise=False):
             stamps[message.topic].append(message.stamp_ns)
         every = np.unique(np.concatenate([np.asarray(v, np.int64) for v in stamps.values() if v]))
-        leading = max(stamps.values(), key=len)   # the busiest camera sets the gap after the last frame
+        # the busiest camera sets the gap after the last frame
+        leading = max(stamps.values(), key=len)
         gaps = np.diff(np.unique(np.asarray(leading, np.int64)))
         gap_ns = int(np.median(gaps)) if gaps.size else _DEFAULT_GAP_NS
         self.first_ns = int(every[0])
@@ -111,7 +122,9 @@ class BagFrameSource:
             loop, skip_before_ns = loop + 1, 0
 
     def _decode(self, msgtype: str, data: bytes) -> np.ndarray:
-        from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array
+        from msg_adapters import colour_image_to_bgr
+        from msg_adapters import depth_to_metres
+        from msg_adapters import image_to_array
         msg = deserialise_cdr(data, msgtype)
         if self.camera == 'fisheye':
             return np.array(colour_image_to_bgr(msg))

@@ -1,4 +1,7 @@
-"""A capture thread: reads a FrameSource, hands frames on, and reconnects a lost camera.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A capture thread: reads a FrameSource, hands frames on, and reconnects a lost camera.
 
 The thread owns the source from start() to stop(). A failed read (SourceUnavailable, or any
 error the driver library raises) is reported once through on_status(False, reason); the
@@ -12,10 +15,10 @@ from __future__ import annotations
 import threading
 from typing import Callable
 
-import numpy as np
-
 from guidance_nodes.drivers.reconnect import ReconnectPolicy
-from guidance_nodes.drivers.source import FrameSource, SourceUnavailable
+from guidance_nodes.drivers.source import FrameSource
+from guidance_nodes.drivers.source import SourceUnavailable
+import numpy as np
 
 FrameCallback = Callable[[int, np.ndarray], None]
 StatusCallback = Callable[[bool, str], None]   # (streaming, message)
@@ -28,7 +31,7 @@ def _reason(err: BaseException) -> str:
 
 
 class CaptureLoop:
-    """Runs source.read() in a daemon thread; the source must already be open."""
+    """Run source.read() in a daemon thread; the source must already be open."""
 
     def __init__(self, source: FrameSource, *, on_frame: FrameCallback, on_status: StatusCallback,
                  policy: ReconnectPolicy | None = None, name: str = 'capture') -> None:
@@ -72,7 +75,8 @@ class CaptureLoop:
             except Exception as err:   # noqa: BLE001 - report, then end: the consumer is broken
                 self.error = err
                 if not self._stop.is_set():
-                    self.on_status(False, f'capture stopped: handling a frame failed: {_reason(err)}')
+                    self.on_status(False,
+                                   f'capture stopped: handling a frame failed: {_reason(err)}')
                 return
             self.frames += 1
 
@@ -95,7 +99,8 @@ class CaptureLoop:
             attempts = self.policy.attempts
             self.policy.reset()
             self.streaming = True
-            self.on_status(True, f'{self.source.name} is back (after {attempts} attempt(s)); streaming')
+            self.on_status(True,
+                           f'{self.source.name} is back (after {attempts} attempt(s)); streaming')
             return
 
     def _close_source(self) -> None:

@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Does a captured frame fit the rig's calibration? And depth in the rig's units."""
 from __future__ import annotations
 
@@ -23,7 +25,8 @@ def frame_mismatch(array: np.ndarray, *, width: int, height: int, channels: int,
 
 
 def depth_in_rig_units(depth_mm: np.ndarray, depth_scale: float) -> np.ndarray:
-    """uint16 millimetres as uint16 units of depth_scale (metres per unit).
+    """
+    uint16 millimetres as uint16 units of depth_scale (metres per unit).
 
     0 (no return) stays 0 and a return never rounds down to 0; values saturate at 65535.
     """

@@ -1,4 +1,7 @@
-"""Depth frames from an OpenNI2 device (Asus Xtion) or an .oni recording, via `primesense`.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Depth frames from an OpenNI2 device (Asus Xtion) or an .oni recording, via `primesense`.
 
 The library is Debian's libOpenNI2 (package libopenni2-0), found in OPENNI2_REDIST64 /
 OPENNI2_REDIST, the given library_dir, or the usual system folders. Frames are uint16
@@ -8,33 +11,38 @@ OpenNI2 hands them over.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import sysconfig
 import time
-from pathlib import Path
 
+from guidance_nodes.drivers.source import DriverMissing
+from guidance_nodes.drivers.source import host_stamp_ns
+from guidance_nodes.drivers.source import SourceUnavailable
 import numpy as np
-
-from guidance_nodes.drivers.source import DriverMissing, SourceUnavailable, host_stamp_ns
 
 LIBRARY_NAME = 'libOpenNI2.so'
 PLUGGED_HINT = 'is the Xtion plugged in? lsusb should list 1d27:0600 or 1d27:0601'
 NO_DEVICE_HINT = f'{PLUGGED_HINT}; use uri:=FILE.oni to replay a recording'
-_STOP_SETTLE_S = 0.05   # OpenNI2 drivers' frame threads must wind down before a stream is destroyed
+# OpenNI2 drivers' frame threads must wind down before a stream is destroyed
+_STOP_SETTLE_S = 0.05
 
 
 def _openni2():
     try:
         from primesense import openni2
     except ImportError as err:
-        raise DriverMissing(f'the primesense Python package (OpenNI2 bindings) is missing ({err}); '
-                            f'install it with: pip install primesense') from None
+        raise DriverMissing(
+            f'the primesense Python package (OpenNI2 bindings) is missing ({err}); '
+            'install it with: pip install primesense'
+        ) from None
     return openni2
 
 
 def library_dirs(library_dir: str = '') -> list[str]:
     """Folders to look for libOpenNI2.so in, most specific first."""
     dirs = [library_dir] if library_dir else []
-    dirs += [os.environ[name] for name in ('OPENNI2_REDIST64', 'OPENNI2_REDIST') if os.environ.get(name)]
+    dirs += [os.environ[name] for name in ('OPENNI2_REDIST64',
+                                           'OPENNI2_REDIST') if os.environ.get(name)]
     multiarch = sysconfig.get_config_var('MULTIARCH') or ''
     dirs += [f'/usr/lib/{multiarch}' if multiarch else '', '/usr/lib', '/usr/local/lib']
     return [d for d in dict.fromkeys(dirs) if d]
@@ -55,21 +63,25 @@ def initialize(library_dir: str = '') -> str:
         openni2.initialize(found)
     except Exception as err:   # noqa: BLE001 - primesense's InitializationError lists every folder
         first_line = str(err).splitlines()[-1].strip()
-        raise DriverMissing(f'the OpenNI2 library could not be loaded from {found[0]}: {first_line}') from None
+        raise DriverMissing(
+            f'the OpenNI2 library could not be loaded from {found[0]}: {first_line}'
+        ) from None
     return openni2.loaded_dll_directory or found[0]
 
 
 class OpenNISource:
     """FrameSource of the depth stream of the first device, a device URI, or an .oni file."""
 
-    def __init__(self, *, uri: str = '', library_dir: str = '', width: int = 640, height: int = 480,
+    def __init__(self, *, uri: str = '', library_dir: str = '', width: int = 640,
+                 height: int = 480,
                  fps: int = 30, read_timeout_s: float = 2.0) -> None:
         self.uri, self.library_dir = uri, library_dir
         self.width, self.height, self.fps = width, height, fps
         self.read_timeout_s = read_timeout_s
         self.name = f'OpenNI2 recording {uri}' if uri.endswith('.oni') else (
             f'OpenNI2 device {uri}' if uri else 'OpenNI2 device')
-        self.warnings: list[str] = []   # what open() could not set up as asked (the node logs these)
+        # what open() could not set up as asked (the node logs these)
+        self.warnings: list[str] = []
         self._device = None
         self._stream = None
 
@@ -91,7 +103,9 @@ class OpenNISource:
             raise
         except Exception as err:   # noqa: BLE001 - OpenNIError of a device that fails to start
             self.close()
-            raise SourceUnavailable(f'{self.name}: cannot start the depth stream: {_text(err)}') from None
+            raise SourceUnavailable(
+                f'{self.name}: cannot start the depth stream: {_text(err)}'
+            ) from None
 
     def read(self) -> tuple[int, np.ndarray]:
         openni2 = _openni2()
@@ -127,12 +141,17 @@ class OpenNISource:
     def _open_device(self, openni2):
         if self.uri.endswith('.oni'):
             if not Path(self.uri).is_file():
-                raise SourceUnavailable(f'no OpenNI2 recording {self.uri} (the file does not exist)')
+                raise SourceUnavailable(
+                    f'no OpenNI2 recording {self.uri} (the file does not exist)'
+                )
             try:
                 device = openni2.Device.open_file(str(Path(self.uri).resolve()).encode())
             except Exception as err:   # noqa: BLE001
-                raise SourceUnavailable(f'cannot open the OpenNI2 recording {self.uri}: {_text(err)}') from None
-            _quietly(device.playback.set_repeat_enabled, True)   # a recording loops like a live feed
+                raise SourceUnavailable(
+                    f'cannot open the OpenNI2 recording {self.uri}: {_text(err)}'
+                ) from None
+            # a recording loops like a live feed
+            _quietly(device.playback.set_repeat_enabled, True)
             return device
         if not self.uri and not openni2.Device.enumerate_uris():
             raise SourceUnavailable(f'no OpenNI2 device found ({NO_DEVICE_HINT})')
@@ -140,8 +159,9 @@ class OpenNISource:
             return openni2.Device(self.uri.encode()) if self.uri else openni2.Device.open_any()
         except Exception as err:   # noqa: BLE001
             listed = [u.decode(errors='replace') for u in openni2.Device.enumerate_uris()]
-            hint = (f'devices found: {", ".join(listed)}; check the USB permissions (udev rules of '
-                    f'libopenni2-0, plugdev group)' if listed else NO_DEVICE_HINT)
+            hint = (
+                f'devices found: {", ".join(listed)}; check the USB permissions (udev rules of '
+                'libopenni2-0, plugdev group)' if listed else NO_DEVICE_HINT)
             raise SourceUnavailable(f'cannot open {self.name}: {_text(err)} ({hint})') from None
 
     def _configure(self, openni2) -> None:
@@ -152,9 +172,10 @@ class OpenNISource:
                 self._stream.configure_mode(*wanted)
         except Exception as err:   # noqa: BLE001 - keep the device's own mode and say so
             mode = self._stream.get_video_mode()
-            self.warnings.append(f'{self.name} refused depth mode {self.width}x{self.height} @ {self.fps} fps '
-                                 f'1 mm ({_text(err)}); it streams {mode.resolutionX}x{mode.resolutionY} '
-                                 f'@ {mode.fps} fps')
+            self.warnings.append(
+                f'{self.name} refused depth mode {self.width}x{self.height} @ {self.fps} fps '
+                f'1 mm ({_text(err)}); it streams {mode.resolutionX}x{mode.resolutionY} '
+                f'@ {mode.fps} fps')
         if self._stream.is_property_supported(openni2.c_api.ONI_STREAM_PROPERTY_MIRRORING):
             _quietly(self._stream.set_mirroring_enabled, False)   # the image as the lens sees it
 

@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """How often to try a lost camera again: exponential backoff between two bounds."""
 from __future__ import annotations
 
@@ -6,7 +8,8 @@ from dataclasses import dataclass
 
 @dataclass
 class ReconnectPolicy:
-    """Delay before each reconnection attempt: initial_delay_s, doubling up to max_delay_s.
+    """
+    Delay before each reconnection attempt: initial_delay_s, doubling up to max_delay_s.
 
     The retry rate is therefore bounded above by 1 / initial_delay_s (a camera that is gone
     does not flood the USB bus or the log) and below by 1 / max_delay_s (a camera that comes

@@ -1,4 +1,7 @@
-"""A driver's state as log lines and diagnostic status: streaming, lost, frames that do not fit.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A driver's state as log lines and diagnostic status: streaming, lost, frames that do not fit.
 
 Duck-typed over the node's logger (info / warning / error) and its ros_support NodeHealth
 (frame_in / frame_out / reject / set_status), so it stays free of rclpy.
@@ -10,7 +13,7 @@ from typing import Any
 
 
 class DriverReporter:
-    """Keeps the diagnostic level in step with what the capture thread sees."""
+    """Keep the diagnostic level in step with what the capture thread sees."""
 
     def __init__(self, health: Any, logger: Any) -> None:
         self.health, self.logger = health, logger

@@ -1,4 +1,7 @@
-"""The interface every camera source implements, and the errors a source raises.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The interface every camera source implements, and the errors a source raises.
 
 A source is opened once, read in a loop by one capture thread, and closed; after a failed
 read the capture loop closes it and opens it again (see capture.CaptureLoop):
@@ -12,9 +15,8 @@ from __future__ import annotations
 import time
 from typing import Protocol, runtime_checkable
 
-import numpy as np
-
 from guidance_nodes.errors import GuidanceError
+import numpy as np
 
 
 class DriverError(GuidanceError):

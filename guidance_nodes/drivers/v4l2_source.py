@@ -1,4 +1,7 @@
-"""Colour frames from a V4L2 camera through OpenCV's CAP_V4L2 backend (BGR uint8).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Colour frames from a V4L2 camera through OpenCV's CAP_V4L2 backend (BGR uint8).
 
 The device is a path (/dev/video0, or better a stable /dev/v4l/by-id/... link, which keeps
 its name when the camera is plugged into another port) or an index. MJPG is asked for first
@@ -10,9 +13,9 @@ import os
 from pathlib import Path
 
 import cv2
+from guidance_nodes.drivers.source import host_stamp_ns
+from guidance_nodes.drivers.source import SourceUnavailable
 import numpy as np
-
-from guidance_nodes.drivers.source import SourceUnavailable, host_stamp_ns
 
 LIST_HINT = '`v4l2-ctl --list-devices` lists the cameras; set device:=/dev/videoN'
 _V4L2_EXPOSURE_MANUAL = 1              # V4L2_CID_EXPOSURE_AUTO menu values
@@ -77,7 +80,9 @@ class V4L2Source:
             return int(self.device)
         path = Path(self.device)
         if not path.exists():
-            raise SourceUnavailable(f'no V4L2 device {self.device} (is the camera plugged in? {LIST_HINT})')
+            raise SourceUnavailable(
+                f'no V4L2 device {self.device} (is the camera plugged in? {LIST_HINT})'
+            )
         if not os.access(path, os.R_OK | os.W_OK):
             raise SourceUnavailable(f'no permission to open {self.device}: add the user to the '
                                     f'video group (sudo usermod -aG video $USER) and log in again')
@@ -102,7 +107,10 @@ class V4L2Source:
         got_fourcc = fourcc_text(capture.get(cv2.CAP_PROP_FOURCC))
         if self.fourcc and got_fourcc != self.fourcc:
             warnings.append(f'{self.name} does not offer {self.fourcc}; it streams {got_fourcc}')
-        size = (int(capture.get(cv2.CAP_PROP_FRAME_WIDTH)), int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT)))
+        size = (int(capture.get(cv2.CAP_PROP_FRAME_WIDTH)),
+                int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT)))
         if size != (self.width, self.height):
-            warnings.append(f'{self.name} refused {self.width}x{self.height}; it streams {size[0]}x{size[1]}')
+            warnings.append(
+                f'{self.name} refused {self.width}x{self.height}; it streams {size[0]}x{size[1]}'
+            )
         return warnings

@@ -1,4 +1,9 @@
-"""Stage 2: expand the depth camera's floor across the fisheye image by colour (expander.FloorExpander).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Stage 2.
+
+Expand the depth camera's floor across the fisheye image by colour (expander.FloorExpander).
 
 The paper's method: the depth floor mask, cast onto the floor plane and projected into the
 fisheye, seeds a region growing over SEEDS superpixels; a superpixel joins when its

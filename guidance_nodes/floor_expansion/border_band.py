@@ -1,10 +1,15 @@
-"""Step: a thin band of floor-coloured pixels along the floor's border joins it (superpixel borders)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Step.
+
+A thin band of floor-coloured pixels along the floor's border joins it (superpixel borders).
+"""
 from __future__ import annotations
 
 import cv2
-import numpy as np
-
 from guidance_nodes.floor_expansion.frame_context import FrameContext
+import numpy as np
 
 
 def border_band(mask: np.ndarray, colour_ok: np.ndarray, band_px: int) -> np.ndarray:

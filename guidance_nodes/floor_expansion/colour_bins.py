@@ -1,12 +1,17 @@
-"""Colour bins of pixels and the histograms of superpixels: Hue-Saturation, brightness for greyish pixels."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Colour bins of pixels and the histograms of superpixels.
+
+Hue-Saturation, brightness for greyish pixels.
+"""
 from __future__ import annotations
 
 import functools
 
 import cv2
-import numpy as np
-
 from guidance_nodes.floor_expansion.expansion_options import ColourOptions
+import numpy as np
 
 # Bins are stored in uint8 images (and looked up with cv2.LUT): at most this many.
 MAX_COLOUR_BINS = 256
@@ -18,7 +23,8 @@ MAJORITY_OF_9 = 5
 
 @functools.lru_cache(maxsize=4)
 def _bin_tables(options: ColourOptions) -> dict[str, np.ndarray]:
-    """Per 8-bit level, uint8 lookup tables for cv2.LUT over one HSV channel each.
+    """
+    Per 8-bit level, uint8 lookup tables for cv2.LUT over one HSV channel each.
 
     hue / sat: the chromatic bin's parts (hue bin * saturation_bins, saturation bin); grey (of
     the saturation) and dark (of the value): 255 where a pixel is too grey or dark for a hue;
@@ -34,21 +40,24 @@ def _bin_tables(options: ColourOptions) -> dict[str, np.ndarray]:
         'sat': level * o.saturation_bins // 256,
         'grey': ((level < o.achromatic_saturation_max) & on) * 255,
         'dark': ((level < o.achromatic_value_min) & on) * 255,
-        'value': o.hue_bins * o.saturation_bins + (level * max(o.achromatic_value_bins, 1) // 256) * (1 + tints),
+        'value': o.hue_bins * o.saturation_bins + (level * max(o.achromatic_value_bins, 1) // 256)
+        * (1 + tints),
         'tint': (1 + np.minimum(level * tints // HUE_LEVELS, max(tints - 1, 0))) * (tints > 0),
-        'tinted': ((level >= o.achromatic_tint_saturation_min) & (tints > 0)) * 255,
-    }
+        'tinted': ((level >= o.achromatic_tint_saturation_min) & (tints > 0)) * 255}
     return {k: v.astype(np.uint8) for k, v in table.items()}
 
 
 def n_colour_bins(options: ColourOptions) -> int:
-    """Hue-saturation bins, then achromatic_value_bins brightness levels of (1 + tint) bins each."""
+    """
+    Hue-saturation bins, then achromatic_value_bins brightness levels of (1 + tint) bins each.
+    """
     o = options
     return o.hue_bins * o.saturation_bins + o.achromatic_value_bins * (1 + o.achromatic_tint_bins)
 
 
 def colour_bins(hsv: np.ndarray, options: ColourOptions) -> tuple[np.ndarray, int]:
-    """Histogram bin (H, W) uint8 of every pixel, and the number of bins (at most 256).
+    """
+    Histogram bin (H, W) uint8 of every pixel, and the number of bins (at most 256).
 
     The paper's Hue-Saturation bins, for pixels whose hue means something; pixels with too
     little saturation or light for a stable hue (grey floors, shadows) go into brightness bins
@@ -72,16 +81,19 @@ def colour_bins(hsv: np.ndarray, options: ColourOptions) -> tuple[np.ndarray, in
     return index, n_bins
 
 
-def label_histograms(bins: np.ndarray, labels: np.ndarray, n_labels: int, n_bins: int) -> np.ndarray:
+def label_histograms(bins: np.ndarray, labels: np.ndarray, n_labels: int,
+                     n_bins: int) -> np.ndarray:
     """Normalised histograms (L, n_bins) float32 of the pixels of every label, all at once."""
     flat = labels.astype(np.int64).ravel() * n_bins + bins.ravel()
-    hist = np.bincount(flat, minlength=n_labels * n_bins).reshape(n_labels, n_bins).astype(np.float32)
+    hist = np.bincount(flat, minlength=n_labels * n_bins).reshape(n_labels,
+                                                                  n_bins).astype(np.float32)
     hist /= np.maximum(hist.sum(axis=1, keepdims=True), 1.0)
     return hist
 
 
 def similarities(roots_a: np.ndarray, roots_b: np.ndarray) -> np.ndarray:
-    """Bhattacharyya coefficients (A, B) between rows of square-rooted histograms.
+    """
+    Bhattacharyya coefficients (A, B) between rows of square-rooted histograms.
 
     A matrix product with the second operand contiguous: the nodes run with one BLAS thread,
     where it takes a tenth of an einsum's time (a threaded gemm on busy cores may not).
@@ -90,7 +102,11 @@ def similarities(roots_a: np.ndarray, roots_b: np.ndarray) -> np.ndarray:
 
 
 def _spread(block: np.ndarray, w: float, axis: int) -> np.ndarray:
-    """w of every bin spread to each neighbour along axis (no wrap: the end bins keep what would spill)."""
+    """
+    w of every bin spread to each neighbour along axis (no wrap.
+
+    The end bins keep what would spill).
+    """
     out = (1 - 2 * w) * block
     lead = (slice(None),) * axis
     out[lead + (slice(1, None),)] += w * block[lead + (slice(None, -1),)]
@@ -101,7 +117,9 @@ def _spread(block: np.ndarray, w: float, axis: int) -> np.ndarray:
 
 
 def smooth_histograms(hist: np.ndarray, options: ColourOptions) -> np.ndarray:
-    """Histograms (L, n_bins) with bin_smoothing of each bin's count spread to each neighbouring bin.
+    """
+    Histograms (L, n_bins) with bin_smoothing of each bin's count spread to each neighbouring
+    bin.
 
     Neighbours along hue (circular), saturation and achromatic brightness: a shadow or a lamp
     shifts a floor's colour by a bin or so, which a plain Bhattacharyya coefficient punishes as
@@ -130,8 +148,10 @@ def per_bin(bins: np.ndarray, flags: np.ndarray) -> np.ndarray:
 
 def majority(mask: np.ndarray) -> np.ndarray:
     """A 3x3 majority vote: isolated pixels of a rare colour (noise) do not punch holes."""
-    return cv2.blur(mask.view(np.uint8), (3, 3)) * 9 >= MAJORITY_OF_9 if mask.dtype == bool else mask
+    return cv2.blur(mask.view(np.uint8), (3,
+                                          3)) * 9 >= MAJORITY_OF_9 if mask.dtype == bool else mask
 
 
-__all__ = ['colour_bins', 'label_histograms', 'majority', 'n_colour_bins', 'per_bin', 'similarities',
+__all__ = ['colour_bins', 'label_histograms', 'majority', 'n_colour_bins', 'per_bin',
+           'similarities',
            'smooth_histograms']

@@ -1,18 +1,27 @@
-"""The floor's colours, learnt from the seed: reference histograms and what they say of every superpixel."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floor's colours, learnt from the seed.
+
+Reference histograms and what they say of every superpixel.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from guidance_nodes.floor_expansion.colour_bins import (label_histograms, majority, per_bin, similarities,
-                                                        smooth_histograms)
+from guidance_nodes.floor_expansion.colour_bins import label_histograms
+from guidance_nodes.floor_expansion.colour_bins import majority
+from guidance_nodes.floor_expansion.colour_bins import per_bin
+from guidance_nodes.floor_expansion.colour_bins import similarities
+from guidance_nodes.floor_expansion.colour_bins import smooth_histograms
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
 from guidance_nodes.floor_expansion.superpixels import Superpixels
+import numpy as np
 
 # The seed's brightness range: these percentiles of its pixels' HSV value (and the median).
 SEED_VALUE_PERCENTILES = (2, 50, 98)
-# How alike the seed's superpixels typically are: this percentile of their best likeness to another.
+# How alike the seed's superpixels typically are: this percentile of their best likeness to
+# another.
 TYPICAL_LIKENESS_PERCENTILE = 10
 # Fewer reference superpixels than this say nothing of how alike they typically are.
 MIN_REFERENCES_TO_ADAPT = 3
@@ -25,11 +34,13 @@ class ColourModel:
     """What the seed's colours say of one frame's superpixels (L of them) and pixels."""
 
     is_seed: np.ndarray        # (L,) superpixels the seed covers (below the horizon)
-    references: np.ndarray     # (R, n_bins) histograms of the seed's pixels in its largest superpixels
+    # (R, n_bins) histograms of the seed's pixels in its largest superpixels
+    references: np.ndarray
     similarity: np.ndarray     # (L,) best Bhattacharyya coefficient to a reference
     similarity_min: float      # what a superpixel needs of it (learnt from the seed)
     seed_median: float         # the seed pixels' median brightness (HSV value)
-    value_ok: np.ndarray       # (L,) brightness within the seed's range, and not more like the walls
+    # (L,) brightness within the seed's range, and not more like the walls
+    value_ok: np.ndarray
     contrast: np.ndarray       # (L,) similarity minus that to what is surely not floor
     colour_ok: np.ndarray      # (h, w) pixels of a colour the references hold (pixel_support_min)
     colour_strict: np.ndarray  # (h, w) ... and hold well (strict_support_min)
@@ -41,7 +52,9 @@ class ColourModel:
 
 
 def pick_references(is_seed: np.ndarray, area: np.ndarray, max_references: int) -> np.ndarray:
-    """Seed superpixels whose histograms serve as references (the largest, up to max_references)."""
+    """
+    Seed superpixels whose histograms serve as references (the largest, up to max_references).
+    """
     idx = np.flatnonzero(is_seed)
     if len(idx) > max_references:
         idx = idx[np.argsort(area[idx])[::-1][:max_references]]
@@ -49,7 +62,8 @@ def pick_references(is_seed: np.ndarray, area: np.ndarray, max_references: int) 
 
 
 def learnt_similarity_min(seed_cross: np.ndarray, options: ExpansionOptions) -> float:
-    """The similarity a superpixel needs, learnt from how alike the seed's superpixels are.
+    """
+    The similarity a superpixel needs, learnt from how alike the seed's superpixels are.
 
     seed_cross (R, R): each reference superpixel against every reference histogram. A
     uniform floor (its superpixels alike, as 0.95) asks as much of a candidate (less
@@ -66,8 +80,10 @@ def learnt_similarity_min(seed_cross: np.ndarray, options: ExpansionOptions) -> 
 
 def non_floor_similarity(sp: Superpixels, surely_not: np.ndarray, valid: np.ndarray,
                          max_references: int) -> np.ndarray:
-    """Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor
-    (wholly above the horizon or on seen obstacles, inside the image circle)."""
+    """
+    Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor
+    (wholly above the horizon or on seen obstacles, inside the image circle).
+    """
     negatives = np.flatnonzero((sp.share(surely_not & valid) > SURELY_NOT_SHARE))
     if len(negatives) == 0:
         return np.zeros(sp.count)
@@ -76,9 +92,11 @@ def non_floor_similarity(sp: Superpixels, surely_not: np.ndarray, valid: np.ndar
     return similarities(sp.sharp_roots, sp.sharp_roots[negatives]).max(axis=1)
 
 
-def colour_model(sp: Superpixels, seeds: np.ndarray, allowed: np.ndarray, horizon: np.ndarray, seen: np.ndarray,
+def colour_model(sp: Superpixels, seeds: np.ndarray, allowed: np.ndarray, horizon: np.ndarray,
+                 seen: np.ndarray,
                  valid: np.ndarray, options: ExpansionOptions) -> ColourModel | None:
-    """The floor's colours from the seed pixels (None: the seed covers no allowed superpixel).
+    """
+    The floor's colours from the seed pixels (None: the seed covers no allowed superpixel).
 
     allowed: superpixels mostly below the horizon and free of obstacles; horizon: pixels below it;
     seen: pixels of seen obstacles; valid: pixels inside the image circle.
@@ -91,24 +109,28 @@ def colour_model(sp: Superpixels, seeds: np.ndarray, allowed: np.ndarray, horizo
     # of an obstacle must not make the obstacle's colour a floor colour.
     picked = pick_references(is_seed, sp.area, options.seed.max_references)
     at = np.flatnonzero(seeds)
-    references = label_histograms(sp.bins.ravel()[at], sp.labels.ravel()[at], sp.count, sp.n_bins)[picked]
+    references = label_histograms(sp.bins.ravel()[at], sp.labels.ravel()[at], sp.count,
+                                  sp.n_bins)[picked]
     cross = similarities(sp.roots, np.sqrt(smooth_histograms(references, options.colour)))
     similarity = cross.max(axis=1)
     lo, seed_median, hi = np.percentile(sp.value_image.ravel()[at], SEED_VALUE_PERCENTILES)
     value_ok = (sp.value >= lo / o.value_ratio) & (sp.value <= hi * o.value_ratio)
     # What lies above the horizon is certainly not floor (walls, doors, ceiling): a
     # superpixel below it that looks more like those than like the seed is no floor.
-    contrast = similarity - non_floor_similarity(sp, ~horizon | seen, valid, options.seed.max_references)
+    contrast = similarity - non_floor_similarity(sp, ~horizon | seen, valid,
+                                                 options.seed.max_references)
     if o.contrast_margin > -1:
         value_ok &= contrast >= o.contrast_margin
     support = references.max(axis=0)
     return ColourModel(
         is_seed=is_seed, references=references, similarity=similarity,
-        similarity_min=learnt_similarity_min(cross[picked], options), seed_median=float(seed_median),
+        similarity_min=learnt_similarity_min(cross[picked], options),
+        seed_median=float(seed_median),
         value_ok=value_ok, contrast=contrast,
         colour_ok=majority(per_bin(sp.bins, support >= o.pixel_support_min)),
         # A stricter per-pixel colour test for pixels of refused superpixels (their floor part).
         colour_strict=majority(per_bin(sp.bins, support >= o.strict_support_min)))
 
 
-__all__ = ['ColourModel', 'colour_model', 'learnt_similarity_min', 'non_floor_similarity', 'pick_references']
+__all__ = ['ColourModel', 'colour_model', 'learnt_similarity_min', 'non_floor_similarity',
+           'pick_references']

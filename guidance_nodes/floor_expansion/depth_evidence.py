@@ -1,25 +1,35 @@
-"""What the depth camera tells stage 2, on the working grid: the seed, obstacles, the hidden floor, A1.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+What the depth camera tells stage 2, on the working grid.
+
+The seed, obstacles, the hidden floor, A1.
 
 The hidden floor includes what lies past a drop edge (floor_drops: stairs down, a kerb, a platform
 edge): the fisheye sees the lower level in the floor's colour, but it is not floor from here.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import math
 import time
-from dataclasses import dataclass
 
 import cv2
-import numpy as np
-
-from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 from guidance_nodes.floor_drops import DropEdge
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
-from guidance_nodes.floor_expansion.working_grid import WorkingGrid, to_working_pixels
-from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.floor_expansion.working_grid import to_working_pixels
+from guidance_nodes.floor_expansion.working_grid import WorkingGrid
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.camera_models import PinholeModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.geometry.floor_frame import transform_points
 from guidance_nodes.geometry.plane_area import pinhole_floor_area_m2
 from guidance_nodes.rig import Rig
+import numpy as np
 
 # A ray this close to parallel with the floor (|n . v| below it) is taken to miss it.
 PARALLEL_COS = 1e-6
@@ -37,19 +47,25 @@ DROP_STEP_PX = 2
 
 @dataclass(frozen=True)
 class DepthEvidence:
-    """What the depth camera tells stage 2, at working resolution (FloorExpander.depth_evidence)."""
+    """
+    What the depth camera tells stage 2, at working resolution (FloorExpander.depth_evidence).
+    """
 
     plane: FloorPlane                   # depth frame
     seeds: np.ndarray                   # (h, w) bool: the depth floor seen by the fisheye
     seen: np.ndarray                    # (h, w) bool: obstacles seen
-    hidden: np.ndarray                  # (h, w) bool: floor under obstacles, the wearer's body, past a drop
+    # (h, w) bool: floor under obstacles, the wearer's body, past a drop
+    hidden: np.ndarray
     a1_m2: float                        # floor area from depth alone
     seed_ms: float = 0.0
 
 
 def depth_floor_points(depth_mask: np.ndarray, model: PinholeModel, plane: FloorPlane,
                        stride_px: int) -> np.ndarray:
-    """3-D points (N, 3) of the depth floor mask's pixels, their rays cast onto the plane (depth frame)."""
+    """
+    3-D points (N, 3) of the depth floor mask's pixels, their rays cast onto the plane (depth
+    frame).
+    """
     mask = depth_mask[::stride_px, ::stride_px].astype(bool)
     rows, cols = np.nonzero(mask)
     x = (cols * stride_px - model.cx) / model.fx
@@ -60,9 +76,12 @@ def depth_floor_points(depth_mask: np.ndarray, model: PinholeModel, plane: Floor
     return rays[hit] * (plane.offset / -cos_n[hit])[:, None]
 
 
-def seed_mask(depth_mask: np.ndarray, depth: PinholeModel, plane: FloorPlane, rig: Rig, model: CameraModel,
+def seed_mask(depth_mask: np.ndarray, depth: PinholeModel, plane: FloorPlane, rig: Rig,
+              model: CameraModel,
               grid: WorkingGrid, *, coarse_stride_px: int = 8) -> np.ndarray:
-    """Working-resolution mask of the fisheye pixels whose floor point the depth camera sees as floor.
+    """
+    Working-resolution mask of the fisheye pixels whose floor point the depth camera sees as
+    floor.
 
     Each working pixel's ray is cast onto the plane and the point projected into the depth
     image, where the depth floor mask is read (an inverse mapping: every pixel is decided once,
@@ -105,10 +124,12 @@ def seed_mask(depth_mask: np.ndarray, depth: PinholeModel, plane: FloorPlane, ri
     hit[ok] = depth_mask[v[ok].astype(np.intp), u[ok].astype(np.intp)] != 0
     out[r0:r1, c0:c1] = hit
     # Close the small gaps the depth mask's own noise leaves.
-    return cv2.morphologyEx(out.view(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)).astype(bool)
+    return cv2.morphologyEx(out.view(np.uint8), cv2.MORPH_CLOSE,
+                            np.ones((3, 3), np.uint8)).astype(bool)
 
 
-def _rasterise(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid, dilate_px: int) -> np.ndarray:
+def _rasterise(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid,
+               dilate_px: int) -> np.ndarray:
     out = np.zeros(grid.shape, np.uint8)
     if len(points_fisheye):
         rc = to_working_pixels(points_fisheye, model, grid)
@@ -118,9 +139,13 @@ def _rasterise(points_fisheye: np.ndarray, model: CameraModel, grid: WorkingGrid
     return out.astype(bool)
 
 
-def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: Rig, model: CameraModel,
-                   grid: WorkingGrid, dilate_px: int, *, min_height_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """Working pixels where obstacle points (depth frame, above the floor) are seen, and the floor under them.
+def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: Rig,
+                   model: CameraModel,
+                   grid: WorkingGrid, dilate_px: int, *,
+                   min_height_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Working pixels where obstacle points (depth frame, above the floor) are seen, and the floor
+    under them.
 
     The first: an obstacle is not floor, and the floor it hides from the fisheye (lower than
     the depth camera) cannot seed. The second: the points dropped vertically onto the plane,
@@ -142,9 +167,13 @@ def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: R
     return seen, under
 
 
-def wearer_body(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, *, radius_m: float, offset_m: float,
+def wearer_body(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, *, radius_m: float,
+                offset_m: float,
                 step: int = BODY_STEP_PX) -> np.ndarray:
-    """Working pixels that see the wearer: a vertical cylinder offset_m behind the camera's foot point.
+    """
+    Working pixels that see the wearer.
+
+    A vertical cylinder offset_m behind the camera's foot point.
 
     The rig hangs on the chest, so rays going backwards and down meet the wearer's torso and
     legs before the floor; their floor is hidden. Computed on every step-th working pixel
@@ -169,18 +198,24 @@ def wearer_body(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, *, radius_m:
     return cv2.resize(small, (w, h), interpolation=cv2.INTER_NEAREST).astype(bool)
 
 
-def past_drop(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, drops: DropEdge | None) -> np.ndarray:
-    """Working pixels whose ray meets the floor plane at or past a drop edge (user_footprint bearings).
+def past_drop(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, drops: DropEdge
+              | None) -> np.ndarray:
+    """
+    Working pixels whose ray meets the floor plane at or past a drop edge (user_footprint
+    bearings).
 
     The ray goes over the edge and on to the lower level, which is not walkable from here; a pixel
     that sees something standing before the edge is cut too, and it is no floor anyway.
     """
     if drops is None or not drops.any:
         return np.zeros(grid.shape, bool)
-    R, o = T_footprint_fisheye[:3, :3].astype(np.float32), T_footprint_fisheye[:3, 3].astype(np.float32)
+    R, o = T_footprint_fisheye[:3, :3].astype(np.float32), T_footprint_fisheye[:3, 3].astype(
+        np.float32
+    )
     # Every DROP_STEP_PX-th working pixel, scaled back up: the edge lands within a working pixel.
     x, y, z = (r[::DROP_STEP_PX, ::DROP_STEP_PX] for r in grid.rays)
-    dz = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z          # the ray's vertical component in user_footprint
+    # the ray's vertical component in user_footprint
+    dz = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z
     down = grid.valid[::DROP_STEP_PX, ::DROP_STEP_PX] & (dz < -GRAZING_COS)
     with np.errstate(divide='ignore', invalid='ignore'):
         t = np.where(down, o[2] / -dz, np.float32(0))
@@ -191,31 +226,40 @@ def past_drop(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, drops: DropEdg
     return cv2.resize(small, (w, h), interpolation=cv2.INTER_NEAREST).astype(bool)
 
 
-def depth_evidence(plane: FloorPlane | None, depth_mask: np.ndarray | None, obstacle_points: np.ndarray | None,
+def depth_evidence(plane: FloorPlane | None, depth_mask: np.ndarray | None,
+                   obstacle_points: np.ndarray | None,
                    *, rig: Rig, depth: PinholeModel, model: CameraModel, grid: WorkingGrid,
-                   options: ExpansionOptions, drops: DropEdge | None = None) -> DepthEvidence | Failure:
-    """The depth outputs (plane, floor mask, obstacle points; depth frame; the drop edge) on the working
-    grid, or why they are no use."""
+                   options: ExpansionOptions, drops: DropEdge
+                   | None = None) -> DepthEvidence | Failure:
+    """
+    The depth outputs (plane, floor mask, obstacle points.
+
+    Depth frame; the drop edge) on the working grid, or why they are no use.
+    """
     if plane is None:
         return Failure(Reason.NO_PLANE, 'no floor plane for this capture')
     depth_shape = (depth.height, depth.width)
     if depth_mask is None or depth_mask.shape != depth_shape:
         got = None if depth_mask is None else depth_mask.shape
-        return Failure(Reason.BAD_DEPTH_MASK, f'depth floor mask is {got}, the rig says {depth_shape}')
+        return Failure(Reason.BAD_DEPTH_MASK,
+                       f'depth floor mask is {got}, the rig says {depth_shape}')
     t0 = time.perf_counter()
     nf = options.not_floor
     a1 = pinhole_floor_area_m2(depth_mask, depth, plane, max_range_m=options.areas.max_distance_m,
                                stride_px=options.areas.stride_px)
-    seeds = seed_mask(depth_mask, depth, plane, rig, model, grid, coarse_stride_px=options.seed.stride_px)
+    seeds = seed_mask(depth_mask, depth, plane, rig, model, grid,
+                      coarse_stride_px=options.seed.stride_px)
     seen, under = obstacle_masks(obstacle_points, plane, rig, model, grid, nf.obstacle_dilate_px,
                                  min_height_m=nf.obstacle_min_height_m)
     T_footprint_fisheye = invert_transform(rig.T_fisheye_depth @ footprint_transform(plane))
-    body = wearer_body(grid, T_footprint_fisheye, radius_m=nf.body_radius_m, offset_m=nf.body_offset_m)
+    body = wearer_body(grid, T_footprint_fisheye, radius_m=nf.body_radius_m,
+                       offset_m=nf.body_offset_m)
     hidden = under | body | past_drop(grid, T_footprint_fisheye, drops)
     seeds &= ~(seen | hidden)
     return DepthEvidence(plane=plane, seeds=seeds, seen=seen, hidden=hidden, a1_m2=a1,
                          seed_ms=(time.perf_counter() - t0) * 1e3)
 
 
-__all__ = ['DepthEvidence', 'depth_evidence', 'depth_floor_points', 'obstacle_masks', 'past_drop', 'seed_mask',
+__all__ = ['DepthEvidence', 'depth_evidence', 'depth_floor_points', 'obstacle_masks', 'past_drop',
+           'seed_mask',
            'wearer_body']

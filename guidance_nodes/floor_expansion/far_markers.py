@@ -1,4 +1,9 @@
-"""Markers of floor for the watershed's second flood: grown floor far ahead that the first flood lost.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Markers of floor for the watershed's second flood.
+
+Grown floor far ahead that the first flood lost.
 
 A lamp's bright band across a corridor's floor hands the floor beyond it (flooded from a door's
 weak foot) to the walls; grown floor far ahead that tells the seed from what lies above the
@@ -6,16 +11,19 @@ horizon, about as bright as the seed, floods again as floor.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from guidance_nodes.floor_expansion.frame_context import FrameContext
 from guidance_nodes.floor_expansion.working_grid import within_m
+import numpy as np
 
 
 def far_markers(mask: np.ndarray, basin: np.ndarray, context: FrameContext) -> np.ndarray:
-    """Markers of floor: the grown floor (mask) of superpixels far ahead up to far_markers.max_m, unlike
-    what lies above the horizon (far_markers.contrast), about as bright as the seed, that the first
-    flood (basin) mostly lost."""
+    """
+    Markers of floor.
+
+    The grown floor (mask) of superpixels far ahead up to far_markers.max_m, unlike what lies above
+    the horizon (far_markers.contrast), about as bright as the seed, that the first flood (basin)
+    mostly lost.
+    """
     c, o = context, context.options.far_markers
     sp, box = c.superpixels, c.far_box
     out = np.zeros(mask.shape, bool)

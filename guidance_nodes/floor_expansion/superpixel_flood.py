@@ -1,4 +1,9 @@
-"""The floor and what is surely not floor compete for every superpixel: a watershed on the superpixel graph.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floor and what is surely not floor compete for every superpixel.
+
+A watershed on the superpixel graph.
 
 Toward the rim of a fisheye the floor darkens (lens vignetting, the lights' falloff) and looks
 less like the seed, and more like the dim lower walls, than its own neighbours do: compared with
@@ -15,16 +20,16 @@ markers does not: there, the nearer marker wins a plateau.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import heapq
 import math
-from dataclasses import dataclass
-
-import numpy as np
 
 from guidance_nodes.floor_expansion.expansion_options import FloodOptions
 from guidance_nodes.floor_expansion.superpixels import Superpixels
+import numpy as np
 
-# A superpixel is surely not floor when this share of its pixels is (above the horizon, obstacles, the wearer).
+# A superpixel is surely not floor when this share of its pixels is (above the horizon, obstacles,
+# the wearer).
 SURELY_NOT_SHARE = 0.95
 # The brightness fall-off is fitted to at least this many floor superpixels, twice (the second time
 # without those more than this many robust spreads off the first fit), and darkens at most e^-1.
@@ -37,7 +42,8 @@ FALLOFF_MAX_LOG = -1.0
 class Claims:
     """Which side of the superpixel flood took each superpixel, and by how clear a margin."""
 
-    floor_step: np.ndarray      # (L,) the largest step on the floor's best way to it (inf: out of its reach)
+    # (L,) the largest step on the floor's best way to it (inf: out of its reach)
+    floor_step: np.ndarray
     other_step: np.ndarray      # (L,) ... on the other side's best way
 
     @property
@@ -50,17 +56,25 @@ class Claims:
         return ~self.floor & np.isfinite(self.other_step)
 
     def margin(self) -> np.ndarray:
-        """(L,) how much smaller the floor's largest step is than the other side's (negative: the other wins)."""
+        """
+        (L,) how much smaller the floor's largest step is than the other side's (negative.
+
+        The other wins).
+        """
         with np.errstate(invalid='ignore'):
-            return np.nan_to_num(self.other_step - self.floor_step, nan=0.0, posinf=np.inf, neginf=-np.inf)
+            return np.nan_to_num(self.other_step - self.floor_step, nan=0.0, posinf=np.inf,
+                                 neginf=-np.inf)
 
 
-def falloff_log_gain(off_axis2: np.ndarray, log_value: np.ndarray, area: np.ndarray, floor: np.ndarray) -> np.ndarray:
-    """(L,) the log of the floor's brightness fall-off at each superpixel's squared angle off the axis.
+def falloff_log_gain(off_axis2: np.ndarray, log_value: np.ndarray, area: np.ndarray,
+                     floor: np.ndarray) -> np.ndarray:
+    """
+    (L,) the log of the floor's brightness fall-off at each superpixel's squared angle off the
+    axis.
 
-    Lens vignetting and the lights' falloff dim the floor smoothly toward the rim: log V = a + b t in
-    t = theta^2, fitted to the grown floor's superpixels (area-weighted, once more without those far
-    off the first fit: shadows, sunlit patches). Only darkening counts (b <= 0), at most
+    Lens vignetting and the lights' falloff dim the floor smoothly toward the rim: log V = a + b t
+    in t = theta^2, fitted to the grown floor's superpixels (area-weighted, once more without those
+    far off the first fit: shadows, sunlit patches). Only darkening counts (b <= 0), at most
     FALLOFF_MAX_LOG; without enough floor, none. Straight in t, it extrapolates to the rim gently
     (a lens darkens faster there: the fall-off is underestimated rather than invented).
     """
@@ -78,10 +92,14 @@ def falloff_log_gain(off_axis2: np.ndarray, log_value: np.ndarray, area: np.ndar
     return np.maximum(min(coef[1], 0.0) * off_axis2, FALLOFF_MAX_LOG)
 
 
-def step_sizes(sp: Superpixels, options: FloodOptions, log_gain: np.ndarray | None = None) -> np.ndarray:
-    """The appearance step across every adjacency edge (CSR order of sp.neighbours), in units of the
-    gradual step: the larger of the histogram unlikeness and the brightness ratio, each over its limit.
-    log_gain: the floor's brightness fall-off (falloff_log_gain), taken out of the brightness first."""
+def step_sizes(sp: Superpixels, options: FloodOptions, log_gain: np.ndarray
+               | None = None) -> np.ndarray:
+    """
+    The appearance step across every adjacency edge (CSR order of sp.neighbours), in units of
+    the gradual step: the larger of the histogram unlikeness and the brightness ratio, each over
+    its limit. log_gain: the floor's brightness fall-off (falloff_log_gain), taken out of the
+    brightness first.
+    """
     src = np.repeat(np.arange(sp.count), np.diff(sp.starts))
     dst = sp.neighbours
     likeness = np.einsum('ij,ij->i', sp.roots[src], sp.roots[dst])
@@ -89,20 +107,27 @@ def step_sizes(sp: Superpixels, options: FloodOptions, log_gain: np.ndarray | No
     log_value = np.log(np.maximum(sp.value, 1.0))
     if log_gain is not None:
         log_value = log_value - log_gain
-    brighter = np.abs(log_value[src] - log_value[dst]) / math.log(max(options.value_step, 1.0 + 1e-6))
+    brighter = np.abs(log_value[src] - log_value[dst]) / math.log(max(options.value_step, 1.0
+                                                                      + 1e-6))
     return np.maximum(unlike, brighter).astype(np.float64)
 
 
-def minimax_steps(starts: np.ndarray, neighbours: np.ndarray, steps: np.ndarray, markers: np.ndarray,
+def minimax_steps(starts: np.ndarray, neighbours: np.ndarray, steps: np.ndarray,
+                  markers: np.ndarray,
                   may_enter: np.ndarray, max_step: float = math.inf) -> np.ndarray:
-    """(L,) the smallest largest step on a way from a marker to each superpixel (Prim's order: a flood
-    by the lowest level first), entering only may_enter superpixels by steps up to max_step (inf: not reached)."""
+    """
+    (L,) the smallest largest step on a way from a marker to each superpixel (Prim's order.
+
+    A flood by the lowest level first), entering only may_enter superpixels by steps up to max_step
+    (inf: not reached).
+    """
     n = len(starts) - 1
     best = np.full(n, np.inf)
     done = np.zeros(n, bool)
     heap = [(0.0, int(i)) for i in np.flatnonzero(markers)]
     heapq.heapify(heap)
-    starts_l, neighbours_l, steps_l, enter = starts.tolist(), neighbours.tolist(), steps.tolist(), may_enter.tolist()
+    starts_l, neighbours_l, steps_l, enter = (
+        starts.tolist(), neighbours.tolist(), steps.tolist(), may_enter.tolist(),)
     while heap:
         key, i = heapq.heappop(heap)
         if done[i]:
@@ -117,21 +142,29 @@ def minimax_steps(starts: np.ndarray, neighbours: np.ndarray, steps: np.ndarray,
     return best
 
 
-def superpixel_claims(sp: Superpixels, *, start: np.ndarray, sure_floor: np.ndarray, grown: np.ndarray,
-                      surely_not: np.ndarray, allowed: np.ndarray, options: FloodOptions) -> Claims:
-    """The flood of one frame: the floor from the seed (start) and sure floor, into allowed superpixels
-    by gradual steps; the other side from the superpixels mostly on surely_not pixels, anywhere.
-    grown: the floor region growing took (the brightness fall-off is fitted to it)."""
+def superpixel_claims(sp: Superpixels, *, start: np.ndarray, sure_floor: np.ndarray,
+                      grown: np.ndarray,
+                      surely_not: np.ndarray, allowed: np.ndarray,
+                      options: FloodOptions) -> Claims:
+    """
+    The flood of one frame.
+
+    The floor from the seed (start) and sure floor, into allowed superpixels by gradual steps; the
+    other side from the superpixels mostly on surely_not pixels, anywhere. grown: the floor region
+    growing took (the brightness fall-off is fitted to it).
+    """
     log_gain = None
     if options.falloff:
-        log_gain = falloff_log_gain(sp.off_axis2, np.log(np.maximum(sp.value, 1.0)), sp.area, grown)
+        log_gain = falloff_log_gain(sp.off_axis2, np.log(np.maximum(sp.value, 1.0)), sp.area,
+                                    grown)
     steps = step_sizes(sp, options, log_gain)
     not_markers = sp.share(surely_not) >= SURELY_NOT_SHARE
     floor_markers = (start | sure_floor) & ~not_markers
     everywhere = np.ones(sp.count, bool)
     return Claims(floor_step=minimax_steps(sp.starts, sp.neighbours, steps, floor_markers, allowed,
                                            options.max_floor_step),
-                  other_step=minimax_steps(sp.starts, sp.neighbours, steps, not_markers, everywhere))
+                  other_step=minimax_steps(sp.starts, sp.neighbours, steps, not_markers,
+                                           everywhere))
 
 
 __all__ = ['Claims', 'falloff_log_gain', 'minimax_steps', 'step_sizes', 'superpixel_claims']

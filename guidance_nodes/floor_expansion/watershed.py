@@ -1,4 +1,7 @@
-"""Step: where colour cannot tell floor from wall, a marker watershed on the image's edges decides.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Step: where colour cannot tell floor from wall, a marker watershed on the image's edges decides.
 
 Where floor and walls have the same colour (grey tiles, white paint), colour cannot tell them
 apart, but the edge where they meet can: flooding the image's gradient from both sides puts the
@@ -8,12 +11,12 @@ markers) and what lies above the horizon or is a seen obstacle.
 from __future__ import annotations
 
 import cv2
-import numpy as np
-
 from guidance_nodes.floor_expansion.far_markers import far_markers
-from guidance_nodes.floor_expansion.frame_context import FrameContext, Sides
+from guidance_nodes.floor_expansion.frame_context import FrameContext
+from guidance_nodes.floor_expansion.frame_context import Sides
 from guidance_nodes.floor_expansion.superpixels import touching
 from guidance_nodes.floor_expansion.working_grid import within_m
+import numpy as np
 
 # Marker labels of the flood.
 FLOOR_MARKER, NOT_FLOOR_MARKER, OUTSIDE_MARKER = 1, 2, 3
@@ -27,10 +30,13 @@ def _blurred(small: np.ndarray, blur_px: int) -> np.ndarray:
     return cv2.GaussianBlur(small, (k, k), 0)
 
 
-def marker_watershed(small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray, obstacles: np.ndarray,
+def marker_watershed(small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray,
+                     obstacles: np.ndarray,
                      valid: np.ndarray, blur_px: int) -> np.ndarray:
-    """Pixels a marker-based watershed gives to the seed rather than to what is surely not floor
-    (above the horizon inside the image circle, seen obstacles). All arrays cover the same box."""
+    """
+    Pixels a marker-based watershed gives to the seed rather than to what is surely not floor
+    (above the horizon inside the image circle, seen obstacles). All arrays cover the same box.
+    """
     markers = np.zeros(seeds.shape, np.int32)
     kernel = np.ones((3, 3), np.uint8)
     # Above the horizon inside the image circle (outside it there is nothing to flood from:
@@ -58,15 +64,20 @@ def marker_watershed(small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray, 
 def _flood(context: FrameContext, floor_markers: np.ndarray) -> np.ndarray:
     """The watershed over the whole working image from floor_markers."""
     c = context
-    return marker_watershed(c.superpixels.small, floor_markers, c.horizon, c.evidence.seen, c.grid.valid,
+    return marker_watershed(c.superpixels.small, floor_markers, c.horizon, c.evidence.seen,
+                            c.grid.valid,
                             c.options.watershed.blur_px)
 
 
 def claimed_markers(context: FrameContext) -> np.ndarray:
-    """Pixel markers of floor from the superpixel flood: the superpixels the floor's side reached by a
-    clearly smaller largest step than the other side (flood.marker_margin), but for those that touch
-    the other side's, whose pixels the edge decides. Where the two sides are nearly tied (floor and
-    wall alike in the same light), the pixel flood decides as it did without them."""
+    """
+    Pixel markers of floor from the superpixel flood.
+
+    The superpixels the floor's side reached by a clearly smaller largest step than the other side
+    (flood.marker_margin), but for those that touch the other side's, whose pixels the edge
+    decides. Where the two sides are nearly tied (floor and wall alike in the same light), the
+    pixel flood decides as it did without them.
+    """
     c = context
     sp, claims = c.superpixels, c.claims
     if claims is None:
@@ -80,18 +91,24 @@ def _box_flood(mask: np.ndarray, context: FrameContext) -> np.ndarray:
     """The watershed over the far-ahead box only, from the grown floor in it."""
     c, box = context, context.far_box
     side = np.zeros(mask.shape, bool)
-    side[box] = marker_watershed(c.superpixels.small[box], mask[box], c.horizon[box], c.evidence.seen[box],
+    side[box] = marker_watershed(c.superpixels.small[box], mask[box], c.horizon[box],
+                                 c.evidence.seen[box],
                                  c.grid.valid[box], c.options.watershed.blur_px)
     return side
 
 
 def floor_sides(mask: np.ndarray, context: FrameContext) -> Sides:
-    """The watershed's verdict over the grown floor (mask): which ambiguous pixels are the floor's,
-    and the floor's side far ahead (border completion and far pockets keep to it)."""
+    """
+    The watershed's verdict over the grown floor (mask).
+
+    Which ambiguous pixels are the floor's, and the floor's side far ahead (border completion and
+    far pockets keep to it).
+    """
     c, o = context, context.options
     unsure = c.colour.contrast < o.watershed.contrast
     ambiguous = unsure[c.superpixels.labels]
-    taken = c.floor if c.claims is None else c.floor | np.isfinite(c.claims.floor_step)   # what may join
+    # what may join
+    taken = c.floor if c.claims is None else c.floor | np.isfinite(c.claims.floor_step)
     decides = bool(np.any(unsure & taken))
     if decides:
         # The superpixel flood's verdict marks both sides up to where they meet: a pixel flood from

@@ -1,5 +1,10 @@
-"""Camera models of the rig: pinhole (depth), equidistant fisheye and OCamCalib (Scaramuzza);
-the double sphere and unified (Mei) fisheye models are in sphere_models.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Camera models of the rig.
+
+Pinhole (depth), equidistant fisheye and OCamCalib (Scaramuzza); the double sphere and unified
+(Mei) fisheye models are in sphere_models.
 
 Every model works on whole arrays: ``project`` maps (N, 3) points in the camera's optical
 frame (x right, y down, z forward) to (N, 2) pixels (u = column, v = row, pixel centres at
@@ -12,15 +17,15 @@ OpenCV's cv2.fisheye is not used: it cannot represent directions 90 deg or more 
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import functools
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from guidance_nodes.errors import CalibrationError
-from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics
+from guidance_nodes.rig import DepthIntrinsics
+from guidance_nodes.rig import FisheyeIntrinsics
+import numpy as np
 
 _NEWTON_STEPS = 12
 
@@ -53,7 +58,9 @@ class CameraModel:
         return rays, valid
 
     def pixel_rays(self) -> tuple[np.ndarray, np.ndarray]:
-        """Unit rays (H, W, 3) float32 of every pixel and their validity (H, W), read-only, cached."""
+        """
+        Unit rays (H, W, 3) float32 of every pixel and their validity (H, W), read-only, cached.
+        """
         return self._pixel_rays
 
     def _in_image(self, uv: np.ndarray) -> np.ndarray:
@@ -85,7 +92,9 @@ def _mark_invalid(values: np.ndarray, valid: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class FocalModel(CameraModel):
-    """A model with focal lengths and a principal point in pixels (every one here but OCamCalib's)."""
+    """
+    A model with focal lengths and a principal point in pixels (every one here but OCamCalib's).
+    """
 
     width: int
     height: int
@@ -108,7 +117,8 @@ class PinholeModel(FocalModel):
         z = p[:, 2]
         front = z > 1e-9
         with np.errstate(divide='ignore', invalid='ignore'):
-            uv = np.stack([self.fx * p[:, 0] / z + self.cx, self.fy * p[:, 1] / z + self.cy], axis=1)
+            uv = np.stack([self.fx * p[:, 0] / z + self.cx, self.fy * p[:, 1] / z + self.cy],
+                          axis=1)
         valid = front & self._in_image(np.nan_to_num(uv, nan=-1e9))
         return _mark_invalid(uv, valid), valid
 
@@ -190,7 +200,8 @@ class EquidistantModel(FocalModel):
             return theta
         for _ in range(_NEWTON_STEPS):
             slope = self._distort_slope(theta)
-            theta = theta - (self._distort(theta) - theta_d) / np.where(np.abs(slope) > 1e-9, slope, 1e-9)
+            theta = theta - (self._distort(theta)
+                             - theta_d) / np.where(np.abs(slope) > 1e-9, slope, 1e-9)
         return theta
 
 
@@ -210,12 +221,18 @@ class OcamCalib:
 
 
 def read_ocam_calib(path: str | Path) -> OcamCalib:
-    """Parse calib_results.txt: pol, invpol (each as length then coefficients), centre, c d e, size."""
+    """
+    Parse calib_results.txt.
+
+    Pol, invpol (each as length then coefficients), centre, c d e, size.
+    """
     path = Path(path)
     try:
         lines = [ln.split() for ln in path.read_text().splitlines()]
     except OSError as err:
-        raise CalibrationError(f'cannot read the OCamCalib file {path}: {err.strerror or err}') from None
+        raise CalibrationError(
+            f'cannot read the OCamCalib file {path}: {err.strerror or err}'
+        ) from None
     rows = [row for row in lines if row and not row[0].startswith('#')]
     try:
         values = [[float(x) for x in row] for row in rows[:5]]
@@ -223,12 +240,16 @@ def read_ocam_calib(path: str | Path) -> OcamCalib:
         invpol = tuple(values[1][1:1 + int(values[1][0])])
         (xc, yc), (c, d, e), (height, width) = values[2][:2], values[3][:3], values[4][:2]
     except (ValueError, IndexError):
-        raise CalibrationError(f'{path} is not an OCamCalib calib_results.txt (expected 5 data lines: '
-                               'pol, invpol, centre, affine, size)') from None
+        raise CalibrationError(
+            f'{path} is not an OCamCalib calib_results.txt (expected 5 data lines: '
+            'pol, invpol, centre, affine, size)'
+        ) from None
     if len(pol) != int(values[0][0]) or len(invpol) != int(values[1][0]) or not pol or not invpol:
         raise CalibrationError(f'{path}: a polynomial has fewer coefficients than its length says')
     if pol[0] >= 0:
-        raise CalibrationError(f'{path}: pol[0] must be negative (camera looks along -z), got {pol[0]}')
+        raise CalibrationError(
+            f'{path}: pol[0] must be negative (camera looks along -z), got {pol[0]}'
+        )
     return OcamCalib(pol=pol, invpol=invpol, xc=xc, yc=yc, c=c, d=d, e=e,
                      height=int(height), width=int(width))
 
@@ -259,7 +280,8 @@ def ocam_world2cam(calib: OcamCalib, points: np.ndarray) -> tuple[np.ndarray, np
 
 @dataclass(frozen=True, eq=False)
 class OcamModel(CameraModel):
-    """Scaramuzza's model in this contract's optical frame.
+    """
+    Scaramuzza's model in this contract's optical frame.
 
     OCamCalib's frame has x along image rows (down), y along columns (right) and the camera
     looking along -z, so x_optical = y_ocam, y_optical = x_ocam, z_optical = -z_ocam; its
@@ -310,7 +332,9 @@ class OcamModel(CameraModel):
         return np.hypot(xp, yp)
 
     def _refine_rho(self, rho: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-        """Newton on g(rho) = atan2(rho, -pol(rho)) - alpha, alpha the angle off the optical axis."""
+        """
+        Newton on g(rho) = atan2(rho, -pol(rho)) - alpha, alpha the angle off the optical axis.
+        """
         pol = np.asarray(self.calib.pol)
         dpol = np.polynomial.polynomial.polyder(pol)
         for _ in range(4):
@@ -342,11 +366,15 @@ def fisheye_model(intrinsics: FisheyeIntrinsics) -> CameraModel:
     """The fisheye's model from the rig; one instance (and ray cache) per calibration."""
     i = intrinsics
     if i.model in ('ds', 'omni'):
-        from guidance_nodes.geometry import sphere_models   # it builds on this module's CameraModel
+        # it builds on this module's CameraModel
+        from guidance_nodes.geometry import sphere_models
         if i.model == 'ds':
-            return sphere_models.DoubleSphereModel(width=i.width, height=i.height, fx=i.fx, fy=i.fy, cx=i.cx,
-                                                   cy=i.cy, xi=i.xi, alpha=i.alpha, fov_deg=i.fov_deg)
-        return sphere_models.UnifiedModel(width=i.width, height=i.height, fx=i.fx, fy=i.fy, cx=i.cx, cy=i.cy,
+            return sphere_models.DoubleSphereModel(width=i.width, height=i.height, fx=i.fx,
+                                                   fy=i.fy, cx=i.cx,
+                                                   cy=i.cy, xi=i.xi, alpha=i.alpha,
+                                                   fov_deg=i.fov_deg)
+        return sphere_models.UnifiedModel(width=i.width, height=i.height, fx=i.fx, fy=i.fy,
+                                          cx=i.cx, cy=i.cy,
                                           xi=i.xi, radtan=i.radtan, fov_deg=i.fov_deg)
     if i.model == 'ocam':
         if i.ocam_file is None:

@@ -1,4 +1,7 @@
-"""The floor plane and the user_footprint frame it defines.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floor plane and the user_footprint frame it defines.
 
 A plane n . p + d = 0 in the depth camera's optical frame, with n the unit normal pointing
 up (towards the camera, so d > 0 is the camera's height above the floor). user_footprint has

@@ -1,4 +1,7 @@
-"""Floor area seen by camera rays: the footprint of a ray cast onto the floor plane, written once.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Floor area seen by camera rays: the footprint of a ray cast onto the floor plane, written once.
 
 A ray v of solid angle omega meets the plane n . p + d = 0 (d > 0 is the camera's height) at
 range d |v| / -(n . v); there it covers d^2 omega |v|^3 / |n . v|^3 of floor (range^2 omega over
@@ -11,15 +14,19 @@ from __future__ import annotations
 
 import functools
 
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.camera_models import PinholeModel
+from guidance_nodes.geometry.floor_frame import FloorPlane
 import numpy as np
 
-from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel
-from guidance_nodes.geometry.floor_frame import FloorPlane
 
-
-def area_on_plane_m2(cos_n: np.ndarray, omega: np.ndarray | float, height_m: float, *, max_range_m: float,
+def area_on_plane_m2(cos_n: np.ndarray, omega: np.ndarray | float, height_m: float, *,
+                     max_range_m: float,
                      ray_norm: np.ndarray | float = 1.0) -> float:
-    """Floor area (m^2) of rays with n . v = cos_n and solid-angle weights omega (per ray, or one for all).
+    """
+    Floor area (m^2) of rays with n .
+
+    V = cos_n and solid-angle weights omega (per ray, or one for all).
 
     ray_norm: |v| of the rays when they are not unit (a pinhole's (x, y, 1)); omega is then the
     weight of the formula above (1 / (fx fy) for a pinhole pixel), not a solid angle.
@@ -33,7 +40,10 @@ def area_on_plane_m2(cos_n: np.ndarray, omega: np.ndarray | float, height_m: flo
 
 def pinhole_floor_area_m2(mask: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
                           max_range_m: float = 20.0, stride_px: int = 2) -> float:
-    """Floor area (m^2) of a pinhole's mask pixels (A1 of the depth floor); plane in the camera's frame.
+    """
+    Floor area (m^2) of a pinhole's mask pixels (A1 of the depth floor).
+
+    Plane in the camera's frame.
 
     Every stride_px-th pixel stands for stride_px^2 pixels: the footprint varies smoothly over
     the image, so a strided sample gives the same area for a fraction of the work.
@@ -49,13 +59,15 @@ def pinhole_floor_area_m2(mask: np.ndarray, model: PinholeModel, plane: FloorPla
 
 
 def solid_angles(rays: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    """Solid angle (sr) of each cell of a grid of unit rays (H, W, 3); 0 where invalid.
+    """
+    Solid angle (sr) of each cell of a grid of unit rays (H, W, 3); 0 where invalid.
 
     From central differences of the rays along both grid axes, so a grid of every 2nd pixel
     gives the solid angle of 2x2 pixels.
     """
     r = np.nan_to_num(rays.astype(np.float64))
-    omega = np.abs(np.einsum('hwc,hwc->hw', r, np.cross(np.gradient(r, axis=1), np.gradient(r, axis=0))))
+    omega = np.abs(np.einsum('hwc,hwc->hw', r, np.cross(np.gradient(r, axis=1),
+                                                        np.gradient(r, axis=0))))
     omega[~valid] = 0.0
     # Next to the image circle a neighbour's ray is missing: use the median of the interior.
     border = valid & ~_interior(valid)
@@ -81,12 +93,16 @@ def model_floor_area_m2(mask: np.ndarray, model: CameraModel, plane: FloorPlane,
     sel = mask.astype(bool) & valid
     r = rays[sel].astype(np.float64)
     cos_n = r @ plane.normal
-    return area_on_plane_m2(cos_n, pixel_solid_angles(model)[sel], plane.offset, max_range_m=max_range_m)
+    return area_on_plane_m2(cos_n, pixel_solid_angles(model)[sel], plane.offset,
+                            max_range_m=max_range_m)
 
 
-def points_floor_area_m2(points: np.ndarray, model: PinholeModel, plane: FloorPlane, stride_px: int) -> float:
-    """Floor area (m^2) of a pinhole's strided floor points (N, 3), each standing for stride_px^2 pixels:
-    the footprints of the rays through them, cast onto the plane."""
+def points_floor_area_m2(points: np.ndarray, model: PinholeModel, plane: FloorPlane,
+                         stride_px: int) -> float:
+    """
+    Floor area (m^2) of a pinhole's strided floor points (N, 3), each standing for stride_px^2 pixels:
+    the footprints of the rays through them, cast onto the plane.
+    """
     p = np.asarray(points, np.float64)
     z = np.maximum(p[:, 2], 1e-6)
     rays = p / z[:, None]                      # through the z = 1 image plane
@@ -104,5 +120,6 @@ def _interior(valid: np.ndarray) -> np.ndarray:
     return inner
 
 
-__all__ = ['area_on_plane_m2', 'model_floor_area_m2', 'pinhole_floor_area_m2', 'pixel_solid_angles',
+__all__ = ['area_on_plane_m2', 'model_floor_area_m2', 'pinhole_floor_area_m2',
+           'pixel_solid_angles',
            'points_floor_area_m2', 'solid_angles']

@@ -1,4 +1,7 @@
-"""Fisheye models of points projected through unit spheres: double sphere and unified (Mei).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Fisheye models of points projected through unit spheres: double sphere and unified (Mei).
 
 Both work on whole arrays with the conventions of camera_models (optical frame, (u, v) pixels,
 NaN and valid=False outside the field of view, cached pixel_rays()).
@@ -17,12 +20,14 @@ w = xi (xi <= 1) or 1 / xi. The distortion is inverted by Newton's method (2x2 p
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
+from guidance_nodes.geometry.camera_models import _as_pixels
+from guidance_nodes.geometry.camera_models import _as_points
+from guidance_nodes.geometry.camera_models import _mark_invalid
+from guidance_nodes.geometry.camera_models import FocalModel
 import numpy as np
-
-from guidance_nodes.geometry.camera_models import FocalModel, _as_pixels, _as_points, _mark_invalid
 
 _NEWTON_STEPS = 20
 _CONVERGED = 1e-10   # normalised image coordinates: ~1e-7 px at a focal length of 1000 px
@@ -57,8 +62,10 @@ class DoubleSphereModel(FocalModel):
         s = self.alpha * np.sqrt(x * x + y * y + k * k) + (1 - self.alpha) * k
         with np.errstate(divide='ignore', invalid='ignore'):
             uv = np.stack([self.fx * x / s + self.cx, self.fy * y / s + self.cy], axis=1)
-        valid = (d1 > 1e-12) & (z > -self._w2 * d1) & (s > 0) \
-            & (self._off_axis_rad(p) <= self.max_angle_rad) & self._in_image(np.nan_to_num(uv, nan=-1e9))
+        valid = (
+            (d1 > 1e-12) & (z > -self._w2 * d1) & (s > 0)
+            & (self._off_axis_rad(p) <= self.max_angle_rad)
+            & self._in_image(np.nan_to_num(uv, nan=-1e9)))
         return _mark_invalid(uv, valid), valid
 
     def unproject(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -103,21 +110,25 @@ def radtan_jacobian(m: np.ndarray, coeffs: tuple[float, float, float, float]) ->
     return J
 
 
-def radtan_undistort(md: np.ndarray, coeffs: tuple[float, float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+def radtan_undistort(md: np.ndarray, coeffs: tuple[float, float, float,
+                                                   float]) -> tuple[np.ndarray, np.ndarray]:
     """Normalised points m with radtan_distort(m) = md (Newton), and where it converged."""
     m = md.copy()
     if not any(coeffs):
         return m, np.full(len(m), True)
-    with np.errstate(over='ignore', invalid='ignore', divide='ignore'):   # diverging far outside the image
+    # diverging far outside the image
+    with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
         for _ in range(_NEWTON_STEPS):
             residual = radtan_distort(m, coeffs) - md
-            if not np.any(np.linalg.norm(residual, axis=1) >= _CONVERGED / 10):   # NaN counts as done
+            # NaN counts as done
+            if not np.any(np.linalg.norm(residual, axis=1) >= _CONVERGED / 10):
                 break
             J = radtan_jacobian(m, coeffs)
             det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
             safe = np.where(np.abs(det) > 1e-12, det, 1e-12)
             m = m - np.stack([(J[:, 1, 1] * residual[:, 0] - J[:, 0, 1] * residual[:, 1]) / safe,
-                              (J[:, 0, 0] * residual[:, 1] - J[:, 1, 0] * residual[:, 0]) / safe], axis=1)
+                              (J[:, 0, 0] * residual[:, 1] - J[:, 1, 0] * residual[:, 0]) / safe],
+                              axis=1)
         converged = np.linalg.norm(radtan_distort(m, coeffs) - md, axis=1) < _CONVERGED
         return m, converged & _unfolded(m, coeffs)
 
@@ -151,8 +162,10 @@ class UnifiedModel(FocalModel):
             md = radtan_distort(m, self.radtan)
             uv = np.stack([self.fx * md[:, 0] + self.cx, self.fy * md[:, 1] + self.cy], axis=1)
             unfolded = _unfolded(np.nan_to_num(m), self.radtan)
-        valid = (d > 1e-12) & (p[:, 2] > -self._w * d) & (denom > 0) & unfolded \
-            & (self._off_axis_rad(p) <= self.max_angle_rad) & self._in_image(np.nan_to_num(uv, nan=-1e9))
+        valid = (
+            (d > 1e-12) & (p[:, 2] > -self._w * d) & (denom > 0) & unfolded
+            & (self._off_axis_rad(p) <= self.max_angle_rad)
+            & self._in_image(np.nan_to_num(uv, nan=-1e9)))
         return _mark_invalid(uv, valid), valid
 
     def unproject(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -171,4 +184,5 @@ class UnifiedModel(FocalModel):
         return _mark_invalid(rays, valid), valid
 
 
-__all__ = ['DoubleSphereModel', 'UnifiedModel', 'radtan_distort', 'radtan_jacobian', 'radtan_undistort']
+__all__ = ['DoubleSphereModel', 'UnifiedModel', 'radtan_distort', 'radtan_jacobian',
+           'radtan_undistort']

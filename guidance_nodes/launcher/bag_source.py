@@ -1,4 +1,7 @@
-"""Read a rosbag2 folder's input topics as serialized messages, grouped into captures.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Read a rosbag2 folder's input topics as serialized messages, grouped into captures.
 
     source = BagSource(path)          # BagError with a clear message for a missing/corrupt bag
     for capture in source.captures(): # in header-stamp order
@@ -11,15 +14,20 @@ CDR bytes (no conversion); stamps are read from the serialized header (guidance_
 reads the bag). A damaged bag replays as far as it can be read: `damage` says what was wrong
 (set when the bag is opened or while its messages are read).
 """
+
 from __future__ import annotations
 
-import heapq
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field
+import heapq
 from pathlib import Path
 
 from guidance_nodes import topics
-from guidance_nodes.bag_reading import BagError, BagMessage, bag_info, messages
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import BagError
+from guidance_nodes.bag_reading import BagMessage
+from guidance_nodes.bag_reading import messages
 
 DEPTH_TOPICS = (topics.DEPTH_IMAGE, topics.DEPTH_INFO)
 FISHEYE_IMAGE_TOPICS = (topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED)   # raw preferred
@@ -43,7 +51,8 @@ class BagSource:
         self.damage = ''
         info = bag_info(self.path, on_damage=self._damaged)
         self.topics = info.topics
-        self.start_ns, self.end_ns = info.start_ns, info.end_ns   # log time of the first/last message
+        # log time of the first/last message
+        self.start_ns, self.end_ns = info.start_ns, info.end_ns
         self.message_counts = counts = info.counts
         if topics.DEPTH_IMAGE not in self.topics:
             raise BagError(f'{self.path}: no {topics.DEPTH_IMAGE} in the bag '
@@ -51,30 +60,42 @@ class BagSource:
         present = ([t for t in FISHEYE_IMAGE_TOPICS if counts.get(t, 0) > 0]
                    or [t for t in FISHEYE_IMAGE_TOPICS if t in self.topics])
         if not present:
-            raise BagError(f'{self.path}: no fisheye image ({" or ".join(FISHEYE_IMAGE_TOPICS)}) in the bag '
-                           f'(topics: {", ".join(sorted(self.topics))})')
+            raise BagError(
+                f'{self.path}: no fisheye image ({" or ".join(FISHEYE_IMAGE_TOPICS)}) in the bag '
+                f'(topics: {", ".join(sorted(self.topics))})')
         self.fisheye_topic = present[0]
-        self.input_topics = tuple(t for t in (*DEPTH_TOPICS, self.fisheye_topic, topics.FISHEYE_INFO)
+        self.input_topics = tuple(t for t in (*DEPTH_TOPICS, self.fisheye_topic,
+                                              topics.FISHEYE_INFO)
                                   if t in self.topics)
         rig = self.path / 'rig.yaml' if self.path.is_dir() else self.path.parent / 'rig.yaml'
         self.rig_file: Path | None = rig if rig.is_file() else None
 
     def _damaged(self, why: str) -> None:
-        """What bag_reading said about the damage; its reading says again what opening the bag said."""
+        """
+        What bag_reading said about the damage.
+
+        Its reading says again what opening the bag said.
+        """
         cause = why.split(';')[0]
-        self.damage = why if not self.damage or self.damage.startswith(cause) else f'{self.damage}; {why}'
+        self.damage = (
+            why if not self.damage or self.damage.startswith(cause) else f'{self.damage}; {why}'
+        )
 
     def image_sizes(self) -> dict[str, tuple[int, int]]:
         """{image topic: (width, height) of its first frame} (a compressed one by its header)."""
-        from msg_adapters import compressed_format, declared_size
+        from msg_adapters import compressed_format
+        from msg_adapters import declared_size
         sizes: dict[str, tuple[int, int]] = {}
         for topic in (topics.DEPTH_IMAGE, self.fisheye_topic):
             for message in messages(self.path, (topic,), on_damage=lambda _why: None):
                 msg = message.msg
                 try:
                     sizes[topic] = (declared_size(bytes(msg.data), compressed_format(msg.format))
-                                    if hasattr(msg, 'format') else (int(msg.width), int(msg.height)))
-                except Exception:   # noqa: BLE001 - a frame that cannot be sized is said by the node
+                                    if hasattr(msg, 'format') else (int(msg.width),
+                                                                    int(msg.height)))
+                except (
+                    Exception
+                ):  # noqa: BLE001 - a frame that cannot be sized is said by the node
                     pass
                 break
         return sizes
@@ -83,14 +104,17 @@ class BagSource:
     def fisheye_count(self) -> int:
         return self.message_counts.get(self.fisheye_topic, 0)
 
-    def captures(self, *, pair_tolerance_s: float = 0.04, max_captures: int | None = None) -> Iterator[Capture]:
+    def captures(self, *, pair_tolerance_s: float = 0.04, max_captures: int
+                 | None = None) -> Iterator[Capture]:
         """Captures in stamp order; BagError if the bag turns out corrupt while reading."""
         tolerance_ns = int(round(pair_tolerance_s * 1e9))
-        pending: Capture | None = None     # has its fisheye frame, waits for depth within tolerance
+        # has its fisheye frame, waits for depth within tolerance
+        pending: Capture | None = None
         current = Capture(stamp_ns=0)
         emitted = 0
         for msg in self._sorted_messages():
-            if pending is not None and (msg.stamp_ns > pending.stamp_ns + tolerance_ns or msg.topic == self.fisheye_topic):
+            if pending is not None and (msg.stamp_ns > pending.stamp_ns + tolerance_ns
+                                        or msg.topic == self.fisheye_topic):
                 yield self._finish(pending)
                 emitted += 1
                 pending = None
@@ -101,7 +125,8 @@ class BagSource:
                 current.stamp_ns, current.has_fisheye = msg.stamp_ns, True
                 pending, current = current, Capture(stamp_ns=0)
             elif pending is not None:
-                pending.messages.append(msg)   # a depth frame within tolerance after the fisheye frame
+                # a depth frame within tolerance after the fisheye frame
+                pending.messages.append(msg)
             else:
                 current.messages.append(msg)
                 current.stamp_ns = msg.stamp_ns
@@ -120,8 +145,10 @@ class BagSource:
     def _sorted_messages(self) -> Iterator[BagMessage]:
         """The replayed topics in header-stamp order (log order sorted within a bounded window)."""
         heap: list[tuple[int, int, int, BagMessage]] = []
-        offset_ns: int | None = None    # log time - stamp of the first message: absorbs clock bases
-        for seq, msg in enumerate(messages(self.path, self.input_topics, deserialise=False, on_damage=self._damaged)):
+        # log time - stamp of the first message: absorbs clock bases
+        offset_ns: int | None = None
+        for seq, msg in enumerate(messages(self.path, self.input_topics, deserialise=False,
+                                           on_damage=self._damaged)):
             offset_ns = msg.log_ns - msg.stamp_ns if offset_ns is None else offset_ns
             heapq.heappush(heap, (msg.stamp_ns, _ORDER.get(msg.topic, 2), seq, msg))
             horizon_ns = msg.log_ns - offset_ns - _REORDER_WINDOW_NS

@@ -1,4 +1,7 @@
-"""guidance-launch: command line entry point (live, replay, demo, reindex).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+guidance-launch: command line entry point (live, replay, demo, reindex).
 
 Every node runs in its own process with its parameters from config/<node>.yaml; `--param
 NODE.NAME:=VALUE` (repeatable) overrides one. Ctrl-C or SIGTERM stops every node within 5 s.
@@ -8,14 +11,16 @@ Exit status: 0 done, 1 an error (a bag, a rig, a record folder, a node that cann
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import signal
 import sys
 import threading
-from pathlib import Path
 
 from guidance_nodes import paths
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.launcher.graph import ALL_NODES, PROCESSING_NODES, select_nodes
+from guidance_nodes.launcher.graph import ALL_NODES
+from guidance_nodes.launcher.graph import PROCESSING_NODES
+from guidance_nodes.launcher.graph import select_nodes
 
 
 def _positive(text: str) -> float:
@@ -35,37 +40,47 @@ def _count(text: str) -> int:
 def _add_common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--param', action='append', default=[], metavar='NODE.NAME:=VALUE',
                         help='override one node parameter (repeatable), e.g. guidance.repeat_s:=3')
-    parser.add_argument('--verbose', action='store_true', help="show the nodes' output on the terminal")
+    parser.add_argument('--verbose', action='store_true',
+                        help="show the nodes' output on the terminal")
     parser.add_argument('--skip', action='append', default=[], metavar='NODE',
                         help='leave one node out of the graph (repeatable; for debugging)')
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog='guidance-launch', description='Start the guidance graph.')
+    parser = argparse.ArgumentParser(prog='guidance-launch',
+                                     description='Start the guidance graph.')
     sub = parser.add_subparsers(dest='command', required=True)
     live = sub.add_parser('live', help='drivers and processing nodes, supervised')
     live.add_argument('--rig', type=Path, help='rig.yaml (default: config/rig.yaml)')
-    live.add_argument('--record', type=Path, metavar='OUT_BAG', help='record the sensor inputs to a new bag')
+    live.add_argument('--record', type=Path, metavar='OUT_BAG',
+                      help='record the sensor inputs to a new bag')
     _add_common(live)
     replay = sub.add_parser('replay', help='processing nodes fed from a bag')
     replay.add_argument('bag', type=Path)
     timing = replay.add_mutually_exclusive_group()
-    timing.add_argument('--rate', type=_positive, default=1.0, help='recorded timing times R (default 1)')
+    timing.add_argument('--rate', type=_positive, default=1.0,
+                        help='recorded timing times R (default 1)')
     timing.add_argument('--lockstep', action='store_true',
                         help='next capture only after /guidance/sectors answered the previous one')
-    replay.add_argument('--record', type=Path, metavar='OUT_BAG', help='record every output to a new bag')
+    replay.add_argument('--record', type=Path, metavar='OUT_BAG',
+                        help='record every output to a new bag')
     replay.add_argument('--rig', type=Path, help="rig.yaml (default: the bag's own)")
-    replay.add_argument('--timeout', type=_positive, default=5.0, metavar='S',
-                        help='a capture not answered within S seconds counts as dropped (default 5)')
+    replay.add_argument(
+        '--timeout', type=_positive, default=5.0, metavar='S',
+        help='a capture not answered within S seconds counts as dropped (default 5)')
     replay.add_argument('--max-frames', type=_count, metavar='N', help='replay at most N captures')
     _add_common(replay)
     demo = sub.add_parser('demo', help='replay the bundled bags and write pictures and a report')
-    demo.add_argument('--out', type=Path, help='parent of the new output folder (default ./demo_out)')
-    demo.add_argument('--max-frames', type=_count, metavar='N',
-                      help='at most N captures per bag (default 10: the demo then takes a minute or two)')
+    demo.add_argument('--out', type=Path,
+                      help='parent of the new output folder (default ./demo_out)')
+    demo.add_argument(
+        '--max-frames', type=_count, metavar='N',
+        help='at most N captures per bag (default 10: the demo then takes a minute or two)')
     demo.add_argument('--bags', type=Path, help='folder of bags (default: the bundled bags/)')
     _add_common(demo)
-    reindex = sub.add_parser('reindex', help='rebuild the metadata.yaml of a recording cut off before it was finished')
+    reindex = sub.add_parser(
+        'reindex', help='rebuild the metadata.yaml of a recording cut off before it was finished'
+    )
     reindex.add_argument('bag', type=Path)
     return parser
 
@@ -75,7 +90,11 @@ def _say(text: str) -> None:
 
 
 def _install_stop_handlers() -> threading.Event:
-    """SIGINT and SIGTERM set the returned event; a second Ctrl-C is handled the same way (no traceback)."""
+    """
+    SIGINT and SIGTERM set the returned event.
+
+    A second Ctrl-C is handled the same way (no traceback).
+    """
     stop = threading.Event()
 
     def handler(signum, _frame):
@@ -90,7 +109,8 @@ def _install_stop_handlers() -> threading.Event:
 def _live(args, stop: threading.Event) -> int:
     from guidance_nodes.launcher.live import run_live
     counts = run_live(rig_file=args.rig or paths.default_rig_file(), record=args.record,
-                      overrides=tuple(args.param), stop=stop, nodes=select_nodes(ALL_NODES, args.skip),
+                      overrides=tuple(args.param), stop=stop,
+                      nodes=select_nodes(ALL_NODES, args.skip),
                       echo_nodes=True, say=_say)
     if counts is not None:
         _say(f'recorded {sum(counts.values())} messages to {args.record}')
@@ -99,8 +119,11 @@ def _live(args, stop: threading.Event) -> int:
 
 def _replay(args, stop: threading.Event) -> int:
     from guidance_nodes.launcher.progress import summary_text
-    from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
-    options = ReplayOptions(rate=args.rate, lockstep=args.lockstep, rig=args.rig, overrides=tuple(args.param),
+    from guidance_nodes.launcher.replay import ReplayJob
+    from guidance_nodes.launcher.replay import ReplayOptions
+    from guidance_nodes.launcher.replay import run_replay
+    options = ReplayOptions(rate=args.rate, lockstep=args.lockstep, rig=args.rig,
+                            overrides=tuple(args.param),
                             answer_timeout_s=args.timeout, max_captures=args.max_frames,
                             nodes=select_nodes(PROCESSING_NODES, args.skip),
                             echo_nodes=args.verbose, progress=True, say=_say)
@@ -131,7 +154,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     stop = _install_stop_handlers()
     try:
-        return {'live': _live, 'replay': _replay, 'demo': _demo, 'reindex': _reindex}[args.command](args, stop)
+        return {'live': _live, 'replay': _replay, 'demo': _demo,
+                'reindex': _reindex}[args.command](args, stop)
     except GuidanceError as err:
         print(f'guidance-launch {args.command}: error: {err}', file=sys.stderr, flush=True)
         return 1

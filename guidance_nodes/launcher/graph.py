@@ -1,14 +1,18 @@
-"""The node graph the launcher starts, and the command line of each node's process.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The node graph the launcher starts, and the command line of each node's process.
 
-Each node runs as `sys.executable -m guidance_nodes.launcher.node_main [--nice N] guidance_nodes.nodes.<module>`
-(which calls the module's main(); works from the venv and from a colcon install alike) with `--ros-args -r __node:=<name> --params-file config/<name>.yaml
--p rig_file:=<rig> [-p use_sim_time:=true]` and the user's overrides (`--param node.name:=value`).
+Each node runs as `sys.executable -m guidance_nodes.launcher.node_main [--nice N]
+guidance_nodes.nodes.<module>` (which calls the module's main(); works from the venv and from a
+colcon install alike) with `--ros-args -r __node:=<name> --params-file config/<name>.yaml -p
+rig_file:=<rig> [-p use_sim_time:=true]` and the user's overrides (`--param node.name:=value`).
 """
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
+import sys
 
 from guidance_nodes import paths
 from guidance_nodes.errors import GuidanceError
@@ -41,12 +45,10 @@ PROCESSING_NODES = (
     NodeSpec('free_space', _NODES + 'free_space_node'),
     NodeSpec('guidance', _NODES + 'guidance_node'),
     NodeSpec('overlay', _NODES + 'overlay_node', niceness=8, critical=False),
-    NodeSpec('speech', _NODES + 'speech_node', critical=False),
-)
+    NodeSpec('speech', _NODES + 'speech_node', critical=False),)
 DRIVER_NODES = (
     NodeSpec('depth_bridge', _NODES + 'depth_bridge'),
-    NodeSpec('fisheye_driver', _NODES + 'fisheye_driver'),
-)
+    NodeSpec('fisheye_driver', _NODES + 'fisheye_driver'),)
 ALL_NODES = DRIVER_NODES + PROCESSING_NODES
 
 
@@ -56,26 +58,37 @@ class OverrideError(GuidanceError):
 
 def parse_overrides(overrides: list[str] | tuple[str, ...], *,
                     nodes: tuple[NodeSpec, ...] = ALL_NODES) -> dict[str, list[str]]:
-    """`['guidance.repeat_s:=3', ...]` -> {'guidance': ['repeat_s:=3'], ...}, checked against the graph."""
+    """
+    `['guidance.repeat_s:=3', ...]` -> {'guidance'.
+
+    ['repeat_s:=3'], ...}, checked against the graph.
+    """
     known = {spec.name for spec in nodes}
     by_node: dict[str, list[str]] = {}
     for text in overrides:
         target, sep, assignment = text.partition('.')
         name, assign, _value = assignment.partition(':=')
         if not sep or not assign or not name:
-            raise OverrideError(f'--param {text!r}: expected NODE.NAME:=VALUE, e.g. guidance.repeat_s:=3')
+            raise OverrideError(
+                f'--param {text!r}: expected NODE.NAME:=VALUE, e.g. guidance.repeat_s:=3'
+            )
         if target not in known:
-            raise OverrideError(f'--param {text!r}: no node {target!r} in the graph (nodes: {", ".join(sorted(known))})')
+            raise OverrideError(
+                f'--param {text!r}: no node {target!r} in the graph (nodes:'
+                f' {", ".join(sorted(known))})')
         by_node.setdefault(target, []).append(assignment)
     return by_node
 
 
-def select_nodes(nodes: tuple[NodeSpec, ...], skip: list[str] | tuple[str, ...]) -> tuple[NodeSpec, ...]:
+def select_nodes(nodes: tuple[NodeSpec, ...], skip: list[str]
+                 | tuple[str, ...]) -> tuple[NodeSpec, ...]:
     """The graph without the skipped nodes; OverrideError for a name that is not in it."""
     names = {spec.name for spec in nodes}
     unknown = sorted(set(skip) - names)
     if unknown:
-        raise OverrideError(f'--skip {", ".join(unknown)}: no such node (nodes: {", ".join(sorted(names))})')
+        raise OverrideError(
+            f'--skip {", ".join(unknown)}: no such node (nodes: {", ".join(sorted(names))})'
+        )
     return tuple(spec for spec in nodes if spec.name not in skip)
 
 
@@ -100,7 +113,8 @@ def child_specs(nodes: tuple[NodeSpec, ...], commands: dict[str, list[str]]) -> 
     """Supervisor ChildSpecs of graph_commands' argv, each critical as its NodeSpec says."""
     from guidance_nodes.launcher.supervisor import ChildSpec
     critical = {spec.name: spec.critical for spec in nodes}
-    return [ChildSpec(name, argv, critical=critical.get(name, True)) for name, argv in commands.items()]
+    return [ChildSpec(name, argv, critical=critical.get(name, True)) for name,
+            argv in commands.items()]
 
 
 def graph_commands(nodes: tuple[NodeSpec, ...], *, rig_file: Path, use_sim_time: bool = False,

@@ -1,9 +1,15 @@
-"""A running processing graph and a publisher of our own: for hostile-input tests and the flood benchmark.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A running processing graph and a publisher of our own.
+
+For hostile-input tests and the flood benchmark.
 
     with GraphProbe(rig_file) as probe:               # the graph's nodes under a Supervisor, as `live` runs them
         probe.wait_ready()
         probe.publish(topics.DEPTH_IMAGE, depth_msg)  # rclpy messages or CDR bytes
-        sectors = probe.sectors(stamp_ns, timeout_s=5)   # /guidance/sectors of that capture, or None
+        sectors = probe.sectors(stamp_ns,
+                                timeout_s=5)   # /guidance/sectors of that capture, or None
         probe.scans[stamp_ns]                         # /free_space/scan's ranges of that capture
         probe.rejections()                            # {(node, topic, code): count} from /diagnostics
         probe.peak_rss_mb()                           # {node: VmHWM of its process}
@@ -13,35 +19,46 @@ nodes run on wall-clock time, each its own process, supervised (restarted when k
 node of ours publishes the inputs (reliable, as a bag player) and listens to the sectors, the
 scan, the commands, /diagnostics and, when asked (`masks=True`), the expanded masks.
 """
+
 from __future__ import annotations
 
-import threading
-import time
 from collections.abc import Iterable
 from pathlib import Path
+import threading
+import time
 from typing import Any
 
 from guidance_nodes import topics
-from guidance_nodes.launcher.graph import PROCESSING_NODES, NodeSpec, child_specs, graph_commands
-from guidance_nodes.launcher.record import INPUT_TYPES, message_class
+from guidance_nodes.launcher.graph import child_specs
+from guidance_nodes.launcher.graph import graph_commands
+from guidance_nodes.launcher.graph import NodeSpec
+from guidance_nodes.launcher.graph import PROCESSING_NODES
+from guidance_nodes.launcher.record import INPUT_TYPES
+from guidance_nodes.launcher.record import message_class
 from guidance_nodes.launcher.supervisor import Supervisor
-from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, outputs_matched
+from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch
+from guidance_nodes.ros_support.diagnostics import outputs_matched
 from guidance_nodes.ros_support.transport import ensure_transport_profile
+
 
 class GraphProbe:
     """The processing graph (or `nodes`) for one rig, with our publishers and listeners."""
 
     def __init__(self, rig_file: Path, *, nodes: tuple[NodeSpec, ...] = PROCESSING_NODES,
-                 overrides: Iterable[str] = (), env: dict[str, str] | None = None, masks: bool = False,
+                 overrides: Iterable[str] = (), env: dict[str, str] | None = None,
+                 masks: bool = False,
                  log_dir: Path | None = None, backoff_max_s: float = 10.0) -> None:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.signals import SignalHandlerOptions
         self.node_names = tuple(spec.name for spec in nodes)
-        commands = graph_commands(nodes, rig_file=Path(rig_file).resolve(), overrides=tuple(overrides))
+        commands = graph_commands(nodes, rig_file=Path(rig_file).resolve(),
+                                  overrides=tuple(overrides))
         self.log: list[str] = []                      # the supervisor's lines (deaths, restarts)
-        self.supervisor = Supervisor(child_specs(nodes, commands), env=env, startup_s=120.0, echo=False,
-                                     log_dir=log_dir, stop_timeout_s=4.5, backoff_max_s=backoff_max_s,
+        self.supervisor = Supervisor(child_specs(nodes, commands), env=env, startup_s=120.0,
+                                     echo=False,
+                                     log_dir=log_dir, stop_timeout_s=4.5,
+                                     backoff_max_s=backoff_max_s,
                                      log=self.log.append)
         self._rclpy = rclpy
         ensure_transport_profile()
@@ -53,32 +70,38 @@ class GraphProbe:
         self.sector_times: dict[int, float] = {}      # stamp -> perf_counter when its sectors came
         self.sector_ranges: dict[int, tuple[float, ...]] = {}
         self.scans: dict[int, tuple[float, ...]] = {}  # stamp -> /free_space/scan's ranges
-        self.masks: dict[int, bytes] = {}             # stamp -> the expanded mask's pixels (masks=True)
+        # stamp -> the expanded mask's pixels (masks=True)
+        self.masks: dict[int, bytes] = {}
         self.commands: list[tuple[float, str]] = []
         self.diagnostics = DiagnosticsWatch(self.node)
-        self._publishers = {topic: self.node.create_publisher(message_class(msgtype), topic, _reliable(10))
+        self._publishers = {topic: self.node.create_publisher(message_class(msgtype), topic,
+                                                              _reliable(10))
                             for topic, msgtype in INPUT_TYPES.items()}
         self._subscribe(masks)
         self._executor = SingleThreadedExecutor(context=self._context)
         self._executor.add_node(self.node)
-        self._spinner = threading.Thread(target=self._executor.spin, name='graph-probe', daemon=True)
+        self._spinner = threading.Thread(target=self._executor.spin, name='graph-probe',
+                                         daemon=True)
         self.supervisor.start()
         self._spinner.start()
 
     def _subscribe(self, masks: bool) -> None:
-        from sensor_msgs.msg import Image, LaserScan
+        from sensor_msgs.msg import Image
+        from sensor_msgs.msg import LaserScan
         from std_msgs.msg import String
         sub = self.node.create_subscription
         sub(LaserScan, topics.GUIDANCE_SECTORS, self._on_sectors, _reliable(100))
         sub(LaserScan, topics.FREE_SPACE_SCAN, self._on_scan, _reliable(100))
-        sub(String, topics.GUIDANCE_COMMAND, lambda m: self.commands.append((time.perf_counter(), m.data)),
+        sub(String, topics.GUIDANCE_COMMAND,
+            lambda m: self.commands.append((time.perf_counter(), m.data)),
             _reliable(100))
         if masks:
             sub(Image, topics.FLOOR_EXPANDED_MASK, self._on_mask, _reliable(20))
 
     # -- listening -------------------------------------------------------------------------
     def _on_sectors(self, msg) -> None:
-        from msg_adapters import scan_to_ranges, stamp_to_ns
+        from msg_adapters import scan_to_ranges
+        from msg_adapters import stamp_to_ns
         stamp = stamp_to_ns(msg.header.stamp)
         with self._arrived:
             self.sector_times.setdefault(stamp, time.perf_counter())
@@ -88,7 +111,8 @@ class GraphProbe:
     def _on_scan(self, msg) -> None:
         from msg_adapters import stamp_to_ns
         with self._arrived:
-            self.scans.setdefault(stamp_to_ns(msg.header.stamp), tuple(float(r) for r in msg.ranges))
+            self.scans.setdefault(stamp_to_ns(msg.header.stamp),
+                                  tuple(float(r) for r in msg.ranges))
             self._arrived.notify_all()
 
     def _on_mask(self, msg) -> None:
@@ -123,19 +147,26 @@ class GraphProbe:
         return {key: count for key, (count, _text) in self.diagnostics.rejections().items()}
 
     def fresh_diagnostics(self, names: Iterable[str] = (), *, timeout_s: float = 5.0) -> bool:
-        """Wait for a /diagnostics round from every node (or `names`) stamped after now (wall clock:
-        the nodes run on it)."""
+        """
+        Wait for a /diagnostics round from every node (or `names`) stamped after now (wall clock:
+        the nodes run on it).
+        """
         wanted = set(names or self.node_names) - set(self.supervisor.unavailable)
         return self.diagnostics.wait_fresh(time.time_ns(), names=wanted, timeout_s=timeout_s)
 
     def wait_connected(self, name: str, *, timeout_s: float = 30.0) -> bool:
-        """Until node `name` reports (its /diagnostics 'subscribers') every subscriber of its output
-        topics matched: after a restart, its first outputs would otherwise be lost on the way."""
+        """
+        Until node `name` reports (its /diagnostics 'subscribers') every subscriber of its
+        output topics matched: after a restart, its first outputs would otherwise be lost on the
+        way.
+        """
         def connected() -> bool:
-            return outputs_matched(self.diagnostics.values().get(name, {}), self.node.count_subscribers)
+            return outputs_matched(self.diagnostics.values().get(name, {}),
+                                   self.node.count_subscribers)
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
-            if self.fresh_diagnostics([name], timeout_s=max(0.1, deadline - time.monotonic())) and connected():
+            if self.fresh_diagnostics([name], timeout_s=max(0.1, deadline
+                                                            - time.monotonic())) and connected():
                 return True
         return False
 
@@ -145,12 +176,18 @@ class GraphProbe:
         self._publishers[topic].publish(msg)
 
     def publish_capture(self, capture, stamp_ns: int) -> None:
-        """A bag capture (launcher.bag_source.Capture: infos and depth first, fisheye last) restamped so
-        that its fisheye frame is stamped stamp_ns (each message keeps its offset from it)."""
+        """
+        A bag capture (launcher.bag_source.Capture.
+
+        Infos and depth first, fisheye last) restamped so that its fisheye frame is stamped
+        stamp_ns (each message keeps its offset from it).
+        """
         from guidance_nodes.bag_reading import with_header_stamp
         for message in capture.messages:
             if message.topic in self._publishers:
-                self.publish(message.topic, with_header_stamp(message.data, stamp_ns + message.stamp_ns - capture.stamp_ns))
+                self.publish(message.topic, with_header_stamp(message.data, stamp_ns
+                                                              + message.stamp_ns
+                                                              - capture.stamp_ns))
 
     def wait_ready(self, *, timeout_s: float = 120.0) -> None:
         """Until every node runs and our inputs reach their subscribers (GuidanceError if not)."""
@@ -161,7 +198,8 @@ class GraphProbe:
             self.supervisor.check()
             wanted = set(self.node_names) - set(self.supervisor.unavailable)
             up = wanted <= set(self.node.get_node_names())
-            matched = all(self._publishers[t].get_subscription_count() >= n for t, n in needed.items())
+            matched = all(self._publishers[t].get_subscription_count() >= n for t,
+                          n in needed.items())
             if up and matched:
                 self.supervisor.mark_up(wanted)
                 return
@@ -174,11 +212,13 @@ class GraphProbe:
 
     def peak_rss_mb(self) -> dict[str, float]:
         """{node: the peak resident memory of its process so far (VmHWM), MB}."""
-        return {name: rss for name, pid in self.pids().items() if (rss := _status_mb(pid, 'VmHWM')) is not None}
+        return {name: rss for name, pid in self.pids().items()
+                if (rss := _status_mb(pid, 'VmHWM')) is not None}
 
     def rss_mb(self) -> dict[str, float]:
         """{node: its resident memory now (VmRSS), MB}."""
-        return {name: rss for name, pid in self.pids().items() if (rss := _status_mb(pid, 'VmRSS')) is not None}
+        return {name: rss for name, pid in self.pids().items()
+                if (rss := _status_mb(pid, 'VmRSS')) is not None}
 
     def close(self) -> None:
         try:
@@ -197,7 +237,8 @@ class GraphProbe:
 
 
 def _reliable(depth: int):
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.qos import QoSProfile
+    from rclpy.qos import ReliabilityPolicy
     return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
 
 

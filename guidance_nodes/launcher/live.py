@@ -1,25 +1,36 @@
-"""`guidance-launch live`: the drivers and the processing nodes, supervised until Ctrl-C / SIGTERM.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+`guidance-launch live`: the drivers and the processing nodes, supervised until Ctrl-C / SIGTERM.
 
 With a record folder, the sensor inputs (record.INPUT_TYPES) are written to a new rosbag2 folder
 with the rig's rig.yaml beside them, so the recording can be replayed later.
 """
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
 from pathlib import Path
+import threading
 
-from guidance_nodes.launcher.graph import ALL_NODES, NodeSpec, child_specs, graph_commands
-from guidance_nodes.launcher.record import INPUT_TYPES, BagRecorder, check_new_bag_path
+from guidance_nodes.launcher.graph import ALL_NODES
+from guidance_nodes.launcher.graph import child_specs
+from guidance_nodes.launcher.graph import graph_commands
+from guidance_nodes.launcher.graph import NodeSpec
+from guidance_nodes.launcher.record import BagRecorder
+from guidance_nodes.launcher.record import check_new_bag_path
+from guidance_nodes.launcher.record import INPUT_TYPES
 from guidance_nodes.launcher.supervisor import Supervisor
 from guidance_nodes.rig import load_rig
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 
 
-def run_live(*, rig_file: Path, record: Path | None, overrides: tuple[str, ...], stop: threading.Event,
-             nodes: tuple[NodeSpec, ...] = ALL_NODES, echo_nodes: bool = True, log_dir: Path | None = None,
+def run_live(*, rig_file: Path, record: Path | None, overrides: tuple[str, ...],
+             stop: threading.Event,
+             nodes: tuple[NodeSpec, ...] = ALL_NODES, echo_nodes: bool = True, log_dir: Path
+             | None = None,
              say: Callable[[str], None] = print, startup_s: float = 10.0) -> dict[str, int] | None:
-    """Run until `stop` is set; StartupFailure if a node cannot start. Returns recorded counts.
+    """
+    Run until `stop` is set; StartupFailure if a node cannot start. Returns recorded counts.
 
     A node that exits within startup_s of its start cannot start (its imports take a few seconds
     on a loaded machine); one that dies later is restarted with backoff.
@@ -29,7 +40,8 @@ def run_live(*, rig_file: Path, record: Path | None, overrides: tuple[str, ...],
         check_new_bag_path(record)
     commands = graph_commands(nodes, rig_file=rig_file.resolve(), overrides=overrides)
     supervisor = Supervisor(child_specs(nodes, commands),
-                            echo=echo_nodes, log_dir=log_dir, stop_timeout_s=4.5, startup_s=startup_s)
+                            echo=echo_nodes, log_dir=log_dir, stop_timeout_s=4.5,
+                            startup_s=startup_s)
     recording = _InputRecording(record, rig_file) if record is not None else None
     supervisor.start()
     try:
@@ -58,7 +70,8 @@ class _InputRecording:
         self.recorder.attach(self._node)
         self._executor = SingleThreadedExecutor(context=self._context)
         self._executor.add_node(self._node)
-        self._thread = threading.Thread(target=self._executor.spin, name='live-recorder', daemon=True)
+        self._thread = threading.Thread(target=self._executor.spin, name='live-recorder',
+                                        daemon=True)
         self._thread.start()
 
     def close(self) -> dict[str, int]:

@@ -1,4 +1,9 @@
-"""Run one node module's main(): `python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]`.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Run one node module's main().
+
+`python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]`.
 
 The launcher starts every node through this, so a node module works whether or not it has an
 `if __name__ == '__main__'` block, from the venv and from a colcon install alike. The exit status
@@ -19,7 +24,8 @@ LAUNCHER_PID_ENV = 'GUIDANCE_LAUNCHER_PID'
 # threaded small-matrix products slow down many-fold when the other nodes keep the cores busy,
 # and OpenCV's worker threads took a core from floor_plane while floor_expansion ran SEEDS
 # (lockstep 9.1 -> 9.4-10.4 captures/s, floor_expansion 44 -> 37 % of a core).
-SINGLE_THREAD_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS', 'OPENCV_FOR_THREADS_NUM')
+SINGLE_THREAD_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS',
+                     'OPENCV_FOR_THREADS_NUM')
 _PR_SET_PDEATHSIG = 1
 
 
@@ -40,7 +46,8 @@ USAGE = 'usage: python -m guidance_nodes.launcher.node_main [--nice N] MODULE [-
 
 
 def lower_priority(argv: list[str]) -> None:
-    """Take `--nice N` off the front of argv[1:] and lower this process's priority by N.
+    """
+    Take `--nice N` off the front of argv[1:] and lower this process's priority by N.
 
     Before any thread starts: Linux keeps a niceness per thread, and new threads (rclpy's,
     Fast DDS's) inherit the one of the thread that creates them.

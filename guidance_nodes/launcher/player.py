@@ -1,4 +1,7 @@
-"""Publish a bag's captures into a running graph and watch /guidance/sectors answer them.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Publish a bag's captures into a running graph and watch /guidance/sectors answer them.
 
 The Player lives on one rclpy node of the launcher. It publishes the serialized bag messages as
 they are (Publisher.publish(bytes)), at the recorded timing divided by a rate (with /clock) or in
@@ -7,20 +10,28 @@ after a timeout that counts it as dropped). It also taps the output topics for a
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 import threading
 import time
-from collections.abc import Callable, Iterable
 
 from guidance_nodes import topics
+from guidance_nodes.bag_reading import BagMessage
+from guidance_nodes.bag_reading import header_stamp_ns
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.bag_reading import BagMessage, header_stamp_ns
 from guidance_nodes.launcher.bag_source import BagSource
-from guidance_nodes.launcher.progress import RESEND_AFTER_S, ProgressBar, ReplayStats
-from guidance_nodes.launcher.record import LATCHED_TOPICS, message_class, recording_qos
-from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch, outputs_matched, rejections_since
+from guidance_nodes.launcher.progress import ProgressBar
+from guidance_nodes.launcher.progress import ReplayStats
+from guidance_nodes.launcher.progress import RESEND_AFTER_S
+from guidance_nodes.launcher.record import LATCHED_TOPICS
+from guidance_nodes.launcher.record import message_class
+from guidance_nodes.launcher.record import recording_qos
+from guidance_nodes.ros_support.diagnostics import DiagnosticsWatch
+from guidance_nodes.ros_support.diagnostics import outputs_matched
+from guidance_nodes.ros_support.diagnostics import rejections_since
 
 _WAIT_S = 0.05
-CONNECT_WAIT_S = 5.0        # how long wait_ready waits for the nodes' outputs to match the graph's readers
+# how long wait_ready waits for the nodes' outputs to match the graph's readers
+CONNECT_WAIT_S = 5.0
 _NOT_GRAPH_TOPICS = ('/rosout', '/parameter_events', '/diagnostics')
 
 
@@ -64,7 +75,8 @@ class _Answers:
 
 
 class _SimClock:
-    """Publishes /clock at 20 Hz, advancing at `rate` times wall time from the first stamp, so the
+    """
+    Publish /clock at 20 Hz, advancing at `rate` times wall time from the first stamp, so the
     nodes' timers keep running between frames and after the last one (as rosbag2 play does).
 
     Every /clock message wakes every node (its TimeSource and timers): at 50 Hz plus one per input
@@ -81,7 +93,8 @@ class _SimClock:
     def start(self, first_stamp_ns: int, start_s: float) -> None:
         def run() -> None:
             while not self._stop.wait(self.PERIOD_S):
-                self._publish(first_stamp_ns + int((time.perf_counter() - start_s) * self._rate * 1e9))
+                self._publish(first_stamp_ns + int((time.perf_counter() - start_s) * self._rate
+                                                   * 1e9))
         self._thread = threading.Thread(target=run, name='sim-clock', daemon=True)
         self._thread.start()
 
@@ -94,8 +107,10 @@ class _SimClock:
 class Player:
     """Publishers for the input topics, a /guidance/sectors watch and taps of the output topics."""
 
-    def __init__(self, node, *, input_types: dict[str, str], tap_types: dict[str, str] | None = None):
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
+    def __init__(self, node, *, input_types: dict[str, str], tap_types: dict[str, str]
+                 | None = None):
+        from rclpy.qos import QoSProfile
+        from rclpy.qos import ReliabilityPolicy
         from rosgraph_msgs.msg import Clock
         self.node = node
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
@@ -104,14 +119,17 @@ class Player:
         self._clock_pub = node.create_publisher(Clock, '/clock', 10)
         self._clock_type, self._clock_lock, self._clock_ns = Clock, threading.Lock(), 0
         self.answers = _Answers()
-        self.diagnostics = DiagnosticsWatch(node)   # what the nodes rejected, per bag (the summary)
+        # what the nodes rejected, per bag (the summary)
+        self.diagnostics = DiagnosticsWatch(node)
         self._sectors = node.create_subscription(
             message_class('sensor_msgs/msg/LaserScan'), topics.GUIDANCE_SECTORS, self._on_sectors,
             recording_qos(), raw=True)
         self._sink = None
-        self._latched: dict[str, bytes] = {}   # the last message of each latched topic (/tf_static)
+        # the last message of each latched topic (/tf_static)
+        self._latched: dict[str, bytes] = {}
         self._sink_lock = threading.Lock()
-        self._taps = [node.create_subscription(message_class(msgtype), topic, self._tap(topic), recording_qos(topic),
+        self._taps = [node.create_subscription(message_class(msgtype), topic, self._tap(topic),
+                                               recording_qos(topic),
                                                raw=True)
                       for topic, msgtype in (tap_types or {}).items()]
         self.tapped = 0
@@ -130,13 +148,16 @@ class Player:
                 self._write(sink, topic, data)
 
     # -- graph readiness --------------------------------------------------------------------
-    def wait_ready(self, *, node_names: Iterable[str], input_topics: Iterable[str], fisheye_topic: str,
+    def wait_ready(self, *, node_names: Iterable[str], input_topics: Iterable[str],
+                   fisheye_topic: str,
                    check: Callable[[], None], stop: threading.Event, timeout_s: float,
                    need_sectors: bool, settle_s: float = 1.0,
                    mark_up: Callable[[set[str]], None] = lambda _names: None,
                    unavailable: Callable[[], Iterable[str]] = lambda: ()) -> None:
-        """Until every graph node is up (but side branches that could not start, `unavailable`) and
-        our publishers and taps matched the graph; ReplayError on timeout."""
+        """
+        Until every graph node is up (but side branches that could not start, `unavailable`) and
+        our publishers and taps matched the graph; ReplayError on timeout.
+        """
         deadline = time.monotonic() + timeout_s
         stable_since, last, ready_since = None, None, None
         while not stop.is_set():
@@ -157,38 +178,60 @@ class Player:
             if ok and state == last:
                 stable_since = stable_since or now
                 if now - stable_since >= settle_s:
-                    mark_up(wanted)   # only now: a node that fails in its constructor was briefly 'seen'
+                    # only now: a node that fails in its constructor was briefly 'seen'
+                    mark_up(wanted)
                     return
             else:
                 stable_since = None
             last = state
             if now > deadline:
-                why = (f'nodes not up: {", ".join(missing)}' if missing else
-                       f'{fisheye_topic} has no subscriber' if state.get(fisheye_topic, (0, 0))[0] < 1 else
-                       'nothing publishes /guidance/sectors' if need_sectors and self._sectors.get_publisher_count() < 1
-                       else f'topics still connecting: {state}')
+                why = (
+                    f'nodes not up: {", ".join(missing)}'
+                    if missing
+                    else (
+                        f'{fisheye_topic} has no subscriber'
+                        if state.get(fisheye_topic, (0, 0))[0] < 1
+                        else (
+                            'nothing publishes /guidance/sectors'
+                            if need_sectors and self._sectors.get_publisher_count() < 1
+                            else f'topics still connecting: {state}')
+                    )
+                )
                 raise ReplayError(f'the graph did not come up within {timeout_s:.0f} s ({why})')
             time.sleep(_WAIT_S * 2)
 
     def _outputs_matched(self, names: set[str]) -> bool:
-        """Every node's outputs (its /diagnostics 'subscribers') matched as many readers as the graph has."""
+        """
+        Every node's outputs (its /diagnostics 'subscribers') matched as many readers as the
+        graph has.
+        """
         values = self.diagnostics.values()
-        return all(outputs_matched(values.get(name, {}), self.node.count_subscribers, ignore=_NOT_GRAPH_TOPICS)
+        return all(outputs_matched(values.get(name, {}), self.node.count_subscribers,
+                                   ignore=_NOT_GRAPH_TOPICS)
                    for name in names)
 
     def _match_state(self, input_topics: Iterable[str]) -> dict[str, tuple[int, int]]:
-        """{topic: (matched by us, present in the graph)} for inputs (subscribers) and taps (publishers)."""
+        """
+        {topic.
+
+        (matched by us, present in the graph)} for inputs (subscribers) and taps (publishers).
+        """
         state = {t: (self.publishers[t].get_subscription_count(), self.node.count_subscribers(t))
                  for t in input_topics}
         for tap in self._taps:
-            state[tap.topic_name] = (tap.get_publisher_count(), self.node.count_publishers(tap.topic_name))
+            state[tap.topic_name] = (tap.get_publisher_count(),
+                                     self.node.count_publishers(tap.topic_name))
         return state
 
     # -- playing ------------------------------------------------------------------------------
     def play(self, source: BagSource, *, lockstep: bool, rate: float, answer_timeout_s: float,
              stop: threading.Event, check: Callable[[], None], max_captures: int | None = None,
              pair_tolerance_s: float = 0.04, progress: bool = True) -> ReplayStats:
-        """Replay one bag; returns what was answered and dropped. BagError if the bag breaks midway."""
+        """
+        Replay one bag.
+
+        Returns what was answered and dropped. BagError if the bag breaks midway.
+        """
         self.answers.clear()
         self._clock_ns = 0     # a new bag may start earlier than the last one ended
         stats = ReplayStats(bag=source.path.name, started_unix_s=time.time())
@@ -200,18 +243,21 @@ class Player:
         first_stamp_ns: int | None = None
         clock = None if lockstep else _SimClock(self._publish_clock, rate)
         try:
-            for capture in source.captures(pair_tolerance_s=pair_tolerance_s, max_captures=max_captures):
+            for capture in source.captures(pair_tolerance_s=pair_tolerance_s,
+                                           max_captures=max_captures):
                 if stop.is_set():
                     stats.interrupted = True
                     break
                 check()
-                sent_s = None     # when the capture's first message went out: latencies count from there
+                # when the capture's first message went out: latencies count from there
+                sent_s = None
                 for msg in capture.messages:
                     if clock is not None:
                         if first_stamp_ns is None:
                             first_stamp_ns = msg.stamp_ns
                             clock.start(first_stamp_ns, start_s)
-                        if not self._sleep_until(start_s + (msg.stamp_ns - first_stamp_ns) / 1e9 / rate, stop):
+                        if not self._sleep_until(start_s + (msg.stamp_ns
+                                                            - first_stamp_ns) / 1e9 / rate, stop):
                             break
                         self._catch_up_clock(msg.stamp_ns)
                     now_s = time.perf_counter()
@@ -226,7 +272,8 @@ class Player:
                     self._count(stats, capture.stamp_ns, sent_s, got, answer_timeout_s)
                 else:
                     sent.append((capture.stamp_ns, sent_s))
-                    stats.answered = len(self.answers)   # for the progress bar; counted exactly at the end
+                    # for the progress bar; counted exactly at the end
+                    stats.answered = len(self.answers)
                 stats.wall_s = time.perf_counter() - start_s
                 if bar:
                     bar.update(stats)
@@ -245,8 +292,12 @@ class Player:
         return stats
 
     def _rejected_since(self, before: dict, lockstep: bool, stop: threading.Event) -> dict:
-        """What the nodes rejected while the bag played: their /diagnostics once a round came after
-        its end (nodes publish every second; in sim time the round is stamped by the bag's clock)."""
+        """
+        What the nodes rejected while the bag played.
+
+        Their /diagnostics once a round came after its end (nodes publish every second; in sim time
+        the round is stamped by the bag's clock).
+        """
         if not stop.is_set():
             since = time.time_ns() if lockstep else self._clock_ns
             self.diagnostics.wait_fresh(since, timeout_s=2.5)
@@ -254,7 +305,8 @@ class Player:
 
     def _wait_or_resend(self, capture, stats: ReplayStats, timeout_s: float,
                         stop: threading.Event) -> float | None:
-        """Lockstep: the answer time of a capture, publishing it once more if it is slow to come.
+        """
+        Lockstep: the answer time of a capture, publishing it once more if it is slow to come.
 
         A message can be lost while the graph's own connections (node to node) are still being
         matched, just after a start or a node restart; one resend recovers it and is counted.
@@ -269,7 +321,11 @@ class Player:
         return self.answers.wait_for(capture.stamp_ns, timeout_s - first_wait_s, stop)
 
     def flush(self, *, quiet_s: float = 0.5, max_s: float = 5.0) -> None:
-        """Wait until the outputs (not /diagnostics) have been quiet for quiet_s: the last ones arrived."""
+        """
+        Wait until the outputs (not /diagnostics) have been quiet for quiet_s.
+
+        The last ones arrived.
+        """
         deadline = time.monotonic() + max_s
         last, since = self.tapped, time.monotonic()
         while time.monotonic() < deadline:
@@ -288,8 +344,10 @@ class Player:
         self.publishers[msg.topic].publish(msg.data)
 
     def _catch_up_clock(self, stamp_ns: int) -> None:
-        """/clock at stamp_ns when the clock thread lags it by more than its period (a busy machine):
-        a message is never further 'in the future' than that."""
+        """
+        /clock at stamp_ns when the clock thread lags it by more than its period (a busy machine):
+        a message is never further 'in the future' than that.
+        """
         if stamp_ns > self._clock_ns + int(_SimClock.PERIOD_S * 1e9):
             self._publish_clock(stamp_ns)
 
@@ -308,8 +366,10 @@ class Player:
             pass
 
     def _tap(self, topic: str):
-        periodic = topic == topics.DIAGNOSTICS     # comes every second whatever happens: not an answer
-        latched = topic in LATCHED_TOPICS          # comes once, not per capture: not an answer either
+        # comes every second whatever happens: not an answer
+        periodic = topic == topics.DIAGNOSTICS
+        # comes once, not per capture: not an answer either
+        latched = topic in LATCHED_TOPICS
 
         def on_message(data: bytes) -> None:
             if latched:
@@ -331,7 +391,8 @@ class Player:
             self.node.get_logger().error(f'recording {topic}: {err}', throttle_duration_sec=5.0)
 
     @staticmethod
-    def _count(stats: ReplayStats, stamp_ns: int, sent_s: float, got_s: float | None, timeout_s: float) -> None:
+    def _count(stats: ReplayStats, stamp_ns: int, sent_s: float, got_s: float | None,
+               timeout_s: float) -> None:
         if got_s is not None and got_s - sent_s <= timeout_s:
             stats.answered += 1
             stats.latencies_s.append(max(0.0, got_s - sent_s))
@@ -343,7 +404,8 @@ class Player:
                  stop: threading.Event) -> None:
         """Rate mode: wait for the last answers, then count every capture answered or dropped."""
         if sent:
-            self.answers.wait_for(sent[-1][0], max(0.0, sent[-1][1] + timeout_s - time.perf_counter()), stop)
+            self.answers.wait_for(sent[-1][0], max(0.0, sent[-1][1] + timeout_s
+                                                   - time.perf_counter()), stop)
         stats.answered = 0
         for stamp_ns, sent_s in sent:
             self._count(stats, stamp_ns, sent_s, self.answers.get(stamp_ns), timeout_s)

@@ -1,13 +1,15 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Replay progress on the terminal (stderr) and the summary at the end of a replay."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
 import sys
 import time
-from dataclasses import dataclass, field
 from typing import TextIO
 
 import numpy as np
-
 
 RESEND_AFTER_S = 2.0   # lockstep: a capture still unanswered after this is published once more
 LAST_CHARS = 160       # of a rejection's last message in the summary
@@ -22,18 +24,24 @@ class ReplayStats:
     answered: int = 0
     dropped: int = 0
     dropped_stamps_ns: list[int] = field(default_factory=list)
-    resent: int = 0                                          # lockstep captures published a second time
+    # lockstep captures published a second time
+    resent: int = 0
     latencies_s: list[float] = field(default_factory=list)   # capture published -> its sectors
     wall_s: float = 0.0
     recorded: dict[str, int] | None = None                   # {topic: messages} when --record
     interrupted: bool = False
     restarts: dict[str, int] = field(default_factory=dict)   # node restarts so far
-    sent_s: dict[int, float] = field(default_factory=dict)   # stamp -> perf_counter when first published
-    started_unix_s: float = 0.0                              # wall clock, to match files written meanwhile
+    # stamp -> perf_counter when first published
+    sent_s: dict[int, float] = field(default_factory=dict)
+    # wall clock, to match files written meanwhile
+    started_unix_s: float = 0.0
     ended_unix_s: float = 0.0
-    rejected: dict[tuple[str, str, str], tuple[int, str]] = field(default_factory=dict)   # (node, topic, code) ->
-                                                             # (inputs rejected, the last reason), from /diagnostics
-    damage: str = ''                                         # the bag is damaged: where reading stopped and why
+    # (node, topic, code) ->
+    rejected: dict[tuple[str, str, str], tuple[int, str]] = field(default_factory=dict)
+                                                             # (inputs rejected, the last reason),
+                                                             # from /diagnostics
+    # the bag is damaged: where reading stopped and why
+    damage: str = ''
 
     @property
     def captures_per_s(self) -> float:
@@ -44,21 +52,29 @@ class ReplayStats:
         if not self.latencies_s:
             return float('nan')
         values = np.asarray(self.latencies_s) * 1e3
-        return float({'mean': np.mean, 'median': np.median}.get(statistic, lambda v: np.percentile(v, 95))(values))
+        return float({'mean': np.mean,
+                      'median': np.median}.get(statistic, lambda v: np.percentile(v, 95))(values))
 
 
 def summary_text(stats: ReplayStats) -> str:
-    lines = [f'{stats.bag}: {stats.captures_in} captures in, {stats.answered} answered, '
-             f'{stats.dropped} dropped, {stats.captures_per_s:.1f} captures/s over {stats.wall_s:.1f} s']
+    lines = [
+        f'{stats.bag}: {stats.captures_in} captures in, {stats.answered} answered, '
+        f'{stats.dropped} dropped, {stats.captures_per_s:.1f} captures/s over {stats.wall_s:.1f} s'
+    ]
     if stats.latencies_s:
-        lines.append(f'  capture -> /guidance/sectors latency: mean {stats.latency_ms("mean"):.0f} ms, '
-                     f'median {stats.latency_ms("median"):.0f} ms, p95 {stats.latency_ms("p95"):.0f} ms')
+        lines.append(
+            f'  capture -> /guidance/sectors latency: mean {stats.latency_ms("mean"):.0f} ms, '
+            f'median {stats.latency_ms("median"):.0f} ms, p95 {stats.latency_ms("p95"):.0f} ms')
     if stats.resent:
-        lines.append(f'  {stats.resent} captures unanswered after {RESEND_AFTER_S:.0f} s were published once more')
+        lines.append(
+            f'  {stats.resent} captures unanswered after {RESEND_AFTER_S:.0f} s were published'
+            ' once more')
     if stats.dropped:
         shown = ', '.join(f'{s / 1e9:.3f}' for s in stats.dropped_stamps_ns[:10])
         more = ' ...' if stats.dropped > 10 else ''
-        lines.append(f'  DROPPED {stats.dropped} captures (no /guidance/sectors in time), stamps [s]: {shown}{more}')
+        lines.append(
+            f'  DROPPED {stats.dropped} captures (no /guidance/sectors in time), stamps [s]:'
+            f' {shown}{more}')
     if stats.recorded is not None:
         total = sum(stats.recorded.values())
         silent = [t for t, n in stats.recorded.items() if n == 0]
@@ -75,7 +91,8 @@ def summary_text(stats: ReplayStats) -> str:
         lines.append(f'  DAMAGED BAG: {stats.damage}')
     restarted = {name: n for name, n in stats.restarts.items() if n}
     if restarted:
-        lines.append('  node restarts: ' + ', '.join(f'{name} {n}' for name, n in restarted.items()))
+        lines.append('  node restarts: ' + ', '.join(f'{name} {n}' for name,
+                                                     n in restarted.items()))
     if stats.interrupted:
         lines.append('  interrupted before the end of the bag')
     return '\n'.join(lines)
@@ -99,8 +116,9 @@ class ProgressBar:
             self._last_draw_s = now
             filled = int(self.width * min(done, self.total) / self.total)
             bar = '#' * filled + '-' * (self.width - filled)
-            self.stream.write(f'\r{self.label} [{bar}] {done}/{self.total} answered {stats.answered} '
-                              f'dropped {stats.dropped} {stats.captures_per_s:.1f}/s ')
+            self.stream.write(
+                f'\r{self.label} [{bar}] {done}/{self.total} answered {stats.answered} '
+                f'dropped {stats.dropped} {stats.captures_per_s:.1f}/s ')
             self.stream.flush()
         else:
             decile = 10 * min(done, self.total) // self.total

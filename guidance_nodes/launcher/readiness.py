@@ -1,4 +1,8 @@
-"""A started node tells its supervisor that it is up (as sd_notify does), through an inherited pipe.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A started node tells its supervisor that it is up (as sd_notify does), through an inherited
+pipe.
 
 The Supervisor passes each child the write end of a pipe and its number in GUIDANCE_READY_FD;
 run_node calls notify_ready() once the node is built (its parameters, rig and subscriptions are

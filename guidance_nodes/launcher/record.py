@@ -1,4 +1,7 @@
-"""Record topics of a running graph, byte for byte, into a NEW rosbag2 folder.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Record topics of a running graph, byte for byte, into a NEW rosbag2 folder.
 
     check_new_bag_path(out)                       # GuidanceError (RecordError) if it exists; do it first
     recorder = BagRecorder(out, {'/guidance/sectors': 'sensor_msgs/msg/LaserScan', ...},
@@ -8,30 +11,32 @@
     counts = recorder.close()                     # {topic: messages written}; finishes metadata.yaml
 
 Messages arrive serialized (`create_subscription(..., raw=True)`) and go straight to the rosbags
-Writer with the Jazzy message definition of their type, so nothing is converted and nothing is lost.
-`OUTPUT_TYPES` (the contract's outputs) and `INPUT_TYPES` (the sensor inputs) are ready-made maps.
-Recorded log time is the wall-clock receive time; a nothing-recorded topic still gets its connection.
-Latched topics (/tf_static) are subscribed transient-local, so the one message sent before the
-recording began still arrives (as rosbag2 records /tf_static).
-One writer thread owns the bag, so callbacks only queue; close() writes what is queued, then returns.
-The database is committed at least every COMMIT_EVERY_S: a recorder killed with SIGKILL (or a power
-cut) loses at most the last second; `guidance-launch reindex OUT_BAG` then writes the metadata.yaml
-that close() would have written (launcher/reindex.py).
+Writer with the Jazzy message definition of their type, so nothing is converted and nothing is
+lost. `OUTPUT_TYPES` (the contract's outputs) and `INPUT_TYPES` (the sensor inputs) are ready-made
+maps. Recorded log time is the wall-clock receive time; a nothing-recorded topic still gets its
+connection. Latched topics (/tf_static) are subscribed transient-local, so the one message sent
+before the recording began still arrives (as rosbag2 records /tf_static). One writer thread owns
+the bag, so callbacks only queue; close() writes what is queued, then returns. The database is
+committed at least every COMMIT_EVERY_S: a recorder killed with SIGKILL (or a power cut) loses at
+most the last second; `guidance-launch reindex OUT_BAG` then writes the metadata.yaml that close()
+would have written (launcher/reindex.py).
 """
+
 from __future__ import annotations
 
 import importlib
+from pathlib import Path
 import queue
 import shutil
 import threading
 import time
-from pathlib import Path
-
-from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore
 
 from guidance_nodes import topics
 from guidance_nodes.errors import GuidanceError
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer
+from rosbags.typesys import get_typestore
+from rosbags.typesys import Stores
 
 OUTPUT_TYPES = {
     topics.FLOOR_PLANE: 'geometry_msgs/msg/TransformStamped',
@@ -53,12 +58,10 @@ OUTPUT_TYPES = {
 LATCHED_TOPICS = frozenset({topics.TF_STATIC})   # published once, transient local
 DIAGNOSTICS_TYPES = {topics.DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray'}
 INPUT_TYPES = {
-    topics.DEPTH_IMAGE: 'sensor_msgs/msg/Image',
-    topics.DEPTH_INFO: 'sensor_msgs/msg/CameraInfo',
+    topics.DEPTH_IMAGE: 'sensor_msgs/msg/Image', topics.DEPTH_INFO: 'sensor_msgs/msg/CameraInfo',
     topics.FISHEYE_IMAGE: 'sensor_msgs/msg/Image',
     topics.FISHEYE_COMPRESSED: 'sensor_msgs/msg/CompressedImage',
-    topics.FISHEYE_INFO: 'sensor_msgs/msg/CameraInfo',
-}
+    topics.FISHEYE_INFO: 'sensor_msgs/msg/CameraInfo'}
 _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 COMMIT_EVERY_S = 1.0   # a crash loses at most this much of the recording
 
@@ -68,10 +71,16 @@ class RecordError(GuidanceError):
 
 
 def check_new_bag_path(path: Path | str) -> Path:
-    """The path as a Path if nothing is there yet; RecordError otherwise (nothing is ever overwritten)."""
+    """
+    The path as a Path if nothing is there yet.
+
+    RecordError otherwise (nothing is ever overwritten).
+    """
     path = Path(path)
     if path.exists() or path.is_symlink():
-        raise RecordError(f'{path} exists already; choose a new folder (recordings are never overwritten)')
+        raise RecordError(
+            f'{path} exists already; choose a new folder (recordings are never overwritten)'
+        )
     if path.parent.exists() and not path.parent.is_dir():
         raise RecordError(f'{path.parent} is not a folder')
     return path
@@ -84,30 +93,47 @@ def message_class(msgtype: str) -> type:
 
 
 def recording_qos(topic: str = ''):
-    """Reliable, deep enough for bursts; volatile (matches volatile and transient-local publishers)
-    except for a latched topic, whose last message is only delivered to a transient-local reader."""
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-    durability = DurabilityPolicy.TRANSIENT_LOCAL if topic in LATCHED_TOPICS else DurabilityPolicy.VOLATILE
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+    """
+    Reliable, deep enough for bursts.
+
+    Volatile (matches volatile and transient-local publishers) except for a latched topic, whose
+    last message is only delivered to a transient-local reader.
+    """
+    from rclpy.qos import DurabilityPolicy
+    from rclpy.qos import HistoryPolicy
+    from rclpy.qos import QoSProfile
+    from rclpy.qos import ReliabilityPolicy
+
+    durability = (
+        DurabilityPolicy.TRANSIENT_LOCAL if topic in LATCHED_TOPICS else DurabilityPolicy.VOLATILE
+    )
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
+                      reliability=ReliabilityPolicy.RELIABLE,
                       durability=durability)
 
 
 def _commit(writer: Writer) -> None:
-    """Make what was written so far durable. rosbags' sqlite3 writer commits only when it closes
-    (its `storage.conn`, a sqlite3 connection: rosbags 0.11); an mcap writer has nothing to commit."""
+    """
+    Make what was written so far durable.
+
+    rosbags' sqlite3 writer commits only when it closes (its `storage.conn`, a sqlite3 connection:
+    rosbags 0.11); an mcap writer has nothing to commit.
+    """
     conn = getattr(writer.storage, 'conn', None)
     if conn is not None:
         conn.commit()
 
 
 class BagRecorder:
-    """Writes every message of `topics_and_types` ({topic: 'pkg/msg/Type'}) to a new rosbag2 folder.
+    """
+    Write every message of `topics_and_types` ({topic: 'pkg/msg/Type'}) to a new rosbag2 folder.
 
     One writer thread owns the bag (sqlite objects must stay in their thread); write() only queues,
     so subscription callbacks never wait for the disk.
     """
 
-    def __init__(self, path: Path | str, topics_and_types: dict[str, str], *, rig_file: Path | str | None = None,
+    def __init__(self, path: Path | str, topics_and_types: dict[str, str], *, rig_file: Path | str
+                 | None = None,
                  storage: StoragePlugin = StoragePlugin.SQLITE3):
         self.path = check_new_bag_path(path)
         self._types = dict(topics_and_types)
@@ -128,11 +154,16 @@ class BagRecorder:
         self._open = True
 
     def attach(self, node) -> None:
-        """Subscribe (raw) to every topic on an rclpy node; messages are written from its callbacks."""
+        """
+        Subscribe (raw) to every topic on an rclpy node.
+
+        Messages are written from its callbacks.
+        """
         self._node = node
         for topic, msgtype in self._types.items():
             self._subscriptions.append(node.create_subscription(
-                message_class(msgtype), topic, self._writer_for(topic), recording_qos(topic), raw=True))
+                message_class(msgtype), topic, self._writer_for(topic), recording_qos(topic),
+                raw=True))
 
     def matched(self) -> dict[str, int]:
         """{topic: publishers matched so far} (to wait until the graph's outputs are connected)."""

@@ -1,4 +1,9 @@
-"""`guidance-launch reindex BAG`: a recording cut off before it was finished opens again (as `ros2 bag reindex`).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+`guidance-launch reindex BAG`.
+
+A recording cut off before it was finished opens again (as `ros2 bag reindex`).
 
 A recorder killed with SIGKILL (or by a power cut) leaves its database without metadata.yaml,
 and nothing opens it. reindex reads what the storage file holds (bag_salvage) and writes the
@@ -11,14 +16,17 @@ A folder whose metadata.yaml exists is left alone (nothing is overwritten).
 """
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
+import os
 from pathlib import Path
 
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import BagError
+from guidance_nodes.bag_salvage import metadata
+from guidance_nodes.bag_salvage import Salvage
+from guidance_nodes.bag_salvage import scan_mcap
+from guidance_nodes.bag_salvage import scan_sqlite
 import yaml
-
-from guidance_nodes.bag_reading import BagError, bag_info
-from guidance_nodes.bag_salvage import Salvage, metadata, scan_mcap, scan_sqlite
 
 
 @dataclass(frozen=True)
@@ -29,11 +37,13 @@ class Reindexed:
     def summary(self) -> str:
         s = self.salvage
         span_s = 0.0 if s.start_ns is None else (s.end_ns - s.start_ns) / 1e9
-        lines = [f'{self.path}: metadata.yaml written: {s.message_count} messages on {len(s.topics)} topics, '
-                 f'{span_s:.1f} s, from {s.file.name}']
+        lines = [
+            f'{self.path}: metadata.yaml written: {s.message_count} messages on {len(s.topics)}'
+            f' topics, {span_s:.1f} s, from {s.file.name}']
         if s.recovered:
-            lines.append('  the recording was killed within a write: that unfinished last write (at most its '
-                         'last second) is not in it')
+            lines.append(
+                '  the recording was killed within a write: that unfinished last write (at most'
+                ' its last second) is not in it')
         if s.damage:
             lines.append(f'  the readable part ends where {s.damage}')
         return '\n'.join(lines)
@@ -63,16 +73,20 @@ def reindex(path: Path | str) -> Reindexed:
                            f'away to rebuild it (it is never overwritten)') from None
         raise BagError(f'{path} opens as it is (its metadata.yaml exists): nothing to reindex')
     storage = _storage_file(path)
-    salvage = scan_mcap(storage) if storage.suffix == '.mcap' else scan_sqlite(storage, recover=True)
+    salvage = (
+        scan_mcap(storage) if storage.suffix == '.mcap' else scan_sqlite(storage, recover=True)
+    )
     if storage.suffix == '.db3' and salvage.damage:
         raise BagError(f'{storage}: {salvage.damage}')
     if not salvage.topics:
-        raise BagError(f'{storage}: no topic in it' + (f' ({salvage.damage})' if salvage.damage else ''))
+        raise BagError(f'{storage}: no topic in it' + (f' ({salvage.damage})' if salvage.damage
+                                                       else ''))
     text = yaml.safe_dump(metadata(salvage), sort_keys=False)
     temporary = path / f'.metadata.yaml.reindex-{os.getpid()}'
     temporary.write_text(text)
     try:
-        os.link(temporary, meta)   # all at once (a reader never sees half a file), and never over another
+        # all at once (a reader never sees half a file), and never over another
+        os.link(temporary, meta)
     except FileExistsError:
         raise BagError(f'{meta} appeared meanwhile: left as it is') from None
     finally:

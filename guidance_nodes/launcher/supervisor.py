@@ -1,4 +1,7 @@
-"""Supervise child processes: one process group each, restart with backoff, stop with no orphans.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Supervise child processes: one process group each, restart with backoff, stop with no orphans.
 
     sup = Supervisor([ChildSpec('guidance', argv), ...], env=os.environ.copy())
     sup.start()                  # spawns every child and a monitor thread
@@ -15,17 +18,19 @@ it must never take the critical path down with it. A child that dies after it wa
 that is, is restarted after a delay that doubles from `backoff_initial_s` up to `backoff_max_s`
 (reset once it ran `stable_s`); each death is logged with its exit code and its last lines.
 """
+
 from __future__ import annotations
 
 import collections
+from dataclasses import dataclass
+from dataclasses import field
 import os
+from pathlib import Path
 import signal
 import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Callable, TextIO
 
 from guidance_nodes.errors import GuidanceError
@@ -68,17 +73,19 @@ def _stderr_log(line: str) -> None:
 
 
 class Supervisor:
-    """Runs each ChildSpec as its own process group and keeps it running."""
+    """Run each ChildSpec as its own process group and keeps it running."""
 
     def __init__(self, children: list[ChildSpec], *, env: dict[str, str] | None = None,
-                 startup_s: float = 5.0, backoff_initial_s: float = 0.5, backoff_max_s: float = 10.0,
+                 startup_s: float = 5.0, backoff_initial_s: float = 0.5,
+                 backoff_max_s: float = 10.0,
                  stable_s: float = 30.0, stop_timeout_s: float = 5.0, echo: bool = True,
                  log_dir: Path | None = None, log: Callable[[str], None] = _stderr_log):
         self._children = {spec.name: _Child(spec) for spec in children}
         self._env = dict(os.environ if env is None else env)
         self._env.setdefault('PYTHONUNBUFFERED', '1')
         self._env.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
-        self._env['GUIDANCE_LAUNCHER_PID'] = str(os.getpid())   # node_main: die with us, even on SIGKILL
+        # node_main: die with us, even on SIGKILL
+        self._env['GUIDANCE_LAUNCHER_PID'] = str(os.getpid())
         self.startup_s, self.stable_s, self.stop_timeout_s = startup_s, stable_s, stop_timeout_s
         self.backoff_initial_s, self.backoff_max_s = backoff_initial_s, backoff_max_s
         self._echo, self._log_dir, self._log = echo, log_dir, log
@@ -112,7 +119,11 @@ class Supervisor:
             raise self.failure
 
     def mark_up(self, names) -> None:
-        """These children are known to be up (e.g. seen in the ROS graph): from now on a death is a crash."""
+        """
+        These children are known to be up (e.g.
+
+        Seen in the ROS graph): from now on a death is a crash.
+        """
         with self._lock:
             for name in names:
                 self._children[name].first_run = False
@@ -126,15 +137,19 @@ class Supervisor:
         return list(self._children[name].tail)
 
     def stop(self) -> None:
-        """Stop every child within stop_timeout_s: SIGINT, then SIGTERM, then SIGKILL to its group."""
+        """
+        Stop every child within stop_timeout_s: SIGINT, then SIGTERM, then SIGKILL to its group.
+        """
         self._stopping.set()
         if self._monitor is not None and self._monitor is not threading.current_thread():
             self._monitor.join()
         with self._lock:
-            live = [c for c in self._children.values() if c.process is not None and c.process.returncode is None]
+            live = [c for c in self._children.values() if c.process is not None
+                    and c.process.returncode is None]
             began = time.monotonic()
             deadline = began + self.stop_timeout_s
-            # a node gets 40 % of the time to end on SIGINT (rclpy's clean path), 30 % more on SIGTERM
+            # a node gets 40 % of the time to end on SIGINT (rclpy's clean path), 30 % more on
+            # SIGTERM
             for sig, until in ((signal.SIGINT, 0.4), (signal.SIGTERM, 0.7)):
                 for child in live:
                     if not _exited(child.process):
@@ -143,7 +158,8 @@ class Supervisor:
             for child in live:
                 if not _exited(child.process):
                     self._log(f'node {child.spec.name} did not end on SIGINT or SIGTERM: killed')
-                _signal_group(child.process, signal.SIGKILL)   # also any grandchild left in the group
+                # also any grandchild left in the group
+                _signal_group(child.process, signal.SIGKILL)
             for child in live:
                 try:
                     child.process.wait(max(0.1, deadline - time.monotonic()))
@@ -168,12 +184,16 @@ class Supervisor:
         os.set_blocking(read_end, False)
         try:
             child.process = subprocess.Popen(
-                child.spec.argv, env={**self._env, READY_FD_ENV: str(write_end)}, stdin=subprocess.DEVNULL,
-                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True,   # own process group
+                child.spec.argv, env={**self._env, READY_FD_ENV: str(write_end)},
+                stdin=subprocess.DEVNULL,
+                # own process group
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True,
                 pass_fds=(write_end,))
         except OSError as err:
             os.close(read_end)
-            self._start_failed(child, StartupFailure(child.spec.name, 127, f'cannot execute {child.spec.argv[0]}: {err}'))
+            self._start_failed(child,
+                               StartupFailure(child.spec.name, 127,
+                                              f'cannot execute {child.spec.argv[0]}: {err}'))
             return
         finally:
             os.close(write_end)
@@ -211,7 +231,7 @@ class Supervisor:
                     self._supervise(child)
 
     def _poll_ready(self, child: _Child) -> None:
-        """Has the child said it is up (or closed its pipe)?"""
+        """Has the child said it is up (or closed its pipe)?."""
         if child.ready_fd is None:
             return
         try:
@@ -236,7 +256,9 @@ class Supervisor:
         if child.restart_at_s is not None:
             if now >= child.restart_at_s:
                 self.restarts[child.spec.name] += 1
-                self._log(f'restarting node {child.spec.name} (restart {self.restarts[child.spec.name]})')
+                self._log(
+                    f'restarting node {child.spec.name} (restart {self.restarts[child.spec.name]})'
+                )
                 self._spawn(child)
             return
         if child.finished or child.process is None or not _exited(child.process):
@@ -247,14 +269,26 @@ class Supervisor:
             child.reader.join(timeout=1.0)             # so the tail holds its last words
         ran_s = now - child.started_s
         reason = _last_words(child.tail)
-        if child.first_run and ran_s < self.startup_s:   # even exit 0: a node is meant to keep running
+        # even exit 0: a node is meant to keep running
+        if child.first_run and ran_s < self.startup_s:
             child.finished = True
-            self._start_failed(child, StartupFailure(child.spec.name, code, reason if reason != '(no output)' else
-                                                     f'exited with code {code} at start-up, saying nothing'))
+            self._start_failed(
+                child,
+                StartupFailure(
+                    child.spec.name,
+                    code,
+                    (
+                        reason if reason != '(no output)'
+                        else f'exited with code {code} at start-up, saying nothing'),
+                ),
+            )
             return
         child.first_run = False
-        child.consecutive_failures = 0 if ran_s >= self.stable_s else child.consecutive_failures + 1
-        delay_s = min(self.backoff_max_s, self.backoff_initial_s * 2 ** max(0, child.consecutive_failures - 1))
+        child.consecutive_failures = (
+            0 if ran_s >= self.stable_s else child.consecutive_failures + 1
+        )
+        delay_s = min(self.backoff_max_s, self.backoff_initial_s
+                      * 2 ** max(0, child.consecutive_failures - 1))
         self.deaths.append((child.spec.name, code))
         last = ' | '.join(list(child.tail)[-5:]) or '(no output)'
         self._log(f'node {child.spec.name} died (exit code {code}) after {ran_s:.1f} s; '
@@ -262,7 +296,11 @@ class Supervisor:
         child.restart_at_s = now + delay_s
 
     def _start_failed(self, child: _Child, failure: StartupFailure) -> None:
-        """A critical child that cannot start fails the graph; a side branch is left out, said once."""
+        """
+        A critical child that cannot start fails the graph.
+
+        A side branch is left out, said once.
+        """
         child.finished = True
         if child.spec.critical:
             self._set_failure(failure)

@@ -1,4 +1,7 @@
-"""depth_bridge: OpenNI2 depth (Xtion or .oni recording) -> /depth/image_raw + /depth/camera_info.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+depth_bridge: OpenNI2 depth (Xtion or .oni recording) -> /depth/image_raw + /depth/camera_info.
 
 A capture thread reads the device and publishes each frame as 16UC1 in the rig's depth_scale
 units, with a CameraInfo from the rig file carrying the same host-clock stamp. A device that is
@@ -9,15 +12,16 @@ from __future__ import annotations
 
 import sys
 
-import numpy as np
-from sensor_msgs.msg import Image
-
 from guidance_nodes import topics
-from guidance_nodes.drivers import FrameSource, depth_in_rig_units
+from guidance_nodes.drivers import depth_in_rig_units
+from guidance_nodes.drivers import FrameSource
 from guidance_nodes.drivers.driver_options import DepthDriverOptions
-from guidance_nodes.ros_support.camera_driver import PARAMS, CameraDriverNode
+from guidance_nodes.ros_support.camera_driver import CameraDriverNode
+from guidance_nodes.ros_support.camera_driver import PARAMS
 from guidance_nodes.ros_support.runner import run_node
 from msg_adapters import array_to_image
+import numpy as np
+from sensor_msgs.msg import Image
 
 __all__ = ['DepthBridge', 'PARAMS', 'main']
 

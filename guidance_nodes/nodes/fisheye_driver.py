@@ -1,4 +1,9 @@
-"""fisheye_driver: V4L2 or uEye camera -> /fisheye/image_raw (bgr8) or its /compressed, + camera_info.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+fisheye_driver.
+
+V4L2 or uEye camera -> /fisheye/image_raw (bgr8) or its /compressed, + camera_info.
 
 A capture thread reads the camera and publishes each frame with a CameraInfo from the rig file
 carrying the same host-clock stamp. A missing camera, library or SDK at start-up ends the node
@@ -9,15 +14,17 @@ from __future__ import annotations
 
 import sys
 
-import numpy as np
-from sensor_msgs.msg import CompressedImage, Image
-
 from guidance_nodes import topics
 from guidance_nodes.drivers import FrameSource
 from guidance_nodes.drivers.driver_options import FisheyeDriverOptions
-from guidance_nodes.ros_support.camera_driver import PARAMS, CameraDriverNode
+from guidance_nodes.ros_support.camera_driver import CameraDriverNode
+from guidance_nodes.ros_support.camera_driver import PARAMS
 from guidance_nodes.ros_support.runner import run_node
-from msg_adapters import array_to_image, bgr_to_compressed
+from msg_adapters import array_to_image
+from msg_adapters import bgr_to_compressed
+import numpy as np
+from sensor_msgs.msg import CompressedImage
+from sensor_msgs.msg import Image
 
 __all__ = ['FisheyeDriver', 'PARAMS', 'main']
 

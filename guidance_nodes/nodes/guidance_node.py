@@ -1,4 +1,9 @@
-"""guidance: /free_space/grid (+ /doors/markers) -> /guidance/sectors (5-beam LaserScan) and /guidance/command.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+guidance.
+
+/free_space/grid (+ /doors/markers) -> /guidance/sectors (5-beam LaserScan) and /guidance/command.
 
 Every grid yields one sectors scan stamped by it (a grid without floor, or a malformed one,
 gives all zeros: nothing is known to be free, and the command says no floor is seen). The
@@ -19,32 +24,47 @@ import math
 import sys
 import time
 
-import numpy as np
-from nav_msgs.msg import OccupancyGrid
-from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import LaserScan
-from std_msgs.msg import String
-from visualization_msgs.msg import MarkerArray
-
 from guidance_nodes import topics
-from guidance_nodes.door_announcer import DoorAnnouncer, DoorSighting, spoken_commands
-from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.door_announcer import DoorAnnouncer
+from guidance_nodes.door_announcer import DoorSighting
+from guidance_nodes.door_announcer import spoken_commands
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.ros_support.diagnostics import NodeHealth
 from guidance_nodes.ros_support.parameters import declare_options
 from guidance_nodes.ros_support.qos import STREAM_QOS
 from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.sectors import (RANGE_MAX_M, SECTOR_ANGLE_INCREMENT_DEG, SECTOR_ANGLE_MIN_DEG,
-                                    SECTOR_NAMES, sector_free_distances)
-from guidance_nodes.voice_command import VoiceCommander, VoiceOptions
-from msg_adapters import MessageError, make_header, occupancy_to_grid, pose_to_matrix, ranges_to_scan, stamp_to_ns
+from guidance_nodes.sectors import RANGE_MAX_M
+from guidance_nodes.sectors import SECTOR_ANGLE_INCREMENT_DEG
+from guidance_nodes.sectors import SECTOR_ANGLE_MIN_DEG
+from guidance_nodes.sectors import sector_free_distances
+from guidance_nodes.sectors import SECTOR_NAMES
+from guidance_nodes.voice_command import VoiceCommander
+from guidance_nodes.voice_command import VoiceOptions
+from msg_adapters import make_header
+from msg_adapters import MessageError
+from msg_adapters import occupancy_to_grid
+from msg_adapters import pose_to_matrix
+from msg_adapters import ranges_to_scan
+from msg_adapters import stamp_to_ns
+from nav_msgs.msg import OccupancyGrid
+import numpy as np
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 # The grid is latched by its publisher; take it the same way (a late start still gets the last
 # grid) but keep a few, so that no grid of a burst goes unanswered.
 GRID_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                       depth=5, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-DOORS_MAX_AGE_S = 1.0     # doors of a capture this much older (or newer) than the grid are not announced
+# doors of a capture this much older (or newer) than the grid are not announced
+DOORS_MAX_AGE_S = 1.0
 _CUBE, _ADD = 1, 0        # visualization_msgs/Marker type and action
 
 
@@ -56,11 +76,14 @@ class GuidanceNode(Node):
         self._use(declare_options(self, VoiceOptions(), on_change=self._use))
         self.health = NodeHealth(self, 'sectors')
         rel = topics.relative
-        self.sectors_pub = self.create_publisher(LaserScan, rel(topics.GUIDANCE_SECTORS), STREAM_QOS)
+        self.sectors_pub = self.create_publisher(LaserScan, rel(topics.GUIDANCE_SECTORS),
+                                                 STREAM_QOS)
         self.command_pub = self.create_publisher(String, rel(topics.GUIDANCE_COMMAND), STREAM_QOS)
-        self.create_subscription(OccupancyGrid, rel(topics.FREE_SPACE_GRID), self._on_grid, GRID_QOS)
+        self.create_subscription(OccupancyGrid, rel(topics.FREE_SPACE_GRID), self._on_grid,
+                                 GRID_QOS)
         self.create_subscription(MarkerArray, rel(topics.DOOR_MARKERS), self._on_doors, STREAM_QOS)
-        self._doors: tuple[int, list[DoorSighting]] | None = None   # the newest doors not yet used, by stamp
+        # the newest doors not yet used, by stamp
+        self._doors: tuple[int, list[DoorSighting]] | None = None
         # Build the strip tables of the default grid now, not on the first frame (~0.3 s).
         spec = GridSpec()
         sector_free_distances(np.zeros(spec.shape, np.int8), spec.resolution_m, spec.origin_xy)
@@ -81,7 +104,9 @@ class GuidanceNode(Node):
         stamp = stamp_to_ns(msg.header.stamp)
         try:
             if msg.header.frame_id != topics.FOOTPRINT_FRAME:
-                raise MessageError(f'grid frame is {msg.header.frame_id!r}, not {topics.FOOTPRINT_FRAME}')
+                raise MessageError(
+                    f'grid frame is {msg.header.frame_id!r}, not {topics.FOOTPRINT_FRAME}'
+                )
             cells, resolution_m, origin_xy = occupancy_to_grid(msg)
             distances = sector_free_distances(cells, resolution_m, origin_xy)
         except MessageError as err:
@@ -90,9 +115,11 @@ class GuidanceNode(Node):
         header = make_header(stamp, topics.FOOTPRINT_FRAME)
         ranges = np.zeros(len(SECTOR_NAMES)) if distances is None else distances
         self.sectors_pub.publish(ranges_to_scan(ranges, math.radians(SECTOR_ANGLE_MIN_DEG),
-                                                math.radians(SECTOR_ANGLE_INCREMENT_DEG), RANGE_MAX_M, header))
+                                                math.radians(SECTOR_ANGLE_INCREMENT_DEG),
+                                                RANGE_MAX_M, header))
         # A bad grid shows no floor (ranges 0): the command says 'no floor seen'.
-        for text in spoken_commands(self.commander, self.announcer, ranges, self._fresh_doors(stamp), stamp):
+        for text in spoken_commands(self.commander, self.announcer, ranges,
+                                    self._fresh_doors(stamp), stamp):
             self.command_pub.publish(String(data=text))
         self.health.set_value('command', self.commander.current)
         self.health.frame_out(time.monotonic() - started)

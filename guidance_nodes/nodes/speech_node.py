@@ -1,4 +1,7 @@
-"""speech: /guidance/command -> espeak-ng (the speaker, or one WAV file per command in wav_dir).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+speech: /guidance/command -> espeak-ng (the speaker, or one WAV file per command in wav_dir).
 
 Speaking runs in a worker thread: the subscription callback only queues the text. Without
 espeak-ng the node says so once (log and /diagnostics) and stays up. Parameters: enabled and
@@ -9,19 +12,23 @@ from __future__ import annotations
 import collections
 import sys
 
+from guidance_nodes import topics
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import declare_options
+from guidance_nodes.ros_support.parameters import declare_parameters
+from guidance_nodes.ros_support.parameters import ParamSpec
+from guidance_nodes.ros_support.qos import STREAM_QOS
+from guidance_nodes.ros_support.runner import run_node
+from guidance_nodes.speech import Speaker
+from guidance_nodes.speech import SpeechOptions
+from guidance_nodes.speech import Utterance
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from guidance_nodes import topics
-from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
-from guidance_nodes.ros_support.qos import STREAM_QOS
-from guidance_nodes.ros_support.runner import run_node
-from guidance_nodes.speech import Speaker, SpeechOptions, Utterance
-
 PARAMS = (
     ParamSpec('enabled', True, 'speak the commands at all', read_only=True),
-    ParamSpec('wav_dir', '', 'when set, write one WAV file per command into this folder instead of speaking',
+    ParamSpec('wav_dir', '',
+              'when set, write one WAV file per command into this folder instead of speaking',
               read_only=True),
 )
 
@@ -33,16 +40,19 @@ class SpeechNode(Node):
         super().__init__(self.NODE_NAME)
         self.p = declare_parameters(self, PARAMS)
         self.health = NodeHealth(self, 'speech')
-        self.done: collections.deque[Utterance] = collections.deque()   # filled by the speech thread
+        # filled by the speech thread
+        self.done: collections.deque[Utterance] = collections.deque()
         self.speaker: Speaker | None = None
         self._use(declare_options(self, SpeechOptions(), on_change=self._use))
-        self.create_subscription(String, topics.relative(topics.GUIDANCE_COMMAND), self._on_command, STREAM_QOS)
+        self.create_subscription(String, topics.relative(topics.GUIDANCE_COMMAND),
+                                 self._on_command, STREAM_QOS)
         self.create_timer(0.2, self._report)
 
     def _use(self, options: SpeechOptions) -> None:
         if self.speaker is not None:
             self.speaker.close()
-        self.speaker = Speaker(wav_dir=self.p.wav_dir or None, on_done=self.done.append, options=options)
+        self.speaker = Speaker(wav_dir=self.p.wav_dir or None, on_done=self.done.append,
+                               options=options)
         if not self.p.enabled:
             self.health.set_status('ok', 'speech disabled by parameter')
         elif not self.speaker.available:
@@ -63,7 +73,9 @@ class SpeechNode(Node):
             done = self.done.popleft()
             if done.returncode != 0 or (done.error and done.wav_path is None):
                 # espeak-ng exits 0 even when it cannot open the audio device; its stderr says so.
-                self.health.reject(f'espeak-ng failed on {done.text!r}: {done.error or done.returncode}')
+                self.health.reject(
+                    f'espeak-ng failed on {done.text!r}: {done.error or done.returncode}'
+                )
             else:
                 self.health.frame_out(done.latency_s)
                 if done.wav_path is not None:

@@ -1,4 +1,9 @@
-"""CameraDriverNode: the part both camera drivers share (source, capture thread, checks, publishing).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+CameraDriverNode.
+
+The part both camera drivers share (source, capture thread, checks, publishing).
 
 A frame source is opened at start-up (a DriverError ends the node with one line, run_node), a
 capture thread reads it, and each frame is checked against the rig's size and type before it is
@@ -9,19 +14,26 @@ from __future__ import annotations
 
 import time
 
+from guidance_nodes import paths
+from guidance_nodes import topics
+from guidance_nodes.drivers import CaptureLoop
+from guidance_nodes.drivers import frame_mismatch
+from guidance_nodes.drivers import FrameSource
+from guidance_nodes.drivers.driver_options import CaptureOptions
+from guidance_nodes.drivers.reporting import DriverReporter
+from guidance_nodes.rig import DepthIntrinsics
+from guidance_nodes.rig import FisheyeIntrinsics
+from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.parameters import declare_options
+from guidance_nodes.ros_support.parameters import declare_parameters
+from guidance_nodes.ros_support.parameters import RIG_FILE
+from guidance_nodes.ros_support.qos import CAPTURE_QOS
+from msg_adapters import camera_info_from_rig
+from msg_adapters import make_header
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo
-
-from guidance_nodes import paths, topics
-from guidance_nodes.drivers import CaptureLoop, FrameSource, frame_mismatch
-from guidance_nodes.drivers.driver_options import CaptureOptions
-from guidance_nodes.drivers.reporting import DriverReporter
-from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, load_rig
-from guidance_nodes.ros_support.diagnostics import NodeHealth
-from guidance_nodes.ros_support.parameters import RIG_FILE, declare_options, declare_parameters
-from guidance_nodes.ros_support.qos import CAPTURE_QOS
-from msg_adapters import camera_info_from_rig, make_header
 
 PARAMS = (RIG_FILE,)   # node wiring; the rest are options (declare_options)
 
@@ -45,11 +57,15 @@ class CameraDriverNode(Node):
         self.source = source or self.options.make_source(self.camera)
         self.source.open()   # a DriverError here ends the node with one line (run_node)
         image_topic, image_type = self.image_topic()
-        self.image_pub = self.create_publisher(image_type, topics.relative(image_topic), CAPTURE_QOS)
-        self.info_pub = self.create_publisher(CameraInfo, topics.relative(self.INFO_TOPIC), CAPTURE_QOS)
+        self.image_pub = self.create_publisher(image_type, topics.relative(image_topic),
+                                               CAPTURE_QOS)
+        self.info_pub = self.create_publisher(CameraInfo, topics.relative(self.INFO_TOPIC),
+                                              CAPTURE_QOS)
         self.report.opened(self.source)
-        self.capture = CaptureLoop(self.source, on_frame=self._publish, on_status=self.report.capture_status,
-                                   policy=self.options.reconnect_policy(), name=f'{self.CAMERA}-capture')
+        self.capture = CaptureLoop(self.source, on_frame=self._publish,
+                                   on_status=self.report.capture_status,
+                                   policy=self.options.reconnect_policy(),
+                                   name=f'{self.CAMERA}-capture')
         self.capture.start()
 
     def image_topic(self) -> tuple[str, type]:

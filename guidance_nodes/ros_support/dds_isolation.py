@@ -1,4 +1,9 @@
-"""Keep a process's DDS traffic to itself: localhost discovery and a ROS_DOMAIN_ID nobody else holds.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Keep a process's DDS traffic to itself.
+
+Localhost discovery and a ROS_DOMAIN_ID nobody else holds.
 
 Tests, benchmarks and recordings that start a graph of their own call isolate_dds() before
 rclpy.init (and before starting node processes, which inherit the environment): two of them
@@ -8,11 +13,12 @@ from __future__ import annotations
 
 import fcntl
 import os
-import tempfile
 from pathlib import Path
+import tempfile
 from typing import IO
 
-DOMAIN_IDS = range(1, 102)    # Jazzy's documentation calls 0-101 safe on Linux (0 is everyone's default)
+# Jazzy's documentation calls 0-101 safe on Linux (0 is everyone's default)
+DOMAIN_IDS = range(1, 102)
 _held: list[IO] = []          # locks held until the process exits
 
 

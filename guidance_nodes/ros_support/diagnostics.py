@@ -1,17 +1,20 @@
-"""A node's health on /diagnostics: rates, latency, frames in/out, rejected input and why.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A node's health on /diagnostics: rates, latency, frames in/out, rejected input and why.
 
 One DiagnosticStatus per NodeHealth, named '<node name>: <name>', hardware_id the node name,
 published every period_s. Level is the worse of the level set with set_status and WARN while
 input was rejected within the last `warn_hold_s` (so a burst of bad frames shows, then clears).
 
-Rejections are counted per kind: the topic and the reason's code (a failure.Reason, or for a
-plain text its words with the figures taken out), one KeyValue each, `rejected: <topic>: <code>`
-= `<count>: <last message>` (REJECTED_PREFIX; the replay summary reads them). The log is
-throttled per kind too, so messages that carry a stamp or a figure are still throttled.
-A rejection's topic is given by its contract name and shown as the node resolves it (its
-namespace and remappings applied: '/robot1/depth/image_raw').
-`subscribers` lists the node's output topics with the subscriptions each has matched
-('/floor/plane=4 /floor/depth_mask=1'): after a restart, whether the graph is connected to it again.
+Rejections are counted per kind: the topic and the reason's code (a failure.Reason, or for a plain
+text its words with the figures taken out), one KeyValue each, `rejected: <topic>: <code>` =
+`<count>: <last message>` (REJECTED_PREFIX; the replay summary reads them). The log is throttled
+per kind too, so messages that carry a stamp or a figure are still throttled. A rejection's topic
+is given by its contract name and shown as the node resolves it (its namespace and remappings
+applied: '/robot1/depth/image_raw'). `subscribers` lists the node's output topics with the
+subscriptions each has matched ('/floor/plane=4 /floor/depth_mask=1'): after a restart, whether the
+graph is connected to it again.
 """
 from __future__ import annotations
 
@@ -22,28 +25,37 @@ import threading
 import time
 from typing import Callable
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.node import Node
-
-from guidance_nodes.failure import Failure, Reason
+from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticStatus
+from diagnostic_msgs.msg import KeyValue
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
-from guidance_nodes.topics import DIAGNOSTICS, relative
+from guidance_nodes.topics import DIAGNOSTICS
+from guidance_nodes.topics import relative
+from rclpy.node import Node
 
 LEVELS = {'ok': 0, 'warn': 1, 'error': 2, 'stale': 3}
 _LEVEL_BYTES = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR,
                 3: DiagnosticStatus.STALE}
 LATENCY_WINDOW = 100        # frames over which latency_ms is a median
 RATE_WINDOW_S = 5.0         # rate_hz counts frames of the last few seconds
-LOG_THROTTLE_S = 5.0        # a given kind of rejection (topic and code) is logged at most once per this
+# a given kind of rejection (topic and code) is logged at most once per this
+LOG_THROTTLE_S = 5.0
 REJECTED_PREFIX = 'rejected: '   # KeyValue 'rejected: <topic>: <code>' = '<count>: <last message>'
-KIND_CHARS = 80                  # a kind made of a message's words: its first line, at most this long
+# a kind made of a message's words: its first line, at most this long
+KIND_CHARS = 80
 _OWN_TOPICS = frozenset({DIAGNOSTICS, '/parameter_events', '/rosout'})
 _FIGURES = re.compile(r'[-+]?\d[\d.:e+-]*')
 
 
 def rejection_kind(reason: str | Failure, code: Reason | str | None = None) -> str:
-    """The code a rejection is counted and throttled by: the given one, a Failure's, else the text
-    without its figures ('frame 1234 is 3 ms late' and 'frame 1240 is 5 ms late' are one kind)."""
+    """
+    The code a rejection is counted and throttled by.
+
+    The given one, a Failure's, else the text without its figures ('frame 1234 is 3 ms late' and
+    'frame 1240 is 5 ms late' are one kind).
+    """
     if code is None and isinstance(reason, Failure):
         code = reason.code
     if isinstance(code, Reason):
@@ -61,8 +73,11 @@ def rejection_key(topic: str, kind: str) -> str:
 
 def outputs_matched(values: dict[str, str], graph_count: Callable[[str], int], *,
                     ignore: tuple[str, ...] = ()) -> bool:
-    """A node's KeyValues say (its 'subscribers') that each output matched at least graph_count(topic)
-    readers; topics starting with one of `ignore` are not checked. No 'subscribers' yet: False."""
+    """
+    A node's KeyValues say (its 'subscribers') that each output matched at least
+    graph_count(topic) readers; topics starting with one of `ignore` are not checked. No
+    'subscribers' yet: False.
+    """
     listed = values.get('subscribers')
     if listed is None:
         return False
@@ -72,7 +87,9 @@ def outputs_matched(values: dict[str, str], graph_count: Callable[[str], int], *
 
 
 def parse_rejections(values: dict[str, str]) -> dict[tuple[str, str], tuple[int, str]]:
-    """{(topic, code): (count, last message)} from a status's KeyValues (the inverse of the above)."""
+    """
+    {(topic, code): (count, last message)} from a status's KeyValues (the inverse of the above).
+    """
     out = {}
     for key, value in values.items():
         if not key.startswith(REJECTED_PREFIX):
@@ -90,7 +107,8 @@ class NodeHealth:
     """Counters and status of one node (or one stage of it), published on /diagnostics."""
 
     def __init__(self, node: Node, name: str, *, period_s: float = 1.0,
-                 warn_hold_s: float | None = None, clock: Callable[[], float] = time.monotonic) -> None:
+                 warn_hold_s: float | None = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self._node = node
         self.name = name
         self.period_s = float(period_s)
@@ -110,7 +128,8 @@ class NodeHealth:
         self._level = 0
         self._message = 'starting'
         self._values: dict[str, str] = {}
-        self._topic_names: dict[str, str] = {}            # contract name -> as the node resolves it
+        # contract name -> as the node resolves it
+        self._topic_names: dict[str, str] = {}
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS, DIAGNOSTICS_QOS)
         self._timer = node.create_timer(self.period_s, self.publish)
 
@@ -131,9 +150,14 @@ class NodeHealth:
             if self._message == 'starting':
                 self._message = 'running'
 
-    def reject(self, reason: str | Failure, *, code: Reason | str | None = None, topic: str = '') -> None:
-        """An input was refused: counted per kind (topic and code, see rejection_kind), shown as the
-        last reason, logged at most once per LOG_THROTTLE_S per kind."""
+    def reject(self, reason: str | Failure, *, code: Reason | str | None = None,
+               topic: str = '') -> None:
+        """
+        An input was refused.
+
+        Counted per kind (topic and code, see rejection_kind), shown as the last reason, logged at
+        most once per LOG_THROTTLE_S per kind.
+        """
         now = self._clock()
         topic = self._resolved(topic)
         text = f'bad {topic}: {reason}' if topic else str(reason)
@@ -156,7 +180,9 @@ class NodeHealth:
             return self._topic_names.get(topic, topic)
         try:
             name = self._node.resolve_topic_name(relative(topic))
-        except Exception:   # noqa: BLE001 - a node without a handle (a test's stand-in): the name as given
+        except (
+            Exception
+        ):  # noqa: BLE001 - a node without a handle (a test's stand-in): the name as given
             name = topic
         self._topic_names[topic] = name
         return name
@@ -214,8 +240,10 @@ class NodeHealth:
                       'latency_ms': 'n/a' if latency is None else f'{latency:.1f}',
                       'frames_in': str(self.frames_in), 'frames_out': str(self.frames_out),
                       'rejected': str(self.rejected), 'last_rejection': self.last_rejection,
-                      **{key: f'{n}: {text}' for key, (n, text) in self._by_kind.items()}, **self._values}
-        values['subscribers'] = ' '.join(f'{p.topic_name}={p.get_subscription_count()}' for p in self._node.publishers
+                      **{key: f'{n}: {text}' for key, (n, text) in self._by_kind.items()},
+                      **self._values}
+        values['subscribers'] = ' '.join(f'{p.topic_name}={p.get_subscription_count()}'
+                                         for p in self._node.publishers
                                          if p.topic_name not in _OWN_TOPICS)
         node_name = self._node.get_name()
         return DiagnosticStatus(level=_LEVEL_BYTES[level], name=f'{node_name}: {self.name}',
@@ -239,7 +267,8 @@ class NodeHealth:
 
 
 class DiagnosticsWatch:
-    """The latest /diagnostics of every node as a listener on `node` receives them (any thread).
+    """
+    The latest /diagnostics of every node as a listener on `node` receives them (any thread).
 
     `rejections()` gives each node's rejected inputs by topic and code; `wait_fresh()` waits for a
     round of /diagnostics stamped after a moment (nodes publish every period_s), so that counts
@@ -248,15 +277,20 @@ class DiagnosticsWatch:
 
     def __init__(self, node: Node) -> None:
         self._cond = threading.Condition()
-        self._values: dict[str, dict[str, dict[str, str]]] = {}   # node -> status name -> KeyValues
-        self._stamps: dict[str, int] = {}                          # node -> stamp of its latest array
-        self._subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS, self._on_array, DIAGNOSTICS_QOS)
+        # node -> status name -> KeyValues
+        self._values: dict[str, dict[str, dict[str, str]]] = {}
+        # node -> stamp of its latest array
+        self._stamps: dict[str, int] = {}
+        self._subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS, self._on_array,
+                                                      DIAGNOSTICS_QOS)
 
     def _on_array(self, msg: DiagnosticArray) -> None:
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         with self._cond:
             for status in msg.status:
-                self._values.setdefault(status.hardware_id, {})[status.name] = {kv.key: kv.value for kv in status.values}
+                self._values.setdefault(status.hardware_id,
+                                        {})[status.name] = {kv.key: kv.value
+                                                            for kv in status.values}
                 self._stamps[status.hardware_id] = stamp
             self._cond.notify_all()
 
@@ -275,8 +309,12 @@ class DiagnosticsWatch:
         return {(node, topic, code): counted for node, values in self.values().items()
                 for (topic, code), counted in parse_rejections(values).items()}
 
-    def wait_fresh(self, since_ns: int, *, names: set[str] | None = None, timeout_s: float = 3.0) -> bool:
-        """Until every node (of names, else every node seen) sent /diagnostics stamped at or after since_ns."""
+    def wait_fresh(self, since_ns: int, *, names: set[str] | None = None,
+                   timeout_s: float = 3.0) -> bool:
+        """
+        Until every node (of names, else every node seen) sent /diagnostics stamped at or after
+        since_ns.
+        """
         deadline = time.monotonic() + timeout_s
         with self._cond:
             while True:
@@ -290,7 +328,11 @@ class DiagnosticsWatch:
 
 
 def rejections_since(before: dict, after: dict) -> dict[tuple[str, str, str], tuple[int, str]]:
-    """The rejections counted between two DiagnosticsWatch.rejections() (a node restarted: all of after)."""
+    """
+    The rejections counted between two DiagnosticsWatch.rejections() (a node restarted.
+
+    All of after).
+    """
     out = {}
     for key, (count, text) in after.items():
         earlier = before.get(key, (0, ''))[0]

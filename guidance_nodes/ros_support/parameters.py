@@ -1,6 +1,10 @@
-"""Node parameters declared once, overridable from config/<node>.yaml: from ParamSpecs (node wiring:
-rig_file, tolerances) or from an algorithm's options dataclass (guidance_nodes.options), whose
-fields give every parameter its default, description and range.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Node parameters declared once, overridable from config/<node>.yaml.
+
+From ParamSpecs (node wiring: rig_file, tolerances) or from an algorithm's options dataclass
+(guidance_nodes.options), whose fields give every parameter its default, description and range.
 
 The type of each parameter is that of its default. An integer given for a float parameter (a
 YAML `range_max: 20`) is accepted and converted; any other type is refused with a GuidanceError
@@ -10,17 +14,22 @@ clear line), and later `ros2 param set` calls of the wrong type are rejected.
 from __future__ import annotations
 
 import array
-import types as pytypes
 from dataclasses import dataclass
+import types as pytypes
 from typing import Any, Callable, Iterable
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from guidance_nodes.errors import GuidanceError
+from guidance_nodes.options import Leaf
+from guidance_nodes.options import leaves
+from guidance_nodes.options import out_of_range
+from guidance_nodes.options import with_values
+from rcl_interfaces.msg import FloatingPointRange
+from rcl_interfaces.msg import IntegerRange
+from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-
-from guidance_nodes.errors import GuidanceError
-from guidance_nodes.options import Leaf, leaves, out_of_range, with_values
 
 
 @dataclass(frozen=True)
@@ -35,21 +44,26 @@ class ParamSpec:
     high: float | None = None
 
     def leaf(self) -> Leaf:
-        return Leaf(path=self.name, default=self.default, description=self.description, low=self.low,
+        return Leaf(path=self.name, default=self.default, description=self.description,
+                    low=self.low,
                     high=self.high, read_only=self.read_only)
 
 
 # Node wiring shared by several nodes; read-only: the node is built with them.
-RIG_FILE = ParamSpec('rig_file', '', 'the rig file (rig.yaml: cameras, extrinsics; empty: config/rig.yaml)',
+RIG_FILE = ParamSpec('rig_file', '',
+                     'the rig file (rig.yaml: cameras, extrinsics; empty: config/rig.yaml)',
                      read_only=True)
-PAIR_TOLERANCE = ParamSpec('pair_tolerance_s', 0.04, 'inputs pair with a capture stamped within this (s)',
+PAIR_TOLERANCE = ParamSpec('pair_tolerance_s', 0.04,
+                           'inputs pair with a capture stamped within this (s)',
                            read_only=True, low=0.0, high=1.0)
-# The critical path's entry nodes (floor_plane, floor_expansion) thin a stream that comes faster than
-# this (a flood: a driver gone wrong, a hostile publisher) by stamps, the same frames in both nodes,
-# so the depth and fisheye halves of a capture go on together (flood_throttle.FloodThrottle).
-CAPTURE_MAX_RATE = ParamSpec('max_rate_hz', 40.0, 'a stream faster than this (frames per second of stamp time) '
-                             'is thinned to it; skipped frames are counted as skipped_over_rate (0: never)',
-                             read_only=True, low=0.0, high=10000.0)
+# The critical path's entry nodes (floor_plane, floor_expansion) thin a stream that comes faster
+# than this (a flood: a driver gone wrong, a hostile publisher) by stamps, the same frames in both
+# nodes, so the depth and fisheye halves of a capture go on together
+# (flood_throttle.FloodThrottle).
+CAPTURE_MAX_RATE = ParamSpec(
+    'max_rate_hz', 40.0, 'a stream faster than this (frames per second of stamp time) '
+    'is thinned to it; skipped frames are counted as skipped_over_rate (0: never)', read_only=True,
+    low=0.0, high=10000.0)
 
 
 _SCALARS = ((bool, 'a boolean'), (int, 'an integer'), (float, 'a number'), (str, 'a string'))
@@ -85,7 +99,8 @@ def coerce(spec: ParamSpec, value: Any) -> Any:
     cls, is_list = _kind(spec.default)
     try:
         if is_list:
-            if not isinstance(value, (list, tuple, array.array)):   # the parameter service gives array.array
+            # the parameter service gives array.array
+            if not isinstance(value, (list, tuple, array.array)):
                 raise TypeError
             converted = [_coerce_scalar(v, cls) for v in value]
         else:
@@ -117,7 +132,10 @@ def _range(spec: ParamSpec) -> dict[str, list]:
 
 
 def attribute_name(name: str) -> str:
-    """Attribute of the namespace for a parameter name ('grid.resolution_m' -> 'grid_resolution_m')."""
+    """
+    Attribute of the namespace for a parameter name ('grid.resolution_m' ->
+    'grid_resolution_m').
+    """
     return name.replace('.', '_')
 
 
@@ -132,7 +150,9 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> pytypes.Simple
         try:
             declared = node.declare_parameter(spec.name, spec.default, descriptor).value
         except InvalidParameterValueException as err:   # rcl checked the descriptor's range first
-            raise GuidanceError(f'parameter {spec.name} must lie in [{spec.low}, {spec.high}]: {err}') from None
+            raise GuidanceError(
+                f'parameter {spec.name} must lie in [{spec.low}, {spec.high}]: {err}'
+            ) from None
         value = coerce(spec, declared)
         if value != declared or type(value) is not type(declared):
             # Keep the node's parameter of the declared type (e.g. 20 -> 20.0).
@@ -157,18 +177,25 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> pytypes.Simple
 
 def option_specs(options: Any, *, prefix: str = '', read_only: bool = False,
                  exclude: Iterable[str] = ()) -> tuple[ParamSpec, ...]:
-    """One ParamSpec per leaf of an options dataclass instance (tuples become lists), named prefix +
-    path; leaves whose path is in exclude (values a node takes from elsewhere, e.g. the rig) are not."""
+    """
+    One ParamSpec per leaf of an options dataclass instance (tuples become lists), named prefix
+    + path; leaves whose path is in exclude (values a node takes from elsewhere, e.g. the rig) are
+    not.
+    """
     skipped = set(exclude)
-    return tuple(ParamSpec(f'{prefix}{leaf.path}', list(leaf.default) if isinstance(leaf.default, tuple)
-                           else leaf.default, leaf.description, read_only=read_only or leaf.read_only,
+    return tuple(ParamSpec(f'{prefix}{leaf.path}', list(leaf.default)
+                           if isinstance(leaf.default, tuple)
+                           else leaf.default, leaf.description, read_only=read_only
+                           or leaf.read_only,
                            low=leaf.low, high=leaf.high)
                  for leaf in leaves(options) if leaf.path not in skipped)
 
 
 def declare_options(node: Node, options: Any, *, prefix: str = '',
-                    on_change: Callable[[Any], None] | None = None, exclude: Iterable[str] = ()) -> Any:
-    """Declare an options dataclass as parameters; return the options with the node's values.
+                    on_change: Callable[[Any], None] | None = None,
+                    exclude: Iterable[str] = ()) -> Any:
+    """
+    Declare an options dataclass as parameters; return the options with the node's values.
 
     A later `ros2 param set` of one of them is checked (type, range, and the options' own checks:
     the new options are built, so a dataclass __post_init__ may refuse the combination) and, when
@@ -181,7 +208,8 @@ def declare_options(node: Node, options: Any, *, prefix: str = '',
     by_name = {spec.name: spec for spec in specs}
     paths = {spec.name: spec.name[len(prefix):] for spec in specs}
     try:
-        current = [with_values(options, {paths[s.name]: getattr(values, attribute_name(s.name)) for s in specs})]
+        current = [with_values(options, {paths[s.name]: getattr(values, attribute_name(s.name))
+                                         for s in specs})]
     except (GuidanceError, ValueError) as err:   # the options' own checks refused the combination
         raise GuidanceError(f'parameters of {type(options).__name__}: {err}') from None
     if on_change is None:

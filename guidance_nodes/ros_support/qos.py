@@ -1,5 +1,10 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """QoS profiles of the graph."""
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 
 # Camera and processing streams: reliable (lockstep replay must not lose a frame), short queue.
 STREAM_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
@@ -24,7 +29,8 @@ TF_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolic
                     depth=100, durability=DurabilityPolicy.VOLATILE)
 
 # /diagnostics, as the diagnostic_updater publishes it.
-DIAGNOSTICS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+DIAGNOSTICS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
+                             history=HistoryPolicy.KEEP_LAST,
                              depth=10, durability=DurabilityPolicy.VOLATILE)
 
 # How often a pairing node looks for frames whose inputs did not come in time (input_wait_s,

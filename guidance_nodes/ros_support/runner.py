@@ -1,4 +1,7 @@
-"""run_node: rclpy.init, spin until Ctrl-C / SIGTERM / external shutdown, clean up (Jazzy API).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+run_node: rclpy.init, spin until Ctrl-C / SIGTERM / external shutdown, clean up (Jazzy API).
 
 A GuidanceError or MessageError raised while the node is being built (a bad rig file, a bad
 parameter), or a command line rcl refuses (a malformed --params-file), becomes one error line
@@ -15,18 +18,19 @@ import sys
 import threading
 from typing import Callable, Sequence
 
-import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
-
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 from guidance_nodes.launcher.readiness import notify_ready
 from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
 from guidance_nodes.ros_support.transport import ensure_transport_profile
 from msg_adapters import MessageError
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 SPIN_TIMEOUT_S = 0.1   # how soon a stop request is noticed when no callback is due
 STOP_GRACE_S = 5.0     # after a stop signal, the process exits at the latest this much later
@@ -46,7 +50,8 @@ class _StopRequest:
         self.signal_name = signal.Signals(signum).name
         if not self.event.is_set():
             # A node told to stop must stop: an orphan whose rclpy teardown deadlocked (seen twice
-            # in 6 loaded runs of test_cli's kill test: sleeping on a futex for minutes) exits anyway.
+            # in 6 loaded runs of test_cli's kill test: sleeping on a futex for minutes) exits
+            # anyway.
             watchdog = threading.Timer(STOP_GRACE_S, _exit_after_grace, args=(self.signal_name,))
             watchdog.daemon = True
             watchdog.start()
@@ -54,8 +59,9 @@ class _StopRequest:
 
 
 def _exit_after_grace(signal_name: str) -> None:
-    print(f'still running {STOP_GRACE_S:.0f} s after {signal_name}: exiting without the rest of the teardown',
-          file=sys.stderr, flush=True)
+    print(
+        f'still running {STOP_GRACE_S:.0f} s after {signal_name}: exiting without the rest of the'
+        ' teardown', file=sys.stderr, flush=True)
     os._exit(0)
 
 
@@ -77,7 +83,10 @@ def _logger_name(node_class: Callable[..., Node]) -> str:
 
 
 def make_executor():
-    """Jazzy's EventsExecutor (rclpy >= 7.1.4; its dispatch is C++), else the SingleThreadedExecutor.
+    """
+    Jazzy's EventsExecutor (rclpy >= 7.1.4.
+
+    Its dispatch is C++), else the SingleThreadedExecutor.
 
     The SingleThreadedExecutor rebuilds its wait set in Python on every wake-up (~0.3 ms): with
     five 15-30 Hz inputs a node spent 4-7 % of a core just being woken. GUIDANCE_EXECUTOR=single
@@ -118,7 +127,9 @@ def _callback_failed(node: Node, reason: str | Failure, log_text: str) -> None:
 
 
 def run_node(node_class: Callable[..., Node], args: Sequence[str] | None = None) -> int:
-    """Build node_class() and spin it; returns the process exit code (0 clean, 1 start-up error)."""
+    """
+    Build node_class() and spin it; returns the process exit code (0 clean, 1 start-up error).
+    """
     keep_freed_image_memory()   # every node handles camera-sized buffers each frame
     try:
         ensure_transport_profile()   # before rclpy.init: Fast DDS reads it at start

@@ -1,4 +1,8 @@
-"""Subscriptions to the contract's sensor inputs that take reliable and best-effort publishers alike.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Subscriptions to the contract's sensor inputs that take reliable and best-effort publishers
+alike.
 
 Third-party camera drivers publish best-effort (rclpy's qos_profile_sensor_data, rclcpp's
 SensorDataQoS); our drivers and the bag player publish reliable. A reliable reader refuses a
@@ -14,14 +18,17 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
+from guidance_nodes.ros_support.diagnostics import NodeHealth
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rclpy.subscription import Subscription
 
-from guidance_nodes.ros_support.diagnostics import NodeHealth
-
 CHECK_PERIOD_S = 2.0     # how often the matched publishers are looked up (a graph query, ~0.1 ms)
-_POLICY_NAMES = {ReliabilityPolicy.RELIABLE: 'reliable', ReliabilityPolicy.BEST_EFFORT: 'best-effort'}
+_POLICY_NAMES = {ReliabilityPolicy.RELIABLE: 'reliable',
+                 ReliabilityPolicy.BEST_EFFORT: 'best-effort'}
 
 
 def sensor_qos(depth: int) -> QoSProfile:
@@ -43,9 +50,12 @@ def describe_publishers(reliabilities: list[Any]) -> str:
 
 
 class SensorInputs:
-    """A node's sensor-input subscriptions and, every CHECK_PERIOD_S, the publishers each matched."""
+    """
+    A node's sensor-input subscriptions and, every CHECK_PERIOD_S, the publishers each matched.
+    """
 
-    def __init__(self, node: Node, health: NodeHealth, *, period_s: float = CHECK_PERIOD_S) -> None:
+    def __init__(self, node: Node, health: NodeHealth, *,
+                 period_s: float = CHECK_PERIOD_S) -> None:
         self._node = node
         self._health = health
         self._subscriptions: list[Subscription] = []
@@ -54,17 +64,25 @@ class SensorInputs:
 
     def subscribe(self, msg_type: type, topic: str, callback: Callable[[Any], None], *,
                   depth: int) -> Subscription:
-        """A best-effort subscription to `topic` (relative: the node's namespace and remappings apply)."""
+        """
+        A best-effort subscription to `topic` (relative.
+
+        The node's namespace and remappings apply).
+        """
         subscription = self._node.create_subscription(msg_type, topic, callback, sensor_qos(depth))
         self._subscriptions.append(subscription)
         return subscription
 
     def check(self) -> dict[str, str]:
-        """{resolved topic: what it matched}, also set on /diagnostics and logged when it changed."""
+        """
+        {resolved topic: what it matched}, also set on /diagnostics and logged when it changed.
+        """
         found = {}
         for subscription in self._subscriptions:
             topic = subscription.topic_name
-            reliabilities = [p.qos_profile.reliability for p in self._node.get_publishers_info_by_topic(topic)]
+            reliabilities = [
+                p.qos_profile.reliability for p in self._node.get_publishers_info_by_topic(topic)
+            ]
             found[topic] = text = describe_publishers(reliabilities)
             self._health.set_value(f'input {topic}', text)
             # Logged when it changes, but not the silence before the first publisher comes (the

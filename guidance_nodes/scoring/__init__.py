@@ -1,1 +1,7 @@
-"""Scores against a bag's ground truth: floor (P, R, A1, A2, AR), doors, sectors and grid; case.py scores a case."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Score against a bag's ground truth.
+
+Floor (P, R, A1, A2, AR), doors, sectors and grid; case.py scores a case.
+"""

@@ -1,4 +1,7 @@
-"""A bag's fisheye captures as door_detection receives them, for running the detector offline.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A bag's fisheye captures as door_detection receives them, for running the detector offline.
 
     captures = read_captures(bag, rig, floor='recorded', recording=out_bag)
 
@@ -17,14 +20,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.bag_reading import messages
-from guidance_nodes.rig import Rig, load_rig
+from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import Rig
 from guidance_nodes.scoring.case import stamp_cache
 from guidance_nodes.scoring.doors import read_truth_doors
 from guidance_nodes.sim.bag_writer import TRUTH_FLOOR_PLANE
+import numpy as np
 
 FLOORS = ('truth', 'pipeline', 'recorded')
 
@@ -43,7 +47,9 @@ class Capture:
 
 def bag_rig(bag: Path) -> Rig:
     """The rig.yaml beside the bag, else the default rig."""
-    return load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file() else load_rig(paths.default_rig_file())
+    return (
+        load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file()
+        else load_rig(paths.default_rig_file()))
 
 
 def nearest_item(by_stamp: dict, stamp: int):
@@ -55,13 +61,18 @@ def nearest_item(by_stamp: dict, stamp: int):
 def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None,
                   recording: Path | None = None) -> list[Capture]:
     """The bag's fisheye captures with their floor mask and plane from `floor` (one of FLOORS)."""
+    from msg_adapters import array_to_image
+    from msg_adapters import make_header
     from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import CompressedImage, Image
-    from msg_adapters import array_to_image, make_header
+    from sensor_msgs.msg import CompressedImage
+    from sensor_msgs.msg import Image
     if floor not in FLOORS or (floor == 'recorded') != (recording is not None):
-        raise ValueError(f'floor must be one of {FLOORS}, with a recording exactly when recorded; got {floor!r}')
+        raise ValueError(
+            f'floor must be one of {FLOORS}, with a recording exactly when recorded; got {floor!r}'
+        )
     images, masks, planes, sectors, depths = {}, {}, {}, {}, {}
-    wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK, TRUTH_FLOOR_PLANE,
+    wanted = {topics.FISHEYE_IMAGE, topics.FISHEYE_COMPRESSED, topics.TRUTH_FLOOR_MASK,
+              TRUTH_FLOOR_PLANE,
               topics.TRUTH_SECTORS, topics.DEPTH_IMAGE}
     for message in messages(bag, wanted):
         topic, stamp, raw, msg = message.topic, message.stamp_ns, message.data, message.msg
@@ -79,7 +90,8 @@ def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None =
             depths[stamp] = msg
     if floor == 'pipeline':
         mask_arrays, planes = pipeline_floor(bag, rig, images, depths, floor_cache)
-        masks = {s: serialize_message(array_to_image(m, 'mono8', make_header(s, rig.fisheye.frame_id)))
+        masks = {s: serialize_message(array_to_image(m, 'mono8',
+                                                     make_header(s, rig.fisheye.frame_id)))
                  for s, m in mask_arrays.items()}
     elif floor == 'recorded':
         masks, planes = recorded_floor(recording)
@@ -88,30 +100,47 @@ def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None =
     for stamp, image in sorted(images.items()):
         mask = masks.get(stamp)
         if mask is None:   # the node gets an all-zero mask then (per-capture protocol)
-            mask = serialize_message(array_to_image(np.zeros((rig.fisheye.height, rig.fisheye.width), np.uint8),
-                                                    'mono8', make_header(stamp, rig.fisheye.frame_id)))
+            mask = serialize_message(array_to_image(np.zeros((rig.fisheye.height,
+                                                              rig.fisheye.width), np.uint8),
+                                                    'mono8',
+                                                    make_header(stamp, rig.fisheye.frame_id)))
         out.append(Capture(stamp, image, mask, nearest_item(planes, stamp), truth.get(stamp, []),
                            nearest_item(sectors, stamp)))
     return out
 
 
 def recorded_floor(recording: Path) -> tuple[dict[int, bytes], dict[int, bytes]]:
-    """CDR /floor/expanded_mask by fisheye stamp and /floor/plane by depth stamp of a recorded replay."""
+    """
+    CDR /floor/expanded_mask by fisheye stamp and /floor/plane by depth stamp of a recorded
+    replay.
+    """
     masks, planes = {}, {}
-    for message in messages(recording, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE), deserialise=False):
-        (masks if message.topic == topics.FLOOR_EXPANDED_MASK else planes)[message.stamp_ns] = message.data
+    for message in messages(recording, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE),
+                            deserialise=False):
+        (masks if message.topic == topics.FLOOR_EXPANDED_MASK
+         else planes)[message.stamp_ns] = message.data
     return masks, planes
 
 
-def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path | None) -> tuple[dict, dict]:
-    """floor_plane + floor_expansion offline: expanded masks by fisheye stamp, /floor/plane CDR
-    bytes by depth stamp; read from / written to cache/<bag>.npz when a cache is given."""
-    from rclpy.serialization import deserialize_message, serialize_message
-    from guidance_nodes.geometry.camera_models import depth_model
+def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path
+                   | None) -> tuple[dict, dict]:
+    """
+    floor_plane + floor_expansion offline.
+
+    Expanded masks by fisheye stamp, /floor/plane CDR bytes by depth stamp; read from / written to
+    cache/<bag>.npz when a cache is given.
+    """
     from guidance_nodes.floor_expansion.expander import FloorExpander
+    from guidance_nodes.floor_plane import classify_depth
+    from guidance_nodes.floor_plane import find_floor
+    from guidance_nodes.geometry.camera_models import depth_model
     from guidance_nodes.geometry.floor_frame import footprint_transform
-    from guidance_nodes.floor_plane import classify_depth, find_floor
-    from msg_adapters import colour_image_to_bgr, depth_to_metres, make_header, matrix_to_transform
+    from msg_adapters import colour_image_to_bgr
+    from msg_adapters import depth_to_metres
+    from msg_adapters import make_header
+    from msg_adapters import matrix_to_transform
+    from rclpy.serialization import deserialize_message
+    from rclpy.serialization import serialize_message
     path = cache / f'{bag.name}.npz' if cache else None
     if path is not None and path.is_file():
         data = np.load(path)
@@ -128,16 +157,19 @@ def pipeline_floor(bag: Path, rig: Rig, images: dict, depths: dict, cache: Path 
             plane_objs[stamp] = plane
             depth_masks[stamp], _points, obstacles[stamp] = classify_depth(depth_m, model, plane)
             header = make_header(stamp, rig.depth.frame_id)
-            planes[stamp] = serialize_message(matrix_to_transform(footprint_transform(plane), header,
+            planes[stamp] = serialize_message(matrix_to_transform(footprint_transform(plane),
+                                                                  header,
                                                                   topics.FOOTPRINT_FRAME))
     masks = {}
     for stamp, (raw, cls) in images.items():
         bgr = colour_image_to_bgr(deserialize_message(raw, cls))
-        result = expander.expand(bgr, nearest_item(plane_objs, stamp), nearest_item(depth_masks, stamp),
+        result = expander.expand(bgr, nearest_item(plane_objs, stamp),
+                                 nearest_item(depth_masks, stamp),
                                  obstacle_points=nearest_item(obstacles, stamp))
         masks[stamp] = result.mask.view(np.uint8) * np.uint8(255)
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
         np.savez_compressed(path, **{f'mask_{s}': m for s, m in masks.items()},
-                            **{f'plane_{s}': np.frombuffer(b, np.uint8) for s, b in planes.items()})
+                            **{f'plane_{s}': np.frombuffer(b, np.uint8) for s,
+                               b in planes.items()})
     return masks, planes

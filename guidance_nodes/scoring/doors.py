@@ -1,4 +1,7 @@
-"""Door scores against ground truth (INTERFACE.md "Measures", the paper's Table III).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Door scores against ground truth (INTERFACE.md "Measures", the paper's Table III).
 
 A detection is true when its centre is within 0.3 m of a true door's centre and its yaw within
 20 deg; otherwise it is a false door. Yaw is compared as the axis through the door (modulo
@@ -8,16 +11,16 @@ doors per frame. Poses are 4x4 matrices in user_footprint (x through the door).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-import numpy as np
-
 from guidance_nodes.bag_reading import messages
 from guidance_nodes.topics import TRUTH_DOORS
-from msg_adapters import pose_to_matrix, stamp_to_ns
+from msg_adapters import pose_to_matrix
+from msg_adapters import stamp_to_ns
+import numpy as np
 
 MAX_CENTRE_DISTANCE_M = 0.3
 MAX_YAW_DIFFERENCE_DEG = 20.0
@@ -35,14 +38,17 @@ def axis_difference_deg(yaw_a_rad: float, yaw_b_rad: float) -> float:
     return min(d, 180.0 - d)
 
 
-def is_match(detection: np.ndarray, truth: np.ndarray, *, max_distance_m: float = MAX_CENTRE_DISTANCE_M,
+def is_match(detection: np.ndarray, truth: np.ndarray, *,
+             max_distance_m: float = MAX_CENTRE_DISTANCE_M,
              max_yaw_deg: float = MAX_YAW_DIFFERENCE_DEG) -> bool:
-    """Does a detected door pose (4x4) count as the true door pose (4x4)?"""
+    """Does a detected door pose (4x4) count as the true door pose (4x4)?."""
     distance = math.hypot(detection[0, 3] - truth[0, 3], detection[1, 3] - truth[1, 3])
-    return distance <= max_distance_m and axis_difference_deg(_yaw(detection), _yaw(truth)) <= max_yaw_deg
+    return distance <= max_distance_m and axis_difference_deg(_yaw(detection),
+                                                              _yaw(truth)) <= max_yaw_deg
 
 
-def match_table(detections: Sequence[np.ndarray], truths: Sequence[np.ndarray], **limits: float) -> np.ndarray:
+def match_table(detections: Sequence[np.ndarray], truths: Sequence[np.ndarray],
+                **limits: float) -> np.ndarray:
     """(len(detections), len(truths)) bool: which detection counts as which true door."""
     table = np.zeros((len(detections), len(truths)), bool)
     for i, d in enumerate(detections):
@@ -53,7 +59,7 @@ def match_table(detections: Sequence[np.ndarray], truths: Sequence[np.ndarray], 
 
 @dataclass(frozen=True)
 class FrameDoorScore:
-    """Counts of one frame."""
+    """Count of one frame."""
 
     in_view: int           # true doors in view (the frame's ground truth)
     in_hypotheses: int     # true doors matched by at least one hypothesis
@@ -112,8 +118,10 @@ def pool(scores: Iterable[DoorScore]) -> DoorScore:
     """Totals of several cases' totals."""
     scores = list(scores)
     return DoorScore(frames=sum(s.frames for s in scores), in_view=sum(s.in_view for s in scores),
-                     in_hypotheses=sum(s.in_hypotheses for s in scores), verified=sum(s.verified for s in scores),
-                     detections=sum(s.detections for s in scores), false_doors=sum(s.false_doors for s in scores))
+                     in_hypotheses=sum(s.in_hypotheses for s in scores),
+                     verified=sum(s.verified for s in scores),
+                     detections=sum(s.detections for s in scores),
+                     false_doors=sum(s.false_doors for s in scores))
 
 
 def marker_poses(msg: Any) -> list[np.ndarray]:
@@ -138,19 +146,26 @@ def read_truth_doors(bag: str | Path) -> dict[int, list[np.ndarray]]:
     doors: dict[int, list[np.ndarray]] = {}
     for message in messages(bag, (TRUTH_DOORS,)):
         stamp = marker_stamp_ns(message.msg)
-        doors[message.stamp_ns if stamp is None else stamp] = marker_poses(message.msg)   # empty: the bag's time
+        # empty: the bag's time
+        doors[message.stamp_ns if stamp is None else stamp] = marker_poses(message.msg)
     return doors
 
 
 # ---------------------------------------------------------------- confirmation delay
 
-TRUTH_STEP_M = 1.2            # a true door moves at most this between two captures it is in view in
-TRUTH_GAP_CAPTURES = 3        # ... and is the same door when out of view for fewer captures than this
+# a true door moves at most this between two captures it is in view in
+TRUTH_STEP_M = 1.2
+# ... and is the same door when out of view for fewer captures than this
+TRUTH_GAP_CAPTURES = 3
 
 
 @dataclass(frozen=True)
 class DoorDelay:
-    """One true door over a case: when it was first in view and first found (a detection matched it)."""
+    """
+    One true door over a case.
+
+    When it was first in view and first found (a detection matched it).
+    """
 
     first_in_view: int               # capture index (of the case's captures, in stamp order)
     first_found: int | None          # None: never found
@@ -160,24 +175,35 @@ class DoorDelay:
 
     @property
     def captures(self) -> int | None:
-        """Captures from first in view to first found (0: found in the first capture it was in view)."""
+        """
+        Captures from first in view to first found (0.
+
+        Found in the first capture it was in view).
+        """
         return None if self.first_found is None else self.first_found - self.first_in_view
 
     @property
     def seconds(self) -> float | None:
-        return None if self.first_found_ns is None else (self.first_found_ns - self.first_in_view_ns) / 1e9
+        return None if self.first_found_ns is None else (self.first_found_ns
+                                                         - self.first_in_view_ns) / 1e9
 
 
 def true_door_tracks(truth: Sequence[Sequence[np.ndarray]]) -> list[list[tuple[int, int]]]:
-    """The true doors of consecutive captures followed as the wearer walks: per door, its
-    (capture index, index in that capture's truth) in order. The truth has no identities; a door
-    continues the nearest door of a recent capture within TRUTH_STEP_M (and 20 deg of axis)."""
+    """
+    The true doors of consecutive captures followed as the wearer walks.
+
+    Per door, its (capture index, index in that capture's truth) in order. The truth has no
+    identities; a door continues the nearest door of a recent capture within TRUTH_STEP_M (and 20
+    deg of axis).
+    """
     tracks: list[list[tuple[int, int]]] = []
     for k, poses in enumerate(truth):
         open_tracks = [t for t in tracks if k - t[-1][0] < TRUTH_GAP_CAPTURES]
-        pairs = sorted((math.hypot(*(p[:2, 3] - truth[t[-1][0]][t[-1][1]][:2, 3])), id(t), j, t)
-                       for t in open_tracks for j, p in enumerate(poses)
-                       if axis_difference_deg(_yaw(p), _yaw(truth[t[-1][0]][t[-1][1]])) <= MAX_YAW_DIFFERENCE_DEG)
+        pairs = sorted(
+            (math.hypot(*(p[:2, 3] - truth[t[-1][0]][t[-1][1]][:2, 3])), id(t), j, t)
+            for t in open_tracks for j, p in enumerate(poses)
+            if axis_difference_deg(_yaw(p), _yaw(truth[t[-1][0]][t[-1][1]]))
+            <= MAX_YAW_DIFFERENCE_DEG)
         used_tracks, used_doors = set(), set()
         for distance, key, j, track in pairs:
             if distance <= TRUTH_STEP_M and key not in used_tracks and j not in used_doors:
@@ -190,8 +216,12 @@ def true_door_tracks(truth: Sequence[Sequence[np.ndarray]]) -> list[list[tuple[i
 
 def confirmation_delays(stamps: Sequence[int], truth: Sequence[Sequence[np.ndarray]],
                         detections: Sequence[Sequence[np.ndarray]]) -> list[DoorDelay]:
-    """Per true door of a case (captures in stamp order: their stamps, true and detected poses), how
-    many captures passed from its first in view to its first found."""
+    """
+    Per true door of a case (captures in stamp order.
+
+    Their stamps, true and detected poses), how many captures passed from its first in view to its
+    first found.
+    """
     delays = []
     for track in true_door_tracks(truth):
         found = [k for k, j in track if any(is_match(d, truth[k][j]) for d in detections[k])]

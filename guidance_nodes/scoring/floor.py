@@ -1,4 +1,7 @@
-"""Floor scores against /ground_truth/fisheye_floor_mask: P and R over fisheye pixels, A1, A2, AR.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Floor scores against /ground_truth/fisheye_floor_mask: P and R over fisheye pixels, A1, A2, AR.
 
 P = |expanded AND truth| / |expanded|, R = |expanded AND truth| / |truth| (INTERFACE.md).
 A case's P and R are the means over its frames, as the paper's Table IV reports per case;
@@ -7,21 +10,22 @@ counts, with R = 0, in the mean R); a frame whose truth has no floor is left out
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from pathlib import Path
 
-import numpy as np
-
 import cv2
-
 from guidance_nodes.bag_reading import messages
-from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines, working_grid
-from guidance_nodes.geometry.camera_models import CameraModel, PinholeModel
+from guidance_nodes.floor_expansion.working_grid import ray_plane_cosines
+from guidance_nodes.floor_expansion.working_grid import working_grid
+from guidance_nodes.geometry.camera_models import CameraModel
+from guidance_nodes.geometry.camera_models import PinholeModel
 from guidance_nodes.geometry.floor_frame import FloorPlane
-from guidance_nodes.geometry.plane_area import area_on_plane_m2, pinhole_floor_area_m2
+from guidance_nodes.geometry.plane_area import area_on_plane_m2
+from guidance_nodes.geometry.plane_area import pinhole_floor_area_m2
 from guidance_nodes.topics import TRUTH_FLOOR_MASK
 from msg_adapters import image_to_array
+import numpy as np
 
 # How the measure counts areas (fixed here, whatever options the nodes run with): floor farther
 # than AREA_MAX_RANGE_M counts in neither A1 nor A2; A2 sums the expanded mask in blocks of
@@ -56,15 +60,19 @@ def as_mask(image: np.ndarray) -> np.ndarray:
 
 
 def depth_floor_area_m2(depth_mask: np.ndarray, model: PinholeModel, plane: FloorPlane) -> float:
-    """A1: the floor area (m^2) of the depth camera's floor mask (bool), plane in the depth frame."""
+    """
+    A1: the floor area (m^2) of the depth camera's floor mask (bool), plane in the depth frame.
+    """
     return pinhole_floor_area_m2(depth_mask, model, plane, max_range_m=AREA_MAX_RANGE_M)
 
 
-def expanded_floor_area_m2(mask: np.ndarray, model: CameraModel, plane_fisheye: FloorPlane) -> float:
+def expanded_floor_area_m2(mask: np.ndarray, model: CameraModel,
+                           plane_fisheye: FloorPlane) -> float:
     """A2: the floor area (m^2) of an expanded fisheye mask (bool), plane in the fisheye frame."""
     grid = working_grid(model, A2_BLOCK_PX)
     h, w = grid.shape
-    small = cv2.resize(mask.view(np.uint8) * np.uint8(255), (w, h), interpolation=cv2.INTER_AREA) > 127
+    small = cv2.resize(mask.view(np.uint8) * np.uint8(255), (w, h),
+                       interpolation=cv2.INTER_AREA) > 127
     return area_on_plane_m2(ray_plane_cosines(grid, plane_fisheye)[small], grid.omega[small],
                             plane_fisheye.offset, max_range_m=AREA_MAX_RANGE_M)
 
@@ -74,10 +82,13 @@ def score_frame(expanded: np.ndarray, truth: np.ndarray, *, a1_m2: float = math.
     """P and R of one expanded mask against its truth (both (H, W), mono8 or bool)."""
     e, t = as_mask(expanded), as_mask(truth)
     if e.shape != t.shape:
-        raise ValueError(f'expanded mask is {e.shape[1]}x{e.shape[0]}, the truth {t.shape[1]}x{t.shape[0]}')
+        raise ValueError(
+            f'expanded mask is {e.shape[1]}x{e.shape[0]}, the truth {t.shape[1]}x{t.shape[0]}'
+        )
     n_e, n_t = int(np.count_nonzero(e)), int(np.count_nonzero(t))
     n_c = int(np.count_nonzero(e & t))
-    return FloorScore(precision=n_c / n_e if n_e else math.nan, recall=n_c / n_t if n_t else math.nan,
+    return FloorScore(precision=n_c / n_e if n_e else math.nan, recall=n_c / n_t if n_t
+                      else math.nan,
                       a1_m2=a1_m2, a2_m2=a2_m2, expanded_px=n_e, truth_px=n_t, correct_px=n_c)
 
 
@@ -92,14 +103,17 @@ def aggregate(scores: list[FloorScore]) -> FloorScore:
         return FloorScore(precision=math.nan, recall=math.nan, frames=0)
     return FloorScore(precision=_mean([s.precision for s in scores]),
                       recall=_mean([s.recall for s in scores]),
-                      a1_m2=_mean([s.a1_m2 for s in scores]), a2_m2=_mean([s.a2_m2 for s in scores]),
-                      expanded_px=sum(s.expanded_px for s in scores), truth_px=sum(s.truth_px for s in scores),
+                      a1_m2=_mean([s.a1_m2 for s in scores]),
+                      a2_m2=_mean([s.a2_m2 for s in scores]),
+                      expanded_px=sum(s.expanded_px for s in scores),
+                      truth_px=sum(s.truth_px for s in scores),
                       correct_px=sum(s.correct_px for s in scores), frames=len(scores))
 
 
 def read_truth_masks(bag: str | Path) -> dict[int, np.ndarray]:
     """stamp_ns -> bool truth mask of every /ground_truth/fisheye_floor_mask message in a bag."""
-    return {m.stamp_ns: as_mask(image_to_array(m.msg)).copy() for m in messages(bag, (TRUTH_FLOOR_MASK,))}
+    return {m.stamp_ns: as_mask(image_to_array(m.msg)).copy()
+            for m in messages(bag, (TRUTH_FLOOR_MASK,))}
 
 
 @dataclass(frozen=True)
@@ -112,7 +126,8 @@ class BagFloorScore:
 def score_bag(bag: str | Path, expanded: dict[int, np.ndarray], *,
               areas: dict[int, tuple[float, float]] | None = None,
               truth: dict[int, np.ndarray] | None = None) -> BagFloorScore:
-    """Score expanded masks (by fisheye stamp) against a bag's truth; areas: stamp -> (A1, A2).
+    """
+    Score expanded masks (by fisheye stamp) against a bag's truth; areas: stamp -> (A1, A2).
 
     A truth frame without an expanded mask counts as nothing expanded (R = 0) and is listed
     in `missing`; expanded masks without truth are ignored.

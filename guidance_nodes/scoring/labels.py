@@ -1,4 +1,9 @@
-"""Hand-made floor labels of real images: polygons in a YAML file, rasterised to a mask, with their uncertainty.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Hand-made floor labels of real images.
+
+Polygons in a YAML file, rasterised to a mask, with their uncertainty.
 
 A label file (test/data/floor_labels/<set>.yaml):
 
@@ -18,10 +23,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
+from guidance_nodes.errors import GuidanceError
 import numpy as np
 import yaml
-
-from guidance_nodes.errors import GuidanceError
 
 KINDS = ('floor', 'hole')
 
@@ -46,17 +50,25 @@ class FloorLabels:
 
 
 def load_labels(path: str | Path) -> FloorLabels:
-    """Read and check a label file (LabelError naming the file and the polygon when it is wrong)."""
+    """
+    Read and check a label file (LabelError naming the file and the polygon when it is wrong).
+    """
     path = Path(path)
     data = yaml.safe_load(path.read_text())
     if not isinstance(data, dict) or not isinstance(data.get('polygons'), list):
-        raise LabelError(f'{path}: a mapping with image, uncertainty_px and a list of polygons is expected')
+        raise LabelError(
+            f'{path}: a mapping with image, uncertainty_px and a list of polygons is expected'
+        )
     polygons = []
     for k, item in enumerate(data['polygons']):
         name = str(item.get('name', k))
         points = np.asarray(item.get('points', []), float)
-        if item.get('kind') not in KINDS or points.ndim != 2 or points.shape[1] != 2 or len(points) < 3:
-            raise LabelError(f'{path}: polygon {name} needs kind floor|hole and at least 3 [u, v] points')
+        if (
+            item.get('kind') not in KINDS or points.ndim != 2 or points.shape[1] != 2
+            or len(points) < 3):
+            raise LabelError(
+                f'{path}: polygon {name} needs kind floor|hole and at least 3 [u, v] points'
+            )
         polygons.append(Polygon(name, item['kind'], points))
     return FloorLabels(image=str(data['image']), uncertainty_px=int(data.get('uncertainty_px', 0)),
                        polygons=tuple(polygons), source=path)
@@ -66,7 +78,8 @@ def label_mask(labels: FloorLabels, shape: tuple[int, int]) -> np.ndarray:
     """(H, W) bool: the floor polygons filled, the holes cut, in file order."""
     out = np.zeros(shape, np.uint8)
     for polygon in labels.polygons:
-        cv2.fillPoly(out, [np.round(polygon.points).astype(np.int32)], 1 if polygon.kind == 'floor' else 0)
+        cv2.fillPoly(out, [np.round(polygon.points).astype(np.int32)], 1 if polygon.kind == 'floor'
+                     else 0)
     return out.astype(bool)
 
 
@@ -79,20 +92,28 @@ def moved_masks(mask: np.ndarray, px: int) -> tuple[np.ndarray, np.ndarray]:
     return cv2.erode(m, disc).astype(bool), cv2.dilate(m, disc).astype(bool)
 
 
-def precision_recall(expanded: np.ndarray, truth: np.ndarray, within: np.ndarray | None = None) -> tuple[float, float]:
-    """P and R of a mask against the labels (pixels within `within` only, e.g. the image circle)."""
+def precision_recall(expanded: np.ndarray, truth: np.ndarray, within: np.ndarray
+                     | None = None) -> tuple[float, float]:
+    """
+    P and R of a mask against the labels (pixels within `within` only, e.g. the image circle).
+    """
     if within is not None:
         expanded, truth = expanded & within, truth & within
     hit = np.count_nonzero(expanded & truth)
     return hit / max(np.count_nonzero(expanded), 1), hit / max(np.count_nonzero(truth), 1)
 
 
-def self_agreement(mask: np.ndarray, px: int, within: np.ndarray | None = None) -> tuple[float, float]:
-    """(R of the mask eroded by px, P of the mask dilated by px) against the mask: how far a score may
-    fall from 1 by the labels' own uncertainty alone."""
+def self_agreement(mask: np.ndarray, px: int, within: np.ndarray
+                   | None = None) -> tuple[float, float]:
+    """
+    (R of the mask eroded by px, P of the mask dilated by px) against the mask.
+
+    How far a score may fall from 1 by the labels' own uncertainty alone.
+    """
     eroded, dilated = moved_masks(mask, px)
     return precision_recall(eroded, mask, within)[1], precision_recall(dilated, mask, within)[0]
 
 
-__all__ = ['FloorLabels', 'LabelError', 'Polygon', 'label_mask', 'load_labels', 'moved_masks', 'precision_recall',
+__all__ = ['FloorLabels', 'LabelError', 'Polygon', 'label_mask', 'load_labels', 'moved_masks',
+           'precision_recall',
            'self_agreement']

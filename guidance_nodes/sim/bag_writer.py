@@ -1,4 +1,7 @@
-"""Write simulated samples to a rosbag2 folder (MCAP, zstd chunks) with its rig.yaml.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Write simulated samples to a rosbag2 folder (MCAP, zstd chunks) with its rig.yaml.
 
 Topics: the contract's inputs (/depth/image_raw 16UC1, /depth/camera_info,
 /fisheye/image_raw/compressed jpeg, /fisheye/camera_info), its ground truth
@@ -10,41 +13,43 @@ is always complete; an existing folder is never overwritten.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import json
 import math
-import shutil
-from dataclasses import dataclass
 from pathlib import Path
+import shutil
 from typing import Iterable
 
-import numpy as np
-import yaml
-from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
-
-import msg_adapters as ma
 from guidance_nodes import topics
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.rig import Rig, save_rig
-from guidance_nodes.sim.generate import DepthSample, FisheyeSample
+from guidance_nodes.rig import Rig
+from guidance_nodes.rig import save_rig
+from guidance_nodes.sim.generate import DepthSample
+from guidance_nodes.sim.generate import FisheyeSample
 from guidance_nodes.sim.truth import SECTOR_EDGES_DEG
+import msg_adapters as ma
+import numpy as np
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer
+from rosbags.rosbag2.enums import CompressionFormat
+from rosbags.rosbag2.enums import CompressionMode
+import yaml
 
 TRUTH_FLOOR_PLANE = '/ground_truth/floor_plane'
 T = ma.ROSBAGS
 
 TOPIC_TYPES = {
-    topics.DEPTH_IMAGE: 'sensor_msgs/msg/Image',
-    topics.DEPTH_INFO: 'sensor_msgs/msg/CameraInfo',
+    topics.DEPTH_IMAGE: 'sensor_msgs/msg/Image', topics.DEPTH_INFO: 'sensor_msgs/msg/CameraInfo',
     topics.FISHEYE_COMPRESSED: 'sensor_msgs/msg/CompressedImage',
     topics.FISHEYE_INFO: 'sensor_msgs/msg/CameraInfo',
     topics.TRUTH_FLOOR_MASK: 'sensor_msgs/msg/Image',
     topics.TRUTH_DOORS: 'visualization_msgs/msg/MarkerArray',
     topics.TRUTH_SECTORS: 'sensor_msgs/msg/LaserScan',
-    TRUTH_FLOOR_PLANE: 'geometry_msgs/msg/TransformStamped',
-}
+    TRUTH_FLOOR_PLANE: 'geometry_msgs/msg/TransformStamped'}
 
 
-RENDERED_EXTRINSICS_KEY = 'guidance_sim.rendered_extrinsics'   # custom data: JSON {"R": 3x3, "t": 3}
+# custom data: JSON {"R": 3x3, "t": 3}
+RENDERED_EXTRINSICS_KEY = 'guidance_sim.rendered_extrinsics'
 
 
 def rendered_extrinsics_data(rig: Rig) -> dict[str, str]:
@@ -84,7 +89,8 @@ def door_markers(sample: FisheyeSample) -> object:
             type=1, action=0, pose=ma.matrix_to_pose(d.T_footprint_door, types=T),
             scale=T.new('geometry_msgs/msg/Vector3', x=float(d.door.thickness_m),
                         y=float(d.door.width_m), z=float(d.door.height_m)),
-            color=T.new('std_msgs/msg/ColorRGBA', r=0.1 if closed else 1.0, g=0.9 if closed else 0.6,
+            color=T.new('std_msgs/msg/ColorRGBA', r=0.1 if closed else 1.0, g=0.9 if closed
+                        else 0.6,
                         b=0.2, a=0.6)))
     return T.new('visualization_msgs/msg/MarkerArray', markers=markers)
 
@@ -117,14 +123,17 @@ def _messages(sample: DepthSample | FisheyeSample, rig: Rig, *, jpeg_quality: in
 def write_bag(out: Path, samples: Iterable[DepthSample | FisheyeSample], rig: Rig, *,
               jpeg_quality: int = 85, custom_data: dict[str, str] | None = None,
               on_sample=None, file_rig: Rig | None = None) -> WriteSummary:
-    """Write samples (in stamp order) to the rosbag2 folder out, plus out/rig.yaml.
+    """
+    Write samples (in stamp order) to the rosbag2 folder out, plus out/rig.yaml.
 
     file_rig: the rig written to rig.yaml when it is not the one the samples were rendered with
     (a calibration case); its intrinsics must be rig's, which the camera infos carry.
     """
     out = Path(out)
     if out.exists():
-        raise BagExistsError(f'{out} exists already; not overwriting it (remove it or choose another --out)')
+        raise BagExistsError(
+            f'{out} exists already; not overwriting it (remove it or choose another --out)'
+        )
     # Written under a hidden work folder with the final name (the .mcap file is named after
     # the folder), then moved into place.
     work = out.with_name(f'.{out.name}.partial')

@@ -1,28 +1,39 @@
-"""guidance-sim: list the simulated cases, generate one or all as rosbag2 folders with previews.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+guidance-sim: list the simulated cases, generate one or all as rosbag2 folders with previews.
 
-  guidance-sim list
-  guidance-sim generate CASE --out DIR          # DIR/CASE/ (metadata.yaml, .mcap, rig.yaml, preview.png)
-  guidance-sim generate --all --out bags/
-  options: --frames N, --unpaired (30 Hz depth, 15 Hz fisheye), --rig FILE, --no-preview
+  guidance-sim list guidance-sim generate CASE --out DIR          # DIR/CASE/ (metadata.yaml,
+  .mcap, rig.yaml, preview.png) guidance-sim generate --all --out bags/ options: --frames N,
+  --unpaired (30 Hz depth, 15 Hz fisheye), --rig FILE, --no-preview
 
 Exit status: 0 done, 1 an error (existing output folder, bad rig), 2 usage.
 """
 from __future__ import annotations
 
 import argparse
-import sys
-import time
 from dataclasses import replace
 from pathlib import Path
+import sys
+import time
 
 import cv2
-
 from guidance_nodes import paths
 from guidance_nodes.errors import GuidanceError
-from guidance_nodes.rig import Mount, load_rig, with_extrinsics, with_mount
-from guidance_nodes.sim.bag_writer import rendered_extrinsics_data, write_bag
-from guidance_nodes.sim.cases import CASES, Case, get_case
-from guidance_nodes.sim.generate import DepthSample, FisheyeSample, build_world, case_stamps, generate
+from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import Mount
+from guidance_nodes.rig import with_extrinsics
+from guidance_nodes.rig import with_mount
+from guidance_nodes.sim.bag_writer import rendered_extrinsics_data
+from guidance_nodes.sim.bag_writer import write_bag
+from guidance_nodes.sim.cases import Case
+from guidance_nodes.sim.cases import CASES
+from guidance_nodes.sim.cases import get_case
+from guidance_nodes.sim.generate import build_world
+from guidance_nodes.sim.generate import case_stamps
+from guidance_nodes.sim.generate import DepthSample
+from guidance_nodes.sim.generate import FisheyeSample
+from guidance_nodes.sim.generate import generate
 from guidance_nodes.sim.preview import make_preview
 
 
@@ -50,7 +61,8 @@ def generate_case(case: Case, out_dir: Path, *, rig_file: Path, preview: bool = 
     """Write out_dir/<case>/ and return it."""
     rig = load_rig(rig_file)
     walk = build_world(case).walk
-    # The bag's rig.yaml states how the rig was worn (its nominal height and pitch; the gait sways about them).
+    # The bag's rig.yaml states how the rig was worn (its nominal height and pitch; the gait sways
+    # about them).
     rig = with_mount(rig, Mount(height_m=walk.height_m, pitch_deg=walk.pitch_deg, roll_deg=0.0))
     depth_stamps, fish_stamps = case_stamps(case)
     progress = Progress(case.name, len(depth_stamps) + len(fish_stamps), stream=stream)
@@ -68,13 +80,16 @@ def generate_case(case: Case, out_dir: Path, *, rig_file: Path, preview: bool = 
     custom = {'guidance_sim.case': case.name, 'guidance_sim.seed': str(case.seed),
               'guidance_sim.purpose': case.purpose}
     file_rig = None
-    if case.extrinsics_offset is not None:   # a rig to calibrate: rig.yaml is off what was rendered
+    # a rig to calibrate: rig.yaml is off what was rendered
+    if case.extrinsics_offset is not None:
         file_rig = with_extrinsics(rig, *case.extrinsics_offset.apply(rig.R, rig.t))
         custom.update(rendered_extrinsics_data(rig))
-    write_bag(target, generate(case, rig), rig, jpeg_quality=case.jpeg_quality, on_sample=on_sample,
+    write_bag(target, generate(case, rig), rig, jpeg_quality=case.jpeg_quality,
+              on_sample=on_sample,
               custom_data=custom, file_rig=file_rig)
     if preview and 'fish' in keep and 'depth' in keep:
-        cv2.imwrite(str(target / 'preview.png'), make_preview(case.name, keep['fish'], keep['depth'], rig),
+        cv2.imwrite(str(target / 'preview.png'), make_preview(case.name, keep['fish'],
+                                                              keep['depth'], rig),
                     [cv2.IMWRITE_PNG_COMPRESSION, 9])
     return target
 
@@ -86,8 +101,10 @@ def _parser() -> argparse.ArgumentParser:
     gen = sub.add_parser('generate', help='generate one case or all of them')
     gen.add_argument('case', nargs='?', help='case name (see `guidance-sim list`)')
     gen.add_argument('--all', action='store_true', help='generate every case')
-    gen.add_argument('--out', type=Path, required=True, help='folder that receives one folder per case')
-    gen.add_argument('--frames', type=int, help='number of fisheye frames (default: the case\'s own)')
+    gen.add_argument('--out', type=Path, required=True,
+                     help='folder that receives one folder per case')
+    gen.add_argument('--frames', type=int,
+                     help='number of fisheye frames (default: the case\'s own)')
     gen.add_argument('--unpaired', action='store_true', help='depth at 30 Hz, fisheye at 15 Hz')
     gen.add_argument('--rig', type=Path, default=None, help='rig file (default: config/rig.yaml)')
     gen.add_argument('--no-preview', action='store_true', help='skip preview.png')

@@ -1,4 +1,7 @@
-"""The rig's structured-light depth camera (an Xtion) in the simulator.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The rig's structured-light depth camera (an Xtion) in the simulator.
 
 Depth is z along the optical axis with noise in disparity (sigma_z about 1.5e-3 z^2) and the
 sensor's 1/8-pixel disparity steps, millimetre units, and no return (0) in the projector's
@@ -9,14 +12,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import cv2
-import numpy as np
-
 from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.rig import Rig
 from guidance_nodes.sim import raycast
 from guidance_nodes.sim.raycast import Hits
 from guidance_nodes.sim.scene import Scene
-from guidance_nodes.sim.sensors import subset_groups, hit_materials, tile_layout
+from guidance_nodes.sim.sensors import hit_materials
+from guidance_nodes.sim.sensors import subset_groups
+from guidance_nodes.sim.sensors import tile_layout
+import numpy as np
 
 PROJECTOR_BASELINE_M = 0.075    # structured-light projector beside the IR camera (+x)
 DISPARITY_SIGMA_PX = 0.064      # with f = 570 px and b = 7.5 cm: sigma_z = 1.5e-3 z^2
@@ -68,14 +72,17 @@ def render_depth(scene: Scene, T_world_depth: np.ndarray, rig: Rig, *,
     with np.errstate(divide='ignore', invalid='ignore'):
         disparity = f * b / z_true
     correlated = cv2.GaussianBlur(rng.standard_normal((H, W), dtype=np.float32), (0, 0), 3.0) * 3.0
-    noise = DISPARITY_SIGMA_PX * (0.8 * rng.standard_normal((H, W), dtype=np.float32) + 0.6 * correlated)
+    noise = DISPARITY_SIGMA_PX * (0.8 * rng.standard_normal((H, W), dtype=np.float32) + 0.6
+                                  * correlated)
     disparity_q = np.round((disparity + noise) / DISPARITY_STEP_PX) * DISPARITY_STEP_PX
     with np.errstate(divide='ignore', invalid='ignore'):
         z_meas = f * b / disparity_q
     drop = drop_img | _edge_dropouts(z_true, rng)
     # An Xtion returns depth past the rig's max_range (where the floor stage stops trusting it);
     # a scene with depth_reach_m keeps those returns, as the drop cases do.
-    drop |= ~np.isfinite(z_meas) | (z_meas < intr.min_range) | (z_meas > max(intr.max_range, scene.depth_reach_m))
+    drop |= (
+        ~np.isfinite(z_meas) | (z_meas < intr.min_range)
+        | (z_meas > max(intr.max_range, scene.depth_reach_m)))
     units = np.where(drop, 0, np.rint(z_meas / intr.depth_scale))
     depth_units = np.clip(units, 0, 65535).astype(np.uint16)
     return DepthFrame(depth_units=depth_units, z_true_m=z_true, hits=hits, pixels_vu=(vv, uu))
@@ -84,7 +91,8 @@ def render_depth(scene: Scene, T_world_depth: np.ndarray, rig: Rig, *,
 def _projector_shadow(scene: Scene, T_world_depth: np.ndarray, hits: Hits,
                       group_sizes: np.ndarray) -> np.ndarray:
     """Points the projector (beside the IR camera) cannot light: no pattern, no depth."""
-    projector = (T_world_depth[:3, :3] @ np.array([PROJECTOR_BASELINE_M, 0, 0]) + T_world_depth[:3, 3])
+    projector = (T_world_depth[:3, :3] @ np.array([PROJECTOR_BASELINE_M, 0, 0])
+                 + T_world_depth[:3, 3])
     rows = np.flatnonzero(np.isfinite(hits.t))
     out = np.zeros(len(hits.t), bool)
     if not len(rows):

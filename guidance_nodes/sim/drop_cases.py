@@ -1,4 +1,7 @@
-"""Cases where the floor drops away ahead (issue 16, point 10), registered in sim.cases.CASES.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Cases where the floor drops away ahead (issue 16, point 10), registered in sim.cases.CASES.
 
 Each floor ends 2.1-3.3 m ahead of the wearer in an edge to lower ground of the same colour, with
 no railing: a loading dock (0.8 m down to a yard of the same concrete), stairs going down (0.17 m
@@ -11,25 +14,31 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim.ground_steps import GroundSteps
-from guidance_nodes.sim.layout import SceneBuilder, srgb
+from guidance_nodes.sim.layout import SceneBuilder
+from guidance_nodes.sim.layout import srgb
 from guidance_nodes.sim.motion import Walk
-from guidance_nodes.sim.scene import Cylinder, Light, Lighting, Material, Scene
+from guidance_nodes.sim.scene import Cylinder
+from guidance_nodes.sim.scene import Light
+from guidance_nodes.sim.scene import Lighting
+from guidance_nodes.sim.scene import Material
+from guidance_nodes.sim.scene import Scene
+import numpy as np
 
 DEPTH_REACH_M = 8.0
 # A warehouse wall, a truck's box, a yard fence: things far beyond the drop, for the fisheye.
 WAREHOUSE = Material('warehouse', srgb(150, 156, 160), 'paint', contrast=0.06)
 TRUCK_BOX = Material('truck_box', srgb(210, 212, 214), 'paint', contrast=0.03, specular=0.2)
-PALLET = Material('pallet', srgb(160, 125, 85), 'planks', scale_m=0.1, contrast=0.2, second_bgr=srgb(90, 70, 45))
+PALLET = Material('pallet', srgb(160, 125, 85), 'planks', scale_m=0.1, contrast=0.2,
+                  second_bgr=srgb(90, 70, 45))
 STAIR_WALL = Material('stair_wall', srgb(214, 206, 190), 'paint', contrast=0.05)
 
 
 def _sun(direction, intensity: float) -> Light:
     d = np.asarray(direction, float)
-    return Light('directional', (0.95, 0.98, 1.0), intensity, direction=tuple(d / np.linalg.norm(d)))
+    return Light('directional', (0.95, 0.98, 1.0), intensity,
+                 direction=tuple(d / np.linalg.norm(d)))
 
 
 def _lamp(x: float, y: float, z: float, intensity: float) -> Light:
@@ -38,7 +47,10 @@ def _lamp(x: float, y: float, z: float, intensity: float) -> Light:
 
 def walk_to_edge(edge_ahead_m: tuple[float, float], *, heading_rad: float = 0.0,
                  lateral_m: float = 0.0) -> Walk:
-    """A slow straight walk towards an edge at x = 0 (world): from edge_ahead_m[0] to [1] ahead of the feet.
+    """
+    A slow straight walk towards an edge at x = 0 (world).
+
+    From edge_ahead_m[0] to [1] ahead of the feet.
 
     heading_rad turns the walk off the edge's normal; the distances are along it.
     """
@@ -51,8 +63,12 @@ def walk_to_edge(edge_ahead_m: tuple[float, float], *, heading_rad: float = 0.0,
 
 
 def loading_dock(rng: np.random.Generator) -> tuple[Scene, Walk]:
-    """A loading dock on an overcast day: flat concrete ending in a 0.8 m drop to a yard of the same
-    concrete, no railing; the warehouse wall behind, pallets on the dock, a truck and a fence in the yard."""
+    """
+    A loading dock on an overcast day.
+
+    Flat concrete ending in a 0.8 m drop to a yard of the same concrete, no railing; the warehouse
+    wall behind, pallets on the dock, a truck and a fence in the yard.
+    """
     light = Lighting(ambient_bgr=(0.6, 0.6, 0.58), lights=(_sun((0.3, -0.4, -0.85), 0.45),),
                      exposure=1.0, noise_sigma=1.8, sky_bgr=(0.95, 0.88, 0.82))
     steps = GroundSteps((0.0, 0.0), 0.0, (0.0,), (-0.8,))
@@ -71,10 +87,13 @@ def loading_dock(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 
 def stairs_down(rng: np.random.Generator) -> tuple[Scene, Walk]:
-    """A hall of grey tiles ending in a flight of stairs going down (8 risers of 0.17 m, treads of
-    0.29 m, the same tiles) between the stairwell's walls, lit by ceiling lamps."""
+    """
+    A hall of grey tiles ending in a flight of stairs going down (8 risers of 0.17 m, treads of
+    0.29 m, the same tiles) between the stairwell's walls, lit by ceiling lamps.
+    """
     h = 2.8
-    lamps = (_lamp(-1.5, 0.0, h - 0.05, 1.2), _lamp(2.0, 0.0, h - 0.05, 1.0), _lamp(5.0, 0.0, h - 1.4, 0.8))
+    lamps = (_lamp(-1.5, 0.0, h - 0.05, 1.2), _lamp(2.0, 0.0, h - 0.05, 1.0),
+             _lamp(5.0, 0.0, h - 1.4, 0.8))
     light = Lighting(ambient_bgr=(0.2, 0.2, 0.2), lights=lamps, exposure=1.1, noise_sigma=2.0)
     steps = GroundSteps.stairs((0.0, 0.0), 0.0, steps=8, rise_m=0.17, tread_m=0.29)
     b = SceneBuilder('drop2_stairs_down', floor=P.GREY_TILES, lighting=light, ground_steps=steps,
@@ -91,8 +110,10 @@ def stairs_down(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 
 def kerb(rng: np.random.Generator) -> tuple[Scene, Walk]:
-    """A pavement ending in a 0.15 m kerb to a road of the same paving, approached 30 deg off its
-    normal; shop fronts behind, a lamp post and a bin on the pavement, buildings across the road."""
+    """
+    A pavement ending in a 0.15 m kerb to a road of the same paving, approached 30 deg off its
+    normal; shop fronts behind, a lamp post and a bin on the pavement, buildings across the road.
+    """
     light = Lighting(ambient_bgr=(0.6, 0.6, 0.58), lights=(_sun((-0.3, 0.5, -0.8), 0.4),),
                      exposure=1.0, noise_sigma=1.8, sky_bgr=(0.95, 0.88, 0.82))
     steps = GroundSteps((0.0, 0.0), 0.0, (0.0,), (-0.15,))
@@ -102,7 +123,8 @@ def kerb(rng: np.random.Generator) -> tuple[Scene, Walk]:
     b.box((9.0, 0.0), (0.4, 30.0, 6.0), material=P.BRICK_RED, kind='wall', z0=-0.15)
     b.add([Cylinder((-0.5, 3.2), 0.07, 0.0, 4.0, P.POST_GREY, 'lamp_post'),
            Cylinder((-1.2, -3.4), 0.25, 0.0, 0.9, P.BIN_GREY, 'bin')])
-    walk = walk_to_edge((3.3, 2.6), heading_rad=math.radians(-30.0) + float(rng.uniform(-0.03, 0.03)))
+    walk = walk_to_edge((3.3, 2.6), heading_rad=math.radians(-30.0)
+                        + float(rng.uniform(-0.03, 0.03)))
     return b.build(), walk
 
 

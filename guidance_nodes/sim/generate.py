@@ -1,10 +1,11 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """From a case to frames: poses, sensor images and ground truth, in stamp order."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from dataclasses import replace
 from typing import Iterator
-
-import numpy as np
 
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import invert_transform
@@ -12,10 +13,16 @@ from guidance_nodes.rig import Rig
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim import truth
 from guidance_nodes.sim.cases import Case
-from guidance_nodes.sim.motion import Gait, RigPose, Walk, fisheye_pose, rig_pose, wearer_body
-from guidance_nodes.sim.scene import Scene
 from guidance_nodes.sim.depth_sensor import render_depth
+from guidance_nodes.sim.motion import fisheye_pose
+from guidance_nodes.sim.motion import Gait
+from guidance_nodes.sim.motion import rig_pose
+from guidance_nodes.sim.motion import RigPose
+from guidance_nodes.sim.motion import Walk
+from guidance_nodes.sim.motion import wearer_body
+from guidance_nodes.sim.scene import Scene
 from guidance_nodes.sim.sensors import render_fisheye
+import numpy as np
 
 BASE_STAMP_NS = 1_700_000_000_000_000_000
 UNPAIRED_DEPTH_HZ = 30.0
@@ -76,7 +83,8 @@ def build_world(case: Case) -> CaseWorld:
     return CaseWorld(scene, walk, gait, min(depth_stamps + fish_stamps))
 
 
-def generate(case: Case, rig: Rig, *, frames: int | None = None) -> Iterator[DepthSample | FisheyeSample]:
+def generate(case: Case, rig: Rig, *, frames: int
+             | None = None) -> Iterator[DepthSample | FisheyeSample]:
     """All samples of the case in stamp order (depth before fisheye on equal stamps)."""
     if frames is not None:
         case = replace(case, frames=frames)
@@ -100,11 +108,14 @@ def generate(case: Case, rig: Rig, *, frames: int | None = None) -> Iterator[Dep
         fish = render_fisheye(frame_scene, T_world_fisheye, rig, rng=frame_rng)
         shape = fish.valid.shape
         mask = truth.floor_mask(frame_scene, fish.hits, fish.pixels_vu, shape, walkable)
-        doors = truth.doors_in_view(frame_scene, T_world_footprint, fish.origin, fish.rays_world, fish.hits)
+        doors = truth.doors_in_view(frame_scene, T_world_footprint, fish.origin, fish.rays_world,
+                                    fish.hits)
         T_fisheye_footprint = invert_transform(T_world_fisheye) @ T_world_footprint
-        # The wearer's own body hides floor they can walk on: free for the sectors, not in the mask.
+        # The wearer's own body hides floor they can walk on: free for the sectors, not in the
+        # mask.
         hidden = truth.floor_behind_wearer(frame_scene, fish.hits, fish.origin, fish.rays_world,
                                            fish.pixels_vu, shape, walkable)
         grid = truth.free_grid(np.maximum(mask, hidden), model, T_fisheye_footprint)
         sectors = truth.sector_distances(grid)
-        yield FisheyeSample(stamp, fish.bgr, mask, doors, sectors, T_world_fisheye, T_world_footprint)
+        yield FisheyeSample(stamp, fish.bgr, mask, doors, sectors, T_world_fisheye,
+                            T_world_footprint)

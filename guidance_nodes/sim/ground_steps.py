@@ -1,4 +1,7 @@
-"""Ground that steps down (simulator): a loading dock, a kerb, a platform edge, stairs going down.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Ground that steps down (simulator): a loading dock, a kerb, a platform edge, stairs going down.
 
 The ground is the plane z = 0 on the near side of the first edge line and lower beyond each edge:
 a profile along one direction (the way down), the same all across it. Each edge is a vertical
@@ -8,8 +11,8 @@ floor of the same material that the cameras see.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -18,9 +21,14 @@ _EPS_M = 1e-4
 
 @dataclass(frozen=True)
 class GroundSteps:
-    """Edges across the direction down_yaw_rad; levels_m[k] is the ground's height after edges_m[k]."""
+    """
+    Edges across the direction down_yaw_rad.
 
-    origin_xy: tuple[float, float]      # a point on the first edge line (edges_m are measured from it)
+    levels_m[k] is the ground's height after edges_m[k].
+    """
+
+    # a point on the first edge line (edges_m are measured from it)
+    origin_xy: tuple[float, float]
     down_yaw_rad: float                 # the direction the ground steps down, across the edges
     edges_m: tuple[float, ...]          # edge offsets along that direction, ascending
     levels_m: tuple[float, ...]         # heights after each edge, descending, all below 0
@@ -33,9 +41,14 @@ class GroundSteps:
             raise ValueError('GroundSteps edges must ascend and levels descend below 0')
 
     @classmethod
-    def stairs(cls, origin_xy: tuple[float, float], down_yaw_rad: float, *, steps: int, rise_m: float,
+    def stairs(cls, origin_xy: tuple[float, float], down_yaw_rad: float, *, steps: int,
+               rise_m: float,
                tread_m: float) -> GroundSteps:
-        """A flight of stairs going down: steps risers of rise_m, tread_m apart (the last level goes on)."""
+        """
+        A flight of stairs going down.
+
+        Steps risers of rise_m, tread_m apart (the last level goes on).
+        """
         return cls(origin_xy, down_yaw_rad, tuple(k * tread_m for k in range(steps)),
                    tuple(-(k + 1) * rise_m for k in range(steps)))
 
@@ -44,7 +57,9 @@ class GroundSteps:
         return np.array([math.cos(self.down_yaw_rad), math.sin(self.down_yaw_rad)])
 
     def along(self, xy: np.ndarray) -> np.ndarray:
-        """Signed distance (N,) of points (N, 2) past the first edge line's origin, the way down."""
+        """
+        Signed distance (N,) of points (N, 2) past the first edge line's origin, the way down.
+        """
         xy = np.asarray(xy, np.float64).reshape(-1, 2)
         return (xy - np.asarray(self.origin_xy, float)) @ self.direction
 
@@ -58,7 +73,8 @@ class GroundSteps:
         return self.along(xy) >= self.edges_m[0]
 
     def hit(self, origin: list, direction: list) -> tuple[np.ndarray, np.ndarray]:
-        """Distance (N,) along unit rays to the stepped ground (inf: missed) and its normal (N, 3).
+        """
+        Distance (N,) along unit rays to the stepped ground (inf: missed) and its normal (N, 3).
 
         origin and direction: x, y, z components, each a scalar (shared) or an (N,) array.
         """
@@ -66,7 +82,9 @@ class GroundSteps:
         o = [np.asarray(c, np.float32) for c in origin]
         d = [np.asarray(c, np.float32) for c in direction]
         n = np.broadcast(*o, *d).shape
-        s0 = (o[0] - np.float32(self.origin_xy[0])) * u[0] + (o[1] - np.float32(self.origin_xy[1])) * u[1]
+        s0 = (o[0]
+              - np.float32(self.origin_xy[0])) * u[0] + (o[1]
+                                                         - np.float32(self.origin_xy[1])) * u[1]
         ds = d[0] * u[0] + d[1] * u[1]
         edges = np.asarray(self.edges_m, np.float32)
         tops = np.concatenate([[0.0], np.asarray(self.levels_m, np.float32)]).astype(np.float32)
@@ -76,11 +94,14 @@ class GroundSteps:
             for k, z in enumerate(tops):   # treads: level k spans [edges[k-1], edges[k])
                 t = (z - o[2]) / d[2]
                 s = s0 + t * ds
-                ok = (t > _EPS_M) & (s >= (edges[k - 1] if k else -np.inf)) & (s < (edges[k] if k < len(edges) else np.inf))
+                ok = (t > _EPS_M) & (s >= (edges[k - 1] if k
+                                           else -np.inf)) & (s < (edges[k] if k < len(edges)
+                                                                  else np.inf))
                 better = ok & (t < t_best)
                 t_best = np.where(better, t, t_best)
                 riser &= ~better
-            for k, e in enumerate(edges):  # risers: from the level before edge k down to the one after
+            # risers: from the level before edge k down to the one after
+            for k, e in enumerate(edges):
                 t = (e - s0) / ds
                 z = o[2] + t * d[2]
                 ok = (t > _EPS_M) & (z <= tops[k]) & (z >= tops[k + 1])
@@ -89,7 +110,8 @@ class GroundSteps:
                 riser |= better
         normal = np.zeros(n + (3,), np.float32)
         normal[..., 2] = np.where(riser, 0.0, 1.0)
-        facing = -np.sign(np.broadcast_to(ds, n)).astype(np.float32)   # a riser faces the ray's origin
+        # a riser faces the ray's origin
+        facing = -np.sign(np.broadcast_to(ds, n)).astype(np.float32)
         normal[..., 0] = np.where(riser, facing * u[0], 0.0)
         normal[..., 1] = np.where(riser, facing * u[1], 0.0)
         return t_best, normal

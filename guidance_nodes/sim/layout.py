@@ -1,13 +1,21 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """SceneBuilder: rooms as a floor plan (walls with doors, windows and things on them)."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-import numpy as np
+from dataclasses import dataclass
+from dataclasses import field
 
 from guidance_nodes.sim import room_parts
 from guidance_nodes.sim.room_parts import Opening
-from guidance_nodes.sim.scene import Box, Door, FloorDecal, Lighting, Material, Scene, Solid
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Door
+from guidance_nodes.sim.scene import FloorDecal
+from guidance_nodes.sim.scene import Lighting
+from guidance_nodes.sim.scene import Material
+from guidance_nodes.sim.scene import Scene
+from guidance_nodes.sim.scene import Solid
+import numpy as np
 
 
 def srgb(r: float, g: float, b: float) -> tuple[float, float, float]:
@@ -26,7 +34,7 @@ class _Wall:
 
 
 class SceneBuilder:
-    """Collects walls (cut around their openings at build time), solids, doors and decals."""
+    """Collect walls (cut around their openings at build time), solids, doors and decals."""
 
     def __init__(self, name: str, *, floor: Material, lighting: Lighting, **scene_options) -> None:
         self.name = name
@@ -47,8 +55,10 @@ class SceneBuilder:
              panel: Material, frame: Material, handle: Material | None = None,
              room_side: float = 1.0, leaf_open_deg: float = 80.0) -> None:
         w = self.walls[wall]
-        opening, boxes, door = room_parts.add_door(w.start, w.end, along_m=along_m, width_m=width_m,
-                                           height_m=height_m, state=state, panel=panel, frame=frame,
+        opening, boxes, door = room_parts.add_door(w.start, w.end, along_m=along_m,
+                                                   width_m=width_m,
+                                           height_m=height_m, state=state, panel=panel,
+                                           frame=frame,
                                            wall_thickness_m=w.thickness_m, handle=handle,
                                            room_side=room_side, leaf_open_deg=leaf_open_deg)
         w.openings.append(opening)
@@ -71,7 +81,8 @@ class SceneBuilder:
     def on_wall(self, wall: int, along_m: float, width_m: float, z0: float, z1: float, *,
                 depth_m: float, material: Material, kind: str, side: float = 1.0) -> None:
         w = self.walls[wall]
-        self.solids.append(room_parts.on_wall(w.start, w.end, along_m=along_m, width_m=width_m, z0=z0, z1=z1,
+        self.solids.append(room_parts.on_wall(w.start, w.end, along_m=along_m, width_m=width_m,
+                                              z0=z0, z1=z1,
                                       depth_m=depth_m, material=material, kind=kind, side=side,
                                       wall_thickness_m=w.thickness_m))
 
@@ -96,8 +107,10 @@ class SceneBuilder:
     def build(self) -> Scene:
         solids: list[Solid] = []
         for w in self.walls:
-            solids.extend(room_parts.wall_with_openings(w.start, w.end, material=w.material, height_m=w.height_m,
-                                                thickness_m=w.thickness_m, openings=tuple(w.openings)))
+            solids.extend(room_parts.wall_with_openings(w.start, w.end, material=w.material,
+                                                        height_m=w.height_m,
+                                                thickness_m=w.thickness_m,
+                                                openings=tuple(w.openings)))
         return Scene(name=self.name, floor_material=self.floor, solids=tuple(solids + self.solids),
                      lighting=self.lighting, doors=tuple(self.doors), decals=tuple(self.decals),
                      **self.options)

@@ -1,4 +1,7 @@
-"""The wearer's walk: rig poses along a path with body sway, deterministic per seed.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The wearer's walk: rig poses along a path with body sway, deterministic per seed.
 
 The body frame has x forward, y left, z up; the rig is turned by yaw (heading + sway), pitched
 down by pitch (about the body's y axis) and rolled about its x axis. The depth camera's optical
@@ -6,13 +9,13 @@ frame (x right, y down, z forward) sits on the body at the rig's height.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-
-import numpy as np
+import math
 
 from guidance_nodes.geometry.floor_frame import invert_transform
-from guidance_nodes.sim.scene import Cylinder, Material
+from guidance_nodes.sim.scene import Cylinder
+from guidance_nodes.sim.scene import Material
+import numpy as np
 
 # Optical axes in the body frame: x_cam = -y_body, y_cam = -z_body, z_cam = x_body.
 _R_BODY_CAM = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
@@ -105,9 +108,12 @@ def rig_pose(walk: Walk, gait: Gait, t_s: float) -> RigPose:
     stride = 0.5 * step                          # one cycle per left-right pair
     height = walk.height_m + w * gait.bob_m * math.cos(step + ph[0])
     pitch = math.radians(walk.pitch_deg + w * (gait.pitch_deg * math.sin(step + ph[1])
-                                               + gait.drift_pitch_deg * math.sin(0.9 * t_s + ph[2])))
-    roll = math.radians(w * (gait.roll_deg * math.sin(stride + ph[3]) + 0.8 * math.sin(0.7 * t_s + ph[4])))
-    yaw = heading + math.radians(w * (gait.yaw_deg * math.sin(stride + ph[5]) + 1.0 * math.sin(0.5 * t_s + ph[6])))
+                                               + gait.drift_pitch_deg
+                                               * math.sin(0.9 * t_s + ph[2])))
+    roll = math.radians(w * (gait.roll_deg * math.sin(stride + ph[3]) + 0.8
+                             * math.sin(0.7 * t_s + ph[4])))
+    yaw = heading + math.radians(w * (gait.yaw_deg * math.sin(stride + ph[5]) + 1.0
+                                      * math.sin(0.5 * t_s + ph[6])))
     left = np.array([-math.sin(heading), math.cos(heading)])
     foot = p + left * w * gait.lateral_m * math.sin(stride + ph[7])
     R_world_body = _rot_z(yaw) @ _rot_y(pitch) @ _rot_x(roll)
@@ -134,7 +140,9 @@ def wearer_body(pose: RigPose, *, trousers: Material, shirt: Material) -> tuple[
     parts = []
     for side, phase in ((1, 1.0), (-1, -1.0)):
         c = hip + left * side * 0.09 + fwd * phase * swing
-        parts.append(Cylinder((float(c[0]), float(c[1])), 0.065, 0.0, cam_z - 0.47, trousers, 'wearer'))
+        parts.append(Cylinder((float(c[0]), float(c[1])), 0.065, 0.0, cam_z - 0.47, trousers,
+                              'wearer'))
     torso = pose.foot_xy - fwd * 0.2
-    parts.append(Cylinder((float(torso[0]), float(torso[1])), 0.14, cam_z - 0.5, cam_z + 0.2, shirt, 'wearer'))
+    parts.append(Cylinder((float(torso[0]), float(torso[1])), 0.14, cam_z - 0.5, cam_z + 0.2,
+                          shirt, 'wearer'))
     return tuple(parts)

@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Materials shared by the cases (linear BGR albedo from sRGB colours)."""
 from __future__ import annotations
 
@@ -9,14 +11,17 @@ OAK_PLANKS = Material('oak_planks', srgb(168, 118, 76), 'planks', scale_m=0.16, 
                       second_bgr=srgb(70, 45, 28), specular=0.08, shininess=40)
 GREY_TILES = Material('grey_tiles', srgb(176, 174, 168), 'tiles', scale_m=0.5, contrast=0.06,
                       second_bgr=srgb(120, 118, 112), specular=0.05)
-POLISHED_STONE = Material('polished_stone', srgb(206, 194, 170), 'tiles', scale_m=0.6, contrast=0.07,
-                          second_bgr=srgb(160, 150, 130), specular=0.6, shininess=60, reflectivity=0.12)
+POLISHED_STONE = Material('polished_stone', srgb(206, 194, 170), 'tiles', scale_m=0.6,
+                          contrast=0.07,
+                          second_bgr=srgb(160, 150, 130), specular=0.6, shininess=60,
+                          reflectivity=0.12)
 GREY_CARPET = Material('grey_carpet', srgb(96, 98, 104), 'carpet', contrast=0.18, ir_albedo=0.35)
 TERRAZZO = Material('terrazzo', srgb(190, 186, 178), 'concrete', scale_m=3.0, contrast=0.12,
                     second_bgr=srgb(150, 146, 140), specular=0.25, shininess=50, reflectivity=0.06)
 LINOLEUM_GREEN = Material('linoleum_green', srgb(120, 150, 130), 'paint', contrast=0.05,
                           specular=0.3, shininess=50, reflectivity=0.05)
-CONCRETE_PAVING = Material('concrete_paving', srgb(176, 168, 150), 'concrete', scale_m=1.0, contrast=0.14,
+CONCRETE_PAVING = Material('concrete_paving', srgb(176, 168, 150), 'concrete', scale_m=1.0,
+                           contrast=0.14,
                            second_bgr=srgb(120, 114, 100))
 TERRAIN = Material('terrain', srgb(140, 122, 96), 'terrain', contrast=0.25,
                    second_bgr=srgb(96, 120, 60))
@@ -37,21 +42,26 @@ CEILING = Material('ceiling', srgb(238, 238, 236), 'paint', contrast=0.02)
 DOOR_OAK = Material('door_oak', srgb(150, 100, 60), 'wood', contrast=0.18, specular=0.1)
 DOOR_DARK_WOOD = Material('door_dark_wood', srgb(96, 62, 40), 'wood', contrast=0.15, specular=0.1,
                           ir_albedo=0.3)
-DOOR_GREY_BLUE = Material('door_grey_blue', srgb(110, 130, 150), 'paint', contrast=0.03, specular=0.15)
-DOOR_LIGHT_GREY = Material('door_light_grey', srgb(186, 186, 180), 'paint', contrast=0.03, specular=0.15)
+DOOR_GREY_BLUE = Material('door_grey_blue', srgb(110, 130, 150), 'paint', contrast=0.03,
+                          specular=0.15)
+DOOR_LIGHT_GREY = Material('door_light_grey', srgb(186, 186, 180), 'paint', contrast=0.03,
+                           specular=0.15)
 DOOR_WHITE = Material('door_white', srgb(240, 240, 236), 'paint', contrast=0.02, specular=0.2)
 DOOR_RED = Material('door_red', srgb(150, 40, 36), 'paint', contrast=0.03, specular=0.2)
 FRAME_WHITE = Material('frame_white', srgb(245, 245, 242), 'paint', contrast=0.02, specular=0.2)
 FRAME_STEEL = Material('frame_steel', srgb(120, 122, 126), 'paint', contrast=0.03, specular=0.4)
 HANDLE = Material('handle', srgb(190, 190, 195), 'plain', specular=1.0, shininess=80)
-PATCH_OAK = Material('patch_oak', srgb(150, 100, 60), 'paint', contrast=0.05)   # painted, door-coloured
+# painted, door-coloured
+PATCH_OAK = Material('patch_oak', srgb(150, 100, 60), 'paint', contrast=0.05)
 WARDROBE_OAK = Material('wardrobe_oak', srgb(156, 106, 66), 'wood', contrast=0.15)
-CUPBOARD_WHITE = Material('cupboard_white', srgb(226, 224, 218), 'paint', contrast=0.03, specular=0.2)
+CUPBOARD_WHITE = Material('cupboard_white', srgb(226, 224, 218), 'paint', contrast=0.03,
+                          specular=0.2)
 PICTURE = Material('picture', srgb(128, 128, 128), 'picture')
 PICTURE_FRAME = Material('picture_frame', srgb(40, 36, 32), 'plain', ir_albedo=0.1)
 
 # Windows
-WINDOW_PANE = Material('window_pane', srgb(205, 222, 240), 'plain', emissive=2.2, depth_return=False,
+WINDOW_PANE = Material('window_pane', srgb(205, 222, 240), 'plain', emissive=2.2,
+                       depth_return=False,
                        ir_albedo=0.0)
 WINDOW_PANE_DIM = Material('window_pane_dim', srgb(150, 160, 175), 'plain', emissive=0.8,
                            depth_return=False, ir_albedo=0.0)
@@ -82,7 +92,8 @@ SHIRT_RED = Material('shirt_red', srgb(150, 40, 40), 'fabric', contrast=0.08)
 SHIRT_GREEN = Material('shirt_green', srgb(60, 120, 80), 'fabric', contrast=0.08)
 SHIRT_WHITE = Material('shirt_white', srgb(220, 220, 215), 'fabric', contrast=0.05)
 JEANS = Material('jeans', srgb(46, 56, 86), 'fabric', contrast=0.1)
-TROUSERS_BLACK = Material('trousers_black', srgb(30, 30, 32), 'fabric', contrast=0.1, ir_albedo=0.12)
+TROUSERS_BLACK = Material('trousers_black', srgb(30, 30, 32), 'fabric', contrast=0.1,
+                          ir_albedo=0.12)
 SKIN = Material('skin', srgb(220, 170, 140), 'plain')
 WEARER_TROUSERS = Material('wearer_trousers', srgb(52, 60, 80), 'fabric', contrast=0.1)
 WEARER_SHIRT = Material('wearer_shirt', srgb(90, 100, 110), 'fabric', contrast=0.08)
@@ -97,14 +108,16 @@ BOULDER = Material('boulder', srgb(128, 124, 118), 'concrete', scale_m=0.3, cont
 PLINTH_DARK = Material('plinth_dark', srgb(50, 40, 34), 'plain', ir_albedo=0.15)
 
 # The floor cases of floor_cases.py
-CHECKER_TILES = Material('checker_tiles', srgb(226, 224, 216), 'checker', scale_m=0.4, contrast=0.05,
+CHECKER_TILES = Material('checker_tiles', srgb(226, 224, 216), 'checker', scale_m=0.4,
+                         contrast=0.05,
                          second_bgr=srgb(36, 36, 40), specular=0.15, shininess=50)
 DARK_CARPET = Material('dark_carpet', srgb(66, 50, 46), 'carpet', contrast=0.2, ir_albedo=0.24)
 DARK_GRANITE = Material('dark_granite', srgb(104, 100, 98), 'concrete', scale_m=0.8, contrast=0.1,
                         second_bgr=srgb(80, 76, 74), specular=0.7, shininess=80, reflectivity=0.3)
 RUG_BORDER = Material('rug_border', srgb(40, 52, 96), 'carpet', contrast=0.15)
 RUG_FIELD = Material('rug_field', srgb(172, 120, 84), 'carpet', contrast=0.25)
-PALE_LINOLEUM = Material('pale_linoleum', srgb(196, 196, 190), 'paint', contrast=0.04, specular=0.2, shininess=40)
+PALE_LINOLEUM = Material('pale_linoleum', srgb(196, 196, 190), 'paint', contrast=0.04,
+                         specular=0.2, shininess=40)
 BEIGE_FLOOR = Material('beige_floor', srgb(214, 200, 176), 'concrete', scale_m=0.9, contrast=0.05,
                        second_bgr=srgb(200, 186, 164))
 TAUPE_PAINT = Material('taupe_paint', srgb(150, 140, 128), 'paint', contrast=0.05)

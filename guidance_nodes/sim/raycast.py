@@ -1,4 +1,7 @@
-"""Vectorised ray casting against a Scene: the floor (plane or height field), boxes, cylinders.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Vectorised ray casting against a Scene: the floor (plane or height field), boxes, cylinders.
 
 All rays of an image are cast at once; the only Python loop is over the scene's solids, each
 tested on the rays its bounding sphere can reach. Arrays are float32 and stored per component
@@ -8,10 +11,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Scene
+from guidance_nodes.sim.solid_hits import box_hit
+from guidance_nodes.sim.solid_hits import box_surface
+from guidance_nodes.sim.solid_hits import cylinder_hit
+from guidance_nodes.sim.solid_hits import cylinder_surface
+from guidance_nodes.sim.solid_hits import Rays
 import numpy as np
-
-from guidance_nodes.sim.scene import Box, Scene
-from guidance_nodes.sim.solid_hits import Rays, box_hit, box_surface, cylinder_hit, cylinder_surface
 
 FLOOR = 0            # Hits.index of the floor; solid i has index i + 1; -1 = nothing (sky)
 NOTHING = -1
@@ -32,7 +39,8 @@ class Hits:
 
 
 def _height_field_hits(hf, origins, dirs, t_plane: np.ndarray) -> np.ndarray:
-    """Where each downward ray meets z = h(x, y): safeguarded Newton (bisection fallback).
+    """
+    Where each downward ray meets z = h(x, y): safeguarded Newton (bisection fallback).
 
     The root is bracketed by where the ray crosses z = +bound and z = -bound (|h| <= bound);
     each step keeps the bracket and only unconverged rays are iterated again.
@@ -78,7 +86,8 @@ def _floor_hit(scene: Scene, rays: Rays, t_limit: np.ndarray):
         return t, normal
     down = dz < -1e-6
     with np.errstate(divide='ignore', invalid='ignore'):
-        t = np.where(down, -oz / np.where(down, dz, np.float32(-1)), np.float32(np.inf)).astype(np.float32)
+        t = np.where(down, -oz / np.where(down, dz, np.float32(-1)),
+                     np.float32(np.inf)).astype(np.float32)
     t[t <= _EPS_M] = np.inf
     t[t > np.float32(scene.max_distance_m)] = np.inf
     normal = np.zeros((n, 3), np.float32)
@@ -86,8 +95,10 @@ def _floor_hit(scene: Scene, rays: Rays, t_limit: np.ndarray):
     hf = scene.height_field
     sel = np.flatnonzero(np.isfinite(t) & (t < t_limit * 1.5))
     if hf is not None and len(sel):
-        ts = _height_field_hits(hf, [rays.origin(k, sel) for k in range(3)], [rays.d[k][sel] for k in range(3)], t[sel])
-        xy = np.stack([rays.origin(0, sel) + ts * rays.d[0][sel], rays.origin(1, sel) + ts * rays.d[1][sel]], axis=1)
+        ts = _height_field_hits(hf, [rays.origin(k, sel) for k in range(3)],
+                                [rays.d[k][sel] for k in range(3)], t[sel])
+        xy = np.stack([rays.origin(0, sel) + ts * rays.d[0][sel], rays.origin(1, sel) + ts
+                       * rays.d[1][sel]], axis=1)
         _h, g = hf.height_and_gradient(xy)
         nrm = np.stack([-g[:, 0], -g[:, 1], np.ones(len(sel), np.float32)], axis=1)
         normal[sel] = nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
@@ -98,7 +109,8 @@ def _floor_hit(scene: Scene, rays: Rays, t_limit: np.ndarray):
 def cast(scene: Scene, origins: np.ndarray, directions: np.ndarray, *,
          t_max: float | np.ndarray = np.inf, skip_kinds: tuple[str, ...] = (),
          group_sizes: np.ndarray | None = None) -> Hits:
-    """First hit of every ray: origins (3,) shared or (N, 3), unit directions (N, 3).
+    """
+    First hit of every ray: origins (3,) shared or (N, 3), unit directions (N, 3).
 
     group_sizes (shared origin only): the rays come in consecutive groups of neighbouring
     directions of these sizes (e.g. image tiles), which speeds up the tests.
@@ -128,7 +140,10 @@ def cast(scene: Scene, origins: np.ndarray, directions: np.ndarray, *,
 
 def _nearest_solids(scene: Scene, rays: 'Rays', t_best: np.ndarray, index: np.ndarray,
                     skip_kinds: tuple[str, ...]) -> list:
-    """Test every solid against the rays that may still reach it; t_best and index take the nearer hits.
+    """
+    Test every solid against the rays that may still reach it.
+
+    t_best and index take the nearer hits.
 
     Returns (solid number, rays, hit flags, what the surface needs) per solid that was hit.
     """
@@ -155,7 +170,8 @@ def _nearest_solids(scene: Scene, rays: 'Rays', t_best: np.ndarray, index: np.nd
     return records
 
 
-def _solid_surfaces(scene: Scene, records: list, index: np.ndarray, points: list, normal: np.ndarray,
+def _solid_surfaces(scene: Scene, records: list, index: np.ndarray, points: list,
+                    normal: np.ndarray,
                     uv: np.ndarray) -> None:
     """Normals and texture coordinates (written into normal and uv) of the rays each solid won."""
     n = len(index)
@@ -178,8 +194,10 @@ def _solid_surfaces(scene: Scene, records: list, index: np.ndarray, points: list
 
 
 def occluded(scene: Scene, origins: np.ndarray, directions: np.ndarray, t_max: np.ndarray, *,
-             skip_kinds: tuple[str, ...] = (), group_sizes: np.ndarray | None = None) -> np.ndarray:
-    """Whether anything (floor or solid) lies on each ray before t_max: shadow rays.
+             skip_kinds: tuple[str, ...] = (), group_sizes: np.ndarray
+             | None = None) -> np.ndarray:
+    """
+    Whether anything (floor or solid) lies on each ray before t_max: shadow rays.
 
     origins (3,) shared or (N, 3); directions (N, 3), or (3,) shared by all rays (parallel).
     """

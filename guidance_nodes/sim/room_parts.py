@@ -1,14 +1,22 @@
-"""Room parts for the simulator's scenes: walls with openings, doors, windows, pictures on walls,
-tables, chairs and people, each turned into the scene's solids so that cases read like a floor plan.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Room parts for the simulator's scenes.
+
+Walls with openings, doors, windows, pictures on walls, tables, chairs and people, each turned into
+the scene's solids so that cases read like a floor plan.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Cylinder
+from guidance_nodes.sim.scene import Door
+from guidance_nodes.sim.scene import Material
 import numpy as np
 
-from guidance_nodes.sim.scene import Box, Cylinder, Door, Material
 
 def _unit(yaw_rad: float) -> np.ndarray:
     return np.array([math.cos(yaw_rad), math.sin(yaw_rad)])
@@ -39,7 +47,8 @@ def wall_with_openings(start_xy: tuple[float, float], end_xy: tuple[float, float
             return
         mid = a + direction * 0.5 * (s0 + s1)
         boxes.append(Box((mid[0], mid[1], 0.5 * (z0 + z1)),
-                         (0.5 * (s1 - s0), 0.5 * thickness_m, 0.5 * (z1 - z0)), yaw, material, 'wall'))
+                         (0.5 * (s1 - s0), 0.5 * thickness_m, 0.5 * (z1 - z0)), yaw, material,
+                         'wall'))
 
     cursor = 0.0
     for o in sorted(openings, key=lambda o: o.start_m):
@@ -62,7 +71,8 @@ def add_door(start_xy, end_xy, *, along_m: float, width_m: float, height_m: floa
              state: str, panel: Material, frame: Material, wall_thickness_m: float = 0.12,
              leaf_open_deg: float = 80.0, handle: Material | None = None,
              room_side: float = 1.0) -> tuple[Opening, list[Box], Door]:
-    """A door in a wall: the opening to cut, the frame, the panel (closed or swung) and its truth.
+    """
+    A door in a wall: the opening to cut, the frame, the panel (closed or swung) and its truth.
 
     room_side (+1/-1) says on which side of the wall (left of start->end is +1) an open leaf
     swings.
@@ -76,7 +86,8 @@ def add_door(start_xy, end_xy, *, along_m: float, width_m: float, height_m: floa
     for side in (-1, 1):   # jamb trims on both faces
         p = centre + along * side * (0.5 * width_m + 0.5 * trim_m)
         boxes.append(Box((p[0], p[1], 0.5 * (height_m + trim_m)),
-                         (0.5 * trim_m, half_depth, 0.5 * (height_m + trim_m)), yaw, frame, 'door_frame'))
+                         (0.5 * trim_m, half_depth, 0.5 * (height_m + trim_m)), yaw, frame,
+                         'door_frame'))
     boxes.append(Box((centre[0], centre[1], height_m + 0.5 * trim_m),
                      (0.5 * width_m, half_depth, 0.5 * trim_m), yaw, frame, 'door_frame'))
     panel_t = 0.04
@@ -87,7 +98,8 @@ def add_door(start_xy, end_xy, *, along_m: float, width_m: float, height_m: floa
         if handle is not None:
             for s in (-1, 1):
                 p = centre + along * (0.5 * width_m - 0.09) + normal * s * (0.5 * panel_t + 0.03)
-                boxes.append(Box((p[0], p[1], 1.02), (0.06, 0.012, 0.012), yaw, handle, 'door_handle'))
+                boxes.append(Box((p[0], p[1], 1.02), (0.06, 0.012, 0.012), yaw, handle,
+                                 'door_handle'))
     else:
         # The leaf turns about the hinge at the opening's start, into the room_side half-space.
         hinge = centre - along * 0.5 * width_m
@@ -142,9 +154,11 @@ def add_table(centre_xy, *, size_xy: tuple[float, float], yaw_rad: float, height
                  yaw_rad, top, 'table_top')]
     for sx in (-1, 1):
         for sy in (-1, 1):
-            p = c + along * sx * (0.5 * size_xy[0] - 0.06) + across * sy * (0.5 * size_xy[1] - 0.06)
+            p = c + along * sx * (0.5 * size_xy[0]
+                                  - 0.06) + across * sy * (0.5 * size_xy[1] - 0.06)
             boxes.append(Box((p[0], p[1], 0.5 * (height_m - 0.03)),
-                             (0.5 * leg_m, 0.5 * leg_m, 0.5 * (height_m - 0.03)), yaw_rad, legs, 'table_leg'))
+                             (0.5 * leg_m, 0.5 * leg_m, 0.5 * (height_m - 0.03)), yaw_rad, legs,
+                             'table_leg'))
     return boxes
 
 
@@ -156,7 +170,8 @@ def add_chair(centre_xy, *, yaw_rad: float, seat: Material, legs: Material) -> l
     for sx in (-1, 1):
         for sy in (-1, 1):
             p = c + along * sx * 0.19 + across * sy * 0.19
-            boxes.append(Box((p[0], p[1], 0.215), (0.015, 0.015, 0.215), yaw_rad, legs, 'chair_leg'))
+            boxes.append(Box((p[0], p[1], 0.215), (0.015, 0.015, 0.215), yaw_rad, legs,
+                             'chair_leg'))
     b = c - along * 0.205
     boxes.append(Box((b[0], b[1], 0.7), (0.02, 0.21, 0.23), yaw_rad, seat, 'chair'))
     for sy in (-1, 1):

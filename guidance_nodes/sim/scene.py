@@ -1,4 +1,7 @@
-"""Scenes of the rig simulator: primitives with materials in a world frame with z up.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Scenes of the rig simulator: primitives with materials in a world frame with z up.
 
 A scene is a floor (the plane z = 0, optionally with a height field of a few cm), a list of
 solids (oriented boxes that turn about z, vertical cylinders), lights, a sky and the doors
@@ -7,13 +10,13 @@ The builders that turn walls, doors and furniture into these solids are in ``roo
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
 import functools
 import math
-from dataclasses import dataclass, field
-
-import numpy as np
 
 from guidance_nodes.sim.ground_steps import GroundSteps
+import numpy as np
 
 # A solid whose lowest point is below this height blocks a walking person: the floor under
 # its footprint is not walkable (a table top at 0.75 m does, a ceiling lamp at 2.3 m does not).
@@ -80,7 +83,11 @@ class HeightField:
 
     @functools.cached_property
     def _raster(self) -> tuple[float, float, np.ndarray]:
-        """Heights and gradients sampled every RASTER_M over the bumps' area: (x0, step, (3, n, n))."""
+        """
+        Heights and gradients sampled every RASTER_M over the bumps' area.
+
+        (x0, step, (3, n, n)).
+        """
         half = self.extent_m + 2.0
         n = int(round(2 * half / RASTER_M)) + 1
         axis = -half + RASTER_M * np.arange(n)
@@ -105,7 +112,11 @@ class HeightField:
         return -half, RASTER_M, np.ascontiguousarray(values.reshape(3, -1).T, dtype=np.float32)
 
     def height_and_gradient(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Heights (N,) and gradients (N, 2) at points (N, 2): bilinear in the raster, analytic outside."""
+        """
+        Heights (N,) and gradients (N, 2) at points (N, 2).
+
+        Bilinear in the raster, analytic outside.
+        """
         xy = np.asarray(xy, dtype=np.float32)
         x0, step, values = self._raster
         n = int(round(math.sqrt(values.shape[0])))
@@ -138,7 +149,8 @@ class HeightField:
         k = 6
         wavelengths = rng.uniform(0.7, 4.0, k)
         angles = rng.uniform(0, math.pi, k)
-        vectors = np.stack([np.cos(angles), np.sin(angles)], 1) * (2 * math.pi / wavelengths)[:, None]
+        vectors = np.stack([np.cos(angles), np.sin(angles)],
+                           1) * (2 * math.pi / wavelengths)[:, None]
         amps = rng.uniform(0.3, 1.0, k)
         amps *= amplitude_m / amps.sum()
         return HeightField(wave_vectors=vectors, wave_amplitudes_m=amps,
@@ -226,7 +238,9 @@ class Door:
 
 @dataclass(frozen=True)
 class DarkRegion:
-    """A room with its lights off: all light on points above this floor-plan rectangle is scaled."""
+    """
+    A room with its lights off: all light on points above this floor-plan rectangle is scaled.
+    """
 
     x0: float
     y0: float
@@ -266,8 +280,10 @@ class Scene:
     outdoor: bool = False
     max_distance_m: float = 60.0  # floor and sky beyond this are not rendered
     depth_speckle: float = 0.003  # share of random structured-light dropouts
-    ground_steps: GroundSteps | None = None   # the ground steps down beyond an edge (ground_steps.py)
-    depth_reach_m: float = 0.0    # depth returns up to this are kept past the rig's max_range (0: cut there)
+    # the ground steps down beyond an edge (ground_steps.py)
+    ground_steps: GroundSteps | None = None
+    # depth returns up to this are kept past the rig's max_range (0: cut there)
+    depth_reach_m: float = 0.0
 
     def blocking_solids(self) -> tuple[Solid, ...]:
         """Solids low enough to block a walker: their footprints are not walkable floor."""

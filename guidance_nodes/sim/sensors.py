@@ -1,4 +1,7 @@
-"""The rig's fisheye colour camera, and what both sensors share (the tile layout, hit materials).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The rig's fisheye colour camera, and what both sensors share (the tile layout, hit materials).
 
 Ray cast every pixel of the model's image circle, shade (ambient, point and
 directional lights with distance falloff, shadows toward the lights, Blinn-Phong highlights,
@@ -12,14 +15,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import cv2
-import numpy as np
-
-from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
+from guidance_nodes.geometry.camera_models import depth_model
+from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.rig import Rig
 from guidance_nodes.sim import raycast
-from guidance_nodes.sim.raycast import FLOOR, Hits
-from guidance_nodes.sim.scene import Material, Scene
+from guidance_nodes.sim.raycast import FLOOR
+from guidance_nodes.sim.raycast import Hits
+from guidance_nodes.sim.scene import Material
+from guidance_nodes.sim.scene import Scene
 from guidance_nodes.sim.textures import albedo
+import numpy as np
 
 _SHADOW_BIAS_M = 2e-3
 _SUN_OFFSET_M = 80.0            # parallel sun rays start this far up-sun of each point
@@ -37,11 +42,14 @@ class FisheyeFrame:
 
 _LAYOUTS: dict = {}
 TILE_PX = 16
-_GAMMA_LUT = (np.linspace(0, 1, 4096, dtype=np.float32) ** np.float32(1 / 2.2) * 255).astype(np.float32)
+_GAMMA_LUT = (np.linspace(0, 1, 4096, dtype=np.float32) ** np.float32(1 / 2.2)
+              * 255).astype(np.float32)
 
 
-def tile_layout(valid: np.ndarray, tile_px: int = TILE_PX) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rows, columns of the valid pixels ordered tile by tile, and the pixel count of each tile.
+def tile_layout(valid: np.ndarray, tile_px: int = TILE_PX) -> tuple[np.ndarray, np.ndarray,
+                                                                    np.ndarray]:
+    """
+    Rows, columns of the valid pixels ordered tile by tile, and the pixel count of each tile.
 
     Casting rays in this order lets the ray caster cull whole tiles (raycast group_sizes).
     """
@@ -62,7 +70,8 @@ def material_table(scene: Scene) -> tuple[list[Material], dict[Material, int], n
     """Distinct materials (floor first, then decals, then solids), their ids, each solid's id."""
     materials: list[Material] = []
     ids: dict[Material, int] = {}
-    for m in [scene.floor_material, *(d.material for d in scene.decals), *(s.material for s in scene.solids)]:
+    for m in [scene.floor_material, *(d.material for d in scene.decals),
+              *(s.material for s in scene.solids)]:
         if m not in ids:
             ids[m] = len(materials)
             materials.append(m)
@@ -98,8 +107,10 @@ def subset_groups(group_sizes: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return counts[counts > 0]
 
 
-def _shadow_factors(scene: Scene, hits: Hits, rows: np.ndarray, group_sizes: np.ndarray) -> list[np.ndarray]:
-    """1 = lit, 0 = shadowed, per shadow-casting light, for the hits at rows.
+def _shadow_factors(scene: Scene, hits: Hits, rows: np.ndarray,
+                    group_sizes: np.ndarray) -> list[np.ndarray]:
+    """
+    1 = lit, 0 = shadowed, per shadow-casting light, for the hits at rows.
 
     Shadow rays are cast from a point light toward the points (all rays share an origin) or,
     for a directional light, as parallel rays ending at the points; either way the tile
@@ -164,7 +175,9 @@ def _direct_light(scene: Scene, points, normals, view, mats, materials, shadows=
         colour = np.asarray(light.colour_bgr, np.float32)[None, :]
         diffuse += (power * ndl)[:, None] * colour
         if len(glossy):
-            hx, hy, hz = lx[glossy] + view[glossy, 0], ly[glossy] + view[glossy, 1], lz[glossy] + view[glossy, 2]
+            hx, hy, hz = lx[glossy] + view[glossy,
+                                           0], ly[glossy] + view[glossy,
+                                                                 1], lz[glossy] + view[glossy, 2]
             norm = np.sqrt(hx * hx + hy * hy + hz * hz) + np.float32(1e-6)
             ndh = np.clip((nx[glossy] * hx + ny[glossy] * hy + nz[glossy] * hz) / norm, 0, 1)
             w = ks[glossy] * power[glossy] * (ndl[glossy] > 0) * ndh ** shin
@@ -186,7 +199,8 @@ def _sky(scene: Scene, directions: np.ndarray) -> np.ndarray:
 
 def _footprints(hits: Hits, directions: np.ndarray, pixel_rad: float) -> np.ndarray:
     cos_inc = np.abs((hits.normal * directions).sum(axis=1))
-    return np.where(np.isfinite(hits.t), hits.t * np.float32(pixel_rad) / np.maximum(cos_inc, 0.05),
+    return np.where(np.isfinite(hits.t), hits.t
+                    * np.float32(pixel_rad) / np.maximum(cos_inc, 0.05),
                     np.float32(1.0)).astype(np.float32)
 
 
@@ -234,14 +248,16 @@ def _upsample(values: np.ndarray, sample_px: np.ndarray, shape: tuple[int, int],
     return np.where(weight > 1e-3, out, np.float32(default))
 
 
-def render_fisheye(scene: Scene, T_world_fisheye: np.ndarray, rig: Rig, *, rng: np.random.Generator,
+def render_fisheye(scene: Scene, T_world_fisheye: np.ndarray, rig: Rig, *,
+                   rng: np.random.Generator,
                    stride: int = 2, blur_sigma_px: float = 0.7) -> FisheyeFrame:
     """The fisheye image of the scene from this pose (BGR uint8, black outside the circle)."""
     model = fisheye_model(rig.fisheye)
     rays_cam, valid = model.pixel_rays()
     H, W = valid.shape
     vv, uu, sizes = tile_layout(valid)
-    R, origin = T_world_fisheye[:3, :3].astype(np.float32), T_world_fisheye[:3, 3].astype(np.float32)
+    R, origin = T_world_fisheye[:3,
+                                :3].astype(np.float32), T_world_fisheye[:3, 3].astype(np.float32)
     directions = np.ascontiguousarray(rays_cam[vv, uu] @ R.T)
     hits = raycast.cast(scene, origin, directions, group_sizes=sizes)
     pixel_rad = float(model.max_angle_rad / max(1.0, _circle_radius_px(model)))
@@ -255,11 +271,13 @@ def render_fisheye(scene: Scene, T_world_fisheye: np.ndarray, rig: Rig, *, rng: 
         up = _upsample(factors, pixels[sub_hit], (H, W), stride, 1.0)[vv, uu]
         shadows = [np.ascontiguousarray(up[:, k]) for k in range(up.shape[1])]
     colour = radiance(scene, hits, directions, pixel_rad=pixel_rad, shadows=shadows)
-    colour = _add_reflections(scene, hits, directions, colour, pixels, sub, (H, W), stride, (vv, uu),
+    colour = _add_reflections(scene, hits, directions, colour, pixels, sub, (H, W), stride,
+                              (vv, uu),
                               pixel_rad)
 
     image = np.zeros((H, W, 3), np.float32)
-    image[vv, uu] = colour * (np.float32(scene.lighting.exposure) * _vignette(model)[vv, uu])[:, None]
+    image[vv, uu] = colour * (np.float32(scene.lighting.exposure)
+                              * _vignette(model)[vv, uu])[:, None]
     # gamma through a lookup table (pow on 4 M values is slow)
     index = np.clip(image * 4095, 0, 4095).astype(np.int16)
     image = _GAMMA_LUT[index]
@@ -293,7 +311,8 @@ def _circle_radius_px(model) -> float:
     return 0.5 * min(model.width, model.height)
 
 
-def _add_reflections(scene, hits, directions, colour, pixels, sub, shape, stride, pixels_vu, pixel_rad):
+def _add_reflections(scene, hits, directions, colour, pixels, sub, shape, stride, pixels_vu,
+                     pixel_rad):
     """Blend a glossy mirror image into reflective surfaces (Schlick's Fresnel weight)."""
     materials, mats = hit_materials(scene, hits)
     rho = np.array([m.reflectivity for m in materials] + [0.0], np.float32)[mats]

@@ -1,16 +1,22 @@
-"""Rays as the ray caster stores them (per component, origins shared or per ray) and their first hits
-with the scene's boxes and cylinders (sim.raycast casts them; this module has the per-solid tests)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Rays as the ray caster stores them (per component, origins shared or per ray) and their first
+hits with the scene's boxes and cylinders (sim.raycast casts them; this module has the per-solid
+tests).
+"""
 from __future__ import annotations
 
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Cylinder
 import numpy as np
-
-from guidance_nodes.sim.scene import Box, Cylinder
 
 _EPS_M = 1e-4
 
 
 class Rays:
-    """Origins and unit directions as component arrays.
+    """
+    Origins and unit directions as component arrays.
 
     Either the origin is shared by all rays (a camera, a point light), or the direction is
     (parallel rays: a directional light), or neither. Rays may come in groups of neighbours
@@ -31,16 +37,22 @@ class Rays:
             self.d = [np.broadcast_to(d[i], (self.n,)) for i in range(3)]
         else:
             self.d = [np.ascontiguousarray(d[:, i]) for i in range(3)]
-        self.o = [o[i] for i in range(3)] if self.shared else [np.ascontiguousarray(o[:, i]) for i in range(3)]
+        self.o = (
+            [o[i] for i in range(3)] if self.shared
+            else [np.ascontiguousarray(o[:, i]) for i in range(3)])
         self.groups = None
-        sizes = None if group_sizes is None or len(group_sizes) < 2 else np.asarray(group_sizes, np.int64)
+        sizes = (
+            None if group_sizes is None or len(group_sizes) < 2
+            else np.asarray(group_sizes, np.int64))
         if self.parallel:
             self._init_parallel(d, sizes)
         elif self.shared and sizes is not None:
             starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-            axis = np.stack([np.add.reduceat(c, starts) for c in self.d], axis=1).astype(np.float64)
+            axis = np.stack([np.add.reduceat(c, starts) for c in self.d],
+                            axis=1).astype(np.float64)
             axis /= np.maximum(np.linalg.norm(axis, axis=1, keepdims=True), 1e-12)
-            cos = sum(self.d[i] * np.repeat(axis[:, i], sizes).astype(np.float32) for i in range(3))
+            cos = sum(self.d[i] * np.repeat(axis[:, i], sizes).astype(np.float32)
+                      for i in range(3))
             spread = np.arccos(np.clip(np.minimum.reduceat(cos, starts), -1, 1)) + 1e-4
             self.groups = (sizes, axis, spread)
 
@@ -157,7 +169,8 @@ def box_surface(box: Box, axis: np.ndarray, ldirs, points: list[np.ndarray]):
     normal[:, 1] = sy * lnx + cy * lny
     normal[:, 2] = lnz
     px, py, pz = points
-    # Vertical faces: u along the face in world coordinates (continuous over a wall's pieces), v = z.
+    # Vertical faces: u along the face in world coordinates (continuous over a wall's pieces), v =
+    # z.
     along_x = px * cy + py * sy           # along the box's local x axis
     along_y = -px * sy + py * cy          # along its local y axis
     uv = np.empty((n, 2), np.float32)
@@ -181,7 +194,9 @@ def cylinder_hit(cyl: Cylinder, rays: Rays, sel: np.ndarray, t_limit: np.ndarray
     with np.errstate(invalid='ignore', divide='ignore'):
         t_side = t_ca - np.sqrt(np.maximum(disc, 0) / safe_a)
     z_side = oz + t_side * dz
-    side_ok = (disc >= 0) & (a > 1e-12) & (t_side > _EPS_M) & (z_side >= cyl.z0) & (z_side <= cyl.z1)
+    side_ok = (
+        (disc >= 0) & (a > 1e-12) & (t_side > _EPS_M) & (z_side >= cyl.z0) & (z_side <= cyl.z1)
+    )
     t = np.where(side_ok, t_side, np.float32(np.inf))
     cap = np.zeros(len(sel), bool)
     with np.errstate(invalid='ignore', divide='ignore'):

@@ -1,4 +1,7 @@
-"""Procedural surface textures: albedo from a material and surface coordinates in metres.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Procedural surface textures: albedo from a material and surface coordinates in metres.
 
 Every texture is a pure function of (u, v) and a per-material seed, so that a surface looks
 the same from every frame. Detail finer than a pixel's footprint on the surface is faded out
@@ -8,9 +11,8 @@ from __future__ import annotations
 
 import zlib
 
-import numpy as np
-
 from guidance_nodes.sim.scene import Material
+import numpy as np
 
 _U32 = np.uint32
 
@@ -22,14 +24,17 @@ def material_seed(material: Material) -> int:
 def _hash(ix: np.ndarray, iy: np.ndarray, seed: int) -> np.ndarray:
     """Integer lattice hash -> float32 in [0, 1)."""
     with np.errstate(over='ignore'):
-        h = ix.astype(np.int64).astype(_U32) * _U32(374761393) + iy.astype(np.int64).astype(_U32) * _U32(668265263)
+        h = ix.astype(np.int64).astype(_U32) * _U32(374761393) + iy.astype(np.int64).astype(
+            _U32
+        ) * _U32(668265263)
         h = h + _U32(seed * 2654435761 & 0xFFFFFFFF)
         h = (h ^ (h >> _U32(13))) * _U32(1274126177)
         h = h ^ (h >> _U32(16))
     return (h >> _U32(8)).astype(np.float32) * np.float32(1.0 / (1 << 24))
 
 
-def value_noise(u: np.ndarray, v: np.ndarray, scale_u: float, scale_v: float, seed: int) -> np.ndarray:
+def value_noise(u: np.ndarray, v: np.ndarray, scale_u: float, scale_v: float,
+                seed: int) -> np.ndarray:
     """Smooth noise in [0, 1) with features of scale_u x scale_v metres."""
     x = u / np.float32(scale_u)
     y = v / np.float32(scale_v)
@@ -48,7 +53,8 @@ def _fade(footprint_m: np.ndarray, feature_m: float) -> np.ndarray:
     return np.clip(2.0 - footprint_m / np.float32(feature_m), 0, 1).astype(np.float32)
 
 
-def fbm(u, v, footprint_m, *, scale_m: float, octaves: int, seed: int, aspect: float = 1.0) -> np.ndarray:
+def fbm(u, v, footprint_m, *, scale_m: float, octaves: int, seed: int,
+        aspect: float = 1.0) -> np.ndarray:
     """Fractal noise around 0 (about -0.5..0.5), octaves below the pixel footprint faded."""
     total = np.zeros_like(u, dtype=np.float32)
     amp, s = 1.0, scale_m
@@ -62,8 +68,11 @@ def fbm(u, v, footprint_m, *, scale_m: float, octaves: int, seed: int, aspect: f
     return total / np.float32(norm) * 2
 
 
-def _lines(coord: np.ndarray, period_m: float, width_m: float, footprint_m: np.ndarray) -> np.ndarray:
-    """Coverage in [0, 1] of lines width_m wide every period_m (grout, plank gaps), anti-aliased."""
+def _lines(coord: np.ndarray, period_m: float, width_m: float,
+           footprint_m: np.ndarray) -> np.ndarray:
+    """
+    Coverage in [0, 1] of lines width_m wide every period_m (grout, plank gaps), anti-aliased.
+    """
     f = coord / np.float32(period_m)
     dist = np.abs(f - np.round(f)) * np.float32(period_m)          # metres to the nearest line
     fp = np.maximum(footprint_m, np.float32(1e-4))
@@ -74,11 +83,15 @@ def _lines(coord: np.ndarray, period_m: float, width_m: float, footprint_m: np.n
 
 
 def _square_wave(coord: np.ndarray, cell_m: float, footprint_m: np.ndarray) -> np.ndarray:
-    """+1 / -1 on alternate cells cell_m wide (edges at odd multiples of cell_m / 2), anti-aliased:
-    linear across one pixel's footprint at an edge."""
+    """
+    +1 / -1 on alternate cells cell_m wide (edges at odd multiples of cell_m / 2), anti-aliased.
+
+    Linear across one pixel's footprint at an edge.
+    """
     phase = coord / np.float32(2 * cell_m)
     tri = 4 * np.abs(phase - np.floor(phase) - np.float32(0.5)) - 1     # +1 mid-cell, 0 at edges
-    return np.clip(tri * np.float32(cell_m) / (2 * np.maximum(footprint_m, np.float32(1e-4))), -1, 1)
+    return np.clip(tri * np.float32(cell_m) / (2 * np.maximum(footprint_m, np.float32(1e-4))), -1,
+                   1)
 
 
 def _mix(base: np.ndarray, other: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -127,7 +140,8 @@ def albedo(material: Material, uv: np.ndarray, footprint_m: np.ndarray) -> np.nd
         return base * tone[:, None]
     if kind == 'concrete':
         tone = 1 + c * (fbm(u, v, fp, scale_m=1.2, octaves=6, seed=seed)
-                        + 0.5 * (value_noise(u, v, 0.004, 0.004, seed + 5) - 0.5) * _fade(fp, 0.004))
+                        + 0.5 * (value_noise(u, v, 0.004, 0.004, seed + 5) - 0.5)
+                        * _fade(fp, 0.004))
         seams = np.maximum(_lines(u, s, 0.01, fp), _lines(v, s, 0.01, fp))
         return _mix(base * tone[:, None], np.broadcast_to(second, base.shape), 0.5 * seams)
     if kind == 'gravel':
@@ -163,14 +177,17 @@ def _gravel(u, v, fp, base: np.ndarray, second: np.ndarray, c, seed: int) -> np.
 
 def _terrain(u, v, fp, base: np.ndarray, second: np.ndarray, c, seed: int) -> np.ndarray:
     """Gravel and dirt with patches of grass (the second colour)."""
-    patches = value_noise(u, v, 1.3, 1.3, seed) + 0.3 * fbm(u, v, fp, scale_m=0.25, octaves=3, seed=seed + 2)
+    patches = value_noise(u, v, 1.3, 1.3, seed) + 0.3 * fbm(u, v, fp, scale_m=0.25, octaves=3,
+                                                            seed=seed + 2)
     grass = np.clip((patches - 0.55) * 5, 0, 1)
     blades = fbm(u, v, fp, scale_m=0.03, octaves=2, seed=seed + 4)
     stones = fbm(u, v, fp, scale_m=0.02, octaves=2, seed=seed + 6)
-    ground = base * (1 + c * (stones + 0.5 * fbm(u, v, fp, scale_m=0.7, octaves=3, seed=seed + 8)))[:, None]
+    ground = base * (1 + c * (stones + 0.5 * fbm(u, v, fp, scale_m=0.7, octaves=3, seed=seed
+                                                 + 8)))[:, None]
     green = second[None, :] * (1 + 2 * c * blades)[:, None]
     return _mix(ground, green, grass)
 
 
-TEXTURES = ('plain', 'glass', 'sky', 'paint', 'tiles', 'checker', 'planks', 'wood', 'carpet', 'fabric',
+TEXTURES = ('plain', 'glass', 'sky', 'paint', 'tiles', 'checker', 'planks', 'wood', 'carpet',
+            'fabric',
             'concrete', 'gravel', 'terrain', 'picture')

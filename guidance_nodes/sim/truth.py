@@ -1,4 +1,7 @@
-"""Ground truth of a simulated frame: walkable floor mask, floor plane, doors, sector distances.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Ground truth of a simulated frame: walkable floor mask, floor plane, doors, sector distances.
 
 Choices (the contract leaves them open):
 - Walkable floor = a fisheye pixel whose ray first hits the floor at a point outside the
@@ -19,16 +22,22 @@ Choices (the contract leaves them open):
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import cv2
-import numpy as np
-
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform, transform_points
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.geometry.floor_frame import transform_points
 from guidance_nodes.sim import raycast
-from guidance_nodes.sim.raycast import FLOOR, Hits
-from guidance_nodes.sim.scene import Box, Cylinder, Door, Scene
+from guidance_nodes.sim.raycast import FLOOR
+from guidance_nodes.sim.raycast import Hits
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Cylinder
+from guidance_nodes.sim.scene import Door
+from guidance_nodes.sim.scene import Scene
+import numpy as np
 
 SECTOR_EDGES_DEG = ((-90, -54), (-54, -18), (-18, 18), (18, 54), (54, 90))   # Right .. Left
 STRIP_HALF_WIDTH_M = 0.35
@@ -57,14 +66,19 @@ def walkable_xy(scene: Scene, xy: np.ndarray) -> np.ndarray:
 
 
 def _below_the_edge(scene: Scene, xy: np.ndarray) -> np.ndarray:
-    """True where the ground has stepped down (ground_steps): lower ground is not walkable from z = 0."""
+    """
+    True where the ground has stepped down (ground_steps).
+
+    Lower ground is not walkable from z = 0.
+    """
     if scene.ground_steps is None:
         return np.zeros(len(xy), bool)
     return scene.ground_steps.beyond(xy)
 
 
 class WalkableMap:
-    """The scene's blocking footprints rasterised once (1 cm cells): a fast walkable_xy.
+    """
+    The scene's blocking footprints rasterised once (1 cm cells): a fast walkable_xy.
 
     Points within a cell of a footprint's edge are decided exactly by walkable_xy.
     """
@@ -77,12 +91,14 @@ class WalkableMap:
         pts = np.concatenate(corners) if corners else np.zeros((1, 2))
         self.x0, self.y0 = pts.min(axis=0) - 0.1
         x1, y1 = pts.max(axis=0) + 0.1
-        self.shape = (int(math.ceil((y1 - self.y0) / self.res)) + 1, int(math.ceil((x1 - self.x0) / self.res)) + 1)
+        self.shape = (int(math.ceil((y1 - self.y0) / self.res)) + 1,
+                      int(math.ceil((x1 - self.x0) / self.res)) + 1)
         inside = np.zeros(self.shape, np.uint8)
         edge = np.zeros(self.shape, np.uint8)
         shift = 4
         for outline in corners:
-            px = np.rint(((outline - [self.x0, self.y0]) / self.res - 0.5) * (1 << shift)).astype(np.int32)
+            px = np.rint(((outline - [self.x0, self.y0]) / self.res - 0.5)
+                         * (1 << shift)).astype(np.int32)
             cv2.fillPoly(inside, [px], 1, lineType=cv2.LINE_8, shift=shift)
             cv2.polylines(edge, [px], True, 1, thickness=3, lineType=cv2.LINE_8, shift=shift)
         self.inside = inside.astype(bool)
@@ -142,12 +158,17 @@ def floor_behind_wearer(scene: Scene, hits: Hits, origin: np.ndarray, rays_world
     return mask
 
 
-BLOCK_CELLS = 4   # walkable_cells_in_view proves whole blocks of this many cells a side hidden at once
+# walkable_cells_in_view proves whole blocks of this many cells a side hidden at once
+BLOCK_CELLS = 4
 
 
 def walkable_cells_in_view(scene: Scene, walkable: WalkableMap, T_world_fisheye: np.ndarray,
-                           T_world_footprint: np.ndarray, model, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
-    """(len(y_m), len(x_m)) bool: user_footprint cells (centres x_m, y_m) that are walkable floor in view.
+                           T_world_footprint: np.ndarray, model, x_m: np.ndarray,
+                           y_m: np.ndarray) -> np.ndarray:
+    """
+    (len(y_m), len(x_m)) bool.
+
+    user_footprint cells (centres x_m, y_m) that are walkable floor in view.
 
     scene without the wearer's body: floor only the body hides counts, as it does for the sectors.
     A block of cells whose four corner points the same solid hides is hidden as a whole (the
@@ -159,9 +180,13 @@ def walkable_cells_in_view(scene: Scene, walkable: WalkableMap, T_world_fisheye:
     if not (len(x_m) and len(y_m)):
         return np.zeros((len(y_m), len(x_m)), bool)
     cr, cc = np.meshgrid(_block_corners(len(y_m)), _block_corners(len(x_m)), indexing='ij')
-    hider = _first_solid(scene, origin, _floor_points(scene, T_world_footprint, x_m[cc.ravel()], y_m[cr.ravel()]))
+    hider = _first_solid(scene, origin, _floor_points(scene, T_world_footprint, x_m[cc.ravel()],
+                                                      y_m[cr.ravel()]))
     hider = hider.reshape(cr.shape)
-    hidden = (hider[:-1, :-1] > 0) & (hider[:-1, :-1] == hider[1:, :-1]) & (hider[:-1, :-1] == hider[:-1, 1:]) \
+    hidden = (hider[:-1,
+                    :-1] > 0) & (hider[:-1,
+                                       :-1] == hider[1:,
+                                                     :-1]) & (hider[:-1, :-1] == hider[:-1, 1:]) \
         & (hider[:-1, :-1] == hider[1:, 1:])                       # (blocks down, blocks across)
     block_r = np.minimum(rows // BLOCK_CELLS, hidden.shape[0] - 1)
     block_c = np.minimum(cols // BLOCK_CELLS, hidden.shape[1] - 1)
@@ -173,7 +198,8 @@ def walkable_cells_in_view(scene: Scene, walkable: WalkableMap, T_world_fisheye:
     seen = ~raycast.occluded(scene, origin, sight / distance[:, None], distance * 0.999 - 0.01)
     seen[seen] = walkable(points[seen, :2])
     uv, ok = model.project(transform_points(invert_transform(T_world_fisheye), points[seen]))
-    ok &= (uv[:, 0] >= -0.5) & (uv[:, 0] < model.width - 0.5) & (uv[:, 1] >= -0.5) & (uv[:, 1] < model.height - 0.5)
+    ok &= (uv[:, 0] >= -0.5) & (uv[:, 0] < model.width
+                                - 0.5) & (uv[:, 1] >= -0.5) & (uv[:, 1] < model.height - 0.5)
     seen[seen] = ok
     cells = np.zeros((len(y_m), len(x_m)), bool)
     cells[todo_r[seen], todo_c[seen]] = True
@@ -181,13 +207,21 @@ def walkable_cells_in_view(scene: Scene, walkable: WalkableMap, T_world_fisheye:
 
 
 def _block_corners(n: int) -> np.ndarray:
-    """Cell indices of the block corners along an axis of n cells: 0, B, 2B, ..., n - 1 (two at least)."""
+    """
+    Cell indices of the block corners along an axis of n cells.
+
+    0, B, 2B, ..., n - 1 (two at least).
+    """
     corners = np.minimum(np.arange(0, n + BLOCK_CELLS - 1, BLOCK_CELLS), n - 1)
     return corners if len(corners) > 1 else np.array([0, 0])
 
 
-def _floor_points(scene: Scene, T_world_footprint: np.ndarray, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
-    """World points (N, 3) of the floor under user_footprint points (x_m, y_m) (on the terrain, if any)."""
+def _floor_points(scene: Scene, T_world_footprint: np.ndarray, x_m: np.ndarray,
+                  y_m: np.ndarray) -> np.ndarray:
+    """
+    World points (N, 3) of the floor under user_footprint points (x_m, y_m) (on the terrain, if
+    any).
+    """
     points = transform_points(T_world_footprint, np.stack([x_m, y_m, np.zeros(len(x_m))], axis=1))
     if scene.height_field is not None:
         points[:, 2] = scene.height_field.height(points[:, :2])
@@ -200,12 +234,14 @@ def _first_solid(scene: Scene, origin: np.ndarray, points: np.ndarray) -> np.nda
     """Index + 1 of the solid first hit on the way from origin to each point; 0 or less: none."""
     sight = points - origin
     distance = np.linalg.norm(sight, axis=1)
-    return raycast.cast(scene, origin, sight / distance[:, None], t_max=distance * 0.999 - 0.01).index
+    return raycast.cast(scene, origin, sight / distance[:, None], t_max=distance * 0.999
+                        - 0.01).index
 
 
 def true_plane(T_world_depth: np.ndarray) -> FloorPlane:
     """The world floor z = 0 in the depth frame."""
-    return FloorPlane(normal=np.array([0.0, 0.0, 1.0]), offset=0.0).transformed(invert_transform(T_world_depth))
+    return FloorPlane(normal=np.array([0.0, 0.0, 1.0]),
+                      offset=0.0).transformed(invert_transform(T_world_depth))
 
 
 def footprint_in_world(T_world_depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -219,7 +255,8 @@ def footprint_in_world(T_world_depth: np.ndarray) -> tuple[np.ndarray, np.ndarra
 @dataclass(frozen=True)
 class DoorTruth:
     door: Door
-    T_footprint_door: np.ndarray    # x through the door (away from the wearer), z up, at floor level
+    # x through the door (away from the wearer), z up, at floor level
+    T_footprint_door: np.ndarray
     visible_share: float
 
 
@@ -242,7 +279,9 @@ def door_visibility(door: Door, origin: np.ndarray, rays_world: np.ndarray, hits
     if dist <= radius:
         rows = np.arange(len(rays_world))
     else:   # only the rays inside the cone around the opening
-        rows = np.flatnonzero(rays_world @ (w / dist).astype(np.float32) >= math.sqrt(1 - (radius / dist) ** 2))
+        rows = np.flatnonzero(
+            rays_world @ (w / dist).astype(np.float32) >= math.sqrt(1 - (radius / dist) ** 2)
+        )
     if not len(rows):
         return 0.0
     rays = rays_world[rows].astype(np.float64)
@@ -282,7 +321,8 @@ def doors_in_view(scene: Scene, T_world_footprint: np.ndarray, origin: np.ndarra
             n_f = -n_f
         yaw = math.atan2(n_f[1], n_f[0])
         T = np.eye(4)
-        T[:3, :3] = [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]]
+        T[:3, :3] = [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0],
+                     [0, 0, 1]]
         T[:3, 3] = [centre_f[0], centre_f[1], 0.0]
         out.append(DoorTruth(door=door, T_footprint_door=T, visible_share=share))
     return out
@@ -304,7 +344,8 @@ class FreeGrid:
 
 
 def free_grid(mask: np.ndarray, model, T_fisheye_footprint: np.ndarray, *,
-              resolution_m: float = GRID_RESOLUTION_M, reach_m: float = RANGE_CAP_M + 0.5) -> FreeGrid:
+              resolution_m: float = GRID_RESOLUTION_M, reach_m: float = RANGE_CAP_M
+              + 0.5) -> FreeGrid:
     """Cells of user_footprint whose centre the fisheye sees as walkable floor (nearest pixel)."""
     n_x = int(round((reach_m + 0.5) / resolution_m))
     n_y = int(round(2 * reach_m / resolution_m)) + 1
@@ -349,4 +390,5 @@ def sector_distances(grid: FreeGrid) -> np.ndarray:
     """[Right, Front-right, Front, Front-left, Left] free distances, metres, capped at 20."""
     bearings = np.arange(-90, 91)
     walk = bearing_distances(grid, bearings)
-    return np.array([walk[(bearings >= lo) & (bearings <= hi)].max() for lo, hi in SECTOR_EDGES_DEG])
+    return np.array([walk[(bearings >= lo) & (bearings <= hi)].max() for lo,
+                     hi in SECTOR_EDGES_DEG])

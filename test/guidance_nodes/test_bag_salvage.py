@@ -1,14 +1,24 @@
-"""bag_salvage: a cut-off mcap is read up to its last complete record; metadata rebuilt from what is there."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+bag_salvage.
+
+A cut-off mcap is read up to its last complete record; metadata rebuilt from what is there.
+"""
 from __future__ import annotations
 
 import shutil
 
+from guidance_nodes import paths
+from guidance_nodes import topics
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import BagError
+from guidance_nodes.bag_reading import messages
+from guidance_nodes.bag_salvage import metadata
+from guidance_nodes.bag_salvage import scan_mcap
+from guidance_nodes.bag_salvage import scan_sqlite
 import pytest
 import yaml
-
-from guidance_nodes import paths, topics
-from guidance_nodes.bag_reading import BagError, bag_info, messages
-from guidance_nodes.bag_salvage import metadata, scan_mcap, scan_sqlite
 
 MCAP_BAG = paths.bags_dir() / 'indoor4_dim'            # chunked mcap, written by rosbags
 
@@ -37,7 +47,9 @@ def test_a_cut_off_mcap_reads_up_to_its_damage_and_says_where(tmp_path, fraction
     notes: list[str] = []
     whole = {m.stamp_ns for m in messages(MCAP_BAG, (topics.DEPTH_IMAGE,), deserialise=False)}
     read = list(messages(bag, (topics.DEPTH_IMAGE,), on_damage=notes.append))
-    assert notes and 'record by record' in notes[-1] and 'the file ends inside a record' in notes[-1]
+    assert (
+        notes and 'record by record' in notes[-1] and 'the file ends inside a record' in notes[-1]
+    )
     # A prefix of the whole bag's frames, each intact (it deserialises to a full depth image).
     assert [m.stamp_ns for m in read] == sorted(whole)[:len(read)]
     assert all(m.msg.height == 480 and len(m.msg.data) == m.msg.step * m.msg.height for m in read)
@@ -50,7 +62,8 @@ def test_metadata_of_a_salvage_opens_in_rosbags(tmp_path):
     salvage = scan_mcap(next(bag.glob('*.mcap')))
     (bag / 'metadata.yaml').write_text(yaml.safe_dump(metadata(salvage)))
     notes: list[str] = []
-    info = bag_info(bag, on_damage=notes.append)      # the index still lacks its summary: scanned again
+    # the index still lacks its summary: scanned again
+    info = bag_info(bag, on_damage=notes.append)
     assert sum(info.counts.values()) == salvage.message_count and notes
 
 

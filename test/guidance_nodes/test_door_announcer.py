@@ -1,12 +1,22 @@
-"""Door announcements: each confirmed door once, in the contract's words, after a blocked way,
-with the sectors' hysteresis, without disturbing the sector commands."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Door announcements.
+
+Each confirmed door once, in the contract's words, after a blocked way, with the sectors'
+hysteresis, without disturbing the sector commands.
+"""
 from __future__ import annotations
 
 import math
 import re
 
-from guidance_nodes.door_announcer import DoorAnnouncer, DoorSighting, sector_of, spoken_commands
-from guidance_nodes.voice_command import VoiceCommander, VoiceOptions
+from guidance_nodes.door_announcer import DoorAnnouncer
+from guidance_nodes.door_announcer import DoorSighting
+from guidance_nodes.door_announcer import sector_of
+from guidance_nodes.door_announcer import spoken_commands
+from guidance_nodes.voice_command import VoiceCommander
+from guidance_nodes.voice_command import VoiceOptions
 
 S = 1_000_000_000
 DOOR = re.compile(r'^Door (Left|Front-left|Front|Front-right|Right) (1|3|7)$')
@@ -40,7 +50,8 @@ def test_nearest_door_first():
 def test_the_seven_metre_edge_has_the_sectors_hysteresis():
     announcer = DoorAnnouncer(options=VoiceOptions(bin_hysteresis_m=0.1))
     assert announcer.update([_at(3, 7.05, 0.0)], 0) == []
-    assert announcer.update([_at(3, 6.95, 0.0)], S // 15) == []          # still '15': within the margin
+    # still '15': within the margin
+    assert announcer.update([_at(3, 6.95, 0.0)], S // 15) == []
     assert announcer.update([_at(3, 7.04, 0.0)], 2 * S // 15) == []
     assert announcer.update([_at(3, 6.85, 0.0)], 3 * S // 15) == ['Door Front 7']
 
@@ -65,17 +76,22 @@ def test_a_door_neither_repeats_nor_resets_the_sector_command():
     commander = VoiceCommander(options=VoiceOptions(repeat_interval_s=3.0, bin_hysteresis_m=0.1))
     announcer = DoorAnnouncer()
     assert spoken_commands(commander, announcer, OPEN, [], 0) == ['Front 15']
-    assert spoken_commands(commander, announcer, OPEN, [_at(6, 4.0, 10.0)], S // 15) == ['Door Front 7']
+    assert spoken_commands(commander, announcer, OPEN, [_at(6, 4.0, 10.0)],
+                           S // 15) == ['Door Front 7']
     # Not blocked: no command before the door; and none after it (the command has not changed).
-    wobble = [[1.0, 1.0, d, 1.0, 1.0] for d in (15.05, 14.95, 15.08, 14.93)]   # about the 15 m edge
-    said = [spoken_commands(commander, announcer, w, [_at(6, 4.0 - 0.07 * k, 10.0)], (k + 2) * S // 15)
+    # about the 15 m edge
+    wobble = [[1.0, 1.0, d, 1.0, 1.0] for d in (15.05, 14.95, 15.08, 14.93)]
+    said = [spoken_commands(commander, announcer, w, [_at(6, 4.0 - 0.07 * k, 10.0)], (k + 2)
+                            * S // 15)
             for k, w in enumerate(wobble)]
     assert said == [[], [], [], []]
-    assert spoken_commands(commander, announcer, OPEN, [], 3 * S) == ['Front 15']   # due again on time
+    # due again on time
+    assert spoken_commands(commander, announcer, OPEN, [], 3 * S) == ['Front 15']
 
 
 def test_ids_are_forgotten_after_a_while():
     announcer = DoorAnnouncer()
     assert announcer.update([_at(1, 3.0, 0.0)], 0) == ['Door Front 3']
     assert announcer.update([], 11 * S) == []
-    assert announcer.update([_at(1, 3.0, 0.0)], 12 * S) == ['Door Front 3']   # a restarted door node's id 1
+    # a restarted door node's id 1
+    assert announcer.update([_at(1, 3.0, 0.0)], 12 * S) == ['Door Front 3']

@@ -1,4 +1,10 @@
-"""flood_throttle: a stream faster than max_rate_hz is thinned by stamps, the same frames for two nodes."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+flood_throttle.
+
+A stream faster than max_rate_hz is thinned by stamps, the same frames for two nodes.
+"""
 from __future__ import annotations
 
 from guidance_nodes.flood_throttle import FloodThrottle
@@ -16,7 +22,8 @@ def test_camera_rates_and_bursts_pass_untouched():
     for period_ms in (1000 / 15, 1000 / 30, 1000 / 38):
         stamps = [T0 + int(i * period_ms * MS) for i in range(200)]
         assert _kept(stamps) == stamps
-    burst = [T0 + i * 1000 * MS for i in range(5)] + [T0 + 4000 * MS + j * MS for j in range(1, 25)]
+    burst = [T0 + i * 1000 * MS for i in range(5)] + [T0 + 4000 * MS + j
+                                                      * MS for j in range(1, 25)]
     assert _kept(burst) == burst           # 25 frames within a second: under 40 per second
 
 

@@ -1,4 +1,10 @@
-"""image_check: frames without a picture are refused with the reason; real and simulated pictures never are."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+image_check.
+
+Frames without a picture are refused with the reason; real and simulated pictures never are.
+"""
 from __future__ import annotations
 
 import sys
@@ -24,7 +30,9 @@ IMAGE_SUFFIXES = ('.jpg', '.png', '.ppm')
 
 
 def _bag_frames(bag: Path) -> list[np.ndarray]:
-    return [np.array(colour_image_to_bgr(m.msg)) for m in messages(bag, (topics.FISHEYE_COMPRESSED, topics.FISHEYE_IMAGE))]
+    return [np.array(colour_image_to_bgr(m.msg)) for m in messages(bag,
+                                                                   (topics.FISHEYE_COMPRESSED,
+                                                                    topics.FISHEYE_IMAGE))]
 
 
 def _circle(bag: Path) -> np.ndarray:
@@ -64,13 +72,15 @@ def test_every_bundled_frame_is_a_picture_dimmed_too(bag):
 
 def test_every_real_frame_is_a_picture_dimmed_and_recompressed_too():
     pictures = _real_pictures()
-    # The repository's own real frames (2) in a clone that stands alone; with the shared sets, all 6+.
+    # The repository's own real frames (2) in a clone that stands alone; with the shared sets, all
+    # 6+.
     assert len(pictures) >= (6 if paths.shared_data_dir().is_dir() else 2), pictures
     for path in pictures:
         bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
         check = ImageCheck()   # their lenses' circles are not known: the whole frame
         jpeg50 = decoded(cv2.imencode('.jpg', bgr, [cv2.IMWRITE_JPEG_QUALITY, 50])[1].tobytes())
-        for name, frame in (('as is', bgr), ('dim', _dimmed(bgr, 0.12, 2.0)), ('very dim', _dimmed(bgr, 0.06, 3.0)),
+        for name, frame in (('as is', bgr), ('dim', _dimmed(bgr, 0.12, 2.0)),
+                            ('very dim', _dimmed(bgr, 0.06, 3.0)),
                             ('jpeg q50', jpeg50)):
             assert check.check(frame) is None, (path.name, name, check.figures(frame))
 
@@ -83,8 +93,8 @@ def test_each_kind_of_frame_without_a_picture_is_refused_with_why(bag):
     for frame_index, bgr in enumerate(frames[::3]):
         for kind, frame in unusable_frames(bgr, rng):
             failure = check.check(frame)
-            assert failure is not None and failure.code is Reason.UNUSABLE_IMAGE, (bag.name, frame_index, kind,
-                                                                                  check.figures(frame))
+            assert failure is not None and failure.code is Reason.UNUSABLE_IMAGE, (
+                bag.name, frame_index, kind, check.figures(frame),)
             assert failure.message.startswith('fisheye image carries no picture: ')
     assert check.check(frames[-1]) is None   # refusals change nothing: the next picture is taken
 
@@ -103,7 +113,10 @@ def test_the_reasons_name_what_is_wrong():
 
 
 def test_a_lens_that_lights_the_whole_sensor_is_no_garbage():
-    """Outside the rig's circle is checked only after frames showed it dark (a lens seeing further)."""
+    """
+    Outside the rig's circle is checked only after frames showed it dark (a lens seeing
+    further).
+    """
     bag = BAGS[0]
     circle, bgr = _circle(bag), _bag_frames(bag)[0]
     lit = bgr.copy()

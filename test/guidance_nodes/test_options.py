@@ -1,11 +1,16 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Option dataclasses: leaves with their paths and metadata, copies with new values, ranges."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from guidance_nodes.options import group
+from guidance_nodes.options import leaves
+from guidance_nodes.options import option
+from guidance_nodes.options import out_of_range
+from guidance_nodes.options import with_values
 import pytest
-
-from guidance_nodes.options import group, leaves, option, out_of_range, with_values
 
 
 @dataclass(frozen=True)

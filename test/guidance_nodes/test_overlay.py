@@ -1,19 +1,34 @@
-"""The overlay picture: floor, horizon, sectors, doors and command where they belong; its size and decoding."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The overlay picture.
+
+Floor, horizon, sectors, doors and command where they belong; its size and decoding.
+"""
 from __future__ import annotations
 
 import math
 
 import cv2
-import numpy as np
-import pytest
-
 from guidance_nodes import paths
 from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, transform_points
-from guidance_nodes.overlay import (DOOR_BGR, HORIZON_BGR, decode_reduction, horizon_mask, picture_bgr,
-                                    picture_size, render_overlay)
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import transform_points
+from guidance_nodes.overlay import decode_reduction
+from guidance_nodes.overlay import DOOR_BGR
+from guidance_nodes.overlay import HORIZON_BGR
+from guidance_nodes.overlay import horizon_mask
+from guidance_nodes.overlay import picture_bgr
+from guidance_nodes.overlay import picture_size
+from guidance_nodes.overlay import render_overlay
 from guidance_nodes.rig import load_rig
-from msg_adapters import MessageError, array_to_image, bgr_to_compressed, make_header
+from msg_adapters import array_to_image
+from msg_adapters import bgr_to_compressed
+from msg_adapters import make_header
+from msg_adapters import MessageError
+import numpy as np
+import pytest
 
 RIG = load_rig(paths.default_rig_file())
 MODEL = fisheye_model(RIG.fisheye)
@@ -64,14 +79,17 @@ def test_overlay_draws_every_layer_and_leaves_the_input_alone(tmp_path):
     u, v = 40, MODEL.height - 20
     assert int(out[v, u, 1]) - int(out[v, u, 2]) > int(image[v, u, 1]) - int(image[v, u, 2]) + 20
     assert (np.all(out == HORIZON_BGR, axis=-1)).sum() > 500
-    # The door's opening edge, 1 m up its left jamb, is drawn in the door colour (within a few pixels).
+    # The door's opening edge, 1 m up its left jamb, is drawn in the door colour (within a few
+    # pixels).
     du, dv = pixel_of(6.0, 0.45, 1.0)
     patch = out[dv - 3:dv + 4, du - 3:du + 4]
     assert np.any(np.all(patch == DOOR_BGR, axis=-1))
-    # The Front wedge reaches 12 m: its tint is on the floor 8 m ahead; the Left wedge (0.8 m) does not
-    # reach 3 m out. Against the same picture with no sector reaching anywhere (floor tint, door alike).
+    # The Front wedge reaches 12 m: its tint is on the floor 8 m ahead; the Left wedge (0.8 m) does
+    # not reach 3 m out. Against the same picture with no sector reaching anywhere (floor tint,
+    # door alike).
     no_wedges = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
-                               sector_distances_m=[0.0] * 5, door_poses_fp=[door], command='Front 15')
+                               sector_distances_m=[0.0] * 5, door_poses_fp=[door],
+                               command='Front 15')
     fu, fv = pixel_of(8.0, 0.0)
     lu, lv = pixel_of(0.0, 3.0)
     assert mask[lv, lu]                                   # 3 m left is on the (tinted) floor
@@ -94,29 +112,36 @@ def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it(tmp_
     door[:3, 3] = (6.0, 0.0, 0.0)
     sectors = [1.5, 4.0, 12.0, 2.5, 0.8]
     half = cv2.resize(image, (MODEL.width // 2, MODEL.height // 2), interpolation=cv2.INTER_AREA)
-    out = render_overlay(half, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,   # full-size mask
+    # full-size mask
+    out = render_overlay(half, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
                          sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
     cv2.imwrite(str(tmp_path / 'overlay_test_half.png'), out)
     assert out.shape == half.shape and out.dtype == np.uint8
     u, v = 20, MODEL.height // 2 - 10                                   # floor tint
     assert int(out[v, u, 1]) - int(out[v, u, 2]) > int(half[v, u, 1]) - int(half[v, u, 2]) + 20
     assert (np.all(out == HORIZON_BGR, axis=-1)).sum() > 250
-    du, dv = pixel_of(6.0, 0.45, 1.0)                                   # the door's jamb, at half the pixels
+    # the door's jamb, at half the pixels
+    du, dv = pixel_of(6.0, 0.45, 1.0)
     du, dv = int(round((du + 0.5) / 2 - 0.5)), int(round((dv + 0.5) / 2 - 0.5))
-    patch = out[dv - 2:dv + 3, du - 2:du + 3].astype(int)             # (anti-aliased: near the colour)
+    # (anti-aliased: near the colour)
+    patch = out[dv - 2:dv + 3, du - 2:du + 3].astype(int)
     assert np.any(np.abs(patch - DOOR_BGR).max(axis=-1) <= 60)
-    assert not np.any(np.abs(half[dv - 2:dv + 3, du - 2:du + 3].astype(int) - DOOR_BGR).max(axis=-1) <= 60)
-    n_fisheye = RIG.T_fisheye_depth[:3, :3] @ PLANE.normal                # horizon on the horizon pixels
+    assert not np.any(np.abs(half[dv - 2:dv + 3, du - 2:du + 3].astype(int)
+                             - DOOR_BGR).max(axis=-1) <= 60)
+    # horizon on the horizon pixels
+    n_fisheye = RIG.T_fisheye_depth[:3, :3] @ PLANE.normal
     rows, cols = np.nonzero(np.all(out == HORIZON_BGR, axis=-1))
     full = horizon_mask(MODEL, n_fisheye)
     near = cv2.dilate(full.astype(np.uint8), np.ones((7, 7), np.uint8))
-    assert near[np.clip(2 * rows, 0, MODEL.height - 1), np.clip(2 * cols, 0, MODEL.width - 1)].mean() > 0.95
+    assert near[np.clip(2 * rows, 0, MODEL.height - 1), np.clip(2 * cols, 0, MODEL.width
+                                                                - 1)].mean() > 0.95
 
 
 def _fisheye(width: int = 1280, height: int = 960) -> np.ndarray:
     """A picture with structure at every scale (gradients and a bright disc)."""
     v, u = np.mgrid[0:height, 0:width]
-    image = np.stack([u * 255 // width, v * 255 // height, (u + v) % 256], axis=-1).astype(np.uint8)
+    image = np.stack([u * 255 // width, v * 255 // height, (u + v) % 256],
+                     axis=-1).astype(np.uint8)
     cv2.circle(image, (width // 3, height // 2), height // 5, (255, 255, 255), -1)
     return image
 
@@ -127,7 +152,8 @@ def test_picture_size_and_decode_reduction_follow_the_scale():
     assert decode_reduction(1280, 960, (640, 480)) == 2
     assert decode_reduction(1280, 960, (1280, 960)) == 1
     assert decode_reduction(1280, 960, (320, 240)) == 4
-    assert decode_reduction(1280, 960, (500, 375)) == 2      # never decoded below the picture's size
+    # never decoded below the picture's size
+    assert decode_reduction(1280, 960, (500, 375)) == 2
 
 
 @pytest.mark.parametrize('scale', [0.5, 0.4, 1.0])
@@ -136,7 +162,8 @@ def test_compressed_and_raw_images_come_at_the_picture_size(scale):
     header = make_header(5, 'fisheye_optical_frame')
     size = picture_size(1280, 960, scale)
     expected = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
-    for msg in (bgr_to_compressed(image, header, quality=95), array_to_image(image, 'bgr8', header)):
+    for msg in (bgr_to_compressed(image, header, quality=95),
+                array_to_image(image, 'bgr8', header)):
         out = picture_bgr(msg, size, decode_reduction(1280, 960, size))
         assert (out.shape[1], out.shape[0]) == size and out.dtype == np.uint8
         assert np.abs(out.astype(int) - expected).mean() < 4      # the same picture, JPEG or not

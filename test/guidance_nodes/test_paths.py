@@ -1,5 +1,11 @@
-"""paths: the shared folder is where told or beside the source tree, never guessed from a git remote;
-real test frames come from the repository's own copies first."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+paths.
+
+The shared folder is where told or beside the source tree, never guessed from a git remote; real
+test frames come from the repository's own copies first.
+"""
 from __future__ import annotations
 
 import subprocess
@@ -7,7 +13,9 @@ import sys
 
 from guidance_nodes import paths
 
-_PROBE = 'from guidance_nodes import paths; print(paths.shared_dir()); print(paths.real_data("ocam_corridor_komatsu"))'
+_PROBE = (
+    'from guidance_nodes import paths; print(paths.shared_dir());'
+    ' print(paths.real_data("ocam_corridor_komatsu"))')
 
 
 def _probe(root, env) -> list[str]:
@@ -31,12 +39,16 @@ def test_a_clone_elsewhere_does_not_look_beside_its_origin(tmp_path):
     _source_tree(origin, own_data=False)
     subprocess.run(['git', 'init', '-q', str(origin)], check=True)
     clone = tmp_path / 'elsewhere' / 'clone'
-    subprocess.run(['git', 'clone', '-q', str(origin), str(clone)], check=True, capture_output=True)
+    subprocess.run(['git', 'clone', '-q', str(origin), str(clone)], check=True,
+                   capture_output=True)
     _source_tree(clone, own_data=False)
     env = {'PATH': '/usr/bin:/bin', 'PYTHONPATH': str(clone)}
     shared, komatsu = _probe(clone, env)
-    assert shared == str(tmp_path / 'elsewhere' / 'shared')          # beside the clone, absent: no guess
-    assert komatsu == str(tmp_path / 'elsewhere' / 'shared' / 'data' / 'real' / 'ocam_corridor_komatsu')
+    # beside the clone, absent: no guess
+    assert shared == str(tmp_path / 'elsewhere' / 'shared')
+    assert komatsu == str(
+        tmp_path / 'elsewhere' / 'shared' / 'data' / 'real' / 'ocam_corridor_komatsu'
+    )
     told = tmp_path / 'told'
     assert _probe(clone, {**env, paths.SHARED_DIR_ENV: str(told)})[0] == str(told)
 

@@ -1,16 +1,21 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The rig file: the default rig loads; every bad value is named with its key, value and file."""
 from __future__ import annotations
 
 import copy
 from pathlib import Path
 
+from guidance_nodes.errors import RigError
+from guidance_nodes.paths import default_rig_file
+from guidance_nodes.paths import real_data
+from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import rig_from_dict
+from guidance_nodes.rig import rig_to_dict
+from guidance_nodes.rig import save_rig
 import numpy as np
 import pytest
 import yaml
-
-from guidance_nodes.errors import RigError
-from guidance_nodes.paths import default_rig_file, real_data
-from guidance_nodes.rig import load_rig, rig_from_dict, rig_to_dict, save_rig
 
 
 @pytest.fixture
@@ -34,7 +39,8 @@ def test_default_rig_is_the_contract_rig():
     ('fisheye', 'fx', -3, 'fisheye.fx must be a positive number, got -3'),
     ('depth', 'width', 0, 'depth.width must be a positive integer, got 0'),
     ('depth', 'cy', 'abc', "depth.cy must be a number, got 'abc'"),
-    ('fisheye', 'model', 'kb8', "fisheye.model must be one of equidistant, ocam, ds, omni, got 'kb8'"),
+    ('fisheye', 'model', 'kb8',
+     "fisheye.model must be one of equidistant, ocam, ds, omni, got 'kb8'"),
     ('fisheye', 'k', [0.1, 0.2], 'fisheye.k must be a list of 4 numbers'),
     ('depth', 'max_range', 0.2, 'depth.max_range must be larger than depth.min_range'),
     ('extrinsics', 'R', [[1, 0, 0], [0, 2, 0], [0, 0, 1]], 'extrinsics.R must be a rotation'),
@@ -111,11 +117,14 @@ def test_the_mount_section_is_optional_validated_and_saved(tmp_path, rig_dict):
 
 
 @pytest.mark.parametrize('extra, message', [
-    (dict(model='ds', xi=-0.1, alpha=1.2), 'fisheye.alpha must be in [0, 1) (double sphere), got 1.2'),
-    (dict(model='ds', xi=1.5, alpha=0.5), 'fisheye.xi must be between -1 and 1 (double sphere), got 1.5'),
+    (dict(model='ds', xi=-0.1, alpha=1.2),
+     'fisheye.alpha must be in [0, 1) (double sphere), got 1.2'),
+    (dict(model='ds', xi=1.5, alpha=0.5),
+     'fisheye.xi must be between -1 and 1 (double sphere), got 1.5'),
     (dict(model='ds', alpha=0.5), 'fisheye.xi is missing'),
     (dict(model='omni', xi=-0.2), 'fisheye.xi must be 0 or more (unified model), got -0.2'),
-    (dict(model='omni', xi=0.9, radtan=[0.1]), 'fisheye.radtan must be a list of 4 numbers (k1, k2, p1, p2)'),
+    (dict(model='omni', xi=0.9, radtan=[0.1]),
+     'fisheye.radtan must be a list of 4 numbers (k1, k2, p1, p2)'),
 ])
 def test_double_sphere_and_omni_values_are_checked(rig_dict, extra, message):
     rig_dict['fisheye'].update(extra)

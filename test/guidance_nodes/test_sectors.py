@@ -1,17 +1,24 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The contract's sector definition on hand-built grids, and against a literal reference."""
 from __future__ import annotations
 
 import math
 
+from guidance_nodes.free_space import GridSpec
+from guidance_nodes.sectors import bin_word
+from guidance_nodes.sectors import BIN_WORDS
+from guidance_nodes.sectors import distance_bin
+from guidance_nodes.sectors import SECTOR_BOUNDS_DEG
+from guidance_nodes.sectors import sector_free_distances
+from guidance_nodes.sectors import SECTOR_NAMES
+from guidance_nodes.sectors import walkable_distances
 import numpy as np
 import pytest
 
-from guidance_nodes.free_space import GridSpec
-from guidance_nodes.sectors import (BIN_WORDS, SECTOR_BOUNDS_DEG, SECTOR_NAMES, bin_word, distance_bin,
-                                    sector_free_distances, walkable_distances)
-
 SPEC = GridSpec()
-FRONT, FRONT_LEFT, LEFT = SECTOR_NAMES.index('Front'), SECTOR_NAMES.index('Front-left'), SECTOR_NAMES.index('Left')
+FRONT, FRONT_LEFT, LEFT = (
+    SECTOR_NAMES.index('Front'), SECTOR_NAMES.index('Front-left'), SECTOR_NAMES.index('Left'),)
 
 
 def centres(spec: GridSpec = SPEC) -> tuple[np.ndarray, np.ndarray]:
@@ -28,7 +35,10 @@ def words(cells: np.ndarray, spec: GridSpec = SPEC) -> dict[str, str]:
 
 
 def corridor(width_m: float, *, length_m: float = 30.0) -> np.ndarray:
-    """Free floor |y| < width/2 from x = -2 to length_m, walls (occupied) either side, unknown beyond."""
+    """
+    Free floor |y| < width/2 from x = -2 to length_m, walls (occupied) either side, unknown
+    beyond.
+    """
     X, Y = centres()
     cells = np.full(X.shape, -1, np.int8)
     cells[(np.abs(Y) < width_m / 2 + 0.1) & (X < length_m)] = 100
@@ -49,7 +59,8 @@ def test_a_wall_at_2_m_gives_front_3():
     cells[X >= 2.0] = 100
     d = sectors(cells)
     assert bin_word(d[FRONT]) == '3'
-    assert d[FRONT] == pytest.approx(2.025, abs=0.03)   # the first wall cell's centre along the ray
+    # the first wall cell's centre along the ray
+    assert d[FRONT] == pytest.approx(2.025, abs=0.03)
     # Front-left's best bearing is 54 deg: its strip's right edge meets the wall last there.
     b = math.radians(54)
     assert d[FRONT_LEFT] == pytest.approx((2.025 - 0.35 * math.sin(b)) / math.cos(b), abs=0.05)
@@ -69,7 +80,8 @@ def test_cells_behind_and_within_0_3_m_are_ignored():
     cells[X < 0] = 100                                    # a wall right behind the wearer
     cells[np.hypot(X, Y) <= 0.3] = -1                     # where the wearer stands: unseen
     assert np.allclose(sectors(cells), 20.0)
-    cells[(np.hypot(X, Y) > 0.3) & (np.hypot(X, Y) < 0.36) & (X > 0.1)] = -1   # just outside: counts
+    # just outside: counts
+    cells[(np.hypot(X, Y) > 0.3) & (np.hypot(X, Y) < 0.36) & (X > 0.1)] = -1
     assert sectors(cells)[FRONT] < 0.4
 
 
@@ -91,7 +103,8 @@ def test_the_grid_edge_is_unknown():
 
 
 @pytest.mark.parametrize('distance_m, word', [(0.0, '1'), (1.0, '1'), (1.0001, '3'), (3.0, '3'),
-                                              (3.0001, '7'), (7.0, '7'), (7.0001, '15'), (15.0, '15'),
+                                              (3.0001, '7'), (7.0, '7'), (7.0001, '15'),
+                                              (15.0, '15'),
                                               (15.0001, 'max'), (20.0, 'max')])
 def test_bins_at_their_exact_edges(distance_m, word):
     assert bin_word(distance_m) == word
@@ -107,16 +120,20 @@ def reference_sectors(cells: np.ndarray, spec: GridSpec) -> np.ndarray:
         b = math.radians(b_deg)
         along = X * math.cos(b) + Y * math.sin(b)
         lateral = -X * math.sin(b) + Y * math.cos(b)
-        strip = (np.abs(lateral) <= 0.35) & (along >= 0) & (X >= 0) & (np.hypot(X, Y) > 0.3) & (along <= 20)
+        strip = (
+            (np.abs(lateral) <= 0.35) & (along >= 0) & (X >= 0) & (np.hypot(X, Y) > 0.3)
+            & (along <= 20))
         blocked = strip & ~free
         walk[b_deg] = min(20.0, along[blocked].min()) if blocked.any() else 20.0
-        if blocked.any() and along[blocked].min() <= along[strip].min():   # no strip cell free: no floor
+        # no strip cell free: no floor
+        if blocked.any() and along[blocked].min() <= along[strip].min():
             walk[b_deg] = 0.0
     return np.array([max(walk[b] for b in range(lo, hi + 1)) for lo, hi in SECTOR_BOUNDS_DEG])
 
 
 def test_matches_a_literal_reference_on_random_scenes():
-    spec = GridSpec(resolution_m=0.05, x_behind_m=1.0, x_ahead_m=25.0, y_side_m=25.0)   # strips stay inside
+    # strips stay inside
+    spec = GridSpec(resolution_m=0.05, x_behind_m=1.0, x_ahead_m=25.0, y_side_m=25.0)
     rng = np.random.default_rng(7)
     X, Y = centres(spec)
     for _ in range(3):
@@ -148,9 +165,12 @@ def test_a_bearing_blocked_at_its_nearest_strip_cell_walks_0():
     cells = np.full(X.shape, -1, np.int8)
     cells[(Y > 0.0) & (np.hypot(X, Y) < 3.0)] = 0               # floor seen on the left only
     walk = walkable_distances(cells, SPEC.resolution_m, SPEC.origin_xy)
-    assert walk[0] == 0                                          # 90 deg right: nothing seen in its strip
+    # 90 deg right: nothing seen in its strip
+    assert walk[0] == 0
     assert walk[180] == pytest.approx(3.0, abs=0.06)             # 90 deg left: to the floor's end
-    assert 0 < walk[10] < 0.15                                   # a strip edge on the floor: a few cm
-    cells[Y < 0.25] = -1                                         # no strip of Right or Left reaches it now
+    # a strip edge on the floor: a few cm
+    assert 0 < walk[10] < 0.15
+    # no strip of Right or Left reaches it now
+    cells[Y < 0.25] = -1
     d = sectors(cells)
     assert d[SECTOR_NAMES.index('Right')] == 0 and d[LEFT] == 0 and d.max() > 0

@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """espeak-ng to WAV files: one file per command, speech of a plausible length, never blocking."""
 from __future__ import annotations
 
@@ -5,11 +7,12 @@ import shutil
 import time
 import wave
 
+from guidance_nodes.speech import Speaker
+from guidance_nodes.speech import SpeechOptions
 import pytest
 
-from guidance_nodes.speech import Speaker, SpeechOptions
-
-needs_espeak = pytest.mark.skipif(shutil.which('espeak-ng') is None, reason='espeak-ng is not installed')
+needs_espeak = pytest.mark.skipif(shutil.which('espeak-ng') is None,
+                                  reason='espeak-ng is not installed')
 
 
 def duration_s(path) -> float:
@@ -65,7 +68,8 @@ def _wait_for(predicate, timeout_s: float = 10.0) -> bool:
 def test_say_returns_while_espeak_ng_is_still_speaking(tmp_path):
     fake, started, said, release = _gated_espeak(tmp_path)
     speaker = Speaker(options=SpeechOptions(executable=str(fake)))
-    assert speaker.say('Front 7')                            # returned, though espeak-ng cannot finish yet
+    # returned, though espeak-ng cannot finish yet
+    assert speaker.say('Front 7')
     assert _wait_for(lambda: _lines(started) == ['Front 7']) and _lines(said) == []
     release.touch()
     assert speaker.wait_idle(10.0) and _lines(said) == ['Front 7']
@@ -109,7 +113,8 @@ def test_to_the_speaker_a_door_announcement_is_never_dropped_nor_drops_the_way(t
     assert _wait_for(lambda: _lines(started) == ['Front 7'])   # being spoken: the next ones wait
     speaker.say('Stop, Front 1, Left 3')
     speaker.say('Door Left 3')                                 # does not replace the blocked way
-    speaker.say('Stop, Front 1, Right 3')                      # replaces the way in its place, not the door
+    # replaces the way in its place, not the door
+    speaker.say('Stop, Front 1, Right 3')
     release.touch()
     assert speaker.wait_idle(10.0)
     assert _lines(said) == ['Front 7', 'Stop, Front 1, Right 3', 'Door Left 3']

@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """stamp_check: stamps a node must not take are refused, each kind with its own code."""
 from __future__ import annotations
 
@@ -15,13 +17,15 @@ def _codes(stamps, check=None, now=NOW):
 
 def test_good_streams_pass():
     assert _codes([100 * S + i * S // 15 for i in range(30)]) == [None] * 30
-    assert _codes([100 * S], now=0) == [None]          # sim time before /clock: no clock to compare with
+    # sim time before /clock: no clock to compare with
+    assert _codes([100 * S], now=0) == [None]
 
 
 def test_each_bad_stamp_is_refused_with_its_code_and_the_stream_goes_on():
     check = StampCheck()
     stamps = [100 * S, 0, -5 * S, 100 * S, 99 * S, NOW + 400 * 86_400 * S, 101 * S]
-    assert _codes(stamps, check) == [None, Reason.STAMP_ZERO, Reason.STAMP_NEGATIVE, Reason.STAMP_DUPLICATE,
+    assert _codes(stamps, check) == [None, Reason.STAMP_ZERO, Reason.STAMP_NEGATIVE,
+                                     Reason.STAMP_DUPLICATE,
                                      Reason.STAMP_OUT_OF_ORDER, Reason.STAMP_AHEAD, None]
     assert check.last_ns == 101 * S
     assert '0 (no time)' in StampCheck().check(0, NOW).message

@@ -1,11 +1,20 @@
-"""StampCache (exact first, else nearest within tolerance; bounded; drops counted) and CapturePairing."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+StampCache (exact first, else nearest within tolerance.
+
+Bounded; drops counted) and CapturePairing.
+"""
 from __future__ import annotations
 
+from guidance_nodes.stamp_pairing import CapturePairing
+from guidance_nodes.stamp_pairing import Input
+from guidance_nodes.stamp_pairing import newest_ready
+from guidance_nodes.stamp_pairing import seconds_to_ns
+from guidance_nodes.stamp_pairing import StampCache
+from guidance_nodes.stamp_pairing import StampThrottle
 import numpy as np
 import pytest
-
-from guidance_nodes.stamp_pairing import (CapturePairing, Input, StampCache, StampThrottle, newest_ready,
-                                          seconds_to_ns)
 
 MS = 1_000_000
 
@@ -106,8 +115,11 @@ def test_newest_ready_answers_the_present_and_drops_the_older():
 
 
 def test_newest_ready_with_nothing_ready_keeps_everything_waiting():
-    backlog = newest_ready([(2, False), (1, False)], stamp_of=lambda p: p[0], is_ready=lambda p: p[1])
-    assert backlog.newest is None and backlog.skipped == [] and backlog.waiting == [(1, False), (2, False)]
+    backlog = newest_ready([(2, False), (1, False)], stamp_of=lambda p: p[0],
+                           is_ready=lambda p: p[1])
+    assert (
+        backlog.newest is None and backlog.skipped == []
+        and backlog.waiting == [(1, False), (2, False)])
 
 
 def test_throttle_halves_a_30_hz_stream_to_15_hz_with_jittered_stamps():
@@ -128,7 +140,8 @@ def test_throttle_admits_every_frame_of_a_slower_stream_and_after_time_goes_back
         StampThrottle(-1.0)
 
 
-# -- CapturePairing: the per-capture rules, on a fake clock ----------------------------------------
+# -- CapturePairing: the per-capture rules, on a fake clock
+# ----------------------------------------
 
 class FakeClock:
     """Monotonic seconds that move only when told."""
@@ -174,9 +187,12 @@ def test_lockstep_feeding_answers_every_capture_once_in_stamp_order():
             pairing.add(stamp_ms * MS, f'frame{stamp_ms}')
         answers += pairing.poll().answers
     assert [a.stamp_ns // MS for a in answers] == fisheye_ms           # each once, in stamp order
-    for a in answers:                                                  # each with its nearest depth frame
+    # each with its nearest depth frame
+    for a in answers:
         nearest = min(depth_ms, key=lambda d: (abs(d - a.stamp_ns // MS), d))
-        assert a.get('mask') == f'm{nearest}' and a.get('plane') == f'p{nearest}' and not a.waited_out
+        assert (
+            a.get('mask') == f'm{nearest}' and a.get('plane') == f'p{nearest}' and not a.waited_out
+        )
     assert len(pairing) == 0 and pairing.counts()['answered'] == len(fisheye_ms)
 
 
@@ -190,7 +206,8 @@ def test_exact_stamps_pair_at_once_whatever_comes_first():
     assert pairing.poll().answers == []
     depth_frame(pairing, 200)
     (answer,) = pairing.poll().answers
-    assert (answer.capture, answer.get('mask'), answer.matches['mask'][0]) == ('f200', 'm200', 200 * MS)
+    assert (answer.capture, answer.get('mask'),
+            answer.matches['mask'][0]) == ('f200', 'm200', 200 * MS)
 
 
 def test_an_inexact_match_waits_until_settled():
@@ -221,11 +238,14 @@ def test_a_lone_earlier_match_is_taken_when_the_wait_is_over():
     assert pairing.poll().answers == []
     clock.advance(0.01)
     (answer,) = pairing.poll().answers
-    assert answer.waited_out and answer.missing == () and answer.get('mask') == 'm75' and answer.get('plane') == 'p75'
+    assert (
+        answer.waited_out and answer.missing == () and answer.get('mask') == 'm75'
+        and answer.get('plane') == 'p75')
     assert pairing.counts()['answered_after_wait'] == 1
 
 
-@pytest.mark.parametrize('offset_ms, at_once', [(-20, True), (-25, True), (-29, True), (-35, False),
+@pytest.mark.parametrize('offset_ms, at_once', [(-20, True), (-25, True), (-29, True),
+                                                (-35, False),
                                                (20, True), (25, True), (30, True)])
 def test_a_depth_frame_before_its_fisheye_frame_pairs_as_one_after_it_does(offset_ms, at_once):
     # issue 16, point 6: 15 Hz captures whose depth frames are offset_ms off, and no depth frame
@@ -249,7 +269,9 @@ def test_a_depth_frame_before_its_fisheye_frame_pairs_as_one_after_it_does(offse
         answers += pairing.poll().answers
     last = answers[-1]
     assert [a.capture for a in answers] == ['f0', 'f1', 'f2', 'f3']
-    assert last.get('mask') == f'm{1201 + offset_ms}' and last.get('plane') == f'p{1201 + offset_ms}'
+    assert (
+        last.get('mask') == f'm{1201 + offset_ms}' and last.get('plane') == f'p{1201 + offset_ms}'
+    )
     assert last.waited_out == (not at_once)
 
 
@@ -266,7 +288,8 @@ def test_an_earlier_match_still_waits_when_the_next_frame_may_be_closer():
 
 def test_the_stream_period_is_its_shortest_recent_interval():
     assert filled([]).period_ns() is None and filled([5]).period_ns() is None
-    assert filled([0, 33, 99, 132]).period_ns() == 33 * MS        # a dropped frame does not lengthen it
+    # a dropped frame does not lengthen it
+    assert filled([0, 33, 99, 132]).period_ns() == 33 * MS
 
 
 def test_a_capture_whose_inputs_never_come_is_answered_after_the_wait_with_what_there_is():
@@ -287,12 +310,14 @@ def test_a_capture_whose_inputs_never_come_is_answered_after_the_wait_with_what_
 def test_needs_lets_a_capture_go_without_some_inputs():
     clock = FakeClock()
     no_floor = lambda capture, _matches: () if capture == 'empty' else ('plane',)   # noqa: E731
-    pairing = CapturePairing((Input('plane', 30),), tolerance_ns=40 * MS, input_wait_s=1.0, needs=no_floor,
+    pairing = CapturePairing((Input('plane', 30),), tolerance_ns=40 * MS, input_wait_s=1.0,
+                             needs=no_floor,
                              clock=clock)
     pairing.add(100 * MS, 'floor')
     pairing.add(200 * MS, 'empty')
     poll = pairing.poll()
-    assert [a.capture for a in poll.answers] == ['empty'] and len(pairing) == 1   # a later one does not wait
+    # a later one does not wait
+    assert [a.capture for a in poll.answers] == ['empty'] and len(pairing) == 1
     pairing.put('plane', 110 * MS, 'p110')
     assert [a.get('plane') for a in pairing.poll().answers] == ['p110']
 
@@ -312,7 +337,8 @@ def test_a_via_input_waits_for_its_own_frame_not_the_previous_one():
     clock = FakeClock()
     pairing = depth_pairing(clock)
     depth_frame(pairing, 67)
-    pairing.put('mask', 100 * MS, 'm100')        # its plane is still on its way; p67 is within tolerance
+    # its plane is still on its way; p67 is within tolerance
+    pairing.put('mask', 100 * MS, 'm100')
     pairing.add(110 * MS, 'f110')
     assert pairing.poll().answers == []
     pairing.put('plane', 100 * MS, 'p100')
@@ -321,8 +347,10 @@ def test_a_via_input_waits_for_its_own_frame_not_the_previous_one():
 
 def side_branch(clock: FakeClock, **kwargs) -> CapturePairing:
     """The overlay's inputs: an image it cannot draw without, doors it waits for a little."""
-    inputs = (Input('image', 20, wait_s=2.0, required=True), Input('doors', 20, wait_s=0.3), Input('mask', 20))
-    return CapturePairing(inputs, tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True, clock=clock,
+    inputs = (Input('image', 20, wait_s=2.0, required=True), Input('doors', 20, wait_s=0.3),
+              Input('mask', 20))
+    return CapturePairing(inputs, tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True,
+                          clock=clock,
                           needs=lambda _capture, _matches: ('image', 'doors'), **kwargs)
 
 
@@ -336,10 +364,13 @@ def test_side_branch_answers_the_newest_ready_and_skips_the_backlog():
         pairing.put('doors', stamp * MS, f'doors{stamp}')
     poll = pairing.poll()
     assert answered_stamps(poll) == [233]
-    assert [p.stamp_ns // MS for p in poll.skipped] == [100, 166]       # older: never answered late
-    assert len(pairing) == 1                                           # 300 still waits for its inputs
+    # older: never answered late
+    assert [p.stamp_ns // MS for p in poll.skipped] == [100, 166]
+    # 300 still waits for its inputs
+    assert len(pairing) == 1
     assert pairing.counts()['skipped_behind'] == 2
-    assert poll.answers[0].get('mask') is None                         # an input it does not wait for
+    # an input it does not wait for
+    assert poll.answers[0].get('mask') is None
 
 
 def test_side_branch_goes_without_what_it_need_not_wait_for_and_drops_without_what_it_must_have():
@@ -361,7 +392,8 @@ def test_side_branch_goes_without_what_it_need_not_wait_for_and_drops_without_wh
 
 def test_the_throttle_admits_at_most_max_rate_hz_of_stamp_time():
     clock = FakeClock()
-    pairing = CapturePairing((Input('image', 10),), tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True,
+    pairing = CapturePairing((Input('image', 10),), tolerance_ns=40 * MS, input_wait_s=0.5,
+                             newest_only=True,
                              max_rate_hz=7.5, clock=clock)
     answered, throttled = [], []
     for i in range(30):                          # a 15 Hz camera, every capture ready at once
@@ -379,6 +411,7 @@ def test_pairing_arguments_checked():
     with pytest.raises(ValueError):
         CapturePairing((Input('a', 3), Input('a', 3)), tolerance_ns=0, input_wait_s=0.5)
     with pytest.raises(ValueError):
-        CapturePairing((Input('plane', 3, via='mask'), Input('mask', 3)), tolerance_ns=0, input_wait_s=0.5)
+        CapturePairing((Input('plane', 3, via='mask'), Input('mask', 3)), tolerance_ns=0,
+                       input_wait_s=0.5)
     with pytest.raises(ValueError):
         CapturePairing((Input('a', 3),), tolerance_ns=0, input_wait_s=-1.0)

@@ -1,10 +1,15 @@
-"""Contract topic names: absolute in topics.py, relative in the nodes, resolving to the contract's names."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Contract topic names.
+
+Absolute in topics.py, relative in the nodes, resolving to the contract's names.
+"""
 from __future__ import annotations
 
+from guidance_nodes import topics
 import pytest
 from rclpy.expand_topic_name import expand_topic_name
-
-from guidance_nodes import topics
 
 NODE_TOPICS = (*topics.INPUT_TOPICS, *topics.OUTPUT_TOPICS, topics.FLOOR_DROPS)
 

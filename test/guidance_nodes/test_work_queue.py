@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """work_queue: a bounded worker drops the oldest waiting job and says which."""
 from __future__ import annotations
 
@@ -17,7 +19,8 @@ def test_at_most_capacity_jobs_wait_the_oldest_is_dropped():
         futures[key], gone = worker.submit(key, done.append, key)
         dropped += gone
     assert dropped == ['a', 'b', 'c'] and worker.dropped == 3 and worker.waiting() == 2
-    kept, _ = worker.submit('swap', done.append, 'swap', droppable=False)   # never dropped, not counted
+    # never dropped, not counted
+    kept, _ = worker.submit('swap', done.append, 'swap', droppable=False)
     assert worker.submit('f', done.append, 'f')[1] == ['d']
     gate.set()
     kept.result(timeout=10)

@@ -1,14 +1,19 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the msg_adapters tests: both message-type namespaces and real CDR round trips."""
 from __future__ import annotations
 
+from msg_adapters import RCLPY
+from msg_adapters import ROSBAGS
 import pytest
-from rclpy.serialization import deserialize_message, serialize_message
-
-from msg_adapters import RCLPY, ROSBAGS
+from rclpy.serialization import deserialize_message
+from rclpy.serialization import serialize_message
 
 
 def wire_roundtrip(msg, types):
-    """msg serialised to CDR and read back by the same library (what a subscriber/bag reader sees)."""
+    """
+    msg serialised to CDR and read back by the same library (what a subscriber/bag reader sees).
+    """
     if types is RCLPY:
         return deserialize_message(serialize_message(msg), type(msg))
     store = ROSBAGS.typestore

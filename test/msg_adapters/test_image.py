@@ -1,13 +1,19 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Image <-> numpy: every encoding bit-exact, padded rows, big-endian, malformed messages."""
 from __future__ import annotations
 
 import sys
 
+from msg_adapters import array_to_image
+from msg_adapters import colour_image_to_bgr
+from msg_adapters import depth_to_metres
+from msg_adapters import image_to_array
+from msg_adapters import make_header
+from msg_adapters import MessageError
+from msg_adapters import stamp_to_ns
 import numpy as np
 import pytest
-
-from msg_adapters import (MessageError, array_to_image, colour_image_to_bgr, depth_to_metres,
-                          image_to_array, make_header, stamp_to_ns)
 
 RNG = np.random.default_rng(7)
 
@@ -37,10 +43,12 @@ def padded_image(types, arr: np.ndarray, encoding: str, pad: int, *, big: bool =
                      data=types.sequence(data, np.uint8))
 
 
-@pytest.mark.parametrize('encoding', ['mono8', 'bgr8', 'rgb8', 'bgra8', '16UC1', 'mono16', '32FC1'])
+@pytest.mark.parametrize('encoding', ['mono8', 'bgr8', 'rgb8', 'bgra8', '16UC1', 'mono16',
+                                      '32FC1'])
 def test_roundtrip_bit_exact(types, transport, encoding):
     arr = sample(encoding)
-    msg = array_to_image(arr, encoding, make_header(123_000_000_456, 'cam', types=types), types=types)
+    msg = array_to_image(arr, encoding, make_header(123_000_000_456, 'cam', types=types),
+                         types=types)
     assert msg.step == arr.shape[1] * arr.dtype.itemsize * (arr.shape[2] if arr.ndim == 3 else 1)
     back = image_to_array(transport(msg, types))
     assert back.dtype == arr.dtype and back.shape == arr.shape
@@ -93,7 +101,8 @@ def test_writing_does_not_alias_for_rclpy():
 def test_non_contiguous_input(types):
     big = sample('bgr8', 20, 30)
     part = big[::2, 5:25]
-    back = image_to_array(array_to_image(part, 'bgr8', make_header(0, 'c', types=types), types=types))
+    back = image_to_array(array_to_image(part, 'bgr8', make_header(0, 'c', types=types),
+                                         types=types))
     assert np.array_equal(back, part)
 
 
@@ -105,18 +114,22 @@ def test_depth_to_metres(types):
     np.testing.assert_allclose(depth_m[0, 1:], [1.0])
     np.testing.assert_allclose(depth_m[1], [2.5, 65.535], rtol=1e-6)
     metres = np.array([[np.nan, np.inf], [-1.0, 1.25]], np.float32)
-    out = depth_to_metres(array_to_image(metres, '32FC1', make_header(0, 'd', types=types), types=types), 0.001)
+    out = depth_to_metres(array_to_image(metres, '32FC1', make_header(0, 'd', types=types),
+                                         types=types), 0.001)
     assert np.isnan(out[0]).all() and np.isnan(out[1, 0]) and out[1, 1] == np.float32(1.25)
     with pytest.raises(MessageError, match='bgr8'):
-        depth_to_metres(array_to_image(sample('bgr8'), 'bgr8', make_header(0, 'd', types=types), types=types), 0.001)
+        depth_to_metres(array_to_image(sample('bgr8'), 'bgr8', make_header(0, 'd', types=types),
+                                       types=types), 0.001)
 
 
 @pytest.mark.parametrize('encoding', ['bgr8', 'rgb8', 'mono8'])
 def test_colour_image_to_bgr(types, encoding):
     arr = sample(encoding)
-    bgr = colour_image_to_bgr(array_to_image(arr, encoding, make_header(0, 'c', types=types), types=types))
+    bgr = colour_image_to_bgr(array_to_image(arr, encoding, make_header(0, 'c', types=types),
+                                             types=types))
     assert bgr.shape == (7, 5, 3) and bgr.dtype == np.uint8
-    expected = {'bgr8': arr, 'rgb8': arr[..., ::-1], 'mono8': np.repeat(arr[..., None], 3, axis=2)}[encoding]
+    expected = {'bgr8': arr, 'rgb8': arr[..., ::-1],
+                'mono8': np.repeat(arr[..., None], 3, axis=2)}[encoding]
     assert np.array_equal(bgr, expected)
 
 
@@ -128,7 +141,8 @@ def _image(types, **overrides):
 
 
 @pytest.mark.parametrize('overrides, pattern', [
-    (dict(data=np.zeros(59, np.uint8)), r'data has 59 bytes, expected step x height = 15 x 4 = 60'),
+    (dict(data=np.zeros(59, np.uint8)),
+     r'data has 59 bytes, expected step x height = 15 x 4 = 60'),
     (dict(step=14, data=np.zeros(56, np.uint8)), r'step 14 is smaller than a row .* = 15'),
     (dict(encoding='yuv422'), r"unsupported image encoding 'yuv422'"),
     (dict(height=5), r'expected step x height = 15 x 5 = 75'),
@@ -142,7 +156,8 @@ def test_malformed(types, overrides, pattern):
 
 def test_wrong_array_for_encoding(types):
     header = make_header(0, 'c', types=types)
-    with pytest.raises(MessageError, match=r'16UC1 needs a uint16 array of shape \(H, W\), got float32'):
+    with pytest.raises(MessageError,
+                       match=r'16UC1 needs a uint16 array of shape \(H, W\), got float32'):
         array_to_image(np.zeros((4, 4), np.float32), '16UC1', header, types=types)
     with pytest.raises(MessageError, match=r'bgr8 needs a uint8 array of shape \(H, W, 3\)'):
         array_to_image(np.zeros((4, 4), np.uint8), 'bgr8', header, types=types)
@@ -151,13 +166,15 @@ def test_wrong_array_for_encoding(types):
 
 
 def test_empty_image(types):
-    msg = array_to_image(np.zeros((0, 0), np.uint16), '16UC1', make_header(0, 'c', types=types), types=types)
+    msg = array_to_image(np.zeros((0, 0), np.uint16), '16UC1', make_header(0, 'c', types=types),
+                         types=types)
     assert image_to_array(msg).shape == (0, 0)
     assert msg.is_bigendian == int(sys.byteorder == 'big')        # native uint16 samples
 
 
 def test_rclpy_messages_keep_default_setters():
-    from msg_adapters import RCLPY, ranges_to_scan
+    from msg_adapters import ranges_to_scan
+    from msg_adapters import RCLPY
     scan = ranges_to_scan(np.zeros(3), 0.0, 0.1, 20.0, make_header(0, 'f'), types=RCLPY)
     scan.range_max = np.float32(15.0)      # accepted, as on any rclpy message
     assert scan.range_max == 15.0

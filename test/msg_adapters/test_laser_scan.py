@@ -1,12 +1,17 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """LaserScan <-> ranges: the sectors layout of the contract and the free-space scan."""
 from __future__ import annotations
 
 import math
 
+from msg_adapters import make_header
+from msg_adapters import MessageError
+from msg_adapters import ranges_to_scan
+from msg_adapters import scan_angles
+from msg_adapters import scan_to_ranges
 import numpy as np
 import pytest
-
-from msg_adapters import MessageError, make_header, ranges_to_scan, scan_angles, scan_to_ranges
 
 
 def test_sectors_layout(types, transport):

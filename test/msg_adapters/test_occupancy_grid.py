@@ -1,16 +1,22 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """OccupancyGrid <-> cells (rows along +y, columns along +x, origin at cell (0, 0)'s corner)."""
 from __future__ import annotations
 
+from msg_adapters import grid_to_occupancy
+from msg_adapters import make_header
+from msg_adapters import MessageError
+from msg_adapters import occupancy_to_grid
+from msg_adapters import stamp_to_ns
 import numpy as np
 import pytest
-
-from msg_adapters import MessageError, grid_to_occupancy, make_header, occupancy_to_grid, stamp_to_ns
 
 
 def test_roundtrip(types, transport):
     rng = np.random.default_rng(5)
     cells = rng.choice(np.array([-1, 0, 100, 37], np.int8), size=(30, 20))
-    msg = grid_to_occupancy(cells, 0.05, (0.0, -0.5), make_header(77, 'user_footprint', types=types),
+    msg = grid_to_occupancy(cells, 0.05, (0.0, -0.5), make_header(77, 'user_footprint',
+                                                                  types=types),
                             types=types)
     assert (msg.info.width, msg.info.height) == (20, 30)
     assert stamp_to_ns(msg.info.map_load_time) == 77

@@ -1,13 +1,18 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """PointCloud2: xyz and extra fields bit-exact, organised clouds, foreign layouts, malformed."""
 from __future__ import annotations
 
 import sys
 
+from msg_adapters import cloud_field
+from msg_adapters import cloud_records
+from msg_adapters import cloud_to_points
+from msg_adapters import make_header
+from msg_adapters import MessageError
+from msg_adapters import points_to_cloud
 import numpy as np
 import pytest
-
-from msg_adapters import (MessageError, cloud_field, cloud_records, cloud_to_points, make_header,
-                          points_to_cloud)
 
 RNG = np.random.default_rng(3)
 
@@ -15,7 +20,8 @@ RNG = np.random.default_rng(3)
 def test_xyz_roundtrip(types, transport):
     points = RNG.normal(size=(1000, 3)).astype(np.float32)
     points[5] = np.nan
-    msg = points_to_cloud(points, make_header(42, 'camera_depth_optical_frame', types=types), types=types)
+    msg = points_to_cloud(points, make_header(42, 'camera_depth_optical_frame', types=types),
+                          types=types)
     assert (msg.height, msg.width, msg.point_step, msg.row_step) == (1, 1000, 12, 12000)
     assert [f.name for f in msg.fields] == ['x', 'y', 'z'] and not msg.is_dense
     back = cloud_to_points(transport(msg, types))
@@ -83,17 +89,21 @@ def test_foreign_layout(types, transport, big):
 
 
 def test_malformed(types):
-    msg = points_to_cloud(RNG.normal(size=(10, 3)).astype(np.float32), make_header(0, 'f', types=types),
+    msg = points_to_cloud(RNG.normal(size=(10, 3)).astype(np.float32),
+                          make_header(0, 'f', types=types),
                           types=types)
     msg.data = types.sequence(np.zeros(119, np.uint8), np.uint8)
-    with pytest.raises(MessageError, match=r'data has 119 bytes, expected row_step x height = 120 x 1'):
+    with pytest.raises(MessageError,
+                       match=r'data has 119 bytes, expected row_step x height = 120 x 1'):
         cloud_to_points(msg)
-    nox = points_to_cloud(RNG.normal(size=(10, 3)).astype(np.float32), make_header(0, 'f', types=types),
+    nox = points_to_cloud(RNG.normal(size=(10, 3)).astype(np.float32),
+                          make_header(0, 'f', types=types),
                           types=types)
     nox.fields[0].name = 'a'
     with pytest.raises(MessageError, match=r"no field 'x' \(fields: a, y, z\)"):
         cloud_to_points(nox)
-    bad = points_to_cloud(RNG.normal(size=(10, 3)).astype(np.float32), make_header(0, 'f', types=types),
+    bad = points_to_cloud(RNG.normal(size=(10, 3)).astype(np.float32),
+                          make_header(0, 'f', types=types),
                           types=types)
     bad.fields[2].offset = 10
     with pytest.raises(MessageError, match=r"field 'z' .* runs past point_step"):

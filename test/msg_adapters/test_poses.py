@@ -1,11 +1,14 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """PoseArray <-> (N, 4, 4): door poses, empty arrays."""
 from __future__ import annotations
 
 import math
 
+from msg_adapters import make_header
+from msg_adapters import pose_array_to_matrices
+from msg_adapters import poses_to_pose_array
 import numpy as np
-
-from msg_adapters import make_header, pose_array_to_matrices, poses_to_pose_array
 
 
 def door(x: float, y: float, yaw_rad: float) -> np.ndarray:
@@ -25,5 +28,6 @@ def test_roundtrip(types, transport):
 
 
 def test_empty(types, transport):
-    msg = transport(poses_to_pose_array([], make_header(8, 'user_footprint', types=types), types=types), types)
+    msg = transport(poses_to_pose_array([], make_header(8, 'user_footprint', types=types),
+                                        types=types), types)
     assert len(msg.poses) == 0 and pose_array_to_matrices(msg).shape == (0, 4, 4)

@@ -1,9 +1,13 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Stamps and headers: nanoseconds survive both libraries exactly."""
 from __future__ import annotations
 
+from msg_adapters import make_header
+from msg_adapters import ns_to_stamp
+from msg_adapters import ROSBAGS
+from msg_adapters import stamp_to_ns
 import pytest
-
-from msg_adapters import ROSBAGS, make_header, ns_to_stamp, stamp_to_ns
 
 
 @pytest.mark.parametrize('ns', [0, 1, 999_999_999, 1_000_000_000, 1_700_000_000_123_456_789, -1])

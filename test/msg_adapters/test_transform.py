@@ -1,14 +1,21 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """TransformStamped / Pose <-> 4x4: round trips, quaternion conventions, malformed transforms."""
 from __future__ import annotations
 
 import math
 
+from msg_adapters import make_header
+from msg_adapters import matrix_to_pose
+from msg_adapters import matrix_to_transform
+from msg_adapters import MessageError
+from msg_adapters import pose_to_matrix
+from msg_adapters import quaternion_to_rotation
+from msg_adapters import rotation_to_quaternion
+from msg_adapters import stamp_to_ns
+from msg_adapters import transform_to_matrix
 import numpy as np
 import pytest
-
-from msg_adapters import (MessageError, matrix_to_pose, matrix_to_transform, make_header,
-                          pose_to_matrix, quaternion_to_rotation, rotation_to_quaternion,
-                          stamp_to_ns, transform_to_matrix)
 
 
 def random_rotation(rng) -> np.ndarray:

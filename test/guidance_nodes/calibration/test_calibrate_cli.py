@@ -1,22 +1,25 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """guidance-calibrate end to end on the bundled calibration bag, and the never-overwrite rule."""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
-from pathlib import Path
-
-import numpy as np
-import pytest
-import yaml
 
 from guidance_nodes import paths
 from guidance_nodes.calibration import cli
 from guidance_nodes.calibration.rotations import rotation_angle_deg
 from guidance_nodes.errors import RigError
-from guidance_nodes.failure import Failure, Reason
-from guidance_nodes.rig import load_rig, save_rig
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
+from guidance_nodes.rig import load_rig
+from guidance_nodes.rig import save_rig
 from guidance_nodes.sim.bag_writer import rendered_extrinsics
+import numpy as np
+import pytest
+import yaml
 
 BAGS = sorted(p for p in paths.bags_dir().glob('*calibration*') if (p / 'metadata.yaml').is_file())
 needs_bag = pytest.mark.skipif(not BAGS, reason='no calibration bag in bags/')
@@ -32,20 +35,26 @@ def test_the_command_recovers_the_rendered_extrinsics_and_measures_the_mount(tmp
     bag = BAGS[0]
     before = _files(bag)
     out = tmp_path / 'rig.yaml'
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get('PYTHONPATH', '')]))
-    run = subprocess.run([sys.executable, '-m', 'guidance_nodes.calibration.cli', str(bag), '--out', str(out)],
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO),
+                                                       os.environ.get('PYTHONPATH', '')]))
+    run = subprocess.run([sys.executable, '-m', 'guidance_nodes.calibration.cli', str(bag),
+                          '--out', str(out)],
                          capture_output=True, text=True, timeout=180, env=env)
     assert run.returncode == 0, run.stderr
     assert '10/10 captures' in run.stderr                        # the progress bar
-    for words in ('residuals', 'uncertainty', 'change against the start: rotation 5.0', 'mount: height'):
+    for words in ('residuals', 'uncertainty', 'change against the start: rotation 5.0',
+                  'mount: height'):
         assert words in run.stdout, run.stdout
     new, start = load_rig(out), load_rig(bag / 'rig.yaml')
     R_true, t_true = rendered_extrinsics(bag)
-    assert rotation_angle_deg(start.R, R_true) == pytest.approx(5.0, abs=0.01)    # the bag's rig is 5 deg,
+    # the bag's rig is 5 deg,
+    assert rotation_angle_deg(start.R, R_true) == pytest.approx(5.0, abs=0.01)
     assert np.linalg.norm(start.t - t_true) == pytest.approx(0.05, abs=1e-4)        # 5 cm off
     assert rotation_angle_deg(new.R, R_true) < 0.5 and np.linalg.norm(new.t - t_true) < 0.01
     assert new.mount is not None
-    assert new.mount.height_m == pytest.approx(1.3, abs=0.03) and new.mount.pitch_deg == pytest.approx(45, abs=3)
+    assert new.mount.height_m == pytest.approx(
+        1.3, abs=0.03
+    ) and new.mount.pitch_deg == pytest.approx(45, abs=3)
     assert new.depth == start.depth and new.fisheye == start.fisheye
     assert _files(bag) == before                                  # the input is untouched
 
@@ -92,7 +101,8 @@ def test_saving_exclusively_refuses_another_ocam_file_of_the_same_name(tmp_path)
     source.mkdir()
     (source / 'calib_results_0.txt').write_bytes(calib.read_bytes())
     data = yaml.safe_load(paths.default_rig_file().read_text())
-    data['fisheye'] = dict(width=1600, height=1600, fov_deg=185, model='ocam', ocam_file='calib_results_0.txt')
+    data['fisheye'] = dict(width=1600, height=1600, fov_deg=185, model='ocam',
+                           ocam_file='calib_results_0.txt')
     (source / 'rig.yaml').write_text(yaml.safe_dump(data))
     rig = load_rig(source / 'rig.yaml')
     target = tmp_path / 'dst'
@@ -102,7 +112,8 @@ def test_saving_exclusively_refuses_another_ocam_file_of_the_same_name(tmp_path)
         save_rig(rig, target / 'rig.yaml', exclusive=True)
     assert not (target / 'rig.yaml').exists()
     assert (target / 'calib_results_0.txt').read_text() == 'another camera\n'
-    (target / 'calib_results_0.txt').write_bytes(calib.read_bytes())   # the same file: used as it is
+    # the same file: used as it is
+    (target / 'calib_results_0.txt').write_bytes(calib.read_bytes())
     save_rig(rig, target / 'rig.yaml', exclusive=True)
     assert load_rig(target / 'rig.yaml').fisheye.model == 'ocam'
     with pytest.raises(RigError, match='exists already'):

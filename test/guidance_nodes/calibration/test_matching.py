@@ -1,19 +1,28 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Matching depth lines to fisheye great circles through the current extrinsics."""
 from __future__ import annotations
 
-import numpy as np
-from calibration_fixtures import TRUE_R, TRUE_T, default_rig
-
+from calibration_fixtures import default_rig
+from calibration_fixtures import TRUE_R
+from calibration_fixtures import TRUE_T
 from guidance_nodes.calibration.depth_lines import DepthLine
-from guidance_nodes.calibration.fisheye_lines import GreatCircle, arc_angles
-from guidance_nodes.calibration.matching import CaptureLines, MatchOptions, match_lines, predicted_planes
-from guidance_nodes.calibration.synthetic import seen_normals, start_off
+from guidance_nodes.calibration.fisheye_lines import arc_angles
+from guidance_nodes.calibration.fisheye_lines import GreatCircle
+from guidance_nodes.calibration.matching import CaptureLines
+from guidance_nodes.calibration.matching import match_lines
+from guidance_nodes.calibration.matching import MatchOptions
+from guidance_nodes.calibration.matching import predicted_planes
+from guidance_nodes.calibration.synthetic import seen_normals
+from guidance_nodes.calibration.synthetic import start_off
 from guidance_nodes.geometry.camera_models import fisheye_model
+import numpy as np
 
 
 def _line(point, direction, length_m: float = 0.6) -> DepthLine:
     d = np.asarray(direction, float)
-    return DepthLine(np.asarray(point, float), d / np.linalg.norm(d), length_m, 'planes', 0.001, 0.001)
+    return DepthLine(np.asarray(point, float), d / np.linalg.norm(d), length_m, 'planes', 0.001,
+                     0.001)
 
 
 def _circle_of(line: DepthLine, R: np.ndarray, t: np.ndarray, model, rng) -> GreatCircle:
@@ -23,16 +32,19 @@ def _circle_of(line: DepthLine, R: np.ndarray, t: np.ndarray, model, rng) -> Gre
     s = np.linspace(0, 1, 40)[:, None]
     rays = (ends[0] * (1 - s) + ends[1] * s)
     rays /= np.linalg.norm(rays, axis=1, keepdims=True)
-    return GreatCircle(normals[0], np.zeros((40, 2)), rays, 0.3, float(np.degrees(np.ptp(arc_angles(normals[0], rays)))),
+    return GreatCircle(normals[0], np.zeros((40, 2)), rays, 0.3,
+                       float(np.degrees(np.ptp(arc_angles(normals[0], rays)))),
                        covariances[0])
 
 
 def _capture(rng):
     model = fisheye_model(default_rig().fisheye)
-    lines = [_line([0.0, 0.3, 1.5], [1, 0, 0]), _line([0.0, 0.45, 1.5], [1, 0, 0]),   # two parallel, 15 cm apart
+    # two parallel, 15 cm apart
+    lines = [_line([0.0, 0.3, 1.5], [1, 0, 0]), _line([0.0, 0.45, 1.5], [1, 0, 0]),
              _line([-0.5, 0.0, 2.0], [0, 1, 0.2]), _line([0.6, -0.2, 1.8], [0.3, 0.3, 1.0])]
     circles = [_circle_of(ln, TRUE_R, TRUE_T, model, rng) for ln in lines]
-    far_away = _circle_of(_line([0.0, -2.0, 1.0], [0, 0, 1]), TRUE_R, TRUE_T, model, rng)   # seen, no depth line
+    # seen, no depth line
+    far_away = _circle_of(_line([0.0, -2.0, 1.0], [0, 0, 1]), TRUE_R, TRUE_T, model, rng)
     return CaptureLines(0, lines, circles + [far_away])
 
 
@@ -53,11 +65,13 @@ def test_a_wide_gate_keeps_the_true_match_among_the_candidates_from_5_deg_off():
     matches = match_lines([capture], R0, t0, MatchOptions(gate_deg=10.0))
     pairs = set(zip(matches.depth_index.tolist(), matches.circle_index.tolist()))
     assert {(0, 0), (1, 1), (2, 2), (3, 3)} <= pairs
-    assert (0, 4) not in pairs and (2, 4) not in pairs      # the circle without a depth line is far off
+    # the circle without a depth line is far off
+    assert (0, 4) not in pairs and (2, 4) not in pairs
     # the two parallel lines are each other's candidates: the solver's RANSAC picks
     assert (0, 1) in pairs or (1, 0) in pairs
     groups = matches.correspondences.groups
-    assert all(groups[matches.depth_index == i].min() == groups[matches.depth_index == i].max() for i in range(4))
+    assert all(groups[matches.depth_index == i].min() == groups[matches.depth_index == i].max()
+               for i in range(4))
 
 
 def test_predicted_planes_contain_the_lines():

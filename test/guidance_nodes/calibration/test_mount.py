@@ -1,19 +1,30 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The mount (height, pitch, roll) from floor planes, as the floor stage's prior states it."""
 from __future__ import annotations
 
-import numpy as np
-import pytest
 from calibration_fixtures import default_rig
-
-from guidance_nodes.calibration.mount import MountEstimate, capture_floor, estimate_mount, floor_prior, plane_mount
-from guidance_nodes.failure import Failure, Reason
+from guidance_nodes.calibration.mount import capture_floor
+from guidance_nodes.calibration.mount import estimate_mount
+from guidance_nodes.calibration.mount import floor_prior
+from guidance_nodes.calibration.mount import MountEstimate
+from guidance_nodes.calibration.mount import plane_mount
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 from guidance_nodes.floor_plane import MountPrior
 from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.rig import Mount
-from guidance_nodes.sim.motion import Gait, Walk, rig_pose
-from guidance_nodes.sim.scene import Light, Lighting, Material, Scene
 from guidance_nodes.sim.depth_sensor import render_depth
+from guidance_nodes.sim.motion import Gait
+from guidance_nodes.sim.motion import rig_pose
+from guidance_nodes.sim.motion import Walk
+from guidance_nodes.sim.scene import Light
+from guidance_nodes.sim.scene import Lighting
+from guidance_nodes.sim.scene import Material
+from guidance_nodes.sim.scene import Scene
+import numpy as np
+import pytest
 
 
 @pytest.mark.parametrize('pitch, roll', [(45.0, 0.0), (30.0, 5.0), (60.0, -8.0), (10.0, 20.0)])
@@ -41,9 +52,11 @@ def test_a_low_rig_is_measured_from_its_depth_without_a_stated_mount():
     walk = Walk(((0.0, 0.0), (5.0, 0.0)), sway=0.0, height_m=0.9, pitch_deg=32.0)   # a wheelchair
     pose = rig_pose(walk, Gait.random(np.random.default_rng(0)), 0.0)
     light = Lighting((0.4, 0.4, 0.4), (Light('point', (1, 1, 1), 1.0),))
-    frame = render_depth(Scene('floor', Material('grey', (0.5, 0.5, 0.5)), (), light), pose.T_world_depth, rig,
+    frame = render_depth(Scene('floor', Material('grey', (0.5, 0.5, 0.5)), (), light),
+                         pose.T_world_depth, rig,
                          rng=np.random.default_rng(1))
-    depth_m = np.where(frame.depth_units > 0, frame.depth_units * rig.depth.depth_scale, np.nan).astype(np.float32)
+    depth_m = np.where(frame.depth_units > 0, frame.depth_units * rig.depth.depth_scale,
+                       np.nan).astype(np.float32)
     plane = capture_floor(depth_m, depth_model(rig.depth), floor_prior(None))
     assert plane is not None
     height, pitch, roll = plane_mount(plane)

@@ -1,17 +1,26 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The extrinsics solver: known answers, pixel noise, wrong matches, degenerate line sets."""
 from __future__ import annotations
 
 import math
 
+from calibration_fixtures import synthetic_correspondences
+from calibration_fixtures import TRUE_R
+from calibration_fixtures import TRUE_T
+from guidance_nodes.calibration.correspondences import LineCorrespondences
+from guidance_nodes.calibration.correspondences import residual_angles
+from guidance_nodes.calibration.rotations import exp_so3
+from guidance_nodes.calibration.rotations import log_so3
+from guidance_nodes.calibration.rotations import rotation_angle_deg
+from guidance_nodes.calibration.solver import ExtrinsicsSolution
+from guidance_nodes.calibration.solver import solve_extrinsics
+from guidance_nodes.calibration.solver import SolverOptions
+from guidance_nodes.calibration.synthetic import start_off
+from guidance_nodes.failure import Failure
+from guidance_nodes.failure import Reason
 import numpy as np
 import pytest
-from calibration_fixtures import TRUE_R, TRUE_T, synthetic_correspondences
-
-from guidance_nodes.calibration.correspondences import LineCorrespondences, residual_angles
-from guidance_nodes.calibration.rotations import exp_so3, log_so3, rotation_angle_deg
-from guidance_nodes.calibration.solver import ExtrinsicsSolution, SolverOptions, solve_extrinsics
-from guidance_nodes.calibration.synthetic import start_off
-from guidance_nodes.failure import Failure, Reason
 
 
 def _exact(rng: np.random.Generator, count: int) -> LineCorrespondences:
@@ -27,7 +36,8 @@ def _errors(solution: ExtrinsicsSolution) -> tuple[float, float]:
 
 
 def test_exp_and_log_of_so3_are_inverse():
-    for w in (np.zeros(3), np.array([1e-9, 0, 0]), np.array([0.3, -0.2, 0.1]), np.array([0.0, 3.1, 0.0])):
+    for w in (np.zeros(3), np.array([1e-9, 0, 0]), np.array([0.3, -0.2, 0.1]),
+              np.array([0.0, 3.1, 0.0])):
         R = exp_so3(w)
         np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
         assert np.linalg.det(R) == pytest.approx(1.0)
@@ -90,7 +100,8 @@ def test_of_several_candidates_per_line_the_right_one_is_kept():
     corr = synthetic_correspondences(rng, 25, noise_px=0.5)
     decoys = exp_so3(rng.normal(scale=math.radians(4.0), size=(25, 3)))
     normals = np.concatenate([corr.normals, np.einsum('nij,nj->ni', decoys, corr.normals)])
-    both = LineCorrespondences.of(np.tile(corr.points, (2, 1)), np.tile(corr.directions, (2, 1)), normals,
+    both = LineCorrespondences.of(np.tile(corr.points, (2, 1)), np.tile(corr.directions, (2, 1)),
+                                  normals,
                                   groups=np.tile(np.arange(25), 2))
     solution = solve_extrinsics(both, *start_off(TRUE_R, TRUE_T, rng))
     assert isinstance(solution, ExtrinsicsSolution)
@@ -115,12 +126,15 @@ def test_too_few_lines_are_refused():
     result = solve_extrinsics(corr, np.eye(3), TRUE_T)
     assert isinstance(result, Failure) and result.code == Reason.TOO_FEW_LINES
     assert '4 line correspondences' in result.message
-    assert isinstance(solve_extrinsics(corr, np.eye(3), TRUE_T, options=SolverOptions(min_lines=4)),
+    assert isinstance(solve_extrinsics(corr, np.eye(3), TRUE_T,
+                                       options=SolverOptions(min_lines=4)),
                       ExtrinsicsSolution)
 
 
 def test_lines_through_one_point_leave_the_translation_free_and_are_refused():
-    """Every line through one point (a star): their planes share one direction, t along it is free."""
+    """
+    Every line through one point (a star): their planes share one direction, t along it is free.
+    """
     rng = np.random.default_rng(7)
     centre = np.array([0.2, -0.1, 2.0])
     directions = rng.normal(size=(15, 3))

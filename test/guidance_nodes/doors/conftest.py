@@ -1,9 +1,13 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the door tests: the rendered room with two doors, and where pictures go."""
 from __future__ import annotations
 
+from door_scenes import doors_scene
+from door_scenes import PLANE
+from door_scenes import render
+from door_scenes import RIG
 import pytest
-
-from door_scenes import PLANE, RIG, doors_scene, render
 
 
 @pytest.fixture(scope='module')

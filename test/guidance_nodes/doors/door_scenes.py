@@ -1,21 +1,28 @@
-"""Synthetic fisheye renders for the door tests: a small ray caster of vertical rectangles (walls,
-doors with frame trims, a hole into a dark room, windows, patches, pictures) and boxes
-(wardrobes) on a floor, ray-cast from the camera models; shared by the door tests and the
-door_detection node's test (not a test module itself).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Synthetic fisheye renders for the door tests.
+
+A small ray caster of vertical rectangles (walls, doors with frame trims, a hole into a dark room,
+windows, patches, pictures) and boxes (wardrobes) on a floor, ray-cast from the camera models;
+shared by the door tests and the door_detection node's test (not a test module itself).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from dataclasses import field
+from dataclasses import replace
 import math
-from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import cv2
-import numpy as np
-
 from guidance_nodes.doors.picture import draw_view
 from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.rig import rig_from_dict
+import numpy as np
 
 WALL = (200, 212, 222)
 FLOOR = (110, 125, 140)
@@ -46,8 +53,10 @@ def make_rig(width: int = 640, height: int = 480):
     scale = width / 1280
     return rig_from_dict({
         'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5),
-        'fisheye': dict(width=width, height=height, fov_deg=182, model='equidistant', fx=330.0 * scale,
-                        fy=330.0 * scale, cx=(width - 1) / 2, cy=(height - 1) / 2, k=[0.0, 0.0, 0.0, 0.0]),
+        'fisheye': dict(width=width, height=height, fov_deg=182, model='equidistant', fx=330.0
+                        * scale,
+                        fy=330.0 * scale, cx=(width - 1) / 2, cy=(height - 1) / 2,
+                        k=[0.0, 0.0, 0.0, 0.0]),
         'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, -0.06, 0.0])})
 
 
@@ -70,7 +79,8 @@ def _hit_rect(o, d, xy0, xy1, z0, z1):
     return np.where(hit, t, np.inf)
 
 
-def render(scene: Scene, rig, plane: FloorPlane, *, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def render(scene: Scene, rig, plane: FloorPlane, *,
+           seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """(bgr, floor mask) of the scene; the mask is the lit floor (not the dark room's)."""
     model = fisheye_model(rig.fisheye)
     rays, valid = model.pixel_rays()
@@ -110,16 +120,20 @@ def render(scene: Scene, rig, plane: FloorPlane, *, seed: int = 0) -> tuple[np.n
         c = np.asarray(corners, float)
         for i in range(4):
             shade = 0.8 if i % 2 else 1.0
-            floor &= ~take(_hit_rect(o, d, c[i], c[(i + 1) % 4], 0.0, height), tuple(shade * np.array(bgr)))
+            floor &= ~take(_hit_rect(o, d, c[i], c[(i + 1) % 4], 0.0, height),
+                           tuple(shade * np.array(bgr)))
     rng = np.random.default_rng(seed)
-    img = (colour + rng.normal(0, 3.0, colour.shape)) * np.clip(1 - 0.03 * np.minimum(best, 20), 0.6, 1)[:, None]
+    img = (colour + rng.normal(0, 3.0, colour.shape)) * np.clip(1 - 0.03 * np.minimum(best, 20),
+                                                                0.6, 1)[:, None]
     img[~valid.ravel()] = 0
     img = np.clip(img, 0, 255).astype(np.uint8).reshape(model.height, model.width, 3)
-    mask = np.where(floor & valid.ravel(), 255, 0).astype(np.uint8).reshape(model.height, model.width)
+    mask = np.where(floor & valid.ravel(), 255,
+                    0).astype(np.uint8).reshape(model.height, model.width)
     return img, mask
 
 
-def framed_door(scene: Scene, xy0, xy1, *, height: float = 2.05, bgr=DOOR, trim_m: float = 0.06) -> None:
+def framed_door(scene: Scene, xy0, xy1, *, height: float = 2.05, bgr=DOOR,
+                trim_m: float = 0.06) -> None:
     """A closed door panel with trims around it on a wall (xy0 -> xy1 along the wall)."""
     a, b = np.asarray(xy0, float), np.asarray(xy1, float)
     along = (b - a) / np.linalg.norm(b - a)
@@ -131,7 +145,8 @@ def framed_door(scene: Scene, xy0, xy1, *, height: float = 2.05, bgr=DOOR, trim_
 
 def doors_scene() -> tuple[Scene, list[tuple[tuple[float, float], float]]]:
     """Front wall 3 m ahead: a closed door and a window with a sill; left wall: an open door."""
-    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)), ((3.0, -2.5), (-1.0, -2.5))])
+    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)),
+                     ((3.0, -2.5), (-1.0, -2.5))])
     framed_door(s, (3.0, 1.05), (3.0, 0.15))
     s.rects.append(Rect((3.0, -0.6), (3.0, -1.6), 0.9, 2.0, (235, 205, 170)))       # window
     s.rects.append(Rect((1.0, 2.5), (1.9, 2.5), 0.0, 2.05, DARK, hole=True))        # open door
@@ -141,18 +156,23 @@ def doors_scene() -> tuple[Scene, list[tuple[tuple[float, float], float]]]:
 
 def distractors_scene() -> Scene:
     """Door-like things that are not doors: a wardrobe, patches of door colour, a picture."""
-    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)), ((3.0, -2.5), (-1.0, -2.5))])
+    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)),
+                     ((3.0, -2.5), (-1.0, -2.5))])
     # a door-coloured wardrobe 1.0 wide, 0.6 deep, 2.05 tall against the front wall
     s.boxes.append(([(2.4, 0.2), (3.0, 0.2), (3.0, 1.2), (2.4, 1.2)], 2.05, DOOR))
     s.rects.append(Rect((3.0, -0.3), (3.0, -1.3), 0.0, 1.2, DOOR))     # door-coloured, too low
     s.rects.append(Rect((3.0, -1.6), (3.0, -2.4), 1.2, 1.8, (60, 60, 160)))   # a picture
     s.rects.append(Rect((0.3, 2.5), (1.2, 2.5), 0.45, 1.75, DOOR))     # patch, off the floor
-    s.rects.append(Rect((2.4, -2.5), (0.5, -2.5), 0.0, 2.05, DOOR))    # 1.9 m wide: wider than a door
+    # 1.9 m wide: wider than a door
+    s.rects.append(Rect((2.4, -2.5), (0.5, -2.5), 0.0, 2.05, DOOR))
     return s
 
 
 def turned(scene: Scene, yaw_rad: float) -> Scene:
-    """The scene turned about the wearer's vertical axis (as if the wearer had turned the other way)."""
+    """
+    The scene turned about the wearer's vertical axis (as if the wearer had turned the other
+    way).
+    """
     c, s = math.cos(yaw_rad), math.sin(yaw_rad)
 
     def rot(xy):

@@ -1,4 +1,7 @@
-"""Floor plans for the hypothesis and wall-check tests (not a test module itself).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Floor plans for the hypothesis and wall-check tests (not a test module itself).
 
 A plan is a list of wall segments on the floor (user_footprint x forward, y left); the camera
 stands at the origin, CAMERA_HEIGHT_M above the floor. Its floor boundary is ray-cast per view
@@ -10,26 +13,31 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from guidance_nodes.doors.floor_boundary import FloorBoundary
 from guidance_nodes.doors.lines import VerticalLine
 from guidance_nodes.doors.options import ViewSpec
 from guidance_nodes.doors.vertical_view import VerticalView
+import numpy as np
 
 CAMERA_HEIGHT_M = 1.3
 Segment = tuple[tuple[float, float], tuple[float, float]]
 
 
 def plan_view(spec: ViewSpec = ViewSpec()) -> VerticalView:
-    """A vertical view of a camera at the origin looking along +x (only its geometry: no tables)."""
+    """
+    A vertical view of a camera at the origin looking along +x (only its geometry: no tables).
+    """
     T = np.eye(4)
     T[2, 3] = CAMERA_HEIGHT_M
     return VerticalView(spec, T, np.empty(0), np.empty(0), np.empty(0))
 
 
 def plan_boundary(view: VerticalView, segments: list[Segment]) -> FloorBoundary:
-    """The floor boundary of the plan: per column, the distance to the nearest segment its bearing meets."""
+    """
+    The floor boundary of the plan.
+
+    Per column, the distance to the nearest segment its bearing meets.
+    """
     rays = view.column_rays
     best = np.full(len(rays), np.inf)
     for p, q in segments:
@@ -47,9 +55,14 @@ def plan_boundary(view: VerticalView, segments: list[Segment]) -> FloorBoundary:
 
 
 def jamb(view: VerticalView, xy: tuple[float, float], *, left_m: float | None = None,
-         right_m: float | None = None, distance_m: float | None = None, score: float = 0.9) -> VerticalLine:
-    """A vertical line standing at floor point xy; the boundary distances just left and right of it
-    (in the view) default to the point's own distance."""
+         right_m: float | None = None, distance_m: float | None = None,
+         score: float = 0.9) -> VerticalLine:
+    """
+    A vertical line standing at floor point xy.
+
+    The boundary distances just left and right of it (in the view) default to the point's own
+    distance.
+    """
     own = math.hypot(*xy)
     azimuth = math.atan2(xy[1], xy[0])
     return VerticalLine(col=int(round(float(view.col_of_azimuth(azimuth)))), azimuth_rad=azimuth,

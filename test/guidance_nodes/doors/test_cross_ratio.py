@@ -1,11 +1,13 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The cross-ratio height of a point on a vertical line (the paper's CR with D at infinity)."""
 from __future__ import annotations
 
 import math
 
+from guidance_nodes.doors.cross_ratio import cross_ratio
+from guidance_nodes.doors.cross_ratio import cross_ratio_height
 import pytest
-
-from guidance_nodes.doors.cross_ratio import cross_ratio, cross_ratio_height
 
 
 @pytest.mark.parametrize('distance_m', [1.0, 3.0, 6.0])
@@ -28,4 +30,5 @@ def test_the_cross_ratio_is_kept_by_a_projective_map():
 def test_points_that_are_no_foot_and_top_give_nan():
     assert math.isnan(cross_ratio_height(0.1, 0.3, 1.3))          # a 'foot' above the horizon
     assert math.isnan(cross_ratio_height(-0.5, -0.6, 1.3))        # the 'top' below the foot
-    assert cross_ratio_height(-0.5, 0.0, 1.3) == pytest.approx(1.3)   # on the horizon: the camera's height
+    # on the horizon: the camera's height
+    assert cross_ratio_height(-0.5, 0.0, 1.3) == pytest.approx(1.3)

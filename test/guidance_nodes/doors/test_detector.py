@@ -1,4 +1,7 @@
-"""DoorDetector on synthetic fisheye renders (door_scenes.py), the bundled door bags and the real
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+DoorDetector on synthetic fisheye renders (door_scenes.py), the bundled door bags and the real
 OCam corridor. The vertical views drawn go to the session's `pictures` folder.
 """
 from __future__ import annotations
@@ -11,7 +14,8 @@ import cv2
 import numpy as np
 import pytest
 
-from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene, doors_scene,
+from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene,
+                         doors_scene,
                          framed_door, render, save_picture, turned)
 from guidance_nodes import paths
 from guidance_nodes.doors.detector import ONE_LINE, DoorDetector
@@ -60,9 +64,10 @@ def test_distractors_give_no_door(pictures):
     result = DoorDetector().detect(img, mask, PLANE, RIG)
     save_picture(pictures, 'distractors', result)
     assert result.doors == [], [(d.centre_xyz, d.width_m, d.height_m) for d in result.doors]
-    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them (on
-    # the wardrobe's front or on the wall behind it)
-    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2 and h.centre_xy[0] < 3.1]
+    # the wardrobe's front edges are lines on the floor boundary, and the wall check refused them
+    # (on the wardrobe's front or on the wall behind it)
+    wardrobe = [h for h in result.hypotheses if 0.2 < h.centre_xy[1] < 1.2
+                and h.centre_xy[0] < 3.1]
     assert wardrobe and not any(h.on_wall for h in wardrobe)
 
 
@@ -71,7 +76,8 @@ def test_door_seen_from_an_angle_and_a_tilted_rig(pictures):
     scene, truth = doors_scene()
     yaw = math.radians(-35)
     roll = math.radians(4)
-    Rz = np.array([[math.cos(roll), -math.sin(roll), 0], [math.sin(roll), math.cos(roll), 0], [0, 0, 1]])
+    Rz = np.array([[math.cos(roll), -math.sin(roll), 0], [math.sin(roll), math.cos(roll), 0],
+                   [0, 0, 1]])
     plane = FloorPlane(normal=Rz @ PLANE.normal, offset=1.3)   # rolled about the optical axis
     img, mask = render(turned(scene, yaw), RIG, plane, seed=2)
     result = DoorDetector().detect(img, mask, plane, RIG)
@@ -85,10 +91,15 @@ def test_door_seen_from_an_angle_and_a_tilted_rig(pictures):
 
 
 def test_wall_between_two_doors_is_not_a_door(pictures):
-    """A two-tone wall (its colour changes at 2.05 m) between two doors 0.9 m apart: the stretch
-    between them has 'jambs', a colour of its own and a 'top edge' at a door's height."""
-    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)), ((3.0, -2.5), (-1.0, -2.5))])
-    s.rects.append(Rect((3.0, 5.0), (3.0, -5.0), 2.05, 2.6, (150, 170, 110)))     # upper band of the wall
+    """
+    A two-tone wall (its colour changes at 2.05 m) between two doors 0.9 m apart.
+
+    The stretch between them has 'jambs', a colour of its own and a 'top edge' at a door's height.
+    """
+    s = Scene(walls=[((3.0, 5.0), (3.0, -5.0)), ((-1.0, 2.5), (3.0, 2.5)),
+                     ((3.0, -2.5), (-1.0, -2.5))])
+    # upper band of the wall
+    s.rects.append(Rect((3.0, 5.0), (3.0, -5.0), 2.05, 2.6, (150, 170, 110)))
     s.rects.append(Rect((3.0, 1.5), (3.0, 0.6), 0.0, 2.05, DOOR))
     s.rects.append(Rect((3.0, -0.3), (3.0, -1.2), 0.0, 2.05, (40, 40, 150)))
     img, mask = render(s, RIG, PLANE, seed=3)
@@ -100,8 +111,12 @@ def test_wall_between_two_doors_is_not_a_door(pictures):
 
 @pytest.mark.parametrize('change', ['eroded', 'dilated'])
 def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
-    """The floor mask 10 px short of the walls or 10 px up them: the doors found (if any) are
-    still where they are, never displaced (the wall line must meet the floor-wall junction)."""
+    """
+    The floor mask 10 px short of the walls or 10 px up them.
+
+    The doors found (if any) are still where they are, never displaced (the wall line must meet the
+    floor-wall junction).
+    """
     img, mask, truth = doors_render
     kernel = np.ones((11, 11), np.uint8)       # 5 px at 640x480 = 10 px at the rig's 1280x960
     changed = cv2.erode(mask, kernel) if change == 'eroded' else cv2.dilate(mask, kernel)
@@ -112,7 +127,10 @@ def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
 
 
 def _floor_short_of_the_walls(mask: np.ndarray, short_m: float) -> np.ndarray:
-    """The mask without the floor within short_m of the front wall (x = 3) and the left wall (y = 2.5)."""
+    """
+    The mask without the floor within short_m of the front wall (x = 3) and the left wall (y =
+    2.5).
+    """
     model = fisheye_model(RIG.fisheye)
     rays, _valid = model.pixel_rays()
     T = view_transform(PLANE, RIG.T_fisheye_depth)
@@ -125,10 +143,15 @@ def _floor_short_of_the_walls(mask: np.ndarray, short_m: float) -> np.ndarray:
 
 
 @pytest.mark.parametrize('short_m', [0.4, 1.2])
-def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(doors_render, short_m, pictures):
-    """The expanded floor stops 0.4 m or 1.2 m short of the walls: the wall's foot comes from the
-    image (the floor's colour up to the junction), and both doors are found where they are; with
-    the boundary of the mask alone (wall_foot off) neither is."""
+def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(
+    doors_render, short_m, pictures
+):
+    """
+    The expanded floor stops 0.4 m or 1.2 m short of the walls.
+
+    The wall's foot comes from the image (the floor's colour up to the junction), and both doors
+    are found where they are; with the boundary of the mask alone (wall_foot off) neither is.
+    """
     img, mask, truth = doors_render
     short = _floor_short_of_the_walls(mask, short_m)
     result = DoorDetector().detect(img, short, PLANE, RIG)
@@ -137,14 +160,19 @@ def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(door
     for xy, yaw in truth:
         assert any(math.dist(d.centre_xyz[:2], xy) < 0.15 and _yaw_error_deg(d.yaw_rad, yaw) < 5
                    for d in result.doors), (xy, [d.centre_xyz for d in result.doors])
-    mask_only = with_values(DoorOptions(), {'wall_foot.enabled': False, 'wall_foot.fit_walls': False})
+    mask_only = with_values(DoorOptions(), {'wall_foot.enabled': False,
+                                            'wall_foot.fit_walls': False})
     assert DoorDetector(options=mask_only).detect(img, short, PLANE, RIG).doors == []
 
 
 def test_a_door_against_a_corner_with_its_other_jamb_hidden_is_found_by_one_line(pictures):
-    """A door in the front wall with its left jamb 10 cm from the room's corner and its right jamb
-    behind a person-sized box: no pair of jambs, but the One-line hypothesis at the corner is a door."""
-    s = Scene(walls=[((3.0, 1.0), (3.0, -5.0)), ((-1.0, 1.0), (3.0, 1.0)), ((3.0, -2.5), (-1.0, -2.5))])
+    """
+    A door in the front wall with its left jamb 10 cm from the room's corner and its right jamb
+    behind a person-sized box: no pair of jambs, but the One-line hypothesis at the corner is a
+    door.
+    """
+    s = Scene(walls=[((3.0, 1.0), (3.0, -5.0)), ((-1.0, 1.0), (3.0, 1.0)),
+                     ((3.0, -2.5), (-1.0, -2.5))])
     framed_door(s, (3.0, 0.9), (3.0, 0.0))
     s.boxes.append(([(2.4, -0.25), (2.7, -0.25), (2.7, 0.05), (2.4, 0.05)], 1.8, (40, 40, 160)))
     img, mask = render(s, RIG, PLANE, seed=4)
@@ -183,27 +211,37 @@ def test_bad_inputs_give_a_reason_not_an_exception(doors_render):
     assert det.detect(img, mask, below, RIG).doors == []
     grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
     assert det.detect(grey, mask, PLANE, RIG).reason == ''     # mono8 is accepted
-    assert np.array_equal(img, img_before) and np.array_equal(mask, mask_before)   # inputs untouched
+    # inputs untouched
+    assert np.array_equal(img, img_before) and np.array_equal(mask, mask_before)
 
 
 def test_failures_carry_a_code_and_only_misfit_inputs_are_bad_input(doors_render):
-    """The node reports bad_input as rejected input: a missing or broken plane and images of the wrong
-    size are; a mask without floor, a camera below the plane and no boundary in view are not."""
+    """
+    The node reports bad_input as rejected input.
+
+    A missing or broken plane and images of the wrong size are; a mask without floor, a camera
+    below the plane and no boundary in view are not.
+    """
     img, mask, _ = doors_render
     img_before, mask_before = img.copy(), mask.copy()
     det = DoorDetector()
     cases = [(det.detect(img, mask, None, RIG), Reason.NO_PLANE, True),
-             (det.detect(img, mask, FloorPlane(normal=np.array([np.nan, 0, 1.0]), offset=1.3), RIG),
+             (det.detect(img, mask, FloorPlane(normal=np.array([np.nan, 0, 1.0]), offset=1.3),
+                         RIG),
               Reason.BAD_PLANE, True),
              (det.detect(img[:100], mask, PLANE, RIG), Reason.BAD_IMAGE, True),
              (det.detect(img, mask[:, :10], PLANE, RIG), Reason.BAD_FLOOR_MASK, True),
              (det.detect(img.astype(np.uint16), mask, PLANE, RIG), Reason.BAD_IMAGE, True),
              (det.detect(img, np.zeros_like(mask), PLANE, RIG), Reason.NO_FLOOR, False),
-             (det.detect(img, mask, FloorPlane(normal=PLANE.normal, offset=0.0), RIG), Reason.CAMERA_HEIGHT, False)]
+             (det.detect(img, mask, FloorPlane(normal=PLANE.normal, offset=0.0), RIG),
+              Reason.CAMERA_HEIGHT, False)]
     for result, code, bad in cases:
-        assert result.failure.code is code and result.bad_input is bad and result.doors == [], result.failure
+        assert (
+            result.failure.code is code and result.bad_input is bad and result.doors == []
+        ), result.failure
     top = np.zeros_like(mask)
-    top[:40] = 255                              # floor only above the horizon: no boundary below it
+    # floor only above the horizon: no boundary below it
+    top[:40] = 255
     result = det.detect(img, top, PLANE, RIG)
     assert result.failure.code is Reason.NO_FLOOR_BOUNDARY and not result.bad_input
     assert det.detect(img, mask, PLANE, RIG).failure is None
@@ -255,8 +293,10 @@ def test_options_from_node_parameters_change_the_result(doors_render):
     img, mask, _ = doors_render
     # the node's parameters are the options' paths (declare_options)
     narrow = with_values(DoorOptions(), {'hypotheses.width_max_m': 0.7, 'door_thickness_m': 0.05})
-    assert DoorDetector(options=narrow).detect(img, mask, PLANE, RIG).doors == []   # 0.9 m doors are too wide
-    result = DoorDetector(options=replace(narrow, hypotheses=replace(narrow.hypotheses, width_max_m=1.4))).detect(
+    # 0.9 m doors are too wide
+    assert DoorDetector(options=narrow).detect(img, mask, PLANE, RIG).doors == []
+    result = DoorDetector(options=replace(narrow, hypotheses=replace(narrow.hypotheses,
+                                                                     width_max_m=1.4))).detect(
         img, mask, PLANE, RIG)
     assert result.doors and all(d.thickness_m == 0.05 for d in result.doors)
 
@@ -272,23 +312,32 @@ def test_bundled_door_bags_have_no_false_door():
     import sys
     sys.path.insert(0, str(paths.source_root() / 'benchmarks'))
     from bench_doors import bench_bag   # the benchmark's own reading and scoring
-    # Measured 2026-12-21 on doors12 (issue 12: wall_foot, One-line; both kinds pooled over door1..door10:
-    # Hd 67.6 % = 209 / 309, Dd 52.2 % = 109 / 209): doors found (verified) per bag, of those in view.
-    measured = {'door1_corridor_natural': (14, 30), 'door2_office_natural': (19, 20), 'door3_hall_artificial': (15, 39),
-                'door4_dim_artificial': (12, 39), 'door5_bright_artificial': (5, 30), 'door6_double_lobby': (0, 30),
-                'door7_people_chairs': (4, 28), 'door8_architraves': (10, 30), 'door9_corners': (16, 28),
+    # Measured 2026-12-21 on doors12 (issue 12: wall_foot, One-line; both kinds pooled over
+    # door1..door10: Hd 67.6 % = 209 / 309, Dd 52.2 % = 109 / 209): doors found (verified) per bag,
+    # of those in view.
+    measured = {'door1_corridor_natural': (14, 30), 'door2_office_natural': (19, 20),
+                'door3_hall_artificial': (15, 39),
+                'door4_dim_artificial': (12, 39), 'door5_bright_artificial': (5, 30),
+                'door6_double_lobby': (0, 30),
+                'door7_people_chairs': (4, 28), 'door8_architraves': (10, 30),
+                'door9_corners': (16, 28),
                 'door10_near_far': (14, 35)}
     assert [b.name for b in _door_bags()] == sorted(measured)
     in_view = in_hypotheses = verified = 0
     for bag in _door_bags():
-        score, *_timing = bench_bag(bag, floor='truth', floor_cache=None, repeat=1, pictures=None, profiler=None)
-        assert score.false_doors == 0, f'{bag.name}: {score.false_doors} false doors in {score.frames} frames'
+        score, *_timing = bench_bag(bag, floor='truth', floor_cache=None, repeat=1, pictures=None,
+                                    profiler=None)
+        assert (
+            score.false_doors == 0
+        ), f'{bag.name}: {score.false_doors} false doors in {score.frames} frames'
         found, seen = measured[bag.name]
         assert score.in_view == seen and score.verified >= found, (bag.name, score)
-        in_view, in_hypotheses, verified = in_view + score.in_view, in_hypotheses + score.in_hypotheses, \
-            verified + score.verified
-    assert in_hypotheses / in_view >= 0.676 - 0.005 and verified / in_hypotheses >= 0.522 - 0.005, \
-        (in_view, in_hypotheses, verified)
+        in_view, in_hypotheses, verified = (
+            in_view + score.in_view, in_hypotheses + score.in_hypotheses,
+            verified + score.verified,)
+    assert (
+        in_hypotheses / in_view >= 0.676 - 0.005 and verified / in_hypotheses >= 0.522 - 0.005
+    ), (in_view, in_hypotheses, verified)
 
 
 CORRIDOR = paths.real_data('ocam_corridor_komatsu')
@@ -296,16 +345,19 @@ CORRIDOR = paths.real_data('ocam_corridor_komatsu')
 
 @pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
 def test_real_corridor_jambs_are_vertical_lines(pictures):
-    """The real 185 deg OCam corridor: in the vertical view the door jambs are strong columns.
+    """
+    The real 185 deg OCam corridor: in the vertical view the door jambs are strong columns.
 
     Plane assumed: camera 0.85 m above the floor, pitched 4 deg down and rolled -0.5 deg (found
     by making the jambs vertical). With a floor mask that floods every ray below the horizon
     (no wall line at all) nothing may be verified.
     """
-    rig = rig_from_dict({'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5),
+    rig = rig_from_dict({'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5,
+                                       cy=239.5),
                          'fisheye': dict(width=1600, height=1600, fov_deg=185, model='ocam',
                                          ocam_file='calib_results_0.txt'),
-                         'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, 0.0, 0.0])}, base_dir=CORRIDOR)
+                         'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, 0.0, 0.0])},
+                         base_dir=CORRIDOR)
     p, r = math.radians(4.0), math.radians(-0.5)
     Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
     plane = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=0.85)
@@ -330,17 +382,23 @@ def test_real_corridor_jambs_are_vertical_lines(pictures):
 # The corridor's doors in the vertical view of the plane below (columns of their jambs, looked at):
 # the brown door on the left, the green door at the back of the alcove, the grey door with the
 # vent, the tall brown door on the right.
-CORRIDOR_DOORS_COLS = {'brown left': (153, 240), 'green (alcove)': (341, 400), 'grey, vent': (453, 525),
+CORRIDOR_DOORS_COLS = {'brown left': (153, 240), 'green (alcove)': (341, 400),
+                       'grey, vent': (453, 525),
                        'brown right': (537, 582)}
-CORRIDOR_HEIGHT_M = 0.77     # the camera above the floor (the green door is 2.05 m tall by the cross ratio)
+# the camera above the floor (the green door is 2.05 m tall by the cross ratio)
+CORRIDOR_HEIGHT_M = 0.77
 
 
 def _corridor_rig_and_plane():
-    """The OCam fisheye with a virtual depth camera pitched 50 deg down (the seed's source, as in
-    test_expander), and the floor 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5 deg."""
+    """
+    The OCam fisheye with a virtual depth camera pitched 50 deg down (the seed's source, as in
+    test_expander), and the floor 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5
+    deg.
+    """
     from guidance_nodes.geometry.floor_frame import invert_transform
     from guidance_nodes.rig import DepthIntrinsics, FisheyeIntrinsics, Rig
-    depth = DepthIntrinsics('camera_depth_optical_frame', 640, 480, 570.3, 570.3, 319.5, 239.5, 0.001, 0.5, 4.0)
+    depth = DepthIntrinsics('camera_depth_optical_frame', 640, 480, 570.3, 570.3, 319.5, 239.5,
+                            0.001, 0.5, 4.0)
     fisheye = FisheyeIntrinsics('fisheye_optical_frame', 1600, 1600, 185.0, 'ocam',
                                 ocam_file=CORRIDOR / 'calib_results_0.txt')
     a = math.radians(50.0)
@@ -348,15 +406,18 @@ def _corridor_rig_and_plane():
     rig = Rig(depth=depth, fisheye=fisheye, R=R, t=np.zeros(3))
     p, r = math.radians(4.0), math.radians(-0.5)
     Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
-    plane_fisheye = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=CORRIDOR_HEIGHT_M)
+    plane_fisheye = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]),
+                               offset=CORRIDOR_HEIGHT_M)
     return rig, plane_fisheye.transformed(invert_transform(rig.T_fisheye_depth))
 
 
 @pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
 def test_real_corridor_with_its_expanded_floor_has_no_false_door(pictures):
-    """The real corridor through the floor stage (plane and a virtual depth seed, as a mount would
-    give) and the door detector: the jambs of the four near doors are vertical lines, and every door
-    it reports is one of them (none is: see DESIGN.md's door section for where it fails)."""
+    """
+    The real corridor through the floor stage (plane and a virtual depth seed, as a mount would
+    give) and the door detector: the jambs of the four near doors are vertical lines, and every
+    door it reports is one of them (none is: see DESIGN.md's door section for where it fails).
+    """
     from guidance_nodes.floor_expansion.expander import FloorExpander
     rig, plane = _corridor_rig_and_plane()
     img = cv2.imread(str(CORRIDOR / 'img0.jpg'))
@@ -371,4 +432,5 @@ def test_real_corridor_with_its_expanded_floor_has_no_false_door(pictures):
     assert len(near) >= 7, (cols, jambs)
     for door in result.doors:       # a door found must be one of the four
         col = door.columns[0] + door.columns[1]
-        assert any(2 * lo - 8 <= col <= 2 * hi + 8 for lo, hi in CORRIDOR_DOORS_COLS.values()), door
+        assert any(2 * lo - 8 <= col <= 2 * hi + 8 for lo,
+                   hi in CORRIDOR_DOORS_COLS.values()), door

@@ -1,21 +1,28 @@
-"""Two-line hypotheses on floor plans (floor_plans.py): which line pairs become hypotheses, where
-their feet are, and the checks that drop a pair before the wall check (each refuses a pair that
-would otherwise be a hypothesis on the wall).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Two-line hypotheses on floor plans (floor_plans.py).
+
+Which line pairs become hypotheses, where their feet are, and the checks that drop a pair before
+the wall check (each refuses a pair that would otherwise be a hypothesis on the wall).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import replace
+import math
 
-import numpy as np
-import pytest
-
-import guidance_nodes.doors.hypotheses as hypotheses
-from floor_plans import jamb, plan_boundary, plan_view, wall
+from floor_plans import jamb
+from floor_plans import plan_boundary
+from floor_plans import plan_view
+from floor_plans import wall
 from guidance_nodes.doors.floor_boundary import FloorBoundary
-from guidance_nodes.doors.hypotheses import fit_wall, two_line_hypotheses
+from guidance_nodes.doors.hypotheses import fit_wall
+from guidance_nodes.doors.hypotheses import two_line_hypotheses
+import guidance_nodes.doors.hypotheses as hypotheses
 from guidance_nodes.doors.options import HypothesisOptions
 from guidance_nodes.doors.wall_foot import WallLine
+import numpy as np
+import pytest
 
 VIEW = plan_view()
 LEFT, RIGHT = (3.0, 0.45), (3.0, -0.45)
@@ -26,23 +33,33 @@ def _pairs(boundary: FloorBoundary, lines, options: HypothesisOptions = Hypothes
 
 
 def test_a_closed_door_is_one_hypothesis_with_its_feet_on_the_wall():
-    lines = [jamb(VIEW, LEFT), jamb(VIEW, RIGHT), jamb(VIEW, (3.0, 2.5))]   # the third is 2 m away: no pair
+    # the third is 2 m away: no pair
+    lines = [jamb(VIEW, LEFT), jamb(VIEW, RIGHT), jamb(VIEW, (3.0, 2.5))]
     [h] = _pairs(plan_boundary(VIEW, [wall(3.0)]), lines)
     assert h.on_wall and h.variant == 'inner'
-    assert h.first.azimuth_rad > h.second.azimuth_rad                       # first: left in the view
-    assert np.allclose(h.foot_a_xy, LEFT, atol=0.005) and np.allclose(h.foot_b_xy, RIGHT, atol=0.005)
+    # first: left in the view
+    assert h.first.azimuth_rad > h.second.azimuth_rad
+    assert np.allclose(h.foot_a_xy, LEFT, atol=0.005) and np.allclose(h.foot_b_xy, RIGHT,
+                                                                      atol=0.005)
     assert h.width_m == pytest.approx(0.9, abs=0.005)
-    assert np.allclose(h.normal_xy, (1.0, 0.0), atol=1e-3)                 # through the door, away from us
+    # through the door, away from us
+    assert np.allclose(h.normal_xy, (1.0, 0.0), atol=1e-3)
     assert h.yaw_rad == pytest.approx(0.0, abs=1e-3)
     assert np.allclose(h.centre_xy, (3.0, 0.0), atol=0.005)
 
 
 def test_the_feet_are_where_the_bearings_meet_the_fitted_wall():
-    """The lines' own foot distances are 8 cm off (a noisy boundary at the jamb): the feet still
-    land on the wall line fitted beside and between them."""
-    lines = [jamb(VIEW, LEFT, left_m=3.11, right_m=3.11), jamb(VIEW, RIGHT, left_m=3.11, right_m=3.11)]
+    """
+    The lines' own foot distances are 8 cm off (a noisy boundary at the jamb).
+
+    The feet still land on the wall line fitted beside and between them.
+    """
+    lines = [jamb(VIEW, LEFT, left_m=3.11, right_m=3.11), jamb(VIEW, RIGHT, left_m=3.11,
+                                                               right_m=3.11)]
     [h] = _pairs(plan_boundary(VIEW, [wall(3.0)]), lines)
-    assert h.foot_a_xy[0] == pytest.approx(3.0, abs=0.005) and h.width_m == pytest.approx(0.9, abs=0.005)
+    assert h.foot_a_xy[0] == pytest.approx(3.0, abs=0.005) and h.width_m == pytest.approx(
+        0.9, abs=0.005
+    )
 
 
 @pytest.mark.parametrize('half_width_m', [0.25, 0.775])
@@ -82,8 +99,10 @@ def test_pairs_far_from_a_door_width_at_first_guess_are_not_fitted(monkeypatch):
 def test_no_wall_line_in_a_ragged_boundary():
     """The boundary scatters +-0.4 m around the wall: less than half of it is near any line."""
     straight = plan_boundary(VIEW, [wall(3.0)])
-    distance = straight.distance_m + np.random.default_rng(0).uniform(-0.4, 0.4, straight.distance_m.shape)
-    ragged = FloorBoundary(row=straight.row, distance_m=distance, foot_xy=distance[:, None] * VIEW.column_rays)
+    distance = straight.distance_m + np.random.default_rng(0).uniform(-0.4, 0.4,
+                                                                      straight.distance_m.shape)
+    ragged = FloorBoundary(row=straight.row, distance_m=distance, foot_xy=distance[:, None]
+                           * VIEW.column_rays)
     assert _pairs(ragged, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)]) == []
 
 
@@ -101,16 +120,22 @@ def test_no_wall_line_through_a_handful_of_points():
 def test_fit_wall_finds_the_line_among_outliers():
     rng = np.random.default_rng(1)
     s = np.linspace(-1.0, 1.0, 40)
-    points = np.stack([3.0 + 0.1 * s + rng.normal(0, 0.005, 40), s], axis=1)   # a wall slightly turned
-    points[::7] += (0.5, 0.0)                                                   # outliers behind it
+    # a wall slightly turned
+    points = np.stack([3.0 + 0.1 * s + rng.normal(0, 0.005, 40), s], axis=1)
+    # outliers behind it
+    points[::7] += (0.5, 0.0)
     point, direction = fit_wall(points, np.array([3.0, 0.0]), np.array([0.0, 1.0]), 0.12)
-    assert abs(direction[1]) == pytest.approx(1 / math.hypot(1, 0.1), abs=0.01) and direction[1] > 0
+    assert abs(direction[1]) == pytest.approx(1 / math.hypot(1, 0.1),
+                                              abs=0.01) and direction[1] > 0
     assert point[0] == pytest.approx(3.0, abs=0.01)
-    assert fit_wall(points[:4], np.array([3.0, 0.0]), np.array([0.0, 1.0]), 0.12) is None   # too few
+    # too few
+    assert fit_wall(points[:4], np.array([3.0, 0.0]), np.array([0.0, 1.0]), 0.12) is None
 
 
 def test_an_open_door_gives_both_foot_variants():
-    """Floor behind the opening: 'inner' feet (behind) and 'outer' feet (the wall beside) differ."""
+    """
+    Floor behind the opening: 'inner' feet (behind) and 'outer' feet (the wall beside) differ.
+    """
     back_m = math.hypot(4.5, 0.45)
     boundary = plan_boundary(VIEW, [wall(3.0, -4, -0.45), wall(3.0, 0.45, 4), wall(4.5)])
     found = _pairs(boundary, [jamb(VIEW, LEFT, right_m=back_m), jamb(VIEW, RIGHT, left_m=back_m)])
@@ -119,16 +144,20 @@ def test_an_open_door_gives_both_foot_variants():
 
 
 def test_a_line_at_the_feet_across_the_fitted_wall_places_no_pair():
-    """The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x = 3
-    m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is."""
+    """
+    The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x =
+    3 m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is.
+    """
     tilt = math.radians(20.0)
-    a, b = (3.0 - 1.5 * math.sin(tilt), 1.5 * math.cos(tilt)), (3.0 + 1.5 * math.sin(tilt), -1.5 * math.cos(tilt))
+    a, b = (3.0 - 1.5 * math.sin(tilt), 1.5 * math.cos(tilt)), (3.0 + 1.5 * math.sin(tilt), -1.5
+                                                                * math.cos(tilt))
     boundary = plan_boundary(VIEW, [(a, b)])
     lines = [jamb(VIEW, (3.0 - 0.45 * math.sin(tilt), 0.45 * math.cos(tilt))),
              jamb(VIEW, (3.0 + 0.45 * math.sin(tilt), -0.45 * math.cos(tilt)))]
     alone = [h for h in _pairs(boundary, lines) if h.on_wall]
     assert alone and all(abs(h.yaw_rad) == pytest.approx(tilt, abs=0.02) for h in alone)
-    covering = WallLine(point_xy=np.array([3.0, 0.0]), direction_xy=np.array([0.0, 1.0]), first_col=0,
+    covering = WallLine(point_xy=np.array([3.0, 0.0]), direction_xy=np.array([0.0, 1.0]),
+                        first_col=0,
                         last_col=VIEW.spec.width_px - 1, inliers=400)
     placed = two_line_hypotheses(VIEW, boundary, lines, walls=(covering,))
     assert not any(h.on_wall and abs(h.yaw_rad) > math.radians(10.0) for h in placed)

@@ -1,15 +1,24 @@
-"""Vertical lines on hand-made views: a column with a colour edge over a door post's span is a line."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Vertical lines on hand-made views.
+
+A column with a colour edge over a door post's span is a line.
+"""
 from __future__ import annotations
 
+from door_scenes import PLANE
+from door_scenes import RIG
+from guidance_nodes.doors.floor_boundary import floor_boundary
+from guidance_nodes.doors.lines import edge_rows
+from guidance_nodes.doors.lines import line_spans
+from guidance_nodes.doors.lines import vertical_lines
+from guidance_nodes.doors.options import LineOptions
+from guidance_nodes.doors.vertical_view import build_view
+from guidance_nodes.doors.vertical_view import view_transform
+from guidance_nodes.geometry.camera_models import fisheye_model
 import numpy as np
 import pytest
-
-from door_scenes import PLANE, RIG
-from guidance_nodes.doors.floor_boundary import floor_boundary
-from guidance_nodes.doors.lines import edge_rows, line_spans, vertical_lines
-from guidance_nodes.doors.options import LineOptions
-from guidance_nodes.doors.vertical_view import build_view, view_transform
-from guidance_nodes.geometry.camera_models import fisheye_model
 
 
 @pytest.fixture(scope='module')
@@ -30,9 +39,14 @@ def test_the_panel_edges_are_lines(scene):
     cols = sorted(line.col for line in lines)
     assert len(cols) == 2 and abs(cols[0] - 299.5) <= 1.5 and abs(cols[1] - 389.5) <= 1.5, cols
     for line in lines:
-        assert line.score >= 0.9 and line.distance_m == pytest.approx(boundary.distance_m[line.col], rel=0.01)
-        assert line.distance_left_m == pytest.approx(line.distance_m, rel=0.01)   # one wall on both sides
-        assert float(view.col_of_azimuth(line.azimuth_rad)) == pytest.approx(line.col + 0.5, abs=1.0)
+        assert line.score >= 0.9 and line.distance_m == pytest.approx(
+            boundary.distance_m[line.col], rel=0.01
+        )
+        # one wall on both sides
+        assert line.distance_left_m == pytest.approx(line.distance_m, rel=0.01)
+        assert float(view.col_of_azimuth(line.azimuth_rad)) == pytest.approx(
+            line.col + 0.5, abs=1.0
+        )
     assert score[150] == 0.0                               # plain wall: no edge
 
 
@@ -41,9 +55,11 @@ def test_weak_edges_and_short_support_are_no_lines(scene):
     faint = bgr.copy()
     faint[:400, 300:390] = 175                             # a Sobel step of 20 < gradient_min 40
     assert vertical_lines(view, faint, boundary)[0] == []
-    assert len(vertical_lines(view, faint, boundary, options=LineOptions(gradient_min=15.0))[0]) == 2
+    assert len(vertical_lines(view, faint, boundary,
+                              options=LineOptions(gradient_min=15.0))[0]) == 2
     low = bgr.copy()
-    low[:330] = 180                                        # the panel's edge only over its lowest 0.5 m
+    # the panel's edge only over its lowest 0.5 m
+    low[:330] = 180
     assert vertical_lines(view, low, boundary)[0] == []
 
 
@@ -56,8 +72,12 @@ def test_edges_are_read_only_over_the_spans(scene):
 
 
 def test_a_peak_whose_score_rounds_up_in_float32_is_still_a_peak():
-    """Scores are shares (e.g. 18/19) in float64; the neighbourhood maximum is taken in float32,
-    where 18/19 rounds up: the peak must not be lost to that (it lost about a jamb in ten)."""
+    """
+    Score are shares (e.g.
+
+    18/19) in float64; the neighbourhood maximum is taken in float32, where 18/19 rounds up: the
+    peak must not be lost to that (it lost about a jamb in ten).
+    """
     from guidance_nodes.doors.lines import _peaks
     share = 18 / 19
     assert float(np.float32(share)) > share + 1e-9          # the case that was lost

@@ -1,10 +1,12 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """fast_median is np.median (for NaN-free arrays), on both of its paths."""
 from __future__ import annotations
 
+from guidance_nodes.doors.medians import fast_median
+from guidance_nodes.doors.medians import SHORT_1D
 import numpy as np
 import pytest
-
-from guidance_nodes.doors.medians import SHORT_1D, fast_median
 
 
 @pytest.mark.parametrize('n', [1, 2, 3, 4, SHORT_1D, SHORT_1D + 1, 40])

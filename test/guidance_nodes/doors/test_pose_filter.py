@@ -1,12 +1,13 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """pose_filter: the constant-velocity filter of a door's (x, y, yaw) over stamp time."""
 from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from guidance_nodes.doors import pose_filter
 from guidance_nodes.doors.pose_filter import FilterOptions
+import numpy as np
 
 NS = 1_000_000_000
 OPTIONS = FilterOptions()
@@ -17,7 +18,8 @@ def _track(rate_hz: float, count: int, velocity_mps: tuple[float, float]):
     for k in range(1, count):
         t = k / rate_hz
         stamp = int(round(k * NS / rate_hz))
-        state = pose_filter.update(pose_filter.predict(state, stamp, OPTIONS), 4.0 + velocity_mps[0] * t,
+        state = pose_filter.update(pose_filter.predict(state, stamp, OPTIONS), 4.0
+                                   + velocity_mps[0] * t,
                                    1.0 + velocity_mps[1] * t, 0.5, OPTIONS)
     return state
 
@@ -42,13 +44,15 @@ def test_the_gain_follows_the_time_between_captures():
     for rate_hz, low, high in ((3.0, 0.85, 1.0), (15.0, 0.3, 0.7)):
         state = _track(rate_hz, 20, (0.0, 0.0))
         dt = int(round(NS / rate_hz))
-        moved = pose_filter.update(pose_filter.predict(state, state.stamp_ns + dt, OPTIONS), 4.1, 1.0, 0.5, OPTIONS)
+        moved = pose_filter.update(pose_filter.predict(state, state.stamp_ns + dt, OPTIONS), 4.1,
+                                   1.0, 0.5, OPTIONS)
         assert low < (moved.xy[0] - 4.0) / 0.1 < high
 
 
 def test_yaw_wraps_around_pi():
     state = pose_filter.start(0, 2.0, 0.0, math.pi - 0.02, OPTIONS)
-    state = pose_filter.update(pose_filter.predict(state, NS // 15, OPTIONS), 2.0, 0.0, -math.pi + 0.02, OPTIONS)
+    state = pose_filter.update(pose_filter.predict(state, NS // 15, OPTIONS), 2.0, 0.0, -math.pi
+                               + 0.02, OPTIONS)
     assert abs(abs(state.yaw_rad) - math.pi) < 0.03
     assert abs(pose_filter.innovation(state, 2.0, 0.0, -math.pi + 0.02)[2]) < 0.05
 

@@ -1,38 +1,56 @@
-"""DoorTracker: confirmation over captures, association gates, smoothing, what is published when a
-door is missed, dropping, ids. Synthetic doors in user_footprint; the wearer walks towards them."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+DoorTracker.
+
+Confirmation over captures, association gates, smoothing, what is published when a door is missed,
+dropping, ids. Synthetic doors in user_footprint; the wearer walks towards them.
+"""
 from __future__ import annotations
 
 import copy
-import math
 from dataclasses import replace
+import math
 
-import numpy as np
-import pytest
-
-from guidance_nodes.doors.detector import ONE_LINE, TWO_LINE, Door, DoorResult
-from guidance_nodes.doors.tracker import HYPOTHESIS, PREDICTED, VERIFIED, DoorTracker, TrackerOptions
+from guidance_nodes.doors.detector import Door
+from guidance_nodes.doors.detector import DoorResult
+from guidance_nodes.doors.detector import ONE_LINE
+from guidance_nodes.doors.detector import TWO_LINE
+from guidance_nodes.doors.tracker import DoorTracker
+from guidance_nodes.doors.tracker import HYPOTHESIS
+from guidance_nodes.doors.tracker import PREDICTED
+from guidance_nodes.doors.tracker import TrackerOptions
+from guidance_nodes.doors.tracker import VERIFIED
 from guidance_nodes.errors import GuidanceError
 from guidance_nodes.options import with_values
+import numpy as np
+import pytest
 
 NS = 1_000_000_000
 T0 = 1_700_000_000 * NS
 LEFT_YAW = math.pi / 2          # a door in the left wall: x through it points left
 
 
-def _door(x: float, y: float = 1.2, yaw: float = LEFT_YAW, width_m: float = 0.9, kind: str = 'panel') -> Door:
-    return Door(centre_xyz=(x, y, 0.0), yaw_rad=yaw, width_m=width_m, height_m=2.05, thickness_m=0.12,
+def _door(x: float, y: float = 1.2, yaw: float = LEFT_YAW, width_m: float = 0.9,
+          kind: str = 'panel') -> Door:
+    return Door(centre_xyz=(x, y, 0.0), yaw_rad=yaw, width_m=width_m, height_m=2.05,
+                thickness_m=0.12,
                 score=0.8, kind=kind)
 
 
 def _walk(rate_hz: float, seen: list[bool], *, x0_m: float = 4.0, step_m: float = 0.1,
           tracker: DoorTracker | None = None) -> list[list]:
-    """A left-wall door approached step_m per capture, verified in the captures marked True;
-    the published doors of each capture."""
+    """
+    A left-wall door approached step_m per capture, verified in the captures marked True.
+
+    The published doors of each capture.
+    """
     tracker = tracker or DoorTracker()
     out = []
     for k, verified in enumerate(seen):
         door = _door(x0_m - step_m * k)
-        out.append(tracker.update(T0 + int(round(k * NS / rate_hz)), DoorResult(doors=[door] if verified else [])))
+        out.append(tracker.update(T0 + int(round(k * NS / rate_hz)),
+                                  DoorResult(doors=[door] if verified else [])))
     return out
 
 
@@ -40,7 +58,8 @@ def _walk(rate_hz: float, seen: list[bool], *, x0_m: float = 4.0, step_m: float 
 def test_a_door_seen_in_three_of_five_captures_is_confirmed_once(rate_hz, step_m):
     published = _walk(rate_hz, [True, False, True, False, True], step_m=step_m)
     assert [len(p) for p in published] == [0, 0, 1, 0, 1]        # from its second verification on
-    assert [p.track_id for ps in published for p in ps] == [published[2][0].track_id] * 2   # one id
+    # one id
+    assert [p.track_id for ps in published for p in ps] == [published[2][0].track_id] * 2
     assert [p.newly_confirmed for ps in published for p in ps] == [True, False]
     assert all(p.evidence == VERIFIED for ps in published for p in ps)
 
@@ -52,7 +71,8 @@ def test_a_single_flash_is_not_confirmed():
 
 def test_two_verifications_further_apart_than_the_window_do_not_confirm():
     options = TrackerOptions(confirm_window_s=0.5, drop_after_s=2.0)
-    published = _walk(3.0, [True, False, True], step_m=0.1, tracker=DoorTracker(options=options))   # 0.67 s apart
+    # 0.67 s apart
+    published = _walk(3.0, [True, False, True], step_m=0.1, tracker=DoorTracker(options=options))
     assert published == [[], [], []]
 
 
@@ -62,7 +82,8 @@ def test_a_door_leaving_the_view_is_dropped():
     assert [len(p) for p in published] == [0, 1, 1, 0, 0, 0, 0, 0]
     assert tracker.tracks == 0 and tracker.counts.dropped == 1   # 1.2 s without a verification
     old_id = published[1][0].track_id
-    back = _walk(3.0, [True, True], x0_m=3.2, tracker=tracker)      # the same place later: a new door
+    # the same place later: a new door
+    back = _walk(3.0, [True, True], x0_m=3.2, tracker=tracker)
     assert back[0] == [] and back[1][0].track_id != old_id
 
 
@@ -78,7 +99,8 @@ def test_doors_on_opposite_walls_and_side_by_side_stay_apart():
     tracker = DoorTracker()
     for k in range(4):
         x = 4.0 - 0.35 * k
-        doors = [_door(x), _door(x, y=-1.2, yaw=-LEFT_YAW), _door(x + 1.6)]   # right wall; 1.6 m along the left
+        # right wall; 1.6 m along the left
+        doors = [_door(x), _door(x, y=-1.2, yaw=-LEFT_YAW), _door(x + 1.6)]
         published = tracker.update(T0 + k * NS // 3, DoorResult(doors=doors))
     assert len(published) == 3 and len({p.track_id for p in published}) == 3
     for p, door in zip(sorted(published, key=lambda p: p.track_id), doors):
@@ -96,12 +118,14 @@ def test_a_door_outside_the_gate_starts_a_new_track(change):
     first = [tracker.update(T0 + k * NS // 15, DoorResult(doors=[_door(4.0)])) for k in range(2)]
     moved = dict(x=4.0, y=1.2, yaw=LEFT_YAW, width_m=0.9) | change
     after = tracker.update(T0 + 2 * NS // 15, DoorResult(doors=[_door(**moved)]))
-    assert len(first[1]) == 1 and after == []            # the new one is tentative, the old one unmeasured
+    # the new one is tentative, the old one unmeasured
+    assert len(first[1]) == 1 and after == []
     assert tracker.tracks == 2
 
 
 def test_the_gate_grows_with_time():
-    # 0.8 m from the prediction: outside the gate 1/15 s after the last measurement, inside 1/3 s after.
+    # 0.8 m from the prediction: outside the gate 1/15 s after the last measurement, inside 1/3 s
+    # after.
     options = with_values(TrackerOptions(), {'gate.reacquire_distance_m': 0.0})
     for dt_ns, joined in ((NS // 15, False), (NS // 3, True)):
         tracker = DoorTracker(options=options)
@@ -117,7 +141,8 @@ def test_a_far_miss_is_reacquired_with_its_id_and_pose():
     jumped = _door(4.0 - 0.35 * 3, y=1.2 + 1.05)          # swayed: 1.05 m off the prediction
     again = tracker.update(T0 + NS, DoorResult(doors=[jumped]))
     assert again[0].track_id == published[1][0].track_id
-    assert math.dist(again[0].door.centre_xyz, jumped.centre_xyz) < 1e-6   # smoothing starts again there
+    # smoothing starts again there
+    assert math.dist(again[0].door.centre_xyz, jumped.centre_xyz) < 1e-6
 
 
 def test_smoothing_at_15_hz_reduces_the_detector_scatter_without_lag():
@@ -125,12 +150,14 @@ def test_smoothing_at_15_hz_reduces_the_detector_scatter_without_lag():
     tracker, errors, raw = DoorTracker(), [], []
     for k in range(45):                                   # 3 s at 15 Hz, the door 1 m/s nearer
         x_true = 5.0 - k / 15
-        door = _door(x_true + rng.normal(0, 0.05), 1.2 + rng.normal(0, 0.05), LEFT_YAW + math.radians(rng.normal(0, 2)))
+        door = _door(x_true + rng.normal(0, 0.05), 1.2 + rng.normal(0, 0.05), LEFT_YAW
+                     + math.radians(rng.normal(0, 2)))
         published = tracker.update(T0 + k * NS // 15, DoorResult(doors=[door]))
         if k >= 10:
             errors.append(math.dist(published[0].door.centre_xyz[:2], (x_true, 1.2)))
             raw.append(math.dist(door.centre_xyz[:2], (x_true, 1.2)))
-    assert np.sqrt(np.mean(np.square(errors))) < 0.8 * np.sqrt(np.mean(np.square(raw)))   # 0.60-0.78 over seeds
+    # 0.60-0.78 over seeds
+    assert np.sqrt(np.mean(np.square(errors))) < 0.8 * np.sqrt(np.mean(np.square(raw)))
     assert max(errors) < 0.15
 
 
@@ -146,7 +173,8 @@ def test_the_published_pose_stays_near_the_measurement():
         tracker.update(T0 + k * NS // 15, DoorResult(doors=[_door(4.0)]))
     step = _door(4.0, y=1.2 - 0.5)                       # inside the gate, far from the prediction
     published = tracker.update(T0 + 10 * NS // 15, DoorResult(doors=[step]))
-    assert math.dist(published[0].door.centre_xyz, step.centre_xyz) <= TrackerOptions().max_offset_m + 1e-9
+    assert math.dist(published[0].door.centre_xyz,
+                     step.centre_xyz) <= TrackerOptions().max_offset_m + 1e-9
 
 
 def test_a_missed_confirmed_door_is_not_published_by_default_but_kept():
@@ -176,7 +204,8 @@ def test_an_unverified_hypothesis_continues_a_confirmed_door():
 
 def _guess(x: float, jamb_col: float, y: float = 1.2, yaw: float = LEFT_YAW) -> Door:
     """An unverified One-line hypothesis: a jamb at a view column and a door guessed beside it."""
-    return replace(_door(x, y, yaw, kind='hypothesis'), hypothesis=ONE_LINE, columns=(jamb_col, jamb_col + 40.0))
+    return replace(_door(x, y, yaw, kind='hypothesis'), hypothesis=ONE_LINE,
+                   columns=(jamb_col, jamb_col + 40.0))
 
 
 def test_a_hypothesis_is_published_as_measured_not_smoothed():
@@ -186,19 +215,23 @@ def test_a_hypothesis_is_published_as_measured_not_smoothed():
     guess = _guess(4.0 - 0.7, 100.0, yaw=LEFT_YAW - 0.2)
     published = tracker.update(T0 + 2 * NS // 3, DoorResult(doors=[], candidates=[guess]))
     assert len(published) == 1 and published[0].evidence == HYPOTHESIS
-    assert published[0].door.centre_xyz == guess.centre_xyz and published[0].door.yaw_rad == guess.yaw_rad
+    assert (
+        published[0].door.centre_xyz == guess.centre_xyz
+        and published[0].door.yaw_rad == guess.yaw_rad)
 
 
 def test_a_one_line_guess_long_after_the_last_measurement_continues_nothing():
     tracker = DoorTracker()
     _walk(3.0, [True, True], step_m=0.3, tracker=tracker)
-    stamp = T0 + NS // 3 + NS                                   # 1 s later (another walk, door8 after door4)
+    # 1 s later (another walk, door8 after door4)
+    stamp = T0 + NS // 3 + NS
     published = tracker.update(stamp, DoorResult(doors=[], candidates=[_guess(3.7 - 0.9, 100.0)]))
     assert published == []
     two_line = replace(_guess(3.7 - 0.9, 100.0), hypothesis=TWO_LINE)
     tracker = DoorTracker()
     _walk(3.0, [True, True], step_m=0.3, tracker=tracker)
-    assert len(tracker.update(stamp, DoorResult(doors=[], candidates=[two_line]))) == 1   # two jambs measured
+    # two jambs measured
+    assert len(tracker.update(stamp, DoorResult(doors=[], candidates=[two_line]))) == 1
 
 
 def test_a_guess_whose_jamb_has_both_sides_about_as_near_measures_nothing():
@@ -208,7 +241,8 @@ def test_a_guess_whose_jamb_has_both_sides_about_as_near_measures_nothing():
     assert tracker.update(T0 + NS, DoorResult(doors=[], candidates=[wrong, right])) == []
     tracker = DoorTracker()
     _walk(3.0, [True, True, True], step_m=0.3, tracker=tracker)
-    near, twin = _guess(3.1 + 0.05, 100.0), _guess(3.1 - 0.85, 101.0)   # the twin 0.8 m further: the prediction decides
+    # the twin 0.8 m further: the prediction decides
+    near, twin = _guess(3.1 + 0.05, 100.0), _guess(3.1 - 0.85, 101.0)
     [published] = tracker.update(T0 + NS, DoorResult(doors=[], candidates=[near, twin]))
     assert published.evidence == HYPOTHESIS and published.door.centre_xyz == near.centre_xyz
 
@@ -216,7 +250,8 @@ def test_a_guess_whose_jamb_has_both_sides_about_as_near_measures_nothing():
 def test_hypotheses_neither_confirm_nor_keep_a_door():
     tracker = DoorTracker()
     tracker.update(T0, DoorResult(doors=[_door(4.0)]))
-    published = [tracker.update(T0 + k * NS // 3, DoorResult(doors=[], candidates=[_door(4.0 - 0.35 * k)]))
+    published = [tracker.update(T0 + k * NS // 3, DoorResult(doors=[],
+                                                             candidates=[_door(4.0 - 0.35 * k)]))
                  for k in range(1, 6)]
     assert published == [[]] * 5 and tracker.tracks == 0
 
@@ -230,7 +265,8 @@ def test_time_going_back_starts_afresh_without_reusing_ids():
 
 
 def test_disabled_publishes_every_verified_door_at_once():
-    published = _walk(3.0, [True, False, True], tracker=DoorTracker(options=TrackerOptions(enabled=False)))
+    published = _walk(3.0, [True, False, True],
+                      tracker=DoorTracker(options=TrackerOptions(enabled=False)))
     assert [len(p) for p in published] == [1, 0, 1]
     assert published[0][0].track_id != published[2][0].track_id
 

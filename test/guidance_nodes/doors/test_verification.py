@@ -1,5 +1,10 @@
-"""verify() on wall textures built here (CIE Lab arrays, no camera): each check refuses a case that
-passes every other check, so that a check that stops working fails its test.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+verify() on wall textures built here (CIE Lab arrays, no camera).
+
+Each check refuses a case that passes every other check, so that a check that stops working fails
+its test.
 
 The plain wall is WALL, a 0.9 m door of DOOR from the floor to 2.05 m stands at s = 0 .. 0.9 m,
 the floor in front of the wall is FLOOR, and everything is seen; that passes (test_a_door_passes).
@@ -9,12 +14,18 @@ from __future__ import annotations
 
 import math
 
+from guidance_nodes.doors.options import VerifyOptions
+from guidance_nodes.doors.verification import Check
+from guidance_nodes.doors.verification import verify
 import numpy as np
 import pytest
-
-from guidance_nodes.doors.options import VerifyOptions
-from guidance_nodes.doors.verification import Check, verify
-from wall_textures import DARK, DOOR, O, TOP_M, WALL, WIDTH_M, Wall
+from wall_textures import DARK
+from wall_textures import DOOR
+from wall_textures import O
+from wall_textures import TOP_M
+from wall_textures import WALL
+from wall_textures import Wall
+from wall_textures import WIDTH_M
 
 
 def _verify(wall: Wall, **kwargs):
@@ -30,7 +41,8 @@ def test_a_door_passes():
     v = _verify(Wall())
     assert v.ok and v.check is None and v.reason == ''
     assert v.kind == 'panel' and v.score == pytest.approx(1.0)
-    assert 2.0 <= v.height_m <= 2.2          # the top edge (the bands' step: within a few rows of 2.05)
+    # the top edge (the bands' step: within a few rows of 2.05)
+    assert 2.0 <= v.height_m <= 2.2
 
 
 def test_a_dark_opening_passes_as_dark():
@@ -49,8 +61,9 @@ def test_door_not_entirely_inside_the_fisheye():
 
 
 def test_door_region_not_seen():
-    """(Only reachable with min_seen_share lowered: then the region has no colour to compare.)"""
-    _refused_by(Wall().hide(0.0, 2.6, 0.0, WIDTH_M), Check.REGION_UNSEEN, options=VerifyOptions(min_seen_share=0.0))
+    """(Only reachable with min_seen_share lowered: then the region has no colour to compare.)."""
+    _refused_by(Wall().hide(0.0, 2.6, 0.0, WIDTH_M), Check.REGION_UNSEEN,
+                options=VerifyOptions(min_seen_share=0.0))
 
 
 def test_top_edge_below_a_door_height():
@@ -62,29 +75,41 @@ def test_top_edge_below_a_door_height():
 
 
 def test_top_edge_above_a_door_height():
-    """A door-coloured region 2.4 m tall (a wall patch up to a bulkhead): its top edge is too high."""
+    """
+    A door-coloured region 2.4 m tall (a wall patch up to a bulkhead): its top edge is too high.
+    """
     v = _verify(Wall(top_m=2.4))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
     assert v.height_m > O.door_height_max_m
 
 
 def test_a_step_weaker_than_min_top_step_is_no_top_edge():
-    """The wall above the door differs from its top by dE 6.5 (< min_top_step 7): no top edge,
-    although the step is sharp, at a door's height, and enough for the wall-above check."""
+    """
+    The wall above the door differs from its top by dE 6.5 (< min_top_step 7).
+
+    No top edge, although the step is sharp, at a door's height, and enough for the wall-above
+    check.
+    """
     v = _verify(Wall().paint((51.5, 10.0, 30.0), TOP_M + 0.01, 2.6, 0.0, WIDTH_M))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and math.isnan(v.height_m)
 
 
 def test_the_image_border_above_is_no_top_edge():
-    """Above 2.4 m the wall is outside the fisheye (black there): that far stronger step is no top
-    edge, the door's own at 2.05 m is."""
+    """
+    Above 2.4 m the wall is outside the fisheye (black there).
+
+    That far stronger step is no top edge, the door's own at 2.05 m is.
+    """
     everywhere = (-O.margin_m, WIDTH_M + O.margin_m)
     v = _verify(Wall().paint((0.0, 0.0, 0.0), 2.41, 2.6, *everywhere).hide(2.41, 2.6, *everywhere))
     assert v.ok and 2.0 <= v.height_m <= 2.2
 
 def test_top_edge_must_be_sharp():
-    """The door's colour fades into the wall's over 0.3 m (shading): the bands step at a door's
-    height, but no pair of rows two apart does."""
+    """
+    The door's colour fades into the wall's over 0.3 m (shading).
+
+    The bands step at a door's height, but no pair of rows two apart does.
+    """
     wall = Wall()
     for z in wall.z[(wall.z >= 1.9 - 1e-6) & (wall.z <= 2.2 + 1e-6)]:
         f = (z - 1.9) / 0.3
@@ -94,29 +119,40 @@ def test_top_edge_must_be_sharp():
 
 
 def test_wall_above_the_door_must_be_seen():
-    """Only 0.08 m of wall above the top edge is inside the fisheye (with min_above_seen_m 0.12)."""
+    """
+    Only 0.08 m of wall above the top edge is inside the fisheye (with min_above_seen_m 0.12).
+    """
     _refused_by(Wall().hide(2.16, 2.6, 0.0, WIDTH_M), Check.ABOVE_UNSEEN,
                 options=VerifyOptions(min_above_seen_m=0.12))
 
 
 def test_colour_must_change_at_the_top_edge():
-    """A stripe at 2.05-2.25 m, then the door's colour again above it: the step at the edge is a
-    stripe's, the wall above is no other colour than the door's top."""
-    wall = Wall().paint((60.0, 10.0, 30.0), 2.05, 2.25, 0.0, WIDTH_M).paint((49.0, 10.0, 30.0), 2.25, 2.6, 0.0, WIDTH_M)
+    """
+    A stripe at 2.05-2.25 m, then the door's colour again above it.
+
+    The step at the edge is a stripe's, the wall above is no other colour than the door's top.
+    """
+    wall = Wall().paint((60.0, 10.0, 30.0), 2.05, 2.25, 0.0,
+                        WIDTH_M).paint((49.0, 10.0, 30.0), 2.25, 2.6, 0.0, WIDTH_M)
     v = _verify(wall)
     assert not v.ok and v.check is Check.NO_CHANGE_AT_TOP and v.at_top_edge
 
 
 def test_the_wall_beside_must_run_on_past_the_top_edge():
     """A two-tone wall changing colour at 2.05 m on both sides: a stretch between two doors."""
-    _refused_by(Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M + 0.3), Check.WALL_ENDS_AT_TOP)
+    _refused_by(Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M + 0.3),
+                Check.WALL_ENDS_AT_TOP)
 
 
 
 def test_a_side_not_seen_past_the_top_edge_does_not_run_on():
-    """The same two-tone wall with the left side outside the fisheye above 2 m: the right side
-    ends at the top edge and the left says nothing, so nothing is seen running on."""
-    wall = Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M + 0.3).hide(2.0, 2.6, -0.3, -0.01)
+    """
+    The same two-tone wall with the left side outside the fisheye above 2 m.
+
+    The right side ends at the top edge and the left says nothing, so nothing is seen running on.
+    """
+    wall = Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M
+                        + 0.3).hide(2.0, 2.6, -0.3, -0.01)
     _refused_by(wall, Check.WALL_ENDS_AT_TOP)
 
 def test_no_wall_seen_beside_the_jambs():
@@ -147,19 +183,26 @@ def test_region_must_reach_the_floor():
 
 
 def test_floor_wall_junction_must_show():
-    """The floor in front of the wall has the wall's colour (the line is not the floor-wall junction)."""
+    """
+    The floor in front of the wall has the wall's colour (the line is not the floor-wall
+    junction).
+    """
     _refused_by(Wall(floor=WALL), Check.NO_JUNCTION)
 
 
 
 def test_floor_wall_junction_must_show_on_both_sides():
-    """Only in front of the right side has the floor the wall's colour (the mask ends short there)."""
+    """
+    Only in front of the right side has the floor the wall's colour (the mask ends short there).
+    """
     wall = Wall()
     wall.floor[:, wall.s >= WIDTH_M + O.margin_gap_m] = WALL
     _refused_by(wall, Check.NO_JUNCTION)
 
 def test_no_colour_jump_inside_a_panel():
-    """A panel with another colour below 0.3 m (a window's sill, a low cabinet): a jump of colour."""
+    """
+    A panel with another colour below 0.3 m (a window's sill, a low cabinet): a jump of colour.
+    """
     _refused_by(Wall().paint((30.0, 30.0, 40.0), 0.0, 0.3, 0.0, WIDTH_M), Check.COLOUR_JUMP)
 
 

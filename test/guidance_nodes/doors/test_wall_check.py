@@ -1,5 +1,10 @@
-"""The wall check of Two-line pairs on floor plans (floor_plans.py): each check refuses a pair that
-passes every other check, so that a check that stops working fails its test.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The wall check of Two-line pairs on floor plans (floor_plans.py).
+
+Each check refuses a pair that passes every other check, so that a check that stops working fails
+its test.
 
 The camera stands at the origin looking along +x; a plain wall runs across the view at x = 3 m
 and a 0.9 m door's jambs stand at y = +-0.45 m on it (test_a_door_in_a_straight_wall_is_on_it).
@@ -8,13 +13,17 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-import pytest
-
-from floor_plans import jamb, plan_boundary, plan_view, wall
+from floor_plans import jamb
+from floor_plans import plan_boundary
+from floor_plans import plan_view
+from floor_plans import wall
 from guidance_nodes.doors.hypotheses import two_line_hypotheses
 from guidance_nodes.doors.options import HypothesisOptions
-from guidance_nodes.doors.wall_check import Margin, Rejection, margin_verdict
+from guidance_nodes.doors.wall_check import Margin
+from guidance_nodes.doors.wall_check import margin_verdict
+from guidance_nodes.doors.wall_check import Rejection
+import numpy as np
+import pytest
 
 VIEW = plan_view()
 O = HypothesisOptions()
@@ -27,19 +36,24 @@ def _hypotheses(segments, lines, options: HypothesisOptions = O):
 
 
 def _only(segments, lines, options: HypothesisOptions = O, variant: str | None = None):
-    found = [h for h in _hypotheses(segments, lines, options) if variant is None or h.variant == variant]
+    found = [h for h in _hypotheses(segments, lines, options) if variant is None
+             or h.variant == variant]
     assert len(found) == 1, [(h.variant, h.reason) for h in found]
     return found[0]
 
 
-def _refused_by(rejection: Rejection, segments, lines, options: HypothesisOptions = O, variant=None) -> None:
+def _refused_by(rejection: Rejection, segments, lines, options: HypothesisOptions = O,
+                variant=None) -> None:
     h = _only(segments, lines, options, variant)
     assert not h.on_wall and h.rejection is rejection, (h.rejection, h.reason)
     assert h.reason
 
 
 def _oblique_door(distance_m: float, incidence_deg: float, width_m: float):
-    """A wall through (distance_m, 0) whose normal is incidence_deg off the view, and a door's jambs on it."""
+    """
+    A wall through (distance_m, 0) whose normal is incidence_deg off the view, and a door's
+    jambs on it.
+    """
     a = math.radians(incidence_deg)
     along = np.array([-math.sin(a), math.cos(a)])
     centre = np.array([distance_m, 0.0])
@@ -61,7 +75,9 @@ def test_a_margin_seen_in_too_few_columns_is_unseen():
 
 
 def test_a_margin_bunched_at_the_jamb_is_no_wall():
-    """On the line but all within 3 cm of each other along it: a corner seen edge-on, not a wall."""
+    """
+    On the line but all within 3 cm of each other along it: a corner seen edge-on, not a wall.
+    """
     verdict = margin_verdict(np.zeros(20), np.full(20, 0.06), np.linspace(0.05, 0.08, 20), O)
     assert verdict is Margin.MIXED
 
@@ -84,19 +100,25 @@ def test_a_door_in_a_straight_wall_is_on_it():
 def test_an_open_door_is_on_the_wall_beside_it():
     """Floor seen through the opening: the wall line is fitted beside the jambs ('outer')."""
     plan = [wall(3.0, -4, -0.45), wall(3.0, 0.45, 4), wall(4.5)]
-    h = _only(plan, [jamb(VIEW, LEFT, right_m=BACK_M), jamb(VIEW, RIGHT, left_m=BACK_M)], variant='outer')
+    h = _only(plan, [jamb(VIEW, LEFT, right_m=BACK_M), jamb(VIEW, RIGHT, left_m=BACK_M)],
+              variant='outer')
     assert h.on_wall and h.foot_a_xy[0] == pytest.approx(3.0, abs=0.01)
 
 
 def test_a_wall_seen_too_obliquely():
     """A side wall 1 m to the left: the door on it is seen at 76 deg incidence."""
-    _refused_by(Rejection.INCIDENCE, [((0.0, 1.0), (8.0, 1.0))], [jamb(VIEW, (3.5, 1.0)), jamb(VIEW, (4.3, 1.0))])
+    _refused_by(Rejection.INCIDENCE, [((0.0, 1.0), (8.0, 1.0))], [jamb(VIEW, (3.5, 1.0)),
+                                                                  jamb(VIEW, (4.3, 1.0))])
 
 
 def test_a_pair_placed_too_imprecisely_along_the_wall():
-    """2 m to the side on the front wall (36 deg incidence, 4 m away): its feet are known to 0.021 m
-    along the wall, more than max_along_error_m 0.015."""
-    _refused_by(Rejection.ALONG_ERROR, [wall(3.0)], [jamb(VIEW, (3.0, 2.6)), jamb(VIEW, (3.0, 1.7))],
+    """
+    2 m to the side on the front wall (36 deg incidence, 4 m away).
+
+    Its feet are known to 0.021 m along the wall, more than max_along_error_m 0.015.
+    """
+    _refused_by(Rejection.ALONG_ERROR, [wall(3.0)], [jamb(VIEW, (3.0, 2.6)),
+                                                     jamb(VIEW, (3.0, 1.7))],
                 HypothesisOptions(max_along_error_m=0.015))
 
 
@@ -107,8 +129,13 @@ def test_a_margin_behind_the_wall_line():
 
 
 def test_a_margin_off_the_wall_line():
-    """Left of the pair: half wall, then a recess, then something in front (neither wall nor front)."""
-    plan = [wall(3.0, -4, 0.62), wall(3.3, 0.6, 0.8), ((2.7, 0.62), (2.7, 0.72)), wall(3.0, 0.69, 4)]
+    """
+    Left of the pair.
+
+    Half wall, then a recess, then something in front (neither wall nor front).
+    """
+    plan = [wall(3.0, -4, 0.62), wall(3.3, 0.6, 0.8), ((2.7, 0.62), (2.7, 0.72)),
+            wall(3.0, 0.69, 4)]
     _refused_by(Rejection.MARGIN_OFF, plan, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)])
 
 
@@ -119,8 +146,11 @@ def test_no_wall_beside_the_jambs():
 
 
 def test_too_narrow_in_the_view():
-    """A 0.62 m door 5 m away seen at 70 deg, checked only in its middle 10 % (inside_inset 0.45):
-    that middle covers less than two view columns."""
+    """
+    A 0.62 m door 5 m away seen at 70 deg, checked only in its middle 10 % (inside_inset 0.45).
+
+    That middle covers less than two view columns.
+    """
     plan, left, right = _oblique_door(5.0, 70.0, 0.62)
     _refused_by(Rejection.TOO_NARROW, plan, [jamb(VIEW, left), jamb(VIEW, right)],
                 HypothesisOptions(inside_inset=0.45))
@@ -135,23 +165,33 @@ def test_floor_between_the_jambs_must_be_seen():
 def test_nothing_may_stand_in_front_of_the_wall_between_the_jambs():
     """An open door with a box standing in its right third, 0.4 m before the wall line."""
     plan = [wall(3.0, -4, -0.45), wall(3.0, 0.45, 4), wall(4.5), ((2.6, -0.3), (2.6, -0.05))]
-    _refused_by(Rejection.IN_FRONT, plan, [jamb(VIEW, LEFT, right_m=BACK_M), jamb(VIEW, RIGHT, left_m=BACK_M)],
+    _refused_by(Rejection.IN_FRONT, plan, [jamb(VIEW, LEFT, right_m=BACK_M),
+                                           jamb(VIEW, RIGHT, left_m=BACK_M)],
                 variant='outer')
 
 
 def test_a_closed_door_bottom_must_be_straight():
-    """The boundary between the jambs recedes 0.3 m in its middle half (a niche, not a door's bottom)."""
+    """
+    The boundary between the jambs recedes 0.3 m in its middle half (a niche, not a door's
+    bottom).
+    """
     plan = [wall(3.0, -4, -0.22), wall(3.0, 0.22, 4), wall(3.3, -0.25, 0.25)]
-    _refused_by(Rejection.NOT_STRAIGHT, plan, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)], variant='inner')
+    _refused_by(Rejection.NOT_STRAIGHT, plan, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)],
+                variant='inner')
 
 
 @pytest.mark.parametrize('side', ['left', 'right'])
 def test_a_jamb_that_is_the_edge_of_something_in_front_of_the_wall(side):
-    """A cabinet 0.5 m before the wall ends exactly on one jamb's bearing: that 'jamb' is its
-    edge, hiding the wall behind it (either jamb: each is checked)."""
+    """
+    A cabinet 0.5 m before the wall ends exactly on one jamb's bearing.
+
+    That 'jamb' is its edge, hiding the wall behind it (either jamb: each is checked).
+    """
     cabinet_m = 2.5 / math.cos(math.atan2(0.45, 3.0))
     if side == 'left':
-        plan, lines = [wall(3.0), wall(2.5, 0.375, 1.5)], [jamb(VIEW, LEFT, left_m=cabinet_m), jamb(VIEW, RIGHT)]
+        plan, lines = [wall(3.0), wall(2.5, 0.375, 1.5)], [jamb(VIEW, LEFT, left_m=cabinet_m),
+                                                           jamb(VIEW, RIGHT)]
     else:
-        plan, lines = [wall(3.0), wall(2.5, -1.5, -0.375)], [jamb(VIEW, LEFT), jamb(VIEW, RIGHT, right_m=cabinet_m)]
+        plan, lines = [wall(3.0), wall(2.5, -1.5, -0.375)], [jamb(VIEW, LEFT),
+                                                             jamb(VIEW, RIGHT, right_m=cabinet_m)]
     _refused_by(Rejection.OCCLUDING_JAMB, plan, lines, variant='inner')

@@ -1,20 +1,32 @@
-"""The wall's foot from the image: the boundary carried up to the floor-wall junction on hand-made
-and rendered views, and straight walls fitted along it across a gap."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The wall's foot from the image.
+
+The boundary carried up to the floor-wall junction on hand-made and rendered views, and straight
+walls fitted along it across a gap.
+"""
 from __future__ import annotations
 
-import math
 from dataclasses import replace
+import math
 
-import numpy as np
-import pytest
-
-from door_scenes import PLANE, RIG
-from floor_plans import plan_boundary, plan_view, wall
+from door_scenes import PLANE
+from door_scenes import RIG
+from floor_plans import plan_boundary
+from floor_plans import plan_view
+from floor_plans import wall
 from guidance_nodes.doors.floor_boundary import floor_boundary
 from guidance_nodes.doors.options import WallFootOptions
-from guidance_nodes.doors.vertical_view import build_view, view_transform
-from guidance_nodes.doors.wall_foot import fit_walls, refine_boundary, wall_distances, wall_foot
+from guidance_nodes.doors.vertical_view import build_view
+from guidance_nodes.doors.vertical_view import view_transform
+from guidance_nodes.doors.wall_foot import fit_walls
+from guidance_nodes.doors.wall_foot import refine_boundary
+from guidance_nodes.doors.wall_foot import wall_distances
+from guidance_nodes.doors.wall_foot import wall_foot
 from guidance_nodes.geometry.camera_models import fisheye_model
+import numpy as np
+import pytest
 
 FLOOR_BGR, WALL_BGR = (110, 125, 140), (200, 212, 222)
 JUNCTION_ROW, MASK_ROW = 380, 410
@@ -49,12 +61,15 @@ def test_the_boundary_climbs_to_the_junction_the_image_shows(view):
 def test_short_interruptions_are_bridged_and_lone_columns_do_not_move(view):
     bgr, boundary = _scene(view)
     bgr[395:397] = (60, 60, 60)                 # a grout line two rows tall across the floor
-    bgr[JUNCTION_ROW - 60:JUNCTION_ROW, 300] = FLOOR_BGR   # a floor-coloured stripe up the wall in one column
+    # a floor-coloured stripe up the wall in one column
+    bgr[JUNCTION_ROW - 60:JUNCTION_ROW, 300] = FLOOR_BGR
     refined, moved = refine_boundary(view, bgr, boundary)
     assert refined.row[200] == JUNCTION_ROW                 # the grout line did not stop it
-    assert np.isnan(refined.row[300]) and not moved[300]    # the lone column moved unlike its neighbours: unknown
+    # the lone column moved unlike its neighbours: unknown
+    assert np.isnan(refined.row[300]) and not moved[300]
     coarse = refine_boundary(view, bgr, boundary, options=WallFootOptions(gap_rows=0))[0]
-    assert coarse.row[200] == 397                           # without bridging it stops at the grout
+    # without bridging it stops at the grout
+    assert coarse.row[200] == 397
     assert moved[200]
 
 
@@ -87,8 +102,11 @@ def test_a_wall_is_fitted_across_the_gap_a_box_leaves():
 
 
 def test_walls_end_where_their_support_ends():
-    """A wall along y = 2 (left) and one at x = 3 ahead, meeting in a corner: two walls, each
-    covering only its own columns."""
+    """
+    A wall along y = 2 (left) and one at x = 3 ahead, meeting in a corner.
+
+    Two walls, each covering only its own columns.
+    """
     plan = plan_view()
     boundary = plan_boundary(plan, [((3.0, 2.0), (3.0, -4.0)), ((-1.0, 2.0), (3.0, 2.0))])
     walls = fit_walls(plan, boundary)
@@ -101,8 +119,11 @@ def test_walls_end_where_their_support_ends():
 
 
 def test_the_image_circle_is_no_junction(view):
-    """The image circle cuts the floor at row 395 in columns 100..299 (a camera tilted down): the
-    floor's colour ends there because the view does, so those columns keep the mask's boundary."""
+    """
+    The image circle cuts the floor at row 395 in columns 100..299 (a camera tilted down).
+
+    The floor's colour ends there because the view does, so those columns keep the mask's boundary.
+    """
     bgr, boundary = _scene(view, wall_bgr=FLOOR_BGR)
     valid = view.valid.copy()
     valid[:395, 100:300] = False
@@ -112,8 +133,11 @@ def test_the_image_circle_is_no_junction(view):
 
 
 def test_a_wall_is_not_fitted_across_a_gap_longer_than_bridge_m():
-    """The wall at x = 3 has a 3 m opening in its middle (nothing behind it in the plan): two walls,
-    neither covering the opening's columns."""
+    """
+    The wall at x = 3 has a 3 m opening in its middle (nothing behind it in the plan).
+
+    Two walls, neither covering the opening's columns.
+    """
     plan = plan_view()
     boundary = plan_boundary(plan, [((3.0, -4.0), (3.0, -1.5)), ((3.0, 1.5), (3.0, 4.0))])
     walls = fit_walls(plan, boundary)
@@ -124,8 +148,10 @@ def test_a_wall_is_not_fitted_across_a_gap_longer_than_bridge_m():
 
 
 def test_short_stretches_make_no_wall():
-    """Three 0.45 m stubs on one line 6 m away, 2.55 m apart (46 boundary columns on the line in
-    all, each stretch fewer than min_wall_columns): no wall."""
+    """
+    Three 0.45 m stubs on one line 6 m away, 2.55 m apart (46 boundary columns on the line in
+    all, each stretch fewer than min_wall_columns): no wall.
+    """
     plan = plan_view()
     boundary = plan_boundary(plan, [((6.0, y0), (6.0, y0 + 0.45)) for y0 in (-3.2, -0.2, 2.8)])
     assert np.isfinite(boundary.distance_m).sum() >= WallFootOptions().min_wall_columns

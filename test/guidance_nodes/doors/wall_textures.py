@@ -1,5 +1,10 @@
-"""Hand-made wall textures for the verification tests (not a test module itself): CIE Lab arrays
-painted block by block, rows z (metres above the floor), columns s (metres along the wall).
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Hand-made wall textures for the verification tests (not a test module itself).
+
+CIE Lab arrays painted block by block, rows z (metres above the floor), columns s (metres along the
+wall).
 
 A plain wall of WALL with a DOOR-coloured door from the floor to TOP_M at s = 0 .. WIDTH_M, the
 floor FLOOR in front of it, everything seen; `Wall(s_range=...)` widens the texture for the
@@ -7,10 +12,9 @@ One-line tests (the jamb at s = 0, the door growing into +s).
 """
 from __future__ import annotations
 
-import numpy as np
-
 from guidance_nodes.doors.options import VerifyOptions
 from guidance_nodes.doors.texture import WallTexture
+import numpy as np
 
 O = VerifyOptions()
 WALL = (80.0, 0.0, 5.0)
@@ -24,7 +28,8 @@ TOP_M = 2.05
 class Wall:
     """A wall texture to paint on."""
 
-    def __init__(self, *, door=DOOR, wall=WALL, floor=FLOOR, top_m: float = TOP_M, width_m: float = WIDTH_M,
+    def __init__(self, *, door=DOOR, wall=WALL, floor=FLOOR, top_m: float = TOP_M,
+                 width_m: float = WIDTH_M,
                  s_range: tuple[float, float] | None = None) -> None:
         s0, s1 = s_range if s_range is not None else (-O.margin_m, WIDTH_M + O.margin_m)
         self.s = np.arange(s0, s1 + 1e-9, O.texture_step_m)
@@ -37,7 +42,8 @@ class Wall:
         self.paint(door, 0.0, top_m, 0.0, width_m)
 
     def _block(self, z0: float, z1: float, s0: float, s1: float):
-        return np.ix_((self.z >= z0 - 1e-6) & (self.z <= z1 + 1e-6), (self.s >= s0 - 1e-6) & (self.s <= s1 + 1e-6))
+        return np.ix_((self.z >= z0 - 1e-6) & (self.z <= z1 + 1e-6), (self.s >= s0 - 1e-6)
+                      & (self.s <= s1 + 1e-6))
 
     def paint(self, colour, z0: float, z1: float, s0: float, s1: float) -> 'Wall':
         self.lab[self._block(z0, z1, s0, s1)] = colour

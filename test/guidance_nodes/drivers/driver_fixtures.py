@@ -1,28 +1,32 @@
-"""Test helpers of the driver tests: a scripted FrameSource, a small real bag, a probe process.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test helpers of the driver tests: a scripted FrameSource, a small real bag, a probe process.
 
 Imported by path from test/guidance_nodes/{drivers,nodes,launcher} (see import_fixtures()).
 """
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import pickle
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 import cv2
-import numpy as np
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.drivers.source import SourceUnavailable
+import numpy as np
 
 PROBE = Path(__file__).with_name('driver_probe.py')
 
 
 class ScriptedSource:
-    """FrameSource test double: frames, then an unplugged camera for outage_s, then more frames.
+    """
+    FrameSource test double: frames, then an unplugged camera for outage_s, then more frames.
 
     Nothing is read before go() is called (so a subscriber can connect first). After the last
     frame, read() waits until end() and then reports the camera gone.
@@ -78,7 +82,8 @@ class ScriptedSource:
         self.closes += 1
 
 
-def depth_frames(count: int, *, seed: int, width: int = 640, height: int = 480) -> list[np.ndarray]:
+def depth_frames(count: int, *, seed: int, width: int = 640,
+                 height: int = 480) -> list[np.ndarray]:
     """uint16 mm frames with no-return zeros and the full value range (catches byte-order bugs)."""
     rng = np.random.default_rng(seed)
     frames = []
@@ -89,7 +94,8 @@ def depth_frames(count: int, *, seed: int, width: int = 640, height: int = 480) 
     return frames
 
 
-def colour_frames(count: int, *, seed: int, width: int = 1280, height: int = 960) -> list[np.ndarray]:
+def colour_frames(count: int, *, seed: int, width: int = 1280,
+                  height: int = 960) -> list[np.ndarray]:
     rng = np.random.default_rng(seed)
     return [rng.integers(0, 256, size=(height, width, 3), dtype=np.uint8) for _ in range(count)]
 
@@ -97,22 +103,33 @@ def colour_frames(count: int, *, seed: int, width: int = 1280, height: int = 960
 def real_frames() -> tuple[np.ndarray, np.ndarray] | None:
     """A real depth frame (mm, 640x480) and a real fisheye image cut to the rig's 1280x960."""
     depth = cv2.imread(str(paths.real_data('cape_tunnel') / 'depth_0.png'), cv2.IMREAD_UNCHANGED)
-    fisheye = cv2.imread(str(paths.real_data('ocam_corridor_komatsu') / 'img0.jpg'), cv2.IMREAD_COLOR)
+    fisheye = cv2.imread(str(paths.real_data('ocam_corridor_komatsu') / 'img0.jpg'),
+                         cv2.IMREAD_COLOR)
     if depth is None or fisheye is None:
         return None
     fisheye = cv2.resize(fisheye[200:1400], (1280, 960), interpolation=cv2.INTER_AREA)   # 4:3 band
     return depth, fisheye
 
 
-def write_input_bag(path: Path, *, captures: int, fps: float, rig_file: Path | None = None,
-                    start_ns: int = 1_700_000_000_000_000_000) -> list[tuple[int, np.ndarray, np.ndarray]]:
-    """A rosbag2 folder of the contract's inputs from real frames (shifted per capture) + rig.yaml.
+def write_input_bag(
+    path: Path,
+    *,
+    captures: int,
+    fps: float,
+    rig_file: Path | None = None,
+    start_ns: int = 1_700_000_000_000_000_000,
+) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """
+    A rosbag2 folder of the contract's inputs from real frames (shifted per capture) + rig.yaml.
 
     Depth and fisheye of one capture share a stamp (a synchronised rig). Returns the captures.
     """
-    from rosbags.rosbag2 import Writer
-    from msg_adapters import ROSBAGS, array_to_image, camera_info_from_rig, make_header
     from guidance_nodes.rig import load_rig
+    from msg_adapters import array_to_image
+    from msg_adapters import camera_info_from_rig
+    from msg_adapters import make_header
+    from msg_adapters import ROSBAGS
+    from rosbags.rosbag2 import Writer
     frames = real_frames()
     if frames is None:
         raise FileNotFoundError(f"real frames not found in {paths.real_data('cape_tunnel')} or "
@@ -124,18 +141,25 @@ def write_input_bag(path: Path, *, captures: int, fps: float, rig_file: Path | N
     written = []
     with Writer(path, version=9) as writer:
         conns = {t: writer.add_connection(t, m, typestore=store) for t, m in (
-            (topics.DEPTH_IMAGE, 'sensor_msgs/msg/Image'), (topics.DEPTH_INFO, 'sensor_msgs/msg/CameraInfo'),
-            (topics.FISHEYE_IMAGE, 'sensor_msgs/msg/Image'), (topics.FISHEYE_INFO, 'sensor_msgs/msg/CameraInfo'))}
+            (topics.DEPTH_IMAGE, 'sensor_msgs/msg/Image'), (topics.DEPTH_INFO,
+                                                            'sensor_msgs/msg/CameraInfo'),
+            (topics.FISHEYE_IMAGE, 'sensor_msgs/msg/Image'), (topics.FISHEYE_INFO,
+                                                              'sensor_msgs/msg/CameraInfo'))}
         for i in range(captures):
             stamp_ns = start_ns + int(round(i * 1e9 / fps))
             depth, fisheye = np.roll(depth0, 4 * i, axis=1), np.roll(fisheye0, 8 * i, axis=1)
             dh, fh = (make_header(stamp_ns, rig.depth.frame_id, types=ROSBAGS),
                       make_header(stamp_ns, rig.fisheye.frame_id, types=ROSBAGS))
-            for topic, msg in ((topics.DEPTH_INFO, camera_info_from_rig(rig.depth, dh, types=ROSBAGS)),
-                               (topics.DEPTH_IMAGE, array_to_image(depth, '16UC1', dh, types=ROSBAGS)),
-                               (topics.FISHEYE_INFO, camera_info_from_rig(rig.fisheye, fh, types=ROSBAGS)),
-                               (topics.FISHEYE_IMAGE, array_to_image(fisheye, 'bgr8', fh, types=ROSBAGS))):
-                writer.write(conns[topic], stamp_ns, bytes(store.serialize_cdr(msg, msg.__msgtype__)))
+            for topic, msg in ((topics.DEPTH_INFO,
+                                camera_info_from_rig(rig.depth, dh, types=ROSBAGS)),
+                               (topics.DEPTH_IMAGE, array_to_image(depth, '16UC1', dh,
+                                                                   types=ROSBAGS)),
+                               (topics.FISHEYE_INFO,
+                                camera_info_from_rig(rig.fisheye, fh, types=ROSBAGS)),
+                               (topics.FISHEYE_IMAGE, array_to_image(fisheye, 'bgr8', fh,
+                                                                     types=ROSBAGS))):
+                writer.write(conns[topic], stamp_ns,
+                             bytes(store.serialize_cdr(msg, msg.__msgtype__)))
             written.append((stamp_ns, depth, fisheye))
     (path / 'rig.yaml').write_bytes(Path(rig_file).read_bytes())
     return written
@@ -144,12 +168,15 @@ def write_input_bag(path: Path, *, captures: int, fps: float, rig_file: Path | N
 class Probe:
     """driver_probe.py in its own process: subscribes, records, writes a pickle when done."""
 
-    def __init__(self, tmp: Path, *, image_topic: str, info_topic: str, node: str, expect_images: int,
-                 timeout_s: float, compressed: bool = False, linger_s: float = 0.5, until_rejected: int = 0) -> None:
+    def __init__(self, tmp: Path, *, image_topic: str, info_topic: str, node: str,
+                 expect_images: int,
+                 timeout_s: float, compressed: bool = False, linger_s: float = 0.5,
+                 until_rejected: int = 0) -> None:
         self.out, self.ready = tmp / 'probe.pkl', tmp / 'probe.ready'
         argv = [sys.executable, str(PROBE), '--out', str(self.out), '--ready', str(self.ready),
                 '--image-topic', image_topic, '--info-topic', info_topic, '--node', node,
-                '--expect', str(expect_images), '--timeout', str(timeout_s), '--linger', str(linger_s),
+                '--expect', str(expect_images), '--timeout', str(timeout_s), '--linger',
+                str(linger_s),
                 '--until-rejected', str(until_rejected)]
         if compressed:
             argv.append('--compressed')

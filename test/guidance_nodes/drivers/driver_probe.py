@@ -1,4 +1,9 @@
-"""A subscriber process for the driver tests: records a driver's images, camera infos and diagnostics.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A subscriber process for the driver tests.
+
+Records a driver's images, camera infos and diagnostics.
 
     python driver_probe.py --out R.pkl --ready R.ready --image-topic /depth/image_raw
         --info-topic /depth/camera_info --node depth_bridge --expect 8 --timeout 30
@@ -10,14 +15,18 @@ status counts N rejected frames) or --timeout, and pickles what it got.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import pickle
 import time
-from pathlib import Path
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import CameraInfo, CompressedImage, Image
+import rclpy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import CameraInfo
+from sensor_msgs.msg import CompressedImage
+from sensor_msgs.msg import Image
 
 
 def _stamp(header) -> int:
@@ -37,10 +46,12 @@ def main() -> int:
     got = {'images': [], 'infos': [], 'diagnostics': []}
     rclpy.init()
     node = rclpy.create_node('driver_probe')
-    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                     reliability=ReliabilityPolicy.RELIABLE)
 
     def on_image(msg) -> None:
-        record = dict(stamp_ns=_stamp(msg.header), frame_id=msg.header.frame_id, recv_s=time.time(),
+        record = dict(stamp_ns=_stamp(msg.header), frame_id=msg.header.frame_id,
+                      recv_s=time.time(),
                       data=bytes(msg.data))
         if args.compressed:
             record.update(format=msg.format)
@@ -51,18 +62,22 @@ def main() -> int:
 
     def on_info(msg: CameraInfo) -> None:
         got['infos'].append(dict(stamp_ns=_stamp(msg.header), frame_id=msg.header.frame_id,
-                                 width=msg.width, height=msg.height, distortion_model=msg.distortion_model,
+                                 width=msg.width, height=msg.height,
+                                 distortion_model=msg.distortion_model,
                                  d=list(msg.d), k=list(msg.k), p=list(msg.p), recv_s=time.time()))
 
     def on_diagnostics(msg: DiagnosticArray) -> None:
         for status in msg.status:
             if status.hardware_id == args.node:
-                got['diagnostics'].append(dict(recv_s=time.time(), level=int.from_bytes(status.level, 'little')
-                                               if isinstance(status.level, bytes) else int(status.level),
+                got['diagnostics'].append(dict(recv_s=time.time(),
+                                               level=int.from_bytes(status.level, 'little')
+                                               if isinstance(status.level,
+                                                             bytes) else int(status.level),
                                                message=status.message, name=status.name,
                                                values={kv.key: kv.value for kv in status.values}))
 
-    image_sub = node.create_subscription(CompressedImage if args.compressed else Image, args.image_topic,
+    image_sub = node.create_subscription(CompressedImage if args.compressed else Image,
+                                         args.image_topic,
                                          on_image, qos)
     info_sub = node.create_subscription(CameraInfo, args.info_topic, on_info, qos)
     node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, qos)
@@ -78,7 +93,8 @@ def main() -> int:
             if ready and done_at is None and len(got['images']) >= args.expect:
                 done_at = time.monotonic()
             if args.until_rejected:
-                if done_at is not None and any(d['level'] == 2 and int(d['values'].get('rejected', 0))
+                if done_at is not None and any(d['level'] == 2
+                                               and int(d['values'].get('rejected', 0))
                                                >= args.until_rejected for d in got['diagnostics']):
                     break
             elif done_at is not None and time.monotonic() - done_at >= args.linger:

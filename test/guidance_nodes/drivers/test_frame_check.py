@@ -1,7 +1,9 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """frame_mismatch and depth_in_rig_units."""
+from guidance_nodes.drivers.frame_check import depth_in_rig_units
+from guidance_nodes.drivers.frame_check import frame_mismatch
 import numpy as np
-
-from guidance_nodes.drivers.frame_check import depth_in_rig_units, frame_mismatch
 
 
 def test_a_frame_of_the_rig_size_fits():
@@ -26,6 +28,8 @@ def test_size_and_layout_mismatches_say_what_differs():
 def test_depth_units():
     mm = np.array([[0, 1, 1234, 65535]], np.uint16)
     assert depth_in_rig_units(mm, 0.001) is mm                     # the rig's unit: untouched
-    np.testing.assert_array_equal(depth_in_rig_units(mm, 0.0001), [[0, 10, 12340, 65535]])   # saturates
-    np.testing.assert_array_equal(depth_in_rig_units(mm, 0.01), [[0, 1, 123, 6554]])   # a return stays > 0
+    # saturates
+    np.testing.assert_array_equal(depth_in_rig_units(mm, 0.0001), [[0, 10, 12340, 65535]])
+    # a return stays > 0
+    np.testing.assert_array_equal(depth_in_rig_units(mm, 0.01), [[0, 1, 123, 6554]])
     np.testing.assert_array_equal(mm, [[0, 1, 1234, 65535]])      # input unchanged

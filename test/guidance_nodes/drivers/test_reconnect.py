@@ -1,7 +1,8 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """ReconnectPolicy: doubling delays between two bounds, reset on success."""
-import pytest
-
 from guidance_nodes.drivers.reconnect import ReconnectPolicy
+import pytest
 
 
 def test_delays_double_up_to_the_maximum_and_reset():
@@ -12,7 +13,8 @@ def test_delays_double_up_to_the_maximum_and_reset():
     assert policy.attempts == 0 and policy.next_delay_s() == 0.5
 
 
-@pytest.mark.parametrize('kwargs', [dict(initial_delay_s=0.0), dict(initial_delay_s=2.0, max_delay_s=1.0),
+@pytest.mark.parametrize('kwargs', [dict(initial_delay_s=0.0), dict(initial_delay_s=2.0,
+                                                                    max_delay_s=1.0),
                                     dict(factor=0.5)])
 def test_unbounded_settings_are_refused(kwargs):
     with pytest.raises(ValueError):

@@ -1,8 +1,10 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """UEyeSource: without pyueye / the IDS SDK it says what is missing and how to install it."""
-import pytest
-
 from guidance_nodes.drivers.source import DriverMissing
-from guidance_nodes.drivers.ueye_source import UEyeSource, missing_parts
+from guidance_nodes.drivers.ueye_source import missing_parts
+from guidance_nodes.drivers.ueye_source import UEyeSource
+import pytest
 
 
 @pytest.mark.skipif(not missing_parts(), reason='pyueye and the IDS SDK are installed here')

@@ -1,20 +1,29 @@
-"""A rendered room for stage 2's tests: a tiled floor, walls, the wearer, a box or a table (no rclpy)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A rendered room for stage 2's tests.
+
+A tiled floor, walls, the wearer, a box or a table (no rclpy).
+"""
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-
-import numpy as np
+import math
 
 from guidance_nodes.floor_plane import FloorEstimator
-from guidance_nodes.geometry.camera_models import depth_model, fisheye_model
-from guidance_nodes.geometry.floor_frame import FloorPlane, invert_transform
+from guidance_nodes.geometry.camera_models import depth_model
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.rig import Rig
+import numpy as np
 
 
 @dataclass(frozen=True)
 class Rect:
-    """An axis-aligned rectangle: points with p[axis] == value inside [lo, hi] (world frame, z up)."""
+    """
+    An axis-aligned rectangle: points with p[axis] == value inside [lo, hi] (world frame, z up).
+    """
 
     axis: int
     value: float
@@ -41,8 +50,12 @@ def _cuboid(lo, hi, bgr, *, table: bool = False) -> list[Rect]:
 
 
 def room_scene(*, box_bgr=(60, 60, 180), table: bool = False) -> list[Rect]:
-    """A 3 m wide room, 6 m deep: beige tiled floor, blue side walls, a green end wall, the
-    wearer, and a red box standing on the floor or a dark table top (legless) 0.7 m above it."""
+    """
+    A 3 m wide room, 6 m deep.
+
+    Beige tiled floor, blue side walls, a green end wall, the wearer, and a red box standing on the
+    floor or a dark table top (legless) 0.7 m above it.
+    """
     big = 50.0
     scene = [Rect(2, 0.0, (-big, -1.5, 0), (6, 1.5, 0), (120, 160, 190), floor=True),
              Rect(1, 1.5, (-big, 1.5, 0), (6, 1.5, 3), (200, 120, 60)),
@@ -68,7 +81,8 @@ def camera_to_world(pitch_deg: float, height_m: float) -> np.ndarray:
     return T
 
 
-def _cast(origin: np.ndarray, dirs: np.ndarray, scene: list[Rect]) -> tuple[np.ndarray, np.ndarray]:
+def _cast(origin: np.ndarray, dirs: np.ndarray,
+          scene: list[Rect]) -> tuple[np.ndarray, np.ndarray]:
     """Nearest hit distance and rectangle index of each ray (inf, -1 when nothing is hit)."""
     t_best = np.full(len(dirs), np.inf)
     index = np.full(len(dirs), -1)
@@ -76,7 +90,8 @@ def _cast(origin: np.ndarray, dirs: np.ndarray, scene: list[Rect]) -> tuple[np.n
         with np.errstate(divide='ignore', invalid='ignore'):
             t = (r.value - origin[r.axis]) / dirs[:, r.axis]
             hit = origin + t[:, None] * dirs
-            inside = (t > 1e-6) & np.all((hit >= np.array(r.lo) - 1e-9) & (hit <= np.array(r.hi) + 1e-9), axis=1)
+            inside = (t > 1e-6) & np.all((hit >= np.array(r.lo) - 1e-9)
+                                         & (hit <= np.array(r.hi) + 1e-9), axis=1)
         better = inside & (t < t_best)
         t_best[better], index[better] = t[better], k
     return t_best, index
@@ -96,7 +111,8 @@ def render(rig: Rig, scene: list[Rect], *, pitch_deg=45.0, height_m=1.3, seed=0)
     T_world_fisheye = T_world_depth @ invert_transform(rig.T_fisheye_depth)
     dm, fm = depth_model(rig.depth), fisheye_model(rig.fisheye)
     rays_d, _ = dm.pixel_rays()
-    t, _ = _cast(T_world_depth[:3, 3], rays_d.reshape(-1, 3).astype(float) @ T_world_depth[:3, :3].T, scene)
+    t, _ = _cast(T_world_depth[:3, 3],
+                 rays_d.reshape(-1, 3).astype(float) @ T_world_depth[:3, :3].T, scene)
     depth = (t * rays_d.reshape(-1, 3)[:, 2]).reshape(dm.height, dm.width).astype(np.float32)
     depth[~np.isfinite(depth) | (depth > rig.depth.max_range)] = np.nan
     rays_f, valid = fm.pixel_rays()
@@ -105,18 +121,22 @@ def render(rig: Rig, scene: list[Rect], *, pitch_deg=45.0, height_m=1.3, seed=0)
     index[~valid.ravel()] = -2
     with np.errstate(invalid='ignore'):
         hit = T_world_fisheye[:3, 3] + np.where(np.isfinite(t), t, 0.0)[:, None] * dirs
-    colours = np.array([r.bgr for r in scene] + [(0, 0, 0), (230, 230, 230)], np.float32)   # [-2] outside, [-1] sky
+    # [-2] outside, [-1] sky
+    colours = np.array([r.bgr for r in scene] + [(0, 0, 0), (230, 230, 230)], np.float32)
     image = colours[index]
     on_floor = np.isin(index, [k for k, r in enumerate(scene) if r.floor])
     tiles = (np.floor(hit[:, 0] / 0.5) + np.floor(hit[:, 1] / 0.5)) % 2
     image[on_floor] *= (0.92 + 0.12 * tiles[on_floor])[:, None]
-    image[index >= 0] += np.random.default_rng(seed).normal(0, 5.0, (np.count_nonzero(index >= 0), 3))
+    image[index >= 0] += np.random.default_rng(seed).normal(0, 5.0, (np.count_nonzero(index >= 0),
+                                                                     3))
     under_table = np.zeros(len(index), bool)
     for r in (r for r in scene if r.table):
-        under_table |= on_floor & np.all((hit[:, :2] >= np.array(r.lo[:2])) & (hit[:, :2] <= np.array(r.hi[:2])), axis=1)
+        under_table |= on_floor & np.all((hit[:, :2] >= np.array(r.lo[:2]))
+                                         & (hit[:, :2] <= np.array(r.hi[:2])), axis=1)
     shape = (fm.height, fm.width)
     plane = FloorPlane.from_coefficients(*T_world_depth[2, :3], T_world_depth[2, 3])
-    return Rendered(depth_m=depth, bgr=np.clip(image, 0, 255).astype(np.uint8).reshape(shape + (3,)),
+    return Rendered(depth_m=depth, bgr=np.clip(image, 0,
+                                               255).astype(np.uint8).reshape(shape + (3,)),
                     truth=(on_floor & ~under_table).reshape(shape), plane=plane,
                     under_table=under_table.reshape(shape))
 

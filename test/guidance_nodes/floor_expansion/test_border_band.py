@@ -1,9 +1,10 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The band of floor-coloured pixels along the floor's border."""
 from __future__ import annotations
 
-import numpy as np
-
 from guidance_nodes.floor_expansion.border_band import border_band
+import numpy as np
 
 
 def test_border_band_adds_only_floor_coloured_pixels_next_to_the_floor():

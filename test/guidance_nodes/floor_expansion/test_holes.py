@@ -1,9 +1,10 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Enclosed holes of the floor (the holes step, off by default)."""
 from __future__ import annotations
 
-import numpy as np
-
 from guidance_nodes.floor_expansion.holes import enclosed_holes
+import numpy as np
 
 
 def test_enclosed_holes_fill_only_free_pockets_inside_the_floor():
@@ -17,6 +18,8 @@ def test_enclosed_holes_fill_only_free_pockets_inside_the_floor():
     fillable[22, 42] = False
     holes = enclosed_holes(mask, fillable, max_fraction=0.01)
     assert holes[20:25, 20:25].all()
-    assert not holes[20:25, 40:45].any() and not holes[40:50, 60:70].any() and not holes[30:45, 15:35].any()
+    assert not holes[20:25,
+                     40:45].any() and not holes[40:50,
+                                                60:70].any() and not holes[30:45, 15:35].any()
     assert not np.any(holes & mask)
     assert not enclosed_holes(np.zeros_like(mask), fillable, max_fraction=0.01).any()

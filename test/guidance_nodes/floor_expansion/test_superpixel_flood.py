@@ -1,16 +1,26 @@
-"""The superpixel flood: minimax steps over the adjacency graph, and the floor followed to the image circle."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The superpixel flood.
+
+Minimax steps over the adjacency graph, and the floor followed to the image circle.
+"""
 from __future__ import annotations
 
 import math
 
-import numpy as np
-from rendered_room import Rect, precision_recall, render, room_scene, stage1 as run_stage1
-
 from guidance_nodes.floor_expansion.expander import FloorExpander
-from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions, FloodOptions
+from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
+from guidance_nodes.floor_expansion.expansion_options import FloodOptions
 from guidance_nodes.floor_expansion.superpixel_flood import minimax_steps
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.options import with_values
+import numpy as np
+from rendered_room import precision_recall
+from rendered_room import Rect
+from rendered_room import render
+from rendered_room import room_scene
+from rendered_room import stage1 as run_stage1
 
 
 def _chain(steps: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -37,7 +47,8 @@ def test_minimax_steps_are_the_largest_step_on_the_best_way_and_stop_at_a_large_
 
 
 def test_the_other_side_wins_where_its_largest_step_is_smaller():
-    # floor 0 -0.3- 1 -0.6- 2 -0.2- 3 (wall marker): 2 is reached by the wall with 0.2, by the floor with 0.6.
+    # floor 0 -0.3- 1 -0.6- 2 -0.2- 3 (wall marker): 2 is reached by the wall with 0.2, by the
+    # floor with 0.6.
     starts, neighbours, steps = _chain([0.3, 0.6, 0.2])
     every = np.ones(4, bool)
     floor = minimax_steps(starts, neighbours, steps, np.array([1, 0, 0, 0], bool), every, 1.0)
@@ -46,7 +57,11 @@ def test_the_other_side_wins_where_its_largest_step_is_smaller():
 
 
 def _wide_room() -> list[Rect]:
-    """A grey floor 16 m wide under lighter walls, and the wearer (room_scene's): the floor fills the periphery."""
+    """
+    A grey floor 16 m wide under lighter walls, and the wearer (room_scene's).
+
+    The floor fills the periphery.
+    """
     big = 50.0
     wearer = room_scene()[4:10]
     return [Rect(2, 0.0, (-big, -8.0, 0), (10, 8.0, 0), (150, 152, 155), floor=True),
@@ -65,8 +80,12 @@ def _vignetted(bgr: np.ndarray, rig) -> np.ndarray:
 
 def _reach_at_the_rim(mask: np.ndarray, truth: np.ndarray, valid: np.ndarray,
                       margin_px: int = 3) -> tuple[float, float]:
-    """(left, right): share of the image rows whose true floor meets the image circle on that side
-    (its outermost margin_px pixels) where the mask meets it too."""
+    """
+    (left, right).
+
+    Share of the image rows whose true floor meets the image circle on that side (its outermost
+    margin_px pixels) where the mask meets it too.
+    """
     shares = []
     for side in (0, -1):
         hits = rows = 0
@@ -89,15 +108,19 @@ def test_the_floor_is_followed_to_the_image_circle_at_both_sides(rig):
     bgr = _vignetted(room.bgr, rig)
     stage1 = run_stage1(rig, room.depth_m)
     valid = fisheye_model(rig.fisheye).pixel_rays()[1]
-    result = FloorExpander(rig).expand(bgr, stage1.plane, stage1.floor_mask, obstacle_points=stage1.obstacle_points)
+    result = FloorExpander(rig).expand(bgr, stage1.plane, stage1.floor_mask,
+                                       obstacle_points=stage1.obstacle_points)
     precision, recall = precision_recall(result.mask, room.truth)
     assert precision >= 0.98 and recall >= 0.95, (precision, recall)
     left, right = _reach_at_the_rim(result.mask, room.truth, valid)
     assert left >= 0.9 and right >= 0.9, (left, right)
     # Compared with the seed alone (no flood), the darkened rim is lost.
-    seed_only = FloorExpander(rig, options=with_values(ExpansionOptions(), {'flood.enabled': False}))
-    alone = seed_only.expand(bgr, stage1.plane, stage1.floor_mask, obstacle_points=stage1.obstacle_points)
-    print('reach with the flood', (left, right), 'without', _reach_at_the_rim(alone.mask, room.truth, valid),
+    seed_only = FloorExpander(rig, options=with_values(ExpansionOptions(),
+                                                       {'flood.enabled': False}))
+    alone = seed_only.expand(bgr, stage1.plane, stage1.floor_mask,
+                             obstacle_points=stage1.obstacle_points)
+    print('reach with the flood', (left, right), 'without',
+          _reach_at_the_rim(alone.mask, room.truth, valid),
           'P R', precision, recall, precision_recall(alone.mask, room.truth))
     assert min(_reach_at_the_rim(alone.mask, room.truth, valid)) < min(left, right)
 

@@ -1,16 +1,25 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Camera models: exact round trips over the whole field of view, invalid outside it."""
 from __future__ import annotations
 
 import math
 
+from guidance_nodes.errors import CalibrationError
+from guidance_nodes.geometry.camera_models import depth_model
+from guidance_nodes.geometry.camera_models import EquidistantModel
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.geometry.camera_models import ocam_cam2world
+from guidance_nodes.geometry.camera_models import ocam_world2cam
+from guidance_nodes.geometry.camera_models import OcamModel
+from guidance_nodes.geometry.camera_models import PinholeModel
+from guidance_nodes.geometry.camera_models import read_ocam_calib
+from guidance_nodes.paths import default_rig_file
+from guidance_nodes.paths import real_data
+from guidance_nodes.paths import real_data_sets
+from guidance_nodes.rig import load_rig
 import numpy as np
 import pytest
-
-from guidance_nodes.geometry.camera_models import (EquidistantModel, OcamModel, PinholeModel, fisheye_model,
-                                          depth_model, ocam_cam2world, ocam_world2cam, read_ocam_calib)
-from guidance_nodes.errors import CalibrationError
-from guidance_nodes.paths import default_rig_file, real_data, real_data_sets
-from guidance_nodes.rig import load_rig
 
 OCAM_FILES = [f for folder in real_data_sets() for f in sorted(folder.glob('calib_results*.txt'))]
 
@@ -39,7 +48,8 @@ def test_round_trip_over_the_whole_field_of_view(model):
     assert _round_trip_error(model) < 0.01
 
 
-@pytest.mark.skipif(not OCAM_FILES, reason='no real OCamCalib files (test/data/real, shared/data/real)')
+@pytest.mark.skipif(not OCAM_FILES,
+                    reason='no real OCamCalib files (test/data/real, shared/data/real)')
 @pytest.mark.parametrize('path', OCAM_FILES, ids=[f.parent.name for f in OCAM_FILES])
 def test_ocam_round_trip_on_real_calibrations(path):
     model = OcamModel(calib=read_ocam_calib(path), fov_deg=185)
@@ -49,7 +59,8 @@ def test_ocam_round_trip_on_real_calibrations(path):
 def test_equidistant_reaches_beyond_90_degrees():
     model = _rig_models()[1]
     off_axis = math.radians(90.5)
-    ray = np.array([[math.sin(off_axis), 0.0, math.cos(off_axis)]])   # slightly behind the lens plane
+    # slightly behind the lens plane
+    ray = np.array([[math.sin(off_axis), 0.0, math.cos(off_axis)]])
     uv, valid = model.project(ray)
     assert valid[0] and uv[0, 0] == pytest.approx(639.5 + 330 * off_axis)
     rays, valid = model.unproject(uv)
@@ -94,7 +105,8 @@ def test_pinhole_backproject_matches_unproject():
     assert np.isnan(points[0, 0]).all()
 
 
-@pytest.mark.skipif(not OCAM_FILES, reason='no real OCamCalib files (test/data/real, shared/data/real)')
+@pytest.mark.skipif(not OCAM_FILES,
+                    reason='no real OCamCalib files (test/data/real, shared/data/real)')
 def test_ocam_matches_the_reference_formulas_on_a_real_file():
     path = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     calib = read_ocam_calib(path)
@@ -108,15 +120,18 @@ def test_ocam_matches_the_reference_formulas_on_a_real_file():
     r = math.hypot(xp, yp)
     zp = sum(a * r ** i for i, a in enumerate(calib.pol))
     ref = np.array([xp, yp, zp]) / math.sqrt(xp * xp + yp * yp + zp * zp)
-    np.testing.assert_allclose(ocam_cam2world(calib, np.array([row]), np.array([col]))[0], ref, atol=1e-12)
+    np.testing.assert_allclose(ocam_cam2world(calib, np.array([row]), np.array([col]))[0], ref,
+                               atol=1e-12)
     norm = math.hypot(ref[0], ref[1])
     theta = math.atan(ref[2] / norm)
     rho = sum(a * theta ** i for i, a in enumerate(calib.invpol))
     x, y = ref[0] / norm * rho, ref[1] / norm * rho
     ref_row, ref_col = x * calib.c + y * calib.d + calib.xc, x * calib.e + y + calib.yc
     rows, cols = ocam_world2cam(calib, ref[None, :])
-    assert (rows[0], cols[0]) == (pytest.approx(ref_row, abs=1e-9), pytest.approx(ref_col, abs=1e-9))
-    assert abs(ref_row - row) < 0.05 and abs(ref_col - col) < 0.05   # the file's invpol is that good
+    assert (rows[0], cols[0]) == (pytest.approx(ref_row, abs=1e-9),
+                                  pytest.approx(ref_col, abs=1e-9))
+    # the file's invpol is that good
+    assert abs(ref_row - row) < 0.05 and abs(ref_col - col) < 0.05
     # The model in the optical frame: x = y_ocam, y = x_ocam, z = -z_ocam; u = column, v = row.
     model = OcamModel(calib=calib, fov_deg=185)
     rays, valid = model.unproject(np.array([[col, row]]))

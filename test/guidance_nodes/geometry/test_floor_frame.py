@@ -1,11 +1,15 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The floor plane and the user_footprint frame."""
 from __future__ import annotations
 
+from guidance_nodes.geometry.floor_frame import FloorPlane
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.geometry.floor_frame import invert_transform
+from guidance_nodes.geometry.floor_frame import plane_from_footprint
+from guidance_nodes.geometry.floor_frame import transform_points
 import numpy as np
 import pytest
-
-from guidance_nodes.geometry.floor_frame import (FloorPlane, footprint_transform, invert_transform,
-                                        plane_from_footprint, transform_points)
 
 
 def _pitched_plane(pitch_deg: float, height_m: float) -> FloorPlane:
@@ -51,7 +55,8 @@ def test_transformed_plane_keeps_points_on_it():
     plane = _pitched_plane(45, 1.3)
     T = np.eye(4)
     T[:3, 3] = [0.0, -0.06, 0.0]
-    on_floor = transform_points(footprint_transform(plane), np.array([[2.0, 1.0, 0.0], [5.0, -3.0, 0.0]]))
+    on_floor = transform_points(footprint_transform(plane), np.array([[2.0, 1.0, 0.0],
+                                                                      [5.0, -3.0, 0.0]]))
     moved = plane.transformed(T)
     np.testing.assert_allclose(moved.signed_distance(transform_points(T, on_floor)), 0, atol=1e-12)
     # frame b sits 6 cm along +y (down the image) of the depth camera: lower by 0.06 cos(45 deg)

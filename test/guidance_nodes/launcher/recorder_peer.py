@@ -1,9 +1,13 @@
-"""Test-only: a BagRecorder that records numbered messages until it is killed.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test-only: a BagRecorder that records numbered messages until it is killed.
 
     python recorder_peer.py OUT_BAG      prints 'WROTE <n> <unix ns>' after handing message n to the recorder
 
 Each message is a std_msgs/String of 100 kB starting with its number, written every 10 ms.
 """
+
 from __future__ import annotations
 
 import sys

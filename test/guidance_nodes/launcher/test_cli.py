@@ -1,4 +1,10 @@
-"""guidance-launch with the real nodes: live (drivers replaying a bag), replay, signals, start failures."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+guidance-launch with the real nodes.
+
+Live (drivers replaying a bag), replay, signals, start failures.
+"""
 from __future__ import annotations
 
 import importlib.util
@@ -6,11 +12,13 @@ import signal
 import subprocess
 import time
 
-
 from guidance_nodes.bag_reading import bag_info
 from guidance_nodes.launcher.graph import ALL_NODES
-from launcher_fixtures import child_env, descendants, launcher_cmd, process_gone, write_tiny_bag
-
+from launcher_fixtures import child_env
+from launcher_fixtures import descendants
+from launcher_fixtures import launcher_cmd
+from launcher_fixtures import process_gone
+from launcher_fixtures import write_tiny_bag
 
 
 def test_every_node_of_the_graph_has_its_module():
@@ -20,7 +28,8 @@ def test_every_node_of_the_graph_has_its_module():
 
 
 def _start(*args: str) -> subprocess.Popen:
-    return subprocess.Popen(launcher_cmd(*args), env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    return subprocess.Popen(launcher_cmd(*args), env=child_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE,
                             text=True)
 
 
@@ -41,8 +50,10 @@ def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: floa
     """Until each group of topics has carried `count` images (any topic of the group)."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
-    from sensor_msgs.msg import CompressedImage, Image
+    from rclpy.qos import QoSProfile
+    from rclpy.qos import ReliabilityPolicy
+    from sensor_msgs.msg import CompressedImage
+    from sensor_msgs.msg import Image
     seen = [0] * len(alternatives)
     context = rclpy.Context()
     rclpy.init(context=context)
@@ -54,7 +65,8 @@ def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: floa
         for i, group in enumerate(alternatives):
             for topic in group:
                 kind = CompressedImage if topic.endswith('/compressed') else Image
-                node.create_subscription(kind, topic, lambda _m, i=i: seen.__setitem__(i, seen[i] + 1), qos,
+                node.create_subscription(kind, topic, lambda _m,
+                                         i=i: seen.__setitem__(i, seen[i] + 1), qos,
                                          raw=True)
         deadline = time.monotonic() + timeout_s
         while min(seen) < count and time.monotonic() < deadline:
@@ -66,7 +78,8 @@ def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: floa
 
 
 def _stop_and_check(proc: subprocess.Popen, sig: int) -> tuple[int, float, str]:
-    """Send sig; (exit code, seconds until every node was gone, the rest of stderr).
+    """
+    Send sig; (exit code, seconds until every node was gone, the rest of stderr).
 
     The launcher promises the nodes' end within 5 s (SIGINT, SIGTERM, then SIGKILL); closing a
     recording after that is its own business, so the time is taken when the last node is gone.
@@ -90,8 +103,10 @@ def _stop_and_check(proc: subprocess.Popen, sig: int) -> tuple[int, float, str]:
 
 def test_ctrl_c_during_a_replay_stops_every_node_within_5_s(tmp_path):
     write_tiny_bag(tmp_path / 'bag', frames=20)
-    proc = _start('replay', str(tmp_path / 'bag'), '--rate', '0.05', '--param', 'speech.enabled:=false')
-    _wait_for_line(proc.stderr, 'captures', timeout_s=90)    # the first capture went out: the graph is up
+    proc = _start('replay', str(tmp_path / 'bag'), '--rate', '0.05', '--param',
+                  'speech.enabled:=false')
+    # the first capture went out: the graph is up
+    _wait_for_line(proc.stderr, 'captures', timeout_s=90)
     code, took_s, err = _stop_and_check(proc, signal.SIGINT)
     assert took_s < 5.0, err
     assert code == 130 and 'interrupted' in err
@@ -100,11 +115,15 @@ def test_ctrl_c_during_a_replay_stops_every_node_within_5_s(tmp_path):
 def test_live_runs_the_drivers_records_the_inputs_and_stops_on_sigterm(tmp_path):
     write_tiny_bag(tmp_path / 'bag', frames=6)
     bag = tmp_path / 'bag'
-    proc = _start('live', '--record', str(tmp_path / 'inputs'), '--param', f'depth_bridge.replay_bag:={bag}',
-                  '--param', f'fisheye_driver.replay_bag:={bag}', '--param', 'speech.enabled:=false')
+    proc = _start('live', '--record', str(tmp_path / 'inputs'), '--param',
+                  f'depth_bridge.replay_bag:={bag}',
+                  '--param', f'fisheye_driver.replay_bag:={bag}', '--param',
+                  'speech.enabled:=false')
     _wait_for_line(proc.stderr, 'Ctrl-C stops', timeout_s=60)
-    _wait_for_frames(('/depth/image_raw',), ('/fisheye/image_raw', '/fisheye/image_raw/compressed'), count=5,
-                     timeout_s=60)   # the drivers started and replay their bag (the recorder listens too)
+    _wait_for_frames(('/depth/image_raw',), ('/fisheye/image_raw',
+                                             '/fisheye/image_raw/compressed'), count=5,
+                     # the drivers started and replay their bag (the recorder listens too)
+                     timeout_s=60)
     code, took_s, err = _stop_and_check(proc, signal.SIGTERM)
     assert code == 0 and took_s < 5.0, err
     assert (tmp_path / 'inputs' / 'rig.yaml').is_file()
@@ -115,8 +134,10 @@ def test_live_runs_the_drivers_records_the_inputs_and_stops_on_sigterm(tmp_path)
 
 def test_live_exits_non_zero_naming_the_driver_that_cannot_start(tmp_path):
     write_tiny_bag(tmp_path / 'bag', frames=2)
-    result = subprocess.run(launcher_cmd('live', '--param', f'depth_bridge.replay_bag:={tmp_path / "bag"}',
-                                         '--param', 'fisheye_driver.device:=/dev/no_such_video_device'),
+    result = subprocess.run(launcher_cmd('live', '--param',
+                                         f'depth_bridge.replay_bag:={tmp_path / "bag"}',
+                                         '--param',
+                                         'fisheye_driver.device:=/dev/no_such_video_device'),
                             env=child_env(), capture_output=True, text=True, timeout=120)
     assert result.returncode == 1
     last = result.stderr.strip().splitlines()[-1]
@@ -136,7 +157,8 @@ def test_replay_exits_non_zero_when_a_node_cannot_start(tmp_path):
 def test_nodes_do_not_outlive_a_killed_launcher(tmp_path):
     """Even SIGKILL, which the launcher cannot handle, leaves no node behind (they get SIGTERM)."""
     write_tiny_bag(tmp_path / 'bag', frames=20)
-    proc = _start('replay', str(tmp_path / 'bag'), '--rate', '0.05', '--param', 'speech.enabled:=false')
+    proc = _start('replay', str(tmp_path / 'bag'), '--rate', '0.05', '--param',
+                  'speech.enabled:=false')
     _wait_for_line(proc.stderr, 'captures', timeout_s=90)
     family = descendants(proc.pid)
     assert len(family) >= 7

@@ -1,4 +1,7 @@
-"""`ros2 launch guidance_nodes guidance.launch.py` starts what guidance-launch starts.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+`ros2 launch guidance_nodes guidance.launch.py` starts what guidance-launch starts.
 
 launch_ros is not on PyPI, so the launch file runs here against a stub of the launch API that
 records what it builds; the nodes, executables, parameters and priorities are compared with the
@@ -11,11 +14,14 @@ import importlib.util
 from pathlib import Path
 from types import SimpleNamespace
 
-import pytest
-
 from guidance_nodes import paths
-from guidance_nodes.launcher.graph import ALL_NODES, PROCESSING_NODES, OverrideError, graph_commands
-from guidance_nodes.launcher.launch_graph import launch_nodes, parameter_value
+from guidance_nodes.launcher.graph import ALL_NODES
+from guidance_nodes.launcher.graph import graph_commands
+from guidance_nodes.launcher.graph import OverrideError
+from guidance_nodes.launcher.graph import PROCESSING_NODES
+from guidance_nodes.launcher.launch_graph import launch_nodes
+from guidance_nodes.launcher.launch_graph import parameter_value
+import pytest
 
 LAUNCH_FILE = Path(__file__).resolve().parents[3] / 'launch' / 'guidance.launch.py'
 OVERRIDES = ('guidance.repeat_s:=3', 'speech.enabled:=false', 'floor_plane.ransac.hypotheses:=250',
@@ -23,7 +29,9 @@ OVERRIDES = ('guidance.repeat_s:=3', 'speech.enabled:=false', 'floor_plane.ransa
 
 
 def _from_argv(argv: list[str]) -> dict:
-    """What a guidance-launch node command says: module, name, params files, -p values, niceness."""
+    """
+    What a guidance-launch node command says: module, name, params files, -p values, niceness.
+    """
     args = argv[argv.index('--ros-args') + 1:]
     out = {'module': argv[argv.index('--ros-args') - 1], 'files': [], 'parameters': {},
            'nice': int(argv[argv.index('--nice') + 1]) if '--nice' in argv else 0}
@@ -43,7 +51,8 @@ def _console_scripts() -> dict[str, str]:
     return {ep.name: ep.value for ep in eps if ep.group == 'console_scripts'}
 
 
-@pytest.mark.parametrize('mode, nodes, sim_time', [('live', ALL_NODES, False), ('replay', PROCESSING_NODES, True)])
+@pytest.mark.parametrize('mode, nodes, sim_time', [('live', ALL_NODES, False),
+                                                   ('replay', PROCESSING_NODES, True)])
 def test_launch_nodes_equal_the_launchers_commands(mode, nodes, sim_time):
     rig = paths.default_rig_file()
     commands = graph_commands(nodes, rig_file=rig, use_sim_time=sim_time, overrides=OVERRIDES)
@@ -53,7 +62,8 @@ def test_launch_nodes_equal_the_launchers_commands(mode, nodes, sim_time):
     for entry, spec in zip(entries, nodes):
         want = _from_argv(commands[spec.name])
         assert entry.name == want['name']
-        assert scripts[entry.executable] == f"{want['module']}:main"    # the installed executable runs that module
+        # the installed executable runs that module
+        assert scripts[entry.executable] == f"{want['module']}:main"
         assert list(entry.parameter_files) == want['files']
         assert entry.parameters == want['parameters']
         assert entry.prefix == (f"nice -n {want['nice']}" if want['nice'] else None)
@@ -75,9 +85,13 @@ class _StubApi:
     def __init__(self, values: dict[str, str]):
         self.values = values
         self.LaunchDescription = lambda entities: SimpleNamespace(entities=list(entities))
-        self.DeclareLaunchArgument = lambda name, **kw: SimpleNamespace(kind='argument', name=name, **kw)
+        self.DeclareLaunchArgument = lambda name, **kw: SimpleNamespace(
+            kind='argument', name=name, **kw
+        )
         self.OpaqueFunction = lambda function: SimpleNamespace(kind='opaque', function=function)
-        self.LaunchConfiguration = lambda name: SimpleNamespace(perform=lambda _context: self.values[name])
+        self.LaunchConfiguration = lambda name: SimpleNamespace(
+            perform=lambda _context: self.values[name]
+        )
         self.Node = lambda **kw: SimpleNamespace(kind='node', **kw)
 
 
@@ -92,16 +106,20 @@ def _launch_file():
 def test_the_launch_file_builds_those_nodes(mode):
     module = _launch_file()
     defaults = {name: default for name, default, _text in module.ARGUMENTS}
-    api = _StubApi({**defaults, 'mode': mode, 'params': ' '.join(OVERRIDES), 'skip': 'door_detection'})
+    api = _StubApi({**defaults, 'mode': mode, 'params': ' '.join(OVERRIDES),
+                    'skip': 'door_detection'})
     description = module.generate_launch_description(api)
     declared = [e.name for e in description.entities if e.kind == 'argument']
     assert declared == ['mode', 'rig_file', 'use_sim_time', 'skip', 'params']
     opaque = [e for e in description.entities if e.kind == 'opaque']
     built = opaque[0].function(context=None)
     want = launch_nodes(mode, overrides=OVERRIDES, skip=['door_detection'])
-    assert [n.name for n in built] == [e.name for e in want] and 'door_detection' not in [n.name for n in built]
+    assert [n.name for n in built] == [e.name for e in want] and 'door_detection' not in [
+        n.name for n in built
+    ]
     for node, entry in zip(built, want):
-        assert (node.package, node.executable, node.prefix) == ('guidance_nodes', entry.executable, entry.prefix)
+        assert (node.package, node.executable, node.prefix) == ('guidance_nodes', entry.executable,
+                                                                entry.prefix)
         assert node.parameters == [*entry.parameter_files, entry.parameters]
         assert node.parameters[-1]['rig_file'] == str(paths.default_rig_file())
         assert node.parameters[-1].get('use_sim_time', False) == (mode == 'replay')

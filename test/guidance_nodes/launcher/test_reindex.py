@@ -1,27 +1,40 @@
-"""guidance-launch reindex: a recording killed with SIGKILL opens again with all but its last second."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+guidance-launch reindex.
+
+A recording killed with SIGKILL opens again with all but its last second.
+"""
 from __future__ import annotations
 
+from pathlib import Path
 import shutil
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-import pytest
-
-from guidance_nodes import paths, topics
-from guidance_nodes.bag_reading import BagError, bag_info, messages
+from guidance_nodes import paths
+from guidance_nodes import topics
+from guidance_nodes.bag_reading import bag_info
+from guidance_nodes.bag_reading import BagError
+from guidance_nodes.bag_reading import messages
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.record import COMMIT_EVERY_S
-from launcher_fixtures import child_env, launcher_cmd
+from launcher_fixtures import child_env
+from launcher_fixtures import launcher_cmd
+import pytest
 
 HERE = Path(__file__).resolve().parent
 
 
 def _record_until_killed(out: Path, seconds: float) -> list[tuple[int, int]]:
-    """(message number, unix ns when handed to the recorder) of a recorder SIGKILLed after `seconds`."""
-    proc = subprocess.Popen([sys.executable, str(HERE / 'recorder_peer.py'), str(out)], stdout=subprocess.PIPE,
+    """
+    (message number, unix ns when handed to the recorder) of a recorder SIGKILLed after
+    `seconds`.
+    """
+    proc = subprocess.Popen([sys.executable, str(HERE / 'recorder_peer.py'), str(out)],
+                            stdout=subprocess.PIPE,
                             text=True, env=child_env())
     wrote = []
     started = time.monotonic()
@@ -44,7 +57,8 @@ def test_a_recording_killed_with_sigkill_is_reindexed_losing_at_most_its_last_se
     before = {p.name: p.stat().st_size for p in out.iterdir()}
     with pytest.raises(BagError, match='guidance-launch reindex'):
         bag_info(out)                                        # what replay says: the way back
-    result = subprocess.run(launcher_cmd('reindex', str(out)), capture_output=True, text=True, timeout=60,
+    result = subprocess.run(launcher_cmd('reindex', str(out)), capture_output=True, text=True,
+                            timeout=60,
                             env=child_env())
     assert result.returncode == 0 and 'metadata.yaml written' in result.stderr, result.stderr
     # Nothing removed but sqlite's own journal of the unfinished write, which it rolled back.
@@ -54,7 +68,8 @@ def test_a_recording_killed_with_sigkill_is_reindexed_losing_at_most_its_last_se
     last_ns = wrote[-1][1]
     kept_until = max(ns for n, ns in wrote if n == numbers[-1])
     assert last_ns - kept_until <= (COMMIT_EVERY_S + 0.5) * 1e9, (len(numbers), len(wrote))
-    again = subprocess.run(launcher_cmd('reindex', str(out)), capture_output=True, text=True, timeout=60,
+    again = subprocess.run(launcher_cmd('reindex', str(out)), capture_output=True, text=True,
+                           timeout=60,
                            env=child_env())
     assert again.returncode == 1 and 'nothing to reindex' in again.stderr    # never overwritten
 
@@ -65,9 +80,12 @@ def test_a_cut_off_mcap_without_metadata_is_reindexed_and_replays_its_readable_p
     (bag / 'metadata.yaml').unlink()
     mcap = next(bag.glob('*.mcap'))
     mcap.write_bytes(mcap.read_bytes()[:mcap.stat().st_size // 2])
-    result = subprocess.run(launcher_cmd('reindex', str(bag)), capture_output=True, text=True, timeout=60,
+    result = subprocess.run(launcher_cmd('reindex', str(bag)), capture_output=True, text=True,
+                            timeout=60,
                             env=child_env())
-    assert result.returncode == 0 and 'the readable part ends where the file ends inside a record' in result.stderr
+    assert (
+        result.returncode == 0
+        and 'the readable part ends where the file ends inside a record' in result.stderr)
     source = BagSource(bag)
     captures = [c for c in source.captures() if c.has_fisheye]
     assert 4 <= len(captures) < 10 and 'record by record' in source.damage

@@ -1,29 +1,42 @@
-"""Replay: tiny real bags through a test-only graph node over DDS; lockstep, rate, errors, recording."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Replay.
+
+Tiny real bags through a test-only graph node over DDS; lockstep, rate, errors, recording.
+"""
 from __future__ import annotations
 
+from pathlib import Path
 import subprocess
 import threading
 import time
-from pathlib import Path
 
+from guidance_nodes.bag_reading import BagError
+from guidance_nodes.bag_reading import messages
+from guidance_nodes.launcher.bag_source import BagSource
+from guidance_nodes.launcher.graph import NodeSpec
+from guidance_nodes.launcher.player import Player
+from guidance_nodes.launcher.replay import ReplayJob
+from guidance_nodes.launcher.replay import ReplayOptions
+from guidance_nodes.launcher.replay import run_replay
+from guidance_nodes.launcher.supervisor import StartupFailure
+from launcher_fixtures import child_env
+from launcher_fixtures import FRAME_PERIOD_NS
+from launcher_fixtures import launcher_cmd
+from launcher_fixtures import TS
+from launcher_fixtures import write_tiny_bag
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rosbags.rosbag2 import StoragePlugin
 
-from guidance_nodes.bag_reading import BagError, messages
-from guidance_nodes.launcher.bag_source import BagSource
-from guidance_nodes.launcher.graph import NodeSpec
-from guidance_nodes.launcher.player import Player
-from guidance_nodes.launcher.replay import ReplayJob, ReplayOptions, run_replay
-from guidance_nodes.launcher.supervisor import StartupFailure
-from launcher_fixtures import FRAME_PERIOD_NS, TS, child_env, launcher_cmd, write_tiny_bag
-
 FAKE = (NodeSpec('fake_graph', 'fake_graph_node'),)
 
 
 def _options(**kw) -> ReplayOptions:
-    base = dict(nodes=FAKE, env=child_env(), progress=False, answer_timeout_s=2.0, say=lambda _t: None,
+    base = dict(nodes=FAKE, env=child_env(), progress=False, answer_timeout_s=2.0,
+                say=lambda _t: None,
                 ready_timeout_s=60.0)
     return ReplayOptions(**{**base, **kw})
 
@@ -33,7 +46,8 @@ def _sectors_stamps(bag: Path) -> list[int]:
 
 
 def test_captures_group_depth_within_tolerance_before_their_fisheye_frame(tmp_path):
-    stamps = write_tiny_bag(tmp_path / 'bag', frames=3, depth_offset_ns=20_000_000)   # depth 20 ms late
+    # depth 20 ms late
+    stamps = write_tiny_bag(tmp_path / 'bag', frames=3, depth_offset_ns=20_000_000)
     captures = list(BagSource(tmp_path / 'bag').captures(pair_tolerance_s=0.04))
     assert [c.stamp_ns for c in captures] == stamps and all(c.has_fisheye for c in captures)
     for capture in captures:
@@ -41,14 +55,18 @@ def test_captures_group_depth_within_tolerance_before_their_fisheye_frame(tmp_pa
                                                        '/fisheye/image_raw/compressed']
         assert capture.messages[1].stamp_ns == capture.stamp_ns + 20_000_000
     late = list(BagSource(tmp_path / 'bag').captures(pair_tolerance_s=0.01))
-    assert [m.topic for m in late[0].messages] == ['/fisheye/image_raw/compressed']   # its depth goes next
+    # its depth goes next
+    assert [m.topic for m in late[0].messages] == ['/fisheye/image_raw/compressed']
     assert [m.topic for m in late[-1].messages] == ['/depth/camera_info', '/depth/image_raw']
     assert not late[-1].has_fisheye
 
 
-@pytest.mark.parametrize('storage, compression', [(StoragePlugin.SQLITE3, 'message'), (StoragePlugin.SQLITE3, 'file'),
-                                                  (StoragePlugin.MCAP, 'message'), (StoragePlugin.MCAP, 'none')],
-                         ids=['sqlite-zstd-message', 'sqlite-zstd-file', 'mcap-zstd-message', 'mcap'])
+@pytest.mark.parametrize('storage, compression', [(StoragePlugin.SQLITE3, 'message'),
+                                                  (StoragePlugin.SQLITE3, 'file'),
+                                                  (StoragePlugin.MCAP, 'message'),
+                                                  (StoragePlugin.MCAP, 'none')],
+                         ids=['sqlite-zstd-message', 'sqlite-zstd-file', 'mcap-zstd-message',
+                              'mcap'])
 def test_compressed_and_mcap_bags_read_the_same_as_a_plain_one(tmp_path, storage, compression):
     write_tiny_bag(tmp_path / 'plain', frames=3)
     write_tiny_bag(tmp_path / 'other', frames=3, storage=storage, compression=compression)
@@ -77,13 +95,16 @@ def test_lockstep_replay_answers_every_capture_and_records_stamped_outputs(tmp_p
     assert len(stats.latencies_s) == 8 and stats.captures_per_s > 0
     assert _sectors_stamps(tmp_path / 'out') == stamps
     assert stats.recorded['/guidance/sectors'] == 8 and stats.recorded['/guidance/command'] == 8
-    assert (tmp_path / 'out' / 'rig.yaml').read_bytes() == (tmp_path / 'bag' / 'rig.yaml').read_bytes()
+    assert (tmp_path / 'out' / 'rig.yaml').read_bytes() == (
+        tmp_path / 'bag' / 'rig.yaml'
+    ).read_bytes()
 
 
 def test_lockstep_counts_unanswered_captures_as_dropped(tmp_path):
     stamps = write_tiny_bag(tmp_path / 'bag', frames=6)
     [stats] = run_replay([ReplayJob(tmp_path / 'bag')],
-                         _options(lockstep=True, answer_timeout_s=0.5, overrides=('fake_graph.drop_every:=3',)))
+                         _options(lockstep=True, answer_timeout_s=0.5,
+                                  overrides=('fake_graph.drop_every:=3',)))
     assert (stats.captures_in, stats.answered, stats.dropped) == (6, 4, 2)
     assert stats.dropped_stamps_ns == [stamps[2], stamps[5]]
 
@@ -101,7 +122,8 @@ def test_a_node_that_dies_midway_is_restarted_and_the_replay_goes_on(tmp_path):
     stamps = write_tiny_bag(tmp_path / 'bag', frames=12)
     [stats] = run_replay([ReplayJob(tmp_path / 'bag')],
                          _options(lockstep=True, answer_timeout_s=3.0,
-                                  overrides=('fake_graph.die_after:=4', f'fake_graph.die_once_file:={tmp_path / "died"}')))
+                                  overrides=('fake_graph.die_after:=4',
+                                             f'fake_graph.die_once_file:={tmp_path / "died"}')))
     assert stats.restarts['fake_graph'] == 1
     # at most the capture it died on is lost (it is published once more after 2 s, and answered
     # when the restarted node is back by then): the replay waits for the node before going on
@@ -112,7 +134,8 @@ def test_a_node_that_dies_midway_is_restarted_and_the_replay_goes_on(tmp_path):
 def test_a_node_that_cannot_start_stops_the_replay_with_its_reason(tmp_path):
     write_tiny_bag(tmp_path / 'bag', frames=2)
     with pytest.raises(StartupFailure, match='fake graph cannot start') as info:
-        run_replay([ReplayJob(tmp_path / 'bag')], _options(lockstep=True, overrides=('fake_graph.fail_at_start:=true',)))
+        run_replay([ReplayJob(tmp_path / 'bag')],
+                   _options(lockstep=True, overrides=('fake_graph.fail_at_start:=true',)))
     assert info.value.name == 'fake_graph' and info.value.exit_code == 1
 
 
@@ -124,16 +147,20 @@ def test_the_player_publishes_the_bag_bytes_unchanged(tmp_path):
     try:
         node = rclpy.create_node('bytes_check', context=context)
         got: list[bytes] = []
+        from rclpy.qos import QoSProfile
+        from rclpy.qos import ReliabilityPolicy
         from sensor_msgs.msg import Image
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
         node.create_subscription(Image, '/depth/image_raw', got.append,
-                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
+                                 raw=True)
         player = Player(node, input_types={t: source.topics[t] for t in source.input_topics})
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         threading.Thread(target=executor.spin, daemon=True).start()
         deadline = time.monotonic() + 5
-        while player.publishers['/depth/image_raw'].get_subscription_count() < 1 and time.monotonic() < deadline:
+        while (
+            player.publishers['/depth/image_raw'].get_subscription_count() < 1
+            and time.monotonic() < deadline):
             time.sleep(0.02)
         player.play(source, lockstep=False, rate=4.0, answer_timeout_s=0.1, stop=threading.Event(),
                     check=lambda: None, progress=False)
@@ -149,14 +176,16 @@ def test_the_player_publishes_the_bag_bytes_unchanged(tmp_path):
 
 # -- the command line: errors come before anything starts, clearly and without a traceback ------
 def _run_cli(*args: str, timeout_s: float = 60.0) -> subprocess.CompletedProcess:
-    return subprocess.run(launcher_cmd(*args), env=child_env(), capture_output=True, text=True, timeout=timeout_s)
+    return subprocess.run(launcher_cmd(*args), env=child_env(), capture_output=True, text=True,
+                          timeout=timeout_s)
 
 
 def test_record_refuses_an_existing_folder_before_starting_anything(tmp_path):
     write_tiny_bag(tmp_path / 'bag', frames=2)
     (tmp_path / 'out').mkdir()
     (tmp_path / 'out' / 'notes.txt').write_text('mine')
-    result = _run_cli('replay', str(tmp_path / 'bag'), '--lockstep', '--record', str(tmp_path / 'out'))
+    result = _run_cli('replay', str(tmp_path / 'bag'), '--lockstep', '--record',
+                      str(tmp_path / 'out'))
     assert result.returncode == 1
     assert 'exists already' in result.stderr and 'Traceback' not in result.stderr
     assert 'starting' not in result.stderr                  # refused before any node started
@@ -173,7 +202,9 @@ def test_a_corrupt_bag_is_a_clear_error(tmp_path):
     assert 'Traceback' not in result.stderr
     (tmp_path / 'bag' / 'metadata.yaml').write_text('rosbag2_bagfile_information: [not: {a bag')
     result = _run_cli('replay', str(tmp_path / 'bag'))
-    assert result.returncode == 1 and 'cannot open the bag' in result.stderr and 'Traceback' not in result.stderr
+    assert (
+        result.returncode == 1 and 'cannot open the bag' in result.stderr
+        and 'Traceback' not in result.stderr)
 
 
 def test_a_bag_without_input_topics_or_no_bag_at_all_is_a_clear_error(tmp_path):
@@ -183,9 +214,13 @@ def test_a_bag_without_input_topics_or_no_bag_at_all_is_a_clear_error(tmp_path):
     writer.add_connection('/chatter', 'std_msgs/msg/String', typestore=TS)
     writer.close()
     result = _run_cli('replay', str(tmp_path / 'other'), '--lockstep')
-    assert result.returncode == 1 and 'no /depth/image_raw' in result.stderr and '/chatter' in result.stderr
+    assert (
+        result.returncode == 1 and 'no /depth/image_raw' in result.stderr
+        and '/chatter' in result.stderr)
     result = _run_cli('replay', str(tmp_path / 'missing'))
-    assert result.returncode == 1 and 'no such bag' in result.stderr and 'Traceback' not in result.stderr
+    assert (
+        result.returncode == 1 and 'no such bag' in result.stderr
+        and 'Traceback' not in result.stderr)
 
 
 def test_a_malformed_override_is_a_clear_error(tmp_path):
@@ -198,6 +233,7 @@ def test_a_malformed_override_is_a_clear_error(tmp_path):
 
 def test_bags_share_a_graph_in_time_order_and_overlapping_ones_get_their_own(tmp_path):
     from types import SimpleNamespace
+
     from guidance_nodes.launcher.replay import plan_graphs
     rig_a, rig_b = tmp_path / 'a.yaml', tmp_path / 'b.yaml'
     rig_a.write_text('a')
@@ -209,16 +245,23 @@ def test_bags_share_a_graph_in_time_order_and_overlapping_ones_get_their_own(tmp
 
 
 def test_lockstep_waits_for_inputs_until_shortly_before_a_resend_and_the_user_overrides_win():
-    from guidance_nodes.launcher.graph import PROCESSING_NODES, graph_commands
+    from guidance_nodes.launcher.graph import graph_commands
+    from guidance_nodes.launcher.graph import PROCESSING_NODES
     from guidance_nodes.launcher.progress import RESEND_AFTER_S
-    from guidance_nodes.launcher.replay import LOCKSTEP_INPUT_WAIT_S, lockstep_overrides
-    assert 0.5 < LOCKSTEP_INPUT_WAIT_S < RESEND_AFTER_S          # longer than live, answered before a resend
+    from guidance_nodes.launcher.replay import LOCKSTEP_INPUT_WAIT_S
+    from guidance_nodes.launcher.replay import lockstep_overrides
+
+    # longer than live, answered before a resend
+    assert 0.5 < LOCKSTEP_INPUT_WAIT_S < RESEND_AFTER_S
     waits = lockstep_overrides(PROCESSING_NODES)
     assert waits == (f'floor_expansion.input_wait_s:={LOCKSTEP_INPUT_WAIT_S}',
                      f'free_space.input_wait_s:={LOCKSTEP_INPUT_WAIT_S}')
     without_free_space = tuple(spec for spec in PROCESSING_NODES if spec.name != 'free_space')
     assert lockstep_overrides(without_free_space) == waits[:1]
     argv = graph_commands(PROCESSING_NODES, rig_file=Path('rig.yaml'),
-                          overrides=waits + ('floor_expansion.input_wait_s:=0.2',))['floor_expansion']
-    assigned = [argv[i + 1] for i, a in enumerate(argv) if a == '-p' and argv[i + 1].startswith('input_wait_s')]
-    assert assigned == [f'input_wait_s:={LOCKSTEP_INPUT_WAIT_S}', 'input_wait_s:=0.2']   # ROS takes the last
+                          overrides=waits
+                          + ('floor_expansion.input_wait_s:=0.2',))['floor_expansion']
+    assigned = [argv[i + 1] for i, a in enumerate(argv) if a == '-p'
+                and argv[i + 1].startswith('input_wait_s')]
+    # ROS takes the last
+    assert assigned == [f'input_wait_s:={LOCKSTEP_INPUT_WAIT_S}', 'input_wait_s:=0.2']

@@ -1,4 +1,10 @@
-"""A node module stand-in for test_graph: prints OpenCV's worker threads and the BLAS thread setting."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A node module stand-in for test_graph.
+
+Prints OpenCV's worker threads and the BLAS thread setting.
+"""
 import os
 
 import cv2

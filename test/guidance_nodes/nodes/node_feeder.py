@@ -1,9 +1,15 @@
-"""Test-only: graph nodes as processes with extra ROS arguments, fed a bundled bag's captures over DDS.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test-only.
+
+Graph nodes as processes with extra ROS arguments, fed a bundled bag's captures over DDS.
 
 NodeProcesses (the processes, a test node of its own context, spin_until, close) is what the node
 tests' feeders share; NodeFeeder adds publishers and subscriptions given as tables:
 
-    feeder = NodeFeeder({'floor_plane': ['-r', '__ns:=/rig']}, rig_file=..., inputs={...}, outputs={...})
+    feeder = NodeFeeder({'floor_plane': ['-r', '__ns:=/rig']}, rig_file=..., inputs={...},
+                        outputs={...})
     feeder.warm_up(first_capture, answer='mask')   # repeat the first capture until it comes back
     feeder.round_trip(capture, answer='mask')       # one capture, wait for its answer
 
@@ -12,24 +18,28 @@ keys as `inputs` with the messages to publish, and a stamp.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import os
+from pathlib import Path
 import subprocess
 import sys
 import time
-from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, Iterable
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import CompressedImage, Image
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.bag_reading import messages
-from msg_adapters import array_to_image, colour_image_to_bgr, stamp_to_ns
+from msg_adapters import array_to_image
+from msg_adapters import colour_image_to_bgr
+from msg_adapters import stamp_to_ns
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import CompressedImage
+from sensor_msgs.msg import Image
 
 BAG = paths.bags_dir() / 'indoor1_natural'
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
@@ -43,7 +53,9 @@ class Capture:
 
 
 def bag_captures(bag: Path = BAG, *, raw_fisheye: bool = False) -> list[Capture]:
-    """The bag's paired captures as rclpy messages; the fisheye decoded to bgr8 when raw_fisheye."""
+    """
+    The bag's paired captures as rclpy messages; the fisheye decoded to bgr8 when raw_fisheye.
+    """
     kinds = {topics.DEPTH_IMAGE: Image, topics.FISHEYE_COMPRESSED: CompressedImage}
     depth, fisheye = {}, {}
     for m in messages(bag, kinds, deserialise=False):
@@ -65,10 +77,13 @@ def node_argv(name: str, *extra: str) -> list[str]:
 
 
 class NodeProcesses:
-    """Nodes under test as subprocesses, and a test node (a context of its own) that talks to them."""
+    """
+    Nodes under test as subprocesses, and a test node (a context of its own) that talks to them.
+    """
 
     def __init__(self, argvs: dict[str, list[str]], *, test_node: str) -> None:
-        self.procs = {name: subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        self.procs = {name: subprocess.Popen(argv, stdout=subprocess.PIPE,
+                                             stderr=subprocess.STDOUT, text=True,
                                              env=dict(os.environ)) for name, argv in argvs.items()}
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
@@ -78,7 +93,11 @@ class NodeProcesses:
         self.got: dict[str, list] = {}
 
     def spin_until(self, predicate, timeout_s: float) -> bool:
-        """Spin the test node until predicate() holds or timeout_s passed; a node that exited fails."""
+        """
+        Spin the test node until predicate() holds or timeout_s passed.
+
+        A node that exited fails.
+        """
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if predicate():
@@ -107,38 +126,50 @@ class NodeProcesses:
 
 
 class NodeFeeder(NodeProcesses):
-    """Publishes the nodes' inputs and collects their outputs and /diagnostics."""
+    """Publish the nodes' inputs and collects their outputs and /diagnostics."""
 
     def __init__(self, nodes: dict[str, list[str]], *, rig_file: Path, inputs: dict[str, tuple],
                  outputs: dict[str, tuple]) -> None:
-        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}', *extra) for name, extra in nodes.items()},
+        super().__init__({name: node_argv(name, '-p', f'rig_file:={rig_file}', *extra) for name,
+                          extra in nodes.items()},
                          test_node='node_feeder')
-        self.pubs = {key: self.node.create_publisher(cls, topic, qos) for key, (cls, topic, qos) in inputs.items()}
+        self.pubs = {key: self.node.create_publisher(cls, topic, qos) for key,
+                     (cls, topic, qos) in inputs.items()}
         self.got = {key: [] for key in (*outputs, 'diag')}
         self.subs = {key: self.node.create_subscription(cls, topic, self.got[key].append, qos)
                      for key, (cls, topic, qos) in outputs.items()}
-        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append, RELIABLE)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self.got['diag'].append,
+                                      RELIABLE)
 
     def wait_connected(self, timeout_s: float = 60.0) -> None:
-        assert self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values()), timeout_s), \
+        assert self.spin_until(lambda: all(p.get_subscription_count() > 0
+                                           for p in self.pubs.values()), timeout_s), \
             f'the nodes under test did not come up: {self.logs_so_far()}'
 
     def send(self, capture: dict[str, Any]) -> None:
         for key, msg in capture.items():
             self.pubs[key].publish(msg)
 
-    def round_trip(self, stamp_ns: int, capture: dict[str, Any], *, answer: str, timeout_s: float = 20.0) -> bool:
+    def round_trip(self, stamp_ns: int, capture: dict[str, Any], *, answer: str,
+                   timeout_s: float = 20.0) -> bool:
         self.send(capture)
         return self.spin_until(lambda: stamp_ns in self.stamps(answer), timeout_s)
 
-    def warm_up(self, stamp_ns: int, capture: dict[str, Any], *, answer: str, matched: Iterable[str] = ()) -> None:
-        """A writer may see a reader before the reader sees it: repeat until one makes the round trip.
-        The outputs named in `matched` are waited for too, until our reader matched their writer (an
-        output the round trip does not wait for would lose what comes before that)."""
+    def warm_up(self, stamp_ns: int, capture: dict[str, Any], *, answer: str,
+                matched: Iterable[str] = ()) -> None:
+        """
+        A writer may see a reader before the reader sees it.
+
+        Repeat until one makes the round trip. The outputs named in `matched` are waited for too,
+        until our reader matched their writer (an output the round trip does not wait for would
+        lose what comes before that).
+        """
         self.wait_connected()
-        assert self.spin_until(lambda: all(self.subs[key].get_publisher_count() > 0 for key in matched), 60.0), \
+        assert self.spin_until(lambda: all(self.subs[key].get_publisher_count() > 0
+                                           for key in matched), 60.0), \
             {key: self.subs[key].get_publisher_count() for key in matched}
-        assert any(self.round_trip(stamp_ns, capture, answer=answer, timeout_s=3.0) for _ in range(20)), \
+        assert any(self.round_trip(stamp_ns, capture, answer=answer, timeout_s=3.0)
+                   for _ in range(20)), \
             f'no round trip: {self.last_diagnostics()}'
 
     def last_diagnostics(self) -> dict[str, dict[str, str]]:
@@ -146,8 +177,10 @@ class NodeFeeder(NodeProcesses):
         last: dict[str, dict[str, str]] = {}
         for array in self.got['diag']:
             for status in array.status:
-                last[status.name] = {'message': status.message, **{kv.key: kv.value for kv in status.values}}
+                last[status.name] = {'message': status.message, **{kv.key: kv.value
+                                                                   for kv in status.values}}
         return last
 
     def logs_so_far(self) -> str:
-        return ', '.join(f'{name}: {"running" if p.poll() is None else p.returncode}' for name, p in self.procs.items())
+        return ', '.join(f'{name}: {"running" if p.poll() is None else p.returncode}' for name,
+                         p in self.procs.items())

@@ -1,5 +1,10 @@
-"""door_detection and guidance as real processes over real DDS: a door verified in consecutive
-captures is published and announced once, after the command about a way blocked within 1 m.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+door_detection and guidance as real processes over real DDS.
+
+A door verified in consecutive captures is published and announced once, after the command about a
+way blocked within 1 m.
 
 The test process plays floor_plane, floor_expansion and the fisheye driver for door_detection
 (the synthetic room of the door tests: a closed door ahead at 3.06 m, an open one to the left at
@@ -28,13 +33,15 @@ from guidance_nodes import paths, topics
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.geometry.floor_frame import footprint_transform
 from guidance_nodes.rig import save_rig
-from msg_adapters import array_to_image, grid_to_occupancy, make_header, matrix_to_transform, stamp_to_ns
+from msg_adapters import (
+    array_to_image, grid_to_occupancy, make_header, matrix_to_transform, stamp_to_ns,)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
 import door_scenes as synthetic  # noqa: E402
 
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
-LATCHED = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LATCHED = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 STAMP0 = 1_700_000_900_000_000_000
 PERIOD_NS = 200_000_000
 CAPTURES = 6
@@ -57,9 +64,11 @@ class Pair:
     def __init__(self, rig_file: Path) -> None:
         bin_dir = Path(sys.executable).parent
         self.procs = [subprocess.Popen(
-            [str(bin_dir / name), '--ros-args', '--params-file', str(paths.config_dir() / f'{name}.yaml'), *args],
+            [str(bin_dir / name), '--ros-args', '--params-file',
+             str(paths.config_dir() / f'{name}.yaml'), *args],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-            for name, args in (('door_detection', ('-p', f'rig_file:={rig_file}', '-p', 'input_wait_s:=10.0')),
+            for name, args in (('door_detection', ('-p', f'rig_file:={rig_file}', '-p',
+                                                   'input_wait_s:=10.0')),
                                ('guidance', ()))]
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
@@ -70,16 +79,19 @@ class Pair:
         self.pubs = {'image': pub(Image, topics.FISHEYE_IMAGE, RELIABLE),
                      'plane': pub(TransformStamped, topics.FLOOR_PLANE, RELIABLE),
                      'mask': pub(Image, topics.FLOOR_EXPANDED_MASK, RELIABLE),
-                     'grid': pub(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED)}   # as free_space: latched
+                     # as free_space: latched
+                     'grid': pub(OccupancyGrid, topics.FREE_SPACE_GRID, LATCHED)}
         self.poses: dict[int, PoseArray] = {}
         self.markers: dict[int, MarkerArray] = {}
         self.sectors: set[int] = set()
         self.commands: list[str] = []
         sub = self.node.create_subscription
-        sub(PoseArray, topics.DOOR_POSES, lambda m: self.poses.setdefault(stamp_to_ns(m.header.stamp), m), RELIABLE)
+        sub(PoseArray, topics.DOOR_POSES,
+            lambda m: self.poses.setdefault(stamp_to_ns(m.header.stamp), m), RELIABLE)
         sub(MarkerArray, topics.DOOR_MARKERS,
             lambda m: self.markers.setdefault(stamp_to_ns(m.markers[0].header.stamp), m), RELIABLE)
-        sub(LaserScan, topics.GUIDANCE_SECTORS, lambda m: self.sectors.add(stamp_to_ns(m.header.stamp)), RELIABLE)
+        sub(LaserScan, topics.GUIDANCE_SECTORS,
+            lambda m: self.sectors.add(stamp_to_ns(m.header.stamp)), RELIABLE)
         sub(String, topics.GUIDANCE_COMMAND, lambda m: self.commands.append(m.data), RELIABLE)
 
     def spin_until(self, predicate, timeout_s: float = 30.0) -> bool:
@@ -122,9 +134,11 @@ def pair(tmp_path_factory):
     try:
         assert p.spin_until(lambda: all(x.get_subscription_count() > 0 for x in p.pubs.values())
                             and p.node.count_publishers(topics.GUIDANCE_COMMAND) > 0
-                            and p.node.count_publishers(topics.DOOR_MARKERS) > 0, 60.0), 'nodes did not come up'
-        # A writer can see a reader before the reader sees it (and a volatile reader loses what came
-        # before): warm up with captures without floor under a free grid until one makes the round trip.
+                            and p.node.count_publishers(topics.DOOR_MARKERS) > 0,
+                            60.0), 'nodes did not come up'
+        # A writer can see a reader before the reader sees it (and a volatile reader loses what
+        # came before): warm up with captures without floor under a free grid until one makes the
+        # round trip.
         free = np.zeros(GridSpec().shape, np.int8)
         blank = np.zeros((synthetic.RIG.fisheye.height, synthetic.RIG.fisheye.width), np.uint8)
         image = np.zeros((*blank.shape, 3), np.uint8)
@@ -148,12 +162,17 @@ def test_a_door_verified_in_consecutive_captures_is_published_and_announced_once
     stamps = [STAMP0 + k * PERIOD_NS for k in range(CAPTURES)]
     for stamp in stamps:    # one capture after the other, as lockstep replay does
         pair.capture(stamp, img, mask, grid)
-        assert pair.spin_until(lambda: stamp in pair.markers and stamp in pair.sectors), f'no answer to {stamp}'
-    assert pair.spin_until(lambda: sum(c.startswith('Door') for c in pair.commands) >= 2, 10.0), pair.commands
+        assert pair.spin_until(lambda: stamp in pair.markers
+                               and stamp in pair.sectors), f'no answer to {stamp}'
+    assert pair.spin_until(lambda: sum(c.startswith('Door') for c in pair.commands) >= 2,
+                           10.0), pair.commands
     assert [len(pair.poses[s].poses) for s in stamps] == [0] + [2] * (CAPTURES - 1)
     doors = [c for c in pair.commands if c.startswith('Door')]
     assert sorted(doors) == ['Door Front 7', 'Door Left 3'], pair.commands       # once each
-    # The blocked way was said at the first grid, and is said again (not due for 3 s) right before the doors.
+    # The blocked way was said at the first grid, and is said again (not due for 3 s) right before
+    # the doors.
     first = pair.commands.index(doors[0])
-    assert pair.commands[0].startswith('Stop, Front 1') and pair.commands[:first] == [pair.commands[0]] * 2, \
-        pair.commands
+    assert (
+        pair.commands[0].startswith('Stop, Front 1')
+        and pair.commands[:first] == [pair.commands[0]] * 2
+    ), pair.commands

@@ -1,4 +1,7 @@
-"""door_detection as a real process over real DDS.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+door_detection as a real process over real DDS.
 
 The test process plays the fisheye driver, floor_plane and floor_expansion for synthetic
 captures of a room with a closed and an open door, and checks that every expanded mask is
@@ -74,7 +77,8 @@ class Harness:
         self.markers: dict[int, MarkerArray] = {}
         self.diagnostics: list = []
         sub = self.node.create_subscription
-        sub(PoseArray, topics.DOOR_POSES, lambda m: self.poses.setdefault(stamp_to_ns(m.header.stamp), m), RELIABLE)
+        sub(PoseArray, topics.DOOR_POSES,
+            lambda m: self.poses.setdefault(stamp_to_ns(m.header.stamp), m), RELIABLE)
         sub(MarkerArray, topics.DOOR_MARKERS, self._on_markers, RELIABLE)
         sub(DiagnosticArray, topics.DIAGNOSTICS, self.diagnostics.append, RELIABLE)
 
@@ -91,12 +95,14 @@ class Harness:
         return predicate()
 
     def wait_connected(self) -> None:
-        ok = self.spin_until(lambda: all(p.get_subscription_count() > 0 for p in self.pubs.values())
+        ok = self.spin_until(lambda: all(p.get_subscription_count() > 0
+                                         for p in self.pubs.values())
                              and self.node.count_publishers(topics.DOOR_POSES) > 0
                              and self.node.count_publishers(topics.DOOR_MARKERS) > 0, 60.0)
         assert ok, f'door_detection did not come up'
 
-    def send(self, stamp_ns: int, *, image=None, mask=None, plane: bool = True, compressed: bool = False,
+    def send(self, stamp_ns: int, *, image=None, mask=None, plane: bool = True,
+             compressed: bool = False,
              order: tuple[str, ...] = ('image', 'plane', 'mask')) -> None:
         fisheye = make_header(stamp_ns, topics.FISHEYE_FRAME)
         for what in order:
@@ -107,8 +113,11 @@ class Harness:
                     self.pubs['image'].publish(array_to_image(image, 'bgr8', fisheye))
             elif what == 'plane' and plane:
                 T = footprint_transform(synthetic.PLANE)
-                self.pubs['plane'].publish(matrix_to_transform(T, make_header(stamp_ns, topics.DEPTH_FRAME),
-                                                               topics.FOOTPRINT_FRAME))
+                self.pubs['plane'].publish(
+                    matrix_to_transform(
+                        T, make_header(stamp_ns, topics.DEPTH_FRAME), topics.FOOTPRINT_FRAME
+                    )
+                )
             elif what == 'mask' and mask is not None:
                 self.pubs['mask'].publish(mask)
 
@@ -165,11 +174,17 @@ def _check_doors(h: Harness, stamp_ns: int, truth) -> None:
     assert len(cubes) == len(truth)
     for m in cubes:
         assert m.header.frame_id == topics.FOOTPRINT_FRAME
-        assert m.scale.x == pytest.approx(0.12) and 0.7 < m.scale.y < 1.1 and 1.95 < m.scale.z < 2.15
+        assert (
+            m.scale.x == pytest.approx(0.12) and 0.7 < m.scale.y < 1.1 and 1.95 < m.scale.z < 2.15
+        )
 
 
 def _prime(h: Harness, stamp_ns: int, img, mask) -> None:
-    """A capture of the room PRIME_NS before stamp_ns, answered: the doors are confirmed by the next one."""
+    """
+    A capture of the room PRIME_NS before stamp_ns, answered.
+
+    The doors are confirmed by the next one.
+    """
     before = stamp_ns - PRIME_NS
     h.send(before, image=img, mask=_mask_msg(before, mask))
     assert h.spin_until(lambda: h.answered(before)), 'no answer to a full capture'
@@ -189,7 +204,8 @@ def test_a_door_verified_in_consecutive_captures_is_published(harness, room):
     assert [m.action for m in harness.markers[stamps[0]].markers] == [3]
     for stamp in stamps[1:]:
         _check_doors(harness, stamp, truth)
-    assert _ids(harness, stamps[1]) == _ids(harness, stamps[2]) and len(set(_ids(harness, stamps[1]))) == 2
+    assert _ids(harness, stamps[1]) == _ids(harness,
+                                            stamps[2]) and len(set(_ids(harness, stamps[1]))) == 2
 
 
 def test_mask_before_its_image_and_plane_still_pairs(harness, room):
@@ -216,19 +232,23 @@ def test_no_floor_gives_empty_arrays_at_once(harness, room):
     harness.send(stamp, mask=_mask_msg(stamp, np.zeros_like(mask)), plane=False)
     assert harness.spin_until(lambda: harness.answered(stamp), 10.0)
     assert len(harness.poses[stamp].poses) == 0
-    assert [m.action for m in harness.markers[stamp].markers] == [3]   # only DELETEALL: stale doors go
+    # only DELETEALL: stale doors go
+    assert [m.action for m in harness.markers[stamp].markers] == [3]
 
 
 def test_bad_inputs_are_answered_and_reported(harness, room):
     img, mask, truth = room
     bad = STAMP0 + 4_000_000_000
-    wrong = array_to_image(np.zeros((*mask.shape, 3), np.uint8), 'bgr8', make_header(bad, topics.FISHEYE_FRAME))
+    wrong = array_to_image(np.zeros((*mask.shape, 3), np.uint8), 'bgr8',
+                           make_header(bad, topics.FISHEYE_FRAME))
     harness.send(bad, image=img, mask=wrong)
     lonely = bad + 200_000_000                          # a mask with floor whose image never comes
     harness.send(lonely, mask=_mask_msg(lonely, mask))
-    assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely), INPUT_WAIT_S + 20.0)
+    assert harness.spin_until(lambda: harness.answered(bad) and harness.answered(lonely),
+                              INPUT_WAIT_S + 20.0)
     assert len(harness.poses[bad].poses) == 0 and len(harness.poses[lonely].poses) == 0
-    assert harness.spin_until(lambda: any('no fisheye image' in r for r in harness.rejections()), 10.0), \
+    assert harness.spin_until(lambda: any('no fisheye image' in r for r in harness.rejections()),
+                              10.0), \
         harness.rejections()
     after = lonely + 2 * PRIME_NS                       # and it keeps working
     _prime(harness, after, img, mask)
@@ -241,11 +261,13 @@ def test_at_most_max_rate_hz_captures_a_second_of_stamp_time(harness, room):
     img, mask, truth = room
     first = STAMP0 + 6_000_000_000
     _prime(harness, first, img, mask)
-    close = first + 66_000_000                          # the next capture of a 15 Hz camera: skipped
+    # the next capture of a 15 Hz camera: skipped
+    close = first + 66_000_000
     later = first + 134_000_000                         # a 7.5 Hz period on: answered
     for stamp in (first, close, later):
         harness.send(stamp, image=img, mask=_mask_msg(stamp, mask))
-        assert harness.spin_until(lambda: harness.answered(stamp), 10.0 if stamp != close else 3.0) == (stamp != close)
+        assert harness.spin_until(lambda: harness.answered(stamp), 10.0 if stamp != close
+                                  else 3.0) == (stamp != close)
     _check_doors(harness, later, truth)
 
     def skipped() -> bool:

@@ -1,5 +1,10 @@
-"""door_detection's parameters: the detector's are DoorOptions (one per leaf, described, ranged), the
-config file's values are the defaults, and a runtime change is validated and gives a new detector.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+door_detection's parameters.
+
+The detector's are DoorOptions (one per leaf, described, ranged), the config file's values are the
+defaults, and a runtime change is validated and gives a new detector.
 
 The node is made in this process (no DDS traffic is needed to read and set its parameters).
 """
@@ -26,7 +31,8 @@ import door_scenes  # noqa: E402  (the test rig of the door tests)
 def node(tmp_path):
     rig_file = tmp_path / 'rig.yaml'
     save_rig(door_scenes.RIG, rig_file)
-    rclpy.init(args=['--ros-args', '--params-file', str(paths.config_dir() / 'door_detection.yaml'),
+    rclpy.init(args=['--ros-args', '--params-file',
+                     str(paths.config_dir() / 'door_detection.yaml'),
                      '-p', f'rig_file:={rig_file}'])
     try:
         made = DoorDetectionNode()
@@ -43,11 +49,14 @@ def test_the_config_gives_the_values_used_before_the_options_were_declared(node)
     assert o == DoorOptions()
     # the values config/door_detection.yaml held when it listed them (max_distance_m was 6.0 until
     # issue 12: doors are counted to 8 m, and the wall's foot from the image reaches them)
-    assert (o.hypotheses.width_min_m, o.hypotheses.width_max_m, o.hypotheses.max_distance_m) == (0.6, 1.4, 7.5)
-    assert (o.verify.door_height_min_m, o.verify.door_height_max_m, o.verify.min_wall_contrast) == (1.9, 2.25, 8.0)
+    assert (o.hypotheses.width_min_m, o.hypotheses.width_max_m,
+            o.hypotheses.max_distance_m) == (0.6, 1.4, 7.5)
+    assert (o.verify.door_height_min_m, o.verify.door_height_max_m,
+            o.verify.min_wall_contrast) == (1.9, 2.25, 8.0)
     assert (o.lines.min_score, o.lines.gradient_min, o.door_thickness_m) == (0.7, 40.0, 0.12)
     p = node.p
-    assert (p.pair_tolerance_s, p.input_wait_s, p.image_reduction, p.max_rate_hz) == (0.04, 0.5, 2, 7.5)
+    assert (p.pair_tolerance_s, p.input_wait_s, p.image_reduction,
+            p.max_rate_hz) == (0.04, 0.5, 2, 7.5)
 
 
 def test_every_option_is_a_described_parameter(node):

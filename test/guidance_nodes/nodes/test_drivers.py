@@ -1,4 +1,7 @@
-"""depth_bridge and fisheye_driver: real node classes, real DDS, a subscriber in another process.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+depth_bridge and fisheye_driver: real node classes, real DDS, a subscriber in another process.
 
 The camera is a scripted FrameSource (frames, an unplugged cable, frames again); the probe process
 checks what a consumer sees: bit-exact images, camera_info from the rig with the image's stamp,
@@ -35,7 +38,8 @@ OUTAGE_S = 1.5
 RECONNECT_ARGS = ['--ros-args', '-p', 'reconnect_initial_s:=0.2', '-p', 'reconnect_max_s:=0.4']
 
 
-def _run_node(node_class, source: ScriptedSource, probe: Probe, *, params: tuple[str, ...] = ()) -> None:
+def _run_node(node_class, source: ScriptedSource, probe: Probe, *,
+              params: tuple[str, ...] = ()) -> None:
     """Spin node_class(source=source) until the probe has its images, then tear down."""
     rclpy.init(args=RECONNECT_ARGS + [arg for param in params for arg in ('-p', param)])
     try:
@@ -46,9 +50,13 @@ def _run_node(node_class, source: ScriptedSource, probe: Probe, *, params: tuple
         spinner.start()
         try:
             probe.wait_ready()   # the probe's readers matched the node's writers ...
-            deadline = time.monotonic() + 30.0   # ... and the writers the readers: a writer sends to matched readers only
-            while not (node.image_pub.get_subscription_count() and node.info_pub.get_subscription_count()):
-                assert time.monotonic() < deadline, 'the node\'s publishers never matched the probe'
+            # ... and the writers the readers: a writer sends to matched readers only
+            deadline = time.monotonic() + 30.0
+            while not (node.image_pub.get_subscription_count()
+                       and node.info_pub.get_subscription_count()):
+                assert (
+                    time.monotonic() < deadline
+                ), 'the node\'s publishers never matched the probe'
                 time.sleep(0.05)
             source.go()
             probe.process.wait(timeout=60)
@@ -69,7 +77,11 @@ def _expected_info(intrinsics, stamp_ns: int) -> dict:
 
 
 def _check_infos(got: dict, intrinsics) -> None:
-    """Every image has its info (between the first and last info: the probe joins and leaves mid-stream)."""
+    """
+    Every image has its info (between the first and last info.
+
+    The probe joins and leaves mid-stream).
+    """
     infos = {info['stamp_ns']: info for info in got['infos']}
     assert infos, 'no camera_info received'
     images = [i for i in got['images'] if min(infos) <= i['stamp_ns'] <= max(infos)]
@@ -81,7 +93,9 @@ def _check_infos(got: dict, intrinsics) -> None:
 
 
 def _check_outage(got: dict, source: ScriptedSource, n_before: int) -> None:
-    """ERROR naming the pulled cable between the last frame before and the first after; OK after."""
+    """
+    ERROR naming the pulled cable between the last frame before and the first after; OK after.
+    """
     diags = got['diagnostics']
     # Capture times (host clock) of the last frame before the outage and the first after it.
     last_before = got['images'][n_before - 1]['stamp_ns'] * 1e-9
@@ -94,7 +108,8 @@ def _check_outage(got: dict, source: ScriptedSource, n_before: int) -> None:
     back = [d for d in diags if d['level'] < ERROR and 'is back' in d['message']]
     assert back and back[0]['recv_s'] > errors[0]['recv_s']
     assert diags[-1]['level'] < ERROR
-    # Retried during the outage, at a bounded rate (0.2 s doubling to 0.4 s over 1.5 s: 3..8 tries).
+    # Retried during the outage, at a bounded rate (0.2 s doubling to 0.4 s over 1.5 s: 3..8
+    # tries).
     assert 1 <= len(source.failed_opens) <= OUTAGE_S / 0.2 + 1
     assert source.opens == 2
 
@@ -176,7 +191,11 @@ def _stop(process: subprocess.Popen) -> str:
 
 @pytest.mark.skipif(not _openni_available(), reason='libOpenNI2.so is not installed')
 def test_depth_bridge_streams_real_openni2_frames(tmp_path):
-    """The entry point on libOpenNI2's software device ('Dummy', 320x240): real library, real frames."""
+    """
+    The entry point on libOpenNI2's software device ('Dummy', 320x240).
+
+    Real library, real frames.
+    """
     rig = yaml.safe_load(paths.default_rig_file().read_text())
     rig['depth'].update(width=320, height=240, fx=285.15, fy=285.15, cx=159.5, cy=119.5)
     rig_file = tmp_path / 'rig.yaml'
@@ -184,7 +203,8 @@ def test_depth_bridge_streams_real_openni2_frames(tmp_path):
     probe = Probe(tmp_path, image_topic=topics.DEPTH_IMAGE, info_topic=topics.DEPTH_INFO,
                   node='depth_bridge', expect_images=15, timeout_s=40)
     node = subprocess.Popen([_entry_point('depth_bridge'), '--ros-args', '-p', 'uri:=Dummy', '-p',
-                             f'rig_file:={rig_file}'], env=dict(os.environ), stdout=subprocess.PIPE,
+                             f'rig_file:={rig_file}'], env=dict(os.environ),
+                             stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     try:
         got = probe.result()
@@ -207,9 +227,11 @@ def test_depth_bridge_streams_real_openni2_frames(tmp_path):
 def test_depth_bridge_reports_a_device_that_does_not_fit_the_rig(tmp_path):
     """The same 320x240 device against the default 640x480 rig: no images, an ERROR saying why."""
     probe = Probe(tmp_path, image_topic=topics.DEPTH_IMAGE, info_topic=topics.DEPTH_INFO,
-                  node='depth_bridge', expect_images=0, timeout_s=60, until_rejected=10)   # until it says why
+                  # until it says why
+                  node='depth_bridge', expect_images=0, timeout_s=60, until_rejected=10)
     node = subprocess.Popen([_entry_point('depth_bridge'), '--ros-args', '-p', 'uri:=Dummy'],
-                            env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
     try:
         got = probe.result()
     finally:
@@ -217,7 +239,9 @@ def test_depth_bridge_reports_a_device_that_does_not_fit_the_rig(tmp_path):
         output = _stop(node)
     assert got['images'] == []
     errors = [d for d in got['diagnostics'] if d['level'] == ERROR]
-    assert errors and 'depth frame is 320x240 but the rig file calibrates 640x480' in errors[-1]['message']
+    assert (
+        errors
+        and 'depth frame is 320x240 but the rig file calibrates 640x480' in errors[-1]['message'])
     assert int(errors[-1]['values']['rejected']) >= 10
     assert 'refused depth mode 640x480 @ 30 fps' in output                # logged at start-up
 
@@ -229,14 +253,17 @@ def _entry_point(name: str) -> str:
 
 @pytest.mark.parametrize('argv, expect', [
     (['depth_bridge'], 'no OpenNI2 device found (is the Xtion plugged in? lsusb should list'),
-    (['depth_bridge', '--ros-args', '-p', 'uri:=/nonexistent/walk.oni'], 'no OpenNI2 recording /nonexistent/walk.oni'),
+    (['depth_bridge', '--ros-args', '-p', 'uri:=/nonexistent/walk.oni'],
+     'no OpenNI2 recording /nonexistent/walk.oni'),
     (['fisheye_driver', '--ros-args', '-p', 'device:=/dev/video_nonexistent'],
      'no V4L2 device /dev/video_nonexistent (is the camera plugged in?'),
     (['fisheye_driver', '--ros-args', '-p', 'source:=ueye'],
-     'uEye camera support needs ' + ' and '.join(missing_parts()) if missing_parts() else 'no uEye camera found'),
+     'uEye camera support needs '
+     + ' and '.join(missing_parts()) if missing_parts() else 'no uEye camera found'),
 ], ids=['openni-no-device', 'openni-no-file', 'v4l2-no-device', 'ueye-no-sdk'])
 def test_missing_device_is_one_clear_line_and_exit_1(argv, expect):
-    result = subprocess.run([_entry_point(argv[0]), *argv[1:]], env=dict(os.environ), capture_output=True,
+    result = subprocess.run([_entry_point(argv[0]), *argv[1:]], env=dict(os.environ),
+                            capture_output=True,
                             text=True, timeout=60)
     output = (result.stdout + result.stderr).strip()
     assert result.returncode == 1, output

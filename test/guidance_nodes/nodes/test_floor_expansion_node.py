@@ -1,19 +1,24 @@
-"""floor_expansion's parameters: declared from ExpansionOptions, a runtime change reaches the expander.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+floor_expansion's parameters.
+
+Declared from ExpansionOptions, a runtime change reaches the expander.
 
 The node runs in this process (a real rclpy node, DDS isolated by test/conftest.py); no frames
 are sent: the test reads the node's expander after its floor worker swapped it in.
 """
 from __future__ import annotations
 
-import pytest
-import rclpy
-import yaml
-from rclpy.parameter import Parameter
-
 from guidance_nodes import paths
 from guidance_nodes.floor_expansion.expansion_options import ExpansionOptions
-from guidance_nodes.nodes.floor_expansion_node import PARAMS, FloorExpansionNode
+from guidance_nodes.nodes.floor_expansion_node import FloorExpansionNode
+from guidance_nodes.nodes.floor_expansion_node import PARAMS
 from guidance_nodes.options import leaves
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+import yaml
 
 SWAP_TIMEOUT_S = 10.0
 
@@ -26,7 +31,9 @@ def start_node(tmp_path):
         files = [paths.config_dir() / 'floor_expansion.yaml']
         if overrides:
             files.append(tmp_path / 'overrides.yaml')
-            files[-1].write_text(yaml.safe_dump({'floor_expansion': {'ros__parameters': overrides}}))
+            files[-1].write_text(
+                yaml.safe_dump({'floor_expansion': {'ros__parameters': overrides}})
+            )
         args = ['--ros-args'] + [a for f in files for a in ('--params-file', str(f))]
         rclpy.init(args=args)
         started.append(FloorExpansionNode())
@@ -39,7 +46,8 @@ def start_node(tmp_path):
 
 def _swapped(node: FloorExpansionNode) -> None:
     """Wait until the floor worker ran everything queued before (the expander's swap among it)."""
-    node._floor_worker.submit(None, lambda: None, droppable=False)[0].result(timeout=SWAP_TIMEOUT_S)
+    node._floor_worker.submit(None, lambda: None,
+                              droppable=False)[0].result(timeout=SWAP_TIMEOUT_S)
 
 
 def _step_names(node: FloorExpansionNode) -> list[str]:

@@ -1,4 +1,7 @@
-"""A planner that joins late gets the latched /free_space/grid and plans through a doorway.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A planner that joins late gets the latched /free_space/grid and plans through a doorway.
 
 The planner is this file run as a script, in its own process: it subscribes (reliable +
 transient local, as to map_server) only after free_space has published, receives the grid
@@ -55,7 +58,10 @@ def wavefront(free: np.ndarray, start: tuple[int, int], goal: np.ndarray) -> lis
 
 def plan_through_door(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
                       door: tuple[float, float, float, float]) -> dict:
-    """From the free cell nearest the wearer to the floor 0.5 m beyond the door (door = x, y, yaw, width)."""
+    """
+    From the free cell nearest the wearer to the floor 0.5 m beyond the door (door = x, y, yaw,
+    width).
+    """
     dx, dy, yaw, width = door
     rows, cols = cells.shape
     x = origin_xy[0] + (np.arange(cols) + 0.5) * resolution_m
@@ -72,7 +78,8 @@ def plan_through_door(cells: np.ndarray, resolution_m: float, origin_xy: tuple[f
         return {'found': False, 'reason': 'no path', 'free_cells': int(free.sum())}
     a = np.array([along[p] for p in path])
     k = int(np.flatnonzero((a[:-1] <= 0) & (a[1:] > 0))[0])   # the step through the door's plane
-    return {'found': True, 'length_m': len(path) * resolution_m, 'cross_offset_m': float(across[path[k + 1]]),
+    return {'found': True, 'length_m': len(path) * resolution_m,
+            'cross_offset_m': float(across[path[k + 1]]),
             'start_xy': [float(X[start]), float(Y[start])],
             'path_xy': [[float(X[p]), float(Y[p])] for p in path]}
 
@@ -85,7 +92,8 @@ def planner_main(argv: list[str]) -> int:
 
     from msg_adapters import occupancy_to_grid, stamp_to_ns
     parser = argparse.ArgumentParser()
-    parser.add_argument('--door', type=float, nargs=4, required=True, metavar=('X', 'Y', 'YAW', 'WIDTH'))
+    parser.add_argument('--door', type=float, nargs=4, required=True,
+                        metavar=('X', 'Y', 'YAW', 'WIDTH'))
     parser.add_argument('--timeout', type=float, default=30.0)
     args = parser.parse_args(argv)
     rclpy.init()
@@ -123,18 +131,24 @@ def run_planner(door: tuple[float, float, float, float]) -> dict:
     proc = subprocess.run([sys.executable, __file__, '--door', *(str(v) for v in door)],
                           capture_output=True, text=True, timeout=90, env=dict(os.environ))
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith('{')]
-    assert lines, f'the planner printed no result (exit {proc.returncode}): {proc.stdout}\n{proc.stderr[-2000:]}'
+    assert lines, (
+        f'the planner printed no result (exit {proc.returncode}):'
+        f' {proc.stdout}\n{proc.stderr[-2000:]}')
     return json.loads(lines[-1])
 
 
 class Feeder:
-    """Nodes under test as subprocesses, and a test node that publishes inputs and watches outputs."""
+    """
+    Nodes under test as subprocesses, and a test node that publishes inputs and watches outputs.
+    """
 
     def __init__(self, nodes: dict[str, list[str]]) -> None:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
-        self.procs = {name: subprocess.Popen([str(Path(sys.executable).parent / name), '--ros-args', *args],
-                                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        self.procs = {name: subprocess.Popen([str(Path(sys.executable).parent / name),
+                                              '--ros-args', *args],
+                                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                             text=True,
                                              env=dict(os.environ))
                       for name, args in nodes.items()}
         self.context = rclpy.Context()
@@ -178,10 +192,13 @@ def _stamps(messages: list) -> set[int]:
 
 
 def _floor_grid_stamps(grids: list) -> set[int]:
-    """Stamps of grids with free cells (a grid made while the plane was still on its way has none)."""
+    """
+    Stamps of grids with free cells (a grid made while the plane was still on its way has none).
+    """
     from msg_adapters import occupancy_to_grid, stamp_to_ns
     # Per message: several grids of one stamp may come (the first made before its plane arrived).
-    return {stamp_to_ns(g.header.stamp) for g in grids if (np.asarray(occupancy_to_grid(g)[0]) == 0).any()}
+    return {stamp_to_ns(g.header.stamp) for g in grids
+            if (np.asarray(occupancy_to_grid(g)[0]) == 0).any()}
 
 
 def _watch_grids(feeder: 'Feeder') -> list:
@@ -200,14 +217,16 @@ def test_a_late_planner_finds_the_doorway_of_a_synthetic_room():
 
     from guidance_nodes import paths, topics
     from guidance_nodes.geometry.camera_models import fisheye_model
-    from guidance_nodes.geometry.floor_frame import FloorPlane, footprint_transform, invert_transform
+    from guidance_nodes.geometry.floor_frame import (
+        FloorPlane, footprint_transform, invert_transform,)
     from guidance_nodes.rig import load_rig
     from msg_adapters import array_to_image, make_header, matrix_to_transform, points_to_cloud
 
     rig = load_rig(paths.default_rig_file())
     model = fisheye_model(rig.fisheye)
     pitch = math.radians(45)
-    T_depth_footprint = footprint_transform(FloorPlane(np.array([0.0, -math.cos(pitch), -math.sin(pitch)]), 1.3))
+    T_depth_footprint = footprint_transform(FloorPlane(np.array([0.0, -math.cos(pitch),
+                                                                 -math.sin(pitch)]), 1.3))
     # A room 4 m deep and 5 m wide; a wall at x = 4 with a 0.9 m doorway; a hall beyond it,
     # seen only through the doorway (a ray reaching floor beyond x = 4 must pass the opening).
     T = invert_transform(rig.T_fisheye_depth @ T_depth_footprint)
@@ -216,35 +235,43 @@ def test_a_late_planner_finds_the_doorway_of_a_synthetic_room():
     down = valid.ravel() & (d[:, 2] < -1e-6)
     t = -T[2, 3] / np.where(down, d[:, 2], -1.0)
     x, y = T[0, 3] + t * d[:, 0], T[1, 3] + t * d[:, 1]
-    y_at_wall = T[1, 3] + (4.0 - T[0, 3]) / np.where(np.abs(d[:, 0]) > 1e-9, d[:, 0], 1e-9) * d[:, 1]
+    y_at_wall = T[1, 3] + (4.0 - T[0, 3]) / np.where(np.abs(d[:, 0]) > 1e-9, d[:, 0],
+                                                     1e-9) * d[:, 1]
     room = (x > -1.0) & (x < 4.0) & (np.abs(y) < 2.5)
     hall = (x >= 4.0) & (x < 9.0) & (np.abs(y) < 3.0) & (np.abs(y_at_wall) < 0.45)
-    mask = np.where(down & (room | hall), 255, 0).astype(np.uint8).reshape(model.height, model.width)
+    mask = np.where(down & (room | hall), 255,
+                    0).astype(np.uint8).reshape(model.height, model.width)
 
     feeder = Feeder({'free_space': []})
     try:
         reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         pubs = {name: feeder.node.create_publisher(cls, topic, reliable) for name, cls, topic in (
-            ('plane', TransformStamped, topics.FLOOR_PLANE), ('obstacles', PointCloud2, topics.OBSTACLE_POINTS),
+            ('plane', TransformStamped, topics.FLOOR_PLANE), ('obstacles', PointCloud2,
+                                                              topics.OBSTACLE_POINTS),
             ('mask', Image, topics.FLOOR_EXPANDED_MASK))}
         grids = _watch_grids(feeder)
         stamp = 50 * S
 
         def send() -> None:
             header = make_header(stamp, topics.DEPTH_FRAME)
-            pubs['plane'].publish(matrix_to_transform(T_depth_footprint, header, topics.FOOTPRINT_FRAME))
+            pubs['plane'].publish(matrix_to_transform(T_depth_footprint, header,
+                                                      topics.FOOTPRINT_FRAME))
             pubs['obstacles'].publish(points_to_cloud(np.zeros((0, 3)), header))
-            pubs['mask'].publish(array_to_image(mask, 'mono8', make_header(stamp, topics.FISHEYE_FRAME)))
-        assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in pubs.values()), 60.0)
+            pubs['mask'].publish(array_to_image(mask, 'mono8',
+                                                make_header(stamp, topics.FISHEYE_FRAME)))
+        assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in pubs.values()),
+                                 60.0)
         feeder.send_until(send, lambda: stamp in _floor_grid_stamps(grids))
-        result = run_planner((4.0, 0.0, 0.0, 0.9))        # the doorway's centre, x through it, width
+        # the doorway's centre, x through it, width
+        result = run_planner((4.0, 0.0, 0.0, 0.9))
     finally:
         feeder.close()
     assert result['found'], result
     assert result['grid_stamp_ns'] == stamp
     # The path keeps to the room's floor and the hall's, and goes through the doorway.
     x, y = np.array(result['path_xy']).T
-    on_floor = ((x > -1.0) & (x < 4.0) & (np.abs(y) < 2.5)) | ((x >= 4.0) & (x < 9.0) & (np.abs(y) < 3.0))
+    on_floor = ((x > -1.0) & (x < 4.0) & (np.abs(y) < 2.5)) | ((x >= 4.0) & (x < 9.0)
+                                                               & (np.abs(y) < 3.0))
     assert on_floor.all(), np.array(result['path_xy'])[~on_floor]
     assert abs(result['cross_offset_m']) < 0.45, result
     assert 4.0 < result['length_m'] < 8.0
@@ -258,13 +285,15 @@ def _bag_capture(bag: Path) -> dict:
     from guidance_nodes.bag_reading import messages
     from msg_adapters import image_to_array, stamp_to_ns
     depth, masks, doors = {}, {}, {}
-    for message in messages(bag, ('/depth/image_raw', '/ground_truth/fisheye_floor_mask', '/ground_truth/doors')):
+    for message in messages(bag, ('/depth/image_raw', '/ground_truth/fisheye_floor_mask',
+                                  '/ground_truth/doors')):
         msg = message.msg
         if message.topic == '/ground_truth/doors':
             for marker in msg.markers:
                 if marker.ns == 'door_open':
                     q, p = marker.pose.orientation, marker.pose.position
-                    doors[stamp_to_ns(marker.header.stamp)] = (p.x, p.y, 2 * math.atan2(q.z, q.w), marker.scale.y)
+                    doors[stamp_to_ns(marker.header.stamp)] = (p.x, p.y, 2 * math.atan2(q.z, q.w),
+                                                               marker.scale.y)
         else:
             store = depth if message.topic == '/depth/image_raw' else masks
             store[message.stamp_ns] = (np.array(image_to_array(msg)), msg.encoding)
@@ -294,22 +323,28 @@ def test_a_late_planner_finds_the_open_door_of_the_door_bag():
             ('depth', Image, topics.DEPTH_IMAGE), ('info', CameraInfo, topics.DEPTH_INFO),
             ('mask', Image, topics.FLOOR_EXPANDED_MASK))}
         planes: list = []
-        feeder.node.create_subscription(TransformStamped, topics.FLOOR_PLANE, planes.append, reliable)
+        feeder.node.create_subscription(TransformStamped, topics.FLOOR_PLANE, planes.append,
+                                        reliable)
         grids = _watch_grids(feeder)
         stamp = capture['stamp']
         depth_header = make_header(stamp, rig.depth.frame_id)
 
         def send_depth() -> None:
-            pubs['depth'].publish(array_to_image(capture['depth'][0], capture['depth'][1], depth_header))
+            pubs['depth'].publish(array_to_image(capture['depth'][0], capture['depth'][1],
+                                                 depth_header))
             pubs['info'].publish(camera_info_from_rig(rig.depth, depth_header))
 
         def send_mask() -> None:
-            pubs['mask'].publish(array_to_image(capture['mask'], 'mono8', make_header(stamp, rig.fisheye.frame_id)))
-        listened = (pubs['depth'], pubs['mask'])   # camera_info is sent as a driver does; nobody needs it
+            pubs['mask'].publish(array_to_image(capture['mask'], 'mono8',
+                                                make_header(stamp, rig.fisheye.frame_id)))
+        # camera_info is sent as a driver does; nobody needs it
+        listened = (pubs['depth'], pubs['mask'])
         assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in listened), 60.0)
-        feeder.send_until(send_depth, lambda: stamp in _stamps(planes))    # floor_plane found the floor
+        # floor_plane found the floor
+        feeder.send_until(send_depth, lambda: stamp in _stamps(planes))
         # free_space may have matched floor_plane after that plane went out: resend both.
-        feeder.send_until(lambda: (send_depth(), send_mask()), lambda: stamp in _floor_grid_stamps(grids))
+        feeder.send_until(lambda: (send_depth(), send_mask()),
+                          lambda: stamp in _floor_grid_stamps(grids))
         result = run_planner(capture['door'])
     finally:
         feeder.close()
@@ -317,13 +352,18 @@ def test_a_late_planner_finds_the_open_door_of_the_door_bag():
     assert result['grid_stamp_ns'] == stamp
     half_width = capture['door'][3] / 2
     assert abs(result['cross_offset_m']) < half_width, result
-    # Every step of the path is on walkable floor of the simulated scene (within a cell and the plane's error).
+    # Every step of the path is on walkable floor of the simulated scene (within a cell and the
+    # plane's error).
     walkable = _walkable_near(bag, stamp, np.array(result['path_xy']), 0.06)
     assert walkable.all(), np.array(result['path_xy'])[~walkable]
 
 
-def _walkable_near(bag: Path, stamp_ns: int, xy_footprint: np.ndarray, slack_m: float) -> np.ndarray:
-    """Whether each user_footprint point is within slack_m of walkable floor of the bag's simulated scene."""
+def _walkable_near(bag: Path, stamp_ns: int, xy_footprint: np.ndarray,
+                   slack_m: float) -> np.ndarray:
+    """
+    Whether each user_footprint point is within slack_m of walkable floor of the bag's simulated
+    scene.
+    """
     from guidance_nodes.bag_reading import bag_info
     from guidance_nodes.geometry.floor_frame import transform_points
     from guidance_nodes.sim import truth
@@ -331,8 +371,10 @@ def _walkable_near(bag: Path, stamp_ns: int, xy_footprint: np.ndarray, slack_m: 
     from guidance_nodes.sim.generate import build_world
     world = build_world(get_case(bag_info(bag).custom_data['guidance_sim.case']))
     _T, T_world_footprint = truth.footprint_in_world(world.pose_at(stamp_ns).T_world_depth)
-    xy = transform_points(T_world_footprint, np.column_stack([xy_footprint, np.zeros(len(xy_footprint))]))[:, :2]
+    xy = transform_points(T_world_footprint, np.column_stack([xy_footprint,
+                                                              np.zeros(len(xy_footprint))]))[:, :2]
     near = np.zeros(len(xy), bool)
-    for dx, dy in [(0, 0)] + [(slack_m * math.cos(a), slack_m * math.sin(a)) for a in np.arange(8) * math.pi / 4]:
+    for dx, dy in [(0, 0)] + [(slack_m * math.cos(a), slack_m * math.sin(a)) for a in np.arange(8)
+                              * math.pi / 4]:
         near |= truth.walkable_xy(world.scene, xy + [dx, dy])
     return near

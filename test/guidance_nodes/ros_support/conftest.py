@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the ros_support tests."""
 from __future__ import annotations
 

@@ -1,11 +1,13 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Helpers of the ros_support tests: spinning with a deadline, the peer node as a subprocess."""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 from rclpy.executors import SingleThreadedExecutor
 

@@ -1,4 +1,7 @@
-"""Test-only node run through runner.run_node: parameters, health, start-up failure on demand.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test-only node run through runner.run_node: parameters, health, start-up failure on demand.
 
     python runner_peer.py --ros-args [-p fail_at_start:=true] [--params-file FILE]
 
@@ -27,12 +30,10 @@ PARAMS = (
     ParamSpec('period_s', 0.05, 'seconds between simulated frames'),
     ParamSpec('latency_s', 0.012, 'latency reported per frame'),
     ParamSpec('label', 'default label', 'free text'),
-    ParamSpec('thresholds', [0.5, 1.0], 'a float list'),
-    ParamSpec('max_count', 7, 'an integer'),
+    ParamSpec('thresholds', [0.5, 1.0], 'a float list'), ParamSpec('max_count', 7, 'an integer'),
     ParamSpec('fail_at_start', False, 'raise a GuidanceError in the constructor'),
     ParamSpec('frame_id', 'fixed_frame', 'read-only text', read_only=True),
-    ParamSpec('raise_in_callback', False, 'let a MessageError escape the first frame callback'),
-)
+    ParamSpec('raise_in_callback', False, 'let a MessageError escape the first frame callback'),)
 
 
 class RunnerPeer(Node):
@@ -53,7 +54,9 @@ class RunnerPeer(Node):
         self._count += 1
         self.health.frame_in()
         if self.params.raise_in_callback and self._count == 1:
-            raise MessageError('image 5x4 bgr8: data has 59 bytes, expected step x height = 15 x 4 = 60')
+            raise MessageError(
+                'image 5x4 bgr8: data has 59 bytes, expected step x height = 15 x 4 = 60'
+            )
         if self._count % 3 == 0:
             self.health.reject(REJECT_REASON)
         else:

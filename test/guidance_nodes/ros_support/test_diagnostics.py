@@ -1,14 +1,19 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """NodeHealth: a real node publishes its health on /diagnostics; counters, levels, throttling."""
 from __future__ import annotations
 
+from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticStatus
+from guidance_nodes.ros_support.diagnostics import LOG_THROTTLE_S
+from guidance_nodes.ros_support.diagnostics import NodeHealth
+from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
 import pytest
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-
-from guidance_nodes.ros_support.diagnostics import LOG_THROTTLE_S, NodeHealth
-from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
-from ros_support_helpers import spin_until, start_peer, stop
+from ros_support_helpers import spin_until
+from ros_support_helpers import start_peer
+from ros_support_helpers import stop
 
 REJECT_REASON = 'depth image 320x240 does not match the rig (640x480)'
 
@@ -26,8 +31,13 @@ def test_peer_publishes_health(context):
                                  lambda m: statuses.extend(m.status), DIAGNOSTICS_QOS)
     proc = start_peer()
     try:
-        assert spin_until(executor, lambda: sum(s.name == 'runner_peer: peer' for s in statuses) >= 8,
-                          timeout_s=25), f'no diagnostics from the peer: {proc.stderr.read1() if proc.poll() is not None else ""}'
+        assert spin_until(
+            executor,
+            lambda: sum(s.name == 'runner_peer: peer' for s in statuses) >= 8,
+            timeout_s=25,
+        ), (
+            'no diagnostics from the peer:'
+            f' {proc.stderr.read1() if proc.poll() is not None else ""}')
     finally:
         stop(proc)
         executor.shutdown()
@@ -38,9 +48,11 @@ def test_peer_publishes_health(context):
     assert last.hardware_id == 'runner_peer'
     assert last.level == DiagnosticStatus.WARN                     # every third frame rejected
     assert REJECT_REASON in last.message and kv['last_rejection'] == REJECT_REASON
-    assert set(kv) >= {'rate_hz', 'latency_ms', 'frames_in', 'frames_out', 'rejected', 'last_rejection'}
+    assert set(kv) >= {'rate_hz', 'latency_ms', 'frames_in', 'frames_out', 'rejected',
+                       'last_rejection'}
     assert float(kv['latency_ms']) == pytest.approx(12.0)
-    assert 5.0 < float(kv['rate_hz']) < 30.0                      # 20 Hz nominal, on a loaded machine
+    # 20 Hz nominal, on a loaded machine
+    assert 5.0 < float(kv['rate_hz']) < 30.0
     frames_in = [int(values_of(s)['frames_in']) for s in mine]
     assert frames_in == sorted(frames_in) and frames_in[-1] > frames_in[0]
     f_in, f_out, rejected = (int(kv[k]) for k in ('frames_in', 'frames_out', 'rejected'))
@@ -97,7 +109,9 @@ def test_rate_latency_and_levels(health):
     assert s.level == DiagnosticStatus.WARN and 'bad encoding yuv422' in s.message
     clock.now += h.warn_hold_s + 0.1          # no more bad frames: back to OK, reason kept
     s = h.status()
-    assert s.level == DiagnosticStatus.OK and values_of(s)['last_rejection'] == 'bad encoding yuv422'
+    assert (
+        s.level == DiagnosticStatus.OK and values_of(s)['last_rejection'] == 'bad encoding yuv422'
+    )
     h.set_status('error', 'camera unplugged')
     s = h.status()
     assert s.level == DiagnosticStatus.ERROR and s.message == 'camera unplugged'
@@ -117,7 +131,9 @@ def test_rejections_are_logged_throttled(health):
                                  'rejected input: other reason']
     clock.now += LOG_THROTTLE_S
     h.reject('data has 10 bytes, expected 20')
-    assert recorder.warnings[-1] == 'rejected input: data has 10 bytes, expected 20 (99 more since last report)'
+    assert (
+        recorder.warnings[-1]
+        == 'rejected input: data has 10 bytes, expected 20 (99 more since last report)')
     assert h.rejected == 102
 
 
@@ -129,36 +145,53 @@ def test_set_value_shown(health):
 
 
 def test_rejections_are_throttled_and_counted_by_kind_not_text(health):
-    from guidance_nodes.failure import Failure, Reason
+    from guidance_nodes.failure import Failure
+    from guidance_nodes.failure import Reason
     from guidance_nodes.ros_support.diagnostics import parse_rejections
     h, clock, recorder = health
-    for i in range(200):                      # a 20 s flood at 10 Hz, every reason with its own stamp
+    # a 20 s flood at 10 Hz, every reason with its own stamp
+    for i in range(200):
         clock.now += 0.1
-        h.reject(Failure(Reason.NO_IMAGE, f'no fisheye image came for capture {1700000000 + i}; not drawn'))
-        h.reject(f'mask {1700000000 + i} waited 1.0 s for its plane')        # no code: its words are the kind
-    h.reject(Failure(Reason.STAMP_ZERO, 'frame stamped 0 (no time): not used'), topic='/depth/image_raw')
+        h.reject(Failure(Reason.NO_IMAGE,
+                         f'no fisheye image came for capture {1700000000 + i}; not drawn'))
+        # no code: its words are the kind
+        h.reject(f'mask {1700000000 + i} waited 1.0 s for its plane')
+    h.reject(Failure(Reason.STAMP_ZERO, 'frame stamped 0 (no time): not used'),
+             topic='/depth/image_raw')
     logged = [w for w in recorder.warnings if 'no fisheye image came' in w]
-    assert len(logged) == 4 and '(49 more since last report)' in logged[-1]   # every 5 s, not 200 times
+    # every 5 s, not 200 times
+    assert len(logged) == 4 and '(49 more since last report)' in logged[-1]
     assert len([w for w in recorder.warnings if 'waited' in w]) == 4
-    assert recorder.warnings[-1] == 'rejected input: bad /depth/image_raw: frame stamped 0 (no time): not used'
+    assert (
+        recorder.warnings[-1]
+        == 'rejected input: bad /depth/image_raw: frame stamped 0 (no time): not used')
     counts = parse_rejections(values_of(h.status()))
-    assert counts[('-', 'no_image')][0] == 200 and counts[('/depth/image_raw', 'stamp_zero')][0] == 1
+    assert counts[('-', 'no_image')][0] == 200 and counts[('/depth/image_raw',
+                                                           'stamp_zero')][0] == 1
     assert counts[('-', 'mask # waited # s for its plane')][0] == 200
     assert h.rejected == 401
 
 
 def test_a_rejection_names_its_topic_as_the_node_resolves_it(context):
-    """The nodes subscribe by relative names: in a namespace, or remapped, the topic said is the real one."""
-    from guidance_nodes.failure import Failure, Reason
+    """
+    The nodes subscribe by relative names.
+
+    In a namespace, or remapped, the topic said is the real one.
+    """
+    from guidance_nodes.failure import Failure
+    from guidance_nodes.failure import Reason
     from guidance_nodes.ros_support.diagnostics import parse_rejections
     node = Node('health_ns', namespace='robot1', context=context,
                 cli_args=['--ros-args', '-r', 'fisheye/image_raw/compressed:=camera/jpeg'])
     health = NodeHealth(node, 'stage')
     try:
-        health.reject(Failure(Reason.BAD_DEPTH, 'depth image is 320x240'), topic='/depth/image_raw')
-        health.reject(Failure(Reason.STAMP_ZERO, 'stamped 0'), topic='/fisheye/image_raw/compressed')
+        health.reject(Failure(Reason.BAD_DEPTH, 'depth image is 320x240'),
+                      topic='/depth/image_raw')
+        health.reject(Failure(Reason.STAMP_ZERO, 'stamped 0'),
+                      topic='/fisheye/image_raw/compressed')
         counts = parse_rejections(values_of(health.status()))
-        assert set(counts) == {('/robot1/depth/image_raw', 'bad_depth'), ('/robot1/camera/jpeg', 'stamp_zero')}
+        assert set(counts) == {('/robot1/depth/image_raw', 'bad_depth'),
+                               ('/robot1/camera/jpeg', 'stamp_zero')}
         assert health.last_rejection == 'bad /robot1/camera/jpeg: stamped 0'
     finally:
         health.destroy()

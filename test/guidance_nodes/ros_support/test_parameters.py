@@ -1,18 +1,26 @@
-"""declare_parameters, declare_options: defaults, --params-file overrides, types, descriptors, checks."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+declare_parameters, declare_options.
+
+Defaults, --params-file overrides, types, descriptors, checks.
+"""
 from __future__ import annotations
 
 import array
 from dataclasses import dataclass
 
+from guidance_nodes.errors import GuidanceError
+from guidance_nodes.options import group
+from guidance_nodes.options import option
+from guidance_nodes.ros_support.parameters import declare_options
+from guidance_nodes.ros_support.parameters import declare_parameters
+from guidance_nodes.ros_support.parameters import ParamSpec
 import pytest
 import rclpy
-import yaml
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-
-from guidance_nodes.errors import GuidanceError
-from guidance_nodes.options import group, option
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_options, declare_parameters
+import yaml
 
 SPECS = (
     ParamSpec('pair_tolerance_s', 0.04, 'largest stamp difference that still pairs, seconds'),
@@ -21,8 +29,7 @@ SPECS = (
     ParamSpec('publish_points', True, 'publish /floor/points'),
     ParamSpec('bearings_deg', [-90.0, 90.0], 'scan range'),
     ParamSpec('grid.resolution_m', 0.05, 'cell size, metres'),
-    ParamSpec('frame_id', 'user_footprint', 'output frame', read_only=True),
-)
+    ParamSpec('frame_id', 'user_footprint', 'output frame', read_only=True),)
 
 
 def node_with(tmp_path, overrides: dict | None, name: str = 'param_test_node'):
@@ -61,7 +68,8 @@ def test_defaults_and_descriptors(made):
 
 def test_params_file_overrides(made):
     node = made({'pair_tolerance_s': 0.02, 'rig_file': '/tmp/rig.yaml', 'queue_depth': 9,
-                 'publish_points': False, 'bearings_deg': [-45, 45], 'grid': {'resolution_m': 0.025},
+                 'publish_points': False, 'bearings_deg': [-45, 45],
+                 'grid': {'resolution_m': 0.025},
                  'frame_id': 'map'})
     p = declare_parameters(node, SPECS)
     assert p.pair_tolerance_s == 0.02 and p.rig_file == '/tmp/rig.yaml' and p.queue_depth == 9
@@ -81,8 +89,7 @@ def test_integer_for_float_becomes_float(made):
     ({'pair_tolerance_s': 'soon'}, "parameter pair_tolerance_s must be a number, got 'soon'"),
     ({'queue_depth': 2.5}, 'parameter queue_depth must be an integer, got 2.5'),
     ({'publish_points': 1}, 'parameter publish_points must be a boolean, got 1'),
-    ({'bearings_deg': ['a', 'b']}, 'parameter bearings_deg must be a list of numbers'),
-])
+    ({'bearings_deg': ['a', 'b']}, 'parameter bearings_deg must be a list of numbers')])
 def test_wrong_types_refused(made, overrides, message):
     node = made(overrides)
     with pytest.raises(GuidanceError, match=message):
@@ -108,7 +115,8 @@ def test_untyped_default_refused(made):
 class _Growing:
     """Region growing."""
 
-    similarity_min: float = option(0.7, 'Bhattacharyya coefficient to a reference, at least', low=0.0, high=1.0)
+    similarity_min: float = option(0.7, 'Bhattacharyya coefficient to a reference, at least',
+                                   low=0.0, high=1.0)
     rings: int = option(3, 'rings of superpixels', low=1, high=10)
     value_ratio: tuple[float, float] = option((0.9, 1.3), 'brightness over the seed, low and high')
 
@@ -126,7 +134,8 @@ def test_options_become_parameters_with_descriptions_and_ranges(made):
     assert options.work_scale == 2 and options.growing.rings == 3
     described = node.describe_parameter('growing.similarity_min')
     assert described.description.startswith('Bhattacharyya')
-    assert (described.floating_point_range[0].from_value, described.floating_point_range[0].to_value) == (0.0, 1.0)
+    assert (described.floating_point_range[0].from_value,
+            described.floating_point_range[0].to_value) == (0.0, 1.0)
     assert node.describe_parameter('growing.rings').integer_range[0].to_value == 10
 
 
@@ -166,7 +175,9 @@ class _Band:
 def test_excluded_leaves_are_not_parameters_and_keep_their_value(made):
     node = made()
     options = declare_options(node, _Band(high_m=6.0), exclude=('high_m',))
-    assert options.high_m == 6.0 and not node.has_parameter('high_m') and node.has_parameter('low_m')
+    assert (
+        options.high_m == 6.0 and not node.has_parameter('high_m') and node.has_parameter('low_m')
+    )
 
 
 def test_a_change_the_options_own_checks_refuse_is_refused_and_not_applied(made):
@@ -189,5 +200,6 @@ def test_a_list_from_the_parameter_service_is_taken(made):
     seen = []
     declare_options(node, _Band(), on_change=seen.append)
     # The parameter service hands list values over as array.array, not list.
-    assert node.set_parameters([Parameter('edges_m', value=array.array('d', [1.5, 2.5]))])[0].successful
+    assert node.set_parameters([Parameter('edges_m',
+                                          value=array.array('d', [1.5, 2.5]))])[0].successful
     assert seen[-1].edges_m == (1.5, 2.5)

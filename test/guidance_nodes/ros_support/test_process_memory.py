@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """keep_freed_image_memory: freed image buffers are reused instead of mapped afresh (glibc)."""
 from __future__ import annotations
 
@@ -5,9 +7,8 @@ import platform
 import subprocess
 import sys
 
-import pytest
-
 from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
+import pytest
 
 # A node's frame: a decoded picture, a scaled copy and a float working copy, all freed again.
 # After a first frame, count the minor page faults that 30 more frames cost.
@@ -31,7 +32,8 @@ print(pages, resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
 
 
 def _pages_and_faults(mode: str) -> tuple[int, int]:
-    done = subprocess.run([sys.executable, '-c', _PROBE, mode], capture_output=True, text=True, timeout=60)
+    done = subprocess.run([sys.executable, '-c', _PROBE, mode], capture_output=True, text=True,
+                          timeout=60)
     assert done.returncode == 0, done.stderr
     pages, faults = done.stdout.split()
     return int(pages), int(faults)
@@ -40,8 +42,10 @@ def _pages_and_faults(mode: str) -> tuple[int, int]:
 @pytest.mark.skipif(platform.libc_ver()[0] != 'glibc', reason='mallopt is glibc only')
 def test_frames_after_the_first_reuse_the_freed_pictures():
     pages, faults = _pages_and_faults('keep')
-    assert faults < pages // 20    # 30 frames fault in a small part of one frame's buffers (glibc alone: ~1/3)
+    # 30 frames fault in a small part of one frame's buffers (glibc alone: ~1/3)
+    assert faults < pages // 20
 
 
 def test_it_says_whether_it_took_effect():
-    assert keep_freed_image_memory() is (platform.libc_ver()[0] == 'glibc')   # mallopt exists in glibc only
+    # mallopt exists in glibc only
+    assert keep_freed_image_memory() is (platform.libc_ver()[0] == 'glibc')

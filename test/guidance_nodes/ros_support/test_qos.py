@@ -1,14 +1,16 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """QoS profiles: values, and the latched profile really serves a late subscriber."""
 from __future__ import annotations
 
+from guidance_nodes.ros_support.qos import LATCHED_QOS
+from guidance_nodes.ros_support.qos import STREAM_QOS
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
-from std_msgs.msg import String
-
-from guidance_nodes.ros_support.qos import LATCHED_QOS, STREAM_QOS
-
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import ReliabilityPolicy
 from ros_support_helpers import spin_until
+from std_msgs.msg import String
 
 
 def test_profiles():
@@ -27,7 +29,8 @@ def test_latched_reaches_late_subscriber(context):
     pub.publish(String(data='first'))
     pub.publish(String(data='last grid'))
     got = []
-    sub_node.create_subscription(String, '/test/latched', lambda m: got.append(m.data), LATCHED_QOS)
+    sub_node.create_subscription(String, '/test/latched', lambda m: got.append(m.data),
+                                 LATCHED_QOS)
     assert spin_until(executor, lambda: got, timeout_s=20)
     assert got == ['last grid']     # depth 1: only the last one
     executor.shutdown()

@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """run_node in a real process: params file, SIGTERM / SIGINT shut down cleanly, start-up errors."""
 from __future__ import annotations
 
@@ -6,9 +8,10 @@ import signal
 import time
 
 import pytest
+from ros_support_helpers import spin_until
+from ros_support_helpers import start_peer
+from ros_support_helpers import stop
 import yaml
-
-from ros_support_helpers import spin_until, start_peer, stop
 
 
 def read_params(proc, timeout_s: float = 20.0) -> dict:
@@ -19,7 +22,9 @@ def read_params(proc, timeout_s: float = 20.0) -> dict:
             return json.loads(line[len('PARAMS '):])
         if not line and proc.poll() is not None:
             break
-    raise AssertionError(f'the peer printed no parameters (exit {proc.poll()}): {proc.stderr.read()}')
+    raise AssertionError(
+        f'the peer printed no parameters (exit {proc.poll()}): {proc.stderr.read()}'
+    )
 
 
 def test_params_file_and_sigterm(tmp_path):
@@ -47,13 +52,16 @@ def test_sigint_is_clean():
         proc.send_signal(signal.SIGINT)
         assert proc.wait(timeout=10) == 0
         err = proc.stderr.read()
-        assert 'SIGINT received' in err and 'Traceback' not in err and 'KeyboardInterrupt' not in err
+        assert (
+            'SIGINT received' in err and 'Traceback' not in err and 'KeyboardInterrupt' not in err
+        )
     finally:
         stop(proc)
 
 
 @pytest.mark.parametrize('ros_args, message', [
-    (('-p', 'fail_at_start:=true'), 'cannot start: the rig file /nonexistent/rig.yaml cannot be read'),
+    (('-p', 'fail_at_start:=true'),
+     'cannot start: the rig file /nonexistent/rig.yaml cannot be read'),
     (('-p', 'period_s:=fast'), "cannot start: parameter period_s must be a number, got 'fast'"),
 ])
 def test_startup_error_is_one_line_and_exit_1(ros_args, message):
@@ -70,7 +78,8 @@ def test_startup_error_is_one_line_and_exit_1(ros_args, message):
 
 def test_malformed_params_file_is_one_line(tmp_path):
     params = tmp_path / 'bad.yaml'
-    params.write_text('runner_peer:\n  ros__parameters:\n    thresholds: [1, 2.5]\n')  # mixed types: rcl refuses
+    # mixed types: rcl refuses
+    params.write_text('runner_peer:\n  ros__parameters:\n    thresholds: [1, 2.5]\n')
     proc = start_peer('--params-file', str(params))
     try:
         assert proc.wait(timeout=20) == 1
@@ -82,10 +91,9 @@ def test_malformed_params_file_is_one_line(tmp_path):
 
 def test_error_escaping_a_callback_does_not_end_the_node(context):
     from diagnostic_msgs.msg import DiagnosticArray
+    from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
-
-    from guidance_nodes.ros_support.qos import DIAGNOSTICS_QOS
     listener = Node('runner_listener', context=context)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(listener)
@@ -97,7 +105,8 @@ def test_error_escaping_a_callback_does_not_end_the_node(context):
     try:
         read_params(proc)
         # The first frame's callback raised; the node goes on taking frames after it.
-        assert spin_until(executor, lambda: max(frames_in, default=0) >= 5, timeout_s=30), frames_in
+        assert spin_until(executor, lambda: max(frames_in, default=0) >= 5,
+                          timeout_s=30), frames_in
         assert proc.poll() is None, proc.stderr.read()      # still running
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=10) == 0
@@ -110,10 +119,9 @@ def test_error_escaping_a_callback_does_not_end_the_node(context):
 
 
 def test_nodes_spin_on_the_events_executor_unless_told_otherwise(monkeypatch):
+    from guidance_nodes.ros_support.runner import make_executor
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-
-    from guidance_nodes.ros_support.runner import make_executor
     rclpy.init()
     try:
         monkeypatch.delenv('GUIDANCE_EXECUTOR', raising=False)

@@ -1,9 +1,17 @@
-"""What a sensor input says about the publishers it matched (the DDS side: nodes/test_best_effort_inputs.py)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+What a sensor input says about the publishers it matched (the DDS side.
+
+nodes/test_best_effort_inputs.py).
+"""
 from __future__ import annotations
 
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-
-from guidance_nodes.ros_support.sensor_inputs import describe_publishers, sensor_qos
+from guidance_nodes.ros_support.sensor_inputs import describe_publishers
+from guidance_nodes.ros_support.sensor_inputs import sensor_qos
+from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 
 
 def test_the_subscription_profile_is_best_effort_and_volatile_with_the_queue_asked_for():
@@ -14,7 +22,14 @@ def test_the_subscription_profile_is_best_effort_and_volatile_with_the_queue_ask
 
 def test_publishers_are_counted_by_their_reliability():
     assert describe_publishers([]) == 'best-effort subscription; no publisher'
-    assert describe_publishers([ReliabilityPolicy.RELIABLE]) == 'best-effort subscription; publishers: 1 reliable'
-    mixed = [ReliabilityPolicy.BEST_EFFORT, ReliabilityPolicy.RELIABLE, ReliabilityPolicy.BEST_EFFORT]
-    assert describe_publishers(mixed) == 'best-effort subscription; publishers: 1 reliable, 2 best-effort'
-    assert describe_publishers([QoSProfile(depth=1).reliability]) == 'best-effort subscription; publishers: 1 reliable'
+    assert (
+        describe_publishers([ReliabilityPolicy.RELIABLE])
+        == 'best-effort subscription; publishers: 1 reliable')
+    mixed = [ReliabilityPolicy.BEST_EFFORT, ReliabilityPolicy.RELIABLE,
+             ReliabilityPolicy.BEST_EFFORT]
+    assert (
+        describe_publishers(mixed)
+        == 'best-effort subscription; publishers: 1 reliable, 2 best-effort')
+    assert (
+        describe_publishers([QoSProfile(depth=1).reliability])
+        == 'best-effort subscription; publishers: 1 reliable')

@@ -1,5 +1,11 @@
-"""Table III offline: the detector on captures as the node gets them, scored per hypothesis kind;
-the report's Markdown of it."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Table III offline.
+
+The detector on captures as the node gets them, scored per hypothesis kind; the report's Markdown
+of it.
+"""
 from __future__ import annotations
 
 import math
@@ -42,11 +48,13 @@ def test_the_detector_runs_on_captures_as_the_node_gets_them():
     scene, truth = synthetic.doors_scene()
     img, mask = synthetic.render(scene, synthetic.RIG, synthetic.PLANE)
     header = make_header(5, topics.FISHEYE_FRAME)
-    plane = matrix_to_transform(footprint_transform(synthetic.PLANE), make_header(5, topics.DEPTH_FRAME),
+    plane = matrix_to_transform(footprint_transform(synthetic.PLANE),
+                                make_header(5, topics.DEPTH_FRAME),
                                 topics.FOOTPRINT_FRAME)
     poses = [_door(xy[0], xy[1], math.degrees(yaw)).pose_matrix() for xy, yaw in truth]
     capture = Capture(5, (serialize_message(array_to_image(img, 'bgr8', header)), Image),
-                      serialize_message(array_to_image(mask, 'mono8', header)), serialize_message(plane), poses)
+                      serialize_message(array_to_image(mask, 'mono8', header)),
+                      serialize_message(plane), poses)
     no_floor = replace(capture, mask=serialize_message(array_to_image(mask * 0, 'mono8', header)))
     table = door_table([capture, no_floor], synthetic.RIG)
     two = table.kinds['two-line']
@@ -56,7 +64,8 @@ def test_the_detector_runs_on_captures_as_the_node_gets_them():
 
 def test_the_report_shows_table_iii_per_kind_and_the_whole_graph():
     ev = CaseEvaluation(case='door9', doors=DoorScore(10, 20, 14, 12, 12, 0), false_doors=0,
-                        door_delays=[DoorDelay(0, 2, 10, 0, 666_666_666), DoorDelay(3, None, 7, 1_000_000_000, None)])
+                        door_delays=[DoorDelay(0, 2, 10, 0, 666_666_666),
+                                     DoorDelay(3, None, 7, 1_000_000_000, None)])
     table = door_table([], synthetic.RIG)
     table.kinds['two-line'] = DoorScore(10, 20, 14, 12, 12, 0)
     table.kinds['one-line'] = DoorScore(10, 20, 0, 0, 0, 0)

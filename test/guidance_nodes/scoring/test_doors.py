@@ -1,17 +1,30 @@
-"""Door scores: the 0.3 m / 20 deg rule, Hd, Dd and false doors per frame, truth from markers and bags."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Door scores.
+
+The 0.3 m / 20 deg rule, Hd, Dd and false doors per frame, truth from markers and bags.
+"""
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
+from guidance_nodes import topics
+from guidance_nodes.scoring.doors import axis_difference_deg
+from guidance_nodes.scoring.doors import confirmation_delays
+from guidance_nodes.scoring.doors import is_match
+from guidance_nodes.scoring.doors import marker_poses
+from guidance_nodes.scoring.doors import read_truth_doors
+from guidance_nodes.scoring.doors import score_frame
+from guidance_nodes.scoring.doors import total
+from guidance_nodes.scoring.doors import true_door_tracks
+from msg_adapters import make_header
+from msg_adapters import matrix_to_pose
+from msg_adapters import ROSBAGS
 import numpy as np
 import pytest
 from rosbags.rosbag2 import Writer
-
-from guidance_nodes import topics
-from guidance_nodes.scoring.doors import (axis_difference_deg, confirmation_delays, is_match, marker_poses,
-                                          read_truth_doors, score_frame, total, true_door_tracks)
-from msg_adapters import ROSBAGS, make_header, matrix_to_pose
 
 
 def pose(x: float, y: float, yaw_deg: float) -> np.ndarray:
@@ -54,11 +67,15 @@ def _markers(stamp_ns: int, poses: list[np.ndarray], *, delete_all_first: bool):
     if delete_all_first:
         markers.append(ROSBAGS.new('visualization_msgs/msg/Marker', header=header, id=0, action=3))
     for i, T in enumerate(poses):
-        markers.append(ROSBAGS.new('visualization_msgs/msg/Marker', header=header, id=i, type=1, action=0,
+        markers.append(ROSBAGS.new('visualization_msgs/msg/Marker', header=header, id=i, type=1,
+                                   action=0,
                                    pose=matrix_to_pose(T, types=ROSBAGS),
-                                   scale=ROSBAGS.new('geometry_msgs/msg/Vector3', x=0.12, y=0.9, z=2.05)))
-    markers.append(ROSBAGS.new('visualization_msgs/msg/Marker', header=header, id=9, type=2, action=0,
-                               pose=matrix_to_pose(pose(9, 9, 0), types=ROSBAGS)))   # a SPHERE: ignored
+                                   scale=ROSBAGS.new('geometry_msgs/msg/Vector3', x=0.12, y=0.9,
+                                                     z=2.05)))
+    markers.append(ROSBAGS.new('visualization_msgs/msg/Marker', header=header, id=9, type=2,
+                               action=0,
+                               # a SPHERE: ignored
+                               pose=matrix_to_pose(pose(9, 9, 0), types=ROSBAGS)))
     return ROSBAGS.new('visualization_msgs/msg/MarkerArray', markers=markers)
 
 
@@ -74,11 +91,14 @@ def test_read_truth_doors_from_a_bag(tmp_path: Path):
     bag = tmp_path / 'truth_bag'
     typestore = ROSBAGS.typestore
     with Writer(bag, version=8) as writer:
-        conn = writer.add_connection(topics.TRUTH_DOORS, 'visualization_msgs/msg/MarkerArray', typestore=typestore)
-        for k, poses in enumerate(([pose(3.0, 1.0, 90)], [pose(2.5, 1.0, 90), pose(4.0, -1.1, -90)])):
+        conn = writer.add_connection(topics.TRUTH_DOORS, 'visualization_msgs/msg/MarkerArray',
+                                     typestore=typestore)
+        for k, poses in enumerate(([pose(3.0, 1.0, 90)], [pose(2.5, 1.0, 90),
+                                                          pose(4.0, -1.1, -90)])):
             stamp = 1_700_000_000_000_000_000 + k * 100_000_000
             msg = _markers(stamp, poses, delete_all_first=False)
-            writer.write(conn, stamp, typestore.serialize_cdr(msg, 'visualization_msgs/msg/MarkerArray'))
+            writer.write(conn, stamp,
+                         typestore.serialize_cdr(msg, 'visualization_msgs/msg/MarkerArray'))
     doors = read_truth_doors(bag)
     assert sorted(doors) == [1_700_000_000_000_000_000, 1_700_000_000_100_000_000]
     assert [len(v) for _, v in sorted(doors.items())] == [1, 2]
@@ -87,7 +107,8 @@ def test_read_truth_doors_from_a_bag(tmp_path: Path):
 
 def test_true_doors_are_followed_over_captures_as_the_wearer_walks():
     # Two doors on opposite walls and one further along the left, approached 0.35 m per capture.
-    truth = [[pose(3.0 - 0.35 * k, 1.2, 90), pose(4.0 - 0.35 * k, -1.2, -90), pose(6.0 - 0.35 * k, 1.2, 90)]
+    truth = [[pose(3.0 - 0.35 * k, 1.2, 90), pose(4.0 - 0.35 * k, -1.2, -90),
+              pose(6.0 - 0.35 * k, 1.2, 90)]
              for k in range(5)]
     truth[2] = truth[2][1:]                                # the first one hidden for a capture
     tracks = true_door_tracks(truth)
@@ -108,7 +129,8 @@ def test_confirmation_delay_counts_captures_from_first_in_view_to_first_found():
 
 
 def test_pooled_totals_add_every_count_and_keep_the_ratios_of_the_sums():
-    from guidance_nodes.scoring.doors import DoorScore, pool
+    from guidance_nodes.scoring.doors import DoorScore
+    from guidance_nodes.scoring.doors import pool
     a, b = DoorScore(10, 20, 14, 12, 13, 1), DoorScore(5, 10, 2, 1, 1, 0)
     pooled = pool([a, b])
     assert pooled == DoorScore(15, 30, 16, 13, 14, 1)

@@ -1,16 +1,25 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Floor scores: P, R over fisheye pixels, A1/A2/AR, and scoring a bag's frames."""
 from __future__ import annotations
 
 import math
 
+from guidance_nodes import paths
+from guidance_nodes import topics
+from guidance_nodes.scoring.floor import aggregate
+from guidance_nodes.scoring.floor import FloorScore
+from guidance_nodes.scoring.floor import read_truth_masks
+from guidance_nodes.scoring.floor import score_bag
+from guidance_nodes.scoring.floor import score_frame
+from guidance_nodes.scoring.floor import TABLE_HEADER
+from guidance_nodes.scoring.floor import table_row
+from msg_adapters import array_to_image
+from msg_adapters import make_header
+from msg_adapters import ROSBAGS
 import numpy as np
 import pytest
 from rosbags.rosbag2 import Writer
-
-from guidance_nodes import paths, topics
-from guidance_nodes.scoring.floor import (TABLE_HEADER, FloorScore, aggregate, read_truth_masks, score_bag,
-                                          score_frame, table_row)
-from msg_adapters import ROSBAGS, array_to_image, make_header
 
 
 def test_precision_and_recall_count_pixels():
@@ -47,9 +56,11 @@ def test_shapes_must_agree():
 def _write_truth_bag(path, masks: dict[int, np.ndarray]) -> None:
     store = ROSBAGS.typestore
     with Writer(path, version=9) as writer:
-        conn = writer.add_connection(topics.TRUTH_FLOOR_MASK, 'sensor_msgs/msg/Image', typestore=store)
+        conn = writer.add_connection(topics.TRUTH_FLOOR_MASK, 'sensor_msgs/msg/Image',
+                                     typestore=store)
         for stamp, mask in masks.items():
-            msg = array_to_image(mask, 'mono8', make_header(stamp, topics.FISHEYE_FRAME, types=ROSBAGS),
+            msg = array_to_image(mask, 'mono8', make_header(stamp, topics.FISHEYE_FRAME,
+                                                            types=ROSBAGS),
                                  types=ROSBAGS)
             writer.write(conn, stamp, store.serialize_cdr(msg, 'sensor_msgs/msg/Image'))
 
@@ -62,11 +73,14 @@ def test_a_bag_is_scored_by_stamp(tmp_path):
     _write_truth_bag(bag, truth)
     read = read_truth_masks(bag)
     assert sorted(read) == [1_000, 2_000] and read[1_000].dtype == bool and read[1_000].sum() == 24
-    expanded = {1_000: truth[1_000] > 0, 9_999: np.ones((6, 8), bool)}   # 2_000 missing, 9_999 has no truth
+    # 2_000 missing, 9_999 has no truth
+    expanded = {1_000: truth[1_000] > 0, 9_999: np.ones((6, 8), bool)}
     result = score_bag(bag, expanded, areas={1_000: (2.0, 30.0)})
     assert result.missing == [2_000]
     assert result.frames[1_000].precision == 1.0 and result.frames[2_000].recall == 0.0
-    assert result.case.recall == 0.5 and result.case.precision == 1.0 and result.case.area_ratio == 15.0
+    assert (
+        result.case.recall == 0.5 and result.case.precision == 1.0
+        and result.case.area_ratio == 15.0)
     assert table_row('case', result.case).split()[1:3] == ['1.000', '0.500']
     assert TABLE_HEADER.split()[:3] == ['case', 'P', 'R']
 
@@ -74,7 +88,8 @@ def test_a_bag_is_scored_by_stamp(tmp_path):
 def test_a_bag_without_truth_is_refused(tmp_path):
     bag = tmp_path / 'no_truth'
     with Writer(bag, version=9) as writer:
-        writer.add_connection(topics.DEPTH_IMAGE, 'sensor_msgs/msg/Image', typestore=ROSBAGS.typestore)
+        writer.add_connection(topics.DEPTH_IMAGE, 'sensor_msgs/msg/Image',
+                              typestore=ROSBAGS.typestore)
     with pytest.raises(ValueError, match='has no /ground_truth/fisheye_floor_mask'):
         score_bag(bag, {})
 

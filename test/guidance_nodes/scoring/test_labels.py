@@ -1,15 +1,22 @@
-"""Hand-made floor labels: the polygon file, its rasterised mask, and the labels' own uncertainty."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Hand-made floor labels: the polygon file, its rasterised mask, and the labels' own uncertainty.
+"""
 from __future__ import annotations
 
 from pathlib import Path
 
+from guidance_nodes.paths import real_data
+from guidance_nodes.scoring.labels import label_mask
+from guidance_nodes.scoring.labels import LabelError
+from guidance_nodes.scoring.labels import load_labels
+from guidance_nodes.scoring.labels import moved_masks
+from guidance_nodes.scoring.labels import precision_recall
+from guidance_nodes.scoring.labels import self_agreement
 import numpy as np
 import pytest
 import yaml
-
-from guidance_nodes.paths import real_data
-from guidance_nodes.scoring.labels import (LabelError, label_mask, load_labels, moved_masks, precision_recall,
-                                           self_agreement)
 
 LABELS = Path(__file__).resolve().parents[2] / 'data' / 'floor_labels'
 
@@ -27,7 +34,9 @@ def test_floor_polygons_fill_and_holes_cut_in_file_order(tmp_path):
     mask = label_mask(labels, (60, 100))
     assert mask.sum() == 80 * 40 - 20 * 20 and mask[15, 15] and not mask[25, 35] and not mask[5, 5]
     eroded, dilated = moved_masks(mask, 2)
-    assert eroded.sum() < mask.sum() < dilated.sum() and not np.any(eroded & ~mask) and not np.any(mask & ~dilated)
+    assert (
+        eroded.sum() < mask.sum() < dilated.sum() and not np.any(eroded & ~mask)
+        and not np.any(mask & ~dilated))
     r_eroded, p_dilated = self_agreement(mask, 2)
     assert 0.7 < r_eroded < 1 and 0.7 < p_dilated < 1
     assert precision_recall(mask, mask) == (1.0, 1.0)

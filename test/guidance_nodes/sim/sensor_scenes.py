@@ -1,11 +1,16 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Small scenes and the rig for the simulated sensors' tests."""
-import numpy as np
-import pytest
-
 from guidance_nodes.paths import default_rig_file
 from guidance_nodes.rig import load_rig
-from guidance_nodes.sim.motion import Gait, Walk, rig_pose
-from guidance_nodes.sim.scene import Light, Lighting, Material
+from guidance_nodes.sim.motion import Gait
+from guidance_nodes.sim.motion import rig_pose
+from guidance_nodes.sim.motion import Walk
+from guidance_nodes.sim.scene import Light
+from guidance_nodes.sim.scene import Lighting
+from guidance_nodes.sim.scene import Material
+import numpy as np
+import pytest
 
 GREY = Material('grey', (0.4, 0.4, 0.4), 'paint')
 BLACK = Material('black', (0.02, 0.02, 0.02), 'plain', ir_albedo=0.02)
@@ -19,4 +24,5 @@ def rig():
 
 def walk_pose():
     """The rig 1.3 m up, pitched 45 deg, at the start of a straight walk along x."""
-    return rig_pose(Walk(((0.0, 0.0), (5.0, 0.0)), sway=0.0), Gait.random(np.random.default_rng(0)), 0.0)
+    return rig_pose(Walk(((0.0, 0.0), (5.0, 0.0)), sway=0.0),
+                    Gait.random(np.random.default_rng(0)), 0.0)

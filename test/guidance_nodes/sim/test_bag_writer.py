@@ -1,29 +1,34 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """guidance-sim writes complete, reproducible rosbag2 folders and never overwrites one."""
 from __future__ import annotations
 
 import math
 import os
+from pathlib import Path
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
+from guidance_nodes import topics
+from guidance_nodes.bag_reading import messages
+from guidance_nodes.paths import bags_dir
+from guidance_nodes.paths import default_rig_file
+from guidance_nodes.paths import real_data
+from guidance_nodes.rig import load_rig
+from guidance_nodes.sim import cli
+from guidance_nodes.sim.cases import get_case
+from guidance_nodes.sim.generate import FisheyeSample
+from guidance_nodes.sim.generate import generate
+from msg_adapters import colour_image_to_bgr
+from msg_adapters import ROSBAGS
 import numpy as np
 import pytest
 import yaml
 
-from guidance_nodes import topics
-from guidance_nodes.bag_reading import messages
-from msg_adapters import ROSBAGS, colour_image_to_bgr
 
-from guidance_nodes.paths import bags_dir, default_rig_file, real_data
-from guidance_nodes.rig import load_rig
-from guidance_nodes.sim import cli
-from guidance_nodes.sim.cases import get_case
-from guidance_nodes.sim.generate import FisheyeSample, generate
-
-
-def _raw_messages(bag: Path, limit_stamp_ns: int | None = None) -> list[tuple[str, int, str, bytes]]:
+def _raw_messages(bag: Path, limit_stamp_ns: int
+                  | None = None) -> list[tuple[str, int, str, bytes]]:
     return sorted((m.topic, m.log_ns, m.msgtype, m.data) for m in messages(bag, deserialise=False)
                   if limit_stamp_ns is None or m.log_ns <= limit_stamp_ns)
 
@@ -33,16 +38,19 @@ def _assert_same_picture(fresh: object, bundled: object, what: str) -> None:
     a, b = (colour_image_to_bgr(m).astype(np.int16) for m in (fresh, bundled))
     assert a.shape == b.shape, f'{what}: {a.shape} != {b.shape}'
     differ = np.abs(a - b)
-    assert differ.max() <= 4 and np.count_nonzero(differ) <= 1e-3 * differ.size, \
-        f'{what} differs from the bundled bag: max {differ.max()} levels on {np.count_nonzero(differ)} values'
+    assert differ.max() <= 4 and np.count_nonzero(differ) <= 1e-3 * differ.size, (
+        f'{what} differs from the bundled bag: max {differ.max()} levels on'
+        f' {np.count_nonzero(differ)} values')
 
 
 def _assert_same_fields(fresh: object, bundled: object, what: str) -> None:
     """Field by field: numbers equal to float rounding, everything else exactly."""
     if isinstance(fresh, np.ndarray):
-        assert fresh.shape == bundled.shape and np.allclose(fresh, bundled, rtol=1e-6, atol=1e-9), what
+        assert fresh.shape == bundled.shape and np.allclose(fresh, bundled, rtol=1e-6,
+                                                            atol=1e-9), what
     elif isinstance(fresh, float):
-        assert math.isclose(fresh, bundled, rel_tol=1e-6, abs_tol=1e-9), f'{what}: {fresh} != {bundled}'
+        assert math.isclose(fresh, bundled, rel_tol=1e-6,
+                            abs_tol=1e-9), f'{what}: {fresh} != {bundled}'
     elif isinstance(fresh, (list, tuple)):
         assert len(fresh) == len(bundled), what
         for i, (a, b) in enumerate(zip(fresh, bundled)):
@@ -54,9 +62,14 @@ def _assert_same_fields(fresh: object, bundled: object, what: str) -> None:
         assert fresh == bundled, f'{what}: {fresh!r} != {bundled!r}'
 
 
-def _assert_same_message(topic: str, msgtype: str, fresh: bytes, bundled: bytes, what: str) -> None:
-    """Bytes equal on the machine that made the bags. Elsewhere numpy's CPU-specific SIMD maths
-    may change the last bits of a float, or move a rare pixel by one level (other JPEG bytes)."""
+def _assert_same_message(topic: str, msgtype: str, fresh: bytes, bundled: bytes,
+                         what: str) -> None:
+    """
+    Bytes equal on the machine that made the bags.
+
+    Elsewhere numpy's CPU-specific SIMD maths may change the last bits of a float, or move a rare
+    pixel by one level (other JPEG bytes).
+    """
     if fresh == bundled:
         return
     a, b = (ROSBAGS.typestore.deserialize_cdr(raw, msgtype) for raw in (fresh, bundled))
@@ -88,8 +101,10 @@ def test_an_existing_folder_is_never_overwritten(tmp_path):
     target.mkdir()
     (target / 'keep.txt').write_text('recorded by a user')
     env = dict(os.environ)
-    result = subprocess.run([sys.executable, '-m', 'guidance_nodes.sim.cli', 'generate', 'door2_office_natural',
-                             '--out', str(tmp_path), '--frames', '1'], capture_output=True, text=True, env=env,
+    result = subprocess.run([sys.executable, '-m', 'guidance_nodes.sim.cli', 'generate',
+                             'door2_office_natural',
+                             '--out', str(tmp_path), '--frames', '1'], capture_output=True,
+                             text=True, env=env,
                             timeout=120)
     assert result.returncode == 1
     assert 'exists already' in result.stderr
@@ -120,7 +135,8 @@ def test_an_ocam_rig_renders_through_its_own_model(tmp_path):
                            model='ocam', ocam_file=calib.name)
     (tmp_path / 'rig.yaml').write_text(yaml.safe_dump(data))
     rig = load_rig(tmp_path / 'rig.yaml')
-    fish = [s for s in generate(get_case('door2_office_natural'), rig, frames=1) if isinstance(s, FisheyeSample)][0]
+    fish = [s for s in generate(get_case('door2_office_natural'), rig,
+                                frames=1) if isinstance(s, FisheyeSample)][0]
     assert fish.bgr.shape == (1600, 1600, 3) and fish.floor_mask.shape == (1600, 1600)
     assert fish.bgr[0, 0].max() == 0 and fish.bgr[800, 800].mean() > 20
     assert 0.1 < (fish.floor_mask > 0).mean() < 0.6

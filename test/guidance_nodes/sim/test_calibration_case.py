@@ -1,16 +1,19 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The simulated calibration case: rendered with one rig, its rig.yaml off it by 5 deg and 5 cm."""
 from __future__ import annotations
 
 import math
 
-import numpy as np
-import pytest
-
-from guidance_nodes.paths import bags_dir, default_rig_file
+from guidance_nodes.paths import bags_dir
+from guidance_nodes.paths import default_rig_file
 from guidance_nodes.rig import load_rig
 from guidance_nodes.sim import cli
 from guidance_nodes.sim.bag_writer import rendered_extrinsics
-from guidance_nodes.sim.cases import CASES, ExtrinsicsOffset
+from guidance_nodes.sim.cases import CASES
+from guidance_nodes.sim.cases import ExtrinsicsOffset
+import numpy as np
+import pytest
 
 CALIBRATION = [c for c in CASES.values() if c.extrinsics_offset is not None]
 
@@ -32,7 +35,8 @@ def test_an_offset_turns_and_shifts_the_extrinsics():
 
 @pytest.mark.parametrize('case', CALIBRATION, ids=lambda c: c.name)
 def test_regenerating_gives_the_bundled_rig_file_and_the_rendered_extrinsics(tmp_path, case):
-    assert cli.main(['generate', case.name, '--out', str(tmp_path), '--frames', '1', '--no-preview']) == 0
+    assert cli.main(['generate', case.name, '--out', str(tmp_path), '--frames', '1',
+                     '--no-preview']) == 0
     fresh = tmp_path / case.name
     default = load_rig(default_rig_file())
     R, t = rendered_extrinsics(fresh)

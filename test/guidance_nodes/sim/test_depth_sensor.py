@@ -1,18 +1,25 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The simulated structured-light depth camera on small scenes."""
 import math
 
-import numpy as np
-import pytest
-
 from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.sim.depth_sensor import render_depth
-from guidance_nodes.sim.scene import Box, Scene
-from sensor_scenes import BLACK, GREY, LIGHT, rig, walk_pose  # noqa: F401 (rig is a fixture)
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Scene
+import numpy as np
+import pytest
+from sensor_scenes import BLACK  # noqa: F401 (rig is a fixture)
+from sensor_scenes import GREY
+from sensor_scenes import LIGHT
+from sensor_scenes import rig
+from sensor_scenes import walk_pose
 
 
 def test_depth_of_a_flat_floor_is_noisy_quantised_and_in_range(rig):
     pose = walk_pose()
-    frame = render_depth(Scene('floor', GREY, (), LIGHT), pose.T_world_depth, rig, rng=np.random.default_rng(1))
+    frame = render_depth(Scene('floor', GREY, (), LIGHT), pose.T_world_depth, rig,
+                         rng=np.random.default_rng(1))
     d = frame.depth_units
     assert d.dtype == np.uint16 and d.shape == (rig.depth.height, rig.depth.width)
     valid = d > 0
@@ -43,7 +50,8 @@ def test_depth_drops_out_on_dark_surfaces_and_beyond_range(rig):
 def test_depth_model_rays_see_the_plane_at_the_rig_height(rig):
     # The rig stands 1.3 m up, pitched 45 deg: the central depth ray meets the floor at 1.3 sqrt 2.
     pose = walk_pose()
-    frame = render_depth(Scene('floor', GREY, (), LIGHT), pose.T_world_depth, rig, rng=np.random.default_rng(4))
+    frame = render_depth(Scene('floor', GREY, (), LIGHT), pose.T_world_depth, rig,
+                         rng=np.random.default_rng(4))
     model = depth_model(rig.depth)
     v, u = int(round(model.cy)), int(round(model.cx))
     assert frame.z_true_m[v, u] == pytest.approx(1.3 * math.sqrt(2), abs=0.01)

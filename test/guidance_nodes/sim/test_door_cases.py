@@ -1,14 +1,17 @@
-"""The door cases together cover issue 12's list of the doors people meet and the things that must
-not become doors (checked on the scenes, not on pictures)."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The door cases together cover issue 12's list of the doors people meet and the things that must
+not become doors (checked on the scenes, not on pictures).
+"""
 from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from guidance_nodes.sim.cases import CASES
 from guidance_nodes.sim.door_cases import door_cases
 from guidance_nodes.sim.generate import build_world
+import numpy as np
 
 DOOR_CASES = [c for c in CASES.values() if c.name.startswith('door')]
 
@@ -50,4 +53,5 @@ def test_door_cases_cover_the_doors_people_meet_and_the_distractors():
     # partly hidden by a person or a chair; door joints, handles and frames
     assert {'person', 'chair', 'door_joint', 'door_handle', 'door_frame'} <= kinds
     # the things that must not become doors
-    assert {'wardrobe', 'cupboard', 'cabinet', 'window_sill', 'window_frame', 'picture', 'wall_patch'} <= kinds
+    assert {'wardrobe', 'cupboard', 'cabinet', 'window_sill', 'window_frame', 'picture',
+            'wall_patch'} <= kinds

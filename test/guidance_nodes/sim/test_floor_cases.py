@@ -1,11 +1,16 @@
-"""The floor cases of issue 13: unlike the Table IV ones, floor cases by name, rigs worn low and high."""
-from __future__ import annotations
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floor cases of issue 13.
 
-import numpy as np
+Unlike the Table IV ones, floor cases by name, rigs worn low and high.
+"""
+from __future__ import annotations
 
 from guidance_nodes.sim.cases import CASES
 from guidance_nodes.sim.floor_cases import FLOOR_CASES
 from guidance_nodes.sim.generate import build_world
+import numpy as np
 
 
 def test_floor_cases_are_registered_and_named_as_floor_cases():
@@ -23,7 +28,8 @@ def test_the_rigs_are_worn_low_and_high_pitched_30_to_60_deg():
     pitches = np.array([w.pitch_deg for w in walks])
     assert np.sum((heights >= 0.7) & (heights <= 0.9)) >= 2
     assert np.sum((heights >= 1.6) & (heights <= 1.7)) >= 2
-    assert pitches.min() <= 30 and pitches.max() >= 60 and np.all((pitches >= 30) & (pitches <= 60))
+    assert pitches.min() <= 30 and pitches.max() >= 60 and np.all((pitches >= 30)
+                                                                  & (pitches <= 60))
 
 
 def test_the_wide_room_is_8_to_12_m_wide():

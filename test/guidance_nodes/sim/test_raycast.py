@@ -1,12 +1,19 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Ray casting against boxes, cylinders, the floor plane and the height field."""
 import math
 
+from guidance_nodes.sim import raycast
+from guidance_nodes.sim.raycast import FLOOR
+from guidance_nodes.sim.raycast import NOTHING
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Cylinder
+from guidance_nodes.sim.scene import HeightField
+from guidance_nodes.sim.scene import Lighting
+from guidance_nodes.sim.scene import Material
+from guidance_nodes.sim.scene import Scene
 import numpy as np
 import pytest
-
-from guidance_nodes.sim import raycast
-from guidance_nodes.sim.raycast import FLOOR, NOTHING
-from guidance_nodes.sim.scene import Box, Cylinder, HeightField, Lighting, Material, Scene
 
 M = Material('grey', (0.5, 0.5, 0.5))
 LIGHT = Lighting((0.2, 0.2, 0.2), ())
@@ -46,7 +53,8 @@ def test_nearest_of_overlapping_solids_wins_and_floor_behind_is_hidden():
     near = Box((2.0, 0.0, 0.5), (0.1, 0.5, 0.5), 0.0, M, 'box')
     far = Cylinder((4.0, 0.0), 0.3, 0.0, 2.0, M, 'post')
     origin = np.array([0.0, 0.0, 0.5])
-    hits = raycast.cast(_scene([far, near]), origin, _unit([[1, 0, 0], [1, 0.12, 0], [1, 0, -0.15]]))
+    hits = raycast.cast(_scene([far, near]), origin, _unit([[1, 0, 0], [1, 0.12, 0],
+                                                            [1, 0, -0.15]]))
     assert hits.index[0] == 2 and hits.t[0] == pytest.approx(1.9, abs=1e-5)
     # ray 1 passes beside the box (y = 0.19 at x = 1.9 > 0.5? no: 0.228 at 1.9) -> still the box
     assert hits.index[1] == 2
@@ -68,7 +76,8 @@ def test_cylinder_side_and_top_cap():
 def test_height_field_hits_lie_on_the_surface():
     field = HeightField.random(np.random.default_rng(3), amplitude_m=0.04, extent_m=6.0, bumps=20)
     rng = np.random.default_rng(4)
-    dirs = _unit(np.stack([rng.uniform(-1, 1, 5000), rng.uniform(-1, 1, 5000), -rng.uniform(0.2, 1.5, 5000)], 1))
+    dirs = _unit(np.stack([rng.uniform(-1, 1, 5000), rng.uniform(-1, 1, 5000),
+                           -rng.uniform(0.2, 1.5, 5000)], 1))
     hits = raycast.cast(_scene(height_field=field), np.array([0.0, 0.0, 1.3]), dirs)
     ok = hits.index == FLOOR
     assert ok.mean() > 0.99
@@ -79,9 +88,11 @@ def test_height_field_hits_lie_on_the_surface():
 
 def test_group_culling_gives_the_same_hits():
     rng = np.random.default_rng(5)
-    solids = [Box((rng.uniform(1, 6), rng.uniform(-3, 3), 0.5), (0.3, 0.2, 0.5), rng.uniform(0, 3), M)
+    solids = [Box((rng.uniform(1, 6), rng.uniform(-3, 3), 0.5), (0.3, 0.2, 0.5), rng.uniform(0, 3),
+                  M)
               for _ in range(15)] + [Cylinder((2.5, 1.0), 0.2, 0.0, 1.8, M)]
-    dirs = _unit(np.stack([np.ones(4096), rng.uniform(-1, 1, 4096), rng.uniform(-0.8, 0.3, 4096)], 1))
+    dirs = _unit(np.stack([np.ones(4096), rng.uniform(-1, 1, 4096), rng.uniform(-0.8, 0.3, 4096)],
+                          1))
     order = np.lexsort((np.round(dirs[:, 1], 1), np.round(dirs[:, 2], 1)))
     dirs = dirs[order]
     _keys, sizes = np.unique(np.stack([np.round(dirs[:, 2], 1), np.round(dirs[:, 1], 1)], 1),
@@ -97,14 +108,16 @@ def test_group_culling_gives_the_same_hits():
 def test_occluded_stops_at_t_max():
     wall = Box((2.0, 0.0, 1.0), (0.05, 2.0, 1.0), 0.0, M, 'wall')
     dirs = _unit([[1, 0, 0], [1, 0, 0]])
-    blocked = raycast.occluded(_scene([wall]), np.array([0.0, 0.0, 1.0]), dirs, np.array([1.5, 3.0], np.float32))
+    blocked = raycast.occluded(_scene([wall]), np.array([0.0, 0.0, 1.0]), dirs,
+                               np.array([1.5, 3.0], np.float32))
     assert blocked.tolist() == [False, True]
 
 
 def test_parallel_shadow_rays_match_per_ray_rays():
     # Sun rays ending at floor points behind a post and a box: grouped parallel rays give
     # exactly what the same rays give one by one (no float32 trouble with far origins).
-    solids = [Cylinder((1.0, 0.0), 0.15, 0.0, 1.7, M, 'post'), Box((3.0, 1.0, 0.5), (0.4, 0.3, 0.5), 0.4, M)]
+    solids = [Cylinder((1.0, 0.0), 0.15, 0.0, 1.7, M, 'post'), Box((3.0, 1.0, 0.5),
+                                                                   (0.4, 0.3, 0.5), 0.4, M)]
     sun = _unit([0.5, 0.3, -0.8])
     g = np.stack(np.meshgrid(np.linspace(0, 5, 80), np.linspace(-2, 3, 80)), -1).reshape(-1, 2)
     points = np.column_stack([g, np.full(len(g), 0.002)])

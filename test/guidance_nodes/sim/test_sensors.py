@@ -1,10 +1,15 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """The simulated fisheye camera on small scenes."""
-import numpy as np
-
 from guidance_nodes.sim.motion import fisheye_pose
-from guidance_nodes.sim.scene import Box, Scene
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Scene
 from guidance_nodes.sim.sensors import render_fisheye
-from sensor_scenes import GREY, LIGHT, rig, walk_pose  # noqa: F401 (rig is a fixture)
+import numpy as np
+from sensor_scenes import GREY  # noqa: F401 (rig is a fixture)
+from sensor_scenes import LIGHT
+from sensor_scenes import rig
+from sensor_scenes import walk_pose
 
 
 def test_fisheye_is_black_outside_the_circle_and_reproducible(rig):
@@ -23,4 +28,5 @@ def test_fisheye_is_black_outside_the_circle_and_reproducible(rig):
     floor = a.hits.index == 0
     dist = np.hypot(a.hits.points[:, 0] - 2.0, a.hits.points[:, 1])
     grey = a.bgr[vv, uu].mean(axis=1)
-    assert grey[floor & (dist < 0.5)].mean() > grey[floor & (dist > 1.5) & (dist < 2.0)].mean() + 10
+    assert grey[floor & (dist < 0.5)].mean() > grey[floor & (dist > 1.5)
+                                                    & (dist < 2.0)].mean() + 10

@@ -1,10 +1,15 @@
-"""Procedural textures: the chequered floor alternates its two colours and fades to their mean far away."""
-from __future__ import annotations
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Procedural textures.
 
-import numpy as np
+The chequered floor alternates its two colours and fades to their mean far away.
+"""
+from __future__ import annotations
 
 from guidance_nodes.sim import palette as P
 from guidance_nodes.sim.textures import albedo
+import numpy as np
 
 
 def test_checker_alternates_its_colours_cell_by_cell():

@@ -1,20 +1,28 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Ground truth: walkable footprints, the true plane and footprint frame, sector distances."""
 import math
 
-import numpy as np
-import pytest
-
 from guidance_nodes.geometry.floor_frame import transform_points
 from guidance_nodes.sim import truth
-from guidance_nodes.sim.motion import Gait, Walk, rig_pose
-from guidance_nodes.sim.scene import Box, Cylinder, Lighting, Material, Scene
+from guidance_nodes.sim.motion import Gait
+from guidance_nodes.sim.motion import rig_pose
+from guidance_nodes.sim.motion import Walk
+from guidance_nodes.sim.scene import Box
+from guidance_nodes.sim.scene import Cylinder
+from guidance_nodes.sim.scene import Lighting
+from guidance_nodes.sim.scene import Material
+from guidance_nodes.sim.scene import Scene
+import numpy as np
+import pytest
 
 M = Material('grey', (0.5, 0.5, 0.5))
 
 
 def _grid(free_fn, res=truth.GRID_RESOLUTION_M) -> truth.FreeGrid:
     reach = truth.RANGE_CAP_M + 0.5
-    empty = truth.FreeGrid(np.zeros((int(round(2 * reach / res)) + 1, int(round((reach + 0.5) / res))), bool),
+    empty = truth.FreeGrid(np.zeros((int(round(2 * reach / res)) + 1,
+                                     int(round((reach + 0.5) / res))), bool),
                            res, (-0.5, -reach))
     gx, gy = empty.cell_centres()
     return truth.FreeGrid(free_fn(gx, gy), res, empty.origin_xy)
@@ -22,7 +30,8 @@ def _grid(free_fn, res=truth.GRID_RESOLUTION_M) -> truth.FreeGrid:
 
 def test_corridor_is_front_max_when_seen_that_far():
     # A corridor 2.6 m wide, floor seen to 25 m: the wedge's walls do not shorten Front.
-    sectors = truth.sector_distances(_grid(lambda x, y: (np.abs(y) < 1.275) & (x < 25)))   # walls: cells at 1.3
+    # walls: cells at 1.3
+    sectors = truth.sector_distances(_grid(lambda x, y: (np.abs(y) < 1.275) & (x < 25)))
     right, front_right, front, front_left, left = sectors
     assert front == pytest.approx(20.0)
     # Left's best bearing is its edge, 54 deg: the strip's outer side meets the wall first.
@@ -84,10 +93,14 @@ def test_footprint_frame_sits_under_the_rig_on_the_true_plane():
 
 
 def _chest_fisheye(height_m: float = 1.3, pitch_deg: float = 45.0) -> np.ndarray:
-    """T_world_fisheye of a camera above the world origin looking along +x, pitched down (optical z forward)."""
+    """
+    T_world_fisheye of a camera above the world origin looking along +x, pitched down (optical z
+    forward).
+    """
     c, s = math.cos(math.radians(pitch_deg)), math.sin(math.radians(pitch_deg))
     T = np.eye(4)
-    T[:3, :3] = np.column_stack([(0.0, -1.0, 0.0), (-s, 0.0, -c), (c, 0.0, -s)])   # optical x, y, z in the world
+    # optical x, y, z in the world
+    T[:3, :3] = np.column_stack([(0.0, -1.0, 0.0), (-s, 0.0, -c), (c, 0.0, -s)])
     T[:3, 3] = (0.0, 0.0, height_m)
     return T
 
@@ -96,25 +109,30 @@ def test_walkable_cells_in_view_follow_the_scene_geometry():
     from guidance_nodes.geometry.camera_models import fisheye_model
     from guidance_nodes.paths import default_rig_file
     from guidance_nodes.rig import load_rig
-    # A wall across at x = 5 (taller than the camera), a box 0.5 m high over 2 <= x <= 2.4, |y| <= 0.2.
+
+    # A wall across at x = 5 (taller than the camera), a box 0.5 m high over 2 <= x <= 2.4, |y| <=
+    # 0.2.
     solids = (Box((5.05, 0.0, 1.3), (0.05, 10.0, 1.3), 0.0, M, 'wall'),
               Box((2.2, 0.0, 0.25), (0.2, 0.2, 0.25), 0.0, M, 'box'))
     scene = Scene('t', M, solids, Lighting((0.1, 0.1, 0.1), ()))
     model = fisheye_model(load_rig(default_rig_file()).fisheye)
     x = np.arange(-2.975, 8.0, 0.05)
     y = np.arange(-2.975, 3.0, 0.05)
-    cells = truth.walkable_cells_in_view(scene, truth.WalkableMap(scene), _chest_fisheye(), np.eye(4), model, x, y)
+    cells = truth.walkable_cells_in_view(scene, truth.WalkableMap(scene), _chest_fisheye(),
+                                         np.eye(4), model, x, y)
     X, Y = np.meshgrid(x, y)
-    # The box's shadow: from the camera at 1.3 m, its far top edge (x = 2.4, z = 0.5) hides the floor
-    # up to x = 2.4 * 1.3 / 0.8 = 3.9 m straight behind it.
+    # The box's shadow: from the camera at 1.3 m, its far top edge (x = 2.4, z = 0.5) hides the
+    # floor up to x = 2.4 * 1.3 / 0.8 = 3.9 m straight behind it.
     shadow = (X > 2.45) & (X < 3.85) & (np.abs(Y) < 0.15 * X / 2.4)
     under = (X > 2.0) & (X < 2.4) & (np.abs(Y) < 0.2)
     beyond = X > 5.0
     in_front = (X > 0.5) & (X < 4.95) & (np.abs(Y) < 2.5) & ~shadow & ~under \
-        & ~((X > 1.95) & (X < 4.0) & (np.abs(Y) < 0.3 * X / 2.0))      # clear of the box and its shadow
+        & ~((X > 1.95) & (X < 4.0) & (np.abs(Y) < 0.3
+                                      * X / 2.0))      # clear of the box and its shadow
     assert cells[in_front].all()
     assert not cells[shadow].any() and not cells[under].any() and not cells[beyond].any()
-    assert cells[(X > 3.95) & (X < 4.9) & (np.abs(Y) < 0.1)].all()         # floor seen again past the shadow
-    # Behind: a 182 deg view pitched 45 deg down ends on the floor 1.3 / tan(44 deg) = 1.35 m behind (or
-    # at the image's top edge, nearer).
+    # floor seen again past the shadow
+    assert cells[(X > 3.95) & (X < 4.9) & (np.abs(Y) < 0.1)].all()
+    # Behind: a 182 deg view pitched 45 deg down ends on the floor 1.3 / tan(44 deg) = 1.35 m
+    # behind (or at the image's top edge, nearer).
     assert not cells[(X < -1.4) & (np.abs(Y) < 0.3)].any()
