@@ -39,6 +39,8 @@
   <!-- speech: espeak-ng has no rosdep key; `espeak` (same command line) is used when espeak-ng is absent. -->
   <exec_depend>espeak</exec_depend>
 
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -17,6 +17,8 @@ keys:
   tf2_msgs: jazzy/distribution.yaml, repository geometry2 0.36.22-1
   launch: jazzy/distribution.yaml, repository launch 3.4.11-1
   launch_ros: jazzy/distribution.yaml, repository launch_ros 0.26.12-1
+  ament_flake8: jazzy/distribution.yaml, repository ament_lint 0.17.5-1 (test_depend)
+  ament_pep257: jazzy/distribution.yaml, repository ament_lint 0.17.5-1 (test_depend)
   python3-numpy: rosdep/python.yaml, ubuntu python3-numpy
   python3-opencv: rosdep/python.yaml, ubuntu python3-opencv
   python3-yaml: rosdep/python.yaml, ubuntu python3-yaml
