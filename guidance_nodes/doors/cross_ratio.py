@@ -33,9 +33,10 @@ def cross_ratio(t_a: float, t_b: float, t_c: float, t_d: float = math.inf) -> fl
 def cross_ratio_height(foot_elevation_rad: float, top_elevation_rad: float,
                        camera_height_m: float) -> float:
     """
-    Height above the floor of the point at top_elevation_rad on the vertical line whose foot is
-    seen at foot_elevation_rad (below the horizon), the camera camera_height_m above the floor;
-    NaN when the points cannot be a foot and a point above it.
+    Return the height above the floor of the point at top_elevation_rad on a vertical line.
+
+    The line's foot is seen at foot_elevation_rad (below the horizon), the camera camera_height_m
+    above the floor; NaN when the points cannot be a foot and a point above it.
     """
     t_a, t_b, t_c = math.tan(foot_elevation_rad), 0.0, math.tan(top_elevation_rad)
     if not t_a < 0 or not t_c > t_a:

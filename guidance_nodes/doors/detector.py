@@ -128,12 +128,12 @@ class DoorResult:
 
     @property
     def reason(self) -> str:
-        """The failure's message ('' when it ran)."""
+        """Return the failure's message ('' when it ran)."""
         return self.failure.message if self.failure else ''
 
     @property
     def bad_input(self) -> bool:
-        """The failure is an input that does not fit the rig."""
+        """Tell whether the failure is an input that does not fit the rig."""
         return self.failure is not None and self.failure.code in INPUT_FAILURES
 
 
@@ -142,8 +142,10 @@ def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarra
              height_m: float, thickness_m: float, score: float, kind: str, hypothesis: str,
              columns: tuple[float, float]) -> Door:
     """
-    A door whose opening's centre at the wall face is centre_xy (view footprint) as a Door in
-    the output footprint (centre moved into the wall's middle).
+    Return the door whose opening is centred at centre_xy as a Door in the output footprint.
+
+    centre_xy is the opening's centre at the wall face (view footprint); the Door's centre is moved
+    into the wall's middle.
     """
     centre = centre_xy + normal_xy * thickness_m / 2
     p = T_out_view[:3, :3] @ np.array([centre[0], centre[1], 0.0]) + T_out_view[:3, 3]
@@ -158,7 +160,7 @@ def _door_at(centre_xy: np.ndarray, normal_xy: np.ndarray, T_out_view: np.ndarra
 def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: float,
                      thickness_m: float,
                      score: float, kind: str) -> Door:
-    """The Two-line hypothesis as a Door in the output footprint."""
+    """Return the Two-line hypothesis as a Door in the output footprint."""
     return _door_at(h.centre_xy, h.normal_xy, T_out_view, width_m=h.width_m, height_m=height_m,
                     thickness_m=thickness_m, score=score, kind=kind, hypothesis=TWO_LINE,
                     columns=(float(h.first.col), float(h.second.col)))
@@ -166,7 +168,11 @@ def _hypothesis_door(h: DoorHypothesis, T_out_view: np.ndarray, *, height_m: flo
 
 def one_line_width(h: OneLineHypothesis, v: OneLineVerification | None,
                    options: OneLineOptions) -> float:
-    """The door's width: measured when its far end was seen, else assumed (at least as seen)."""
+    """
+    Return the door's width, measured or assumed.
+
+    Measured when its far end was seen, else assumed (at least as seen).
+    """
     if v is not None and v.measured:
         return v.width_m
     seen = v.width_m if v is not None and math.isfinite(v.width_m) else 0.0
@@ -176,7 +182,9 @@ def one_line_width(h: OneLineHypothesis, v: OneLineVerification | None,
 def _one_line_door(h: OneLineHypothesis, v: OneLineVerification | None, T_out_view: np.ndarray,
                    options: DoorOptions, view: VerticalView) -> Door:
     """
-    The One-line hypothesis as a Door (its centre half its width along the wall from the jamb).
+    Return the One-line hypothesis as a Door.
+
+    Its centre is half its width along the wall from the jamb.
     """
     width = one_line_width(h, v, options.one_line)
     height = (
@@ -201,8 +209,10 @@ def column_overlap(a: Door, b: Door) -> float:
 def suppress_duplicates(doors: list[Door], distance_m: float,
                         max_overlap: float = 1.0) -> list[Door]:
     """
-    Keep the best-scoring door of each group whose centres are within distance_m or whose view
-    columns overlap by more than max_overlap (one opening seen on two walls is one door).
+    Keep the best-scoring door of each group of doors that are one.
+
+    A group's doors have centres within distance_m or view columns that overlap by more than
+    max_overlap (one opening seen on two walls is one door).
     """
     kept: list[Door] = []
     for door in sorted(doors, key=lambda d: -d.score):
@@ -227,8 +237,10 @@ class DoorDetector:
     def detect(self, bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | None,
                rig: Rig) -> DoorResult:
         """
-        Doors in user_footprint of `plane` from the fisheye image (full size or reduced by one
-        of REDUCTIONS) and the expanded floor mask (full size).
+        Detect the doors in user_footprint of `plane` from the fisheye image and the floor mask.
+
+        The fisheye image is full size or reduced by one of REDUCTIONS, the expanded floor mask
+        full size.
         """
         o = self.options
         timings: dict[str, float] = {}
@@ -376,7 +388,11 @@ class DoorDetector:
 
 
 def _union(a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int]:
-    """The smallest (first, stop) row range holding both (an empty one counts for nothing)."""
+    """
+    Return the smallest (first, stop) row range holding both.
+
+    An empty one counts for nothing.
+    """
     ranges = [r for r in (a, b) if r[1] > r[0]]
     return (min(r[0] for r in ranges), max(r[1] for r in ranges)) if ranges else (0, 0)
 
@@ -403,7 +419,8 @@ def input_failure(bgr: np.ndarray, floor_mask: np.ndarray, plane: FloorPlane | N
              and size[1] % r == 0]
     if (
         bgr is None or bgr.shape[:2] not in sizes or bgr.ndim not in (2, 3)
-        or (bgr.ndim == 3 and bgr.shape[2] != 3)):
+        or (bgr.ndim == 3 and bgr.shape[2] != 3)
+    ):
         shape = None if bgr is None else bgr.shape
         return Failure(
             Reason.BAD_IMAGE, f'fisheye image has shape {shape}, the rig says {model.width}x'

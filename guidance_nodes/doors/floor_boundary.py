@@ -31,8 +31,9 @@ def floor_boundary(view: VerticalView, floor_view: np.ndarray, *,
                    options: BoundaryOptions = BoundaryOptions(),
                    first_row: int = 0) -> FloorBoundary:
     """
-    Top of the floor run that starts at the lowest floor pixel of each column (only rows from
-    first_row on are looked at: the rest of floor_view may be left unsampled).
+    Return the top of the floor run that starts at the lowest floor pixel of each column.
+
+    Only rows from first_row on are looked at: the rest of floor_view may be left unsampled.
     """
     below = floor_view[first_row:]
     # bridge small holes (markers, reflections) so a run does not stop early
@@ -62,9 +63,9 @@ def boundary_at_rows(view: VerticalView, rows: np.ndarray,
                      options: BoundaryOptions = BoundaryOptions()
                      ) -> FloorBoundary:
     """
-    The boundary whose last floor row of each column is `rows` (NaN.
+    Return the boundary whose last floor row of each column is `rows` (NaN: none).
 
-    None): rows too near the horizon or too far away are left out.
+    Rows too near the horizon or too far away are left out.
     """
     top = np.array(rows, float)
     depression = -view.elevation_of_row(top)

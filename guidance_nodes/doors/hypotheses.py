@@ -116,8 +116,10 @@ def fit_wall(points: np.ndarray, point: np.ndarray, direction: np.ndarray, toler
              *, iterations: int = 2, min_points: int = 5, min_share: float = 0.5
              ) -> tuple[np.ndarray, np.ndarray] | None:
     """
-    Line (point, unit direction) through the floor points near a first guess (total least
-    squares); None when fewer than min_points, or less than min_share of them, are near it.
+    Fit a line (point, unit direction) to the floor points near a first guess.
+
+    By total least squares; None when fewer than min_points, or less than min_share of them, are
+    near it.
     """
     for _ in range(iterations):
         rel = points - point
@@ -180,10 +182,12 @@ def _fitted(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, rig
             guess_a: np.ndarray, guess_b: np.ndarray, variant: str,
             options: HypothesisOptions, walls: tuple = ()) -> list[DoorHypothesis]:
     """
-    The pair's hypotheses on the fitted walls covering both jambs and on the wall line fitted
-    near the first guess of its feet: each on which it stands in the wall (feet apart by more
-    than DISTINCT_FEET_M: an alcove's back wall behind the corridor's line is another door), else
-    the first one refused; none when no line gives feet a door's width apart and near enough.
+    Return the pair's hypotheses on the fitted walls and on the wall line near its feet.
+
+    The walls are the fitted ones covering both jambs, and the wall line is fitted near the first
+    guess of its feet: each hypothesis on which it stands in the wall (feet apart by more than
+    DISTINCT_FEET_M: an alcove's back wall behind the corridor's line is another door), else the
+    first one refused; none when no line gives feet a door's width apart and near enough.
     """
     o = options
     cols = _wall_columns(view, left, right, guess_a, guess_b, variant, o)
@@ -218,8 +222,10 @@ def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, ri
              wall: tuple[np.ndarray, np.ndarray], variant: str,
              o: HypothesisOptions) -> DoorHypothesis | None:
     """
-    The pair with its feet where its bearings meet the wall line, and the wall check's verdict
-    (None: no feet a door's width apart within max_distance_m).
+    Return the pair with its feet on the wall line, and the wall check's verdict.
+
+    Its feet are where its bearings meet the wall line (None: no feet a door's width apart within
+    max_distance_m).
     """
     a = ray_hit(view.camera_xy, left.azimuth_rad, *wall)
     b = ray_hit(view.camera_xy, right.azimuth_rad, *wall)
@@ -234,7 +240,7 @@ def _on_line(view: VerticalView, boundary: FloorBoundary, left: VerticalLine, ri
     normal = wall_normal(view, a, b)
     refused = check_view_of_wall(view, a, b, normal, o) or check_wall(view, boundary, a, b,
                                                                       variant=variant,
-                                                                       options=o)
+                                                                      options=o)
     if refused is None:
         window = o.jamb_clearance_px + np.arange(o.jamb_window_px)
         side = occluding(view, boundary, left.col - window, *wall, o) and 'left' \

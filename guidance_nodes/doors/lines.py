@@ -48,7 +48,7 @@ class VerticalLine:
     score: float            # share of the span's rows with a strong horizontal gradient
 
     def foot_xy(self, camera_xy: np.ndarray, distance_m: float) -> np.ndarray:
-        """The line's foot at a given horizontal distance from the camera."""
+        """Return the line's foot at a given horizontal distance from the camera."""
         return np.asarray(camera_xy) + distance_m * np.array([math.cos(self.azimuth_rad),
                                                               math.sin(self.azimuth_rad)])
 
@@ -65,12 +65,12 @@ def edge_map(view_bgr: np.ndarray, *, gradient_min: float) -> np.ndarray:
 
 
 def column_sums(integral: np.ndarray, row0: np.ndarray, row1: np.ndarray) -> np.ndarray:
-    """
-    Per column c: sum of rows row0[c] .. row1[c] - 1 of the image whose cv2.integral is given.
-    """
+    """Sum, per column c, rows row0[c] .. row1[c] - 1 of the image whose cv2.integral is given."""
     cols = np.arange(integral.shape[1] - 1)
-    at = lambda r: integral[r, cols + 1] - integral[r,
-                                                    cols]   # noqa: E731 (column c's running sum)
+
+    def at(r: np.ndarray) -> np.ndarray:
+        return integral[r, cols + 1] - integral[r, cols]   # column c's running sum
+
     return at(row1) - at(row0)
 
 
@@ -78,8 +78,10 @@ def vertical_lines(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoun
                    options: LineOptions = LineOptions(), spans: tuple | None = None,
                    wall_spans: tuple | None = None) -> tuple[list[VerticalLine], np.ndarray]:
     """
-    Columns with edge support over the span of a door post standing on the floor boundary (or,
-    with wall_spans, on the wall fitted behind it, whichever gives the column more support).
+    Find the columns with edge support over the span of a door post.
+
+    The post stands on the floor boundary (or, with wall_spans, on the wall fitted behind it,
+    whichever gives the column more support).
 
     Edges are computed only over the rows some column's span covers.
     """
@@ -140,8 +142,9 @@ def line_spans(view: VerticalView, boundary: FloorBoundary, options: LineOptions
 
 def edge_rows(view: VerticalView, *spans: tuple) -> tuple[int, int]:
     """
-    (first, stop) view rows the line stage reads for these line_spans (a row more each side for
-    the Sobel).
+    Return the (first, stop) view rows the line stage reads for these line_spans.
+
+    They include a row more each side for the Sobel.
     """
     ok = [s for s in spans if s[3].any()]
     if not ok:
@@ -180,7 +183,9 @@ def _peak_centre(score: np.ndarray, col: int) -> float:
 
 def _side_distance(values: np.ndarray) -> float:
     """
-    Median of the finite boundary distances beside a line when they are the majority, else NaN.
+    Return the median of the finite boundary distances beside a line.
+
+    NaN unless the finite ones are the majority.
     """
     finite = values[np.isfinite(values)]
     return float(fast_median(finite)) if len(finite) * 2 > len(values) else float('nan')

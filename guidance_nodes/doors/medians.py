@@ -10,8 +10,10 @@ SHORT_1D = 16   # a 1-D array up to this long: a sorted list (~0.6 us) beats np.
 
 def fast_median(values: np.ndarray, axis: int = 0) -> np.ndarray | float:
     """
-    np.median along an axis of a NaN-free array (np.median's own overhead dominates on the small
-    arrays here): a short 1-D array gives a float, by sorting a list; otherwise np.partition.
+    Return np.median along an axis of a NaN-free array, faster on small arrays.
+
+    np.median's own overhead dominates on the small arrays here: a short 1-D array gives a float,
+    by sorting a list; otherwise np.partition.
     """
     a = np.asarray(values)
     n = a.shape[axis]

@@ -62,8 +62,9 @@ class OneLineHypothesis:
 
     def pair(self, reach_m: float) -> DoorHypothesis:
         """
-        The wall from the jamb to reach_m into the door, shaped as a Two-line hypothesis (for
-        wall_texture: s = 0 at the jamb, growing into the door).
+        Return the wall from the jamb to reach_m into the door as a Two-line hypothesis.
+
+        It is shaped for wall_texture: s = 0 at the jamb, growing into the door.
         """
         return DoorHypothesis(first=self.line, second=self.line, foot_a_xy=self.foot_xy,
                               foot_b_xy=self.foot_xy + reach_m * self.along_xy, width_m=reach_m,
@@ -89,7 +90,11 @@ def one_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
 
 def _outer_columns(view: VerticalView, line: VerticalLine, side: str, distance_m: float,
                    options: HypothesisOptions) -> np.ndarray:
-    """The columns beside the jamb away from its door (a margin's worth at the given distance)."""
+    """
+    Return the columns beside the jamb away from its door.
+
+    A margin's worth at the given distance.
+    """
     n = int(math.ceil(options.margin_m / max(distance_m * view.azimuth_step_rad, 1e-6)))
     clear = options.jamb_clearance_px
     cols = np.arange(line.col + clear + 1, line.col + clear + 1 + n) if side == LEFT \
@@ -130,8 +135,9 @@ def _hypothesis(view: VerticalView, boundary: FloorBoundary, line: VerticalLine,
                 walls: tuple,
                 options: HypothesisOptions, one_line: OneLineOptions) -> OneLineHypothesis | None:
     """
-    The jamb's hypothesis on the first wall line on which it stands in the wall (else the first
-    one tried, refused; None when no wall line meets its bearing).
+    Return the jamb's hypothesis on the first wall line on which it stands in the wall.
+
+    Else the first one tried, refused; None when no wall line meets its bearing.
     """
     first = None
     for point, direction in _wall_lines(view, boundary, line, side, walls, options):
@@ -153,9 +159,9 @@ def _hypothesis(view: VerticalView, boundary: FloorBoundary, line: VerticalLine,
 def _into_door(view: VerticalView, foot: np.ndarray, direction: np.ndarray,
                side: str) -> np.ndarray:
     """
-    The wall's direction from the foot towards the door's side in the view (left.
+    Return the wall's direction from the foot towards the door's side in the view.
 
-    Larger azimuth).
+    The left side is towards larger azimuth.
     """
     rel = foot - view.camera_xy
     # moving along it raises azimuth
@@ -167,7 +173,11 @@ def _check(view: VerticalView, boundary: FloorBoundary, line: VerticalLine, side
            foot: np.ndarray,
            along: np.ndarray, normal: np.ndarray, walls: tuple, options: HypothesisOptions,
            one_line: OneLineOptions) -> tuple[Rejection | None, str, bool]:
-    """The one-line wall check: (rejection or None, why, whether the wall beside is a corner)."""
+    """
+    Run the one-line wall check.
+
+    It gives (rejection or None, why, whether the wall beside is a corner).
+    """
     o = options
     refused = check_view_of_wall(view, foot, foot + one_line.assumed_width_m * along, normal, o)
     if refused:
@@ -203,8 +213,10 @@ def _is_corner(view: VerticalView, foot: np.ndarray, along: np.ndarray, outer: n
                walls: tuple,
                one_line: OneLineOptions) -> bool:
     """
-    Does another fitted wall cover the outer side and meet this wall within corner_gap_m of the
-    foot, turned by at least MIN_CORNER_DEG (a jamb against a room's corner)?
+    Tell whether the jamb stands against a room's corner.
+
+    That is, whether another fitted wall covers the outer side and meets this wall within
+    corner_gap_m of the foot, turned by at least MIN_CORNER_DEG.
     """
     if len(outer) == 0:
         return False

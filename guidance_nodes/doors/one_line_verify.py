@@ -151,11 +151,15 @@ def verify_region(
     one_line: OneLineOptions = OneLineOptions(),
     hypothesis_options: HypothesisOptions = HypothesisOptions(),
 ) -> OneLineVerification:
-    """The One-line checks on the wall's texture (s = 0 at the jamb, growing into the door)."""
+    """
+    Run the One-line checks on the wall's texture.
+
+    s = 0 at the jamb, growing into the door.
+    """
     o, h = one_line, hypothesis_options
     width, end = region_extent(texture, verify_options, o)
     end = OCCLUDED if end == EDGE and jamb.occluded_at(width) else end
-    found = dict(width_m=width, end=end)
+    found = {'width_m': width, 'end': end}
     too_wide = width > (h.width_max_m if end == EDGE else o.max_unknown_width_m)
     if width < o.min_visible_m or too_wide or (end == EDGE and width < h.width_min_m):
         # A region that runs on past the widest door (REACH) is wider than one; one whose end is
@@ -185,9 +189,11 @@ def verify_region(
 def _column_colours(texture: WallTexture,
                     verify_options: VerifyOptions) -> tuple[np.ndarray, np.ndarray]:
     """
-    (S, 3) each texture column's median colour over the door's colour rows, and (S,) whether
-    the column is seen from the floor to above a door's top (a door cut by the image circle ends
-    where its top is no longer seen).
+    Return each texture column's median colour and whether it is seen to above a door's top.
+
+    (S, 3) each texture column's median colour over the door's colour rows, and (S,) whether the
+    column is seen from the floor to above a door's top (a door cut by the image circle ends where
+    its top is no longer seen).
     """
     o = verify_options
     rows = rows_between(texture.z_m, *o.colour_rows_m)
@@ -198,8 +204,10 @@ def _column_colours(texture: WallTexture,
 def region_extent(texture: WallTexture, verify_options: VerifyOptions, one_line: OneLineOptions
                   ) -> tuple[float, str]:
     """
-    How far from the jamb (s = 0) the region of the colour just inside it runs along the wall,
-    and how it ends: EDGE (another colour, seen), UNSEEN (out of the fisheye) or REACH.
+    Measure how far the region of the colour just inside the jamb runs along the wall.
+
+    How far from the jamb (s = 0) it runs, and how it ends: EDGE (another colour, seen), UNSEEN
+    (out of the fisheye) or REACH.
     """
     s = texture.s_m
     colours, seen = _column_colours(texture, verify_options)
@@ -224,8 +232,9 @@ def _occluded_at(view: VerticalView, boundary: FloorBoundary, hypothesis: OneLin
                  width_m: float,
                  options: HypothesisOptions) -> bool:
     """
-    Does the floor boundary just past the region's end stand in front of the wall (a person, a
-    chair: the colour change is no jamb)?
+    Tell whether the floor boundary just past the region's end stands in front of the wall.
+
+    Then something stands there (a person, a chair): the colour change is no jamb.
     """
     foot, along = hypothesis.foot_xy, hypothesis.along_xy
     cols = column_range(view, foot + (width_m + options.margin_gap_m) * along,
@@ -238,8 +247,10 @@ def _occluded_at(view: VerticalView, boundary: FloorBoundary, hypothesis: OneLin
 def jamb_foot_elevation(view: VerticalView, boundary: FloorBoundary,
                         hypothesis: OneLineHypothesis) -> float:
     """
-    Elevation (rad) of the jamb's foot where the image shows the floor meeting the wall beside
-    it (the refined boundary's rows just outside the jamb); NaN when none is seen.
+    Return the elevation (rad) of the jamb's foot, where the floor meets the wall beside it.
+
+    Where the image shows the floor meeting the wall beside it (the refined boundary's rows just
+    outside the jamb); NaN when none is seen.
     """
     c = hypothesis.line.col
     cols = (
@@ -254,7 +265,7 @@ def jamb_foot_elevation(view: VerticalView, boundary: FloorBoundary,
 def _paper_checks(texture: WallTexture, jamb: JambGeometry, width_m: float, height_m: float,
                   verify_options: VerifyOptions, o: OneLineOptions):
     """
-    The cross-ratio height, the floor contact and the oriented box's aspect ratio.
+    Check the cross-ratio height, the floor contact and the oriented box's aspect ratio.
 
     None when they pass, else (check, reason).
     """
@@ -306,7 +317,9 @@ def region_mask(texture: WallTexture, width_m: float, height_m: float,
 
 def floor_gap_m(texture: WallTexture, mask: np.ndarray, o: OneLineOptions) -> float:
     """
-    Height above the floor of the region's lowest row that holds contact_share of its columns.
+    Return the height above the floor of the region's lowest well-filled row.
+
+    That is the lowest row that holds contact_share of its columns.
     """
     cols = mask.any(axis=0)
     if not cols.any():
@@ -317,7 +330,9 @@ def floor_gap_m(texture: WallTexture, mask: np.ndarray, o: OneLineOptions) -> fl
 
 def box_shape(texture: WallTexture, mask: np.ndarray) -> tuple[float, float]:
     """
-    (height / width, tilt from upright in deg) of the region's oriented bounding box, in metres.
+    Return the shape of the region's oriented bounding box, in metres.
+
+    It is (height / width, tilt from upright in deg).
     """
     z_idx, s_idx = np.nonzero(mask)
     if len(z_idx) < 3:

@@ -33,7 +33,7 @@ class ViewSpec:
                                  low=1, high=64)
     rebuild_tilt_deg: float = option(
         0.5, "the view's tables are rebuilt when the floor plane turned more "
-        "than this (a smaller turn reuses them)", low=0.0, high=10.0)
+        'than this (a smaller turn reuses them)', low=0.0, high=10.0)
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,7 @@ class WallFootOptions:
                              low=1, high=50)
     floor_tolerance: float = option(
         24.0, "a pixel within this of the floor's colour (8-bit BGR, largest channel "
-        "difference) is still floor", low=0.0, high=255.0)
+        'difference) is still floor', low=0.0, high=255.0)
     gap_rows: int = option(
         3, 'runs of other colour this short (grout, a mark on the floor; an odd count is '
         'taken as the next even one) do not end the floor', low=0, high=50)
@@ -122,7 +122,7 @@ class HypothesisOptions:
         high=50.0)
     guess_slack: tuple[float, float] = option(
         (0.66, 1.6),
-        "pairs whose first guess of the width is outside guess_slack x (width_min_m, width_max_m) "
+        'pairs whose first guess of the width is outside guess_slack x (width_min_m, width_max_m) '
         'are not fitted (the fit moves it by less than that)', low=0.0, high=10.0)
     fit_tolerance_scale: float = option(
         2.0, 'the wall line is fitted to boundary points within this many '
@@ -136,7 +136,7 @@ class HypothesisOptions:
                                   high=1.0)
     jamb_clearance_px: int = option(
         2, "columns beside a jamb's own that belong to it (its edge is dilated): "
-        "left out of the wall fit; its occluder check starts past them", low=0, high=20)
+        'left out of the wall fit; its occluder check starts past them', low=0, high=20)
     margin_m: float = option(0.3, 'wall checked beside each jamb', low=0.05, high=2.0)
     margin_gap_m: float = option(0.05, 'the margins start this far outside each jamb', low=0.0,
                                  high=0.5)
@@ -149,8 +149,8 @@ class HypothesisOptions:
     min_margin_on_wall: float = option(0.7, "share of a seen margin's columns on the wall line",
                                        low=0.0, high=1.0)
     min_margin_spread: float = option(
-        0.5, "a margin on the wall: its on-wall points span this share of it (points "
-        "bunched at the jamb are a corner seen edge-on)", low=0.0, high=1.0)
+        0.5, 'a margin on the wall: its on-wall points span this share of it (points '
+        'bunched at the jamb are a corner seen edge-on)', low=0.0, high=1.0)
     min_margin_behind: float = option(0.3,
                                       '... behind it: the pair stands out of the wall (wardrobe)',
                                       low=0.0, high=1.0)
@@ -187,7 +187,7 @@ class HypothesisOptions:
     local_parallel_deg: float = option(
         10.0, "a line fitted near the pair's feet places it beside a covering wall "
         "only when within this of parallel to it (a recess\'s back wall is "
-        "parallel; a line across the wall is a chord of its boundary)", low=0.0, high=90.0)
+        'parallel; a line across the wall is a chord of its boundary)', low=0.0, high=90.0)
 
 
 @dataclass(frozen=True)
@@ -200,7 +200,7 @@ class OneLineOptions:
         'three times as many are screened on a coarse texture)', low=0, high=1000)
     assumed_width_m: float = option(
         0.9, "a door's width when its far end is not seen (its centre is placed "
-        "that far along the wall, or as far as its region is seen)", low=0.3, high=2.0)
+        'that far along the wall, or as far as its region is seen)', low=0.3, high=2.0)
     max_unknown_width_m: float = option(
         1.1, 'a region whose far end is not seen is seen at most this wide (it is '
         'placed assumed_width_m wide)', low=0.3, high=3.0)
@@ -315,7 +315,7 @@ class VerifyOptions:
                                       low=0.0, high=100.0)
     above_contrast_share: float = option(
         0.75, '... and above its top edge this share of it (in bright light the wall above and the'
-        ' door\'s top wash out alike; the top edge itself must still be sharp)', low=0.0, high=1.0)
+        " door's top wash out alike; the top edge itself must still be sharp)", low=0.0, high=1.0)
     beside_rows_m: tuple[float, float] = option((0.08, 0.25),
                                                 'the wall beside continues past the top edge: '
                                                 'heights below and above it compared', low=0.0,
@@ -329,7 +329,7 @@ class VerifyOptions:
                                   low=0.0, high=1.0)
     min_side_contrast_share: float = option(
         0.5, 'the weaker side differs by this share of min_wall_contrast '
-        '(else the door\'s colour continues beside a jamb)', low=0.0, high=1.0)
+        "(else the door's colour continues beside a jamb)", low=0.0, high=1.0)
     # the region's body
     body_bottom_m: float = option(0.04,
                                   "rows checked from here (a window's sill is far higher) ...",

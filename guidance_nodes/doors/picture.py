@@ -21,7 +21,7 @@ UNKNOWN_HEIGHT_M = 2.0          # drawn height of a hypothesis without a top edg
 
 
 def draw_view(result: DoorResult) -> np.ndarray:
-    """The vertical view with floor boundary (red), lines (magenta), hypotheses and doors."""
+    """Draw the vertical view with floor boundary (red), lines (magenta), hypotheses and doors."""
     if result.view_bgr is None:
         return np.zeros((10, 10, 3), np.uint8)
     view, out = result.view, result.view_bgr.copy()
@@ -43,7 +43,7 @@ def draw_view(result: DoorResult) -> np.ndarray:
 
 def _quad(out: np.ndarray, view, a: np.ndarray, b: np.ndarray, height_m: float, colour,
           bold: bool) -> None:
-    """A door's outline on the wall between floor points a and b, height_m tall."""
+    """Return a door's outline on the wall between floor points a and b, height_m tall."""
     height = height_m if math.isfinite(height_m) else UNKNOWN_HEIGHT_M
     corners = [np.append(a, 0.0), np.append(b, 0.0), np.append(b, height), np.append(a, height)]
     pix = view.pixel_of_points(np.array(corners))

@@ -39,7 +39,7 @@ class FilterOptions:
                                           low=0.01, high=45.0)
     acceleration_sigma_mps2: float = option(
         4.5, "how fast a door's apparent velocity in user_footprint changes "
-        "(the wearer's gait and turns; m/s^2): larger follows faster and " "smooths less",
+        "(the wearer's gait and turns; m/s^2): larger follows faster and smooths less",
         low=0.01, high=100.0)
     yaw_acceleration_sigma_dps2: float = option(50.0, "the same for the door's yaw (deg/s^2)",
                                                 low=0.1, high=5000.0)
@@ -71,12 +71,12 @@ class PoseState:
         return float(self.mean[YAW, 0])
 
     def sigmas(self) -> np.ndarray:
-        """Standard deviation of x, y (m) and yaw (rad) now."""
+        """Return the standard deviation of x, y (m) and yaw (rad) now."""
         return np.sqrt(self.cov[:, 0, 0])
 
 
 def wrap_angle(angle_rad: float) -> float:
-    """The angle in [-pi, pi)."""
+    """Wrap the angle into [-pi, pi)."""
     return (angle_rad + math.pi) % (2 * math.pi) - math.pi
 
 
@@ -87,7 +87,7 @@ def _measurement_variances(options: FilterOptions) -> np.ndarray:
 
 def start(stamp_ns: int, x_m: float, y_m: float, yaw_rad: float,
           options: FilterOptions) -> PoseState:
-    """A new door measured at (x, y, yaw): its rate unknown."""
+    """Return the state of a new door measured at (x, y, yaw): its rate unknown."""
     mean = np.array([[x_m, 0.0], [y_m, 0.0], [wrap_angle(yaw_rad), 0.0]])
     rates = [options.initial_speed_sigma_mps**2] * 2 + [
         math.radians(options.initial_yaw_rate_sigma_dps) ** 2
@@ -99,7 +99,7 @@ def start(stamp_ns: int, x_m: float, y_m: float, yaw_rad: float,
 
 
 def predict(state: PoseState, stamp_ns: int, options: FilterOptions) -> PoseState:
-    """The belief moved on to stamp_ns (an earlier stamp is taken as the same time)."""
+    """Return the belief moved on to stamp_ns (an earlier stamp is taken as the same time)."""
     dt = max(int(stamp_ns) - state.stamp_ns, 0) / NS_PER_S
     F = np.array([[1.0, dt], [0.0, 1.0]])
     noise = np.array([[dt ** 4 / 4, dt ** 3 / 2], [dt ** 3 / 2, dt ** 2]])
@@ -119,7 +119,7 @@ def innovation(predicted: PoseState, x_m: float, y_m: float, yaw_rad: float) -> 
 
 def update(predicted: PoseState, x_m: float, y_m: float, yaw_rad: float,
            options: FilterOptions) -> PoseState:
-    """The predicted belief corrected by a measurement at its stamp."""
+    """Return the predicted belief corrected by a measurement at its stamp."""
     residual = innovation(predicted, x_m, y_m, yaw_rad)
     variance = predicted.cov[:, 0, 0] + _measurement_variances(options)      # (3,)
     gain = predicted.cov[:, :, 0] / variance[:, None]                         # (3, 2)

@@ -37,10 +37,11 @@ class WallTexture:
 def wall_texture(view: VerticalView, fisheye_bgr: np.ndarray, hypothesis: DoorHypothesis, *,
                  options: VerifyOptions = VerifyOptions()) -> WallTexture:
     """
-    Resample the wall plane through the jambs, and the floor strip in front of it, from the
-    fisheye image (full size or reduced) through the vertical view's tables (no camera model
-    needed: the view's geometry is analytic; on the vertical wall a column is one bearing and one
-    horizontal distance).
+    Resample the wall plane through the jambs, and the floor strip in front of it.
+
+    The pixels come from the fisheye image (full size or reduced) through the vertical view's
+    tables (no camera model needed: the view's geometry is analytic; on the vertical wall a column
+    is one bearing and one horizontal distance).
     """
     step = options.texture_step_m
     s_m = np.arange(-options.margin_m, hypothesis.width_m + options.margin_m + RANGE_END, step)
@@ -82,9 +83,11 @@ _LAB_EPSILON = 216.0 / 24389.0
 
 def bgr_to_lab(bgr: np.ndarray) -> np.ndarray:
     """
-    float32 CIE Lab (L 0..100) of a uint8 BGR image, as cv2.cvtColor of bgr / 255 to Lab
-    (within 0.35) but exact: the sRGB curve by a table of the 256 levels, the cube root by cv2.pow
-    (several times cheaper than OpenCV's float conversion on the small textures here).
+    Convert a uint8 BGR image to float32 CIE Lab (L 0..100), exactly and cheaply.
+
+    As cv2.cvtColor of bgr / 255 to Lab (within 0.35) but exact: the sRGB curve by a table of the
+    256 levels, the cube root by cv2.pow (several times cheaper than OpenCV's float conversion on
+    the small textures here).
     """
     xyz = cv2.transform(_SRGB_LINEAR[bgr], _BGR_TO_XYZ)
     f = cv2.pow(xyz, 1.0 / 3.0)
@@ -108,8 +111,10 @@ def median_colour(lab: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
 
 def block(rows: np.ndarray, cols: np.ndarray) -> tuple:
     """
-    Index of the rows x cols block of a (Z, S, ...) texture array for boolean row and column
-    masks: two slices (a view) when both are one run, as they usually are, else np.ix_.
+    Return the index of the rows x cols block of a (Z, S, ...) texture array.
+
+    For boolean row and column masks: two slices (a view) when both are one run, as they usually
+    are, else np.ix_.
     """
     r, c = _span(rows), _span(cols)
     return (r, c) if r is not None and c is not None else np.ix_(np.flatnonzero(rows),
@@ -117,7 +122,11 @@ def block(rows: np.ndarray, cols: np.ndarray) -> tuple:
 
 
 def _span(mask: np.ndarray) -> slice | None:
-    """The slice of a boolean mask that is one run (the usual rows and columns), else None."""
+    """
+    Return the slice of a boolean mask that is one run, else None.
+
+    Rows and columns usually are one run.
+    """
     idx = np.flatnonzero(mask)
     if len(idx) == 0:
         return slice(0, 0)
@@ -126,8 +135,10 @@ def _span(mask: np.ndarray) -> slice | None:
 
 def block_colour(texture: WallTexture, rows: np.ndarray, cols: np.ndarray) -> np.ndarray | None:
     """
-    Median colour of the seen pixels of a rows x cols block (None when it has fewer than
-    MIN_BLOCK_PIXELS pixels, or less than MIN_BLOCK_SEEN of it is seen, or too few are seen).
+    Return the median colour of the seen pixels of a rows x cols block.
+
+    None when it has fewer than MIN_BLOCK_PIXELS pixels, or less than MIN_BLOCK_SEEN of it is seen,
+    or too few are seen.
     """
     index = block(rows, cols)
     seen = texture.seen[index]
@@ -139,8 +150,9 @@ def block_colour(texture: WallTexture, rows: np.ndarray, cols: np.ndarray) -> np
 
 def seen_row_medians(lab: np.ndarray, seen: np.ndarray) -> np.ndarray:
     """
-    (Z, 3) median colour of each row's seen pixels (NaN for a row without any), as
-    np.nanmedian would give, by one sort: unseen pixels are NaN and sort last.
+    Return the (Z, 3) median colour of each row's seen pixels (NaN for a row without any).
+
+    As np.nanmedian would give, by one sort: unseen pixels are NaN and sort last.
     """
     values = np.sort(np.where(seen[..., None], lab, np.nan), axis=1)
     count = seen.sum(axis=1)[:, None, None]                       # (Z, 1, 1)

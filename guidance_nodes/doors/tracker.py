@@ -72,7 +72,7 @@ class GateOptions:
 
     distance_m: float = option(
         0.3, "a door continues a track when its centre is within this of the track's "
-        "predicted centre (m) ...", low=0.0, high=5.0)
+        'predicted centre (m) ...', low=0.0, high=5.0)
     sigmas: float = option(
         2.5, "... plus this many standard deviations of the prediction's centre (and yaw)",
         low=0.0, high=10.0)
@@ -88,7 +88,7 @@ class GateOptions:
     reacquire_distance_m: float = option(
         1.2, 'a door outside every gate still continues the nearest track not '
         'measured in this capture within this of its prediction (m), with the '
-        'gate\'s yaw and width; its filter starts again at the door (after a missed '
+        "gate's yaw and width; its filter starts again at the door (after a missed "
         '3 Hz capture a door can be 1.4 m off its prediction)', low=0.0, high=10.0)
     hypothesis_distance_m: float = option(
         0.25, 'an unverified hypothesis measures a confirmed door only within '
@@ -128,7 +128,7 @@ class TrackerOptions:
         'capture: after longer the prediction is no anchor for a guess)', low=0.0, high=10.0)
     max_offset_m: float = option(
         0.15, "the published centre is at most this far from this capture's measurement "
-        "(m): a larger correction starts the smoothing again at the measurement", low=0.0, high=5.0
+        '(m): a larger correction starts the smoothing again at the measurement', low=0.0, high=5.0
     )
     max_offset_deg: float = option(8.0, '... and the yaw at most this far (deg)', low=0.0,
                                    high=180.0)
@@ -205,12 +205,14 @@ class DoorTracker:
         return len(self._tracks)
 
     def diagnostics(self) -> dict[str, int]:
-        """The counts, by name (for /diagnostics)."""
+        """Return the counts, by name (for /diagnostics)."""
         return {f'tracks_{k}': v for k, v in asdict(self.counts).items()}
 
     def update(self, stamp_ns: int, result: DoorResult | None) -> list[TrackedDoor]:
         """
-        The doors to publish for the capture at stamp_ns; result None: the detector did not run.
+        Return the doors to publish for the capture at stamp_ns.
+
+        `result` None: the detector did not run.
         """
         stamp_ns = int(stamp_ns)
         if self._last_stamp_ns is not None and stamp_ns < self._last_stamp_ns:
@@ -260,10 +262,11 @@ class DoorTracker:
                    tracks: list[_Track] | None = None,
                    reacquire: bool = False) -> list[tuple[_Track, Door]]:
         """
-        Greedy nearest pairs of tracks and doors inside the gates (nearest by centre distance
-        plus YAW_COST_M_PER_RAD of yaw difference, so that an uncertain track's wide gate does not
-        win). reacquire: a fixed gate of distance_m around the prediction or the last pose, the
-        nearer.
+        Pair tracks and doors greedily, nearest first, inside the gates.
+
+        Nearest by centre distance plus YAW_COST_M_PER_RAD of yaw difference, so that an uncertain
+        track's wide gate does not win. reacquire: a fixed gate of distance_m around the prediction
+        or the last pose, the nearer.
         """
         options = self.options.gate
         costs = []
@@ -293,9 +296,7 @@ class DoorTracker:
     def _continue_with_hypotheses(self, stamp_ns: int, predicted: dict[int, PoseState],
                                   measured: dict[int, str],
                                   result: DoorResult) -> dict[int, str]:
-        """
-        Confirmed tracks not verified now, measured by an unverified hypothesis of this capture.
-        """
+        """Measure confirmed tracks not verified now by this capture's unverified hypotheses."""
         waiting = [t for t in self._tracks if t.confirmed_ns is not None
                    and t.track_id not in measured]
         if not waiting:
@@ -325,10 +326,12 @@ class DoorTracker:
                          hypotheses: list[Door],
                          stamp_ns: int) -> bool:
         """
-        Whether an unverified One-line hypothesis (a jamb, the side and width guessed) may
-        measure the track: only close after its last measurement (door8's first capture, 1 s after
-        a door of the bag before: a guess 1 m off the lagging prediction), and only when the guess
-        on the jamb's other side is not about as near the prediction.
+        Tell whether an unverified One-line hypothesis may measure the track.
+
+        The hypothesis is a jamb, the side and width guessed. It may do so only shortly after the
+        track's last measurement (door8's first capture, 1 s after a door of the bag before: a
+        guess 1 m off the lagging prediction), and only when the guess on the jamb's other side is
+        not about as near the prediction.
         """
         if stamp_ns - track.last_measured_ns > int(round(self.options.guess_max_age_s * NS_PER_S)):
             return False
@@ -336,10 +339,12 @@ class DoorTracker:
 
     def _side_undecided(self, predicted: PoseState, door: Door, hypotheses: list[Door]) -> bool:
         """
-        Whether a One-line hypothesis's twin, the door on the other side of the same jamb, lies
-        in the track's gate too, at most hypothesis_distance_m further from the prediction: which
-        side the door is on is then not measured (door3: the guess on the wrong side won on yaw
-        over its twin 0.04 m nearer a lagging prediction, 0.72 m off the door).
+        Tell whether a One-line hypothesis's twin lies in the track's gate too.
+
+        The twin is the door on the other side of the same jamb, at most hypothesis_distance_m
+        further from the prediction. Which side the door is on is then not measured (door3: the
+        guess on the wrong side won on yaw over its twin 0.04 m nearer a lagging prediction, 0.72 m
+        off the door).
         """
         gate_m, gate_rad = self._gate(predicted, self.options.gate.hypothesis_distance_m)
         for other in hypotheses:
@@ -374,7 +379,9 @@ class DoorTracker:
     def _measure(self, track: _Track, predicted: PoseState | None, door: Door, stamp_ns: int, *,
                  verified: bool) -> None:
         """
-        The track measured by a door of this capture (predicted None: the filter starts at it).
+        Measure the track by a door of this capture.
+
+        `predicted` None: the filter starts at the door.
         """
         x, y, _z = door.centre_xyz
         options = self.options.smoothing

@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Verification of a Two-line hypothesis on the wall's texture (the paper's cross-ratio and
-distance-to-floor tests, and its uniform colour region).
+Verification of a Two-line hypothesis on the wall's texture.
+
+The paper's cross-ratio and distance-to-floor tests, and its uniform colour region.
 
 A door is a region between the jambs that is one colour in every row (a panel, or dark for an
 open door), differs from the wall beside it at every height from the floor up, and ends at a top
@@ -110,7 +111,7 @@ def jamb_insets(view: VerticalView, hypothesis: DoorHypothesis,
 def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float] | None = None,
            options: VerifyOptions = VerifyOptions()) -> Verification:
     """
-    Is the wall texture a door between s = 0 and s = width_m?
+    Tell whether the wall texture is a door between s = 0 and s = width_m.
 
     (Two-line verification.)
 
@@ -143,7 +144,9 @@ def verify(texture: WallTexture, width_m: float, *, insets_m: tuple[float, float
 def _region(texture: WallTexture, width_m: float, insets_m: tuple[float, float],
             o: VerifyOptions) -> _Region | Verification:
     """
-    The region between the jambs: wide enough, inside the fisheye, its colour and row profile.
+    Check the region between the jambs.
+
+    It must be wide enough and inside the fisheye; it gives its colour and row profile.
     """
     z, s = texture.z_m, texture.s_m
     inset_a, inset_b = insets_m
@@ -163,7 +166,7 @@ def _region(texture: WallTexture, width_m: float, insets_m: tuple[float, float],
 
 def _top(texture: WallTexture, region: _Region, o: VerifyOptions) -> _Top | Verification:
     """
-    The top edge.
+    Check the top edge.
 
     At a door's height, a sharp line across the door, the wall seen above it and of another colour
     than the door's top.
@@ -196,7 +199,7 @@ def _top(texture: WallTexture, region: _Region, o: VerifyOptions) -> _Top | Veri
 def _beside(texture: WallTexture, width_m: float, region: _Region, height_m: float,
             o: VerifyOptions) -> tuple[list[np.ndarray], list[float]] | Verification:
     """
-    The wall beside the jambs.
+    Check the wall beside the jambs.
 
     It runs on past the top edge, and the door differs from it (on one side at least, and not too
     little on the other). Its row profiles and contrasts.
@@ -223,7 +226,7 @@ def _body(texture: WallTexture, width_m: float, region: _Region, height_m: float
           sides: list[np.ndarray],
           o: VerifyOptions) -> tuple[float, float, str] | Verification:
     """
-    The region from the floor to below the top edge.
+    Check the region from the floor to below the top edge.
 
     One colour per row, unlike the wall's in (nearly) every row, a floor-wall junction at the wall
     line, and no jump of colour (a sill) inside a panel. Its uniform share, distinct share and kind
@@ -291,11 +294,11 @@ def _top_edge_share(texture: WallTexture, inside: np.ndarray, height_m: float,
 def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float,
                            o: VerifyOptions) -> bool:
     """
-    Does the wall beside the door (on at least one side) run on past the top edge's height?
+    Tell whether the wall beside the door runs on past the top edge's height.
 
-    A door's top edge is a lintel in a wall that continues beside it; a stretch of wall between
-    two doors also shows a 'top edge' at a door's height (their tops, a ceiling line) but
-    what lies beside it ends there too.
+    One side is enough. A door's top edge is a lintel in a wall that continues beside it; a stretch
+    of wall between two doors also shows a 'top edge' at a door's height (their tops, a ceiling
+    line) but what lies beside it ends there too.
     """
     z, s = texture.z_m, texture.s_m
     near, far = o.beside_rows_m
@@ -313,8 +316,10 @@ def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float
 
 def _junction_contrast(texture: WallTexture, width_m: float, o: VerifyOptions) -> float:
     """
-    Colour step between the wall's foot beside the door and the floor just in front of it,
-    the weaker side (inf when no side is seen).
+    Return the colour step between the wall's foot and the floor in front, on the weaker side.
+
+    The step between the wall's foot beside the door and the floor just in front of it (inf when no
+    side is seen).
 
     At the true wall line the floor meets the wall there. A line placed in front of the wall
     (the floor mask stopped short) sees floor on both sides of it, a line behind the wall (the
@@ -343,7 +348,9 @@ def _largest_step(profile: np.ndarray, band: int) -> float:
 def _side_profiles(texture: WallTexture, width_m: float, height_m: float,
                    o: VerifyOptions) -> list[np.ndarray]:
     """
-    Row colours (Z, 3) of the wall left and right of the jambs (those seen), smoothed over rows.
+    Return the wall's row colours (Z, 3) left and right of the jambs (those seen).
+
+    They are smoothed over rows.
     """
     z, s = texture.z_m, texture.s_m
     rows = rows_between(z, o.side_rows_m[0], min(height_m, o.side_rows_m[1]))

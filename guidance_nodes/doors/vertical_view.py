@@ -88,7 +88,7 @@ class VerticalView:
     def sample(self, image: np.ndarray, *, nearest: bool = False,
                rows: tuple[int, int] | None = None) -> np.ndarray:
         """
-        The fisheye image (or mask) resampled into this view; outside the fisheye is 0.
+        Resample the fisheye image (or mask) into this view; outside the fisheye is 0.
 
         The image may be the fisheye at full size or reduced by an integer factor (a JPEG decoded
         with IMREAD_REDUCED_COLOR_2); `rows` = (first, stop) computes only those view rows (the
@@ -115,8 +115,10 @@ class VerticalView:
 
     def sample_at(self, image: np.ndarray, cols: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """
-        The fisheye image (full size or reduced) bilinearly sampled at float view coordinates
-        (any shape, float32): one interpolation from the fisheye, not two through the view.
+        Sample the fisheye image bilinearly at float view coordinates.
+
+        The image is full size or reduced, the coordinates of any shape, float32: one interpolation
+        from the fisheye, not two through the view.
         """
         reduction = self._reduction(image)
         outside = float(OUTSIDE_PX)
@@ -130,7 +132,9 @@ class VerticalView:
 
     def _reduction(self, image: np.ndarray) -> int:
         """
-        By how much the image is smaller than the fisheye the maps were built for (1, 2, 4 ...).
+        Return by how much the image is smaller than the fisheye the maps were built for.
+
+        A factor of 1, 2, 4 ...
         """
         w, h = self.source_size
         if w <= 0 or image.shape[1] == w:
@@ -236,7 +240,7 @@ class ViewCache:
 
     def get(self, model: CameraModel, T_footprint_fisheye: np.ndarray) -> VerticalView:
         """
-        The view for this camera pose.
+        Return the view for this camera pose.
 
         The tables depend on its rotation only, so a pose that turned less than
         spec.rebuild_tilt_deg reuses them with the cached rotation and the new position.

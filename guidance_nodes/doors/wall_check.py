@@ -62,7 +62,7 @@ Refused = tuple[Rejection, str]   # the check that refused a pair and why, in wo
 
 
 def rays_line_distance(origin: np.ndarray, rays: np.ndarray, point: np.ndarray,
-                        direction: np.ndarray) -> np.ndarray:
+                       direction: np.ndarray) -> np.ndarray:
     """Distance along horizontal unit rays (N, 2) from origin to the line point + s direction."""
     # origin + d ray = point + s direction  ->  d = cross(point - origin, direction) / cross(ray,
     # direction)
@@ -91,11 +91,12 @@ def column_bounds(view: VerticalView, p: np.ndarray, q: np.ndarray) -> tuple[int
 
 
 def boundary_offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray,
-                     point: np.ndarray,
-             direction: np.ndarray, options: HypothesisOptions) -> tuple[np.ndarray, np.ndarray]:
+                     point: np.ndarray, direction: np.ndarray,
+                     options: HypothesisOptions) -> tuple[np.ndarray, np.ndarray]:
     """
-    Signed boundary offsets behind the wall line (m) and their tolerances, for the given
-    columns.
+    Return signed boundary offsets behind the wall line (m) and their tolerances.
+
+    For the given columns.
     """
     expected = rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
     delta = boundary.distance_m[cols] - expected
@@ -112,7 +113,7 @@ def share(flags: np.ndarray) -> float:
 def margin_verdict(delta: np.ndarray, tolerance: np.ndarray, along_m: np.ndarray,
                    options: HypothesisOptions) -> Margin:
     """
-    What one margin's boundary does.
+    Return what one margin's boundary does.
 
     Offsets behind the wall line (m), their tolerances and the boundary points' positions along the
     line (m from the jamb, outwards).
@@ -185,7 +186,7 @@ def check_wall(view: VerticalView, boundary: FloorBoundary, foot_a: np.ndarray, 
 def occluding(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray, point: np.ndarray,
               direction: np.ndarray, options: HypothesisOptions) -> bool:
     """
-    Is the floor just outside a jamb in front of the wall line?
+    Tell whether the floor just outside a jamb is in front of the wall line.
 
     Then the line is the edge of an object standing before the wall (a cabinet hiding part of it),
     not a jamb in it.

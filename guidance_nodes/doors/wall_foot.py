@@ -42,7 +42,9 @@ MIN_HEIGHT_M = 0.1     # the per-row tolerance is that of a camera at least this
 @dataclass(frozen=True)
 class WallLine:
     """
-    A straight wall at floor level (user_footprint of the view) and the view columns it covers.
+    A straight wall at floor level and the view columns it covers.
+
+    The wall is in user_footprint of the view.
     """
 
     point_xy: np.ndarray
@@ -94,8 +96,9 @@ def refine_boundary(
     boundary_options: BoundaryOptions = BoundaryOptions(),
 ) -> tuple[FloorBoundary, np.ndarray]:
     """
-    The boundary carried up each column to where the view's colour leaves the floor's colour
-    for good (view_bgr must hold colour_rows); and which columns moved.
+    Carry the boundary up each column to where the view's colour leaves the floor's for good.
+
+    It also returns which columns moved; view_bgr must hold colour_rows.
     """
     first, stop = colour_rows(view, boundary, options)
     w = view.spec.width_px
@@ -161,8 +164,9 @@ def fit_walls(view: VerticalView, boundary: FloorBoundary, *,
 def _extended(view: VerticalView, boundary: FloorBoundary, wall: WallLine,
               options: WallFootOptions) -> WallLine:
     """
-    The wall's columns carried on over neighbouring boundary feet near its line, those an
-    earlier wall took included (near a corner a column's foot is near both walls).
+    Carry the wall's columns on over neighbouring boundary feet near its line.
+
+    Those an earlier wall took are included (near a corner a column's foot is near both walls).
     """
     finite = np.isfinite(boundary.distance_m)
     offsets = np.abs((boundary.foot_xy - wall.point_xy) @ np.array([-wall.direction_xy[1],
@@ -186,8 +190,9 @@ def _best_wall(view: VerticalView, boundary: FloorBoundary, cols: np.ndarray,
                options: WallFootOptions,
                rng: np.random.Generator) -> tuple[WallLine, np.ndarray] | None:
     """
-    The wall with the most boundary feet near it (one contiguous stretch of columns), and the
-    columns it used; None when no line has min_wall_columns.
+    Find the wall with the most boundary feet near it, and the columns it used.
+
+    One contiguous stretch of columns; None when no line has min_wall_columns.
     """
     points = boundary.foot_xy[cols]
     tolerance = _tolerance(view, boundary.distance_m[cols], options)
@@ -218,7 +223,9 @@ def _stretch(view: VerticalView, cols: np.ndarray, points: np.ndarray, near: np.
              direction: np.ndarray,
              options: WallFootOptions) -> tuple[WallLine, np.ndarray] | None:
     """
-    The longest run of the wall's near columns whose gaps along the wall are at most bridge_m.
+    Return the longest run of the wall's near columns with gaps of at most bridge_m.
+
+    The gaps are measured along the wall.
     """
     idx = np.flatnonzero(near)
     if len(idx) < options.min_wall_columns:
@@ -255,7 +262,7 @@ def wall_distances(view: VerticalView, walls: tuple[WallLine, ...]) -> np.ndarra
 def wall_foot(view: VerticalView, view_bgr: np.ndarray, boundary: FloorBoundary, *,
               options: WallFootOptions = WallFootOptions(),
               boundary_options: BoundaryOptions = BoundaryOptions()) -> WallFoot:
-    """The refined boundary, the walls along it and their distances per column."""
+    """Return the refined boundary, the walls along it and their distances per column."""
     if options.enabled:
         refined, moved = refine_boundary(view, view_bgr, boundary, options=options,
                                          boundary_options=boundary_options)

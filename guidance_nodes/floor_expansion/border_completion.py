@@ -39,9 +39,7 @@ def complete_border(sp: Superpixels, floor: np.ndarray, candidate: np.ndarray,
 
 
 def complete_far_border(mask: np.ndarray, context: FrameContext) -> np.ndarray:
-    """
-    Step: the floor-coloured pixels of refused border superpixels far ahead, on the floor side.
-    """
+    """Step: floor-coloured pixels of refused border superpixels far ahead, on the floor side."""
     c, o = context, context.options.border_completion
     far_side = c.sides.far_side
     if far_side is None:   # no far-ahead region in view

@@ -21,7 +21,7 @@ CHROMA_BLUR_PX = 5
 
 
 def flood_claims(context: FrameContext) -> Claims:
-    """The superpixel flood of a frame, after region growing (context.floor)."""
+    """Return the superpixel flood of a frame, after region growing (context.floor)."""
     c, o = context, context.options
     sure_floor = c.floor & (c.colour.contrast >= o.flood.marker_contrast)
     surely_not = (c.grid.valid & ~c.horizon) | c.not_floor
@@ -32,8 +32,10 @@ def flood_claims(context: FrameContext) -> Claims:
 
 def _nearest_reference_chroma(context: FrameContext) -> tuple[np.ndarray, np.ndarray]:
     """
-    (L,) L1 distance of each superpixel's chromaticity to the nearest seed superpixel's, and (L,
-    3) that one.
+    Return each superpixel's chromaticity distance to the nearest seed superpixel's.
+
+    (L,) L1 distance of each superpixel's chromaticity to the nearest seed superpixel's, and (L, 3)
+    that one.
     """
     sp = context.superpixels
     references = sp.chroma[context.colour.is_seed]
@@ -44,6 +46,8 @@ def _nearest_reference_chroma(context: FrameContext) -> tuple[np.ndarray, np.nda
 
 def reached_floor(context: FrameContext) -> np.ndarray:
     """
+    Find the superpixels the floor's side reaches keeping a reference's chromaticity.
+
     (L,) superpixels the floor's side reaches by gradual steps that keep a reference's
     chromaticity.
     """

@@ -49,7 +49,9 @@ def _bin_tables(options: ColourOptions) -> dict[str, np.ndarray]:
 
 def n_colour_bins(options: ColourOptions) -> int:
     """
-    Hue-saturation bins, then achromatic_value_bins brightness levels of (1 + tint) bins each.
+    Count the colour bins: hue-saturation ones, then brightness levels of (1 + tint) bins each.
+
+    There are achromatic_value_bins brightness levels.
     """
     o = options
     return o.hue_bins * o.saturation_bins + o.achromatic_value_bins * (1 + o.achromatic_tint_bins)
@@ -103,9 +105,9 @@ def similarities(roots_a: np.ndarray, roots_b: np.ndarray) -> np.ndarray:
 
 def _spread(block: np.ndarray, w: float, axis: int) -> np.ndarray:
     """
-    w of every bin spread to each neighbour along axis (no wrap.
+    Spread w of every bin to each neighbour along axis.
 
-    The end bins keep what would spill).
+    No wrap: the end bins keep what would spill.
     """
     out = (1 - 2 * w) * block
     lead = (slice(None),) * axis
@@ -118,8 +120,9 @@ def _spread(block: np.ndarray, w: float, axis: int) -> np.ndarray:
 
 def smooth_histograms(hist: np.ndarray, options: ColourOptions) -> np.ndarray:
     """
-    Histograms (L, n_bins) with bin_smoothing of each bin's count spread to each neighbouring
-    bin.
+    Return histograms (L, n_bins) with part of each bin's count spread to its neighbours.
+
+    bin_smoothing of each bin's count goes to each neighbouring bin.
 
     Neighbours along hue (circular), saturation and achromatic brightness: a shadow or a lamp
     shifts a floor's colour by a bin or so, which a plain Bhattacharyya coefficient punishes as
@@ -140,14 +143,14 @@ def smooth_histograms(hist: np.ndarray, options: ColourOptions) -> np.ndarray:
 
 
 def per_bin(bins: np.ndarray, flags: np.ndarray) -> np.ndarray:
-    """flags (n_bins,) bool looked up for every pixel's colour bin (uint8 bins: one cv2.LUT)."""
+    """Look up flags (n_bins,) bool for every pixel's colour bin (uint8 bins: one cv2.LUT)."""
     table = np.zeros(MAX_COLOUR_BINS, np.uint8)
     table[:len(flags)] = flags
     return cv2.LUT(bins, table).view(bool)
 
 
 def majority(mask: np.ndarray) -> np.ndarray:
-    """A 3x3 majority vote: isolated pixels of a rare colour (noise) do not punch holes."""
+    """Take a 3x3 majority vote: isolated pixels of a rare colour (noise) do not punch holes."""
     return cv2.blur(mask.view(np.uint8), (3,
                                           3)) * 9 >= MAJORITY_OF_9 if mask.dtype == bool else mask
 

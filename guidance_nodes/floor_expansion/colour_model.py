@@ -53,7 +53,9 @@ class ColourModel:
 
 def pick_references(is_seed: np.ndarray, area: np.ndarray, max_references: int) -> np.ndarray:
     """
-    Seed superpixels whose histograms serve as references (the largest, up to max_references).
+    Pick the seed superpixels whose histograms serve as references.
+
+    The largest, up to max_references.
     """
     idx = np.flatnonzero(is_seed)
     if len(idx) > max_references:
@@ -63,7 +65,7 @@ def pick_references(is_seed: np.ndarray, area: np.ndarray, max_references: int) 
 
 def learnt_similarity_min(seed_cross: np.ndarray, options: ExpansionOptions) -> float:
     """
-    The similarity a superpixel needs, learnt from how alike the seed's superpixels are.
+    Learn the similarity a superpixel needs from how alike the seed's superpixels are.
 
     seed_cross (R, R): each reference superpixel against every reference histogram. A
     uniform floor (its superpixels alike, as 0.95) asks as much of a candidate (less
@@ -81,8 +83,9 @@ def learnt_similarity_min(seed_cross: np.ndarray, options: ExpansionOptions) -> 
 def non_floor_similarity(sp: Superpixels, surely_not: np.ndarray, valid: np.ndarray,
                          max_references: int) -> np.ndarray:
     """
-    Each superpixel's best Bhattacharyya coefficient to superpixels that are surely not floor
-    (wholly above the horizon or on seen obstacles, inside the image circle).
+    Return each superpixel's best Bhattacharyya coefficient to superpixels surely not floor.
+
+    Those are wholly above the horizon or on seen obstacles, inside the image circle.
     """
     negatives = np.flatnonzero((sp.share(surely_not & valid) > SURELY_NOT_SHARE))
     if len(negatives) == 0:
@@ -96,7 +99,9 @@ def colour_model(sp: Superpixels, seeds: np.ndarray, allowed: np.ndarray, horizo
                  seen: np.ndarray,
                  valid: np.ndarray, options: ExpansionOptions) -> ColourModel | None:
     """
-    The floor's colours from the seed pixels (None: the seed covers no allowed superpixel).
+    Learn the floor's colours from the seed pixels.
+
+    None when the seed covers no allowed superpixel.
 
     allowed: superpixels mostly below the horizon and free of obstacles; horizon: pixels below it;
     seen: pixels of seen obstacles; valid: pixels inside the image circle.

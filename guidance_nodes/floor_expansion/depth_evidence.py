@@ -48,7 +48,9 @@ DROP_STEP_PX = 2
 @dataclass(frozen=True)
 class DepthEvidence:
     """
-    What the depth camera tells stage 2, at working resolution (FloorExpander.depth_evidence).
+    What the depth camera tells stage 2, at working resolution.
+
+    FloorExpander.depth_evidence makes it.
     """
 
     plane: FloorPlane                   # depth frame
@@ -63,8 +65,9 @@ class DepthEvidence:
 def depth_floor_points(depth_mask: np.ndarray, model: PinholeModel, plane: FloorPlane,
                        stride_px: int) -> np.ndarray:
     """
-    3-D points (N, 3) of the depth floor mask's pixels, their rays cast onto the plane (depth
-    frame).
+    Return 3-D points (N, 3) of the depth floor mask's pixels, rays cast onto the plane.
+
+    In the depth frame.
     """
     mask = depth_mask[::stride_px, ::stride_px].astype(bool)
     rows, cols = np.nonzero(mask)
@@ -80,8 +83,9 @@ def seed_mask(depth_mask: np.ndarray, depth: PinholeModel, plane: FloorPlane, ri
               model: CameraModel,
               grid: WorkingGrid, *, coarse_stride_px: int = 8) -> np.ndarray:
     """
-    Working-resolution mask of the fisheye pixels whose floor point the depth camera sees as
-    floor.
+    Return the fisheye pixels whose floor point the depth camera sees as floor.
+
+    A mask at working resolution.
 
     Each working pixel's ray is cast onto the plane and the point projected into the depth
     image, where the depth floor mask is read (an inverse mapping: every pixel is decided once,
@@ -144,8 +148,9 @@ def obstacle_masks(obstacle_points: np.ndarray | None, plane: FloorPlane, rig: R
                    grid: WorkingGrid, dilate_px: int, *,
                    min_height_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """
-    Working pixels where obstacle points (depth frame, above the floor) are seen, and the floor
-    under them.
+    Return working pixels where obstacle points are seen, and the floor under them.
+
+    The obstacle points are in the depth frame, above the floor.
 
     The first: an obstacle is not floor, and the floor it hides from the fisheye (lower than
     the depth camera) cannot seed. The second: the points dropped vertically onto the plane,
@@ -201,8 +206,9 @@ def wearer_body(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, *, radius_m:
 def past_drop(grid: WorkingGrid, T_footprint_fisheye: np.ndarray, drops: DropEdge
               | None) -> np.ndarray:
     """
-    Working pixels whose ray meets the floor plane at or past a drop edge (user_footprint
-    bearings).
+    Return working pixels whose ray meets the floor plane at or past a drop edge.
+
+    The drop edge is given in user_footprint bearings.
 
     The ray goes over the edge and on to the lower level, which is not walkable from here; a pixel
     that sees something standing before the edge is cut too, and it is no floor anyway.
@@ -232,9 +238,9 @@ def depth_evidence(plane: FloorPlane | None, depth_mask: np.ndarray | None,
                    options: ExpansionOptions, drops: DropEdge
                    | None = None) -> DepthEvidence | Failure:
     """
-    The depth outputs (plane, floor mask, obstacle points.
+    Put the depth outputs on the working grid, or tell why they are no use.
 
-    Depth frame; the drop edge) on the working grid, or why they are no use.
+    The outputs: the plane, the floor mask, the obstacle points (depth frame) and the drop edge.
     """
     if plane is None:
         return Failure(Reason.NO_PLANE, 'no floor plane for this capture')

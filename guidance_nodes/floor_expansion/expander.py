@@ -55,7 +55,9 @@ import numpy as np
 @dataclass(frozen=True)
 class PipelineStep:
     """
-    One refinement of the grown floor: its name, whether the options switch it on, and the step.
+    One refinement of the grown floor.
+
+    Its name, whether the options switch it on, and the step.
     """
 
     name: str
@@ -99,7 +101,7 @@ class ExpansionResult:
 
     @property
     def reason(self) -> str:
-        """The failure's message ('' when the floor was expanded)."""
+        """Return the failure's message ('' when the floor was expanded)."""
         return '' if self.failure is None else self.failure.message
 
     @property
@@ -124,7 +126,7 @@ class FloorExpander:
 
     def prepare(self, bgr: np.ndarray) -> Superpixels:
         """
-        The image half of expand().
+        Compute the image half of expand().
 
         Superpixels and their colour histograms (UnusableImage, a ValueError with its Failure: not
         this rig's fisheye image, or no picture). A node runs it as the frame arrives, while the
@@ -139,8 +141,10 @@ class FloorExpander:
                        obstacle_points: np.ndarray | None = None,
                        drops: DropEdge | None = None) -> DepthEvidence | Failure:
         """
-        The depth half of expand() (plane, mask, obstacle points in the depth frame, the drop
-        edge), or why they are no use. A node computes it while the superpixels are made.
+        Compute the depth half of expand(), or tell why it is no use.
+
+        It holds the plane, mask, obstacle points in the depth frame and the drop edge. A node
+        computes it while the superpixels are made.
         """
         return depth_evidence(plane, depth_mask, obstacle_points, rig=self.rig, depth=self.depth,
                               model=self.model,
@@ -168,7 +172,7 @@ class FloorExpander:
                                 else self._maker.make(image), evidence)
 
     def expand_from(self, sp: Superpixels, evidence: DepthEvidence | Failure) -> ExpansionResult:
-        """The floor from prepare()'s superpixels and depth_evidence() (or its failure)."""
+        """Expand the floor from prepare()'s superpixels and depth_evidence() (or its failure)."""
         if isinstance(evidence, Failure):
             return self._no_floor(evidence)
         if sp.recipe != superpixel_recipe(self.options) or evidence.seeds.shape != self.grid.shape:
@@ -217,7 +221,7 @@ class FloorExpander:
         return self._image_check.check(bgr)   # a frame with no picture expands nothing (issue 16)
 
     def _no_floor(self, failure: Failure, **figures) -> ExpansionResult:
-        """An all-zero mask and why."""
+        """Return an all-zero mask and why."""
         return ExpansionResult(mask=np.zeros((self.model.height, self.model.width), bool),
                                failure=failure, **figures)
 

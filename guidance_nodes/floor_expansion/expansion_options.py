@@ -68,7 +68,9 @@ class ColourOptions:
 @dataclass(frozen=True)
 class SeedOptions:
     """
-    The seed: the depth floor seen by the fisheye, and the reference histograms taken from it.
+    The seed and its reference histograms.
+
+    The seed is the depth floor seen by the fisheye; the reference histograms are taken from it.
     """
 
     stride_px: int = option(8, "every n-th depth floor pixel, projected, bounds the seed's box",
@@ -115,9 +117,10 @@ class GrowingOptions:
 @dataclass(frozen=True)
 class FloodOptions:
     """
-    The floor and what is surely not floor compete for every superpixel by the smallest largest
-    step (superpixel_flood): the floor follows its gradual change toward the rim, the step at a
-    wall decides.
+    The floor and what is surely not floor compete for every superpixel.
+
+    They compete by the smallest largest step (superpixel_flood): the floor follows its gradual
+    change toward the rim, the step at a wall decides.
     """
 
     enabled: bool = option(
@@ -130,14 +133,14 @@ class FloodOptions:
                                high=10.0)
     pixel_chroma_max: float = option(
         0.06, "... and their pixels that of the superpixel's nearest reference "
-        "(L1; a pixel is noisier than a mean)", low=0.0, high=2.0)
+        '(L1; a pixel is noisier than a mean)', low=0.0, high=2.0)
     falloff: bool = option(
         True, "take the floor's smooth fall-off toward the rim (vignetting, light) out of "
-        "the brightness steps, fitted to the grown floor")
+        'the brightness steps, fitted to the grown floor')
     chroma_max: float = option(
-        0.04, "what the floor reaches keeps the chromaticity (b, g, r over their sum) of "
-        "a reference superpixel this closely (L1): light and vignetting change brightness, "
-        "not colour", low=0.0, high=2.0)
+        0.04, 'what the floor reaches keeps the chromaticity (b, g, r over their sum) of '
+        'a reference superpixel this closely (L1): light and vignetting change brightness, '
+        'not colour', low=0.0, high=2.0)
     max_floor_step: float = option(1.0, 'the floor takes steps up to this many gradual steps',
                                    low=0.0,
                                    high=100.0)
@@ -145,8 +148,8 @@ class FloodOptions:
         0.15, 'grown floor this much more like the seed than like what lies above '
         'the horizon floods as floor too', low=-1.0, high=1.0)
     marker_margin: float = option(
-        0.5, "what the floor reaches by this many gradual steps less than the other "
-        "side marks floor for the watershed", low=0.0, high=100.0)
+        0.5, 'what the floor reaches by this many gradual steps less than the other '
+        'side marks floor for the watershed', low=0.0, high=100.0)
 
 
 @dataclass(frozen=True)
@@ -167,8 +170,9 @@ class WatershedOptions:
 @dataclass(frozen=True)
 class FarAheadOptions:
     """
-    The floor far ahead, where superpixels span the floor and the wall (border completion, far
-    markers, far pockets).
+    The floor far ahead, where superpixels span the floor and the wall.
+
+    Border completion, far markers, far pockets.
     """
 
     min_m: float = option(2.0,
@@ -181,18 +185,17 @@ class FarAheadOptions:
 @dataclass(frozen=True)
 class FarMarkerOptions:
     """
-    Grown floor far ahead that the first flood lost (beyond a lamp's bright band) floods again
-    as floor.
+    Grown floor far ahead that the first flood lost floods again as floor.
+
+    The first flood loses it beyond a lamp's bright band.
     """
 
     enabled: bool = option(True, 'flood again from lost far floor (needs the watershed)')
     contrast: float = option(
         0.06, 'it tells the seed from what lies above the horizon this well at least', low=-1.0,
         high=1.0)
-    value_ratio: tuple[float,
-                       float] = option((0.9, 1.3),
-                                       "its brightness over the seed's median, low and high",
-                                              low=0.0, high=10.0)
+    value_ratio: tuple[float, float] = option(
+        (0.9, 1.3), "its brightness over the seed's median, low and high", low=0.0, high=10.0)
     max_m: float = option(8.0,
                           'up to this far (m): further, superpixels span the floor and the wall',
                           low=0.0, high=50.0)
@@ -206,8 +209,9 @@ class FarMarkerOptions:
 @dataclass(frozen=True)
 class BorderCompletionOptions:
     """
-    Refused superpixels on the floor's border far ahead give their floor-coloured pixels on the
-    watershed's floor side.
+    Refused superpixels on the floor's border far ahead give their floor-coloured pixels.
+
+    Those on the watershed's floor side.
     """
 
     enabled: bool = option(True, 'complete the floor border far ahead (needs the watershed)')
@@ -222,8 +226,9 @@ class BorderCompletionOptions:
 @dataclass(frozen=True)
 class BorderBandOptions:
     """
-    A thin band of floor-coloured pixels along the grown floor's border joins it (superpixel
-    borders).
+    A thin band of floor-coloured pixels along the grown floor's border joins it.
+
+    (Superpixel borders.)
     """
 
     enabled: bool = option(True, 'join the floor-coloured band along the border')
@@ -247,7 +252,9 @@ class PocketOptions:
 @dataclass(frozen=True)
 class ShadowPocketOptions:
     """
-    The wearer's shadow (or a lamp's highlight) near the feet, enclosed by floor and the wearer.
+    The wearer's shadow (or a lamp's highlight) near the feet.
+
+    It is enclosed by floor and the wearer.
     """
 
     enabled: bool = option(True, 'join enclosed pockets of the floor colour near the wearer')
@@ -300,7 +307,7 @@ class NotFloorOptions:
         0.07, 'obstacle points lower than this above the plane are ignored (m)', low=0.0, high=2.0
     )
     body_radius_m: float = option(
-        0.12, "the wearer, a cylinder behind the rig that hides the floor (m; 0: off)", low=0.0,
+        0.12, 'the wearer, a cylinder behind the rig that hides the floor (m; 0: off)', low=0.0,
         high=1.0)
     body_offset_m: float = option(0.18, "its axis this far behind the camera's foot point (m)",
                                   low=0.0, high=1.0)
@@ -312,7 +319,7 @@ class AreaOptions:
 
     max_distance_m: float = option(20.0, 'floor beyond this range is not counted in A1/A2 (m)',
                                    low=0.0, high=1000.0)
-    stride_px: int = option(4, "A1 from every n-th depth pixel (its footprint varies smoothly)",
+    stride_px: int = option(4, 'A1 from every n-th depth pixel (its footprint varies smoothly)',
                             low=1, high=64)
 
 

@@ -1,8 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-What the refinement steps share for one frame (FrameContext), and the watershed's verdict
-(Sides).
+What the refinement steps share for one frame (FrameContext), and the watershed's verdict (Sides).
 
 Every step is `step(mask, context) -> mask`: it reads the context and the mask so far and returns
 a new mask; it modifies neither. All arrays are at working resolution.
@@ -78,9 +77,9 @@ def needs_far_ahead(options: ExpansionOptions) -> bool:
 def frame_context(sp: Superpixels, evidence: DepthEvidence, rig: Rig, grid: WorkingGrid,
                   options: ExpansionOptions) -> FrameContext | None:
     """
-    A frame's geometry and colour model, before growing (None.
+    Gather a frame's geometry and colour model, before growing.
 
-    The seed covers no superpixel below the horizon).
+    None when the seed covers no superpixel below the horizon.
     """
     o = options
     plane = evidence.plane.transformed(rig.T_fisheye_depth)

@@ -15,8 +15,9 @@ import numpy as np
 def _boundary_counts(comp: np.ndarray, n: int, open_: np.ndarray,
                      closed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
-    Per component, how many of its pixels touch (4-neighbours) open_ pixels or the image edge,
-    and how many touch closed ones.
+    Count per component its pixels touching open_ pixels or the image edge, and closed ones.
+
+    Pixels touch by 4-neighbours.
     """
     cross = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
     inside = comp > 0

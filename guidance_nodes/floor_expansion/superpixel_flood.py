@@ -69,8 +69,9 @@ class Claims:
 def falloff_log_gain(off_axis2: np.ndarray, log_value: np.ndarray, area: np.ndarray,
                      floor: np.ndarray) -> np.ndarray:
     """
-    (L,) the log of the floor's brightness fall-off at each superpixel's squared angle off the
-    axis.
+    Return (L,) the log of the floor's brightness fall-off at each superpixel.
+
+    It is taken at the superpixel's squared angle off the axis.
 
     Lens vignetting and the lights' falloff dim the floor smoothly toward the rim: log V = a + b t
     in t = theta^2, fitted to the grown floor's superpixels (area-weighted, once more without those
@@ -95,10 +96,11 @@ def falloff_log_gain(off_axis2: np.ndarray, log_value: np.ndarray, area: np.ndar
 def step_sizes(sp: Superpixels, options: FloodOptions, log_gain: np.ndarray
                | None = None) -> np.ndarray:
     """
-    The appearance step across every adjacency edge (CSR order of sp.neighbours), in units of
-    the gradual step: the larger of the histogram unlikeness and the brightness ratio, each over
-    its limit. log_gain: the floor's brightness fall-off (falloff_log_gain), taken out of the
-    brightness first.
+    Return the appearance step across every adjacency edge, in units of the gradual step.
+
+    In CSR order of sp.neighbours: the larger of the histogram unlikeness and the brightness ratio,
+    each over its limit. log_gain: the floor's brightness fall-off (falloff_log_gain), taken out of
+    the brightness first.
     """
     src = np.repeat(np.arange(sp.count), np.diff(sp.starts))
     dst = sp.neighbours
@@ -147,7 +149,7 @@ def superpixel_claims(sp: Superpixels, *, start: np.ndarray, sure_floor: np.ndar
                       surely_not: np.ndarray, allowed: np.ndarray,
                       options: FloodOptions) -> Claims:
     """
-    The flood of one frame.
+    Run the flood of one frame.
 
     The floor from the seed (start) and sure floor, into allowed superpixels by gradual steps; the
     other side from the superpixels mostly on surely_not pixels, anywhere. grown: the floor region

@@ -48,14 +48,19 @@ class Superpixels:
 
     def share(self, mask: np.ndarray) -> np.ndarray:
         """
-        Share of each superpixel's pixels (inside the image circle) in mask (h, w) bool, itself
-        inside it.
+        Return the share of each superpixel's pixels (inside the image circle) in mask.
+
+        The mask is (h, w) bool, itself inside the image circle.
         """
         return np.bincount(self.labels.ravel()[mask.ravel()], minlength=self.count) / self.area
 
 
 def superpixel_recipe(options: ExpansionOptions) -> tuple:
-    """The options superpixels depend on: those made with other ones do not fit this expander."""
+    """
+    Return the options superpixels depend on.
+
+    Superpixels made with other ones do not fit this expander.
+    """
     return options.geometry.work_scale, options.superpixels, options.colour
 
 
@@ -69,9 +74,7 @@ class SuperpixelEngine:
             False)
 
     def labels(self, image: np.ndarray) -> tuple[np.ndarray, int]:
-        """
-        Label (h, w) int32 and their count, for a 3-channel uint8 image of this engine's size.
-        """
+        """Label a 3-channel uint8 image of this engine's size: (h, w) int32 and their count."""
         self._seeds.iterate(image, self.options.iterations)
         return self._seeds.getLabels(), int(self._seeds.getNumberOfSuperpixels())
 
@@ -106,9 +109,10 @@ def touching(selected: np.ndarray, starts: np.ndarray, neighbours: np.ndarray) -
 
 def mean_chromaticity(small: np.ndarray, flat_labels: np.ndarray, count: int) -> np.ndarray:
     """
-    (count, 3) each label's mean b, g, r over their sum (equal thirds for a black or empty one),
-    from every other pixel of every other row (a mean over a superpixel's ~100 of them: a quarter
-    of the work).
+    Return (count, 3) each label's mean b, g, r over their sum.
+
+    Equal thirds for a black or empty one; from every other pixel of every other row (a mean over a
+    superpixel's ~100 of them: a quarter of the work).
     """
     h, w = small.shape[:2]
     labels = flat_labels.reshape(h, w)[::MEAN_STEP_PX, ::MEAN_STEP_PX].ravel()

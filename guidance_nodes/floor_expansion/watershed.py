@@ -23,7 +23,7 @@ FLOOR_MARKER, NOT_FLOOR_MARKER, OUTSIDE_MARKER = 1, 2, 3
 
 
 def _blurred(small: np.ndarray, blur_px: int) -> np.ndarray:
-    """The working image smoothed for edges: thin grout lines must not beat the wall's edge."""
+    """Smooth the working image for edges: thin grout lines must not beat the wall's edge."""
     if blur_px <= 0:
         return small
     k = 2 * blur_px + 1
@@ -34,8 +34,10 @@ def marker_watershed(small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray,
                      obstacles: np.ndarray,
                      valid: np.ndarray, blur_px: int) -> np.ndarray:
     """
-    Pixels a marker-based watershed gives to the seed rather than to what is surely not floor
-    (above the horizon inside the image circle, seen obstacles). All arrays cover the same box.
+    Return the pixels a marker-based watershed gives to the seed.
+
+    The seed competes with what is surely not floor (above the horizon inside the image circle,
+    seen obstacles). All arrays cover the same box.
     """
     markers = np.zeros(seeds.shape, np.int32)
     kernel = np.ones((3, 3), np.uint8)
@@ -62,7 +64,7 @@ def marker_watershed(small: np.ndarray, seeds: np.ndarray, horizon: np.ndarray,
 
 
 def _flood(context: FrameContext, floor_markers: np.ndarray) -> np.ndarray:
-    """The watershed over the whole working image from floor_markers."""
+    """Run the watershed over the whole working image from floor_markers."""
     c = context
     return marker_watershed(c.superpixels.small, floor_markers, c.horizon, c.evidence.seen,
                             c.grid.valid,
@@ -88,7 +90,7 @@ def claimed_markers(context: FrameContext) -> np.ndarray:
 
 
 def _box_flood(mask: np.ndarray, context: FrameContext) -> np.ndarray:
-    """The watershed over the far-ahead box only, from the grown floor in it."""
+    """Run the watershed over the far-ahead box only, from the grown floor in it."""
     c, box = context, context.far_box
     side = np.zeros(mask.shape, bool)
     side[box] = marker_watershed(c.superpixels.small[box], mask[box], c.horizon[box],
@@ -99,7 +101,7 @@ def _box_flood(mask: np.ndarray, context: FrameContext) -> np.ndarray:
 
 def floor_sides(mask: np.ndarray, context: FrameContext) -> Sides:
     """
-    The watershed's verdict over the grown floor (mask).
+    Return the watershed's verdict over the grown floor (mask).
 
     Which ambiguous pixels are the floor's, and the floor's side far ahead (border completion and
     far pockets keep to it).

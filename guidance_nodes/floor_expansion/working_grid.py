@@ -41,7 +41,7 @@ class WorkingGrid:
 @functools.lru_cache(maxsize=8)
 def working_grid(model: CameraModel, scale: int) -> WorkingGrid:
     """
-    The working grid of a fisheye model.
+    Return the working grid of a fisheye model.
 
     Pixel (i, j) covers full pixels scale*i .. scale*i+scale-1.
     """
@@ -59,11 +59,7 @@ def working_grid(model: CameraModel, scale: int) -> WorkingGrid:
 
 
 def ray_plane_cosines(grid: WorkingGrid, plane_fisheye: FloorPlane) -> np.ndarray:
-    """
-    n .
-
-    V of every working pixel's ray (negative: the ray points below the horizon); NaN outside.
-    """
+    """Return n . v of every working pixel's ray (negative: below the horizon; NaN outside)."""
     n = plane_fisheye.normal.astype(np.float32)
     x, y, z = grid.rays
     return x * n[0] + y * n[1] + z * n[2]
@@ -81,8 +77,9 @@ def below_horizon(cos_n: np.ndarray, valid: np.ndarray, margin_deg: float) -> np
 
 def within_m(cos_n: np.ndarray, height_m: float, distance_m: float) -> np.ndarray:
     """
-    Pixels whose ray meets the floor at most distance_m (along the floor) from the camera's
-    foot.
+    Mark the pixels whose ray meets the floor at most distance_m from the camera's foot.
+
+    The distance is along the floor.
     """
     with np.errstate(invalid='ignore'):
         return -cos_n >= height_m / math.hypot(height_m, distance_m)
@@ -102,9 +99,10 @@ def to_working_pixels(points_fisheye: np.ndarray, model: CameraModel,
 def floor_axes(grid: WorkingGrid, plane_fisheye: FloorPlane, box: Box | None = None,
                step: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """
-    Each working ray's components (over box, every step-th pixel) along the camera's view
-    direction laid on the floor and across it (to the side): a ray meeting the floor at
-    t = height / -(n . v) lands t * along ahead.
+    Return each working ray's components along and across the view direction on the floor.
+
+    Over box, every step-th pixel: along the camera's view direction laid on the floor and across
+    it (to the side). A ray meeting the floor at t = height / -(n . v) lands t * along ahead.
     """
     n = plane_fisheye.normal.astype(np.float32)
     forward = np.array([0.0, 0.0, 1.0], np.float32) - n[2] * n
@@ -120,8 +118,9 @@ def far_ahead(grid: WorkingGrid, cos_n: np.ndarray, plane_fisheye: FloorPlane,
               options: FarAheadOptions,
               box: Box | None = None, step: int = 1) -> np.ndarray:
     """
-    Rays (cos_n over box, every step-th) meeting the floor at least min_m ahead, within cone_deg
-    of the view direction.
+    Mark the rays meeting the floor at least min_m ahead, within cone_deg of the view direction.
+
+    The rays are those of cos_n over box, every step-th.
     """
     along, across = floor_axes(grid, plane_fisheye, box, step)
     return (cos_n < 0) & (along * np.float32(plane_fisheye.offset) >= options.min_m * -cos_n) \
@@ -132,9 +131,9 @@ def far_ahead_box(grid: WorkingGrid, cos_n: np.ndarray, plane_fisheye: FloorPlan
                   options: FarAheadOptions,
                   step: int = FAR_BOX_STEP_PX) -> Box | None:
     """
-    The box (working pixels) of the far-ahead region, found on every step-th pixel (None.
+    Find the box (working pixels) of the far-ahead region, on every step-th pixel.
 
-    Empty).
+    None when it is empty.
     """
     coarse = far_ahead(grid, cos_n[::step, ::step], plane_fisheye, options, step=step)
     rows, cols = np.flatnonzero(coarse.any(axis=1)), np.flatnonzero(coarse.any(axis=0))
@@ -146,7 +145,7 @@ def far_ahead_box(grid: WorkingGrid, cos_n: np.ndarray, plane_fisheye: FloorPlan
 
 
 def mask_box(mask: np.ndarray) -> Box | None:
-    """The bounding box of a mask's pixels (None: empty)."""
+    """Return the bounding box of a mask's pixels (None: empty)."""
     rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
     if len(rows) == 0:
         return None
@@ -155,8 +154,9 @@ def mask_box(mask: np.ndarray) -> Box | None:
 
 def upscale(mask_small: np.ndarray, scale: int, full_valid: np.ndarray) -> np.ndarray:
     """
-    A working-resolution mask at full resolution (bilinear, cut at one half), inside the image
-    circle.
+    Upscale a working-resolution mask to full resolution, inside the image circle.
+
+    Bilinear, cut at one half.
     """
     full_h, full_w = full_valid.shape
     up = cv2.resize(mask_small.view(np.uint8) * np.uint8(255), None, fx=scale, fy=scale,

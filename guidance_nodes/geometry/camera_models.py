@@ -59,7 +59,9 @@ class CameraModel:
 
     def pixel_rays(self) -> tuple[np.ndarray, np.ndarray]:
         """
-        Unit rays (H, W, 3) float32 of every pixel and their validity (H, W), read-only, cached.
+        Return unit rays (H, W, 3) float32 of every pixel and their validity (H, W).
+
+        Read-only, cached.
         """
         return self._pixel_rays
 
@@ -93,7 +95,9 @@ def _mark_invalid(values: np.ndarray, valid: np.ndarray) -> np.ndarray:
 @dataclass(frozen=True, eq=False)
 class FocalModel(CameraModel):
     """
-    A model with focal lengths and a principal point in pixels (every one here but OCamCalib's).
+    A model with focal lengths and a principal point in pixels.
+
+    Every one here but OCamCalib's.
     """
 
     width: int
@@ -106,6 +110,7 @@ class FocalModel(CameraModel):
 
 @dataclass(frozen=True, eq=False)
 class PinholeModel(FocalModel):
+
     @property
     def max_angle_rad(self) -> float:
         corner = math.hypot(max(self.cx, self.width - self.cx) / self.fx,
@@ -255,7 +260,7 @@ def read_ocam_calib(path: str | Path) -> OcamCalib:
 
 
 def ocam_cam2world(calib: OcamCalib, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-    """OCamCalib's cam2world, exactly: unit rays (N, 3) in OCamCalib's own frame."""
+    """Compute OCamCalib's cam2world, exactly: unit rays (N, 3) in OCamCalib's own frame."""
     invdet = 1.0 / (calib.c - calib.d * calib.e)
     xp = invdet * ((rows - calib.xc) - calib.d * (cols - calib.yc))
     yp = invdet * (-calib.e * (rows - calib.xc) + calib.c * (cols - calib.yc))
@@ -266,7 +271,7 @@ def ocam_cam2world(calib: OcamCalib, rows: np.ndarray, cols: np.ndarray) -> np.n
 
 
 def ocam_world2cam(calib: OcamCalib, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """OCamCalib's world2cam, exactly: (rows, cols) of points (N, 3) in OCamCalib's own frame."""
+    """Compute OCamCalib's world2cam, exactly: (rows, cols) of points (N, 3) in its own frame."""
     x, y, z = points[:, 0], points[:, 1], points[:, 2]
     norm = np.hypot(x, y)
     on_axis = norm == 0
@@ -333,7 +338,9 @@ class OcamModel(CameraModel):
 
     def _refine_rho(self, rho: np.ndarray, alpha: np.ndarray) -> np.ndarray:
         """
-        Newton on g(rho) = atan2(rho, -pol(rho)) - alpha, alpha the angle off the optical axis.
+        Refine rho by Newton on g(rho) = atan2(rho, -pol(rho)) - alpha.
+
+        alpha is the angle off the optical axis.
         """
         pol = np.asarray(self.calib.pol)
         dpol = np.polynomial.polynomial.polyder(pol)
@@ -356,14 +363,14 @@ class OcamModel(CameraModel):
 
 @functools.lru_cache(maxsize=8)
 def depth_model(intrinsics: DepthIntrinsics) -> PinholeModel:
-    """The depth camera's pinhole model; one instance (and ray cache) per calibration."""
+    """Return the depth camera's pinhole model; one instance (and ray cache) per calibration."""
     i = intrinsics
     return PinholeModel(width=i.width, height=i.height, fx=i.fx, fy=i.fy, cx=i.cx, cy=i.cy)
 
 
 @functools.lru_cache(maxsize=8)
 def fisheye_model(intrinsics: FisheyeIntrinsics) -> CameraModel:
-    """The fisheye's model from the rig; one instance (and ray cache) per calibration."""
+    """Return the fisheye's model from the rig; one instance (and ray cache) per calibration."""
     i = intrinsics
     if i.model in ('ds', 'omni'):
         # it builds on this module's CameraModel

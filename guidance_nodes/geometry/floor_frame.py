@@ -41,7 +41,7 @@ class FloorPlane:
         return np.asarray(points) @ self.normal + self.offset
 
     def transformed(self, T_b_a: np.ndarray) -> 'FloorPlane':
-        """The same plane expressed in frame b, given T_b_a mapping frame-a points into frame b."""
+        """Express the same plane in frame b, given T_b_a mapping frame-a points into frame b."""
         R, t = T_b_a[:3, :3], T_b_a[:3, 3]
         n_b = R @ self.normal
         return FloorPlane.from_coefficients(*n_b, self.offset - n_b @ t)

@@ -100,8 +100,10 @@ def model_floor_area_m2(mask: np.ndarray, model: CameraModel, plane: FloorPlane,
 def points_floor_area_m2(points: np.ndarray, model: PinholeModel, plane: FloorPlane,
                          stride_px: int) -> float:
     """
-    Floor area (m^2) of a pinhole's strided floor points (N, 3), each standing for stride_px^2 pixels:
-    the footprints of the rays through them, cast onto the plane.
+    Return the floor area (m^2) of a pinhole's strided floor points (N, 3).
+
+    Each stands for stride_px^2 pixels: the footprints of the rays through them, cast onto the
+    plane.
     """
     p = np.asarray(points, np.float64)
     z = np.maximum(p[:, 2], 1e-6)

@@ -27,7 +27,9 @@ _INSIDE = 0.999            # the looked-up validity: all four table entries are 
 
 def _table_extent(model: CameraModel) -> float:
     """
-    Half the side of the stereographic square the table covers (the field of view and a margin).
+    Return half the side of the stereographic square the table covers.
+
+    It covers the field of view and a margin.
     """
     return math.tan(min(model.max_angle_rad, math.radians(175.0)) / 2) + 4 * RAY_TABLE_STEP
 
@@ -55,8 +57,9 @@ def ray_table(model: CameraModel) -> np.ndarray:
 def table_coordinates(model: CameraModel, x: np.ndarray, y: np.ndarray,
                       z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
-    float32 (column, row) in the model's ray_table of directions (x, y, z) of any length and
-    shape.
+    Return float32 (column, row) in the model's ray_table of directions (x, y, z).
+
+    The directions may be of any length and shape.
     """
     extent = _table_extent(model)
     # In the precision given (float32 grids of cells, float64 rays of a view), cast at the end.
@@ -93,8 +96,9 @@ def look_up(model: CameraModel, cols: np.ndarray,
 
 def project_by_table(model: CameraModel, rays: np.ndarray) -> np.ndarray:
     """
-    float32 (N, 2) fisheye pixels of (N, 3) rays in the camera frame (FAR_OUTSIDE_PX where not
-    in view).
+    Return float32 (N, 2) fisheye pixels of (N, 3) rays in the camera frame.
+
+    FAR_OUTSIDE_PX where not in view.
     """
     rays = np.asarray(rays, np.float64)
     u, v, _inside = look_up(model, *table_coordinates(model, rays[:, 0], rays[:, 1], rays[:, 2]))

@@ -34,7 +34,7 @@ _CONVERGED = 1e-10   # normalised image coordinates: ~1e-7 px at a focal length 
 
 
 def _limit_rad(cos_limit: float) -> float:
-    """The angle off the axis where a model stops being defined (z > -cos_limit * d)."""
+    """Return the angle off the axis where a model stops being defined (z > -cos_limit * d)."""
     return math.acos(max(-1.0, min(1.0, -cos_limit)))
 
 
@@ -128,7 +128,7 @@ def radtan_undistort(md: np.ndarray, coeffs: tuple[float, float, float,
             safe = np.where(np.abs(det) > 1e-12, det, 1e-12)
             m = m - np.stack([(J[:, 1, 1] * residual[:, 0] - J[:, 0, 1] * residual[:, 1]) / safe,
                               (J[:, 0, 0] * residual[:, 1] - J[:, 1, 0] * residual[:, 0]) / safe],
-                              axis=1)
+                             axis=1)
         converged = np.linalg.norm(radtan_distort(m, coeffs) - md, axis=1) < _CONVERGED
         return m, converged & _unfolded(m, coeffs)
 
