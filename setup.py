@@ -25,7 +25,6 @@ TOOLS = {
     'guidance-calibrate': 'guidance_nodes.calibration.cli:main'}
 
 
-
 def share_tree(folder: str) -> list[tuple[str, list[str]]]:
     """data_files entries that install every file under `folder` into share/<package>/<folder>."""
     dirs = sorted({path.parent for path in Path(folder).rglob('*') if path.is_file()})

@@ -42,9 +42,7 @@ OnDamage = Callable[[str], None]
 
 
 class BagError(GuidanceError):
-    """
-    The bag cannot be read: missing, not a rosbag2 folder, corrupt, or without what is needed.
-    """
+    """Unreadable bag: missing, not a rosbag2 folder, corrupt, or without what is needed."""
 
 
 @dataclass(frozen=True)
@@ -82,9 +80,7 @@ def header_stamp_ns(data: bytes) -> int:
 
 
 def with_header_stamp(data: bytes, stamp_ns: int) -> bytes:
-    """
-    A serialized message that starts with std_msgs/Header, restamped (CDR, either endianness).
-    """
+    """Restamp a serialized message that starts with std_msgs/Header (CDR, either endianness)."""
     out = bytearray(data)
     sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
     struct.pack_into('<iI' if out[1] == 1 else '>iI', out, 4, sec, nanosec)
@@ -103,16 +99,14 @@ def _check_folder(path: Path) -> None:
 
 
 def _mcap_file(path: Path) -> Path | None:
-    """The bag's one mcap file, for reading it without rosbags' index (None: not an mcap bag)."""
+    """Find the bag's one mcap file, to read it without rosbags' index (None: not an mcap bag)."""
     found = sorted(path.glob('*.mcap')) if path.is_dir() else ([path] if path.suffix == '.mcap'
                                                                else [])
     return found[0] if len(found) == 1 else None
 
 
 def _open_reader(path: Path) -> Any:
-    """
-    An opened rosbags AnyReader of the bag (close it); BagError instead of rosbags' own errors.
-    """
+    """Open a rosbags AnyReader of the bag (close it); BagError instead of rosbags' own errors."""
     from rosbags.highlevel import AnyReader  # only reading bags needs rosbags
     _check_folder(path)
     reader = AnyReader([path])
@@ -125,7 +119,7 @@ def _open_reader(path: Path) -> Any:
 
 @contextlib.contextmanager
 def open_bag(path: Path | str):
-    """An open rosbags AnyReader of the bag; BagError instead of rosbags' own errors."""
+    """Return an open rosbags AnyReader of the bag; BagError instead of rosbags' own errors."""
     reader = _open_reader(Path(path))
     try:
         yield reader
@@ -135,7 +129,7 @@ def open_bag(path: Path | str):
 
 def bag_info(path: Path | str, *, on_damage: OnDamage | None = None) -> BagInfo:
     """
-    What the bag holds, from its index (no message is read).
+    Tell what the bag holds, from its index (no message is read).
 
     A damaged mcap bag (with on_damage): what its readable part holds (scanned).
     """
@@ -160,8 +154,9 @@ def bag_info(path: Path | str, *, on_damage: OnDamage | None = None) -> BagInfo:
 
 def _salvage_info(path: Path, err: BagError, on_damage: OnDamage | None) -> BagInfo | None:
     """
-    BagInfo of a damaged mcap bag's readable part (None when it is not one, or nothing is
-    readable).
+    Return the BagInfo of a damaged mcap bag's readable part.
+
+    None when it is not one, or nothing is readable.
     """
     from guidance_nodes.bag_salvage import scan_mcap
     mcap = _mcap_file(path) if on_damage is not None and path.exists() else None
@@ -193,7 +188,7 @@ def _custom_data(path: Path) -> dict[str, str]:
 def messages(path: Path | str, topics: Iterable[str] | None = None, *,
              deserialise: bool = True, on_damage: OnDamage | None = None) -> Iterator[BagMessage]:
     """
-    The messages of the given topics (every topic when None), in the bag's order.
+    Yield the messages of the given topics (every topic when None), in the bag's order.
 
     With on_damage, those of a damaged bag's readable part (see the module's text).
     """
@@ -237,7 +232,7 @@ def messages(path: Path | str, topics: Iterable[str] | None = None, *,
 def _salvaged_messages(path: Path, mcap: Path, wanted: set[str] | None, deserialise: bool,
                        on_damage: OnDamage,
                        err: BagError) -> Iterator[BagMessage]:
-    """The readable messages of an mcap file rosbags cannot open, in file order."""
+    """Yield the readable messages of an mcap file rosbags cannot open, in file order."""
     from guidance_nodes.bag_salvage import read_mcap
     from guidance_nodes.bag_salvage import Salvage
     salvage = Salvage('mcap', mcap)
@@ -302,7 +297,7 @@ def _jazzy_typestore() -> Any:
 
 
 def deserialise_cdr(data: bytes, msgtype: str) -> Any:
-    """A raw message's CDR bytes as a rosbags message of ROS 2 Jazzy's type msgtype."""
+    """Return a raw message's CDR bytes as a rosbags message of ROS 2 Jazzy's type msgtype."""
     return _jazzy_typestore().deserialize_cdr(data, msgtype)
 
 

@@ -81,7 +81,11 @@ def _channel(view: memoryview, schemas: dict[int, str]) -> tuple[int, Topic]:
 
 
 def _decompress(data: bytes, compression: str, size: int) -> bytes:
-    """A chunk's records, by rosbags' own decompressors ('', lz4, zstd: what rosbags can write)."""
+    """
+    Return a chunk's records, decompressed by rosbags' own decompressors.
+
+    '', lz4, zstd: what rosbags can write.
+    """
     from rosbags.rosbag2.storage_mcap import DECOMPRESSORS
     if compression not in DECOMPRESSORS:
         raise ValueError(f'chunk compression {compression!r} cannot be read here')
@@ -162,8 +166,9 @@ class _McapScan:
 
 def read_mcap(path: Path, salvage: Salvage | None = None) -> Iterator[tuple[Topic, int, bytes]]:
     """
-    (topic, log time ns, CDR data) of every message up to the damage (salvage.damage says
-    where).
+    Yield (topic, log time ns, CDR data) of every message up to the damage.
+
+    salvage.damage says where.
     """
     salvage = salvage if salvage is not None else Salvage('mcap', path)
     scan = _McapScan(path, salvage)
@@ -206,8 +211,8 @@ def scan_sqlite(path: Path, *, recover: bool) -> Salvage:
                 salvage.topics[row[0]] = Topic(row[1], row[2], row[3] or '', row[4] if hashed
                                                else '')
             for topic_id, n, first, last in conn.execute(
-                'SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages GROUP BY'
-                ' topic_id'):
+                    'SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages'
+                    ' GROUP BY topic_id'):
                 salvage.counts[topic_id] = n
                 salvage.start_ns = (
                     first if salvage.start_ns is None else min(salvage.start_ns, first)
@@ -223,8 +228,9 @@ def scan_sqlite(path: Path, *, recover: bool) -> Salvage:
 # -- metadata.yaml ----------------------------------------------------------------------------
 def metadata(salvage: Salvage, *, custom_data: dict[str, str] | None = None) -> dict:
     """
-    The rosbag2 metadata.yaml (version 9) of what the salvage found, as a dict for
-    yaml.safe_dump.
+    Return the rosbag2 metadata.yaml (version 9) of what the salvage found.
+
+    A dict for yaml.safe_dump.
     """
     start = salvage.start_ns or 0
     duration = 0 if salvage.end_ns is None else salvage.end_ns - start

@@ -1,9 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Does a camera_info message fit the rig file?
-
-(no rclpy)
+Whether a camera_info message fits the rig file (no rclpy).
 
 The rig file is the one source of calibration: the nodes compute with it, never with camera_info.
 A camera_info that disagrees (another size, a negative or NaN focal length, NaN distortion, other

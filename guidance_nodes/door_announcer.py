@@ -34,7 +34,7 @@ ANNOUNCEMENT_PREFIX = 'Door '
 
 
 def is_announcement(text: str) -> bool:
-    """A door announcement, not a sector command."""
+    """Tell whether text is a door announcement, not a sector command."""
     return text.startswith(ANNOUNCEMENT_PREFIX)
 
 
@@ -57,7 +57,9 @@ class DoorSighting:
 
 def sector_of(bearing_deg: float) -> int | None:
     """
-    Index into SECTOR_NAMES of the sector holding the bearing (edges to the first), None behind.
+    Return the index into SECTOR_NAMES of the sector holding the bearing.
+
+    Edges go to the first; None behind.
     """
     for i, (low, high) in enumerate(SECTOR_BOUNDS_DEG):
         if low <= bearing_deg <= high:
@@ -79,7 +81,7 @@ class DoorAnnouncer:
         self._last_stamp_ns: int | None = None
 
     def update(self, doors: Sequence[DoorSighting], stamp_ns: int) -> list[str]:
-        """The announcements due for these doors (nearest first); each id is announced once."""
+        """Return the announcements due for these doors (nearest first), each id announced once."""
         if self._last_stamp_ns is not None and stamp_ns < self._last_stamp_ns - int(
             FORGET_S * 1e9
         ):
@@ -94,8 +96,8 @@ class DoorAnnouncer:
             self._bins[door.track_id] = b
             sector = sector_of(door.bearing_deg)
             if (
-                door.track_id in self._announced or sector is None
-                or door.distance_m > self.options.door_distance_m or b > limit_bin):
+                    door.track_id in self._announced or sector is None
+                    or door.distance_m > self.options.door_distance_m or b > limit_bin):
                 continue
             self._announced.add(door.track_id)
             due.append(f'{ANNOUNCEMENT_PREFIX}{SECTOR_NAMES[sector]} {BIN_WORDS[b]}')
@@ -113,7 +115,7 @@ class DoorAnnouncer:
 def spoken_commands(commander: VoiceCommander, announcer: DoorAnnouncer, distances_m: np.ndarray,
                     doors: Sequence[DoorSighting], stamp_ns: int) -> list[str]:
     """
-    What to publish for one capture, in order.
+    Return what to publish for one capture, in order.
 
     The sector command when due, then the doors; a way blocked within 1 m is said first even when
     its command is not due again yet.

@@ -1,13 +1,13 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-floor_drops.DropEdge <-> /floor/drops (sensor_msgs/LaserScan in user_footprint, stamped by the
-depth frame).
+floor_drops.DropEdge <-> /floor/drops.
 
-One beam per bearing bin (-90..90 deg, 0.5 deg): the distance along the floor to where it drops
-away, +inf where no drop is known (REP 117: nothing detected), intensity 1 where depth saw the edge
-and 0.5 where a straight edge was extended along its line. The frame is the capture's own
-user_footprint (its /floor/plane); without a plane every range is NaN (no information).
+/floor/drops is a sensor_msgs/LaserScan in user_footprint, stamped by the depth frame. One beam
+per bearing bin (-90..90 deg, 0.5 deg): the distance along the floor to where it drops away, +inf
+where no drop is known (REP 117: nothing detected), intensity 1 where depth saw the edge and 0.5
+where a straight edge was extended along its line. The frame is the capture's own user_footprint
+(its /floor/plane); without a plane every range is NaN (no information).
 """
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ RANGE_MAX_M = 100.0
 
 
 def drops_to_scan(edge: DropEdge | None, stamp_ns: int, *, types: MessageTypes = RCLPY) -> Any:
-    """The /floor/drops message of one depth frame (edge None: no plane, every range NaN)."""
+    """Build the /floor/drops message of one depth frame (edge None: no plane, every range NaN)."""
     if edge is None:
         ranges, intensities = np.full(BEARINGS, np.nan, np.float32), np.zeros(BEARINGS, np.float32)
     else:
@@ -48,14 +48,14 @@ def drops_to_scan(edge: DropEdge | None, stamp_ns: int, *, types: MessageTypes =
 
 def scan_to_drops(msg: Any) -> DropEdge:
     """
-    The DropEdge of a /floor/drops message (NaN ranges read as no drop).
+    Read the DropEdge of a /floor/drops message (NaN ranges read as no drop).
 
     MessageError if not its layout.
     """
     ranges = np.array(scan_to_ranges(msg), np.float32)
     if len(ranges) != BEARINGS or not math.isclose(float(msg.angle_increment),
                                                    math.radians(BEARING_STEP_DEG),
-                                                  rel_tol=1e-4):
+                                                   rel_tol=1e-4):
         raise MessageError(
             f'/floor/drops has {len(ranges)} beams {math.degrees(msg.angle_increment):.3f} deg '
             f'apart, expected {BEARINGS} {BEARING_STEP_DEG} deg apart')

@@ -31,7 +31,7 @@ class Reason(Enum):
     STAMP_ZERO = 'stamp_zero'                 # a header stamp of 0: no time at all
     STAMP_NEGATIVE = 'stamp_negative'         # a header stamp before 1970
     STAMP_DUPLICATE = 'stamp_duplicate'       # the stamp of the stream's previous frame again
-    STAMP_OUT_OF_ORDER = 'stamp_out_of_order' # older than the stream's previous frame
+    STAMP_OUT_OF_ORDER = 'stamp_out_of_order'  # older than the stream's previous frame
     # far ahead of the node's clock (a wrong clock, a bad header)
     STAMP_AHEAD = 'stamp_ahead'
     INPUT_LATE = 'input_late'                 # answered without an input that did not come in time

@@ -51,8 +51,9 @@ SEEN, EXTENDED = 1.0, 0.5
 @dataclass(frozen=True, eq=False)
 class DropEdge:
     """
-    Distance along each bearing (BEARING_MIN_DEG + i BEARING_STEP_DEG, user_footprint) to a drop
-    edge.
+    Distance along each bearing to a drop edge.
+
+    Bearing i is BEARING_MIN_DEG + i BEARING_STEP_DEG, in user_footprint.
     """
 
     ranges_m: np.ndarray       # (BEARINGS,) float32; inf where no drop is known
@@ -63,20 +64,23 @@ class DropEdge:
         return cls(np.full(BEARINGS, np.inf, np.float32), np.zeros(BEARINGS, bool))
 
     @property
-    def any(self) -> bool:
+    def any(self) -> bool:  # noqa: A003  (read as drops.any across the package)
         return bool(np.isfinite(self.ranges_m).any())
 
     def beyond(self, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
         """
-        Whether floor points (x, y) of user_footprint lie at or beyond the edge (arrays of one
-        shape).
+        Tell whether floor points (x, y) of user_footprint lie at or beyond the edge.
+
+        x_m and y_m are arrays of one shape.
         """
         x, y = np.asarray(x_m, np.float32), np.asarray(y_m, np.float32)
         return self.beyond_polar(np.hypot(x, y), np.where(x >= 0, bearing_bins(x, y), -1))
 
     def beyond_polar(self, r_m: np.ndarray, bins: np.ndarray) -> np.ndarray:
         """
-        beyond() of points given by distance and bearing bin (-1: not ahead), for fixed grids.
+        Apply beyond() to points given by distance and bearing bin (-1: not ahead).
+
+        For fixed grids.
         """
         return (bins >= 0) & (r_m >= self.ranges_m[np.maximum(bins, 0)])
 
@@ -125,7 +129,7 @@ def _kth_nearest(r: np.ndarray, bins: np.ndarray, k: int) -> np.ndarray:
 
 def _last_floor_before(cross: np.ndarray, r: np.ndarray, bins: np.ndarray,
                        gap_m: float) -> np.ndarray:
-    """The edge: the last floor inlier before each bin's crossing, at most gap_m before it."""
+    """Return the edge: the last floor inlier before each bin's crossing, at most gap_m before."""
     ok = (bins >= 0) & (r < cross[np.maximum(bins, 0)])
     last = np.full(BEARINGS, -np.inf, np.float32)
     np.maximum.at(last, bins[ok], r[ok])
@@ -134,7 +138,7 @@ def _last_floor_before(cross: np.ndarray, r: np.ndarray, bins: np.ndarray,
 
 def _wide_enough(edge: np.ndarray, min_width_bins: int) -> np.ndarray:
     """
-    The edge without runs narrower than min_width_bins.
+    Return the edge without runs narrower than min_width_bins.
 
     Gaps of a bin or two closed (the nearer side).
     """
@@ -150,8 +154,9 @@ def _wide_enough(edge: np.ndarray, min_width_bins: int) -> np.ndarray:
 
 def _extend_along_line(edge: np.ndarray, options: DropOptions) -> np.ndarray:
     """
-    A straight edge continued over the bearings where it was not seen (those keep inf
-    otherwise).
+    Continue a straight edge over the bearings where it was not seen.
+
+    Those keep inf otherwise.
     """
     seen = np.isfinite(edge)
     if options.extend_max_m <= 0 or np.count_nonzero(seen) < MIN_LINE_BINS:
@@ -179,7 +184,7 @@ def find_drops(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane | Non
                options: DropOptions = DropOptions(), min_range_m: float = 0.5,
                max_range_m: float = 4.0) -> DropEdge:
     """
-    The drop edge of one depth frame (metres, NaN = no return) under its floor plane.
+    Find the drop edge of one depth frame (metres, NaN = no return) under its floor plane.
 
     None without one.
     """

@@ -80,7 +80,9 @@ def strided_points(depth_m: np.ndarray, model: PinholeModel, stride_px: int,
 
 def valid_points(grid: np.ndarray, valid: np.ndarray) -> np.ndarray:
     """
-    (N, 3) points of a (H', W', 3) grid where valid (np.compress: ~10x faster than grid[valid]).
+    Return the (N, 3) points of a (H', W', 3) grid where valid.
+
+    np.compress: ~10x faster than grid[valid].
     """
     return np.compress(valid.ravel(), grid.reshape(-1, 3), axis=0)
 
@@ -192,7 +194,7 @@ def _too_little_depth(valid: np.ndarray, options: PlaneOptions) -> str:
 def find_floor(depth_m: np.ndarray, model: PinholeModel, *, prior: MountPrior = MountPrior(),
                options: PlaneOptions = PlaneOptions(),
                rng: np.random.Generator | None = None) -> tuple[FloorPlane | None, str]:
-    """The floor plane of one depth frame, or None and the reason."""
+    """Find the floor plane of one depth frame, or None and the reason."""
     rng = rng if rng is not None else np.random.default_rng(0)
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
     why = _too_little_depth(valid, options)
@@ -222,7 +224,7 @@ def track_floor(depth_m: np.ndarray, model: PinholeModel, previous: FloorPlane, 
                 prior: MountPrior = MountPrior(),
                 options: PlaneOptions = PlaneOptions()) -> tuple[FloorPlane | None, str]:
     """
-    The floor near a previous plane (its inliers re-fitted), checked as find_floor checks.
+    Find the floor near a previous plane (its inliers re-fitted), checked as find_floor checks.
 
     No search.
 
@@ -270,8 +272,9 @@ def _check_floor(points: np.ndarray, plane: FloorPlane, model: PinholeModel, pri
 def check_floor(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, *,
                 prior: MountPrior = MountPrior(), options: PlaneOptions = PlaneOptions()) -> str:
     """
-    '' when plane is still a floor in this depth frame (by the rules of find_floor), else why
-    not.
+    Tell whether plane is still a floor in this depth frame (by the rules of find_floor).
+
+    '' when it is, else why not.
     """
     grid, valid = strided_points(depth_m, model, options.stride_px, options)
     return _check_floor(valid_points(grid, valid), plane, model, prior, options)[1]
@@ -281,8 +284,9 @@ def classify_depth(depth_m: np.ndarray, model: PinholeModel, plane: FloorPlane, 
                    options: PlaneOptions = PlaneOptions()) -> tuple[np.ndarray, np.ndarray,
                                                                     np.ndarray]:
     """
-    Full-resolution floor mask (H, W) and the floor and obstacle points (strided), given a
-    plane.
+    Classify a depth frame by a plane.
+
+    Returns the full-resolution floor mask (H, W) and the floor and obstacle points (strided).
     """
     n = plane.normal.astype(np.float32)
     xn, yn = _normalised_rays(model, 1)
@@ -398,15 +402,16 @@ class FloorEstimator:
                      | None = None,
                      seed: int = 0) -> FloorEstimator:
         """
-        An estimator tuned by all of stage 1's options, for a rig worn as mount says (the rig
-        file's).
+        Build an estimator tuned by all of stage 1's options.
+
+        For a rig worn as mount says (the rig file's).
         """
         return cls(model, prior=options.mount.for_mount(mount), options=options.plane,
                    tracker=FloorTracker(options.tracker), seed=seed)
 
     def _candidate(self, depth_m: np.ndarray, stamp_ns: int) -> tuple[FloorPlane | None, str]:
         """
-        This frame's floor.
+        Return this frame's floor.
 
         A re-fit of the tracked plane, or a full search every n-th frame, after a gap in the stream
         and whenever the re-fit fails.
@@ -415,8 +420,8 @@ class FloorEstimator:
         self._last_stamp_ns = stamp_ns
         recent = last is not None and 0 <= stamp_ns - last <= _TRACK_GAP_NS
         if (
-            previous is not None and recent
-            and self._tracked_frames + 1 < self.options.search_every_n_frames):
+                previous is not None and recent
+                and self._tracked_frames + 1 < self.options.search_every_n_frames):
             plane, reason = track_floor(depth_m, self.model, previous, prior=self.prior,
                                         options=self.options)
             if plane is not None:

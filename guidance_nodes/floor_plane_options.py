@@ -45,7 +45,7 @@ class MountPrior:
                                  low=0.0, high=5.0)
     from_rig: bool = option(
         True, "take pitch, roll and height from the rig file's mount section when it has "
-        "one (then pitch_deg, roll_deg, min/max_height_m apply only without it)")
+        'one (then pitch_deg, roll_deg, min/max_height_m apply only without it)')
     height_margin_m: float = option(
         0.4, "... plausible heights within this of the mount's (m): sway, a wearer who sits down",
         low=0.0, high=3.0)
@@ -58,8 +58,9 @@ class MountPrior:
 
     def for_mount(self, mount: Mount | None) -> MountPrior:
         """
-        The prior for a rig worn as its mount says (this one without a mount, or with from_rig
-        off).
+        Return the prior for a rig worn as its mount says.
+
+        This one without a mount, or with from_rig off.
         """
         if mount is None or not self.from_rig:
             return self
@@ -69,7 +70,9 @@ class MountPrior:
 
     def up_vector(self) -> np.ndarray:
         """
-        Expected up direction (unit) in the camera's optical frame (x right, y down, z forward).
+        Return the expected up direction (unit) in the camera's optical frame.
+
+        x right, y down, z forward.
         """
         p, r = math.radians(self.pitch_deg), math.radians(self.roll_deg)
         level = np.array([0.0, -math.cos(p), -math.sin(p)])
@@ -129,7 +132,7 @@ class PlaneOptions:
                                      'depth.min_range)', low=0.0)
     max_range_m: float = option(4.0,
                                 "depth further than this is invalid (the node takes the rig's "
-                                     'depth.max_range)', low=0.0)
+                                'depth.max_range)', low=0.0)
 
 
 RIG_RANGES = ('plane.min_range_m', 'plane.max_range_m')   # FloorOptions leaves taken from the rig
@@ -156,7 +159,9 @@ class TrackerOptions:
 @dataclass(frozen=True)
 class DropOptions:
     """
-    Where the floor drops away (floor_drops.find_drops): returns below the plane past an edge.
+    Where the floor drops away (floor_drops.find_drops).
+
+    Returns below the plane past an edge.
     """
 
     enabled: bool = option(True,
@@ -169,7 +174,7 @@ class DropOptions:
                                  low=0.0, high=0.1)
     reach_m: float = option(
         8.0, "returns up to this depth count as evidence, past the rig's max_range: a ray "
-        "that went on far past where the floor would be (m)", low=0.5, high=50.0)
+        'that went on far past where the floor would be (m)', low=0.5, high=50.0)
     min_returns: int = option(3,
                               'returns from below that make an edge in one bearing bin (0.5 deg)',
                               low=1,

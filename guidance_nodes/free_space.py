@@ -91,7 +91,7 @@ class GridSpec:
         return (-self.x_behind_m, -self.y_side_m)
 
     def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
-        """x of each column (W,) and y of each row (H,), metres."""
+        """Return x of each column (W,) and y of each row (H,), metres."""
         rows, cols = self.shape
         ox, oy = self.origin_xy
         return (ox + (np.arange(cols) + 0.5) * self.resolution_m,
@@ -125,14 +125,13 @@ class FreeSpaceOptions:
     obstacle_gap_cells: int = option(1, 'close gaps up to this many cells between obstacle cells',
                                      low=0, high=50)
     scan_start_m: float = option(
-        0.3, "the scan starts beyond where the wearer stands: its range_min (m)", low=0.0,
+        0.3, 'the scan starts beyond where the wearer stands: its range_min (m)', low=0.0,
         high=20.0)
     # The wearer's own legs and feet, a box in user_footprint: the floor they hide from the
     # fisheye (within ~0.8 m) is floor the wearer stands and walks on, so it counts as free.
     wearer_x_m: tuple[float, float] = option((-0.5, 0.15),
                                              "the wearer's legs: a box from x0 to x1 "
-                                                           '(user_footprint; m) ...', low=-5.0,
-                                                           high=5.0)
+                                             '(user_footprint; m) ...', low=-5.0, high=5.0)
     wearer_half_width_m: float = option(0.22, '... this wide to each side (m) ...', low=0.0,
                                         high=2.0)
     wearer_top_m: float = option(0.9,
@@ -161,7 +160,9 @@ class FreeSpaceScan:
 
 def no_information_scan() -> FreeSpaceScan:
     """
-    The scan of a capture without floor information: every range NaN (REP 117: no measurement).
+    Return the scan of a capture without floor information.
+
+    Every range NaN (REP 117: no measurement).
     """
     return FreeSpaceScan(np.full(SCAN_BEAMS, np.nan, np.float32), np.zeros(SCAN_BEAMS, np.float32))
 
@@ -201,8 +202,9 @@ def cell_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray,
 def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.ndarray,
                    y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    (u, v, validity as 0/1 float32) of floor points (x[col], y[row]), through the model's
-    projection table.
+    Look up (u, v, validity as 0/1 float32) of floor points (x[col], y[row]).
+
+    Through the model's projection table.
     """
     R = T_fisheye_footprint[:3, :3].astype(np.float32)
     t = T_fisheye_footprint[:3, 3].astype(np.float32)
@@ -217,8 +219,9 @@ def _lookup_pixels(model: CameraModel, T_fisheye_footprint: np.ndarray, x: np.nd
 
 def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptions) -> np.ndarray:
     """
-    Cells whose line of sight from the camera (camera_fp, user_footprint) crosses the wearer's
-    box.
+    Mark cells whose line of sight from the camera crosses the wearer's box.
+
+    The camera at camera_fp, in user_footprint.
     """
     hidden = np.zeros(spec.shape, dtype=bool)
     top = options.wearer_top_m
@@ -254,8 +257,9 @@ def wearer_shadow(spec: GridSpec, camera_fp: np.ndarray, options: FreeSpaceOptio
 def prepare_tables(model: CameraModel, spec: GridSpec, *,
                    options: FreeSpaceOptions = FreeSpaceOptions()) -> None:
     """
-    Build the per-model and per-grid lookup tables now (a node does this at start-up, not on
-    frame 1).
+    Build the per-model and per-grid lookup tables now.
+
+    A node does this at start-up, not on frame 1.
     """
     ray_table(model)
     _scan_table(spec, float(options.scan_start_m), float(SCAN_RANGE_MAX_M))
@@ -267,7 +271,7 @@ def compute_free_space(floor_mask: np.ndarray, plane: FloorPlane | None,
                        options: FreeSpaceOptions = FreeSpaceOptions(),
                        drops: DropEdge | None = None) -> FreeSpaceResult:
     """
-    The occupancy grid and scan of one capture.
+    Compute the occupancy grid and scan of one capture.
 
     Degenerate (all unknown, scan NaN) with a reason.
 
@@ -383,12 +387,12 @@ def _scan_table(spec: GridSpec, start_m: float, range_max_m: float) -> _ScanTabl
 def free_space_scan(cells: np.ndarray, spec: GridSpec, *, start_m: float = 0.3,
                     range_max_m: float = SCAN_RANGE_MAX_M) -> FreeSpaceScan:
     """
-    Free distance along each bearing -90..90 deg (a thin ray from start_m) to the first cell not
-    free.
+    Measure the free distance along each bearing -90..90 deg to the first cell not free.
 
-    REP 117: that cell's distance, intensity 1 when it is occupied and 0 when unknown (the floor is
-    no longer seen there; so is everything outside the grid); +inf for a ray free to range_max; NaN
-    for a ray whose first cell is unknown already (no floor seen on it: no measurement).
+    A thin ray from start_m. REP 117: that cell's distance, intensity 1 when it is occupied and 0
+    when unknown (the floor is no longer seen there; so is everything outside the grid); +inf for
+    a ray free to range_max; NaN for a ray whose first cell is unknown already (no floor seen on
+    it: no measurement).
     """
     table = _scan_table(spec, float(start_m), float(range_max_m))
     padded = np.full((cells.shape[0] + 2, cells.shape[1] + 2), UNKNOWN, dtype=np.int8)

@@ -1,7 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Is a fisheye frame a picture at all?
+Whether a fisheye frame is a picture at all.
 
 Cheap checks on the image itself, before any floor is grown.
 
@@ -50,7 +50,9 @@ MIN_OUTSIDE_SHARE = 0.02
 @dataclass(frozen=True)
 class ImageCheckOptions:
     """
-    Refuse fisheye frames that carry no usable picture (flat, saturated, noise, decode garbage).
+    Refuse fisheye frames that carry no usable picture.
+
+    Flat, saturated, noise, decode garbage.
     """
 
     enabled: bool = option(True,
@@ -69,7 +71,7 @@ class ImageCheckOptions:
         0.5, "correlation of the 1/8 image's neighbouring cells, at least (noise ~0)", low=-1.0,
         high=1.0)
     max_flat_share: float = option(
-        0.3, "share of the circle in one flat fill (one grey level, flat), at most", low=0.0,
+        0.3, 'share of the circle in one flat fill (one grey level, flat), at most', low=0.0,
         high=1.0)
     outside_lit_level: int = option(
         24, 'outside the lens circle a pixel whose brightest channel exceeds this is lit', low=0,
@@ -99,7 +101,9 @@ class ImageFigures:
 
 class UnusableImage(ValueError):
     """
-    prepare() refuses the frame: `failure` says why (its code is BAD_IMAGE or UNUSABLE_IMAGE).
+    The frame is refused by prepare().
+
+    `failure` says why (its code is BAD_IMAGE or UNUSABLE_IMAGE).
     """
 
     def __init__(self, failure: Failure) -> None:
@@ -108,7 +112,7 @@ class UnusableImage(ValueError):
 
 
 def _masks(valid: np.ndarray) -> dict[str, np.ndarray]:
-    """The circle's masks at each scale the checks use."""
+    """Return the circle's masks at each scale the checks use."""
     h, w = valid.shape
     small = (w // REDUCTION, h // REDUCTION)
     reduced = cv2.resize(valid.view(np.uint8), small, interpolation=cv2.INTER_AREA) == 1
@@ -190,11 +194,11 @@ class ImageCheck:
                 f'decode garbage: {100 * f.flat_share:.0f} % of the image circle is one flat fill'
             )
         elif (
-            outside_checked and f.outside_lit_share is not None
-            and f.outside_lit_share > o.max_outside_lit_share):
+                outside_checked and f.outside_lit_share is not None
+                and f.outside_lit_share > o.max_outside_lit_share):
             why = (
                 f'decode garbage: {100 * f.outside_lit_share:.0f} % of the sensor outside the lens'
-                ' circle is lit (or the rig\'s fisheye calibration does not fit this lens)')
+                " circle is lit (or the rig's fisheye calibration does not fit this lens)")
         elif f.block_ratio > o.max_block_ratio:
             why = (
                 f'decode garbage: steps at 8-pixel block edges {f.block_ratio:.1f} x those inside'
@@ -235,9 +239,7 @@ def _spread(values: np.ndarray) -> float:
 
 
 def _neighbour_correlation(image: np.ndarray, mask: np.ndarray) -> float:
-    """
-    The lower Pearson correlation of horizontally and of vertically adjacent cells inside mask.
-    """
+    """Return the lower correlation (Pearson) of horizontally and vertically adjacent cells."""
     pairs = ((image[:, :-1], image[:, 1:], mask[:, :-1] & mask[:, 1:]),
              (image[:-1], image[1:], mask[:-1] & mask[1:]))
     values = []
@@ -285,7 +287,9 @@ def _line_pairs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _block_ratio(grey: np.ndarray, line_pairs: tuple) -> float:
     """
-    Mean level step across 8-pixel block edges over the mean step inside blocks (sampled lines).
+    Return the mean level step across 8-pixel block edges over the mean step inside blocks.
+
+    Sampled lines.
     """
     ratios = []
     for lines, (inside, edge, counts) in zip((grey[:, ::LINE_STEP], grey[::LINE_STEP].T),

@@ -32,14 +32,14 @@ READ_ONLY = 'read_only'
 
 def option(default: Any, description: str, *, low: float | None = None, high: float | None = None,
            read_only: bool = False) -> Any:
-    """A dataclass field with its description and, for numbers, the allowed range [low, high]."""
+    """Make a dataclass field with its description and, for numbers, the range [low, high]."""
     return dataclasses.field(default=default, metadata={DESCRIPTION: description, LOW: low,
                                                         HIGH: high,
                                                         READ_ONLY: read_only})
 
 
 def group(cls: type) -> Any:
-    """A dataclass field holding a nested group of options (its own defaults)."""
+    """Make a dataclass field holding a nested group of options (its own defaults)."""
     return dataclasses.field(default_factory=cls,
                              metadata={DESCRIPTION: (cls.__doc__ or '').strip()})
 
@@ -72,9 +72,10 @@ def leaves(options: Any, prefix: str = '') -> Iterator[Leaf]:
 
 def with_values(options: Any, values: dict[str, Any]) -> Any:
     """
-    A copy of options with leaves replaced by dotted path ({'growing.similarity_min'.
+    Return a copy of options with leaves replaced by dotted path.
 
-    0.7}); lists become tuples where the default is a tuple. KeyError for a path that is no leaf.
+    {'growing.similarity_min': 0.7}; lists become tuples where the default is a tuple. KeyError
+    for a path that is no leaf.
     """
     known = {leaf.path: leaf for leaf in leaves(options)}
     unknown = sorted(set(values) - set(known))

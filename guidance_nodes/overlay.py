@@ -48,12 +48,12 @@ class OverlayOptions:
                                   high=5.0)
     label_range_m: tuple[float, float] = option((0.8, 4.0),
                                                 "where along its wedge a sector's label sits "
-                                                            '(from, to; m)', low=0.0, high=20.0)
+                                                '(from, to; m)', low=0.0, high=20.0)
 
 
 @functools.lru_cache(maxsize=4)
 def _solid(shape: tuple[int, ...], bgr: tuple[int, int, int]) -> np.ndarray:
-    """A read-only image of one colour (cached: built once per size, not per frame)."""
+    """Return a read-only image of one colour (cached: built once per size, not per frame)."""
     image = np.empty(shape, np.uint8)
     image[:] = bgr
     image.setflags(write=False)
@@ -92,8 +92,9 @@ def horizon_points(model: CameraModel, normal_fisheye: np.ndarray, *, step_deg: 
 def project_footprint(points_fp: np.ndarray, T_fisheye_footprint: np.ndarray,
                       model: CameraModel, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """
-    Pixels (N, 2) of a picture `scale` times the fisheye's size, and validity, of user_footprint
-    points.
+    Project user_footprint points to pixels (N, 2), and their validity.
+
+    Pixels of a picture `scale` times the fisheye's size.
     """
     uv, valid = model.project(transform_points(T_fisheye_footprint, points_fp))
     return _scaled(uv, scale), valid
@@ -168,7 +169,9 @@ def draw_sectors(image: np.ndarray, distances_m: Sequence[float], T_fisheye_foot
 def _bounding_box(polygons: list[np.ndarray],
                   shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:
     """
-    (x0, y0, x1, y1) of the polygons inside the picture (a pixel of slack), None when outside.
+    Return (x0, y0, x1, y1) of the polygons inside the picture (a pixel of slack).
+
+    None when outside.
     """
     if not polygons:
         return None
@@ -179,7 +182,7 @@ def _bounding_box(polygons: list[np.ndarray],
 
 
 def _px(width_px: int, scale: float) -> int:
-    """A line width for a picture scaled by `scale` (never below one pixel)."""
+    """Return a line width for a picture scaled by `scale` (never below one pixel)."""
     return max(1, int(round(width_px * scale)))
 
 
@@ -221,7 +224,7 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
                    door_poses_fp: Sequence[np.ndarray] = (), command: str = '',
                    options: OverlayOptions = OverlayOptions()) -> np.ndarray:
     """
-    A new bgr8 image the size of image_bgr.
+    Draw a new bgr8 image the size of image_bgr.
 
     Floor tinted, horizon, sectors and doors drawn (when the plane is known), command. image_bgr is
     the fisheye at full size or uniformly scaled; the floor mask may be full size (it is resized to
@@ -233,8 +236,8 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
     h, w = image.shape[:2]
     scale = w / model.width
     if (
-        floor_mask is not None and floor_mask.shape != (h, w)
-        and _same_aspect(floor_mask.shape, (h, w))):
+            floor_mask is not None and floor_mask.shape != (h, w)
+            and _same_aspect(floor_mask.shape, (h, w))):
         floor_mask = cv2.resize(floor_mask, (w, h), interpolation=cv2.INTER_NEAREST)
     if floor_mask is not None and floor_mask.shape == (h, w):
         tinted = cv2.addWeighted(image, 1 - options.floor_alpha,
@@ -271,8 +274,10 @@ def picture_size(width: int, height: int, scale: float) -> tuple[int, int]:
 
 def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
     """
-    The largest factor (1, 2, 4, 8) a compressed fisheye of width x height can be decoded
-    reduced by without going below the picture's size.
+    Return the largest decode reduction (1, 2, 4, 8) that keeps the picture's size.
+
+    The factor a compressed fisheye of width x height can be decoded reduced by without going
+    below the picture's size.
     """
     return max(r for r in DECODE_FLAGS if width // r >= size[0] and height // r >= size[1])
 
@@ -280,7 +285,7 @@ def decode_reduction(width: int, height: int, size: tuple[int, int]) -> int:
 def picture_bgr(msg, size: tuple[int, int], reduction: int = 1, *,
                 full_size: tuple[int, int] | None = None) -> np.ndarray:
     """
-    The fisheye image at the picture's (width, height).
+    Return the fisheye image at the picture's (width, height).
 
     A JPEG or PNG decoded reduced by `reduction`, then resized (area) where it is still another
     size. With full_size (the rig's width, height), an image of another size is refused

@@ -1,8 +1,10 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Where the package's config/, bags/ and launch/ folders are, in a source tree or a colcon install
-(share/guidance_nodes/), and the optional shared folder (the contract's checker, more real frames).
+Where the package's config/, bags/ and launch/ folders are.
+
+In a source tree or a colcon install (share/guidance_nodes/), and the optional shared folder (the
+contract's checker, more real frames).
 """
 from __future__ import annotations
 
@@ -54,7 +56,7 @@ def launch_dir() -> Path:
 
 def shared_dir() -> Path:
     """
-    The shared folder.
+    Return the shared folder.
 
     $GUIDANCE_SHARED_DIR, else ../shared beside this source tree. Only tests and benchmarks use it,
     and they skip what needs it when it is absent (a clone on its own).

@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The floor plane as its /floor/plane message (TransformStamped depth -> user_footprint), both
-ways.
+The floor plane as its /floor/plane message, both ways.
+
+The message is a TransformStamped depth -> user_footprint.
 """
 from __future__ import annotations
 
@@ -30,7 +31,9 @@ def floor_plane_to_transform(plane: FloorPlane, header: Any, child_frame_id: str
 
 def transform_to_floor_plane(msg: Any) -> FloorPlane:
     """
-    /floor/plane (depth -> user_footprint) as a FloorPlane; MessageError when it is not a floor.
+    Read /floor/plane (depth -> user_footprint) as a FloorPlane.
+
+    MessageError when it is not a floor.
     """
     try:
         return plane_from_footprint(transform_to_matrix(msg))

@@ -183,9 +183,9 @@ def _fisheye(v: _Validator, data: dict, base_dir: Path) -> FisheyeIntrinsics:
     fov_deg = v.number(data, s, 'fov_deg', positive=True)
     if fov_deg >= 360:
         raise v.fail('fisheye.fov_deg', 'must be below 360', fov_deg)
-    common = dict(frame_id=v.text(data, s, 'frame_id', 'fisheye_optical_frame'),
-                  width=v.integer(data, s, 'width'), height=v.integer(data, s, 'height'),
-                  fov_deg=fov_deg, model=model)
+    common = {'frame_id': v.text(data, s, 'frame_id', 'fisheye_optical_frame'),
+              'width': v.integer(data, s, 'width'), 'height': v.integer(data, s, 'height'),
+              'fov_deg': fov_deg, 'model': model}
     if model == 'ocam':
         name = v.text(data, s, 'ocam_file', '')
         path = (base_dir / name).resolve()
@@ -224,7 +224,7 @@ def _extrinsics(v: _Validator, data: dict) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _mount(v: _Validator, data: Any) -> Mount | None:
-    """The optional mount section: height 0.2-3 m, pitch -90..90 deg, roll -180..180 deg."""
+    """Read the optional mount section: height 0.2-3 m, pitch -90..90 deg, roll -180..180 deg."""
     if data is None:
         return None
     if not isinstance(data, dict):
@@ -271,28 +271,28 @@ def load_rig(path: str | Path) -> Rig:
 
 
 def rig_to_dict(rig: Rig, *, ocam_file_name: str | None = None) -> dict:
-    """The rig as the contract's YAML mapping (ocam_file written as ocam_file_name or its name)."""
+    """Return the rig as the contract's YAML mapping (ocam_file as ocam_file_name or its name)."""
     d, f = rig.depth, rig.fisheye
-    fisheye: dict[str, Any] = dict(frame_id=f.frame_id, width=f.width, height=f.height,
-                                   fov_deg=f.fov_deg, model=f.model)
+    fisheye: dict[str, Any] = {'frame_id': f.frame_id, 'width': f.width, 'height': f.height,
+                               'fov_deg': f.fov_deg, 'model': f.model}
     if f.model == 'ocam':
         fisheye['ocam_file'] = ocam_file_name or (f.ocam_file.name if f.ocam_file else '')
     else:
         fisheye.update(fx=f.fx, fy=f.fy, cx=f.cx, cy=f.cy)
-        fisheye.update({'equidistant': dict(k=list(f.k)), 'ds': dict(xi=f.xi, alpha=f.alpha),
-                        'omni': dict(xi=f.xi, radtan=list(f.radtan))}[f.model])
+        fisheye.update({'equidistant': {'k': list(f.k)}, 'ds': {'xi': f.xi, 'alpha': f.alpha},
+                        'omni': {'xi': f.xi, 'radtan': list(f.radtan)}}[f.model])
     out = {
-        'depth': dict(frame_id=d.frame_id, width=d.width, height=d.height, fx=d.fx, fy=d.fy,
-                      cx=d.cx, cy=d.cy, depth_scale=d.depth_scale, min_range=d.min_range,
-                      max_range=d.max_range),
+        'depth': {'frame_id': d.frame_id, 'width': d.width, 'height': d.height, 'fx': d.fx,
+                  'fy': d.fy, 'cx': d.cx, 'cy': d.cy, 'depth_scale': d.depth_scale,
+                  'min_range': d.min_range, 'max_range': d.max_range},
         'fisheye': fisheye,
         'extrinsics': {'R': [[float(x) for x in row] for row in rig.R],
                        't': [float(x) for x in rig.t]},
     }
     if rig.mount is not None:
         m = rig.mount
-        out['mount'] = dict(height_m=float(m.height_m), pitch_deg=float(m.pitch_deg),
-                            roll_deg=float(m.roll_deg))
+        out['mount'] = {'height_m': float(m.height_m), 'pitch_deg': float(m.pitch_deg),
+                        'roll_deg': float(m.roll_deg)}
     return out
 
 

@@ -3,8 +3,8 @@
 """
 guidance-rig: rig files from other calibration tools.
 
-    guidance-rig import camchain.yaml|calibration.json --out rig.yaml [--base RIG] [--fisheye-camera N]
-                 [--depth-camera N] [--fov-deg DEG] [--force]
+    guidance-rig import camchain.yaml|calibration.json --out rig.yaml [--base RIG]
+                 [--fisheye-camera N] [--depth-camera N] [--fov-deg DEG] [--force]
 
 Reads a Kalibr camchain.yaml or a Basalt calibration.json (guidance_nodes.rig_import), writes a rig
 file that loads as every rig.yaml does, and says what it took from where. Exit status: 0 written,
@@ -26,7 +26,8 @@ from guidance_nodes.rig_import import rig_from_calibration
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog='guidance-rig', description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog='guidance-rig',
+                                     description=__doc__.strip().splitlines()[0])
     commands = parser.add_subparsers(dest='command', required=True)
     imp = commands.add_parser('import',
                               help='write a rig file from a Kalibr or Basalt calibration')
@@ -42,7 +43,7 @@ def _parser() -> argparse.ArgumentParser:
                      help='index of the depth camera (default: 0; none in a one-camera file)')
     imp.add_argument('--fov-deg', type=float,
                      help="the fisheye's field of view (default: the largest image "
-                                                  'circle inside the picture)')
+                          'circle inside the picture)')
     imp.add_argument('--force', action='store_true', help='overwrite --out if it exists')
     return parser
 

@@ -76,7 +76,7 @@ def _kalibr_model(model: str, distortion: str, intr: list[float],
     undistorted = distortion == 'none' or not any(coeffs)
     if model == 'pinhole':
         fx, fy, cx, cy = intr
-        base = dict(fx=fx, fy=fy, cx=cx, cy=cy)
+        base = {'fx': fx, 'fy': fy, 'cx': cx, 'cy': cy}
         if distortion == 'equidistant':
             return 'equidistant', dict(base, k=coeffs), ''
         if distortion in ('radtan', 'none'):
@@ -84,10 +84,11 @@ def _kalibr_model(model: str, distortion: str, intr: list[float],
                                                                 or [0.0] * 4), ''
     elif model == 'omni' and distortion in ('radtan', 'none'):
         xi, fx, fy, cx, cy = intr
-        return 'omni', dict(fx=fx, fy=fy, cx=cx, cy=cy, xi=xi, radtan=coeffs or [0.0] * 4), ''
+        return 'omni', {'fx': fx, 'fy': fy, 'cx': cx, 'cy': cy, 'xi': xi,
+                        'radtan': coeffs or [0.0] * 4}, ''
     elif model == 'ds' and undistorted:
         xi, alpha, fx, fy, cx, cy = intr
-        return 'ds', dict(fx=fx, fy=fy, cx=cx, cy=cy, xi=xi, alpha=alpha), ''
+        return 'ds', {'fx': fx, 'fy': fy, 'cx': cx, 'cy': cy, 'xi': xi, 'alpha': alpha}, ''
     return (
         '',
         {},
@@ -102,7 +103,7 @@ _KALIBR_DISTORTION = {'none': 0, 'radtan': 4, 'equidistant': 4, 'fov': 1}
 
 
 def read_kalibr_camchain(path: Path) -> list[CalibratedCamera]:
-    """The cameras of a Kalibr camchain.yaml (cam0, cam1, ...), chained into cam0's frame."""
+    """Read the cameras of a Kalibr camchain.yaml (cam0, cam1, ...), chained into cam0's frame."""
     try:
         data = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as err:
@@ -163,7 +164,7 @@ def _basalt_model(camera_type: str, p: dict) -> tuple[str, dict, str]:
 
 
 def read_basalt_calibration(path: Path) -> list[CalibratedCamera]:
-    """The cameras of a Basalt calibration.json, each with its pose relative to the IMU."""
+    """Read the cameras of a Basalt calibration.json, each with its pose relative to the IMU."""
     try:
         data = json.loads(path.read_text())['value0']
         poses, intrinsics, sizes = data['T_imu_cam'], data['intrinsics'], data['resolution']
@@ -230,14 +231,16 @@ def _depth_section(camera: CalibratedCamera, base: DepthIntrinsics) -> dict:
             ' pinhole (Kalibr pinhole with distortion none or zeros, Basalt pinhole), this one is'
             f' {camera.model}')
     p = camera.params
-    return dict(frame_id=base.frame_id, width=camera.width, height=camera.height, fx=p['fx'],
-                fy=p['fy'],
-                cx=p['cx'], cy=p['cy'], depth_scale=base.depth_scale, min_range=base.min_range,
-                max_range=base.max_range)
+    return {'frame_id': base.frame_id, 'width': camera.width, 'height': camera.height,
+            'fx': p['fx'], 'fy': p['fy'], 'cx': p['cx'], 'cy': p['cy'],
+            'depth_scale': base.depth_scale, 'min_range': base.min_range,
+            'max_range': base.max_range}
 
 
 def inscribed_fov_deg(fisheye: FisheyeIntrinsics) -> float:
     """
+    Return the fisheye's field of view that fits the picture.
+
     Twice the angle off the axis at the nearest image edge through the principal point (the
     largest image circle wholly in the picture), or the model's own limit when that comes first.
     """
@@ -259,9 +262,9 @@ def rig_from_calibration(cameras: list[CalibratedCamera], *, base: Rig, fisheye_
                          depth_index: int | None = None, fov_deg: float | None = None,
                          source: str = '<calibration>') -> tuple[Rig, list[str]]:
     """
-    The rig (validated as rig.yaml is) and notes for the user.
+    Return the rig (validated as rig.yaml is) and notes for the user.
 
-    What came from the base rig, the fov.
+    The notes say what came from the base rig, and the fov.
     """
     notes: list[str] = []
     if fisheye_index is None:
@@ -290,7 +293,7 @@ def rig_from_calibration(cameras: list[CalibratedCamera], *, base: Rig, fisheye_
                              * 10) / 10
         notes.append(
             f'fov_deg {fov_deg}: the largest image circle inside the picture (give --fov-deg for '
-            'the lens\'s own field of view)')
+            "the lens's own field of view)")
     data['fisheye']['fov_deg'] = float(fov_deg)
     if base.mount is not None:
         notes.append('mount (how the rig is worn) is that of the base rig')

@@ -84,7 +84,7 @@ def _strip_table(shape: tuple[int, int], resolution_m: float, origin_xy: tuple[f
         b = math.radians(float(b_deg))
         d = np.array([math.cos(b), math.sin(b)])
         n = np.array([-d[1], d[0]])
-        corners = np.array([s * d + l * n for s in (0.0, reach) for l in (-half, half)])
+        corners = np.array([s * d + side * n for s in (0.0, reach) for side in (-half, half)])
         c0, c1 = _index_range(corners[:, 0].min(), corners[:, 0].max(), ox, resolution_m, width)
         r0, r1 = _index_range(corners[:, 1].min(), corners[:, 1].max(), oy, resolution_m, height)
         cols = np.arange(c0, c1 + 1)
@@ -115,7 +115,11 @@ def _strip_table(shape: tuple[int, int], resolution_m: float, origin_xy: tuple[f
 
 def _index_range(lo_m: float, hi_m: float, origin_m: float, resolution_m: float,
                  size: int) -> tuple[int, int]:
-    """Padded cell indices (0..size+1, padded = cell + 1) whose centres may lie in [lo_m, hi_m]."""
+    """
+    Return the padded cell indices whose centres may lie in [lo_m, hi_m].
+
+    Padded: 0..size+1, padded = cell + 1.
+    """
     lo = math.floor((lo_m - origin_m) / resolution_m + 0.5) - 1
     hi = math.ceil((hi_m - origin_m) / resolution_m + 0.5) + 1
     return max(lo, 0), min(hi, size + 1)

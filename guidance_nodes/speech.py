@@ -36,7 +36,7 @@ class SpeechOptions:
     """How espeak-ng is run."""
 
     executable: str = option('espeak-ng', 'the espeak-ng program (a name on PATH or a path)')
-    voice: str = option('', "espeak-ng voice (-v); empty: its default")
+    voice: str = option('', 'espeak-ng voice (-v); empty: its default')
     words_per_minute: int = option(0, 'espeak-ng speed (-s); 0: its default', low=0, high=1000)
     timeout_s: float = option(20.0, 'an utterance that takes longer is killed (s)', low=0.1,
                               high=600.0)
@@ -54,7 +54,7 @@ class Utterance:
 def _newest_command_in_place(queue: collections.deque, item: tuple[str,
                                                                    float]) -> collections.deque:
     """
-    The speaker's queue with item added.
+    Return the speaker's queue with item added.
 
     A command takes the place of the waiting commands (the first of them), announcements stay, and
     an announcement is added at the end.
@@ -106,7 +106,9 @@ class Speaker:
 
     def say(self, text: str) -> bool:
         """
-        Queue text; False (and nothing queued) when espeak-ng is missing or the text is empty.
+        Queue text.
+
+        False (and nothing queued) when espeak-ng is missing or the text is empty.
         """
         if not self.available or not text.strip() or self._closed:
             return False
@@ -175,7 +177,7 @@ class Speaker:
                          time.monotonic() - queued_s)
 
     def _next_wav_path(self, text: str) -> Path:
-        """A new file name: NNNN_<words>.wav, skipping names that exist."""
+        """Return a new file name: NNNN_<words>.wav, skipping names that exist."""
         slug = re.sub(r'[^A-Za-z0-9]+', '_', text).strip('_')[:40] or 'utterance'
         while True:
             self._counter += 1

@@ -48,7 +48,7 @@ class StampCheck:
         """
         stamp_ns = int(stamp_ns)
         if stamp_ns == 0:
-            return Failure(Reason.STAMP_ZERO, f'frame stamped 0 (no time): not used')
+            return Failure(Reason.STAMP_ZERO, 'frame stamped 0 (no time): not used')
         if stamp_ns < 0:
             return Failure(Reason.STAMP_NEGATIVE, f'frame stamped {_seconds(stamp_ns)} '
                            f'(before 1970): not used')

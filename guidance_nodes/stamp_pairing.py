@@ -100,7 +100,9 @@ class StampCache(Generic[T]):
 
     def discard_older(self, stamp_ns: int) -> int:
         """
-        Drop items stamped before stamp_ns - tolerance_ns (they can no longer pair); count them.
+        Drop items stamped before stamp_ns - tolerance_ns and count them.
+
+        They can no longer pair.
         """
         cut = bisect.bisect_left(self._stamps, int(stamp_ns) - self.tolerance_ns)
         for s in self._stamps[:cut]:
@@ -115,7 +117,7 @@ class StampCache(Generic[T]):
 
     def period_ns(self, intervals: int = 4) -> int | None:
         """
-        The stream's frame period.
+        Return the stream's frame period.
 
         The shortest of the last few intervals between held stamps (a dropped frame lengthens one,
         never shortens it); None with fewer than two stamps.
@@ -130,7 +132,7 @@ class StampCache(Generic[T]):
 
 
 def seconds_to_ns(seconds: float) -> int:
-    """A tolerance parameter in seconds (pair_tolerance_s) as integer nanoseconds."""
+    """Convert a tolerance parameter in seconds (pair_tolerance_s) to integer nanoseconds."""
     return int(round(float(seconds) * 1e9))
 
 
@@ -228,7 +230,7 @@ class Answer(Generic[C]):
     missing: tuple[str, ...] = ()   # inputs it waited for in vain (answered without them)
 
     def get(self, name: str) -> Any:
-        """The item of input `name` paired with this capture, None when there is none."""
+        """Return the item of input `name` paired with this capture, None when there is none."""
         found = self.matches[name]
         return None if found is None else found[1]
 
@@ -292,16 +294,16 @@ class CapturePairing(Generic[C]):
                                       'dropped_without_input', 'dropped_overflow'), 0)
 
     def __len__(self) -> int:
-        """Captures pending."""
+        """Count the captures pending."""
         return len(self._pending)
 
     def put(self, name: str, stamp_ns: int, item: Any) -> None:
-        """An input message of stream `name` (decoded as the node needs it)."""
+        """Hold an input message of stream `name` (decoded as the node needs it)."""
         self.caches[name].put(stamp_ns, item)
 
     def add(self, stamp_ns: int, capture: C) -> list[Pending[C]]:
         """
-        A capture to answer.
+        Add a capture to answer.
 
         It arrives now (pending in stamp order, equal stamps in arrival order). Returns the pending
         captures dropped to keep at most max_pending (the oldest by arrival).
@@ -379,8 +381,8 @@ class CapturePairing(Generic[C]):
                 continue
             match = cache.nearest(stamp_ns)
             if (
-                match is not None and inp.settle and settled_only
-                and not self._settled(inp.name, stamp_ns, match[0])):
+                    match is not None and inp.settle and settled_only
+                    and not self._settled(inp.name, stamp_ns, match[0])):
                 match = None
             found[inp.name] = match
         return found

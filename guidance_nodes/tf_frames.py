@@ -26,8 +26,9 @@ TF_MESSAGE_TYPE = 'tf2_msgs/msg/TFMessage'
 
 def rig_static_transform(rig: Rig, stamp_ns: int, *, types: MessageTypes = RCLPY) -> Any:
     """
-    TransformStamped depth optical frame (parent) -> fisheye optical frame (child), from the rig
-    file.
+    Build the static transform depth optical frame (parent) -> fisheye optical frame (child).
+
+    A TransformStamped, from the rig file.
     """
     header = make_header(stamp_ns, rig.depth.frame_id, types=types)
     return matrix_to_transform(invert_transform(rig.T_fisheye_depth), header, rig.fisheye.frame_id,

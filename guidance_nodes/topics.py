@@ -56,6 +56,8 @@ TRUTH_TOPICS = (TRUTH_FLOOR_MASK, TRUTH_DOORS, TRUTH_SECTORS)
 
 def relative(topic: str) -> str:
     """
-    The name a node uses for a contract topic: relative, so its namespace and remappings apply.
+    Return the name a node uses for a contract topic.
+
+    Relative, so its namespace and remappings apply.
     """
     return topic.lstrip('/')

@@ -55,11 +55,11 @@ class VoiceOptions:
     )
     door_distance_m: float = option(
         7.0, 'a confirmed door is announced once, when first within this (m; its '
-        'distance bin with bin_hysteresis_m, as the sectors\')', low=0.0, high=20.0)
+        "distance bin with bin_hysteresis_m, as the sectors')", low=0.0, high=20.0)
 
 
 def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: float) -> int:
-    """The bin of distance_m, staying in previous_bin while within hysteresis_m of its edges."""
+    """Return the bin of distance_m, staying in previous_bin while within hysteresis_m of it."""
     new_bin = int(distance_bins(np.array([distance_m]))[0])
     if previous_bin is None or new_bin == previous_bin:
         return new_bin
@@ -72,7 +72,9 @@ def hysteresis_bin(distance_m: float, previous_bin: int | None, hysteresis_m: fl
 
 def choose_sector(bins: np.ndarray, *, current: int | None, front_preference_bins: int) -> int:
     """
-    Index of the sector to speak: Front if unblocked and near the best, else the best (sticky).
+    Return the index of the sector to speak.
+
+    Front if unblocked and near the best, else the best (sticky).
     """
     best = int(bins.max())
     front_blocked = int(bins[FRONT_INDEX]) == BLOCKED_BIN
@@ -86,7 +88,7 @@ def choose_sector(bins: np.ndarray, *, current: int | None, front_preference_bin
 
 
 def command_text(bins: np.ndarray, sector: int) -> str:
-    """The words: '<Sector> <bin>', prefixed by 'Stop, Front 1, ' when Front is blocked."""
+    """Return the words: '<Sector> <bin>', prefixed by 'Stop, Front 1, ' when Front is blocked."""
     way = f'{SECTOR_NAMES[sector]} {BIN_WORDS[int(bins[sector])]}'
     if int(bins[FRONT_INDEX]) == BLOCKED_BIN:
         blocked = f'Stop, Front {BIN_WORDS[BLOCKED_BIN]}'
@@ -96,7 +98,9 @@ def command_text(bins: np.ndarray, sector: int) -> str:
 
 class VoiceCommander:
     """
-    Stateful: feed it each frame's five sector distances; it says what to publish, if anything.
+    Stateful: feed it each frame's five sector distances.
+
+    It says what to publish, if anything.
     """
 
     def __init__(self, *, options: VoiceOptions = VoiceOptions()) -> None:
@@ -108,11 +112,11 @@ class VoiceCommander:
 
     @property
     def current(self) -> str | None:
-        """The command as of the last update (published or not)."""
+        """Return the command as of the last update (published or not)."""
         return self._text
 
     def update(self, distances_m: np.ndarray, stamp_ns: int) -> str | None:
-        """The command to publish for this frame, or None when nothing new is due."""
+        """Return the command to publish for this frame, or None when nothing new is due."""
         d = np.asarray(distances_m, dtype=float)
         if d.shape != (len(SECTOR_NAMES),) or not np.all(np.isfinite(d)):
             raise ValueError(f'expected 5 finite sector distances, got {d.tolist()}')
@@ -132,13 +136,14 @@ class VoiceCommander:
 
     @property
     def blocked(self) -> bool:
-        """The current command says a way is blocked within 1 m ('Stop, Front 1', ...)."""
+        """Tell whether the current command says a way is blocked within 1 m ('Stop, Front 1')."""
         return self._bins is not None and self._bins[FRONT_INDEX] == BLOCKED_BIN
 
     def say_again(self, stamp_ns: int) -> str | None:
         """
-        The current command, said again now (before a door announcement), or None before the
-        first.
+        Return the current command, said again now (before a door announcement).
+
+        None before the first.
         """
         if self._text is not None:
             self._last_said_ns = stamp_ns

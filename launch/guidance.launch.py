@@ -1,11 +1,13 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""
+r"""
 The guidance graph for people who have ROS 2 Jazzy installed.
 
     ros2 launch guidance_nodes guidance.launch.py mode:=live [rig_file:=RIG] [skip:=speech]
-    ros2 launch guidance_nodes guidance.launch.py mode:=replay rig_file:=BAG/rig.yaml  # then: ros2 bag play BAG --clock
-    ros2 launch guidance_nodes guidance.launch.py mode:=live params:="guidance.repeat_s:=3 speech.enabled:=false"
+    ros2 launch guidance_nodes guidance.launch.py mode:=replay rig_file:=BAG/rig.yaml
+        # then: ros2 bag play BAG --clock
+    ros2 launch guidance_nodes guidance.launch.py mode:=live \
+        params:="guidance.repeat_s:=3 speech.enabled:=false"
 
 The nodes, their config files, the rig file, the overrides and the priorities come from
 guidance_nodes.launcher.launch_graph, which reads the node table guidance-launch starts, so the

@@ -1,13 +1,13 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Conversions between numpy arrays and ROS 2 messages, for rclpy and rosbags message objects
-alike.
+Conversions between numpy arrays and ROS 2 messages.
 
-Reading is duck-typed (rclpy's array.array fields and rosbags' numpy fields both work, without
-copies where the layout allows; results that view a message are read-only). Writing takes
-``types=RCLPY`` (default, rclpy classes) or ``types=ROSBAGS`` (rosbags dataclasses of the Jazzy
-type store, ready for ``ROSBAGS.typestore.serialize_cdr``). Malformed messages raise MessageError.
+For rclpy and rosbags message objects alike. Reading is duck-typed (rclpy's array.array fields
+and rosbags' numpy fields both work, without copies where the layout allows; results that view a
+message are read-only). Writing takes ``types=RCLPY`` (default, rclpy classes) or
+``types=ROSBAGS`` (rosbags dataclasses of the Jazzy type store, ready for
+``ROSBAGS.typestore.serialize_cdr``). Malformed messages raise MessageError.
 """
 from msg_adapters.camera_info import camera_info_from_rig
 from msg_adapters.compressed import bgr_to_compressed

@@ -37,5 +37,5 @@ def as_array(values: Any, dtype: Any) -> np.ndarray:
 
 
 def as_bytes(values: Any) -> np.ndarray:
-    """A uint8[] field (Image.data, PointCloud2.data) as a read-only 1-D uint8 view."""
+    """Return a uint8[] field (Image.data, PointCloud2.data) as a read-only 1-D uint8 view."""
     return as_array(values, np.uint8)

@@ -31,7 +31,7 @@ def _pinhole(fx: float, fy: float, cx: float, cy: float) -> tuple[np.ndarray, np
 
 
 def camera_info_from_rig(intrinsics: Any, header: Any, *, types: MessageTypes = RCLPY) -> Any:
-    """CameraInfo of rig.depth (DepthIntrinsics) or rig.fisheye (FisheyeIntrinsics)."""
+    """Build the CameraInfo of rig.depth (DepthIntrinsics) or rig.fisheye (FisheyeIntrinsics)."""
     model = getattr(intrinsics, 'model', None)
     if model is None:                       # DepthIntrinsics: pinhole without distortion
         distortion, d = 'plumb_bob', np.zeros(5)

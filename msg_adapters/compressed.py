@@ -26,7 +26,9 @@ _EXTENSIONS = {'jpeg': '.jpg', 'png': '.png'}
 
 def compressed_format(fmt: str) -> str:
     """
-    'jpeg' or 'png' of a CompressedImage.format ('jpeg', 'png', 'bgr8; jpeg compressed bgr8').
+    Return 'jpeg' or 'png' of a CompressedImage.format.
+
+    'jpeg', 'png', 'bgr8; jpeg compressed bgr8'.
     """
     text = str(fmt).lower()
     for name, aliases in (('jpeg', ('jpeg', 'jpg')), ('png', ('png',))):
@@ -68,8 +70,9 @@ def _jpeg_size(data: bytes) -> tuple[int, int]:
 
 def declared_size(data: bytes | np.ndarray, fmt: str) -> tuple[int, int]:
     """
-    (width, height) a JPEG or PNG declares in its header, nothing decoded (MessageError if
-    unreadable).
+    Return the (width, height) a JPEG or PNG declares in its header, nothing decoded.
+
+    MessageError if unreadable.
     """
     data = data if isinstance(data,
                               bytes) else bytes(memoryview(np.ascontiguousarray(data)).cast('B'))
@@ -98,9 +101,10 @@ DECODE_FLAGS = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREA
 def compressed_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int]
                       | None = None) -> np.ndarray:
     """
-    uint8 (H, W, 3) BGR of a jpeg or png CompressedImage, decoded at 1/reduction (1, 2, 4, 8)
-    size; with expected_size (width, height), one whose header declares another size is not
-    decoded.
+    Decode a jpeg or png CompressedImage to uint8 (H, W, 3) BGR at 1/reduction size.
+
+    reduction is 1, 2, 4 or 8; with expected_size (width, height), one whose header declares
+    another size is not decoded.
     """
     fmt = compressed_format(msg.format)
     if reduction not in DECODE_FLAGS:
@@ -136,7 +140,7 @@ def colour_image_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[in
 
 def bgr_to_compressed(bgr: np.ndarray, header: Any, *, fmt: str = 'jpeg', quality: int = 90,
                       types: MessageTypes = RCLPY) -> Any:
-    """CompressedImage (format 'jpeg' or 'png') of a uint8 (H, W, 3) BGR or (H, W) mono array."""
+    """Build a CompressedImage ('jpeg' or 'png') of a uint8 (H, W, 3) BGR or (H, W) mono array."""
     if fmt not in FORMATS:
         raise MessageError(f'unsupported compressed image format {fmt!r} (supported: jpeg, png)')
     arr = np.asarray(bgr)

@@ -52,7 +52,7 @@ class MessageTypes:
         raise NotImplementedError
 
     def fixed(self, values: Any, dtype: Any) -> np.ndarray:
-        """A fixed-size numeric array field: a numpy array for rclpy and rosbags alike."""
+        """Make a fixed-size numeric array field: a numpy array for rclpy and rosbags alike."""
         return np.array(values, dtype=dtype).reshape(-1)
 
     def __repr__(self) -> str:
@@ -69,7 +69,7 @@ class RclpyTypes(MessageTypes):
 
     def new(self, msgtype: str, **fields: Any) -> Any:
         """
-        A message with these fields, each set through its checked setter.
+        Build a message with these fields, each set through its checked setter.
 
         Not through the constructor: Jazzy's generated __init__ copies a sequence argument
         (array.array('B', data)), and with field checks off (the default) every setter copies
@@ -108,7 +108,7 @@ class RosbagsTypes(MessageTypes):
 
     @property
     def typestore(self) -> Any:
-        """The rosbags Typestore (Stores.ROS2_JAZZY), e.g. for serialize_cdr."""
+        """Return the rosbags Typestore (Stores.ROS2_JAZZY), e.g. for serialize_cdr."""
         if self._store is None:
             from rosbags.typesys import get_typestore
             from rosbags.typesys import Stores
@@ -136,9 +136,8 @@ class RosbagsTypes(MessageTypes):
         kind, spec = desc
         if kind == Nodetype.BASE:
             base = spec[0]
-            return '' if base in ('string', 'wstring') else (False if base == 'bool' else
-                                                            (0.0 if base.startswith('float')
-                                                             else 0))
+            return '' if base in ('string', 'wstring') else (
+                False if base == 'bool' else (0.0 if base.startswith('float') else 0))
         if kind == Nodetype.NAME:
             return self.new(spec)
         inner, size = spec
@@ -149,7 +148,7 @@ class RosbagsTypes(MessageTypes):
 
     def sequence(self, values: Any, dtype: Any) -> np.ndarray:
         """
-        A 1-D numpy array; no copy when values already is a contiguous array of that dtype.
+        Make a 1-D numpy array; no copy when values already is a contiguous array of that dtype.
 
         The message then shares memory with values: write it (serialize_cdr) before changing them.
         """

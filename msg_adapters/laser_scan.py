@@ -21,7 +21,7 @@ import numpy as np
 def ranges_to_scan(ranges: np.ndarray, angle_min: float, angle_increment: float, range_max: float,
                    header: Any, *, range_min: float = 0.0, intensities: np.ndarray | None = None,
                    types: MessageTypes = RCLPY) -> Any:
-    """LaserScan of a 1-D array of ranges (metres) at bearings angle_min + i * angle_increment."""
+    """Build a LaserScan of 1-D ranges (metres) at bearings angle_min + i * angle_increment."""
     r = np.asarray(ranges, dtype=np.float32)
     if r.ndim != 1:
         raise MessageError(f'scan ranges must be 1-D, got shape {r.shape}')

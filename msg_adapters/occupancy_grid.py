@@ -22,7 +22,11 @@ import numpy as np
 
 def grid_to_occupancy(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
                       header: Any, *, types: MessageTypes = RCLPY) -> Any:
-    """OccupancyGrid of (H, W) cells (int8, or integers in -1..100); map_load_time = stamp."""
+    """
+    Build an OccupancyGrid of (H, W) cells (int8, or integers in -1..100).
+
+    map_load_time = stamp.
+    """
     arr = np.asarray(cells)
     if arr.ndim != 2 or arr.dtype.kind not in 'iu':
         raise MessageError(f'occupancy cells must be an (H, W) integer array, got '

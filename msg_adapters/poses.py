@@ -14,7 +14,7 @@ import numpy as np
 
 def poses_to_pose_array(poses: Iterable[np.ndarray], header: Any, *,
                         types: MessageTypes = RCLPY) -> Any:
-    """PoseArray of 4x4 matrices (an empty list gives an empty array)."""
+    """Build a PoseArray of 4x4 matrices (an empty list gives an empty array)."""
     return types.new('geometry_msgs/msg/PoseArray', header=header,
                      poses=[matrix_to_pose(T, types=types) for T in poses])
 

@@ -107,7 +107,7 @@ def _quaternion_msg(R: np.ndarray, types: MessageTypes) -> Any:
 
 def matrix_to_transform(T: np.ndarray, header: Any, child_frame_id: str, *,
                         types: MessageTypes = RCLPY) -> Any:
-    """TransformStamped of a 4x4 (header.frame_id = parent, child_frame_id = child)."""
+    """Build a TransformStamped of a 4x4 (header.frame_id = parent, child_frame_id = child)."""
     M = check_matrix(T)
     x, y, z = (float(v) for v in M[:3, 3])
     transform = types.new('geometry_msgs/msg/Transform',

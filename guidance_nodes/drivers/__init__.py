@@ -1,7 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Camera drivers without ROS: frame sources (OpenNI2, V4L2, uEye), capture thread, reconnection.
+Camera drivers without ROS.
+
+Frame sources (OpenNI2, V4L2, uEye), capture thread, reconnection.
 """
 from guidance_nodes.drivers.capture import CaptureLoop
 from guidance_nodes.drivers.frame_check import depth_in_rig_units

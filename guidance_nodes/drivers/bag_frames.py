@@ -51,7 +51,7 @@ class BagFrameSource:
         self._opened = False
 
     # -- FrameSource -------------------------------------------------------------------------
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003  (the FrameSource interface's method)
         if not (self.bag / 'metadata.yaml').is_file():
             raise SourceUnavailable(
                 f'no bag {self.bag} to replay (not a rosbag2 folder with metadata.yaml)'

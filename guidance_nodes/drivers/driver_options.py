@@ -1,11 +1,11 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Options of the two camera drivers (depth_bridge, fisheye_driver) and the frame source each
-makes.
+Options of the two camera drivers and the frame source each makes.
 
-The one source of the drivers' parameter defaults, descriptions and ranges
-(guidance_nodes.options). They are read-only at runtime: a device is opened with them.
+The drivers are depth_bridge and fisheye_driver. The one source of the drivers' parameter
+defaults, descriptions and ranges (guidance_nodes.options). They are read-only at runtime: a
+device is opened with them.
 """
 from __future__ import annotations
 
@@ -39,9 +39,8 @@ class CaptureOptions:
         ReconnectPolicy.initial_delay_s, 'first wait before reopening a lost camera (s)', low=0.01,
         high=60.0)
     reconnect_max_s: float = option(ReconnectPolicy.max_delay_s,
-                                    'longest wait between attempts: the wait '
-                                                                 'doubles up to it (s)', low=0.01,
-                                                                 high=600.0)
+                                    'longest wait between attempts: the wait doubles up to it (s)',
+                                    low=0.01, high=600.0)
 
     def __post_init__(self) -> None:
         if self.reconnect_initial_s > self.reconnect_max_s:
@@ -68,7 +67,7 @@ class DepthDriverOptions(CaptureOptions):
     fps: int = option(30, 'depth frames per second asked of the device', low=1, high=120)
 
     def make_source(self, depth: DepthIntrinsics) -> FrameSource:
-        """The frame source these options name, of the rig's depth size (not opened yet)."""
+        """Make the frame source these options name, of the rig's depth size (not opened yet)."""
         if self.replay_bag:
             return BagFrameSource(self.replay_bag, camera='depth')
         return OpenNISource(uri=self.uri, library_dir=self.library_dir, width=depth.width,
@@ -85,7 +84,7 @@ class FisheyeDriverOptions(CaptureOptions):
     replay_bag: str = option('', _REPLAY_BAG.format('fisheye', 'camera'))
     device: str = option('/dev/video0',
                          'V4L2 device path (a /dev/v4l/by-id/... link survives replugging) or '
-                                        'index')
+                         'index')
     camera_id: int = option(0, 'uEye camera id (0: the first camera found)', low=0, high=254)
     fps: float = option(15.0, 'frames per second asked of the camera', low=0.1, high=240.0)
     exposure_us: float = option(0.0, 'exposure time (us); 0: automatic exposure', low=0.0,
@@ -100,12 +99,11 @@ class FisheyeDriverOptions(CaptureOptions):
     jpeg_quality: int = option(90, 'JPEG quality of the compressed topic', low=0, high=100)
 
     def make_source(self, fisheye: FisheyeIntrinsics) -> FrameSource:
-        """The frame source these options name, of the rig's fisheye size (not opened yet)."""
+        """Make the frame source these options name, of the rig's fisheye size (not opened yet)."""
         if self.replay_bag:
             return BagFrameSource(self.replay_bag, camera='fisheye')
-        size = dict(width=fisheye.width, height=fisheye.height, fps=self.fps,
-                    exposure_us=self.exposure_us,
-                    read_timeout_s=self.read_timeout_s)
+        size = {'width': fisheye.width, 'height': fisheye.height, 'fps': self.fps,
+                'exposure_us': self.exposure_us, 'read_timeout_s': self.read_timeout_s}
         if self.source == 'v4l2':
             return V4L2Source(device=self.device, fourcc=self.fourcc, **size)
         if self.source == 'ueye':

@@ -86,7 +86,7 @@ class OpenNISource:
         self._stream = None
 
     # -- FrameSource -------------------------------------------------------------------------
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003  (the FrameSource interface's method)
         initialize(self.library_dir)
         openni2 = _openni2()
         self.warnings = []
@@ -181,7 +181,7 @@ class OpenNISource:
 
 
 def _frame_to_millimetres(openni2, frame) -> np.ndarray:
-    """A copy of the frame as uint16 (H, W) millimetres; rows may be padded (stride)."""
+    """Copy the frame as uint16 (H, W) millimetres; rows may be padded (stride)."""
     height, width = int(frame.height), int(frame.width)
     stride_px = int(frame.stride) // 2 if frame.stride else width
     raw = np.frombuffer(frame.get_buffer_as_uint16(), dtype=np.uint16)

@@ -29,11 +29,11 @@ class ReconnectPolicy:
             raise ValueError(f'factor must be >= 1, got {self.factor}')
 
     def next_delay_s(self) -> float:
-        """The wait before the next attempt; counts the attempt."""
+        """Return the wait before the next attempt; counts the attempt."""
         delay_s = min(self.max_delay_s, self.initial_delay_s * self.factor ** self.attempts)
         self.attempts += 1
         return delay_s
 
     def reset(self) -> None:
-        """The source is back: the next loss starts again from initial_delay_s."""
+        """Mark the source back: the next loss starts again from initial_delay_s."""
         self.attempts = 0

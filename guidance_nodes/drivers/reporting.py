@@ -21,14 +21,14 @@ class DriverReporter:
         self._problem: str | None = None   # why the driver is not publishing, or None
 
     def opened(self, source: Any) -> None:
-        """The source opened at start-up: log what it could not set up as asked."""
+        """Log, once the source opened at start-up, what it could not set up as asked."""
         for warning in getattr(source, 'warnings', ()):
             self.logger.warning(warning)
         self.logger.info(f'streaming from {source.name}')
         self.health.set_status('ok', f'streaming from {source.name}')
 
     def capture_status(self, streaming: bool, message: str) -> None:
-        """CaptureLoop's on_status: a lost camera is an ERROR until it is back."""
+        """Serve as CaptureLoop's on_status: a lost camera is an ERROR until it is back."""
         if streaming:
             self.logger.info(message)
             self._clear()
@@ -39,7 +39,7 @@ class DriverReporter:
             self.health.set_status('error', message)
 
     def mismatch(self, reason: str) -> None:
-        """A frame did not fit the rig: counted, logged throttled, and an ERROR while it lasts."""
+        """Count a frame that did not fit the rig: logged throttled, an ERROR while it lasts."""
         self.health.reject(reason)
         if self._set(reason):
             self.health.set_status('error', reason)

@@ -37,7 +37,7 @@ class FrameSource(Protocol):
 
     name: str   # what the source is, for messages: 'OpenNI2 device', '/dev/video0', ...
 
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003  (the FrameSource interface's method)
         """Connect to the device and start streaming."""
 
     def read(self) -> tuple[int, np.ndarray]:
@@ -48,5 +48,5 @@ class FrameSource(Protocol):
 
 
 def host_stamp_ns() -> int:
-    """The host clock (CLOCK_REALTIME, as ROS system time) in integer nanoseconds."""
+    """Return the host clock (CLOCK_REALTIME, as ROS system time) in integer nanoseconds."""
     return time.time_ns()

@@ -28,7 +28,7 @@ _BITS_PER_PIXEL = 24   # IS_CM_BGR8_PACKED
 
 
 def missing_parts() -> list[str]:
-    """What of pyueye and libueye_api.so is not installed, each with how to fix it."""
+    """List what of pyueye and libueye_api.so is not installed, each with how to fix it."""
     missing = []
     if importlib.util.find_spec('pyueye') is None:
         missing.append(f'the pyueye Python package ({PYUEYE_HINT})')
@@ -64,13 +64,13 @@ class UEyeSource:
         self._memory = None   # (pointer, id)
         self._pitch = 0
 
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003  (the FrameSource interface's method)
         ueye = self._ueye = _ueye()
         count = ueye.INT()
         if ueye.is_GetNumberOfCameras(count) != ueye.IS_SUCCESS or count.value == 0:
             raise SourceUnavailable(
-                f'no uEye camera found (is it plugged in? is the daemon running: '
-                f'sudo systemctl start ueyeusbdrc; `idscameramanager` lists cameras)')
+                'no uEye camera found (is it plugged in? is the daemon running: '
+                'sudo systemctl start ueyeusbdrc; `idscameramanager` lists cameras)')
         camera = ueye.HIDS(self.camera_id)
         status = ueye.is_InitCamera(camera, None)
         if status != ueye.IS_SUCCESS:

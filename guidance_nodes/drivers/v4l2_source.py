@@ -24,7 +24,7 @@ _V4L2_EXPOSURE_UNIT_US = 100.0         # V4L2_CID_EXPOSURE_ABSOLUTE counts 100 u
 
 
 def _quiet_opencv() -> None:
-    """OpenCV's own warnings would add lines of their own to our one-line errors."""
+    """Silence OpenCV's own warnings: they would add lines of their own to our one-line errors."""
     try:
         cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
     except AttributeError:
@@ -48,7 +48,7 @@ class V4L2Source:
         self.warnings: list[str] = []
         self._capture: cv2.VideoCapture | None = None
 
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003  (the FrameSource interface's method)
         _quiet_opencv()
         target = self._target()
         capture = cv2.VideoCapture(target, cv2.CAP_V4L2)

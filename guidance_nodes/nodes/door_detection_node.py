@@ -118,7 +118,7 @@ class DoorDetectionNode(Node):
 
     def _on_options(self, options: DoorOptions) -> None:
         """
-        A validated runtime change of a detector parameter.
+        Apply a validated runtime change of a detector parameter.
 
         The next capture uses a new detector (callbacks run one at a time, so never during a
         detection).
@@ -126,7 +126,7 @@ class DoorDetectionNode(Node):
         self.detector = DoorDetector(options=options)
 
     def _on_tracker_options(self, options: TrackerOptions) -> None:
-        """A validated runtime change of a tracker parameter: the tracks so far are kept."""
+        """Apply a validated runtime change of a tracker parameter: the tracks so far are kept."""
         self.tracker.options = options
 
     def _on_image(self, msg, topic: str) -> None:
@@ -197,9 +197,9 @@ class DoorDetectionNode(Node):
 
 def _needs(mask, _matches) -> tuple[str, ...]:
     """
-    A mask with floor waits for its image and its (settled) plane.
+    Tell what a mask waits for.
 
-    One without floor for nothing.
+    A mask with floor waits for its image and its (settled) plane; one without floor for nothing.
     """
     return () if mask is None or not mask.any() else ('image', 'plane')
 

@@ -109,7 +109,7 @@ class _Frame:
 
 def _needs(frame: _Frame, matches) -> tuple[str, ...]:
     """
-    What a frame waits for.
+    Tell what a frame waits for.
 
     Nothing when its image is bad, the mask, and the plane and the obstacle points when the mask
     has floor.
@@ -176,7 +176,7 @@ class FloorExpansionNode(Node):
 
     def _options_changed(self, options: ExpansionOptions) -> None:
         """
-        A runtime parameter change.
+        Apply a runtime parameter change.
 
         A new expander, swapped in on the floor worker between two frames.
 
@@ -205,7 +205,9 @@ class FloorExpansionNode(Node):
 
     def _needs(self, frame: _Frame, matches) -> tuple[str, ...]:
         """
-        _needs, and the drop edge of a mask with floor while something publishes /floor/drops.
+        Return _needs, and the drop edge of a mask with floor.
+
+        The drop edge only while something publishes /floor/drops.
         """
         needed = _needs(frame, matches)
         return (
@@ -252,8 +254,9 @@ class FloorExpansionNode(Node):
 
     def _flush(self) -> None:
         """
-        Hand every pending frame whose depth outputs are in, or whose wait is over, to the floor
-        worker.
+        Hand pending frames to the floor worker.
+
+        Every pending frame whose depth outputs are in, or whose wait is over.
         """
         for answer in self.pairing.poll().answers:
             self._floor_worker.submit(answer.stamp_ns, self._answer, answer)
@@ -296,7 +299,7 @@ class FloorExpansionNode(Node):
             self._publish(frame.stamp, None, frame.arrived)
 
     def _publish(self, stamp: int, result: ExpansionResult | None, arrived: float) -> None:
-        """The mask of result (all zero without one), and its figures on /diagnostics."""
+        """Publish the mask of result (all zero without one), and its figures on /diagnostics."""
         mask = np.zeros((self.rig.fisheye.height, self.rig.fisheye.width),
                         bool) if result is None else result.mask
         if result is not None:
@@ -315,9 +318,7 @@ class FloorExpansionNode(Node):
 
 
 def _pass_on(job: Future, made: Future) -> None:
-    """
-    The superpixel job's outcome into the frame's own future (which a drop may have cancelled).
-    """
+    """Pass the superpixel job's outcome into the frame's own future (a drop may cancel it)."""
     if job.cancelled():
         made.cancel()
     elif made.set_running_or_notify_cancel():

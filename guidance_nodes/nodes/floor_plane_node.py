@@ -113,7 +113,7 @@ class FloorPlaneNode(Node):
                               depth=CAPTURE_QOS.depth)
 
     def _use(self, options: FloorOptions) -> None:
-        """A runtime change: the new estimator is swapped in on the worker, between two frames."""
+        """Apply a runtime change: the new estimator goes in on the worker, between two frames."""
         self._worker.submit(-1, self._use_now, options, droppable=False)
 
     def _use_now(self, options: FloorOptions) -> None:

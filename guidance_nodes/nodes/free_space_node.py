@@ -143,7 +143,9 @@ class FreeSpaceNode(Node):
 
     def _needs(self, mask: np.ndarray | None, matches) -> tuple[str, ...]:
         """
-        _needs, and the drop edge of a mask with floor while something publishes /floor/drops.
+        Return _needs, and the drop edge of a mask with floor.
+
+        The drop edge only while something publishes /floor/drops.
         """
         needed = _needs(mask, matches)
         return (
@@ -205,7 +207,7 @@ class FreeSpaceNode(Node):
 
 
 def _needs(mask: np.ndarray | None, _matches) -> tuple[str, ...]:
-    """A mask with floor waits for its plane and obstacle points; one without floor for nothing."""
+    """Tell what a mask waits for: its plane and obstacle points with floor, else nothing."""
     return ('plane', 'obstacles') if mask is not None and mask.any() else ()
 
 

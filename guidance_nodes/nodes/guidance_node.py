@@ -124,9 +124,8 @@ class GuidanceNode(Node):
         self.health.set_value('command', self.commander.current)
         self.health.frame_out(time.monotonic() - started)
 
-
     def _fresh_doors(self, stamp_ns: int) -> list[DoorSighting]:
-        """The newest doors, once, when their capture is within DOORS_MAX_AGE_S of the grid's."""
+        """Take the newest doors, once, when captured within DOORS_MAX_AGE_S of the grid."""
         doors, self._doors = self._doors, None
         if doors is None or abs(doors[0] - stamp_ns) > DOORS_MAX_AGE_S * 1e9:
             return []

@@ -153,9 +153,7 @@ class OverlayNode(Node):
         self.health.set_values(self.pairing.counts())
 
     def _take(self, answer: Answer[LaserScan], name: str, decode, default):
-        """
-        decode() of the input message paired with the capture; default when none or malformed.
-        """
+        """Decode the input message paired with the capture; default when none or malformed."""
         msg = answer.get(name)
         return default if msg is None else self._take_msg(msg, decode, default)
 
@@ -169,7 +167,7 @@ class OverlayNode(Node):
 
     def _draw(self, answer: Answer[LaserScan]) -> None:
         """
-        The picture of one capture.
+        Draw the picture of one capture.
 
         Whatever goes wrong is said and the node goes on (a side branch).
         """

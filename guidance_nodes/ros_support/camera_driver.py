@@ -69,11 +69,11 @@ class CameraDriverNode(Node):
         self.capture.start()
 
     def image_topic(self) -> tuple[str, type]:
-        """The image topic and its message type."""
+        """Return the image topic and its message type."""
         raise NotImplementedError
 
     def image_message(self, frame: np.ndarray, header):
-        """The image message of a checked frame."""
+        """Build the image message of a checked frame."""
         raise NotImplementedError
 
     def _publish(self, stamp_ns: int, frame: np.ndarray) -> None:

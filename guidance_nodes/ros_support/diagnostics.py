@@ -51,7 +51,7 @@ _FIGURES = re.compile(r'[-+]?\d[\d.:e+-]*')
 
 def rejection_kind(reason: str | Failure, code: Reason | str | None = None) -> str:
     """
-    The code a rejection is counted and throttled by.
+    Return the code a rejection is counted and throttled by.
 
     The given one, a Failure's, else the text without its figures ('frame 1234 is 3 ms late' and
     'frame 1240 is 5 ms late' are one kind).
@@ -67,16 +67,17 @@ def rejection_kind(reason: str | Failure, code: Reason | str | None = None) -> s
 
 
 def rejection_key(topic: str, kind: str) -> str:
-    """The KeyValue key of one kind of rejection on /diagnostics."""
+    """Return the KeyValue key of one kind of rejection on /diagnostics."""
     return f'{REJECTED_PREFIX}{topic or "-"}: {kind}'
 
 
 def outputs_matched(values: dict[str, str], graph_count: Callable[[str], int], *,
                     ignore: tuple[str, ...] = ()) -> bool:
     """
-    A node's KeyValues say (its 'subscribers') that each output matched at least
-    graph_count(topic) readers; topics starting with one of `ignore` are not checked. No
-    'subscribers' yet: False.
+    Tell whether each output of a node matched at least graph_count(topic) readers.
+
+    As the node's KeyValues say (its 'subscribers'); topics starting with one of `ignore` are not
+    checked. No 'subscribers' yet: False.
     """
     listed = values.get('subscribers')
     if listed is None:
@@ -88,7 +89,9 @@ def outputs_matched(values: dict[str, str], graph_count: Callable[[str], int], *
 
 def parse_rejections(values: dict[str, str]) -> dict[tuple[str, str], tuple[int, str]]:
     """
-    {(topic, code): (count, last message)} from a status's KeyValues (the inverse of the above).
+    Read {(topic, code): (count, last message)} from a status's KeyValues.
+
+    The inverse of the above.
     """
     out = {}
     for key, value in values.items():
@@ -153,7 +156,7 @@ class NodeHealth:
     def reject(self, reason: str | Failure, *, code: Reason | str | None = None,
                topic: str = '') -> None:
         """
-        An input was refused.
+        Count an input that was refused.
 
         Counted per kind (topic and code, see rejection_kind), shown as the last reason, logged at
         most once per LOG_THROTTLE_S per kind.
@@ -175,7 +178,7 @@ class NodeHealth:
             self._node.get_logger().warning(f'rejected input: {text}{more}')
 
     def _resolved(self, topic: str) -> str:
-        """The node's name for a contract topic (the nodes subscribe by relative names)."""
+        """Return the node's name for a contract topic (the nodes subscribe by relative names)."""
         if not topic or topic in self._topic_names:
             return self._topic_names.get(topic, topic)
         try:
@@ -188,7 +191,11 @@ class NodeHealth:
         return name
 
     def set_status(self, level: str, message: str) -> None:
-        """Base level ('ok' | 'warn' | 'error') and message, e.g. ('error', 'camera unplugged')."""
+        """
+        Set the base level ('ok' | 'warn' | 'error') and message.
+
+        E.g. ('error', 'camera unplugged').
+        """
         if level not in LEVELS:
             raise ValueError(f'level must be one of {", ".join(LEVELS)}, got {level!r}')
         with self._lock:
@@ -198,7 +205,7 @@ class NodeHealth:
             self.publish()
 
     def set_value(self, key: str, value: object) -> None:
-        """An extra KeyValue shown with the status (e.g. 'plane_height_m')."""
+        """Set an extra KeyValue shown with the status (e.g. 'plane_height_m')."""
         with self._lock:
             self._values[str(key)] = str(value)
 
@@ -226,7 +233,7 @@ class NodeHealth:
             return statistics.median(self._latencies_s) * 1e3 if self._latencies_s else None
 
     def status(self) -> DiagnosticStatus:
-        """The DiagnosticStatus as it would be published now."""
+        """Return the DiagnosticStatus as it would be published now."""
         now = self._clock()
         rate, latency = self.rate_hz(), self.latency_ms()
         with self._lock:
@@ -312,8 +319,9 @@ class DiagnosticsWatch:
     def wait_fresh(self, since_ns: int, *, names: set[str] | None = None,
                    timeout_s: float = 3.0) -> bool:
         """
-        Until every node (of names, else every node seen) sent /diagnostics stamped at or after
-        since_ns.
+        Wait until every node sent /diagnostics stamped at or after since_ns.
+
+        Every node of names, else every node seen.
         """
         deadline = time.monotonic() + timeout_s
         with self._cond:
@@ -329,9 +337,9 @@ class DiagnosticsWatch:
 
 def rejections_since(before: dict, after: dict) -> dict[tuple[str, str, str], tuple[int, str]]:
     """
-    The rejections counted between two DiagnosticsWatch.rejections() (a node restarted.
+    Return the rejections counted between two DiagnosticsWatch.rejections().
 
-    All of after).
+    A node restarted: all of after.
     """
     out = {}
     for key, (count, text) in after.items():

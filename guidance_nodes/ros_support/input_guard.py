@@ -4,11 +4,11 @@
 The checks a node runs on the sensor inputs it takes, each refusal said on /diagnostics.
 
     guard = InputGuard(node, health)
-    guard.watch_camera_info(topics.FISHEYE_INFO,
-                            rig.fisheye)   # compared with the rig, said when it differs
-    if not guard.stamp_ok(topics.FISHEYE_IMAGE,
-                          msg):            # zero, negative, duplicate, out of order, ahead
-        return                                                   # refused and counted: nothing answered
+    # compared with the rig, said when it differs
+    guard.watch_camera_info(topics.FISHEYE_INFO, rig.fisheye)
+    # zero, negative, duplicate, out of order, ahead
+    if not guard.stamp_ok(topics.FISHEYE_IMAGE, msg):
+        return   # refused and counted: nothing answered
 
 Refusals go to NodeHealth.reject with the topic and the reason's code, so /diagnostics counts
 each kind per topic and the log says each kind at most once per LOG_THROTTLE_S.

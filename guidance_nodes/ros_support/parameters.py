@@ -95,7 +95,7 @@ def _coerce_scalar(value: Any, cls: type) -> Any:
 
 
 def coerce(spec: ParamSpec, value: Any) -> Any:
-    """value converted to the type of spec.default and inside its range, or GuidanceError."""
+    """Convert value to the type of spec.default and inside its range, or GuidanceError."""
     cls, is_list = _kind(spec.default)
     try:
         if is_list:
@@ -116,7 +116,7 @@ def coerce(spec: ParamSpec, value: Any) -> Any:
 
 
 def _range(spec: ParamSpec) -> dict[str, list]:
-    """The descriptor's range of a number parameter (so `ros2 param describe` shows it)."""
+    """Return the descriptor's range of a number parameter (so `ros2 param describe` shows it)."""
     if spec.low is None and spec.high is None:
         return {}
     cls, _is_list = _kind(spec.default)
@@ -133,8 +133,9 @@ def _range(spec: ParamSpec) -> dict[str, list]:
 
 def attribute_name(name: str) -> str:
     """
-    Attribute of the namespace for a parameter name ('grid.resolution_m' ->
-    'grid_resolution_m').
+    Return the namespace's attribute for a parameter name.
+
+    'grid.resolution_m' -> 'grid_resolution_m'.
     """
     return name.replace('.', '_')
 
@@ -178,9 +179,10 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> pytypes.Simple
 def option_specs(options: Any, *, prefix: str = '', read_only: bool = False,
                  exclude: Iterable[str] = ()) -> tuple[ParamSpec, ...]:
     """
-    One ParamSpec per leaf of an options dataclass instance (tuples become lists), named prefix
-    + path; leaves whose path is in exclude (values a node takes from elsewhere, e.g. the rig) are
-    not.
+    Return one ParamSpec per leaf of an options dataclass instance (tuples become lists).
+
+    Named prefix + path; leaves whose path is in exclude (values a node takes from elsewhere, e.g.
+    the rig) are not.
     """
     skipped = set(exclude)
     return tuple(ParamSpec(f'{prefix}{leaf.path}', list(leaf.default)

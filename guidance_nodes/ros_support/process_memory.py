@@ -12,12 +12,11 @@ _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3   # glibc mallopt parameters
 def keep_freed_image_memory(*, mmap_threshold_bytes: int = 32 << 20,
                             trim_threshold_bytes: int = 256 << 20) -> bool:
     """
-    Let glibc keep freed image buffers for the next frame instead of returning them to the
-    system.
+    Let glibc keep freed image buffers for the next frame.
 
-    By default every buffer over a few hundred kB is a fresh mmap: a full-size picture (3.7 MB
-    per copy) then has its pages faulted in again each frame, which costs more than drawing it.
-    False where mallopt is not available (not glibc).
+    Instead of returning them to the system: by default every buffer over a few hundred kB is a
+    fresh mmap, so a full-size picture (3.7 MB per copy) then has its pages faulted in again each
+    frame, which costs more than drawing it. False where mallopt is not available (not glibc).
     """
     name = ctypes.util.find_library('c')
     try:

@@ -128,7 +128,9 @@ def _callback_failed(node: Node, reason: str | Failure, log_text: str) -> None:
 
 def run_node(node_class: Callable[..., Node], args: Sequence[str] | None = None) -> int:
     """
-    Build node_class() and spin it; returns the process exit code (0 clean, 1 start-up error).
+    Build node_class() and spin it.
+
+    Returns the process exit code (0 clean, 1 start-up error).
     """
     keep_freed_image_memory()   # every node handles camera-sized buffers each frame
     try:

@@ -1,15 +1,15 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Subscriptions to the contract's sensor inputs that take reliable and best-effort publishers
-alike.
+Subscriptions to the contract's sensor inputs that take reliable and best-effort publishers.
 
 Third-party camera drivers publish best-effort (rclpy's qos_profile_sensor_data, rclcpp's
-SensorDataQoS); our drivers and the bag player publish reliable. A reliable reader refuses a
-best-effort writer ("offering incompatible QoS": not one frame arrives), while a best-effort reader
-matches both. On one machine the frames go through shared memory (config/fastdds.xml), where a
-best-effort reader of a reliable writer loses nothing the reliable reader would have kept: lockstep
-replay still waits for every answer, and the reader's queue is as deep as before.
+SensorDataQoS); our drivers and the bag player publish reliable: the subscriptions take both
+alike. A reliable reader refuses a best-effort writer ("offering incompatible QoS": not one frame
+arrives), while a best-effort reader matches both. On one machine the frames go through shared
+memory (config/fastdds.xml), where a best-effort reader of a reliable writer loses nothing the
+reliable reader would have kept: lockstep replay still waits for every answer, and the reader's
+queue is as deep as before.
 
 Which publishers each input matched, and with which reliability, is on /diagnostics
 (`input <topic>`) and in the log whenever it changes.
@@ -51,7 +51,9 @@ def describe_publishers(reliabilities: list[Any]) -> str:
 
 class SensorInputs:
     """
-    A node's sensor-input subscriptions and, every CHECK_PERIOD_S, the publishers each matched.
+    A node's sensor-input subscriptions.
+
+    And, every CHECK_PERIOD_S, the publishers each matched.
     """
 
     def __init__(self, node: Node, health: NodeHealth, *,
@@ -65,9 +67,9 @@ class SensorInputs:
     def subscribe(self, msg_type: type, topic: str, callback: Callable[[Any], None], *,
                   depth: int) -> Subscription:
         """
-        A best-effort subscription to `topic` (relative.
+        Subscribe best-effort to `topic`.
 
-        The node's namespace and remappings apply).
+        Relative: the node's namespace and remappings apply.
         """
         subscription = self._node.create_subscription(msg_type, topic, callback, sensor_qos(depth))
         self._subscriptions.append(subscription)
@@ -75,7 +77,9 @@ class SensorInputs:
 
     def check(self) -> dict[str, str]:
         """
-        {resolved topic: what it matched}, also set on /diagnostics and logged when it changed.
+        Return {resolved topic: what it matched}.
+
+        Also set on /diagnostics and logged when it changed.
         """
         found = {}
         for subscription in self._subscriptions:

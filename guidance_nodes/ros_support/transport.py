@@ -18,7 +18,9 @@ PROFILE_VARIABLES = ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES
 
 def ensure_transport_profile(environ: MutableMapping[str, str] = os.environ) -> str | None:
     """
-    Point Fast DDS at config/fastdds.xml unless the user chose a profile; returns the file used.
+    Point Fast DDS at config/fastdds.xml unless the user chose a profile.
+
+    Returns the file used.
     """
     for name in PROFILE_VARIABLES:
         if environ.get(name):
