@@ -22,28 +22,27 @@ from __future__ import annotations
 
 import one_blas_thread  # noqa: F401  (first: before numpy loads)
 
-import argparse
+import argparse  # noqa: I100  (after one_blas_thread, which must come before numpy)
+from pathlib import Path
 import statistics
 import sys
 import time
-from pathlib import Path
-
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths   # noqa: E402
 from guidance_nodes.calibration.captures import capture_count, paired_frames   # noqa: E402
+from guidance_nodes.calibration.correspondences import LineCorrespondences   # noqa: E402
 from guidance_nodes.calibration.mount import floor_prior   # noqa: E402
 from guidance_nodes.calibration.pipeline import calibrate_extrinsics, extract_capture  # noqa: E402
-from guidance_nodes.calibration.correspondences import LineCorrespondences   # noqa: E402
 from guidance_nodes.calibration.rotations import exp_so3, rotation_angle_deg   # noqa: E402
-from guidance_nodes.calibration.solver import SolverOptions, solve_extrinsics   # noqa: E402
+from guidance_nodes.calibration.solver import solve_extrinsics, SolverOptions   # noqa: E402
 from guidance_nodes.calibration.synthetic import start_off, synthetic_correspondences  # noqa: E402
-from guidance_nodes.geometry.camera_models import fisheye_model   # noqa: E402
 from guidance_nodes.failure import Failure   # noqa: E402
+from guidance_nodes.geometry.camera_models import fisheye_model   # noqa: E402
 from guidance_nodes.rig import load_rig, save_rig, with_extrinsics   # noqa: E402
 from guidance_nodes.sim.bag_writer import rendered_extrinsics   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's packages, below sys.path.insert)
 
 
 def _errors(R, t, R_true, t_true) -> str:

@@ -4,8 +4,7 @@
 Door detection over the bundled bags: the node's work per capture (ms, medians) and Table III.
 
 Usage: .venv/bin/python benchmarks/bench_doors.py [--floor truth|pipeline] [--floor-cache DIR]
-                                                  [--repeat N] [--threads N] [--profile N] [--reduction R]
-                                                  [--pictures DIR] [BAG ...]
+           [--repeat N] [--threads N] [--profile N] [--reduction R] [--pictures DIR] [BAG ...]
 
 Per capture it does what the door_detection node does: take the CDR bytes of the fisheye image
 (/fisheye/image_raw/compressed, JPEG 1280x960), the floor mask and the plane as rclpy takes them
@@ -28,13 +27,13 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+from dataclasses import dataclass
 import math
+from pathlib import Path
 import pstats
 import statistics
 import sys
 import time
-from dataclasses import dataclass
-from pathlib import Path
 
 import cv2
 
@@ -42,13 +41,13 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes import paths, topics  # noqa: E402
-from guidance_nodes.doors.detector import ONE_LINE, TWO_LINE, DoorDetector  # noqa: E402
+from guidance_nodes.doors.detector import DoorDetector, ONE_LINE, TWO_LINE  # noqa: E402
 from guidance_nodes.doors.options import DoorOptions  # noqa: E402
-from guidance_nodes.options import with_values  # noqa: E402
 from guidance_nodes.doors.picture import draw_view  # noqa: E402
 from guidance_nodes.geometry.floor_frame import FloorPlane  # noqa: E402
+from guidance_nodes.options import with_values  # noqa: E402
 from guidance_nodes.rig import Rig  # noqa: E402
-from guidance_nodes.scoring.door_captures import Capture, bag_rig, read_captures  # noqa: E402
+from guidance_nodes.scoring.door_captures import bag_rig, Capture, read_captures  # noqa: E402
 from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, kind_scores  # noqa: E402
 from guidance_nodes.scoring.doors import DoorScore, pool, score_frame, total  # noqa: E402
 
@@ -230,14 +229,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--pictures', type=Path, default=None,
                         help='write the vertical views here')
     parser.add_argument('--reduction', type=int, default=2, choices=(1, 2, 4),
-                        help='JPEG decoded reduced by this (the node\'s image_reduction)')
+                        help="JPEG decoded reduced by this (the node's image_reduction)")
     parser.add_argument(
         '--set',
         action='append',
         default=[],
         metavar='PATH=VALUE',
         help=(
-            'a detector option changed (e.g. hypotheses.width_max_m=1.6), as the node\'s parameter'
+            "a detector option changed (e.g. hypotheses.width_max_m=1.6), as the node's parameter"
         ),
     )
     args = parser.parse_args(argv)

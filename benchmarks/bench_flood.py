@@ -7,7 +7,7 @@ A flood at 5x the camera rate.
 Latency of what is answered and peak memory of every node (issue 16, point 4).
 
     .venv/bin/python benchmarks/bench_flood.py [--bag bags/indoor1_natural] [--raw] [--rate-hz 15]
-                                               [--factor 5] [--before-s 20] [--flood-s 25] [--after-s 15]
+        [--factor 5] [--before-s 20] [--flood-s 25] [--after-s 15]
 
 The processing graph runs as `guidance-launch live` runs it (drivers skipped) and a publisher of
 our own sends a bag's captures, restamped with wall-clock time, as synchronised depth + fisheye
@@ -22,12 +22,12 @@ warnings each node logged.
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass, field
+from pathlib import Path
 import statistics
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field
-from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -38,7 +38,7 @@ isolate_dds()   # before rclpy and before the nodes start: this graph is ours al
 
 import numpy as np  # noqa: E402
 
-from guidance_nodes import paths, topics  # noqa: E402
+from guidance_nodes import paths, topics  # noqa: E402, I100  (isolate_dds() runs first)
 from guidance_nodes.launcher.bag_source import BagSource  # noqa: E402
 from guidance_nodes.launcher.graph_probe import GraphProbe  # noqa: E402
 
@@ -133,17 +133,16 @@ def report(probe: GraphProbe, phase: Phase) -> None:
     print(line, flush=True)
     print(' ' * 24 + 'each node, arrival -> output (median of its last 100, ms): '
           + ', '.join(f'{name} {ms}' for name, ms in sorted(own.items())), flush=True)
-    print(' ' * 24 + 'CPU, % of one core: ' + ', '.join(f'{name} {100 * cpu / phase.wall_s:.0f}'
-                                                       for name,
-                                                       cpu in sorted(phase.cpu_s.items())),
-                                                       flush=True)
+    print(' ' * 24 + 'CPU, % of one core: '
+          + ', '.join(f'{name} {100 * cpu / phase.wall_s:.0f}'
+                      for name, cpu in sorted(phase.cpu_s.items())), flush=True)
     values = probe.values()
     keys = ('answered', 'answered_after_wait', 'dropped_overload', 'dropped_overflow',
             'last_result', 'last_grid',
             'plane_status')
     for name in ('floor_plane', 'floor_expansion', 'free_space'):
         print(' ' * 24 + f'{name}: ' + ', '.join(f'{k} {values.get(name, {}).get(k)}' for k in keys
-                                                  if k in values.get(name, {})), flush=True)
+                                                 if k in values.get(name, {})), flush=True)
 
 
 def warnings_logged(log_dir: Path) -> dict[str, int]:

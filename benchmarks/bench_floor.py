@@ -19,35 +19,35 @@ from __future__ import annotations
 
 import one_blas_thread  # noqa: F401  (first: before numpy loads)
 
-import argparse
+import argparse  # noqa: I100  (after one_blas_thread, which must come before numpy)
+from dataclasses import dataclass
 import os
+from pathlib import Path
 import statistics
 import sys
 import time
-from dataclasses import dataclass
-from pathlib import Path
 
 import cv2
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths, topics   # noqa: E402
 from guidance_nodes.bag_reading import bag_info, messages   # noqa: E402
-from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
-from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
 from guidance_nodes.floor_drops import DropEdge, find_drops   # noqa: E402
+from guidance_nodes.floor_expansion.expander import FloorExpander   # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator, FloorResult   # noqa: E402
 from guidance_nodes.floor_plane_options import FloorOptions   # noqa: E402
-from guidance_nodes.rig import Rig, load_rig   # noqa: E402
-from guidance_nodes.scoring.floor import (
-    TABLE_HEADER,
+from guidance_nodes.geometry.camera_models import depth_model   # noqa: E402
+from guidance_nodes.rig import load_rig, Rig   # noqa: E402
+from guidance_nodes.scoring.floor import (  # noqa: E402  (below sys.path.insert)
     aggregate,
     as_mask,
     score_frame,
+    TABLE_HEADER,
     table_row,
-)  # noqa: E402
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns   # noqa: E402
+)
+from guidance_nodes.stamp_pairing import seconds_to_ns, StampCache   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's packages, below sys.path.insert)
 
 PAIR_TOLERANCE_S = 0.04
 
@@ -220,7 +220,7 @@ def main() -> int:
               f'{float(np.percentile(o3d_ms, 90)):8.1f}   (search only, without the floor rules)')
     print()
     print(
-        'Floor extraction per case (the paper\'s Table IV form; means over the frames of a case)'
+        "Floor extraction per case (the paper's Table IV form; means over the frames of a case)"
     )
     print(TABLE_HEADER)
     for name, (score, _floor) in per_case.items():

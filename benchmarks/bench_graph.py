@@ -5,7 +5,7 @@
 Throughput and latency of the whole multi-process graph, and the cost of moving an image.
 
     .venv/bin/python benchmarks/bench_graph.py [--bags DIR] [--captures N] [--rate-captures N]
-                                               [--skip-lockstep] [--skip-rate] [--skip-transport] [--tap-all]
+        [--skip-lockstep] [--skip-rate] [--skip-transport] [--tap-all]
 
 1. transport: a 1280x960 bgr8 Image sent to another process and back (median ms one way),
    as serialized bytes (what replay does) and as rclpy message objects (what a node does).
@@ -26,17 +26,15 @@ The machine may be shared with other work: the figures say what it did during th
 from __future__ import annotations
 
 import argparse
+from collections import defaultdict
 import math
 import os
+from pathlib import Path
 import shutil
 import subprocess
 import sys
 import tempfile
 import time
-from collections import defaultdict
-from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -45,14 +43,15 @@ from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.bag_reading import header_stamp_ns, with_header_stamp  # noqa: E402
 from guidance_nodes.launcher.bag_source import BagSource  # noqa: E402
 from guidance_nodes.launcher.progress import ReplayStats  # noqa: E402
-from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
-from guidance_nodes.ros_support.dds_isolation import isolate_dds  # noqa: E402
-from guidance_nodes.launcher.replay import (
+from guidance_nodes.launcher.replay import (  # noqa: E402  (below sys.path.insert)
     ReplayHooks,
     ReplayJob,
     ReplayOptions,
     run_replay,
-)  # noqa: E402
+)
+from guidance_nodes.ros_support.dds_isolation import isolate_dds  # noqa: E402
+from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's packages, below sys.path.insert)
 
 CLOCK_TICK_S = 1.0 / os.sysconf('SC_CLK_TCK')
 # this process: the bag player and the subscriptions that time the outputs
@@ -304,7 +303,7 @@ def transport(rounds: int) -> None:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and not (all(p.get_subscription_count()
                                                        for p in pubs.values())
-                                                    and node.count_publishers('/bench/pong_obj')):
+                                                   and node.count_publishers('/bench/pong_obj')):
             rclpy.spin_once(node, timeout_sec=0.05)
         time.sleep(0.5)
         bgr = np.random.default_rng(0).integers(0, 255, (960, 1280, 3), dtype=np.uint8)
@@ -366,9 +365,9 @@ def main() -> int:
     if not bags:
         print(f'no bags in {args.bags}')
         return 1
-    common = dict(tap_outputs=args.tap_all, tap_topics=TAPPED, record_diagnostics=True,
-                  progress=False, overrides=('speech.enabled:=false',),
-                  say=lambda _text: None)
+    common = {'tap_outputs': args.tap_all, 'tap_topics': TAPPED, 'record_diagnostics': True,
+              'progress': False, 'overrides': ('speech.enabled:=false',),
+              'say': lambda _text: None}
     with tempfile.TemporaryDirectory(prefix='bench_graph_') as tmp:
         if not args.skip_lockstep:
             run_graph(f'lockstep over {len(bags)} bags', [ReplayJob(b) for b in bags],

@@ -20,23 +20,22 @@ writes one picture per scale (the bag's middle capture) to look at.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import statistics
 import sys
 import time
-from pathlib import Path
-
-import cv2
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'benchmarks'))
 
-from bench_doors import Capture, bag_rig, lap_ms, machine_load, read_captures  # noqa: E402
+from bench_doors import bag_rig, Capture, lap_ms, machine_load, read_captures  # noqa: E402
+import cv2  # noqa: E402  (sorted with the checkout's modules, below sys.path.insert)
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.geometry.camera_models import fisheye_model  # noqa: E402
 from guidance_nodes.overlay import OverlayOptions, render_overlay  # noqa: E402
 from guidance_nodes.rig import Rig  # noqa: E402
+import numpy as np  # noqa: E402  (sorted with the checkout's modules, below sys.path.insert)
 
 STAGES = ('receive', 'decode', 'inputs', 'render', 'publish')
 

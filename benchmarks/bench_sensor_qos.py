@@ -21,19 +21,18 @@ from __future__ import annotations
 import argparse
 import json
 import os
+from pathlib import Path
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from guidance_nodes.ros_support.dds_isolation import isolate_dds  # noqa: E402
 from guidance_nodes.ros_support.transport import ensure_transport_profile  # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 STREAMS = {'fisheye': ((960, 1280, 3), 'bgr8'), 'depth': ((480, 640), '16UC1')}
 SUBSCRIBERS = ('best_effort', 'reliable')
@@ -63,9 +62,10 @@ def child_main() -> int:
         for kind in SUBSCRIBERS:
             key = f'{stream}/{kind}'
             taken[key] = []
-            node.create_subscription(Image, f'/bench_qos/{stream}', lambda m,
-                                     k=key: taken[k].append(
-                (stamp_to_ns(m.header.stamp), time.time())), _qos(kind))
+            node.create_subscription(
+                Image, f'/bench_qos/{stream}',
+                lambda m, k=key: taken[k].append((stamp_to_ns(m.header.stamp), time.time())),
+                _qos(kind))
     done = threading.Event()    # the parent closes our stdin when it has sent everything
     threading.Thread(target=lambda: (sys.stdin.read(), done.set()), daemon=True).start()
     print('ready', flush=True)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Mutant:
-    id: str
+    id: str  # noqa: A003  (the mutant's name in the table and on the command line)
     module: str        # file name under guidance_nodes/doors/
     removes: str       # the check it removes, in words
     old: str           # exact source snippet (found exactly once in the module)
@@ -277,7 +277,7 @@ MUTANTS: tuple[Mutant, ...] = (
         '    if width < o.min_visible_m or too_wide or (end == EDGE and width < h.width_min_m):',
         '    if width < o.min_visible_m or (end == EDGE and width < h.width_min_m):'),
     Mutant(
-        'olv.width_min', OV, "REGION_WIDTH: far jamb seen, width below width_min_m",
+        'olv.width_min', OV, 'REGION_WIDTH: far jamb seen, width below width_min_m',
         '    if width < o.min_visible_m or too_wide or (end == EDGE and width < h.width_min_m):',
         '    if width < o.min_visible_m or too_wide:'),
     Mutant(

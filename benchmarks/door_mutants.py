@@ -46,7 +46,6 @@ TEST_PATHS = ('test/guidance_nodes/doors', 'test/guidance_nodes/scoring/test_doo
 TIMEOUT_S = 600.0
 
 
-
 @dataclass(frozen=True)
 class Outcome:
     status: str              # 'passed', 'killed' or 'timeout'

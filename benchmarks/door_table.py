@@ -14,8 +14,8 @@ confirmation delays from the recording; then the pooled figures and the Door com
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
+import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 

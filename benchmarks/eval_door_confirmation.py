@@ -26,9 +26,9 @@ from __future__ import annotations
 import argparse
 import ast
 import math
+from pathlib import Path
 import pickle
 import sys
-from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -38,14 +38,14 @@ from guidance_nodes.doors.tracker import DoorTracker, TrackerOptions  # noqa: E4
 from guidance_nodes.options import with_values  # noqa: E402
 from guidance_nodes.scoring.door_captures import bag_rig, read_captures  # noqa: E402
 from guidance_nodes.scoring.door_table import detect_capture  # noqa: E402
-from guidance_nodes.scoring.doors import (
+from guidance_nodes.scoring.doors import (  # noqa: E402  (below sys.path.insert)
     DoorScore,
     is_match,
     pool,
     score_frame,
     total,
     true_door_tracks,
-)  # noqa: E402
+)
 
 # (stamp ns, true door poses, (verified doors, on-wall hypotheses) or None where not looked at)
 Row = tuple[int, list, tuple[list[Door], list[Door]] | None]

@@ -24,23 +24,22 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
-
-import numpy as np
+import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes.doors import pose_filter  # noqa: E402
 from guidance_nodes.doors.pose_filter import FilterOptions  # noqa: E402
 from guidance_nodes.geometry.floor_frame import invert_transform, transform_points  # noqa: E402
-from guidance_nodes.scoring.doors import (
+from guidance_nodes.scoring.doors import (  # noqa: E402  (below sys.path.insert)
     MAX_CENTRE_DISTANCE_M,
     MAX_YAW_DIFFERENCE_DEG,
-)  # noqa: E402
+)
 from guidance_nodes.sim.cases import CASES  # noqa: E402
 from guidance_nodes.sim.generate import build_world, case_stamps  # noqa: E402
-from guidance_nodes.sim.truth import MAX_DOOR_DISTANCE_M, footprint_in_world  # noqa: E402
+from guidance_nodes.sim.truth import footprint_in_world, MAX_DOOR_DISTANCE_M  # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 HALF_FOV_RAD = math.radians(91.0)
 
@@ -66,10 +65,10 @@ def door_tracks(case, rate_hz: float) -> list[np.ndarray]:
                                       0.0])
             n = -n if n[:2] @ c[:2] < 0 else n          # x through the door, away from the wearer
             if (
-                math.hypot(c[0], c[1]) <= MAX_DOOR_DISTANCE_M
-                and abs(math.atan2(c[1], c[0])) <= HALF_FOV_RAD):
+                    math.hypot(c[0], c[1]) <= MAX_DOOR_DISTANCE_M
+                    and abs(math.atan2(c[1], c[0])) <= HALF_FOV_RAD):
                 poses[i, k] = (c[0], c[1], math.atan2(n[1], n[0]))
-    return [p for p in poses]
+    return list(poses)
 
 
 def _errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:

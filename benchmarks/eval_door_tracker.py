@@ -6,9 +6,8 @@ The door tracker on simulated detections at several capture rates.
 What it publishes, how often a door gets a second id (a second announcement), how long confirmation
 takes, and false doors.
 
-Usage: .venv/bin/python benchmarks/eval_door_tracker.py [--rates 3 7.5 15] [--detect 0.7] [--flash
-0.05]
-                                                        [--noise-m 0.05] [--noise-deg 2] [--runs 5] [KEY=VALUE ...]
+Usage: .venv/bin/python benchmarks/eval_door_tracker.py [--rates 3 7.5 15] [--detect 0.7]
+           [--flash 0.05] [--noise-m 0.05] [--noise-deg 2] [--runs 5] [KEY=VALUE ...]
 
 The true door poses come from the simulated door cases' walks (eval_door_motion.door_tracks, in
 user_footprint, within 8 m and the fisheye's view). In each capture every such door is verified
@@ -24,13 +23,11 @@ delay from the first capture in view to the first published (median / max, captu
 from __future__ import annotations
 
 import argparse
+from collections import defaultdict
 import math
+from pathlib import Path
 import statistics
 import sys
-from collections import defaultdict
-from pathlib import Path
-
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -42,6 +39,7 @@ from guidance_nodes.options import leaves, with_values  # noqa: E402
 from guidance_nodes.scoring.doors import is_match  # noqa: E402
 from guidance_nodes.sim.cases import CASES  # noqa: E402
 from guidance_nodes.sim.generate import build_world  # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's modules, below sys.path.insert)
 
 FLASH_RANGE_M = 6.0
 

@@ -17,22 +17,22 @@ exist.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
 
 import cv2
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from guidance_nodes.calibration.fisheye_lines import (
+from guidance_nodes.calibration.fisheye_lines import (  # noqa: E402  (below sys.path.insert)
     circle_polyline,
     distance_px,
     fisheye_lines,
-)  # noqa: E402
+)
 from guidance_nodes.geometry.camera_models import fisheye_model, read_ocam_calib   # noqa: E402
 from guidance_nodes.rig import FisheyeIntrinsics   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 
 def draw(bgr: np.ndarray, circles, model) -> np.ndarray:

@@ -19,30 +19,28 @@ from __future__ import annotations
 
 import one_blas_thread  # noqa: F401  (first: before numpy loads)
 
-import argparse
-import sys
+import argparse  # noqa: I100  (after one_blas_thread, which must come before numpy)
 from collections import Counter, defaultdict
 from pathlib import Path
-
-import numpy as np
+import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from guidance_nodes.scoring.door_captures import nearest_item  # noqa: E402
-
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.bag_reading import messages  # noqa: E402
-from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander  # noqa: E402
 from guidance_nodes.floor_plane import FloorEstimator  # noqa: E402
 from guidance_nodes.floor_plane_options import FloorOptions  # noqa: E402
-from guidance_nodes.free_space import GridSpec, compute_free_space  # noqa: E402
-from guidance_nodes.rig import load_rig  # noqa: E402
-from guidance_nodes.scoring.floor import as_mask  # noqa: E402
-from guidance_nodes.sectors import SECTOR_NAMES, distance_bins, sector_free_distances  # noqa: E402
-from guidance_nodes.stamp_pairing import StampCache, seconds_to_ns  # noqa: E402
+from guidance_nodes.free_space import compute_free_space, GridSpec  # noqa: E402
+from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.plane_message import transform_to_floor_plane  # noqa: E402
+from guidance_nodes.rig import load_rig  # noqa: E402
+from guidance_nodes.scoring.door_captures import nearest_item  # noqa: E402
+from guidance_nodes.scoring.floor import as_mask  # noqa: E402
+from guidance_nodes.sectors import distance_bins, sector_free_distances, SECTOR_NAMES  # noqa: E402
+from guidance_nodes.stamp_pairing import seconds_to_ns, StampCache  # noqa: E402
 from msg_adapters import colour_image_to_bgr, depth_to_metres, image_to_array  # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's packages, below sys.path.insert)
 
 TRUTH_PLANE = '/ground_truth/floor_plane'
 PAIR_TOLERANCE_S = 0.04

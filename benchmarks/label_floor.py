@@ -15,16 +15,16 @@ dim borders (the wall's foot at the rim) show.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
+import sys
 
 import cv2
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes.paths import real_data   # noqa: E402
 from guidance_nodes.scoring.labels import label_mask, load_labels, moved_masks   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 GRID_PX = 50
 

@@ -4,7 +4,8 @@
 Replay every bundled bag (or those named) in lockstep through the whole graph and record the
 outputs.
 
-    .venv/bin/python benchmarks/record_bags.py OUT_DIR [CASE ...] [--bags DIR] [--param NODE.NAME:=VALUE ...]
+    .venv/bin/python benchmarks/record_bags.py OUT_DIR [CASE ...] [--bags DIR]
+        [--param NODE.NAME:=VALUE ...]
 
 OUT_DIR must not exist; it gets one recorded output bag per case. Two such folders made from
 two versions of the code are compared with benchmarks/compare_recordings.py. --bags replays the

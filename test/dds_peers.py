@@ -4,7 +4,8 @@
 Test-only peers of test_dds_exchange.py: two nodes, each its own process, exchanging over DDS.
 
     python dds_peers.py send --seed N             publish the payload until the receiver acks it
-    python dds_peers.py receive --seed N --out F  take one of each message, save the arrays to F (.npz)
+    python dds_peers.py receive --seed N --out F  take one of each message, save the arrays
+                                                  to F (.npz)
 
 The payload (payload(seed)) is a 1280x960 bgr8 image, a 640x480 16UC1 depth image and a 50k
 point cloud with an intensity field, all random so that any corruption shows. Both sides go
@@ -15,23 +16,21 @@ subscription counts. Exit codes: 0 done, 2 timed out (a message says which step)
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
-
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # the repository, for a bare run
 
+from guidance_nodes.ros_support.qos import STREAM_QOS  # noqa: E402
+from msg_adapters import (  # noqa: E402  (below sys.path.insert)
+    array_to_image, cloud_field, cloud_to_points, image_to_array, make_header, points_to_cloud,
+    stamp_to_ns)
+import numpy as np  # noqa: E402  (sorted after the checkout's packages, below sys.path.insert)
 import rclpy  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from sensor_msgs.msg import Image, PointCloud2  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
-
-from guidance_nodes.ros_support.qos import STREAM_QOS  # noqa: E402
-from msg_adapters import (array_to_image, cloud_field, cloud_to_points, image_to_array,
-                          # noqa: E402
-                          make_header, points_to_cloud, stamp_to_ns)
 
 COLOUR_TOPIC, DEPTH_TOPIC, CLOUD_TOPIC, ACK_TOPIC = (
     '/dds_test/colour', '/dds_test/depth', '/dds_test/cloud', '/dds_test/ack')

@@ -242,7 +242,7 @@ def test_true_doors_stand_on_the_floor_in_a_wall(bag, messages):
         for marker in array.markers:
             stamp = ma.stamp_to_ns(marker.header.stamp)
             assert marker.type == 1 and marker.header.frame_id == topics.FOOTPRINT_FRAME
-            thickness, width, height = marker.scale.x, marker.scale.y, marker.scale.z
+            width, height = marker.scale.y, marker.scale.z
             # double doors to 1.8 m
             assert 0.7 - 1e-6 <= width <= 1.8 + 1e-6 and 2.0 - 1e-6 <= height <= 2.1 + 1e-6
             T_fp_door = ma.pose_to_matrix(marker.pose)

@@ -123,7 +123,7 @@ def _restart_floor_plane(graph: GraphProbe, captures, clock) -> None:
     graph.wait_ready()
     assert graph.wait_connected(
         'floor_plane'
-    ), f'floor_plane\'s outputs are not matched: {graph.values()}'
+    ), f"floor_plane's outputs are not matched: {graph.values()}"
     deadline = time.monotonic() + 60.0
     while not _no_floor_capture(graph, captures[0], clock.take(), timeout_s=2.0):
         assert (
@@ -139,8 +139,8 @@ def no_floor(graph, captures, clock):
     """
     deadline = time.monotonic() + 90.0
     while (
-        not graph.wait_for(lambda: stamp in graph.sector_ranges, 2.0)
-        if graph.publish_capture(captures[0], stamp := clock.take()) is None else True):
+            not graph.wait_for(lambda: stamp in graph.sector_ranges, 2.0)
+            if graph.publish_capture(captures[0], stamp := clock.take()) is None else True):
         assert time.monotonic() < deadline, f'the graph never answered: {graph.log[-3:]}'
     stamp = clock.take()
     assert _no_floor_capture(graph, captures[0], stamp)

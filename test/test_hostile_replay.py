@@ -12,18 +12,17 @@ the summary counts what the nodes rejected, by node, topic and reason, instead o
 """
 from __future__ import annotations
 
+from pathlib import Path
 import shutil
 import subprocess
 import sys
-from pathlib import Path
-
-import yaml
 
 from guidance_nodes import paths
 from guidance_nodes.launcher.bag_source import BagSource
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / 'guidance_nodes' / 'launcher'))
 from launcher_fixtures import child_env, launcher_cmd  # noqa: E402
+import yaml  # noqa: E402  (sorted after the sibling helper module, below sys.path.insert)
 
 BAG = paths.bags_dir() / 'indoor1_natural'
 

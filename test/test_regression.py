@@ -72,10 +72,9 @@ class Measured:
     sector_matches: int       # of SECTORS_PER_CASE
     # against the simulator's walkable cells (scoring.sectors.WalkableTruth)
     grid_iou: float
-    # true doors in view matched by a published (confirmed) door, over the case's
+    # true doors in view matched by a published (confirmed) door, over the case's frames; with
+    # the door tracker (tracker12, 2026-12-22): 19 -> 14 of the 194 in the cases before issue 13
     doors_found: int
-                              # frames; with the door tracker (tracker12, 2026-12-22): 19 -> 14 of
-                              # the 194 in the cases before issue 13
     doors_in_view: int
     # A2 over the true visible floor area (scoring.case), summed over the captures
     a2_share: float
@@ -385,6 +384,7 @@ def test_doors_found_over_the_door_cases(replayed):
                                                          for b in cases) == 309
     assert sum(d.verified for d in doors.values()) >= door_floor(
         sum(MEASURED[b.name].doors_found for b in cases), DOOR_MARGIN_POOLED), table
+
 
 DOOR_BAGS = [b for b in BAGS if MEASURED[b.name].doors_in_view]
 

@@ -62,9 +62,9 @@ def test_unknown_model(rig):
                              make_header(0, 'f'))
 
 
-@pytest.mark.parametrize('extra, d', [(dict(model='ds', xi=-0.02, alpha=0.56), [-0.02, 0.56]),
-                                      (dict(model='omni', xi=0.8,
-                                            radtan=(-0.3, 0.1, 0.0005, 0.0006)),
+@pytest.mark.parametrize('extra, d', [({'model': 'ds', 'xi': -0.02, 'alpha': 0.56}, [-0.02, 0.56]),
+                                      ({'model': 'omni', 'xi': 0.8,
+                                        'radtan': (-0.3, 0.1, 0.0005, 0.0006)},
                                        [0.8, -0.3, 0.1, 0.0005, 0.0006])])
 def test_fisheye_double_sphere_and_omni(types, transport, rig, extra, d):
     f = dataclasses.replace(rig.fisheye, **extra)

@@ -134,18 +134,19 @@ def test_colour_image_to_bgr(types, encoding):
 
 
 def _image(types, **overrides):
-    fields = dict(header=make_header(0, 'c', types=types), height=4, width=5, encoding='bgr8',
-                  is_bigendian=0, step=15, data=types.sequence(np.zeros(60, np.uint8), np.uint8))
+    fields = {'header': make_header(0, 'c', types=types), 'height': 4, 'width': 5,
+              'encoding': 'bgr8', 'is_bigendian': 0, 'step': 15,
+              'data': types.sequence(np.zeros(60, np.uint8), np.uint8)}
     fields.update(overrides)
     return types.new('sensor_msgs/msg/Image', **fields)
 
 
 @pytest.mark.parametrize('overrides, pattern', [
-    (dict(data=np.zeros(59, np.uint8)),
+    ({'data': np.zeros(59, np.uint8)},
      r'data has 59 bytes, expected step x height = 15 x 4 = 60'),
-    (dict(step=14, data=np.zeros(56, np.uint8)), r'step 14 is smaller than a row .* = 15'),
-    (dict(encoding='yuv422'), r"unsupported image encoding 'yuv422'"),
-    (dict(height=5), r'expected step x height = 15 x 5 = 75'),
+    ({'step': 14, 'data': np.zeros(56, np.uint8)}, r'step 14 is smaller than a row .* = 15'),
+    ({'encoding': 'yuv422'}, r"unsupported image encoding 'yuv422'"),
+    ({'height': 5}, r'expected step x height = 15 x 5 = 75'),
 ])
 def test_malformed(types, overrides, pattern):
     if 'data' in overrides:

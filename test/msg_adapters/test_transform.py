@@ -54,7 +54,7 @@ def test_pose(types):
 
 
 def _msg(types, **rotation):
-    q = dict(x=0.0, y=0.0, z=0.0, w=1.0)
+    q = {'x': 0.0, 'y': 0.0, 'z': 0.0, 'w': 1.0}
     q.update(rotation)
     msg = matrix_to_transform(np.eye(4), make_header(0, 'a', types=types), 'b', types=types)
     for k, v in q.items():
