@@ -2,8 +2,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Benchmark and score guidance-calibrate on the bundled calibration bag (or another simulated
-one).
+Benchmark and score guidance-calibrate on the bundled calibration bag or another simulated one.
 
 usage: bench_calibration.py [--bag DIR] [--starts N] [--runs N] [--replay OUT_DIR]
        bench_calibration.py --synthetic [--seeds N]
@@ -51,7 +50,7 @@ def _errors(R, t, R_true, t_true) -> str:
 
 def _with_wrong_matches(corr: LineCorrespondences,
                         rng: np.random.Generator) -> LineCorrespondences:
-    """A third of the normals given to other lines."""
+    """Return the correspondences with a third of the normals given to other lines."""
     wrong = rng.choice(len(corr), len(corr) // 3, replace=False)
     normals = corr.normals.copy()
     normals[wrong] = np.roll(normals[wrong], 1, axis=0)
@@ -61,8 +60,9 @@ def _with_wrong_matches(corr: LineCorrespondences,
 
 def synthetic(seeds: int) -> None:
     """
-    Errors on known-answer correspondences per pixel noise, two steps alone and with the joint
-    step.
+    Print the errors on known-answer correspondences per pixel noise.
+
+    The paper's two steps alone and with the joint step.
     """
     model = fisheye_model(load_rig(paths.default_rig_file()).fisheye)
     R_true, t_true = exp_so3(np.radians([1.5, -2.0, 0.8])), np.array([0.012, -0.058, 0.015])

@@ -53,9 +53,7 @@ from guidance_nodes.scoring.doors import DoorScore, pool, score_frame, total  # 
 
 
 class DoorNodeWork:
-    """
-    What the door_detection node does per capture, stage by stage (see its _on_* and _answer).
-    """
+    """What the door_detection node does per capture, by stage (see its _on_* and _answer)."""
 
     def __init__(self, *, reduction: int = 2, options: DoorOptions = DoorOptions()) -> None:
         from geometry_msgs.msg import TransformStamped
@@ -197,7 +195,9 @@ def _row(name: str, score: DoorScore, kinds: dict[str, DoorScore], cpu_ms: list[
 
 def _value(text: str):
     """
-    An option value from the command line: a number, a boolean, a tuple of numbers or the text.
+    Parse an option value from the command line.
+
+    A number, a boolean, a tuple of numbers or the text.
     """
     import ast
     try:

@@ -54,7 +54,7 @@ class Phase:
 
 
 def cpu_seconds(pids: dict[str, int]) -> dict[str, float]:
-    """utime + stime of each process so far (/proc/<pid>/stat)."""
+    """Return utime + stime of each process so far (/proc/<pid>/stat)."""
     import os
     tick = os.sysconf('SC_CLK_TCK')
     out = {}
@@ -68,7 +68,7 @@ def cpu_seconds(pids: dict[str, int]) -> dict[str, float]:
 
 
 def raw_captures(captures: list) -> list:
-    """The captures with the fisheye JPEG replaced by a bgr8 Image (what a raw camera sends)."""
+    """Return the captures, the fisheye JPEG replaced by a bgr8 Image (what a raw camera sends)."""
     from dataclasses import replace
     from rclpy.serialization import serialize_message
     from guidance_nodes.bag_reading import BagMessage, deserialise_cdr

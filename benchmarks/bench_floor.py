@@ -81,7 +81,7 @@ def read_bag(bag: Path) -> BagFrames:
 
 
 def is_floor_case(frames: BagFrames) -> bool:
-    """The paper's Table IV cases (indoor / outdoor floors), as the simulator names them."""
+    """Tell the paper's Table IV cases (indoor / outdoor floors), as the simulator names them."""
     return 'Table IV' in frames.purpose or frames.name.startswith(('indoor', 'outdoor'))
 
 
@@ -141,7 +141,7 @@ def run_pass(frames: BagFrames, timings: dict[str, list[float]], scores: list | 
 
 def open3d_plane_ms(frames: list[BagFrames], *, voxel_m: float = 0.05) -> list[float]:
     """
-    The Open3D way of stage 1's search, for comparison.
+    Time the Open3D way of stage 1's search, for comparison.
 
     Voxel grid + segment_plane (no floor rules).
     """

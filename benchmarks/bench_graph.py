@@ -79,8 +79,9 @@ TAPPED = tuple(sorted({t for out, ins in NODE_IO.values() for t in (out, *ins) i
 # -- measuring ------------------------------------------------------------------------------------
 class TimingSink:
     """
-    Receive time of every stamped output (by topic and stamp) and each node's /diagnostics
-    latency.
+    Receive time of every stamped output and each node's /diagnostics latency.
+
+    The receive times are kept by topic and stamp.
     """
 
     def __init__(self):
@@ -90,7 +91,7 @@ class TimingSink:
         self.frames_in: dict[str, int] = {}
 
     def reset(self) -> None:
-        """A new bag: its stamps may repeat another bag's."""
+        """Start a new bag: its stamps may repeat another bag's."""
         self.received = defaultdict(dict)
 
     def write(self, topic: str, data: bytes) -> None:
@@ -233,8 +234,9 @@ def run_graph(label: str, jobs: list[ReplayJob], options: ReplayOptions) -> None
 # ------------------------------------------------------------------------------------
 def restamped_bag(source_bag: Path, out: Path, *, rate_hz: float, captures: int) -> Path:
     """
-    The source's captures looped to `captures` captures at rate_hz (stamps rewritten in the
-    CDR).
+    Write the source's captures looped to `captures` captures at rate_hz.
+
+    The stamps are rewritten in the CDR.
     """
     from rosbags.rosbag2 import Writer
     from rosbags.typesys import Stores, get_typestore

@@ -87,7 +87,7 @@ class OverlayNodeWork:
 
 
 def doors_message(capture: Capture) -> bytes:
-    """The capture's true doors as the /doors/poses PoseArray CDR bytes."""
+    """Return the capture's true doors as the /doors/poses PoseArray CDR bytes."""
     from rclpy.serialization import serialize_message
     from msg_adapters import make_header, poses_to_pose_array
 

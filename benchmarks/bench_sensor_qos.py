@@ -2,8 +2,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Frames lost between processes by the sensor inputs' best-effort subscription, against a reliable
-one.
+Frames lost between processes: the sensor inputs' best-effort subscription against a reliable one.
 
     .venv/bin/python benchmarks/bench_sensor_qos.py [--frames N] [--rate HZ] [--depth-rate HZ]
 

@@ -1,8 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Compare two recorded replays (output bags) of the same inputs, topic by topic and stamp by
-stamp.
+Compare two recorded replays (output bags) of the same inputs, topic by topic and stamp by stamp.
 
     .venv/bin/python benchmarks/compare_recordings.py BEFORE_DIR AFTER_DIR
 

@@ -22,7 +22,7 @@ class Mutant:
 
 
 def _off(module: str, id_: str, removes: str, condition: str) -> Mutant:
-    """The mutant that makes the `if <condition>:` line (one refusal) never true."""
+    """Return the mutant that makes the `if <condition>:` line (one refusal) never true."""
     indent = condition[:len(condition) - len(condition.lstrip())]
     return Mutant(id_, module, removes, f'{condition}:', f'{indent}if False:')
 

@@ -108,7 +108,7 @@ def _failed_tests(report: Path) -> tuple[str, ...]:
 
 
 def run_tests(copy: Path, python: str, timeout_s: float) -> Outcome:
-    """The door tests run from the copy, with the copy first on the path; every failing test."""
+    """Run the door tests from the copy, first on the path; return every failing test."""
     report = copy / 'mutant_report.xml'
     cmd = [python, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:randomly',
            '--no-header', '-rN',

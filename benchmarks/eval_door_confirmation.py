@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-What the door tracker's confirmation costs on the bundled bags, and whether agreeing hypotheses
-could confirm a door sooner without publishing false ones.
+What the door tracker's confirmation costs on the bundled bags.
+
+And whether agreeing hypotheses could confirm a door sooner without publishing false ones.
 
 Usage: .venv/bin/python benchmarks/eval_door_confirmation.py REC_DIR [--bags DIR] [--cache DIR]
                                                              [CASE ...] [-- KEY=VALUE ...]
@@ -54,7 +55,9 @@ SAME_PLACE_M, PREVIOUS_CAPTURE_M, SAME_YAW_DEG, SAME_WIDTH_M = 0.3, 0.6, 15.0, 0
 
 def detected_rows(bag: Path, recording: Path, cache: Path | None) -> list[Row]:
     """
-    The detector's doors and hypotheses per capture on the recorded floor (cached when asked).
+    Return the detector's doors and hypotheses per capture on the recorded floor.
+
+    Cached when asked.
     """
     path = cache / f'{bag.name}.pkl' if cache else None
     if path is not None and path.is_file():
@@ -74,7 +77,9 @@ def detected_rows(bag: Path, recording: Path, cache: Path | None) -> list[Row]:
 
 def published(rows: list[Row], options: TrackerOptions | None) -> list[list]:
     """
-    Per capture the door poses published: by the tracker, or (options None) every verified door.
+    Return per capture the door poses published.
+
+    By the tracker, or (options None) every verified door.
     """
     tracker = DoorTracker(options=options) if options is not None else None
     out = []
@@ -94,8 +99,10 @@ def found_score(rows: list[Row], poses: list[list]) -> DoorScore:
 
 def lost_captures(rows: list[Row], fast: list[list], slow: list[list]) -> tuple[int, int]:
     """
-    (captures of a true door published by `fast` but not `slow` before `slow` publishes it at
-    all, those of a true door `slow` never publishes).
+    Count the captures of true doors that `slow` publishes later than `fast`, or never.
+
+    Returns (captures of a true door published by `fast` but not `slow` before `slow` publishes
+    it at all, those of a true door `slow` never publishes).
     """
     before = never = 0
     for track in true_door_tracks([truth for _s, truth, _f in rows]):
@@ -116,9 +123,10 @@ def _near(a: Door, b: Door, distance_m: float) -> bool:
 
 def corroboration(rows: list[Row]) -> dict[str, list[int]]:
     """
-    {'true' / 'false'.
+    Count the on-wall hypotheses at true doors and at no door, and those corroborated.
 
-    [hypotheses, by the other kind in the same capture, by the previous capture]}.
+    Returns {'true' / 'false': [hypotheses, by the other kind in the same capture, by the previous
+    capture]}.
     """
     out = {'true': [0, 0, 0], 'false': [0, 0, 0]}
     for k, (_stamp, truth, found) in enumerate(rows):

@@ -1,12 +1,14 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-How far doors move in user_footprint between captures, and how well a pose held or predicted
-over missed captures stays within the door measure (0.3 m, 20 deg): the figures behind the door
-tracker's coast_max_s and its smoothing (guidance_nodes/doors/tracker.py, pose_filter.py).
+How far doors move in user_footprint between captures, and how well held poses keep up.
+
+How well a pose held or predicted over missed captures stays within the door measure (0.3 m,
+20 deg): the figures behind the door tracker's coast_max_s and its smoothing
+(guidance_nodes/doors/tracker.py, pose_filter.py).
 
 Usage: .venv/bin/python benchmarks/eval_door_motion.py [--rates 3 7.5 15] [--noise-m 0.05]
-[--noise-deg 2]
+           [--noise-deg 2]
 
 There is no odometry: a door's pose in user_footprint changes as the wearer walks and sways. The
 simulated door cases (guidance_nodes/sim/cases.py: their scene, walk and gait, rebuilt from the
@@ -95,7 +97,11 @@ def prediction_errors(track: np.ndarray, out: dict[str, list]) -> None:
 def filter_errors(track: np.ndarray, rate_hz: float, rng: np.random.Generator,
                   noise: tuple[float, float],
                   options: FilterOptions, out: dict[str, list]) -> None:
-    """The pose filter on noisy measurements of one door: published and predicted errors."""
+    """
+    Run the pose filter on noisy measurements of one door.
+
+    Its published and predicted errors go into `out`.
+    """
     state = None
     step_ns = int(round(1e9 / rate_hz))
     for k, truth in enumerate(track):

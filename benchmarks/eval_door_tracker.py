@@ -73,7 +73,7 @@ def simulated_captures(tracks: list[np.ndarray], rng: np.random.Generator, *, de
 
 
 def run_case(captures, rate_hz: float, options: TrackerOptions, totals: dict) -> None:
-    """The tracker over one case's captures; counts into totals."""
+    """Run the tracker over one case's captures; add its counts into totals."""
     tracker = DoorTracker(options=options)
     step_ns = int(round(1e9 / rate_hz))
     first_in_view: dict[int, int] = {}

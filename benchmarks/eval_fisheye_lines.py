@@ -2,8 +2,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Fit great circles on a real fisheye picture, print how far its edge pixels lie from them, draw
-them.
+Fit great circles on a real fisheye picture, measure its edge pixels against them, draw them.
+
+Prints how far the edge pixels lie from the circles.
 
 usage: eval_fisheye_lines.py IMAGE --ocam CALIB_RESULTS.txt [--fov 185] --out PICTURE.png
 
@@ -37,8 +38,9 @@ import numpy as np  # noqa: E402  (sorted after the checkout's package, below sy
 
 def draw(bgr: np.ndarray, circles, model) -> np.ndarray:
     """
-    The picture with every circle drawn (anti-aliased, 1/4-pixel precision), and a 3x crop of
-    the centre.
+    Return the picture with every circle drawn, and a 3x crop of the centre.
+
+    The circles are anti-aliased, at 1/4-pixel precision.
     """
     out = bgr.copy()
     rng = np.random.default_rng(1)

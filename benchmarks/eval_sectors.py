@@ -49,7 +49,9 @@ VARIANTS = ('truth', 'plane', 'pipeline')
 
 def read_case(bag: Path) -> dict[str, dict[int, object]]:
     """
-    Topic -> stamp -> decoded message content (depth metres, BGR, masks, planes, sector ranges).
+    Read a case: topic -> stamp -> decoded message content.
+
+    The contents: depth metres, BGR, masks, planes, sector ranges.
     """
     rig = load_rig(bag / 'rig.yaml')
     out: dict[str, dict[int, object]] = defaultdict(dict)

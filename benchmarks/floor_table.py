@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The paper's Table IV per case from recorded replays (benchmarks/record_bags.py), with the
-issue's checks.
+The paper's Table IV per case from recorded replays, with the issue's checks.
+
+The replays are those benchmarks/record_bags.py records.
 
     .venv/bin/python benchmarks/floor_table.py REC_DIR [CASE ...]
 

@@ -1,8 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Replay every bundled bag (or those named) in lockstep through the whole graph and record the
-outputs.
+Replay every bundled bag (or those named) in lockstep through the whole graph; record outputs.
 
     .venv/bin/python benchmarks/record_bags.py OUT_DIR [CASE ...] [--bags DIR]
         [--param NODE.NAME:=VALUE ...]

@@ -39,7 +39,7 @@ TIMEOUT_S = 20.0
 
 
 def payload(seed: int) -> dict[str, np.ndarray]:
-    """The arrays both sides agree on."""
+    """Return the arrays both sides agree on."""
     rng = np.random.default_rng(seed)
     return {'colour': rng.integers(0, 256, (960, 1280, 3)).astype(np.uint8),
             'depth': rng.integers(0, 65536, (480, 640)).astype(np.uint16),

@@ -27,13 +27,17 @@ GARBAGE_FLIPS = (100, 1000)     # bit flips in a JPEG's scan data that always de
 
 
 def _jpeg_scan_start(data: np.ndarray) -> int:
-    """The byte after the JPEG's start-of-scan marker (FF DA) and its header."""
+    """Return the offset just past the JPEG's start-of-scan marker (FF DA) and its header."""
     hits = np.flatnonzero((data[:-1] == 0xFF) & (data[1:] == 0xDA))
     return int(hits[0]) + 2 + int(data[hits[0] + 2]) * 256 + int(data[hits[0] + 3])
 
 
 def damaged_jpeg(bgr: np.ndarray, *, flips: int, rng: np.random.Generator) -> bytes:
-    """The frame as a JPEG with `flips` random bits flipped in its scan data (headers intact)."""
+    """
+    Encode the frame as a JPEG with `flips` random bits flipped in its scan data.
+
+    The headers are left intact.
+    """
     ok, encoded = cv2.imencode('.jpg', bgr, [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
     assert ok
     data = encoded.reshape(-1).copy()
@@ -44,7 +48,7 @@ def damaged_jpeg(bgr: np.ndarray, *, flips: int, rng: np.random.Generator) -> by
 
 
 def decoded(jpeg: bytes) -> np.ndarray:
-    """A JPEG decoded as the nodes decode it (libjpeg warnings on stderr for damaged data)."""
+    """Decode a JPEG as the nodes decode it (libjpeg warnings on stderr for damaged data)."""
     bgr = cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
     assert bgr is not None
     return bgr
@@ -96,7 +100,7 @@ def _raw(bgr: np.ndarray, stamp_ns: int, encoding: str = 'bgr8'):
 
 
 def claiming_jpeg(width: int, height: int) -> bytes:
-    """A 700-byte JPEG whose frame header claims width x height pixels."""
+    """Return a 700-byte JPEG whose frame header claims width x height pixels."""
     data = bytearray(cv2.imencode('.jpg', np.full((16, 16, 3), 90, np.uint8))[1].tobytes())
     sof = data.find(b'\xff\xc0')
     data[sof + 5:sof + 9] = height.to_bytes(2, 'big') + width.to_bytes(2, 'big')

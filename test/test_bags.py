@@ -67,8 +67,9 @@ def messages():
 
 def _rendered_rig(bag: Path):
     """
-    The bag's rig with the extrinsics it was rendered with (a calibration case's rig.yaml is off
-    them).
+    Return the bag's rig with the extrinsics it was rendered with.
+
+    A calibration case's rig.yaml is off them.
     """
     rig = load_rig(bag / 'rig.yaml')
     rendered = rendered_extrinsics(bag)

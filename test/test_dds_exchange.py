@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Two nodes in separate processes exchange an Image (bgr8, 16UC1) and a PointCloud2 over DDS
-through msg_adapters; the arrays arrive bit-exact.
+Two nodes in separate processes exchange images and a cloud over DDS; the arrays arrive bit-exact.
+
+An Image (bgr8, 16UC1) and a PointCloud2, through msg_adapters.
 """
 from __future__ import annotations
 

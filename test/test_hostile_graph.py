@@ -94,15 +94,15 @@ def _answer(graph: GraphProbe, stamp: int) -> tuple[tuple[float, ...], bytes]:
 
 
 def _says_no_floor(graph: GraphProbe, stamp: int) -> bool:
-    """The answer of a capture without floor: every sector 0, every scan range NaN (REP 117)."""
+    """Tell whether the answer says no floor: every sector 0, every scan range NaN (REP 117)."""
     return all(s == 0.0 for s in graph.sector_ranges[stamp]) and all(np.isnan(graph.scans[stamp]))
 
 
 def _no_floor_capture(graph: GraphProbe, capture, stamp: int, timeout_s: float = ANSWER_S):
     """
-    A capture whose depth is all zero (no floor.
+    Send a capture whose depth is all zero (no floor); tell whether it was answered in time.
 
-    floor_plane's RANSAC and tracker are not touched).
+    floor_plane's RANSAC and tracker are not touched.
     """
     zeros = array_to_image(np.zeros((RIG.depth.height, RIG.depth.width), np.uint16), '16UC1',
                            make_header(stamp, topics.DEPTH_FRAME))
@@ -113,8 +113,9 @@ def _no_floor_capture(graph: GraphProbe, capture, stamp: int, timeout_s: float =
 
 def _restart_floor_plane(graph: GraphProbe, captures, clock) -> None:
     """
-    SIGKILL floor_plane (its RANSAC starts afresh) and wait until the graph answers through it
-    again, with captures without floor, which leave its state as it is.
+    SIGKILL floor_plane (its RANSAC starts afresh); wait until the graph answers through it again.
+
+    The wait sends captures without floor, which leave its state as it is.
     """
     pid, restarts = graph.pids()['floor_plane'], graph.supervisor.restarts['floor_plane']
     os.kill(pid, signal.SIGKILL)
@@ -134,8 +135,10 @@ def _restart_floor_plane(graph: GraphProbe, captures, clock) -> None:
 @pytest.fixture(scope='module')
 def no_floor(graph, captures, clock):
     """
-    The sectors of a capture whose depth sees no floor (all zero), and the warm-up before (the
-    first messages after a start can be lost while the nodes' own connections are being matched).
+    Return the sectors of a capture whose depth sees no floor (all zero), after a warm-up.
+
+    The warm-up: the first messages after a start can be lost while the nodes' own connections
+    are being matched.
     """
     deadline = time.monotonic() + 90.0
     while (
@@ -179,7 +182,9 @@ def _new_rejections(graph: GraphProbe, before: dict) -> dict:
 def _attack_gap(graph: GraphProbe, capture, stamp: int, rng, sent: Counter,
                 no_floor) -> list[float]:
     """
-    Every kind of bad input after the good capture stamped `stamp`; the worst answers' sectors.
+    Send every kind of bad input after the good capture stamped `stamp`.
+
+    Returns the worst answers' sectors.
     """
     bgr = np.array(colour_image_to_bgr(_fisheye_of(capture, stamp)))
     worst, offset, last_compressed = [], 5, stamp
@@ -203,7 +208,11 @@ def _attack_gap(graph: GraphProbe, capture, stamp: int, rng, sent: Counter,
 
 def _send_refused_inputs(graph: GraphProbe, capture, stamp: int, offset: int, last_compressed: int,
                          sent: Counter) -> None:
-    """Inputs no node answers: bad stamps, depth frames and camera_info that do not fit the rig."""
+    """
+    Send inputs no node answers.
+
+    Bad stamps, depth frames and camera_info that do not fit the rig.
+    """
     from guidance_nodes.bag_reading import with_header_stamp
     depth = next(m for m in capture.messages if m.topic == topics.DEPTH_IMAGE)
     bad_stamps = {'stamp_zero': 0, 'stamp_negative': -5 * S, 'stamp_out_of_order': stamp - 300
@@ -264,8 +273,9 @@ def test_bad_inputs_between_good_captures_are_reported_and_change_no_answer(
 
 def _shed(graph: GraphProbe) -> int:
     """
-    Frames the critical path dropped under load so far (floor_plane's and floor_expansion's
-    queues).
+    Count the frames the critical path dropped under load so far.
+
+    In floor_plane's and floor_expansion's queues.
     """
     graph.fresh_diagnostics(['floor_plane', 'floor_expansion'])
     values = graph.values()
@@ -322,9 +332,11 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(
     graph, captures, clock, pass_a
 ):
     """
-    15 Hz, then 75 Hz pairs, then 15 Hz, each capture's content for a third of a second (the
-    bag's 3 Hz walk): latency of what is answered, memory, and no free space the same capture did
-    not have in pass A (lockstep).
+    15 Hz, then 75 Hz pairs, then 15 Hz: latency, memory and no new free space.
+
+    Each capture's content is sent for a third of a second (the bag's 3 Hz walk). Asserted: latency
+    of what is answered, memory, and no free space the same capture did not have in pass A
+    (lockstep).
     """
     content: dict[int, int] = {}                     # stamp -> index of the capture sent
 

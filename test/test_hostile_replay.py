@@ -1,14 +1,13 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-`guidance-launch replay` of a damaged bag with a rig that does not fit it, as a user runs it
-(issue 16).
+`guidance-launch replay` of a damaged bag with a rig that does not fit it (issue 16).
 
-The bag is indoor1_natural with its mcap file cut off (a copy cut short: no summary, no footer)
-and a rig.yaml whose depth camera is 320x240 while the bag's depth images are 640x480. The whole
-processing graph replays it in lockstep: the readable captures are replayed with a warning, and
-the summary counts what the nodes rejected, by node, topic and reason, instead of
-"10 answered, 0 dropped".
+Run as a user runs it. The bag is indoor1_natural with its mcap file cut off (a copy cut short:
+no summary, no footer) and a rig.yaml whose depth camera is 320x240 while the bag's depth images
+are 640x480. The whole processing graph replays it in lockstep: the readable captures are replayed
+with a warning, and the summary counts what the nodes rejected, by node, topic and reason, instead
+of "10 answered, 0 dropped".
 """
 from __future__ import annotations
 

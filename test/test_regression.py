@@ -154,7 +154,7 @@ TARGET_DOORS_POOLED, TARGET_DOORS_CASE = 0.80, 0.60
 
 def is_calibration_input(bag: Path) -> bool:
     """
-    A bag for guidance-calibrate.
+    Tell whether a bag is one for guidance-calibrate.
 
     Its rig.yaml is off the extrinsics it was rendered with, on purpose.
 
@@ -175,13 +175,13 @@ def is_new_door_case(bag: Path) -> bool:
 
 
 def is_door_case(bag: Path) -> bool:
-    """A door case of the paper's Table III and issue 12 (door1..door10)."""
+    """Tell whether a bag is a door case of the paper's Table III and issue 12 (door1..door10)."""
     return bag.name.startswith('door')
 
 
 def is_drop_case(bag: Path) -> bool:
     """
-    A case where the floor drops away ahead (sim.drop_cases).
+    Tell whether a bag is a case where the floor drops away ahead (sim.drop_cases).
 
     Asserted per case, outside the README's pooled figures (its 12 cases).
     """
@@ -189,13 +189,17 @@ def is_drop_case(bag: Path) -> bool:
 
 
 def is_floor_case(bag: Path) -> bool:
-    """A floor case: indoor* and outdoor* (the paper's Table IV and issue 13's unlike them)."""
+    """
+    Tell whether a bag is a floor case: indoor* and outdoor*.
+
+    The paper's Table IV and issue 13's unlike them.
+    """
     return bag.name.startswith(('indoor', 'outdoor'))
 
 
 def least(readme: float, target: float, margin: float) -> float:
     """
-    What a pooled figure must reach.
+    Return what a pooled figure must reach.
 
     The README's figure less the margin, never below the target.
     """
@@ -371,9 +375,10 @@ def test_doors_found_over_all_cases(replayed):
 
 def test_doors_found_over_the_door_cases(replayed):
     """
-    Issue 12's pooled figure over door1..door10 (a door counts per capture, as the scorer does),
-    with no false door: asserted at today's figure less the pooled margin (the targets, 80 % pooled
-    and 60 % per case, are not met: TARGET_DOORS_*).
+    Issue 12's pooled figure over door1..door10, with no false door.
+
+    A door counts per capture, as the scorer does. Asserted at today's figure less the pooled
+    margin (the targets, 80 % pooled and 60 % per case, are not met: TARGET_DOORS_*).
     """
     cases = [b for b in BAGS if is_door_case(b)]
     assert len(cases) == 10

@@ -12,7 +12,9 @@ from rclpy.serialization import serialize_message
 
 def wire_roundtrip(msg, types):
     """
-    msg serialised to CDR and read back by the same library (what a subscriber/bag reader sees).
+    Serialise msg to CDR and read it back with the same library.
+
+    What a subscriber or a bag reader sees.
     """
     if types is RCLPY:
         return deserialize_message(serialize_message(msg), type(msg))
@@ -21,7 +23,11 @@ def wire_roundtrip(msg, types):
 
 
 def cross_roundtrip(msg, types):
-    """msg serialised by one library, deserialised by the other (live topic -> bag and back)."""
+    """
+    Serialise msg with one library, deserialise it with the other.
+
+    Live topic -> bag and back.
+    """
     if types is RCLPY:
         name = type(msg).__module__.split('.')[0] + '/msg/' + type(msg).__name__
         return ROSBAGS.typestore.deserialize_cdr(serialize_message(msg), name)

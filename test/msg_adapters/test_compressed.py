@@ -15,7 +15,7 @@ import pytest
 
 
 def picture() -> np.ndarray:
-    """A smooth colour picture (jpeg keeps smooth content close)."""
+    """Return a smooth colour picture: jpeg keeps smooth content close."""
     v, u = np.mgrid[0:48, 0:64]
     return np.stack([u * 4, v * 5, (u + v) * 2], axis=2).astype(np.uint8)
 
@@ -82,7 +82,11 @@ def test_compressed_images_decode_reduced_and_raw_ones_at_full_size():
 
 
 def _claiming(width: int, height: int) -> bytes:
-    """A tiny real JPEG whose frame header claims width x height (as a hostile sender makes it)."""
+    """
+    Return a tiny real JPEG whose frame header claims width x height.
+
+    As a hostile sender makes it.
+    """
     data = bytearray(bgr_to_compressed(picture(), make_header(1, 'f')).data)
     sof = data.find(b'\xff\xc0')
     data[sof + 5:sof + 9] = height.to_bytes(2, 'big') + width.to_bytes(2, 'big')

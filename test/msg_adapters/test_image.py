@@ -31,7 +31,11 @@ def sample(encoding: str, height: int = 7, width: int = 5) -> np.ndarray:
 
 
 def padded_image(types, arr: np.ndarray, encoding: str, pad: int, *, big: bool = False):
-    """An Image whose rows carry `pad` junk bytes (as some drivers send), optionally big-endian."""
+    """
+    Return an Image whose rows carry `pad` junk bytes (as some drivers send).
+
+    Optionally big-endian.
+    """
     header = make_header(5, 'cam', types=types)
     height, width = arr.shape[:2]
     src = arr.astype(arr.dtype.newbyteorder('>')) if big else arr

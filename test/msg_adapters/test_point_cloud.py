@@ -59,7 +59,7 @@ def test_empty(types, transport):
 
 
 def foreign_cloud(types, *, big: bool):
-    """A padded, float64, reordered layout as other drivers write it (rows padded too)."""
+    """Return a cloud padded, float64 and reordered as other drivers write it (rows padded too)."""
     height, width, point_step, row_step = 2, 3, 40, 40 * 3 + 8
     order = '>' if big else '<'
     dtype = np.dtype({'names': ['rgb', 'z', 'x', 'y'],

@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""
-Real frames through the adapters: a fisheye JPEG as CompressedImage, a TUM depth PNG as 16UC1.
-"""
+"""Real frames through the adapters: fisheye JPEG as CompressedImage, TUM depth PNG as 16UC1."""
 from __future__ import annotations
 
 import cv2
