@@ -2,8 +2,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Benchmark and score guidance-calibrate on the bundled calibration bag (or another simulated
-one).
+Benchmark and score guidance-calibrate on the bundled calibration bag or another simulated one.
 
 usage: bench_calibration.py [--bag DIR] [--starts N] [--runs N] [--replay OUT_DIR]
        bench_calibration.py --synthetic [--seeds N]
@@ -22,28 +21,27 @@ from __future__ import annotations
 
 import one_blas_thread  # noqa: F401  (first: before numpy loads)
 
-import argparse
+import argparse  # noqa: I100  (after one_blas_thread, which must come before numpy)
+from pathlib import Path
 import statistics
 import sys
 import time
-from pathlib import Path
-
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes import paths   # noqa: E402
 from guidance_nodes.calibration.captures import capture_count, paired_frames   # noqa: E402
+from guidance_nodes.calibration.correspondences import LineCorrespondences   # noqa: E402
 from guidance_nodes.calibration.mount import floor_prior   # noqa: E402
 from guidance_nodes.calibration.pipeline import calibrate_extrinsics, extract_capture  # noqa: E402
-from guidance_nodes.calibration.correspondences import LineCorrespondences   # noqa: E402
 from guidance_nodes.calibration.rotations import exp_so3, rotation_angle_deg   # noqa: E402
-from guidance_nodes.calibration.solver import SolverOptions, solve_extrinsics   # noqa: E402
+from guidance_nodes.calibration.solver import solve_extrinsics, SolverOptions   # noqa: E402
 from guidance_nodes.calibration.synthetic import start_off, synthetic_correspondences  # noqa: E402
-from guidance_nodes.geometry.camera_models import fisheye_model   # noqa: E402
 from guidance_nodes.failure import Failure   # noqa: E402
+from guidance_nodes.geometry.camera_models import fisheye_model   # noqa: E402
 from guidance_nodes.rig import load_rig, save_rig, with_extrinsics   # noqa: E402
 from guidance_nodes.sim.bag_writer import rendered_extrinsics   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's packages, below sys.path.insert)
 
 
 def _errors(R, t, R_true, t_true) -> str:
@@ -52,7 +50,7 @@ def _errors(R, t, R_true, t_true) -> str:
 
 def _with_wrong_matches(corr: LineCorrespondences,
                         rng: np.random.Generator) -> LineCorrespondences:
-    """A third of the normals given to other lines."""
+    """Return the correspondences with a third of the normals given to other lines."""
     wrong = rng.choice(len(corr), len(corr) // 3, replace=False)
     normals = corr.normals.copy()
     normals[wrong] = np.roll(normals[wrong], 1, axis=0)
@@ -62,8 +60,9 @@ def _with_wrong_matches(corr: LineCorrespondences,
 
 def synthetic(seeds: int) -> None:
     """
-    Errors on known-answer correspondences per pixel noise, two steps alone and with the joint
-    step.
+    Print the errors on known-answer correspondences per pixel noise.
+
+    The paper's two steps alone and with the joint step.
     """
     model = fisheye_model(load_rig(paths.default_rig_file()).fisheye)
     R_true, t_true = exp_so3(np.radians([1.5, -2.0, 0.8])), np.array([0.012, -0.058, 0.015])

@@ -46,7 +46,6 @@ TEST_PATHS = ('test/guidance_nodes/doors', 'test/guidance_nodes/scoring/test_doo
 TIMEOUT_S = 600.0
 
 
-
 @dataclass(frozen=True)
 class Outcome:
     status: str              # 'passed', 'killed' or 'timeout'
@@ -109,7 +108,7 @@ def _failed_tests(report: Path) -> tuple[str, ...]:
 
 
 def run_tests(copy: Path, python: str, timeout_s: float) -> Outcome:
-    """The door tests run from the copy, with the copy first on the path; every failing test."""
+    """Run the door tests from the copy, first on the path; return every failing test."""
     report = copy / 'mutant_report.xml'
     cmd = [python, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:randomly',
            '--no-header', '-rN',

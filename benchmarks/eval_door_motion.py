@@ -1,12 +1,14 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-How far doors move in user_footprint between captures, and how well a pose held or predicted
-over missed captures stays within the door measure (0.3 m, 20 deg): the figures behind the door
-tracker's coast_max_s and its smoothing (guidance_nodes/doors/tracker.py, pose_filter.py).
+How far doors move in user_footprint between captures, and how well held poses keep up.
+
+How well a pose held or predicted over missed captures stays within the door measure (0.3 m,
+20 deg): the figures behind the door tracker's coast_max_s and its smoothing
+(guidance_nodes/doors/tracker.py, pose_filter.py).
 
 Usage: .venv/bin/python benchmarks/eval_door_motion.py [--rates 3 7.5 15] [--noise-m 0.05]
-[--noise-deg 2]
+           [--noise-deg 2]
 
 There is no odometry: a door's pose in user_footprint changes as the wearer walks and sways. The
 simulated door cases (guidance_nodes/sim/cases.py: their scene, walk and gait, rebuilt from the
@@ -24,23 +26,22 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
-
-import numpy as np
+import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes.doors import pose_filter  # noqa: E402
 from guidance_nodes.doors.pose_filter import FilterOptions  # noqa: E402
 from guidance_nodes.geometry.floor_frame import invert_transform, transform_points  # noqa: E402
-from guidance_nodes.scoring.doors import (
+from guidance_nodes.scoring.doors import (  # noqa: E402  (below sys.path.insert)
     MAX_CENTRE_DISTANCE_M,
     MAX_YAW_DIFFERENCE_DEG,
-)  # noqa: E402
+)
 from guidance_nodes.sim.cases import CASES  # noqa: E402
 from guidance_nodes.sim.generate import build_world, case_stamps  # noqa: E402
-from guidance_nodes.sim.truth import MAX_DOOR_DISTANCE_M, footprint_in_world  # noqa: E402
+from guidance_nodes.sim.truth import footprint_in_world, MAX_DOOR_DISTANCE_M  # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 HALF_FOV_RAD = math.radians(91.0)
 
@@ -66,10 +67,10 @@ def door_tracks(case, rate_hz: float) -> list[np.ndarray]:
                                       0.0])
             n = -n if n[:2] @ c[:2] < 0 else n          # x through the door, away from the wearer
             if (
-                math.hypot(c[0], c[1]) <= MAX_DOOR_DISTANCE_M
-                and abs(math.atan2(c[1], c[0])) <= HALF_FOV_RAD):
+                    math.hypot(c[0], c[1]) <= MAX_DOOR_DISTANCE_M
+                    and abs(math.atan2(c[1], c[0])) <= HALF_FOV_RAD):
                 poses[i, k] = (c[0], c[1], math.atan2(n[1], n[0]))
-    return [p for p in poses]
+    return list(poses)
 
 
 def _errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -96,7 +97,11 @@ def prediction_errors(track: np.ndarray, out: dict[str, list]) -> None:
 def filter_errors(track: np.ndarray, rate_hz: float, rng: np.random.Generator,
                   noise: tuple[float, float],
                   options: FilterOptions, out: dict[str, list]) -> None:
-    """The pose filter on noisy measurements of one door: published and predicted errors."""
+    """
+    Run the pose filter on noisy measurements of one door.
+
+    Its published and predicted errors go into `out`.
+    """
     state = None
     step_ns = int(round(1e9 / rate_hz))
     for k, truth in enumerate(track):

@@ -2,8 +2,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Fit great circles on a real fisheye picture, print how far its edge pixels lie from them, draw
-them.
+Fit great circles on a real fisheye picture, measure its edge pixels against them, draw them.
+
+Prints how far the edge pixels lie from the circles.
 
 usage: eval_fisheye_lines.py IMAGE --ocam CALIB_RESULTS.txt [--fov 185] --out PICTURE.png
 
@@ -17,28 +18,29 @@ exist.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
 
 import cv2
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from guidance_nodes.calibration.fisheye_lines import (
+from guidance_nodes.calibration.fisheye_lines import (  # noqa: E402  (below sys.path.insert)
     circle_polyline,
     distance_px,
     fisheye_lines,
-)  # noqa: E402
+)
 from guidance_nodes.geometry.camera_models import fisheye_model, read_ocam_calib   # noqa: E402
 from guidance_nodes.rig import FisheyeIntrinsics   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 
 def draw(bgr: np.ndarray, circles, model) -> np.ndarray:
     """
-    The picture with every circle drawn (anti-aliased, 1/4-pixel precision), and a 3x crop of
-    the centre.
+    Return the picture with every circle drawn, and a 3x crop of the centre.
+
+    The circles are anti-aliased, at 1/4-pixel precision.
     """
     out = bgr.copy()
     rng = np.random.default_rng(1)

@@ -1,29 +1,27 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-`guidance-launch replay` of a damaged bag with a rig that does not fit it, as a user runs it
-(issue 16).
+`guidance-launch replay` of a damaged bag with a rig that does not fit it (issue 16).
 
-The bag is indoor1_natural with its mcap file cut off (a copy cut short: no summary, no footer)
-and a rig.yaml whose depth camera is 320x240 while the bag's depth images are 640x480. The whole
-processing graph replays it in lockstep: the readable captures are replayed with a warning, and
-the summary counts what the nodes rejected, by node, topic and reason, instead of
-"10 answered, 0 dropped".
+Run as a user runs it. The bag is indoor1_natural with its mcap file cut off (a copy cut short:
+no summary, no footer) and a rig.yaml whose depth camera is 320x240 while the bag's depth images
+are 640x480. The whole processing graph replays it in lockstep: the readable captures are replayed
+with a warning, and the summary counts what the nodes rejected, by node, topic and reason, instead
+of "10 answered, 0 dropped".
 """
 from __future__ import annotations
 
+from pathlib import Path
 import shutil
 import subprocess
 import sys
-from pathlib import Path
-
-import yaml
 
 from guidance_nodes import paths
 from guidance_nodes.launcher.bag_source import BagSource
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / 'guidance_nodes' / 'launcher'))
 from launcher_fixtures import child_env, launcher_cmd  # noqa: E402
+import yaml  # noqa: E402  (sorted after the sibling helper module, below sys.path.insert)
 
 BAG = paths.bags_dir() / 'indoor1_natural'
 
