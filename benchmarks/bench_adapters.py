@@ -98,7 +98,7 @@ def bench_cloud(reps: int) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--reps', type=int, default=50, help='repetitions per measure (median)')
     args = parser.parse_args()
     print(f'msg_adapters benchmark: medians over {args.reps} repetitions')

@@ -107,7 +107,7 @@ def _replay(bag: Path, rigs: dict[str, object], out: Path) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--bag', type=Path, default=None)
     parser.add_argument('--starts', type=int, default=8)
     parser.add_argument('--runs', type=int, default=5)

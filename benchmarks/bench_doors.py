@@ -215,7 +215,7 @@ def machine_load() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('bags', nargs='*', type=Path,
                         help='bag folders (default: every bundled bag)')
     parser.add_argument('--floor', choices=('truth', 'pipeline'), default='truth')

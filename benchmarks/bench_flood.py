@@ -151,7 +151,7 @@ def warnings_logged(log_dir: Path) -> dict[str, int]:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--bag', type=Path, default=paths.bags_dir() / 'indoor1_natural')
     parser.add_argument('--raw', action='store_true', help='fisheye as bgr8 Image instead of JPEG')
     parser.add_argument('--rate-hz', type=float, default=15.0)

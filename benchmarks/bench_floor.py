@@ -165,7 +165,7 @@ def open3d_plane_ms(frames: list[BagFrames], *, voxel_m: float = 0.05) -> list[f
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--min-frames', type=int, default=50)
     parser.add_argument('--bags', type=Path, nargs='*')
     parser.add_argument('--no-open3d', action='store_true')

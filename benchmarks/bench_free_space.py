@@ -53,7 +53,7 @@ def floor_mask(rig, model, plane: FloorPlane, far_m: float) -> np.ndarray:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--frames', type=int, default=60)
     parser.add_argument('--rig', default=str(paths.default_rig_file()))
     args = parser.parse_args()

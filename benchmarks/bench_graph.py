@@ -340,7 +340,7 @@ def transport(rounds: int) -> None:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--echo', action='store_true', help=argparse.SUPPRESS)
     parser.add_argument('--bags', type=Path, default=paths.bags_dir())
     parser.add_argument('--captures', type=int, default=None,

@@ -120,7 +120,7 @@ def bench_scale(bags: list[tuple[Path, Rig, list[Capture]]], scale: float, *, re
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('bags', nargs='*', type=Path,
                         help='bag folders (default: every bundled bag)')
     parser.add_argument('--scale', type=float, nargs='+', default=[0.5, 1.0],

@@ -119,7 +119,7 @@ def publish(node, executor, publisher_kind: str, frames: int,
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--child', action='store_true', help=argparse.SUPPRESS)
     parser.add_argument('--frames', type=int, default=300,
                         help='fisheye frames per publisher kind (default 300)')

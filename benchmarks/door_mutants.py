@@ -166,7 +166,7 @@ def print_table(results: list[tuple[Mutant, Outcome]]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--list', action='store_true', help='list the mutants and exit')
     parser.add_argument('--only', action='append', default=[], metavar='ID',
                         help='run this mutant (repeatable)')

@@ -26,7 +26,7 @@ from guidance_nodes.scoring.door_table import HYPOTHESIS_KINDS, recorded_door_ta
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('recordings', type=Path)
     parser.add_argument('cases', nargs='*')
     parser.add_argument('--bags', type=Path, default=None,

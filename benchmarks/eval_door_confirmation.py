@@ -151,7 +151,7 @@ def _cell(score: DoorScore) -> str:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     settings = argv[argv.index('--') + 1:] if '--' in argv else []
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('recordings', type=Path)
     parser.add_argument('cases', nargs='*')
     parser.add_argument('--bags', type=Path, default=None,

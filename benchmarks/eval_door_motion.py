@@ -137,7 +137,7 @@ def summary(name: str, values: list[tuple[float, float]]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--rates', type=float, nargs='+', default=[3.0, 7.5, 15.0])
     parser.add_argument('--noise-m', type=float, default=0.05)
     parser.add_argument('--noise-deg', type=float, default=2.0)

@@ -109,7 +109,7 @@ def run_case(captures, rate_hz: float, options: TrackerOptions, totals: dict) ->
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--rates', type=float, nargs='+', default=[3.0, 7.5, 15.0])
     parser.add_argument('--detect', type=float, default=0.7)
     parser.add_argument('--flash', type=float, default=0.05)

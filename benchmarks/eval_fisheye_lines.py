@@ -58,7 +58,7 @@ def draw(bgr: np.ndarray, circles, model) -> np.ndarray:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('image', type=Path)
     parser.add_argument('--ocam', type=Path, required=True)
     parser.add_argument('--fov', type=float, default=185.0)

@@ -112,7 +112,7 @@ def evaluate(bag: Path) -> tuple[dict[str, list[np.ndarray]], list[np.ndarray]]:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('bags', nargs='*', type=Path)
     args = parser.parse_args()
     bags = args.bags or sorted(p.parent for p in paths.bags_dir().glob('*/metadata.yaml'))

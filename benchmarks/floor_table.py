@@ -29,7 +29,7 @@ def is_floor_case(name: str) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('recordings', type=Path)
     parser.add_argument('cases', nargs='*')
     args = parser.parse_args(argv)

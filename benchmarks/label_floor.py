@@ -64,7 +64,7 @@ def picture(bgr: np.ndarray, labels, *, crop=None, scale: float = 1.0) -> np.nda
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('labels', type=Path)
     parser.add_argument('--out', type=Path, required=True)
     parser.add_argument('--crop', type=int, nargs=4, metavar=('U0', 'V0', 'U1', 'V1'))

@@ -26,7 +26,7 @@ from guidance_nodes.ros_support.dds_isolation import isolate_dds
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('out', type=Path)
     parser.add_argument('cases', nargs='*', help='bag folder names (default: every bundled bag)')
     parser.add_argument('--bags', type=Path, default=None,

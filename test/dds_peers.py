@@ -116,7 +116,7 @@ def receive(out: Path) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('role', choices=('send', 'receive'))
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--out', type=Path)
