@@ -38,7 +38,7 @@ class DepthLineOptions:
                                       'of the range, as the depth noise does)', low=0.001,
                                       high=0.2)
     normal_tolerance_deg: float = option(
-        20.0, 'angle between an inlier\'s normal and its plane\'s, at most', low=1.0, high=90.0
+        20.0, "angle between an inlier's normal and its plane's, at most", low=1.0, high=90.0
     )
     min_plane_points: int = option(250, 'strided pixels of a plane, at least', low=10)
     max_planes: int = option(12, 'planes per image at most', low=1, high=64)
@@ -336,7 +336,8 @@ def edge_lines(points: np.ndarray, valid: np.ndarray, focal_px: float,
         rms = float(np.sqrt(np.mean(off ** 2))) if len(p) else math.inf
         if (
             len(p) >= options.min_support and rms <= options.max_edge_rms_m
-            and extent >= options.min_length_m):
+            and extent >= options.min_length_m
+        ):
             # An edge pixel lies up to a (strided) pixel inside the occluding edge.
             pitch_m = options.stride_px * float(centre[2]) / focal_px
             sigma = max(rms / math.sqrt(len(p)), 0.5 * pitch_m)

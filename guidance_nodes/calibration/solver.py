@@ -11,7 +11,8 @@ line. With the extrinsics (p_fisheye = R p_depth + t) the line lies in that plan
 
     (1)  n_i . R v_i = 0            the rotation alone: Gauss-Newton on SO(3), R <- exp([mu]x) R
     (2)  n_i . (R p_i + t) = 0      then the translation: linear least squares in t, each equation
-                                    divided by |R p_i + t| as in the paper's eq. (2) (a sine, not metres)
+                                    divided by |R p_i + t| as in the paper's eq. (2)
+                                    (a sine, not metres)
 
 Wrong matches: RANSAC over minimal sets of three lines (drawn from distinct lines when a line has
 several candidate matches), then Cauchy-weighted Gauss-Newton on the inliers, re-selected a few

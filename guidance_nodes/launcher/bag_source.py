@@ -5,7 +5,8 @@ Read a rosbag2 folder's input topics as serialized messages, grouped into captur
 
     source = BagSource(path)          # BagError with a clear message for a missing/corrupt bag
     for capture in source.captures(): # in header-stamp order
-        capture.stamp_ns, capture.messages   # [BagMessage(topic, msgtype, stamp_ns, data)], fisheye last
+        capture.stamp_ns, capture.messages   # [BagMessage(topic, msgtype, stamp_ns, data)],
+                                             # fisheye last
 
 A capture is one fisheye frame and every depth frame (and camera info) stamped up to the fisheye
 stamp plus the pairing tolerance, so a node pairing by nearest stamp finds its partner in the same

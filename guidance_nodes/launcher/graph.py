@@ -25,8 +25,9 @@ class NodeSpec:
     name: str
     module: str          # a module with main(): guidance_nodes.nodes.<name>[_node]
     niceness: int = 0    # scheduling priority: higher yields the cores to the others
-    critical: bool = True   # on the path to the spoken command; False: a side branch that cannot
-                            # start is left out (said), never stopping the graph
+    # critical: on the path to the spoken command; False: a side branch that cannot start is
+    # left out (said), never stopping the graph
+    critical: bool = True
 
     @property
     def config_name(self) -> str:

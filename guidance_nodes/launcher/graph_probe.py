@@ -5,13 +5,13 @@ A running processing graph and a publisher of our own.
 
 For hostile-input tests and the flood benchmark.
 
-    with GraphProbe(rig_file) as probe:               # the graph's nodes under a Supervisor, as `live` runs them
+    # the graph's nodes under a Supervisor, as `live` runs them
+    with GraphProbe(rig_file) as probe:
         probe.wait_ready()
         probe.publish(topics.DEPTH_IMAGE, depth_msg)  # rclpy messages or CDR bytes
-        sectors = probe.sectors(stamp_ns,
-                                timeout_s=5)   # /guidance/sectors of that capture, or None
+        sectors = probe.sectors(stamp_ns, timeout_s=5)  # that capture's /guidance/sectors, or None
         probe.scans[stamp_ns]                         # /free_space/scan's ranges of that capture
-        probe.rejections()                            # {(node, topic, code): count} from /diagnostics
+        probe.rejections()                  # {(node, topic, code): count} from /diagnostics
         probe.peak_rss_mb()                           # {node: VmHWM of its process}
 
 Like `guidance-launch live` with the drivers skipped and a publisher of our own (issue 16): the

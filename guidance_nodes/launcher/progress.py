@@ -36,10 +36,8 @@ class ReplayStats:
     # wall clock, to match files written meanwhile
     started_unix_s: float = 0.0
     ended_unix_s: float = 0.0
-    # (node, topic, code) ->
+    # (node, topic, code) -> (inputs rejected, the last reason), from /diagnostics
     rejected: dict[tuple[str, str, str], tuple[int, str]] = field(default_factory=dict)
-                                                             # (inputs rejected, the last reason),
-                                                             # from /diagnostics
     # the bag is damaged: where reading stopped and why
     damage: str = ''
 

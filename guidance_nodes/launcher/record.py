@@ -3,12 +3,12 @@
 """
 Record topics of a running graph, byte for byte, into a NEW rosbag2 folder.
 
-    check_new_bag_path(out)                       # GuidanceError (RecordError) if it exists; do it first
+    check_new_bag_path(out)              # GuidanceError (RecordError) if it exists; do it first
     recorder = BagRecorder(out, {'/guidance/sectors': 'sensor_msgs/msg/LaserScan', ...},
                            rig_file=rig_path)     # creates the folder, copies rig.yaml into it
-    recorder.attach(node)                         # one raw subscription per topic on an rclpy node
+    recorder.attach(node)                 # one raw subscription per topic on an rclpy node
     ... spin the node (any executor, any thread) ...
-    counts = recorder.close()                     # {topic: messages written}; finishes metadata.yaml
+    counts = recorder.close()             # {topic: messages written}; finishes metadata.yaml
 
 Messages arrive serialized (`create_subscription(..., raw=True)`) and go straight to the rosbags
 Writer with the Jazzy message definition of their type, so nothing is converted and nothing is
@@ -140,7 +140,7 @@ class BagRecorder:
         self._lock = threading.Lock()
         self._subscriptions: list = []
         self._node = None
-        self.counts = {topic: 0 for topic in self._types}
+        self.counts = dict.fromkeys(self._types, 0)
         self.error: str | None = None
         self._queue: queue.SimpleQueue = queue.SimpleQueue()
         opened: queue.SimpleQueue = queue.SimpleQueue()

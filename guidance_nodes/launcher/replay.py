@@ -93,10 +93,9 @@ class ReplayOptions:
     # subscribe to the outputs even when not recording
     tap_outputs: bool = False
     tap_topics: tuple[str, ...] = ()              # ... or only to these (a light benchmark)
-    # a node that dies before it is seen in the graph, or
+    # a node that dies before it is seen in the graph, or within this (default
+    # ready_timeout_s), cannot start
     startup_s: float | None = None
-                                                  # within this (default ready_timeout_s), cannot
-                                                  # start
     say: Callable[[str], None] = field(default=lambda text: print(f'[guidance-launch] {text}',
                                                                   file=sys.stderr))
 

@@ -113,11 +113,11 @@ def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list
         '',
         (
             'P, R: floor precision and recall over fisheye pixels against the simulated truth; A1,'
-            ' A2: floor area from depth alone and after expansion (the paper\'s Table IV), AR = A2'
+            " A2: floor area from depth alone and after expansion (the paper's Table IV), AR = A2"
             ' / A1; A2 / true: A2 over the true visible floor area (the truth mask on the true'
-            ' plane); sectors: share of sectors whose spoken distance bin equals the truth\'s;'
-            ' grid IoU: free cells of /free_space/grid against the simulator\'s walkable cells in'
-            ' the fisheye\'s view (from the scene\'s geometry); latency: capture published to its'
+            " plane); sectors: share of sectors whose spoken distance bin equals the truth's;"
+            " grid IoU: free cells of /free_space/grid against the simulator's walkable cells in"
+            " the fisheye's view (from the scene's geometry); latency: capture published to its"
             ' /guidance/sectors.'),
         '',
         '![contact sheet](contact_sheet.png)',
@@ -136,8 +136,8 @@ def write_report(path: Path, cases: list[CaseReport], *, title: str, notes: list
             lines += [
                 '',
                 (
-                    f'Free-space grid of the capture with the most free floor (white free, black'
-                    f' occupied, grey unknown, green the sectors\' free distances, red the user):'
+                    'Free-space grid of the capture with the most free floor (white free, black'
+                    " occupied, grey unknown, green the sectors' free distances, red the user):"
                 ),
                 '',
                 f'![{ev.case} free space]({c.grid.as_posix()})',

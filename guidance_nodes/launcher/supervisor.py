@@ -5,7 +5,8 @@ Supervise child processes: one process group each, restart with backoff, stop wi
 
     sup = Supervisor([ChildSpec('guidance', argv), ...], env=os.environ.copy())
     sup.start()                  # spawns every child and a monitor thread
-    sup.wait_started()           # raises StartupFailure(name, exit_code, reason) if one cannot start
+    sup.wait_started()           # raises StartupFailure(name, exit_code, reason) if one
+                                 # cannot start
     ...                          # sup.failure / sup.restarts / sup.pids() while running
     sup.stop()                   # SIGINT, then SIGTERM, then SIGKILL to each group; within 5 s
 
@@ -94,7 +95,7 @@ class Supervisor:
         self._monitor: threading.Thread | None = None
         self.failure: StartupFailure | None = None
         self.failed = threading.Event()
-        self.restarts: dict[str, int] = {name: 0 for name in self._children}
+        self.restarts: dict[str, int] = dict.fromkeys(self._children, 0)
         self.deaths: list[tuple[str, int]] = []   # (name, exit code) of every unexpected exit
         self.unavailable: dict[str, str] = {}     # side branches that could not start -> why
 

@@ -65,7 +65,8 @@ def load_labels(path: str | Path) -> FloorLabels:
         points = np.asarray(item.get('points', []), float)
         if (
             item.get('kind') not in KINDS or points.ndim != 2 or points.shape[1] != 2
-            or len(points) < 3):
+            or len(points) < 3
+        ):
             raise LabelError(
                 f'{path}: polygon {name} needs kind floor|hole and at least 3 [u, v] points'
             )

@@ -38,6 +38,7 @@ import numpy as np
 
 # ----------------------------------------------------------------------------- indoor floors
 
+
 def _indoor1_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """Living room, oak planks, beige walls, daylight from two windows, a rug, sofa, shelves."""
     light = Lighting(ambient_bgr=(0.42, 0.38, 0.34),
@@ -110,7 +111,6 @@ def _door1_corridor_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     walk = Walk(((0.0, -0.1), (3.0, 0.1), (6.0, 0.0)), speed_mps=1.0,
                 start_m=float(rng.uniform(0, 0.3)))
     return b.build(), walk
-
 
 
 def _indoor2_natural_bright(rng: np.random.Generator) -> tuple[Scene, Walk]:
@@ -588,7 +588,7 @@ CASES: dict[str, Case] = {
         Case(
             'calibration_room',
             'extrinsic calibration (guidance-calibrate): walls of three colours and painted boxes'
-            ' give straight edges in depth and fisheye; rig.yaml\'s extrinsics are 5 deg and 5 cm'
+            " give straight edges in depth and fisheye; rig.yaml's extrinsics are 5 deg and 5 cm"
             ' off those it was rendered with (guidance_sim.rendered_extrinsics in metadata.yaml)',
             seed=401,
             build=_calibration_room,
@@ -603,7 +603,7 @@ CASES: dict[str, Case] = {
         Case(
             'drop2_stairs_down',
             'a drop: stairs going down 2.2-3.0 m ahead in a hall of the same tiles, between '
-            'the stairwell\'s walls', seed=502, build=drop_cases.stairs_down),
+            "the stairwell's walls", seed=502, build=drop_cases.stairs_down),
         Case(
             'drop3_kerb',
             'a drop: a 0.15 m kerb to a road of the same paving, met 30 deg off its normal',

@@ -104,7 +104,7 @@ def _parser() -> argparse.ArgumentParser:
     gen.add_argument('--out', type=Path, required=True,
                      help='folder that receives one folder per case')
     gen.add_argument('--frames', type=int,
-                     help='number of fisheye frames (default: the case\'s own)')
+                     help="number of fisheye frames (default: the case's own)")
     gen.add_argument('--unpaired', action='store_true', help='depth at 30 Hz, fisheye at 15 Hz')
     gen.add_argument('--rig', type=Path, default=None, help='rig file (default: config/rig.yaml)')
     gen.add_argument('--no-preview', action='store_true', help='skip preview.png')

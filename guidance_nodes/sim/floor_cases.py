@@ -100,9 +100,8 @@ def _polished_hall(rng: np.random.Generator) -> tuple[Scene, Walk]:
     panels (bright streaks on the floor); the rig worn high (1.65 m, pitched 50 deg).
     """
     h = 3.2
-    lamps = tuple(lamp(x, y, h - 0.1, 1.0, falloff_m=2.6) for x,
-                  y in ((2.0, -1.5), (2.0, 1.5), (6.0, -1.5),
-                                                                       (6.0, 1.5)))
+    lamps = tuple(lamp(x, y, h - 0.1, 1.0, falloff_m=2.6)
+                  for x, y in ((2.0, -1.5), (2.0, 1.5), (6.0, -1.5), (6.0, 1.5)))
     light = Lighting(ambient_bgr=(0.3, 0.3, 0.3), lights=lamps + (sun((0.3, -0.6, -0.75), 0.6),),
                      exposure=1.0, noise_sigma=2.0)
     b = SceneBuilder('indoor7_polished_hall', floor=P.DARK_GRANITE, lighting=light)
@@ -253,7 +252,7 @@ FLOOR_CASES = (
         'the rig worn at 1.7 m, pitched 35 deg', seed=116, build=_sun_stripes),
     Case(
         'indoor11_wall_coloured_floor',
-        'indoor floor of nearly the walls\' colour (beige on beige) under '
+        "indoor floor of nearly the walls' colour (beige on beige) under "
         'lamps: only light and the floor-wall edge tell them apart', seed=117,
         build=_wall_coloured_floor),
 )

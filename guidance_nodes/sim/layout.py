@@ -56,11 +56,11 @@ class SceneBuilder:
              room_side: float = 1.0, leaf_open_deg: float = 80.0) -> None:
         w = self.walls[wall]
         opening, boxes, door = room_parts.add_door(w.start, w.end, along_m=along_m,
-                                                   width_m=width_m,
-                                           height_m=height_m, state=state, panel=panel,
-                                           frame=frame,
-                                           wall_thickness_m=w.thickness_m, handle=handle,
-                                           room_side=room_side, leaf_open_deg=leaf_open_deg)
+                                                   width_m=width_m, height_m=height_m,
+                                                   state=state, panel=panel, frame=frame,
+                                                   wall_thickness_m=w.thickness_m, handle=handle,
+                                                   room_side=room_side,
+                                                   leaf_open_deg=leaf_open_deg)
         w.openings.append(opening)
         self.solids.extend(boxes)
         self.doors.append(door)
@@ -69,8 +69,8 @@ class SceneBuilder:
                frame: Material, pane: Material) -> None:
         w = self.walls[wall]
         opening, boxes = room_parts.add_window(w.start, w.end, along_m=along_m, width_m=width_m,
-                                       sill_m=sill_m, top_m=top_m, frame=frame, pane=pane,
-                                       wall_thickness_m=w.thickness_m)
+                                               sill_m=sill_m, top_m=top_m, frame=frame,
+                                               pane=pane, wall_thickness_m=w.thickness_m)
         w.openings.append(opening)
         self.solids.extend(boxes)
 
@@ -82,9 +82,9 @@ class SceneBuilder:
                 depth_m: float, material: Material, kind: str, side: float = 1.0) -> None:
         w = self.walls[wall]
         self.solids.append(room_parts.on_wall(w.start, w.end, along_m=along_m, width_m=width_m,
-                                              z0=z0, z1=z1,
-                                      depth_m=depth_m, material=material, kind=kind, side=side,
-                                      wall_thickness_m=w.thickness_m))
+                                              z0=z0, z1=z1, depth_m=depth_m, material=material,
+                                              kind=kind, side=side,
+                                              wall_thickness_m=w.thickness_m))
 
     def ceiling(self, x0: float, y0: float, x1: float, y1: float, *, z_m: float,
                 material: Material) -> None:
@@ -109,9 +109,8 @@ class SceneBuilder:
         for w in self.walls:
             solids.extend(room_parts.wall_with_openings(w.start, w.end, material=w.material,
                                                         height_m=w.height_m,
-                                                thickness_m=w.thickness_m,
-                                                openings=tuple(w.openings)))
+                                                        thickness_m=w.thickness_m,
+                                                        openings=tuple(w.openings)))
         return Scene(name=self.name, floor_material=self.floor, solids=tuple(solids + self.solids),
                      lighting=self.lighting, doors=tuple(self.doors), decals=tuple(self.decals),
                      **self.options)
-

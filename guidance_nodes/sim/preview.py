@@ -36,7 +36,8 @@ def _door_outline(sample: FisheyeSample, rig: Rig, door_truth) -> list[np.ndarra
         if good:
             current.append(p)
         elif current:
-            runs.append(np.array(current)); current = []
+            runs.append(np.array(current))
+            current = []
     if current:
         runs.append(np.array(current))
     return runs
@@ -83,4 +84,3 @@ def make_preview(case_name: str, fish: FisheyeSample, depth: DepthSample, rig: R
         cv2.putText(out, text, (8, y), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1,
                     cv2.LINE_AA)
     return out
-

@@ -106,8 +106,8 @@ def add_door(start_xy, end_xy, *, along_m: float, width_m: float, height_m: floa
         leaf_yaw = yaw + room_side * math.radians(leaf_open_deg)
         leaf_dir = _unit(leaf_yaw)
         mid = hinge + leaf_dir * 0.5 * width_m + normal * room_side * (0.5 * wall_thickness_m)
-        boxes.append(Box((mid[0], mid[1], 0.5 * height_m), (0.5 * width_m - 0.01, 0.5 * panel_t,
-                                                             0.5 * height_m - 0.01),
+        boxes.append(Box((mid[0], mid[1], 0.5 * height_m),
+                         (0.5 * width_m - 0.01, 0.5 * panel_t, 0.5 * height_m - 0.01),
                          leaf_yaw, panel, 'door_leaf'))
     opening = Opening(along_m, width_m, 0.0, height_m)
     door = Door((float(centre[0]), float(centre[1])), math.atan2(normal[1], normal[0]),

@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import cv2
-from guidance_nodes.geometry.camera_models import depth_model
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.rig import Rig
 from guidance_nodes.sim import raycast
@@ -159,9 +158,9 @@ def _direct_light(scene: Scene, points, normals, view, mats, materials, shadows=
     shin = np.array([m.shininess for m in materials] + [1.0], np.float32)[mats[glossy]]
     for k, light in enumerate(lighting.lights):
         if light.kind == 'directional':
-            l = -np.asarray(light.direction, np.float32)
-            l = l / np.linalg.norm(l)
-            lx, ly, lz = (np.full(n, v, np.float32) for v in l)
+            to_light = -np.asarray(light.direction, np.float32)
+            to_light = to_light / np.linalg.norm(to_light)
+            lx, ly, lz = (np.full(n, v, np.float32) for v in to_light)
             power = np.full(n, np.float32(light.intensity))
         else:
             lx, ly, lz = (np.float32(light.position[i]) - c for i, c in enumerate((px, py, pz)))
