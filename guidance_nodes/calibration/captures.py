@@ -53,7 +53,7 @@ def paired_frames(source: BagSource, depth_scale: float, *, max_captures: int = 
 
 
 def capture_count(bag: Path | str, max_captures: int = 40) -> tuple[BagSource, int]:
-    """The bag's source and how many captures paired_frames will go through at most."""
+    """Return the bag's source and how many captures paired_frames will go through at most."""
     source = BagSource(bag)
     total = source.fisheye_count
     step = max(1, -(-max(total, 1) // max_captures))

@@ -101,9 +101,9 @@ def _spread(counts: list[int]) -> str:
 def report(result: CalibrationResult, start: Rig, mount: MountEstimate | Failure,
            captures) -> list[str]:
     """
-    The lines printed after a calibration.
+    Return the lines printed after a calibration.
 
-    Lines, matches, residuals, uncertainty, change, mount.
+    They give the lines, matches, residuals, uncertainty, change and mount.
     """
     s = result.solution
     groups = len(np.unique(result.matches.correspondences.group_ids()))

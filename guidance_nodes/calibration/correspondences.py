@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Line correspondences L_i = {p_i, v_i, n_i} and their residuals in the paper's equations (1) and
-(2).
+Line correspondences L_i = {p_i, v_i, n_i} and their residuals.
+
+The residuals are those of the paper's equations (1) and (2).
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ class LineCorrespondences:
     """
     N line correspondences.
 
-    Groups (optional) marks candidates that are alternatives for one line.
+    `groups` (optional) marks candidates that are alternatives for one line.
     """
 
     points: np.ndarray              # (N, 3) p_i, depth frame, metres
@@ -58,7 +59,11 @@ class LineCorrespondences:
                                    pick(self.translation_sigma))
 
     def sigmas(self, default_rad: float) -> tuple[np.ndarray, np.ndarray]:
-        """(rotation, translation) residual sigmas (rad), default_rad where none are given."""
+        """
+        Return the (rotation, translation) residual sigmas in rad.
+
+        They are default_rad where none are given.
+        """
         n = len(self)
         rs = np.full(n, default_rad) if self.rotation_sigma is None else self.rotation_sigma
         ts = np.full(n, default_rad) if self.translation_sigma is None else self.translation_sigma
@@ -68,9 +73,9 @@ class LineCorrespondences:
 def residual_angles(R: np.ndarray, t: np.ndarray,
                     corr: LineCorrespondences) -> tuple[np.ndarray, np.ndarray]:
     """
-    (rotation, translation) residual angles in radians, eq.
+    Return the residual angles (rad) of eq. (1) and eq. (2) of every correspondence.
 
-    (1) and eq. (2), of every correspondence.
+    As (rotation, translation).
     """
     rv = corr.directions @ R.T
     rot = np.arcsin(np.clip(np.einsum('ij,ij->i', corr.normals, rv), -1.0, 1.0))
@@ -85,11 +90,12 @@ def expected_residual_sigmas(points: np.ndarray, directions: np.ndarray,
                              R: np.ndarray,
                              t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
-    Expected spread (rad) of eq. (1) and eq. (2) residuals, from both measurements' uncertainty.
+    Return the expected spread (rad) of eq. (1) and eq. (2) residuals.
 
-    The fisheye normal's covariance (N, 3, 3) moves n . R v and n . q (q the unit ray to the line's
-    point) along those directions; the depth line's direction and position errors move them by the
-    half of their variance that lies out of the plane (one of the two axes across the line).
+    It comes from both measurements' uncertainty. The fisheye normal's covariance (N, 3, 3) moves
+    n . R v and n . q (q the unit ray to the line's point) along those directions; the depth line's
+    direction and position errors move them by the half of their variance that lies out of the
+    plane (one of the two axes across the line).
     """
     rv = directions @ R.T
     q = points @ R.T + t

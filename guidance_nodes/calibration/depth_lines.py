@@ -96,8 +96,9 @@ class PlaneSegment:
 def strided_cloud(depth_m: np.ndarray, model,
                   options: DepthLineOptions) -> tuple[np.ndarray, np.ndarray]:
     """
-    Points (H', W', 3) float64 of every stride-th pixel and their validity (range limits
-    applied).
+    Return points (H', W', 3) float64 of every stride-th pixel and their validity.
+
+    The range limits are applied.
     """
     s = options.stride_px
     points = model.backproject(depth_m)[::s, ::s].astype(np.float64)
@@ -110,7 +111,9 @@ def strided_cloud(depth_m: np.ndarray, model,
 def local_normals(points: np.ndarray, valid: np.ndarray,
                   window_px: int) -> tuple[np.ndarray, np.ndarray]:
     """
-    Normals (H', W', 3) towards the camera and curvature (H', W') from each window's covariance.
+    Return normals (H', W', 3) towards the camera and curvature (H', W').
+
+    Both come from each window's covariance.
     """
     k = (window_px, window_px)
     m = valid.astype(np.float64)
@@ -137,9 +140,9 @@ def local_normals(points: np.ndarray, valid: np.ndarray,
 
 def _plane_fit(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, np.ndarray]:
     """
-    Total least squares.
+    Fit a plane by total least squares.
 
-    (normal towards the camera, offset, centre, scatter eigenvalues ascending).
+    Returns (normal towards the camera, offset, centre, scatter eigenvalues ascending).
     """
     centre = points.mean(axis=0)
     values, vectors = np.linalg.eigh((points - centre).T @ (points - centre))
@@ -155,7 +158,7 @@ def _inliers(points, normals, z, n, d, options: DepthLineOptions) -> np.ndarray:
 
 
 def _hypothesis(flat_p, flat_n, flat_z, seeds, pool, options, rng) -> tuple[np.ndarray, float]:
-    """The (normal, offset) of a seed pixel that most pixels of a random sample agree with."""
+    """Find the (normal, offset) of a seed pixel that most pixels of a random sample agree with."""
     hyp = seeds[rng.integers(0, len(seeds), options.hypotheses)]
     sample = pool[rng.integers(0, len(pool), min(len(pool), 3000))]
     n_h = flat_n[hyp]
@@ -169,8 +172,10 @@ def _hypothesis(flat_p, flat_n, flat_z, seeds, pool, options, rng) -> tuple[np.n
 
 def _refit(points: np.ndarray, mask: np.ndarray, n: np.ndarray, d: float) -> PlaneSegment | None:
     """
-    Least squares on the segment's inner points (its rim mixes in the neighbours' points),
-    tightened to 3 robust sigmas; with the fit's uncertainty. None for a sliver, not a face.
+    Refit a segment's plane by least squares, tightened to 3 robust sigmas.
+
+    Only on its inner points (its rim mixes in the neighbours' points); with the fit's uncertainty.
+    None for a sliver, not a face.
     """
     inner = cv2.erode(mask.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
     # a strip a few pixels wide: flying pixels at an edge
@@ -231,7 +236,7 @@ def segment_planes(points: np.ndarray, valid: np.ndarray,
 
 
 def _large_parts(mask: np.ndarray, min_pixels: int) -> np.ndarray:
-    """The connected parts of a mask with at least min_pixels pixels."""
+    """Return the connected parts of a mask with at least min_pixels pixels."""
     count, labels, stats, _c = cv2.connectedComponentsWithStats(mask.astype(np.uint8),
                                                                 connectivity=8)
     big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= min_pixels)
@@ -249,7 +254,7 @@ def _support(points: np.ndarray, p0: np.ndarray, v: np.ndarray, band_m: float) -
 
 def intersection_line(a: PlaneSegment, b: PlaneSegment,
                       options: DepthLineOptions) -> DepthLine | None:
-    """The line where two planes meet, when both reach it over a common stretch."""
+    """Return the line where two planes meet, when both reach it over a common stretch."""
     cos = abs(float(a.normal @ b.normal))
     if cos > math.cos(math.radians(options.min_angle_deg)):
         return None
@@ -297,9 +302,7 @@ def depth_edge_mask(points: np.ndarray, valid: np.ndarray,
 
 
 def fit_line_3d(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """
-    (centre, unit direction, perpendicular distances) of the least-squares line through points.
-    """
+    """Fit a line to points by least squares: (centre, unit direction, perpendicular distances)."""
     centre = points.mean(axis=0)
     _values, vectors = np.linalg.eigh((points - centre).T @ (points - centre))
     v = vectors[:, 2]
@@ -349,8 +352,9 @@ def edge_lines(points: np.ndarray, valid: np.ndarray, focal_px: float,
 def same_line(a: DepthLine, b: DepthLine, *, angle_deg: float = 5.0,
               distance_m: float = 0.03) -> bool:
     """
-    Two lines within angle_deg of each other whose middles lie within distance_m of the other
-    line.
+    Tell whether two lines are within angle_deg of each other and close.
+
+    Close: their middles lie within distance_m of the other line.
     """
     if abs(float(a.direction @ b.direction)) < math.cos(math.radians(angle_deg)):
         return False
@@ -370,8 +374,9 @@ def _distinct(lines: list[DepthLine]) -> list[DepthLine]:
 def depth_lines(depth_m: np.ndarray, model, *, options: DepthLineOptions = DepthLineOptions(),
                 with_edges: bool = True) -> tuple[list[DepthLine], list[PlaneSegment]]:
     """
-    The 3-D lines of one depth image (plane intersections first, then depth edges) and its
-    planes.
+    Find the 3-D lines of one depth image and its planes.
+
+    The lines are plane intersections first, then depth edges.
     """
     points, valid = strided_cloud(depth_m, model, options)
     planes = segment_planes(points, valid, options)

@@ -63,14 +63,16 @@ class GreatCircle:
 
     @property
     def ends(self) -> tuple[np.ndarray, np.ndarray]:
-        """The rays at the two ends of the arc."""
+        """Return the rays at the two ends of the arc."""
         phi = arc_angles(self.normal, self.rays)
         return self.rays[int(np.argmin(phi))], self.rays[int(np.argmax(phi))]
 
 
 def fit_great_circle(rays: np.ndarray) -> np.ndarray:
     """
-    Unit normal n minimising sum (n . r)^2 over unit rays (N, 3): the plane through the centre.
+    Fit the plane through the centre to unit rays (N, 3).
+
+    Its unit normal n minimises sum (n . r)^2.
     """
     _values, vectors = np.linalg.eigh(rays.T @ rays)
     return vectors[:, 0]
@@ -100,7 +102,9 @@ def arc_angles(normal: np.ndarray, rays: np.ndarray) -> np.ndarray:
 
 def pixels_per_radian(model) -> float:
     """
-    The model's image scale near its optical axis (pixels per radian), for thresholds in pixels.
+    Return the model's image scale near its optical axis (pixels per radian).
+
+    For thresholds in pixels.
     """
     uv, valid = model.project(np.array([[0.0, 0.0, 1.0], [math.sin(0.05), 0.0, math.cos(0.05)]]))
     return float(np.linalg.norm(uv[1] - uv[0]) / 0.05) if valid.all() else 300.0
@@ -133,7 +137,9 @@ def edge_pixels(grey: np.ndarray, valid: np.ndarray,
 
 def _coherence(gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
     """
-    ((l1 - l2) / (l1 + l2))^2 of the structure tensor: 1 along a straight edge, low at corners.
+    Return ((l1 - l2) / (l1 + l2))^2 of the structure tensor.
+
+    It is 1 along a straight edge, low at corners.
     """
     jxx = cv2.GaussianBlur(gx * gx, (0, 0), 1.5)
     jyy = cv2.GaussianBlur(gy * gy, (0, 0), 1.5)
@@ -180,7 +186,7 @@ class _Fitter:
         self.floor = _NOISE_FLOOR_PX / self.scale
 
     def segment(self, pixels: np.ndarray, rays: np.ndarray) -> GreatCircle | None:
-        """The circle of these pixels when they fit one closely enough, long enough."""
+        """Return the circle of these pixels when they fit one closely enough, long enough."""
         if len(rays) < self.options.min_pixels:
             return None
         n = fit_great_circle(rays)
@@ -217,7 +223,9 @@ class _Fitter:
 
     def _best_run(self, rays: np.ndarray, rng: np.random.Generator) -> np.ndarray | None:
         """
-        Indices of the longest contiguous run of inliers of the best of a few two-ray circles.
+        Return indices of the longest contiguous run of inliers.
+
+        The inliers are those of the best of a few two-ray circles.
         """
         i = rng.integers(0, len(rays), _CHAIN_HYPOTHESES)
         j = np.clip(i + rng.integers(-40, 41, _CHAIN_HYPOTHESES), 0, len(rays) - 1)
@@ -241,8 +249,9 @@ class _Fitter:
 
     def merge(self, circles: list[GreatCircle]) -> list[GreatCircle]:
         """
-        Join circles that lie on one plane through the centre (a line broken by a gap or
-        junction).
+        Join circles that lie on one plane through the centre.
+
+        Such circles are a line broken by a gap or junction.
         """
         circles = sorted(circles, key=lambda c: -len(c.rays))
         cos_merge = math.cos(math.radians(self.options.merge_deg))
@@ -286,8 +295,9 @@ def fisheye_lines(bgr: np.ndarray, model, *, options: FisheyeLineOptions = Fishe
 
 def distance_px(circle: GreatCircle, model) -> np.ndarray:
     """
-    Image distance (pixels) of each of the circle's edge pixels from the circle drawn through
-    the model.
+    Return the image distance (pixels) of each of the circle's edge pixels.
+
+    Measured from the circle drawn through the model.
     """
     on_circle = circle.rays - np.outer(circle.rays @ circle.normal, circle.normal)
     on_circle /= np.linalg.norm(on_circle, axis=1, keepdims=True)
@@ -299,7 +309,9 @@ def distance_px(circle: GreatCircle, model) -> np.ndarray:
 def circle_polyline(normal: np.ndarray, start: np.ndarray, end: np.ndarray, model, *,
                     step_deg: float = 0.25) -> np.ndarray:
     """
-    Pixels (K, 2) of the arc of a great circle between two rays, for drawing (NaN where unseen).
+    Return pixels (K, 2) of the arc of a great circle between two rays, for drawing.
+
+    NaN where unseen.
     """
     e1 = start - (start @ normal) * normal
     e1 /= np.linalg.norm(e1)

@@ -69,7 +69,9 @@ def _arc(normal: np.ndarray, e1: np.ndarray, rays: np.ndarray) -> np.ndarray:
 
 def _overlap(circle: GreatCircle, ends: np.ndarray, margin_rad: float) -> float:
     """
-    Share of the shorter of the two arcs that they have in common (the predicted arc widened).
+    Return the share of the shorter of the two arcs that they have in common.
+
+    The predicted arc is widened for it.
     """
     n = circle.normal
     a, b = circle.ends
@@ -127,9 +129,9 @@ def match_lines(captures: list[CaptureLines], R: np.ndarray, t: np.ndarray,
 def residual_sigmas(lines: list[DepthLine], circles: list[GreatCircle], R: np.ndarray,
                     t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
-    Expected spread (rad) of each pair's eq.
+    Return the expected spread (rad) of each pair's eq. (1) and eq. (2) residuals.
 
-    (1) and eq. (2) residuals, from both lines' uncertainty.
+    It comes from both lines' uncertainty.
     """
     return expected_residual_sigmas(np.array([ln.point for ln in lines]),
                                     np.array([ln.direction for ln in lines]),

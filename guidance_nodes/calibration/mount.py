@@ -47,8 +47,9 @@ class MountEstimate:
 
 def plane_mount(plane: FloorPlane) -> tuple[float, float, float]:
     """
-    (height m, pitch deg, roll deg) of the depth camera above one floor plane (inverse of
-    MountPrior.up_vector).
+    Return (height m, pitch deg, roll deg) of the depth camera above one floor plane.
+
+    The inverse of MountPrior.up_vector.
     """
     n = plane.normal
     pitch = math.degrees(math.asin(float(np.clip(-n[2], -1.0, 1.0))))
@@ -58,7 +59,9 @@ def plane_mount(plane: FloorPlane) -> tuple[float, float, float]:
 
 def floor_prior(mount: Mount | None) -> MountPrior:
     """
-    Where to look for the floor: near a stated mount, else anywhere a wearer may carry the rig.
+    Tell where to look for the floor.
+
+    Near a stated mount, else anywhere a wearer may carry the rig.
     """
     if mount is None:
         return _OPEN_PRIOR
@@ -69,7 +72,7 @@ def floor_prior(mount: Mount | None) -> MountPrior:
 
 def capture_floor(depth_m: np.ndarray, model, prior: MountPrior, *,
                   seed: int = 0) -> FloorPlane | None:
-    """The floor of one depth frame (None when there is none)."""
+    """Find the floor of one depth frame (None when there is none)."""
     plane, _why = find_floor(depth_m, model, prior=prior, options=PlaneOptions(),
                              rng=np.random.default_rng(seed))
     return plane
@@ -80,7 +83,7 @@ def _spread(values: np.ndarray) -> float:
 
 
 def estimate_mount(planes: list[FloorPlane]) -> MountEstimate | Failure:
-    """The median mount of the floor planes seen (a Failure without any)."""
+    """Return the median mount of the floor planes seen (a Failure without any)."""
     if not planes:
         return Failure(Reason.NO_FLOOR_PLANE,
                        'no floor plane in any capture: the mount cannot be measured')

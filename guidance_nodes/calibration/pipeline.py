@@ -105,8 +105,9 @@ def calibrate_extrinsics(
 def _implausible(solution: ExtrinsicsSolution, R0: np.ndarray, t0: np.ndarray,
                  options: CalibrationOptions) -> Failure | None:
     """
-    A Failure when the answer is too far from the start to be this rig's (wrong matches
-    agreeing).
+    Return a Failure when the answer is too far from the start to be this rig's.
+
+    Such an answer comes from wrong matches agreeing.
     """
     shift_m = float(np.linalg.norm(solution.t - np.asarray(t0, float)))
     turn_deg = rotation_angle_deg(solution.R, np.asarray(R0, float))

@@ -22,6 +22,8 @@ _MAX_STEP_RAD = 0.2      # a minimal set can be ill-conditioned: its Gauss-Newto
 
 def _group_layout(groups: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
+    Return the candidates' layout by group.
+
     (order sorting candidates by group, start of each group in that order, size of each group).
     """
     order = np.argsort(groups, kind='stable')
@@ -73,7 +75,9 @@ def _set_costs(R: np.ndarray, t: np.ndarray, corr: LineCorrespondences,
 def ransac(corr: LineCorrespondences, R0: np.ndarray, t0: np.ndarray | None, *, hypotheses: int,
            inlier_rad: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """
-    The best (R, t) of minimal sets by MSAC cost; the start (R0, t0), when given, competes too.
+    Find the best (R, t) of minimal sets by MSAC cost.
+
+    The start (R0, t0), when given, competes too.
     """
     rng = np.random.default_rng(seed)
     sets = _minimal_sets(corr.group_ids(), hypotheses, rng)

@@ -9,7 +9,7 @@ import numpy as np
 
 
 def skew(w: np.ndarray) -> np.ndarray:
-    """[w]x of rotation vectors (..., 3) -> (..., 3, 3), so that skew(w) @ x = w x x."""
+    """Return [w]x of rotation vectors (..., 3) -> (..., 3, 3): [w]x @ x = w x x."""
     w = np.asarray(w, dtype=np.float64)
     out = np.zeros(w.shape[:-1] + (3, 3))
     out[..., 0, 1], out[..., 0, 2] = -w[..., 2], w[..., 1]
@@ -32,7 +32,11 @@ def exp_so3(w: np.ndarray) -> np.ndarray:
 
 
 def log_so3(R: np.ndarray) -> np.ndarray:
-    """The rotation vector (3,) of a rotation matrix (inverse of exp_so3, angle in [0, pi])."""
+    """
+    Return the rotation vector (3,) of a rotation matrix (inverse of exp_so3).
+
+    Its angle is in [0, pi].
+    """
     R = np.asarray(R, dtype=np.float64)
     cos = float(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))
     angle = math.acos(cos)
@@ -47,12 +51,12 @@ def log_so3(R: np.ndarray) -> np.ndarray:
 
 
 def rotation_angle_deg(R_a: np.ndarray, R_b: np.ndarray) -> float:
-    """The angle of the rotation that takes R_b to R_a (degrees)."""
+    """Return the angle of the rotation that takes R_b to R_a (degrees)."""
     return math.degrees(float(np.linalg.norm(log_so3(np.asarray(R_a) @ np.asarray(R_b).T))))
 
 
 def nearest_rotation(M: np.ndarray) -> np.ndarray:
-    """The rotation closest to a 3x3 matrix (Frobenius norm; det +1)."""
+    """Return the rotation closest to a 3x3 matrix (Frobenius norm; det +1)."""
     u, _s, vt = np.linalg.svd(np.asarray(M, dtype=np.float64))
     d = np.sign(np.linalg.det(u @ vt))
     return u @ np.diag([1.0, 1.0, d]) @ vt

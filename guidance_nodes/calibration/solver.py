@@ -1,9 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The rig's extrinsics from line correspondences.
+The rig's extrinsics from line correspondences: the paper's equations (1) and (2).
 
-The paper's equations (1) and (2), after Perez-Yus et al.
+The method follows Perez-Yus et al.
 
 A correspondence L_i = {p_i, v_i, n_i} is a point and the unit direction of a 3-D line in the depth
 frame and the unit normal, in the fisheye frame, of the plane through the fisheye's centre and that
@@ -16,11 +16,10 @@ line. With the extrinsics (p_fisheye = R p_depth + t) the line lies in that plan
 
 Wrong matches: RANSAC over minimal sets of three lines (drawn from distinct lines when a line has
 several candidate matches), then Cauchy-weighted Gauss-Newton on the inliers, re-selected a few
-times.
-Last (SolverOptions.joint, on by default) one Gauss-Newton over R and t together on both equations:
-a short line fixes its plane's offset far better than its tilt, so eq. (2) pins R too. The
-covariances come from the Gauss-Newton normal matrix (6x6 of the joint step; else eq. (1)'s, and
-eq. (2)'s with what R's uncertainty moves t by), scaled by the residuals' variance. Too few or
+times. Last (SolverOptions.joint, on by default) one Gauss-Newton over R and t together on both
+equations: a short line fixes its plane's offset far better than its tilt, so eq. (2) pins R too.
+The covariances come from the Gauss-Newton normal matrix (6x6 of the joint step; else eq. (1)'s,
+and eq. (2)'s with what R's uncertainty moves t by), scaled by the residuals' variance. Too few or
 degenerate lines (all parallel, planes that leave a translation free) are refused with a Failure
 that says why, never answered.
 """
@@ -117,7 +116,9 @@ def gauss_newton_rotation(R: np.ndarray, directions: np.ndarray, normals: np.nda
                           weights: np.ndarray,
                           iterations: int) -> tuple[np.ndarray, np.ndarray, int]:
     """
-    Minimise sum w (n . exp(mu) R v)^2 over mu (eq. 1): (R, the normal matrix J^T W J, steps).
+    Minimise sum w (n . exp(mu) R v)^2 over mu (eq. 1).
+
+    Returns (R, the normal matrix J^T W J, steps).
     """
     H = np.zeros((3, 3))
     steps = 0
@@ -207,8 +208,9 @@ def degeneracy(corr: LineCorrespondences, R: np.ndarray, options: SolverOptions)
 def _select_inliers(rot: np.ndarray, trans: np.ndarray, groups: np.ndarray, threshold_rad: float,
                     limits: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """
-    Correspondences within the threshold (or their own limits, when larger), the best of each
-    group.
+    Select the correspondences within the threshold, the best of each group.
+
+    A correspondence whose own limit is larger is held to that limit instead.
     """
     e = np.maximum(np.abs(rot), np.abs(trans))
     if limits is None:
@@ -293,9 +295,9 @@ class _Fit:
 def _fit(corr: LineCorrespondences, inliers: np.ndarray, R: np.ndarray, t: np.ndarray,
          options: SolverOptions) -> _Fit:
     """
-    Cauchy-weighted Gauss-Newton for R (eq.
+    Fit R by Cauchy-weighted Gauss-Newton (eq. 1) and t by weighted least squares (eq. 2).
 
-    1), weighted least squares for t (eq. 2), then (options.joint) both together.
+    Then (options.joint) both together.
     """
     scale = math.radians(options.default_sigma_deg)
     sub = corr.subset(inliers)

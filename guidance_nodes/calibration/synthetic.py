@@ -31,8 +31,9 @@ def seen_normals(points: np.ndarray, directions: np.ndarray, R: np.ndarray, t: n
                  rng: np.random.Generator, *, noise_px: float,
                  length_m: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
     """
-    n^F of each line as the fisheye would measure it (one edge pixel per pixel of the segment's
-    image, noisy, lifted, fitted) and the fit's covariance (N, 3, 3).
+    Measure n^F of each line as the fisheye would, with the fit's covariance (N, 3, 3).
+
+    One edge pixel per pixel of the segment's image, noisy, lifted, fitted.
     """
     normals, covariances = [], []
     floor = 0.15 / pixels_per_radian(model)
@@ -54,7 +55,7 @@ def seen_normals(points: np.ndarray, directions: np.ndarray, R: np.ndarray, t: n
 def synthetic_correspondences(rng: np.random.Generator, count: int, model, R: np.ndarray,
                               t: np.ndarray, *,
                               noise_px: float) -> LineCorrespondences:
-    """count correspondences of random lines with the fisheye's normals measured at noise_px."""
+    """Draw count correspondences of random lines, the fisheye's normals measured at noise_px."""
     points, directions = random_lines(rng, count)
     normals, covariances = seen_normals(points, directions, R, t, model, rng, noise_px=noise_px)
     # The depth lines are exact here; their sigmas only floor the weights.

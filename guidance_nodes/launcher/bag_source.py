@@ -73,7 +73,7 @@ class BagSource:
 
     def _damaged(self, why: str) -> None:
         """
-        What bag_reading said about the damage.
+        Record what bag_reading said about the damage.
 
         Its reading says again what opening the bag said.
         """
@@ -107,7 +107,7 @@ class BagSource:
 
     def captures(self, *, pair_tolerance_s: float = 0.04, max_captures: int
                  | None = None) -> Iterator[Capture]:
-        """Captures in stamp order; BagError if the bag turns out corrupt while reading."""
+        """Yield captures in stamp order; BagError if the bag turns out corrupt while reading."""
         tolerance_ns = int(round(pair_tolerance_s * 1e9))
         # has its fisheye frame, waits for depth within tolerance
         pending: Capture | None = None
@@ -144,7 +144,11 @@ class BagSource:
         return capture
 
     def _sorted_messages(self) -> Iterator[BagMessage]:
-        """The replayed topics in header-stamp order (log order sorted within a bounded window)."""
+        """
+        Yield the replayed topics in header-stamp order.
+
+        Log order, sorted within a bounded window.
+        """
         heap: list[tuple[int, int, int, BagMessage]] = []
         # log time - stamp of the first message: absorbs clock bases
         offset_ns: int | None = None

@@ -60,9 +60,9 @@ class OverrideError(GuidanceError):
 def parse_overrides(overrides: list[str] | tuple[str, ...], *,
                     nodes: tuple[NodeSpec, ...] = ALL_NODES) -> dict[str, list[str]]:
     """
-    `['guidance.repeat_s:=3', ...]` -> {'guidance'.
+    Parse the overrides by node, checked against the graph.
 
-    ['repeat_s:=3'], ...}, checked against the graph.
+    `['guidance.repeat_s:=3', ...]` -> {'guidance': ['repeat_s:=3'], ...}.
     """
     known = {spec.name for spec in nodes}
     by_node: dict[str, list[str]] = {}
@@ -83,7 +83,7 @@ def parse_overrides(overrides: list[str] | tuple[str, ...], *,
 
 def select_nodes(nodes: tuple[NodeSpec, ...], skip: list[str]
                  | tuple[str, ...]) -> tuple[NodeSpec, ...]:
-    """The graph without the skipped nodes; OverrideError for a name that is not in it."""
+    """Return the graph without the skipped nodes; OverrideError for a name that is not in it."""
     names = {spec.name for spec in nodes}
     unknown = sorted(set(skip) - names)
     if unknown:
@@ -96,7 +96,7 @@ def select_nodes(nodes: tuple[NodeSpec, ...], skip: list[str]
 def node_command(spec: NodeSpec, *, rig_file: Path, use_sim_time: bool = False,
                  overrides: list[str] | tuple[str, ...] = (), config_dir: Path | None = None,
                  python: str = sys.executable) -> list[str]:
-    """The argv that starts one node with its config file, the rig and the user's overrides."""
+    """Build the argv starting one node with its config file, the rig and the user's overrides."""
     config = (config_dir or paths.config_dir()) / spec.config_name
     argv = [python, '-m', NODE_MAIN] + (['--nice', str(spec.niceness)] if spec.niceness else [])
     argv += [spec.module, '--ros-args', '-r', f'__node:={spec.name}']

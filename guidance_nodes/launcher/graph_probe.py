@@ -133,7 +133,11 @@ class GraphProbe:
         return True
 
     def sectors(self, stamp_ns: int, *, timeout_s: float = 5.0) -> tuple[float, ...] | None:
-        """The sectors answering the capture stamped stamp_ns (None when none came in time)."""
+        """
+        Return the sectors answering the capture stamped stamp_ns.
+
+        None when none came in time.
+        """
         self.wait_for(lambda: stamp_ns in self.sector_ranges, timeout_s)
         with self._lock:
             return self.sector_ranges.get(stamp_ns)
@@ -148,17 +152,19 @@ class GraphProbe:
 
     def fresh_diagnostics(self, names: Iterable[str] = (), *, timeout_s: float = 5.0) -> bool:
         """
-        Wait for a /diagnostics round from every node (or `names`) stamped after now (wall clock:
-        the nodes run on it).
+        Wait for a /diagnostics round from every node (or `names`) stamped after now.
+
+        Now by the wall clock: the nodes run on it.
         """
         wanted = set(names or self.node_names) - set(self.supervisor.unavailable)
         return self.diagnostics.wait_fresh(time.time_ns(), names=wanted, timeout_s=timeout_s)
 
     def wait_connected(self, name: str, *, timeout_s: float = 30.0) -> bool:
         """
-        Until node `name` reports (its /diagnostics 'subscribers') every subscriber of its
-        output topics matched: after a restart, its first outputs would otherwise be lost on the
-        way.
+        Wait until node `name` reports every subscriber of its output topics matched.
+
+        It reports them in its /diagnostics 'subscribers'. After a restart, its first outputs would
+        otherwise be lost on the way.
         """
         def connected() -> bool:
             return outputs_matched(self.diagnostics.values().get(name, {}),
@@ -177,10 +183,10 @@ class GraphProbe:
 
     def publish_capture(self, capture, stamp_ns: int) -> None:
         """
-        A bag capture (launcher.bag_source.Capture.
+        Publish a bag capture restamped so that its fisheye frame is stamped stamp_ns.
 
-        Infos and depth first, fisheye last) restamped so that its fisheye frame is stamped
-        stamp_ns (each message keeps its offset from it).
+        The capture is a launcher.bag_source.Capture: infos and depth first, fisheye last. Each
+        message keeps its offset from the fisheye frame.
         """
         from guidance_nodes.bag_reading import with_header_stamp
         for message in capture.messages:

@@ -1,12 +1,12 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The node graph for `ros2 launch guidance_nodes guidance.launch.py`, from the launcher's own
-table.
+The node graph for `ros2 launch guidance_nodes guidance.launch.py`.
 
-launch/guidance.launch.py turns each LaunchNode into a launch_ros Node; guidance-launch starts the
-same NodeSpecs (graph.py) with node_command(). Both read the same table, config files, rig file
-and overrides, so the two ways to start the graph cannot drift (test_launch_graph checks it).
+It comes from the launcher's own table. launch/guidance.launch.py turns each LaunchNode into a
+launch_ros Node; guidance-launch starts the same NodeSpecs (graph.py) with node_command(). Both
+read the same table, config files, rig file and overrides, so the two ways to start the graph
+cannot drift (test_launch_graph checks it).
 """
 from __future__ import annotations
 
@@ -31,9 +31,7 @@ MODES = {'live': ALL_NODES, 'replay': PROCESSING_NODES}
 
 @dataclass(frozen=True)
 class LaunchNode:
-    """
-    One launch_ros Node: its executable in lib/guidance_nodes, ROS name, parameters and prefix.
-    """
+    """One launch_ros Node: its executable in lib/guidance_nodes, ROS name, parameters, prefix."""
 
     executable: str
     name: str
@@ -43,7 +41,7 @@ class LaunchNode:
 
 
 def parameter_value(text: str) -> Any:
-    """A `-p name:=value` value as rcl reads it (YAML: 3 -> int, 2.5 -> float, true -> bool)."""
+    """Read a `-p name:=value` value as rcl does (YAML: 3 -> int, 2.5 -> float, true -> bool)."""
     return yaml.safe_load(text) if text.strip() else text
 
 
@@ -53,7 +51,7 @@ def launch_nodes(mode: str, *, rig_file: Path | str | None = None, use_sim_time:
                  | tuple[str, ...] = (),
                  config_dir: Path | None = None) -> list[LaunchNode]:
     """
-    The graph of `mode` as LaunchNodes.
+    Return the graph of `mode` as LaunchNodes.
 
     use_sim_time defaults to true in replay (a bag's /clock).
     """

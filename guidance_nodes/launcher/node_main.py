@@ -3,7 +3,7 @@
 """
 Run one node module's main().
 
-`python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]`.
+Usage: `python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]`.
 
 The launcher starts every node through this, so a node module works whether or not it has an
 `if __name__ == '__main__'` block, from the venv and from a colcon install alike. The exit status

@@ -21,7 +21,7 @@ SECTOR_BOUNDS_DEG = ((-90, -54), (-54, -18), (-18, 18), (18, 54), (54, 90))   # 
 
 
 def pick_evenly(items: Sequence, count: int) -> list:
-    """count items spread evenly over the sequence (first and last included)."""
+    """Pick count items spread evenly over the sequence (first and last included)."""
     if len(items) <= count:
         return list(items)
     idx = np.linspace(0, len(items) - 1, count).round().astype(int)
@@ -29,7 +29,7 @@ def pick_evenly(items: Sequence, count: int) -> list:
 
 
 def labelled(bgr: np.ndarray, text: str) -> np.ndarray:
-    """A copy with a readable caption in the top-left corner."""
+    """Return a copy with a readable caption in the top-left corner."""
     out = bgr.copy()
     scale = max(0.5, out.shape[1] / 900)
     thick = max(1, int(round(scale * 2)))
@@ -68,7 +68,9 @@ def contact_sheet(rows: list[tuple[str, list[np.ndarray]]], *, thumb_width: int 
 
 def _wrap(text: str, width: int) -> list[str]:
     """
-    Lines of at most ~width characters, breaking at spaces and after underscores (case names).
+    Wrap text into lines of at most ~width characters.
+
+    Lines break at spaces and after underscores (case names).
     """
     words, lines, line = text.replace('_', '_ ').split(), [], ''
     for word in words:
@@ -85,7 +87,7 @@ def grid_picture(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float,
                  sectors_m: Sequence[float] | None = None, pixels_per_m: float = 40.0,
                  ahead_m: float = 16.0, side_m: float = 10.0) -> np.ndarray:
     """
-    The occupancy grid seen from above: forward up, the user's left on the left, 1 m ticks.
+    Draw the occupancy grid from above: forward up, the user's left on the left, 1 m ticks.
 
     cells (H, W) int8: rows along +y, columns along +x of user_footprint (0 free, 100 occupied,
     -1 unknown). sectors_m (Right..Left) draws each sector's free distance as an arc.

@@ -76,8 +76,10 @@ class _Answers:
 
 class _SimClock:
     """
-    Publish /clock at 20 Hz, advancing at `rate` times wall time from the first stamp, so the
-    nodes' timers keep running between frames and after the last one (as rosbag2 play does).
+    Publishes /clock at 20 Hz, advancing at `rate` times wall time from the first stamp.
+
+    The nodes' timers thus keep running between frames and after the last one (as rosbag2 play
+    does).
 
     Every /clock message wakes every node (its TimeSource and timers): at 50 Hz plus one per input
     message (~140 Hz with a 30 Hz depth camera) that cost the graph ~25 % of a core.
@@ -136,7 +138,7 @@ class Player:
 
     @property
     def sink(self):
-        """An object with write(topic, data), e.g. a BagRecorder, or None."""
+        """Return an object with write(topic, data), e.g. a BagRecorder, or None."""
         return self._sink
 
     @sink.setter
@@ -155,8 +157,9 @@ class Player:
                    mark_up: Callable[[set[str]], None] = lambda _names: None,
                    unavailable: Callable[[], Iterable[str]] = lambda: ()) -> None:
         """
-        Until every graph node is up (but side branches that could not start, `unavailable`) and
-        our publishers and taps matched the graph; ReplayError on timeout.
+        Wait until every graph node is up and our publishers and taps matched the graph.
+
+        Every node but side branches that could not start (`unavailable`); ReplayError on timeout.
         """
         deadline = time.monotonic() + timeout_s
         stable_since, last, ready_since = None, None, None
@@ -202,8 +205,9 @@ class Player:
 
     def _outputs_matched(self, names: set[str]) -> bool:
         """
-        Every node's outputs (its /diagnostics 'subscribers') matched as many readers as the
-        graph has.
+        Tell whether every node's outputs matched as many readers as the graph has.
+
+        A node's outputs are those in its /diagnostics 'subscribers'.
         """
         values = self.diagnostics.values()
         return all(outputs_matched(values.get(name, {}), self.node.count_subscribers,
@@ -212,9 +216,9 @@ class Player:
 
     def _match_state(self, input_topics: Iterable[str]) -> dict[str, tuple[int, int]]:
         """
-        {topic.
+        Return {topic: (matched by us, present in the graph)} for inputs and taps.
 
-        (matched by us, present in the graph)} for inputs (subscribers) and taps (publishers).
+        For inputs those are subscribers, for taps publishers.
         """
         state = {t: (self.publishers[t].get_subscription_count(), self.node.count_subscribers(t))
                  for t in input_topics}
@@ -293,7 +297,7 @@ class Player:
 
     def _rejected_since(self, before: dict, lockstep: bool, stop: threading.Event) -> dict:
         """
-        What the nodes rejected while the bag played.
+        Return what the nodes rejected while the bag played.
 
         Their /diagnostics once a round came after its end (nodes publish every second; in sim time
         the round is stamped by the bag's clock).
@@ -324,7 +328,7 @@ class Player:
         """
         Wait until the outputs (not /diagnostics) have been quiet for quiet_s.
 
-        The last ones arrived.
+        Then the last ones have arrived.
         """
         deadline = time.monotonic() + max_s
         last, since = self.tapped, time.monotonic()
@@ -345,8 +349,9 @@ class Player:
 
     def _catch_up_clock(self, stamp_ns: int) -> None:
         """
-        /clock at stamp_ns when the clock thread lags it by more than its period (a busy machine):
-        a message is never further 'in the future' than that.
+        Publish /clock at stamp_ns when the clock thread lags it by more than its period.
+
+        That happens on a busy machine: a message is never further 'in the future' than that.
         """
         if stamp_ns > self._clock_ns + int(_SimClock.PERIOD_S * 1e9):
             self._publish_clock(stamp_ns)

@@ -1,14 +1,13 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-A started node tells its supervisor that it is up (as sd_notify does), through an inherited
-pipe.
+A started node tells its supervisor that it is up (as sd_notify does).
 
-The Supervisor passes each child the write end of a pipe and its number in GUIDANCE_READY_FD;
-run_node calls notify_ready() once the node is built (its parameters, rig and subscriptions are
-in place). From then on an exit is a crash, restarted with backoff, never "a node that cannot
-start" (issue 16: a bad frame in a node's first seconds used to stop the whole graph). No rclpy
-here: the supervisor imports it.
+It does so through an inherited pipe. The Supervisor passes each child the write end of a pipe and
+its number in GUIDANCE_READY_FD; run_node calls notify_ready() once the node is built (its
+parameters, rig and subscriptions are in place). From then on an exit is a crash, restarted with
+backoff, never "a node that cannot start" (issue 16: a bad frame in a node's first seconds used to
+stop the whole graph). No rclpy here: the supervisor imports it.
 """
 from __future__ import annotations
 

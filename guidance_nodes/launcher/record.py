@@ -72,7 +72,7 @@ class RecordError(GuidanceError):
 
 def check_new_bag_path(path: Path | str) -> Path:
     """
-    The path as a Path if nothing is there yet.
+    Return the path as a Path if nothing is there yet.
 
     RecordError otherwise (nothing is ever overwritten).
     """
@@ -126,7 +126,7 @@ def _commit(writer: Writer) -> None:
 
 class BagRecorder:
     """
-    Write every message of `topics_and_types` ({topic: 'pkg/msg/Type'}) to a new rosbag2 folder.
+    Writes every message of `topics_and_types` ({topic: 'pkg/msg/Type'}) to a new rosbag2 folder.
 
     One writer thread owns the bag (sqlite objects must stay in their thread); write() only queues,
     so subscription callbacks never wait for the disk.

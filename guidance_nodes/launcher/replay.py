@@ -60,8 +60,9 @@ LOCKSTEP_WAITING_NODES = ('floor_expansion', 'free_space')
 
 def lockstep_overrides(nodes: tuple[NodeSpec, ...]) -> tuple[str, ...]:
     """
-    The input waits of lockstep replay for those of `nodes` that pair inputs (before the user's
-    overrides).
+    Return the input waits of lockstep replay for those of `nodes` that pair inputs.
+
+    They come before the user's overrides.
     """
     names = {spec.name for spec in nodes}
     return tuple(f'{name}.input_wait_s:={LOCKSTEP_INPUT_WAIT_S}' for name in LOCKSTEP_WAITING_NODES
@@ -113,7 +114,9 @@ class ReplayHooks:
 
 def resolve_rig(source: BagSource, rig: Path | None) -> Path:
     """
-    --rig, else the bag's rig.yaml, else the default rig; loaded once to fail early (RigError).
+    Choose the rig: --rig, else the bag's rig.yaml, else the default rig.
+
+    It is loaded once to fail early (RigError).
     """
     path = Path(rig) if rig else source.rig_file or paths.default_rig_file()
     load_rig(path)
@@ -122,9 +125,9 @@ def resolve_rig(source: BagSource, rig: Path | None) -> Path:
 
 def size_mismatches(source: BagSource, rig_file: Path) -> list[str]:
     """
-    Why the bag's images will not fit the rig (the nodes then refuse every frame.
+    Tell why the bag's images will not fit the rig (the nodes then refuse every frame).
 
-    Said before it starts).
+    This is said before the replay starts.
     """
     rig = load_rig(rig_file)
     wanted = {topics.DEPTH_IMAGE: (rig.depth.width, rig.depth.height),
@@ -271,7 +274,7 @@ def _run_group(player: Player, jobs: list[ReplayJob], sources: list[BagSource], 
 
 def player_taps(options: ReplayOptions, *, recording: bool) -> dict[str, str] | None:
     """
-    The topics the player subscribes to.
+    Return the topics the player subscribes to.
 
     Every output when recording or tapping, else tap_topics.
     """

@@ -57,7 +57,7 @@ def _delays(ev: CaseEvaluation) -> str:
 
 def table_iii_lines(ev: CaseEvaluation, table: DoorTable | None) -> list[str]:
     """
-    The case's Table III in Markdown.
+    Return the lines of the case's Table III in Markdown.
 
     The detector offline per hypothesis kind (its CPU time per capture, Hd, Dd, on the floor this
     replay made), then the whole graph (found / in view and false doors per capture as published,

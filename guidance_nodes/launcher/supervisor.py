@@ -74,7 +74,7 @@ def _stderr_log(line: str) -> None:
 
 
 class Supervisor:
-    """Run each ChildSpec as its own process group and keeps it running."""
+    """Runs each ChildSpec as its own process group and keeps it running."""
 
     def __init__(self, children: list[ChildSpec], *, env: dict[str, str] | None = None,
                  startup_s: float = 5.0, backoff_initial_s: float = 0.5,
@@ -121,9 +121,9 @@ class Supervisor:
 
     def mark_up(self, names) -> None:
         """
-        These children are known to be up (e.g.
+        Mark these children as known to be up (e.g. seen in the ROS graph).
 
-        Seen in the ROS graph): from now on a death is a crash.
+        From now on a death is a crash.
         """
         with self._lock:
             for name in names:
@@ -139,7 +139,9 @@ class Supervisor:
 
     def stop(self) -> None:
         """
-        Stop every child within stop_timeout_s: SIGINT, then SIGTERM, then SIGKILL to its group.
+        Stop every child within stop_timeout_s.
+
+        SIGINT, then SIGTERM, then SIGKILL to its group.
         """
         self._stopping.set()
         if self._monitor is not None and self._monitor is not threading.current_thread():
@@ -232,7 +234,7 @@ class Supervisor:
                     self._supervise(child)
 
     def _poll_ready(self, child: _Child) -> None:
-        """Has the child said it is up (or closed its pipe)?."""
+        """Check whether the child said it is up (or closed its pipe)."""
         if child.ready_fd is None:
             return
         try:
@@ -298,7 +300,7 @@ class Supervisor:
 
     def _start_failed(self, child: _Child, failure: StartupFailure) -> None:
         """
-        A critical child that cannot start fails the graph.
+        Fail the graph when a critical child cannot start.
 
         A side branch is left out, said once.
         """
@@ -317,7 +319,7 @@ class Supervisor:
 
 
 def _exited(process: subprocess.Popen) -> bool:
-    """True once the process ended, without reaping it (its pid stays reserved for killpg)."""
+    """Tell whether the process ended, without reaping it (its pid stays reserved for killpg)."""
     if process.returncode is not None:
         return True
     try:

@@ -1,7 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Score against a bag's ground truth.
+Scores against a bag's ground truth.
 
 Floor (P, R, A1, A2, AR), doors, sectors and grid; case.py scores a case.
 """

@@ -117,15 +117,16 @@ def evaluate_case(input_bag: Path, output_bag: Path, *, rig_file: Path | None = 
 
 def _rendered_rig(input_bag: Path, rig: Rig) -> Rig:
     """
-    The rig a simulated bag was rendered with (a calibration case's rig.yaml is off it on
-    purpose).
+    Return the rig a simulated bag was rendered with.
+
+    A calibration case's rig.yaml is off it on purpose.
     """
     rendered = rendered_extrinsics(input_bag)
     return rig if rendered is None else with_extrinsics(rig, *rendered)
 
 
 def stamp_cache(items: Mapping[int, T]) -> StampCache[T]:
-    """items by stamp in a StampCache that finds the nearest within PAIR_TOLERANCE_S."""
+    """Put items by stamp in a StampCache that finds the nearest within PAIR_TOLERANCE_S."""
     cache: StampCache[T] = StampCache(seconds_to_ns(PAIR_TOLERANCE_S), capacity=len(items) + 1)
     for stamp in sorted(items):
         cache.put(stamp, items[stamp])
@@ -153,7 +154,9 @@ def _floor(ev: CaseEvaluation, truth: dict, out: dict, rig: Rig, rendered: Rig) 
 
 def _areas(out: dict, expanded: dict[int, np.ndarray], rig: Rig) -> dict[int, tuple[float, float]]:
     """
-    {fisheye stamp: (A1 depth floor, A2 expanded floor) in m^2} over the captures with a plane.
+    Return the floor areas A1 (depth) and A2 (expanded) in m^2 by fisheye stamp.
+
+    {fisheye stamp: (A1 depth floor, A2 expanded floor)} over the captures with a plane.
     """
     planes = stamp_cache({s: plane_from_footprint(transform_to_matrix(m)) for s,
                           m in out[topics.FLOOR_PLANE].items()})
@@ -188,8 +191,10 @@ def _truth_area(ev: CaseEvaluation, truth_masks: dict[int, np.ndarray], true_pla
                 areas: dict,
                 rendered: Rig) -> None:
     """
-    The true visible floor area of each truth capture (its mask on the true plane, rig as
-    rendered) and A2's share of it over them (a capture without a plane counts A2 = 0).
+    Return the true visible floor area of each truth capture and A2's share of it.
+
+    The area is the capture's mask on the true plane (rig as rendered); the share is over all of
+    them (a capture without a plane counts A2 = 0).
     """
     planes = stamp_cache({s: plane_from_footprint(transform_to_matrix(m)) for s,
                           m in true_planes.items()})
@@ -227,9 +232,9 @@ def _sectors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
 
 def _grid_iou(ev: CaseEvaluation, info: BagInfo, out: dict, rig: Rig) -> None:
     """
-    Mean over the grids of their IoU with the walkable cells of the simulated scene (rig.
+    Return the mean over the grids of their IoU with the simulated scene's walkable cells.
 
-    As rendered).
+    The rig is as rendered.
     """
     case = info.custom_data.get(SIM_CASE_KEY)
     grids = out[topics.FREE_SPACE_GRID]
@@ -248,7 +253,7 @@ def _grid_iou(ev: CaseEvaluation, info: BagInfo, out: dict, rig: Rig) -> None:
 
 def _doors(ev: CaseEvaluation, truth: dict, out: dict) -> None:
     """
-    Detections on /doors/poses against /ground_truth/doors, frame by frame (by stamp).
+    Score detections on /doors/poses against /ground_truth/doors, frame by frame (by stamp).
 
     Only verified detections are outputs, so they stand for the hypotheses too: Hd is then the
     share of doors in view that were found, and Dd is 1 by construction (not reported).

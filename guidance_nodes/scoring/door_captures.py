@@ -46,21 +46,25 @@ class Capture:
 
 
 def bag_rig(bag: Path) -> Rig:
-    """The rig.yaml beside the bag, else the default rig."""
+    """Load the rig.yaml beside the bag, else the default rig."""
     return (
         load_rig(bag / 'rig.yaml') if (bag / 'rig.yaml').is_file()
         else load_rig(paths.default_rig_file()))
 
 
 def nearest_item(by_stamp: dict, stamp: int):
-    """The item stamped nearest to stamp within the scorer's pairing tolerance, else None."""
+    """Find the item stamped nearest to stamp within the scorer's pairing tolerance, else None."""
     found = stamp_cache(by_stamp).nearest(stamp)
     return None if found is None else found[1]
 
 
 def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None = None,
                   recording: Path | None = None) -> list[Capture]:
-    """The bag's fisheye captures with their floor mask and plane from `floor` (one of FLOORS)."""
+    """
+    Read the bag's fisheye captures with their floor mask and plane from `floor`.
+
+    `floor` is one of FLOORS.
+    """
     from msg_adapters import array_to_image
     from msg_adapters import make_header
     from rclpy.serialization import serialize_message
@@ -111,8 +115,9 @@ def read_captures(bag: Path, rig: Rig, *, floor: str, floor_cache: Path | None =
 
 def recorded_floor(recording: Path) -> tuple[dict[int, bytes], dict[int, bytes]]:
     """
-    CDR /floor/expanded_mask by fisheye stamp and /floor/plane by depth stamp of a recorded
-    replay.
+    Return a recorded replay's CDR /floor/expanded_mask and /floor/plane messages.
+
+    The masks by fisheye stamp, the planes by depth stamp.
     """
     masks, planes = {}, {}
     for message in messages(recording, (topics.FLOOR_EXPANDED_MASK, topics.FLOOR_PLANE),

@@ -45,9 +45,7 @@ NODE_IMAGE_REDUCTION = 2                      # door_detection's image_reduction
 
 @dataclass
 class DoorTable:
-    """
-    One case: captures, the detector's CPU ms per capture looked at (median), scores per kind.
-    """
+    """One case: captures, the detector's median CPU ms per capture looked at, scores per kind."""
 
     captures: int
     detect_ms: float
@@ -71,9 +69,9 @@ def kind_scores(truth: Sequence[np.ndarray], result: DoorResult
 def detect_capture(detector: DoorDetector, capture: Capture, rig: Rig, *,
                    reduction: int = NODE_IMAGE_REDUCTION) -> DoorResult | None:
     """
-    The detector on one capture as the node runs it (None.
+    Run the detector on one capture as the node runs it.
 
-    The mask has no floor, not looked at).
+    None when the mask has no floor (not looked at).
     """
     from geometry_msgs.msg import TransformStamped
     from guidance_nodes.plane_message import transform_to_floor_plane

@@ -41,7 +41,7 @@ def axis_difference_deg(yaw_a_rad: float, yaw_b_rad: float) -> float:
 def is_match(detection: np.ndarray, truth: np.ndarray, *,
              max_distance_m: float = MAX_CENTRE_DISTANCE_M,
              max_yaw_deg: float = MAX_YAW_DIFFERENCE_DEG) -> bool:
-    """Does a detected door pose (4x4) count as the true door pose (4x4)?."""
+    """Tell whether a detected door pose (4x4) counts as the true door pose (4x4)."""
     distance = math.hypot(detection[0, 3] - truth[0, 3], detection[1, 3] - truth[1, 3])
     return distance <= max_distance_m and axis_difference_deg(_yaw(detection),
                                                               _yaw(truth)) <= max_yaw_deg
@@ -59,7 +59,7 @@ def match_table(detections: Sequence[np.ndarray], truths: Sequence[np.ndarray],
 
 @dataclass(frozen=True)
 class FrameDoorScore:
-    """Count of one frame."""
+    """Counts of one frame."""
 
     in_view: int           # true doors in view (the frame's ground truth)
     in_hypotheses: int     # true doors matched by at least one hypothesis
@@ -136,7 +136,7 @@ def marker_poses(msg: Any) -> list[np.ndarray]:
 
 
 def marker_stamp_ns(msg: Any) -> int | None:
-    """The one stamp of a MarkerArray's markers; None when it has none (empty) or several."""
+    """Find the one stamp of a MarkerArray's markers; None when it has none (empty) or several."""
     stamps = {stamp_to_ns(m.header.stamp) for m in msg.markers}
     return stamps.pop() if len(stamps) == 1 else None
 
@@ -176,9 +176,9 @@ class DoorDelay:
     @property
     def captures(self) -> int | None:
         """
-        Captures from first in view to first found (0.
+        Count the captures from first in view to first found.
 
-        Found in the first capture it was in view).
+        0: found in the first capture it was in view.
         """
         return None if self.first_found is None else self.first_found - self.first_in_view
 
@@ -190,7 +190,7 @@ class DoorDelay:
 
 def true_door_tracks(truth: Sequence[Sequence[np.ndarray]]) -> list[list[tuple[int, int]]]:
     """
-    The true doors of consecutive captures followed as the wearer walks.
+    Follow the true doors of consecutive captures as the wearer walks.
 
     Per door, its (capture index, index in that capture's truth) in order. The truth has no
     identities; a door continues the nearest door of a recent capture within TRUTH_STEP_M (and 20
@@ -217,10 +217,9 @@ def true_door_tracks(truth: Sequence[Sequence[np.ndarray]]) -> list[list[tuple[i
 def confirmation_delays(stamps: Sequence[int], truth: Sequence[Sequence[np.ndarray]],
                         detections: Sequence[Sequence[np.ndarray]]) -> list[DoorDelay]:
     """
-    Per true door of a case (captures in stamp order.
+    Count, per true door of a case, the captures from its first in view to its first found.
 
-    Their stamps, true and detected poses), how many captures passed from its first in view to its
-    first found.
+    The case's captures are in stamp order: their stamps, true and detected poses.
     """
     delays = []
     for track in true_door_tracks(truth):

@@ -54,14 +54,16 @@ class FloorScore:
 
 
 def as_mask(image: np.ndarray) -> np.ndarray:
-    """bool mask of a mono8 (255 = floor) or bool image."""
+    """Return the bool mask of a mono8 (255 = floor) or bool image."""
     a = np.asarray(image)
     return a if a.dtype == bool else a >= 128
 
 
 def depth_floor_area_m2(depth_mask: np.ndarray, model: PinholeModel, plane: FloorPlane) -> float:
     """
-    A1: the floor area (m^2) of the depth camera's floor mask (bool), plane in the depth frame.
+    A1: the floor area (m^2) of the depth camera's floor mask (bool).
+
+    The plane is in the depth frame.
     """
     return pinhole_floor_area_m2(depth_mask, model, plane, max_range_m=AREA_MAX_RANGE_M)
 
@@ -98,7 +100,7 @@ def _mean(values: list[float]) -> float:
 
 
 def aggregate(scores: list[FloorScore]) -> FloorScore:
-    """A case's score: means of the frames' P, R, A1 and A2; pixel counts summed."""
+    """Score a case: means of the frames' P, R, A1 and A2; pixel counts summed."""
     if not scores:
         return FloorScore(precision=math.nan, recall=math.nan, frames=0)
     return FloorScore(precision=_mean([s.precision for s in scores]),

@@ -50,9 +50,7 @@ class FloorLabels:
 
 
 def load_labels(path: str | Path) -> FloorLabels:
-    """
-    Read and check a label file (LabelError naming the file and the polygon when it is wrong).
-    """
+    """Read and check a label file (LabelError naming the file and polygon when it is wrong)."""
     path = Path(path)
     data = yaml.safe_load(path.read_text())
     if not isinstance(data, dict) or not isinstance(data.get('polygons'), list):
@@ -85,7 +83,11 @@ def label_mask(labels: FloorLabels, shape: tuple[int, int]) -> np.ndarray:
 
 
 def moved_masks(mask: np.ndarray, px: int) -> tuple[np.ndarray, np.ndarray]:
-    """The mask eroded and dilated by px pixels (a disc): its border moved inwards and outwards."""
+    """
+    Return the mask eroded and dilated by px pixels (a disc).
+
+    Its border moved inwards and outwards.
+    """
     if px <= 0:
         return mask.copy(), mask.copy()
     disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * px + 1, 2 * px + 1))
@@ -96,7 +98,9 @@ def moved_masks(mask: np.ndarray, px: int) -> tuple[np.ndarray, np.ndarray]:
 def precision_recall(expanded: np.ndarray, truth: np.ndarray, within: np.ndarray
                      | None = None) -> tuple[float, float]:
     """
-    P and R of a mask against the labels (pixels within `within` only, e.g. the image circle).
+    Compute P and R of a mask against the labels.
+
+    Only pixels within `within` count, e.g. the image circle.
     """
     if within is not None:
         expanded, truth = expanded & within, truth & within

@@ -59,7 +59,9 @@ def resample_free(truth_cells: np.ndarray, truth_resolution_m: float,
                   shape: tuple[int, int], resolution_m: float,
                   origin_xy: tuple[float, float]) -> np.ndarray:
     """
-    The truth's free mask at the centres of another grid's cells (outside the truth: not free).
+    Sample the truth's free mask at the centres of another grid's cells.
+
+    Outside the truth: not free.
     """
     truth_free = free_cells(truth_cells)
     rows, cols = shape
@@ -80,8 +82,7 @@ def free_iou(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, flo
              truth_origin_xy: tuple[float, float], *,
              region: np.ndarray | None = None) -> float:
     """
-    IoU of the grid's free cells with the true walkable cells, on the grid's cells (within
-    region).
+    Compute the IoU of the grid's free cells with the true walkable cells, on the grid's cells.
 
     region (bool, the grid's shape) limits the comparison, e.g. to cells ahead or in view;
     NaN when neither grid has a free cell there.
@@ -97,8 +98,9 @@ def free_iou(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, flo
 
 class WalkableTruth:
     """
-    The simulator's own walkable cells for the frames of one simulated case (its scene rebuilt
-    from the seed).
+    The simulator's own walkable cells for the frames of one simulated case.
+
+    The case's scene is rebuilt from the seed.
     """
 
     def __init__(self, case_name: str, rig: Rig) -> None:
@@ -124,8 +126,9 @@ def grid_iou(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, flo
              walkable: WalkableTruth,
              stamp_ns: int) -> float:
     """
-    IoU of an OccupancyGrid's free cells with the simulator's walkable cells at the same cell
-    centres.
+    Compute the IoU of an OccupancyGrid's free cells with the simulator's walkable cells.
+
+    Both at the same cell centres.
     """
     rows, cols = cells.shape
     x_m = origin_xy[0] + (np.arange(cols) + 0.5) * resolution_m

@@ -53,7 +53,7 @@ RENDERED_EXTRINSICS_KEY = 'guidance_sim.rendered_extrinsics'
 
 
 def rendered_extrinsics_data(rig: Rig) -> dict[str, str]:
-    """The custom data that records the extrinsics a bag was rendered with."""
+    """Return the custom data that records the extrinsics a bag was rendered with."""
     return {RENDERED_EXTRINSICS_KEY: json.dumps({'R': rig.R.tolist(), 't': rig.t.tolist()})}
 
 

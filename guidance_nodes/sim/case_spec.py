@@ -51,7 +51,7 @@ class Case:
 
 def lamp(x: float, y: float, z: float, intensity: float, colour=(0.85, 0.95, 1.0),
          falloff_m: float = 2.2, shadows: bool = True) -> Light:
-    """A point light (a ceiling or floor lamp) at (x, y, z)."""
+    """Make a point light (a ceiling or floor lamp) at (x, y, z)."""
     return Light(
         'point', colour, intensity, position=(x, y, z), falloff_m=falloff_m, shadows=shadows
     )
@@ -66,7 +66,11 @@ def sun(direction, intensity: float, colour=(0.95, 0.98, 1.0), shadows: bool = T
 
 
 def lamp_panel(b: SceneBuilder, x: float, y: float, z_ceiling: float, *, size=(0.6, 0.6)) -> None:
-    """A lamp's visible panel just under the ceiling (self-lit; the light itself is a point)."""
+    """
+    Make a lamp's visible panel just under the ceiling.
+
+    It is self-lit; the light itself is a point.
+    """
     b.box(
         (x, y), (size[0], size[1], 0.02), material=P.LAMP_PANEL, kind='lamp', z0=z_ceiling - 0.02
     )

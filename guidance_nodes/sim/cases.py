@@ -117,7 +117,7 @@ def _indoor2_natural_bright(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
     Bright hall.
 
-    low-sill windows along one side let the sun in; sun patches on light tiles overexpose, window
+    Low-sill windows along one side let the sun in; sun patches on light tiles overexpose, window
     bars cast shadows; a pillar, benches, plants and a person.
     """
     light = Lighting(ambient_bgr=(0.5, 0.48, 0.46), lights=(_sun((0.25, -0.65, -0.72), 2.6),),
@@ -216,7 +216,7 @@ def _outdoor1_similar_colours(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
     Courtyard on a cloudy day.
 
-    sand-grey paving between rendered walls of nearly the same colour, a low stone wall, planters,
+    Sand-grey paving between rendered walls of nearly the same colour, a low stone wall, planters,
     benches, a lamp post.
     """
     light = Lighting(ambient_bgr=(0.62, 0.62, 0.6), lights=(_sun((-0.3, -0.5, -0.8), 0.35,
@@ -493,7 +493,7 @@ _CAL_BOXES = (Material('cal_box_blue', srgb(40, 70, 150), 'paint', contrast=0.03
 
 def _calibration_room(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A room for calibrating the rig.
+    Build a room for calibrating the rig.
 
     Walls of three colours meeting the floor and each other, painted boxes turned different ways
     (edges in many directions) a step or two ahead; the wearer walks slowly towards a corner, with

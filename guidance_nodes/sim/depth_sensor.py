@@ -37,7 +37,11 @@ class DepthFrame:
 
 def render_depth(scene: Scene, T_world_depth: np.ndarray, rig: Rig, *,
                  rng: np.random.Generator) -> DepthFrame:
-    """The structured-light depth image (uint16 units of rig.depth.depth_scale, 0 = no return)."""
+    """
+    Render the structured-light depth image.
+
+    uint16 in units of rig.depth.depth_scale, 0 = no return.
+    """
     intr = rig.depth
     model = depth_model(intr)
     rays_cam, valid = model.pixel_rays()

@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Door cases beyond the paper's five (issue 12, "The doors people meet"), registered in
-cases.CASES.
+Door cases beyond the paper's five (issue 12, "The doors people meet").
+
+They are registered in cases.CASES.
 
 door6..door10 add what door1..door5 lack: double doors (1.6 and 1.8 m), doors seen obliquely up
 to 70 deg, doors at 1 m and 6 m, doors partly hidden by a person or a chair, a jamb against a
@@ -86,8 +87,9 @@ def _side_room(b: SceneBuilder, x0: float, x1: float, y_wall: float, y_far: floa
                material: Material,
                height_m: float) -> None:
     """
-    A room beside a corridor behind its wall at y_wall (walls at x0, x1 and y_far, and a
-    ceiling), seen through an open door.
+    Build a room beside a corridor behind its wall at y_wall, seen through an open door.
+
+    It has walls at x0, x1 and y_far, and a ceiling.
     """
     b.wall((x0, y_wall), (x0, y_far), material=material, height_m=height_m)
     b.wall((x0, y_far), (x1, y_far), material=material, height_m=height_m)
@@ -98,9 +100,9 @@ def _side_room(b: SceneBuilder, x0: float, x1: float, y_wall: float, y_far: floa
 def _face(b: SceneBuilder, wall: int, along_m: float,
           side: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """
-    A point on a wall's face (side +1.
+    Return a point on a wall's face, its along and normal directions and the wall's yaw.
 
-    Left of its start->end line), its along and normal directions and the wall's yaw.
+    side +1: the face left of the wall's start->end line.
     """
     w = b.walls[wall]
     point, yaw = wall_point(w.start, w.end, along_m)
@@ -111,7 +113,7 @@ def _face(b: SceneBuilder, wall: int, along_m: float,
 
 def _architrave(b: SceneBuilder, wall: int, along_m: float, width_m: float, height_m: float, *,
                 side: float, material: Material, band_m: float = 0.1) -> None:
-    """A wide frame (architrave) round a door opening on one face of the wall."""
+    """Build a wide frame (architrave) round a door opening on one face of the wall."""
     face, along, normal, yaw = _face(b, wall, along_m, side)
     out = normal * 0.5 * ARCHITRAVE_DEPTH_M
     for s0, s1, z0, z1 in ((-band_m, 0.0, 0.0, height_m + band_m),
@@ -126,7 +128,7 @@ def _architrave(b: SceneBuilder, wall: int, along_m: float, width_m: float, heig
 def _double_door(b: SceneBuilder, wall: int, along_m: float, width_m: float, height_m: float, *,
                  panel: Material, frame: Material) -> None:
     """
-    A closed double door.
+    Build a closed double door.
 
     One opening of two leaves with the joint between them and a handle on each leaf, on both faces.
     """
@@ -145,7 +147,7 @@ def _double_door(b: SceneBuilder, wall: int, along_m: float, width_m: float, hei
 def _french_window(b: SceneBuilder, wall: int, along_m: float, width_m: float, *, side: float,
                    frame_m: float = 0.12, top_m: float = 2.2) -> None:
     """
-    A floor-length window.
+    Build a floor-length window.
 
     The pane from frame_m up, a dark frame across its foot and up its sides (on the room's face).
     """
@@ -333,7 +335,7 @@ def _door10_near_far(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 
 def door_cases() -> tuple:
-    """The Cases of this module (cases.py registers them)."""
+    """Return the Cases of this module (cases.py registers them)."""
     return (
         Case(
             'door6_double_lobby',

@@ -48,9 +48,9 @@ def _lamp(x: float, y: float, z: float, intensity: float) -> Light:
 def walk_to_edge(edge_ahead_m: tuple[float, float], *, heading_rad: float = 0.0,
                  lateral_m: float = 0.0) -> Walk:
     """
-    A slow straight walk towards an edge at x = 0 (world).
+    Make a slow straight walk towards an edge at x = 0 (world).
 
-    From edge_ahead_m[0] to [1] ahead of the feet.
+    It goes from edge_ahead_m[0] to [1] ahead of the feet.
 
     heading_rad turns the walk off the edge's normal; the distances are along it.
     """
@@ -64,7 +64,7 @@ def walk_to_edge(edge_ahead_m: tuple[float, float], *, heading_rad: float = 0.0,
 
 def loading_dock(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A loading dock on an overcast day.
+    Build a loading dock on an overcast day.
 
     Flat concrete ending in a 0.8 m drop to a yard of the same concrete, no railing; the warehouse
     wall behind, pallets on the dock, a truck and a fence in the yard.
@@ -88,8 +88,10 @@ def loading_dock(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def stairs_down(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A hall of grey tiles ending in a flight of stairs going down (8 risers of 0.17 m, treads of
-    0.29 m, the same tiles) between the stairwell's walls, lit by ceiling lamps.
+    Build a hall of grey tiles ending in a flight of stairs going down.
+
+    The stairs (8 risers of 0.17 m, treads of 0.29 m, the same tiles) lie between the stairwell's
+    walls; ceiling lamps light the hall.
     """
     h = 2.8
     lamps = (_lamp(-1.5, 0.0, h - 0.05, 1.2), _lamp(2.0, 0.0, h - 0.05, 1.0),
@@ -111,8 +113,10 @@ def stairs_down(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def kerb(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A pavement ending in a 0.15 m kerb to a road of the same paving, approached 30 deg off its
-    normal; shop fronts behind, a lamp post and a bin on the pavement, buildings across the road.
+    Build a pavement ending in a 0.15 m kerb to a road of the same paving.
+
+    The kerb is approached 30 deg off its normal; shop fronts behind, a lamp post and a bin on the
+    pavement, buildings across the road.
     """
     light = Lighting(ambient_bgr=(0.6, 0.6, 0.58), lights=(_sun((-0.3, 0.5, -0.8), 0.4),),
                      exposure=1.0, noise_sigma=1.8, sky_bgr=(0.95, 0.88, 0.82))

@@ -45,7 +45,7 @@ def _start(rng: np.random.Generator, spread_m: float = 0.3) -> float:
 
 def _wide_room(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A 12 x 11 m hall of grey tiles under white walls, two lamps.
+    Build a 12 x 11 m hall of grey tiles under white walls, two lamps.
 
     The floor fills the fisheye's periphery at both sides, darkening toward the rim (vignetting and
     the lamps' falloff).
@@ -67,7 +67,7 @@ def _wide_room(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def _dark_carpet(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A lounge at night.
+    Build a lounge at night.
 
     Dark brown carpet, taupe walls, one weak floor lamp and a dim window, high gain; the rig worn
     low (a wheelchair user, 0.85 m, pitched 40 deg).
@@ -96,8 +96,10 @@ def _dark_carpet(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def _polished_hall(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    An entrance hall with a polished dark granite floor that mirrors its tall windows and lamp
-    panels (bright streaks on the floor); the rig worn high (1.65 m, pitched 50 deg).
+    Build an entrance hall whose polished dark granite floor mirrors windows and lamps.
+
+    Its tall windows and lamp panels make bright streaks on the floor; the rig worn high (1.65 m,
+    pitched 50 deg).
     """
     h = 3.2
     lamps = tuple(lamp(x, y, h - 0.1, 1.0, falloff_m=2.6)
@@ -124,8 +126,10 @@ def _polished_hall(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def _checker_tiles(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A kitchen-diner with black and white tiles 0.4 m square (the seed holds both colours, and
-    the white ones are as light as the walls); the rig pitched steeply (60 deg).
+    Build a kitchen-diner with black and white tiles 0.4 m square.
+
+    The seed holds both colours, and the white ones are as light as the walls; the rig pitched
+    steeply (60 deg).
     """
     h = 2.6
     lamps = tuple(lamp(x, 0.0, h - 0.05, 1.1, colour=(0.8, 0.92, 1.0), falloff_m=2.4)
@@ -151,7 +155,7 @@ def _checker_tiles(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def _rug_on_wood(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A living room of oak planks with a large rug in a dark blue border to one side.
+    Build a living room of oak planks with a large rug in a dark blue border to one side.
 
     The rig worn by a child (0.72 m, pitched 30 deg: much of the view above the horizon).
     """
@@ -178,7 +182,7 @@ def _rug_on_wood(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def _sun_stripes(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A gallery with a row of tall narrow windows.
+    Build a gallery with a row of tall narrow windows.
 
     A low sun lays stripes of sunlight across the pale floor between the piers' shadows; the rig
     worn high (1.7 m, pitched 35 deg).
@@ -201,8 +205,9 @@ def _sun_stripes(rng: np.random.Generator) -> tuple[Scene, Walk]:
 
 def _wall_coloured_floor(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    An office whose beige floor is nearly the beige of its walls (only the light on them
-    differs), under ceiling lamps; a desk, a cabinet and a bin.
+    Build an office whose beige floor is nearly the beige of its walls, under ceiling lamps.
+
+    Only the light on them differs; a desk, a cabinet and a bin.
     """
     h = 2.7
     lamps = tuple(lamp(x, y, h - 0.05, 0.9, colour=(0.85, 0.92, 1.0), falloff_m=2.6)

@@ -45,9 +45,9 @@ class GroundSteps:
                rise_m: float,
                tread_m: float) -> GroundSteps:
         """
-        A flight of stairs going down.
+        Make a flight of stairs going down.
 
-        Steps risers of rise_m, tread_m apart (the last level goes on).
+        `steps` risers of rise_m, tread_m apart (the last level goes on).
         """
         return cls(origin_xy, down_yaw_rad, tuple(k * tread_m for k in range(steps)),
                    tuple(-(k + 1) * rise_m for k in range(steps)))
@@ -58,13 +58,15 @@ class GroundSteps:
 
     def along(self, xy: np.ndarray) -> np.ndarray:
         """
-        Signed distance (N,) of points (N, 2) past the first edge line's origin, the way down.
+        Return the signed distance (N,) of points (N, 2) past the first edge line's origin.
+
+        It is measured the way down.
         """
         xy = np.asarray(xy, np.float64).reshape(-1, 2)
         return (xy - np.asarray(self.origin_xy, float)) @ self.direction
 
     def height(self, xy: np.ndarray) -> np.ndarray:
-        """Ground height (N,) at points (N, 2)."""
+        """Return the ground height at points (N, 2), shape (N,)."""
         k = np.searchsorted(np.asarray(self.edges_m, float), self.along(xy), side='right')
         return np.concatenate([[0.0], np.asarray(self.levels_m, float)])[k]
 

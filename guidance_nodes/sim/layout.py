@@ -34,7 +34,7 @@ class _Wall:
 
 
 class SceneBuilder:
-    """Collect walls (cut around their openings at build time), solids, doors and decals."""
+    """Collects walls (cut around their openings at build time), solids, doors and decals."""
 
     def __init__(self, name: str, *, floor: Material, lighting: Lighting, **scene_options) -> None:
         self.name = name
@@ -75,7 +75,7 @@ class SceneBuilder:
         self.solids.extend(boxes)
 
     def passage(self, wall: int, along_m: float, width_m: float, top_m: float) -> None:
-        """A doorless opening (e.g. the end of a corridor); not a door in the truth."""
+        """Add a doorless opening (e.g. the end of a corridor); not a door in the truth."""
         self.walls[wall].openings.append(Opening(along_m, width_m, 0.0, top_m))
 
     def on_wall(self, wall: int, along_m: float, width_m: float, z0: float, z1: float, *,
@@ -88,7 +88,7 @@ class SceneBuilder:
 
     def ceiling(self, x0: float, y0: float, x1: float, y1: float, *, z_m: float,
                 material: Material) -> None:
-        """A 10 cm slab whose underside is at z_m."""
+        """Add a 10 cm slab whose underside is at z_m."""
         self.solids.append(Box((0.5 * (x0 + x1), 0.5 * (y0 + y1), z_m + 0.05),
                                (0.5 * (x1 - x0), 0.5 * (y1 - y0), 0.05), 0.0, material, 'ceiling'))
 

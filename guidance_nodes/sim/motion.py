@@ -98,7 +98,7 @@ class RigPose:
 
 
 def rig_pose(walk: Walk, gait: Gait, t_s: float) -> RigPose:
-    """The depth camera's pose in the world at time t_s (T_world_depth, 4x4)."""
+    """Return the depth camera's pose in the world at time t_s (T_world_depth, 4x4)."""
     along = walk.start_m + walk.speed_mps * t_s
     p, heading = path_point(walk, along)
     step_hz = walk.speed_mps / STEP_LENGTH_M
@@ -129,7 +129,7 @@ def fisheye_pose(T_world_depth: np.ndarray, T_fisheye_depth: np.ndarray) -> np.n
 
 
 def wearer_body(pose: RigPose, *, trousers: Material, shirt: Material) -> tuple[Cylinder, ...]:
-    """The wearer's legs and torso, which the fisheye sees at the bottom of its image circle."""
+    """Build the wearer's legs and torso, seen by the fisheye at the bottom of its image circle."""
     h = pose.heading_rad
     fwd = np.array([math.cos(h), math.sin(h)])
     left = np.array([-math.sin(h), math.cos(h)])

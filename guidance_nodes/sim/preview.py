@@ -21,7 +21,11 @@ SECTOR_NAMES = ('R', 'FR', 'F', 'FL', 'L')
 
 
 def _door_outline(sample: FisheyeSample, rig: Rig, door_truth) -> list[np.ndarray]:
-    """The opening's rectangle as polylines in the fisheye (straight edges sampled densely)."""
+    """
+    Return the opening's rectangle as polylines in the fisheye.
+
+    Its straight edges are sampled densely.
+    """
     d = door_truth.door
     T_fisheye_footprint = invert_transform(sample.T_world_fisheye) @ sample.T_world_footprint
     half_w = 0.5 * d.width_m

@@ -173,7 +173,7 @@ def _nearest_solids(scene: Scene, rays: 'Rays', t_best: np.ndarray, index: np.nd
 def _solid_surfaces(scene: Scene, records: list, index: np.ndarray, points: list,
                     normal: np.ndarray,
                     uv: np.ndarray) -> None:
-    """Normals and texture coordinates (written into normal and uv) of the rays each solid won."""
+    """Write normals and texture coordinates (into normal and uv) of the rays each solid won."""
     n = len(index)
     for i, idx, hit, extra in records:
         won = index[idx] == i + 1

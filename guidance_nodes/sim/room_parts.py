@@ -35,7 +35,11 @@ class Opening:
 def wall_with_openings(start_xy: tuple[float, float], end_xy: tuple[float, float], *,
                        material: Material, height_m: float, thickness_m: float = 0.12,
                        openings: tuple[Opening, ...] = ()) -> list[Box]:
-    """A straight wall (its face centred on the start-end line) cut into boxes around openings."""
+    """
+    Build a straight wall cut into boxes around openings.
+
+    Its face is centred on the start-end line.
+    """
     a, b = np.asarray(start_xy, float), np.asarray(end_xy, float)
     length = float(np.linalg.norm(b - a))
     yaw = math.atan2(*(b - a)[::-1])
@@ -61,7 +65,7 @@ def wall_with_openings(start_xy: tuple[float, float], end_xy: tuple[float, float
 
 
 def wall_point(start_xy, end_xy, along_m: float) -> tuple[np.ndarray, float]:
-    """The point along_m from start on a wall line and the wall's yaw."""
+    """Return the point along_m from start on a wall line and the wall's yaw."""
     a, b = np.asarray(start_xy, float), np.asarray(end_xy, float)
     d = (b - a) / np.linalg.norm(b - a)
     return a + d * along_m, math.atan2(d[1], d[0])
@@ -72,7 +76,9 @@ def add_door(start_xy, end_xy, *, along_m: float, width_m: float, height_m: floa
              leaf_open_deg: float = 80.0, handle: Material | None = None,
              room_side: float = 1.0) -> tuple[Opening, list[Box], Door]:
     """
-    A door in a wall: the opening to cut, the frame, the panel (closed or swung) and its truth.
+    Make a door in a wall.
+
+    Returns the opening to cut, the frame, the panel (closed or swung) and its truth.
 
     room_side (+1/-1) says on which side of the wall (left of start->end is +1) an open leaf
     swings.
@@ -118,7 +124,7 @@ def add_door(start_xy, end_xy, *, along_m: float, width_m: float, height_m: floa
 def add_window(start_xy, end_xy, *, along_m: float, width_m: float, sill_m: float,
                top_m: float, frame: Material, pane: Material,
                wall_thickness_m: float = 0.12) -> tuple[Opening, list[Box]]:
-    """A window: the opening, a sill board and a bright pane set in the outer half of the wall."""
+    """Make a window: the opening, a sill board and a bright pane in the outer half of the wall."""
     centre, yaw = wall_point(start_xy, end_xy, along_m + 0.5 * width_m)
     along = _unit(yaw)
     normal = np.array([-along[1], along[0]])
@@ -136,7 +142,11 @@ def add_window(start_xy, end_xy, *, along_m: float, width_m: float, sill_m: floa
 def on_wall(start_xy, end_xy, *, along_m: float, width_m: float, z0: float, z1: float,
             depth_m: float, material: Material, kind: str, side: float = 1.0,
             wall_thickness_m: float = 0.12) -> Box:
-    """A box against a wall face (side +1 = left of start->end): pictures, patches, wardrobes."""
+    """
+    Make a box against a wall face: pictures, patches, wardrobes.
+
+    side +1 = left of start->end.
+    """
     centre, yaw = wall_point(start_xy, end_xy, along_m + 0.5 * width_m)
     along = _unit(yaw)
     normal = np.array([-along[1], along[0]]) * side
@@ -147,7 +157,7 @@ def on_wall(start_xy, end_xy, *, along_m: float, width_m: float, z0: float, z1: 
 
 def add_table(centre_xy, *, size_xy: tuple[float, float], yaw_rad: float, height_m: float,
               top: Material, legs: Material, leg_m: float = 0.035) -> list[Box]:
-    """A table: a 3 cm top on four thin legs; the floor under the top is not walkable."""
+    """Make a table: a 3 cm top on four thin legs; the floor under the top is not walkable."""
     c = np.asarray(centre_xy, float)
     along, across = _unit(yaw_rad), _unit(yaw_rad + math.pi / 2)
     boxes = [Box((c[0], c[1], height_m - 0.015), (0.5 * size_xy[0], 0.5 * size_xy[1], 0.015),
@@ -163,7 +173,7 @@ def add_table(centre_xy, *, size_xy: tuple[float, float], yaw_rad: float, height
 
 
 def add_chair(centre_xy, *, yaw_rad: float, seat: Material, legs: Material) -> list[Box]:
-    """A chair: seat at 0.45 m, thin legs and a back rest on the -x side (in its own yaw)."""
+    """Make a chair: seat at 0.45 m, thin legs and a back rest on the -x side (in its own yaw)."""
     c = np.asarray(centre_xy, float)
     along, across = _unit(yaw_rad), _unit(yaw_rad + math.pi / 2)
     boxes = [Box((c[0], c[1], 0.45), (0.22, 0.22, 0.02), yaw_rad, seat, 'chair')]
@@ -182,7 +192,7 @@ def add_chair(centre_xy, *, yaw_rad: float, seat: Material, legs: Material) -> l
 
 def add_person(centre_xy, *, height_m: float, clothes: Material, trousers: Material,
                skin: Material, yaw_rad: float = 0.0) -> list[Cylinder]:
-    """A standing person as cylinders: two legs, torso, head."""
+    """Make a standing person as cylinders: two legs, torso, head."""
     c = np.asarray(centre_xy, float)
     across = _unit(yaw_rad + math.pi / 2)
     hip = 0.47 * height_m

@@ -60,7 +60,7 @@ class HeightField:
 
     @functools.cached_property
     def bound_m(self) -> float:
-        """An upper bound of |height| everywhere (raster inside, waves alone outside)."""
+        """Return an upper bound of |height| everywhere (raster inside, waves alone outside)."""
         _x0, _step, values = self._raster
         return float(max(np.abs(values[:, 0]).max(), np.abs(self.wave_amplitudes_m).sum())) + 1e-3
 
@@ -84,9 +84,9 @@ class HeightField:
     @functools.cached_property
     def _raster(self) -> tuple[float, float, np.ndarray]:
         """
-        Heights and gradients sampled every RASTER_M over the bumps' area.
+        Sample heights and gradients every RASTER_M over the bumps' area.
 
-        (x0, step, (3, n, n)).
+        Returns (x0, step, (3, n, n)).
         """
         half = self.extent_m + 2.0
         n = int(round(2 * half / RASTER_M)) + 1
@@ -239,7 +239,9 @@ class Door:
 @dataclass(frozen=True)
 class DarkRegion:
     """
-    A room with its lights off: all light on points above this floor-plan rectangle is scaled.
+    A room with its lights off.
+
+    All light on points above this floor-plan rectangle is scaled.
     """
 
     x0: float

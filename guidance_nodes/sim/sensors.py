@@ -250,7 +250,11 @@ def _upsample(values: np.ndarray, sample_px: np.ndarray, shape: tuple[int, int],
 def render_fisheye(scene: Scene, T_world_fisheye: np.ndarray, rig: Rig, *,
                    rng: np.random.Generator,
                    stride: int = 2, blur_sigma_px: float = 0.7) -> FisheyeFrame:
-    """The fisheye image of the scene from this pose (BGR uint8, black outside the circle)."""
+    """
+    Render the fisheye image of the scene from this pose.
+
+    BGR uint8, black outside the circle.
+    """
     model = fisheye_model(rig.fisheye)
     rays_cam, valid = model.pixel_rays()
     H, W = valid.shape

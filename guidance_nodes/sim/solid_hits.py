@@ -1,9 +1,10 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Rays as the ray caster stores them (per component, origins shared or per ray) and their first
-hits with the scene's boxes and cylinders (sim.raycast casts them; this module has the per-solid
-tests).
+Rays as the ray caster stores them and their first hits with the scene's boxes and cylinders.
+
+The rays are stored per component, origins shared or per ray. sim.raycast casts them; this module
+has the per-solid tests.
 """
 from __future__ import annotations
 
@@ -87,7 +88,7 @@ class Rays:
         return self.o[i][sel]
 
     def candidates(self, centre: np.ndarray, radius: float, t_limit: np.ndarray) -> np.ndarray:
-        """Indices of the rays that can reach the bounding sphere before their t_limit."""
+        """Return indices of the rays that can reach the bounding sphere before their t_limit."""
         c = centre.astype(np.float32)
         r = np.float32(radius)
         if self.parallel:

@@ -71,7 +71,9 @@ def fbm(u, v, footprint_m, *, scale_m: float, octaves: int, seed: int,
 def _lines(coord: np.ndarray, period_m: float, width_m: float,
            footprint_m: np.ndarray) -> np.ndarray:
     """
-    Coverage in [0, 1] of lines width_m wide every period_m (grout, plank gaps), anti-aliased.
+    Return the anti-aliased coverage in [0, 1] of lines width_m wide every period_m.
+
+    Such lines are grout or plank gaps.
     """
     f = coord / np.float32(period_m)
     dist = np.abs(f - np.round(f)) * np.float32(period_m)          # metres to the nearest line
@@ -99,7 +101,7 @@ def _mix(base: np.ndarray, other: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 
 def albedo(material: Material, uv: np.ndarray, footprint_m: np.ndarray) -> np.ndarray:
-    """Linear BGR albedo (N, 3) float32 at surface coordinates uv (N, 2)."""
+    """Return the linear BGR albedo as (N, 3) float32 at surface coordinates uv (N, 2)."""
     u = np.ascontiguousarray(uv[:, 0], dtype=np.float32)
     v = np.ascontiguousarray(uv[:, 1], dtype=np.float32)
     fp = np.asarray(footprint_m, np.float32)

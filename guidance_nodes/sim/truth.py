@@ -49,7 +49,7 @@ MAX_DOOR_DISTANCE_M = 8.0
 
 
 def walkable_xy(scene: Scene, xy: np.ndarray) -> np.ndarray:
-    """True where the floor at xy (N, 2) is outside every blocking solid's footprint (exact)."""
+    """Tell where the floor at xy (N, 2) lies outside every blocking solid's footprint (exact)."""
     xy = np.asarray(xy, np.float32)
     free = np.ones(len(xy), bool)
     for s in scene.blocking_solids():
@@ -67,7 +67,7 @@ def walkable_xy(scene: Scene, xy: np.ndarray) -> np.ndarray:
 
 def _below_the_edge(scene: Scene, xy: np.ndarray) -> np.ndarray:
     """
-    True where the ground has stepped down (ground_steps).
+    Return True where the ground has stepped down (ground_steps).
 
     Lower ground is not walkable from z = 0.
     """
@@ -166,9 +166,9 @@ def walkable_cells_in_view(scene: Scene, walkable: WalkableMap, T_world_fisheye:
                            T_world_footprint: np.ndarray, model, x_m: np.ndarray,
                            y_m: np.ndarray) -> np.ndarray:
     """
-    (len(y_m), len(x_m)) bool.
+    Find the user_footprint cells (centres x_m, y_m) that are walkable floor in view.
 
-    user_footprint cells (centres x_m, y_m) that are walkable floor in view.
+    Returns (len(y_m), len(x_m)) bool.
 
     scene without the wearer's body: floor only the body hides counts, as it does for the sectors.
     A block of cells whose four corner points the same solid hides is hidden as a whole (the
@@ -219,8 +219,9 @@ def _block_corners(n: int) -> np.ndarray:
 def _floor_points(scene: Scene, T_world_footprint: np.ndarray, x_m: np.ndarray,
                   y_m: np.ndarray) -> np.ndarray:
     """
-    World points (N, 3) of the floor under user_footprint points (x_m, y_m) (on the terrain, if
-    any).
+    Return world points (N, 3) of the floor under user_footprint points (x_m, y_m).
+
+    The points lie on the terrain, if any.
     """
     points = transform_points(T_world_footprint, np.stack([x_m, y_m, np.zeros(len(x_m))], axis=1))
     if scene.height_field is not None:
@@ -239,7 +240,7 @@ def _first_solid(scene: Scene, origin: np.ndarray, points: np.ndarray) -> np.nda
 
 
 def true_plane(T_world_depth: np.ndarray) -> FloorPlane:
-    """The world floor z = 0 in the depth frame."""
+    """Return the world floor z = 0 in the depth frame."""
     return FloorPlane(normal=np.array([0.0, 0.0, 1.0]),
                       offset=0.0).transformed(invert_transform(T_world_depth))
 
@@ -261,7 +262,11 @@ class DoorTruth:
 
 
 def _door_corners(door: Door) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Opening rectangle in the wall's mid-plane: a corner, the along and up edge vectors."""
+    """
+    Return the opening rectangle in the wall's mid-plane.
+
+    It is given as a corner and the along and up edge vectors.
+    """
     n = np.array([math.cos(door.normal_yaw_rad), math.sin(door.normal_yaw_rad), 0.0])
     along = np.array([-n[1], n[0], 0.0])
     centre = np.array([door.centre_xy[0], door.centre_xy[1], 0.0])
