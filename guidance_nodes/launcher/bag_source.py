@@ -5,7 +5,8 @@ Read a rosbag2 folder's input topics as serialized messages, grouped into captur
 
     source = BagSource(path)          # BagError with a clear message for a missing/corrupt bag
     for capture in source.captures(): # in header-stamp order
-        capture.stamp_ns, capture.messages   # [BagMessage(topic, msgtype, stamp_ns, data)], fisheye last
+        capture.stamp_ns, capture.messages   # [BagMessage(topic, msgtype, stamp_ns, data)],
+                                             # fisheye last
 
 A capture is one fisheye frame and every depth frame (and camera info) stamped up to the fisheye
 stamp plus the pairing tolerance, so a node pairing by nearest stamp finds its partner in the same
@@ -72,7 +73,7 @@ class BagSource:
 
     def _damaged(self, why: str) -> None:
         """
-        What bag_reading said about the damage.
+        Record what bag_reading said about the damage.
 
         Its reading says again what opening the bag said.
         """
@@ -106,7 +107,7 @@ class BagSource:
 
     def captures(self, *, pair_tolerance_s: float = 0.04, max_captures: int
                  | None = None) -> Iterator[Capture]:
-        """Captures in stamp order; BagError if the bag turns out corrupt while reading."""
+        """Yield captures in stamp order; BagError if the bag turns out corrupt while reading."""
         tolerance_ns = int(round(pair_tolerance_s * 1e9))
         # has its fisheye frame, waits for depth within tolerance
         pending: Capture | None = None
@@ -143,7 +144,11 @@ class BagSource:
         return capture
 
     def _sorted_messages(self) -> Iterator[BagMessage]:
-        """The replayed topics in header-stamp order (log order sorted within a bounded window)."""
+        """
+        Yield the replayed topics in header-stamp order.
+
+        Log order, sorted within a bounded window.
+        """
         heap: list[tuple[int, int, int, BagMessage]] = []
         # log time - stamp of the first message: absorbs clock bases
         offset_ns: int | None = None

@@ -3,12 +3,12 @@
 """
 Record topics of a running graph, byte for byte, into a NEW rosbag2 folder.
 
-    check_new_bag_path(out)                       # GuidanceError (RecordError) if it exists; do it first
+    check_new_bag_path(out)              # GuidanceError (RecordError) if it exists; do it first
     recorder = BagRecorder(out, {'/guidance/sectors': 'sensor_msgs/msg/LaserScan', ...},
                            rig_file=rig_path)     # creates the folder, copies rig.yaml into it
-    recorder.attach(node)                         # one raw subscription per topic on an rclpy node
+    recorder.attach(node)                 # one raw subscription per topic on an rclpy node
     ... spin the node (any executor, any thread) ...
-    counts = recorder.close()                     # {topic: messages written}; finishes metadata.yaml
+    counts = recorder.close()             # {topic: messages written}; finishes metadata.yaml
 
 Messages arrive serialized (`create_subscription(..., raw=True)`) and go straight to the rosbags
 Writer with the Jazzy message definition of their type, so nothing is converted and nothing is
@@ -72,7 +72,7 @@ class RecordError(GuidanceError):
 
 def check_new_bag_path(path: Path | str) -> Path:
     """
-    The path as a Path if nothing is there yet.
+    Return the path as a Path if nothing is there yet.
 
     RecordError otherwise (nothing is ever overwritten).
     """
@@ -126,7 +126,7 @@ def _commit(writer: Writer) -> None:
 
 class BagRecorder:
     """
-    Write every message of `topics_and_types` ({topic: 'pkg/msg/Type'}) to a new rosbag2 folder.
+    Writes every message of `topics_and_types` ({topic: 'pkg/msg/Type'}) to a new rosbag2 folder.
 
     One writer thread owns the bag (sqlite objects must stay in their thread); write() only queues,
     so subscription callbacks never wait for the disk.
@@ -140,7 +140,7 @@ class BagRecorder:
         self._lock = threading.Lock()
         self._subscriptions: list = []
         self._node = None
-        self.counts = {topic: 0 for topic in self._types}
+        self.counts = dict.fromkeys(self._types, 0)
         self.error: str | None = None
         self._queue: queue.SimpleQueue = queue.SimpleQueue()
         opened: queue.SimpleQueue = queue.SimpleQueue()

@@ -38,6 +38,7 @@ import numpy as np
 
 # ----------------------------------------------------------------------------- indoor floors
 
+
 def _indoor1_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """Living room, oak planks, beige walls, daylight from two windows, a rug, sofa, shelves."""
     light = Lighting(ambient_bgr=(0.42, 0.38, 0.34),
@@ -112,12 +113,11 @@ def _door1_corridor_natural(rng: np.random.Generator) -> tuple[Scene, Walk]:
     return b.build(), walk
 
 
-
 def _indoor2_natural_bright(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
     Bright hall.
 
-    low-sill windows along one side let the sun in; sun patches on light tiles overexpose, window
+    Low-sill windows along one side let the sun in; sun patches on light tiles overexpose, window
     bars cast shadows; a pillar, benches, plants and a person.
     """
     light = Lighting(ambient_bgr=(0.5, 0.48, 0.46), lights=(_sun((0.25, -0.65, -0.72), 2.6),),
@@ -216,7 +216,7 @@ def _outdoor1_similar_colours(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
     Courtyard on a cloudy day.
 
-    sand-grey paving between rendered walls of nearly the same colour, a low stone wall, planters,
+    Sand-grey paving between rendered walls of nearly the same colour, a low stone wall, planters,
     benches, a lamp post.
     """
     light = Lighting(ambient_bgr=(0.62, 0.62, 0.6), lights=(_sun((-0.3, -0.5, -0.8), 0.35,
@@ -493,7 +493,7 @@ _CAL_BOXES = (Material('cal_box_blue', srgb(40, 70, 150), 'paint', contrast=0.03
 
 def _calibration_room(rng: np.random.Generator) -> tuple[Scene, Walk]:
     """
-    A room for calibrating the rig.
+    Build a room for calibrating the rig.
 
     Walls of three colours meeting the floor and each other, painted boxes turned different ways
     (edges in many directions) a step or two ahead; the wearer walks slowly towards a corner, with
@@ -588,7 +588,7 @@ CASES: dict[str, Case] = {
         Case(
             'calibration_room',
             'extrinsic calibration (guidance-calibrate): walls of three colours and painted boxes'
-            ' give straight edges in depth and fisheye; rig.yaml\'s extrinsics are 5 deg and 5 cm'
+            " give straight edges in depth and fisheye; rig.yaml's extrinsics are 5 deg and 5 cm"
             ' off those it was rendered with (guidance_sim.rendered_extrinsics in metadata.yaml)',
             seed=401,
             build=_calibration_room,
@@ -603,7 +603,7 @@ CASES: dict[str, Case] = {
         Case(
             'drop2_stairs_down',
             'a drop: stairs going down 2.2-3.0 m ahead in a hall of the same tiles, between '
-            'the stairwell\'s walls', seed=502, build=drop_cases.stairs_down),
+            "the stairwell's walls", seed=502, build=drop_cases.stairs_down),
         Case(
             'drop3_kerb',
             'a drop: a 0.15 m kerb to a road of the same paving, met 30 deg off its normal',

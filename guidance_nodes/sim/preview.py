@@ -21,7 +21,11 @@ SECTOR_NAMES = ('R', 'FR', 'F', 'FL', 'L')
 
 
 def _door_outline(sample: FisheyeSample, rig: Rig, door_truth) -> list[np.ndarray]:
-    """The opening's rectangle as polylines in the fisheye (straight edges sampled densely)."""
+    """
+    Return the opening's rectangle as polylines in the fisheye.
+
+    Its straight edges are sampled densely.
+    """
     d = door_truth.door
     T_fisheye_footprint = invert_transform(sample.T_world_fisheye) @ sample.T_world_footprint
     half_w = 0.5 * d.width_m
@@ -36,7 +40,8 @@ def _door_outline(sample: FisheyeSample, rig: Rig, door_truth) -> list[np.ndarra
         if good:
             current.append(p)
         elif current:
-            runs.append(np.array(current)); current = []
+            runs.append(np.array(current))
+            current = []
     if current:
         runs.append(np.array(current))
     return runs
@@ -83,4 +88,3 @@ def make_preview(case_name: str, fish: FisheyeSample, depth: DepthSample, rig: R
         cv2.putText(out, text, (8, y), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1,
                     cv2.LINE_AA)
     return out
-
