@@ -140,7 +140,7 @@ def report(result: CalibrationResult, start: Rig, mount: MountEstimate | Failure
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.strip().splitlines()[0])
     parser.add_argument('bag', type=Path,
                         help='rosbag2 folder of the rig looking at straight edges')
     parser.add_argument('--out', type=Path, required=True,
