@@ -33,11 +33,11 @@ class FloodThrottle:
         self._last_slot: int | None = None
 
     def flooding(self) -> bool:
-        """Did the stream come faster than max_rate_hz over the last window?."""
+        """Tell whether the stream came faster than max_rate_hz over the last window."""
         return self.slot_ns > 0 and len(self._seen) > self.max_frames
 
     def admit(self, stamp_ns: int) -> bool:
-        """Keep this frame? (False: skipped, counted.)."""
+        """Tell whether to keep this frame (False: skipped, counted)."""
         if self.slot_ns == 0:
             return True
         self._seen.append(stamp_ns)

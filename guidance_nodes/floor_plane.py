@@ -144,11 +144,7 @@ def _best_hypothesis(points: np.ndarray, normals: np.ndarray, offsets: np.ndarra
 
 
 def fit_plane_lsq(points: np.ndarray) -> FloorPlane | None:
-    """
-    Least-squares plane through (N, 3) points (total least squares.
-
-    The covariance's least axis).
-    """
+    """Fit the least-squares plane through (N, 3) points (total: the covariance's least axis)."""
     if len(points) < 3:
         return None
     centre = points.mean(axis=0)

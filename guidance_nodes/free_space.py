@@ -336,11 +336,7 @@ def _mark_depth_obstacles(cells: np.ndarray, obstacle_points: np.ndarray | None,
 
 @functools.lru_cache(maxsize=4)
 def _cell_polar(spec: GridSpec) -> tuple[np.ndarray, np.ndarray]:
-    """
-    Distance (H, W) float32 and bearing bin (floor_drops.bearing_bins.
-
-    -1 behind) of every cell centre.
-    """
+    """Return the distance (H, W) float32 and bearing bin (-1 behind) of every cell centre."""
     x, y = spec.cell_centres()
     gx, gy = np.meshgrid(x.astype(np.float32), y.astype(np.float32))
     return np.hypot(gx, gy), np.where(gx >= 0, bearing_bins(gx, gy), -1)

@@ -262,7 +262,7 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
 
 
 def _same_aspect(shape_a: tuple[int, ...], shape_b: tuple[int, ...]) -> bool:
-    """Are two (H, W) sizes the same picture at two scales (within a pixel)?."""
+    """Tell whether two (H, W) sizes are the same picture at two scales (within a pixel)."""
     (ha, wa), (hb, wb) = shape_a[:2], shape_b[:2]
     return abs(ha * wb / wa - hb) <= 1.0
 

@@ -28,11 +28,7 @@ def _seconds(ns: int) -> str:
 
 
 class StampCheck:
-    """
-    The stamps of one input stream (e.g.
-
-    /fisheye/image_raw) as a node receives them; messages name no topic.
-    """
+    """The stamps of one input stream (/fisheye/image_raw, ...) as a node receives them."""
 
     def __init__(self, *, max_ahead_s: float = DAY_S, restart_frames: int = 5) -> None:
         self.max_ahead_ns = int(max_ahead_s * NS_PER_S)
@@ -68,7 +64,7 @@ class StampCheck:
         return None
 
     def _restarted(self, stamp_ns: int) -> bool:
-        """Has the stream gone on from an earlier time for restart_frames frames in a row?."""
+        """Tell whether the stream went on from an earlier time for restart_frames in a row."""
         if self._behind and stamp_ns <= self._behind[-1]:
             self._behind.clear()
         self._behind.append(stamp_ns)

@@ -126,11 +126,11 @@ def compressed_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int,
 def colour_image_to_bgr(msg: Any, *, reduction: int = 1, expected_size: tuple[int, int]
                         | None = None) -> np.ndarray:
     """
-    uint8 (H, W, 3) BGR of an Image (bgr8, rgb8, mono8.
+    Return uint8 (H, W, 3) BGR of an Image or a CompressedImage.
 
-    Full size) or a CompressedImage (jpeg, png; decoded at 1/reduction size, see
-    compressed_to_bgr). With expected_size (width, height: the rig's), an image of another size is
-    refused (MessageError) before it is converted or decoded.
+    An Image (bgr8, rgb8, mono8) at full size, a CompressedImage (jpeg, png) decoded at
+    1/reduction size (see compressed_to_bgr). With expected_size (width, height: the rig's), an
+    image of another size is refused (MessageError) before it is converted or decoded.
     """
     if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
         return compressed_to_bgr(msg, reduction=reduction, expected_size=expected_size)

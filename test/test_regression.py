@@ -61,9 +61,9 @@ SECTORS_PER_CASE = 50   # 10 captures x 5 sectors
 @dataclass(frozen=True)
 class Measured:
     """
-    A case's figures, measured on floor13 d645f79+ (2026-12-22.
+    A case's figures, measured on floor13 d645f79+ (2026-12-22, lockstep, every capture answered).
 
-    Lockstep, every capture answered); the doors on merge13 (floor13 + doors12, false doors mended;
+    The doors on merge13 (floor13 + doors12, false doors mended;
     /work/rec/wt-merge13-3, 2026-12-21).
     """
 
@@ -166,9 +166,9 @@ def is_calibration_input(bag: Path) -> bool:
 
 def is_new_door_case(bag: Path) -> bool:
     """
-    One of issue 12's door cases (sim.door_cases.
+    Tell whether the bag is one of issue 12's door cases (sim.door_cases: door6..door10).
 
-    door6..door10): asserted per case and with the door cases, outside the README's pooled floor
+    Those are asserted per case and with the door cases, outside the README's pooled floor
     and sector figures (its 12 cases).
     """
     return bag.name in NEW_DOOR_CASES
@@ -419,9 +419,9 @@ def test_table_iii_of_each_case_with_doors(replayed, bag):
 
 def test_every_recording_carries_the_tf_tree(replayed):
     """
-    /tf_static once per recording (latched.
+    /tf_static once per recording, /tf per plane.
 
-    Also in the bags replayed after the first), /tf per plane.
+    /tf_static is latched: it is also in the bags replayed after the first.
     """
     for name, (_in_bag, out_bag, _stats, _ev) in replayed.items():
         read = read_topics(out_bag, ('/tf', '/tf_static', '/floor/plane'))

@@ -282,9 +282,9 @@ class FarPocketOptions:
 @dataclass(frozen=True)
 class HoleOptions:
     """
-    Refused pockets wholly inside the floor, free of obstacles (off.
+    Refused pockets wholly inside the floor, free of obstacles (off by default).
 
-    On the bags they are mostly small objects the depth camera cannot see).
+    On the bags they are mostly small objects the depth camera cannot see.
     """
 
     enabled: bool = option(False, 'fill enclosed holes of the floor')

@@ -33,9 +33,10 @@ def colour_pockets(mask: np.ndarray, fillable: np.ndarray, hidden: np.ndarray | 
                    small: np.ndarray,
                    options: PocketOptions, *, max_px: float, open_share: float) -> np.ndarray:
     """
-    Pockets (up to max_px pixels each) of not-mask fillable pixels (nearly.
+    Find pockets of fillable pixels the mask and the wearer enclose, of the floor's chromaticity.
 
-    At most open_share of their border open) enclosed by mask and hidden pixels (the wearer), of
+    Pockets (up to max_px pixels each) of not-mask fillable pixels (nearly: at most open_share of
+    their border open) enclosed by mask and hidden pixels (the wearer), of
     the floor's chromaticity at another brightness: the wearer's own shadow, a highlight on the
     floor. The caller keeps fillable to the region it fills (beyond it a pocket is open) and passes
     the box of it; the floor's colour is that of the mask in it.

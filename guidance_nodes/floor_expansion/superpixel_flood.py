@@ -56,11 +56,7 @@ class Claims:
         return ~self.floor & np.isfinite(self.other_step)
 
     def margin(self) -> np.ndarray:
-        """
-        (L,) how much smaller the floor's largest step is than the other side's (negative.
-
-        The other wins).
-        """
+        """(L,) how much smaller the floor's largest step is than the other's (< 0: it wins)."""
         with np.errstate(invalid='ignore'):
             return np.nan_to_num(self.other_step - self.floor_step, nan=0.0, posinf=np.inf,
                                  neginf=-np.inf)
@@ -118,10 +114,10 @@ def minimax_steps(starts: np.ndarray, neighbours: np.ndarray, steps: np.ndarray,
                   markers: np.ndarray,
                   may_enter: np.ndarray, max_step: float = math.inf) -> np.ndarray:
     """
-    (L,) the smallest largest step on a way from a marker to each superpixel (Prim's order.
+    Return (L,) the smallest largest step on a way from a marker to each superpixel.
 
-    A flood by the lowest level first), entering only may_enter superpixels by steps up to max_step
-    (inf: not reached).
+    In Prim's order (a flood by the lowest level first), entering only may_enter superpixels by
+    steps up to max_step (inf: not reached).
     """
     n = len(starts) - 1
     best = np.full(n, np.inf)

@@ -66,11 +66,7 @@ def ray_plane_cosines(grid: WorkingGrid, plane_fisheye: FloorPlane) -> np.ndarra
 
 
 def below_horizon(cos_n: np.ndarray, valid: np.ndarray, margin_deg: float) -> np.ndarray:
-    """
-    Pixels whose ray points below the horizon by margin_deg (v .
-
-    N < -sin(margin)), inside the circle.
-    """
+    """Pixels inside the circle whose ray points below the horizon by margin_deg (v.n < -sin)."""
     with np.errstate(invalid='ignore'):
         return valid & (cos_n < -math.sin(math.radians(margin_deg)))
 

@@ -50,10 +50,10 @@ class InputGuard:
 
     def watch_camera_info(self, topic: str, intrinsics: Any) -> None:
         """
-        Subscribe to topic's CameraInfo (relative, best effort.
+        Subscribe to topic's CameraInfo and say every one that does not fit the rig's intrinsics.
 
-        Like the images, from reliable and best-effort drivers alike) and say every one that does
-        not fit the rig's intrinsics.
+        The topic is relative and the subscription best effort (like the images: from reliable and
+        best-effort drivers alike).
         """
         check = CameraInfoCheck(intrinsics)
         self._infos.append(check)

@@ -84,9 +84,9 @@ def _logger_name(node_class: Callable[..., Node]) -> str:
 
 def make_executor():
     """
-    Jazzy's EventsExecutor (rclpy >= 7.1.4.
+    Return Jazzy's EventsExecutor (rclpy >= 7.1.4), else the SingleThreadedExecutor.
 
-    Its dispatch is C++), else the SingleThreadedExecutor.
+    The EventsExecutor's dispatch is C++.
 
     The SingleThreadedExecutor rebuilds its wait set in Python on every wake-up (~0.3 ms): with
     five 15-30 Hz inputs a node spent 4-7 % of a core just being woken. GUIDANCE_EXECUTOR=single
