@@ -24,7 +24,13 @@ carries no usable picture (a Failure with Reason.UNUSABLE_IMAGE), None when it d
   rig's fov_deg and light it always (the real Komatsu corridor frame), so this check applies
   only once `outside_dark_frames` frames of the stream showed it dark (the check's one state);
 - block ratio: level steps across 8-pixel block edges relative to steps inside blocks, ~1-2
-  for a picture (JPEG at q90 included), 4-11 for colour bands of a damaged JPEG.
+  for a picture at q90, up to 4.0 at q50 (door9_corners' smooth walls), 4-11 for colour bands
+  of a damaged JPEG;
+- block-row edge steps (jpeg_garbage): the share of a block-row edge's columns with a sharp step
+  that the rows beside it do not have, at the worst edge: at most 0.30 for a picture (bags and
+  real frames, JPEG q50-95, decoded at 1/2 and 1/4), 0.77 or more for 95 % of the JPEGs with 10
+  flipped bits. It finds garbage from one row down that covers too little of the frame for the
+  other figures; such a frame is refused whole (why: jpeg_garbage).
 """
 from __future__ import annotations
 
@@ -33,6 +39,8 @@ from dataclasses import dataclass
 import cv2
 from guidance_nodes.failure import Failure
 from guidance_nodes.failure import Reason
+from guidance_nodes.jpeg_garbage import block_edge_steps
+from guidance_nodes.jpeg_garbage import edge_valid
 from guidance_nodes.options import option
 import numpy as np
 
@@ -82,9 +90,12 @@ class ImageCheckOptions:
     outside_dark_frames: int = option(
         3, 'frames with the outside of the lens circle dark before that is checked '
         '(a lens that sees further lights it always)', low=0, high=1000)
-    max_block_ratio: float = option(4.0,
+    max_block_ratio: float = option(6.0,
                                     'steps across 8-px block edges / steps inside blocks, at most',
                                     low=1.0, high=100.0)
+    max_block_edge_share: float = option(
+        0.35, "share of a block-row edge's columns with a sharp step the rows beside it lack, "
+        'at most (decode garbage from that row down)', low=0.0, high=1.0)
 
 
 @dataclass(frozen=True)
@@ -97,6 +108,8 @@ class ImageFigures:
     flat_share: float
     outside_lit_share: float | None     # None: (almost) no sensor outside the circle
     block_ratio: float
+    block_edge_share: float     # the worst block-row edge's (jpeg_garbage)
+    block_edge_row: int         # where the garbage starts (-1: no edge measured)
 
 
 class UnusableImage(ValueError):
@@ -127,7 +140,7 @@ def _masks(valid: np.ndarray) -> dict[str, np.ndarray]:
         else np.zeros_like(valid[::s, ::s]))
     return {'reduced': reduced, 'sampled': valid[::s, ::s], 'flat': valid[:-1:s, :-1:s],
             'lines': (_line_pairs(valid[:, ::LINE_STEP]), _line_pairs(valid[::LINE_STEP].T)),
-            'outside': outside}
+            'outside': outside, 'edges': edge_valid(valid)}
 
 
 class ImageCheck:
@@ -162,12 +175,14 @@ class ImageCheck:
         brightest, dead = _brightest_and_dead(bgr, o.dark_level, o.saturated_level)
         outside = masks['outside']
         outside_lit = _share(brightest > o.outside_lit_level, outside) if outside.any() else None
+        edges = block_edge_steps(bgr, masks['edges'], max_share=o.max_block_edge_share)
         return ImageFigures(spread=_spread(reduced[masks['reduced']]),
                             dead_share=_share(dead, masks['sampled']),
                             correlation=_neighbour_correlation(reduced, masks['reduced']),
                             flat_share=_flat_share(grey, dead, masks['flat']),
                             outside_lit_share=outside_lit,
-                            block_ratio=_block_ratio(grey, masks['lines']))
+                            block_ratio=_block_ratio(grey, masks['lines']),
+                            block_edge_share=edges.share, block_edge_row=edges.row)
 
     def check(self, bgr: np.ndarray) -> Failure | None:
         """
@@ -203,6 +218,10 @@ class ImageCheck:
             why = (
                 f'decode garbage: steps at 8-pixel block edges {f.block_ratio:.1f} x those inside'
                 ' blocks')
+        elif f.block_edge_share > o.max_block_edge_share:
+            why = (f'decode garbage from row {f.block_edge_row} down:'
+                   f' {100 * f.block_edge_share:.0f} % of a block-row edge steps sharply'
+                   f' (a picture at most {100 * o.max_block_edge_share:.0f} %)')
         if why:
             return Failure(Reason.UNUSABLE_IMAGE, f'fisheye image carries no picture: {why}')
         if f.outside_lit_share is not None and f.outside_lit_share <= o.max_outside_lit_share:

@@ -1,0 +1,146 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+jpeg_garbage and its use in image_check.
+
+Good frames pass, JPEGs with flipped bits are refused.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+import sys
+
+import cv2
+from guidance_nodes import paths, topics
+from guidance_nodes.bag_reading import messages
+from guidance_nodes.failure import Reason
+from guidance_nodes.geometry.camera_models import fisheye_model
+from guidance_nodes.image_check import ImageCheck, ImageCheckOptions
+from guidance_nodes.jpeg_garbage import block_edge_steps, edge_valid
+from guidance_nodes.rig import load_rig
+from msg_adapters import colour_image_to_bgr
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from hostile_inputs import damaged_jpeg, decoded  # noqa: E402, I100  (below sys.path.insert)
+
+BAGS = sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
+MAX_SHARE = ImageCheckOptions().max_block_edge_share
+QUALITIES = (50, 60, 70, 80, 90, 95)
+REDUCED = (cv2.IMREAD_REDUCED_COLOR_2, cv2.IMREAD_REDUCED_COLOR_4)
+CHANGED_LEVELS = 30   # a pixel moved by more than this in a channel is changed by the damage
+
+
+def _frames(bag: Path) -> tuple[np.ndarray, list[np.ndarray]]:
+    circle = fisheye_model(load_rig(bag / 'rig.yaml').fisheye).pixel_rays()[1]
+    frames = [np.array(colour_image_to_bgr(m.msg))
+              for m in messages(bag, (topics.FISHEYE_COMPRESSED, topics.FISHEYE_IMAGE))]
+    return circle, frames
+
+
+def _recoded(bgr: np.ndarray, quality: int, flag: int = cv2.IMREAD_COLOR) -> np.ndarray:
+    data = cv2.imencode('.jpg', bgr, [cv2.IMWRITE_JPEG_QUALITY, quality])[1]
+    return cv2.imdecode(data, flag)
+
+
+def _warmed(circle: np.ndarray, picture: np.ndarray) -> ImageCheck:
+    """Return a check that has seen this rig's pictures (the outside of the lens circle dark)."""
+    check = ImageCheck(circle)
+    for _ in range(ImageCheckOptions().outside_dark_frames):
+        assert check.check(picture) is None
+    return check
+
+
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_no_bag_frame_is_garbage_at_any_quality_or_size(bag):
+    circle, frames = _frames(bag)
+    check, edges = ImageCheck(circle), edge_valid(circle)
+    for i, bgr in enumerate(frames):
+        variants = [bgr] + [_recoded(bgr, q) for q in (QUALITIES if i % 3 == 0 else (50, 95))]
+        for frame in variants:
+            assert block_edge_steps(frame, edges).share <= 0.8 * MAX_SHARE, (bag.name, i)
+            assert check.check(frame) is None, (bag.name, i, check.figures(frame))
+        if i % 3 == 0:   # decoded at 1/2 and 1/4 size, as the doors and the overlay decode
+            for flag in REDUCED:
+                small = _recoded(bgr, 90, flag)
+                assert ImageCheck().check(small) is None, (bag.name, i, flag)
+
+
+def test_no_real_frame_is_garbage_at_any_quality_or_size():
+    suffixes = ('.jpg', '.png', '.ppm')
+    pictures = [p for folder in paths.real_data_sets() for p in sorted(folder.iterdir())
+                if p.suffix.lower() in suffixes and 'depth' not in p.name.lower()
+                and folder.name != 'deplex_tum_fr3']
+    assert len(pictures) >= (6 if paths.shared_data_dir().is_dir() else 2), pictures
+    for path in pictures:
+        bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+        variants = [bgr] + [_recoded(bgr, q) for q in QUALITIES]
+        variants += [_recoded(bgr, 90, flag) for flag in REDUCED]
+        for k, frame in enumerate(variants):
+            check = ImageCheck()   # their lenses' circles are not known: the whole frame
+            assert check.check(frame) is None, (path.name, k, check.figures(frame))
+
+
+def test_jpegs_with_10_flipped_bits_are_refused():
+    """
+    Refuse 10-flip JPEGs of every bag (a frame in 3, 3 seeds each): 323 of 326 measured.
+
+    Counted: those whose damage changes more than 1 % of the lens circle (a flip that changes
+    less, one block's texture or a small DC offset, leaves a picture). Image_check refused 274 of
+    the 326 before the block-row edge steps. Of all 824 (every frame): 817 refused; the 7 left are
+    a colour cast over the whole circle (damage in the first block row, outside the circle) and
+    moderate shifts whose steps the rows beside them hide (worst: 22 % of the circle changed).
+    """
+    tried = refused = 0
+    for bag in BAGS:
+        circle, frames = _frames(bag)
+        check = _warmed(circle, frames[0])
+        for i, bgr in enumerate(frames[::3]):
+            for seed in range(3):
+                rng = np.random.default_rng(1000 * seed + 3 * i)
+                damaged = decoded(damaged_jpeg(bgr, flips=10, rng=rng))
+                clean = decoded(damaged_jpeg(bgr, flips=0, rng=rng))
+                changed = cv2.absdiff(damaged, clean).max(axis=2) > CHANGED_LEVELS
+                if np.count_nonzero(changed & circle) <= 0.01 * circle.sum():
+                    continue
+                failure = check.check(damaged)
+                tried += 1
+                if failure is not None:
+                    assert failure.code is Reason.UNUSABLE_IMAGE
+                    assert 'decode garbage' in failure.message or 'noise' in failure.message
+                    refused += 1
+    assert tried >= 300
+    assert refused >= 0.985 * tried, f'{refused} of {tried} refused'
+
+
+def _dc_shift(bgr: np.ndarray, circle: np.ndarray, row: int, column: int,
+              offset: int) -> np.ndarray:
+    """
+    Offset the circle's pixels from (row, column) on in scan order.
+
+    As a damaged DC difference does (beyond the circle left dark: the outside check stays quiet).
+    """
+    shift = np.zeros(bgr.shape[:2], np.int16)
+    shift[row:row + 16, column:] = offset
+    shift[row + 16:] = offset
+    shifted = bgr.astype(np.int16) + (shift * circle)[..., None]
+    return np.clip(shifted, 0, 255).astype(np.uint8)
+
+
+def test_a_level_change_on_the_block_grid_is_garbage_off_it_a_picture():
+    bag = BAGS[0]
+    circle, frames = _frames(bag)
+    bgr = _recoded(frames[0], 90)
+    check = _warmed(circle, bgr)
+    on_grid = _dc_shift(bgr, circle, 512, 640, 40)
+    failure = check.check(on_grid)
+    assert failure is not None and 'decode garbage from row 512 down' in failure.message, failure
+    # the same change starting 3 rows lower: a picture's edge can fall there, the decoder's cannot
+    off_grid = _dc_shift(bgr, circle, 515, 640, 40)
+    assert block_edge_steps(off_grid, edge_valid(circle)).share < 0.5 * MAX_SHARE
+
+
+def test_no_edges_measured_on_a_tiny_or_dark_frame():
+    assert block_edge_steps(np.zeros((8, 8, 3), np.uint8)).row == -1
+    assert block_edge_steps(np.zeros((64, 64, 3), np.uint8)).share == 0.0
