@@ -9,7 +9,7 @@ A black, saturated or grey frame, i.i.d. noise or a JPEG decoded from damaged da
 that tells floor from wall: region growing then covers whatever the seed touches, and the sectors
 claim metres that rest on nothing (issue 16, point 1). `ImageCheck.check(bgr)` says why a frame
 carries no usable picture (a Failure with Reason.UNUSABLE_IMAGE), None when it does. Figures, on
-1280x960 in about 2-3 ms:
+1280x960 in about 3-4 ms (benchmarks/bench_image_check.py):
 
 - spread: grey levels between the 1st and 99th percentile of a 1/8 copy (area average) inside
   the image circle; a flat frame (black, white, grey, a lens cap with sensor noise) has ~0;
@@ -27,10 +27,11 @@ carries no usable picture (a Failure with Reason.UNUSABLE_IMAGE), None when it d
   for a picture at q90, up to 4.0 at q50 (door9_corners' smooth walls), 4-11 for colour bands
   of a damaged JPEG;
 - block-row edge steps (jpeg_garbage): the share of a block-row edge's columns with a sharp step
-  that the rows beside it do not have, at the worst edge: at most 0.30 for a picture (bags and
-  real frames, JPEG q50-95, decoded at 1/2 and 1/4), 0.77 or more for 95 % of the JPEGs with 10
-  flipped bits. It finds garbage from one row down that covers too little of the frame for the
-  other figures; such a frame is refused whole (why: jpeg_garbage).
+  that the rows beside it do not have, at the worst edge: at most 0.18 for a picture at full size
+  (bags and real frames, JPEG q50-95), 0.29 decoded at 1/2 or 1/4, 0.77 or more for 95 % of the
+  JPEGs with 10 flipped bits. It finds garbage from one row down that covers too little of the
+  frame for the other figures; such a frame is refused whole (why: jpeg_garbage). Of 824 10-flip
+  JPEGs changing more than 1 % of the circle 817 are refused (702 without it).
 """
 from __future__ import annotations
 

@@ -12,25 +12,33 @@ its edges sit on the 8x8 block grid: from the block where it starts to the right
 block row, and from the left end of the next row on. A picture's edges fall on any row; a long
 run of steps exactly at a block-row edge, with smooth rows on both sides, is the decoder's.
 
-`block_edge_steps(bgr)` measures, for every block-row edge y = 8k, the share of columns whose
-step across it is sharp and isolated: in luma larger than twice the steps one row above and below
-it and larger than them by `luma_step` levels; in chroma (upsampled from half size by libjpeg,
-which spreads a step over three rows, the middle one carrying half of it) larger than 1.5 times
-them and by `chroma_step` levels. Columns beyond the lens circle and those dark on both sides are not
-counted (without a circle: those dark on either side, the lens rim). The damage's step runs from column c of the block row
-starting at y to its right end, and from the left end to c at y + 16 (one MCU row of 4:2:0 JPEG
-further down), so each edge's share counts its columns or those of the edge 16 rows lower.
+`block_edge_steps(bgr, edge_valid)` measures, for every block-row edge y = 8k, the share of
+columns whose step across it is sharp and isolated: in luma larger than twice the steps one row
+above and below it and larger than them by `luma_step` levels; in chroma (upsampled from half
+size by libjpeg, which spreads a step over three rows, the middle one carrying half of it) larger
+than 1.5 times them and by `chroma_step` levels. Counted are the columns inside the lens circle
+with light on either side (without a circle: on both sides, so that the lens rim is no edge). The
+damage's step runs from column c of the block row starting at y to its right end, and from the
+left end to c at y + 16 (one MCU row of 4:2:0 JPEG further down), so each edge's share counts
+its stepped columns from c on and those of the edge 16 rows lower before c, at the c that counts
+most (not all of both: a picture's steps on two edges would add up).
 
-A frame whose worst edge has more than `max_share` of its columns stepped is garbage from that
-row down. Rule: such a frame is refused whole. The rows above the damage are a picture, but the
-damage runs to the bottom of the image, where the floor nearest the walker is; a floor grown over
-the rows above alone would end at an edge that is not there, and a second flip may sit higher up
-in a part too small to see. So the whole frame expands nothing (image_check says why).
+A partly damaged frame, garbage from row R down (an edge with more than `max_share` of its
+columns stepped), is refused whole. The rows above R are a picture, but the damage runs to the
+bottom of the image, where the floor nearest the walker is; a floor grown over the rows above
+alone would end at an edge that is not there, and a second flip higher up may have changed too
+little to be seen. So the frame expands nothing, and image_check says from which row.
 
-Figures (benchmarks/bench_image_check.py, 1280x960): ~2 ms per frame. On the 280 fisheye frames
-of the bundled bags, also re-encoded at JPEG quality 50-95 and decoded at 1/2 and 1/4 size, and
-the real frames: worst share 0.20; JPEGs with 10 flipped bits whose damage covers more than 1 % of
-the lens circle: 0.1-1.0, 0.77 or more in 95 % of them.
+Figures (benchmarks/bench_image_check.py: every fisheye frame of the 28 bundled bags, 1280x960):
+0.8 ms median per frame. Good frames: the bags' 280 frames as recorded, re-encoded at JPEG
+quality 50, 60, 70, 80, 90 and 95 and decoded at 1/2 and 1/4 size (2520), the 28 real frames the
+same way (252): none above 0.19 at full size (indoor8_checker_tiles at q50: tile edges on the
+grid; the real ds_outdoor_komatsu frame 0.18), 0.29 decoded at 1/2 (indoor7's ceiling line,
+sharpened onto a grid row; ds_outdoor_komatsu 0.28). JPEGs with 10
+flipped bits (3 seeds per frame) whose damage changes more than 1 % of the lens circle: 0.77 or
+more in 95 %; with the other checks 817 of 824 refused (702 without this one). Not refused: a
+colour cast over the whole circle (damage in the first block row, the picture intact) and
+moderate shifts that the texture beside them hides.
 """
 from __future__ import annotations
 
@@ -112,13 +120,17 @@ def block_edge_steps(bgr: np.ndarray, edge_valid: np.ndarray | None = None, *,
     if circle:
         lit &= edge_valid
     stepped &= lit
-    # the damage's staircase: this edge's columns or the next MCU row's
+    # the damage's staircase: this edge's columns from some c on and the next MCU row's before c
+    # (the best c for each edge: natural steps on both edges do not add up as a plain union would)
     lower = MCU_ROWS
-    stepped[:-lower] |= stepped[lower:]
+    before = np.cumsum(stepped, axis=1, dtype=np.int32) - stepped    # stepped columns before c
+    gain = np.zeros_like(before)
+    gain[:-lower] = before[lower:]
+    staircase = stepped.sum(axis=1) + (gain - before).max(axis=1)
     lit[:-lower] |= lit[lower:]
     counts = lit.sum(axis=1)
     enough = counts >= max(1, MIN_LIT_SHARE * lit.shape[1])
-    shares = np.where(enough, stepped.sum(axis=1) / np.maximum(counts, 1), 0.0)
+    shares = np.where(enough, staircase / np.maximum(counts, 1), 0.0)
     if not enough.any():
         return EdgeSteps(0.0, -1)
     over = np.flatnonzero(shares > max_share)
