@@ -44,12 +44,9 @@ def _recoded(bgr: np.ndarray, quality: int, flag: int = cv2.IMREAD_COLOR) -> np.
     return cv2.imdecode(data, flag)
 
 
-def _warmed(circle: np.ndarray, picture: np.ndarray) -> ImageCheck:
-    """Return a check that has seen this rig's pictures (the outside of the lens circle dark)."""
-    check = ImageCheck(circle)
-    for _ in range(ImageCheckOptions().outside_dark_frames):
-        assert check.check(picture) is None
-    return check
+def _checking_outside(circle: np.ndarray) -> ImageCheck:
+    """Return a check of a rig whose lens keeps the outside of its circle dark from the start."""
+    return ImageCheck(circle, ImageCheckOptions(outside_dark_frames=0))
 
 
 @pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
@@ -95,7 +92,7 @@ def test_jpegs_with_10_flipped_bits_are_refused():
     tried = refused = 0
     for bag in BAGS:
         circle, frames = _frames(bag)
-        check = _warmed(circle, frames[0])
+        check = _checking_outside(circle)
         for i, bgr in enumerate(frames[::3]):
             for seed in range(3):
                 rng = np.random.default_rng(1000 * seed + 3 * i)
@@ -132,7 +129,7 @@ def test_a_level_change_on_the_block_grid_is_garbage_off_it_a_picture():
     bag = BAGS[0]
     circle, frames = _frames(bag)
     bgr = _recoded(frames[0], 90)
-    check = _warmed(circle, bgr)
+    check = _checking_outside(circle)
     on_grid = _dc_shift(bgr, circle, 512, 640, 40)
     failure = check.check(on_grid)
     assert failure is not None and 'decode garbage from row 512 down' in failure.message, failure
