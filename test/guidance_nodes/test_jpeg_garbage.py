@@ -81,7 +81,7 @@ def test_no_real_frame_is_garbage_at_any_quality_or_size():
 
 def test_jpegs_with_10_flipped_bits_are_refused():
     """
-    Refuse 10-flip JPEGs of every bag (a frame in 3, 3 seeds each): 323 of 326 measured.
+    Refuse 10-flip JPEGs of every bag (a frame in 3, one seed each): 107 of 108 measured.
 
     Counted: those whose damage changes more than 1 % of the lens circle (a flip that changes
     less, one block's texture or a small DC offset, leaves a picture). Image_check refused 274 of
@@ -94,7 +94,7 @@ def test_jpegs_with_10_flipped_bits_are_refused():
         circle, frames = _frames(bag)
         check = _checking_outside(circle)
         for i, bgr in enumerate(frames[::3]):
-            for seed in range(3):
+            for seed in range(1):   # 3 seeds: 323 of 326 refused (38 s of the suite, not 13)
                 rng = np.random.default_rng(1000 * seed + 3 * i)
                 damaged = decoded(damaged_jpeg(bgr, flips=10, rng=rng))
                 clean = decoded(damaged_jpeg(bgr, flips=0, rng=rng))
@@ -107,7 +107,7 @@ def test_jpegs_with_10_flipped_bits_are_refused():
                     assert failure.code is Reason.UNUSABLE_IMAGE
                     assert 'decode garbage' in failure.message or 'noise' in failure.message
                     refused += 1
-    assert tried >= 300
+    assert tried >= 100
     assert refused >= 0.985 * tried, f'{refused} of {tried} refused'
 
 
