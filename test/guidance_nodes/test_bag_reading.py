@@ -51,7 +51,7 @@ def _write(path: Path, *, storage: StoragePlugin = StoragePlugin.SQLITE3,
         writer.write(image, stamp + 5_000_000, b'\x00\x01' if broken_image else _image(stamp, k))
         writer.write(text, stamp + 7_000_000,
                      TS.serialize_cdr(TS.types['std_msgs/msg/String'](data=f'n{k}'),
-                                                                'std_msgs/msg/String'))
+                                      'std_msgs/msg/String'))
     writer.close()
 
 

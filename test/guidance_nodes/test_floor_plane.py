@@ -162,10 +162,10 @@ def test_a_bed_is_no_floor_for_a_low_rig_without_a_mount():
 
 
 @pytest.mark.parametrize('case, why', [
-    (dict(floor=False, wall_m=0.8), 'expected up direction'),   # facing a wall, no floor at all
-    (dict(wall_m=0.55), ''),                                     # a sliver of floor at a wall
+    ({'floor': False, 'wall_m': 0.8}, 'expected up direction'),   # facing a wall, no floor at all
+    ({'wall_m': 0.55}, ''),                                     # a sliver of floor at a wall
     # a floor far too low to be walked on
-    (dict(height_m=3.0), 'expected up direction'),
+    ({'height_m': 3.0}, 'expected up direction'),
 ])
 def test_no_plane_when_there_is_no_floor(case, why):
     depth, _up = render_depth(noise=0.002, **case)

@@ -79,7 +79,9 @@ def run(mask: np.ndarray, obstacles: np.ndarray | None = None, plane: FloorPlane
 
 
 def test_a_rectangle_of_floor_in_front_projects_to_the_right_cells():
-    rect = lambda x, y: (x > 0.5) & (x < 8.0) & (np.abs(y) < 1.0)
+    def rect(x, y):
+        return (x > 0.5) & (x < 8.0) & (np.abs(y) < 1.0)
+
     result = run(render_mask(rect))
     assert result.ok and result.cells.dtype == np.int8 and result.cells.shape == SPEC.shape
     X, Y = cell_xy()
@@ -94,7 +96,9 @@ def test_a_rectangle_of_floor_in_front_projects_to_the_right_cells():
 
 
 def test_where_the_floor_stops_is_occupied_and_behind_it_unknown():
-    room = lambda x, y: (x < 4.0) & (np.abs(y) < 2.0)
+    def room(x, y):
+        return (x < 4.0) & (np.abs(y) < 2.0)
+
     cells = run(render_mask(room)).cells
     X, Y = cell_xy()
     wall_base = (X > 4.0) & (X < 4.05) & (np.abs(Y) < 1.5)   # the first cells past the floor
@@ -107,7 +111,9 @@ def test_where_the_floor_stops_is_occupied_and_behind_it_unknown():
 
 def test_far_floor_has_no_holes():
     """15 m ahead a pixel covers ~10 cells along the ray; the grid must still be solid."""
-    far = lambda x, y: (x > 1.0) & (x < 18.0) & (np.abs(y) < 1.5)
+    def far(x, y):
+        return (x > 1.0) & (x < 18.0) & (np.abs(y) < 1.5)
+
     cells = run(render_mask(far)).cells
     X, Y = cell_xy()
     band = (X > 10.0) & (X < 17.5) & (np.abs(Y) < 1.3)
@@ -115,7 +121,9 @@ def test_far_floor_has_no_holes():
 
 
 def test_depth_obstacle_points_are_occupied_over_the_floor():
-    open_floor = lambda x, y: (x > 0.4) & (x < 10.0) & (np.abs(y) < 5.0)
+    def open_floor(x, y):
+        return (x > 0.4) & (x < 10.0) & (np.abs(y) < 5.0)
+
     # A box 0.4 x 0.4 m, 0.1..0.6 m high at x = 2, y = 0.5: its points, in the depth frame.
     g = np.linspace(-0.2, 0.2, 9)
     box = np.array([[2.0 + a, 0.5 + b, h] for a in g for b in g for h in (0.1, 0.35, 0.6)])
@@ -129,7 +137,9 @@ def test_depth_obstacle_points_are_occupied_over_the_floor():
 
 
 def test_sparse_wall_points_close_into_a_solid_wall_that_does_not_move():
-    open_floor = lambda x, y: (x > 0.4) & (x < 10.0) & (np.abs(y) < 5.0)
+    def open_floor(x, y):
+        return (x > 0.4) & (x < 10.0) & (np.abs(y) < 5.0)
+
     # A wall face at y = 1.0 (x 2..6 m) seen as points 0.09 m apart: gaps of one cell between them.
     x = np.arange(2.0, 6.0, 0.09)
     wall = np.array([[a, 1.0 + 0.01, h] for a in x for h in (0.2, 0.8)])
@@ -189,7 +199,9 @@ def test_floor_hidden_by_the_wearers_legs_counts_as_free():
 
 
 def test_scan_is_the_thin_free_distance_per_bearing():
-    room = lambda x, y: (x > -0.5) & (x < 6.0) & (np.abs(y) < 3.0)
+    def room(x, y):
+        return (x > -0.5) & (x < 6.0) & (np.abs(y) < 3.0)
+
     result = run(render_mask(room))
     scan = result.scan.ranges_m
     assert (
@@ -315,8 +327,8 @@ def test_the_cell_to_pixel_lookup_matches_an_ocam_model():
     lines = [ln.split() for ln in files[0].read_text().splitlines() if ln.strip()
              and not ln.startswith('#')]
     height, width = (int(float(x)) for x in lines[4][:2])
-    d['fisheye'] = dict(frame_id='fisheye_optical_frame', width=width, height=height, fov_deg=185,
-                        model='ocam', ocam_file=files[0].name)
+    d['fisheye'] = {'frame_id': 'fisheye_optical_frame', 'width': width, 'height': height,
+                    'fov_deg': 185, 'model': 'ocam', 'ocam_file': files[0].name}
     model = fisheye_model(rig_from_dict(d, base_dir=calib).fisheye)
     assert _lookup_error_px(model, PLANE, within_m=10.0) < 0.5     # this lens: 470 px per radian
     assert _lookup_error_px(model, PLANE) < 1.5                    # at the rim, far away
@@ -333,8 +345,9 @@ def test_grid_spec_meets_the_contract_by_default():
 
 def test_grid_picture(tmp_path_factory):
     """Write the grid of a room with a doorway as a picture (x up, y left) to look at."""
-    room = lambda x, y: ((x < 4.0) & (np.abs(y) < 2.5)) | ((x >= 4.0) & (x < 9)
-                                                           & (np.abs(y) < 0.45))
+    def room(x, y):
+        return ((x < 4.0) & (np.abs(y) < 2.5)) | ((x >= 4.0) & (x < 9) & (np.abs(y) < 0.45))
+
     cells = run(render_mask(room)).cells
     view = np.full(cells.shape + (3,), 90, np.uint8)
     view[cells == FREE] = (255, 255, 255)

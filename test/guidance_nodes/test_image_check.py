@@ -7,23 +7,28 @@ Frames without a picture are refused with the reason; real and simulated picture
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
+import sys
 
 import cv2
-import numpy as np
-import pytest
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.bag_reading import messages
 from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.image_check import ImageCheck, ImageCheckOptions
+from guidance_nodes.image_check import ImageCheck
+from guidance_nodes.image_check import ImageCheckOptions
 from guidance_nodes.rig import load_rig
 from msg_adapters import colour_image_to_bgr
+import numpy as np
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from hostile_inputs import damaged_jpeg, decoded, unusable_frames  # noqa: E402
+from hostile_inputs import (  # noqa: E402, I100  (a sibling helper, after its sys.path line)
+    damaged_jpeg,
+    decoded,
+    unusable_frames,
+)
 
 BAGS = sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
 IMAGE_SUFFIXES = ('.jpg', '.png', '.ppm')

@@ -84,8 +84,8 @@ def test_ocam_rig_resolves_and_copies_its_calibration(tmp_path, rig_dict):
     calib = real_data('ocam_corridor_komatsu') / 'calib_results_0.txt'
     if not calib.is_file():
         pytest.skip(f'real OCamCalib file not present: {calib}')
-    rig_dict['fisheye'] = dict(frame_id='fisheye_optical_frame', width=1600, height=1600,
-                               fov_deg=185, model='ocam', ocam_file=str(calib))
+    rig_dict['fisheye'] = {'frame_id': 'fisheye_optical_frame', 'width': 1600, 'height': 1600,
+                           'fov_deg': 185, 'model': 'ocam', 'ocam_file': str(calib)}
     rig = rig_from_dict(rig_dict, source='mem', base_dir=Path('/'))
     saved = save_rig(rig, tmp_path / 'rig.yaml')
     assert (tmp_path / calib.name).read_bytes() == calib.read_bytes()
@@ -117,13 +117,13 @@ def test_the_mount_section_is_optional_validated_and_saved(tmp_path, rig_dict):
 
 
 @pytest.mark.parametrize('extra, message', [
-    (dict(model='ds', xi=-0.1, alpha=1.2),
+    ({'model': 'ds', 'xi': -0.1, 'alpha': 1.2},
      'fisheye.alpha must be in [0, 1) (double sphere), got 1.2'),
-    (dict(model='ds', xi=1.5, alpha=0.5),
+    ({'model': 'ds', 'xi': 1.5, 'alpha': 0.5},
      'fisheye.xi must be between -1 and 1 (double sphere), got 1.5'),
-    (dict(model='ds', alpha=0.5), 'fisheye.xi is missing'),
-    (dict(model='omni', xi=-0.2), 'fisheye.xi must be 0 or more (unified model), got -0.2'),
-    (dict(model='omni', xi=0.9, radtan=[0.1]),
+    ({'model': 'ds', 'alpha': 0.5}, 'fisheye.xi is missing'),
+    ({'model': 'omni', 'xi': -0.2}, 'fisheye.xi must be 0 or more (unified model), got -0.2'),
+    ({'model': 'omni', 'xi': 0.9, 'radtan': [0.1]},
      'fisheye.radtan must be a list of 4 numbers (k1, k2, p1, p2)'),
 ])
 def test_double_sphere_and_omni_values_are_checked(rig_dict, extra, message):
@@ -133,9 +133,10 @@ def test_double_sphere_and_omni_values_are_checked(rig_dict, extra, message):
     assert message in str(err.value)
 
 
-@pytest.mark.parametrize('extra', [dict(model='ds', xi=-0.02, alpha=0.56),
-                                   dict(model='omni', xi=0.8, radtan=[-0.3, 0.1, 0.0005, 0.0006]),
-                                   dict(model='omni', xi=1.2)])
+@pytest.mark.parametrize('extra', [{'model': 'ds', 'xi': -0.02, 'alpha': 0.56},
+                                   {'model': 'omni', 'xi': 0.8,
+                                    'radtan': [-0.3, 0.1, 0.0005, 0.0006]},
+                                   {'model': 'omni', 'xi': 1.2}])
 def test_double_sphere_and_omni_rigs_save_and_load(tmp_path, rig_dict, extra):
     del rig_dict['fisheye']['k']
     rig_dict['fisheye'].update(extra)

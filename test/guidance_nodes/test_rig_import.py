@@ -39,14 +39,13 @@ def _camchain(tmp_path: Path, **cams) -> Path:
     return path
 
 
-DEPTH_CAM = dict(camera_model='pinhole', intrinsics=[570.3, 570.3, 319.5, 239.5],
-                 distortion_model='radtan',
-                 distortion_coeffs=[0.0, 0.0, 0.0, 0.0], resolution=[640, 480],
-                 rostopic='/depth/image_raw')
-OMNI_CAM = dict(camera_model='omni', intrinsics=[0.80065662, 833.006, 830.345, 373.850, 253.749],
-                distortion_model='radtan', distortion_coeffs=[-0.33518750, 0.13211436, 0.00055967,
-                                                              0.00057686],
-                resolution=[752, 480], T_cn_cnm1=_turn(10.0, [0.0, -0.06, 0.01]))
+DEPTH_CAM = {'camera_model': 'pinhole', 'intrinsics': [570.3, 570.3, 319.5, 239.5],
+             'distortion_model': 'radtan', 'distortion_coeffs': [0.0, 0.0, 0.0, 0.0],
+             'resolution': [640, 480], 'rostopic': '/depth/image_raw'}
+OMNI_CAM = {'camera_model': 'omni', 'intrinsics': [0.80065662, 833.006, 830.345, 373.850, 253.749],
+            'distortion_model': 'radtan',
+            'distortion_coeffs': [-0.33518750, 0.13211436, 0.00055967, 0.00057686],
+            'resolution': [752, 480], 'T_cn_cnm1': _turn(10.0, [0.0, -0.06, 0.01])}
 
 
 def test_basalt_double_sphere_on_a_real_calibration_and_image(tmp_path):
@@ -90,10 +89,9 @@ def test_kalibr_camchain_with_an_omni_fisheye(tmp_path):
 
 def test_kalibr_chain_of_three_cameras_composes_the_extrinsics(tmp_path):
     middle = dict(DEPTH_CAM, T_cn_cnm1=_turn(20.0, [0.1, 0.0, 0.0]))
-    fisheye = dict(camera_model='ds', intrinsics=[-0.2, 0.57, 350.0, 350.0, 640.0, 480.0],
-                   distortion_model='none',
-                   distortion_coeffs=[], resolution=[1280, 960],
-                   T_cn_cnm1=_turn(-5.0, [0.0, 0.02, 0.0]))
+    fisheye = {'camera_model': 'ds', 'intrinsics': [-0.2, 0.57, 350.0, 350.0, 640.0, 480.0],
+               'distortion_model': 'none', 'distortion_coeffs': [], 'resolution': [1280, 960],
+               'T_cn_cnm1': _turn(-5.0, [0.0, 0.02, 0.0])}
     path = _camchain(tmp_path, cam0=DEPTH_CAM, cam1=middle, cam2=fisheye)
     rig, _notes = rig_from_calibration(read_calibration(path), base=BASE, fisheye_index=2,
                                        depth_index=0)
@@ -103,13 +101,12 @@ def test_kalibr_chain_of_three_cameras_composes_the_extrinsics(tmp_path):
 
 
 def test_kalibr_pinhole_equidistant_becomes_the_equidistant_model(tmp_path):
-    equi = dict(camera_model='pinhole', intrinsics=[330.0, 331.0, 639.5, 479.5],
-                distortion_model='equidistant',
-                distortion_coeffs=[0.01, -0.002, 0.0003, -0.00001], resolution=[1280, 960],
-                T_cn_cnm1=_turn(0.0, [0.0, -0.06, 0.0]))
-    rig, _notes = rig_from_calibration(read_calibration(_camchain(tmp_path, cam0=DEPTH_CAM,
-                                                                  cam1=equi)),
-                                       base=BASE, fov_deg=182)
+    equi = {'camera_model': 'pinhole', 'intrinsics': [330.0, 331.0, 639.5, 479.5],
+            'distortion_model': 'equidistant',
+            'distortion_coeffs': [0.01, -0.002, 0.0003, -0.00001], 'resolution': [1280, 960],
+            'T_cn_cnm1': _turn(0.0, [0.0, -0.06, 0.0])}
+    rig, _notes = rig_from_calibration(
+        read_calibration(_camchain(tmp_path, cam0=DEPTH_CAM, cam1=equi)), base=BASE, fov_deg=182)
     assert (rig.fisheye.model, rig.fisheye.k) == ('equidistant', (0.01, -0.002, 0.0003, -0.00001))
     assert isinstance(fisheye_model(rig.fisheye), EquidistantModel)
 
@@ -117,7 +114,7 @@ def test_kalibr_pinhole_equidistant_becomes_the_equidistant_model(tmp_path):
 @pytest.mark.parametrize('cam1, depth_distortion, message', [
     (dict(OMNI_CAM, camera_model='eucm', intrinsics=[0.6, 1.1, 300.0, 300.0, 640.0, 480.0],
           distortion_model='none', distortion_coeffs=[]), None,
-          'camera_model eucm with distortion_model none'),
+     'camera_model eucm with distortion_model none'),
     (dict(OMNI_CAM, distortion_model='equidistant'), None,
      'camera_model omni with distortion_model equidistant'),
     (OMNI_CAM, [0.1, -0.05, 0.0, 0.0], 'the depth camera as an undistorted pinhole'),
@@ -136,13 +133,15 @@ def test_basalt_two_cameras_and_the_unified_camera_type(tmp_path):
     data = json.loads((KOMATSU / 'calibration.json').read_text())
     value = data['value0']
     half = math.sqrt(0.5)   # depth camera turned 90 deg about the IMU's z, 5 cm to its side
-    value['T_imu_cam'].insert(0, dict(px=0.05, py=0.0, pz=0.0, qx=0.0, qy=0.0, qz=half, qw=half))
+    value['T_imu_cam'].insert(0, {'px': 0.05, 'py': 0.0, 'pz': 0.0,
+                                  'qx': 0.0, 'qy': 0.0, 'qz': half, 'qw': half})
     value['intrinsics'].insert(0, {'camera_type': 'pinhole',
-                                   'intrinsics': dict(fx=570.3, fy=570.3, cx=319.5, cy=239.5)})
+                                   'intrinsics': {'fx': 570.3, 'fy': 570.3,
+                                                  'cx': 319.5, 'cy': 239.5}})
     value['resolution'].insert(0, [640, 480])
     value['intrinsics'][1] = {'camera_type': 'ucm',
-                              'intrinsics': dict(fx=300.0, fy=301.0, cx=320.0, cy=240.0,
-                                                                       alpha=0.6)}
+                              'intrinsics': {'fx': 300.0, 'fy': 301.0, 'cx': 320.0, 'cy': 240.0,
+                                             'alpha': 0.6}}
     path = tmp_path / 'calibration.json'
     path.write_text(json.dumps(data))
     rig, _notes = rig_from_calibration(read_calibration(path), base=BASE, fov_deg=200)

@@ -246,7 +246,7 @@ def test_a_lone_earlier_match_is_taken_when_the_wait_is_over():
 
 @pytest.mark.parametrize('offset_ms, at_once', [(-20, True), (-25, True), (-29, True),
                                                 (-35, False),
-                                               (20, True), (25, True), (30, True)])
+                                                (20, True), (25, True), (30, True)])
 def test_a_depth_frame_before_its_fisheye_frame_pairs_as_one_after_it_does(offset_ms, at_once):
     # issue 16, point 6: 15 Hz captures whose depth frames are offset_ms off, and no depth frame
     # after the last one. Its depth frame pairs: before it, at once when the next depth frame (due

@@ -101,8 +101,8 @@ def test_saving_exclusively_refuses_another_ocam_file_of_the_same_name(tmp_path)
     source.mkdir()
     (source / 'calib_results_0.txt').write_bytes(calib.read_bytes())
     data = yaml.safe_load(paths.default_rig_file().read_text())
-    data['fisheye'] = dict(width=1600, height=1600, fov_deg=185, model='ocam',
-                           ocam_file='calib_results_0.txt')
+    data['fisheye'] = {'width': 1600, 'height': 1600, 'fov_deg': 185, 'model': 'ocam',
+                       'ocam_file': 'calib_results_0.txt'}
     (source / 'rig.yaml').write_text(yaml.safe_dump(data))
     rig = load_rig(source / 'rig.yaml')
     target = tmp_path / 'dst'

@@ -52,12 +52,11 @@ class Scene:
 def make_rig(width: int = 640, height: int = 480):
     scale = width / 1280
     return rig_from_dict({
-        'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5),
-        'fisheye': dict(width=width, height=height, fov_deg=182, model='equidistant', fx=330.0
-                        * scale,
-                        fy=330.0 * scale, cx=(width - 1) / 2, cy=(height - 1) / 2,
-                        k=[0.0, 0.0, 0.0, 0.0]),
-        'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, -0.06, 0.0])})
+        'depth': {'width': 640, 'height': 480, 'fx': 570.3, 'fy': 570.3, 'cx': 319.5, 'cy': 239.5},
+        'fisheye': {'width': width, 'height': height, 'fov_deg': 182, 'model': 'equidistant',
+                    'fx': 330.0 * scale, 'fy': 330.0 * scale,
+                    'cx': (width - 1) / 2, 'cy': (height - 1) / 2, 'k': [0.0, 0.0, 0.0, 0.0]},
+        'extrinsics': {'R': np.eye(3).tolist(), 't': [0.0, -0.06, 0.0]}})
 
 
 def chest_plane(pitch_deg: float = 45.0, height_m: float = 1.3) -> FloorPlane:

@@ -6,26 +6,37 @@ OCam corridor. The vertical views drawn go to the session's `pictures` folder.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import replace
+import math
 from pathlib import Path
 
 import cv2
-import numpy as np
-import pytest
-
-from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene,
-                         doors_scene,
-                         framed_door, render, save_picture, turned)
+from door_scenes import chest_plane
+from door_scenes import distractors_scene
+from door_scenes import DOOR
+from door_scenes import doors_scene
+from door_scenes import framed_door
+from door_scenes import PLANE
+from door_scenes import Rect
+from door_scenes import render
+from door_scenes import RIG
+from door_scenes import save_picture
+from door_scenes import Scene
+from door_scenes import turned
 from guidance_nodes import paths
-from guidance_nodes.doors.detector import ONE_LINE, DoorDetector
+from guidance_nodes.doors.detector import DoorDetector
+from guidance_nodes.doors.detector import ONE_LINE
 from guidance_nodes.doors.options import DoorOptions
-from guidance_nodes.doors.vertical_view import ViewSpec, build_view, view_transform
+from guidance_nodes.doors.vertical_view import build_view
+from guidance_nodes.doors.vertical_view import view_transform
+from guidance_nodes.doors.vertical_view import ViewSpec
 from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.options import with_values
 from guidance_nodes.rig import rig_from_dict
+import numpy as np
+import pytest
 
 
 # ------------------------------------------------------------------ detection
@@ -352,12 +363,12 @@ def test_real_corridor_jambs_are_vertical_lines(pictures):
     by making the jambs vertical). With a floor mask that floods every ray below the horizon
     (no wall line at all) nothing may be verified.
     """
-    rig = rig_from_dict({'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5,
-                                       cy=239.5),
-                         'fisheye': dict(width=1600, height=1600, fov_deg=185, model='ocam',
-                                         ocam_file='calib_results_0.txt'),
-                         'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, 0.0, 0.0])},
-                         base_dir=CORRIDOR)
+    rig = rig_from_dict({'depth': {'width': 640, 'height': 480, 'fx': 570.3, 'fy': 570.3,
+                                   'cx': 319.5, 'cy': 239.5},
+                         'fisheye': {'width': 1600, 'height': 1600, 'fov_deg': 185,
+                                     'model': 'ocam', 'ocam_file': 'calib_results_0.txt'},
+                         'extrinsics': {'R': np.eye(3).tolist(), 't': [0.0, 0.0, 0.0]}},
+                        base_dir=CORRIDOR)
     p, r = math.radians(4.0), math.radians(-0.5)
     Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
     plane = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=0.85)

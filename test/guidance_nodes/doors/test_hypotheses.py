@@ -16,9 +16,9 @@ from floor_plans import plan_boundary
 from floor_plans import plan_view
 from floor_plans import wall
 from guidance_nodes.doors.floor_boundary import FloorBoundary
+import guidance_nodes.doors.hypotheses as hypotheses
 from guidance_nodes.doors.hypotheses import fit_wall
 from guidance_nodes.doors.hypotheses import two_line_hypotheses
-import guidance_nodes.doors.hypotheses as hypotheses
 from guidance_nodes.doors.options import HypothesisOptions
 from guidance_nodes.doors.wall_foot import WallLine
 import numpy as np

@@ -25,7 +25,7 @@ from guidance_nodes.doors.verification import Check
 import pytest
 from wall_textures import DARK
 from wall_textures import FLOOR
-from wall_textures import O
+from wall_textures import OPTS
 from wall_textures import WALL
 from wall_textures import Wall
 
@@ -37,7 +37,7 @@ JAMB = JambGeometry(distance_m=DISTANCE_M, camera_height_m=CAMERA_M,
 
 
 def _wall(**kwargs) -> Wall:
-    return Wall(s_range=(-O.margin_m, REACH_M + O.margin_m), **kwargs)
+    return Wall(s_range=(-OPTS.margin_m, REACH_M + OPTS.margin_m), **kwargs)
 
 
 def _verify(wall: Wall, jamb: JambGeometry = JAMB, **kwargs):
@@ -58,7 +58,7 @@ def test_a_door_beside_a_jamb_passes():
 
 
 def test_a_door_cut_by_the_image_circle_passes_with_its_width_unknown():
-    v = _verify(_wall().hide(0.0, 2.6, 0.6, REACH_M + O.margin_m))
+    v = _verify(_wall().hide(0.0, 2.6, 0.6, REACH_M + OPTS.margin_m))
     assert (
         v.ok and v.end == UNSEEN and not v.measured and v.width_m == pytest.approx(0.6, abs=0.05)
     )
@@ -106,13 +106,13 @@ def test_the_region_must_have_a_door_width(case):
     if case == 'wider_than_a_door':
         wall = _wall(width_m=1.5)
     elif case == 'narrow':
-        wall = _wall().hide(0.0, 2.6, 0.25, REACH_M + O.margin_m)
+        wall = _wall().hide(0.0, 2.6, 0.25, REACH_M + OPTS.margin_m)
     elif case == 'short_of_a_door':
         wall = _wall(width_m=0.5)
     elif case == 'wider_than_reach':
-        wall = _wall(width_m=REACH_M + O.margin_m)
+        wall = _wall(width_m=REACH_M + OPTS.margin_m)
     else:
-        wall = _wall(width_m=1.3).hide(0.0, 2.6, 1.3, REACH_M + O.margin_m)
+        wall = _wall(width_m=1.3).hide(0.0, 2.6, 1.3, REACH_M + OPTS.margin_m)
     _refused_by(wall, OneLineCheck.REGION_WIDTH)
 
 
@@ -163,7 +163,7 @@ def test_the_region_must_reach_the_floor_over_most_of_its_width():
     would refuse that row first) the floor contact refuses it.
     """
     wall = _wall(door=DARK).paint((70.0, -20.0, -20.0), 0.0, 0.1, 0.9 * 0.6, 0.9)
-    _refused_by(wall, OneLineCheck.FLOOR_CONTACT, verify_options=replace(O, min_row_share=0.0))
+    _refused_by(wall, OneLineCheck.FLOOR_CONTACT, verify_options=replace(OPTS, min_row_share=0.0))
 
 
 def test_the_oriented_box_must_have_a_door_aspect():

@@ -116,7 +116,7 @@ def test_doors_on_opposite_walls_and_side_by_side_stay_apart():
 def test_a_door_outside_the_gate_starts_a_new_track(change):
     tracker = DoorTracker()
     first = [tracker.update(T0 + k * NS // 15, DoorResult(doors=[_door(4.0)])) for k in range(2)]
-    moved = dict(x=4.0, y=1.2, yaw=LEFT_YAW, width_m=0.9) | change
+    moved = {'x': 4.0, 'y': 1.2, 'yaw': LEFT_YAW, 'width_m': 0.9} | change
     after = tracker.update(T0 + 2 * NS // 15, DoorResult(doors=[_door(**moved)]))
     # the new one is tentative, the old one unmeasured
     assert len(first[1]) == 1 and after == []

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from wall_textures import DARK
 from wall_textures import DOOR
-from wall_textures import O
+from wall_textures import OPTS
 from wall_textures import TOP_M
 from wall_textures import WALL
 from wall_textures import Wall
@@ -70,8 +70,7 @@ def test_top_edge_below_a_door_height():
     """A door-like panel 1.75 m tall (a low cupboard door, a panel): its top edge is too low."""
     v = _verify(Wall(top_m=1.75))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
-    assert v.height_m < O.door_height_min_m
-
+    assert v.height_m < OPTS.door_height_min_m
 
 
 def test_top_edge_above_a_door_height():
@@ -80,7 +79,7 @@ def test_top_edge_above_a_door_height():
     """
     v = _verify(Wall(top_m=2.4))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
-    assert v.height_m > O.door_height_max_m
+    assert v.height_m > OPTS.door_height_max_m
 
 
 def test_a_step_weaker_than_min_top_step_is_no_top_edge():
@@ -100,9 +99,10 @@ def test_the_image_border_above_is_no_top_edge():
 
     That far stronger step is no top edge, the door's own at 2.05 m is.
     """
-    everywhere = (-O.margin_m, WIDTH_M + O.margin_m)
+    everywhere = (-OPTS.margin_m, WIDTH_M + OPTS.margin_m)
     v = _verify(Wall().paint((0.0, 0.0, 0.0), 2.41, 2.6, *everywhere).hide(2.41, 2.6, *everywhere))
     assert v.ok and 2.0 <= v.height_m <= 2.2
+
 
 def test_top_edge_must_be_sharp():
     """
@@ -144,7 +144,6 @@ def test_the_wall_beside_must_run_on_past_the_top_edge():
                 Check.WALL_ENDS_AT_TOP)
 
 
-
 def test_a_side_not_seen_past_the_top_edge_does_not_run_on():
     """
     The same two-tone wall with the left side outside the fisheye above 2 m.
@@ -154,6 +153,7 @@ def test_a_side_not_seen_past_the_top_edge_does_not_run_on():
     wall = Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M
                         + 0.3).hide(2.0, 2.6, -0.3, -0.01)
     _refused_by(wall, Check.WALL_ENDS_AT_TOP)
+
 
 def test_no_wall_seen_beside_the_jambs():
     """The wall beside both jambs is outside the fisheye below 1.5 m (seen only near the top)."""
@@ -190,14 +190,14 @@ def test_floor_wall_junction_must_show():
     _refused_by(Wall(floor=WALL), Check.NO_JUNCTION)
 
 
-
 def test_floor_wall_junction_must_show_on_both_sides():
     """
     Only in front of the right side has the floor the wall's colour (the mask ends short there).
     """
     wall = Wall()
-    wall.floor[:, wall.s >= WIDTH_M + O.margin_gap_m] = WALL
+    wall.floor[:, wall.s >= WIDTH_M + OPTS.margin_gap_m] = WALL
     _refused_by(wall, Check.NO_JUNCTION)
+
 
 def test_no_colour_jump_inside_a_panel():
     """

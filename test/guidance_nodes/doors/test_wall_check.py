@@ -26,23 +26,23 @@ import numpy as np
 import pytest
 
 VIEW = plan_view()
-O = HypothesisOptions()
+OPTS = HypothesisOptions()
 LEFT, RIGHT = (3.0, 0.45), (3.0, -0.45)
 BACK_M = math.hypot(4.5, 0.45)        # the floor behind an open door reaches a wall at x = 4.5 m
 
 
-def _hypotheses(segments, lines, options: HypothesisOptions = O):
+def _hypotheses(segments, lines, options: HypothesisOptions = OPTS):
     return two_line_hypotheses(VIEW, plan_boundary(VIEW, segments), lines, options=options)
 
 
-def _only(segments, lines, options: HypothesisOptions = O, variant: str | None = None):
+def _only(segments, lines, options: HypothesisOptions = OPTS, variant: str | None = None):
     found = [h for h in _hypotheses(segments, lines, options) if variant is None
              or h.variant == variant]
     assert len(found) == 1, [(h.variant, h.reason) for h in found]
     return found[0]
 
 
-def _refused_by(rejection: Rejection, segments, lines, options: HypothesisOptions = O,
+def _refused_by(rejection: Rejection, segments, lines, options: HypothesisOptions = OPTS,
                 variant=None) -> None:
     h = _only(segments, lines, options, variant)
     assert not h.on_wall and h.rejection is rejection, (h.rejection, h.reason)
@@ -65,29 +65,30 @@ def _oblique_door(distance_m: float, incidence_deg: float, width_m: float):
 
 def test_a_margin_along_the_wall_line_is_wall():
     delta, tol = np.zeros(20), np.full(20, 0.06)
-    assert margin_verdict(delta, tol, np.linspace(0.05, 0.3, 20), O) is Margin.WALL
+    assert margin_verdict(delta, tol, np.linspace(0.05, 0.3, 20), OPTS) is Margin.WALL
 
 
 def test_a_margin_seen_in_too_few_columns_is_unseen():
-    assert margin_verdict(np.zeros(1), np.full(1, 0.06), np.array([0.1]), O) is Margin.UNSEEN
+    assert margin_verdict(np.zeros(1), np.full(1, 0.06), np.array([0.1]), OPTS) is Margin.UNSEEN
     delta = np.where(np.arange(20) < 8, 0.0, np.nan)             # 40 % of the columns seen
-    assert margin_verdict(delta, np.full(20, 0.06), np.linspace(0.05, 0.3, 20), O) is Margin.UNSEEN
+    assert margin_verdict(delta, np.full(20, 0.06), np.linspace(0.05, 0.3, 20),
+                          OPTS) is Margin.UNSEEN
 
 
 def test_a_margin_bunched_at_the_jamb_is_no_wall():
     """
     On the line but all within 3 cm of each other along it: a corner seen edge-on, not a wall.
     """
-    verdict = margin_verdict(np.zeros(20), np.full(20, 0.06), np.linspace(0.05, 0.08, 20), O)
+    verdict = margin_verdict(np.zeros(20), np.full(20, 0.06), np.linspace(0.05, 0.08, 20), OPTS)
     assert verdict is Margin.MIXED
 
 
 def test_a_margin_behind_or_in_front_of_the_line():
     along, tol = np.linspace(0.05, 0.3, 20), np.full(20, 0.06)
-    assert margin_verdict(np.full(20, 0.5), tol, along, O) is Margin.BEHIND
-    assert margin_verdict(np.full(20, -0.5), tol, along, O) is Margin.FRONT
+    assert margin_verdict(np.full(20, 0.5), tol, along, OPTS) is Margin.BEHIND
+    assert margin_verdict(np.full(20, -0.5), tol, along, OPTS) is Margin.FRONT
     # every other column on the line, along all of the margin: not enough of it for a wall
-    assert margin_verdict(np.where(np.arange(20) % 2, 0.5, 0.0), tol, along, O) is Margin.BEHIND
+    assert margin_verdict(np.where(np.arange(20) % 2, 0.5, 0.0), tol, along, OPTS) is Margin.BEHIND
 
 
 # ------------------------------------------------------------------ pairs on floor plans

@@ -16,7 +16,7 @@ from guidance_nodes.doors.options import VerifyOptions
 from guidance_nodes.doors.texture import WallTexture
 import numpy as np
 
-O = VerifyOptions()
+OPTS = VerifyOptions()
 WALL = (80.0, 0.0, 5.0)
 DOOR = (45.0, 10.0, 30.0)
 FLOOR = (50.0, -5.0, -12.0)
@@ -31,9 +31,9 @@ class Wall:
     def __init__(self, *, door=DOOR, wall=WALL, floor=FLOOR, top_m: float = TOP_M,
                  width_m: float = WIDTH_M,
                  s_range: tuple[float, float] | None = None) -> None:
-        s0, s1 = s_range if s_range is not None else (-O.margin_m, WIDTH_M + O.margin_m)
-        self.s = np.arange(s0, s1 + 1e-9, O.texture_step_m)
-        self.z = np.arange(O.texture_top_m, -1e-9, -O.texture_step_m)
+        s0, s1 = s_range if s_range is not None else (-OPTS.margin_m, WIDTH_M + OPTS.margin_m)
+        self.s = np.arange(s0, s1 + 1e-9, OPTS.texture_step_m)
+        self.z = np.arange(OPTS.texture_top_m, -1e-9, -OPTS.texture_step_m)
         self.lab = np.empty((len(self.z), len(self.s), 3), np.float32)
         self.lab[:] = wall
         self.seen = np.ones(self.lab.shape[:2], bool)

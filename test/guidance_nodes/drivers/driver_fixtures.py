@@ -51,7 +51,7 @@ class ScriptedSource:
     def end(self) -> None:
         self._end.set()
 
-    def open(self) -> None:
+    def open(self) -> None:  # noqa: A003  (the Source protocol's method name)
         if self._outage_until is not None and time.monotonic() < self._outage_until:
             self.failed_opens.append(time.monotonic())
             raise SourceUnavailable('no device (scripted: still unplugged)')

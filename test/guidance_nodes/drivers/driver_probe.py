@@ -50,9 +50,8 @@ def main() -> int:
                      reliability=ReliabilityPolicy.RELIABLE)
 
     def on_image(msg) -> None:
-        record = dict(stamp_ns=_stamp(msg.header), frame_id=msg.header.frame_id,
-                      recv_s=time.time(),
-                      data=bytes(msg.data))
+        record = {'stamp_ns': _stamp(msg.header), 'frame_id': msg.header.frame_id,
+                  'recv_s': time.time(), 'data': bytes(msg.data)}
         if args.compressed:
             record.update(format=msg.format)
         else:
@@ -61,20 +60,21 @@ def main() -> int:
         got['images'].append(record)
 
     def on_info(msg: CameraInfo) -> None:
-        got['infos'].append(dict(stamp_ns=_stamp(msg.header), frame_id=msg.header.frame_id,
-                                 width=msg.width, height=msg.height,
-                                 distortion_model=msg.distortion_model,
-                                 d=list(msg.d), k=list(msg.k), p=list(msg.p), recv_s=time.time()))
+        got['infos'].append({'stamp_ns': _stamp(msg.header), 'frame_id': msg.header.frame_id,
+                             'width': msg.width, 'height': msg.height,
+                             'distortion_model': msg.distortion_model,
+                             'd': list(msg.d), 'k': list(msg.k), 'p': list(msg.p),
+                             'recv_s': time.time()})
 
     def on_diagnostics(msg: DiagnosticArray) -> None:
         for status in msg.status:
             if status.hardware_id == args.node:
-                got['diagnostics'].append(dict(recv_s=time.time(),
-                                               level=int.from_bytes(status.level, 'little')
-                                               if isinstance(status.level,
-                                                             bytes) else int(status.level),
-                                               message=status.message, name=status.name,
-                                               values={kv.key: kv.value for kv in status.values}))
+                got['diagnostics'].append({
+                    'recv_s': time.time(),
+                    'level': int.from_bytes(status.level, 'little')
+                    if isinstance(status.level, bytes) else int(status.level),
+                    'message': status.message, 'name': status.name,
+                    'values': {kv.key: kv.value for kv in status.values}})
 
     image_sub = node.create_subscription(CompressedImage if args.compressed else Image,
                                          args.image_topic,

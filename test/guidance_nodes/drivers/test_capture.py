@@ -68,7 +68,7 @@ class _Crashing:
     def __init__(self):
         self.opens = 0
 
-    def open(self):
+    def open(self):  # noqa: A003  (the Source protocol's method name)
         self.opens += 1
 
     def read(self):

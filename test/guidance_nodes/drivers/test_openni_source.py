@@ -40,7 +40,7 @@ needs_openni = pytest.mark.skipif(not _openni_available(),
 
 @needs_openni
 def test_library_loads_and_reports_no_device():
-    got = _run('''
+    got = _run("""
         import json
         from guidance_nodes.drivers.openni_source import OpenNISource, initialize
         from guidance_nodes.drivers.source import SourceUnavailable
@@ -51,7 +51,7 @@ def test_library_loads_and_reports_no_device():
         except SourceUnavailable as err:
             message = str(err)
         print(json.dumps(dict(folder=folder, message=message)))
-    ''')
+    """)
     assert (Path(got['folder']) / LIBRARY_NAME).is_file()
     assert (
         got['message'] == 'no OpenNI2 device found (is the Xtion plugged in? lsusb should list '
@@ -60,7 +60,7 @@ def test_library_loads_and_reports_no_device():
 
 @needs_openni
 def test_unknown_uri_and_missing_recording_are_named():
-    got = _run('''
+    got = _run("""
         import json
         from guidance_nodes.drivers.openni_source import OpenNISource
         from guidance_nodes.drivers.source import SourceUnavailable
@@ -71,7 +71,7 @@ def test_unknown_uri_and_missing_recording_are_named():
             except SourceUnavailable as err:
                 out[uri] = str(err)
         print(json.dumps(out))
-    ''')
+    """)
     assert got['1d27/0601@3/7'].startswith(
         "cannot open OpenNI2 device 1d27/0601@3/7: DeviceOpen: Couldn't open"
     )
@@ -83,16 +83,17 @@ def test_unknown_uri_and_missing_recording_are_named():
 
 def test_missing_library_says_how_to_install_it(tmp_path):
     got = _run(
-        f'''
+        f"""
         import json
         from guidance_nodes.drivers import openni_source
         from guidance_nodes.drivers.source import DriverMissing
-        openni_source.LIBRARY_NAME = 'libOpenNI2-not-here.so'   # as on a machine without libopenni2-0
+        # as on a machine without libopenni2-0
+        openni_source.LIBRARY_NAME = 'libOpenNI2-not-here.so'
         try:
             openni_source.OpenNISource(library_dir={str(tmp_path)!r}).open()
         except DriverMissing as err:
             print(json.dumps(dict(message=str(err))))
-    ''',
+    """,
         env={'OPENNI2_REDIST64': '', 'OPENNI2_REDIST': ''},
     )
     assert got['message'].startswith(
@@ -103,7 +104,7 @@ def test_missing_library_says_how_to_install_it(tmp_path):
 
 @needs_openni
 def test_real_frames_from_the_openni2_software_device():
-    got = _run('''
+    got = _run("""
         import json, time
         import numpy as np
         from guidance_nodes.drivers.openni_source import OpenNISource
@@ -122,7 +123,7 @@ def test_real_frames_from_the_openni2_software_device():
             zeros=[float((a == 0).mean()) for a in arrays], max=[int(a.max()) for a in arrays],
             distinct=len({a.tobytes() for a in arrays}), gaps_ms=np.diff(stamps).tolist(),
             stamp_vs_now_s=(time.time_ns() - again[0]) / 1e9, again_shape=list(again[1].shape))))
-    ''')
+    """)
     assert (
         got['shapes'] == [[240, 320]] and got['dtypes'] == ['uint16']
         and got['again_shape'] == [240, 320])

@@ -13,9 +13,9 @@ def test_delays_double_up_to_the_maximum_and_reset():
     assert policy.attempts == 0 and policy.next_delay_s() == 0.5
 
 
-@pytest.mark.parametrize('kwargs', [dict(initial_delay_s=0.0), dict(initial_delay_s=2.0,
-                                                                    max_delay_s=1.0),
-                                    dict(factor=0.5)])
+@pytest.mark.parametrize('kwargs', [{'initial_delay_s': 0.0},
+                                    {'initial_delay_s': 2.0, 'max_delay_s': 1.0},
+                                    {'factor': 0.5}])
 def test_unbounded_settings_are_refused(kwargs):
     with pytest.raises(ValueError):
         ReconnectPolicy(**kwargs)

@@ -19,4 +19,3 @@ def test_every_option_is_described_and_its_default_lies_in_its_range():
             assert not out_of_range(leaf, value), out_of_range(leaf, value)
     # every group too
     assert all(f.metadata['description'] for f in dataclasses.fields(ExpansionOptions))
-

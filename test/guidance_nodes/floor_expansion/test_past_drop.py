@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-from guidance_nodes import topics
 from guidance_nodes.floor_drops import BEARINGS
 from guidance_nodes.floor_drops import DropEdge
 from guidance_nodes.floor_drops import find_drops
@@ -25,7 +24,6 @@ from guidance_nodes.sim.cases import get_case
 from guidance_nodes.sim.generate import DepthSample
 from guidance_nodes.sim.generate import FisheyeSample
 from guidance_nodes.sim.generate import generate
-from msg_adapters import depth_to_metres
 import numpy as np
 import pytest
 

@@ -20,13 +20,13 @@ import numpy as np
 import pytest
 
 # Basalt calibration of a real 640x480 fisheye (ds_outdoor_komatsu/calibration.json, MIT).
-KOMATSU_DS = dict(width=640, height=480, fx=122.5533262583915, fy=121.79271712838818,
-                  cx=318.86121757059797,
-                  cy=235.7432966284313, xi=-0.02235598738719681, alpha=0.562863934931952)
+KOMATSU_DS = {'width': 640, 'height': 480, 'fx': 122.5533262583915, 'fy': 121.79271712838818,
+              'cx': 318.86121757059797, 'cy': 235.7432966284313, 'xi': -0.02235598738719681,
+              'alpha': 0.562863934931952}
 # The omni-radtan camera of Kalibr's camchain.yaml example (752x480).
-KALIBR_OMNI = dict(width=752, height=480, fx=833.006, fy=830.345, cx=373.850, cy=253.749,
-                   xi=0.80065662,
-                   radtan=(-0.33518750, 0.13211436, 0.00055967, 0.00057686))
+KALIBR_OMNI = {'width': 752, 'height': 480, 'fx': 833.006, 'fy': 830.345, 'cx': 373.850,
+               'cy': 253.749, 'xi': 0.80065662,
+               'radtan': (-0.33518750, 0.13211436, 0.00055967, 0.00057686)}
 
 
 def _models():

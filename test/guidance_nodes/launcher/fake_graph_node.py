@@ -25,13 +25,14 @@ from std_msgs.msg import String
 
 
 class FakeGraph(Node):
+
     def __init__(self):
         super().__init__('fake_graph', automatically_declare_parameters_from_overrides=True)
         self.params = {name: self.get_parameter_or(name,
                                                    rclpy.Parameter(name, value=default)).value
                        for name, default in (('drop_every', 0), ('die_after', 0),
                                              ('die_once_file', ''),
-                                                ('fail_at_start', False))}
+                                             ('fail_at_start', False))}
         rig = self.get_parameter_or('rig_file', rclpy.Parameter('rig_file', value='')).value
         if self.params['fail_at_start'] or not rig:
             raise RuntimeError(f'fake graph cannot start: rig_file={rig!r}')
@@ -47,9 +48,8 @@ class FakeGraph(Node):
     def on_frame(self, msg) -> None:
         self.frames += 1
         once = self.params['die_once_file']
-        if (
-            self.params['die_after'] and self.frames >= self.params['die_after']
-            and not (once and Path(once).exists())):
+        if (self.params['die_after'] and self.frames >= self.params['die_after']
+                and not (once and Path(once).exists())):
             if once:
                 Path(once).touch()
             self.get_logger().error('fake graph dies on purpose')

@@ -32,8 +32,10 @@ def test_the_grid_picture_has_forward_up_and_the_left_on_the_left():
     cells[200:260, 0:60] = 0
     cells[190:210, 100:120] = 100                        # occupied: 5..6 m ahead, straight on
     picture = grid_picture(cells, resolution, origin, pixels_per_m=20, ahead_m=16, side_m=10)
-    px = lambda x, y: picture[int((16 - x) * 20),
-                              int((10 - y) * 20)]   # noqa: E731  footprint (x, y) -> pixel
+
+    def px(x, y):   # footprint (x, y) -> pixel
+        return picture[int((16 - x) * 20), int((10 - y) * 20)]
+
     assert tuple(px(1.5, 1.5)) == FREE_BGR               # ahead-left: left half, near the bottom
     assert tuple(px(1.5, -1.5)) == UNKNOWN_BGR           # ahead-right is not free
     assert tuple(px(5.5, 0.2)) == OCCUPIED_BGR           # the obstacle is up the middle

@@ -4,18 +4,22 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
-from pathlib import Path
-
-import pytest
 
 from guidance_nodes import paths
-from guidance_nodes.launcher.graph import (ALL_NODES, NODE_MAIN, PROCESSING_NODES, NodeSpec,
-                                           OverrideError,
-                                           graph_commands, node_command, parse_overrides,
-                                           select_nodes)
+from guidance_nodes.launcher.graph import ALL_NODES
+from guidance_nodes.launcher.graph import graph_commands
+from guidance_nodes.launcher.graph import node_command
+from guidance_nodes.launcher.graph import NODE_MAIN
+from guidance_nodes.launcher.graph import NodeSpec
+from guidance_nodes.launcher.graph import OverrideError
+from guidance_nodes.launcher.graph import parse_overrides
+from guidance_nodes.launcher.graph import PROCESSING_NODES
+from guidance_nodes.launcher.graph import select_nodes
 from launcher_fixtures import child_env
+import pytest
 
 
 def test_a_node_command_names_the_node_its_config_the_rig_and_overrides_last(tmp_path):

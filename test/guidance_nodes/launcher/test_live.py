@@ -12,25 +12,29 @@ processing graph, /guidance/sectors answers the drivers' captures.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import re
 import signal
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
-import numpy as np
-import pytest
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.bag_reading import messages
 from guidance_nodes.launcher.graph import DRIVER_NODES
 from guidance_nodes.launcher.live import run_live
 from guidance_nodes.launcher.record import RecordError
+import numpy as np
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'drivers'))
-from driver_fixtures import Probe, real_frames, write_input_bag  # noqa: E402
+from driver_fixtures import (  # noqa: E402, I100  (a sibling helper, after its sys.path line)
+    Probe,
+    real_frames,
+    write_input_bag,
+)
 
 pytestmark = pytest.mark.skipif(real_frames() is None,
                                 reason=f"real frames missing in {paths.real_data('cape_tunnel')}")
@@ -128,6 +132,7 @@ def test_live_records_what_the_drivers_publish_and_it_replays(tmp_path, walk):
                                        m.stamp_ns) for m in c.messages]) for c in captures]
         assert [m.topic for m in capture.messages][-1] == topics.FISHEYE_IMAGE
 
+
 def test_live_never_overwrites_a_recording(tmp_path, walk):
     bag, _frames, _period = walk
     existing = tmp_path / 'walk1'
@@ -137,9 +142,8 @@ def test_live_never_overwrites_a_recording(tmp_path, walk):
         run_live(rig_file=bag / 'rig.yaml', record=existing, overrides=_replay_params(bag),
                  stop=threading.Event(), nodes=DRIVER_NODES, echo_nodes=False, say=lambda _t: None)
     result = subprocess.run([str(Path(sys.executable).with_name('guidance-launch')), 'live',
-                             '--record',
-                             str(existing)], capture_output=True, text=True, timeout=60,
-                             env=dict(os.environ))
+                             '--record', str(existing)],
+                            capture_output=True, text=True, timeout=60, env=dict(os.environ))
     assert result.returncode == 1 and 'exists already' in result.stderr
     assert [p.name for p in existing.iterdir()] == ['keep.txt']
 
@@ -185,7 +189,7 @@ def test_the_whole_live_graph_answers_the_drivers(tmp_path, walk):
     recorded = tmp_path / 'recorded'
     replay = subprocess.run([argv[0], 'replay', str(recorded), '--lockstep', '--max-frames', '3',
                              '--timeout', '10'], capture_output=True, text=True, timeout=180,
-                             env=dict(os.environ))
+                            env=dict(os.environ))
     assert replay.returncode == 0, replay.stderr[-3000:]
     assert 'recorded: 3 captures in, ' in replay.stderr, replay.stderr[-3000:]
     assert set(_dropped_stamps_ms(replay.stderr)) <= _fisheye_only_captures_ms(

@@ -11,6 +11,7 @@ from guidance_nodes.launcher.progress import summary_text
 
 
 class _Tty(io.StringIO):
+
     def isatty(self) -> bool:
         return True
 

@@ -12,7 +12,6 @@ import subprocess
 import threading
 import time
 
-from guidance_nodes.bag_reading import BagError
 from guidance_nodes.bag_reading import messages
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.graph import NodeSpec
@@ -35,9 +34,8 @@ FAKE = (NodeSpec('fake_graph', 'fake_graph_node'),)
 
 
 def _options(**kw) -> ReplayOptions:
-    base = dict(nodes=FAKE, env=child_env(), progress=False, answer_timeout_s=2.0,
-                say=lambda _t: None,
-                ready_timeout_s=60.0)
+    base = {'nodes': FAKE, 'env': child_env(), 'progress': False, 'answer_timeout_s': 2.0,
+            'say': lambda _t: None, 'ready_timeout_s': 60.0}
     return ReplayOptions(**{**base, **kw})
 
 
@@ -158,9 +156,8 @@ def test_the_player_publishes_the_bag_bytes_unchanged(tmp_path):
         executor.add_node(node)
         threading.Thread(target=executor.spin, daemon=True).start()
         deadline = time.monotonic() + 5
-        while (
-            player.publishers['/depth/image_raw'].get_subscription_count() < 1
-            and time.monotonic() < deadline):
+        while (player.publishers['/depth/image_raw'].get_subscription_count() < 1
+               and time.monotonic() < deadline):
             time.sleep(0.02)
         player.play(source, lockstep=False, rate=4.0, answer_timeout_s=0.1, stop=threading.Event(),
                     check=lambda: None, progress=False)

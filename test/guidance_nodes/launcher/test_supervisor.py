@@ -129,7 +129,7 @@ def test_a_side_branch_that_cannot_start_is_left_out_and_the_graph_goes_on():
     side = ChildSpec('overlay',
                      [PY, '-c',
                       'import sys\nprint("cannot start: bad parameter", file=sys.stderr)\n'
-                                 'sys.exit(1)'], critical=False)
+                      'sys.exit(1)'], critical=False)
     core = ChildSpec('floor_plane', [PY, '-c', 'import time; time.sleep(60)'])
     sup = Supervisor([side, core], startup_s=10.0, echo=False, log=logs.append)
     sup.start()

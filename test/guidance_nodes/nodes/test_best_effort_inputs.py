@@ -57,7 +57,7 @@ def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: boo
     feeder.send({'fisheye': capture.fisheye})
     return feeder.spin_until(lambda: any(not floor or image_to_array(m).any()
                                          for m in answers('expanded')[expanded_before:]),
-                                         timeout_s)
+                             timeout_s)
 
 
 def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]:

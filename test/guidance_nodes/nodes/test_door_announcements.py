@@ -13,31 +13,38 @@ The test process plays floor_plane, floor_expansion and the fisheye driver for d
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-import numpy as np
-import pytest
-import rclpy
-from geometry_msgs.msg import PoseArray, TransformStamped
-from nav_msgs.msg import OccupancyGrid
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import Image, LaserScan
-from std_msgs.msg import String
-from visualization_msgs.msg import MarkerArray
-
-from guidance_nodes import paths, topics
+from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import TransformStamped
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.free_space import GridSpec
 from guidance_nodes.geometry.floor_frame import footprint_transform
 from guidance_nodes.rig import save_rig
-from msg_adapters import (
-    array_to_image, grid_to_occupancy, make_header, matrix_to_transform, stamp_to_ns,)
+from msg_adapters import array_to_image
+from msg_adapters import grid_to_occupancy
+from msg_adapters import make_header
+from msg_adapters import matrix_to_transform
+from msg_adapters import stamp_to_ns
+from nav_msgs.msg import OccupancyGrid
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import Image
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
-import door_scenes as synthetic  # noqa: E402
+import door_scenes as synthetic  # noqa: E402, I100  (a sibling helper, after its sys.path line)
 
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE,

@@ -14,29 +14,36 @@ from __future__ import annotations
 
 import math
 import os
+from pathlib import Path
 import subprocess
 import sys
 import time
-from pathlib import Path
 
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import TransformStamped
+from guidance_nodes import paths
+from guidance_nodes import topics
+from guidance_nodes.geometry.floor_frame import footprint_transform
+from guidance_nodes.rig import save_rig
+from msg_adapters import array_to_image
+from msg_adapters import bgr_to_compressed
+from msg_adapters import make_header
+from msg_adapters import matrix_to_transform
+from msg_adapters import pose_array_to_matrices
+from msg_adapters import stamp_to_ns
 import numpy as np
 import pytest
 import rclpy
-from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseArray, TransformStamped
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import CompressedImage, Image
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import CompressedImage
+from sensor_msgs.msg import Image
 from visualization_msgs.msg import MarkerArray
 
-from guidance_nodes import paths, topics
-from guidance_nodes.geometry.floor_frame import footprint_transform
-from guidance_nodes.rig import save_rig
-from msg_adapters import (array_to_image, bgr_to_compressed, make_header, matrix_to_transform,
-                          pose_array_to_matrices, stamp_to_ns)
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
-import door_scenes as synthetic  # noqa: E402  (the ray-cast room of the algorithm tests)
+import door_scenes as synthetic  # noqa: E402, I100  (a sibling helper, after its sys.path line)
 
 RELIABLE = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
 STAMP0 = 1_700_000_500_000_000_000
@@ -99,7 +106,7 @@ class Harness:
                                          for p in self.pubs.values())
                              and self.node.count_publishers(topics.DOOR_POSES) > 0
                              and self.node.count_publishers(topics.DOOR_MARKERS) > 0, 60.0)
-        assert ok, f'door_detection did not come up'
+        assert ok, 'door_detection did not come up'
 
     def send(self, stamp_ns: int, *, image=None, mask=None, plane: bool = True,
              compressed: bool = False,

@@ -10,21 +10,20 @@ The node is made in this process (no DDS traffic is needed to read and set its p
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
-
-import pytest
-import rclpy
-from rclpy.parameter import Parameter
+import sys
 
 from guidance_nodes import paths
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.nodes.door_detection_node import DoorDetectionNode
 from guidance_nodes.options import leaves
 from guidance_nodes.rig import save_rig
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
-import door_scenes  # noqa: E402  (the test rig of the door tests)
+import door_scenes  # noqa: E402, I100  (a sibling helper, after its sys.path line)
 
 
 @pytest.fixture

@@ -11,27 +11,34 @@ Start-up failures run the real entry points as subprocesses.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import signal
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
+from guidance_nodes import paths
+from guidance_nodes import topics
+from guidance_nodes.drivers.ueye_source import missing_parts
+from guidance_nodes.rig import load_rig
+from msg_adapters import camera_info_from_rig
+from msg_adapters import compressed_to_bgr
+from msg_adapters import make_header
 import numpy as np
 import pytest
 import rclpy
-import yaml
 from rclpy.executors import SingleThreadedExecutor
-
-from guidance_nodes import paths, topics
-from guidance_nodes.drivers.ueye_source import missing_parts
-from guidance_nodes.rig import load_rig
-from msg_adapters import camera_info_from_rig, compressed_to_bgr, make_header
+import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'drivers'))
-from driver_fixtures import (Probe, ScriptedSource, colour_frames, depth_frames,  # noqa: E402
-                             image_array)
+from driver_fixtures import (  # noqa: E402, I100  (a sibling helper, after its sys.path line)
+    colour_frames,
+    depth_frames,
+    image_array,
+    Probe,
+    ScriptedSource,
+)
 
 ERROR = 2
 OUTAGE_S = 1.5
@@ -56,7 +63,7 @@ def _run_node(node_class, source: ScriptedSource, probe: Probe, *,
                        and node.info_pub.get_subscription_count()):
                 assert (
                     time.monotonic() < deadline
-                ), 'the node\'s publishers never matched the probe'
+                ), "the node's publishers never matched the probe"
                 time.sleep(0.05)
             source.go()
             probe.process.wait(timeout=60)
@@ -72,8 +79,8 @@ def _run_node(node_class, source: ScriptedSource, probe: Probe, *,
 
 def _expected_info(intrinsics, stamp_ns: int) -> dict:
     msg = camera_info_from_rig(intrinsics, make_header(stamp_ns, intrinsics.frame_id))
-    return dict(width=msg.width, height=msg.height, distortion_model=msg.distortion_model,
-                d=list(msg.d), k=list(msg.k), p=list(msg.p), frame_id=intrinsics.frame_id)
+    return {'width': msg.width, 'height': msg.height, 'distortion_model': msg.distortion_model,
+            'd': list(msg.d), 'k': list(msg.k), 'p': list(msg.p), 'frame_id': intrinsics.frame_id}
 
 
 def _check_infos(got: dict, intrinsics) -> None:
@@ -204,8 +211,7 @@ def test_depth_bridge_streams_real_openni2_frames(tmp_path):
                   node='depth_bridge', expect_images=15, timeout_s=40)
     node = subprocess.Popen([_entry_point('depth_bridge'), '--ros-args', '-p', 'uri:=Dummy', '-p',
                              f'rig_file:={rig_file}'], env=dict(os.environ),
-                             stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         got = probe.result()
     finally:

@@ -157,7 +157,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
                               60.0)
         assert ok, 'the nodes under test did not come up'
         assert graph.spin_until(lambda: _floor_plane_matched(graph),
-                                60.0), 'floor_plane\'s outputs are not matched'
+                                60.0), "floor_plane's outputs are not matched"
         # A writer may see a reader before the reader sees it: repeat the first capture until it
         # makes the whole round trip; later captures go one at a time.
         stamp0, depth0, fisheye0 = captures[0]
@@ -226,7 +226,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         assert not image_to_array(depth_mask).any()
         assert graph.spin_until(lambda: any('no floor: too little valid depth' in m
                                             for m in _diagnostic_messages(graph, 'floor_plane')),
-                                            10.0)
+                                10.0)
         # ... and they keep running: a good capture still comes through.
         stamp, depth, fisheye = captures[1]
         again = blind_stamp + 1_000_000_000

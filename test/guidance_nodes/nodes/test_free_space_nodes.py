@@ -211,15 +211,20 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     stamp = 100 * S
     graph.capture(stamp, mask=room_mask())
     assert graph.spin_until(lambda: stamp in graph.stamps('overlay') and graph.got['command']), \
-        f"outputs: { {k: len(v) for k, v in graph.got.items()} }; {graph.last_diagnostics()}"
+        f'outputs: { {k: len(v) for k, v in graph.got.items()} }; {graph.last_diagnostics()}'
     grid = next(m for m in graph.got['grid'] if stamp_to_ns(m.header.stamp) == stamp)
     cells, resolution_m, origin_xy = occupancy_to_grid(grid)
     # float32 in the message
     assert grid.header.frame_id == 'user_footprint' and resolution_m <= 0.05 + 1e-9
     assert origin_xy[0] + cells.shape[1] * resolution_m >= 15 and origin_xy[1] <= -10
     x0, y0 = origin_xy
-    col = lambda x: int((x - x0) / resolution_m)
-    row = lambda y: int((y - y0) / resolution_m)
+
+    def col(x):
+        return int((x - x0) / resolution_m)
+
+    def row(y):
+        return int((y - y0) / resolution_m)
+
     assert cells[row(0.0), col(1.0)] == 0 and cells[row(1.5),
                                                     col(5.0)] == 0, graph.last_diagnostics()
     # the depth obstacle

@@ -114,13 +114,13 @@ class NodeUnderTest:
                                20.0), f'{self.name} did not answer {type(request).__name__}'
         return future.result()
 
-    def set(self, name: str, value):
+    def set_parameter(self, name: str, value):
         """The SetParametersResult of one parameter set through the node's parameter service."""
         request = SetParameters.Request(parameters=[Parameter(name,
                                                               value=value).to_parameter_msg()])
         return self._call(self._set, request).results[0]
 
-    def get(self, name: str):
+    def get_parameter(self, name: str):
         value = self._call(self._get, GetParameters.Request(names=[name])).values[0]
         return Parameter.from_parameter_msg(type('P', (), {'name': name, 'value': value})()).value
 
@@ -178,12 +178,12 @@ def test_a_runtime_change_of_guidance_repeat_interval_changes_how_often_it_speak
     assert guidance.spin_until(lambda: bool(say(1.0, 1) or commands), 30.0)
     # repeat_interval_s 3.0: nothing due until 4.0 s
     assert say(1.5, 4) == []
-    result = guidance.set('repeat_interval_s', 0.4)
+    result = guidance.set_parameter('repeat_interval_s', 0.4)
     assert result.successful, result.reason
     repeated = say(3.5, 4)
     # every grid 0.5 s apart: said again
     assert len(repeated) == 4 and len(set(repeated)) == 1, repeated
-    assert not guidance.set('repeat_interval_s', -1.0).successful     # out of its range
+    assert not guidance.set_parameter('repeat_interval_s', -1.0).successful     # out of its range
 
 
 def test_a_runtime_grid_change_applies_and_read_only_wiring_is_refused(node_under_test):
@@ -201,8 +201,10 @@ def test_a_runtime_grid_change_applies_and_read_only_wiring_is_refused(node_unde
 
     def grid_for(stamp_s: float) -> OccupancyGrid:
         stamp = int(stamp_s * S)
-        mine = lambda: [g for g in grids if g.header.stamp.sec * S
-                        + g.header.stamp.nanosec == stamp]  # noqa: E731
+
+        def mine():
+            return [g for g in grids if g.header.stamp.sec * S + g.header.stamp.nanosec == stamp]
+
         for _ in range(10):   # a volatile reader may miss the first masks while it matches us
             masks.publish(array_to_image(empty, 'mono8', make_header(stamp, topics.FISHEYE_FRAME)))
             if free_space.spin_until(lambda: bool(mine()), 3.0):
@@ -210,13 +212,13 @@ def test_a_runtime_grid_change_applies_and_read_only_wiring_is_refused(node_unde
         raise AssertionError(f'no grid for the mask at {stamp_s} s')
 
     assert occupancy_to_grid(grid_for(1.0))[1] == pytest.approx(0.05)
-    result = free_space.set('grid.resolution_m', 0.1)
+    result = free_space.set_parameter('grid.resolution_m', 0.1)
     assert result.successful, result.reason
     cells, resolution_m, _origin = occupancy_to_grid(grid_for(2.0))
     assert resolution_m == pytest.approx(0.1) and cells.shape == GridSpec(resolution_m=0.1).shape
-    refused = free_space.set('rig_file', '/elsewhere/rig.yaml')
+    refused = free_space.set_parameter('rig_file', '/elsewhere/rig.yaml')
     assert not refused.successful and 'read-only' in refused.reason
-    assert free_space.get('rig_file') == ''
+    assert free_space.get_parameter('rig_file') == ''
     # the options' own check (x0 <= x1)
-    assert not free_space.set('wearer_x_m', [0.5, -0.5]).successful
-    assert free_space.get('grid.resolution_m') == pytest.approx(0.1)
+    assert not free_space.set_parameter('wearer_x_m', [0.5, -0.5]).successful
+    assert free_space.get_parameter('grid.resolution_m') == pytest.approx(0.1)

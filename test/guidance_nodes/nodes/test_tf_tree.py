@@ -115,8 +115,10 @@ def test_floor_plane_publishes_the_tf_tree_to_a_subscriber_over_dds():
                                   60.0), 'floor_plane did not come up'
         for frame in frames:   # one at a time: the depth mask answers every frame
             stamp = stamp_to_ns(frame.header.stamp)
-            answered = lambda: stamp in {stamp_to_ns(m.header.stamp)
-                                         for m in watcher.got['mask']}  # noqa: E731
+
+            def answered():
+                return stamp in {stamp_to_ns(m.header.stamp) for m in watcher.got['mask']}
+
             assert any(watcher.depth_pub.publish(frame) or watcher.spin_until(answered, 3.0)
                        for _ in range(10))
         planes = {stamp_to_ns(m.header.stamp): m for m in watcher.got['plane']}

@@ -11,16 +11,17 @@ rejects every third one with a fixed reason, so /diagnostics shows rates, latenc
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
+import sys
 
 from rclpy.node import Node
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3]))   # the repository, for a bare run
 
-from guidance_nodes.errors import GuidanceError  # noqa: E402
+from guidance_nodes.errors import GuidanceError  # noqa: E402, I100  (the repo, after sys.path)
 from guidance_nodes.ros_support.diagnostics import NodeHealth  # noqa: E402
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters  # noqa: E402
+from guidance_nodes.ros_support.parameters import declare_parameters  # noqa: E402
+from guidance_nodes.ros_support.parameters import ParamSpec  # noqa: E402
 from guidance_nodes.ros_support.runner import run_node  # noqa: E402
 from msg_adapters import MessageError  # noqa: E402
 

@@ -60,6 +60,7 @@ def test_peer_publishes_health(context):
 
 
 class FakeClock:
+
     def __init__(self) -> None:
         self.now = 1000.0
 
@@ -68,6 +69,7 @@ class FakeClock:
 
 
 class Recorder:
+
     def __init__(self) -> None:
         self.warnings: list[str] = []
 

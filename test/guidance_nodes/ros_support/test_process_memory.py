@@ -12,7 +12,7 @@ import pytest
 
 # A node's frame: a decoded picture, a scaled copy and a float working copy, all freed again.
 # After a first frame, count the minor page faults that 30 more frames cost.
-_PROBE = '''
+_PROBE = """
 import resource, sys
 import numpy as np
 from guidance_nodes.ros_support.process_memory import keep_freed_image_memory
@@ -28,7 +28,7 @@ before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
 for i in range(1, 31):
     frame(i)
 print(pages, resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
-'''
+"""
 
 
 def _pages_and_faults(mode: str) -> tuple[int, int]:

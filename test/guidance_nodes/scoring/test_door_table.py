@@ -8,26 +8,30 @@ of it.
 """
 from __future__ import annotations
 
-import math
-import sys
 from dataclasses import replace
+import math
 from pathlib import Path
-
-from rclpy.serialization import serialize_message
-from sensor_msgs.msg import Image
+import sys
 
 from guidance_nodes import topics
-from guidance_nodes.doors.detector import Door, DoorResult
+from guidance_nodes.doors.detector import Door
+from guidance_nodes.doors.detector import DoorResult
 from guidance_nodes.geometry.floor_frame import footprint_transform
 from guidance_nodes.launcher.report import table_iii_lines
 from guidance_nodes.scoring.case import CaseEvaluation
 from guidance_nodes.scoring.door_captures import Capture
-from guidance_nodes.scoring.door_table import door_table, kind_scores
-from guidance_nodes.scoring.doors import DoorDelay, DoorScore
-from msg_adapters import array_to_image, make_header, matrix_to_transform
+from guidance_nodes.scoring.door_table import door_table
+from guidance_nodes.scoring.door_table import kind_scores
+from guidance_nodes.scoring.doors import DoorDelay
+from guidance_nodes.scoring.doors import DoorScore
+from msg_adapters import array_to_image
+from msg_adapters import make_header
+from msg_adapters import matrix_to_transform
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import Image
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
-import door_scenes as synthetic  # noqa: E402
+import door_scenes as synthetic  # noqa: E402, I100  (a sibling helper, after its sys.path line)
 
 
 def _door(x: float, y: float, yaw_deg: float, hypothesis: str = 'two-line') -> Door:

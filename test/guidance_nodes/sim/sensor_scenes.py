@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""Small scenes and the rig for the simulated sensors' tests."""
-from guidance_nodes.paths import default_rig_file
-from guidance_nodes.rig import load_rig
+"""Small scenes for the simulated sensors' tests (their rig fixture is in conftest.py)."""
 from guidance_nodes.sim.motion import Gait
 from guidance_nodes.sim.motion import rig_pose
 from guidance_nodes.sim.motion import Walk
@@ -10,16 +8,10 @@ from guidance_nodes.sim.scene import Light
 from guidance_nodes.sim.scene import Lighting
 from guidance_nodes.sim.scene import Material
 import numpy as np
-import pytest
 
 GREY = Material('grey', (0.4, 0.4, 0.4), 'paint')
 BLACK = Material('black', (0.02, 0.02, 0.02), 'plain', ir_albedo=0.02)
 LIGHT = Lighting((0.3, 0.3, 0.3), (Light('point', (1, 1, 1), 1.0, position=(2.0, 0.0, 2.5)),))
-
-
-@pytest.fixture(scope='module')
-def rig():
-    return load_rig(default_rig_file())
 
 
 def walk_pose():

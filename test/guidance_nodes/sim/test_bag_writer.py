@@ -102,10 +102,8 @@ def test_an_existing_folder_is_never_overwritten(tmp_path):
     (target / 'keep.txt').write_text('recorded by a user')
     env = dict(os.environ)
     result = subprocess.run([sys.executable, '-m', 'guidance_nodes.sim.cli', 'generate',
-                             'door2_office_natural',
-                             '--out', str(tmp_path), '--frames', '1'], capture_output=True,
-                             text=True, env=env,
-                            timeout=120)
+                             'door2_office_natural', '--out', str(tmp_path), '--frames', '1'],
+                            capture_output=True, text=True, env=env, timeout=120)
     assert result.returncode == 1
     assert 'exists already' in result.stderr
     assert (target / 'keep.txt').read_text() == 'recorded by a user'
@@ -131,8 +129,8 @@ def test_an_ocam_rig_renders_through_its_own_model(tmp_path):
         pytest.skip(f'no OCamCalib file at {calib} (shared real data absent)')
     shutil.copy(calib, tmp_path / calib.name)
     data = yaml.safe_load(default_rig_file().read_text())
-    data['fisheye'] = dict(frame_id='fisheye_optical_frame', width=1600, height=1600, fov_deg=185,
-                           model='ocam', ocam_file=calib.name)
+    data['fisheye'] = {'frame_id': 'fisheye_optical_frame', 'width': 1600, 'height': 1600,
+                       'fov_deg': 185, 'model': 'ocam', 'ocam_file': calib.name}
     (tmp_path / 'rig.yaml').write_text(yaml.safe_dump(data))
     rig = load_rig(tmp_path / 'rig.yaml')
     fish = [s for s in generate(get_case('door2_office_natural'), rig,

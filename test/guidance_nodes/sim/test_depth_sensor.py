@@ -9,10 +9,9 @@ from guidance_nodes.sim.scene import Box
 from guidance_nodes.sim.scene import Scene
 import numpy as np
 import pytest
-from sensor_scenes import BLACK  # noqa: F401 (rig is a fixture)
+from sensor_scenes import BLACK
 from sensor_scenes import GREY
 from sensor_scenes import LIGHT
-from sensor_scenes import rig
 from sensor_scenes import walk_pose
 
 

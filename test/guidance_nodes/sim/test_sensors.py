@@ -6,9 +6,8 @@ from guidance_nodes.sim.scene import Box
 from guidance_nodes.sim.scene import Scene
 from guidance_nodes.sim.sensors import render_fisheye
 import numpy as np
-from sensor_scenes import GREY  # noqa: F401 (rig is a fixture)
+from sensor_scenes import GREY
 from sensor_scenes import LIGHT
-from sensor_scenes import rig
 from sensor_scenes import walk_pose
 
 
