@@ -39,8 +39,9 @@ def render(
     steps: GroundSteps | None, *, reach_m: float = 8.0, noise: float = 0.0015, seed: int = 0
 ) -> np.ndarray:
     """
-    Depth (float32 m, NaN = no return) of the ground, a plane or steps down, seen from the
-    camera.
+    Render the depth of the ground, a plane or steps down, seen from the camera.
+
+    Float32 m, NaN = no return.
     """
     v, u = np.mgrid[0:XTION.height, 0:XTION.width]
     rays = np.stack(

@@ -36,9 +36,11 @@ def render_depth(*, pitch_deg=45.0, roll_deg=0.0, height_m=1.3, wall_m=None, tab
                  floor=True,
                  noise=0.0, model=XTION, seed=0) -> tuple[np.ndarray, np.ndarray]:
     """
-    Depth (float32 m, NaN = none) of a floor, optionally a wall ahead at wall_m (horizontal
-    distance) and a table top (height_m above the floor, (near, far) distances ahead); returns
-    (depth, the true up vector). noise: Kinect-like sigma = noise * z^2.
+    Render the depth (float32 m, NaN = none) of a floor, a wall and a table top.
+
+    The wall is optional, ahead at wall_m (horizontal distance), and so is the table top (height_m
+    above the floor, (near, far) distances ahead); returns (depth, the true up vector). noise:
+    Kinect-like sigma = noise * z^2.
     """
     up = MountPrior(pitch_deg=pitch_deg, roll_deg=roll_deg).up_vector()
     forward = np.array([0.0, 0.0, 1.0]) - up[2] * up

@@ -159,7 +159,9 @@ def test_sparse_wall_points_close_into_a_solid_wall_that_does_not_move():
 
 def legs_hide(hits_xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
     """
-    Pixels whose ray passes one of two legs (cylinders r 0.07 m, 0.85 m high) before the floor.
+    Return the pixels whose ray passes one of two legs before the floor.
+
+    The legs are cylinders r 0.07 m, 0.85 m high.
     """
     hidden = np.zeros(hits_xy.shape[:2], bool)
     # mid-stride: one forward, one back
@@ -248,7 +250,7 @@ def test_a_scan_ray_that_ends_where_the_floor_is_no_longer_seen_has_intensity_0(
 
 
 def _grid(value_of) -> np.ndarray:
-    """A grid of SPEC whose cell values are value_of(x, y) (arrays of cell centres)."""
+    """Make a grid of SPEC whose cell values are value_of(x, y) (arrays of cell centres)."""
     X, Y = cell_xy()
     return value_of(X, Y).astype(np.int8)
 

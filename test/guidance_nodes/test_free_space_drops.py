@@ -26,7 +26,7 @@ from test_free_space import SPEC
 
 
 def dock_edge(ahead_m: float) -> DropEdge:
-    """A straight edge across the way, ahead_m ahead (the line x = ahead_m of user_footprint)."""
+    """Make a straight edge across the way, ahead_m ahead (x = ahead_m in user_footprint)."""
     b = np.radians(np.linspace(-90.0, 90.0, BEARINGS))
     with np.errstate(divide='ignore'):
         r = np.where(np.cos(b) > 1e-3, ahead_m / np.cos(b), np.inf).astype(np.float32)
@@ -55,7 +55,9 @@ def test_the_grid_and_scan_stop_at_the_edge():
 
 def test_without_a_drop_the_same_floor_is_free_far_ahead():
     """
-    The same mask without the edge: Front goes on (the test above would fail without the drop).
+    The same mask without the edge: Front goes on.
+
+    The test above would fail without the drop.
     """
     result = _free_space(None)
     assert result.scan.ranges_m[90] > 10.0

@@ -53,13 +53,13 @@ def _real_pictures() -> list[Path]:
 
 
 def _dimmed(bgr: np.ndarray, gain: float, noise: float, seed: int = 0) -> np.ndarray:
-    """A frame as a dim room gives it: a fraction of the light and sensor noise on top."""
+    """Return a frame as a dim room gives it: a fraction of the light and sensor noise on top."""
     rng = np.random.default_rng(seed)
     return np.clip(bgr * gain + rng.normal(0, noise, bgr.shape), 0, 255).astype(np.uint8)
 
 
 def _warmed(circle: np.ndarray, picture: np.ndarray) -> ImageCheck:
-    """A check that has seen this rig's pictures (the outside of the lens circle dark)."""
+    """Return a check that has seen this rig's pictures (the outside of the lens circle dark)."""
     check = ImageCheck(circle)
     for _ in range(ImageCheckOptions().outside_dark_frames):
         assert check.check(picture) is None
@@ -119,8 +119,9 @@ def test_the_reasons_name_what_is_wrong():
 
 def test_a_lens_that_lights_the_whole_sensor_is_no_garbage():
     """
-    Outside the rig's circle is checked only after frames showed it dark (a lens seeing
-    further).
+    Outside the rig's circle is checked only after frames showed it dark.
+
+    A lens seeing further lights the whole sensor.
     """
     bag = BAGS[0]
     circle, bgr = _circle(bag), _bag_frames(bag)[0]

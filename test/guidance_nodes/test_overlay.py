@@ -44,7 +44,7 @@ def pixel_of(x: float, y: float, z: float = 0.0) -> tuple[int, int]:
 
 
 def scene() -> tuple[np.ndarray, np.ndarray]:
-    """A grey room: floor (darker) in the lower part of the image, its mask."""
+    """Render a grey room: floor (darker) in the lower part of the image, and its mask."""
     image = np.full((MODEL.height, MODEL.width, 3), (150, 160, 170), np.uint8)
     mask = np.zeros((MODEL.height, MODEL.width), np.uint8)
     u0, v0 = pixel_of(4.0, 0.0)
@@ -138,7 +138,7 @@ def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it(tmp_
 
 
 def _fisheye(width: int = 1280, height: int = 960) -> np.ndarray:
-    """A picture with structure at every scale (gradients and a bright disc)."""
+    """Make a picture with structure at every scale (gradients and a bright disc)."""
     v, u = np.mgrid[0:height, 0:width]
     image = np.stack([u * 255 // width, v * 255 // height, (u + v) % 256],
                      axis=-1).astype(np.uint8)

@@ -36,8 +36,9 @@ def words(cells: np.ndarray, spec: GridSpec = SPEC) -> dict[str, str]:
 
 def corridor(width_m: float, *, length_m: float = 30.0) -> np.ndarray:
     """
-    Free floor |y| < width/2 from x = -2 to length_m, walls (occupied) either side, unknown
-    beyond.
+    Make a corridor grid: free floor |y| < width/2 from x = -2 to length_m.
+
+    Walls (occupied) either side, unknown beyond.
     """
     X, Y = centres()
     cells = np.full(X.shape, -1, np.int8)
@@ -112,7 +113,7 @@ def test_bins_at_their_exact_edges(distance_m, word):
 
 
 def reference_sectors(cells: np.ndarray, spec: GridSpec) -> np.ndarray:
-    """The contract's text, bearing by bearing, on cell centres (slow and literal)."""
+    """Follow the contract's text bearing by bearing, on cell centres (slow and literal)."""
     X, Y = centres(spec)
     free = cells == 0
     walk = {}

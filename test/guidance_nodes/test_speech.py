@@ -45,7 +45,7 @@ def test_never_overwrites_existing_files(tmp_path):
 
 
 def _gated_espeak(folder) -> tuple:
-    """An 'espeak-ng' that notes what it was asked, then holds until the file `release` exists."""
+    """Make an 'espeak-ng' that notes what it was asked, then holds until `release` exists."""
     started, said, release = folder / 'started.txt', folder / 'said.txt', folder / 'release'
     fake = folder / 'gated-espeak'
     fake.write_text(f'#!/bin/sh\nfor last; do :; done\necho "$last" >> {started}\n'
@@ -95,7 +95,7 @@ def test_without_espeak_it_says_so_and_ignores_commands(tmp_path):
 
 
 def test_espeak_stands_in_for_a_missing_espeak_ng(tmp_path, monkeypatch):
-    """rosdep's key is `espeak` (espeak-ng has none): its program takes the same command line."""
+    """The rosdep key is `espeak` (espeak-ng has none): its program takes the same command line."""
     bin_dir = tmp_path / 'bin'
     bin_dir.mkdir()
     (bin_dir / 'espeak').write_text('#!/bin/sh\nexit 0\n')

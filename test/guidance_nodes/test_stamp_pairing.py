@@ -163,7 +163,7 @@ def depth_pairing(clock: FakeClock, **kwargs) -> CapturePairing:
 
 
 def depth_frame(pairing: CapturePairing, stamp_ms: int) -> None:
-    """The mask and the plane of one depth frame ('m<ms>', 'p<ms>')."""
+    """Return the mask and the plane of one depth frame ('m<ms>', 'p<ms>')."""
     pairing.put('mask', stamp_ms * MS, f'm{stamp_ms}')
     pairing.put('plane', stamp_ms * MS, f'p{stamp_ms}')
 
@@ -346,7 +346,7 @@ def test_a_via_input_waits_for_its_own_frame_not_the_previous_one():
 
 
 def side_branch(clock: FakeClock, **kwargs) -> CapturePairing:
-    """The overlay's inputs: an image it cannot draw without, doors it waits for a little."""
+    """Return the overlay's inputs: an image it cannot draw without, doors it waits for briefly."""
     inputs = (Input('image', 20, wait_s=2.0, required=True), Input('doors', 20, wait_s=0.3),
               Input('mask', 20))
     return CapturePairing(inputs, tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True,

@@ -27,7 +27,7 @@ def default_rig():
 def synthetic_correspondences(rng: np.random.Generator, count: int, *, noise_px: float,
                               R: np.ndarray = TRUE_R,
                               t: np.ndarray = TRUE_T) -> LineCorrespondences:
-    """count correspondences of random lines seen by the default rig's fisheye at noise_px."""
+    """Make `count` correspondences of random lines the default rig's fisheye sees at noise_px."""
     return synthetic.synthetic_correspondences(rng, count, fisheye_model(default_rig().fisheye), R,
                                                t,
                                                noise_px=noise_px)
@@ -36,7 +36,7 @@ def synthetic_correspondences(rng: np.random.Generator, count: int, *, noise_px:
 def great_circle_image(model, normals: np.ndarray, *, levels: tuple[float, ...],
                        noise: float = 2.0,
                        rng: np.random.Generator | None = None) -> np.ndarray:
-    """A grey fisheye picture whose only edges are the given great circles (anti-aliased steps)."""
+    """Draw a grey fisheye picture whose only edges are the great circles (anti-aliased steps)."""
     rays, valid = model.pixel_rays()
     image = np.full(valid.shape, 60.0, np.float32)
     px_per_rad = 330.0

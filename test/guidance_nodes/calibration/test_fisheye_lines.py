@@ -55,7 +55,7 @@ def test_a_great_circle_fit_recovers_the_plane_and_its_short_arc_tilt_is_looser(
 
 
 def _wide_model():
-    """An equidistant lens of 200 deg whose whole image circle is in the picture."""
+    """Return an equidistant lens of 200 deg whose whole image circle is in the picture."""
     return fisheye_model(FisheyeIntrinsics('fisheye_optical_frame', 1400, 1400, 200.0,
                                            'equidistant',
                                            fx=330.0, fy=330.0, cx=699.5, cy=699.5))

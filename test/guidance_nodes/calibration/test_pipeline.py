@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""
-Rounds of matching and solving over captures, and the refusal of an answer far from the start.
-"""
+"""Rounds of matching and solving over captures; an answer far from the start is refused."""
 from __future__ import annotations
 
 from calibration_fixtures import default_rig
@@ -26,7 +24,7 @@ import numpy as np
 
 
 def _captures(rng: np.random.Generator, count: int = 3, lines: int = 15) -> list[CaptureLines]:
-    """Captures whose depth lines and fisheye circles are the same random 3-D segments."""
+    """Make captures whose depth lines and fisheye circles are the same random 3-D segments."""
     model = fisheye_model(default_rig().fisheye)
     out = []
     for k in range(count):

@@ -132,9 +132,7 @@ def test_too_few_lines_are_refused():
 
 
 def test_lines_through_one_point_leave_the_translation_free_and_are_refused():
-    """
-    Every line through one point (a star): their planes share one direction, t along it is free.
-    """
+    """Lines all through one point (a star): their planes share a direction, t along it is free."""
     rng = np.random.default_rng(7)
     centre = np.array([0.2, -0.1, 2.0])
     directions = rng.normal(size=(15, 3))

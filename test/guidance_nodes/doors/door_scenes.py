@@ -34,6 +34,7 @@ DARK = (22, 22, 26)
 @dataclass
 class Rect:
     """A vertical rectangle from xy0 to xy1 between heights z0 and z1 (user_footprint)."""
+
     xy0: tuple
     xy1: tuple
     z0: float
@@ -133,7 +134,7 @@ def render(scene: Scene, rig, plane: FloorPlane, *,
 
 def framed_door(scene: Scene, xy0, xy1, *, height: float = 2.05, bgr=DOOR,
                 trim_m: float = 0.06) -> None:
-    """A closed door panel with trims around it on a wall (xy0 -> xy1 along the wall)."""
+    """Build a closed door panel with trims around it on a wall (xy0 -> xy1 along the wall)."""
     a, b = np.asarray(xy0, float), np.asarray(xy1, float)
     along = (b - a) / np.linalg.norm(b - a)
     scene.rects.append(Rect(tuple(a - trim_m * along), tuple(a), 0.0, height + trim_m, TRIM))
@@ -169,8 +170,9 @@ def distractors_scene() -> Scene:
 
 def turned(scene: Scene, yaw_rad: float) -> Scene:
     """
-    The scene turned about the wearer's vertical axis (as if the wearer had turned the other
-    way).
+    Return the scene turned about the wearer's vertical axis.
+
+    As if the wearer had turned the other way.
     """
     c, s = math.cos(yaw_rad), math.sin(yaw_rad)
 
@@ -186,6 +188,6 @@ PLANE = chest_plane()
 
 
 def save_picture(directory: Path, name: str, result) -> None:
-    """The vertical view of a detection, drawn, as directory/test_<name>.png (for people)."""
+    """Save the vertical view of a detection, drawn, as directory/test_<name>.png (for people)."""
     directory.mkdir(parents=True, exist_ok=True)
     cv2.imwrite(str(directory / f'test_{name}.png'), draw_view(result))

@@ -25,7 +25,9 @@ Segment = tuple[tuple[float, float], tuple[float, float]]
 
 def plan_view(spec: ViewSpec = ViewSpec()) -> VerticalView:
     """
-    A vertical view of a camera at the origin looking along +x (only its geometry: no tables).
+    Return a vertical view of a camera at the origin looking along +x.
+
+    Only its geometry: no tables.
     """
     T = np.eye(4)
     T[2, 3] = CAMERA_HEIGHT_M
@@ -34,7 +36,7 @@ def plan_view(spec: ViewSpec = ViewSpec()) -> VerticalView:
 
 def plan_boundary(view: VerticalView, segments: list[Segment]) -> FloorBoundary:
     """
-    The floor boundary of the plan.
+    Return the floor boundary of the plan.
 
     Per column, the distance to the nearest segment its bearing meets.
     """
@@ -58,7 +60,7 @@ def jamb(view: VerticalView, xy: tuple[float, float], *, left_m: float | None = 
          right_m: float | None = None, distance_m: float | None = None,
          score: float = 0.9) -> VerticalLine:
     """
-    A vertical line standing at floor point xy.
+    Return a vertical line standing at floor point xy.
 
     The boundary distances just left and right of it (in the view) default to the point's own
     distance.
@@ -72,5 +74,5 @@ def jamb(view: VerticalView, xy: tuple[float, float], *, left_m: float | None = 
 
 
 def wall(x_m: float, y0: float = -4.0, y1: float = 4.0) -> Segment:
-    """A wall across the view at x = x_m from y0 to y1."""
+    """Return a wall across the view at x = x_m from y0 to y1."""
     return (x_m, y0), (x_m, y1)

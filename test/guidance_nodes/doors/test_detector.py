@@ -1,8 +1,10 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-DoorDetector on synthetic fisheye renders (door_scenes.py), the bundled door bags and the real
-OCam corridor. The vertical views drawn go to the session's `pictures` folder.
+DoorDetector on synthetic fisheye renders, the bundled door bags and the real OCam corridor.
+
+The synthetic renders come from door_scenes.py. The vertical views drawn go to the session's
+`pictures` folder.
 """
 from __future__ import annotations
 
@@ -139,8 +141,9 @@ def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
 
 def _floor_short_of_the_walls(mask: np.ndarray, short_m: float) -> np.ndarray:
     """
-    The mask without the floor within short_m of the front wall (x = 3) and the left wall (y =
-    2.5).
+    Return the mask without the floor within short_m of the front wall and the left wall.
+
+    The front wall is at x = 3, the left wall at y = 2.5.
     """
     model = fisheye_model(RIG.fisheye)
     rays, _valid = model.pixel_rays()
@@ -178,6 +181,8 @@ def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(
 
 def test_a_door_against_a_corner_with_its_other_jamb_hidden_is_found_by_one_line(pictures):
     """
+    A door in a corner with its other jamb hidden is found by the One-line hypothesis.
+
     A door in the front wall with its left jamb 10 cm from the room's corner and its right jamb
     behind a person-sized box: no pair of jambs, but the One-line hypothesis at the corner is a
     door.
@@ -402,8 +407,10 @@ CORRIDOR_HEIGHT_M = 0.77
 
 def _corridor_rig_and_plane():
     """
-    The OCam fisheye with a virtual depth camera pitched 50 deg down (the seed's source, as in
-    test_expander), and the floor 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5
+    Return the rig of the OCam fisheye and the floor plane of the real corridor.
+
+    The rig has a virtual depth camera pitched 50 deg down (the seed's source, as in
+    test_expander); the floor is 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5
     deg.
     """
     from guidance_nodes.geometry.floor_frame import invert_transform
@@ -425,6 +432,8 @@ def _corridor_rig_and_plane():
 @pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
 def test_real_corridor_with_its_expanded_floor_has_no_false_door(pictures):
     """
+    The real corridor's expanded floor gives the door detector no false door.
+
     The real corridor through the floor stage (plane and a virtual depth seed, as a mount would
     give) and the door detector: the jambs of the four near doors are vertical lines, and every
     door it reports is one of them (none is: see DESIGN.md's door section for where it fails).

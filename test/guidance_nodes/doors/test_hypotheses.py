@@ -133,9 +133,7 @@ def test_fit_wall_finds_the_line_among_outliers():
 
 
 def test_an_open_door_gives_both_foot_variants():
-    """
-    Floor behind the opening: 'inner' feet (behind) and 'outer' feet (the wall beside) differ.
-    """
+    """Floor behind the opening: 'inner' feet (behind) and 'outer' feet (wall beside) differ."""
     back_m = math.hypot(4.5, 0.45)
     boundary = plan_boundary(VIEW, [wall(3.0, -4, -0.45), wall(3.0, 0.45, 4), wall(4.5)])
     found = _pairs(boundary, [jamb(VIEW, LEFT, right_m=back_m), jamb(VIEW, RIGHT, left_m=back_m)])
@@ -145,8 +143,10 @@ def test_an_open_door_gives_both_foot_variants():
 
 def test_a_line_at_the_feet_across_the_fitted_wall_places_no_pair():
     """
-    The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x =
-    3 m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is.
+    A line at the feet running across the wall fitted along the whole boundary places no pair.
+
+    The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x = 3
+    m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is.
     """
     tilt = math.radians(20.0)
     a, b = (3.0 - 1.5 * math.sin(tilt), 1.5 * math.cos(tilt)), (3.0 + 1.5 * math.sin(tilt), -1.5

@@ -23,7 +23,7 @@ import pytest
 
 @pytest.fixture(scope='module')
 def scene():
-    """A wall whose foot is view row 400, grey with a dark panel from column 300 to 389."""
+    """Make a wall whose foot is view row 400, grey with a dark panel from column 300 to 389."""
     view = build_view(fisheye_model(RIG.fisheye), view_transform(PLANE, RIG.T_fisheye_depth))
     floor = np.zeros((view.spec.height_px, view.spec.width_px), np.uint8)
     floor[400:] = 255

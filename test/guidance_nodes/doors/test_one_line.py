@@ -127,26 +127,28 @@ def test_jambs_beyond_max_distance_give_none(distance_m):
 
 def test_a_jamb_measured_beyond_max_distance_gives_none():
     """
-    The line stage measured the jamb 8 m away (beyond max_distance_m) although a wall at 3 m
-    meets its bearing: the line's own distance refuses it.
+    A jamb measured beyond max_distance_m is refused by the line's own distance.
+
+    The line stage measured the jamb 8 m away (beyond max_distance_m) although a wall at 3 m meets
+    its bearing: the line's own distance refuses it.
     """
     assert _hypotheses([wall(3.0)], jamb(VIEW, JAMB, distance_m=8.0)) == []
 
 
 def test_a_foot_beyond_max_distance_gives_none():
-    """
-    The line measured at 3 m, but the only wall its bearing meets is 7.8 m away: no foot there.
-    """
+    """The line is measured at 3 m, but the only wall its bearing meets is 7.8 m away: no foot."""
     assert _hypotheses([wall(7.8)], jamb(VIEW, (7.8, 0.45), distance_m=3.0)) == []
 
 
 def test_only_walls_covering_the_jamb_place_its_foot():
     """
-    A room 2.4 m wide, a jamb at (3, 0.9) on its far wall and a box's front at x = 2.5 just
-    inside the door (fitted as a short wall of its own, which does not reach the jamb's bearing).
-    The door side is refused IN_FRONT and the other side has no wall beside it, both with the foot
-    on the far wall; neither the side wall's line nor the box's may carry the jamb's foot (on the
-    box's line the box's own front would be a wall beside a door).
+    Only walls covering the jamb's bearing place its foot.
+
+    A room 2.4 m wide, a jamb at (3, 0.9) on its far wall and a box's front at x = 2.5 just inside
+    the door (fitted as a short wall of its own, which does not reach the jamb's bearing). The door
+    side is refused IN_FRONT and the other side has no wall beside it, both with the foot on the
+    far wall; neither the side wall's line nor the box's may carry the jamb's foot (on the box's
+    line the box's own front would be a wall beside a door).
     """
     room = [((0.0, 1.2), (3.0, 1.2)), ((3.0, 1.2), (3.0, -1.2)), ((3.0, -1.2), (0.0, -1.2)),
             ((2.5, 0.8), (2.5, 0.5))]

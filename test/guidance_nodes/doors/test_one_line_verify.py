@@ -65,10 +65,7 @@ def test_a_door_cut_by_the_image_circle_passes_with_its_width_unknown():
 
 
 def test_a_door_behind_an_occluder_passes_with_its_width_unknown():
-    """
-    The colour changes at 0.5 m where the floor says something stands before the wall (a
-    person).
-    """
+    """The colour changes at 0.5 m where the floor says a person stands before the wall."""
     wall = _wall().paint((60.0, 40.0, 20.0), 0.0, 1.75, 0.5, 0.9)
     v = _verify(wall, replace(JAMB, occluded_at=lambda _w: True))
     assert (
@@ -78,9 +75,11 @@ def test_a_door_behind_an_occluder_passes_with_its_width_unknown():
 
 def test_what_stands_past_an_occluded_region_is_no_wall_beside_it():
     """
-    The person before the door (from 0.5 m on, 1.75 m tall) wears shoes and trousers of the
-    floor's colour up to 0.3 m: there is no floor-wall junction where they stand, but they are not
-    the wall beside the door; the junction is judged on the wall beyond the near jamb only.
+    What stands past an occluded region is not the wall beside the door.
+
+    The person before the door (from 0.5 m on, 1.75 m tall) wears shoes and trousers of the floor's
+    colour up to 0.3 m: there is no floor-wall junction where they stand, but they are not the wall
+    beside the door; the junction is judged on the wall beyond the near jamb only.
     """
     wall = _wall().paint((60.0, 40.0, 20.0), 0.0, 1.75, 0.5, 1.3).paint(FLOOR, 0.0, 0.3, 0.5, 1.3)
     v = _verify(wall, replace(JAMB, occluded_at=lambda _w: True))

@@ -41,9 +41,9 @@ def _door(x: float, y: float = 1.2, yaw: float = LEFT_YAW, width_m: float = 0.9,
 def _walk(rate_hz: float, seen: list[bool], *, x0_m: float = 4.0, step_m: float = 0.1,
           tracker: DoorTracker | None = None) -> list[list]:
     """
-    A left-wall door approached step_m per capture, verified in the captures marked True.
+    Approach a left-wall door step_m per capture, verified in the captures marked True.
 
-    The published doors of each capture.
+    Returns the published doors of each capture.
     """
     tracker = tracker or DoorTracker()
     out = []
@@ -203,7 +203,7 @@ def test_an_unverified_hypothesis_continues_a_confirmed_door():
 
 
 def _guess(x: float, jamb_col: float, y: float = 1.2, yaw: float = LEFT_YAW) -> Door:
-    """An unverified One-line hypothesis: a jamb at a view column and a door guessed beside it."""
+    """Make an unverified One-line hypothesis: a jamb at a view column, a door guessed by it."""
     return replace(_door(x, y, yaw, kind='hypothesis'), hypothesis=ONE_LINE,
                    columns=(jamb_col, jamb_col + 40.0))
 

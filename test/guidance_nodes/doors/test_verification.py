@@ -74,9 +74,7 @@ def test_top_edge_below_a_door_height():
 
 
 def test_top_edge_above_a_door_height():
-    """
-    A door-coloured region 2.4 m tall (a wall patch up to a bulkhead): its top edge is too high.
-    """
+    """A door-coloured region 2.4 m tall (wall up to a bulkhead): its top edge is too high."""
     v = _verify(Wall(top_m=2.4))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
     assert v.height_m > OPTS.door_height_max_m
@@ -119,9 +117,7 @@ def test_top_edge_must_be_sharp():
 
 
 def test_wall_above_the_door_must_be_seen():
-    """
-    Only 0.08 m of wall above the top edge is inside the fisheye (with min_above_seen_m 0.12).
-    """
+    """Only 0.08 m of wall above the top edge is in the fisheye (with min_above_seen_m 0.12)."""
     _refused_by(Wall().hide(2.16, 2.6, 0.0, WIDTH_M), Check.ABOVE_UNSEEN,
                 options=VerifyOptions(min_above_seen_m=0.12))
 
@@ -184,25 +180,22 @@ def test_region_must_reach_the_floor():
 
 def test_floor_wall_junction_must_show():
     """
-    The floor in front of the wall has the wall's colour (the line is not the floor-wall
-    junction).
+    The floor in front of the wall has the wall's colour.
+
+    The line is not the floor-wall junction.
     """
     _refused_by(Wall(floor=WALL), Check.NO_JUNCTION)
 
 
 def test_floor_wall_junction_must_show_on_both_sides():
-    """
-    Only in front of the right side has the floor the wall's colour (the mask ends short there).
-    """
+    """Only before the right side has the floor the wall's colour (the mask ends short there)."""
     wall = Wall()
     wall.floor[:, wall.s >= WIDTH_M + OPTS.margin_gap_m] = WALL
     _refused_by(wall, Check.NO_JUNCTION)
 
 
 def test_no_colour_jump_inside_a_panel():
-    """
-    A panel with another colour below 0.3 m (a window's sill, a low cabinet): a jump of colour.
-    """
+    """A panel of another colour below 0.3 m (a window's sill, a low cabinet): a colour jump."""
     _refused_by(Wall().paint((30.0, 30.0, 40.0), 0.0, 0.3, 0.0, WIDTH_M), Check.COLOUR_JUMP)
 
 

@@ -51,8 +51,9 @@ def _refused_by(rejection: Rejection, segments, lines, options: HypothesisOption
 
 def _oblique_door(distance_m: float, incidence_deg: float, width_m: float):
     """
-    A wall through (distance_m, 0) whose normal is incidence_deg off the view, and a door's
-    jambs on it.
+    Make an oblique wall and a door's jambs on it.
+
+    The wall runs through (distance_m, 0) and its normal is incidence_deg off the view.
     """
     a = math.radians(incidence_deg)
     along = np.array([-math.sin(a), math.cos(a)])
@@ -76,9 +77,7 @@ def test_a_margin_seen_in_too_few_columns_is_unseen():
 
 
 def test_a_margin_bunched_at_the_jamb_is_no_wall():
-    """
-    On the line but all within 3 cm of each other along it: a corner seen edge-on, not a wall.
-    """
+    """On the line but all within 3 cm of each other along it: a corner seen edge-on, no wall."""
     verdict = margin_verdict(np.zeros(20), np.full(20, 0.06), np.linspace(0.05, 0.08, 20), OPTS)
     assert verdict is Margin.MIXED
 
@@ -173,8 +172,9 @@ def test_nothing_may_stand_in_front_of_the_wall_between_the_jambs():
 
 def test_a_closed_door_bottom_must_be_straight():
     """
-    The boundary between the jambs recedes 0.3 m in its middle half (a niche, not a door's
-    bottom).
+    The boundary between the jambs recedes 0.3 m in its middle half.
+
+    A niche, not a door's bottom.
     """
     plan = [wall(3.0, -4, -0.22), wall(3.0, 0.22, 4), wall(3.3, -0.25, 0.25)]
     _refused_by(Rejection.NOT_STRAIGHT, plan, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)],

@@ -38,7 +38,7 @@ def view():
 
 
 def _scene(view, *, wall_bgr=WALL_BGR):
-    """A view whose floor meets the wall at JUNCTION_ROW, and a mask that stops at MASK_ROW."""
+    """Make a view whose floor meets the wall at JUNCTION_ROW and a mask stopping at MASK_ROW."""
     h, w = view.spec.height_px, view.spec.width_px
     bgr = np.empty((h, w, 3), np.uint8)
     bgr[:] = wall_bgr
@@ -149,8 +149,10 @@ def test_a_wall_is_not_fitted_across_a_gap_longer_than_bridge_m():
 
 def test_short_stretches_make_no_wall():
     """
-    Three 0.45 m stubs on one line 6 m away, 2.55 m apart (46 boundary columns on the line in
-    all, each stretch fewer than min_wall_columns): no wall.
+    Short stretches on one line make no wall.
+
+    Three 0.45 m stubs on one line 6 m away, 2.55 m apart (46 boundary columns on the line in all,
+    each stretch fewer than min_wall_columns): no wall.
     """
     plan = plan_view()
     boundary = plan_boundary(plan, [((6.0, y0), (6.0, y0 + 0.45)) for y0 in (-3.2, -0.2, 2.8)])

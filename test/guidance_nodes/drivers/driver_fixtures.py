@@ -101,7 +101,7 @@ def colour_frames(count: int, *, seed: int, width: int = 1280,
 
 
 def real_frames() -> tuple[np.ndarray, np.ndarray] | None:
-    """A real depth frame (mm, 640x480) and a real fisheye image cut to the rig's 1280x960."""
+    """Load a real depth frame (mm, 640x480) and a real fisheye image cut to the rig's 1280x960."""
     depth = cv2.imread(str(paths.real_data('cape_tunnel') / 'depth_0.png'), cv2.IMREAD_UNCHANGED)
     fisheye = cv2.imread(str(paths.real_data('ocam_corridor_komatsu') / 'img0.jpg'),
                          cv2.IMREAD_COLOR)
@@ -120,9 +120,10 @@ def write_input_bag(
     start_ns: int = 1_700_000_000_000_000_000,
 ) -> list[tuple[int, np.ndarray, np.ndarray]]:
     """
-    A rosbag2 folder of the contract's inputs from real frames (shifted per capture) + rig.yaml.
+    Write a rosbag2 folder of the contract's inputs from real frames, and its rig.yaml.
 
-    Depth and fisheye of one capture share a stamp (a synchronised rig). Returns the captures.
+    The frames are shifted per capture. Depth and fisheye of one capture share a stamp (a
+    synchronised rig). Returns the captures.
     """
     from guidance_nodes.rig import load_rig
     from msg_adapters import array_to_image
@@ -205,7 +206,7 @@ class Probe:
 
 
 def image_array(record: dict) -> np.ndarray:
-    """The pixels of a probe image record (16UC1 or bgr8, little-endian, unpadded)."""
+    """Return the pixels of a probe image record (16UC1 or bgr8, little-endian, unpadded)."""
     dtype = np.uint16 if record['encoding'] == '16UC1' else np.uint8
     channels = 3 if record['encoding'] == 'bgr8' else 1
     assert record['step'] == record['width'] * channels * np.dtype(dtype).itemsize

@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""
-BagFrameSource: a recorded walk replayed in place of a camera, on a shared host-clock schedule.
-"""
+"""BagFrameSource: a recorded walk replayed as a camera, on a shared host-clock schedule."""
 from __future__ import annotations
 
 import threading

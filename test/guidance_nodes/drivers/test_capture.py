@@ -63,6 +63,7 @@ def test_frames_outage_and_recovery():
 
 class _Crashing:
     """A driver library raising its own error type (not SourceUnavailable) on every read."""
+
     name = 'crashing camera'
 
     def __init__(self):

@@ -21,9 +21,7 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Rect:
-    """
-    An axis-aligned rectangle: points with p[axis] == value inside [lo, hi] (world frame, z up).
-    """
+    """An axis-aligned rectangle: points with p[axis] == value in [lo, hi] (world frame, z up)."""
 
     axis: int
     value: float
@@ -51,7 +49,7 @@ def _cuboid(lo, hi, bgr, *, table: bool = False) -> list[Rect]:
 
 def room_scene(*, box_bgr=(60, 60, 180), table: bool = False) -> list[Rect]:
     """
-    A 3 m wide room, 6 m deep.
+    Build a room 3 m wide, 6 m deep.
 
     Beige tiled floor, blue side walls, a green end wall, the wearer, and a red box standing on the
     floor or a dark table top (legless) 0.7 m above it.

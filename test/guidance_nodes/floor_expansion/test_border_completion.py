@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""
-Border completion: refused superpixels on the floor's border far ahead give their floor pixels.
-"""
+"""Border completion: refused superpixels on the floor's border far ahead give floor pixels."""
 from __future__ import annotations
 
 from guidance_nodes.floor_expansion.expander import FloorExpander

@@ -1,8 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Colour bins of pixels (H-S, brightness and a coarse tint for greyish ones) and smoothed
-histograms.
+Colour bins of pixels and smoothed histograms.
+
+A pixel's bin: H-S, brightness and a coarse tint for greyish ones.
 """
 from __future__ import annotations
 

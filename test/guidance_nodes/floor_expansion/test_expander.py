@@ -250,8 +250,9 @@ KOMATSU_NOT_FLOOR = [(780, 700), (1050, 720), (460, 700), (200, 800), (800, 300)
 
 def _komatsu_rig() -> Rig:
     """
-    The real fisheye, with a virtual depth camera pitched 50 deg down beside it as the seed's
-    source.
+    Return the real fisheye's rig, with a virtual depth camera beside it as the seed's source.
+
+    The virtual depth camera is pitched 50 deg down.
     """
     depth = DepthIntrinsics('camera_depth_optical_frame', 640, 480, 570.3, 570.3, 319.5, 239.5,
                             0.001, 0.5, 4.0)
@@ -301,7 +302,7 @@ def test_real_fisheye_corridor_scores_against_its_hand_made_floor_labels(tmp_pat
 
 def _komatsu_evidence(bgr: np.ndarray, result, folder: Path) -> None:
     """
-    The picture to look at.
+    Draw the picture to look at.
 
     The floor in green, the hand-picked floor (green) and not-floor (red) pixels.
     """

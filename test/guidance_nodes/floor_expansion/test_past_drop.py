@@ -53,7 +53,7 @@ def test_past_drop_is_every_pixel_whose_floor_point_lies_beyond_the_edge(rig):
 
 @pytest.fixture(scope='module')
 def dock_frame(rig):
-    """The loading dock's first capture: depth, fisheye and the true walkable floor."""
+    """Return the loading dock's first capture: depth, fisheye and the true walkable floor."""
     samples = list(generate(get_case('drop1_loading_dock'), rig, frames=1))
     depth = next(s for s in samples if isinstance(s, DepthSample))
     fish = next(s for s in samples if isinstance(s, FisheyeSample))

@@ -58,7 +58,7 @@ def test_the_other_side_wins_where_its_largest_step_is_smaller():
 
 def _wide_room() -> list[Rect]:
     """
-    A grey floor 16 m wide under lighter walls, and the wearer (room_scene's).
+    Build a grey floor 16 m wide under lighter walls, and the wearer (room_scene's).
 
     The floor fills the periphery.
     """
@@ -71,7 +71,7 @@ def _wide_room() -> list[Rect]:
 
 
 def _vignetted(bgr: np.ndarray, rig) -> np.ndarray:
-    """The lens's fall-off toward the rim (45 % at the circle), as the simulator renders it."""
+    """Darken toward the rim as the simulator's lens does (45 % at the circle)."""
     rays, valid = fisheye_model(rig.fisheye).pixel_rays()
     theta = np.arccos(np.clip(rays[..., 2], -1, 1))
     gain = np.where(valid, 1 - 0.45 * (theta / math.radians(91.0)) ** 2.5, 0)

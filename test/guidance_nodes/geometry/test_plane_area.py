@@ -25,8 +25,9 @@ XTION = PinholeModel(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239
 
 def _view_polygon_area(plane: FloorPlane) -> float:
     """
-    Area of the floor quadrilateral the whole depth image sees (its corner rays cast onto the
-    plane).
+    Return the area of the floor quadrilateral the whole depth image sees.
+
+    Its corner rays cast onto the plane.
     """
     corners = np.array([[-0.5, -0.5], [639.5, -0.5], [639.5, 479.5], [-0.5, 479.5]])
     rays = np.stack([(corners[:, 0] - 319.5) / 570.3, (corners[:, 1] - 239.5) / 570.3, np.ones(4)],

@@ -94,9 +94,9 @@ def test_outside_the_field_of_view_and_the_image_is_invalid(name):
 
 def test_double_sphere_is_undefined_beyond_its_own_limit():
     """
-    alpha > 0.5.
+    For alpha > 0.5, pixels with r^2 >= 1 / (2 alpha - 1) have no ray.
 
-    Pixels with r^2 >= 1 / (2 alpha - 1) have no ray; the komatsu lens reaches 140 deg.
+    The komatsu lens reaches 140 deg.
     """
     model = DoubleSphereModel(**KOMATSU_DS, fov_deg=359)
     assert math.degrees(model.max_angle_rad) == pytest.approx(140.13, abs=0.01)

@@ -44,7 +44,7 @@ def _camera_info(stamp_ns: int, frame_id: str, width: int, height: int):
 
 def depth_frame(i: int) -> np.ndarray:
     """
-    A 640x480 16UC1 frame in millimetres.
+    Make a 640x480 16UC1 frame in millimetres.
 
     A floor-like ramp, far rows (top) deeper, a hole of zeros.
     """
@@ -65,10 +65,10 @@ def write_tiny_bag(path: Path, *, frames: int = 4, compressed: bool = True,
                    storage: StoragePlugin = StoragePlugin.SQLITE3, with_rig: bool = True,
                    depth_offset_ns: int = 0, compression: str = 'none') -> list[int]:
     """
-    A real rosbag2 folder: `frames` 16UC1 depth + fisheye (jpeg or bgr8) frames sharing stamps.
+    Write a real rosbag2 folder of `frames` 16UC1 depth + fisheye (jpeg or bgr8) frames.
 
-    Returns the fisheye stamps. depth_offset_ns shifts depth stamps (unsynchronised rigs);
-    compression 'message' or 'file' writes a zstd-compressed bag.
+    Depth and fisheye frames share stamps. Returns the fisheye stamps. depth_offset_ns shifts depth
+    stamps (unsynchronised rigs); compression 'message' or 'file' writes a zstd-compressed bag.
     """
     Image, CompressedImage = (
         TS.types['sensor_msgs/msg/Image'], TS.types['sensor_msgs/msg/CompressedImage'],)
@@ -117,9 +117,7 @@ def write_tiny_bag(path: Path, *, frames: int = 4, compressed: bool = True,
 
 
 def child_env() -> dict[str, str]:
-    """
-    Our environment (DDS isolation from test/conftest.py) plus this folder for the fake nodes.
-    """
+    """Our environment (DDS isolation of test/conftest.py) plus this folder for the fake nodes."""
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join([str(HERE), str(paths.source_root()),
                                          env.get('PYTHONPATH', '')])
@@ -131,7 +129,7 @@ def launcher_cmd(*args: str) -> list[str]:
 
 
 def process_gone(pid: int) -> bool:
-    """True when pid no longer runs (absent, or a zombie waiting to be reaped)."""
+    """Tell whether pid no longer runs (absent, or a zombie waiting to be reaped)."""
     try:
         state = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0]
     except (FileNotFoundError, ProcessLookupError, IndexError):

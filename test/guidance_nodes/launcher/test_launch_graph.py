@@ -29,9 +29,7 @@ OVERRIDES = ('guidance.repeat_s:=3', 'speech.enabled:=false', 'floor_plane.ransa
 
 
 def _from_argv(argv: list[str]) -> dict:
-    """
-    What a guidance-launch node command says: module, name, params files, -p values, niceness.
-    """
+    """Read a guidance-launch node command: module, name, params files, -p values, niceness."""
     args = argv[argv.index('--ros-args') + 1:]
     out = {'module': argv[argv.index('--ros-args') - 1], 'files': [], 'parameters': {},
            'nice': int(argv[argv.index('--nice') + 1]) if '--nice' in argv else 0}

@@ -44,7 +44,7 @@ CAPTURES = 5
 
 @pytest.fixture(scope='module')
 def walk(tmp_path_factory):
-    """A bag of 5 synchronised captures at 5 Hz (a 1 s loop) of real depth and fisheye frames."""
+    """Write a bag of 5 synchronised captures at 5 Hz (a 1 s loop) of real depth and fisheye."""
     path = tmp_path_factory.mktemp('walk') / 'walk'
     captures = write_input_bag(path, captures=CAPTURES, fps=FPS)
     period_ns = captures[-1][0] - captures[0][0] + int(1e9 / FPS)
@@ -204,7 +204,7 @@ def _dropped_stamps_ms(summary: str) -> list[int]:
 
 def _fisheye_only_captures_ms(bag: Path, count: int) -> set[int]:
     """
-    Captures of a live recording without a depth frame.
+    Return the captures of a live recording without a depth frame.
 
     The first, when the fisheye driver started streaming before the depth bridge (see the report:
     the graph leaves them unanswered).

@@ -30,8 +30,9 @@ HERE = Path(__file__).resolve().parent
 
 def _record_until_killed(out: Path, seconds: float) -> list[tuple[int, int]]:
     """
-    (message number, unix ns when handed to the recorder) of a recorder SIGKILLed after
-    `seconds`.
+    Run a recorder until it is SIGKILLed after `seconds`.
+
+    Returns (message number, unix ns when handed to the recorder) per message.
     """
     proc = subprocess.Popen([sys.executable, str(HERE / 'recorder_peer.py'), str(out)],
                             stdout=subprocess.PIPE,

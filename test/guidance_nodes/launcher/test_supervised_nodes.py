@@ -99,7 +99,7 @@ class FreeSpaceStandIn:
 
 
 def _fake_espeak(folder: Path) -> tuple[Path, Path]:
-    """An 'espeak-ng' that writes its pid and then sleeps (as if speaking a long sentence)."""
+    """Make an 'espeak-ng' that writes its pid and then sleeps (as if speaking a long sentence)."""
     pids = folder / 'espeak_pids.txt'
     script = folder / 'fake-espeak-ng'
     script.write_text(f'#!/bin/sh\necho $$ >> {pids}\nexec sleep 120\n')

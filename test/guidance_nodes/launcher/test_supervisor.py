@@ -101,7 +101,7 @@ READY_THEN_DIE = (
 
 def test_a_node_that_started_and_died_in_its_first_seconds_is_restarted_not_a_start_failure():
     """
-    issue 16.
+    Issue 16.
 
     A bad frame 2 s after start used to be taken for 'cannot start' and ended the graph.
     """

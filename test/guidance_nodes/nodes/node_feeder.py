@@ -53,9 +53,7 @@ class Capture:
 
 
 def bag_captures(bag: Path = BAG, *, raw_fisheye: bool = False) -> list[Capture]:
-    """
-    The bag's paired captures as rclpy messages; the fisheye decoded to bgr8 when raw_fisheye.
-    """
+    """Read the bag's paired captures as rclpy messages (the fisheye as bgr8 when raw_fisheye)."""
     kinds = {topics.DEPTH_IMAGE: Image, topics.FISHEYE_COMPRESSED: CompressedImage}
     depth, fisheye = {}, {}
     for m in messages(bag, kinds, deserialise=False):
@@ -71,15 +69,13 @@ def bag_captures(bag: Path = BAG, *, raw_fisheye: bool = False) -> list[Capture]
 
 
 def node_argv(name: str, *extra: str) -> list[str]:
-    """The command line of a node's entry point with its config file and extra ROS arguments."""
+    """Build a node entry point's command line with its config file and extra ROS arguments."""
     return [str(Path(sys.executable).parent / name), '--ros-args', '--params-file',
             str(paths.config_dir() / f'{name}.yaml'), *extra]
 
 
 class NodeProcesses:
-    """
-    Nodes under test as subprocesses, and a test node (a context of its own) that talks to them.
-    """
+    """Nodes under test as subprocesses and a test node (a context of its own) talking to them."""
 
     def __init__(self, argvs: dict[str, list[str]], *, test_node: str) -> None:
         self.procs = {name: subprocess.Popen(argv, stdout=subprocess.PIPE,
@@ -158,11 +154,11 @@ class NodeFeeder(NodeProcesses):
     def warm_up(self, stamp_ns: int, capture: dict[str, Any], *, answer: str,
                 matched: Iterable[str] = ()) -> None:
         """
-        A writer may see a reader before the reader sees it.
+        Repeat a capture until one makes the round trip.
 
-        Repeat until one makes the round trip. The outputs named in `matched` are waited for too,
-        until our reader matched their writer (an output the round trip does not wait for would
-        lose what comes before that).
+        A writer may see a reader before the reader sees it. The outputs named in `matched` are
+        waited for too, until our reader matched their writer (an output the round trip does not
+        wait for would lose what comes before that).
         """
         self.wait_connected()
         assert self.spin_until(lambda: all(self.subs[key].get_publisher_count() > 0

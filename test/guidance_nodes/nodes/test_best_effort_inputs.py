@@ -1,13 +1,14 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Sensor inputs take best-effort publishers (third-party drivers' SensorDataQoS) as well as
-reliable ones.
+Sensor inputs take best-effort publishers as well as reliable ones.
+
+Best-effort publishers are third-party drivers' SensorDataQoS.
 
 floor_plane and floor_expansion as real processes; the test node publishes a bundled bag's depth
-frames and raw bgr8 fisheye frames with rclpy's qos_profile_sensor_data (best effort, as a
-camera driver does), one capture after the other's answer, and then the same captures reliable:
-every capture is answered, with the same masks, and /diagnostics says which publishers matched.
+frames and raw bgr8 fisheye frames with rclpy's qos_profile_sensor_data (best effort, as a camera
+driver does), one capture after the other's answer, and then the same captures reliable: every
+capture is answered, with the same masks, and /diagnostics says which publishers matched.
 """
 from __future__ import annotations
 
@@ -43,10 +44,11 @@ def _masks(feeder: NodeFeeder, key: str, stamps: list[int]) -> dict[int, np.ndar
 
 def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: bool = False) -> bool:
     """
-    Depth first, a new floor mask of it back, then the fisheye frame and a new expanded mask
-    (with floor, if asked) back: floor_expansion answers a frame whose depth outputs are not in
-    within its input_wait_s (0.5 s) without floor, and under load floor_plane can take longer than
-    that.
+    Send a capture depth first and wait for its floor mask, then for its expanded mask.
+
+    Depth first, a new floor mask of it back, then the fisheye frame and a new expanded mask (with
+    floor, if asked) back: floor_expansion answers a frame whose depth outputs are not in within
+    its input_wait_s (0.5 s) without floor, and under load floor_plane can take longer than that.
     """
     def answers(key: str) -> list:
         return [m for m in feeder.got[key] if stamp_to_ns(m.header.stamp) == capture.stamp_ns]
@@ -62,6 +64,8 @@ def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: boo
 
 def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
     """
+    Publish the captures with qos; return their masks and the last /diagnostics values.
+
     The masks answered to captures[1:] published with qos, and the last /diagnostics values once
     alone(text) holds for the checked inputs' reports (the feeder's publisher is among those
     matched).

@@ -188,7 +188,7 @@ def _check_doors(h: Harness, stamp_ns: int, truth) -> None:
 
 def _prime(h: Harness, stamp_ns: int, img, mask) -> None:
     """
-    A capture of the room PRIME_NS before stamp_ns, answered.
+    Send a capture of the room PRIME_NS before stamp_ns and wait for its answer.
 
     The doors are confirmed by the next one.
     """

@@ -101,6 +101,8 @@ def _check_infos(got: dict, intrinsics) -> None:
 
 def _check_outage(got: dict, source: ScriptedSource, n_before: int) -> None:
     """
+    Check the outage's diagnostics and retries.
+
     ERROR naming the pulled cable between the last frame before and the first after; OK after.
     """
     diags = got['diagnostics']

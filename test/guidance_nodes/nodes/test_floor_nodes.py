@@ -47,8 +47,9 @@ needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(),
 
 def read_captures(bag: Path) -> list[tuple[int, object, object]]:
     """
-    (stamp, depth Image, fisheye Image or CompressedImage) of every paired capture, as rclpy
-    messages.
+    Read every paired capture as rclpy messages.
+
+    (stamp, depth Image, fisheye Image or CompressedImage) of each.
     """
     depth, fisheye = {}, {}
     for message in messages(bag, TYPES, deserialise=False):
@@ -60,8 +61,10 @@ def read_captures(bag: Path) -> list[tuple[int, object, object]]:
 
 def _wait_args(name: str) -> list[str]:
     """
-    The expansion waits for its plane as long as a loaded machine may need (a lockstep replay
-    never goes without it; at load 6 on 2 cores floor_plane took over the default 0.5 s).
+    Return the arguments that let the expansion wait for its plane.
+
+    The expansion waits for its plane as long as a loaded machine may need (a lockstep replay never
+    goes without it; at load 6 on 2 cores floor_plane took over the default 0.5 s).
     """
     return ['-p', 'input_wait_s:=10.0'] if name == 'floor_expansion' else []
 
@@ -94,10 +97,12 @@ class Graph(NodeProcesses):
 
     def depth_first_round_trip(self, stamp: int, depth, fisheye, timeout_s: float = 20.0) -> bool:
         """
-        The depth frame, a new depth mask of it back, then the fisheye frame and a new expanded mask:
-        floor_expansion answers a frame whose depth outputs are not in within input_wait_s (0.5 s)
-        without floor, and a loaded machine (load 12 in the full suite) can keep floor_plane longer
-        than that.
+        Send the depth frame, then the fisheye frame, each waiting for its new mask.
+
+        The depth frame, a new depth mask of it back, then the fisheye frame and a new expanded
+        mask: floor_expansion answers a frame whose depth outputs are not in within input_wait_s
+        (0.5 s) without floor, and a loaded machine (load 12 in the full suite) can keep
+        floor_plane longer than that.
         """
         masks, answers = self.stamps('depth_mask').count(stamp), self.stamps('expanded').count(
             stamp

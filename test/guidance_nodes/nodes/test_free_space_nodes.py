@@ -79,8 +79,9 @@ S = 1_000_000_000
 
 def room_mask() -> np.ndarray:
     """
-    mono8 fisheye mask of a floor from 1 m behind to 6 m ahead, 2 m to each side (the rays cast
-    onto the plane).
+    Return the mono8 fisheye mask of a floor from 1 m behind to 6 m ahead, 2 m to each side.
+
+    The rays cast onto the plane.
     """
     T_footprint_fisheye = invert_transform(RIG.T_fisheye_depth @ T_DEPTH_FOOTPRINT)
     rays, valid = MODEL.pixel_rays()
@@ -95,9 +96,9 @@ def room_mask() -> np.ndarray:
 
 def room_sectors_m() -> np.ndarray:
     """
-    The room's true sector distances [Right ..
+    Return the room's true sector distances [Right .. Left] by the simulator's truth.
 
-    Left], by the simulator's truth (not the graph's code).
+    Not by the graph's code.
     """
     from guidance_nodes.sim import truth
     resolution_m, reach_m = truth.GRID_RESOLUTION_M, truth.RANGE_CAP_M + 0.5
@@ -161,9 +162,7 @@ class Graph(NodeProcesses):
 
     def capture(self, stamp_ns: int, *, mask: np.ndarray, plane: bool = True,
                 doors: bool = True) -> None:
-        """
-        One capture as the upstream nodes send it: plane and obstacles first, then mask, doors.
-        """
+        """One capture as the upstream nodes send it: plane and obstacles, then mask, doors."""
         depth_header = make_header(stamp_ns, topics.DEPTH_FRAME)
         fisheye_header = make_header(stamp_ns, topics.FISHEYE_FRAME)
         image = np.full((MODEL.height, MODEL.width, 3), (150, 160, 170), np.uint8)
@@ -388,9 +387,11 @@ def test_speech_without_espeak_says_so_once_and_stays_up():
 
 def test_free_space_scan_over_dds_follows_rep_117_in_each_case(tmp_path):
     """
-    free_space on a rig whose fisheye sees 120 deg (the floor beside the wearer leaves its
-    view), in a namespace of its own: the module's graph (its free_space on the default rig) is
-    still running.
+    free_space's scan over DDS follows REP 117 in each case.
+
+    free_space on a rig whose fisheye sees 120 deg (the floor beside the wearer leaves its view),
+    in a namespace of its own: the module's graph (its free_space on the default rig) is still
+    running.
     """
     data = rig_to_dict(RIG)
     data['fisheye']['fov_deg'] = 120.0

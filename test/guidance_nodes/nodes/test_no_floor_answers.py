@@ -1,8 +1,7 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Without floor evidence the critical path says "no floor" the same way in scan, sectors and
-command.
+Without floor evidence the critical path says "no floor" the same way in scan, sectors and command.
 
 floor_plane, floor_expansion, free_space and guidance as real processes, fed a bundled bag's
 captures; between good ones, captures whose depth frame has no floor (no return at all as 16UC1
@@ -36,7 +35,7 @@ S = 1_000_000_000
 
 
 def _no_floor_depth(depth: Image, encoding: str, stamp_ns: int) -> Image:
-    """The depth frame with no return anywhere: zeros (16UC1) or NaN (32FC1), restamped."""
+    """Make the depth frame with no return anywhere: zeros (16UC1) or NaN (32FC1), restamped."""
     shape = (depth.height, depth.width)
     empty = np.zeros(shape,
                      np.uint16) if encoding == '16UC1' else np.full(shape, np.nan, np.float32)

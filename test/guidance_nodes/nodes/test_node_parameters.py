@@ -115,7 +115,7 @@ class NodeUnderTest:
         return future.result()
 
     def set_parameter(self, name: str, value):
-        """The SetParametersResult of one parameter set through the node's parameter service."""
+        """Return the SetParametersResult of one parameter set through the parameter service."""
         request = SetParameters.Request(parameters=[Parameter(name,
                                                               value=value).to_parameter_msg()])
         return self._call(self._set, request).results[0]

@@ -59,8 +59,9 @@ def wavefront(free: np.ndarray, start: tuple[int, int], goal: np.ndarray) -> lis
 def plan_through_door(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
                       door: tuple[float, float, float, float]) -> dict:
     """
-    From the free cell nearest the wearer to the floor 0.5 m beyond the door (door = x, y, yaw,
-    width).
+    Plan from the free cell nearest the wearer to the floor 0.5 m beyond the door.
+
+    The door is (x, y, yaw, width).
     """
     dx, dy, yaw, width = door
     rows, cols = cells.shape
@@ -138,9 +139,7 @@ def run_planner(door: tuple[float, float, float, float]) -> dict:
 
 
 class Feeder:
-    """
-    Nodes under test as subprocesses, and a test node that publishes inputs and watches outputs.
-    """
+    """Nodes under test as subprocesses and a test node publishing inputs and watching outputs."""
 
     def __init__(self, nodes: dict[str, list[str]]) -> None:
         import rclpy
@@ -193,7 +192,9 @@ def _stamps(messages: list) -> set[int]:
 
 def _floor_grid_stamps(grids: list) -> set[int]:
     """
-    Stamps of grids with free cells (a grid made while the plane was still on its way has none).
+    Return the stamps of grids with free cells.
+
+    A grid made while the plane was still on its way has none.
     """
     from msg_adapters import occupancy_to_grid, stamp_to_ns
     # Per message: several grids of one stamp may come (the first made before its plane arrived).
@@ -281,7 +282,7 @@ DOOR_BAG = 'door1_corridor_natural'
 
 
 def _bag_capture(bag: Path) -> dict:
-    """The last capture of the bag that has an open door: depth, true mask, the door's pose."""
+    """Read the last capture of the bag with an open door: depth, true mask, the door's pose."""
     from guidance_nodes.bag_reading import messages
     from msg_adapters import image_to_array, stamp_to_ns
     depth, masks, doors = {}, {}, {}
@@ -361,8 +362,9 @@ def test_a_late_planner_finds_the_open_door_of_the_door_bag():
 def _walkable_near(bag: Path, stamp_ns: int, xy_footprint: np.ndarray,
                    slack_m: float) -> np.ndarray:
     """
-    Whether each user_footprint point is within slack_m of walkable floor of the bag's simulated
-    scene.
+    Tell whether each user_footprint point is within slack_m of walkable floor.
+
+    Walkable floor of the bag's simulated scene.
     """
     from guidance_nodes.bag_reading import bag_info
     from guidance_nodes.geometry.floor_frame import transform_points

@@ -51,10 +51,7 @@ def depth_frames(bag: Path, count: int) -> list[Image]:
 
 
 class TfWatcher:
-    """
-    floor_plane as a subprocess and a test node that feeds it depth and listens to the tf
-    topics.
-    """
+    """floor_plane as a subprocess and a test node feeding it depth, listening to the tf topics."""
 
     def __init__(self, rig_file: Path) -> None:
         exe = Path(sys.executable).parent / 'floor_plane'

@@ -9,7 +9,7 @@ import rclpy
 
 @pytest.fixture
 def context():
-    """A fresh rclpy context (so tests never share global rclpy state)."""
+    """Give each test a fresh rclpy context, so tests never share global rclpy state."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     yield ctx

@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""
-Hand-made floor labels: the polygon file, its rasterised mask, and the labels' own uncertainty.
-"""
+"""Hand-made floor labels: the polygon file, its rasterised mask, the labels' own uncertainty."""
 from __future__ import annotations
 
 from pathlib import Path

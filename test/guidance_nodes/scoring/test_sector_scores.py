@@ -53,9 +53,10 @@ def test_resampling_outside_the_truth_is_not_free():
                                          ('door2_office_natural', 5)])
 def test_the_simulators_walkable_cells_are_the_floor_its_true_mask_shows(case, frame):
     """
-    Two truths made independently, from the scene's geometry (cells) and its rendering (the
-    bag's mask pixels), agree ahead of the wearer (behind, the wearer's body hides floor in the
-    mask).
+    The simulator's walkable cells are the floor its true mask shows, ahead of the wearer.
+
+    Two truths made independently, from the scene's geometry (cells) and its rendering (the bag's
+    mask pixels), agree ahead of the wearer (behind, the wearer's body hides floor in the mask).
     """
     from guidance_nodes import paths
     from guidance_nodes import topics

@@ -15,6 +15,6 @@ LIGHT = Lighting((0.3, 0.3, 0.3), (Light('point', (1, 1, 1), 1.0, position=(2.0,
 
 
 def walk_pose():
-    """The rig 1.3 m up, pitched 45 deg, at the start of a straight walk along x."""
+    """Return the rig 1.3 m up, pitched 45 deg, at the start of a straight walk along x."""
     return rig_pose(Walk(((0.0, 0.0), (5.0, 0.0)), sway=0.0),
                     Gait.random(np.random.default_rng(0)), 0.0)

@@ -34,7 +34,7 @@ def _raw_messages(bag: Path, limit_stamp_ns: int
 
 
 def _assert_same_picture(fresh: object, bundled: object, what: str) -> None:
-    """The same rendered JPEG picture, to within what JPEG makes of a rare one-level change."""
+    """Assert the same rendered JPEG picture, within what JPEG makes of a rare one-level change."""
     a, b = (colour_image_to_bgr(m).astype(np.int16) for m in (fresh, bundled))
     assert a.shape == b.shape, f'{what}: {a.shape} != {b.shape}'
     differ = np.abs(a - b)

@@ -1,8 +1,10 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-The door cases together cover issue 12's list of the doors people meet and the things that must
-not become doors (checked on the scenes, not on pictures).
+The door cases together cover issue 12's list of doors and of what must not become a door.
+
+The list of the doors people meet and the things that must not become doors; checked on the scenes,
+not on pictures.
 """
 from __future__ import annotations
 

@@ -94,8 +94,9 @@ def test_footprint_frame_sits_under_the_rig_on_the_true_plane():
 
 def _chest_fisheye(height_m: float = 1.3, pitch_deg: float = 45.0) -> np.ndarray:
     """
-    T_world_fisheye of a camera above the world origin looking along +x, pitched down (optical z
-    forward).
+    Return T_world_fisheye of a camera above the world origin looking along +x, pitched down.
+
+    Optical z forward.
     """
     c, s = math.cos(math.radians(pitch_deg)), math.sin(math.radians(pitch_deg))
     T = np.eye(4)
