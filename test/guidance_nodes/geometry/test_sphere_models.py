@@ -20,13 +20,13 @@ import numpy as np
 import pytest
 
 # Basalt calibration of a real 640x480 fisheye (ds_outdoor_komatsu/calibration.json, MIT).
-KOMATSU_DS = dict(width=640, height=480, fx=122.5533262583915, fy=121.79271712838818,
-                  cx=318.86121757059797,
-                  cy=235.7432966284313, xi=-0.02235598738719681, alpha=0.562863934931952)
+KOMATSU_DS = {'width': 640, 'height': 480, 'fx': 122.5533262583915, 'fy': 121.79271712838818,
+              'cx': 318.86121757059797, 'cy': 235.7432966284313, 'xi': -0.02235598738719681,
+              'alpha': 0.562863934931952}
 # The omni-radtan camera of Kalibr's camchain.yaml example (752x480).
-KALIBR_OMNI = dict(width=752, height=480, fx=833.006, fy=830.345, cx=373.850, cy=253.749,
-                   xi=0.80065662,
-                   radtan=(-0.33518750, 0.13211436, 0.00055967, 0.00057686))
+KALIBR_OMNI = {'width': 752, 'height': 480, 'fx': 833.006, 'fy': 830.345, 'cx': 373.850,
+               'cy': 253.749, 'xi': 0.80065662,
+               'radtan': (-0.33518750, 0.13211436, 0.00055967, 0.00057686)}
 
 
 def _models():
@@ -94,9 +94,9 @@ def test_outside_the_field_of_view_and_the_image_is_invalid(name):
 
 def test_double_sphere_is_undefined_beyond_its_own_limit():
     """
-    alpha > 0.5.
+    For alpha > 0.5, pixels with r^2 >= 1 / (2 alpha - 1) have no ray.
 
-    Pixels with r^2 >= 1 / (2 alpha - 1) have no ray; the komatsu lens reaches 140 deg.
+    The komatsu lens reaches 140 deg.
     """
     model = DoubleSphereModel(**KOMATSU_DS, fov_deg=359)
     assert math.degrees(model.max_angle_rad) == pytest.approx(140.13, abs=0.01)

@@ -101,7 +101,7 @@ READY_THEN_DIE = (
 
 def test_a_node_that_started_and_died_in_its_first_seconds_is_restarted_not_a_start_failure():
     """
-    issue 16.
+    Issue 16.
 
     A bad frame 2 s after start used to be taken for 'cannot start' and ended the graph.
     """
@@ -129,7 +129,7 @@ def test_a_side_branch_that_cannot_start_is_left_out_and_the_graph_goes_on():
     side = ChildSpec('overlay',
                      [PY, '-c',
                       'import sys\nprint("cannot start: bad parameter", file=sys.stderr)\n'
-                                 'sys.exit(1)'], critical=False)
+                      'sys.exit(1)'], critical=False)
     core = ChildSpec('floor_plane', [PY, '-c', 'import time; time.sleep(60)'])
     sup = Supervisor([side, core], startup_s=10.0, echo=False, log=logs.append)
     sup.start()
