@@ -83,9 +83,9 @@ def copy_tracked(root: Path, dest: Path) -> None:
 
 def apply(mutant: Mutant, copy: Path) -> None:
     """
-    Write the mutant into the copy's module (a new file.
+    Write the mutant into the copy's module as a new file.
 
-    The copy shares nothing with the worktree).
+    The copy shares nothing with the worktree.
     """
     path = copy / PACKAGE / mutant.module
     text = path.read_text()

@@ -1,9 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Confirmed doors -> 'Door <sector> <bin>' (e.g.
+Confirmed doors -> 'Door <sector> <bin>', each door once (pure, no rclpy).
 
-'Door Front-right 3'), each door once (pure, no rclpy).
+For example 'Door Front-right 3'.
 
 The door_detection node publishes only confirmed doors, each marker with its track's id, which
 stays the same while the door is tracked and is never reused. A door is announced once, the

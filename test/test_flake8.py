@@ -1,6 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
-"""ament_flake8 over the package's Python, with ament's own settings (as ros2 pkg create sets up)."""
+"""Run ament_flake8 over the package's Python with ament's settings, as ros2 pkg create does."""
 from pathlib import Path
 
 from ament_flake8.main import main_with_errors

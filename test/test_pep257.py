@@ -1,8 +1,6 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """ament_pep257 over the package's Python, with ament's convention."""
-from pathlib import Path
-
 from ament_pep257.main import main
 import pytest
 

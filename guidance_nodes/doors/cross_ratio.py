@@ -21,9 +21,9 @@ import math
 
 def cross_ratio(t_a: float, t_b: float, t_c: float, t_d: float = math.inf) -> float:
     """
-    (AC * BD) / (AD * BC) of four points on a line given by a projective coordinate (t_d = inf.
+    Return (AC * BD) / (AD * BC) of four points on a line given by a projective coordinate.
 
-    D at infinity, where the ratio is AC / BC).
+    t_d = inf puts D at infinity, where the ratio is AC / BC.
     """
     if math.isinf(t_d):
         return (t_c - t_a) / (t_c - t_b)

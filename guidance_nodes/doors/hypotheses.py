@@ -144,9 +144,9 @@ def _parallel(a: np.ndarray, b: np.ndarray, max_deg: float) -> bool:
 def ray_hit(origin: np.ndarray, azimuth: float, point: np.ndarray,
             direction: np.ndarray) -> np.ndarray | None:
     """
-    Where the horizontal ray from origin at azimuth meets the line point + s direction (None.
+    Return where the horizontal ray from origin at azimuth meets the line point + s direction.
 
-    Never).
+    None: never.
     """
     c, s = math.cos(azimuth), math.sin(azimuth)
     den = c * direction[1] - s * direction[0]

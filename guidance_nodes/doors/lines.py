@@ -156,10 +156,9 @@ def edge_rows(view: VerticalView, *spans: tuple) -> tuple[int, int]:
 def _edge_integral(view: VerticalView, view_bgr: np.ndarray, top: int, bottom: int,
                    gradient_min: float) -> np.ndarray:
     """
-    cv2.integral of the seen edge map over view rows top ..
+    Return cv2.integral of the seen edge map over view rows top .. bottom - 1.
 
-    Bottom - 1 (exactly as over the whole view: the crop keeps one row more on each side for the
-    3x3 Sobel).
+    Exactly as over the whole view: the crop keeps one row more on each side for the 3x3 Sobel.
     """
     h = view_bgr.shape[0]
     lo, hi = max(top - 1, 0), min(bottom + 1, h)

@@ -369,9 +369,9 @@ def _side_profiles(texture: WallTexture, width_m: float, height_m: float,
 
 def _top_edge(z: np.ndarray, profile: np.ndarray, row_seen: np.ndarray, o: VerifyOptions) -> float:
     """
-    Height of the strongest colour step of the row profile within top_edge_search_m (NaN.
+    Return the height of the strongest colour step of the row profile within top_edge_search_m.
 
-    None of at least min_top_step).
+    NaN: none of at least min_top_step.
 
     A step of bands (each top_band_m tall) rather than a threshold on single rows, so that light
     gradients, signs and vents on a real door do not end it early.

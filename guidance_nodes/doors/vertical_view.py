@@ -176,9 +176,9 @@ OUTSIDE_PX = np.float32(-10.0)   # table value of view pixels outside the fishey
 
 def _reduced(coords: np.ndarray, reduction: int) -> np.ndarray:
     """
-    Full-size fisheye coordinates in the fisheye reduced by `reduction` (pixel centres.
+    Return full-size fisheye coordinates in the fisheye reduced by `reduction`.
 
-    U is (u + 0.5) / r - 0.5 there; OUTSIDE_PX stays outside).
+    Pixel centres: u is (u + 0.5) / r - 0.5 there; OUTSIDE_PX stays outside.
     """
     if reduction == 1:
         return coords

@@ -246,9 +246,10 @@ def _stretch(view: VerticalView, cols: np.ndarray, points: np.ndarray, near: np.
 
 def wall_distances(view: VerticalView, walls: tuple[WallLine, ...]) -> np.ndarray:
     """
-    Per view column the distance along its bearing to the furthest wall that covers it (NaN.
+    Return per view column the distance along its bearing to the furthest wall that covers it.
 
-    None): behind a box or a person that is the wall (the boundary itself gives the nearer one).
+    NaN: none. Behind a box or a person that is the wall (the boundary itself gives the nearer
+    one).
     """
     out = np.full(view.spec.width_px, np.nan)
     for wall in walls:

@@ -95,7 +95,8 @@ def generate_case(case: Case, out_dir: Path, *, rig_file: Path, preview: bool = 
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog='guidance-sim', description=__doc__.strip().splitlines()[0])
+    parser = argparse.ArgumentParser(prog='guidance-sim',
+                                     description=__doc__.strip().splitlines()[0])
     sub = parser.add_subparsers(dest='command', required=True)
     sub.add_parser('list', help='list the cases and what each is meant to test')
     gen = sub.add_parser('generate', help='generate one case or all of them')

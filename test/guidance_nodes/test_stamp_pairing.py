@@ -1,9 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-StampCache (exact first, else nearest within tolerance.
+StampCache and CapturePairing.
 
-Bounded; drops counted) and CapturePairing.
+StampCache: exact first, else nearest within tolerance; bounded, drops counted.
 """
 from __future__ import annotations
 

@@ -73,9 +73,9 @@ def test_edges_are_read_only_over_the_spans(scene):
 
 def test_a_peak_whose_score_rounds_up_in_float32_is_still_a_peak():
     """
-    Score are shares (e.g.
+    Scores are shares (18/19, ...) in float64, the neighbourhood maximum in float32.
 
-    18/19) in float64; the neighbourhood maximum is taken in float32, where 18/19 rounds up: the
+    The neighbourhood maximum is taken in float32, where 18/19 rounds up: the
     peak must not be lost to that (it lost about a jamb in ten).
     """
     from guidance_nodes.doors.lines import _peaks

@@ -1,9 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-V4L2Source through OpenCV's CAP_V4L2 (no camera here.
+V4L2Source through OpenCV's CAP_V4L2.
 
-The failure messages and the format helper).
+No camera here: the failure messages and the format helper.
 """
 import cv2
 from guidance_nodes.drivers.source import SourceUnavailable

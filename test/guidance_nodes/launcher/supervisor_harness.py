@@ -48,9 +48,9 @@ CHILDREN = [
 
 def ignores_int_and_term(pid: int) -> bool:
     """
-    Whether process pid ignores SIGINT and SIGTERM (Linux.
+    Tell whether process pid ignores SIGINT and SIGTERM.
 
-    The SigIgn mask in /proc/<pid>/status).
+    Linux: the SigIgn mask in /proc/<pid>/status.
     """
     try:
         with open(f'/proc/{pid}/status') as status:

@@ -78,9 +78,9 @@ class FreeSpaceStandIn:
 
     def answered_again(self, timeout_s: float = START_TIMEOUT_S) -> bool:
         """
-        Publish grids (each 3.1 s of capture time later.
+        Publish grids until one is answered.
 
-        Guidance says its command again) until one is answered.
+        Each is 3.1 s of capture time later, so guidance says its command again.
         """
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:

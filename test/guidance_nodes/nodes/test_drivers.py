@@ -85,9 +85,9 @@ def _expected_info(intrinsics, stamp_ns: int) -> dict:
 
 def _check_infos(got: dict, intrinsics) -> None:
     """
-    Every image has its info (between the first and last info.
+    Every image has its info, between the first and last info.
 
-    The probe joins and leaves mid-stream).
+    The probe joins and leaves mid-stream.
     """
     infos = {info['stamp_ns']: info for info in got['infos']}
     assert infos, 'no camera_info received'

@@ -1,9 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-What a sensor input says about the publishers it matched (the DDS side.
+What a sensor input says about the publishers it matched.
 
-nodes/test_best_effort_inputs.py).
+The DDS side is nodes/test_best_effort_inputs.py.
 """
 from __future__ import annotations
 
