@@ -14,6 +14,7 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -141,3 +142,15 @@ def test_guidance_launch_help_exits_zero():
     result = subprocess.run([str(exe), '--help'], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert 'replay' in result.stdout and 'demo' in result.stdout
+
+
+@pytest.mark.parametrize('tool', ['guidance-launch', 'guidance-sim', 'guidance-rig',
+                                  'guidance-calibrate'])
+def test_every_tool_help_says_what_it_does(tool):
+    """Each tool's --help shows its module's summary (argparse's description) after the usage."""
+    exe = Path(sys.executable).parent / tool
+    result = subprocess.run([str(exe), '--help'], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    after_usage = result.stdout.split('\n\n', 1)[1]
+    description = after_usage.lstrip('\n').splitlines()[0]
+    assert description and not description.endswith(':'), result.stdout[:400]
