@@ -46,8 +46,15 @@ def _wait_for_line(stream, needle: str, timeout_s: float) -> list[str]:
     raise AssertionError(f'no {needle!r} within {timeout_s} s:\n' + ''.join(lines[-30:]))
 
 
-def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: float) -> None:
-    """Until each group of topics has carried `count` images (any topic of the group)."""
+def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: float,
+                     after_reader: str = '') -> None:
+    """
+    Wait until each group of topics has carried `count` images (any topic of the group).
+
+    With after_reader, images count only once a node of that name reads every group: a loaded
+    machine had the drivers' first frames seen here before the recorder had subscribed (a
+    recording without depth).
+    """
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile
@@ -69,6 +76,14 @@ def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: floa
                                          i=i: seen.__setitem__(i, seen[i] + 1), qos,
                                          raw=True)
         deadline = time.monotonic() + timeout_s
+
+        def read_by_reader() -> bool:
+            readers = {topic: {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}
+                       for group in alternatives for topic in group}
+            return all(any(after_reader in readers[topic] for topic in group) for group in alternatives)
+        while after_reader and not read_by_reader() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+        seen[:] = [0] * len(alternatives)
         while min(seen) < count and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.1)
         node.destroy_node()
