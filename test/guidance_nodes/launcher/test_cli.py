@@ -78,9 +78,11 @@ def _wait_for_frames(*alternatives: tuple[str, ...], count: int, timeout_s: floa
         deadline = time.monotonic() + timeout_s
 
         def read_by_reader() -> bool:
-            readers = {topic: {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}
+            readers = {topic: {info.node_name
+                               for info in node.get_subscriptions_info_by_topic(topic)}
                        for group in alternatives for topic in group}
-            return all(any(after_reader in readers[topic] for topic in group) for group in alternatives)
+            return all(any(after_reader in readers[topic] for topic in group)
+                       for group in alternatives)
         while after_reader and not read_by_reader() and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.1)
         seen[:] = [0] * len(alternatives)

@@ -12,11 +12,16 @@ capture is answered, with the same masks, and /diagnostics says which publishers
 """
 from __future__ import annotations
 
+import copy
+import dataclasses
+
 from guidance_nodes import topics
 from msg_adapters import image_to_array
+from msg_adapters import ns_to_stamp
 from msg_adapters import stamp_to_ns
 from node_feeder import BAG
 from node_feeder import bag_captures
+from node_feeder import Capture
 from node_feeder import NodeFeeder
 from node_feeder import RELIABLE
 import numpy as np
@@ -62,6 +67,15 @@ def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: boo
                              timeout_s)
 
 
+def _restamped(capture: Capture, stamp_ns: int) -> Capture:
+    """Return a copy of the capture whose two messages carry stamp_ns."""
+    if stamp_ns == capture.stamp_ns:
+        return capture
+    depth, fisheye = copy.deepcopy(capture.depth), copy.deepcopy(capture.fisheye)
+    depth.header.stamp = fisheye.header.stamp = ns_to_stamp(stamp_ns)
+    return dataclasses.replace(capture, stamp_ns=stamp_ns, depth=depth, fisheye=fisheye)
+
+
 def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
     """
     Publish the captures with qos; return their masks and the last /diagnostics values.
@@ -78,9 +92,11 @@ def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]
     try:
         # Warm up until an answer holds floor (floor_plane's writer matched by floor_expansion
         # too).
-        first = captures[0]
         feeder.wait_connected()
-        assert any(_round_trip(feeder, first, timeout_s=3.0, floor=True) for _ in range(20)), \
+        # Each try a new stamp (1 ms apart, before the next capture's): a node refuses a stamp it
+        # has had as a duplicate, so a repeated first capture never made the round trip again.
+        tries = (_restamped(captures[0], captures[0].stamp_ns + k * 1_000_000) for k in range(20))
+        assert any(_round_trip(feeder, c, timeout_s=3.0, floor=True) for c in tries), \
             f'no answer with floor: {feeder.last_diagnostics()}'
         for c in captures[1:]:
             assert _round_trip(feeder,
