@@ -3,7 +3,8 @@
 """
 Two-line door hypotheses: pairs of vertical lines whose feet lie on one straight wall.
 
-Two lines a door's width apart on the floor (0.6 to 1.4 m) may be the jambs of a door. Their
+Two lines a door's width apart on the floor (0.6 to 1.9 m) may be the jambs of a door (over
+1.4 m, a double door's, with the line of its leaves meeting between them). Their
 feet are where their bearings meet the wall line fitted to the floor boundary beside the jambs
 (and between them for a closed door); wall_check.py then says whether the pair stands in that
 wall. Every pair is kept with the check's verdict (on_wall, or the rejection and why).
@@ -11,6 +12,7 @@ wall. Every pair is kept with the check's verdict (on_wall, or the rejection and
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import replace
 import math
 
 from guidance_nodes.doors.floor_boundary import FloorBoundary
@@ -89,9 +91,36 @@ def two_line_hypotheses(view: VerticalView, boundary: FloorBoundary, lines: list
                 if not low <= guess_width <= high:
                     continue
                 guess_a, guess_b = left.foot_xy(camera, d_left), right.foot_xy(camera, d_right)
-                result += _fitted(view, boundary, left, right, guess_a, guess_b, variant, options,
-                                  walls)
+                result += [_double_door_check(view, h, near, options)
+                           for h in _fitted(view, boundary, left, right, guess_a, guess_b,
+                                            variant, options, walls)]
     return result
+
+
+def _double_door_check(view: VerticalView, hypothesis: DoorHypothesis,
+                       lines: list[VerticalLine], o: HypothesisOptions) -> DoorHypothesis:
+    """
+    Refuse an on-wall pair wider than a single door without a line where two leaves meet.
+
+    A double door (door6: 1.6 and 1.8 m) shows the vertical line of its meeting stiles between
+    its jambs, leaving each leaf at least leaf_min_m; a door-coloured wall patch or a wardrobe
+    front 1.6 m wide (indoor9) is one plain region between its edges.
+    """
+    if not hypothesis.on_wall or hypothesis.width_m <= o.single_width_max_m:
+        return hypothesis
+    low = min(hypothesis.first.azimuth_rad, hypothesis.second.azimuth_rad)
+    high = max(hypothesis.first.azimuth_rad, hypothesis.second.azimuth_rad)
+    for line in lines:
+        if not low < line.azimuth_rad < high:
+            continue
+        foot = ray_hit(view.camera_xy, line.azimuth_rad, hypothesis.foot_a_xy,
+                       hypothesis.along_xy)
+        leaf = float((foot - hypothesis.foot_a_xy) @ hypothesis.along_xy) if foot is not None \
+            else -1.0
+        if o.leaf_min_m <= leaf <= hypothesis.width_m - o.leaf_min_m:
+            return hypothesis
+    return replace(hypothesis, rejection=Rejection.NO_MEETING_STILES,
+                   reason=f'{hypothesis.width_m:.2f} m wide and no line where two leaves meet')
 
 
 def _variants(left: VerticalLine, right: VerticalLine,

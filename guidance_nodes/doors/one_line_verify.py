@@ -139,7 +139,7 @@ def verify_one_line(
 
 def reach_m(one_line: OneLineOptions, hypothesis_options: HypothesisOptions) -> float:
     """How far along the wall from the jamb the region is looked for (past the widest door)."""
-    return max(one_line.reach_m, hypothesis_options.width_max_m + one_line.end_run_m
+    return max(one_line.reach_m, hypothesis_options.single_width_max_m + one_line.end_run_m
                + one_line.inset_m)
 
 
@@ -160,7 +160,7 @@ def verify_region(
     width, end = region_extent(texture, verify_options, o)
     end = OCCLUDED if end == EDGE and jamb.occluded_at(width) else end
     found = {'width_m': width, 'end': end}
-    too_wide = width > (h.width_max_m if end == EDGE else o.max_unknown_width_m)
+    too_wide = width > (h.single_width_max_m if end == EDGE else o.max_unknown_width_m)
     if width < o.min_visible_m or too_wide or (end == EDGE and width < h.width_min_m):
         # A region that runs on past the widest door (REACH) is wider than one; one whose end is
         # not seen is placed assumed_width_m wide, so it must not be seen much wider than a single

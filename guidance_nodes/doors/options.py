@@ -3,9 +3,7 @@
 """
 Options of door detection, one group per stage.
 
-The one source of its thresholds, their descriptions and ranges (the door_detection node declares
-them as `<group>.<name>` parameters).
-
+The one source of thresholds, descriptions and ranges (node parameters `<group>.<name>`).
 Distances are metres, angles degrees, colour distances CIE76 (Lab), shares 0..1.
 """
 from __future__ import annotations
@@ -116,7 +114,12 @@ class HypothesisOptions:
     """Two-line pairs and the floor boundary's wall check."""
 
     width_min_m: float = option(0.6, "narrowest door (jambs' feet apart)", low=0.0, high=5.0)
-    width_max_m: float = option(1.4, 'widest door', low=0.0, high=5.0)
+    width_max_m: float = option(1.9, 'widest door (double; see single_width_max_m)', low=0.0,
+                                high=5.0)
+    single_width_max_m: float = option(1.4, 'widest single door (and One-line region); a wider '
+                                       'pair needs a line between the jambs', low=0.0, high=5.0)
+    leaf_min_m: float = option(0.4, '... leaving each leaf this wide (a double door)', low=0.0,
+                               high=2.0)
     max_distance_m: float = option(
         7.5, 'jambs further than this are no hypotheses (doors are counted to 8 m)', low=0.0,
         high=50.0)
@@ -357,6 +360,9 @@ class VerifyOptions:
     min_junction_contrast: float = option(
         5.0, '... differs from the floor just in front of it by this (CIE76)', low=0.0, high=100.0
     )
+    wall_above_foot_m: tuple[float, float] = option(
+        (0.12, 0.4), 'a wall within min_wall_contrast of the floor here shows no junction: '
+        "with both sides so, the door's own foot must", low=0.0, high=2.0)
     # the verdict
     dark_lightness_max: float = option(
         25.0, "L* below which the region is 'dark' (an opening or a dark panel)", low=0.0,
@@ -393,5 +399,4 @@ class DoorOptions:
 
 
 __all__ = ['BoundaryOptions', 'DoorOptions', 'HypothesisOptions', 'LineOptions', 'OneLineOptions',
-           'VerifyOptions',
-           'ViewSpec', 'WallFootOptions']
+           'VerifyOptions', 'ViewSpec', 'WallFootOptions']

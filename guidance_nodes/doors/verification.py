@@ -21,6 +21,7 @@ import math
 
 import cv2
 from guidance_nodes.doors.hypotheses import DoorHypothesis
+from guidance_nodes.doors.junction import junction_contrast
 from guidance_nodes.doors.medians import fast_median
 from guidance_nodes.doors.options import VerifyOptions
 from guidance_nodes.doors.texture import block
@@ -248,7 +249,7 @@ def _body(texture: WallTexture, width_m: float, region: _Region, height_m: float
         return _refused(Check.NOT_TO_FLOOR,
                         f'region is wall-coloured in {1 - distinct_share:.0%} of its rows '
                         '(does not reach the floor)', height_m=height_m)
-    junction = _junction_contrast(texture, width_m, o)
+    junction = junction_contrast(texture, width_m, region.colour, region.inside, o)
     if junction < o.min_junction_contrast:
         return _refused(Check.NO_JUNCTION,
                         f'no floor-wall junction at the wall line (dE {junction:.0f}): the '
@@ -312,29 +313,6 @@ def _wall_continues_beside(texture: WallTexture, width_m: float, height_m: float
         if step < o.min_wall_contrast:
             return True
     return False
-
-
-def _junction_contrast(texture: WallTexture, width_m: float, o: VerifyOptions) -> float:
-    """
-    Return the colour step between the wall's foot and the floor in front, on the weaker side.
-
-    The step between the wall's foot beside the door and the floor just in front of it (inf when no
-    side is seen).
-
-    At the true wall line the floor meets the wall there. A line placed in front of the wall
-    (the floor mask stopped short) sees floor on both sides of it, a line behind the wall (the
-    mask climbed the wall) sees wall on both: either moves the jambs' feet, so no door.
-    """
-    z, s = texture.z_m, texture.s_m
-    foot = rows_between(z, o.wall_foot_m[0], o.wall_foot_m[1])
-    steps = []
-    for cols in (s <= -o.margin_gap_m, s >= width_m + o.margin_gap_m):
-        if cols.sum() < o.min_side_columns or not texture.seen[block(foot, cols)].all():
-            continue
-        wall = fast_median(texture.lab[block(foot, cols)].reshape(-1, 3), axis=0)
-        floor = fast_median(texture.floor_lab[:, cols].reshape(-1, 3), axis=0)
-        steps.append(float(np.linalg.norm(wall - floor)))
-    return min(steps) if steps else float('inf')
 
 
 def _largest_step(profile: np.ndarray, band: int) -> float:

@@ -46,6 +46,8 @@ class Rejection(Enum):
     NOT_STRAIGHT = 'not_straight'             # a closed door's bottom that is not on the line
     # a jamb that is the edge of something before the wall
     OCCLUDING_JAMB = 'occluding_jamb'
+    # wider than a single door, and no line between the jambs where a double door's leaves meet
+    NO_MEETING_STILES = 'no_meeting_stiles'
 
 
 class Margin(Enum):
