@@ -30,8 +30,8 @@ def junction_contrast(texture: WallTexture, width_m: float, door_colour: np.ndar
     the wall beside the doors is dE 1-5 from the floor from its foot up to 0.5 m (dE 2-4 at
     0.12-0.4 m): its junction steps of dE 1-2 say nothing about where the line is. A side without
     the step whose wall above its foot is within min_wall_contrast of the floor (the contrast
-    this verification trusts as an edge elsewhere) is left out; when both sides are seen and
-    left out, the door's own foot must show the step instead (its panel or frame meets the floor
+    this verification trusts as an edge elsewhere) says nothing; when both sides are seen and
+    say nothing, the door's own foot must show the step instead (its panel or frame meets the floor
     at the line; a line in front of the wall sees floor there too, one behind it sees the door in
     front). Each side's
     wall is compared with its own strip, and only when the strips of both sides agree (the floor
@@ -54,19 +54,19 @@ def junction_contrast(texture: WallTexture, width_m: float, door_colour: np.ndar
         return float('inf')
     floors_agree = all(np.linalg.norm(f - sides[0][1]) < o.min_wall_contrast
                        for _, f, _ in sides)
-    steps = []
+    steps, floor_coloured = [], []
     for wall, floor, upper in sides:
-        step = float(np.linalg.norm(wall - floor))
-        floor_coloured = floors_agree and bool(upper) and max(
-            np.linalg.norm(c - floor) for c in upper) < o.min_wall_contrast
-        if step >= o.min_junction_contrast or not floor_coloured:
-            steps.append(step)
-    if steps:
+        steps.append(float(np.linalg.norm(wall - floor)))
+        floor_coloured.append(floors_agree and bool(upper) and max(
+            np.linalg.norm(c - floor) for c in upper) < o.min_wall_contrast)
+    if min(steps) >= o.min_junction_contrast or len(sides) < 2 or not all(floor_coloured):
         return min(steps)
-    # one side alone says little of the wall: where the line stands well in front of a wall
-    # (door4's corridor end behind a One-line corner hypothesis) its foot rows up to 0.4 m are
-    # floor seen beyond the line, as floor-coloured as door6's white wall
-    return _door_foot_contrast(texture, door_colour, inside, foot, o) if len(sides) == 2 else 0.0
+    # Only both sides floor-coloured hand the judgement to the door's foot. With one side left
+    # out the other alone would pass a line that is wrong at it (indoor7, pipeline floor: a
+    # false door); one side seen alone says little of the wall: where the line stands well in
+    # front of a wall (door4's corridor end behind a One-line corner hypothesis) its rows up to
+    # 0.4 m are floor seen beyond the line, as floor-coloured as door6's white wall.
+    return _door_foot_contrast(texture, door_colour, inside, foot, o)
 
 
 def _door_foot_contrast(texture: WallTexture, door_colour: np.ndarray, inside: np.ndarray,
