@@ -139,8 +139,13 @@ def verify_one_line(
 
 def reach_m(one_line: OneLineOptions, hypothesis_options: HypothesisOptions) -> float:
     """How far along the wall from the jamb the region is looked for (past the widest door)."""
-    return max(one_line.reach_m, hypothesis_options.single_width_max_m + one_line.end_run_m
+    return max(one_line.reach_m, single_width_m(hypothesis_options) + one_line.end_run_m
                + one_line.inset_m)
+
+
+def single_width_m(hypothesis_options: HypothesisOptions) -> float:
+    """Widest One-line region: a single door (a double door's meeting line is not looked for)."""
+    return min(hypothesis_options.width_max_m, hypothesis_options.single_width_max_m)
 
 
 def verify_region(
@@ -160,7 +165,7 @@ def verify_region(
     width, end = region_extent(texture, verify_options, o)
     end = OCCLUDED if end == EDGE and jamb.occluded_at(width) else end
     found = {'width_m': width, 'end': end}
-    too_wide = width > (h.single_width_max_m if end == EDGE else o.max_unknown_width_m)
+    too_wide = width > (single_width_m(h) if end == EDGE else o.max_unknown_width_m)
     if width < o.min_visible_m or too_wide or (end == EDGE and width < h.width_min_m):
         # A region that runs on past the widest door (REACH) is wider than one; one whose end is
         # not seen is placed assumed_width_m wide, so it must not be seen much wider than a single
