@@ -7,23 +7,28 @@ Frames without a picture are refused with the reason; real and simulated picture
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
+import sys
 
 import cv2
-import numpy as np
-import pytest
-
-from guidance_nodes import paths, topics
+from guidance_nodes import paths
+from guidance_nodes import topics
 from guidance_nodes.bag_reading import messages
 from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
-from guidance_nodes.image_check import ImageCheck, ImageCheckOptions
+from guidance_nodes.image_check import ImageCheck
+from guidance_nodes.image_check import ImageCheckOptions
 from guidance_nodes.rig import load_rig
 from msg_adapters import colour_image_to_bgr
+import numpy as np
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from hostile_inputs import damaged_jpeg, decoded, unusable_frames  # noqa: E402
+from hostile_inputs import (  # noqa: E402, I100  (a sibling helper, after its sys.path line)
+    damaged_jpeg,
+    decoded,
+    unusable_frames,
+)
 
 BAGS = sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
 IMAGE_SUFFIXES = ('.jpg', '.png', '.ppm')
@@ -48,13 +53,13 @@ def _real_pictures() -> list[Path]:
 
 
 def _dimmed(bgr: np.ndarray, gain: float, noise: float, seed: int = 0) -> np.ndarray:
-    """A frame as a dim room gives it: a fraction of the light and sensor noise on top."""
+    """Return a frame as a dim room gives it: a fraction of the light and sensor noise on top."""
     rng = np.random.default_rng(seed)
     return np.clip(bgr * gain + rng.normal(0, noise, bgr.shape), 0, 255).astype(np.uint8)
 
 
 def _warmed(circle: np.ndarray, picture: np.ndarray) -> ImageCheck:
-    """A check that has seen this rig's pictures (the outside of the lens circle dark)."""
+    """Return a check that has seen this rig's pictures (the outside of the lens circle dark)."""
     check = ImageCheck(circle)
     for _ in range(ImageCheckOptions().outside_dark_frames):
         assert check.check(picture) is None
@@ -114,8 +119,9 @@ def test_the_reasons_name_what_is_wrong():
 
 def test_a_lens_that_lights_the_whole_sensor_is_no_garbage():
     """
-    Outside the rig's circle is checked only after frames showed it dark (a lens seeing
-    further).
+    Outside the rig's circle is checked only after frames showed it dark.
+
+    A lens seeing further lights the whole sensor.
     """
     bag = BAGS[0]
     circle, bgr = _circle(bag), _bag_frames(bag)[0]

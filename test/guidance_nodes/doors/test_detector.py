@@ -1,31 +1,44 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-DoorDetector on synthetic fisheye renders (door_scenes.py), the bundled door bags and the real
-OCam corridor. The vertical views drawn go to the session's `pictures` folder.
+DoorDetector on synthetic fisheye renders, the bundled door bags and the real OCam corridor.
+
+The synthetic renders come from door_scenes.py. The vertical views drawn go to the session's
+`pictures` folder.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import replace
+import math
 from pathlib import Path
 
 import cv2
-import numpy as np
-import pytest
-
-from door_scenes import (DARK, DOOR, PLANE, RIG, Rect, Scene, chest_plane, distractors_scene,
-                         doors_scene,
-                         framed_door, render, save_picture, turned)
+from door_scenes import chest_plane
+from door_scenes import distractors_scene
+from door_scenes import DOOR
+from door_scenes import doors_scene
+from door_scenes import framed_door
+from door_scenes import PLANE
+from door_scenes import Rect
+from door_scenes import render
+from door_scenes import RIG
+from door_scenes import save_picture
+from door_scenes import Scene
+from door_scenes import turned
 from guidance_nodes import paths
-from guidance_nodes.doors.detector import ONE_LINE, DoorDetector
+from guidance_nodes.doors.detector import DoorDetector
+from guidance_nodes.doors.detector import ONE_LINE
 from guidance_nodes.doors.options import DoorOptions
-from guidance_nodes.doors.vertical_view import ViewSpec, build_view, view_transform
+from guidance_nodes.doors.vertical_view import build_view
+from guidance_nodes.doors.vertical_view import view_transform
+from guidance_nodes.doors.vertical_view import ViewSpec
 from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.options import with_values
 from guidance_nodes.rig import rig_from_dict
+import numpy as np
+import pytest
 
 
 # ------------------------------------------------------------------ detection
@@ -128,8 +141,9 @@ def test_an_imprecise_floor_mask_moves_no_door(doors_render, change, pictures):
 
 def _floor_short_of_the_walls(mask: np.ndarray, short_m: float) -> np.ndarray:
     """
-    The mask without the floor within short_m of the front wall (x = 3) and the left wall (y =
-    2.5).
+    Return the mask without the floor within short_m of the front wall and the left wall.
+
+    The front wall is at x = 3, the left wall at y = 2.5.
     """
     model = fisheye_model(RIG.fisheye)
     rays, _valid = model.pixel_rays()
@@ -167,6 +181,8 @@ def test_doors_are_found_when_the_floor_before_them_is_only_partly_expanded(
 
 def test_a_door_against_a_corner_with_its_other_jamb_hidden_is_found_by_one_line(pictures):
     """
+    A door in a corner with its other jamb hidden is found by the One-line hypothesis.
+
     A door in the front wall with its left jamb 10 cm from the room's corner and its right jamb
     behind a person-sized box: no pair of jambs, but the One-line hypothesis at the corner is a
     door.
@@ -352,12 +368,12 @@ def test_real_corridor_jambs_are_vertical_lines(pictures):
     by making the jambs vertical). With a floor mask that floods every ray below the horizon
     (no wall line at all) nothing may be verified.
     """
-    rig = rig_from_dict({'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5,
-                                       cy=239.5),
-                         'fisheye': dict(width=1600, height=1600, fov_deg=185, model='ocam',
-                                         ocam_file='calib_results_0.txt'),
-                         'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, 0.0, 0.0])},
-                         base_dir=CORRIDOR)
+    rig = rig_from_dict({'depth': {'width': 640, 'height': 480, 'fx': 570.3, 'fy': 570.3,
+                                   'cx': 319.5, 'cy': 239.5},
+                         'fisheye': {'width': 1600, 'height': 1600, 'fov_deg': 185,
+                                     'model': 'ocam', 'ocam_file': 'calib_results_0.txt'},
+                         'extrinsics': {'R': np.eye(3).tolist(), 't': [0.0, 0.0, 0.0]}},
+                        base_dir=CORRIDOR)
     p, r = math.radians(4.0), math.radians(-0.5)
     Rz = np.array([[math.cos(r), -math.sin(r), 0], [math.sin(r), math.cos(r), 0], [0, 0, 1]])
     plane = FloorPlane(normal=Rz @ np.array([0.0, -math.cos(p), -math.sin(p)]), offset=0.85)
@@ -391,8 +407,10 @@ CORRIDOR_HEIGHT_M = 0.77
 
 def _corridor_rig_and_plane():
     """
-    The OCam fisheye with a virtual depth camera pitched 50 deg down (the seed's source, as in
-    test_expander), and the floor 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5
+    Return the rig of the OCam fisheye and the floor plane of the real corridor.
+
+    The rig has a virtual depth camera pitched 50 deg down (the seed's source, as in
+    test_expander); the floor is 0.77 m below the lens, the camera pitched 4 deg down, rolled -0.5
     deg.
     """
     from guidance_nodes.geometry.floor_frame import invert_transform
@@ -414,6 +432,8 @@ def _corridor_rig_and_plane():
 @pytest.mark.skipif(not (CORRIDOR / 'img0.jpg').is_file(), reason=f'{CORRIDOR} is absent')
 def test_real_corridor_with_its_expanded_floor_has_no_false_door(pictures):
     """
+    The real corridor's expanded floor gives the door detector no false door.
+
     The real corridor through the floor stage (plane and a virtual depth seed, as a mount would
     give) and the door detector: the jambs of the four near doors are vertical lines, and every
     door it reports is one of them (none is: see DESIGN.md's door section for where it fails).

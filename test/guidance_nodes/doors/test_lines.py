@@ -23,7 +23,7 @@ import pytest
 
 @pytest.fixture(scope='module')
 def scene():
-    """A wall whose foot is view row 400, grey with a dark panel from column 300 to 389."""
+    """Make a wall whose foot is view row 400, grey with a dark panel from column 300 to 389."""
     view = build_view(fisheye_model(RIG.fisheye), view_transform(PLANE, RIG.T_fisheye_depth))
     floor = np.zeros((view.spec.height_px, view.spec.width_px), np.uint8)
     floor[400:] = 255
@@ -73,9 +73,9 @@ def test_edges_are_read_only_over_the_spans(scene):
 
 def test_a_peak_whose_score_rounds_up_in_float32_is_still_a_peak():
     """
-    Score are shares (e.g.
+    Scores are shares (18/19, ...) in float64, the neighbourhood maximum in float32.
 
-    18/19) in float64; the neighbourhood maximum is taken in float32, where 18/19 rounds up: the
+    The neighbourhood maximum is taken in float32, where 18/19 rounds up: the
     peak must not be lost to that (it lost about a jamb in ten).
     """
     from guidance_nodes.doors.lines import _peaks

@@ -63,12 +63,13 @@ def test_frames_outage_and_recovery():
 
 class _Crashing:
     """A driver library raising its own error type (not SourceUnavailable) on every read."""
+
     name = 'crashing camera'
 
     def __init__(self):
         self.opens = 0
 
-    def open(self):
+    def open(self):  # noqa: A003  (the Source protocol's method name)
         self.opens += 1
 
     def read(self):

@@ -47,8 +47,9 @@ needs_bag = pytest.mark.skipif(not (BAG / 'metadata.yaml').is_file(),
 
 def read_captures(bag: Path) -> list[tuple[int, object, object]]:
     """
-    (stamp, depth Image, fisheye Image or CompressedImage) of every paired capture, as rclpy
-    messages.
+    Read every paired capture as rclpy messages.
+
+    (stamp, depth Image, fisheye Image or CompressedImage) of each.
     """
     depth, fisheye = {}, {}
     for message in messages(bag, TYPES, deserialise=False):
@@ -60,8 +61,10 @@ def read_captures(bag: Path) -> list[tuple[int, object, object]]:
 
 def _wait_args(name: str) -> list[str]:
     """
-    The expansion waits for its plane as long as a loaded machine may need (a lockstep replay
-    never goes without it; at load 6 on 2 cores floor_plane took over the default 0.5 s).
+    Return the arguments that let the expansion wait for its plane.
+
+    The expansion waits for its plane as long as a loaded machine may need (a lockstep replay never
+    goes without it; at load 6 on 2 cores floor_plane took over the default 0.5 s).
     """
     return ['-p', 'input_wait_s:=10.0'] if name == 'floor_expansion' else []
 
@@ -94,10 +97,12 @@ class Graph(NodeProcesses):
 
     def depth_first_round_trip(self, stamp: int, depth, fisheye, timeout_s: float = 20.0) -> bool:
         """
-        The depth frame, a new depth mask of it back, then the fisheye frame and a new expanded mask:
-        floor_expansion answers a frame whose depth outputs are not in within input_wait_s (0.5 s)
-        without floor, and a loaded machine (load 12 in the full suite) can keep floor_plane longer
-        than that.
+        Send the depth frame, then the fisheye frame, each waiting for its new mask.
+
+        The depth frame, a new depth mask of it back, then the fisheye frame and a new expanded
+        mask: floor_expansion answers a frame whose depth outputs are not in within input_wait_s
+        (0.5 s) without floor, and a loaded machine (load 12 in the full suite) can keep
+        floor_plane longer than that.
         """
         masks, answers = self.stamps('depth_mask').count(stamp), self.stamps('expanded').count(
             stamp
@@ -157,7 +162,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
                               60.0)
         assert ok, 'the nodes under test did not come up'
         assert graph.spin_until(lambda: _floor_plane_matched(graph),
-                                60.0), 'floor_plane\'s outputs are not matched'
+                                60.0), "floor_plane's outputs are not matched"
         # A writer may see a reader before the reader sees it: repeat the first capture until it
         # makes the whole round trip; later captures go one at a time.
         stamp0, depth0, fisheye0 = captures[0]
@@ -226,7 +231,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         assert not image_to_array(depth_mask).any()
         assert graph.spin_until(lambda: any('no floor: too little valid depth' in m
                                             for m in _diagnostic_messages(graph, 'floor_plane')),
-                                            10.0)
+                                10.0)
         # ... and they keep running: a good capture still comes through.
         stamp, depth, fisheye = captures[1]
         again = blind_stamp + 1_000_000_000
