@@ -100,7 +100,7 @@ MEASURED = {
     'door4_dim_artificial': Measured(0.9816, 0.9439, 41, 0.774, 16, 39, 0.88),
     'door5_bright_artificial': Measured(0.9917, 0.9425, 45, 0.673, 5, 30, 0.75),
     # issue 12's doors people meet (sim/door_cases.py), outside the README's 12 pooled cases
-    'door6_double_lobby': Measured(0.9867, 0.9544, 38, 0.797, 0, 30, 0.95),
+    'door6_double_lobby': Measured(0.9867, 0.9544, 38, 0.797, 1, 30, 0.95),
     'door7_people_chairs': Measured(0.9547, 0.9489, 38, 0.403, 4, 28, 1.00),
     'door8_architraves': Measured(0.9959, 0.9711, 49, 0.906, 9, 30, 0.96),
     'door9_corners': Measured(0.9908, 0.9690, 48, 0.874, 18, 28, 1.00),
@@ -118,7 +118,7 @@ MEASURED = {
     'indoor8_checker_tiles': Measured(0.9762, 0.8038, 42, 0.604, 0, 8, 0.78),
     'indoor9_rug_on_wood': Measured(0.9871, 0.9841, 40, 0.724, 4, 6, 1.21),
     'indoor10_sun_stripes': Measured(0.9455, 0.8405, 21, 0.562, 0, 0, 1.06),
-    'indoor11_wall_coloured_floor': Measured(0.9833, 0.8739, 26, 0.632, 0, 19, 0.96),
+    'indoor11_wall_coloured_floor': Measured(0.9833, 0.8739, 26, 0.632, 8, 19, 0.96),
 }
 TABLE_IV_CASES = ('indoor1_natural', 'indoor2_natural_bright', 'indoor3_artificial', 'indoor4_dim',
                   'outdoor1_similar_colours', 'outdoor2_irregular')

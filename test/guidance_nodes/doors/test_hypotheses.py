@@ -62,9 +62,9 @@ def test_the_feet_are_where_the_bearings_meet_the_fitted_wall():
     )
 
 
-@pytest.mark.parametrize('half_width_m', [0.25, 0.775])
+@pytest.mark.parametrize('half_width_m', [0.25, 1.0])
 def test_pairs_narrower_or_wider_than_a_door_are_none(half_width_m):
-    """0.5 m and 1.55 m apart: near enough a door's width to be fitted, but outside 0.6-1.4 m."""
+    """0.5 m and 2.0 m apart: near enough a door's width to be fitted, but outside 0.6-1.9 m."""
     lines = [jamb(VIEW, (3.0, half_width_m)), jamb(VIEW, (3.0, -half_width_m))]
     assert _pairs(plan_boundary(VIEW, [wall(3.0)]), lines) == []
 
@@ -91,7 +91,7 @@ def test_pairs_far_from_a_door_width_at_first_guess_are_not_fitted(monkeypatch):
 
     monkeypatch.setattr(hypotheses, 'fit_wall', counting_fit)
     boundary = plan_boundary(VIEW, [wall(3.0)])
-    assert _pairs(boundary, [jamb(VIEW, (3.0, 1.5)), jamb(VIEW, (3.0, -1.5))]) == []    # 3 m apart
+    assert _pairs(boundary, [jamb(VIEW, (3.0, 1.7)), jamb(VIEW, (3.0, -1.7))]) == []  # 3.4 m apart
     assert calls == []
     assert len(_pairs(boundary, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)])) == 1 and len(calls) == 1
 

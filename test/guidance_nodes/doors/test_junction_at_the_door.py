@@ -20,7 +20,7 @@ from guidance_nodes.doors.verification import verify
 from guidance_nodes.doors.wall_check import Rejection
 from wall_textures import DOOR
 from wall_textures import FLOOR
-from wall_textures import O
+from wall_textures import OPTS
 from wall_textures import WALL
 from wall_textures import Wall
 from wall_textures import WIDTH_M
@@ -70,7 +70,7 @@ def test_a_wall_coloured_strip_before_one_side_only_is_still_refused():
     step (the line is behind the wall there).
     """
     wall = Wall()
-    wall.floor[:, wall.s >= WIDTH_M + O.margin_gap_m] = WALL
+    wall.floor[:, wall.s >= WIDTH_M + OPTS.margin_gap_m] = WALL
     v = verify(wall.texture(), WIDTH_M)
     assert not v.ok and v.check is Check.NO_JUNCTION, (v.check, v.reason)
 
@@ -86,7 +86,7 @@ def test_a_wall_that_differs_from_the_floor_is_judged_beside_the_door():
 def test_a_double_door_wide_is_within_the_widths():
     """Double doors up to 1.8 m (measured up to 0.07 m wider) are hypotheses."""
     assert HypothesisOptions().width_max_m >= 1.87
-    v = verify(Wall(width_m=1.8, s_range=(-O.margin_m, 1.8 + O.margin_m)).texture(), 1.8)
+    v = verify(Wall(width_m=1.8, s_range=(-OPTS.margin_m, 1.8 + OPTS.margin_m)).texture(), 1.8)
     assert v.ok, (v.check, v.reason)
 
 

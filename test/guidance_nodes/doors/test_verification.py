@@ -180,11 +180,13 @@ def test_region_must_reach_the_floor():
 
 def test_floor_wall_junction_must_show():
     """
-    The floor in front of the wall has the wall's colour.
+    The strip in front of the line is the wall beside the door and the door before it.
 
-    The line is not the floor-wall junction.
+    The line lies behind the wall (the mask climbed it): not the floor-wall junction.
     """
-    _refused_by(Wall(floor=WALL), Check.NO_JUNCTION)
+    wall = Wall(floor=WALL)
+    wall.floor[:, (wall.s >= 0.0) & (wall.s <= WIDTH_M)] = DOOR
+    _refused_by(wall, Check.NO_JUNCTION)
 
 
 def test_floor_wall_junction_must_show_on_both_sides():
