@@ -118,7 +118,7 @@ MEASURED = {
     'indoor8_checker_tiles': Measured(0.9762, 0.8038, 42, 0.604, 0, 8, 0.78),
     'indoor9_rug_on_wood': Measured(0.9871, 0.9841, 40, 0.724, 4, 6, 1.21),
     'indoor10_sun_stripes': Measured(0.9455, 0.8405, 21, 0.562, 0, 0, 1.06),
-    'indoor11_wall_coloured_floor': Measured(0.9833, 0.8739, 26, 0.632, 0, 19, 0.96),
+    'indoor11_wall_coloured_floor': Measured(0.9833, 0.8739, 26, 0.632, 8, 19, 0.96),
 }
 TABLE_IV_CASES = ('indoor1_natural', 'indoor2_natural_bright', 'indoor3_artificial', 'indoor4_dim',
                   'outdoor1_similar_colours', 'outdoor2_irregular')
@@ -146,9 +146,11 @@ DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 
 ISSUE_13_CASES = ('indoor5', 'indoor6', 'indoor7', 'indoor8', 'indoor9', 'indoor10', 'indoor11')
 NEW_DOOR_CASES = frozenset(c.name for c in door_cases())
-# issue 12's targets over the door cases, not met yet (104 / 309, 33.7 % pooled, lowest case door6
-# 0 %): the door figures are asserted where they stand (MEASURED), and the pooled door-case figure
-# with them.
+# issue 12's targets over the door cases, not met yet (105 / 309, 34.0 % pooled, lowest case door6
+# 1 of 30, asserted as 0: a single door is within the noise of a side branch under load): the door
+# figures are asserted where they stand (MEASURED; doors21, /work/rec/wt-doors21-2, 2026-12-21:
+# indoor11 0 -> 8 with double doors and the junction on floor-coloured walls), and the pooled
+# door-case figure with them.
 TARGET_DOORS_POOLED, TARGET_DOORS_CASE = 0.80, 0.60
 
 
