@@ -47,9 +47,10 @@ def test_the_config_gives_the_values_used_before_the_options_were_declared(node)
     o = node.detector.options
     assert o == DoorOptions()
     # the values config/door_detection.yaml held when it listed them (max_distance_m was 6.0 until
-    # issue 12: doors are counted to 8 m, and the wall's foot from the image reaches them)
-    assert (o.hypotheses.width_min_m, o.hypotheses.width_max_m,
-            o.hypotheses.max_distance_m) == (0.6, 1.4, 7.5)
+    # issue 12: doors are counted to 8 m, and the wall's foot from the image reaches them;
+    # width_max_m was 1.4 until double doors up to 1.8 m joined, single_width_max_m keeps 1.4)
+    assert (o.hypotheses.width_min_m, o.hypotheses.width_max_m, o.hypotheses.single_width_max_m,
+            o.hypotheses.max_distance_m) == (0.6, 1.9, 1.4, 7.5)
     assert (o.verify.door_height_min_m, o.verify.door_height_max_m,
             o.verify.min_wall_contrast) == (1.9, 2.25, 8.0)
     assert (o.lines.min_score, o.lines.gradient_min, o.door_thickness_m) == (0.7, 40.0, 0.12)
