@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Draw hand-made floor polygons on their real image, to check them by eye while labelling.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Draw hand-made floor polygons on their real image, to check them by eye while labelling.
 
 usage: label_floor.py LABELS.yaml --out PICTURE.png [--crop U0 V0 U1 V1] [--scale S] [--enhance]
 
@@ -12,16 +15,16 @@ dim borders (the wall's foot at the rim) show.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
+import sys
 
 import cv2
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from guidance_nodes.paths import real_data   # noqa: E402
 from guidance_nodes.scoring.labels import label_mask, load_labels, moved_masks   # noqa: E402
+import numpy as np  # noqa: E402  (sorted after the checkout's package, below sys.path.insert)
 
 GRID_PX = 50
 
@@ -47,7 +50,8 @@ def picture(bgr: np.ndarray, labels, *, crop=None, scale: float = 1.0) -> np.nda
         cv2.polylines(out, [pts], True, colour, 1)
         for k, (x, y) in enumerate(pts):
             cv2.circle(out, (int(x), int(y)), 3, colour, -1)
-            cv2.putText(out, f'{polygon.name[:1]}{k}', (int(x) + 4, int(y) - 4), cv2.FONT_HERSHEY_PLAIN, 0.9, colour, 1)
+            cv2.putText(out, f'{polygon.name[:1]}{k}', (int(x) + 4, int(y) - 4),
+                        cv2.FONT_HERSHEY_PLAIN, 0.9, colour, 1)
     for u in range((u0 // GRID_PX + 1) * GRID_PX, u1, GRID_PX):
         x = int((u - u0) * scale)
         cv2.line(out, (x, 0), (x, 6), (255, 255, 0), 1)
@@ -60,7 +64,7 @@ def picture(bgr: np.ndarray, labels, *, crop=None, scale: float = 1.0) -> np.nda
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('labels', type=Path)
     parser.add_argument('--out', type=Path, required=True)
     parser.add_argument('--crop', type=int, nargs=4, metavar=('U0', 'V0', 'U1', 'V1'))

@@ -1,4 +1,7 @@
-"""The contract's five sectors and their walkable free distance, from an occupancy grid.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The contract's five sectors and their walkable free distance, from an occupancy grid.
 
 Grid layout (as msg_adapters.grid_to_occupancy): ``cells`` is (H, W), rows along +y, columns
 along +x of user_footprint; cell (r, c) has its centre at
@@ -18,9 +21,9 @@ read as a distance). So a grid without a free cell gives 0 in every sector: "no 
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -66,7 +69,8 @@ class _StripTable:
 @functools.lru_cache(maxsize=8)
 def _strip_table(shape: tuple[int, int], resolution_m: float, origin_xy: tuple[float, float],
                  strip_width_m: float, near_exclusion_m: float, range_max_m: float) -> _StripTable:
-    """Strip cells of every bearing, computed once per grid geometry.
+    """
+    Strip cells of every bearing, computed once per grid geometry.
 
     The grid is padded by one ring of cells that are never free (the unknown outside), so a
     strip that leaves the grid is blocked where it leaves.
@@ -80,7 +84,7 @@ def _strip_table(shape: tuple[int, int], resolution_m: float, origin_xy: tuple[f
         b = math.radians(float(b_deg))
         d = np.array([math.cos(b), math.sin(b)])
         n = np.array([-d[1], d[0]])
-        corners = np.array([s * d + l * n for s in (0.0, reach) for l in (-half, half)])
+        corners = np.array([s * d + side * n for s in (0.0, reach) for side in (-half, half)])
         c0, c1 = _index_range(corners[:, 0].min(), corners[:, 0].max(), ox, resolution_m, width)
         r0, r1 = _index_range(corners[:, 1].min(), corners[:, 1].max(), oy, resolution_m, height)
         cols = np.arange(c0, c1 + 1)
@@ -111,7 +115,11 @@ def _strip_table(shape: tuple[int, int], resolution_m: float, origin_xy: tuple[f
 
 def _index_range(lo_m: float, hi_m: float, origin_m: float, resolution_m: float,
                  size: int) -> tuple[int, int]:
-    """Padded cell indices (0..size+1, padded = cell + 1) whose centres may lie in [lo_m, hi_m]."""
+    """
+    Return the padded cell indices whose centres may lie in [lo_m, hi_m].
+
+    Padded: 0..size+1, padded = cell + 1.
+    """
     lo = math.floor((lo_m - origin_m) / resolution_m + 0.5) - 1
     hi = math.ceil((hi_m - origin_m) / resolution_m + 0.5) + 1
     return max(lo, 0), min(hi, size + 1)
@@ -131,7 +139,8 @@ def walkable_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[
                        range_max_m: float = RANGE_MAX_M) -> np.ndarray:
     """Walkable distance (m) of each bearing in BEARINGS_DEG (-90..90 deg, 181 values)."""
     free = free_cells(cells)
-    # Rounded to the micrometre: a float32 resolution from a message (0.0500000007) is the same grid.
+    # Rounded to the micrometre: a float32 resolution from a message (0.0500000007) is the same
+    # grid.
     table = _strip_table(free.shape, round(float(resolution_m), 6),
                          (round(float(origin_xy[0]), 6), round(float(origin_xy[1]), 6)),
                          float(strip_width_m), float(near_exclusion_m), float(range_max_m))
@@ -145,7 +154,8 @@ def walkable_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[
     return np.minimum(distances, range_max_m)
 
 
-def sector_free_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float], *,
+def sector_free_distances(cells: np.ndarray, resolution_m: float, origin_xy: tuple[float, float],
+                          *,
                           strip_width_m: float = STRIP_WIDTH_M,
                           near_exclusion_m: float = NEAR_EXCLUSION_M,
                           range_max_m: float = RANGE_MAX_M) -> np.ndarray:

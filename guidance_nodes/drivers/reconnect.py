@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """How often to try a lost camera again: exponential backoff between two bounds."""
 from __future__ import annotations
 
@@ -6,7 +8,8 @@ from dataclasses import dataclass
 
 @dataclass
 class ReconnectPolicy:
-    """Delay before each reconnection attempt: initial_delay_s, doubling up to max_delay_s.
+    """
+    Delay before each reconnection attempt: initial_delay_s, doubling up to max_delay_s.
 
     The retry rate is therefore bounded above by 1 / initial_delay_s (a camera that is gone
     does not flood the USB bus or the log) and below by 1 / max_delay_s (a camera that comes
@@ -26,11 +29,11 @@ class ReconnectPolicy:
             raise ValueError(f'factor must be >= 1, got {self.factor}')
 
     def next_delay_s(self) -> float:
-        """The wait before the next attempt; counts the attempt."""
+        """Return the wait before the next attempt; counts the attempt."""
         delay_s = min(self.max_delay_s, self.initial_delay_s * self.factor ** self.attempts)
         self.attempts += 1
         return delay_s
 
     def reset(self) -> None:
-        """The source is back: the next loss starts again from initial_delay_s."""
+        """Mark the source back: the next loss starts again from initial_delay_s."""
         self.attempts = 0

@@ -1,4 +1,7 @@
-"""A driver's state as log lines and diagnostic status: streaming, lost, frames that do not fit.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A driver's state as log lines and diagnostic status: streaming, lost, frames that do not fit.
 
 Duck-typed over the node's logger (info / warning / error) and its ros_support NodeHealth
 (frame_in / frame_out / reject / set_status), so it stays free of rclpy.
@@ -10,7 +13,7 @@ from typing import Any
 
 
 class DriverReporter:
-    """Keeps the diagnostic level in step with what the capture thread sees."""
+    """Keep the diagnostic level in step with what the capture thread sees."""
 
     def __init__(self, health: Any, logger: Any) -> None:
         self.health, self.logger = health, logger
@@ -18,14 +21,14 @@ class DriverReporter:
         self._problem: str | None = None   # why the driver is not publishing, or None
 
     def opened(self, source: Any) -> None:
-        """The source opened at start-up: log what it could not set up as asked."""
+        """Log, once the source opened at start-up, what it could not set up as asked."""
         for warning in getattr(source, 'warnings', ()):
             self.logger.warning(warning)
         self.logger.info(f'streaming from {source.name}')
         self.health.set_status('ok', f'streaming from {source.name}')
 
     def capture_status(self, streaming: bool, message: str) -> None:
-        """CaptureLoop's on_status: a lost camera is an ERROR until it is back."""
+        """Serve as CaptureLoop's on_status: a lost camera is an ERROR until it is back."""
         if streaming:
             self.logger.info(message)
             self._clear()
@@ -36,7 +39,7 @@ class DriverReporter:
             self.health.set_status('error', message)
 
     def mismatch(self, reason: str) -> None:
-        """A frame did not fit the rig: counted, logged throttled, and an ERROR while it lasts."""
+        """Count a frame that did not fit the rig: logged throttled, an ERROR while it lasts."""
         self.health.reject(reason)
         if self._set(reason):
             self.health.set_status('error', reason)

@@ -1,4 +1,7 @@
-"""The floor plane and the user_footprint frame it defines.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floor plane and the user_footprint frame it defines.
 
 A plane n . p + d = 0 in the depth camera's optical frame, with n the unit normal pointing
 up (towards the camera, so d > 0 is the camera's height above the floor). user_footprint has
@@ -38,7 +41,7 @@ class FloorPlane:
         return np.asarray(points) @ self.normal + self.offset
 
     def transformed(self, T_b_a: np.ndarray) -> 'FloorPlane':
-        """The same plane expressed in frame b, given T_b_a mapping frame-a points into frame b."""
+        """Express the same plane in frame b, given T_b_a mapping frame-a points into frame b."""
         R, t = T_b_a[:3, :3], T_b_a[:3, 3]
         n_b = R @ self.normal
         return FloorPlane.from_coefficients(*n_b, self.offset - n_b @ t)

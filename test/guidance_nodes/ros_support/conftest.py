@@ -1,3 +1,5 @@
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the ros_support tests."""
 from __future__ import annotations
 
@@ -7,7 +9,7 @@ import rclpy
 
 @pytest.fixture
 def context():
-    """A fresh rclpy context (so tests never share global rclpy state)."""
+    """Give each test a fresh rclpy context, so tests never share global rclpy state."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     yield ctx

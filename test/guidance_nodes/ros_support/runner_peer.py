@@ -1,4 +1,7 @@
-"""Test-only node run through runner.run_node: parameters, health, start-up failure on demand.
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Test-only node run through runner.run_node: parameters, health, start-up failure on demand.
 
     python runner_peer.py --ros-args [-p fail_at_start:=true] [--params-file FILE]
 
@@ -8,16 +11,17 @@ rejects every third one with a fixed reason, so /diagnostics shows rates, latenc
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
+import sys
 
 from rclpy.node import Node
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3]))   # the repository, for a bare run
 
-from guidance_nodes.errors import GuidanceError  # noqa: E402
+from guidance_nodes.errors import GuidanceError  # noqa: E402, I100  (the repo, after sys.path)
 from guidance_nodes.ros_support.diagnostics import NodeHealth  # noqa: E402
-from guidance_nodes.ros_support.parameters import ParamSpec, declare_parameters  # noqa: E402
+from guidance_nodes.ros_support.parameters import declare_parameters  # noqa: E402
+from guidance_nodes.ros_support.parameters import ParamSpec  # noqa: E402
 from guidance_nodes.ros_support.runner import run_node  # noqa: E402
 from msg_adapters import MessageError  # noqa: E402
 
@@ -27,12 +31,10 @@ PARAMS = (
     ParamSpec('period_s', 0.05, 'seconds between simulated frames'),
     ParamSpec('latency_s', 0.012, 'latency reported per frame'),
     ParamSpec('label', 'default label', 'free text'),
-    ParamSpec('thresholds', [0.5, 1.0], 'a float list'),
-    ParamSpec('max_count', 7, 'an integer'),
+    ParamSpec('thresholds', [0.5, 1.0], 'a float list'), ParamSpec('max_count', 7, 'an integer'),
     ParamSpec('fail_at_start', False, 'raise a GuidanceError in the constructor'),
     ParamSpec('frame_id', 'fixed_frame', 'read-only text', read_only=True),
-    ParamSpec('raise_in_callback', False, 'let a MessageError escape the first frame callback'),
-)
+    ParamSpec('raise_in_callback', False, 'let a MessageError escape the first frame callback'),)
 
 
 class RunnerPeer(Node):
@@ -53,7 +55,9 @@ class RunnerPeer(Node):
         self._count += 1
         self.health.frame_in()
         if self.params.raise_in_callback and self._count == 1:
-            raise MessageError('image 5x4 bgr8: data has 59 bytes, expected step x height = 15 x 4 = 60')
+            raise MessageError(
+                'image 5x4 bgr8: data has 59 bytes, expected step x height = 15 x 4 = 60'
+            )
         if self._count % 3 == 0:
             self.health.reject(REJECT_REASON)
         else:

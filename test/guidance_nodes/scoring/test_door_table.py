@@ -1,27 +1,37 @@
-"""Table III offline: the detector on captures as the node gets them, scored per hypothesis kind;
-the report's Markdown of it."""
+# Copyright 2026 The guidance_nodes authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Table III offline.
+
+The detector on captures as the node gets them, scored per hypothesis kind; the report's Markdown
+of it.
+"""
 from __future__ import annotations
 
-import math
-import sys
 from dataclasses import replace
+import math
 from pathlib import Path
-
-from rclpy.serialization import serialize_message
-from sensor_msgs.msg import Image
+import sys
 
 from guidance_nodes import topics
-from guidance_nodes.doors.detector import Door, DoorResult
+from guidance_nodes.doors.detector import Door
+from guidance_nodes.doors.detector import DoorResult
 from guidance_nodes.geometry.floor_frame import footprint_transform
 from guidance_nodes.launcher.report import table_iii_lines
 from guidance_nodes.scoring.case import CaseEvaluation
 from guidance_nodes.scoring.door_captures import Capture
-from guidance_nodes.scoring.door_table import door_table, kind_scores
-from guidance_nodes.scoring.doors import DoorDelay, DoorScore
-from msg_adapters import array_to_image, make_header, matrix_to_transform
+from guidance_nodes.scoring.door_table import door_table
+from guidance_nodes.scoring.door_table import kind_scores
+from guidance_nodes.scoring.doors import DoorDelay
+from guidance_nodes.scoring.doors import DoorScore
+from msg_adapters import array_to_image
+from msg_adapters import make_header
+from msg_adapters import matrix_to_transform
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import Image
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
-import door_scenes as synthetic  # noqa: E402
+import door_scenes as synthetic  # noqa: E402, I100  (a sibling helper, after its sys.path line)
 
 
 def _door(x: float, y: float, yaw_deg: float, hypothesis: str = 'two-line') -> Door:
@@ -42,11 +52,13 @@ def test_the_detector_runs_on_captures_as_the_node_gets_them():
     scene, truth = synthetic.doors_scene()
     img, mask = synthetic.render(scene, synthetic.RIG, synthetic.PLANE)
     header = make_header(5, topics.FISHEYE_FRAME)
-    plane = matrix_to_transform(footprint_transform(synthetic.PLANE), make_header(5, topics.DEPTH_FRAME),
+    plane = matrix_to_transform(footprint_transform(synthetic.PLANE),
+                                make_header(5, topics.DEPTH_FRAME),
                                 topics.FOOTPRINT_FRAME)
     poses = [_door(xy[0], xy[1], math.degrees(yaw)).pose_matrix() for xy, yaw in truth]
     capture = Capture(5, (serialize_message(array_to_image(img, 'bgr8', header)), Image),
-                      serialize_message(array_to_image(mask, 'mono8', header)), serialize_message(plane), poses)
+                      serialize_message(array_to_image(mask, 'mono8', header)),
+                      serialize_message(plane), poses)
     no_floor = replace(capture, mask=serialize_message(array_to_image(mask * 0, 'mono8', header)))
     table = door_table([capture, no_floor], synthetic.RIG)
     two = table.kinds['two-line']
@@ -56,7 +68,8 @@ def test_the_detector_runs_on_captures_as_the_node_gets_them():
 
 def test_the_report_shows_table_iii_per_kind_and_the_whole_graph():
     ev = CaseEvaluation(case='door9', doors=DoorScore(10, 20, 14, 12, 12, 0), false_doors=0,
-                        door_delays=[DoorDelay(0, 2, 10, 0, 666_666_666), DoorDelay(3, None, 7, 1_000_000_000, None)])
+                        door_delays=[DoorDelay(0, 2, 10, 0, 666_666_666),
+                                     DoorDelay(3, None, 7, 1_000_000_000, None)])
     table = door_table([], synthetic.RIG)
     table.kinds['two-line'] = DoorScore(10, 20, 14, 12, 12, 0)
     table.kinds['one-line'] = DoorScore(10, 20, 0, 0, 0, 0)
