@@ -1,9 +1,9 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-StampCache (exact first, else nearest within tolerance.
+StampCache and CapturePairing.
 
-Bounded; drops counted) and CapturePairing.
+StampCache: exact first, else nearest within tolerance; bounded, drops counted.
 """
 from __future__ import annotations
 
@@ -163,7 +163,7 @@ def depth_pairing(clock: FakeClock, **kwargs) -> CapturePairing:
 
 
 def depth_frame(pairing: CapturePairing, stamp_ms: int) -> None:
-    """The mask and the plane of one depth frame ('m<ms>', 'p<ms>')."""
+    """Return the mask and the plane of one depth frame ('m<ms>', 'p<ms>')."""
     pairing.put('mask', stamp_ms * MS, f'm{stamp_ms}')
     pairing.put('plane', stamp_ms * MS, f'p{stamp_ms}')
 
@@ -246,7 +246,7 @@ def test_a_lone_earlier_match_is_taken_when_the_wait_is_over():
 
 @pytest.mark.parametrize('offset_ms, at_once', [(-20, True), (-25, True), (-29, True),
                                                 (-35, False),
-                                               (20, True), (25, True), (30, True)])
+                                                (20, True), (25, True), (30, True)])
 def test_a_depth_frame_before_its_fisheye_frame_pairs_as_one_after_it_does(offset_ms, at_once):
     # issue 16, point 6: 15 Hz captures whose depth frames are offset_ms off, and no depth frame
     # after the last one. Its depth frame pairs: before it, at once when the next depth frame (due
@@ -346,7 +346,7 @@ def test_a_via_input_waits_for_its_own_frame_not_the_previous_one():
 
 
 def side_branch(clock: FakeClock, **kwargs) -> CapturePairing:
-    """The overlay's inputs: an image it cannot draw without, doors it waits for a little."""
+    """Return the overlay's inputs: an image it cannot draw without, doors it waits for briefly."""
     inputs = (Input('image', 20, wait_s=2.0, required=True), Input('doors', 20, wait_s=0.3),
               Input('mask', 20))
     return CapturePairing(inputs, tolerance_ns=40 * MS, input_wait_s=0.5, newest_only=True,

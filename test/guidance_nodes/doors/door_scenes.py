@@ -34,6 +34,7 @@ DARK = (22, 22, 26)
 @dataclass
 class Rect:
     """A vertical rectangle from xy0 to xy1 between heights z0 and z1 (user_footprint)."""
+
     xy0: tuple
     xy1: tuple
     z0: float
@@ -52,12 +53,11 @@ class Scene:
 def make_rig(width: int = 640, height: int = 480):
     scale = width / 1280
     return rig_from_dict({
-        'depth': dict(width=640, height=480, fx=570.3, fy=570.3, cx=319.5, cy=239.5),
-        'fisheye': dict(width=width, height=height, fov_deg=182, model='equidistant', fx=330.0
-                        * scale,
-                        fy=330.0 * scale, cx=(width - 1) / 2, cy=(height - 1) / 2,
-                        k=[0.0, 0.0, 0.0, 0.0]),
-        'extrinsics': dict(R=np.eye(3).tolist(), t=[0.0, -0.06, 0.0])})
+        'depth': {'width': 640, 'height': 480, 'fx': 570.3, 'fy': 570.3, 'cx': 319.5, 'cy': 239.5},
+        'fisheye': {'width': width, 'height': height, 'fov_deg': 182, 'model': 'equidistant',
+                    'fx': 330.0 * scale, 'fy': 330.0 * scale,
+                    'cx': (width - 1) / 2, 'cy': (height - 1) / 2, 'k': [0.0, 0.0, 0.0, 0.0]},
+        'extrinsics': {'R': np.eye(3).tolist(), 't': [0.0, -0.06, 0.0]}})
 
 
 def chest_plane(pitch_deg: float = 45.0, height_m: float = 1.3) -> FloorPlane:
@@ -134,7 +134,7 @@ def render(scene: Scene, rig, plane: FloorPlane, *,
 
 def framed_door(scene: Scene, xy0, xy1, *, height: float = 2.05, bgr=DOOR,
                 trim_m: float = 0.06) -> None:
-    """A closed door panel with trims around it on a wall (xy0 -> xy1 along the wall)."""
+    """Build a closed door panel with trims around it on a wall (xy0 -> xy1 along the wall)."""
     a, b = np.asarray(xy0, float), np.asarray(xy1, float)
     along = (b - a) / np.linalg.norm(b - a)
     scene.rects.append(Rect(tuple(a - trim_m * along), tuple(a), 0.0, height + trim_m, TRIM))
@@ -170,8 +170,9 @@ def distractors_scene() -> Scene:
 
 def turned(scene: Scene, yaw_rad: float) -> Scene:
     """
-    The scene turned about the wearer's vertical axis (as if the wearer had turned the other
-    way).
+    Return the scene turned about the wearer's vertical axis.
+
+    As if the wearer had turned the other way.
     """
     c, s = math.cos(yaw_rad), math.sin(yaw_rad)
 
@@ -187,6 +188,6 @@ PLANE = chest_plane()
 
 
 def save_picture(directory: Path, name: str, result) -> None:
-    """The vertical view of a detection, drawn, as directory/test_<name>.png (for people)."""
+    """Save the vertical view of a detection, drawn, as directory/test_<name>.png (for people)."""
     directory.mkdir(parents=True, exist_ok=True)
     cv2.imwrite(str(directory / f'test_{name}.png'), draw_view(result))

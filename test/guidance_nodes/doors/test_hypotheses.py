@@ -16,9 +16,9 @@ from floor_plans import plan_boundary
 from floor_plans import plan_view
 from floor_plans import wall
 from guidance_nodes.doors.floor_boundary import FloorBoundary
+import guidance_nodes.doors.hypotheses as hypotheses
 from guidance_nodes.doors.hypotheses import fit_wall
 from guidance_nodes.doors.hypotheses import two_line_hypotheses
-import guidance_nodes.doors.hypotheses as hypotheses
 from guidance_nodes.doors.options import HypothesisOptions
 from guidance_nodes.doors.wall_foot import WallLine
 import numpy as np
@@ -62,9 +62,9 @@ def test_the_feet_are_where_the_bearings_meet_the_fitted_wall():
     )
 
 
-@pytest.mark.parametrize('half_width_m', [0.25, 0.775])
+@pytest.mark.parametrize('half_width_m', [0.25, 1.0])
 def test_pairs_narrower_or_wider_than_a_door_are_none(half_width_m):
-    """0.5 m and 1.55 m apart: near enough a door's width to be fitted, but outside 0.6-1.4 m."""
+    """0.5 m and 2.0 m apart: near enough a door's width to be fitted, but outside 0.6-1.9 m."""
     lines = [jamb(VIEW, (3.0, half_width_m)), jamb(VIEW, (3.0, -half_width_m))]
     assert _pairs(plan_boundary(VIEW, [wall(3.0)]), lines) == []
 
@@ -91,7 +91,7 @@ def test_pairs_far_from_a_door_width_at_first_guess_are_not_fitted(monkeypatch):
 
     monkeypatch.setattr(hypotheses, 'fit_wall', counting_fit)
     boundary = plan_boundary(VIEW, [wall(3.0)])
-    assert _pairs(boundary, [jamb(VIEW, (3.0, 1.5)), jamb(VIEW, (3.0, -1.5))]) == []    # 3 m apart
+    assert _pairs(boundary, [jamb(VIEW, (3.0, 1.7)), jamb(VIEW, (3.0, -1.7))]) == []  # 3.4 m apart
     assert calls == []
     assert len(_pairs(boundary, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)])) == 1 and len(calls) == 1
 
@@ -133,9 +133,7 @@ def test_fit_wall_finds_the_line_among_outliers():
 
 
 def test_an_open_door_gives_both_foot_variants():
-    """
-    Floor behind the opening: 'inner' feet (behind) and 'outer' feet (the wall beside) differ.
-    """
+    """Floor behind the opening: 'inner' feet (behind) and 'outer' feet (wall beside) differ."""
     back_m = math.hypot(4.5, 0.45)
     boundary = plan_boundary(VIEW, [wall(3.0, -4, -0.45), wall(3.0, 0.45, 4), wall(4.5)])
     found = _pairs(boundary, [jamb(VIEW, LEFT, right_m=back_m), jamb(VIEW, RIGHT, left_m=back_m)])
@@ -145,8 +143,10 @@ def test_an_open_door_gives_both_foot_variants():
 
 def test_a_line_at_the_feet_across_the_fitted_wall_places_no_pair():
     """
-    The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x =
-    3 m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is.
+    A line at the feet running across the wall fitted along the whole boundary places no pair.
+
+    The boundary near the jambs runs 20 deg across the wall fitted along the whole boundary (x = 3
+    m): a chord of a bent boundary, not a wall. Without that wall the local line is all there is.
     """
     tilt = math.radians(20.0)
     a, b = (3.0 - 1.5 * math.sin(tilt), 1.5 * math.cos(tilt)), (3.0 + 1.5 * math.sin(tilt), -1.5

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from wall_textures import DARK
 from wall_textures import DOOR
-from wall_textures import O
+from wall_textures import OPTS
 from wall_textures import TOP_M
 from wall_textures import WALL
 from wall_textures import Wall
@@ -70,17 +70,14 @@ def test_top_edge_below_a_door_height():
     """A door-like panel 1.75 m tall (a low cupboard door, a panel): its top edge is too low."""
     v = _verify(Wall(top_m=1.75))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
-    assert v.height_m < O.door_height_min_m
-
+    assert v.height_m < OPTS.door_height_min_m
 
 
 def test_top_edge_above_a_door_height():
-    """
-    A door-coloured region 2.4 m tall (a wall patch up to a bulkhead): its top edge is too high.
-    """
+    """A door-coloured region 2.4 m tall (wall up to a bulkhead): its top edge is too high."""
     v = _verify(Wall(top_m=2.4))
     assert not v.ok and v.check is Check.TOP_EDGE_HEIGHT and v.at_top_edge
-    assert v.height_m > O.door_height_max_m
+    assert v.height_m > OPTS.door_height_max_m
 
 
 def test_a_step_weaker_than_min_top_step_is_no_top_edge():
@@ -100,9 +97,10 @@ def test_the_image_border_above_is_no_top_edge():
 
     That far stronger step is no top edge, the door's own at 2.05 m is.
     """
-    everywhere = (-O.margin_m, WIDTH_M + O.margin_m)
+    everywhere = (-OPTS.margin_m, WIDTH_M + OPTS.margin_m)
     v = _verify(Wall().paint((0.0, 0.0, 0.0), 2.41, 2.6, *everywhere).hide(2.41, 2.6, *everywhere))
     assert v.ok and 2.0 <= v.height_m <= 2.2
+
 
 def test_top_edge_must_be_sharp():
     """
@@ -119,9 +117,7 @@ def test_top_edge_must_be_sharp():
 
 
 def test_wall_above_the_door_must_be_seen():
-    """
-    Only 0.08 m of wall above the top edge is inside the fisheye (with min_above_seen_m 0.12).
-    """
+    """Only 0.08 m of wall above the top edge is in the fisheye (with min_above_seen_m 0.12)."""
     _refused_by(Wall().hide(2.16, 2.6, 0.0, WIDTH_M), Check.ABOVE_UNSEEN,
                 options=VerifyOptions(min_above_seen_m=0.12))
 
@@ -144,7 +140,6 @@ def test_the_wall_beside_must_run_on_past_the_top_edge():
                 Check.WALL_ENDS_AT_TOP)
 
 
-
 def test_a_side_not_seen_past_the_top_edge_does_not_run_on():
     """
     The same two-tone wall with the left side outside the fisheye above 2 m.
@@ -154,6 +149,7 @@ def test_a_side_not_seen_past_the_top_edge_does_not_run_on():
     wall = Wall().paint((60.0, -20.0, 20.0), 2.05, 2.6, -0.3, WIDTH_M
                         + 0.3).hide(2.0, 2.6, -0.3, -0.01)
     _refused_by(wall, Check.WALL_ENDS_AT_TOP)
+
 
 def test_no_wall_seen_beside_the_jambs():
     """The wall beside both jambs is outside the fisheye below 1.5 m (seen only near the top)."""
@@ -184,25 +180,24 @@ def test_region_must_reach_the_floor():
 
 def test_floor_wall_junction_must_show():
     """
-    The floor in front of the wall has the wall's colour (the line is not the floor-wall
-    junction).
-    """
-    _refused_by(Wall(floor=WALL), Check.NO_JUNCTION)
+    The strip in front of the line is the wall beside the door and the door before it.
 
+    The line lies behind the wall (the mask climbed it): not the floor-wall junction.
+    """
+    wall = Wall(floor=WALL)
+    wall.floor[:, (wall.s >= 0.0) & (wall.s <= WIDTH_M)] = DOOR
+    _refused_by(wall, Check.NO_JUNCTION)
 
 
 def test_floor_wall_junction_must_show_on_both_sides():
-    """
-    Only in front of the right side has the floor the wall's colour (the mask ends short there).
-    """
+    """Only before the right side has the floor the wall's colour (the mask ends short there)."""
     wall = Wall()
-    wall.floor[:, wall.s >= WIDTH_M + O.margin_gap_m] = WALL
+    wall.floor[:, wall.s >= WIDTH_M + OPTS.margin_gap_m] = WALL
     _refused_by(wall, Check.NO_JUNCTION)
 
+
 def test_no_colour_jump_inside_a_panel():
-    """
-    A panel with another colour below 0.3 m (a window's sill, a low cabinet): a jump of colour.
-    """
+    """A panel of another colour below 0.3 m (a window's sill, a low cabinet): a colour jump."""
     _refused_by(Wall().paint((30.0, 30.0, 40.0), 0.0, 0.3, 0.0, WIDTH_M), Check.COLOUR_JUMP)
 
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-from guidance_nodes import topics
 from guidance_nodes.floor_drops import BEARINGS
 from guidance_nodes.floor_drops import DropEdge
 from guidance_nodes.floor_drops import find_drops
@@ -25,7 +24,6 @@ from guidance_nodes.sim.cases import get_case
 from guidance_nodes.sim.generate import DepthSample
 from guidance_nodes.sim.generate import FisheyeSample
 from guidance_nodes.sim.generate import generate
-from msg_adapters import depth_to_metres
 import numpy as np
 import pytest
 
@@ -55,7 +53,7 @@ def test_past_drop_is_every_pixel_whose_floor_point_lies_beyond_the_edge(rig):
 
 @pytest.fixture(scope='module')
 def dock_frame(rig):
-    """The loading dock's first capture: depth, fisheye and the true walkable floor."""
+    """Return the loading dock's first capture: depth, fisheye and the true walkable floor."""
     samples = list(generate(get_case('drop1_loading_dock'), rig, frames=1))
     depth = next(s for s in samples if isinstance(s, DepthSample))
     fish = next(s for s in samples if isinstance(s, FisheyeSample))

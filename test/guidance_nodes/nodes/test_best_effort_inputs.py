@@ -1,21 +1,27 @@
 # Copyright 2026 The guidance_nodes authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Sensor inputs take best-effort publishers (third-party drivers' SensorDataQoS) as well as
-reliable ones.
+Sensor inputs take best-effort publishers as well as reliable ones.
+
+Best-effort publishers are third-party drivers' SensorDataQoS.
 
 floor_plane and floor_expansion as real processes; the test node publishes a bundled bag's depth
-frames and raw bgr8 fisheye frames with rclpy's qos_profile_sensor_data (best effort, as a
-camera driver does), one capture after the other's answer, and then the same captures reliable:
-every capture is answered, with the same masks, and /diagnostics says which publishers matched.
+frames and raw bgr8 fisheye frames with rclpy's qos_profile_sensor_data (best effort, as a camera
+driver does), one capture after the other's answer, and then the same captures reliable: every
+capture is answered, with the same masks, and /diagnostics says which publishers matched.
 """
 from __future__ import annotations
 
+import copy
+import dataclasses
+
 from guidance_nodes import topics
 from msg_adapters import image_to_array
+from msg_adapters import ns_to_stamp
 from msg_adapters import stamp_to_ns
 from node_feeder import BAG
 from node_feeder import bag_captures
+from node_feeder import Capture
 from node_feeder import NodeFeeder
 from node_feeder import RELIABLE
 import numpy as np
@@ -43,10 +49,11 @@ def _masks(feeder: NodeFeeder, key: str, stamps: list[int]) -> dict[int, np.ndar
 
 def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: bool = False) -> bool:
     """
-    Depth first, a new floor mask of it back, then the fisheye frame and a new expanded mask
-    (with floor, if asked) back: floor_expansion answers a frame whose depth outputs are not in
-    within its input_wait_s (0.5 s) without floor, and under load floor_plane can take longer than
-    that.
+    Send a capture depth first and wait for its floor mask, then for its expanded mask.
+
+    Depth first, a new floor mask of it back, then the fisheye frame and a new expanded mask (with
+    floor, if asked) back: floor_expansion answers a frame whose depth outputs are not in within
+    its input_wait_s (0.5 s) without floor, and under load floor_plane can take longer than that.
     """
     def answers(key: str) -> list:
         return [m for m in feeder.got[key] if stamp_to_ns(m.header.stamp) == capture.stamp_ns]
@@ -57,11 +64,22 @@ def _round_trip(feeder: NodeFeeder, capture, timeout_s: float = 20.0, floor: boo
     feeder.send({'fisheye': capture.fisheye})
     return feeder.spin_until(lambda: any(not floor or image_to_array(m).any()
                                          for m in answers('expanded')[expanded_before:]),
-                                         timeout_s)
+                             timeout_s)
+
+
+def _restamped(capture: Capture, stamp_ns: int) -> Capture:
+    """Return a copy of the capture whose two messages carry stamp_ns."""
+    if stamp_ns == capture.stamp_ns:
+        return capture
+    depth, fisheye = copy.deepcopy(capture.depth), copy.deepcopy(capture.fisheye)
+    depth.header.stamp = fisheye.header.stamp = ns_to_stamp(stamp_ns)
+    return dataclasses.replace(capture, stamp_ns=stamp_ns, depth=depth, fisheye=fisheye)
 
 
 def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]:
     """
+    Publish the captures with qos; return their masks and the last /diagnostics values.
+
     The masks answered to captures[1:] published with qos, and the last /diagnostics values once
     alone(text) holds for the checked inputs' reports (the feeder's publisher is among those
     matched).
@@ -74,9 +92,11 @@ def _feed(qos, captures, alone) -> tuple[dict[str, dict[int, np.ndarray]], dict]
     try:
         # Warm up until an answer holds floor (floor_plane's writer matched by floor_expansion
         # too).
-        first = captures[0]
         feeder.wait_connected()
-        assert any(_round_trip(feeder, first, timeout_s=3.0, floor=True) for _ in range(20)), \
+        # Each try a new stamp (1 ms apart, before the next capture's): a node refuses a stamp it
+        # has had as a duplicate, so a repeated first capture never made the round trip again.
+        tries = (_restamped(captures[0], captures[0].stamp_ns + k * 1_000_000) for k in range(20))
+        assert any(_round_trip(feeder, c, timeout_s=3.0, floor=True) for c in tries), \
             f'no answer with floor: {feeder.last_diagnostics()}'
         for c in captures[1:]:
             assert _round_trip(feeder,

@@ -10,21 +10,20 @@ The node is made in this process (no DDS traffic is needed to read and set its p
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
-
-import pytest
-import rclpy
-from rclpy.parameter import Parameter
+import sys
 
 from guidance_nodes import paths
 from guidance_nodes.doors.options import DoorOptions
 from guidance_nodes.nodes.door_detection_node import DoorDetectionNode
 from guidance_nodes.options import leaves
 from guidance_nodes.rig import save_rig
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'doors'))
-import door_scenes  # noqa: E402  (the test rig of the door tests)
+import door_scenes  # noqa: E402, I100  (a sibling helper, after its sys.path line)
 
 
 @pytest.fixture
@@ -48,9 +47,10 @@ def test_the_config_gives_the_values_used_before_the_options_were_declared(node)
     o = node.detector.options
     assert o == DoorOptions()
     # the values config/door_detection.yaml held when it listed them (max_distance_m was 6.0 until
-    # issue 12: doors are counted to 8 m, and the wall's foot from the image reaches them)
-    assert (o.hypotheses.width_min_m, o.hypotheses.width_max_m,
-            o.hypotheses.max_distance_m) == (0.6, 1.4, 7.5)
+    # issue 12: doors are counted to 8 m, and the wall's foot from the image reaches them;
+    # width_max_m was 1.4 until double doors up to 1.8 m joined, single_width_max_m keeps 1.4)
+    assert (o.hypotheses.width_min_m, o.hypotheses.width_max_m, o.hypotheses.single_width_max_m,
+            o.hypotheses.max_distance_m) == (0.6, 1.9, 1.4, 7.5)
     assert (o.verify.door_height_min_m, o.verify.door_height_max_m,
             o.verify.min_wall_contrast) == (1.9, 2.25, 8.0)
     assert (o.lines.min_score, o.lines.gradient_min, o.door_thickness_m) == (0.7, 40.0, 0.12)
