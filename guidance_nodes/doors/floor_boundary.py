@@ -25,6 +25,9 @@ class FloorBoundary:
     row: np.ndarray          # (W,) float, the last floor row (NaN where no usable boundary)
     distance_m: np.ndarray   # (W,) horizontal distance from the camera to the foot (NaN if none)
     foot_xy: np.ndarray      # (W, 2) foot in user_footprint (NaN if none)
+    # (W,) how far the floor's colour runs on unbroken beyond distance_m (wall_foot; >= it, inf:
+    # to the horizon); None: the foot is where distance_m says
+    reach_m: np.ndarray | None = None
 
 
 def floor_boundary(view: VerticalView, floor_view: np.ndarray, *,

@@ -23,6 +23,7 @@ for on the wall. The wall check keeps using the boundary itself, obstacles inclu
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import replace
 
 import cv2
 from guidance_nodes.doors.floor_boundary import boundary_at_rows
@@ -140,7 +141,27 @@ def refine_boundary(
     # Left behind where its neighbours moved up: the junction there is not known (a reflection, a
     # mark), and the mask's boundary would say something stands in front of the wall.
     new_rows = np.where(finite & unlike & (typical > options.agree_rows), np.nan, new_rows)
-    return boundary_at_rows(view, new_rows, boundary_options), moved
+    refined = boundary_at_rows(view, new_rows, boundary_options)
+    reach_rows = np.where(finite, np.fmin(boundary.row, np.fmax(junction, limit)), np.nan)
+    return replace(refined, reach_m=_reach(view, refined, reach_rows)), moved
+
+
+def _reach(view: VerticalView, refined: FloorBoundary, reach_rows: np.ndarray) -> np.ndarray:
+    """
+    Return per column how far the floor's colour runs on unbroken: the distance of reach_rows.
+
+    Where the climb found no junction (a wall of the floor's colour, within floor_tolerance of
+    it: door6's white wall on a cream floor differs by 19 of 255, door1's grey wall on grey
+    tiles by 17) the foot lies somewhere between the mask's boundary and the climb's top, and
+    only the image's colour, not the mask, can say that something stands in front of a wall
+    line there. Never nearer than the refined foot; inf at or above the horizon, NaN where the
+    refined foot is unknown.
+    """
+    depression = -view.elevation_of_row(reach_rows)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        reach = np.where(depression > 0, view.camera_height_m / np.tan(depression), np.inf)
+    reach = np.where(np.isfinite(reach_rows), reach, refined.distance_m)
+    return np.where(np.isfinite(refined.distance_m), np.fmax(reach, refined.distance_m), np.nan)
 
 
 def fit_walls(view: VerticalView, boundary: FloorBoundary, *,
