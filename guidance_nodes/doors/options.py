@@ -72,6 +72,9 @@ class WallFootOptions:
         2, 'a column moves only when it moves like the columns this close (median)', low=1, high=10
     )
     agree_rows: int = option(2, '... within this many rows', low=0, high=100)
+    reach_rows: int = option(
+        10, "where the climb finds no junction the wall's foot may be this many rows beyond "
+        "the mask's boundary (the wall check's reach)", low=0, high=200)
     fit_walls: bool = option(
         True, 'fit straight walls along the boundary (their distance bridges obstacles)'
     )

@@ -142,7 +142,8 @@ def refine_boundary(
     # mark), and the mask's boundary would say something stands in front of the wall.
     new_rows = np.where(finite & unlike & (typical > options.agree_rows), np.nan, new_rows)
     refined = boundary_at_rows(view, new_rows, boundary_options)
-    reach_rows = np.where(finite, np.fmin(boundary.row, np.fmax(junction, limit)), np.nan)
+    top = np.fmax(np.fmax(junction, limit), new_rows - options.reach_rows)
+    reach_rows = np.where(finite, np.fmin(boundary.row, top), np.nan)
     return replace(refined, reach_m=_reach(view, refined, reach_rows)), moved
 
 
@@ -155,7 +156,10 @@ def _reach(view: VerticalView, refined: FloorBoundary, reach_rows: np.ndarray) -
     tiles by 17) the foot lies somewhere between the mask's boundary and the climb's top, and
     only the image's colour, not the mask, can say that something stands in front of a wall
     line there. Never nearer than the refined foot; inf at or above the horizon, NaN where the
-    refined foot is unknown.
+    refined foot is unknown. At most reach_rows above it: where the climb reached its limit the
+    mask's boundary was 9 rows or less short of the true junction in 95 % of the columns (door1
+    4914 columns, door6 8 rows of 4152), while a floor-coloured panel standing in front of the
+    wall (door9, a wood-brown leaf on a wood floor) leaves the boundary 30 rows short.
     """
     depression = -view.elevation_of_row(reach_rows)
     with np.errstate(invalid='ignore', divide='ignore'):

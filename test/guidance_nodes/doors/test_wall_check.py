@@ -11,6 +11,7 @@ and a 0.9 m door's jambs stand at y = +-0.45 m on it (test_a_door_in_a_straight_
 """
 from __future__ import annotations
 
+from dataclasses import replace
 import math
 
 from floor_plans import jamb
@@ -19,6 +20,7 @@ from floor_plans import plan_view
 from floor_plans import wall
 from guidance_nodes.doors.hypotheses import two_line_hypotheses
 from guidance_nodes.doors.options import HypothesisOptions
+from guidance_nodes.doors.wall_check import check_wall
 from guidance_nodes.doors.wall_check import Margin
 from guidance_nodes.doors.wall_check import margin_verdict
 from guidance_nodes.doors.wall_check import Rejection
@@ -179,6 +181,24 @@ def test_a_closed_door_bottom_must_be_straight():
     plan = [wall(3.0, -4, -0.22), wall(3.0, 0.22, 4), wall(3.3, -0.25, 0.25)]
     _refused_by(Rejection.NOT_STRAIGHT, plan, [jamb(VIEW, LEFT), jamb(VIEW, RIGHT)],
                 variant='inner')
+
+
+def test_a_boundary_short_of_a_wall_of_the_floor_colour_is_not_in_front_of_it():
+    """
+    The mask stops 0.5 m short of the wall beside a door; the floor's colour runs on.
+
+    The reach the image gives (wall_foot) says where the foot may be: to 3.3 m the wall line at 3 m
+    is within it (on the wall), to 2.7 m the margins are in front of it as without a reach.
+    """
+    short = plan_boundary(VIEW, [wall(2.5, -4, -0.45), wall(3.0, -0.45, 0.45),
+                                 wall(2.5, 0.45, 4)])
+    feet = np.array(LEFT), np.array(RIGHT)
+    assert check_wall(VIEW, short, *feet, options=OPTS)[0] is Rejection.NO_WALL_BESIDE
+    beyond = np.maximum(short.distance_m, plan_boundary(VIEW, [wall(3.3)]).distance_m)
+    assert check_wall(VIEW, replace(short, reach_m=beyond), *feet, options=OPTS) is None
+    before = np.maximum(short.distance_m, plan_boundary(VIEW, [wall(2.7)]).distance_m)
+    refused = check_wall(VIEW, replace(short, reach_m=before), *feet, options=OPTS)
+    assert refused[0] is Rejection.NO_WALL_BESIDE
 
 
 @pytest.mark.parametrize('side', ['left', 'right'])

@@ -16,6 +16,7 @@ from door_scenes import RIG
 from floor_plans import plan_boundary
 from floor_plans import plan_view
 from floor_plans import wall
+from guidance_nodes.doors.floor_boundary import boundary_at_rows
 from guidance_nodes.doors.floor_boundary import floor_boundary
 from guidance_nodes.doors.options import WallFootOptions
 from guidance_nodes.doors.vertical_view import build_view
@@ -77,6 +78,28 @@ def test_a_wall_of_the_floor_colour_keeps_the_mask_boundary(view):
     bgr, boundary = _scene(view, wall_bgr=FLOOR_BGR)
     refined, moved = refine_boundary(view, bgr, boundary)
     assert not moved.any() and np.array_equal(refined.row, boundary.row, equal_nan=True)
+
+
+def test_the_floor_colour_reach_is_the_junction_or_a_few_rows_beyond(view):
+    """
+    A junction seen: the reach is the foot.
+
+    A wall of the floor's colour: reach_rows beyond the mask's boundary, or the climb's limit
+    (max_gain_m) when that is nearer.
+    """
+    col = view.spec.width_px // 2
+    refined = refine_boundary(view, *_scene(view))[0]
+    assert refined.reach_m[col] == pytest.approx(refined.distance_m[col])
+    bgr, boundary = _scene(view, wall_bgr=FLOOR_BGR)
+    refined = refine_boundary(view, bgr, boundary)[0]
+    rows_beyond = boundary_at_rows(view, boundary.row - WallFootOptions().reach_rows)
+    assert refined.reach_m[col] == pytest.approx(rows_beyond.distance_m[col])
+    assert refined.reach_m[col] > refined.distance_m[col] + 0.05
+    seen = np.isfinite(refined.distance_m)
+    assert np.all(refined.reach_m[seen] >= refined.distance_m[seen])
+    wide = refine_boundary(view, bgr, boundary, options=WallFootOptions(reach_rows=200))[0]
+    gain = WallFootOptions().max_gain_m
+    assert wide.reach_m[col] == pytest.approx(boundary.distance_m[col] + gain, rel=0.05)
 
 
 def test_disabled_it_is_the_mask_boundary(view):
