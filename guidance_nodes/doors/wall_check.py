@@ -103,7 +103,7 @@ def boundary_offsets(view: VerticalView, boundary: FloorBoundary, cols: np.ndarr
     expected = rays_line_distance(view.camera_xy, view.column_rays[cols], point, direction)
     delta = boundary.distance_m[cols] - expected
     if boundary.reach_m is not None:
-        # A line short of the boundary is behind it; one the floor's colour reaches is on it
+        # A boundary beyond the line is behind it; a line the floor's colour reaches is on it
         # (the junction there is not seen); only one beyond the colour's reach has something in
         # front of it.
         delta = np.where(delta > 0, delta, np.minimum(boundary.reach_m[cols] - expected, 0.0))
