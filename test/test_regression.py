@@ -94,20 +94,20 @@ MEASURED = {
     'drop2_stairs_down': Measured(0.9904, 0.9536, 47, 0.754, 0, 0, 1.51),
     'drop3_kerb': Measured(0.9919, 0.9681, 37, 0.797, 0, 0, 0.97),
     'clutter_office_unpaired': Measured(0.9808, 0.9588, 50, 0.688, 0, 0, 0.95),
-    'door1_corridor_natural': Measured(0.9757, 0.9649, 45, 0.779, 10, 30, 1.12),
+    'door1_corridor_natural': Measured(0.9757, 0.9649, 45, 0.779, 11, 30, 1.12),
     'door2_office_natural': Measured(0.9669, 0.9588, 42, 0.631, 17, 20, 1.32),
     'door3_hall_artificial': Measured(0.9817, 0.9607, 48, 0.647, 14, 39, 1.25),
     'door4_dim_artificial': Measured(0.9816, 0.9439, 41, 0.774, 16, 39, 0.88),
     'door5_bright_artificial': Measured(0.9917, 0.9425, 45, 0.673, 5, 30, 0.75),
     # issue 12's doors people meet (sim/door_cases.py), outside the README's 12 pooled cases
-    'door6_double_lobby': Measured(0.9867, 0.9544, 38, 0.797, 0, 30, 0.95),
-    'door7_people_chairs': Measured(0.9547, 0.9489, 38, 0.403, 4, 28, 1.00),
+    'door6_double_lobby': Measured(0.9867, 0.9544, 38, 0.797, 10, 30, 0.95),
+    'door7_people_chairs': Measured(0.9547, 0.9489, 38, 0.403, 5, 28, 1.00),
     'door8_architraves': Measured(0.9959, 0.9711, 49, 0.906, 9, 30, 0.96),
     'door9_corners': Measured(0.9908, 0.9690, 48, 0.874, 18, 28, 1.00),
     'door10_near_far': Measured(0.9828, 0.9443, 47, 0.864, 11, 35, 0.95),
     'indoor1_natural': Measured(0.9911, 0.9753, 46, 0.817, 5, 9, 1.03),
     'indoor2_natural_bright': Measured(0.9916, 0.9686, 49, 0.860, 0, 0, 1.06),
-    'indoor3_artificial': Measured(0.9977, 0.9624, 45, 0.585, 9, 19, 0.61),
+    'indoor3_artificial': Measured(0.9977, 0.9624, 45, 0.585, 10, 19, 0.61),
     'indoor4_dim': Measured(0.9777, 0.9817, 45, 0.825, 0, 8, 1.09),
     'outdoor1_similar_colours': Measured(0.9804, 0.9531, 44, 0.575, 0, 0, 0.69),
     'outdoor2_irregular': Measured(0.9968, 0.9804, 50, 0.934, 0, 0, 0.98),
@@ -146,11 +146,11 @@ DOOR_MARGIN_PER_CASE, DOOR_MARGIN_POOLED = 1, 3
 
 ISSUE_13_CASES = ('indoor5', 'indoor6', 'indoor7', 'indoor8', 'indoor9', 'indoor10', 'indoor11')
 NEW_DOOR_CASES = frozenset(c.name for c in door_cases())
-# issue 12's targets over the door cases, not met yet (105 / 309, 34.0 % pooled, lowest case door6
-# 1 of 30, asserted as 0: a single door is within the noise of a side branch under load): the door
-# figures are asserted where they stand (MEASURED; doors21, /work/rec/wt-doors21-2, 2026-12-21:
-# indoor11 0 -> 8 with double doors and the junction on floor-coloured walls), and the pooled
-# door-case figure with them.
+# issue 12's targets over the door cases, not met yet (116 / 309, 37.5 % pooled, lowest case door5
+# 5 of 30): the door figures are asserted where they stand (MEASURED; doors21 + foot12,
+# /work/rec/wt-foot12-1, 2026-12-21: indoor11 0 -> 8 with double doors and the junction on
+# floor-coloured walls, door6 0 -> 10, door1 10 -> 11, door7 4 -> 5, indoor3 9 -> 10 with the floor
+# colour's reach in the wall check), and the pooled door-case figure with them.
 TARGET_DOORS_POOLED, TARGET_DOORS_CASE = 0.80, 0.60
 
 
