@@ -147,7 +147,9 @@ class Graph(NodeProcesses):
         ok = self.spin_until(lambda: all(p.get_subscription_count() > 0
                                          for p in self.pubs.values())
                              and self.node.count_publishers(topics.GUIDANCE_OVERLAY) > 0
-                             and self.node.count_publishers(topics.GUIDANCE_SECTORS) > 0, 60.0)
+                             and self.node.count_publishers(topics.GUIDANCE_SECTORS) > 0
+                             # speech reads the commands too (a loaded run: the only one missed)
+                             and self.node.count_subscribers(topics.GUIDANCE_COMMAND) >= 2, 60.0)
         assert ok, 'the nodes under test did not come up'
         # A writer can see a reader before the reader sees the writer, and a volatile reader loses
         # what came before: warm up with captures until one makes the whole round trip.
@@ -256,7 +258,7 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     picture = image_to_array(overlay)
     # drawn on, not blank
     assert picture.std() > 5
-    assert graph.spin_until(lambda: list(graph.wav_dir.glob('*.wav')), 20.0), 'no WAV file written'
+    assert graph.spin_until(lambda: list(graph.wav_dir.glob('*.wav')), 30.0), 'no WAV file written'
     wav = sorted(graph.wav_dir.glob('*.wav'))[0]
     assert graph.spin_until(lambda: _wav_seconds(wav) > 0.3, 10.0)
 
