@@ -59,7 +59,8 @@ LAUNCHER = '(replay, taps)'
 # node -> (its output topic, the topics whose latest arrival is its input; None = the capture
 # itself). Small topics stand for big ones published with them (floor_plane publishes its obstacle
 # points last, free_space its scan after the grid): the timing taps should not load the graph they
-# time.
+# time. The overlay takes /doors/markers, published right after /doors/poses, which stands for it
+# (a MarkerArray has no header of its own to time it by).
 NODE_IO = {
     'floor_plane': (topics.OBSTACLE_POINTS, (None,)),
     'floor_expansion': (topics.FLOOR_EXPANDED_MASK, (None, topics.OBSTACLE_POINTS,

@@ -9,17 +9,18 @@ Usage: .venv/bin/python benchmarks/bench_overlay.py [--scale S ...] [--floor tru
 
 Per capture it does what the overlay node does in _draw: take the CDR bytes of the fisheye image
 (/fisheye/image_raw/compressed, JPEG 1280x960), the floor mask, the plane, the doors (the bag's
-true doors as a PoseArray) and the sectors (/ground_truth/sectors) as rclpy takes them off DDS
-(deserialize), decode the image at the picture's size (reduced JPEG decoding), draw the picture
-and build and serialize the bgr8 Image (what publish does), with the node's malloc settings
-(keep_freed_image_memory). It prints, per output scale, the
-median CPU ms of the whole work and the median wall ms of each stage over every capture of the
-bags (default: all bundled bags), and the load average (the machine is shared). --picture
-writes one picture per scale (the bag's middle capture) to look at.
+true doors as a /doors/markers MarkerArray, 0.9 m x 2.0 m each) and the sectors
+(/ground_truth/sectors) as rclpy takes them off DDS (deserialize), decode the image at the
+picture's size (reduced JPEG decoding), draw the picture and build and serialize the bgr8 Image
+(what publish does), with the node's malloc settings (keep_freed_image_memory). It prints, per
+output scale, the median CPU ms of the whole work and the median wall ms of each stage over
+every capture of the bags (default: all bundled bags), and the load average (the machine is
+shared). --picture writes one picture per scale (the bag's middle capture) to look at.
 """
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 import statistics
 import sys
@@ -52,31 +53,30 @@ class OverlayNodeWork:
         self.options = OverlayOptions()
 
     def run(self, capture: Capture, doors: bytes, stages: dict[str, float]) -> np.ndarray:
-        from geometry_msgs.msg import PoseArray, TransformStamped
+        from geometry_msgs.msg import TransformStamped
+        from visualization_msgs.msg import MarkerArray
         from rclpy.serialization import deserialize_message, serialize_message
         from sensor_msgs.msg import Image, LaserScan
-        from guidance_nodes.nodes.overlay_node import picture_bgr
-        from msg_adapters import (array_to_image, image_to_array, make_header,
-                                  pose_array_to_matrices,
-                                  scan_to_ranges)
+        from guidance_nodes.nodes.overlay_node import door_boxes, picture_bgr
+        from msg_adapters import array_to_image, image_to_array, make_header, scan_to_ranges
         from guidance_nodes.plane_message import transform_to_floor_plane
         t = time.perf_counter()
         image_msg = deserialize_message(*capture.image)
         mask_msg = deserialize_message(capture.mask, Image)
         plane_msg = deserialize_message(capture.plane, TransformStamped) if capture.plane else None
         sectors_msg = deserialize_message(capture.sectors, LaserScan) if capture.sectors else None
-        doors_msg = deserialize_message(doors, PoseArray)
+        doors_msg = deserialize_message(doors, MarkerArray)
         t = lap_ms(stages, 'receive', t)
         bgr = picture_bgr(image_msg, self.size, self.reduction)
         t = lap_ms(stages, 'decode', t)
         mask = image_to_array(mask_msg)
         plane = transform_to_floor_plane(plane_msg) if plane_msg else None
         sectors = scan_to_ranges(sectors_msg) if sectors_msg else [20.0] * 5
-        door_poses = list(pose_array_to_matrices(doors_msg))
+        door_list = door_boxes(doors_msg)
         t = lap_ms(stages, 'inputs', t)
         picture = render_overlay(bgr, self.model, self.rig.T_fisheye_depth, floor_mask=mask,
                                  plane=plane,
-                                 sector_distances_m=sectors, door_poses_fp=door_poses,
+                                 sector_distances_m=sectors, doors=door_list,
                                  command='Front 7',
                                  options=self.options)
         t = lap_ms(stages, 'render', t)
@@ -87,15 +87,16 @@ class OverlayNodeWork:
 
 
 def doors_message(capture: Capture) -> bytes:
-    """Return the capture's true doors as the /doors/poses PoseArray CDR bytes."""
+    """Return the capture's true doors (0.9 m x 2.0 m) as /doors/markers MarkerArray CDR bytes."""
     from rclpy.serialization import serialize_message
-    from msg_adapters import make_header, poses_to_pose_array
+    from guidance_nodes.doors.detector import Door
+    from guidance_nodes.nodes.door_detection_node import door_markers
+    from msg_adapters import make_header
 
-    return serialize_message(
-        poses_to_pose_array(
-            list(capture.truth), make_header(capture.stamp_ns, topics.FOOTPRINT_FRAME)
-        )
-    )
+    doors = [Door(tuple(T[:3, 3]), math.atan2(T[1, 0], T[0, 0]), 0.9, 2.0, 0.1, 1.0)
+             for T in capture.truth]
+    return serialize_message(door_markers(doors, make_header(capture.stamp_ns,
+                                                             topics.FOOTPRINT_FRAME)))
 
 
 def bench_scale(bags: list[tuple[Path, Rig, list[Capture]]], scale: float, *, repeat: int,

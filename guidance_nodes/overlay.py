@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import functools
+import math
 from typing import Sequence
 
 import cv2
@@ -42,10 +43,11 @@ class OverlayOptions:
     floor_alpha: float = option(0.35, 'opacity of the floor tint', low=0.0, high=1.0)
     sector_alpha: float = option(0.25, 'opacity of the sector wedges', low=0.0, high=1.0)
     door_width_m: float = option(
-        0.9, 'width of the opening drawn for a door (its pose alone is known; m)', low=0.1,
+        0.9, 'width of the opening drawn for a door whose width is unknown (m)', low=0.1,
         high=5.0)
-    door_height_m: float = option(2.0, 'height of the opening drawn for a door (m)', low=0.1,
-                                  high=5.0)
+    door_height_m: float = option(
+        2.0, 'height of the opening drawn for a door whose height is unknown (m)', low=0.1,
+        high=5.0)
     label_range_m: tuple[float, float] = option((0.8, 4.0),
                                                 "where along its wedge a sector's label sits "
                                                 '(from, to; m)', low=0.0, high=20.0)
@@ -201,16 +203,32 @@ def _label(image: np.ndarray, text: str, uv: np.ndarray, colour, scale: float) -
                 cv2.LINE_AA)
 
 
-def draw_doors(image: np.ndarray, door_poses_fp: Sequence[np.ndarray],
-               T_fisheye_footprint: np.ndarray,
-               model: CameraModel, options: OverlayOptions, scale: float = 1.0) -> None:
-    """Each door's opening (width x height, standing on the floor at its pose) as a curved box."""
-    half, height = options.door_width_m / 2, options.door_height_m
-    corners = np.array([[0, -half, 0], [0, -half, height], [0, half, height], [0, half, 0],
+# A door to draw: its pose in user_footprint (4x4, at floor level, x through the opening), its
+# width and height (m; None, NaN or not above 0 when unknown: the options' fixed size is drawn).
+DoorBox = tuple[np.ndarray, float | None, float | None]
+
+
+def _size_m(value: float | None, fallback_m: float) -> float:
+    """Return a door's measured size when usable (finite, above 0), else the fallback."""
+    return float(value) if value is not None and math.isfinite(value) and value > 0 \
+        else fallback_m
+
+
+def door_outline(width_m: float, height_m: float) -> np.ndarray:
+    """Points (N, 3) around an opening standing on the floor at the origin, across y."""
+    half = width_m / 2
+    corners = np.array([[0, -half, 0], [0, -half, height_m], [0, half, height_m], [0, half, 0],
                         [0, -half, 0]])
     s = np.linspace(0, 1, 25)[:, None]
-    outline = np.concatenate([a + s * (b - a) for a, b in zip(corners[:-1], corners[1:])])
-    for pose in door_poses_fp:
+    return np.concatenate([a + s * (b - a) for a, b in zip(corners[:-1], corners[1:])])
+
+
+def draw_doors(image: np.ndarray, doors: Sequence[DoorBox], T_fisheye_footprint: np.ndarray,
+               model: CameraModel, options: OverlayOptions, scale: float = 1.0) -> None:
+    """Each door's opening (its width x height, standing on the floor at its pose), curved."""
+    for pose, width_m, height_m in doors:
+        outline = door_outline(_size_m(width_m, options.door_width_m),
+                               _size_m(height_m, options.door_height_m))
         uv, valid = project_footprint(transform_points(pose, outline), T_fisheye_footprint, model,
                                       scale)
         _polyline(image, uv, valid, DOOR_BGR, _px(3, scale))
@@ -221,7 +239,7 @@ def draw_doors(image: np.ndarray, door_poses_fp: Sequence[np.ndarray],
 def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: np.ndarray, *,
                    floor_mask: np.ndarray | None = None, plane: FloorPlane | None = None,
                    sector_distances_m: Sequence[float] | None = None,
-                   door_poses_fp: Sequence[np.ndarray] = (), command: str = '',
+                   doors: Sequence[DoorBox] = (), command: str = '',
                    options: OverlayOptions = OverlayOptions()) -> np.ndarray:
     """
     Draw a new bgr8 image the size of image_bgr.
@@ -251,7 +269,7 @@ def render_overlay(image_bgr: np.ndarray, model: CameraModel, T_fisheye_depth: n
         _polyline(image, _scaled(uv, scale), valid, HORIZON_BGR, _px(3, scale), cv2.LINE_8)
         if sector_distances_m is not None:
             draw_sectors(image, sector_distances_m, T_fisheye_footprint, model, options, scale)
-        draw_doors(image, door_poses_fp, T_fisheye_footprint, model, options, scale)
+        draw_doors(image, doors, T_fisheye_footprint, model, options, scale)
     elif plane is None:
         _label(image, 'no floor plane', np.array([w / 2, h - 30 * max(scale, 0.5)]), (0, 0, 255),
                _font(0.8, scale))

@@ -27,6 +27,9 @@ from msg_adapters.image import image_to_bgr
 from msg_adapters.laser_scan import ranges_to_scan
 from msg_adapters.laser_scan import scan_angles
 from msg_adapters.laser_scan import scan_to_ranges
+from msg_adapters.markers import Cube
+from msg_adapters.markers import marker_array_cubes
+from msg_adapters.markers import marker_array_stamp
 from msg_adapters.occupancy_grid import grid_to_occupancy
 from msg_adapters.occupancy_grid import occupancy_to_grid
 from msg_adapters.point_cloud import cloud_field
@@ -57,4 +60,5 @@ __all__ = [
     'matrix_to_transform', 'transform_to_matrix', 'matrix_to_pose', 'pose_to_matrix',
     'rotation_to_quaternion', 'quaternion_to_rotation', 'check_matrix',
     'grid_to_occupancy', 'occupancy_to_grid', 'ranges_to_scan', 'scan_to_ranges', 'scan_angles',
-    'poses_to_pose_array', 'pose_array_to_matrices']
+    'poses_to_pose_array', 'pose_array_to_matrices', 'Cube', 'marker_array_cubes',
+    'marker_array_stamp']

@@ -43,9 +43,9 @@ from guidance_nodes.sectors import SECTOR_NAMES
 from guidance_nodes.voice_command import VoiceCommander
 from guidance_nodes.voice_command import VoiceOptions
 from msg_adapters import make_header
+from msg_adapters import marker_array_cubes
 from msg_adapters import MessageError
 from msg_adapters import occupancy_to_grid
-from msg_adapters import pose_to_matrix
 from msg_adapters import ranges_to_scan
 from msg_adapters import stamp_to_ns
 from nav_msgs.msg import OccupancyGrid
@@ -65,7 +65,6 @@ GRID_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPol
                       depth=5, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # doors of a capture this much older (or newer) than the grid are not announced
 DOORS_MAX_AGE_S = 1.0
-_CUBE, _ADD = 1, 0        # visualization_msgs/Marker type and action
 
 
 class GuidanceNode(Node):
@@ -134,18 +133,9 @@ class GuidanceNode(Node):
 
 def door_sightings(msg) -> tuple[int, list[DoorSighting]]:
     """(stamp_ns, doors) of a /doors/markers MarkerArray: its CUBEs after the last DELETEALL."""
-    doors: list[DoorSighting] = []
-    stamp = None
-    for marker in msg.markers:
-        stamp = stamp_to_ns(marker.header.stamp)
-        if marker.action == 3:          # DELETEALL
-            doors = []
-        elif marker.type == _CUBE and marker.action == _ADD:
-            T = pose_to_matrix(marker.pose)
-            doors.append(DoorSighting(int(marker.id), float(T[0, 3]), float(T[1, 3])))
-    if stamp is None:
-        raise ValueError('no markers (door_detection always sends a DELETEALL first)')
-    return stamp, doors
+    stamp, cubes = marker_array_cubes(msg)
+    return stamp, [DoorSighting(c.marker_id, float(c.pose[0, 3]), float(c.pose[1, 3]))
+                   for c in cubes]
 
 
 def main(args=None) -> int:

@@ -5,8 +5,11 @@ overlay: fisheye image + expanded mask + plane + doors + sectors -> /guidance/ov
 
 Inputs are cached by stamp; the picture of a capture is drawn when its /guidance/sectors
 (the last stage) and its image are in, with the doors of that stamp if they come within
-doors_wait_s of the sectors. The picture is output_scale times the fisheye's size (a JPEG is
-decoded reduced to it), stamped by the fisheye image. Parameters: wiring (read-only) and
+doors_wait_s of the sectors. The doors are /doors/markers (a MarkerArray stamped by its markers'
+headers: DELETEALL, then one CUBE per door, scale = thickness, width, height), each drawn with
+its own width and height (OverlayOptions' fixed size for a marker without a usable scale).
+The picture is output_scale times the fisheye's size (a JPEG is decoded reduced to it), stamped
+by the fisheye image. Parameters: wiring (read-only) and
 OverlayOptions (a change applies from the next picture).
 """
 from __future__ import annotations
@@ -14,7 +17,6 @@ from __future__ import annotations
 import sys
 import time
 
-from geometry_msgs.msg import PoseArray
 from geometry_msgs.msg import TransformStamped
 from guidance_nodes import paths
 from guidance_nodes import topics
@@ -22,6 +24,7 @@ from guidance_nodes.failure import Failure
 from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.overlay import decode_reduction
+from guidance_nodes.overlay import DoorBox
 from guidance_nodes.overlay import OverlayOptions
 from guidance_nodes.overlay import picture_bgr
 from guidance_nodes.overlay import picture_size
@@ -46,8 +49,9 @@ from guidance_nodes.stamp_pairing import seconds_to_ns
 from msg_adapters import array_to_image
 from msg_adapters import image_to_array
 from msg_adapters import make_header
+from msg_adapters import marker_array_cubes
+from msg_adapters import marker_array_stamp
 from msg_adapters import MessageError
-from msg_adapters import pose_array_to_matrices
 from msg_adapters import scan_to_ranges
 from msg_adapters import stamp_to_ns
 from rclpy.node import Node
@@ -55,6 +59,7 @@ from sensor_msgs.msg import CompressedImage
 from sensor_msgs.msg import Image
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 PARAMS = (
     RIG_FILE, PAIR_TOLERANCE,
@@ -113,7 +118,7 @@ class OverlayNode(Node):
         sub(Image, rel(topics.FLOOR_EXPANDED_MASK), lambda m: self._keep('mask', m), STREAM_QOS)
         sub(TransformStamped, rel(topics.FLOOR_PLANE), lambda m: self._keep('plane', m),
             STREAM_QOS)
-        sub(PoseArray, rel(topics.DOOR_POSES), self._on_doors, STREAM_QOS)
+        sub(MarkerArray, rel(topics.DOOR_MARKERS), self._on_doors, STREAM_QOS)
         sub(LaserScan, rel(topics.GUIDANCE_SECTORS), self._on_sectors, STREAM_QOS)
         sub(String, rel(topics.GUIDANCE_COMMAND), lambda m: setattr(self, 'command', m.data),
             STREAM_QOS)
@@ -132,8 +137,14 @@ class OverlayNode(Node):
             self._keep('image', msg)
         self._flush()
 
-    def _on_doors(self, msg: PoseArray) -> None:
-        self._keep('doors', msg)
+    def _on_doors(self, msg: MarkerArray) -> None:
+        """Cache the raw doors by their markers' stamp (one without markers has none)."""
+        try:
+            stamp = marker_array_stamp(msg)
+        except MessageError as err:
+            self.health.reject(Failure(Reason.BAD_MESSAGE, str(err)), topic=topics.DOOR_MARKERS)
+            return
+        self.pairing.put('doors', stamp, msg)
         self._flush()
 
     def _on_sectors(self, msg: LaserScan) -> None:
@@ -192,11 +203,16 @@ class OverlayNode(Node):
             plane=self._take(answer, 'plane', transform_to_floor_plane, None),
             sector_distances_m=self._take_msg(answer.capture, scan_to_ranges),
             command=self.command,
-            door_poses_fp=list(self._take(answer, 'doors', pose_array_to_matrices, ())),
+            doors=self._take(answer, 'doors', door_boxes, []),
             options=self.options)
         self.pub.publish(array_to_image(picture, 'bgr8', make_header(image_stamp,
                                                                      self.rig.fisheye.frame_id)))
         self.health.frame_out(time.monotonic() - started)
+
+
+def door_boxes(msg: MarkerArray) -> list[DoorBox]:
+    """(pose 4x4, width_m, height_m) of each door (CUBE) of a /doors/markers MarkerArray."""
+    return [(cube.pose, cube.scale[1], cube.scale[2]) for cube in marker_array_cubes(msg)[1]]
 
 
 def main(args=None) -> int:

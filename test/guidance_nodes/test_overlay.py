@@ -19,6 +19,7 @@ from guidance_nodes.overlay import decode_reduction
 from guidance_nodes.overlay import DOOR_BGR
 from guidance_nodes.overlay import HORIZON_BGR
 from guidance_nodes.overlay import horizon_mask
+from guidance_nodes.overlay import OverlayOptions
 from guidance_nodes.overlay import picture_bgr
 from guidance_nodes.overlay import picture_size
 from guidance_nodes.overlay import render_overlay
@@ -71,7 +72,7 @@ def test_overlay_draws_every_layer_and_leaves_the_input_alone(tmp_path):
     door[:3, 3] = (6.0, 0.0, 0.0)
     sectors = [1.5, 4.0, 12.0, 2.5, 0.8]        # Right .. Left
     out = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
-                         sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
+                         sector_distances_m=sectors, doors=[(door, 0.9, 2.0)], command='Front 15')
     cv2.imwrite(str(tmp_path / 'overlay_test.png'), out)
     np.testing.assert_array_equal(image, before)
     assert out.shape == image.shape and out.dtype == np.uint8
@@ -88,7 +89,7 @@ def test_overlay_draws_every_layer_and_leaves_the_input_alone(tmp_path):
     # not reach 3 m out. Against the same picture with no sector reaching anywhere (floor tint,
     # door alike).
     no_wedges = render_overlay(image, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
-                               sector_distances_m=[0.0] * 5, door_poses_fp=[door],
+                               sector_distances_m=[0.0] * 5, doors=[(door, 0.9, 2.0)],
                                command='Front 15')
     fu, fv = pixel_of(8.0, 0.0)
     lu, lv = pixel_of(0.0, 3.0)
@@ -114,7 +115,7 @@ def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it(tmp_
     half = cv2.resize(image, (MODEL.width // 2, MODEL.height // 2), interpolation=cv2.INTER_AREA)
     # full-size mask
     out = render_overlay(half, MODEL, RIG.T_fisheye_depth, floor_mask=mask, plane=PLANE,
-                         sector_distances_m=sectors, door_poses_fp=[door], command='Front 15')
+                         sector_distances_m=sectors, doors=[(door, 0.9, 2.0)], command='Front 15')
     cv2.imwrite(str(tmp_path / 'overlay_test_half.png'), out)
     assert out.shape == half.shape and out.dtype == np.uint8
     u, v = 20, MODEL.height // 2 - 10                                   # floor tint
@@ -135,6 +136,49 @@ def test_a_half_size_picture_has_every_layer_where_the_full_size_one_has_it(tmp_
     near = cv2.dilate(full.astype(np.uint8), np.ones((7, 7), np.uint8))
     assert near[np.clip(2 * rows, 0, MODEL.height - 1), np.clip(2 * cols, 0, MODEL.width
                                                                 - 1)].mean() > 0.95
+
+
+def door_columns(picture: np.ndarray) -> int:
+    """Count the picture's columns with a pixel of the door's colour."""
+    return int(np.all(picture == DOOR_BGR, axis=-1).any(axis=0).sum())
+
+
+def door_picture(*doors, options: OverlayOptions = OverlayOptions()) -> np.ndarray:
+    """Draw only doors (no mask, no sectors) on a grey picture."""
+    image = np.full((MODEL.height, MODEL.width, 3), (150, 160, 170), np.uint8)
+    return render_overlay(image, MODEL, RIG.T_fisheye_depth, plane=PLANE, doors=doors,
+                          options=options)
+
+
+def test_a_double_door_is_drawn_twice_as_wide_as_a_single_one(tmp_path):
+    pose = np.eye(4)
+    pose[:3, 3] = (4.0, 0.0, 0.0)
+    single, double = door_picture((pose, 0.9, 2.0)), door_picture((pose, 1.8, 2.0))
+    cv2.imwrite(str(tmp_path / 'doors_0.9_1.8.png'), np.vstack([single, double]))
+    ratio = door_columns(double) / door_columns(single)
+    assert door_columns(single) > 40 and 1.8 < ratio < 2.2, ratio
+    # the jambs where the marker says: 0.9 m either side of the centre, 1 m up
+    for y in (-0.9, 0.9):
+        du, dv = pixel_of(4.0, y, 1.0)
+        assert np.all(double[dv - 3:dv + 4, du - 3:du + 4] == DOOR_BGR, axis=-1).any()
+    # a taller door's lintel is higher in the picture (a smaller row straight ahead)
+    tall = door_picture((pose, 0.9, 2.4))
+    column = pixel_of(4.0, 0.3, 2.0)[0]    # on the lintel, beside the label
+
+    def top_row(picture):
+        return np.flatnonzero(np.all(picture[:, column] == DOOR_BGR, axis=-1)).min()
+
+    assert top_row(tall) < top_row(single) - 5
+
+
+@pytest.mark.parametrize('width_m, height_m', [(None, None), (float('nan'), 0.0),
+                                               (-1.0, float('inf'))])
+def test_a_door_without_a_usable_size_is_drawn_at_the_options_size(width_m, height_m):
+    pose = np.eye(4)
+    pose[:3, 3] = (4.0, 0.5, 0.0)
+    options = OverlayOptions(door_width_m=1.2, door_height_m=2.2)
+    np.testing.assert_array_equal(door_picture((pose, width_m, height_m), options=options),
+                                  door_picture((pose, 1.2, 2.2), options=options))
 
 
 def _fisheye(width: int = 1280, height: int = 960) -> np.ndarray:

@@ -4,7 +4,7 @@
 free_space, guidance, overlay and speech as real processes over real DDS.
 
 The test process plays the upstream nodes (plane, obstacles, expanded mask, fisheye image,
-doors) for a synthetic capture of a room, and checks what comes out: one grid and scan per
+door markers) for a synthetic capture of a room, and checks what comes out: one grid and scan per
 mask stamped by it, the sectors and a spoken command, the overlay picture, a WAV file; and
 that bad input is reported on /diagnostics while the nodes keep answering.
 """
@@ -20,15 +20,17 @@ import wave
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import PoseArray
 from geometry_msgs.msg import TransformStamped
 from guidance_nodes import paths
 from guidance_nodes import topics
+from guidance_nodes.doors.detector import Door
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.geometry.floor_frame import FloorPlane
 from guidance_nodes.geometry.floor_frame import footprint_transform
 from guidance_nodes.geometry.floor_frame import invert_transform
 from guidance_nodes.geometry.floor_frame import transform_points
+from guidance_nodes.nodes.door_detection_node import door_markers
+from guidance_nodes.overlay import DOOR_BGR
 from guidance_nodes.rig import load_rig
 from guidance_nodes.rig import rig_from_dict
 from guidance_nodes.rig import rig_to_dict
@@ -41,7 +43,6 @@ from msg_adapters import make_header
 from msg_adapters import matrix_to_transform
 from msg_adapters import occupancy_to_grid
 from msg_adapters import points_to_cloud
-from msg_adapters import poses_to_pose_array
 from msg_adapters import scan_to_ranges
 from msg_adapters import stamp_to_ns
 from nav_msgs.msg import OccupancyGrid
@@ -60,6 +61,7 @@ from sensor_msgs.msg import Image
 from sensor_msgs.msg import LaserScan
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 RIG = load_rig(paths.default_rig_file())
 MODEL = fisheye_model(RIG.fisheye)
@@ -75,6 +77,7 @@ NODES = ('free_space', 'guidance', 'overlay', 'speech')
 NODE_ARGS = {'free_space': ('-p', 'input_wait_s:=3.0'),
              'overlay': ('-p', 'doors_wait_s:=0.5', '-p', 'image_wait_s:=10.0')}
 S = 1_000_000_000
+DOOR = Door((8.0, 0.0, 0.0), 0.0, 1.8, 2.0, 0.1, 1.0)
 
 
 def room_mask() -> np.ndarray:
@@ -129,7 +132,7 @@ class Graph(NodeProcesses):
             'obstacles': pub(PointCloud2, topics.OBSTACLE_POINTS, RELIABLE),
             'mask': pub(Image, topics.FLOOR_EXPANDED_MASK, RELIABLE),
             'image': pub(CompressedImage, topics.FISHEYE_COMPRESSED, RELIABLE),
-            'doors': pub(PoseArray, topics.DOOR_POSES, RELIABLE)}
+            'doors': pub(MarkerArray, topics.DOOR_MARKERS, RELIABLE)}
         self.got: dict[str, list] = {k: [] for k in ('grid', 'scan', 'sectors', 'command',
                                                      'overlay', 'diag')}
         sub = self.node.create_subscription
@@ -178,11 +181,10 @@ class Graph(NodeProcesses):
                                                        depth_header))
         self.pubs['mask'].publish(array_to_image(mask, 'mono8', fisheye_header))
         if doors:
-            door = np.eye(4)
-            door[:3, 3] = (5.0, 0.0, 0.0)
-            self.pubs['doors'].publish(
-                poses_to_pose_array([door], make_header(stamp_ns, topics.FOOTPRINT_FRAME))
-            )
+            # A double door straight ahead, beyond the 7 m within which guidance announces doors
+            # (the commands asserted here are the sectors' own).
+            self.pubs['doors'].publish(door_markers([DOOR], make_header(stamp_ns,
+                                                                        topics.FOOTPRINT_FRAME)))
 
     def last_diagnostics(self) -> dict[str, str]:
         """Each node's last status message and values, for failure messages."""
@@ -254,8 +256,9 @@ def test_one_capture_gives_grid_scan_sectors_command_overlay_and_speech(graph):
     assert overlay.encoding == 'bgr8' and 160 <= overlay.width <= MODEL.width
     assert abs(overlay.height / overlay.width - MODEL.height / MODEL.width) < 0.01
     picture = image_to_array(overlay)
-    # drawn on, not blank
+    # drawn on, not blank; the door drawn (anti-aliased in a reduced picture: near its colour)
     assert picture.std() > 5
+    assert (np.abs(picture.astype(int) - DOOR_BGR).max(axis=-1) <= 60).sum() > 100
     assert graph.spin_until(lambda: list(graph.wav_dir.glob('*.wav')), 20.0), 'no WAV file written'
     wav = sorted(graph.wav_dir.glob('*.wav'))[0]
     assert graph.spin_until(lambda: _wav_seconds(wav) > 0.3, 10.0)
