@@ -72,14 +72,20 @@ def boundary_at_rows(view: VerticalView, rows: np.ndarray,
     """
     top = np.array(rows, float)
     depression = -view.elevation_of_row(top)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        distance = view.camera_height_m / np.tan(depression)
+    distance = distance_of_row(view, top)
     usable = np.isfinite(top) & (depression > math.radians(options.min_depression_deg)) \
         & (distance <= options.max_distance_m)
     top[~usable] = np.nan
     distance = np.where(usable, distance, np.nan)
     foot = view.camera_xy[None, :] + distance[:, None] * view.column_rays
     return FloorBoundary(row=top, distance_m=distance, foot_xy=foot)
+
+
+def distance_of_row(view: VerticalView, rows: np.ndarray) -> np.ndarray:
+    """Return the horizontal distance of the floor at float view rows (inf from the horizon up)."""
+    depression = -view.elevation_of_row(np.asarray(rows, float))
+    with np.errstate(invalid='ignore', divide='ignore'):
+        return np.where(depression > 0, view.camera_height_m / np.tan(depression), np.inf)
 
 
 def row_of_distance(view: VerticalView, distance_m: np.ndarray) -> np.ndarray:

@@ -33,10 +33,10 @@ def junction_contrast(texture: WallTexture, width_m: float, door_colour: np.ndar
     this verification trusts as an edge elsewhere) says nothing; when both sides are seen and
     say nothing, the door's own foot must show the step instead (its panel or frame meets the floor
     at the line; a line in front of the wall sees floor there too, one behind it sees the door in
-    front). Each side's
-    wall is compared with its own strip, and only when the strips of both sides agree (the floor
-    is one floor; door6's differ by up to dE 7 across a door): a strip that has the wall's colour
-    in front of one side only (the line behind the wall there) keeps that side in.
+    front). Each side's wall is compared with its own strip, and only when the strips of both
+    sides agree (the floor is one floor; door6's differ by up to dE 7 across a door): a strip that
+    has the wall's colour in front of one side only (the line behind the wall there) keeps that
+    side in.
     """
     z, s = texture.z_m, texture.s_m
     foot = rows_between(z, o.wall_foot_m[0], o.wall_foot_m[1])

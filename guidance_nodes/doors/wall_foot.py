@@ -27,6 +27,7 @@ from dataclasses import replace
 
 import cv2
 from guidance_nodes.doors.floor_boundary import boundary_at_rows
+from guidance_nodes.doors.floor_boundary import distance_of_row
 from guidance_nodes.doors.floor_boundary import FloorBoundary
 from guidance_nodes.doors.floor_boundary import row_of_distance
 from guidance_nodes.doors.hypotheses import fit_wall
@@ -161,10 +162,8 @@ def _reach(view: VerticalView, refined: FloorBoundary, reach_rows: np.ndarray) -
     4914 columns, door6 8 rows of 4152), while a floor-coloured panel standing in front of the
     wall (door9, a wood-brown leaf on a wood floor) leaves the boundary 30 rows short.
     """
-    depression = -view.elevation_of_row(reach_rows)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        reach = np.where(depression > 0, view.camera_height_m / np.tan(depression), np.inf)
-    reach = np.where(np.isfinite(reach_rows), reach, refined.distance_m)
+    reach = np.where(np.isfinite(reach_rows), distance_of_row(view, reach_rows),
+                     refined.distance_m)
     return np.where(np.isfinite(refined.distance_m), np.fmax(reach, refined.distance_m), np.nan)
 
 
