@@ -18,6 +18,8 @@ import importlib
 import os
 import signal
 import sys
+import threading
+import time
 
 LAUNCHER_PID_ENV = 'GUIDANCE_LAUNCHER_PID'
 # One BLAS and one OpenCV thread per node: the graph's parallelism is its processes; OpenBLAS's
@@ -27,6 +29,8 @@ LAUNCHER_PID_ENV = 'GUIDANCE_LAUNCHER_PID'
 SINGLE_THREAD_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS',
                      'OPENCV_FOR_THREADS_NUM')
 _PR_SET_PDEATHSIG = 1
+ORPHAN_POLL_S = 0.5    # how often a node looks whether its launcher is still its parent
+ORPHAN_GRACE_S = 6.0   # an orphan's clean SIGTERM shutdown gets this long, then it exits
 
 
 def die_with_launcher() -> None:
@@ -40,6 +44,21 @@ def die_with_launcher() -> None:
         return
     if os.getppid() != int(launcher):   # it died before prctl took effect
         os.kill(os.getpid(), signal.SIGTERM)
+    # The SIGTERM is handled in Python, by the main thread: one stuck in C (an rclpy teardown
+    # sleeping on a futex) never runs the handler, and a clean-clone CI run kept such an orphan
+    # past the kill test's 8 s. A thread of its own notices the launcher gone and ends the process.
+    threading.Thread(target=_exit_when_orphaned, args=(int(launcher),), daemon=True,
+                     name='orphan_watch').start()
+
+
+def _exit_when_orphaned(launcher_pid: int) -> None:
+    """Wait until the launcher is no longer the parent, give the SIGTERM its grace, then exit."""
+    while os.getppid() == launcher_pid:
+        time.sleep(ORPHAN_POLL_S)
+    time.sleep(ORPHAN_GRACE_S)
+    print(f'launcher {launcher_pid} gone {ORPHAN_GRACE_S:.0f} s ago: exiting', file=sys.stderr,
+          flush=True)
+    os._exit(0)
 
 
 USAGE = 'usage: python -m guidance_nodes.launcher.node_main [--nice N] MODULE [--ros-args ...]'
