@@ -29,6 +29,7 @@ from guidance_nodes import topics
 from guidance_nodes.launcher.bag_source import BagSource
 from guidance_nodes.launcher.graph_probe import GraphProbe
 from guidance_nodes.rig import load_rig
+from guidance_nodes.ros_support.parameters import PAIR_TOLERANCE
 from hostile_inputs import misfit_camera_infos
 from hostile_inputs import misfit_depth_messages
 from hostile_inputs import misfit_fisheye_messages
@@ -356,9 +357,22 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(
     def latencies(sent: dict[int, float]) -> list[float]:
         return [graph.sector_times[s] - t for s, t in sent.items() if s in graph.sector_times]
 
+    def mixed(stamp: int) -> bool:
+        """Tell whether a stamp within the pairing tolerance carries another capture's content."""
+        return any(content.get(stamp + d * step_ns, content[stamp]) != content[stamp]
+                   for d in range(-reach, reach + 1))
+
+    def over_pass_a(stamp: int) -> float:
+        return max(a - b for a, b in zip(graph.sector_ranges[stamp], pass_a[content[stamp]][0]))
+
     def excess(sent: dict[int, float]) -> list[float]:
-        return [max(a - b for a, b in zip(graph.sector_ranges[s], pass_a[content[s]][0]))
-                for s in sent if s in graph.sector_ranges]
+        return [over_pass_a(s) for s in sent if s in graph.sector_ranges and not mixed(s)]
+    # A frame whose own depth frame was thinned or shed pairs with the nearest one within the
+    # tolerance (the contract): where this test switches content, that is another capture's depth
+    # (a jump no real rig makes in 40 ms, up to the walk's wrap from its end to its start, which
+    # once read 4.8 m over pass A), so those frames have no truth here and are left out.
+    step_ns = int(S / 75.0)
+    reach = int(PAIR_TOLERANCE.default * S) // step_ns
     deaths = len(graph.supervisor.deaths)
     phases = {'15 Hz': play(15.0, 5.0)}
     rss_before = graph.peak_rss_mb()
@@ -398,6 +412,9 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(
         values['floor_expansion'].get('dropped_overload'),)
     TABLE['largest sector over pass A for the same capture (m): 15 Hz, 75 Hz, after'] = [
         round(x, 3) for x in over.values()]
+    left_out = [over_pass_a(s) for s in phases['75 Hz'] if s in graph.sector_ranges and mixed(s)]
+    TABLE['flood: answers left out of that (content switched within the tolerance), their '
+          'largest sector over pass A (m)'] = (len(left_out), round(max(left_out, default=0), 3))
     TABLE['peak RSS MB before -> after flood'] = {n: f'{rss_before[n]:.0f} -> {rss_after[n]:.0f}'
                                                   for n in ratios}
 
