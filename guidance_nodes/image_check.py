@@ -30,8 +30,14 @@ carries no usable picture (a Failure with Reason.UNUSABLE_IMAGE), None when it d
   that the rows beside it do not have, at the worst edge: at most 0.18 for a picture at full size
   (bags and real frames, JPEG q50-95), 0.29 decoded at 1/2 or 1/4, 0.77 or more for 95 % of the
   JPEGs with 10 flipped bits. It finds garbage from one row down that covers too little of the
-  frame for the other figures; such a frame is refused whole (why: jpeg_garbage). Of 824 10-flip
-  JPEGs changing more than 1 % of the circle 817 are refused (702 without it).
+  frame for the other figures; such a frame is refused whole (why: jpeg_garbage);
+- surround drift (jpeg_garbage): the step of the dark sensor beyond the lens circle down the
+  frame, alike on both sides, beyond its own gradient: a flipped DC difference offsets every later
+  block, the surround's too; a picture leaves it dark (0 in the bags, at most 2.25 levels in the
+  real OCamCalib frames at q50-95 and 1/2, 1/4 size, against 5-47 for the damage it finds).
+Of 824 10-flip JPEGs changing more than 1 % of the circle 820 are refused (817 without the
+surround drift, 702 with neither of the last two); the 4 left add at most 8.5 % of the true floor
+as false floor (benchmarks/eval_damaged_jpeg_floor.py).
 """
 from __future__ import annotations
 
@@ -42,6 +48,8 @@ from guidance_nodes.failure import Failure
 from guidance_nodes.failure import Reason
 from guidance_nodes.jpeg_garbage import block_edge_steps
 from guidance_nodes.jpeg_garbage import edge_valid
+from guidance_nodes.jpeg_garbage import surround_drift
+from guidance_nodes.jpeg_garbage import surround_sampler
 from guidance_nodes.options import option
 import numpy as np
 
@@ -97,6 +105,10 @@ class ImageCheckOptions:
     max_block_edge_share: float = option(
         0.35, "share of a block-row edge's columns with a sharp step the rows beside it lack, "
         'at most (decode garbage from that row down)', low=0.0, high=1.0)
+    max_surround_drift_levels: float = option(
+        4.0, 'step of the dark surround of the lens circle down the frame, beyond its own '
+        'gradient, at most (grey levels; decode garbage from that row down)', low=0.0,
+        high=255.0)
 
 
 @dataclass(frozen=True)
@@ -111,6 +123,8 @@ class ImageFigures:
     block_ratio: float
     block_edge_share: float     # the worst block-row edge's (jpeg_garbage)
     block_edge_row: int         # where the garbage starts (-1: no edge measured)
+    surround_drift: float       # the surround's step, grey levels (jpeg_garbage)
+    surround_drift_row: int     # about where it steps (-1: not measured)
 
 
 class UnusableImage(ValueError):
@@ -141,7 +155,7 @@ def _masks(valid: np.ndarray) -> dict[str, np.ndarray]:
         else np.zeros_like(valid[::s, ::s]))
     return {'reduced': reduced, 'sampled': valid[::s, ::s], 'flat': valid[:-1:s, :-1:s],
             'lines': (_line_pairs(valid[:, ::LINE_STEP]), _line_pairs(valid[::LINE_STEP].T)),
-            'outside': outside, 'edges': edge_valid(valid)}
+            'outside': outside, 'edges': edge_valid(valid), 'surround': surround_sampler(valid)}
 
 
 class ImageCheck:
@@ -177,13 +191,15 @@ class ImageCheck:
         outside = masks['outside']
         outside_lit = _share(brightest > o.outside_lit_level, outside) if outside.any() else None
         edges = block_edge_steps(bgr, masks['edges'], max_share=o.max_block_edge_share)
+        drift = surround_drift(bgr, masks['surround'])
         return ImageFigures(spread=_spread(reduced[masks['reduced']]),
                             dead_share=_share(dead, masks['sampled']),
                             correlation=_neighbour_correlation(reduced, masks['reduced']),
                             flat_share=_flat_share(grey, dead, masks['flat']),
                             outside_lit_share=outside_lit,
                             block_ratio=_block_ratio(grey, masks['lines']),
-                            block_edge_share=edges.share, block_edge_row=edges.row)
+                            block_edge_share=edges.share, block_edge_row=edges.row,
+                            surround_drift=drift.levels, surround_drift_row=drift.row)
 
     def check(self, bgr: np.ndarray) -> Failure | None:
         """
@@ -223,6 +239,10 @@ class ImageCheck:
             why = (f'decode garbage from row {f.block_edge_row} down:'
                    f' {100 * f.block_edge_share:.0f} % of a block-row edge steps sharply'
                    f' (a picture at most {100 * o.max_block_edge_share:.0f} %)')
+        elif f.surround_drift > o.max_surround_drift_levels:
+            why = (f'decode garbage from about row {f.surround_drift_row} down: the dark sensor'
+                   f' beyond the lens circle steps by {f.surround_drift:.0f} grey levels there'
+                   f' (a picture at most {o.max_surround_drift_levels:.0f})')
         if why:
             return Failure(Reason.UNUSABLE_IMAGE, f'fisheye image carries no picture: {why}')
         if f.outside_lit_share is not None and f.outside_lit_share <= o.max_outside_lit_share:

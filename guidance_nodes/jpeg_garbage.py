@@ -39,6 +39,13 @@ flipped bits (3 seeds per frame) whose damage changes more than 1 % of the lens 
 more in 95 %; with the other checks 817 of 824 refused (702 without this one). Not refused: a
 colour cast over the whole circle (damage in the first block row, the picture intact) and
 moderate shifts that the texture beside them hides.
+
+`surround_drift(bgr, surround_sampler(circle))` finds a DC offset where no texture hides it: in
+the dark sensor beyond the lens circle, which the offset lights alike on both sides from the
+damaged row down (calibration_room frame 3: a green cast of 6-23 levels from row 480, 7.7 % of
+the circle moved, at most 0.23 of a block-row edge stepped). With it 820 of the 824 are refused;
+left are the colour cast and three lower in the frame (two of them the picture moved sideways by
+whole blocks: the surround stays dark on one side).
 """
 from __future__ import annotations
 
@@ -53,6 +60,10 @@ COLUMN_STEP = 2         # every 2nd column: a damaged run is blocks long, a bloc
 # of the sampled columns: fewer lit at an edge (the narrow top and bottom of the lens circle,
 # a dark frame) and its share is not counted
 MIN_LIT_SHARE = 0.25
+# the dark surround of the lens circle (surround_drift)
+SURROUND_MARGIN_PX = 16        # beyond the circle: two blocks, its rim's blur and glare kept out
+SURROUND_COLUMN_STEP = 8       # a DC offset covers whole blocks: one sample per block
+MIN_SURROUND_PX = 12           # sampled surround pixels a block row needs for its median
 
 
 @dataclass(frozen=True)
@@ -142,4 +153,87 @@ def block_edge_steps(bgr: np.ndarray, edge_valid: np.ndarray | None = None, *,
     return EdgeSteps(float(shares.max()), int(rows[first, 2]))
 
 
-__all__ = ['BLOCK_PX', 'EdgeSteps', 'block_edge_steps', 'edge_valid']
+@dataclass(frozen=True)
+class SurroundSampler:
+    """Where the dark surround of the lens circle is sampled: one row per block row, each side."""
+
+    rows: np.ndarray            # the middle row of each block row sampled, (n,)
+    sides: tuple[np.ndarray, np.ndarray]    # left and right half's columns beyond the circle
+    counts: tuple[np.ndarray, np.ndarray]   # (n, columns) masks and their (n,) counts
+
+
+@dataclass(frozen=True)
+class SurroundDrift:
+    """The largest step of the surround's level down the frame."""
+
+    levels: float    # grey levels, beyond what the surround's own gradient explains (<= 0: none)
+    row: int         # about where it steps (-1: not measured)
+
+
+def surround_sampler(valid: np.ndarray) -> SurroundSampler:
+    """
+    Return where surround_drift samples the sensor beyond the lens circle `valid`.
+
+    SURROUND_MARGIN_PX beyond the circle (its rim's blur and glare kept out), every
+    SURROUND_COLUMN_STEP-th column, in the middle row of each block row that has at least
+    MIN_SURROUND_PX such samples in each half of the frame. Computed once per rig.
+    """
+    valid = np.asarray(valid, np.uint8)
+    size = 2 * SURROUND_MARGIN_PX + 1
+    beyond = cv2.dilate(valid, np.ones((size, size), np.uint8)) == 0
+    rows = np.arange(BLOCK_PX // 2, valid.shape[0], BLOCK_PX)
+    mask = beyond[rows, ::SURROUND_COLUMN_STEP]
+    left = np.arange(mask.shape[1]) * SURROUND_COLUMN_STEP < valid.shape[1] / 2
+    sides = (mask & left, mask & ~left)
+    keep = np.logical_and(*(m.sum(axis=1) >= MIN_SURROUND_PX for m in sides))
+    sides = (sides[0][keep], sides[1][keep])
+    return SurroundSampler(rows[keep], sides, tuple(m.sum(axis=1) for m in sides))
+
+
+def _median_levels(picked: np.ndarray, mask: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """Each row's median of each channel over its masked samples, (n, 3) float32."""
+    # the masked samples first, the rest sorted after them: the median at counts // 2
+    ordered = np.sort(np.where(mask[..., None], picked, np.uint8(255)), axis=1)
+    return np.take_along_axis(ordered, (counts // 2)[:, None, None],
+                              axis=1)[:, 0].astype(np.float32)
+
+
+def surround_drift(bgr: np.ndarray, sampler: SurroundSampler, *,
+                   dark_level: int = 16) -> SurroundDrift:
+    """
+    Return how far the surround's level steps down the frame, alike on both sides.
+
+    A DC difference changed by a flipped bit offsets every later block of its component, and so
+    the sensor beyond the lens circle, which sees no light, on both sides of the circle from the
+    damaged block row down. A picture leaves it alone; vignetting and glare change it gradually
+    and on one side (the real OCamCalib frames: at most 1.25 levels here, 5 on one side). Per
+    sampled block row and side the median level of each channel (a burnt-in text overlay is
+    outvoted); the step over three block rows (the damage starts anywhere in a 16-row MCU row)
+    less three times the median step between neighbouring rows plus 1/4 level (the side's own
+    gradient, and the integer medians); the smaller of the two sides' where both step the same
+    way. A surround that is not dark in its first rows (a lens that lights it, or damage from the
+    first row, whose colour cast covers the whole frame alike) is not measured.
+    """
+    rows = sampler.rows
+    if rows.size < 8 or rows[-1] >= bgr.shape[0]:
+        return SurroundDrift(0.0, -1)
+    picked = np.take(bgr, rows, axis=0)[:, ::SURROUND_COLUMN_STEP]
+    if picked.shape[1] != sampler.sides[0].shape[1]:
+        return SurroundDrift(0.0, -1)
+    steps = []
+    for mask, counts in zip(sampler.sides, sampler.counts):
+        levels = _median_levels(picked, mask, counts)
+        if (np.median(levels[:4], axis=0) >= dark_level).any():
+            return SurroundDrift(0.0, -1)
+        gradient = np.median(np.abs(np.diff(levels, axis=0)), axis=0) + 0.25
+        steps.append((levels[3:] - levels[:-3], 3 * gradient))
+    (left, left_gradient), (right, right_gradient) = steps
+    alike = np.where(np.sign(left) == np.sign(right),
+                     np.minimum(np.abs(left) - left_gradient, np.abs(right) - right_gradient),
+                     -1.0).max(axis=1)
+    worst = int(np.argmax(alike))
+    return SurroundDrift(float(alike[worst]), int(rows[worst + 1]))
+
+
+__all__ = ['BLOCK_PX', 'EdgeSteps', 'SurroundDrift', 'SurroundSampler', 'block_edge_steps',
+           'edge_valid', 'surround_drift', 'surround_sampler']

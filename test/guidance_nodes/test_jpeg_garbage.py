@@ -17,6 +17,7 @@ from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.image_check import ImageCheck, ImageCheckOptions
 from guidance_nodes.jpeg_garbage import block_edge_steps, edge_valid
+from guidance_nodes.jpeg_garbage import surround_drift, surround_sampler
 from guidance_nodes.rig import load_rig
 from msg_adapters import colour_image_to_bgr
 import numpy as np
@@ -27,6 +28,7 @@ from hostile_inputs import damaged_jpeg, decoded  # noqa: E402, I100  (below sys
 
 BAGS = sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
 MAX_SHARE = ImageCheckOptions().max_block_edge_share
+MAX_DRIFT = ImageCheckOptions().max_surround_drift_levels
 QUALITIES = (50, 60, 70, 80, 90, 95)
 REDUCED = (cv2.IMREAD_REDUCED_COLOR_2, cv2.IMREAD_REDUCED_COLOR_4)
 CHANGED_LEVELS = 30   # a pixel moved by more than this in a channel is changed by the damage
@@ -85,9 +87,10 @@ def test_jpegs_with_10_flipped_bits_are_refused():
 
     Counted: those whose damage changes more than 1 % of the lens circle (a flip that changes
     less, one block's texture or a small DC offset, leaves a picture). Image_check refused 274 of
-    the 326 before the block-row edge steps. Of all 824 (every frame): 817 refused; the 7 left are
+    the 326 before the block-row edge steps. Of all 824 (every frame): 820 refused; the 4 left are
     a colour cast over the whole circle (damage in the first block row, outside the circle) and
-    moderate shifts whose steps the rows beside them hide (worst: 22 % of the circle changed).
+    three lower in the frame (two of them the picture moved sideways by whole blocks; worst: 8.4 %
+    of the circle changed).
     """
     tried = refused = 0
     for bag in BAGS:
@@ -141,3 +144,52 @@ def test_a_level_change_on_the_block_grid_is_garbage_off_it_a_picture():
 def test_no_edges_measured_on_a_tiny_or_dark_frame():
     assert block_edge_steps(np.zeros((8, 8, 3), np.uint8)).row == -1
     assert block_edge_steps(np.zeros((64, 64, 3), np.uint8)).share == 0.0
+
+
+def test_a_drift_of_the_dark_surround_is_garbage_that_the_edges_miss():
+    """calibration_room's frame 3, 10 flips (seed 2): a green cast from row 480 on, 7.7 % moved."""
+    bag = paths.bags_dir() / 'calibration_room'
+    circle, frames = _frames(bag)
+    rng = np.random.default_rng(1000 * 2 + 3)
+    damaged = decoded(damaged_jpeg(frames[3], flips=10, rng=rng))
+    clean = decoded(damaged_jpeg(frames[3], flips=0, rng=rng))
+    assert block_edge_steps(damaged, edge_valid(circle)).share <= MAX_SHARE  # the edges miss it
+    sampler = surround_sampler(circle)
+    drift = surround_drift(damaged, sampler)
+    assert drift.levels > 2 * MAX_DRIFT and 440 <= drift.row <= 520, drift
+    failure = ImageCheck(circle).check(damaged)
+    assert failure is not None and 'beyond the lens circle steps' in failure.message, failure
+    assert surround_drift(clean, sampler).levels <= 0 and ImageCheck(circle).check(clean) is None
+
+
+def _surround_offset(bgr: np.ndarray, circle: np.ndarray, row: int, offset: int, *,
+                     sides: str) -> np.ndarray:
+    """Add offset to green beyond the circle from row down, on 'left', 'right' or both sides."""
+    out = bgr.astype(np.int16)
+    beyond = ~circle
+    half = np.arange(bgr.shape[1]) < bgr.shape[1] // 2
+    where = beyond & (half if sides == 'left' else ~half if sides == 'right' else True)
+    where[:row] = False
+    out[..., 1] += offset * where
+    return np.clip(out, 0, 255).astype(np.uint8)
+
+
+def test_the_surround_stepping_on_both_sides_is_garbage_on_one_side_glare():
+    circle, frames = _frames(BAGS[0])
+    sampler, bgr = surround_sampler(circle), frames[0]
+    both = surround_drift(_surround_offset(bgr, circle, 480, 12, sides='both'), sampler)
+    assert both.levels > MAX_DRIFT and 460 <= both.row <= 500, both
+    assert ImageCheck(circle).check(_surround_offset(bgr, circle, 480, 12, sides='both'))
+    for side in ('left', 'right'):   # a lens's glare lights one side
+        one = _surround_offset(bgr, circle, 480, 12, sides=side)
+        assert surround_drift(one, sampler).levels <= 0, side
+        assert ImageCheck(circle).check(one) is None, side
+
+
+def test_a_text_overlay_and_a_gradient_in_the_surround_are_no_drift():
+    circle, frames = _frames(BAGS[0])
+    bgr = frames[0].copy()
+    bgr[20:36, 10:170] = 255                      # a burnt-in time stamp, top left
+    ramp = np.linspace(0, 15, bgr.shape[0]).astype(np.uint8)[:, None, None]
+    bgr = np.where(circle[..., None], bgr, cv2.add(bgr, np.broadcast_to(ramp, bgr.shape).copy()))
+    assert surround_drift(bgr, surround_sampler(circle)).levels <= MAX_DRIFT / 2
