@@ -14,7 +14,9 @@ uses) are decoded; for each one image_check passes, floor_plane + floor_expansio
 (the depth frame's plane, mask and obstacle points) on the clean and on the damaged frame. Printed
 per damage size (share of the lens circle the damage changed) and for the worst frames: how many,
 precision and recall against the truth for clean and damaged, and the floor the damaged frame adds
-outside the truth (pixels, and as a share of the true floor).
+outside the truth (pixels, and as a share of the true floor), and the largest sector (free_space
+and sectors as the graph computes them) over both the clean frame's and the truth's: free space
+that neither the picture nor the scene has, claimed from the damage.
 """
 from __future__ import annotations
 
@@ -32,11 +34,13 @@ from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.bag_reading import messages  # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander  # noqa: E402
 from guidance_nodes.floor_plane import classify_depth, find_floor  # noqa: E402
+from guidance_nodes.free_space import compute_free_space, GridSpec  # noqa: E402
 from guidance_nodes.geometry.camera_models import depth_model, fisheye_model  # noqa: E402
 from guidance_nodes.image_check import ImageCheck  # noqa: E402
 from guidance_nodes.rig import load_rig  # noqa: E402
 from guidance_nodes.scoring.door_captures import nearest_item  # noqa: E402
 from guidance_nodes.scoring.floor import read_truth_masks  # noqa: E402
+from guidance_nodes.sectors import sector_free_distances  # noqa: E402
 from hostile_inputs import damaged_jpeg, decoded  # noqa: E402
 from msg_adapters import colour_image_to_bgr, depth_to_metres  # noqa: E402
 import numpy as np  # noqa: E402  (sorted with the checkout's modules, below sys.path.insert)
@@ -51,6 +55,15 @@ def _size(changed: float) -> str:
 def _precision_recall(mask: np.ndarray, truth: np.ndarray) -> tuple[float, float]:
     hit = np.count_nonzero(mask & truth)
     return hit / max(np.count_nonzero(mask), 1), hit / max(np.count_nonzero(truth), 1)
+
+
+def sectors(mask: np.ndarray, depth: tuple, rig, model) -> np.ndarray:
+    """Return the five sectors' free distances (m) the graph would say for this mask."""
+    plane, _mask, obstacles = depth
+    spec = GridSpec()
+    cells = compute_free_space(mask.view(np.uint8) * np.uint8(255), plane, rig.T_fisheye_depth,
+                               model, obstacles, spec).cells
+    return sector_free_distances(cells, spec.resolution_m, spec.origin_xy)
 
 
 def depth_evidence(bag: Path, rig) -> dict[int, tuple]:
@@ -68,9 +81,12 @@ def depth_evidence(bag: Path, rig) -> dict[int, tuple]:
 def evaluate_bag(bag: Path, *, flips: int, seeds: int) -> list[dict]:
     """One row per damaged frame image_check passed."""
     rig = load_rig(bag / 'rig.yaml')
-    circle = fisheye_model(rig.fisheye).pixel_rays()[1]
+    model = fisheye_model(rig.fisheye)
+    circle = model.pixel_rays()[1]
     check, expander = ImageCheck(circle), FloorExpander(rig)
     truth, evidence = read_truth_masks(bag), depth_evidence(bag, rig)
+    true_sectors = {m.stamp_ns: np.asarray(m.msg.ranges, float)
+                    for m in messages(bag, (topics.TRUTH_SECTORS,))}
     rows = []
     frames = messages(bag, (topics.FISHEYE_COMPRESSED, topics.FISHEYE_IMAGE))
     for i, message in enumerate(frames):
@@ -98,7 +114,11 @@ def evaluate_bag(bag: Path, *, flips: int, seeds: int) -> list[dict]:
             clean_mask = expand(clean) if clean_mask is None else clean_mask
             damaged_mask = expand(damaged)
             added = np.count_nonzero(damaged_mask & ~clean_mask & ~true_mask)
+            clean_sectors = sectors(clean_mask, depth, rig, model)
+            bound = np.maximum(clean_sectors, nearest_item(true_sectors, message.stamp_ns))
+            over_m = float(np.max(sectors(damaged_mask, depth, rig, model) - bound))
             rows.append({'bag': bag.name, 'frame': i, 'seed': seed, 'changed': changed,
+                         'sector_over_m': over_m,
                          'clean': _precision_recall(clean_mask, true_mask),
                          'damaged': _precision_recall(damaged_mask, true_mask),
                          'added_px': added, 'added_share': added / max(true_mask.sum(), 1)})
@@ -111,7 +131,7 @@ def report(rows: list[dict]) -> None:
         by_size[_size(row['changed'])].append(row)
     print(f'{"damage (circle changed)":24s} {"frames":>6s} {"P clean":>8s} {"P damaged":>9s} '
           f'{"R clean":>8s} {"R damaged":>9s} {"worst P drop":>12s} '
-          f'{"most false floor added":>24s}')
+          f'{"most false floor added":>24s} {"largest sector over":>19s}')
     for size in ('< 1 %', '1-5 %', '> 5 %'):
         group = by_size.get(size, [])
         if not group:
@@ -119,15 +139,17 @@ def report(rows: list[dict]) -> None:
         mean = {k: np.mean([r[k] for r in group], axis=0) for k in ('clean', 'damaged')}
         drop = max(r['clean'][0] - r['damaged'][0] for r in group)
         added = max(group, key=lambda r: r['added_share'])
+        over = max(r['sector_over_m'] for r in group)
         print(f'{size:24s} {len(group):6d} {mean["clean"][0]:8.3f} {mean["damaged"][0]:9.3f} '
               f'{mean["clean"][1]:8.3f} {mean["damaged"][1]:9.3f} {drop:12.3f} '
-              f'{added["added_px"]:9d} px ({100 * added["added_share"]:.2f} %)')
+              f'{added["added_px"]:9d} px ({100 * added["added_share"]:.2f} %) {over:+13.2f} m')
     print('worst frames by precision drop:')
     for row in sorted(rows, key=lambda r: r['damaged'][0] - r['clean'][0])[:5]:
         print(f'  {row["bag"]} frame {row["frame"]} seed {row["seed"]}: changed '
               f'{100 * row["changed"]:.1f} % of the circle, P {row["clean"][0]:.3f} -> '
               f'{row["damaged"][0]:.3f}, R {row["clean"][1]:.3f} -> {row["damaged"][1]:.3f}, '
-              f'{row["added_px"]} px of false floor added')
+              f'{row["added_px"]} px of false floor added, largest sector '
+              f'{row["sector_over_m"]:+.2f} m over the clean frame\'s and the truth\'s')
 
 
 def main() -> None:

@@ -34,10 +34,15 @@ carries no usable picture (a Failure with Reason.UNUSABLE_IMAGE), None when it d
 - surround drift (jpeg_garbage): the step of the dark sensor beyond the lens circle down the
   frame, alike on both sides, beyond its own gradient: a flipped DC difference offsets every later
   block, the surround's too; a picture leaves it dark (0 in the bags, at most 2.25 levels in the
-  real OCamCalib frames at q50-95 and 1/2, 1/4 size, against 5-47 for the damage it finds).
-Of 824 10-flip JPEGs changing more than 1 % of the circle 820 are refused (817 without the
-surround drift, 702 with neither of the last two); the 4 left add at most 8.5 % of the true floor
-as false floor (benchmarks/eval_damaged_jpeg_floor.py).
+  real OCamCalib frames at q50-95 and 1/2, 1/4 size, against 5-47 for the damage it finds);
+- rim shift (jpeg_garbage): the picture moving sideways against the lens rim from a row down
+  (blocks lost or gained in a desynchronised decoding shift the rest by whole blocks, 16-32 px
+  in the bags' damaged JPEGs; good frames 0-0.5 px).
+Of 824 10-flip JPEGs changing more than 1 % of the circle 823 are refused (817 with neither of
+the last two, 702 with none of the last three); the one left is a colour cast over the whole
+circle, whose floor claims no sector more than 1.2 m beyond both the clean frame's and the truth's
+(benchmarks/eval_damaged_jpeg_floor.py; before these two checks a damaged frame let through
+claimed 9.7 m more).
 """
 from __future__ import annotations
 
@@ -48,6 +53,8 @@ from guidance_nodes.failure import Failure
 from guidance_nodes.failure import Reason
 from guidance_nodes.jpeg_garbage import block_edge_steps
 from guidance_nodes.jpeg_garbage import edge_valid
+from guidance_nodes.jpeg_garbage import rim_sampler
+from guidance_nodes.jpeg_garbage import rim_shift
 from guidance_nodes.jpeg_garbage import surround_drift
 from guidance_nodes.jpeg_garbage import surround_sampler
 from guidance_nodes.options import option
@@ -109,6 +116,9 @@ class ImageCheckOptions:
         4.0, 'step of the dark surround of the lens circle down the frame, beyond its own '
         'gradient, at most (grey levels; decode garbage from that row down)', low=0.0,
         high=255.0)
+    max_rim_shift_px: float = option(
+        6.0, 'sideways step of the picture against the lens rim down the frame, at most (px; '
+        'decode garbage shifts it by whole 8-px blocks)', low=0.0, high=10000.0)
 
 
 @dataclass(frozen=True)
@@ -125,6 +135,8 @@ class ImageFigures:
     block_edge_row: int         # where the garbage starts (-1: no edge measured)
     surround_drift: float       # the surround's step, grey levels (jpeg_garbage)
     surround_drift_row: int     # about where it steps (-1: not measured)
+    rim_shift_px: float         # the picture's sideways step against the lens rim (jpeg_garbage)
+    rim_shift_row: int          # about where it steps (-1: not measured)
 
 
 class UnusableImage(ValueError):
@@ -155,7 +167,8 @@ def _masks(valid: np.ndarray) -> dict[str, np.ndarray]:
         else np.zeros_like(valid[::s, ::s]))
     return {'reduced': reduced, 'sampled': valid[::s, ::s], 'flat': valid[:-1:s, :-1:s],
             'lines': (_line_pairs(valid[:, ::LINE_STEP]), _line_pairs(valid[::LINE_STEP].T)),
-            'outside': outside, 'edges': edge_valid(valid), 'surround': surround_sampler(valid)}
+            'outside': outside, 'edges': edge_valid(valid), 'surround': surround_sampler(valid),
+            'rim': rim_sampler(valid)}
 
 
 class ImageCheck:
@@ -192,6 +205,7 @@ class ImageCheck:
         outside_lit = _share(brightest > o.outside_lit_level, outside) if outside.any() else None
         edges = block_edge_steps(bgr, masks['edges'], max_share=o.max_block_edge_share)
         drift = surround_drift(bgr, masks['surround'])
+        shift = rim_shift(bgr, masks['rim'])
         return ImageFigures(spread=_spread(reduced[masks['reduced']]),
                             dead_share=_share(dead, masks['sampled']),
                             correlation=_neighbour_correlation(reduced, masks['reduced']),
@@ -199,7 +213,8 @@ class ImageCheck:
                             outside_lit_share=outside_lit,
                             block_ratio=_block_ratio(grey, masks['lines']),
                             block_edge_share=edges.share, block_edge_row=edges.row,
-                            surround_drift=drift.levels, surround_drift_row=drift.row)
+                            surround_drift=drift.levels, surround_drift_row=drift.row,
+                            rim_shift_px=shift.px, rim_shift_row=shift.row)
 
     def check(self, bgr: np.ndarray) -> Failure | None:
         """
@@ -243,6 +258,10 @@ class ImageCheck:
             why = (f'decode garbage from about row {f.surround_drift_row} down: the dark sensor'
                    f' beyond the lens circle steps by {f.surround_drift:.0f} grey levels there'
                    f' (a picture at most {o.max_surround_drift_levels:.0f})')
+        elif f.rim_shift_px > o.max_rim_shift_px:
+            why = (f'decode garbage from about row {f.rim_shift_row} down: the picture moves'
+                   f' {f.rim_shift_px:.0f} px sideways against the lens rim there (blocks lost'
+                   ' or gained in decoding; a lens circle cannot move)')
         if why:
             return Failure(Reason.UNUSABLE_IMAGE, f'fisheye image carries no picture: {why}')
         if f.outside_lit_share is not None and f.outside_lit_share <= o.max_outside_lit_share:

@@ -43,9 +43,10 @@ moderate shifts that the texture beside them hides.
 `surround_drift(bgr, surround_sampler(circle))` finds a DC offset where no texture hides it: in
 the dark sensor beyond the lens circle, which the offset lights alike on both sides from the
 damaged row down (calibration_room frame 3: a green cast of 6-23 levels from row 480, 7.7 % of
-the circle moved, at most 0.23 of a block-row edge stepped). With it 820 of the 824 are refused;
-left are the colour cast and three lower in the frame (two of them the picture moved sideways by
-whole blocks: the surround stays dark on one side).
+the circle moved, at most 0.23 of a block-row edge stepped). `rim_shift(bgr, rim_sampler(circle))`
+finds the picture moved sideways by whole blocks against the lens rim (clutter_office frame 5:
+16 px from row 80 down; the surround stays dark on one side). With both, 823 of the 824 are
+refused; left is the colour cast over the whole circle.
 """
 from __future__ import annotations
 
@@ -64,6 +65,8 @@ MIN_LIT_SHARE = 0.25
 SURROUND_MARGIN_PX = 16        # beyond the circle: two blocks, its rim's blur and glare kept out
 SURROUND_COLUMN_STEP = 8       # a DC offset covers whole blocks: one sample per block
 MIN_SURROUND_PX = 12           # sampled surround pixels a block row needs for its median
+RIM_WINDOW_PX = 64             # rim_shift looks this far to either side of the lens rim
+RIM_STEP_ROWS = 3              # sampled rows (one per block row) a shift must hold for
 
 
 @dataclass(frozen=True)
@@ -235,5 +238,78 @@ def surround_drift(bgr: np.ndarray, sampler: SurroundSampler, *,
     return SurroundDrift(float(alike[worst]), int(rows[worst + 1]))
 
 
-__all__ = ['BLOCK_PX', 'EdgeSteps', 'SurroundDrift', 'SurroundSampler', 'block_edge_steps',
-           'edge_valid', 'surround_drift', 'surround_sampler']
+@dataclass(frozen=True)
+class RimSampler:
+    """Where rim_shift looks for the picture's edge: the lens rim's columns on sampled rows."""
+
+    rows: np.ndarray      # the middle row of each block row whose rims have room beside them
+    left: np.ndarray      # the circle's first column on each, (n,)
+    right: np.ndarray     # its last column, (n,)
+
+
+@dataclass(frozen=True)
+class RimShift:
+    """The largest sideways step of the picture against the lens rim down the frame."""
+
+    px: float    # pixels (0: none measured)
+    row: int     # about where it steps (-1: not measured)
+
+
+def rim_sampler(valid: np.ndarray) -> RimSampler:
+    """Return the rims of the lens circle `valid` on the rows rim_shift samples (once per rig)."""
+    valid = np.asarray(valid, bool)
+    rows = np.arange(BLOCK_PX // 2, valid.shape[0], BLOCK_PX)
+    inside = valid[rows]
+    width = valid.shape[1]
+    has = inside.any(axis=1)
+    left = np.where(has, inside.argmax(axis=1), -1)
+    right = np.where(has, width - 1 - inside[:, ::-1].argmax(axis=1), -1)
+    keep = has & (left >= RIM_WINDOW_PX) & (right + RIM_WINDOW_PX < width) & (
+        right - left > 4 * RIM_WINDOW_PX)
+    return RimSampler(rows[keep], left[keep], right[keep])
+
+
+def _first_lit(lit: np.ndarray) -> np.ndarray:
+    """Index of each row's first True, NaN where there is none."""
+    return np.where(lit.any(axis=1), lit.argmax(axis=1), np.nan)
+
+
+def rim_shift(bgr: np.ndarray, sampler: RimSampler, *, lit_level: int = 24) -> RimShift:
+    """
+    Return how far the picture steps sideways against the lens rim down the frame.
+
+    Blocks lost or gained where a flipped bit desynchronised the Huffman decoding shift the rest of
+    the picture by whole blocks, and the lens circle with it; a picture cannot move its circle
+    (clutter_office frame 5: 16 px from row 80 down, the sensor's dark surround untouched, so no
+    other check saw it, and the floor grown from it claimed a sector 9.7 m longer). On each sampled
+    row, the lit pixels (brightest channel over lit_level) within RIM_WINDOW_PX of each rim: how
+    far beyond the left rim the picture starts and how far inside the right rim it ends. Both the
+    same (within 4 px) is a shift of the circle; dark content at the rim moves only one of them,
+    or both inward. The step: the shift against the first rows' (a miscalibrated centre is an
+    offset on every row, no step), held over RIM_STEP_ROWS sampled rows.
+    """
+    if sampler.rows.size < 8 or sampler.rows[-1] >= bgr.shape[0]:
+        return RimShift(0.0, -1)
+    offsets = np.arange(-RIM_WINDOW_PX, RIM_WINDOW_PX)
+    rows = sampler.rows[:, None]
+    lit_left = bgr[rows, sampler.left[:, None] + offsets].max(axis=2) > lit_level
+    lit_right = bgr[rows, sampler.right[:, None] - offsets].max(axis=2) > lit_level
+    beyond_left = RIM_WINDOW_PX - _first_lit(lit_left)       # > 0: starts beyond the left rim
+    inside_right = _first_lit(lit_right) - RIM_WINDOW_PX     # > 0: ends inside the right rim
+    alike = np.flatnonzero(np.abs(beyond_left - inside_right) <= 4)     # NaN compares False
+    shift = (beyond_left + inside_right)[alike] / 2
+    if shift.size < 4 + RIM_STEP_ROWS:
+        return RimShift(0.0, -1)
+    # against the first rows' shift (a miscalibrated centre: the same on every row), held over
+    # RIM_STEP_ROWS sampled rows in a row (the damage runs on to the end of the frame)
+    off = np.abs(shift - np.median(shift[:4]))
+    held = np.lib.stride_tricks.sliding_window_view(off, RIM_STEP_ROWS).min(axis=1)
+    # where it starts: the first row shifted by a block or more, else the worst
+    first = np.flatnonzero(held >= BLOCK_PX)
+    at = int(first[0]) if first.size else int(np.argmax(held))
+    return RimShift(float(held.max()), int(sampler.rows[alike[at]]))
+
+
+__all__ = ['BLOCK_PX', 'EdgeSteps', 'RimShift', 'RimSampler', 'SurroundDrift', 'SurroundSampler',
+           'block_edge_steps', 'edge_valid', 'rim_sampler', 'rim_shift', 'surround_drift',
+           'surround_sampler']

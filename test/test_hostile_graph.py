@@ -383,8 +383,9 @@ def test_a_flood_at_5x_the_camera_rate_is_answered_in_time_with_flat_memory(
     assert len(graph.supervisor.deaths) == deaths, graph.log[-3:]
     assert all(lat.values()), {name: len(x) for name, x in lat.items()}
     p95 = {name: float(np.percentile(x, 95)) for name, x in lat.items()}
-    # what a flood's reception costs, no backlog
-    assert p95['75 Hz'] <= 2.0 * p95['15 Hz'] + 0.5, p95
+    # what a flood's reception costs, no backlog (bench_flood unloaded: +52 ms at p95; this test
+    # under load: up to x1.3, +142 ms)
+    assert p95['75 Hz'] <= 1.5 * p95['15 Hz'] + 0.2, p95
     # Not behind once it ends: the second half of the phase after the flood is answered as fast as
     # before it (its first half may still drain what the flood left in flight; under a loaded full
     # suite that once took the whole phase's p95 to 2.0 s against 0.59 s before).

@@ -17,6 +17,7 @@ from guidance_nodes.failure import Reason
 from guidance_nodes.geometry.camera_models import fisheye_model
 from guidance_nodes.image_check import ImageCheck, ImageCheckOptions
 from guidance_nodes.jpeg_garbage import block_edge_steps, edge_valid
+from guidance_nodes.jpeg_garbage import rim_sampler, rim_shift
 from guidance_nodes.jpeg_garbage import surround_drift, surround_sampler
 from guidance_nodes.rig import load_rig
 from msg_adapters import colour_image_to_bgr
@@ -29,6 +30,7 @@ from hostile_inputs import damaged_jpeg, decoded  # noqa: E402, I100  (below sys
 BAGS = sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
 MAX_SHARE = ImageCheckOptions().max_block_edge_share
 MAX_DRIFT = ImageCheckOptions().max_surround_drift_levels
+MAX_RIM_SHIFT = ImageCheckOptions().max_rim_shift_px
 QUALITIES = (50, 60, 70, 80, 90, 95)
 REDUCED = (cv2.IMREAD_REDUCED_COLOR_2, cv2.IMREAD_REDUCED_COLOR_4)
 CHANGED_LEVELS = 30   # a pixel moved by more than this in a channel is changed by the damage
@@ -87,10 +89,9 @@ def test_jpegs_with_10_flipped_bits_are_refused():
 
     Counted: those whose damage changes more than 1 % of the lens circle (a flip that changes
     less, one block's texture or a small DC offset, leaves a picture). Image_check refused 274 of
-    the 326 before the block-row edge steps. Of all 824 (every frame): 820 refused; the 4 left are
-    a colour cast over the whole circle (damage in the first block row, outside the circle) and
-    three lower in the frame (two of them the picture moved sideways by whole blocks; worst: 8.4 %
-    of the circle changed).
+    the 326 before the block-row edge steps. Of all 824 (every frame): 823 refused (817 before the
+    surround drift and the rim shift); the one left is a colour cast over the whole circle (damage
+    in the first block row, outside the circle).
     """
     tried = refused = 0
     for bag in BAGS:
@@ -111,7 +112,7 @@ def test_jpegs_with_10_flipped_bits_are_refused():
                     assert 'decode garbage' in failure.message or 'noise' in failure.message
                     refused += 1
     assert tried >= 100
-    assert refused >= 0.985 * tried, f'{refused} of {tried} refused'
+    assert refused >= 0.99 * tried, f'{refused} of {tried} refused'
 
 
 def _dc_shift(bgr: np.ndarray, circle: np.ndarray, row: int, column: int,
@@ -193,3 +194,34 @@ def test_a_text_overlay_and_a_gradient_in_the_surround_are_no_drift():
     ramp = np.linspace(0, 15, bgr.shape[0]).astype(np.uint8)[:, None, None]
     bgr = np.where(circle[..., None], bgr, cv2.add(bgr, np.broadcast_to(ramp, bgr.shape).copy()))
     assert surround_drift(bgr, surround_sampler(circle)).levels <= MAX_DRIFT / 2
+
+
+def test_a_picture_moved_sideways_by_blocks_is_garbage_that_the_other_checks_miss():
+    """clutter_office's frame 5, 10 flips (seed 0): 16 px to the left from row 80 down."""
+    bag = paths.bags_dir() / 'clutter_office_unpaired'
+    circle, frames = _frames(bag)
+    rng = np.random.default_rng(5)
+    damaged = decoded(damaged_jpeg(frames[5], flips=10, rng=rng))
+    clean = decoded(damaged_jpeg(frames[5], flips=0, rng=rng))
+    assert block_edge_steps(damaged, edge_valid(circle)).share <= MAX_SHARE
+    assert surround_drift(damaged, surround_sampler(circle)).levels <= MAX_DRIFT
+    shift = rim_shift(damaged, rim_sampler(circle))
+    assert shift.px >= 16 and 60 <= shift.row <= 120, shift
+    failure = ImageCheck(circle).check(damaged)
+    assert failure is not None and 'sideways against the lens rim' in failure.message, failure
+    assert rim_shift(clean, rim_sampler(circle)).px <= 1
+    assert ImageCheck(circle).check(clean) is None
+
+
+def test_only_the_whole_picture_moving_is_a_rim_shift():
+    circle, frames = _frames(BAGS[0])
+    sampler, bgr = rim_sampler(circle), frames[0]
+    moved = bgr.copy()
+    moved[600:] = np.roll(bgr[600:], -16, axis=1)       # the rows from 600 down, 2 blocks left
+    shift = rim_shift(moved, sampler)
+    assert shift.px == 16 and 590 <= shift.row <= 610, shift
+    dark_rims = bgr.copy()            # dark things at both rims from row 600 down: no shift
+    dark_rims[600:, :int(np.flatnonzero(circle[700])[0]) + 40] = 0
+    dark_rims[600:, int(np.flatnonzero(circle[700])[-1]) - 40:] = 0
+    assert rim_shift(dark_rims, sampler).px <= MAX_RIM_SHIFT
+    assert rim_shift(bgr, sampler).px <= 1

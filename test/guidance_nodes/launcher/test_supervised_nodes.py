@@ -145,7 +145,9 @@ def _kill_and_see_it_back(sup: Supervisor, stand_in: FreeSpaceStandIn, name: str
                                BACKOFF_MAX_S + 5), f'{name} was not restarted'
     back_s = time.monotonic()
     if name == 'guidance':
-        assert stand_in.answered_again(), 'the restarted guidance node does not answer'
+        assert stand_in.answered_again(), (
+            f'the restarted guidance node does not answer: restarts {sup.restarts[name]},'
+            f' its output {sup.tail(name)}')
     return back_s
 
 
