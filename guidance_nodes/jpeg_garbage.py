@@ -209,7 +209,7 @@ def surround_drift(bgr: np.ndarray, sampler: SurroundSampler, *,
     A DC difference changed by a flipped bit offsets every later block of its component, and so
     the sensor beyond the lens circle, which sees no light, on both sides of the circle from the
     damaged block row down. A picture leaves it alone; vignetting and glare change it gradually
-    and on one side (the real OCamCalib frames: at most 1.25 levels here, 5 on one side). Per
+    and on one side (the real OCamCalib frames: at most 2.25 levels here, 5 on one side). Per
     sampled block row and side the median level of each channel (a burnt-in text overlay is
     outvoted); the step over three block rows (the damage starts anywhere in a 16-row MCU row)
     less three times the median step between neighbouring rows plus 1/4 level (the side's own

@@ -328,29 +328,37 @@ def test_a_late_planner_finds_the_open_door_of_the_door_bag():
                                         reliable)
         grids = _watch_grids(feeder)
         stamp = capture['stamp']
-        depth_header = make_header(stamp, rig.depth.frame_id)
+        sent = [stamp]
 
         def send_depth() -> None:
+            depth_header = make_header(sent[-1], rig.depth.frame_id)
             pubs['depth'].publish(array_to_image(capture['depth'][0], capture['depth'][1],
                                                  depth_header))
             pubs['info'].publish(camera_info_from_rig(rig.depth, depth_header))
 
         def send_mask() -> None:
             pubs['mask'].publish(array_to_image(capture['mask'], 'mono8',
-                                                make_header(stamp, rig.fisheye.frame_id)))
+                                                make_header(sent[-1], rig.fisheye.frame_id)))
+
+        def send_capture_again() -> None:
+            # Under a new stamp each time, 1 ms on (a repeated stamp is refused as a duplicate, so
+            # a plane free_space missed before it matched floor_plane never came again: a CI run
+            # failed so). The scene's pose is the capture's.
+            sent.append(sent[-1] + 1_000_000)
+            send_depth()
+            send_mask()
         # camera_info is sent as a driver does; nobody needs it
         listened = (pubs['depth'], pubs['mask'])
         assert feeder.spin_until(lambda: all(p.get_subscription_count() for p in listened), 60.0)
         # floor_plane found the floor
         feeder.send_until(send_depth, lambda: stamp in _stamps(planes))
-        # free_space may have matched floor_plane after that plane went out: resend both.
-        feeder.send_until(lambda: (send_depth(), send_mask()),
-                          lambda: stamp in _floor_grid_stamps(grids))
+        # free_space may have matched floor_plane after that plane went out: send both again.
+        feeder.send_until(send_capture_again, lambda: sent[-1] in _floor_grid_stamps(grids))
         result = run_planner(capture['door'])
     finally:
         feeder.close()
     assert result['found'], result
-    assert result['grid_stamp_ns'] == stamp
+    assert result['grid_stamp_ns'] == sent[-1]
     half_width = capture['door'][3] / 2
     assert abs(result['cross_offset_m']) < half_width, result
     # Every step of the path is on walkable floor of the simulated scene (within a cell and the
