@@ -225,3 +225,5 @@ def test_only_the_whole_picture_moving_is_a_rim_shift():
     dark_rims[600:, int(np.flatnonzero(circle[700])[-1]) - 40:] = 0
     assert rim_shift(dark_rims, sampler).px <= MAX_RIM_SHIFT
     assert rim_shift(bgr, sampler).px <= 1
+    for px in (8, 12, -10):   # a rig whose circle centre is off: the same offset on every row
+        assert rim_shift(np.roll(bgr, px, axis=1), sampler).px <= 1, px
