@@ -10,6 +10,7 @@ answered (all-zero outputs, a reason on /diagnostics) while the nodes keep runni
 """
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
 
@@ -120,6 +121,13 @@ class Graph(NodeProcesses):
                          proc in self.procs.items())
 
 
+def _restamped(msg, stamp_ns: int):
+    """Return a copy of the message under another stamp."""
+    out = copy.deepcopy(msg)
+    out.header.stamp = make_header(stamp_ns, msg.header.frame_id).stamp
+    return out
+
+
 def _diagnostic_messages(graph: Graph, node_name: str) -> list[str]:
     return [
         f'{s.message} {" ".join(kv.value for kv in s.values)}' for a in graph.got['diag']
@@ -145,11 +153,6 @@ def _floor_plane_matched(graph: Graph) -> bool:
     return False
 
 
-def _restamped(msg, stamp: int):
-    msg.header.stamp = make_header(stamp, msg.header.frame_id).stamp
-    return msg
-
-
 @needs_bag
 def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
     captures = read_captures(BAG)
@@ -163,19 +166,26 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         assert ok, 'the nodes under test did not come up'
         assert graph.spin_until(lambda: _floor_plane_matched(graph),
                                 60.0), "floor_plane's outputs are not matched"
-        # A writer may see a reader before the reader sees it: repeat the first capture until it
-        # makes the whole round trip; later captures go one at a time.
+        # A writer may see a reader before the reader sees it: send the first capture ahead, under
+        # stamps of its own before the bag's, until it makes the whole round trip; then every
+        # capture goes one at a time. A new stamp each time, 1 ms apart: a repeated one is refused
+        # as a duplicate, so a depth frame floor_expansion's reader missed never came again (a
+        # clean-clone CI run failed so).
         stamp0, depth0, fisheye0 = captures[0]
+        warm_up: list[int] = []
 
         def answered_with_floor() -> bool:   # floor_plane's writer matched by floor_expansion too
+            stamp = stamp0 - 1_000_000_000 + 1_000_000 * len(warm_up)
+            warm_up.append(stamp)
             return (
-                graph.depth_first_round_trip(stamp0, depth0, fisheye0, 3.0)
+                graph.depth_first_round_trip(stamp, _restamped(depth0, stamp),
+                                             _restamped(fisheye0, stamp), 3.0)
                 and image_to_array(
-                    [m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == stamp0][-1]
+                    [m for m in graph.got['expanded'] if stamp_to_ns(m.header.stamp) == stamp][-1]
                 ).any()
             )
         assert any(answered_with_floor() for _ in range(20)), 'no round trip with floor'
-        for stamp, depth, fisheye in captures[1:]:
+        for stamp, depth, fisheye in captures:
             assert graph.depth_first_round_trip(stamp, depth,
                                                 fisheye), f'no expanded mask for capture {stamp}'
 
@@ -196,7 +206,7 @@ def test_bag_replayed_through_both_nodes_meets_the_floor_targets():
         # 0.5 deg.
         truth = {m.stamp_ns: transform_to_floor_plane(m.msg)
                  for m in messages(BAG, (TRUTH_FLOOR_PLANE,))}
-        for msg in graph.got['plane']:
+        for msg in (m for m in graph.got['plane'] if stamp_to_ns(m.header.stamp) not in warm_up):
             got, true = transform_to_floor_plane(msg), truth[stamp_to_ns(msg.header.stamp)]
             assert abs(got.offset - true.offset) < 0.01, (got.offset, true.offset)
             assert math.degrees(math.acos(min(1.0,

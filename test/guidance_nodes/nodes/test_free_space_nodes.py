@@ -303,7 +303,9 @@ def test_a_malformed_mask_is_reported_and_the_node_keeps_going(graph):
     bad, good = 300 * S, 301 * S
     graph.capture(bad, mask=np.zeros((10, 10), np.uint8))
     graph.capture(good, mask=room_mask())
-    assert graph.spin_until(lambda: {bad, good} <= set(graph.stamps('sectors')), 30.0)
+    # the grid comes on a topic of its own: waiting for the sectors alone once found none yet
+    assert graph.spin_until(lambda: {bad, good} <= set(graph.stamps('sectors'))
+                            and good in graph.stamps('grid'), 30.0)
     cells, _res, _origin = occupancy_to_grid(next(m for m in graph.got['grid']
                                                   if stamp_to_ns(m.header.stamp) == good))
     assert (cells == 0).sum() > 1000, graph.last_diagnostics()
