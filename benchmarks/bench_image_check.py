@@ -34,13 +34,12 @@ from guidance_nodes.geometry.camera_models import fisheye_model  # noqa: E402
 from guidance_nodes.image_check import ImageCheck, ImageCheckOptions  # noqa: E402
 from guidance_nodes.jpeg_garbage import block_edge_steps, edge_valid  # noqa: E402
 from guidance_nodes.rig import load_rig  # noqa: E402
-from hostile_inputs import damaged_jpeg, decoded  # noqa: E402
+from hostile_inputs import changed_share, damaged_and_clean  # noqa: E402
 import numpy as np  # noqa: E402  (sorted with the checkout's modules, below sys.path.insert)
 
 QUALITIES = (50, 60, 70, 80, 90, 95)
 REDUCED = {2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4}
 FLIPS = (10, 30, 100, 1000)
-CHANGED_LEVELS = 30      # a pixel the damage moved by more than this in a channel is changed
 
 
 def bag_frames() -> list[tuple[str, np.ndarray, list[np.ndarray]]]:
@@ -125,11 +124,9 @@ def table(bags, seeds: int) -> None:
             for flips in FLIPS:
                 for seed in range(seeds):
                     rng = np.random.default_rng(1000 * seed + i)
-                    damaged = decoded(damaged_jpeg(bgr, flips=flips, rng=rng))
-                    clean = decoded(damaged_jpeg(bgr, flips=0, rng=rng))
-                    moved = cv2.absdiff(damaged, clean).max(axis=2) > CHANGED_LEVELS
-                    count(_damage_kind(flips, np.count_nonzero(moved & circle) / circle.sum()),
-                          checks, damaged)
+                    damaged, clean = damaged_and_clean(bgr, flips=flips, rng=rng)
+                    count(_damage_kind(flips, changed_share(damaged, clean, circle)), checks,
+                          damaged)
     for bgr in real_frames():
         for variant, frame in good_variants(bgr).items():
             count(f'good: real {variant}', (ImageCheck(None, off), ImageCheck()), frame)

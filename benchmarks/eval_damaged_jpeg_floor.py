@@ -29,7 +29,6 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'test'))
 
-import cv2  # noqa: E402  (sorted with the checkout's modules, below sys.path.insert)
 from guidance_nodes import paths, topics  # noqa: E402
 from guidance_nodes.bag_reading import messages  # noqa: E402
 from guidance_nodes.floor_expansion.expander import FloorExpander  # noqa: E402
@@ -41,11 +40,9 @@ from guidance_nodes.rig import load_rig  # noqa: E402
 from guidance_nodes.scoring.door_captures import nearest_item  # noqa: E402
 from guidance_nodes.scoring.floor import read_truth_masks  # noqa: E402
 from guidance_nodes.sectors import sector_free_distances  # noqa: E402
-from hostile_inputs import damaged_jpeg, decoded  # noqa: E402
+from hostile_inputs import changed_share, damaged_and_clean  # noqa: E402
 from msg_adapters import colour_image_to_bgr, depth_to_metres  # noqa: E402
 import numpy as np  # noqa: E402  (sorted with the checkout's modules, below sys.path.insert)
-
-CHANGED_LEVELS = 30      # as bench_image_check: a pixel moved by more than this is changed
 
 
 def _size(changed: float) -> str:
@@ -103,12 +100,10 @@ def evaluate_bag(bag: Path, *, flips: int, seeds: int) -> list[dict]:
         clean_mask = None
         for seed in range(seeds):
             rng = np.random.default_rng(1000 * seed + i)
-            damaged = decoded(damaged_jpeg(bgr, flips=flips, rng=rng))
-            clean = decoded(damaged_jpeg(bgr, flips=0, rng=rng))
+            damaged, clean = damaged_and_clean(bgr, flips=flips, rng=rng)
             if check.check(damaged) is not None:
                 continue                                   # refused: expands nothing
-            changed = np.count_nonzero((cv2.absdiff(damaged, clean).max(axis=2)
-                                        > CHANGED_LEVELS) & circle) / circle.sum()
+            changed = changed_share(damaged, clean, circle)
             if changed == 0:
                 continue
             clean_mask = expand(clean) if clean_mask is None else clean_mask

@@ -23,6 +23,7 @@ import cv2
 import numpy as np
 
 JPEG_QUALITY = 90
+CHANGED_LEVELS = 30             # a pixel the damage moved more than this in a channel is changed
 GARBAGE_FLIPS = (100, 1000)     # bit flips in a JPEG's scan data that always decode to garbage
 
 
@@ -52,6 +53,19 @@ def decoded(jpeg: bytes) -> np.ndarray:
     bgr = cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
     assert bgr is not None
     return bgr
+
+
+def damaged_and_clean(bgr: np.ndarray, *, flips: int,
+                      rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Decode the frame's JPEG with `flips` flipped bits, then the same JPEG undamaged."""
+    damaged = decoded(damaged_jpeg(bgr, flips=flips, rng=rng))
+    return damaged, decoded(damaged_jpeg(bgr, flips=0, rng=rng))
+
+
+def changed_share(damaged: np.ndarray, clean: np.ndarray, circle: np.ndarray) -> float:
+    """Return the share of the lens circle the damage moved by more than CHANGED_LEVELS."""
+    moved = cv2.absdiff(damaged, clean).max(axis=2) > CHANGED_LEVELS
+    return np.count_nonzero(moved & circle) / circle.sum()
 
 
 def unusable_frames(bgr: np.ndarray, rng: np.random.Generator) -> Iterator[tuple[str, np.ndarray]]:

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from hostile_inputs import damaged_jpeg, decoded  # noqa: E402, I100  (below sys.path.insert)
+from hostile_inputs import changed_share, damaged_and_clean  # noqa: E402, I100  (below sys.path)
 
 BAGS = sorted(p for p in paths.bags_dir().iterdir() if (p / 'metadata.yaml').is_file())
 MAX_SHARE = ImageCheckOptions().max_block_edge_share
@@ -33,7 +33,6 @@ MAX_DRIFT = ImageCheckOptions().max_surround_drift_levels
 MAX_RIM_SHIFT = ImageCheckOptions().max_rim_shift_px
 QUALITIES = (50, 60, 70, 80, 90, 95)
 REDUCED = (cv2.IMREAD_REDUCED_COLOR_2, cv2.IMREAD_REDUCED_COLOR_4)
-CHANGED_LEVELS = 30   # a pixel moved by more than this in a channel is changed by the damage
 
 
 def _frames(bag: Path) -> tuple[np.ndarray, list[np.ndarray]]:
@@ -100,10 +99,8 @@ def test_jpegs_with_10_flipped_bits_are_refused():
         for i, bgr in enumerate(frames[::3]):
             for seed in range(1):   # 3 seeds: 323 of 326 refused (38 s of the suite, not 13)
                 rng = np.random.default_rng(1000 * seed + 3 * i)
-                damaged = decoded(damaged_jpeg(bgr, flips=10, rng=rng))
-                clean = decoded(damaged_jpeg(bgr, flips=0, rng=rng))
-                changed = cv2.absdiff(damaged, clean).max(axis=2) > CHANGED_LEVELS
-                if np.count_nonzero(changed & circle) <= 0.01 * circle.sum():
+                damaged, clean = damaged_and_clean(bgr, flips=10, rng=rng)
+                if changed_share(damaged, clean, circle) <= 0.01:
                     continue
                 failure = check.check(damaged)
                 tried += 1
@@ -152,8 +149,7 @@ def test_a_drift_of_the_dark_surround_is_garbage_that_the_edges_miss():
     bag = paths.bags_dir() / 'calibration_room'
     circle, frames = _frames(bag)
     rng = np.random.default_rng(1000 * 2 + 3)
-    damaged = decoded(damaged_jpeg(frames[3], flips=10, rng=rng))
-    clean = decoded(damaged_jpeg(frames[3], flips=0, rng=rng))
+    damaged, clean = damaged_and_clean(frames[3], flips=10, rng=rng)
     assert block_edge_steps(damaged, edge_valid(circle)).share <= MAX_SHARE  # the edges miss it
     sampler = surround_sampler(circle)
     drift = surround_drift(damaged, sampler)
@@ -201,8 +197,7 @@ def test_a_picture_moved_sideways_by_blocks_is_garbage_that_the_other_checks_mis
     bag = paths.bags_dir() / 'clutter_office_unpaired'
     circle, frames = _frames(bag)
     rng = np.random.default_rng(5)
-    damaged = decoded(damaged_jpeg(frames[5], flips=10, rng=rng))
-    clean = decoded(damaged_jpeg(frames[5], flips=0, rng=rng))
+    damaged, clean = damaged_and_clean(frames[5], flips=10, rng=rng)
     assert block_edge_steps(damaged, edge_valid(circle)).share <= MAX_SHARE
     assert surround_drift(damaged, surround_sampler(circle)).levels <= MAX_DRIFT
     shift = rim_shift(damaged, rim_sampler(circle))
